@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(scissor-xval VERSION 0.1.0 DESCRIPTION "Cross-validation of planar scissor-chain dynamics" LANGUAGES C)
+
+option(SX_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(SX_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SX_BUILD_TESTS "Build the CTest suite" ON)
+
+set(CMAKE_C_STANDARD 17)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Floating point: never -ffast-math; no FMA contraction, so results do not depend on
+# the compiler's choice to fuse operations.
+add_compile_options(-ffp-contract=off)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wvla -Wmissing-prototypes
+                    -Wstrict-prototypes -Wold-style-definition -Wpointer-arith
+                    -Wcast-qual -Wundef -Wformat=2)
+if(SX_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
+find_library(MATH_LIBRARY m REQUIRED)
+
+add_subdirectory(mechanism)
+foreach(module analytic odesim clearance compare)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+add_subdirectory(cli)
+
+if(SX_BUILD_TESTS)
+  enable_testing()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+    add_subdirectory(tests)
+  endif()
+endif()

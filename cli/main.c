@@ -1,0 +1,92 @@
+/* main.c -- scissor-xval: a thin command-line layer over the libraries. */
+#include "commands.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command;
+
+/* One line per subcommand. */
+static const command commands[] = {
+#ifdef SX_HAVE_ANALYTIC
+    {"analytic", sx_cmd_analytic, "solve a case with the influence-coefficient method"},
+#endif
+#ifdef SX_HAVE_ODESIM
+    {"ode", sx_cmd_ode, "solve a case with the ODE multibody model"},
+#endif
+#ifdef SX_HAVE_CLEARANCE
+    {"clearance", sx_cmd_clearance, "pole interference and hinge clearance (libccd)"},
+#endif
+#ifdef SX_HAVE_COMPARE
+    {"diff", sx_cmd_diff, "compare two result directories column by column"},
+    {"compare", sx_cmd_compare, "run both models over a dt ladder and write the report"},
+#endif
+};
+#define COMMAND_COUNT (sizeof commands / sizeof commands[0])
+
+void sx_cli_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("scissor-xval: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+int sx_cli_parse_positive(const char *option, const char *text, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v) || !(v > 0.0)) {
+        sx_cli_error("%s: expected a positive number, got '%s'", option, text);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+static void usage(FILE *out)
+{
+    fputs("usage: scissor-xval COMMAND [OPTIONS] ...\n\n"
+          "Cross-validation harness for the dynamics of planar scissor chains.\n\n"
+          "commands:\n",
+          out);
+    for (size_t i = 0; i < COMMAND_COUNT; i++) {
+        fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    }
+    fputs("\n'scissor-xval COMMAND --help' describes each command.\n", out);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+        strcmp(argv[1], "help") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("scissor-xval %s\n", SX_VERSION);
+        return 0;
+    }
+    for (size_t i = 0; i < COMMAND_COUNT; i++) {
+        if (strcmp(argv[1], commands[i].name) == 0) {
+            return commands[i].run(argc - 1, argv + 1);
+        }
+    }
+    sx_cli_error("unknown command '%s'; expected one of the commands below", argv[1]);
+    usage(stderr);
+    return 2;
+}

@@ -1,0 +1,454 @@
+/* case.c -- read and validate the INI case file (libinih), echo it as JSON. */
+#include "mechanism.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef enum key_type { KEY_INT, KEY_DOUBLE, KEY_INTEGRATOR } key_type;
+
+typedef struct key_spec {
+    const char *section;
+    const char *name;
+    key_type type;
+    size_t offset;
+    int required; /* 1: must be given; 0: has a default */
+} key_spec;
+
+#define KEY(sec, nm, ty, field, req) {sec, nm, ty, offsetof(sx_case, field), req}
+
+/* Every key of the case file. pole_mass / pole_density are "exactly one of". */
+static const key_spec case_keys[] = {
+    KEY("mechanism", "units", KEY_INT, units, 1),
+    KEY("mechanism", "pole_length", KEY_DOUBLE, pole_length, 1),
+    KEY("mechanism", "pole_radius", KEY_DOUBLE, pole_radius, 1),
+    KEY("mechanism", "pole_mass", KEY_DOUBLE, pole_mass, 0),
+    KEY("mechanism", "pole_density", KEY_DOUBLE, pole_density, 0),
+    KEY("mechanism", "slider_mass", KEY_DOUBLE, slider_mass, 0),
+    KEY("load", "slider_force", KEY_DOUBLE, slider_force, 1),
+    KEY("load", "tip_force_i_x", KEY_DOUBLE, tip_force_i[0], 0),
+    KEY("load", "tip_force_i_y", KEY_DOUBLE, tip_force_i[1], 0),
+    KEY("load", "tip_force_j_x", KEY_DOUBLE, tip_force_j[0], 0),
+    KEY("load", "tip_force_j_y", KEY_DOUBLE, tip_force_j[1], 0),
+    KEY("initial", "theta", KEY_DOUBLE, theta0, 1),
+    KEY("initial", "omega", KEY_DOUBLE, omega0, 0),
+    KEY("run", "theta_stop", KEY_DOUBLE, theta_stop, 1),
+    KEY("run", "t_end", KEY_DOUBLE, t_end, 1),
+    KEY("run", "sample_interval", KEY_DOUBLE, sample_interval, 0),
+    KEY("run", "tolerance", KEY_DOUBLE, tolerance, 0),
+    KEY("run", "rk4_step", KEY_DOUBLE, rk4_step, 0),
+    KEY("run", "integrator", KEY_INTEGRATOR, integrator, 0),
+};
+#define KEY_COUNT (sizeof case_keys / sizeof case_keys[0])
+
+enum { SECTION_MAX = 16 };
+
+typedef struct parse_state {
+    sx_case *c;
+    FILE *file;
+    int lineno;                    /* line being parsed (1-based) */
+    int too_long;                  /* a line exceeded the parser's buffer */
+    int key_line[KEY_COUNT];       /* line where each key was given, 0 if not */
+    char section_name[SECTION_MAX][32];
+    int section_line[SECTION_MAX];
+    int section_count;
+    int error_line;                /* first error, 0 if none */
+    char *err;
+    size_t errlen;
+} parse_state;
+
+static void set_error(parse_state *s, int line, const char *fmt, ...)
+{
+    if (s->error_line != 0) {
+        return; /* keep the first error */
+    }
+    s->error_line = line;
+    int n = snprintf(s->err, s->errlen, "%s:%d: ", s->c->path, line);
+    if (n < 0 || (size_t)n >= s->errlen) {
+        return;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(s->err + n, s->errlen - (size_t)n, fmt, ap);
+    va_end(ap);
+}
+
+/* Line reader for inih that counts lines, refuses over-long lines and strips the
+ * leading blanks (so indented keys are not taken for continuation lines). */
+static char *read_line(char *str, int num, void *stream)
+{
+    parse_state *s = stream;
+    if (fgets(str, num, s->file) == NULL) {
+        return NULL;
+    }
+    s->lineno++;
+    size_t len = strlen(str);
+    if (len > 0 && str[len - 1] != '\n' && !feof(s->file)) {
+        s->too_long = 1;
+        set_error(s, s->lineno, "line longer than %d characters", num - 2);
+        /* swallow the rest of the line */
+        int ch;
+        while ((ch = fgetc(s->file)) != EOF && ch != '\n') {
+        }
+        str[0] = '\0';
+        return str;
+    }
+    size_t lead = strspn(str, " \t");
+    if (lead > 0) {
+        memmove(str, str + lead, len - lead + 1);
+    }
+    return str;
+}
+
+static const key_spec *find_key(const char *section, const char *name, size_t *index)
+{
+    for (size_t k = 0; k < KEY_COUNT; k++) {
+        if (strcmp(case_keys[k].section, section) == 0 && strcmp(case_keys[k].name, name) == 0) {
+            *index = k;
+            return &case_keys[k];
+        }
+    }
+    return NULL;
+}
+
+static int section_known(const char *section)
+{
+    for (size_t k = 0; k < KEY_COUNT; k++) {
+        if (strcmp(case_keys[k].section, section) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void note_section(parse_state *s, const char *section)
+{
+    for (int i = 0; i < s->section_count; i++) {
+        if (strcmp(s->section_name[i], section) == 0) {
+            return;
+        }
+    }
+    if (s->section_count < SECTION_MAX) {
+        snprintf(s->section_name[s->section_count], sizeof s->section_name[0], "%s", section);
+        s->section_line[s->section_count] = s->lineno;
+        s->section_count++;
+    }
+}
+
+static int parse_double(const char *text, double *out)
+{
+    if (*text == '\0') {
+        return 0;
+    }
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+static int parse_int(const char *text, int *out)
+{
+    if (*text == '\0') {
+        return 0;
+    }
+    char *end = NULL;
+    errno = 0;
+    long v = strtol(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE || v < -1000000 || v > 1000000) {
+        return 0;
+    }
+    *out = (int)v;
+    return 1;
+}
+
+static int on_key(void *user, const char *section, const char *name, const char *value)
+{
+    parse_state *s = user;
+    size_t index = 0;
+    const key_spec *key = find_key(section, name, &index);
+    note_section(s, section);
+    if (key == NULL) {
+        if (section[0] == '\0') {
+            set_error(s, s->lineno, "%s: key outside any section; expected a [section] first",
+                      name);
+        } else if (!section_known(section)) {
+            set_error(s, s->lineno,
+                      "[%s]: unknown section; expected mechanism, load, initial or run",
+                      section);
+        } else {
+            set_error(s, s->lineno, "%s: unknown key in [%s]", name, section);
+        }
+        return 1;
+    }
+    if (s->key_line[index] != 0) {
+        set_error(s, s->lineno, "%s: duplicated key (first given on line %d)", name,
+                  s->key_line[index]);
+        return 1;
+    }
+    s->key_line[index] = s->lineno;
+    char *field = (char *)s->c + key->offset;
+    switch (key->type) {
+    case KEY_INT:
+        if (!parse_int(value, (int *)(void *)field)) {
+            set_error(s, s->lineno, "%s: expected an integer, got '%s'", name, value);
+        }
+        break;
+    case KEY_DOUBLE:
+        if (!parse_double(value, (double *)(void *)field)) {
+            set_error(s, s->lineno, "%s: expected a finite number, got '%s'", name, value);
+        }
+        break;
+    case KEY_INTEGRATOR:
+        if (strcmp(value, "rk8pd") == 0) {
+            s->c->integrator = SX_INTEGRATOR_RK8PD;
+        } else if (strcmp(value, "rk4") == 0) {
+            s->c->integrator = SX_INTEGRATOR_RK4;
+        } else {
+            set_error(s, s->lineno, "%s: expected rk8pd or rk4, got '%s'", name, value);
+        }
+        break;
+    }
+    return 1;
+}
+
+void sx_case_default(sx_case *c)
+{
+    memset(c, 0, sizeof *c);
+    c->units = 0;
+    c->pole_length = NAN;
+    c->pole_radius = NAN;
+    c->pole_mass = 0.0;
+    c->pole_density = 0.0;
+    c->slider_mass = 0.0;
+    c->slider_force = NAN;
+    c->theta0 = NAN;
+    c->omega0 = 0.0;
+    c->theta_stop = NAN;
+    c->t_end = NAN;
+    c->sample_interval = 0.001;
+    c->tolerance = 1e-12;
+    c->rk4_step = 1e-5;
+    c->integrator = SX_INTEGRATOR_RK8PD;
+}
+
+/* Line for a key in messages: where it was given, else its section header, else 1. */
+static int line_of(const parse_state *s, const char *section, const char *name)
+{
+    size_t index = 0;
+    if (s == NULL) {
+        return 0;
+    }
+    if (find_key(section, name, &index) != NULL && s->key_line[index] != 0) {
+        return s->key_line[index];
+    }
+    for (int i = 0; i < s->section_count; i++) {
+        if (strcmp(s->section_name[i], section) == 0) {
+            return s->section_line[i];
+        }
+    }
+    return s->lineno > 0 ? s->lineno : 1;
+}
+
+static int given(const parse_state *s, const char *section, const char *name)
+{
+    size_t index = 0;
+    return s == NULL || (find_key(section, name, &index) != NULL && s->key_line[index] != 0);
+}
+
+/* Range checks, shared by the file reader (s != NULL, with lines) and
+ * sx_case_validate (s == NULL). Writes the first violation into err. */
+static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err, size_t errlen)
+{
+    const double pi = 3.14159265358979323846;
+    const char *path = c->path[0] ? c->path : "<case>";
+#define FAIL(sec, nm, ...)                                                               \
+    do {                                                                                 \
+        int n_ = snprintf(err, errlen, "%s:%d: %s: ", path, line_of(s, sec, nm), nm);    \
+        if (n_ > 0 && (size_t)n_ < errlen) {                                             \
+            snprintf(err + n_, errlen - (size_t)n_, __VA_ARGS__);                        \
+        }                                                                                \
+        return SX_ERR_INPUT;                                                             \
+    } while (0)
+
+    if (s != NULL) {
+        for (size_t k = 0; k < KEY_COUNT; k++) {
+            const key_spec *key = &case_keys[k];
+            if (key->required && s->key_line[k] == 0) {
+                FAIL(key->section, key->name, "missing in [%s]; this key is required",
+                     key->section);
+            }
+        }
+        int has_mass = given(s, "mechanism", "pole_mass");
+        int has_density = given(s, "mechanism", "pole_density");
+        if (has_mass && has_density) {
+            FAIL("mechanism", "pole_density",
+                 "both pole_mass and pole_density given; expected exactly one");
+        }
+        if (!has_mass && !has_density) {
+            FAIL("mechanism", "pole_mass",
+                 "missing; expected exactly one of pole_mass or pole_density");
+        }
+    }
+    if (!(c->units >= 1 && c->units <= 4096)) {
+        FAIL("mechanism", "units", "expected an integer from 1 to 4096, got %d", c->units);
+    }
+    if (!(c->pole_length > 0.0)) {
+        FAIL("mechanism", "pole_length", "expected a length > 0 m, got %.17g", c->pole_length);
+    }
+    if (!(c->pole_radius > 0.0)) {
+        FAIL("mechanism", "pole_radius", "expected a radius > 0 m, got %.17g", c->pole_radius);
+    }
+    if (!(2.0 * c->pole_radius < c->pole_length)) {
+        FAIL("mechanism", "pole_radius",
+             "expected 2*pole_radius < pole_length (%.17g m), got %.17g", c->pole_length,
+             c->pole_radius);
+    }
+    if (c->mass_from_density) {
+        if (!(c->pole_density > 0.0)) {
+            FAIL("mechanism", "pole_density", "expected a density > 0 kg/m^3, got %.17g",
+                 c->pole_density);
+        }
+    } else if (!(c->pole_mass > 0.0)) {
+        FAIL("mechanism", "pole_mass", "expected a mass > 0 kg, got %.17g", c->pole_mass);
+    }
+    if (!(c->slider_mass >= 0.0)) {
+        FAIL("mechanism", "slider_mass", "expected a mass >= 0 kg, got %.17g", c->slider_mass);
+    }
+    if (!isfinite(c->slider_force)) {
+        FAIL("load", "slider_force", "expected a finite force in N");
+    }
+    if (!(c->theta0 > 0.0 && c->theta0 < pi)) {
+        FAIL("initial", "theta", "expected an angle in (0, pi) rad, got %.17g", c->theta0);
+    }
+    if (!isfinite(c->omega0)) {
+        FAIL("initial", "omega", "expected a finite angular velocity in rad/s");
+    }
+    if (!(c->theta_stop > 0.0 && c->theta_stop < pi)) {
+        FAIL("run", "theta_stop", "expected an angle in (0, pi) rad, got %.17g", c->theta_stop);
+    }
+    if (c->theta_stop == c->theta0) {
+        FAIL("run", "theta_stop", "expected a value different from [initial] theta (%.17g)",
+             c->theta0);
+    }
+    if (!(c->t_end > 0.0)) {
+        FAIL("run", "t_end", "expected a time > 0 s, got %.17g", c->t_end);
+    }
+    if (!(c->sample_interval > 0.0)) {
+        FAIL("run", "sample_interval", "expected a time > 0 s, got %.17g", c->sample_interval);
+    }
+    if (c->t_end / c->sample_interval > 1e8) {
+        FAIL("run", "sample_interval", "expected at most 1e8 samples up to t_end, got %.3g",
+             c->t_end / c->sample_interval);
+    }
+    if (!(c->tolerance >= 1e-15 && c->tolerance <= 1e-3)) {
+        FAIL("run", "tolerance", "expected a tolerance in [1e-15, 1e-3], got %.17g",
+             c->tolerance);
+    }
+    if (!(c->rk4_step > 0.0 && c->rk4_step <= c->sample_interval)) {
+        FAIL("run", "rk4_step", "expected a step in (0, sample_interval], got %.17g",
+             c->rk4_step);
+    }
+#undef FAIL
+    return SX_OK;
+}
+
+sx_status sx_case_validate(const sx_case *c, char *err, size_t errlen)
+{
+    return check_ranges(c, NULL, err, errlen);
+}
+
+sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen)
+{
+    sx_case_default(c);
+    snprintf(c->path, sizeof c->path, "%s", path);
+    parse_state s;
+    memset(&s, 0, sizeof s);
+    s.c = c;
+    s.err = err;
+    s.errlen = errlen;
+    s.file = fopen(path, "r");
+    if (s.file == NULL) {
+        snprintf(err, errlen, "%s:0: cannot open case file: %s", path, strerror(errno));
+        return SX_ERR_IO;
+    }
+    int rc = ini_parse_stream(read_line, &s, on_key, &s);
+    int read_error = ferror(s.file);
+    fclose(s.file);
+    if (read_error) {
+        snprintf(err, errlen, "%s:%d: read error", path, s.lineno);
+        return SX_ERR_IO;
+    }
+    if (rc > 0 && (s.error_line == 0 || rc < s.error_line) && !s.too_long) {
+        s.error_line = 0;
+        set_error(&s, rc, "syntax: expected 'key = value', '[section]' or a comment");
+    } else if (rc < 0) {
+        snprintf(err, errlen, "%s:0: the INI parser failed (%d)", path, rc);
+        return SX_ERR_IO;
+    }
+    if (s.error_line != 0) {
+        return SX_ERR_INPUT;
+    }
+    c->mass_from_density = given(&s, "mechanism", "pole_density") && !given(&s, "mechanism", "pole_mass");
+    sx_status st = check_ranges(c, &s, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    if (c->mass_from_density) {
+        const double pi = 3.14159265358979323846;
+        c->pole_mass = c->pole_density * pi * c->pole_radius * c->pole_radius * c->pole_length;
+    }
+    return SX_OK;
+}
+
+double sx_case_pole_inertia(const sx_case *c)
+{
+    const double l = c->pole_length;
+    const double r = c->pole_radius;
+    return c->pole_mass * (l * l / 12.0 + r * r / 4.0);
+}
+
+cJSON *sx_case_to_json(const sx_case *c)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (o == NULL) {
+        return NULL;
+    }
+    cJSON_AddStringToObject(o, "path", c->path);
+    cJSON *mech = cJSON_AddObjectToObject(o, "mechanism");
+    cJSON_AddNumberToObject(mech, "units", c->units);
+    cJSON_AddNumberToObject(mech, "pole_length", c->pole_length);
+    cJSON_AddNumberToObject(mech, "pole_radius", c->pole_radius);
+    cJSON_AddNumberToObject(mech, "pole_mass", c->pole_mass);
+    if (c->mass_from_density) {
+        cJSON_AddNumberToObject(mech, "pole_density", c->pole_density);
+    }
+    cJSON_AddNumberToObject(mech, "pole_inertia", sx_case_pole_inertia(c));
+    cJSON_AddNumberToObject(mech, "slider_mass", c->slider_mass);
+    cJSON *load = cJSON_AddObjectToObject(o, "load");
+    cJSON_AddNumberToObject(load, "slider_force", c->slider_force);
+    cJSON_AddNumberToObject(load, "tip_force_i_x", c->tip_force_i[0]);
+    cJSON_AddNumberToObject(load, "tip_force_i_y", c->tip_force_i[1]);
+    cJSON_AddNumberToObject(load, "tip_force_j_x", c->tip_force_j[0]);
+    cJSON_AddNumberToObject(load, "tip_force_j_y", c->tip_force_j[1]);
+    cJSON *init = cJSON_AddObjectToObject(o, "initial");
+    cJSON_AddNumberToObject(init, "theta", c->theta0);
+    cJSON_AddNumberToObject(init, "omega", c->omega0);
+    cJSON *run = cJSON_AddObjectToObject(o, "run");
+    cJSON_AddNumberToObject(run, "theta_stop", c->theta_stop);
+    cJSON_AddNumberToObject(run, "t_end", c->t_end);
+    cJSON_AddNumberToObject(run, "sample_interval", c->sample_interval);
+    cJSON_AddNumberToObject(run, "tolerance", c->tolerance);
+    cJSON_AddNumberToObject(run, "rk4_step", c->rk4_step);
+    cJSON_AddStringToObject(run, "integrator",
+                            c->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
+    return o;
+}

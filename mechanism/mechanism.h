@@ -1,0 +1,224 @@
+/* mechanism.h -- the one shared description of the scissor chain.
+ *
+ * Everything both models read and nothing either model derives: the case file
+ * (parameters, loads, run control), the topology (points, poles, joints and their
+ * names, in the order of the output columns), the status codes, and the common
+ * result format (trajectory.csv, hinges.csv, forces.csv, summary.json).
+ *
+ * Mechanism (shared/MODEL.md, authoritative): N scissor units along +X in the XOY
+ * plane. Unit t (1..N) has poles a_t (j_t1 -> i_t2, angle +theta/2) and b_t
+ * (i_t1 -> j_t2, angle -theta/2), hinged at their midpoints k_t. Neighbouring units
+ * share end hinges (i_t2 = i_(t+1)1, j_t2 = j_(t+1)1). j_11 is pinned at O; i_11 rides
+ * on the slide block K0, which moves along the Y axis under the force F (+Y).
+ * Constant tip loads P_i at i_N2 and P_j at j_N2. No gravity, no friction. SI units.
+ *
+ * Joint force sign convention: the force exerted ON the first member named in the
+ * joint BY the second member (pivot k_t: on a_t by b_t; i_t2: on a_t by b_(t+1);
+ * j_t2: on b_t by a_(t+1); i_11: on b_1 by K0; j_11: on a_1 by the ground).
+ * prism_x is the ground's reaction on K0 along X (the prismatic pair).
+ */
+#ifndef SX_MECHANISM_H
+#define SX_MECHANISM_H
+
+#include <stddef.h>
+
+/* ---------------------------------------------------------------- status codes */
+
+/* One list, expanded into the enum and into sx_status_message (SUNDIALS style). */
+#define SX_STATUS_LIST(X)                                                        \
+    X(SX_OK, "success")                                                          \
+    X(SX_ERR_INPUT, "bad input")                                                 \
+    X(SX_ERR_IO, "input/output error")                                           \
+    X(SX_ERR_NOMEM, "out of memory")                                             \
+    X(SX_ERR_NUMERIC, "numerical failure")                                       \
+    X(SX_ERR_SINGULAR, "singular configuration")                                 \
+    X(SX_ERR_SOLVER, "solver breakdown")                                         \
+    X(SX_ERR_INTERRUPTED, "interrupted")
+
+typedef enum sx_status {
+#define SX_STATUS_ENUM(name, msg) name,
+    SX_STATUS_LIST(SX_STATUS_ENUM)
+#undef SX_STATUS_ENUM
+} sx_status;
+
+/* A short English message for a status code. */
+const char *sx_status_message(sx_status status);
+
+/* Process exit code for a status: 0 ok, 2 bad input, 1 anything else. */
+int sx_status_exit_code(sx_status status);
+
+/* Error text buffer size used across the project ("FILE:LINE: key: expected"). */
+#define SX_ERRLEN 1024
+
+/* ---------------------------------------------------------------- case file */
+
+/* Which integrator the analytic solver uses (the ODE model ignores it). */
+typedef enum sx_integrator {
+    SX_INTEGRATOR_RK8PD = 0, /* adaptive Runge-Kutta Prince-Dormand 8(9) */
+    SX_INTEGRATOR_RK4 = 1    /* the paper's classical fixed-step RK4 */
+} sx_integrator;
+
+/* The case: every key of the INI file, in SI units, angles in rad.
+ * Invariants after sx_case_read: all values finite and in range (see README). */
+typedef struct sx_case {
+    char path[512]; /* file it came from, for messages */
+
+    /* [mechanism] */
+    int units;            /* N >= 1 */
+    double pole_length;   /* l > 0 */
+    double pole_radius;   /* r > 0, 2r < l */
+    double pole_mass;     /* m > 0 (given, or from pole_density) */
+    double pole_density;  /* rho, 0 when mass was given */
+    int mass_from_density;/* 1 when the file gave pole_density */
+    double slider_mass;   /* m_K0 >= 0 */
+
+    /* [load] */
+    double slider_force;   /* F on K0 along +Y */
+    double tip_force_i[2]; /* P_i at i_N2, fixed frame */
+    double tip_force_j[2]; /* P_j at j_N2, fixed frame */
+
+    /* [initial] */
+    double theta0; /* in (0, pi) */
+    double omega0; /* dtheta/dt at t = 0 */
+
+    /* [run] */
+    double theta_stop;      /* in (0, pi), != theta0 */
+    double t_end;           /* > 0 */
+    double sample_interval; /* > 0, default 0.001 s */
+    double tolerance;       /* adaptive integrator tolerance, default 1e-12 */
+    double rk4_step;        /* fixed RK4 step, default 1e-5 s */
+    sx_integrator integrator; /* default rk8pd */
+} sx_case;
+
+/* Defaults of the optional keys; required keys left NaN / 0. */
+void sx_case_default(sx_case *c);
+
+/* Read and validate a case file. On failure returns SX_ERR_INPUT (or SX_ERR_IO)
+ * and writes one line "FILE:LINE: key: what was expected" into err. */
+sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen);
+
+/* Validate a filled case (used after programmatic edits). line numbers unknown. */
+sx_status sx_case_validate(const sx_case *c, char *err, size_t errlen);
+
+struct cJSON;
+/* The case as a JSON object (for summary.json); NULL on allocation failure. */
+struct cJSON *sx_case_to_json(const sx_case *c);
+
+/* Moment of inertia of one pole about its centre, transverse axis:
+ * J = m (l^2/12 + r^2/4), solid cylinder (MODEL.md). */
+double sx_case_pole_inertia(const sx_case *c);
+
+/* ---------------------------------------------------------------- topology */
+
+#define SX_NAMELEN 16
+
+/* Members a joint connects besides poles. */
+#define SX_MEMBER_SLIDER (-1) /* the slide block K0 */
+#define SX_MEMBER_GROUND (-2) /* the fixed frame */
+
+/* Point kinds. Top/bottom hinge points are indexed by their column c = 0..N
+ * (x = c p); pivots by unit t = 1..N. */
+typedef enum sx_point_kind { SX_POINT_TOP, SX_POINT_BOTTOM, SX_POINT_PIVOT } sx_point_kind;
+
+typedef struct sx_point {
+    char name[SX_NAMELEN]; /* "i_11", "i_t2", "j_11", "j_t2", "k_t" */
+    sx_point_kind kind;
+    int column;            /* c for top/bottom, t for pivots */
+} sx_point;
+
+typedef enum sx_pole_family { SX_POLE_A = 0, SX_POLE_B = 1 } sx_pole_family;
+
+typedef struct sx_pole {
+    char name[SX_NAMELEN]; /* "a_t", "b_t" */
+    sx_pole_family family; /* a: front layer, +theta/2; b: back layer, -theta/2 */
+    int unit;              /* t = 1..N */
+    int start, end;        /* point indices: a_t j_t1 -> i_t2, b_t i_t1 -> j_t2 */
+    int middle;            /* point index of the pivot k_t (centre of mass) */
+} sx_pole;
+
+typedef struct sx_joint {
+    char name[SX_NAMELEN]; /* name of the point it sits at */
+    int point;             /* point index */
+    int first, second;     /* pole indices, or SX_MEMBER_SLIDER / SX_MEMBER_GROUND */
+} sx_joint;
+
+/* Points in hinges.csv order: i_11, i_12..i_N2, j_11, j_12..j_N2, k_1..k_N.
+ * Joints in forces.csv order: k_1..k_N, i_12..i_(N-1)2, j_12..j_(N-1)2, i_11, j_11.
+ * Poles: a_1, b_1, a_2, b_2, ... */
+typedef struct sx_topology {
+    int units;
+    int point_count; /* 3N + 2 */
+    int pole_count;  /* 2N */
+    int joint_count; /* 3N (revolute) */
+    sx_point *points;
+    sx_pole *poles;
+    sx_joint *joints;
+} sx_topology;
+
+sx_topology *sx_topology_create(int units);
+void sx_topology_destroy(sx_topology *topo); /* NULL is a no-op */
+
+/* Point index of the top hinge at column c (0..N), bottom hinge, pivot of unit t. */
+int sx_point_top(int units, int column);
+int sx_point_bottom(int units, int column);
+int sx_point_pivot(int units, int unit);
+/* Pole index of a_t / b_t. */
+int sx_pole_index(int unit, sx_pole_family family);
+
+/* Reference closed forms of MODEL.md (positions at a given theta), for placing the
+ * ODE bodies and for checks only: the IC solver derives its own. */
+void sx_reference_point(const sx_case *c, const sx_topology *topo, double theta,
+                        int point, double xy[2]);
+/* Pole angle from +X: +theta/2 for a-poles, -theta/2 for b-poles. */
+double sx_reference_pole_angle(const sx_pole *pole, double theta);
+
+/* ---------------------------------------------------------------- results */
+
+/* Hinge point sample layout: x, y, vx, vy, ax, ay. */
+enum { SX_HX, SX_HY, SX_HVX, SX_HVY, SX_HAX, SX_HAY, SX_HINGE_FIELDS };
+
+/* Results on the sample grid, common to both models (one row per sample time
+ * t_k = k * sample_interval, plus one for the stop instant). */
+typedef struct sx_result {
+    int units, point_count, joint_count;
+    size_t rows, capacity;
+    double *t, *theta, *omega, *delta;
+    double *hinge;   /* [rows][point_count][SX_HINGE_FIELDS] */
+    double *force;   /* [rows][joint_count][2]: fx, fy, MODEL.md sign convention */
+    double *prism_x; /* [rows]: ground reaction on K0 along X */
+} sx_result;
+
+sx_result *sx_result_create(const sx_topology *topo);
+void sx_result_destroy(sx_result *r); /* NULL is a no-op */
+/* Append a zeroed row; returns SX_ERR_NOMEM on failure. *row gets its index. */
+sx_status sx_result_append(sx_result *r, size_t *row);
+static inline double *sx_result_hinge(const sx_result *r, size_t row, int point)
+{
+    return r->hinge + ((row * (size_t)r->point_count) + (size_t)point) * SX_HINGE_FIELDS;
+}
+static inline double *sx_result_force(const sx_result *r, size_t row, int joint)
+{
+    return r->force + ((row * (size_t)r->joint_count) + (size_t)joint) * 2;
+}
+
+/* Sample time k: k * sample_interval (never accumulated, so both models agree). */
+double sx_sample_time(const sx_case *c, long k);
+
+/* Write trajectory.csv, hinges.csv and forces.csv into dir (created if missing),
+ * each to a temporary file renamed into place: plain CSV, one header line, %.17g. */
+sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const char *dir,
+                          char *err, size_t errlen);
+
+/* Read the three CSV files back (for diff and golden checks). Checks every header
+ * against the topology of `units`; a missing column, short row or NaN is an error. */
+sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_out,
+                         char *err, size_t errlen);
+
+/* Write a text buffer to dir/name atomically (temp file + fsync + rename). */
+sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text,
+                               char *err, size_t errlen);
+
+/* Create a directory and its parents if needed. */
+sx_status sx_mkdir_p(const char *dir, char *err, size_t errlen);
+
+#endif /* SX_MECHANISM_H */
