@@ -1,0 +1,157 @@
+/* compare.h -- the cross-validation layer: diff two runs, study convergence, report.
+ *
+ * What it computes. Two result directories of the common format (mechanism.h:
+ * trajectory.csv, hinges.csv, forces.csv) -- analytic vs ODE, a fresh run vs golden
+ * data, or results from another tool -- are compared column by column. For every
+ * column c of the three files (theta, omega, delta; x, y, vx, vy, ax, ay of every
+ * hinge point; fx, fy, mag of every joint and prism_x) with values a_k (run A) and
+ * b_k (run B) on the matched rows k:
+ *   max_abs      = max_k |b_k - a_k|, and where it occurs (A's t and theta);
+ *   peak         = max_k max(|a_k|, |b_k|), the column's peak magnitude over the run;
+ *   max_rel_peak = max_abs / peak (0 when both columns are identically 0);
+ *   rms          = sqrt(mean_k (b_k - a_k)^2);
+ *   stop_err     = b - a at the stop instant (the last row of each run), signed.
+ * Plus one pseudo-column "t_stop" (trajectory) whose only sample is the time of the
+ * last row: the stop-time difference of the two runs.
+ *
+ * Row matching. The last row of each run is its stop instant (theta_stop or t_end);
+ * the two stop rows are matched with each other whatever their times. Every other
+ * ("regular") row lies on the sample grid t_k = k * sample_interval and is matched
+ * with the regular row of the other run at the same time, |t_a - t_b| <= time_tol
+ * (default 1e-9 s). A regular row without a partner is an error (grid mismatch)
+ * unless it lies after the other run's stop time (the two models stop at slightly
+ * different times), or, in subset mode, it belongs to run A (A may be sampled more
+ * finely than B: golden data keeps every n-th row). A different number of units,
+ * a missing column or a non-finite value is an error, never a silent skip.
+ *
+ * Pass/fail (numdiff-style, abs OR rel): a pair of values passes when
+ *   |a - b| <= abs_tol   or   |a - b| <= rel_tol * max(|a|, |b|).
+ * A column passes when every matched pair passes; the run passes when every
+ * selected column passes. worst_ratio = max_k |a_k - b_k| / max(abs_tol,
+ * rel_tol * max(|a_k|, |b_k|)) summarizes a column: <= 1 passes. Tolerances can be
+ * given per column (fnmatch globs, first match wins) over the global abs/rel pair.
+ *
+ * Units: SI, as in the result files; errors carry the unit of their column.
+ */
+#ifndef SX_COMPARE_H
+#define SX_COMPARE_H
+
+#include "mechanism.h"
+
+#include <stdio.h>
+
+/* Which result file a column comes from. */
+typedef enum sx_compare_file {
+    SX_COMPARE_TRAJECTORY = 0,
+    SX_COMPARE_HINGES = 1,
+    SX_COMPARE_FORCES = 2
+} sx_compare_file;
+
+/* What a column holds (to fetch its value from an sx_result). */
+typedef enum sx_compare_kind {
+    SX_COMPARE_KIND_THETA,
+    SX_COMPARE_KIND_OMEGA,
+    SX_COMPARE_KIND_DELTA,
+    SX_COMPARE_KIND_HINGE,    /* index = point, field = SX_HX..SX_HAY */
+    SX_COMPARE_KIND_FORCE,    /* index = joint, field = 0 fx, 1 fy, 2 magnitude */
+    SX_COMPARE_KIND_PRISM,    /* prism_x */
+    SX_COMPARE_KIND_STOP_TIME /* t of the last row (pseudo-column "t_stop") */
+} sx_compare_kind;
+
+/* Per-column tolerance override: columns matching `glob` (fnmatch) use abs/rel. */
+typedef struct sx_compare_tolerance {
+    char glob[64];
+    double abs_tol; /* >= 0, unit of the column */
+    double rel_tol; /* >= 0, dimensionless */
+} sx_compare_tolerance;
+
+/* Options of a diff; fill with sx_compare_diff_default_options. */
+typedef struct sx_compare_diff_options {
+    double abs_tol;      /* default 1e-12 */
+    double rel_tol;      /* default 1e-9 */
+    double time_tol;     /* row matching, default 1e-9 s */
+    const char *columns; /* comma-separated fnmatch globs selecting columns; NULL: all */
+    int subset;          /* 1: run A may have regular rows that B lacks */
+    const sx_compare_tolerance *tolerances; /* per-column overrides, first match wins */
+    size_t tolerance_count;
+} sx_compare_diff_options;
+
+void sx_compare_diff_default_options(sx_compare_diff_options *opt);
+
+/* Statistics of one column. Invariants: all finite except worst_ratio, which is
+ * +inf when a difference is nonzero and both tolerances are 0. */
+typedef struct sx_compare_column {
+    char name[32];          /* header name, e.g. "theta", "i_12_vx", "k_1_fy" */
+    sx_compare_file file;
+    sx_compare_kind kind;
+    int index, field;       /* point/joint index and field, see sx_compare_kind */
+    double abs_tol, rel_tol;/* tolerances applied to this column */
+    double max_abs;         /* max |b - a| over matched rows */
+    double max_t;           /* A's t of that row */
+    double max_theta;       /* A's theta of that row */
+    double peak;            /* max(|a|, |b|) over matched rows */
+    double max_rel_peak;    /* max_abs / peak */
+    double rms;             /* root mean square of b - a over matched rows */
+    double stop_err;        /* b - a at the stop rows */
+    double worst_ratio;     /* max |b - a| / allowed; <= 1 passes */
+    double worst_t;         /* A's t of that row */
+    size_t fail_count;      /* matched pairs out of tolerance */
+    int pass;
+} sx_compare_column;
+
+/* Result of a diff. pair_a[k], pair_b[k] are the matched row indices in A and B
+ * (regular rows in time order, then the stop rows as the last pair). */
+typedef struct sx_compare_diff {
+    int units;
+    size_t rows_a, rows_b;
+    size_t matched;             /* pairs, stop pair included */
+    size_t unmatched_a, unmatched_b; /* regular rows left over (allowed ones) */
+    size_t *pair_a, *pair_b;    /* [matched] */
+    double t_stop_a, t_stop_b;  /* time of the last rows */
+    double theta_stop_a, theta_stop_b;
+    size_t column_count;
+    sx_compare_column *columns; /* selected columns, in file order */
+    size_t failed_columns;
+    int pass;
+} sx_compare_diff;
+
+/* Diff two results of the same topology. *out is NULL on failure; SX_ERR_INPUT for
+ * a grid mismatch, different unit counts, a non-finite value, a bad glob selecting
+ * nothing; the message names the row/column. */
+sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
+                                  const sx_topology *topo, const sx_compare_diff_options *opt,
+                                  sx_compare_diff **out, char *err, size_t errlen);
+
+/* Read two result directories (sx_result_read) and diff them. */
+sx_status sx_compare_diff_dirs(const char *dir_a, const char *dir_b,
+                               const sx_compare_diff_options *opt, sx_compare_diff **out,
+                               char *err, size_t errlen);
+
+void sx_compare_diff_destroy(sx_compare_diff *d); /* NULL is a no-op */
+
+/* Value of a column at one row of a result. */
+double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t row);
+
+/* Column by name, NULL if not selected. */
+const sx_compare_column *sx_compare_diff_find(const sx_compare_diff *d, const char *name);
+
+/* The column with the largest max_rel_peak (ties: first) among those whose name
+ * matches any of the comma-separated globs; NULL if none. */
+const sx_compare_column *sx_compare_diff_worst(const sx_compare_diff *d, const char *globs);
+
+/* Print a summary line and the `top` worst columns (by worst_ratio) as a table. */
+void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top);
+
+/* Write every column's statistics as CSV (one header line, %.17g) to dir/name. */
+sx_status sx_compare_diff_write_csv(const sx_compare_diff *d, const char *dir, const char *name,
+                                    char *err, size_t errlen);
+
+/* Read a tolerance file: lines "GLOB,ABS,REL" after a header "column,abs,rel";
+ * blank lines and lines starting with '#' are ignored. *out is malloc'ed. */
+sx_status sx_compare_tolerances_read(const char *path, sx_compare_tolerance **out,
+                                     size_t *count, char *err, size_t errlen);
+
+/* 1 if name matches one of the comma-separated fnmatch globs (NULL/empty: all). */
+int sx_compare_glob_match(const char *globs, const char *name);
+
+#endif /* SX_COMPARE_H */

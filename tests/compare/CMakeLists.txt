@@ -1,0 +1,29 @@
+# Tests of compare/: the diff engine (library and CLI exit codes), golden regression.
+add_executable(test_compare_diff test_diff.c)
+target_link_libraries(test_compare_diff PRIVATE sx_compare)
+target_include_directories(test_compare_diff PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+set(SX_DIFF_FIXTURES ${CMAKE_CURRENT_BINARY_DIR}/diff-fixtures)
+add_test(NAME compare.diff.library COMMAND test_compare_diff ${SX_DIFF_FIXTURES})
+set_tests_properties(compare.diff.library PROPERTIES FIXTURES_SETUP diff_fixtures)
+
+# CLI exit codes: 0 pass, 1 fail, 2 bad input.
+function(sx_diff_cli_test name expect)
+  add_test(NAME compare.diff.cli.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXPECT=${expect} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake
+                   $<TARGET_FILE:scissor-xval> diff ${ARGN})
+  set_tests_properties(compare.diff.cli.${name} PROPERTIES FIXTURES_REQUIRED diff_fixtures)
+endfunction()
+sx_diff_cli_test(same 0 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/same-b --abs 0 --rel 0)
+sx_diff_cli_test(off 1 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/off)
+sx_diff_cli_test(off-abs 0 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/off --abs 2e-6)
+sx_diff_cli_test(off-columns 0 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/off --columns "omega,*_fx")
+sx_diff_cli_test(grid 2 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/grid)
+sx_diff_cli_test(missing 2 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/nosuch)
+sx_diff_cli_test(badglob 2 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/off --columns "nosuch")
+sx_diff_cli_test(usage 2 ${SX_DIFF_FIXTURES}/same-a)
+sx_diff_cli_test(help 0 --help)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
+endif()

@@ -1,0 +1,302 @@
+/* test_diff.c -- the diff engine on synthetic results with known differences. */
+#include "compare.h"
+#include "sx_check.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* Exact arithmetic expectations (the perturbations are sums of a few doubles). */
+#define EXACT_TOL 1e-15 /* differences of O(1) values formed in double precision */
+
+enum { UNITS = 2 };
+
+/* A synthetic run: rows at k * 0.001 for k < regular, plus a stop row at t_stop.
+ * Every column is a smooth function of t offset by its column position. */
+static sx_result *synthetic(const sx_topology *topo, size_t regular, double t_stop)
+{
+    sx_result *r = sx_result_create(topo);
+    for (size_t k = 0; k <= regular; k++) {
+        size_t row = 0;
+        if (sx_result_append(r, &row) != SX_OK) {
+            abort();
+        }
+        double t = k < regular ? (double)k * 0.001 : t_stop;
+        r->t[row] = t;
+        r->theta[row] = 3.0 - t;
+        r->omega[row] = -1.0 - t;
+        r->delta[row] = -1.0;
+        double *h = sx_result_hinge(r, row, 0);
+        for (int i = 0; i < topo->point_count * SX_HINGE_FIELDS; i++) {
+            h[i] = 0.1 * i + t * t;
+        }
+        double *f = sx_result_force(r, row, 0);
+        for (int i = 0; i < topo->joint_count * 2; i++) {
+            f[i] = 10.0 - i + t;
+        }
+        r->prism_x[row] = 5.0 * t;
+    }
+    return r;
+}
+
+static sx_compare_diff *run(const sx_result *a, const sx_result *b, const sx_topology *topo,
+                            const sx_compare_diff_options *opt, sx_status expect)
+{
+    sx_compare_diff *d = NULL;
+    char err[SX_ERRLEN] = "";
+    sx_status st = sx_compare_diff_results(a, b, topo, opt, &d, err, sizeof err);
+    if (st != expect) {
+        fprintf(stderr, "FAIL: status %d (%s), expected %d\n", st, err, expect);
+        sx_check_failures++;
+    }
+    if (st != SX_OK && err[0] == '\0') {
+        fprintf(stderr, "FAIL: error without a message\n");
+        sx_check_failures++;
+    }
+    return d;
+}
+
+static void test_identical(const sx_topology *topo)
+{
+    sx_result *a = synthetic(topo, 100, 0.0995);
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    opt.abs_tol = 0.0;
+    opt.rel_tol = 0.0;
+    sx_compare_diff *d = run(a, a, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && d->pass);
+    SX_CHECK(d != NULL && d->matched == 101);
+    /* 4 trajectory (incl. t_stop) + 6 per point + 3 per joint + prism_x */
+    SX_CHECK(d != NULL && d->column_count == (size_t)(4 + 6 * topo->point_count +
+                                                      3 * topo->joint_count + 1));
+    for (size_t c = 0; d != NULL && c < d->column_count; c++) {
+        SX_CHECK_CLOSE(d->columns[c].max_abs, 0.0, 0.0, 0.0);
+    }
+    sx_compare_diff_destroy(d);
+    sx_result_destroy(a);
+}
+
+static void test_perturbed(const sx_topology *topo)
+{
+    sx_result *a = synthetic(topo, 100, 0.0995);
+    sx_result *b = synthetic(topo, 100, 0.0995);
+    /* theta off by 1e-6 at row 40, by 2e-7 at the stop row */
+    b->theta[40] += 1e-6;
+    b->theta[100] -= 2e-7;
+    /* force of joint 1, fy, off by 0.5 at row 10 */
+    sx_result_force(b, 10, 1)[1] += 0.5;
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    opt.abs_tol = 1e-7;
+    opt.rel_tol = 0.0;
+    sx_compare_diff *d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && !d->pass);
+    if (d != NULL) {
+        const sx_compare_column *th = sx_compare_diff_find(d, "theta");
+        SX_CHECK(th != NULL);
+        SX_CHECK_CLOSE(th->max_abs, 1e-6, 1e-15, 1e-9);
+        SX_CHECK_CLOSE(th->max_t, 0.040, EXACT_TOL, 0.0);
+        SX_CHECK_CLOSE(th->max_theta, 3.0 - 0.040, EXACT_TOL, 0.0);
+        SX_CHECK_CLOSE(th->stop_err, -2e-7, 1e-15, 1e-9);
+        SX_CHECK_CLOSE(th->rms, sqrt((1e-12 + 4e-14) / 101.0), 0.0, 1e-6);
+        SX_CHECK_CLOSE(th->peak, 3.0, EXACT_TOL, 0.0);
+        SX_CHECK_CLOSE(th->max_rel_peak, 1e-6 / 3.0, 0.0, 1e-6);
+        SX_CHECK(th->fail_count == 2 && !th->pass);
+        SX_CHECK_CLOSE(th->worst_ratio, 10.0, 0.0, 1e-6);
+        const sx_compare_column *fy = sx_compare_diff_find(d, "k_2_fy");
+        SX_CHECK(fy != NULL && fy->index == 1 && !fy->pass);
+        SX_CHECK(fy != NULL && fabs(fy->max_abs - 0.5) < 1e-12 && fy->max_t == 0.010);
+        const sx_compare_column *mag = sx_compare_diff_find(d, "k_2_mag");
+        SX_CHECK(mag != NULL && !mag->pass);
+        SX_CHECK(d->failed_columns == 3);
+        const sx_compare_column *ok = sx_compare_diff_find(d, "k_1_fx");
+        SX_CHECK(ok != NULL && ok->pass && ok->max_abs == 0.0);
+    }
+    sx_compare_diff_destroy(d);
+
+    /* relative tolerance alone: 0.5 on a force of ~9 fails at rel 1e-2, passes at 0.1 */
+    opt.abs_tol = 0.0;
+    opt.rel_tol = 0.1;
+    opt.columns = "*_fy";
+    d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && d->pass && d->column_count == (size_t)topo->joint_count);
+    sx_compare_diff_destroy(d);
+    opt.rel_tol = 1e-2;
+    d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && !d->pass && d->failed_columns == 1);
+    sx_compare_diff_destroy(d);
+
+    /* per-column override: theta loose, everything else default */
+    sx_compare_tolerance tol[2] = {{"theta", 1e-5, 0.0}, {"*_fy", 1.0, 0.0}};
+    sx_compare_diff_default_options(&opt);
+    opt.columns = "theta,*_fy";
+    opt.tolerances = tol;
+    opt.tolerance_count = 2;
+    d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && d->pass);
+    sx_compare_diff_destroy(d);
+
+    /* a glob that selects nothing is bad input */
+    opt.columns = "theta,nosuch*";
+    d = run(a, b, topo, &opt, SX_ERR_INPUT);
+    SX_CHECK(d == NULL);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+}
+
+static void test_stop_rows(const sx_topology *topo)
+{
+    /* A stops at 0.0995 (rows to 0.099), B at 0.1013 (rows to 0.101): B's rows 0.100
+     * and 0.101 lie after A's stop and are left out; stop rows are matched. */
+    sx_result *a = synthetic(topo, 100, 0.0995);
+    sx_result *b = synthetic(topo, 102, 0.1013);
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    sx_compare_diff *d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && d->matched == 101 && d->unmatched_b == 2 && d->unmatched_a == 0);
+    if (d != NULL) {
+        const sx_compare_column *ts = sx_compare_diff_find(d, "t_stop");
+        SX_CHECK_CLOSE(ts->max_abs, 0.1013 - 0.0995, 1e-15, 0.0);
+        SX_CHECK_CLOSE(ts->stop_err, 0.1013 - 0.0995, 1e-15, 0.0);
+        const sx_compare_column *th = sx_compare_diff_find(d, "theta");
+        SX_CHECK_CLOSE(th->stop_err, -(0.1013 - 0.0995), 1e-15, 0.0);
+        SX_CHECK(!d->pass);
+    }
+    sx_compare_diff_destroy(d);
+    /* and symmetrically */
+    d = run(b, a, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && d->matched == 101 && d->unmatched_a == 2);
+    sx_compare_diff_destroy(d);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+}
+
+static void test_bad_input(const sx_topology *topo)
+{
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    sx_result *a = synthetic(topo, 100, 0.0995);
+    sx_result *b = synthetic(topo, 100, 0.0995);
+    /* a row shifted off the grid by 1e-6 s */
+    b->t[50] += 1e-6;
+    sx_compare_diff *d = run(a, b, topo, &opt, SX_ERR_INPUT);
+    SX_CHECK(d == NULL);
+    /* within the matching tolerance it is accepted */
+    b->t[50] = a->t[50] + 5e-10;
+    d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL);
+    sx_compare_diff_destroy(d);
+    b->t[50] = a->t[50];
+    /* NaN in a hinge column */
+    sx_result_hinge(b, 20, 3)[SX_HVY] = NAN;
+    d = run(a, b, topo, &opt, SX_ERR_INPUT);
+    SX_CHECK(d == NULL);
+    sx_result_hinge(b, 20, 3)[SX_HVY] = 0.0;
+    /* a missing row inside the common span */
+    sx_result *c = synthetic(topo, 100, 0.0995);
+    memmove(&c->t[30], &c->t[31], (c->rows - 31) * sizeof(double));
+    c->rows--;
+    d = run(a, c, topo, &opt, SX_ERR_INPUT);
+    SX_CHECK(d == NULL);
+    /* different unit count */
+    sx_topology *t3 = sx_topology_create(3);
+    sx_result *e = synthetic(t3, 100, 0.0995);
+    d = run(a, e, topo, &opt, SX_ERR_INPUT);
+    SX_CHECK(d == NULL);
+    sx_result_destroy(e);
+    sx_topology_destroy(t3);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+    sx_result_destroy(c);
+}
+
+static void test_subset(const sx_topology *topo)
+{
+    /* B keeps every 20th regular row plus the stop row (golden decimation). */
+    sx_result *a = synthetic(topo, 100, 0.0995);
+    sx_result *b = sx_result_create(topo);
+    for (size_t k = 0; k < a->rows; k++) {
+        if (k % 20 != 0 && k != a->rows - 1) {
+            continue;
+        }
+        size_t row = 0;
+        sx_result_append(b, &row);
+        b->t[row] = a->t[k];
+        b->theta[row] = a->theta[k];
+        b->omega[row] = a->omega[k];
+        b->delta[row] = a->delta[k];
+        memcpy(sx_result_hinge(b, row, 0), sx_result_hinge(a, k, 0),
+               (size_t)topo->point_count * SX_HINGE_FIELDS * sizeof(double));
+        memcpy(sx_result_force(b, row, 0), sx_result_force(a, k, 0),
+               (size_t)topo->joint_count * 2 * sizeof(double));
+        b->prism_x[row] = a->prism_x[k];
+    }
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    sx_compare_diff *d = run(a, b, topo, &opt, SX_ERR_INPUT); /* not without --subset */
+    SX_CHECK(d == NULL);
+    opt.subset = 1;
+    d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && d->pass && d->matched == 6 && d->unmatched_a == 95);
+    sx_compare_diff_destroy(d);
+    /* the other way round, A decimated, is still a mismatch */
+    d = run(b, a, topo, &opt, SX_ERR_INPUT);
+    SX_CHECK(d == NULL);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+}
+
+static void test_files(const sx_topology *topo, const char *dir)
+{
+    /* Round trip through the CSV files; leaves fixtures for the CLI tests:
+     * DIR/same-a, DIR/same-b (identical), DIR/off (theta off by 1e-6 at one row),
+     * DIR/grid (a shifted row), DIR/dec (decimated). */
+    char err[SX_ERRLEN];
+    char path[4096];
+    sx_result *a = synthetic(topo, 100, 0.0995);
+    const char *names[] = {"same-a", "same-b", "off", "grid"};
+    for (int i = 0; i < 4; i++) {
+        sx_result *r = synthetic(topo, 100, 0.0995);
+        if (i == 2) {
+            r->theta[40] += 1e-6;
+        }
+        if (i == 3) {
+            r->t[50] += 1e-6;
+        }
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        SX_CHECK(sx_result_write(r, topo, path, err, sizeof err) == SX_OK);
+        sx_result_destroy(r);
+    }
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    char pa[4096], pb[4096];
+    snprintf(pa, sizeof pa, "%s/same-a", dir);
+    snprintf(pb, sizeof pb, "%s/off", dir);
+    sx_compare_diff *d = NULL;
+    SX_CHECK(sx_compare_diff_dirs(pa, pb, &opt, &d, err, sizeof err) == SX_OK);
+    SX_CHECK(d != NULL && !d->pass && d->failed_columns == 1);
+    if (d != NULL) {
+        SX_CHECK_CLOSE(sx_compare_diff_find(d, "theta")->max_abs, 1e-6, 1e-15, 1e-9);
+        SX_CHECK(sx_compare_diff_write_csv(d, dir, "off-diff.csv", err, sizeof err) == SX_OK);
+    }
+    sx_compare_diff_destroy(d);
+    sx_result_destroy(a);
+}
+
+int main(int argc, char **argv)
+{
+    sx_topology *topo = sx_topology_create(UNITS);
+    test_identical(topo);
+    test_perturbed(topo);
+    test_stop_rows(topo);
+    test_bad_input(topo);
+    test_subset(topo);
+    if (argc > 1) {
+        test_files(topo, argv[1]);
+    }
+    sx_topology_destroy(topo);
+    if (sx_check_failures) {
+        fprintf(stderr, "test_diff: %d failures\n", sx_check_failures);
+        return 1;
+    }
+    return 0;
+}
