@@ -56,6 +56,9 @@ typedef struct sx_ic {
     sx_ic_vec *point;   /* [point_count] in hinges.csv order */
     sx_ic_vec *com;     /* [pole_count] centres of mass */
     sx_ic_angle *angle; /* [pole_count] */
+    sx_ic_vec pole_a;   /* l u_a: vector of an a-pole, j_t1 -> i_t2 (unit frame) */
+    sx_ic_vec pole_b;   /* l u_b: vector of a b-pole, i_t1 -> j_t2 (unit frame) */
+    sx_ic_vec pitch;    /* T_o = [l cos(theta/2), 0]: unit-to-unit translation (eq. 14) */
 } sx_ic;
 
 sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo);

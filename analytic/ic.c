@@ -1,0 +1,128 @@
+/* ic.c -- first- and second-order influence coefficients from the unit-frame
+ * transformation (paper eqs. 11-25, with MODEL.md's pitch l cos(theta/2)). */
+#include "analytic.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Which point of a unit, in the unit's own frame (origin at j_t1, eq. 19). */
+enum { UNIT_J1 = 0, UNIT_I1 = 1, UNIT_K = 2, UNIT_I2 = 3, UNIT_J2 = 4 };
+
+/* out += a * x, for the position and both ICs. */
+static void ic_axpy(sx_ic_vec *out, double a, const sx_ic_vec *x)
+{
+    for (int d = 0; d < 2; d++) {
+        out->r[d] += a * x->r[d];
+        out->J[d] += a * x->J[d];
+        out->H[d] += a * x->H[d];
+    }
+}
+
+/* A pole vector l u(phi) with phi = s theta: u = [cos phi, sin phi],
+ * du/dtheta = s [-sin phi, cos phi], d2u/dtheta2 = -s^2 u. */
+static void pole_vector(double length, double s, double theta, sx_ic_vec *v, sx_ic_angle *angle)
+{
+    const double phi = s * theta;
+    const double c = cos(phi), sn = sin(phi);
+    v->r[0] = length * c;
+    v->r[1] = length * sn;
+    v->J[0] = -length * s * sn;
+    v->J[1] = length * s * c;
+    v->H[0] = -length * s * s * c;
+    v->H[1] = -length * s * s * sn;
+    angle->phi = phi;
+    angle->G = s;   /* first-order IC of the pole angle (eq. 29: G_theta) */
+    angle->H = 0.0; /* phi is linear in theta */
+}
+
+sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo)
+{
+    sx_ic *ic = calloc(1, sizeof *ic);
+    if (ic == NULL) {
+        return NULL;
+    }
+    ic->mech = c;
+    ic->topo = topo;
+    ic->point = calloc((size_t)topo->point_count, sizeof *ic->point);
+    ic->com = calloc((size_t)topo->pole_count, sizeof *ic->com);
+    ic->angle = calloc((size_t)topo->pole_count, sizeof *ic->angle);
+    if (ic->point == NULL || ic->com == NULL || ic->angle == NULL) {
+        sx_ic_destroy(ic);
+        return NULL;
+    }
+    ic->theta = NAN;
+    return ic;
+}
+
+void sx_ic_destroy(sx_ic *ic)
+{
+    if (ic == NULL) {
+        return;
+    }
+    free(ic->point);
+    free(ic->com);
+    free(ic->angle);
+    free(ic);
+}
+
+void sx_ic_unit_point(const sx_ic *ic, int unit, int which, sx_ic_vec *out)
+{
+    memset(out, 0, sizeof *out);
+    /* T_ot = (t-1) T_o and its theta-derivatives (eqs. 14, 17, 18); R_ot = I (eq. 11). */
+    ic_axpy(out, (double)(unit - 1), &ic->pitch);
+    /* Local vector t_r_M (eq. 19) from the two pole vectors: the pivot is the middle of
+     * both poles, so k = a/2, i_t1 = k - b/2, j_t2 = k + b/2, i_t2 = a. */
+    switch (which) {
+    case UNIT_J1:
+        break;
+    case UNIT_K:
+        ic_axpy(out, 0.5, &ic->pole_a);
+        break;
+    case UNIT_I2:
+        ic_axpy(out, 1.0, &ic->pole_a);
+        break;
+    case UNIT_I1:
+        ic_axpy(out, 0.5, &ic->pole_a);
+        ic_axpy(out, -0.5, &ic->pole_b);
+        break;
+    case UNIT_J2:
+        ic_axpy(out, 0.5, &ic->pole_a);
+        ic_axpy(out, 0.5, &ic->pole_b);
+        break;
+    default:
+        break;
+    }
+}
+
+void sx_ic_eval(sx_ic *ic, double theta)
+{
+    const sx_topology *topo = ic->topo;
+    const int n = topo->units;
+    const double l = ic->mech->pole_length;
+    sx_ic_angle angle_a, angle_b;
+    ic->theta = theta;
+    pole_vector(l, 0.5, theta, &ic->pole_a, &angle_a);  /* a-poles at +theta/2 */
+    pole_vector(l, -0.5, theta, &ic->pole_b, &angle_b); /* b-poles at -theta/2 */
+    /* T_o: the pitch is the X projection of an a-pole (eqs. 12-16 corrected). */
+    memset(&ic->pitch, 0, sizeof ic->pitch);
+    ic->pitch.r[0] = ic->pole_a.r[0];
+    ic->pitch.J[0] = ic->pole_a.J[0];
+    ic->pitch.H[0] = ic->pole_a.H[0];
+
+    for (int col = 0; col <= n; col++) {
+        /* column 0: left hinges of unit 1; column c: right hinges of unit c. */
+        int unit = col == 0 ? 1 : col;
+        sx_ic_unit_point(ic, unit, col == 0 ? UNIT_I1 : UNIT_I2, &ic->point[sx_point_top(n, col)]);
+        sx_ic_unit_point(ic, unit, col == 0 ? UNIT_J1 : UNIT_J2,
+                         &ic->point[sx_point_bottom(n, col)]);
+    }
+    for (int t = 1; t <= n; t++) {
+        sx_ic_unit_point(ic, t, UNIT_K, &ic->point[sx_point_pivot(n, t)]);
+    }
+    for (int p = 0; p < topo->pole_count; p++) {
+        const sx_pole *pole = &topo->poles[p];
+        ic->com[p] = ic->point[pole->middle]; /* centre of mass at the midpoint = pivot */
+        ic->angle[p] = pole->family == SX_POLE_A ? angle_a : angle_b;
+    }
+}

@@ -1,0 +1,308 @@
+/* solver.c -- integrate the equation of motion with GSL odeiv2 (adaptive rk8pd or the
+ * paper's fixed-step RK4), locate the theta_stop event, and fill the result rows. */
+#include "analytic.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include <gsl/gsl_roots.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* Event location: the Brent bracket on the step fraction is closed to this many
+ * seconds (the issue asks for better than 1e-12 s). */
+#define EVENT_TIME_TOL 1e-15
+#define EVENT_MAX_ITER 200
+
+static const double pi = 3.14159265358979323846;
+
+typedef struct run_ctx {
+    sx_ic *ic;
+    sx_eom_method method;
+    long rhs_evals;
+    int left_domain; /* theta left (0, pi): singular configuration */
+} run_ctx;
+
+/* y = [theta, omega]; dy/dt = [omega, delta(theta, omega)]. GSL callback shape. */
+static int eom_rhs(double t, const double y[], double dydt[], void *params)
+{
+    (void)t;
+    run_ctx *ctx = params;
+    if (!(y[0] > 0.0 && y[0] < pi) || !isfinite(y[1])) {
+        ctx->left_domain = 1;
+        return GSL_EBADFUNC;
+    }
+    dydt[0] = y[1];
+    dydt[1] = sx_eom_delta(ctx->ic, ctx->method, y[0], y[1]);
+    ctx->rhs_evals++;
+    return isfinite(dydt[1]) ? GSL_SUCCESS : GSL_EBADFUNC;
+}
+
+sx_analytic_options sx_analytic_default_options(const sx_case *c)
+{
+    sx_analytic_options o;
+    o.method = SX_EOM_IC;
+    o.integrator = c->integrator;
+    o.tolerance = c->tolerance;
+    o.rk4_step = c->rk4_step;
+    o.kinematics = 1;
+    return o;
+}
+
+typedef struct event_ctx {
+    gsl_odeiv2_step *step;
+    gsl_odeiv2_system *sys;
+    double t0, y0[2], target;
+    double y[2];
+    int failed;
+} event_ctx;
+
+/* theta after one step of length tau from the start of the crossing step. */
+static double event_function(double tau, void *params)
+{
+    event_ctx *e = params;
+    double y[2] = {e->y0[0], e->y0[1]}, yerr[2];
+    if (tau <= 0.0) {
+        return y[0] - e->target;
+    }
+    gsl_odeiv2_step_reset(e->step);
+    if (gsl_odeiv2_step_apply(e->step, e->t0, tau, y, yerr, NULL, NULL, e->sys) != GSL_SUCCESS) {
+        e->failed = 1;
+        return NAN;
+    }
+    e->y[0] = y[0];
+    e->y[1] = y[1];
+    return y[0] - e->target;
+}
+
+/* Root of theta(t0 + tau) = theta_stop on [0, h] by Brent's method (GSL). */
+static sx_status locate_event(event_ctx *e, double h, double *tau_out, double y_out[2])
+{
+    gsl_function fn = {event_function, e};
+    double f_hi = event_function(h, e);
+    double f_lo = e->y0[0] - e->target;
+    if (e->failed || !isfinite(f_hi)) {
+        return SX_ERR_NUMERIC;
+    }
+    if (f_hi == 0.0 || f_lo * f_hi > 0.0) {
+        /* the crossing is at the step's end (rounding): take it there */
+        *tau_out = h;
+        y_out[0] = e->y[0];
+        y_out[1] = e->y[1];
+        return SX_OK;
+    }
+    gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (s == NULL) {
+        return SX_ERR_NOMEM;
+    }
+    gsl_root_fsolver_set(s, &fn, 0.0, h);
+    double tau = 0.5 * h;
+    int status = GSL_CONTINUE;
+    for (int it = 0; it < EVENT_MAX_ITER && status == GSL_CONTINUE; it++) {
+        if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS || e->failed) {
+            gsl_root_fsolver_free(s);
+            return SX_ERR_NUMERIC;
+        }
+        tau = gsl_root_fsolver_root(s);
+        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s),
+                                        gsl_root_fsolver_x_upper(s), EVENT_TIME_TOL, 0.0);
+    }
+    gsl_root_fsolver_free(s);
+    event_function(tau, e); /* state at the root */
+    *tau_out = tau;
+    y_out[0] = e->y[0];
+    y_out[1] = e->y[1];
+    return e->failed ? SX_ERR_NUMERIC : SX_OK;
+}
+
+/* Per-row work shared by samples and the stop instant. */
+typedef struct recorder {
+    const sx_case *c;
+    const sx_analytic_options *opt;
+    sx_ic *ic;
+    sx_forces_work *forces;
+    sx_result *out;
+    sx_analytic_stats *stats;
+    double energy0;
+    double energy_scale, energy_error;
+} recorder;
+
+static sx_status record_row(recorder *rec, double t, const double y[2], char *err, size_t errlen)
+{
+    size_t row = 0;
+    sx_status st = sx_result_append(rec->out, &row);
+    if (st != SX_OK) {
+        snprintf(err, errlen, "out of memory after %zu rows", rec->out->rows);
+        return st;
+    }
+    sx_result *r = rec->out;
+    const double delta = sx_eom_delta(rec->ic, rec->opt->method, y[0], y[1]);
+    r->t[row] = t;
+    r->theta[row] = y[0];
+    r->omega[row] = y[1];
+    r->delta[row] = delta;
+    /* energy balance: kinetic energy gained = work of the loads */
+    const double work = sx_load_work(rec->ic, rec->c->theta0, y[0]); /* leaves ic at theta */
+    const double energy = sx_kinetic_energy(rec->ic, y[1]);
+    if (row == 0) {
+        rec->energy0 = energy;
+    }
+    double scale = fmax(fabs(work), fmax(energy, rec->energy0));
+    rec->energy_scale = fmax(rec->energy_scale, scale);
+    rec->energy_error = fmax(rec->energy_error, fabs(energy - rec->energy0 - work));
+    if (!rec->opt->kinematics) {
+        return SX_OK;
+    }
+    sx_kinematics_eval(rec->ic, y[0], y[1], delta, sx_result_hinge(r, row, 0));
+    double k0_residual = 0.0;
+    double *force = sx_result_force(r, row, 0);
+    st = sx_forces_eval(rec->ic, rec->forces, y[1], delta, force, &r->prism_x[row], &k0_residual);
+    if (st != SX_OK) {
+        snprintf(err, errlen, "hinge forces: singular unit system at t = %.17g s, theta = %.17g rad",
+                 t, y[0]);
+        return st;
+    }
+    rec->stats->k0_residual_max = fmax(rec->stats->k0_residual_max, fabs(k0_residual));
+    for (int j = 0; j < r->joint_count; j++) {
+        double mag = hypot(force[2 * j], force[2 * j + 1]);
+        if (mag > rec->stats->peak_force) {
+            rec->stats->peak_force = mag;
+            rec->stats->peak_force_joint = j;
+            rec->stats->peak_force_t = t;
+        }
+    }
+    return SX_OK;
+}
+
+sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
+                          const sx_analytic_options *opt, sx_result *out,
+                          sx_analytic_stats *stats, char *err, size_t errlen)
+{
+    memset(stats, 0, sizeof *stats);
+    stats->peak_force_joint = -1;
+    if (out->rows != 0) {
+        snprintf(err, errlen, "sx_analytic_run: result must be empty");
+        return SX_ERR_INPUT;
+    }
+    gsl_set_error_handler_off(); /* GSL's default handler aborts; we check statuses */
+    sx_status st = SX_OK;
+    run_ctx ctx = {sx_ic_create(c, topo), opt->method, 0, 0};
+    sx_forces_work *forces = sx_forces_work_create(topo);
+    const int adaptive = opt->integrator == SX_INTEGRATOR_RK8PD;
+    gsl_odeiv2_system sys = {eom_rhs, NULL, 2, &ctx};
+    gsl_odeiv2_step *step =
+        gsl_odeiv2_step_alloc(adaptive ? gsl_odeiv2_step_rk8pd : gsl_odeiv2_step_rk4, 2);
+    gsl_odeiv2_control *control = gsl_odeiv2_control_y_new(opt->tolerance, opt->tolerance);
+    gsl_odeiv2_evolve *evolve = gsl_odeiv2_evolve_alloc(2);
+    if (ctx.ic == NULL || forces == NULL || step == NULL || control == NULL || evolve == NULL) {
+        snprintf(err, errlen, "out of memory");
+        st = SX_ERR_NOMEM;
+        goto done;
+    }
+    recorder rec = {c, opt, ctx.ic, forces, out, stats, 0.0, 0.0, 0.0};
+    double t = 0.0;
+    double y[2] = {c->theta0, c->omega0};
+    const double side = c->theta0 > c->theta_stop ? 1.0 : -1.0; /* sign of theta - stop */
+    double h = fmin(c->sample_interval, adaptive ? 1e-4 : opt->rk4_step);
+    st = record_row(&rec, t, y, err, errlen);
+    int stopped = 0;
+    for (long k = 1; st == SX_OK && !stopped; k++) {
+        double t_target = sx_sample_time(c, k);
+        int last = 0;
+        if (t_target >= c->t_end) {
+            t_target = c->t_end;
+            last = 1;
+        }
+        const double t_start = t;
+        long substeps = 1, sub = 0;
+        if (!adaptive) { /* equal RK4 steps that land on the sample time */
+            substeps = (long)ceil((t_target - t_start) / opt->rk4_step * (1.0 - 1e-12));
+            if (substeps < 1) {
+                substeps = 1;
+            }
+        }
+        while (t < t_target) {
+            const double t_prev = t, y_prev[2] = {y[0], y[1]};
+            int gs;
+            if (adaptive) {
+                gs = gsl_odeiv2_evolve_apply(evolve, control, step, &sys, &t, t_target, &h, y);
+            } else {
+                double yerr[2];
+                sub++;
+                double t_next = sub == substeps ? t_target
+                                                : t_start + (t_target - t_start) * (double)sub /
+                                                                (double)substeps;
+                gs = gsl_odeiv2_step_apply(step, t, t_next - t, y, yerr, NULL, NULL, &sys);
+                if (gs == GSL_SUCCESS) {
+                    t = t_next;
+                    stats->steps++;
+                }
+            }
+            if (gs != GSL_SUCCESS || !isfinite(y[0]) || !isfinite(y[1])) {
+                if (ctx.left_domain) {
+                    snprintf(err, errlen,
+                             "theta reached a singular configuration (0 or pi) near t = %.17g s "
+                             "(theta = %.17g rad) before theta_stop = %.17g rad",
+                             t_prev, y_prev[0], c->theta_stop);
+                    st = SX_ERR_SINGULAR;
+                } else {
+                    snprintf(err, errlen, "integrator failed at t = %.17g s (GSL status %d: %s)",
+                             t_prev, gs, gsl_strerror(gs));
+                    st = SX_ERR_NUMERIC;
+                }
+                break;
+            }
+            if ((y[0] - c->theta_stop) * side <= 0.0) {
+                /* theta crossed theta_stop within [t_prev, t]: locate it. */
+                event_ctx ev = {step, &sys, t_prev, {y_prev[0], y_prev[1]}, c->theta_stop,
+                                {y[0], y[1]}, 0};
+                double tau = 0.0, y_stop[2];
+                st = locate_event(&ev, t - t_prev, &tau, y_stop);
+                if (st != SX_OK) {
+                    snprintf(err, errlen, "theta_stop event location failed near t = %.17g s",
+                             t_prev);
+                    break;
+                }
+                t = t_prev + tau;
+                y[0] = y_stop[0];
+                y[1] = y_stop[1];
+                stats->stop_reason = SX_STOP_THETA;
+                stats->event_residual = fabs(y[0] - c->theta_stop);
+                stopped = 1;
+                break;
+            }
+        }
+        if (st != SX_OK) {
+            break;
+        }
+        if (!stopped) {
+            t = t_target; /* exact sample time */
+            if (last) {
+                stats->stop_reason = SX_STOP_T_END;
+                stopped = 1;
+            }
+        }
+        st = record_row(&rec, t, y, err, errlen);
+    }
+    if (st == SX_OK) {
+        size_t last = out->rows - 1;
+        stats->t_stop = out->t[last];
+        stats->theta_stop = out->theta[last];
+        stats->omega_stop = out->omega[last];
+        stats->delta_stop = out->delta[last];
+        stats->rhs_evals = ctx.rhs_evals;
+        if (adaptive) {
+            stats->steps = (long)evolve->count;
+            stats->failed_steps = (long)evolve->failed_steps;
+        }
+        stats->energy_residual =
+            rec.energy_scale > 0.0 ? rec.energy_error / rec.energy_scale : rec.energy_error;
+    }
+done:
+    if (evolve) gsl_odeiv2_evolve_free(evolve);
+    if (control) gsl_odeiv2_control_free(control);
+    if (step) gsl_odeiv2_step_free(step);
+    sx_forces_work_destroy(forces);
+    sx_ic_destroy(ctx.ic);
+    return st;
+}

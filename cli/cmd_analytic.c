@@ -1,0 +1,188 @@
+/* cmd_analytic.c -- `scissor-xval analytic`: the influence-coefficient solver. */
+#include "analytic.h"
+#include "commands.h"
+
+#include <cjson/cJSON.h>
+#include <getopt.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static void analytic_usage(FILE *out)
+{
+    fputs("usage: scissor-xval analytic CASE [-o DIR] [--method M] [--integrator I]\n"
+          "                             [--tolerance TOL] [--rk4-step H] [--no-write] [-q]\n\n"
+          "Solve a case file with the influence-coefficient method (paper eqs. 11-38) and\n"
+          "write DIR/trajectory.csv, hinges.csv, forces.csv and summary.json.\n\n"
+          "  -o, --output DIR      output directory (default out/analytic)\n"
+          "  --method M            ic (default; eq. 33 from the influence coefficients),\n"
+          "                        paper-long or paper-short (eq. 35 as printed)\n"
+          "  --integrator I        rk8pd (adaptive, default) or rk4 (fixed step)\n"
+          "  --tolerance TOL       rk8pd absolute and relative tolerance (case: [run] tolerance)\n"
+          "  --rk4-step H          rk4 step in s (case: [run] rk4_step)\n"
+          "  --no-write            solve (kinematics and forces included) but write nothing\n"
+          "  -q, --quiet           no summary on stdout\n"
+          "  -h, --help            this help\n\n"
+          "Exit status: 0 success, 1 numerical or output failure, 2 bad input.\n",
+          out);
+}
+
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static cJSON *summary_json(const sx_case *c, const sx_topology *topo,
+                           const sx_analytic_options *opt, const sx_analytic_stats *s,
+                           size_t rows, double solve_s)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "tool", "scissor-xval " SX_VERSION);
+    cJSON_AddStringToObject(o, "model", "analytic");
+    cJSON_AddItemToObject(o, "case", sx_case_to_json(c));
+    cJSON *set = cJSON_AddObjectToObject(o, "settings");
+    cJSON_AddStringToObject(set, "method", sx_eom_method_name(opt->method));
+    cJSON_AddStringToObject(set, "integrator",
+                            opt->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
+    cJSON_AddNumberToObject(set, "tolerance", opt->tolerance);
+    cJSON_AddNumberToObject(set, "rk4_step", opt->rk4_step);
+    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
+    cJSON *stop = cJSON_AddObjectToObject(o, "stop");
+    cJSON_AddStringToObject(stop, "reason", s->stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
+    cJSON_AddNumberToObject(stop, "t", s->t_stop);
+    cJSON_AddNumberToObject(stop, "theta", s->theta_stop);
+    cJSON_AddNumberToObject(stop, "omega", s->omega_stop);
+    cJSON_AddNumberToObject(stop, "delta", s->delta_stop);
+    cJSON_AddNumberToObject(stop, "event_residual", s->event_residual);
+    cJSON *steps = cJSON_AddObjectToObject(o, "steps");
+    cJSON_AddNumberToObject(steps, "accepted", (double)s->steps);
+    cJSON_AddNumberToObject(steps, "rejected", (double)s->failed_steps);
+    cJSON_AddNumberToObject(steps, "rhs_evaluations", (double)s->rhs_evals);
+    cJSON_AddNumberToObject(steps, "rows", (double)rows);
+    cJSON *checks = cJSON_AddObjectToObject(o, "checks");
+    cJSON_AddNumberToObject(checks, "energy_residual", s->energy_residual);
+    cJSON_AddNumberToObject(checks, "k0_residual_max", s->k0_residual_max);
+    cJSON *peak = cJSON_AddObjectToObject(o, "peak_force");
+    cJSON_AddStringToObject(peak, "joint",
+                            s->peak_force_joint >= 0 ? topo->joints[s->peak_force_joint].name : "");
+    cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
+    cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
+    cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
+    cJSON_AddNumberToObject(timing, "solve", solve_s);
+    return o;
+}
+
+int sx_cmd_analytic(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"output", required_argument, NULL, 'o'},   {"method", required_argument, NULL, 'm'},
+        {"integrator", required_argument, NULL, 'i'}, {"tolerance", required_argument, NULL, 't'},
+        {"rk4-step", required_argument, NULL, 's'}, {"no-write", no_argument, NULL, 'n'},
+        {"quiet", no_argument, NULL, 'q'},          {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    const char *outdir = "out/analytic";
+    const char *method = NULL, *integrator = NULL;
+    double tolerance = 0.0, rk4_step = 0.0;
+    int no_write = 0, quiet = 0, ch;
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+        switch (ch) {
+        case 'o': outdir = optarg; break;
+        case 'm': method = optarg; break;
+        case 'i': integrator = optarg; break;
+        case 't': if (!sx_cli_parse_positive("--tolerance", optarg, &tolerance)) return 2; break;
+        case 's': if (!sx_cli_parse_positive("--rk4-step", optarg, &rk4_step)) return 2; break;
+        case 'n': no_write = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': analytic_usage(stdout); return 0;
+        default: analytic_usage(stderr); return 2;
+        }
+    }
+    if (optind != argc - 1) {
+        sx_cli_error("analytic: expected exactly one CASE file");
+        analytic_usage(stderr);
+        return 2;
+    }
+    char err[SX_ERRLEN];
+    sx_case c;
+    sx_status st = sx_case_read(argv[optind], &c, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    sx_analytic_options opt = sx_analytic_default_options(&c);
+    if (method != NULL && !sx_eom_method_parse(method, &opt.method)) {
+        sx_cli_error("--method: expected ic, paper-long or paper-short, got '%s'", method);
+        return 2;
+    }
+    if (integrator != NULL) {
+        if (strcmp(integrator, "rk8pd") == 0) {
+            opt.integrator = SX_INTEGRATOR_RK8PD;
+        } else if (strcmp(integrator, "rk4") == 0) {
+            opt.integrator = SX_INTEGRATOR_RK4;
+        } else {
+            sx_cli_error("--integrator: expected rk8pd or rk4, got '%s'", integrator);
+            return 2;
+        }
+    }
+    if (tolerance > 0.0) {
+        opt.tolerance = tolerance;
+    }
+    if (rk4_step > 0.0) {
+        opt.rk4_step = rk4_step;
+    }
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *res = topo ? sx_result_create(topo) : NULL;
+    if (res == NULL) {
+        sx_cli_error("out of memory");
+        sx_topology_destroy(topo);
+        return 1;
+    }
+    sx_analytic_stats stats;
+    double t0 = seconds_now();
+    st = sx_analytic_run(&c, topo, &opt, res, &stats, err, sizeof err);
+    double solve_s = seconds_now() - t0;
+    int code = 0;
+    if (st != SX_OK) {
+        fprintf(stderr, "%s: %s\n", c.path, err);
+        code = sx_status_exit_code(st) == 2 ? 2 : 1;
+    }
+    double write_s = 0.0;
+    if (code == 0 && !no_write) {
+        t0 = seconds_now();
+        st = sx_result_write(res, topo, outdir, err, sizeof err);
+        cJSON *summary = summary_json(&c, topo, &opt, &stats, res->rows, solve_s);
+        write_s = seconds_now() - t0;
+        cJSON_AddNumberToObject(cJSON_GetObjectItem(summary, "wall_time_s"), "write_csv", write_s);
+        char *text = cJSON_Print(summary);
+        if (st == SX_OK) {
+            st = text ? sx_write_file_atomic(outdir, "summary.json", text, err, sizeof err)
+                      : SX_ERR_NOMEM;
+        }
+        free(text);
+        cJSON_Delete(summary);
+        if (st != SX_OK) {
+            sx_cli_error("%s", err);
+            code = 1;
+        }
+    }
+    if (code == 0 && !quiet) {
+        printf("analytic (%s, %s): stopped at %s\n", sx_eom_method_name(opt.method),
+               opt.integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd",
+               stats.stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
+        printf("  t_stop = %.12g s, theta = %.12g rad, omega = %.12g rad/s\n", stats.t_stop,
+               stats.theta_stop, stats.omega_stop);
+        printf("  largest hinge force %.6g N at %s, t = %.6g s\n", stats.peak_force,
+               stats.peak_force_joint >= 0 ? topo->joints[stats.peak_force_joint].name : "-",
+               stats.peak_force_t);
+        printf("  energy residual %.3g, K0 residual %.3g N, %ld steps (%ld rejected)\n",
+               stats.energy_residual, stats.k0_residual_max, stats.steps, stats.failed_steps);
+        printf("  %zu rows, solve %.3f ms%s%s\n", res->rows, 1e3 * solve_s,
+               no_write ? "" : ", written to ", no_write ? "" : outdir);
+    }
+    sx_result_destroy(res);
+    sx_topology_destroy(topo);
+    return code;
+}
