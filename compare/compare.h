@@ -154,4 +154,20 @@ sx_status sx_compare_tolerances_read(const char *path, sx_compare_tolerance **ou
 /* 1 if name matches one of the comma-separated fnmatch globs (NULL/empty: all). */
 int sx_compare_glob_match(const char *globs, const char *name);
 
+/* ---------------------------------------------------------------- golden data */
+
+/* A copy of `in` keeping regular rows k = 0, every, 2*every, ... and the stop row
+ * (the last one). every >= 1. */
+sx_status sx_compare_decimate(const sx_result *in, const sx_topology *topo, size_t every,
+                              sx_result **out, char *err, size_t errlen);
+
+/* Write golden data into dir: the decimated result (every `every`-th row plus the
+ * stop row; trajectory.csv, hinges.csv, forces.csv) and tolerances.csv with one line
+ * per column, abs = rel_to_peak * (peak magnitude of that column over the full run,
+ * at least abs_floor) and rel = rel_tol; `note` is written as comment lines on top
+ * (the reason for the sizes). */
+sx_status sx_compare_golden_write(const sx_result *r, const sx_topology *topo, const char *dir,
+                                  size_t every, double rel_to_peak, double abs_floor,
+                                  double rel_tol, const char *note, char *err, size_t errlen);
+
 #endif /* SX_COMPARE_H */

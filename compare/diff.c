@@ -438,7 +438,8 @@ void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top)
     fprintf(out, "stop: A t = %.10g theta = %.10g, B t = %.10g theta = %.10g, dt_stop = %.3e s\n",
             d->t_stop_a, d->theta_stop_a, d->t_stop_b, d->theta_stop_b, d->t_stop_b - d->t_stop_a);
     const sx_compare_column **order = malloc(d->column_count * sizeof *order);
-    if (order == NULL) {
+    if (top == 0 || order == NULL) {
+        free(order);
         return;
     }
     for (size_t c = 0; c < d->column_count; c++) {

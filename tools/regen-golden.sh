@@ -1,0 +1,47 @@
+#!/bin/sh
+# tools/regen-golden.sh [BUILD_DIR] [CASE_NAME...]
+#
+# Regenerates the golden regression data ON PURPOSE: for every case in
+# data/cases/*.ini (or the named ones) runs the models and writes
+# data/golden/<case>/analytic/ (and data/golden/<case>/ode/ at the dt in
+# data/golden/ode-dt.txt when the ODE model is built): every 20th sample plus the
+# stop row, tolerances.csv (per column) and summary.json of the run. Review the
+# change (git diff --stat data/golden) and commit it with the reason.
+# Equivalent: cmake --build BUILD_DIR --target regen-golden
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$root/build}
+[ $# -gt 0 ] && shift
+sx=$build/cli/scissor-xval
+golden_tool=$build/tests/compare/sx-golden
+cmake --build "$build" --target scissor-xval sx-golden >/dev/null
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+if [ $# -gt 0 ]; then cases=$*; else
+  cases=$(for f in "$root"/data/cases/*.ini; do basename "$f" .ini; done)
+fi
+models=analytic
+if "$sx" --help | grep -q '^  ode '; then models="analytic ode"; fi
+ode_dt=$(cat "$root/data/golden/ode-dt.txt" 2>/dev/null || echo 2.5e-4)
+failed=0
+for c in $cases; do
+  for m in $models; do
+    out=$tmp/$c/$m
+    dest=$root/data/golden/$c/$m
+    if [ "$m" = ode ]; then set -- --dt "$ode_dt"; else set --; fi
+    if "$sx" "$m" "$root/data/cases/$c.ini" -o "$out" -q "$@" 2>"$tmp/err"; then
+      rm -rf "$dest"
+      "$golden_tool" "$out" "$dest" --every 20 \
+        --note "Golden $m data for data/cases/$c.ini, written by tools/regen-golden.sh."
+      cp "$out/summary.json" "$dest/summary.json"
+      if [ "$m" = ode ]; then echo "$ode_dt" >"$dest/dt.txt"; fi
+      echo "regen-golden: $c/$m: $(wc -l <"$dest/trajectory.csv") rows"
+    else
+      echo "regen-golden: $c/$m: the run failed, no golden data (its test is disabled):" >&2
+      sed 's/^/  /' "$tmp/err" >&2
+      rm -rf "$dest"
+      failed=1
+    fi
+  done
+done
+exit $failed
