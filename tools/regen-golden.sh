@@ -10,10 +10,11 @@
 # Equivalent: cmake --build BUILD_DIR --target regen-golden
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$root/build}
+build=$(cd "${1:-$root/build}" && pwd)
 [ $# -gt 0 ] && shift
 sx=$build/cli/scissor-xval
 golden_tool=$build/tests/compare/sx-golden
+cd "$root"
 cmake --build "$build" --target scissor-xval sx-golden >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -29,11 +30,10 @@ for c in $cases; do
     out=$tmp/$c/$m
     dest=$root/data/golden/$c/$m
     if [ "$m" = ode ]; then set -- --dt "$ode_dt"; else set --; fi
-    if "$sx" "$m" "$root/data/cases/$c.ini" -o "$out" -q "$@" 2>"$tmp/err"; then
+    if "$sx" "$m" "data/cases/$c.ini" -o "$out" -q "$@" 2>"$tmp/err"; then
       rm -rf "$dest"
       "$golden_tool" "$out" "$dest" --every 20 \
         --note "Golden $m data for data/cases/$c.ini, written by tools/regen-golden.sh."
-      cp "$out/summary.json" "$dest/summary.json"
       if [ "$m" = ode ]; then echo "$ode_dt" >"$dest/dt.txt"; fi
       echo "regen-golden: $c/$m: $(wc -l <"$dest/trajectory.csv") rows"
     else

@@ -5,6 +5,7 @@
  * with one line per column (see sx_compare_golden_write). */
 #include "compare.h"
 
+#include <cjson/cJSON.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -22,6 +23,40 @@
     "values (margin ~1000); a 1e-7 relative change above 1e-4 of the peak is caught."
 #define GOLDEN_ABS_FLOOR 1e-15 /* columns identically zero (e.g. j_11_x) */
 #define GOLDEN_REL 1e-9        /* numdiff rel, same size as the peak-relative abs */
+
+/* Copy RUN_DIR/summary.json without its wall times (so that regenerating unchanged
+ * data leaves the file unchanged). A run without summary.json is fine. */
+static sx_status copy_summary(const char *run_dir, const char *golden_dir, char *err,
+                              size_t errlen)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/summary.json", run_dir);
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        return SX_OK;
+    }
+    char *text = malloc(1 << 20);
+    size_t n = text ? fread(text, 1, (1 << 20) - 1, f) : 0;
+    fclose(f);
+    if (text == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    text[n] = '\0';
+    cJSON *o = cJSON_Parse(text);
+    free(text);
+    if (o == NULL) {
+        snprintf(err, errlen, "%.900s: not valid JSON", path);
+        return SX_ERR_INPUT;
+    }
+    cJSON_DeleteItemFromObject(o, "wall_time_s");
+    char *out = cJSON_Print(o);
+    cJSON_Delete(o);
+    sx_status st = out ? sx_write_file_atomic(golden_dir, "summary.json", out, err, errlen)
+                       : SX_ERR_NOMEM;
+    free(out);
+    return st;
+}
 
 int main(int argc, char **argv)
 {
@@ -54,6 +89,9 @@ int main(int argc, char **argv)
     if (st == SX_OK) {
         st = sx_compare_golden_write(r, topo, argv[2], every, rel_to_peak, GOLDEN_ABS_FLOOR,
                                      GOLDEN_REL, full_note, err, sizeof err);
+    }
+    if (st == SX_OK) {
+        st = copy_summary(argv[1], argv[2], err, sizeof err);
     }
     if (st != SX_OK) {
         fprintf(stderr, "sx-golden: %s\n", err);
