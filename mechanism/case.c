@@ -43,6 +43,16 @@ static const key_spec case_keys[] = {
     KEY("run", "tolerance", KEY_DOUBLE, tolerance, 0),
     KEY("run", "rk4_step", KEY_DOUBLE, rk4_step, 0),
     KEY("run", "integrator", KEY_INTEGRATOR, integrator, 0),
+    /* [tolerances]: compare's verdict (all optional, NaN = not checked) */
+    KEY("tolerances", "theta_rel", KEY_DOUBLE, tolerances.theta_rel, 0),
+    KEY("tolerances", "omega_rel", KEY_DOUBLE, tolerances.omega_rel, 0),
+    KEY("tolerances", "delta_rel", KEY_DOUBLE, tolerances.delta_rel, 0),
+    KEY("tolerances", "position_rel", KEY_DOUBLE, tolerances.position_rel, 0),
+    KEY("tolerances", "velocity_rel", KEY_DOUBLE, tolerances.velocity_rel, 0),
+    KEY("tolerances", "acceleration_rel", KEY_DOUBLE, tolerances.acceleration_rel, 0),
+    KEY("tolerances", "force_rel", KEY_DOUBLE, tolerances.force_rel, 0),
+    KEY("tolerances", "stop_time_abs", KEY_DOUBLE, tolerances.stop_time_abs, 0),
+    KEY("tolerances", "order_min", KEY_DOUBLE, tolerances.order_min, 0),
 };
 #define KEY_COUNT (sizeof case_keys / sizeof case_keys[0])
 
@@ -182,7 +192,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
                       name);
         } else if (!section_known(section)) {
             set_error(s, s->lineno,
-                      "[%s]: unknown section; expected mechanism, load, initial or run",
+                      "[%s]: unknown section; expected mechanism, load, initial, run or tolerances",
                       section);
         } else {
             set_error(s, s->lineno, "%s: unknown key in [%s]", name, section);
@@ -238,6 +248,11 @@ void sx_case_default(sx_case *c)
     c->tolerance = 1e-12;
     c->rk4_step = 1e-5;
     c->integrator = SX_INTEGRATOR_RK8PD;
+    /* [tolerances]: not checked unless given */
+    c->tolerances.theta_rel = c->tolerances.omega_rel = c->tolerances.delta_rel = NAN;
+    c->tolerances.position_rel = c->tolerances.velocity_rel = NAN;
+    c->tolerances.acceleration_rel = c->tolerances.force_rel = NAN;
+    c->tolerances.stop_time_abs = c->tolerances.order_min = NAN;
 }
 
 /* Line for a key in messages: where it was given, else its section header, else 1. */
@@ -357,6 +372,16 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
         FAIL("run", "rk4_step", "expected a step in (0, sample_interval], got %.17g",
              c->rk4_step);
     }
+    /* [tolerances]: NaN (not given) or >= 0 */
+    {
+        for (size_t k = 0; k < KEY_COUNT; k++) {
+            const key_spec *key = &case_keys[k];
+            double v = *(const double *)(const void *)((const char *)c + key->offset);
+            if (strcmp(key->section, "tolerances") == 0 && !isnan(v) && !(v >= 0.0)) {
+                FAIL("tolerances", key->name, "expected a value >= 0, got %.17g", v);
+            }
+        }
+    }
 #undef FAIL
     return SX_OK;
 }
@@ -450,5 +475,15 @@ cJSON *sx_case_to_json(const sx_case *c)
     cJSON_AddNumberToObject(run, "rk4_step", c->rk4_step);
     cJSON_AddStringToObject(run, "integrator",
                             c->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
+    cJSON *tol = cJSON_AddObjectToObject(o, "tolerances");
+    {
+        for (size_t k = 0; k < KEY_COUNT; k++) {
+            const key_spec *key = &case_keys[k];
+            double v = *(const double *)(const void *)((const char *)c + key->offset);
+            if (strcmp(key->section, "tolerances") == 0 && !isnan(v)) {
+                cJSON_AddNumberToObject(tol, key->name, v);
+            }
+        }
+    }
     return o;
 }

@@ -88,6 +88,17 @@ typedef struct sx_case {
     double tolerance;       /* adaptive integrator tolerance, default 1e-12 */
     double rk4_step;        /* fixed RK4 step, default 1e-5 s */
     sx_integrator integrator; /* default rk8pd */
+
+    /* [tolerances] -- the verdict of `compare` (analytic vs ODE at the finest dt).
+     * Each is NaN when not given (not checked), else >= 0. "rel" = max abs error
+     * over the run / peak magnitude of that quantity over the run. */
+    struct sx_case_tolerances {
+        double theta_rel, omega_rel, delta_rel;                 /* trajectory */
+        double position_rel, velocity_rel, acceleration_rel;    /* worst hinge */
+        double force_rel;          /* worst joint force vector / peak joint force */
+        double stop_time_abs;      /* |t_stop(ODE) - t_stop(analytic)|, s */
+        double order_min;          /* observed order, finest pair: theta, each force */
+    } tolerances;
 } sx_case;
 
 /* Defaults of the optional keys; required keys left NaN / 0. */
