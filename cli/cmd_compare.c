@@ -2,10 +2,172 @@
 #include "commands.h"
 #include "compare.h"
 
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void compare_usage(FILE *out)
+{
+    fputs("usage: scissor-xval compare CASE [-o DIR] [--dt LIST] [--ladder ode|rk4]\n"
+          "                               [--no-plots] [-q]\n\n"
+          "Run the analytic solver (the reference) and the ODE model over a ladder of time\n"
+          "steps and write into DIR: analytic/, ode-dt*/ (result files), errors.csv (one row\n"
+          "per dt: theta, omega, delta, worst hinge position/velocity/acceleration, worst\n"
+          "joint force, as max abs and relative to peak; constraint separation, energy\n"
+          "residual, wall time), convergence.csv (observed order between successive dt),\n"
+          "joints.csv (per-joint force errors at the finest dt), theta-bins.csv (errors by\n"
+          "theta), errors.json (all tables, Richardson estimate, verdict), report.md and\n"
+          "plots/ (gnuplot PNG + SVG; a missing gnuplot is a warning).\n\n"
+          "  -o, --output DIR   output directory (default out/compare/<case name>)\n"
+          "  --dt LIST          comma-separated decreasing steps in s, each dividing the\n"
+          "                     sample interval (default 1e-3,5e-4,...,3.125e-5)\n"
+          "  --ladder M         ode (default): the ODE multibody model; rk4: the analytic\n"
+          "                     equation with fixed-step RK4 (self-check of the study)\n"
+          "  --no-plots         skip the plots\n"
+          "  -q, --quiet        no tables on stdout\n"
+          "  -h, --help         this help\n\n"
+          "The verdict checks the [tolerances] section of the case file at the finest dt:\n"
+          "theta_rel, omega_rel, delta_rel, position_rel, velocity_rel, acceleration_rel,\n"
+          "force_rel (max abs error / peak), stop_time_abs (s), order_min (observed order of\n"
+          "theta and of every joint force between the two finest dt).\n\n"
+          "exit status: 0 pass, 1 fail (or a model failed), 2 bad input.\n",
+          out);
+}
+
+static int parse_dt_list(const char *text, sx_compare_study_options *opt)
+{
+    opt->dt_count = 0;
+    const char *p = text;
+    while (*p) {
+        char *end = NULL;
+        errno = 0;
+        double v = strtod(p, &end);
+        if (end == p || (*end != ',' && *end != '\0') || errno == ERANGE || !isfinite(v) ||
+            !(v > 0.0)) {
+            sx_cli_error("--dt: expected comma-separated positive numbers, got '%s'", text);
+            return 0;
+        }
+        if (opt->dt_count == SX_COMPARE_MAX_LEVELS) {
+            sx_cli_error("--dt: at most %d time steps", SX_COMPARE_MAX_LEVELS);
+            return 0;
+        }
+        opt->dt[opt->dt_count++] = v;
+        p = end + (*end == ',');
+    }
+    if (opt->dt_count == 0) {
+        sx_cli_error("--dt: empty list");
+        return 0;
+    }
+    return 1;
+}
+
 int sx_cmd_compare(int argc, char **argv)
 {
+#ifndef SX_COMPARE_HAVE_STUDY
     (void)argc;
     (void)argv;
-    sx_cli_error("compare: this build lacks the analytic and ODE models");
+    sx_cli_error("compare: this build lacks the analytic model");
     return 2;
+#else
+    static const struct option longopts[] = {
+        {"output", required_argument, NULL, 'o'}, {"dt", required_argument, NULL, 'd'},
+        {"ladder", required_argument, NULL, 'l'}, {"no-plots", no_argument, NULL, 'n'},
+        {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    sx_compare_study_options opt;
+    sx_compare_study_default_options(&opt);
+    const char *outdir = NULL;
+    int no_plots = 0, quiet = 0, ch;
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+        switch (ch) {
+        case 'o':
+            outdir = optarg;
+            break;
+        case 'd':
+            if (!parse_dt_list(optarg, &opt)) {
+                return 2;
+            }
+            break;
+        case 'l':
+            if (strcmp(optarg, "ode") == 0) {
+                opt.ladder = SX_COMPARE_LADDER_ODE;
+            } else if (strcmp(optarg, "rk4") == 0) {
+                opt.ladder = SX_COMPARE_LADDER_RK4;
+            } else {
+                sx_cli_error("--ladder: expected ode or rk4, got '%s'", optarg);
+                return 2;
+            }
+            break;
+        case 'n':
+            no_plots = 1;
+            break;
+        case 'q':
+            quiet = 1;
+            break;
+        case 'h':
+            compare_usage(stdout);
+            return 0;
+        default:
+            compare_usage(stderr);
+            return 2;
+        }
+    }
+    if (optind != argc - 1) {
+        sx_cli_error("compare: expected exactly one CASE file");
+        compare_usage(stderr);
+        return 2;
+    }
+    const char *case_path = argv[optind];
+    char err[SX_ERRLEN];
+    sx_case c;
+    sx_status st = sx_case_read(case_path, &c, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    char defdir[4096];
+    if (outdir == NULL) {
+        const char *base = strrchr(case_path, '/');
+        base = base ? base + 1 : case_path;
+        size_t n = strcspn(base, ".");
+        snprintf(defdir, sizeof defdir, "out/compare/%.*s", (int)n, base);
+        outdir = defdir;
+    }
+    opt.output_dir = outdir;
+    sx_compare_study *s = NULL;
+    st = sx_compare_study_run(&c, &opt, &s, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("compare %s: %s", case_path, err);
+        return st == SX_ERR_INPUT ? 2 : 1;
+    }
+    int made = 0;
+    char warning[SX_ERRLEN] = "";
+    /* Tables first (the plots read them), then the plots, then the report again
+     * with the plot links. */
+    st = sx_compare_study_write(s, outdir, 0, NULL, err, sizeof err);
+    if (st == SX_OK && !no_plots) {
+        st = sx_compare_plots_make(s, outdir, &made, warning, sizeof warning);
+        if (st == SX_OK && !made) {
+            sx_cli_error("warning: %s", warning);
+        }
+        if (st == SX_OK) {
+            st = sx_compare_study_write(s, outdir, made, made ? NULL : warning, err, sizeof err);
+        }
+    }
+    if (st != SX_OK) {
+        sx_cli_error("%s", err);
+        sx_compare_study_destroy(s);
+        return 1;
+    }
+    if (!quiet) {
+        sx_compare_study_print(s, stdout);
+        printf("report: %s/report.md\n", outdir);
+    }
+    int rc = s->pass ? 0 : 1;
+    sx_compare_study_destroy(s);
+    return rc;
+#endif
 }

@@ -170,4 +170,158 @@ sx_status sx_compare_golden_write(const sx_result *r, const sx_topology *topo, c
                                   size_t every, double rel_to_peak, double abs_floor,
                                   double rel_tol, const char *note, char *err, size_t errlen);
 
+/* ---------------------------------------------------------------- dt-ladder study
+ *
+ * The analytic IC solution (rk8pd, case tolerance) is the reference; the ladder
+ * model (the ODE multibody model at fixed step dt, or, as a self-check of this
+ * machinery, the analytic equation integrated by classical RK4 at step dt) runs at
+ * each dt of the ladder. At each dt the error against the reference is summarized per
+ * quantity q (sx_compare_quantity): max abs error over the matched rows, the peak
+ * magnitude of q over the run and their ratio ("rel"). Hinge quantities take the
+ * worst x/y column of every hinge point; the force takes the joint force vector,
+ * |F_model - F_ref|, over every revolute joint, relative to the largest |F|.
+ *
+ * Convergence: between successive dt (h, h/2) the observed order
+ * p = log2(e(h) / e(h/2)). Richardson: from the model alone, the two finest runs give
+ * d = max |y(h) - y(2h)| and the estimate of the remaining error of y(h) is
+ * d / (2^p - 1), p observed between the two finest model-vs-model differences (or,
+ * with only two model runs, the order against the reference); its agreement with the
+ * actual error says the model converges to the reference.
+ */
+
+/* Quantities of the error table. */
+typedef enum sx_compare_quantity {
+    SX_COMPARE_Q_THETA = 0,
+    SX_COMPARE_Q_OMEGA,
+    SX_COMPARE_Q_DELTA,
+    SX_COMPARE_Q_POSITION,     /* worst hinge x/y */
+    SX_COMPARE_Q_VELOCITY,     /* worst hinge vx/vy */
+    SX_COMPARE_Q_ACCELERATION, /* worst hinge ax/ay */
+    SX_COMPARE_Q_FORCE,        /* worst joint force vector */
+    SX_COMPARE_Q_COUNT
+} sx_compare_quantity;
+
+/* Short name of a quantity ("theta", ..., "force"). */
+const char *sx_compare_quantity_name(sx_compare_quantity q);
+
+/* Which model runs over the dt ladder. */
+typedef enum sx_compare_ladder {
+    SX_COMPARE_LADDER_ODE = 0, /* the ODE multibody model (needs odesim) */
+    SX_COMPARE_LADDER_RK4 = 1  /* the analytic EOM with fixed-step RK4: self-check */
+} sx_compare_ladder;
+
+/* Error of one quantity over a run. */
+typedef struct sx_compare_error {
+    double max_abs;    /* max |model - reference| */
+    double peak;       /* max magnitude over the run (both runs) */
+    double rel;        /* max_abs / peak (0 if peak is 0) */
+    double t, theta;   /* reference t and theta where max_abs occurs */
+    char where[32];    /* worst column or joint */
+} sx_compare_error;
+
+/* Figures of one model run. */
+typedef struct sx_compare_run_info {
+    char label[32];         /* "analytic", "ode-dt0.001", "rk4-dt0.001" */
+    double dt;              /* s; 0 for the reference */
+    double wall_time;       /* s, the solve alone */
+    double t_stop;          /* time of the last row */
+    int stopped_at_theta;   /* 1: reached theta_stop; 0: t_end */
+    double constraint_separation; /* largest joint separation over the run, m (NaN: n/a) */
+    double energy_residual; /* the run's own energy balance residual, relative (NaN: n/a) */
+    long steps;             /* steps taken */
+} sx_compare_run_info;
+
+/* Per-joint force error (vector, |F_model - F_ref|). */
+typedef struct sx_compare_joint_error {
+    char joint[SX_NAMELEN];
+    double max_abs, peak, rel, t, theta;
+    double stop_err;        /* |dF| at the stop rows */
+} sx_compare_joint_error;
+
+/* Errors on one theta bin (reference theta in [theta_lo, theta_hi)). */
+typedef struct sx_compare_theta_bin {
+    double theta_lo, theta_hi;
+    size_t rows;
+    double err[SX_COMPARE_Q_COUNT];  /* max abs error within the bin */
+    double peak[SX_COMPARE_Q_COUNT]; /* max magnitude within the bin */
+} sx_compare_theta_bin;
+
+/* One rung of the ladder. */
+typedef struct sx_compare_level {
+    sx_compare_run_info run;
+    sx_compare_error err[SX_COMPARE_Q_COUNT];
+    double stop_time_err;   /* t_stop(model) - t_stop(reference), s */
+    double *joint_max_abs;  /* [joint_count] max |dF| per joint (for the orders) */
+} sx_compare_level;
+
+/* One check of the verdict. */
+typedef struct sx_compare_check {
+    char name[32];   /* case key, e.g. "theta_rel" */
+    double value;    /* measured at the finest dt */
+    double limit;    /* from [tolerances] */
+    int pass;        /* value <= limit (order_min: value >= limit) */
+    char detail[64]; /* which column/joint decides */
+} sx_compare_check;
+
+enum { SX_COMPARE_MAX_LEVELS = 16, SX_COMPARE_THETA_BINS = 12 };
+
+/* Options of a study; fill with sx_compare_study_default_options. */
+typedef struct sx_compare_study_options {
+    sx_compare_ladder ladder;
+    size_t dt_count;
+    double dt[SX_COMPARE_MAX_LEVELS]; /* strictly decreasing, each dividing sample_interval */
+    const char *output_dir;           /* NULL: run in memory only */
+} sx_compare_study_options;
+
+/* Default: ladder ODE, dt = 1e-3, 5e-4, ..., 3.125e-5. */
+void sx_compare_study_default_options(sx_compare_study_options *opt);
+
+typedef struct sx_compare_study {
+    sx_case mech;
+    sx_topology *topo;
+    sx_compare_ladder ladder;
+    sx_compare_run_info reference;
+    size_t level_count;
+    sx_compare_level levels[SX_COMPARE_MAX_LEVELS];
+    /* order[k][q]: between levels k and k+1 (k < level_count - 1); NaN if undefined */
+    double order[SX_COMPARE_MAX_LEVELS][SX_COMPARE_Q_COUNT];
+    double *joint_order;    /* [(level_count - 1) * joint_count] */
+    /* Richardson estimate of the remaining error at the finest dt, per quantity,
+     * and the model-only order it used */
+    double richardson[SX_COMPARE_Q_COUNT];
+    double richardson_order[SX_COMPARE_Q_COUNT];
+    sx_compare_joint_error *joints;  /* [joint_count] at the finest dt */
+    sx_compare_theta_bin bins[SX_COMPARE_THETA_BINS];
+    size_t check_count;
+    sx_compare_check checks[16];
+    int pass;               /* every check passed (no checks: pass) */
+    double wall_time;       /* whole study, s */
+    /* results kept for the plots: reference and finest model run */
+    sx_result *reference_result;
+    sx_result *finest_result;
+} sx_compare_study;
+
+/* Run the reference and the ladder; with opt->output_dir, write DIR/analytic/ and one
+ * directory per dt (sx_result_write + summary.json). SX_ERR_INPUT for a bad ladder;
+ * a model failure is reported with the dt. */
+sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options *opt,
+                               sx_compare_study **out, char *err, size_t errlen);
+
+void sx_compare_study_destroy(sx_compare_study *s); /* NULL is a no-op */
+
+/* Write errors.csv, convergence.csv, joints.csv, theta-bins.csv, errors.json and
+ * report.md into dir. plots_note: a line for the report about the plots (may be
+ * NULL); plots: 1 when the plots were made (links in report.md). */
+sx_status sx_compare_study_write(const sx_compare_study *s, const char *dir, int plots,
+                                 const char *plots_note, char *err, size_t errlen);
+
+/* Make the plots (PNG + SVG) into dir/plots with gnuplot from the files the study
+ * wrote. Returns SX_OK and sets *made = 1 on success; a missing or failing gnuplot
+ * gives SX_OK, *made = 0 and a warning in `warning`. */
+sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int *made,
+                                char *warning, size_t warnlen);
+
+/* Print the error and convergence tables and the verdict. */
+void sx_compare_study_print(const sx_compare_study *s, FILE *out);
+
 #endif /* SX_COMPARE_H */

@@ -1,0 +1,82 @@
+/* models.c -- run the analytic reference and the ladder model through their public
+ * APIs (analytic.h, odesim.h); compare never reaches into a model's internals. */
+#include "models.h"
+
+#include "analytic.h"
+#ifdef SX_COMPARE_HAVE_ODESIM
+#include "odesim.h"
+#endif
+
+#include <math.h>
+#include <string.h>
+#include <time.h>
+
+double sx_compare_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int sx_compare_model_have_ode(void)
+{
+#ifdef SX_COMPARE_HAVE_ODESIM
+    return 1;
+#else
+    return 0;
+#endif
+}
+
+static sx_status run_analytic(const sx_case *c, const sx_topology *topo,
+                              const sx_analytic_options *opt, sx_result *out,
+                              sx_compare_run_info *info, char *err, size_t errlen)
+{
+    sx_analytic_stats stats;
+    double t0 = sx_compare_seconds();
+    sx_status st = sx_analytic_run(c, topo, opt, out, &stats, err, errlen);
+    info->wall_time = sx_compare_seconds() - t0;
+    if (st != SX_OK) {
+        return st;
+    }
+    info->t_stop = stats.t_stop;
+    info->stopped_at_theta = stats.stop_reason == SX_STOP_THETA;
+    info->constraint_separation = 0.0; /* closed-form kinematics: exact */
+    info->energy_residual = stats.energy_residual;
+    info->steps = stats.steps;
+    return SX_OK;
+}
+
+sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, sx_result *out,
+                                     sx_compare_run_info *info, char *err, size_t errlen)
+{
+    memset(info, 0, sizeof *info);
+    snprintf(info->label, sizeof info->label, "analytic");
+    sx_analytic_options opt = sx_analytic_default_options(c);
+    return run_analytic(c, topo, &opt, out, info, err, errlen);
+}
+
+sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
+                                  const sx_topology *topo, double dt, sx_result *out,
+                                  sx_compare_run_info *info, char *err, size_t errlen)
+{
+    memset(info, 0, sizeof *info);
+    info->dt = dt;
+    if (ladder == SX_COMPARE_LADDER_RK4) {
+        snprintf(info->label, sizeof info->label, "rk4-dt%g", dt);
+        sx_analytic_options opt = sx_analytic_default_options(c);
+        opt.integrator = SX_INTEGRATOR_RK4;
+        opt.rk4_step = dt;
+        return run_analytic(c, topo, &opt, out, info, err, errlen);
+    }
+    snprintf(info->label, sizeof info->label, "ode-dt%g", dt);
+#ifdef SX_COMPARE_HAVE_ODESIM
+    return sx_compare_model_ode(c, topo, dt, out, info, err, errlen);
+#else
+    (void)c;
+    (void)topo;
+    (void)out;
+    snprintf(err, errlen, "the ODE model is not built in (branch odesim not merged); "
+                          "use --ladder rk4 for the self-check");
+    return SX_ERR_INPUT;
+#endif
+}

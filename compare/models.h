@@ -1,0 +1,22 @@
+/* models.h -- private: how compare runs the models (through their public APIs only). */
+#ifndef SX_COMPARE_MODELS_H
+#define SX_COMPARE_MODELS_H
+
+#include "compare.h"
+
+/* The analytic IC solution with the case's integrator settings: the reference. */
+sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, sx_result *out,
+                                     sx_compare_run_info *info, char *err, size_t errlen);
+
+/* One ladder run at fixed step dt. */
+sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
+                                  const sx_topology *topo, double dt, sx_result *out,
+                                  sx_compare_run_info *info, char *err, size_t errlen);
+
+/* 1 if the ODE model is built in. */
+int sx_compare_model_have_ode(void);
+
+/* Monotonic clock, s. */
+double sx_compare_seconds(void);
+
+#endif

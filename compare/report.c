@@ -1,0 +1,478 @@
+/* report.c -- the study's tables: errors.csv, convergence.csv, joints.csv,
+ * theta-bins.csv, errors.json, report.md, and the terminal summary. */
+#include "compare.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Growing text buffer. */
+typedef struct text_buf {
+    char *s;
+    size_t len, cap;
+    int failed;
+} text_buf;
+
+static void tb_printf(text_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void tb_printf(text_buf *b, const char *fmt, ...)
+{
+    if (b->failed) {
+        return;
+    }
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        int n = vsnprintf(b->s ? b->s + b->len : NULL, b->s ? b->cap - b->len : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->failed = 1;
+            return;
+        }
+        if (b->s != NULL && b->len + (size_t)n < b->cap) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t cap = b->cap ? b->cap : 4096;
+        while (cap <= b->len + (size_t)n) {
+            cap *= 2;
+        }
+        char *ns = realloc(b->s, cap);
+        if (ns == NULL) {
+            b->failed = 1;
+            return;
+        }
+        b->s = ns;
+        b->cap = cap;
+    }
+}
+
+static sx_status tb_write(text_buf *b, const char *dir, const char *name, char *err,
+                          size_t errlen)
+{
+    sx_status st;
+    if (b->failed || b->s == NULL) {
+        snprintf(err, errlen, "%s/%s: out of memory", dir, name);
+        st = SX_ERR_NOMEM;
+    } else {
+        st = sx_write_file_atomic(dir, name, b->s, err, errlen);
+    }
+    free(b->s);
+    memset(b, 0, sizeof *b);
+    return st;
+}
+
+static const char *ladder_name(const sx_compare_study *s)
+{
+    return s->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "rk4";
+}
+
+/* JSON number that is null when not finite (JSON has no NaN). */
+static void json_num(cJSON *o, const char *name, double v)
+{
+    if (isfinite(v)) {
+        cJSON_AddNumberToObject(o, name, v);
+    } else {
+        cJSON_AddNullToObject(o, name);
+    }
+}
+
+static void csv_errors(const sx_compare_study *s, text_buf *b)
+{
+    tb_printf(b, "dt,label,t_stop,stop_time_err");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        const char *n = sx_compare_quantity_name((sx_compare_quantity)q);
+        tb_printf(b, ",%s_max_abs,%s_rel,%s_t,%s_theta", n, n, n, n);
+    }
+    tb_printf(b, ",constraint_separation,energy_residual,wall_time_s,steps");
+    for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, ",%s_where", sx_compare_quantity_name((sx_compare_quantity)q));
+    }
+    tb_printf(b, "\n");
+    for (size_t k = 0; k < s->level_count; k++) {
+        const sx_compare_level *lv = &s->levels[k];
+        tb_printf(b, "%.17g,%s,%.17g,%.17g", lv->run.dt, lv->run.label, lv->run.t_stop,
+                  lv->stop_time_err);
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, ",%.17g,%.17g,%.17g,%.17g", lv->err[q].max_abs, lv->err[q].rel,
+                      lv->err[q].t, lv->err[q].theta);
+        }
+        tb_printf(b, ",%.17g,%.17g,%.17g,%ld", lv->run.constraint_separation,
+                  lv->run.energy_residual, lv->run.wall_time, lv->run.steps);
+        for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, ",%s", lv->err[q].where);
+        }
+        tb_printf(b, "\n");
+    }
+}
+
+static void csv_convergence(const sx_compare_study *s, text_buf *b)
+{
+    tb_printf(b, "dt_coarse,dt_fine");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, ",order_%s", sx_compare_quantity_name((sx_compare_quantity)q));
+    }
+    for (int j = 0; j < s->topo->joint_count; j++) {
+        tb_printf(b, ",order_force_%s", s->topo->joints[j].name);
+    }
+    tb_printf(b, "\n");
+    size_t nj = (size_t)s->topo->joint_count;
+    for (size_t k = 0; k + 1 < s->level_count; k++) {
+        tb_printf(b, "%.17g,%.17g", s->levels[k].run.dt, s->levels[k + 1].run.dt);
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, ",%.17g", s->order[k][q]);
+        }
+        for (size_t j = 0; j < nj; j++) {
+            tb_printf(b, ",%.17g", s->joint_order[k * nj + j]);
+        }
+        tb_printf(b, "\n");
+    }
+}
+
+static double finest_joint_order(const sx_compare_study *s, int j)
+{
+    if (s->level_count < 2) {
+        return NAN;
+    }
+    return s->joint_order[(s->level_count - 2) * (size_t)s->topo->joint_count + (size_t)j];
+}
+
+static void csv_joints(const sx_compare_study *s, text_buf *b)
+{
+    tb_printf(b, "joint,max_abs,peak,rel,t_at_max,theta_at_max,stop_err,order_finest\n");
+    for (int j = 0; j < s->topo->joint_count; j++) {
+        const sx_compare_joint_error *e = &s->joints[j];
+        tb_printf(b, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", e->joint, e->max_abs,
+                  e->peak, e->rel, e->t, e->theta, e->stop_err, finest_joint_order(s, j));
+    }
+}
+
+static void csv_bins(const sx_compare_study *s, text_buf *b)
+{
+    tb_printf(b, "theta_lo,theta_hi,theta_mid,rows");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        const char *n = sx_compare_quantity_name((sx_compare_quantity)q);
+        tb_printf(b, ",%s_err,%s_peak,%s_rel", n, n, n);
+    }
+    tb_printf(b, "\n");
+    for (int i = 0; i < SX_COMPARE_THETA_BINS; i++) {
+        const sx_compare_theta_bin *bin = &s->bins[i];
+        tb_printf(b, "%.17g,%.17g,%.17g,%zu", bin->theta_lo, bin->theta_hi,
+                  0.5 * (bin->theta_lo + bin->theta_hi), bin->rows);
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            double rel = bin->peak[q] > 0.0 ? bin->err[q] / bin->peak[q] : 0.0;
+            tb_printf(b, ",%.17g,%.17g,%.17g", bin->err[q], bin->peak[q], rel);
+        }
+        tb_printf(b, "\n");
+    }
+}
+
+static cJSON *json_study(const sx_compare_study *s)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "tool", "scissor-xval compare");
+    cJSON_AddItemToObject(o, "case", sx_case_to_json(&s->mech));
+    cJSON_AddStringToObject(o, "ladder_model", ladder_name(s));
+    cJSON *ref = cJSON_AddObjectToObject(o, "reference");
+    cJSON_AddStringToObject(ref, "label", s->reference.label);
+    json_num(ref, "t_stop", s->reference.t_stop);
+    json_num(ref, "energy_residual", s->reference.energy_residual);
+    json_num(ref, "wall_time_s", s->reference.wall_time);
+    cJSON *levels = cJSON_AddArrayToObject(o, "errors");
+    for (size_t k = 0; k < s->level_count; k++) {
+        const sx_compare_level *lv = &s->levels[k];
+        cJSON *l = cJSON_CreateObject();
+        cJSON_AddStringToObject(l, "label", lv->run.label);
+        json_num(l, "dt", lv->run.dt);
+        json_num(l, "t_stop", lv->run.t_stop);
+        json_num(l, "stop_time_err", lv->stop_time_err);
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            cJSON *e = cJSON_AddObjectToObject(l, sx_compare_quantity_name((sx_compare_quantity)q));
+            json_num(e, "max_abs", lv->err[q].max_abs);
+            json_num(e, "peak", lv->err[q].peak);
+            json_num(e, "rel", lv->err[q].rel);
+            json_num(e, "t", lv->err[q].t);
+            json_num(e, "theta", lv->err[q].theta);
+            cJSON_AddStringToObject(e, "where", lv->err[q].where);
+        }
+        json_num(l, "constraint_separation", lv->run.constraint_separation);
+        json_num(l, "energy_residual", lv->run.energy_residual);
+        json_num(l, "wall_time_s", lv->run.wall_time);
+        cJSON_AddNumberToObject(l, "steps", (double)lv->run.steps);
+        cJSON_AddItemToArray(levels, l);
+    }
+    cJSON *conv = cJSON_AddArrayToObject(o, "convergence");
+    size_t nj = (size_t)s->topo->joint_count;
+    for (size_t k = 0; k + 1 < s->level_count; k++) {
+        cJSON *c = cJSON_CreateObject();
+        json_num(c, "dt_coarse", s->levels[k].run.dt);
+        json_num(c, "dt_fine", s->levels[k + 1].run.dt);
+        cJSON *ord = cJSON_AddObjectToObject(c, "order");
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            json_num(ord, sx_compare_quantity_name((sx_compare_quantity)q), s->order[k][q]);
+        }
+        cJSON *jo = cJSON_AddObjectToObject(c, "order_force_joint");
+        for (size_t j = 0; j < nj; j++) {
+            json_num(jo, s->topo->joints[j].name, s->joint_order[k * nj + j]);
+        }
+        cJSON_AddItemToArray(conv, c);
+    }
+    cJSON *rich = cJSON_AddObjectToObject(o, "richardson");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        cJSON *r = cJSON_AddObjectToObject(rich, sx_compare_quantity_name((sx_compare_quantity)q));
+        json_num(r, "estimate", s->richardson[q]);
+        json_num(r, "order_used", s->richardson_order[q]);
+        json_num(r, "actual", s->levels[s->level_count - 1].err[q].max_abs);
+    }
+    cJSON *joints = cJSON_AddArrayToObject(o, "joints_finest");
+    for (size_t j = 0; j < nj; j++) {
+        const sx_compare_joint_error *e = &s->joints[j];
+        cJSON *x = cJSON_CreateObject();
+        cJSON_AddStringToObject(x, "joint", e->joint);
+        json_num(x, "max_abs", e->max_abs);
+        json_num(x, "peak", e->peak);
+        json_num(x, "rel", e->rel);
+        json_num(x, "t", e->t);
+        json_num(x, "theta", e->theta);
+        json_num(x, "stop_err", e->stop_err);
+        json_num(x, "order_finest", finest_joint_order(s, (int)j));
+        cJSON_AddItemToArray(joints, x);
+    }
+    cJSON *bins = cJSON_AddArrayToObject(o, "theta_bins_finest");
+    for (int i = 0; i < SX_COMPARE_THETA_BINS; i++) {
+        const sx_compare_theta_bin *bin = &s->bins[i];
+        cJSON *x = cJSON_CreateObject();
+        json_num(x, "theta_lo", bin->theta_lo);
+        json_num(x, "theta_hi", bin->theta_hi);
+        cJSON_AddNumberToObject(x, "rows", (double)bin->rows);
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            cJSON *e = cJSON_AddObjectToObject(x, sx_compare_quantity_name((sx_compare_quantity)q));
+            json_num(e, "max_abs", bin->err[q]);
+            json_num(e, "peak", bin->peak[q]);
+        }
+        cJSON_AddItemToArray(bins, x);
+    }
+    cJSON *ver = cJSON_AddObjectToObject(o, "verdict");
+    cJSON_AddBoolToObject(ver, "pass", s->pass);
+    cJSON *checks = cJSON_AddArrayToObject(ver, "checks");
+    for (size_t k = 0; k < s->check_count; k++) {
+        const sx_compare_check *c = &s->checks[k];
+        cJSON *x = cJSON_CreateObject();
+        cJSON_AddStringToObject(x, "name", c->name);
+        json_num(x, "value", c->value);
+        json_num(x, "limit", c->limit);
+        cJSON_AddBoolToObject(x, "pass", c->pass);
+        cJSON_AddStringToObject(x, "detail", c->detail);
+        cJSON_AddItemToArray(checks, x);
+    }
+    json_num(o, "wall_time_s", s->wall_time);
+    return o;
+}
+
+static void md_report(const sx_compare_study *s, text_buf *b, int plots, const char *plots_note)
+{
+    const sx_case *c = &s->mech;
+    const sx_compare_level *fin = &s->levels[s->level_count - 1];
+    tb_printf(b, "# Cross-validation report: %s\n\n", c->path);
+    tb_printf(b,
+              "Reference: the analytic influence-coefficient solution (%s, tolerance %g), "
+              "t_stop = %.10g s, energy residual %.3g.\n"
+              "Ladder model: **%s** at fixed step dt, %zu steps from %g s to %g s.\n"
+              "N = %d units, l = %g m, m = %g kg, F = %g N, theta0 = %.10g rad, "
+              "theta_stop = %g rad.\n\n",
+              c->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd", c->tolerance,
+              s->reference.t_stop, s->reference.energy_residual,
+              s->ladder == SX_COMPARE_LADDER_ODE ? "ODE multibody model"
+                                                 : "analytic EOM with RK4 (self-check)",
+              s->level_count, s->levels[0].run.dt, fin->run.dt, c->units, c->pole_length,
+              c->pole_mass, c->slider_force, c->theta0, c->theta_stop);
+    tb_printf(b, "## Verdict: %s\n\n", s->pass ? "PASS" : "FAIL");
+    if (s->check_count == 0) {
+        tb_printf(b, "The case file has no [tolerances] section: nothing to check.\n\n");
+    } else {
+        tb_printf(b, "Against [tolerances] of the case file, at the finest dt = %g s:\n\n"
+                     "| check | measured | limit | decided by | result |\n|---|---|---|---|---|\n",
+                  fin->run.dt);
+        for (size_t k = 0; k < s->check_count; k++) {
+            const sx_compare_check *ck = &s->checks[k];
+            tb_printf(b, "| %s | %.4g | %.4g | %s | %s |\n", ck->name, ck->value, ck->limit,
+                      ck->detail, ck->pass ? "pass" : "**FAIL**");
+        }
+        tb_printf(b, "\n");
+    }
+    tb_printf(b, "## Error table (model vs reference, max over the run)\n\n"
+                 "rel = max abs error / peak magnitude of the quantity over the run. Hinge "
+                 "quantities: worst x/y column of any hinge point; force: worst joint force "
+                 "vector |F_model - F_ref|. Full precision in errors.csv.\n\n");
+    tb_printf(b, "| dt (s) | t_stop err (s) |");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, " %s abs | rel |", sx_compare_quantity_name((sx_compare_quantity)q));
+    }
+    tb_printf(b, " separation (m) | energy res. | wall (s) |\n|---|---|");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, "---|---|");
+    }
+    tb_printf(b, "---|---|---|\n");
+    for (size_t k = 0; k < s->level_count; k++) {
+        const sx_compare_level *lv = &s->levels[k];
+        tb_printf(b, "| %g | %.3e |", lv->run.dt, lv->stop_time_err);
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, " %.3e | %.3e |", lv->err[q].max_abs, lv->err[q].rel);
+        }
+        tb_printf(b, " %.3g | %.3g | %.3f |\n", lv->run.constraint_separation,
+                  lv->run.energy_residual, lv->run.wall_time);
+    }
+    tb_printf(b, "\nWorst columns at the finest dt:");
+    for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, " %s: %s (t = %.4f s, theta = %.4f);",
+                  sx_compare_quantity_name((sx_compare_quantity)q), fin->err[q].where,
+                  fin->err[q].t, fin->err[q].theta);
+    }
+    tb_printf(b, "\n\n## Convergence\n\nObserved order p = log2(e(h)/e(h/2)) between "
+                 "successive dt (convergence.csv also has every joint).\n\n| dt | ");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, "%s | ", sx_compare_quantity_name((sx_compare_quantity)q));
+    }
+    tb_printf(b, "min over joints |\n|---|");
+    for (int q = 0; q <= SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, "---|");
+    }
+    tb_printf(b, "\n");
+    size_t nj = (size_t)s->topo->joint_count;
+    for (size_t k = 0; k + 1 < s->level_count; k++) {
+        tb_printf(b, "| %g -> %g | ", s->levels[k].run.dt, s->levels[k + 1].run.dt);
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, "%.3f | ", s->order[k][q]);
+        }
+        double pmin = INFINITY;
+        for (size_t j = 0; j < nj; j++) {
+            pmin = fmin(pmin, s->joint_order[k * nj + j]);
+        }
+        tb_printf(b, "%.3f |\n", pmin);
+    }
+    tb_printf(b, "\nRichardson estimate of the remaining error at dt = %g s, from the model's "
+                 "own runs (|y(h) - y(2h)| / (2^p - 1), p from the three finest runs), next to "
+                 "the actual error against the reference:\n\n"
+                 "| quantity | estimate | actual | ratio | p used |\n|---|---|---|---|---|\n",
+              fin->run.dt);
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        double act = fin->err[q].max_abs;
+        tb_printf(b, "| %s | %.3e | %.3e | %.3f | %.3f |\n",
+                  sx_compare_quantity_name((sx_compare_quantity)q), s->richardson[q], act,
+                  act > 0.0 ? s->richardson[q] / act : NAN, s->richardson_order[q]);
+    }
+    tb_printf(b, "\n## Joint forces at the finest dt (dt = %g s)\n\n"
+                 "| joint | max abs (N) | peak (N) | rel | t (s) | theta (rad) | at stop (N) | "
+                 "order |\n|---|---|---|---|---|---|---|---|\n",
+              fin->run.dt);
+    for (size_t j = 0; j < nj; j++) {
+        const sx_compare_joint_error *e = &s->joints[j];
+        tb_printf(b, "| %s | %.3e | %.4g | %.3e | %.4f | %.4f | %.3e | %.3f |\n", e->joint,
+                  e->max_abs, e->peak, e->rel, e->t, e->theta, e->stop_err,
+                  finest_joint_order(s, (int)j));
+    }
+    tb_printf(b, "\n## Errors by theta at the finest dt\n\nMax abs error within each bin of "
+                 "the reference theta, and relative to the bin's own peak.\n\n"
+                 "| theta (rad) | rows | theta err | omega err | delta err | accel. err | "
+                 "force err (N) | force rel |\n|---|---|---|---|---|---|---|---|\n");
+    for (int i = SX_COMPARE_THETA_BINS - 1; i >= 0; i--) {
+        const sx_compare_theta_bin *bin = &s->bins[i];
+        double frel = bin->peak[SX_COMPARE_Q_FORCE] > 0.0
+                          ? bin->err[SX_COMPARE_Q_FORCE] / bin->peak[SX_COMPARE_Q_FORCE]
+                          : 0.0;
+        tb_printf(b, "| %.3f-%.3f | %zu | %.3e | %.3e | %.3e | %.3e | %.3e | %.3e |\n",
+                  bin->theta_lo, bin->theta_hi, bin->rows, bin->err[SX_COMPARE_Q_THETA],
+                  bin->err[SX_COMPARE_Q_OMEGA], bin->err[SX_COMPARE_Q_DELTA],
+                  bin->err[SX_COMPARE_Q_ACCELERATION], bin->err[SX_COMPARE_Q_FORCE], frel);
+    }
+    tb_printf(b, "\n## Plots\n\n");
+    if (plots_note != NULL && *plots_note) {
+        tb_printf(b, "%s\n\n", plots_note);
+    }
+    if (plots) {
+        static const char *const figs[][2] = {
+            {"fig5-displacement", "Paper Fig. 5: hinge displacement x, y vs t"},
+            {"fig6-velocity", "Paper Fig. 6: hinge velocity vx, vy vs t"},
+            {"fig7-acceleration", "Paper Fig. 7: hinge acceleration ax, ay vs t"},
+            {"fig8-force", "Paper Fig. 8: constraint force fx, fy vs t"},
+            {"trajectory", "theta, omega, delta vs t"},
+            {"convergence", "Error vs dt (log-log) with reference slopes"},
+            {"force-error-theta", "Joint force error vs theta at the finest dt"},
+        };
+        for (size_t k = 0; k < sizeof figs / sizeof figs[0]; k++) {
+            tb_printf(b, "### %s\n\n![%s](plots/%s.png)\n\n[SVG](plots/%s.svg)\n\n", figs[k][1],
+                      figs[k][1], figs[k][0], figs[k][0]);
+        }
+    }
+    tb_printf(b, "## Files\n\n- `analytic/`, `%s-dt*/`: the runs (common result format, "
+                 "summary.json)\n- `errors.csv`, `convergence.csv`, `joints.csv`, "
+                 "`theta-bins.csv`: the tables at full precision\n- `errors.json`: all of "
+                 "them and the verdict\n\nWhole study: %.3f s.\n",
+              ladder_name(s), s->wall_time);
+}
+
+sx_status sx_compare_study_write(const sx_compare_study *s, const char *dir, int plots,
+                                 const char *plots_note, char *err, size_t errlen)
+{
+    text_buf b = {0};
+    csv_errors(s, &b);
+    sx_status st = tb_write(&b, dir, "errors.csv", err, errlen);
+    if (st == SX_OK) {
+        csv_convergence(s, &b);
+        st = tb_write(&b, dir, "convergence.csv", err, errlen);
+    }
+    if (st == SX_OK) {
+        csv_joints(s, &b);
+        st = tb_write(&b, dir, "joints.csv", err, errlen);
+    }
+    if (st == SX_OK) {
+        csv_bins(s, &b);
+        st = tb_write(&b, dir, "theta-bins.csv", err, errlen);
+    }
+    if (st == SX_OK) {
+        cJSON *o = json_study(s);
+        char *text = o ? cJSON_Print(o) : NULL;
+        cJSON_Delete(o);
+        st = text ? sx_write_file_atomic(dir, "errors.json", text, err, errlen) : SX_ERR_NOMEM;
+        free(text);
+    }
+    if (st == SX_OK) {
+        md_report(s, &b, plots, plots_note);
+        st = tb_write(&b, dir, "report.md", err, errlen);
+    }
+    return st;
+}
+
+void sx_compare_study_print(const sx_compare_study *s, FILE *out)
+{
+    fprintf(out, "%-12s %10s", "dt", "t_stop_err");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        fprintf(out, " %11.11s", sx_compare_quantity_name((sx_compare_quantity)q));
+    }
+    fprintf(out, " %8s\n", "wall_s");
+    for (size_t k = 0; k < s->level_count; k++) {
+        const sx_compare_level *lv = &s->levels[k];
+        fprintf(out, "%-12g %10.3e", lv->run.dt, lv->stop_time_err);
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            fprintf(out, " %11.3e", lv->err[q].rel);
+        }
+        fprintf(out, " %8.3f\n", lv->run.wall_time);
+    }
+    fprintf(out, "(relative to peak; observed order between the two finest dt:");
+    if (s->level_count >= 2) {
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            fprintf(out, " %s %.2f", sx_compare_quantity_name((sx_compare_quantity)q),
+                    s->order[s->level_count - 2][q]);
+        }
+    }
+    fprintf(out, ")\n");
+    for (size_t k = 0; k < s->check_count; k++) {
+        const sx_compare_check *c = &s->checks[k];
+        fprintf(out, "  %-18s %12.4g  limit %-10.4g %-22s %s\n", c->name, c->value, c->limit,
+                c->detail, c->pass ? "pass" : "FAIL");
+    }
+    fprintf(out, "verdict: %s (%s, whole study %.3f s)\n", s->pass ? "PASS" : "FAIL",
+            s->check_count ? "against [tolerances]" : "no [tolerances] in the case",
+            s->wall_time);
+}
