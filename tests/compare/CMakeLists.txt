@@ -24,6 +24,13 @@ sx_diff_cli_test(badglob 2 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/off --
 sx_diff_cli_test(usage 2 ${SX_DIFF_FIXTURES}/same-a)
 sx_diff_cli_test(help 0 --help)
 
+if(TARGET sx_analytic)
+  add_executable(test_compare_study test_study.c)
+  target_link_libraries(test_compare_study PRIVATE sx_compare)
+  target_include_directories(test_compare_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME compare.study.rk4 COMMAND test_compare_study ${PROJECT_SOURCE_DIR}/data/cases/paper.ini)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
 endif()
