@@ -139,7 +139,7 @@ typedef struct sx_analytic_stats {
     double event_residual;     /* |theta(t_stop) - theta_stop| at the located event, rad */
     long steps, failed_steps;  /* accepted steps, rejected trials */
     long rhs_evals;
-    double energy_residual;    /* max |T - T0 - W| / max(max|W|, max T) over samples */
+    double energy_residual;    /* max |T - T0 - W| / max(|W|, T, (|F|+|P_i|+|P_j|) l) */
     double k0_residual_max;    /* max |K0 equation residual|, N */
     double peak_force;         /* largest |joint force| over the run, N */
     int peak_force_joint;      /* its joint index */

@@ -199,7 +199,11 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         st = SX_ERR_NOMEM;
         goto done;
     }
-    recorder rec = {c, opt, ctx.ic, forces, out, stats, 0.0, 0.0, 0.0};
+    /* energy scale floor: the loads' work over one pole length (a case at rest has
+     * neither work nor kinetic energy to scale by) */
+    const double load_scale = (fabs(c->slider_force) + hypot(c->tip_force_i[0], c->tip_force_i[1]) +
+                               hypot(c->tip_force_j[0], c->tip_force_j[1])) * c->pole_length;
+    recorder rec = {c, opt, ctx.ic, forces, out, stats, 0.0, load_scale, 0.0};
     double t = 0.0;
     double y[2] = {c->theta0, c->omega0};
     const double side = c->theta0 > c->theta_stop ? 1.0 : -1.0; /* sign of theta - stop */

@@ -78,6 +78,8 @@ static void set_error(parse_state *s, int line, const char *fmt, ...)
     va_end(ap);
 }
 
+static void note_section(parse_state *s, const char *section);
+
 /* Line reader for inih that counts lines, refuses over-long lines and strips the
  * leading blanks (so indented keys are not taken for continuation lines). */
 static char *read_line(char *str, int num, void *stream)
@@ -101,6 +103,15 @@ static char *read_line(char *str, int num, void *stream)
     size_t lead = strspn(str, " \t");
     if (lead > 0) {
         memmove(str, str + lead, len - lead + 1);
+    }
+    if (str[0] == '[') { /* remember where each section header stands */
+        char name[32];
+        size_t n = strcspn(str + 1, "]\r\n");
+        if (str[1 + n] == ']' && n < sizeof name) {
+            memcpy(name, str + 1, n);
+            name[n] = '\0';
+            note_section(s, name);
+        }
     }
     return str;
 }

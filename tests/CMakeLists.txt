@@ -1,0 +1,26 @@
+# Unit and regression tests (CTest). Each test program prints "N passed, N failed".
+set(SX_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+
+function(sx_add_test name)
+  add_executable(${name} ${name}.c ${ARGN})
+  target_link_libraries(${name} PRIVATE sx_analytic sx_mechanism PkgConfig::GSL)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE SX_DATA_DIR="${SX_DATA_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+sx_add_test(test_case)
+sx_add_test(test_ic)
+sx_add_test(test_eom)
+sx_add_test(test_forces newton_euler.c)
+sx_add_test(test_run newton_euler.c)
+
+# The command line: exit statuses, messages, atomic outputs.
+add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+
+foreach(module odesim clearance compare)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

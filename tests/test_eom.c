@@ -1,0 +1,101 @@
+/* test_eom.c -- the virtual-work equation of motion against independent sums:
+ * the generalized inertia M against a brute-force kinetic-energy sum over the bodies
+ * (velocities by finite differences of MODEL.md's closed-form positions), C against
+ * dM/dtheta / 2, and Q against the derivative of the loads' work. */
+#include "analytic.h"
+#include "sx_test.h"
+
+/* Central differences of the closed forms at h = 1e-5: relative error ~1e-10. */
+#define FD_STEP 1e-5
+#define INERTIA_TOL 1e-8  /* relative, M vs brute-force 2T/omega^2 */
+#define VELOCITY_TOL 1e-6 /* relative to max(|C|, M): second-level FD of M */
+#define FORCE_TOL 1e-8    /* relative to |F| l: Q vs dW/dtheta */
+
+static void reference_com_velocity(const sx_case *c, const sx_topology *topo, double theta,
+                                   int point, double v[2])
+{
+    double rp[2], rm[2];
+    sx_reference_point(c, topo, theta + FD_STEP, point, rp);
+    sx_reference_point(c, topo, theta - FD_STEP, point, rm);
+    v[0] = (rp[0] - rm[0]) / (2 * FD_STEP);
+    v[1] = (rp[1] - rm[1]) / (2 * FD_STEP);
+}
+
+/* 2 T / omega^2 with omega = 1, from the bodies one by one. */
+static double brute_force_inertia(const sx_case *c, const sx_topology *topo, double theta)
+{
+    double two_t = 0.0;
+    const double inertia = sx_case_pole_inertia(c);
+    for (int p = 0; p < topo->pole_count; p++) {
+        const sx_pole *pole = &topo->poles[p];
+        double v[2];
+        reference_com_velocity(c, topo, theta, pole->middle, v);
+        double spin = (sx_reference_pole_angle(pole, theta + FD_STEP) -
+                       sx_reference_pole_angle(pole, theta - FD_STEP)) / (2 * FD_STEP);
+        two_t += c->pole_mass * (v[0] * v[0] + v[1] * v[1]) + inertia * spin * spin;
+    }
+    double vk[2];
+    reference_com_velocity(c, topo, theta, sx_point_top(topo->units, 0), vk);
+    return two_t + c->slider_mass * (vk[0] * vk[0] + vk[1] * vk[1]);
+}
+
+static double load_potential_work(const sx_case *c, const sx_topology *topo, double theta)
+{
+    double k0[2], ti[2], tj[2];
+    sx_reference_point(c, topo, theta, sx_point_top(topo->units, 0), k0);
+    sx_reference_point(c, topo, theta, sx_point_top(topo->units, topo->units), ti);
+    sx_reference_point(c, topo, theta, sx_point_bottom(topo->units, topo->units), tj);
+    return c->slider_force * k0[1] + c->tip_force_i[0] * ti[0] + c->tip_force_i[1] * ti[1] +
+           c->tip_force_j[0] * tj[0] + c->tip_force_j[1] * tj[1];
+}
+
+static void check(int units, double slider_mass)
+{
+    sx_case c;
+    sx_case_default(&c);
+    c.units = units;
+    c.pole_length = 0.5;
+    c.pole_radius = 0.02;
+    c.pole_mass = 1.3;
+    c.slider_mass = slider_mass;
+    c.slider_force = -40.0;
+    c.tip_force_i[0] = 3.0;
+    c.tip_force_i[1] = -1.0;
+    c.tip_force_j[0] = 0.5;
+    c.tip_force_j[1] = 2.0;
+    sx_topology *topo = sx_topology_create(units);
+    sx_ic *ic = sx_ic_create(&c, topo);
+    for (int k = 1; k < 40; k++) {
+        const double theta = 3.14159265358979323846 * k / 40.0;
+        sx_eom_terms terms, tp, tm;
+        sx_ic_eval(ic, theta + FD_STEP);
+        sx_eom_terms_eval(ic, &tp);
+        sx_ic_eval(ic, theta - FD_STEP);
+        sx_eom_terms_eval(ic, &tm);
+        sx_ic_eval(ic, theta);
+        sx_eom_terms_eval(ic, &terms);
+        sx_test_rel(terms.inertia, brute_force_inertia(&c, topo, theta), INERTIA_TOL,
+                    "N=%d mK0=%g theta=%g M vs kinetic-energy sum", units, slider_mass, theta);
+        double dm = (tp.inertia - tm.inertia) / (2 * FD_STEP);
+        sx_test_abs(terms.velocity, 0.5 * dm, VELOCITY_TOL * terms.inertia,
+                    "N=%d theta=%g C vs dM/dtheta/2", units, theta);
+        double dw = (load_potential_work(&c, topo, theta + FD_STEP) -
+                     load_potential_work(&c, topo, theta - FD_STEP)) / (2 * FD_STEP);
+        sx_test_abs(terms.force, dw, FORCE_TOL * 40.0 * c.pole_length * units,
+                    "N=%d theta=%g Q vs dW/dtheta", units, theta);
+        /* kinetic energy = M omega^2 / 2 */
+        sx_test_rel(sx_kinetic_energy(ic, 1.7), 0.5 * terms.inertia * 1.7 * 1.7, 1e-13,
+                    "N=%d theta=%g kinetic energy", units, theta);
+    }
+    sx_ic_destroy(ic);
+    sx_topology_destroy(topo);
+}
+
+int main(void)
+{
+    for (int units = 1; units <= 8; units++) {
+        check(units, 0.0);
+        check(units, 0.7);
+    }
+    return sx_test_summary("test_eom");
+}

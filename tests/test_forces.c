@@ -1,0 +1,73 @@
+/* test_forces.c -- the recursive dynamic-static forces (eqs. 36-38) against the
+ * global Newton-Euler solve of all bodies at once (tests/newton_euler.c), with the
+ * kinematics there from finite differences of the closed forms. */
+#include "analytic.h"
+#include "newton_euler.h"
+#include "sx_test.h"
+
+#include <stdlib.h>
+
+/* The global solve uses second differences at h = 1e-4 (relative error ~1e-8 in the
+ * accelerations); forces agree to that relative to the largest joint force. */
+#define FORCE_TOL 1e-6
+/* The global system is consistent when delta comes from the EOM: its least-squares
+ * residual is round-off and FD error only, relative to the largest force. */
+#define RESIDUAL_TOL 1e-6
+
+static void check(int units, double slider_mass, double tip)
+{
+    sx_case c;
+    sx_case_default(&c);
+    c.units = units;
+    c.pole_length = 0.5;
+    c.pole_radius = 0.002;
+    c.pole_mass = 1.0;
+    c.slider_mass = slider_mass;
+    c.slider_force = -40.0;
+    c.tip_force_i[0] = -2.0 * tip;
+    c.tip_force_i[1] = 1.5 * tip;
+    c.tip_force_j[0] = -2.0 * tip;
+    c.tip_force_j[1] = -0.5 * tip;
+    sx_topology *topo = sx_topology_create(units);
+    sx_ic *ic = sx_ic_create(&c, topo);
+    sx_forces_work *w = sx_forces_work_create(topo);
+    double *rec = calloc((size_t)(2 * topo->joint_count), sizeof *rec);
+    double *glob = calloc((size_t)(2 * topo->joint_count), sizeof *glob);
+    for (int k = 1; k < 24; k++) {
+        const double theta = 3.14159265358979323846 * k / 24.0;
+        const double omega = (k % 3 - 1) * 3.7; /* -3.7, 0, 3.7 */
+        const double delta = sx_eom_delta(ic, SX_EOM_IC, theta, omega);
+        double prism = 0.0, resid = 0.0, prism_g = 0.0;
+        sx_status st = sx_forces_eval(ic, w, omega, delta, rec, &prism, &resid);
+        sx_test_true(st == SX_OK, "N=%d theta=%g forces status", units, theta);
+        double norm = sx_test_newton_euler(&c, topo, theta, omega, delta, glob, &prism_g);
+        double peak = 0.0;
+        for (int j = 0; j < topo->joint_count; j++) {
+            peak = fmax(peak, hypot(rec[2 * j], rec[2 * j + 1]));
+        }
+        sx_test_true(norm >= 0.0 && norm <= RESIDUAL_TOL * peak,
+                     "N=%d theta=%g global residual %g vs peak %g", units, theta, norm, peak);
+        for (int j = 0; j < 2 * topo->joint_count; j++) {
+            sx_test_abs(rec[j], glob[j], FORCE_TOL * peak, "N=%d mK0=%g theta=%g omega=%g %s_f%c",
+                        units, slider_mass, theta, omega, topo->joints[j / 2].name,
+                        j % 2 ? 'y' : 'x');
+        }
+        sx_test_abs(prism, prism_g, FORCE_TOL * peak, "N=%d theta=%g prism_x", units, theta);
+        /* K0's own equation closes when delta is the EOM's */
+        sx_test_abs(resid, 0.0, 1e-10 * peak, "N=%d theta=%g K0 residual", units, theta);
+    }
+    free(rec);
+    free(glob);
+    sx_forces_work_destroy(w);
+    sx_ic_destroy(ic);
+    sx_topology_destroy(topo);
+}
+
+int main(void)
+{
+    for (int units = 1; units <= 6; units++) {
+        check(units, 0.0, 0.0);
+        check(units, 0.5, 1.0);
+    }
+    return sx_test_summary("test_forces");
+}
