@@ -2,20 +2,21 @@
  * method (paper eqs. 36-38), generalized to any N, slider mass and tip loads. */
 #include "analytic.h"
 
+#include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdlib.h>
 
-/* A unit's system is refused as singular below this reciprocal condition number
- * (theta within about 1e-13 of 0 or pi). */
-#define SINGULAR_RCOND 1e-13
+/* A unit's system is refused as singular below this Hadamard ratio. It behaves like
+ * sin(theta) times a constant of order one: theta within ~1e-12 of 0 or pi. */
+#define SINGULAR_RATIO 1e-12
 
 enum { UNIT_J1 = 0, UNIT_I1 = 1, UNIT_K = 2, UNIT_I2 = 3, UNIT_J2 = 4 };
 
 struct sx_forces_work {
     gsl_matrix *a;
-    gsl_vector *b, *x, *tau, *norm, *rcond_work;
+    gsl_vector *b, *x;
     gsl_permutation *perm;
 };
 
@@ -29,11 +30,8 @@ sx_forces_work *sx_forces_work_create(const sx_topology *topo)
     w->a = gsl_matrix_alloc(6, 6);
     w->b = gsl_vector_alloc(6);
     w->x = gsl_vector_alloc(6);
-    w->tau = gsl_vector_alloc(6);
-    w->norm = gsl_vector_alloc(6);
-    w->rcond_work = gsl_vector_alloc(18);
     w->perm = gsl_permutation_alloc(6);
-    if (w->a == NULL || w->b == NULL || w->x == NULL || w->tau == NULL || w->norm == NULL || w->rcond_work == NULL || w->perm == NULL) {
+    if (w->a == NULL || w->b == NULL || w->x == NULL || w->perm == NULL) {
         sx_forces_work_destroy(w);
         return NULL;
     }
@@ -48,9 +46,6 @@ void sx_forces_work_destroy(sx_forces_work *w)
     if (w->a) gsl_matrix_free(w->a);
     if (w->b) gsl_vector_free(w->b);
     if (w->x) gsl_vector_free(w->x);
-    if (w->tau) gsl_vector_free(w->tau);
-    if (w->norm) gsl_vector_free(w->norm);
-    if (w->rcond_work) gsl_vector_free(w->rcond_work);
     if (w->perm) gsl_permutation_free(w->perm);
     free(w);
 }
@@ -138,17 +133,22 @@ sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, doubl
         gsl_matrix_set_zero(w->a);
         fill_pole(w->a, w->b, &rows[0]);
         fill_pole(w->a, w->b, &rows[1]);
-        /* column-pivoted QR, with a condition estimate to refuse singular units */
+        /* Hadamard ratio |det A| / prod ||row_i|| in [0, 1]: a cheap, scale-free
+         * singularity test for the unit system (0 at theta = 0 or pi). */
+        double row_norms = 1.0;
+        for (size_t i = 0; i < 6; i++) {
+            gsl_vector_const_view row = gsl_matrix_const_row(w->a, i);
+            row_norms *= gsl_blas_dnrm2(&row.vector);
+        }
         int signum = 0;
-        if (gsl_linalg_QRPT_decomp(w->a, w->tau, w->perm, &signum, w->norm) != GSL_SUCCESS) {
+        if (gsl_linalg_LU_decomp(w->a, w->perm, &signum) != GSL_SUCCESS) {
             return SX_ERR_SINGULAR;
         }
-        double rcond = 0.0;
-        if (gsl_linalg_QRPT_rcond(w->a, &rcond, w->rcond_work) != GSL_SUCCESS ||
-            !(rcond > SINGULAR_RCOND)) {
+        const double ratio = fabs(gsl_linalg_LU_det(w->a, signum)) / row_norms;
+        if (!(ratio > SINGULAR_RATIO)) {
             return SX_ERR_SINGULAR;
         }
-        if (gsl_linalg_QRPT_solve(w->a, w->tau, w->perm, w->b, w->x) != GSL_SUCCESS) {
+        if (gsl_linalg_LU_solve(w->a, w->perm, w->b, w->x) != GSL_SUCCESS) {
             return SX_ERR_SINGULAR;
         }
         for (int d = 0; d < 2; d++) {

@@ -63,8 +63,41 @@ static void check(int units, double slider_mass, double tip)
     sx_topology_destroy(topo);
 }
 
+/* Near the singular ends the unit systems are refused, elsewhere solved. */
+static void check_singular(void)
+{
+    sx_case c;
+    sx_case_default(&c);
+    c.units = 4;
+    c.pole_length = 0.5;
+    c.pole_radius = 0.002;
+    c.pole_mass = 1.0;
+    c.slider_force = -40.0;
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_ic *ic = sx_ic_create(&c, topo);
+    sx_forces_work *w = sx_forces_work_create(topo);
+    double f[24], prism, resid;
+    const double pi = 3.14159265358979323846;
+    const double ok_angles[] = {1e-6, 0.01, 1.0, pi - 0.01, pi - 1e-6};
+    for (int i = 0; i < 5; i++) {
+        sx_ic_eval(ic, ok_angles[i]);
+        sx_test_true(sx_forces_eval(ic, w, 0.0, 0.0, f, &prism, &resid) == SX_OK,
+                     "theta = %.17g solvable", ok_angles[i]);
+    }
+    const double bad_angles[] = {0.0, 1e-15, pi};
+    for (int i = 0; i < 3; i++) {
+        sx_ic_eval(ic, bad_angles[i]);
+        sx_test_true(sx_forces_eval(ic, w, 0.0, 0.0, f, &prism, &resid) == SX_ERR_SINGULAR,
+                     "theta = %.17g refused as singular", bad_angles[i]);
+    }
+    sx_forces_work_destroy(w);
+    sx_ic_destroy(ic);
+    sx_topology_destroy(topo);
+}
+
 int main(void)
 {
+    check_singular();
     for (int units = 1; units <= 6; units++) {
         check(units, 0.0, 0.0);
         check(units, 0.5, 1.0);
