@@ -6,6 +6,7 @@
 #include <ini.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -62,6 +63,8 @@ typedef struct parse_state {
     size_t errlen;
 } parse_state;
 
+static void set_error(parse_state *s, int line, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static void set_error(parse_state *s, int line, const char *fmt, ...)
 {
     if (s->error_line != 0) {
@@ -377,38 +380,34 @@ sx_status sx_case_validate(const sx_case *c, char *err, size_t errlen)
     return check_ranges(c, NULL, err, errlen);
 }
 
-sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen)
+/* Parse an open stream; `name` is the file name for messages. */
+static sx_status case_parse(FILE *file, const char *name, sx_case *c, char *err, size_t errlen)
 {
     sx_case_default(c);
-    snprintf(c->path, sizeof c->path, "%s", path);
+    snprintf(c->path, sizeof c->path, "%s", name);
     parse_state s;
     memset(&s, 0, sizeof s);
     s.c = c;
     s.err = err;
     s.errlen = errlen;
-    s.file = fopen(path, "r");
-    if (s.file == NULL) {
-        snprintf(err, errlen, "%s:0: cannot open case file: %s", path, strerror(errno));
-        return SX_ERR_IO;
-    }
+    s.file = file;
     int rc = ini_parse_stream(read_line, &s, on_key, &s);
-    int read_error = ferror(s.file);
-    fclose(s.file);
-    if (read_error) {
-        snprintf(err, errlen, "%s:%d: read error", path, s.lineno);
+    if (ferror(s.file)) {
+        snprintf(err, errlen, "%s:%d: read error", name, s.lineno);
         return SX_ERR_IO;
     }
     if (rc > 0 && (s.error_line == 0 || rc < s.error_line) && !s.too_long) {
         s.error_line = 0;
         set_error(&s, rc, "syntax: expected 'key = value', '[section]' or a comment");
     } else if (rc < 0) {
-        snprintf(err, errlen, "%s:0: the INI parser failed (%d)", path, rc);
+        snprintf(err, errlen, "%s:0: the INI parser failed (%d)", name, rc);
         return SX_ERR_IO;
     }
     if (s.error_line != 0) {
         return SX_ERR_INPUT;
     }
-    c->mass_from_density = given(&s, "mechanism", "pole_density") && !given(&s, "mechanism", "pole_mass");
+    c->mass_from_density =
+        given(&s, "mechanism", "pole_density") && !given(&s, "mechanism", "pole_mass");
     sx_status st = check_ranges(c, &s, err, errlen);
     if (st != SX_OK) {
         return st;
@@ -418,6 +417,36 @@ sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen)
         c->pole_mass = c->pole_density * pi * c->pole_radius * c->pole_radius * c->pole_length;
     }
     return SX_OK;
+}
+
+sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen)
+{
+    FILE *file = fopen(path, "r");
+    if (file == NULL) {
+        sx_case_default(c);
+        snprintf(err, errlen, "%s:0: cannot open case file: %s", path, strerror(errno));
+        return SX_ERR_IO;
+    }
+    sx_status st = case_parse(file, path, c, err, errlen);
+    fclose(file);
+    return st;
+}
+
+sx_status sx_case_parse_text(const char *name, const char *text, size_t len, sx_case *c,
+                             char *err, size_t errlen)
+{
+    if (len == 0) {
+        text = "\n"; /* fmemopen refuses a zero-length buffer */
+        len = 1;
+    }
+    FILE *file = fmemopen((void *)(uintptr_t)text, len, "r");
+    if (file == NULL) {
+        snprintf(err, errlen, "%s:0: cannot read text: %s", name, strerror(errno));
+        return SX_ERR_IO;
+    }
+    sx_status st = case_parse(file, name, c, err, errlen);
+    fclose(file);
+    return st;
 }
 
 double sx_case_pole_inertia(const sx_case *c)

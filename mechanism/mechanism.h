@@ -97,6 +97,11 @@ void sx_case_default(sx_case *c);
  * and writes one line "FILE:LINE: key: what was expected" into err. */
 sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen);
 
+/* The same from text in memory (len bytes, need not be NUL-terminated); name is used
+ * in messages. For tests and fuzzing. */
+sx_status sx_case_parse_text(const char *name, const char *text, size_t len, sx_case *c,
+                             char *err, size_t errlen);
+
 /* Validate a filled case (used after programmatic edits). line numbers unknown. */
 sx_status sx_case_validate(const sx_case *c, char *err, size_t errlen);
 

@@ -19,6 +19,8 @@ sx_add_test(test_run newton_euler.c)
 add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 
+add_subdirectory(fuzz)
+
 foreach(module odesim clearance compare)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -1,0 +1,16 @@
+# Fuzz harnesses. Always: replay the corpus (seeds + past crashes) as regression tests.
+# With -DSX_FUZZ=ON and clang: libFuzzer binaries (scripts/fuzz runs them).
+set(SX_FUZZ_TARGETS fuzz_case fuzz_results)
+foreach(target ${SX_FUZZ_TARGETS})
+  string(REPLACE "fuzz_" "" corpus ${target})
+  if(SX_FUZZ)
+    add_executable(${target} ${target}.c)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+  else()
+    add_executable(${target}_replay ${target}.c replay.c)
+    set(target ${target}_replay)
+    add_test(NAME ${target} COMMAND ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
+  endif()
+  target_link_libraries(${target} PRIVATE sx_mechanism)
+endforeach()
