@@ -211,6 +211,11 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
     st = record_row(&rec, t, y, err, errlen);
     int stopped = 0;
     for (long k = 1; st == SX_OK && !stopped; k++) {
+        if (sx_interrupted()) {
+            snprintf(err, errlen, "interrupted by signal %d at t = %.17g s", sx_interrupted(), t);
+            st = SX_ERR_INTERRUPTED;
+            break;
+        }
         double t_target = sx_sample_time(c, k);
         int last = 0;
         if (t_target >= c->t_end) {

@@ -23,7 +23,8 @@ static void analytic_usage(FILE *out)
           "  --no-write            solve (kinematics and forces included) but write nothing\n"
           "  -q, --quiet           no summary on stdout\n"
           "  -h, --help            this help\n\n"
-          "Exit status: 0 success, 1 numerical or output failure, 2 bad input.\n",
+          "Exit status: 0 success, 1 numerical or output failure, 2 bad input,\n"
+          "130 interrupted (SIGINT/SIGTERM; no output file is left half-written).\n",
           out);
 }
 
@@ -141,13 +142,14 @@ int sx_cmd_analytic(int argc, char **argv)
         return 1;
     }
     sx_analytic_stats stats;
+    sx_interrupt_install();
     double t0 = seconds_now();
     st = sx_analytic_run(&c, topo, &opt, res, &stats, err, sizeof err);
     double solve_s = seconds_now() - t0;
     int code = 0;
     if (st != SX_OK) {
         fprintf(stderr, "%s: %s\n", c.path, err);
-        code = sx_status_exit_code(st) == 2 ? 2 : 1;
+        code = sx_status_exit_code(st);
     }
     double write_s = 0.0;
     if (code == 0 && !no_write) {
@@ -165,7 +167,7 @@ int sx_cmd_analytic(int argc, char **argv)
         cJSON_Delete(summary);
         if (st != SX_OK) {
             sx_cli_error("%s", err);
-            code = 1;
+            code = sx_status_exit_code(st);
         }
     }
     if (code == 0 && !quiet) {

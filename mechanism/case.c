@@ -359,9 +359,13 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
     if (!(c->sample_interval > 0.0)) {
         FAIL("run", "sample_interval", "expected a time > 0 s, got %.17g", c->sample_interval);
     }
-    if (c->t_end / c->sample_interval > 1e8) {
-        FAIL("run", "sample_interval", "expected at most 1e8 samples up to t_end, got %.3g",
-             c->t_end / c->sample_interval);
+    /* the rows are kept in memory: at most 1e8 values (800 MB) */
+    const double row_values = 5.0 + 6.0 * (3.0 * c->units + 2.0) + 6.0 * c->units;
+    if ((c->t_end / c->sample_interval + 2.0) * row_values > 1e8) {
+        FAIL("run", "sample_interval",
+             "expected at most %.0f samples up to t_end for %d units (results are kept in "
+             "memory), got %.3g; raise sample_interval or lower t_end",
+             1e8 / row_values, c->units, c->t_end / c->sample_interval);
     }
     if (!(c->tolerance >= 1e-15 && c->tolerance <= 1e-3)) {
         FAIL("run", "tolerance", "expected a tolerance in [1e-15, 1e-3], got %.17g",

@@ -44,8 +44,13 @@ typedef enum sx_status {
 /* A short English message for a status code. */
 const char *sx_status_message(sx_status status);
 
-/* Process exit code for a status: 0 ok, 2 bad input, 1 anything else. */
+/* Process exit code for a status: 0 ok, 2 bad input, 130 interrupted, 1 otherwise. */
 int sx_status_exit_code(sx_status status);
+
+/* Turn SIGINT/SIGTERM into a flag (the CLI installs it); long loops poll
+ * sx_interrupted() and return SX_ERR_INTERRUPTED. Returns the signal number or 0. */
+void sx_interrupt_install(void);
+int sx_interrupted(void);
 
 /* Error text buffer size used across the project ("FILE:LINE: key: expected"). */
 #define SX_ERRLEN 1024

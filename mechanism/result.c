@@ -231,6 +231,10 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
     atomic_file af;
     static const char *const names[3] = {"trajectory.csv", "hinges.csv", "forces.csv"};
     for (int i = 0; i < 3; i++) {
+        if (sx_interrupted()) {
+            snprintf(err, errlen, "%s: interrupted before writing %s", dir, names[i]);
+            return SX_ERR_INTERRUPTED;
+        }
         st = atomic_open(&af, dir, names[i], err, errlen);
         if (st != SX_OK) {
             return st;

@@ -25,6 +25,9 @@ int sx_status_exit_code(sx_status status)
     if (status == SX_OK) {
         return 0;
     }
+    if (status == SX_ERR_INTERRUPTED) {
+        return 130;
+    }
     return status == SX_ERR_INPUT ? 2 : 1;
 }
 

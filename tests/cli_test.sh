@@ -57,5 +57,34 @@ check "existing file untouched" cmp -s "$tmp/paper/trajectory.csv" "$tmp/ro/traj
 chmod 755 "$tmp/ro"
 check "output onto a file exits 1" test "$(status "$bin" analytic "$data/cases/paper.ini" -o "$tmp/bad.ini/x")" = 1
 
+# numerical failure modes
+sed -e 's/^slider_force = .*/slider_force = 40.0/' -e 's/^theta = .*/theta = 1.0/' \
+    -e 's/^theta_stop = .*/theta_stop = 0.5/' "$data/cases/paper.ini" >"$tmp/singular.ini"
+check "moving away from theta_stop into pi exits 1" \
+    test "$(status "$bin" analytic "$tmp/singular.ini" -o "$tmp/singular")" = 1
+check "singular message" grep -q "singular configuration (0 or pi) near t = .* before theta_stop" "$tmp/err"
+check "singular run writes no result" test ! -e "$tmp/singular/trajectory.csv"
+sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 0.05/' \
+    "$data/cases/paper.ini" >"$tmp/zero.ini"
+check "zero force exits 0" test "$(status "$bin" analytic "$tmp/zero.ini" -o "$tmp/zero")" = 0
+check "zero force stops at t_end" grep -q "stopped at t_end" "$tmp/out"
+check "zero force: theta constant" test "$(cut -d, -f2 "$tmp/zero/trajectory.csv" | sed 1d | sort -u | wc -l)" = 1
+sed -e 's/^t_end = .*/t_end = 0.5/' "$data/cases/paper.ini" >"$tmp/short.ini"
+check "t_end before theta_stop exits 0" test "$(status "$bin" analytic "$tmp/short.ini" -o "$tmp/short")" = 0
+check "t_end stop in summary" grep -q '"reason":[[:space:]]*"t_end"' "$tmp/short/summary.json"
+check "last row at t_end" test "$(tail -1 "$tmp/short/trajectory.csv" | cut -d, -f1)" = 0.5
+
+# SIGINT during a run: exit 130, no file that looks complete
+sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 50000/' \
+    -e 's/^theta_stop = .*/theta_stop = 3.1/' "$data/cases/paper.ini" >"$tmp/long.ini"
+"$bin" analytic "$tmp/long.ini" -o "$tmp/long" >/dev/null 2>"$tmp/err" &
+pid=$!
+sleep 0.5
+kill -INT $pid
+wait $pid
+check "SIGINT exits 130" test $? = 130
+check "SIGINT message" grep -q "interrupted by signal 2" "$tmp/err"
+check "SIGINT leaves no result files" test -z "$(ls -A "$tmp/long" 2>/dev/null)"
+
 echo "cli_test: $pass passed, $fail failed"
 test "$fail" = 0
