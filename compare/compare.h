@@ -163,8 +163,9 @@ sx_status sx_compare_decimate(const sx_result *in, const sx_topology *topo, size
 
 /* Write golden data into dir: the decimated result (every `every`-th row plus the
  * stop row; trajectory.csv, hinges.csv, forces.csv) and tolerances.csv with one line
- * per column, abs = rel_to_peak * (peak magnitude of that column over the full run,
- * at least abs_floor) and rel = rel_tol; `note` is written as comment lines on top
+ * per column, abs = rel_to_peak * (peak magnitude over the full run of the column's
+ * quantity group: theta, omega, delta, t_stop, hinge positions, velocities,
+ * accelerations, forces; at least abs_floor) and rel = rel_tol; `note` is written as comment lines on top
  * (the reason for the sizes). */
 sx_status sx_compare_golden_write(const sx_result *r, const sx_topology *topo, const char *dir,
                                   size_t every, double rel_to_peak, double abs_floor,

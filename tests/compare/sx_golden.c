@@ -12,14 +12,15 @@
 /* Tolerance sizes. The analytic runs integrate with rk8pd at 1e-12; rerunning the
  * paper case at 1e-13 moves every column by <= 3e-13 of its peak, and by <= ~1e-12 of
  * the value where it is largest (near theta_stop); compiler/libm differences are
- * smaller still. abs = 1e-11 x peak covers zero crossings with a margin of ~30;
+ * smaller still. abs = 1e-11 x the peak of the column's quantity group (all forces,
+ * all hinge positions, ...) covers zero crossings with a margin of ~30;
  * rel = 1e-9 covers the large values with a margin of ~1000. A change of the physics
  * (e.g. dropping the r^2/4 term of the pole inertia, 5e-5 relative) fails clearly, and
- * a 1e-7 relative change of any value above 1e-4 of its column's peak is caught. */
+ * a 1e-7 relative change of any value above 1e-4 of its group's peak is caught. */
 #define GOLDEN_REL_TO_PEAK 1e-11
 #define GOLDEN_REASON                                                                   \
     "Sizes: rk8pd at 1e-12; rerunning at 1e-13 moves each column by <= 3e-13 of its\n"   \
-    "peak. abs = 1e-11 x peak covers zero crossings (margin ~30), rel = 1e-9 the large\n" \
+    "peak. abs = 1e-11 x group peak covers zero crossings (margin ~30), rel = 1e-9 the large\n" \
     "values (margin ~1000); a 1e-7 relative change above 1e-4 of the peak is caught."
 #define GOLDEN_ABS_FLOOR 1e-15 /* columns identically zero (e.g. j_11_x) */
 #define GOLDEN_REL 1e-9        /* numdiff rel, same size as the peak-relative abs */
