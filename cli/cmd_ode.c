@@ -1,0 +1,239 @@
+/* cmd_ode.c -- scissor-xval ode: solve a case with the ODE multibody model. */
+#include "commands.h"
+#include "mechanism.h"
+#include "odesim.h"
+
+#include <cjson/cJSON.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void ode_usage(FILE *out)
+{
+    fputs("usage: scissor-xval ode CASE [-o DIR] [--dt DT] [--stepper world|quick]\n"
+          "                         [--erp E] [--cfm C]\n\n"
+          "Simulate the case with the Open Dynamics Engine multibody model (every pole a\n"
+          "rigid body, every hinge an ODE joint) and write trajectory.csv, hinges.csv,\n"
+          "forces.csv and summary.json into DIR (default out/ode).\n\n"
+          "options:\n"
+          "  -o DIR             output directory (default out/ode)\n"
+          "  --dt DT            fixed step, s (default 1e-4)\n"
+          "  --stepper S        world (dWorldStep, default) or quick (dWorldQuickStep)\n"
+          "  --erp E            error reduction parameter in [0, 1] (default 0.8)\n"
+          "  --cfm C            constraint force mixing >= 0 (default 1e-10)\n"
+          "  -h, --help         this text\n\n"
+          "exit status: 0 ok, 1 solver or output failure, 2 bad input or usage.\n",
+          out);
+}
+
+static int parse_nonnegative(const char *option, const char *text, double *out)
+{
+    char *end = NULL;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || !(v >= 0.0) || v > 1e300) {
+        sx_cli_error("%s: expected a number >= 0, got '%s'", option, text);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+static cJSON *stats_to_json(const sx_odesim_stats *s, const sx_topology *topo)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (o == NULL) {
+        return NULL;
+    }
+    cJSON_AddStringToObject(o, "stop_reason",
+                            s->stop_reason == SX_ODESIM_STOP_THETA ? "theta_stop" : "t_end");
+    cJSON_AddNumberToObject(o, "t_stop", s->t_stop);
+    cJSON_AddNumberToObject(o, "theta_stop", s->theta_stop);
+    cJSON_AddNumberToObject(o, "omega_stop", s->omega_stop);
+    cJSON_AddNumberToObject(o, "delta_stop", s->delta_stop);
+    cJSON_AddNumberToObject(o, "steps", (double)s->steps);
+    cJSON_AddNumberToObject(o, "wall_seconds", s->wall_seconds);
+    cJSON_AddNumberToObject(o, "us_per_step", s->us_per_step);
+    cJSON_AddNumberToObject(o, "peak_force", s->peak_force);
+    cJSON_AddStringToObject(o, "peak_force_joint", topo->joints[s->peak_force_joint].name);
+    cJSON_AddNumberToObject(o, "peak_force_t", s->peak_force_t);
+    cJSON *h = cJSON_AddObjectToObject(o, "health");
+    cJSON_AddNumberToObject(h, "max_joint_separation", s->max_separation);
+    cJSON_AddStringToObject(h, "max_joint_separation_joint",
+                            topo->joints[s->max_separation_joint].name);
+    cJSON_AddNumberToObject(h, "max_joint_separation_t", s->max_separation_t);
+    cJSON_AddNumberToObject(h, "max_i11_axis_offset", s->max_axis_offset);
+    cJSON_AddNumberToObject(h, "max_out_of_plane_z", s->max_z);
+    cJSON_AddNumberToObject(h, "max_tilt", s->max_tilt);
+    cJSON_AddNumberToObject(h, "energy_residual", s->energy_residual);
+    cJSON_AddNumberToObject(h, "max_kinetic_energy", s->max_kinetic);
+    cJSON_AddNumberToObject(h, "k0_residual_max", s->k0_residual_max);
+    cJSON_AddNumberToObject(h, "ode_messages", (double)s->messages);
+    cJSON_AddStringToObject(h, "ode_last_message", s->last_message);
+    return o;
+}
+
+static int write_summary(const char *dir, const sx_case *c, const sx_odesim_options *opt,
+                         const sx_odesim_stats *stats, const sx_topology *topo)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON *cs = sx_case_to_json(c);
+    cJSON *st = stats_to_json(stats, topo);
+    if (root == NULL || cs == NULL || st == NULL) {
+        cJSON_Delete(root);
+        cJSON_Delete(cs);
+        cJSON_Delete(st);
+        sx_cli_error("out of memory");
+        return 1;
+    }
+    cJSON_AddStringToObject(root, "model", "ode");
+    cJSON_AddStringToObject(root, "version", SX_VERSION);
+    cJSON_AddItemToObject(root, "case", cs);
+    cJSON *ode = cJSON_AddObjectToObject(root, "ode");
+    cJSON_AddStringToObject(ode, "stepper", sx_odesim_stepper_name(opt->stepper));
+    cJSON_AddNumberToObject(ode, "dt", opt->dt);
+    cJSON_AddNumberToObject(ode, "erp", opt->erp);
+    cJSON_AddNumberToObject(ode, "cfm", opt->cfm);
+    if (opt->stepper == SX_ODESIM_STEPPER_QUICK) {
+        cJSON_AddNumberToObject(ode, "quick_iterations", opt->quick_iterations);
+    }
+    cJSON_AddStringToObject(ode, "k0", c->slider_mass > 0.0 ? "body + slider joint"
+                                                            : "massless: i_11 axis row on b_1");
+    cJSON_AddStringToObject(ode, "sampling",
+                            "leapfrog reading: positions at t_n, mean of velocities before/after "
+                            "step n, velocity difference / dt and step n feedback at t_n; linear "
+                            "interpolation onto the grid");
+    cJSON_AddItemToObject(root, "stats", st);
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    if (text == NULL) {
+        sx_cli_error("out of memory");
+        return 1;
+    }
+    size_t len = strlen(text);
+    char *withnl = malloc(len + 2);
+    if (withnl == NULL) {
+        cJSON_free(text);
+        sx_cli_error("out of memory");
+        return 1;
+    }
+    memcpy(withnl, text, len);
+    withnl[len] = '\n';
+    withnl[len + 1] = '\0';
+    cJSON_free(text);
+    char err[SX_ERRLEN];
+    sx_status s = sx_write_file_atomic(dir, "summary.json", withnl, err, sizeof err);
+    free(withnl);
+    if (s != SX_OK) {
+        sx_cli_error("%s", err);
+        return sx_status_exit_code(s);
+    }
+    return 0;
+}
+
+int sx_cmd_ode(int argc, char **argv)
+{
+    const char *case_path = NULL;
+    const char *dir = "out/ode";
+    sx_odesim_options opt = sx_odesim_default_options();
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            ode_usage(stdout);
+            return 0;
+        }
+        int has_value = i + 1 < argc;
+        if (strcmp(a, "-o") == 0 || strcmp(a, "--dt") == 0 || strcmp(a, "--stepper") == 0 ||
+            strcmp(a, "--erp") == 0 || strcmp(a, "--cfm") == 0) {
+            if (!has_value) {
+                sx_cli_error("ode: %s needs a value", a);
+                return 2;
+            }
+            const char *v = argv[++i];
+            if (strcmp(a, "-o") == 0) {
+                dir = v;
+            } else if (strcmp(a, "--dt") == 0) {
+                if (!sx_cli_parse_positive("--dt", v, &opt.dt)) {
+                    return 2;
+                }
+            } else if (strcmp(a, "--stepper") == 0) {
+                if (!sx_odesim_stepper_parse(v, &opt.stepper)) {
+                    sx_cli_error("--stepper: expected world or quick, got '%s'", v);
+                    return 2;
+                }
+            } else if (strcmp(a, "--erp") == 0) {
+                if (!parse_nonnegative("--erp", v, &opt.erp)) {
+                    return 2;
+                }
+            } else if (!parse_nonnegative("--cfm", v, &opt.cfm)) {
+                return 2;
+            }
+        } else if (a[0] == '-' && a[1] != '\0') {
+            sx_cli_error("ode: unknown option '%s'", a);
+            ode_usage(stderr);
+            return 2;
+        } else if (case_path == NULL) {
+            case_path = a;
+        } else {
+            sx_cli_error("ode: more than one case file ('%s', '%s')", case_path, a);
+            return 2;
+        }
+    }
+    if (case_path == NULL) {
+        ode_usage(stderr);
+        return 2;
+    }
+    char err[SX_ERRLEN];
+    sx_status st = sx_odesim_options_validate(&opt, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("%s", err);
+        return 2;
+    }
+    sx_case c;
+    st = sx_case_read(case_path, &c, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return sx_status_exit_code(st);
+    }
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
+    if (res == NULL) {
+        sx_topology_destroy(topo);
+        sx_cli_error("out of memory");
+        return 1;
+    }
+    sx_odesim_stats stats;
+    st = sx_odesim_run(&c, topo, &opt, res, &stats, err, sizeof err);
+    int rc = 0;
+    if (st != SX_OK) {
+        sx_cli_error("%s", err);
+        rc = sx_status_exit_code(st) == 2 ? 2 : 1;
+        goto done;
+    }
+    st = sx_result_write(res, topo, dir, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("%s", err);
+        rc = 1;
+        goto done;
+    }
+    rc = write_summary(dir, &c, &opt, &stats, topo);
+    if (rc != 0) {
+        goto done;
+    }
+    printf("ode %s: %s dt %g erp %g cfm %g\n", case_path, sx_odesim_stepper_name(opt.stepper),
+           opt.dt, opt.erp, opt.cfm);
+    printf("  stop: %s at t = %.9g s, theta = %.9g rad, omega = %.9g rad/s\n",
+           stats.stop_reason == SX_ODESIM_STOP_THETA ? "theta_stop" : "t_end", stats.t_stop,
+           stats.theta_stop, stats.omega_stop);
+    printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.peak_force,
+           topo->joints[stats.peak_force_joint].name, stats.peak_force_t);
+    printf("  health: separation %.3g m (%s), i_11 off axis %.3g m, z %.3g m, tilt %.3g rad, "
+           "energy residual %.3g, ODE messages %ld\n",
+           stats.max_separation, topo->joints[stats.max_separation_joint].name,
+           stats.max_axis_offset, stats.max_z, stats.max_tilt, stats.energy_residual,
+           stats.messages);
+    printf("  %ld steps, %.3g us/step; wrote %s\n", stats.steps, stats.us_per_step, dir);
+done:
+    sx_result_destroy(res);
+    sx_topology_destroy(topo);
+    return rc;
+}

@@ -1,0 +1,8 @@
+# The ODE multibody model of the chain. Never links analytic/ (the models stay apart).
+add_library(sx_odesim STATIC library.c world.c run.c)
+target_include_directories(sx_odesim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sx_odesim PUBLIC sx_mechanism PkgConfig::ODE ${MATH_LIBRARY})
+
+# Benchmark (not a test): bare dWorldStep loop against the whole harness.
+add_executable(sx_odesim_bench bench_ode.c)
+target_link_libraries(sx_odesim_bench PRIVATE sx_odesim)

@@ -1,0 +1,74 @@
+/* bench_ode.c -- cost of the harness: a bare loop of dWorldStep calls on the built world
+ * (loads applied, nothing read back) against sx_odesim_run on the same case and dt.
+ * usage: sx_odesim_bench CASE [DT [REPEAT]]   (a benchmark, not a test) */
+#include "odesim_internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fprintf(stderr, "usage: %s CASE [DT [REPEAT]]\n", argv[0]);
+        return 2;
+    }
+    char err[SX_ERRLEN];
+    sx_case c;
+    if (sx_case_read(argv[1], &c, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    sx_odesim_options opt = sx_odesim_default_options();
+    if (argc > 2) {
+        opt.dt = atof(argv[2]);
+    }
+    int repeat = argc > 3 ? atoi(argv[3]) : 3;
+    sx_topology *topo = sx_topology_create(c.units);
+    double best_run = 1e300, best_bare = 1e300;
+    long steps = 0;
+    for (int r = 0; r < repeat; r++) {
+        sx_result *res = sx_result_create(topo);
+        sx_odesim_stats stats;
+        if (sx_odesim_run(&c, topo, &opt, res, &stats, err, sizeof err) != SX_OK) {
+            fprintf(stderr, "%s\n", err);
+            return 1;
+        }
+        steps = stats.steps;
+        if (stats.us_per_step < best_run) {
+            best_run = stats.us_per_step;
+        }
+        sx_result_destroy(res);
+
+        sx_odesim_world *w = NULL;
+        if (sx_odesim_world_create(&c, topo, &opt, c.theta0, c.omega0, &w, err, sizeof err) !=
+            SX_OK) {
+            fprintf(stderr, "%s\n", err);
+            return 1;
+        }
+        double t0 = wall_now();
+        for (long n = 0; n < steps; n++) {
+            if (sx_odesim_world_step(w, opt.dt, err, sizeof err) != SX_OK) {
+                fprintf(stderr, "%s\n", err);
+                return 1;
+            }
+        }
+        double us = 1e6 * (wall_now() - t0) / (double)steps;
+        if (us < best_bare) {
+            best_bare = us;
+        }
+        sx_odesim_world_destroy(w);
+    }
+    printf("case %s dt %g steps %ld: bare dWorldStep loop %.3f us/step, harness %.3f us/step, "
+           "overhead %.1f %%\n",
+           argv[1], opt.dt, steps, best_bare, best_run, 100.0 * (best_run / best_bare - 1.0));
+    sx_topology_destroy(topo);
+    return 0;
+}

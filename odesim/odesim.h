@@ -1,0 +1,142 @@
+/* odesim.h -- the scissor chain as a multibody system in the Open Dynamics Engine.
+ *
+ * Problem: the 1-DOF planar chain of shared/MODEL.md, modelled without any of the
+ * influence-coefficient derivation: every pole is a free rigid body and every pair is an
+ * ODE joint, and ODE's constraint solver finds the motion and the joint forces.
+ *
+ * Bodies (SI units, fixed frame XOY with Z out of the plane): 2N poles, mass m, centre
+ * of mass at the midpoint k_t, body X axis along the pole (a_t from j_t1 to i_t2 at
+ * +theta/2, b_t from i_t1 to j_t2 at -theta/2), principal inertias m r^2/2 (axial) and
+ * m (l^2/12 + r^2/4) (transverse, MODEL.md). With slider_mass > 0 a K0 body as well.
+ * Joints (axis Z): hinges at the N pivots k_t (a_t, b_t), the 2(N-1) shared end hinges
+ * (i_t2: a_t, b_(t+1); j_t2: b_t, a_(t+1)), j_11 (a_1 to the ground) and i_11 (b_1 to K0).
+ * K0: slider_mass > 0 -> a slider joint K0-ground along Y; slider_mass = 0 -> no K0
+ * body: one bilateral constraint row holds b_1's point i_11 on the line x = 0 (see
+ * README-odesim.md: a contact joint's first friction direction, fixed to world X with
+ * infinite friction, its normal row disabled), and F acts on b_1 at i_11.
+ * Loads every step: F along +Y on K0 (or on b_1 at i_11), P_i at i_N2 on a_N, P_j at
+ * j_N2 on b_N. No gravity, no friction. Initial body velocities from omega0 and the
+ * closed-form geometry (velocity of each centre of mass; angular velocity +-omega/2).
+ *
+ * Time integration: dWorldStep (default) or dWorldQuickStep at a fixed step dt. ODE's
+ * step is semi-implicit Euler, which is the leapfrog (Stormer-Verlet) scheme read with
+ * staggered velocities: positions x_n at t_n = n dt, body velocities after step n at
+ * t_n + dt/2, and the joint feedback of step n (the impulse over the step / dt) at t_n.
+ * The run starts the stagger with a half step (README-odesim.md) and reports every
+ * quantity at t_n: velocities as the mean of the velocities before and after step n,
+ * accelerations as their difference / dt, forces from step n's feedback; rows on the
+ * sample grid are linear interpolations between step instants (2nd order overall).
+ *
+ * Sign convention (MODEL.md): the force exerted ON the first member named in the joint
+ * BY the second (sx_joint.first / .second); prism_x is the ground's X reaction on K0.
+ *
+ * Checked against (tests/odesim): joint separation and i_11's distance from the Y
+ * axis, the K0 equation F - m_K0 a_y, statics of the static-equilibrium case, the energy
+ * balance, determinism, self-convergence in dt; and, in the compare module and
+ * README-odesim.md, the analytic IC solver (which this module never includes or links).
+ */
+#ifndef SX_ODESIM_H
+#define SX_ODESIM_H
+
+#include "mechanism.h"
+
+/* Which ODE stepper advances the world. */
+typedef enum sx_odesim_stepper {
+    SX_ODESIM_STEPPER_WORLD = 0, /* dWorldStep: direct (Dantzig LCP / LDL^T) solve */
+    SX_ODESIM_STEPPER_QUICK = 1  /* dWorldQuickStep: iterative SOR, inexact in loops */
+} sx_odesim_stepper;
+
+const char *sx_odesim_stepper_name(sx_odesim_stepper s);
+/* Parse "world" or "quick"; returns 0 if unknown. */
+int sx_odesim_stepper_parse(const char *text, sx_odesim_stepper *out);
+
+/* Settings of the ODE model. Invariants after validation: dt > 0, 0 <= erp <= 1,
+ * cfm >= 0, quick_iterations >= 1, all finite. */
+typedef struct sx_odesim_options {
+    double dt;                 /* fixed step, s (default 1e-4) */
+    sx_odesim_stepper stepper; /* default world */
+    double erp;                /* error reduction parameter (see README-odesim.md) */
+    double cfm;                /* constraint force mixing, world-wide */
+    int quick_iterations;      /* SOR iterations of dWorldQuickStep */
+} sx_odesim_options;
+
+/* Defaults: dt 1e-4 s, dWorldStep, and the ERP and CFM chosen by measurement. */
+sx_odesim_options sx_odesim_default_options(void);
+
+/* Check the options; SX_ERR_INPUT with a one-line message when out of range. */
+sx_status sx_odesim_options_validate(const sx_odesim_options *opt, char *err, size_t errlen);
+
+/* ----------------------------------------------------------- the world, step by step */
+
+/* A built ODE world of the chain (opaque). Not thread-safe: one thread at a time. */
+typedef struct sx_odesim_world sx_odesim_world;
+
+/* Build the world for case c at configuration theta with dtheta/dt = omega (bodies on
+ * the closed-form geometry, velocities from omega). Checks that ODE is the
+ * double-precision build. */
+sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
+                                 const sx_odesim_options *opt, double theta, double omega,
+                                 sx_odesim_world **out, char *err, size_t errlen);
+void sx_odesim_world_destroy(sx_odesim_world *w); /* NULL is a no-op */
+
+/* Apply the loads and take one step of dt. A non-finite body state or an ODE error is
+ * SX_ERR_SOLVER with the step count and time in err. */
+sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t errlen);
+
+/* Joint forces of the last step's feedback in the MODEL.md convention
+ * (force_row[joint_count][2]) and the ground's X reaction on K0. Belong to the instant
+ * at the start of that step. The feedback of the very first step from a state built
+ * by sx_odesim_world_create lacks the velocity-dependent (centripetal) part. */
+void sx_odesim_world_forces(const sx_odesim_world *w, double *force_row, double *prism_x);
+
+/* theta from the bodies: the angle from pole b_1's direction to a_1's, rad. */
+double sx_odesim_world_theta(const sx_odesim_world *w);
+/* dtheta/dt from the bodies' current angular velocities (those of the last step). */
+double sx_odesim_world_omega(const sx_odesim_world *w);
+
+/* Largest distance between the two members' copies of a hinge point (i_11: distance
+ * of b_1's point i_11 from the Y axis), m; *joint gets its index (may be NULL). */
+double sx_odesim_world_separation(const sx_odesim_world *w, int *joint);
+
+/* Number of steps taken and ODE messages (warnings) received since creation. */
+long sx_odesim_world_steps(const sx_odesim_world *w);
+long sx_odesim_world_messages(const sx_odesim_world *w);
+
+/* ----------------------------------------------------------- a whole run */
+
+typedef enum sx_odesim_stop_reason {
+    SX_ODESIM_STOP_THETA = 0, /* theta crossed theta_stop */
+    SX_ODESIM_STOP_T_END = 1  /* t_end reached */
+} sx_odesim_stop_reason;
+
+/* Figures of a run, for summary.json and the tests. */
+typedef struct sx_odesim_stats {
+    sx_odesim_stop_reason stop_reason;
+    double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
+    long steps;             /* ODE steps taken (incl. the start half step) */
+    double wall_seconds;    /* wall time of the stepping loop */
+    double us_per_step;     /* wall microseconds per step, whole harness */
+    double max_separation;  /* largest hinge separation over all steps, m */
+    int max_separation_joint;
+    double max_separation_t;
+    double max_axis_offset; /* max |x| of i_11 (point on b_1, or K0), m */
+    double max_z;           /* max |z| of any body's centre of mass, m */
+    double max_tilt;        /* max angle of any body's Z axis from world Z, rad */
+    double energy_residual; /* max |T - T0 - W| / max(max|W|, max T) over steps */
+    double max_kinetic;     /* max T, J */
+    double k0_residual_max; /* max |F + f_y(on K0 by b_1) - m_K0 a_y|, N (0 massless) */
+    double peak_force;      /* largest |joint force| on the grid, N */
+    int peak_force_joint;
+    double peak_force_t;
+    long messages;          /* ODE messages (warnings) received */
+    char last_message[256]; /* the last one, "" if none */
+} sx_odesim_stats;
+
+/* Simulate case c from t = 0 to the first crossing of theta_stop (either direction,
+ * located by linear interpolation between steps) or t_end, and fill `out` (empty) with
+ * one row per sample time t_k = sx_sample_time(c, k) < t_stop plus one at t_stop. */
+sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo,
+                        const sx_odesim_options *opt, sx_result *out, sx_odesim_stats *stats,
+                        char *err, size_t errlen);
+
+#endif /* SX_ODESIM_H */

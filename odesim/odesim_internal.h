@@ -1,0 +1,68 @@
+/* odesim_internal.h -- private to odesim/: the world's layout and the per-step
+ * snapshots the run resamples from. Not installed, not for other modules. */
+#ifndef SX_ODESIM_INTERNAL_H
+#define SX_ODESIM_INTERNAL_H
+
+#include "odesim.h"
+
+#include <ode/ode.h>
+
+/* State of one body at one instant: what the resampling needs. */
+typedef struct sx_odesim_body_state {
+    double pos[3];  /* centre of mass */
+    double axis[3]; /* body X axis (pole direction) in the world */
+    double zaxis[3];/* body Z axis in the world (tilt) */
+    double lvel[3]; /* linear velocity of the centre of mass */
+    double avel[3]; /* angular velocity */
+} sx_odesim_body_state;
+
+struct sx_odesim_world {
+    const sx_case *c;
+    const sx_topology *topo;
+    sx_odesim_options opt;
+    dWorldID world;
+    dJointGroupID axis_group; /* holds the per-step i_11 axis constraint (massless K0) */
+    dBodyID *pole;            /* [pole_count] */
+    dBodyID slider;           /* K0, NULL when slider_mass == 0 */
+    dJointID *joint;          /* [joint_count] hinges; NULL at i_11 when massless */
+    dJointFeedback *feedback; /* [joint_count] */
+    dJointID slider_joint;    /* K0 - ground, NULL when massless */
+    dJointFeedback slider_feedback;
+    dJointID axis_joint;      /* massless: the i_11 axis row of the last step */
+    dJointFeedback axis_feedback;
+    long steps;
+    long messages_at_create;
+    int ode_initialised;
+    int broken; /* an ODE error escaped a step: ODE's state is unusable, leak it */
+};
+
+/* Index of joint i_11 and j_11 in the topology (forces.csv order). */
+static inline int sx_odesim_joint_i11(const sx_topology *topo) { return topo->joint_count - 2; }
+static inline int sx_odesim_joint_j11(const sx_topology *topo) { return topo->joint_count - 1; }
+
+/* Body-frame X coordinate of a point on its pole: -l/2 at the start, 0 at the pivot,
+ * +l/2 at the end. *pole gets the pole that carries the point in the output. */
+void sx_odesim_point_owner(const sx_case *c, const sx_topology *topo, int point, int *pole,
+                           double *local_x);
+
+/* Snapshot of every body (poles, then K0 when present) into states[]. */
+void sx_odesim_world_capture(const sx_odesim_world *w, sx_odesim_body_state *states);
+int sx_odesim_world_body_count(const sx_odesim_world *w);
+
+/* Replace every body's velocities by 2 v - v_half, where v_half is the state after a
+ * half step dt/2, and restore the positions: the leapfrog start v(-dt/2). */
+sx_status sx_odesim_world_stagger(sx_odesim_world *w, double dt, char *err, size_t errlen);
+
+/* Global ODE message counter (all worlds of this thread) and last message. */
+long sx_odesim_message_count(void);
+const char *sx_odesim_last_message(void);
+
+/* Library start-up (refcounted dInitODE2 + handlers + precision check). */
+sx_status sx_odesim_library_open(char *err, size_t errlen);
+void sx_odesim_library_close(void);
+
+/* Run fn(arg) under the ODE error/debug handlers' escape: an ODE error inside becomes
+ * SX_ERR_SOLVER with its message in err instead of exit()/abort(). */
+sx_status sx_odesim_guarded_step(dWorldID world, double dt, int quick, char *err, size_t errlen);
+
+#endif

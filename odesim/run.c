@@ -1,0 +1,418 @@
+/* run.c -- a whole ODE run: stepping, the per-step values at their own instants, and
+ * the resampling onto the common sample grid (README-odesim.md, "Which instant").
+ *
+ * Step n goes from the positions x_n at t_n = n dt with the velocities v_(n-1/2) (the
+ * bodies' velocities before the step) to x_(n+1) with v_(n+1/2); its joint feedback is
+ * the force over [t_n - dt/2, t_n + dt/2]. So, for step n, at t_n:
+ *   positions, theta          from x_n
+ *   velocities, omega         (v_(n-1/2) + v_(n+1/2)) / 2
+ *   accelerations, delta      (v_(n+1/2) - v_(n-1/2)) / dt  (+ the centripetal term of
+ *                             each hinge point about its pole's centre, omega^2 r)
+ *   joint forces, prism_x     step n's feedback
+ * and each grid row is the linear interpolation of two neighbouring step rows.
+ */
+#include "odesim_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* Layout of one step row (a flat array, so that interpolation is one loop). */
+enum {
+    ROW_T,
+    ROW_THETA,
+    ROW_OMEGA,
+    ROW_DELTA,
+    ROW_PRISM_X,
+    ROW_KINETIC, /* kinetic energy T at t_n, J */
+    ROW_WORK,    /* work of the loads from t = 0 to t_n, J */
+    ROW_K0_RES,  /* F + f_y(on K0) - m_K0 a_y, N */
+    ROW_FIXED
+};
+
+typedef struct run_state {
+    const sx_case *c;
+    const sx_topology *topo;
+    sx_odesim_world *w;
+    double dt;
+    int bodies;
+    size_t row_len, hinge_off, force_off;
+    sx_odesim_body_state *before, *after;
+    double *rows[3]; /* ring of step rows n, n+1, n+2 */
+    long computed;   /* step rows computed so far */
+    double load_point0[3][2]; /* i_11, i_N2, j_N2 at t = 0 */
+    double kinetic0, max_res, max_work, max_kin;
+    sx_odesim_stats *stats;
+} run_state;
+
+static void cross(const double a[3], const double b[3], double out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Position of a hinge point from a snapshot (owner pole's copy). */
+static void state_point(const run_state *rs, const sx_odesim_body_state *s, int point,
+                        double out[2])
+{
+    int pole;
+    double lx;
+    sx_odesim_point_owner(rs->c, rs->topo, point, &pole, &lx);
+    out[0] = s[pole].pos[0] + lx * s[pole].axis[0];
+    out[1] = s[pole].pos[1] + lx * s[pole].axis[1];
+}
+
+static double state_theta(const sx_odesim_body_state *s)
+{
+    const double *ua = s[sx_pole_index(1, SX_POLE_A)].axis;
+    const double *ub = s[sx_pole_index(1, SX_POLE_B)].axis;
+    return atan2(ub[0] * ua[1] - ub[1] * ua[0], ub[0] * ua[0] + ub[1] * ua[1]);
+}
+
+/* Health of a snapshot: off-axis distance of i_11, out-of-plane drift and tilt. */
+static void health_update(run_state *rs, const sx_odesim_body_state *s, double t)
+{
+    sx_odesim_stats *st = rs->stats;
+    for (int b = 0; b < rs->bodies; b++) {
+        double z = fabs(s[b].pos[2]);
+        if (z > st->max_z) {
+            st->max_z = z;
+        }
+        double tilt = atan2(hypot(s[b].zaxis[0], s[b].zaxis[1]), s[b].zaxis[2]);
+        if (tilt > st->max_tilt) {
+            st->max_tilt = tilt;
+        }
+    }
+    double axis_x;
+    if (rs->c->slider_mass > 0.0) {
+        axis_x = fabs(s[rs->topo->pole_count].pos[0]);
+    } else {
+        double p[2];
+        state_point(rs, s, sx_point_top(rs->topo->units, 0), p);
+        axis_x = fabs(p[0]);
+    }
+    if (axis_x > st->max_axis_offset) {
+        st->max_axis_offset = axis_x;
+    }
+    int joint = 0;
+    double sep = sx_odesim_world_separation(rs->w, &joint);
+    if (sep > st->max_separation) {
+        st->max_separation = sep;
+        st->max_separation_joint = joint;
+        st->max_separation_t = t;
+    }
+}
+
+/* Step row n at t_n from the snapshots before and after step n and its feedback. */
+static void fill_row(run_state *rs, long n, double *row)
+{
+    const sx_case *c = rs->c;
+    const sx_topology *topo = rs->topo;
+    const sx_odesim_body_state *s0 = rs->before, *s1 = rs->after;
+    const double dt = rs->dt;
+    row[ROW_T] = (double)n * dt;
+    row[ROW_THETA] = state_theta(s0);
+    const int a1 = sx_pole_index(1, SX_POLE_A), b1 = sx_pole_index(1, SX_POLE_B);
+    row[ROW_OMEGA] = 0.5 * ((s0[a1].avel[2] + s1[a1].avel[2]) - (s0[b1].avel[2] + s1[b1].avel[2]));
+    row[ROW_DELTA] = ((s1[a1].avel[2] - s0[a1].avel[2]) - (s1[b1].avel[2] - s0[b1].avel[2])) / dt;
+
+    double *hinge = row + rs->hinge_off;
+    for (int p = 0; p < topo->point_count; p++) {
+        int pole;
+        double lx;
+        sx_odesim_point_owner(c, topo, p, &pole, &lx);
+        const sx_odesim_body_state *b0 = &s0[pole], *bb1 = &s1[pole];
+        double r[3], vbar[3], wbar[3], alpha[3], wr[3], wwr[3], alr[3];
+        for (int i = 0; i < 3; i++) {
+            r[i] = lx * b0->axis[i];
+            vbar[i] = 0.5 * (b0->lvel[i] + bb1->lvel[i]);
+            wbar[i] = 0.5 * (b0->avel[i] + bb1->avel[i]);
+            alpha[i] = (bb1->avel[i] - b0->avel[i]) / dt;
+        }
+        cross(wbar, r, wr);
+        cross(wbar, wr, wwr);
+        cross(alpha, r, alr);
+        double *h = hinge + (size_t)p * SX_HINGE_FIELDS;
+        h[SX_HX] = b0->pos[0] + r[0];
+        h[SX_HY] = b0->pos[1] + r[1];
+        h[SX_HVX] = vbar[0] + wr[0];
+        h[SX_HVY] = vbar[1] + wr[1];
+        /* a = a_c + alpha x r + omega x (omega x r) */
+        h[SX_HAX] = (bb1->lvel[0] - b0->lvel[0]) / dt + alr[0] + wwr[0];
+        h[SX_HAY] = (bb1->lvel[1] - b0->lvel[1]) / dt + alr[1] + wwr[1];
+    }
+    sx_odesim_world_forces(rs->w, row + rs->force_off, &row[ROW_PRISM_X]);
+
+    /* Energy: T from the mean velocities; W of the constant loads from the positions. */
+    const double m = c->pole_mass, inertia = sx_case_pole_inertia(c);
+    double kin = 0.0;
+    for (int p = 0; p < topo->pole_count; p++) {
+        double v2 = 0.0, w2 = 0.0;
+        for (int i = 0; i < 3; i++) {
+            double v = 0.5 * (s0[p].lvel[i] + s1[p].lvel[i]);
+            double w = 0.5 * (s0[p].avel[i] + s1[p].avel[i]);
+            v2 += v * v;
+            w2 += w * w;
+        }
+        kin += 0.5 * m * v2 + 0.5 * inertia * w2;
+    }
+    row[ROW_K0_RES] = 0.0;
+    if (c->slider_mass > 0.0) {
+        const sx_odesim_body_state *k0 = &s0[topo->pole_count], *k1 = &s1[topo->pole_count];
+        double v2 = 0.0;
+        for (int i = 0; i < 3; i++) {
+            double v = 0.5 * (k0->lvel[i] + k1->lvel[i]);
+            v2 += v * v;
+        }
+        kin += 0.5 * c->slider_mass * v2;
+        const double ay = (k1->lvel[1] - k0->lvel[1]) / dt;
+        const double fy_on_b1 = row[rs->force_off + 2 * (size_t)sx_odesim_joint_i11(topo) + 1];
+        row[ROW_K0_RES] = c->slider_force - fy_on_b1 - c->slider_mass * ay;
+    }
+    const int load_points[3] = {sx_point_top(topo->units, 0), sx_point_top(topo->units, topo->units),
+                                sx_point_bottom(topo->units, topo->units)};
+    double now[3][2];
+    for (int i = 0; i < 3; i++) {
+        now[i][0] = hinge[(size_t)load_points[i] * SX_HINGE_FIELDS + SX_HX];
+        now[i][1] = hinge[(size_t)load_points[i] * SX_HINGE_FIELDS + SX_HY];
+    }
+    if (n == 0) {
+        memcpy(rs->load_point0, now, sizeof now);
+    }
+    double work = c->slider_force * (now[0][1] - rs->load_point0[0][1]);
+    for (int i = 0; i < 2; i++) {
+        work += c->tip_force_i[i] * (now[1][i] - rs->load_point0[1][i]);
+        work += c->tip_force_j[i] * (now[2][i] - rs->load_point0[2][i]);
+    }
+    row[ROW_KINETIC] = kin;
+    row[ROW_WORK] = work;
+}
+
+/* Take step n and compute its row into the ring. */
+static sx_status advance(run_state *rs, char *err, size_t errlen)
+{
+    const long n = rs->computed;
+    sx_status st = sx_odesim_world_step(rs->w, rs->dt, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_odesim_world_capture(rs->w, rs->after);
+    double *row = rs->rows[n % 3];
+    fill_row(rs, n, row);
+    health_update(rs, rs->after, (double)(n + 1) * rs->dt);
+    sx_odesim_body_state *tmp = rs->before;
+    rs->before = rs->after;
+    rs->after = tmp;
+    rs->computed++;
+
+    /* Energy balance: T - T0 = W (no friction, constant loads). */
+    if (n == 0) {
+        rs->kinetic0 = row[ROW_KINETIC];
+    }
+    const double res = fabs(row[ROW_KINETIC] - rs->kinetic0 - row[ROW_WORK]);
+    rs->max_res = fmax(rs->max_res, res);
+    rs->max_work = fmax(rs->max_work, fabs(row[ROW_WORK]));
+    rs->max_kin = fmax(rs->max_kin, row[ROW_KINETIC]);
+    if (fabs(row[ROW_K0_RES]) > rs->stats->k0_residual_max) {
+        rs->stats->k0_residual_max = fabs(row[ROW_K0_RES]);
+    }
+    return SX_OK;
+}
+
+/* Emit a grid row at time t, interpolated between step rows A (t_A) and B (t_B). */
+static sx_status emit(run_state *rs, sx_result *out, const double *a, const double *b, double t,
+                      double *scratch)
+{
+    const double span = b[ROW_T] - a[ROW_T];
+    double f = span > 0.0 ? (t - a[ROW_T]) / span : 0.0;
+    if (f < 0.0) {
+        f = 0.0;
+    } else if (f > 1.0) {
+        f = 1.0;
+    }
+    for (size_t i = 0; i < rs->row_len; i++) {
+        scratch[i] = a[i] + f * (b[i] - a[i]);
+    }
+    size_t k;
+    sx_status st = sx_result_append(out, &k);
+    if (st != SX_OK) {
+        return st;
+    }
+    out->t[k] = t;
+    out->theta[k] = scratch[ROW_THETA];
+    out->omega[k] = scratch[ROW_OMEGA];
+    out->delta[k] = scratch[ROW_DELTA];
+    out->prism_x[k] = scratch[ROW_PRISM_X];
+    memcpy(sx_result_hinge(out, k, 0), scratch + rs->hinge_off,
+           (size_t)rs->topo->point_count * SX_HINGE_FIELDS * sizeof(double));
+    memcpy(sx_result_force(out, k, 0), scratch + rs->force_off,
+           (size_t)rs->topo->joint_count * 2 * sizeof(double));
+    return SX_OK;
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odesim_options *opt,
+                        sx_result *out, sx_odesim_stats *stats, char *err, size_t errlen)
+{
+    memset(stats, 0, sizeof *stats);
+    if (out->rows != 0) {
+        snprintf(err, errlen, "ode: result must be empty");
+        return SX_ERR_INPUT;
+    }
+    const double start = wall_now();
+    run_state rs;
+    memset(&rs, 0, sizeof rs);
+    rs.c = c;
+    rs.topo = topo;
+    rs.dt = opt->dt;
+    rs.stats = stats;
+    sx_status st = sx_odesim_world_create(c, topo, opt, c->theta0, c->omega0, &rs.w, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    rs.bodies = sx_odesim_world_body_count(rs.w);
+    rs.hinge_off = ROW_FIXED;
+    rs.force_off = rs.hinge_off + (size_t)topo->point_count * SX_HINGE_FIELDS;
+    rs.row_len = rs.force_off + (size_t)topo->joint_count * 2;
+    rs.before = calloc((size_t)rs.bodies, sizeof *rs.before);
+    rs.after = calloc((size_t)rs.bodies, sizeof *rs.after);
+    double *scratch = calloc(rs.row_len, sizeof *scratch);
+    for (int i = 0; i < 3; i++) {
+        rs.rows[i] = calloc(rs.row_len, sizeof *rs.rows[i]);
+    }
+    if (rs.before == NULL || rs.after == NULL || scratch == NULL || rs.rows[0] == NULL ||
+        rs.rows[1] == NULL || rs.rows[2] == NULL) {
+        snprintf(err, errlen, "ode: out of memory");
+        st = SX_ERR_NOMEM;
+        goto done;
+    }
+    /* Leapfrog start: v(-dt/2) = 2 v(0) - v(dt/2) from a half step (README-odesim.md). */
+    st = sx_odesim_world_stagger(rs.w, opt->dt, err, errlen);
+    if (st != SX_OK) {
+        goto done;
+    }
+    sx_odesim_world_capture(rs.w, rs.before);
+    health_update(&rs, rs.before, 0.0);
+
+    const double dt = opt->dt;
+    const long max_steps = (long)ceil(c->t_end / dt) + 4;
+    for (int i = 0; i < 3; i++) {
+        st = advance(&rs, err, errlen);
+        if (st != SX_OK) {
+            goto done;
+        }
+    }
+    if (getenv("SX_NOEXTRAP") == NULL) /* Row 0's accelerations and forces: the first step's feedback lacks the velocity-
+     * dependent part (the stagger starts on the constraint manifold), so extrapolate
+     * them linearly from rows 1 and 2 (error O(dt^2)). */
+    {
+        double *r0 = rs.rows[0];
+        const double *r1 = rs.rows[1], *r2 = rs.rows[2];
+        r0[ROW_DELTA] = 2.0 * r1[ROW_DELTA] - r2[ROW_DELTA];
+        r0[ROW_PRISM_X] = 2.0 * r1[ROW_PRISM_X] - r2[ROW_PRISM_X];
+        r0[ROW_K0_RES] = 2.0 * r1[ROW_K0_RES] - r2[ROW_K0_RES];
+        for (int p = 0; p < topo->point_count; p++) {
+            size_t o = rs.hinge_off + (size_t)p * SX_HINGE_FIELDS;
+            r0[o + SX_HAX] = 2.0 * r1[o + SX_HAX] - r2[o + SX_HAX];
+            r0[o + SX_HAY] = 2.0 * r1[o + SX_HAY] - r2[o + SX_HAY];
+        }
+        for (size_t i = rs.force_off; i < rs.row_len; i++) {
+            r0[i] = 2.0 * r1[i] - r2[i];
+        }
+    }
+    const double sgn0 = c->theta0 > c->theta_stop ? 1.0 : -1.0;
+    long next_sample = 0;
+    for (long n = 0;; n++) {
+        const double *a = rs.rows[n % 3];
+        const double *b = rs.rows[(n + 1) % 3];
+        double t_stop = INFINITY;
+        int by_theta = 0;
+        if (sgn0 * (b[ROW_THETA] - c->theta_stop) <= 0.0) {
+            const double da = a[ROW_THETA] - c->theta_stop, db = b[ROW_THETA] - c->theta_stop;
+            t_stop = a[ROW_T] + (b[ROW_T] - a[ROW_T]) * (da / (da - db));
+            by_theta = 1;
+        }
+        if (b[ROW_T] >= c->t_end && c->t_end < t_stop) {
+            t_stop = c->t_end;
+            by_theta = 0;
+        }
+        const double limit = isfinite(t_stop) ? t_stop : b[ROW_T];
+        for (;;) {
+            double tk = sx_sample_time(c, next_sample);
+            if (!(tk < limit)) {
+                break;
+            }
+            st = emit(&rs, out, a, b, tk, scratch);
+            if (st != SX_OK) {
+                snprintf(err, errlen, "ode: out of memory");
+                goto done;
+            }
+            next_sample++;
+        }
+        if (isfinite(t_stop)) {
+            st = emit(&rs, out, a, b, t_stop, scratch);
+            if (st != SX_OK) {
+                snprintf(err, errlen, "ode: out of memory");
+                goto done;
+            }
+            size_t k = out->rows - 1;
+            if (by_theta) {
+                out->theta[k] = c->theta_stop; /* by construction of the interpolation */
+            }
+            stats->stop_reason = by_theta ? SX_ODESIM_STOP_THETA : SX_ODESIM_STOP_T_END;
+            stats->t_stop = t_stop;
+            stats->theta_stop = out->theta[k];
+            stats->omega_stop = out->omega[k];
+            stats->delta_stop = out->delta[k];
+            break;
+        }
+        if (rs.computed > max_steps) {
+            snprintf(err, errlen, "ode: internal error: no stop after %ld steps", rs.computed);
+            st = SX_ERR_NUMERIC;
+            goto done;
+        }
+        st = advance(&rs, err, errlen); /* row n + 2 into the slot of row n - 1 */
+        if (st != SX_OK) {
+            goto done;
+        }
+    }
+    /* Peak force on the grid. */
+    for (size_t k = 0; k < out->rows; k++) {
+        for (int j = 0; j < topo->joint_count; j++) {
+            const double *f = sx_result_force(out, k, j);
+            double mag = hypot(f[0], f[1]);
+            if (mag > stats->peak_force) {
+                stats->peak_force = mag;
+                stats->peak_force_joint = j;
+                stats->peak_force_t = out->t[k];
+            }
+        }
+    }
+    stats->energy_residual = rs.max_res / fmax(fmax(rs.max_work, rs.max_kin), 1e-300);
+    stats->max_kinetic = rs.max_kin;
+
+done:
+    stats->steps = sx_odesim_world_steps(rs.w);
+    stats->messages = sx_odesim_world_messages(rs.w);
+    snprintf(stats->last_message, sizeof stats->last_message, "%s",
+             stats->messages > 0 ? sx_odesim_last_message() : "");
+    stats->wall_seconds = wall_now() - start;
+    stats->us_per_step = stats->steps > 0 ? 1e6 * stats->wall_seconds / (double)stats->steps : 0.0;
+    sx_odesim_world_destroy(rs.w);
+    free(rs.before);
+    free(rs.after);
+    free(scratch);
+    for (int i = 0; i < 3; i++) {
+        free(rs.rows[i]);
+    }
+    return st;
+}

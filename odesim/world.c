@@ -1,0 +1,525 @@
+/* world.c -- building the ODE world of the chain, stepping it, reading it back. */
+#include "odesim_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* i_11's axis row (massless K0): a contact joint whose normal row is switched off by
+ * demanding a separating velocity no body here reaches, so that only its first friction
+ * direction remains: world X, infinite friction = a bilateral row on b_1's point i_11,
+ * with ERP done by hand through the row's target velocity. */
+#define AXIS_ROW_NORMAL_OFF_VELOCITY (-1.0e3) /* m/s along Z: never active */
+
+int sx_odesim_world_body_count(const sx_odesim_world *w)
+{
+    return w->topo->pole_count + (w->slider != NULL ? 1 : 0);
+}
+
+void sx_odesim_point_owner(const sx_case *c, const sx_topology *topo, int point, int *pole,
+                           double *local_x)
+{
+    const sx_point *pt = &topo->points[point];
+    const double half = 0.5 * c->pole_length;
+    switch (pt->kind) {
+    case SX_POINT_TOP: /* i_11 is the start of b_1, i_c2 the end of a_c */
+        if (pt->column == 0) {
+            *pole = sx_pole_index(1, SX_POLE_B);
+            *local_x = -half;
+        } else {
+            *pole = sx_pole_index(pt->column, SX_POLE_A);
+            *local_x = half;
+        }
+        break;
+    case SX_POINT_BOTTOM: /* j_11 is the start of a_1, j_c2 the end of b_c */
+        if (pt->column == 0) {
+            *pole = sx_pole_index(1, SX_POLE_A);
+            *local_x = -half;
+        } else {
+            *pole = sx_pole_index(pt->column, SX_POLE_B);
+            *local_x = half;
+        }
+        break;
+    default: /* pivot k_t: centre of a_t */
+        *pole = sx_pole_index(pt->column, SX_POLE_A);
+        *local_x = 0.0;
+        break;
+    }
+}
+
+/* d/dtheta of the closed-form positions of MODEL.md (pitch p = l cos(theta/2),
+ * height h = l sin(theta/2)): the initial velocities are omega times these. */
+static void reference_point_rate(const sx_case *c, const sx_topology *topo, double theta,
+                                 int point, double dxy[2])
+{
+    const double dp = -0.5 * c->pole_length * sin(0.5 * theta);
+    const double dh = 0.5 * c->pole_length * cos(0.5 * theta);
+    const sx_point *pt = &topo->points[point];
+    switch (pt->kind) {
+    case SX_POINT_TOP:
+        dxy[0] = pt->column * dp;
+        dxy[1] = dh;
+        break;
+    case SX_POINT_BOTTOM:
+        dxy[0] = pt->column * dp;
+        dxy[1] = 0.0;
+        break;
+    default:
+        dxy[0] = (pt->column - 0.5) * dp;
+        dxy[1] = 0.5 * dh;
+        break;
+    }
+}
+
+static dBodyID member_body(const sx_odesim_world *w, int member)
+{
+    if (member >= 0) {
+        return w->pole[member];
+    }
+    return member == SX_MEMBER_SLIDER ? w->slider : NULL;
+}
+
+void sx_odesim_world_destroy(sx_odesim_world *w)
+{
+    if (w == NULL) {
+        return;
+    }
+    if (w->broken) {
+        /* A longjmp left ODE's step half done (its job lists are not empty and its
+         * destructors would abort): leave the world and the library as they are. */
+        free(w->pole);
+        free(w->joint);
+        free(w->feedback);
+        free(w);
+        return;
+    }
+    if (w->axis_group != NULL) {
+        dJointGroupDestroy(w->axis_group);
+    }
+    if (w->world != NULL) {
+        dWorldDestroy(w->world); /* destroys bodies and joints */
+    }
+    free(w->pole);
+    free(w->joint);
+    free(w->feedback);
+    if (w->ode_initialised) {
+        sx_odesim_library_close();
+    }
+    free(w);
+}
+
+sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
+                                 const sx_odesim_options *opt, double theta, double omega,
+                                 sx_odesim_world **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    sx_status st = sx_odesim_options_validate(opt, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    if (topo->units != c->units) {
+        snprintf(err, errlen, "ode: topology has %d units, case %d", topo->units, c->units);
+        return SX_ERR_INPUT;
+    }
+    if (!isfinite(theta) || !(theta > 0.0 && theta < M_PI) || !isfinite(omega)) {
+        snprintf(err, errlen, "ode: state theta = %g, omega = %g out of range", theta, omega);
+        return SX_ERR_INPUT;
+    }
+    sx_odesim_world *w = calloc(1, sizeof *w);
+    if (w == NULL) {
+        snprintf(err, errlen, "ode: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    w->c = c;
+    w->topo = topo;
+    w->opt = *opt;
+    st = sx_odesim_library_open(err, errlen);
+    if (st != SX_OK) {
+        free(w);
+        return st;
+    }
+    w->ode_initialised = 1;
+    w->messages_at_create = sx_odesim_message_count();
+    w->pole = calloc((size_t)topo->pole_count, sizeof *w->pole);
+    w->joint = calloc((size_t)topo->joint_count, sizeof *w->joint);
+    w->feedback = calloc((size_t)topo->joint_count, sizeof *w->feedback);
+    w->world = dWorldCreate();
+    w->axis_group = dJointGroupCreate(0);
+    if (w->pole == NULL || w->joint == NULL || w->feedback == NULL || w->world == NULL ||
+        w->axis_group == NULL) {
+        sx_odesim_world_destroy(w);
+        snprintf(err, errlen, "ode: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    dWorldSetGravity(w->world, 0.0, 0.0, 0.0); /* in orbit (MODEL.md) */
+    dWorldSetERP(w->world, opt->erp);
+    dWorldSetCFM(w->world, opt->cfm);
+    dWorldSetQuickStepNumIterations(w->world, opt->quick_iterations);
+    dWorldSetAutoDisableFlag(w->world, 0);
+
+    /* Poles: MODEL.md mass properties, body X axis along the pole. */
+    const double m = c->pole_mass;
+    const double axial = 0.5 * m * c->pole_radius * c->pole_radius;
+    const double transverse = sx_case_pole_inertia(c);
+    for (int p = 0; p < topo->pole_count; p++) {
+        const sx_pole *pole = &topo->poles[p];
+        dBodyID b = dBodyCreate(w->world);
+        dMass mass;
+        dMassSetParameters(&mass, m, 0.0, 0.0, 0.0, axial, transverse, transverse, 0.0, 0.0,
+                           0.0);
+        dBodySetMass(b, &mass);
+        double xy[2], vxy[2];
+        sx_reference_point(c, topo, theta, pole->middle, xy);
+        reference_point_rate(c, topo, theta, pole->middle, vxy);
+        const double phi = sx_reference_pole_angle(pole, theta);
+        dMatrix3 R;
+        dRFromAxisAndAngle(R, 0.0, 0.0, 1.0, phi);
+        dBodySetPosition(b, xy[0], xy[1], 0.0);
+        dBodySetRotation(b, R);
+        dBodySetLinearVel(b, omega * vxy[0], omega * vxy[1], 0.0);
+        /* dphi/dtheta = +-1/2 */
+        dBodySetAngularVel(b, 0.0, 0.0, pole->family == SX_POLE_A ? 0.5 * omega : -0.5 * omega);
+        dBodySetFiniteRotationMode(b, 1); /* exact rotation for the planar spin */
+        dBodySetGyroscopicMode(b, 1);
+        w->pole[p] = b;
+    }
+    const int i11 = sx_odesim_joint_i11(topo);
+    const int top0 = sx_point_top(topo->units, 0);
+    if (c->slider_mass > 0.0) {
+        /* K0: a body at i_11; its rotation is locked by the slider, so its inertia only
+         * has to be positive: a small sphere's. */
+        dBodyID k0 = dBodyCreate(w->world);
+        dMass mass;
+        dMassSetSphereTotal(&mass, c->slider_mass, c->pole_radius);
+        dBodySetMass(k0, &mass);
+        double xy[2], vxy[2];
+        sx_reference_point(c, topo, theta, top0, xy);
+        reference_point_rate(c, topo, theta, top0, vxy);
+        dBodySetPosition(k0, 0.0, xy[1], 0.0);
+        dBodySetLinearVel(k0, 0.0, omega * vxy[1], 0.0);
+        w->slider = k0;
+        w->slider_joint = dJointCreateSlider(w->world, 0);
+        dJointAttach(w->slider_joint, k0, 0); /* body1 = K0: f1 is the ground's force on K0 */
+        dJointSetSliderAxis(w->slider_joint, 0.0, 1.0, 0.0);
+        dJointSetFeedback(w->slider_joint, &w->slider_feedback);
+    }
+    /* Hinges with body1 = the first member, so ODE's f1 is the MODEL.md force. */
+    for (int j = 0; j < topo->joint_count; j++) {
+        const sx_joint *jt = &topo->joints[j];
+        if (j == i11 && w->slider == NULL) {
+            continue; /* the per-step axis row, see step() */
+        }
+        double xy[2];
+        sx_reference_point(c, topo, theta, jt->point, xy);
+        dJointID h = dJointCreateHinge(w->world, 0);
+        dJointAttach(h, member_body(w, jt->first), member_body(w, jt->second));
+        dJointSetHingeAnchor(h, xy[0], xy[1], 0.0);
+        dJointSetHingeAxis(h, 0.0, 0.0, 1.0);
+        dJointSetFeedback(h, &w->feedback[j]);
+        w->joint[j] = h;
+    }
+    *out = w;
+    return SX_OK;
+}
+
+/* A point of a body in the world, from its body-frame X coordinate. */
+static void body_point(dBodyID b, double local_x, double out[3])
+{
+    dVector3 p;
+    dBodyGetRelPointPos(b, local_x, 0.0, 0.0, p);
+    out[0] = p[0];
+    out[1] = p[1];
+    out[2] = p[2];
+}
+
+/* Loads of MODEL.md, every step (ODE clears the accumulators after a step). */
+static void apply_loads(sx_odesim_world *w)
+{
+    const sx_case *c = w->c;
+    const sx_topology *topo = w->topo;
+    const double half = 0.5 * c->pole_length;
+    double p[3];
+    if (w->slider != NULL) {
+        dBodyAddForce(w->slider, 0.0, c->slider_force, 0.0);
+    } else {
+        /* massless K0: F passes through it to b_1 at i_11 */
+        dBodyID b1 = w->pole[sx_pole_index(1, SX_POLE_B)];
+        body_point(b1, -half, p);
+        dBodyAddForceAtPos(b1, 0.0, c->slider_force, 0.0, p[0], p[1], p[2]);
+    }
+    const int n = topo->units;
+    if (c->tip_force_i[0] != 0.0 || c->tip_force_i[1] != 0.0) {
+        dBodyID an = w->pole[sx_pole_index(n, SX_POLE_A)]; /* i_N2: end of a_N */
+        body_point(an, half, p);
+        dBodyAddForceAtPos(an, c->tip_force_i[0], c->tip_force_i[1], 0.0, p[0], p[1], p[2]);
+    }
+    if (c->tip_force_j[0] != 0.0 || c->tip_force_j[1] != 0.0) {
+        dBodyID bn = w->pole[sx_pole_index(n, SX_POLE_B)]; /* j_N2: end of b_N */
+        body_point(bn, half, p);
+        dBodyAddForceAtPos(bn, c->tip_force_j[0], c->tip_force_j[1], 0.0, p[0], p[1], p[2]);
+    }
+}
+
+/* Massless K0: rebuild i_11's axis row at the current position of b_1's point i_11.
+ * Its Jacobian is that of "i_11 moves along Y only"; the target velocity -erp x / dt
+ * pulls the point back onto x = 0 as ERP does for the hinges. */
+static void build_axis_row(sx_odesim_world *w, double dt)
+{
+    dJointGroupEmpty(w->axis_group);
+    w->axis_joint = NULL;
+    if (w->slider != NULL) {
+        return;
+    }
+    dBodyID b1 = w->pole[sx_pole_index(1, SX_POLE_B)];
+    double p[3];
+    body_point(b1, -0.5 * w->c->pole_length, p);
+    dContact ct;
+    memset(&ct, 0, sizeof ct);
+    ct.surface.mode = dContactMu2 | dContactFDir1 | dContactMotion1 | dContactMotionN;
+    ct.surface.mu = dInfinity; /* first friction direction: bilateral, unbounded */
+    ct.surface.mu2 = 0.0;      /* no second friction row */
+    ct.surface.motion1 = -w->opt.erp * p[0] / dt;
+    ct.surface.motionN = AXIS_ROW_NORMAL_OFF_VELOCITY;
+    ct.geom.pos[0] = p[0];
+    ct.geom.pos[1] = p[1];
+    ct.geom.pos[2] = p[2];
+    ct.geom.normal[2] = 1.0;
+    ct.geom.depth = 0.0;
+    ct.fdir1[0] = 1.0;
+    dJointID j = dJointCreateContact(w->world, w->axis_group, &ct);
+    dJointAttach(j, b1, 0); /* body1 = b_1: f1 is the force on b_1 */
+    memset(&w->axis_feedback, 0, sizeof w->axis_feedback);
+    dJointSetFeedback(j, &w->axis_feedback);
+    w->axis_joint = j;
+}
+
+static int body_finite(dBodyID b)
+{
+    const dReal *p = dBodyGetPosition(b);
+    const dReal *q = dBodyGetQuaternion(b);
+    const dReal *v = dBodyGetLinearVel(b);
+    const dReal *a = dBodyGetAngularVel(b);
+    for (int i = 0; i < 3; i++) {
+        if (!isfinite(p[i]) || !isfinite(v[i]) || !isfinite(a[i])) {
+            return 0;
+        }
+    }
+    for (int i = 0; i < 4; i++) {
+        if (!isfinite(q[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t errlen)
+{
+    if (!isfinite(dt) || !(dt > 0.0)) {
+        snprintf(err, errlen, "ode: step size %g is not positive", dt);
+        return SX_ERR_INPUT;
+    }
+    build_axis_row(w, dt);
+    apply_loads(w);
+    char inner[SX_ERRLEN];
+    sx_status st = sx_odesim_guarded_step(w->world, dt,
+                                          w->opt.stepper == SX_ODESIM_STEPPER_QUICK, inner,
+                                          sizeof inner);
+    w->steps++;
+    if (st != SX_OK) {
+        w->broken = st == SX_ERR_SOLVER;
+        snprintf(err, errlen, "ode: step %ld (dt %g): %s", w->steps, dt, inner);
+        return st;
+    }
+    for (int p = 0; p < w->topo->pole_count; p++) {
+        if (!body_finite(w->pole[p])) {
+            snprintf(err, errlen,
+                     "ode: solver breakdown: non-finite state of pole %s after step %ld "
+                     "(dt %g, stepper %s, erp %g, cfm %g)",
+                     w->topo->poles[p].name, w->steps, dt, sx_odesim_stepper_name(w->opt.stepper),
+                     w->opt.erp, w->opt.cfm);
+            return SX_ERR_SOLVER;
+        }
+    }
+    if (w->slider != NULL && !body_finite(w->slider)) {
+        snprintf(err, errlen, "ode: solver breakdown: non-finite state of K0 after step %ld",
+                 w->steps);
+        return SX_ERR_SOLVER;
+    }
+    return SX_OK;
+}
+
+void sx_odesim_world_forces(const sx_odesim_world *w, double *force_row, double *prism_x)
+{
+    const sx_topology *topo = w->topo;
+    const int i11 = sx_odesim_joint_i11(topo);
+    for (int j = 0; j < topo->joint_count; j++) {
+        if (j == i11 && w->slider == NULL) {
+            /* on b_1 by the massless K0: the axis row's X reaction plus F itself */
+            force_row[2 * j] = w->axis_feedback.f1[0];
+            force_row[2 * j + 1] = w->axis_feedback.f1[1] + w->c->slider_force;
+            continue;
+        }
+        force_row[2 * j] = w->feedback[j].f1[0];
+        force_row[2 * j + 1] = w->feedback[j].f1[1];
+    }
+    if (w->slider != NULL) {
+        *prism_x = w->slider_feedback.f1[0];
+    } else {
+        /* K0 massless: ground X reaction on K0 = - (force on K0 by b_1)_x = f_i11,x */
+        *prism_x = w->axis_feedback.f1[0];
+    }
+}
+
+static void body_axis_xy(dBodyID b, double u[2])
+{
+    const dReal *R = dBodyGetRotation(b); /* 3x4 row-major; column 0 = body X axis */
+    u[0] = R[0];
+    u[1] = R[4];
+}
+
+double sx_odesim_world_theta(const sx_odesim_world *w)
+{
+    double ua[2], ub[2];
+    body_axis_xy(w->pole[sx_pole_index(1, SX_POLE_A)], ua);
+    body_axis_xy(w->pole[sx_pole_index(1, SX_POLE_B)], ub);
+    return atan2(ub[0] * ua[1] - ub[1] * ua[0], ub[0] * ua[0] + ub[1] * ua[1]);
+}
+
+double sx_odesim_world_omega(const sx_odesim_world *w)
+{
+    const dReal *wa = dBodyGetAngularVel(w->pole[sx_pole_index(1, SX_POLE_A)]);
+    const dReal *wb = dBodyGetAngularVel(w->pole[sx_pole_index(1, SX_POLE_B)]);
+    return wa[2] - wb[2];
+}
+
+double sx_odesim_world_separation(const sx_odesim_world *w, int *joint)
+{
+    const sx_topology *topo = w->topo;
+    const int i11 = sx_odesim_joint_i11(topo);
+    double worst = 0.0;
+    int worst_joint = 0;
+    for (int j = 0; j < topo->joint_count; j++) {
+        double d;
+        if (w->joint[j] != NULL) {
+            dVector3 a1, a2;
+            dJointGetHingeAnchor(w->joint[j], a1);  /* body1's copy */
+            dJointGetHingeAnchor2(w->joint[j], a2); /* body2's (or the fixed point) */
+            d = sqrt((a1[0] - a2[0]) * (a1[0] - a2[0]) + (a1[1] - a2[1]) * (a1[1] - a2[1]) +
+                     (a1[2] - a2[2]) * (a1[2] - a2[2]));
+        } else {
+            double p[3];
+            body_point(w->pole[sx_pole_index(1, SX_POLE_B)], -0.5 * w->c->pole_length, p);
+            d = hypot(p[0], p[2]); /* distance of i_11 from the Y axis */
+            (void)i11;
+        }
+        if (d > worst) {
+            worst = d;
+            worst_joint = j;
+        }
+    }
+    if (joint != NULL) {
+        *joint = worst_joint;
+    }
+    return worst;
+}
+
+long sx_odesim_world_steps(const sx_odesim_world *w)
+{
+    return w->steps;
+}
+
+long sx_odesim_world_messages(const sx_odesim_world *w)
+{
+    return sx_odesim_message_count() - w->messages_at_create;
+}
+
+static void capture_body(dBodyID b, sx_odesim_body_state *s)
+{
+    const dReal *p = dBodyGetPosition(b);
+    const dReal *R = dBodyGetRotation(b);
+    const dReal *v = dBodyGetLinearVel(b);
+    const dReal *a = dBodyGetAngularVel(b);
+    for (int i = 0; i < 3; i++) {
+        s->pos[i] = p[i];
+        s->lvel[i] = v[i];
+        s->avel[i] = a[i];
+        s->axis[i] = R[4 * i];
+        s->zaxis[i] = R[4 * i + 2];
+    }
+}
+
+void sx_odesim_world_capture(const sx_odesim_world *w, sx_odesim_body_state *states)
+{
+    for (int p = 0; p < w->topo->pole_count; p++) {
+        capture_body(w->pole[p], &states[p]);
+    }
+    if (w->slider != NULL) {
+        capture_body(w->slider, &states[w->topo->pole_count]);
+    }
+}
+
+static void stagger_body(dBodyID b, const dReal pos[3], const dQuaternion q, const dReal v[3],
+                         const dReal a[3])
+{
+    const dReal *vh = dBodyGetLinearVel(b);
+    const dReal *ah = dBodyGetAngularVel(b);
+    double nv[3], na[3];
+    for (int i = 0; i < 3; i++) {
+        nv[i] = 2.0 * v[i] - vh[i];
+        na[i] = 2.0 * a[i] - ah[i];
+    }
+    dBodySetPosition(b, pos[0], pos[1], pos[2]);
+    dBodySetQuaternion(b, q);
+    dBodySetLinearVel(b, nv[0], nv[1], nv[2]);
+    dBodySetAngularVel(b, na[0], na[1], na[2]);
+}
+
+typedef struct saved_body {
+    dReal pos[3], v[3], a[3];
+    dQuaternion q;
+} saved_body;
+
+static void save_body(dBodyID b, saved_body *s)
+{
+    const dReal *p = dBodyGetPosition(b);
+    const dReal *q = dBodyGetQuaternion(b);
+    const dReal *v = dBodyGetLinearVel(b);
+    const dReal *a = dBodyGetAngularVel(b);
+    for (int i = 0; i < 3; i++) {
+        s->pos[i] = p[i];
+        s->v[i] = v[i];
+        s->a[i] = a[i];
+    }
+    for (int i = 0; i < 4; i++) {
+        s->q[i] = q[i];
+    }
+}
+
+sx_status sx_odesim_world_stagger(sx_odesim_world *w, double dt, char *err, size_t errlen)
+{
+    const int n = sx_odesim_world_body_count(w);
+    saved_body *saved = calloc((size_t)n, sizeof *saved);
+    if (saved == NULL) {
+        snprintf(err, errlen, "ode: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    for (int p = 0; p < w->topo->pole_count; p++) {
+        save_body(w->pole[p], &saved[p]);
+    }
+    if (w->slider != NULL) {
+        save_body(w->slider, &saved[n - 1]);
+    }
+    sx_status st = sx_odesim_world_step(w, 0.5 * dt, err, errlen);
+    if (st == SX_OK) {
+        for (int p = 0; p < w->topo->pole_count; p++) {
+            stagger_body(w->pole[p], saved[p].pos, saved[p].q, saved[p].v, saved[p].a);
+        }
+        if (w->slider != NULL) {
+            stagger_body(w->slider, saved[n - 1].pos, saved[n - 1].q, saved[n - 1].v,
+                         saved[n - 1].a);
+        }
+    }
+    free(saved);
+    return st;
+}
