@@ -55,6 +55,34 @@ sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, 
     return run_analytic(c, topo, &opt, out, info, err, errlen);
 }
 
+#ifdef SX_COMPARE_HAVE_ODESIM
+/* The ODE model at step dt with its default (measured) ERP, CFM and stepper. */
+static sx_status sx_compare_model_ode(const sx_case *c, const sx_topology *topo, double dt,
+                                      sx_result *out, sx_compare_run_info *info, char *err,
+                                      size_t errlen)
+{
+    sx_odesim_options opt = sx_odesim_default_options();
+    opt.dt = dt;
+    sx_status st = sx_odesim_options_validate(&opt, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_odesim_stats stats;
+    double t0 = sx_compare_seconds();
+    st = sx_odesim_run(c, topo, &opt, out, &stats, err, errlen);
+    info->wall_time = sx_compare_seconds() - t0;
+    if (st != SX_OK) {
+        return st;
+    }
+    info->t_stop = stats.t_stop;
+    info->stopped_at_theta = stats.stop_reason == SX_ODESIM_STOP_THETA;
+    info->constraint_separation = stats.max_separation;
+    info->energy_residual = stats.energy_residual;
+    info->steps = stats.steps;
+    return SX_OK;
+}
+#endif
+
 sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
                                   const sx_topology *topo, double dt, sx_result *out,
                                   sx_compare_run_info *info, char *err, size_t errlen)
