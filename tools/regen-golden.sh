@@ -29,8 +29,8 @@ for c in $cases; do
   for m in $models; do
     out=$tmp/$c/$m
     dest=$root/data/golden/$c/$m
-    if [ "$m" = ode ]; then set -- --dt "$ode_dt"; else set --; fi
-    if "$sx" "$m" "data/cases/$c.ini" -o "$out" -q "$@" 2>"$tmp/err"; then
+    if [ "$m" = ode ]; then set -- --dt "$ode_dt"; else set -- -q; fi
+    if "$sx" "$m" "data/cases/$c.ini" -o "$out" "$@" >"$tmp/out" 2>"$tmp/err"; then
       rm -rf "$dest"
       "$golden_tool" "$out" "$dest" --every 20 \
         --note "Golden $m data for data/cases/$c.ini, written by tools/regen-golden.sh."

@@ -1,8 +1,10 @@
 # One golden regression check: run MODEL on CASE into OUT, diff against GOLDEN.
 # cmake -DSX=... -DMODEL=analytic|ode -DCASE=... -DGOLDEN=... -DOUT=... -P golden_test.cmake
 file(REMOVE_RECURSE ${OUT})
-set(run_args ${MODEL} ${CASE} -o ${OUT} -q)
-if(MODEL STREQUAL "ode")
+set(run_args ${MODEL} ${CASE} -o ${OUT})
+if(MODEL STREQUAL "analytic")
+  list(APPEND run_args -q)
+elseif(MODEL STREQUAL "ode")
   file(READ ${GOLDEN}/dt.txt dt)
   string(STRIP "${dt}" dt)
   list(APPEND run_args --dt ${dt})
