@@ -25,6 +25,20 @@
 #define GOLDEN_ABS_FLOOR 1e-15 /* columns identically zero (e.g. j_11_x) */
 #define GOLDEN_REL 1e-9        /* numdiff rel, same size as the peak-relative abs */
 
+/* Remove wall-clock figures at any depth (they change from run to run). */
+static void strip_timing(cJSON *o)
+{
+    static const char *const keys[] = {"wall_time_s", "wall_seconds", "us_per_step"};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+        cJSON_DeleteItemFromObject(o, keys[k]);
+    }
+    for (cJSON *child = o->child; child != NULL; child = child->next) {
+        if (cJSON_IsObject(child)) {
+            strip_timing(child);
+        }
+    }
+}
+
 /* Copy RUN_DIR/summary.json without its wall times (so that regenerating unchanged
  * data leaves the file unchanged). A run without summary.json is fine. */
 static sx_status copy_summary(const char *run_dir, const char *golden_dir, char *err,
@@ -50,7 +64,7 @@ static sx_status copy_summary(const char *run_dir, const char *golden_dir, char 
         snprintf(err, errlen, "%.900s: not valid JSON", path);
         return SX_ERR_INPUT;
     }
-    cJSON_DeleteItemFromObject(o, "wall_time_s");
+    strip_timing(o);
     char *out = cJSON_Print(o);
     cJSON_Delete(o);
     sx_status st = out ? sx_write_file_atomic(golden_dir, "summary.json", out, err, errlen)
