@@ -4,6 +4,7 @@
 #include "compare.h"
 #include "sx_check.h"
 
+#include <math.h>
 #include <string.h>
 
 /* RK4 steps of 20, 10, 5 ms are coarse enough for the truncation error (~1e-6 of
@@ -33,6 +34,11 @@ int main(int argc, char **argv)
     opt.dt[1] = 0.01;
     opt.dt[2] = 0.005;
     opt.dt[3] = 0.0025;
+    /* only the two checks of this test: clear the case's own [tolerances] */
+    c.tolerances.theta_rel = c.tolerances.omega_rel = c.tolerances.delta_rel = NAN;
+    c.tolerances.position_rel = c.tolerances.velocity_rel = NAN;
+    c.tolerances.acceleration_rel = c.tolerances.force_rel = NAN;
+    c.tolerances.stop_time_abs = c.tolerances.order_min = NAN;
     c.tolerances.theta_rel = 1.0; /* loose: must pass */
     c.tolerances.order_min = 3.5;
     sx_compare_study *s = NULL;
