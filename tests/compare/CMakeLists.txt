@@ -30,6 +30,21 @@ if(TARGET sx_analytic)
   target_include_directories(test_compare_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME compare.study.rk4 COMMAND test_compare_study ${PROJECT_SOURCE_DIR}/data/cases/paper.ini)
 endif()
+if(TARGET sx_analytic AND TARGET sx_odesim)
+  find_program(SX_GNUPLOT gnuplot)
+  if(SX_GNUPLOT)
+    add_test(NAME compare.smoke
+             COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval>
+                     -DCASE=${PROJECT_SOURCE_DIR}/data/cases/units-1.ini
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-smoke
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
+  endif()
+  add_test(NAME compare.smoke.no-gnuplot
+           COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval> -DNO_GNUPLOT=1
+                   -DCASE=${PROJECT_SOURCE_DIR}/data/cases/units-1.ini
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-smoke-no-gnuplot
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
+endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)

@@ -1,0 +1,38 @@
+# compare smoke test: cmake -DSX=... -DCASE=... -DOUT=... [-DNO_GNUPLOT=1] -P compare_smoke.cmake
+# Runs `scissor-xval compare CASE --dt 1e-3,5e-4,2.5e-4` and checks the outputs; with
+# NO_GNUPLOT, PATH holds no gnuplot: the report must still be written, with a warning.
+file(REMOVE_RECURSE ${OUT})
+if(NO_GNUPLOT)
+  set(ENV{PATH} "/nonexistent")
+endif()
+execute_process(COMMAND ${SX} compare ${CASE} -o ${OUT} --dt 1e-3,5e-4,2.5e-4
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE errout)
+message("${out}${errout}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "exit status ${rc}; expected 0 (the case has no [tolerances])")
+endif()
+foreach(f report.md errors.csv errors.json convergence.csv joints.csv theta-bins.csv
+          force-error.csv analytic/trajectory.csv ode-dt0.001/forces.csv
+          ode-dt0.00025/summary.json)
+  if(NOT EXISTS ${OUT}/${f})
+    message(FATAL_ERROR "missing ${OUT}/${f}")
+  endif()
+endforeach()
+file(READ ${OUT}/report.md report)
+if(NO_GNUPLOT)
+  if(NOT errout MATCHES "warning: plots not made: gnuplot not found")
+    message(FATAL_ERROR "no warning about the missing gnuplot")
+  endif()
+  if(NOT report MATCHES "gnuplot not found")
+    message(FATAL_ERROR "report.md does not say the plots are missing")
+  endif()
+else()
+  foreach(f fig5-displacement fig8-force convergence force-error-theta trajectory)
+    if(NOT EXISTS ${OUT}/plots/${f}.png OR NOT EXISTS ${OUT}/plots/${f}.svg)
+      message(FATAL_ERROR "missing plot ${f}")
+    endif()
+  endforeach()
+  if(NOT report MATCHES "plots/fig8-force.png")
+    message(FATAL_ERROR "report.md does not link the plots")
+  endif()
+endif()
