@@ -11,7 +11,7 @@
 static void compare_usage(FILE *out)
 {
     fputs("usage: scissor-xval compare CASE [-o DIR] [--dt LIST] [--ladder ode|rk4]\n"
-          "                               [--no-plots] [-q]\n\n"
+          "                               [--no-plots] [--no-audit] [-q]\n\n"
           "Run the analytic solver (the reference) and the ODE model over a ladder of time\n"
           "steps and write into DIR: analytic/, ode-dt*/ (result files), errors.csv (one row\n"
           "per dt: theta, omega, delta, worst hinge position/velocity/acceleration, worst\n"
@@ -26,6 +26,8 @@ static void compare_usage(FILE *out)
           "  --ladder M         ode (default): the ODE multibody model; rk4: the analytic\n"
           "                     equation with fixed-step RK4 (self-check of the study)\n"
           "  --no-plots         skip the plots\n"
+          "  --no-audit         skip the paper audit (audit.md, audit.json: eq. 35 as\n"
+          "                     printed vs the IC solution and the ODE model)\n"
           "  -q, --quiet        no tables on stdout\n"
           "  -h, --help         this help\n\n"
           "The verdict checks the [tolerances] section of the case file at the finest dt:\n"
@@ -75,11 +77,12 @@ int sx_cmd_compare(int argc, char **argv)
         {"output", required_argument, NULL, 'o'}, {"dt", required_argument, NULL, 'd'},
         {"ladder", required_argument, NULL, 'l'}, {"no-plots", no_argument, NULL, 'n'},
         {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
+        {"no-audit", no_argument, NULL, 'a'},
         {NULL, 0, NULL, 0}};
     sx_compare_study_options opt;
     sx_compare_study_default_options(&opt);
     const char *outdir = NULL;
-    int no_plots = 0, quiet = 0, ch;
+    int no_plots = 0, no_audit = 0, quiet = 0, ch;
     optind = 1;
     while ((ch = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
         switch (ch) {
@@ -103,6 +106,9 @@ int sx_cmd_compare(int argc, char **argv)
             break;
         case 'n':
             no_plots = 1;
+            break;
+        case 'a':
+            no_audit = 1;
             break;
         case 'q':
             quiet = 1;
@@ -155,6 +161,30 @@ int sx_cmd_compare(int argc, char **argv)
         }
         if (st == SX_OK) {
             st = sx_compare_study_write(s, outdir, made, made ? NULL : warning, err, sizeof err);
+        }
+    }
+    if (st == SX_OK && !no_audit) {
+        sx_compare_audit audit;
+        double dt = s->levels[s->level_count - 1].run.dt;
+        st = sx_compare_audit_compute(&c, s->topo, s->reference_result,
+                                      opt.ladder == SX_COMPARE_LADDER_ODE ? s->finest_result : NULL,
+                                      dt, &audit, err, sizeof err);
+        if (st == SX_OK) {
+            st = sx_compare_audit_write(&audit, &c, outdir, err, sizeof err);
+        }
+        if (st == SX_OK && !quiet) {
+            for (int i = 1; i < 3; i++) {
+                const sx_compare_audit_run *r = &audit.runs[i];
+                if (r->ok) {
+                    printf("audit: eq. 35 %s: t_stop %.4g s (IC %.4g s, %+.4g s), peak force "
+                           "%.4g N (IC %.4g N)\n",
+                           r->method, r->t_stop, audit.runs[0].t_stop,
+                           r->t_stop - audit.runs[0].t_stop, r->peak_force,
+                           audit.runs[0].peak_force);
+                } else {
+                    printf("audit: eq. 35 %s: run failed: %s\n", r->method, r->error);
+                }
+            }
         }
     }
     if (st != SX_OK) {

@@ -405,6 +405,9 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
                       figs[k][1], figs[k][0], figs[k][0]);
         }
     }
+    tb_printf(b, "## Paper audit\n\nEq. 35 as printed (long and short forms) against the IC "
+                 "solution and the ODE model, term by term, and the section-4 claim: "
+                 "[audit.md](audit.md) (not written with --no-audit).\n\n");
     tb_printf(b, "## Files\n\n- `analytic/`, `%s-dt*/`: the runs (common result format, "
                  "summary.json)\n- `errors.csv`, `convergence.csv`, `joints.csv`, "
                  "`theta-bins.csv`: the tables at full precision\n- `errors.json`: all of "

@@ -1,0 +1,433 @@
+/* audit.c -- the paper's printed eq. 35 against the IC solution and the ODE model. */
+#include "compare.h"
+
+#include "analytic.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const sx_eom_method audit_methods[3] = {SX_EOM_IC, SX_EOM_PAPER_LONG, SX_EOM_PAPER_SHORT};
+
+/* M and C of eq. 33 for a method at theta. IC: from the ICs. Printed forms: from the
+ * solver's delta, scaled so that their numerator 24 F l cos(theta/2) is 48 Q:
+ * M = Q_printed / delta(theta, 0), C = M (delta(theta, 0) - delta(theta, 1)). */
+static void method_terms(sx_ic *ic, sx_eom_method method, double theta, double *m, double *c,
+                         double *q)
+{
+    sx_ic_eval(ic, theta);
+    if (method == SX_EOM_IC) {
+        sx_eom_terms terms;
+        sx_eom_terms_eval(ic, &terms);
+        *m = terms.inertia;
+        *c = terms.velocity;
+        *q = terms.force;
+        return;
+    }
+    const sx_case *cs = ic->mech;
+    double q_printed = 24.0 * cs->slider_force * cs->pole_length * cos(0.5 * theta) / 48.0;
+    double d0 = sx_eom_delta(ic, method, theta, 0.0);
+    double d1 = sx_eom_delta(ic, method, theta, 1.0);
+    *q = q_printed;
+    *m = q_printed / d0;
+    *c = *m * (d0 - d1);
+}
+
+/* Fit M = M0 + M2 sin^2(theta/2) (exact for this chain) from theta = pi/3, 2pi/3 and
+ * C = C1 sin(theta) from theta = pi/2. */
+static void fit_terms(sx_ic *ic, sx_eom_method method, double *m0, double *m2, double *c1)
+{
+    const double pi = 3.14159265358979323846;
+    double ma, mb, c, q;
+    method_terms(ic, method, pi / 3.0, &ma, &c, &q);
+    method_terms(ic, method, 2.0 * pi / 3.0, &mb, &c, &q);
+    double sa = 0.25, sb = 0.75; /* sin^2(pi/6), sin^2(pi/3) */
+    *m2 = (mb - ma) / (sb - sa);
+    *m0 = ma - *m2 * sa;
+    method_terms(ic, method, pi / 2.0, &ma, &c, &q);
+    *c1 = c;
+}
+
+static double worst_force(const sx_result *r, const sx_topology *topo, size_t row, int *joint)
+{
+    double w = 0.0;
+    for (int j = 0; j < topo->joint_count; j++) {
+        const double *f = sx_result_force(r, row, j);
+        double v = hypot(f[0], f[1]);
+        if (v > w) {
+            w = v;
+            if (joint != NULL) {
+                *joint = j;
+            }
+        }
+    }
+    return w;
+}
+
+static double worst_accel(const sx_result *r, const sx_topology *topo, size_t row)
+{
+    double w = 0.0;
+    for (int p = 0; p < topo->point_count; p++) {
+        const double *h = sx_result_hinge(r, row, p);
+        w = fmax(w, hypot(h[SX_HAX], h[SX_HAY]));
+    }
+    return w;
+}
+
+static void audit_compare(const sx_result *ic, const sx_result *r, const sx_topology *topo,
+                          sx_compare_audit_run *run)
+{
+    run->t_stop = r->t[r->rows - 1];
+    run->peak_force = 0.0;
+    for (size_t k = 0; k < r->rows; k++) {
+        int j = 0;
+        double w = worst_force(r, topo, k, &j);
+        if (w > run->peak_force) {
+            run->peak_force = w;
+            run->peak_force_theta = r->theta[k];
+            snprintf(run->peak_joint, sizeof run->peak_joint, "%s", topo->joints[j].name);
+        }
+    }
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    opt.columns = "theta";
+    sx_compare_diff *d = NULL;
+    char err[SX_ERRLEN];
+    if (sx_compare_diff_results(ic, r, topo, &opt, &d, err, sizeof err) != SX_OK) {
+        run->ok = 0;
+        snprintf(run->error, sizeof run->error, "rows do not match: %.200s", err);
+        return;
+    }
+    const sx_compare_column *th = sx_compare_diff_find(d, "theta");
+    run->theta_err_max = th->max_abs;
+    run->theta_err_t = th->max_t;
+    run->force_err_max = 0.0;
+    for (size_t k = 0; k < d->matched; k++) {
+        for (int j = 0; j < topo->joint_count; j++) {
+            const double *fa = sx_result_force(ic, d->pair_a[k], j);
+            const double *fb = sx_result_force(r, d->pair_b[k], j);
+            run->force_err_max = fmax(run->force_err_max, hypot(fb[0] - fa[0], fb[1] - fa[1]));
+        }
+    }
+    sx_compare_diff_destroy(d);
+}
+
+/* First theta at which value(row) exceeds factor * value(0). */
+static double first_exceed(const sx_result *r, const double *v, double factor)
+{
+    double v0 = fabs(v[0]);
+    for (size_t k = 0; k < r->rows; k++) {
+        if (fabs(v[k]) > factor * v0) {
+            return r->theta[k];
+        }
+    }
+    return NAN;
+}
+
+sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
+                               const sx_result *ic_result, const sx_result *ode, double ode_dt,
+                               sx_compare_audit *audit, char *err, size_t errlen)
+{
+    memset(audit, 0, sizeof *audit);
+    audit->ode_t_stop = ode ? ode->t[ode->rows - 1] : NAN;
+    audit->ode_dt = ode ? ode_dt : NAN;
+    for (int i = 0; i < 3; i++) {
+        sx_compare_audit_run *run = &audit->runs[i];
+        snprintf(run->method, sizeof run->method, "%s", sx_eom_method_name(audit_methods[i]));
+        run->ok = 1;
+        if (i == 0) {
+            audit_compare(ic_result, ic_result, topo, run);
+            continue;
+        }
+        sx_result *r = sx_result_create(topo);
+        if (r == NULL) {
+            snprintf(err, errlen, "out of memory");
+            return SX_ERR_NOMEM;
+        }
+        sx_analytic_options opt = sx_analytic_default_options(c);
+        opt.method = audit_methods[i];
+        sx_analytic_stats stats;
+        char msg[SX_ERRLEN];
+        if (sx_analytic_run(c, topo, &opt, r, &stats, msg, sizeof msg) != SX_OK) {
+            run->ok = 0;
+            snprintf(run->error, sizeof run->error, "%.250s", msg);
+        } else {
+            audit_compare(ic_result, r, topo, run);
+        }
+        sx_result_destroy(r);
+    }
+    /* Term by term. */
+    sx_ic *ic = sx_ic_create(c, topo);
+    if (ic == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    const double pi = 3.14159265358979323846;
+    for (int i = 0; i < 3; i++) {
+        fit_terms(ic, audit_methods[i], &audit->m0[i], &audit->m2[i], &audit->c1[i]);
+    }
+    /* Split M0 into its J part and the rest by changing only the pole radius (J = m
+     * (l^2/12 + r^2/4)): the J coefficient is dM0/dJ. */
+    {
+        sx_case c2 = *c;
+        c2.pole_radius = fmin(4.0 * c->pole_radius, 0.4 * c->pole_length);
+        double dj = sx_case_pole_inertia(&c2) - sx_case_pole_inertia(c);
+        sx_ic *ic2 = sx_ic_create(&c2, topo);
+        if (ic2 == NULL) {
+            sx_ic_destroy(ic);
+            snprintf(err, errlen, "out of memory");
+            return SX_ERR_NOMEM;
+        }
+        for (int i = 0; i < 3; i++) {
+            double m0b, m2b, c1b;
+            fit_terms(ic2, audit_methods[i], &m0b, &m2b, &c1b);
+            audit->m0_j[i] = dj != 0.0 ? (m0b - audit->m0[i]) / dj : NAN;
+            audit->m0_rest[i] = audit->m0[i] - audit->m0_j[i] * sx_case_pole_inertia(c);
+        }
+        sx_ic_destroy(ic2);
+    }
+    for (int k = 0; k < SX_COMPARE_AUDIT_THETAS; k++) {
+        sx_compare_audit_terms *t = &audit->terms[k];
+        t->theta = 0.1 + (pi - 0.2) * k / (SX_COMPARE_AUDIT_THETAS - 1); /* 0.1 .. pi-0.1 */
+        double q;
+        method_terms(ic, SX_EOM_IC, t->theta, &t->m_ic, &t->c_ic, &t->q_ic);
+        method_terms(ic, SX_EOM_PAPER_LONG, t->theta, &t->m_long, &t->c_long, &q);
+        method_terms(ic, SX_EOM_PAPER_SHORT, t->theta, &t->m_short, &t->c_short, &q);
+        t->delta_ic = sx_eom_delta(ic, SX_EOM_IC, t->theta, 0.0);
+        t->delta_long = sx_eom_delta(ic, SX_EOM_PAPER_LONG, t->theta, 0.0);
+        t->delta_short = sx_eom_delta(ic, SX_EOM_PAPER_SHORT, t->theta, 0.0);
+    }
+    sx_ic_destroy(ic);
+    /* Section 4: where the accelerations and forces rise. */
+    size_t n = ic_result->rows;
+    double *force = malloc(n * sizeof *force), *accel = malloc(n * sizeof *accel);
+    if (force == NULL || accel == NULL) {
+        free(force);
+        free(accel);
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    double pd = 0.0, pf = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        force[k] = worst_force(ic_result, topo, k, NULL);
+        accel[k] = worst_accel(ic_result, topo, k);
+        if (fabs(ic_result->delta[k]) > pd) {
+            pd = fabs(ic_result->delta[k]);
+            audit->peak_delta_theta = ic_result->theta[k];
+        }
+        if (force[k] > pf) {
+            pf = force[k];
+            audit->peak_force_theta = ic_result->theta[k];
+        }
+    }
+    static const double factors[3] = {2.0, 10.0, 100.0};
+    for (int i = 0; i < 3; i++) {
+        audit->rise_delta[i] = first_exceed(ic_result, ic_result->delta, factors[i]);
+        audit->rise_force[i] = first_exceed(ic_result, force, factors[i]);
+        audit->rise_accel[i] = first_exceed(ic_result, accel, factors[i]);
+    }
+    audit->initial_delta = ic_result->delta[0];
+    audit->initial_force = force[0];
+    free(force);
+    free(accel);
+    return SX_OK;
+}
+
+/* ---------------------------------------------------------------- output */
+
+typedef struct md_buf {
+    char *s;
+    size_t len, cap;
+    int failed;
+} md_buf;
+
+static void md(md_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void md(md_buf *b, const char *fmt, ...)
+{
+    for (;;) {
+        if (b->failed) {
+            return;
+        }
+        va_list ap;
+        va_start(ap, fmt);
+        size_t room = b->s ? b->cap - b->len : 0;
+        int n = vsnprintf(b->s ? b->s + b->len : NULL, room, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->failed = 1;
+            return;
+        }
+        if (b->s != NULL && (size_t)n < room) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t cap = b->cap ? 2 * b->cap : 8192;
+        while (cap <= b->len + (size_t)n) {
+            cap *= 2;
+        }
+        char *ns = realloc(b->s, cap);
+        if (ns == NULL) {
+            b->failed = 1;
+            return;
+        }
+        b->s = ns;
+        b->cap = cap;
+    }
+}
+
+static double ratio(double a, double b)
+{
+    return b != 0.0 ? a / b : NAN;
+}
+
+sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, const char *dir,
+                                 char *err, size_t errlen)
+{
+    const double n = c->units, m = c->pole_mass, l = c->pole_length;
+    const double j = sx_case_pole_inertia(c);
+    const double a_n = n * (n * n - 1.0); /* N(N+1)(N-1) */
+    md_buf b = {0};
+    md(&b, "# Paper audit: eq. 35 as printed vs the IC solution and the ODE model\n\n"
+           "Case %s: N = %d, l = %g m, m = %g kg, J = %.6g kg m^2, F = %g N, m_K0 = %g kg%s.\n\n",
+       c->path, c->units, l, m, j, c->slider_force, c->slider_mass,
+       (c->tip_force_i[0] != 0.0 || c->tip_force_i[1] != 0.0 || c->tip_force_j[0] != 0.0 ||
+        c->tip_force_j[1] != 0.0)
+           ? " (tip loads given: the printed eq. 35 ignores them)"
+           : "");
+    const sx_compare_audit_run *ic = &a->runs[0];
+    md(&b, "## Runs\n\n| method | t_stop (s) | t_stop - t_IC (s) | rel. | t_stop - t_ODE (s) | "
+           "max theta err (rad) | at t (s) | peak force (N) | joint | at theta | peak "
+           "force / IC | max force err vs IC (N) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (int i = 0; i < 3; i++) {
+        const sx_compare_audit_run *r = &a->runs[i];
+        if (!r->ok) {
+            md(&b, "| %s | run failed: %s |||||||||||\n", r->method, r->error);
+            continue;
+        }
+        md(&b, "| %s | %.4g | %+.4g | %+.4g | %+.4g | %.4g | %.4g | %.5g | %s | %.4f | %.4g | %.4g |\n",
+           r->method, r->t_stop, r->t_stop - ic->t_stop, (r->t_stop - ic->t_stop) / ic->t_stop,
+           r->t_stop - a->ode_t_stop, r->theta_err_max, r->theta_err_t, r->peak_force,
+           r->peak_joint, r->peak_force_theta, ratio(r->peak_force, ic->peak_force),
+           r->force_err_max);
+    }
+    md(&b, "\nt_ODE = %.10g s (ODE model at dt = %g s). theta errors and force errors are over "
+           "the rows both runs have (up to the earlier stop).\n\n",
+       a->ode_t_stop, a->ode_dt);
+    md(&b, "## Term by term\n\nEq. 33 in the form M delta + C omega^2 = Q. The printed forms "
+           "are put in this form with their numerator 24 F l cos(theta/2) read as 48 Q; "
+           "then M = M0 + M2 sin^2(theta/2) and C = C1 sin(theta) for every method (fitted "
+           "at theta = pi/3, 2pi/3, pi/2 from the solver's own numbers). The coefficients "
+           "times 48, in the units of the printed groups:\n\n"
+           "| coefficient (x 48) | IC (computed) | printed long | printed short | "
+           "long / IC | short / IC |\n|---|---|---|---|---|---|\n");
+    const double nml2 = n * m * l * l, aml2 = a_n * m * l * l;
+    md(&b, "| M0, J term / (N J) | %.6g | %.6g | %.6g | %.4g | %.4g |\n",
+       48.0 * a->m0_j[0] / n, 48.0 * a->m0_j[1] / n, 48.0 * a->m0_j[2] / n,
+       ratio(a->m0_j[1], a->m0_j[0]), ratio(a->m0_j[2], a->m0_j[0]));
+    md(&b, "| M0, rest / (N m l^2) | %.6g | %.6g | %.6g | %.4g | %.4g |\n",
+       48.0 * a->m0_rest[0] / nml2, 48.0 * a->m0_rest[1] / nml2, 48.0 * a->m0_rest[2] / nml2,
+       ratio(a->m0_rest[1], a->m0_rest[0]), ratio(a->m0_rest[2], a->m0_rest[0]));
+    md(&b, "| M2 (sin^2(theta/2) term) / (N(N^2-1) m l^2) | %.6g | %.6g | %.6g | %.4g | %.4g |\n",
+       48.0 * a->m2[0] / aml2, 48.0 * a->m2[1] / aml2, 48.0 * a->m2[2] / aml2,
+       ratio(a->m2[1], a->m2[0]), ratio(a->m2[2], a->m2[0]));
+    md(&b, "| C1 (omega^2 sin(theta) term) / (N(N^2-1) m l^2) | %.6g | %.6g | %.6g | %.4g | %.4g |\n\n",
+       48.0 * a->c1[0] / aml2, 48.0 * a->c1[1] / aml2, 48.0 * a->c1[2] / aml2,
+       ratio(a->c1[1], a->c1[0]), ratio(a->c1[2], a->c1[0]));
+    md(&b, "The J term is measured by changing only the pole radius (dM0/dJ). Closed forms "
+           "for m_K0 = 0 (the IC ones derived from MODEL.md's geometry, confirmed by the "
+           "computed column): 48 M_IC = 24 N J + 6 N m l^2 + 8 N(N^2-1) m l^2 sin^2(theta/2), "
+           "48 C_IC = 2 N(N^2-1) m l^2 sin(theta) (C = M'/2, Lagrange); printed long: "
+           "3 N J + 3 N m l^2 + 4 N(N^2-1) m l^2 sin^2(theta/2) and N(N^2-1) m l^2 sin(theta); "
+           "printed short: 3 N J + 4 N(N^2-1) sin^2(theta/2) and N(N^2-1) sin(theta), no m l^2 "
+           "(dimensionally inconsistent).\n\n"
+           "Findings: the printed long form has the J term 1/8 of the IC's (3NJ for 24NJ), and "
+           "the m l^2 terms (constant, sin^2 and omega^2) 1/2 of the IC's, relative to its "
+           "numerator 24 F l cos(theta/2) = 48 Q_IC. The inertia about theta is therefore about half: the "
+           "long form deploys faster (t_stop %.4g s instead of %.4g s) with forces up to "
+           "%.3g times the IC's. The short form drops 3 N m l^2 and the factor m l^2 = %g "
+           "kg m^2 of A: for this case it scales the sin^2 and omega^2 terms by 1/(m l^2) = "
+           "%.4g and keeps only 3NJ = %.4g kg m^2 of the constant term.\n\n",
+       a->runs[1].t_stop, ic->t_stop, ratio(a->runs[1].peak_force, ic->peak_force), m * l * l,
+       1.0 / (m * l * l), 3.0 * n * j);
+    md(&b, "| theta (rad) | M_IC | M_long / M_IC | M_short / M_IC | C_IC | C_long / C_IC | "
+           "C_short / C_IC | delta_IC(omega=0) | delta_long / delta_IC | delta_short / delta_IC "
+           "|\n|---|---|---|---|---|---|---|---|---|---|\n");
+    for (int k = 0; k < SX_COMPARE_AUDIT_THETAS; k++) {
+        const sx_compare_audit_terms *t = &a->terms[k];
+        md(&b, "| %.4f | %.5g | %.4f | %.4f | %.5g | %.4f | %.4f | %.5g | %.4f | %.4f |\n",
+           t->theta, t->m_ic, ratio(t->m_long, t->m_ic), ratio(t->m_short, t->m_ic), t->c_ic,
+           ratio(t->c_long, t->c_ic), ratio(t->c_short, t->c_ic), t->delta_ic,
+           ratio(t->delta_long, t->delta_ic), ratio(t->delta_short, t->delta_ic));
+    }
+    md(&b, "\n## Section 4: where do accelerations and forces rise sharply?\n\n"
+           "The paper says as theta approaches pi. In the IC solution of this case (which "
+           "starts at theta0 = %.4f and deploys towards theta_stop = %g), theta at which "
+           "each first exceeds 2x, 10x, 100x its value at t = 0:\n\n"
+           "| quantity | at t = 0 | 2x | 10x | 100x | peak at theta |\n|---|---|---|---|---|---|\n",
+       c->theta0, c->theta_stop);
+    md(&b, "| |delta| (rad/s^2) | %.4g | %.4f | %.4f | %.4f | %.4f |\n", fabs(a->initial_delta),
+       a->rise_delta[0], a->rise_delta[1], a->rise_delta[2], a->peak_delta_theta);
+    md(&b, "| worst joint force (N) | %.4g | %.4f | %.4f | %.4f | %.4f |\n", a->initial_force,
+       a->rise_force[0], a->rise_force[1], a->rise_force[2], a->peak_force_theta);
+    md(&b, "| worst hinge acceleration | | %.4f | %.4f | %.4f | |\n\n", a->rise_accel[0],
+       a->rise_accel[1], a->rise_accel[2]);
+    md(&b, "(nan: never within the run.) The sharp rise happens as theta approaches 0 (the "
+           "deployed, flat configuration), where the chain's inertia about theta grows as "
+           "sin^2(theta/2) falls away from the drive: not near pi.\n");
+    sx_status st = SX_ERR_NOMEM;
+    if (!b.failed && b.s != NULL) {
+        st = sx_write_file_atomic(dir, "audit.md", b.s, err, errlen);
+    } else {
+        snprintf(err, errlen, "audit.md: out of memory");
+    }
+    free(b.s);
+    if (st != SX_OK) {
+        return st;
+    }
+    cJSON *o = cJSON_CreateObject();
+    cJSON *runs = cJSON_AddArrayToObject(o, "runs");
+    for (int i = 0; i < 3; i++) {
+        const sx_compare_audit_run *r = &a->runs[i];
+        cJSON *x = cJSON_CreateObject();
+        cJSON_AddStringToObject(x, "method", r->method);
+        cJSON_AddBoolToObject(x, "ok", r->ok);
+        if (!r->ok) {
+            cJSON_AddStringToObject(x, "error", r->error);
+        } else {
+            cJSON_AddNumberToObject(x, "t_stop", r->t_stop);
+            cJSON_AddNumberToObject(x, "t_stop_minus_ic", r->t_stop - ic->t_stop);
+            if (isfinite(a->ode_t_stop)) {
+                cJSON_AddNumberToObject(x, "t_stop_minus_ode", r->t_stop - a->ode_t_stop);
+            }
+            cJSON_AddNumberToObject(x, "theta_err_max", r->theta_err_max);
+            cJSON_AddNumberToObject(x, "peak_force", r->peak_force);
+            cJSON_AddStringToObject(x, "peak_joint", r->peak_joint);
+            cJSON_AddNumberToObject(x, "force_err_max", r->force_err_max);
+        }
+        cJSON_AddItemToArray(runs, x);
+    }
+    cJSON *co = cJSON_AddObjectToObject(o, "coefficients_x48");
+    static const char *const names[3] = {"ic", "paper_long", "paper_short"};
+    for (int i = 0; i < 3; i++) {
+        cJSON *x = cJSON_AddObjectToObject(co, names[i]);
+        cJSON_AddNumberToObject(x, "M0", 48.0 * a->m0[i]);
+        cJSON_AddNumberToObject(x, "M2", 48.0 * a->m2[i]);
+        cJSON_AddNumberToObject(x, "C1", 48.0 * a->c1[i]);
+    }
+    cJSON *rise = cJSON_AddObjectToObject(o, "section4_rise_theta");
+    cJSON *rd = cJSON_AddArrayToObject(rise, "delta_2_10_100x");
+    cJSON *rf = cJSON_AddArrayToObject(rise, "force_2_10_100x");
+    for (int i = 0; i < 3; i++) {
+        cJSON_AddItemToArray(rd, isfinite(a->rise_delta[i]) ? cJSON_CreateNumber(a->rise_delta[i])
+                                                            : cJSON_CreateNull());
+        cJSON_AddItemToArray(rf, isfinite(a->rise_force[i]) ? cJSON_CreateNumber(a->rise_force[i])
+                                                            : cJSON_CreateNull());
+    }
+    char *text = cJSON_Print(o);
+    cJSON_Delete(o);
+    st = text ? sx_write_file_atomic(dir, "audit.json", text, err, errlen) : SX_ERR_NOMEM;
+    free(text);
+    return st;
+}
