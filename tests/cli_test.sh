@@ -75,7 +75,7 @@ check "t_end stop in summary" grep -q '"reason":[[:space:]]*"t_end"' "$tmp/short
 check "last row at t_end" test "$(tail -1 "$tmp/short/trajectory.csv" | cut -d, -f1)" = 0.5
 
 # SIGINT during a run: exit 130, no file that looks complete
-sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 50000/' \
+sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 500/' \
     -e 's/^theta_stop = .*/theta_stop = 3.1/' "$data/cases/paper.ini" >"$tmp/long.ini"
 "$bin" analytic "$tmp/long.ini" -o "$tmp/long" >/dev/null 2>"$tmp/err" &
 pid=$!
