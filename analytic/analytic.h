@@ -59,6 +59,7 @@ typedef struct sx_ic {
     sx_ic_vec pole_a;   /* l u_a: vector of an a-pole, j_t1 -> i_t2 (unit frame) */
     sx_ic_vec pole_b;   /* l u_b: vector of a b-pole, i_t1 -> j_t2 (unit frame) */
     sx_ic_vec pitch;    /* T_o = [l cos(theta/2), 0]: unit-to-unit translation (eq. 14) */
+    int complete;       /* 1: every point evaluated; 0: only sx_ic_eval_bodies' subset */
 } sx_ic;
 
 sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo);
@@ -66,6 +67,10 @@ void sx_ic_destroy(sx_ic *ic); /* NULL is a no-op */
 
 /* Evaluate every IC at theta (eqs. 11-25). */
 void sx_ic_eval(sx_ic *ic, double theta);
+
+/* Evaluate only what the equation of motion and the forces need: pole vectors, T_o,
+ * centres of mass, pole angles, and the loaded points i_11, i_N2, j_N2. */
+void sx_ic_eval_bodies(sx_ic *ic, double theta);
 
 /* The same point as computed from unit `unit`'s frame (a shared hinge belongs to two
  * units): which = 0..4 for j_t1, i_t1, k_t, i_t2, j_t2 of that unit. */
@@ -99,9 +104,9 @@ double sx_eom_delta(sx_ic *ic, sx_eom_method method, double theta, double omega)
  * sum of 1/2 m v_c^2 + 1/2 I phidot^2, plus the slider's 1/2 m_K0 v^2. */
 double sx_kinetic_energy(const sx_ic *ic, double omega);
 
-/* Work done by the (constant) slider force and tip loads from theta_a to theta_b,
- * from the point positions (ic is used as scratch and left at theta_b). */
-double sx_load_work(sx_ic *ic, double theta_a, double theta_b);
+/* Work done by the (constant) slider force and tip loads from the configuration of
+ * `from` to that of `to` (both evaluated, at least by sx_ic_eval_bodies). */
+double sx_load_work(const sx_ic *from, const sx_ic *to);
 
 /* Hinge kinematics row (x, y, vx, vy, ax, ay for every point) from (theta, omega,
  * delta), eqs. 22-23. ic is evaluated at theta. */
@@ -114,9 +119,13 @@ void sx_forces_work_destroy(sx_forces_work *w); /* NULL is a no-op */
 
 /* Fill force_row ([joint_count][2]) and *prism_x at the ICs' theta with (omega, delta).
  * *k0_residual gets the K0 equation's Y residual m_K0 a_y - F - f_y(on K0), N.
- * Returns SX_ERR_SINGULAR when a unit's 6x6 system is singular (theta at 0 or pi). */
+ * Returns SX_ERR_SINGULAR when a unit's system is singular (theta within 1e-12 of 0
+ * or pi). */
 sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, double delta,
                          double *force_row, double *prism_x, double *k0_residual);
+
+/* The smallest |sin(angle between a unit's poles)| met by sx_forces_eval so far. */
+double sx_forces_min_ratio(const sx_forces_work *w);
 
 /* Options of a run. */
 typedef struct sx_analytic_options {

@@ -83,7 +83,7 @@ static double paper_delta(const sx_case *c, int short_form, double theta, double
 double sx_eom_delta(sx_ic *ic, sx_eom_method method, double theta, double omega)
 {
     if (ic->theta != theta) {
-        sx_ic_eval(ic, theta);
+        sx_ic_eval_bodies(ic, theta);
     }
     if (method == SX_EOM_PAPER_LONG || method == SX_EOM_PAPER_SHORT) {
         return paper_delta(ic->mech, method == SX_EOM_PAPER_SHORT, theta, omega);
@@ -110,30 +110,23 @@ double sx_kinetic_energy(const sx_ic *ic, double omega)
     return energy + 0.5 * c->slider_mass * dot2(vk, vk);
 }
 
-double sx_load_work(sx_ic *ic, double theta_a, double theta_b)
+double sx_load_work(const sx_ic *from, const sx_ic *to)
 {
-    const sx_case *c = ic->mech;
-    const int n = ic->topo->units;
+    const sx_case *c = to->mech;
+    const int n = to->topo->units;
     const int k0 = sx_point_top(n, 0), tip_i = sx_point_top(n, n), tip_j = sx_point_bottom(n, n);
-    double ra[3][2], rb[3][2];
-    const int pts[3] = {k0, tip_i, tip_j};
-    sx_ic_eval(ic, theta_a);
-    for (int i = 0; i < 3; i++) {
-        memcpy(ra[i], ic->point[pts[i]].r, sizeof ra[i]);
-    }
-    sx_ic_eval(ic, theta_b);
-    for (int i = 0; i < 3; i++) {
-        memcpy(rb[i], ic->point[pts[i]].r, sizeof rb[i]);
-    }
+    const double *a0 = from->point[k0].r, *b0 = to->point[k0].r;
+    const double *ai = from->point[tip_i].r, *bi = to->point[tip_i].r;
+    const double *aj = from->point[tip_j].r, *bj = to->point[tip_j].r;
     /* Constant forces: work = F . displacement. */
-    return c->slider_force * (rb[0][1] - ra[0][1]) +
-           c->tip_force_i[0] * (rb[1][0] - ra[1][0]) + c->tip_force_i[1] * (rb[1][1] - ra[1][1]) +
-           c->tip_force_j[0] * (rb[2][0] - ra[2][0]) + c->tip_force_j[1] * (rb[2][1] - ra[2][1]);
+    return c->slider_force * (b0[1] - a0[1]) + c->tip_force_i[0] * (bi[0] - ai[0]) +
+           c->tip_force_i[1] * (bi[1] - ai[1]) + c->tip_force_j[0] * (bj[0] - aj[0]) +
+           c->tip_force_j[1] * (bj[1] - aj[1]);
 }
 
 void sx_kinematics_eval(sx_ic *ic, double theta, double omega, double delta, double *hinge_row)
 {
-    if (ic->theta != theta) {
+    if (ic->theta != theta || !ic->complete) {
         sx_ic_eval(ic, theta);
     }
     for (int p = 0; p < ic->topo->point_count; p++) {

@@ -2,90 +2,44 @@
  * method (paper eqs. 36-38), generalized to any N, slider mass and tip loads. */
 #include "analytic.h"
 
-#include <gsl/gsl_blas.h>
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdlib.h>
 
-/* A unit's system is refused as singular below this Hadamard ratio. It behaves like
- * sin(theta) times a constant of order one: theta within ~1e-12 of 0 or pi. */
+/* A unit is refused as singular when |sin| of the angle between its two poles, the
+ * determinant ratio of the reduced 2x2 system below, falls under this: theta within
+ * 1e-12 rad of 0 or pi, where the hinge forces are not determined. */
 #define SINGULAR_RATIO 1e-12
 
 enum { UNIT_J1 = 0, UNIT_I1 = 1, UNIT_K = 2, UNIT_I2 = 3, UNIT_J2 = 4 };
 
 struct sx_forces_work {
-    gsl_matrix *a;
-    gsl_vector *b, *x;
-    gsl_permutation *perm;
+    double min_ratio; /* smallest determinant ratio seen (diagnostic) */
 };
 
 sx_forces_work *sx_forces_work_create(const sx_topology *topo)
 {
     (void)topo;
     sx_forces_work *w = calloc(1, sizeof *w);
-    if (w == NULL) {
-        return NULL;
-    }
-    w->a = gsl_matrix_alloc(6, 6);
-    w->b = gsl_vector_alloc(6);
-    w->x = gsl_vector_alloc(6);
-    w->perm = gsl_permutation_alloc(6);
-    if (w->a == NULL || w->b == NULL || w->x == NULL || w->perm == NULL) {
-        sx_forces_work_destroy(w);
-        return NULL;
+    if (w != NULL) {
+        w->min_ratio = 1.0;
     }
     return w;
 }
 
 void sx_forces_work_destroy(sx_forces_work *w)
 {
-    if (w == NULL) {
-        return;
-    }
-    if (w->a) gsl_matrix_free(w->a);
-    if (w->b) gsl_vector_free(w->b);
-    if (w->x) gsl_vector_free(w->x);
-    if (w->perm) gsl_permutation_free(w->perm);
     free(w);
+}
+
+double sx_forces_min_ratio(const sx_forces_work *w)
+{
+    return w->min_ratio;
 }
 
 /* 2D cross product d x f (moment about the centre of mass). */
 static double cross2(const double d[2], const double f[2])
 {
     return d[0] * f[1] - d[1] * f[0];
-}
-
-/* Newton-Euler of one pole with D'Alembert's inertia terms (eqs. 26-27):
- * sum of the hinge forces + Q_F = 0 and their moments about the centre + Q_T = 0.
- * Row layout: rows r, r+1 force (x, y), row r+2 moment. Unknowns x = [A, B, K]
- * (left-bottom, left-top, pivot). coef_* tell how each unknown acts on this pole. */
-typedef struct pole_rows {
-    int row;
-    double arm_left[2];  /* from the centre to the left hinge */
-    double arm_pivot[2]; /* from the centre to the pivot */
-    double arm_right[2]; /* from the centre to the right hinge */
-    int left_unknown;    /* column of the left hinge force (0: A, 2: B) */
-    double pivot_sign;   /* +1 on a_t (K), -1 on b_t (-K) */
-    double right_force[2];
-    double inertia_force[2]; /* Q_F = -m a_c */
-    double inertia_torque;   /* Q_T = -I alpha */
-} pole_rows;
-
-static void fill_pole(gsl_matrix *a, gsl_vector *b, const pole_rows *p)
-{
-    for (int d = 0; d < 2; d++) {
-        gsl_matrix_set(a, (size_t)(p->row + d), (size_t)(p->left_unknown + d), 1.0);
-        gsl_matrix_set(a, (size_t)(p->row + d), (size_t)(4 + d), p->pivot_sign);
-        gsl_vector_set(b, (size_t)(p->row + d), -p->right_force[d] - p->inertia_force[d]);
-    }
-    /* moment: d_left x F_left + s d_pivot x K = -(d_right x R) - Q_T */
-    gsl_matrix_set(a, (size_t)(p->row + 2), (size_t)p->left_unknown, -p->arm_left[1]);
-    gsl_matrix_set(a, (size_t)(p->row + 2), (size_t)(p->left_unknown + 1), p->arm_left[0]);
-    gsl_matrix_set(a, (size_t)(p->row + 2), 4, -p->pivot_sign * p->arm_pivot[1]);
-    gsl_matrix_set(a, (size_t)(p->row + 2), 5, p->pivot_sign * p->arm_pivot[0]);
-    gsl_vector_set(b, (size_t)(p->row + 2),
-                   -cross2(p->arm_right, p->right_force) - p->inertia_torque);
 }
 
 sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, double delta,
@@ -108,53 +62,62 @@ sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, doubl
             sx_ic_unit_point(ic, t, q, &pt[q]);
         }
         const int pa = sx_pole_index(t, SX_POLE_A), pb = sx_pole_index(t, SX_POLE_B);
-        pole_rows rows[2];
-        for (int s = 0; s < 2; s++) {
-            const int pole = s == 0 ? pa : pb;
-            const sx_ic_vec *com = &ic->com[pole];
-            const sx_ic_angle *ang = &ic->angle[pole];
-            const int left = s == 0 ? UNIT_J1 : UNIT_I1;
-            const int right = s == 0 ? UNIT_I2 : UNIT_J2;
-            pole_rows *p = &rows[s];
-            p->row = 3 * s;
-            p->left_unknown = s == 0 ? 0 : 2;
-            p->pivot_sign = s == 0 ? 1.0 : -1.0;
-            for (int d = 0; d < 2; d++) {
-                p->arm_left[d] = pt[left].r[d] - com->r[d];
-                p->arm_pivot[d] = pt[UNIT_K].r[d] - com->r[d];
-                p->arm_right[d] = pt[right].r[d] - com->r[d];
-                p->right_force[d] = s == 0 ? right_a[d] : right_b[d];
-                /* eq. 26 with eq. 23: Q_F = -m (J delta + H omega^2) */
-                p->inertia_force[d] = -m * (com->J[d] * delta + com->H[d] * w2);
-            }
-            /* eq. 27: Q_T = -J_pole (G delta + H_phi omega^2) */
-            p->inertia_torque = -inertia * (ang->G * delta + ang->H * w2);
+        const sx_ic_vec *ca = &ic->com[pa], *cb = &ic->com[pb];
+        /* D'Alembert (eqs. 26-27): Q_F = -m (J delta + H omega^2), Q_T = -J_pole alpha. */
+        double qa[2], qb[2];
+        for (int d = 0; d < 2; d++) {
+            qa[d] = -m * (ca->J[d] * delta + ca->H[d] * w2);
+            qb[d] = -m * (cb->J[d] * delta + cb->H[d] * w2);
         }
-        gsl_matrix_set_zero(w->a);
-        fill_pole(w->a, w->b, &rows[0]);
-        fill_pole(w->a, w->b, &rows[1]);
-        /* Hadamard ratio |det A| / prod ||row_i|| in [0, 1]: a cheap, scale-free
-         * singularity test for the unit system (0 at theta = 0 or pi). */
-        double row_norms = 1.0;
-        for (size_t i = 0; i < 6; i++) {
-            gsl_vector_const_view row = gsl_matrix_const_row(w->a, i);
-            row_norms *= gsl_blas_dnrm2(&row.vector);
+        const double ta = -inertia * (ic->angle[pa].G * delta + ic->angle[pa].H * w2);
+        const double tb = -inertia * (ic->angle[pb].G * delta + ic->angle[pb].H * w2);
+        /* Arms from each pole's centre of mass to its hinges. */
+        double arm_a_left[2], arm_a_pivot[2], arm_a_right[2];
+        double arm_b_left[2], arm_b_pivot[2], arm_b_right[2];
+        for (int d = 0; d < 2; d++) {
+            arm_a_left[d] = pt[UNIT_J1].r[d] - ca->r[d];
+            arm_a_pivot[d] = pt[UNIT_K].r[d] - ca->r[d];
+            arm_a_right[d] = pt[UNIT_I2].r[d] - ca->r[d];
+            arm_b_left[d] = pt[UNIT_I1].r[d] - cb->r[d];
+            arm_b_pivot[d] = pt[UNIT_K].r[d] - cb->r[d];
+            arm_b_right[d] = pt[UNIT_J2].r[d] - cb->r[d];
         }
-        int signum = 0;
-        if (gsl_linalg_LU_decomp(w->a, w->perm, &signum) != GSL_SUCCESS) {
-            return SX_ERR_SINGULAR;
+        /* Unknowns: A (on a_t at j_t1), B (on b_t at i_t1), K (on a_t by b_t at k_t).
+         * Pole a_t:  A + K = ra,   arm_a_left x A + arm_a_pivot x K = ma
+         * Pole b_t:  B - K = rb,   arm_b_left x B - arm_b_pivot x K = mb
+         * with ra = -R_a - Q_Fa, ma = -arm_a_right x R_a - Q_Ta (and so for b). */
+        double ra[2], rb[2];
+        for (int d = 0; d < 2; d++) {
+            ra[d] = -right_a[d] - qa[d];
+            rb[d] = -right_b[d] - qb[d];
         }
-        const double ratio = fabs(gsl_linalg_LU_det(w->a, signum)) / row_norms;
+        const double ma = -cross2(arm_a_right, right_a) - ta;
+        const double mb = -cross2(arm_b_right, right_b) - tb;
+        /* Eliminate K = ra - A and B = ra + rb - A (the reduction behind eq. 36's J and
+         * q): two moment equations u x A = e1, v x A = e2 remain. */
+        double u[2], v[2], rab[2];
+        for (int d = 0; d < 2; d++) {
+            u[d] = arm_a_left[d] - arm_a_pivot[d];  /* pivot -> j_t1, along a_t */
+            v[d] = arm_b_pivot[d] - arm_b_left[d];  /* i_t1 -> pivot, along b_t */
+            rab[d] = ra[d] + rb[d];
+        }
+        const double e1 = ma - cross2(arm_a_pivot, ra);
+        const double e2 = mb - cross2(arm_b_left, rab) + cross2(arm_b_pivot, ra);
+        const double det = cross2(u, v); /* (l/2)^2 sin(angle between the poles) */
+        const double ratio = fabs(det) / (hypot(u[0], u[1]) * hypot(v[0], v[1]));
+        if (ratio < w->min_ratio) {
+            w->min_ratio = ratio;
+        }
         if (!(ratio > SINGULAR_RATIO)) {
             return SX_ERR_SINGULAR;
         }
-        if (gsl_linalg_LU_solve(w->a, w->perm, w->b, w->x) != GSL_SUCCESS) {
-            return SX_ERR_SINGULAR;
-        }
+        /* u x A = u0 A1 - u1 A0: Cramer's rule on [[-u1, u0], [-v1, v0]] A = [e1, e2] */
+        left_a[0] = (e1 * v[0] - u[0] * e2) / det;
+        left_a[1] = (e1 * v[1] - u[1] * e2) / det;
         for (int d = 0; d < 2; d++) {
-            left_a[d] = gsl_vector_get(w->x, (size_t)d);     /* on a_t at j_t1 */
-            left_b[d] = gsl_vector_get(w->x, (size_t)(2 + d)); /* on b_t at i_t1 */
-            force_row[2 * (t - 1) + d] = gsl_vector_get(w->x, (size_t)(4 + d)); /* k_t */
+            const double k = ra[d] - left_a[d];
+            left_b[d] = rab[d] - left_a[d];
+            force_row[2 * (t - 1) + d] = k; /* pivot k_t: on a_t by b_t */
         }
         if (t > 1) {
             /* eq. 37, L^(t-1) = -F^t: unit t-1's right loads are the reactions. */

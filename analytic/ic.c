@@ -95,7 +95,9 @@ void sx_ic_unit_point(const sx_ic *ic, int unit, int which, sx_ic_vec *out)
     }
 }
 
-void sx_ic_eval(sx_ic *ic, double theta)
+/* Pole vectors, T_o, centres of mass, pole angles and the loaded points (i_11, i_N2,
+ * j_N2): all the equation of motion needs. */
+static void eval_bodies(sx_ic *ic, double theta)
 {
     const sx_topology *topo = ic->topo;
     const int n = topo->units;
@@ -109,7 +111,29 @@ void sx_ic_eval(sx_ic *ic, double theta)
     ic->pitch.r[0] = ic->pole_a.r[0];
     ic->pitch.J[0] = ic->pole_a.J[0];
     ic->pitch.H[0] = ic->pole_a.H[0];
+    for (int t = 1; t <= n; t++) {
+        sx_ic_unit_point(ic, t, UNIT_K, &ic->point[sx_point_pivot(n, t)]);
+    }
+    sx_ic_unit_point(ic, 1, UNIT_I1, &ic->point[sx_point_top(n, 0)]);
+    sx_ic_unit_point(ic, n, UNIT_I2, &ic->point[sx_point_top(n, n)]);
+    sx_ic_unit_point(ic, n, UNIT_J2, &ic->point[sx_point_bottom(n, n)]);
+    for (int p = 0; p < topo->pole_count; p++) {
+        const sx_pole *pole = &topo->poles[p];
+        ic->com[p] = ic->point[pole->middle]; /* centre of mass at the midpoint = pivot */
+        ic->angle[p] = pole->family == SX_POLE_A ? angle_a : angle_b;
+    }
+}
 
+void sx_ic_eval_bodies(sx_ic *ic, double theta)
+{
+    eval_bodies(ic, theta);
+    ic->complete = 0;
+}
+
+void sx_ic_eval(sx_ic *ic, double theta)
+{
+    const int n = ic->topo->units;
+    eval_bodies(ic, theta);
     for (int col = 0; col <= n; col++) {
         /* column 0: left hinges of unit 1; column c: right hinges of unit c. */
         int unit = col == 0 ? 1 : col;
@@ -117,12 +141,5 @@ void sx_ic_eval(sx_ic *ic, double theta)
         sx_ic_unit_point(ic, unit, col == 0 ? UNIT_J1 : UNIT_J2,
                          &ic->point[sx_point_bottom(n, col)]);
     }
-    for (int t = 1; t <= n; t++) {
-        sx_ic_unit_point(ic, t, UNIT_K, &ic->point[sx_point_pivot(n, t)]);
-    }
-    for (int p = 0; p < topo->pole_count; p++) {
-        const sx_pole *pole = &topo->poles[p];
-        ic->com[p] = ic->point[pole->middle]; /* centre of mass at the midpoint = pivot */
-        ic->angle[p] = pole->family == SX_POLE_A ? angle_a : angle_b;
-    }
+    ic->complete = 1;
 }

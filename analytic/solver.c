@@ -120,6 +120,7 @@ typedef struct recorder {
     const sx_case *c;
     const sx_analytic_options *opt;
     sx_ic *ic;
+    sx_ic *ic0; /* at theta0, for the work of the loads */
     sx_forces_work *forces;
     sx_result *out;
     sx_analytic_stats *stats;
@@ -142,7 +143,7 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
     r->omega[row] = y[1];
     r->delta[row] = delta;
     /* energy balance: kinetic energy gained = work of the loads */
-    const double work = sx_load_work(rec->ic, rec->c->theta0, y[0]); /* leaves ic at theta */
+    const double work = sx_load_work(rec->ic0, rec->ic); /* ic is at theta */
     const double energy = sx_kinetic_energy(rec->ic, y[1]);
     if (row == 0) {
         rec->energy0 = energy;
@@ -188,13 +189,17 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
     sx_status st = SX_OK;
     run_ctx ctx = {sx_ic_create(c, topo), opt->method, 0, 0};
     sx_forces_work *forces = sx_forces_work_create(topo);
+    sx_ic *ic0 = sx_ic_create(c, topo);
+    if (ic0 != NULL) {
+        sx_ic_eval_bodies(ic0, c->theta0);
+    }
     const int adaptive = opt->integrator == SX_INTEGRATOR_RK8PD;
     gsl_odeiv2_system sys = {eom_rhs, NULL, 2, &ctx};
     gsl_odeiv2_step *step =
         gsl_odeiv2_step_alloc(adaptive ? gsl_odeiv2_step_rk8pd : gsl_odeiv2_step_rk4, 2);
     gsl_odeiv2_control *control = gsl_odeiv2_control_y_new(opt->tolerance, opt->tolerance);
     gsl_odeiv2_evolve *evolve = gsl_odeiv2_evolve_alloc(2);
-    if (ctx.ic == NULL || forces == NULL || step == NULL || control == NULL || evolve == NULL) {
+    if (ctx.ic == NULL || ic0 == NULL || forces == NULL || step == NULL || control == NULL || evolve == NULL) {
         snprintf(err, errlen, "out of memory");
         st = SX_ERR_NOMEM;
         goto done;
@@ -203,7 +208,7 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
      * neither work nor kinetic energy to scale by) */
     const double load_scale = (fabs(c->slider_force) + hypot(c->tip_force_i[0], c->tip_force_i[1]) +
                                hypot(c->tip_force_j[0], c->tip_force_j[1])) * c->pole_length;
-    recorder rec = {c, opt, ctx.ic, forces, out, stats, 0.0, load_scale, 0.0};
+    recorder rec = {c, opt, ctx.ic, ic0, forces, out, stats, 0.0, load_scale, 0.0};
     double t = 0.0;
     double y[2] = {c->theta0, c->omega0};
     const double side = c->theta0 > c->theta_stop ? 1.0 : -1.0; /* sign of theta - stop */
@@ -312,6 +317,7 @@ done:
     if (control) gsl_odeiv2_control_free(control);
     if (step) gsl_odeiv2_step_free(step);
     sx_forces_work_destroy(forces);
+    sx_ic_destroy(ic0);
     sx_ic_destroy(ctx.ic);
     return st;
 }
