@@ -3,7 +3,6 @@
 
 #include <cjson/cJSON.h>
 #include <errno.h>
-#include <ini.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -51,9 +50,7 @@ enum { SECTION_MAX = 16 };
 
 typedef struct parse_state {
     sx_case *c;
-    FILE *file;
-    int lineno;                    /* line being parsed (1-based) */
-    int too_long;                  /* a line exceeded the parser's buffer */
+    int lineno;                    /* last line seen (1-based) */
     int key_line[KEY_COUNT];       /* line where each key was given, 0 if not */
     char section_name[SECTION_MAX][32];
     int section_line[SECTION_MAX];
@@ -81,44 +78,6 @@ static void set_error(parse_state *s, int line, const char *fmt, ...)
     va_end(ap);
 }
 
-static void note_section(parse_state *s, const char *section);
-
-/* Line reader for inih that counts lines, refuses over-long lines and strips the
- * leading blanks (so indented keys are not taken for continuation lines). */
-static char *read_line(char *str, int num, void *stream)
-{
-    parse_state *s = stream;
-    if (fgets(str, num, s->file) == NULL) {
-        return NULL;
-    }
-    s->lineno++;
-    size_t len = strlen(str);
-    if (len > 0 && str[len - 1] != '\n' && !feof(s->file)) {
-        s->too_long = 1;
-        set_error(s, s->lineno, "line longer than %d characters", num - 2);
-        /* swallow the rest of the line */
-        int ch;
-        while ((ch = fgetc(s->file)) != EOF && ch != '\n') {
-        }
-        str[0] = '\0';
-        return str;
-    }
-    size_t lead = strspn(str, " \t");
-    if (lead > 0) {
-        memmove(str, str + lead, len - lead + 1);
-    }
-    if (str[0] == '[') { /* remember where each section header stands */
-        char name[32];
-        size_t n = strcspn(str + 1, "]\r\n");
-        if (str[1 + n] == ']' && n < sizeof name) {
-            memcpy(name, str + 1, n);
-            name[n] = '\0';
-            note_section(s, name);
-        }
-    }
-    return str;
-}
-
 static const key_spec *find_key(const char *section, const char *name, size_t *index)
 {
     for (size_t k = 0; k < KEY_COUNT; k++) {
@@ -140,8 +99,10 @@ static int section_known(const char *section)
     return 0;
 }
 
-static void note_section(parse_state *s, const char *section)
+static void note_section(void *user, const char *section, int line)
 {
+    parse_state *s = user;
+    s->lineno = line;
     for (int i = 0; i < s->section_count; i++) {
         if (strcmp(s->section_name[i], section) == 0) {
             return;
@@ -149,7 +110,7 @@ static void note_section(parse_state *s, const char *section)
     }
     if (s->section_count < SECTION_MAX) {
         snprintf(s->section_name[s->section_count], sizeof s->section_name[0], "%s", section);
-        s->section_line[s->section_count] = s->lineno;
+        s->section_line[s->section_count] = line;
         s->section_count++;
     }
 }
@@ -184,12 +145,13 @@ static int parse_int(const char *text, int *out)
     return 1;
 }
 
-static int on_key(void *user, const char *section, const char *name, const char *value)
+static int on_key(void *user, const char *section, const char *name, const char *value,
+                  int line)
 {
     parse_state *s = user;
     size_t index = 0;
     const key_spec *key = find_key(section, name, &index);
-    note_section(s, section);
+    s->lineno = line;
     if (key == NULL) {
         if (section[0] == '\0') {
             set_error(s, s->lineno, "%s: key outside any section; expected a [section] first",
@@ -231,7 +193,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
         }
         break;
     }
-    return 1;
+    return s->error_line != 0;
 }
 
 void sx_case_default(sx_case *c)
@@ -394,25 +356,13 @@ static sx_status case_parse(FILE *file, const char *name, sx_case *c, char *err,
     s.c = c;
     s.err = err;
     s.errlen = errlen;
-    s.file = file;
-    int rc = ini_parse_stream(read_line, &s, on_key, &s);
-    if (ferror(s.file)) {
-        snprintf(err, errlen, "%s:%d: read error", name, s.lineno);
-        return SX_ERR_IO;
-    }
-    if (rc > 0 && (s.error_line == 0 || rc < s.error_line) && !s.too_long) {
-        s.error_line = 0;
-        set_error(&s, rc, "syntax: expected 'key = value', '[section]' or a comment");
-    } else if (rc < 0) {
-        snprintf(err, errlen, "%s:0: the INI parser failed (%d)", name, rc);
-        return SX_ERR_IO;
-    }
-    if (s.error_line != 0) {
-        return SX_ERR_INPUT;
+    sx_status st = sx_ini_parse(file, name, on_key, note_section, &s, err, errlen);
+    if (st != SX_OK) {
+        return st;
     }
     c->mass_from_density =
         given(&s, "mechanism", "pole_density") && !given(&s, "mechanism", "pole_mass");
-    sx_status st = check_ranges(c, &s, err, errlen);
+    st = check_ranges(c, &s, err, errlen);
     if (st != SX_OK) {
         return st;
     }

@@ -21,6 +21,7 @@
 #define SX_MECHANISM_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* ---------------------------------------------------------------- status codes */
 
@@ -54,6 +55,20 @@ int sx_interrupted(void);
 
 /* Error text buffer size used across the project ("FILE:LINE: key: expected"). */
 #define SX_ERRLEN 1024
+
+/* ---------------------------------------------------------------- INI files */
+
+/* Key handler: return 0, or nonzero after writing a "NAME:LINE: ..." message into the
+ * error buffer (reading then stops). Section handler: called at each header line. */
+typedef int (*sx_ini_key_fn)(void *user, const char *section, const char *name,
+                             const char *value, int line);
+typedef void (*sx_ini_section_fn)(void *user, const char *section, int line);
+
+/* Parse an INI stream with libinih, with line numbers; `name` is used in messages.
+ * SX_ERR_INPUT on a syntax error, an over-long line or a handler's error (message in
+ * err, always about the earliest bad line), SX_ERR_IO on a read error. */
+sx_status sx_ini_parse(FILE *file, const char *name, sx_ini_key_fn on_key,
+                       sx_ini_section_fn on_section, void *user, char *err, size_t errlen);
 
 /* ---------------------------------------------------------------- case file */
 

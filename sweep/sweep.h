@@ -1,0 +1,89 @@
+/* sweep.h -- parameter sweeps over case files that scale out: local processes
+ * (--jobs), deterministic shards for a cluster (--shard K/M), resumable append-only
+ * results, and a merge that is identical whatever the split.
+ *
+ * A sweep file (INI) names a base case and the keys to vary:
+ *
+ *   [sweep]
+ *   base = ../cases/paper.ini     ; relative to the sweep file
+ *   mode = grid                   ; grid (full factorial) or random
+ *   samples = 50                  ; random mode: number of cases
+ *   seed = 1                      ; random mode: GSL mt19937 seed
+ *   ode = false                   ; also run the ODE model (when built)
+ *   dt = 2.5e-4                   ; ODE step
+ *   [vary]
+ *   mechanism.units = 2, 4, 8     ; a list
+ *   load.slider_force = -60:-20:5 ; a range start:stop:count (count values, ends
+ *                                 ; included); in random mode start:stop is uniform
+ *
+ * Case i of the sweep (0-based, grid in row-major order of the [vary] keys, random in
+ * draw order) is the base case with those keys replaced, validated like any case file.
+ * Shard K/M runs the cases with i mod M == K-1. Each finished case appends one JSON
+ * line to DIR/results.jsonl with a single write(2) on an O_APPEND descriptor, so lines
+ * from concurrent workers never interleave and a killed sweep loses at most the case
+ * in flight; a restart skips the indices already present.
+ */
+#ifndef SX_SWEEP_H
+#define SX_SWEEP_H
+
+#include "mechanism.h"
+
+#define SX_SWEEP_MAX_KEYS 16
+#define SX_SWEEP_MAX_VALUES 4096
+
+typedef struct sx_sweep_key {
+    char section[32], name[64]; /* "load", "slider_force" */
+    int line;                   /* line of the sweep file */
+    int is_range;               /* start:stop[:count] */
+    double start, stop;
+    int count;                  /* values of the key in grid mode */
+    double values[SX_SWEEP_MAX_VALUES];
+    char text[SX_SWEEP_MAX_VALUES > 0 ? 1 : 1]; /* unused */
+} sx_sweep_key;
+
+typedef enum sx_sweep_mode { SX_SWEEP_GRID = 0, SX_SWEEP_RANDOM = 1 } sx_sweep_mode;
+
+typedef struct sx_sweep {
+    char path[512];       /* the sweep file */
+    char base_path[1024]; /* the base case, resolved */
+    char *base_text;      /* its contents */
+    sx_sweep_mode mode;
+    long samples;         /* random mode */
+    unsigned long seed;
+    int run_ode;
+    double dt;
+    int key_count;
+    sx_sweep_key keys[SX_SWEEP_MAX_KEYS];
+    long total;           /* number of cases */
+    char id[17];          /* hash of the sweep definition, ties results to it */
+} sx_sweep;
+
+/* Read and validate a sweep file ("FILE:LINE: key: expected" errors). */
+sx_status sx_sweep_read(const char *path, sx_sweep **out, char *err, size_t errlen);
+void sx_sweep_destroy(sx_sweep *s); /* NULL is a no-op */
+
+/* The parameter values of case `index` (key_count of them). */
+void sx_sweep_params(const sx_sweep *s, long index, double *values);
+
+/* The case of `index`: the base case with the parameters applied, validated. */
+sx_status sx_sweep_case(const sx_sweep *s, long index, sx_case *c, char *err, size_t errlen);
+
+/* Options of a run. */
+typedef struct sx_sweep_options {
+    int jobs;        /* worker processes, >= 1 */
+    int shard, shards; /* this is shard `shard` (1-based) of `shards` */
+    int progress;    /* progress line on stderr */
+} sx_sweep_options;
+
+/* Run the pending cases of this shard into dir/results.jsonl (resuming). *done gets the
+ * number of this shard's cases present at the end, *total_shard its size. */
+sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const char *dir,
+                       long *done, long *total_shard, char *err, size_t errlen);
+
+/* Merge result lines of one sweep (files or directories holding results.jsonl) into
+ * out_dir/sweep.csv and out_dir/sweep.md, one row per case in index order. Refuses
+ * lines of another sweep, conflicting duplicates, and reports missing cases. */
+sx_status sx_sweep_merge(const char *const *inputs, int input_count, const char *out_dir,
+                         long *rows, long *missing, char *err, size_t errlen);
+
+#endif /* SX_SWEEP_H */
