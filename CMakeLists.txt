@@ -42,7 +42,7 @@ pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 find_library(MATH_LIBRARY m REQUIRED)
 
 add_subdirectory(mechanism)
-foreach(module analytic odesim clearance compare)
+foreach(module analytic odesim clearance compare sweep)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -10,6 +10,8 @@ int sx_cmd_ode(int argc, char **argv);
 int sx_cmd_clearance(int argc, char **argv);
 int sx_cmd_diff(int argc, char **argv);
 int sx_cmd_compare(int argc, char **argv);
+int sx_cmd_sweep(int argc, char **argv);
+int sx_cmd_merge(int argc, char **argv);
 
 /* Print "scissor-xval: " + message + newline on stderr. */
 void sx_cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

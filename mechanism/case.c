@@ -89,6 +89,12 @@ static const key_spec *find_key(const char *section, const char *name, size_t *i
     return NULL;
 }
 
+int sx_case_key_known(const char *section, const char *name)
+{
+    size_t index = 0;
+    return find_key(section, name, &index) != NULL;
+}
+
 static int section_known(const char *section)
 {
     for (size_t k = 0; k < KEY_COUNT; k++) {

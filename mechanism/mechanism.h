@@ -122,6 +122,9 @@ sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen);
 sx_status sx_case_parse_text(const char *name, const char *text, size_t len, sx_case *c,
                              char *err, size_t errlen);
 
+/* 1 if [section] key is a case-file key (for tools that edit cases, e.g. sweeps). */
+int sx_case_key_known(const char *section, const char *name);
+
 /* Validate a filled case (used after programmatic edits). line numbers unknown. */
 sx_status sx_case_validate(const sx_case *c, char *err, size_t errlen);
 

@@ -37,8 +37,7 @@ typedef struct sx_sweep_key {
     int is_range;               /* start:stop[:count] */
     double start, stop;
     int count;                  /* values of the key in grid mode */
-    double values[SX_SWEEP_MAX_VALUES];
-    char text[SX_SWEEP_MAX_VALUES > 0 ? 1 : 1]; /* unused */
+    double values[SX_SWEEP_MAX_VALUES]; /* list values, or the grid of a range */
 } sx_sweep_key;
 
 typedef enum sx_sweep_mode { SX_SWEEP_GRID = 0, SX_SWEEP_RANDOM = 1 } sx_sweep_mode;

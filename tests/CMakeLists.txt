@@ -26,3 +26,8 @@ foreach(module odesim clearance compare)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+if(TARGET sx_sweep)
+  add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
+           $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+endif()

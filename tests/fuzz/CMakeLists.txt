@@ -1,6 +1,9 @@
 # Fuzz harnesses. Always: replay the corpus (seeds + past crashes) as regression tests.
 # With -DSX_FUZZ=ON and clang: libFuzzer binaries (scripts/fuzz runs them).
 set(SX_FUZZ_TARGETS fuzz_case fuzz_results)
+if(TARGET sx_sweep)
+  list(APPEND SX_FUZZ_TARGETS fuzz_sweep)
+endif()
 foreach(target ${SX_FUZZ_TARGETS})
   string(REPLACE "fuzz_" "" corpus ${target})
   if(SX_FUZZ)
@@ -13,4 +16,7 @@ foreach(target ${SX_FUZZ_TARGETS})
     add_test(NAME ${target} COMMAND ${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus})
   endif()
   target_link_libraries(${target} PRIVATE sx_mechanism)
+  if(target MATCHES "sweep")
+    target_link_libraries(${target} PRIVATE sx_sweep)
+  endif()
 endforeach()
