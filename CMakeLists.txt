@@ -48,6 +48,7 @@ foreach(module analytic odesim clearance compare sweep)
   endif()
 endforeach()
 add_subdirectory(cli)
+add_subdirectory(bench)
 
 if(SX_BUILD_TESTS)
   enable_testing()

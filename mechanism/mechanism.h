@@ -242,7 +242,7 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
 sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_out,
                          char *err, size_t errlen);
 
-/* Write a text buffer to dir/name atomically (temp file + fsync + rename). */
+/* Write a text buffer to dir/name atomically (temporary file, then rename). */
 sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text,
                                char *err, size_t errlen);
 

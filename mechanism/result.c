@@ -1,5 +1,5 @@
 /* result.c -- the common result format: rows on the sample grid, CSV out and in,
- * atomic file writes (temporary file, fsync, rename). */
+ * atomic file writes (temporary file, then rename). */
 #include "mechanism.h"
 
 #include <errno.h>
@@ -136,7 +136,10 @@ static sx_status atomic_open(atomic_file *af, const char *dir, const char *name,
 
 static sx_status atomic_commit(atomic_file *af, char *err, size_t errlen)
 {
-    int bad = ferror(af->f) || fflush(af->f) != 0 || fsync(fileno(af->f)) != 0;
+    /* No fsync: rename(2) already guarantees that a crash of the process never leaves
+     * a partial file under the final name; fsync (tens of ms here) would only add
+     * durability across a power loss. */
+    int bad = ferror(af->f) || fflush(af->f) != 0;
     int saved = errno;
     if (fclose(af->f) != 0 && !bad) {
         bad = 1;
