@@ -19,8 +19,8 @@ static void ode_usage(FILE *out)
           "  -o DIR             output directory (default out/ode)\n"
           "  --dt DT            fixed step, s (default 1e-4)\n"
           "  --stepper S        world (dWorldStep, default) or quick (dWorldQuickStep)\n"
-          "  --erp E            error reduction parameter in [0, 1] (default 0.8)\n"
-          "  --cfm C            constraint force mixing >= 0 (default 1e-10)\n"
+          "  --erp E            error reduction parameter in [0, 1] (default 1)\n"
+          "  --cfm C            constraint force mixing >= 0 (default 1e-8 * dt)\n"
           "  -h, --help         this text\n\n"
           "exit status: 0 ok, 1 solver or output failure, 2 bad input or usage.\n",
           out);
@@ -92,7 +92,8 @@ static int write_summary(const char *dir, const sx_case *c, const sx_odesim_opti
     cJSON_AddStringToObject(ode, "stepper", sx_odesim_stepper_name(opt->stepper));
     cJSON_AddNumberToObject(ode, "dt", opt->dt);
     cJSON_AddNumberToObject(ode, "erp", opt->erp);
-    cJSON_AddNumberToObject(ode, "cfm", opt->cfm);
+    cJSON_AddNumberToObject(ode, "cfm", sx_odesim_effective_cfm(opt, opt->dt));
+    cJSON_AddStringToObject(ode, "cfm_rule", opt->cfm < 0.0 ? "automatic: 1e-8 * dt" : "given");
     if (opt->stepper == SX_ODESIM_STEPPER_QUICK) {
         cJSON_AddNumberToObject(ode, "quick_iterations", opt->quick_iterations);
     }
@@ -220,7 +221,7 @@ int sx_cmd_ode(int argc, char **argv)
         goto done;
     }
     printf("ode %s: %s dt %g erp %g cfm %g\n", case_path, sx_odesim_stepper_name(opt.stepper),
-           opt.dt, opt.erp, opt.cfm);
+           opt.dt, opt.erp, sx_odesim_effective_cfm(&opt, opt.dt));
     printf("  stop: %s at t = %.9g s, theta = %.9g rad, omega = %.9g rad/s\n",
            stats.stop_reason == SX_ODESIM_STOP_THETA ? "theta_stop" : "t_end", stats.t_stop,
            stats.theta_stop, stats.omega_stop);

@@ -134,8 +134,13 @@ int sx_odesim_stepper_parse(const char *text, sx_odesim_stepper *out)
 }
 
 /* ERP and CFM by measurement (README-odesim.md, "Choosing ERP and CFM"). */
-#define SX_ODESIM_DEFAULT_ERP 0.8
-#define SX_ODESIM_DEFAULT_CFM 1e-10
+#define SX_ODESIM_DEFAULT_ERP 1.0
+#define SX_ODESIM_DEFAULT_CFM (-1.0) /* automatic: SX_ODESIM_CFM_PER_DT * dt */
+
+double sx_odesim_effective_cfm(const sx_odesim_options *opt, double dt)
+{
+    return opt->cfm < 0.0 ? SX_ODESIM_CFM_PER_DT * dt : opt->cfm;
+}
 
 sx_odesim_options sx_odesim_default_options(void)
 {
@@ -158,8 +163,8 @@ sx_status sx_odesim_options_validate(const sx_odesim_options *opt, char *err, si
         snprintf(err, errlen, "ode: erp: expected a number in [0, 1], got %g", opt->erp);
         return SX_ERR_INPUT;
     }
-    if (!isfinite(opt->cfm) || opt->cfm < 0.0) {
-        snprintf(err, errlen, "ode: cfm: expected a number >= 0, got %g", opt->cfm);
+    if (!isfinite(opt->cfm)) {
+        snprintf(err, errlen, "ode: cfm: expected a finite number, got %g", opt->cfm);
         return SX_ERR_INPUT;
     }
     if (opt->stepper != SX_ODESIM_STEPPER_WORLD && opt->stepper != SX_ODESIM_STEPPER_QUICK) {

@@ -51,17 +51,26 @@ const char *sx_odesim_stepper_name(sx_odesim_stepper s);
 int sx_odesim_stepper_parse(const char *text, sx_odesim_stepper *out);
 
 /* Settings of the ODE model. Invariants after validation: dt > 0, 0 <= erp <= 1,
- * cfm >= 0, quick_iterations >= 1, all finite. */
+ * cfm finite (< 0 = automatic), quick_iterations >= 1, all finite. */
 typedef struct sx_odesim_options {
     double dt;                 /* fixed step, s (default 1e-4) */
     sx_odesim_stepper stepper; /* default world */
     double erp;                /* error reduction parameter (see README-odesim.md) */
-    double cfm;                /* constraint force mixing, world-wide */
+    double cfm;                /* constraint force mixing, world-wide; < 0: automatic,
+                                  SX_ODESIM_CFM_PER_DT * dt (README-odesim.md) */
     int quick_iterations;      /* SOR iterations of dWorldQuickStep */
 } sx_odesim_options;
 
-/* Defaults: dt 1e-4 s, dWorldStep, and the ERP and CFM chosen by measurement. */
+/* The automatic CFM per second of step: CFM/dt must stay above ~1e-9 or dWorldStep's
+ * factorization of the (redundant) planar-hinge constraints breaks down, and the CFM
+ * slip costs accuracy in proportion to CFM/dt (measured, README-odesim.md). */
+#define SX_ODESIM_CFM_PER_DT 1e-8
+
+/* Defaults: dt 1e-4 s, dWorldStep, ERP 1 and automatic CFM, chosen by measurement. */
 sx_odesim_options sx_odesim_default_options(void);
+
+/* The CFM actually used: opt->cfm, or SX_ODESIM_CFM_PER_DT * dt when opt->cfm < 0. */
+double sx_odesim_effective_cfm(const sx_odesim_options *opt, double dt);
 
 /* Check the options; SX_ERR_INPUT with a one-line message when out of range. */
 sx_status sx_odesim_options_validate(const sx_odesim_options *opt, char *err, size_t errlen);

@@ -32,6 +32,11 @@ enum {
     ROW_FIXED
 };
 
+/* Steps whose accelerations and forces are replaced by extrapolation (see below), and
+ * the ring of step rows kept (rows 0..WARMUP+1 must all be alive at once). */
+#define WARMUP 3
+#define RING (WARMUP + 2)
+
 typedef struct run_state {
     const sx_case *c;
     const sx_topology *topo;
@@ -40,7 +45,7 @@ typedef struct run_state {
     int bodies;
     size_t row_len, hinge_off, force_off;
     sx_odesim_body_state *before, *after;
-    double *rows[3]; /* ring of step rows n, n+1, n+2 */
+    double *rows[RING]; /* ring of step rows */
     long computed;   /* step rows computed so far */
     double load_point0[3][2]; /* i_11, i_N2, j_N2 at t = 0 */
     double kinetic0, max_res, max_work, max_kin;
@@ -200,7 +205,7 @@ static sx_status advance(run_state *rs, char *err, size_t errlen)
         return st;
     }
     sx_odesim_world_capture(rs->w, rs->after);
-    double *row = rs->rows[n % 3];
+    double *row = rs->rows[n % RING];
     fill_row(rs, n, row);
     health_update(rs, rs->after, (double)(n + 1) * rs->dt);
     sx_odesim_body_state *tmp = rs->before;
@@ -286,11 +291,12 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
     rs.before = calloc((size_t)rs.bodies, sizeof *rs.before);
     rs.after = calloc((size_t)rs.bodies, sizeof *rs.after);
     double *scratch = calloc(rs.row_len, sizeof *scratch);
-    for (int i = 0; i < 3; i++) {
+    int ring_ok = 1;
+    for (int i = 0; i < RING; i++) {
         rs.rows[i] = calloc(rs.row_len, sizeof *rs.rows[i]);
+        ring_ok = ring_ok && rs.rows[i] != NULL;
     }
-    if (rs.before == NULL || rs.after == NULL || scratch == NULL || rs.rows[0] == NULL ||
-        rs.rows[1] == NULL || rs.rows[2] == NULL) {
+    if (rs.before == NULL || rs.after == NULL || scratch == NULL || !ring_ok) {
         snprintf(err, errlen, "ode: out of memory");
         st = SX_ERR_NOMEM;
         goto done;
@@ -305,35 +311,39 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
 
     const double dt = opt->dt;
     const long max_steps = (long)ceil(c->t_end / dt) + 4;
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < WARMUP + 2; i++) {
         st = advance(&rs, err, errlen);
         if (st != SX_OK) {
             goto done;
         }
     }
-    if (getenv("SX_NOEXTRAP") == NULL) /* Row 0's accelerations and forces: the first step's feedback lacks the velocity-
-     * dependent part (the stagger starts on the constraint manifold), so extrapolate
-     * them linearly from rows 1 and 2 (error O(dt^2)). */
-    {
-        double *r0 = rs.rows[0];
-        const double *r1 = rs.rows[1], *r2 = rs.rows[2];
-        r0[ROW_DELTA] = 2.0 * r1[ROW_DELTA] - r2[ROW_DELTA];
-        r0[ROW_PRISM_X] = 2.0 * r1[ROW_PRISM_X] - r2[ROW_PRISM_X];
-        r0[ROW_K0_RES] = 2.0 * r1[ROW_K0_RES] - r2[ROW_K0_RES];
+    /* Warm-up rows: the constraint solver starts cold (no joint error yet to balance
+     * the CFM slip, and the first step from the staggered start lacks the velocity-
+     * dependent joint forces), so the accelerations and forces of steps 0..WARMUP-1 carry
+     * a transient that decays within a few steps. Replace them by the linear
+     * extrapolation from steps WARMUP and WARMUP+1 (error O(dt^2); README-odesim.md). */
+    for (long n = 0; n < WARMUP; n++) {
+        double *rn = rs.rows[n];
+        const double *ra = rs.rows[WARMUP], *rb = rs.rows[WARMUP + 1];
+        const double f = (double)(n - WARMUP);
+        rn[ROW_DELTA] = ra[ROW_DELTA] + f * (rb[ROW_DELTA] - ra[ROW_DELTA]);
+        rn[ROW_PRISM_X] = ra[ROW_PRISM_X] + f * (rb[ROW_PRISM_X] - ra[ROW_PRISM_X]);
+        rn[ROW_K0_RES] = ra[ROW_K0_RES] + f * (rb[ROW_K0_RES] - ra[ROW_K0_RES]);
         for (int p = 0; p < topo->point_count; p++) {
-            size_t o = rs.hinge_off + (size_t)p * SX_HINGE_FIELDS;
-            r0[o + SX_HAX] = 2.0 * r1[o + SX_HAX] - r2[o + SX_HAX];
-            r0[o + SX_HAY] = 2.0 * r1[o + SX_HAY] - r2[o + SX_HAY];
+            for (int q = SX_HAX; q <= SX_HAY; q++) {
+                size_t o = rs.hinge_off + (size_t)p * SX_HINGE_FIELDS + (size_t)q;
+                rn[o] = ra[o] + f * (rb[o] - ra[o]);
+            }
         }
         for (size_t i = rs.force_off; i < rs.row_len; i++) {
-            r0[i] = 2.0 * r1[i] - r2[i];
+            rn[i] = ra[i] + f * (rb[i] - ra[i]);
         }
     }
     const double sgn0 = c->theta0 > c->theta_stop ? 1.0 : -1.0;
     long next_sample = 0;
     for (long n = 0;; n++) {
-        const double *a = rs.rows[n % 3];
-        const double *b = rs.rows[(n + 1) % 3];
+        const double *a = rs.rows[n % RING];
+        const double *b = rs.rows[(n + 1) % RING];
         double t_stop = INFINITY;
         int by_theta = 0;
         if (sgn0 * (b[ROW_THETA] - c->theta_stop) <= 0.0) {
@@ -380,7 +390,9 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
             st = SX_ERR_NUMERIC;
             goto done;
         }
-        st = advance(&rs, err, errlen); /* row n + 2 into the slot of row n - 1 */
+        if (rs.computed < n + 3) {
+            st = advance(&rs, err, errlen); /* row n + 2 */
+        }
         if (st != SX_OK) {
             goto done;
         }
@@ -411,7 +423,7 @@ done:
     free(rs.before);
     free(rs.after);
     free(scratch);
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < RING; i++) {
         free(rs.rows[i]);
     }
     return st;

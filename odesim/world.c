@@ -154,7 +154,7 @@ sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
     }
     dWorldSetGravity(w->world, 0.0, 0.0, 0.0); /* in orbit (MODEL.md) */
     dWorldSetERP(w->world, opt->erp);
-    dWorldSetCFM(w->world, opt->cfm);
+    dWorldSetCFM(w->world, sx_odesim_effective_cfm(opt, opt->dt));
     dWorldSetQuickStepNumIterations(w->world, opt->quick_iterations);
     dWorldSetAutoDisableFlag(w->world, 0);
 
@@ -321,6 +321,7 @@ sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t 
     }
     build_axis_row(w, dt);
     apply_loads(w);
+    dWorldSetCFM(w->world, sx_odesim_effective_cfm(&w->opt, dt)); /* the step's own dt */
     char inner[SX_ERRLEN];
     sx_status st = sx_odesim_guarded_step(w->world, dt,
                                           w->opt.stepper == SX_ODESIM_STEPPER_QUICK, inner,
@@ -337,7 +338,7 @@ sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t 
                      "ode: solver breakdown: non-finite state of pole %s after step %ld "
                      "(dt %g, stepper %s, erp %g, cfm %g)",
                      w->topo->poles[p].name, w->steps, dt, sx_odesim_stepper_name(w->opt.stepper),
-                     w->opt.erp, w->opt.cfm);
+                     w->opt.erp, sx_odesim_effective_cfm(&w->opt, dt));
             return SX_ERR_SOLVER;
         }
     }
