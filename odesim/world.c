@@ -329,7 +329,9 @@ sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t 
     w->steps++;
     if (st != SX_OK) {
         w->broken = st == SX_ERR_SOLVER;
-        snprintf(err, errlen, "ode: step %ld (dt %g): %s", w->steps, dt, inner);
+        snprintf(err, errlen, "ode: solver breakdown at step %ld, t = %.9g s (dt %g, erp %g, cfm %g): %s",
+                 w->steps, (double)w->steps * dt, dt, w->opt.erp,
+                 sx_odesim_effective_cfm(&w->opt, dt), inner);
         return st;
     }
     for (int p = 0; p < w->topo->pole_count; p++) {

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# scissor-xval ode: outputs, exit statuses (0 ok, 1 failure, 2 bad input), --help.
+set -u
+exe=$1 data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { # name expected-status command...
+    local name=$1 want=$2; shift 2
+    "$@" >"$tmp/out" 2>"$tmp/err"
+    local got=$?
+    if [ "$got" != "$want" ]; then
+        echo "FAIL $name: exit $got, expected $want"; cat "$tmp/err"; fail=1
+    fi
+}
+check help 0 "$exe" ode --help
+grep -q "usage: scissor-xval ode" "$tmp/out" || { echo "FAIL help text"; fail=1; }
+cat > "$tmp/short.ini" <<'INI'
+[mechanism]
+units = 2
+pole_length = 0.5
+pole_radius = 0.002
+pole_mass = 1.0
+[load]
+slider_force = -40.0
+[initial]
+theta = 2.5
+[run]
+theta_stop = 0.1
+t_end = 0.05
+INI
+check run 0 "$exe" ode "$tmp/short.ini" -o "$tmp/o" --dt 2e-4
+for f in trajectory.csv hinges.csv forces.csv summary.json; do
+    [ -s "$tmp/o/$f" ] || { echo "FAIL run: $f missing"; fail=1; }
+done
+grep -q '"erp"' "$tmp/o/summary.json" && grep -q '"max_joint_separation"' "$tmp/o/summary.json" &&
+    grep -q '"reason":[[:space:]]*"t_end"' "$tmp/o/summary.json" ||
+    { echo "FAIL summary.json lacks settings/health"; fail=1; }
+[ "$(wc -l <"$tmp/o/trajectory.csv")" = 52 ] || { echo "FAIL rows: $(wc -l <"$tmp/o/trajectory.csv")"; fail=1; }
+check quick 0 "$exe" ode "$tmp/short.ini" -o "$tmp/q" --stepper quick
+check missing-case 1 "$exe" ode "$tmp/nope.ini"   # an I/O error, as for analytic
+printf '[mechanism]\nunits = 0\n' > "$tmp/bad.ini"
+check bad-case 2 "$exe" ode "$tmp/bad.ini" -o "$tmp/b"
+[ "$(wc -l <"$tmp/err")" = 1 ] || { echo "FAIL bad-case: not one line"; cat "$tmp/err"; fail=1; }
+check bad-dt 2 "$exe" ode "$tmp/short.ini" --dt -1
+check bad-stepper 2 "$exe" ode "$tmp/short.ini" --stepper rk4
+check bad-option 2 "$exe" ode "$tmp/short.ini" --frobnicate
+check breakdown 1 "$exe" ode "$tmp/short.ini" -o "$tmp/x" --cfm 0
+grep -q "solver breakdown" "$tmp/err" || { echo "FAIL breakdown message"; cat "$tmp/err"; fail=1; }
+[ $fail = 0 ] && echo "cli_ode: all passed"
+exit $fail
