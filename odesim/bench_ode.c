@@ -1,5 +1,10 @@
-/* bench_ode.c -- cost of the harness: a bare loop of dWorldStep calls on the built world
- * (loads applied, nothing read back) against sx_odesim_run on the same case and dt.
+/* bench_ode.c -- cost of the harness on the same case, dt and number of steps:
+ *   bare:   dWorldStep(world, dt) alone in a loop on the built world (no loads, no
+ *           i_11 axis row: ODE's own cost for these bodies and joints);
+ *   model:  sx_odesim_world_step (loads, the i_11 axis row, the finite-state check);
+ *   run:    sx_odesim_run (all of the above plus the per-step rows, health figures and
+ *           the resampling onto the grid).
+ * Best of REPEAT runs each.
  * usage: sx_odesim_bench CASE [DT [REPEAT]]   (a benchmark, not a test) */
 #include "odesim_internal.h"
 
@@ -10,7 +15,7 @@
 static double wall_now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts); /* CPU time: robust to a shared machine */
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -32,7 +37,7 @@ int main(int argc, char **argv)
     }
     int repeat = argc > 3 ? atoi(argv[3]) : 3;
     sx_topology *topo = sx_topology_create(c.units);
-    double best_run = 1e300, best_bare = 1e300;
+    double best_run = 1e300, best_bare = 1e300, best_model = 1e300;
     long steps = 0;
     for (int r = 0; r < repeat; r++) {
         sx_result *res = sx_result_create(topo);
@@ -61,14 +66,31 @@ int main(int argc, char **argv)
             }
         }
         double us = 1e6 * (wall_now() - t0) / (double)steps;
+        if (us < best_model) {
+            best_model = us;
+        }
+        sx_odesim_world_destroy(w);
+
+        if (sx_odesim_world_create(&c, topo, &opt, c.theta0, c.omega0, &w, err, sizeof err) !=
+            SX_OK) {
+            fprintf(stderr, "%s\n", err);
+            return 1;
+        }
+        dWorldSetCFM(w->world, sx_odesim_effective_cfm(&opt, opt.dt));
+        t0 = wall_now();
+        for (long n = 0; n < steps; n++) {
+            dWorldStep(w->world, opt.dt);
+        }
+        us = 1e6 * (wall_now() - t0) / (double)steps;
         if (us < best_bare) {
             best_bare = us;
         }
         sx_odesim_world_destroy(w);
     }
-    printf("case %s dt %g steps %ld: bare dWorldStep loop %.3f us/step, harness %.3f us/step, "
-           "overhead %.1f %%\n",
-           argv[1], opt.dt, steps, best_bare, best_run, 100.0 * (best_run / best_bare - 1.0));
+    printf("case %s dt %g steps %ld: bare dWorldStep %.3f us/step, model step %.3f us/step, "
+           "whole run %.3f us/step; run over bare %+.1f %%, run over model %+.1f %%\n",
+           argv[1], opt.dt, steps, best_bare, best_model, best_run,
+           100.0 * (best_run / best_bare - 1.0), 100.0 * (best_run / best_model - 1.0));
     sx_topology_destroy(topo);
     return 0;
 }

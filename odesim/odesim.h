@@ -124,7 +124,7 @@ typedef struct sx_odesim_stats {
     double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
     long steps;             /* ODE steps taken (incl. the start half step) */
     double wall_seconds;    /* wall time of the stepping loop */
-    double us_per_step;     /* wall microseconds per step, whole harness */
+    double us_per_step;     /* CPU (thread) microseconds per step, whole harness */
     double max_separation;  /* largest hinge separation over all steps, m */
     int max_separation_joint;
     double max_separation_t;

@@ -49,6 +49,10 @@ typedef struct run_state {
     long computed;   /* step rows computed so far */
     double load_point0[3][2]; /* i_11, i_N2, j_N2 at t = 0 */
     double kinetic0, max_res, max_work, max_kin;
+    /* per joint: the two members' bodies (state index; GROUND / AXIS below) and the
+     * body-frame X coordinate of the joint point on each */
+    int *sep_body1, *sep_body2;
+    double *sep_lx1, *sep_lx2;
     sx_odesim_stats *stats;
 } run_state;
 
@@ -77,6 +81,76 @@ static double state_theta(const sx_odesim_body_state *s)
     return atan2(ub[0] * ua[1] - ub[1] * ua[0], ub[0] * ua[0] + ub[1] * ua[1]);
 }
 
+#define SEP_GROUND (-1) /* the fixed point O */
+#define SEP_AXIS (-2)   /* the Y axis (massless K0) */
+
+static double pole_local_x(const sx_case *c, const sx_pole *pole, int point)
+{
+    if (point == pole->start) {
+        return -0.5 * c->pole_length;
+    }
+    return point == pole->end ? 0.5 * c->pole_length : 0.0;
+}
+
+/* Which bodies and body points each joint's separation compares. */
+static int separation_setup(run_state *rs)
+{
+    const sx_topology *topo = rs->topo;
+    const size_t n = (size_t)topo->joint_count;
+    rs->sep_body1 = calloc(n, sizeof *rs->sep_body1);
+    rs->sep_body2 = calloc(n, sizeof *rs->sep_body2);
+    rs->sep_lx1 = calloc(n, sizeof *rs->sep_lx1);
+    rs->sep_lx2 = calloc(n, sizeof *rs->sep_lx2);
+    if (rs->sep_body1 == NULL || rs->sep_body2 == NULL || rs->sep_lx1 == NULL ||
+        rs->sep_lx2 == NULL) {
+        return 0;
+    }
+    for (int j = 0; j < topo->joint_count; j++) {
+        const sx_joint *jt = &topo->joints[j];
+        rs->sep_body1[j] = jt->first;
+        rs->sep_lx1[j] = pole_local_x(rs->c, &topo->poles[jt->first], jt->point);
+        if (jt->second >= 0) {
+            rs->sep_body2[j] = jt->second;
+            rs->sep_lx2[j] = pole_local_x(rs->c, &topo->poles[jt->second], jt->point);
+        } else if (jt->second == SX_MEMBER_GROUND) {
+            rs->sep_body2[j] = SEP_GROUND;
+        } else if (rs->c->slider_mass > 0.0) {
+            rs->sep_body2[j] = topo->pole_count; /* K0's centre is the hinge point */
+            rs->sep_lx2[j] = 0.0;
+        } else {
+            rs->sep_body2[j] = SEP_AXIS;
+        }
+    }
+    return 1;
+}
+
+/* Largest distance between the two members' copies of a joint point in a snapshot. */
+static double separation(const run_state *rs, const sx_odesim_body_state *s, int *joint)
+{
+    double worst = 0.0;
+    for (int j = 0; j < rs->topo->joint_count; j++) {
+        const sx_odesim_body_state *b1 = &s[rs->sep_body1[j]];
+        double d[3];
+        for (int i = 0; i < 3; i++) {
+            d[i] = b1->pos[i] + rs->sep_lx1[j] * b1->axis[i];
+        }
+        if (rs->sep_body2[j] >= 0) {
+            const sx_odesim_body_state *b2 = &s[rs->sep_body2[j]];
+            for (int i = 0; i < 3; i++) {
+                d[i] -= b2->pos[i] + rs->sep_lx2[j] * b2->axis[i];
+            }
+        } else if (rs->sep_body2[j] == SEP_AXIS) {
+            d[1] = 0.0; /* distance from the Y axis */
+        }
+        const double dist = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (dist > worst) {
+            worst = dist;
+            *joint = j;
+        }
+    }
+    return worst;
+}
+
 /* Health of a snapshot: off-axis distance of i_11, out-of-plane drift and tilt. */
 static void health_update(run_state *rs, const sx_odesim_body_state *s, double t)
 {
@@ -103,7 +177,7 @@ static void health_update(run_state *rs, const sx_odesim_body_state *s, double t
         st->max_axis_offset = axis_x;
     }
     int joint = 0;
-    double sep = sx_odesim_world_separation(rs->w, &joint);
+    double sep = separation(rs, s, &joint);
     if (sep > st->max_separation) {
         st->max_separation = sep;
         st->max_separation_joint = joint;
@@ -258,10 +332,10 @@ static sx_status emit(run_state *rs, sx_result *out, const double *a, const doub
     return SX_OK;
 }
 
-static double wall_now(void)
+static double clock_now(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -273,7 +347,8 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
         snprintf(err, errlen, "ode: result must be empty");
         return SX_ERR_INPUT;
     }
-    const double start = wall_now();
+    const double start = clock_now(CLOCK_MONOTONIC);
+    const double cpu_start = clock_now(CLOCK_THREAD_CPUTIME_ID);
     run_state rs;
     memset(&rs, 0, sizeof rs);
     rs.c = c;
@@ -296,7 +371,8 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
         rs.rows[i] = calloc(rs.row_len, sizeof *rs.rows[i]);
         ring_ok = ring_ok && rs.rows[i] != NULL;
     }
-    if (rs.before == NULL || rs.after == NULL || scratch == NULL || !ring_ok) {
+    if (rs.before == NULL || rs.after == NULL || scratch == NULL || !ring_ok ||
+        !separation_setup(&rs)) {
         snprintf(err, errlen, "ode: out of memory");
         st = SX_ERR_NOMEM;
         goto done;
@@ -417,11 +493,16 @@ done:
     stats->messages = sx_odesim_world_messages(rs.w);
     snprintf(stats->last_message, sizeof stats->last_message, "%s",
              stats->messages > 0 ? sx_odesim_last_message() : "");
-    stats->wall_seconds = wall_now() - start;
-    stats->us_per_step = stats->steps > 0 ? 1e6 * stats->wall_seconds / (double)stats->steps : 0.0;
+    stats->wall_seconds = clock_now(CLOCK_MONOTONIC) - start;
+    const double cpu = clock_now(CLOCK_THREAD_CPUTIME_ID) - cpu_start;
+    stats->us_per_step = stats->steps > 0 ? 1e6 * cpu / (double)stats->steps : 0.0;
     sx_odesim_world_destroy(rs.w);
     free(rs.before);
     free(rs.after);
+    free(rs.sep_body1);
+    free(rs.sep_body2);
+    free(rs.sep_lx1);
+    free(rs.sep_lx2);
     free(scratch);
     for (int i = 0; i < RING; i++) {
         free(rs.rows[i]);
