@@ -183,7 +183,9 @@ sx_status sx_compare_golden_write(const sx_result *r, const sx_topology *topo, c
  * |F_model - F_ref|, over every revolute joint, relative to the largest |F|.
  *
  * Convergence: between successive dt (h, h/2) the observed order
- * p = log2(e(h) / e(h/2)). Richardson: from the model alone, the two finest runs give
+ * p = log2(e(h) / e(h/2)), over all rows and over the sample grid alone (stop rows
+ * left out; the verdict's order_min uses the grid, the stop rows are reported and
+ * checked apart: stop_time_abs and the stop-row errors). Richardson: from the model alone, the two finest runs give
  * d = max |y(h) - y(2h)| and the estimate of the remaining error of y(h) is
  * d / (2^p - 1), p observed between the two finest model-vs-model differences (or,
  * with only two model runs, the order against the reference); its agreement with the
@@ -250,9 +252,12 @@ typedef struct sx_compare_theta_bin {
 /* One rung of the ladder. */
 typedef struct sx_compare_level {
     sx_compare_run_info run;
-    sx_compare_error err[SX_COMPARE_Q_COUNT];
+    sx_compare_error err[SX_COMPARE_Q_COUNT];      /* all matched rows, stop rows included */
+    sx_compare_error err_grid[SX_COMPARE_Q_COUNT]; /* sample grid only (stop rows left out) */
+    double stop_err[SX_COMPARE_Q_COUNT];           /* error at the stop rows alone */
     double stop_time_err;   /* t_stop(model) - t_stop(reference), s */
-    double *joint_max_abs;  /* [joint_count] max |dF| per joint (for the orders) */
+    double *joint_max_abs;  /* [joint_count] max |dF| per joint, all rows */
+    double *joint_max_abs_grid; /* [joint_count] the same on the sample grid */
 } sx_compare_level;
 
 /* One check of the verdict. */
@@ -287,6 +292,11 @@ typedef struct sx_compare_study {
     /* order[k][q]: between levels k and k+1 (k < level_count - 1); NaN if undefined */
     double order[SX_COMPARE_MAX_LEVELS][SX_COMPARE_Q_COUNT];
     double *joint_order;    /* [(level_count - 1) * joint_count] */
+    /* the same on the sample grid: the stop rows are placed by each model's own event
+     * location (ODE: linear interpolation between steps), whose error depends on where
+     * the stop falls within a step; the order of the dynamics is read on the grid */
+    double order_grid[SX_COMPARE_MAX_LEVELS][SX_COMPARE_Q_COUNT];
+    double *joint_order_grid;
     /* Richardson estimate of the remaining error at the finest dt, per quantity,
      * and the model-only order it used */
     double richardson[SX_COMPARE_Q_COUNT];

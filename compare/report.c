@@ -85,6 +85,10 @@ static void csv_errors(const sx_compare_study *s, text_buf *b)
         const char *n = sx_compare_quantity_name((sx_compare_quantity)q);
         tb_printf(b, ",%s_max_abs,%s_rel,%s_t,%s_theta", n, n, n, n);
     }
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        const char *n = sx_compare_quantity_name((sx_compare_quantity)q);
+        tb_printf(b, ",%s_grid_max_abs,%s_grid_rel,%s_stop_err", n, n, n);
+    }
     tb_printf(b, ",constraint_separation,energy_residual,wall_time_s,steps");
     for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
         tb_printf(b, ",%s_where", sx_compare_quantity_name((sx_compare_quantity)q));
@@ -97,6 +101,10 @@ static void csv_errors(const sx_compare_study *s, text_buf *b)
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
             tb_printf(b, ",%.17g,%.17g,%.17g,%.17g", lv->err[q].max_abs, lv->err[q].rel,
                       lv->err[q].t, lv->err[q].theta);
+        }
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, ",%.17g,%.17g,%.17g", lv->err_grid[q].max_abs, lv->err_grid[q].rel,
+                      lv->stop_err[q]);
         }
         tb_printf(b, ",%.17g,%.17g,%.17g,%ld", lv->run.constraint_separation,
                   lv->run.energy_residual, lv->run.wall_time, lv->run.steps);
@@ -116,6 +124,12 @@ static void csv_convergence(const sx_compare_study *s, text_buf *b)
     for (int j = 0; j < s->topo->joint_count; j++) {
         tb_printf(b, ",order_force_%s", s->topo->joints[j].name);
     }
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, ",order_grid_%s", sx_compare_quantity_name((sx_compare_quantity)q));
+    }
+    for (int j = 0; j < s->topo->joint_count; j++) {
+        tb_printf(b, ",order_grid_force_%s", s->topo->joints[j].name);
+    }
     tb_printf(b, "\n");
     size_t nj = (size_t)s->topo->joint_count;
     for (size_t k = 0; k + 1 < s->level_count; k++) {
@@ -125,6 +139,12 @@ static void csv_convergence(const sx_compare_study *s, text_buf *b)
         }
         for (size_t j = 0; j < nj; j++) {
             tb_printf(b, ",%.17g", s->joint_order[k * nj + j]);
+        }
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, ",%.17g", s->order_grid[k][q]);
+        }
+        for (size_t j = 0; j < nj; j++) {
+            tb_printf(b, ",%.17g", s->joint_order_grid[k * nj + j]);
         }
         tb_printf(b, "\n");
     }
@@ -138,13 +158,23 @@ static double finest_joint_order(const sx_compare_study *s, int j)
     return s->joint_order[(s->level_count - 2) * (size_t)s->topo->joint_count + (size_t)j];
 }
 
+static double finest_joint_order_grid(const sx_compare_study *s, int j)
+{
+    if (s->level_count < 2) {
+        return NAN;
+    }
+    return s->joint_order_grid[(s->level_count - 2) * (size_t)s->topo->joint_count + (size_t)j];
+}
+
 static void csv_joints(const sx_compare_study *s, text_buf *b)
 {
-    tb_printf(b, "joint,max_abs,peak,rel,t_at_max,theta_at_max,stop_err,order_finest\n");
+    tb_printf(b, "joint,max_abs,peak,rel,t_at_max,theta_at_max,stop_err,order_finest,"
+                 "order_grid_finest\n");
     for (int j = 0; j < s->topo->joint_count; j++) {
         const sx_compare_joint_error *e = &s->joints[j];
-        tb_printf(b, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", e->joint, e->max_abs,
-                  e->peak, e->rel, e->t, e->theta, e->stop_err, finest_joint_order(s, j));
+        tb_printf(b, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", e->joint, e->max_abs,
+                  e->peak, e->rel, e->t, e->theta, e->stop_err, finest_joint_order(s, j),
+                  finest_joint_order_grid(s, j));
     }
 }
 
@@ -195,6 +225,9 @@ static cJSON *json_study(const sx_compare_study *s)
             json_num(e, "t", lv->err[q].t);
             json_num(e, "theta", lv->err[q].theta);
             cJSON_AddStringToObject(e, "where", lv->err[q].where);
+            json_num(e, "grid_max_abs", lv->err_grid[q].max_abs);
+            json_num(e, "grid_rel", lv->err_grid[q].rel);
+            json_num(e, "stop_err", lv->stop_err[q]);
         }
         json_num(l, "constraint_separation", lv->run.constraint_separation);
         json_num(l, "energy_residual", lv->run.energy_residual);
@@ -216,6 +249,14 @@ static cJSON *json_study(const sx_compare_study *s)
         for (size_t j = 0; j < nj; j++) {
             json_num(jo, s->topo->joints[j].name, s->joint_order[k * nj + j]);
         }
+        cJSON *og = cJSON_AddObjectToObject(c, "order_grid");
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            json_num(og, sx_compare_quantity_name((sx_compare_quantity)q), s->order_grid[k][q]);
+        }
+        cJSON *jg = cJSON_AddObjectToObject(c, "order_grid_force_joint");
+        for (size_t j = 0; j < nj; j++) {
+            json_num(jg, s->topo->joints[j].name, s->joint_order_grid[k * nj + j]);
+        }
         cJSON_AddItemToArray(conv, c);
     }
     cJSON *rich = cJSON_AddObjectToObject(o, "richardson");
@@ -223,7 +264,7 @@ static cJSON *json_study(const sx_compare_study *s)
         cJSON *r = cJSON_AddObjectToObject(rich, sx_compare_quantity_name((sx_compare_quantity)q));
         json_num(r, "estimate", s->richardson[q]);
         json_num(r, "order_used", s->richardson_order[q]);
-        json_num(r, "actual", s->levels[s->level_count - 1].err[q].max_abs);
+        json_num(r, "actual_grid", s->levels[s->level_count - 1].err_grid[q].max_abs);
     }
     cJSON *joints = cJSON_AddArrayToObject(o, "joints_finest");
     for (size_t j = 0; j < nj; j++) {
@@ -237,6 +278,7 @@ static cJSON *json_study(const sx_compare_study *s)
         json_num(x, "theta", e->theta);
         json_num(x, "stop_err", e->stop_err);
         json_num(x, "order_finest", finest_joint_order(s, (int)j));
+        json_num(x, "order_grid_finest", finest_joint_order_grid(s, (int)j));
         cJSON_AddItemToArray(joints, x);
     }
     cJSON *bins = cJSON_AddArrayToObject(o, "theta_bins_finest");
@@ -330,47 +372,74 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
                   fin->err[q].t, fin->err[q].theta);
     }
     tb_printf(b, "\n\n## Convergence\n\nObserved order p = log2(e(h)/e(h/2)) between "
-                 "successive dt (convergence.csv also has every joint).\n\n| dt | ");
-    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, "%s | ", sx_compare_quantity_name((sx_compare_quantity)q));
+                 "successive dt (convergence.csv also has every joint). On the **sample grid** "
+                 "(the stop rows left out: each model places its stop row by its own event "
+                 "location, the ODE model by linear interpolation between steps, so that "
+                 "row's error depends on where theta_stop falls within a step; the stop rows "
+                 "are tabulated below). The verdict's order_min uses this table.\n\n| dt | ");
+    size_t nj = (size_t)s->topo->joint_count;
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1) {
+            tb_printf(b, "\nOver all rows, stop rows included:\n\n| dt | ");
+        }
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, "%s | ", sx_compare_quantity_name((sx_compare_quantity)q));
+        }
+        tb_printf(b, "min over joints |\n|---|");
+        for (int q = 0; q <= SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, "---|");
+        }
+        tb_printf(b, "\n");
+        for (size_t k = 0; k + 1 < s->level_count; k++) {
+            tb_printf(b, "| %g -> %g | ", s->levels[k].run.dt, s->levels[k + 1].run.dt);
+            for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+                tb_printf(b, "%.3f | ", pass == 0 ? s->order_grid[k][q] : s->order[k][q]);
+            }
+            double pmin = INFINITY;
+            for (size_t j = 0; j < nj; j++) {
+                pmin = fmin(pmin, pass == 0 ? s->joint_order_grid[k * nj + j]
+                                            : s->joint_order[k * nj + j]);
+            }
+            tb_printf(b, "%.3f |\n", pmin);
+        }
     }
-    tb_printf(b, "min over joints |\n|---|");
-    for (int q = 0; q <= SX_COMPARE_Q_COUNT; q++) {
+    tb_printf(b, "\nErrors at the stop rows alone (the stop instants of the two runs, "
+                 "t_stop err apart):\n\n| dt | t_stop err (s) |");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, " %s |", sx_compare_quantity_name((sx_compare_quantity)q));
+    }
+    tb_printf(b, "\n|---|---|");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         tb_printf(b, "---|");
     }
     tb_printf(b, "\n");
-    size_t nj = (size_t)s->topo->joint_count;
-    for (size_t k = 0; k + 1 < s->level_count; k++) {
-        tb_printf(b, "| %g -> %g | ", s->levels[k].run.dt, s->levels[k + 1].run.dt);
+    for (size_t k = 0; k < s->level_count; k++) {
+        tb_printf(b, "| %g | %.3e |", s->levels[k].run.dt, s->levels[k].stop_time_err);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, "%.3f | ", s->order[k][q]);
+            tb_printf(b, " %.3e |", s->levels[k].stop_err[q]);
         }
-        double pmin = INFINITY;
-        for (size_t j = 0; j < nj; j++) {
-            pmin = fmin(pmin, s->joint_order[k * nj + j]);
-        }
-        tb_printf(b, "%.3f |\n", pmin);
+        tb_printf(b, "\n");
     }
-    tb_printf(b, "\nRichardson estimate of the remaining error at dt = %g s, from the model's "
-                 "own runs (|y(h) - y(2h)| / (2^p - 1), p from the three finest runs), next to "
-                 "the actual error against the reference:\n\n"
+    tb_printf(b, "\nRichardson estimate of the remaining error at dt = %g s on the sample "
+                 "grid, from the model's own runs (|y(h) - y(2h)| / (2^p - 1), p from the three "
+                 "finest runs), next to the actual error against the reference:\n\n"
                  "| quantity | estimate | actual | ratio | p used |\n|---|---|---|---|---|\n",
               fin->run.dt);
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        double act = fin->err[q].max_abs;
+        double act = fin->err_grid[q].max_abs;
         tb_printf(b, "| %s | %.3e | %.3e | %.3f | %.3f |\n",
                   sx_compare_quantity_name((sx_compare_quantity)q), s->richardson[q], act,
                   act > 0.0 ? s->richardson[q] / act : NAN, s->richardson_order[q]);
     }
     tb_printf(b, "\n## Joint forces at the finest dt (dt = %g s)\n\n"
                  "| joint | max abs (N) | peak (N) | rel | t (s) | theta (rad) | at stop (N) | "
-                 "order |\n|---|---|---|---|---|---|---|---|\n",
+                 "order (all rows) | order (grid) |\n|---|---|---|---|---|---|---|---|---|\n",
               fin->run.dt);
     for (size_t j = 0; j < nj; j++) {
         const sx_compare_joint_error *e = &s->joints[j];
-        tb_printf(b, "| %s | %.3e | %.4g | %.3e | %.4f | %.4f | %.3e | %.3f |\n", e->joint,
-                  e->max_abs, e->peak, e->rel, e->t, e->theta, e->stop_err,
-                  finest_joint_order(s, (int)j));
+        tb_printf(b, "| %s | %.3e | %.4g | %.3e | %.4f | %.4f | %.3e | %.3f | %.3f |\n",
+                  e->joint, e->max_abs, e->peak, e->rel, e->t, e->theta, e->stop_err,
+                  finest_joint_order(s, (int)j), finest_joint_order_grid(s, (int)j));
     }
     tb_printf(b, "\n## Errors by theta at the finest dt\n\nMax abs error within each bin of "
                  "the reference theta, and relative to the bin's own peak.\n\n"
@@ -462,14 +531,18 @@ void sx_compare_study_print(const sx_compare_study *s, FILE *out)
         }
         fprintf(out, " %8.3f\n", lv->run.wall_time);
     }
-    fprintf(out, "(relative to peak; observed order between the two finest dt:");
+    fprintf(out, "(relative to peak)\n");
     if (s->level_count >= 2) {
-        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            fprintf(out, " %s %.2f", sx_compare_quantity_name((sx_compare_quantity)q),
-                    s->order[s->level_count - 2][q]);
+        for (int g = 0; g < 2; g++) {
+            fprintf(out, "order, two finest dt, %s:", g == 0 ? "sample grid" : "all rows   ");
+            for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+                fprintf(out, " %s %.2f", sx_compare_quantity_name((sx_compare_quantity)q),
+                        g == 0 ? s->order_grid[s->level_count - 2][q]
+                               : s->order[s->level_count - 2][q]);
+            }
+            fprintf(out, "\n");
         }
     }
-    fprintf(out, ")\n");
     for (size_t k = 0; k < s->check_count; k++) {
         const sx_compare_check *c = &s->checks[k];
         fprintf(out, "  %-18s %12.4g  limit %-10.4g %-22s %s\n", c->name, c->value, c->limit,

@@ -33,8 +33,10 @@ void sx_compare_study_destroy(sx_compare_study *s)
     }
     for (size_t k = 0; k < SX_COMPARE_MAX_LEVELS; k++) {
         free(s->levels[k].joint_max_abs);
+        free(s->levels[k].joint_max_abs_grid);
     }
     free(s->joint_order);
+    free(s->joint_order_grid);
     free(s->joints);
     sx_result_destroy(s->reference_result);
     sx_result_destroy(s->finest_result);
@@ -115,8 +117,9 @@ static sx_status match(const sx_result *a, const sx_result *b, const sx_topology
 /* Per-quantity errors of b against a over the matched rows; optional per-joint
  * maxima (joint_max_abs[joint_count]) and per-joint detail. */
 static void errors_over_run(const sx_result *a, const sx_result *b, const sx_topology *topo,
-                            const sx_compare_diff *d, sx_compare_error err[SX_COMPARE_Q_COUNT],
-                            double *joint_max_abs, sx_compare_joint_error *joints)
+                            const sx_compare_diff *d, size_t pairs,
+                            sx_compare_error err[SX_COMPARE_Q_COUNT], double *joint_max_abs,
+                            sx_compare_joint_error *joints)
 {
     memset(err, 0, SX_COMPARE_Q_COUNT * sizeof err[0]);
     int where_max[SX_COMPARE_Q_COUNT] = {0};
@@ -127,7 +130,7 @@ static void errors_over_run(const sx_result *a, const sx_result *b, const sx_top
     for (int j = 0; joint_max_abs != NULL && j < topo->joint_count; j++) {
         joint_max_abs[j] = 0.0;
     }
-    for (size_t k = 0; k < d->matched; k++) {
+    for (size_t k = 0; k < pairs; k++) {
         size_t ia = d->pair_a[k], ib = d->pair_b[k];
         double e[SX_COMPARE_Q_COUNT], mag[SX_COMPARE_Q_COUNT];
         int where[SX_COMPARE_Q_COUNT];
@@ -323,13 +326,13 @@ static void verdict(sx_compare_study *s)
         char detail[64] = "needs two time steps";
         if (s->level_count >= 2) {
             size_t k = s->level_count - 2;
-            worst = s->order[k][SX_COMPARE_Q_THETA];
-            snprintf(detail, sizeof detail, "theta");
+            worst = s->order_grid[k][SX_COMPARE_Q_THETA];
+            snprintf(detail, sizeof detail, "theta (grid)");
             for (int j = 0; j < s->topo->joint_count; j++) {
-                double p = s->joint_order[k * (size_t)s->topo->joint_count + (size_t)j];
+                double p = s->joint_order_grid[k * (size_t)s->topo->joint_count + (size_t)j];
                 if (!(p >= worst)) { /* NaN counts as the worst */
                     worst = p;
-                    snprintf(detail, sizeof detail, "force %s", s->topo->joints[j].name);
+                    snprintf(detail, sizeof detail, "force %s (grid)", s->topo->joints[j].name);
                 }
             }
         }
@@ -360,7 +363,9 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     size_t nj = s->topo ? (size_t)s->topo->joint_count : 0;
     s->joints = calloc(nj ? nj : 1, sizeof *s->joints);
     s->joint_order = calloc(nj * opt->dt_count + 1, sizeof *s->joint_order);
-    if (s->reference_result == NULL || s->joints == NULL || s->joint_order == NULL) {
+    s->joint_order_grid = calloc(nj * opt->dt_count + 1, sizeof *s->joint_order_grid);
+    if (s->reference_result == NULL || s->joints == NULL || s->joint_order == NULL ||
+        s->joint_order_grid == NULL) {
         snprintf(err, errlen, "out of memory");
         st = SX_ERR_NOMEM;
         goto fail;
@@ -378,7 +383,8 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         sx_compare_level *lv = &s->levels[k];
         runs[k] = sx_result_create(s->topo);
         lv->joint_max_abs = calloc(nj, sizeof *lv->joint_max_abs);
-        if (runs[k] == NULL || lv->joint_max_abs == NULL) {
+        lv->joint_max_abs_grid = calloc(nj, sizeof *lv->joint_max_abs_grid);
+        if (runs[k] == NULL || lv->joint_max_abs == NULL || lv->joint_max_abs_grid == NULL) {
             snprintf(err, errlen, "out of memory");
             st = SX_ERR_NOMEM;
             goto fail;
@@ -403,8 +409,17 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
             goto fail;
         }
         int finest = k == opt->dt_count - 1;
-        errors_over_run(s->reference_result, runs[k], s->topo, d, lv->err, lv->joint_max_abs,
-                        finest ? s->joints : NULL);
+        errors_over_run(s->reference_result, runs[k], s->topo, d, d->matched, lv->err,
+                        lv->joint_max_abs, finest ? s->joints : NULL);
+        errors_over_run(s->reference_result, runs[k], s->topo, d, d->matched - 1, lv->err_grid,
+                        lv->joint_max_abs_grid, NULL);
+        {
+            double e[SX_COMPARE_Q_COUNT], mag[SX_COMPARE_Q_COUNT];
+            int where[SX_COMPARE_Q_COUNT];
+            pair_errors(s->reference_result, d->pair_a[d->matched - 1], runs[k],
+                        d->pair_b[d->matched - 1], s->topo, e, mag, where);
+            memcpy(lv->stop_err, e, sizeof e);
+        }
         lv->stop_time_err = lv->run.t_stop - s->reference.t_stop;
         if (finest) {
             theta_bins(s->reference_result, runs[k], s->topo, d, s->bins);
@@ -414,7 +429,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     /* Convergence between successive rungs. */
     for (size_t k = 0; k < SX_COMPARE_MAX_LEVELS; k++) {
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            s->order[k][q] = NAN;
+            s->order[k][q] = s->order_grid[k][q] = NAN;
         }
     }
     for (size_t k = 0; k + 1 < s->level_count; k++) {
@@ -422,10 +437,15 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
             s->order[k][q] =
                 observed_order(s->levels[k].err[q].max_abs, s->levels[k + 1].err[q].max_abs, ratio);
+            s->order_grid[k][q] = observed_order(s->levels[k].err_grid[q].max_abs,
+                                                 s->levels[k + 1].err_grid[q].max_abs, ratio);
         }
         for (size_t j = 0; j < nj; j++) {
             s->joint_order[k * nj + j] = observed_order(s->levels[k].joint_max_abs[j],
                                                         s->levels[k + 1].joint_max_abs[j], ratio);
+            s->joint_order_grid[k * nj + j] =
+                observed_order(s->levels[k].joint_max_abs_grid[j],
+                               s->levels[k + 1].joint_max_abs_grid[j], ratio);
         }
     }
     /* Richardson from the model alone. */
@@ -439,12 +459,13 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         char msg[SX_ERRLEN];
         st = match(runs[n - 2], runs[n - 1], s->topo, &d, msg, sizeof msg);
         if (st == SX_OK) {
-            errors_over_run(runs[n - 2], runs[n - 1], s->topo, d, e1, NULL, NULL);
+            errors_over_run(runs[n - 2], runs[n - 1], s->topo, d, d->matched - 1, e1, NULL, NULL);
             sx_compare_diff_destroy(d);
             d = NULL;
             int have_e2 = 0;
             if (n >= 3 && match(runs[n - 3], runs[n - 2], s->topo, &d, msg, sizeof msg) == SX_OK) {
-                errors_over_run(runs[n - 3], runs[n - 2], s->topo, d, e2, NULL, NULL);
+                errors_over_run(runs[n - 3], runs[n - 2], s->topo, d, d->matched - 1, e2, NULL,
+                                NULL);
                 sx_compare_diff_destroy(d);
                 have_e2 = 1;
             }
@@ -452,7 +473,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
             for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
                 double p = have_e2 ? observed_order(e2[q].max_abs, e1[q].max_abs,
                                                     opt->dt[n - 3] / opt->dt[n - 2])
-                                   : s->order[n - 2][q];
+                                   : s->order_grid[n - 2][q];
                 s->richardson_order[q] = p;
                 double denom = pow(r1, p) - 1.0;
                 s->richardson[q] = (isfinite(p) && denom > 0.0) ? e1[q].max_abs / denom : NAN;
