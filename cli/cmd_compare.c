@@ -25,6 +25,8 @@ static void compare_usage(FILE *out)
           "                     sample interval (default 1e-3,5e-4,...,3.125e-5)\n"
           "  --ladder M         ode (default): the ODE multibody model; rk4: the analytic\n"
           "                     equation with fixed-step RK4 (self-check of the study)\n"
+          "  --jobs N           1: run everything in this process; 2 (default): the finest\n"
+          "                     dt in a second process (read back from its files)\n"
           "  --no-plots         skip the plots\n"
           "  --no-audit         skip the paper audit (audit.md, audit.json: eq. 35 as\n"
           "                     printed vs the IC solution and the ODE model)\n"
@@ -77,10 +79,11 @@ int sx_cmd_compare(int argc, char **argv)
         {"output", required_argument, NULL, 'o'}, {"dt", required_argument, NULL, 'd'},
         {"ladder", required_argument, NULL, 'l'}, {"no-plots", no_argument, NULL, 'n'},
         {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
-        {"no-audit", no_argument, NULL, 'a'},
+        {"no-audit", no_argument, NULL, 'a'},      {"jobs", required_argument, NULL, 'j'},
         {NULL, 0, NULL, 0}};
     sx_compare_study_options opt;
     sx_compare_study_default_options(&opt);
+    opt.jobs = 2; /* the finest rung in a second process */
     const char *outdir = NULL;
     int no_plots = 0, no_audit = 0, quiet = 0, ch;
     optind = 1;
@@ -110,6 +113,15 @@ int sx_cmd_compare(int argc, char **argv)
         case 'a':
             no_audit = 1;
             break;
+        case 'j': {
+            double jobs = 0.0;
+            if (!sx_cli_parse_positive("--jobs", optarg, &jobs) || jobs != floor(jobs)) {
+                sx_cli_error("--jobs: expected 1 or 2, got '%s'", optarg);
+                return 2;
+            }
+            opt.jobs = jobs >= 2.0 ? 2 : 1;
+            break;
+        }
         case 'q':
             quiet = 1;
             break;

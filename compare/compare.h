@@ -277,6 +277,8 @@ typedef struct sx_compare_study_options {
     size_t dt_count;
     double dt[SX_COMPARE_MAX_LEVELS]; /* strictly decreasing, each dividing sample_interval */
     const char *output_dir;           /* NULL: run in memory only */
+    int jobs;  /* 2: the finest rung runs in a child process (needs output_dir; its result
+                * is read back from the files, %.17g round trip); default 1 */
 } sx_compare_study_options;
 
 /* Default: ladder ODE, dt = 1e-3, 5e-4, ..., 3.125e-5. */

@@ -4,9 +4,12 @@
 #include "models.h"
 
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 static const char *const quantity_names[SX_COMPARE_Q_COUNT] = {
     "theta", "omega", "delta", "position", "velocity", "acceleration", "force"};
@@ -21,6 +24,7 @@ void sx_compare_study_default_options(sx_compare_study_options *opt)
     memset(opt, 0, sizeof *opt);
     opt->ladder = SX_COMPARE_LADDER_ODE;
     opt->dt_count = 6;
+    opt->jobs = 1;
     for (size_t k = 0; k < opt->dt_count; k++) {
         opt->dt[k] = 1e-3 / (double)(1u << k); /* 1e-3 ... 3.125e-5, exact halvings */
     }
@@ -288,6 +292,115 @@ static sx_status write_run(const sx_case *c, const sx_topology *topo, const sx_r
     return st == SX_OK ? write_run_summary(c, info, model, dir, err, errlen) : st;
 }
 
+/* The finest rung in a child process: it runs the model, writes its directory and
+ * sends back its status, figures and message through a pipe. */
+typedef struct child_report {
+    sx_status status;
+    sx_compare_run_info info;
+    char msg[SX_ERRLEN];
+} child_report;
+
+typedef struct child_job {
+    pid_t pid;
+    int fd;
+} child_job;
+
+static sx_status child_start(const sx_case *c, const sx_topology *topo,
+                             const sx_compare_study_options *opt, size_t level, child_job *job,
+                             char *err, size_t errlen)
+{
+    int fds[2];
+    if (pipe(fds) != 0) {
+        snprintf(err, errlen, "pipe: %s", strerror(errno));
+        return SX_ERR_IO;
+    }
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(fds[0]);
+        close(fds[1]);
+        snprintf(err, errlen, "fork: %s", strerror(errno));
+        return SX_ERR_IO;
+    }
+    if (pid == 0) {
+        close(fds[0]);
+        child_report rep;
+        memset(&rep, 0, sizeof rep);
+        sx_result *r = sx_result_create(topo);
+        rep.status = r ? sx_compare_model_ladder(opt->ladder, c, topo, opt->dt[level], r,
+                                                 &rep.info, rep.msg, sizeof rep.msg)
+                       : SX_ERR_NOMEM;
+        if (rep.status == SX_OK) {
+            rep.status = write_run(c, topo, r, &rep.info,
+                                   opt->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "analytic-rk4",
+                                   opt->output_dir, rep.msg, sizeof rep.msg);
+        }
+        const char *p = (const char *)&rep;
+        size_t left = sizeof rep;
+        while (left > 0) {
+            ssize_t n = write(fds[1], p, left);
+            if (n <= 0) {
+                if (n < 0 && errno == EINTR) {
+                    continue;
+                }
+                break;
+            }
+            p += n;
+            left -= (size_t)n;
+        }
+        _exit(0);
+    }
+    close(fds[1]);
+    job->pid = pid;
+    job->fd = fds[0];
+    return SX_OK;
+}
+
+/* Wait for the child, read its report and its result back from its directory. */
+static sx_status child_finish(child_job *job, const sx_compare_study_options *opt,
+                              sx_compare_level *lv, sx_result **result, char *err, size_t errlen)
+{
+    child_report rep;
+    char *p = (char *)&rep;
+    size_t got = 0;
+    while (got < sizeof rep) {
+        ssize_t n = read(job->fd, p + got, sizeof rep - got);
+        if (n <= 0) {
+            if (n < 0 && errno == EINTR) {
+                continue;
+            }
+            break;
+        }
+        got += (size_t)n;
+    }
+    close(job->fd);
+    int status = 0;
+    while (waitpid(job->pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    job->pid = -1;
+    if (got != sizeof rep) {
+        snprintf(err, errlen, "the child process of the finest rung died (status %d)", status);
+        return SX_ERR_IO;
+    }
+    lv->run = rep.info;
+    if (rep.status != SX_OK) {
+        snprintf(err, errlen, "%s at dt = %g s: %s", rep.info.label, rep.info.dt, rep.msg);
+        return rep.status;
+    }
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, rep.info.label);
+    sx_result *r = NULL;
+    sx_topology *t = NULL;
+    sx_status st = sx_result_read(dir, &r, &t, err, errlen);
+    sx_topology_destroy(t);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_result_destroy(*result);
+    *result = r;
+    return SX_OK;
+}
+
 static void add_check(sx_compare_study *s, const char *name, double value, double limit,
                       int larger_is_better, const char *detail)
 {
@@ -351,6 +464,8 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     }
     sx_compare_study *s = calloc(1, sizeof *s);
     sx_result *runs[SX_COMPARE_MAX_LEVELS] = {NULL};
+    child_job job = {-1, -1};
+    size_t child_level = (size_t)-1;
     if (s == NULL) {
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
@@ -369,6 +484,13 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         snprintf(err, errlen, "out of memory");
         st = SX_ERR_NOMEM;
         goto fail;
+    }
+    if (opt->jobs >= 2 && opt->output_dir != NULL && opt->dt_count >= 2) {
+        child_level = opt->dt_count - 1;
+        st = child_start(c, s->topo, opt, child_level, &job, err, errlen);
+        if (st != SX_OK) {
+            goto fail;
+        }
     }
     st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference, err, errlen);
     if (st != SX_OK) {
@@ -390,17 +512,24 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
             goto fail;
         }
         char msg[SX_ERRLEN] = "";
-        st = sx_compare_model_ladder(opt->ladder, c, s->topo, opt->dt[k], runs[k], &lv->run, msg,
-                                     sizeof msg);
-        if (st != SX_OK) {
-            snprintf(err, errlen, "%s at dt = %g s: %s", lv->run.label, opt->dt[k], msg);
-            goto fail;
-        }
-        st = write_run(c, s->topo, runs[k], &lv->run,
-                       opt->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "analytic-rk4",
-                       opt->output_dir, err, errlen);
-        if (st != SX_OK) {
-            goto fail;
+        if (k == child_level) {
+            st = child_finish(&job, opt, lv, &runs[k], err, errlen);
+            if (st != SX_OK) {
+                goto fail;
+            }
+        } else {
+            st = sx_compare_model_ladder(opt->ladder, c, s->topo, opt->dt[k], runs[k], &lv->run,
+                                         msg, sizeof msg);
+            if (st != SX_OK) {
+                snprintf(err, errlen, "%s at dt = %g s: %s", lv->run.label, opt->dt[k], msg);
+                goto fail;
+            }
+            st = write_run(c, s->topo, runs[k], &lv->run,
+                           opt->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "analytic-rk4",
+                           opt->output_dir, err, errlen);
+            if (st != SX_OK) {
+                goto fail;
+            }
         }
         sx_compare_diff *d = NULL;
         st = match(s->reference_result, runs[k], s->topo, &d, msg, sizeof msg);
@@ -491,6 +620,12 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     *out = s;
     return SX_OK;
 fail:
+    if (job.pid > 0) { /* the child is ours: wait for it, never leave it behind */
+        close(job.fd);
+        int status = 0;
+        while (waitpid(job.pid, &status, 0) < 0 && errno == EINTR) {
+        }
+    }
     for (size_t k = 0; k < SX_COMPARE_MAX_LEVELS; k++) {
         sx_result_destroy(runs[k]);
     }
