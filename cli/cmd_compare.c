@@ -11,7 +11,7 @@
 static void compare_usage(FILE *out)
 {
     fputs("usage: scissor-xval compare CASE [-o DIR] [--dt LIST] [--ladder ode|rk4]\n"
-          "                               [--no-plots] [--no-audit] [-q]\n\n"
+          "                               [--jobs N] [--no-plots] [--no-audit] [--no-probe] [-q]\n\n"
           "Run the analytic solver (the reference) and the ODE model over a ladder of time\n"
           "steps and write into DIR: analytic/, ode-dt*/ (result files), errors.csv (one row\n"
           "per dt: theta, omega, delta, worst hinge position/velocity/acceleration, worst\n"
@@ -28,6 +28,8 @@ static void compare_usage(FILE *out)
           "  --jobs N           1: run everything in this process; 2 (default): the finest\n"
           "                     dt in a second process (read back from its files)\n"
           "  --no-plots         skip the plots\n"
+          "  --no-probe         skip the force probe (probe.md, probe.csv: one ODE step from\n"
+          "                     exact states vs the analytic forces)\n"
           "  --no-audit         skip the paper audit (audit.md, audit.json: eq. 35 as\n"
           "                     printed vs the IC solution and the ODE model)\n"
           "  -q, --quiet        no tables on stdout\n"
@@ -80,12 +82,13 @@ int sx_cmd_compare(int argc, char **argv)
         {"ladder", required_argument, NULL, 'l'}, {"no-plots", no_argument, NULL, 'n'},
         {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
         {"no-audit", no_argument, NULL, 'a'},      {"jobs", required_argument, NULL, 'j'},
+        {"no-probe", no_argument, NULL, 'p'},
         {NULL, 0, NULL, 0}};
     sx_compare_study_options opt;
     sx_compare_study_default_options(&opt);
     opt.jobs = 2; /* the finest rung in a second process */
     const char *outdir = NULL;
-    int no_plots = 0, no_audit = 0, quiet = 0, ch;
+    int no_plots = 0, no_audit = 0, no_probe = 0, quiet = 0, ch;
     optind = 1;
     while ((ch = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
         switch (ch) {
@@ -112,6 +115,9 @@ int sx_cmd_compare(int argc, char **argv)
             break;
         case 'a':
             no_audit = 1;
+            break;
+        case 'p':
+            no_probe = 1;
             break;
         case 'j': {
             double jobs = 0.0;
@@ -197,6 +203,45 @@ int sx_cmd_compare(int argc, char **argv)
                     printf("audit: eq. 35 %s: run failed: %s\n", r->method, r->error);
                 }
             }
+        }
+    }
+    if (st == SX_OK && !no_probe && opt.ladder == SX_COMPARE_LADDER_ODE) {
+        /* series 0: probe-step ladder at the model's CFM; 1-3: one step h = 1e-3 s with
+         * fixed CFM/h = 1e-8, 1e-9, 1e-10 (the floor's scaling) */
+        sx_compare_probe *probes[4] = {NULL, NULL, NULL, NULL};
+        sx_compare_probe_options po;
+        sx_compare_probe_default_options(&po);
+        po.step_count = 6;
+        for (size_t k = 0; k < po.step_count; k++) {
+            po.steps[k] = 1e-2 / pow(10.0, (double)k); /* 1e-2 ... 1e-7 s */
+        }
+        st = sx_compare_probe_run(&c, s->reference_result, &po, &probes[0], err, sizeof err);
+        for (int k = 1; k < 4 && st == SX_OK; k++) {
+            sx_compare_probe_options pf = po;
+            pf.step_count = 1;
+            pf.steps[0] = 1e-3;
+            pf.cfm = 1e-3 * pow(10.0, -7.0 - k); /* CFM/h = 1e-8, 1e-9, 1e-10 */
+            st = sx_compare_probe_run(&c, s->reference_result, &pf, &probes[k], err, sizeof err);
+        }
+        if (st == SX_OK) {
+            st = sx_compare_probe_write((const sx_compare_probe *const *)probes, 4, &c, outdir,
+                                        err, sizeof err);
+        }
+        if (st == SX_OK && !quiet) {
+            double worst = 0.0;
+            for (size_t i = 0; i < probes[0]->point_count; i += 2) {
+                double best = INFINITY;
+                for (size_t h = 0; h < probes[0]->step_count; h++) {
+                    best = fmin(best, probes[0]->points[i].rel_full[h]);
+                }
+                worst = fmax(worst, best);
+            }
+            printf("probe: at rest, best over probe steps, worst over theta: %.3g relative "
+                   "(floor K(theta) CFM/h; see probe.md)\n",
+                   worst);
+        }
+        for (int k = 0; k < 4; k++) {
+            sx_compare_probe_destroy(probes[k]);
         }
     }
     if (st != SX_OK) {

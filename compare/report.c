@@ -476,7 +476,11 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
     }
     tb_printf(b, "## Paper audit\n\nEq. 35 as printed (long and short forms) against the IC "
                  "solution and the ODE model, term by term, and the section-4 claim: "
-                 "[audit.md](audit.md) (not written with --no-audit).\n\n");
+                 "[audit.md](audit.md) (not written with --no-audit).\n\n"
+                 "## Force probe\n\nODE's one-step joint feedback from exact states against "
+                 "the analytic hinge forces, at rest and moving, over a ladder of probe steps "
+                 "and of CFM: [probe.md](probe.md) (ODE ladder only; not written with "
+                 "--no-probe).\n\n");
     tb_printf(b, "## Files\n\n- `analytic/`, `%s-dt*/`: the runs (common result format, "
                  "summary.json)\n- `errors.csv`, `convergence.csv`, `joints.csv`, "
                  "`theta-bins.csv`: the tables at full precision\n- `errors.json`: all of "

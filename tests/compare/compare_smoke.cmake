@@ -12,7 +12,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "exit status ${rc}; expected 0 (the case has no [tolerances])")
 endif()
 foreach(f report.md errors.csv errors.json convergence.csv joints.csv theta-bins.csv
-          force-error.csv audit.md audit.json analytic/trajectory.csv ode-dt0.001/forces.csv
+          force-error.csv audit.md audit.json probe.md probe.csv analytic/trajectory.csv ode-dt0.001/forces.csv
           ode-dt0.00025/summary.json)
   if(NOT EXISTS ${OUT}/${f})
     message(FATAL_ERROR "missing ${OUT}/${f}")

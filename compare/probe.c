@@ -1,0 +1,355 @@
+/* probe.c -- the state-level force probe: ODE's joint feedback of one step from an
+ * exact state against the analytic hinge forces at that state. */
+#include "compare.h"
+
+#include "analytic.h"
+#ifdef SX_COMPARE_HAVE_ODESIM
+#include "odesim.h"
+#endif
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+void sx_compare_probe_default_options(sx_compare_probe_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->theta_count = 10;
+    opt->step_count = 5;
+    for (size_t k = 0; k < opt->step_count; k++) {
+        opt->steps[k] = 1e-3 / pow(10.0, (double)k); /* 1e-3 ... 1e-7 s */
+    }
+    opt->cfm = -1.0; /* the ODE model's own (automatic) CFM */
+}
+
+void sx_compare_probe_destroy(sx_compare_probe *p)
+{
+    if (p == NULL) {
+        return;
+    }
+    free(p->points);
+    free(p);
+}
+
+#ifdef SX_COMPARE_HAVE_ODESIM
+/* Analytic forces at (theta, omega, delta). */
+static sx_status analytic_forces(sx_ic *ic, sx_forces_work *w, double theta, double omega,
+                                 double delta, double *force, char *err, size_t errlen)
+{
+    sx_ic_eval(ic, theta);
+    double prism = 0.0, k0 = 0.0;
+    sx_status st = sx_forces_eval(ic, w, omega, delta, force, &prism, &k0);
+    if (st != SX_OK) {
+        snprintf(err, errlen, "analytic forces at theta = %g: %s", theta, sx_status_message(st));
+    }
+    return st;
+}
+
+/* max over joints of |a_j - b_j| / |ref_j| (ref_j floored at 1e-12 of the largest). */
+static double max_rel(const double *a, const double *b, const double *ref, int joints,
+                      int *worst)
+{
+    double big = 0.0;
+    for (int j = 0; j < joints; j++) {
+        big = fmax(big, hypot(ref[2 * j], ref[2 * j + 1]));
+    }
+    double w = 0.0;
+    for (int j = 0; j < joints; j++) {
+        double mag = fmax(hypot(ref[2 * j], ref[2 * j + 1]), 1e-12 * big);
+        double e = hypot(a[2 * j] - b[2 * j], a[2 * j + 1] - b[2 * j + 1]) / mag;
+        if (e > w) {
+            w = e;
+            if (worst != NULL) {
+                *worst = j;
+            }
+        }
+    }
+    return w;
+}
+#endif
+
+sx_status sx_compare_probe_run(const sx_case *c, const sx_result *reference,
+                               const sx_compare_probe_options *opt, sx_compare_probe **out,
+                               char *err, size_t errlen)
+{
+    *out = NULL;
+#ifndef SX_COMPARE_HAVE_ODESIM
+    (void)c;
+    (void)reference;
+    (void)opt;
+    snprintf(err, errlen, "the force probe needs the ODE model (not built in)");
+    return SX_ERR_INPUT;
+#else
+    if (opt->theta_count < 1 || opt->step_count < 1 || opt->step_count > 8) {
+        snprintf(err, errlen, "probe: expected >= 1 theta and 1..8 probe steps");
+        return SX_ERR_INPUT;
+    }
+    sx_topology *topo = sx_topology_create(c->units);
+    sx_compare_probe *p = calloc(1, sizeof *p);
+    sx_ic *ic = topo ? sx_ic_create(c, topo) : NULL;
+    sx_forces_work *work = topo ? sx_forces_work_create(topo) : NULL;
+    size_t nj = topo ? (size_t)topo->joint_count : 0;
+    double *f_full = calloc(nj * 2 + 1, sizeof(double));
+    double *f_rest = calloc(nj * 2 + 1, sizeof(double));
+    double *f_ode = calloc(nj * 2 + 1, sizeof(double));
+    double *f_ode_rest = calloc((nj * 2 + 1) * 8, sizeof(double)); /* [step][joint][2] */
+    sx_status st = SX_OK;
+    if (p == NULL || ic == NULL || work == NULL || f_full == NULL || f_rest == NULL ||
+        f_ode == NULL || f_ode_rest == NULL) {
+        snprintf(err, errlen, "out of memory");
+        st = SX_ERR_NOMEM;
+        goto done;
+    }
+    p->step_count = opt->step_count;
+    memcpy(p->steps, opt->steps, sizeof p->steps);
+    p->cfm = opt->cfm;
+    p->point_count = 2 * opt->theta_count;
+    p->points = calloc(p->point_count, sizeof *p->points);
+    if (p->points == NULL) {
+        snprintf(err, errlen, "out of memory");
+        st = SX_ERR_NOMEM;
+        goto done;
+    }
+    /* theta across the run's range, away from the ends by 2 % of it */
+    double lo = fmin(c->theta0, c->theta_stop), hi = fmax(c->theta0, c->theta_stop);
+    double margin = 0.02 * (hi - lo);
+    for (size_t i = 0; i < opt->theta_count && st == SX_OK; i++) {
+        double theta = opt->theta_count == 1
+                           ? 0.5 * (lo + hi)
+                           : lo + margin + (hi - lo - 2.0 * margin) * (double)i /
+                                               (double)(opt->theta_count - 1);
+        /* omega of the reference run at this theta (nearest row), for the moving state */
+        double omega_traj = 0.0, best = INFINITY;
+        for (size_t k = 0; reference != NULL && k < reference->rows; k++) {
+            double d = fabs(reference->theta[k] - theta);
+            if (d < best) {
+                best = d;
+                omega_traj = reference->omega[k];
+            }
+        }
+        for (int moving = 0; moving < 2 && st == SX_OK; moving++) {
+            sx_compare_probe_point *pt = &p->points[2 * i + (size_t)moving];
+            pt->theta = theta;
+            pt->omega = moving ? omega_traj : 0.0;
+            double delta_full = sx_eom_delta(ic, SX_EOM_IC, theta, pt->omega);
+            double delta_rest = sx_eom_delta(ic, SX_EOM_IC, theta, 0.0);
+            st = analytic_forces(ic, work, theta, pt->omega, delta_full, f_full, err, errlen);
+            if (st == SX_OK) {
+                st = analytic_forces(ic, work, theta, 0.0, delta_rest, f_rest, err, errlen);
+            }
+            if (st != SX_OK) {
+                break;
+            }
+            /* the velocity-dependent part: F(theta, omega, delta(theta, omega)) -
+             * F(theta, 0, delta(theta, 0)), relative per joint to |F| */
+            pt->velocity_part_rel = max_rel(f_full, f_rest, f_full, (int)nj, NULL);
+            for (size_t h = 0; h < opt->step_count && st == SX_OK; h++) {
+                sx_odesim_options oo = sx_odesim_default_options();
+                oo.dt = opt->steps[h];
+                oo.cfm = opt->cfm;
+                sx_odesim_world *w = NULL;
+                st = sx_odesim_world_create(c, topo, &oo, theta, pt->omega, &w, err, errlen);
+                if (st == SX_OK) {
+                    st = sx_odesim_world_step(w, opt->steps[h], err, errlen);
+                    if (st == SX_ERR_SOLVER) { /* recorded, not fatal: CFM/h too small */
+                        pt->rel_full[h] = pt->rel_rest[h] = NAN;
+                        pt->cfm_used[h] = sx_odesim_effective_cfm(&oo, opt->steps[h]);
+                        snprintf(pt->worst_joint[h], sizeof pt->worst_joint[h], "breakdown");
+                        p->breakdowns++;
+                        sx_odesim_world_destroy(w);
+                        st = SX_OK;
+                        continue;
+                    }
+                }
+                if (st == SX_OK) {
+                    double prism = 0.0;
+                    sx_odesim_world_forces(w, f_ode, &prism);
+                    int wj = 0;
+                    pt->rel_full[h] = max_rel(f_ode, f_full, f_full, (int)nj, &wj);
+                    snprintf(pt->worst_joint[h], sizeof pt->worst_joint[h], "%s",
+                             topo->joints[wj].name);
+                    pt->rel_rest[h] = max_rel(f_ode, f_rest, f_rest, (int)nj, NULL);
+                    double *keep = f_ode_rest + h * (nj * 2 + 1);
+                    if (!moving) {
+                        memcpy(keep, f_ode, nj * 2 * sizeof(double));
+                        pt->rel_ode_vs_rest[h] = 0.0;
+                    } else {
+                        pt->rel_ode_vs_rest[h] = max_rel(f_ode, keep, f_rest, (int)nj, NULL);
+                    }
+                    pt->cfm_used[h] = sx_odesim_effective_cfm(&oo, opt->steps[h]);
+                }
+                sx_odesim_world_destroy(w);
+            }
+        }
+    }
+done:
+    free(f_full);
+    free(f_rest);
+    free(f_ode);
+    free(f_ode_rest);
+    sx_forces_work_destroy(work);
+    sx_ic_destroy(ic);
+    sx_topology_destroy(topo);
+    if (st != SX_OK) {
+        sx_compare_probe_destroy(p);
+        return st;
+    }
+    *out = p;
+    return SX_OK;
+#endif
+}
+
+/* ---------------------------------------------------------------- output */
+
+typedef struct pbuf {
+    char *s;
+    size_t len, cap;
+    int failed;
+} pbuf;
+
+static void pb(pbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void pb(pbuf *b, const char *fmt, ...)
+{
+    for (;;) {
+        if (b->failed) {
+            return;
+        }
+        va_list ap;
+        va_start(ap, fmt);
+        size_t room = b->s ? b->cap - b->len : 0;
+        int n = vsnprintf(b->s ? b->s + b->len : NULL, room, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->failed = 1;
+            return;
+        }
+        if (b->s != NULL && (size_t)n < room) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t cap = b->cap ? 2 * b->cap : 8192;
+        while (cap <= b->len + (size_t)n) {
+            cap *= 2;
+        }
+        char *ns = realloc(b->s, cap);
+        if (ns == NULL) {
+            b->failed = 1;
+            return;
+        }
+        b->s = ns;
+        b->cap = cap;
+    }
+}
+
+static sx_status pb_write(pbuf *b, const char *dir, const char *name, char *err, size_t errlen)
+{
+    sx_status st = SX_ERR_NOMEM;
+    if (!b->failed && b->s != NULL) {
+        st = sx_write_file_atomic(dir, name, b->s, err, errlen);
+    } else {
+        snprintf(err, errlen, "%s: out of memory", name);
+    }
+    free(b->s);
+    memset(b, 0, sizeof *b);
+    return st;
+}
+
+sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t count,
+                                 const sx_case *c, const char *dir, char *err, size_t errlen)
+{
+    pbuf csv = {0}, md = {0};
+    pb(&csv, "series,cfm_setting,cfm_used,h,cfm_over_h,theta,omega,rel_full,rel_rest,"
+             "rel_ode_vs_rest,velocity_part_rel,worst_joint\n");
+    for (size_t s = 0; s < count; s++) {
+        const sx_compare_probe *p = probes[s];
+        for (size_t i = 0; i < p->point_count; i++) {
+            const sx_compare_probe_point *pt = &p->points[i];
+            for (size_t h = 0; h < p->step_count; h++) {
+                pb(&csv, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s\n",
+                   s, p->cfm, pt->cfm_used[h], p->steps[h], pt->cfm_used[h] / p->steps[h],
+                   pt->theta, pt->omega, pt->rel_full[h], pt->rel_rest[h],
+                   pt->rel_ode_vs_rest[h], pt->velocity_part_rel, pt->worst_joint[h]);
+            }
+        }
+    }
+    sx_status st = pb_write(&csv, dir, "probe.csv", err, errlen);
+    if (st != SX_OK) {
+        free(md.s);
+        return st;
+    }
+    pb(&md, "# Force probe: ODE's one-step joint feedback vs the analytic hinge forces\n\n"
+            "Case %s. At each state (theta, omega) the ODE bodies are placed exactly in the "
+            "configuration (sx_odesim_world_create), one step of length h is taken, and the "
+            "joint feedback is compared with the analytic forces at that state. Figures: "
+            "max over the joints of |F_ODE - F_analytic| / |F_analytic| of that joint "
+            "(full table: probe.csv). Solver: dWorldStep, ERP 1.\n\n",
+       c->path);
+    for (size_t s = 0; s < count; s++) {
+        const sx_compare_probe *p = probes[s];
+        int at_rest_only = 1;
+        pb(&md, "## Series %zu: %s, %s\n\n", s,
+           p->step_count > 1 ? "probe-step ladder" : "one probe step",
+           p->cfm < 0.0 ? "the model's automatic CFM (CFM = 1e-8 h)" : "fixed CFM");
+        if (p->cfm >= 0.0) {
+            pb(&md, "CFM = %g, CFM/h = %g.\n\n", p->cfm, p->cfm / p->steps[0]);
+        }
+        pb(&md, "At rest (omega = 0):\n\n| theta (rad) |");
+        for (size_t h = 0; h < p->step_count; h++) {
+            pb(&md, " h = %g s |", p->steps[h]);
+        }
+        pb(&md, " worst joint (shortest h) |\n|---|");
+        for (size_t h = 0; h <= p->step_count; h++) {
+            pb(&md, "---|");
+        }
+        pb(&md, "\n");
+        for (size_t i = 0; i < p->point_count; i += 2) {
+            const sx_compare_probe_point *pt = &p->points[i];
+            pb(&md, "| %.4f |", pt->theta);
+            for (size_t h = 0; h < p->step_count; h++) {
+                pb(&md, " %.2e |", pt->rel_full[h]);
+            }
+            pb(&md, " %s |\n", pt->worst_joint[p->step_count - 1]);
+        }
+        (void)at_rest_only;
+        if (s == 0) {
+            pb(&md, "\nMoving (omega of the IC trajectory at that theta). rel_full: against "
+                    "the complete analytic forces F(theta, omega, delta(theta, omega)); "
+                    "rel_rest: against F(theta, 0, delta(theta, 0)), the forces without "
+                    "the velocity-dependent part; velocity part: |F(theta, omega, ..) - "
+                    "F(theta, 0, ..)| / |F|, the part a single step cannot see.\n\n"
+                    "ODE moving vs ODE at rest: the feedback of the moving state against that "
+                    "of the state at rest at the same theta.\n\n"
+                    "| theta (rad) | omega (rad/s) | velocity part | rel_full (h = %g) | "
+                    "rel_rest (h = %g) | rel_rest at rest (same h) | ODE moving vs ODE at rest "
+                    "|\n|---|---|---|---|---|---|---|\n",
+               p->steps[p->step_count > 2 ? 2 : 0], p->steps[p->step_count > 2 ? 2 : 0]);
+            size_t hh = p->step_count > 2 ? 2 : 0;
+            for (size_t i = 0; i + 1 < p->point_count; i += 2) {
+                const sx_compare_probe_point *rest = &p->points[i];
+                const sx_compare_probe_point *mv = &p->points[i + 1];
+                pb(&md, "| %.4f | %.4g | %.3e | %.3e | %.3e | %.3e | %.3e |\n", mv->theta,
+                   mv->omega, mv->velocity_part_rel, mv->rel_full[hh], mv->rel_rest[hh],
+                   rest->rel_rest[hh], mv->rel_ode_vs_rest[hh]);
+            }
+        }
+        pb(&md, "\n");
+    }
+    pb(&md, "## Reading\n\n"
+            "A step from rest solves J(q) M^-1 J(q)^T lambda = ... at the start of the step: "
+            "the tangent-space dynamics, exact for any h. What is left is the regularization: "
+            "dWorldStep adds CFM/h to the diagonal of that matrix, and the relative force "
+            "error is K(theta) * CFM/h (series with fixed CFM: ten times the CFM, ten times "
+            "the error), K growing towards the singular ends theta -> 0 and theta -> pi where "
+            "the matrix is ill-conditioned. With the model's automatic CFM = 1e-8 h the floor "
+            "is K(theta) * 1e-8 at every h; below h ~ 1e-5 s the error rises as 1/h^2 (ERP = 1 "
+            "turns the rounding-level residuals of the placed joints, ~1e-17 m, into forces "
+            "~ m * 1e-17 / h^2). CFM/h below ~1e-10 breaks dWorldStep's factorization "
+            "(redundant planar hinge rows: 'breakdown' above), which sets the lowest "
+            "reachable floor, K(theta) * 1e-10.\n\n"
+            "Moving states: rel_rest stays at the at-rest floor while rel_full equals the "
+            "velocity part: the single step misses exactly F(theta, omega, delta(theta, "
+            "omega)) - F(theta, 0, delta(theta, 0)), the centripetal terms H omega^2 of the "
+            "accelerations and the C omega^2 term of delta.\n");
+    return pb_write(&md, dir, "probe.md", err, errlen);
+}
