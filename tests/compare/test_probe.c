@@ -1,0 +1,84 @@
+/* test_probe.c -- the force probe's two findings, as assertions:
+ * 1. a single ODE step from a moving state gives the same joint feedback as from the
+ *    state at rest at that theta (it misses exactly the velocity-dependent part), so
+ *    its error against the full analytic forces is the velocity part;
+ * 2. at rest the error is the regularization: it scales with CFM/h. */
+#include "compare.h"
+#include "sx_check.h"
+
+#include <math.h>
+
+/* Moving vs rest feedback: measured 2e-12 .. 1.1e-10 (paper case); rounding of a
+ * dWorldStep solve with condition numbers up to ~1e6 near theta_stop. */
+#define MOVING_VS_REST_TOL 1e-9
+/* CFM/h from 1e-9 to 1e-10 divides the error by 10 (linear regularization), to 10 %. */
+#define CFM_SCALING_TOL 0.1
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fprintf(stderr, "usage: test_probe CASE\n");
+        return 2;
+    }
+    char err[SX_ERRLEN];
+    sx_case c;
+    if (sx_case_read(argv[1], &c, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 1;
+    }
+    sx_compare_probe_options po;
+    sx_compare_probe_default_options(&po);
+    po.theta_count = 4;
+    po.step_count = 1;
+    po.steps[0] = 1e-3;
+    sx_compare_probe *p[3] = {NULL, NULL, NULL};
+    for (int k = 0; k < 3; k++) {
+        po.cfm = k == 0 ? -1.0 : 1e-3 * pow(10.0, -8.0 - k); /* auto, CFM/h 1e-9, 1e-10 */
+        sx_status st = sx_compare_probe_run(&c, NULL, &po, &p[k], err, sizeof err);
+        SX_CHECK(st == SX_OK);
+        if (st != SX_OK) {
+            fprintf(stderr, "%s\n", err);
+            return 1;
+        }
+    }
+    for (size_t i = 0; i < p[0]->point_count; i += 2) {
+        const sx_compare_probe_point *rest1 = &p[1]->points[i];
+        const sx_compare_probe_point *rest2 = &p[2]->points[i];
+        SX_CHECK_CLOSE(rest1->rel_full[0] / rest2->rel_full[0], 10.0, 0.0, CFM_SCALING_TOL);
+    }
+    for (int k = 0; k < 3; k++) {
+        sx_compare_probe_destroy(p[k]);
+    }
+    /* moving states: omega from a synthetic trajectory (omega = -3 rad/s everywhere) */
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *traj = sx_result_create(topo);
+    for (int k = 0; k < 64; k++) {
+        size_t row = 0;
+        sx_result_append(traj, &row);
+        traj->t[row] = k * 0.01;
+        traj->theta[row] = c.theta_stop + (c.theta0 - c.theta_stop) * k / 63.0;
+        traj->omega[row] = -3.0;
+    }
+    po.cfm = -1.0;
+    sx_compare_probe *mv = NULL;
+    SX_CHECK(sx_compare_probe_run(&c, traj, &po, &mv, err, sizeof err) == SX_OK);
+    for (size_t i = 0; mv != NULL && i < mv->point_count; i += 2) {
+        const sx_compare_probe_point *rest = &mv->points[i];
+        const sx_compare_probe_point *moving = &mv->points[i + 1];
+        SX_CHECK(fabs(moving->omega) > 1.0);
+        SX_CHECK(moving->rel_ode_vs_rest[0] <= MOVING_VS_REST_TOL);
+        /* the error against the full forces is the velocity part, up to the at-rest floor
+         * (times |F_rest| / |F_full| of a joint, hence the factor 10) */
+        SX_CHECK_CLOSE(moving->rel_full[0], moving->velocity_part_rel,
+                       10.0 * rest->rel_full[0] + 1e-12, 0.0);
+        SX_CHECK(moving->velocity_part_rel > 100.0 * rest->rel_full[0]);
+    }
+    sx_compare_probe_destroy(mv);
+    sx_result_destroy(traj);
+    sx_topology_destroy(topo);
+    if (sx_check_failures) {
+        fprintf(stderr, "test_probe: %d failures\n", sx_check_failures);
+        return 1;
+    }
+    return 0;
+}
