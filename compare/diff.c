@@ -541,7 +541,7 @@ sx_status sx_compare_tolerances_read(const char *path, sx_compare_tolerance **ou
             }
             tol = nt;
         }
-        snprintf(tol[n].glob, sizeof tol[n].glob, "%s", glob);
+        memcpy(tol[n].glob, glob, strlen(glob) + 1); /* length checked above */
         tol[n].abs_tol = abs_tol;
         tol[n].rel_tol = rel_tol;
         n++;
