@@ -232,6 +232,7 @@ typedef struct sx_compare_run_info {
     double constraint_separation; /* largest joint separation over the run, m (NaN: n/a) */
     double energy_residual; /* the run's own energy balance residual, relative (NaN: n/a) */
     long steps;             /* steps taken */
+    char settings[128];     /* the model's settings, e.g. "dWorldStep erp 1 cfm 3.1e-13" */
 } sx_compare_run_info;
 
 /* Per-joint force error (vector, |F_model - F_ref|). */

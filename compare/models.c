@@ -43,6 +43,13 @@ static sx_status run_analytic(const sx_case *c, const sx_topology *topo,
     info->constraint_separation = 0.0; /* closed-form kinematics: exact */
     info->energy_residual = stats.energy_residual;
     info->steps = stats.steps;
+    if (opt->integrator == SX_INTEGRATOR_RK4) {
+        snprintf(info->settings, sizeof info->settings, "%s rk4 step %g",
+                 sx_eom_method_name(opt->method), opt->rk4_step);
+    } else {
+        snprintf(info->settings, sizeof info->settings, "%s rk8pd tolerance %g",
+                 sx_eom_method_name(opt->method), opt->tolerance);
+    }
     return SX_OK;
 }
 
@@ -79,6 +86,9 @@ static sx_status sx_compare_model_ode(const sx_case *c, const sx_topology *topo,
     info->constraint_separation = stats.max_separation;
     info->energy_residual = stats.energy_residual;
     info->steps = stats.steps;
+    snprintf(info->settings, sizeof info->settings, "%s dt %g erp %g cfm %g",
+             sx_odesim_stepper_name(opt.stepper), dt, opt.erp,
+             sx_odesim_effective_cfm(&opt, dt));
     return SX_OK;
 }
 #endif

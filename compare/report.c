@@ -93,7 +93,7 @@ static void csv_errors(const sx_compare_study *s, text_buf *b)
     for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
         tb_printf(b, ",%s_where", sx_compare_quantity_name((sx_compare_quantity)q));
     }
-    tb_printf(b, "\n");
+    tb_printf(b, ",settings\n");
     for (size_t k = 0; k < s->level_count; k++) {
         const sx_compare_level *lv = &s->levels[k];
         tb_printf(b, "%.17g,%s,%.17g,%.17g", lv->run.dt, lv->run.label, lv->run.t_stop,
@@ -111,7 +111,7 @@ static void csv_errors(const sx_compare_study *s, text_buf *b)
         for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
             tb_printf(b, ",%s", lv->err[q].where);
         }
-        tb_printf(b, "\n");
+        tb_printf(b, ",%s\n", lv->run.settings);
     }
 }
 
@@ -209,6 +209,7 @@ static cJSON *json_study(const sx_compare_study *s)
     json_num(ref, "t_stop", s->reference.t_stop);
     json_num(ref, "energy_residual", s->reference.energy_residual);
     json_num(ref, "wall_time_s", s->reference.wall_time);
+    cJSON_AddStringToObject(ref, "settings", s->reference.settings);
     cJSON *levels = cJSON_AddArrayToObject(o, "errors");
     for (size_t k = 0; k < s->level_count; k++) {
         const sx_compare_level *lv = &s->levels[k];
@@ -233,6 +234,7 @@ static cJSON *json_study(const sx_compare_study *s)
         json_num(l, "energy_residual", lv->run.energy_residual);
         json_num(l, "wall_time_s", lv->run.wall_time);
         cJSON_AddNumberToObject(l, "steps", (double)lv->run.steps);
+        cJSON_AddStringToObject(l, "settings", lv->run.settings);
         cJSON_AddItemToArray(levels, l);
     }
     cJSON *conv = cJSON_AddArrayToObject(o, "convergence");
@@ -320,7 +322,7 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
     tb_printf(b,
               "Reference: the analytic influence-coefficient solution (%s, tolerance %g), "
               "t_stop = %.10g s, energy residual %.3g.\n"
-              "Ladder model: **%s** at fixed step dt, %zu steps from %g s to %g s.\n"
+              "Ladder model: **%s** at fixed step dt, %zu time steps from %g s to %g s.\n"
               "N = %d units, l = %g m, m = %g kg, F = %g N, theta0 = %.10g rad, "
               "theta_stop = %g rad.\n\n",
               c->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd", c->tolerance,
@@ -329,6 +331,7 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
                                                  : "analytic EOM with RK4 (self-check)",
               s->level_count, s->levels[0].run.dt, fin->run.dt, c->units, c->pole_length,
               c->pole_mass, c->slider_force, c->theta0, c->theta_stop);
+    tb_printf(b, "Ladder model settings at the finest dt: %s.\n\n", fin->run.settings);
     tb_printf(b, "## Verdict: %s\n\n", s->pass ? "PASS" : "FAIL");
     if (s->check_count == 0) {
         tb_printf(b, "The case file has no [tolerances] section: nothing to check.\n\n");

@@ -259,6 +259,7 @@ static sx_status write_run_summary(const sx_case *c, const sx_compare_run_info *
         cJSON_AddNumberToObject(set, "tolerance", c->tolerance);
     }
     cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
+    cJSON_AddStringToObject(set, "model_settings", info->settings);
     cJSON *stop = cJSON_AddObjectToObject(o, "stop");
     cJSON_AddStringToObject(stop, "reason", info->stopped_at_theta ? "theta_stop" : "t_end");
     cJSON_AddNumberToObject(stop, "t", info->t_stop);
