@@ -396,29 +396,34 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
          * force errors */
         const sx_compare_level *c0 = &s->levels[0];
         double dt0 = c0->run.dt;
-        double e_theta = c0->err[SX_COMPARE_Q_THETA].max_abs;
-        double e_force = c0->err[SX_COMPARE_Q_FORCE].max_abs;
+        double e_theta = c0->err_grid[SX_COMPARE_Q_THETA].max_abs;
+        double e_force = c0->err_grid[SX_COMPARE_Q_FORCE].max_abs;
         text_out body = {0};
         out_printf(&body,
                    "set logscale xy\nset format x '%%.0e'\nset format y '%%.0e'\n"
+                   "set xrange [%.17g:%.17g]\n"
                    "set xlabel 'dt (s)'\nset ylabel 'max abs error (unit of each quantity)'\n"
-                   "set key outside right\nset title 'Error vs dt (%s vs analytic)'\n"
-                   "plot E using 'dt':'theta_max_abs' with linespoints lw 1.5 title 'theta (rad)', "
-                   "E using 'dt':'omega_max_abs' with linespoints lw 1.5 title 'omega (rad/s)', "
-                   "E using 'dt':'delta_max_abs' with linespoints lw 1.5 title 'delta (rad/s^2)', "
-                   "E using 'dt':'position_max_abs' with linespoints lw 1.5 title 'hinge position (m)', "
-                   "E using 'dt':'velocity_max_abs' with linespoints lw 1.5 title 'hinge velocity (m/s)', "
-                   "E using 'dt':'acceleration_max_abs' with linespoints lw 1.5 title 'hinge accel. (m/s^2)', "
-                   "E using 'dt':'force_max_abs' with linespoints lw 1.5 title 'joint force (N)', "
-                   "%.17g*(x/%.17g)**2 with lines dt 3 lc rgb 'black' title 'slope 2', "
-                   "%.17g*(x/%.17g)**1 with lines dt 4 lc rgb 'gray40' title 'slope 1'",
+                   "set key outside right\nset title 'Error vs dt (%s vs analytic), max over the sample grid'\n"
+                   "plot E using 'dt':'theta_grid_max_abs' with linespoints lw 1.5 title 'theta (rad)', "
+                   "E using 'dt':'omega_grid_max_abs' with linespoints lw 1.5 title 'omega (rad/s)', "
+                   "E using 'dt':'delta_grid_max_abs' with linespoints lw 1.5 title 'delta (rad/s^2)', "
+                   "E using 'dt':'position_grid_max_abs' with linespoints lw 1.5 title 'hinge position (m)', "
+                   "E using 'dt':'velocity_grid_max_abs' with linespoints lw 1.5 title 'hinge velocity (m/s)', "
+                   "E using 'dt':'acceleration_grid_max_abs' with linespoints lw 1.5 title 'hinge accel. (m/s^2)', "
+                   "E using 'dt':'force_grid_max_abs' with linespoints lw 1.5 title 'joint force (N)', "
+                   "E using 'dt':'force_max_abs' with linespoints dt 2 lw 1 title 'joint force, stop rows incl. (N)', "
+                   "%.17g*(x/%.17g)**2 with lines dt 3 lc rgb 'black' title 'slope 2 (x3 offset)', "
+                   "%.17g*(x/%.17g)**1 with lines dt 4 lc rgb 'gray40' title 'slope 1 (x3 offset)'",
+                   0.7 * s->levels[s->level_count - 1].run.dt, 1.4 * dt0,
                    s->ladder == SX_COMPARE_LADDER_ODE ? "ODE" : "RK4",
-                   e_theta > 0.0 ? e_theta : 1e-12, dt0, e_force > 0.0 ? e_force : 1e-12, dt0);
+                   3.0 * (e_theta > 0.0 ? e_theta : 1e-12), dt0,
+                   3.0 * (e_force > 0.0 ? e_force : 1e-12), dt0);
         if (s->ladder == SX_COMPARE_LADDER_RK4) {
             out_printf(&body, ", %.17g*(x/%.17g)**4 with lines dt 5 lc rgb 'gray60' title 'slope 4'",
                        e_theta > 0.0 ? e_theta : 1e-12, dt0);
         }
-        out_printf(&body, "\nunset logscale\nset format x '%%g'\nset format y '%%g'\nunset title");
+        out_printf(&body, "\nunset logscale\nset autoscale x\nset format x '%%g'\n"
+                          "set format y '%%g'\nunset title");
         if (body.s != NULL && !body.failed) {
             figure(&g, "convergence", "1100,650", body.s);
         } else {
