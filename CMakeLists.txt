@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(scissor-xval VERSION 0.1.0 DESCRIPTION "Cross-validation of planar scissor-chain dynamics" LANGUAGES C)
+project(scissor-xval VERSION 0.1.0 DESCRIPTION "Cross-validation of planar scissor-chain dynamics" LANGUAGES C CXX)
 
 option(SX_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(SX_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
@@ -9,6 +9,9 @@ option(SX_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
@@ -16,9 +19,11 @@ endif()
 # Floating point: never -ffast-math; no FMA contraction, so results do not depend on
 # the compiler's choice to fuse operations.
 add_compile_options(-ffp-contract=off)
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wvla -Wmissing-prototypes
-                    -Wstrict-prototypes -Wold-style-definition -Wpointer-arith
-                    -Wcast-qual -Wundef -Wformat=2)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wvla -Wpointer-arith -Wcast-qual
+                    -Wundef -Wformat=2
+                    $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes>
+                    $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes>
+                    $<$<COMPILE_LANGUAGE:C>:-Wold-style-definition>)
 if(SX_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -39,6 +44,7 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
+pkg_check_modules(DOUBLECONV REQUIRED IMPORTED_TARGET double-conversion)
 find_library(MATH_LIBRARY m REQUIRED)
 
 add_subdirectory(mechanism)

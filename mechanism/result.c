@@ -179,15 +179,60 @@ sx_status sx_write_file_atomic(const char *dir, const char *name, const char *te
 static const char *const hinge_suffix[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
 static const char *const force_suffix[2] = {"fx", "fy"};
 
-static void write_trajectory(FILE *f, const sx_result *r)
+/* A CSV row assembled in memory: ",%.17g" per value via sx_format_g17. */
+typedef struct csv_row {
+    char *text;
+    size_t len, cap;
+} csv_row;
+
+static int row_reserve(csv_row *row, size_t values)
 {
-    fputs("t,theta,omega,delta\n", f);
-    for (size_t k = 0; k < r->rows; k++) {
-        fprintf(f, "%.17g,%.17g,%.17g,%.17g\n", r->t[k], r->theta[k], r->omega[k], r->delta[k]);
+    size_t need = values * 32 + 64;
+    if (row->cap < need) {
+        char *t = realloc(row->text, need);
+        if (t == NULL) {
+            return 0;
+        }
+        row->text = t;
+        row->cap = need;
     }
+    row->len = 0;
+    return 1;
 }
 
-static void write_hinges(FILE *f, const sx_result *r, const sx_topology *topo)
+static void row_put(csv_row *row, double v, int first)
+{
+    if (!first) {
+        row->text[row->len++] = ',';
+    }
+    int n = sx_format_g17(v, row->text + row->len, (int)(row->cap - row->len));
+    row->len += n > 0 ? (size_t)n : 0;
+}
+
+static void row_end(csv_row *row, FILE *f)
+{
+    row->text[row->len++] = '\n';
+    fwrite(row->text, 1, row->len, f);
+}
+
+static sx_status write_trajectory(FILE *f, const sx_result *r, csv_row *row)
+{
+    fputs("t,theta,omega,delta\n", f);
+    if (!row_reserve(row, 4)) {
+        return SX_ERR_NOMEM;
+    }
+    for (size_t k = 0; k < r->rows; k++) {
+        row->len = 0;
+        row_put(row, r->t[k], 1);
+        row_put(row, r->theta[k], 0);
+        row_put(row, r->omega[k], 0);
+        row_put(row, r->delta[k], 0);
+        row_end(row, f);
+    }
+    return SX_OK;
+}
+
+static sx_status write_hinges(FILE *f, const sx_result *r, const sx_topology *topo, csv_row *row)
 {
     fputs("t", f);
     for (int p = 0; p < topo->point_count; p++) {
@@ -196,17 +241,23 @@ static void write_hinges(FILE *f, const sx_result *r, const sx_topology *topo)
         }
     }
     fputc('\n', f);
-    for (size_t k = 0; k < r->rows; k++) {
-        fprintf(f, "%.17g", r->t[k]);
-        const double *h = sx_result_hinge(r, k, 0);
-        for (int i = 0; i < topo->point_count * SX_HINGE_FIELDS; i++) {
-            fprintf(f, ",%.17g", h[i]);
-        }
-        fputc('\n', f);
+    const size_t values = (size_t)topo->point_count * SX_HINGE_FIELDS;
+    if (!row_reserve(row, values + 1)) {
+        return SX_ERR_NOMEM;
     }
+    for (size_t k = 0; k < r->rows; k++) {
+        row->len = 0;
+        row_put(row, r->t[k], 1);
+        const double *h = sx_result_hinge(r, k, 0);
+        for (size_t i = 0; i < values; i++) {
+            row_put(row, h[i], 0);
+        }
+        row_end(row, f);
+    }
+    return SX_OK;
 }
 
-static void write_forces(FILE *f, const sx_result *r, const sx_topology *topo)
+static sx_status write_forces(FILE *f, const sx_result *r, const sx_topology *topo, csv_row *row)
 {
     fputs("t", f);
     for (int j = 0; j < topo->joint_count; j++) {
@@ -214,14 +265,22 @@ static void write_forces(FILE *f, const sx_result *r, const sx_topology *topo)
                 topo->joints[j].name);
     }
     fputs(",prism_x\n", f);
+    if (!row_reserve(row, (size_t)topo->joint_count * 3 + 2)) {
+        return SX_ERR_NOMEM;
+    }
     for (size_t k = 0; k < r->rows; k++) {
-        fprintf(f, "%.17g", r->t[k]);
+        row->len = 0;
+        row_put(row, r->t[k], 1);
         for (int j = 0; j < topo->joint_count; j++) {
             const double *fo = sx_result_force(r, k, j);
-            fprintf(f, ",%.17g,%.17g,%.17g", fo[0], fo[1], hypot(fo[0], fo[1]));
+            row_put(row, fo[0], 0);
+            row_put(row, fo[1], 0);
+            row_put(row, hypot(fo[0], fo[1]), 0);
         }
-        fprintf(f, ",%.17g\n", r->prism_x[k]);
+        row_put(row, r->prism_x[k], 0);
+        row_end(row, f);
     }
+    return SX_OK;
 }
 
 sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const char *dir,
@@ -242,12 +301,20 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
         if (st != SX_OK) {
             return st;
         }
+        csv_row row = {NULL, 0, 0};
         if (i == 0) {
-            write_trajectory(af.f, r);
+            st = write_trajectory(af.f, r, &row);
         } else if (i == 1) {
-            write_hinges(af.f, r, topo);
+            st = write_hinges(af.f, r, topo, &row);
         } else {
-            write_forces(af.f, r, topo);
+            st = write_forces(af.f, r, topo, &row);
+        }
+        free(row.text);
+        if (st != SX_OK) {
+            fclose(af.f);
+            unlink(af.tmp);
+            snprintf(err, errlen, "%s: out of memory", af.final);
+            return st;
         }
         st = atomic_commit(&af, err, errlen);
         if (st != SX_OK) {

@@ -10,6 +10,7 @@ function(sx_add_test name)
 endfunction()
 
 sx_add_test(test_case)
+sx_add_test(test_format)
 sx_add_test(test_ic)
 sx_add_test(test_eom)
 sx_add_test(test_forces newton_euler.c)
