@@ -37,6 +37,10 @@ grep -q '"erp"' "$tmp/o/summary.json" && grep -q '"max_joint_separation"' "$tmp/
     grep -q '"reason":[[:space:]]*"t_end"' "$tmp/o/summary.json" ||
     { echo "FAIL summary.json lacks settings/health"; fail=1; }
 [ "$(wc -l <"$tmp/o/trajectory.csv")" = 52 ] || { echo "FAIL rows: $(wc -l <"$tmp/o/trajectory.csv")"; fail=1; }
+check rerun 0 "$exe" ode "$tmp/short.ini" -o "$tmp/o2" --dt 2e-4
+for f in trajectory.csv hinges.csv forces.csv; do   # two processes, bit-identical files
+    cmp -s "$tmp/o/$f" "$tmp/o2/$f" || { echo "FAIL rerun: $f differs"; fail=1; }
+done
 check quick 0 "$exe" ode "$tmp/short.ini" -o "$tmp/q" --stepper quick
 check missing-case 1 "$exe" ode "$tmp/nope.ini"   # an I/O error, as for analytic
 printf '[mechanism]\nunits = 0\n' > "$tmp/bad.ini"
