@@ -399,7 +399,6 @@ double sx_odesim_world_omega(const sx_odesim_world *w)
 double sx_odesim_world_separation(const sx_odesim_world *w, int *joint)
 {
     const sx_topology *topo = w->topo;
-    const int i11 = sx_odesim_joint_i11(topo);
     double worst = 0.0;
     int worst_joint = 0;
     for (int j = 0; j < topo->joint_count; j++) {
@@ -413,8 +412,7 @@ double sx_odesim_world_separation(const sx_odesim_world *w, int *joint)
         } else {
             double p[3];
             body_point(w->pole[sx_pole_index(1, SX_POLE_B)], -0.5 * w->c->pole_length, p);
-            d = hypot(p[0], p[2]); /* distance of i_11 from the Y axis */
-            (void)i11;
+            d = hypot(p[0], p[2]); /* massless K0: distance of i_11 from the Y axis */
         }
         if (d > worst) {
             worst = d;
