@@ -21,6 +21,7 @@
 #define SX_MECHANISM_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* ---------------------------------------------------------------- status codes */
 
@@ -44,11 +45,30 @@ typedef enum sx_status {
 /* A short English message for a status code. */
 const char *sx_status_message(sx_status status);
 
-/* Process exit code for a status: 0 ok, 2 bad input, 1 anything else. */
+/* Process exit code for a status: 0 ok, 2 bad input, 130 interrupted, 1 otherwise. */
 int sx_status_exit_code(sx_status status);
+
+/* Turn SIGINT/SIGTERM into a flag (the CLI installs it); long loops poll
+ * sx_interrupted() and return SX_ERR_INTERRUPTED. Returns the signal number or 0. */
+void sx_interrupt_install(void);
+int sx_interrupted(void);
 
 /* Error text buffer size used across the project ("FILE:LINE: key: expected"). */
 #define SX_ERRLEN 1024
+
+/* ---------------------------------------------------------------- INI files */
+
+/* Key handler: return 0, or nonzero after writing a "NAME:LINE: ..." message into the
+ * error buffer (reading then stops). Section handler: called at each header line. */
+typedef int (*sx_ini_key_fn)(void *user, const char *section, const char *name,
+                             const char *value, int line);
+typedef void (*sx_ini_section_fn)(void *user, const char *section, int line);
+
+/* Parse an INI stream with libinih, with line numbers; `name` is used in messages.
+ * SX_ERR_INPUT on a syntax error, an over-long line or a handler's error (message in
+ * err, always about the earliest bad line), SX_ERR_IO on a read error. */
+sx_status sx_ini_parse(FILE *file, const char *name, sx_ini_key_fn on_key,
+                       sx_ini_section_fn on_section, void *user, char *err, size_t errlen);
 
 /* ---------------------------------------------------------------- case file */
 
@@ -101,6 +121,9 @@ sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen);
  * in messages. For tests and fuzzing. */
 sx_status sx_case_parse_text(const char *name, const char *text, size_t len, sx_case *c,
                              char *err, size_t errlen);
+
+/* 1 if [section] key is a case-file key (for tools that edit cases, e.g. sweeps). */
+int sx_case_key_known(const char *section, const char *name);
 
 /* Validate a filled case (used after programmatic edits). line numbers unknown. */
 sx_status sx_case_validate(const sx_case *c, char *err, size_t errlen);
@@ -219,7 +242,7 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
 sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_out,
                          char *err, size_t errlen);
 
-/* Write a text buffer to dir/name atomically (temp file + fsync + rename). */
+/* Write a text buffer to dir/name atomically (temporary file, then rename). */
 sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text,
                                char *err, size_t errlen);
 
