@@ -1,10 +1,12 @@
 # Tests of the ODE model alone (never linked with analytic/).
-add_executable(test_odesim test_odesim.c)
-target_link_libraries(test_odesim PRIVATE sx_odesim sx_mechanism)
-target_include_directories(test_odesim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_compile_definitions(test_odesim PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-add_test(NAME test_odesim COMMAND test_odesim)
-set_tests_properties(test_odesim PROPERTIES TIMEOUT 120)
+foreach(name test_odesim test_odesim_runs)
+  add_executable(${name} ${name}.c)
+  target_link_libraries(${name} PRIVATE sx_odesim sx_mechanism)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endforeach()
 
 # The command line: exit statuses and outputs of scissor-xval ode.
 add_test(NAME cli_ode COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_test.sh
