@@ -49,7 +49,8 @@ check bad-case 2 "$exe" ode "$tmp/bad.ini" -o "$tmp/b"
 check bad-dt 2 "$exe" ode "$tmp/short.ini" --dt -1
 check bad-stepper 2 "$exe" ode "$tmp/short.ini" --stepper rk4
 check bad-option 2 "$exe" ode "$tmp/short.ini" --frobnicate
-check breakdown 1 "$exe" ode "$tmp/short.ini" -o "$tmp/x" --cfm 0
+# after an ODE error the world is leaked on purpose (README-odesim.md): no leak check here
+ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" check breakdown 1 "$exe" ode "$tmp/short.ini" -o "$tmp/x" --cfm 0
 grep -q "solver breakdown" "$tmp/err" || { echo "FAIL breakdown message"; cat "$tmp/err"; fail=1; }
 [ $fail = 0 ] && echo "cli_ode: all passed"
 exit $fail
