@@ -113,6 +113,15 @@ double sx_odesim_world_separation(const sx_odesim_world *w, int *joint);
 long sx_odesim_world_steps(const sx_odesim_world *w);
 long sx_odesim_world_messages(const sx_odesim_world *w);
 
+/* Joint forces (force_row[joint_count][2], MODEL.md convention) and prism_x of the state
+ * (theta, omega) at t = 0, as a run would write them: a world at that state, the
+ * leapfrog start, WARMUP + 2 steps of opt->dt, the feedback extrapolated back to the
+ * state (O(dt^2); README-odesim.md). *delta gets dtheta/dt^2 likewise (may be NULL). */
+sx_status sx_odesim_probe_forces(const sx_case *c, const sx_topology *topo,
+                                 const sx_odesim_options *opt, double theta, double omega,
+                                 double *force_row, double *prism_x, double *delta, char *err,
+                                 size_t errlen);
+
 /* ----------------------------------------------------------- a whole run */
 
 typedef enum sx_odesim_stop_reason {

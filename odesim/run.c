@@ -509,3 +509,50 @@ done:
     }
     return st;
 }
+
+sx_status sx_odesim_probe_forces(const sx_case *c, const sx_topology *topo,
+                                 const sx_odesim_options *opt, double theta, double omega,
+                                 double *force_row, double *prism_x, double *delta, char *err,
+                                 size_t errlen)
+{
+    sx_odesim_world *w = NULL;
+    sx_status st = sx_odesim_world_create(c, topo, opt, theta, omega, &w, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    const size_t nf = (size_t)topo->joint_count * 2;
+    double *fa = calloc(nf, sizeof *fa), *fb = calloc(nf, sizeof *fb);
+    if (fa == NULL || fb == NULL) {
+        snprintf(err, errlen, "ode: out of memory");
+        st = SX_ERR_NOMEM;
+        goto done;
+    }
+    st = sx_odesim_world_stagger(w, opt->dt, err, errlen);
+    double pa = 0.0, pb = 0.0, omega_before = 0.0, da = 0.0, db = 0.0;
+    for (int n = 0; st == SX_OK && n < WARMUP + 2; n++) {
+        omega_before = sx_odesim_world_omega(w);
+        st = sx_odesim_world_step(w, opt->dt, err, errlen);
+        if (st == SX_OK && n == WARMUP) {
+            sx_odesim_world_forces(w, fa, &pa);
+            da = (sx_odesim_world_omega(w) - omega_before) / opt->dt;
+        } else if (st == SX_OK && n == WARMUP + 1) {
+            sx_odesim_world_forces(w, fb, &pb);
+            db = (sx_odesim_world_omega(w) - omega_before) / opt->dt;
+        }
+    }
+    if (st == SX_OK) {
+        const double f = (double)(0 - WARMUP); /* linear extrapolation to step 0 */
+        for (size_t i = 0; i < nf; i++) {
+            force_row[i] = fa[i] + f * (fb[i] - fa[i]);
+        }
+        *prism_x = pa + f * (pb - pa);
+        if (delta != NULL) {
+            *delta = da + f * (db - da);
+        }
+    }
+done:
+    free(fa);
+    free(fb);
+    sx_odesim_world_destroy(w);
+    return st;
+}

@@ -140,8 +140,53 @@ static void test_determinism(void)
     sx_topology_destroy(topo);
 }
 
+/* The force probe at a state of a run reproduces that run's forces there: the run's
+ * rows at t_k (on a step instant) against a probe at (theta_k, omega_k). Both are
+ * O(dt^2) estimates of the same forces; they differ by the run's accumulated error in
+ * the state, not in the forces: a probe at the run's own (theta, omega). */
+#define PROBE_FORCE_TOL 1e-6 /* relative to the row's largest |f|: O(dt^2) at dt = 1e-4 */
+static void test_probe(void)
+{
+    sx_case c;
+    load_case("paper-omega0.ini", &c);
+    c.t_end = 0.3;
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_odesim_options o = sx_odesim_default_options();
+    sx_odesim_stats s;
+    sx_result *r = run(&c, topo, &o, &s);
+    double *f = calloc((size_t)topo->joint_count * 2, sizeof *f);
+    const size_t rows[] = {0, 100, 250};
+    for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+        const size_t k = rows[i];
+        double px, delta;
+        char err[SX_ERRLEN];
+        /* row 0 is the run's own start (theta0, omega0): the probe must repeat it exactly;
+         * later rows' omega is the mean of two staggered velocities, O(dt^2) off the
+         * state the probe rebuilds */
+        const double th = k == 0 ? c.theta0 : r->theta[k], om = k == 0 ? c.omega0 : r->omega[k];
+        sx_status st = sx_odesim_probe_forces(&c, topo, &o, th, om, f, &px, &delta, err,
+                                              sizeof err);
+        sx_test_true(st == SX_OK, "probe at row %zu: %s", k, err);
+        double scale = 0.0, worst = 0.0;
+        for (int j = 0; j < topo->joint_count; j++) {
+            const double *fr = sx_result_force(r, k, j);
+            scale = fmax(scale, hypot(fr[0], fr[1]));
+            worst = fmax(worst, hypot(fr[0] - f[2 * j], fr[1] - f[2 * j + 1]));
+        }
+        const double tol = k == 0 ? 0.0 : PROBE_FORCE_TOL * scale;
+        sx_test_true(worst <= tol, "probe at row %zu (t %g): force diff %g N of %g", k, r->t[k],
+                     worst, scale);
+        sx_test_rel(delta, r->delta[k], PROBE_FORCE_TOL * 10.0, "probe at row %zu: delta", k);
+        sx_test_abs(px, r->prism_x[k], PROBE_FORCE_TOL * scale, "probe at row %zu: prism_x", k);
+    }
+    free(f);
+    sx_result_destroy(r);
+    sx_topology_destroy(topo);
+}
+
 int main(void)
 {
+    test_probe();
     test_k0_equation();
     test_statics();
     test_units();
