@@ -6,6 +6,12 @@
  *   sx-bench [-o DIR] [-r REPETITIONS] [--data DATA_DIR]
  */
 #include "analytic.h"
+#ifdef SX_HAVE_ODESIM
+#include "odesim.h"
+#endif
+#ifdef SX_HAVE_SWEEP
+#include "sweep.h"
+#endif
 
 #include <getopt.h>
 #include <math.h>
@@ -162,7 +168,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         return 2;
     }
-    double *times = calloc((size_t)reps, sizeof *times);
+    double *times = calloc((size_t)(reps > 8 ? reps : 8), sizeof *times);
+    double sweep_speedup = 0.0;
+    (void)sweep_speedup;
     long samples = 0;
 
     /* 1. the paper case, analytic, without and with output */
@@ -206,6 +214,102 @@ int main(int argc, char **argv)
     double exponent = fit_exponent(xs, ys, fit_n);
     fprintf(stderr, "bench: analytic cost per sample ~ N^%.3f (fit over N = 4..64)\n", exponent);
 
+#ifdef SX_HAVE_ODESIM
+    /* 3. ODE: whole runs of the paper case per dt, cost per step */
+    static const double dts[] = {1e-3, 5e-4, 2.5e-4, 1.25e-4, 1e-4, 6.25e-5, 3.125e-5};
+    topo = sx_topology_create(c.units);
+    for (size_t k = 0; k < sizeof dts / sizeof dts[0]; k++) {
+        sx_odesim_options oo = sx_odesim_default_options();
+        oo.dt = dts[k];
+        int r = dts[k] < 1e-4 ? 3 : 5;
+        long steps = 0;
+        for (int i = 0; i < r; i++) {
+            sx_result *res = sx_result_create(topo);
+            sx_odesim_stats os;
+            double t0 = now_seconds();
+            if (sx_odesim_run(&c, topo, &oo, res, &os, err, sizeof err) != SX_OK) {
+                fprintf(stderr, "bench: %s\n", err);
+                return 1;
+            }
+            times[i] = now_seconds() - t0;
+            steps = os.steps;
+            sx_result_destroy(res);
+        }
+        char name[64], note[96];
+        snprintf(name, sizeof name, "ode paper case, dt %g", dts[k]);
+        snprintf(note, sizeof note, "%ld steps: us/sample column is us per ODE step", steps);
+        add_row(name, c.units, times, r, steps, note);
+    }
+    sx_topology_destroy(topo);
+    /* ODE scaling with N: 2000 steps of dt = 1e-4 */
+    static const int ode_ns[] = {1, 2, 4, 8, 16, 32};
+    double oxs[6], oys[6];
+    for (int k = 0; k < 6; k++) {
+        sx_case cn = c;
+        cn.units = ode_ns[k];
+        cn.t_end = 0.2;
+        topo = sx_topology_create(cn.units);
+        sx_odesim_options oo = sx_odesim_default_options();
+        long steps = 0;
+        for (int i = 0; i < 3; i++) {
+            sx_result *res = sx_result_create(topo);
+            sx_odesim_stats os;
+            double t0 = now_seconds();
+            if (sx_odesim_run(&cn, topo, &oo, res, &os, err, sizeof err) != SX_OK) {
+                fprintf(stderr, "bench: %s\n", err);
+                return 1;
+            }
+            times[i] = now_seconds() - t0;
+            steps = os.steps;
+            sx_result_destroy(res);
+        }
+        add_row("ode scaling, dt 1e-4, t_end 0.2 s", cn.units, times, 3, steps,
+                "us/sample column is us per ODE step");
+        oxs[k] = ode_ns[k];
+        oys[k] = rows[row_count - 1].per_sample_us;
+        sx_topology_destroy(topo);
+    }
+    double ode_exponent = fit_exponent(oxs + 2, oys + 2, 4);
+    fprintf(stderr, "bench: ODE cost per step ~ N^%.3f (fit over N = 4..32)\n", ode_exponent);
+#endif
+#ifdef SX_HAVE_SWEEP
+    /* 4. sweep throughput, 1 and 2 worker processes */
+    {
+        char spec[1024], dir1[600], dir2[700];
+        snprintf(spec, sizeof spec, "%s/sweeps/paper-force.ini", data);
+        sx_sweep *sw = NULL;
+        if (sx_sweep_read(spec, &sw, err, sizeof err) != SX_OK) {
+            fprintf(stderr, "bench: %s\n", err);
+            return 1;
+        }
+        double sweep_s[2];
+        for (int jobs = 1; jobs <= 2; jobs++) {
+            snprintf(dir1, sizeof dir1, "%s/sweep-j%d", tmpdir, jobs);
+            double best = 1e300;
+            for (int i = 0; i < 3; i++) {
+                snprintf(dir2, sizeof dir2, "%s/results.jsonl", dir1);
+                unlink(dir2);
+                sx_sweep_options so = {jobs, 1, 1, 0};
+                long done = 0, shard_total = 0;
+                double t0 = now_seconds();
+                if (sx_sweep_run(sw, &so, dir1, &done, &shard_total, err, sizeof err) != SX_OK) {
+                    fprintf(stderr, "bench: %s\n", err);
+                    return 1;
+                }
+                times[i] = now_seconds() - t0;
+                best = fmin(best, times[i]);
+            }
+            char name[64];
+            snprintf(name, sizeof name, "sweep paper-force.ini, %d job%s", jobs, jobs > 1 ? "s" : "");
+            add_row(name, c.units, times, 3, sw->total, "us/sample column is us per case");
+            sweep_s[jobs - 1] = rows[row_count - 1].median_s;
+        }
+        sweep_speedup = sweep_s[0] / sweep_s[1];
+        fprintf(stderr, "bench: sweep speed-up 2 jobs / 1 job = %.2f\n", sweep_speedup);
+        sx_sweep_destroy(sw);
+    }
+#endif
+
     /* write the tables */
     char csv[1 << 16], md[1 << 16];
     size_t nc = 0, nm = 0;
@@ -228,6 +332,14 @@ int main(int argc, char **argv)
     fprintf(fm, "\nAnalytic cost per sample grows as N^%.3f (least squares, N = 4..64).\n",
             exponent);
     fprintf(fc, "# analytic growth exponent (N=4..64): %.4f\n", exponent);
+#ifdef SX_HAVE_ODESIM
+    fprintf(fm, "ODE cost per step grows as N^%.3f (least squares, N = 4..32).\n", ode_exponent);
+    fprintf(fc, "# ode growth exponent (N=4..32): %.4f\n", ode_exponent);
+#endif
+#ifdef SX_HAVE_SWEEP
+    fprintf(fm, "Sweep speed-up, 2 worker processes over 1: %.2fx.\n", sweep_speedup);
+    fprintf(fc, "# sweep speed-up 2 jobs / 1 job: %.4f\n", sweep_speedup);
+#endif
     nc = (size_t)ftell(fc);
     nm = (size_t)ftell(fm);
     fclose(fc);
