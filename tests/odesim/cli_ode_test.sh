@@ -37,6 +37,10 @@ grep -q '"erp"' "$tmp/o/summary.json" && grep -q '"max_joint_separation"' "$tmp/
     grep -q '"reason":[[:space:]]*"t_end"' "$tmp/o/summary.json" ||
     { echo "FAIL summary.json lacks settings/health"; fail=1; }
 [ "$(wc -l <"$tmp/o/trajectory.csv")" = 52 ] || { echo "FAIL rows: $(wc -l <"$tmp/o/trajectory.csv")"; fail=1; }
+check rerun 0 "$exe" ode "$tmp/short.ini" -o "$tmp/o2" --dt 2e-4
+for f in trajectory.csv hinges.csv forces.csv; do   # two processes, bit-identical files
+    cmp -s "$tmp/o/$f" "$tmp/o2/$f" || { echo "FAIL rerun: $f differs"; fail=1; }
+done
 check quick 0 "$exe" ode "$tmp/short.ini" -o "$tmp/q" --stepper quick
 check missing-case 1 "$exe" ode "$tmp/nope.ini"   # an I/O error, as for analytic
 printf '[mechanism]\nunits = 0\n' > "$tmp/bad.ini"
@@ -45,7 +49,8 @@ check bad-case 2 "$exe" ode "$tmp/bad.ini" -o "$tmp/b"
 check bad-dt 2 "$exe" ode "$tmp/short.ini" --dt -1
 check bad-stepper 2 "$exe" ode "$tmp/short.ini" --stepper rk4
 check bad-option 2 "$exe" ode "$tmp/short.ini" --frobnicate
-check breakdown 1 "$exe" ode "$tmp/short.ini" -o "$tmp/x" --cfm 0
+# after an ODE error the world is leaked on purpose (README-odesim.md): no leak check here
+ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" check breakdown 1 "$exe" ode "$tmp/short.ini" -o "$tmp/x" --cfm 0
 grep -q "solver breakdown" "$tmp/err" || { echo "FAIL breakdown message"; cat "$tmp/err"; fail=1; }
 [ $fail = 0 ] && echo "cli_ode: all passed"
 exit $fail
