@@ -280,6 +280,44 @@ static void test_files(const sx_topology *topo, const char *dir)
     }
     sx_compare_diff_destroy(d);
     sx_result_destroy(a);
+
+    /* DIR/badcol: hinges.csv with a misnamed column; DIR/nan: forces.csv with a NaN
+     * (printf writes it as "nan") */
+    const char *bad[2] = {"badcol", "nan"};
+    for (int i = 0; i < 2; i++) {
+        sx_result *r = synthetic(topo, 100, 0.0995);
+        if (i == 1) {
+            sx_result_force(r, 7, 2)[1] = NAN;
+        }
+        snprintf(path, sizeof path, "%s/%s", dir, bad[i]);
+        SX_CHECK(sx_result_write(r, topo, path, err, sizeof err) == SX_OK);
+        sx_result_destroy(r);
+        if (i == 0) {
+            char file[4200];
+            snprintf(file, sizeof file, "%s/hinges.csv", path);
+            FILE *f = fopen(file, "r+b");
+            SX_CHECK(f != NULL);
+            if (f != NULL) {
+                char header[4096];
+                SX_CHECK(fgets(header, sizeof header, f) != NULL);
+                char *hit = strstr(header, "i_11_vx");
+                SX_CHECK(hit != NULL);
+                if (hit != NULL) {
+                    hit[6] = 'z'; /* same length: rewrite the header in place */
+                    rewind(f);
+                    fputs(header, f);
+                }
+                fclose(f);
+            }
+        }
+        snprintf(pa, sizeof pa, "%s/same-a", dir);
+        d = NULL;
+        SX_CHECK(sx_compare_diff_dirs(pa, path, &opt, &d, err, sizeof err) == SX_ERR_INPUT);
+        SX_CHECK(d == NULL && strstr(err, i == 0 ? "i_11_vx" : "finite") != NULL);
+        if (d != NULL || strstr(err, i == 0 ? "i_11_vx" : "finite") == NULL) {
+            fprintf(stderr, "message: %s\n", err);
+        }
+    }
 }
 
 int main(int argc, char **argv)
