@@ -350,23 +350,46 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
                  "rel = max abs error / peak magnitude of the quantity over the run. Hinge "
                  "quantities: worst x/y column of any hinge point; force: worst joint force "
                  "vector |F_model - F_ref|. Full precision in errors.csv.\n\n");
-    tb_printf(b, "| dt (s) | t_stop err (s) |");
+    static const char *const units[SX_COMPARE_Q_COUNT] = {"rad",   "rad/s", "rad/s^2", "m",
+                                                          "m/s",   "m/s^2", "N"};
+    tb_printf(b, "Max abs error:\n\n| dt (s) | t_stop err (s) |");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, " %s abs | rel |", sx_compare_quantity_name((sx_compare_quantity)q));
+        tb_printf(b, " %s (%s) |", sx_compare_quantity_name((sx_compare_quantity)q), units[q]);
     }
     tb_printf(b, " separation (m) | energy res. | wall (s) |\n|---|---|");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, "---|---|");
+        tb_printf(b, "---|");
     }
     tb_printf(b, "---|---|---|\n");
     for (size_t k = 0; k < s->level_count; k++) {
         const sx_compare_level *lv = &s->levels[k];
         tb_printf(b, "| %g | %.3e |", lv->run.dt, lv->stop_time_err);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, " %.3e | %.3e |", lv->err[q].max_abs, lv->err[q].rel);
+            tb_printf(b, " %.3e |", lv->err[q].max_abs);
         }
         tb_printf(b, " %.3g | %.3g | %.3f |\n", lv->run.constraint_separation,
                   lv->run.energy_residual, lv->run.wall_time);
+    }
+    tb_printf(b, "\nRelative to the peak magnitude over the run (the peak: ");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, "%s %.4g%s", sx_compare_quantity_name((sx_compare_quantity)q),
+                  fin->err[q].peak, q + 1 < SX_COMPARE_Q_COUNT ? ", " : "):\n\n| dt (s) |");
+    }
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, " %s |", sx_compare_quantity_name((sx_compare_quantity)q));
+    }
+    tb_printf(b, "\n|---|");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        tb_printf(b, "---|");
+    }
+    tb_printf(b, "\n");
+    for (size_t k = 0; k < s->level_count; k++) {
+        const sx_compare_level *lv = &s->levels[k];
+        tb_printf(b, "| %g |", lv->run.dt);
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            tb_printf(b, " %.3e |", lv->err[q].rel);
+        }
+        tb_printf(b, "\n");
     }
     tb_printf(b, "\nWorst columns at the finest dt:");
     for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
