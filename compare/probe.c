@@ -335,6 +335,34 @@ sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t c
         }
         pb(&md, "\n");
     }
+    /* The floor: K(theta) = rel / (CFM/h) from the fixed-CFM series. */
+    if (count >= 2 && probes[1]->cfm > 0.0) {
+        pb(&md, "## The floor\n\nK(theta) = relative error / (CFM/h), from each fixed-CFM "
+                "series (a constant K across the series means the error is the "
+                "regularization alone):\n\n| theta (rad) |");
+        for (size_t s = 1; s < count; s++) {
+            pb(&md, " K at CFM/h = %g |", probes[s]->cfm / probes[s]->steps[0]);
+        }
+        pb(&md, " floor at the model's CFM/h = 1e-8 | lowest reachable (CFM/h = 1e-10) |\n|---|");
+        for (size_t s = 1; s < count + 2; s++) {
+            pb(&md, "---|");
+        }
+        pb(&md, "\n");
+        for (size_t i = 0; i < probes[1]->point_count; i += 2) {
+            pb(&md, "| %.4f |", probes[1]->points[i].theta);
+            double k_last = NAN;
+            for (size_t s = 1; s < count; s++) {
+                const sx_compare_probe *p = probes[s];
+                double k = p->points[i].rel_full[0] / (p->cfm / p->steps[0]);
+                pb(&md, " %.4g |", k);
+                if (isfinite(k)) {
+                    k_last = k;
+                }
+            }
+            pb(&md, " %.2e | %.2e |\n", k_last * 1e-8, k_last * 1e-10);
+        }
+        pb(&md, "\n");
+    }
     pb(&md, "## Reading\n\n"
             "A step from rest solves J(q) M^-1 J(q)^T lambda = ... at the start of the step: "
             "the tangent-space dynamics, exact for any h. What is left is the regularization: "
