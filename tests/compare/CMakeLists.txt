@@ -45,6 +45,19 @@ if(TARGET sx_analytic AND TARGET sx_odesim)
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-smoke
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
   endif()
+  # issue 4's "done when": the paper case over the default ladder passes its
+  # [tolerances] (exit 0) and writes the report (and the plots, with gnuplot)
+  if(SX_GNUPLOT)
+    set(SX_PAPER_PLOTS "")
+  else()
+    set(SX_PAPER_PLOTS -DNO_GNUPLOT=1)
+  endif()
+  add_test(NAME compare.paper
+           COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval> -DDT=default
+                   ${SX_PAPER_PLOTS}
+                   -DCASE=${PROJECT_SOURCE_DIR}/data/cases/paper.ini
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-paper
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
   add_test(NAME compare.smoke.no-gnuplot
            COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval> -DNO_GNUPLOT=1
                    -DCASE=${PROJECT_SOURCE_DIR}/data/cases/units-1.ini

@@ -1,15 +1,23 @@
-# compare smoke test: cmake -DSX=... -DCASE=... -DOUT=... [-DNO_GNUPLOT=1] -P compare_smoke.cmake
-# Runs `scissor-xval compare CASE --dt 1e-3,5e-4,2.5e-4` and checks the outputs; with
+# compare smoke test: cmake -DSX=... -DCASE=... -DOUT=... [-DDT=LIST|default] [-DNO_GNUPLOT=1]
+#   -P compare_smoke.cmake
+# Runs `scissor-xval compare CASE --dt 1e-3,5e-4,2.5e-4` (or DT) and checks the outputs; with
 # NO_GNUPLOT, PATH holds no gnuplot: the report must still be written, with a warning.
 file(REMOVE_RECURSE ${OUT})
 if(NO_GNUPLOT)
   set(ENV{PATH} "/nonexistent")
 endif()
-execute_process(COMMAND ${SX} compare ${CASE} -o ${OUT} --dt 1e-3,5e-4,2.5e-4
+if(NOT DEFINED DT)
+  set(DT 1e-3,5e-4,2.5e-4)
+endif()
+set(dt_args --dt ${DT})
+if(DT STREQUAL "default")
+  set(dt_args "")
+endif()
+execute_process(COMMAND ${SX} compare ${CASE} -o ${OUT} ${dt_args}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE errout)
 message("${out}${errout}")
 if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "exit status ${rc}; expected 0 (the case has no [tolerances])")
+  message(FATAL_ERROR "exit status ${rc}; expected 0 (verdict pass, or no [tolerances])")
 endif()
 foreach(f report.md errors.csv errors.json convergence.csv joints.csv theta-bins.csv
           force-error.csv audit.md audit.json probe.md probe.csv analytic/trajectory.csv ode-dt0.001/forces.csv
