@@ -347,10 +347,9 @@ void sx_compare_study_print(const sx_compare_study *s, FILE *out);
  * M delta + C omega^2 = Q; the printed forms are put in the same shape with the
  * scale fixed by their numerator (24 F l cos(theta/2) = 48 Q_IC for the slider drive):
  * M_printed = (printed denominator) / 48, C_printed = (printed omega^2 term) / 48.
- * For the uniform
- * chain without tip loads
+ * For the uniform chain without tip loads
  *   48 M_IC = 24 N J + 6 m N l^2 + 8 N(N^2-1) m l^2 sin^2(theta/2) + 12 m_K0 l^2 cos^2(theta/2)
- *   48 C_IC = 2 N(N^2-1) m l^2 sin(theta) - 6 m_K0 l^2 sin(theta)   (C = M'/2)
+ *   48 C_IC = 2 N(N^2-1) m l^2 sin(theta) - 3 m_K0 l^2 sin(theta)   (C = M'/2)
  *   48 Q_IC = 24 F l cos(theta/2) (+ tip loads)
  * and the printed long form has 3NJ, 3mNl^2, 4N(N^2-1) m l^2 and N(N^2-1) m l^2 in
  * their places. The audit evaluates both numerically at a set of theta (the IC terms
