@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef enum key_type { KEY_INT, KEY_DOUBLE, KEY_INTEGRATOR } key_type;
+typedef enum key_type { KEY_INT, KEY_DOUBLE, KEY_INTEGRATOR, KEY_SECTION } key_type;
 
 typedef struct key_spec {
     const char *section;
@@ -43,6 +43,13 @@ static const key_spec case_keys[] = {
     KEY("run", "tolerance", KEY_DOUBLE, tolerance, 0),
     KEY("run", "rk4_step", KEY_DOUBLE, rk4_step, 0),
     KEY("run", "integrator", KEY_INTEGRATOR, integrator, 0),
+    /* [geometry]: solids of the clearance module, all optional */
+    KEY("geometry", "pole_section", KEY_SECTION, pole_section, 0),
+    KEY("geometry", "layer_gap", KEY_DOUBLE, layer_gap, 0),
+    KEY("geometry", "pole_width", KEY_DOUBLE, pole_width, 0),
+    KEY("geometry", "pole_depth", KEY_DOUBLE, pole_depth, 0),
+    KEY("geometry", "pin_radius", KEY_DOUBLE, pin_radius, 0),
+    KEY("geometry", "pin_length", KEY_DOUBLE, pin_length, 0),
 };
 #define KEY_COUNT (sizeof case_keys / sizeof case_keys[0])
 
@@ -182,7 +189,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
                       name);
         } else if (!section_known(section)) {
             set_error(s, s->lineno,
-                      "[%s]: unknown section; expected mechanism, load, initial or run",
+                      "[%s]: unknown section; expected mechanism, load, initial, run or geometry",
                       section);
         } else {
             set_error(s, s->lineno, "%s: unknown key in [%s]", name, section);
@@ -216,6 +223,18 @@ static int on_key(void *user, const char *section, const char *name, const char 
             set_error(s, s->lineno, "%s: expected rk8pd or rk4, got '%s'", name, value);
         }
         break;
+    case KEY_SECTION:
+        if (strcmp(value, "capsule") == 0) {
+            s->c->pole_section = SX_SECTION_CAPSULE;
+        } else if (strcmp(value, "cylinder") == 0) {
+            s->c->pole_section = SX_SECTION_CYLINDER;
+        } else if (strcmp(value, "box") == 0) {
+            s->c->pole_section = SX_SECTION_BOX;
+        } else {
+            set_error(s, s->lineno, "%s: expected capsule, cylinder or box, got '%s'", name,
+                      value);
+        }
+        break;
     }
     return 1;
 }
@@ -238,6 +257,33 @@ void sx_case_default(sx_case *c)
     c->tolerance = 1e-12;
     c->rk4_step = 1e-5;
     c->integrator = SX_INTEGRATOR_RK8PD;
+    /* [geometry]: NaN = derived from pole_radius (sx_case_geometry_defaults) */
+    c->pole_section = SX_SECTION_CAPSULE;
+    c->layer_gap = NAN;
+    c->pole_width = NAN;
+    c->pole_depth = NAN;
+    c->pin_radius = NAN;
+    c->pin_length = NAN;
+}
+
+void sx_case_geometry_defaults(sx_case *c)
+{
+    const double r = c->pole_radius;
+    if (isnan(c->layer_gap)) {
+        c->layer_gap = 3.0 * r; /* one radius of free space between the layers */
+    }
+    if (isnan(c->pole_width)) {
+        c->pole_width = 2.0 * r;
+    }
+    if (isnan(c->pole_depth)) {
+        c->pole_depth = 2.0 * r;
+    }
+    if (isnan(c->pin_radius)) {
+        c->pin_radius = 0.5 * r;
+    }
+    if (isnan(c->pin_length)) {
+        c->pin_length = c->layer_gap + 2.0 * r; /* through both poles, flush */
+    }
 }
 
 /* Line for a key in messages: where it was given, else its section header, else 1. */
@@ -357,6 +403,22 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
         FAIL("run", "rk4_step", "expected a step in (0, sample_interval], got %.17g",
              c->rk4_step);
     }
+    /* [geometry]: NaN = not given, derived later */
+    if (!(isnan(c->layer_gap) || (c->layer_gap >= 0.0 && isfinite(c->layer_gap)))) {
+        FAIL("geometry", "layer_gap", "expected a gap >= 0 m, got %.17g", c->layer_gap);
+    }
+    if (!(isnan(c->pole_width) || c->pole_width > 0.0)) {
+        FAIL("geometry", "pole_width", "expected a width > 0 m, got %.17g", c->pole_width);
+    }
+    if (!(isnan(c->pole_depth) || c->pole_depth > 0.0)) {
+        FAIL("geometry", "pole_depth", "expected a depth > 0 m, got %.17g", c->pole_depth);
+    }
+    if (!(isnan(c->pin_radius) || c->pin_radius > 0.0)) {
+        FAIL("geometry", "pin_radius", "expected a radius > 0 m, got %.17g", c->pin_radius);
+    }
+    if (!(isnan(c->pin_length) || c->pin_length > 0.0)) {
+        FAIL("geometry", "pin_length", "expected a length > 0 m, got %.17g", c->pin_length);
+    }
 #undef FAIL
     return SX_OK;
 }
@@ -406,6 +468,7 @@ sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen)
         const double pi = 3.14159265358979323846;
         c->pole_mass = c->pole_density * pi * c->pole_radius * c->pole_radius * c->pole_length;
     }
+    sx_case_geometry_defaults(c);
     return SX_OK;
 }
 
@@ -450,5 +513,13 @@ cJSON *sx_case_to_json(const sx_case *c)
     cJSON_AddNumberToObject(run, "rk4_step", c->rk4_step);
     cJSON_AddStringToObject(run, "integrator",
                             c->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
+    cJSON *geo = cJSON_AddObjectToObject(o, "geometry");
+    static const char *const section_names[] = {"capsule", "cylinder", "box"};
+    cJSON_AddStringToObject(geo, "pole_section", section_names[c->pole_section]);
+    cJSON_AddNumberToObject(geo, "layer_gap", c->layer_gap);
+    cJSON_AddNumberToObject(geo, "pole_width", c->pole_width);
+    cJSON_AddNumberToObject(geo, "pole_depth", c->pole_depth);
+    cJSON_AddNumberToObject(geo, "pin_radius", c->pin_radius);
+    cJSON_AddNumberToObject(geo, "pin_length", c->pin_length);
     return o;
 }

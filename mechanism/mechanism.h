@@ -58,6 +58,13 @@ typedef enum sx_integrator {
     SX_INTEGRATOR_RK4 = 1    /* the paper's classical fixed-step RK4 */
 } sx_integrator;
 
+/* Cross-section of the pole solids for the clearance checks ([geometry] pole_section). */
+typedef enum sx_pole_section {
+    SX_SECTION_CAPSULE = 0,  /* cylinder of radius r with hemispherical ends */
+    SX_SECTION_CYLINDER = 1, /* cylinder of radius r, flat ends at the hinge points */
+    SX_SECTION_BOX = 2       /* rectangular pole_width x pole_depth, flat ends */
+} sx_pole_section;
+
 /* The case: every key of the INI file, in SI units, angles in rad.
  * Invariants after sx_case_read: all values finite and in range (see README). */
 typedef struct sx_case {
@@ -88,7 +95,19 @@ typedef struct sx_case {
     double tolerance;       /* adaptive integrator tolerance, default 1e-12 */
     double rk4_step;        /* fixed RK4 step, default 1e-5 s */
     sx_integrator integrator; /* default rk8pd */
+
+    /* [geometry] solids of the clearance module (clearance/clearance.h). NaN in
+     * sx_case_default means "derived from pole_radius r"; sx_case_read fills them in. */
+    sx_pole_section pole_section; /* capsule (default), cylinder or box */
+    double layer_gap;  /* Z distance between the a (front) and b (back) layer mid-planes, >= 0, default 3r */
+    double pole_width; /* box section: in-plane width, > 0, default 2r */
+    double pole_depth; /* box section: thickness along Z, > 0, default 2r */
+    double pin_radius; /* hinge pin radius, > 0, default r/2 */
+    double pin_length; /* hinge pin length along Z, centred on z = 0, > 0, default layer_gap + 2r */
 } sx_case;
+
+/* Fill the derived [geometry] defaults (NaN fields) from pole_radius. */
+void sx_case_geometry_defaults(sx_case *c);
 
 /* Defaults of the optional keys; required keys left NaN / 0. */
 void sx_case_default(sx_case *c);

@@ -1,0 +1,8 @@
+# Pole interference and hinge clearance (libccd): solids, queries, theta sweep.
+add_library(sx_clearance STATIC query.c model.c output.c)
+target_include_directories(sx_clearance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sx_clearance PUBLIC sx_mechanism PkgConfig::CCD PkgConfig::CJSON ${MATH_LIBRARY})
+
+# Timing of the full sweep (not a test): sx-clearance-bench CASE [SAMPLES] [REPEATS]
+add_executable(sx-clearance-bench bench.c)
+target_link_libraries(sx-clearance-bench PRIVATE sx_clearance)

@@ -1,0 +1,20 @@
+/* clearance_internal.h -- functions shared between the private files of clearance/. */
+#ifndef SX_CLEARANCE_INTERNAL_H
+#define SX_CLEARANCE_INTERNAL_H
+
+#include "clearance.h"
+
+/* A lower bound on the signed distance from a few candidate separating directions
+ * (support functions only, no libccd call). */
+double sx_clearance_lower_bound(const sx_clearance_solid *a, const sx_clearance_solid *b);
+
+/* Signed distance given a lower bound; intersect gets the flag at zero inflation and
+ * calls the number of libccd calls made. */
+sx_status sx_clearance_distance_bounded(const sx_clearance_solid *a, const sx_clearance_solid *b,
+                                        double lower, double *distance, int *intersect,
+                                        int *calls);
+
+/* The model's copy of its case ([geometry] defaults filled in). */
+const sx_case *sx_clearance_case(const sx_clearance_model *m);
+
+#endif

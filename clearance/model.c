@@ -1,0 +1,553 @@
+/* model.c -- the solids of a case, their placement at theta, and the checked pairs. */
+#include "clearance_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { NAME_MAX_LEN = 32, PAIR_NAME_LEN = 2 * NAME_MAX_LEN + 2 };
+
+typedef struct pair_bound {
+    double lower;
+    int pair;
+} pair_bound;
+
+struct sx_clearance_model {
+    sx_case c; /* copy, [geometry] defaults filled */
+    sx_topology *topo;
+    int solid_count, pole_count;
+    sx_clearance_solid *solids;
+    sx_clearance_role *roles;
+    int *pin_joint;             /* joint index of each pin solid, -1 for poles */
+    char (*names)[NAME_MAX_LEN];
+    unsigned char *jointed;     /* [solid_count][solid_count] */
+    int *pair_of;               /* [solid_count][solid_count] -> pair or -1 */
+    int pair_count;
+    int (*pairs)[2];
+    char (*pair_names)[PAIR_NAME_LEN];
+    pair_bound *bounds;         /* scratch, pair_count */
+    double theta;               /* current placement, NaN before the first */
+};
+
+static const double PI = 3.14159265358979323846;
+
+static void fail(char *err, size_t errlen, const char *msg)
+{
+    if (err != NULL && errlen > 0) {
+        snprintf(err, errlen, "%s", msg);
+    }
+}
+
+void sx_clearance_destroy(sx_clearance_model *m)
+{
+    if (m == NULL) {
+        return;
+    }
+    sx_topology_destroy(m->topo);
+    free(m->solids);
+    free(m->roles);
+    free(m->pin_joint);
+    free(m->names);
+    free(m->jointed);
+    free(m->pair_of);
+    free(m->pairs);
+    free(m->pair_names);
+    free(m->bounds);
+    free(m);
+}
+
+static void mark_jointed(sx_clearance_model *m, int a, int b)
+{
+    if (a < 0 || b < 0) {
+        return;
+    }
+    m->jointed[a * m->solid_count + b] = 1;
+    m->jointed[b * m->solid_count + a] = 1;
+}
+
+sx_status sx_clearance_create(const sx_case *c, sx_clearance_model **out, char *err,
+                              size_t errlen)
+{
+    *out = NULL;
+    sx_clearance_model *m = calloc(1, sizeof *m);
+    if (m == NULL) {
+        fail(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    m->c = *c;
+    sx_case_geometry_defaults(&m->c);
+    sx_status st = sx_case_validate(&m->c, err, errlen);
+    if (st != SX_OK) {
+        sx_clearance_destroy(m);
+        return st;
+    }
+    m->topo = sx_topology_create(m->c.units);
+    if (m->topo == NULL) {
+        sx_clearance_destroy(m);
+        fail(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    const sx_topology *topo = m->topo;
+    m->pole_count = topo->pole_count;
+    m->solid_count = topo->pole_count + topo->joint_count;
+    const size_t n = (size_t)m->solid_count;
+    m->solids = calloc(n, sizeof *m->solids);
+    m->roles = calloc(n, sizeof *m->roles);
+    m->pin_joint = calloc(n, sizeof *m->pin_joint);
+    m->names = calloc(n, sizeof *m->names);
+    m->jointed = calloc(n * n, 1);
+    m->pair_of = calloc(n * n, sizeof *m->pair_of);
+    m->pairs = calloc(n * (n - 1) / 2 + 1, sizeof *m->pairs);
+    m->pair_names = calloc(n * (n - 1) / 2 + 1, sizeof *m->pair_names);
+    m->bounds = calloc(n * (n - 1) / 2 + 1, sizeof *m->bounds);
+    if (m->solids == NULL || m->roles == NULL || m->pin_joint == NULL || m->names == NULL ||
+        m->jointed == NULL || m->pair_of == NULL || m->pairs == NULL || m->pair_names == NULL ||
+        m->bounds == NULL) {
+        sx_clearance_destroy(m);
+        fail(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    for (int i = 0; i < m->pole_count; i++) {
+        m->roles[i] = SX_CLEARANCE_POLE;
+        m->pin_joint[i] = -1;
+        snprintf(m->names[i], NAME_MAX_LEN, "%s", topo->poles[i].name);
+    }
+    for (int j = 0; j < topo->joint_count; j++) {
+        int s = m->pole_count + j;
+        m->roles[s] = SX_CLEARANCE_PIN;
+        m->pin_joint[s] = j;
+        snprintf(m->names[s], NAME_MAX_LEN, "pin_%s", topo->joints[j].name);
+        const sx_joint *jt = &topo->joints[j];
+        /* the two members of a joint touch by design; so do the pin and each pole */
+        if (jt->first >= 0 && jt->second >= 0) {
+            mark_jointed(m, jt->first, jt->second);
+        }
+        mark_jointed(m, s, jt->first);
+        mark_jointed(m, s, jt->second);
+    }
+    for (int i = 0; i < m->solid_count; i++) {
+        m->jointed[i * m->solid_count + i] = 1;
+    }
+    for (size_t k = 0; k < n * n; k++) {
+        m->pair_of[k] = -1;
+    }
+    for (int i = 0; i < m->solid_count; i++) {
+        for (int j = i + 1; j < m->solid_count; j++) {
+            if (m->jointed[i * m->solid_count + j]) {
+                continue;
+            }
+            int p = m->pair_count++;
+            m->pairs[p][0] = i;
+            m->pairs[p][1] = j;
+            snprintf(m->pair_names[p], PAIR_NAME_LEN, "%s/%s", m->names[i], m->names[j]);
+            m->pair_of[i * m->solid_count + j] = p;
+            m->pair_of[j * m->solid_count + i] = p;
+        }
+    }
+    m->theta = NAN;
+    *out = m;
+    return SX_OK;
+}
+
+int sx_clearance_solid_count(const sx_clearance_model *m)
+{
+    return m->solid_count;
+}
+
+const char *sx_clearance_solid_name(const sx_clearance_model *m, int solid)
+{
+    return (solid >= 0 && solid < m->solid_count) ? m->names[solid] : "none";
+}
+
+sx_clearance_role sx_clearance_solid_role(const sx_clearance_model *m, int solid)
+{
+    return m->roles[solid];
+}
+
+const sx_clearance_solid *sx_clearance_solid_get(const sx_clearance_model *m, int solid)
+{
+    return &m->solids[solid];
+}
+
+int sx_clearance_jointed(const sx_clearance_model *m, int a, int b)
+{
+    return m->jointed[a * m->solid_count + b];
+}
+
+int sx_clearance_pair_count(const sx_clearance_model *m)
+{
+    return m->pair_count;
+}
+
+void sx_clearance_pair(const sx_clearance_model *m, int pair, int *a, int *b)
+{
+    *a = m->pairs[pair][0];
+    *b = m->pairs[pair][1];
+}
+
+const char *sx_clearance_pair_name(const sx_clearance_model *m, int pair)
+{
+    return (pair >= 0 && pair < m->pair_count) ? m->pair_names[pair] : "none";
+}
+
+int sx_clearance_pair_find(const sx_clearance_model *m, int a, int b)
+{
+    if (a < 0 || b < 0 || a >= m->solid_count || b >= m->solid_count) {
+        return -1;
+    }
+    return m->pair_of[a * m->solid_count + b];
+}
+
+const sx_case *sx_clearance_case(const sx_clearance_model *m)
+{
+    return &m->c;
+}
+
+sx_status sx_clearance_place(sx_clearance_model *m, double theta)
+{
+    if (!(theta > 0.0 && theta < PI)) {
+        return SX_ERR_INPUT;
+    }
+    if (theta == m->theta) {
+        return SX_OK;
+    }
+    const sx_case *c = &m->c;
+    const sx_topology *topo = m->topo;
+    for (int i = 0; i < m->pole_count; i++) {
+        const sx_pole *pole = &topo->poles[i];
+        double p0[2], p1[2];
+        sx_reference_point(c, topo, theta, pole->start, p0);
+        sx_reference_point(c, topo, theta, pole->end, p1);
+        sx_clearance_solid *s = &m->solids[i];
+        memset(s, 0, sizeof *s);
+        const double dx = p1[0] - p0[0], dy = p1[1] - p0[1];
+        const double len = sqrt(dx * dx + dy * dy); /* = l */
+        s->center[0] = 0.5 * (p0[0] + p1[0]);
+        s->center[1] = 0.5 * (p0[1] + p1[1]);
+        s->center[2] = pole->family == SX_POLE_A ? 0.5 * c->layer_gap : -0.5 * c->layer_gap;
+        s->axis[0] = dx / len;
+        s->axis[1] = dy / len;
+        s->side[0] = -s->axis[1];
+        s->side[1] = s->axis[0];
+        s->half_length = 0.5 * len;
+        s->radius = c->pole_radius;
+        s->half_width = 0.5 * c->pole_width;
+        s->half_depth = 0.5 * c->pole_depth;
+        switch (c->pole_section) {
+        case SX_SECTION_CAPSULE:
+            s->shape = SX_CLEARANCE_CAPSULE;
+            break;
+        case SX_SECTION_CYLINDER:
+            s->shape = SX_CLEARANCE_CYLINDER;
+            break;
+        case SX_SECTION_BOX:
+            s->shape = SX_CLEARANCE_BOX;
+            break;
+        }
+    }
+    for (int s_i = m->pole_count; s_i < m->solid_count; s_i++) {
+        const sx_joint *jt = &topo->joints[m->pin_joint[s_i]];
+        double p[2];
+        sx_reference_point(c, topo, theta, jt->point, p);
+        sx_clearance_solid *s = &m->solids[s_i];
+        memset(s, 0, sizeof *s);
+        s->shape = SX_CLEARANCE_CYLINDER;
+        s->center[0] = p[0];
+        s->center[1] = p[1];
+        s->axis[2] = 1.0;
+        s->side[0] = 1.0;
+        s->half_length = 0.5 * c->pin_length;
+        s->radius = c->pin_radius;
+    }
+    m->theta = theta;
+    return SX_OK;
+}
+
+sx_status sx_clearance_pair_query(const sx_clearance_model *m, int a, int b,
+                                  sx_clearance_contact *out)
+{
+    if (sx_clearance_pair_find(m, a, b) < 0 || isnan(m->theta)) {
+        return SX_ERR_INPUT;
+    }
+    return sx_clearance_query(&m->solids[a], &m->solids[b], out);
+}
+
+static int compare_bounds(const void *pa, const void *pb)
+{
+    const pair_bound *a = pa, *b = pb;
+    if (a->lower < b->lower) {
+        return -1;
+    }
+    if (a->lower > b->lower) {
+        return 1;
+    }
+    return (a->pair > b->pair) - (a->pair < b->pair);
+}
+
+/* Lower bounds of every pair at the current placement, sorted ascending. */
+static void compute_bounds(sx_clearance_model *m)
+{
+    for (int p = 0; p < m->pair_count; p++) {
+        m->bounds[p].pair = p;
+        m->bounds[p].lower = sx_clearance_lower_bound(&m->solids[m->pairs[p][0]],
+                                                      &m->solids[m->pairs[p][1]]);
+    }
+    qsort(m->bounds, (size_t)m->pair_count, sizeof *m->bounds, compare_bounds);
+}
+
+sx_status sx_clearance_at(sx_clearance_model *m, double theta, sx_clearance_sample *out)
+{
+    sx_status st = sx_clearance_place(m, theta);
+    if (st != SX_OK) {
+        return st;
+    }
+    compute_bounds(m);
+    double best = INFINITY;
+    int best_pair = -1;
+    int interfering = 0;
+    for (int k = 0; k < m->pair_count; k++) {
+        const pair_bound *b = &m->bounds[k];
+        const sx_clearance_solid *sa = &m->solids[m->pairs[b->pair][0]];
+        const sx_clearance_solid *sb = &m->solids[m->pairs[b->pair][1]];
+        if (b->lower > best + SX_CLEARANCE_TIE_TOL) {
+            /* cannot be the closest; still count it if it may overlap */
+            if (b->lower <= 0.0) {
+                interfering += sx_clearance_intersect(sa, sb);
+            }
+            continue;
+        }
+        double d = 0.0;
+        int hit = 0, calls = 0;
+        st = sx_clearance_distance_bounded(sa, sb, b->lower, &d, &hit, &calls);
+        if (st != SX_OK) {
+            return st;
+        }
+        interfering += hit;
+        if (d < best - SX_CLEARANCE_TIE_TOL || best_pair < 0) {
+            best = d;
+            best_pair = b->pair;
+        } else if (d <= best + SX_CLEARANCE_TIE_TOL) {
+            if (b->pair < best_pair) {
+                best_pair = b->pair;
+            }
+            if (d < best) {
+                best = d;
+            }
+        }
+    }
+    out->theta = theta;
+    out->min_distance = best;
+    out->pair = best_pair;
+    out->interfering = interfering;
+    return SX_OK;
+}
+
+int sx_clearance_interfering_pairs(sx_clearance_model *m, double theta, int *pairs, int max)
+{
+    if (sx_clearance_place(m, theta) != SX_OK) {
+        return 0;
+    }
+    int count = 0;
+    for (int p = 0; p < m->pair_count; p++) {
+        const sx_clearance_solid *sa = &m->solids[m->pairs[p][0]];
+        const sx_clearance_solid *sb = &m->solids[m->pairs[p][1]];
+        if (sx_clearance_lower_bound(sa, sb) > 0.0) {
+            continue;
+        }
+        if (sx_clearance_intersect(sa, sb)) {
+            if (count < max && pairs != NULL) {
+                pairs[count] = p;
+            }
+            count++;
+        }
+    }
+    return count;
+}
+
+/* 1 if any pair interferes at theta (0 and pi interfere by definition). */
+static int any_interference(sx_clearance_model *m, double theta)
+{
+    if (!(theta > 0.0 && theta < PI)) {
+        return 1;
+    }
+    sx_clearance_place(m, theta);
+    for (int p = 0; p < m->pair_count; p++) {
+        const sx_clearance_solid *sa = &m->solids[m->pairs[p][0]];
+        const sx_clearance_solid *sb = &m->solids[m->pairs[p][1]];
+        if (sx_clearance_lower_bound(sa, sb) <= 0.0 && sx_clearance_intersect(sa, sb)) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Bisection between an interfering angle `bad` and a free angle `good`; returns the
+ * free end and writes the interfering end. */
+static double refine_end(sx_clearance_model *m, double bad, double good, double *bad_out)
+{
+    for (int k = 0; k < 200 && fabs(good - bad) > SX_CLEARANCE_THETA_TOL; k++) {
+        double mid = 0.5 * (bad + good);
+        if (any_interference(m, mid)) {
+            bad = mid;
+        } else {
+            good = mid;
+        }
+    }
+    *bad_out = bad;
+    return good;
+}
+
+static void limiting_pairs(sx_clearance_model *m, double bad, int *first, int *ties)
+{
+    *first = -1;
+    *ties = 0;
+    if (!(bad > 0.0 && bad < PI)) {
+        return;
+    }
+    int p = -1;
+    *ties = sx_clearance_interfering_pairs(m, bad, &p, 1);
+    *first = p;
+}
+
+sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance_sample *rows,
+                             sx_clearance_range *range)
+{
+    memset(range, 0, sizeof *range);
+    range->pair_min = range->pair_max = range->min_distance_pair = -1;
+    range->theta_min = range->theta_max = NAN;
+    range->min_distance = NAN;
+    range->min_distance_theta = NAN;
+    if (samples < 1) {
+        return SX_ERR_INPUT;
+    }
+    sx_clearance_sample *own = NULL;
+    if (rows == NULL) {
+        own = malloc(samples * sizeof *own);
+        if (own == NULL) {
+            return SX_ERR_NOMEM;
+        }
+        rows = own;
+    }
+    sx_status st = SX_OK;
+    for (size_t k = 0; k < samples; k++) {
+        double theta = PI * (double)(k + 1) / (double)(samples + 1);
+        st = sx_clearance_at(m, theta, &rows[k]);
+        if (st != SX_OK) {
+            free(own);
+            return st;
+        }
+    }
+    /* longest run of free samples */
+    size_t best_start = 0, best_len = 0;
+    for (size_t k = 0; k < samples;) {
+        if (rows[k].interfering != 0) {
+            k++;
+            continue;
+        }
+        size_t start = k;
+        while (k < samples && rows[k].interfering == 0) {
+            k++;
+        }
+        if (k - start > best_len) {
+            best_len = k - start;
+            best_start = start;
+        }
+    }
+    if (best_len > 0) {
+        const size_t k0 = best_start, k1 = best_start + best_len - 1;
+        range->found = 1;
+        double bad = 0.0;
+        range->theta_min = refine_end(m, k0 == 0 ? 0.0 : rows[k0 - 1].theta, rows[k0].theta, &bad);
+        limiting_pairs(m, bad, &range->pair_min, &range->ties_min);
+        range->theta_max =
+            refine_end(m, k1 + 1 >= samples ? PI : rows[k1 + 1].theta, rows[k1].theta, &bad);
+        limiting_pairs(m, bad, &range->pair_max, &range->ties_max);
+        range->min_distance = INFINITY;
+        for (size_t k = k0; k <= k1; k++) {
+            if (rows[k].min_distance < range->min_distance) {
+                range->min_distance = rows[k].min_distance;
+                range->min_distance_theta = rows[k].theta;
+                range->min_distance_pair = rows[k].pair;
+            }
+        }
+    }
+    free(own);
+    return SX_OK;
+}
+
+sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,
+                                  sx_clearance_extreme *out)
+{
+    memset(out, 0, sizeof *out);
+    out->min_distance = INFINITY;
+    out->pair = -1;
+    out->t = NAN;
+    out->theta = NAN;
+    if (r == NULL || r->rows == 0) {
+        return SX_ERR_INPUT;
+    }
+    for (size_t row = 0; row < r->rows; row++) {
+        sx_clearance_sample s;
+        sx_status st = sx_clearance_at(m, r->theta[row], &s);
+        if (st != SX_OK) {
+            return st;
+        }
+        if (s.interfering > 0) {
+            out->interfering_rows++;
+        }
+        if (s.min_distance < out->min_distance) {
+            out->min_distance = s.min_distance;
+            out->row = row;
+            out->t = r->t[row];
+            out->theta = r->theta[row];
+            out->pair = s.pair;
+        }
+    }
+    return SX_OK;
+}
+
+static size_t check_one(const sx_clearance_model *m, const sx_clearance_range *range,
+                        const char *what, double theta, char *msg, size_t len)
+{
+    if (!range->found) {
+        return (size_t)snprintf(msg, len, "warning: %s = %.6g rad: no theta in (0, pi) is free of interference\n",
+                                what, theta);
+    }
+    if (theta < range->theta_min) {
+        return (size_t)snprintf(msg, len,
+                                "warning: %s = %.6g rad is below the usable range [%.9g, %.9g] rad: "
+                                "%s interferes\n",
+                                what, theta, range->theta_min, range->theta_max,
+                                sx_clearance_pair_name(m, range->pair_min));
+    }
+    if (theta > range->theta_max) {
+        return (size_t)snprintf(msg, len,
+                                "warning: %s = %.6g rad is above the usable range [%.9g, %.9g] rad: "
+                                "%s interferes\n",
+                                what, theta, range->theta_min, range->theta_max,
+                                sx_clearance_pair_name(m, range->pair_max));
+    }
+    return 0;
+}
+
+int sx_clearance_check_case(const sx_clearance_model *m, const sx_clearance_range *range,
+                            const sx_case *c, char *msg, size_t msglen)
+{
+    if (msglen > 0) {
+        msg[0] = '\0';
+    }
+    int warnings = 0;
+    size_t used = 0;
+    const char *what[2] = {"theta0", "theta_stop"};
+    const double theta[2] = {c->theta0, c->theta_stop};
+    for (int i = 0; i < 2; i++) {
+        size_t n = check_one(m, range, what[i], theta[i], used < msglen ? msg + used : NULL,
+                             used < msglen ? msglen - used : 0);
+        if (n > 0) {
+            warnings++;
+            used += n;
+        }
+    }
+    return warnings;
+}

@@ -1,0 +1,382 @@
+/* query.c -- support functions and the libccd queries: intersection, penetration,
+ * and the signed distance by bisection on an inflated support. */
+#include "clearance_internal.h"
+
+#include <ccd/ccd.h>
+#include <ccd/vec3.h>
+#include <math.h>
+#include <string.h>
+
+/* libccd's tests are absolute (|x|^2 < DBL_EPSILON); in coordinates scaled by 2^20
+ * (exact in binary) they act below 1.5e-8 / 2^20 = 1.4e-14 m. */
+#define QUERY_SCALE 1048576.0
+/* GJK iterations per call; a boolean GJK on these shapes takes well under 100. */
+#define QUERY_MAX_ITERATIONS 1000UL
+/* EPA stops when a new support point improves the depth by less than this (scaled
+ * units: 2^20 * 1e-10 m). */
+#define QUERY_EPA_TOLERANCE (QUERY_SCALE * 1e-10)
+/* First step of the bracket search above a lower bound, m. */
+#define QUERY_FIRST_STEP 1e-9
+/* Bracket search growth and bound on steps (16^20 * 1e-9 m is far beyond any solid). */
+#define QUERY_GROWTH 16.0
+#define QUERY_MAX_GROWTH_STEPS 20
+#define QUERY_MAX_BISECTIONS 200
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+void sx_clearance_solid_support(const sx_clearance_solid *s, double inflate, const double dir[3],
+                                double out[3])
+{
+    const double len = sqrt(dot3(dir, dir));
+    double u[3] = {1.0, 0.0, 0.0};
+    if (len > 0.0) {
+        u[0] = dir[0] / len;
+        u[1] = dir[1] / len;
+        u[2] = dir[2] / len;
+    }
+    const double da = dot3(u, s->axis);
+    const double sa = da >= 0.0 ? s->half_length : -s->half_length;
+    for (int k = 0; k < 3; k++) {
+        out[k] = s->center[k] + sa * s->axis[k];
+    }
+    double ball = inflate;
+    switch (s->shape) {
+    case SX_CLEARANCE_CAPSULE:
+        ball += s->radius;
+        break;
+    case SX_CLEARANCE_CYLINDER: {
+        double perp[3] = {u[0] - da * s->axis[0], u[1] - da * s->axis[1], u[2] - da * s->axis[2]};
+        double pl = sqrt(dot3(perp, perp));
+        if (pl > 0.0) {
+            for (int k = 0; k < 3; k++) {
+                out[k] += s->radius * perp[k] / pl;
+            }
+        }
+        break;
+    }
+    case SX_CLEARANCE_BOX: {
+        const double depth_dir[3] = {s->axis[1] * s->side[2] - s->axis[2] * s->side[1],
+                                     s->axis[2] * s->side[0] - s->axis[0] * s->side[2],
+                                     s->axis[0] * s->side[1] - s->axis[1] * s->side[0]};
+        const double sw = dot3(u, s->side) >= 0.0 ? s->half_width : -s->half_width;
+        const double sd = dot3(u, depth_dir) >= 0.0 ? s->half_depth : -s->half_depth;
+        for (int k = 0; k < 3; k++) {
+            out[k] += sw * s->side[k] + sd * depth_dir[k];
+        }
+        break;
+    }
+    }
+    if (ball < 0.0) {
+        ball = 0.0;
+    }
+    for (int k = 0; k < 3; k++) {
+        out[k] += ball * u[k];
+    }
+}
+
+/* The object libccd sees: a solid, its inflation, and the local frame of the call. */
+typedef struct query_obj {
+    const sx_clearance_solid *solid;
+    double inflate;
+    double origin[3];
+} query_obj;
+
+static void query_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *vec)
+{
+    const query_obj *o = obj;
+    const double d[3] = {ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir)};
+    double p[3];
+    sx_clearance_solid_support(o->solid, o->inflate, d, p);
+    ccdVec3Set(vec, (p[0] - o->origin[0]) * QUERY_SCALE, (p[1] - o->origin[1]) * QUERY_SCALE,
+               (p[2] - o->origin[2]) * QUERY_SCALE);
+}
+
+static void query_center(const void *obj, ccd_vec3_t *center)
+{
+    const query_obj *o = obj;
+    const double *c = o->solid->center;
+    ccdVec3Set(center, (c[0] - o->origin[0]) * QUERY_SCALE, (c[1] - o->origin[1]) * QUERY_SCALE,
+               (c[2] - o->origin[2]) * QUERY_SCALE);
+}
+
+/* Start GJK along the line of centres (the Minkowski difference's likely side). */
+static void query_first_dir(const void *obj1, const void *obj2, ccd_vec3_t *dir)
+{
+    const query_obj *a = obj1;
+    const query_obj *b = obj2;
+    double d[3];
+    for (int k = 0; k < 3; k++) {
+        d[k] = b->solid->center[k] - a->solid->center[k];
+    }
+    if (dot3(d, d) == 0.0) {
+        d[0] = 1.0;
+    }
+    ccdVec3Set(dir, d[0], d[1], d[2]);
+}
+
+static void query_setup(const sx_clearance_solid *a, const sx_clearance_solid *b, query_obj *oa,
+                        query_obj *ob, ccd_t *ccd)
+{
+    oa->solid = a;
+    ob->solid = b;
+    oa->inflate = 0.0;
+    ob->inflate = 0.0;
+    for (int k = 0; k < 3; k++) {
+        /* origin between the centres, rounded so shifting is exact-ish and shared */
+        double o = 0.5 * (a->center[k] + b->center[k]);
+        oa->origin[k] = o;
+        ob->origin[k] = o;
+    }
+    CCD_INIT(ccd);
+    ccd->first_dir = query_first_dir;
+    ccd->support1 = query_support;
+    ccd->support2 = query_support;
+    ccd->center1 = query_center;
+    ccd->center2 = query_center;
+    ccd->max_iterations = QUERY_MAX_ITERATIONS;
+    ccd->epa_tolerance = QUERY_EPA_TOLERANCE;
+    ccd->mpr_tolerance = QUERY_EPA_TOLERANCE;
+}
+
+/* Ball margin of a solid: the part of it that can be eroded exactly. */
+static double margin(const sx_clearance_solid *s)
+{
+    return s->shape == SX_CLEARANCE_CAPSULE ? s->radius : 0.0;
+}
+
+/* Intersection with a total inflation t shared between the solids: t >= 0 half each;
+ * t < 0 erodes the margins in proportion (|t| <= margin(a) + margin(b)). */
+static int intersect_inflated(query_obj *oa, query_obj *ob, const ccd_t *ccd, double t)
+{
+    if (t >= 0.0) {
+        oa->inflate = 0.5 * t;
+        ob->inflate = 0.5 * t;
+    } else {
+        double ma = margin(oa->solid);
+        double mb = margin(ob->solid);
+        double share = ma / (ma + mb);
+        oa->inflate = t * share;
+        ob->inflate = t - oa->inflate;
+    }
+    return ccdGJKIntersect(oa, ob, ccd) ? 1 : 0;
+}
+
+/* Lower bound on the signed distance from separating directions: along w,
+ * sigma >= min_B x.w - max_A x.w (exact for any unit w). */
+static double lower_bound_along(const sx_clearance_solid *a, const sx_clearance_solid *b,
+                                const double w[3])
+{
+    double pa[3], pb[3];
+    const double mw[3] = {-w[0], -w[1], -w[2]};
+    sx_clearance_solid_support(a, 0.0, w, pa);
+    sx_clearance_solid_support(b, 0.0, mw, pb);
+    return dot3(pb, w) - dot3(pa, w);
+}
+
+static void normalize3(double v[3])
+{
+    double n = sqrt(dot3(v, v));
+    if (n > 0.0) {
+        v[0] /= n;
+        v[1] /= n;
+        v[2] /= n;
+    }
+}
+
+/* Best of a few candidate separating directions: the line of centres, Z, and the
+ * normals of each solid's axis within the plane of the two axes. */
+double sx_clearance_lower_bound(const sx_clearance_solid *a, const sx_clearance_solid *b)
+{
+    double d[3] = {b->center[0] - a->center[0], b->center[1] - a->center[1],
+                   b->center[2] - a->center[2]};
+    double cand[5][3];
+    int n = 0;
+    if (dot3(d, d) > 0.0) {
+        memcpy(cand[n], d, sizeof cand[n]);
+        normalize3(cand[n]);
+        n++;
+    }
+    cand[n][0] = 0.0;
+    cand[n][1] = 0.0;
+    cand[n][2] = d[2] >= 0.0 ? 1.0 : -1.0;
+    n++;
+    /* axis normals: d minus its component along each axis */
+    const sx_clearance_solid *s2[2] = {a, b};
+    for (int i = 0; i < 2; i++) {
+        double da = dot3(d, s2[i]->axis);
+        double v[3] = {d[0] - da * s2[i]->axis[0], d[1] - da * s2[i]->axis[1],
+                       d[2] - da * s2[i]->axis[2]};
+        if (dot3(v, v) > 0.0) {
+            normalize3(v);
+            memcpy(cand[n], v, sizeof cand[n]);
+            n++;
+        }
+    }
+    /* common normal of the two axes, oriented from a to b */
+    double cx[3] = {a->axis[1] * b->axis[2] - a->axis[2] * b->axis[1],
+                    a->axis[2] * b->axis[0] - a->axis[0] * b->axis[2],
+                    a->axis[0] * b->axis[1] - a->axis[1] * b->axis[0]};
+    if (dot3(cx, cx) > 1e-24) {
+        normalize3(cx);
+        if (dot3(cx, d) < 0.0) {
+            cx[0] = -cx[0];
+            cx[1] = -cx[1];
+            cx[2] = -cx[2];
+        }
+        memcpy(cand[n], cx, sizeof cand[n]);
+        n++;
+    }
+    double best = -INFINITY;
+    for (int i = 0; i < n; i++) {
+        double lb = lower_bound_along(a, b, cand[i]);
+        if (lb > best) {
+            best = lb;
+        }
+    }
+    return best;
+}
+
+/* Bisection for sigma = inf { t : intersect(t) } given lo with !intersect(lo).
+ * Searches upwards from lo for a t that intersects, then bisects. */
+static sx_status bisect_up(query_obj *oa, query_obj *ob, const ccd_t *ccd, double lo,
+                           double hi_limit, double *sigma, int *calls)
+{
+    double step = QUERY_FIRST_STEP;
+    double hi = lo + step;
+    int found = 0;
+    for (int k = 0; k < QUERY_MAX_GROWTH_STEPS; k++) {
+        if (hi > hi_limit) {
+            hi = hi_limit;
+        }
+        (*calls)++;
+        if (intersect_inflated(oa, ob, ccd, hi)) {
+            found = 1;
+            break;
+        }
+        if (hi >= hi_limit) {
+            break;
+        }
+        lo = hi;
+        step *= QUERY_GROWTH;
+        hi = lo + step;
+    }
+    if (!found) {
+        return SX_ERR_NUMERIC;
+    }
+    for (int k = 0; k < QUERY_MAX_BISECTIONS && hi - lo > SX_CLEARANCE_DISTANCE_TOL; k++) {
+        double mid = 0.5 * (lo + hi);
+        (*calls)++;
+        if (intersect_inflated(oa, ob, ccd, mid)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    *sigma = 0.5 * (lo + hi);
+    return SX_OK;
+}
+
+int sx_clearance_intersect(const sx_clearance_solid *a, const sx_clearance_solid *b)
+{
+    query_obj oa, ob;
+    ccd_t ccd;
+    query_setup(a, b, &oa, &ob, &ccd);
+    return ccdGJKIntersect(&oa, &ob, &ccd) ? 1 : 0;
+}
+
+/* Signed distance, with the intersection flag at t = 0 and the work count. */
+static sx_status signed_distance(const sx_clearance_solid *a, const sx_clearance_solid *b,
+                                 double lower, double *sigma, int *intersect, int *calls)
+{
+    query_obj oa, ob;
+    ccd_t ccd;
+    query_setup(a, b, &oa, &ob, &ccd);
+    /* any point of a inflated by the distance of the centres covers b's centre */
+    double d[3] = {b->center[0] - a->center[0], b->center[1] - a->center[1],
+                   b->center[2] - a->center[2]};
+    const double hi_limit = sqrt(dot3(d, d)) + 1e-9;
+    (*calls)++;
+    *intersect = intersect_inflated(&oa, &ob, &ccd, 0.0);
+    if (!*intersect) {
+        double lo = lower > 0.0 ? lower : 0.0;
+        if (lo > 0.0 && intersect_inflated(&oa, &ob, &ccd, lo)) {
+            lo = 0.0; /* a bound that libccd contradicts by rounding: start from 0 */
+        }
+        return bisect_up(&oa, &ob, &ccd, lo, hi_limit, sigma, calls);
+    }
+    const double erode = margin(a) + margin(b);
+    if (erode > 0.0) {
+        double lo = -erode;
+        if (lower > lo) {
+            lo = lower;
+        }
+        (*calls)++;
+        if (!intersect_inflated(&oa, &ob, &ccd, lo)) {
+            return bisect_up(&oa, &ob, &ccd, lo, 0.0, sigma, calls);
+        }
+    }
+    /* the cores overlap: the depth is EPA's */
+    oa.inflate = 0.0;
+    ob.inflate = 0.0;
+    ccd_real_t depth = 0.0;
+    ccd_vec3_t dir, pos;
+    (*calls)++;
+    int rc = ccdGJKPenetration(&oa, &ob, &ccd, &depth, &dir, &pos);
+    if (rc != 0) {
+        return SX_ERR_NUMERIC;
+    }
+    *sigma = -(double)depth / QUERY_SCALE;
+    return SX_OK;
+}
+
+sx_status sx_clearance_distance_bounded(const sx_clearance_solid *a, const sx_clearance_solid *b,
+                                        double lower, double *distance, int *intersect,
+                                        int *calls)
+{
+    return signed_distance(a, b, lower, distance, intersect, calls);
+}
+
+sx_status sx_clearance_distance(const sx_clearance_solid *a, const sx_clearance_solid *b,
+                                double *distance)
+{
+    int intersect = 0, calls = 0;
+    return signed_distance(a, b, sx_clearance_lower_bound(a, b), distance, &intersect, &calls);
+}
+
+sx_status sx_clearance_query(const sx_clearance_solid *a, const sx_clearance_solid *b,
+                             sx_clearance_contact *out)
+{
+    memset(out, 0, sizeof *out);
+    int calls = 0;
+    sx_status st = signed_distance(a, b, sx_clearance_lower_bound(a, b), &out->distance,
+                                   &out->intersect, &calls);
+    out->bisections = calls;
+    if (st != SX_OK) {
+        return st;
+    }
+    if (!out->intersect) {
+        return SX_OK;
+    }
+    out->depth = out->distance < 0.0 ? -out->distance : 0.0;
+    query_obj oa, ob;
+    ccd_t ccd;
+    query_setup(a, b, &oa, &ob, &ccd);
+    ccd_real_t depth = 0.0;
+    ccd_vec3_t dir, pos;
+    out->bisections++;
+    if (ccdGJKPenetration(&oa, &ob, &ccd, &depth, &dir, &pos) != 0) {
+        return SX_OK; /* touching to within libccd's EPA: no direction */
+    }
+    double v[3] = {ccdVec3X(&dir), ccdVec3Y(&dir), ccdVec3Z(&dir)};
+    normalize3(v);
+    for (int k = 0; k < 3; k++) {
+        out->direction[k] = v[k];
+    }
+    out->position[0] = ccdVec3X(&pos) / QUERY_SCALE + oa.origin[0];
+    out->position[1] = ccdVec3Y(&pos) / QUERY_SCALE + oa.origin[1];
+    out->position[2] = ccdVec3Z(&pos) / QUERY_SCALE + oa.origin[2];
+    return SX_OK;
+}

@@ -1,0 +1,166 @@
+/* cmd_clearance.c -- `scissor-xval clearance`: usable theta range from pole and pin
+ * interference (clearance/clearance.h). */
+#include "clearance.h"
+#include "commands.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static void clearance_usage(FILE *out)
+{
+    fputs("usage: scissor-xval clearance CASE [-o DIR] [--samples N] [--no-write] [-q]\n\n"
+          "Place the poles (capsule, cylinder or box section, front layer a, back layer b)\n"
+          "and the hinge pins of CASE at N angles theta over (0, pi), find with libccd the\n"
+          "closest pair of solids that share no joint at each angle, and print the usable\n"
+          "range [theta_min, theta_max] where no two solids interfere and the pairs that\n"
+          "limit each end. Writes DIR/clearance.csv (theta,min_clearance,limiting_pair;\n"
+          "min_clearance < 0 is minus the penetration depth) and DIR/clearance.json.\n"
+          "Solids come from the case's [geometry] section (pole_section, layer_gap,\n"
+          "pole_width, pole_depth, pin_radius, pin_length; defaults from pole_radius).\n\n"
+          "  -o, --output DIR   output directory (default out/clearance)\n"
+          "  --samples N        number of angles (default 1000)\n"
+          "  --no-write         print the range only\n"
+          "  -q, --quiet        nothing on stdout\n"
+          "  -h, --help         this help\n\n"
+          "Exit status: 0 success (a warning on stderr when theta0 or theta_stop is outside\n"
+          "the usable range), 1 numerical or output failure, 2 bad input.\n",
+          out);
+}
+
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int sx_cmd_clearance(int argc, char **argv)
+{
+    const char *dir = "out/clearance";
+    long samples = SX_CLEARANCE_DEFAULT_SAMPLES;
+    int write = 1, quiet = 0;
+    enum { OPT_SAMPLES = 256, OPT_NO_WRITE };
+    static const struct option options[] = {
+        {"output", required_argument, NULL, 'o'},
+        {"samples", required_argument, NULL, OPT_SAMPLES},
+        {"no-write", no_argument, NULL, OPT_NO_WRITE},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    optind = 1;
+    opterr = 0;
+    int ch;
+    while ((ch = getopt_long(argc, argv, ":o:qh", options, NULL)) != -1) {
+        switch (ch) {
+        case 'o':
+            dir = optarg;
+            break;
+        case OPT_SAMPLES: {
+            char *end = NULL;
+            errno = 0;
+            samples = strtol(optarg, &end, 10);
+            if (end == optarg || *end != '\0' || errno == ERANGE || samples < 2 ||
+                samples > 10000000) {
+                sx_cli_error("--samples: expected an integer from 2 to 10000000, got '%s'",
+                             optarg);
+                return 2;
+            }
+            break;
+        }
+        case OPT_NO_WRITE:
+            write = 0;
+            break;
+        case 'q':
+            quiet = 1;
+            break;
+        case 'h':
+            clearance_usage(stdout);
+            return 0;
+        case ':':
+            sx_cli_error("clearance: option '%s' needs a value", argv[optind - 1]);
+            return 2;
+        default:
+            sx_cli_error("clearance: unknown option '%s'", argv[optind - 1]);
+            clearance_usage(stderr);
+            return 2;
+        }
+    }
+    if (optind != argc - 1) {
+        sx_cli_error("clearance: expected exactly one CASE file");
+        clearance_usage(stderr);
+        return 2;
+    }
+    char err[SX_ERRLEN];
+    sx_case c;
+    sx_status st = sx_case_read(argv[optind], &c, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return sx_status_exit_code(st);
+    }
+    sx_clearance_model *m = NULL;
+    st = sx_clearance_create(&c, &m, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return sx_status_exit_code(st);
+    }
+    sx_clearance_sample *rows = malloc((size_t)samples * sizeof *rows);
+    if (rows == NULL) {
+        sx_cli_error("clearance: out of memory");
+        sx_clearance_destroy(m);
+        return 1;
+    }
+    sx_clearance_range range;
+    double t0 = seconds_now();
+    st = sx_clearance_sweep(m, (size_t)samples, rows, &range);
+    double sweep_s = seconds_now() - t0;
+    int rc = 0;
+    if (st != SX_OK) {
+        sx_cli_error("clearance: sweep failed: %s", sx_status_message(st));
+        rc = 1;
+        goto done;
+    }
+    if (!quiet) {
+        printf("case %s: %d solids, %d pairs without a shared joint, %ld angles in %.3f s\n",
+               c.path, sx_clearance_solid_count(m), sx_clearance_pair_count(m), samples, sweep_s);
+        if (range.found) {
+            printf("usable range: theta in [%.12f, %.12f] rad\n", range.theta_min,
+                   range.theta_max);
+            printf("  theta_min limited by %s (%d pair%s interfere below it)\n",
+                   sx_clearance_pair_name(m, range.pair_min), range.ties_min,
+                   range.ties_min == 1 ? "" : "s");
+            printf("  theta_max limited by %s (%d pair%s interfere above it)\n",
+                   sx_clearance_pair_name(m, range.pair_max), range.ties_max,
+                   range.ties_max == 1 ? "" : "s");
+            printf("  smallest clearance over the free sweep angles: %.6g m at theta = %.6f "
+                   "rad (%s)\n",
+                   range.min_distance, range.min_distance_theta,
+                   sx_clearance_pair_name(m, range.min_distance_pair));
+        } else {
+            printf("usable range: none (every sweep angle interferes)\n");
+        }
+    }
+    char msg[1024];
+    if (sx_clearance_check_case(m, &range, &c, msg, sizeof msg) > 0) {
+        fputs(msg, stderr);
+    }
+    if (write) {
+        st = sx_clearance_write(m, &c, rows, (size_t)samples, &range, sweep_s, dir, err,
+                                sizeof err);
+        if (st != SX_OK) {
+            fprintf(stderr, "%s\n", err);
+            rc = 1;
+            goto done;
+        }
+        if (!quiet) {
+            printf("wrote %s/clearance.csv and %s/clearance.json\n", dir, dir);
+        }
+    }
+done:
+    free(rows);
+    sx_clearance_destroy(m);
+    return rc;
+}
