@@ -10,17 +10,50 @@
 /* libccd's tests are absolute (|x|^2 < DBL_EPSILON); in coordinates scaled by 2^20
  * (exact in binary) they act below 1.5e-8 / 2^20 = 1.4e-14 m. */
 #define QUERY_SCALE 1048576.0
+/* libccd works in a frame turned by 0.5 rad about (1, 2, 3): symmetric, axis-aligned
+ * inputs would otherwise put the origin exactly on a GJK simplex face, where libccd
+ * reports a touching contact of depth 0 for solids that overlap. */
+static const double QUERY_FRAME[3][3] = {
+    {0.88632666461248899, -0.36690738911144433, 0.28249603787013322},
+    {0.40188379999990925, 0.91255897277883768, -0.075667248519194874},
+    {-0.23003142153743583, 0.18059648118458965, 0.95627948638941884},
+};
+
+/* world -> libccd: x_ccd = R (x - origin) * scale */
+static void to_ccd(const double x[3], const double origin[3], ccd_vec3_t *out)
+{
+    const double d[3] = {x[0] - origin[0], x[1] - origin[1], x[2] - origin[2]};
+    double r[3];
+    for (int i = 0; i < 3; i++) {
+        r[i] = (QUERY_FRAME[i][0] * d[0] + QUERY_FRAME[i][1] * d[1] + QUERY_FRAME[i][2] * d[2]) *
+               QUERY_SCALE;
+    }
+    ccdVec3Set(out, r[0], r[1], r[2]);
+}
+
+/* libccd direction -> world direction: R^T v */
+static void dir_from_ccd(const ccd_vec3_t *v, double out[3])
+{
+    const double d[3] = {ccdVec3X(v), ccdVec3Y(v), ccdVec3Z(v)};
+    for (int i = 0; i < 3; i++) {
+        out[i] = QUERY_FRAME[0][i] * d[0] + QUERY_FRAME[1][i] * d[1] + QUERY_FRAME[2][i] * d[2];
+    }
+}
+
 /* GJK iterations per call; a boolean GJK on these shapes takes well under 100. */
 #define QUERY_MAX_ITERATIONS 1000UL
 /* EPA stops when a new support point improves the depth by less than this (scaled
  * units: 2^20 * 1e-10 m). */
 #define QUERY_EPA_TOLERANCE (QUERY_SCALE * 1e-10)
+#define QUERY_MPR_TOLERANCE (QUERY_SCALE * 1e-14)
 /* First step of the bracket search above a lower bound, m. */
 #define QUERY_FIRST_STEP 1e-9
 /* Bracket search growth and bound on steps (16^20 * 1e-9 m is far beyond any solid). */
 #define QUERY_GROWTH 16.0
 #define QUERY_MAX_GROWTH_STEPS 20
 #define QUERY_MAX_BISECTIONS 200
+/* Erosion stops this fraction short of the bare cores (segments): MPR needs volume. */
+#define QUERY_CORE_MARGIN 1e-6
 
 static double dot3(const double a[3], const double b[3])
 {
@@ -87,19 +120,46 @@ typedef struct query_obj {
 static void query_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *vec)
 {
     const query_obj *o = obj;
-    const double d[3] = {ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir)};
-    double p[3];
+    double d[3], p[3];
+    dir_from_ccd(dir, d);
     sx_clearance_solid_support(o->solid, o->inflate, d, p);
-    ccdVec3Set(vec, (p[0] - o->origin[0]) * QUERY_SCALE, (p[1] - o->origin[1]) * QUERY_SCALE,
-               (p[2] - o->origin[2]) * QUERY_SCALE);
+    to_ccd(p, o->origin, vec);
 }
 
-static void query_center(const void *obj, ccd_vec3_t *center)
+/* MPR's interior points: off the axis, to opposite sides for the two solids, so that
+ * the portal's centre ray is never collinear with coaxial solids. */
+static void query_center_offset(const query_obj *o, double sign, ccd_vec3_t *center)
 {
-    const query_obj *o = obj;
-    const double *c = o->solid->center;
-    ccdVec3Set(center, (c[0] - o->origin[0]) * QUERY_SCALE, (c[1] - o->origin[1]) * QUERY_SCALE,
-               (c[2] - o->origin[2]) * QUERY_SCALE);
+    const sx_clearance_solid *s = o->solid;
+    double off = 0.0;
+    switch (s->shape) {
+    case SX_CLEARANCE_CAPSULE:
+        off = 0.5 * (s->radius + o->inflate);
+        break;
+    case SX_CLEARANCE_CYLINDER:
+        off = 0.5 * s->radius;
+        break;
+    case SX_CLEARANCE_BOX:
+        off = 0.5 * s->half_width;
+        break;
+    }
+    if (off < 0.0) {
+        off = 0.0;
+    }
+    off *= sign;
+    const double c[3] = {s->center[0] + off * s->side[0], s->center[1] + off * s->side[1],
+                         s->center[2] + off * s->side[2]};
+    to_ccd(c, o->origin, center);
+}
+
+static void query_center1(const void *obj, ccd_vec3_t *center)
+{
+    query_center_offset(obj, 1.0, center);
+}
+
+static void query_center2(const void *obj, ccd_vec3_t *center)
+{
+    query_center_offset(obj, -1.0, center);
 }
 
 /* Start GJK along the line of centres (the Minkowski difference's likely side). */
@@ -114,7 +174,8 @@ static void query_first_dir(const void *obj1, const void *obj2, ccd_vec3_t *dir)
     if (dot3(d, d) == 0.0) {
         d[0] = 1.0;
     }
-    ccdVec3Set(dir, d[0], d[1], d[2]);
+    const double zero[3] = {0.0, 0.0, 0.0};
+    to_ccd(d, zero, dir);
 }
 
 static void query_setup(const sx_clearance_solid *a, const sx_clearance_solid *b, query_obj *oa,
@@ -134,11 +195,22 @@ static void query_setup(const sx_clearance_solid *a, const sx_clearance_solid *b
     ccd->first_dir = query_first_dir;
     ccd->support1 = query_support;
     ccd->support2 = query_support;
-    ccd->center1 = query_center;
-    ccd->center2 = query_center;
+    ccd->center1 = query_center1;
+    ccd->center2 = query_center2;
     ccd->max_iterations = QUERY_MAX_ITERATIONS;
     ccd->epa_tolerance = QUERY_EPA_TOLERANCE;
-    ccd->mpr_tolerance = QUERY_EPA_TOLERANCE;
+    ccd->mpr_tolerance = QUERY_MPR_TOLERANCE;
+}
+
+static int use_mpr = 1;
+void sx_clearance_debug_predicate(int mpr);
+void sx_clearance_debug_predicate(int mpr) { use_mpr = mpr; }
+static int predicate(query_obj *oa, query_obj *ob, const ccd_t *ccd)
+{
+    if (use_mpr) {
+        return ccdMPRIntersect(oa, ob, ccd) ? 1 : 0;
+    }
+    return ccdGJKIntersect(oa, ob, ccd) ? 1 : 0;
 }
 
 /* Ball margin of a solid: the part of it that can be eroded exactly. */
@@ -161,7 +233,7 @@ static int intersect_inflated(query_obj *oa, query_obj *ob, const ccd_t *ccd, do
         oa->inflate = t * share;
         ob->inflate = t - oa->inflate;
     }
-    return ccdGJKIntersect(oa, ob, ccd) ? 1 : 0;
+    return predicate(oa, ob, ccd);
 }
 
 /* Lower bound on the signed distance from separating directions: along w,
@@ -284,7 +356,7 @@ int sx_clearance_intersect(const sx_clearance_solid *a, const sx_clearance_solid
     query_obj oa, ob;
     ccd_t ccd;
     query_setup(a, b, &oa, &ob, &ccd);
-    return ccdGJKIntersect(&oa, &ob, &ccd) ? 1 : 0;
+    return predicate(&oa, &ob, &ccd);
 }
 
 /* Signed distance, with the intersection flag at t = 0 and the work count. */
@@ -301,18 +373,29 @@ static sx_status signed_distance(const sx_clearance_solid *a, const sx_clearance
     (*calls)++;
     *intersect = intersect_inflated(&oa, &ob, &ccd, 0.0);
     if (!*intersect) {
-        double lo = lower > 0.0 ? lower : 0.0;
-        if (lo > 0.0 && intersect_inflated(&oa, &ob, &ccd, lo)) {
-            lo = 0.0; /* a bound that libccd contradicts by rounding: start from 0 */
+        /* the bound can be exact (parallel faces): back off one first step */
+        double lo = lower - QUERY_FIRST_STEP;
+        if (lo > 0.0) {
+            (*calls)++;
+            if (intersect_inflated(&oa, &ob, &ccd, lo)) {
+                lo = 0.0; /* a bound libccd contradicts by rounding: start from 0 */
+            }
+        } else {
+            lo = 0.0;
         }
         return bisect_up(&oa, &ob, &ccd, lo, hi_limit, sigma, calls);
     }
     const double erode = margin(a) + margin(b);
     if (erode > 0.0) {
-        double lo = -erode;
-        if (lower > lo) {
-            lo = lower;
+        double lo = lower - QUERY_FIRST_STEP;
+        if (lo > -erode) {
+            (*calls)++;
+            if (!intersect_inflated(&oa, &ob, &ccd, lo)) {
+                return bisect_up(&oa, &ob, &ccd, lo, 0.0, sigma, calls);
+            }
         }
+        /* eroded to the cores (shy of zero radius, which MPR cannot handle) */
+        lo = -erode * (1.0 - QUERY_CORE_MARGIN);
         (*calls)++;
         if (!intersect_inflated(&oa, &ob, &ccd, lo)) {
             return bisect_up(&oa, &ob, &ccd, lo, 0.0, sigma, calls);
@@ -370,13 +453,13 @@ sx_status sx_clearance_query(const sx_clearance_solid *a, const sx_clearance_sol
     if (ccdGJKPenetration(&oa, &ob, &ccd, &depth, &dir, &pos) != 0) {
         return SX_OK; /* touching to within libccd's EPA: no direction */
     }
-    double v[3] = {ccdVec3X(&dir), ccdVec3Y(&dir), ccdVec3Z(&dir)};
+    double v[3], pw[3];
+    dir_from_ccd(&dir, v);
     normalize3(v);
+    dir_from_ccd(&pos, pw);
     for (int k = 0; k < 3; k++) {
         out->direction[k] = v[k];
+        out->position[k] = pw[k] / QUERY_SCALE + oa.origin[k];
     }
-    out->position[0] = ccdVec3X(&pos) / QUERY_SCALE + oa.origin[0];
-    out->position[1] = ccdVec3Y(&pos) / QUERY_SCALE + oa.origin[1];
-    out->position[2] = ccdVec3Z(&pos) / QUERY_SCALE + oa.origin[2];
     return SX_OK;
 }

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# cli_clearance.sh BIN DATA_DIR -- exit statuses and outputs of `scissor-xval clearance`.
+set -u
+bin=$1
+data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { # check NAME EXPECTED_STATUS ACTUAL_STATUS
+    if [ "$2" != "$3" ]; then echo "FAIL $1: exit $3, expected $2"; fail=1; fi
+}
+"$bin" clearance --help >"$tmp/help" 2>&1; check help 0 $?
+grep -q "usage: scissor-xval clearance" "$tmp/help" || { echo "FAIL help text"; fail=1; }
+"$bin" clearance >/dev/null 2>&1; check no-case 2 $?
+"$bin" clearance "$data/cases/paper.ini" --samples x >/dev/null 2>&1; check bad-samples 2 $?
+"$bin" clearance "$tmp/missing.ini" >/dev/null 2>&1; check missing-case 1 $?
+"$bin" clearance "$data/cases/paper.ini" -o "$tmp/out" --samples 200 >"$tmp/stdout" 2>&1
+check paper 0 $?
+grep -q "usable range: theta in \[0.0160006" "$tmp/stdout" || { echo "FAIL range line"; cat "$tmp/stdout"; fail=1; }
+grep -q "limited by a_1/a_2" "$tmp/stdout" || { echo "FAIL limiting pair"; fail=1; }
+[ "$(head -1 "$tmp/out/clearance.csv")" = "theta,min_clearance,limiting_pair" ] || { echo "FAIL csv header"; fail=1; }
+[ "$(wc -l <"$tmp/out/clearance.csv")" = 201 ] || { echo "FAIL csv rows"; fail=1; }
+grep -q '"limiting_pair_min":' "$tmp/out/clearance.json" || { echo "FAIL json"; fail=1; }
+ls "$tmp/out" | grep -q partial && { echo "FAIL temp file left"; fail=1; }
+# a case whose theta_stop is outside the usable range warns, naming the pair
+sed 's/^theta_stop = .*/theta_stop = 0.01/' "$data/cases/paper.ini" >"$tmp/stop.ini"
+"$bin" clearance "$tmp/stop.ini" --no-write --samples 100 >/dev/null 2>"$tmp/stderr"
+check warn 0 $?
+grep -q "theta_stop = 0.01 rad is below the usable range.*a_1/a_2 interferes" "$tmp/stderr" || { echo "FAIL warning"; cat "$tmp/stderr"; fail=1; }
+[ $fail = 0 ] && echo "cli_clearance: ok"
+exit $fail

@@ -1,0 +1,608 @@
+/* test_clearance.c -- the clearance module against closed forms.
+ *
+ * 1. Pair distances of capsules (parallel, end to end, crossing, skew), cylinders
+ *    (offset, coaxial, rim to rim), boxes and pin-pole pairs against their closed
+ *    forms, in several rigid frames, both argument orders.
+ * 2. Penetration: capsule depths exact (eroded cores), cylinder depth and direction (EPA).
+ * 3. The paper case: same-layer neighbour clearance (l/2) sin(theta) - 2r, top/bottom
+ *    hinge pin gap l sin(theta/2) - 2 r_pin, pin row gap l cos(theta/2) - 2 r_pin; the
+ *    usable range against theta = asin(4r/l) and pi - asin(4r/l); a pin-limited variant
+ *    against 2 asin(2 r_pin/l) and 2 acos(2 r_pin/l).
+ * 4. Mirror symmetry y -> h - y, z -> -z (a_t <-> b_t, pin_i <-> pin_j); no pair of a
+ *    solid with itself or with a jointed neighbour.
+ * 5. Trajectory minimum and the theta0 / theta_stop warning; [geometry] case keys.
+ */
+#include "clearance.h"
+#include "clearance_check.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The issue's target for clearance against closed forms. The bisection runs to 1e-12 m,
+ * so this leaves three orders of magnitude for libccd's rounding. */
+#define CLOSED_FORM_TOL 1e-9
+/* Capsule penetration depths come from the same bisection on eroded cores. */
+#define CAPSULE_DEPTH_TOL 1e-9
+/* Depths of flat-sided solids come from libccd's EPA, stopped at 1e-10 m of progress
+ * per step on a curved (cylinder) surface; its facets leave up to ~1e-6 m. */
+#define EPA_DEPTH_TOL 1e-6
+/* EPA's contact normal on a curved surface: facet angle, about sqrt(1e-6 m / 2 mm). */
+#define EPA_DIRECTION_TOL 3e-2
+/* Ends of the usable range: bisection to 1e-12 rad plus the 1e-12 m distance
+ * tolerance divided by d(clearance)/d(theta) ~ 0.25 m/rad. */
+#define RANGE_TOL 1e-10
+/* Mirror images: two independent bisections (1e-12 m each) and rounding. */
+#define SYMMETRY_TOL 1e-11
+
+static const double PI = 3.14159265358979323846;
+
+/* ---------------------------------------------------------------- shapes */
+
+static sx_clearance_solid capsule(double cx, double cy, double cz, double ax, double ay,
+                                  double az, double half_length, double radius)
+{
+    sx_clearance_solid s;
+    memset(&s, 0, sizeof s);
+    s.shape = SX_CLEARANCE_CAPSULE;
+    double n = sqrt(ax * ax + ay * ay + az * az);
+    s.center[0] = cx;
+    s.center[1] = cy;
+    s.center[2] = cz;
+    s.axis[0] = ax / n;
+    s.axis[1] = ay / n;
+    s.axis[2] = az / n;
+    s.half_length = half_length;
+    s.radius = radius;
+    return s;
+}
+
+static sx_clearance_solid cylinder(double cx, double cy, double cz, double ax, double ay,
+                                   double az, double half_length, double radius)
+{
+    sx_clearance_solid s = capsule(cx, cy, cz, ax, ay, az, half_length, radius);
+    s.shape = SX_CLEARANCE_CYLINDER;
+    return s;
+}
+
+/* Axis-aligned box: axis X, side Y, depth Z. */
+static sx_clearance_solid box(double cx, double cy, double cz, double hx, double hy, double hz)
+{
+    sx_clearance_solid s;
+    memset(&s, 0, sizeof s);
+    s.shape = SX_CLEARANCE_BOX;
+    s.center[0] = cx;
+    s.center[1] = cy;
+    s.center[2] = cz;
+    s.axis[0] = 1.0;
+    s.side[1] = 1.0;
+    s.half_length = hx;
+    s.half_width = hy;
+    s.half_depth = hz;
+    return s;
+}
+
+/* Rodrigues rotation matrix about a unit axis. */
+static void rotation(const double axis[3], double angle, double R[3][3])
+{
+    double n = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    double k[3] = {axis[0] / n, axis[1] / n, axis[2] / n};
+    double c = cos(angle), s = sin(angle), v = 1.0 - c;
+    R[0][0] = c + k[0] * k[0] * v;
+    R[0][1] = k[0] * k[1] * v - k[2] * s;
+    R[0][2] = k[0] * k[2] * v + k[1] * s;
+    R[1][0] = k[1] * k[0] * v + k[2] * s;
+    R[1][1] = c + k[1] * k[1] * v;
+    R[1][2] = k[1] * k[2] * v - k[0] * s;
+    R[2][0] = k[2] * k[0] * v - k[1] * s;
+    R[2][1] = k[2] * k[1] * v + k[0] * s;
+    R[2][2] = c + k[2] * k[2] * v;
+}
+
+static void apply(double R[3][3], const double t[3], const double in[3], double out[3],
+                  int translate)
+{
+    for (int i = 0; i < 3; i++) {
+        out[i] = R[i][0] * in[0] + R[i][1] * in[1] + R[i][2] * in[2] + (translate ? t[i] : 0.0);
+    }
+}
+
+static sx_clearance_solid moved(const sx_clearance_solid *s, double R[3][3], const double t[3])
+{
+    sx_clearance_solid o = *s;
+    apply(R, t, s->center, o.center, 1);
+    apply(R, t, s->axis, o.axis, 0);
+    apply(R, t, s->side, o.side, 0);
+    return o;
+}
+
+/* A few rigid frames: identity, two rotations, translations up to a few metres. */
+enum { FRAME_COUNT = 4 };
+static void frame(int k, double R[3][3], double t[3])
+{
+    static const double axes[FRAME_COUNT][3] = {{0, 0, 1}, {1, 1, 1}, {0.3, -0.5, 0.8}, {-2, 1, 0.1}};
+    static const double angles[FRAME_COUNT] = {0.0, 0.7, 2.1, -1.3};
+    static const double shifts[FRAME_COUNT][3] = {{0, 0, 0}, {0.4, -0.2, 0.1}, {2.0, 1.5, -0.3}, {-1.0, 0.25, 3.0}};
+    rotation(axes[k], angles[k], R);
+    for (int i = 0; i < 3; i++) {
+        t[i] = shifts[k][i];
+    }
+}
+
+/* Distance in every frame and both orders against the closed form. */
+static void check_distance(const char *what, const sx_clearance_solid *a, const sx_clearance_solid *b,
+                           double expected, double tol)
+{
+    for (int k = 0; k < FRAME_COUNT; k++) {
+        double R[3][3], t[3];
+        frame(k, R, t);
+        sx_clearance_solid ma = moved(a, R, t), mb = moved(b, R, t);
+        double d = NAN;
+        sx_status st = sx_clearance_distance(&ma, &mb, &d);
+        sx_test_true(st == SX_OK, "%s frame %d: distance status %d", what, k, (int)st);
+        sx_test_abs(d, expected, tol, "%s frame %d", what, k);
+        st = sx_clearance_distance(&mb, &ma, &d);
+        sx_test_true(st == SX_OK, "%s frame %d swapped: status %d", what, k, (int)st);
+        sx_test_abs(d, expected, tol, "%s frame %d swapped", what, k);
+        sx_test_true(sx_clearance_intersect(&ma, &mb) == (expected <= 0.0),
+                     "%s frame %d: intersect flag", what, k);
+    }
+}
+
+static void test_capsules(void)
+{
+    const double r1 = 0.002, r2 = 0.003, hl = 0.25;
+    /* parallel, side by side, overlapping along the axis: d - r1 - r2 */
+    const double offsets[] = {0.0051, 0.006, 0.01, 0.1, 0.4};
+    for (size_t i = 0; i < sizeof offsets / sizeof offsets[0]; i++) {
+        double d = offsets[i];
+        sx_clearance_solid a = capsule(0, 0, 0, 1, 0, 0, hl, r1);
+        sx_clearance_solid b = capsule(0.1, d, 0, 1, 0, 0, hl, r2);
+        char what[64];
+        snprintf(what, sizeof what, "parallel capsules d=%g", d);
+        check_distance(what, &a, &b, d - r1 - r2, CLOSED_FORM_TOL);
+        /* the same parallel pair as the chain has it: axis at theta/2 in the plane */
+        double th = 0.3;
+        sx_clearance_solid c = capsule(0, 0, 0, cos(th), sin(th), 0, hl, r1);
+        sx_clearance_solid e = capsule(0.05 * cos(th) - d * sin(th), 0.05 * sin(th) + d * cos(th), 0,
+                                       cos(th), sin(th), 0, hl, r2);
+        snprintf(what, sizeof what, "tilted parallel capsules d=%g", d);
+        check_distance(what, &c, &e, d - r1 - r2, CLOSED_FORM_TOL);
+    }
+    /* parallel, end to end with a lateral offset: sqrt(gap^2 + d^2) - r1 - r2 */
+    {
+        const double gap = 0.01, d = 0.004;
+        sx_clearance_solid a = capsule(0, 0, 0, 1, 0, 0, hl, r1);
+        sx_clearance_solid b = capsule(2 * hl + gap, d, 0, 1, 0, 0, hl, r2);
+        check_distance("capsules end to end", &a, &b, sqrt(gap * gap + d * d) - r1 - r2,
+                       CLOSED_FORM_TOL);
+        sx_clearance_solid c = capsule(2 * hl + 0.002, 0, 0, 1, 0, 0, hl, r2);
+        check_distance("coaxial capsules", &a, &c, 0.002 - r1 - r2, CLOSED_FORM_TOL);
+    }
+    /* crossing in parallel planes z = 0 and z = h: h - r1 - r2 */
+    {
+        const double h = 0.0071;
+        sx_clearance_solid a = capsule(0, 0, 0, 1, 0, 0, hl, r1);
+        sx_clearance_solid b = capsule(0.03, -0.02, h, cos(1.1), sin(1.1), 0, hl, r2);
+        check_distance("crossing capsules", &a, &b, h - r1 - r2, CLOSED_FORM_TOL);
+    }
+    /* general skew: |w . (u1 x u2)| / |u1 x u2| - r1 - r2, closest points interior */
+    {
+        double u1[3] = {1, 0.2, -0.1}, u2[3] = {0.3, 1, 0.6};
+        double n1 = sqrt(u1[0] * u1[0] + u1[1] * u1[1] + u1[2] * u1[2]);
+        double n2 = sqrt(u2[0] * u2[0] + u2[1] * u2[1] + u2[2] * u2[2]);
+        for (int i = 0; i < 3; i++) {
+            u1[i] /= n1;
+            u2[i] /= n2;
+        }
+        const double c1[3] = {0.0, 0.0, 0.0}, c2[3] = {0.02, -0.01, 0.013};
+        double n[3] = {u1[1] * u2[2] - u1[2] * u2[1], u1[2] * u2[0] - u1[0] * u2[2],
+                       u1[0] * u2[1] - u1[1] * u2[0]};
+        double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        double w[3] = {c2[0] - c1[0], c2[1] - c1[1], c2[2] - c1[2]};
+        double line = fabs(w[0] * n[0] + w[1] * n[1] + w[2] * n[2]) / nn;
+        /* closest-point parameters of the two lines, must lie inside both segments */
+        double b = u1[0] * u2[0] + u1[1] * u2[1] + u1[2] * u2[2];
+        double dd = u1[0] * w[0] + u1[1] * w[1] + u1[2] * w[2];
+        double ee = u2[0] * w[0] + u2[1] * w[1] + u2[2] * w[2];
+        double s1 = (dd - b * ee) / (1 - b * b), s2 = (b * dd - ee) / (1 - b * b);
+        sx_test_true(fabs(s1) < hl && fabs(s2) < hl, "skew capsules: closest points interior");
+        sx_clearance_solid a = capsule(c1[0], c1[1], c1[2], u1[0], u1[1], u1[2], hl, r1);
+        sx_clearance_solid e = capsule(c2[0], c2[1], c2[2], u2[0], u2[1], u2[2], hl, r2);
+        check_distance("skew capsules", &a, &e, line - r1 - r2, CLOSED_FORM_TOL);
+    }
+}
+
+static void test_cylinders_boxes(void)
+{
+    const double r1 = 0.001, r2 = 0.0015, hl = 0.005;
+    /* parallel axes, overlapping along them: radial distance - r1 - r2 */
+    {
+        sx_clearance_solid a = cylinder(0, 0, 0, 0, 0, 1, hl, r1);
+        sx_clearance_solid b = cylinder(0.004, 0.003, 0.002, 0, 0, 1, hl, r2);
+        check_distance("offset cylinders", &a, &b, 0.005 - r1 - r2, CLOSED_FORM_TOL);
+    }
+    /* parallel axes, axial gap, radially apart: rim to rim */
+    {
+        const double gz = 0.0007, dr = 0.004;
+        sx_clearance_solid a = cylinder(0, 0, 0, 0, 0, 1, hl, r1);
+        sx_clearance_solid b = cylinder(dr, 0, 2 * hl + gz, 0, 0, 1, hl, r2);
+        double radial = dr - r1 - r2;
+        check_distance("cylinders rim to rim", &a, &b, sqrt(radial * radial + gz * gz),
+                       CLOSED_FORM_TOL);
+        /* radially overlapping, axial gap: face to face */
+        sx_clearance_solid c = cylinder(0.001, 0, 2 * hl + gz, 0, 0, 1, hl, r2);
+        check_distance("cylinders face to face", &a, &c, gz, CLOSED_FORM_TOL);
+    }
+    /* pin (cylinder along Z) and pole capsule along X at lateral distance d */
+    {
+        const double d = 0.0042, rp = 0.002;
+        sx_clearance_solid pin = cylinder(0, 0, 0, 0, 0, 1, hl, r1);
+        sx_clearance_solid pole = capsule(0.1, d, 0.003, 1, 0, 0, 0.25, rp);
+        check_distance("pin and capsule", &pin, &pole, d - r1 - rp, CLOSED_FORM_TOL);
+        sx_clearance_solid cyl = cylinder(0.1, d, 0.003, 1, 0, 0, 0.25, rp);
+        check_distance("pin and cylinder pole", &pin, &cyl, d - r1 - rp, CLOSED_FORM_TOL);
+    }
+    /* boxes: face gap and edge to edge */
+    {
+        sx_clearance_solid a = box(0, 0, 0, 0.25, 0.002, 0.002);
+        sx_clearance_solid b = box(0.1, 0.0071, 0, 0.25, 0.002, 0.002);
+        check_distance("boxes face to face", &a, &b, 0.0071 - 0.004, CLOSED_FORM_TOL);
+        sx_clearance_solid c = box(0.503, 0.0061, 0.0, 0.25, 0.002, 0.002);
+        check_distance("boxes edge to edge", &a, &c, sqrt(0.003 * 0.003 + 0.0021 * 0.0021),
+                       CLOSED_FORM_TOL);
+    }
+}
+
+static void test_penetration(void)
+{
+    /* overlapping parallel capsules: depth r1 + r2 - d, normal along the offset */
+    const double r1 = 0.002, r2 = 0.003, d = 0.0032;
+    sx_clearance_solid a = capsule(0, 0, 0, 1, 0, 0, 0.25, r1);
+    sx_clearance_solid b = capsule(0.1, d, 0, 1, 0, 0, 0.25, r2);
+    sx_clearance_contact ct;
+    sx_status st = sx_clearance_query(&a, &b, &ct);
+    sx_test_true(st == SX_OK && ct.intersect, "capsule overlap: intersect");
+    sx_test_abs(ct.depth, r1 + r2 - d, CAPSULE_DEPTH_TOL, "capsule overlap: depth");
+    sx_test_abs(ct.distance, d - r1 - r2, CAPSULE_DEPTH_TOL, "capsule overlap: signed distance");
+    sx_test_abs(fabs(ct.direction[1]), 1.0, EPA_DIRECTION_TOL, "capsule overlap: direction");
+    /* overlapping cylinders with parallel axes: EPA depth */
+    sx_clearance_solid c = cylinder(0, 0, 0, 0, 0, 1, 0.005, 0.001);
+    sx_clearance_solid e = cylinder(0.0015, 0, 0.001, 0, 0, 1, 0.005, 0.001);
+    st = sx_clearance_query(&c, &e, &ct);
+    sx_test_true(st == SX_OK && ct.intersect, "cylinder overlap: intersect");
+    sx_test_abs(ct.depth, 0.002 - 0.0015, EPA_DEPTH_TOL, "cylinder overlap: depth");
+    sx_test_abs(fabs(ct.direction[0]), 1.0, EPA_DIRECTION_TOL, "cylinder overlap: direction");
+    /* apart: no depth, no direction */
+    sx_clearance_solid f = capsule(0.1, 0.01, 0, 1, 0, 0, 0.25, r2);
+    st = sx_clearance_query(&a, &f, &ct);
+    sx_test_true(st == SX_OK && !ct.intersect && ct.depth == 0.0, "apart: no depth");
+}
+
+/* ---------------------------------------------------------------- the chain */
+
+static int solid_index(const sx_clearance_model *m, const char *name)
+{
+    for (int i = 0; i < sx_clearance_solid_count(m); i++) {
+        if (strcmp(sx_clearance_solid_name(m, i), name) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+static double pair_distance(sx_clearance_model *m, const char *na, const char *nb)
+{
+    sx_clearance_contact ct;
+    int a = solid_index(m, na), b = solid_index(m, nb);
+    if (sx_clearance_pair_query(m, a, b, &ct) != SX_OK) {
+        return NAN;
+    }
+    return ct.distance;
+}
+
+static sx_clearance_model *paper_model(sx_case *c)
+{
+    char err[SX_ERRLEN];
+    if (sx_case_read(SX_DATA_DIR "/cases/paper.ini", c, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return NULL;
+    }
+    sx_clearance_model *m = NULL;
+    if (sx_clearance_create(c, &m, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return NULL;
+    }
+    return m;
+}
+
+static void test_chain_closed_forms(void)
+{
+    sx_case c;
+    sx_clearance_model *m = paper_model(&c);
+    sx_test_true(m != NULL, "paper case model");
+    if (m == NULL) {
+        return;
+    }
+    const double l = c.pole_length, r = c.pole_radius, rp = c.pin_radius;
+    const double thetas[] = {0.02, 0.1, 0.7, PI / 2, 2.5, 3.1};
+    for (size_t i = 0; i < sizeof thetas / sizeof thetas[0]; i++) {
+        const double th = thetas[i];
+        sx_test_true(sx_clearance_place(m, th) == SX_OK, "place %g", th);
+        /* same-layer neighbours: parallel axes (l/2) sin(theta) apart */
+        const double same_layer = 0.5 * l * sin(th) - 2.0 * r;
+        static const char *const neighbours[][2] = {{"a_1", "a_2"}, {"a_2", "a_3"}, {"a_3", "a_4"},
+                                                    {"b_1", "b_2"}, {"b_2", "b_3"}, {"b_3", "b_4"}};
+        for (size_t k = 0; k < 6; k++) {
+            sx_test_abs(pair_distance(m, neighbours[k][0], neighbours[k][1]), same_layer,
+                        CLOSED_FORM_TOL, "theta %g: %s/%s", th, neighbours[k][0], neighbours[k][1]);
+        }
+        /* top and bottom hinge pins of a column: l sin(theta/2) apart */
+        sx_test_abs(pair_distance(m, "pin_i_11", "pin_j_11"), l * sin(0.5 * th) - 2.0 * rp,
+                    CLOSED_FORM_TOL, "theta %g: pin_i_11/pin_j_11", th);
+        sx_test_abs(pair_distance(m, "pin_i_22", "pin_j_22"), l * sin(0.5 * th) - 2.0 * rp,
+                    CLOSED_FORM_TOL, "theta %g: pin_i_22/pin_j_22", th);
+        /* neighbouring pins of a row: the pitch l cos(theta/2) apart */
+        sx_test_abs(pair_distance(m, "pin_i_11", "pin_i_12"), l * cos(0.5 * th) - 2.0 * rp,
+                    CLOSED_FORM_TOL, "theta %g: pin_i_11/pin_i_12", th);
+        sx_test_abs(pair_distance(m, "pin_k_2", "pin_k_3"), l * cos(0.5 * th) - 2.0 * rp,
+                    CLOSED_FORM_TOL, "theta %g: pin_k_2/pin_k_3", th);
+        /* a pin and the next same-layer pole: (l/2) sin(theta) - r - r_pin */
+        sx_test_abs(pair_distance(m, "pin_i_12", "a_2"), 0.5 * l * sin(th) - r - rp,
+                    CLOSED_FORM_TOL, "theta %g: pin_i_12/a_2", th);
+        /* poles of different layers without a joint: at least the free layer gap */
+        sx_test_true(pair_distance(m, "a_1", "b_3") >= c.layer_gap - 2.0 * r - CLOSED_FORM_TOL,
+                     "theta %g: a_1/b_3 at least the layer gap", th);
+    }
+    sx_clearance_destroy(m);
+}
+
+static void test_paper_range(void)
+{
+    sx_case c;
+    sx_clearance_model *m = paper_model(&c);
+    if (m == NULL) {
+        sx_test_true(0, "paper case model");
+        return;
+    }
+    const double l = c.pole_length, r = c.pole_radius;
+    /* default pins (r/2) are thinner than the poles, so the poles limit both ends:
+     * (l/2) sin(theta) = 2r */
+    sx_test_true(c.pin_radius < r, "default pins thinner than poles");
+    const double lim = asin(4.0 * r / l);
+    sx_clearance_range range;
+    sx_status st = sx_clearance_sweep(m, SX_CLEARANCE_DEFAULT_SAMPLES, NULL, &range);
+    sx_test_true(st == SX_OK && range.found, "paper sweep");
+    sx_test_abs(range.theta_min, lim, RANGE_TOL, "paper theta_min = asin(4r/l)");
+    sx_test_abs(range.theta_max, PI - lim, RANGE_TOL, "paper theta_max = pi - asin(4r/l)");
+    sx_test_true(strcmp(sx_clearance_pair_name(m, range.pair_min), "a_1/a_2") == 0,
+                 "paper theta_min limited by a_1/a_2, got %s",
+                 sx_clearance_pair_name(m, range.pair_min));
+    sx_test_true(strcmp(sx_clearance_pair_name(m, range.pair_max), "a_1/a_2") == 0,
+                 "paper theta_max limited by a_1/a_2, got %s",
+                 sx_clearance_pair_name(m, range.pair_max));
+    /* all six same-layer neighbour pairs together, nothing else */
+    sx_test_true(range.ties_min == 6, "6 pairs at theta_min, got %d", range.ties_min);
+    sx_test_true(range.ties_max == 6, "6 pairs at theta_max, got %d", range.ties_max);
+    char msg[512];
+    sx_test_true(sx_clearance_check_case(m, &range, &c, msg, sizeof msg) == 0 && msg[0] == '\0',
+                 "paper theta0 and theta_stop inside the usable range");
+    /* outside: warnings naming the limiting pair */
+    sx_case bad = c;
+    bad.theta_stop = 0.5 * lim;
+    bad.theta0 = PI - 0.5 * lim;
+    int w = sx_clearance_check_case(m, &range, &bad, msg, sizeof msg);
+    sx_test_true(w == 2, "two warnings, got %d", w);
+    sx_test_true(strstr(msg, "theta_stop") != NULL && strstr(msg, "theta0") != NULL &&
+                     strstr(msg, "a_1/a_2") != NULL,
+                 "warning names the angle and the pair: %s", msg);
+    sx_clearance_destroy(m);
+
+    /* pins thicker than the poles (r_pin = 1.5 r) limit both ends instead:
+     * l sin(theta/2) = 2 r_pin (top/bottom pins of a column) and
+     * l cos(theta/2) = 2 r_pin (neighbouring pins of a row) */
+    sx_case thick = c;
+    thick.pin_radius = 1.5 * r;
+    thick.pin_length = NAN;
+    char err[SX_ERRLEN];
+    st = sx_clearance_create(&thick, &m, err, sizeof err);
+    sx_test_true(st == SX_OK, "thick-pin model: %s", st == SX_OK ? "" : err);
+    if (st != SX_OK) {
+        return;
+    }
+    const double rp = thick.pin_radius;
+    st = sx_clearance_sweep(m, SX_CLEARANCE_DEFAULT_SAMPLES, NULL, &range);
+    sx_test_true(st == SX_OK && range.found, "thick-pin sweep");
+    sx_test_abs(range.theta_min, 2.0 * asin(2.0 * rp / l), RANGE_TOL,
+                "thick pins: theta_min = 2 asin(2 r_pin/l)");
+    sx_test_abs(range.theta_max, 2.0 * acos(2.0 * rp / l), RANGE_TOL,
+                "thick pins: theta_max = 2 acos(2 r_pin/l)");
+    sx_test_true(strcmp(sx_clearance_pair_name(m, range.pair_min), "pin_i_12/pin_j_12") == 0,
+                 "thick pins: theta_min by pin_i_12/pin_j_12, got %s",
+                 sx_clearance_pair_name(m, range.pair_min));
+    sx_test_true(strcmp(sx_clearance_pair_name(m, range.pair_max), "pin_k_1/pin_k_2") == 0,
+                 "thick pins: theta_max by pin_k_1/pin_k_2, got %s",
+                 sx_clearance_pair_name(m, range.pair_max));
+    /* N columns with a top and a bottom pin; three rows of N pins, N-1 gaps each */
+    sx_test_true(range.ties_min == c.units, "thick pins: %d column pairs, got %d", c.units,
+                 range.ties_min);
+    sx_test_true(range.ties_max == 3 * (c.units - 1), "thick pins: %d row pairs, got %d",
+                 3 * (c.units - 1), range.ties_max);
+    sx_clearance_destroy(m);
+}
+
+/* Mirror y -> h - y, z -> -z: a_t <-> b_t, pin_i_* <-> pin_j_*, pin_k_* fixed. */
+static int mirror_solid(const sx_clearance_model *m, int s)
+{
+    char name[64];
+    snprintf(name, sizeof name, "%s", sx_clearance_solid_name(m, s));
+    char *p = name[0] == 'p' ? name + 4 : name;
+    if (*p == 'a') {
+        *p = 'b';
+    } else if (*p == 'b') {
+        *p = 'a';
+    } else if (*p == 'i') {
+        *p = 'j';
+    } else if (*p == 'j') {
+        *p = 'i';
+    }
+    return solid_index(m, name);
+}
+
+static void test_symmetry_and_joints(void)
+{
+    sx_case c;
+    sx_clearance_model *m = paper_model(&c);
+    if (m == NULL) {
+        sx_test_true(0, "paper case model");
+        return;
+    }
+    const int n = sx_clearance_solid_count(m);
+    sx_topology *topo = sx_topology_create(c.units);
+    /* 2N poles + 3N pins; every pair minus the 3N-2 pole-pole joints and the pins'
+     * 2 (3N-2) + 2 pole contacts */
+    const int N = c.units;
+    sx_test_true(n == 5 * N, "solid count %d", n);
+    sx_test_true(sx_clearance_pair_count(m) == n * (n - 1) / 2 - (3 * N - 2) - (2 * (3 * N - 2) + 2),
+                 "pair count %d", sx_clearance_pair_count(m));
+    for (int p = 0; p < sx_clearance_pair_count(m); p++) {
+        int a, b;
+        sx_clearance_pair(m, p, &a, &b);
+        sx_test_true(a != b && !sx_clearance_jointed(m, a, b), "pair %d is not jointed", p);
+    }
+    sx_test_true(sx_clearance_place(m, 1.0) == SX_OK, "place");
+    sx_clearance_contact ct;
+    for (int s = 0; s < n; s++) {
+        sx_test_true(sx_clearance_pair_query(m, s, s, &ct) == SX_ERR_INPUT,
+                     "%s with itself refused", sx_clearance_solid_name(m, s));
+    }
+    for (int j = 0; j < topo->joint_count; j++) {
+        const sx_joint *jt = &topo->joints[j];
+        char pin[32];
+        snprintf(pin, sizeof pin, "pin_%s", jt->name);
+        int ps = solid_index(m, pin);
+        sx_test_true(ps >= 0, "pin at %s", jt->name);
+        int members[2] = {jt->first, jt->second};
+        for (int k = 0; k < 2; k++) {
+            if (members[k] < 0) {
+                continue;
+            }
+            sx_test_true(sx_clearance_pair_query(m, ps, members[k], &ct) == SX_ERR_INPUT &&
+                             sx_clearance_pair_find(m, ps, members[k]) < 0,
+                         "%s and its pole %s refused", pin, topo->poles[members[k]].name);
+        }
+        if (jt->first >= 0 && jt->second >= 0) {
+            sx_test_true(sx_clearance_pair_query(m, jt->first, jt->second, &ct) == SX_ERR_INPUT,
+                         "jointed poles at %s refused", jt->name);
+        }
+    }
+    const double thetas[] = {0.012, 0.3, 1.9, 3.13};
+    for (size_t i = 0; i < sizeof thetas / sizeof thetas[0]; i++) {
+        sx_clearance_place(m, thetas[i]);
+        for (int p = 0; p < sx_clearance_pair_count(m); p++) {
+            int a, b;
+            sx_clearance_pair(m, p, &a, &b);
+            int ma = mirror_solid(m, a), mb = mirror_solid(m, b);
+            int q = sx_clearance_pair_find(m, ma, mb);
+            sx_test_true(q >= 0, "mirror of %s is a pair", sx_clearance_pair_name(m, p));
+            if (q < p) {
+                continue; /* each mirror couple once */
+            }
+            sx_clearance_contact c1, c2;
+            sx_clearance_pair_query(m, a, b, &c1);
+            sx_clearance_pair_query(m, ma, mb, &c2);
+            sx_test_abs(c1.distance, c2.distance, SYMMETRY_TOL, "theta %g: %s vs mirror %s",
+                        thetas[i], sx_clearance_pair_name(m, p), sx_clearance_pair_name(m, q));
+        }
+    }
+    sx_topology_destroy(topo);
+    sx_clearance_destroy(m);
+}
+
+static void test_trajectory(void)
+{
+    sx_case c;
+    sx_clearance_model *m = paper_model(&c);
+    if (m == NULL) {
+        sx_test_true(0, "paper case model");
+        return;
+    }
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *res = sx_result_create(topo);
+    const double thetas[] = {3.0, 2.0, 1.0, 0.05, 0.2};
+    for (size_t i = 0; i < 5; i++) {
+        size_t row = 0;
+        sx_result_append(res, &row);
+        res->t[row] = 0.1 * (double)i;
+        res->theta[row] = thetas[i];
+    }
+    sx_clearance_extreme ex;
+    sx_status st = sx_clearance_trajectory(m, res, &ex);
+    sx_test_true(st == SX_OK, "trajectory status");
+    sx_test_true(ex.row == 3, "minimum at row 3, got %zu", ex.row);
+    sx_test_abs(ex.t, 0.1 * 3.0, 0.0, "minimum instant");
+    sx_test_abs(ex.min_distance, 0.5 * c.pole_length * sin(0.05) - 2.0 * c.pole_radius,
+                CLOSED_FORM_TOL, "minimum clearance along the trajectory");
+    sx_test_true(ex.interfering_rows == 0, "no interfering rows");
+    sx_result_destroy(res);
+    sx_topology_destroy(topo);
+    sx_clearance_destroy(m);
+}
+
+static void test_case_keys(void)
+{
+    const char *path = "test_clearance_geometry.ini";
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        sx_test_true(0, "write temp case");
+        return;
+    }
+    fputs("[mechanism]\nunits = 2\npole_length = 0.5\npole_radius = 0.002\npole_mass = 1\n"
+          "[load]\nslider_force = -1\n[initial]\ntheta = 1\n[run]\ntheta_stop = 0.5\nt_end = 1\n"
+          "[geometry]\npole_section = box\nlayer_gap = 0.01\npole_width = 0.003\n"
+          "pin_radius = 0.0005\n",
+          f);
+    fclose(f);
+    sx_case c;
+    char err[SX_ERRLEN];
+    sx_status st = sx_case_read(path, &c, err, sizeof err);
+    sx_test_true(st == SX_OK, "geometry case: %s", st == SX_OK ? "" : err);
+    sx_test_true(c.pole_section == SX_SECTION_BOX, "pole_section box");
+    sx_test_abs(c.layer_gap, 0.01, 0.0, "layer_gap");
+    sx_test_abs(c.pole_width, 0.003, 0.0, "pole_width");
+    sx_test_abs(c.pole_depth, 0.004, 0.0, "pole_depth default 2r");
+    sx_test_abs(c.pin_length, 0.014, 1e-15, "pin_length default layer_gap + 2r");
+    f = fopen(path, "w");
+    fputs("[mechanism]\nunits = 2\npole_length = 0.5\npole_radius = 0.002\npole_mass = 1\n"
+          "[load]\nslider_force = -1\n[initial]\ntheta = 1\n[run]\ntheta_stop = 0.5\nt_end = 1\n"
+          "[geometry]\npole_section = tube\n",
+          f);
+    fclose(f);
+    st = sx_case_read(path, &c, err, sizeof err);
+    sx_test_true(st == SX_ERR_INPUT && strstr(err, ":14: pole_section: expected capsule") != NULL,
+                 "bad pole_section message: %s", err);
+    f = fopen(path, "w");
+    fputs("[mechanism]\nunits = 2\npole_length = 0.5\npole_radius = 0.002\npole_mass = 1\n"
+          "[load]\nslider_force = -1\n[initial]\ntheta = 1\n[run]\ntheta_stop = 0.5\nt_end = 1\n"
+          "[geometry]\npin_radius = -1\n",
+          f);
+    fclose(f);
+    st = sx_case_read(path, &c, err, sizeof err);
+    sx_test_true(st == SX_ERR_INPUT && strstr(err, ":14: pin_radius: expected a radius > 0") != NULL,
+                 "bad pin_radius message: %s", err);
+    remove(path);
+}
+
+int main(void)
+{
+    test_capsules();
+    test_cylinders_boxes();
+    test_penetration();
+    test_chain_closed_forms();
+    test_paper_range();
+    test_symmetry_and_joints();
+    test_trajectory();
+    test_case_keys();
+    return sx_test_summary("test_clearance");
+}
