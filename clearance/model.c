@@ -8,11 +8,6 @@
 
 enum { NAME_MAX_LEN = 32, PAIR_NAME_LEN = 2 * NAME_MAX_LEN + 2 };
 
-typedef struct pair_bound {
-    double lower;
-    int pair;
-} pair_bound;
-
 struct sx_clearance_model {
     sx_case c; /* copy, [geometry] defaults filled */
     sx_topology *topo;
@@ -26,7 +21,8 @@ struct sx_clearance_model {
     int pair_count;
     int (*pairs)[2];
     char (*pair_names)[PAIR_NAME_LEN];
-    pair_bound *bounds;         /* scratch, pair_count */
+    double *radius;             /* bounding-ball radius of each solid */
+    int seed_pair;              /* closest pair of the last sx_clearance_at */
     double theta;               /* current placement, NaN before the first */
 };
 
@@ -53,7 +49,7 @@ void sx_clearance_destroy(sx_clearance_model *m)
     free(m->pair_of);
     free(m->pairs);
     free(m->pair_names);
-    free(m->bounds);
+    free(m->radius);
     free(m);
 }
 
@@ -100,10 +96,10 @@ sx_status sx_clearance_create(const sx_case *c, sx_clearance_model **out, char *
     m->pair_of = calloc(n * n, sizeof *m->pair_of);
     m->pairs = calloc(n * (n - 1) / 2 + 1, sizeof *m->pairs);
     m->pair_names = calloc(n * (n - 1) / 2 + 1, sizeof *m->pair_names);
-    m->bounds = calloc(n * (n - 1) / 2 + 1, sizeof *m->bounds);
+    m->radius = calloc(n, sizeof *m->radius);
     if (m->solids == NULL || m->roles == NULL || m->pin_joint == NULL || m->names == NULL ||
         m->jointed == NULL || m->pair_of == NULL || m->pairs == NULL || m->pair_names == NULL ||
-        m->bounds == NULL) {
+        m->radius == NULL) {
         sx_clearance_destroy(m);
         fail(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
@@ -146,6 +142,7 @@ sx_status sx_clearance_create(const sx_case *c, sx_clearance_model **out, char *
         }
     }
     m->theta = NAN;
+    m->seed_pair = -1;
     *out = m;
     return SX_OK;
 }
@@ -204,6 +201,8 @@ const sx_case *sx_clearance_case(const sx_clearance_model *m)
     return &m->c;
 }
 
+static double bounding_radius(const sx_clearance_solid *s);
+
 sx_status sx_clearance_place(sx_clearance_model *m, double theta)
 {
     if (!(theta > 0.0 && theta < PI)) {
@@ -260,6 +259,9 @@ sx_status sx_clearance_place(sx_clearance_model *m, double theta)
         s->half_length = 0.5 * c->pin_length;
         s->radius = c->pin_radius;
     }
+    for (int i = 0; i < m->solid_count; i++) {
+        m->radius[i] = bounding_radius(&m->solids[i]);
+    }
     m->theta = theta;
     return SX_OK;
 }
@@ -273,27 +275,46 @@ sx_status sx_clearance_pair_query(const sx_clearance_model *m, int a, int b,
     return sx_clearance_query(&m->solids[a], &m->solids[b], out);
 }
 
-static int compare_bounds(const void *pa, const void *pb)
+/* Radius of a ball about the centre that holds the solid. */
+static double bounding_radius(const sx_clearance_solid *s)
 {
-    const pair_bound *a = pa, *b = pb;
-    if (a->lower < b->lower) {
-        return -1;
+    switch (s->shape) {
+    case SX_CLEARANCE_CAPSULE:
+        return s->half_length + s->radius;
+    case SX_CLEARANCE_CYLINDER:
+        return sqrt(s->half_length * s->half_length + s->radius * s->radius);
+    case SX_CLEARANCE_BOX:
+        break;
     }
-    if (a->lower > b->lower) {
-        return 1;
-    }
-    return (a->pair > b->pair) - (a->pair < b->pair);
+    return sqrt(s->half_length * s->half_length + s->half_width * s->half_width +
+                s->half_depth * s->half_depth);
 }
 
-/* Lower bounds of every pair at the current placement, sorted ascending. */
-static void compute_bounds(sx_clearance_model *m)
+/* Lower bound from the bounding balls (one square root). */
+static double sphere_bound(const sx_clearance_model *m, int pair)
 {
-    for (int p = 0; p < m->pair_count; p++) {
-        m->bounds[p].pair = p;
-        m->bounds[p].lower = sx_clearance_lower_bound(&m->solids[m->pairs[p][0]],
-                                                      &m->solids[m->pairs[p][1]]);
+    const sx_clearance_solid *a = &m->solids[m->pairs[pair][0]];
+    const sx_clearance_solid *b = &m->solids[m->pairs[pair][1]];
+    const double dx = b->center[0] - a->center[0], dy = b->center[1] - a->center[1],
+                 dz = b->center[2] - a->center[2];
+    return sqrt(dx * dx + dy * dy + dz * dz) - m->radius[m->pairs[pair][0]] -
+           m->radius[m->pairs[pair][1]];
+}
+
+/* Running minimum with ties to the lower pair index. */
+static void take(double d, int pair, double *best, int *best_pair)
+{
+    if (*best_pair < 0 || d < *best - SX_CLEARANCE_TIE_TOL) {
+        *best = d;
+        *best_pair = pair;
+    } else if (d <= *best + SX_CLEARANCE_TIE_TOL) {
+        if (pair < *best_pair) {
+            *best_pair = pair;
+        }
+        if (d < *best) {
+            *best = d;
+        }
     }
-    qsort(m->bounds, (size_t)m->pair_count, sizeof *m->bounds, compare_bounds);
 }
 
 sx_status sx_clearance_at(sx_clearance_model *m, double theta, sx_clearance_sample *out)
@@ -302,40 +323,41 @@ sx_status sx_clearance_at(sx_clearance_model *m, double theta, sx_clearance_samp
     if (st != SX_OK) {
         return st;
     }
-    compute_bounds(m);
     double best = INFINITY;
     int best_pair = -1;
     int interfering = 0;
-    for (int k = 0; k < m->pair_count; k++) {
-        const pair_bound *b = &m->bounds[k];
-        const sx_clearance_solid *sa = &m->solids[m->pairs[b->pair][0]];
-        const sx_clearance_solid *sb = &m->solids[m->pairs[b->pair][1]];
-        if (b->lower > best + SX_CLEARANCE_TIE_TOL) {
-            /* cannot be the closest; still count it if it may overlap */
-            if (b->lower <= 0.0) {
-                interfering += sx_clearance_intersect(sa, sb);
+    /* seed the minimum with the last closest pair: most pairs then fail the bounds */
+    int seed = m->seed_pair >= 0 && m->seed_pair < m->pair_count ? m->seed_pair : 0;
+    for (int k = -1; k < m->pair_count; k++) {
+        const int p = k < 0 ? seed : k;
+        if (k >= 0 && p == seed) {
+            continue;
+        }
+        const sx_clearance_solid *sa = &m->solids[m->pairs[p][0]];
+        const sx_clearance_solid *sb = &m->solids[m->pairs[p][1]];
+        if (k >= 0) {
+            double ball = sphere_bound(m, p);
+            if (ball > best + SX_CLEARANCE_TIE_TOL && ball > 0.0) {
+                continue; /* apart, and not the closest */
+            }
+        }
+        double lower = sx_clearance_lower_bound(sa, sb);
+        if (k >= 0 && lower > best + SX_CLEARANCE_TIE_TOL) {
+            if (lower <= 0.0) {
+                interfering += sx_clearance_intersect(sa, sb); /* counted, not closest */
             }
             continue;
         }
         double d = 0.0;
         int hit = 0, calls = 0;
-        st = sx_clearance_distance_bounded(sa, sb, b->lower, &d, &hit, &calls);
+        st = sx_clearance_distance_bounded(sa, sb, lower, &d, &hit, &calls);
         if (st != SX_OK) {
             return st;
         }
         interfering += hit;
-        if (d < best - SX_CLEARANCE_TIE_TOL || best_pair < 0) {
-            best = d;
-            best_pair = b->pair;
-        } else if (d <= best + SX_CLEARANCE_TIE_TOL) {
-            if (b->pair < best_pair) {
-                best_pair = b->pair;
-            }
-            if (d < best) {
-                best = d;
-            }
-        }
+        take(d, p, &best, &best_pair);
     }
+    m->seed_pair = best_pair;
     out->theta = theta;
     out->min_distance = best;
     out->pair = best_pair;

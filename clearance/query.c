@@ -311,32 +311,49 @@ double sx_clearance_lower_bound(const sx_clearance_solid *a, const sx_clearance_
     return best;
 }
 
-/* Bisection for sigma = inf { t : intersect(t) } given lo with !intersect(lo).
- * Searches upwards from lo for a t that intersects, then bisects. */
-static sx_status bisect_up(query_obj *oa, query_obj *ob, const ccd_t *ccd, double lo,
-                           double hi_limit, double *sigma, int *calls)
+/* sigma = inf { t : intersect(t) } on [lo, hi], where intersect(hi) holds and
+ * intersect(lo) holds too unless lo_known says it was found false (or is certified).
+ * The lower bound is often exact (parallel faces, a pin square to a pole): then two
+ * libccd calls at bound -+ tol/2 settle it. Otherwise an upward search from the
+ * highest known free t in steps growing 16-fold, then bisection to the tolerance.
+ * *cores_overlap is set when intersect(lo) holds (no bracket on [lo, hi]). */
+static sx_status solve(query_obj *oa, query_obj *ob, const ccd_t *ccd, double lo, int lo_known,
+                       double bound, double hi, double *sigma, int *calls, int *cores_overlap)
 {
-    double step = QUERY_FIRST_STEP;
-    double hi = lo + step;
-    int found = 0;
-    for (int k = 0; k < QUERY_MAX_GROWTH_STEPS; k++) {
-        if (hi > hi_limit) {
-            hi = hi_limit;
-        }
+    const double h = 0.5 * SX_CLEARANCE_DISTANCE_TOL;
+    *cores_overlap = 0;
+    if (bound - h > lo && bound + h < hi) {
         (*calls)++;
-        if (intersect_inflated(oa, ob, ccd, hi)) {
-            found = 1;
-            break;
+        if (intersect_inflated(oa, ob, ccd, bound + h)) {
+            hi = bound + h;
+            (*calls)++;
+            if (!intersect_inflated(oa, ob, ccd, bound - h)) {
+                *sigma = bound;
+                return SX_OK;
+            }
+        } else {
+            lo = bound + h;
+            lo_known = 1;
         }
-        if (hi >= hi_limit) {
-            break;
-        }
-        lo = hi;
-        step *= QUERY_GROWTH;
-        hi = lo + step;
     }
-    if (!found) {
-        return SX_ERR_NUMERIC;
+    if (!lo_known) {
+        (*calls)++;
+        if (intersect_inflated(oa, ob, ccd, lo)) {
+            *cores_overlap = 1;
+            return SX_OK;
+        }
+    }
+    /* upward search for a short bracket */
+    double step = QUERY_FIRST_STEP;
+    for (int k = 0; k < QUERY_MAX_GROWTH_STEPS && hi - lo > step; k++) {
+        double t = lo + step;
+        (*calls)++;
+        if (intersect_inflated(oa, ob, ccd, t)) {
+            hi = t;
+            break;
+        }
+        lo = t;
+        step *= QUERY_GROWTH;
     }
     for (int k = 0; k < QUERY_MAX_BISECTIONS && hi - lo > SX_CLEARANCE_DISTANCE_TOL; k++) {
         double mid = 0.5 * (lo + hi);
@@ -346,6 +363,9 @@ static sx_status bisect_up(query_obj *oa, query_obj *ob, const ccd_t *ccd, doubl
         } else {
             lo = mid;
         }
+    }
+    if (!(hi - lo <= SX_CLEARANCE_DISTANCE_TOL)) {
+        return SX_ERR_NUMERIC;
     }
     *sigma = 0.5 * (lo + hi);
     return SX_OK;
@@ -366,39 +386,28 @@ static sx_status signed_distance(const sx_clearance_solid *a, const sx_clearance
     query_obj oa, ob;
     ccd_t ccd;
     query_setup(a, b, &oa, &ob, &ccd);
-    /* any point of a inflated by the distance of the centres covers b's centre */
+    /* inflated by the distance of the centres, the solids certainly touch */
     double d[3] = {b->center[0] - a->center[0], b->center[1] - a->center[1],
                    b->center[2] - a->center[2]};
-    const double hi_limit = sqrt(dot3(d, d)) + 1e-9;
-    (*calls)++;
-    *intersect = intersect_inflated(&oa, &ob, &ccd, 0.0);
+    const double hi_limit = sqrt(dot3(d, d)) + QUERY_FIRST_STEP;
+    int cores_overlap = 0;
+    if (lower > 0.0) {
+        *intersect = 0; /* a separating plane: certified apart */
+    } else {
+        (*calls)++;
+        *intersect = intersect_inflated(&oa, &ob, &ccd, 0.0);
+    }
     if (!*intersect) {
-        /* the bound can be exact (parallel faces): back off one first step */
-        double lo = lower - QUERY_FIRST_STEP;
-        if (lo > 0.0) {
-            (*calls)++;
-            if (intersect_inflated(&oa, &ob, &ccd, lo)) {
-                lo = 0.0; /* a bound libccd contradicts by rounding: start from 0 */
-            }
-        } else {
-            lo = 0.0;
-        }
-        return bisect_up(&oa, &ob, &ccd, lo, hi_limit, sigma, calls);
+        sx_status st = solve(&oa, &ob, &ccd, 0.0, 1, lower, hi_limit, sigma, calls, &cores_overlap);
+        return st;
     }
     const double erode = margin(a) + margin(b);
     if (erode > 0.0) {
-        double lo = lower - QUERY_FIRST_STEP;
-        if (lo > -erode) {
-            (*calls)++;
-            if (!intersect_inflated(&oa, &ob, &ccd, lo)) {
-                return bisect_up(&oa, &ob, &ccd, lo, 0.0, sigma, calls);
-            }
-        }
-        /* eroded to the cores (shy of zero radius, which MPR cannot handle) */
-        lo = -erode * (1.0 - QUERY_CORE_MARGIN);
-        (*calls)++;
-        if (!intersect_inflated(&oa, &ob, &ccd, lo)) {
-            return bisect_up(&oa, &ob, &ccd, lo, 0.0, sigma, calls);
+        /* eroded at most to shy of the cores (segments): MPR needs volume */
+        sx_status st = solve(&oa, &ob, &ccd, -erode * (1.0 - QUERY_CORE_MARGIN), 0, lower, 0.0,
+                             sigma, calls, &cores_overlap);
+        if (st != SX_OK || !cores_overlap) {
+            return st;
         }
     }
     /* the cores overlap: the depth is EPA's */
