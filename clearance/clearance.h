@@ -162,6 +162,9 @@ typedef struct sx_clearance_sample {
  * is above the running minimum are skipped: exact, not approximate). */
 sx_status sx_clearance_at(sx_clearance_model *m, double theta, sx_clearance_sample *out);
 
+/* Pairs listed by name at each end of the usable range (the count is always exact). */
+#define SX_CLEARANCE_MAX_LISTED 32
+
 /* The usable range: the longest interference-free theta interval of the sweep, its
  * ends refined by bisection to SX_CLEARANCE_THETA_TOL (theta = 0 and pi always
  * interfere: pins coincide there). */
@@ -170,6 +173,9 @@ typedef struct sx_clearance_range {
     double theta_min, theta_max; /* rad */
     int pair_min, pair_max;      /* the first pair that interferes beyond each end */
     int ties_min, ties_max;      /* how many pairs interfere there together */
+    int listed_min[SX_CLEARANCE_MAX_LISTED]; /* the first of them, by pair index */
+    int listed_max[SX_CLEARANCE_MAX_LISTED];
+    double theta_min_out, theta_max_out; /* interfering angles just beyond each end */
     double min_distance;         /* smallest clearance over the free sweep angles, m */
     double min_distance_theta;   /* where, rad */
     int min_distance_pair;
@@ -203,12 +209,13 @@ int sx_clearance_check_case(const sx_clearance_model *m, const sx_clearance_rang
                             const sx_case *c, char *msg, size_t msglen);
 
 /* Write dir/clearance.csv (theta,min_clearance,limiting_pair; %.17g) and
- * dir/clearance.json (geometry, usable range, limiting pairs, settings, timing) atomically.
- * sweep_seconds < 0 leaves the timing out. */
+ * dir/clearance.json (geometry, usable range, limiting pairs, settings, timing, and the
+ * trajectory minimum when traj is not NULL) atomically. sweep_seconds < 0 leaves the
+ * timing out. */
 sx_status sx_clearance_write(const sx_clearance_model *m, const sx_case *c,
                              const sx_clearance_sample *rows, size_t samples,
-                             const sx_clearance_range *range, double sweep_seconds,
-                             const char *dir, char *err, size_t errlen);
+                             const sx_clearance_range *range, const sx_clearance_extreme *traj,
+                             double sweep_seconds, const char *dir, char *err, size_t errlen);
 
 struct cJSON;
 /* The range and the trajectory extreme (may be NULL) as JSON for summary.json. */

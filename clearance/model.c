@@ -420,16 +420,18 @@ static double refine_end(sx_clearance_model *m, double bad, double good, double 
     return good;
 }
 
-static void limiting_pairs(sx_clearance_model *m, double bad, int *first, int *ties)
+static void limiting_pairs(sx_clearance_model *m, double bad, int *first, int *ties, int *listed)
 {
     *first = -1;
     *ties = 0;
+    for (int k = 0; k < SX_CLEARANCE_MAX_LISTED; k++) {
+        listed[k] = -1;
+    }
     if (!(bad > 0.0 && bad < PI)) {
         return;
     }
-    int p = -1;
-    *ties = sx_clearance_interfering_pairs(m, bad, &p, 1);
-    *first = p;
+    *ties = sx_clearance_interfering_pairs(m, bad, listed, SX_CLEARANCE_MAX_LISTED);
+    *first = listed[0];
 }
 
 sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance_sample *rows,
@@ -438,6 +440,10 @@ sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance
     memset(range, 0, sizeof *range);
     range->pair_min = range->pair_max = range->min_distance_pair = -1;
     range->theta_min = range->theta_max = NAN;
+    range->theta_min_out = range->theta_max_out = NAN;
+    for (int k = 0; k < SX_CLEARANCE_MAX_LISTED; k++) {
+        range->listed_min[k] = range->listed_max[k] = -1;
+    }
     range->min_distance = NAN;
     range->min_distance_theta = NAN;
     if (samples < 1) {
@@ -481,13 +487,15 @@ sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance
         range->found = 1;
         double bad = 0.0;
         range->theta_min = refine_end(m, k0 == 0 ? 0.0 : rows[k0 - 1].theta, rows[k0].theta, &bad);
-        limiting_pairs(m, bad, &range->pair_min, &range->ties_min);
+        range->theta_min_out = bad;
+        limiting_pairs(m, bad, &range->pair_min, &range->ties_min, range->listed_min);
         range->theta_max =
             refine_end(m, k1 + 1 >= samples ? PI : rows[k1 + 1].theta, rows[k1].theta, &bad);
-        limiting_pairs(m, bad, &range->pair_max, &range->ties_max);
+        range->theta_max_out = bad;
+        limiting_pairs(m, bad, &range->pair_max, &range->ties_max, range->listed_max);
         range->min_distance = INFINITY;
         for (size_t k = k0; k <= k1; k++) {
-            if (rows[k].min_distance < range->min_distance) {
+            if (rows[k].min_distance < range->min_distance - SX_CLEARANCE_TIE_TOL) {
                 range->min_distance = rows[k].min_distance;
                 range->min_distance_theta = rows[k].theta;
                 range->min_distance_pair = rows[k].pair;
@@ -518,7 +526,7 @@ sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,
         if (s.interfering > 0) {
             out->interfering_rows++;
         }
-        if (s.min_distance < out->min_distance) {
+        if (s.min_distance < out->min_distance - SX_CLEARANCE_TIE_TOL) { /* earliest of ties */
             out->min_distance = s.min_distance;
             out->row = row;
             out->t = r->t[row];

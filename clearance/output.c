@@ -28,6 +28,15 @@ static void add_pair(const sx_clearance_model *m, cJSON *o, const char *key, int
     }
 }
 
+static void add_list(const sx_clearance_model *m, cJSON *o, const char *key, const int *pairs,
+                     int count)
+{
+    cJSON *a = cJSON_AddArrayToObject(o, key);
+    for (int k = 0; k < count && k < SX_CLEARANCE_MAX_LISTED; k++) {
+        cJSON_AddItemToArray(a, cJSON_CreateString(sx_clearance_pair_name(m, pairs[k])));
+    }
+}
+
 cJSON *sx_clearance_to_json(const sx_clearance_model *m, const sx_clearance_range *range,
                             const sx_clearance_extreme *traj)
 {
@@ -42,8 +51,12 @@ cJSON *sx_clearance_to_json(const sx_clearance_model *m, const sx_clearance_rang
         add_number(r, "theta_max", range->theta_max);
         add_pair(m, r, "limiting_pair_min", range->pair_min);
         cJSON_AddNumberToObject(r, "interfering_pairs_at_min", range->ties_min);
+        add_list(m, r, "limiting_pairs_min", range->listed_min, range->ties_min);
+        add_number(r, "theta_min_interfering", range->theta_min_out);
         add_pair(m, r, "limiting_pair_max", range->pair_max);
         cJSON_AddNumberToObject(r, "interfering_pairs_at_max", range->ties_max);
+        add_list(m, r, "limiting_pairs_max", range->listed_max, range->ties_max);
+        add_number(r, "theta_max_interfering", range->theta_max_out);
         add_number(r, "min_clearance_in_sweep", range->min_distance);
         add_number(r, "min_clearance_theta", range->min_distance_theta);
         add_pair(m, r, "min_clearance_pair", range->min_distance_pair);
@@ -62,8 +75,8 @@ cJSON *sx_clearance_to_json(const sx_clearance_model *m, const sx_clearance_rang
 
 sx_status sx_clearance_write(const sx_clearance_model *m, const sx_case *c,
                              const sx_clearance_sample *rows, size_t samples,
-                             const sx_clearance_range *range, double sweep_seconds,
-                             const char *dir, char *err, size_t errlen)
+                             const sx_clearance_range *range, const sx_clearance_extreme *traj,
+                             double sweep_seconds, const char *dir, char *err, size_t errlen)
 {
     sx_status st = sx_mkdir_p(dir, err, errlen);
     if (st != SX_OK) {
@@ -117,10 +130,12 @@ sx_status sx_clearance_write(const sx_clearance_model *m, const sx_case *c,
     if (sweep_seconds >= 0.0) {
         cJSON_AddNumberToObject(o, "sweep_seconds", sweep_seconds);
     }
-    cJSON *part = sx_clearance_to_json(m, range, NULL);
-    cJSON *r = cJSON_DetachItemFromObject(part, "usable_range");
+    cJSON *part = sx_clearance_to_json(m, range, traj);
+    cJSON_AddItemToObject(o, "usable_range", cJSON_DetachItemFromObject(part, "usable_range"));
+    if (traj != NULL) {
+        cJSON_AddItemToObject(o, "trajectory", cJSON_DetachItemFromObject(part, "trajectory"));
+    }
     cJSON_Delete(part);
-    cJSON_AddItemToObject(o, "usable_range", r);
     char msg[1024];
     int warnings = sx_clearance_check_case(m, range, c, msg, sizeof msg);
     cJSON *chk = cJSON_AddObjectToObject(o, "case_check");

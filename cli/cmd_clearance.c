@@ -11,7 +11,8 @@
 
 static void clearance_usage(FILE *out)
 {
-    fputs("usage: scissor-xval clearance CASE [-o DIR] [--samples N] [--no-write] [-q]\n\n"
+    fputs("usage: scissor-xval clearance CASE [-o DIR] [--samples N] [--trajectory RUN]\n"
+          "                              [--no-write] [-q]\n\n"
           "Place the poles (capsule, cylinder or box section, front layer a, back layer b)\n"
           "and the hinge pins of CASE at N angles theta over (0, pi), find with libccd the\n"
           "closest pair of solids that share no joint at each angle, and print the usable\n"
@@ -22,6 +23,8 @@ static void clearance_usage(FILE *out)
           "pole_width, pole_depth, pin_radius, pin_length; defaults from pole_radius).\n\n"
           "  -o, --output DIR   output directory (default out/clearance)\n"
           "  --samples N        number of angles (default 1000)\n"
+          "  --trajectory RUN   also the minimum clearance along the trajectory of a result\n"
+          "                     directory RUN (analytic or ode output of the same case)\n"
           "  --no-write         print the range only\n"
           "  -q, --quiet        nothing on stdout\n"
           "  -h, --help         this help\n\n"
@@ -42,11 +45,13 @@ int sx_cmd_clearance(int argc, char **argv)
     const char *dir = "out/clearance";
     long samples = SX_CLEARANCE_DEFAULT_SAMPLES;
     int write = 1, quiet = 0;
-    enum { OPT_SAMPLES = 256, OPT_NO_WRITE };
+    const char *run_dir = NULL;
+    enum { OPT_SAMPLES = 256, OPT_NO_WRITE, OPT_TRAJECTORY };
     static const struct option options[] = {
         {"output", required_argument, NULL, 'o'},
         {"samples", required_argument, NULL, OPT_SAMPLES},
         {"no-write", no_argument, NULL, OPT_NO_WRITE},
+        {"trajectory", required_argument, NULL, OPT_TRAJECTORY},
         {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
@@ -73,6 +78,9 @@ int sx_cmd_clearance(int argc, char **argv)
         }
         case OPT_NO_WRITE:
             write = 0;
+            break;
+        case OPT_TRAJECTORY:
+            run_dir = optarg;
             break;
         case 'q':
             quiet = 1;
@@ -147,9 +155,43 @@ int sx_cmd_clearance(int argc, char **argv)
     if (sx_clearance_check_case(m, &range, &c, msg, sizeof msg) > 0) {
         fputs(msg, stderr);
     }
+    sx_clearance_extreme traj;
+    int have_traj = 0;
+    if (run_dir != NULL) {
+        sx_result *res = NULL;
+        sx_topology *rtopo = NULL;
+        st = sx_result_read(run_dir, &res, &rtopo, err, sizeof err);
+        if (st == SX_OK && rtopo->units != c.units) {
+            snprintf(err, sizeof err, "%s: %d units, the case has %d", run_dir, rtopo->units,
+                     c.units);
+            st = SX_ERR_INPUT;
+        }
+        if (st == SX_OK) {
+            st = sx_clearance_trajectory(m, res, &traj);
+            if (st != SX_OK) {
+                snprintf(err, sizeof err, "%s: clearance along the trajectory failed: %s",
+                         run_dir, sx_status_message(st));
+            }
+        }
+        sx_result_destroy(res);
+        sx_topology_destroy(rtopo);
+        if (st != SX_OK) {
+            fprintf(stderr, "%s\n", err);
+            rc = sx_status_exit_code(st);
+            goto done;
+        }
+        have_traj = 1;
+        if (!quiet) {
+            printf("trajectory %s: minimum clearance %.6g m at t = %.6f s, theta = %.6f rad "
+                   "(%s)%s\n",
+                   run_dir, traj.min_distance, traj.t, traj.theta,
+                   sx_clearance_pair_name(m, traj.pair),
+                   traj.interfering_rows > 0 ? ", with interference" : "");
+        }
+    }
     if (write) {
-        st = sx_clearance_write(m, &c, rows, (size_t)samples, &range, sweep_s, dir, err,
-                                sizeof err);
+        st = sx_clearance_write(m, &c, rows, (size_t)samples, &range,
+                                have_traj ? &traj : NULL, sweep_s, dir, err, sizeof err);
         if (st != SX_OK) {
             fprintf(stderr, "%s\n", err);
             rc = 1;
