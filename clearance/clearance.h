@@ -172,7 +172,7 @@ typedef struct sx_clearance_range {
     int found;             /* 0 when every sweep angle interferes */
     double theta_min, theta_max; /* rad */
     int pair_min, pair_max;      /* the first pair that interferes beyond each end */
-    int ties_min, ties_max;      /* how many pairs interfere there together */
+    int ties_min, ties_max;      /* pairs interfering there or within SX_CLEARANCE_TIE_TOL of it */
     int listed_min[SX_CLEARANCE_MAX_LISTED]; /* the first of them, by pair index */
     int listed_max[SX_CLEARANCE_MAX_LISTED];
     double theta_min_out, theta_max_out; /* interfering angles just beyond each end */

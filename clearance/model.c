@@ -430,7 +430,28 @@ static void limiting_pairs(sx_clearance_model *m, double bad, int *first, int *t
     if (!(bad > 0.0 && bad < PI)) {
         return;
     }
-    *ties = sx_clearance_interfering_pairs(m, bad, listed, SX_CLEARANCE_MAX_LISTED);
+    /* the pairs interfering there, and those within the tie tolerance of touching
+     * (mirror images differ by rounding only) */
+    sx_clearance_place(m, bad);
+    for (int p = 0; p < m->pair_count; p++) {
+        const sx_clearance_solid *sa = &m->solids[m->pairs[p][0]];
+        const sx_clearance_solid *sb = &m->solids[m->pairs[p][1]];
+        double lower = sx_clearance_lower_bound(sa, sb);
+        if (lower > SX_CLEARANCE_TIE_TOL) {
+            continue;
+        }
+        double d = 0.0;
+        int hit = 0, calls = 0;
+        if (sx_clearance_distance_bounded(sa, sb, lower, &d, &hit, &calls) != SX_OK) {
+            continue;
+        }
+        if (hit || d <= SX_CLEARANCE_TIE_TOL) {
+            if (*ties < SX_CLEARANCE_MAX_LISTED) {
+                listed[*ties] = p;
+            }
+            (*ties)++;
+        }
+    }
     *first = listed[0];
 }
 

@@ -137,10 +137,10 @@ int sx_cmd_clearance(int argc, char **argv)
         if (range.found) {
             printf("usable range: theta in [%.12f, %.12f] rad\n", range.theta_min,
                    range.theta_max);
-            printf("  theta_min limited by %s (%d pair%s interfere below it)\n",
+            printf("  theta_min limited by %s (%d pair%s at once)\n",
                    sx_clearance_pair_name(m, range.pair_min), range.ties_min,
                    range.ties_min == 1 ? "" : "s");
-            printf("  theta_max limited by %s (%d pair%s interfere above it)\n",
+            printf("  theta_max limited by %s (%d pair%s at once)\n",
                    sx_clearance_pair_name(m, range.pair_max), range.ties_max,
                    range.ties_max == 1 ? "" : "s");
             printf("  smallest clearance over the free sweep angles: %.6g m at theta = %.6f "
