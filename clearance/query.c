@@ -81,11 +81,17 @@ void sx_clearance_solid_support(const sx_clearance_solid *s, double inflate, con
         ball += s->radius;
         break;
     case SX_CLEARANCE_CYLINDER: {
-        double perp[3] = {u[0] - da * s->axis[0], u[1] - da * s->axis[1], u[2] - da * s->axis[2]};
-        double pl = sqrt(dot3(perp, perp));
+        /* rim point from the components along side and axis x side: exactly in the end
+         * plane even when u is within 1e-10 of the axis (u - (u.a) a would leave an axial
+         * error of 1e-16 / |perp| and tilt flat ends by up to ~1e-10 m) */
+        const double depth_dir[3] = {s->axis[1] * s->side[2] - s->axis[2] * s->side[1],
+                                     s->axis[2] * s->side[0] - s->axis[0] * s->side[2],
+                                     s->axis[0] * s->side[1] - s->axis[1] * s->side[0]};
+        const double us = dot3(u, s->side), ud = dot3(u, depth_dir);
+        const double pl = sqrt(us * us + ud * ud);
         if (pl > 0.0) {
             for (int k = 0; k < 3; k++) {
-                out[k] += s->radius * perp[k] / pl;
+                out[k] += s->radius * (us * s->side[k] + ud * depth_dir[k]) / pl;
             }
         }
         break;
@@ -202,15 +208,15 @@ static void query_setup(const sx_clearance_solid *a, const sx_clearance_solid *b
     ccd->mpr_tolerance = QUERY_MPR_TOLERANCE;
 }
 
-static int use_mpr = 1;
-void sx_clearance_debug_predicate(int mpr);
-void sx_clearance_debug_predicate(int mpr) { use_mpr = mpr; }
+/* The intersection predicate of every query: MPR. libccd's GJK boolean is not used
+ * for distances: its touching test (ccdVec3PointTriDist2 < DBL_EPSILON, a squared
+ * distance formed by cancellation of terms of the size of the solids) reports
+ * contact up to sqrt(DBL_EPSILON) x size early, about 8e-9 m for these 0.5 m poles
+ * (measured on rotated parallel capsules). MPR decides on a plane distance instead,
+ * and with mpr_tolerance 1e-14 m its refinement stops only that close to the surface. */
 static int predicate(query_obj *oa, query_obj *ob, const ccd_t *ccd)
 {
-    if (use_mpr) {
-        return ccdMPRIntersect(oa, ob, ccd) ? 1 : 0;
-    }
-    return ccdGJKIntersect(oa, ob, ccd) ? 1 : 0;
+    return ccdMPRIntersect(oa, ob, ccd) ? 1 : 0;
 }
 
 /* Ball margin of a solid: the part of it that can be eroded exactly. */

@@ -20,8 +20,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The issue's target for clearance against closed forms. The bisection runs to 1e-12 m,
- * so this leaves three orders of magnitude for libccd's rounding. */
+/* The issue's target for clearance against closed forms. The bisection runs to 1e-12 m;
+ * MPR's portal planes through sliver triangles on long capsules add up to ~1e-11 m
+ * (largest measured 7e-12 m, printed at the end). */
 #define CLOSED_FORM_TOL 1e-9
 /* Capsule penetration depths come from the same bisection on eroded cores. */
 #define CAPSULE_DEPTH_TOL 1e-9
@@ -38,6 +39,17 @@
 
 static const double PI = 3.14159265358979323846;
 
+/* Largest error against a closed-form distance, reported at the end. */
+static double largest_error = 0.0;
+
+static void note_error(double observed, double expected)
+{
+    double e = fabs(observed - expected);
+    if (e > largest_error) {
+        largest_error = e;
+    }
+}
+
 /* ---------------------------------------------------------------- shapes */
 
 static sx_clearance_solid capsule(double cx, double cy, double cz, double ax, double ay,
@@ -53,6 +65,16 @@ static sx_clearance_solid capsule(double cx, double cy, double cz, double ax, do
     s.axis[0] = ax / n;
     s.axis[1] = ay / n;
     s.axis[2] = az / n;
+    /* side: any unit vector square to the axis */
+    double t[3] = {fabs(s.axis[0]) < 0.9 ? 1.0 : 0.0, fabs(s.axis[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+    double ta = t[0] * s.axis[0] + t[1] * s.axis[1];
+    for (int i = 0; i < 3; i++) {
+        s.side[i] = t[i] - ta * s.axis[i];
+    }
+    double sn = sqrt(s.side[0] * s.side[0] + s.side[1] * s.side[1] + s.side[2] * s.side[2]);
+    for (int i = 0; i < 3; i++) {
+        s.side[i] /= sn;
+    }
     s.half_length = half_length;
     s.radius = radius;
     return s;
@@ -142,9 +164,11 @@ static void check_distance(const char *what, const sx_clearance_solid *a, const 
         sx_status st = sx_clearance_distance(&ma, &mb, &d);
         sx_test_true(st == SX_OK, "%s frame %d: distance status %d", what, k, (int)st);
         sx_test_abs(d, expected, tol, "%s frame %d", what, k);
+        note_error(d, expected);
         st = sx_clearance_distance(&mb, &ma, &d);
         sx_test_true(st == SX_OK, "%s frame %d swapped: status %d", what, k, (int)st);
         sx_test_abs(d, expected, tol, "%s frame %d swapped", what, k);
+        note_error(d, expected);
         sx_test_true(sx_clearance_intersect(&ma, &mb) == (expected <= 0.0),
                      "%s frame %d: intersect flag", what, k);
     }
@@ -335,8 +359,10 @@ static void test_chain_closed_forms(void)
         static const char *const neighbours[][2] = {{"a_1", "a_2"}, {"a_2", "a_3"}, {"a_3", "a_4"},
                                                     {"b_1", "b_2"}, {"b_2", "b_3"}, {"b_3", "b_4"}};
         for (size_t k = 0; k < 6; k++) {
-            sx_test_abs(pair_distance(m, neighbours[k][0], neighbours[k][1]), same_layer,
-                        CLOSED_FORM_TOL, "theta %g: %s/%s", th, neighbours[k][0], neighbours[k][1]);
+            double d = pair_distance(m, neighbours[k][0], neighbours[k][1]);
+            sx_test_abs(d, same_layer, CLOSED_FORM_TOL, "theta %g: %s/%s", th, neighbours[k][0],
+                        neighbours[k][1]);
+            note_error(d, same_layer);
         }
         /* top and bottom hinge pins of a column: l sin(theta/2) apart */
         sx_test_abs(pair_distance(m, "pin_i_11", "pin_j_11"), l * sin(0.5 * th) - 2.0 * rp,
@@ -604,5 +630,7 @@ int main(void)
     test_symmetry_and_joints();
     test_trajectory();
     test_case_keys();
+    printf("test_clearance: largest error against closed-form distances %.3g m (tolerance %.3g m)\n",
+           largest_error, CLOSED_FORM_TOL);
     return sx_test_summary("test_clearance");
 }
