@@ -28,15 +28,21 @@
  *   carries) and a solid with itself are never checked.
  *
  * Queries (libccd 2.x, double precision): support functions for each solid;
- * intersection by ccdGJKIntersect; penetration direction and contact point by
+ * intersection by ccdMPRIntersect; penetration direction and contact point by
  * ccdGJKPenetration (EPA). libccd has no distance query, so the signed distance
  * sigma (clearance > 0 when apart, minus the penetration depth when overlapping) is
  * found by bisection on an inflated support: A + ball(t/2) and B + ball(t/2)
- * intersect exactly when t >= sigma, to SX_CLEARANCE_DISTANCE_TOL. For overlapping
- * solids with a spherical margin (capsules) the same bisection runs on the eroded
- * cores, so capsule penetration depths are exact too; otherwise the depth is EPA's.
- * Each libccd call works in coordinates centred between the two solids and scaled by
- * 2^20, so libccd's absolute DBL_EPSILON tests on squared lengths act far below 1e-12 m.
+ * intersect exactly when t >= sigma, to SX_CLEARANCE_DISTANCE_TOL. A lower bound
+ * from separating planes (support functions only) brackets it; when that bound is
+ * exact (parallel poles, a pin square to a pole) two libccd calls at bound -+ tol/2
+ * settle it. For overlapping solids with a spherical margin (capsules) the same
+ * bisection runs on the eroded cores, so capsule penetration depths are exact too;
+ * otherwise the depth is EPA's (to ~1e-8 m). Each libccd call works in coordinates
+ * centred between the two solids, turned by a fixed rotation (no axis-aligned ties)
+ * and scaled by 2^20, so libccd's absolute DBL_EPSILON tests act far below 1e-12 m.
+ * GJK's boolean is not used for distances: its touching shortcut reports contact up
+ * to ~8e-9 m early for 0.5 m poles (query.c). Accuracy against closed forms: the
+ * largest error in the tests is 7e-12 m.
  *
  * Checked against (tests/clearance/): closed-form distances of parallel, skew and
  * crossing capsules, offset and coaxial cylinders and boxes (1e-9 m); the usable range
@@ -97,7 +103,7 @@ typedef struct sx_clearance_contact {
     int bisections;      /* libccd intersection calls used (work counter) */
 } sx_clearance_contact;
 
-/* 1 if the solids intersect (ccdGJKIntersect), 0 if not. */
+/* 1 if the solids intersect (ccdMPRIntersect; touching counts), 0 if not. */
 int sx_clearance_intersect(const sx_clearance_solid *a, const sx_clearance_solid *b);
 
 /* Signed distance only (clearance, or minus the depth), to SX_CLEARANCE_DISTANCE_TOL.

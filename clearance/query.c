@@ -40,11 +40,13 @@ static void dir_from_ccd(const ccd_vec3_t *v, double out[3])
     }
 }
 
-/* GJK iterations per call; a boolean GJK on these shapes takes well under 100. */
+/* GJK iterations before EPA; GJK on these shapes converges in well under 100. */
 #define QUERY_MAX_ITERATIONS 1000UL
 /* EPA stops when a new support point improves the depth by less than this (scaled
  * units: 2^20 * 1e-10 m). */
 #define QUERY_EPA_TOLERANCE (QUERY_SCALE * 1e-10)
+/* MPR stops refining a portal that a new support point passes by less than this
+ * (scaled: 1e-14 m), two orders below the distance tolerance. */
 #define QUERY_MPR_TOLERANCE (QUERY_SCALE * 1e-14)
 /* First step of the bracket search above a lower bound, m. */
 #define QUERY_FIRST_STEP 1e-9
