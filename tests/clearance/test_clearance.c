@@ -456,6 +456,29 @@ static void test_paper_range(void)
     sx_test_true(range.ties_max == 3 * (c.units - 1), "thick pins: %d row pairs, got %d",
                  3 * (c.units - 1), range.ties_max);
     sx_clearance_destroy(m);
+
+    /* flat-ended sections: cylinders of radius r give the same limits; boxes of
+     * in-plane width w meet at (l/2) sin(theta) = w */
+    const sx_pole_section sections[2] = {SX_SECTION_CYLINDER, SX_SECTION_BOX};
+    const double expected_min[2] = {lim, asin(2.0 * 0.006 / l)};
+    for (int k = 0; k < 2; k++) {
+        sx_case flat = c;
+        flat.pole_section = sections[k];
+        flat.pole_width = 0.006;
+        st = sx_clearance_create(&flat, &m, err, sizeof err);
+        sx_test_true(st == SX_OK, "section %d model", k);
+        if (st != SX_OK) {
+            continue;
+        }
+        st = sx_clearance_sweep(m, SX_CLEARANCE_DEFAULT_SAMPLES, NULL, &range);
+        sx_test_true(st == SX_OK && range.found, "section %d sweep", k);
+        sx_test_abs(range.theta_min, expected_min[k], RANGE_TOL, "section %d theta_min", k);
+        sx_test_abs(range.theta_max, PI - expected_min[k], RANGE_TOL, "section %d theta_max", k);
+        sx_test_true(strcmp(sx_clearance_pair_name(m, range.pair_min), "a_1/a_2") == 0,
+                     "section %d limited by a_1/a_2, got %s", k,
+                     sx_clearance_pair_name(m, range.pair_min));
+        sx_clearance_destroy(m);
+    }
 }
 
 /* Mirror y -> h - y, z -> -z: a_t <-> b_t, pin_i_* <-> pin_j_*, pin_k_* fixed. */
