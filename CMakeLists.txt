@@ -4,6 +4,7 @@ project(scissor-xval VERSION 0.1.0 DESCRIPTION "Cross-validation of planar sciss
 option(SX_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(SX_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SX_BUILD_TESTS "Build the CTest suite" ON)
+option(SX_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
 
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -25,6 +26,11 @@ if(SX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(SX_FUZZ)
+  # coverage instrumentation for the libraries under test, sanitizers everywhere
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 find_package(PkgConfig REQUIRED)
@@ -36,7 +42,7 @@ pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 find_library(MATH_LIBRARY m REQUIRED)
 
 add_subdirectory(mechanism)
-foreach(module analytic odesim clearance compare)
+foreach(module analytic odesim clearance compare sweep)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

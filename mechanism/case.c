@@ -3,9 +3,9 @@
 
 #include <cjson/cJSON.h>
 #include <errno.h>
-#include <ini.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,9 +57,7 @@ enum { SECTION_MAX = 16 };
 
 typedef struct parse_state {
     sx_case *c;
-    FILE *file;
-    int lineno;                    /* line being parsed (1-based) */
-    int too_long;                  /* a line exceeded the parser's buffer */
+    int lineno;                    /* last line seen (1-based) */
     int key_line[KEY_COUNT];       /* line where each key was given, 0 if not */
     char section_name[SECTION_MAX][32];
     int section_line[SECTION_MAX];
@@ -69,6 +67,8 @@ typedef struct parse_state {
     size_t errlen;
 } parse_state;
 
+static void set_error(parse_state *s, int line, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static void set_error(parse_state *s, int line, const char *fmt, ...)
 {
     if (s->error_line != 0) {
@@ -85,33 +85,6 @@ static void set_error(parse_state *s, int line, const char *fmt, ...)
     va_end(ap);
 }
 
-/* Line reader for inih that counts lines, refuses over-long lines and strips the
- * leading blanks (so indented keys are not taken for continuation lines). */
-static char *read_line(char *str, int num, void *stream)
-{
-    parse_state *s = stream;
-    if (fgets(str, num, s->file) == NULL) {
-        return NULL;
-    }
-    s->lineno++;
-    size_t len = strlen(str);
-    if (len > 0 && str[len - 1] != '\n' && !feof(s->file)) {
-        s->too_long = 1;
-        set_error(s, s->lineno, "line longer than %d characters", num - 2);
-        /* swallow the rest of the line */
-        int ch;
-        while ((ch = fgetc(s->file)) != EOF && ch != '\n') {
-        }
-        str[0] = '\0';
-        return str;
-    }
-    size_t lead = strspn(str, " \t");
-    if (lead > 0) {
-        memmove(str, str + lead, len - lead + 1);
-    }
-    return str;
-}
-
 static const key_spec *find_key(const char *section, const char *name, size_t *index)
 {
     for (size_t k = 0; k < KEY_COUNT; k++) {
@@ -121,6 +94,12 @@ static const key_spec *find_key(const char *section, const char *name, size_t *i
         }
     }
     return NULL;
+}
+
+int sx_case_key_known(const char *section, const char *name)
+{
+    size_t index = 0;
+    return find_key(section, name, &index) != NULL;
 }
 
 static int section_known(const char *section)
@@ -133,8 +112,10 @@ static int section_known(const char *section)
     return 0;
 }
 
-static void note_section(parse_state *s, const char *section)
+static void note_section(void *user, const char *section, int line)
 {
+    parse_state *s = user;
+    s->lineno = line;
     for (int i = 0; i < s->section_count; i++) {
         if (strcmp(s->section_name[i], section) == 0) {
             return;
@@ -142,7 +123,7 @@ static void note_section(parse_state *s, const char *section)
     }
     if (s->section_count < SECTION_MAX) {
         snprintf(s->section_name[s->section_count], sizeof s->section_name[0], "%s", section);
-        s->section_line[s->section_count] = s->lineno;
+        s->section_line[s->section_count] = line;
         s->section_count++;
     }
 }
@@ -177,12 +158,13 @@ static int parse_int(const char *text, int *out)
     return 1;
 }
 
-static int on_key(void *user, const char *section, const char *name, const char *value)
+static int on_key(void *user, const char *section, const char *name, const char *value,
+                  int line)
 {
     parse_state *s = user;
     size_t index = 0;
     const key_spec *key = find_key(section, name, &index);
-    note_section(s, section);
+    s->lineno = line;
     if (key == NULL) {
         if (section[0] == '\0') {
             set_error(s, s->lineno, "%s: key outside any section; expected a [section] first",
@@ -236,7 +218,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
         }
         break;
     }
-    return 1;
+    return s->error_line != 0;
 }
 
 void sx_case_default(sx_case *c)
@@ -391,9 +373,13 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
     if (!(c->sample_interval > 0.0)) {
         FAIL("run", "sample_interval", "expected a time > 0 s, got %.17g", c->sample_interval);
     }
-    if (c->t_end / c->sample_interval > 1e8) {
-        FAIL("run", "sample_interval", "expected at most 1e8 samples up to t_end, got %.3g",
-             c->t_end / c->sample_interval);
+    /* the rows are kept in memory: at most 1e8 values (800 MB) */
+    const double row_values = 5.0 + 6.0 * (3.0 * c->units + 2.0) + 6.0 * c->units;
+    if ((c->t_end / c->sample_interval + 2.0) * row_values > 1e8) {
+        FAIL("run", "sample_interval",
+             "expected at most %.0f samples up to t_end for %d units (results are kept in "
+             "memory), got %.3g; raise sample_interval or lower t_end",
+             1e8 / row_values, c->units, c->t_end / c->sample_interval);
     }
     if (!(c->tolerance >= 1e-15 && c->tolerance <= 1e-3)) {
         FAIL("run", "tolerance", "expected a tolerance in [1e-15, 1e-3], got %.17g",
@@ -428,39 +414,23 @@ sx_status sx_case_validate(const sx_case *c, char *err, size_t errlen)
     return check_ranges(c, NULL, err, errlen);
 }
 
-sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen)
+/* Parse an open stream; `name` is the file name for messages. */
+static sx_status case_parse(FILE *file, const char *name, sx_case *c, char *err, size_t errlen)
 {
     sx_case_default(c);
-    snprintf(c->path, sizeof c->path, "%s", path);
+    snprintf(c->path, sizeof c->path, "%s", name);
     parse_state s;
     memset(&s, 0, sizeof s);
     s.c = c;
     s.err = err;
     s.errlen = errlen;
-    s.file = fopen(path, "r");
-    if (s.file == NULL) {
-        snprintf(err, errlen, "%s:0: cannot open case file: %s", path, strerror(errno));
-        return SX_ERR_IO;
+    sx_status st = sx_ini_parse(file, name, on_key, note_section, &s, err, errlen);
+    if (st != SX_OK) {
+        return st;
     }
-    int rc = ini_parse_stream(read_line, &s, on_key, &s);
-    int read_error = ferror(s.file);
-    fclose(s.file);
-    if (read_error) {
-        snprintf(err, errlen, "%s:%d: read error", path, s.lineno);
-        return SX_ERR_IO;
-    }
-    if (rc > 0 && (s.error_line == 0 || rc < s.error_line) && !s.too_long) {
-        s.error_line = 0;
-        set_error(&s, rc, "syntax: expected 'key = value', '[section]' or a comment");
-    } else if (rc < 0) {
-        snprintf(err, errlen, "%s:0: the INI parser failed (%d)", path, rc);
-        return SX_ERR_IO;
-    }
-    if (s.error_line != 0) {
-        return SX_ERR_INPUT;
-    }
-    c->mass_from_density = given(&s, "mechanism", "pole_density") && !given(&s, "mechanism", "pole_mass");
-    sx_status st = check_ranges(c, &s, err, errlen);
+    c->mass_from_density =
+        given(&s, "mechanism", "pole_density") && !given(&s, "mechanism", "pole_mass");
+    st = check_ranges(c, &s, err, errlen);
     if (st != SX_OK) {
         return st;
     }
@@ -470,6 +440,36 @@ sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen)
     }
     sx_case_geometry_defaults(c);
     return SX_OK;
+}
+
+sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen)
+{
+    FILE *file = fopen(path, "r");
+    if (file == NULL) {
+        sx_case_default(c);
+        snprintf(err, errlen, "%s:0: cannot open case file: %s", path, strerror(errno));
+        return SX_ERR_IO;
+    }
+    sx_status st = case_parse(file, path, c, err, errlen);
+    fclose(file);
+    return st;
+}
+
+sx_status sx_case_parse_text(const char *name, const char *text, size_t len, sx_case *c,
+                             char *err, size_t errlen)
+{
+    if (len == 0) {
+        text = "\n"; /* fmemopen refuses a zero-length buffer */
+        len = 1;
+    }
+    FILE *file = fmemopen((void *)(uintptr_t)text, len, "r");
+    if (file == NULL) {
+        snprintf(err, errlen, "%s:0: cannot read text: %s", name, strerror(errno));
+        return SX_ERR_IO;
+    }
+    sx_status st = case_parse(file, name, c, err, errlen);
+    fclose(file);
+    return st;
 }
 
 double sx_case_pole_inertia(const sx_case *c)

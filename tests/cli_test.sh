@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# cli_test.sh BIN DATA_DIR -- the command line: help, exit statuses, one-line errors,
+# complete and atomic outputs. Prints "N passed, N failed".
+set -u
+bin=$1
+data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+check() { # check DESCRIPTION CONDITION...
+    local what=$1
+    shift
+    if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $what" >&2; fi
+}
+status() { "$@" >"$tmp/out" 2>"$tmp/err"; echo $?; }
+
+check "top-level --help exits 0" test "$(status "$bin" --help)" = 0
+check "analytic --help exits 0" test "$(status "$bin" analytic --help)" = 0
+check "--help mentions --method" grep -q -- "--method" "$tmp/out"
+check "unknown command exits 2" test "$(status "$bin" frobnicate)" = 2
+check "no case exits 2" test "$(status "$bin" analytic)" = 2
+
+# a good run writes four complete files and no temporaries
+check "paper case exits 0" test "$(status "$bin" analytic "$data/cases/paper.ini" -o "$tmp/paper")" = 0
+check "summary says theta_stop" grep -q "stopped at theta_stop" "$tmp/out"
+for f in trajectory.csv hinges.csv forces.csv summary.json; do
+    check "$f written" test -s "$tmp/paper/$f"
+done
+check "no partial files left" test -z "$(find "$tmp/paper" -name '.*partial*')"
+check "trajectory header" test "$(head -1 "$tmp/paper/trajectory.csv")" = "t,theta,omega,delta"
+check "hinges header starts with i_11" grep -q '^t,i_11_x,i_11_y,i_11_vx,i_11_vy,i_11_ax,i_11_ay,i_12_x' "$tmp/paper/hinges.csv"
+check "forces header" grep -q '^t,k_1_fx,k_1_fy,k_1_mag,.*,j_11_mag,prism_x$' "$tmp/paper/forces.csv"
+check "summary.json names the stop" grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/paper/summary.json"
+rows=$(wc -l <"$tmp/paper/trajectory.csv")
+check "same rows in all CSVs" test "$rows" = "$(wc -l <"$tmp/paper/forces.csv")"
+
+# bad case: one line FILE:LINE: key: ..., exit 2, nothing written
+sed 's/^pole_length = .*/pole_length = -1/' "$data/cases/paper.ini" >"$tmp/bad.ini"
+line=$(grep -n '^pole_length' "$tmp/bad.ini" | cut -d: -f1)
+check "bad case exits 2" test "$(status "$bin" analytic "$tmp/bad.ini" -o "$tmp/bad")" = 2
+check "bad case message names file, line and key" grep -q "^$tmp/bad.ini:$line: pole_length: expected a length > 0" "$tmp/err"
+check "bad case message is one line" test "$(wc -l <"$tmp/err")" = 1
+check "bad case writes nothing" test ! -e "$tmp/bad"
+check "bad option value exits 2" test "$(status "$bin" analytic "$data/cases/paper.ini" --tolerance -3)" = 2
+check "bad method exits 2" test "$(status "$bin" analytic "$data/cases/paper.ini" --method euler)" = 2
+
+# an unwritable output: clear message, exit 1, the old results untouched
+mkdir -p "$tmp/ro"
+cp "$tmp/paper/trajectory.csv" "$tmp/ro/"
+chmod 555 "$tmp/ro"
+if [ "$(id -u)" != 0 ]; then
+    check "unwritable dir exits 1" test "$(status "$bin" analytic "$data/cases/paper.ini" -o "$tmp/ro")" = 1
+    check "unwritable dir message" grep -q "cannot create file" "$tmp/err"
+fi
+check "existing file untouched" cmp -s "$tmp/paper/trajectory.csv" "$tmp/ro/trajectory.csv"
+chmod 755 "$tmp/ro"
+check "output onto a file exits 1" test "$(status "$bin" analytic "$data/cases/paper.ini" -o "$tmp/bad.ini/x")" = 1
+
+# numerical failure modes
+sed -e 's/^slider_force = .*/slider_force = 40.0/' -e 's/^theta = .*/theta = 1.0/' \
+    -e 's/^theta_stop = .*/theta_stop = 0.5/' "$data/cases/paper.ini" >"$tmp/singular.ini"
+check "moving away from theta_stop into pi exits 1" \
+    test "$(status "$bin" analytic "$tmp/singular.ini" -o "$tmp/singular")" = 1
+check "singular message" grep -q "singular configuration (0 or pi) near t = .* before theta_stop" "$tmp/err"
+check "singular run writes no result" test ! -e "$tmp/singular/trajectory.csv"
+sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 0.05/' \
+    "$data/cases/paper.ini" >"$tmp/zero.ini"
+check "zero force exits 0" test "$(status "$bin" analytic "$tmp/zero.ini" -o "$tmp/zero")" = 0
+check "zero force stops at t_end" grep -q "stopped at t_end" "$tmp/out"
+check "zero force: theta constant" test "$(cut -d, -f2 "$tmp/zero/trajectory.csv" | sed 1d | sort -u | wc -l)" = 1
+sed -e 's/^t_end = .*/t_end = 0.5/' "$data/cases/paper.ini" >"$tmp/short.ini"
+check "t_end before theta_stop exits 0" test "$(status "$bin" analytic "$tmp/short.ini" -o "$tmp/short")" = 0
+check "t_end stop in summary" grep -q '"reason":[[:space:]]*"t_end"' "$tmp/short/summary.json"
+check "last row at t_end" test "$(tail -1 "$tmp/short/trajectory.csv" | cut -d, -f1)" = 0.5
+
+# SIGINT during a run: exit 130, no file that looks complete
+sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 500/' \
+    -e 's/^theta_stop = .*/theta_stop = 3.1/' "$data/cases/paper.ini" >"$tmp/long.ini"
+"$bin" analytic "$tmp/long.ini" -o "$tmp/long" >/dev/null 2>"$tmp/err" &
+pid=$!
+sleep 0.5
+kill -INT $pid
+wait $pid
+check "SIGINT exits 130" test $? = 130
+check "SIGINT message" grep -q "interrupted by signal 2" "$tmp/err"
+check "SIGINT leaves no result files" test -z "$(ls -A "$tmp/long" 2>/dev/null)"
+
+echo "cli_test: $pass passed, $fail failed"
+test "$fail" = 0
