@@ -2,8 +2,7 @@
 # symmetry, jointed pairs, trajectories, [geometry] case keys.
 add_executable(test_clearance test_clearance.c)
 target_link_libraries(test_clearance PRIVATE sx_clearance sx_mechanism)
-target_include_directories(test_clearance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                                                  ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(test_clearance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..) # sx_test.h
 target_compile_definitions(test_clearance PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_test(NAME test_clearance COMMAND test_clearance)
 

@@ -13,7 +13,7 @@
  * 5. Trajectory minimum and the theta0 / theta_stop warning; [geometry] case keys.
  */
 #include "clearance.h"
-#include "clearance_check.h"
+#include "sx_test.h"
 
 #include <math.h>
 #include <stdio.h>
