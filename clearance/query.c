@@ -19,18 +19,6 @@ static const double QUERY_FRAME[3][3] = {
     {-0.23003142153743583, 0.18059648118458965, 0.95627948638941884},
 };
 
-/* world -> libccd: x_ccd = R (x - origin) * scale */
-static void to_ccd(const double x[3], const double origin[3], ccd_vec3_t *out)
-{
-    const double d[3] = {x[0] - origin[0], x[1] - origin[1], x[2] - origin[2]};
-    double r[3];
-    for (int i = 0; i < 3; i++) {
-        r[i] = (QUERY_FRAME[i][0] * d[0] + QUERY_FRAME[i][1] * d[1] + QUERY_FRAME[i][2] * d[2]) *
-               QUERY_SCALE;
-    }
-    ccdVec3Set(out, r[0], r[1], r[2]);
-}
-
 /* libccd direction -> world direction: R^T v */
 static void dir_from_ccd(const ccd_vec3_t *v, double out[3])
 {
@@ -119,30 +107,60 @@ void sx_clearance_solid_support(const sx_clearance_solid *s, double inflate, con
 }
 
 /* The object libccd sees: a solid, its inflation, and the local frame of the call. */
+/* The object libccd sees: a solid, its inflation (m), and the solid moved once into the
+ * frame of the call (centred between the pair, turned, scaled), so that a support
+ * point costs no transformation. */
 typedef struct query_obj {
-    const sx_clearance_solid *solid;
-    double inflate;
-    double origin[3];
+    const sx_clearance_solid *solid; /* world frame, m */
+    sx_clearance_solid local;        /* libccd frame */
+    double inflate;                  /* m */
+    double origin[3];                /* world point at the libccd origin */
 } query_obj;
+
+static void turn(const double in[3], double out[3])
+{
+    for (int i = 0; i < 3; i++) {
+        out[i] = QUERY_FRAME[i][0] * in[0] + QUERY_FRAME[i][1] * in[1] + QUERY_FRAME[i][2] * in[2];
+    }
+}
+
+static void make_local(query_obj *o)
+{
+    const sx_clearance_solid *s = o->solid;
+    sx_clearance_solid *l = &o->local;
+    *l = *s;
+    double d[3] = {s->center[0] - o->origin[0], s->center[1] - o->origin[1],
+                   s->center[2] - o->origin[2]};
+    turn(d, l->center);
+    for (int k = 0; k < 3; k++) {
+        l->center[k] *= QUERY_SCALE;
+    }
+    turn(s->axis, l->axis);
+    turn(s->side, l->side);
+    l->half_length = s->half_length * QUERY_SCALE;
+    l->radius = s->radius * QUERY_SCALE;
+    l->half_width = s->half_width * QUERY_SCALE;
+    l->half_depth = s->half_depth * QUERY_SCALE;
+}
 
 static void query_support(const void *obj, const ccd_vec3_t *dir, ccd_vec3_t *vec)
 {
     const query_obj *o = obj;
-    double d[3], p[3];
-    dir_from_ccd(dir, d);
-    sx_clearance_solid_support(o->solid, o->inflate, d, p);
-    to_ccd(p, o->origin, vec);
+    const double d[3] = {ccdVec3X(dir), ccdVec3Y(dir), ccdVec3Z(dir)};
+    double p[3];
+    sx_clearance_solid_support(&o->local, o->inflate * QUERY_SCALE, d, p);
+    ccdVec3Set(vec, p[0], p[1], p[2]);
 }
 
 /* MPR's interior points: off the axis, to opposite sides for the two solids, so that
  * the portal's centre ray is never collinear with coaxial solids. */
 static void query_center_offset(const query_obj *o, double sign, ccd_vec3_t *center)
 {
-    const sx_clearance_solid *s = o->solid;
+    const sx_clearance_solid *s = &o->local;
     double off = 0.0;
     switch (s->shape) {
     case SX_CLEARANCE_CAPSULE:
-        off = 0.5 * (s->radius + o->inflate);
+        off = 0.5 * (s->radius + o->inflate * QUERY_SCALE);
         break;
     case SX_CLEARANCE_CYLINDER:
         off = 0.5 * s->radius;
@@ -155,9 +173,8 @@ static void query_center_offset(const query_obj *o, double sign, ccd_vec3_t *cen
         off = 0.0;
     }
     off *= sign;
-    const double c[3] = {s->center[0] + off * s->side[0], s->center[1] + off * s->side[1],
-                         s->center[2] + off * s->side[2]};
-    to_ccd(c, o->origin, center);
+    ccdVec3Set(center, s->center[0] + off * s->side[0], s->center[1] + off * s->side[1],
+               s->center[2] + off * s->side[2]);
 }
 
 static void query_center1(const void *obj, ccd_vec3_t *center)
@@ -177,13 +194,12 @@ static void query_first_dir(const void *obj1, const void *obj2, ccd_vec3_t *dir)
     const query_obj *b = obj2;
     double d[3];
     for (int k = 0; k < 3; k++) {
-        d[k] = b->solid->center[k] - a->solid->center[k];
+        d[k] = b->local.center[k] - a->local.center[k];
     }
     if (dot3(d, d) == 0.0) {
         d[0] = 1.0;
     }
-    const double zero[3] = {0.0, 0.0, 0.0};
-    to_ccd(d, zero, dir);
+    ccdVec3Set(dir, d[0], d[1], d[2]);
 }
 
 static void query_setup(const sx_clearance_solid *a, const sx_clearance_solid *b, query_obj *oa,
@@ -194,11 +210,12 @@ static void query_setup(const sx_clearance_solid *a, const sx_clearance_solid *b
     oa->inflate = 0.0;
     ob->inflate = 0.0;
     for (int k = 0; k < 3; k++) {
-        /* origin between the centres, rounded so shifting is exact-ish and shared */
-        double o = 0.5 * (a->center[k] + b->center[k]);
+        double o = 0.5 * (a->center[k] + b->center[k]); /* origin between the centres */
         oa->origin[k] = o;
         ob->origin[k] = o;
     }
+    make_local(oa);
+    make_local(ob);
     CCD_INIT(ccd);
     ccd->first_dir = query_first_dir;
     ccd->support1 = query_support;
@@ -338,6 +355,24 @@ static sx_status solve(query_obj *oa, query_obj *ob, const ccd_t *ccd, double lo
             if (!intersect_inflated(oa, ob, ccd, bound - h)) {
                 *sigma = bound;
                 return SX_OK;
+            }
+            /* libccd touches below the bound (MPR's rounding on sliver portals, ~1e-11 m):
+             * step down from it, 4-fold, for a free t */
+            hi = bound - h;
+            double down = SX_CLEARANCE_DISTANCE_TOL;
+            for (int k = 0; k < QUERY_MAX_GROWTH_STEPS; k++) {
+                double t = bound - h - down;
+                if (t <= lo) {
+                    break;
+                }
+                (*calls)++;
+                if (!intersect_inflated(oa, ob, ccd, t)) {
+                    lo = t;
+                    lo_known = 1;
+                    break;
+                }
+                hi = t;
+                down *= 4.0;
             }
         } else {
             lo = bound + h;
