@@ -228,4 +228,13 @@ struct cJSON;
 struct cJSON *sx_clearance_to_json(const sx_clearance_model *m, const sx_clearance_range *range,
                                    const sx_clearance_extreme *traj);
 
+/* One call for a model run's summary.json: build the solids of c, sweep `samples`
+ * angles (0: the default 1000), take the minimum clearance along r (may be NULL) and
+ * check theta0 / theta_stop. *json (caller frees with cJSON_Delete) gets
+ * {"usable_range": {...}, "trajectory": {...}, "warnings": ["..."], "sweep_samples": n};
+ * warn (may be NULL) the warning lines, "" when there are none. */
+sx_status sx_clearance_report(const sx_case *c, const sx_result *r, size_t samples,
+                              struct cJSON **json, char *warn, size_t warnlen, char *err,
+                              size_t errlen);
+
 #endif /* SX_CLEARANCE_H */

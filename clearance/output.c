@@ -164,3 +164,65 @@ sx_status sx_clearance_write(const sx_clearance_model *m, const sx_case *c,
     free(with_nl);
     return st;
 }
+
+sx_status sx_clearance_report(const sx_case *c, const sx_result *r, size_t samples, cJSON **json,
+                              char *warn, size_t warnlen, char *err, size_t errlen)
+{
+    *json = NULL;
+    if (warn != NULL && warnlen > 0) {
+        warn[0] = '\0';
+    }
+    if (samples == 0) {
+        samples = SX_CLEARANCE_DEFAULT_SAMPLES;
+    }
+    sx_clearance_model *m = NULL;
+    sx_status st = sx_clearance_create(c, &m, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_clearance_range range;
+    st = sx_clearance_sweep(m, samples, NULL, &range);
+    if (st != SX_OK) {
+        snprintf(err, errlen, "clearance sweep failed: %s", sx_status_message(st));
+        sx_clearance_destroy(m);
+        return st;
+    }
+    sx_clearance_extreme traj;
+    int have_traj = 0;
+    if (r != NULL && r->rows > 0) {
+        st = sx_clearance_trajectory(m, r, &traj);
+        if (st != SX_OK) {
+            snprintf(err, errlen, "clearance along the trajectory failed: %s",
+                     sx_status_message(st));
+            sx_clearance_destroy(m);
+            return st;
+        }
+        have_traj = 1;
+    }
+    char msg[1024];
+    sx_clearance_check_case(m, &range, c, msg, sizeof msg);
+    cJSON *o = sx_clearance_to_json(m, &range, have_traj ? &traj : NULL);
+    if (o == NULL) {
+        snprintf(err, errlen, "clearance: out of memory");
+        sx_clearance_destroy(m);
+        return SX_ERR_NOMEM;
+    }
+    cJSON *w = cJSON_AddArrayToObject(o, "warnings");
+    for (char *line = msg, *next; *line != '\0'; line = next) {
+        next = strchr(line, '\n');
+        if (next == NULL) {
+            next = line + strlen(line);
+        } else {
+            *next++ = '\0';
+        }
+        cJSON_AddItemToArray(w, cJSON_CreateString(line));
+        if (warn != NULL && warnlen > 0) {
+            size_t used = strlen(warn);
+            snprintf(warn + used, warnlen - used, "%s\n", line);
+        }
+    }
+    cJSON_AddNumberToObject(o, "sweep_samples", (double)samples);
+    *json = o;
+    sx_clearance_destroy(m);
+    return SX_OK;
+}

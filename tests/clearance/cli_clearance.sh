@@ -27,5 +27,15 @@ sed 's/^theta_stop = .*/theta_stop = 0.01/' "$data/cases/paper.ini" >"$tmp/stop.
 "$bin" clearance "$tmp/stop.ini" --no-write --samples 100 >/dev/null 2>"$tmp/stderr"
 check warn 0 $?
 grep -q "theta_stop = 0.01 rad is below the usable range.*a_1/a_2 interferes" "$tmp/stderr" || { echo "FAIL warning"; cat "$tmp/stderr"; fail=1; }
+# along a trajectory: the analytic run of the same case; another case's run is refused
+if "$bin" analytic --help >/dev/null 2>&1; then
+    "$bin" analytic "$data/cases/paper.ini" -o "$tmp/an" -q; check analytic 0 $?
+    "$bin" clearance "$data/cases/paper.ini" --samples 100 -o "$tmp/tr" --trajectory "$tmp/an" >"$tmp/stdout" 2>&1
+    check trajectory 0 $?
+    grep -q "minimum clearance 0.020958.* (a_1/a_2)" "$tmp/stdout" || { echo "FAIL trajectory line"; cat "$tmp/stdout"; fail=1; }
+    grep -q '"trajectory":' "$tmp/tr/clearance.json" || { echo "FAIL trajectory json"; fail=1; }
+    "$bin" clearance "$data/cases/units-1.ini" --samples 100 --no-write --trajectory "$tmp/an" >/dev/null 2>&1
+    check trajectory-units 2 $?
+fi
 [ $fail = 0 ] && echo "cli_clearance: ok"
 exit $fail

@@ -15,6 +15,7 @@
 #include "clearance.h"
 #include "sx_test.h"
 
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -594,6 +595,32 @@ static void test_trajectory(void)
     sx_test_abs(ex.min_distance, 0.5 * c.pole_length * sin(0.05) - 2.0 * c.pole_radius,
                 CLOSED_FORM_TOL, "minimum clearance along the trajectory");
     sx_test_true(ex.interfering_rows == 0, "no interfering rows");
+
+    /* the one-call report for summary.json */
+    cJSON *json = NULL;
+    char warn[512], err[SX_ERRLEN];
+    sx_status rs = sx_clearance_report(&c, res, 200, &json, warn, sizeof warn, err, sizeof err);
+    sx_test_true(rs == SX_OK && json != NULL, "report status");
+    if (json != NULL) {
+        cJSON *t = cJSON_GetObjectItem(cJSON_GetObjectItem(json, "trajectory"), "min_clearance");
+        sx_test_abs(cJSON_IsNumber(t) ? t->valuedouble : NAN, ex.min_distance, 0.0,
+                    "report: trajectory minimum");
+        sx_test_true(cJSON_GetArraySize(cJSON_GetObjectItem(json, "warnings")) == 0 &&
+                         warn[0] == '\0',
+                     "report: no warnings for the paper case");
+        cJSON_Delete(json);
+    }
+    sx_case bad = c;
+    bad.theta_stop = 0.01;
+    rs = sx_clearance_report(&bad, NULL, 200, &json, warn, sizeof warn, err, sizeof err);
+    sx_test_true(rs == SX_OK && json != NULL, "report status without a trajectory");
+    if (json != NULL) {
+        sx_test_true(cJSON_GetArraySize(cJSON_GetObjectItem(json, "warnings")) == 1 &&
+                         strstr(warn, "theta_stop") != NULL &&
+                         cJSON_GetObjectItem(json, "trajectory") == NULL,
+                     "report: one warning, no trajectory: %s", warn);
+        cJSON_Delete(json);
+    }
     sx_result_destroy(res);
     sx_topology_destroy(topo);
     sx_clearance_destroy(m);
