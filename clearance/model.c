@@ -561,25 +561,20 @@ sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,
 static size_t check_one(const sx_clearance_model *m, const sx_clearance_range *range,
                         const char *what, double theta, char *msg, size_t len)
 {
+    int n = 0;
     if (!range->found) {
-        return (size_t)snprintf(msg, len, "warning: %s = %.6g rad: no theta in (0, pi) is free of interference\n",
-                                what, theta);
+        n = snprintf(msg, len, "warning: %s = %.6g rad: no theta in (0, pi) is free of "
+                               "interference\n",
+                     what, theta);
+    } else if (theta < range->theta_min || theta > range->theta_max) {
+        const int below = theta < range->theta_min;
+        n = snprintf(msg, len,
+                     "warning: %s = %.6g rad is %s the usable range [%.9g, %.9g] rad: %s "
+                     "interferes\n",
+                     what, theta, below ? "below" : "above", range->theta_min, range->theta_max,
+                     sx_clearance_pair_name(m, below ? range->pair_min : range->pair_max));
     }
-    if (theta < range->theta_min) {
-        return (size_t)snprintf(msg, len,
-                                "warning: %s = %.6g rad is below the usable range [%.9g, %.9g] rad: "
-                                "%s interferes\n",
-                                what, theta, range->theta_min, range->theta_max,
-                                sx_clearance_pair_name(m, range->pair_min));
-    }
-    if (theta > range->theta_max) {
-        return (size_t)snprintf(msg, len,
-                                "warning: %s = %.6g rad is above the usable range [%.9g, %.9g] rad: "
-                                "%s interferes\n",
-                                what, theta, range->theta_min, range->theta_max,
-                                sx_clearance_pair_name(m, range->pair_max));
-    }
-    return 0;
+    return n > 0 ? (size_t)n : 0;
 }
 
 int sx_clearance_check_case(const sx_clearance_model *m, const sx_clearance_range *range,

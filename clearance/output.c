@@ -126,7 +126,8 @@ sx_status sx_clearance_write(const sx_clearance_model *m, const sx_case *c,
     cJSON_AddNumberToObject(set, "theta_tolerance", SX_CLEARANCE_THETA_TOL);
     cJSON_AddNumberToObject(set, "tie_tolerance", SX_CLEARANCE_TIE_TOL);
     cJSON_AddStringToObject(set, "method",
-                            "libccd ccdMPRIntersect, bisection on an inflated support; ccdGJKPenetration (EPA) for depths of cylinders and boxes");
+                            "libccd ccdMPRIntersect, bisection on an inflated support; "
+                            "ccdGJKPenetration (EPA) for depths of cylinders and boxes");
     if (sweep_seconds >= 0.0) {
         cJSON_AddNumberToObject(o, "sweep_seconds", sweep_seconds);
     }

@@ -119,11 +119,11 @@ typedef struct sx_case {
     /* [geometry] solids of the clearance module (clearance/clearance.h). NaN in
      * sx_case_default means "derived from pole_radius r"; sx_case_read fills them in. */
     sx_pole_section pole_section; /* capsule (default), cylinder or box */
-    double layer_gap;  /* Z distance between the a (front) and b (back) layer mid-planes, >= 0, default 3r */
+    double layer_gap;  /* Z distance of the a (front) and b (back) mid-planes, >= 0, default 3r */
     double pole_width; /* box section: in-plane width, > 0, default 2r */
     double pole_depth; /* box section: thickness along Z, > 0, default 2r */
     double pin_radius; /* hinge pin radius, > 0, default r/2 */
-    double pin_length; /* hinge pin length along Z, centred on z = 0, > 0, default layer_gap + 2r */
+    double pin_length; /* pin length along Z, centred on z = 0, > 0, default layer_gap + 2r */
 } sx_case;
 
 /* Fill the derived [geometry] defaults (NaN fields) from pole_radius. */
