@@ -239,6 +239,89 @@ static void test_capsules(void)
     }
 }
 
+/* Closest distance of segments p1 + s d1, p2 + t d2 (s, t in [0, 1]): the clamped
+ * closed form (Ericson, Real-Time Collision Detection, 5.1.9). */
+static double segment_distance(const double p1[3], const double d1[3], const double p2[3],
+                               const double d2[3])
+{
+    double r[3] = {p1[0] - p2[0], p1[1] - p2[1], p1[2] - p2[2]};
+    double a = d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2];
+    double e = d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2];
+    double f = d2[0] * r[0] + d2[1] * r[1] + d2[2] * r[2];
+    double c = d1[0] * r[0] + d1[1] * r[1] + d1[2] * r[2];
+    double b = d1[0] * d2[0] + d1[1] * d2[1] + d1[2] * d2[2];
+    double denom = a * e - b * b;
+    double sp = denom > 0.0 ? (b * f - c * e) / denom : 0.0;
+    sp = sp < 0.0 ? 0.0 : (sp > 1.0 ? 1.0 : sp);
+    double tp = (b * sp + f) / e;
+    if (tp < 0.0) {
+        tp = 0.0;
+        sp = -c / a;
+    } else if (tp > 1.0) {
+        tp = 1.0;
+        sp = (b - c) / a;
+    }
+    sp = sp < 0.0 ? 0.0 : (sp > 1.0 ? 1.0 : sp);
+    double q[3];
+    for (int i = 0; i < 3; i++) {
+        q[i] = p1[i] + sp * d1[i] - p2[i] - tp * d2[i];
+    }
+    return sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+}
+
+/* Deterministic uniform numbers in [0, 1) (64-bit LCG, Knuth's MMIX constants). */
+static double uniform(unsigned long long *state)
+{
+    *state = *state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*state >> 11) / 9007199254740992.0;
+}
+
+/* Random capsule pairs of the chain's sizes, apart and overlapping (cores apart):
+ * near-parallel, crossing, end cap to side, end to end. */
+static void test_random_capsules(void)
+{
+    enum { PAIRS = 400 };
+    unsigned long long state = 20261212ULL;
+    for (int k = 0; k < PAIRS; k++) {
+        double c1[3], c2[3], u1[3], u2[3];
+        for (int i = 0; i < 3; i++) {
+            c1[i] = 0.05 * (uniform(&state) - 0.5);
+            c2[i] = c1[i] + 0.04 * (uniform(&state) - 0.5);
+            u1[i] = uniform(&state) - 0.5;
+            u2[i] = uniform(&state) - 0.5;
+        }
+        if (k % 4 == 0) { /* near-parallel: the chain's same-layer neighbours */
+            for (int i = 0; i < 3; i++) {
+                u2[i] = u1[i] + 1e-4 * (uniform(&state) - 0.5);
+            }
+        }
+        double n1 = sqrt(u1[0] * u1[0] + u1[1] * u1[1] + u1[2] * u1[2]);
+        double n2 = sqrt(u2[0] * u2[0] + u2[1] * u2[1] + u2[2] * u2[2]);
+        const double h1 = 0.005 + 0.25 * uniform(&state), h2 = 0.005 + 0.25 * uniform(&state);
+        const double r1 = 0.001 + 0.004 * uniform(&state), r2 = 0.001 + 0.004 * uniform(&state);
+        double p1[3], d1[3], p2[3], d2[3];
+        for (int i = 0; i < 3; i++) {
+            u1[i] /= n1;
+            u2[i] /= n2;
+            p1[i] = c1[i] - h1 * u1[i];
+            d1[i] = 2.0 * h1 * u1[i];
+            p2[i] = c2[i] - h2 * u2[i];
+            d2[i] = 2.0 * h2 * u2[i];
+        }
+        double core = segment_distance(p1, d1, p2, d2);
+        if (core < 1e-6) {
+            continue; /* cores (nearly) crossing: the depth is EPA's, no closed form */
+        }
+        sx_clearance_solid a = capsule(c1[0], c1[1], c1[2], u1[0], u1[1], u1[2], h1, r1);
+        sx_clearance_solid b = capsule(c2[0], c2[1], c2[2], u2[0], u2[1], u2[2], h2, r2);
+        double d = NAN;
+        sx_status st = sx_clearance_distance(&a, &b, &d);
+        sx_test_true(st == SX_OK, "random capsules %d: status", k);
+        sx_test_abs(d, core - r1 - r2, CLOSED_FORM_TOL, "random capsules %d", k);
+        note_error(d, core - r1 - r2);
+    }
+}
+
 static void test_cylinders_boxes(void)
 {
     const double r1 = 0.001, r2 = 0.0015, hl = 0.005;
@@ -673,6 +756,7 @@ static void test_case_keys(void)
 int main(void)
 {
     test_capsules();
+    test_random_capsules();
     test_cylinders_boxes();
     test_penetration();
     test_chain_closed_forms();
