@@ -283,8 +283,9 @@ static void normalize3(double v[3])
     }
 }
 
-/* Best of a few candidate separating directions: the line of centres, Z, and the
- * normals of each solid's axis within the plane of the two axes. */
+/* Best of a few candidate separating directions: the line of centres, Z, the part of
+ * the centre offset square to each solid's axis, and the common normal of the axes.
+ * Exact for parallel poles and for a pin square to a pole. */
 double sx_clearance_lower_bound(const sx_clearance_solid *a, const sx_clearance_solid *b)
 {
     double d[3] = {b->center[0] - a->center[0], b->center[1] - a->center[1],
