@@ -50,6 +50,16 @@ static const key_spec case_keys[] = {
     KEY("geometry", "pole_depth", KEY_DOUBLE, pole_depth, 0),
     KEY("geometry", "pin_radius", KEY_DOUBLE, pin_radius, 0),
     KEY("geometry", "pin_length", KEY_DOUBLE, pin_length, 0),
+    /* [tolerances]: compare's verdict (all optional, NaN = not checked) */
+    KEY("tolerances", "theta_rel", KEY_DOUBLE, tolerances.theta_rel, 0),
+    KEY("tolerances", "omega_rel", KEY_DOUBLE, tolerances.omega_rel, 0),
+    KEY("tolerances", "delta_rel", KEY_DOUBLE, tolerances.delta_rel, 0),
+    KEY("tolerances", "position_rel", KEY_DOUBLE, tolerances.position_rel, 0),
+    KEY("tolerances", "velocity_rel", KEY_DOUBLE, tolerances.velocity_rel, 0),
+    KEY("tolerances", "acceleration_rel", KEY_DOUBLE, tolerances.acceleration_rel, 0),
+    KEY("tolerances", "force_rel", KEY_DOUBLE, tolerances.force_rel, 0),
+    KEY("tolerances", "stop_time_abs", KEY_DOUBLE, tolerances.stop_time_abs, 0),
+    KEY("tolerances", "order_min", KEY_DOUBLE, tolerances.order_min, 0),
 };
 #define KEY_COUNT (sizeof case_keys / sizeof case_keys[0])
 
@@ -171,7 +181,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
                       name);
         } else if (!section_known(section)) {
             set_error(s, s->lineno,
-                      "[%s]: unknown section; expected mechanism, load, initial, run or geometry",
+                      "[%s]: unknown section; expected mechanism, load, initial, run, "
+                      "tolerances or geometry",
                       section);
         } else {
             set_error(s, s->lineno, "%s: unknown key in [%s]", name, section);
@@ -239,6 +250,11 @@ void sx_case_default(sx_case *c)
     c->tolerance = 1e-12;
     c->rk4_step = 1e-5;
     c->integrator = SX_INTEGRATOR_RK8PD;
+    /* [tolerances]: not checked unless given */
+    c->tolerances.theta_rel = c->tolerances.omega_rel = c->tolerances.delta_rel = NAN;
+    c->tolerances.position_rel = c->tolerances.velocity_rel = NAN;
+    c->tolerances.acceleration_rel = c->tolerances.force_rel = NAN;
+    c->tolerances.stop_time_abs = c->tolerances.order_min = NAN;
     /* [geometry]: NaN = derived from pole_radius (sx_case_geometry_defaults) */
     c->pole_section = SX_SECTION_CAPSULE;
     c->layer_gap = NAN;
@@ -405,6 +421,16 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
     if (!(isnan(c->pin_length) || c->pin_length > 0.0)) {
         FAIL("geometry", "pin_length", "expected a length > 0 m, got %.17g", c->pin_length);
     }
+    /* [tolerances]: NaN (not given) or >= 0 */
+    {
+        for (size_t k = 0; k < KEY_COUNT; k++) {
+            const key_spec *key = &case_keys[k];
+            double v = *(const double *)(const void *)((const char *)c + key->offset);
+            if (strcmp(key->section, "tolerances") == 0 && !isnan(v) && !(v >= 0.0)) {
+                FAIL("tolerances", key->name, "expected a value >= 0, got %.17g", v);
+            }
+        }
+    }
 #undef FAIL
     return SX_OK;
 }
@@ -521,5 +547,15 @@ cJSON *sx_case_to_json(const sx_case *c)
     cJSON_AddNumberToObject(geo, "pole_depth", c->pole_depth);
     cJSON_AddNumberToObject(geo, "pin_radius", c->pin_radius);
     cJSON_AddNumberToObject(geo, "pin_length", c->pin_length);
+    cJSON *tol = cJSON_AddObjectToObject(o, "tolerances");
+    {
+        for (size_t k = 0; k < KEY_COUNT; k++) {
+            const key_spec *key = &case_keys[k];
+            double v = *(const double *)(const void *)((const char *)c + key->offset);
+            if (strcmp(key->section, "tolerances") == 0 && !isnan(v)) {
+                cJSON_AddNumberToObject(tol, key->name, v);
+            }
+        }
+    }
     return o;
 }

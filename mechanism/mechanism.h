@@ -124,6 +124,16 @@ typedef struct sx_case {
     double pole_depth; /* box section: thickness along Z, > 0, default 2r */
     double pin_radius; /* hinge pin radius, > 0, default r/2 */
     double pin_length; /* pin length along Z, centred on z = 0, > 0, default layer_gap + 2r */
+    /* [tolerances] -- the verdict of `compare` (analytic vs ODE at the finest dt).
+     * Each is NaN when not given (not checked), else >= 0. "rel" = max abs error
+     * over the run / peak magnitude of that quantity over the run. */
+    struct sx_case_tolerances {
+        double theta_rel, omega_rel, delta_rel;                 /* trajectory */
+        double position_rel, velocity_rel, acceleration_rel;    /* worst hinge */
+        double force_rel;          /* worst joint force vector / peak joint force */
+        double stop_time_abs;      /* |t_stop(ODE) - t_stop(analytic)|, s */
+        double order_min;          /* observed order, finest pair: theta, each force */
+    } tolerances;
 } sx_case;
 
 /* Fill the derived [geometry] defaults (NaN fields) from pole_radius. */
@@ -260,6 +270,10 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
  * against the topology of `units`; a missing column, short row or NaN is an error. */
 sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_out,
                          char *err, size_t errlen);
+
+/* Format a double exactly as printf's "%.17g" (round-trip precision), several times
+ * faster (libdouble-conversion). Returns the length, or -1 if size is too small. */
+int sx_format_g17(double value, char *buf, int size);
 
 /* Write a text buffer to dir/name atomically (temporary file, then rename). */
 sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text,

@@ -1,0 +1,260 @@
+/* cmd_compare.c -- scissor-xval compare CASE: the analytic-vs-ODE dt-ladder study. */
+#include "commands.h"
+#include "compare.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void compare_usage(FILE *out)
+{
+    fputs("usage: scissor-xval compare CASE [-o DIR] [--dt LIST] [--ladder ode|rk4]\n"
+          "                               [--jobs N] [--no-plots] [--no-audit] [--no-probe] [-q]\n\n"
+          "Run the analytic solver (the reference) and the ODE model over a ladder of time\n"
+          "steps and write into DIR: analytic/, ode-dt*/ (result files), errors.csv (one row\n"
+          "per dt: theta, omega, delta, worst hinge position/velocity/acceleration, worst\n"
+          "joint force, as max abs and relative to peak; constraint separation, energy\n"
+          "residual, wall time), convergence.csv (observed order between successive dt),\n"
+          "joints.csv (per-joint force errors at the finest dt), theta-bins.csv (errors by\n"
+          "theta), errors.json (all tables, Richardson estimate, verdict), report.md and\n"
+          "plots/ (gnuplot PNG + SVG; a missing gnuplot is a warning).\n\n"
+          "  -o, --output DIR   output directory (default out/compare/<case name>)\n"
+          "  --dt LIST          comma-separated decreasing steps in s, each dividing the\n"
+          "                     sample interval (default 1e-3,5e-4,...,3.125e-5)\n"
+          "  --ladder M         ode (default): the ODE multibody model; rk4: the analytic\n"
+          "                     equation with fixed-step RK4 (self-check of the study)\n"
+          "  --jobs N           1: run everything in this process; 2 (default): the finest\n"
+          "                     dt in a second process (read back from its files)\n"
+          "  --no-plots         skip the plots\n"
+          "  --no-probe         skip the force probe (probe.md, probe.csv: one ODE step from\n"
+          "                     exact states vs the analytic forces)\n"
+          "  --no-audit         skip the paper audit (audit.md, audit.json: eq. 35 as\n"
+          "                     printed vs the IC solution and the ODE model)\n"
+          "  -q, --quiet        no tables on stdout\n"
+          "  -h, --help         this help\n\n"
+          "The verdict checks the [tolerances] section of the case file at the finest dt:\n"
+          "theta_rel, omega_rel, delta_rel, position_rel, velocity_rel, acceleration_rel,\n"
+          "force_rel (max abs error / peak), stop_time_abs (s), order_min (observed order of\n"
+          "theta and of every joint force between the two finest dt).\n\n"
+          "exit status: 0 pass, 1 fail (or a model failed), 2 bad input.\n",
+          out);
+}
+
+static int parse_dt_list(const char *text, sx_compare_study_options *opt)
+{
+    opt->dt_count = 0;
+    const char *p = text;
+    while (*p) {
+        char *end = NULL;
+        errno = 0;
+        double v = strtod(p, &end);
+        if (end == p || (*end != ',' && *end != '\0') || errno == ERANGE || !isfinite(v) ||
+            !(v > 0.0)) {
+            sx_cli_error("--dt: expected comma-separated positive numbers, got '%s'", text);
+            return 0;
+        }
+        if (opt->dt_count == SX_COMPARE_MAX_LEVELS) {
+            sx_cli_error("--dt: at most %d time steps", SX_COMPARE_MAX_LEVELS);
+            return 0;
+        }
+        opt->dt[opt->dt_count++] = v;
+        p = end + (*end == ',');
+    }
+    if (opt->dt_count == 0) {
+        sx_cli_error("--dt: empty list");
+        return 0;
+    }
+    return 1;
+}
+
+int sx_cmd_compare(int argc, char **argv)
+{
+#ifndef SX_COMPARE_HAVE_STUDY
+    (void)argc;
+    (void)argv;
+    sx_cli_error("compare: this build lacks the analytic model");
+    return 2;
+#else
+    static const struct option longopts[] = {
+        {"output", required_argument, NULL, 'o'}, {"dt", required_argument, NULL, 'd'},
+        {"ladder", required_argument, NULL, 'l'}, {"no-plots", no_argument, NULL, 'n'},
+        {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
+        {"no-audit", no_argument, NULL, 'a'},      {"jobs", required_argument, NULL, 'j'},
+        {"no-probe", no_argument, NULL, 'p'},
+        {NULL, 0, NULL, 0}};
+    sx_compare_study_options opt;
+    sx_compare_study_default_options(&opt);
+    opt.jobs = 2; /* the finest rung in a second process */
+    const char *outdir = NULL;
+    int no_plots = 0, no_audit = 0, no_probe = 0, quiet = 0, ch;
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+        switch (ch) {
+        case 'o':
+            outdir = optarg;
+            break;
+        case 'd':
+            if (!parse_dt_list(optarg, &opt)) {
+                return 2;
+            }
+            break;
+        case 'l':
+            if (strcmp(optarg, "ode") == 0) {
+                opt.ladder = SX_COMPARE_LADDER_ODE;
+            } else if (strcmp(optarg, "rk4") == 0) {
+                opt.ladder = SX_COMPARE_LADDER_RK4;
+            } else {
+                sx_cli_error("--ladder: expected ode or rk4, got '%s'", optarg);
+                return 2;
+            }
+            break;
+        case 'n':
+            no_plots = 1;
+            break;
+        case 'a':
+            no_audit = 1;
+            break;
+        case 'p':
+            no_probe = 1;
+            break;
+        case 'j': {
+            double jobs = 0.0;
+            if (!sx_cli_parse_positive("--jobs", optarg, &jobs) || jobs != floor(jobs)) {
+                sx_cli_error("--jobs: expected 1 or 2, got '%s'", optarg);
+                return 2;
+            }
+            opt.jobs = jobs >= 2.0 ? 2 : 1;
+            break;
+        }
+        case 'q':
+            quiet = 1;
+            break;
+        case 'h':
+            compare_usage(stdout);
+            return 0;
+        default:
+            compare_usage(stderr);
+            return 2;
+        }
+    }
+    if (optind != argc - 1) {
+        sx_cli_error("compare: expected exactly one CASE file");
+        compare_usage(stderr);
+        return 2;
+    }
+    const char *case_path = argv[optind];
+    char err[SX_ERRLEN];
+    sx_case c;
+    sx_status st = sx_case_read(case_path, &c, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    char defdir[4096];
+    if (outdir == NULL) {
+        const char *base = strrchr(case_path, '/');
+        base = base ? base + 1 : case_path;
+        size_t n = strcspn(base, ".");
+        snprintf(defdir, sizeof defdir, "out/compare/%.*s", (int)n, base);
+        outdir = defdir;
+    }
+    opt.output_dir = outdir;
+    sx_compare_study *s = NULL;
+    st = sx_compare_study_run(&c, &opt, &s, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("compare %s: %s", case_path, err);
+        return st == SX_ERR_INPUT ? 2 : 1;
+    }
+    int made = 0;
+    char warning[SX_ERRLEN] = "";
+    /* Tables first (the plots read them), then the plots, then the report again
+     * with the plot links. */
+    st = sx_compare_study_write(s, outdir, 0, NULL, err, sizeof err);
+    if (st == SX_OK && !no_plots) {
+        st = sx_compare_plots_make(s, outdir, &made, warning, sizeof warning);
+        if (st == SX_OK && !made) {
+            sx_cli_error("warning: %s", warning);
+        }
+        if (st == SX_OK) {
+            st = sx_compare_study_write(s, outdir, made, made ? NULL : warning, err, sizeof err);
+        }
+    }
+    if (st == SX_OK && !no_audit) {
+        sx_compare_audit audit;
+        double dt = s->levels[s->level_count - 1].run.dt;
+        st = sx_compare_audit_compute(&c, s->topo, s->reference_result,
+                                      opt.ladder == SX_COMPARE_LADDER_ODE ? s->finest_result : NULL,
+                                      dt, &audit, err, sizeof err);
+        if (st == SX_OK) {
+            st = sx_compare_audit_write(&audit, &c, outdir, err, sizeof err);
+        }
+        if (st == SX_OK && !quiet) {
+            for (int i = 1; i < 3; i++) {
+                const sx_compare_audit_run *r = &audit.runs[i];
+                if (r->ok) {
+                    printf("audit: eq. 35 %s: t_stop %.4g s (IC %.4g s, %+.4g s), peak force "
+                           "%.4g N (IC %.4g N)\n",
+                           r->method, r->t_stop, audit.runs[0].t_stop,
+                           r->t_stop - audit.runs[0].t_stop, r->peak_force,
+                           audit.runs[0].peak_force);
+                } else {
+                    printf("audit: eq. 35 %s: run failed: %s\n", r->method, r->error);
+                }
+            }
+        }
+    }
+    if (st == SX_OK && !no_probe && opt.ladder == SX_COMPARE_LADDER_ODE) {
+        /* series 0: probe-step ladder at the model's CFM; 1-3: one step h = 1e-3 s with
+         * fixed CFM/h = 1e-8, 1e-9, 1e-10 (the floor's scaling) */
+        sx_compare_probe *probes[4] = {NULL, NULL, NULL, NULL};
+        sx_compare_probe_options po;
+        sx_compare_probe_default_options(&po);
+        po.step_count = 6;
+        for (size_t k = 0; k < po.step_count; k++) {
+            po.steps[k] = 1e-2 / pow(10.0, (double)k); /* 1e-2 ... 1e-7 s */
+        }
+        st = sx_compare_probe_run(&c, s->reference_result, &po, &probes[0], err, sizeof err);
+        for (int k = 1; k < 4 && st == SX_OK; k++) {
+            sx_compare_probe_options pf = po;
+            pf.step_count = 1;
+            pf.steps[0] = 1e-3;
+            pf.cfm = 1e-3 * pow(10.0, -7.0 - k); /* CFM/h = 1e-8, 1e-9, 1e-10 */
+            st = sx_compare_probe_run(&c, s->reference_result, &pf, &probes[k], err, sizeof err);
+        }
+        if (st == SX_OK) {
+            st = sx_compare_probe_write((const sx_compare_probe *const *)probes, 4, &c, outdir,
+                                        err, sizeof err);
+        }
+        if (st == SX_OK && !quiet) {
+            double worst = 0.0;
+            for (size_t i = 0; i < probes[0]->point_count; i += 2) {
+                double best = INFINITY;
+                for (size_t h = 0; h < probes[0]->step_count; h++) {
+                    best = fmin(best, probes[0]->points[i].rel_full[h]);
+                }
+                worst = fmax(worst, best);
+            }
+            printf("probe: at rest, best over probe steps, worst over theta: %.3g relative "
+                   "(floor K(theta) CFM/h; see probe.md)\n",
+                   worst);
+        }
+        for (int k = 0; k < 4; k++) {
+            sx_compare_probe_destroy(probes[k]);
+        }
+    }
+    if (st != SX_OK) {
+        sx_cli_error("%s", err);
+        sx_compare_study_destroy(s);
+        return 1;
+    }
+    if (!quiet) {
+        sx_compare_study_print(s, stdout);
+        printf("report: %s/report.md\n", outdir);
+    }
+    int rc = s->pass ? 0 : 1;
+    sx_compare_study_destroy(s);
+    return rc;
+#endif
+}

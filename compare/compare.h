@@ -1,0 +1,463 @@
+/* compare.h -- the cross-validation layer: diff two runs, study convergence, report.
+ *
+ * What it computes. Two result directories of the common format (mechanism.h:
+ * trajectory.csv, hinges.csv, forces.csv) -- analytic vs ODE, a fresh run vs golden
+ * data, or results from another tool -- are compared column by column. For every
+ * column c of the three files (theta, omega, delta; x, y, vx, vy, ax, ay of every
+ * hinge point; fx, fy, mag of every joint and prism_x) with values a_k (run A) and
+ * b_k (run B) on the matched rows k:
+ *   max_abs      = max_k |b_k - a_k|, and where it occurs (A's t and theta);
+ *   peak         = max_k max(|a_k|, |b_k|), the column's peak magnitude over the run;
+ *   max_rel_peak = max_abs / peak (0 when both columns are identically 0);
+ *   rms          = sqrt(mean_k (b_k - a_k)^2);
+ *   stop_err     = b - a at the stop instant (the last row of each run), signed.
+ * Plus one pseudo-column "t_stop" (trajectory) whose only sample is the time of the
+ * last row: the stop-time difference of the two runs.
+ *
+ * Row matching. The last row of each run is its stop instant (theta_stop or t_end);
+ * the two stop rows are matched with each other whatever their times. Every other
+ * ("regular") row lies on the sample grid t_k = k * sample_interval and is matched
+ * with the regular row of the other run at the same time, |t_a - t_b| <= time_tol
+ * (default 1e-9 s). A regular row without a partner is an error (grid mismatch)
+ * unless it lies after the other run's stop time (the two models stop at slightly
+ * different times), or, in subset mode, it belongs to run A (A may be sampled more
+ * finely than B: golden data keeps every n-th row). A different number of units,
+ * a missing column or a non-finite value is an error, never a silent skip.
+ *
+ * Pass/fail (numdiff-style, abs OR rel): a pair of values passes when
+ *   |a - b| <= abs_tol   or   |a - b| <= rel_tol * max(|a|, |b|).
+ * A column passes when every matched pair passes; the run passes when every
+ * selected column passes. worst_ratio = max_k |a_k - b_k| / max(abs_tol,
+ * rel_tol * max(|a_k|, |b_k|)) summarizes a column: <= 1 passes. Tolerances can be
+ * given per column (fnmatch globs, first match wins) over the global abs/rel pair.
+ *
+ * Units: SI, as in the result files; errors carry the unit of their column.
+ */
+#ifndef SX_COMPARE_H
+#define SX_COMPARE_H
+
+#include "mechanism.h"
+
+#include <stdio.h>
+
+/* Which result file a column comes from. */
+typedef enum sx_compare_file {
+    SX_COMPARE_TRAJECTORY = 0,
+    SX_COMPARE_HINGES = 1,
+    SX_COMPARE_FORCES = 2
+} sx_compare_file;
+
+/* What a column holds (to fetch its value from an sx_result). */
+typedef enum sx_compare_kind {
+    SX_COMPARE_KIND_THETA,
+    SX_COMPARE_KIND_OMEGA,
+    SX_COMPARE_KIND_DELTA,
+    SX_COMPARE_KIND_HINGE,    /* index = point, field = SX_HX..SX_HAY */
+    SX_COMPARE_KIND_FORCE,    /* index = joint, field = 0 fx, 1 fy, 2 magnitude */
+    SX_COMPARE_KIND_PRISM,    /* prism_x */
+    SX_COMPARE_KIND_STOP_TIME /* t of the last row (pseudo-column "t_stop") */
+} sx_compare_kind;
+
+/* Per-column tolerance override: columns matching `glob` (fnmatch) use abs/rel. */
+typedef struct sx_compare_tolerance {
+    char glob[64];
+    double abs_tol; /* >= 0, unit of the column */
+    double rel_tol; /* >= 0, dimensionless */
+} sx_compare_tolerance;
+
+/* Options of a diff; fill with sx_compare_diff_default_options. */
+typedef struct sx_compare_diff_options {
+    double abs_tol;      /* default 1e-12 */
+    double rel_tol;      /* default 1e-9 */
+    double time_tol;     /* row matching, default 1e-9 s */
+    const char *columns; /* comma-separated fnmatch globs selecting columns; NULL: all */
+    int subset;          /* 1: run A may have regular rows that B lacks */
+    const sx_compare_tolerance *tolerances; /* per-column overrides, first match wins */
+    size_t tolerance_count;
+} sx_compare_diff_options;
+
+void sx_compare_diff_default_options(sx_compare_diff_options *opt);
+
+/* Statistics of one column. Invariants: all finite except worst_ratio, which is
+ * +inf when a difference is nonzero and both tolerances are 0. */
+typedef struct sx_compare_column {
+    char name[32];          /* header name, e.g. "theta", "i_12_vx", "k_1_fy" */
+    sx_compare_file file;
+    sx_compare_kind kind;
+    int index, field;       /* point/joint index and field, see sx_compare_kind */
+    double abs_tol, rel_tol;/* tolerances applied to this column */
+    double max_abs;         /* max |b - a| over matched rows */
+    double max_t;           /* A's t of that row */
+    double max_theta;       /* A's theta of that row */
+    double peak;            /* max(|a|, |b|) over matched rows */
+    double max_rel_peak;    /* max_abs / peak */
+    double rms;             /* root mean square of b - a over matched rows */
+    double stop_err;        /* b - a at the stop rows */
+    double worst_ratio;     /* max |b - a| / allowed; <= 1 passes */
+    double worst_t;         /* A's t of that row */
+    size_t fail_count;      /* matched pairs out of tolerance */
+    int pass;
+} sx_compare_column;
+
+/* Result of a diff. pair_a[k], pair_b[k] are the matched row indices in A and B
+ * (regular rows in time order, then the stop rows as the last pair). */
+typedef struct sx_compare_diff {
+    int units;
+    size_t rows_a, rows_b;
+    size_t matched;             /* pairs, stop pair included */
+    size_t unmatched_a, unmatched_b; /* regular rows left over (allowed ones) */
+    size_t *pair_a, *pair_b;    /* [matched] */
+    double t_stop_a, t_stop_b;  /* time of the last rows */
+    double theta_stop_a, theta_stop_b;
+    size_t column_count;
+    sx_compare_column *columns; /* selected columns, in file order */
+    size_t failed_columns;
+    int pass;
+} sx_compare_diff;
+
+/* Diff two results of the same topology. *out is NULL on failure; SX_ERR_INPUT for
+ * a grid mismatch, different unit counts, a non-finite value, a bad glob selecting
+ * nothing; the message names the row/column. */
+sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
+                                  const sx_topology *topo, const sx_compare_diff_options *opt,
+                                  sx_compare_diff **out, char *err, size_t errlen);
+
+/* Read two result directories (sx_result_read) and diff them. */
+sx_status sx_compare_diff_dirs(const char *dir_a, const char *dir_b,
+                               const sx_compare_diff_options *opt, sx_compare_diff **out,
+                               char *err, size_t errlen);
+
+void sx_compare_diff_destroy(sx_compare_diff *d); /* NULL is a no-op */
+
+/* Value of a column at one row of a result. */
+double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t row);
+
+/* Column by name, NULL if not selected. */
+const sx_compare_column *sx_compare_diff_find(const sx_compare_diff *d, const char *name);
+
+/* The column with the largest max_rel_peak (ties: first) among those whose name
+ * matches any of the comma-separated globs; NULL if none. */
+const sx_compare_column *sx_compare_diff_worst(const sx_compare_diff *d, const char *globs);
+
+/* Print a summary line and the `top` worst columns (by worst_ratio) as a table. */
+void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top);
+
+/* Write every column's statistics as CSV (one header line, %.17g) to dir/name. */
+sx_status sx_compare_diff_write_csv(const sx_compare_diff *d, const char *dir, const char *name,
+                                    char *err, size_t errlen);
+
+/* Read a tolerance file: lines "GLOB,ABS,REL" after a header "column,abs,rel";
+ * blank lines and lines starting with '#' are ignored. *out is malloc'ed. */
+sx_status sx_compare_tolerances_read(const char *path, sx_compare_tolerance **out,
+                                     size_t *count, char *err, size_t errlen);
+
+/* 1 if name matches one of the comma-separated fnmatch globs (NULL/empty: all). */
+int sx_compare_glob_match(const char *globs, const char *name);
+
+/* ---------------------------------------------------------------- golden data */
+
+/* A copy of `in` keeping regular rows k = 0, every, 2*every, ... and the stop row
+ * (the last one). every >= 1. */
+sx_status sx_compare_decimate(const sx_result *in, const sx_topology *topo, size_t every,
+                              sx_result **out, char *err, size_t errlen);
+
+/* Write golden data into dir: the decimated result (every `every`-th row plus the
+ * stop row; trajectory.csv, hinges.csv, forces.csv) and tolerances.csv with one line
+ * per column, abs = rel_to_peak * (peak magnitude over the full run of the column's
+ * quantity group: theta, omega, delta, t_stop, hinge positions, velocities,
+ * accelerations, forces; at least abs_floor) and rel = rel_tol; `note` is written as comment lines on top
+ * (the reason for the sizes). */
+sx_status sx_compare_golden_write(const sx_result *r, const sx_topology *topo, const char *dir,
+                                  size_t every, double rel_to_peak, double abs_floor,
+                                  double rel_tol, const char *note, char *err, size_t errlen);
+
+/* ---------------------------------------------------------------- dt-ladder study
+ *
+ * The analytic IC solution (rk8pd, case tolerance) is the reference; the ladder
+ * model (the ODE multibody model at fixed step dt, or, as a self-check of this
+ * machinery, the analytic equation integrated by classical RK4 at step dt) runs at
+ * each dt of the ladder. At each dt the error against the reference is summarized per
+ * quantity q (sx_compare_quantity): max abs error over the matched rows, the peak
+ * magnitude of q over the run and their ratio ("rel"). Hinge quantities take the
+ * worst x/y column of every hinge point; the force takes the joint force vector,
+ * |F_model - F_ref|, over every revolute joint, relative to the largest |F|.
+ *
+ * Convergence: between successive dt (h, h/2) the observed order
+ * p = log2(e(h) / e(h/2)), over all rows and over the sample grid alone (stop rows
+ * left out; the verdict's order_min uses the grid, the stop rows are reported and
+ * checked apart: stop_time_abs and the stop-row errors). Richardson: from the model alone, the two finest runs give
+ * d = max |y(h) - y(2h)| and the estimate of the remaining error of y(h) is
+ * d / (2^p - 1), p observed between the two finest model-vs-model differences (or,
+ * with only two model runs, the order against the reference); its agreement with the
+ * actual error says the model converges to the reference.
+ */
+
+/* Quantities of the error table. */
+typedef enum sx_compare_quantity {
+    SX_COMPARE_Q_THETA = 0,
+    SX_COMPARE_Q_OMEGA,
+    SX_COMPARE_Q_DELTA,
+    SX_COMPARE_Q_POSITION,     /* worst hinge x/y */
+    SX_COMPARE_Q_VELOCITY,     /* worst hinge vx/vy */
+    SX_COMPARE_Q_ACCELERATION, /* worst hinge ax/ay */
+    SX_COMPARE_Q_FORCE,        /* worst joint force vector */
+    SX_COMPARE_Q_COUNT
+} sx_compare_quantity;
+
+/* Short name of a quantity ("theta", ..., "force"). */
+const char *sx_compare_quantity_name(sx_compare_quantity q);
+
+/* Which model runs over the dt ladder. */
+typedef enum sx_compare_ladder {
+    SX_COMPARE_LADDER_ODE = 0, /* the ODE multibody model (needs odesim) */
+    SX_COMPARE_LADDER_RK4 = 1  /* the analytic EOM with fixed-step RK4: self-check */
+} sx_compare_ladder;
+
+/* Error of one quantity over a run. */
+typedef struct sx_compare_error {
+    double max_abs;    /* max |model - reference| */
+    double peak;       /* max magnitude over the run (both runs) */
+    double rel;        /* max_abs / peak (0 if peak is 0) */
+    double t, theta;   /* reference t and theta where max_abs occurs */
+    char where[32];    /* worst column or joint */
+} sx_compare_error;
+
+/* Figures of one model run. */
+typedef struct sx_compare_run_info {
+    char label[32];         /* "analytic", "ode-dt0.001", "rk4-dt0.001" */
+    double dt;              /* s; 0 for the reference */
+    double wall_time;       /* s, the solve alone */
+    double t_stop;          /* time of the last row */
+    int stopped_at_theta;   /* 1: reached theta_stop; 0: t_end */
+    double constraint_separation; /* largest joint separation over the run, m (NaN: n/a) */
+    double energy_residual; /* the run's own energy balance residual, relative (NaN: n/a) */
+    long steps;             /* steps taken */
+    char settings[128];     /* the model's settings, e.g. "dWorldStep erp 1 cfm 3.1e-13" */
+} sx_compare_run_info;
+
+/* Per-joint force error (vector, |F_model - F_ref|). */
+typedef struct sx_compare_joint_error {
+    char joint[SX_NAMELEN];
+    double max_abs, peak, rel, t, theta;
+    double stop_err;        /* |dF| at the stop rows */
+} sx_compare_joint_error;
+
+/* Errors on one theta bin (reference theta in [theta_lo, theta_hi)). */
+typedef struct sx_compare_theta_bin {
+    double theta_lo, theta_hi;
+    size_t rows;
+    double err[SX_COMPARE_Q_COUNT];  /* max abs error within the bin */
+    double peak[SX_COMPARE_Q_COUNT]; /* max magnitude within the bin */
+} sx_compare_theta_bin;
+
+/* One rung of the ladder. */
+typedef struct sx_compare_level {
+    sx_compare_run_info run;
+    sx_compare_error err[SX_COMPARE_Q_COUNT];      /* all matched rows, stop rows included */
+    sx_compare_error err_grid[SX_COMPARE_Q_COUNT]; /* sample grid only (stop rows left out) */
+    double stop_err[SX_COMPARE_Q_COUNT];           /* error at the stop rows alone */
+    double stop_time_err;   /* t_stop(model) - t_stop(reference), s */
+    double *joint_max_abs;  /* [joint_count] max |dF| per joint, all rows */
+    double *joint_max_abs_grid; /* [joint_count] the same on the sample grid */
+} sx_compare_level;
+
+/* One check of the verdict. */
+typedef struct sx_compare_check {
+    char name[32];   /* case key, e.g. "theta_rel" */
+    double value;    /* measured at the finest dt */
+    double limit;    /* from [tolerances] */
+    int pass;        /* value <= limit (order_min: value >= limit) */
+    char detail[64]; /* which column/joint decides */
+} sx_compare_check;
+
+enum { SX_COMPARE_MAX_LEVELS = 16, SX_COMPARE_THETA_BINS = 12 };
+
+/* Options of a study; fill with sx_compare_study_default_options. */
+typedef struct sx_compare_study_options {
+    sx_compare_ladder ladder;
+    size_t dt_count;
+    double dt[SX_COMPARE_MAX_LEVELS]; /* strictly decreasing, each dividing sample_interval */
+    const char *output_dir;           /* NULL: run in memory only */
+    int jobs;  /* 2: the finest rung runs in a child process (needs output_dir; its result
+                * is read back from the files, %.17g round trip); default 1 */
+} sx_compare_study_options;
+
+/* Default: ladder ODE, dt = 1e-3, 5e-4, ..., 3.125e-5. */
+void sx_compare_study_default_options(sx_compare_study_options *opt);
+
+typedef struct sx_compare_study {
+    sx_case mech;
+    sx_topology *topo;
+    sx_compare_ladder ladder;
+    sx_compare_run_info reference;
+    size_t level_count;
+    sx_compare_level levels[SX_COMPARE_MAX_LEVELS];
+    /* order[k][q]: between levels k and k+1 (k < level_count - 1); NaN if undefined */
+    double order[SX_COMPARE_MAX_LEVELS][SX_COMPARE_Q_COUNT];
+    double *joint_order;    /* [(level_count - 1) * joint_count] */
+    /* the same on the sample grid: the stop rows are placed by each model's own event
+     * location (ODE: linear interpolation between steps), whose error depends on where
+     * the stop falls within a step; the order of the dynamics is read on the grid */
+    double order_grid[SX_COMPARE_MAX_LEVELS][SX_COMPARE_Q_COUNT];
+    double *joint_order_grid;
+    /* Richardson estimate of the remaining error at the finest dt, per quantity,
+     * and the model-only order it used */
+    double richardson[SX_COMPARE_Q_COUNT];
+    double richardson_order[SX_COMPARE_Q_COUNT];
+    sx_compare_joint_error *joints;  /* [joint_count] at the finest dt */
+    sx_compare_theta_bin bins[SX_COMPARE_THETA_BINS];
+    size_t check_count;
+    sx_compare_check checks[16];
+    int pass;               /* every check passed (no checks: pass) */
+    double wall_time;       /* whole study, s */
+    /* results kept for the plots: reference and finest model run */
+    sx_result *reference_result;
+    sx_result *finest_result;
+} sx_compare_study;
+
+/* Run the reference and the ladder; with opt->output_dir, write DIR/analytic/ and one
+ * directory per dt (sx_result_write + summary.json). SX_ERR_INPUT for a bad ladder;
+ * a model failure is reported with the dt. */
+sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options *opt,
+                               sx_compare_study **out, char *err, size_t errlen);
+
+void sx_compare_study_destroy(sx_compare_study *s); /* NULL is a no-op */
+
+/* Write errors.csv, convergence.csv, joints.csv, theta-bins.csv, errors.json and
+ * report.md into dir. plots_note: a line for the report about the plots (may be
+ * NULL); plots: 1 when the plots were made (links in report.md). */
+sx_status sx_compare_study_write(const sx_compare_study *s, const char *dir, int plots,
+                                 const char *plots_note, char *err, size_t errlen);
+
+/* Make the plots (PNG + SVG) into dir/plots with gnuplot from the files the study
+ * wrote. Returns SX_OK and sets *made = 1 on success; a missing or failing gnuplot
+ * gives SX_OK, *made = 0 and a warning in `warning`. */
+sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int *made,
+                                char *warning, size_t warnlen);
+
+/* Print the error and convergence tables and the verdict. */
+void sx_compare_study_print(const sx_compare_study *s, FILE *out);
+
+/* ---------------------------------------------------------------- paper audit
+ *
+ * The paper's eq. 35 as printed (long form; short form with A = N(N+1)(N-1) and
+ * B = 3NJ as printed), run through the analytic solver (--method paper-long,
+ * paper-short), against the IC solution and the ODE model: stop time, theta(t)
+ * error, peak joint force and its error. Term by term: eq. 33 reads
+ * M delta + C omega^2 = Q; the printed forms are put in the same shape with the
+ * scale fixed by their numerator (24 F l cos(theta/2) = 48 Q_IC for the slider drive):
+ * M_printed = (printed denominator) / 48, C_printed = (printed omega^2 term) / 48.
+ * For the uniform chain without tip loads
+ *   48 M_IC = 24 N J + 6 m N l^2 + 8 N(N^2-1) m l^2 sin^2(theta/2) + 12 m_K0 l^2 cos^2(theta/2)
+ *   48 C_IC = 2 N(N^2-1) m l^2 sin(theta) - 3 m_K0 l^2 sin(theta)   (C = M'/2)
+ *   48 Q_IC = 24 F l cos(theta/2) (+ tip loads)
+ * and the printed long form has 3NJ, 3mNl^2, 4N(N^2-1) m l^2 and N(N^2-1) m l^2 in
+ * their places. The audit evaluates both numerically at a set of theta (the IC terms
+ * from sx_eom_terms_eval, the printed ones from the solver's delta) and reports the
+ * factors. Section 4 claim: where along theta the accelerations and hinge forces of
+ * the IC solution rise sharply (theta at which they first exceed 2, 10, 100 times
+ * their initial values).
+ */
+typedef struct sx_compare_audit_run {
+    char method[16];      /* "ic", "paper-long", "paper-short" */
+    int ok;               /* 0: the run failed, see error */
+    char error[256];
+    double t_stop;        /* s */
+    double theta_err_max; /* max |theta - theta_IC| over the common rows, rad */
+    double theta_err_t;   /* where (t) */
+    double peak_force;    /* max |F| over the run and all joints, N */
+    char peak_joint[SX_NAMELEN];
+    double peak_force_theta;
+    double force_err_max; /* max |F - F_IC| (vector) over the common rows, N */
+} sx_compare_audit_run;
+
+enum { SX_COMPARE_AUDIT_THETAS = 7 };
+
+typedef struct sx_compare_audit_terms {
+    double theta;
+    double m_ic, c_ic, q_ic;            /* eq. 33 from the ICs */
+    double m_long, c_long;              /* printed long form, scaled to Q_IC */
+    double m_short, c_short;            /* printed short form, scaled to Q_IC */
+    double delta_ic, delta_long, delta_short; /* at omega = 0 */
+} sx_compare_audit_terms;
+
+typedef struct sx_compare_audit {
+    sx_compare_audit_run runs[3];
+    double ode_t_stop;    /* finest ODE run, NaN if none */
+    double ode_dt;
+    /* fitted decomposition M = M0 + M2 sin^2(theta/2), C = C1 sin(theta), x 48 */
+    double m0[3], m2[3], c1[3];        /* [ic, long, short] */
+    double m0_j[3], m0_rest[3];        /* M0 = m0_j * J + m0_rest (J: pole inertia) */
+    sx_compare_audit_terms terms[SX_COMPARE_AUDIT_THETAS];
+    /* section 4: theta where |delta| and the worst joint force first exceed 2, 10,
+     * 100 x their t = 0 values (NaN: never), and where they peak */
+    double rise_delta[3], rise_force[3], rise_accel[3];
+    double peak_delta_theta, peak_force_theta;
+    double initial_delta, initial_force;
+} sx_compare_audit;
+
+/* Run the audit of case c; ode (may be NULL) is the finest ODE run, ode_dt its step.
+ * ic_result: the IC reference run (from the study). */
+sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
+                               const sx_result *ic_result, const sx_result *ode, double ode_dt,
+                               sx_compare_audit *audit, char *err, size_t errlen);
+
+/* Write audit.md and audit.json into dir. */
+sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, const char *dir,
+                                 char *err, size_t errlen);
+
+/* ---------------------------------------------------------------- force probe
+ *
+ * At states (theta, omega) across the run's theta range, at rest (omega = 0) and
+ * moving (omega of the reference run at that theta), the ODE bodies are placed
+ * exactly in that configuration (sx_odesim_world_create), one step of length h is
+ * taken, and ODE's joint feedback is compared per joint with the analytic hinge forces
+ * at that state, relative to the joint's |F|, for a ladder of probe steps h.
+ * One step from a built state solves the velocity constraint J(q_n) v_(n+1) = 0 with
+ * J at the start of the step, so its accelerations satisfy J a = 0 instead of
+ * J a + J' v = 0: it misses the velocity-dependent part of the forces,
+ * F(theta, omega, delta(theta, omega)) - F(theta, 0, delta(theta, 0)) (centripetal
+ * terms H omega^2 and the C omega^2 term of delta). rel_rest compares the feedback with
+ * F(theta, 0, delta(theta, 0)): if it is at the at-rest floor, the missing part is
+ * exactly that.
+ */
+typedef struct sx_compare_probe_options {
+    size_t theta_count;  /* states across the theta range (default 10) */
+    size_t step_count;   /* probe steps (default 5: 1e-3 ... 1e-7 s) */
+    double steps[8];
+    double cfm;          /* < 0: the ODE model's automatic CFM (CFM/h constant) */
+} sx_compare_probe_options;
+
+void sx_compare_probe_default_options(sx_compare_probe_options *opt);
+
+typedef struct sx_compare_probe_point {
+    double theta, omega;
+    double rel_full[8];   /* max_j |F_ode - F(theta, omega, delta)| / |F_j| per step */
+    double rel_rest[8];   /* max_j |F_ode - F(theta, 0, delta(theta, 0))| / its |F_j| */
+    double rel_ode_vs_rest[8]; /* moving: max_j |F_ode - F_ode(at rest, same theta)| / |F_j| */
+    double cfm_used[8];
+    char worst_joint[8][SX_NAMELEN];
+    double velocity_part_rel; /* max_j |F(.., omega, ..) - F(.., 0, ..)| / |F_j| */
+} sx_compare_probe_point;
+
+typedef struct sx_compare_probe {
+    size_t step_count;
+    double steps[8];
+    double cfm;
+    size_t point_count;            /* 2 * theta_count: at rest, moving, per theta */
+    sx_compare_probe_point *points;
+    size_t breakdowns;             /* steps where dWorldStep broke down (NaN entries) */
+} sx_compare_probe;
+
+/* Run the probe (needs the ODE model; SX_ERR_INPUT without it). reference: the IC run,
+ * for omega along the trajectory (NULL: moving states get omega = 0). */
+sx_status sx_compare_probe_run(const sx_case *c, const sx_result *reference,
+                               const sx_compare_probe_options *opt, sx_compare_probe **out,
+                               char *err, size_t errlen);
+void sx_compare_probe_destroy(sx_compare_probe *p); /* NULL is a no-op */
+
+/* Write probe.csv and probe.md for a set of probe series into dir. */
+sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t count,
+                                 const sx_case *c, const char *dir, char *err, size_t errlen);
+
+#endif /* SX_COMPARE_H */
