@@ -425,8 +425,11 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
     {
         for (size_t k = 0; k < KEY_COUNT; k++) {
             const key_spec *key = &case_keys[k];
+            if (strcmp(key->section, "tolerances") != 0) {
+                continue; /* only [tolerances] fields are doubles read this way */
+            }
             double v = *(const double *)(const void *)((const char *)c + key->offset);
-            if (strcmp(key->section, "tolerances") == 0 && !isnan(v) && !(v >= 0.0)) {
+            if (!isnan(v) && !(v >= 0.0)) {
                 FAIL("tolerances", key->name, "expected a value >= 0, got %.17g", v);
             }
         }
@@ -551,8 +554,11 @@ cJSON *sx_case_to_json(const sx_case *c)
     {
         for (size_t k = 0; k < KEY_COUNT; k++) {
             const key_spec *key = &case_keys[k];
+            if (strcmp(key->section, "tolerances") != 0) {
+                continue;
+            }
             double v = *(const double *)(const void *)((const char *)c + key->offset);
-            if (strcmp(key->section, "tolerances") == 0 && !isnan(v)) {
+            if (!isnan(v)) {
                 cJSON_AddNumberToObject(tol, key->name, v);
             }
         }
