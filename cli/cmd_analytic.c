@@ -155,8 +155,9 @@ int sx_cmd_analytic(int argc, char **argv)
     if (code == 0 && !no_write) {
         t0 = seconds_now();
         st = sx_result_write(res, topo, outdir, err, sizeof err);
-        cJSON *summary = summary_json(&c, topo, &opt, &stats, res->rows, solve_s);
         write_s = seconds_now() - t0;
+        cJSON *summary = summary_json(&c, topo, &opt, &stats, res->rows, solve_s);
+        sx_cli_clearance_summary(summary, &c, res);
         cJSON_AddNumberToObject(cJSON_GetObjectItem(summary, "wall_time_s"), "write_csv", write_s);
         char *text = cJSON_Print(summary);
         if (st == SX_OK) {

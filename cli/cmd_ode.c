@@ -101,9 +101,13 @@ static cJSON *summary_json(const sx_case *c, const sx_odesim_options *opt,
 }
 
 static int write_summary(const char *dir, const sx_case *c, const sx_odesim_options *opt,
-                         const sx_odesim_stats *stats, const sx_topology *topo, size_t rows)
+                         const sx_odesim_stats *stats, const sx_topology *topo,
+                         const sx_result *res)
 {
-    cJSON *root = summary_json(c, opt, stats, topo, rows);
+    cJSON *root = summary_json(c, opt, stats, topo, res->rows);
+    if (root != NULL) {
+        sx_cli_clearance_summary(root, c, res);
+    }
     char *text = root != NULL ? cJSON_Print(root) : NULL;
     cJSON_Delete(root);
     if (text == NULL) {
@@ -216,7 +220,7 @@ int sx_cmd_ode(int argc, char **argv)
         rc = 1;
         goto done;
     }
-    rc = write_summary(dir, &c, &opt, &stats, topo, res->rows);
+    rc = write_summary(dir, &c, &opt, &stats, topo, res);
     if (rc != 0) {
         goto done;
     }

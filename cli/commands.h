@@ -5,6 +5,8 @@
 
 #include <stdio.h>
 
+#include "mechanism.h"
+
 int sx_cmd_analytic(int argc, char **argv);
 int sx_cmd_ode(int argc, char **argv);
 int sx_cmd_clearance(int argc, char **argv);
@@ -19,5 +21,10 @@ void sx_cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* Parse a positive finite number from an option argument; 0 on failure (message
  * printed naming the option). */
 int sx_cli_parse_positive(const char *option, const char *text, double *out);
+
+struct cJSON;
+/* Add the "clearance" block (usable range, trajectory minimum, warnings) to a run's
+ * summary.json and print its warnings; nothing when the clearance module is not built. */
+void sx_cli_clearance_summary(struct cJSON *summary, const sx_case *c, const sx_result *r);
 
 #endif

@@ -74,6 +74,12 @@ check "t_end before theta_stop exits 0" test "$(status "$bin" analytic "$tmp/sho
 check "t_end stop in summary" grep -q '"reason":[[:space:]]*"t_end"' "$tmp/short/summary.json"
 check "last row at t_end" test "$(tail -1 "$tmp/short/trajectory.csv" | cut -d, -f1)" = 0.5
 
+# clearance: summary.json has the trajectory minimum; theta0 outside the usable range warns
+check "summary has the clearance block" grep -q '"min_clearance"' "$tmp/paper/summary.json"
+sed -e 's/^theta = .*/theta = 0.012/' "$data/cases/folding.ini" >"$tmp/tight.ini"
+check "tight case still runs" test "$(status "$bin" analytic "$tmp/tight.ini" -o "$tmp/tight")" = 0
+check "tight case warns naming the pair" grep -q "warning: theta0 = 0.012 rad is below the usable range .*: a_1/a_2 interferes" "$tmp/err"
+
 # SIGINT during a run: exit 130, no file that looks complete
 sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 500/' \
     -e 's/^theta_stop = .*/theta_stop = 3.1/' "$data/cases/paper.ini" >"$tmp/long.ini"

@@ -12,7 +12,9 @@ static int sx_test_passed_count __attribute__((unused)) = 0;
 static int sx_test_failed_count __attribute__((unused)) = 0;
 
 static inline void sx_test_report(int ok, const char *file, int line, const char *fmt, va_list ap,
-                           const char *detail)
+                                  const char *detail) __attribute__((format(printf, 4, 0)));
+static inline void sx_test_report(int ok, const char *file, int line, const char *fmt, va_list ap,
+                                  const char *detail)
 {
     if (ok) {
         sx_test_passed_count++;

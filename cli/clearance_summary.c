@@ -1,0 +1,31 @@
+/* clearance_summary.c -- the clearance block of a model run's summary.json: usable
+ * theta range, minimum clearance along the trajectory and its instant, and a warning
+ * naming the limiting pair when theta0 or theta_stop lies outside the usable range. */
+#include "commands.h"
+
+#include <cjson/cJSON.h>
+#include <string.h>
+
+#ifdef SX_HAVE_CLEARANCE
+#include "clearance.h"
+#endif
+
+void sx_cli_clearance_summary(cJSON *summary, const sx_case *c, const sx_result *r)
+{
+#ifdef SX_HAVE_CLEARANCE
+    cJSON *block = NULL;
+    char warn[2048] = "", err[SX_ERRLEN] = "";
+    if (sx_clearance_report(c, r, 0, &block, warn, sizeof warn, err, sizeof err) != SX_OK) {
+        sx_cli_error("warning: clearance not computed: %s", err);
+        return;
+    }
+    cJSON_AddItemToObject(summary, "clearance", block);
+    for (char *line = strtok(warn, "\n"); line != NULL; line = strtok(NULL, "\n")) {
+        sx_cli_error("%s", line); /* the line says "warning: ..." */
+    }
+#else
+    (void)summary;
+    (void)c;
+    (void)r;
+#endif
+}
