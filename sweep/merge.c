@@ -202,6 +202,9 @@ static const char *const result_columns[][2] = {
     {"analytic", "stop_reason"},     {"analytic", "t_stop"},          {"analytic", "theta_stop"},
     {"analytic", "omega_stop"},      {"analytic", "peak_force"},      {"analytic", "peak_force_joint"},
     {"analytic", "peak_force_t"},    {"analytic", "peak_force_theta"}, {"analytic", "energy_residual"},
+    {"ode", "t_stop"},               {"ode", "stop_time_err"},        {"ode", "theta_err"},
+    {"ode", "omega_rel"},            {"ode", "force_rel"},            {"ode", "force_where"},
+    {"ode", "theta_order"},          {"ode", "force_order"},
 };
 #define RESULT_COLUMNS (sizeof result_columns / sizeof result_columns[0])
 
@@ -257,12 +260,13 @@ static sx_status write_tables(const merge_ctx *m, const char *out_dir, char *err
     fputs(",status", fc);
     fputs(" | status", fm);
     for (size_t c = 0; c < RESULT_COLUMNS; c++) {
-        fprintf(fc, ",%s", result_columns[c][1]);
-        fprintf(fm, " | %s", result_columns[c][1]);
+        const char *prefix = strcmp(result_columns[c][0], "analytic") == 0 ? "" : "ode_";
+        fprintf(fc, ",%s%s", prefix, result_columns[c][1]);
+        fprintf(fm, " | %s%s", prefix, result_columns[c][1]);
     }
-    fputs(",error\n", fc);
-    fputs(" | error |\n|---", fm);
-    for (size_t c = 0; c < (size_t)m->param_count + RESULT_COLUMNS + 2; c++) {
+    fputs(",verdict,error\n", fc);
+    fputs(" | verdict | error |\n|---", fm);
+    for (size_t c = 0; c < (size_t)m->param_count + RESULT_COLUMNS + 3; c++) {
         fputs("|---", fm);
     }
     fputs("|\n", fm);
@@ -294,6 +298,11 @@ static sx_status write_tables(const merge_ctx *m, const char *out_dir, char *err
             put_value(fc, v, 0);
             put_value(fm, v, 1);
         }
+        const cJSON *verdict = cJSON_GetObjectItem(line, "verdict");
+        fputc(',', fc);
+        fputs(" | ", fm);
+        put_value(fc, verdict, 0);
+        put_value(fm, verdict, 1);
         const cJSON *error = cJSON_GetObjectItem(line, "error");
         fputc(',', fc);
         fputs(" | ", fm);

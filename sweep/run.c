@@ -1,6 +1,9 @@
 /* run.c -- running a sweep: one JSON line per case appended atomically, resumable,
  * spread over local worker processes and deterministic shards. */
 #include "analytic.h"
+#ifdef SX_HAVE_COMPARE
+#include "compare.h"
+#endif
 #include "sweep.h"
 #include "sweep_internal.h"
 
@@ -75,6 +78,44 @@ static void analytic_figures(const sx_case *c, cJSON *line, char *err, size_t er
     sx_topology_destroy(topo);
 }
 
+#ifdef SX_HAVE_COMPARE
+/* ODE at the sweep's dt against the analytic reference: the compare module's study
+ * on the two-rung ladder 2 dt, dt (errors relative to peak and stop-time error at dt,
+ * the observed order between the rungs, the verdict against the case's [tolerances]). */
+static void ode_figures(const sx_sweep *s, const sx_case *c, cJSON *line, char *err,
+                        size_t errlen)
+{
+    sx_compare_study_options opt;
+    sx_compare_study_default_options(&opt);
+    opt.dt_count = 2;
+    opt.dt[0] = 2.0 * s->dt;
+    opt.dt[1] = s->dt;
+    opt.output_dir = NULL;
+    opt.jobs = 1;
+    sx_compare_study *study = NULL;
+    sx_status st = sx_compare_study_run(c, &opt, &study, err, errlen);
+    cJSON *o = cJSON_AddObjectToObject(line, "ode");
+    if (st != SX_OK) {
+        cJSON_AddStringToObject(o, "error", err);
+        cJSON_AddStringToObject(line, "verdict", "error");
+        sx_compare_study_destroy(study);
+        return;
+    }
+    const sx_compare_level *lv = &study->levels[1];
+    cJSON_AddNumberToObject(o, "dt", s->dt);
+    cJSON_AddNumberToObject(o, "t_stop", lv->run.t_stop);
+    cJSON_AddNumberToObject(o, "stop_time_err", lv->stop_time_err);
+    cJSON_AddNumberToObject(o, "theta_err", lv->err[SX_COMPARE_Q_THETA].max_abs);
+    cJSON_AddNumberToObject(o, "omega_rel", lv->err[SX_COMPARE_Q_OMEGA].rel);
+    cJSON_AddNumberToObject(o, "force_rel", lv->err[SX_COMPARE_Q_FORCE].rel);
+    cJSON_AddStringToObject(o, "force_where", lv->err[SX_COMPARE_Q_FORCE].where);
+    cJSON_AddNumberToObject(o, "theta_order", study->order_grid[0][SX_COMPARE_Q_THETA]);
+    cJSON_AddNumberToObject(o, "force_order", study->order_grid[0][SX_COMPARE_Q_FORCE]);
+    cJSON_AddStringToObject(line, "verdict", study->pass ? "pass" : "fail");
+    sx_compare_study_destroy(study);
+}
+#endif
+
 /* Evaluate case `index` into one JSON line (newline-terminated, malloc'd). NULL when
  * the run was interrupted: an interrupted case is not a result. */
 static char *case_line(const sx_sweep *s, long index)
@@ -99,6 +140,12 @@ static char *case_line(const sx_sweep *s, long index)
         cJSON_AddStringToObject(line, "error", err);
     } else {
         analytic_figures(&c, line, err, sizeof err);
+#ifdef SX_HAVE_COMPARE
+        const cJSON *ok = cJSON_GetObjectItem(line, "status");
+        if (s->run_ode && cJSON_IsString(ok) && strcmp(ok->valuestring, "ok") == 0) {
+            ode_figures(s, &c, line, err, sizeof err);
+        }
+#endif
     }
     cJSON_AddNumberToObject(line, "wall_time_s", now_seconds() - t0);
     char *text = NULL;

@@ -9,8 +9,8 @@
  *   mode = grid                   ; grid (full factorial) or random
  *   samples = 50                  ; random mode: number of cases
  *   seed = 1                      ; random mode: GSL mt19937 seed
- *   ode = false                   ; also run the ODE model (when built)
- *   dt = 2.5e-4                   ; ODE step
+ *   ode = false                   ; also run the ODE model at 2 dt and dt and compare
+ *   dt = 2.5e-4                   ; the finer ODE step (errors are reported at dt)
  *   [vary]
  *   mechanism.units = 2, 4, 8     ; a list
  *   load.slider_force = -60:-20:5 ; a range start:stop:count (count values, ends

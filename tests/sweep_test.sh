@@ -45,6 +45,18 @@ check "random shard 2/2" test "$(run "$bin" sweep "$rspec" -o "$tmp/r2b" --shard
 "$bin" merge "$tmp/r2a" "$tmp/r2b" -o "$tmp/rm2" >/dev/null
 check "random: 1 run = 2 shards" cmp -s "$tmp/rm1/sweep.csv" "$tmp/rm2/sweep.csv"
 
+# with the ODE model and the comparison: 2 jobs = 2 shards, and every case has a verdict
+ospec=$data/sweeps/ode-check.ini
+if "$bin" ode --help >/dev/null 2>&1; then
+    check "ode sweep, 2 jobs" test "$(run "$bin" sweep "$ospec" -o "$tmp/o1" -j 2 -q)" = 0
+    check "ode sweep, shard 1/2" test "$(run "$bin" sweep "$ospec" -o "$tmp/o2" --shard 1/2 -q)" = 0
+    check "ode sweep, shard 2/2" test "$(run "$bin" sweep "$ospec" -o "$tmp/o3" --shard 2/2 -q)" = 0
+    "$bin" merge "$tmp/o1" -o "$tmp/om1" >/dev/null
+    "$bin" merge "$tmp/o2" "$tmp/o3" -o "$tmp/om2" >/dev/null
+    check "ode sweep: 2 jobs = 2 shards" cmp -s "$tmp/om1/sweep.csv" "$tmp/om2/sweep.csv"
+    check "ode sweep: 6 verdicts pass" test "$(grep -c ',pass,' "$tmp/om1/sweep.csv")" = 6
+fi
+
 # killed half-way (SIGKILL, 2 jobs), then resumed: every case exactly once
 cat >"$tmp/big.ini" <<EOS
 [sweep]
