@@ -133,7 +133,7 @@ int sx_odesim_stepper_parse(const char *text, sx_odesim_stepper *out)
     return 0;
 }
 
-/* ERP and CFM by measurement (README-odesim.md, "Choosing ERP and CFM"). */
+/* ERP and CFM by measurement (odesim/README.md, "Choosing ERP and CFM"). */
 #define SX_ODESIM_DEFAULT_ERP 1.0
 #define SX_ODESIM_DEFAULT_CFM (-1.0) /* automatic: SX_ODESIM_CFM_PER_DT * dt */
 

@@ -12,7 +12,7 @@
  * (i_t2: a_t, b_(t+1); j_t2: b_t, a_(t+1)), j_11 (a_1 to the ground) and i_11 (b_1 to K0).
  * K0: slider_mass > 0 -> a slider joint K0-ground along Y; slider_mass = 0 -> no K0
  * body: one bilateral constraint row holds b_1's point i_11 on the line x = 0 (see
- * README-odesim.md: a contact joint's first friction direction, fixed to world X with
+ * odesim/README.md: a contact joint's first friction direction, fixed to world X with
  * infinite friction, its normal row disabled), and F acts on b_1 at i_11.
  * Loads every step: F along +Y on K0 (or on b_1 at i_11), P_i at i_N2 on a_N, P_j at
  * j_N2 on b_N. No gravity, no friction. Initial body velocities from omega0 and the
@@ -22,7 +22,7 @@
  * step is semi-implicit Euler, which is the leapfrog (Stormer-Verlet) scheme read with
  * staggered velocities: positions x_n at t_n = n dt, body velocities after step n at
  * t_n + dt/2, and the joint feedback of step n (the impulse over the step / dt) at t_n.
- * The run starts the stagger with a half step (README-odesim.md) and reports every
+ * The run starts the stagger with a half step (odesim/README.md) and reports every
  * quantity at t_n: velocities as the mean of the velocities before and after step n,
  * accelerations as their difference / dt, forces from step n's feedback; rows on the
  * sample grid are linear interpolations between step instants (2nd order overall).
@@ -35,7 +35,7 @@
  * Checked against (tests/odesim): joint separation and i_11's distance from the Y
  * axis, the K0 equation F - m_K0 a_y, statics of the static-equilibrium case, the energy
  * balance, determinism, self-convergence in dt; and, in the compare module and
- * README-odesim.md, the analytic IC solver (which this module never includes or links).
+ * odesim/README.md, the analytic IC solver (which this module never includes or links).
  */
 #ifndef SX_ODESIM_H
 #define SX_ODESIM_H
@@ -57,15 +57,15 @@ int sx_odesim_stepper_parse(const char *text, sx_odesim_stepper *out);
 typedef struct sx_odesim_options {
     double dt;                 /* fixed step, s (default 1e-4) */
     sx_odesim_stepper stepper; /* default world */
-    double erp;                /* error reduction parameter (see README-odesim.md) */
+    double erp;                /* error reduction parameter (see odesim/README.md) */
     double cfm;                /* constraint force mixing, world-wide; < 0: automatic,
-                                  SX_ODESIM_CFM_PER_DT * dt (README-odesim.md) */
+                                  SX_ODESIM_CFM_PER_DT * dt (odesim/README.md) */
     int quick_iterations;      /* SOR iterations of dWorldQuickStep */
 } sx_odesim_options;
 
 /* The automatic CFM per second of step: CFM/dt must stay above ~1e-9 or dWorldStep's
  * factorization of the (redundant) planar-hinge constraints breaks down, and the CFM
- * slip costs accuracy in proportion to CFM/dt (measured, README-odesim.md). */
+ * slip costs accuracy in proportion to CFM/dt (measured, odesim/README.md). */
 #define SX_ODESIM_CFM_PER_DT 1e-8
 
 /* Defaults: dt 1e-4 s, dWorldStep, ERP 1 and automatic CFM, chosen by measurement. */
@@ -116,7 +116,7 @@ long sx_odesim_world_messages(const sx_odesim_world *w);
 /* Joint forces (force_row[joint_count][2], MODEL.md convention) and prism_x of the state
  * (theta, omega) at t = 0, as a run would write them: a world at that state, the
  * leapfrog start, WARMUP + 2 steps of opt->dt, the feedback extrapolated back to the
- * state (O(dt^2); README-odesim.md). *delta gets dtheta/dt^2 likewise (may be NULL). */
+ * state (O(dt^2); odesim/README.md). *delta gets dtheta/dt^2 likewise (may be NULL). */
 sx_status sx_odesim_probe_forces(const sx_case *c, const sx_topology *topo,
                                  const sx_odesim_options *opt, double theta, double omega,
                                  double *force_row, double *prism_x, double *delta, char *err,

@@ -1,5 +1,5 @@
 /* run.c -- a whole ODE run: stepping, the per-step values at their own instants, and
- * the resampling onto the common sample grid (README-odesim.md, "Which instant").
+ * the resampling onto the common sample grid (odesim/README.md, "Which instant").
  *
  * Step n goes from the positions x_n at t_n = n dt with the velocities v_(n-1/2) (the
  * bodies' velocities before the step) to x_(n+1) with v_(n+1/2); its joint feedback is
@@ -377,7 +377,7 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
         st = SX_ERR_NOMEM;
         goto done;
     }
-    /* Leapfrog start: v(-dt/2) = 2 v(0) - v(dt/2) from a half step (README-odesim.md). */
+    /* Leapfrog start: v(-dt/2) = 2 v(0) - v(dt/2) from a half step (odesim/README.md). */
     st = sx_odesim_world_stagger(rs.w, opt->dt, err, errlen);
     if (st != SX_OK) {
         goto done;
@@ -397,7 +397,7 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
      * the CFM slip, and the first step from the staggered start lacks the velocity-
      * dependent joint forces), so the accelerations and forces of steps 0..WARMUP-1 carry
      * a transient that decays within a few steps. Replace them by the linear
-     * extrapolation from steps WARMUP and WARMUP+1 (error O(dt^2); README-odesim.md). */
+     * extrapolation from steps WARMUP and WARMUP+1 (error O(dt^2); odesim/README.md). */
     for (long n = 0; n < WARMUP; n++) {
         double *rn = rs.rows[n];
         const double *ra = rs.rows[WARMUP], *rb = rs.rows[WARMUP + 1];
