@@ -209,6 +209,12 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
     const double load_scale = (fabs(c->slider_force) + hypot(c->tip_force_i[0], c->tip_force_i[1]) +
                                hypot(c->tip_force_j[0], c->tip_force_j[1])) * c->pole_length;
     recorder rec = {c, opt, ctx.ic, ic0, forces, out, stats, 0.0, load_scale, 0.0};
+    /* every sample up to t_end plus the stop row, in one allocation */
+    if (sx_result_reserve(out, (size_t)ceil(c->t_end / c->sample_interval) + 2) != SX_OK) {
+        snprintf(err, errlen, "out of memory for %.0f samples", c->t_end / c->sample_interval);
+        st = SX_ERR_NOMEM;
+        goto done;
+    }
     double t = 0.0;
     double y[2] = {c->theta0, c->omega0};
     const double side = c->theta0 > c->theta_stop ? 1.0 : -1.0; /* sign of theta - stop */

@@ -188,13 +188,15 @@ int main(int argc, char **argv)
             "trajectory, hinges, forces CSV (summary.json is the CLI's)");
     sx_topology_destroy(topo);
 
-    /* 2. scaling with N: cost per sample */
+    /* 2. scaling with N: cost per sample, the same 2001 samples for every N >= 4
+     * (t_end = 2 s, before any of them reaches theta_stop) */
     static const int ns[] = {1, 2, 4, 8, 16, 32, 64};
     double xs[7], ys[7];
     int fit_n = 0;
     for (int k = 0; k < 7; k++) {
         sx_case cn = c;
         cn.units = ns[k];
+        cn.t_end = 2.0;
         topo = sx_topology_create(cn.units);
         analytic_once(&cn, topo, NULL, &samples);
         int r = reps > 7 ? 7 : reps;
@@ -202,7 +204,7 @@ int main(int argc, char **argv)
             times[i] = analytic_once(&cn, topo, NULL, &samples);
         }
         char name[64];
-        snprintf(name, sizeof name, "analytic scaling, no output");
+        snprintf(name, sizeof name, "analytic scaling, t_end 2 s, no output");
         add_row(name, cn.units, times, r, samples, "per sample: median / samples");
         if (ns[k] >= 4) {
             xs[fit_n] = ns[k];
@@ -273,10 +275,11 @@ int main(int argc, char **argv)
     fprintf(stderr, "bench: ODE cost per step ~ N^%.3f (fit over N = 4..32)\n", ode_exponent);
 #endif
 #ifdef SX_HAVE_SWEEP
-    /* 4. sweep throughput, 1 and 2 worker processes */
+    /* 4. sweep throughput, 1 and 2 worker processes: the 24 cases of
+     * bench/throughput.ini, each the analytic solution and ODE at two steps compared */
     {
         char spec[1024], dir1[600], dir2[700];
-        snprintf(spec, sizeof spec, "%s/sweeps/paper-force.ini", data);
+        snprintf(spec, sizeof spec, "%s", SX_BENCH_DIR "/throughput.ini");
         sx_sweep *sw = NULL;
         if (sx_sweep_read(spec, &sw, err, sizeof err) != SX_OK) {
             fprintf(stderr, "bench: %s\n", err);
@@ -300,7 +303,8 @@ int main(int argc, char **argv)
                 best = fmin(best, times[i]);
             }
             char name[64];
-            snprintf(name, sizeof name, "sweep paper-force.ini, %d job%s", jobs, jobs > 1 ? "s" : "");
+            snprintf(name, sizeof name, "sweep bench/throughput.ini, %d job%s", jobs,
+                     jobs > 1 ? "s" : "");
             add_row(name, c.units, times, 3, sw->total, "us/sample column is us per case");
             sweep_s[jobs - 1] = rows[row_count - 1].median_s;
         }

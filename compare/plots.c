@@ -73,7 +73,7 @@ static sx_status out_write(text_out *b, const char *dir, const char *name, char 
                        ? SX_ERR_NOMEM
                        : sx_write_file_atomic(dir, name, b->s, err, errlen);
     if (b->failed) {
-        snprintf(err, errlen, "%s/%s: out of memory", dir, name);
+        snprintf(err, errlen, "%.900s/%.100s: out of memory", dir, name);
     }
     free(b->s);
     memset(b, 0, sizeof *b);

@@ -409,8 +409,10 @@ static void add_check(sx_compare_study *s, const char *name, double value, doubl
         return;
     }
     sx_compare_check *k = &s->checks[s->check_count++];
+    char copy[sizeof k->detail]; /* detail may point into *s itself */
+    snprintf(copy, sizeof copy, "%s", detail ? detail : "");
     snprintf(k->name, sizeof k->name, "%s", name);
-    snprintf(k->detail, sizeof k->detail, "%s", detail ? detail : "");
+    memcpy(k->detail, copy, sizeof copy);
     k->value = value;
     k->limit = limit;
     k->pass = larger_is_better ? value >= limit : value <= limit;

@@ -247,6 +247,8 @@ typedef struct sx_result {
 
 sx_result *sx_result_create(const sx_topology *topo);
 void sx_result_destroy(sx_result *r); /* NULL is a no-op */
+/* Make room for `rows` rows at once (avoids regrowing a large result). */
+sx_status sx_result_reserve(sx_result *r, size_t rows);
 /* Append a zeroed row; returns SX_ERR_NOMEM on failure. *row gets its index. */
 sx_status sx_result_append(sx_result *r, size_t *row);
 static inline double *sx_result_hinge(const sx_result *r, size_t row, int point)

@@ -47,6 +47,23 @@ static int grow(double **p, size_t count)
     return 1;
 }
 
+sx_status sx_result_reserve(sx_result *r, size_t rows)
+{
+    if (rows <= r->capacity) {
+        return SX_OK;
+    }
+    size_t cap = rows;
+    size_t hp = (size_t)r->point_count * SX_HINGE_FIELDS;
+    size_t fj = (size_t)r->joint_count * 2;
+    if (!grow(&r->t, cap) || !grow(&r->theta, cap) || !grow(&r->omega, cap) ||
+        !grow(&r->delta, cap) || !grow(&r->hinge, cap * hp) || !grow(&r->force, cap * fj) ||
+        !grow(&r->prism_x, cap)) {
+        return SX_ERR_NOMEM;
+    }
+    r->capacity = cap;
+    return SX_OK;
+}
+
 sx_status sx_result_append(sx_result *r, size_t *row)
 {
     if (r->rows == r->capacity) {

@@ -1,5 +1,6 @@
 /* run.c -- running a sweep: one JSON line per case appended atomically, resumable,
  * spread over local worker processes and deterministic shards. */
+#define _DEFAULT_SOURCE /* MAP_ANONYMOUS */
 #include "analytic.h"
 #ifdef SX_HAVE_COMPARE
 #include "compare.h"
@@ -14,6 +15,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -184,14 +186,20 @@ static void progress_line(long done, long total, double started)
     fflush(stderr);
 }
 
-/* Run the listed cases, appending to fd. Returns 0, 1 on a write error, 130 when
+/* Run the listed cases, appending to fd. With `next` (shared by the worker processes)
+ * each worker takes the next case not yet taken, so that the work balances itself;
+ * without it the cases are run in order. Returns 0, 1 on a write error, 130 when
  * interrupted. */
-static int run_list(const sx_sweep *s, const long *cases, long count, long stride, long offset,
-                    int fd, int progress, long done_before, long total_shard)
+static int run_list(const sx_sweep *s, const long *cases, long count, long *next, int fd,
+                    int progress, long done_before, long total_shard)
 {
     double started = now_seconds();
     long done = done_before;
-    for (long i = offset; i < count; i += stride) {
+    for (long taken = 0;; taken++) {
+        long i = next != NULL ? __atomic_fetch_add(next, 1, __ATOMIC_RELAXED) : taken;
+        if (i >= count) {
+            return 0;
+        }
         if (sx_interrupted()) {
             return 130;
         }
@@ -209,7 +217,6 @@ static int run_list(const sx_sweep *s, const long *cases, long count, long strid
             progress_line(done, total_shard, started);
         }
     }
-    return 0;
 }
 
 /* Count newline-terminated lines of the file (for the progress line of the parent). */
@@ -281,19 +288,28 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
         jobs = pending > 0 ? (int)pending : 1;
     }
     if (jobs == 1) {
-        code = run_list(s, cases, pending, 1, 0, fd, progress, shard_done, shard_total);
+        code = run_list(s, cases, pending, NULL, fd, progress, shard_done, shard_total);
     } else {
         pid_t pids[256];
         if (jobs > 256) {
             jobs = 256;
         }
         fflush(NULL);
+        /* the index of the next pending case, shared by the workers */
+        long *next = mmap(NULL, sizeof *next, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS,
+                          -1, 0);
+        if (next == MAP_FAILED) {
+            snprintf(err, errlen, "mmap failed: %s", strerror(errno));
+            close(fd);
+            free(cases);
+            return SX_ERR_NOMEM;
+        }
+        *next = 0;
         int started_jobs = 0;
         for (int w = 0; w < jobs; w++) {
             pid_t pid = fork();
             if (pid == 0) {
-                /* worker w takes cases w, w + jobs, ... of the pending list */
-                _exit(run_list(s, cases, pending, jobs, w, fd, 0, 0, 0));
+                _exit(run_list(s, cases, pending, next, fd, 0, 0, 0));
             }
             if (pid < 0) {
                 code = 1;
@@ -308,7 +324,9 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
         int forwarded = 0;
         while (running > 0) {
             int wstatus = 0;
-            pid_t pid = waitpid(-1, &wstatus, WNOHANG);
+            /* without a progress line, block until a worker ends (a signal interrupts
+             * the wait: no SA_RESTART); with one, poll every 50 ms */
+            pid_t pid = waitpid(-1, &wstatus, progress ? WNOHANG : 0);
             if (pid > 0) {
                 running--;
                 int rc = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 1;
@@ -317,13 +335,16 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
                 }
                 continue;
             }
+            if (pid < 0 && errno == ECHILD) {
+                break;
+            }
             if (sx_interrupted() && !forwarded) {
                 for (int w = 0; w < started_jobs; w++) {
                     kill(pids[w], SIGTERM);
                 }
                 forwarded = 1;
             }
-            if (progress) {
+            if (progress && pid == 0) {
                 long now_done = shard_done + count_lines(path) - lines_before;
                 double elapsed = now_seconds() - t0;
                 double rate = elapsed > 0 ? (double)(now_done - shard_done) / elapsed : 0.0;
@@ -331,12 +352,15 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
                         shard_total, rate, rate > 0 ? (double)(shard_total - now_done) / rate : 0.0);
                 fflush(stderr);
             }
-            struct timespec pause = {0, 50000000};
-            nanosleep(&pause, NULL);
+            if (progress) {
+                struct timespec pause = {0, 50000000};
+                nanosleep(&pause, NULL);
+            }
         }
         if (sx_interrupted()) {
             code = 130;
         }
+        munmap(next, sizeof *next);
     }
     if (progress) {
         fputc('\n', stderr);
