@@ -59,8 +59,19 @@ typedef struct sx_ic {
     sx_ic_vec pole_a;   /* l u_a: vector of an a-pole, j_t1 -> i_t2 (unit frame) */
     sx_ic_vec pole_b;   /* l u_b: vector of a b-pole, i_t1 -> j_t2 (unit frame) */
     sx_ic_vec pitch;    /* T_o = [l cos(theta/2), 0]: unit-to-unit translation (eq. 14) */
-    int complete;       /* 1: every point evaluated; 0: only sx_ic_eval_bodies' subset */
+    sx_ic_angle angle_a, angle_b; /* pole-angle ICs of the a- and b-poles */
+    int level;          /* what is evaluated at theta: SX_IC_BASIS, _BODIES or _ALL */
+    /* Eq. 33 in Gram form, assembled once from the unit-frame structure: every IC is
+     * a fixed combination of the three basis ICs (T_o, l u_a, l u_b), so
+     * M = sum_kl mass[k][l] J_k.J_l + spin, C = sum_kl mass[k][l] J_k.H_l + spin',
+     * Q = F (sum_k k0[k] J_k)_y + P_i.(sum_k tip_i[k] J_k) + P_j.(...). */
+    double mass[3][3];  /* sum over bodies of m c_k c_l (with K0) */
+    double k0[3], tip_i[3], tip_j[3]; /* coefficients of i_11, i_N2, j_N2 */
+    int poles_a, poles_b;             /* pole counts per family (spin terms) */
 } sx_ic;
+
+/* Levels of evaluation (sx_ic.level). */
+enum { SX_IC_NONE = 0, SX_IC_BASIS = 1, SX_IC_BODIES = 2, SX_IC_ALL = 3 };
 
 sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo);
 void sx_ic_destroy(sx_ic *ic); /* NULL is a no-op */
@@ -68,9 +79,13 @@ void sx_ic_destroy(sx_ic *ic); /* NULL is a no-op */
 /* Evaluate every IC at theta (eqs. 11-25). */
 void sx_ic_eval(sx_ic *ic, double theta);
 
-/* Evaluate only what the equation of motion and the forces need: pole vectors, T_o,
- * centres of mass, pole angles, and the loaded points i_11, i_N2, j_N2. */
+/* Evaluate only what the forces need: pole vectors, T_o, centres of mass, pole angles,
+ * and the loaded points i_11, i_N2, j_N2. */
 void sx_ic_eval_bodies(sx_ic *ic, double theta);
+
+/* Evaluate only the basis ICs (pole vectors, T_o, pole-angle ICs): what the Gram form
+ * of the equation of motion needs. */
+void sx_ic_eval_basis(sx_ic *ic, double theta);
 
 /* The same point as computed from unit `unit`'s frame (a shared hinge belongs to two
  * units): which = 0..4 for j_t1, i_t1, k_t, i_t2, j_t2 of that unit. */
@@ -96,6 +111,10 @@ typedef struct sx_eom_terms {
 
 void sx_eom_terms_eval(const sx_ic *ic, sx_eom_terms *terms);
 
+/* The same terms from the Gram form (O(1) in N; the solver's right-hand side). Needs
+ * only the basis ICs (any evaluation level). */
+void sx_eom_terms_eval_gram(const sx_ic *ic, sx_eom_terms *terms);
+
 /* Angular acceleration delta at (theta, omega) by the given method. ic is evaluated at
  * theta on return. */
 double sx_eom_delta(sx_ic *ic, sx_eom_method method, double theta, double omega);
@@ -117,7 +136,8 @@ typedef struct sx_forces_work sx_forces_work;
 sx_forces_work *sx_forces_work_create(const sx_topology *topo);
 void sx_forces_work_destroy(sx_forces_work *w); /* NULL is a no-op */
 
-/* Fill force_row ([joint_count][2]) and *prism_x at the ICs' theta with (omega, delta).
+/* Fill force_row ([joint_count][2]) and *prism_x at the ICs' theta with (omega, delta);
+ * the ICs must be evaluated at least by sx_ic_eval_bodies.
  * *k0_residual gets the K0 equation's Y residual m_K0 a_y - F - f_y(on K0), N.
  * Returns SX_ERR_SINGULAR when a unit's system is singular (theta within 1e-12 of 0
  * or pi). */

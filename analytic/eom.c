@@ -56,6 +56,34 @@ void sx_eom_terms_eval(const sx_ic *ic, sx_eom_terms *terms)
                    dot2(c->tip_force_j, tip_j->J);
 }
 
+void sx_eom_terms_eval_gram(const sx_ic *ic, sx_eom_terms *terms)
+{
+    const sx_case *c = ic->mech;
+    const sx_ic_vec *basis[3] = {&ic->pitch, &ic->pole_a, &ic->pole_b};
+    double mass = 0.0, velocity = 0.0;
+    for (int k = 0; k < 3; k++) {
+        for (int l = 0; l < 3; l++) {
+            mass += ic->mass[k][l] * dot2(basis[k]->J, basis[l]->J);
+            velocity += ic->mass[k][l] * dot2(basis[k]->J, basis[l]->H);
+        }
+    }
+    const double inertia = sx_case_pole_inertia(c);
+    const sx_ic_angle *ga = &ic->angle_a, *gb = &ic->angle_b;
+    mass += inertia * (ic->poles_a * ga->G * ga->G + ic->poles_b * gb->G * gb->G);
+    velocity += inertia * (ic->poles_a * ga->G * ga->H + ic->poles_b * gb->G * gb->H);
+    double jk[2] = {0.0, 0.0}, ji[2] = {0.0, 0.0}, jj[2] = {0.0, 0.0};
+    for (int k = 0; k < 3; k++) {
+        for (int d = 0; d < 2; d++) {
+            jk[d] += ic->k0[k] * basis[k]->J[d];
+            ji[d] += ic->tip_i[k] * basis[k]->J[d];
+            jj[d] += ic->tip_j[k] * basis[k]->J[d];
+        }
+    }
+    terms->inertia = mass;
+    terms->velocity = velocity;
+    terms->force = c->slider_force * jk[1] + dot2(c->tip_force_i, ji) + dot2(c->tip_force_j, jj);
+}
+
 /* Eq. 35 as printed. Long form:
  *   delta = (24 F l cos(theta/2) - N(N+1)(N-1) m omega^2 l^2 sin(theta))
  *         / (3NJ + 3mNl^2 + 4N(N+1)(N-1) m l^2 sin^2(theta/2))
@@ -82,14 +110,14 @@ static double paper_delta(const sx_case *c, int short_form, double theta, double
 
 double sx_eom_delta(sx_ic *ic, sx_eom_method method, double theta, double omega)
 {
-    if (ic->theta != theta) {
-        sx_ic_eval_bodies(ic, theta);
+    if (ic->theta != theta || ic->level < SX_IC_BASIS) {
+        sx_ic_eval_basis(ic, theta);
     }
     if (method == SX_EOM_PAPER_LONG || method == SX_EOM_PAPER_SHORT) {
         return paper_delta(ic->mech, method == SX_EOM_PAPER_SHORT, theta, omega);
     }
     sx_eom_terms terms;
-    sx_eom_terms_eval(ic, &terms);
+    sx_eom_terms_eval_gram(ic, &terms);
     /* Eq. 33: M delta + C omega^2 = Q. */
     return (terms.force - terms.velocity * omega * omega) / terms.inertia;
 }
@@ -126,7 +154,7 @@ double sx_load_work(const sx_ic *from, const sx_ic *to)
 
 void sx_kinematics_eval(sx_ic *ic, double theta, double omega, double delta, double *hinge_row)
 {
-    if (ic->theta != theta || !ic->complete) {
+    if (ic->theta != theta || ic->level < SX_IC_ALL) {
         sx_ic_eval(ic, theta);
     }
     for (int p = 0; p < ic->topo->point_count; p++) {

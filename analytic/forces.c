@@ -2,6 +2,7 @@
  * method (paper eqs. 36-38), generalized to any N, slider mass and tip loads. */
 #include "analytic.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -45,6 +46,7 @@ static double cross2(const double d[2], const double f[2])
 sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, double delta,
                          double *force_row, double *prism_x, double *k0_residual)
 {
+    assert(ic->level >= SX_IC_BODIES && "evaluate the ICs (sx_ic_eval) before the forces");
     const sx_case *c = ic->mech;
     const sx_topology *topo = ic->topo;
     const int n = topo->units;
@@ -104,7 +106,8 @@ sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, doubl
         const double e1 = ma - cross2(arm_a_pivot, ra);
         const double e2 = mb - cross2(arm_b_left, rab) + cross2(arm_b_pivot, ra);
         const double det = cross2(u, v); /* (l/2)^2 sin(angle between the poles) */
-        const double ratio = fabs(det) / (hypot(u[0], u[1]) * hypot(v[0], v[1]));
+        const double ratio =
+            fabs(det) / sqrt((u[0] * u[0] + u[1] * u[1]) * (v[0] * v[0] + v[1] * v[1]));
         if (ratio < w->min_ratio) {
             w->min_ratio = ratio;
         }

@@ -36,6 +36,56 @@ static void pole_vector(double length, double s, double theta, sx_ic_vec *v, sx_
     angle->H = 0.0; /* phi is linear in theta */
 }
 
+/* Coefficients of a unit point on the basis (T_o, l u_a, l u_b): sx_ic_unit_point is
+ * linear in the basis vectors, so evaluating it on unit basis vectors reads them off. */
+static void unit_point_coefficients(const sx_ic *ic, int unit, int which, double coef[3])
+{
+    sx_ic probe = *ic;
+    for (int k = 0; k < 3; k++) {
+        memset(&probe.pitch, 0, sizeof probe.pitch);
+        memset(&probe.pole_a, 0, sizeof probe.pole_a);
+        memset(&probe.pole_b, 0, sizeof probe.pole_b);
+        sx_ic_vec *basis = k == 0 ? &probe.pitch : k == 1 ? &probe.pole_a : &probe.pole_b;
+        basis->r[0] = 1.0;
+        sx_ic_vec out;
+        sx_ic_unit_point(&probe, unit, which, &out);
+        coef[k] = out.r[0];
+    }
+}
+
+/* Assemble the Gram form of eq. 33 (see sx_ic in analytic.h). */
+static void eom_form(sx_ic *ic)
+{
+    const sx_topology *topo = ic->topo;
+    const int n = topo->units;
+    const double m = ic->mech->pole_mass;
+    memset(ic->mass, 0, sizeof ic->mass);
+    ic->poles_a = ic->poles_b = 0;
+    for (int p = 0; p < topo->pole_count; p++) {
+        const sx_pole *pole = &topo->poles[p];
+        double c[3];
+        unit_point_coefficients(ic, pole->unit, UNIT_K, c); /* centre of mass = pivot */
+        for (int k = 0; k < 3; k++) {
+            for (int l = 0; l < 3; l++) {
+                ic->mass[k][l] += m * c[k] * c[l];
+            }
+        }
+        if (pole->family == SX_POLE_A) {
+            ic->poles_a++;
+        } else {
+            ic->poles_b++;
+        }
+    }
+    unit_point_coefficients(ic, 1, UNIT_I1, ic->k0);
+    unit_point_coefficients(ic, n, UNIT_I2, ic->tip_i);
+    unit_point_coefficients(ic, n, UNIT_J2, ic->tip_j);
+    for (int k = 0; k < 3; k++) {
+        for (int l = 0; l < 3; l++) {
+            ic->mass[k][l] += ic->mech->slider_mass * ic->k0[k] * ic->k0[l];
+        }
+    }
+}
+
 sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo)
 {
     sx_ic *ic = calloc(1, sizeof *ic);
@@ -52,6 +102,7 @@ sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo)
         return NULL;
     }
     ic->theta = NAN;
+    eom_form(ic);
     return ic;
 }
 
@@ -95,22 +146,39 @@ void sx_ic_unit_point(const sx_ic *ic, int unit, int which, sx_ic_vec *out)
     }
 }
 
-/* Pole vectors, T_o, centres of mass, pole angles and the loaded points (i_11, i_N2,
- * j_N2): all the equation of motion needs. */
-static void eval_bodies(sx_ic *ic, double theta)
+/* The basis: pole vectors, T_o and the pole-angle ICs of both families. */
+static void eval_basis(sx_ic *ic, double theta, sx_ic_angle *angle_a, sx_ic_angle *angle_b)
 {
-    const sx_topology *topo = ic->topo;
-    const int n = topo->units;
     const double l = ic->mech->pole_length;
-    sx_ic_angle angle_a, angle_b;
     ic->theta = theta;
-    pole_vector(l, 0.5, theta, &ic->pole_a, &angle_a);  /* a-poles at +theta/2 */
-    pole_vector(l, -0.5, theta, &ic->pole_b, &angle_b); /* b-poles at -theta/2 */
+    pole_vector(l, 0.5, theta, &ic->pole_a, angle_a);  /* a-poles at +theta/2 */
+    pole_vector(l, -0.5, theta, &ic->pole_b, angle_b); /* b-poles at -theta/2 */
     /* T_o: the pitch is the X projection of an a-pole (eqs. 12-16 corrected). */
     memset(&ic->pitch, 0, sizeof ic->pitch);
     ic->pitch.r[0] = ic->pole_a.r[0];
     ic->pitch.J[0] = ic->pole_a.J[0];
     ic->pitch.H[0] = ic->pole_a.H[0];
+}
+
+void sx_ic_eval_basis(sx_ic *ic, double theta)
+{
+    sx_ic_angle angle_a, angle_b;
+    eval_basis(ic, theta, &angle_a, &angle_b);
+    ic->angle_a = angle_a;
+    ic->angle_b = angle_b;
+    ic->level = SX_IC_BASIS;
+}
+
+/* Pole vectors, T_o, centres of mass, pole angles and the loaded points (i_11, i_N2,
+ * j_N2): all the equation of motion and the forces need. */
+static void eval_bodies(sx_ic *ic, double theta)
+{
+    const sx_topology *topo = ic->topo;
+    const int n = topo->units;
+    sx_ic_angle angle_a, angle_b;
+    eval_basis(ic, theta, &angle_a, &angle_b);
+    ic->angle_a = angle_a;
+    ic->angle_b = angle_b;
     for (int t = 1; t <= n; t++) {
         sx_ic_unit_point(ic, t, UNIT_K, &ic->point[sx_point_pivot(n, t)]);
     }
@@ -127,7 +195,7 @@ static void eval_bodies(sx_ic *ic, double theta)
 void sx_ic_eval_bodies(sx_ic *ic, double theta)
 {
     eval_bodies(ic, theta);
-    ic->complete = 0;
+    ic->level = SX_IC_BODIES;
 }
 
 void sx_ic_eval(sx_ic *ic, double theta)
@@ -141,5 +209,5 @@ void sx_ic_eval(sx_ic *ic, double theta)
         sx_ic_unit_point(ic, unit, col == 0 ? UNIT_J1 : UNIT_J2,
                          &ic->point[sx_point_bottom(n, col)]);
     }
-    ic->complete = 1;
+    ic->level = SX_IC_ALL;
 }

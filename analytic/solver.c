@@ -137,6 +137,7 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
         return st;
     }
     sx_result *r = rec->out;
+    sx_ic_eval(rec->ic, y[0]); /* every point: kinematics, forces, work */
     const double delta = sx_eom_delta(rec->ic, rec->opt->method, y[0], y[1]);
     r->t[row] = t;
     r->theta[row] = y[0];
@@ -164,10 +165,12 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
         return st;
     }
     rec->stats->k0_residual_max = fmax(rec->stats->k0_residual_max, fabs(k0_residual));
+    double peak2 = rec->stats->peak_force * rec->stats->peak_force;
     for (int j = 0; j < r->joint_count; j++) {
-        double mag = hypot(force[2 * j], force[2 * j + 1]);
-        if (mag > rec->stats->peak_force) {
-            rec->stats->peak_force = mag;
+        const double mag2 = force[2 * j] * force[2 * j] + force[2 * j + 1] * force[2 * j + 1];
+        if (mag2 > peak2) {
+            peak2 = mag2;
+            rec->stats->peak_force = sqrt(mag2);
             rec->stats->peak_force_joint = j;
             rec->stats->peak_force_t = t;
         }

@@ -10,6 +10,7 @@
 #define INERTIA_TOL 1e-8  /* relative, M vs brute-force 2T/omega^2 */
 #define VELOCITY_TOL 1e-6 /* relative to max(|C|, M): second-level FD of M */
 #define FORCE_TOL 1e-8    /* relative to |F| l: Q vs dW/dtheta */
+#define GRAM_TOL 1e-13    /* the same sums in another order: round-off only */
 
 static void reference_com_velocity(const sx_case *c, const sx_topology *topo, double theta,
                                    int point, double v[2])
@@ -83,6 +84,14 @@ static void check(int units, double slider_mass)
                      load_potential_work(&c, topo, theta - FD_STEP)) / (2 * FD_STEP);
         sx_test_abs(terms.force, dw, FORCE_TOL * 40.0 * c.pole_length * units,
                     "N=%d theta=%g Q vs dW/dtheta", units, theta);
+        /* the Gram form (the solver's right-hand side) is the same sum regrouped */
+        sx_eom_terms gram;
+        sx_eom_terms_eval_gram(ic, &gram);
+        sx_test_rel(gram.inertia, terms.inertia, GRAM_TOL, "N=%d theta=%g Gram M", units, theta);
+        sx_test_abs(gram.velocity, terms.velocity, GRAM_TOL * terms.inertia,
+                    "N=%d theta=%g Gram C", units, theta);
+        sx_test_abs(gram.force, terms.force, GRAM_TOL * 40.0 * c.pole_length * units,
+                    "N=%d theta=%g Gram Q", units, theta);
         /* kinetic energy = M omega^2 / 2 */
         sx_test_rel(sx_kinetic_energy(ic, 1.7), 0.5 * terms.inertia * 1.7 * 1.7, 1e-13,
                     "N=%d theta=%g kinetic energy", units, theta);
@@ -97,5 +106,6 @@ int main(void)
         check(units, 0.0);
         check(units, 0.7);
     }
+    check(37, 0.3); /* and a long chain */
     return sx_test_summary("test_eom");
 }

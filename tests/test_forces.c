@@ -36,6 +36,7 @@ static void check(int units, double slider_mass, double tip)
     for (int k = 1; k < 24; k++) {
         const double theta = 3.14159265358979323846 * k / 24.0;
         const double omega = (k % 3 - 1) * 3.7; /* -3.7, 0, 3.7 */
+        sx_ic_eval(ic, theta);
         const double delta = sx_eom_delta(ic, SX_EOM_IC, theta, omega);
         double prism = 0.0, resid = 0.0, prism_g = 0.0;
         sx_status st = sx_forces_eval(ic, w, omega, delta, rec, &prism, &resid);
