@@ -68,6 +68,12 @@ typedef struct sx_ic {
     double mass[3][3];  /* sum over bodies of m c_k c_l (with K0) */
     double k0[3], tip_i[3], tip_j[3]; /* coefficients of i_11, i_N2, j_N2 */
     int poles_a, poles_b;             /* pole counts per family (spin terms) */
+    /* The same on q = (sin theta/2, cos theta/2): the basis ICs are linear in q (all
+     * poles at +-theta/2), so M = spin_M + sum_i trig_inertia[i] q2_i with
+     * q2 = (q0^2, q0 q1, q1^2), C likewise, Q = trig_force . q. Read off the Gram form
+     * at q = (1,0), (0,1), (1,1) by sx_eom_trig_form when the ICs are created; the
+     * case must not change afterwards. */
+    double trig_inertia[3], trig_velocity[3], trig_force[2], spin_inertia, spin_velocity;
 } sx_ic;
 
 /* Levels of evaluation (sx_ic.level). */
@@ -86,6 +92,10 @@ void sx_ic_eval_bodies(sx_ic *ic, double theta);
 /* Evaluate only the basis ICs (pole vectors, T_o, pole-angle ICs): what the Gram form
  * of the equation of motion needs. */
 void sx_ic_eval_basis(sx_ic *ic, double theta);
+
+/* The basis ICs at a given q = (sin theta/2, cos theta/2), not necessarily of unit
+ * length (they are linear in q); the pole angles are those of theta = 2 atan2(q0, q1). */
+void sx_ic_eval_basis_trig(sx_ic *ic, double sin_half, double cos_half);
 
 /* The same point as computed from unit `unit`'s frame (a shared hinge belongs to two
  * units): which = 0..4 for j_t1, i_t1, k_t, i_t2, j_t2 of that unit. */
@@ -111,13 +121,20 @@ typedef struct sx_eom_terms {
 
 void sx_eom_terms_eval(const sx_ic *ic, sx_eom_terms *terms);
 
-/* The same terms from the Gram form (O(1) in N; the solver's right-hand side). Needs
- * only the basis ICs (any evaluation level). */
+/* The same terms from the Gram form (O(1) in N). Needs only the basis ICs (any
+ * evaluation level). */
 void sx_eom_terms_eval_gram(const sx_ic *ic, sx_eom_terms *terms);
 
-/* Angular acceleration delta at (theta, omega) by the given method. ic is evaluated at
- * theta on return. */
-double sx_eom_delta(sx_ic *ic, sx_eom_method method, double theta, double omega);
+/* Fill the ICs' trig form (sx_ic.trig_*) from the Gram form; sx_ic_create calls it. */
+void sx_eom_trig_form(sx_ic *ic);
+
+/* The terms from the trig form at theta (the solver's right-hand side: one sine and
+ * one cosine, O(1) in N); needs no evaluation of the ICs. */
+void sx_eom_terms_at(const sx_ic *ic, double theta, sx_eom_terms *terms);
+
+/* Angular acceleration delta at (theta, omega) by the given method. Does not evaluate
+ * the ICs (call sx_ic_eval before kinematics and forces). */
+double sx_eom_delta(const sx_ic *ic, sx_eom_method method, double theta, double omega);
 
 /* Kinetic energy from the bodies' velocities at the ICs' theta and omega:
  * sum of 1/2 m v_c^2 + 1/2 I phidot^2, plus the slider's 1/2 m_K0 v^2. */

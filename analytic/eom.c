@@ -56,32 +56,86 @@ void sx_eom_terms_eval(const sx_ic *ic, sx_eom_terms *terms)
                    dot2(c->tip_force_j, tip_j->J);
 }
 
-void sx_eom_terms_eval_gram(const sx_ic *ic, sx_eom_terms *terms)
+/* The Gram sums without the poles' spin: M, C and Q of the point masses. */
+static void gram_sums(const sx_ic *ic, sx_eom_terms *terms)
 {
     const sx_case *c = ic->mech;
     const sx_ic_vec *basis[3] = {&ic->pitch, &ic->pole_a, &ic->pole_b};
-    double mass = 0.0, velocity = 0.0;
+    double mass = 0.0, velocity = 0.0, force = 0.0;
     for (int k = 0; k < 3; k++) {
+        /* w = sum_l mass[k][l] J_l, v = sum_l mass[k][l] H_l: M += J_k.w, C += J_k.v */
+        double w[2] = {0.0, 0.0}, v[2] = {0.0, 0.0};
         for (int l = 0; l < 3; l++) {
-            mass += ic->mass[k][l] * dot2(basis[k]->J, basis[l]->J);
-            velocity += ic->mass[k][l] * dot2(basis[k]->J, basis[l]->H);
+            const double m = ic->mass[k][l];
+            w[0] += m * basis[l]->J[0];
+            w[1] += m * basis[l]->J[1];
+            v[0] += m * basis[l]->H[0];
+            v[1] += m * basis[l]->H[1];
         }
-    }
-    const double inertia = sx_case_pole_inertia(c);
-    const sx_ic_angle *ga = &ic->angle_a, *gb = &ic->angle_b;
-    mass += inertia * (ic->poles_a * ga->G * ga->G + ic->poles_b * gb->G * gb->G);
-    velocity += inertia * (ic->poles_a * ga->G * ga->H + ic->poles_b * gb->G * gb->H);
-    double jk[2] = {0.0, 0.0}, ji[2] = {0.0, 0.0}, jj[2] = {0.0, 0.0};
-    for (int k = 0; k < 3; k++) {
-        for (int d = 0; d < 2; d++) {
-            jk[d] += ic->k0[k] * basis[k]->J[d];
-            ji[d] += ic->tip_i[k] * basis[k]->J[d];
-            jj[d] += ic->tip_j[k] * basis[k]->J[d];
-        }
+        const double *jk = basis[k]->J;
+        mass += dot2(jk, w);
+        velocity += dot2(jk, v);
+        /* the load each basis IC carries: F on i_11 (Y), P_i on i_N2, P_j on j_N2 */
+        const double g[2] = {ic->tip_i[k] * c->tip_force_i[0] + ic->tip_j[k] * c->tip_force_j[0],
+                             ic->k0[k] * c->slider_force + ic->tip_i[k] * c->tip_force_i[1] +
+                                 ic->tip_j[k] * c->tip_force_j[1]};
+        force += dot2(jk, g);
     }
     terms->inertia = mass;
     terms->velocity = velocity;
-    terms->force = c->slider_force * jk[1] + dot2(c->tip_force_i, ji) + dot2(c->tip_force_j, jj);
+    terms->force = force;
+}
+
+/* The poles' spin: I phi'^2 and I phi' phi'' summed over both families. */
+static void spin_terms(const sx_ic *ic, double *inertia_out, double *velocity_out)
+{
+    const double inertia = sx_case_pole_inertia(ic->mech);
+    const sx_ic_angle *ga = &ic->angle_a, *gb = &ic->angle_b;
+    *inertia_out = inertia * (ic->poles_a * ga->G * ga->G + ic->poles_b * gb->G * gb->G);
+    *velocity_out = inertia * (ic->poles_a * ga->G * ga->H + ic->poles_b * gb->G * gb->H);
+}
+
+void sx_eom_terms_eval_gram(const sx_ic *ic, sx_eom_terms *terms)
+{
+    double spin_m, spin_c;
+    gram_sums(ic, terms);
+    spin_terms(ic, &spin_m, &spin_c);
+    terms->inertia += spin_m;
+    terms->velocity += spin_c;
+}
+
+void sx_eom_trig_form(sx_ic *ic)
+{
+    /* M and C are quadratic forms in q, Q is linear: read them off at e0, e1, e0 + e1 */
+    sx_ic probe = *ic;
+    sx_eom_terms t10, t01, t11;
+    sx_ic_eval_basis_trig(&probe, 1.0, 0.0);
+    gram_sums(&probe, &t10);
+    sx_ic_eval_basis_trig(&probe, 0.0, 1.0);
+    gram_sums(&probe, &t01);
+    sx_ic_eval_basis_trig(&probe, 1.0, 1.0);
+    gram_sums(&probe, &t11);
+    ic->trig_inertia[0] = t10.inertia;
+    ic->trig_inertia[1] = t11.inertia - t10.inertia - t01.inertia;
+    ic->trig_inertia[2] = t01.inertia;
+    ic->trig_velocity[0] = t10.velocity;
+    ic->trig_velocity[1] = t11.velocity - t10.velocity - t01.velocity;
+    ic->trig_velocity[2] = t01.velocity;
+    ic->trig_force[0] = t10.force;
+    ic->trig_force[1] = t01.force;
+    /* the pole-angle ICs do not depend on theta (phi = +-theta/2) */
+    spin_terms(&probe, &ic->spin_inertia, &ic->spin_velocity);
+}
+
+void sx_eom_terms_at(const sx_ic *ic, double theta, sx_eom_terms *terms)
+{
+    const double s = sin(0.5 * theta), c = cos(0.5 * theta);
+    const double ss = s * s, sc = s * c, cc = c * c;
+    terms->inertia = ic->spin_inertia + ic->trig_inertia[0] * ss + ic->trig_inertia[1] * sc +
+                     ic->trig_inertia[2] * cc;
+    terms->velocity = ic->spin_velocity + ic->trig_velocity[0] * ss +
+                      ic->trig_velocity[1] * sc + ic->trig_velocity[2] * cc;
+    terms->force = ic->trig_force[0] * s + ic->trig_force[1] * c;
 }
 
 /* Eq. 35 as printed. Long form:
@@ -108,16 +162,13 @@ static double paper_delta(const sx_case *c, int short_form, double theta, double
            (3.0 * n * j + 3.0 * m * n * l * l + 4.0 * a * m * l * l * s2 * s2);
 }
 
-double sx_eom_delta(sx_ic *ic, sx_eom_method method, double theta, double omega)
+double sx_eom_delta(const sx_ic *ic, sx_eom_method method, double theta, double omega)
 {
-    if (ic->theta != theta || ic->level < SX_IC_BASIS) {
-        sx_ic_eval_basis(ic, theta);
-    }
     if (method == SX_EOM_PAPER_LONG || method == SX_EOM_PAPER_SHORT) {
         return paper_delta(ic->mech, method == SX_EOM_PAPER_SHORT, theta, omega);
     }
     sx_eom_terms terms;
-    sx_eom_terms_eval_gram(ic, &terms);
+    sx_eom_terms_at(ic, theta, &terms);
     /* Eq. 33: M delta + C omega^2 = Q. */
     return (terms.force - terms.velocity * omega * omega) / terms.inertia;
 }

@@ -19,12 +19,11 @@ static void ic_axpy(sx_ic_vec *out, double a, const sx_ic_vec *x)
     }
 }
 
-/* A pole vector l u(phi) with phi = s theta: u = [cos phi, sin phi],
- * du/dtheta = s [-sin phi, cos phi], d2u/dtheta2 = -s^2 u. */
-static void pole_vector(double length, double s, double theta, sx_ic_vec *v, sx_ic_angle *angle)
+/* A pole vector l u(phi) with phi = s theta, from (cos phi, sin phi):
+ * u = [cos phi, sin phi], du/dtheta = s [-sin phi, cos phi], d2u/dtheta2 = -s^2 u. */
+static void pole_vector(double length, double s, double phi, double c, double sn, sx_ic_vec *v,
+                        sx_ic_angle *angle)
 {
-    const double phi = s * theta;
-    const double c = cos(phi), sn = sin(phi);
     v->r[0] = length * c;
     v->r[1] = length * sn;
     v->J[0] = -length * s * sn;
@@ -101,8 +100,10 @@ sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo)
         sx_ic_destroy(ic);
         return NULL;
     }
-    ic->theta = NAN;
     eom_form(ic);
+    sx_eom_trig_form(ic);
+    ic->theta = NAN;
+    ic->level = SX_IC_NONE;
     return ic;
 }
 
@@ -146,13 +147,13 @@ void sx_ic_unit_point(const sx_ic *ic, int unit, int which, sx_ic_vec *out)
     }
 }
 
-/* The basis: pole vectors, T_o and the pole-angle ICs of both families. */
-static void eval_basis(sx_ic *ic, double theta, sx_ic_angle *angle_a, sx_ic_angle *angle_b)
+/* The basis from q = (sin theta/2, cos theta/2): pole vectors, T_o and the pole-angle
+ * ICs of both families. */
+static void basis_from_trig(sx_ic *ic, double half, double sn, double c)
 {
     const double l = ic->mech->pole_length;
-    ic->theta = theta;
-    pole_vector(l, 0.5, theta, &ic->pole_a, angle_a);  /* a-poles at +theta/2 */
-    pole_vector(l, -0.5, theta, &ic->pole_b, angle_b); /* b-poles at -theta/2 */
+    pole_vector(l, 0.5, half, c, sn, &ic->pole_a, &ic->angle_a);   /* a-poles at +theta/2 */
+    pole_vector(l, -0.5, -half, c, -sn, &ic->pole_b, &ic->angle_b); /* b: cos even, sin odd */
     /* T_o: the pitch is the X projection of an a-pole (eqs. 12-16 corrected). */
     memset(&ic->pitch, 0, sizeof ic->pitch);
     ic->pitch.r[0] = ic->pole_a.r[0];
@@ -160,12 +161,24 @@ static void eval_basis(sx_ic *ic, double theta, sx_ic_angle *angle_a, sx_ic_angl
     ic->pitch.H[0] = ic->pole_a.H[0];
 }
 
+static void eval_basis(sx_ic *ic, double theta)
+{
+    ic->theta = theta;
+    const double half = 0.5 * theta;
+    basis_from_trig(ic, half, sin(half), cos(half));
+}
+
 void sx_ic_eval_basis(sx_ic *ic, double theta)
 {
-    sx_ic_angle angle_a, angle_b;
-    eval_basis(ic, theta, &angle_a, &angle_b);
-    ic->angle_a = angle_a;
-    ic->angle_b = angle_b;
+    eval_basis(ic, theta);
+    ic->level = SX_IC_BASIS;
+}
+
+void sx_ic_eval_basis_trig(sx_ic *ic, double sin_half, double cos_half)
+{
+    const double half = atan2(sin_half, cos_half);
+    ic->theta = 2.0 * half;
+    basis_from_trig(ic, half, sin_half, cos_half);
     ic->level = SX_IC_BASIS;
 }
 
@@ -175,10 +188,7 @@ static void eval_bodies(sx_ic *ic, double theta)
 {
     const sx_topology *topo = ic->topo;
     const int n = topo->units;
-    sx_ic_angle angle_a, angle_b;
-    eval_basis(ic, theta, &angle_a, &angle_b);
-    ic->angle_a = angle_a;
-    ic->angle_b = angle_b;
+    eval_basis(ic, theta);
     for (int t = 1; t <= n; t++) {
         sx_ic_unit_point(ic, t, UNIT_K, &ic->point[sx_point_pivot(n, t)]);
     }
@@ -188,7 +198,7 @@ static void eval_bodies(sx_ic *ic, double theta)
     for (int p = 0; p < topo->pole_count; p++) {
         const sx_pole *pole = &topo->poles[p];
         ic->com[p] = ic->point[pole->middle]; /* centre of mass at the midpoint = pivot */
-        ic->angle[p] = pole->family == SX_POLE_A ? angle_a : angle_b;
+        ic->angle[p] = pole->family == SX_POLE_A ? ic->angle_a : ic->angle_b;
     }
 }
 

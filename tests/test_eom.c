@@ -92,6 +92,22 @@ static void check(int units, double slider_mass)
                     "N=%d theta=%g Gram C", units, theta);
         sx_test_abs(gram.force, terms.force, GRAM_TOL * 40.0 * c.pole_length * units,
                     "N=%d theta=%g Gram Q", units, theta);
+        /* the trig form read off the Gram form (the solver's right-hand side) */
+        sx_eom_terms trig;
+        sx_eom_terms_at(ic, theta, &trig);
+        sx_test_rel(trig.inertia, terms.inertia, GRAM_TOL, "N=%d theta=%g trig M", units, theta);
+        sx_test_abs(trig.velocity, terms.velocity, GRAM_TOL * terms.inertia,
+                    "N=%d theta=%g trig C", units, theta);
+        sx_test_abs(trig.force, terms.force, GRAM_TOL * 40.0 * c.pole_length * units,
+                    "N=%d theta=%g trig Q", units, theta);
+        for (int w = 0; w < 3; w++) {
+            const double omega = 2.9 * (w - 1);
+            const double body = (terms.force - terms.velocity * omega * omega) / terms.inertia;
+            const double scale = (fabs(terms.force) + fabs(terms.velocity) * omega * omega +
+                                  40.0 * c.pole_length * units) / terms.inertia;
+            sx_test_abs(sx_eom_delta(ic, SX_EOM_IC, theta, omega), body, GRAM_TOL * scale,
+                        "N=%d theta=%g omega=%g delta vs body sum", units, theta, omega);
+        }
         /* kinetic energy = M omega^2 / 2 */
         sx_test_rel(sx_kinetic_energy(ic, 1.7), 0.5 * terms.inertia * 1.7 * 1.7, 1e-13,
                     "N=%d theta=%g kinetic energy", units, theta);
