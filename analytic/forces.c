@@ -58,11 +58,28 @@ sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, doubl
     double right_b[2] = {c->tip_force_j[0], c->tip_force_j[1]}; /* on b_t at j_t2 */
     double left_a[2] = {0.0, 0.0}, left_b[2] = {0.0, 0.0};
 
-    for (int t = n; t >= 1; t--) {
+    /* Arms from each pole's centre of mass (the pivot k_t) to its hinges: the units are
+     * translated copies of one another (eq. 19, T_ot = t T_o), so the arms are the same
+     * in every unit; taken from unit 1's frame. */
+    double arm_a_left[2], arm_a_pivot[2], arm_a_right[2];
+    double arm_b_left[2], arm_b_pivot[2], arm_b_right[2];
+    {
         sx_ic_vec pt[5];
         for (int q = 0; q < 5; q++) {
-            sx_ic_unit_point(ic, t, q, &pt[q]);
+            sx_ic_unit_point(ic, 1, q, &pt[q]);
         }
+        const double *centre = pt[UNIT_K].r;
+        for (int d = 0; d < 2; d++) {
+            arm_a_left[d] = pt[UNIT_J1].r[d] - centre[d];
+            arm_a_pivot[d] = 0.0;
+            arm_a_right[d] = pt[UNIT_I2].r[d] - centre[d];
+            arm_b_left[d] = pt[UNIT_I1].r[d] - centre[d];
+            arm_b_pivot[d] = 0.0;
+            arm_b_right[d] = pt[UNIT_J2].r[d] - centre[d];
+        }
+    }
+
+    for (int t = n; t >= 1; t--) {
         const int pa = sx_pole_index(t, SX_POLE_A), pb = sx_pole_index(t, SX_POLE_B);
         const sx_ic_vec *ca = &ic->com[pa], *cb = &ic->com[pb];
         /* D'Alembert (eqs. 26-27): Q_F = -m (J delta + H omega^2), Q_T = -J_pole alpha. */
@@ -73,17 +90,6 @@ sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, doubl
         }
         const double ta = -inertia * (ic->angle[pa].G * delta + ic->angle[pa].H * w2);
         const double tb = -inertia * (ic->angle[pb].G * delta + ic->angle[pb].H * w2);
-        /* Arms from each pole's centre of mass to its hinges. */
-        double arm_a_left[2], arm_a_pivot[2], arm_a_right[2];
-        double arm_b_left[2], arm_b_pivot[2], arm_b_right[2];
-        for (int d = 0; d < 2; d++) {
-            arm_a_left[d] = pt[UNIT_J1].r[d] - ca->r[d];
-            arm_a_pivot[d] = pt[UNIT_K].r[d] - ca->r[d];
-            arm_a_right[d] = pt[UNIT_I2].r[d] - ca->r[d];
-            arm_b_left[d] = pt[UNIT_I1].r[d] - cb->r[d];
-            arm_b_pivot[d] = pt[UNIT_K].r[d] - cb->r[d];
-            arm_b_right[d] = pt[UNIT_J2].r[d] - cb->r[d];
-        }
         /* Unknowns: A (on a_t at j_t1), B (on b_t at i_t1), K (on a_t by b_t at k_t).
          * Pole a_t:  A + K = ra,   arm_a_left x A + arm_a_pivot x K = ma
          * Pole b_t:  B - K = rb,   arm_b_left x B - arm_b_pivot x K = mb

@@ -9,16 +9,6 @@
 /* Which point of a unit, in the unit's own frame (origin at j_t1, eq. 19). */
 enum { UNIT_J1 = 0, UNIT_I1 = 1, UNIT_K = 2, UNIT_I2 = 3, UNIT_J2 = 4 };
 
-/* out += a * x, for the position and both ICs. */
-static void ic_axpy(sx_ic_vec *out, double a, const sx_ic_vec *x)
-{
-    for (int d = 0; d < 2; d++) {
-        out->r[d] += a * x->r[d];
-        out->J[d] += a * x->J[d];
-        out->H[d] += a * x->H[d];
-    }
-}
-
 /* A pole vector l u(phi) with phi = s theta, from (cos phi, sin phi):
  * u = [cos phi, sin phi], du/dtheta = s [-sin phi, cos phi], d2u/dtheta2 = -s^2 u. */
 static void pole_vector(double length, double s, double phi, double c, double sn, sx_ic_vec *v,
@@ -120,30 +110,20 @@ void sx_ic_destroy(sx_ic *ic)
 
 void sx_ic_unit_point(const sx_ic *ic, int unit, int which, sx_ic_vec *out)
 {
-    memset(out, 0, sizeof *out);
-    /* T_ot = (t-1) T_o and its theta-derivatives (eqs. 14, 17, 18); R_ot = I (eq. 11). */
-    ic_axpy(out, (double)(unit - 1), &ic->pitch);
     /* Local vector t_r_M (eq. 19) from the two pole vectors: the pivot is the middle of
-     * both poles, so k = a/2, i_t1 = k - b/2, j_t2 = k + b/2, i_t2 = a. */
-    switch (which) {
-    case UNIT_J1:
-        break;
-    case UNIT_K:
-        ic_axpy(out, 0.5, &ic->pole_a);
-        break;
-    case UNIT_I2:
-        ic_axpy(out, 1.0, &ic->pole_a);
-        break;
-    case UNIT_I1:
-        ic_axpy(out, 0.5, &ic->pole_a);
-        ic_axpy(out, -0.5, &ic->pole_b);
-        break;
-    case UNIT_J2:
-        ic_axpy(out, 0.5, &ic->pole_a);
-        ic_axpy(out, 0.5, &ic->pole_b);
-        break;
-    default:
-        break;
+     * both poles, so j_t1 = 0, k = a/2, i_t1 = k - b/2, j_t2 = k + b/2, i_t2 = a. */
+    static const double coef[5][2] = {
+        [UNIT_J1] = {0.0, 0.0}, [UNIT_I1] = {0.5, -0.5}, [UNIT_K] = {0.5, 0.0},
+        [UNIT_I2] = {1.0, 0.0}, [UNIT_J2] = {0.5, 0.5}};
+    const double ca = which >= 0 && which < 5 ? coef[which][0] : 0.0;
+    const double cb = which >= 0 && which < 5 ? coef[which][1] : 0.0;
+    /* T_ot = (t-1) T_o and its theta-derivatives (eqs. 14, 17, 18); R_ot = I (eq. 11). */
+    const double ct = (double)(unit - 1);
+    const sx_ic_vec *p = &ic->pitch, *a = &ic->pole_a, *b = &ic->pole_b;
+    for (int d = 0; d < 2; d++) {
+        out->r[d] = ct * p->r[d] + ca * a->r[d] + cb * b->r[d];
+        out->J[d] = ct * p->J[d] + ca * a->J[d] + cb * b->J[d];
+        out->H[d] = ct * p->H[d] + ca * a->H[d] + cb * b->H[d];
     }
 }
 

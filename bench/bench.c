@@ -3,7 +3,12 @@
  * growth exponent, and whatever other modules are built in. Writes DIR/bench.csv and
  * DIR/bench.md and records the machine.
  *
- *   sx-bench [-o DIR] [-r REPETITIONS] [--data DATA_DIR]
+ *   sx-bench [-o DIR] [-r REPETITIONS] [--data DATA_DIR] [--only LIST]
+ *
+ * Sections (--only): analytic, scaling, ode, compare, clearance, sweep. Writes
+ * bench.csv (one row per benchmark), scaling.csv (cost per sample against N per model),
+ * bench.md (the table, the machine, the fitted exponents) and scaling.png / .svg (a
+ * log-log plot, when gnuplot is installed).
  */
 #include "analytic.h"
 #ifdef SX_HAVE_ODESIM
@@ -12,8 +17,12 @@
 #ifdef SX_HAVE_SWEEP
 #include "sweep.h"
 #endif
+#ifdef SX_HAVE_CLEARANCE
+#include "clearance.h"
+#endif
 
 #include <getopt.h>
+#include <sys/wait.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,6 +56,7 @@ typedef struct row {
     double median_s, min_s;
     double per_sample_us;
     long samples;
+    int reps;
     char note[160];
 } row;
 
@@ -66,6 +76,7 @@ static void add_row(const char *name, int units, double *times, int reps, long s
     r->min_s = lo;
     r->median_s = median(times, reps);
     r->samples = samples;
+    r->reps = reps;
     r->per_sample_us = samples > 0 ? 1e6 * r->median_s / (double)samples : 0.0;
     snprintf(r->note, sizeof r->note, "%s", note ? note : "");
     fprintf(stderr, "bench: %-34s N=%-3d median %10.4f ms  (min %.4f ms, %ld samples)\n", name,
@@ -109,7 +120,7 @@ static double fit_exponent(const double *x, const double *y, int n)
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-static void machine(FILE *f, int markdown)
+static void machine(FILE *f)
 {
     struct utsname u;
     uname(&u);
@@ -129,19 +140,106 @@ static void machine(FILE *f, int markdown)
         }
         fclose(ci);
     }
-    fprintf(f, markdown ? "Machine: %s, %ld cores, %s %s, compiler %s\n\n"
-                        : "# machine: %s, %ld cores, %s %s, compiler %s\n",
-            cpu, sysconf(_SC_NPROCESSORS_ONLN), u.sysname, u.release, __VERSION__);
+    fprintf(f, "Machine: %s, %ld cores, %s %s, compiler %s\n\n", cpu, sysconf(_SC_NPROCESSORS_ONLN), u.sysname, u.release, __VERSION__);
+}
+
+/* Is section `name` selected by the comma-separated list `only` (NULL: all)? */
+static int selected(const char *only, const char *name)
+{
+    if (only == NULL) {
+        return 1;
+    }
+    size_t n = strlen(name);
+    for (const char *p = only; *p;) {
+        size_t len = strcspn(p, ",");
+        if (len == n && strncmp(p, name, n) == 0) {
+            return 1;
+        }
+        p += len + (p[len] == ',');
+    }
+    return 0;
+}
+
+/* Cost per sample against N for the scaling plot. */
+typedef struct scaling_point {
+    const char *model;
+    int units;
+    double per_sample_us;
+} scaling_point;
+
+static scaling_point scaling[32];
+static int scaling_count = 0;
+
+static void add_scaling(const char *model)
+{
+    const row *r = &rows[row_count - 1];
+    scaling[scaling_count++] = (scaling_point){model, r->units, r->per_sample_us};
+}
+
+/* Run a command (argv[0] a path) and return its wall time, or -1 on failure. */
+static double run_command(char *const argv[])
+{
+    double t0 = now_seconds();
+    pid_t pid = fork();
+    if (pid < 0) {
+        return -1.0;
+    }
+    if (pid == 0) {
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    int status = 0;
+    if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        return -1.0;
+    }
+    return now_seconds() - t0;
+}
+
+/* The log-log plot of cost per sample against N (gnuplot; skipped without it). */
+static void scaling_plot(const char *outdir)
+{
+    if (scaling_count == 0) {
+        return;
+    }
+    if (system("command -v gnuplot >/dev/null 2>&1") != 0) {
+        fprintf(stderr, "bench: gnuplot not found, no scaling plot\n");
+        return;
+    }
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot", outdir);
+    FILE *gp = popen(cmd, "w");
+    if (gp == NULL) {
+        return;
+    }
+    static const char *const terms[2][2] = {{"pngcairo size 800,560", "scaling.png"},
+                                            {"svg size 800,560", "scaling.svg"}};
+    for (int t = 0; t < 2; t++) {
+        fprintf(gp,
+                "set terminal %s\nset output '%s'\nset datafile separator ','\n"
+                "set logscale xy\nset xlabel 'units N'\nset ylabel 'microseconds per sample "
+                "(analytic) / per step (ODE)'\nset grid\nset key top left\n"
+                "set title 'scissor-xval: cost against the number of units'\n"
+                "plot 'scaling.csv' using 2:(strcol(1) eq 'analytic' ? $3 : 1/0) "
+                "with linespoints title 'analytic (per sample)', "
+                "'' using 2:(strcol(1) eq 'ode' ? $3 : 1/0) with linespoints "
+                "title 'ODE dWorldStep run (per step)'\n",
+                terms[t][0], terms[t][1]);
+    }
+    if (pclose(gp) != 0) {
+        fprintf(stderr, "bench: gnuplot failed, no scaling plot\n");
+    }
 }
 
 int main(int argc, char **argv)
 {
     const char *outdir = "out/bench";
     const char *data = SX_DATA_DIR;
+    const char *only = NULL;
     int reps = 21;
     static const struct option longopts[] = {{"output", required_argument, NULL, 'o'},
                                              {"repetitions", required_argument, NULL, 'r'},
                                              {"data", required_argument, NULL, 'd'},
+                                             {"only", required_argument, NULL, 's'},
                                              {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
     int ch;
@@ -150,8 +248,17 @@ int main(int argc, char **argv)
         case 'o': outdir = optarg; break;
         case 'r': reps = atoi(optarg); break;
         case 'd': data = optarg; break;
+        case 's': only = optarg; break;
         case 'h':
-            puts("usage: sx-bench [-o DIR] [-r REPETITIONS] [--data DATA_DIR]");
+            puts("usage: sx-bench [-o DIR] [-r REPETITIONS] [--data DATA_DIR] [--only LIST]\n"
+                 "\n"
+                 "Time scissor-xval (medians and minima over repetitions) and write DIR/bench.csv,\n"
+                 "DIR/scaling.csv, DIR/bench.md and DIR/scaling.png/.svg (default DIR out/bench).\n"
+                 "\n"
+                 "  -r, --repetitions R  repetitions of the short benchmarks (default 21)\n"
+                 "  --only LIST          comma-separated sections: analytic, scaling, ode,\n"
+                 "                       compare, clearance, sweep (default all)\n"
+                 "  --data DIR           the data folder (default the source tree's)");
             return 0;
         default: return 2;
         }
@@ -159,6 +266,24 @@ int main(int argc, char **argv)
     if (reps < 1 || reps > 1000) {
         fprintf(stderr, "sx-bench: -r: expected 1..1000\n");
         return 2;
+    }
+    static const char *const sections[] = {"analytic", "scaling", "ode", "compare", "clearance",
+                                           "sweep"};
+    if (only != NULL) {
+        for (const char *p = only; *p;) {
+            size_t len = strcspn(p, ",");
+            int known = 0;
+            for (size_t k = 0; k < sizeof sections / sizeof sections[0]; k++) {
+                known |= strlen(sections[k]) == len && strncmp(p, sections[k], len) == 0;
+            }
+            if (!known) {
+                fprintf(stderr, "sx-bench: --only: unknown section '%.*s' (expected analytic, "
+                                "scaling, ode, compare, clearance or sweep)\n",
+                        (int)len, p);
+                return 2;
+            }
+            p += len + (p[len] == ',');
+        }
     }
     char path[1024], err[SX_ERRLEN], tmpdir[512];
     snprintf(path, sizeof path, "%s/cases/paper.ini", data);
@@ -169,115 +294,175 @@ int main(int argc, char **argv)
         return 2;
     }
     double *times = calloc((size_t)(reps > 8 ? reps : 8), sizeof *times);
-    double sweep_speedup = 0.0;
-    (void)sweep_speedup;
+    double exponent = NAN, ode_exponent = NAN, sweep_speedup = NAN;
     long samples = 0;
+    sx_topology *topo = NULL;
 
     /* 1. the paper case, analytic, without and with output */
-    sx_topology *topo = sx_topology_create(c.units);
-    analytic_once(&c, topo, NULL, &samples); /* warm-up */
-    for (int i = 0; i < reps; i++) {
-        times[i] = analytic_once(&c, topo, NULL, &samples);
+    if (selected(only, "analytic")) {
+        topo = sx_topology_create(c.units);
+        analytic_once(&c, topo, NULL, &samples); /* warm-up */
+        for (int i = 0; i < reps; i++) {
+            times[i] = analytic_once(&c, topo, NULL, &samples);
+        }
+        add_row("analytic paper case, no output", c.units, times, reps, samples,
+                "kinematics and forces of every sample computed");
+        for (int i = 0; i < reps; i++) {
+            times[i] = analytic_once(&c, topo, tmpdir, &samples);
+        }
+        add_row("analytic paper case, four files", c.units, times, reps, samples,
+                "trajectory, hinges, forces CSV (summary.json is the CLI's)");
+        sx_topology_destroy(topo);
     }
-    add_row("analytic paper case, no output", c.units, times, reps, samples,
-            "kinematics and forces of every sample computed");
-    for (int i = 0; i < reps; i++) {
-        times[i] = analytic_once(&c, topo, tmpdir, &samples);
-    }
-    add_row("analytic paper case, four files", c.units, times, reps, samples,
-            "trajectory, hinges, forces CSV (summary.json is the CLI's)");
-    sx_topology_destroy(topo);
 
     /* 2. scaling with N: cost per sample, the same 2001 samples for every N >= 4
      * (t_end = 2 s, before any of them reaches theta_stop) */
-    static const int ns[] = {1, 2, 4, 8, 16, 32, 64};
-    double xs[7], ys[7];
-    int fit_n = 0;
-    for (int k = 0; k < 7; k++) {
-        sx_case cn = c;
-        cn.units = ns[k];
-        cn.t_end = 2.0;
-        topo = sx_topology_create(cn.units);
-        analytic_once(&cn, topo, NULL, &samples);
-        int r = reps > 7 ? 7 : reps;
-        for (int i = 0; i < r; i++) {
-            times[i] = analytic_once(&cn, topo, NULL, &samples);
+    if (selected(only, "scaling")) {
+        static const int ns[] = {1, 2, 4, 8, 16, 32, 64};
+        double xs[7], ys[7];
+        int fit_n = 0;
+        for (int k = 0; k < 7; k++) {
+            sx_case cn = c;
+            cn.units = ns[k];
+            cn.t_end = 2.0;
+            topo = sx_topology_create(cn.units);
+            analytic_once(&cn, topo, NULL, &samples);
+            int r = reps > 7 ? 7 : reps;
+            for (int i = 0; i < r; i++) {
+                times[i] = analytic_once(&cn, topo, NULL, &samples);
+            }
+            add_row("analytic scaling, t_end 2 s, no output", cn.units, times, r, samples,
+                    "per sample: median / samples");
+            add_scaling("analytic");
+            if (ns[k] >= 4) {
+                xs[fit_n] = ns[k];
+                ys[fit_n] = rows[row_count - 1].per_sample_us;
+                fit_n++;
+            }
+            sx_topology_destroy(topo);
         }
-        char name[64];
-        snprintf(name, sizeof name, "analytic scaling, t_end 2 s, no output");
-        add_row(name, cn.units, times, r, samples, "per sample: median / samples");
-        if (ns[k] >= 4) {
-            xs[fit_n] = ns[k];
-            ys[fit_n] = rows[row_count - 1].per_sample_us;
-            fit_n++;
-        }
-        sx_topology_destroy(topo);
+        exponent = fit_exponent(xs, ys, fit_n);
+        fprintf(stderr, "bench: analytic cost per sample ~ N^%.3f (fit over N = 4..64)\n",
+                exponent);
     }
-    double exponent = fit_exponent(xs, ys, fit_n);
-    fprintf(stderr, "bench: analytic cost per sample ~ N^%.3f (fit over N = 4..64)\n", exponent);
 
 #ifdef SX_HAVE_ODESIM
     /* 3. ODE: whole runs of the paper case per dt, cost per step */
-    static const double dts[] = {1e-3, 5e-4, 2.5e-4, 1.25e-4, 1e-4, 6.25e-5, 3.125e-5};
-    topo = sx_topology_create(c.units);
-    for (size_t k = 0; k < sizeof dts / sizeof dts[0]; k++) {
-        sx_odesim_options oo = sx_odesim_default_options();
-        oo.dt = dts[k];
-        int r = dts[k] < 1e-4 ? 3 : 5;
-        long steps = 0;
-        for (int i = 0; i < r; i++) {
-            sx_result *res = sx_result_create(topo);
-            sx_odesim_stats os;
-            double t0 = now_seconds();
-            if (sx_odesim_run(&c, topo, &oo, res, &os, err, sizeof err) != SX_OK) {
-                fprintf(stderr, "bench: %s\n", err);
-                return 1;
+    if (selected(only, "ode")) {
+        static const double dts[] = {1e-3, 5e-4, 2.5e-4, 1.25e-4, 1e-4, 6.25e-5, 3.125e-5};
+        topo = sx_topology_create(c.units);
+        for (size_t k = 0; k < sizeof dts / sizeof dts[0]; k++) {
+            sx_odesim_options oo = sx_odesim_default_options();
+            oo.dt = dts[k];
+            int r = dts[k] < 1e-4 ? 3 : 5;
+            long steps = 0;
+            for (int i = 0; i < r; i++) {
+                sx_result *res = sx_result_create(topo);
+                sx_odesim_stats os;
+                double t0 = now_seconds();
+                if (sx_odesim_run(&c, topo, &oo, res, &os, err, sizeof err) != SX_OK) {
+                    fprintf(stderr, "bench: %s\n", err);
+                    return 1;
+                }
+                times[i] = now_seconds() - t0;
+                steps = os.steps;
+                sx_result_destroy(res);
             }
-            times[i] = now_seconds() - t0;
-            steps = os.steps;
-            sx_result_destroy(res);
+            char name[64], note[96];
+            snprintf(name, sizeof name, "ode paper case, dt %g", dts[k]);
+            snprintf(note, sizeof note, "%ld steps: us/sample column is us per ODE step", steps);
+            add_row(name, c.units, times, r, steps, note);
         }
-        char name[64], note[96];
-        snprintf(name, sizeof name, "ode paper case, dt %g", dts[k]);
-        snprintf(note, sizeof note, "%ld steps: us/sample column is us per ODE step", steps);
-        add_row(name, c.units, times, r, steps, note);
-    }
-    sx_topology_destroy(topo);
-    /* ODE scaling with N: 2000 steps of dt = 1e-4 */
-    static const int ode_ns[] = {1, 2, 4, 8, 16, 32};
-    double oxs[6], oys[6];
-    for (int k = 0; k < 6; k++) {
-        sx_case cn = c;
-        cn.units = ode_ns[k];
-        cn.t_end = 0.2;
-        topo = sx_topology_create(cn.units);
-        sx_odesim_options oo = sx_odesim_default_options();
-        long steps = 0;
-        for (int i = 0; i < 3; i++) {
-            sx_result *res = sx_result_create(topo);
-            sx_odesim_stats os;
-            double t0 = now_seconds();
-            if (sx_odesim_run(&cn, topo, &oo, res, &os, err, sizeof err) != SX_OK) {
-                fprintf(stderr, "bench: %s\n", err);
-                return 1;
-            }
-            times[i] = now_seconds() - t0;
-            steps = os.steps;
-            sx_result_destroy(res);
-        }
-        add_row("ode scaling, dt 1e-4, t_end 0.2 s", cn.units, times, 3, steps,
-                "us/sample column is us per ODE step");
-        oxs[k] = ode_ns[k];
-        oys[k] = rows[row_count - 1].per_sample_us;
         sx_topology_destroy(topo);
+        /* ODE scaling with N: 2000 steps of dt = 1e-4 */
+        static const int ode_ns[] = {1, 2, 4, 8, 16, 32};
+        double oxs[6], oys[6];
+        for (int k = 0; k < 6; k++) {
+            sx_case cn = c;
+            cn.units = ode_ns[k];
+            cn.t_end = 0.2;
+            topo = sx_topology_create(cn.units);
+            sx_odesim_options oo = sx_odesim_default_options();
+            long steps = 0;
+            for (int i = 0; i < 3; i++) {
+                sx_result *res = sx_result_create(topo);
+                sx_odesim_stats os;
+                double t0 = now_seconds();
+                if (sx_odesim_run(&cn, topo, &oo, res, &os, err, sizeof err) != SX_OK) {
+                    fprintf(stderr, "bench: %s\n", err);
+                    return 1;
+                }
+                times[i] = now_seconds() - t0;
+                steps = os.steps;
+                sx_result_destroy(res);
+            }
+            add_row("ode scaling, dt 1e-4, t_end 0.2 s", cn.units, times, 3, steps,
+                    "us/sample column is us per ODE step");
+            add_scaling("ode");
+            oxs[k] = ode_ns[k];
+            oys[k] = rows[row_count - 1].per_sample_us;
+            sx_topology_destroy(topo);
+        }
+        ode_exponent = fit_exponent(oxs + 2, oys + 2, 4);
+        fprintf(stderr, "bench: ODE cost per step ~ N^%.3f (fit over N = 4..32)\n", ode_exponent);
     }
-    double ode_exponent = fit_exponent(oxs + 2, oys + 2, 4);
-    fprintf(stderr, "bench: ODE cost per step ~ N^%.3f (fit over N = 4..32)\n", ode_exponent);
 #endif
+
+#ifdef SX_CLI_PATH
+    /* 4. the whole compare run as a user runs it (analytic, the ODE ladder of 7 steps,
+     * audit, probe, plots), a separate process each time */
+    if (selected(only, "compare")) {
+        char outarg[700];
+        snprintf(outarg, sizeof outarg, "%s/compare", tmpdir);
+        char *argv_compare[] = {SX_CLI_PATH, "compare", path, "-o", outarg, "-q", NULL};
+        int r = 3;
+        for (int i = 0; i < r; i++) {
+            times[i] = run_command(argv_compare);
+            if (times[i] < 0.0) {
+                fprintf(stderr, "bench: '%s compare %s -o %s -q' failed\n", SX_CLI_PATH, path,
+                        outarg);
+                return 1;
+            }
+        }
+        add_row("compare paper case (scissor-xval compare)", c.units, times, r, 7,
+                "whole command, default ladder of 7 dt, 2 jobs; samples column: ODE runs");
+    }
+#endif
+
+#ifdef SX_HAVE_CLEARANCE
+    /* 5. the clearance sweep: 1000 angles, every pair of solids that share no joint */
+    if (selected(only, "clearance")) {
+        sx_clearance_model *m = NULL;
+        if (sx_clearance_create(&c, &m, err, sizeof err) != SX_OK) {
+            fprintf(stderr, "bench: %s\n", err);
+            return 1;
+        }
+        const size_t angles = SX_CLEARANCE_DEFAULT_SAMPLES;
+        sx_clearance_sample *sweep_rows = calloc(angles, sizeof *sweep_rows);
+        int r = reps > 11 ? 11 : reps;
+        for (int i = 0; i < r; i++) {
+            sx_clearance_range range;
+            double t0 = now_seconds();
+            if (sweep_rows == NULL ||
+                sx_clearance_sweep(m, angles, sweep_rows, &range) != SX_OK) {
+                fprintf(stderr, "bench: clearance sweep failed\n");
+                return 1;
+            }
+            times[i] = now_seconds() - t0;
+        }
+        char note[96];
+        snprintf(note, sizeof note, "libccd, %d solids, %d pairs: us/sample column is us per angle",
+                 sx_clearance_solid_count(m), sx_clearance_pair_count(m));
+        add_row("clearance sweep, 1000 angles", c.units, times, r, (long)angles, note);
+        free(sweep_rows);
+        sx_clearance_destroy(m);
+    }
+#endif
+
 #ifdef SX_HAVE_SWEEP
-    /* 4. sweep throughput, 1 and 2 worker processes: the 24 cases of
+    /* 6. sweep throughput, 1 and 2 worker processes: the 24 cases of
      * bench/throughput.ini, each the analytic solution and ODE at two steps compared */
-    {
+    if (selected(only, "sweep")) {
         char spec[1024], dir1[600], dir2[700];
         snprintf(spec, sizeof spec, "%s", SX_BENCH_DIR "/throughput.ini");
         sx_sweep *sw = NULL;
@@ -288,7 +473,6 @@ int main(int argc, char **argv)
         double sweep_s[2];
         for (int jobs = 1; jobs <= 2; jobs++) {
             snprintf(dir1, sizeof dir1, "%s/sweep-j%d", tmpdir, jobs);
-            double best = 1e300;
             for (int i = 0; i < 3; i++) {
                 snprintf(dir2, sizeof dir2, "%s/results.jsonl", dir1);
                 unlink(dir2);
@@ -300,7 +484,6 @@ int main(int argc, char **argv)
                     return 1;
                 }
                 times[i] = now_seconds() - t0;
-                best = fmin(best, times[i]);
             }
             char name[64];
             snprintf(name, sizeof name, "sweep bench/throughput.ini, %d job%s", jobs,
@@ -314,47 +497,63 @@ int main(int argc, char **argv)
     }
 #endif
 
-    /* write the tables */
-    char csv[1 << 16], md[1 << 16];
-    size_t nc = 0, nm = 0;
-    FILE *fc = fmemopen(csv, sizeof csv, "w"), *fm = fmemopen(md, sizeof md, "w");
-    machine(fc, 0);
-    fputs("benchmark,units,median_ms,min_ms,samples,per_sample_us,note\n", fc);
+    /* write the tables: bench.csv and scaling.csv plain (one header line), bench.md */
+    static char csv[1 << 16], scsv[1 << 14], md[1 << 16];
+    FILE *fc = fmemopen(csv, sizeof csv, "w"), *fs = fmemopen(scsv, sizeof scsv, "w");
+    FILE *fm = fmemopen(md, sizeof md, "w");
+    if (fc == NULL || fs == NULL || fm == NULL) {
+        fprintf(stderr, "sx-bench: out of memory\n");
+        return 1;
+    }
+    fputs("benchmark,units,median_ms,min_ms,samples,per_sample_us,repetitions,note\n", fc);
+    fputs("model,units,per_sample_us\n", fs);
     fputs("# scissor-xval benchmarks\n\n", fm);
-    machine(fm, 1);
-    fprintf(fm, "Repetitions: %d (median and minimum wall time).\n\n", reps);
+    machine(fm);
+    fprintf(fm, "Repetitions: %d for the short benchmarks, fewer for the long ones (median and "
+                "minimum wall time).\n\n",
+            reps);
     fputs("| benchmark | N | median ms | min ms | samples | us/sample | note |\n"
           "|---|---|---|---|---|---|---|\n",
           fm);
     for (int i = 0; i < row_count; i++) {
         const row *r = &rows[i];
-        fprintf(fc, "%s,%d,%.6f,%.6f,%ld,%.6f,%s\n", r->name, r->units, 1e3 * r->median_s,
-                1e3 * r->min_s, r->samples, r->per_sample_us, r->note);
+        fprintf(fc, "\"%s\",%d,%.6f,%.6f,%ld,%.6f,%d,\"%s\"\n", r->name, r->units, 1e3 * r->median_s,
+                1e3 * r->min_s, r->samples, r->per_sample_us, r->reps, r->note);
         fprintf(fm, "| %s | %d | %.3f | %.3f | %ld | %.3f | %s |\n", r->name, r->units,
                 1e3 * r->median_s, 1e3 * r->min_s, r->samples, r->per_sample_us, r->note);
     }
-    fprintf(fm, "\nAnalytic cost per sample grows as N^%.3f (least squares, N = 4..64).\n",
-            exponent);
-    fprintf(fc, "# analytic growth exponent (N=4..64): %.4f\n", exponent);
-#ifdef SX_HAVE_ODESIM
-    fprintf(fm, "ODE cost per step grows as N^%.3f (least squares, N = 4..32).\n", ode_exponent);
-    fprintf(fc, "# ode growth exponent (N=4..32): %.4f\n", ode_exponent);
-#endif
-#ifdef SX_HAVE_SWEEP
-    fprintf(fm, "Sweep speed-up, 2 worker processes over 1: %.2fx.\n", sweep_speedup);
-    fprintf(fc, "# sweep speed-up 2 jobs / 1 job: %.4f\n", sweep_speedup);
-#endif
-    nc = (size_t)ftell(fc);
-    nm = (size_t)ftell(fm);
+    for (int i = 0; i < scaling_count; i++) {
+        fprintf(fs, "%s,%d,%.6f\n", scaling[i].model, scaling[i].units, scaling[i].per_sample_us);
+    }
+    fputc('\n', fm);
+    if (isfinite(exponent)) {
+        fprintf(fm, "Analytic cost per sample grows as N^%.3f (least squares, N = 4..64).\n",
+                exponent);
+    }
+    if (isfinite(ode_exponent)) {
+        fprintf(fm, "ODE cost per step grows as N^%.3f (least squares, N = 4..32).\n",
+                ode_exponent);
+    }
+    if (isfinite(sweep_speedup)) {
+        fprintf(fm, "Sweep speed-up, 2 worker processes over 1: %.2fx.\n", sweep_speedup);
+    }
+    if (scaling_count > 0) {
+        fputs("\nPlot: scaling.png / scaling.svg (data scaling.csv).\n", fm);
+    }
+    long nc = ftell(fc), ns = ftell(fs), nm = ftell(fm);
     fclose(fc);
+    fclose(fs);
     fclose(fm);
-    csv[nc < sizeof csv ? nc : sizeof csv - 1] = '\0';
-    md[nm < sizeof md ? nm : sizeof md - 1] = '\0';
+    csv[nc >= 0 && (size_t)nc < sizeof csv ? (size_t)nc : sizeof csv - 1] = '\0';
+    scsv[ns >= 0 && (size_t)ns < sizeof scsv ? (size_t)ns : sizeof scsv - 1] = '\0';
+    md[nm >= 0 && (size_t)nm < sizeof md ? (size_t)nm : sizeof md - 1] = '\0';
     if (sx_write_file_atomic(outdir, "bench.csv", csv, err, sizeof err) != SX_OK ||
+        sx_write_file_atomic(outdir, "scaling.csv", scsv, err, sizeof err) != SX_OK ||
         sx_write_file_atomic(outdir, "bench.md", md, err, sizeof err) != SX_OK) {
         fprintf(stderr, "sx-bench: %s\n", err);
         return 1;
     }
+    scaling_plot(outdir);
     fputs(md, stdout);
     free(times);
     return 0;

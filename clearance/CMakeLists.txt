@@ -2,7 +2,4 @@
 add_library(sx_clearance STATIC query.c model.c output.c)
 target_include_directories(sx_clearance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sx_clearance PUBLIC sx_mechanism PkgConfig::CCD PkgConfig::CJSON ${MATH_LIBRARY})
-
-# Timing of the full sweep (not a test): sx-clearance-bench CASE [SAMPLES] [REPEATS]
-add_executable(sx-clearance-bench bench.c)
-target_link_libraries(sx-clearance-bench PRIVATE sx_clearance)
+# Timing of the full sweep: sx-bench --only clearance (bench/).

@@ -148,6 +148,8 @@ static sx_status atomic_open(atomic_file *af, const char *dir, const char *name,
         snprintf(err, errlen, "%s: cannot open file: %s", af->final, strerror(errno));
         return SX_ERR_IO;
     }
+    /* one write(2) per MiB rather than per 4 KiB: the CSVs are megabytes */
+    setvbuf(af->f, NULL, _IOFBF, (size_t)1 << 20);
     return SX_OK;
 }
 
@@ -196,7 +198,7 @@ sx_status sx_write_file_atomic(const char *dir, const char *name, const char *te
 static const char *const hinge_suffix[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
 static const char *const force_suffix[2] = {"fx", "fy"};
 
-/* A CSV row assembled in memory: ",%.17g" per value via sx_format_g17. */
+/* A CSV row assembled in memory: ",VALUE" per value via sx_format_double (shortest round-trip). */
 typedef struct csv_row {
     char *text;
     size_t len, cap;
@@ -222,7 +224,7 @@ static void row_put(csv_row *row, double v, int first)
     if (!first) {
         row->text[row->len++] = ',';
     }
-    int n = sx_format_g17(v, row->text + row->len, (int)(row->cap - row->len));
+    int n = sx_format_double(v, row->text + row->len, (int)(row->cap - row->len));
     row->len += n > 0 ? (size_t)n : 0;
 }
 
