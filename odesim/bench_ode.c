@@ -1,6 +1,7 @@
 /* bench_ode.c -- cost of the harness on the same case, dt and number of steps:
- *   bare:   dWorldStep(world, dt) alone in a loop on the built world (no loads, no
- *           i_11 axis row: ODE's own cost for these bodies and joints);
+ *   bare:   dWorldStep(world, dt) alone in a loop on the built world with the same
+ *           constraint rows (the massless K0's i_11 axis row built once by a first
+ *           model step and then kept; no loads): ODE's own cost for this mechanism;
  *   model:  sx_odesim_world_step (loads, the i_11 axis row, the finite-state check);
  *   run:    sx_odesim_run (all of the above plus the per-step rows, health figures and
  *           the resampling onto the grid).
@@ -73,6 +74,12 @@ int main(int argc, char **argv)
 
         if (sx_odesim_world_create(&c, topo, &opt, c.theta0, c.omega0, &w, err, sizeof err) !=
             SX_OK) {
+            fprintf(stderr, "%s\n", err);
+            return 1;
+        }
+        /* one model step builds the axis row (a contact joint kept until the next model
+         * step): the bare loop then solves exactly the model's rows */
+        if (sx_odesim_world_step(w, opt.dt, err, sizeof err) != SX_OK) {
             fprintf(stderr, "%s\n", err);
             return 1;
         }
