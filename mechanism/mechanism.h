@@ -273,11 +273,9 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
 sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_out,
                          char *err, size_t errlen);
 
-/* Format a double as the shortest text that reads back to the same double (fmt's "{}",
- * Dragonbox): "0.1", "2.6753566300960827", "1.5e-07", "-0", "nan", NUL-terminated.
- * Returns the length, or -1 if size < SX_FORMAT_DOUBLE_MAX. */
-#define SX_FORMAT_DOUBLE_MAX 32
-int sx_format_double(double value, char *buf, int size);
+/* Format a double exactly as printf's "%.17g" (round-trip precision), several times
+ * faster (libdouble-conversion). Returns the length, or -1 if size is too small. */
+int sx_format_g17(double value, char *buf, int size);
 
 /* Write a text buffer to dir/name atomically (temporary file, then rename). */
 sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text,

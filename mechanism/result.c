@@ -3,6 +3,7 @@
 #include "mechanism.h"
 
 #include <errno.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -198,108 +199,150 @@ sx_status sx_write_file_atomic(const char *dir, const char *name, const char *te
 static const char *const hinge_suffix[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
 static const char *const force_suffix[2] = {"fx", "fy"};
 
-/* A CSV row assembled in memory: ",VALUE" per value via sx_format_double (shortest round-trip). */
-typedef struct csv_row {
+/* The CSV bodies are formatted in memory, the rows split between the calling thread
+ * and one helper thread (the number text is most of the cost of writing a result:
+ * ~100 ns per value, ~130 values per row at N = 4), then written in order. */
+enum { CSV_TRAJECTORY = 0, CSV_HINGES = 1, CSV_FORCES = 2 };
+
+typedef struct csv_text {
     char *text;
     size_t len, cap;
-} csv_row;
+} csv_text;
 
-static int row_reserve(csv_row *row, size_t values)
+/* Room for `values` more numbers and a newline. */
+static int text_reserve(csv_text *b, size_t values)
 {
-    size_t need = values * 32 + 64;
-    if (row->cap < need) {
-        char *t = realloc(row->text, need);
-        if (t == NULL) {
-            return 0;
-        }
-        row->text = t;
-        row->cap = need;
+    size_t need = b->len + values * 26 + 2; /* ",-1.2345678901234567e-308" is 25 */
+    if (need <= b->cap) {
+        return 1;
     }
-    row->len = 0;
+    size_t cap = b->cap ? b->cap : 1 << 16;
+    while (cap < need) {
+        cap *= 2;
+    }
+    char *t = realloc(b->text, cap);
+    if (t == NULL) {
+        return 0;
+    }
+    b->text = t;
+    b->cap = cap;
     return 1;
 }
 
-static void row_put(csv_row *row, double v, int first)
+static void text_put(csv_text *b, double v, int first)
 {
     if (!first) {
-        row->text[row->len++] = ',';
+        b->text[b->len++] = ',';
     }
-    int n = sx_format_double(v, row->text + row->len, (int)(row->cap - row->len));
-    row->len += n > 0 ? (size_t)n : 0;
+    int n = sx_format_g17(v, b->text + b->len, (int)(b->cap - b->len));
+    b->len += n > 0 ? (size_t)n : 0;
 }
 
-static void row_end(csv_row *row, FILE *f)
+/* Values per row of a file (t included). */
+static size_t csv_values(int kind, const sx_topology *topo)
 {
-    row->text[row->len++] = '\n';
-    fwrite(row->text, 1, row->len, f);
+    switch (kind) {
+    case CSV_TRAJECTORY: return 4;
+    case CSV_HINGES: return 1 + (size_t)topo->point_count * SX_HINGE_FIELDS;
+    default: return 2 + (size_t)topo->joint_count * 3;
+    }
 }
 
-static sx_status write_trajectory(FILE *f, const sx_result *r, csv_row *row)
+/* Rows [k0, k1) of a file, each ",%.17g" per value and a newline. */
+static int csv_format_rows(const sx_result *r, const sx_topology *topo, int kind, size_t k0,
+                           size_t k1, csv_text *b)
 {
-    fputs("t,theta,omega,delta\n", f);
-    if (!row_reserve(row, 4)) {
-        return SX_ERR_NOMEM;
-    }
-    for (size_t k = 0; k < r->rows; k++) {
-        row->len = 0;
-        row_put(row, r->t[k], 1);
-        row_put(row, r->theta[k], 0);
-        row_put(row, r->omega[k], 0);
-        row_put(row, r->delta[k], 0);
-        row_end(row, f);
-    }
-    return SX_OK;
-}
-
-static sx_status write_hinges(FILE *f, const sx_result *r, const sx_topology *topo, csv_row *row)
-{
-    fputs("t", f);
-    for (int p = 0; p < topo->point_count; p++) {
-        for (int q = 0; q < SX_HINGE_FIELDS; q++) {
-            fprintf(f, ",%s_%s", topo->points[p].name, hinge_suffix[q]);
+    const size_t values = csv_values(kind, topo);
+    for (size_t k = k0; k < k1; k++) {
+        if (!text_reserve(b, values)) {
+            return 0;
         }
-    }
-    fputc('\n', f);
-    const size_t values = (size_t)topo->point_count * SX_HINGE_FIELDS;
-    if (!row_reserve(row, values + 1)) {
-        return SX_ERR_NOMEM;
-    }
-    for (size_t k = 0; k < r->rows; k++) {
-        row->len = 0;
-        row_put(row, r->t[k], 1);
-        const double *h = sx_result_hinge(r, k, 0);
-        for (size_t i = 0; i < values; i++) {
-            row_put(row, h[i], 0);
+        text_put(b, r->t[k], 1);
+        if (kind == CSV_TRAJECTORY) {
+            text_put(b, r->theta[k], 0);
+            text_put(b, r->omega[k], 0);
+            text_put(b, r->delta[k], 0);
+        } else if (kind == CSV_HINGES) {
+            const double *h = sx_result_hinge(r, k, 0);
+            for (size_t i = 0; i + 1 < values; i++) {
+                text_put(b, h[i], 0);
+            }
+        } else {
+            for (int j = 0; j < topo->joint_count; j++) {
+                const double *fo = sx_result_force(r, k, j);
+                text_put(b, fo[0], 0);
+                text_put(b, fo[1], 0);
+                text_put(b, hypot(fo[0], fo[1]), 0);
+            }
+            text_put(b, r->prism_x[k], 0);
         }
-        row_end(row, f);
+        b->text[b->len++] = '\n';
     }
-    return SX_OK;
+    return 1;
 }
 
-static sx_status write_forces(FILE *f, const sx_result *r, const sx_topology *topo, csv_row *row)
+typedef struct csv_job {
+    const sx_result *r;
+    const sx_topology *topo;
+    int kind;
+    size_t k0, k1;
+    csv_text text;
+    int ok;
+} csv_job;
+
+static void *csv_job_run(void *arg)
 {
-    fputs("t", f);
-    for (int j = 0; j < topo->joint_count; j++) {
-        fprintf(f, ",%s_fx,%s_fy,%s_mag", topo->joints[j].name, topo->joints[j].name,
-                topo->joints[j].name);
-    }
-    fputs(",prism_x\n", f);
-    if (!row_reserve(row, (size_t)topo->joint_count * 3 + 2)) {
-        return SX_ERR_NOMEM;
-    }
-    for (size_t k = 0; k < r->rows; k++) {
-        row->len = 0;
-        row_put(row, r->t[k], 1);
+    csv_job *job = arg;
+    job->ok = csv_format_rows(job->r, job->topo, job->kind, job->k0, job->k1, &job->text);
+    return NULL;
+}
+
+static void csv_header(FILE *f, int kind, const sx_topology *topo)
+{
+    if (kind == CSV_TRAJECTORY) {
+        fputs("t,theta,omega,delta\n", f);
+    } else if (kind == CSV_HINGES) {
+        fputs("t", f);
+        for (int p = 0; p < topo->point_count; p++) {
+            for (int q = 0; q < SX_HINGE_FIELDS; q++) {
+                fprintf(f, ",%s_%s", topo->points[p].name, hinge_suffix[q]);
+            }
+        }
+        fputc('\n', f);
+    } else {
+        fputs("t", f);
         for (int j = 0; j < topo->joint_count; j++) {
-            const double *fo = sx_result_force(r, k, j);
-            row_put(row, fo[0], 0);
-            row_put(row, fo[1], 0);
-            row_put(row, hypot(fo[0], fo[1]), 0);
+            fprintf(f, ",%s_fx,%s_fy,%s_mag", topo->joints[j].name, topo->joints[j].name,
+                    topo->joints[j].name);
         }
-        row_put(row, r->prism_x[k], 0);
-        row_end(row, f);
+        fputs(",prism_x\n", f);
     }
-    return SX_OK;
+}
+
+/* Header and body of one file: the second half of the rows formatted by a helper thread
+ * when there are enough of them (in this thread if it cannot be started). */
+static sx_status csv_write(FILE *f, const sx_result *r, const sx_topology *topo, int kind)
+{
+    csv_header(f, kind, topo);
+    const size_t half = r->rows >= 512 ? r->rows / 2 : r->rows;
+    csv_job second = {r, topo, kind, half, r->rows, {NULL, 0, 0}, 1};
+    pthread_t thread;
+    int threaded = half < r->rows && pthread_create(&thread, NULL, csv_job_run, &second) == 0;
+    csv_text first = {NULL, 0, 0};
+    int ok = csv_format_rows(r, topo, kind, 0, half, &first);
+    if (threaded) {
+        pthread_join(thread, NULL);
+    } else if (half < r->rows) {
+        csv_job_run(&second);
+    }
+    ok = ok && second.ok;
+    if (ok) {
+        fwrite(first.text, 1, first.len, f);
+        fwrite(second.text.text, 1, second.text.len, f);
+    }
+    free(first.text);
+    free(second.text.text);
+    return ok ? SX_OK : SX_ERR_NOMEM;
 }
 
 sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const char *dir,
@@ -320,15 +363,7 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
         if (st != SX_OK) {
             return st;
         }
-        csv_row row = {NULL, 0, 0};
-        if (i == 0) {
-            st = write_trajectory(af.f, r, &row);
-        } else if (i == 1) {
-            st = write_hinges(af.f, r, topo, &row);
-        } else {
-            st = write_forces(af.f, r, topo, &row);
-        }
-        free(row.text);
+        st = csv_write(af.f, r, topo, i);
         if (st != SX_OK) {
             fclose(af.f);
             unlink(af.tmp);
