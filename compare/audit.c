@@ -237,46 +237,6 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
 
 /* ---------------------------------------------------------------- output */
 
-typedef struct md_buf {
-    char *s;
-    size_t len, cap;
-    int failed;
-} md_buf;
-
-static void md(md_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void md(md_buf *b, const char *fmt, ...)
-{
-    for (;;) {
-        if (b->failed) {
-            return;
-        }
-        va_list ap;
-        va_start(ap, fmt);
-        size_t room = b->s ? b->cap - b->len : 0;
-        int n = vsnprintf(b->s ? b->s + b->len : NULL, room, fmt, ap);
-        va_end(ap);
-        if (n < 0) {
-            b->failed = 1;
-            return;
-        }
-        if (b->s != NULL && (size_t)n < room) {
-            b->len += (size_t)n;
-            return;
-        }
-        size_t cap = b->cap ? 2 * b->cap : 8192;
-        while (cap <= b->len + (size_t)n) {
-            cap *= 2;
-        }
-        char *ns = realloc(b->s, cap);
-        if (ns == NULL) {
-            b->failed = 1;
-            return;
-        }
-        b->s = ns;
-        b->cap = cap;
-    }
-}
-
 static double ratio(double a, double b)
 {
     return b != 0.0 ? a / b : NAN;
@@ -288,8 +248,8 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
     const double n = c->units, m = c->pole_mass, l = c->pole_length;
     const double j = sx_case_pole_inertia(c);
     const double a_n = n * (n * n - 1.0); /* N(N+1)(N-1) */
-    md_buf b = {0};
-    md(&b, "# Paper audit: eq. 35 as printed vs the IC solution and the ODE model\n\n"
+    sx_text b = {0};
+    sx_text_printf(&b, "# Paper audit: eq. 35 as printed vs the IC solution and the ODE model\n\n"
            "Case %s: N = %d, l = %g m, m = %g kg, J = %.6g kg m^2, F = %g N, m_K0 = %g kg%s.\n\n",
        c->path, c->units, l, m, j, c->slider_force, c->slider_mass,
        (c->tip_force_i[0] != 0.0 || c->tip_force_i[1] != 0.0 || c->tip_force_j[0] != 0.0 ||
@@ -297,25 +257,25 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
            ? " (tip loads given: the printed eq. 35 ignores them)"
            : "");
     const sx_compare_audit_run *ic = &a->runs[0];
-    md(&b, "## Runs\n\n| method | t_stop (s) | t_stop - t_IC (s) | rel. | t_stop - t_ODE (s) | "
+    sx_text_printf(&b, "## Runs\n\n| method | t_stop (s) | t_stop - t_IC (s) | rel. | t_stop - t_ODE (s) | "
            "max theta err (rad) | at t (s) | peak force (N) | joint | at theta | peak "
            "force / IC | max force err vs IC (N) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int i = 0; i < 3; i++) {
         const sx_compare_audit_run *r = &a->runs[i];
         if (!r->ok) {
-            md(&b, "| %s | run failed: %s |||||||||||\n", r->method, r->error);
+            sx_text_printf(&b, "| %s | run failed: %s |||||||||||\n", r->method, r->error);
             continue;
         }
-        md(&b, "| %s | %.4g | %+.4g | %+.4g | %+.4g | %.4g | %.4g | %.5g | %s | %.4f | %.4g | %.4g |\n",
+        sx_text_printf(&b, "| %s | %.4g | %+.4g | %+.4g | %+.4g | %.4g | %.4g | %.5g | %s | %.4f | %.4g | %.4g |\n",
            r->method, r->t_stop, r->t_stop - ic->t_stop, (r->t_stop - ic->t_stop) / ic->t_stop,
            r->t_stop - a->ode_t_stop, r->theta_err_max, r->theta_err_t, r->peak_force,
            r->peak_joint, r->peak_force_theta, ratio(r->peak_force, ic->peak_force),
            r->force_err_max);
     }
-    md(&b, "\nt_ODE = %.10g s (ODE model at dt = %g s). theta errors and force errors are over "
+    sx_text_printf(&b, "\nt_ODE = %.10g s (ODE model at dt = %g s). theta errors and force errors are over "
            "the rows both runs have (up to the earlier stop).\n\n",
        a->ode_t_stop, a->ode_dt);
-    md(&b, "## Term by term\n\nEq. 33 in the form M delta + C omega^2 = Q. The printed forms "
+    sx_text_printf(&b, "## Term by term\n\nEq. 33 in the form M delta + C omega^2 = Q. The printed forms "
            "are put in this form with their numerator 24 F l cos(theta/2) read as 48 Q; "
            "then M = M0 + M2 sin^2(theta/2) and C = C1 sin(theta) for every method (fitted "
            "at theta = pi/3, 2pi/3, pi/2 from the solver's own numbers). The coefficients "
@@ -323,19 +283,19 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
            "| coefficient (x 48) | IC (computed) | printed long | printed short | "
            "long / IC | short / IC |\n|---|---|---|---|---|---|\n");
     const double nml2 = n * m * l * l, aml2 = a_n * m * l * l;
-    md(&b, "| M0, J term / (N J) | %.6g | %.6g | %.6g | %.4g | %.4g |\n",
+    sx_text_printf(&b, "| M0, J term / (N J) | %.6g | %.6g | %.6g | %.4g | %.4g |\n",
        48.0 * a->m0_j[0] / n, 48.0 * a->m0_j[1] / n, 48.0 * a->m0_j[2] / n,
        ratio(a->m0_j[1], a->m0_j[0]), ratio(a->m0_j[2], a->m0_j[0]));
-    md(&b, "| M0, rest / (N m l^2) | %.6g | %.6g | %.6g | %.4g | %.4g |\n",
+    sx_text_printf(&b, "| M0, rest / (N m l^2) | %.6g | %.6g | %.6g | %.4g | %.4g |\n",
        48.0 * a->m0_rest[0] / nml2, 48.0 * a->m0_rest[1] / nml2, 48.0 * a->m0_rest[2] / nml2,
        ratio(a->m0_rest[1], a->m0_rest[0]), ratio(a->m0_rest[2], a->m0_rest[0]));
-    md(&b, "| M2 (sin^2(theta/2) term) / (N(N^2-1) m l^2) | %.6g | %.6g | %.6g | %.4g | %.4g |\n",
+    sx_text_printf(&b, "| M2 (sin^2(theta/2) term) / (N(N^2-1) m l^2) | %.6g | %.6g | %.6g | %.4g | %.4g |\n",
        48.0 * a->m2[0] / aml2, 48.0 * a->m2[1] / aml2, 48.0 * a->m2[2] / aml2,
        ratio(a->m2[1], a->m2[0]), ratio(a->m2[2], a->m2[0]));
-    md(&b, "| C1 (omega^2 sin(theta) term) / (N(N^2-1) m l^2) | %.6g | %.6g | %.6g | %.4g | %.4g |\n\n",
+    sx_text_printf(&b, "| C1 (omega^2 sin(theta) term) / (N(N^2-1) m l^2) | %.6g | %.6g | %.6g | %.4g | %.4g |\n\n",
        48.0 * a->c1[0] / aml2, 48.0 * a->c1[1] / aml2, 48.0 * a->c1[2] / aml2,
        ratio(a->c1[1], a->c1[0]), ratio(a->c1[2], a->c1[0]));
-    md(&b, "The J term is measured by changing only the pole radius (dM0/dJ). Closed forms "
+    sx_text_printf(&b, "The J term is measured by changing only the pole radius (dM0/dJ). Closed forms "
            "for m_K0 = 0 (the IC ones derived from MODEL.md's geometry, confirmed by the "
            "computed column): 48 M_IC = 24 N J + 6 N m l^2 + 8 N(N^2-1) m l^2 sin^2(theta/2), "
            "48 C_IC = 2 N(N^2-1) m l^2 sin(theta) (C = M'/2, Lagrange); printed long: "
@@ -351,38 +311,32 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
            "%.4g and keeps only 3NJ = %.4g kg m^2 of the constant term.\n\n",
        a->runs[1].t_stop, ic->t_stop, ratio(a->runs[1].peak_force, ic->peak_force), m * l * l,
        1.0 / (m * l * l), 3.0 * n * j);
-    md(&b, "| theta (rad) | M_IC | M_long / M_IC | M_short / M_IC | C_IC | C_long / C_IC | "
+    sx_text_printf(&b, "| theta (rad) | M_IC | M_long / M_IC | M_short / M_IC | C_IC | C_long / C_IC | "
            "C_short / C_IC | delta_IC(omega=0) | delta_long / delta_IC | delta_short / delta_IC "
            "|\n|---|---|---|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < SX_COMPARE_AUDIT_THETAS; k++) {
         const sx_compare_audit_terms *t = &a->terms[k];
-        md(&b, "| %.4f | %.5g | %.4f | %.4f | %.5g | %.4f | %.4f | %.5g | %.4f | %.4f |\n",
+        sx_text_printf(&b, "| %.4f | %.5g | %.4f | %.4f | %.5g | %.4f | %.4f | %.5g | %.4f | %.4f |\n",
            t->theta, t->m_ic, ratio(t->m_long, t->m_ic), ratio(t->m_short, t->m_ic), t->c_ic,
            ratio(t->c_long, t->c_ic), ratio(t->c_short, t->c_ic), t->delta_ic,
            ratio(t->delta_long, t->delta_ic), ratio(t->delta_short, t->delta_ic));
     }
-    md(&b, "\n## Section 4: where do accelerations and forces rise sharply?\n\n"
+    sx_text_printf(&b, "\n## Section 4: where do accelerations and forces rise sharply?\n\n"
            "The paper says as theta approaches pi. In the IC solution of this case (which "
            "starts at theta0 = %.4f and deploys towards theta_stop = %g), theta at which "
            "each first exceeds 2x, 10x, 100x its value at t = 0:\n\n"
            "| quantity | at t = 0 | 2x | 10x | 100x | peak at theta |\n|---|---|---|---|---|---|\n",
        c->theta0, c->theta_stop);
-    md(&b, "| |delta| (rad/s^2) | %.4g | %.4f | %.4f | %.4f | %.4f |\n", fabs(a->initial_delta),
+    sx_text_printf(&b, "| |delta| (rad/s^2) | %.4g | %.4f | %.4f | %.4f | %.4f |\n", fabs(a->initial_delta),
        a->rise_delta[0], a->rise_delta[1], a->rise_delta[2], a->peak_delta_theta);
-    md(&b, "| worst joint force (N) | %.4g | %.4f | %.4f | %.4f | %.4f |\n", a->initial_force,
+    sx_text_printf(&b, "| worst joint force (N) | %.4g | %.4f | %.4f | %.4f | %.4f |\n", a->initial_force,
        a->rise_force[0], a->rise_force[1], a->rise_force[2], a->peak_force_theta);
-    md(&b, "| worst hinge acceleration | | %.4f | %.4f | %.4f | |\n\n", a->rise_accel[0],
+    sx_text_printf(&b, "| worst hinge acceleration | | %.4f | %.4f | %.4f | |\n\n", a->rise_accel[0],
        a->rise_accel[1], a->rise_accel[2]);
-    md(&b, "(nan: never within the run.) The sharp rise happens as theta approaches 0 (the "
+    sx_text_printf(&b, "(nan: never within the run.) The sharp rise happens as theta approaches 0 (the "
            "deployed, flat configuration), where the chain's inertia about theta grows as "
            "sin^2(theta/2) falls away from the drive: not near pi.\n");
-    sx_status st = SX_ERR_NOMEM;
-    if (!b.failed && b.s != NULL) {
-        st = sx_write_file_atomic(dir, "audit.md", b.s, err, errlen);
-    } else {
-        snprintf(err, errlen, "audit.md: out of memory");
-    }
-    free(b.s);
+    sx_status st = sx_text_write(&b, dir, "audit.md", err, errlen);
     if (st != SX_OK) {
         return st;
     }

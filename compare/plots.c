@@ -26,60 +26,6 @@ static const char *const paper_hinges[] = {"i_11", "i_12", "i_22", "j_12", "j_22
  * every n-th row (and the stop row); the force error keeps the max of each window. */
 #define PLOT_POINTS 800
 
-typedef struct text_out {
-    char *s;
-    size_t len, cap;
-    int failed;
-} text_out;
-
-static void out_printf(text_out *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void out_printf(text_out *b, const char *fmt, ...)
-{
-    for (;;) {
-        if (b->failed) {
-            return;
-        }
-        va_list ap;
-        va_start(ap, fmt);
-        size_t room = b->s ? b->cap - b->len : 0;
-        int n = vsnprintf(b->s ? b->s + b->len : NULL, room, fmt, ap);
-        va_end(ap);
-        if (n < 0) {
-            b->failed = 1;
-            return;
-        }
-        if (b->s != NULL && (size_t)n < room) {
-            b->len += (size_t)n;
-            return;
-        }
-        size_t cap = b->cap ? 2 * b->cap : 1 << 16;
-        while (cap <= b->len + (size_t)n) {
-            cap *= 2;
-        }
-        char *ns = realloc(b->s, cap);
-        if (ns == NULL) {
-            b->failed = 1;
-            return;
-        }
-        b->s = ns;
-        b->cap = cap;
-    }
-}
-
-static sx_status out_write(text_out *b, const char *dir, const char *name, char *err,
-                           size_t errlen)
-{
-    sx_status st = (b->failed || b->s == NULL)
-                       ? SX_ERR_NOMEM
-                       : sx_write_file_atomic(dir, name, b->s, err, errlen);
-    if (b->failed) {
-        snprintf(err, errlen, "%.900s/%.100s: out of memory", dir, name);
-    }
-    free(b->s);
-    memset(b, 0, sizeof *b);
-    return st;
-}
-
 static int find_point(const sx_topology *topo, const char *name)
 {
     for (int p = 0; p < topo->point_count; p++) {
@@ -106,24 +52,24 @@ static sx_status write_fig_data(const sx_result *r, const sx_topology *topo, con
                                 const char *name, char *err, size_t errlen)
 {
     static const char *const suffix[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
-    text_out b = {0};
-    out_printf(&b, "t,theta,omega,delta");
+    sx_text b = {0};
+    sx_text_printf(&b, "t,theta,omega,delta");
     for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
         if (find_point(topo, paper_hinges[h]) < 0 || find_joint(topo, paper_hinges[h]) < 0) {
             continue;
         }
         for (int f = 0; f < SX_HINGE_FIELDS; f++) {
-            out_printf(&b, ",%s_%s", paper_hinges[h], suffix[f]);
+            sx_text_printf(&b, ",%s_%s", paper_hinges[h], suffix[f]);
         }
-        out_printf(&b, ",%s_fx,%s_fy", paper_hinges[h], paper_hinges[h]);
+        sx_text_printf(&b, ",%s_fx,%s_fy", paper_hinges[h], paper_hinges[h]);
     }
-    out_printf(&b, "\n");
+    sx_text_printf(&b, "\n");
     size_t every = (r->rows + PLOT_POINTS - 1) / PLOT_POINTS;
     for (size_t k = 0; k < r->rows; k++) {
         if (k % every != 0 && k != r->rows - 1) {
             continue;
         }
-        out_printf(&b, "%.17g,%.17g,%.17g,%.17g", r->t[k], r->theta[k], r->omega[k],
+        sx_text_printf(&b, "%.17g,%.17g,%.17g,%.17g", r->t[k], r->theta[k], r->omega[k],
                    r->delta[k]);
         for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
             int p = find_point(topo, paper_hinges[h]);
@@ -134,13 +80,13 @@ static sx_status write_fig_data(const sx_result *r, const sx_topology *topo, con
             const double *hv = sx_result_hinge(r, k, p);
             const double *fv = sx_result_force(r, k, j);
             for (int f = 0; f < SX_HINGE_FIELDS; f++) {
-                out_printf(&b, ",%.17g", hv[f]);
+                sx_text_printf(&b, ",%.17g", hv[f]);
             }
-            out_printf(&b, ",%.17g,%.17g", fv[0], fv[1]);
+            sx_text_printf(&b, ",%.17g,%.17g", fv[0], fv[1]);
         }
-        out_printf(&b, "\n");
+        sx_text_printf(&b, "\n");
     }
-    return out_write(&b, dir, name, err, errlen);
+    return sx_text_write(&b, dir, name, err, errlen);
 }
 
 /* Per-row joint force error |F_model - F_ref| at the finest dt, by the reference theta. */
@@ -160,7 +106,7 @@ static sx_status write_force_error(const sx_compare_study *s, const char *dir,
     size_t nj = (size_t)topo->joint_count;
     double *row = calloc(nj + 2, sizeof *row);  /* this row: max, rel, joints */
     double *win = calloc(nj + 2, sizeof *win);  /* window maxima */
-    text_out full = {0}, dec = {0};
+    sx_text full = {0}, dec = {0};
     if (row == NULL || win == NULL) {
         free(row);
         free(win);
@@ -168,13 +114,13 @@ static sx_status write_force_error(const sx_compare_study *s, const char *dir,
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }
-    text_out *outs[2] = {&full, &dec};
+    sx_text *outs[2] = {&full, &dec};
     for (int o = 0; o < 2; o++) {
-        out_printf(outs[o], "t,theta,max_err,max_rel");
+        sx_text_printf(outs[o], "t,theta,max_err,max_rel");
         for (size_t j = 0; j < nj; j++) {
-            out_printf(outs[o], ",%s_err", topo->joints[j].name);
+            sx_text_printf(outs[o], ",%s_err", topo->joints[j].name);
         }
-        out_printf(outs[o], "\n");
+        sx_text_printf(outs[o], "\n");
     }
     size_t every = (d->matched + PLOT_POINTS - 1) / PLOT_POINTS, in_window = 0;
     for (size_t k = 0; k < d->matched; k++) {
@@ -190,28 +136,28 @@ static sx_status write_force_error(const sx_compare_study *s, const char *dir,
         row[0] = worst;
         row[1] = peak > 0.0 ? worst / peak : 0.0;
         double t = s->reference_result->t[ia], theta = s->reference_result->theta[ia];
-        out_printf(&full, "%.17g,%.17g", t, theta);
+        sx_text_printf(&full, "%.17g,%.17g", t, theta);
         for (size_t i = 0; i < nj + 2; i++) {
-            out_printf(&full, ",%.17g", row[i]);
+            sx_text_printf(&full, ",%.17g", row[i]);
             win[i] = in_window ? fmax(win[i], row[i]) : row[i];
         }
-        out_printf(&full, "\n");
+        sx_text_printf(&full, "\n");
         in_window++;
         if (in_window == every || k == d->matched - 1) {
-            out_printf(&dec, "%.17g,%.17g", t, theta);
+            sx_text_printf(&dec, "%.17g,%.17g", t, theta);
             for (size_t i = 0; i < nj + 2; i++) {
-                out_printf(&dec, ",%.17g", win[i]);
+                sx_text_printf(&dec, ",%.17g", win[i]);
             }
-            out_printf(&dec, "\n");
+            sx_text_printf(&dec, "\n");
             in_window = 0;
         }
     }
     free(row);
     free(win);
     sx_compare_diff_destroy(d);
-    st = out_write(&full, dir, "force-error.csv", err, errlen);
+    st = sx_text_write(&full, dir, "force-error.csv", err, errlen);
     if (st == SX_OK) {
-        st = out_write(&dec, plots, "force-error.csv", err, errlen);
+        st = sx_text_write(&dec, plots, "force-error.csv", err, errlen);
     } else {
         free(dec.s);
     }
@@ -220,9 +166,9 @@ static sx_status write_force_error(const sx_compare_study *s, const char *dir,
 
 /* One figure in both formats (each if FORMATS asks for it). body uses the gnuplot
  * variables A (analytic data), M (model data), E (errors.csv), FE (force error). */
-static void figure(text_out *g, const char *name, const char *size, const char *body)
+static void figure(sx_text *g, const char *name, const char *size, const char *body)
 {
-    out_printf(g, "if (strstrt(FORMATS, 'png') > 0) {\n"
+    sx_text_printf(g, "if (strstrt(FORMATS, 'png') > 0) {\n"
                   "set terminal pngcairo size %s noenhanced font ',10'\n"
                   "set output 'plots/%s.png'\n%s\nset output\n}\n"
                   "if (strstrt(FORMATS, 'svg') > 0) {\n"
@@ -231,17 +177,17 @@ static void figure(text_out *g, const char *name, const char *size, const char *
                size, name, body, size, name, body);
 }
 
-static void paper_figure(text_out *g, const sx_topology *topo, const char *name,
+static void paper_figure(sx_text *g, const sx_topology *topo, const char *name,
                          const char *title, const char *fx, const char *fy, const char *unit,
                          const char *model_label)
 {
-    text_out body = {0};
-    out_printf(&body, "set multiplot layout 1,2 title '%s (lines: analytic, dashed: %s)'\n"
+    sx_text body = {0};
+    sx_text_printf(&body, "set multiplot layout 1,2 title '%s (lines: analytic, dashed: %s)'\n"
                       "set xrange [0:T_STOP]\n",
                title, model_label);
     for (int panel = 0; panel < 2; panel++) {
         const char *field = panel == 0 ? fx : fy;
-        out_printf(&body, "set xlabel 't (s)'\nset ylabel '%s (%s)'\nset key left top\n"
+        sx_text_printf(&body, "set xlabel 't (s)'\nset ylabel '%s (%s)'\nset key left top\n"
                           "plot ",
                    field, unit);
         int first = 1;
@@ -249,16 +195,16 @@ static void paper_figure(text_out *g, const sx_topology *topo, const char *name,
             if (find_point(topo, paper_hinges[h]) < 0 || find_joint(topo, paper_hinges[h]) < 0) {
                 continue;
             }
-            out_printf(&body,
+            sx_text_printf(&body,
                        "%sA using 't':'%s_%s' with lines lw 1.5 lc %zu title '%s', "
                        "M using 't':'%s_%s' with lines dt 2 lw 1.5 lc %zu notitle",
                        first ? "" : ", ", paper_hinges[h], field, h + 1, paper_hinges[h],
                        paper_hinges[h], field, h + 1);
             first = 0;
         }
-        out_printf(&body, "\n");
+        sx_text_printf(&body, "\n");
     }
-    out_printf(&body, "unset multiplot\nset autoscale x");
+    sx_text_printf(&body, "unset multiplot\nset autoscale x");
     if (!body.failed && body.s != NULL) {
         figure(g, name, "1400,560", body.s);
     } else {
@@ -353,8 +299,8 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
         snprintf(warning, warnlen, "plots not made: %s", err);
         return SX_OK;
     }
-    text_out g = {0};
-    out_printf(&g, "# Figures of scissor-xval compare; run from the study directory:\n"
+    sx_text g = {0};
+    sx_text_printf(&g, "# Figures of scissor-xval compare; run from the study directory:\n"
                    "#   gnuplot plots/plots.gp       (or -e \"FORMATS='png'\" for one format)\n"
                    "if (!exists('FORMATS')) FORMATS = 'png svg'\n"
                    "set datafile separator comma\nset grid\n"
@@ -370,20 +316,20 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
     paper_figure(&g, s->topo, "fig8-force", "Paper Fig. 8: constraint force (on the first member)",
                  "fx", "fy", "N", model_label);
     {
-        text_out body = {0};
-        out_printf(&body,
+        sx_text body = {0};
+        sx_text_printf(&body,
                    "set multiplot layout 1,3 title 'theta, omega, delta (lines: analytic, "
                    "dashed: %s)'\nset xlabel 't (s)'\nunset key\nset xrange [0:T_STOP]\n",
                    model_label);
         static const char *const q[3][2] = {
             {"theta", "rad"}, {"omega", "rad/s"}, {"delta", "rad/s^2"}};
         for (int i = 0; i < 3; i++) {
-            out_printf(&body,
+            sx_text_printf(&body,
                        "set ylabel '%s (%s)'\nplot A using 't':'%s' with lines lw 1.5 lc 1, "
                        "M using 't':'%s' with lines dt 2 lw 1.5 lc 2\n",
                        q[i][0], q[i][1], q[i][0], q[i][0]);
         }
-        out_printf(&body, "unset multiplot\nset autoscale x\nset key");
+        sx_text_printf(&body, "unset multiplot\nset autoscale x\nset key");
         if (body.s != NULL && !body.failed) {
             figure(&g, "trajectory", "1500,480", body.s);
         } else {
@@ -398,8 +344,8 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
         double dt0 = c0->run.dt;
         double e_theta = c0->err_grid[SX_COMPARE_Q_THETA].max_abs;
         double e_force = c0->err_grid[SX_COMPARE_Q_FORCE].max_abs;
-        text_out body = {0};
-        out_printf(&body,
+        sx_text body = {0};
+        sx_text_printf(&body,
                    "set logscale xy\nset format x '%%.0e'\nset format y '%%.0e'\n"
                    "set xrange [%.17g:%.17g]\n"
                    "set xlabel 'dt (s)'\nset ylabel 'max abs error (unit of each quantity)'\n"
@@ -419,10 +365,10 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
                    3.0 * (e_theta > 0.0 ? e_theta : 1e-12), dt0,
                    3.0 * (e_force > 0.0 ? e_force : 1e-12), dt0);
         if (s->ladder == SX_COMPARE_LADDER_RK4) {
-            out_printf(&body, ", %.17g*(x/%.17g)**4 with lines dt 5 lc rgb 'gray60' title 'slope 4'",
+            sx_text_printf(&body, ", %.17g*(x/%.17g)**4 with lines dt 5 lc rgb 'gray60' title 'slope 4'",
                        e_theta > 0.0 ? e_theta : 1e-12, dt0);
         }
-        out_printf(&body, "\nunset logscale\nset autoscale x\nset format x '%%g'\n"
+        sx_text_printf(&body, "\nunset logscale\nset autoscale x\nset format x '%%g'\n"
                           "set format y '%%g'\nunset title");
         if (body.s != NULL && !body.failed) {
             figure(&g, "convergence", "1100,650", body.s);
@@ -432,8 +378,8 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
         free(body.s);
     }
     {
-        text_out body = {0};
-        out_printf(&body,
+        sx_text body = {0};
+        sx_text_printf(&body,
                    "set logscale y\nset format y '%%.0e'\nset xlabel 'theta (rad)'\n"
                    "set ylabel '|F_model - F_ref| (N)'\nset key outside right\n"
                    "set title 'Joint force error vs theta at dt = %g s (theta decreases "
@@ -441,10 +387,10 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
                    "lc rgb 'black' title 'worst joint'",
                    s->levels[s->level_count - 1].run.dt);
         for (int j = 0; j < s->topo->joint_count; j++) {
-            out_printf(&body, ", FE using 'theta':'%s_err' with lines lw 1 title '%s'",
+            sx_text_printf(&body, ", FE using 'theta':'%s_err' with lines lw 1 title '%s'",
                        s->topo->joints[j].name, s->topo->joints[j].name);
         }
-        out_printf(&body, "\nunset logscale\nset format y '%%g'\nunset title");
+        sx_text_printf(&body, "\nunset logscale\nset format y '%%g'\nunset title");
         if (body.s != NULL && !body.failed) {
             figure(&g, "force-error-theta", "1100,650", body.s);
         } else {
@@ -452,7 +398,7 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
         }
         free(body.s);
     }
-    st = out_write(&g, plots, "plots.gp", err, sizeof err);
+    st = sx_text_write(&g, plots, "plots.gp", err, sizeof err);
     if (st != SX_OK) {
         snprintf(warning, warnlen, "plots not made: %s", err);
         return SX_OK;

@@ -202,83 +202,30 @@ done:
 
 /* ---------------------------------------------------------------- output */
 
-typedef struct pbuf {
-    char *s;
-    size_t len, cap;
-    int failed;
-} pbuf;
-
-static void pb(pbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void pb(pbuf *b, const char *fmt, ...)
-{
-    for (;;) {
-        if (b->failed) {
-            return;
-        }
-        va_list ap;
-        va_start(ap, fmt);
-        size_t room = b->s ? b->cap - b->len : 0;
-        int n = vsnprintf(b->s ? b->s + b->len : NULL, room, fmt, ap);
-        va_end(ap);
-        if (n < 0) {
-            b->failed = 1;
-            return;
-        }
-        if (b->s != NULL && (size_t)n < room) {
-            b->len += (size_t)n;
-            return;
-        }
-        size_t cap = b->cap ? 2 * b->cap : 8192;
-        while (cap <= b->len + (size_t)n) {
-            cap *= 2;
-        }
-        char *ns = realloc(b->s, cap);
-        if (ns == NULL) {
-            b->failed = 1;
-            return;
-        }
-        b->s = ns;
-        b->cap = cap;
-    }
-}
-
-static sx_status pb_write(pbuf *b, const char *dir, const char *name, char *err, size_t errlen)
-{
-    sx_status st = SX_ERR_NOMEM;
-    if (!b->failed && b->s != NULL) {
-        st = sx_write_file_atomic(dir, name, b->s, err, errlen);
-    } else {
-        snprintf(err, errlen, "%s: out of memory", name);
-    }
-    free(b->s);
-    memset(b, 0, sizeof *b);
-    return st;
-}
-
 sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t count,
                                  const sx_case *c, const char *dir, char *err, size_t errlen)
 {
-    pbuf csv = {0}, md = {0};
-    pb(&csv, "series,cfm_setting,cfm_used,h,cfm_over_h,theta,omega,rel_full,rel_rest,"
+    sx_text csv = {0}, md = {0};
+    sx_text_printf(&csv, "series,cfm_setting,cfm_used,h,cfm_over_h,theta,omega,rel_full,rel_rest,"
              "rel_ode_vs_rest,velocity_part_rel,worst_joint\n");
     for (size_t s = 0; s < count; s++) {
         const sx_compare_probe *p = probes[s];
         for (size_t i = 0; i < p->point_count; i++) {
             const sx_compare_probe_point *pt = &p->points[i];
             for (size_t h = 0; h < p->step_count; h++) {
-                pb(&csv, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s\n",
+                sx_text_printf(&csv, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s\n",
                    s, p->cfm, pt->cfm_used[h], p->steps[h], pt->cfm_used[h] / p->steps[h],
                    pt->theta, pt->omega, pt->rel_full[h], pt->rel_rest[h],
                    pt->rel_ode_vs_rest[h], pt->velocity_part_rel, pt->worst_joint[h]);
             }
         }
     }
-    sx_status st = pb_write(&csv, dir, "probe.csv", err, errlen);
+    sx_status st = sx_text_write(&csv, dir, "probe.csv", err, errlen);
     if (st != SX_OK) {
         free(md.s);
         return st;
     }
-    pb(&md, "# Force probe: ODE's one-step joint feedback vs the analytic hinge forces\n\n"
+    sx_text_printf(&md, "# Force probe: ODE's one-step joint feedback vs the analytic hinge forces\n\n"
             "Case %s. At each state (theta, omega) the ODE bodies are placed exactly in the "
             "configuration (sx_odesim_world_create), one step of length h is taken, and the "
             "joint feedback is compared with the analytic forces at that state. Figures: "
@@ -288,32 +235,32 @@ sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t c
     for (size_t s = 0; s < count; s++) {
         const sx_compare_probe *p = probes[s];
         int at_rest_only = 1;
-        pb(&md, "## Series %zu: %s, %s\n\n", s,
+        sx_text_printf(&md, "## Series %zu: %s, %s\n\n", s,
            p->step_count > 1 ? "probe-step ladder" : "one probe step",
            p->cfm < 0.0 ? "the model's automatic CFM (CFM = 1e-8 h)" : "fixed CFM");
         if (p->cfm >= 0.0) {
-            pb(&md, "CFM = %g, CFM/h = %g.\n\n", p->cfm, p->cfm / p->steps[0]);
+            sx_text_printf(&md, "CFM = %g, CFM/h = %g.\n\n", p->cfm, p->cfm / p->steps[0]);
         }
-        pb(&md, "At rest (omega = 0):\n\n| theta (rad) |");
+        sx_text_printf(&md, "At rest (omega = 0):\n\n| theta (rad) |");
         for (size_t h = 0; h < p->step_count; h++) {
-            pb(&md, " h = %g s |", p->steps[h]);
+            sx_text_printf(&md, " h = %g s |", p->steps[h]);
         }
-        pb(&md, " worst joint (shortest h) |\n|---|");
+        sx_text_printf(&md, " worst joint (shortest h) |\n|---|");
         for (size_t h = 0; h <= p->step_count; h++) {
-            pb(&md, "---|");
+            sx_text_printf(&md, "---|");
         }
-        pb(&md, "\n");
+        sx_text_printf(&md, "\n");
         for (size_t i = 0; i < p->point_count; i += 2) {
             const sx_compare_probe_point *pt = &p->points[i];
-            pb(&md, "| %.4f |", pt->theta);
+            sx_text_printf(&md, "| %.4f |", pt->theta);
             for (size_t h = 0; h < p->step_count; h++) {
-                pb(&md, " %.2e |", pt->rel_full[h]);
+                sx_text_printf(&md, " %.2e |", pt->rel_full[h]);
             }
-            pb(&md, " %s |\n", pt->worst_joint[p->step_count - 1]);
+            sx_text_printf(&md, " %s |\n", pt->worst_joint[p->step_count - 1]);
         }
         (void)at_rest_only;
         if (s == 0) {
-            pb(&md, "\nMoving (omega of the IC trajectory at that theta). rel_full: against "
+            sx_text_printf(&md, "\nMoving (omega of the IC trajectory at that theta). rel_full: against "
                     "the complete analytic forces F(theta, omega, delta(theta, omega)); "
                     "rel_rest: against F(theta, 0, delta(theta, 0)), the forces without "
                     "the velocity-dependent part; velocity part: |F(theta, omega, ..) - "
@@ -328,42 +275,42 @@ sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t c
             for (size_t i = 0; i + 1 < p->point_count; i += 2) {
                 const sx_compare_probe_point *rest = &p->points[i];
                 const sx_compare_probe_point *mv = &p->points[i + 1];
-                pb(&md, "| %.4f | %.4g | %.3e | %.3e | %.3e | %.3e | %.3e |\n", mv->theta,
+                sx_text_printf(&md, "| %.4f | %.4g | %.3e | %.3e | %.3e | %.3e | %.3e |\n", mv->theta,
                    mv->omega, mv->velocity_part_rel, mv->rel_full[hh], mv->rel_rest[hh],
                    rest->rel_rest[hh], mv->rel_ode_vs_rest[hh]);
             }
         }
-        pb(&md, "\n");
+        sx_text_printf(&md, "\n");
     }
     /* The floor: K(theta) = rel / (CFM/h) from the fixed-CFM series. */
     if (count >= 2 && probes[1]->cfm > 0.0) {
-        pb(&md, "## The floor\n\nK(theta) = relative error / (CFM/h), from each fixed-CFM "
+        sx_text_printf(&md, "## The floor\n\nK(theta) = relative error / (CFM/h), from each fixed-CFM "
                 "series (a constant K across the series means the error is the "
                 "regularization alone):\n\n| theta (rad) |");
         for (size_t s = 1; s < count; s++) {
-            pb(&md, " K at CFM/h = %g |", probes[s]->cfm / probes[s]->steps[0]);
+            sx_text_printf(&md, " K at CFM/h = %g |", probes[s]->cfm / probes[s]->steps[0]);
         }
-        pb(&md, " floor at the model's CFM/h = 1e-8 | lowest reachable (CFM/h = 1e-10) |\n|---|");
+        sx_text_printf(&md, " floor at the model's CFM/h = 1e-8 | lowest reachable (CFM/h = 1e-10) |\n|---|");
         for (size_t s = 1; s < count + 2; s++) {
-            pb(&md, "---|");
+            sx_text_printf(&md, "---|");
         }
-        pb(&md, "\n");
+        sx_text_printf(&md, "\n");
         for (size_t i = 0; i < probes[1]->point_count; i += 2) {
-            pb(&md, "| %.4f |", probes[1]->points[i].theta);
+            sx_text_printf(&md, "| %.4f |", probes[1]->points[i].theta);
             double k_last = NAN;
             for (size_t s = 1; s < count; s++) {
                 const sx_compare_probe *p = probes[s];
                 double k = p->points[i].rel_full[0] / (p->cfm / p->steps[0]);
-                pb(&md, " %.4g |", k);
+                sx_text_printf(&md, " %.4g |", k);
                 if (isfinite(k)) {
                     k_last = k;
                 }
             }
-            pb(&md, " %.2e | %.2e |\n", k_last * 1e-8, k_last * 1e-10);
+            sx_text_printf(&md, " %.2e | %.2e |\n", k_last * 1e-8, k_last * 1e-10);
         }
-        pb(&md, "\n");
+        sx_text_printf(&md, "\n");
     }
-    pb(&md, "## Reading\n\n"
+    sx_text_printf(&md, "## Reading\n\n"
             "A step from rest solves J(q) M^-1 J(q)^T lambda = ... at the start of the step: "
             "the tangent-space dynamics, exact for any h. What is left is the regularization: "
             "dWorldStep adds CFM/h to the diagonal of that matrix, and the relative force "
@@ -379,5 +326,5 @@ sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t c
             "velocity part: the single step misses exactly F(theta, omega, delta(theta, "
             "omega)) - F(theta, 0, delta(theta, 0)), the centripetal terms H omega^2 of the "
             "accelerations and the C omega^2 term of delta.\n");
-    return pb_write(&md, dir, "probe.md", err, errlen);
+    return sx_text_write(&md, dir, "probe.md", err, errlen);
 }

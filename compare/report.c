@@ -8,61 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Growing text buffer. */
-typedef struct text_buf {
-    char *s;
-    size_t len, cap;
-    int failed;
-} text_buf;
-
-static void tb_printf(text_buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void tb_printf(text_buf *b, const char *fmt, ...)
-{
-    if (b->failed) {
-        return;
-    }
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        int n = vsnprintf(b->s ? b->s + b->len : NULL, b->s ? b->cap - b->len : 0, fmt, ap);
-        va_end(ap);
-        if (n < 0) {
-            b->failed = 1;
-            return;
-        }
-        if (b->s != NULL && b->len + (size_t)n < b->cap) {
-            b->len += (size_t)n;
-            return;
-        }
-        size_t cap = b->cap ? b->cap : 4096;
-        while (cap <= b->len + (size_t)n) {
-            cap *= 2;
-        }
-        char *ns = realloc(b->s, cap);
-        if (ns == NULL) {
-            b->failed = 1;
-            return;
-        }
-        b->s = ns;
-        b->cap = cap;
-    }
-}
-
-static sx_status tb_write(text_buf *b, const char *dir, const char *name, char *err,
-                          size_t errlen)
-{
-    sx_status st;
-    if (b->failed || b->s == NULL) {
-        snprintf(err, errlen, "%s/%s: out of memory", dir, name);
-        st = SX_ERR_NOMEM;
-    } else {
-        st = sx_write_file_atomic(dir, name, b->s, err, errlen);
-    }
-    free(b->s);
-    memset(b, 0, sizeof *b);
-    return st;
-}
-
 static const char *ladder_name(const sx_compare_study *s)
 {
     return s->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "rk4";
@@ -78,75 +23,75 @@ static void json_num(cJSON *o, const char *name, double v)
     }
 }
 
-static void csv_errors(const sx_compare_study *s, text_buf *b)
+static void csv_errors(const sx_compare_study *s, sx_text *b)
 {
-    tb_printf(b, "dt,label,t_stop,stop_time_err");
+    sx_text_printf(b, "dt,label,t_stop,stop_time_err");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         const char *n = sx_compare_quantity_name((sx_compare_quantity)q);
-        tb_printf(b, ",%s_max_abs,%s_rel,%s_t,%s_theta", n, n, n, n);
+        sx_text_printf(b, ",%s_max_abs,%s_rel,%s_t,%s_theta", n, n, n, n);
     }
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         const char *n = sx_compare_quantity_name((sx_compare_quantity)q);
-        tb_printf(b, ",%s_grid_max_abs,%s_grid_rel,%s_stop_err", n, n, n);
+        sx_text_printf(b, ",%s_grid_max_abs,%s_grid_rel,%s_stop_err", n, n, n);
     }
-    tb_printf(b, ",constraint_separation,energy_residual,wall_time_s,steps");
+    sx_text_printf(b, ",constraint_separation,energy_residual,wall_time_s,steps");
     for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, ",%s_where", sx_compare_quantity_name((sx_compare_quantity)q));
+        sx_text_printf(b, ",%s_where", sx_compare_quantity_name((sx_compare_quantity)q));
     }
-    tb_printf(b, ",settings\n");
+    sx_text_printf(b, ",settings\n");
     for (size_t k = 0; k < s->level_count; k++) {
         const sx_compare_level *lv = &s->levels[k];
-        tb_printf(b, "%.17g,%s,%.17g,%.17g", lv->run.dt, lv->run.label, lv->run.t_stop,
+        sx_text_printf(b, "%.17g,%s,%.17g,%.17g", lv->run.dt, lv->run.label, lv->run.t_stop,
                   lv->stop_time_err);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, ",%.17g,%.17g,%.17g,%.17g", lv->err[q].max_abs, lv->err[q].rel,
+            sx_text_printf(b, ",%.17g,%.17g,%.17g,%.17g", lv->err[q].max_abs, lv->err[q].rel,
                       lv->err[q].t, lv->err[q].theta);
         }
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, ",%.17g,%.17g,%.17g", lv->err_grid[q].max_abs, lv->err_grid[q].rel,
+            sx_text_printf(b, ",%.17g,%.17g,%.17g", lv->err_grid[q].max_abs, lv->err_grid[q].rel,
                       lv->stop_err[q]);
         }
-        tb_printf(b, ",%.17g,%.17g,%.17g,%ld", lv->run.constraint_separation,
+        sx_text_printf(b, ",%.17g,%.17g,%.17g,%ld", lv->run.constraint_separation,
                   lv->run.energy_residual, lv->run.wall_time, lv->run.steps);
         for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, ",%s", lv->err[q].where);
+            sx_text_printf(b, ",%s", lv->err[q].where);
         }
-        tb_printf(b, ",%s\n", lv->run.settings);
+        sx_text_printf(b, ",%s\n", lv->run.settings);
     }
 }
 
-static void csv_convergence(const sx_compare_study *s, text_buf *b)
+static void csv_convergence(const sx_compare_study *s, sx_text *b)
 {
-    tb_printf(b, "dt_coarse,dt_fine");
+    sx_text_printf(b, "dt_coarse,dt_fine");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, ",order_%s", sx_compare_quantity_name((sx_compare_quantity)q));
+        sx_text_printf(b, ",order_%s", sx_compare_quantity_name((sx_compare_quantity)q));
     }
     for (int j = 0; j < s->topo->joint_count; j++) {
-        tb_printf(b, ",order_force_%s", s->topo->joints[j].name);
+        sx_text_printf(b, ",order_force_%s", s->topo->joints[j].name);
     }
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, ",order_grid_%s", sx_compare_quantity_name((sx_compare_quantity)q));
+        sx_text_printf(b, ",order_grid_%s", sx_compare_quantity_name((sx_compare_quantity)q));
     }
     for (int j = 0; j < s->topo->joint_count; j++) {
-        tb_printf(b, ",order_grid_force_%s", s->topo->joints[j].name);
+        sx_text_printf(b, ",order_grid_force_%s", s->topo->joints[j].name);
     }
-    tb_printf(b, "\n");
+    sx_text_printf(b, "\n");
     size_t nj = (size_t)s->topo->joint_count;
     for (size_t k = 0; k + 1 < s->level_count; k++) {
-        tb_printf(b, "%.17g,%.17g", s->levels[k].run.dt, s->levels[k + 1].run.dt);
+        sx_text_printf(b, "%.17g,%.17g", s->levels[k].run.dt, s->levels[k + 1].run.dt);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, ",%.17g", s->order[k][q]);
+            sx_text_printf(b, ",%.17g", s->order[k][q]);
         }
         for (size_t j = 0; j < nj; j++) {
-            tb_printf(b, ",%.17g", s->joint_order[k * nj + j]);
+            sx_text_printf(b, ",%.17g", s->joint_order[k * nj + j]);
         }
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, ",%.17g", s->order_grid[k][q]);
+            sx_text_printf(b, ",%.17g", s->order_grid[k][q]);
         }
         for (size_t j = 0; j < nj; j++) {
-            tb_printf(b, ",%.17g", s->joint_order_grid[k * nj + j]);
+            sx_text_printf(b, ",%.17g", s->joint_order_grid[k * nj + j]);
         }
-        tb_printf(b, "\n");
+        sx_text_printf(b, "\n");
     }
 }
 
@@ -166,35 +111,35 @@ static double finest_joint_order_grid(const sx_compare_study *s, int j)
     return s->joint_order_grid[(s->level_count - 2) * (size_t)s->topo->joint_count + (size_t)j];
 }
 
-static void csv_joints(const sx_compare_study *s, text_buf *b)
+static void csv_joints(const sx_compare_study *s, sx_text *b)
 {
-    tb_printf(b, "joint,max_abs,peak,rel,t_at_max,theta_at_max,stop_err,order_finest,"
+    sx_text_printf(b, "joint,max_abs,peak,rel,t_at_max,theta_at_max,stop_err,order_finest,"
                  "order_grid_finest\n");
     for (int j = 0; j < s->topo->joint_count; j++) {
         const sx_compare_joint_error *e = &s->joints[j];
-        tb_printf(b, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", e->joint, e->max_abs,
+        sx_text_printf(b, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", e->joint, e->max_abs,
                   e->peak, e->rel, e->t, e->theta, e->stop_err, finest_joint_order(s, j),
                   finest_joint_order_grid(s, j));
     }
 }
 
-static void csv_bins(const sx_compare_study *s, text_buf *b)
+static void csv_bins(const sx_compare_study *s, sx_text *b)
 {
-    tb_printf(b, "theta_lo,theta_hi,theta_mid,rows");
+    sx_text_printf(b, "theta_lo,theta_hi,theta_mid,rows");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         const char *n = sx_compare_quantity_name((sx_compare_quantity)q);
-        tb_printf(b, ",%s_err,%s_peak,%s_rel", n, n, n);
+        sx_text_printf(b, ",%s_err,%s_peak,%s_rel", n, n, n);
     }
-    tb_printf(b, "\n");
+    sx_text_printf(b, "\n");
     for (int i = 0; i < SX_COMPARE_THETA_BINS; i++) {
         const sx_compare_theta_bin *bin = &s->bins[i];
-        tb_printf(b, "%.17g,%.17g,%.17g,%zu", bin->theta_lo, bin->theta_hi,
+        sx_text_printf(b, "%.17g,%.17g,%.17g,%zu", bin->theta_lo, bin->theta_hi,
                   0.5 * (bin->theta_lo + bin->theta_hi), bin->rows);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
             double rel = bin->peak[q] > 0.0 ? bin->err[q] / bin->peak[q] : 0.0;
-            tb_printf(b, ",%.17g,%.17g,%.17g", bin->err[q], bin->peak[q], rel);
+            sx_text_printf(b, ",%.17g,%.17g,%.17g", bin->err[q], bin->peak[q], rel);
         }
-        tb_printf(b, "\n");
+        sx_text_printf(b, "\n");
     }
 }
 
@@ -314,12 +259,12 @@ static cJSON *json_study(const sx_compare_study *s)
     return o;
 }
 
-static void md_report(const sx_compare_study *s, text_buf *b, int plots, const char *plots_note)
+static void md_report(const sx_compare_study *s, sx_text *b, int plots, const char *plots_note)
 {
     const sx_case *c = &s->mech;
     const sx_compare_level *fin = &s->levels[s->level_count - 1];
-    tb_printf(b, "# Cross-validation report: %s\n\n", c->path);
-    tb_printf(b,
+    sx_text_printf(b, "# Cross-validation report: %s\n\n", c->path);
+    sx_text_printf(b,
               "Reference: the analytic influence-coefficient solution (%s, tolerance %g), "
               "t_stop = %.10g s, energy residual %.3g.\n"
               "Ladder model: **%s** at fixed step dt, %zu time steps from %g s to %g s.\n"
@@ -331,73 +276,73 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
                                                  : "analytic EOM with RK4 (self-check)",
               s->level_count, s->levels[0].run.dt, fin->run.dt, c->units, c->pole_length,
               c->pole_mass, c->slider_force, c->theta0, c->theta_stop);
-    tb_printf(b, "Ladder model settings at the finest dt: %s.\n\n", fin->run.settings);
-    tb_printf(b, "## Verdict: %s\n\n", s->pass ? "PASS" : "FAIL");
+    sx_text_printf(b, "Ladder model settings at the finest dt: %s.\n\n", fin->run.settings);
+    sx_text_printf(b, "## Verdict: %s\n\n", s->pass ? "PASS" : "FAIL");
     if (s->check_count == 0) {
-        tb_printf(b, "The case file has no [tolerances] section: nothing to check.\n\n");
+        sx_text_printf(b, "The case file has no [tolerances] section: nothing to check.\n\n");
     } else {
-        tb_printf(b, "Against [tolerances] of the case file, at the finest dt = %g s:\n\n"
+        sx_text_printf(b, "Against [tolerances] of the case file, at the finest dt = %g s:\n\n"
                      "| check | measured | limit | decided by | result |\n|---|---|---|---|---|\n",
                   fin->run.dt);
         for (size_t k = 0; k < s->check_count; k++) {
             const sx_compare_check *ck = &s->checks[k];
-            tb_printf(b, "| %s | %.4g | %.4g | %s | %s |\n", ck->name, ck->value, ck->limit,
+            sx_text_printf(b, "| %s | %.4g | %.4g | %s | %s |\n", ck->name, ck->value, ck->limit,
                       ck->detail, ck->pass ? "pass" : "**FAIL**");
         }
-        tb_printf(b, "\n");
+        sx_text_printf(b, "\n");
     }
-    tb_printf(b, "## Error table (model vs reference, max over the run)\n\n"
+    sx_text_printf(b, "## Error table (model vs reference, max over the run)\n\n"
                  "rel = max abs error / peak magnitude of the quantity over the run. Hinge "
                  "quantities: worst x/y column of any hinge point; force: worst joint force "
                  "vector |F_model - F_ref|. Full precision in errors.csv.\n\n");
     static const char *const units[SX_COMPARE_Q_COUNT] = {"rad",   "rad/s", "rad/s^2", "m",
                                                           "m/s",   "m/s^2", "N"};
-    tb_printf(b, "Max abs error:\n\n| dt (s) | t_stop err (s) |");
+    sx_text_printf(b, "Max abs error:\n\n| dt (s) | t_stop err (s) |");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, " %s (%s) |", sx_compare_quantity_name((sx_compare_quantity)q), units[q]);
+        sx_text_printf(b, " %s (%s) |", sx_compare_quantity_name((sx_compare_quantity)q), units[q]);
     }
-    tb_printf(b, " separation (m) | energy res. | wall (s) |\n|---|---|");
+    sx_text_printf(b, " separation (m) | energy res. | wall (s) |\n|---|---|");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, "---|");
+        sx_text_printf(b, "---|");
     }
-    tb_printf(b, "---|---|---|\n");
+    sx_text_printf(b, "---|---|---|\n");
     for (size_t k = 0; k < s->level_count; k++) {
         const sx_compare_level *lv = &s->levels[k];
-        tb_printf(b, "| %g | %.3e |", lv->run.dt, lv->stop_time_err);
+        sx_text_printf(b, "| %g | %.3e |", lv->run.dt, lv->stop_time_err);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, " %.3e |", lv->err[q].max_abs);
+            sx_text_printf(b, " %.3e |", lv->err[q].max_abs);
         }
-        tb_printf(b, " %.3g | %.3g | %.3f |\n", lv->run.constraint_separation,
+        sx_text_printf(b, " %.3g | %.3g | %.3f |\n", lv->run.constraint_separation,
                   lv->run.energy_residual, lv->run.wall_time);
     }
-    tb_printf(b, "\nRelative to the peak magnitude over the run (the peak: ");
+    sx_text_printf(b, "\nRelative to the peak magnitude over the run (the peak: ");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, "%s %.4g%s", sx_compare_quantity_name((sx_compare_quantity)q),
+        sx_text_printf(b, "%s %.4g%s", sx_compare_quantity_name((sx_compare_quantity)q),
                   fin->err[q].peak, q + 1 < SX_COMPARE_Q_COUNT ? ", " : "):\n\n| dt (s) |");
     }
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, " %s |", sx_compare_quantity_name((sx_compare_quantity)q));
+        sx_text_printf(b, " %s |", sx_compare_quantity_name((sx_compare_quantity)q));
     }
-    tb_printf(b, "\n|---|");
+    sx_text_printf(b, "\n|---|");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, "---|");
+        sx_text_printf(b, "---|");
     }
-    tb_printf(b, "\n");
+    sx_text_printf(b, "\n");
     for (size_t k = 0; k < s->level_count; k++) {
         const sx_compare_level *lv = &s->levels[k];
-        tb_printf(b, "| %g |", lv->run.dt);
+        sx_text_printf(b, "| %g |", lv->run.dt);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, " %.3e |", lv->err[q].rel);
+            sx_text_printf(b, " %.3e |", lv->err[q].rel);
         }
-        tb_printf(b, "\n");
+        sx_text_printf(b, "\n");
     }
-    tb_printf(b, "\nWorst columns at the finest dt:");
+    sx_text_printf(b, "\nWorst columns at the finest dt:");
     for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, " %s: %s (t = %.4f s, theta = %.4f);",
+        sx_text_printf(b, " %s: %s (t = %.4f s, theta = %.4f);",
                   sx_compare_quantity_name((sx_compare_quantity)q), fin->err[q].where,
                   fin->err[q].t, fin->err[q].theta);
     }
-    tb_printf(b, "\n\n## Convergence\n\nObserved order p = log2(e(h)/e(h/2)) between "
+    sx_text_printf(b, "\n\n## Convergence\n\nObserved order p = log2(e(h)/e(h/2)) between "
                  "successive dt (convergence.csv also has every joint). On the **sample grid** "
                  "(the stop rows left out: each model places its stop row by its own event "
                  "location, the ODE model by linear interpolation between steps, so that "
@@ -406,68 +351,68 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
     size_t nj = (size_t)s->topo->joint_count;
     for (int pass = 0; pass < 2; pass++) {
         if (pass == 1) {
-            tb_printf(b, "\nOver all rows, stop rows included:\n\n| dt | ");
+            sx_text_printf(b, "\nOver all rows, stop rows included:\n\n| dt | ");
         }
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, "%s | ", sx_compare_quantity_name((sx_compare_quantity)q));
+            sx_text_printf(b, "%s | ", sx_compare_quantity_name((sx_compare_quantity)q));
         }
-        tb_printf(b, "min over joints |\n|---|");
+        sx_text_printf(b, "min over joints |\n|---|");
         for (int q = 0; q <= SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, "---|");
+            sx_text_printf(b, "---|");
         }
-        tb_printf(b, "\n");
+        sx_text_printf(b, "\n");
         for (size_t k = 0; k + 1 < s->level_count; k++) {
-            tb_printf(b, "| %g -> %g | ", s->levels[k].run.dt, s->levels[k + 1].run.dt);
+            sx_text_printf(b, "| %g -> %g | ", s->levels[k].run.dt, s->levels[k + 1].run.dt);
             for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-                tb_printf(b, "%.3f | ", pass == 0 ? s->order_grid[k][q] : s->order[k][q]);
+                sx_text_printf(b, "%.3f | ", pass == 0 ? s->order_grid[k][q] : s->order[k][q]);
             }
             double pmin = INFINITY;
             for (size_t j = 0; j < nj; j++) {
                 pmin = fmin(pmin, pass == 0 ? s->joint_order_grid[k * nj + j]
                                             : s->joint_order[k * nj + j]);
             }
-            tb_printf(b, "%.3f |\n", pmin);
+            sx_text_printf(b, "%.3f |\n", pmin);
         }
     }
-    tb_printf(b, "\nErrors at the stop rows alone (the stop instants of the two runs, "
+    sx_text_printf(b, "\nErrors at the stop rows alone (the stop instants of the two runs, "
                  "t_stop err apart):\n\n| dt | t_stop err (s) |");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, " %s |", sx_compare_quantity_name((sx_compare_quantity)q));
+        sx_text_printf(b, " %s |", sx_compare_quantity_name((sx_compare_quantity)q));
     }
-    tb_printf(b, "\n|---|---|");
+    sx_text_printf(b, "\n|---|---|");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        tb_printf(b, "---|");
+        sx_text_printf(b, "---|");
     }
-    tb_printf(b, "\n");
+    sx_text_printf(b, "\n");
     for (size_t k = 0; k < s->level_count; k++) {
-        tb_printf(b, "| %g | %.3e |", s->levels[k].run.dt, s->levels[k].stop_time_err);
+        sx_text_printf(b, "| %g | %.3e |", s->levels[k].run.dt, s->levels[k].stop_time_err);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            tb_printf(b, " %.3e |", s->levels[k].stop_err[q]);
+            sx_text_printf(b, " %.3e |", s->levels[k].stop_err[q]);
         }
-        tb_printf(b, "\n");
+        sx_text_printf(b, "\n");
     }
-    tb_printf(b, "\nRichardson estimate of the remaining error at dt = %g s on the sample "
+    sx_text_printf(b, "\nRichardson estimate of the remaining error at dt = %g s on the sample "
                  "grid, from the model's own runs (|y(h) - y(2h)| / (2^p - 1), p from the three "
                  "finest runs), next to the actual error against the reference:\n\n"
                  "| quantity | estimate | actual | ratio | p used |\n|---|---|---|---|---|\n",
               fin->run.dt);
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         double act = fin->err_grid[q].max_abs;
-        tb_printf(b, "| %s | %.3e | %.3e | %.3f | %.3f |\n",
+        sx_text_printf(b, "| %s | %.3e | %.3e | %.3f | %.3f |\n",
                   sx_compare_quantity_name((sx_compare_quantity)q), s->richardson[q], act,
                   act > 0.0 ? s->richardson[q] / act : NAN, s->richardson_order[q]);
     }
-    tb_printf(b, "\n## Joint forces at the finest dt (dt = %g s)\n\n"
+    sx_text_printf(b, "\n## Joint forces at the finest dt (dt = %g s)\n\n"
                  "| joint | max abs (N) | peak (N) | rel | t (s) | theta (rad) | at stop (N) | "
                  "order (all rows) | order (grid) |\n|---|---|---|---|---|---|---|---|---|\n",
               fin->run.dt);
     for (size_t j = 0; j < nj; j++) {
         const sx_compare_joint_error *e = &s->joints[j];
-        tb_printf(b, "| %s | %.3e | %.4g | %.3e | %.4f | %.4f | %.3e | %.3f | %.3f |\n",
+        sx_text_printf(b, "| %s | %.3e | %.4g | %.3e | %.4f | %.4f | %.3e | %.3f | %.3f |\n",
                   e->joint, e->max_abs, e->peak, e->rel, e->t, e->theta, e->stop_err,
                   finest_joint_order(s, (int)j), finest_joint_order_grid(s, (int)j));
     }
-    tb_printf(b, "\n## Errors by theta at the finest dt\n\nMax abs error within each bin of "
+    sx_text_printf(b, "\n## Errors by theta at the finest dt\n\nMax abs error within each bin of "
                  "the reference theta, and relative to the bin's own peak.\n\n"
                  "| theta (rad) | rows | theta err | omega err | delta err | accel. err | "
                  "force err (N) | force rel |\n|---|---|---|---|---|---|---|---|\n");
@@ -476,14 +421,14 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
         double frel = bin->peak[SX_COMPARE_Q_FORCE] > 0.0
                           ? bin->err[SX_COMPARE_Q_FORCE] / bin->peak[SX_COMPARE_Q_FORCE]
                           : 0.0;
-        tb_printf(b, "| %.3f-%.3f | %zu | %.3e | %.3e | %.3e | %.3e | %.3e | %.3e |\n",
+        sx_text_printf(b, "| %.3f-%.3f | %zu | %.3e | %.3e | %.3e | %.3e | %.3e | %.3e |\n",
                   bin->theta_lo, bin->theta_hi, bin->rows, bin->err[SX_COMPARE_Q_THETA],
                   bin->err[SX_COMPARE_Q_OMEGA], bin->err[SX_COMPARE_Q_DELTA],
                   bin->err[SX_COMPARE_Q_ACCELERATION], bin->err[SX_COMPARE_Q_FORCE], frel);
     }
-    tb_printf(b, "\n## Plots\n\n");
+    sx_text_printf(b, "\n## Plots\n\n");
     if (plots_note != NULL && *plots_note) {
-        tb_printf(b, "%s\n\n", plots_note);
+        sx_text_printf(b, "%s\n\n", plots_note);
     }
     if (plots) {
         static const char *const figs[][2] = {
@@ -496,18 +441,18 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
             {"force-error-theta", "Joint force error vs theta at the finest dt"},
         };
         for (size_t k = 0; k < sizeof figs / sizeof figs[0]; k++) {
-            tb_printf(b, "### %s\n\n![%s](plots/%s.png)\n\n[SVG](plots/%s.svg)\n\n", figs[k][1],
+            sx_text_printf(b, "### %s\n\n![%s](plots/%s.png)\n\n[SVG](plots/%s.svg)\n\n", figs[k][1],
                       figs[k][1], figs[k][0], figs[k][0]);
         }
     }
-    tb_printf(b, "## Paper audit\n\nEq. 35 as printed (long and short forms) against the IC "
+    sx_text_printf(b, "## Paper audit\n\nEq. 35 as printed (long and short forms) against the IC "
                  "solution and the ODE model, term by term, and the section-4 claim: "
                  "[audit.md](audit.md) (not written with --no-audit).\n\n"
                  "## Force probe\n\nODE's one-step joint feedback from exact states against "
                  "the analytic hinge forces, at rest and moving, over a ladder of probe steps "
                  "and of CFM: [probe.md](probe.md) (ODE ladder only; not written with "
                  "--no-probe).\n\n");
-    tb_printf(b, "## Files\n\n- `analytic/`, `%s-dt*/`: the runs (common result format, "
+    sx_text_printf(b, "## Files\n\n- `analytic/`, `%s-dt*/`: the runs (common result format, "
                  "summary.json)\n- `errors.csv`, `convergence.csv`, `joints.csv`, "
                  "`theta-bins.csv`: the tables at full precision\n- `errors.json`: all of "
                  "them and the verdict\n\nWhole study: %.3f s.\n",
@@ -517,20 +462,20 @@ static void md_report(const sx_compare_study *s, text_buf *b, int plots, const c
 sx_status sx_compare_study_write(const sx_compare_study *s, const char *dir, int plots,
                                  const char *plots_note, char *err, size_t errlen)
 {
-    text_buf b = {0};
+    sx_text b = {0};
     csv_errors(s, &b);
-    sx_status st = tb_write(&b, dir, "errors.csv", err, errlen);
+    sx_status st = sx_text_write(&b, dir, "errors.csv", err, errlen);
     if (st == SX_OK) {
         csv_convergence(s, &b);
-        st = tb_write(&b, dir, "convergence.csv", err, errlen);
+        st = sx_text_write(&b, dir, "convergence.csv", err, errlen);
     }
     if (st == SX_OK) {
         csv_joints(s, &b);
-        st = tb_write(&b, dir, "joints.csv", err, errlen);
+        st = sx_text_write(&b, dir, "joints.csv", err, errlen);
     }
     if (st == SX_OK) {
         csv_bins(s, &b);
-        st = tb_write(&b, dir, "theta-bins.csv", err, errlen);
+        st = sx_text_write(&b, dir, "theta-bins.csv", err, errlen);
     }
     if (st == SX_OK) {
         cJSON *o = json_study(s);
@@ -541,7 +486,7 @@ sx_status sx_compare_study_write(const sx_compare_study *s, const char *dir, int
     }
     if (st == SX_OK) {
         md_report(s, &b, plots, plots_note);
-        st = tb_write(&b, dir, "report.md", err, errlen);
+        st = sx_text_write(&b, dir, "report.md", err, errlen);
     }
     return st;
 }

@@ -277,6 +277,20 @@ sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_ou
  * faster (libdouble-conversion). Returns the length, or -1 if size is too small. */
 int sx_format_g17(double value, char *buf, int size);
 
+/* A growing text buffer for reports, filled printf-style; an allocation failure is
+ * remembered and reported by sx_text_write. Zero-initialize before use. */
+typedef struct sx_text {
+    char *s;
+    size_t len, cap;
+    int failed;
+} sx_text;
+
+void sx_text_printf(sx_text *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Write the buffer to dir/name atomically, then free and reset it. */
+sx_status sx_text_write(sx_text *b, const char *dir, const char *name, char *err,
+                        size_t errlen);
+
 /* Write a text buffer to dir/name atomically (temporary file, then rename). */
 sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text,
                                char *err, size_t errlen);
