@@ -68,16 +68,9 @@ sx_status sx_result_reserve(sx_result *r, size_t rows)
 
 sx_status sx_result_append(sx_result *r, size_t *row)
 {
-    if (r->rows == r->capacity) {
-        size_t cap = r->capacity ? 2 * r->capacity : 256;
-        size_t hp = (size_t)r->point_count * SX_HINGE_FIELDS;
-        size_t fj = (size_t)r->joint_count * 2;
-        if (!grow(&r->t, cap) || !grow(&r->theta, cap) || !grow(&r->omega, cap) ||
-            !grow(&r->delta, cap) || !grow(&r->hinge, cap * hp) || !grow(&r->force, cap * fj) ||
-            !grow(&r->prism_x, cap)) {
-            return SX_ERR_NOMEM;
-        }
-        r->capacity = cap;
+    if (r->rows == r->capacity &&
+        sx_result_reserve(r, r->capacity ? 2 * r->capacity : 256) != SX_OK) {
+        return SX_ERR_NOMEM;
     }
     size_t k = r->rows++;
     r->t[k] = r->theta[k] = r->omega[k] = r->delta[k] = r->prism_x[k] = 0.0;
@@ -386,8 +379,12 @@ static sx_status csv_write(FILE *f, const sx_result *r, const sx_topology *topo,
     }
     ok = ok && second.ok;
     if (ok) {
-        fwrite(first.text, 1, first.len, f);
-        fwrite(second.text.text, 1, second.text.len, f);
+        if (first.len > 0) {
+            fwrite(first.text, 1, first.len, f);
+        }
+        if (second.text.len > 0) {
+            fwrite(second.text.text, 1, second.text.len, f);
+        }
     }
     free(first.text);
     free(second.text.text);
