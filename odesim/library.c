@@ -18,7 +18,9 @@ static _Thread_local long message_count;
 static _Thread_local char last_message[256];
 static int library_users; /* open worlds; ODE itself refcounts dInitODE2 */
 
-static void escape_handler(const char *kind, int errnum, const char *msg, va_list ap)
+/* msg is ODE's own printf format (the attributes say so to the compiler). */
+__attribute__((format(printf, 3, 0))) static void escape_handler(const char *kind, int errnum,
+                                                                 const char *msg, va_list ap)
 {
     char text[400];
     vsnprintf(text, sizeof text, msg, ap);
@@ -31,18 +33,21 @@ static void escape_handler(const char *kind, int errnum, const char *msg, va_lis
     fprintf(stderr, "scissor-xval: %s\n", guard_message);
 }
 
-static void error_handler(int errnum, const char *msg, va_list ap)
+__attribute__((format(printf, 2, 0))) static void error_handler(int errnum, const char *msg,
+                                                                va_list ap)
 {
     escape_handler("error", errnum, msg, ap);
 }
 
-static void debug_handler(int errnum, const char *msg, va_list ap)
+__attribute__((format(printf, 2, 0))) static void debug_handler(int errnum, const char *msg,
+                                                                va_list ap)
 {
     escape_handler("internal error", errnum, msg, ap);
 }
 
 /* Messages are warnings (e.g. "LCP internal error, s <= 0"): counted, last one kept. */
-static void message_handler(int errnum, const char *msg, va_list ap)
+__attribute__((format(printf, 2, 0))) static void message_handler(int errnum, const char *msg,
+                                                                  va_list ap)
 {
     char text[200];
     vsnprintf(text, sizeof text, msg, ap);
