@@ -16,7 +16,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-# Floating point: never -ffast-math; no FMA contraction, so results do not depend on
+# Floating point: never the fast-math flags; no FMA contraction, so results do not depend on
 # the compiler's choice to fuse operations.
 add_compile_options(-ffp-contract=off)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wvla -Wpointer-arith -Wcast-qual
