@@ -323,19 +323,36 @@ static int csv_format_rows(const sx_result *r, const sx_topology *topo, int kind
     return 1;
 }
 
-typedef struct csv_job {
+/* The second halves of the three files, formatted in order by a helper thread while
+ * this thread formats the first halves and writes each file as soon as both of its
+ * halves are ready. */
+typedef struct csv_helper {
     const sx_result *r;
     const sx_topology *topo;
-    int kind;
-    size_t k0, k1;
-    csv_text text;
-    int ok;
-} csv_job;
+    size_t split;            /* first row of the helper's part */
+    csv_text text[3];        /* its part of each file */
+    int ok[3];
+    int ready;               /* files whose part is done (under lock) */
+    int stop;                /* the writer gave up: finish early (under lock) */
+    pthread_mutex_t lock;
+    pthread_cond_t done;
+} csv_helper;
 
-static void *csv_job_run(void *arg)
+static void *csv_helper_run(void *arg)
 {
-    csv_job *job = arg;
-    job->ok = csv_format_rows(job->r, job->topo, job->kind, job->k0, job->k1, &job->text);
+    csv_helper *h = arg;
+    for (int kind = 0; kind < 3; kind++) {
+        pthread_mutex_lock(&h->lock);
+        const int stop = h->stop;
+        pthread_mutex_unlock(&h->lock);
+        const int ok = !stop && csv_format_rows(h->r, h->topo, kind, h->split, h->r->rows,
+                                                &h->text[kind]);
+        pthread_mutex_lock(&h->lock);
+        h->ok[kind] = ok;
+        h->ready = kind + 1;
+        pthread_cond_signal(&h->done);
+        pthread_mutex_unlock(&h->lock);
+    }
     return NULL;
 }
 
@@ -361,36 +378,6 @@ static void csv_header(FILE *f, int kind, const sx_topology *topo)
     }
 }
 
-/* Header and body of one file: the second half of the rows formatted by a helper thread
- * when there are enough of them (in this thread if it cannot be started). */
-static sx_status csv_write(FILE *f, const sx_result *r, const sx_topology *topo, int kind)
-{
-    csv_header(f, kind, topo);
-    const size_t half = r->rows >= 512 ? r->rows / 2 : r->rows;
-    csv_job second = {r, topo, kind, half, r->rows, {NULL, 0, 0}, 1};
-    pthread_t thread;
-    int threaded = half < r->rows && pthread_create(&thread, NULL, csv_job_run, &second) == 0;
-    csv_text first = {NULL, 0, 0};
-    int ok = csv_format_rows(r, topo, kind, 0, half, &first);
-    if (threaded) {
-        pthread_join(thread, NULL);
-    } else if (half < r->rows) {
-        csv_job_run(&second);
-    }
-    ok = ok && second.ok;
-    if (ok) {
-        if (first.len > 0) {
-            fwrite(first.text, 1, first.len, f);
-        }
-        if (second.text.len > 0) {
-            fwrite(second.text.text, 1, second.text.len, f);
-        }
-    }
-    free(first.text);
-    free(second.text.text);
-    return ok ? SX_OK : SX_ERR_NOMEM;
-}
-
 sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const char *dir,
                           char *err, size_t errlen)
 {
@@ -398,30 +385,76 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
     if (st != SX_OK) {
         return st;
     }
-    atomic_file af;
     static const char *const names[3] = {"trajectory.csv", "hinges.csv", "forces.csv"};
-    for (int i = 0; i < 3; i++) {
+    csv_helper h = {.r = r, .topo = topo, .split = r->rows};
+    pthread_t thread;
+    int threaded = 0;
+    if (r->rows >= 512 && pthread_mutex_init(&h.lock, NULL) == 0) {
+        if (pthread_cond_init(&h.done, NULL) == 0) {
+            h.split = r->rows / 2;
+            threaded = pthread_create(&thread, NULL, csv_helper_run, &h) == 0;
+            if (!threaded) {
+                pthread_cond_destroy(&h.done);
+            }
+        }
+        if (!threaded) {
+            pthread_mutex_destroy(&h.lock);
+        }
+    }
+    for (int i = 0; i < 3 && st == SX_OK; i++) {
         if (sx_interrupted()) {
             snprintf(err, errlen, "%s: interrupted before writing %s", dir, names[i]);
-            return SX_ERR_INTERRUPTED;
+            st = SX_ERR_INTERRUPTED;
+            break;
         }
+        atomic_file af;
         st = atomic_open(&af, dir, names[i], err, errlen);
         if (st != SX_OK) {
-            return st;
+            break;
         }
-        st = csv_write(af.f, r, topo, i);
-        if (st != SX_OK) {
+        csv_header(af.f, i, topo);
+        csv_text first = {NULL, 0, 0};
+        int ok = csv_format_rows(r, topo, i, 0, h.split, &first);
+        if (threaded) {
+            pthread_mutex_lock(&h.lock);
+            while (h.ready <= i) {
+                pthread_cond_wait(&h.done, &h.lock);
+            }
+            ok = ok && h.ok[i];
+            pthread_mutex_unlock(&h.lock);
+        } else if (h.split < r->rows) {
+            ok = ok && csv_format_rows(r, topo, i, h.split, r->rows, &h.text[i]);
+        }
+        if (ok && first.len > 0) {
+            fwrite(first.text, 1, first.len, af.f);
+        }
+        if (ok && h.text[i].len > 0) {
+            fwrite(h.text[i].text, 1, h.text[i].len, af.f);
+        }
+        free(first.text);
+        free(h.text[i].text);
+        h.text[i].text = NULL;
+        if (!ok) {
             fclose(af.f);
             unlink(af.tmp);
             snprintf(err, errlen, "%s: out of memory", af.final);
-            return st;
+            st = SX_ERR_NOMEM;
+            break;
         }
         st = atomic_commit(&af, err, errlen);
-        if (st != SX_OK) {
-            return st;
-        }
     }
-    return SX_OK;
+    if (threaded) {
+        pthread_mutex_lock(&h.lock);
+        h.stop = 1; /* on an early failure: the files not started yet are not formatted */
+        pthread_mutex_unlock(&h.lock);
+        pthread_join(thread, NULL);
+        pthread_cond_destroy(&h.done);
+        pthread_mutex_destroy(&h.lock);
+    }
+    for (int i = 0; i < 3; i++) {
+        free(h.text[i].text);
+    }
+    return st;
 }
 
 /* ---------------------------------------------------------------- reading */
