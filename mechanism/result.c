@@ -117,6 +117,8 @@ sx_status sx_mkdir_p(const char *dir, char *err, size_t errlen)
 /* A file being written: temp name in the target directory, renamed on commit. */
 typedef struct atomic_file {
     FILE *f;
+    int direct; /* the final name is a device, FIFO or open file (/dev/full, /dev/stdout):
+                 * appended to in place, never replaced */
     char tmp[4096];
     char final[4096];
 } atomic_file;
@@ -129,6 +131,47 @@ static sx_status atomic_open(atomic_file *af, const char *dir, const char *name,
             (int)sizeof af->tmp) {
         snprintf(err, errlen, "%s/%s: path too long", dir, name);
         return SX_ERR_IO;
+    }
+    /* A symbolic link is kept: a link to a regular file has that file replaced, a link
+     * to anything else (/dev/stdout -> a pipe or terminal) and a device or FIFO
+     * (/dev/full) are written in place, never renamed over. */
+    struct stat sb;
+    af->direct = 0;
+    if (lstat(af->final, &sb) == 0 && S_ISLNK(sb.st_mode)) {
+        /* stat follows the kernel's magic links (/proc/self/fd/1 -> pipe:[..]) too; a
+         * link into /proc (/dev/stdout) names an open file: written in place */
+        char target[16] = "";
+        const ssize_t tn = readlink(af->final, target, sizeof target - 1);
+        const int proc = tn >= 6 && strncmp(target, "/proc/", 6) == 0;
+        char *real = !proc && stat(af->final, &sb) == 0 && S_ISREG(sb.st_mode)
+                         ? realpath(af->final, NULL)
+                         : NULL;
+        if (real != NULL) {
+            const char *slash = strrchr(real, '/');
+            const int cut = slash ? (int)(slash - real) : 0;
+            if (snprintf(af->final, sizeof af->final, "%s", real) >= (int)sizeof af->final ||
+                snprintf(af->tmp, sizeof af->tmp, "%.*s/.%s.partial.XXXXXX", cut, real,
+                         slash ? slash + 1 : real) >= (int)sizeof af->tmp) {
+                free(real);
+                snprintf(err, errlen, "%s/%s: path too long", dir, name);
+                return SX_ERR_IO;
+            }
+        } else if (stat(af->final, &sb) == 0) {
+            af->direct = 1; /* not a regular file, or one realpath cannot name */
+        }
+        free(real);
+    } else if (stat(af->final, &sb) == 0 && !S_ISREG(sb.st_mode) && !S_ISDIR(sb.st_mode)) {
+        af->direct = 1;
+    }
+    if (af->direct) {
+        /* after what this process has printed so far (/dev/stdout into a file) */
+        fflush(stdout);
+        af->f = fopen(af->final, "a");
+        if (af->f == NULL) {
+            snprintf(err, errlen, "%s: cannot open for writing: %s", af->final, strerror(errno));
+            return SX_ERR_IO;
+        }
+        return SX_OK;
     }
     int fd = mkstemp(af->tmp);
     if (fd < 0) {
@@ -161,9 +204,14 @@ static sx_status atomic_commit(atomic_file *af, char *err, size_t errlen)
     }
     af->f = NULL;
     if (bad) {
-        unlink(af->tmp);
+        if (!af->direct) {
+            unlink(af->tmp);
+        }
         snprintf(err, errlen, "%s: write failed: %s", af->final, strerror(saved ? saved : EIO));
         return SX_ERR_IO;
+    }
+    if (af->direct) {
+        return SX_OK;
     }
     if (rename(af->tmp, af->final) != 0) {
         saved = errno;

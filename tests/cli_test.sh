@@ -57,6 +57,27 @@ check "existing file untouched" cmp -s "$tmp/paper/trajectory.csv" "$tmp/ro/traj
 chmod 755 "$tmp/ro"
 check "output onto a file exits 1" test "$(status "$bin" analytic "$data/cases/paper.ini" -o "$tmp/bad.ini/x")" = 1
 
+# a full disk: /dev/full as diff's --csv target. A device or FIFO is written in place,
+# never replaced by the temporary file's rename.
+if [ -c /dev/full ] && [ -w /dev/full ] && "$bin" diff --help >/dev/null 2>&1; then
+    check "full disk exits 1" test "$(status "$bin" diff "$tmp/paper" "$tmp/paper" --csv /dev/full --quiet)" = 1
+    check "full disk message" grep -q "/dev/full: write failed: No space left on device" "$tmp/err"
+    check "full disk: /dev/full is still the device" test -c /dev/full
+    "$bin" diff "$tmp/paper" "$tmp/paper" --csv /dev/stdout --quiet 2>"$tmp/err" | cat >"$tmp/pipe.out"
+    check "--csv /dev/stdout into a pipe writes the table" grep -q "^column,file,max_abs" "$tmp/pipe.out"
+    check "--csv /dev/stdout: still a link" test -L /dev/stdout
+    "$bin" diff "$tmp/paper" "$tmp/paper" --csv /dev/stdout >"$tmp/redirect.out" 2>"$tmp/err"
+    check "--csv /dev/stdout into a file keeps the summary" grep -q "^PASS" "$tmp/redirect.out"
+    check "--csv /dev/stdout into a file adds the table" grep -q "^column,file,max_abs" "$tmp/redirect.out"
+    check "--csv /dev/stdout into a file: still a link" test -L /dev/stdout
+    # a link to a regular file: the file is replaced, the link kept
+    ln -s "$tmp/target.csv" "$tmp/link.csv"
+    echo old >"$tmp/target.csv"
+    check "--csv LINK exits 0" test "$(status "$bin" diff "$tmp/paper" "$tmp/paper" --csv "$tmp/link.csv" --quiet)" = 0
+    check "--csv LINK: still a link" test -L "$tmp/link.csv"
+    check "--csv LINK: the target replaced" grep -q "^column,file,max_abs" "$tmp/target.csv"
+fi
+
 # numerical failure modes
 sed -e 's/^slider_force = .*/slider_force = 40.0/' -e 's/^theta = .*/theta = 1.0/' \
     -e 's/^theta_stop = .*/theta_stop = 0.5/' "$data/cases/paper.ini" >"$tmp/singular.ini"
