@@ -8,6 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Health limits above which a finished run is flagged (paper case: 2.8e-5 and 3.2e-4 at
+ * dt = 1e-3, the coarsest step of the compare ladder). */
+#define ODE_SEPARATION_WARN 1e-3 /* joint separation / pole length */
+#define ODE_ENERGY_WARN 1e-2     /* relative energy residual */
+
 static void ode_usage(FILE *out)
 {
     fputs("usage: scissor-xval ode CASE [-o DIR] [--dt DT] [--stepper world|quick]\n"
@@ -237,6 +242,16 @@ int sx_cmd_ode(int argc, char **argv)
            stats.max_axis_offset, stats.max_z, stats.max_tilt, stats.energy_residual,
            stats.messages);
     printf("  %ld steps, %.3g us/step; wrote %s\n", stats.steps, stats.us_per_step, dir);
+    /* a run that holds its joints this badly is written, but not to be trusted */
+    if (stats.max_separation > ODE_SEPARATION_WARN * c.pole_length ||
+        stats.energy_residual > ODE_ENERGY_WARN) {
+        fprintf(stderr,
+                "scissor-xval: warning: ode %s: dt %g is too coarse for this case: joint "
+                "separation %.3g m (%.2g of the pole length; warn above %g), energy residual "
+                "%.3g (warn above %g); try a smaller --dt\n",
+                case_path, opt.dt, stats.max_separation, stats.max_separation / c.pole_length,
+                ODE_SEPARATION_WARN, stats.energy_residual, ODE_ENERGY_WARN);
+    }
 done:
     sx_result_destroy(res);
     sx_topology_destroy(topo);

@@ -42,6 +42,12 @@ for f in trajectory.csv hinges.csv forces.csv; do   # two processes, bit-identic
     cmp -s "$tmp/o/$f" "$tmp/o2/$f" || { echo "FAIL rerun: $f differs"; fail=1; }
 done
 check quick 0 "$exe" ode "$tmp/short.ini" -o "$tmp/q" --stepper quick
+# a far too coarse step: written, with a warning naming the health figures
+check coarse 0 "$exe" ode "$data/cases/paper.ini" -o "$tmp/c" --dt 0.05
+grep -q "warning: .*dt 0.05 is too coarse.*joint separation" "$tmp/err" ||
+    { echo "FAIL coarse: no warning"; cat "$tmp/err"; fail=1; }
+check fine 0 "$exe" ode "$tmp/short.ini" -o "$tmp/f" --dt 2e-4
+[ ! -s "$tmp/err" ] || { echo "FAIL fine: unexpected stderr"; cat "$tmp/err"; fail=1; }
 check missing-case 1 "$exe" ode "$tmp/nope.ini"   # an I/O error, as for analytic
 printf '[mechanism]\nunits = 0\n' > "$tmp/bad.ini"
 check bad-case 2 "$exe" ode "$tmp/bad.ini" -o "$tmp/b"
