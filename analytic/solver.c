@@ -207,10 +207,7 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         st = SX_ERR_NOMEM;
         goto done;
     }
-    /* energy scale floor: the loads' work over one pole length (a case at rest has
-     * neither work nor kinetic energy to scale by) */
-    const double load_scale = (fabs(c->slider_force) + hypot(c->tip_force_i[0], c->tip_force_i[1]) +
-                               hypot(c->tip_force_j[0], c->tip_force_j[1])) * c->pole_length;
+    const double load_scale = sx_case_load_scale(c); /* energy scale floor */
     recorder rec = {c, opt, ctx.ic, ic0, forces, out, stats, 0.0, load_scale, 0.0};
     /* every sample up to t_end plus the stop row, in one allocation */
     if (sx_result_reserve(out, (size_t)ceil(c->t_end / c->sample_interval) + 2) != SX_OK) {

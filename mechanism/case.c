@@ -508,6 +508,13 @@ double sx_case_pole_inertia(const sx_case *c)
     return c->pole_mass * (l * l / 12.0 + r * r / 4.0);
 }
 
+double sx_case_load_scale(const sx_case *c)
+{
+    return (fabs(c->slider_force) + hypot(c->tip_force_i[0], c->tip_force_i[1]) +
+            hypot(c->tip_force_j[0], c->tip_force_j[1])) *
+           c->pole_length;
+}
+
 cJSON *sx_case_to_json(const sx_case *c)
 {
     cJSON *o = cJSON_CreateObject();

@@ -165,6 +165,10 @@ struct cJSON *sx_case_to_json(const sx_case *c);
  * J = m (l^2/12 + r^2/4), solid cylinder (MODEL.md). */
 double sx_case_pole_inertia(const sx_case *c);
 
+/* The loads' work over one pole length, (|F| + |P_i| + |P_j|) l, J: the floor of the
+ * energy-residual scale (a case at rest has neither work nor kinetic energy). */
+double sx_case_load_scale(const sx_case *c);
+
 /* ---------------------------------------------------------------- topology */
 
 #define SX_NAMELEN 16

@@ -485,12 +485,8 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
             }
         }
     }
-    /* scale floor: the loads' work over one pole length (a case at rest has neither work
-     * nor kinetic energy to scale by), as in the analytic solver */
-    const double load_scale = (fabs(c->slider_force) + hypot(c->tip_force_i[0], c->tip_force_i[1]) +
-                               hypot(c->tip_force_j[0], c->tip_force_j[1])) * c->pole_length;
     stats->energy_residual =
-        rs.max_res / fmax(fmax(fmax(rs.max_work, rs.max_kin), load_scale), 1e-300);
+        rs.max_res / fmax(fmax(fmax(rs.max_work, rs.max_kin), sx_case_load_scale(c)), 1e-300);
     stats->max_kinetic = rs.max_kin;
 
 done:
