@@ -310,8 +310,8 @@ int main(int argc, char **argv)
         for (int i = 0; i < reps; i++) {
             times[i] = analytic_once(&c, topo, tmpdir, &samples);
         }
-        add_row("analytic paper case, four files", c.units, times, reps, samples,
-                "trajectory, hinges, forces CSV (summary.json is the CLI's)");
+        add_row("analytic paper case, three CSVs", c.units, times, reps, samples,
+                "trajectory, hinges, forces written (summary.json, ~3 kB, is the CLI's)");
         sx_topology_destroy(topo);
     }
 
