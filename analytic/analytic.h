@@ -89,11 +89,7 @@ void sx_ic_eval(sx_ic *ic, double theta);
  * and the loaded points i_11, i_N2, j_N2. */
 void sx_ic_eval_bodies(sx_ic *ic, double theta);
 
-/* Evaluate only the basis ICs (pole vectors, T_o, pole-angle ICs): what the Gram form
- * of the equation of motion needs. */
-void sx_ic_eval_basis(sx_ic *ic, double theta);
-
-/* The basis ICs at a given q = (sin theta/2, cos theta/2), not necessarily of unit
+/* The basis ICs (pole vectors, T_o, pole-angle ICs: what the Gram form needs) at a given q = (sin theta/2, cos theta/2), not necessarily of unit
  * length (they are linear in q); the pole angles are those of theta = 2 atan2(q0, q1). */
 void sx_ic_eval_basis_trig(sx_ic *ic, double sin_half, double cos_half);
 

@@ -148,12 +148,6 @@ static void eval_basis(sx_ic *ic, double theta)
     basis_from_trig(ic, half, sin(half), cos(half));
 }
 
-void sx_ic_eval_basis(sx_ic *ic, double theta)
-{
-    eval_basis(ic, theta);
-    ic->level = SX_IC_BASIS;
-}
-
 void sx_ic_eval_basis_trig(sx_ic *ic, double sin_half, double cos_half)
 {
     const double half = atan2(sin_half, cos_half);

@@ -106,6 +106,30 @@ static double analytic_once(const sx_case *c, const sx_topology *topo, const cha
     return dt;
 }
 
+#ifdef SX_HAVE_ODESIM
+/* `reps` ODE runs of case c into times[]; returns the steps of one run. */
+static long ode_runs(const sx_case *c, const sx_odesim_options *oo, int reps, double *times)
+{
+    char err[SX_ERRLEN];
+    sx_topology *topo = sx_topology_create(c->units);
+    long steps = 0;
+    for (int i = 0; i < reps; i++) {
+        sx_result *res = sx_result_create(topo);
+        sx_odesim_stats os;
+        double t0 = now_seconds();
+        if (sx_odesim_run(c, topo, oo, res, &os, err, sizeof err) != SX_OK) {
+            fprintf(stderr, "bench: %s\n", err);
+            exit(1);
+        }
+        times[i] = now_seconds() - t0;
+        steps = os.steps;
+        sx_result_destroy(res);
+    }
+    sx_topology_destroy(topo);
+    return steps;
+}
+#endif
+
 /* Least-squares slope of log(y) on log(x). */
 static double fit_exponent(const double *x, const double *y, int n)
 {
@@ -350,30 +374,16 @@ int main(int argc, char **argv)
     /* 3. ODE: whole runs of the paper case per dt, cost per step */
     if (selected(only, "ode")) {
         static const double dts[] = {1e-3, 5e-4, 2.5e-4, 1.25e-4, 1e-4, 6.25e-5, 3.125e-5};
-        topo = sx_topology_create(c.units);
         for (size_t k = 0; k < sizeof dts / sizeof dts[0]; k++) {
             sx_odesim_options oo = sx_odesim_default_options();
             oo.dt = dts[k];
             int r = dts[k] < 1e-4 ? 3 : 5;
-            long steps = 0;
-            for (int i = 0; i < r; i++) {
-                sx_result *res = sx_result_create(topo);
-                sx_odesim_stats os;
-                double t0 = now_seconds();
-                if (sx_odesim_run(&c, topo, &oo, res, &os, err, sizeof err) != SX_OK) {
-                    fprintf(stderr, "bench: %s\n", err);
-                    return 1;
-                }
-                times[i] = now_seconds() - t0;
-                steps = os.steps;
-                sx_result_destroy(res);
-            }
+            long steps = ode_runs(&c, &oo, r, times);
             char name[64], note[96];
             snprintf(name, sizeof name, "ode paper case, dt %g", dts[k]);
             snprintf(note, sizeof note, "%ld steps: us/sample column is us per ODE step", steps);
             add_row(name, c.units, times, r, steps, note);
         }
-        sx_topology_destroy(topo);
         /* ODE scaling with N: 2000 steps of dt = 1e-4 */
         static const int ode_ns[] = {1, 2, 4, 8, 16, 32};
         double oxs[6], oys[6];
@@ -381,27 +391,13 @@ int main(int argc, char **argv)
             sx_case cn = c;
             cn.units = ode_ns[k];
             cn.t_end = 0.2;
-            topo = sx_topology_create(cn.units);
             sx_odesim_options oo = sx_odesim_default_options();
-            long steps = 0;
-            for (int i = 0; i < 3; i++) {
-                sx_result *res = sx_result_create(topo);
-                sx_odesim_stats os;
-                double t0 = now_seconds();
-                if (sx_odesim_run(&cn, topo, &oo, res, &os, err, sizeof err) != SX_OK) {
-                    fprintf(stderr, "bench: %s\n", err);
-                    return 1;
-                }
-                times[i] = now_seconds() - t0;
-                steps = os.steps;
-                sx_result_destroy(res);
-            }
+            long steps = ode_runs(&cn, &oo, 3, times);
             add_row("ode scaling, dt 1e-4, t_end 0.2 s", cn.units, times, 3, steps,
                     "us/sample column is us per ODE step");
             add_scaling("ode");
             oxs[k] = ode_ns[k];
             oys[k] = rows[row_count - 1].per_sample_us;
-            sx_topology_destroy(topo);
         }
         ode_exponent = fit_exponent(oxs + 2, oys + 2, 4);
         fprintf(stderr, "bench: ODE cost per step ~ N^%.3f (fit over N = 4..32)\n", ode_exponent);

@@ -294,13 +294,8 @@ static const char *const force_suffix[2] = {"fx", "fy"};
  * ~100 ns per value, ~130 values per row at N = 4), then written in order. */
 enum { CSV_TRAJECTORY = 0, CSV_HINGES = 1, CSV_FORCES = 2 };
 
-typedef struct csv_text {
-    char *text;
-    size_t len, cap;
-} csv_text;
-
-/* Room for `values` more numbers and a newline. */
-static int text_reserve(csv_text *b, size_t values)
+/* Room in a CSV body (an sx_text) for `values` more numbers and a newline. */
+static int text_reserve(sx_text *b, size_t values)
 {
     size_t need = b->len + values * 26 + 2; /* ",-1.2345678901234567e-308" is 25 */
     if (need <= b->cap) {
@@ -310,21 +305,21 @@ static int text_reserve(csv_text *b, size_t values)
     while (cap < need) {
         cap *= 2;
     }
-    char *t = realloc(b->text, cap);
+    char *t = realloc(b->s, cap);
     if (t == NULL) {
         return 0;
     }
-    b->text = t;
+    b->s = t;
     b->cap = cap;
     return 1;
 }
 
-static void text_put(csv_text *b, double v, int first)
+static void text_put(sx_text *b, double v, int first)
 {
     if (!first) {
-        b->text[b->len++] = ',';
+        b->s[b->len++] = ',';
     }
-    int n = sx_format_g17(v, b->text + b->len, (int)(b->cap - b->len));
+    int n = sx_format_g17(v, b->s + b->len, (int)(b->cap - b->len));
     b->len += n > 0 ? (size_t)n : 0;
 }
 
@@ -340,7 +335,7 @@ static size_t csv_values(int kind, const sx_topology *topo)
 
 /* Rows [k0, k1) of a file, each ",%.17g" per value and a newline. */
 static int csv_format_rows(const sx_result *r, const sx_topology *topo, int kind, size_t k0,
-                           size_t k1, csv_text *b)
+                           size_t k1, sx_text *b)
 {
     const size_t values = csv_values(kind, topo);
     for (size_t k = k0; k < k1; k++) {
@@ -366,7 +361,7 @@ static int csv_format_rows(const sx_result *r, const sx_topology *topo, int kind
             }
             text_put(b, r->prism_x[k], 0);
         }
-        b->text[b->len++] = '\n';
+        b->s[b->len++] = '\n';
     }
     return 1;
 }
@@ -378,7 +373,7 @@ typedef struct csv_helper {
     const sx_result *r;
     const sx_topology *topo;
     size_t split;            /* first row of the helper's part */
-    csv_text text[3];        /* its part of each file */
+    sx_text text[3];        /* its part of each file */
     int ok[3];
     int ready;               /* files whose part is done (under lock) */
     int stop;                /* the writer gave up: finish early (under lock) */
@@ -461,7 +456,7 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
             break;
         }
         csv_header(af.f, i, topo);
-        csv_text first = {NULL, 0, 0};
+        sx_text first = {0};
         int ok = csv_format_rows(r, topo, i, 0, h.split, &first);
         if (threaded) {
             pthread_mutex_lock(&h.lock);
@@ -474,14 +469,14 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
             ok = ok && csv_format_rows(r, topo, i, h.split, r->rows, &h.text[i]);
         }
         if (ok && first.len > 0) {
-            fwrite(first.text, 1, first.len, af.f);
+            fwrite(first.s, 1, first.len, af.f);
         }
         if (ok && h.text[i].len > 0) {
-            fwrite(h.text[i].text, 1, h.text[i].len, af.f);
+            fwrite(h.text[i].s, 1, h.text[i].len, af.f);
         }
-        free(first.text);
-        free(h.text[i].text);
-        h.text[i].text = NULL;
+        free(first.s);
+        free(h.text[i].s);
+        h.text[i].s = NULL;
         if (!ok) {
             fclose(af.f);
             unlink(af.tmp);
@@ -500,7 +495,7 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
         pthread_mutex_destroy(&h.lock);
     }
     for (int i = 0; i < 3; i++) {
-        free(h.text[i].text);
+        free(h.text[i].s);
     }
     return st;
 }
