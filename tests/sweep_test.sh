@@ -57,13 +57,15 @@ if "$bin" ode --help >/dev/null 2>&1; then
     check "ode sweep: 6 verdicts pass" test "$(grep -c ',pass,' "$tmp/om1/sweep.csv")" = 6
 fi
 
-# killed half-way (SIGKILL, 2 jobs), then resumed: every case exactly once
+# killed half-way (SIGKILL, 2 jobs), then resumed: every case exactly once. The sample
+# interval makes each case ~10 ms, so that the signals land while the sweep runs.
 cat >"$tmp/big.ini" <<EOS
 [sweep]
 base = $data/cases/paper.ini
 [vary]
 load.slider_force = -80:-20:20
 initial.theta = 2.6:3.0:10
+run.sample_interval = 2e-4
 EOS
 "$bin" sweep "$tmp/big.ini" -o "$tmp/big" -j 2 -q >/dev/null 2>&1 &
 pid=$!
@@ -89,11 +91,15 @@ check "resumed = uninterrupted" cmp -s "$tmp/bm1/sweep.csv" "$tmp/bm2/sweep.csv"
 # SIGTERM: stops between cases, exit 130, resumable
 "$bin" sweep "$tmp/big.ini" -o "$tmp/term" -q >/dev/null 2>"$tmp/err" &
 pid=$!
-sleep 0.3
+for _ in $(seq 200); do # until a few cases are done (not a fixed sleep)
+    [ -s "$tmp/term/results.jsonl" ] && [ "$(wc -l <"$tmp/term/results.jsonl")" -ge 5 ] && break
+    sleep 0.02
+done
 kill -TERM $pid
 wait $pid
 check "SIGTERM exits 130" test $? = 130
 check "SIGTERM message says resume" grep -q "run again to resume" "$tmp/err"
+check "SIGTERM left the sweep partial" test "$(all_indices "$tmp/term/results.jsonl")" -lt 200
 
 # bad sweep files
 printf '[sweep]\nbase = %s/cases/paper.ini\n[vary]\nload.slider_forse = 1, 2\n' "$data" >"$tmp/bad1.ini"
