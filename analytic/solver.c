@@ -20,16 +20,16 @@ typedef struct run_ctx {
     sx_ic *ic;
     sx_eom_method method;
     long rhs_evals;
-    int left_domain; /* theta left (0, pi): singular configuration */
 } run_ctx;
 
-/* y = [theta, omega]; dy/dt = [omega, delta(theta, omega)]. GSL callback shape. */
+/* y = [theta, omega]; dy/dt = [omega, delta(theta, omega)]. GSL callback shape. The
+ * EOM is smooth through theta = 0 and pi (M > 0 everywhere), so trial stages outside
+ * (0, pi) are evaluated; only an accepted state there is singular (sx_analytic_run). */
 static int eom_rhs(double t, const double y[], double dydt[], void *params)
 {
     (void)t;
     run_ctx *ctx = params;
-    if (!(y[0] > 0.0 && y[0] < pi) || !isfinite(y[1])) {
-        ctx->left_domain = 1;
+    if (!isfinite(y[0]) || !isfinite(y[1])) {
         return GSL_EBADFUNC;
     }
     dydt[0] = y[1];
@@ -178,6 +178,97 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
     return SX_OK;
 }
 
+/* The integrator and its state between samples. */
+typedef struct stepper {
+    const sx_case *c;
+    const sx_analytic_options *opt;
+    int adaptive;
+    gsl_odeiv2_system sys;
+    gsl_odeiv2_step *step;
+    gsl_odeiv2_control *control;
+    gsl_odeiv2_evolve *evolve;
+    double h; /* rk8pd's current step */
+    double side; /* sign of theta - theta_stop at the start */
+} stepper;
+
+/* Locate theta = target within the accepted step [t_prev, *t] into (*t, y). */
+static sx_status land_on(stepper *s, double target, double t_prev, const double y_prev[2],
+                         double *t, double y[2])
+{
+    event_ctx ev = {s->step, &s->sys, t_prev, {y_prev[0], y_prev[1]}, target, {y[0], y[1]}, 0};
+    double tau = 0.0, y_at[2];
+    sx_status st = locate_event(&ev, *t - t_prev, &tau, y_at);
+    if (st == SX_OK) {
+        *t = t_prev + tau;
+        y[0] = y_at[0];
+        y[1] = y_at[1];
+    }
+    return st;
+}
+
+/* Advance (t, y) to t_target, or to the theta_stop crossing (*stopped = 1). An
+ * accepted state outside (0, pi) is singular: the crossing of 0 or pi is located and
+ * reported with its state. */
+static sx_status advance(stepper *s, double t_target, double *t, double y[2], int *stopped,
+                         sx_analytic_stats *stats, char *err, size_t errlen)
+{
+    const sx_case *c = s->c;
+    const double t_start = *t;
+    long substeps = 1, sub = 0;
+    if (!s->adaptive) { /* equal RK4 steps that land on the sample time */
+        substeps = (long)ceil((t_target - t_start) / s->opt->rk4_step * (1.0 - 1e-12));
+        if (substeps < 1) {
+            substeps = 1;
+        }
+    }
+    while (*t < t_target) {
+        const double t_prev = *t, y_prev[2] = {y[0], y[1]};
+        int gs;
+        if (s->adaptive) {
+            gs = gsl_odeiv2_evolve_apply(s->evolve, s->control, s->step, &s->sys, t, t_target,
+                                         &s->h, y);
+        } else {
+            double yerr[2];
+            sub++;
+            const double t_next =
+                sub == substeps ? t_target
+                                : t_start + (t_target - t_start) * (double)sub / (double)substeps;
+            gs = gsl_odeiv2_step_apply(s->step, *t, t_next - *t, y, yerr, NULL, NULL, &s->sys);
+            if (gs == GSL_SUCCESS) {
+                *t = t_next;
+                stats->steps++;
+            }
+        }
+        if (gs != GSL_SUCCESS || !isfinite(y[0]) || !isfinite(y[1])) {
+            snprintf(err, errlen,
+                     "integrator failed after t = %.17g s, theta = %.17g rad, omega = %.17g "
+                     "rad/s (GSL status %d: %s)",
+                     t_prev, y_prev[0], y_prev[1], gs, gsl_strerror(gs));
+            return SX_ERR_NUMERIC;
+        }
+        if ((y[0] - c->theta_stop) * s->side <= 0.0) {
+            /* theta crossed theta_stop within [t_prev, t]: locate it. */
+            if (land_on(s, c->theta_stop, t_prev, y_prev, t, y) != SX_OK) {
+                snprintf(err, errlen, "theta_stop event location failed near t = %.17g s",
+                         t_prev);
+                return SX_ERR_NUMERIC;
+            }
+            *stopped = 1;
+            return SX_OK;
+        }
+        if (!(y[0] > 0.0 && y[0] < pi)) {
+            const double edge = y[0] <= 0.0 ? 0.0 : pi;
+            (void)land_on(s, edge, t_prev, y_prev, t, y); /* else the step's end state */
+            snprintf(err, errlen,
+                     "theta reached a singular configuration (0 or pi) near t = %.17g s: theta = "
+                     "%.17g rad, omega = %.17g rad/s, before theta_stop = %.17g rad",
+                     *t, y[0], y[1], c->theta_stop);
+            return SX_ERR_SINGULAR;
+        }
+    }
+    return SX_OK;
+}
+
 sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
                           const sx_analytic_options *opt, sx_result *out,
                           sx_analytic_stats *stats, char *err, size_t errlen)
@@ -190,19 +281,19 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
     }
     gsl_set_error_handler_off(); /* GSL's default handler aborts; we check statuses */
     sx_status st = SX_OK;
-    run_ctx ctx = {sx_ic_create(c, topo), opt->method, 0, 0};
+    run_ctx ctx = {sx_ic_create(c, topo), opt->method, 0};
     sx_forces_work *forces = sx_forces_work_create(topo);
     sx_ic *ic0 = sx_ic_create(c, topo);
     if (ic0 != NULL) {
         sx_ic_eval_bodies(ic0, c->theta0);
     }
-    const int adaptive = opt->integrator == SX_INTEGRATOR_RK8PD;
-    gsl_odeiv2_system sys = {eom_rhs, NULL, 2, &ctx};
-    gsl_odeiv2_step *step =
-        gsl_odeiv2_step_alloc(adaptive ? gsl_odeiv2_step_rk8pd : gsl_odeiv2_step_rk4, 2);
-    gsl_odeiv2_control *control = gsl_odeiv2_control_y_new(opt->tolerance, opt->tolerance);
-    gsl_odeiv2_evolve *evolve = gsl_odeiv2_evolve_alloc(2);
-    if (ctx.ic == NULL || ic0 == NULL || forces == NULL || step == NULL || control == NULL || evolve == NULL) {
+    stepper s = {c, opt, opt->integrator == SX_INTEGRATOR_RK8PD, {eom_rhs, NULL, 2, &ctx},
+                 NULL, NULL, NULL, 0.0, c->theta0 > c->theta_stop ? 1.0 : -1.0};
+    s.step = gsl_odeiv2_step_alloc(s.adaptive ? gsl_odeiv2_step_rk8pd : gsl_odeiv2_step_rk4, 2);
+    s.control = gsl_odeiv2_control_y_new(opt->tolerance, opt->tolerance);
+    s.evolve = gsl_odeiv2_evolve_alloc(2);
+    if (ctx.ic == NULL || ic0 == NULL || forces == NULL || s.step == NULL || s.control == NULL ||
+        s.evolve == NULL) {
         snprintf(err, errlen, "out of memory");
         st = SX_ERR_NOMEM;
         goto done;
@@ -217,8 +308,7 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
     }
     double t = 0.0;
     double y[2] = {c->theta0, c->omega0};
-    const double side = c->theta0 > c->theta_stop ? 1.0 : -1.0; /* sign of theta - stop */
-    double h = fmin(c->sample_interval, adaptive ? 1e-4 : opt->rk4_step);
+    s.h = fmin(c->sample_interval, s.adaptive ? 1e-4 : opt->rk4_step);
     st = record_row(&rec, t, y, err, errlen);
     int stopped = 0;
     for (long k = 1; st == SX_OK && !stopped; k++) {
@@ -228,74 +318,18 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
             break;
         }
         double t_target = sx_sample_time(c, k);
-        int last = 0;
-        if (t_target >= c->t_end) {
+        const int last = t_target >= c->t_end;
+        if (last) {
             t_target = c->t_end;
-            last = 1;
         }
-        const double t_start = t;
-        long substeps = 1, sub = 0;
-        if (!adaptive) { /* equal RK4 steps that land on the sample time */
-            substeps = (long)ceil((t_target - t_start) / opt->rk4_step * (1.0 - 1e-12));
-            if (substeps < 1) {
-                substeps = 1;
-            }
-        }
-        while (t < t_target) {
-            const double t_prev = t, y_prev[2] = {y[0], y[1]};
-            int gs;
-            if (adaptive) {
-                gs = gsl_odeiv2_evolve_apply(evolve, control, step, &sys, &t, t_target, &h, y);
-            } else {
-                double yerr[2];
-                sub++;
-                double t_next = sub == substeps ? t_target
-                                                : t_start + (t_target - t_start) * (double)sub /
-                                                                (double)substeps;
-                gs = gsl_odeiv2_step_apply(step, t, t_next - t, y, yerr, NULL, NULL, &sys);
-                if (gs == GSL_SUCCESS) {
-                    t = t_next;
-                    stats->steps++;
-                }
-            }
-            if (gs != GSL_SUCCESS || !isfinite(y[0]) || !isfinite(y[1])) {
-                if (ctx.left_domain) {
-                    snprintf(err, errlen,
-                             "theta reached a singular configuration (0 or pi) near t = %.17g s "
-                             "(theta = %.17g rad) before theta_stop = %.17g rad",
-                             t_prev, y_prev[0], c->theta_stop);
-                    st = SX_ERR_SINGULAR;
-                } else {
-                    snprintf(err, errlen, "integrator failed at t = %.17g s (GSL status %d: %s)",
-                             t_prev, gs, gsl_strerror(gs));
-                    st = SX_ERR_NUMERIC;
-                }
-                break;
-            }
-            if ((y[0] - c->theta_stop) * side <= 0.0) {
-                /* theta crossed theta_stop within [t_prev, t]: locate it. */
-                event_ctx ev = {step, &sys, t_prev, {y_prev[0], y_prev[1]}, c->theta_stop,
-                                {y[0], y[1]}, 0};
-                double tau = 0.0, y_stop[2];
-                st = locate_event(&ev, t - t_prev, &tau, y_stop);
-                if (st != SX_OK) {
-                    snprintf(err, errlen, "theta_stop event location failed near t = %.17g s",
-                             t_prev);
-                    break;
-                }
-                t = t_prev + tau;
-                y[0] = y_stop[0];
-                y[1] = y_stop[1];
-                stats->stop_reason = SX_STOP_THETA;
-                stats->event_residual = fabs(y[0] - c->theta_stop);
-                stopped = 1;
-                break;
-            }
-        }
+        st = advance(&s, t_target, &t, y, &stopped, stats, err, errlen);
         if (st != SX_OK) {
             break;
         }
-        if (!stopped) {
+        if (stopped) {
+            stats->stop_reason = SX_STOP_THETA;
+            stats->event_residual = fabs(y[0] - c->theta_stop);
+        } else {
             t = t_target; /* exact sample time */
             if (last) {
                 stats->stop_reason = SX_STOP_T_END;
@@ -311,17 +345,17 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         stats->omega_stop = out->omega[last];
         stats->delta_stop = out->delta[last];
         stats->rhs_evals = ctx.rhs_evals;
-        if (adaptive) {
-            stats->steps = (long)evolve->count;
-            stats->failed_steps = (long)evolve->failed_steps;
+        if (s.adaptive) {
+            stats->steps = (long)s.evolve->count;
+            stats->failed_steps = (long)s.evolve->failed_steps;
         }
         stats->energy_residual =
             rec.energy_scale > 0.0 ? rec.energy_error / rec.energy_scale : rec.energy_error;
     }
 done:
-    if (evolve) gsl_odeiv2_evolve_free(evolve);
-    if (control) gsl_odeiv2_control_free(control);
-    if (step) gsl_odeiv2_step_free(step);
+    if (s.evolve) gsl_odeiv2_evolve_free(s.evolve);
+    if (s.control) gsl_odeiv2_control_free(s.control);
+    if (s.step) gsl_odeiv2_step_free(s.step);
     sx_forces_work_destroy(forces);
     sx_ic_destroy(ic0);
     sx_ic_destroy(ctx.ic);

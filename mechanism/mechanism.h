@@ -264,7 +264,8 @@ static inline double *sx_result_force(const sx_result *r, size_t row, int joint)
     return r->force + ((row * (size_t)r->joint_count) + (size_t)joint) * 2;
 }
 
-/* Sample time k: k * sample_interval (never accumulated, so both models agree). */
+/* Sample time k: the double nearest the decimal k * sample_interval (never
+ * accumulated, so both models agree). */
 double sx_sample_time(const sx_case *c, long k);
 
 /* Write trajectory.csv, hinges.csv and forces.csv into dir (created if missing),

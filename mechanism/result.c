@@ -82,6 +82,15 @@ sx_status sx_result_append(sx_result *r, size_t *row)
 
 double sx_sample_time(const sx_case *c, long k)
 {
+    /* The double nearest the decimal k * interval: with interval = n / 10^p (n and 10^p
+     * exact), k n / 10^p is one rounding (2.675, where k * 0.001 is 2.6750000000000003). */
+    double scale = 1.0;
+    for (int p = 0; p <= 15; p++, scale *= 10.0) {
+        const double n = nearbyint(c->sample_interval * scale);
+        if (n / scale == c->sample_interval && fabs(n * (double)k) < 0x1p53) {
+            return n * (double)k / scale;
+        }
+    }
     return (double)k * c->sample_interval;
 }
 

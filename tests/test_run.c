@@ -87,9 +87,16 @@ static void check_energy(const char *name)
                  scale > 0 ? worst / scale : worst, ENERGY_TOL);
     printf("%-24s t_stop %.12g s  energy residual %.3g (solver's own %.3g)\n", name, stats.t_stop,
            scale > 0 ? worst / scale : worst, stats.energy_residual);
-    /* samples on the exact grid k * sample_interval, then the stop row */
+    /* samples on the exact grid k * sample_interval, then the stop row; with the
+     * default 0.001 s each time is the double nearest the decimal k e-3 (strtod) */
     for (size_t k = 0; k + 1 < r->rows; k++) {
         sx_test_true(r->t[k] == sx_sample_time(&c, (long)k), "%s: row %zu time on the grid", name, k);
+        if (c.sample_interval == 0.001) {
+            char text[32];
+            snprintf(text, sizeof text, "%zue-3", k);
+            sx_test_true(r->t[k] == strtod(text, NULL), "%s: row %zu time %.17g is %s", name, k,
+                         r->t[k], text);
+        }
     }
     if (stats.stop_reason == SX_STOP_THETA) {
         sx_test_abs(r->theta[r->rows - 1], c.theta_stop, EVENT_THETA_TOL, "%s: theta at stop", name);
@@ -159,6 +166,82 @@ static void check_statics(void)
     sx_topology_destroy(topo);
 }
 
+/* Runs to the deployed and folded ends (theta_stop within 1e-3 of 0 or pi): rk8pd's
+ * trial stages overshoot past 0 or pi there, where the EOM is still smooth. The stop
+ * time against two independent integrations: rk8pd at tolerance 1e-14 on a 10x
+ * coarser sample grid (another step sequence), and RK4 at h = 1e-5 s (its rounding
+ * over 2.7e5 steps is ~2e-12 s); theta at t_stop from a plain run to t_end = t_stop. */
+static void check_near_singular_stop(const char *name, double theta_stop)
+{
+    sx_case c;
+    load_case(name, &c);
+    c.theta_stop = theta_stop;
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_analytic_options o = sx_analytic_default_options(&c);
+    sx_analytic_stats a, b, d, e;
+    sx_result *r = run(&c, topo, &o, &a); /* with kinematics and forces */
+    sx_test_true(a.stop_reason == SX_STOP_THETA, "%s to %.17g: stops at theta_stop", name,
+                 theta_stop);
+    sx_test_abs(r->theta[r->rows - 1], theta_stop, EVENT_THETA_TOL, "%s: theta at stop", name);
+    sx_result_destroy(r);
+    o.kinematics = 0;
+    sx_case coarse = c;
+    coarse.sample_interval = 10.0 * c.sample_interval;
+    o.tolerance = 1e-14;
+    sx_result_destroy(run(&coarse, topo, &o, &b));
+    sx_test_abs(a.t_stop, b.t_stop, EVENT_TIME_TOL, "%s to %.3g: t_stop vs rk8pd 1e-14", name,
+                theta_stop);
+    o.integrator = SX_INTEGRATOR_RK4;
+    o.rk4_step = 1e-5;
+    sx_result_destroy(run(&c, topo, &o, &d));
+    sx_test_abs(a.t_stop, d.t_stop, 5.0 * EVENT_TIME_TOL, "%s to %.3g: t_stop vs RK4 1e-5 s",
+                name, theta_stop);
+    sx_case to_end = c;
+    to_end.t_end = a.t_stop;
+    to_end.theta_stop = c.theta0 > theta_stop ? 1e-9 : 3.14159265358979323846 - 1e-9;
+    o = sx_analytic_default_options(&c);
+    o.kinematics = 0;
+    sx_result_destroy(run(&to_end, topo, &o, &e));
+    sx_test_true(e.stop_reason == SX_STOP_T_END, "%s: run to t_end = t_stop", name);
+    sx_test_abs((e.theta_stop - theta_stop) / a.omega_stop, 0.0, EVENT_TIME_TOL,
+                "%s to %.3g: theta(t_stop) - theta_stop, in s", name, theta_stop);
+    printf("%-12s stop %.3g at t %.17g s: vs 1e-14 %.3g s, RK4 %.3g s, theta(t_stop) %.3g s\n",
+           name, theta_stop, a.t_stop, b.t_stop - a.t_stop, d.t_stop - a.t_stop,
+           (e.theta_stop - theta_stop) / a.omega_stop);
+    sx_topology_destroy(topo);
+}
+
+/* A run that truly reaches theta = 0 (theta_stop = 2 behind the motion from 1 rad):
+ * SX_ERR_SINGULAR, the message names the state (t, theta, omega) there; t and omega
+ * against a run stopped at theta = 1e-9 just before (t 1e-9 / |omega| earlier). */
+static void check_singular_message(void)
+{
+    sx_case c;
+    load_case("paper.ini", &c);
+    c.theta0 = 1.0;
+    c.theta_stop = 2.0;
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_analytic_options o = sx_analytic_default_options(&c);
+    o.kinematics = 0;
+    sx_analytic_stats s;
+    char err[SX_ERRLEN];
+    sx_result *r = sx_result_create(topo);
+    sx_status st = sx_analytic_run(&c, topo, &o, r, &s, err, sizeof err);
+    sx_test_true(st == SX_ERR_SINGULAR, "theta -> 0: SX_ERR_SINGULAR (got %d: %s)", (int)st, err);
+    double t = NAN, theta = NAN, omega = NAN;
+    const char *at = strstr(err, " t = ");
+    int fields = at ? sscanf(at, " t = %lf s: theta = %lf rad, omega = %lf", &t, &theta, &omega) : 0;
+    sx_test_true(fields == 3, "message names t, theta, omega: %s", err);
+    sx_test_abs(theta, 0.0, 1e-13, "singular state's theta");
+    sx_result_destroy(r);
+    c.theta_stop = 1e-9;
+    sx_result_destroy(run(&c, topo, &o, &s));
+    sx_test_abs(t, s.t_stop + 1e-9 / fabs(s.omega_stop), EVENT_TIME_TOL, "singular state's t");
+    sx_test_rel(omega, s.omega_stop, 1e-9, "singular state's omega");
+    printf("singular: %s\n", err);
+    sx_topology_destroy(topo);
+}
+
 /* RK4 at h, h/2, h/4 against rk8pd at tolerance 1e-14: observed order 4. */
 static void check_rk4_order(void)
 {
@@ -200,6 +283,10 @@ int main(void)
         check_energy(cases[i]);
     }
     check_paper_stop();
+    check_near_singular_stop("paper.ini", 1e-3);
+    check_near_singular_stop("paper.ini", 1e-4);
+    check_near_singular_stop("folding.ini", 3.14159265358979323846 - 1e-3);
+    check_singular_message();
     check_statics();
     check_rk4_order();
     return sx_test_summary("test_run");
