@@ -5,7 +5,7 @@
  *
  *   sx-bench [-o DIR] [-r REPETITIONS] [--data DATA_DIR] [--only LIST]
  *
- * Sections (--only): analytic, scaling, ode, compare, clearance, sweep. Writes
+ * Sections (--only): analytic, scaling, ode, commands, compare, clearance, sweep. Writes
  * bench.csv (one row per benchmark), scaling.csv (cost per sample against N per model),
  * bench.md (the table, the machine, the fitted exponents) and scaling.png / .svg (a
  * log-log plot, when gnuplot is installed).
@@ -209,6 +209,9 @@ static double run_command(char *const argv[])
         return -1.0;
     }
     if (pid == 0) {
+        if (freopen("/dev/null", "w", stdout) == NULL) { /* the command's report */
+            _exit(127);
+        }
         execv(argv[0], argv);
         _exit(127);
     }
@@ -281,7 +284,7 @@ int main(int argc, char **argv)
                  "\n"
                  "  -r, --repetitions R  repetitions of the short benchmarks (default 21)\n"
                  "  --only LIST          comma-separated sections: analytic, scaling, ode,\n"
-                 "                       compare, clearance, sweep (default all)\n"
+                 "                       commands, compare, clearance, sweep (default all)\n"
                  "  --data DIR           the data folder (default the source tree's)");
             return 0;
         default: return 2;
@@ -291,8 +294,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "sx-bench: -r: expected 1..1000\n");
         return 2;
     }
-    static const char *const sections[] = {"analytic", "scaling", "ode", "compare", "clearance",
-                                           "sweep"};
+    static const char *const sections[] = {"analytic", "scaling", "ode",      "commands",
+                                           "compare",  "clearance", "sweep"};
     if (only != NULL) {
         for (const char *p = only; *p;) {
             size_t len = strcspn(p, ",");
@@ -302,7 +305,7 @@ int main(int argc, char **argv)
             }
             if (!known) {
                 fprintf(stderr, "sx-bench: --only: unknown section '%.*s' (expected analytic, "
-                                "scaling, ode, compare, clearance or sweep)\n",
+                                "scaling, ode, commands, compare, clearance or sweep)\n",
                         (int)len, p);
                 return 2;
             }
@@ -405,6 +408,36 @@ int main(int argc, char **argv)
 #endif
 
 #ifdef SX_CLI_PATH
+    /* 3b. whole commands as a user runs them (a process each: start-up, case file, solve,
+     * CSVs, summary.json with its clearance block); the targets: analytic with all
+     * files <= 30 ms median, >= 10x faster than ode --dt 1e-4 */
+    double command_ms[3] = {NAN, NAN, NAN};
+    if (selected(only, "commands")) {
+        char out_a[700], out_o[700];
+        snprintf(out_a, sizeof out_a, "%s/analytic", tmpdir);
+        snprintf(out_o, sizeof out_o, "%s/ode", tmpdir);
+        char *argv_a[] = {SX_CLI_PATH, "analytic", path, "-o", out_a, "-q", NULL};
+        char *argv_n[] = {SX_CLI_PATH, "analytic", path, "--no-write", "-q", NULL};
+        char *argv_o[] = {SX_CLI_PATH, "ode", path, "--dt", "1e-4", "-o", out_o, NULL};
+        char *const *cmds[3] = {argv_a, argv_n, argv_o};
+        static const char *const names[3] = {"analytic command, all files",
+                                             "analytic command, --no-write",
+                                             "ode command, --dt 1e-4, all files"};
+        const int r = reps < 7 ? reps : 7;
+        for (int k = 0; k < 3; k++) {
+            run_command(cmds[k]); /* warm-up: page cache, output directory */
+            for (int i = 0; i < r; i++) {
+                times[i] = run_command(cmds[k]);
+                if (times[i] < 0.0) {
+                    fprintf(stderr, "bench: '%s %s %s' failed\n", SX_CLI_PATH, cmds[k][1], path);
+                    return 1;
+                }
+            }
+            add_row(names[k], c.units, times, r, 0, "whole command, a process each run");
+            command_ms[k] = 1e3 * rows[row_count - 1].median_s;
+        }
+    }
+
     /* 4. the whole compare run as a user runs it (analytic, the ODE ladder of 7 steps,
      * audit, probe, plots), a separate process each time */
     if (selected(only, "compare")) {
@@ -530,6 +563,13 @@ int main(int argc, char **argv)
         fprintf(fm, "ODE cost per step grows as N^%.3f (least squares, N = 4..32).\n",
                 ode_exponent);
     }
+#ifdef SX_CLI_PATH
+    if (isfinite(command_ms[0]) && isfinite(command_ms[2])) {
+        fprintf(fm, "Whole analytic command %.1f ms median (target <= 30 ms), %.1fx faster than "
+                    "the whole ode --dt 1e-4 command (target >= 10x).\n",
+                command_ms[0], command_ms[2] / command_ms[0]);
+    }
+#endif
     if (isfinite(sweep_speedup)) {
         fprintf(fm, "Sweep speed-up, 2 worker processes over 1: %.2fx.\n", sweep_speedup);
     }

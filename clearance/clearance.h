@@ -165,7 +165,8 @@ typedef struct sx_clearance_sample {
 } sx_clearance_sample;
 
 /* Place at theta and find the closest pair (pairs whose support-function lower bound
- * is above the running minimum are skipped: exact, not approximate). */
+ * is above the running minimum are skipped: exact, not approximate; one pair per class
+ * of congruent pairs is computed, see model.c). */
 sx_status sx_clearance_at(sx_clearance_model *m, double theta, sx_clearance_sample *out);
 
 /* Pairs listed by name at each end of the usable range (the count is always exact). */
@@ -196,13 +197,21 @@ sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples,
 /* Pairs interfering at theta (up to max written into pairs); returns their count. */
 int sx_clearance_interfering_pairs(sx_clearance_model *m, double theta, int *pairs, int max);
 
-/* Minimum clearance along a trajectory (one theta per sx_result row). */
+/* Minimum clearance along a trajectory (one theta per sx_result row). The
+ * configuration depends on theta alone, so this is the minimum over the theta interval
+ * the rows cover: the interval's ends, the angles of the model's last sweep inside it
+ * (or 256 own angles when none was run) and a golden-section search (to ~1e-10 rad)
+ * about each local minimum of them. It is never above the minimum over the rows
+ * (to SX_CLEARANCE_TIE_TOL) and lower by what the rows' sampling misses
+ * (tests/clearance: the paper case's runs agree with the per-row figure to 1e-11 m).
+ * Ties go to the earliest instant. */
 typedef struct sx_clearance_extreme {
     double min_distance; /* signed, m */
-    size_t row;          /* where */
-    double t, theta;     /* s, rad */
+    size_t row;          /* the row nearest in theta to where it is attained */
+    double t, theta;     /* s (linear in theta between the rows), rad */
     int pair;
-    size_t interfering_rows; /* rows where some pair intersects */
+    size_t interfering_rows; /* rows where some pair intersects (rows inside the cached
+                                usable range count as free) */
 } sx_clearance_extreme;
 
 sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,

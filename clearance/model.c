@@ -22,8 +22,13 @@ struct sx_clearance_model {
     int (*pairs)[2];
     char (*pair_names)[PAIR_NAME_LEN];
     double *radius;             /* bounding-ball radius of each solid */
+    int *pair_class;            /* lowest pair congruent to each pair at every theta */
+    int *class_size;            /* pairs in the class of a class's lowest pair, else 0 */
     int seed_pair;              /* closest pair of the last sx_clearance_at */
     double theta;               /* current placement, NaN before the first */
+    sx_clearance_sample *sweep; /* the last sx_clearance_sweep's rows (trajectory cache) */
+    size_t sweep_samples;
+    sx_clearance_range range;   /* and its usable range */
 };
 
 static const double PI = 3.14159265358979323846;
@@ -50,6 +55,9 @@ void sx_clearance_destroy(sx_clearance_model *m)
     free(m->pairs);
     free(m->pair_names);
     free(m->radius);
+    free(m->pair_class);
+    free(m->class_size);
+    free(m->sweep);
     free(m);
 }
 
@@ -60,6 +68,91 @@ static void mark_jointed(sx_clearance_model *m, int a, int b)
     }
     m->jointed[a * m->solid_count + b] = 1;
     m->jointed[b * m->solid_count + a] = 1;
+}
+
+/* Congruence of pairs: the chain's units are translated copies of one another and
+ * its mirror image (y -> h - y, z -> -z: a rotation by pi about X) swaps a_t and b_t,
+ * so many pairs have one distance at every theta. A pair is congruent to an earlier
+ * one when a translation, possibly with that rotation and with the two solids
+ * swapped, carries one onto the other. Every point of the chain is linear in
+ * (sin theta/2, cos theta/2) (MODEL.md), so agreement at two angles with independent
+ * such vectors holds at all; three are checked. Distances of congruent pairs agree to
+ * the bisection tolerance, far inside SX_CLEARANCE_TIE_TOL, so computing one per class
+ * keeps every minimum and its pair (the lowest index among ties). */
+#define CONGRUENCE_TOL 1e-12
+
+static int close3(const double a[3], const double b[3], double sign)
+{
+    return fabs(a[0] - sign * b[0]) <= CONGRUENCE_TOL &&
+           fabs(a[1] - sign * b[1]) <= CONGRUENCE_TOL && fabs(a[2] - sign * b[2]) <= CONGRUENCE_TOL;
+}
+
+/* Solid q is solid p moved by the rotation (flip: (x, y, z) -> (x, -y, -z)) up to the
+ * sign of its axes (every shape is symmetric under axis -> -axis). */
+static int same_solid(const sx_clearance_solid *p, const sx_clearance_solid *q, int flip)
+{
+    if (p->shape != q->shape || fabs(p->half_length - q->half_length) > CONGRUENCE_TOL ||
+        p->radius != q->radius || p->half_width != q->half_width ||
+        p->half_depth != q->half_depth) {
+        return 0; /* half_length: the hinge distance, l to rounding */
+    }
+    const double f = flip ? -1.0 : 1.0;
+    const double axis[3] = {p->axis[0], f * p->axis[1], f * p->axis[2]};
+    const double side[3] = {p->side[0], f * p->side[1], f * p->side[2]};
+    return (close3(q->axis, axis, 1.0) || close3(q->axis, axis, -1.0)) &&
+           (p->shape != SX_CLEARANCE_BOX || close3(q->side, side, 1.0) ||
+            close3(q->side, side, -1.0));
+}
+
+static int congruent_now(const sx_clearance_model *m, int p, int q, int flip, int swap)
+{
+    const sx_clearance_solid *pa = &m->solids[m->pairs[p][0]], *pb = &m->solids[m->pairs[p][1]];
+    const sx_clearance_solid *qa = &m->solids[m->pairs[q][swap]];
+    const sx_clearance_solid *qb = &m->solids[m->pairs[q][1 - swap]];
+    const double f = flip ? -1.0 : 1.0;
+    const double dp[3] = {pb->center[0] - pa->center[0], f * (pb->center[1] - pa->center[1]),
+                          f * (pb->center[2] - pa->center[2])};
+    const double dq[3] = {qb->center[0] - qa->center[0], qb->center[1] - qa->center[1],
+                          qb->center[2] - qa->center[2]};
+    return same_solid(pa, qa, flip) && same_solid(pb, qb, flip) && close3(dq, dp, 1.0);
+}
+
+static sx_status find_classes(sx_clearance_model *m)
+{
+    static const double probe[3] = {0.7, 1.9, 2.6};
+    const size_t n = (size_t)m->pair_count + 1;
+    m->pair_class = malloc(n * sizeof *m->pair_class);
+    m->class_size = calloc(n, sizeof *m->class_size);
+    unsigned char *ok = malloc(n * n * 4); /* [p][q][flip][swap] still congruent */
+    if (m->pair_class == NULL || m->class_size == NULL || ok == NULL) {
+        free(ok);
+        return SX_ERR_NOMEM;
+    }
+    memset(ok, 1, n * n * 4);
+    for (int k = 0; k < 3; k++) {
+        sx_clearance_place(m, probe[k]);
+        for (int q = 0; q < m->pair_count; q++) {
+            for (int p = 0; p < q; p++) {
+                unsigned char *o = ok + ((size_t)p * n + (size_t)q) * 4;
+                for (int v = 0; v < 4; v++) {
+                    o[v] = o[v] && congruent_now(m, p, q, v >> 1, v & 1);
+                }
+            }
+        }
+    }
+    for (int q = 0; q < m->pair_count; q++) {
+        m->pair_class[q] = q;
+        for (int p = 0; p < q && m->pair_class[q] == q; p++) {
+            const unsigned char *o = ok + ((size_t)p * n + (size_t)q) * 4;
+            if (m->pair_class[p] == p && (o[0] || o[1] || o[2] || o[3])) {
+                m->pair_class[q] = p;
+            }
+        }
+        m->class_size[m->pair_class[q]]++;
+    }
+    free(ok);
+    m->theta = NAN;
+    return SX_OK;
 }
 
 sx_status sx_clearance_create(const sx_case *c, sx_clearance_model **out, char *err,
@@ -143,6 +236,11 @@ sx_status sx_clearance_create(const sx_case *c, sx_clearance_model **out, char *
     }
     m->theta = NAN;
     m->seed_pair = -1;
+    if (find_classes(m) != SX_OK) {
+        sx_clearance_destroy(m);
+        fail(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
     *out = m;
     return SX_OK;
 }
@@ -330,9 +428,10 @@ sx_status sx_clearance_at(sx_clearance_model *m, double theta, sx_clearance_samp
     int seed = m->seed_pair >= 0 && m->seed_pair < m->pair_count ? m->seed_pair : 0;
     for (int k = -1; k < m->pair_count; k++) {
         const int p = k < 0 ? seed : k;
-        if (k >= 0 && p == seed) {
-            continue;
+        if ((k >= 0 && p == seed) || m->class_size[p] == 0) {
+            continue; /* the seed is done; a congruent pair's class is computed once */
         }
+        const int weight = m->class_size[p];
         const sx_clearance_solid *sa = &m->solids[m->pairs[p][0]];
         const sx_clearance_solid *sb = &m->solids[m->pairs[p][1]];
         if (k >= 0) {
@@ -344,7 +443,7 @@ sx_status sx_clearance_at(sx_clearance_model *m, double theta, sx_clearance_samp
         double lower = sx_clearance_lower_bound(sa, sb);
         if (k >= 0 && lower > best + SX_CLEARANCE_TIE_TOL) {
             if (lower <= 0.0) {
-                interfering += sx_clearance_intersect(sa, sb); /* counted, not closest */
+                interfering += weight * sx_clearance_intersect(sa, sb); /* not closest */
             }
             continue;
         }
@@ -354,7 +453,7 @@ sx_status sx_clearance_at(sx_clearance_model *m, double theta, sx_clearance_samp
         if (st != SX_OK) {
             return st;
         }
-        interfering += hit;
+        interfering += weight * hit;
         take(d, p, &best, &best_pair);
     }
     m->seed_pair = best_pair;
@@ -397,7 +496,8 @@ static int any_interference(sx_clearance_model *m, double theta)
     for (int p = 0; p < m->pair_count; p++) {
         const sx_clearance_solid *sa = &m->solids[m->pairs[p][0]];
         const sx_clearance_solid *sb = &m->solids[m->pairs[p][1]];
-        if (sx_clearance_lower_bound(sa, sb) <= 0.0 && sx_clearance_intersect(sa, sb)) {
+        if (m->class_size[p] > 0 && sx_clearance_lower_bound(sa, sb) <= 0.0 &&
+            sx_clearance_intersect(sa, sb)) {
             return 1;
         }
     }
@@ -523,8 +623,99 @@ sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance
             }
         }
     }
+    /* kept for sx_clearance_trajectory: the configuration depends on theta alone */
+    sx_clearance_sample *keep = realloc(m->sweep, samples * sizeof *keep);
+    if (keep != NULL) {
+        memcpy(keep, rows, samples * sizeof *keep);
+        m->sweep = keep;
+        m->sweep_samples = samples;
+        m->range = *range;
+    }
     free(own);
     return SX_OK;
+}
+
+/* Golden-section steps: the bracket (a sweep step, ~3e-3 rad) shrinks by 0.618 each,
+ * to below 1e-10 rad in 50. */
+#define TRAJECTORY_REFINE_STEPS 50
+/* Angles of the own grid over the run's theta interval when no sweep is cached. */
+#define TRAJECTORY_GRID 256
+
+/* Smallest clearance on [a, b] about a local minimum of the candidates, by
+ * golden-section search; *best keeps the smallest sample met. */
+static sx_status refine_minimum(sx_clearance_model *m, double a, double b,
+                                sx_clearance_sample *best)
+{
+    const double g = 0.5 * (3.0 - sqrt(5.0));
+    double x1 = a + g * (b - a), x2 = b - g * (b - a);
+    sx_clearance_sample s1, s2;
+    sx_status st = sx_clearance_at(m, x1, &s1);
+    if (st == SX_OK) {
+        st = sx_clearance_at(m, x2, &s2);
+    }
+    if (st == SX_OK) {
+        *best = s1.min_distance < best->min_distance ? s1 : *best;
+        *best = s2.min_distance < best->min_distance ? s2 : *best;
+    }
+    for (int k = 0; st == SX_OK && k < TRAJECTORY_REFINE_STEPS; k++) {
+        if (s1.min_distance <= s2.min_distance) {
+            b = x2;
+            x2 = x1;
+            s2 = s1;
+            x1 = a + g * (b - a);
+            st = sx_clearance_at(m, x1, &s1);
+        } else {
+            a = x1;
+            x1 = x2;
+            s1 = s2;
+            x2 = b - g * (b - a);
+            st = sx_clearance_at(m, x2, &s2);
+        }
+        if (st == SX_OK) {
+            const sx_clearance_sample *lo = s1.min_distance <= s2.min_distance ? &s1 : &s2;
+            if (lo->min_distance < best->min_distance) {
+                *best = *lo;
+            }
+        }
+    }
+    return st;
+}
+
+/* The instant the trajectory first passes theta (linear in theta between rows) and
+ * the nearer of the two rows. */
+static void trajectory_instant(const sx_result *r, double theta, sx_clearance_extreme *out)
+{
+    out->row = 0;
+    out->t = r->t[0];
+    for (size_t k = 0; k < r->rows; k++) {
+        if (r->theta[k] == theta) {
+            out->row = k;
+            out->t = r->t[k];
+            return;
+        }
+        if (k + 1 < r->rows && (r->theta[k] - theta) * (r->theta[k + 1] - theta) < 0.0) {
+            const double f = (theta - r->theta[k]) / (r->theta[k + 1] - r->theta[k]);
+            out->row = f < 0.5 ? k : k + 1;
+            out->t = r->t[k] + f * (r->t[k + 1] - r->t[k]);
+            return;
+        }
+    }
+}
+
+/* Rows where some pair intersects: outside the cached usable range each row is
+ * checked; inside it none is (the range is free between its refined ends). */
+static size_t interfering_rows(sx_clearance_model *m, const sx_result *r)
+{
+    size_t count = 0;
+    const int cached = m->sweep != NULL && m->range.found;
+    for (size_t k = 0; k < r->rows; k++) {
+        const double theta = r->theta[k];
+        if (cached && theta >= m->range.theta_min && theta <= m->range.theta_max) {
+            continue;
+        }
+        count += (size_t)any_interference(m, theta);
+    }
+    return count;
 }
 
 sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,
@@ -538,23 +729,75 @@ sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,
     if (r == NULL || r->rows == 0) {
         return SX_ERR_INPUT;
     }
-    for (size_t row = 0; row < r->rows; row++) {
-        sx_clearance_sample s;
-        sx_status st = sx_clearance_at(m, r->theta[row], &s);
-        if (st != SX_OK) {
-            return st;
-        }
-        if (s.interfering > 0) {
-            out->interfering_rows++;
-        }
-        if (s.min_distance < out->min_distance - SX_CLEARANCE_TIE_TOL) { /* earliest of ties */
-            out->min_distance = s.min_distance;
-            out->row = row;
-            out->t = r->t[row];
-            out->theta = r->theta[row];
-            out->pair = s.pair;
+    /* the configuration depends on theta alone: the minimum along the run is the
+     * minimum over the theta interval it covers */
+    double lo = r->theta[0], hi = r->theta[0];
+    for (size_t k = 1; k < r->rows; k++) {
+        lo = fmin(lo, r->theta[k]);
+        hi = fmax(hi, r->theta[k]);
+    }
+    /* candidates: the interval's ends and the cached sweep's angles inside it (or an
+     * own grid); then a golden-section search about every local minimum of them */
+    size_t count = 2;
+    for (size_t k = 0; m->sweep != NULL && k < m->sweep_samples; k++) {
+        count += m->sweep[k].theta > lo && m->sweep[k].theta < hi;
+    }
+    if (m->sweep == NULL) {
+        count += hi > lo ? TRAJECTORY_GRID : 0;
+    }
+    sx_clearance_sample *cand = malloc(2 * count * sizeof *cand);
+    if (cand == NULL) {
+        return SX_ERR_NOMEM;
+    }
+    size_t n = 0;
+    sx_status st = sx_clearance_at(m, lo, &cand[n++]);
+    for (size_t k = 0; st == SX_OK && m->sweep != NULL && k < m->sweep_samples; k++) {
+        if (m->sweep[k].theta > lo && m->sweep[k].theta < hi) {
+            cand[n++] = m->sweep[k];
         }
     }
+    for (size_t k = 0; st == SX_OK && m->sweep == NULL && hi > lo && k < TRAJECTORY_GRID; k++) {
+        st = sx_clearance_at(m, lo + (hi - lo) * (double)(k + 1) / (TRAJECTORY_GRID + 1),
+                             &cand[n++]);
+    }
+    if (st == SX_OK && hi > lo) {
+        st = sx_clearance_at(m, hi, &cand[n++]);
+    }
+    /* refined minima appended after the n candidates (at most one per candidate) */
+    size_t total = n;
+    for (size_t k = 0; st == SX_OK && k < n && n > 1; k++) {
+        const int left = k == 0 || cand[k].min_distance <= cand[k - 1].min_distance;
+        const int right = k + 1 == n || cand[k].min_distance <= cand[k + 1].min_distance;
+        if (left && right) {
+            cand[total] = cand[k];
+            st = refine_minimum(m, cand[k == 0 ? 0 : k - 1].theta,
+                                cand[k + 1 == n ? k : k + 1].theta, &cand[total]);
+            total++;
+        }
+    }
+    double least = INFINITY;
+    for (size_t k = 0; k < total; k++) {
+        least = fmin(least, cand[k].min_distance);
+    }
+    /* ties (SX_CLEARANCE_TIE_TOL) go to the earliest instant, as row order did */
+    for (size_t k = 0; st == SX_OK && k < total; k++) {
+        if (cand[k].min_distance > least + SX_CLEARANCE_TIE_TOL) {
+            continue;
+        }
+        sx_clearance_extreme at;
+        trajectory_instant(r, cand[k].theta, &at);
+        if (!(at.t >= out->t)) {
+            *out = at;
+            out->min_distance = cand[k].min_distance;
+            out->theta = cand[k].theta;
+            out->pair = cand[k].pair;
+        }
+    }
+    free(cand);
+    if (st != SX_OK) {
+        return st;
+    }
+    out->interfering_rows = interfering_rows(m, r);
     return SX_OK;
 }
 

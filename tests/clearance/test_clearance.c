@@ -709,6 +709,122 @@ static void test_trajectory(void)
     sx_clearance_destroy(m);
 }
 
+/* sx_clearance_at computes one pair per congruence class: its minimum, pair and
+ * interference count against every pair queried on its own (sx_clearance_pair_query,
+ * sx_clearance_interfering_pairs), on the paper chain, eight units and box poles. */
+static void test_congruent_pairs(void)
+{
+    static const char *const cases[] = {"paper.ini", "units-8.ini", "paper.ini"};
+    static const double thetas[] = {0.012, 0.03, 0.4, 1.3, 2.2, 3.1, 3.13};
+    for (int i = 0; i < 3; i++) {
+        sx_case c;
+        char path[1024], err[SX_ERRLEN];
+        snprintf(path, sizeof path, "%s/cases/%s", SX_DATA_DIR, cases[i]);
+        sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_OK, "%s", err);
+        if (i == 2) {
+            c.pole_section = SX_SECTION_BOX;
+            c.pole_width = 0.004;
+            c.pole_depth = 0.003;
+        }
+        sx_clearance_model *m = NULL;
+        sx_test_true(sx_clearance_create(&c, &m, err, sizeof err) == SX_OK, "%s", err);
+        if (m == NULL) {
+            continue;
+        }
+        for (size_t k = 0; k < sizeof thetas / sizeof thetas[0]; k++) {
+            sx_clearance_sample s;
+            sx_test_true(sx_clearance_at(m, thetas[k], &s) == SX_OK, "at %g", thetas[k]);
+            double best = INFINITY;
+            int best_pair = -1;
+            for (int p = 0; p < sx_clearance_pair_count(m); p++) {
+                int a, b;
+                sx_clearance_contact ct;
+                sx_clearance_pair(m, p, &a, &b);
+                sx_clearance_pair_query(m, a, b, &ct);
+                if (ct.distance < best - SX_CLEARANCE_TIE_TOL) {
+                    best = ct.distance;
+                    best_pair = p;
+                }
+            }
+            sx_test_abs(s.min_distance, best, SYMMETRY_TOL, "%s sect %d theta %g: minimum",
+                        cases[i], i, thetas[k]);
+            sx_test_true(s.pair == best_pair, "%s theta %g: pair %s, every pair: %s", cases[i],
+                         thetas[k], sx_clearance_pair_name(m, s.pair),
+                         sx_clearance_pair_name(m, best_pair));
+            sx_test_true(s.interfering == sx_clearance_interfering_pairs(m, thetas[k], NULL, 0),
+                         "%s theta %g: %d interfering pairs", cases[i], thetas[k], s.interfering);
+        }
+        sx_clearance_destroy(m);
+    }
+}
+
+/* The minimum along a run is taken over the theta interval it covers (cached sweep
+ * angles, the ends, a golden-section search about each local minimum). Against the
+ * old per-row minimum (sx_clearance_at at every row): never above it (1e-11 m: two
+ * bisections), and below it by at most what the row sampling misses; against a dense
+ * scan of 20000 angles: never above it; at the deployed end of the paper case
+ * against the closed form (l/2) sin(theta) - 2r of a_1/a_2. */
+static void test_trajectory_interval(void)
+{
+    sx_case c;
+    sx_clearance_model *m = paper_model(&c);
+    if (m == NULL) {
+        sx_test_true(0, "paper case model");
+        return;
+    }
+    sx_clearance_range range;
+    sx_test_true(sx_clearance_sweep(m, SX_CLEARANCE_DEFAULT_SAMPLES, NULL, &range) == SX_OK,
+                 "sweep");
+    sx_topology *topo = sx_topology_create(c.units);
+    const double ends[3][2] = {{3.0415926535897931, 0.1}, {1.2, 0.02}, {0.3, 3.13}};
+    for (int e = 0; e < 3; e++) {
+        sx_result *res = sx_result_create(topo);
+        const size_t rows = 2677;
+        for (size_t k = 0; k < rows; k++) { /* slow start, fast end, as a deployment */
+            size_t row = 0;
+            sx_result_append(res, &row);
+            const double f = (double)k / (double)(rows - 1);
+            res->t[row] = 1e-3 * (double)k;
+            res->theta[row] = ends[e][0] + (ends[e][1] - ends[e][0]) * f * f * f;
+        }
+        double per_row = INFINITY, dense = INFINITY;
+        size_t per_row_at = 0;
+        for (size_t k = 0; k < rows; k++) {
+            sx_clearance_sample s;
+            sx_clearance_at(m, res->theta[k], &s);
+            if (s.min_distance < per_row - SX_CLEARANCE_TIE_TOL) {
+                per_row = s.min_distance;
+                per_row_at = k;
+            }
+        }
+        for (int k = 0; k <= 20000; k++) {
+            sx_clearance_sample s;
+            sx_clearance_at(m, ends[e][0] + (ends[e][1] - ends[e][0]) * k / 20000.0, &s);
+            dense = fmin(dense, s.min_distance);
+        }
+        sx_clearance_extreme ex;
+        sx_test_true(sx_clearance_trajectory(m, res, &ex) == SX_OK, "trajectory %d", e);
+        sx_test_true(ex.min_distance <= per_row + SX_CLEARANCE_TIE_TOL &&
+                         ex.min_distance >= per_row - 1e-6,
+                     "run %d: interval minimum %.17g vs per-row %.17g", e, ex.min_distance,
+                     per_row);
+        sx_test_true(ex.min_distance <= dense + SX_CLEARANCE_TIE_TOL,
+                     "run %d: interval minimum %.17g vs 20000 angles %.17g", e, ex.min_distance,
+                     dense);
+        printf("run %d: interval minimum %.12g m at theta %.9g (row %zu), per-row %.12g m (row "
+               "%zu), dense %.12g m\n",
+               e, ex.min_distance, ex.theta, ex.row, per_row, per_row_at, dense);
+        if (e == 0) {
+            sx_test_true(ex.row == per_row_at, "run 0: row of the minimum");
+            sx_test_abs(ex.min_distance, 0.5 * c.pole_length * sin(0.1) - 2.0 * c.pole_radius,
+                        CLOSED_FORM_TOL, "run 0: a_1/a_2 at theta_stop, closed form");
+        }
+        sx_result_destroy(res);
+    }
+    sx_topology_destroy(topo);
+    sx_clearance_destroy(m);
+}
+
 static void test_case_keys(void)
 {
     const char *path = "test_clearance_geometry.ini";
@@ -763,6 +879,8 @@ int main(void)
     test_paper_range();
     test_symmetry_and_joints();
     test_trajectory();
+    test_congruent_pairs();
+    test_trajectory_interval();
     test_case_keys();
     printf("test_clearance: largest error against closed-form distances %.3g m (tolerance %.3g m)\n",
            largest_error, CLOSED_FORM_TOL);
