@@ -1,4 +1,7 @@
-/* analytic.h -- the influence-coefficient (IC) method of Li et al. (2017), done right.
+/* analytic.h -- the influence-coefficient (IC) method of Li et al. (2017), done right:
+ * the public run API and a state evaluator (EOM terms, delta, hinge forces) for audits
+ * and probes. The ICs, the EOM form and the force recursion are private
+ * (analytic_ic.h, for the tests).
  *
  * Problem: the 1-DOF planar scissor chain of shared/MODEL.md, generalized coordinate
  * theta (angle between the poles of a unit across the opening facing +X).
@@ -34,69 +37,6 @@
 
 #include "mechanism.h"
 
-/* Position and its first- and second-order influence coefficients. */
-typedef struct sx_ic_vec {
-    double r[2]; /* position in the fixed frame, m */
-    double J[2]; /* dr/dtheta, first-order IC, m/rad */
-    double H[2]; /* d2r/dtheta2, second-order IC, m/rad^2 */
-} sx_ic_vec;
-
-/* Angle and its ICs. */
-typedef struct sx_ic_angle {
-    double phi; /* angle from +X, rad */
-    double G;   /* dphi/dtheta */
-    double H;   /* d2phi/dtheta2 */
-} sx_ic_angle;
-
-/* ICs of every point and pole of the chain at one theta. */
-typedef struct sx_ic {
-    const sx_case *mech;
-    const sx_topology *topo;
-    double theta;
-    sx_ic_vec *point;   /* [point_count] in hinges.csv order */
-    sx_ic_vec *com;     /* [pole_count] centres of mass */
-    sx_ic_angle *angle; /* [pole_count] */
-    sx_ic_vec pole_a;   /* l u_a: vector of an a-pole, j_t1 -> i_t2 (unit frame) */
-    sx_ic_vec pole_b;   /* l u_b: vector of a b-pole, i_t1 -> j_t2 (unit frame) */
-    sx_ic_vec pitch;    /* T_o = [l cos(theta/2), 0]: unit-to-unit translation (eq. 14) */
-    sx_ic_angle angle_a, angle_b; /* pole-angle ICs of the a- and b-poles */
-    int level;          /* what is evaluated at theta: SX_IC_BASIS, _BODIES or _ALL */
-    /* Eq. 33 in Gram form, assembled once from the unit-frame structure: every IC is
-     * a fixed combination of the three basis ICs (T_o, l u_a, l u_b), so
-     * M = sum_kl mass[k][l] J_k.J_l + spin, C = sum_kl mass[k][l] J_k.H_l + spin',
-     * Q = F (sum_k k0[k] J_k)_y + P_i.(sum_k tip_i[k] J_k) + P_j.(...). */
-    double mass[3][3];  /* sum over bodies of m c_k c_l (with K0) */
-    double k0[3], tip_i[3], tip_j[3]; /* coefficients of i_11, i_N2, j_N2 */
-    int poles_a, poles_b;             /* pole counts per family (spin terms) */
-    /* The same on q = (sin theta/2, cos theta/2): the basis ICs are linear in q (all
-     * poles at +-theta/2), so M = spin_M + sum_i trig_inertia[i] q2_i with
-     * q2 = (q0^2, q0 q1, q1^2), C likewise, Q = trig_force . q. Read off the Gram form
-     * at q = (1,0), (0,1), (1,1) by sx_eom_trig_form when the ICs are created; the
-     * case must not change afterwards. */
-    double trig_inertia[3], trig_velocity[3], trig_force[2], spin_inertia, spin_velocity;
-} sx_ic;
-
-/* Levels of evaluation (sx_ic.level). */
-enum { SX_IC_NONE = 0, SX_IC_BASIS = 1, SX_IC_BODIES = 2, SX_IC_ALL = 3 };
-
-sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo);
-void sx_ic_destroy(sx_ic *ic); /* NULL is a no-op */
-
-/* Evaluate every IC at theta (eqs. 11-25). */
-void sx_ic_eval(sx_ic *ic, double theta);
-
-/* Evaluate only what the forces need: pole vectors, T_o, centres of mass, pole angles,
- * and the loaded points i_11, i_N2, j_N2. */
-void sx_ic_eval_bodies(sx_ic *ic, double theta);
-
-/* The basis ICs (pole vectors, T_o, pole-angle ICs: what the Gram form needs) at a given q = (sin theta/2, cos theta/2), not necessarily of unit
- * length (they are linear in q); the pole angles are those of theta = 2 atan2(q0, q1). */
-void sx_ic_eval_basis_trig(sx_ic *ic, double sin_half, double cos_half);
-
-/* The same point as computed from unit `unit`'s frame (a shared hinge belongs to two
- * units): which = 0..4 for j_t1, i_t1, k_t, i_t2, j_t2 of that unit. */
-void sx_ic_unit_point(const sx_ic *ic, int unit, int which, sx_ic_vec *out);
-
 /* Equation-of-motion method. */
 typedef enum sx_eom_method {
     SX_EOM_IC = 0,          /* eq. 33 assembled from the ICs (correct, general) */
@@ -108,57 +48,40 @@ const char *sx_eom_method_name(sx_eom_method m);
 /* Parse "ic", "paper-long", "paper-short"; returns 0 if unknown. */
 int sx_eom_method_parse(const char *text, sx_eom_method *out);
 
-/* Terms of eq. 33 at the ICs' current theta. */
+/* Terms of eq. 33, M(theta) delta + C(theta) omega^2 = Q(theta). */
 typedef struct sx_eom_terms {
     double inertia;  /* M, kg m^2 */
     double velocity; /* C, kg m^2 (per rad) */
     double force;    /* Q, N m */
 } sx_eom_terms;
 
-void sx_eom_terms_eval(const sx_ic *ic, sx_eom_terms *terms);
+/* ---------------------------------------------------------------- one state */
 
-/* The same terms from the Gram form (O(1) in N). Needs only the basis ICs (any
- * evaluation level). */
-void sx_eom_terms_eval_gram(const sx_ic *ic, sx_eom_terms *terms);
+/* The model at one state (theta, omega, delta), for audits and probes. Not thread-safe
+ * (one per thread); the case and topology must outlive it. */
+typedef struct sx_analytic_eval sx_analytic_eval;
 
-/* Fill the ICs' trig form (sx_ic.trig_*) from the Gram form; sx_ic_create calls it. */
-void sx_eom_trig_form(sx_ic *ic);
+sx_analytic_eval *sx_analytic_eval_create(const sx_case *c, const sx_topology *topo);
+void sx_analytic_eval_destroy(sx_analytic_eval *e); /* NULL is a no-op */
 
-/* The terms from the trig form at theta (the solver's right-hand side: one sine and
- * one cosine, O(1) in N); needs no evaluation of the ICs. */
-void sx_eom_terms_at(const sx_ic *ic, double theta, sx_eom_terms *terms);
+/* M, C, Q at theta for a method. SX_EOM_IC: summed over the bodies' ICs (eq. 33). The
+ * printed forms (eq. 35) give only delta; their terms are the ones that delta implies
+ * with the printed numerator 24 F l cos(theta/2) read as 48 Q:
+ * Q = F l cos(theta/2) / 2, M = Q / delta(theta, 0), C = M (delta(theta, 0) - delta(theta, 1)). */
+void sx_analytic_terms(sx_analytic_eval *e, sx_eom_method method, double theta,
+                       sx_eom_terms *out);
 
-/* Angular acceleration delta at (theta, omega) by the given method. Does not evaluate
- * the ICs (call sx_ic_eval before kinematics and forces). */
-double sx_eom_delta(const sx_ic *ic, sx_eom_method method, double theta, double omega);
+/* Angular acceleration delta at (theta, omega) by the method (what the solver uses). */
+double sx_analytic_delta(const sx_analytic_eval *e, sx_eom_method method, double theta,
+                         double omega);
 
-/* Kinetic energy from the bodies' velocities at the ICs' theta and omega:
- * sum of 1/2 m v_c^2 + 1/2 I phidot^2, plus the slider's 1/2 m_K0 v^2. */
-double sx_kinetic_energy(const sx_ic *ic, double omega);
+/* Hinge forces ([joint_count][2], forces.csv order and signs), the ground's X reaction
+ * on K0 and the K0 equation's Y residual at (theta, omega, delta) (eqs. 36-38); NULL
+ * prism_x / k0_residual are allowed. SX_ERR_SINGULAR within 1e-12 rad of 0 or pi. */
+sx_status sx_analytic_forces(sx_analytic_eval *e, double theta, double omega, double delta,
+                             double *force_row, double *prism_x, double *k0_residual);
 
-/* Work done by the (constant) slider force and tip loads from the configuration of
- * `from` to that of `to` (both evaluated, at least by sx_ic_eval_bodies). */
-double sx_load_work(const sx_ic *from, const sx_ic *to);
-
-/* Hinge kinematics row (x, y, vx, vy, ax, ay for every point) from (theta, omega,
- * delta), eqs. 22-23. ic is evaluated at theta. */
-void sx_kinematics_eval(sx_ic *ic, double theta, double omega, double delta, double *hinge_row);
-
-/* Forces: recursive dynamic-static solve (eqs. 36-38). */
-typedef struct sx_forces_work sx_forces_work;
-sx_forces_work *sx_forces_work_create(const sx_topology *topo);
-void sx_forces_work_destroy(sx_forces_work *w); /* NULL is a no-op */
-
-/* Fill force_row ([joint_count][2]) and *prism_x at the ICs' theta with (omega, delta);
- * the ICs must be evaluated at least by sx_ic_eval_bodies.
- * *k0_residual gets the K0 equation's Y residual m_K0 a_y - F - f_y(on K0), N.
- * Returns SX_ERR_SINGULAR when a unit's system is singular (theta within 1e-12 of 0
- * or pi). */
-sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, double delta,
-                         double *force_row, double *prism_x, double *k0_residual);
-
-/* The smallest |sin(angle between a unit's poles)| met by sx_forces_eval so far. */
-double sx_forces_min_ratio(const sx_forces_work *w);
+/* ---------------------------------------------------------------- a run */
 
 /* Options of a run. */
 typedef struct sx_analytic_options {

@@ -1,6 +1,7 @@
-/* eom.c -- the equation of motion by virtual work (paper eq. 33), assembled from the
- * influence coefficients, and the paper's printed eq. 35 for the audit. */
-#include "analytic.h"
+/* eom.c -- the equation of motion by virtual work (paper eq. 33), built from the
+ * influence coefficients (Gram and trig forms, once per case), and the paper's printed
+ * eq. 35 for the audit. Uses ic.c; ic.c does not use it. */
+#include "analytic_ic.h"
 
 #include <math.h>
 #include <string.h>
@@ -56,17 +57,67 @@ void sx_eom_terms_eval(const sx_ic *ic, sx_eom_terms *terms)
                    dot2(c->tip_force_j, tip_j->J);
 }
 
-/* The Gram sums without the poles' spin: M, C and Q of the point masses. */
-static void gram_sums(const sx_ic *ic, sx_eom_terms *terms)
+/* Coefficients of a unit point on the basis (T_o, l u_a, l u_b): sx_ic_unit_point is
+ * linear in the basis vectors, so evaluating it on unit basis vectors reads them off. */
+static void unit_point_coefficients(const sx_ic *ic, int unit, int which, double coef[3])
 {
-    const sx_case *c = ic->mech;
+    sx_ic probe = *ic;
+    for (int k = 0; k < 3; k++) {
+        memset(&probe.pitch, 0, sizeof probe.pitch);
+        memset(&probe.pole_a, 0, sizeof probe.pole_a);
+        memset(&probe.pole_b, 0, sizeof probe.pole_b);
+        sx_ic_vec *basis = k == 0 ? &probe.pitch : k == 1 ? &probe.pole_a : &probe.pole_b;
+        basis->r[0] = 1.0;
+        sx_ic_vec out;
+        sx_ic_unit_point(&probe, unit, which, &out);
+        coef[k] = out.r[0];
+    }
+}
+
+/* Assemble the Gram form of eq. 33 (see sx_eom in analytic_ic.h). */
+static void gram_form(sx_eom *e, const sx_ic *ic)
+{
+    const sx_topology *topo = ic->topo;
+    const int n = topo->units;
+    const double m = ic->mech->pole_mass;
+    memset(e, 0, sizeof *e);
+    e->mech = ic->mech;
+    for (int p = 0; p < topo->pole_count; p++) {
+        const sx_pole *pole = &topo->poles[p];
+        double c[3];
+        unit_point_coefficients(ic, pole->unit, SX_UNIT_K, c); /* centre of mass = pivot */
+        for (int k = 0; k < 3; k++) {
+            for (int l = 0; l < 3; l++) {
+                e->mass[k][l] += m * c[k] * c[l];
+            }
+        }
+        if (pole->family == SX_POLE_A) {
+            e->poles_a++;
+        } else {
+            e->poles_b++;
+        }
+    }
+    unit_point_coefficients(ic, 1, SX_UNIT_I1, e->k0);
+    unit_point_coefficients(ic, n, SX_UNIT_I2, e->tip_i);
+    unit_point_coefficients(ic, n, SX_UNIT_J2, e->tip_j);
+    for (int k = 0; k < 3; k++) {
+        for (int l = 0; l < 3; l++) {
+            e->mass[k][l] += ic->mech->slider_mass * e->k0[k] * e->k0[l];
+        }
+    }
+}
+
+/* The Gram sums without the poles' spin: M, C and Q of the point masses. */
+static void gram_sums(const sx_eom *e, const sx_ic *ic, sx_eom_terms *terms)
+{
+    const sx_case *c = e->mech;
     const sx_ic_vec *basis[3] = {&ic->pitch, &ic->pole_a, &ic->pole_b};
     double mass = 0.0, velocity = 0.0, force = 0.0;
     for (int k = 0; k < 3; k++) {
         /* w = sum_l mass[k][l] J_l, v = sum_l mass[k][l] H_l: M += J_k.w, C += J_k.v */
         double w[2] = {0.0, 0.0}, v[2] = {0.0, 0.0};
         for (int l = 0; l < 3; l++) {
-            const double m = ic->mass[k][l];
+            const double m = e->mass[k][l];
             w[0] += m * basis[l]->J[0];
             w[1] += m * basis[l]->J[1];
             v[0] += m * basis[l]->H[0];
@@ -76,9 +127,9 @@ static void gram_sums(const sx_ic *ic, sx_eom_terms *terms)
         mass += dot2(jk, w);
         velocity += dot2(jk, v);
         /* the load each basis IC carries: F on i_11 (Y), P_i on i_N2, P_j on j_N2 */
-        const double g[2] = {ic->tip_i[k] * c->tip_force_i[0] + ic->tip_j[k] * c->tip_force_j[0],
-                             ic->k0[k] * c->slider_force + ic->tip_i[k] * c->tip_force_i[1] +
-                                 ic->tip_j[k] * c->tip_force_j[1]};
+        const double g[2] = {e->tip_i[k] * c->tip_force_i[0] + e->tip_j[k] * c->tip_force_j[0],
+                             e->k0[k] * c->slider_force + e->tip_i[k] * c->tip_force_i[1] +
+                                 e->tip_j[k] * c->tip_force_j[1]};
         force += dot2(jk, g);
     }
     terms->inertia = mass;
@@ -87,55 +138,57 @@ static void gram_sums(const sx_ic *ic, sx_eom_terms *terms)
 }
 
 /* The poles' spin: I phi'^2 and I phi' phi'' summed over both families. */
-static void spin_terms(const sx_ic *ic, double *inertia_out, double *velocity_out)
+static void spin_terms(const sx_eom *e, const sx_ic *ic, double *inertia_out,
+                       double *velocity_out)
 {
-    const double inertia = sx_case_pole_inertia(ic->mech);
+    const double inertia = sx_case_pole_inertia(e->mech);
     const sx_ic_angle *ga = &ic->angle_a, *gb = &ic->angle_b;
-    *inertia_out = inertia * (ic->poles_a * ga->G * ga->G + ic->poles_b * gb->G * gb->G);
-    *velocity_out = inertia * (ic->poles_a * ga->G * ga->H + ic->poles_b * gb->G * gb->H);
+    *inertia_out = inertia * (e->poles_a * ga->G * ga->G + e->poles_b * gb->G * gb->G);
+    *velocity_out = inertia * (e->poles_a * ga->G * ga->H + e->poles_b * gb->G * gb->H);
 }
 
-void sx_eom_terms_eval_gram(const sx_ic *ic, sx_eom_terms *terms)
+void sx_eom_terms_eval_gram(const sx_eom *e, const sx_ic *ic, sx_eom_terms *terms)
 {
     double spin_m, spin_c;
-    gram_sums(ic, terms);
-    spin_terms(ic, &spin_m, &spin_c);
+    gram_sums(e, ic, terms);
+    spin_terms(e, ic, &spin_m, &spin_c);
     terms->inertia += spin_m;
     terms->velocity += spin_c;
 }
 
-void sx_eom_trig_form(sx_ic *ic)
+void sx_eom_init(sx_eom *e, const sx_ic *ic)
 {
+    gram_form(e, ic);
     /* M and C are quadratic forms in q, Q is linear: read them off at e0, e1, e0 + e1 */
     sx_ic probe = *ic;
     sx_eom_terms t10, t01, t11;
     sx_ic_eval_basis_trig(&probe, 1.0, 0.0);
-    gram_sums(&probe, &t10);
+    gram_sums(e, &probe, &t10);
     sx_ic_eval_basis_trig(&probe, 0.0, 1.0);
-    gram_sums(&probe, &t01);
+    gram_sums(e, &probe, &t01);
     sx_ic_eval_basis_trig(&probe, 1.0, 1.0);
-    gram_sums(&probe, &t11);
-    ic->trig_inertia[0] = t10.inertia;
-    ic->trig_inertia[1] = t11.inertia - t10.inertia - t01.inertia;
-    ic->trig_inertia[2] = t01.inertia;
-    ic->trig_velocity[0] = t10.velocity;
-    ic->trig_velocity[1] = t11.velocity - t10.velocity - t01.velocity;
-    ic->trig_velocity[2] = t01.velocity;
-    ic->trig_force[0] = t10.force;
-    ic->trig_force[1] = t01.force;
+    gram_sums(e, &probe, &t11);
+    e->trig_inertia[0] = t10.inertia;
+    e->trig_inertia[1] = t11.inertia - t10.inertia - t01.inertia;
+    e->trig_inertia[2] = t01.inertia;
+    e->trig_velocity[0] = t10.velocity;
+    e->trig_velocity[1] = t11.velocity - t10.velocity - t01.velocity;
+    e->trig_velocity[2] = t01.velocity;
+    e->trig_force[0] = t10.force;
+    e->trig_force[1] = t01.force;
     /* the pole-angle ICs do not depend on theta (phi = +-theta/2) */
-    spin_terms(&probe, &ic->spin_inertia, &ic->spin_velocity);
+    spin_terms(e, &probe, &e->spin_inertia, &e->spin_velocity);
 }
 
-void sx_eom_terms_at(const sx_ic *ic, double theta, sx_eom_terms *terms)
+void sx_eom_terms_at(const sx_eom *e, double theta, sx_eom_terms *terms)
 {
     const double s = sin(0.5 * theta), c = cos(0.5 * theta);
     const double ss = s * s, sc = s * c, cc = c * c;
-    terms->inertia = ic->spin_inertia + ic->trig_inertia[0] * ss + ic->trig_inertia[1] * sc +
-                     ic->trig_inertia[2] * cc;
-    terms->velocity = ic->spin_velocity + ic->trig_velocity[0] * ss +
-                      ic->trig_velocity[1] * sc + ic->trig_velocity[2] * cc;
-    terms->force = ic->trig_force[0] * s + ic->trig_force[1] * c;
+    terms->inertia = e->spin_inertia + e->trig_inertia[0] * ss + e->trig_inertia[1] * sc +
+                     e->trig_inertia[2] * cc;
+    terms->velocity = e->spin_velocity + e->trig_velocity[0] * ss +
+                      e->trig_velocity[1] * sc + e->trig_velocity[2] * cc;
+    terms->force = e->trig_force[0] * s + e->trig_force[1] * c;
 }
 
 /* Eq. 35 as printed. Long form:
@@ -162,60 +215,13 @@ static double paper_delta(const sx_case *c, int short_form, double theta, double
            (3.0 * n * j + 3.0 * m * n * l * l + 4.0 * a * m * l * l * s2 * s2);
 }
 
-double sx_eom_delta(const sx_ic *ic, sx_eom_method method, double theta, double omega)
+double sx_eom_delta(const sx_eom *e, sx_eom_method method, double theta, double omega)
 {
     if (method == SX_EOM_PAPER_LONG || method == SX_EOM_PAPER_SHORT) {
-        return paper_delta(ic->mech, method == SX_EOM_PAPER_SHORT, theta, omega);
+        return paper_delta(e->mech, method == SX_EOM_PAPER_SHORT, theta, omega);
     }
     sx_eom_terms terms;
-    sx_eom_terms_at(ic, theta, &terms);
+    sx_eom_terms_at(e, theta, &terms);
     /* Eq. 33: M delta + C omega^2 = Q. */
     return (terms.force - terms.velocity * omega * omega) / terms.inertia;
-}
-
-double sx_kinetic_energy(const sx_ic *ic, double omega)
-{
-    const sx_case *c = ic->mech;
-    const double m = c->pole_mass;
-    const double inertia = sx_case_pole_inertia(c);
-    double energy = 0.0;
-    for (int p = 0; p < ic->topo->pole_count; p++) {
-        const double v[2] = {ic->com[p].J[0] * omega, ic->com[p].J[1] * omega};
-        const double spin = ic->angle[p].G * omega;
-        energy += 0.5 * m * dot2(v, v) + 0.5 * inertia * spin * spin;
-    }
-    const sx_ic_vec *k0 = &ic->point[sx_point_top(ic->topo->units, 0)];
-    const double vk[2] = {k0->J[0] * omega, k0->J[1] * omega};
-    return energy + 0.5 * c->slider_mass * dot2(vk, vk);
-}
-
-double sx_load_work(const sx_ic *from, const sx_ic *to)
-{
-    const sx_case *c = to->mech;
-    const int n = to->topo->units;
-    const int k0 = sx_point_top(n, 0), tip_i = sx_point_top(n, n), tip_j = sx_point_bottom(n, n);
-    const double *a0 = from->point[k0].r, *b0 = to->point[k0].r;
-    const double *ai = from->point[tip_i].r, *bi = to->point[tip_i].r;
-    const double *aj = from->point[tip_j].r, *bj = to->point[tip_j].r;
-    /* Constant forces: work = F . displacement. */
-    return c->slider_force * (b0[1] - a0[1]) + c->tip_force_i[0] * (bi[0] - ai[0]) +
-           c->tip_force_i[1] * (bi[1] - ai[1]) + c->tip_force_j[0] * (bj[0] - aj[0]) +
-           c->tip_force_j[1] * (bj[1] - aj[1]);
-}
-
-void sx_kinematics_eval(sx_ic *ic, double theta, double omega, double delta, double *hinge_row)
-{
-    if (ic->theta != theta || ic->level < SX_IC_ALL) {
-        sx_ic_eval(ic, theta);
-    }
-    for (int p = 0; p < ic->topo->point_count; p++) {
-        const sx_ic_vec *v = &ic->point[p];
-        double *h = hinge_row + (size_t)p * SX_HINGE_FIELDS;
-        h[SX_HX] = v->r[0];
-        h[SX_HY] = v->r[1];
-        h[SX_HVX] = v->J[0] * omega; /* eq. 22 */
-        h[SX_HVY] = v->J[1] * omega;
-        h[SX_HAX] = v->J[0] * delta + v->H[0] * omega * omega; /* eq. 23 */
-        h[SX_HAY] = v->J[1] * delta + v->H[1] * omega * omega;
-    }
 }

@@ -1,41 +1,14 @@
 /* forces.c -- hinge constraint forces by the recursive D'Alembert dynamic-static
  * method (paper eqs. 36-38), generalized to any N, slider mass and tip loads. */
-#include "analytic.h"
+#include "analytic_ic.h"
 
 #include <assert.h>
 #include <math.h>
-#include <stdlib.h>
 
 /* A unit is refused as singular when |sin| of the angle between its two poles, the
  * determinant ratio of the reduced 2x2 system below, falls under this: theta within
  * 1e-12 rad of 0 or pi, where the hinge forces are not determined. */
 #define SINGULAR_RATIO 1e-12
-
-enum { UNIT_J1 = 0, UNIT_I1 = 1, UNIT_K = 2, UNIT_I2 = 3, UNIT_J2 = 4 };
-
-struct sx_forces_work {
-    double min_ratio; /* smallest determinant ratio seen (diagnostic) */
-};
-
-sx_forces_work *sx_forces_work_create(const sx_topology *topo)
-{
-    (void)topo;
-    sx_forces_work *w = calloc(1, sizeof *w);
-    if (w != NULL) {
-        w->min_ratio = 1.0;
-    }
-    return w;
-}
-
-void sx_forces_work_destroy(sx_forces_work *w)
-{
-    free(w);
-}
-
-double sx_forces_min_ratio(const sx_forces_work *w)
-{
-    return w->min_ratio;
-}
 
 /* 2D cross product d x f (moment about the centre of mass). */
 static double cross2(const double d[2], const double f[2])
@@ -43,8 +16,8 @@ static double cross2(const double d[2], const double f[2])
     return d[0] * f[1] - d[1] * f[0];
 }
 
-sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, double delta,
-                         double *force_row, double *prism_x, double *k0_residual)
+sx_status sx_forces_eval(const sx_ic *ic, double omega, double delta, double *force_row,
+                         double *prism_x, double *k0_residual)
 {
     assert(ic->level >= SX_IC_BODIES && "evaluate the ICs (sx_ic_eval) before the forces");
     const sx_case *c = ic->mech;
@@ -58,24 +31,21 @@ sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, doubl
     double right_b[2] = {c->tip_force_j[0], c->tip_force_j[1]}; /* on b_t at j_t2 */
     double left_a[2] = {0.0, 0.0}, left_b[2] = {0.0, 0.0};
 
-    /* Arms from each pole's centre of mass (the pivot k_t) to its hinges: the units are
-     * translated copies of one another (eq. 19, T_ot = t T_o), so the arms are the same
-     * in every unit; taken from unit 1's frame. */
-    double arm_a_left[2], arm_a_pivot[2], arm_a_right[2];
-    double arm_b_left[2], arm_b_pivot[2], arm_b_right[2];
+    /* Arms from each pole's centre of mass (the pivot k_t, where K acts) to its hinges:
+     * the units are translated copies of one another (eq. 19, T_ot = (t-1) T_o), so the
+     * arms are the same in every unit; taken from unit 1's frame. */
+    double arm_a_left[2], arm_a_right[2], arm_b_left[2], arm_b_right[2];
     {
         sx_ic_vec pt[5];
         for (int q = 0; q < 5; q++) {
             sx_ic_unit_point(ic, 1, q, &pt[q]);
         }
-        const double *centre = pt[UNIT_K].r;
+        const double *centre = pt[SX_UNIT_K].r;
         for (int d = 0; d < 2; d++) {
-            arm_a_left[d] = pt[UNIT_J1].r[d] - centre[d];
-            arm_a_pivot[d] = 0.0;
-            arm_a_right[d] = pt[UNIT_I2].r[d] - centre[d];
-            arm_b_left[d] = pt[UNIT_I1].r[d] - centre[d];
-            arm_b_pivot[d] = 0.0;
-            arm_b_right[d] = pt[UNIT_J2].r[d] - centre[d];
+            arm_a_left[d] = pt[SX_UNIT_J1].r[d] - centre[d];
+            arm_a_right[d] = pt[SX_UNIT_I2].r[d] - centre[d];
+            arm_b_left[d] = pt[SX_UNIT_I1].r[d] - centre[d];
+            arm_b_right[d] = pt[SX_UNIT_J2].r[d] - centre[d];
         }
     }
 
@@ -90,9 +60,10 @@ sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, doubl
         }
         const double ta = -inertia * (ic->angle[pa].G * delta + ic->angle[pa].H * w2);
         const double tb = -inertia * (ic->angle[pb].G * delta + ic->angle[pb].H * w2);
-        /* Unknowns: A (on a_t at j_t1), B (on b_t at i_t1), K (on a_t by b_t at k_t).
-         * Pole a_t:  A + K = ra,   arm_a_left x A + arm_a_pivot x K = ma
-         * Pole b_t:  B - K = rb,   arm_b_left x B - arm_b_pivot x K = mb
+        /* Unknowns: A (on a_t at j_t1), B (on b_t at i_t1), K (on a_t by b_t at k_t, the
+         * centre of mass of both poles: no moment about it).
+         * Pole a_t:  A + K = ra,   arm_a_left x A = ma
+         * Pole b_t:  B - K = rb,   arm_b_left x B = mb
          * with ra = -R_a - Q_Fa, ma = -arm_a_right x R_a - Q_Ta (and so for b). */
         double ra[2], rb[2];
         for (int d = 0; d < 2; d++) {
@@ -103,20 +74,17 @@ sx_status sx_forces_eval(const sx_ic *ic, sx_forces_work *w, double omega, doubl
         const double mb = -cross2(arm_b_right, right_b) - tb;
         /* Eliminate K = ra - A and B = ra + rb - A (the reduction behind eq. 36's J and
          * q): two moment equations u x A = e1, v x A = e2 remain. */
-        double u[2], v[2], rab[2];
+        double v[2], rab[2];
+        const double *u = arm_a_left; /* pivot -> j_t1, along a_t */
         for (int d = 0; d < 2; d++) {
-            u[d] = arm_a_left[d] - arm_a_pivot[d];  /* pivot -> j_t1, along a_t */
-            v[d] = arm_b_pivot[d] - arm_b_left[d];  /* i_t1 -> pivot, along b_t */
+            v[d] = -arm_b_left[d]; /* i_t1 -> pivot, along b_t */
             rab[d] = ra[d] + rb[d];
         }
-        const double e1 = ma - cross2(arm_a_pivot, ra);
-        const double e2 = mb - cross2(arm_b_left, rab) + cross2(arm_b_pivot, ra);
+        const double e1 = ma;
+        const double e2 = mb - cross2(arm_b_left, rab);
         const double det = cross2(u, v); /* (l/2)^2 sin(angle between the poles) */
         const double ratio =
             fabs(det) / sqrt((u[0] * u[0] + u[1] * u[1]) * (v[0] * v[0] + v[1] * v[1]));
-        if (ratio < w->min_ratio) {
-            w->min_ratio = ratio;
-        }
         if (!(ratio > SINGULAR_RATIO)) {
             return SX_ERR_SINGULAR;
         }

@@ -1,13 +1,16 @@
 /* ic.c -- first- and second-order influence coefficients from the unit-frame
- * transformation (paper eqs. 11-25, with MODEL.md's pitch l cos(theta/2)). */
-#include "analytic.h"
+ * transformation (paper eqs. 11-25, with MODEL.md's pitch l cos(theta/2)), and what
+ * follows from them alone: hinge kinematics (eqs. 22-23), kinetic energy, load work. */
+#include "analytic_ic.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Which point of a unit, in the unit's own frame (origin at j_t1, eq. 19). */
-enum { UNIT_J1 = 0, UNIT_I1 = 1, UNIT_K = 2, UNIT_I2 = 3, UNIT_J2 = 4 };
+static double dot2(const double a[2], const double b[2])
+{
+    return a[0] * b[0] + a[1] * b[1];
+}
 
 /* A pole vector l u(phi) with phi = s theta, from (cos phi, sin phi):
  * u = [cos phi, sin phi], du/dtheta = s [-sin phi, cos phi], d2u/dtheta2 = -s^2 u. */
@@ -25,56 +28,6 @@ static void pole_vector(double length, double s, double phi, double c, double sn
     angle->H = 0.0; /* phi is linear in theta */
 }
 
-/* Coefficients of a unit point on the basis (T_o, l u_a, l u_b): sx_ic_unit_point is
- * linear in the basis vectors, so evaluating it on unit basis vectors reads them off. */
-static void unit_point_coefficients(const sx_ic *ic, int unit, int which, double coef[3])
-{
-    sx_ic probe = *ic;
-    for (int k = 0; k < 3; k++) {
-        memset(&probe.pitch, 0, sizeof probe.pitch);
-        memset(&probe.pole_a, 0, sizeof probe.pole_a);
-        memset(&probe.pole_b, 0, sizeof probe.pole_b);
-        sx_ic_vec *basis = k == 0 ? &probe.pitch : k == 1 ? &probe.pole_a : &probe.pole_b;
-        basis->r[0] = 1.0;
-        sx_ic_vec out;
-        sx_ic_unit_point(&probe, unit, which, &out);
-        coef[k] = out.r[0];
-    }
-}
-
-/* Assemble the Gram form of eq. 33 (see sx_ic in analytic.h). */
-static void eom_form(sx_ic *ic)
-{
-    const sx_topology *topo = ic->topo;
-    const int n = topo->units;
-    const double m = ic->mech->pole_mass;
-    memset(ic->mass, 0, sizeof ic->mass);
-    ic->poles_a = ic->poles_b = 0;
-    for (int p = 0; p < topo->pole_count; p++) {
-        const sx_pole *pole = &topo->poles[p];
-        double c[3];
-        unit_point_coefficients(ic, pole->unit, UNIT_K, c); /* centre of mass = pivot */
-        for (int k = 0; k < 3; k++) {
-            for (int l = 0; l < 3; l++) {
-                ic->mass[k][l] += m * c[k] * c[l];
-            }
-        }
-        if (pole->family == SX_POLE_A) {
-            ic->poles_a++;
-        } else {
-            ic->poles_b++;
-        }
-    }
-    unit_point_coefficients(ic, 1, UNIT_I1, ic->k0);
-    unit_point_coefficients(ic, n, UNIT_I2, ic->tip_i);
-    unit_point_coefficients(ic, n, UNIT_J2, ic->tip_j);
-    for (int k = 0; k < 3; k++) {
-        for (int l = 0; l < 3; l++) {
-            ic->mass[k][l] += ic->mech->slider_mass * ic->k0[k] * ic->k0[l];
-        }
-    }
-}
-
 sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo)
 {
     sx_ic *ic = calloc(1, sizeof *ic);
@@ -90,8 +43,6 @@ sx_ic *sx_ic_create(const sx_case *c, const sx_topology *topo)
         sx_ic_destroy(ic);
         return NULL;
     }
-    eom_form(ic);
-    sx_eom_trig_form(ic);
     ic->theta = NAN;
     ic->level = SX_IC_NONE;
     return ic;
@@ -113,8 +64,8 @@ void sx_ic_unit_point(const sx_ic *ic, int unit, int which, sx_ic_vec *out)
     /* Local vector t_r_M (eq. 19) from the two pole vectors: the pivot is the middle of
      * both poles, so j_t1 = 0, k = a/2, i_t1 = k - b/2, j_t2 = k + b/2, i_t2 = a. */
     static const double coef[5][2] = {
-        [UNIT_J1] = {0.0, 0.0}, [UNIT_I1] = {0.5, -0.5}, [UNIT_K] = {0.5, 0.0},
-        [UNIT_I2] = {1.0, 0.0}, [UNIT_J2] = {0.5, 0.5}};
+        [SX_UNIT_J1] = {0.0, 0.0}, [SX_UNIT_I1] = {0.5, -0.5}, [SX_UNIT_K] = {0.5, 0.0},
+        [SX_UNIT_I2] = {1.0, 0.0}, [SX_UNIT_J2] = {0.5, 0.5}};
     const double ca = which >= 0 && which < 5 ? coef[which][0] : 0.0;
     const double cb = which >= 0 && which < 5 ? coef[which][1] : 0.0;
     /* T_ot = (t-1) T_o and its theta-derivatives (eqs. 14, 17, 18); R_ot = I (eq. 11). */
@@ -164,11 +115,11 @@ static void eval_bodies(sx_ic *ic, double theta)
     const int n = topo->units;
     eval_basis(ic, theta);
     for (int t = 1; t <= n; t++) {
-        sx_ic_unit_point(ic, t, UNIT_K, &ic->point[sx_point_pivot(n, t)]);
+        sx_ic_unit_point(ic, t, SX_UNIT_K, &ic->point[sx_point_pivot(n, t)]);
     }
-    sx_ic_unit_point(ic, 1, UNIT_I1, &ic->point[sx_point_top(n, 0)]);
-    sx_ic_unit_point(ic, n, UNIT_I2, &ic->point[sx_point_top(n, n)]);
-    sx_ic_unit_point(ic, n, UNIT_J2, &ic->point[sx_point_bottom(n, n)]);
+    sx_ic_unit_point(ic, 1, SX_UNIT_I1, &ic->point[sx_point_top(n, 0)]);
+    sx_ic_unit_point(ic, n, SX_UNIT_I2, &ic->point[sx_point_top(n, n)]);
+    sx_ic_unit_point(ic, n, SX_UNIT_J2, &ic->point[sx_point_bottom(n, n)]);
     for (int p = 0; p < topo->pole_count; p++) {
         const sx_pole *pole = &topo->poles[p];
         ic->com[p] = ic->point[pole->middle]; /* centre of mass at the midpoint = pivot */
@@ -189,9 +140,56 @@ void sx_ic_eval(sx_ic *ic, double theta)
     for (int col = 0; col <= n; col++) {
         /* column 0: left hinges of unit 1; column c: right hinges of unit c. */
         int unit = col == 0 ? 1 : col;
-        sx_ic_unit_point(ic, unit, col == 0 ? UNIT_I1 : UNIT_I2, &ic->point[sx_point_top(n, col)]);
-        sx_ic_unit_point(ic, unit, col == 0 ? UNIT_J1 : UNIT_J2,
+        sx_ic_unit_point(ic, unit, col == 0 ? SX_UNIT_I1 : SX_UNIT_I2, &ic->point[sx_point_top(n, col)]);
+        sx_ic_unit_point(ic, unit, col == 0 ? SX_UNIT_J1 : SX_UNIT_J2,
                          &ic->point[sx_point_bottom(n, col)]);
     }
     ic->level = SX_IC_ALL;
+}
+
+double sx_kinetic_energy(const sx_ic *ic, double omega)
+{
+    const sx_case *c = ic->mech;
+    const double m = c->pole_mass;
+    const double inertia = sx_case_pole_inertia(c);
+    double energy = 0.0;
+    for (int p = 0; p < ic->topo->pole_count; p++) {
+        const double v[2] = {ic->com[p].J[0] * omega, ic->com[p].J[1] * omega};
+        const double spin = ic->angle[p].G * omega;
+        energy += 0.5 * m * dot2(v, v) + 0.5 * inertia * spin * spin;
+    }
+    const sx_ic_vec *k0 = &ic->point[sx_point_top(ic->topo->units, 0)];
+    const double vk[2] = {k0->J[0] * omega, k0->J[1] * omega};
+    return energy + 0.5 * c->slider_mass * dot2(vk, vk);
+}
+
+double sx_load_work(const sx_ic *from, const sx_ic *to)
+{
+    const sx_case *c = to->mech;
+    const int n = to->topo->units;
+    const int k0 = sx_point_top(n, 0), tip_i = sx_point_top(n, n), tip_j = sx_point_bottom(n, n);
+    const double *a0 = from->point[k0].r, *b0 = to->point[k0].r;
+    const double *ai = from->point[tip_i].r, *bi = to->point[tip_i].r;
+    const double *aj = from->point[tip_j].r, *bj = to->point[tip_j].r;
+    /* Constant forces: work = F . displacement. */
+    return c->slider_force * (b0[1] - a0[1]) + c->tip_force_i[0] * (bi[0] - ai[0]) +
+           c->tip_force_i[1] * (bi[1] - ai[1]) + c->tip_force_j[0] * (bj[0] - aj[0]) +
+           c->tip_force_j[1] * (bj[1] - aj[1]);
+}
+
+void sx_kinematics_eval(sx_ic *ic, double theta, double omega, double delta, double *hinge_row)
+{
+    if (ic->theta != theta || ic->level < SX_IC_ALL) {
+        sx_ic_eval(ic, theta);
+    }
+    for (int p = 0; p < ic->topo->point_count; p++) {
+        const sx_ic_vec *v = &ic->point[p];
+        double *h = hinge_row + (size_t)p * SX_HINGE_FIELDS;
+        h[SX_HX] = v->r[0];
+        h[SX_HY] = v->r[1];
+        h[SX_HVX] = v->J[0] * omega; /* eq. 22 */
+        h[SX_HVY] = v->J[1] * omega;
+        h[SX_HAX] = v->J[0] * delta + v->H[0] * omega * omega; /* eq. 23 */
+        h[SX_HAY] = v->J[1] * delta + v->H[1] * omega * omega;
+    }
 }

@@ -1,6 +1,6 @@
 /* solver.c -- integrate the equation of motion with GSL odeiv2 (adaptive rk8pd or the
  * paper's fixed-step RK4), locate the theta_stop event, and fill the result rows. */
-#include "analytic.h"
+#include "analytic_ic.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -17,7 +17,7 @@
 static const double pi = 3.14159265358979323846;
 
 typedef struct run_ctx {
-    sx_ic *ic;
+    sx_eom eom;
     sx_eom_method method;
     long rhs_evals;
 } run_ctx;
@@ -33,7 +33,7 @@ static int eom_rhs(double t, const double y[], double dydt[], void *params)
         return GSL_EBADFUNC;
     }
     dydt[0] = y[1];
-    dydt[1] = sx_eom_delta(ctx->ic, ctx->method, y[0], y[1]);
+    dydt[1] = sx_eom_delta(&ctx->eom, ctx->method, y[0], y[1]);
     ctx->rhs_evals++;
     return isfinite(dydt[1]) ? GSL_SUCCESS : GSL_EBADFUNC;
 }
@@ -119,9 +119,9 @@ static sx_status locate_event(event_ctx *e, double h, double *tau_out, double y_
 typedef struct recorder {
     const sx_case *c;
     const sx_analytic_options *opt;
+    const sx_eom *eom;
     sx_ic *ic;
     sx_ic *ic0; /* at theta0, for the work of the loads */
-    sx_forces_work *forces;
     sx_result *out;
     sx_analytic_stats *stats;
     double energy0;
@@ -138,7 +138,7 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
     }
     sx_result *r = rec->out;
     sx_ic_eval(rec->ic, y[0]); /* every point: kinematics, forces, work */
-    const double delta = sx_eom_delta(rec->ic, rec->opt->method, y[0], y[1]);
+    const double delta = sx_eom_delta(rec->eom, rec->opt->method, y[0], y[1]);
     r->t[row] = t;
     r->theta[row] = y[0];
     r->omega[row] = y[1];
@@ -158,7 +158,7 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
     sx_kinematics_eval(rec->ic, y[0], y[1], delta, sx_result_hinge(r, row, 0));
     double k0_residual = 0.0;
     double *force = sx_result_force(r, row, 0);
-    st = sx_forces_eval(rec->ic, rec->forces, y[1], delta, force, &r->prism_x[row], &k0_residual);
+    st = sx_forces_eval(rec->ic, y[1], delta, force, &r->prism_x[row], &k0_residual);
     if (st != SX_OK) {
         snprintf(err, errlen, "hinge forces: singular unit system at t = %.17g s, theta = %.17g rad",
                  t, y[0]);
@@ -281,10 +281,11 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
     }
     gsl_set_error_handler_off(); /* GSL's default handler aborts; we check statuses */
     sx_status st = SX_OK;
-    run_ctx ctx = {sx_ic_create(c, topo), opt->method, 0};
-    sx_forces_work *forces = sx_forces_work_create(topo);
+    run_ctx ctx = {.method = opt->method};
+    sx_ic *ic = sx_ic_create(c, topo);
     sx_ic *ic0 = sx_ic_create(c, topo);
-    if (ic0 != NULL) {
+    if (ic != NULL && ic0 != NULL) {
+        sx_eom_init(&ctx.eom, ic);
         sx_ic_eval_bodies(ic0, c->theta0);
     }
     stepper s = {c, opt, opt->integrator == SX_INTEGRATOR_RK8PD, {eom_rhs, NULL, 2, &ctx},
@@ -292,14 +293,13 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
     s.step = gsl_odeiv2_step_alloc(s.adaptive ? gsl_odeiv2_step_rk8pd : gsl_odeiv2_step_rk4, 2);
     s.control = gsl_odeiv2_control_y_new(opt->tolerance, opt->tolerance);
     s.evolve = gsl_odeiv2_evolve_alloc(2);
-    if (ctx.ic == NULL || ic0 == NULL || forces == NULL || s.step == NULL || s.control == NULL ||
-        s.evolve == NULL) {
+    if (ic == NULL || ic0 == NULL || s.step == NULL || s.control == NULL || s.evolve == NULL) {
         snprintf(err, errlen, "out of memory");
         st = SX_ERR_NOMEM;
         goto done;
     }
     const double load_scale = sx_case_load_scale(c); /* energy scale floor */
-    recorder rec = {c, opt, ctx.ic, ic0, forces, out, stats, 0.0, load_scale, 0.0};
+    recorder rec = {c, opt, &ctx.eom, ic, ic0, out, stats, 0.0, load_scale, 0.0};
     /* every sample up to t_end plus the stop row, in one allocation */
     if (sx_result_reserve(out, (size_t)ceil(c->t_end / c->sample_interval) + 2) != SX_OK) {
         snprintf(err, errlen, "out of memory for %.0f samples", c->t_end / c->sample_interval);
@@ -356,8 +356,7 @@ done:
     if (s.evolve) gsl_odeiv2_evolve_free(s.evolve);
     if (s.control) gsl_odeiv2_control_free(s.control);
     if (s.step) gsl_odeiv2_step_free(s.step);
-    sx_forces_work_destroy(forces);
     sx_ic_destroy(ic0);
-    sx_ic_destroy(ctx.ic);
+    sx_ic_destroy(ic);
     return st;
 }

@@ -42,7 +42,7 @@
  * and scaled by 2^20, so libccd's absolute DBL_EPSILON tests act far below 1e-12 m.
  * GJK's boolean is not used for distances: its touching shortcut reports contact up
  * to ~8e-9 m early for 0.5 m poles (query.c). Accuracy against closed forms: the
- * largest error in the tests is 7e-12 m.
+ * largest error in the tests is 4.9e-12 m (test_clearance prints it).
  *
  * Checked against (tests/clearance/): closed-form distances of parallel, skew and
  * crossing capsules, offset and coaxial cylinders and boxes (1e-9 m); the usable range
@@ -118,8 +118,6 @@ sx_status sx_clearance_query(const sx_clearance_solid *a, const sx_clearance_sol
 
 /* ---------------------------------------------------------------- the chain */
 
-typedef enum sx_clearance_role { SX_CLEARANCE_POLE = 0, SX_CLEARANCE_PIN = 1 } sx_clearance_role;
-
 /* Solids of a case, placed at one theta at a time. */
 typedef struct sx_clearance_model sx_clearance_model;
 
@@ -133,7 +131,6 @@ void sx_clearance_destroy(sx_clearance_model *m); /* NULL is a no-op */
  * forces.csv order. Names "a_1", "pin_k_1", "pin_i_12", ... */
 int sx_clearance_solid_count(const sx_clearance_model *m);
 const char *sx_clearance_solid_name(const sx_clearance_model *m, int solid);
-sx_clearance_role sx_clearance_solid_role(const sx_clearance_model *m, int solid);
 /* The solid as placed by the last sx_clearance_place. */
 const sx_clearance_solid *sx_clearance_solid_get(const sx_clearance_model *m, int solid);
 

@@ -17,4 +17,14 @@ sx_status sx_clearance_distance_bounded(const sx_clearance_solid *a, const sx_cl
 /* The model's copy of its case ([geometry] defaults filled in). */
 const sx_case *sx_clearance_case(const sx_clearance_model *m);
 
+/* 1 if any pair interferes at theta (0 and pi interfere by definition). */
+int sx_clearance_any_interference(sx_clearance_model *m, double theta);
+
+/* The last sweep's rows and range, kept in the model (sweep.c's trajectory minimum);
+ * NULL before the first sweep. */
+const sx_clearance_sample *sx_clearance_cached_sweep(const sx_clearance_model *m, size_t *samples,
+                                                     sx_clearance_range *range);
+void sx_clearance_cache_sweep(sx_clearance_model *m, const sx_clearance_sample *rows,
+                              size_t samples, const sx_clearance_range *range);
+
 #endif

@@ -1,4 +1,5 @@
-/* model.c -- the solids of a case, their placement at theta, and the checked pairs. */
+/* model.c -- the solids of a case, their placement at theta, the checked pairs and their
+ * congruence classes, and the closest pair at one angle. */
 #include "clearance_internal.h"
 
 #include <math.h>
@@ -13,7 +14,6 @@ struct sx_clearance_model {
     sx_topology *topo;
     int solid_count, pole_count;
     sx_clearance_solid *solids;
-    sx_clearance_role *roles;
     int *pin_joint;             /* joint index of each pin solid, -1 for poles */
     char (*names)[NAME_MAX_LEN];
     unsigned char *jointed;     /* [solid_count][solid_count] */
@@ -47,7 +47,6 @@ void sx_clearance_destroy(sx_clearance_model *m)
     }
     sx_topology_destroy(m->topo);
     free(m->solids);
-    free(m->roles);
     free(m->pin_joint);
     free(m->names);
     free(m->jointed);
@@ -182,7 +181,6 @@ sx_status sx_clearance_create(const sx_case *c, sx_clearance_model **out, char *
     m->solid_count = topo->pole_count + topo->joint_count;
     const size_t n = (size_t)m->solid_count;
     m->solids = calloc(n, sizeof *m->solids);
-    m->roles = calloc(n, sizeof *m->roles);
     m->pin_joint = calloc(n, sizeof *m->pin_joint);
     m->names = calloc(n, sizeof *m->names);
     m->jointed = calloc(n * n, 1);
@@ -190,7 +188,7 @@ sx_status sx_clearance_create(const sx_case *c, sx_clearance_model **out, char *
     m->pairs = calloc(n * (n - 1) / 2 + 1, sizeof *m->pairs);
     m->pair_names = calloc(n * (n - 1) / 2 + 1, sizeof *m->pair_names);
     m->radius = calloc(n, sizeof *m->radius);
-    if (m->solids == NULL || m->roles == NULL || m->pin_joint == NULL || m->names == NULL ||
+    if (m->solids == NULL || m->pin_joint == NULL || m->names == NULL ||
         m->jointed == NULL || m->pair_of == NULL || m->pairs == NULL || m->pair_names == NULL ||
         m->radius == NULL) {
         sx_clearance_destroy(m);
@@ -198,13 +196,11 @@ sx_status sx_clearance_create(const sx_case *c, sx_clearance_model **out, char *
         return SX_ERR_NOMEM;
     }
     for (int i = 0; i < m->pole_count; i++) {
-        m->roles[i] = SX_CLEARANCE_POLE;
         m->pin_joint[i] = -1;
         snprintf(m->names[i], NAME_MAX_LEN, "%s", topo->poles[i].name);
     }
     for (int j = 0; j < topo->joint_count; j++) {
         int s = m->pole_count + j;
-        m->roles[s] = SX_CLEARANCE_PIN;
         m->pin_joint[s] = j;
         snprintf(m->names[s], NAME_MAX_LEN, "pin_%s", topo->joints[j].name);
         const sx_joint *jt = &topo->joints[j];
@@ -253,11 +249,6 @@ int sx_clearance_solid_count(const sx_clearance_model *m)
 const char *sx_clearance_solid_name(const sx_clearance_model *m, int solid)
 {
     return (solid >= 0 && solid < m->solid_count) ? m->names[solid] : "none";
-}
-
-sx_clearance_role sx_clearance_solid_role(const sx_clearance_model *m, int solid)
-{
-    return m->roles[solid];
 }
 
 const sx_clearance_solid *sx_clearance_solid_get(const sx_clearance_model *m, int solid)
@@ -487,7 +478,7 @@ int sx_clearance_interfering_pairs(sx_clearance_model *m, double theta, int *pai
 }
 
 /* 1 if any pair interferes at theta (0 and pi interfere by definition). */
-static int any_interference(sx_clearance_model *m, double theta)
+int sx_clearance_any_interference(sx_clearance_model *m, double theta)
 {
     if (!(theta > 0.0 && theta < PI)) {
         return 1;
@@ -504,339 +495,24 @@ static int any_interference(sx_clearance_model *m, double theta)
     return 0;
 }
 
-/* Bisection between an interfering angle `bad` and a free angle `good`; returns the
- * free end and writes the interfering end. */
-static double refine_end(sx_clearance_model *m, double bad, double good, double *bad_out)
+const sx_clearance_sample *sx_clearance_cached_sweep(const sx_clearance_model *m, size_t *samples,
+                                                     sx_clearance_range *range)
 {
-    for (int k = 0; k < 200 && fabs(good - bad) > SX_CLEARANCE_THETA_TOL; k++) {
-        double mid = 0.5 * (bad + good);
-        if (any_interference(m, mid)) {
-            bad = mid;
-        } else {
-            good = mid;
-        }
+    *samples = m->sweep_samples;
+    if (range != NULL) {
+        *range = m->range;
     }
-    *bad_out = bad;
-    return good;
+    return m->sweep;
 }
 
-static void limiting_pairs(sx_clearance_model *m, double bad, int *first, int *ties, int *listed)
+void sx_clearance_cache_sweep(sx_clearance_model *m, const sx_clearance_sample *rows,
+                              size_t samples, const sx_clearance_range *range)
 {
-    *first = -1;
-    *ties = 0;
-    for (int k = 0; k < SX_CLEARANCE_MAX_LISTED; k++) {
-        listed[k] = -1;
-    }
-    if (!(bad > 0.0 && bad < PI)) {
-        return;
-    }
-    /* the pairs interfering there, and those within the tie tolerance of touching
-     * (mirror images differ by rounding only) */
-    sx_clearance_place(m, bad);
-    for (int p = 0; p < m->pair_count; p++) {
-        const sx_clearance_solid *sa = &m->solids[m->pairs[p][0]];
-        const sx_clearance_solid *sb = &m->solids[m->pairs[p][1]];
-        double lower = sx_clearance_lower_bound(sa, sb);
-        if (lower > SX_CLEARANCE_TIE_TOL) {
-            continue;
-        }
-        double d = 0.0;
-        int hit = 0, calls = 0;
-        if (sx_clearance_distance_bounded(sa, sb, lower, &d, &hit, &calls) != SX_OK) {
-            continue;
-        }
-        if (hit || d <= SX_CLEARANCE_TIE_TOL) {
-            if (*ties < SX_CLEARANCE_MAX_LISTED) {
-                listed[*ties] = p;
-            }
-            (*ties)++;
-        }
-    }
-    *first = listed[0];
-}
-
-sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance_sample *rows,
-                             sx_clearance_range *range)
-{
-    memset(range, 0, sizeof *range);
-    range->pair_min = range->pair_max = range->min_distance_pair = -1;
-    range->theta_min = range->theta_max = NAN;
-    range->theta_min_out = range->theta_max_out = NAN;
-    for (int k = 0; k < SX_CLEARANCE_MAX_LISTED; k++) {
-        range->listed_min[k] = range->listed_max[k] = -1;
-    }
-    range->min_distance = NAN;
-    range->min_distance_theta = NAN;
-    if (samples < 1) {
-        return SX_ERR_INPUT;
-    }
-    sx_clearance_sample *own = NULL;
-    if (rows == NULL) {
-        own = malloc(samples * sizeof *own);
-        if (own == NULL) {
-            return SX_ERR_NOMEM;
-        }
-        rows = own;
-    }
-    sx_status st = SX_OK;
-    for (size_t k = 0; k < samples; k++) {
-        double theta = PI * (double)(k + 1) / (double)(samples + 1);
-        st = sx_clearance_at(m, theta, &rows[k]);
-        if (st != SX_OK) {
-            free(own);
-            return st;
-        }
-    }
-    /* longest run of free samples */
-    size_t best_start = 0, best_len = 0;
-    for (size_t k = 0; k < samples;) {
-        if (rows[k].interfering != 0) {
-            k++;
-            continue;
-        }
-        size_t start = k;
-        while (k < samples && rows[k].interfering == 0) {
-            k++;
-        }
-        if (k - start > best_len) {
-            best_len = k - start;
-            best_start = start;
-        }
-    }
-    if (best_len > 0) {
-        const size_t k0 = best_start, k1 = best_start + best_len - 1;
-        range->found = 1;
-        double bad = 0.0;
-        range->theta_min = refine_end(m, k0 == 0 ? 0.0 : rows[k0 - 1].theta, rows[k0].theta, &bad);
-        range->theta_min_out = bad;
-        limiting_pairs(m, bad, &range->pair_min, &range->ties_min, range->listed_min);
-        range->theta_max =
-            refine_end(m, k1 + 1 >= samples ? PI : rows[k1 + 1].theta, rows[k1].theta, &bad);
-        range->theta_max_out = bad;
-        limiting_pairs(m, bad, &range->pair_max, &range->ties_max, range->listed_max);
-        range->min_distance = INFINITY;
-        for (size_t k = k0; k <= k1; k++) {
-            if (rows[k].min_distance < range->min_distance - SX_CLEARANCE_TIE_TOL) {
-                range->min_distance = rows[k].min_distance;
-                range->min_distance_theta = rows[k].theta;
-                range->min_distance_pair = rows[k].pair;
-            }
-        }
-    }
-    /* kept for sx_clearance_trajectory: the configuration depends on theta alone */
     sx_clearance_sample *keep = realloc(m->sweep, samples * sizeof *keep);
-    if (keep != NULL) {
+    if (keep != NULL) { /* no cache when out of memory: the trajectory samples its own */
         memcpy(keep, rows, samples * sizeof *keep);
         m->sweep = keep;
         m->sweep_samples = samples;
         m->range = *range;
     }
-    free(own);
-    return SX_OK;
-}
-
-/* Golden-section steps: the bracket (a sweep step, ~3e-3 rad) shrinks by 0.618 each,
- * to below 1e-10 rad in 50. */
-#define TRAJECTORY_REFINE_STEPS 50
-/* Angles of the own grid over the run's theta interval when no sweep is cached. */
-#define TRAJECTORY_GRID 256
-
-/* Smallest clearance on [a, b] about a local minimum of the candidates, by
- * golden-section search; *best keeps the smallest sample met. */
-static sx_status refine_minimum(sx_clearance_model *m, double a, double b,
-                                sx_clearance_sample *best)
-{
-    const double g = 0.5 * (3.0 - sqrt(5.0));
-    double x1 = a + g * (b - a), x2 = b - g * (b - a);
-    sx_clearance_sample s1, s2;
-    sx_status st = sx_clearance_at(m, x1, &s1);
-    if (st == SX_OK) {
-        st = sx_clearance_at(m, x2, &s2);
-    }
-    if (st == SX_OK) {
-        *best = s1.min_distance < best->min_distance ? s1 : *best;
-        *best = s2.min_distance < best->min_distance ? s2 : *best;
-    }
-    for (int k = 0; st == SX_OK && k < TRAJECTORY_REFINE_STEPS; k++) {
-        if (s1.min_distance <= s2.min_distance) {
-            b = x2;
-            x2 = x1;
-            s2 = s1;
-            x1 = a + g * (b - a);
-            st = sx_clearance_at(m, x1, &s1);
-        } else {
-            a = x1;
-            x1 = x2;
-            s1 = s2;
-            x2 = b - g * (b - a);
-            st = sx_clearance_at(m, x2, &s2);
-        }
-        if (st == SX_OK) {
-            const sx_clearance_sample *lo = s1.min_distance <= s2.min_distance ? &s1 : &s2;
-            if (lo->min_distance < best->min_distance) {
-                *best = *lo;
-            }
-        }
-    }
-    return st;
-}
-
-/* The instant the trajectory first passes theta (linear in theta between rows) and
- * the nearer of the two rows. */
-static void trajectory_instant(const sx_result *r, double theta, sx_clearance_extreme *out)
-{
-    out->row = 0;
-    out->t = r->t[0];
-    for (size_t k = 0; k < r->rows; k++) {
-        if (r->theta[k] == theta) {
-            out->row = k;
-            out->t = r->t[k];
-            return;
-        }
-        if (k + 1 < r->rows && (r->theta[k] - theta) * (r->theta[k + 1] - theta) < 0.0) {
-            const double f = (theta - r->theta[k]) / (r->theta[k + 1] - r->theta[k]);
-            out->row = f < 0.5 ? k : k + 1;
-            out->t = r->t[k] + f * (r->t[k + 1] - r->t[k]);
-            return;
-        }
-    }
-}
-
-/* Rows where some pair intersects: outside the cached usable range each row is
- * checked; inside it none is (the range is free between its refined ends). */
-static size_t interfering_rows(sx_clearance_model *m, const sx_result *r)
-{
-    size_t count = 0;
-    const int cached = m->sweep != NULL && m->range.found;
-    for (size_t k = 0; k < r->rows; k++) {
-        const double theta = r->theta[k];
-        if (cached && theta >= m->range.theta_min && theta <= m->range.theta_max) {
-            continue;
-        }
-        count += (size_t)any_interference(m, theta);
-    }
-    return count;
-}
-
-sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,
-                                  sx_clearance_extreme *out)
-{
-    memset(out, 0, sizeof *out);
-    out->min_distance = INFINITY;
-    out->pair = -1;
-    out->t = NAN;
-    out->theta = NAN;
-    if (r == NULL || r->rows == 0) {
-        return SX_ERR_INPUT;
-    }
-    /* the configuration depends on theta alone: the minimum along the run is the
-     * minimum over the theta interval it covers */
-    double lo = r->theta[0], hi = r->theta[0];
-    for (size_t k = 1; k < r->rows; k++) {
-        lo = fmin(lo, r->theta[k]);
-        hi = fmax(hi, r->theta[k]);
-    }
-    /* candidates: the interval's ends and the cached sweep's angles inside it (or an
-     * own grid); then a golden-section search about every local minimum of them */
-    size_t count = 2;
-    for (size_t k = 0; m->sweep != NULL && k < m->sweep_samples; k++) {
-        count += m->sweep[k].theta > lo && m->sweep[k].theta < hi;
-    }
-    if (m->sweep == NULL) {
-        count += hi > lo ? TRAJECTORY_GRID : 0;
-    }
-    sx_clearance_sample *cand = malloc(2 * count * sizeof *cand);
-    if (cand == NULL) {
-        return SX_ERR_NOMEM;
-    }
-    size_t n = 0;
-    sx_status st = sx_clearance_at(m, lo, &cand[n++]);
-    for (size_t k = 0; st == SX_OK && m->sweep != NULL && k < m->sweep_samples; k++) {
-        if (m->sweep[k].theta > lo && m->sweep[k].theta < hi) {
-            cand[n++] = m->sweep[k];
-        }
-    }
-    for (size_t k = 0; st == SX_OK && m->sweep == NULL && hi > lo && k < TRAJECTORY_GRID; k++) {
-        st = sx_clearance_at(m, lo + (hi - lo) * (double)(k + 1) / (TRAJECTORY_GRID + 1),
-                             &cand[n++]);
-    }
-    if (st == SX_OK && hi > lo) {
-        st = sx_clearance_at(m, hi, &cand[n++]);
-    }
-    /* refined minima appended after the n candidates (at most one per candidate) */
-    size_t total = n;
-    for (size_t k = 0; st == SX_OK && k < n && n > 1; k++) {
-        const int left = k == 0 || cand[k].min_distance <= cand[k - 1].min_distance;
-        const int right = k + 1 == n || cand[k].min_distance <= cand[k + 1].min_distance;
-        if (left && right) {
-            cand[total] = cand[k];
-            st = refine_minimum(m, cand[k == 0 ? 0 : k - 1].theta,
-                                cand[k + 1 == n ? k : k + 1].theta, &cand[total]);
-            total++;
-        }
-    }
-    double least = INFINITY;
-    for (size_t k = 0; k < total; k++) {
-        least = fmin(least, cand[k].min_distance);
-    }
-    /* ties (SX_CLEARANCE_TIE_TOL) go to the earliest instant, as row order did */
-    for (size_t k = 0; st == SX_OK && k < total; k++) {
-        if (cand[k].min_distance > least + SX_CLEARANCE_TIE_TOL) {
-            continue;
-        }
-        sx_clearance_extreme at;
-        trajectory_instant(r, cand[k].theta, &at);
-        if (!(at.t >= out->t)) {
-            *out = at;
-            out->min_distance = cand[k].min_distance;
-            out->theta = cand[k].theta;
-            out->pair = cand[k].pair;
-        }
-    }
-    free(cand);
-    if (st != SX_OK) {
-        return st;
-    }
-    out->interfering_rows = interfering_rows(m, r);
-    return SX_OK;
-}
-
-static size_t check_one(const sx_clearance_model *m, const sx_clearance_range *range,
-                        const char *what, double theta, char *msg, size_t len)
-{
-    int n = 0;
-    if (!range->found) {
-        n = snprintf(msg, len, "warning: %s = %.6g rad: no theta in (0, pi) is free of "
-                               "interference\n",
-                     what, theta);
-    } else if (theta < range->theta_min || theta > range->theta_max) {
-        const int below = theta < range->theta_min;
-        n = snprintf(msg, len,
-                     "warning: %s = %.6g rad is %s the usable range [%.9g, %.9g] rad: %s "
-                     "interferes\n",
-                     what, theta, below ? "below" : "above", range->theta_min, range->theta_max,
-                     sx_clearance_pair_name(m, below ? range->pair_min : range->pair_max));
-    }
-    return n > 0 ? (size_t)n : 0;
-}
-
-int sx_clearance_check_case(const sx_clearance_model *m, const sx_clearance_range *range,
-                            const sx_case *c, char *msg, size_t msglen)
-{
-    if (msglen > 0) {
-        msg[0] = '\0';
-    }
-    int warnings = 0;
-    size_t used = 0;
-    const char *what[2] = {"theta0", "theta_stop"};
-    const double theta[2] = {c->theta0, c->theta_stop};
-    for (int i = 0; i < 2; i++) {
-        size_t n = check_one(m, range, what[i], theta[i], used < msglen ? msg + used : NULL,
-                             used < msglen ? msglen - used : 0);
-        if (n > 0) {
-            warnings++;
-            used += n;
-        }
-    }
-    return warnings;
 }

@@ -11,33 +11,22 @@
 
 static const sx_eom_method audit_methods[3] = {SX_EOM_IC, SX_EOM_PAPER_LONG, SX_EOM_PAPER_SHORT};
 
-/* M and C of eq. 33 for a method at theta. IC: from the ICs. Printed forms: from the
- * solver's delta, scaled so that their numerator 24 F l cos(theta/2) is 48 Q:
- * M = Q_printed / delta(theta, 0), C = M (delta(theta, 0) - delta(theta, 1)). */
-static void method_terms(sx_ic *ic, sx_eom_method method, double theta, double *m, double *c,
-                         double *q)
+/* M, C and Q of eq. 33 for a method at theta (sx_analytic_terms: the printed forms
+ * as their delta implies, with the printed numerator read as 48 Q). */
+static void method_terms(sx_analytic_eval *ev, sx_eom_method method, double theta, double *m,
+                         double *c, double *q)
 {
-    sx_ic_eval(ic, theta);
-    if (method == SX_EOM_IC) {
-        sx_eom_terms terms;
-        sx_eom_terms_eval(ic, &terms);
-        *m = terms.inertia;
-        *c = terms.velocity;
-        *q = terms.force;
-        return;
-    }
-    const sx_case *cs = ic->mech;
-    double q_printed = 24.0 * cs->slider_force * cs->pole_length * cos(0.5 * theta) / 48.0;
-    double d0 = sx_eom_delta(ic, method, theta, 0.0);
-    double d1 = sx_eom_delta(ic, method, theta, 1.0);
-    *q = q_printed;
-    *m = q_printed / d0;
-    *c = *m * (d0 - d1);
+    sx_eom_terms terms;
+    sx_analytic_terms(ev, method, theta, &terms);
+    *m = terms.inertia;
+    *c = terms.velocity;
+    *q = terms.force;
 }
 
 /* Fit M = M0 + M2 sin^2(theta/2) (exact for this chain) from theta = pi/3, 2pi/3 and
  * C = C1 sin(theta) from theta = pi/2. */
-static void fit_terms(sx_ic *ic, sx_eom_method method, double *m0, double *m2, double *c1)
+static void fit_terms(sx_analytic_eval *ic, sx_eom_method method, double *m0, double *m2,
+                      double *c1)
 {
     const double pi = 3.14159265358979323846;
     double ma, mb, c, q;
@@ -159,7 +148,7 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
         sx_result_destroy(r);
     }
     /* Term by term. */
-    sx_ic *ic = sx_ic_create(c, topo);
+    sx_analytic_eval *ic = sx_analytic_eval_create(c, topo);
     if (ic == NULL) {
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
@@ -174,9 +163,9 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
         sx_case c2 = *c;
         c2.pole_radius = fmin(4.0 * c->pole_radius, 0.4 * c->pole_length);
         double dj = sx_case_pole_inertia(&c2) - sx_case_pole_inertia(c);
-        sx_ic *ic2 = sx_ic_create(&c2, topo);
+        sx_analytic_eval *ic2 = sx_analytic_eval_create(&c2, topo);
         if (ic2 == NULL) {
-            sx_ic_destroy(ic);
+            sx_analytic_eval_destroy(ic);
             snprintf(err, errlen, "out of memory");
             return SX_ERR_NOMEM;
         }
@@ -186,7 +175,7 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
             audit->m0_j[i] = dj != 0.0 ? (m0b - audit->m0[i]) / dj : NAN;
             audit->m0_rest[i] = audit->m0[i] - audit->m0_j[i] * sx_case_pole_inertia(c);
         }
-        sx_ic_destroy(ic2);
+        sx_analytic_eval_destroy(ic2);
     }
     for (int k = 0; k < SX_COMPARE_AUDIT_THETAS; k++) {
         sx_compare_audit_terms *t = &audit->terms[k];
@@ -195,11 +184,11 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
         method_terms(ic, SX_EOM_IC, t->theta, &t->m_ic, &t->c_ic, &t->q_ic);
         method_terms(ic, SX_EOM_PAPER_LONG, t->theta, &t->m_long, &t->c_long, &q);
         method_terms(ic, SX_EOM_PAPER_SHORT, t->theta, &t->m_short, &t->c_short, &q);
-        t->delta_ic = sx_eom_delta(ic, SX_EOM_IC, t->theta, 0.0);
-        t->delta_long = sx_eom_delta(ic, SX_EOM_PAPER_LONG, t->theta, 0.0);
-        t->delta_short = sx_eom_delta(ic, SX_EOM_PAPER_SHORT, t->theta, 0.0);
+        t->delta_ic = sx_analytic_delta(ic, SX_EOM_IC, t->theta, 0.0);
+        t->delta_long = sx_analytic_delta(ic, SX_EOM_PAPER_LONG, t->theta, 0.0);
+        t->delta_short = sx_analytic_delta(ic, SX_EOM_PAPER_SHORT, t->theta, 0.0);
     }
-    sx_ic_destroy(ic);
+    sx_analytic_eval_destroy(ic);
     /* Section 4: where the accelerations and forces rise. */
     size_t n = ic_result->rows;
     double *force = malloc(n * sizeof *force), *accel = malloc(n * sizeof *accel);

@@ -34,12 +34,10 @@ void sx_compare_probe_destroy(sx_compare_probe *p)
 
 #ifdef SX_COMPARE_HAVE_ODESIM
 /* Analytic forces at (theta, omega, delta). */
-static sx_status analytic_forces(sx_ic *ic, sx_forces_work *w, double theta, double omega,
-                                 double delta, double *force, char *err, size_t errlen)
+static sx_status analytic_forces(sx_analytic_eval *ev, double theta, double omega, double delta,
+                                 double *force, char *err, size_t errlen)
 {
-    sx_ic_eval(ic, theta);
-    double prism = 0.0, k0 = 0.0;
-    sx_status st = sx_forces_eval(ic, w, omega, delta, force, &prism, &k0);
+    sx_status st = sx_analytic_forces(ev, theta, omega, delta, force, NULL, NULL);
     if (st != SX_OK) {
         snprintf(err, errlen, "analytic forces at theta = %g: %s", theta, sx_status_message(st));
     }
@@ -87,15 +85,14 @@ sx_status sx_compare_probe_run(const sx_case *c, const sx_result *reference,
     }
     sx_topology *topo = sx_topology_create(c->units);
     sx_compare_probe *p = calloc(1, sizeof *p);
-    sx_ic *ic = topo ? sx_ic_create(c, topo) : NULL;
-    sx_forces_work *work = topo ? sx_forces_work_create(topo) : NULL;
+    sx_analytic_eval *ic = topo ? sx_analytic_eval_create(c, topo) : NULL;
     size_t nj = topo ? (size_t)topo->joint_count : 0;
     double *f_full = calloc(nj * 2 + 1, sizeof(double));
     double *f_rest = calloc(nj * 2 + 1, sizeof(double));
     double *f_ode = calloc(nj * 2 + 1, sizeof(double));
     double *f_ode_rest = calloc((nj * 2 + 1) * 8, sizeof(double)); /* [step][joint][2] */
     sx_status st = SX_OK;
-    if (p == NULL || ic == NULL || work == NULL || f_full == NULL || f_rest == NULL ||
+    if (p == NULL || ic == NULL || f_full == NULL || f_rest == NULL ||
         f_ode == NULL || f_ode_rest == NULL) {
         snprintf(err, errlen, "out of memory");
         st = SX_ERR_NOMEM;
@@ -132,11 +129,11 @@ sx_status sx_compare_probe_run(const sx_case *c, const sx_result *reference,
             sx_compare_probe_point *pt = &p->points[2 * i + (size_t)moving];
             pt->theta = theta;
             pt->omega = moving ? omega_traj : 0.0;
-            double delta_full = sx_eom_delta(ic, SX_EOM_IC, theta, pt->omega);
-            double delta_rest = sx_eom_delta(ic, SX_EOM_IC, theta, 0.0);
-            st = analytic_forces(ic, work, theta, pt->omega, delta_full, f_full, err, errlen);
+            double delta_full = sx_analytic_delta(ic, SX_EOM_IC, theta, pt->omega);
+            double delta_rest = sx_analytic_delta(ic, SX_EOM_IC, theta, 0.0);
+            st = analytic_forces(ic, theta, pt->omega, delta_full, f_full, err, errlen);
             if (st == SX_OK) {
-                st = analytic_forces(ic, work, theta, 0.0, delta_rest, f_rest, err, errlen);
+                st = analytic_forces(ic, theta, 0.0, delta_rest, f_rest, err, errlen);
             }
             if (st != SX_OK) {
                 break;
@@ -188,8 +185,7 @@ done:
     free(f_rest);
     free(f_ode);
     free(f_ode_rest);
-    sx_forces_work_destroy(work);
-    sx_ic_destroy(ic);
+    sx_analytic_eval_destroy(ic);
     sx_topology_destroy(topo);
     if (st != SX_OK) {
         sx_compare_probe_destroy(p);

@@ -2,7 +2,7 @@
  * the generalized inertia M against a brute-force kinetic-energy sum over the bodies
  * (velocities by finite differences of MODEL.md's closed-form positions), C against
  * dM/dtheta / 2, and Q against the derivative of the loads' work. */
-#include "analytic.h"
+#include "analytic_ic.h"
 #include "sx_test.h"
 
 /* Central differences of the closed forms at h = 1e-5: relative error ~1e-10. */
@@ -66,6 +66,9 @@ static void check(int units, double slider_mass)
     c.tip_force_j[1] = 2.0;
     sx_topology *topo = sx_topology_create(units);
     sx_ic *ic = sx_ic_create(&c, topo);
+    sx_eom eom;
+    sx_eom_init(&eom, ic);
+    sx_analytic_eval *ev = sx_analytic_eval_create(&c, topo);
     for (int k = 1; k < 40; k++) {
         const double theta = 3.14159265358979323846 * k / 40.0;
         sx_eom_terms terms, tp, tm;
@@ -86,7 +89,7 @@ static void check(int units, double slider_mass)
                     "N=%d theta=%g Q vs dW/dtheta", units, theta);
         /* the Gram form (the solver's right-hand side) is the same sum regrouped */
         sx_eom_terms gram;
-        sx_eom_terms_eval_gram(ic, &gram);
+        sx_eom_terms_eval_gram(&eom, ic, &gram);
         sx_test_rel(gram.inertia, terms.inertia, GRAM_TOL, "N=%d theta=%g Gram M", units, theta);
         sx_test_abs(gram.velocity, terms.velocity, GRAM_TOL * terms.inertia,
                     "N=%d theta=%g Gram C", units, theta);
@@ -94,7 +97,7 @@ static void check(int units, double slider_mass)
                     "N=%d theta=%g Gram Q", units, theta);
         /* the trig form read off the Gram form (the solver's right-hand side) */
         sx_eom_terms trig;
-        sx_eom_terms_at(ic, theta, &trig);
+        sx_eom_terms_at(&eom, theta, &trig);
         sx_test_rel(trig.inertia, terms.inertia, GRAM_TOL, "N=%d theta=%g trig M", units, theta);
         sx_test_abs(trig.velocity, terms.velocity, GRAM_TOL * terms.inertia,
                     "N=%d theta=%g trig C", units, theta);
@@ -105,13 +108,30 @@ static void check(int units, double slider_mass)
             const double body = (terms.force - terms.velocity * omega * omega) / terms.inertia;
             const double scale = (fabs(terms.force) + fabs(terms.velocity) * omega * omega +
                                   40.0 * c.pole_length * units) / terms.inertia;
-            sx_test_abs(sx_eom_delta(ic, SX_EOM_IC, theta, omega), body, GRAM_TOL * scale,
+            sx_test_abs(sx_eom_delta(&eom, SX_EOM_IC, theta, omega), body, GRAM_TOL * scale,
                         "N=%d theta=%g omega=%g delta vs body sum", units, theta, omega);
+        }
+        /* the public evaluator's terms: the IC method's against the kinetic-energy sum;
+         * the printed forms' must give back their own delta at another omega (eq. 35
+         * is linear in omega^2) */
+        sx_eom_terms pub;
+        sx_analytic_terms(ev, SX_EOM_IC, theta, &pub);
+        sx_test_rel(pub.inertia, brute_force_inertia(&c, topo, theta), INERTIA_TOL,
+                    "N=%d theta=%g public M", units, theta);
+        sx_test_abs(pub.force, dw, FORCE_TOL * 40.0 * c.pole_length * units,
+                    "N=%d theta=%g public Q vs dW/dtheta", units, theta);
+        for (int m = SX_EOM_PAPER_LONG; m <= SX_EOM_PAPER_SHORT; m++) {
+            sx_analytic_terms(ev, (sx_eom_method)m, theta, &pub);
+            const double d2 = sx_analytic_delta(ev, (sx_eom_method)m, theta, 2.0);
+            sx_test_rel((pub.force - 4.0 * pub.velocity) / pub.inertia, d2, 1e-12,
+                        "N=%d theta=%g %s: terms reproduce delta(omega = 2)", units, theta,
+                        sx_eom_method_name((sx_eom_method)m));
         }
         /* kinetic energy = M omega^2 / 2 */
         sx_test_rel(sx_kinetic_energy(ic, 1.7), 0.5 * terms.inertia * 1.7 * 1.7, 1e-13,
                     "N=%d theta=%g kinetic energy", units, theta);
     }
+    sx_analytic_eval_destroy(ev);
     sx_ic_destroy(ic);
     sx_topology_destroy(topo);
 }

@@ -1,7 +1,7 @@
 /* test_forces.c -- the recursive dynamic-static forces (eqs. 36-38) against the
  * global Newton-Euler solve of all bodies at once (tests/newton_euler.c), with the
  * kinematics there from finite differences of the closed forms. */
-#include "analytic.h"
+#include "analytic_ic.h"
 #include "newton_euler.h"
 #include "sx_test.h"
 
@@ -30,16 +30,19 @@ static void check(int units, double slider_mass, double tip)
     c.tip_force_j[1] = -0.5 * tip;
     sx_topology *topo = sx_topology_create(units);
     sx_ic *ic = sx_ic_create(&c, topo);
-    sx_forces_work *w = sx_forces_work_create(topo);
+    sx_eom eom;
+    sx_eom_init(&eom, ic);
+    sx_analytic_eval *ev = sx_analytic_eval_create(&c, topo); /* the public evaluator */
     double *rec = calloc((size_t)(2 * topo->joint_count), sizeof *rec);
+    double *pub = calloc((size_t)(2 * topo->joint_count), sizeof *pub);
     double *glob = calloc((size_t)(2 * topo->joint_count), sizeof *glob);
     for (int k = 1; k < 24; k++) {
         const double theta = 3.14159265358979323846 * k / 24.0;
         const double omega = (k % 3 - 1) * 3.7; /* -3.7, 0, 3.7 */
         sx_ic_eval(ic, theta);
-        const double delta = sx_eom_delta(ic, SX_EOM_IC, theta, omega);
+        const double delta = sx_eom_delta(&eom, SX_EOM_IC, theta, omega);
         double prism = 0.0, resid = 0.0, prism_g = 0.0;
-        sx_status st = sx_forces_eval(ic, w, omega, delta, rec, &prism, &resid);
+        sx_status st = sx_forces_eval(ic, omega, delta, rec, &prism, &resid);
         sx_test_true(st == SX_OK, "N=%d theta=%g forces status", units, theta);
         double norm = sx_test_newton_euler(&c, topo, theta, omega, delta, glob, &prism_g);
         double peak = 0.0;
@@ -54,12 +57,24 @@ static void check(int units, double slider_mass, double tip)
                         j % 2 ? 'y' : 'x');
         }
         sx_test_abs(prism, prism_g, FORCE_TOL * peak, "N=%d theta=%g prism_x", units, theta);
+        /* the public evaluator (audit, probe) against the global solve too */
+        double prism_p = 0.0;
+        sx_test_true(sx_analytic_delta(ev, SX_EOM_IC, theta, omega) == delta &&
+                         sx_analytic_forces(ev, theta, omega, delta, pub, &prism_p, NULL) == SX_OK,
+                     "N=%d theta=%g public evaluator", units, theta);
+        for (int j = 0; j < 2 * topo->joint_count; j++) {
+            sx_test_abs(pub[j], glob[j], FORCE_TOL * peak, "N=%d theta=%g public %s_f%c", units,
+                        theta, topo->joints[j / 2].name, j % 2 ? 'y' : 'x');
+        }
+        sx_test_abs(prism_p, prism_g, FORCE_TOL * peak, "N=%d theta=%g public prism_x", units,
+                    theta);
         /* K0's own equation closes when delta is the EOM's */
         sx_test_abs(resid, 0.0, 1e-10 * peak, "N=%d theta=%g K0 residual", units, theta);
     }
     free(rec);
+    free(pub);
     free(glob);
-    sx_forces_work_destroy(w);
+    sx_analytic_eval_destroy(ev);
     sx_ic_destroy(ic);
     sx_topology_destroy(topo);
 }
@@ -76,22 +91,20 @@ static void check_singular(void)
     c.slider_force = -40.0;
     sx_topology *topo = sx_topology_create(c.units);
     sx_ic *ic = sx_ic_create(&c, topo);
-    sx_forces_work *w = sx_forces_work_create(topo);
     double f[24], prism, resid;
     const double pi = 3.14159265358979323846;
     const double ok_angles[] = {1e-6, 0.01, 1.0, pi - 0.01, pi - 1e-6};
     for (int i = 0; i < 5; i++) {
         sx_ic_eval(ic, ok_angles[i]);
-        sx_test_true(sx_forces_eval(ic, w, 0.0, 0.0, f, &prism, &resid) == SX_OK,
+        sx_test_true(sx_forces_eval(ic, 0.0, 0.0, f, &prism, &resid) == SX_OK,
                      "theta = %.17g solvable", ok_angles[i]);
     }
     const double bad_angles[] = {0.0, 1e-15, pi};
     for (int i = 0; i < 3; i++) {
         sx_ic_eval(ic, bad_angles[i]);
-        sx_test_true(sx_forces_eval(ic, w, 0.0, 0.0, f, &prism, &resid) == SX_ERR_SINGULAR,
+        sx_test_true(sx_forces_eval(ic, 0.0, 0.0, f, &prism, &resid) == SX_ERR_SINGULAR,
                      "theta = %.17g refused as singular", bad_angles[i]);
     }
-    sx_forces_work_destroy(w);
     sx_ic_destroy(ic);
     sx_topology_destroy(topo);
 }

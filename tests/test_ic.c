@@ -1,6 +1,6 @@
 /* test_ic.c -- influence coefficients against central finite differences of the
  * positions, and positions against MODEL.md's closed forms, for N = 1..8. */
-#include "analytic.h"
+#include "analytic_ic.h"
 #include "sx_test.h"
 
 #include <string.h>

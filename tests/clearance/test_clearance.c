@@ -23,7 +23,7 @@
 
 /* The issue's target for clearance against closed forms. The bisection runs to 1e-12 m;
  * MPR's portal planes through sliver triangles on long capsules add up to ~1e-11 m
- * (largest measured 7e-12 m, printed at the end). */
+ * (largest measured 4.9e-12 m, printed at the end). */
 #define CLOSED_FORM_TOL 1e-9
 /* Capsule penetration depths come from the same bisection on eroded cores. */
 #define CAPSULE_DEPTH_TOL 1e-9
