@@ -221,6 +221,51 @@ static size_t interfering_rows(sx_clearance_model *m, const sx_result *r)
     return count;
 }
 
+/* Candidates over [lo, hi] (cand has room for twice candidate_count): the ends and the
+ * cached sweep's angles inside (or an own grid), in theta order, then the minimum of a
+ * golden-section search about every local minimum of them; *total gets their number. */
+static size_t candidate_count(const sx_clearance_model *m, double lo, double hi)
+{
+    size_t count = 2, samples = 0;
+    const sx_clearance_sample *sweep = sx_clearance_cached_sweep(m, &samples, NULL);
+    for (size_t k = 0; sweep != NULL && k < samples; k++) {
+        count += sweep[k].theta > lo && sweep[k].theta < hi;
+    }
+    return count + (sweep == NULL && hi > lo ? TRAJECTORY_GRID : 0);
+}
+
+static sx_status candidates(sx_clearance_model *m, double lo, double hi,
+                            sx_clearance_sample *cand, size_t *total)
+{
+    size_t n = 0, samples = 0;
+    const sx_clearance_sample *sweep = sx_clearance_cached_sweep(m, &samples, NULL);
+    sx_status st = sx_clearance_at(m, lo, &cand[n++]);
+    for (size_t k = 0; st == SX_OK && sweep != NULL && k < samples; k++) {
+        if (sweep[k].theta > lo && sweep[k].theta < hi) {
+            cand[n++] = sweep[k];
+        }
+    }
+    for (size_t k = 0; st == SX_OK && sweep == NULL && hi > lo && k < TRAJECTORY_GRID; k++) {
+        st = sx_clearance_at(m, lo + (hi - lo) * (double)(k + 1) / (TRAJECTORY_GRID + 1),
+                             &cand[n++]);
+    }
+    if (st == SX_OK && hi > lo) {
+        st = sx_clearance_at(m, hi, &cand[n++]);
+    }
+    *total = n; /* refined minima appended (at most one per candidate) */
+    for (size_t k = 0; st == SX_OK && k < n && n > 1; k++) {
+        const int left = k == 0 || cand[k].min_distance <= cand[k - 1].min_distance;
+        const int right = k + 1 == n || cand[k].min_distance <= cand[k + 1].min_distance;
+        if (left && right) {
+            cand[*total] = cand[k];
+            st = refine_minimum(m, cand[k == 0 ? 0 : k - 1].theta,
+                                cand[k + 1 == n ? k : k + 1].theta, &cand[*total]);
+            (*total)++;
+        }
+    }
+    return st;
+}
+
 sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,
                                   sx_clearance_extreme *out)
 {
@@ -239,46 +284,12 @@ sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,
         lo = fmin(lo, r->theta[k]);
         hi = fmax(hi, r->theta[k]);
     }
-    /* candidates: the interval's ends and the cached sweep's angles inside it (or an
-     * own grid); then a golden-section search about every local minimum of them */
-    size_t count = 2, samples = 0;
-    const sx_clearance_sample *sweep = sx_clearance_cached_sweep(m, &samples, NULL);
-    for (size_t k = 0; sweep != NULL && k < samples; k++) {
-        count += sweep[k].theta > lo && sweep[k].theta < hi;
-    }
-    if (sweep == NULL) {
-        count += hi > lo ? TRAJECTORY_GRID : 0;
-    }
-    sx_clearance_sample *cand = malloc(2 * count * sizeof *cand);
+    sx_clearance_sample *cand = malloc(2 * candidate_count(m, lo, hi) * sizeof *cand);
     if (cand == NULL) {
         return SX_ERR_NOMEM;
     }
-    size_t n = 0;
-    sx_status st = sx_clearance_at(m, lo, &cand[n++]);
-    for (size_t k = 0; st == SX_OK && sweep != NULL && k < samples; k++) {
-        if (sweep[k].theta > lo && sweep[k].theta < hi) {
-            cand[n++] = sweep[k];
-        }
-    }
-    for (size_t k = 0; st == SX_OK && sweep == NULL && hi > lo && k < TRAJECTORY_GRID; k++) {
-        st = sx_clearance_at(m, lo + (hi - lo) * (double)(k + 1) / (TRAJECTORY_GRID + 1),
-                             &cand[n++]);
-    }
-    if (st == SX_OK && hi > lo) {
-        st = sx_clearance_at(m, hi, &cand[n++]);
-    }
-    /* refined minima appended after the n candidates (at most one per candidate) */
-    size_t total = n;
-    for (size_t k = 0; st == SX_OK && k < n && n > 1; k++) {
-        const int left = k == 0 || cand[k].min_distance <= cand[k - 1].min_distance;
-        const int right = k + 1 == n || cand[k].min_distance <= cand[k + 1].min_distance;
-        if (left && right) {
-            cand[total] = cand[k];
-            st = refine_minimum(m, cand[k == 0 ? 0 : k - 1].theta,
-                                cand[k + 1 == n ? k : k + 1].theta, &cand[total]);
-            total++;
-        }
-    }
+    size_t total = 0;
+    sx_status st = candidates(m, lo, hi, cand, &total);
     double least = INFINITY;
     for (size_t k = 0; k < total; k++) {
         least = fmin(least, cand[k].min_distance);
