@@ -41,7 +41,10 @@
  * centred between the two solids, turned by a fixed rotation (no axis-aligned ties)
  * and scaled by 2^20, so libccd's absolute DBL_EPSILON tests act far below 1e-12 m.
  * GJK's boolean is not used for distances: its touching shortcut reports contact up
- * to ~8e-9 m early for 0.5 m poles (query.c). Accuracy against closed forms: the
+ * to ~8e-9 m early for 0.5 m poles (query.c). The closest pair at an angle
+ * (sx_clearance_at, the sweep, the trajectory minimum) takes two capsules whose cores do
+ * not meet in closed form (segment distance less the radii) instead; one pair per class
+ * of pairs congruent at every theta is computed. Accuracy against closed forms: the
  * largest error in the tests is 4.9e-12 m (test_clearance prints it).
  *
  * Checked against (tests/clearance/): closed-form distances of parallel, skew and

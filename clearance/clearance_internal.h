@@ -9,7 +9,10 @@
 double sx_clearance_lower_bound(const sx_clearance_solid *a, const sx_clearance_solid *b);
 
 /* Signed distance given a lower bound; intersect gets the flag at zero inflation and
- * calls the number of libccd calls made. */
+ * calls the number of libccd calls made. Two capsules whose cores do not meet take a
+ * closed form (segment distance less the radii) instead of libccd: what
+ * sx_clearance_at, the sweep and the trajectory minimum use. sx_clearance_distance and
+ * sx_clearance_query always go through libccd. */
 sx_status sx_clearance_distance_bounded(const sx_clearance_solid *a, const sx_clearance_solid *b,
                                         double lower, double *distance, int *intersect,
                                         int *calls);

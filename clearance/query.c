@@ -468,10 +468,69 @@ static sx_status signed_distance(const sx_clearance_solid *a, const sx_clearance
     return SX_OK;
 }
 
+/* Squared distance of the segments p1 + s d1 and p2 + t d2, s, t in [0, 1] (closest
+ * points by clamped parameters: Ericson, Real-Time Collision Detection, 5.1.9). */
+static double segment_distance2(const double p1[3], const double d1[3], const double p2[3],
+                                const double d2[3])
+{
+    const double r[3] = {p1[0] - p2[0], p1[1] - p2[1], p1[2] - p2[2]};
+    const double a = dot3(d1, d1), e = dot3(d2, d2), f = dot3(d2, r);
+    double s = 0.0, t = 0.0;
+    if (a > 0.0 && e > 0.0) {
+        const double b = dot3(d1, d2), c = dot3(d1, r), denom = a * e - b * b;
+        s = denom > 0.0 ? fmin(fmax((b * f - c * e) / denom, 0.0), 1.0) : 0.0;
+        t = (b * s + f) / e;
+        if (t < 0.0) {
+            t = 0.0;
+            s = fmin(fmax(-c / a, 0.0), 1.0);
+        } else if (t > 1.0) {
+            t = 1.0;
+            s = fmin(fmax((b - c) / a, 0.0), 1.0);
+        }
+    } else if (e > 0.0) {
+        t = fmin(fmax(f / e, 0.0), 1.0);
+    } else if (a > 0.0) {
+        s = fmin(fmax(-dot3(d1, r) / a, 0.0), 1.0);
+    }
+    double g[3];
+    for (int k = 0; k < 3; k++) {
+        g[k] = r[k] + s * d1[k] - t * d2[k];
+    }
+    return dot3(g, g);
+}
+
+/* Two capsules whose cores (segments) do not meet: the signed distance is the cores'
+ * distance less both radii, in closed form (to rounding, not to the bisection's
+ * 1e-12 m). 0 when the cores meet (the depth then needs EPA). */
+static int capsule_distance(const sx_clearance_solid *a, const sx_clearance_solid *b,
+                            double *distance)
+{
+    if (a->shape != SX_CLEARANCE_CAPSULE || b->shape != SX_CLEARANCE_CAPSULE) {
+        return 0;
+    }
+    double pa[3], da[3], pb[3], db[3];
+    for (int k = 0; k < 3; k++) {
+        pa[k] = a->center[k] - a->half_length * a->axis[k];
+        da[k] = 2.0 * a->half_length * a->axis[k];
+        pb[k] = b->center[k] - b->half_length * b->axis[k];
+        db[k] = 2.0 * b->half_length * b->axis[k];
+    }
+    const double core = sqrt(segment_distance2(pa, da, pb, db));
+    if (!(core > 0.0)) {
+        return 0;
+    }
+    *distance = core - a->radius - b->radius;
+    return 1;
+}
+
 sx_status sx_clearance_distance_bounded(const sx_clearance_solid *a, const sx_clearance_solid *b,
                                         double lower, double *distance, int *intersect,
                                         int *calls)
 {
+    if (capsule_distance(a, b, distance)) { /* the sweep's pole pairs: no libccd call */
+        *intersect = *distance <= 0.0;
+        return SX_OK;
+    }
     return signed_distance(a, b, lower, distance, intersect, calls);
 }
 

@@ -13,6 +13,7 @@
  * 5. Trajectory minimum and the theta0 / theta_stop warning; [geometry] case keys.
  */
 #include "clearance.h"
+#include "clearance_internal.h" /* the sweep's capsule closed form */
 #include "sx_test.h"
 
 #include <cjson/cJSON.h>
@@ -319,6 +320,16 @@ static void test_random_capsules(void)
         sx_test_true(st == SX_OK, "random capsules %d: status", k);
         sx_test_abs(d, core - r1 - r2, CLOSED_FORM_TOL, "random capsules %d", k);
         note_error(d, core - r1 - r2);
+        /* the sweep's path (sx_clearance_distance_bounded): the closed form, against
+         * libccd's bisection (1e-12 m each, 1e-11 m) and the segment distance here */
+        double fast = NAN;
+        int hit = -1, calls = 0;
+        st = sx_clearance_distance_bounded(&a, &b, sx_clearance_lower_bound(&a, &b), &fast, &hit,
+                                           &calls);
+        sx_test_true(st == SX_OK && calls == 0 && hit == (fast <= 0.0),
+                     "random capsules %d: closed-form path", k);
+        sx_test_abs(fast, d, SYMMETRY_TOL, "random capsules %d: closed form vs libccd", k);
+        sx_test_abs(fast, core - r1 - r2, 1e-15, "random capsules %d: closed form", k);
     }
 }
 
