@@ -36,6 +36,11 @@ if "$bin" analytic --help >/dev/null 2>&1; then
     grep -q '"trajectory":' "$tmp/tr/clearance.json" || { echo "FAIL trajectory json"; fail=1; }
     "$bin" clearance "$data/cases/units-1.ini" --samples 100 --no-write --trajectory "$tmp/an" >/dev/null 2>&1
     check trajectory-units 2 $?
+    # the analytic run of a case stopping below the usable range: it reaches its stop,
+    # and the same warning is printed and recorded in summary.json
+    "$bin" analytic "$tmp/stop.ini" -o "$tmp/an-stop" -q 2>"$tmp/stderr"; check analytic-stop 0 $?
+    grep -q "theta_stop = 0.01 rad is below the usable range.*a_1/a_2 interferes" "$tmp/stderr" || { echo "FAIL analytic warning"; cat "$tmp/stderr"; fail=1; }
+    grep -q '"warnings":.*theta_stop = 0.01 rad is below' <(tr -d '\n' <"$tmp/an-stop/summary.json") || { echo "FAIL analytic summary warning"; fail=1; }
 fi
 [ $fail = 0 ] && echo "cli_clearance: ok"
 exit $fail
