@@ -209,10 +209,14 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }
-    double pd = 0.0, pf = 0.0;
+    double pd = 0.0, pf = 0.0, pa = 0.0;
     for (size_t k = 0; k < n; k++) {
         force[k] = worst_force(ic_result, topo, k, NULL);
         accel[k] = worst_accel(ic_result, topo, k);
+        if (accel[k] > pa) {
+            pa = accel[k];
+            audit->peak_accel_theta = ic_result->theta[k];
+        }
         if (fabs(ic_result->delta[k]) > pd) {
             pd = fabs(ic_result->delta[k]);
             audit->peak_delta_theta = ic_result->theta[k];
@@ -230,6 +234,7 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
     }
     audit->initial_delta = ic_result->delta[0];
     audit->initial_force = force[0];
+    audit->initial_accel = accel[0];
     free(force);
     free(accel);
     return SX_OK;
@@ -242,6 +247,53 @@ static double ratio(double a, double b)
     return b != 0.0 ? a / b : NAN;
 }
 
+/* The loads of c that the printed eq. 35 leaves out (tip loads P_i, P_j; the slider
+ * mass m_K0), as a phrase, or "" when there are none. */
+static const char *ignored_loads(const sx_case *c, char *buf, size_t len)
+{
+    int tips = c->tip_force_i[0] != 0.0 || c->tip_force_i[1] != 0.0 ||
+               c->tip_force_j[0] != 0.0 || c->tip_force_j[1] != 0.0;
+    int slider = c->slider_mass != 0.0;
+    char mass[64];
+    snprintf(mass, sizeof mass, "the slider mass m_K0 = %g kg", c->slider_mass);
+    snprintf(buf, len, "%s%s%s", tips ? "the tip loads P_i, P_j" : "", tips && slider ? " and " : "",
+             slider ? mass : "");
+    return buf;
+}
+
+const char *sx_compare_audit_headline(const sx_compare_audit *a, const sx_case *c, char *buf,
+                                      size_t len)
+{
+    sx_text b = {0};
+    const sx_compare_audit_run *ic = &a->runs[0], *lf = &a->runs[1], *sf = &a->runs[2];
+    if (!lf->ok) {
+        sx_text_printf(&b, "The printed eq. 35 (long form) fails on this case: %s.", lf->error);
+    } else {
+        double rel = (lf->t_stop - ic->t_stop) / ic->t_stop;
+        sx_text_printf(&b, "The printed eq. 35 (long form) deploys this case %.1f %% %s: theta_stop "
+                       "at t = %.4g s instead of %.4g s (IC solution",
+                       100.0 * fabs(rel), rel < 0.0 ? "early" : "late", lf->t_stop, ic->t_stop);
+        if (isfinite(a->ode_t_stop)) {
+            sx_text_printf(&b, "; ODE model at dt = %g s: %.4g s", a->ode_dt, a->ode_t_stop);
+        }
+        sx_text_printf(&b, "), with a peak joint force %.3g times the IC's (%.4g N vs %.4g N)",
+                       ratio(lf->peak_force, ic->peak_force), lf->peak_force, ic->peak_force);
+        if (sf->ok) {
+            double rs = (sf->t_stop - ic->t_stop) / ic->t_stop;
+            sx_text_printf(&b, "; the short form deploys %.1f %% %s (t = %.4g s)",
+                           100.0 * fabs(rs), rs < 0.0 ? "early" : "late", sf->t_stop);
+        }
+        sx_text_printf(&b, ".");
+    }
+    char loads[128];
+    if (*ignored_loads(c, loads, sizeof loads)) {
+        sx_text_printf(&b, " This case has %s, which the printed eq. 35 ignores.", loads);
+    }
+    snprintf(buf, len, "%s", b.s != NULL ? b.s : "");
+    free(b.s);
+    return buf;
+}
+
 sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, const char *dir,
                                  char *err, size_t errlen)
 {
@@ -249,13 +301,14 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
     const double j = sx_case_pole_inertia(c);
     const double a_n = n * (n * n - 1.0); /* N(N+1)(N-1) */
     sx_text b = {0};
+    char headline[1024];
+    sx_compare_audit_headline(a, c, headline, sizeof headline);
     sx_text_printf(&b, "# Paper audit: eq. 35 as printed vs the IC solution and the ODE model\n\n"
-           "Case %s: N = %d, l = %g m, m = %g kg, J = %.6g kg m^2, F = %g N, m_K0 = %g kg%s.\n\n",
-       c->path, c->units, l, m, j, c->slider_force, c->slider_mass,
-       (c->tip_force_i[0] != 0.0 || c->tip_force_i[1] != 0.0 || c->tip_force_j[0] != 0.0 ||
-        c->tip_force_j[1] != 0.0)
-           ? " (tip loads given: the printed eq. 35 ignores them)"
-           : "");
+           "**Finding:** %s\n\n"
+           "Case %s: N = %d, l = %g m, m = %g kg, J = %.6g kg m^2, F = %g N, m_K0 = %g kg, "
+           "tip loads P_i = (%g, %g) N, P_j = (%g, %g) N.\n\n",
+       headline, c->path, c->units, l, m, j, c->slider_force, c->slider_mass, c->tip_force_i[0],
+       c->tip_force_i[1], c->tip_force_j[0], c->tip_force_j[1]);
     const sx_compare_audit_run *ic = &a->runs[0];
     sx_text_printf(&b, "## Runs\n\n| method | t_stop (s) | t_stop - t_IC (s) | rel. | t_stop - t_ODE (s) | "
            "max theta err (rad) | at t (s) | peak force (N) | joint | at theta | peak "
@@ -266,15 +319,23 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
             sx_text_printf(&b, "| %s | run failed: %s |||||||||||\n", r->method, r->error);
             continue;
         }
-        sx_text_printf(&b, "| %s | %.4g | %+.4g | %+.4g | %+.4g | %.4g | %.4g | %.5g | %s | %.4f | %.4g | %.4g |\n",
+        char vs_ode[32] = "no ODE run";
+        if (isfinite(a->ode_t_stop)) {
+            snprintf(vs_ode, sizeof vs_ode, "%+.4g", r->t_stop - a->ode_t_stop);
+        }
+        sx_text_printf(&b, "| %s | %.4g | %+.4g | %+.4g | %s | %.4g | %.4g | %.5g | %s | %.4f | %.4g | %.4g |\n",
            r->method, r->t_stop, r->t_stop - ic->t_stop, (r->t_stop - ic->t_stop) / ic->t_stop,
-           r->t_stop - a->ode_t_stop, r->theta_err_max, r->theta_err_t, r->peak_force,
+           vs_ode, r->theta_err_max, r->theta_err_t, r->peak_force,
            r->peak_joint, r->peak_force_theta, ratio(r->peak_force, ic->peak_force),
            r->force_err_max);
     }
-    sx_text_printf(&b, "\nt_ODE = %.10g s (ODE model at dt = %g s). theta errors and force errors are over "
-           "the rows both runs have (up to the earlier stop).\n\n",
-       a->ode_t_stop, a->ode_dt);
+    if (isfinite(a->ode_t_stop)) {
+        sx_text_printf(&b, "\nt_ODE = %.10g s (ODE model at dt = %g s).", a->ode_t_stop, a->ode_dt);
+    } else {
+        sx_text_printf(&b, "\nNo ODE run (t_ODE): the ladder was not the ODE model.");
+    }
+    sx_text_printf(&b, " theta errors and force errors are over the rows both runs have (up to "
+           "the earlier stop).\n\n");
     sx_text_printf(&b, "## Term by term\n\nEq. 33 in the form M delta + C omega^2 = Q. The printed forms "
            "are put in this form with their numerator 24 F l cos(theta/2) read as 48 Q; "
            "then M = M0 + M2 sin^2(theta/2) and C = C1 sin(theta) for every method (fitted "
@@ -323,20 +384,50 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
     }
     sx_text_printf(&b, "\n## Section 4: where do accelerations and forces rise sharply?\n\n"
            "The paper says as theta approaches pi. In the IC solution of this case (which "
-           "starts at theta0 = %.4f and deploys towards theta_stop = %g), theta at which "
-           "each first exceeds 2x, 10x, 100x its value at t = 0:\n\n"
-           "| quantity | at t = 0 | 2x | 10x | 100x | peak at theta |\n|---|---|---|---|---|---|\n",
+           "starts at theta0 = %.4f and deploys towards theta_stop = %g), the theta (rad) "
+           "at which each quantity first exceeds 2x, 10x, 100x its value at t = 0, and the "
+           "theta of its peak:\n\n"
+           "| quantity | value at t = 0 | theta at 2x (rad) | theta at 10x (rad) | "
+           "theta at 100x (rad) | theta at the peak (rad) |\n|---|---|---|---|---|---|\n",
        c->theta0, c->theta_stop);
-    sx_text_printf(&b, "| |delta| (rad/s^2) | %.4g | %.4f | %.4f | %.4f | %.4f |\n", fabs(a->initial_delta),
-       a->rise_delta[0], a->rise_delta[1], a->rise_delta[2], a->peak_delta_theta);
-    sx_text_printf(&b, "| worst joint force (N) | %.4g | %.4f | %.4f | %.4f | %.4f |\n", a->initial_force,
-       a->rise_force[0], a->rise_force[1], a->rise_force[2], a->peak_force_theta);
-    sx_text_printf(&b, "| worst hinge acceleration | | %.4f | %.4f | %.4f | |\n\n", a->rise_accel[0],
-       a->rise_accel[1], a->rise_accel[2]);
-    sx_text_printf(&b, "(nan: never within the run.) The sharp rise happens as theta approaches 0 (the "
-           "deployed, flat configuration), where the chain's inertia about theta grows as "
-           "sin^2(theta/2) falls away from the drive: not near pi.\n");
+    const struct {
+        const char *name;
+        double initial;
+        const double *rise;
+        double peak_theta;
+    } rises[3] = {
+        {"\\|delta\\| (rad/s^2)", fabs(a->initial_delta), a->rise_delta, a->peak_delta_theta},
+        {"worst joint force (N)", a->initial_force, a->rise_force, a->peak_force_theta},
+        {"worst hinge acceleration (m/s^2)", a->initial_accel, a->rise_accel, a->peak_accel_theta},
+    };
+    int never = 0;
+    for (int i = 0; i < 3; i++) {
+        char cell[3][32];
+        for (int k = 0; k < 3; k++) {
+            never |= !isfinite(rises[i].rise[k]);
+            snprintf(cell[k], sizeof cell[k], isfinite(rises[i].rise[k]) ? "%.4f" : "never",
+                     rises[i].rise[k]);
+        }
+        sx_text_printf(&b, "| %s | %.4g | %s | %s | %s | %.4f |\n", rises[i].name,
+                       rises[i].initial, cell[0], cell[1], cell[2], rises[i].peak_theta);
+    }
+    /* M = M0 + M2 sin^2(theta/2) falls towards M0 as theta -> 0 while the drive's
+     * 48 Q = 24 F l cos(theta/2) (eq. 33) rises: delta = Q / M at omega = 0. */
+    const sx_compare_audit_terms *lo = &a->terms[0], *hi = &a->terms[SX_COMPARE_AUDIT_THETAS - 1];
+    const double half_pi = 1.57079632679489661923;
+    sx_text_printf(&b, "\n%sThe worst joint force peaks at theta = %.4f rad, %s. Between theta = "
+           "%.4f and %.4f the inertia about theta, M0 + M2 sin^2(theta/2), goes from %.4g to "
+           "%.4g while the drive's generalized force is proportional to cos(theta/2); |delta| "
+           "at rest goes from %.4g to %.4g rad/s^2.\n",
+       never ? "(never: not reached within the run.) " : "", a->peak_force_theta,
+       a->peak_force_theta < half_pi ? "towards theta = 0 (the deployed, flat configuration), "
+                                       "not near pi as the paper says"
+                                     : "towards pi, as the paper says",
+       hi->theta, lo->theta, hi->m_ic, lo->m_ic, fabs(hi->delta_ic), fabs(lo->delta_ic));
     sx_status st = sx_text_write(&b, dir, "audit.md", err, errlen);
+    if (st == SX_OK) {
+        st = sx_compare_report_put_finding(dir, "Paper audit", headline, err, errlen);
+    }
     if (st != SX_OK) {
         return st;
     }

@@ -389,11 +389,12 @@ typedef struct sx_compare_audit {
     double m0[3], m2[3], c1[3];        /* [ic, long, short] */
     double m0_j[3], m0_rest[3];        /* M0 = m0_j * J + m0_rest (J: pole inertia) */
     sx_compare_audit_terms terms[SX_COMPARE_AUDIT_THETAS];
-    /* section 4: theta where |delta| and the worst joint force first exceed 2, 10,
-     * 100 x their t = 0 values (NaN: never), and where they peak */
+    /* section 4: theta where |delta|, the worst joint force and the worst hinge
+     * acceleration first exceed 2, 10, 100 x their t = 0 values (NaN: never), and where
+     * they peak */
     double rise_delta[3], rise_force[3], rise_accel[3];
-    double peak_delta_theta, peak_force_theta;
-    double initial_delta, initial_force;
+    double peak_delta_theta, peak_force_theta, peak_accel_theta;
+    double initial_delta, initial_force, initial_accel;
 } sx_compare_audit;
 
 /* Run the audit of case c; ode (may be NULL) is the finest ODE run, ode_dt its step.
@@ -402,7 +403,8 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
                                const sx_result *ic_result, const sx_result *ode, double ode_dt,
                                sx_compare_audit *audit, char *err, size_t errlen);
 
-/* Write audit.md and audit.json into dir. */
+/* Write audit.md and audit.json into dir, and the audit's finding into dir/report.md
+ * (sx_compare_report_put_finding). */
 sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, const char *dir,
                                  char *err, size_t errlen);
 
@@ -456,8 +458,41 @@ sx_status sx_compare_probe_run(const sx_case *c, const sx_result *reference,
                                char *err, size_t errlen);
 void sx_compare_probe_destroy(sx_compare_probe *p); /* NULL is a no-op */
 
-/* Write probe.csv and probe.md for a set of probe series into dir. */
+/* Write probe.csv and probe.md for a set of probe series into dir, and the probe's
+ * finding into dir/report.md (sx_compare_report_put_finding). */
 sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t count,
                                  const sx_case *c, const char *dir, char *err, size_t errlen);
+
+/* ---------------------------------------------------------------- headline
+ *
+ * The findings in words, computed from the numbers, for the top of report.md and for
+ * the summary a command prints. Each writes into buf (truncated, NUL-terminated) and
+ * returns buf. */
+
+/* The audit's sentence: how early or late the printed eq. 35 (long form) reaches
+ * theta_stop against the IC solution (relative, and both times; the ODE model's time
+ * when it ran), its peak joint force against the IC's, the short form's stop time, and
+ * the loads of the case that the printed eq. 35 ignores (tip loads, slider mass). */
+const char *sx_compare_audit_headline(const sx_compare_audit *a, const sx_case *c, char *buf,
+                                      size_t len);
+
+/* The probe's sentence, from series 0 (the worst theta of the best probe step at rest;
+ * the velocity part the moving states miss) and the first fixed-CFM series (K). */
+const char *sx_compare_probe_headline(const sx_compare_probe *const *probes, size_t count,
+                                      char *buf, size_t len);
+
+/* Both, one a line ("Paper audit: ..." and "Force probe: ..."): a NULL without the
+ * audit, count 0 without the probe. */
+const char *sx_compare_headline(const sx_compare_audit *a, const sx_case *c,
+                                const sx_compare_probe *const *probes, size_t count,
+                                char *buf, size_t len);
+
+/* Put the finding `label` ("Paper audit", "Force probe") into the Findings section at
+ * the top of dir/report.md (made after the title when missing), replacing an earlier
+ * one of that label; rewritten atomically. SX_OK without doing anything when
+ * dir/report.md does not exist. sx_compare_audit_write and sx_compare_probe_write
+ * call it, so report.md written before them (sx_compare_study_write) gets both. */
+sx_status sx_compare_report_put_finding(const char *dir, const char *label, const char *text,
+                                        char *err, size_t errlen);
 
 #endif /* SX_COMPARE_H */

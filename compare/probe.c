@@ -202,6 +202,74 @@ done:
 
 /* ---------------------------------------------------------------- output */
 
+const char *sx_compare_probe_headline(const sx_compare_probe *const *probes, size_t count,
+                                      char *buf, size_t len)
+{
+    if (count == 0 || probes[0]->point_count == 0) {
+        snprintf(buf, len, "No probe states.");
+        return buf;
+    }
+    const sx_compare_probe *p = probes[0];
+    /* at rest: the best probe step at each theta, the worst theta */
+    double rest = 0.0, rest_theta = NAN;
+    double vel = 0.0, vel_theta = NAN, same = 0.0;
+    for (size_t i = 0; i < p->point_count; i++) {
+        const sx_compare_probe_point *pt = &p->points[i];
+        if (i % 2 == 1) { /* moving */
+            if (pt->velocity_part_rel > vel) {
+                vel = pt->velocity_part_rel;
+                vel_theta = pt->theta;
+            }
+            double best = INFINITY;
+            for (size_t h = 0; h < p->step_count; h++) {
+                best = fmin(best, pt->rel_ode_vs_rest[h]);
+            }
+            same = isfinite(best) ? fmax(same, best) : same;
+            continue;
+        }
+        double best = INFINITY;
+        for (size_t h = 0; h < p->step_count; h++) {
+            best = fmin(best, pt->rel_full[h]); /* a breakdown (NaN) is skipped */
+        }
+        if (isfinite(best) && best > rest) {
+            rest = best;
+            rest_theta = pt->theta;
+        }
+    }
+    int n = snprintf(buf, len, "One ODE step from an exact state at rest reproduces the "
+                     "analytic joint forces to %.2e of |F| (worst joint and theta, at theta = "
+                     "%.4f rad; best of the probe steps %g ... %g s)",
+                     rest, rest_theta, p->steps[0], p->steps[p->step_count - 1]);
+    /* the regularization: K = rel / (CFM/h) of the first fixed-CFM series */
+    for (size_t s = 1; s < count && n >= 0 && (size_t)n < len; s++) {
+        const sx_compare_probe *q = probes[s];
+        if (q->cfm <= 0.0) {
+            continue;
+        }
+        double k = 0.0, kt = NAN;
+        for (size_t i = 0; i < q->point_count; i += 2) {
+            double v = q->points[i].rel_full[0] / (q->cfm / q->steps[0]);
+            if (isfinite(v) && v > k) {
+                k = v;
+                kt = q->points[i].theta;
+            }
+        }
+        n += snprintf(buf + n, len - (size_t)n, ", an error that is the solver's "
+                      "regularization, K(theta) CFM/h with K up to %.3g at theta = %.4f rad",
+                      k, kt);
+        break;
+    }
+    if (n >= 0 && (size_t)n < len && vel > 0.0) {
+        n += snprintf(buf + n, len - (size_t)n, "; from a moving state the feedback is the one at "
+                      "rest (to %.1e), so it misses the velocity-dependent part of the forces, "
+                      "up to %.3g |F| at theta = %.4f rad", same, vel, vel_theta);
+    }
+    if (n >= 0 && (size_t)n + 1 < len) {
+        snprintf(buf + n, len - (size_t)n, ".");
+    }
+    return buf;
+}
+
 sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t count,
                                  const sx_case *c, const char *dir, char *err, size_t errlen)
 {
@@ -225,13 +293,16 @@ sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t c
         free(md.s);
         return st;
     }
+    char headline[1024];
+    sx_compare_probe_headline(probes, count, headline, sizeof headline);
     sx_text_printf(&md, "# Force probe: ODE's one-step joint feedback vs the analytic hinge forces\n\n"
+            "**Finding:** %s\n\n"
             "Case %s. At each state (theta, omega) the ODE bodies are placed exactly in the "
             "configuration (sx_odesim_world_create), one step of length h is taken, and the "
             "joint feedback is compared with the analytic forces at that state. Figures: "
             "max over the joints of |F_ODE - F_analytic| / |F_analytic| of that joint "
             "(full table: probe.csv). Solver: dWorldStep, ERP 1.\n\n",
-       c->path);
+       headline, c->path);
     for (size_t s = 0; s < count; s++) {
         const sx_compare_probe *p = probes[s];
         int at_rest_only = 1;
@@ -326,5 +397,9 @@ sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t c
             "velocity part: the single step misses exactly F(theta, omega, delta(theta, "
             "omega)) - F(theta, 0, delta(theta, 0)), the centripetal terms H omega^2 of the "
             "accelerations and the C omega^2 term of delta.\n");
-    return sx_text_write(&md, dir, "probe.md", err, errlen);
+    st = sx_text_write(&md, dir, "probe.md", err, errlen);
+    if (st == SX_OK) {
+        st = sx_compare_report_put_finding(dir, "Force probe", headline, err, errlen);
+    }
+    return st;
 }

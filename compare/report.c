@@ -3,6 +3,7 @@
 #include "compare.h"
 
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -526,4 +527,94 @@ void sx_compare_study_print(const sx_compare_study *s, FILE *out)
     fprintf(out, "verdict: %s (%s, whole study %.3f s)\n", s->pass ? "PASS" : "FAIL",
             s->check_count ? "against [tolerances]" : "no [tolerances] in the case",
             s->wall_time);
+}
+
+/* ---------------------------------------------------------------- headline */
+
+const char *sx_compare_headline(const sx_compare_audit *a, const sx_case *c,
+                                const sx_compare_probe *const *probes, size_t count,
+                                char *buf, size_t len)
+{
+    char audit[1024] = "", probe[1024] = "";
+    if (a != NULL) {
+        sx_compare_audit_headline(a, c, audit, sizeof audit);
+    }
+    if (count > 0) {
+        sx_compare_probe_headline(probes, count, probe, sizeof probe);
+    }
+    snprintf(buf, len, "%s%s%s%s%s", *audit ? "Paper audit: " : "", audit,
+             *audit && *probe ? "\n" : "", *probe ? "Force probe: " : "", probe);
+    return buf;
+}
+
+enum { FINDINGS_MAX = 8 };
+static const char findings_head[] = "\n## Findings\n\n";
+
+sx_status sx_compare_report_put_finding(const char *dir, const char *label, const char *text,
+                                        char *err, size_t errlen)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        if (errno == ENOENT) {
+            return SX_OK;
+        }
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return SX_ERR_IO;
+    }
+    sx_text in = {0};
+    char chunk[8192];
+    size_t n;
+    while ((n = fread(chunk, 1, sizeof chunk - 1, f)) > 0) {
+        chunk[n] = '\0';
+        sx_text_printf(&in, "%s", chunk);
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad || in.failed || in.s == NULL) {
+        free(in.s);
+        snprintf(err, errlen, "%s: cannot read", path);
+        return bad ? SX_ERR_IO : SX_ERR_NOMEM;
+    }
+    /* title line, then an optional findings block of "- **Label:** text" lines */
+    char *body = strchr(in.s, '\n');
+    body = body ? body + 1 : in.s + in.len;
+    size_t title_len = (size_t)(body - in.s);
+    const char *item[FINDINGS_MAX];
+    size_t item_len[FINDINGS_MAX], items = 0;
+    if (strncmp(body, findings_head, sizeof findings_head - 1) == 0) {
+        body += sizeof findings_head - 1;
+        while (strncmp(body, "- **", 4) == 0 && items < FINDINGS_MAX) {
+            char *end = strchr(body, '\n');
+            end = end ? end + 1 : body + strlen(body);
+            item[items] = body;
+            item_len[items++] = (size_t)(end - body);
+            body = end;
+        }
+    }
+    char mine[2048];
+    int m = snprintf(mine, sizeof mine, "- **%s:** %s\n", label, text);
+    size_t prefix = strlen(label) + 6; /* "- **" label ":**" */
+    int replaced = 0;
+    for (size_t k = 0; k < items; k++) {
+        if (item_len[k] > prefix && strncmp(item[k], mine, prefix) == 0) {
+            item[k] = mine;
+            item_len[k] = (size_t)m;
+            replaced = 1;
+        }
+    }
+    if (!replaced && items < FINDINGS_MAX) {
+        item[items] = mine;
+        item_len[items++] = (size_t)m;
+    }
+    sx_text out = {0};
+    sx_text_printf(&out, "%.*s%s", (int)title_len, in.s, findings_head);
+    for (size_t k = 0; k < items; k++) {
+        sx_text_printf(&out, "%.*s", (int)item_len[k], item[k]);
+    }
+    sx_text_printf(&out, "%s%s", *body == '\n' ? "" : "\n", body);
+    sx_status st = sx_text_write(&out, dir, "report.md", err, errlen);
+    free(in.s);
+    return st;
 }

@@ -2,11 +2,59 @@
  * 1. a single ODE step from a moving state gives the same joint feedback as from the
  *    state at rest at that theta (it misses exactly the velocity-dependent part), so
  *    its error against the full analytic forces is the velocity part;
- * 2. at rest the error is the regularization: it scales with CFM/h. */
+ * 2. at rest the error is the regularization: it scales with CFM/h.
+ * And the probe's headline: its figures from the series, at the top of report.md
+ * (after the audit's), and probe.md's tables well-formed. */
 #include "compare.h"
+#include "md_check.h"
 #include "sx_check.h"
 
 #include <math.h>
+#include <string.h>
+
+/* probe_write into dir beside a report.md that has the audit's finding already. */
+static void check_headline(const sx_compare_probe *const *p, size_t count, const sx_case *c,
+                           const char *dir)
+{
+    char err[SX_ERRLEN], path[4096];
+    static const char report[] = "# Cross-validation report: x\n\n"
+                                 "## Findings\n\n- **Paper audit:** A.\n\nReference: y\n";
+    SX_CHECK(sx_write_file_atomic(dir, "report.md", report, err, sizeof err) == SX_OK);
+    SX_CHECK(sx_compare_probe_write(p, count, c, dir, err, sizeof err) == SX_OK);
+    SX_CHECK(sx_compare_probe_write(p, count, c, dir, err, sizeof err) == SX_OK); /* replaces */
+    /* the figures: worst theta of the best step at rest; K of series 1 */
+    double rest = 0.0, k = 0.0;
+    for (size_t i = 0; i < p[0]->point_count; i += 2) {
+        double best = INFINITY;
+        for (size_t h = 0; h < p[0]->step_count; h++) {
+            best = fmin(best, p[0]->points[i].rel_full[h]);
+        }
+        rest = fmax(rest, best);
+        k = fmax(k, p[1]->points[i].rel_full[0] / (p[1]->cfm / p[1]->steps[0]));
+    }
+    char head[1024], want[128];
+    sx_compare_probe_headline(p, count, head, sizeof head);
+    snprintf(want, sizeof want, "to %.2e of |F|", rest);
+    SX_CHECK(strstr(head, want) != NULL);
+    snprintf(want, sizeof want, "with K up to %.3g", k);
+    SX_CHECK(strstr(head, want) != NULL);
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    char *text = md_read(path);
+    char expect[2048];
+    snprintf(expect, sizeof expect, "# Cross-validation report: x\n\n## Findings\n\n"
+             "- **Paper audit:** A.\n- **Force probe:** %s\n\nReference: y\n", head);
+    SX_CHECK(text != NULL && strcmp(text, expect) == 0);
+    if (text != NULL && strcmp(text, expect) != 0) {
+        fprintf(stderr, "report.md:\n%s\nexpected:\n%s\n", text, expect);
+    }
+    free(text);
+    snprintf(path, sizeof path, "%s/probe.md", dir);
+    text = md_read(path);
+    int tables = 0;
+    SX_CHECK(text != NULL && md_tables_bad(text, path, &tables) == 0 && tables >= 4);
+    SX_CHECK(text != NULL && strstr(text, head) != NULL);
+    free(text);
+}
 
 /* Moving vs rest feedback: measured 2e-12 .. 1.1e-10 (paper case); rounding of a
  * dWorldStep solve with condition numbers up to ~1e6 near theta_stop. */
@@ -46,6 +94,7 @@ int main(int argc, char **argv)
         const sx_compare_probe_point *rest2 = &p[2]->points[i];
         SX_CHECK_CLOSE(rest1->rel_full[0] / rest2->rel_full[0], 10.0, 0.0, CFM_SCALING_TOL);
     }
+    check_headline((const sx_compare_probe *const *)p, 3, &c, "probe-out");
     for (int k = 0; k < 3; k++) {
         sx_compare_probe_destroy(p[k]);
     }

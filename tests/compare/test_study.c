@@ -1,11 +1,148 @@
 /* test_study.c -- the dt-ladder machinery on the RK4 self-check ladder, where the
  * answer is known: classical RK4 against the rk8pd reference converges at order 4,
- * and the Richardson estimate from the RK4 runs alone predicts the actual error. */
+ * and the Richardson estimate from the RK4 runs alone predicts the actual error.
+ * Then the report's finding: the paper audit's headline on the paper case (the
+ * printed eq. 35 deploys it 29.9 % early, 1.876 s instead of 2.675 s) at the top of
+ * report.md, every Markdown table well-formed, and the loads eq. 35 ignores named. */
+#include "analytic.h"
 #include "compare.h"
+#include "md_check.h"
 #include "sx_check.h"
 
 #include <math.h>
 #include <string.h>
+
+/* The paper case's finding, measured (IC rk8pd at 1e-12 vs the printed long form):
+ * t_stop 2.67535663 s vs 1.87597 s, (t_long - t_IC) / t_IC = -0.29879. */
+#define PAPER_T_IC 2.675
+#define PAPER_T_LONG 1.876
+#define PAPER_EARLY 0.2988
+#define PAPER_T_TOL 5e-4 /* s: the headline's 4 significant digits */
+
+/* The IC run of case c (the audit's reference). */
+static sx_result *ic_run(const sx_case *c, const sx_topology *topo)
+{
+    sx_result *r = sx_result_create(topo);
+    sx_analytic_options opt = sx_analytic_default_options(c);
+    sx_analytic_stats stats;
+    char err[SX_ERRLEN];
+    if (r == NULL || sx_analytic_run(c, topo, &opt, r, &stats, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s: %s\n", c->path, r ? err : "out of memory");
+        sx_result_destroy(r);
+        return NULL;
+    }
+    return r;
+}
+
+/* Well-formed tables in dir/name (and at least one). */
+static void check_tables(const char *dir, const char *name)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    char *text = md_read(path);
+    SX_CHECK(text != NULL);
+    if (text != NULL) {
+        int tables = 0;
+        SX_CHECK(md_tables_bad(text, path, &tables) == 0);
+        SX_CHECK(tables >= 1);
+    }
+    free(text);
+}
+
+/* The audit of a case with tip loads or a slider mass says the printed eq. 35
+ * ignores them; the paper case says nothing of the kind. */
+static void check_ignored_loads(const char *case_dir, const char *name, const char *loads)
+{
+    char path[4096], err[SX_ERRLEN];
+    snprintf(path, sizeof path, "%s/%s", case_dir, name);
+    sx_case c;
+    if (sx_case_read(path, &c, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        SX_CHECK(0);
+        return;
+    }
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *ic = topo ? ic_run(&c, topo) : NULL;
+    SX_CHECK(ic != NULL);
+    sx_compare_audit audit;
+    if (ic != NULL &&
+        sx_compare_audit_compute(&c, topo, ic, NULL, NAN, &audit, err, sizeof err) == SX_OK) {
+        char head[1024];
+        sx_compare_audit_headline(&audit, &c, head, sizeof head);
+        if (loads != NULL) {
+            SX_CHECK(strstr(head, loads) != NULL && strstr(head, "the printed eq. 35 ignores"));
+        } else {
+            SX_CHECK(strstr(head, "ignores") == NULL);
+        }
+        if (sx_check_failures) {
+            fprintf(stderr, "%s: %s\n", name, head);
+        }
+    } else {
+        SX_CHECK(0);
+    }
+    sx_result_destroy(ic);
+    sx_topology_destroy(topo);
+}
+
+/* Study + audit written into dir: the finding at the top of report.md, computed from
+ * the runs, and the tables of report.md and audit.md well-formed. */
+static void check_report(const sx_case *c, const sx_compare_study *s, const char *dir)
+{
+    char err[SX_ERRLEN], path[4096];
+    SX_CHECK(sx_compare_study_write(s, dir, 0, NULL, err, sizeof err) == SX_OK);
+    sx_compare_audit audit;
+    sx_status st = sx_compare_audit_compute(c, s->topo, s->reference_result, NULL, NAN, &audit,
+                                            err, sizeof err);
+    SX_CHECK(st == SX_OK);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return;
+    }
+    /* the numbers from the runs: the IC reference and the printed long form */
+    const sx_compare_audit_run *ic = &audit.runs[0], *lf = &audit.runs[1];
+    SX_CHECK(ic->ok && lf->ok);
+    SX_CHECK_CLOSE(ic->t_stop, s->reference.t_stop, 0.0, 0.0);
+    SX_CHECK_CLOSE(ic->t_stop, PAPER_T_IC, PAPER_T_TOL, 0.0);
+    SX_CHECK_CLOSE(lf->t_stop, PAPER_T_LONG, PAPER_T_TOL, 0.0);
+    double early = (ic->t_stop - lf->t_stop) / ic->t_stop;
+    SX_CHECK_CLOSE(early, PAPER_EARLY, 1e-4, 0.0);
+    /* the headline says them, at the precision it prints them */
+    char head[1024], want[128];
+    sx_compare_audit_headline(&audit, c, head, sizeof head);
+    snprintf(want, sizeof want, "deploys this case %.1f %% early", 100.0 * early);
+    SX_CHECK(strstr(head, want) != NULL && strstr(head, "29.9 % early") != NULL);
+    snprintf(want, sizeof want, "t = %.4g s instead of %.4g s", lf->t_stop, ic->t_stop);
+    SX_CHECK(strstr(head, want) != NULL && strstr(head, "t = 1.876 s instead of 2.675 s"));
+    SX_CHECK(sx_compare_audit_write(&audit, c, dir, err, sizeof err) == SX_OK);
+    /* written twice (the CLI may): the finding replaced, not repeated */
+    SX_CHECK(sx_compare_audit_write(&audit, c, dir, err, sizeof err) == SX_OK);
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    char *report = md_read(path);
+    SX_CHECK(report != NULL);
+    if (report != NULL) {
+        /* the title, then the findings, before everything else */
+        static const char lead[] = "\n## Findings\n\n- **Paper audit:** ";
+        const char *f = strstr(report, lead);
+        const char *ref = strstr(report, "Reference:");
+        SX_CHECK(f != NULL && f == strchr(report, '\n') + 1 && ref != NULL && f < ref);
+        SX_CHECK(f != NULL && strstr(f, head) == f + strlen(lead));
+        SX_CHECK(f != NULL && strstr(f + strlen(lead), "Paper audit:") == NULL);
+    }
+    free(report);
+    /* the CLI's summary text */
+    char sum[2048];
+    sx_compare_headline(&audit, c, NULL, 0, sum, sizeof sum);
+    SX_CHECK(strncmp(sum, "Paper audit: ", 13) == 0 && strstr(sum, head) == sum + 13);
+    check_tables(dir, "report.md");
+    check_tables(dir, "audit.md");
+    /* "never" in the section-4 table is explained; no "nan" anywhere */
+    snprintf(path, sizeof path, "%s/audit.md", dir);
+    char *audit_md = md_read(path);
+    SX_CHECK(audit_md != NULL && strstr(audit_md, "nan") == NULL);
+    SX_CHECK(audit_md != NULL && strstr(audit_md, "| \\|delta\\| (rad/s^2) |") != NULL);
+    SX_CHECK(audit_md != NULL && strstr(audit_md, "theta at 10x (rad)") != NULL);
+    free(audit_md);
+}
 
 /* RK4 steps of 20, 10, 5 ms are coarse enough for the truncation error (~1e-6 of
  * theta's peak) to dominate the reference's 1e-12 tolerance by far. */
@@ -64,7 +201,27 @@ int main(int argc, char **argv)
     }
     SX_CHECK(rows == s->reference_result->rows);
     SX_CHECK(strcmp(s->joints[0].joint, "k_1") == 0);
+    /* the table checker itself: the header audit.md had ("| |delta| (rad/s^2) |") is
+     * caught, its escaped form passes */
+    int tables = 0;
+    SX_CHECK(md_tables_bad("| q | a |\n|---|---|\n| |delta| | 1 |\n", "bad", &tables) == 1);
+    SX_CHECK(md_tables_bad("| q | a |\n|---|---|\n| \\|delta\\| | 1 |\n", "good", &tables) == 0);
+    SX_CHECK(tables == 1);
+    check_report(&c, s, "study-out");
     sx_compare_study_destroy(s);
+
+    /* the loads the printed eq. 35 ignores, named in the finding */
+    char case_dir[4096];
+    snprintf(case_dir, sizeof case_dir, "%s", argv[1]);
+    char *slash = strrchr(case_dir, '/');
+    if (slash != NULL) {
+        *slash = '\0';
+    } else {
+        snprintf(case_dir, sizeof case_dir, ".");
+    }
+    check_ignored_loads(case_dir, "tip-load.ini", "tip loads");
+    check_ignored_loads(case_dir, "slider-mass.ini", "slider mass m_K0 = 0.5 kg");
+    check_ignored_loads(case_dir, "paper.ini", NULL);
 
     /* a tight tolerance fails the verdict */
     c.tolerances.theta_rel = 1e-12;
