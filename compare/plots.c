@@ -1,7 +1,8 @@
 /* plots.c -- gnuplot figures of the study (PNG + SVG) into DIR/plots.
  *
- * compare writes compact data files (plots/figs-analytic.csv, plots/figs-<model>.csv:
- * t, theta, omega, delta and the paper's hinges; force-error.csv) and a gnuplot script
+ * compare writes compact data files (plots/figs-analytic.csv, plots/figs-<model>-marks.csv
+ * (the rows drawn as markers): t, theta, omega, delta and the paper's hinges;
+ * figs-error.csv: model minus analytic of the same; force-error.csv) and a gnuplot script
  * plots/plots.gp that is kept (re-run by hand: cd DIR && gnuplot plots/plots.gp), then
  * runs gnuplot on it. A missing gnuplot or a failing run is a warning, never an error:
  * the report is written either way. */
@@ -46,47 +47,154 @@ static int find_joint(const sx_topology *topo, const char *name)
     return -1;
 }
 
-/* Compact data of one run for the figures: t, theta, omega, delta, then for every
- * paper hinge that exists in this chain x, y, vx, vy, ax, ay, fx, fy. */
-static sx_status write_fig_data(const sx_result *r, const sx_topology *topo, const char *dir,
-                                const char *name, char *err, size_t errlen)
+/* Line styles: distinct colours (none black: black is kept for the envelope and the
+ * reference slopes) times dash types, PLOT_STYLES distinct lines in one plot. */
+static const char *const palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                      "#9467bd", "#8c564b", "#e377c2", "#17becf",
+                                      "#7f7f7f", "#bcbd22", "#ff9896", "#aec7e8"};
+#define PALETTE_COUNT (sizeof palette / sizeof palette[0])
+#define DASH_COUNT 5
+#define PLOT_STYLES (PALETTE_COUNT * DASH_COUNT)
+
+/* "lc rgb '#...' dt N" of line style k < PLOT_STYLES. */
+static void line_style(sx_text *b, size_t k)
 {
-    static const char *const suffix[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
-    sx_text b = {0};
-    sx_text_printf(&b, "t,theta,omega,delta");
+    sx_text_printf(b, "lc rgb '%s' dt %zu", palette[k % PALETTE_COUNT],
+                   1 + (k / PALETTE_COUNT) % DASH_COUNT);
+}
+
+/* The paper hinges that exist in this chain (point and joint), their count. */
+static size_t paper_hinges_present(const sx_topology *topo, int *point, int *joint)
+{
+    size_t n = 0;
     for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
-        if (find_point(topo, paper_hinges[h]) < 0 || find_joint(topo, paper_hinges[h]) < 0) {
+        int p = find_point(topo, paper_hinges[h]), j = find_joint(topo, paper_hinges[h]);
+        point[h] = p;
+        joint[h] = j;
+        n += p >= 0 && j >= 0;
+    }
+    return n;
+}
+
+static const char *const hinge_suffix[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
+
+/* The figures' values of row k of r: theta, omega, delta, then x, y, vx, vy, ax, ay,
+ * fx, fy of every paper hinge present; returns the count. */
+static size_t fig_values(const sx_result *r, size_t k, const int *point, const int *joint,
+                         double *v)
+{
+    size_t n = 0;
+    v[n++] = r->theta[k];
+    v[n++] = r->omega[k];
+    v[n++] = r->delta[k];
+    for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
+        if (point[h] < 0 || joint[h] < 0) {
+            continue;
+        }
+        const double *hv = sx_result_hinge(r, k, point[h]);
+        const double *fv = sx_result_force(r, k, joint[h]);
+        for (int f = 0; f < SX_HINGE_FIELDS; f++) {
+            v[n++] = hv[f];
+        }
+        v[n++] = fv[0];
+        v[n++] = fv[1];
+    }
+    return n;
+}
+
+/* Header of the figures' columns after t (and theta): prefix "" or "d_". */
+static void fig_header(sx_text *b, const int *point, const int *joint, const char *prefix)
+{
+    sx_text_printf(b, ",%stheta,%somega,%sdelta", prefix, prefix, prefix);
+    for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
+        if (point[h] < 0 || joint[h] < 0) {
             continue;
         }
         for (int f = 0; f < SX_HINGE_FIELDS; f++) {
-            sx_text_printf(&b, ",%s_%s", paper_hinges[h], suffix[f]);
+            sx_text_printf(b, ",%s%s_%s", prefix, paper_hinges[h], hinge_suffix[f]);
         }
-        sx_text_printf(&b, ",%s_fx,%s_fy", paper_hinges[h], paper_hinges[h]);
+        sx_text_printf(b, ",%s%s_fx,%s%s_fy", prefix, paper_hinges[h], prefix, paper_hinges[h]);
     }
-    sx_text_printf(&b, "\n");
+    sx_text_printf(b, "\n");
+}
+
+enum { FIG_VALUES = 3 + PAPER_HINGE_COUNT * (SX_HINGE_FIELDS + 2) };
+
+/* Markers of the model's curves: a row is marked when t and theta together have
+ * moved on by 1/PLOT_MARKS of their ranges since the last mark (|dt|/T + |dtheta|/range),
+ * so that the marks are spread both over t and over theta (the end of the run, a few
+ * ms, spans most of theta). */
+#define PLOT_MARKS 40
+
+/* Compact data of one run for the figures: t, theta, omega, delta, then for every
+ * paper hinge that exists in this chain x, y, vx, vy, ax, ay, fx, fy; every n-th row
+ * (marks = 0) or the marked rows (marks = 1). */
+static sx_status write_fig_data(const sx_result *r, const sx_topology *topo, const char *dir,
+                                const char *name, int marks, char *err, size_t errlen)
+{
+    int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT];
+    paper_hinges_present(topo, point, joint);
+    sx_text b = {0};
+    sx_text_printf(&b, "t");
+    fig_header(&b, point, joint, "");
     size_t every = (r->rows + PLOT_POINTS - 1) / PLOT_POINTS;
+    double t_span = fabs(r->t[r->rows - 1] - r->t[0]);
+    double th_span = fabs(r->theta[r->rows - 1] - r->theta[0]);
+    double v[FIG_VALUES], t_mark = 0.0, th_mark = 0.0;
     for (size_t k = 0; k < r->rows; k++) {
-        if (k % every != 0 && k != r->rows - 1) {
-            continue;
-        }
-        sx_text_printf(&b, "%.17g,%.17g,%.17g,%.17g", r->t[k], r->theta[k], r->omega[k],
-                   r->delta[k]);
-        for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
-            int p = find_point(topo, paper_hinges[h]);
-            int j = find_joint(topo, paper_hinges[h]);
-            if (p < 0 || j < 0) {
+        if (marks) {
+            double moved = (t_span > 0.0 ? fabs(r->t[k] - t_mark) / t_span : 0.0) +
+                           (th_span > 0.0 ? fabs(r->theta[k] - th_mark) / th_span : 0.0);
+            if (k != 0 && k != r->rows - 1 && moved < 1.0 / PLOT_MARKS) {
                 continue;
             }
-            const double *hv = sx_result_hinge(r, k, p);
-            const double *fv = sx_result_force(r, k, j);
-            for (int f = 0; f < SX_HINGE_FIELDS; f++) {
-                sx_text_printf(&b, ",%.17g", hv[f]);
-            }
-            sx_text_printf(&b, ",%.17g,%.17g", fv[0], fv[1]);
+            t_mark = r->t[k];
+            th_mark = r->theta[k];
+        } else if (k % every != 0 && k != r->rows - 1) {
+            continue;
+        }
+        size_t n = fig_values(r, k, point, joint, v);
+        sx_text_printf(&b, "%.17g", r->t[k]);
+        for (size_t i = 0; i < n; i++) {
+            sx_text_printf(&b, ",%.17g", v[i]);
         }
         sx_text_printf(&b, "\n");
     }
     return sx_text_write(&b, dir, name, err, errlen);
+}
+
+/* The error panels' data: on the rows matched by the diff, model minus reference of
+ * every figure value, as d_<column>, against the reference t and theta. Each of the
+ * PLOT_POINTS windows keeps, per column, the signed error of largest magnitude. */
+static sx_status write_fig_errors(const sx_compare_study *s, const sx_compare_diff *d,
+                                  const char *dir, char *err, size_t errlen)
+{
+    int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT];
+    paper_hinges_present(s->topo, point, joint);
+    sx_text b = {0};
+    sx_text_printf(&b, "t,theta");
+    fig_header(&b, point, joint, "d_");
+    size_t every = (d->matched + PLOT_POINTS - 1) / PLOT_POINTS, in_window = 0, n = 0;
+    double va[FIG_VALUES], vb[FIG_VALUES], win[FIG_VALUES];
+    for (size_t k = 0; k < d->matched; k++) {
+        size_t ia = d->pair_a[k];
+        n = fig_values(s->reference_result, ia, point, joint, va);
+        fig_values(s->finest_result, d->pair_b[k], point, joint, vb);
+        for (size_t i = 0; i < n; i++) {
+            double e = vb[i] - va[i];
+            win[i] = in_window == 0 || fabs(e) > fabs(win[i]) ? e : win[i];
+        }
+        if (++in_window == every || k == d->matched - 1) {
+            sx_text_printf(&b, "%.17g,%.17g", s->reference_result->t[ia],
+                           s->reference_result->theta[ia]);
+            for (size_t i = 0; i < n; i++) {
+                sx_text_printf(&b, ",%.17g", win[i]);
+            }
+            sx_text_printf(&b, "\n");
+            in_window = 0;
+        }
+    }
+    return sx_text_write(&b, dir, "figs-error.csv", err, errlen);
 }
 
 /* Per-row joint force error |F_model - F_ref| at the finest dt, by the reference theta. */
@@ -99,7 +207,11 @@ static sx_status write_force_error(const sx_compare_study *s, const char *dir,
     sx_compare_diff *d = NULL;
     sx_status st = sx_compare_diff_results(s->reference_result, s->finest_result, s->topo, &opt,
                                            &d, err, errlen);
+    if (st == SX_OK) {
+        st = write_fig_errors(s, d, plots, err, errlen);
+    }
     if (st != SX_OK) {
+        sx_compare_diff_destroy(d);
         return st;
     }
     const sx_topology *topo = s->topo;
@@ -165,7 +277,9 @@ static sx_status write_force_error(const sx_compare_study *s, const char *dir,
 }
 
 /* One figure in both formats (each if FORMATS asks for it). body uses the gnuplot
- * variables A (analytic data), M (model data), E (errors.csv), FE (force error). */
+ * variables A (analytic data), M (model data), D (model minus analytic), E
+ * (errors.csv), FE (force error), T_STOP, THETA_FROM, THETA_TO (theta at the start and
+ * the end of the run: the range of the data). */
 static void figure(sx_text *g, const char *name, const char *size, const char *body)
 {
     sx_text_printf(g, "if (strstrt(FORMATS, 'png') > 0) {\n"
@@ -177,36 +291,110 @@ static void figure(sx_text *g, const char *name, const char *size, const char *b
                size, name, body, size, name, body);
 }
 
-static void paper_figure(sx_text *g, const sx_topology *topo, const char *name,
-                         const char *title, const char *fx, const char *fy, const char *unit,
+/* Key entries that name the two line styles: the reference as a line, the model as
+ * circles (NaN: drawn in the key only). */
+static void style_key(sx_text *b, const char *model_label)
+{
+    sx_text_printf(b, ", NaN with lines lw 1.5 lc rgb 'black' dt 1 title 'analytic (IC): lines', "
+                      "NaN with points pt 6 ps 0.7 lc rgb 'black' title '%s: circles'",
+                   model_label);
+}
+
+/* The paper's figure for the two components fx, fy: one column each; rows: both
+ * models vs t, both vs theta (the end of the run, where everything happens, spread
+ * out), model minus analytic vs theta. Hinges by colour, models by line style. */
+/* "set yrange" for the values of field f (0..5 hinge x..ay, 6 fx, 7 fy) of the paper
+ * hinges in both runs: autoscaled, unless they are constant to rounding (a span below
+ * 1e-9 of their magnitude: gnuplot would spread the last bits over the axis with
+ * every tick labelled alike), then centred on the value. */
+static void value_range(sx_text *b, const sx_compare_study *s, const int *point,
+                        const int *joint, int f)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    const sx_result *runs[2] = {s->reference_result, s->finest_result};
+    double v[FIG_VALUES];
+    for (int r = 0; r < 2; r++) {
+        for (size_t k = 0; k < runs[r]->rows; k++) {
+            size_t n = fig_values(runs[r], k, point, joint, v);
+            for (size_t i = 3 + (size_t)f; i < n; i += SX_HINGE_FIELDS + 2) {
+                lo = fmin(lo, v[i]);
+                hi = fmax(hi, v[i]);
+            }
+        }
+    }
+    double mag = fmax(fabs(lo), fabs(hi));
+    if (isfinite(mag) && hi - lo <= 1e-9 * mag) {
+        double half = mag > 0.0 ? 0.1 * mag : 1.0;
+        sx_text_printf(b, "set yrange [%.17g:%.17g]\n", 0.5 * (lo + hi) - half,
+                       0.5 * (lo + hi) + half);
+    } else {
+        sx_text_printf(b, "set autoscale y\n");
+    }
+}
+
+static void paper_figure(sx_text *g, const sx_compare_study *s, const char *name,
+                         const char *title, int fx_index, const char *unit,
                          const char *model_label)
 {
+    int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT];
+    paper_hinges_present(s->topo, point, joint);
+    static const char *const fields[SX_HINGE_FIELDS + 2] = {"x",  "y",  "vx", "vy",
+                                                            "ax", "ay", "fx", "fy"};
+    const char *fx = fields[fx_index], *fy = fields[fx_index + 1];
     sx_text body = {0};
-    sx_text_printf(&body, "set multiplot layout 1,2 title '%s (lines: analytic, dashed: %s)'\n"
-                      "set xrange [0:T_STOP]\n",
-               title, model_label);
-    for (int panel = 0; panel < 2; panel++) {
-        const char *field = panel == 0 ? fx : fy;
-        sx_text_printf(&body, "set xlabel 't (s)'\nset ylabel '%s (%s)'\nset key left top\n"
-                          "plot ",
-                   field, unit);
-        int first = 1;
-        for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
-            if (find_point(topo, paper_hinges[h]) < 0 || find_joint(topo, paper_hinges[h]) < 0) {
-                continue;
+    /* the title's second, empty line leaves room for the keys above the top row */
+    sx_text_printf(&body, "set multiplot layout 3,2 title \"%s: analytic (lines) and %s "
+                          "(circles); colours: hinges\\n\"\n", title, model_label);
+    static const char *const rows[3][3] = {
+        {"'t'", "set xrange [0:T_STOP]\nset xlabel 't (s)'", "A"},
+        {"'theta'", "set xrange [THETA_FROM:THETA_TO]\nset xlabel 'theta (rad), the chain "
+                    "deploying left to right'", "A"},
+        {"'theta'", "set xrange [THETA_FROM:THETA_TO]\nset xlabel 'theta (rad), the chain "
+                    "deploying left to right'", "D"},
+    };
+    for (int row = 0; row < 3; row++) {
+        for (int panel = 0; panel < 2; panel++) {
+            const char *field = panel == 0 ? fx : fy;
+            sx_text_printf(&body, "%s\n", rows[row][1]);
+            if (row < 2) {
+                sx_text_printf(&body, "set ylabel '%s (%s)'\n", field, unit);
+                value_range(&body, s, point, joint, fx_index + panel);
+            } else {
+                sx_text_printf(&body, "set ylabel '%s: %s - analytic (%s)'\nset autoscale y\n",
+                               field, model_label, unit);
             }
-            sx_text_printf(&body,
-                       "%sA using 't':'%s_%s' with lines lw 1.5 lc %zu title '%s', "
-                       "M using 't':'%s_%s' with lines dt 2 lw 1.5 lc %zu notitle",
-                       first ? "" : ", ", paper_hinges[h], field, h + 1, paper_hinges[h],
-                       paper_hinges[h], field, h + 1);
-            first = 0;
+            sx_text_printf(&body, row == 0 ? "set key outside top center horizontal\n" : "unset key\n");
+            sx_text_printf(&body, "plot ");
+            size_t k = 0;
+            for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
+                if (point[h] < 0 || joint[h] < 0) {
+                    continue;
+                }
+                const char *hn = paper_hinges[h];
+                if (row < 2) {
+                    sx_text_printf(&body, "%sA using %s:'%s_%s' with lines lw 1.5 ",
+                                   k ? ", " : "", rows[row][0], hn, field);
+                    line_style(&body, k);
+                    sx_text_printf(&body, " title '%s', M using %s:'%s_%s' with "
+                                          "points pt 6 ps 0.7 lc rgb '%s' notitle",
+                                   hn, rows[row][0], hn, field, palette[k % PALETTE_COUNT]);
+                } else {
+                    sx_text_printf(&body, "%sD using 'theta':'d_%s_%s' with lines lw 1.2 ",
+                                   k ? ", " : "", hn, field);
+                    line_style(&body, k);
+                    sx_text_printf(&body, " title '%s'", hn);
+                }
+                k++;
+            }
+            if (row == 0) {
+                style_key(&body, model_label);
+            }
+            sx_text_printf(&body, "\n");
         }
-        sx_text_printf(&body, "\n");
     }
-    sx_text_printf(&body, "unset multiplot\nset autoscale x");
+    sx_text_printf(&body, "unset multiplot\nset autoscale xy\nset key default");
     if (!body.failed && body.s != NULL) {
-        figure(g, name, "1400,560", body.s);
+        figure(g, name, "1400,1250", body.s);
     } else {
         g->failed = 1;
     }
@@ -283,14 +471,14 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
     char err[SX_ERRLEN];
     const char *model = s->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "rk4";
     char model_file[64], model_label[96];
-    snprintf(model_file, sizeof model_file, "figs-%s.csv", model);
+    snprintf(model_file, sizeof model_file, "figs-%s-marks.csv", model);
     snprintf(model_label, sizeof model_label, "%s dt = %g s",
              s->ladder == SX_COMPARE_LADDER_ODE ? "ODE" : "RK4",
              s->levels[s->level_count - 1].run.dt);
-    sx_status st = write_fig_data(s->reference_result, s->topo, plots, "figs-analytic.csv", err,
-                                  sizeof err);
+    sx_status st = write_fig_data(s->reference_result, s->topo, plots, "figs-analytic.csv", 0,
+                                  err, sizeof err);
     if (st == SX_OK) {
-        st = write_fig_data(s->finest_result, s->topo, plots, model_file, err, sizeof err);
+        st = write_fig_data(s->finest_result, s->topo, plots, model_file, 1, err, sizeof err);
     }
     if (st == SX_OK) {
         st = write_force_error(s, dir, plots, err, sizeof err);
@@ -299,39 +487,65 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
         snprintf(warning, warnlen, "plots not made: %s", err);
         return SX_OK;
     }
+    /* the theta range of the data, oriented from the start of the run to its end */
+    double lo = INFINITY, hi = -INFINITY;
+    const sx_result *runs[2] = {s->reference_result, s->finest_result};
+    for (int r = 0; r < 2; r++) {
+        for (size_t k = 0; k < runs[r]->rows; k++) {
+            lo = fmin(lo, runs[r]->theta[k]);
+            hi = fmax(hi, runs[r]->theta[k]);
+        }
+    }
+    const sx_result *ref = s->reference_result;
+    int falling = ref->theta[ref->rows - 1] < ref->theta[0];
+    double theta_from = falling ? hi : lo, theta_to = falling ? lo : hi;
     sx_text g = {0};
     sx_text_printf(&g, "# Figures of scissor-xval compare; run from the study directory:\n"
                    "#   gnuplot plots/plots.gp       (or -e \"FORMATS='png'\" for one format)\n"
                    "if (!exists('FORMATS')) FORMATS = 'png svg'\n"
                    "set datafile separator comma\nset grid\n"
-                   "A = 'plots/figs-analytic.csv'\nM = 'plots/%s'\n"
-                   "E = 'errors.csv'\nFE = 'plots/force-error.csv'\nT_STOP = %.17g\n\n",
-               model_file, fmax(s->reference.t_stop, s->levels[s->level_count - 1].run.t_stop));
-    paper_figure(&g, s->topo, "fig5-displacement", "Paper Fig. 5: hinge displacement", "x", "y",
-                 "m", model_label);
-    paper_figure(&g, s->topo, "fig6-velocity", "Paper Fig. 6: hinge velocity", "vx", "vy",
-                 "m/s", model_label);
-    paper_figure(&g, s->topo, "fig7-acceleration", "Paper Fig. 7: hinge acceleration", "ax",
-                 "ay", "m/s^2", model_label);
-    paper_figure(&g, s->topo, "fig8-force", "Paper Fig. 8: constraint force (on the first member)",
-                 "fx", "fy", "N", model_label);
+                   "A = 'plots/figs-analytic.csv'\nM = 'plots/%s'\nD = 'plots/figs-error.csv'\n"
+                   "E = 'errors.csv'\nFE = 'plots/force-error.csv'\nT_STOP = %.17g\n"
+                   "THETA_FROM = %.17g\nTHETA_TO = %.17g\n\n",
+               model_file, fmax(s->reference.t_stop, s->levels[s->level_count - 1].run.t_stop),
+               theta_from, theta_to);
+    paper_figure(&g, s, "fig5-displacement", "Paper Fig. 5: hinge displacement", SX_HX, "m",
+                 model_label);
+    paper_figure(&g, s, "fig6-velocity", "Paper Fig. 6: hinge velocity", SX_HVX, "m/s",
+                 model_label);
+    paper_figure(&g, s, "fig7-acceleration", "Paper Fig. 7: hinge acceleration", SX_HAX,
+                 "m/s^2", model_label);
+    paper_figure(&g, s, "fig8-force", "Paper Fig. 8: constraint force (on the first member)",
+                 SX_HINGE_FIELDS, "N", model_label);
     {
+        /* theta, omega, delta vs t, and model minus analytic vs theta below each */
         sx_text body = {0};
-        sx_text_printf(&body,
-                   "set multiplot layout 1,3 title 'theta, omega, delta (lines: analytic, "
-                   "dashed: %s)'\nset xlabel 't (s)'\nunset key\nset xrange [0:T_STOP]\n",
-                   model_label);
+        sx_text_printf(&body, "set multiplot layout 2,3 title 'theta, omega, delta: analytic "
+                              "(lines) and %s (circles)'\nset xlabel 't (s)'\n"
+                              "set xrange [0:T_STOP]\n", model_label);
         static const char *const q[3][2] = {
             {"theta", "rad"}, {"omega", "rad/s"}, {"delta", "rad/s^2"}};
         for (int i = 0; i < 3; i++) {
-            sx_text_printf(&body,
-                       "set ylabel '%s (%s)'\nplot A using 't':'%s' with lines lw 1.5 lc 1, "
-                       "M using 't':'%s' with lines dt 2 lw 1.5 lc 2\n",
-                       q[i][0], q[i][1], q[i][0], q[i][0]);
+            sx_text_printf(&body, "set ylabel '%s (%s)'\nset key left bottom opaque box\n"
+                                  "plot A using 't':'%s' with lines lw 1.5 ",
+                           q[i][0], q[i][1], q[i][0]);
+            line_style(&body, 0);
+            sx_text_printf(&body, " title 'analytic (IC): line', M using 't':'%s' with "
+                                  "points pt 6 ps 0.7 lc rgb '%s' title '%s: circles'\n",
+                           q[i][0], palette[1], model_label);
         }
-        sx_text_printf(&body, "unset multiplot\nset autoscale x\nset key");
+        sx_text_printf(&body, "set xrange [THETA_FROM:THETA_TO]\nset xlabel 'theta (rad), the "
+                              "chain deploying left to right'\n");
+        for (int i = 0; i < 3; i++) {
+            sx_text_printf(&body, "set ylabel '%s: %s - analytic (%s)'\nunset key\n"
+                                  "plot D using 'theta':'d_%s' with lines lw 1.2 ",
+                           q[i][0], model_label, q[i][1], q[i][0]);
+            line_style(&body, 1);
+            sx_text_printf(&body, " title '%s - analytic'\n", model_label);
+        }
+        sx_text_printf(&body, "unset multiplot\nset autoscale x\nset key default");
         if (body.s != NULL && !body.failed) {
-            figure(&g, "trajectory", "1500,480", body.s);
+            figure(&g, "trajectory", "1500,800", body.s);
         } else {
             g.failed = 1;
         }
@@ -344,29 +558,44 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
         double dt0 = c0->run.dt;
         double e_theta = c0->err_grid[SX_COMPARE_Q_THETA].max_abs;
         double e_force = c0->err_grid[SX_COMPARE_Q_FORCE].max_abs;
+        static const char *const cols[][2] = {
+            {"theta_grid_max_abs", "theta (rad)"},
+            {"omega_grid_max_abs", "omega (rad/s)"},
+            {"delta_grid_max_abs", "delta (rad/s^2)"},
+            {"position_grid_max_abs", "hinge position (m)"},
+            {"velocity_grid_max_abs", "hinge velocity (m/s)"},
+            {"acceleration_grid_max_abs", "hinge accel. (m/s^2)"},
+            {"force_grid_max_abs", "joint force (N)"},
+        };
         sx_text body = {0};
         sx_text_printf(&body,
                    "set logscale xy\nset format x '%%.0e'\nset format y '%%.0e'\n"
                    "set xrange [%.17g:%.17g]\n"
                    "set xlabel 'dt (s)'\nset ylabel 'max abs error (unit of each quantity)'\n"
-                   "set key outside right\nset title 'Error vs dt (%s vs analytic), max over the sample grid'\n"
-                   "plot E using 'dt':'theta_grid_max_abs' with linespoints lw 1.5 title 'theta (rad)', "
-                   "E using 'dt':'omega_grid_max_abs' with linespoints lw 1.5 title 'omega (rad/s)', "
-                   "E using 'dt':'delta_grid_max_abs' with linespoints lw 1.5 title 'delta (rad/s^2)', "
-                   "E using 'dt':'position_grid_max_abs' with linespoints lw 1.5 title 'hinge position (m)', "
-                   "E using 'dt':'velocity_grid_max_abs' with linespoints lw 1.5 title 'hinge velocity (m/s)', "
-                   "E using 'dt':'acceleration_grid_max_abs' with linespoints lw 1.5 title 'hinge accel. (m/s^2)', "
-                   "E using 'dt':'force_grid_max_abs' with linespoints lw 1.5 title 'joint force (N)', "
-                   "E using 'dt':'force_max_abs' with linespoints dt 2 lw 1 title 'joint force, stop rows incl. (N)', "
-                   "%.17g*(x/%.17g)**2 with lines dt 3 lc rgb 'black' title 'slope 2 (x3 offset)', "
-                   "%.17g*(x/%.17g)**1 with lines dt 4 lc rgb 'gray40' title 'slope 1 (x3 offset)'",
+                   "set key outside right\nset title 'Error vs dt (%s vs analytic), max over the "
+                   "sample grid'\nplot ",
                    0.7 * s->levels[s->level_count - 1].run.dt, 1.4 * dt0,
-                   s->ladder == SX_COMPARE_LADDER_ODE ? "ODE" : "RK4",
+                   s->ladder == SX_COMPARE_LADDER_ODE ? "ODE" : "RK4");
+        size_t nq = sizeof cols / sizeof cols[0];
+        for (size_t k = 0; k < nq; k++) {
+            sx_text_printf(&body, "%sE using 'dt':'%s' with linespoints lw 1.5 pt %zu ",
+                           k ? ", " : "", cols[k][0], k + 1);
+            line_style(&body, k);
+            sx_text_printf(&body, " title '%s'", cols[k][1]);
+        }
+        /* the force with the stop rows: the force's colour, dashed */
+        sx_text_printf(&body, ", E using 'dt':'force_max_abs' with linespoints lw 1 pt %zu ",
+                       nq);
+        line_style(&body, nq - 1 + PALETTE_COUNT);
+        sx_text_printf(&body,
+                   " title 'joint force; stop rows incl. (N)', "
+                   "%.17g*(x/%.17g)**2 with lines lc rgb 'black' dt 3 title 'slope 2 (x3 offset)', "
+                   "%.17g*(x/%.17g)**1 with lines lc rgb 'black' dt 4 title 'slope 1 (x3 offset)'",
                    3.0 * (e_theta > 0.0 ? e_theta : 1e-12), dt0,
                    3.0 * (e_force > 0.0 ? e_force : 1e-12), dt0);
         if (s->ladder == SX_COMPARE_LADDER_RK4) {
-            sx_text_printf(&body, ", %.17g*(x/%.17g)**4 with lines dt 5 lc rgb 'gray60' title 'slope 4'",
-                       e_theta > 0.0 ? e_theta : 1e-12, dt0);
+            sx_text_printf(&body, ", %.17g*(x/%.17g)**4 with lines lc rgb 'black' dt 5 title "
+                                  "'slope 4'", e_theta > 0.0 ? e_theta : 1e-12, dt0);
         }
         sx_text_printf(&body, "\nunset logscale\nset autoscale x\nset format x '%%g'\n"
                           "set format y '%%g'\nunset title");
@@ -378,19 +607,48 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
         free(body.s);
     }
     {
+        /* the worst joint as a black envelope, every joint in its own style (at most
+         * PLOT_STYLES of them: the largest errors) */
+        size_t nj = (size_t)s->topo->joint_count, shown = nj < PLOT_STYLES ? nj : PLOT_STYLES;
+        size_t *order = malloc(nj * sizeof *order);
+        if (order == NULL) {
+            g.failed = 1;
+            shown = 0;
+        }
+        for (size_t j = 0; order != NULL && j < nj; j++) {
+            order[j] = j;
+        }
+        for (size_t a = 0; order != NULL && nj > PLOT_STYLES && a < shown; a++) {
+            for (size_t b = a + 1; b < nj; b++) { /* selection of the largest */
+                if (s->joints[order[b]].max_abs > s->joints[order[a]].max_abs) {
+                    size_t t = order[a];
+                    order[a] = order[b];
+                    order[b] = t;
+                }
+            }
+        }
+        char note[96] = "";
+        if (shown < nj) {
+            snprintf(note, sizeof note, "; the %zu of %zu joints with the largest error", shown,
+                     nj);
+        }
         sx_text body = {0};
         sx_text_printf(&body,
-                   "set logscale y\nset format y '%%.0e'\nset xlabel 'theta (rad)'\n"
+                   "set logscale y\nset format y '%%.0e'\nset xrange [THETA_FROM:THETA_TO]\n"
+                   "set xlabel 'theta (rad), the chain deploying left to right'\n"
                    "set ylabel '|F_model - F_ref| (N)'\nset key outside right\n"
-                   "set title 'Joint force error vs theta at dt = %g s (theta decreases "
-                   "as the chain deploys)'\nplot FE using 'theta':'max_err' with lines lw 2 "
-                   "lc rgb 'black' title 'worst joint'",
-                   s->levels[s->level_count - 1].run.dt);
-        for (int j = 0; j < s->topo->joint_count; j++) {
-            sx_text_printf(&body, ", FE using 'theta':'%s_err' with lines lw 1 title '%s'",
-                       s->topo->joints[j].name, s->topo->joints[j].name);
+                   "set title 'Joint force error vs theta at dt = %g s (max of each of %d "
+                   "windows%s)'\nplot FE using 'theta':'max_err' with lines lw 2.5 "
+                   "lc rgb 'black' dt 1 title 'worst joint'",
+                   s->levels[s->level_count - 1].run.dt, PLOT_POINTS, note);
+        for (size_t k = 0; k < shown; k++) {
+            const char *jn = s->topo->joints[order[k]].name;
+            sx_text_printf(&body, ", FE using 'theta':'%s_err' with lines lw 1 ", jn);
+            line_style(&body, k);
+            sx_text_printf(&body, " title '%s'", jn);
         }
-        sx_text_printf(&body, "\nunset logscale\nset format y '%%g'\nunset title");
+        free(order);
+        sx_text_printf(&body, "\nunset logscale\nset autoscale x\nset format y '%%g'\nunset title");
         if (body.s != NULL && !body.failed) {
             figure(&g, "force-error-theta", "1100,650", body.s);
         } else {

@@ -10,6 +10,7 @@
 #include "sx_check.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* The paper case's finding, measured (IC rk8pd at 1e-12 vs the printed long form):
@@ -82,6 +83,117 @@ static void check_ignored_loads(const char *case_dir, const char *name, const ch
     }
     sx_result_destroy(ic);
     sx_topology_destroy(topo);
+}
+
+/* The value after `key` in text (a gnuplot "NAME = value" line); NaN if absent. */
+static double gp_number(const char *text, const char *key)
+{
+    const char *p = strstr(text, key);
+    return p != NULL ? strtod(p + strlen(key), NULL) : NAN;
+}
+
+/* One plot element's style: "with" style, lc, dt, pt (what tells two lines apart). */
+static void gp_style(const char *el, size_t len, char *out, size_t outlen)
+{
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%.*s", (int)(len < sizeof buf ? len : sizeof buf - 1), el);
+    char with[32] = "", lc[32] = "", dt[16] = "", pt[16] = "";
+    const char *w = strstr(buf, " with ");
+    const char *c = strstr(buf, " lc rgb '");
+    const char *d = strstr(buf, " dt ");
+    const char *t = strstr(buf, " pt ");
+    if (w != NULL) {
+        sscanf(w + 6, "%31s", with);
+    }
+    if (c != NULL) {
+        sscanf(c + 9, "%31[^']", lc);
+    }
+    if (d != NULL) {
+        sscanf(d + 4, "%15s", dt);
+    }
+    if (t != NULL) {
+        sscanf(t + 4, "%15s", pt);
+    }
+    snprintf(out, outlen, "%s|%s|%s|%s", with, *lc ? lc : "?", dt, pt);
+}
+
+/* The figures' script without gnuplot (PATH emptied): every figure's lines in distinct
+ * styles with explicit colours; the comparison figures name both models in the key;
+ * the theta axes clamped to the data. Returns the figures checked. */
+static int check_plot_script(const sx_compare_study *s, const char *dir)
+{
+    char path[4096], warning[SX_ERRLEN] = "", label[96];
+    const char *saved = getenv("PATH");
+    char keep[8192];
+    snprintf(keep, sizeof keep, "%s", saved ? saved : "");
+    setenv("PATH", "/nonexistent", 1);
+    int made = 1;
+    SX_CHECK(sx_compare_plots_make(s, dir, &made, warning, sizeof warning) == SX_OK);
+    setenv("PATH", keep, 1);
+    SX_CHECK(made == 0 && strstr(warning, "gnuplot not found") != NULL);
+    snprintf(path, sizeof path, "%s/plots/plots.gp", dir);
+    char *gp = md_read(path);
+    SX_CHECK(gp != NULL);
+    if (gp == NULL) {
+        return 0;
+    }
+    snprintf(label, sizeof label, "title 'RK4 dt = %g s", s->levels[s->level_count - 1].run.dt);
+    static const char *const figs[] = {"fig5-displacement", "fig6-velocity",
+                                       "fig7-acceleration", "fig8-force", "trajectory",
+                                       "convergence", "force-error-theta"};
+    int checked = 0;
+    for (size_t f = 0; f < sizeof figs / sizeof figs[0]; f++) {
+        char open[128];
+        snprintf(open, sizeof open, "set output 'plots/%s.png'\n", figs[f]);
+        const char *blk = strstr(gp, open);
+        const char *end = blk ? strstr(blk + strlen(open), "set output\n") : NULL;
+        SX_CHECK(blk != NULL && end != NULL);
+        if (blk == NULL || end == NULL) {
+            continue;
+        }
+        checked++;
+        size_t blen = (size_t)(end - blk);
+        char *text = strndup(blk, blen);
+        if (f <= 4) { /* both models in the key */
+            SX_CHECK(strstr(text, "title 'analytic (IC)") != NULL);
+            SX_CHECK(strstr(text, label) != NULL);
+            SX_CHECK(strstr(text, "D using") != NULL); /* the error panels */
+        }
+        if (f <= 3 || f == 6) {
+            SX_CHECK(strstr(text, "set xrange [THETA_FROM:THETA_TO]") != NULL);
+        }
+        for (char *line = strstr(text, "\nplot "); line != NULL;
+             line = strstr(line + 1, "\nplot ")) {
+            char *eol = strchr(line + 1, '\n');
+            size_t len = eol ? (size_t)(eol - line) : strlen(line);
+            char styles[64][128];
+            size_t n = 0;
+            const char *el = line + 6;
+            while (el < line + len && n < 64) {
+                const char *sep = strstr(el, ", ");
+                size_t elen = sep && sep < line + len ? (size_t)(sep - el)
+                                                      : (size_t)(line + len - el);
+                gp_style(el, elen, styles[n], sizeof styles[n]);
+                SX_CHECK(strstr(styles[n], "|?|") == NULL); /* an explicit colour */
+                for (size_t k = 0; k < n; k++) {
+                    if (strcmp(styles[k], styles[n]) == 0) {
+                        fprintf(stderr, "%s: two lines styled %s\n", figs[f], styles[n]);
+                        SX_CHECK(0);
+                    }
+                }
+                n++;
+                el += elen + 2;
+            }
+            SX_CHECK(n >= 1);
+        }
+        free(text);
+    }
+    /* the theta axis: from theta at the start to theta at the end of the run */
+    const sx_result *ref = s->reference_result;
+    SX_CHECK_CLOSE(gp_number(gp, "THETA_FROM = "), ref->theta[0], 1e-12, 0.0);
+    SX_CHECK_CLOSE(gp_number(gp, "THETA_TO = "), ref->theta[ref->rows - 1], 1e-6, 0.0);
+    free(gp);
+    return checked;
 }
 
 /* Study + audit written into dir: the finding at the top of report.md, computed from
@@ -208,6 +320,7 @@ int main(int argc, char **argv)
     SX_CHECK(md_tables_bad("| q | a |\n|---|---|\n| \\|delta\\| | 1 |\n", "good", &tables) == 0);
     SX_CHECK(tables == 1);
     check_report(&c, s, "study-out");
+    SX_CHECK(check_plot_script(s, "study-out") == 7);
     sx_compare_study_destroy(s);
 
     /* the loads the printed eq. 35 ignores, named in the finding */
