@@ -9,30 +9,56 @@
 
 static void diff_usage(FILE *out)
 {
-    fputs("usage: scissor-xval diff DIR_A DIR_B [--abs A] [--rel R] [--columns GLOBS]\n"
-          "                         [--tolerances FILE] [--subset] [--top N] [--csv FILE]\n\n"
+    fputs("usage: scissor-xval diff DIR_A DIR_B [--abs A] [--rel R] [--floor F] [--columns GLOBS]\n"
+          "                         [--tolerances FILE] [--subset] [--top N] [--csv FILE] [-q]\n\n"
           "Compare two result directories (trajectory.csv, hinges.csv, forces.csv) column by\n"
-          "column: max abs error (and the t and theta where it occurs), max error relative to\n"
-          "the column's peak magnitude, RMS, and the error at the stop instant (last rows).\n"
-          "A pseudo-column t_stop compares the two stop times.\n\n"
+          "column. A pseudo-column t_stop compares the two stop times.\n\n"
           "Rows are matched by time within 1e-9 s; the last rows (stop instants) are matched\n"
           "with each other. Rows after the other run's stop time are left out (counted);\n"
           "any other row without a partner is a grid mismatch (exit 2).\n\n"
-          "A value pair passes when |a-b| <= A  or  |a-b| <= R * max(|a|,|b|)\n"
-          "(numdiff-style: abs OR rel). The diff passes when every pair of every selected\n"
-          "column passes.\n\n"
+          "A value pair a, b passes when\n"
+          "    |a-b| <= A   or   |a-b| <= R * max(|a|, |b|, F * P)\n"
+          "(numdiff-style: abs OR rel), P the peak |value| of the column's quantity group over\n"
+          "both runs: theta (rad), omega (rad/s), delta (rad/s^2), t_stop (s), hinge positions\n"
+          "x, y (m), velocities vx, vy (m/s), accelerations ax, ay (m/s^2), forces fx, fy, mag,\n"
+          "prism_x (N). The floor F * P keeps the relative test meaningful near 0: a hinge\n"
+          "pinned at x = 0 in one run and at 1e-8 m in the other is 1e-8 m off, compared with\n"
+          "R * F * P (1e-3 * 0.01 * 2 m = 2e-5 m at --rel 1e-3, paper case), not 100 % off.\n"
+          "The diff passes when every pair of every selected column passes.\n\n"
           "options:\n"
           "  --abs A            absolute tolerance, unit of each column (default 1e-12)\n"
           "  --rel R            relative tolerance (default 1e-9)\n"
+          "  --floor F          magnitude floor of the relative test, a fraction of the\n"
+          "                     group's peak, in [0, 1] (default 0.01; 0: plain numdiff)\n"
           "  --columns GLOBS    comma-separated fnmatch globs, e.g. 'theta,*_fx,*_fy'\n"
           "                     (default: every column); a glob matching nothing is an error\n"
           "  --tolerances FILE  per-column tolerances: header 'column,abs,rel', then lines\n"
-          "                     'GLOB,ABS,REL' (first match wins; others use --abs/--rel)\n"
+          "                     'GLOB,ABS,REL' (first match wins; others use --abs/--rel;\n"
+          "                     the floor applies to all)\n"
           "  --subset           DIR_A may hold rows DIR_B lacks (DIR_B decimated, e.g. golden)\n"
           "  --top N            print the N worst columns (default 12; 0: all)\n"
           "  --csv FILE         also write every column's statistics to FILE\n"
-          "  --quiet            print only the PASS/FAIL summary lines\n\n"
-          "exit status: 0 pass, 1 fail (out of tolerance), 2 bad input or usage.\n",
+          "  -q, --quiet        print only the two summary lines\n"
+          "  -h, --help         this help\n\n"
+          "output: 'PASS'/'FAIL' with the count of columns out of tolerance and of matched\n"
+          "rows; 'stop:' the stop rows of both runs and their time difference; 'floors:' F * P\n"
+          "of each group; then the worst columns (largest ratio first):\n"
+          "  column     the column name (the pseudo-column t_stop: the stop times)\n"
+          "  ok         ok, or FAIL when a pair is out of tolerance\n"
+          "  max_abs    max |b-a| over the matched rows (unit of the column)\n"
+          "  rel_peak   max_abs / peak (0 when both columns are identically 0)\n"
+          "  t_max      t of the row of max_abs (run A's time, s)\n"
+          "  theta_max  theta of that row (run A, rad)\n"
+          "  rms        root mean square of b-a over the matched rows\n"
+          "  stop_err   b-a at the stop rows (signed)\n"
+          "  peak       max(|a|, |b|) of the column over the matched rows\n"
+          "  ratio      max over the rows of |b-a| / max(A, R * max(|a|, |b|, F * P)): the\n"
+          "             error in units of what the tolerance allows there; <= 1 passes\n"
+          "  fails      matched pairs out of tolerance\n"
+          "--csv writes the same per column, with the file, abs_tol, rel_tol, floor and pass.\n\n"
+          "exit status: 0 pass; 1 fail (a column out of tolerance) or the --csv file could\n"
+          "not be written; 2 bad input (unreadable or mismatched directories, a grid\n"
+          "mismatch, a non-finite value, a glob matching nothing, a bad option).\n",
           out);
 }
 
@@ -64,6 +90,7 @@ int sx_cmd_diff(int argc, char **argv)
             diff_usage(stdout);
             return 0;
         } else if (strcmp(a, "--abs") == 0 || strcmp(a, "--rel") == 0 ||
+                   strcmp(a, "--floor") == 0 ||
                    strcmp(a, "--columns") == 0 || strcmp(a, "--tolerances") == 0 ||
                    strcmp(a, "--top") == 0 || strcmp(a, "--csv") == 0) {
             if (!has_value) {
@@ -76,6 +103,15 @@ int sx_cmd_diff(int argc, char **argv)
             }
             if (strcmp(a, "--rel") == 0 && !parse_nonnegative(a, v, &opt.rel_tol)) {
                 return 2;
+            }
+            if (strcmp(a, "--floor") == 0) {
+                if (!parse_nonnegative(a, v, &opt.floor_frac)) {
+                    return 2;
+                }
+                if (opt.floor_frac > 1.0) {
+                    sx_cli_error("--floor: expected a fraction in [0, 1], got '%s'", v);
+                    return 2;
+                }
             }
             if (strcmp(a, "--columns") == 0) {
                 opt.columns = v;
@@ -96,7 +132,7 @@ int sx_cmd_diff(int argc, char **argv)
             }
         } else if (strcmp(a, "--subset") == 0) {
             opt.subset = 1;
-        } else if (strcmp(a, "--quiet") == 0) {
+        } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
             quiet = 1;
         } else if (a[0] == '-' && a[1] != '\0') {
             sx_cli_error("diff: unknown option '%s'; see 'scissor-xval diff --help'", a);

@@ -24,12 +24,19 @@
  * finely than B: golden data keeps every n-th row). A different number of units,
  * a missing column or a non-finite value is an error, never a silent skip.
  *
- * Pass/fail (numdiff-style, abs OR rel): a pair of values passes when
- *   |a - b| <= abs_tol   or   |a - b| <= rel_tol * max(|a|, |b|).
- * A column passes when every matched pair passes; the run passes when every
- * selected column passes. worst_ratio = max_k |a_k - b_k| / max(abs_tol,
- * rel_tol * max(|a_k|, |b_k|)) summarizes a column: <= 1 passes. Tolerances can be
- * given per column (fnmatch globs, first match wins) over the global abs/rel pair.
+ * Pass/fail (numdiff-style, abs OR rel, with a magnitude floor): a pair passes when
+ *   |a - b| <= abs_tol   or   |a - b| <= rel_tol * max(|a|, |b|, floor_g),
+ * floor_g = floor_frac * P_g, P_g the peak magnitude of the column's quantity group
+ * (sx_compare_group: theta, omega, delta, t_stop, hinge positions, velocities,
+ * accelerations, forces) over all its columns and matched rows of both runs. The
+ * floor keeps a relative test meaningful for values near 0 (a pinned hinge at x = 0
+ * in one run and 1e-8 m in the other is 1e-8 m off, not 100 %): a magnitude below
+ * floor_frac of the group's scale counts as that fraction. floor_frac = 0 gives the
+ * plain numdiff test. A column passes when every matched pair passes; the run passes
+ * when every selected column passes. worst_ratio = max_k |a_k - b_k| / max(abs_tol,
+ * rel_tol * max(|a_k|, |b_k|, floor_g)) summarizes a column: <= 1 passes. Tolerances can
+ * be given per column (fnmatch globs, first match wins) over the global abs/rel pair;
+ * the floor applies to them too.
  *
  * Units: SI, as in the result files; errors carry the unit of their column.
  */
@@ -58,6 +65,24 @@ typedef enum sx_compare_kind {
     SX_COMPARE_KIND_STOP_TIME /* t of the last row (pseudo-column "t_stop") */
 } sx_compare_kind;
 
+/* Quantity group of a column (one unit each): the scale of the magnitude floor and of
+ * the golden tolerances. */
+typedef enum sx_compare_group {
+    SX_COMPARE_GROUP_THETA = 0,    /* rad */
+    SX_COMPARE_GROUP_OMEGA,        /* rad/s */
+    SX_COMPARE_GROUP_DELTA,        /* rad/s^2 */
+    SX_COMPARE_GROUP_TIME,         /* s: t_stop */
+    SX_COMPARE_GROUP_POSITION,     /* m: hinge x, y */
+    SX_COMPARE_GROUP_VELOCITY,     /* m/s: hinge vx, vy */
+    SX_COMPARE_GROUP_ACCELERATION, /* m/s^2: hinge ax, ay */
+    SX_COMPARE_GROUP_FORCE,        /* N: joint fx, fy, mag, prism_x */
+    SX_COMPARE_GROUP_COUNT
+} sx_compare_group;
+
+/* Name and unit of a group, e.g. "position", "m". */
+const char *sx_compare_group_name(sx_compare_group g);
+const char *sx_compare_group_unit(sx_compare_group g);
+
 /* Per-column tolerance override: columns matching `glob` (fnmatch) use abs/rel. */
 typedef struct sx_compare_tolerance {
     char glob[64];
@@ -69,6 +94,7 @@ typedef struct sx_compare_tolerance {
 typedef struct sx_compare_diff_options {
     double abs_tol;      /* default 1e-12 */
     double rel_tol;      /* default 1e-9 */
+    double floor_frac;   /* magnitude floor, fraction of the group's peak; default 0.01 */
     double time_tol;     /* row matching, default 1e-9 s */
     const char *columns; /* comma-separated fnmatch globs selecting columns; NULL: all */
     int subset;          /* 1: run A may have regular rows that B lacks */
@@ -85,7 +111,9 @@ typedef struct sx_compare_column {
     sx_compare_file file;
     sx_compare_kind kind;
     int index, field;       /* point/joint index and field, see sx_compare_kind */
+    sx_compare_group group;
     double abs_tol, rel_tol;/* tolerances applied to this column */
+    double floor;           /* magnitude floor floor_frac * P_g of its group */
     double max_abs;         /* max |b - a| over matched rows */
     double max_t;           /* A's t of that row */
     double max_theta;       /* A's theta of that row */
@@ -109,6 +137,8 @@ typedef struct sx_compare_diff {
     size_t *pair_a, *pair_b;    /* [matched] */
     double t_stop_a, t_stop_b;  /* time of the last rows */
     double theta_stop_a, theta_stop_b;
+    double group_peak[SX_COMPARE_GROUP_COUNT]; /* P_g over every column of the group */
+    double floor_frac;
     size_t column_count;
     sx_compare_column *columns; /* selected columns, in file order */
     size_t failed_columns;
@@ -139,7 +169,8 @@ const sx_compare_column *sx_compare_diff_find(const sx_compare_diff *d, const ch
  * matches any of the comma-separated globs; NULL if none. */
 const sx_compare_column *sx_compare_diff_worst(const sx_compare_diff *d, const char *globs);
 
-/* Print a summary line and the `top` worst columns (by worst_ratio) as a table. */
+/* Print the summary lines (PASS/FAIL, the stop rows) and, for top > 0, the floors of
+ * the groups and the `top` worst columns (by worst_ratio) as a table. */
 void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top);
 
 /* Write every column's statistics as CSV (one header line, %.17g) to dir/name. */

@@ -11,7 +11,44 @@ void sx_compare_diff_default_options(sx_compare_diff_options *opt)
     memset(opt, 0, sizeof *opt);
     opt->abs_tol = 1e-12;
     opt->rel_tol = 1e-9;
+    opt->floor_frac = 0.01;
     opt->time_tol = 1e-9;
+}
+
+static const char *const group_names[SX_COMPARE_GROUP_COUNT][2] = {
+    {"theta", "rad"},       {"omega", "rad/s"},    {"delta", "rad/s^2"},
+    {"t_stop", "s"},        {"position", "m"},     {"velocity", "m/s"},
+    {"acceleration", "m/s^2"}, {"force", "N"}};
+
+const char *sx_compare_group_name(sx_compare_group g)
+{
+    return g < SX_COMPARE_GROUP_COUNT ? group_names[g][0] : "?";
+}
+
+const char *sx_compare_group_unit(sx_compare_group g)
+{
+    return g < SX_COMPARE_GROUP_COUNT ? group_names[g][1] : "?";
+}
+
+/* The group of a column of this kind and field. */
+static sx_compare_group column_group(sx_compare_kind kind, int field)
+{
+    switch (kind) {
+    case SX_COMPARE_KIND_THETA:
+        return SX_COMPARE_GROUP_THETA;
+    case SX_COMPARE_KIND_OMEGA:
+        return SX_COMPARE_GROUP_OMEGA;
+    case SX_COMPARE_KIND_DELTA:
+        return SX_COMPARE_GROUP_DELTA;
+    case SX_COMPARE_KIND_STOP_TIME:
+        return SX_COMPARE_GROUP_TIME;
+    case SX_COMPARE_KIND_HINGE: /* x, y | vx, vy | ax, ay */
+        return (sx_compare_group)(SX_COMPARE_GROUP_POSITION + field / 2);
+    case SX_COMPARE_KIND_FORCE:
+    case SX_COMPARE_KIND_PRISM:
+        break;
+    }
+    return SX_COMPARE_GROUP_FORCE;
 }
 
 int sx_compare_glob_match(const char *globs, const char *name)
@@ -77,6 +114,7 @@ static size_t list_columns(const sx_topology *topo, sx_compare_column *cols)
             cols[n].kind = kind_;                                                        \
             cols[n].index = index_;                                                      \
             cols[n].field = field_;                                                      \
+            cols[n].group = column_group(kind_, field_);                                 \
         }                                                                                \
         n++;                                                                             \
     } while (0)
@@ -219,7 +257,7 @@ static void column_stats(const sx_result *a, const sx_result *b, const sx_compar
         double vb = sx_compare_value(b, col, ib);
         double e = fabs(vb - va);
         double mag = fmax(fabs(va), fabs(vb));
-        double allowed = fmax(col->abs_tol, col->rel_tol * mag);
+        double allowed = fmax(col->abs_tol, col->rel_tol * fmax(mag, col->floor));
         double ratio = e == 0.0 ? 0.0 : (allowed > 0.0 ? e / allowed : INFINITY);
         if (e > col->max_abs) {
             col->max_abs = e;
@@ -233,8 +271,9 @@ static void column_stats(const sx_result *a, const sx_result *b, const sx_compar
             col->worst_ratio = ratio;
             col->worst_t = a->t[ia];
         }
-        /* numdiff semantics: pass if within abs OR within rel of the larger magnitude */
-        if (!(e <= col->abs_tol || e <= col->rel_tol * mag)) {
+        /* numdiff semantics: pass if within abs OR within rel of the larger magnitude
+         * (at least the group's floor) */
+        if (!(e <= col->abs_tol || e <= col->rel_tol * fmax(mag, col->floor))) {
             col->fail_count++;
         }
         sum2 += e * e;
@@ -262,9 +301,10 @@ sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
         snprintf(err, errlen, "run %s has no rows", a->rows < 1 ? "A" : "B");
         return SX_ERR_INPUT;
     }
-    if (!(opt->abs_tol >= 0.0) || !(opt->rel_tol >= 0.0) || !(opt->time_tol >= 0.0)) {
-        snprintf(err, errlen, "tolerances must be >= 0 (abs %g, rel %g, time %g)", opt->abs_tol,
-                 opt->rel_tol, opt->time_tol);
+    if (!(opt->abs_tol >= 0.0) || !(opt->rel_tol >= 0.0) || !(opt->time_tol >= 0.0) ||
+        !(opt->floor_frac >= 0.0 && opt->floor_frac <= 1.0)) {
+        snprintf(err, errlen, "tolerances must be >= 0 and the floor in [0, 1] (abs %g, rel %g, "
+                 "time %g, floor %g)", opt->abs_tol, opt->rel_tol, opt->time_tol, opt->floor_frac);
         return SX_ERR_INPUT;
     }
     size_t total = list_columns(topo, NULL);
@@ -306,6 +346,17 @@ sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
         st = match_rows(a, b, opt, d, err, errlen);
     }
     if (st == SX_OK) {
+        /* The groups' peaks over every column, selected or not: the floors do not
+         * depend on --columns. */
+        d->floor_frac = opt->floor_frac;
+        for (size_t c = 0; c < total; c++) {
+            double *peak = &d->group_peak[all[c].group];
+            size_t first = all[c].kind == SX_COMPARE_KIND_STOP_TIME ? d->matched - 1 : 0;
+            for (size_t k = first; k < d->matched; k++) {
+                *peak = fmax(*peak, fmax(fabs(sx_compare_value(a, &all[c], d->pair_a[k])),
+                                         fabs(sx_compare_value(b, &all[c], d->pair_b[k]))));
+            }
+        }
         /* Select columns; every glob must select at least one column. */
         size_t n = 0;
         for (size_t c = 0; c < total; c++) {
@@ -356,6 +407,7 @@ sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
         const sx_compare_tolerance *tol = find_tolerance(opt, col->name);
         col->abs_tol = tol ? tol->abs_tol : opt->abs_tol;
         col->rel_tol = tol ? tol->rel_tol : opt->rel_tol;
+        col->floor = opt->floor_frac * d->group_peak[col->group];
         column_stats(a, b, d, col);
         if (!col->pass) {
             d->pass = 0;
@@ -437,9 +489,16 @@ void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top)
             d->rows_b, d->unmatched_a, d->unmatched_b);
     fprintf(out, "stop: A t = %.10g theta = %.10g, B t = %.10g theta = %.10g, dt_stop = %.3e s\n",
             d->t_stop_a, d->theta_stop_a, d->t_stop_b, d->theta_stop_b, d->t_stop_b - d->t_stop_a);
+    if (top == 0) {
+        return;
+    }
+    fprintf(out, "floors (rel applies to at least %g of the group's peak):", d->floor_frac);
+    for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
+        fprintf(out, " %s %.3g %s%s", group_names[g][0], d->floor_frac * d->group_peak[g],
+                group_names[g][1], g + 1 < SX_COMPARE_GROUP_COUNT ? "," : "\n");
+    }
     const sx_compare_column **order = malloc(d->column_count * sizeof *order);
-    if (top == 0 || order == NULL) {
-        free(order);
+    if (order == NULL) {
         return;
     }
     for (size_t c = 0; c < d->column_count; c++) {
@@ -472,15 +531,16 @@ sx_status sx_compare_diff_write_csv(const sx_compare_diff *d, const char *dir, c
     }
     len += (size_t)snprintf(buf + len, cap - len,
                             "column,file,max_abs,t_at_max,theta_at_max,peak,max_rel_peak,rms,"
-                            "stop_err,abs_tol,rel_tol,worst_ratio,fail_count,pass\n");
+                            "stop_err,abs_tol,rel_tol,floor,worst_ratio,fail_count,pass\n");
     for (size_t c = 0; c < d->column_count && len < cap; c++) {
         const sx_compare_column *col = &d->columns[c];
         len += (size_t)snprintf(buf + len, cap - len,
                                 "%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                                "%.17g,%zu,%d\n",
+                                "%.17g,%.17g,%zu,%d\n",
                                 col->name, file_names[col->file], col->max_abs, col->max_t,
                                 col->max_theta, col->peak, col->max_rel_peak, col->rms,
-                                col->stop_err, col->abs_tol, col->rel_tol, col->worst_ratio,
+                                col->stop_err, col->abs_tol, col->rel_tol, col->floor,
+                                col->worst_ratio,
                                 col->fail_count, col->pass);
     }
     sx_status st = sx_write_file_atomic(dir, name, buf, err, errlen);

@@ -48,28 +48,6 @@ sx_status sx_compare_decimate(const sx_result *in, const sx_topology *topo, size
     return SX_OK;
 }
 
-/* Quantity group of a column: 0 theta, 1 omega, 2 delta, 3 t_stop, 4 hinge positions,
- * 5 velocities, 6 accelerations, 7 forces (joint components, magnitudes, prism_x). */
-static int column_group(const sx_compare_column *col)
-{
-    switch (col->kind) {
-    case SX_COMPARE_KIND_THETA:
-        return 0;
-    case SX_COMPARE_KIND_OMEGA:
-        return 1;
-    case SX_COMPARE_KIND_DELTA:
-        return 2;
-    case SX_COMPARE_KIND_STOP_TIME:
-        return 3;
-    case SX_COMPARE_KIND_HINGE:
-        return 4 + col->field / 2;
-    case SX_COMPARE_KIND_FORCE:
-    case SX_COMPARE_KIND_PRISM:
-        return 7;
-    }
-    return 7;
-}
-
 sx_status sx_compare_golden_write(const sx_result *r, const sx_topology *topo, const char *dir,
                                   size_t every, double rel_to_peak, double abs_floor,
                                   double rel_tol, const char *note, char *err, size_t errlen)
@@ -115,14 +93,9 @@ sx_status sx_compare_golden_write(const sx_result *r, const sx_topology *topo, c
                             rel_to_peak, abs_floor, rel_tol);
     /* Scale of each quantity group: columns that are zero up to rounding (e.g. the
      * x forces of the static case, 1e-14 N) take the scale of their group. */
-    double group_peak[8] = {0};
-    for (size_t c = 0; c < d->column_count; c++) {
-        int g = column_group(&d->columns[c]);
-        group_peak[g] = fmax(group_peak[g], d->columns[c].peak);
-    }
     for (size_t c = 0; c < d->column_count && len < cap; c++) {
         const sx_compare_column *col = &d->columns[c];
-        double abs_tol = fmax(abs_floor, rel_to_peak * group_peak[column_group(col)]);
+        double abs_tol = fmax(abs_floor, rel_to_peak * d->group_peak[col->group]);
         len += (size_t)snprintf(buf + len, cap - len, "%s,%.3g,%.3g\n", col->name, abs_tol,
                                 rel_tol);
     }

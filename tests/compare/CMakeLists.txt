@@ -58,6 +58,12 @@ if(TARGET sx_analytic AND TARGET sx_odesim)
                    -DCASE=${PROJECT_SOURCE_DIR}/data/cases/paper.ini
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-paper
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
+  # the README's diff example (analytic vs ode --dt 1e-4 at --rel 1e-3) passes
+  add_test(NAME compare.diff.readme
+           COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval>
+                   -DCASES=${PROJECT_SOURCE_DIR}/data/cases
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/diff-readme
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/diff_readme.cmake)
   add_test(NAME compare.smoke.no-gnuplot
            COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval> -DNO_GNUPLOT=1
                    -DCASE=${PROJECT_SOURCE_DIR}/data/cases/units-1.ini

@@ -245,6 +245,93 @@ static void test_subset(const sx_topology *topo)
     sx_result_destroy(b);
 }
 
+/* The magnitude floor: a hinge pinned at x = 0 in one run and 1e-8 m off in the
+ * other passes a relative test at 1e-3 with the default floor (0.01 of the position
+ * group's peak) and fails it without; a column 1 % off fails either way; the groups'
+ * peaks are the max |value| over their columns, whatever --columns selects. */
+static void test_floors(const sx_topology *topo)
+{
+    sx_result *a = synthetic(topo, 100, 0.0995);
+    sx_result *b = synthetic(topo, 100, 0.0995);
+    for (size_t k = 0; k < a->rows; k++) {
+        sx_result_hinge(a, k, 0)[SX_HX] = 0.0;
+        sx_result_hinge(b, k, 0)[SX_HX] = 1e-8;
+    }
+    /* the position group's peak, independently: |x|, |y| of every point, both runs */
+    double p_pos = 0.0, p_force = 0.0;
+    for (size_t k = 0; k < a->rows; k++) {
+        for (int p = 0; p < topo->point_count; p++) {
+            for (int f = SX_HX; f <= SX_HY; f++) {
+                p_pos = fmax(p_pos, fmax(fabs(sx_result_hinge(a, k, p)[f]),
+                                         fabs(sx_result_hinge(b, k, p)[f])));
+            }
+        }
+        for (int j = 0; j < topo->joint_count; j++) {
+            const double *f = sx_result_force(a, k, j);
+            p_force = fmax(p_force, fmax(fmax(fabs(f[0]), fabs(f[1])), hypot(f[0], f[1])));
+        }
+        p_force = fmax(p_force, fabs(a->prism_x[k]));
+    }
+    const char *pinned = topo->points[0].name;
+    char name[64];
+    snprintf(name, sizeof name, "%s_x", pinned);
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    SX_CHECK_CLOSE(opt.floor_frac, 0.01, 0.0, 0.0);
+    opt.abs_tol = 0.0;
+    opt.rel_tol = 1e-3;
+    sx_compare_diff *d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && d->pass);
+    if (d != NULL) {
+        SX_CHECK_CLOSE(d->group_peak[SX_COMPARE_GROUP_POSITION], p_pos, 0.0, 0.0);
+        SX_CHECK_CLOSE(d->group_peak[SX_COMPARE_GROUP_FORCE], p_force, 0.0, 0.0);
+        SX_CHECK_CLOSE(d->group_peak[SX_COMPARE_GROUP_TIME], 0.0995, 0.0, 0.0);
+        const sx_compare_column *c = sx_compare_diff_find(d, name);
+        SX_CHECK(c != NULL && c->pass && c->group == SX_COMPARE_GROUP_POSITION);
+        if (c != NULL) {
+            SX_CHECK_CLOSE(c->floor, 0.01 * p_pos, 0.0, 1e-15);
+            SX_CHECK_CLOSE(c->max_rel_peak, 1.0, 0.0, 1e-15); /* 100 % of its own peak */
+            SX_CHECK_CLOSE(c->worst_ratio, 1e-8 / (1e-3 * 0.01 * p_pos), 0.0, 1e-12);
+        }
+    }
+    sx_compare_diff_destroy(d);
+    /* the floors do not depend on the selection */
+    opt.columns = "theta";
+    d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && d->group_peak[SX_COMPARE_GROUP_POSITION] == p_pos);
+    sx_compare_diff_destroy(d);
+    opt.columns = NULL;
+    /* without the floor: the plain relative test fails the pinned column */
+    opt.floor_frac = 0.0;
+    d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && !d->pass && d->failed_columns == 1);
+    if (d != NULL) {
+        const sx_compare_column *c = sx_compare_diff_find(d, name);
+        SX_CHECK(c != NULL && !c->pass && c->fail_count == a->rows);
+        SX_CHECK(c != NULL && fabs(c->worst_ratio - 1e3) < 1e-6);
+    }
+    sx_compare_diff_destroy(d);
+    /* a column genuinely 1 % off fails with the floor */
+    opt.floor_frac = 0.01;
+    for (size_t k = 0; k < b->rows; k++) {
+        sx_result_force(b, k, 0)[0] *= 1.01;
+    }
+    d = run(a, b, topo, &opt, SX_OK);
+    SX_CHECK(d != NULL && !d->pass);
+    if (d != NULL) {
+        const sx_compare_column *fx = sx_compare_diff_find(d, "k_1_fx");
+        SX_CHECK(fx != NULL && !fx->pass && fx->fail_count == a->rows);
+        SX_CHECK(fx != NULL && fx->worst_ratio > 9.0); /* 1e-2 / 1e-3, less rounding */
+    }
+    sx_compare_diff_destroy(d);
+    /* a floor outside [0, 1] is bad input */
+    opt.floor_frac = 1.5;
+    d = run(a, b, topo, &opt, SX_ERR_INPUT);
+    SX_CHECK(d == NULL);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+}
+
 static void test_files(const sx_topology *topo, const char *dir)
 {
     /* Round trip through the CSV files; leaves fixtures for the CLI tests:
@@ -328,6 +415,7 @@ int main(int argc, char **argv)
     test_stop_rows(topo);
     test_bad_input(topo);
     test_subset(topo);
+    test_floors(topo);
     if (argc > 1) {
         test_files(topo, argv[1]);
     }
