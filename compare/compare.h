@@ -165,10 +165,6 @@ double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t
 /* Column by name, NULL if not selected. */
 const sx_compare_column *sx_compare_diff_find(const sx_compare_diff *d, const char *name);
 
-/* The column with the largest max_rel_peak (ties: first) among those whose name
- * matches any of the comma-separated globs; NULL if none. */
-const sx_compare_column *sx_compare_diff_worst(const sx_compare_diff *d, const char *globs);
-
 /* Print the summary lines (PASS/FAIL, the stop rows) and, for top > 0, the floors of
  * the groups and the `top` worst columns (by worst_ratio) as a table. */
 void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top);

@@ -454,19 +454,6 @@ const sx_compare_column *sx_compare_diff_find(const sx_compare_diff *d, const ch
     return NULL;
 }
 
-const sx_compare_column *sx_compare_diff_worst(const sx_compare_diff *d, const char *globs)
-{
-    const sx_compare_column *worst = NULL;
-    for (size_t c = 0; c < d->column_count; c++) {
-        const sx_compare_column *col = &d->columns[c];
-        if (sx_compare_glob_match(globs, col->name) &&
-            (worst == NULL || col->max_rel_peak > worst->max_rel_peak)) {
-            worst = col;
-        }
-    }
-    return worst;
-}
-
 static int by_ratio_desc(const void *x, const void *y)
 {
     const sx_compare_column *a = *(const sx_compare_column *const *)x;
