@@ -24,12 +24,19 @@
  * finely than B: golden data keeps every n-th row). A different number of units,
  * a missing column or a non-finite value is an error, never a silent skip.
  *
- * Pass/fail (numdiff-style, abs OR rel): a pair of values passes when
- *   |a - b| <= abs_tol   or   |a - b| <= rel_tol * max(|a|, |b|).
- * A column passes when every matched pair passes; the run passes when every
- * selected column passes. worst_ratio = max_k |a_k - b_k| / max(abs_tol,
- * rel_tol * max(|a_k|, |b_k|)) summarizes a column: <= 1 passes. Tolerances can be
- * given per column (fnmatch globs, first match wins) over the global abs/rel pair.
+ * Pass/fail (numdiff-style, abs OR rel, with a magnitude floor): a pair passes when
+ *   |a - b| <= abs_tol   or   |a - b| <= rel_tol * max(|a|, |b|, floor_g),
+ * floor_g = floor_frac * P_g, P_g the peak magnitude of the column's quantity group
+ * (sx_compare_group: theta, omega, delta, t_stop, hinge positions, velocities,
+ * accelerations, forces) over all its columns and matched rows of both runs. The
+ * floor keeps a relative test meaningful for values near 0 (a pinned hinge at x = 0
+ * in one run and 1e-8 m in the other is 1e-8 m off, not 100 %): a magnitude below
+ * floor_frac of the group's scale counts as that fraction. floor_frac = 0 gives the
+ * plain numdiff test. A column passes when every matched pair passes; the run passes
+ * when every selected column passes. worst_ratio = max_k |a_k - b_k| / max(abs_tol,
+ * rel_tol * max(|a_k|, |b_k|, floor_g)) summarizes a column: <= 1 passes. Tolerances can
+ * be given per column (fnmatch globs, first match wins) over the global abs/rel pair;
+ * the floor applies to them too.
  *
  * Units: SI, as in the result files; errors carry the unit of their column.
  */
@@ -58,6 +65,24 @@ typedef enum sx_compare_kind {
     SX_COMPARE_KIND_STOP_TIME /* t of the last row (pseudo-column "t_stop") */
 } sx_compare_kind;
 
+/* Quantity group of a column (one unit each): the scale of the magnitude floor and of
+ * the golden tolerances. */
+typedef enum sx_compare_group {
+    SX_COMPARE_GROUP_THETA = 0,    /* rad */
+    SX_COMPARE_GROUP_OMEGA,        /* rad/s */
+    SX_COMPARE_GROUP_DELTA,        /* rad/s^2 */
+    SX_COMPARE_GROUP_TIME,         /* s: t_stop */
+    SX_COMPARE_GROUP_POSITION,     /* m: hinge x, y */
+    SX_COMPARE_GROUP_VELOCITY,     /* m/s: hinge vx, vy */
+    SX_COMPARE_GROUP_ACCELERATION, /* m/s^2: hinge ax, ay */
+    SX_COMPARE_GROUP_FORCE,        /* N: joint fx, fy, mag, prism_x */
+    SX_COMPARE_GROUP_COUNT
+} sx_compare_group;
+
+/* Name and unit of a group, e.g. "position", "m". */
+const char *sx_compare_group_name(sx_compare_group g);
+const char *sx_compare_group_unit(sx_compare_group g);
+
 /* Per-column tolerance override: columns matching `glob` (fnmatch) use abs/rel. */
 typedef struct sx_compare_tolerance {
     char glob[64];
@@ -69,6 +94,7 @@ typedef struct sx_compare_tolerance {
 typedef struct sx_compare_diff_options {
     double abs_tol;      /* default 1e-12 */
     double rel_tol;      /* default 1e-9 */
+    double floor_frac;   /* magnitude floor, fraction of the group's peak; default 0.01 */
     double time_tol;     /* row matching, default 1e-9 s */
     const char *columns; /* comma-separated fnmatch globs selecting columns; NULL: all */
     int subset;          /* 1: run A may have regular rows that B lacks */
@@ -85,7 +111,9 @@ typedef struct sx_compare_column {
     sx_compare_file file;
     sx_compare_kind kind;
     int index, field;       /* point/joint index and field, see sx_compare_kind */
+    sx_compare_group group;
     double abs_tol, rel_tol;/* tolerances applied to this column */
+    double floor;           /* magnitude floor floor_frac * P_g of its group */
     double max_abs;         /* max |b - a| over matched rows */
     double max_t;           /* A's t of that row */
     double max_theta;       /* A's theta of that row */
@@ -109,6 +137,8 @@ typedef struct sx_compare_diff {
     size_t *pair_a, *pair_b;    /* [matched] */
     double t_stop_a, t_stop_b;  /* time of the last rows */
     double theta_stop_a, theta_stop_b;
+    double group_peak[SX_COMPARE_GROUP_COUNT]; /* P_g over every column of the group */
+    double floor_frac;
     size_t column_count;
     sx_compare_column *columns; /* selected columns, in file order */
     size_t failed_columns;
@@ -135,11 +165,8 @@ double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t
 /* Column by name, NULL if not selected. */
 const sx_compare_column *sx_compare_diff_find(const sx_compare_diff *d, const char *name);
 
-/* The column with the largest max_rel_peak (ties: first) among those whose name
- * matches any of the comma-separated globs; NULL if none. */
-const sx_compare_column *sx_compare_diff_worst(const sx_compare_diff *d, const char *globs);
-
-/* Print a summary line and the `top` worst columns (by worst_ratio) as a table. */
+/* Print the summary lines (PASS/FAIL, the stop rows) and, for top > 0, the floors of
+ * the groups and the `top` worst columns (by worst_ratio) as a table. */
 void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top);
 
 /* Write every column's statistics as CSV (one header line, %.17g) to dir/name. */
@@ -389,11 +416,12 @@ typedef struct sx_compare_audit {
     double m0[3], m2[3], c1[3];        /* [ic, long, short] */
     double m0_j[3], m0_rest[3];        /* M0 = m0_j * J + m0_rest (J: pole inertia) */
     sx_compare_audit_terms terms[SX_COMPARE_AUDIT_THETAS];
-    /* section 4: theta where |delta| and the worst joint force first exceed 2, 10,
-     * 100 x their t = 0 values (NaN: never), and where they peak */
+    /* section 4: theta where |delta|, the worst joint force and the worst hinge
+     * acceleration first exceed 2, 10, 100 x their t = 0 values (NaN: never), and where
+     * they peak */
     double rise_delta[3], rise_force[3], rise_accel[3];
-    double peak_delta_theta, peak_force_theta;
-    double initial_delta, initial_force;
+    double peak_delta_theta, peak_force_theta, peak_accel_theta;
+    double initial_delta, initial_force, initial_accel;
 } sx_compare_audit;
 
 /* Run the audit of case c; ode (may be NULL) is the finest ODE run, ode_dt its step.
@@ -402,7 +430,8 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
                                const sx_result *ic_result, const sx_result *ode, double ode_dt,
                                sx_compare_audit *audit, char *err, size_t errlen);
 
-/* Write audit.md and audit.json into dir. */
+/* Write audit.md and audit.json into dir, and the audit's finding into dir/report.md
+ * (sx_compare_report_put_finding). */
 sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, const char *dir,
                                  char *err, size_t errlen);
 
@@ -456,8 +485,41 @@ sx_status sx_compare_probe_run(const sx_case *c, const sx_result *reference,
                                char *err, size_t errlen);
 void sx_compare_probe_destroy(sx_compare_probe *p); /* NULL is a no-op */
 
-/* Write probe.csv and probe.md for a set of probe series into dir. */
+/* Write probe.csv and probe.md for a set of probe series into dir, and the probe's
+ * finding into dir/report.md (sx_compare_report_put_finding). */
 sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t count,
                                  const sx_case *c, const char *dir, char *err, size_t errlen);
+
+/* ---------------------------------------------------------------- headline
+ *
+ * The findings in words, computed from the numbers, for the top of report.md and for
+ * the summary a command prints. Each writes into buf (truncated, NUL-terminated) and
+ * returns buf. */
+
+/* The audit's sentence: how early or late the printed eq. 35 (long form) reaches
+ * theta_stop against the IC solution (relative, and both times; the ODE model's time
+ * when it ran), its peak joint force against the IC's, the short form's stop time, and
+ * the loads of the case that the printed eq. 35 ignores (tip loads, slider mass). */
+const char *sx_compare_audit_headline(const sx_compare_audit *a, const sx_case *c, char *buf,
+                                      size_t len);
+
+/* The probe's sentence, from series 0 (the worst theta of the best probe step at rest;
+ * the velocity part the moving states miss) and the first fixed-CFM series (K). */
+const char *sx_compare_probe_headline(const sx_compare_probe *const *probes, size_t count,
+                                      char *buf, size_t len);
+
+/* Both, one a line ("Paper audit: ..." and "Force probe: ..."): a NULL without the
+ * audit, count 0 without the probe. */
+const char *sx_compare_headline(const sx_compare_audit *a, const sx_case *c,
+                                const sx_compare_probe *const *probes, size_t count,
+                                char *buf, size_t len);
+
+/* Put the finding `label` ("Paper audit", "Force probe") into the Findings section at
+ * the top of dir/report.md (made after the title when missing), replacing an earlier
+ * one of that label; rewritten atomically. SX_OK without doing anything when
+ * dir/report.md does not exist. sx_compare_audit_write and sx_compare_probe_write
+ * call it, so report.md written before them (sx_compare_study_write) gets both. */
+sx_status sx_compare_report_put_finding(const char *dir, const char *label, const char *text,
+                                        char *err, size_t errlen);
 
 #endif /* SX_COMPARE_H */
