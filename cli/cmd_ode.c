@@ -8,10 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Health limits above which a finished run is flagged (paper case: 2.8e-5 and 3.2e-4 at
- * dt = 1e-3, the coarsest step of the compare ladder). */
-#define ODE_SEPARATION_WARN 1e-3 /* joint separation / pole length */
-#define ODE_ENERGY_WARN 1e-2     /* relative energy residual */
 
 static void ode_usage(FILE *out)
 {
@@ -26,8 +22,17 @@ static void ode_usage(FILE *out)
           "  --stepper S        world (dWorldStep, default) or quick (dWorldQuickStep)\n"
           "  --erp E            error reduction parameter in [0, 1] (default 1)\n"
           "  --cfm C            constraint force mixing >= 0 (default 1e-8 * dt)\n"
+          "  --allow-coarse     write the results even when the run's health figures are\n"
+          "                     past the hard limits (see below)\n"
           "  -h, --help         this text\n\n"
-          "exit status: 0 ok, 1 solver or output failure, 2 bad input or usage.\n",
+          "DT must divide the sample interval into whole steps or be a whole multiple of it,\n"
+          "and the run may take at most 1e9 steps.\n"
+          "Health: a joint separation above 1e-3 of the pole length or an energy residual\n"
+          "above 1e-2 is a warning (in summary.json \"warnings\"); above 1e-2 of the pole\n"
+          "length or 5e-2 the run is no result: nothing is written, exit 1, and the message\n"
+          "names a --dt that should do (unless --allow-coarse).\n\n"
+          "exit status: 0 ok, 1 solver or output failure or a run past the health limits,\n"
+          "2 bad input or usage.\n",
           out);
 }
 
@@ -46,7 +51,8 @@ static int parse_nonnegative(const char *option, const char *text, double *out)
 /* summary.json, laid out as the analytic one (tool, model, case, settings, stop, steps,
  * checks, peak_force, wall_time_s) plus the ODE health figures under "checks". */
 static cJSON *summary_json(const sx_case *c, const sx_odesim_options *opt,
-                           const sx_odesim_stats *s, const sx_topology *topo, size_t rows)
+                           const sx_odesim_stats *s, const sx_topology *topo, size_t rows,
+                           const char *warning)
 {
     cJSON *o = cJSON_CreateObject();
     if (o == NULL) {
@@ -102,14 +108,18 @@ static cJSON *summary_json(const sx_case *c, const sx_odesim_options *opt,
     cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
+    cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");
+    if (warning[0] != '\0') {
+        cJSON_AddItemToArray(warnings, cJSON_CreateString(warning));
+    }
     return o;
 }
 
 static int write_summary(const char *dir, const sx_case *c, const sx_odesim_options *opt,
                          const sx_odesim_stats *stats, const sx_topology *topo,
-                         const sx_result *res)
+                         const sx_result *res, const char *warning)
 {
-    cJSON *root = summary_json(c, opt, stats, topo, res->rows);
+    cJSON *root = summary_json(c, opt, stats, topo, res->rows, warning);
     if (root != NULL) {
         sx_cli_clearance_summary(root, c, res);
     }
@@ -145,11 +155,16 @@ int sx_cmd_ode(int argc, char **argv)
     const char *case_path = NULL;
     const char *dir = "out/ode";
     sx_odesim_options opt = sx_odesim_default_options();
+    int allow_coarse = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
             ode_usage(stdout);
             return 0;
+        }
+        if (strcmp(a, "--allow-coarse") == 0) {
+            allow_coarse = 1;
+            continue;
         }
         int has_value = i + 1 < argc;
         if (strcmp(a, "-o") == 0 || strcmp(a, "--dt") == 0 || strcmp(a, "--stepper") == 0 ||
@@ -204,6 +219,11 @@ int sx_cmd_ode(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         return sx_status_exit_code(st);
     }
+    st = sx_odesim_dt_check(&c, opt.dt, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("ode %s: %s", case_path, err);
+        return 2;
+    }
     sx_topology *topo = sx_topology_create(c.units);
     sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
     if (res == NULL) {
@@ -219,13 +239,24 @@ int sx_cmd_ode(int argc, char **argv)
         rc = sx_status_exit_code(st) == 2 ? 2 : 1;
         goto done;
     }
+    /* a run that holds its joints this badly is no result: refused, or flagged */
+    char health[512];
+    double dt_ok = opt.dt;
+    sx_odesim_health verdict = sx_odesim_health_check(&c, &opt, &stats, &dt_ok, health,
+                                                      sizeof health);
+    if (verdict == SX_ODESIM_HEALTH_HOPELESS && !allow_coarse) {
+        sx_cli_error("ode %s: %s; nothing written (--allow-coarse writes it anyway)", case_path,
+                     health);
+        rc = 1;
+        goto done;
+    }
     st = sx_result_write(res, topo, dir, err, sizeof err);
     if (st != SX_OK) {
         sx_cli_error("%s", err);
         rc = 1;
         goto done;
     }
-    rc = write_summary(dir, &c, &opt, &stats, topo, res);
+    rc = write_summary(dir, &c, &opt, &stats, topo, res, health);
     if (rc != 0) {
         goto done;
     }
@@ -242,15 +273,8 @@ int sx_cmd_ode(int argc, char **argv)
            stats.max_axis_offset, stats.max_z, stats.max_tilt, stats.energy_residual,
            stats.messages);
     printf("  %ld steps, %.3g us/step; wrote %s\n", stats.steps, stats.us_per_step, dir);
-    /* a run that holds its joints this badly is written, but not to be trusted */
-    if (stats.max_separation > ODE_SEPARATION_WARN * c.pole_length ||
-        stats.energy_residual > ODE_ENERGY_WARN) {
-        fprintf(stderr,
-                "scissor-xval: warning: ode %s: dt %g is too coarse for this case: joint "
-                "separation %.3g m (%.2g of the pole length; warn above %g), energy residual "
-                "%.3g (warn above %g); try a smaller --dt\n",
-                case_path, opt.dt, stats.max_separation, stats.max_separation / c.pole_length,
-                ODE_SEPARATION_WARN, stats.energy_residual, ODE_ENERGY_WARN);
+    if (verdict != SX_ODESIM_HEALTH_OK) {
+        sx_cli_error("warning: ode %s: %s", case_path, health);
     }
 done:
     sx_result_destroy(res);

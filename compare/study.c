@@ -2,6 +2,7 @@
  * tables, per-joint errors, theta bins and the verdict. */
 #include "compare.h"
 #include "models.h"
+#include "odesim.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -226,12 +227,9 @@ static sx_status check_ladder(const sx_case *c, const sx_compare_study_options *
     }
     for (size_t k = 0; k < opt->dt_count; k++) {
         double dt = opt->dt[k];
-        double n = c->sample_interval / dt;
-        if (!(dt > 0.0) || !isfinite(dt) || fabs(n - nearbyint(n)) > 1e-9 * n || n < 0.5) {
-            snprintf(err, errlen,
-                     "--dt: %g s does not divide the sample interval %g s into whole steps", dt,
-                     c->sample_interval);
-            return SX_ERR_INPUT;
+        sx_status st = sx_odesim_dt_check(c, dt, err, errlen); /* the rule of `ode` too */
+        if (st != SX_OK) {
+            return st;
         }
         if (k > 0 && !(dt < opt->dt[k - 1])) {
             snprintf(err, errlen, "--dt: expected decreasing time steps, got %g after %g", dt,

@@ -159,4 +159,38 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo,
                         const sx_odesim_options *opt, sx_result *out, sx_odesim_stats *stats,
                         char *err, size_t errlen);
 
+/* ----------------------------------------------------------- step rule and run health */
+
+/* The fixed-step rule of every run on the sample grid (`ode` and compare's ladders):
+ * dt divides the sample interval into whole steps or is a whole multiple of it (the
+ * sample instants k * interval fall on a fixed pattern of step instants), and the run
+ * needs at most SX_ODESIM_MAX_STEPS steps up to t_end. SX_ERR_INPUT with a one-line
+ * "--dt: ..." message otherwise (the step count in it). */
+#define SX_ODESIM_MAX_STEPS 1e9
+sx_status sx_odesim_dt_check(const sx_case *c, double dt, char *err, size_t errlen);
+
+/* The health limits of a finished run, from its joint separation (relative to the pole
+ * length) and its energy residual. Both fall as dt^2 (leapfrog; paper case: 1.4e-5 m
+ * and 3.1e-4 at dt = 1e-3, 1.5e-3 m and 0.034 at dt = 1e-2, 0.28 m and 0.97 at dt =
+ * 0.5). Above WARN the run is flagged; above LIMIT it is not a result (the peak force
+ * of the paper case is 67 N at dt = 0.5 against 8885 N): `ode` refuses to write it. */
+#define SX_ODESIM_SEPARATION_WARN 1e-3  /* joint separation / pole length */
+#define SX_ODESIM_ENERGY_WARN 1e-2      /* relative energy residual */
+#define SX_ODESIM_SEPARATION_LIMIT 1e-2 /* joint separation / pole length */
+#define SX_ODESIM_ENERGY_LIMIT 5e-2     /* relative energy residual */
+
+typedef enum sx_odesim_health {
+    SX_ODESIM_HEALTH_OK = 0,      /* below both warning levels */
+    SX_ODESIM_HEALTH_WARN = 1,    /* a figure above its warning level */
+    SX_ODESIM_HEALTH_HOPELESS = 2 /* a figure above its hard limit */
+} sx_odesim_health;
+
+/* Judge a finished run. msg gets the figures against their levels (one line, no
+ * "warning:" prefix, "" when OK); *dt_ok a step that should bring both figures below
+ * their warning levels, from the order-2 scaling (dt * sqrt(level / figure), 0.8
+ * margin, snapped to the step rule above). */
+sx_odesim_health sx_odesim_health_check(const sx_case *c, const sx_odesim_options *opt,
+                                        const sx_odesim_stats *s, double *dt_ok, char *msg,
+                                        size_t msglen);
+
 #endif /* SX_ODESIM_H */

@@ -42,10 +42,39 @@ for f in trajectory.csv hinges.csv forces.csv; do   # two processes, bit-identic
     cmp -s "$tmp/o/$f" "$tmp/o2/$f" || { echo "FAIL rerun: $f differs"; fail=1; }
 done
 check quick 0 "$exe" ode "$tmp/short.ini" -o "$tmp/q" --stepper quick
-# a far too coarse step: written, with a warning naming the health figures
-check coarse 0 "$exe" ode "$data/cases/paper.ini" -o "$tmp/c" --dt 0.05
-grep -q "warning: .*dt 0.05 is too coarse.*joint separation" "$tmp/err" ||
+# a far too coarse step: written only with --allow-coarse, with a warning naming the
+# health figures (and recorded in summary.json)
+check coarse 0 "$exe" ode "$data/cases/paper.ini" -o "$tmp/c" --dt 0.05 --allow-coarse
+grep -q "warning: .*dt 0.05 s is too coarse.*joint separation" "$tmp/err" ||
     { echo "FAIL coarse: no warning"; cat "$tmp/err"; fail=1; }
+grep -q '"warnings":[[:space:]]*\[[[:space:]]*"dt 0.05 s is too coarse' "$tmp/c/summary.json" ||
+    { echo "FAIL coarse: warning not in summary.json"; fail=1; }
+# past the hard limits (joint separation > 1e-2 l or energy residual > 5e-2): no result
+for dt in 0.5 0.05; do
+    check hopeless-$dt 1 "$exe" ode "$data/cases/paper.ini" -o "$tmp/h$dt" --dt $dt
+    grep -q "dt $dt s is too coarse for this case: joint separation .* (.* of the pole length; limit 0.01), energy residual .* (limit 0.05); --dt .* should do; nothing written" "$tmp/err" ||
+        { echo "FAIL hopeless-$dt: message"; cat "$tmp/err"; fail=1; }
+    [ ! -e "$tmp/h$dt" ] || { echo "FAIL hopeless-$dt: files written"; fail=1; }
+done
+# the suggested dt does do: no warning at 0.005 (what dt 0.05 suggests)
+grep -q -- "--dt 0.005 should do" "$tmp/err" || { echo "FAIL hopeless: suggestion"; cat "$tmp/err"; fail=1; }
+check suggested 0 "$exe" ode "$data/cases/paper.ini" -o "$tmp/s" --dt 0.005
+[ ! -s "$tmp/err" ] || { echo "FAIL suggested dt warns"; cat "$tmp/err"; fail=1; }
+grep -q '"warnings":[[:space:]]*\[\]' "$tmp/s/summary.json" ||
+    { echo "FAIL suggested: summary.json lacks an empty warnings list"; fail=1; }
+# the warning band: written, warned, exit 0
+check warn-band 0 "$exe" ode "$data/cases/paper.ini" -o "$tmp/w" --dt 0.01
+grep -q "warning: .*dt 0.01 s is too coarse.*warn above" "$tmp/err" ||
+    { echo "FAIL warn-band: no warning"; cat "$tmp/err"; fail=1; }
+# absurd step counts and steps off the sample grid: the rule compare applies too
+check tiny-dt 2 timeout 20 "$exe" ode "$data/cases/paper.ini" -o "$tmp/t" --dt 1e-12
+grep -q -- "--dt: 1e-12 s needs 1e+13 steps" "$tmp/err" || { echo "FAIL tiny-dt message"; cat "$tmp/err"; fail=1; }
+check off-grid 2 "$exe" ode "$data/cases/paper.ini" -o "$tmp/g" --dt 0.0015
+grep -q -- "--dt: 0.0015 s does not divide the sample interval 0.001 s" "$tmp/err" ||
+    { echo "FAIL off-grid message"; cat "$tmp/err"; fail=1; }
+check off-grid-compare 2 "$exe" compare "$data/cases/paper.ini" -o "$tmp/cg" --dt 0.0015
+grep -q -- "--dt: 0.0015 s does not divide the sample interval 0.001 s" "$tmp/err" ||
+    { echo "FAIL off-grid compare message"; cat "$tmp/err"; fail=1; }
 check fine 0 "$exe" ode "$tmp/short.ini" -o "$tmp/f" --dt 2e-4
 [ ! -s "$tmp/err" ] || { echo "FAIL fine: unexpected stderr"; cat "$tmp/err"; fail=1; }
 check missing-case 1 "$exe" ode "$tmp/nope.ini"   # an I/O error, as for analytic

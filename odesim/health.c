@@ -1,0 +1,72 @@
+/* health.c -- the step rule shared by `ode` and compare, and the verdict on a finished
+ * run's health figures (odesim.h: the limits and why). */
+#include "odesim.h"
+
+#include <math.h>
+#include <stdio.h>
+
+/* n if x is within a relative 1e-9 of a whole number n >= 1, else 0. */
+static double whole(double x)
+{
+    const double n = nearbyint(x);
+    return n >= 1.0 && fabs(x - n) <= 1e-9 * n ? n : 0.0;
+}
+
+sx_status sx_odesim_dt_check(const sx_case *c, double dt, char *err, size_t errlen)
+{
+    if (!(dt > 0.0) || !isfinite(dt)) {
+        snprintf(err, errlen, "--dt: expected a positive step, got %g", dt);
+        return SX_ERR_INPUT;
+    }
+    const double steps = ceil(c->t_end / dt);
+    if (!(steps <= SX_ODESIM_MAX_STEPS)) {
+        snprintf(err, errlen,
+                 "--dt: %g s needs %.3g steps up to t_end = %g s (at most %.0e); choose a "
+                 "larger step",
+                 dt, steps, c->t_end, SX_ODESIM_MAX_STEPS);
+        return SX_ERR_INPUT;
+    }
+    if (whole(c->sample_interval / dt) == 0.0 && whole(dt / c->sample_interval) == 0.0) {
+        snprintf(err, errlen,
+                 "--dt: %g s does not divide the sample interval %g s into whole steps (nor "
+                 "is it a whole multiple of it)",
+                 dt, c->sample_interval);
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
+}
+
+/* The largest step <= dt that satisfies the step rule. */
+static double snap_dt(const sx_case *c, double dt)
+{
+    const double h = c->sample_interval;
+    return dt >= h ? floor(dt / h) * h : h / ceil(h / dt * (1.0 - 1e-12));
+}
+
+sx_odesim_health sx_odesim_health_check(const sx_case *c, const sx_odesim_options *opt,
+                                        const sx_odesim_stats *s, double *dt_ok, char *msg,
+                                        size_t msglen)
+{
+    const double sep = s->max_separation / c->pole_length;
+    const double energy = s->energy_residual;
+    /* figure / warning level: the order-2 scaling gives the step */
+    const double ratio = fmax(sep / SX_ODESIM_SEPARATION_WARN, energy / SX_ODESIM_ENERGY_WARN);
+    *dt_ok = opt->dt;
+    if (msglen > 0) {
+        msg[0] = '\0';
+    }
+    if (!(ratio > 1.0)) {
+        return SX_ODESIM_HEALTH_OK;
+    }
+    *dt_ok = snap_dt(c, 0.8 * opt->dt / sqrt(ratio));
+    const int hopeless = !(sep <= SX_ODESIM_SEPARATION_LIMIT) ||
+                         !(energy <= SX_ODESIM_ENERGY_LIMIT);
+    const double sep_level = hopeless ? SX_ODESIM_SEPARATION_LIMIT : SX_ODESIM_SEPARATION_WARN;
+    const double energy_level = hopeless ? SX_ODESIM_ENERGY_LIMIT : SX_ODESIM_ENERGY_WARN;
+    snprintf(msg, msglen,
+             "dt %g s is too coarse for this case: joint separation %.3g m (%.2g of the pole "
+             "length; %s %g), energy residual %.3g (%s %g); --dt %g should do",
+             opt->dt, s->max_separation, sep, hopeless ? "limit" : "warn above", sep_level,
+             energy, hopeless ? "limit" : "warn above", energy_level, *dt_ok);
+    return hopeless ? SX_ODESIM_HEALTH_HOPELESS : SX_ODESIM_HEALTH_WARN;
+}
