@@ -7,6 +7,35 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+
+/* The study directory is complete only when this marker is gone (and report.md is
+ * there): written before any work, removed last. */
+#define INCOMPLETE_MARKER ".incomplete"
+
+/* Remove dir/name; a missing file is no error. */
+static sx_status remove_in(const char *dir, const char *name, char *err, size_t errlen)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%.4000s/%s", dir, name);
+    if (unlink(path) != 0 && errno != ENOENT) {
+        snprintf(err, errlen, "%.900s: cannot remove: %s", path, strerror(errno));
+        return SX_ERR_IO;
+    }
+    return SX_OK;
+}
+
+static sx_status mark_incomplete(const char *dir, char *err, size_t errlen)
+{
+    sx_status st = sx_mkdir_p(dir, err, errlen);
+    if (st == SX_OK) {
+        st = sx_write_file_atomic(dir, INCOMPLETE_MARKER,
+                                  "scissor-xval compare: this study is running or was "
+                                  "interrupted; it is complete when this file is gone\n",
+                                  err, errlen);
+    }
+    return st == SX_OK ? remove_in(dir, "report.md", err, errlen) : st; /* an old report */
+}
 
 static void compare_usage(FILE *out)
 {
@@ -38,7 +67,11 @@ static void compare_usage(FILE *out)
           "theta_rel, omega_rel, delta_rel, position_rel, velocity_rel, acceleration_rel,\n"
           "force_rel (max abs error / peak), stop_time_abs (s), order_min (observed order of\n"
           "theta and of every joint force between the two finest dt).\n\n"
-          "exit status: 0 pass, 1 fail (or a model failed), 2 bad input.\n",
+          "A progress line per run (model, dt, steps, seconds) goes to stderr (-q: none).\n"
+          "DIR holds a file .incomplete until the whole study is written: a directory\n"
+          "with it (after a failure or an interrupt) is not a finished study.\n\n"
+          "exit status: 0 pass, 1 fail (or a model failed), 2 bad input, 130 interrupted\n"
+          "(SIGINT/SIGTERM; the worker process is stopped too, .incomplete stays).\n",
           out);
 }
 
@@ -161,11 +194,18 @@ int sx_cmd_compare(int argc, char **argv)
         outdir = defdir;
     }
     opt.output_dir = outdir;
+    opt.progress = quiet ? NULL : stderr;
+    sx_interrupt_install();
+    st = mark_incomplete(outdir, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("compare %s: %s", case_path, err);
+        return sx_status_exit_code(st);
+    }
     sx_compare_study *s = NULL;
     st = sx_compare_study_run(&c, &opt, &s, err, sizeof err);
     if (st != SX_OK) {
         sx_cli_error("compare %s: %s", case_path, err);
-        return st == SX_ERR_INPUT ? 2 : 1;
+        return sx_status_exit_code(st);
     }
     int made = 0;
     char warning[SX_ERRLEN] = "";
@@ -244,10 +284,17 @@ int sx_cmd_compare(int argc, char **argv)
             sx_compare_probe_destroy(probes[k]);
         }
     }
+    if (st == SX_OK && sx_interrupted()) {
+        snprintf(err, sizeof err, "interrupted by signal %d", sx_interrupted());
+        st = SX_ERR_INTERRUPTED;
+    }
+    if (st == SX_OK) {
+        st = remove_in(outdir, INCOMPLETE_MARKER, err, sizeof err);
+    }
     if (st != SX_OK) {
-        sx_cli_error("%s", err);
+        sx_cli_error("compare %s: %s", case_path, err);
         sx_compare_study_destroy(s);
-        return 1;
+        return sx_status_exit_code(st);
     }
     if (!quiet) {
         sx_compare_study_print(s, stdout);

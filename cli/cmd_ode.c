@@ -7,6 +7,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+
+/* A progress line on a terminal's stderr, rewritten in place. */
+static void show_progress(void *ctx, double t, long steps)
+{
+    const sx_case *c = ctx;
+    fprintf(stderr, "\rode: t = %.3f s of at most %g s, %ld steps", t, c->t_end, steps);
+    fflush(stderr);
+}
 
 
 static void ode_usage(FILE *out)
@@ -32,7 +41,7 @@ static void ode_usage(FILE *out)
           "length or 5e-2 the run is no result: nothing is written, exit 1, and the message\n"
           "names a --dt that should do (unless --allow-coarse).\n\n"
           "exit status: 0 ok, 1 solver or output failure or a run past the health limits,\n"
-          "2 bad input or usage.\n",
+          "2 bad input or usage, 130 interrupted (SIGINT/SIGTERM; nothing half-written).\n",
           out);
 }
 
@@ -232,11 +241,20 @@ int sx_cmd_ode(int argc, char **argv)
         return 1;
     }
     sx_odesim_stats stats;
+    const int tty = isatty(STDERR_FILENO);
+    if (tty) {
+        opt.progress = show_progress;
+        opt.progress_ctx = &c;
+    }
+    sx_interrupt_install();
     st = sx_odesim_run(&c, topo, &opt, res, &stats, err, sizeof err);
+    if (tty && stats.steps >= 1024) {
+        fputs("\r\033[K", stderr); /* clear the progress line */
+    }
     int rc = 0;
     if (st != SX_OK) {
-        sx_cli_error("%s", err);
-        rc = sx_status_exit_code(st) == 2 ? 2 : 1;
+        fprintf(stderr, "%s: %s\n", c.path, err);
+        rc = sx_status_exit_code(st);
         goto done;
     }
     /* a run that holds its joints this badly is no result: refused, or flagged */
@@ -253,7 +271,7 @@ int sx_cmd_ode(int argc, char **argv)
     st = sx_result_write(res, topo, dir, err, sizeof err);
     if (st != SX_OK) {
         sx_cli_error("%s", err);
-        rc = 1;
+        rc = sx_status_exit_code(st);
         goto done;
     }
     rc = write_summary(dir, &c, &opt, &stats, topo, res, health);

@@ -280,6 +280,7 @@ typedef struct sx_compare_study_options {
     const char *output_dir;           /* NULL: run in memory only */
     int jobs;  /* 2: the finest rung runs in a child process (needs output_dir; its result
                 * is read back from the files, %.17g round trip); default 1 */
+    FILE *progress; /* one line per finished run (model, dt, steps, seconds); NULL: none */
 } sx_compare_study_options;
 
 /* Default: ladder ODE, dt = 1e-3, 5e-4, ..., 3.125e-5. */
@@ -317,7 +318,8 @@ typedef struct sx_compare_study {
 
 /* Run the reference and the ladder; with opt->output_dir, write DIR/analytic/ and one
  * directory per dt (sx_result_write + summary.json). SX_ERR_INPUT for a bad ladder;
- * a model failure is reported with the dt. */
+ * a model failure is reported with the dt. A SIGINT/SIGTERM (sx_interrupted) ends it
+ * with SX_ERR_INTERRUPTED; a worker process is signalled and waited for, never left. */
 sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options *opt,
                                sx_compare_study **out, char *err, size_t errlen);
 

@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -291,6 +292,21 @@ static sx_status write_run(const sx_case *c, const sx_topology *topo, const sx_r
     return st == SX_OK ? write_run_summary(c, info, model, dir, err, errlen) : st;
 }
 
+/* One progress line for a finished run. */
+static void progress_line(const sx_compare_study_options *opt, const sx_compare_run_info *info)
+{
+    if (opt->progress == NULL) {
+        return;
+    }
+    char dt[32] = "reference";
+    if (info->dt > 0.0) {
+        snprintf(dt, sizeof dt, "dt %g s", info->dt);
+    }
+    fprintf(opt->progress, "compare: %-14s %-13s %9ld steps %8.2f s\n", info->label, dt,
+            info->steps, info->wall_time);
+    fflush(opt->progress);
+}
+
 /* The finest rung in a child process: it runs the model, writes its directory and
  * sends back its status, figures and message through a pipe. */
 typedef struct child_report {
@@ -362,10 +378,15 @@ static sx_status child_finish(child_job *job, const sx_compare_study_options *op
     child_report rep;
     char *p = (char *)&rep;
     size_t got = 0;
+    int forwarded = 0;
     while (got < sizeof rep) {
         ssize_t n = read(job->fd, p + got, sizeof rep - got);
         if (n <= 0) {
             if (n < 0 && errno == EINTR) {
+                if (sx_interrupted() && !forwarded) { /* the worker stops and reports */
+                    kill(job->pid, SIGTERM);
+                    forwarded = 1;
+                }
                 continue;
             }
             break;
@@ -373,6 +394,7 @@ static sx_status child_finish(child_job *job, const sx_compare_study_options *op
         got += (size_t)n;
     }
     close(job->fd);
+    job->fd = -1;
     int status = 0;
     while (waitpid(job->pid, &status, 0) < 0 && errno == EINTR) {
     }
@@ -497,6 +519,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     if (st != SX_OK) {
         goto fail;
     }
+    progress_line(opt, &s->reference);
     st = write_run(c, s->topo, s->reference_result, &s->reference, "analytic", opt->output_dir,
                    err, errlen);
     if (st != SX_OK) {
@@ -531,6 +554,13 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
             if (st != SX_OK) {
                 goto fail;
             }
+        }
+        progress_line(opt, &lv->run);
+        if (sx_interrupted()) { /* between runs (a run itself polls every step) */
+            snprintf(err, errlen, "interrupted by signal %d after %s", sx_interrupted(),
+                     lv->run.label);
+            st = SX_ERR_INTERRUPTED;
+            goto fail;
         }
         sx_compare_diff *d = NULL;
         st = match(s->reference_result, runs[k], s->topo, &d, msg, sizeof msg);
@@ -621,7 +651,8 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     *out = s;
     return SX_OK;
 fail:
-    if (job.pid > 0) { /* the child is ours: wait for it, never leave it behind */
+    if (job.pid > 0) { /* the child is ours: stop it and wait, never leave it behind */
+        kill(job.pid, SIGTERM);
         close(job.fd);
         int status = 0;
         while (waitpid(job.pid, &status, 0) < 0 && errno == EINTR) {

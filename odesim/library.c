@@ -150,6 +150,7 @@ double sx_odesim_effective_cfm(const sx_odesim_options *opt, double dt)
 sx_odesim_options sx_odesim_default_options(void)
 {
     sx_odesim_options o;
+    memset(&o, 0, sizeof o);
     o.dt = 1e-4;
     o.stepper = SX_ODESIM_STEPPER_WORLD;
     o.erp = SX_ODESIM_DEFAULT_ERP;

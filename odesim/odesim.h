@@ -61,6 +61,10 @@ typedef struct sx_odesim_options {
     double cfm;                /* constraint force mixing, world-wide; < 0: automatic,
                                   SX_ODESIM_CFM_PER_DT * dt (odesim/README.md) */
     int quick_iterations;      /* SOR iterations of dWorldQuickStep */
+    /* Called about every 0.25 s of wall time during a run with the time reached and the
+     * steps taken (a progress display); NULL (default): none. */
+    void (*progress)(void *ctx, double t, long steps);
+    void *progress_ctx;
 } sx_odesim_options;
 
 /* The automatic CFM per second of step: CFM/dt must stay above ~1e-9 or dWorldStep's
@@ -152,6 +156,8 @@ typedef struct sx_odesim_stats {
     char last_message[256]; /* the last one, "" if none */
 } sx_odesim_stats;
 
+/* The run polls sx_interrupted() every step: a SIGINT/SIGTERM (once the CLI installed
+ * the handler) ends it with SX_ERR_INTERRUPTED, "interrupted by signal N at t = T s". */
 /* Simulate case c from t = 0 to the first crossing of theta_stop (either direction,
  * located by linear interpolation between steps) or t_end, and fill `out` (empty) with
  * one row per sample time t_k = sx_sample_time(c, k) < t_stop plus one at t_stop. */

@@ -54,7 +54,17 @@ typedef struct run_state {
     int *sep_body1, *sep_body2;
     double *sep_lx1, *sep_lx2;
     sx_odesim_stats *stats;
+    void (*progress)(void *ctx, double t, long steps);
+    void *progress_ctx;
+    double next_progress; /* monotonic clock, s */
 } run_state;
+
+static double clock_now(clockid_t id)
+{
+    struct timespec ts;
+    clock_gettime(id, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static void cross(const double a[3], const double b[3], double out[3])
 {
@@ -274,6 +284,18 @@ static void fill_row(run_state *rs, long n, double *row)
 static sx_status advance(run_state *rs, char *err, size_t errlen)
 {
     const long n = rs->computed;
+    if (sx_interrupted()) {
+        snprintf(err, errlen, "interrupted by signal %d at t = %.17g s", sx_interrupted(),
+                 (double)n * rs->dt);
+        return SX_ERR_INTERRUPTED;
+    }
+    if (rs->progress != NULL && (n & 1023) == 0) {
+        const double now = clock_now(CLOCK_MONOTONIC);
+        if (now >= rs->next_progress) {
+            rs->progress(rs->progress_ctx, (double)n * rs->dt, n);
+            rs->next_progress = now + 0.25;
+        }
+    }
     sx_status st = sx_odesim_world_step(rs->w, rs->dt, err, errlen);
     if (st != SX_OK) {
         return st;
@@ -332,13 +354,6 @@ static sx_status emit(run_state *rs, sx_result *out, const double *a, const doub
     return SX_OK;
 }
 
-static double clock_now(clockid_t id)
-{
-    struct timespec ts;
-    clock_gettime(id, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odesim_options *opt,
                         sx_result *out, sx_odesim_stats *stats, char *err, size_t errlen)
 {
@@ -355,6 +370,8 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
     rs.topo = topo;
     rs.dt = opt->dt;
     rs.stats = stats;
+    rs.progress = opt->progress;
+    rs.progress_ctx = opt->progress_ctx;
     sx_status st = sx_odesim_world_create(c, topo, opt, c->theta0, c->omega0, &rs.w, err, errlen);
     if (st != SX_OK) {
         return st;

@@ -113,5 +113,45 @@ check "SIGINT exits 130" test $? = 130
 check "SIGINT message" grep -q "interrupted by signal 2" "$tmp/err"
 check "SIGINT leaves no result files" test -z "$(ls -A "$tmp/long" 2>/dev/null)"
 
+# SIGINT/SIGTERM to ode: exit 130, the same message, no result files
+"$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-int" >/dev/null 2>"$tmp/err" &
+pid=$!
+sleep 0.5
+kill -INT $pid
+wait $pid
+check "ode: SIGINT exits 130" test $? = 130
+check "ode: SIGINT message" grep -q "paper.ini: interrupted by signal 2 at t = " "$tmp/err"
+check "ode: SIGINT leaves no result files" test -z "$(ls -A "$tmp/ode-int" 2>/dev/null)"
+check "ode: SIGTERM exits 130" test "$(status timeout --preserve-status -s TERM 0.5 "$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-term")" = 130
+check "ode: SIGTERM message" grep -q "interrupted by signal 15" "$tmp/err"
+
+# compare: a progress line per run on stderr (-q: none); interrupted (the whole process
+# group as Ctrl-C does, or the parent alone), exit 130, the worker stopped and waited
+# for, the study marked incomplete and no report
+check "compare -q exits 0" test "$(status "$bin" compare "$data/cases/units-1.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/cmp-q")" = 0
+check "compare -q: no progress" test ! -s "$tmp/err"
+check "compare -q: complete" test -s "$tmp/cmp-q/report.md" -a ! -e "$tmp/cmp-q/.incomplete"
+check "compare exits 0" test "$(status "$bin" compare "$data/cases/units-1.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -o "$tmp/cmp-p")" = 0
+check "compare: progress line per run" test "$(grep -c '^compare: .* steps .* s$' "$tmp/err")" = 3
+check "compare: progress names dt" grep -q '^compare: ode-dt0.0005 *dt 0.0005 s ' "$tmp/err"
+for sig in INT TERM; do
+    cmp="$tmp/cmp-$sig"
+    check "compare: SIG$sig to the group exits 130" test "$(status timeout --preserve-status -s $sig 1 "$bin" compare "$data/cases/paper.ini" -o "$cmp")" = 130
+    check "compare: SIG$sig message" grep -q "compare .*paper.ini: .*interrupted by signal" "$tmp/err"
+    check "compare: SIG$sig leaves no report" test ! -e "$cmp/report.md"
+    check "compare: SIG$sig marks the study incomplete" test -e "$cmp/.incomplete"
+    check "compare: SIG$sig leaves no worker" test -z "$(pgrep -f -- "$cmp")"
+done
+cmp="$tmp/cmp-parent"
+"$bin" compare "$data/cases/paper.ini" -o "$cmp" >/dev/null 2>"$tmp/err" &
+pid=$!
+sleep 1
+kill -TERM $pid
+wait $pid
+check "compare: SIGTERM to the parent alone exits 130" test $? = 130
+check "compare: parent alone leaves no worker" test -z "$(pgrep -f -- "$cmp")"
+check "compare: parent alone leaves no report" test ! -e "$cmp/report.md" -a -e "$cmp/.incomplete"
+check "compare: the worker wrote no run" test ! -e "$cmp/ode-dt3.125e-05"
+
 echo "cli_test: $pass passed, $fail failed"
 test "$fail" = 0
