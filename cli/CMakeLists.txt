@@ -1,5 +1,5 @@
 # The thin command-line program. Each subcommand lives in its own file.
-set(SX_CLI_SOURCES main.c clearance_summary.c)
+set(SX_CLI_SOURCES main.c options.c clearance_summary.c)
 set(SX_CLI_LIBS sx_mechanism)
 if(TARGET sx_analytic)
   list(APPEND SX_CLI_SOURCES cmd_analytic.c)

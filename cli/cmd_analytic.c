@@ -18,8 +18,9 @@ static void analytic_usage(FILE *out)
           "  --method M            ic (default; eq. 33 from the influence coefficients),\n"
           "                        paper-long or paper-short (eq. 35 as printed)\n"
           "  --integrator I        rk8pd (adaptive, default) or rk4 (fixed step)\n"
-          "  --tolerance TOL       rk8pd absolute and relative tolerance (case: [run] tolerance)\n"
-          "  --rk4-step H          rk4 step in s (case: [run] rk4_step)\n"
+          "  --tolerance TOL       rk8pd absolute and relative tolerance (case: [run] tolerance,\n"
+          "                        the same range [1e-15, 1e-3])\n"
+          "  --rk4-step H          rk4 step in s (case: [run] rk4_step, in (0, sample_interval])\n"
           "  --no-write            solve (kinematics and forces included) but write nothing\n"
           "  -q, --quiet           no summary on stdout\n"
           "  -h, --help            this help\n\n"
@@ -77,30 +78,35 @@ static cJSON *summary_json(const sx_case *c, const sx_topology *topo,
 
 int sx_cmd_analytic(int argc, char **argv)
 {
+    enum { OPT_METHOD = SX_CLI_OPT_OWN, OPT_INTEGRATOR, OPT_TOLERANCE, OPT_RK4_STEP };
     static const struct option longopts[] = {
-        {"output", required_argument, NULL, 'o'},   {"method", required_argument, NULL, 'm'},
-        {"integrator", required_argument, NULL, 'i'}, {"tolerance", required_argument, NULL, 't'},
-        {"rk4-step", required_argument, NULL, 's'}, {"no-write", no_argument, NULL, 'n'},
-        {"quiet", no_argument, NULL, 'q'},          {"help", no_argument, NULL, 'h'},
+        SX_CLI_COMMON_LONGOPTS,
+        SX_CLI_NO_WRITE_LONGOPT,
+        {"method", required_argument, NULL, OPT_METHOD},
+        {"integrator", required_argument, NULL, OPT_INTEGRATOR},
+        {"tolerance", required_argument, NULL, OPT_TOLERANCE},
+        {"rk4-step", required_argument, NULL, OPT_RK4_STEP},
         {NULL, 0, NULL, 0}};
-    const char *outdir = "out/analytic";
+    sx_cli_common co = {.output = "out/analytic"};
     const char *method = NULL, *integrator = NULL;
     double tolerance = 0.0, rk4_step = 0.0;
-    int no_write = 0, quiet = 0, ch;
+    int ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, NULL)) != -1) {
+        if (sx_cli_common_option(ch, optarg, &co)) {
+            continue;
+        }
         switch (ch) {
-        case 'o': outdir = optarg; break;
-        case 'm': method = optarg; break;
-        case 'i': integrator = optarg; break;
-        case 't': if (!sx_cli_parse_positive("--tolerance", optarg, &tolerance)) return 2; break;
-        case 's': if (!sx_cli_parse_positive("--rk4-step", optarg, &rk4_step)) return 2; break;
-        case 'n': no_write = 1; break;
-        case 'q': quiet = 1; break;
+        case OPT_METHOD: method = optarg; break;
+        case OPT_INTEGRATOR: integrator = optarg; break;
+        case OPT_TOLERANCE: if (!sx_cli_parse_positive("--tolerance", optarg, &tolerance)) return 2; break;
+        case OPT_RK4_STEP: if (!sx_cli_parse_positive("--rk4-step", optarg, &rk4_step)) return 2; break;
         case 'h': analytic_usage(stdout); return 0;
         default: analytic_usage(stderr); return 2;
         }
     }
+    const char *outdir = co.output;
+    const int no_write = co.no_write, quiet = co.quiet;
     if (optind != argc - 1) {
         sx_cli_error("analytic: expected exactly one CASE file");
         analytic_usage(stderr);
@@ -108,9 +114,13 @@ int sx_cmd_analytic(int argc, char **argv)
     }
     char err[SX_ERRLEN];
     sx_case c;
-    sx_status st = sx_case_read(argv[optind], &c, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s\n", err);
+    int code = sx_cli_read_case(argv[optind], &c);
+    if (code != 0) {
+        return code;
+    }
+    /* the case file's ranges hold on the command line too */
+    if ((tolerance > 0.0 && sx_cli_case_value(&c, "--tolerance", &c.tolerance, tolerance)) ||
+        (rk4_step > 0.0 && sx_cli_case_value(&c, "--rk4-step", &c.rk4_step, rk4_step))) {
         return 2;
     }
     sx_analytic_options opt = sx_analytic_default_options(&c);
@@ -128,11 +138,8 @@ int sx_cmd_analytic(int argc, char **argv)
             return 2;
         }
     }
-    if (tolerance > 0.0) {
-        opt.tolerance = tolerance;
-    }
-    if (rk4_step > 0.0) {
-        opt.rk4_step = rk4_step;
+    if (!no_write && (code = sx_cli_output_ready(outdir)) != 0) {
+        return code;
     }
     sx_topology *topo = sx_topology_create(c.units);
     sx_result *res = topo ? sx_result_create(topo) : NULL;
@@ -144,9 +151,8 @@ int sx_cmd_analytic(int argc, char **argv)
     sx_analytic_stats stats;
     sx_interrupt_install();
     double t0 = seconds_now();
-    st = sx_analytic_run(&c, topo, &opt, res, &stats, err, sizeof err);
+    sx_status st = sx_analytic_run(&c, topo, &opt, res, &stats, err, sizeof err);
     double solve_s = seconds_now() - t0;
-    int code = 0;
     if (st != SX_OK) {
         fprintf(stderr, "%s: %s\n", c.path, err);
         code = sx_status_exit_code(st);

@@ -42,28 +42,25 @@ static double seconds_now(void)
 
 int sx_cmd_clearance(int argc, char **argv)
 {
-    const char *dir = "out/clearance";
+    sx_cli_common co = {.output = "out/clearance"};
     long samples = SX_CLEARANCE_DEFAULT_SAMPLES;
-    int write = 1, quiet = 0;
     const char *run_dir = NULL;
-    enum { OPT_SAMPLES = 256, OPT_NO_WRITE, OPT_TRAJECTORY };
+    enum { OPT_SAMPLES = SX_CLI_OPT_OWN, OPT_TRAJECTORY };
     static const struct option options[] = {
-        {"output", required_argument, NULL, 'o'},
+        SX_CLI_COMMON_LONGOPTS,
+        SX_CLI_NO_WRITE_LONGOPT,
         {"samples", required_argument, NULL, OPT_SAMPLES},
-        {"no-write", no_argument, NULL, OPT_NO_WRITE},
         {"trajectory", required_argument, NULL, OPT_TRAJECTORY},
-        {"quiet", no_argument, NULL, 'q'},
-        {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0},
     };
     optind = 1;
     opterr = 0;
     int ch;
-    while ((ch = getopt_long(argc, argv, ":o:qh", options, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, ":" SX_CLI_COMMON_SHORTOPTS, options, NULL)) != -1) {
+        if (sx_cli_common_option(ch, optarg, &co)) {
+            continue;
+        }
         switch (ch) {
-        case 'o':
-            dir = optarg;
-            break;
         case OPT_SAMPLES: {
             char *end = NULL;
             errno = 0;
@@ -76,14 +73,8 @@ int sx_cmd_clearance(int argc, char **argv)
             }
             break;
         }
-        case OPT_NO_WRITE:
-            write = 0;
-            break;
         case OPT_TRAJECTORY:
             run_dir = optarg;
-            break;
-        case 'q':
-            quiet = 1;
             break;
         case 'h':
             clearance_usage(stdout);
@@ -102,15 +93,19 @@ int sx_cmd_clearance(int argc, char **argv)
         clearance_usage(stderr);
         return 2;
     }
+    const char *dir = co.output;
+    const int write = !co.no_write, quiet = co.quiet;
     char err[SX_ERRLEN];
     sx_case c;
-    sx_status st = sx_case_read(argv[optind], &c, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return sx_status_exit_code(st);
+    int code = sx_cli_read_case(argv[optind], &c);
+    if (code != 0) {
+        return code;
+    }
+    if (write && (code = sx_cli_output_ready(dir)) != 0) {
+        return code;
     }
     sx_clearance_model *m = NULL;
-    st = sx_clearance_create(&c, &m, err, sizeof err);
+    sx_status st = sx_clearance_create(&c, &m, err, sizeof err);
     if (st != SX_OK) {
         fprintf(stderr, "%s\n", err);
         return sx_status_exit_code(st);

@@ -110,30 +110,34 @@ int sx_cmd_compare(int argc, char **argv)
     sx_cli_error("compare: this build lacks the analytic model");
     return 2;
 #else
+    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_LADDER, OPT_NO_PLOTS, OPT_NO_AUDIT, OPT_JOBS,
+           OPT_NO_PROBE };
     static const struct option longopts[] = {
-        {"output", required_argument, NULL, 'o'}, {"dt", required_argument, NULL, 'd'},
-        {"ladder", required_argument, NULL, 'l'}, {"no-plots", no_argument, NULL, 'n'},
-        {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
-        {"no-audit", no_argument, NULL, 'a'},      {"jobs", required_argument, NULL, 'j'},
-        {"no-probe", no_argument, NULL, 'p'},
+        SX_CLI_COMMON_LONGOPTS,
+        {"dt", required_argument, NULL, OPT_DT},
+        {"ladder", required_argument, NULL, OPT_LADDER},
+        {"no-plots", no_argument, NULL, OPT_NO_PLOTS},
+        {"no-audit", no_argument, NULL, OPT_NO_AUDIT},
+        {"jobs", required_argument, NULL, OPT_JOBS},
+        {"no-probe", no_argument, NULL, OPT_NO_PROBE},
         {NULL, 0, NULL, 0}};
     sx_compare_study_options opt;
     sx_compare_study_default_options(&opt);
     opt.jobs = 2; /* the finest rung in a second process */
-    const char *outdir = NULL;
-    int no_plots = 0, no_audit = 0, no_probe = 0, quiet = 0, ch;
+    sx_cli_common co = {.output = NULL};
+    int no_plots = 0, no_audit = 0, no_probe = 0, ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, NULL)) != -1) {
+        if (sx_cli_common_option(ch, optarg, &co)) {
+            continue;
+        }
         switch (ch) {
-        case 'o':
-            outdir = optarg;
-            break;
-        case 'd':
+        case OPT_DT:
             if (!parse_dt_list(optarg, &opt)) {
                 return 2;
             }
             break;
-        case 'l':
+        case OPT_LADDER:
             if (strcmp(optarg, "ode") == 0) {
                 opt.ladder = SX_COMPARE_LADDER_ODE;
             } else if (strcmp(optarg, "rk4") == 0) {
@@ -143,16 +147,16 @@ int sx_cmd_compare(int argc, char **argv)
                 return 2;
             }
             break;
-        case 'n':
+        case OPT_NO_PLOTS:
             no_plots = 1;
             break;
-        case 'a':
+        case OPT_NO_AUDIT:
             no_audit = 1;
             break;
-        case 'p':
+        case OPT_NO_PROBE:
             no_probe = 1;
             break;
-        case 'j': {
+        case OPT_JOBS: {
             double jobs = 0.0;
             if (!sx_cli_parse_positive("--jobs", optarg, &jobs) || jobs != floor(jobs)) {
                 sx_cli_error("--jobs: expected 1 or 2, got '%s'", optarg);
@@ -161,9 +165,6 @@ int sx_cmd_compare(int argc, char **argv)
             opt.jobs = jobs >= 2.0 ? 2 : 1;
             break;
         }
-        case 'q':
-            quiet = 1;
-            break;
         case 'h':
             compare_usage(stdout);
             return 0;
@@ -177,13 +178,13 @@ int sx_cmd_compare(int argc, char **argv)
         compare_usage(stderr);
         return 2;
     }
-    const char *case_path = argv[optind];
+    const char *case_path = argv[optind], *outdir = co.output;
+    const int quiet = co.quiet;
     char err[SX_ERRLEN];
     sx_case c;
-    sx_status st = sx_case_read(case_path, &c, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 2;
+    int rc = sx_cli_read_case(case_path, &c);
+    if (rc != 0) {
+        return rc;
     }
     char defdir[4096];
     if (outdir == NULL) {
@@ -195,8 +196,11 @@ int sx_cmd_compare(int argc, char **argv)
     }
     opt.output_dir = outdir;
     opt.progress = quiet ? NULL : stderr;
+    if ((rc = sx_cli_output_ready(outdir)) != 0) {
+        return rc;
+    }
     sx_interrupt_install();
-    st = mark_incomplete(outdir, err, sizeof err);
+    sx_status st = mark_incomplete(outdir, err, sizeof err);
     if (st != SX_OK) {
         sx_cli_error("compare %s: %s", case_path, err);
         return sx_status_exit_code(st);
@@ -300,7 +304,7 @@ int sx_cmd_compare(int argc, char **argv)
         sx_compare_study_print(s, stdout);
         printf("report: %s/report.md\n", outdir);
     }
-    int rc = s->pass ? 0 : 1;
+    rc = s->pass ? 0 : 1;
     sx_compare_study_destroy(s);
     return rc;
 #endif

@@ -21,18 +21,20 @@ static void show_progress(void *ctx, double t, long steps)
 static void ode_usage(FILE *out)
 {
     fputs("usage: scissor-xval ode CASE [-o DIR] [--dt DT] [--stepper world|quick]\n"
-          "                         [--erp E] [--cfm C]\n\n"
+          "                         [--erp E] [--cfm C] [--allow-coarse] [--no-write] [-q]\n\n"
           "Simulate the case with the Open Dynamics Engine multibody model (every pole a\n"
           "rigid body, every hinge an ODE joint) and write trajectory.csv, hinges.csv,\n"
           "forces.csv and summary.json into DIR (default out/ode).\n\n"
           "options:\n"
-          "  -o DIR             output directory (default out/ode)\n"
+          "  -o, --output DIR   output directory (default out/ode)\n"
           "  --dt DT            fixed step, s (default 1e-4)\n"
           "  --stepper S        world (dWorldStep, default) or quick (dWorldQuickStep)\n"
           "  --erp E            error reduction parameter in [0, 1] (default 1)\n"
           "  --cfm C            constraint force mixing >= 0 (default 1e-8 * dt)\n"
           "  --allow-coarse     write the results even when the run's health figures are\n"
           "                     past the hard limits (see below)\n"
+          "  --no-write         solve (health figures included) but write nothing\n"
+          "  -q, --quiet        no summary on stdout\n"
           "  -h, --help         this text\n\n"
           "DT must divide the sample interval into whole steps or be a whole multiple of it,\n"
           "and the run may take at most 1e9 steps.\n"
@@ -161,61 +163,63 @@ static int write_summary(const char *dir, const sx_case *c, const sx_odesim_opti
 
 int sx_cmd_ode(int argc, char **argv)
 {
-    const char *case_path = NULL;
-    const char *dir = "out/ode";
+    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_STEPPER, OPT_ERP, OPT_CFM, OPT_ALLOW_COARSE };
+    static const struct option longopts[] = {
+        SX_CLI_COMMON_LONGOPTS,
+        SX_CLI_NO_WRITE_LONGOPT,
+        {"dt", required_argument, NULL, OPT_DT},
+        {"stepper", required_argument, NULL, OPT_STEPPER},
+        {"erp", required_argument, NULL, OPT_ERP},
+        {"cfm", required_argument, NULL, OPT_CFM},
+        {"allow-coarse", no_argument, NULL, OPT_ALLOW_COARSE},
+        {NULL, 0, NULL, 0}};
+    sx_cli_common co = {.output = "out/ode"};
     sx_odesim_options opt = sx_odesim_default_options();
-    int allow_coarse = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
-            ode_usage(stdout);
-            return 0;
-        }
-        if (strcmp(a, "--allow-coarse") == 0) {
-            allow_coarse = 1;
+    int allow_coarse = 0, ch;
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, NULL)) != -1) {
+        if (sx_cli_common_option(ch, optarg, &co)) {
             continue;
         }
-        int has_value = i + 1 < argc;
-        if (strcmp(a, "-o") == 0 || strcmp(a, "--dt") == 0 || strcmp(a, "--stepper") == 0 ||
-            strcmp(a, "--erp") == 0 || strcmp(a, "--cfm") == 0) {
-            if (!has_value) {
-                sx_cli_error("ode: %s needs a value", a);
+        switch (ch) {
+        case OPT_DT:
+            if (!sx_cli_parse_positive("--dt", optarg, &opt.dt)) {
                 return 2;
             }
-            const char *v = argv[++i];
-            if (strcmp(a, "-o") == 0) {
-                dir = v;
-            } else if (strcmp(a, "--dt") == 0) {
-                if (!sx_cli_parse_positive("--dt", v, &opt.dt)) {
-                    return 2;
-                }
-            } else if (strcmp(a, "--stepper") == 0) {
-                if (!sx_odesim_stepper_parse(v, &opt.stepper)) {
-                    sx_cli_error("--stepper: expected world or quick, got '%s'", v);
-                    return 2;
-                }
-            } else if (strcmp(a, "--erp") == 0) {
-                if (!parse_nonnegative("--erp", v, &opt.erp)) {
-                    return 2;
-                }
-            } else if (!parse_nonnegative("--cfm", v, &opt.cfm)) {
+            break;
+        case OPT_STEPPER:
+            if (!sx_odesim_stepper_parse(optarg, &opt.stepper)) {
+                sx_cli_error("--stepper: expected world or quick, got '%s'", optarg);
                 return 2;
             }
-        } else if (a[0] == '-' && a[1] != '\0') {
-            sx_cli_error("ode: unknown option '%s'", a);
+            break;
+        case OPT_ERP:
+            if (!parse_nonnegative("--erp", optarg, &opt.erp)) {
+                return 2;
+            }
+            break;
+        case OPT_CFM:
+            if (!parse_nonnegative("--cfm", optarg, &opt.cfm)) {
+                return 2;
+            }
+            break;
+        case OPT_ALLOW_COARSE:
+            allow_coarse = 1;
+            break;
+        case 'h':
+            ode_usage(stdout);
+            return 0;
+        default:
             ode_usage(stderr);
-            return 2;
-        } else if (case_path == NULL) {
-            case_path = a;
-        } else {
-            sx_cli_error("ode: more than one case file ('%s', '%s')", case_path, a);
             return 2;
         }
     }
-    if (case_path == NULL) {
+    if (optind != argc - 1) {
+        sx_cli_error("ode: expected exactly one CASE file");
         ode_usage(stderr);
         return 2;
     }
+    const char *case_path = argv[optind], *dir = co.output;
     char err[SX_ERRLEN];
     sx_status st = sx_odesim_options_validate(&opt, err, sizeof err);
     if (st != SX_OK) {
@@ -223,15 +227,17 @@ int sx_cmd_ode(int argc, char **argv)
         return 2;
     }
     sx_case c;
-    st = sx_case_read(case_path, &c, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return sx_status_exit_code(st);
+    int rc = sx_cli_read_case(case_path, &c);
+    if (rc != 0) {
+        return rc;
     }
     st = sx_odesim_dt_check(&c, opt.dt, err, sizeof err);
     if (st != SX_OK) {
         sx_cli_error("ode %s: %s", case_path, err);
         return 2;
+    }
+    if (!co.no_write && (rc = sx_cli_output_ready(dir)) != 0) {
+        return rc;
     }
     sx_topology *topo = sx_topology_create(c.units);
     sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
@@ -251,7 +257,6 @@ int sx_cmd_ode(int argc, char **argv)
     if (tty && stats.steps >= 1024) {
         fputs("\r\033[K", stderr); /* clear the progress line */
     }
-    int rc = 0;
     if (st != SX_OK) {
         fprintf(stderr, "%s: %s\n", c.path, err);
         rc = sx_status_exit_code(st);
@@ -268,16 +273,19 @@ int sx_cmd_ode(int argc, char **argv)
         rc = 1;
         goto done;
     }
-    st = sx_result_write(res, topo, dir, err, sizeof err);
-    if (st != SX_OK) {
-        sx_cli_error("%s", err);
-        rc = sx_status_exit_code(st);
-        goto done;
+    if (!co.no_write) {
+        st = sx_result_write(res, topo, dir, err, sizeof err);
+        if (st != SX_OK) {
+            sx_cli_error("%s", err);
+            rc = sx_status_exit_code(st);
+            goto done;
+        }
+        rc = write_summary(dir, &c, &opt, &stats, topo, res, health);
+        if (rc != 0) {
+            goto done;
+        }
     }
-    rc = write_summary(dir, &c, &opt, &stats, topo, res, health);
-    if (rc != 0) {
-        goto done;
-    }
+    if (!co.quiet) {
     printf("ode %s: %s dt %g erp %g cfm %g\n", case_path, sx_odesim_stepper_name(opt.stepper),
            opt.dt, opt.erp, sx_odesim_effective_cfm(&opt, opt.dt));
     printf("  stop: %s at t = %.9g s, theta = %.9g rad, omega = %.9g rad/s\n",
@@ -290,7 +298,9 @@ int sx_cmd_ode(int argc, char **argv)
            stats.max_separation, topo->joints[stats.max_separation_joint].name,
            stats.max_axis_offset, stats.max_z, stats.max_tilt, stats.energy_residual,
            stats.messages);
-    printf("  %ld steps, %.3g us/step; wrote %s\n", stats.steps, stats.us_per_step, dir);
+    printf("  %ld steps, %.3g us/step%s%s\n", stats.steps, stats.us_per_step,
+           co.no_write ? "" : "; wrote ", co.no_write ? "" : dir);
+    }
     if (verdict != SX_ODESIM_HEALTH_OK) {
         sx_cli_error("warning: ode %s: %s", case_path, health);
     }

@@ -42,21 +42,19 @@ static int parse_shard(const char *text, int *k, int *m)
 
 int sx_cmd_sweep(int argc, char **argv)
 {
-    static const struct option longopts[] = {{"output", required_argument, NULL, 'o'},
+    static const struct option longopts[] = {SX_CLI_COMMON_LONGOPTS,
                                              {"jobs", required_argument, NULL, 'j'},
                                              {"shard", required_argument, NULL, 's'},
-                                             {"quiet", no_argument, NULL, 'q'},
-                                             {"help", no_argument, NULL, 'h'},
                                              {NULL, 0, NULL, 0}};
-    const char *outdir = "out/sweep";
+    sx_cli_common co = {.output = "out/sweep"};
     sx_sweep_options opt = {1, 1, 1, 1};
     int ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "o:j:qh", longopts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, "j:" SX_CLI_COMMON_SHORTOPTS, longopts, NULL)) != -1) {
+        if (sx_cli_common_option(ch, optarg, &co)) {
+            continue;
+        }
         switch (ch) {
-        case 'o':
-            outdir = optarg;
-            break;
         case 'j': {
             char *end = NULL;
             long j = strtol(optarg, &end, 10);
@@ -74,9 +72,6 @@ int sx_cmd_sweep(int argc, char **argv)
                 return 2;
             }
             break;
-        case 'q':
-            opt.progress = 0;
-            break;
         case 'h':
             sweep_usage(stdout);
             return 0;
@@ -90,12 +85,19 @@ int sx_cmd_sweep(int argc, char **argv)
         sweep_usage(stderr);
         return 2;
     }
+    const char *outdir = co.output;
+    opt.progress = !co.quiet;
     char err[SX_ERRLEN];
     sx_sweep *s = NULL;
     sx_status st = sx_sweep_read(argv[optind], &s, err, sizeof err);
     if (st != SX_OK) {
         fprintf(stderr, "%s\n", err);
         return 2;
+    }
+    int rc = sx_cli_output_ready(outdir);
+    if (rc != 0) {
+        sx_sweep_destroy(s);
+        return rc;
     }
     sx_interrupt_install();
     long done = 0, shard_total = 0;

@@ -3,6 +3,7 @@
 #ifndef SX_CLI_COMMANDS_H
 #define SX_CLI_COMMANDS_H
 
+#include <getopt.h>
 #include <stdio.h>
 
 #include "mechanism.h"
@@ -15,12 +16,46 @@ int sx_cmd_compare(int argc, char **argv);
 int sx_cmd_sweep(int argc, char **argv);
 int sx_cmd_merge(int argc, char **argv);
 
+/* ---------------------------------------------------------------- cli/options.c */
+
 /* Print "scissor-xval: " + message + newline on stderr. */
 void sx_cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 /* Parse a positive finite number from an option argument; 0 on failure (message
  * printed naming the option). */
 int sx_cli_parse_positive(const char *option, const char *text, double *out);
+
+/* The options every command takes: -o/--output DIR, -q/--quiet, --no-write (where it
+ * makes sense), -h/--help (each command prints its own help). A command's getopt_long
+ * table starts with SX_CLI_COMMON_LONGOPTS (and SX_CLI_NO_WRITE_LONGOPT); its own
+ * option codes start at SX_CLI_OPT_OWN. */
+typedef struct sx_cli_common {
+    const char *output; /* the command's default until -o */
+    int quiet;          /* nothing on stdout */
+    int no_write;       /* compute, write nothing */
+} sx_cli_common;
+
+enum { SX_CLI_OPT_NO_WRITE = 0x100, SX_CLI_OPT_OWN = 0x110 };
+#define SX_CLI_COMMON_SHORTOPTS "o:qh"
+#define SX_CLI_COMMON_LONGOPTS                                                       \
+    {"output", required_argument, NULL, 'o'}, {"quiet", no_argument, NULL, 'q'},     \
+        {"help", no_argument, NULL, 'h'}
+#define SX_CLI_NO_WRITE_LONGOPT {"no-write", no_argument, NULL, SX_CLI_OPT_NO_WRITE}
+
+/* 1 if getopt's ch is a common option (stored into co), 0 otherwise. */
+int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co);
+
+/* Read a case file; 0, or 2 (message printed) for any case that cannot be used: a
+ * missing file, a directory, a bad key. */
+int sx_cli_read_case(const char *path, sx_case *c);
+
+/* Set a case field (a member of *c) from the command line with the case file's range
+ * (sx_case_validate); 0, or 2 with "OPTION: expected ..." printed. */
+int sx_cli_case_value(sx_case *c, const char *option, double *field, double value);
+
+/* Create the output directory and check that a file can be created in it, before the
+ * work; 0, or 1 with the message printed. */
+int sx_cli_output_ready(const char *dir);
 
 struct cJSON;
 /* Add the "clearance" block (usable range, trajectory minimum, warnings) to a run's

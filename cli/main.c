@@ -1,10 +1,6 @@
 /* main.c -- scissor-xval: a thin command-line layer over the libraries. */
 #include "commands.h"
 
-#include <errno.h>
-#include <math.h>
-#include <stdarg.h>
-#include <stdlib.h>
 #include <string.h>
 
 typedef struct command {
@@ -34,29 +30,6 @@ static const command commands[] = {
 #endif
 };
 #define COMMAND_COUNT (sizeof commands / sizeof commands[0])
-
-void sx_cli_error(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    fputs("scissor-xval: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-}
-
-int sx_cli_parse_positive(const char *option, const char *text, double *out)
-{
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v) || !(v > 0.0)) {
-        sx_cli_error("%s: expected a positive number, got '%s'", option, text);
-        return 0;
-    }
-    *out = v;
-    return 1;
-}
 
 static void usage(FILE *out)
 {

@@ -137,7 +137,7 @@ check "compare: progress names dt" grep -q '^compare: ode-dt0.0005 *dt 0.0005 s 
 for sig in INT TERM; do
     cmp="$tmp/cmp-$sig"
     check "compare: SIG$sig to the group exits 130" test "$(status timeout --preserve-status -s $sig 1 "$bin" compare "$data/cases/paper.ini" -o "$cmp")" = 130
-    check "compare: SIG$sig message" grep -q "compare .*paper.ini: .*interrupted by signal" "$tmp/err"
+    check "compare: SIG$sig message" grep -q "compare .*paper.ini: .*interrupted" "$tmp/err"
     check "compare: SIG$sig leaves no report" test ! -e "$cmp/report.md"
     check "compare: SIG$sig marks the study incomplete" test -e "$cmp/.incomplete"
     check "compare: SIG$sig leaves no worker" test -z "$(pgrep -f -- "$cmp")"
@@ -152,6 +152,42 @@ check "compare: SIGTERM to the parent alone exits 130" test $? = 130
 check "compare: parent alone leaves no worker" test -z "$(pgrep -f -- "$cmp")"
 check "compare: parent alone leaves no report" test ! -e "$cmp/report.md" -a -e "$cmp/.incomplete"
 check "compare: the worker wrote no run" test ! -e "$cmp/ode-dt3.125e-05"
+
+# one CLI, one set of habits: a missing case or a directory as the case is exit 2 in
+# every command; every --help lists the exit statuses; the common options everywhere
+for cmd in analytic ode compare clearance; do
+    check "$cmd: missing case exits 2" test "$(status "$bin" $cmd "$tmp/nope.ini" -o "$tmp/nope")" = 2
+    check "$cmd: directory as case exits 2" test "$(status "$bin" $cmd "$tmp" -o "$tmp/nope")" = 2
+done
+check "sweep: missing spec exits 2" test "$(status "$bin" sweep "$tmp/nope.ini" -o "$tmp/nope")" = 2
+check "nothing written for a missing case" test ! -e "$tmp/nope"
+for cmd in analytic ode compare clearance sweep merge; do
+    "$bin" $cmd --help 2>&1 | tr '\n' ' ' >"$tmp/help"
+    check "$cmd --help lists the exit statuses" grep -qi "exit status: 0 .*2 bad input" "$tmp/help"
+    check "$cmd --help names -o/--output and -q/--quiet" grep -q -- "-o, --output DIR" "$tmp/help"
+done
+for cmd in analytic ode compare clearance sweep; do
+    "$bin" $cmd --help >"$tmp/help" 2>&1
+    check "$cmd --help names -q/--quiet" grep -q -- "-q, --quiet" "$tmp/help"
+done
+check "ode -q --no-write exits 0" test "$(status "$bin" ode "$data/cases/paper.ini" --dt 1e-3 -q --no-write --output "$tmp/ode-nw")" = 0
+check "ode -q: nothing on stdout" test ! -s "$tmp/out"
+check "ode --no-write: nothing written" test ! -e "$tmp/ode-nw"
+check "ode --output writes" test "$(status "$bin" ode "$data/cases/paper.ini" --dt 1e-3 --output "$tmp/ode-o")" = 0
+check "ode --output: summary.json" test -s "$tmp/ode-o/summary.json"
+# the case file's ranges on the command line
+check "--tolerance 0.5 exits 2" test "$(status "$bin" analytic "$data/cases/paper.ini" --tolerance 0.5 --no-write)" = 2
+check "--tolerance message" grep -q "^scissor-xval: --tolerance: expected a tolerance in \[1e-15, 1e-3\], got 0.5" "$tmp/err"
+check "--rk4-step 0.5 exits 2" test "$(status "$bin" analytic "$data/cases/paper.ini" --rk4-step 0.5 --no-write)" = 2
+check "--rk4-step message" grep -q "^scissor-xval: --rk4-step: expected a step in (0, sample_interval\]" "$tmp/err"
+check "--tolerance 1e-10 exits 0" test "$(status "$bin" analytic "$data/cases/paper.ini" --tolerance 1e-10 --no-write -q)" = 0
+# an output that cannot be created fails before the work: a run of minutes (dt 1e-6)
+# ends at once
+for cmd in "ode --dt 1e-6" "compare" "analytic" "clearance"; do
+    check "$cmd -o /proc/nope/x exits 1 before the work" test "$(status timeout 20 "$bin" $cmd "$data/cases/paper.ini" -o /proc/nope/x)" = 1
+    check "$cmd -o /proc/nope/x message" grep -q "^scissor-xval: /proc/nope/x: cannot create directory" "$tmp/err"
+done
+check "sweep -o /proc/nope/x exits 1" test "$(status "$bin" sweep "$data/sweeps/paper-force.ini" -o /proc/nope/x)" = 1
 
 echo "cli_test: $pass passed, $fail failed"
 test "$fail" = 0

@@ -13,7 +13,7 @@ check() { # check NAME EXPECTED_STATUS ACTUAL_STATUS
 grep -q "usage: scissor-xval clearance" "$tmp/help" || { echo "FAIL help text"; fail=1; }
 "$bin" clearance >/dev/null 2>&1; check no-case 2 $?
 "$bin" clearance "$data/cases/paper.ini" --samples x >/dev/null 2>&1; check bad-samples 2 $?
-"$bin" clearance "$tmp/missing.ini" >/dev/null 2>&1; check missing-case 1 $?
+"$bin" clearance "$tmp/missing.ini" >/dev/null 2>&1; check missing-case 2 $?  # bad input in every command
 "$bin" clearance "$data/cases/paper.ini" -o "$tmp/out" --samples 200 >"$tmp/stdout" 2>&1
 check paper 0 $?
 grep -q "usable range: theta in \[0.0160006" "$tmp/stdout" || { echo "FAIL range line"; cat "$tmp/stdout"; fail=1; }

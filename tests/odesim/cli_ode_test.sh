@@ -77,7 +77,7 @@ grep -q -- "--dt: 0.0015 s does not divide the sample interval 0.001 s" "$tmp/er
     { echo "FAIL off-grid compare message"; cat "$tmp/err"; fail=1; }
 check fine 0 "$exe" ode "$tmp/short.ini" -o "$tmp/f" --dt 2e-4
 [ ! -s "$tmp/err" ] || { echo "FAIL fine: unexpected stderr"; cat "$tmp/err"; fail=1; }
-check missing-case 1 "$exe" ode "$tmp/nope.ini"   # an I/O error, as for analytic
+check missing-case 2 "$exe" ode "$tmp/nope.ini"   # bad input, as in every command
 printf '[mechanism]\nunits = 0\n' > "$tmp/bad.ini"
 check bad-case 2 "$exe" ode "$tmp/bad.ini" -o "$tmp/b"
 [ "$(wc -l <"$tmp/err")" = 1 ] || { echo "FAIL bad-case: not one line"; cat "$tmp/err"; fail=1; }

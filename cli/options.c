@@ -1,0 +1,123 @@
+/* options.c -- what every command shares: the common options (-o/--output, -q/--quiet,
+ * --no-write; -h/--help is each command's own text), reading the case (exit 2 for any
+ * case that cannot be used, a missing file included), the command-line ranges of case
+ * keys, and the check that the output directory can be written before the work. */
+#include "commands.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+void sx_cli_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("scissor-xval: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+int sx_cli_parse_positive(const char *option, const char *text, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v) || !(v > 0.0)) {
+        sx_cli_error("%s: expected a positive number, got '%s'", option, text);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co)
+{
+    switch (ch) {
+    case 'o':
+        co->output = arg;
+        return 1;
+    case 'q':
+        co->quiet = 1;
+        return 1;
+    case SX_CLI_OPT_NO_WRITE:
+        co->no_write = 1;
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+int sx_cli_read_case(const char *path, sx_case *c)
+{
+    char err[SX_ERRLEN];
+    if (sx_case_read(path, c, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2; /* bad input, whether unreadable or invalid */
+    }
+    return 0;
+}
+
+int sx_cli_case_value(sx_case *c, const char *option, double *field, double value)
+{
+    sx_case trial = *c;
+    *(double *)((char *)&trial + ((char *)field - (char *)c)) = value;
+    char err[SX_ERRLEN];
+    if (sx_case_validate(&trial, err, sizeof err) != SX_OK) {
+        /* the case's message "FILE:LINE: key: expected ..." without its location */
+        const char *what = strstr(err, ": expected");
+        sx_cli_error("%s: %s", option, what != NULL ? what + 2 : err);
+        return 2;
+    }
+    *field = value;
+    return 0;
+}
+
+int sx_cli_output_ready(const char *dir)
+{
+    /* The nearest existing ancestor must be a directory that takes a new entry: a
+     * temporary directory is made and removed in it, so that a run that fails later
+     * leaves nothing behind (root passes access(); /proc or a read-only file system
+     * does not take the entry). */
+    char path[4096];
+    if (snprintf(path, sizeof path, "%s", dir) >= (int)sizeof path) {
+        sx_cli_error("%.900s: output path too long", dir);
+        return 1;
+    }
+    struct stat sb;
+    while (stat(path, &sb) != 0) {
+        if (errno != ENOENT) {
+            sx_cli_error("%.900s: cannot create directory: %s", dir, strerror(errno));
+            return 1;
+        }
+        char *slash = strrchr(path, '/');
+        while (slash != NULL && slash > path && slash[1] == '\0') { /* trailing '/' */
+            *slash = '\0';
+            slash = strrchr(path, '/');
+        }
+        if (slash == NULL) {
+            snprintf(path, sizeof path, ".");
+        } else if (slash == path) {
+            path[1] = '\0';
+        } else {
+            *slash = '\0';
+        }
+    }
+    if (!S_ISDIR(sb.st_mode)) {
+        sx_cli_error("%.900s: cannot create directory: %.900s is not a directory", dir, path);
+        return 1;
+    }
+    char probe[4200];
+    snprintf(probe, sizeof probe, "%.4000s/.scissor-xval-probe.XXXXXX", path);
+    if (mkdtemp(probe) == NULL) {
+        sx_cli_error("%.900s: cannot create directory in %.900s: %s", dir, path,
+                     strerror(errno));
+        return 1;
+    }
+    rmdir(probe);
+    return 0;
+}
