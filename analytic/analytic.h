@@ -194,4 +194,14 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
                           const sx_analytic_options *opt, sx_result *out,
                           sx_analytic_stats *stats, char *err, size_t errlen);
 
+/* summary.json of a run (analytic/summary.c), the one builder of every command: tool,
+ * model, case, settings, stop (with the stop row's index), steps (taken, rejected,
+ * rhs_evaluations, rows), checks, peak_force, joints (per-joint peaks), wall_time_s
+ * (solve), warnings (empty). r is the run's result. NULL on allocation failure. */
+struct cJSON;
+struct cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c,
+                                       const sx_topology *topo, const sx_analytic_options *opt,
+                                       const sx_analytic_stats *s, const sx_result *r,
+                                       double solve_s);
+
 #endif /* SX_ANALYTIC_H */

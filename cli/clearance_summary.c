@@ -1,18 +1,16 @@
 /* clearance_summary.c -- the clearance block of a model run's summary.json: usable
  * theta range, minimum clearance along the trajectory and its instant, and a warning
- * naming the limiting pair when theta0 or theta_stop lies outside the usable range. */
+ * naming the limiting pair when theta0 or theta_stop lies outside the usable range.
+ * The models never link clearance/: the CLI adds the block to their summaries. */
 #include "commands.h"
+
+#include "clearance.h"
 
 #include <cjson/cJSON.h>
 #include <string.h>
 
-#ifdef SX_HAVE_CLEARANCE
-#include "clearance.h"
-#endif
-
-void sx_cli_clearance_summary(cJSON *summary, const sx_case *c, const sx_result *r)
+static void add_block(cJSON *summary, const sx_case *c, const sx_result *r, int print)
 {
-#ifdef SX_HAVE_CLEARANCE
     cJSON *block = NULL;
     char warn[2048] = "", err[SX_ERRLEN] = "";
     if (sx_clearance_report(c, r, 0, &block, warn, sizeof warn, err, sizeof err) != SX_OK) {
@@ -20,12 +18,17 @@ void sx_cli_clearance_summary(cJSON *summary, const sx_case *c, const sx_result 
         return;
     }
     cJSON_AddItemToObject(summary, "clearance", block);
-    for (char *line = strtok(warn, "\n"); line != NULL; line = strtok(NULL, "\n")) {
+    for (char *line = strtok(warn, "\n"); print && line != NULL; line = strtok(NULL, "\n")) {
         sx_cli_error("%s", line); /* the line says "warning: ..." */
     }
-#else
-    (void)summary;
-    (void)c;
-    (void)r;
-#endif
+}
+
+void sx_cli_clearance_summary(cJSON *summary, const sx_case *c, const sx_result *r)
+{
+    add_block(summary, c, r, 1);
+}
+
+void sx_cli_clearance_block(cJSON *summary, const sx_case *c, const sx_result *r)
+{
+    add_block(summary, c, r, 0);
 }

@@ -1,6 +1,7 @@
 /* cmd_analytic.c -- `scissor-xval analytic`: the influence-coefficient solver. */
 #include "analytic.h"
 #include "commands.h"
+#include "compare.h"
 
 #include <cjson/cJSON.h>
 #include <getopt.h>
@@ -34,46 +35,6 @@ static double seconds_now(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static cJSON *summary_json(const sx_case *c, const sx_topology *topo,
-                           const sx_analytic_options *opt, const sx_analytic_stats *s,
-                           size_t rows, double solve_s)
-{
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "tool", "scissor-xval " SX_VERSION);
-    cJSON_AddStringToObject(o, "model", "analytic");
-    cJSON_AddItemToObject(o, "case", sx_case_to_json(c));
-    cJSON *set = cJSON_AddObjectToObject(o, "settings");
-    cJSON_AddStringToObject(set, "method", sx_eom_method_name(opt->method));
-    cJSON_AddStringToObject(set, "integrator",
-                            opt->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
-    cJSON_AddNumberToObject(set, "tolerance", opt->tolerance);
-    cJSON_AddNumberToObject(set, "rk4_step", opt->rk4_step);
-    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
-    cJSON *stop = cJSON_AddObjectToObject(o, "stop");
-    cJSON_AddStringToObject(stop, "reason", s->stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
-    cJSON_AddNumberToObject(stop, "t", s->t_stop);
-    cJSON_AddNumberToObject(stop, "theta", s->theta_stop);
-    cJSON_AddNumberToObject(stop, "omega", s->omega_stop);
-    cJSON_AddNumberToObject(stop, "delta", s->delta_stop);
-    cJSON_AddNumberToObject(stop, "event_residual", s->event_residual);
-    cJSON *steps = cJSON_AddObjectToObject(o, "steps");
-    cJSON_AddNumberToObject(steps, "accepted", (double)s->steps);
-    cJSON_AddNumberToObject(steps, "rejected", (double)s->failed_steps);
-    cJSON_AddNumberToObject(steps, "rhs_evaluations", (double)s->rhs_evals);
-    cJSON_AddNumberToObject(steps, "rows", (double)rows);
-    cJSON *checks = cJSON_AddObjectToObject(o, "checks");
-    cJSON_AddNumberToObject(checks, "energy_residual", s->energy_residual);
-    cJSON_AddNumberToObject(checks, "k0_residual_max", s->k0_residual_max);
-    cJSON *peak = cJSON_AddObjectToObject(o, "peak_force");
-    cJSON_AddStringToObject(peak, "joint",
-                            s->peak_force_joint >= 0 ? topo->joints[s->peak_force_joint].name : "");
-    cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
-    cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
-    cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
-    cJSON_AddNumberToObject(timing, "solve", solve_s);
-    return o;
 }
 
 int sx_cmd_analytic(int argc, char **argv)
@@ -162,15 +123,16 @@ int sx_cmd_analytic(int argc, char **argv)
         t0 = seconds_now();
         st = sx_result_write(res, topo, outdir, err, sizeof err);
         write_s = seconds_now() - t0;
-        cJSON *summary = summary_json(&c, topo, &opt, &stats, res->rows, solve_s);
-        sx_cli_clearance_summary(summary, &c, res);
-        cJSON_AddNumberToObject(cJSON_GetObjectItem(summary, "wall_time_s"), "write_csv", write_s);
-        char *text = cJSON_Print(summary);
-        if (st == SX_OK) {
-            st = text ? sx_write_file_atomic(outdir, "summary.json", text, err, sizeof err)
-                      : SX_ERR_NOMEM;
+        cJSON *summary = sx_analytic_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt,
+                                                  &stats, res, solve_s);
+        if (summary != NULL) {
+            sx_cli_clearance_summary(summary, &c, res);
+            cJSON_AddNumberToObject(cJSON_GetObjectItem(summary, "wall_time_s"), "write_csv",
+                                    write_s);
         }
-        free(text);
+        if (st == SX_OK) {
+            st = sx_compare_json_write(summary, outdir, "summary.json", err, sizeof err);
+        }
         cJSON_Delete(summary);
         if (st != SX_OK) {
             sx_cli_error("%s", err);

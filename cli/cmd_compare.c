@@ -9,34 +9,6 @@
 #include <string.h>
 #include <unistd.h>
 
-/* The study directory is complete only when this marker is gone (and report.md is
- * there): written before any work, removed last. */
-#define INCOMPLETE_MARKER ".incomplete"
-
-/* Remove dir/name; a missing file is no error. */
-static sx_status remove_in(const char *dir, const char *name, char *err, size_t errlen)
-{
-    char path[4200];
-    snprintf(path, sizeof path, "%.4000s/%s", dir, name);
-    if (unlink(path) != 0 && errno != ENOENT) {
-        snprintf(err, errlen, "%.900s: cannot remove: %s", path, strerror(errno));
-        return SX_ERR_IO;
-    }
-    return SX_OK;
-}
-
-static sx_status mark_incomplete(const char *dir, char *err, size_t errlen)
-{
-    sx_status st = sx_mkdir_p(dir, err, errlen);
-    if (st == SX_OK) {
-        st = sx_write_file_atomic(dir, INCOMPLETE_MARKER,
-                                  "scissor-xval compare: this study is running or was "
-                                  "interrupted; it is complete when this file is gone\n",
-                                  err, errlen);
-    }
-    return st == SX_OK ? remove_in(dir, "report.md", err, errlen) : st; /* an old report */
-}
-
 static void compare_usage(FILE *out)
 {
     fputs("usage: scissor-xval compare CASE [-o DIR] [--dt LIST] [--ladder ode|rk4]\n"
@@ -121,9 +93,9 @@ int sx_cmd_compare(int argc, char **argv)
         {"jobs", required_argument, NULL, OPT_JOBS},
         {"no-probe", no_argument, NULL, OPT_NO_PROBE},
         {NULL, 0, NULL, 0}};
-    sx_compare_study_options opt;
-    sx_compare_study_default_options(&opt);
-    opt.jobs = 2; /* the finest rung in a second process */
+    sx_compare_run_options run;
+    sx_compare_run_default_options(&run);
+    sx_compare_study_options opt = run.study;
     sx_cli_common co = {.output = NULL};
     int no_plots = 0, no_audit = 0, no_probe = 0, ch;
     optind = 1;
@@ -196,116 +168,22 @@ int sx_cmd_compare(int argc, char **argv)
     }
     opt.output_dir = outdir;
     opt.progress = quiet ? NULL : stderr;
+    run.plots = !no_plots;
+    run.audit = !no_audit;
+    run.probe = !no_probe;
     if ((rc = sx_cli_output_ready(outdir)) != 0) {
         return rc;
     }
+    opt.decorate_summary = sx_cli_clearance_block;
+    run.study = opt;
+    run.out = quiet ? NULL : stdout;
     sx_interrupt_install();
-    sx_status st = mark_incomplete(outdir, err, sizeof err);
+    int pass = 0;
+    sx_status st = sx_compare_run(&c, &run, &pass, err, sizeof err);
     if (st != SX_OK) {
         sx_cli_error("compare %s: %s", case_path, err);
         return sx_status_exit_code(st);
     }
-    sx_compare_study *s = NULL;
-    st = sx_compare_study_run(&c, &opt, &s, err, sizeof err);
-    if (st != SX_OK) {
-        sx_cli_error("compare %s: %s", case_path, err);
-        return sx_status_exit_code(st);
-    }
-    int made = 0;
-    char warning[SX_ERRLEN] = "";
-    /* Tables first (the plots read them), then the plots, then the report again
-     * with the plot links. */
-    st = sx_compare_study_write(s, outdir, 0, NULL, err, sizeof err);
-    if (st == SX_OK && !no_plots) {
-        st = sx_compare_plots_make(s, outdir, &made, warning, sizeof warning);
-        if (st == SX_OK && !made) {
-            sx_cli_error("warning: %s", warning);
-        }
-        if (st == SX_OK) {
-            st = sx_compare_study_write(s, outdir, made, made ? NULL : warning, err, sizeof err);
-        }
-    }
-    if (st == SX_OK && !no_audit) {
-        sx_compare_audit audit;
-        double dt = s->levels[s->level_count - 1].run.dt;
-        st = sx_compare_audit_compute(&c, s->topo, s->reference_result,
-                                      opt.ladder == SX_COMPARE_LADDER_ODE ? s->finest_result : NULL,
-                                      dt, &audit, err, sizeof err);
-        if (st == SX_OK) {
-            st = sx_compare_audit_write(&audit, &c, outdir, err, sizeof err);
-        }
-        if (st == SX_OK && !quiet) {
-            for (int i = 1; i < 3; i++) {
-                const sx_compare_audit_run *r = &audit.runs[i];
-                if (r->ok) {
-                    printf("audit: eq. 35 %s: t_stop %.4g s (IC %.4g s, %+.4g s), peak force "
-                           "%.4g N (IC %.4g N)\n",
-                           r->method, r->t_stop, audit.runs[0].t_stop,
-                           r->t_stop - audit.runs[0].t_stop, r->peak_force,
-                           audit.runs[0].peak_force);
-                } else {
-                    printf("audit: eq. 35 %s: run failed: %s\n", r->method, r->error);
-                }
-            }
-        }
-    }
-    if (st == SX_OK && !no_probe && opt.ladder == SX_COMPARE_LADDER_ODE) {
-        /* series 0: probe-step ladder at the model's CFM; 1-3: one step h = 1e-3 s with
-         * fixed CFM/h = 1e-8, 1e-9, 1e-10 (the floor's scaling) */
-        sx_compare_probe *probes[4] = {NULL, NULL, NULL, NULL};
-        sx_compare_probe_options po;
-        sx_compare_probe_default_options(&po);
-        po.step_count = 6;
-        for (size_t k = 0; k < po.step_count; k++) {
-            po.steps[k] = 1e-2 / pow(10.0, (double)k); /* 1e-2 ... 1e-7 s */
-        }
-        st = sx_compare_probe_run(&c, s->reference_result, &po, &probes[0], err, sizeof err);
-        for (int k = 1; k < 4 && st == SX_OK; k++) {
-            sx_compare_probe_options pf = po;
-            pf.step_count = 1;
-            pf.steps[0] = 1e-3;
-            pf.cfm = 1e-3 * pow(10.0, -7.0 - k); /* CFM/h = 1e-8, 1e-9, 1e-10 */
-            st = sx_compare_probe_run(&c, s->reference_result, &pf, &probes[k], err, sizeof err);
-        }
-        if (st == SX_OK) {
-            st = sx_compare_probe_write((const sx_compare_probe *const *)probes, 4, &c, outdir,
-                                        err, sizeof err);
-        }
-        if (st == SX_OK && !quiet) {
-            double worst = 0.0;
-            for (size_t i = 0; i < probes[0]->point_count; i += 2) {
-                double best = INFINITY;
-                for (size_t h = 0; h < probes[0]->step_count; h++) {
-                    best = fmin(best, probes[0]->points[i].rel_full[h]);
-                }
-                worst = fmax(worst, best);
-            }
-            printf("probe: at rest, best over probe steps, worst over theta: %.3g relative "
-                   "(floor K(theta) CFM/h; see probe.md)\n",
-                   worst);
-        }
-        for (int k = 0; k < 4; k++) {
-            sx_compare_probe_destroy(probes[k]);
-        }
-    }
-    if (st == SX_OK && sx_interrupted()) {
-        snprintf(err, sizeof err, "interrupted by signal %d", sx_interrupted());
-        st = SX_ERR_INTERRUPTED;
-    }
-    if (st == SX_OK) {
-        st = remove_in(outdir, INCOMPLETE_MARKER, err, sizeof err);
-    }
-    if (st != SX_OK) {
-        sx_cli_error("compare %s: %s", case_path, err);
-        sx_compare_study_destroy(s);
-        return sx_status_exit_code(st);
-    }
-    if (!quiet) {
-        sx_compare_study_print(s, stdout);
-        printf("report: %s/report.md\n", outdir);
-    }
-    rc = s->pass ? 0 : 1;
-    sx_compare_study_destroy(s);
-    return rc;
+    return pass ? 0 : 1;
 #endif
 }

@@ -1,5 +1,6 @@
 /* cmd_ode.c -- scissor-xval ode: solve a case with the ODE multibody model. */
 #include "commands.h"
+#include "compare.h"
 #include "mechanism.h"
 #include "odesim.h"
 
@@ -59,104 +60,21 @@ static int parse_nonnegative(const char *option, const char *text, double *out)
     return 1;
 }
 
-/* summary.json, laid out as the analytic one (tool, model, case, settings, stop, steps,
- * checks, peak_force, wall_time_s) plus the ODE health figures under "checks". */
-static cJSON *summary_json(const sx_case *c, const sx_odesim_options *opt,
-                           const sx_odesim_stats *s, const sx_topology *topo, size_t rows,
-                           const char *warning)
-{
-    cJSON *o = cJSON_CreateObject();
-    if (o == NULL) {
-        return NULL;
-    }
-    cJSON_AddStringToObject(o, "tool", "scissor-xval " SX_VERSION);
-    cJSON_AddStringToObject(o, "model", "ode");
-    cJSON_AddItemToObject(o, "case", sx_case_to_json(c));
-    cJSON *set = cJSON_AddObjectToObject(o, "settings");
-    cJSON_AddStringToObject(set, "stepper", sx_odesim_stepper_name(opt->stepper));
-    cJSON_AddNumberToObject(set, "dt", opt->dt);
-    cJSON_AddNumberToObject(set, "erp", opt->erp);
-    cJSON_AddNumberToObject(set, "cfm", sx_odesim_effective_cfm(opt, opt->dt));
-    cJSON_AddStringToObject(set, "cfm_rule", opt->cfm < 0.0 ? "automatic: 1e-8 * dt" : "given");
-    if (opt->stepper == SX_ODESIM_STEPPER_QUICK) {
-        cJSON_AddNumberToObject(set, "quick_iterations", opt->quick_iterations);
-    }
-    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
-    cJSON_AddStringToObject(set, "k0", c->slider_mass > 0.0 ? "body + slider joint"
-                                                            : "massless: i_11 axis row on b_1");
-    cJSON_AddStringToObject(set, "sampling",
-                            "leapfrog reading: positions at t_n; mean of the velocities before "
-                            "and after step n; their difference / dt and step n's feedback at "
-                            "t_n; linear interpolation onto the grid; steps 0-2 accelerations "
-                            "and forces extrapolated from steps 3-4");
-    cJSON *stop = cJSON_AddObjectToObject(o, "stop");
-    cJSON_AddStringToObject(stop, "reason",
-                            s->stop_reason == SX_ODESIM_STOP_THETA ? "theta_stop" : "t_end");
-    cJSON_AddNumberToObject(stop, "t", s->t_stop);
-    cJSON_AddNumberToObject(stop, "theta", s->theta_stop);
-    cJSON_AddNumberToObject(stop, "omega", s->omega_stop);
-    cJSON_AddNumberToObject(stop, "delta", s->delta_stop);
-    cJSON *steps = cJSON_AddObjectToObject(o, "steps");
-    cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
-    cJSON_AddNumberToObject(steps, "rows", (double)rows);
-    cJSON_AddNumberToObject(steps, "us_per_step", s->us_per_step);
-    cJSON *h = cJSON_AddObjectToObject(o, "checks");
-    cJSON_AddNumberToObject(h, "energy_residual", s->energy_residual);
-    cJSON_AddNumberToObject(h, "k0_residual_max", s->k0_residual_max);
-    cJSON_AddNumberToObject(h, "max_joint_separation", s->max_separation);
-    cJSON_AddStringToObject(h, "max_joint_separation_joint",
-                            topo->joints[s->max_separation_joint].name);
-    cJSON_AddNumberToObject(h, "max_joint_separation_t", s->max_separation_t);
-    cJSON_AddNumberToObject(h, "max_i11_axis_offset", s->max_axis_offset);
-    cJSON_AddNumberToObject(h, "max_out_of_plane_z", s->max_z);
-    cJSON_AddNumberToObject(h, "max_tilt", s->max_tilt);
-    cJSON_AddNumberToObject(h, "max_kinetic_energy", s->max_kinetic);
-    cJSON_AddNumberToObject(h, "ode_messages", (double)s->messages);
-    cJSON_AddStringToObject(h, "ode_last_message", s->last_message);
-    cJSON *peak = cJSON_AddObjectToObject(o, "peak_force");
-    cJSON_AddStringToObject(peak, "joint", topo->joints[s->peak_force_joint].name);
-    cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
-    cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
-    cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
-    cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
-    cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");
-    if (warning[0] != '\0') {
-        cJSON_AddItemToArray(warnings, cJSON_CreateString(warning));
-    }
-    return o;
-}
-
 static int write_summary(const char *dir, const sx_case *c, const sx_odesim_options *opt,
                          const sx_odesim_stats *stats, const sx_topology *topo,
                          const sx_result *res, const char *warning)
 {
-    cJSON *root = summary_json(c, opt, stats, topo, res->rows, warning);
+    cJSON *root =
+        sx_odesim_summary_json("scissor-xval " SX_VERSION, c, topo, opt, stats, res, warning);
     if (root != NULL) {
         sx_cli_clearance_summary(root, c, res);
     }
-    char *text = root != NULL ? cJSON_Print(root) : NULL;
-    cJSON_Delete(root);
-    if (text == NULL) {
-        sx_cli_error("out of memory");
-        return 1;
-    }
-    size_t len = strlen(text);
-    char *withnl = malloc(len + 2);
-    if (withnl == NULL) {
-        cJSON_free(text);
-        sx_cli_error("out of memory");
-        return 1;
-    }
-    memcpy(withnl, text, len);
-    withnl[len] = '\n';
-    withnl[len + 1] = '\0';
-    cJSON_free(text);
     char err[SX_ERRLEN];
-    sx_status s = sx_write_file_atomic(dir, "summary.json", withnl, err, sizeof err);
-    free(withnl);
+    sx_status s = sx_compare_json_write(root, dir, "summary.json", err, sizeof err);
+    cJSON_Delete(root);
     if (s != SX_OK) {
         sx_cli_error("%s", err);
-        return 1;
+        return sx_status_exit_code(s);
     }
     return 0;
 }

@@ -59,7 +59,9 @@ int sx_cli_output_ready(const char *dir);
 
 struct cJSON;
 /* Add the "clearance" block (usable range, trajectory minimum, warnings) to a run's
- * summary.json and print its warnings; nothing when the clearance module is not built. */
+ * summary.json and print its warnings (the _block variant: silently, for compare's
+ * run directories, whose command prints the warnings once). */
 void sx_cli_clearance_summary(struct cJSON *summary, const sx_case *c, const sx_result *r);
+void sx_cli_clearance_block(struct cJSON *summary, const sx_case *c, const sx_result *r);
 
 #endif

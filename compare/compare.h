@@ -281,7 +281,15 @@ typedef struct sx_compare_study_options {
     int jobs;  /* 2: the finest rung runs in a child process (needs output_dir; its result
                 * is read back from the files, %.17g round trip); default 1 */
     FILE *progress; /* one line per finished run (model, dt, steps, seconds); NULL: none */
+    /* Adds the caller's blocks (the CLI: clearance) to each run's summary.json (built
+     * by the model's own builder) before it is written; NULL: none. */
+    void (*decorate_summary)(struct cJSON *summary, const sx_case *c, const sx_result *r);
 } sx_compare_study_options;
+
+struct cJSON;
+/* Write a JSON object (pretty-printed, newline at the end) to dir/name atomically. */
+sx_status sx_compare_json_write(const struct cJSON *json, const char *dir, const char *name,
+                                char *err, size_t errlen);
 
 /* Default: ladder ODE, dt = 1e-3, 5e-4, ..., 3.125e-5. */
 void sx_compare_study_default_options(sx_compare_study_options *opt);
@@ -461,5 +469,25 @@ void sx_compare_probe_destroy(sx_compare_probe *p); /* NULL is a no-op */
 /* Write probe.csv and probe.md for a set of probe series into dir. */
 sx_status sx_compare_probe_write(const sx_compare_probe *const *probes, size_t count,
                                  const sx_case *c, const char *dir, char *err, size_t errlen);
+
+/* ---------------------------------------------------------------- the whole pipeline */
+
+/* Options of sx_compare_run; fill with sx_compare_run_default_options (study defaults,
+ * jobs 2, plots, audit and probe on). study.output_dir is required. */
+typedef struct sx_compare_run_options {
+    sx_compare_study_options study;
+    int plots, audit, probe; /* 1: make them */
+    FILE *out;               /* the tables, the audit's and the probe's lines; NULL: none */
+} sx_compare_run_options;
+
+void sx_compare_run_default_options(sx_compare_run_options *opt);
+
+/* The whole study in study.output_dir: DIR/.incomplete first (an old report.md removed),
+ * the study and its run directories, the tables and report.md, the plots (a missing
+ * gnuplot is a warning on stderr and in the report), audit.md/json, probe.md/csv (ODE
+ * ladder), then .incomplete removed. *pass gets the verdict. SX_ERR_INTERRUPTED after a
+ * SIGINT/SIGTERM (the marker stays). */
+sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, int *pass,
+                         char *err, size_t errlen);
 
 #endif /* SX_COMPARE_H */

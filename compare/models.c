@@ -7,6 +7,7 @@
 #include "odesim.h"
 #endif
 
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <string.h>
 #include <time.h>
@@ -27,9 +28,12 @@ int sx_compare_model_have_ode(void)
 #endif
 }
 
+#define TOOL "scissor-xval compare"
+
 static sx_status run_analytic(const sx_case *c, const sx_topology *topo,
                               const sx_analytic_options *opt, sx_result *out,
-                              sx_compare_run_info *info, char *err, size_t errlen)
+                              sx_compare_run_info *info, cJSON **summary, char *err,
+                              size_t errlen)
 {
     sx_analytic_stats stats;
     double t0 = sx_compare_seconds();
@@ -43,6 +47,9 @@ static sx_status run_analytic(const sx_case *c, const sx_topology *topo,
     info->constraint_separation = 0.0; /* closed-form kinematics: exact */
     info->energy_residual = stats.energy_residual;
     info->steps = stats.steps;
+    if (summary != NULL) {
+        *summary = sx_analytic_summary_json(TOOL, c, topo, opt, &stats, out, info->wall_time);
+    }
     if (opt->integrator == SX_INTEGRATOR_RK4) {
         snprintf(info->settings, sizeof info->settings, "%s rk4 step %g",
                  sx_eom_method_name(opt->method), opt->rk4_step);
@@ -54,19 +61,20 @@ static sx_status run_analytic(const sx_case *c, const sx_topology *topo,
 }
 
 sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, sx_result *out,
-                                     sx_compare_run_info *info, char *err, size_t errlen)
+                                     sx_compare_run_info *info, cJSON **summary, char *err,
+                                     size_t errlen)
 {
     memset(info, 0, sizeof *info);
     snprintf(info->label, sizeof info->label, "analytic");
     sx_analytic_options opt = sx_analytic_default_options(c);
-    return run_analytic(c, topo, &opt, out, info, err, errlen);
+    return run_analytic(c, topo, &opt, out, info, summary, err, errlen);
 }
 
 #ifdef SX_COMPARE_HAVE_ODESIM
 /* The ODE model at step dt with its default (measured) ERP, CFM and stepper. */
 static sx_status sx_compare_model_ode(const sx_case *c, const sx_topology *topo, double dt,
-                                      sx_result *out, sx_compare_run_info *info, char *err,
-                                      size_t errlen)
+                                      sx_result *out, sx_compare_run_info *info,
+                                      cJSON **summary, char *err, size_t errlen)
 {
     sx_odesim_options opt = sx_odesim_default_options();
     opt.dt = dt;
@@ -86,6 +94,12 @@ static sx_status sx_compare_model_ode(const sx_case *c, const sx_topology *topo,
     info->constraint_separation = stats.max_separation;
     info->energy_residual = stats.energy_residual;
     info->steps = stats.steps;
+    if (summary != NULL) {
+        char health[512];
+        double dt_ok;
+        sx_odesim_health_check(c, &opt, &stats, &dt_ok, health, sizeof health);
+        *summary = sx_odesim_summary_json(TOOL, c, topo, &opt, &stats, out, health);
+    }
     snprintf(info->settings, sizeof info->settings, "%s dt %g erp %g cfm %g",
              sx_odesim_stepper_name(opt.stepper), dt, opt.erp,
              sx_odesim_effective_cfm(&opt, dt));
@@ -95,7 +109,8 @@ static sx_status sx_compare_model_ode(const sx_case *c, const sx_topology *topo,
 
 sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
                                   const sx_topology *topo, double dt, sx_result *out,
-                                  sx_compare_run_info *info, char *err, size_t errlen)
+                                  sx_compare_run_info *info, cJSON **summary, char *err,
+                                  size_t errlen)
 {
     memset(info, 0, sizeof *info);
     info->dt = dt;
@@ -104,11 +119,11 @@ sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
         sx_analytic_options opt = sx_analytic_default_options(c);
         opt.integrator = SX_INTEGRATOR_RK4;
         opt.rk4_step = dt;
-        return run_analytic(c, topo, &opt, out, info, err, errlen);
+        return run_analytic(c, topo, &opt, out, info, summary, err, errlen);
     }
     snprintf(info->label, sizeof info->label, "ode-dt%g", dt);
 #ifdef SX_COMPARE_HAVE_ODESIM
-    return sx_compare_model_ode(c, topo, dt, out, info, err, errlen);
+    return sx_compare_model_ode(c, topo, dt, out, info, summary, err, errlen);
 #else
     (void)c;
     (void)topo;

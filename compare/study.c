@@ -241,55 +241,45 @@ static sx_status check_ladder(const sx_case *c, const sx_compare_study_options *
     return SX_OK;
 }
 
-/* summary.json of one run directory: case, settings, stop, figures. */
-static sx_status write_run_summary(const sx_case *c, const sx_compare_run_info *info,
-                                   const char *model, const char *dir, char *err, size_t errlen)
+sx_status sx_compare_json_write(const cJSON *json, const char *dir, const char *name,
+                                char *err, size_t errlen)
 {
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "tool", "scissor-xval compare");
-    cJSON_AddStringToObject(o, "model", model);
-    cJSON_AddItemToObject(o, "case", sx_case_to_json(c));
-    cJSON *set = cJSON_AddObjectToObject(o, "settings");
-    if (info->dt > 0.0) {
-        cJSON_AddNumberToObject(set, "dt", info->dt);
-    } else {
-        cJSON_AddStringToObject(set, "integrator",
-                                c->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
-        cJSON_AddNumberToObject(set, "tolerance", c->tolerance);
+    char *text = json != NULL ? cJSON_Print(json) : NULL;
+    size_t len = text != NULL ? strlen(text) : 0;
+    char *line = text != NULL ? realloc(text, len + 2) : NULL;
+    if (line == NULL) {
+        cJSON_free(text);
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
     }
-    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
-    cJSON_AddStringToObject(set, "model_settings", info->settings);
-    cJSON *stop = cJSON_AddObjectToObject(o, "stop");
-    cJSON_AddStringToObject(stop, "reason", info->stopped_at_theta ? "theta_stop" : "t_end");
-    cJSON_AddNumberToObject(stop, "t", info->t_stop);
-    cJSON *fig = cJSON_AddObjectToObject(o, "checks");
-    if (isfinite(info->constraint_separation)) {
-        cJSON_AddNumberToObject(fig, "constraint_separation", info->constraint_separation);
-    }
-    if (isfinite(info->energy_residual)) {
-        cJSON_AddNumberToObject(fig, "energy_residual", info->energy_residual);
-    }
-    cJSON_AddNumberToObject(fig, "steps", (double)info->steps);
-    cJSON_AddNumberToObject(o, "wall_time_s", info->wall_time);
-    char *text = cJSON_Print(o);
-    cJSON_Delete(o);
-    sx_status st =
-        text ? sx_write_file_atomic(dir, "summary.json", text, err, errlen) : SX_ERR_NOMEM;
-    free(text);
+    line[len] = '\n';
+    line[len + 1] = '\0';
+    sx_status st = sx_write_file_atomic(dir, name, line, err, errlen);
+    free(line);
     return st;
 }
 
+/* A run's directory: the result files and its summary.json (the model's own builder,
+ * plus the caller's blocks). Takes the summary. */
 static sx_status write_run(const sx_case *c, const sx_topology *topo, const sx_result *r,
-                           const sx_compare_run_info *info, const char *model,
-                           const char *output_dir, char *err, size_t errlen)
+                           const sx_compare_run_info *info, cJSON *summary,
+                           const sx_compare_study_options *opt, char *err, size_t errlen)
 {
-    if (output_dir == NULL) {
+    if (opt->output_dir == NULL) {
+        cJSON_Delete(summary);
         return SX_OK;
     }
     char dir[4096];
-    snprintf(dir, sizeof dir, "%s/%s", output_dir, info->label);
+    snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, info->label);
     sx_status st = sx_result_write(r, topo, dir, err, errlen);
-    return st == SX_OK ? write_run_summary(c, info, model, dir, err, errlen) : st;
+    if (st == SX_OK && summary != NULL && opt->decorate_summary != NULL) {
+        opt->decorate_summary(summary, c, r);
+    }
+    if (st == SX_OK) {
+        st = sx_compare_json_write(summary, dir, "summary.json", err, errlen);
+    }
+    cJSON_Delete(summary);
+    return st;
 }
 
 /* One progress line for a finished run. */
@@ -342,13 +332,12 @@ static sx_status child_start(const sx_case *c, const sx_topology *topo,
         child_report rep;
         memset(&rep, 0, sizeof rep);
         sx_result *r = sx_result_create(topo);
+        cJSON *summary = NULL;
         rep.status = r ? sx_compare_model_ladder(opt->ladder, c, topo, opt->dt[level], r,
-                                                 &rep.info, rep.msg, sizeof rep.msg)
+                                                 &rep.info, &summary, rep.msg, sizeof rep.msg)
                        : SX_ERR_NOMEM;
         if (rep.status == SX_OK) {
-            rep.status = write_run(c, topo, r, &rep.info,
-                                   opt->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "analytic-rk4",
-                                   opt->output_dir, rep.msg, sizeof rep.msg);
+            rep.status = write_run(c, topo, r, &rep.info, summary, opt, rep.msg, sizeof rep.msg);
         }
         const char *p = (const char *)&rep;
         size_t left = sizeof rep;
@@ -515,13 +504,14 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
             goto fail;
         }
     }
-    st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference, err, errlen);
+    cJSON *summary = NULL;
+    st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference, &summary,
+                                    err, errlen);
     if (st != SX_OK) {
         goto fail;
     }
     progress_line(opt, &s->reference);
-    st = write_run(c, s->topo, s->reference_result, &s->reference, "analytic", opt->output_dir,
-                   err, errlen);
+    st = write_run(c, s->topo, s->reference_result, &s->reference, summary, opt, err, errlen);
     if (st != SX_OK) {
         goto fail;
     }
@@ -542,15 +532,14 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
                 goto fail;
             }
         } else {
+            summary = NULL;
             st = sx_compare_model_ladder(opt->ladder, c, s->topo, opt->dt[k], runs[k], &lv->run,
-                                         msg, sizeof msg);
+                                         &summary, msg, sizeof msg);
             if (st != SX_OK) {
                 snprintf(err, errlen, "%s at dt = %g s: %s", lv->run.label, opt->dt[k], msg);
                 goto fail;
             }
-            st = write_run(c, s->topo, runs[k], &lv->run,
-                           opt->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "analytic-rk4",
-                           opt->output_dir, err, errlen);
+            st = write_run(c, s->topo, runs[k], &lv->run, summary, opt, err, errlen);
             if (st != SX_OK) {
                 goto fail;
             }

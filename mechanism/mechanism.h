@@ -299,6 +299,11 @@ sx_status sx_text_write(sx_text *b, const char *dir, const char *name, char *err
 sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text,
                                char *err, size_t errlen);
 
+/* summary.json's per-joint peak table: one object per joint (forces.csv order) with
+ * the row of its largest |F|: joint, magnitude (N), fx, fy (N), t (s), theta (rad),
+ * row (0-based data row of forces.csv). */
+struct cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo);
+
 /* Create a directory and its parents if needed. */
 sx_status sx_mkdir_p(const char *dir, char *err, size_t errlen);
 

@@ -1,5 +1,5 @@
 # The ODE multibody model of the chain. Never links analytic/ (the models stay apart).
-add_library(sx_odesim STATIC library.c world.c run.c health.c)
+add_library(sx_odesim STATIC library.c world.c run.c health.c summary.c)
 target_include_directories(sx_odesim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sx_odesim PUBLIC sx_mechanism PkgConfig::ODE ${MATH_LIBRARY})
 

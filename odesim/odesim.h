@@ -199,4 +199,15 @@ sx_odesim_health sx_odesim_health_check(const sx_case *c, const sx_odesim_option
                                         const sx_odesim_stats *s, double *dt_ok, char *msg,
                                         size_t msglen);
 
+/* summary.json of a run (odesim/summary.c), the one builder of every command: tool,
+ * model, case (without the analytic solver's integrator settings), settings, stop (with
+ * the stop row's index), steps (taken, rows, us_per_step), checks (health figures),
+ * peak_force, joints (per-joint peaks), wall_time_s (solve), warnings (the health
+ * warning, if any). r is the run's result. NULL on allocation failure. */
+struct cJSON;
+struct cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c,
+                                     const sx_topology *topo, const sx_odesim_options *opt,
+                                     const sx_odesim_stats *s, const sx_result *r,
+                                     const char *warning);
+
 #endif /* SX_ODESIM_H */

@@ -189,5 +189,32 @@ for cmd in "ode --dt 1e-6" "compare" "analytic" "clearance"; do
 done
 check "sweep -o /proc/nope/x exits 1" test "$(status "$bin" sweep "$data/sweeps/paper-force.ini" -o /proc/nope/x)" = 1
 
+# one summary.json builder per model, the same in every command: compare's analytic/
+# has the analytic command's schema (clearance included); per-joint peaks, stop row,
+# one key for step counts, no analytic-only settings in the ODE summary
+if command -v jq >/dev/null; then
+    jqe() { jq -e "$@" >/dev/null; }
+    "$bin" compare "$data/cases/units-1.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/cmp-s" >/dev/null 2>&1
+    "$bin" analytic "$data/cases/units-1.ini" -q -o "$tmp/an-s" >/dev/null 2>&1
+    "$bin" ode "$data/cases/units-1.ini" --dt 5e-4 -q -o "$tmp/ode-s" >/dev/null 2>&1
+    keys() { jq -c '[paths(type != "object" and type != "array") | map(tostring) | join(".")] | map(select(test("^(case|clearance|joints|wall_time_s)") | not)) | sort' "$1"; }
+    check "compare's analytic/summary.json has the analytic command's schema" test "$(keys "$tmp/cmp-s/analytic/summary.json")" = "$(keys "$tmp/an-s/summary.json")"
+    check "compare's ode summary has the ode command's schema" test "$(keys "$tmp/cmp-s/ode-dt0.0005/summary.json")" = "$(keys "$tmp/ode-s/summary.json")"
+    check "compare's run summaries carry the clearance block" jqe '.clearance.trajectory.min_clearance != null' "$tmp/cmp-s/ode-dt0.0005/summary.json"
+    for f in "$tmp/an-s/summary.json" "$tmp/ode-s/summary.json"; do
+        dir=$(dirname "$f")
+        check "$(basename "$dir"): a peak row per joint" test "$(jq '.joints | length' "$f")" = "$(( $(head -1 "$dir/forces.csv" | tr ',' '\n' | grep -c '_mag$') ))"
+        check "$(basename "$dir"): peak rows have magnitude, fx, fy, t, theta" jqe 'all(.joints[]; has("joint") and has("magnitude") and has("fx") and has("fy") and has("t") and has("theta"))' "$f"
+        # the peak table against forces.csv itself: k_1's largest |F| and its row
+        row=$(jq '.joints[] | select(.joint == "k_1") | .row' "$f")
+        check "$(basename "$dir"): k_1's peak row holds its fx" test "$(sed -n "$((row + 2))p" "$dir/forces.csv" | cut -d, -f2)" = "$(jq -r '.joints[] | select(.joint == "k_1") | .fx' "$f" | xargs printf '%.17g')"
+        check "$(basename "$dir"): peak_force is the table's largest" jqe '.peak_force.magnitude == ([.joints[].magnitude] | max)' "$f"
+        check "$(basename "$dir"): stop row is the last row" test "$(jq '.stop.row' "$f")" = "$(( $(wc -l <"$dir/trajectory.csv") - 2 ))"
+        check "$(basename "$dir"): steps.taken" jqe '.steps.taken > 0' "$f"
+        check "$(basename "$dir"): warnings list" jqe '.warnings | type == "array"' "$f"
+    done
+    check "ode summary: no analytic-only settings" jqe '.case.run | (has("integrator") or has("tolerance") or has("rk4_step")) | not' "$tmp/ode-s/summary.json"
+fi
+
 echo "cli_test: $pass passed, $fail failed"
 test "$fail" = 0

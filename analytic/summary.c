@@ -1,0 +1,51 @@
+/* summary.c -- summary.json of an analytic run, the one builder every command uses
+ * (analytic, compare's analytic/ directory). The clearance block is the caller's. */
+#include "analytic.h"
+
+#include <cjson/cJSON.h>
+
+cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c, const sx_topology *topo,
+                                const sx_analytic_options *opt, const sx_analytic_stats *s,
+                                const sx_result *r, double solve_s)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (o == NULL) {
+        return NULL;
+    }
+    cJSON_AddStringToObject(o, "tool", tool);
+    cJSON_AddStringToObject(o, "model", "analytic");
+    cJSON_AddItemToObject(o, "case", sx_case_to_json(c));
+    cJSON *set = cJSON_AddObjectToObject(o, "settings");
+    cJSON_AddStringToObject(set, "method", sx_eom_method_name(opt->method));
+    cJSON_AddStringToObject(set, "integrator",
+                            opt->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
+    cJSON_AddNumberToObject(set, "tolerance", opt->tolerance);
+    cJSON_AddNumberToObject(set, "rk4_step", opt->rk4_step);
+    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
+    cJSON *stop = cJSON_AddObjectToObject(o, "stop");
+    cJSON_AddStringToObject(stop, "reason", s->stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
+    cJSON_AddNumberToObject(stop, "t", s->t_stop);
+    cJSON_AddNumberToObject(stop, "theta", s->theta_stop);
+    cJSON_AddNumberToObject(stop, "omega", s->omega_stop);
+    cJSON_AddNumberToObject(stop, "delta", s->delta_stop);
+    cJSON_AddNumberToObject(stop, "event_residual", s->event_residual);
+    cJSON_AddNumberToObject(stop, "row", r->rows > 0 ? (double)(r->rows - 1) : 0.0);
+    cJSON *steps = cJSON_AddObjectToObject(o, "steps");
+    cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
+    cJSON_AddNumberToObject(steps, "rejected", (double)s->failed_steps);
+    cJSON_AddNumberToObject(steps, "rhs_evaluations", (double)s->rhs_evals);
+    cJSON_AddNumberToObject(steps, "rows", (double)r->rows);
+    cJSON *checks = cJSON_AddObjectToObject(o, "checks");
+    cJSON_AddNumberToObject(checks, "energy_residual", s->energy_residual);
+    cJSON_AddNumberToObject(checks, "k0_residual_max", s->k0_residual_max);
+    cJSON *peak = cJSON_AddObjectToObject(o, "peak_force");
+    cJSON_AddStringToObject(peak, "joint",
+                            s->peak_force_joint >= 0 ? topo->joints[s->peak_force_joint].name : "");
+    cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
+    cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
+    cJSON_AddItemToObject(o, "joints", sx_summary_joint_peaks(r, topo));
+    cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
+    cJSON_AddNumberToObject(timing, "solve", solve_s);
+    cJSON_AddArrayToObject(o, "warnings");
+    return o;
+}

@@ -1,0 +1,177 @@
+/* run.c -- the whole compare pipeline as one library call: the dt-ladder study, its
+ * tables, the plots, the report, the paper audit and the force probe, in one directory
+ * that is marked incomplete until everything is written. */
+#include "compare.h"
+
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+#include <unistd.h>
+
+/* The study directory is complete only when this marker is gone (and report.md is
+ * there): written before any work, removed last. */
+#define INCOMPLETE_MARKER ".incomplete"
+
+/* Probe series: 0: a probe-step ladder 1e-2 ... 1e-7 s at the model's CFM; 1-3: one step
+ * h = 1e-3 s with fixed CFM/h = 1e-8, 1e-9, 1e-10 (the floor's scaling, probe.md). */
+#define PROBE_SERIES 4
+#define PROBE_LADDER_STEPS 6
+#define PROBE_LADDER_FIRST 1e-2
+#define PROBE_FIXED_STEP 1e-3
+
+void sx_compare_run_default_options(sx_compare_run_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    sx_compare_study_default_options(&opt->study);
+    opt->study.jobs = 2; /* the finest rung in a second process */
+    opt->plots = opt->audit = opt->probe = 1;
+}
+
+/* Remove dir/name; a missing file is no error. */
+static sx_status remove_in(const char *dir, const char *name, char *err, size_t errlen)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%.4000s/%s", dir, name);
+    if (unlink(path) != 0 && errno != ENOENT) {
+        snprintf(err, errlen, "%.900s: cannot remove: %s", path, strerror(errno));
+        return SX_ERR_IO;
+    }
+    return SX_OK;
+}
+
+static sx_status mark_incomplete(const char *dir, char *err, size_t errlen)
+{
+    sx_status st = sx_mkdir_p(dir, err, errlen);
+    if (st == SX_OK) {
+        st = sx_write_file_atomic(dir, INCOMPLETE_MARKER,
+                                  "scissor-xval compare: this study is running or was "
+                                  "interrupted; it is complete when this file is gone\n",
+                                  err, errlen);
+    }
+    return st == SX_OK ? remove_in(dir, "report.md", err, errlen) : st; /* an old report */
+}
+
+static sx_status run_audit(const sx_case *c, const sx_compare_study *s,
+                           const sx_compare_run_options *opt, char *err, size_t errlen)
+{
+    sx_compare_audit audit;
+    double dt = s->levels[s->level_count - 1].run.dt;
+    sx_status st = sx_compare_audit_compute(
+        c, s->topo, s->reference_result,
+        opt->study.ladder == SX_COMPARE_LADDER_ODE ? s->finest_result : NULL, dt, &audit, err,
+        errlen);
+    if (st == SX_OK) {
+        st = sx_compare_audit_write(&audit, c, opt->study.output_dir, err, errlen);
+    }
+    for (int i = 1; st == SX_OK && opt->out != NULL && i < 3; i++) {
+        const sx_compare_audit_run *r = &audit.runs[i];
+        if (r->ok) {
+            fprintf(opt->out,
+                    "audit: eq. 35 %s: t_stop %.4g s (IC %.4g s, %+.4g s), peak force "
+                    "%.4g N (IC %.4g N)\n",
+                    r->method, r->t_stop, audit.runs[0].t_stop, r->t_stop - audit.runs[0].t_stop,
+                    r->peak_force, audit.runs[0].peak_force);
+        } else {
+            fprintf(opt->out, "audit: eq. 35 %s: run failed: %s\n", r->method, r->error);
+        }
+    }
+    return st;
+}
+
+static sx_status run_probe(const sx_case *c, const sx_compare_study *s,
+                           const sx_compare_run_options *opt, char *err, size_t errlen)
+{
+    sx_compare_probe *probes[PROBE_SERIES] = {NULL};
+    sx_compare_probe_options po;
+    sx_compare_probe_default_options(&po);
+    po.step_count = PROBE_LADDER_STEPS;
+    for (size_t k = 0; k < po.step_count; k++) {
+        po.steps[k] = PROBE_LADDER_FIRST / pow(10.0, (double)k);
+    }
+    sx_status st = sx_compare_probe_run(c, s->reference_result, &po, &probes[0], err, errlen);
+    for (int k = 1; k < PROBE_SERIES && st == SX_OK; k++) {
+        sx_compare_probe_options pf = po;
+        pf.step_count = 1;
+        pf.steps[0] = PROBE_FIXED_STEP;
+        pf.cfm = PROBE_FIXED_STEP * pow(10.0, -7.0 - k); /* CFM/h = 1e-8, 1e-9, 1e-10 */
+        st = sx_compare_probe_run(c, s->reference_result, &pf, &probes[k], err, errlen);
+    }
+    if (st == SX_OK) {
+        st = sx_compare_probe_write((const sx_compare_probe *const *)probes, PROBE_SERIES, c,
+                                    opt->study.output_dir, err, errlen);
+    }
+    if (st == SX_OK && opt->out != NULL) {
+        double worst = 0.0;
+        for (size_t i = 0; i < probes[0]->point_count; i += 2) {
+            double best = INFINITY;
+            for (size_t h = 0; h < probes[0]->step_count; h++) {
+                best = fmin(best, probes[0]->points[i].rel_full[h]);
+            }
+            worst = fmax(worst, best);
+        }
+        fprintf(opt->out,
+                "probe: at rest, best over probe steps, worst over theta: %.3g relative "
+                "(floor K(theta) CFM/h; see probe.md)\n",
+                worst);
+    }
+    for (int k = 0; k < PROBE_SERIES; k++) {
+        sx_compare_probe_destroy(probes[k]);
+    }
+    return st;
+}
+
+sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, int *pass,
+                         char *err, size_t errlen)
+{
+    *pass = 0;
+    const char *dir = opt->study.output_dir;
+    if (dir == NULL) {
+        snprintf(err, errlen, "compare: no output directory");
+        return SX_ERR_INPUT;
+    }
+    sx_status st = mark_incomplete(dir, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_compare_study *s = NULL;
+    st = sx_compare_study_run(c, &opt->study, &s, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    /* Tables first (the plots read them), then the plots, then the report again
+     * with the plot links. */
+    int made = 0;
+    char warning[SX_ERRLEN] = "";
+    st = sx_compare_study_write(s, dir, 0, NULL, err, errlen);
+    if (st == SX_OK && opt->plots) {
+        st = sx_compare_plots_make(s, dir, &made, warning, sizeof warning);
+        if (st == SX_OK && !made) {
+            fprintf(stderr, "scissor-xval: warning: %s\n", warning);
+        }
+        if (st == SX_OK) {
+            st = sx_compare_study_write(s, dir, made, made ? NULL : warning, err, errlen);
+        }
+    }
+    if (st == SX_OK && opt->audit) {
+        st = run_audit(c, s, opt, err, errlen);
+    }
+    if (st == SX_OK && opt->probe && opt->study.ladder == SX_COMPARE_LADDER_ODE) {
+        st = run_probe(c, s, opt, err, errlen);
+    }
+    if (st == SX_OK && sx_interrupted()) {
+        snprintf(err, errlen, "interrupted by signal %d", sx_interrupted());
+        st = SX_ERR_INTERRUPTED;
+    }
+    if (st == SX_OK) {
+        st = remove_in(dir, INCOMPLETE_MARKER, err, errlen); /* last: the study is complete */
+    }
+    if (st == SX_OK && opt->out != NULL) {
+        sx_compare_study_print(s, opt->out);
+        fprintf(opt->out, "report: %s/report.md\n", dir);
+    }
+    if (st == SX_OK) {
+        *pass = s->pass;
+    }
+    sx_compare_study_destroy(s);
+    return st;
+}

@@ -1,0 +1,78 @@
+/* summary.c -- summary.json of an ODE run, the one builder every command uses (ode,
+ * compare's ode-dt* directories). The clearance block is the caller's. */
+#include "odesim.h"
+
+#include <cjson/cJSON.h>
+
+cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topology *topo,
+                              const sx_odesim_options *opt, const sx_odesim_stats *s,
+                              const sx_result *r, const char *warning)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (o == NULL) {
+        return NULL;
+    }
+    cJSON_AddStringToObject(o, "tool", tool);
+    cJSON_AddStringToObject(o, "model", "ode");
+    cJSON *echo = sx_case_to_json(c);
+    cJSON *run = cJSON_GetObjectItem(echo, "run");
+    for (const char *const *k = (const char *const[]){"integrator", "tolerance", "rk4_step", NULL};
+         *k != NULL; k++) {
+        cJSON_DeleteItemFromObject(run, *k); /* the analytic solver's settings */
+    }
+    cJSON_AddItemToObject(o, "case", echo);
+    cJSON *set = cJSON_AddObjectToObject(o, "settings");
+    cJSON_AddStringToObject(set, "stepper", sx_odesim_stepper_name(opt->stepper));
+    cJSON_AddNumberToObject(set, "dt", opt->dt);
+    cJSON_AddNumberToObject(set, "erp", opt->erp);
+    cJSON_AddNumberToObject(set, "cfm", sx_odesim_effective_cfm(opt, opt->dt));
+    cJSON_AddStringToObject(set, "cfm_rule", opt->cfm < 0.0 ? "automatic: 1e-8 * dt" : "given");
+    if (opt->stepper == SX_ODESIM_STEPPER_QUICK) {
+        cJSON_AddNumberToObject(set, "quick_iterations", opt->quick_iterations);
+    }
+    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
+    cJSON_AddStringToObject(set, "k0", c->slider_mass > 0.0 ? "body + slider joint"
+                                                            : "massless: i_11 axis row on b_1");
+    cJSON_AddStringToObject(set, "sampling",
+                            "leapfrog reading: positions at t_n; mean of the velocities before "
+                            "and after step n; their difference / dt and step n's feedback at "
+                            "t_n; linear interpolation onto the grid; steps 0-2 accelerations "
+                            "and forces extrapolated from steps 3-4");
+    cJSON *stop = cJSON_AddObjectToObject(o, "stop");
+    cJSON_AddStringToObject(stop, "reason",
+                            s->stop_reason == SX_ODESIM_STOP_THETA ? "theta_stop" : "t_end");
+    cJSON_AddNumberToObject(stop, "t", s->t_stop);
+    cJSON_AddNumberToObject(stop, "theta", s->theta_stop);
+    cJSON_AddNumberToObject(stop, "omega", s->omega_stop);
+    cJSON_AddNumberToObject(stop, "delta", s->delta_stop);
+    cJSON_AddNumberToObject(stop, "row", r->rows > 0 ? (double)(r->rows - 1) : 0.0);
+    cJSON *steps = cJSON_AddObjectToObject(o, "steps");
+    cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
+    cJSON_AddNumberToObject(steps, "rows", (double)r->rows);
+    cJSON_AddNumberToObject(steps, "us_per_step", s->us_per_step);
+    cJSON *h = cJSON_AddObjectToObject(o, "checks");
+    cJSON_AddNumberToObject(h, "energy_residual", s->energy_residual);
+    cJSON_AddNumberToObject(h, "k0_residual_max", s->k0_residual_max);
+    cJSON_AddNumberToObject(h, "max_joint_separation", s->max_separation);
+    cJSON_AddStringToObject(h, "max_joint_separation_joint",
+                            topo->joints[s->max_separation_joint].name);
+    cJSON_AddNumberToObject(h, "max_joint_separation_t", s->max_separation_t);
+    cJSON_AddNumberToObject(h, "max_i11_axis_offset", s->max_axis_offset);
+    cJSON_AddNumberToObject(h, "max_out_of_plane_z", s->max_z);
+    cJSON_AddNumberToObject(h, "max_tilt", s->max_tilt);
+    cJSON_AddNumberToObject(h, "max_kinetic_energy", s->max_kinetic);
+    cJSON_AddNumberToObject(h, "ode_messages", (double)s->messages);
+    cJSON_AddStringToObject(h, "ode_last_message", s->last_message);
+    cJSON *peak = cJSON_AddObjectToObject(o, "peak_force");
+    cJSON_AddStringToObject(peak, "joint", topo->joints[s->peak_force_joint].name);
+    cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
+    cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
+    cJSON_AddItemToObject(o, "joints", sx_summary_joint_peaks(r, topo));
+    cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
+    cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
+    cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");
+    if (warning != NULL && warning[0] != '\0') {
+        cJSON_AddItemToArray(warnings, cJSON_CreateString(warning));
+    }
+    return o;
+}
