@@ -22,14 +22,9 @@ cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c, const sx_top
     cJSON_AddNumberToObject(set, "tolerance", opt->tolerance);
     cJSON_AddNumberToObject(set, "rk4_step", opt->rk4_step);
     cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
-    cJSON *stop = cJSON_AddObjectToObject(o, "stop");
-    cJSON_AddStringToObject(stop, "reason", s->stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
-    cJSON_AddNumberToObject(stop, "t", s->t_stop);
-    cJSON_AddNumberToObject(stop, "theta", s->theta_stop);
-    cJSON_AddNumberToObject(stop, "omega", s->omega_stop);
-    cJSON_AddNumberToObject(stop, "delta", s->delta_stop);
+    cJSON *stop = sx_summary_stop(o, s->stop_reason == SX_STOP_THETA, s->t_stop, s->theta_stop,
+                                  s->omega_stop, s->delta_stop, r->rows);
     cJSON_AddNumberToObject(stop, "event_residual", s->event_residual);
-    cJSON_AddNumberToObject(stop, "row", r->rows > 0 ? (double)(r->rows - 1) : 0.0);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
     cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
     cJSON_AddNumberToObject(steps, "rejected", (double)s->failed_steps);

@@ -53,10 +53,7 @@ int sx_cmd_analytic(int argc, char **argv)
     double tolerance = 0.0, rk4_step = 0.0;
     int ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, NULL)) != -1) {
-        if (sx_cli_common_option(ch, optarg, &co)) {
-            continue;
-        }
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
         switch (ch) {
         case OPT_METHOD: method = optarg; break;
         case OPT_INTEGRATOR: integrator = optarg; break;

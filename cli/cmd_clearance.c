@@ -56,10 +56,7 @@ int sx_cmd_clearance(int argc, char **argv)
     optind = 1;
     opterr = 0;
     int ch;
-    while ((ch = getopt_long(argc, argv, ":" SX_CLI_COMMON_SHORTOPTS, options, NULL)) != -1) {
-        if (sx_cli_common_option(ch, optarg, &co)) {
-            continue;
-        }
+    while ((ch = sx_cli_next_option(argc, argv, ":" SX_CLI_COMMON_SHORTOPTS, options, &co)) != -1) {
         switch (ch) {
         case OPT_SAMPLES: {
             char *end = NULL;

@@ -76,12 +76,6 @@ static int parse_dt_list(const char *text, sx_compare_study_options *opt)
 
 int sx_cmd_compare(int argc, char **argv)
 {
-#ifndef SX_COMPARE_HAVE_STUDY
-    (void)argc;
-    (void)argv;
-    sx_cli_error("compare: this build lacks the analytic model");
-    return 2;
-#else
     enum { OPT_DT = SX_CLI_OPT_OWN, OPT_LADDER, OPT_NO_PLOTS, OPT_NO_AUDIT, OPT_JOBS,
            OPT_NO_PROBE };
     static const struct option longopts[] = {
@@ -99,10 +93,7 @@ int sx_cmd_compare(int argc, char **argv)
     sx_cli_common co = {.output = NULL};
     int no_plots = 0, no_audit = 0, no_probe = 0, ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, NULL)) != -1) {
-        if (sx_cli_common_option(ch, optarg, &co)) {
-            continue;
-        }
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
         switch (ch) {
         case OPT_DT:
             if (!parse_dt_list(optarg, &opt)) {
@@ -185,5 +176,4 @@ int sx_cmd_compare(int argc, char **argv)
         return sx_status_exit_code(st);
     }
     return pass ? 0 : 1;
-#endif
 }

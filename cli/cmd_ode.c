@@ -95,10 +95,7 @@ int sx_cmd_ode(int argc, char **argv)
     sx_odesim_options opt = sx_odesim_default_options();
     int allow_coarse = 0, ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, NULL)) != -1) {
-        if (sx_cli_common_option(ch, optarg, &co)) {
-            continue;
-        }
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
         switch (ch) {
         case OPT_DT:
             if (!sx_cli_parse_positive("--dt", optarg, &opt.dt)) {

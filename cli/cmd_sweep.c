@@ -50,10 +50,7 @@ int sx_cmd_sweep(int argc, char **argv)
     sx_sweep_options opt = {1, 1, 1, 1};
     int ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "j:" SX_CLI_COMMON_SHORTOPTS, longopts, NULL)) != -1) {
-        if (sx_cli_common_option(ch, optarg, &co)) {
-            continue;
-        }
+    while ((ch = sx_cli_next_option(argc, argv, "j:" SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
         switch (ch) {
         case 'j': {
             char *end = NULL;

@@ -45,6 +45,11 @@ enum { SX_CLI_OPT_NO_WRITE = 0x100, SX_CLI_OPT_OWN = 0x110 };
 /* 1 if getopt's ch is a common option (stored into co), 0 otherwise. */
 int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co);
 
+/* getopt_long with the common options taken into co: the next other option code (its
+ * argument in optarg), or -1. Set optind = 1 before the first call. */
+int sx_cli_next_option(int argc, char **argv, const char *shortopts,
+                       const struct option *longopts, sx_cli_common *co);
+
 /* Read a case file; 0, or 2 (message printed) for any case that cannot be used: a
  * missing file, a directory, a bad key. */
 int sx_cli_read_case(const char *path, sx_case *c);

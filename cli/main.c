@@ -11,23 +11,13 @@ typedef struct command {
 
 /* One line per subcommand. */
 static const command commands[] = {
-#ifdef SX_HAVE_ANALYTIC
     {"analytic", sx_cmd_analytic, "solve a case with the influence-coefficient method"},
-#endif
-#ifdef SX_HAVE_ODESIM
     {"ode", sx_cmd_ode, "solve a case with the ODE multibody model"},
-#endif
-#ifdef SX_HAVE_CLEARANCE
     {"clearance", sx_cmd_clearance, "pole interference and hinge clearance (libccd)"},
-#endif
-#ifdef SX_HAVE_SWEEP
     {"sweep", sx_cmd_sweep, "run a parameter sweep (jobs, shards, resumable)"},
     {"merge", sx_cmd_merge, "join sweep results into one table"},
-#endif
-#ifdef SX_HAVE_COMPARE
     {"diff", sx_cmd_diff, "compare two result directories column by column"},
     {"compare", sx_cmd_compare, "run both models over a dt ladder and write the report"},
-#endif
 };
 #define COMMAND_COUNT (sizeof commands / sizeof commands[0])
 

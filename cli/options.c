@@ -35,6 +35,16 @@ int sx_cli_parse_positive(const char *option, const char *text, double *out)
     return 1;
 }
 
+int sx_cli_next_option(int argc, char **argv, const char *shortopts,
+                       const struct option *longopts, sx_cli_common *co)
+{
+    int ch;
+    while ((ch = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1 &&
+           sx_cli_common_option(ch, optarg, co)) {
+    }
+    return ch;
+}
+
 int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co)
 {
     switch (ch) {

@@ -4,7 +4,7 @@
 set(SX_COMPARE_SOURCES diff.c golden.c)
 set(SX_COMPARE_LIBS sx_mechanism PkgConfig::GSL PkgConfig::CJSON ${MATH_LIBRARY})
 if(TARGET sx_analytic)
-  list(APPEND SX_COMPARE_SOURCES models.c study.c run.c report.c plots.c audit.c probe.c)
+  list(APPEND SX_COMPARE_SOURCES models.c study.c worker.c run.c report.c plots.c audit.c probe.c)
   list(APPEND SX_COMPARE_LIBS sx_analytic)
 endif()
 add_library(sx_compare STATIC ${SX_COMPARE_SOURCES})

@@ -3,9 +3,7 @@
 #include "models.h"
 
 #include "analytic.h"
-#ifdef SX_COMPARE_HAVE_ODESIM
 #include "odesim.h"
-#endif
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -19,16 +17,7 @@ double sx_compare_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int sx_compare_model_have_ode(void)
-{
-#ifdef SX_COMPARE_HAVE_ODESIM
-    return 1;
-#else
-    return 0;
-#endif
-}
-
-#define TOOL "scissor-xval compare"
+#define TOOL "scissor-xval compare" /* summary.json's "tool" of the run directories */
 
 static sx_status run_analytic(const sx_case *c, const sx_topology *topo,
                               const sx_analytic_options *opt, sx_result *out,
@@ -70,7 +59,6 @@ sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, 
     return run_analytic(c, topo, &opt, out, info, summary, err, errlen);
 }
 
-#ifdef SX_COMPARE_HAVE_ODESIM
 /* The ODE model at step dt with its default (measured) ERP, CFM and stepper. */
 static sx_status sx_compare_model_ode(const sx_case *c, const sx_topology *topo, double dt,
                                       sx_result *out, sx_compare_run_info *info,
@@ -105,7 +93,6 @@ static sx_status sx_compare_model_ode(const sx_case *c, const sx_topology *topo,
              sx_odesim_effective_cfm(&opt, dt));
     return SX_OK;
 }
-#endif
 
 sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
                                   const sx_topology *topo, double dt, sx_result *out,
@@ -122,14 +109,5 @@ sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
         return run_analytic(c, topo, &opt, out, info, summary, err, errlen);
     }
     snprintf(info->label, sizeof info->label, "ode-dt%g", dt);
-#ifdef SX_COMPARE_HAVE_ODESIM
     return sx_compare_model_ode(c, topo, dt, out, info, summary, err, errlen);
-#else
-    (void)c;
-    (void)topo;
-    (void)out;
-    snprintf(err, errlen, "the ODE model is not built in (branch odesim not merged); "
-                          "use --ladder rk4 for the self-check");
-    return SX_ERR_INPUT;
-#endif
 }

@@ -18,8 +18,32 @@ sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
                                   sx_compare_run_info *info, struct cJSON **summary,
                                   char *err, size_t errlen);
 
-/* 1 if the ODE model is built in. */
-int sx_compare_model_have_ode(void);
+/* Write a run's directory under opt->output_dir (nothing without one): the result
+ * files and its summary.json (the model's own builder, plus opt->decorate_summary's
+ * blocks). Takes (frees) the summary. */
+sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const sx_result *r,
+                               const sx_compare_run_info *info, struct cJSON *summary,
+                               const sx_compare_study_options *opt, char *err, size_t errlen);
+
+/* The finest rung in a worker process (compare/worker.c). */
+typedef struct sx_compare_worker {
+    int pid; /* > 0 while running */
+    int fd;  /* the report pipe */
+} sx_compare_worker;
+
+/* Fork the worker for opt->dt[level]; it writes DIR/<label>/ and reports. */
+sx_status sx_compare_worker_start(const sx_case *c, const sx_topology *topo,
+                                  const sx_compare_study_options *opt, size_t level,
+                                  sx_compare_worker *job, char *err, size_t errlen);
+
+/* Wait for the worker (forwarding SIGTERM after a SIGINT/SIGTERM of ours), take its
+ * figures into lv and its result, read back from its directory, into *result. */
+sx_status sx_compare_worker_finish(sx_compare_worker *job, const sx_compare_study_options *opt,
+                                   sx_compare_level *lv, sx_result **result, char *err,
+                                   size_t errlen);
+
+/* After a failure: SIGTERM to a running worker, then wait for it (no-op if none). */
+void sx_compare_worker_stop(sx_compare_worker *job);
 
 /* Monotonic clock, s. */
 double sx_compare_seconds(void);

@@ -9,9 +9,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 static const char *const quantity_names[SX_COMPARE_Q_COUNT] = {
     "theta", "omega", "delta", "position", "velocity", "acceleration", "force"};
@@ -259,9 +256,7 @@ sx_status sx_compare_json_write(const cJSON *json, const char *dir, const char *
     return st;
 }
 
-/* A run's directory: the result files and its summary.json (the model's own builder,
- * plus the caller's blocks). Takes the summary. */
-static sx_status write_run(const sx_case *c, const sx_topology *topo, const sx_result *r,
+sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const sx_result *r,
                            const sx_compare_run_info *info, cJSON *summary,
                            const sx_compare_study_options *opt, char *err, size_t errlen)
 {
@@ -295,120 +290,6 @@ static void progress_line(const sx_compare_study_options *opt, const sx_compare_
     fprintf(opt->progress, "compare: %-14s %-13s %9ld steps %8.2f s\n", info->label, dt,
             info->steps, info->wall_time);
     fflush(opt->progress);
-}
-
-/* The finest rung in a child process: it runs the model, writes its directory and
- * sends back its status, figures and message through a pipe. */
-typedef struct child_report {
-    sx_status status;
-    sx_compare_run_info info;
-    char msg[SX_ERRLEN];
-} child_report;
-
-typedef struct child_job {
-    pid_t pid;
-    int fd;
-} child_job;
-
-static sx_status child_start(const sx_case *c, const sx_topology *topo,
-                             const sx_compare_study_options *opt, size_t level, child_job *job,
-                             char *err, size_t errlen)
-{
-    int fds[2];
-    if (pipe(fds) != 0) {
-        snprintf(err, errlen, "pipe: %s", strerror(errno));
-        return SX_ERR_IO;
-    }
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0) {
-        close(fds[0]);
-        close(fds[1]);
-        snprintf(err, errlen, "fork: %s", strerror(errno));
-        return SX_ERR_IO;
-    }
-    if (pid == 0) {
-        close(fds[0]);
-        child_report rep;
-        memset(&rep, 0, sizeof rep);
-        sx_result *r = sx_result_create(topo);
-        cJSON *summary = NULL;
-        rep.status = r ? sx_compare_model_ladder(opt->ladder, c, topo, opt->dt[level], r,
-                                                 &rep.info, &summary, rep.msg, sizeof rep.msg)
-                       : SX_ERR_NOMEM;
-        if (rep.status == SX_OK) {
-            rep.status = write_run(c, topo, r, &rep.info, summary, opt, rep.msg, sizeof rep.msg);
-        }
-        const char *p = (const char *)&rep;
-        size_t left = sizeof rep;
-        while (left > 0) {
-            ssize_t n = write(fds[1], p, left);
-            if (n <= 0) {
-                if (n < 0 && errno == EINTR) {
-                    continue;
-                }
-                break;
-            }
-            p += n;
-            left -= (size_t)n;
-        }
-        _exit(0);
-    }
-    close(fds[1]);
-    job->pid = pid;
-    job->fd = fds[0];
-    return SX_OK;
-}
-
-/* Wait for the child, read its report and its result back from its directory. */
-static sx_status child_finish(child_job *job, const sx_compare_study_options *opt,
-                              sx_compare_level *lv, sx_result **result, char *err, size_t errlen)
-{
-    child_report rep;
-    char *p = (char *)&rep;
-    size_t got = 0;
-    int forwarded = 0;
-    while (got < sizeof rep) {
-        ssize_t n = read(job->fd, p + got, sizeof rep - got);
-        if (n <= 0) {
-            if (n < 0 && errno == EINTR) {
-                if (sx_interrupted() && !forwarded) { /* the worker stops and reports */
-                    kill(job->pid, SIGTERM);
-                    forwarded = 1;
-                }
-                continue;
-            }
-            break;
-        }
-        got += (size_t)n;
-    }
-    close(job->fd);
-    job->fd = -1;
-    int status = 0;
-    while (waitpid(job->pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    job->pid = -1;
-    if (got != sizeof rep) {
-        snprintf(err, errlen, "the child process of the finest rung died (status %d)", status);
-        return SX_ERR_IO;
-    }
-    lv->run = rep.info;
-    if (rep.status != SX_OK) {
-        snprintf(err, errlen, "%s at dt = %g s: %s", rep.info.label, rep.info.dt, rep.msg);
-        return rep.status;
-    }
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, rep.info.label);
-    sx_result *r = NULL;
-    sx_topology *t = NULL;
-    sx_status st = sx_result_read(dir, &r, &t, err, errlen);
-    sx_topology_destroy(t);
-    if (st != SX_OK) {
-        return st;
-    }
-    sx_result_destroy(*result);
-    *result = r;
-    return SX_OK;
 }
 
 static void add_check(sx_compare_study *s, const char *name, double value, double limit,
@@ -476,7 +357,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     }
     sx_compare_study *s = calloc(1, sizeof *s);
     sx_result *runs[SX_COMPARE_MAX_LEVELS] = {NULL};
-    child_job job = {-1, -1};
+    sx_compare_worker job = {-1, -1};
     size_t child_level = (size_t)-1;
     if (s == NULL) {
         snprintf(err, errlen, "out of memory");
@@ -499,7 +380,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     }
     if (opt->jobs >= 2 && opt->output_dir != NULL && opt->dt_count >= 2) {
         child_level = opt->dt_count - 1;
-        st = child_start(c, s->topo, opt, child_level, &job, err, errlen);
+        st = sx_compare_worker_start(c, s->topo, opt, child_level, &job, err, errlen);
         if (st != SX_OK) {
             goto fail;
         }
@@ -511,7 +392,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         goto fail;
     }
     progress_line(opt, &s->reference);
-    st = write_run(c, s->topo, s->reference_result, &s->reference, summary, opt, err, errlen);
+    st = sx_compare_run_write(c, s->topo, s->reference_result, &s->reference, summary, opt, err, errlen);
     if (st != SX_OK) {
         goto fail;
     }
@@ -527,7 +408,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         }
         char msg[SX_ERRLEN] = "";
         if (k == child_level) {
-            st = child_finish(&job, opt, lv, &runs[k], err, errlen);
+            st = sx_compare_worker_finish(&job, opt, lv, &runs[k], err, errlen);
             if (st != SX_OK) {
                 goto fail;
             }
@@ -539,7 +420,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
                 snprintf(err, errlen, "%s at dt = %g s: %s", lv->run.label, opt->dt[k], msg);
                 goto fail;
             }
-            st = write_run(c, s->topo, runs[k], &lv->run, summary, opt, err, errlen);
+            st = sx_compare_run_write(c, s->topo, runs[k], &lv->run, summary, opt, err, errlen);
             if (st != SX_OK) {
                 goto fail;
             }
@@ -640,13 +521,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     *out = s;
     return SX_OK;
 fail:
-    if (job.pid > 0) { /* the child is ours: stop it and wait, never leave it behind */
-        kill(job.pid, SIGTERM);
-        close(job.fd);
-        int status = 0;
-        while (waitpid(job.pid, &status, 0) < 0 && errno == EINTR) {
-        }
-    }
+    sx_compare_worker_stop(&job);
     for (size_t k = 0; k < SX_COMPARE_MAX_LEVELS; k++) {
         sx_result_destroy(runs[k]);
     }

@@ -304,6 +304,12 @@ sx_status sx_write_file_atomic(const char *dir, const char *name, const char *te
  * row (0-based data row of forces.csv). */
 struct cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo);
 
+/* summary.json's "stop" object, added to summary and returned: reason (theta_stop or
+ * t_end), t (s), theta (rad), omega (rad/s), delta (rad/s^2), row (the stop row's index:
+ * the last of `rows` data rows). */
+struct cJSON *sx_summary_stop(struct cJSON *summary, int by_theta, double t, double theta,
+                              double omega, double delta, size_t rows);
+
 /* Create a directory and its parents if needed. */
 sx_status sx_mkdir_p(const char *dir, char *err, size_t errlen);
 

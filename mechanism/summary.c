@@ -34,3 +34,16 @@ cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo)
     }
     return list;
 }
+
+cJSON *sx_summary_stop(cJSON *summary, int by_theta, double t, double theta, double omega,
+                       double delta, size_t rows)
+{
+    cJSON *stop = cJSON_AddObjectToObject(summary, "stop");
+    cJSON_AddStringToObject(stop, "reason", by_theta ? "theta_stop" : "t_end");
+    cJSON_AddNumberToObject(stop, "t", t);
+    cJSON_AddNumberToObject(stop, "theta", theta);
+    cJSON_AddNumberToObject(stop, "omega", omega);
+    cJSON_AddNumberToObject(stop, "delta", delta);
+    cJSON_AddNumberToObject(stop, "row", rows > 0 ? (double)(rows - 1) : 0.0);
+    return stop;
+}

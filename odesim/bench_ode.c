@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <time.h>
 
-static double wall_now(void)
+static double thread_cpu_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts); /* CPU time: robust to a shared machine */
@@ -59,14 +59,14 @@ int main(int argc, char **argv)
             fprintf(stderr, "%s\n", err);
             return 1;
         }
-        double t0 = wall_now();
+        double t0 = thread_cpu_now();
         for (long n = 0; n < steps; n++) {
             if (sx_odesim_world_step(w, opt.dt, err, sizeof err) != SX_OK) {
                 fprintf(stderr, "%s\n", err);
                 return 1;
             }
         }
-        double us = 1e6 * (wall_now() - t0) / (double)steps;
+        double us = 1e6 * (thread_cpu_now() - t0) / (double)steps;
         if (us < best_model) {
             best_model = us;
         }
@@ -84,11 +84,11 @@ int main(int argc, char **argv)
             return 1;
         }
         dWorldSetCFM(w->world, sx_odesim_effective_cfm(&opt, opt.dt));
-        t0 = wall_now();
+        t0 = thread_cpu_now();
         for (long n = 0; n < steps; n++) {
             dWorldStep(w->world, opt.dt);
         }
-        us = 1e6 * (wall_now() - t0) / (double)steps;
+        us = 1e6 * (thread_cpu_now() - t0) / (double)steps;
         if (us < best_bare) {
             best_bare = us;
         }

@@ -104,14 +104,8 @@ sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t 
  * by sx_odesim_world_create lacks the velocity-dependent (centripetal) part. */
 void sx_odesim_world_forces(const sx_odesim_world *w, double *force_row, double *prism_x);
 
-/* theta from the bodies: the angle from pole b_1's direction to a_1's, rad. */
-double sx_odesim_world_theta(const sx_odesim_world *w);
 /* dtheta/dt from the bodies' current angular velocities (those of the last step). */
 double sx_odesim_world_omega(const sx_odesim_world *w);
-
-/* Largest distance between the two members' copies of a hinge point (i_11: distance
- * of b_1's point i_11 from the Y axis), m; *joint gets its index (may be NULL). */
-double sx_odesim_world_separation(const sx_odesim_world *w, int *joint);
 
 /* Number of steps taken and ODE messages (warnings) received since creation. */
 long sx_odesim_world_steps(const sx_odesim_world *w);

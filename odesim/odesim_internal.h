@@ -14,6 +14,7 @@ typedef struct sx_odesim_body_state {
     double zaxis[3];/* body Z axis in the world (tilt) */
     double lvel[3]; /* linear velocity of the centre of mass */
     double avel[3]; /* angular velocity */
+    double quat[4]; /* orientation (to restore a state exactly) */
 } sx_odesim_body_state;
 
 struct sx_odesim_world {
@@ -39,6 +40,10 @@ struct sx_odesim_world {
 /* Index of joint i_11 and j_11 in the topology (forces.csv order). */
 static inline int sx_odesim_joint_i11(const sx_topology *topo) { return topo->joint_count - 2; }
 static inline int sx_odesim_joint_j11(const sx_topology *topo) { return topo->joint_count - 1; }
+
+/* Body-frame X coordinate of a point of `pole`: -l/2 at its start, +l/2 at its end,
+ * 0 at the pivot (its centre). */
+double sx_odesim_pole_local_x(const sx_case *c, const sx_pole *pole, int point);
 
 /* Body-frame X coordinate of a point on its pole: -l/2 at the start, 0 at the pivot,
  * +l/2 at the end. *pole gets the pole that carries the point in the output. */

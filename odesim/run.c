@@ -84,6 +84,7 @@ static void state_point(const run_state *rs, const sx_odesim_body_state *s, int 
     out[1] = s[pole].pos[1] + lx * s[pole].axis[1];
 }
 
+/* theta of a snapshot: the angle from pole b_1's direction to a_1's, rad. */
 static double state_theta(const sx_odesim_body_state *s)
 {
     const double *ua = s[sx_pole_index(1, SX_POLE_A)].axis;
@@ -93,14 +94,6 @@ static double state_theta(const sx_odesim_body_state *s)
 
 #define SEP_GROUND (-1) /* the fixed point O */
 #define SEP_AXIS (-2)   /* the Y axis (massless K0) */
-
-static double pole_local_x(const sx_case *c, const sx_pole *pole, int point)
-{
-    if (point == pole->start) {
-        return -0.5 * c->pole_length;
-    }
-    return point == pole->end ? 0.5 * c->pole_length : 0.0;
-}
 
 /* Which bodies and body points each joint's separation compares. */
 static int separation_setup(run_state *rs)
@@ -118,10 +111,10 @@ static int separation_setup(run_state *rs)
     for (int j = 0; j < topo->joint_count; j++) {
         const sx_joint *jt = &topo->joints[j];
         rs->sep_body1[j] = jt->first;
-        rs->sep_lx1[j] = pole_local_x(rs->c, &topo->poles[jt->first], jt->point);
+        rs->sep_lx1[j] = sx_odesim_pole_local_x(rs->c, &topo->poles[jt->first], jt->point);
         if (jt->second >= 0) {
             rs->sep_body2[j] = jt->second;
-            rs->sep_lx2[j] = pole_local_x(rs->c, &topo->poles[jt->second], jt->point);
+            rs->sep_lx2[j] = sx_odesim_pole_local_x(rs->c, &topo->poles[jt->second], jt->point);
         } else if (jt->second == SX_MEMBER_GROUND) {
             rs->sep_body2[j] = SEP_GROUND;
         } else if (rs->c->slider_mass > 0.0) {
@@ -280,6 +273,15 @@ static void fill_row(run_state *rs, long n, double *row)
     row[ROW_WORK] = work;
 }
 
+/* out[i] = a[i] + f (b[i] - a[i]), i < n: the warm-up steps' values (f < 0) extrapolated
+ * linearly from two later steps (error O(dt^2); odesim/README.md). */
+static void extrapolate(const double *a, const double *b, double f, double *out, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        out[i] = a[i] + f * (b[i] - a[i]);
+    }
+}
+
 /* Take step n and compute its row into the ring. */
 static sx_status advance(run_state *rs, char *err, size_t errlen)
 {
@@ -419,18 +421,15 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
         double *rn = rs.rows[n];
         const double *ra = rs.rows[WARMUP], *rb = rs.rows[WARMUP + 1];
         const double f = (double)(n - WARMUP);
-        rn[ROW_DELTA] = ra[ROW_DELTA] + f * (rb[ROW_DELTA] - ra[ROW_DELTA]);
-        rn[ROW_PRISM_X] = ra[ROW_PRISM_X] + f * (rb[ROW_PRISM_X] - ra[ROW_PRISM_X]);
-        rn[ROW_K0_RES] = ra[ROW_K0_RES] + f * (rb[ROW_K0_RES] - ra[ROW_K0_RES]);
+        extrapolate(ra + ROW_DELTA, rb + ROW_DELTA, f, rn + ROW_DELTA, 1);
+        extrapolate(ra + ROW_PRISM_X, rb + ROW_PRISM_X, f, rn + ROW_PRISM_X, 1);
+        extrapolate(ra + ROW_K0_RES, rb + ROW_K0_RES, f, rn + ROW_K0_RES, 1);
         for (int p = 0; p < topo->point_count; p++) {
-            for (int q = SX_HAX; q <= SX_HAY; q++) {
-                size_t o = rs.hinge_off + (size_t)p * SX_HINGE_FIELDS + (size_t)q;
-                rn[o] = ra[o] + f * (rb[o] - ra[o]);
-            }
+            size_t o = rs.hinge_off + (size_t)p * SX_HINGE_FIELDS + SX_HAX; /* ax, ay */
+            extrapolate(ra + o, rb + o, f, rn + o, 2);
         }
-        for (size_t i = rs.force_off; i < rs.row_len; i++) {
-            rn[i] = ra[i] + f * (rb[i] - ra[i]);
-        }
+        extrapolate(ra + rs.force_off, rb + rs.force_off, f, rn + rs.force_off,
+                    rs.row_len - rs.force_off);
     }
     const double sgn0 = c->theta0 > c->theta_stop ? 1.0 : -1.0;
     long next_sample = 0;
@@ -560,12 +559,10 @@ sx_status sx_odesim_probe_forces(const sx_case *c, const sx_topology *topo,
     }
     if (st == SX_OK) {
         const double f = (double)(0 - WARMUP); /* linear extrapolation to step 0 */
-        for (size_t i = 0; i < nf; i++) {
-            force_row[i] = fa[i] + f * (fb[i] - fa[i]);
-        }
-        *prism_x = pa + f * (pb - pa);
+        extrapolate(fa, fb, f, force_row, nf);
+        extrapolate(&pa, &pb, f, prism_x, 1);
         if (delta != NULL) {
-            *delta = da + f * (db - da);
+            extrapolate(&da, &db, f, delta, 1);
         }
     }
 done:

@@ -38,14 +38,8 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
                             "and after step n; their difference / dt and step n's feedback at "
                             "t_n; linear interpolation onto the grid; steps 0-2 accelerations "
                             "and forces extrapolated from steps 3-4");
-    cJSON *stop = cJSON_AddObjectToObject(o, "stop");
-    cJSON_AddStringToObject(stop, "reason",
-                            s->stop_reason == SX_ODESIM_STOP_THETA ? "theta_stop" : "t_end");
-    cJSON_AddNumberToObject(stop, "t", s->t_stop);
-    cJSON_AddNumberToObject(stop, "theta", s->theta_stop);
-    cJSON_AddNumberToObject(stop, "omega", s->omega_stop);
-    cJSON_AddNumberToObject(stop, "delta", s->delta_stop);
-    cJSON_AddNumberToObject(stop, "row", r->rows > 0 ? (double)(r->rows - 1) : 0.0);
+    sx_summary_stop(o, s->stop_reason == SX_ODESIM_STOP_THETA, s->t_stop, s->theta_stop,
+                    s->omega_stop, s->delta_stop, r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
     cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
     cJSON_AddNumberToObject(steps, "rows", (double)r->rows);

@@ -17,35 +17,30 @@ int sx_odesim_world_body_count(const sx_odesim_world *w)
     return w->topo->pole_count + (w->slider != NULL ? 1 : 0);
 }
 
+double sx_odesim_pole_local_x(const sx_case *c, const sx_pole *pole, int point)
+{
+    if (point == pole->start) {
+        return -0.5 * c->pole_length;
+    }
+    return point == pole->end ? 0.5 * c->pole_length : 0.0;
+}
+
 void sx_odesim_point_owner(const sx_case *c, const sx_topology *topo, int point, int *pole,
                            double *local_x)
 {
     const sx_point *pt = &topo->points[point];
-    const double half = 0.5 * c->pole_length;
     switch (pt->kind) {
     case SX_POINT_TOP: /* i_11 is the start of b_1, i_c2 the end of a_c */
-        if (pt->column == 0) {
-            *pole = sx_pole_index(1, SX_POLE_B);
-            *local_x = -half;
-        } else {
-            *pole = sx_pole_index(pt->column, SX_POLE_A);
-            *local_x = half;
-        }
+        *pole = pt->column == 0 ? sx_pole_index(1, SX_POLE_B) : sx_pole_index(pt->column, SX_POLE_A);
         break;
     case SX_POINT_BOTTOM: /* j_11 is the start of a_1, j_c2 the end of b_c */
-        if (pt->column == 0) {
-            *pole = sx_pole_index(1, SX_POLE_A);
-            *local_x = -half;
-        } else {
-            *pole = sx_pole_index(pt->column, SX_POLE_B);
-            *local_x = half;
-        }
+        *pole = pt->column == 0 ? sx_pole_index(1, SX_POLE_A) : sx_pole_index(pt->column, SX_POLE_B);
         break;
     default: /* pivot k_t: centre of a_t */
         *pole = sx_pole_index(pt->column, SX_POLE_A);
-        *local_x = 0.0;
         break;
     }
+    *local_x = sx_odesim_pole_local_x(c, &topo->poles[*pole], point);
 }
 
 /* d/dtheta of the closed-form positions of MODEL.md (pitch p = l cos(theta/2),
@@ -223,11 +218,16 @@ sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
     return SX_OK;
 }
 
-/* A point of a body in the world, from its body-frame X coordinate. */
-static void body_point(dBodyID b, double local_x, double out[3])
+/* Where a hinge point is now, on the pole that carries it in the output
+ * (sx_odesim_point_owner); *body gets that pole. */
+static void body_point(const sx_odesim_world *w, int point, dBodyID *body, double out[3])
 {
+    int pole;
+    double lx;
+    sx_odesim_point_owner(w->c, w->topo, point, &pole, &lx);
+    *body = w->pole[pole];
     dVector3 p;
-    dBodyGetRelPointPos(b, local_x, 0.0, 0.0, p);
+    dBodyGetRelPointPos(*body, lx, 0.0, 0.0, p);
     out[0] = p[0];
     out[1] = p[1];
     out[2] = p[2];
@@ -237,27 +237,23 @@ static void body_point(dBodyID b, double local_x, double out[3])
 static void apply_loads(sx_odesim_world *w)
 {
     const sx_case *c = w->c;
-    const sx_topology *topo = w->topo;
-    const double half = 0.5 * c->pole_length;
+    const int n = w->topo->units;
+    dBodyID b;
     double p[3];
     if (w->slider != NULL) {
         dBodyAddForce(w->slider, 0.0, c->slider_force, 0.0);
     } else {
         /* massless K0: F passes through it to b_1 at i_11 */
-        dBodyID b1 = w->pole[sx_pole_index(1, SX_POLE_B)];
-        body_point(b1, -half, p);
-        dBodyAddForceAtPos(b1, 0.0, c->slider_force, 0.0, p[0], p[1], p[2]);
+        body_point(w, sx_point_top(n, 0), &b, p);
+        dBodyAddForceAtPos(b, 0.0, c->slider_force, 0.0, p[0], p[1], p[2]);
     }
-    const int n = topo->units;
     if (c->tip_force_i[0] != 0.0 || c->tip_force_i[1] != 0.0) {
-        dBodyID an = w->pole[sx_pole_index(n, SX_POLE_A)]; /* i_N2: end of a_N */
-        body_point(an, half, p);
-        dBodyAddForceAtPos(an, c->tip_force_i[0], c->tip_force_i[1], 0.0, p[0], p[1], p[2]);
+        body_point(w, sx_point_top(n, n), &b, p); /* i_N2: end of a_N */
+        dBodyAddForceAtPos(b, c->tip_force_i[0], c->tip_force_i[1], 0.0, p[0], p[1], p[2]);
     }
     if (c->tip_force_j[0] != 0.0 || c->tip_force_j[1] != 0.0) {
-        dBodyID bn = w->pole[sx_pole_index(n, SX_POLE_B)]; /* j_N2: end of b_N */
-        body_point(bn, half, p);
-        dBodyAddForceAtPos(bn, c->tip_force_j[0], c->tip_force_j[1], 0.0, p[0], p[1], p[2]);
+        body_point(w, sx_point_bottom(n, n), &b, p); /* j_N2: end of b_N */
+        dBodyAddForceAtPos(b, c->tip_force_j[0], c->tip_force_j[1], 0.0, p[0], p[1], p[2]);
     }
 }
 
@@ -271,9 +267,9 @@ static void build_axis_row(sx_odesim_world *w, double dt)
     if (w->slider != NULL) {
         return;
     }
-    dBodyID b1 = w->pole[sx_pole_index(1, SX_POLE_B)];
+    dBodyID b1;
     double p[3];
-    body_point(b1, -0.5 * w->c->pole_length, p);
+    body_point(w, sx_point_top(w->topo->units, 0), &b1, p); /* i_11 on b_1 */
     dContact ct;
     memset(&ct, 0, sizeof ct);
     ct.surface.mode = dContactMu2 | dContactFDir1 | dContactMotion1 | dContactMotionN;
@@ -374,55 +370,11 @@ void sx_odesim_world_forces(const sx_odesim_world *w, double *force_row, double 
     }
 }
 
-static void body_axis_xy(dBodyID b, double u[2])
-{
-    const dReal *R = dBodyGetRotation(b); /* 3x4 row-major; column 0 = body X axis */
-    u[0] = R[0];
-    u[1] = R[4];
-}
-
-double sx_odesim_world_theta(const sx_odesim_world *w)
-{
-    double ua[2], ub[2];
-    body_axis_xy(w->pole[sx_pole_index(1, SX_POLE_A)], ua);
-    body_axis_xy(w->pole[sx_pole_index(1, SX_POLE_B)], ub);
-    return atan2(ub[0] * ua[1] - ub[1] * ua[0], ub[0] * ua[0] + ub[1] * ua[1]);
-}
-
 double sx_odesim_world_omega(const sx_odesim_world *w)
 {
     const dReal *wa = dBodyGetAngularVel(w->pole[sx_pole_index(1, SX_POLE_A)]);
     const dReal *wb = dBodyGetAngularVel(w->pole[sx_pole_index(1, SX_POLE_B)]);
     return wa[2] - wb[2];
-}
-
-double sx_odesim_world_separation(const sx_odesim_world *w, int *joint)
-{
-    const sx_topology *topo = w->topo;
-    double worst = 0.0;
-    int worst_joint = 0;
-    for (int j = 0; j < topo->joint_count; j++) {
-        double d;
-        if (w->joint[j] != NULL) {
-            dVector3 a1, a2;
-            dJointGetHingeAnchor(w->joint[j], a1);  /* body1's copy */
-            dJointGetHingeAnchor2(w->joint[j], a2); /* body2's (or the fixed point) */
-            d = sqrt((a1[0] - a2[0]) * (a1[0] - a2[0]) + (a1[1] - a2[1]) * (a1[1] - a2[1]) +
-                     (a1[2] - a2[2]) * (a1[2] - a2[2]));
-        } else {
-            double p[3];
-            body_point(w->pole[sx_pole_index(1, SX_POLE_B)], -0.5 * w->c->pole_length, p);
-            d = hypot(p[0], p[2]); /* massless K0: distance of i_11 from the Y axis */
-        }
-        if (d > worst) {
-            worst = d;
-            worst_joint = j;
-        }
-    }
-    if (joint != NULL) {
-        *joint = worst_joint;
-    }
-    return worst;
 }
 
 long sx_odesim_world_steps(const sx_odesim_world *w)
@@ -439,6 +391,7 @@ static void capture_body(dBodyID b, sx_odesim_body_state *s)
 {
     const dReal *p = dBodyGetPosition(b);
     const dReal *R = dBodyGetRotation(b);
+    const dReal *q = dBodyGetQuaternion(b);
     const dReal *v = dBodyGetLinearVel(b);
     const dReal *a = dBodyGetAngularVel(b);
     for (int i = 0; i < 3; i++) {
@@ -448,78 +401,50 @@ static void capture_body(dBodyID b, sx_odesim_body_state *s)
         s->axis[i] = R[4 * i];
         s->zaxis[i] = R[4 * i + 2];
     }
+    for (int i = 0; i < 4; i++) {
+        s->quat[i] = q[i];
+    }
+}
+
+/* Body i of the snapshot order: poles, then K0. */
+static dBodyID body_at(const sx_odesim_world *w, int i)
+{
+    return i < w->topo->pole_count ? w->pole[i] : w->slider;
 }
 
 void sx_odesim_world_capture(const sx_odesim_world *w, sx_odesim_body_state *states)
 {
-    for (int p = 0; p < w->topo->pole_count; p++) {
-        capture_body(w->pole[p], &states[p]);
-    }
-    if (w->slider != NULL) {
-        capture_body(w->slider, &states[w->topo->pole_count]);
-    }
-}
-
-static void stagger_body(dBodyID b, const dReal pos[3], const dQuaternion q, const dReal v[3],
-                         const dReal a[3])
-{
-    const dReal *vh = dBodyGetLinearVel(b);
-    const dReal *ah = dBodyGetAngularVel(b);
-    double nv[3], na[3];
-    for (int i = 0; i < 3; i++) {
-        nv[i] = 2.0 * v[i] - vh[i];
-        na[i] = 2.0 * a[i] - ah[i];
-    }
-    dBodySetPosition(b, pos[0], pos[1], pos[2]);
-    dBodySetQuaternion(b, q);
-    dBodySetLinearVel(b, nv[0], nv[1], nv[2]);
-    dBodySetAngularVel(b, na[0], na[1], na[2]);
-}
-
-typedef struct saved_body {
-    dReal pos[3], v[3], a[3];
-    dQuaternion q;
-} saved_body;
-
-static void save_body(dBodyID b, saved_body *s)
-{
-    const dReal *p = dBodyGetPosition(b);
-    const dReal *q = dBodyGetQuaternion(b);
-    const dReal *v = dBodyGetLinearVel(b);
-    const dReal *a = dBodyGetAngularVel(b);
-    for (int i = 0; i < 3; i++) {
-        s->pos[i] = p[i];
-        s->v[i] = v[i];
-        s->a[i] = a[i];
-    }
-    for (int i = 0; i < 4; i++) {
-        s->q[i] = q[i];
+    const int n = sx_odesim_world_body_count(w);
+    for (int i = 0; i < n; i++) {
+        capture_body(body_at(w, i), &states[i]);
     }
 }
 
 sx_status sx_odesim_world_stagger(sx_odesim_world *w, double dt, char *err, size_t errlen)
 {
     const int n = sx_odesim_world_body_count(w);
-    saved_body *saved = calloc((size_t)n, sizeof *saved);
+    sx_odesim_body_state *saved = calloc((size_t)n, sizeof *saved);
     if (saved == NULL) {
         snprintf(err, errlen, "ode: out of memory");
         return SX_ERR_NOMEM;
     }
-    for (int p = 0; p < w->topo->pole_count; p++) {
-        save_body(w->pole[p], &saved[p]);
-    }
-    if (w->slider != NULL) {
-        save_body(w->slider, &saved[n - 1]);
-    }
+    sx_odesim_world_capture(w, saved);
     sx_status st = sx_odesim_world_step(w, 0.5 * dt, err, errlen);
-    if (st == SX_OK) {
-        for (int p = 0; p < w->topo->pole_count; p++) {
-            stagger_body(w->pole[p], saved[p].pos, saved[p].q, saved[p].v, saved[p].a);
+    for (int i = 0; st == SX_OK && i < n; i++) {
+        /* back to the start with v(-dt/2) = 2 v(0) - v(dt/2) */
+        dBodyID b = body_at(w, i);
+        const dReal *vh = dBodyGetLinearVel(b);
+        const dReal *ah = dBodyGetAngularVel(b);
+        double nv[3], na[3];
+        for (int k = 0; k < 3; k++) {
+            nv[k] = 2.0 * saved[i].lvel[k] - vh[k];
+            na[k] = 2.0 * saved[i].avel[k] - ah[k];
         }
-        if (w->slider != NULL) {
-            stagger_body(w->slider, saved[n - 1].pos, saved[n - 1].q, saved[n - 1].v,
-                         saved[n - 1].a);
-        }
+        dQuaternion q = {saved[i].quat[0], saved[i].quat[1], saved[i].quat[2], saved[i].quat[3]};
+        dBodySetPosition(b, saved[i].pos[0], saved[i].pos[1], saved[i].pos[2]);
+        dBodySetQuaternion(b, q);
+        dBodySetLinearVel(b, nv[0], nv[1], nv[2]);
+        dBodySetAngularVel(b, na[0], na[1], na[2]);
     }
     free(saved);
     return st;

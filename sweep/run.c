@@ -2,9 +2,7 @@
  * spread over local worker processes and deterministic shards. */
 #define _DEFAULT_SOURCE /* MAP_ANONYMOUS */
 #include "analytic.h"
-#ifdef SX_HAVE_COMPARE
 #include "compare.h"
-#endif
 #include "sweep.h"
 #include "sweep_internal.h"
 
@@ -80,7 +78,6 @@ static void analytic_figures(const sx_case *c, cJSON *line, char *err, size_t er
     sx_topology_destroy(topo);
 }
 
-#ifdef SX_HAVE_COMPARE
 /* ODE at the sweep's dt against the analytic reference: the compare module's study
  * on the two-rung ladder 2 dt, dt (errors relative to peak and stop-time error at dt,
  * the observed order between the rungs, the verdict against the case's [tolerances]). */
@@ -116,7 +113,6 @@ static void ode_figures(const sx_sweep *s, const sx_case *c, cJSON *line, char *
     cJSON_AddStringToObject(line, "verdict", study->pass ? "pass" : "fail");
     sx_compare_study_destroy(study);
 }
-#endif
 
 /* Evaluate case `index` into one JSON line (newline-terminated, malloc'd). NULL when
  * the run was interrupted: an interrupted case is not a result. */
@@ -142,12 +138,10 @@ static char *case_line(const sx_sweep *s, long index)
         cJSON_AddStringToObject(line, "error", err);
     } else {
         analytic_figures(&c, line, err, sizeof err);
-#ifdef SX_HAVE_COMPARE
         const cJSON *ok = cJSON_GetObjectItem(line, "status");
         if (s->run_ode && cJSON_IsString(ok) && strcmp(ok->valuestring, "ok") == 0) {
             ode_figures(s, &c, line, err, sizeof err);
         }
-#endif
     }
     cJSON_AddNumberToObject(line, "wall_time_s", now_seconds() - t0);
     char *text = NULL;
