@@ -112,11 +112,12 @@ int sx_cmd_sweep(int argc, char **argv)
 
 static void merge_usage(FILE *out)
 {
-    fputs("usage: scissor-xval merge INPUT... [-o DIR]\n\n"
+    fputs("usage: scissor-xval merge INPUT... [-o DIR] [-q]\n\n"
           "Join the results of one sweep (result directories or results.jsonl files of any\n"
           "jobs and shards) into DIR/sweep.csv and DIR/sweep.md, one row per case in index\n"
           "order: the same table as a single-machine run.\n\n"
           "  -o, --output DIR   output directory (default out/sweep)\n"
+          "  -q, --quiet        nothing on stdout\n"
           "  -h, --help         this help\n\n"
           "Exit status: 0 complete, 1 cases missing (the table is written), 2 bad input.\n",
           out);
@@ -124,17 +125,12 @@ static void merge_usage(FILE *out)
 
 int sx_cmd_merge(int argc, char **argv)
 {
-    static const struct option longopts[] = {{"output", required_argument, NULL, 'o'},
-                                             {"help", no_argument, NULL, 'h'},
-                                             {NULL, 0, NULL, 0}};
-    const char *outdir = "out/sweep";
+    static const struct option longopts[] = {SX_CLI_COMMON_LONGOPTS, {NULL, 0, NULL, 0}};
+    sx_cli_common co = {.output = "out/sweep"};
     int ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "o:h", longopts, NULL)) != -1) {
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
         switch (ch) {
-        case 'o':
-            outdir = optarg;
-            break;
         case 'h':
             merge_usage(stdout);
             return 0;
@@ -143,6 +139,7 @@ int sx_cmd_merge(int argc, char **argv)
             return 2;
         }
     }
+    const char *outdir = co.output;
     if (optind >= argc) {
         sx_cli_error("merge: expected at least one INPUT");
         merge_usage(stderr);
@@ -156,12 +153,16 @@ int sx_cmd_merge(int argc, char **argv)
         fprintf(stderr, "%s\n", err);
         return sx_status_exit_code(st);
     }
-    printf("merge: %ld cases into %s/sweep.csv and sweep.md", rows, outdir);
+    if (!co.quiet) {
+        printf("merge: %ld cases into %s/sweep.csv and sweep.md", rows, outdir);
+        if (missing > 0) {
+            printf(", %ld MISSING", missing);
+        }
+        printf("\n");
+    }
     if (missing > 0) {
-        printf(", %ld MISSING\n", missing);
         sx_cli_error("%ld cases of the sweep are missing; run the missing shards", missing);
         return 1;
     }
-    printf("\n");
     return 0;
 }

@@ -166,7 +166,7 @@ for cmd in analytic ode compare clearance sweep merge; do
     check "$cmd --help lists the exit statuses" grep -qi "exit status: 0 .*2 bad input" "$tmp/help"
     check "$cmd --help names -o/--output and -q/--quiet" grep -q -- "-o, --output DIR" "$tmp/help"
 done
-for cmd in analytic ode compare clearance sweep; do
+for cmd in analytic ode compare clearance sweep merge; do
     "$bin" $cmd --help >"$tmp/help" 2>&1
     check "$cmd --help names -q/--quiet" grep -q -- "-q, --quiet" "$tmp/help"
 done
