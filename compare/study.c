@@ -287,7 +287,7 @@ static void progress_line(const sx_compare_study_options *opt, const sx_compare_
     if (info->dt > 0.0) {
         snprintf(dt, sizeof dt, "dt %g s", info->dt);
     }
-    fprintf(opt->progress, "compare: %-14s %-13s %9ld steps %8.2f s\n", info->label, dt,
+    fprintf(opt->progress, "compare: %-16s %-15s %9ld steps %8.2f s\n", info->label, dt,
             info->steps, info->wall_time);
     fflush(opt->progress);
 }
