@@ -104,24 +104,19 @@ check "tight case warns naming the pair" grep -q "warning: theta0 = 0.012 rad is
 # SIGINT during a run: exit 130, no file that looks complete
 sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 500/' \
     -e 's/^theta_stop = .*/theta_stop = 3.1/' "$data/cases/paper.ini" >"$tmp/long.ini"
-"$bin" analytic "$tmp/long.ini" -o "$tmp/long" >/dev/null 2>"$tmp/err" &
-pid=$!
-sleep 0.5
-kill -INT $pid
-wait $pid
-check "SIGINT exits 130" test $? = 130
-check "SIGINT message" grep -q "interrupted by signal 2" "$tmp/err"
-check "SIGINT leaves no result files" test -z "$(ls -A "$tmp/long" 2>/dev/null)"
-
-# SIGINT/SIGTERM to ode: exit 130, the same message, no result files
-"$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-int" >/dev/null 2>"$tmp/err" &
-pid=$!
-sleep 0.5
-kill -INT $pid
-wait $pid
-check "ode: SIGINT exits 130" test $? = 130
-check "ode: SIGINT message" grep -q "paper.ini: interrupted by signal 2 at t = " "$tmp/err"
-check "ode: SIGINT leaves no result files" test -z "$(ls -A "$tmp/ode-int" 2>/dev/null)"
+# (the same for ode, with the same message)
+for run in "analytic $tmp/long.ini" "ode $data/cases/paper.ini --dt 1e-6"; do
+    cmd=${run%% *}
+    # shellcheck disable=SC2086
+    "$bin" $run -o "$tmp/long-$cmd" >/dev/null 2>"$tmp/err" &
+    pid=$!
+    sleep 0.5
+    kill -INT $pid
+    wait $pid
+    check "$cmd: SIGINT exits 130" test $? = 130
+    check "$cmd: SIGINT message" grep -q "\.ini: interrupted by signal 2 at t = " "$tmp/err"
+    check "$cmd: SIGINT leaves no result files" test -z "$(ls -A "$tmp/long-$cmd" 2>/dev/null)"
+done
 check "ode: SIGTERM exits 130" test "$(status timeout --preserve-status -s TERM 0.5 "$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-term")" = 130
 check "ode: SIGTERM message" grep -q "interrupted by signal 15" "$tmp/err"
 
