@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static void compare_usage(FILE *out)
 {
@@ -38,7 +39,11 @@ static void compare_usage(FILE *out)
           "theta_rel, omega_rel, delta_rel, position_rel, velocity_rel, acceleration_rel,\n"
           "force_rel (max abs error / peak), stop_time_abs (s), order_min (observed order of\n"
           "theta and of every joint force between the two finest dt).\n\n"
-          "exit status: 0 pass, 1 fail (or a model failed), 2 bad input.\n",
+          "A progress line per run (model, dt, steps, seconds) goes to stderr (-q: none).\n"
+          "DIR holds a file .incomplete until the whole study is written: a directory\n"
+          "with it (after a failure or an interrupt) is not a finished study.\n\n"
+          "exit status: 0 pass, 1 fail (or a model failed), 2 bad input, 130 interrupted\n"
+          "(SIGINT/SIGTERM; the worker process is stopped too, .incomplete stays).\n",
           out);
 }
 
@@ -71,36 +76,31 @@ static int parse_dt_list(const char *text, sx_compare_study_options *opt)
 
 int sx_cmd_compare(int argc, char **argv)
 {
-#ifndef SX_COMPARE_HAVE_STUDY
-    (void)argc;
-    (void)argv;
-    sx_cli_error("compare: this build lacks the analytic model");
-    return 2;
-#else
+    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_LADDER, OPT_NO_PLOTS, OPT_NO_AUDIT, OPT_JOBS,
+           OPT_NO_PROBE };
     static const struct option longopts[] = {
-        {"output", required_argument, NULL, 'o'}, {"dt", required_argument, NULL, 'd'},
-        {"ladder", required_argument, NULL, 'l'}, {"no-plots", no_argument, NULL, 'n'},
-        {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
-        {"no-audit", no_argument, NULL, 'a'},      {"jobs", required_argument, NULL, 'j'},
-        {"no-probe", no_argument, NULL, 'p'},
+        SX_CLI_COMMON_LONGOPTS,
+        {"dt", required_argument, NULL, OPT_DT},
+        {"ladder", required_argument, NULL, OPT_LADDER},
+        {"no-plots", no_argument, NULL, OPT_NO_PLOTS},
+        {"no-audit", no_argument, NULL, OPT_NO_AUDIT},
+        {"jobs", required_argument, NULL, OPT_JOBS},
+        {"no-probe", no_argument, NULL, OPT_NO_PROBE},
         {NULL, 0, NULL, 0}};
-    sx_compare_study_options opt;
-    sx_compare_study_default_options(&opt);
-    opt.jobs = 2; /* the finest rung in a second process */
-    const char *outdir = NULL;
-    int no_plots = 0, no_audit = 0, no_probe = 0, quiet = 0, ch;
+    sx_compare_run_options run;
+    sx_compare_run_default_options(&run);
+    sx_compare_study_options opt = run.study;
+    sx_cli_common co = {.output = NULL};
+    int no_plots = 0, no_audit = 0, no_probe = 0, ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
         switch (ch) {
-        case 'o':
-            outdir = optarg;
-            break;
-        case 'd':
+        case OPT_DT:
             if (!parse_dt_list(optarg, &opt)) {
                 return 2;
             }
             break;
-        case 'l':
+        case OPT_LADDER:
             if (strcmp(optarg, "ode") == 0) {
                 opt.ladder = SX_COMPARE_LADDER_ODE;
             } else if (strcmp(optarg, "rk4") == 0) {
@@ -110,16 +110,16 @@ int sx_cmd_compare(int argc, char **argv)
                 return 2;
             }
             break;
-        case 'n':
+        case OPT_NO_PLOTS:
             no_plots = 1;
             break;
-        case 'a':
+        case OPT_NO_AUDIT:
             no_audit = 1;
             break;
-        case 'p':
+        case OPT_NO_PROBE:
             no_probe = 1;
             break;
-        case 'j': {
+        case OPT_JOBS: {
             double jobs = 0.0;
             if (!sx_cli_parse_positive("--jobs", optarg, &jobs) || jobs != floor(jobs)) {
                 sx_cli_error("--jobs: expected 1 or 2, got '%s'", optarg);
@@ -128,9 +128,6 @@ int sx_cmd_compare(int argc, char **argv)
             opt.jobs = jobs >= 2.0 ? 2 : 1;
             break;
         }
-        case 'q':
-            quiet = 1;
-            break;
         case 'h':
             compare_usage(stdout);
             return 0;
@@ -144,13 +141,13 @@ int sx_cmd_compare(int argc, char **argv)
         compare_usage(stderr);
         return 2;
     }
-    const char *case_path = argv[optind];
+    const char *case_path = argv[optind], *outdir = co.output;
+    const int quiet = co.quiet;
     char err[SX_ERRLEN];
     sx_case c;
-    sx_status st = sx_case_read(case_path, &c, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 2;
+    int rc = sx_cli_read_case(case_path, &c);
+    if (rc != 0) {
+        return rc;
     }
     char defdir[4096];
     if (outdir == NULL) {
@@ -161,100 +158,22 @@ int sx_cmd_compare(int argc, char **argv)
         outdir = defdir;
     }
     opt.output_dir = outdir;
-    sx_compare_study *s = NULL;
-    st = sx_compare_study_run(&c, &opt, &s, err, sizeof err);
+    opt.progress = quiet ? NULL : stderr;
+    run.plots = !no_plots;
+    run.audit = !no_audit;
+    run.probe = !no_probe;
+    if ((rc = sx_cli_output_ready(outdir)) != 0) {
+        return rc;
+    }
+    opt.decorate_summary = sx_cli_clearance_block;
+    run.study = opt;
+    run.out = quiet ? NULL : stdout;
+    sx_interrupt_install();
+    int pass = 0;
+    sx_status st = sx_compare_run(&c, &run, &pass, err, sizeof err);
     if (st != SX_OK) {
         sx_cli_error("compare %s: %s", case_path, err);
-        return st == SX_ERR_INPUT ? 2 : 1;
+        return sx_status_exit_code(st);
     }
-    int made = 0;
-    char warning[SX_ERRLEN] = "";
-    /* Tables first (the plots read them), then the plots, then the report again
-     * with the plot links. */
-    st = sx_compare_study_write(s, outdir, 0, NULL, err, sizeof err);
-    if (st == SX_OK && !no_plots) {
-        st = sx_compare_plots_make(s, outdir, &made, warning, sizeof warning);
-        if (st == SX_OK && !made) {
-            sx_cli_error("warning: %s", warning);
-        }
-        if (st == SX_OK) {
-            st = sx_compare_study_write(s, outdir, made, made ? NULL : warning, err, sizeof err);
-        }
-    }
-    if (st == SX_OK && !no_audit) {
-        sx_compare_audit audit;
-        double dt = s->levels[s->level_count - 1].run.dt;
-        st = sx_compare_audit_compute(&c, s->topo, s->reference_result,
-                                      opt.ladder == SX_COMPARE_LADDER_ODE ? s->finest_result : NULL,
-                                      dt, &audit, err, sizeof err);
-        if (st == SX_OK) {
-            st = sx_compare_audit_write(&audit, &c, outdir, err, sizeof err);
-        }
-        if (st == SX_OK && !quiet) {
-            for (int i = 1; i < 3; i++) {
-                const sx_compare_audit_run *r = &audit.runs[i];
-                if (r->ok) {
-                    printf("audit: eq. 35 %s: t_stop %.4g s (IC %.4g s, %+.4g s), peak force "
-                           "%.4g N (IC %.4g N)\n",
-                           r->method, r->t_stop, audit.runs[0].t_stop,
-                           r->t_stop - audit.runs[0].t_stop, r->peak_force,
-                           audit.runs[0].peak_force);
-                } else {
-                    printf("audit: eq. 35 %s: run failed: %s\n", r->method, r->error);
-                }
-            }
-        }
-    }
-    if (st == SX_OK && !no_probe && opt.ladder == SX_COMPARE_LADDER_ODE) {
-        /* series 0: probe-step ladder at the model's CFM; 1-3: one step h = 1e-3 s with
-         * fixed CFM/h = 1e-8, 1e-9, 1e-10 (the floor's scaling) */
-        sx_compare_probe *probes[4] = {NULL, NULL, NULL, NULL};
-        sx_compare_probe_options po;
-        sx_compare_probe_default_options(&po);
-        po.step_count = 6;
-        for (size_t k = 0; k < po.step_count; k++) {
-            po.steps[k] = 1e-2 / pow(10.0, (double)k); /* 1e-2 ... 1e-7 s */
-        }
-        st = sx_compare_probe_run(&c, s->reference_result, &po, &probes[0], err, sizeof err);
-        for (int k = 1; k < 4 && st == SX_OK; k++) {
-            sx_compare_probe_options pf = po;
-            pf.step_count = 1;
-            pf.steps[0] = 1e-3;
-            pf.cfm = 1e-3 * pow(10.0, -7.0 - k); /* CFM/h = 1e-8, 1e-9, 1e-10 */
-            st = sx_compare_probe_run(&c, s->reference_result, &pf, &probes[k], err, sizeof err);
-        }
-        if (st == SX_OK) {
-            st = sx_compare_probe_write((const sx_compare_probe *const *)probes, 4, &c, outdir,
-                                        err, sizeof err);
-        }
-        if (st == SX_OK && !quiet) {
-            double worst = 0.0;
-            for (size_t i = 0; i < probes[0]->point_count; i += 2) {
-                double best = INFINITY;
-                for (size_t h = 0; h < probes[0]->step_count; h++) {
-                    best = fmin(best, probes[0]->points[i].rel_full[h]);
-                }
-                worst = fmax(worst, best);
-            }
-            printf("probe: at rest, best over probe steps, worst over theta: %.3g relative "
-                   "(floor K(theta) CFM/h; see probe.md)\n",
-                   worst);
-        }
-        for (int k = 0; k < 4; k++) {
-            sx_compare_probe_destroy(probes[k]);
-        }
-    }
-    if (st != SX_OK) {
-        sx_cli_error("%s", err);
-        sx_compare_study_destroy(s);
-        return 1;
-    }
-    if (!quiet) {
-        sx_compare_study_print(s, stdout);
-        printf("report: %s/report.md\n", outdir);
-    }
-    int rc = s->pass ? 0 : 1;
-    sx_compare_study_destroy(s);
-    return rc;
-#endif
+    return pass ? 0 : 1;
 }

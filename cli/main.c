@@ -1,10 +1,6 @@
 /* main.c -- scissor-xval: a thin command-line layer over the libraries. */
 #include "commands.h"
 
-#include <errno.h>
-#include <math.h>
-#include <stdarg.h>
-#include <stdlib.h>
 #include <string.h>
 
 typedef struct command {
@@ -15,48 +11,15 @@ typedef struct command {
 
 /* One line per subcommand. */
 static const command commands[] = {
-#ifdef SX_HAVE_ANALYTIC
     {"analytic", sx_cmd_analytic, "solve a case with the influence-coefficient method"},
-#endif
-#ifdef SX_HAVE_ODESIM
     {"ode", sx_cmd_ode, "solve a case with the ODE multibody model"},
-#endif
-#ifdef SX_HAVE_CLEARANCE
     {"clearance", sx_cmd_clearance, "pole interference and hinge clearance (libccd)"},
-#endif
-#ifdef SX_HAVE_SWEEP
     {"sweep", sx_cmd_sweep, "run a parameter sweep (jobs, shards, resumable)"},
     {"merge", sx_cmd_merge, "join sweep results into one table"},
-#endif
-#ifdef SX_HAVE_COMPARE
     {"diff", sx_cmd_diff, "compare two result directories column by column"},
     {"compare", sx_cmd_compare, "run both models over a dt ladder and write the report"},
-#endif
 };
 #define COMMAND_COUNT (sizeof commands / sizeof commands[0])
-
-void sx_cli_error(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    fputs("scissor-xval: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-}
-
-int sx_cli_parse_positive(const char *option, const char *text, double *out)
-{
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v) || !(v > 0.0)) {
-        sx_cli_error("%s: expected a positive number, got '%s'", option, text);
-        return 0;
-    }
-    *out = v;
-    return 1;
-}
 
 static void usage(FILE *out)
 {

@@ -2,14 +2,13 @@
  * tables, per-joint errors, theta bins and the verdict. */
 #include "compare.h"
 #include "models.h"
+#include "odesim.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 static const char *const quantity_names[SX_COMPARE_Q_COUNT] = {
     "theta", "omega", "delta", "position", "velocity", "acceleration", "force"};
@@ -226,12 +225,9 @@ static sx_status check_ladder(const sx_case *c, const sx_compare_study_options *
     }
     for (size_t k = 0; k < opt->dt_count; k++) {
         double dt = opt->dt[k];
-        double n = c->sample_interval / dt;
-        if (!(dt > 0.0) || !isfinite(dt) || fabs(n - nearbyint(n)) > 1e-9 * n || n < 0.5) {
-            snprintf(err, errlen,
-                     "--dt: %g s does not divide the sample interval %g s into whole steps", dt,
-                     c->sample_interval);
-            return SX_ERR_INPUT;
+        sx_status st = sx_odesim_dt_check(c, dt, err, errlen); /* the rule of `ode` too */
+        if (st != SX_OK) {
+            return st;
         }
         if (k > 0 && !(dt < opt->dt[k - 1])) {
             snprintf(err, errlen, "--dt: expected decreasing time steps, got %g after %g", dt,
@@ -242,164 +238,58 @@ static sx_status check_ladder(const sx_case *c, const sx_compare_study_options *
     return SX_OK;
 }
 
-/* summary.json of one run directory: case, settings, stop, figures. */
-static sx_status write_run_summary(const sx_case *c, const sx_compare_run_info *info,
-                                   const char *model, const char *dir, char *err, size_t errlen)
+sx_status sx_compare_json_write(const cJSON *json, const char *dir, const char *name,
+                                char *err, size_t errlen)
 {
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "tool", "scissor-xval compare");
-    cJSON_AddStringToObject(o, "model", model);
-    cJSON_AddItemToObject(o, "case", sx_case_to_json(c));
-    cJSON *set = cJSON_AddObjectToObject(o, "settings");
-    if (info->dt > 0.0) {
-        cJSON_AddNumberToObject(set, "dt", info->dt);
-    } else {
-        cJSON_AddStringToObject(set, "integrator",
-                                c->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
-        cJSON_AddNumberToObject(set, "tolerance", c->tolerance);
+    char *text = json != NULL ? cJSON_Print(json) : NULL;
+    size_t len = text != NULL ? strlen(text) : 0;
+    char *line = text != NULL ? realloc(text, len + 2) : NULL;
+    if (line == NULL) {
+        cJSON_free(text);
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
     }
-    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
-    cJSON_AddStringToObject(set, "model_settings", info->settings);
-    cJSON *stop = cJSON_AddObjectToObject(o, "stop");
-    cJSON_AddStringToObject(stop, "reason", info->stopped_at_theta ? "theta_stop" : "t_end");
-    cJSON_AddNumberToObject(stop, "t", info->t_stop);
-    cJSON *fig = cJSON_AddObjectToObject(o, "checks");
-    if (isfinite(info->constraint_separation)) {
-        cJSON_AddNumberToObject(fig, "constraint_separation", info->constraint_separation);
-    }
-    if (isfinite(info->energy_residual)) {
-        cJSON_AddNumberToObject(fig, "energy_residual", info->energy_residual);
-    }
-    cJSON_AddNumberToObject(fig, "steps", (double)info->steps);
-    cJSON_AddNumberToObject(o, "wall_time_s", info->wall_time);
-    char *text = cJSON_Print(o);
-    cJSON_Delete(o);
-    sx_status st =
-        text ? sx_write_file_atomic(dir, "summary.json", text, err, errlen) : SX_ERR_NOMEM;
-    free(text);
+    line[len] = '\n';
+    line[len + 1] = '\0';
+    sx_status st = sx_write_file_atomic(dir, name, line, err, errlen);
+    free(line);
     return st;
 }
 
-static sx_status write_run(const sx_case *c, const sx_topology *topo, const sx_result *r,
-                           const sx_compare_run_info *info, const char *model,
-                           const char *output_dir, char *err, size_t errlen)
+sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const sx_result *r,
+                           const sx_compare_run_info *info, cJSON *summary,
+                           const sx_compare_study_options *opt, char *err, size_t errlen)
 {
-    if (output_dir == NULL) {
+    if (opt->output_dir == NULL) {
+        cJSON_Delete(summary);
         return SX_OK;
     }
     char dir[4096];
-    snprintf(dir, sizeof dir, "%s/%s", output_dir, info->label);
+    snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, info->label);
     sx_status st = sx_result_write(r, topo, dir, err, errlen);
-    return st == SX_OK ? write_run_summary(c, info, model, dir, err, errlen) : st;
+    if (st == SX_OK && summary != NULL && opt->decorate_summary != NULL) {
+        opt->decorate_summary(summary, c, r);
+    }
+    if (st == SX_OK) {
+        st = sx_compare_json_write(summary, dir, "summary.json", err, errlen);
+    }
+    cJSON_Delete(summary);
+    return st;
 }
 
-/* The finest rung in a child process: it runs the model, writes its directory and
- * sends back its status, figures and message through a pipe. */
-typedef struct child_report {
-    sx_status status;
-    sx_compare_run_info info;
-    char msg[SX_ERRLEN];
-} child_report;
-
-typedef struct child_job {
-    pid_t pid;
-    int fd;
-} child_job;
-
-static sx_status child_start(const sx_case *c, const sx_topology *topo,
-                             const sx_compare_study_options *opt, size_t level, child_job *job,
-                             char *err, size_t errlen)
+/* One progress line for a finished run. */
+static void progress_line(const sx_compare_study_options *opt, const sx_compare_run_info *info)
 {
-    int fds[2];
-    if (pipe(fds) != 0) {
-        snprintf(err, errlen, "pipe: %s", strerror(errno));
-        return SX_ERR_IO;
+    if (opt->progress == NULL) {
+        return;
     }
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0) {
-        close(fds[0]);
-        close(fds[1]);
-        snprintf(err, errlen, "fork: %s", strerror(errno));
-        return SX_ERR_IO;
+    char dt[32] = "reference";
+    if (info->dt > 0.0) {
+        snprintf(dt, sizeof dt, "dt %g s", info->dt);
     }
-    if (pid == 0) {
-        close(fds[0]);
-        child_report rep;
-        memset(&rep, 0, sizeof rep);
-        sx_result *r = sx_result_create(topo);
-        rep.status = r ? sx_compare_model_ladder(opt->ladder, c, topo, opt->dt[level], r,
-                                                 &rep.info, rep.msg, sizeof rep.msg)
-                       : SX_ERR_NOMEM;
-        if (rep.status == SX_OK) {
-            rep.status = write_run(c, topo, r, &rep.info,
-                                   opt->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "analytic-rk4",
-                                   opt->output_dir, rep.msg, sizeof rep.msg);
-        }
-        const char *p = (const char *)&rep;
-        size_t left = sizeof rep;
-        while (left > 0) {
-            ssize_t n = write(fds[1], p, left);
-            if (n <= 0) {
-                if (n < 0 && errno == EINTR) {
-                    continue;
-                }
-                break;
-            }
-            p += n;
-            left -= (size_t)n;
-        }
-        _exit(0);
-    }
-    close(fds[1]);
-    job->pid = pid;
-    job->fd = fds[0];
-    return SX_OK;
-}
-
-/* Wait for the child, read its report and its result back from its directory. */
-static sx_status child_finish(child_job *job, const sx_compare_study_options *opt,
-                              sx_compare_level *lv, sx_result **result, char *err, size_t errlen)
-{
-    child_report rep;
-    char *p = (char *)&rep;
-    size_t got = 0;
-    while (got < sizeof rep) {
-        ssize_t n = read(job->fd, p + got, sizeof rep - got);
-        if (n <= 0) {
-            if (n < 0 && errno == EINTR) {
-                continue;
-            }
-            break;
-        }
-        got += (size_t)n;
-    }
-    close(job->fd);
-    int status = 0;
-    while (waitpid(job->pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    job->pid = -1;
-    if (got != sizeof rep) {
-        snprintf(err, errlen, "the child process of the finest rung died (status %d)", status);
-        return SX_ERR_IO;
-    }
-    lv->run = rep.info;
-    if (rep.status != SX_OK) {
-        snprintf(err, errlen, "%s at dt = %g s: %s", rep.info.label, rep.info.dt, rep.msg);
-        return rep.status;
-    }
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, rep.info.label);
-    sx_result *r = NULL;
-    sx_topology *t = NULL;
-    sx_status st = sx_result_read(dir, &r, &t, err, errlen);
-    sx_topology_destroy(t);
-    if (st != SX_OK) {
-        return st;
-    }
-    sx_result_destroy(*result);
-    *result = r;
-    return SX_OK;
+    fprintf(opt->progress, "compare: %-16s %-15s %9ld steps %8.2f s\n", info->label, dt,
+            info->steps, info->wall_time);
+    fflush(opt->progress);
 }
 
 static void add_check(sx_compare_study *s, const char *name, double value, double limit,
@@ -467,7 +357,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     }
     sx_compare_study *s = calloc(1, sizeof *s);
     sx_result *runs[SX_COMPARE_MAX_LEVELS] = {NULL};
-    child_job job = {-1, -1};
+    sx_compare_worker job = {-1, -1};
     size_t child_level = (size_t)-1;
     if (s == NULL) {
         snprintf(err, errlen, "out of memory");
@@ -490,17 +380,19 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     }
     if (opt->jobs >= 2 && opt->output_dir != NULL && opt->dt_count >= 2) {
         child_level = opt->dt_count - 1;
-        st = child_start(c, s->topo, opt, child_level, &job, err, errlen);
+        st = sx_compare_worker_start(c, s->topo, opt, child_level, &job, err, errlen);
         if (st != SX_OK) {
             goto fail;
         }
     }
-    st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference, err, errlen);
+    cJSON *summary = NULL;
+    st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference, &summary,
+                                    err, errlen);
     if (st != SX_OK) {
         goto fail;
     }
-    st = write_run(c, s->topo, s->reference_result, &s->reference, "analytic", opt->output_dir,
-                   err, errlen);
+    progress_line(opt, &s->reference);
+    st = sx_compare_run_write(c, s->topo, s->reference_result, &s->reference, summary, opt, err, errlen);
     if (st != SX_OK) {
         goto fail;
     }
@@ -516,23 +408,29 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         }
         char msg[SX_ERRLEN] = "";
         if (k == child_level) {
-            st = child_finish(&job, opt, lv, &runs[k], err, errlen);
+            st = sx_compare_worker_finish(&job, opt, lv, &runs[k], err, errlen);
             if (st != SX_OK) {
                 goto fail;
             }
         } else {
+            summary = NULL;
             st = sx_compare_model_ladder(opt->ladder, c, s->topo, opt->dt[k], runs[k], &lv->run,
-                                         msg, sizeof msg);
+                                         &summary, msg, sizeof msg);
             if (st != SX_OK) {
                 snprintf(err, errlen, "%s at dt = %g s: %s", lv->run.label, opt->dt[k], msg);
                 goto fail;
             }
-            st = write_run(c, s->topo, runs[k], &lv->run,
-                           opt->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "analytic-rk4",
-                           opt->output_dir, err, errlen);
+            st = sx_compare_run_write(c, s->topo, runs[k], &lv->run, summary, opt, err, errlen);
             if (st != SX_OK) {
                 goto fail;
             }
+        }
+        progress_line(opt, &lv->run);
+        if (sx_interrupted()) { /* between runs (a run itself polls every step) */
+            snprintf(err, errlen, "interrupted by signal %d after %s", sx_interrupted(),
+                     lv->run.label);
+            st = SX_ERR_INTERRUPTED;
+            goto fail;
         }
         sx_compare_diff *d = NULL;
         st = match(s->reference_result, runs[k], s->topo, &d, msg, sizeof msg);
@@ -623,12 +521,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     *out = s;
     return SX_OK;
 fail:
-    if (job.pid > 0) { /* the child is ours: wait for it, never leave it behind */
-        close(job.fd);
-        int status = 0;
-        while (waitpid(job.pid, &status, 0) < 0 && errno == EINTR) {
-        }
-    }
+    sx_compare_worker_stop(&job);
     for (size_t k = 0; k < SX_COMPARE_MAX_LEVELS; k++) {
         sx_result_destroy(runs[k]);
     }

@@ -61,6 +61,10 @@ typedef struct sx_odesim_options {
     double cfm;                /* constraint force mixing, world-wide; < 0: automatic,
                                   SX_ODESIM_CFM_PER_DT * dt (odesim/README.md) */
     int quick_iterations;      /* SOR iterations of dWorldQuickStep */
+    /* Called about every 0.25 s of wall time during a run with the time reached and the
+     * steps taken (a progress display); NULL (default): none. */
+    void (*progress)(void *ctx, double t, long steps);
+    void *progress_ctx;
 } sx_odesim_options;
 
 /* The automatic CFM per second of step: CFM/dt must stay above ~1e-9 or dWorldStep's
@@ -100,14 +104,8 @@ sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t 
  * by sx_odesim_world_create lacks the velocity-dependent (centripetal) part. */
 void sx_odesim_world_forces(const sx_odesim_world *w, double *force_row, double *prism_x);
 
-/* theta from the bodies: the angle from pole b_1's direction to a_1's, rad. */
-double sx_odesim_world_theta(const sx_odesim_world *w);
 /* dtheta/dt from the bodies' current angular velocities (those of the last step). */
 double sx_odesim_world_omega(const sx_odesim_world *w);
-
-/* Largest distance between the two members' copies of a hinge point (i_11: distance
- * of b_1's point i_11 from the Y axis), m; *joint gets its index (may be NULL). */
-double sx_odesim_world_separation(const sx_odesim_world *w, int *joint);
 
 /* Number of steps taken and ODE messages (warnings) received since creation. */
 long sx_odesim_world_steps(const sx_odesim_world *w);
@@ -152,11 +150,58 @@ typedef struct sx_odesim_stats {
     char last_message[256]; /* the last one, "" if none */
 } sx_odesim_stats;
 
+/* The run polls sx_interrupted() every step: a SIGINT/SIGTERM (once the CLI installed
+ * the handler) ends it with SX_ERR_INTERRUPTED, "interrupted by signal N at t = T s". */
 /* Simulate case c from t = 0 to the first crossing of theta_stop (either direction,
  * located by linear interpolation between steps) or t_end, and fill `out` (empty) with
  * one row per sample time t_k = sx_sample_time(c, k) < t_stop plus one at t_stop. */
 sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo,
                         const sx_odesim_options *opt, sx_result *out, sx_odesim_stats *stats,
                         char *err, size_t errlen);
+
+/* ----------------------------------------------------------- step rule and run health */
+
+/* The fixed-step rule of every run on the sample grid (`ode` and compare's ladders):
+ * dt divides the sample interval into whole steps or is a whole multiple of it (the
+ * sample instants k * interval fall on a fixed pattern of step instants), and the run
+ * needs at most SX_ODESIM_MAX_STEPS steps up to t_end. SX_ERR_INPUT with a one-line
+ * "--dt: ..." message otherwise (the step count in it). */
+#define SX_ODESIM_MAX_STEPS 1e9
+sx_status sx_odesim_dt_check(const sx_case *c, double dt, char *err, size_t errlen);
+
+/* The health limits of a finished run, from its joint separation (relative to the pole
+ * length) and its energy residual. Both fall as dt^2 (leapfrog; paper case: 1.4e-5 m
+ * and 3.1e-4 at dt = 1e-3, 1.5e-3 m and 0.034 at dt = 1e-2, 0.28 m and 0.97 at dt =
+ * 0.5). Above WARN the run is flagged; above LIMIT it is not a result (the peak force
+ * of the paper case is 67 N at dt = 0.5 against 8885 N): `ode` refuses to write it. */
+#define SX_ODESIM_SEPARATION_WARN 1e-3  /* joint separation / pole length */
+#define SX_ODESIM_ENERGY_WARN 1e-2      /* relative energy residual */
+#define SX_ODESIM_SEPARATION_LIMIT 1e-2 /* joint separation / pole length */
+#define SX_ODESIM_ENERGY_LIMIT 5e-2     /* relative energy residual */
+
+typedef enum sx_odesim_health {
+    SX_ODESIM_HEALTH_OK = 0,      /* below both warning levels */
+    SX_ODESIM_HEALTH_WARN = 1,    /* a figure above its warning level */
+    SX_ODESIM_HEALTH_HOPELESS = 2 /* a figure above its hard limit */
+} sx_odesim_health;
+
+/* Judge a finished run. msg gets the figures against their levels (one line, no
+ * "warning:" prefix, "" when OK); *dt_ok a step that should bring both figures below
+ * their warning levels, from the order-2 scaling (dt * sqrt(level / figure), 0.8
+ * margin, snapped to the step rule above). */
+sx_odesim_health sx_odesim_health_check(const sx_case *c, const sx_odesim_options *opt,
+                                        const sx_odesim_stats *s, double *dt_ok, char *msg,
+                                        size_t msglen);
+
+/* summary.json of a run (odesim/summary.c), the one builder of every command: tool,
+ * model, case (without the analytic solver's integrator settings), settings, stop (with
+ * the stop row's index), steps (taken, rows, us_per_step), checks (health figures),
+ * peak_force, joints (per-joint peaks), wall_time_s (solve), warnings (the health
+ * warning, if any). r is the run's result. NULL on allocation failure. */
+struct cJSON;
+struct cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c,
+                                     const sx_topology *topo, const sx_odesim_options *opt,
+                                     const sx_odesim_stats *s, const sx_result *r,
+                                     const char *warning);
 
 #endif /* SX_ODESIM_H */

@@ -104,14 +104,112 @@ check "tight case warns naming the pair" grep -q "warning: theta0 = 0.012 rad is
 # SIGINT during a run: exit 130, no file that looks complete
 sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 500/' \
     -e 's/^theta_stop = .*/theta_stop = 3.1/' "$data/cases/paper.ini" >"$tmp/long.ini"
-"$bin" analytic "$tmp/long.ini" -o "$tmp/long" >/dev/null 2>"$tmp/err" &
+# (the same for ode, with the same message)
+for run in "analytic $tmp/long.ini" "ode $data/cases/paper.ini --dt 1e-6"; do
+    cmd=${run%% *}
+    # shellcheck disable=SC2086
+    "$bin" $run -o "$tmp/long-$cmd" >/dev/null 2>"$tmp/err" &
+    pid=$!
+    sleep 0.5
+    kill -INT $pid
+    wait $pid
+    check "$cmd: SIGINT exits 130" test $? = 130
+    check "$cmd: SIGINT message" grep -q "\.ini: interrupted by signal 2 at t = " "$tmp/err"
+    check "$cmd: SIGINT leaves no result files" test -z "$(ls -A "$tmp/long-$cmd" 2>/dev/null)"
+done
+check "ode: SIGTERM exits 130" test "$(status timeout --preserve-status -s TERM 0.5 "$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-term")" = 130
+check "ode: SIGTERM message" grep -q "interrupted by signal 15" "$tmp/err"
+
+# compare: a progress line per run on stderr (-q: none); interrupted (the whole process
+# group as Ctrl-C does, or the parent alone), exit 130, the worker stopped and waited
+# for, the study marked incomplete and no report
+check "compare -q exits 0" test "$(status "$bin" compare "$data/cases/units-1.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/cmp-q")" = 0
+check "compare -q: no progress" test ! -s "$tmp/err"
+check "compare -q: complete" test -s "$tmp/cmp-q/report.md" -a ! -e "$tmp/cmp-q/.incomplete"
+check "compare exits 0" test "$(status "$bin" compare "$data/cases/units-1.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -o "$tmp/cmp-p")" = 0
+check "compare: progress line per run" test "$(grep -c '^compare: .* steps .* s$' "$tmp/err")" = 3
+check "compare: progress names dt" grep -q '^compare: ode-dt0.0005 *dt 0.0005 s ' "$tmp/err"
+for sig in INT TERM; do
+    cmp="$tmp/cmp-$sig"
+    check "compare: SIG$sig to the group exits 130" test "$(status timeout --preserve-status -s $sig 1 "$bin" compare "$data/cases/paper.ini" -o "$cmp")" = 130
+    check "compare: SIG$sig message" grep -q "compare .*paper.ini: .*interrupted" "$tmp/err"
+    check "compare: SIG$sig leaves no report" test ! -e "$cmp/report.md"
+    check "compare: SIG$sig marks the study incomplete" test -e "$cmp/.incomplete"
+    check "compare: SIG$sig leaves no worker" test -z "$(pgrep -f -- "$cmp")"
+done
+cmp="$tmp/cmp-parent"
+"$bin" compare "$data/cases/paper.ini" -o "$cmp" >/dev/null 2>"$tmp/err" &
 pid=$!
-sleep 0.5
-kill -INT $pid
+sleep 1
+kill -TERM $pid
 wait $pid
-check "SIGINT exits 130" test $? = 130
-check "SIGINT message" grep -q "interrupted by signal 2" "$tmp/err"
-check "SIGINT leaves no result files" test -z "$(ls -A "$tmp/long" 2>/dev/null)"
+check "compare: SIGTERM to the parent alone exits 130" test $? = 130
+check "compare: parent alone leaves no worker" test -z "$(pgrep -f -- "$cmp")"
+check "compare: parent alone leaves no report" test ! -e "$cmp/report.md" -a -e "$cmp/.incomplete"
+check "compare: the worker wrote no run" test ! -e "$cmp/ode-dt3.125e-05"
+
+# one CLI, one set of habits: a missing case or a directory as the case is exit 2 in
+# every command; every --help lists the exit statuses; the common options everywhere
+for cmd in analytic ode compare clearance; do
+    check "$cmd: missing case exits 2" test "$(status "$bin" $cmd "$tmp/nope.ini" -o "$tmp/nope")" = 2
+    check "$cmd: directory as case exits 2" test "$(status "$bin" $cmd "$tmp" -o "$tmp/nope")" = 2
+done
+check "sweep: missing spec exits 2" test "$(status "$bin" sweep "$tmp/nope.ini" -o "$tmp/nope")" = 2
+check "nothing written for a missing case" test ! -e "$tmp/nope"
+for cmd in analytic ode compare clearance sweep merge; do
+    "$bin" $cmd --help 2>&1 | tr '\n' ' ' >"$tmp/help"
+    check "$cmd --help lists the exit statuses" grep -qi "exit status: 0 .*2 bad input" "$tmp/help"
+    check "$cmd --help names -o/--output and -q/--quiet" grep -q -- "-o, --output DIR" "$tmp/help"
+done
+for cmd in analytic ode compare clearance sweep merge; do
+    "$bin" $cmd --help >"$tmp/help" 2>&1
+    check "$cmd --help names -q/--quiet" grep -q -- "-q, --quiet" "$tmp/help"
+done
+check "ode -q --no-write exits 0" test "$(status "$bin" ode "$data/cases/paper.ini" --dt 1e-3 -q --no-write --output "$tmp/ode-nw")" = 0
+check "ode -q: nothing on stdout" test ! -s "$tmp/out"
+check "ode --no-write: nothing written" test ! -e "$tmp/ode-nw"
+check "ode --output writes" test "$(status "$bin" ode "$data/cases/paper.ini" --dt 1e-3 --output "$tmp/ode-o")" = 0
+check "ode --output: summary.json" test -s "$tmp/ode-o/summary.json"
+# the case file's ranges on the command line
+check "--tolerance 0.5 exits 2" test "$(status "$bin" analytic "$data/cases/paper.ini" --tolerance 0.5 --no-write)" = 2
+check "--tolerance message" grep -q "^scissor-xval: --tolerance: expected a tolerance in \[1e-15, 1e-3\], got 0.5" "$tmp/err"
+check "--rk4-step 0.5 exits 2" test "$(status "$bin" analytic "$data/cases/paper.ini" --rk4-step 0.5 --no-write)" = 2
+check "--rk4-step message" grep -q "^scissor-xval: --rk4-step: expected a step in (0, sample_interval\]" "$tmp/err"
+check "--tolerance 1e-10 exits 0" test "$(status "$bin" analytic "$data/cases/paper.ini" --tolerance 1e-10 --no-write -q)" = 0
+# an output that cannot be created fails before the work: a run of minutes (dt 1e-6)
+# ends at once
+for cmd in "ode --dt 1e-6" "compare" "analytic" "clearance"; do
+    check "$cmd -o /proc/nope/x exits 1 before the work" test "$(status timeout 20 "$bin" $cmd "$data/cases/paper.ini" -o /proc/nope/x)" = 1
+    check "$cmd -o /proc/nope/x message" grep -q "^scissor-xval: /proc/nope/x: cannot create directory" "$tmp/err"
+done
+check "sweep -o /proc/nope/x exits 1" test "$(status "$bin" sweep "$data/sweeps/paper-force.ini" -o /proc/nope/x)" = 1
+
+# one summary.json builder per model, the same in every command: compare's analytic/
+# has the analytic command's schema (clearance included); per-joint peaks, stop row,
+# one key for step counts, no analytic-only settings in the ODE summary
+if command -v jq >/dev/null; then
+    jqe() { jq -e "$@" >/dev/null; }
+    "$bin" compare "$data/cases/units-1.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/cmp-s" >/dev/null 2>&1
+    "$bin" analytic "$data/cases/units-1.ini" -q -o "$tmp/an-s" >/dev/null 2>&1
+    "$bin" ode "$data/cases/units-1.ini" --dt 5e-4 -q -o "$tmp/ode-s" >/dev/null 2>&1
+    keys() { jq -c '[paths(type != "object" and type != "array") | map(tostring) | join(".")] | map(select(test("^(case|clearance|joints|wall_time_s)") | not)) | sort' "$1"; }
+    check "compare's analytic/summary.json has the analytic command's schema" test "$(keys "$tmp/cmp-s/analytic/summary.json")" = "$(keys "$tmp/an-s/summary.json")"
+    check "compare's ode summary has the ode command's schema" test "$(keys "$tmp/cmp-s/ode-dt0.0005/summary.json")" = "$(keys "$tmp/ode-s/summary.json")"
+    check "compare's run summaries carry the clearance block" jqe '.clearance.trajectory.min_clearance != null' "$tmp/cmp-s/ode-dt0.0005/summary.json"
+    for f in "$tmp/an-s/summary.json" "$tmp/ode-s/summary.json"; do
+        dir=$(dirname "$f")
+        check "$(basename "$dir"): a peak row per joint" test "$(jq '.joints | length' "$f")" = "$(( $(head -1 "$dir/forces.csv" | tr ',' '\n' | grep -c '_mag$') ))"
+        check "$(basename "$dir"): peak rows have magnitude, fx, fy, t, theta" jqe 'all(.joints[]; has("joint") and has("magnitude") and has("fx") and has("fy") and has("t") and has("theta"))' "$f"
+        # the peak table against forces.csv itself: k_1's largest |F| and its row
+        row=$(jq '.joints[] | select(.joint == "k_1") | .row' "$f")
+        check "$(basename "$dir"): k_1's peak row holds its fx" test "$(sed -n "$((row + 2))p" "$dir/forces.csv" | cut -d, -f2)" = "$(jq -r '.joints[] | select(.joint == "k_1") | .fx' "$f" | xargs printf '%.17g')"
+        check "$(basename "$dir"): peak_force is the table's largest" jqe '.peak_force.magnitude == ([.joints[].magnitude] | max)' "$f"
+        check "$(basename "$dir"): stop row is the last row" test "$(jq '.stop.row' "$f")" = "$(( $(wc -l <"$dir/trajectory.csv") - 2 ))"
+        check "$(basename "$dir"): steps.taken" jqe '.steps.taken > 0' "$f"
+        check "$(basename "$dir"): warnings list" jqe '.warnings | type == "array"' "$f"
+    done
+    check "ode summary: no analytic-only settings" jqe '.case.run | (has("integrator") or has("tolerance") or has("rk4_step")) | not' "$tmp/ode-s/summary.json"
+fi
 
 echo "cli_test: $pass passed, $fail failed"
 test "$fail" = 0
