@@ -1,10 +1,10 @@
 /* analytic.h -- the influence-coefficient (IC) method of Li et al. (2017), done right.
  *
- * Problem: the 1-DOF planar scissor chain of shared/MODEL.md, generalized coordinate
+ * Problem: the 1-DOF planar scissor chain of docs/model.md, generalized coordinate
  * theta (angle between the poles of a unit across the opening facing +X).
  *
  * Kinematics (paper eqs. 11-25): every unit t has a frame translated by
- *   T_ot = (t-1) T_o,  T_o = [l cos(theta/2), 0]^T      (eq. 14, with MODEL.md's pitch
+ *   T_ot = (t-1) T_o,  T_o = [l cos(theta/2), 0]^T      (eq. 14, with docs/model.md's pitch
  *                                                       l cos(theta/2), not 2l cos(theta)),
  * with R_ot = I (eq. 11). A point M of unit t is r_M = T_ot + r^t_M (eq. 19), its local
  * vector r^t_M built from the unit's pole vectors l u(phi), phi = +-theta/2. First- and
@@ -22,7 +22,7 @@
  * Constraint forces (eqs. 36-38, recursive D'Alembert dynamic-static method): from the
  * free end (tip loads) to unit 1, each unit's two poles in Newton-Euler form with the
  * inertia force -m a_c and torque -I alpha (eqs. 26-27) are solved for the left-hinge and
- * pivot forces; eq. 37 (L^(t-1) = -F^t) hands them to the next unit. Signs: MODEL.md
+ * pivot forces; eq. 37 (L^(t-1) = -F^t) hands them to the next unit. Signs: docs/model.md
  * (force on the first-named member by the other). prism_x is the ground's X reaction on K0.
  *
  * Checked against (tests/): central finite differences of positions (ICs), a brute-force

@@ -1,5 +1,5 @@
 /* ic.c -- first- and second-order influence coefficients from the unit-frame
- * transformation (paper eqs. 11-25, with MODEL.md's pitch l cos(theta/2)). */
+ * transformation (paper eqs. 11-25, with docs/model.md's pitch l cos(theta/2)). */
 #include "analytic.h"
 
 #include <math.h>

@@ -4,14 +4,14 @@
  * poles and hinge pins with thickness. Near both singular ends they collide:
  * same-layer poles of neighbouring units as the chain folds (theta -> pi), top and
  * bottom hinges of a unit as it deploys flat (theta -> 0). This module places convex
- * solids on the mechanism of shared/MODEL.md at a given theta and asks libccd, for
+ * solids on the mechanism of docs/model.md at a given theta and asks libccd, for
  * every pair of solids that do not share a joint: do they intersect, how deep and in
  * which direction if so, and how far apart (clearance) if not. Over theta in (0, pi)
  * it finds the usable range [theta_min, theta_max] where no two solids interfere and
  * the pairs that limit each end; along a trajectory (sx_result) the minimum clearance
  * and its instant.
  *
- * Frames and units: the fixed frame of MODEL.md (XOY the plane of motion, Z out of
+ * Frames and units: the fixed frame of docs/model.md (XOY the plane of motion, Z out of
  * it, origin at j_11), SI units (m, rad). Positions come from the shared closed forms
  * sx_reference_point() (the mechanism description, not a model's output).
  *

@@ -296,7 +296,7 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
        48.0 * a->c1[0] / aml2, 48.0 * a->c1[1] / aml2, 48.0 * a->c1[2] / aml2,
        ratio(a->c1[1], a->c1[0]), ratio(a->c1[2], a->c1[0]));
     sx_text_printf(&b, "The J term is measured by changing only the pole radius (dM0/dJ). Closed forms "
-           "for m_K0 = 0 (the IC ones derived from MODEL.md's geometry, confirmed by the "
+           "for m_K0 = 0 (the IC ones derived from docs/model.md's geometry, confirmed by the "
            "computed column): 48 M_IC = 24 N J + 6 N m l^2 + 8 N(N^2-1) m l^2 sin^2(theta/2), "
            "48 C_IC = 2 N(N^2-1) m l^2 sin(theta) (C = M'/2, Lagrange); printed long: "
            "3 N J + 3 N m l^2 + 4 N(N^2-1) m l^2 sin^2(theta/2) and N(N^2-1) m l^2 sin(theta); "

@@ -17,7 +17,7 @@
 #include <unistd.h>
 
 /* The paper's Figs. 5-8 name i11, i12 (= i21), i22, j32 (j21) and j22; in our names
- * i_11, i_12, i_22, j_12 (= the paper's j21), j_32 and j_22 (MODEL.md numbering). */
+ * i_11, i_12, i_22, j_12 (= the paper's j21), j_32 and j_22 (docs/model.md numbering). */
 static const char *const paper_hinges[] = {"i_11", "i_12", "i_22", "j_12", "j_22", "j_32"};
 #define PAPER_HINGE_COUNT (sizeof paper_hinges / sizeof paper_hinges[0])
 

@@ -5,7 +5,7 @@
  * names, in the order of the output columns), the status codes, and the common
  * result format (trajectory.csv, hinges.csv, forces.csv, summary.json).
  *
- * Mechanism (shared/MODEL.md, authoritative): N scissor units along +X in the XOY
+ * Mechanism (docs/model.md, the specification): N scissor units along +X in the XOY
  * plane. Unit t (1..N) has poles a_t (j_t1 -> i_t2, angle +theta/2) and b_t
  * (i_t1 -> j_t2, angle -theta/2), hinged at their midpoints k_t. Neighbouring units
  * share end hinges (i_t2 = i_(t+1)1, j_t2 = j_(t+1)1). j_11 is pinned at O; i_11 rides
@@ -162,7 +162,7 @@ struct cJSON;
 struct cJSON *sx_case_to_json(const sx_case *c);
 
 /* Moment of inertia of one pole about its centre, transverse axis:
- * J = m (l^2/12 + r^2/4), solid cylinder (MODEL.md). */
+ * J = m (l^2/12 + r^2/4), solid cylinder (docs/model.md). */
 double sx_case_pole_inertia(const sx_case *c);
 
 /* The loads' work over one pole length, (|F| + |P_i| + |P_j|) l, J: the floor of the
@@ -226,7 +226,7 @@ int sx_point_pivot(int units, int unit);
 /* Pole index of a_t / b_t. */
 int sx_pole_index(int unit, sx_pole_family family);
 
-/* Reference closed forms of MODEL.md (positions at a given theta), for placing the
+/* Reference closed forms of docs/model.md (positions at a given theta), for placing the
  * ODE bodies and for checks only: the IC solver derives its own. */
 void sx_reference_point(const sx_case *c, const sx_topology *topo, double theta,
                         int point, double xy[2]);
@@ -245,7 +245,7 @@ typedef struct sx_result {
     size_t rows, capacity;
     double *t, *theta, *omega, *delta;
     double *hinge;   /* [rows][point_count][SX_HINGE_FIELDS] */
-    double *force;   /* [rows][joint_count][2]: fx, fy, MODEL.md sign convention */
+    double *force;   /* [rows][joint_count][2]: fx, fy, docs/model.md sign convention */
     double *prism_x; /* [rows]: ground reaction on K0 along X */
 } sx_result;
 
@@ -268,7 +268,8 @@ static inline double *sx_result_force(const sx_result *r, size_t row, int joint)
 double sx_sample_time(const sx_case *c, long k);
 
 /* Write trajectory.csv, hinges.csv and forces.csv into dir (created if missing),
- * each to a temporary file renamed into place: plain CSV, one header line, %.17g. */
+ * each to a temporary file renamed into place: plain CSV, one header line, numbers to
+ * 17 significant digits (sx_format_g17). */
 sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const char *dir,
                           char *err, size_t errlen);
 
@@ -277,8 +278,10 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
 sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_out,
                          char *err, size_t errlen);
 
-/* Format a double exactly as printf's "%.17g" (round-trip precision), several times
- * faster (libdouble-conversion). Returns the length, or -1 if size is too small. */
+/* Format a double as printf's "%.17g" (round-trip precision), several times faster
+ * (libdouble-conversion). On an exact decimal tie at the 17th digit the last digit may
+ * differ from glibc's; both texts read back to the same double. Returns the length, or
+ * -1 if size is too small. */
 int sx_format_g17(double value, char *buf, int size);
 
 /* A growing text buffer for reports, filled printf-style; an allocation failure is

@@ -1,13 +1,13 @@
 /* odesim.h -- the scissor chain as a multibody system in the Open Dynamics Engine.
  *
- * Problem: the 1-DOF planar chain of shared/MODEL.md, modelled without any of the
+ * Problem: the 1-DOF planar chain of docs/model.md, modelled without any of the
  * influence-coefficient derivation: every pole is a free rigid body and every pair is an
  * ODE joint, and ODE's constraint solver finds the motion and the joint forces.
  *
  * Bodies (SI units, fixed frame XOY with Z out of the plane): 2N poles, mass m, centre
  * of mass at the midpoint k_t, body X axis along the pole (a_t from j_t1 to i_t2 at
  * +theta/2, b_t from i_t1 to j_t2 at -theta/2), principal inertias m r^2/2 (axial) and
- * m (l^2/12 + r^2/4) (transverse, MODEL.md). With slider_mass > 0 a K0 body as well.
+ * m (l^2/12 + r^2/4) (transverse, docs/model.md). With slider_mass > 0 a K0 body as well.
  * Joints (axis Z): hinges at the N pivots k_t (a_t, b_t), the 2(N-1) shared end hinges
  * (i_t2: a_t, b_(t+1); j_t2: b_t, a_(t+1)), j_11 (a_1 to the ground) and i_11 (b_1 to K0).
  * K0: slider_mass > 0 -> a slider joint K0-ground along Y; slider_mass = 0 -> no K0
@@ -29,7 +29,7 @@
  * The accelerations and forces of steps 0-2 (a solver warm-up transient) are
  * extrapolated from steps 3-4.
  *
- * Sign convention (MODEL.md): the force exerted ON the first member named in the joint
+ * Sign convention (docs/model.md): the force exerted ON the first member named in the joint
  * BY the second (sx_joint.first / .second); prism_x is the ground's X reaction on K0.
  *
  * Checked against (tests/odesim): joint separation and i_11's distance from the Y
@@ -94,7 +94,7 @@ void sx_odesim_world_destroy(sx_odesim_world *w); /* NULL is a no-op */
  * SX_ERR_SOLVER with the step count and time in err. */
 sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t errlen);
 
-/* Joint forces of the last step's feedback in the MODEL.md convention
+/* Joint forces of the last step's feedback in the docs/model.md convention
  * (force_row[joint_count][2]) and the ground's X reaction on K0. Belong to the instant
  * at the start of that step. The feedback of the very first step from a state built
  * by sx_odesim_world_create lacks the velocity-dependent (centripetal) part. */
@@ -113,7 +113,7 @@ double sx_odesim_world_separation(const sx_odesim_world *w, int *joint);
 long sx_odesim_world_steps(const sx_odesim_world *w);
 long sx_odesim_world_messages(const sx_odesim_world *w);
 
-/* Joint forces (force_row[joint_count][2], MODEL.md convention) and prism_x of the state
+/* Joint forces (force_row[joint_count][2], docs/model.md convention) and prism_x of the state
  * (theta, omega) at t = 0, as a run would write them: a world at that state, the
  * leapfrog start, WARMUP + 2 steps of opt->dt, the feedback extrapolated back to the
  * state (O(dt^2); odesim/README.md). *delta gets dtheta/dt^2 likewise (may be NULL). */

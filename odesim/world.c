@@ -48,7 +48,7 @@ void sx_odesim_point_owner(const sx_case *c, const sx_topology *topo, int point,
     }
 }
 
-/* d/dtheta of the closed-form positions of MODEL.md (pitch p = l cos(theta/2),
+/* d/dtheta of the closed-form positions of docs/model.md (pitch p = l cos(theta/2),
  * height h = l sin(theta/2)): the initial velocities are omega times these. */
 static void reference_point_rate(const sx_case *c, const sx_topology *topo, double theta,
                                  int point, double dxy[2])
@@ -152,13 +152,13 @@ sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
         snprintf(err, errlen, "ode: out of memory");
         return SX_ERR_NOMEM;
     }
-    dWorldSetGravity(w->world, 0.0, 0.0, 0.0); /* in orbit (MODEL.md) */
+    dWorldSetGravity(w->world, 0.0, 0.0, 0.0); /* in orbit (docs/model.md) */
     dWorldSetERP(w->world, opt->erp);
     dWorldSetCFM(w->world, sx_odesim_effective_cfm(opt, opt->dt));
     dWorldSetQuickStepNumIterations(w->world, opt->quick_iterations);
     dWorldSetAutoDisableFlag(w->world, 0);
 
-    /* Poles: MODEL.md mass properties, body X axis along the pole. */
+    /* Poles: docs/model.md mass properties, body X axis along the pole. */
     const double m = c->pole_mass;
     const double axial = 0.5 * m * c->pole_radius * c->pole_radius;
     const double transverse = sx_case_pole_inertia(c);
@@ -204,7 +204,7 @@ sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
         dJointSetSliderAxis(w->slider_joint, 0.0, 1.0, 0.0);
         dJointSetFeedback(w->slider_joint, &w->slider_feedback);
     }
-    /* Hinges with body1 = the first member, so ODE's f1 is the MODEL.md force. */
+    /* Hinges with body1 = the first member, so ODE's f1 is the docs/model.md force. */
     for (int j = 0; j < topo->joint_count; j++) {
         const sx_joint *jt = &topo->joints[j];
         if (j == i11 && w->slider == NULL) {
@@ -233,7 +233,7 @@ static void body_point(dBodyID b, double local_x, double out[3])
     out[2] = p[2];
 }
 
-/* Loads of MODEL.md, every step (ODE clears the accumulators after a step). */
+/* Loads of docs/model.md, every step (ODE clears the accumulators after a step). */
 static void apply_loads(sx_odesim_world *w)
 {
     const sx_case *c = w->c;

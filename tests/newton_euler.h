@@ -5,7 +5,7 @@
 
 #include "mechanism.h"
 
-/* At (theta, omega, delta) with kinematics from finite differences of MODEL.md's closed
+/* At (theta, omega, delta) with kinematics from finite differences of docs/model.md's closed
  * forms: solve the 6N+2 equations (3 per pole, 2 for K0) for the 3N joint forces and
  * prism_x in the least-squares sense. force[2*joint_count], returns the residual norm
  * of the equations (N), or -1 on failure. */

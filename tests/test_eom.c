@@ -1,6 +1,6 @@
 /* test_eom.c -- the virtual-work equation of motion against independent sums:
  * the generalized inertia M against a brute-force kinetic-energy sum over the bodies
- * (velocities by finite differences of MODEL.md's closed-form positions), C against
+ * (velocities by finite differences of docs/model.md's closed-form positions), C against
  * dM/dtheta / 2, and Q against the derivative of the loads' work. */
 #include "analytic.h"
 #include "sx_test.h"

@@ -1,5 +1,5 @@
 /* test_ic.c -- influence coefficients against central finite differences of the
- * positions, and positions against MODEL.md's closed forms, for N = 1..8. */
+ * positions, and positions against docs/model.md's closed forms, for N = 1..8. */
 #include "analytic.h"
 #include "sx_test.h"
 
