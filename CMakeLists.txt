@@ -44,7 +44,7 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
-pkg_check_modules(DOUBLECONV REQUIRED IMPORTED_TARGET double-conversion)
+pkg_check_modules(FMT REQUIRED IMPORTED_TARGET fmt)
 find_library(MATH_LIBRARY m REQUIRED)
 find_package(Threads REQUIRED)
 

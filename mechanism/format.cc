@@ -1,28 +1,28 @@
-// format.cc -- fast "%.17g" for the CSV writers: double-conversion (Debian's
-// libdouble-conversion, the converter used by V8 and others) configured to give exactly
-// glibc's %.17g text, several times faster. tests/test_format.c checks the equality.
-#include <double-conversion/double-conversion.h>
+// format.cc -- the number text of the CSV writers: the shortest decimal that reads back
+// to the same double (Dragonbox, through Debian's libfmt), e.g. 2.675 where %.17g writes
+// 2.6749999999999998. Exponent notation below 1e-4 and from 1e16 (as %g does), no -0.
+// tests/test_format.c checks round trip, shortness and the special values.
+#include <fmt/compile.h>
+#include <fmt/format.h>
 
-extern "C" int sx_format_g17(double value, char *buf, int size);
+#include <cmath>
 
-extern "C" int sx_format_g17(double value, char *buf, int size)
+extern "C" int sx_format_double(double value, char *buf, int size);
+
+extern "C" int sx_format_double(double value, char *buf, int size)
 {
-    using double_conversion::DoubleToStringConverter;
-    using double_conversion::StringBuilder;
-    // %g with precision 17: fixed notation for exponents -4..16, else d.ddde+XX with at
-    // least two exponent digits; trailing zeros and a bare point removed.
-    static const DoubleToStringConverter converter(
-        DoubleToStringConverter::EMIT_POSITIVE_EXPONENT_SIGN |
-            DoubleToStringConverter::NO_TRAILING_ZERO,
-        "inf", "nan", 'e', 0, 0, 4, 0, 2);
-    StringBuilder builder(buf, size);
-    if (value != value) {
-        // glibc prints the sign of a NaN: -nan
-        builder.AddString(__builtin_signbit(value) ? "-nan" : "nan");
-    } else if (!converter.ToPrecision(value, 17, &builder)) {
+    if (size < 1) {
         return -1;
     }
-    int n = builder.position();
-    builder.Finalize();
-    return n;
+    if (value == 0.0) {
+        value = 0.0; // -0 is written as 0
+    } else if (std::isnan(value)) {
+        value = std::fabs(value); // "nan", never "-nan"
+    }
+    auto out = fmt::format_to_n(buf, static_cast<size_t>(size) - 1, FMT_COMPILE("{}"), value);
+    if (out.size >= static_cast<size_t>(size)) {
+        return -1;
+    }
+    *out.out = '\0';
+    return static_cast<int>(out.size);
 }

@@ -268,8 +268,8 @@ static inline double *sx_result_force(const sx_result *r, size_t row, int joint)
 double sx_sample_time(const sx_case *c, long k);
 
 /* Write trajectory.csv, hinges.csv and forces.csv into dir (created if missing),
- * each to a temporary file renamed into place: plain CSV, one header line, numbers to
- * 17 significant digits (sx_format_g17). */
+ * each to a temporary file renamed into place: plain CSV, one header line, every number
+ * the shortest text that reads back exactly (sx_format_double). */
 sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const char *dir,
                           char *err, size_t errlen);
 
@@ -278,11 +278,12 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
 sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_out,
                          char *err, size_t errlen);
 
-/* Format a double as printf's "%.17g" (round-trip precision), several times faster
- * (libdouble-conversion). On an exact decimal tie at the 17th digit the last digit may
- * differ from glibc's; both texts read back to the same double. Returns the length, or
- * -1 if size is too small. */
-int sx_format_g17(double value, char *buf, int size);
+/* Format a double as the shortest decimal text that reads back (strtod) to the same
+ * double (Dragonbox, libfmt): "%g"-like, exponent notation below 1e-4 and from 1e16,
+ * "0" for -0, "nan", "inf", "-inf". At most 24 characters and the NUL. Returns the
+ * length, or -1 if size is too small. */
+int sx_format_double(double value, char *buf, int size);
+#define sx_format_g17 sx_format_double /* the old name, kept while branches merge */
 
 /* A growing text buffer for reports, filled printf-style; an allocation failure is
  * remembered and reported by sx_text_write. Zero-initialize before use. */

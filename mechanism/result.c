@@ -319,7 +319,7 @@ static void text_put(sx_text *b, double v, int first)
     if (!first) {
         b->s[b->len++] = ',';
     }
-    int n = sx_format_g17(v, b->s + b->len, (int)(b->cap - b->len));
+    int n = sx_format_double(v, b->s + b->len, (int)(b->cap - b->len));
     b->len += n > 0 ? (size_t)n : 0;
 }
 
@@ -333,7 +333,7 @@ static size_t csv_values(int kind, const sx_topology *topo)
     }
 }
 
-/* Rows [k0, k1) of a file, each ",%.17g" per value and a newline. */
+/* Rows [k0, k1) of a file, each ",NUMBER" per value and a newline. */
 static int csv_format_rows(const sx_result *r, const sx_topology *topo, int kind, size_t k0,
                            size_t k1, sx_text *b)
 {
