@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 typedef enum key_type { KEY_INT, KEY_DOUBLE, KEY_INTEGRATOR, KEY_SECTION } key_type;
 
@@ -69,6 +70,7 @@ typedef struct parse_state {
     sx_case *c;
     int lineno;                    /* last line seen (1-based) */
     int key_line[KEY_COUNT];       /* line where each key was given, 0 if not */
+    char key_text[KEY_COUNT][48];  /* each value as typed, for messages */
     char section_name[SECTION_MAX][32];
     int section_line[SECTION_MAX];
     int section_count;
@@ -120,6 +122,120 @@ static int section_known(const char *section)
         }
     }
     return 0;
+}
+
+/* Edit distance (insertions, deletions, substitutions and transpositions of neighbours:
+ * the optimal string alignment distance), for "did you mean"; names are < 32 characters. */
+static int edit_distance(const char *a, const char *b)
+{
+    enum { MAXLEN = 32 };
+    size_t na = strlen(a), nb = strlen(b);
+    if (na >= MAXLEN || nb >= MAXLEN) {
+        return MAXLEN;
+    }
+    int d[MAXLEN + 1][MAXLEN + 1];
+    for (size_t i = 0; i <= na; i++) {
+        d[i][0] = (int)i;
+    }
+    for (size_t j = 0; j <= nb; j++) {
+        d[0][j] = (int)j;
+    }
+    for (size_t i = 1; i <= na; i++) {
+        for (size_t j = 1; j <= nb; j++) {
+            int best = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+            if (d[i - 1][j] + 1 < best) {
+                best = d[i - 1][j] + 1;
+            }
+            if (d[i][j - 1] + 1 < best) {
+                best = d[i][j - 1] + 1;
+            }
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
+                d[i - 2][j - 2] + 1 < best) {
+                best = d[i - 2][j - 2] + 1;
+            }
+            d[i][j] = best;
+        }
+    }
+    return d[na][nb];
+}
+
+/* Close enough to be a typo: at most 2 edits, and fewer than a third of the name. */
+static int is_typo(const char *typed, const char *known)
+{
+    int d = edit_distance(typed, known);
+    return d <= 2 && 3 * d <= (int)strlen(known);
+}
+
+/* The closest key to a misspelled name, in any section (NULL if none is close). */
+static const key_spec *closest_key(const char *name)
+{
+    const key_spec *best = NULL;
+    int best_d = 3;
+    for (size_t k = 0; k < KEY_COUNT; k++) {
+        int d = edit_distance(name, case_keys[k].name);
+        if (d < best_d && is_typo(name, case_keys[k].name)) {
+            best = &case_keys[k];
+            best_d = d;
+        }
+    }
+    return best;
+}
+
+/* A known key of that name in another section (NULL if none). */
+static const key_spec *key_elsewhere(const char *name)
+{
+    for (size_t k = 0; k < KEY_COUNT; k++) {
+        if (strcmp(case_keys[k].name, name) == 0) {
+            return &case_keys[k];
+        }
+    }
+    return NULL;
+}
+
+static const char *closest_section(const char *section)
+{
+    for (size_t k = 0; k < KEY_COUNT; k++) {
+        if (is_typo(section, case_keys[k].section)) {
+            return case_keys[k].section;
+        }
+    }
+    return NULL;
+}
+
+static int section_seen(const parse_state *s, const char *section)
+{
+    for (int i = 0; i < s->section_count; i++) {
+        if (strcmp(s->section_name[i], section) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The message for a key that is not a key of its section. */
+static void unknown_key(parse_state *s, const char *section, const char *name)
+{
+    const key_spec *other = key_elsewhere(name);
+    const key_spec *near = closest_key(name);
+    if (other != NULL) {
+        if (section_seen(s, other->section)) {
+            set_error(s, s->lineno, "%s: unknown key in [%s]; it belongs in [%s]", name, section,
+                      other->section);
+        } else {
+            set_error(s, s->lineno,
+                      "%s: unknown key in [%s]; it belongs in [%s] (is the [%s] header "
+                      "missing?)",
+                      name, section, other->section, other->section);
+        }
+    } else if (near != NULL && strcmp(near->section, section) == 0) {
+        set_error(s, s->lineno, "%s: unknown key in [%s]; did you mean %s?", name, section,
+                  near->name);
+    } else if (near != NULL) {
+        set_error(s, s->lineno, "%s: unknown key in [%s]; did you mean [%s] %s?", name, section,
+                  near->section, near->name);
+    } else {
+        set_error(s, s->lineno, "%s: unknown key in [%s]", name, section);
+    }
 }
 
 static void note_section(void *user, const char *section, int line)
@@ -180,12 +296,18 @@ static int on_key(void *user, const char *section, const char *name, const char 
             set_error(s, s->lineno, "%s: key outside any section; expected a [section] first",
                       name);
         } else if (!section_known(section)) {
-            set_error(s, s->lineno,
-                      "[%s]: unknown section; expected mechanism, load, initial, run, "
-                      "tolerances or geometry",
-                      section);
+            const char *near = closest_section(section);
+            if (near != NULL) {
+                set_error(s, s->lineno, "[%s]: unknown section; did you mean [%s]?", section,
+                          near);
+            } else {
+                set_error(s, s->lineno,
+                          "[%s]: unknown section; expected mechanism, load, initial, run, "
+                          "tolerances or geometry",
+                          section);
+            }
         } else {
-            set_error(s, s->lineno, "%s: unknown key in [%s]", name, section);
+            unknown_key(s, section, name);
         }
         return 1;
     }
@@ -195,6 +317,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
         return 1;
     }
     s->key_line[index] = s->lineno;
+    snprintf(s->key_text[index], sizeof s->key_text[index], "%s", value);
     char *field = (char *)s->c + key->offset;
     switch (key->type) {
     case KEY_INT:
@@ -308,6 +431,19 @@ static int given(const parse_state *s, const char *section, const char *name)
     return s == NULL || (find_key(section, name, &index) != NULL && s->key_line[index] != 0);
 }
 
+/* A value for a message: as typed in the file when it was given there, else the
+ * shortest text of the number (sx_case_validate, derived values). */
+static const char *shown(const parse_state *s, const char *section, const char *name, double v,
+                         char buf[48])
+{
+    size_t index = 0;
+    if (s != NULL && find_key(section, name, &index) != NULL && s->key_line[index] != 0) {
+        return s->key_text[index];
+    }
+    sx_format_double(v, buf, 48);
+    return buf;
+}
+
 /* Range checks, shared by the file reader (s != NULL, with lines) and
  * sx_case_validate (s == NULL). Writes the first violation into err. */
 static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err, size_t errlen)
@@ -322,11 +458,20 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
         }                                                                                \
         return SX_ERR_INPUT;                                                             \
     } while (0)
+    /* two values at most in one message */
+    char shown_buf[2][48];
+#define SHOWN(sec, nm, v) shown(s, sec, nm, v, shown_buf[0])
+#define SHOWN2(sec, nm, v) shown(s, sec, nm, v, shown_buf[1])
 
     if (s != NULL) {
         for (size_t k = 0; k < KEY_COUNT; k++) {
             const key_spec *key = &case_keys[k];
             if (key->required && s->key_line[k] == 0) {
+                if (!section_seen(s, key->section)) {
+                    FAIL(key->section, key->name,
+                         "missing; this key is required and the section [%s] is missing",
+                         key->section);
+                }
                 FAIL(key->section, key->name, "missing in [%s]; this key is required",
                      key->section);
             }
@@ -346,48 +491,56 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
         FAIL("mechanism", "units", "expected an integer from 1 to 4096, got %d", c->units);
     }
     if (!(c->pole_length > 0.0)) {
-        FAIL("mechanism", "pole_length", "expected a length > 0 m, got %.17g", c->pole_length);
+        FAIL("mechanism", "pole_length", "expected a length > 0 m, got %s",
+             SHOWN("mechanism", "pole_length", c->pole_length));
     }
     if (!(c->pole_radius > 0.0)) {
-        FAIL("mechanism", "pole_radius", "expected a radius > 0 m, got %.17g", c->pole_radius);
+        FAIL("mechanism", "pole_radius", "expected a radius > 0 m, got %s",
+             SHOWN("mechanism", "pole_radius", c->pole_radius));
     }
     if (!(2.0 * c->pole_radius < c->pole_length)) {
         FAIL("mechanism", "pole_radius",
-             "expected 2*pole_radius < pole_length (%.17g m), got %.17g", c->pole_length,
-             c->pole_radius);
+             "expected 2*pole_radius < pole_length (%s m), got %s",
+             SHOWN("mechanism", "pole_length", c->pole_length),
+             SHOWN2("mechanism", "pole_radius", c->pole_radius));
     }
     if (c->mass_from_density) {
         if (!(c->pole_density > 0.0)) {
-            FAIL("mechanism", "pole_density", "expected a density > 0 kg/m^3, got %.17g",
-                 c->pole_density);
+            FAIL("mechanism", "pole_density", "expected a density > 0 kg/m^3, got %s",
+                 SHOWN("mechanism", "pole_density", c->pole_density));
         }
     } else if (!(c->pole_mass > 0.0)) {
-        FAIL("mechanism", "pole_mass", "expected a mass > 0 kg, got %.17g", c->pole_mass);
+        FAIL("mechanism", "pole_mass", "expected a mass > 0 kg, got %s",
+             SHOWN("mechanism", "pole_mass", c->pole_mass));
     }
     if (!(c->slider_mass >= 0.0)) {
-        FAIL("mechanism", "slider_mass", "expected a mass >= 0 kg, got %.17g", c->slider_mass);
+        FAIL("mechanism", "slider_mass", "expected a mass >= 0 kg, got %s",
+             SHOWN("mechanism", "slider_mass", c->slider_mass));
     }
     if (!isfinite(c->slider_force)) {
         FAIL("load", "slider_force", "expected a finite force in N");
     }
     if (!(c->theta0 > 0.0 && c->theta0 < pi)) {
-        FAIL("initial", "theta", "expected an angle in (0, pi) rad, got %.17g", c->theta0);
+        FAIL("initial", "theta", "expected an angle in (0, pi) rad, got %s",
+             SHOWN("initial", "theta", c->theta0));
     }
     if (!isfinite(c->omega0)) {
         FAIL("initial", "omega", "expected a finite angular velocity in rad/s");
     }
     if (!(c->theta_stop > 0.0 && c->theta_stop < pi)) {
-        FAIL("run", "theta_stop", "expected an angle in (0, pi) rad, got %.17g", c->theta_stop);
+        FAIL("run", "theta_stop", "expected an angle in (0, pi) rad, got %s",
+             SHOWN("run", "theta_stop", c->theta_stop));
     }
     if (c->theta_stop == c->theta0) {
-        FAIL("run", "theta_stop", "expected a value different from [initial] theta (%.17g)",
-             c->theta0);
+        FAIL("run", "theta_stop", "expected a value different from [initial] theta (%s)",
+             SHOWN("initial", "theta", c->theta0));
     }
     if (!(c->t_end > 0.0)) {
-        FAIL("run", "t_end", "expected a time > 0 s, got %.17g", c->t_end);
+        FAIL("run", "t_end", "expected a time > 0 s, got %s", SHOWN("run", "t_end", c->t_end));
     }
     if (!(c->sample_interval > 0.0)) {
-        FAIL("run", "sample_interval", "expected a time > 0 s, got %.17g", c->sample_interval);
+        FAIL("run", "sample_interval", "expected a time > 0 s, got %s",
+             SHOWN("run", "sample_interval", c->sample_interval));
     }
     /* the rows are kept in memory: at most 1e8 values (800 MB) */
     const double row_values = 5.0 + 6.0 * (3.0 * c->units + 2.0) + 6.0 * c->units;
@@ -398,28 +551,33 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
              1e8 / row_values, c->units, c->t_end / c->sample_interval);
     }
     if (!(c->tolerance >= 1e-15 && c->tolerance <= 1e-3)) {
-        FAIL("run", "tolerance", "expected a tolerance in [1e-15, 1e-3], got %.17g",
-             c->tolerance);
+        FAIL("run", "tolerance", "expected a tolerance in [1e-15, 1e-3], got %s",
+             SHOWN("run", "tolerance", c->tolerance));
     }
     if (!(c->rk4_step > 0.0 && c->rk4_step <= c->sample_interval)) {
-        FAIL("run", "rk4_step", "expected a step in (0, sample_interval], got %.17g",
-             c->rk4_step);
+        FAIL("run", "rk4_step", "expected a step in (0, sample_interval], got %s",
+             SHOWN("run", "rk4_step", c->rk4_step));
     }
     /* [geometry]: NaN = not given, derived later */
     if (!(isnan(c->layer_gap) || (c->layer_gap >= 0.0 && isfinite(c->layer_gap)))) {
-        FAIL("geometry", "layer_gap", "expected a gap >= 0 m, got %.17g", c->layer_gap);
+        FAIL("geometry", "layer_gap", "expected a gap >= 0 m, got %s",
+             SHOWN("geometry", "layer_gap", c->layer_gap));
     }
     if (!(isnan(c->pole_width) || c->pole_width > 0.0)) {
-        FAIL("geometry", "pole_width", "expected a width > 0 m, got %.17g", c->pole_width);
+        FAIL("geometry", "pole_width", "expected a width > 0 m, got %s",
+             SHOWN("geometry", "pole_width", c->pole_width));
     }
     if (!(isnan(c->pole_depth) || c->pole_depth > 0.0)) {
-        FAIL("geometry", "pole_depth", "expected a depth > 0 m, got %.17g", c->pole_depth);
+        FAIL("geometry", "pole_depth", "expected a depth > 0 m, got %s",
+             SHOWN("geometry", "pole_depth", c->pole_depth));
     }
     if (!(isnan(c->pin_radius) || c->pin_radius > 0.0)) {
-        FAIL("geometry", "pin_radius", "expected a radius > 0 m, got %.17g", c->pin_radius);
+        FAIL("geometry", "pin_radius", "expected a radius > 0 m, got %s",
+             SHOWN("geometry", "pin_radius", c->pin_radius));
     }
     if (!(isnan(c->pin_length) || c->pin_length > 0.0)) {
-        FAIL("geometry", "pin_length", "expected a length > 0 m, got %.17g", c->pin_length);
+        FAIL("geometry", "pin_length", "expected a length > 0 m, got %s",
+             SHOWN("geometry", "pin_length", c->pin_length));
     }
     /* [tolerances]: NaN (not given) or >= 0 */
     {
@@ -430,11 +588,14 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
             }
             double v = *(const double *)(const void *)((const char *)c + key->offset);
             if (!isnan(v) && !(v >= 0.0)) {
-                FAIL("tolerances", key->name, "expected a value >= 0, got %.17g", v);
+                FAIL("tolerances", key->name, "expected a value >= 0, got %s",
+                     SHOWN("tolerances", key->name, v));
             }
         }
     }
 #undef FAIL
+#undef SHOWN
+#undef SHOWN2
     return SX_OK;
 }
 
@@ -457,6 +618,17 @@ static sx_status case_parse(FILE *file, const char *name, sx_case *c, char *err,
     if (st != SX_OK) {
         return st;
     }
+    int keys = 0;
+    for (size_t k = 0; k < KEY_COUNT; k++) {
+        keys += s.key_line[k] != 0;
+    }
+    if (keys == 0 && s.section_count == 0) {
+        snprintf(err, errlen,
+                 "%s: empty file (no sections, no keys); expected the sections [mechanism], "
+                 "[load], [initial] and [run]",
+                 name);
+        return SX_ERR_INPUT;
+    }
     c->mass_from_density =
         given(&s, "mechanism", "pole_density") && !given(&s, "mechanism", "pole_mass");
     st = check_ranges(c, &s, err, errlen);
@@ -473,10 +645,18 @@ static sx_status case_parse(FILE *file, const char *name, sx_case *c, char *err,
 
 sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen)
 {
+    /* no line number: there are no lines to point at */
     FILE *file = fopen(path, "r");
     if (file == NULL) {
         sx_case_default(c);
-        snprintf(err, errlen, "%s:0: cannot open case file: %s", path, strerror(errno));
+        snprintf(err, errlen, "%s: cannot open case file: %s", path, strerror(errno));
+        return SX_ERR_IO;
+    }
+    struct stat info;
+    if (fstat(fileno(file), &info) == 0 && S_ISDIR(info.st_mode)) {
+        fclose(file);
+        sx_case_default(c);
+        snprintf(err, errlen, "%s: is a directory; expected a case file (.ini)", path);
         return SX_ERR_IO;
     }
     sx_status st = case_parse(file, path, c, err, errlen);

@@ -142,8 +142,11 @@ void sx_case_geometry_defaults(sx_case *c);
 /* Defaults of the optional keys; required keys left NaN / 0. */
 void sx_case_default(sx_case *c);
 
-/* Read and validate a case file. On failure returns SX_ERR_INPUT (or SX_ERR_IO)
- * and writes one line "FILE:LINE: key: what was expected" into err. */
+/* Read and validate a case file. On failure writes one line into err and returns
+ * SX_ERR_INPUT for bad content ("FILE:LINE: key: what was expected", the value echoed
+ * as typed, "did you mean" for a misspelled key or section; "FILE: empty file ...")
+ * or SX_ERR_IO for a file that cannot be read ("FILE: cannot open case file: REASON",
+ * "FILE: is a directory ..."; no line number). */
 sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen);
 
 /* The same from text in memory (len bytes, need not be NUL-terminated); name is used

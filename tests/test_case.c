@@ -5,6 +5,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 static const char *const valid_lines[] = {
@@ -118,10 +119,81 @@ int main(void)
     longline[sizeof longline - 1] = '\0';
     expect_error(1, longline, NULL, 1, "line longer", "characters");
 
-    /* a missing file is an I/O error naming the file */
+    /* the value echoed as typed, not as %.17g of the double */
+    expect_error(4, "pole_length = -0.1", NULL, 4, "pole_length", "got -0.1");
+    expect_error(11, "theta = 3.2000", NULL, 11, "theta", "got 3.2000");
+    expect_error(5, "pole_radius = 0.3", NULL, 5, "pole_radius", "(0.5 m), got 0.3");
+    expect_error(14, "theta_stop = 3.0e0", NULL, 14, "theta_stop", "[initial] theta (3.0)");
+    /* sx_case_validate (no text): the shortest text of the number */
+    write_case(0, NULL, NULL);
+    sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_OK, "valid case reads: %s", err);
+    c.slider_mass = -0.1;
+    sx_test_true(sx_case_validate(&c, err, sizeof err) == SX_ERR_INPUT, "validate refuses");
+    sx_test_true(strstr(err, "slider_mass: expected a mass >= 0 kg, got -0.1") != NULL &&
+                     strstr(err, "-0.10000000000000001") == NULL,
+                 "validate message '%s' shows -0.1", err);
+
+    /* "did you mean" for a misspelled key or section; none for a far-off name */
+    expect_error(4, "pole_lenght = 0.5", NULL, 4, "pole_lenght", "did you mean pole_length?");
+    expect_error(15, "t_ned = 5", NULL, 15, "t_ned", "did you mean t_end?");
+    expect_error(7, "theta_stpo = 0.1", NULL, 7, "theta_stpo", "did you mean [run] theta_stop?");
+    expect_error(2, "[mechansim]", NULL, 3, "[mechansim]", "did you mean [mechanism]?");
+    write_case(3, "colour = 4", NULL);
+    sx_case_read(path, &c, err, sizeof err);
+    sx_test_true(strstr(err, "colour: unknown key in [mechanism]") != NULL &&
+                     strstr(err, "did you mean") == NULL,
+                 "no suggestion for a far-off key: '%s'", err);
+    /* a known key in the wrong section, and a deleted section header */
+    expect_error(10, NULL, NULL, 10, "theta",
+                 "belongs in [initial] (is the [initial] header missing?)");
+    expect_error(0, NULL, "slider_force = 1\n", 16, "slider_force", "it belongs in [load]");
+    /* a whole section missing: the required key names the section */
+    {
+        write_case(8, NULL, NULL);
+        FILE *f = fopen(path, "w");
+        for (int i = 1; i <= VALID_COUNT; i++) {
+            if (i != 8 && i != 9) {
+                fprintf(f, "%s\n", valid_lines[i - 1]);
+            }
+        }
+        fclose(f);
+        sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_ERR_INPUT, "no [load]");
+        sx_test_true(strstr(err, "slider_force: missing; this key is required and the section "
+                                 "[load] is missing") != NULL,
+                     "missing section message '%s'", err);
+    }
+
+    /* an empty file, or one of comments and blank lines only, says so */
+    const char *const empties[] = {"", "\n\n", "; nothing here\n  \n# nor here\n"};
+    for (size_t i = 0; i < sizeof empties / sizeof empties[0]; i++) {
+        FILE *f = fopen(path, "w");
+        fputs(empties[i], f);
+        fclose(f);
+        sx_status st = sx_case_read(path, &c, err, sizeof err);
+        char want[300];
+        snprintf(want, sizeof want, "%s: empty file", path);
+        sx_test_true(st == SX_ERR_INPUT && strncmp(err, want, strlen(want)) == 0,
+                     "empty file %zu: status %d, message '%s'", i, st, err);
+    }
+    sx_test_true(sx_case_parse_text("mem.ini", "", 0, &c, err, sizeof err) == SX_ERR_INPUT &&
+                     strncmp(err, "mem.ini: empty file", 19) == 0,
+                 "empty text: '%s'", err);
+
+    /* a missing file is an I/O error naming the file, with no line number */
     sx_test_true(sx_case_read("/nonexistent/case.ini", &c, err, sizeof err) == SX_ERR_IO,
                  "missing file");
-    sx_test_true(strstr(err, "/nonexistent/case.ini:0: cannot open") == err, "missing file message");
+    sx_test_true(strcmp(err, "/nonexistent/case.ini: cannot open case file: No such file or "
+                             "directory") == 0,
+                 "missing file message '%s'", err);
+    /* a directory as the case file */
+    char dir[300];
+    snprintf(dir, sizeof dir, "%s.d", path);
+    sx_test_true(mkdir(dir, 0700) == 0, "mkdir %s", dir);
+    sx_test_true(sx_case_read(dir, &c, err, sizeof err) == SX_ERR_IO, "directory refused");
+    char want[400];
+    snprintf(want, sizeof want, "%s: is a directory; expected a case file", dir);
+    sx_test_true(strncmp(err, want, strlen(want)) == 0, "directory message '%s'", err);
+    rmdir(dir);
     unlink(path);
     return sx_test_summary("test_case");
 }
