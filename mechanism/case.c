@@ -331,12 +331,9 @@ static int on_key(void *user, const char *section, const char *name, const char 
         }
         break;
     case KEY_INTEGRATOR:
-        if (strcmp(value, "rk8pd") == 0) {
-            s->c->integrator = SX_INTEGRATOR_RK8PD;
-        } else if (strcmp(value, "rk4") == 0) {
-            s->c->integrator = SX_INTEGRATOR_RK4;
-        } else {
-            set_error(s, s->lineno, "%s: expected rk8pd or rk4, got '%s'", name, value);
+        if (sx_integrator_parse(value, &s->c->integrator) != SX_OK) {
+            set_error(s, s->lineno, "%s: expected " SX_INTEGRATOR_CHOICES ", got '%s'", name,
+                      value);
         }
         break;
     case KEY_SECTION:
@@ -353,6 +350,28 @@ static int on_key(void *user, const char *section, const char *name, const char 
         break;
     }
     return s->error_line != 0;
+}
+
+static const char *const integrator_names[] = {
+    [SX_INTEGRATOR_RK8PD] = "rk8pd",
+    [SX_INTEGRATOR_RK4] = "rk4",
+};
+#define INTEGRATOR_COUNT (sizeof integrator_names / sizeof integrator_names[0])
+
+const char *sx_integrator_name(sx_integrator integrator)
+{
+    return (size_t)integrator < INTEGRATOR_COUNT ? integrator_names[integrator] : "unknown";
+}
+
+sx_status sx_integrator_parse(const char *name, sx_integrator *out)
+{
+    for (size_t i = 0; i < INTEGRATOR_COUNT; i++) {
+        if (strcmp(name, integrator_names[i]) == 0) {
+            *out = (sx_integrator)i;
+            return SX_OK;
+        }
+    }
+    return SX_ERR_INPUT;
 }
 
 void sx_case_default(sx_case *c)
@@ -727,8 +746,7 @@ cJSON *sx_case_to_json(const sx_case *c)
     cJSON_AddNumberToObject(run, "sample_interval", c->sample_interval);
     cJSON_AddNumberToObject(run, "tolerance", c->tolerance);
     cJSON_AddNumberToObject(run, "rk4_step", c->rk4_step);
-    cJSON_AddStringToObject(run, "integrator",
-                            c->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
+    cJSON_AddStringToObject(run, "integrator", sx_integrator_name(c->integrator));
     cJSON *geo = cJSON_AddObjectToObject(o, "geometry");
     static const char *const section_names[] = {"capsule", "cylinder", "box"};
     cJSON_AddStringToObject(geo, "pole_section", section_names[c->pole_section]);

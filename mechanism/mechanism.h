@@ -78,6 +78,13 @@ typedef enum sx_integrator {
     SX_INTEGRATOR_RK4 = 1    /* the paper's classical fixed-step RK4 */
 } sx_integrator;
 
+/* The integrator's name in case files, options and summaries: "rk8pd", "rk4". */
+const char *sx_integrator_name(sx_integrator integrator);
+/* The integrator of that name; SX_ERR_INPUT (and *out unchanged) for any other text. */
+sx_status sx_integrator_parse(const char *name, sx_integrator *out);
+/* The accepted names, for messages: "rk8pd or rk4". */
+#define SX_INTEGRATOR_CHOICES "rk8pd or rk4"
+
 /* Cross-section of the pole solids for the clearance checks ([geometry] pole_section). */
 typedef enum sx_pole_section {
     SX_SECTION_CAPSULE = 0,  /* cylinder of radius r with hemispherical ends */
@@ -228,6 +235,14 @@ int sx_point_bottom(int units, int column);
 int sx_point_pivot(int units, int unit);
 /* Pole index of a_t / b_t. */
 int sx_pole_index(int unit, sx_pole_family family);
+/* Joint indices (forces.csv order, docs/model.md): the pivot k_t (t = 1..N), the top
+ * hinge i_t2 and the bottom hinge j_t2 between units t and t+1 (t = 1..N-1), i_11 (on
+ * b_1 by the slide block K0) and j_11 (on a_1 by the ground). */
+int sx_joint_pivot(int units, int unit);
+int sx_joint_top(int units, int unit);
+int sx_joint_bottom(int units, int unit);
+int sx_joint_slider(int units);
+int sx_joint_ground(int units);
 
 /* Reference closed forms of docs/model.md (positions at a given theta), for placing the
  * ODE bodies and for checks only: the IC solver derives its own. */
@@ -266,6 +281,34 @@ static inline double *sx_result_force(const sx_result *r, size_t row, int joint)
 {
     return r->force + ((row * (size_t)r->joint_count) + (size_t)joint) * 2;
 }
+
+/* The files of a result directory and their columns, one table for every writer,
+ * reader and diff: trajectory.csv "t,theta,omega,delta"; hinges.csv "t", then
+ * POINT_FIELD for every point and hinge field; forces.csv "t", then JOINT_fx, JOINT_fy,
+ * JOINT_mag for every joint, then "prism_x". */
+typedef enum sx_result_file {
+    SX_FILE_TRAJECTORY = 0,
+    SX_FILE_HINGES = 1,
+    SX_FILE_FORCES = 2,
+    SX_RESULT_FILES = 3
+} sx_result_file;
+extern const char *const sx_result_file_names[SX_RESULT_FILES]; /* "trajectory.csv", ... */
+#define SX_SUMMARY_FILE "summary.json"
+enum { SX_TRAJECTORY_COLUMNS = 4 };
+extern const char *const sx_trajectory_column_names[SX_TRAJECTORY_COLUMNS]; /* t, theta, ... */
+extern const char *const sx_hinge_field_names[SX_HINGE_FIELDS]; /* x, y, vx, vy, ax, ay */
+enum { SX_FORCE_FX, SX_FORCE_FY, SX_FORCE_MAG, SX_FORCE_FIELDS };
+extern const char *const sx_force_field_names[SX_FORCE_FIELDS]; /* fx, fy, mag */
+#define SX_PRISM_COLUMN "prism_x"
+/* Columns of one row of a file, t included. */
+int sx_result_file_columns(const sx_topology *topo, sx_result_file file);
+
+/* The largest joint force magnitude |(fx, fy)| over all rows and joints of a result:
+ * its joint index, row and magnitude (the first one on a tie; NaN values are skipped).
+ * Returns 0, with *joint = -1, *row = 0, *mag = 0, when no row has a force that is not
+ * NaN; else 1. */
+int sx_result_peak_force(const sx_result *r, const sx_topology *topo, int *joint, size_t *row,
+                         double *mag);
 
 /* Sample time k: k * sample_interval (never accumulated, so both models agree). */
 double sx_sample_time(const sx_case *c, long k);

@@ -5,32 +5,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-static const char *const status_messages[] = {
-#define SX_STATUS_TEXT(name, msg) msg,
-    SX_STATUS_LIST(SX_STATUS_TEXT)
-#undef SX_STATUS_TEXT
-};
-
-const char *sx_status_message(sx_status status)
-{
-    size_t n = sizeof status_messages / sizeof status_messages[0];
-    if ((size_t)status >= n) {
-        return "unknown status";
-    }
-    return status_messages[status];
-}
-
-int sx_status_exit_code(sx_status status)
-{
-    if (status == SX_OK) {
-        return 0;
-    }
-    if (status == SX_ERR_INTERRUPTED) {
-        return 130;
-    }
-    return status == SX_ERR_INPUT ? 2 : 1;
-}
-
 int sx_point_top(int units, int column)
 {
     (void)units;
@@ -50,6 +24,32 @@ int sx_point_pivot(int units, int unit)
 int sx_pole_index(int unit, sx_pole_family family)
 {
     return 2 * (unit - 1) + (int)family;
+}
+
+int sx_joint_pivot(int units, int unit)
+{
+    (void)units;
+    return unit - 1; /* k_1 .. k_N */
+}
+
+int sx_joint_top(int units, int unit)
+{
+    return units + unit - 1; /* i_12 .. i_(N-1)2 */
+}
+
+int sx_joint_bottom(int units, int unit)
+{
+    return 2 * units - 1 + unit - 1; /* j_12 .. j_(N-1)2 */
+}
+
+int sx_joint_slider(int units)
+{
+    return 3 * units - 2; /* i_11 */
+}
+
+int sx_joint_ground(int units)
+{
+    return 3 * units - 1; /* j_11 */
 }
 
 /* Hinge names: column 0 is i_11 / j_11, column c >= 1 is i_c2 / j_c2. */
@@ -114,32 +114,32 @@ sx_topology *sx_topology_create(int units)
         b->middle = sx_point_pivot(units, t);
         snprintf(b->name, SX_NAMELEN, "b_%d", t);
     }
-    /* Joints in forces.csv order. */
-    int j = 0;
-    for (int t = 1; t <= units; t++, j++) { /* pivots: on a_t by b_t */
-        topo->joints[j].point = sx_point_pivot(units, t);
-        topo->joints[j].first = sx_pole_index(t, SX_POLE_A);
-        topo->joints[j].second = sx_pole_index(t, SX_POLE_B);
+    /* Joints in forces.csv order (docs/model.md: the force on `first` by `second`). */
+    for (int t = 1; t <= units; t++) {
+        sx_joint *k = &topo->joints[sx_joint_pivot(units, t)]; /* on a_t by b_t */
+        k->point = sx_point_pivot(units, t);
+        k->first = sx_pole_index(t, SX_POLE_A);
+        k->second = sx_pole_index(t, SX_POLE_B);
     }
-    for (int t = 1; t < units; t++, j++) { /* top hinges i_t2: on a_t by b_(t+1) */
-        topo->joints[j].point = sx_point_top(units, t);
-        topo->joints[j].first = sx_pole_index(t, SX_POLE_A);
-        topo->joints[j].second = sx_pole_index(t + 1, SX_POLE_B);
+    for (int t = 1; t < units; t++) {
+        sx_joint *top = &topo->joints[sx_joint_top(units, t)]; /* i_t2: on a_t by b_(t+1) */
+        top->point = sx_point_top(units, t);
+        top->first = sx_pole_index(t, SX_POLE_A);
+        top->second = sx_pole_index(t + 1, SX_POLE_B);
+        sx_joint *bottom = &topo->joints[sx_joint_bottom(units, t)]; /* j_t2: on b_t by a_(t+1) */
+        bottom->point = sx_point_bottom(units, t);
+        bottom->first = sx_pole_index(t, SX_POLE_B);
+        bottom->second = sx_pole_index(t + 1, SX_POLE_A);
     }
-    for (int t = 1; t < units; t++, j++) { /* bottom hinges j_t2: on b_t by a_(t+1) */
-        topo->joints[j].point = sx_point_bottom(units, t);
-        topo->joints[j].first = sx_pole_index(t, SX_POLE_B);
-        topo->joints[j].second = sx_pole_index(t + 1, SX_POLE_A);
-    }
-    topo->joints[j].point = sx_point_top(units, 0); /* i_11: on b_1 by K0 */
-    topo->joints[j].first = sx_pole_index(1, SX_POLE_B);
-    topo->joints[j].second = SX_MEMBER_SLIDER;
-    j++;
-    topo->joints[j].point = sx_point_bottom(units, 0); /* j_11: on a_1 by the ground */
-    topo->joints[j].first = sx_pole_index(1, SX_POLE_A);
-    topo->joints[j].second = SX_MEMBER_GROUND;
-    j++;
-    for (j = 0; j < topo->joint_count; j++) {
+    sx_joint *slider = &topo->joints[sx_joint_slider(units)]; /* i_11: on b_1 by K0 */
+    slider->point = sx_point_top(units, 0);
+    slider->first = sx_pole_index(1, SX_POLE_B);
+    slider->second = SX_MEMBER_SLIDER;
+    sx_joint *ground = &topo->joints[sx_joint_ground(units)]; /* j_11: on a_1 by the ground */
+    ground->point = sx_point_bottom(units, 0);
+    ground->first = sx_pole_index(1, SX_POLE_A);
+    ground->second = SX_MEMBER_GROUND;
+    for (int j = 0; j < topo->joint_count; j++) {
         snprintf(topo->joints[j].name, SX_NAMELEN, "%s", topo->points[topo->joints[j].point].name);
     }
     return topo;

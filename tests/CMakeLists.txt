@@ -11,6 +11,7 @@ endfunction()
 
 sx_add_test(test_case)
 sx_add_test(test_format)
+sx_add_test(test_topology)
 sx_add_test(test_ic)
 sx_add_test(test_eom)
 sx_add_test(test_forces newton_euler.c)

@@ -1,0 +1,165 @@
+/* atomic.c -- output files that never look complete before they are: each written to
+ * a temporary name in the target directory and renamed into place; directories
+ * created with their parents. */
+#include "mechanism_internal.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+sx_status sx_mkdir_p(const char *dir, char *err, size_t errlen)
+{
+    char buf[4096];
+    if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf) {
+        snprintf(err, errlen, "%s: directory name too long", dir);
+        return SX_ERR_IO;
+    }
+    for (char *p = buf + 1; *p; p++) {
+        if (*p == '/') {
+            *p = '\0';
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+                snprintf(err, errlen, "%s: cannot create directory: %s", buf, strerror(errno));
+                return SX_ERR_IO;
+            }
+            *p = '/';
+        }
+    }
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+        snprintf(err, errlen, "%s: cannot create directory: %s", buf, strerror(errno));
+        return SX_ERR_IO;
+    }
+    struct stat st;
+    if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        snprintf(err, errlen, "%s: not a directory", buf);
+        return SX_ERR_IO;
+    }
+    return SX_OK;
+}
+
+sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, char *err,
+                         size_t errlen)
+{
+    if (snprintf(af->final, sizeof af->final, "%s/%s", dir, name) >= (int)sizeof af->final ||
+        snprintf(af->tmp, sizeof af->tmp, "%s/.%s.partial.XXXXXX", dir, name) >=
+            (int)sizeof af->tmp) {
+        snprintf(err, errlen, "%s/%s: path too long", dir, name);
+        return SX_ERR_IO;
+    }
+    /* A symbolic link is kept: a link to a regular file has that file replaced, a link
+     * to anything else (/dev/stdout -> a pipe or terminal) and a device or FIFO
+     * (/dev/full) are written in place, never renamed over. */
+    struct stat sb;
+    af->direct = 0;
+    if (lstat(af->final, &sb) == 0 && S_ISLNK(sb.st_mode)) {
+        /* stat follows the kernel's magic links (/proc/self/fd/1 -> pipe:[..]) too; a
+         * link into /proc (/dev/stdout) names an open file: written in place */
+        char target[16] = "";
+        const ssize_t tn = readlink(af->final, target, sizeof target - 1);
+        const int proc = tn >= 6 && strncmp(target, "/proc/", 6) == 0;
+        char *real = !proc && stat(af->final, &sb) == 0 && S_ISREG(sb.st_mode)
+                         ? realpath(af->final, NULL)
+                         : NULL;
+        if (real != NULL) {
+            const char *slash = strrchr(real, '/');
+            const int cut = slash ? (int)(slash - real) : 0;
+            if (snprintf(af->final, sizeof af->final, "%s", real) >= (int)sizeof af->final ||
+                snprintf(af->tmp, sizeof af->tmp, "%.*s/.%s.partial.XXXXXX", cut, real,
+                         slash ? slash + 1 : real) >= (int)sizeof af->tmp) {
+                free(real);
+                snprintf(err, errlen, "%s/%s: path too long", dir, name);
+                return SX_ERR_IO;
+            }
+        } else if (stat(af->final, &sb) == 0) {
+            af->direct = 1; /* not a regular file, or one realpath cannot name */
+        }
+        free(real);
+    } else if (stat(af->final, &sb) == 0 && !S_ISREG(sb.st_mode) && !S_ISDIR(sb.st_mode)) {
+        af->direct = 1;
+    }
+    if (af->direct) {
+        /* after what this process has printed so far (/dev/stdout into a file) */
+        fflush(stdout);
+        af->f = fopen(af->final, "a");
+        if (af->f == NULL) {
+            snprintf(err, errlen, "%s: cannot open for writing: %s", af->final, strerror(errno));
+            return SX_ERR_IO;
+        }
+        return SX_OK;
+    }
+    int fd = mkstemp(af->tmp);
+    if (fd < 0) {
+        snprintf(err, errlen, "%s: cannot create file: %s", af->final, strerror(errno));
+        return SX_ERR_IO;
+    }
+    fchmod(fd, 0644);
+    af->f = fdopen(fd, "w");
+    if (af->f == NULL) {
+        close(fd);
+        unlink(af->tmp);
+        snprintf(err, errlen, "%s: cannot open file: %s", af->final, strerror(errno));
+        return SX_ERR_IO;
+    }
+    /* one write(2) per MiB rather than per 4 KiB: the CSVs are megabytes */
+    setvbuf(af->f, NULL, _IOFBF, (size_t)1 << 20);
+    return SX_OK;
+}
+
+sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen)
+{
+    /* No fsync: rename(2) already guarantees that a crash of the process never leaves
+     * a partial file under the final name; fsync (tens of ms here) would only add
+     * durability across a power loss. */
+    int bad = ferror(af->f) || fflush(af->f) != 0;
+    int saved = errno;
+    if (fclose(af->f) != 0 && !bad) {
+        bad = 1;
+        saved = errno;
+    }
+    af->f = NULL;
+    if (bad) {
+        if (!af->direct) {
+            unlink(af->tmp);
+        }
+        snprintf(err, errlen, "%s: write failed: %s", af->final, strerror(saved ? saved : EIO));
+        return SX_ERR_IO;
+    }
+    if (af->direct) {
+        return SX_OK;
+    }
+    if (rename(af->tmp, af->final) != 0) {
+        saved = errno;
+        unlink(af->tmp);
+        snprintf(err, errlen, "%s: cannot rename into place: %s", af->final, strerror(saved));
+        return SX_ERR_IO;
+    }
+    return SX_OK;
+}
+
+void sx_atomic_abandon(sx_atomic_file *af)
+{
+    fclose(af->f);
+    af->f = NULL;
+    if (!af->direct) {
+        unlink(af->tmp);
+    }
+}
+
+sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text, char *err,
+                               size_t errlen)
+{
+    sx_atomic_file af;
+    sx_status st = sx_mkdir_p(dir, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    st = sx_atomic_open(&af, dir, name, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    fputs(text, af.f);
+    return sx_atomic_commit(&af, err, errlen);
+}
+

@@ -1,0 +1,322 @@
+/* csv_read.c -- the three result CSVs read back into an sx_result (for diff and the
+ * golden checks), every header checked against the topology. */
+#include "mechanism.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct csv_table {
+    char path[4096];
+    int cols;
+    char **names;   /* header */
+    size_t rows;
+    double *values; /* rows x cols */
+    int *lines;     /* file line of each row */
+} csv_table;
+
+static void csv_free(csv_table *t)
+{
+    if (t->names != NULL) {
+        for (int i = 0; i < t->cols; i++) {
+            free(t->names[i]);
+        }
+    }
+    free(t->names);
+    free(t->values);
+    free(t->lines);
+    memset(t, 0, sizeof *t);
+}
+
+static char *read_all(const char *path, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        snprintf(err, errlen, "%s:0: cannot open: %s", path, strerror(errno));
+        return NULL;
+    }
+    size_t cap = 1 << 16, len = 0;
+    char *buf = malloc(cap);
+    while (buf != NULL) {
+        size_t n = fread(buf + len, 1, cap - len - 1, f);
+        len += n;
+        if (len + 1 < cap) {
+            break;
+        }
+        cap *= 2;
+        char *nb = realloc(buf, cap);
+        if (nb == NULL) {
+            free(buf);
+            buf = NULL;
+        } else {
+            buf = nb;
+        }
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (buf == NULL || bad) {
+        free(buf);
+        snprintf(err, errlen, "%s:0: read failed", path);
+        return NULL;
+    }
+    if (memchr(buf, '\0', len) != NULL) {
+        free(buf);
+        snprintf(err, errlen, "%s:0: contains a NUL byte; expected a text CSV file", path);
+        return NULL;
+    }
+    buf[len] = '\0';
+    return buf;
+}
+
+/* Parse a CSV of numbers with one header line. Blank lines are refused, a trailing
+ * CR is accepted. */
+static sx_status csv_read(const char *path, csv_table *t, char *err, size_t errlen)
+{
+    memset(t, 0, sizeof *t);
+    snprintf(t->path, sizeof t->path, "%s", path);
+    char *text = read_all(path, err, errlen);
+    if (text == NULL) {
+        return SX_ERR_INPUT;
+    }
+    sx_status st = SX_OK;
+    char *save = NULL;
+    int line = 0;
+    size_t cap = 0;
+    for (char *ln = text; ln != NULL && st == SX_OK; ln = save) {
+        save = strchr(ln, '\n');
+        if (save != NULL) {
+            *save++ = '\0';
+        }
+        line++;
+        size_t len = strlen(ln);
+        if (len > 0 && ln[len - 1] == '\r') {
+            ln[--len] = '\0';
+        }
+        if (len == 0) {
+            if (save == NULL || *save == '\0') {
+                break; /* final newline */
+            }
+            snprintf(err, errlen, "%s:%d: empty line; expected a row of numbers", path, line);
+            st = SX_ERR_INPUT;
+            break;
+        }
+        if (line == 1) {
+            int cols = 1;
+            for (char *p = ln; *p; p++) {
+                cols += *p == ',';
+            }
+            t->names = calloc((size_t)cols, sizeof *t->names);
+            if (t->names == NULL) {
+                st = SX_ERR_NOMEM;
+                break;
+            }
+            t->cols = cols;
+            char *tok = ln;
+            for (int c = 0; c < cols; c++) {
+                char *comma = strchr(tok, ',');
+                if (comma != NULL) {
+                    *comma = '\0';
+                }
+                t->names[c] = strdup(tok);
+                if (t->names[c] == NULL) {
+                    st = SX_ERR_NOMEM;
+                    break;
+                }
+                tok = comma ? comma + 1 : tok + strlen(tok);
+            }
+            continue;
+        }
+        if (t->rows == cap) {
+            cap = cap ? 2 * cap : 256;
+            double *v = realloc(t->values, cap * (size_t)t->cols * sizeof *v);
+            if (v != NULL) {
+                t->values = v;
+            }
+            int *l = realloc(t->lines, cap * sizeof *l);
+            if (l != NULL) {
+                t->lines = l;
+            }
+            if (v == NULL || l == NULL) {
+                st = SX_ERR_NOMEM;
+                break;
+            }
+        }
+        double *row = t->values + t->rows * (size_t)t->cols;
+        t->lines[t->rows] = line;
+        char *p = ln;
+        for (int c = 0; c < t->cols; c++) {
+            char *end = NULL;
+            errno = 0;
+            double v = strtod(p, &end);
+            if (end == p || (*end != ',' && *end != '\0') || (c < t->cols - 1 && *end != ',')) {
+                snprintf(err, errlen, "%s:%d: %s: expected a number%s", path, line, t->names[c],
+                         (*end == '\0' && c < t->cols - 1) ? " (row has too few columns)" : "");
+                st = SX_ERR_INPUT;
+                break;
+            }
+            if (!isfinite(v)) {
+                snprintf(err, errlen, "%s:%d: %s: expected a finite number, got %.*s", path, line,
+                         t->names[c], (int)(end - p), p);
+                st = SX_ERR_INPUT;
+                break;
+            }
+            row[c] = v;
+            p = end + (*end == ',');
+            if (c == t->cols - 1 && *end != '\0') {
+                snprintf(err, errlen, "%s:%d: row has more than %d columns", path, line, t->cols);
+                st = SX_ERR_INPUT;
+            }
+        }
+        t->rows++;
+    }
+    if (st == SX_OK && t->cols == 0) {
+        snprintf(err, errlen, "%s:1: empty file; expected a header line", path);
+        st = SX_ERR_INPUT;
+    }
+    if (st == SX_OK && t->rows == 0) {
+        snprintf(err, errlen, "%s:2: no data rows", path);
+        st = SX_ERR_INPUT;
+    }
+    if (st == SX_ERR_NOMEM) {
+        snprintf(err, errlen, "%s: out of memory", path);
+    }
+    free(text);
+    if (st != SX_OK) {
+        csv_free(t);
+    }
+    return st;
+}
+
+static sx_status csv_expect(const csv_table *t, int col, const char *name, char *err,
+                            size_t errlen)
+{
+    if (col >= t->cols || strcmp(t->names[col], name) != 0) {
+        snprintf(err, errlen, "%s:1: column %d: expected '%s', got '%s'", t->path, col + 1, name,
+                 col < t->cols ? t->names[col] : "(end of header)");
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
+}
+
+sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_out, char *err,
+                         size_t errlen)
+{
+    *out = NULL;
+    *topo_out = NULL;
+    csv_table tab[SX_RESULT_FILES];
+    memset(tab, 0, sizeof tab);
+    sx_status st = SX_OK;
+    for (int i = 0; i < SX_RESULT_FILES && st == SX_OK; i++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s", dir, sx_result_file_names[i]);
+        st = csv_read(path, &tab[i], err, errlen);
+    }
+    sx_topology *topo = NULL;
+    sx_result *r = NULL;
+    if (st != SX_OK) {
+        goto done;
+    }
+    /* N from the hinges header: 1 + 6 (3N + 2) columns. */
+    int hcols = tab[1].cols - 1;
+    if (hcols < 6 * 5 || hcols % 6 != 0 || (hcols / 6 - 2) % 3 != 0) {
+        snprintf(err, errlen, "%s:1: %d columns; expected 1 + 6*(3N+2) for N units", tab[1].path,
+                 tab[1].cols);
+        st = SX_ERR_INPUT;
+        goto done;
+    }
+    int units = (hcols / 6 - 2) / 3;
+    topo = sx_topology_create(units);
+    r = topo ? sx_result_create(topo) : NULL;
+    if (r == NULL) {
+        st = SX_ERR_NOMEM;
+        snprintf(err, errlen, "%s: out of memory", dir);
+        goto done;
+    }
+    for (int c = 0; c < 4 && st == SX_OK; c++) {
+        st = csv_expect(&tab[0], c, sx_trajectory_column_names[c], err, errlen);
+    }
+    if (st == SX_OK && tab[0].cols != 4) {
+        st = csv_expect(&tab[0], 4, "(end of header)", err, errlen);
+    }
+    st = st == SX_OK ? csv_expect(&tab[1], 0, "t", err, errlen) : st;
+    for (int p = 0; p < topo->point_count && st == SX_OK; p++) {
+        for (int q = 0; q < SX_HINGE_FIELDS && st == SX_OK; q++) {
+            char nm[64];
+            snprintf(nm, sizeof nm, "%s_%s", topo->points[p].name, sx_hinge_field_names[q]);
+            st = csv_expect(&tab[1], 1 + p * SX_HINGE_FIELDS + q, nm, err, errlen);
+        }
+    }
+    st = st == SX_OK ? csv_expect(&tab[2], 0, "t", err, errlen) : st;
+    for (int j = 0; j < topo->joint_count && st == SX_OK; j++) {
+        for (int q = 0; q < SX_FORCE_FIELDS && st == SX_OK; q++) {
+            char nm[64];
+            snprintf(nm, sizeof nm, "%s_%s", topo->joints[j].name, sx_force_field_names[q]);
+            st = csv_expect(&tab[2], 1 + 3 * j + q, nm, err, errlen);
+        }
+    }
+    if (st == SX_OK) {
+        st = csv_expect(&tab[2], 1 + 3 * topo->joint_count, SX_PRISM_COLUMN, err, errlen);
+    }
+    if (st == SX_OK && tab[2].cols != 2 + 3 * topo->joint_count) {
+        snprintf(err, errlen, "%s:1: %d columns; expected %d", tab[2].path, tab[2].cols,
+                 2 + 3 * topo->joint_count);
+        st = SX_ERR_INPUT;
+    }
+    for (int i = 1; i < SX_RESULT_FILES && st == SX_OK; i++) {
+        if (tab[i].rows != tab[0].rows) {
+            snprintf(err, errlen, "%s: %zu rows; expected %zu as in trajectory.csv", tab[i].path,
+                     tab[i].rows, tab[0].rows);
+            st = SX_ERR_INPUT;
+        }
+    }
+    for (size_t k = 0; k < tab[0].rows && st == SX_OK; k++) {
+        size_t row = 0;
+        st = sx_result_append(r, &row);
+        if (st != SX_OK) {
+            snprintf(err, errlen, "%s: out of memory", dir);
+            break;
+        }
+        const double *tr = tab[0].values + k * 4;
+        const double *hr = tab[1].values + k * (size_t)tab[1].cols;
+        const double *fr = tab[2].values + k * (size_t)tab[2].cols;
+        for (int i = 1; i < SX_RESULT_FILES; i++) {
+            double ti = tab[i].values[k * (size_t)tab[i].cols];
+            if (ti != tr[0]) {
+                snprintf(err, errlen, "%s:%d: t = %.17g; expected %.17g as in trajectory.csv",
+                         tab[i].path, tab[i].lines[k], ti, tr[0]);
+                st = SX_ERR_INPUT;
+            }
+        }
+        if (k > 0 && !(tr[0] > r->t[k - 1])) {
+            snprintf(err, errlen, "%s:%d: t = %.17g; expected times increasing", tab[0].path,
+                     tab[0].lines[k], tr[0]);
+            st = SX_ERR_INPUT;
+        }
+        r->t[row] = tr[0];
+        r->theta[row] = tr[1];
+        r->omega[row] = tr[2];
+        r->delta[row] = tr[3];
+        memcpy(sx_result_hinge(r, row, 0), hr + 1,
+               (size_t)topo->point_count * SX_HINGE_FIELDS * sizeof(double));
+        for (int j = 0; j < topo->joint_count; j++) {
+            double *fo = sx_result_force(r, row, j);
+            fo[0] = fr[1 + 3 * j];
+            fo[1] = fr[2 + 3 * j];
+        }
+        r->prism_x[row] = fr[1 + 3 * topo->joint_count];
+    }
+done:
+    for (int i = 0; i < SX_RESULT_FILES; i++) {
+        csv_free(&tab[i]);
+    }
+    if (st != SX_OK) {
+        sx_result_destroy(r);
+        sx_topology_destroy(topo);
+        return st;
+    }
+    *out = r;
+    *topo_out = topo;
+    return SX_OK;
+}

@@ -1,0 +1,28 @@
+/* mechanism_internal.h -- shared by the files of mechanism/ only: the atomic file
+ * writer (a temporary name in the target directory, renamed on commit). */
+#ifndef SX_MECHANISM_INTERNAL_H
+#define SX_MECHANISM_INTERNAL_H
+
+#include "mechanism.h"
+
+#include <stdio.h>
+
+/* A file being written: temp name in the target directory, renamed on commit. */
+typedef struct sx_atomic_file {
+    FILE *f;
+    int direct; /* the final name is a device, FIFO or open file (/dev/full, /dev/stdout):
+                 * appended to in place, never replaced */
+    char tmp[4096];
+    char final[4096];
+} sx_atomic_file;
+
+/* Open dir/name for writing (dir must exist): a temporary file beside it, or the
+ * device/FIFO itself. */
+sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, char *err,
+                         size_t errlen);
+/* Close, and rename into place; on a write error the temporary file is removed. */
+sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen);
+/* Close and remove the temporary file (after a failure before the commit). */
+void sx_atomic_abandon(sx_atomic_file *af);
+
+#endif /* SX_MECHANISM_INTERNAL_H */
