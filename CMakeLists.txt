@@ -16,17 +16,21 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
-# Floating point: never the fast-math flags; no FMA contraction, so results do not depend on
-# the compiler's choice to fuse operations.
-add_compile_options(-ffp-contract=off)
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wvla -Wpointer-arith -Wcast-qual
-                    -Wundef -Wformat=2
-                    $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes>
-                    $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes>
-                    $<$<COMPILE_LANGUAGE:C>:-Wold-style-definition>)
-if(SX_WERROR)
-  add_compile_options(-Werror)
-endif()
+# Flags of the project's own code, on every target of the tree (sx_apply_flags at the end),
+# not on anything configured globally. Floating point: never the fast-math flags; no FMA
+# contraction, so results do not depend on the compiler's choice to fuse operations.
+add_library(sx_flags INTERFACE)
+target_compile_options(sx_flags INTERFACE
+                       -ffp-contract=off
+                       -Wall -Wextra -Wpedantic -Wshadow -Wvla -Wpointer-arith -Wcast-qual
+                       -Wundef -Wformat=2
+                       $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes>
+                       $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes>
+                       $<$<COMPILE_LANGUAGE:C>:-Wold-style-definition>
+                       $<$<BOOL:${SX_WERROR}>:-Werror>)
+target_compile_definitions(sx_flags INTERFACE _POSIX_C_SOURCE=200809L _XOPEN_SOURCE=700)
+
+# Sanitizers and fuzzing instrument everything that is linked together, so they stay global.
 if(SX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -36,7 +40,6 @@ if(SX_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
-add_compile_definitions(_POSIX_C_SOURCE=200809L _XOPEN_SOURCE=700)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
@@ -48,18 +51,28 @@ pkg_check_modules(FMT REQUIRED IMPORTED_TARGET fmt)
 find_library(MATH_LIBRARY m REQUIRED)
 find_package(Threads REQUIRED)
 
-add_subdirectory(mechanism)
-foreach(module analytic odesim clearance compare sweep)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
+# Every module is always built (the CLI, bench and tests use them all).
+foreach(module mechanism analytic odesim clearance compare sweep cli bench)
+  add_subdirectory(${module})
 endforeach()
-add_subdirectory(cli)
-add_subdirectory(bench)
 
 if(SX_BUILD_TESTS)
   enable_testing()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
-    add_subdirectory(tests)
-  endif()
+  add_subdirectory(tests)
 endif()
+
+# sx_flags on every library and executable defined in the tree, PRIVATE (not passed on).
+function(sx_apply_flags dir)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target ${targets})
+    get_target_property(type ${target} TYPE)
+    if(type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")
+      target_link_libraries(${target} PRIVATE sx_flags)
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub ${subdirs})
+    sx_apply_flags(${sub})
+  endforeach()
+endfunction()
+sx_apply_flags(${CMAKE_CURRENT_SOURCE_DIR})

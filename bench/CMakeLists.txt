@@ -1,21 +1,9 @@
 # Benchmarks: not part of the tests. Run with scripts/bench.
 add_executable(sx-bench bench.c)
-target_link_libraries(sx-bench PRIVATE sx_analytic sx_mechanism)
+target_link_libraries(sx-bench PRIVATE sx_analytic sx_odesim sx_sweep sx_clearance sx_mechanism)
+add_dependencies(sx-bench scissor-xval)
+# Every module is always built; SX_HAVE_* stay defined until bench.c drops its #ifdefs.
 target_compile_definitions(sx-bench PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-                                           SX_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-if(TARGET sx_odesim)
-  target_link_libraries(sx-bench PRIVATE sx_odesim)
-  target_compile_definitions(sx-bench PRIVATE SX_HAVE_ODESIM)
-endif()
-if(TARGET sx_sweep)
-  target_link_libraries(sx-bench PRIVATE sx_sweep)
-  target_compile_definitions(sx-bench PRIVATE SX_HAVE_SWEEP)
-endif()
-if(TARGET sx_clearance)
-  target_link_libraries(sx-bench PRIVATE sx_clearance)
-  target_compile_definitions(sx-bench PRIVATE SX_HAVE_CLEARANCE)
-endif()
-if(TARGET scissor-xval)
-  add_dependencies(sx-bench scissor-xval)
-  target_compile_definitions(sx-bench PRIVATE SX_CLI_PATH="$<TARGET_FILE:scissor-xval>")
-endif()
+                                           SX_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                           SX_HAVE_ODESIM SX_HAVE_SWEEP SX_HAVE_CLEARANCE
+                                           SX_CLI_PATH="$<TARGET_FILE:scissor-xval>")

@@ -1,19 +1,9 @@
 # compare/: diff of two result directories, golden data, the dt-ladder study, report
-# and plots. The study runs the models through their public APIs: analytic (always
-# needed for the study) and odesim (when built).
-set(SX_COMPARE_SOURCES diff.c golden.c)
-set(SX_COMPARE_LIBS sx_mechanism PkgConfig::GSL PkgConfig::CJSON ${MATH_LIBRARY})
-if(TARGET sx_analytic)
-  list(APPEND SX_COMPARE_SOURCES models.c study.c report.c plots.c audit.c probe.c)
-  list(APPEND SX_COMPARE_LIBS sx_analytic)
-endif()
-add_library(sx_compare STATIC ${SX_COMPARE_SOURCES})
+# and plots. The study runs the models through their public APIs.
+add_library(sx_compare STATIC diff.c golden.c models.c study.c report.c plots.c audit.c probe.c)
 target_include_directories(sx_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sx_compare PUBLIC ${SX_COMPARE_LIBS})
-if(TARGET sx_analytic)
-  target_compile_definitions(sx_compare PUBLIC SX_COMPARE_HAVE_STUDY)
-endif()
-if(TARGET sx_odesim)
-  target_link_libraries(sx_compare PUBLIC sx_odesim)
-  target_compile_definitions(sx_compare PRIVATE SX_COMPARE_HAVE_ODESIM)
-endif()
+target_link_libraries(sx_compare PUBLIC sx_mechanism sx_analytic sx_odesim PkgConfig::GSL
+                      PkgConfig::CJSON ${MATH_LIBRARY})
+# Every module is always built; the macros stay defined until the sources drop their #ifdefs.
+target_compile_definitions(sx_compare PUBLIC SX_COMPARE_HAVE_STUDY)
+target_compile_definitions(sx_compare PRIVATE SX_COMPARE_HAVE_ODESIM)

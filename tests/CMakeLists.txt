@@ -9,6 +9,7 @@ function(sx_add_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
+sx_add_test(test_sx_test)
 sx_add_test(test_case)
 sx_add_test(test_format)
 sx_add_test(test_topology)
@@ -24,12 +25,8 @@ add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
 add_subdirectory(fuzz)
 
 foreach(module odesim clearance compare)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
+  add_subdirectory(${module})
 endforeach()
 
-if(TARGET sx_sweep)
-  add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
-           $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
-endif()
+add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})

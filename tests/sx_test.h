@@ -1,6 +1,17 @@
-/* sx_test.h -- GSL-style assertions (test/gsl_test.h): quiet on success, print
- * "observed vs expected" at full precision on failure, NaN/Inf/zero handled explicitly.
- * Each test program ends with `return sx_test_summary("name");`. */
+/* sx_test.h -- the project's test assertions (GSL test/gsl_test.h style): quiet on
+ * success, "observed vs expected" at full precision on failure, one rule for every
+ * comparison. Each test program ends with `return sx_test_summary("name");`.
+ *
+ *   sx_test_close(obs, exp, abs_tol, rel_tol, fmt, ...)   |obs - exp| <= abs_tol + rel_tol |exp|
+ *   sx_test_rel(obs, exp, tol, fmt, ...)                   sx_test_close with abs_tol = 0
+ *   sx_test_abs(obs, exp, tol, fmt, ...)                   sx_test_close with rel_tol = 0
+ *   sx_test_true(cond, fmt, ...)
+ *
+ * - NaN never passes (not even against a NaN: a NaN is expected with
+ *   sx_test_true(isnan(x), ...)); an infinity passes only against the same infinity.
+ * - A tolerance that is negative, NaN or infinite fails the check (it would check
+ *   nothing); rel with an expected value of 0 requires exactly 0 (give an abs floor).
+ * - sx_test_summary fails a program that checked nothing. */
 #ifndef SX_TEST_H
 #define SX_TEST_H
 
@@ -21,47 +32,43 @@ static inline void sx_test_report(int ok, const char *file, int line, const char
         return;
     }
     sx_test_failed_count++;
-    fprintf(stderr, "FAIL %s:%d: ", file, line);
+    fprintf(stderr, "%s:%d: FAIL ", file, line);
     vfprintf(stderr, fmt, ap);
     fprintf(stderr, ": %s\n", detail);
 }
 
-/* |obs - exp| <= tol |exp|; exp == 0 requires |obs| <= tol; NaN never passes unless
- * both are NaN; infinities must match exactly. */
-static inline void sx_test_rel_at(double obs, double exp, double tol, const char *file, int line,
-                           const char *fmt, ...) __attribute__((format(printf, 6, 7)));
-static inline void sx_test_rel_at(double obs, double exp, double tol, const char *file, int line,
-                           const char *fmt, ...)
+static inline int sx_test_tolerance_ok(double tol)
 {
-    int ok;
-    if (isnan(obs) || isnan(exp)) {
-        ok = isnan(obs) && isnan(exp);
-    } else if (isinf(obs) || isinf(exp)) {
-        ok = obs == exp;
-    } else if (exp == 0.0) {
-        ok = fabs(obs) <= tol;
-    } else {
-        ok = fabs(obs - exp) <= tol * fabs(exp);
-    }
-    char detail[256];
-    snprintf(detail, sizeof detail, "observed %.17g vs expected %.17g (rel tol %.3g, rel err %.3g)",
-             obs, exp, tol, exp != 0.0 ? fabs(obs - exp) / fabs(exp) : fabs(obs));
-    va_list ap;
-    va_start(ap, fmt);
-    sx_test_report(ok, file, line, fmt, ap, detail);
-    va_end(ap);
+    return isfinite(tol) && tol >= 0.0;
 }
 
-/* |obs - exp| <= tol. */
-static inline void sx_test_abs_at(double obs, double exp, double tol, const char *file, int line,
-                           const char *fmt, ...) __attribute__((format(printf, 6, 7)));
-static inline void sx_test_abs_at(double obs, double exp, double tol, const char *file, int line,
-                           const char *fmt, ...)
+/* The one comparison: |obs - exp| <= abs_tol + rel_tol |exp| (see the top). */
+static inline void sx_test_close_at(double obs, double exp, double abs_tol, double rel_tol,
+                                    const char *file, int line, const char *fmt, ...)
+    __attribute__((format(printf, 7, 8)));
+static inline void sx_test_close_at(double obs, double exp, double abs_tol, double rel_tol,
+                                    const char *file, int line, const char *fmt, ...)
 {
-    int ok = isfinite(obs) && isfinite(exp) ? fabs(obs - exp) <= tol : obs == exp;
-    char detail[256];
-    snprintf(detail, sizeof detail, "observed %.17g vs expected %.17g (abs tol %.3g, err %.3g)",
-             obs, exp, tol, fabs(obs - exp));
+    char detail[320];
+    int ok;
+    if (!sx_test_tolerance_ok(abs_tol) || !sx_test_tolerance_ok(rel_tol)) {
+        ok = 0;
+        snprintf(detail, sizeof detail,
+                 "bad tolerance (abs %g, rel %g): expected finite values >= 0", abs_tol, rel_tol);
+    } else {
+        if (isnan(obs) || isnan(exp)) {
+            ok = 0;
+        } else if (isinf(obs) || isinf(exp)) {
+            ok = obs == exp;
+        } else {
+            ok = fabs(obs - exp) <= abs_tol + rel_tol * fabs(exp);
+        }
+        snprintf(detail, sizeof detail,
+                 "observed %.17g vs expected %.17g (abs tol %.3g, rel tol %.3g; error %.3g, "
+                 "rel error %.3g)",
+                 obs, exp, abs_tol, rel_tol, fabs(obs - exp),
+                 exp != 0.0 ? fabs(obs - exp) / fabs(exp) : INFINITY);
+    }
     va_list ap;
     va_start(ap, fmt);
     sx_test_report(ok, file, line, fmt, ap, detail);
@@ -78,14 +85,22 @@ static inline void sx_test_true_at(int cond, const char *file, int line, const c
     va_end(ap);
 }
 
-#define sx_test_rel(obs, exp, tol, ...) sx_test_rel_at(obs, exp, tol, __FILE__, __LINE__, __VA_ARGS__)
-#define sx_test_abs(obs, exp, tol, ...) sx_test_abs_at(obs, exp, tol, __FILE__, __LINE__, __VA_ARGS__)
+#define sx_test_close(obs, exp, abs_tol, rel_tol, ...)                                       \
+    sx_test_close_at(obs, exp, abs_tol, rel_tol, __FILE__, __LINE__, __VA_ARGS__)
+#define sx_test_rel(obs, exp, tol, ...)                                                      \
+    sx_test_close_at(obs, exp, 0.0, tol, __FILE__, __LINE__, __VA_ARGS__)
+#define sx_test_abs(obs, exp, tol, ...)                                                      \
+    sx_test_close_at(obs, exp, tol, 0.0, __FILE__, __LINE__, __VA_ARGS__)
 #define sx_test_true(cond, ...) sx_test_true_at((cond), __FILE__, __LINE__, __VA_ARGS__)
 
-/* Print the closing line and return the exit code. */
+/* Print the closing line and return the exit code: 0 only when every check passed and
+ * there was at least one. */
 static inline int sx_test_summary(const char *name)
 {
     printf("%s: %d passed, %d failed\n", name, sx_test_passed_count, sx_test_failed_count);
+    if (sx_test_passed_count + sx_test_failed_count == 0) {
+        fprintf(stderr, "%s: FAIL: no check was made\n", name);
+    }
     return sx_test_failed_count == 0 && sx_test_passed_count > 0 ? 0 : 1;
 }
 

@@ -1,9 +1,6 @@
 # Fuzz harnesses. Always: replay the corpus (seeds + past crashes) as regression tests.
 # With -DSX_FUZZ=ON and clang: libFuzzer binaries (scripts/fuzz runs them).
-set(SX_FUZZ_TARGETS fuzz_case fuzz_results)
-if(TARGET sx_sweep)
-  list(APPEND SX_FUZZ_TARGETS fuzz_sweep)
-endif()
+set(SX_FUZZ_TARGETS fuzz_case fuzz_results fuzz_sweep)
 foreach(target ${SX_FUZZ_TARGETS})
   string(REPLACE "fuzz_" "" corpus ${target})
   if(SX_FUZZ)
