@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstring>
 
 extern "C" int sx_format_double(double value, char *buf, int size);
 
@@ -19,10 +20,14 @@ extern "C" int sx_format_double(double value, char *buf, int size)
     } else if (std::isnan(value)) {
         value = std::fabs(value); // "nan", never "-nan"
     }
-    auto out = fmt::format_to_n(buf, static_cast<size_t>(size) - 1, FMT_COMPILE("{}"), value);
-    if (out.size >= static_cast<size_t>(size)) {
+    // into a local buffer through a plain pointer (fmt's fast path; format_to_n's
+    // truncating iterator costs twice as much), at most 24 characters
+    char text[32];
+    const int n = static_cast<int>(fmt::format_to(text, FMT_COMPILE("{}"), value) - text);
+    if (n >= size) {
         return -1;
     }
-    *out.out = '\0';
-    return static_cast<int>(out.size);
+    std::memcpy(buf, text, static_cast<size_t>(n));
+    buf[n] = '\0';
+    return n;
 }
