@@ -74,7 +74,7 @@ static void mark_jointed(sx_clearance_model *m, int a, int b)
  * so many pairs have one distance at every theta. A pair is congruent to an earlier
  * one when a translation, possibly with that rotation and with the two solids
  * swapped, carries one onto the other. Every point of the chain is linear in
- * (sin theta/2, cos theta/2) (MODEL.md), so agreement at two angles with independent
+ * (sin theta/2, cos theta/2) (docs/model.md), so agreement at two angles with independent
  * such vectors holds at all; three are checked. Distances of congruent pairs agree to
  * the bisection tolerance, far inside SX_CLEARANCE_TIE_TOL, so computing one per class
  * keeps every minimum and its pair (the lowest index among ties). */

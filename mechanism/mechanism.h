@@ -5,7 +5,7 @@
  * names, in the order of the output columns), the status codes, and the common
  * result format (trajectory.csv, hinges.csv, forces.csv, summary.json).
  *
- * Mechanism (shared/MODEL.md, authoritative): N scissor units along +X in the XOY
+ * Mechanism (docs/model.md, the specification): N scissor units along +X in the XOY
  * plane. Unit t (1..N) has poles a_t (j_t1 -> i_t2, angle +theta/2) and b_t
  * (i_t1 -> j_t2, angle -theta/2), hinged at their midpoints k_t. Neighbouring units
  * share end hinges (i_t2 = i_(t+1)1, j_t2 = j_(t+1)1). j_11 is pinned at O; i_11 rides
@@ -78,6 +78,13 @@ typedef enum sx_integrator {
     SX_INTEGRATOR_RK4 = 1    /* the paper's classical fixed-step RK4 */
 } sx_integrator;
 
+/* The integrator's name in case files, options and summaries: "rk8pd", "rk4". */
+const char *sx_integrator_name(sx_integrator integrator);
+/* The integrator of that name; SX_ERR_INPUT (and *out unchanged) for any other text. */
+sx_status sx_integrator_parse(const char *name, sx_integrator *out);
+/* The accepted names, for messages: "rk8pd or rk4". */
+#define SX_INTEGRATOR_CHOICES "rk8pd or rk4"
+
 /* Cross-section of the pole solids for the clearance checks ([geometry] pole_section). */
 typedef enum sx_pole_section {
     SX_SECTION_CAPSULE = 0,  /* cylinder of radius r with hemispherical ends */
@@ -142,8 +149,11 @@ void sx_case_geometry_defaults(sx_case *c);
 /* Defaults of the optional keys; required keys left NaN / 0. */
 void sx_case_default(sx_case *c);
 
-/* Read and validate a case file. On failure returns SX_ERR_INPUT (or SX_ERR_IO)
- * and writes one line "FILE:LINE: key: what was expected" into err. */
+/* Read and validate a case file. On failure writes one line into err and returns
+ * SX_ERR_INPUT for bad content ("FILE:LINE: key: what was expected", the value echoed
+ * as typed, "did you mean" for a misspelled key or section; "FILE: empty file ...")
+ * or SX_ERR_IO for a file that cannot be read ("FILE: cannot open case file: REASON",
+ * "FILE: is a directory ..."; no line number). */
 sx_status sx_case_read(const char *path, sx_case *c, char *err, size_t errlen);
 
 /* The same from text in memory (len bytes, need not be NUL-terminated); name is used
@@ -162,7 +172,7 @@ struct cJSON;
 struct cJSON *sx_case_to_json(const sx_case *c);
 
 /* Moment of inertia of one pole about its centre, transverse axis:
- * J = m (l^2/12 + r^2/4), solid cylinder (MODEL.md). */
+ * J = m (l^2/12 + r^2/4), solid cylinder (docs/model.md). */
 double sx_case_pole_inertia(const sx_case *c);
 
 /* The loads' work over one pole length, (|F| + |P_i| + |P_j|) l, J: the floor of the
@@ -225,8 +235,16 @@ int sx_point_bottom(int units, int column);
 int sx_point_pivot(int units, int unit);
 /* Pole index of a_t / b_t. */
 int sx_pole_index(int unit, sx_pole_family family);
+/* Joint indices (forces.csv order, docs/model.md): the pivot k_t (t = 1..N), the top
+ * hinge i_t2 and the bottom hinge j_t2 between units t and t+1 (t = 1..N-1), i_11 (on
+ * b_1 by the slide block K0) and j_11 (on a_1 by the ground). */
+int sx_joint_pivot(int units, int unit);
+int sx_joint_top(int units, int unit);
+int sx_joint_bottom(int units, int unit);
+int sx_joint_slider(int units);
+int sx_joint_ground(int units);
 
-/* Reference closed forms of MODEL.md (positions at a given theta), for placing the
+/* Reference closed forms of docs/model.md (positions at a given theta), for placing the
  * ODE bodies and for checks only: the IC solver derives its own. */
 void sx_reference_point(const sx_case *c, const sx_topology *topo, double theta,
                         int point, double xy[2]);
@@ -245,7 +263,7 @@ typedef struct sx_result {
     size_t rows, capacity;
     double *t, *theta, *omega, *delta;
     double *hinge;   /* [rows][point_count][SX_HINGE_FIELDS] */
-    double *force;   /* [rows][joint_count][2]: fx, fy, MODEL.md sign convention */
+    double *force;   /* [rows][joint_count][2]: fx, fy, docs/model.md sign convention */
     double *prism_x; /* [rows]: ground reaction on K0 along X */
 } sx_result;
 
@@ -264,12 +282,41 @@ static inline double *sx_result_force(const sx_result *r, size_t row, int joint)
     return r->force + ((row * (size_t)r->joint_count) + (size_t)joint) * 2;
 }
 
+/* The files of a result directory and their columns, one table for every writer,
+ * reader and diff: trajectory.csv "t,theta,omega,delta"; hinges.csv "t", then
+ * POINT_FIELD for every point and hinge field; forces.csv "t", then JOINT_fx, JOINT_fy,
+ * JOINT_mag for every joint, then "prism_x". */
+typedef enum sx_result_file {
+    SX_FILE_TRAJECTORY = 0,
+    SX_FILE_HINGES = 1,
+    SX_FILE_FORCES = 2,
+    SX_RESULT_FILES = 3
+} sx_result_file;
+extern const char *const sx_result_file_names[SX_RESULT_FILES]; /* "trajectory.csv", ... */
+#define SX_SUMMARY_FILE "summary.json"
+enum { SX_TRAJECTORY_COLUMNS = 4 };
+extern const char *const sx_trajectory_column_names[SX_TRAJECTORY_COLUMNS]; /* t, theta, ... */
+extern const char *const sx_hinge_field_names[SX_HINGE_FIELDS]; /* x, y, vx, vy, ax, ay */
+enum { SX_FORCE_FX, SX_FORCE_FY, SX_FORCE_MAG, SX_FORCE_FIELDS };
+extern const char *const sx_force_field_names[SX_FORCE_FIELDS]; /* fx, fy, mag */
+#define SX_PRISM_COLUMN "prism_x"
+/* Columns of one row of a file, t included. */
+int sx_result_file_columns(const sx_topology *topo, sx_result_file file);
+
+/* The largest joint force magnitude |(fx, fy)| over all rows and joints of a result:
+ * its joint index, row and magnitude (the first one on a tie; NaN values are skipped).
+ * Returns 0, with *joint = -1, *row = 0, *mag = 0, when no row has a force that is not
+ * NaN; else 1. */
+int sx_result_peak_force(const sx_result *r, const sx_topology *topo, int *joint, size_t *row,
+                         double *mag);
+
 /* Sample time k: the double nearest the decimal k * sample_interval (never
  * accumulated, so both models agree). */
 double sx_sample_time(const sx_case *c, long k);
 
 /* Write trajectory.csv, hinges.csv and forces.csv into dir (created if missing),
- * each to a temporary file renamed into place: plain CSV, one header line, %.17g. */
+ * each to a temporary file renamed into place: plain CSV, one header line, every number
+ * the shortest text that reads back exactly (sx_format_double). */
 sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const char *dir,
                           char *err, size_t errlen);
 
@@ -278,9 +325,12 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
 sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_out,
                          char *err, size_t errlen);
 
-/* Format a double exactly as printf's "%.17g" (round-trip precision), several times
- * faster (libdouble-conversion). Returns the length, or -1 if size is too small. */
-int sx_format_g17(double value, char *buf, int size);
+/* Format a double as the shortest decimal text that reads back (strtod) to the same
+ * double (Dragonbox, libfmt): "%g"-like, exponent notation below 1e-4 and from 1e16,
+ * "0" for -0, "nan", "inf", "-inf". At most 24 characters and the NUL. Returns the
+ * length, or -1 if size is too small. */
+int sx_format_double(double value, char *buf, int size);
+#define sx_format_g17 sx_format_double /* the old name, kept while branches merge */
 
 /* A growing text buffer for reports, filled printf-style; an allocation failure is
  * remembered and reported by sx_text_write. Zero-initialize before use. */
