@@ -165,16 +165,6 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
         return st;
     }
     rec->stats->k0_residual_max = fmax(rec->stats->k0_residual_max, fabs(k0_residual));
-    double peak2 = rec->stats->peak_force * rec->stats->peak_force;
-    for (int j = 0; j < r->joint_count; j++) {
-        const double mag2 = force[2 * j] * force[2 * j] + force[2 * j + 1] * force[2 * j + 1];
-        if (mag2 > peak2) {
-            peak2 = mag2;
-            rec->stats->peak_force = sqrt(mag2);
-            rec->stats->peak_force_joint = j;
-            rec->stats->peak_force_t = t;
-        }
-    }
     return SX_OK;
 }
 
@@ -351,6 +341,11 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         }
         stats->energy_residual =
             rec.energy_scale > 0.0 ? rec.energy_error / rec.energy_scale : rec.energy_error;
+        size_t peak_row = 0;
+        if (sx_result_peak_force(out, topo, &stats->peak_force_joint, &peak_row,
+                                 &stats->peak_force)) {
+            stats->peak_force_t = out->t[peak_row];
+        }
     }
 done:
     if (s.evolve) gsl_odeiv2_evolve_free(s.evolve);

@@ -70,14 +70,11 @@ static void audit_compare(const sx_result *ic, const sx_result *r, const sx_topo
 {
     run->t_stop = r->t[r->rows - 1];
     run->peak_force = 0.0;
-    for (size_t k = 0; k < r->rows; k++) {
-        int j = 0;
-        double w = worst_force(r, topo, k, &j);
-        if (w > run->peak_force) {
-            run->peak_force = w;
-            run->peak_force_theta = r->theta[k];
-            snprintf(run->peak_joint, sizeof run->peak_joint, "%s", topo->joints[j].name);
-        }
+    int peak_joint = 0;
+    size_t peak_row = 0;
+    if (sx_result_peak_force(r, topo, &peak_joint, &peak_row, &run->peak_force)) {
+        run->peak_force_theta = r->theta[peak_row];
+        snprintf(run->peak_joint, sizeof run->peak_joint, "%s", topo->joints[peak_joint].name);
     }
     sx_compare_diff_options opt;
     sx_compare_diff_default_options(&opt);

@@ -490,16 +490,9 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
         }
     }
     /* Peak force on the grid. */
-    for (size_t k = 0; k < out->rows; k++) {
-        for (int j = 0; j < topo->joint_count; j++) {
-            const double *f = sx_result_force(out, k, j);
-            double mag = hypot(f[0], f[1]);
-            if (mag > stats->peak_force) {
-                stats->peak_force = mag;
-                stats->peak_force_joint = j;
-                stats->peak_force_t = out->t[k];
-            }
-        }
+    size_t peak_row = 0;
+    if (sx_result_peak_force(out, topo, &stats->peak_force_joint, &peak_row, &stats->peak_force)) {
+        stats->peak_force_t = out->t[peak_row];
     }
     stats->energy_residual =
         rs.max_res / fmax(fmax(fmax(rs.max_work, rs.max_kin), sx_case_load_scale(c)), 1e-300);

@@ -47,19 +47,11 @@ static void analytic_figures(const sx_case *c, cJSON *line, char *err, size_t er
         cJSON_AddStringToObject(line, "error", err);
     } else {
         /* the peak hinge force over the run and where it is */
-        double peak = -1.0;
+        double peak = 0.0;
         size_t peak_row = 0;
         int peak_joint = 0;
-        for (size_t k = 0; k < r->rows; k++) {
-            for (int j = 0; j < topo->joint_count; j++) {
-                const double *f = sx_result_force(r, k, j);
-                double mag = hypot(f[0], f[1]);
-                if (mag > peak) {
-                    peak = mag;
-                    peak_row = k;
-                    peak_joint = j;
-                }
-            }
+        if (!sx_result_peak_force(r, topo, &peak_joint, &peak_row, &peak)) {
+            peak_joint = 0;
         }
         cJSON_AddStringToObject(line, "status", "ok");
         cJSON *a = cJSON_AddObjectToObject(line, "analytic");
