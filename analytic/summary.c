@@ -17,8 +17,7 @@ cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c, const sx_top
     cJSON_AddItemToObject(o, "case", sx_case_to_json(c));
     cJSON *set = cJSON_AddObjectToObject(o, "settings");
     cJSON_AddStringToObject(set, "method", sx_eom_method_name(opt->method));
-    cJSON_AddStringToObject(set, "integrator",
-                            opt->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd");
+    cJSON_AddStringToObject(set, "integrator", sx_integrator_name(opt->integrator));
     cJSON_AddNumberToObject(set, "tolerance", opt->tolerance);
     cJSON_AddNumberToObject(set, "rk4_step", opt->rk4_step);
     cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);

@@ -86,15 +86,9 @@ int sx_cmd_analytic(int argc, char **argv)
         sx_cli_error("--method: expected ic, paper-long or paper-short, got '%s'", method);
         return 2;
     }
-    if (integrator != NULL) {
-        if (strcmp(integrator, "rk8pd") == 0) {
-            opt.integrator = SX_INTEGRATOR_RK8PD;
-        } else if (strcmp(integrator, "rk4") == 0) {
-            opt.integrator = SX_INTEGRATOR_RK4;
-        } else {
-            sx_cli_error("--integrator: expected rk8pd or rk4, got '%s'", integrator);
-            return 2;
-        }
+    if (integrator != NULL && sx_integrator_parse(integrator, &opt.integrator) != SX_OK) {
+        sx_cli_error("--integrator: expected " SX_INTEGRATOR_CHOICES ", got '%s'", integrator);
+        return 2;
     }
     if (!no_write && (code = sx_cli_output_ready(outdir)) != 0) {
         return code;
@@ -138,7 +132,7 @@ int sx_cmd_analytic(int argc, char **argv)
     }
     if (code == 0 && !quiet) {
         printf("analytic (%s, %s): stopped at %s\n", sx_eom_method_name(opt.method),
-               opt.integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd",
+               sx_integrator_name(opt.integrator),
                stats.stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
         printf("  t_stop = %.12g s, theta = %.12g rad, omega = %.12g rad/s\n", stats.t_stop,
                stats.theta_stop, stats.omega_stop);

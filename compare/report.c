@@ -271,7 +271,7 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
               "Ladder model: **%s** at fixed step dt, %zu time steps from %g s to %g s.\n"
               "N = %d units, l = %g m, m = %g kg, F = %g N, theta0 = %.10g rad, "
               "theta_stop = %g rad.\n\n",
-              c->integrator == SX_INTEGRATOR_RK4 ? "rk4" : "rk8pd", c->tolerance,
+              sx_integrator_name(c->integrator), c->tolerance,
               s->reference.t_stop, s->reference.energy_residual,
               s->ladder == SX_COMPARE_LADDER_ODE ? "ODE multibody model"
                                                  : "analytic EOM with RK4 (self-check)",
