@@ -89,7 +89,7 @@ double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t
         return sx_result_hinge(r, row, col->index)[col->field];
     case SX_COMPARE_KIND_FORCE: {
         const double *f = sx_result_force(r, row, col->index);
-        return col->field == 2 ? hypot(f[0], f[1]) : f[col->field];
+        return col->field == SX_FORCE_MAG ? hypot(f[0], f[1]) : f[col->field];
     }
     case SX_COMPARE_KIND_PRISM:
         return r->prism_x[row];
@@ -102,8 +102,6 @@ double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t
 /* Every column of the three files, in file order, plus t_stop after delta. */
 static size_t list_columns(const sx_topology *topo, sx_compare_column *cols)
 {
-    static const char *const hinge_suffix[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
-    static const char *const force_suffix[3] = {"fx", "fy", "mag"};
     size_t n = 0;
 #define ADD(nm_fmt, file_, kind_, index_, field_, ...)                                    \
     do {                                                                                 \
@@ -118,23 +116,23 @@ static size_t list_columns(const sx_topology *topo, sx_compare_column *cols)
         }                                                                                \
         n++;                                                                             \
     } while (0)
-    ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_THETA, 0, 0, "theta");
-    ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_OMEGA, 0, 0, "omega");
-    ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_DELTA, 0, 0, "delta");
+    ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_THETA, 0, 0, sx_trajectory_column_names[1]);
+    ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_OMEGA, 0, 0, sx_trajectory_column_names[2]);
+    ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_DELTA, 0, 0, sx_trajectory_column_names[3]);
     ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_STOP_TIME, 0, 0, "t_stop");
     for (int p = 0; p < topo->point_count; p++) {
         for (int q = 0; q < SX_HINGE_FIELDS; q++) {
             ADD("%s_%s", SX_COMPARE_HINGES, SX_COMPARE_KIND_HINGE, p, q, topo->points[p].name,
-                hinge_suffix[q]);
+                sx_hinge_field_names[q]);
         }
     }
     for (int j = 0; j < topo->joint_count; j++) {
-        for (int q = 0; q < 3; q++) {
+        for (int q = 0; q < SX_FORCE_FIELDS; q++) {
             ADD("%s_%s", SX_COMPARE_FORCES, SX_COMPARE_KIND_FORCE, j, q, topo->joints[j].name,
-                force_suffix[q]);
+                sx_force_field_names[q]);
         }
     }
-    ADD("%s", SX_COMPARE_FORCES, SX_COMPARE_KIND_PRISM, 0, 0, "prism_x");
+    ADD("%s", SX_COMPARE_FORCES, SX_COMPARE_KIND_PRISM, 0, 0, SX_PRISM_COLUMN);
 #undef ADD
     return n;
 }
@@ -150,8 +148,6 @@ void sx_compare_diff_destroy(sx_compare_diff *d)
     free(d);
 }
 
-static const char *const file_names[3] = {"trajectory.csv", "hinges.csv", "forces.csv"};
-
 /* Check every value of a result is finite; names the first offender. */
 static sx_status check_finite(const sx_result *r, const sx_topology *topo, const char *label,
                               const sx_compare_column *all, size_t n, char *err, size_t errlen)
@@ -165,7 +161,7 @@ static sx_status check_finite(const sx_result *r, const sx_topology *topo, const
             double v = sx_compare_value(r, &all[c], k);
             if (!isfinite(v)) {
                 snprintf(err, errlen, "%s: %s row %zu (t = %.17g): %s = %g; expected a finite number",
-                         label, file_names[all[c].file], k + 1, r->t[k], all[c].name, v);
+                         label, sx_result_file_names[all[c].file], k + 1, r->t[k], all[c].name, v);
                 return SX_ERR_INPUT;
             }
         }
@@ -524,7 +520,7 @@ sx_status sx_compare_diff_write_csv(const sx_compare_diff *d, const char *dir, c
         len += (size_t)snprintf(buf + len, cap - len,
                                 "%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
                                 "%.17g,%.17g,%zu,%d\n",
-                                col->name, file_names[col->file], col->max_abs, col->max_t,
+                                col->name, sx_result_file_names[col->file], col->max_abs, col->max_t,
                                 col->max_theta, col->peak, col->max_rel_peak, col->rms,
                                 col->stop_err, col->abs_tol, col->rel_tol, col->floor,
                                 col->worst_ratio,

@@ -76,8 +76,6 @@ static size_t paper_hinges_present(const sx_topology *topo, int *point, int *joi
     return n;
 }
 
-static const char *const hinge_suffix[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
-
 /* The figures' values of row k of r: theta, omega, delta, then x, y, vx, vy, ax, ay,
  * fx, fy of every paper hinge present; returns the count. */
 static size_t fig_values(const sx_result *r, size_t k, const int *point, const int *joint,
@@ -111,9 +109,11 @@ static void fig_header(sx_text *b, const int *point, const int *joint, const cha
             continue;
         }
         for (int f = 0; f < SX_HINGE_FIELDS; f++) {
-            sx_text_printf(b, ",%s%s_%s", prefix, paper_hinges[h], hinge_suffix[f]);
+            sx_text_printf(b, ",%s%s_%s", prefix, paper_hinges[h], sx_hinge_field_names[f]);
         }
-        sx_text_printf(b, ",%s%s_fx,%s%s_fy", prefix, paper_hinges[h], prefix, paper_hinges[h]);
+        for (int f = SX_FORCE_FX; f <= SX_FORCE_FY; f++) {
+            sx_text_printf(b, ",%s%s_%s", prefix, paper_hinges[h], sx_force_field_names[f]);
+        }
     }
     sx_text_printf(b, "\n");
 }
@@ -332,15 +332,20 @@ static void value_range(sx_text *b, const sx_compare_study *s, const int *point,
     }
 }
 
+/* Name of a hinge's field i in fig_values' order: the hinge fields, then fx, fy. */
+static const char *fig_field_name(int i)
+{
+    return i < SX_HINGE_FIELDS ? sx_hinge_field_names[i]
+                               : sx_force_field_names[i - SX_HINGE_FIELDS];
+}
+
 static void paper_figure(sx_text *g, const sx_compare_study *s, const char *name,
                          const char *title, int fx_index, const char *unit,
                          const char *model_label)
 {
     int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT];
     paper_hinges_present(s->topo, point, joint);
-    static const char *const fields[SX_HINGE_FIELDS + 2] = {"x",  "y",  "vx", "vy",
-                                                            "ax", "ay", "fx", "fy"};
-    const char *fx = fields[fx_index], *fy = fields[fx_index + 1];
+    const char *fx = fig_field_name(fx_index), *fy = fig_field_name(fx_index + 1);
     sx_text body = {0};
     /* the title's second, empty line leaves room for the keys above the top row */
     sx_text_printf(&body, "set multiplot layout 3,2 title \"%s: analytic (lines) and %s "

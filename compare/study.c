@@ -96,10 +96,9 @@ static void pair_errors(const sx_result *a, size_t ia, const sx_result *b, size_
 
 static void where_name(const sx_topology *topo, int q, int where, char *buf, size_t len)
 {
-    static const char *const suffix[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
     if (q >= SX_COMPARE_Q_POSITION && q <= SX_COMPARE_Q_ACCELERATION) {
         snprintf(buf, len, "%s_%s", topo->points[where / SX_HINGE_FIELDS].name,
-                 suffix[where % SX_HINGE_FIELDS]);
+                 sx_hinge_field_names[where % SX_HINGE_FIELDS]);
     } else if (q == SX_COMPARE_Q_FORCE) {
         snprintf(buf, len, "%s", topo->joints[where].name);
     } else {
@@ -271,7 +270,7 @@ sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const 
         opt->decorate_summary(summary, c, r);
     }
     if (st == SX_OK) {
-        st = sx_compare_json_write(summary, dir, "summary.json", err, errlen);
+        st = sx_compare_json_write(summary, dir, SX_SUMMARY_FILE, err, errlen);
     }
     cJSON_Delete(summary);
     return st;

@@ -45,7 +45,7 @@ static sx_status copy_summary(const char *run_dir, const char *golden_dir, char 
                               size_t errlen)
 {
     char path[4096];
-    snprintf(path, sizeof path, "%s/summary.json", run_dir);
+    snprintf(path, sizeof path, "%s/%s", run_dir, SX_SUMMARY_FILE);
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
         return SX_OK;
@@ -67,7 +67,7 @@ static sx_status copy_summary(const char *run_dir, const char *golden_dir, char 
     strip_timing(o);
     char *out = cJSON_Print(o);
     cJSON_Delete(o);
-    sx_status st = out ? sx_write_file_atomic(golden_dir, "summary.json", out, err, errlen)
+    sx_status st = out ? sx_write_file_atomic(golden_dir, SX_SUMMARY_FILE, out, err, errlen)
                        : SX_ERR_NOMEM;
     free(out);
     return st;

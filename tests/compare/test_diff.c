@@ -381,7 +381,7 @@ static void test_files(const sx_topology *topo, const char *dir)
         sx_result_destroy(r);
         if (i == 0) {
             char file[4200];
-            snprintf(file, sizeof file, "%s/hinges.csv", path);
+            snprintf(file, sizeof file, "%s/%s", path, sx_result_file_names[SX_FILE_HINGES]);
             FILE *f = fopen(file, "r+b");
             SX_CHECK(f != NULL);
             if (f != NULL) {

@@ -15,7 +15,6 @@ static char dir[256];
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    static const char *const names[3] = {"trajectory.csv", "hinges.csv", "forces.csv"};
     if (dir[0] == '\0') {
         const char *base = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
         snprintf(dir, sizeof dir, "%s/sx-fuzz-results-%d", base, (int)getpid());
@@ -25,13 +24,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
     }
     size_t start = 0;
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < SX_RESULT_FILES; i++) {
         size_t end = start;
         while (end < size && data[end] != '\f') {
             end++;
         }
         char path[512];
-        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        snprintf(path, sizeof path, "%s/%s", dir, sx_result_file_names[i]);
         FILE *f = fopen(path, "wb");
         if (f == NULL) {
             abort();
