@@ -2,8 +2,6 @@
 add_executable(sx-bench bench.c)
 target_link_libraries(sx-bench PRIVATE sx_analytic sx_odesim sx_sweep sx_clearance sx_mechanism)
 add_dependencies(sx-bench scissor-xval)
-# Every module is always built; SX_HAVE_* stay defined until bench.c drops its #ifdefs.
 target_compile_definitions(sx-bench PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                            SX_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-                                           SX_HAVE_ODESIM SX_HAVE_SWEEP SX_HAVE_CLEARANCE
                                            SX_CLI_PATH="$<TARGET_FILE:scissor-xval>")

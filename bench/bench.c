@@ -11,15 +11,9 @@
  * log-log plot, when gnuplot is installed).
  */
 #include "analytic.h"
-#ifdef SX_HAVE_ODESIM
 #include "odesim.h"
-#endif
-#ifdef SX_HAVE_SWEEP
 #include "sweep.h"
-#endif
-#ifdef SX_HAVE_CLEARANCE
 #include "clearance.h"
-#endif
 
 #include <getopt.h>
 #include <sys/wait.h>
@@ -106,7 +100,6 @@ static double analytic_once(const sx_case *c, const sx_topology *topo, const cha
     return dt;
 }
 
-#ifdef SX_HAVE_ODESIM
 /* `reps` ODE runs of case c into times[]; returns the steps of one run. */
 static long ode_runs(const sx_case *c, const sx_odesim_options *oo, int reps, double *times)
 {
@@ -128,7 +121,6 @@ static long ode_runs(const sx_case *c, const sx_odesim_options *oo, int reps, do
     sx_topology_destroy(topo);
     return steps;
 }
-#endif
 
 /* Least-squares slope of log(y) on log(x). */
 static double fit_exponent(const double *x, const double *y, int n)
@@ -373,7 +365,6 @@ int main(int argc, char **argv)
                 exponent);
     }
 
-#ifdef SX_HAVE_ODESIM
     /* 3. ODE: whole runs of the paper case per dt, cost per step */
     if (selected(only, "ode")) {
         static const double dts[] = {1e-3, 5e-4, 2.5e-4, 1.25e-4, 1e-4, 6.25e-5, 3.125e-5};
@@ -405,7 +396,6 @@ int main(int argc, char **argv)
         ode_exponent = fit_exponent(oxs + 2, oys + 2, 4);
         fprintf(stderr, "bench: ODE cost per step ~ N^%.3f (fit over N = 4..32)\n", ode_exponent);
     }
-#endif
 
 #ifdef SX_CLI_PATH
     /* 3b. whole commands as a user runs them (a process each: start-up, case file, solve,
@@ -458,7 +448,6 @@ int main(int argc, char **argv)
     }
 #endif
 
-#ifdef SX_HAVE_CLEARANCE
     /* 5. the clearance sweep: 1000 angles, every pair of solids that share no joint */
     if (selected(only, "clearance")) {
         sx_clearance_model *m = NULL;
@@ -486,9 +475,7 @@ int main(int argc, char **argv)
         free(sweep_rows);
         sx_clearance_destroy(m);
     }
-#endif
 
-#ifdef SX_HAVE_SWEEP
     /* 6. sweep throughput, 1 and 2 worker processes: the 24 cases of
      * bench/throughput.ini, each the analytic solution and ODE at two steps compared */
     if (selected(only, "sweep")) {
@@ -524,7 +511,6 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench: sweep speed-up 2 jobs / 1 job = %.2f\n", sweep_speedup);
         sx_sweep_destroy(sw);
     }
-#endif
 
     /* write the tables: bench.csv and scaling.csv plain (one header line), bench.md */
     static char csv[1 << 16], scsv[1 << 14], md[1 << 16];

@@ -5,6 +5,3 @@ add_library(sx_compare STATIC diff.c golden.c models.c study.c worker.c run.c re
 target_include_directories(sx_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sx_compare PUBLIC sx_mechanism sx_analytic sx_odesim PkgConfig::GSL
                       PkgConfig::CJSON ${MATH_LIBRARY})
-# Every module is always built; the macros stay defined until the sources drop their #ifdefs.
-target_compile_definitions(sx_compare PUBLIC SX_COMPARE_HAVE_STUDY)
-target_compile_definitions(sx_compare PRIVATE SX_COMPARE_HAVE_ODESIM)

@@ -3,9 +3,7 @@
 #include "compare.h"
 
 #include "analytic.h"
-#ifdef SX_COMPARE_HAVE_ODESIM
 #include "odesim.h"
-#endif
 
 #include <math.h>
 #include <stdarg.h>
@@ -32,7 +30,6 @@ void sx_compare_probe_destroy(sx_compare_probe *p)
     free(p);
 }
 
-#ifdef SX_COMPARE_HAVE_ODESIM
 /* Analytic forces at (theta, omega, delta). */
 static sx_status analytic_forces(sx_analytic_eval *ev, double theta, double omega, double delta,
                                  double *force, char *err, size_t errlen)
@@ -65,20 +62,12 @@ static double max_rel(const double *a, const double *b, const double *ref, int j
     }
     return w;
 }
-#endif
 
 sx_status sx_compare_probe_run(const sx_case *c, const sx_result *reference,
                                const sx_compare_probe_options *opt, sx_compare_probe **out,
                                char *err, size_t errlen)
 {
     *out = NULL;
-#ifndef SX_COMPARE_HAVE_ODESIM
-    (void)c;
-    (void)reference;
-    (void)opt;
-    snprintf(err, errlen, "the force probe needs the ODE model (not built in)");
-    return SX_ERR_INPUT;
-#else
     if (opt->theta_count < 1 || opt->step_count < 1 || opt->step_count > 8) {
         snprintf(err, errlen, "probe: expected >= 1 theta and 1..8 probe steps");
         return SX_ERR_INPUT;
@@ -193,7 +182,6 @@ done:
     }
     *out = p;
     return SX_OK;
-#endif
 }
 
 /* ---------------------------------------------------------------- output */

@@ -26,51 +26,45 @@ sx_diff_cli_test(badglob 2 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/off --
 sx_diff_cli_test(usage 2 ${SX_DIFF_FIXTURES}/same-a)
 sx_diff_cli_test(help 0 --help)
 
-if(TARGET sx_analytic)
-  add_executable(test_compare_study test_study.c)
-  target_link_libraries(test_compare_study PRIVATE sx_compare)
-  target_include_directories(test_compare_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  add_test(NAME compare.study.rk4 COMMAND test_compare_study ${PROJECT_SOURCE_DIR}/data/cases/paper.ini)
-endif()
-if(TARGET sx_analytic AND TARGET sx_odesim)
-  add_executable(test_compare_probe test_probe.c)
-  target_link_libraries(test_compare_probe PRIVATE sx_compare)
-  target_include_directories(test_compare_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  add_test(NAME compare.probe COMMAND test_compare_probe ${PROJECT_SOURCE_DIR}/data/cases/paper.ini)
-  find_program(SX_GNUPLOT gnuplot)
-  if(SX_GNUPLOT)
-    add_test(NAME compare.smoke
-             COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval>
-                     -DCASE=${PROJECT_SOURCE_DIR}/data/cases/units-1.ini
-                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-smoke
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
-  endif()
-  # issue 4's "done when": the paper case over the default ladder passes its
-  # [tolerances] (exit 0) and writes the report (and the plots, with gnuplot)
-  if(SX_GNUPLOT)
-    set(SX_PAPER_PLOTS "")
-  else()
-    set(SX_PAPER_PLOTS -DNO_GNUPLOT=1)
-  endif()
-  add_test(NAME compare.paper
-           COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval> -DDT=default
-                   ${SX_PAPER_PLOTS}
-                   -DCASE=${PROJECT_SOURCE_DIR}/data/cases/paper.ini
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-paper
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
-  # the README's diff example (analytic vs ode --dt 1e-4 at --rel 1e-3) passes
-  add_test(NAME compare.diff.readme
-           COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval>
-                   -DCASES=${PROJECT_SOURCE_DIR}/data/cases
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/diff-readme
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/diff_readme.cmake)
-  add_test(NAME compare.smoke.no-gnuplot
-           COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval> -DNO_GNUPLOT=1
-                   -DCASE=${PROJECT_SOURCE_DIR}/data/cases/units-1.ini
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-smoke-no-gnuplot
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
-endif()
+add_executable(test_compare_study test_study.c)
+target_link_libraries(test_compare_study PRIVATE sx_compare)
+target_include_directories(test_compare_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME compare.study.rk4 COMMAND test_compare_study ${PROJECT_SOURCE_DIR}/data/cases/paper.ini)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
+add_executable(test_compare_probe test_probe.c)
+target_link_libraries(test_compare_probe PRIVATE sx_compare)
+target_include_directories(test_compare_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME compare.probe COMMAND test_compare_probe ${PROJECT_SOURCE_DIR}/data/cases/paper.ini)
+
+find_program(SX_GNUPLOT gnuplot)
+if(SX_GNUPLOT)
+  add_test(NAME compare.smoke
+           COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval>
+                   -DCASE=${PROJECT_SOURCE_DIR}/data/cases/units-1.ini
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-smoke
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
+  set(SX_PAPER_PLOTS "")
+else()
+  set(SX_PAPER_PLOTS -DNO_GNUPLOT=1)
 endif()
+# the paper case over the default ladder passes its [tolerances] (exit 0) and writes
+# the report (and the plots, with gnuplot)
+add_test(NAME compare.paper
+         COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval> -DDT=default
+                 ${SX_PAPER_PLOTS}
+                 -DCASE=${PROJECT_SOURCE_DIR}/data/cases/paper.ini
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-paper
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
+# the README's diff example (analytic vs ode --dt 1e-4 at --rel 1e-3) passes
+add_test(NAME compare.diff.readme
+         COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval>
+                 -DCASES=${PROJECT_SOURCE_DIR}/data/cases
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/diff-readme
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/diff_readme.cmake)
+add_test(NAME compare.smoke.no-gnuplot
+         COMMAND ${CMAKE_COMMAND} -DSX=$<TARGET_FILE:scissor-xval> -DNO_GNUPLOT=1
+                 -DCASE=${PROJECT_SOURCE_DIR}/data/cases/units-1.ini
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/compare-smoke-no-gnuplot
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
