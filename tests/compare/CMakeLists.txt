@@ -1,7 +1,7 @@
 # Tests of compare/: the diff engine (library and CLI exit codes), golden regression.
 add_executable(test_compare_diff test_diff.c)
 target_link_libraries(test_compare_diff PRIVATE sx_compare)
-target_include_directories(test_compare_diff PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_compare_diff PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 
 set(SX_DIFF_FIXTURES ${CMAKE_CURRENT_BINARY_DIR}/diff-fixtures)
 add_test(NAME compare.diff.library COMMAND test_compare_diff ${SX_DIFF_FIXTURES})
@@ -28,12 +28,12 @@ sx_diff_cli_test(help 0 --help)
 
 add_executable(test_compare_study test_study.c)
 target_link_libraries(test_compare_study PRIVATE sx_compare)
-target_include_directories(test_compare_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_compare_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME compare.study.rk4 COMMAND test_compare_study ${PROJECT_SOURCE_DIR}/data/cases/paper.ini)
 
 add_executable(test_compare_probe test_probe.c)
 target_link_libraries(test_compare_probe PRIVATE sx_compare)
-target_include_directories(test_compare_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_compare_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME compare.probe COMMAND test_compare_probe ${PROJECT_SOURCE_DIR}/data/cases/paper.ini)
 
 find_program(SX_GNUPLOT gnuplot)

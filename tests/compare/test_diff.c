@@ -1,6 +1,6 @@
 /* test_diff.c -- the diff engine on synthetic results with known differences. */
 #include "compare.h"
-#include "sx_check.h"
+#include "sx_test.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -44,14 +44,8 @@ static sx_compare_diff *run(const sx_result *a, const sx_result *b, const sx_top
     sx_compare_diff *d = NULL;
     char err[SX_ERRLEN] = "";
     sx_status st = sx_compare_diff_results(a, b, topo, opt, &d, err, sizeof err);
-    if (st != expect) {
-        fprintf(stderr, "FAIL: status %d (%s), expected %d\n", st, err, expect);
-        sx_check_failures++;
-    }
-    if (st != SX_OK && err[0] == '\0') {
-        fprintf(stderr, "FAIL: error without a message\n");
-        sx_check_failures++;
-    }
+    sx_test_true(st == expect, "status %d (%s), expected %d", st, err, expect);
+    sx_test_true(st == SX_OK || err[0] != '\0', "an error has a message");
     return d;
 }
 
@@ -63,13 +57,15 @@ static void test_identical(const sx_topology *topo)
     opt.abs_tol = 0.0;
     opt.rel_tol = 0.0;
     sx_compare_diff *d = run(a, a, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && d->pass);
-    SX_CHECK(d != NULL && d->matched == 101);
+    sx_test_true(d != NULL && d->pass, "d != NULL && d->pass");
+    sx_test_true(d != NULL && d->matched == 101, "d != NULL && d->matched == 101");
     /* 4 trajectory (incl. t_stop) + 6 per point + 3 per joint + prism_x */
-    SX_CHECK(d != NULL && d->column_count == (size_t)(4 + 6 * topo->point_count +
-                                                      3 * topo->joint_count + 1));
+    sx_test_true(d != NULL && d->column_count ==
+                                  (size_t)(4 + 6 * topo->point_count + 3 * topo->joint_count + 1),
+                 "d != NULL && d->column_count == (size_t)(4 + 6 * topo->point_count + 3 * "
+                 "topo->joint_count + 1)");
     for (size_t c = 0; d != NULL && c < d->column_count; c++) {
-        SX_CHECK_CLOSE(d->columns[c].max_abs, 0.0, 0.0, 0.0);
+        sx_test_close(d->columns[c].max_abs, 0.0, 0.0, 0.0, "d->columns[c].max_abs");
     }
     sx_compare_diff_destroy(d);
     sx_result_destroy(a);
@@ -89,27 +85,30 @@ static void test_perturbed(const sx_topology *topo)
     opt.abs_tol = 1e-7;
     opt.rel_tol = 0.0;
     sx_compare_diff *d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && !d->pass);
+    sx_test_true(d != NULL && !d->pass, "d != NULL && !d->pass");
     if (d != NULL) {
         const sx_compare_column *th = sx_compare_diff_find(d, "theta");
-        SX_CHECK(th != NULL);
-        SX_CHECK_CLOSE(th->max_abs, 1e-6, 1e-15, 1e-9);
-        SX_CHECK_CLOSE(th->max_t, 0.040, EXACT_TOL, 0.0);
-        SX_CHECK_CLOSE(th->max_theta, 3.0 - 0.040, EXACT_TOL, 0.0);
-        SX_CHECK_CLOSE(th->stop_err, -2e-7, 1e-15, 1e-9);
-        SX_CHECK_CLOSE(th->rms, sqrt((1e-12 + 4e-14) / 101.0), 0.0, 1e-6);
-        SX_CHECK_CLOSE(th->peak, 3.0, EXACT_TOL, 0.0);
-        SX_CHECK_CLOSE(th->max_rel_peak, 1e-6 / 3.0, 0.0, 1e-6);
-        SX_CHECK(th->fail_count == 2 && !th->pass);
-        SX_CHECK_CLOSE(th->worst_ratio, 10.0, 0.0, 1e-6);
+        sx_test_true(th != NULL, "th != NULL");
+        sx_test_close(th->max_abs, 1e-6, 1e-15, 1e-9, "th->max_abs");
+        sx_test_close(th->max_t, 0.040, EXACT_TOL, 0.0, "th->max_t");
+        sx_test_close(th->max_theta, 3.0 - 0.040, EXACT_TOL, 0.0, "th->max_theta");
+        sx_test_close(th->stop_err, -2e-7, 1e-15, 1e-9, "th->stop_err");
+        sx_test_close(th->rms, sqrt((1e-12 + 4e-14) / 101.0), 0.0, 1e-6, "th->rms");
+        sx_test_close(th->peak, 3.0, EXACT_TOL, 0.0, "th->peak");
+        sx_test_close(th->max_rel_peak, 1e-6 / 3.0, 0.0, 1e-6, "th->max_rel_peak");
+        sx_test_true(th->fail_count == 2 && !th->pass, "th->fail_count == 2 && !th->pass");
+        sx_test_close(th->worst_ratio, 10.0, 0.0, 1e-6, "th->worst_ratio");
         const sx_compare_column *fy = sx_compare_diff_find(d, "k_2_fy");
-        SX_CHECK(fy != NULL && fy->index == 1 && !fy->pass);
-        SX_CHECK(fy != NULL && fabs(fy->max_abs - 0.5) < 1e-12 && fy->max_t == 0.010);
+        sx_test_true(fy != NULL && fy->index == 1 && !fy->pass,
+                     "fy != NULL && fy->index == 1 && !fy->pass");
+        sx_test_true(fy != NULL && fabs(fy->max_abs - 0.5) < 1e-12 && fy->max_t == 0.010,
+                     "fy != NULL && fabs(fy->max_abs - 0.5) < 1e-12 && fy->max_t == 0.010");
         const sx_compare_column *mag = sx_compare_diff_find(d, "k_2_mag");
-        SX_CHECK(mag != NULL && !mag->pass);
-        SX_CHECK(d->failed_columns == 3);
+        sx_test_true(mag != NULL && !mag->pass, "mag != NULL && !mag->pass");
+        sx_test_true(d->failed_columns == 3, "d->failed_columns == 3");
         const sx_compare_column *ok = sx_compare_diff_find(d, "k_1_fx");
-        SX_CHECK(ok != NULL && ok->pass && ok->max_abs == 0.0);
+        sx_test_true(ok != NULL && ok->pass && ok->max_abs == 0.0,
+                     "ok != NULL && ok->pass && ok->max_abs == 0.0");
     }
     sx_compare_diff_destroy(d);
 
@@ -118,11 +117,13 @@ static void test_perturbed(const sx_topology *topo)
     opt.rel_tol = 0.1;
     opt.columns = "*_fy";
     d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && d->pass && d->column_count == (size_t)topo->joint_count);
+    sx_test_true(d != NULL && d->pass && d->column_count == (size_t)topo->joint_count,
+                 "d != NULL && d->pass && d->column_count == (size_t)topo->joint_count");
     sx_compare_diff_destroy(d);
     opt.rel_tol = 1e-2;
     d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && !d->pass && d->failed_columns == 1);
+    sx_test_true(d != NULL && !d->pass && d->failed_columns == 1,
+                 "d != NULL && !d->pass && d->failed_columns == 1");
     sx_compare_diff_destroy(d);
 
     /* per-column override: theta loose, everything else default */
@@ -132,13 +133,13 @@ static void test_perturbed(const sx_topology *topo)
     opt.tolerances = tol;
     opt.tolerance_count = 2;
     d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && d->pass);
+    sx_test_true(d != NULL && d->pass, "d != NULL && d->pass");
     sx_compare_diff_destroy(d);
 
     /* a glob that selects nothing is bad input */
     opt.columns = "theta,nosuch*";
     d = run(a, b, topo, &opt, SX_ERR_INPUT);
-    SX_CHECK(d == NULL);
+    sx_test_true(d == NULL, "d == NULL");
     sx_result_destroy(a);
     sx_result_destroy(b);
 }
@@ -152,19 +153,21 @@ static void test_stop_rows(const sx_topology *topo)
     sx_compare_diff_options opt;
     sx_compare_diff_default_options(&opt);
     sx_compare_diff *d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && d->matched == 101 && d->unmatched_b == 2 && d->unmatched_a == 0);
+    sx_test_true(d != NULL && d->matched == 101 && d->unmatched_b == 2 && d->unmatched_a == 0,
+                 "d != NULL && d->matched == 101 && d->unmatched_b == 2 && d->unmatched_a == 0");
     if (d != NULL) {
         const sx_compare_column *ts = sx_compare_diff_find(d, "t_stop");
-        SX_CHECK_CLOSE(ts->max_abs, 0.1013 - 0.0995, 1e-15, 0.0);
-        SX_CHECK_CLOSE(ts->stop_err, 0.1013 - 0.0995, 1e-15, 0.0);
+        sx_test_close(ts->max_abs, 0.1013 - 0.0995, 1e-15, 0.0, "ts->max_abs");
+        sx_test_close(ts->stop_err, 0.1013 - 0.0995, 1e-15, 0.0, "ts->stop_err");
         const sx_compare_column *th = sx_compare_diff_find(d, "theta");
-        SX_CHECK_CLOSE(th->stop_err, -(0.1013 - 0.0995), 1e-15, 0.0);
-        SX_CHECK(!d->pass);
+        sx_test_close(th->stop_err, -(0.1013 - 0.0995), 1e-15, 0.0, "th->stop_err");
+        sx_test_true(!d->pass, "!d->pass");
     }
     sx_compare_diff_destroy(d);
     /* and symmetrically */
     d = run(b, a, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && d->matched == 101 && d->unmatched_a == 2);
+    sx_test_true(d != NULL && d->matched == 101 && d->unmatched_a == 2,
+                 "d != NULL && d->matched == 101 && d->unmatched_a == 2");
     sx_compare_diff_destroy(d);
     sx_result_destroy(a);
     sx_result_destroy(b);
@@ -179,29 +182,29 @@ static void test_bad_input(const sx_topology *topo)
     /* a row shifted off the grid by 1e-6 s */
     b->t[50] += 1e-6;
     sx_compare_diff *d = run(a, b, topo, &opt, SX_ERR_INPUT);
-    SX_CHECK(d == NULL);
+    sx_test_true(d == NULL, "d == NULL");
     /* within the matching tolerance it is accepted */
     b->t[50] = a->t[50] + 5e-10;
     d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL);
+    sx_test_true(d != NULL, "d != NULL");
     sx_compare_diff_destroy(d);
     b->t[50] = a->t[50];
     /* NaN in a hinge column */
     sx_result_hinge(b, 20, 3)[SX_HVY] = NAN;
     d = run(a, b, topo, &opt, SX_ERR_INPUT);
-    SX_CHECK(d == NULL);
+    sx_test_true(d == NULL, "d == NULL");
     sx_result_hinge(b, 20, 3)[SX_HVY] = 0.0;
     /* a missing row inside the common span */
     sx_result *c = synthetic(topo, 100, 0.0995);
     memmove(&c->t[30], &c->t[31], (c->rows - 31) * sizeof(double));
     c->rows--;
     d = run(a, c, topo, &opt, SX_ERR_INPUT);
-    SX_CHECK(d == NULL);
+    sx_test_true(d == NULL, "d == NULL");
     /* different unit count */
     sx_topology *t3 = sx_topology_create(3);
     sx_result *e = synthetic(t3, 100, 0.0995);
     d = run(a, e, topo, &opt, SX_ERR_INPUT);
-    SX_CHECK(d == NULL);
+    sx_test_true(d == NULL, "d == NULL");
     sx_result_destroy(e);
     sx_topology_destroy(t3);
     sx_result_destroy(a);
@@ -233,14 +236,15 @@ static void test_subset(const sx_topology *topo)
     sx_compare_diff_options opt;
     sx_compare_diff_default_options(&opt);
     sx_compare_diff *d = run(a, b, topo, &opt, SX_ERR_INPUT); /* not without --subset */
-    SX_CHECK(d == NULL);
+    sx_test_true(d == NULL, "d == NULL");
     opt.subset = 1;
     d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && d->pass && d->matched == 6 && d->unmatched_a == 95);
+    sx_test_true(d != NULL && d->pass && d->matched == 6 && d->unmatched_a == 95,
+                 "d != NULL && d->pass && d->matched == 6 && d->unmatched_a == 95");
     sx_compare_diff_destroy(d);
     /* the other way round, A decimated, is still a mismatch */
     d = run(b, a, topo, &opt, SX_ERR_INPUT);
-    SX_CHECK(d == NULL);
+    sx_test_true(d == NULL, "d == NULL");
     sx_result_destroy(a);
     sx_result_destroy(b);
 }
@@ -277,38 +281,48 @@ static void test_floors(const sx_topology *topo)
     snprintf(name, sizeof name, "%s_x", pinned);
     sx_compare_diff_options opt;
     sx_compare_diff_default_options(&opt);
-    SX_CHECK_CLOSE(opt.floor_frac, 0.01, 0.0, 0.0);
+    sx_test_close(opt.floor_frac, 0.01, 0.0, 0.0, "opt.floor_frac");
     opt.abs_tol = 0.0;
     opt.rel_tol = 1e-3;
     sx_compare_diff *d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && d->pass);
+    sx_test_true(d != NULL && d->pass, "d != NULL && d->pass");
     if (d != NULL) {
-        SX_CHECK_CLOSE(d->group_peak[SX_COMPARE_GROUP_POSITION], p_pos, 0.0, 0.0);
-        SX_CHECK_CLOSE(d->group_peak[SX_COMPARE_GROUP_FORCE], p_force, 0.0, 0.0);
-        SX_CHECK_CLOSE(d->group_peak[SX_COMPARE_GROUP_TIME], 0.0995, 0.0, 0.0);
+        sx_test_close(d->group_peak[SX_COMPARE_GROUP_POSITION], p_pos, 0.0, 0.0,
+                      "d->group_peak[SX_COMPARE_GROUP_POSITION]");
+        sx_test_close(d->group_peak[SX_COMPARE_GROUP_FORCE], p_force, 0.0, 0.0,
+                      "d->group_peak[SX_COMPARE_GROUP_FORCE]");
+        sx_test_close(d->group_peak[SX_COMPARE_GROUP_TIME], 0.0995, 0.0, 0.0,
+                      "d->group_peak[SX_COMPARE_GROUP_TIME]");
         const sx_compare_column *c = sx_compare_diff_find(d, name);
-        SX_CHECK(c != NULL && c->pass && c->group == SX_COMPARE_GROUP_POSITION);
+        sx_test_true(c != NULL && c->pass && c->group == SX_COMPARE_GROUP_POSITION,
+                     "c != NULL && c->pass && c->group == SX_COMPARE_GROUP_POSITION");
         if (c != NULL) {
-            SX_CHECK_CLOSE(c->floor, 0.01 * p_pos, 0.0, 1e-15);
-            SX_CHECK_CLOSE(c->max_rel_peak, 1.0, 0.0, 1e-15); /* 100 % of its own peak */
-            SX_CHECK_CLOSE(c->worst_ratio, 1e-8 / (1e-3 * 0.01 * p_pos), 0.0, 1e-12);
+            sx_test_close(c->floor, 0.01 * p_pos, 0.0, 1e-15, "c->floor");
+            sx_test_close(c->max_rel_peak, 1.0, 0.0, 1e-15,
+                          "c->max_rel_peak"); /* 100 % of its own peak */
+            sx_test_close(c->worst_ratio, 1e-8 / (1e-3 * 0.01 * p_pos), 0.0, 1e-12,
+                          "c->worst_ratio");
         }
     }
     sx_compare_diff_destroy(d);
     /* the floors do not depend on the selection */
     opt.columns = "theta";
     d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && d->group_peak[SX_COMPARE_GROUP_POSITION] == p_pos);
+    sx_test_true(d != NULL && d->group_peak[SX_COMPARE_GROUP_POSITION] == p_pos,
+                 "d != NULL && d->group_peak[SX_COMPARE_GROUP_POSITION] == p_pos");
     sx_compare_diff_destroy(d);
     opt.columns = NULL;
     /* without the floor: the plain relative test fails the pinned column */
     opt.floor_frac = 0.0;
     d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && !d->pass && d->failed_columns == 1);
+    sx_test_true(d != NULL && !d->pass && d->failed_columns == 1,
+                 "d != NULL && !d->pass && d->failed_columns == 1");
     if (d != NULL) {
         const sx_compare_column *c = sx_compare_diff_find(d, name);
-        SX_CHECK(c != NULL && !c->pass && c->fail_count == a->rows);
-        SX_CHECK(c != NULL && fabs(c->worst_ratio - 1e3) < 1e-6);
+        sx_test_true(c != NULL && !c->pass && c->fail_count == a->rows,
+                     "c != NULL && !c->pass && c->fail_count == a->rows");
+        sx_test_true(c != NULL && fabs(c->worst_ratio - 1e3) < 1e-6,
+                     "c != NULL && fabs(c->worst_ratio - 1e3) < 1e-6");
     }
     sx_compare_diff_destroy(d);
     /* a column genuinely 1 % off fails with the floor */
@@ -317,17 +331,19 @@ static void test_floors(const sx_topology *topo)
         sx_result_force(b, k, 0)[0] *= 1.01;
     }
     d = run(a, b, topo, &opt, SX_OK);
-    SX_CHECK(d != NULL && !d->pass);
+    sx_test_true(d != NULL && !d->pass, "d != NULL && !d->pass");
     if (d != NULL) {
         const sx_compare_column *fx = sx_compare_diff_find(d, "k_1_fx");
-        SX_CHECK(fx != NULL && !fx->pass && fx->fail_count == a->rows);
-        SX_CHECK(fx != NULL && fx->worst_ratio > 9.0); /* 1e-2 / 1e-3, less rounding */
+        sx_test_true(fx != NULL && !fx->pass && fx->fail_count == a->rows,
+                     "fx != NULL && !fx->pass && fx->fail_count == a->rows");
+        sx_test_true(fx != NULL && fx->worst_ratio > 9.0,
+                     "fx != NULL && fx->worst_ratio > 9.0"); /* 1e-2 / 1e-3, less rounding */
     }
     sx_compare_diff_destroy(d);
     /* a floor outside [0, 1] is bad input */
     opt.floor_frac = 1.5;
     d = run(a, b, topo, &opt, SX_ERR_INPUT);
-    SX_CHECK(d == NULL);
+    sx_test_true(d == NULL, "d == NULL");
     sx_result_destroy(a);
     sx_result_destroy(b);
 }
@@ -350,7 +366,8 @@ static void test_files(const sx_topology *topo, const char *dir)
             r->t[50] += 1e-6;
         }
         snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-        SX_CHECK(sx_result_write(r, topo, path, err, sizeof err) == SX_OK);
+        sx_test_true(sx_result_write(r, topo, path, err, sizeof err) == SX_OK,
+                     "sx_result_write(r, topo, path, err, sizeof err) == SX_OK");
         sx_result_destroy(r);
     }
     sx_compare_diff_options opt;
@@ -359,11 +376,16 @@ static void test_files(const sx_topology *topo, const char *dir)
     snprintf(pa, sizeof pa, "%s/same-a", dir);
     snprintf(pb, sizeof pb, "%s/off", dir);
     sx_compare_diff *d = NULL;
-    SX_CHECK(sx_compare_diff_dirs(pa, pb, &opt, &d, err, sizeof err) == SX_OK);
-    SX_CHECK(d != NULL && !d->pass && d->failed_columns == 1);
+    sx_test_true(sx_compare_diff_dirs(pa, pb, &opt, &d, err, sizeof err) == SX_OK,
+                 "sx_compare_diff_dirs(pa, pb, &opt, &d, err, sizeof err) == SX_OK");
+    sx_test_true(d != NULL && !d->pass && d->failed_columns == 1,
+                 "d != NULL && !d->pass && d->failed_columns == 1");
     if (d != NULL) {
-        SX_CHECK_CLOSE(sx_compare_diff_find(d, "theta")->max_abs, 1e-6, 1e-15, 1e-9);
-        SX_CHECK(sx_compare_diff_write_csv(d, dir, "off-diff.csv", err, sizeof err) == SX_OK);
+        sx_test_close(sx_compare_diff_find(d, "theta")->max_abs, 1e-6, 1e-15, 1e-9,
+                      "sx_compare_diff_find(d, \"theta\")->max_abs");
+        sx_test_true(
+            sx_compare_diff_write_csv(d, dir, "off-diff.csv", err, sizeof err) == SX_OK,
+            "sx_compare_diff_write_csv(d, dir, \"off-diff.csv\", err, sizeof err) == SX_OK");
     }
     sx_compare_diff_destroy(d);
     sx_result_destroy(a);
@@ -377,18 +399,20 @@ static void test_files(const sx_topology *topo, const char *dir)
             sx_result_force(r, 7, 2)[1] = NAN;
         }
         snprintf(path, sizeof path, "%s/%s", dir, bad[i]);
-        SX_CHECK(sx_result_write(r, topo, path, err, sizeof err) == SX_OK);
+        sx_test_true(sx_result_write(r, topo, path, err, sizeof err) == SX_OK,
+                     "sx_result_write(r, topo, path, err, sizeof err) == SX_OK");
         sx_result_destroy(r);
         if (i == 0) {
             char file[4200];
             snprintf(file, sizeof file, "%s/%s", path, sx_result_file_names[SX_FILE_HINGES]);
             FILE *f = fopen(file, "r+b");
-            SX_CHECK(f != NULL);
+            sx_test_true(f != NULL, "f != NULL");
             if (f != NULL) {
                 char header[4096];
-                SX_CHECK(fgets(header, sizeof header, f) != NULL);
+                sx_test_true(fgets(header, sizeof header, f) != NULL,
+                             "fgets(header, sizeof header, f) != NULL");
                 char *hit = strstr(header, "i_11_vx");
-                SX_CHECK(hit != NULL);
+                sx_test_true(hit != NULL, "hit != NULL");
                 if (hit != NULL) {
                     hit[6] = 'z'; /* same length: rewrite the header in place */
                     rewind(f);
@@ -399,8 +423,10 @@ static void test_files(const sx_topology *topo, const char *dir)
         }
         snprintf(pa, sizeof pa, "%s/same-a", dir);
         d = NULL;
-        SX_CHECK(sx_compare_diff_dirs(pa, path, &opt, &d, err, sizeof err) == SX_ERR_INPUT);
-        SX_CHECK(d == NULL && strstr(err, i == 0 ? "i_11_vx" : "finite") != NULL);
+        sx_test_true(sx_compare_diff_dirs(pa, path, &opt, &d, err, sizeof err) == SX_ERR_INPUT,
+                     "sx_compare_diff_dirs(pa, path, &opt, &d, err, sizeof err) == SX_ERR_INPUT");
+        sx_test_true(d == NULL && strstr(err, i == 0 ? "i_11_vx" : "finite") != NULL,
+                     "d == NULL && strstr(err, i == 0 ? \"i_11_vx\" : \"finite\") != NULL");
         if (d != NULL || strstr(err, i == 0 ? "i_11_vx" : "finite") == NULL) {
             fprintf(stderr, "message: %s\n", err);
         }
@@ -420,9 +446,5 @@ int main(int argc, char **argv)
         test_files(topo, argv[1]);
     }
     sx_topology_destroy(topo);
-    if (sx_check_failures) {
-        fprintf(stderr, "test_diff: %d failures\n", sx_check_failures);
-        return 1;
-    }
-    return 0;
+    return sx_test_summary("test_diff");
 }

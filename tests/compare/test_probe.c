@@ -7,7 +7,7 @@
  * (after the audit's), and probe.md's tables well-formed. */
 #include "compare.h"
 #include "md_check.h"
-#include "sx_check.h"
+#include "sx_test.h"
 
 #include <math.h>
 #include <string.h>
@@ -19,9 +19,12 @@ static void check_headline(const sx_compare_probe *const *p, size_t count, const
     char err[SX_ERRLEN], path[4096];
     static const char report[] = "# Cross-validation report: x\n\n"
                                  "## Findings\n\n- **Paper audit:** A.\n\nReference: y\n";
-    SX_CHECK(sx_write_file_atomic(dir, "report.md", report, err, sizeof err) == SX_OK);
-    SX_CHECK(sx_compare_probe_write(p, count, c, dir, err, sizeof err) == SX_OK);
-    SX_CHECK(sx_compare_probe_write(p, count, c, dir, err, sizeof err) == SX_OK); /* replaces */
+    sx_test_true(sx_write_file_atomic(dir, "report.md", report, err, sizeof err) == SX_OK,
+                 "sx_write_file_atomic(dir, \"report.md\", report, err, sizeof err) == SX_OK");
+    sx_test_true(sx_compare_probe_write(p, count, c, dir, err, sizeof err) == SX_OK,
+                 "sx_compare_probe_write(p, count, c, dir, err, sizeof err) == SX_OK");
+    sx_test_true(sx_compare_probe_write(p, count, c, dir, err, sizeof err) == SX_OK,
+                 "sx_compare_probe_write again (replaces the first)");
     /* the figures: worst theta of the best step at rest; K of series 1 */
     double rest = 0.0, k = 0.0;
     for (size_t i = 0; i < p[0]->point_count; i += 2) {
@@ -35,15 +38,16 @@ static void check_headline(const sx_compare_probe *const *p, size_t count, const
     char head[1024], want[128];
     sx_compare_probe_headline(p, count, head, sizeof head);
     snprintf(want, sizeof want, "to %.2e of |F|", rest);
-    SX_CHECK(strstr(head, want) != NULL);
+    sx_test_true(strstr(head, want) != NULL, "strstr(head, want) != NULL");
     snprintf(want, sizeof want, "with K up to %.3g", k);
-    SX_CHECK(strstr(head, want) != NULL);
+    sx_test_true(strstr(head, want) != NULL, "strstr(head, want) != NULL");
     snprintf(path, sizeof path, "%s/report.md", dir);
     char *text = md_read(path);
     char expect[2048];
     snprintf(expect, sizeof expect, "# Cross-validation report: x\n\n## Findings\n\n"
              "- **Paper audit:** A.\n- **Force probe:** %s\n\nReference: y\n", head);
-    SX_CHECK(text != NULL && strcmp(text, expect) == 0);
+    sx_test_true(text != NULL && strcmp(text, expect) == 0,
+                 "text != NULL && strcmp(text, expect) == 0");
     if (text != NULL && strcmp(text, expect) != 0) {
         fprintf(stderr, "report.md:\n%s\nexpected:\n%s\n", text, expect);
     }
@@ -51,8 +55,10 @@ static void check_headline(const sx_compare_probe *const *p, size_t count, const
     snprintf(path, sizeof path, "%s/probe.md", dir);
     text = md_read(path);
     int tables = 0;
-    SX_CHECK(text != NULL && md_tables_bad(text, path, &tables) == 0 && tables >= 4);
-    SX_CHECK(text != NULL && strstr(text, head) != NULL);
+    sx_test_true(text != NULL && md_tables_bad(text, path, &tables) == 0 && tables >= 4,
+                 "text != NULL && md_tables_bad(text, path, &tables) == 0 && tables >= 4");
+    sx_test_true(text != NULL && strstr(text, head) != NULL,
+                 "text != NULL && strstr(text, head) != NULL");
     free(text);
 }
 
@@ -83,16 +89,20 @@ int main(int argc, char **argv)
     for (int k = 0; k < 3; k++) {
         po.cfm = k == 0 ? -1.0 : 1e-3 * pow(10.0, -8.0 - k); /* auto, CFM/h 1e-9, 1e-10 */
         sx_status st = sx_compare_probe_run(&c, NULL, &po, &p[k], err, sizeof err);
-        SX_CHECK(st == SX_OK);
+        sx_test_true(st == SX_OK, "st == SX_OK");
         if (st != SX_OK) {
             fprintf(stderr, "%s\n", err);
             return 1;
         }
     }
+    /* the loops below check every point: there must be some */
+    sx_test_true(p[0]->point_count == 2 * po.theta_count, "probe points: %zu for %zu theta",
+                 p[0]->point_count, po.theta_count);
     for (size_t i = 0; i < p[0]->point_count; i += 2) {
         const sx_compare_probe_point *rest1 = &p[1]->points[i];
         const sx_compare_probe_point *rest2 = &p[2]->points[i];
-        SX_CHECK_CLOSE(rest1->rel_full[0] / rest2->rel_full[0], 10.0, 0.0, CFM_SCALING_TOL);
+        sx_test_close(rest1->rel_full[0] / rest2->rel_full[0], 10.0, 0.0, CFM_SCALING_TOL,
+                      "rest1->rel_full[0] / rest2->rel_full[0]");
     }
     check_headline((const sx_compare_probe *const *)p, 3, &c, "probe-out");
     for (int k = 0; k < 3; k++) {
@@ -110,24 +120,26 @@ int main(int argc, char **argv)
     }
     po.cfm = -1.0;
     sx_compare_probe *mv = NULL;
-    SX_CHECK(sx_compare_probe_run(&c, traj, &po, &mv, err, sizeof err) == SX_OK);
+    sx_test_true(sx_compare_probe_run(&c, traj, &po, &mv, err, sizeof err) == SX_OK,
+                 "sx_compare_probe_run(&c, traj, &po, &mv, err, sizeof err) == SX_OK");
+    sx_test_true(mv != NULL && mv->point_count == 2 * po.theta_count,
+                 "moving probe points: %zu for %zu theta", mv ? mv->point_count : 0,
+                 po.theta_count);
     for (size_t i = 0; mv != NULL && i < mv->point_count; i += 2) {
         const sx_compare_probe_point *rest = &mv->points[i];
         const sx_compare_probe_point *moving = &mv->points[i + 1];
-        SX_CHECK(fabs(moving->omega) > 1.0);
-        SX_CHECK(moving->rel_ode_vs_rest[0] <= MOVING_VS_REST_TOL);
+        sx_test_true(fabs(moving->omega) > 1.0, "fabs(moving->omega) > 1.0");
+        sx_test_true(moving->rel_ode_vs_rest[0] <= MOVING_VS_REST_TOL,
+                     "moving->rel_ode_vs_rest[0] <= MOVING_VS_REST_TOL");
         /* the error against the full forces is the velocity part, up to the at-rest floor
          * (times |F_rest| / |F_full| of a joint, hence the factor 10) */
-        SX_CHECK_CLOSE(moving->rel_full[0], moving->velocity_part_rel,
-                       10.0 * rest->rel_full[0] + 1e-12, 0.0);
-        SX_CHECK(moving->velocity_part_rel > 100.0 * rest->rel_full[0]);
+        sx_test_close(moving->rel_full[0], moving->velocity_part_rel,
+                      10.0 * rest->rel_full[0] + 1e-12, 0.0, "moving->rel_full[0]");
+        sx_test_true(moving->velocity_part_rel > 100.0 * rest->rel_full[0],
+                     "moving->velocity_part_rel > 100.0 * rest->rel_full[0]");
     }
     sx_compare_probe_destroy(mv);
     sx_result_destroy(traj);
     sx_topology_destroy(topo);
-    if (sx_check_failures) {
-        fprintf(stderr, "test_probe: %d failures\n", sx_check_failures);
-        return 1;
-    }
-    return 0;
+    return sx_test_summary("test_probe");
 }

@@ -7,7 +7,7 @@
 #include "analytic.h"
 #include "compare.h"
 #include "md_check.h"
-#include "sx_check.h"
+#include "sx_test.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -41,11 +41,12 @@ static void check_tables(const char *dir, const char *name)
     char path[4096];
     snprintf(path, sizeof path, "%s/%s", dir, name);
     char *text = md_read(path);
-    SX_CHECK(text != NULL);
+    sx_test_true(text != NULL, "text != NULL");
     if (text != NULL) {
         int tables = 0;
-        SX_CHECK(md_tables_bad(text, path, &tables) == 0);
-        SX_CHECK(tables >= 1);
+        sx_test_true(md_tables_bad(text, path, &tables) == 0,
+                     "md_tables_bad(text, path, &tables) == 0");
+        sx_test_true(tables >= 1, "tables >= 1");
     }
     free(text);
 }
@@ -58,28 +59,27 @@ static void check_ignored_loads(const char *case_dir, const char *name, const ch
     snprintf(path, sizeof path, "%s/%s", case_dir, name);
     sx_case c;
     if (sx_case_read(path, &c, err, sizeof err) != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        SX_CHECK(0);
+        sx_test_true(0, "%s: %s", name, err);
         return;
     }
     sx_topology *topo = sx_topology_create(c.units);
     sx_result *ic = topo ? ic_run(&c, topo) : NULL;
-    SX_CHECK(ic != NULL);
+    sx_test_true(ic != NULL, "ic != NULL");
     sx_compare_audit audit;
     if (ic != NULL &&
         sx_compare_audit_compute(&c, topo, ic, NULL, NAN, &audit, err, sizeof err) == SX_OK) {
         char head[1024];
         sx_compare_audit_headline(&audit, &c, head, sizeof head);
         if (loads != NULL) {
-            SX_CHECK(strstr(head, loads) != NULL && strstr(head, "the printed eq. 35 ignores"));
+            sx_test_true(strstr(head, loads) != NULL &&
+                             strstr(head, "the printed eq. 35 ignores") != NULL,
+                         "%s: the headline names the ignored %s: %s", name, loads, head);
         } else {
-            SX_CHECK(strstr(head, "ignores") == NULL);
-        }
-        if (sx_check_failures) {
-            fprintf(stderr, "%s: %s\n", name, head);
+            sx_test_true(strstr(head, "ignores") == NULL, "%s: the headline ignores nothing: %s",
+                         name, head);
         }
     } else {
-        SX_CHECK(0);
+        sx_test_true(0, "%s: audit: %s", name, err);
     }
     sx_result_destroy(ic);
     sx_topology_destroy(topo);
@@ -128,12 +128,14 @@ static int check_plot_script(const sx_compare_study *s, const char *dir)
     snprintf(keep, sizeof keep, "%s", saved ? saved : "");
     setenv("PATH", "/nonexistent", 1);
     int made = 1;
-    SX_CHECK(sx_compare_plots_make(s, dir, &made, warning, sizeof warning) == SX_OK);
+    sx_test_true(sx_compare_plots_make(s, dir, &made, warning, sizeof warning) == SX_OK,
+                 "sx_compare_plots_make(s, dir, &made, warning, sizeof warning) == SX_OK");
     setenv("PATH", keep, 1);
-    SX_CHECK(made == 0 && strstr(warning, "gnuplot not found") != NULL);
+    sx_test_true(made == 0 && strstr(warning, "gnuplot not found") != NULL,
+                 "made == 0 && strstr(warning, \"gnuplot not found\") != NULL");
     snprintf(path, sizeof path, "%s/plots/plots.gp", dir);
     char *gp = md_read(path);
-    SX_CHECK(gp != NULL);
+    sx_test_true(gp != NULL, "gp != NULL");
     if (gp == NULL) {
         return 0;
     }
@@ -147,7 +149,7 @@ static int check_plot_script(const sx_compare_study *s, const char *dir)
         snprintf(open, sizeof open, "set output 'plots/%s.png'\n", figs[f]);
         const char *blk = strstr(gp, open);
         const char *end = blk ? strstr(blk + strlen(open), "set output\n") : NULL;
-        SX_CHECK(blk != NULL && end != NULL);
+        sx_test_true(blk != NULL && end != NULL, "blk != NULL && end != NULL");
         if (blk == NULL || end == NULL) {
             continue;
         }
@@ -155,12 +157,15 @@ static int check_plot_script(const sx_compare_study *s, const char *dir)
         size_t blen = (size_t)(end - blk);
         char *text = strndup(blk, blen);
         if (f <= 4) { /* both models in the key */
-            SX_CHECK(strstr(text, "title 'analytic (IC)") != NULL);
-            SX_CHECK(strstr(text, label) != NULL);
-            SX_CHECK(strstr(text, "D using") != NULL); /* the error panels */
+            sx_test_true(strstr(text, "title 'analytic (IC)") != NULL,
+                         "strstr(text, \"title 'analytic (IC)\") != NULL");
+            sx_test_true(strstr(text, label) != NULL, "strstr(text, label) != NULL");
+            sx_test_true(strstr(text, "D using") != NULL,
+                         "strstr(text, \"D using\") != NULL"); /* the error panels */
         }
         if (f <= 3 || f == 6) {
-            SX_CHECK(strstr(text, "set xrange [THETA_FROM:THETA_TO]") != NULL);
+            sx_test_true(strstr(text, "set xrange [THETA_FROM:THETA_TO]") != NULL,
+                         "strstr(text, \"set xrange [THETA_FROM:THETA_TO]\") != NULL");
         }
         for (char *line = strstr(text, "\nplot "); line != NULL;
              line = strstr(line + 1, "\nplot ")) {
@@ -174,24 +179,25 @@ static int check_plot_script(const sx_compare_study *s, const char *dir)
                 size_t elen = sep && sep < line + len ? (size_t)(sep - el)
                                                       : (size_t)(line + len - el);
                 gp_style(el, elen, styles[n], sizeof styles[n]);
-                SX_CHECK(strstr(styles[n], "|?|") == NULL); /* an explicit colour */
+                sx_test_true(strstr(styles[n], "|?|") == NULL,
+                             "strstr(styles[n], \"|?|\") == NULL"); /* an explicit colour */
                 for (size_t k = 0; k < n; k++) {
-                    if (strcmp(styles[k], styles[n]) == 0) {
-                        fprintf(stderr, "%s: two lines styled %s\n", figs[f], styles[n]);
-                        SX_CHECK(0);
-                    }
+                    sx_test_true(strcmp(styles[k], styles[n]) != 0, "%s: two lines styled %s",
+                                 figs[f], styles[n]);
                 }
                 n++;
                 el += elen + 2;
             }
-            SX_CHECK(n >= 1);
+            sx_test_true(n >= 1, "n >= 1");
         }
         free(text);
     }
     /* the theta axis: from theta at the start to theta at the end of the run */
     const sx_result *ref = s->reference_result;
-    SX_CHECK_CLOSE(gp_number(gp, "THETA_FROM = "), ref->theta[0], 1e-12, 0.0);
-    SX_CHECK_CLOSE(gp_number(gp, "THETA_TO = "), ref->theta[ref->rows - 1], 1e-6, 0.0);
+    sx_test_close(gp_number(gp, "THETA_FROM = "), ref->theta[0], 1e-12, 0.0,
+                  "gp_number(gp, \"THETA_FROM = \")");
+    sx_test_close(gp_number(gp, "THETA_TO = "), ref->theta[ref->rows - 1], 1e-6, 0.0,
+                  "gp_number(gp, \"THETA_TO = \")");
     free(gp);
     return checked;
 }
@@ -201,58 +207,70 @@ static int check_plot_script(const sx_compare_study *s, const char *dir)
 static void check_report(const sx_case *c, const sx_compare_study *s, const char *dir)
 {
     char err[SX_ERRLEN], path[4096];
-    SX_CHECK(sx_compare_study_write(s, dir, 0, NULL, err, sizeof err) == SX_OK);
+    sx_test_true(sx_compare_study_write(s, dir, 0, NULL, err, sizeof err) == SX_OK,
+                 "sx_compare_study_write(s, dir, 0, NULL, err, sizeof err) == SX_OK");
     sx_compare_audit audit;
     sx_status st = sx_compare_audit_compute(c, s->topo, s->reference_result, NULL, NAN, &audit,
                                             err, sizeof err);
-    SX_CHECK(st == SX_OK);
+    sx_test_true(st == SX_OK, "st == SX_OK");
     if (st != SX_OK) {
         fprintf(stderr, "%s\n", err);
         return;
     }
     /* the numbers from the runs: the IC reference and the printed long form */
     const sx_compare_audit_run *ic = &audit.runs[0], *lf = &audit.runs[1];
-    SX_CHECK(ic->ok && lf->ok);
-    SX_CHECK_CLOSE(ic->t_stop, s->reference.t_stop, 0.0, 0.0);
-    SX_CHECK_CLOSE(ic->t_stop, PAPER_T_IC, PAPER_T_TOL, 0.0);
-    SX_CHECK_CLOSE(lf->t_stop, PAPER_T_LONG, PAPER_T_TOL, 0.0);
+    sx_test_true(ic->ok && lf->ok, "ic->ok && lf->ok");
+    sx_test_close(ic->t_stop, s->reference.t_stop, 0.0, 0.0, "ic->t_stop");
+    sx_test_close(ic->t_stop, PAPER_T_IC, PAPER_T_TOL, 0.0, "ic->t_stop");
+    sx_test_close(lf->t_stop, PAPER_T_LONG, PAPER_T_TOL, 0.0, "lf->t_stop");
     double early = (ic->t_stop - lf->t_stop) / ic->t_stop;
-    SX_CHECK_CLOSE(early, PAPER_EARLY, 1e-4, 0.0);
+    sx_test_close(early, PAPER_EARLY, 1e-4, 0.0, "early");
     /* the headline says them, at the precision it prints them */
     char head[1024], want[128];
     sx_compare_audit_headline(&audit, c, head, sizeof head);
     snprintf(want, sizeof want, "deploys this case %.1f %% early", 100.0 * early);
-    SX_CHECK(strstr(head, want) != NULL && strstr(head, "29.9 % early") != NULL);
+    sx_test_true(strstr(head, want) != NULL && strstr(head, "29.9 % early") != NULL,
+                 "strstr(head, want) != NULL && strstr(head, \"29.9 %% early\") != NULL");
     snprintf(want, sizeof want, "t = %.4g s instead of %.4g s", lf->t_stop, ic->t_stop);
-    SX_CHECK(strstr(head, want) != NULL && strstr(head, "t = 1.876 s instead of 2.675 s"));
-    SX_CHECK(sx_compare_audit_write(&audit, c, dir, err, sizeof err) == SX_OK);
+    sx_test_true(strstr(head, want) != NULL && strstr(head, "t = 1.876 s instead of 2.675 s"),
+                 "strstr(head, want) != NULL && strstr(head, \"t = 1.876 s instead of 2.675 s\")");
+    sx_test_true(sx_compare_audit_write(&audit, c, dir, err, sizeof err) == SX_OK,
+                 "sx_compare_audit_write(&audit, c, dir, err, sizeof err) == SX_OK");
     /* written twice (the CLI may): the finding replaced, not repeated */
-    SX_CHECK(sx_compare_audit_write(&audit, c, dir, err, sizeof err) == SX_OK);
+    sx_test_true(sx_compare_audit_write(&audit, c, dir, err, sizeof err) == SX_OK,
+                 "sx_compare_audit_write(&audit, c, dir, err, sizeof err) == SX_OK");
     snprintf(path, sizeof path, "%s/report.md", dir);
     char *report = md_read(path);
-    SX_CHECK(report != NULL);
+    sx_test_true(report != NULL, "report != NULL");
     if (report != NULL) {
         /* the title, then the findings, before everything else */
         static const char lead[] = "\n## Findings\n\n- **Paper audit:** ";
         const char *f = strstr(report, lead);
         const char *ref = strstr(report, "Reference:");
-        SX_CHECK(f != NULL && f == strchr(report, '\n') + 1 && ref != NULL && f < ref);
-        SX_CHECK(f != NULL && strstr(f, head) == f + strlen(lead));
-        SX_CHECK(f != NULL && strstr(f + strlen(lead), "Paper audit:") == NULL);
+        sx_test_true(f != NULL && f == strchr(report, '\n') + 1 && ref != NULL && f < ref,
+                     "f != NULL && f == strchr(report, '\\n') + 1 && ref != NULL && f < ref");
+        sx_test_true(f != NULL && strstr(f, head) == f + strlen(lead),
+                     "f != NULL && strstr(f, head) == f + strlen(lead)");
+        sx_test_true(f != NULL && strstr(f + strlen(lead), "Paper audit:") == NULL,
+                     "f != NULL && strstr(f + strlen(lead), \"Paper audit:\") == NULL");
     }
     free(report);
     /* the CLI's summary text */
     char sum[2048];
     sx_compare_headline(&audit, c, NULL, 0, sum, sizeof sum);
-    SX_CHECK(strncmp(sum, "Paper audit: ", 13) == 0 && strstr(sum, head) == sum + 13);
+    sx_test_true(strncmp(sum, "Paper audit: ", 13) == 0 && strstr(sum, head) == sum + 13,
+                 "strncmp(sum, \"Paper audit: \", 13) == 0 && strstr(sum, head) == sum + 13");
     check_tables(dir, "report.md");
     check_tables(dir, "audit.md");
     /* "never" in the section-4 table is explained; no "nan" anywhere */
     snprintf(path, sizeof path, "%s/audit.md", dir);
     char *audit_md = md_read(path);
-    SX_CHECK(audit_md != NULL && strstr(audit_md, "nan") == NULL);
-    SX_CHECK(audit_md != NULL && strstr(audit_md, "| \\|delta\\| (rad/s^2) |") != NULL);
-    SX_CHECK(audit_md != NULL && strstr(audit_md, "theta at 10x (rad)") != NULL);
+    sx_test_true(audit_md != NULL && strstr(audit_md, "nan") == NULL,
+                 "audit_md != NULL && strstr(audit_md, \"nan\") == NULL");
+    sx_test_true(audit_md != NULL && strstr(audit_md, "| \\|delta\\| (rad/s^2) |") != NULL,
+                 "audit_md != NULL && strstr(audit_md, \"| \\\\|delta\\\\| (rad/s^2) |\") != NULL");
+    sx_test_true(audit_md != NULL && strstr(audit_md, "theta at 10x (rad)") != NULL,
+                 "audit_md != NULL && strstr(audit_md, \"theta at 10x (rad)\") != NULL");
     free(audit_md);
 }
 
@@ -292,35 +310,44 @@ int main(int argc, char **argv)
     c.tolerances.order_min = 3.5;
     sx_compare_study *s = NULL;
     sx_status st = sx_compare_study_run(&c, &opt, &s, err, sizeof err);
-    SX_CHECK(st == SX_OK);
+    sx_test_true(st == SX_OK, "st == SX_OK");
     if (st != SX_OK) {
         fprintf(stderr, "%s\n", err);
         return 1;
     }
     sx_compare_study_print(s, stderr);
     for (size_t k = 0; k + 1 < s->level_count; k++) {
-        SX_CHECK_CLOSE(s->order[k][SX_COMPARE_Q_THETA], 4.0, ORDER_TOL, 0.0);
+        sx_test_close(s->order[k][SX_COMPARE_Q_THETA], 4.0, ORDER_TOL, 0.0,
+                      "s->order[k][SX_COMPARE_Q_THETA]");
     }
     /* forces are pre-asymptotic at 20 ms near theta_stop; the finest pair is not */
-    SX_CHECK_CLOSE(s->order[s->level_count - 2][SX_COMPARE_Q_FORCE], 4.0, ORDER_TOL, 0.0);
+    sx_test_close(s->order[s->level_count - 2][SX_COMPARE_Q_FORCE], 4.0, ORDER_TOL, 0.0,
+                  "s->order[s->level_count - 2][SX_COMPARE_Q_FORCE]");
     double actual = s->levels[s->level_count - 1].err[SX_COMPARE_Q_THETA].max_abs;
-    SX_CHECK_CLOSE(s->richardson[SX_COMPARE_Q_THETA], actual, 0.0, RICHARDSON_TOL);
-    SX_CHECK(s->pass && s->check_count == 2);
+    sx_test_close(s->richardson[SX_COMPARE_Q_THETA], actual, 0.0, RICHARDSON_TOL,
+                  "s->richardson[SX_COMPARE_Q_THETA]");
+    sx_test_true(s->pass && s->check_count == 2, "s->pass && s->check_count == 2");
     /* the joint table covers every joint and the bins every matched row */
     size_t rows = 0;
     for (int i = 0; i < SX_COMPARE_THETA_BINS; i++) {
         rows += s->bins[i].rows;
     }
-    SX_CHECK(rows == s->reference_result->rows);
-    SX_CHECK(strcmp(s->joints[0].joint, "k_1") == 0);
+    sx_test_true(rows == s->reference_result->rows, "rows == s->reference_result->rows");
+    sx_test_true(strcmp(s->joints[0].joint, "k_1") == 0,
+                 "strcmp(s->joints[0].joint, \"k_1\") == 0");
     /* the table checker itself: the header audit.md had ("| |delta| (rad/s^2) |") is
      * caught, its escaped form passes */
     int tables = 0;
-    SX_CHECK(md_tables_bad("| q | a |\n|---|---|\n| |delta| | 1 |\n", "bad", &tables) == 1);
-    SX_CHECK(md_tables_bad("| q | a |\n|---|---|\n| \\|delta\\| | 1 |\n", "good", &tables) == 0);
-    SX_CHECK(tables == 1);
+    sx_test_true(
+        md_tables_bad("| q | a |\n|---|---|\n| |delta| | 1 |\n", "bad", &tables) == 1,
+        "md_tables_bad(\"| q | a |\\n|---|---|\\n| |delta| | 1 |\\n\", \"bad\", &tables) == 1");
+    sx_test_true(md_tables_bad("| q | a |\n|---|---|\n| \\|delta\\| | 1 |\n", "good", &tables) == 0,
+                 "md_tables_bad(\"| q | a |\\n|---|---|\\n| \\\\|delta\\\\| | 1 |\\n\", \"good\", "
+                 "&tables) == 0");
+    sx_test_true(tables == 1, "tables == 1");
     check_report(&c, s, "study-out");
-    SX_CHECK(check_plot_script(s, "study-out") == 7);
+    sx_test_true(check_plot_script(s, "study-out") == 7,
+                 "check_plot_script(s, \"study-out\") == 7");
     sx_compare_study_destroy(s);
 
     /* the loads the printed eq. 35 ignores, named in the finding */
@@ -339,16 +366,12 @@ int main(int argc, char **argv)
     /* a tight tolerance fails the verdict */
     c.tolerances.theta_rel = 1e-12;
     st = sx_compare_study_run(&c, &opt, &s, err, sizeof err);
-    SX_CHECK(st == SX_OK && !s->pass);
+    sx_test_true(st == SX_OK && !s->pass, "st == SX_OK && !s->pass");
     sx_compare_study_destroy(s);
 
     /* a step that does not divide the sample interval is bad input */
     opt.dt[1] = 0.007;
     st = sx_compare_study_run(&c, &opt, &s, err, sizeof err);
-    SX_CHECK(st == SX_ERR_INPUT && s == NULL);
-    if (sx_check_failures) {
-        fprintf(stderr, "test_study: %d failures\n", sx_check_failures);
-        return 1;
-    }
-    return 0;
+    sx_test_true(st == SX_ERR_INPUT && s == NULL, "st == SX_ERR_INPUT && s == NULL");
+    return sx_test_summary("test_study");
 }
