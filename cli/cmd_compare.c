@@ -33,7 +33,7 @@ static void compare_usage(FILE *out)
           "                     exact states vs the analytic forces)\n"
           "  --no-audit         skip the paper audit (audit.md, audit.json: eq. 35 as\n"
           "                     printed vs the IC solution and the ODE model)\n"
-          "  -q, --quiet        no tables on stdout\n"
+          "  -q, --quiet        no tables or progress (the findings are still printed)\n"
           "  -h, --help         this help\n\n"
           "The verdict checks the [tolerances] section of the case file at the finest dt:\n"
           "theta_rel, omega_rel, delta_rel, position_rel, velocity_rel, acceleration_rel,\n"
@@ -168,6 +168,7 @@ int sx_cmd_compare(int argc, char **argv)
     opt.decorate_summary = sx_cli_clearance_block;
     run.study = opt;
     run.out = quiet ? NULL : stdout;
+    run.findings = stdout; /* the findings, also with -q */
     sx_interrupt_install();
     int pass = 0;
     sx_status st = sx_compare_run(&c, &run, &pass, err, sizeof err);

@@ -540,6 +540,7 @@ typedef struct sx_compare_run_options {
     sx_compare_study_options study;
     int plots, audit, probe; /* 1: make them */
     FILE *out;               /* the tables, the audit's and the probe's lines; NULL: none */
+    FILE *findings;          /* the audit's and the probe's findings in words; NULL: none */
 } sx_compare_run_options;
 
 void sx_compare_run_default_options(sx_compare_run_options *opt);

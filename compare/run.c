@@ -52,7 +52,8 @@ static sx_status mark_incomplete(const char *dir, char *err, size_t errlen)
 }
 
 static sx_status run_audit(const sx_case *c, const sx_compare_study *s,
-                           const sx_compare_run_options *opt, char *err, size_t errlen)
+                           const sx_compare_run_options *opt, char *finding, size_t len,
+                           char *err, size_t errlen)
 {
     sx_compare_audit audit;
     double dt = s->levels[s->level_count - 1].run.dt;
@@ -62,6 +63,9 @@ static sx_status run_audit(const sx_case *c, const sx_compare_study *s,
         errlen);
     if (st == SX_OK) {
         st = sx_compare_audit_write(&audit, c, opt->study.output_dir, err, errlen);
+    }
+    if (st == SX_OK) {
+        sx_compare_audit_headline(&audit, c, finding, len);
     }
     for (int i = 1; st == SX_OK && opt->out != NULL && i < 3; i++) {
         const sx_compare_audit_run *r = &audit.runs[i];
@@ -79,7 +83,8 @@ static sx_status run_audit(const sx_case *c, const sx_compare_study *s,
 }
 
 static sx_status run_probe(const sx_case *c, const sx_compare_study *s,
-                           const sx_compare_run_options *opt, char *err, size_t errlen)
+                           const sx_compare_run_options *opt, char *finding, size_t len,
+                           char *err, size_t errlen)
 {
     sx_compare_probe *probes[PROBE_SERIES] = {NULL};
     sx_compare_probe_options po;
@@ -99,6 +104,10 @@ static sx_status run_probe(const sx_case *c, const sx_compare_study *s,
     if (st == SX_OK) {
         st = sx_compare_probe_write((const sx_compare_probe *const *)probes, PROBE_SERIES, c,
                                     opt->study.output_dir, err, errlen);
+    }
+    if (st == SX_OK) {
+        sx_compare_probe_headline((const sx_compare_probe *const *)probes, PROBE_SERIES, finding,
+                                  len);
     }
     if (st == SX_OK && opt->out != NULL) {
         double worst = 0.0;
@@ -143,20 +152,22 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
     int made = 0;
     char warning[SX_ERRLEN] = "";
     st = sx_compare_study_write(s, dir, 0, NULL, err, errlen);
-    if (st == SX_OK && opt->plots) {
+    if (st == SX_OK && opt->plots && !sx_interrupted()) {
         st = sx_compare_plots_make(s, dir, &made, warning, sizeof warning);
-        if (st == SX_OK && !made) {
+        if (st == SX_OK && !made && !sx_interrupted()) { /* gnuplot got the signal too */
             fprintf(stderr, "scissor-xval: warning: %s\n", warning);
         }
         if (st == SX_OK) {
             st = sx_compare_study_write(s, dir, made, made ? NULL : warning, err, errlen);
         }
     }
+    /* the findings in words, printed last even with -q (report.md has them on top) */
+    char audit_finding[2048] = "", probe_finding[2048] = "";
     if (st == SX_OK && opt->audit) {
-        st = run_audit(c, s, opt, err, errlen);
+        st = run_audit(c, s, opt, audit_finding, sizeof audit_finding, err, errlen);
     }
     if (st == SX_OK && opt->probe && opt->study.ladder == SX_COMPARE_LADDER_ODE) {
-        st = run_probe(c, s, opt, err, errlen);
+        st = run_probe(c, s, opt, probe_finding, sizeof probe_finding, err, errlen);
     }
     if (st == SX_OK && sx_interrupted()) {
         snprintf(err, errlen, "interrupted by signal %d", sx_interrupted());
@@ -168,6 +179,14 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
     if (st == SX_OK && opt->out != NULL) {
         sx_compare_study_print(s, opt->out);
         fprintf(opt->out, "report: %s/report.md\n", dir);
+    }
+    if (st == SX_OK && opt->findings != NULL) {
+        if (audit_finding[0] != '\0') {
+            fprintf(opt->findings, "Paper audit: %s\n", audit_finding);
+        }
+        if (probe_finding[0] != '\0') {
+            fprintf(opt->findings, "Force probe: %s\n", probe_finding);
+        }
     }
     if (st == SX_OK) {
         *pass = s->pass;
