@@ -49,7 +49,9 @@ sx_odesim_health sx_odesim_health_check(const sx_case *c, const sx_odesim_option
 {
     const double sep = s->max_separation / c->pole_length;
     const double energy = s->energy_residual;
-    /* figure / warning level: the order-2 scaling gives the step */
+    /* figure / warning level; far from the asymptotic range the figures fall slower than
+     * dt^2 (paper case: 0.5 s -> 0.016 s by order 2 was still past the limits), so the
+     * suggested step assumes order 1.5 (0.5 s -> 0.005 s, 0.05 s -> 0.003 s: clean) */
     const double ratio = fmax(sep / SX_ODESIM_SEPARATION_WARN, energy / SX_ODESIM_ENERGY_WARN);
     *dt_ok = opt->dt;
     if (msglen > 0) {
@@ -58,7 +60,7 @@ sx_odesim_health sx_odesim_health_check(const sx_case *c, const sx_odesim_option
     if (!(ratio > 1.0)) {
         return SX_ODESIM_HEALTH_OK;
     }
-    *dt_ok = snap_dt(c, 0.8 * opt->dt / sqrt(ratio));
+    *dt_ok = snap_dt(c, 0.8 * opt->dt / pow(ratio, 1.0 / 1.5));
     const int hopeless = !(sep <= SX_ODESIM_SEPARATION_LIMIT) ||
                          !(energy <= SX_ODESIM_ENERGY_LIMIT);
     const double sep_level = hopeless ? SX_ODESIM_SEPARATION_LIMIT : SX_ODESIM_SEPARATION_WARN;

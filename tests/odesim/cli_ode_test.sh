@@ -49,19 +49,20 @@ grep -q "warning: .*dt 0.05 s is too coarse.*joint separation" "$tmp/err" ||
     { echo "FAIL coarse: no warning"; cat "$tmp/err"; fail=1; }
 grep -q '"warnings":[[:space:]]*\[[[:space:]]*"dt 0.05 s is too coarse' "$tmp/c/summary.json" ||
     { echo "FAIL coarse: warning not in summary.json"; fail=1; }
-# past the hard limits (joint separation > 1e-2 l or energy residual > 5e-2): no result
+# past the hard limits (joint separation > 1e-2 l or energy residual > 5e-2): no result,
+# and the suggested dt does do: one run at it, clean (no warning, empty warnings list)
 for dt in 0.5 0.05; do
     check hopeless-$dt 1 "$exe" ode "$data/cases/paper.ini" -o "$tmp/h$dt" --dt $dt
     grep -q "dt $dt s is too coarse for this case: joint separation .* (.* of the pole length; limit 0.01), energy residual .* (limit 0.05); --dt .* should do; nothing written" "$tmp/err" ||
         { echo "FAIL hopeless-$dt: message"; cat "$tmp/err"; fail=1; }
     [ ! -e "$tmp/h$dt" ] || { echo "FAIL hopeless-$dt: files written"; fail=1; }
+    ok_dt=$(sed -n 's/.*--dt \([0-9.e-]*\) should do.*/\1/p' "$tmp/err")
+    [ -n "$ok_dt" ] || { echo "FAIL hopeless-$dt: no suggested dt"; cat "$tmp/err"; fail=1; }
+    check suggested-$dt 0 "$exe" ode "$data/cases/paper.ini" -o "$tmp/s$dt" --dt "$ok_dt"
+    [ ! -s "$tmp/err" ] || { echo "FAIL suggested dt $ok_dt (from $dt) warns"; cat "$tmp/err"; fail=1; }
+    grep -q '"warnings":[[:space:]]*\[\]' "$tmp/s$dt/summary.json" ||
+        { echo "FAIL suggested $ok_dt: summary.json lacks an empty warnings list"; fail=1; }
 done
-# the suggested dt does do: no warning at 0.005 (what dt 0.05 suggests)
-grep -q -- "--dt 0.005 should do" "$tmp/err" || { echo "FAIL hopeless: suggestion"; cat "$tmp/err"; fail=1; }
-check suggested 0 "$exe" ode "$data/cases/paper.ini" -o "$tmp/s" --dt 0.005
-[ ! -s "$tmp/err" ] || { echo "FAIL suggested dt warns"; cat "$tmp/err"; fail=1; }
-grep -q '"warnings":[[:space:]]*\[\]' "$tmp/s/summary.json" ||
-    { echo "FAIL suggested: summary.json lacks an empty warnings list"; fail=1; }
 # the warning band: written, warned, exit 0
 check warn-band 0 "$exe" ode "$data/cases/paper.ini" -o "$tmp/w" --dt 0.01
 grep -q "warning: .*dt 0.01 s is too coarse.*warn above" "$tmp/err" ||
