@@ -187,8 +187,8 @@ typedef enum sx_odesim_health {
 
 /* Judge a finished run. msg gets the figures against their levels (one line, no
  * "warning:" prefix, "" when OK); *dt_ok a step that should bring both figures below
- * their warning levels, from the order-2 scaling (dt * sqrt(level / figure), 0.8
- * margin, snapped to the step rule above). */
+ * their warning levels, from an order-1.5 scaling (dt * (level / figure)^(2/3), 0.8
+ * margin, snapped to the step rule above; order 2 proved too hopeful far out). */
 sx_odesim_health sx_odesim_health_check(const sx_case *c, const sx_odesim_options *opt,
                                         const sx_odesim_stats *s, double *dt_ok, char *msg,
                                         size_t msglen);
