@@ -102,12 +102,10 @@ sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, 
         snprintf(err, errlen, "%s: cannot open file: %s", af->final, strerror(errno));
         return SX_ERR_IO;
     }
-    /* one write(2) per MiB rather than per 4 KiB: the CSVs are megabytes */
-    setvbuf(af->f, NULL, _IOFBF, (size_t)1 << 20);
     return SX_OK;
 }
 
-sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen)
+sx_status sx_atomic_close(sx_atomic_file *af, char *err, size_t errlen)
 {
     /* No fsync: rename(2) already guarantees that a crash of the process never leaves
      * a partial file under the final name; fsync (tens of ms here) would only add
@@ -120,17 +118,17 @@ sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen)
     }
     af->f = NULL;
     if (bad) {
-        if (!af->direct) {
-            unlink(af->tmp);
-        }
+        sx_atomic_discard(af);
         snprintf(err, errlen, "%s: write failed: %s", af->final, strerror(saved ? saved : EIO));
         return SX_ERR_IO;
     }
-    if (af->direct) {
-        return SX_OK;
-    }
-    if (rename(af->tmp, af->final) != 0) {
-        saved = errno;
+    return SX_OK;
+}
+
+sx_status sx_atomic_rename(sx_atomic_file *af, char *err, size_t errlen)
+{
+    if (!af->direct && rename(af->tmp, af->final) != 0) {
+        const int saved = errno;
         unlink(af->tmp);
         snprintf(err, errlen, "%s: cannot rename into place: %s", af->final, strerror(saved));
         return SX_ERR_IO;
@@ -138,13 +136,24 @@ sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen)
     return SX_OK;
 }
 
+sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen)
+{
+    sx_status st = sx_atomic_close(af, err, errlen);
+    return st == SX_OK ? sx_atomic_rename(af, err, errlen) : st;
+}
+
+void sx_atomic_discard(sx_atomic_file *af)
+{
+    if (!af->direct) {
+        unlink(af->tmp);
+    }
+}
+
 void sx_atomic_abandon(sx_atomic_file *af)
 {
     fclose(af->f);
     af->f = NULL;
-    if (!af->direct) {
-        unlink(af->tmp);
-    }
+    sx_atomic_discard(af);
 }
 
 sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text, char *err,

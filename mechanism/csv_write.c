@@ -1,6 +1,6 @@
 /* csv_write.c -- trajectory.csv, hinges.csv and forces.csv from an sx_result: the
- * bodies formatted in memory by two threads (the number text is most of the cost), each
- * file written atomically. */
+ * bodies streamed in chunks of rows formatted by two threads (the number text is most
+ * of the cost), the three files renamed into place together at the end. */
 #include "mechanism_internal.h"
 
 #include <math.h>
@@ -9,9 +9,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The CSV bodies are formatted in memory, the rows split between the calling thread
- * and one helper thread (the number text is most of the cost of writing a result:
- * ~100 ns per value, ~130 values per row at N = 4), then written in order. */
+/* The CSV bodies are cut into chunks of rows (~64 KiB of text), numbered in file order
+ * then row order; the calling thread formats the even chunks and a helper thread the
+ * odd ones, each into its own fixed buffer, and each writes its chunk when its turn
+ * comes (the number text is most of the cost: ~100 ns per value, ~130 values per row at
+ * N = 4). No buffer grows: the pages stay hot (a fresh page costs ~10 us on a VM). */
 
 /* Room in a CSV body (an sx_text) for `values` more numbers and a newline. */
 static int text_reserve(sx_text *b, size_t values)
@@ -75,36 +77,64 @@ static int csv_format_rows(const sx_result *r, const sx_topology *topo, sx_resul
     return 1;
 }
 
-/* The second halves of the three files, formatted in order by a helper thread while
- * this thread formats the first halves and writes each file as soon as both of its
- * halves are ready. */
-typedef struct csv_helper {
+enum { CSV_CHUNK_BYTES = 1 << 16 };
+
+/* The chunks of the three files and the turn of the next one to be written. */
+typedef struct csv_stream {
     const sx_result *r;
     const sx_topology *topo;
-    size_t split;            /* first row of the helper's part */
-    sx_text text[SX_RESULT_FILES]; /* its part of each file */
-    int ok[SX_RESULT_FILES];
-    int ready;               /* files whose part is done (under lock) */
-    int stop;                /* the writer gave up: finish early (under lock) */
+    sx_atomic_file *af;                /* the three open temporary files */
+    size_t chunk_rows[SX_RESULT_FILES]; /* rows per chunk of each file */
+    size_t first[SX_RESULT_FILES + 1]; /* first chunk number of each file; [3] = total */
+    size_t turn;                       /* the chunk to be written next (under lock) */
+    int failed;                        /* 1 out of memory, 2 interrupted (under lock) */
     pthread_mutex_t lock;
-    pthread_cond_t done;
-} csv_helper;
+    pthread_cond_t moved;
+} csv_stream;
+
+/* Format and write chunks n0, n0 + step, ...; with two threads each write waits for its
+ * turn. */
+static void csv_stream_run(csv_stream *s, size_t n0, size_t step, int threaded)
+{
+    sx_text b = {0};
+    for (size_t n = n0; n < s->first[SX_RESULT_FILES]; n += step) {
+        int kind = 0;
+        while (n >= s->first[kind + 1]) {
+            kind++;
+        }
+        const size_t k0 = (n - s->first[kind]) * s->chunk_rows[kind];
+        const size_t k1 = k0 + s->chunk_rows[kind] < s->r->rows ? k0 + s->chunk_rows[kind]
+                                                                 : s->r->rows;
+        b.len = 0;
+        const int failed = sx_interrupted() ? 2 : !csv_format_rows(s->r, s->topo, kind, k0, k1, &b);
+        if (threaded) {
+            pthread_mutex_lock(&s->lock);
+            while (s->turn != n && !s->failed) {
+                pthread_cond_wait(&s->moved, &s->lock);
+            }
+        }
+        if (!s->failed && failed) {
+            s->failed = failed;
+        }
+        if (!s->failed) {
+            fwrite(b.s, 1, b.len, s->af[kind].f); /* errors: ferror at the close */
+            s->turn = n + 1;
+        }
+        const int stop = s->failed;
+        if (threaded) {
+            pthread_cond_broadcast(&s->moved);
+            pthread_mutex_unlock(&s->lock);
+        }
+        if (stop) {
+            break;
+        }
+    }
+    free(b.s);
+}
 
 static void *csv_helper_run(void *arg)
 {
-    csv_helper *h = arg;
-    for (int kind = 0; kind < SX_RESULT_FILES; kind++) {
-        pthread_mutex_lock(&h->lock);
-        const int stop = h->stop;
-        pthread_mutex_unlock(&h->lock);
-        const int ok = !stop && csv_format_rows(h->r, h->topo, kind, h->split, h->r->rows,
-                                                &h->text[kind]);
-        pthread_mutex_lock(&h->lock);
-        h->ok[kind] = ok;
-        h->ready = kind + 1;
-        pthread_cond_signal(&h->done);
-        pthread_mutex_unlock(&h->lock);
-    }
+    csv_stream_run(arg, 1, 2, 1);
     return NULL;
 }
 
@@ -141,73 +171,68 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
     if (st != SX_OK) {
         return st;
     }
-    csv_helper h = {.r = r, .topo = topo, .split = r->rows};
+    /* All three to temporary files first, renamed only when all are complete: an
+     * interrupted or failed write leaves no result file. */
+    sx_atomic_file af[SX_RESULT_FILES];
+    int open = 0;
+    while (open < SX_RESULT_FILES && st == SX_OK) {
+        st = sx_atomic_open(&af[open], dir, sx_result_file_names[open], err, errlen);
+        if (st == SX_OK) {
+            csv_header(af[open].f, open, topo);
+            open++;
+        }
+    }
+    csv_stream s = {.r = r, .topo = topo, .af = af};
+    for (int i = 0; i < SX_RESULT_FILES; i++) {
+        const size_t row_bytes = (size_t)sx_result_file_columns(topo, i) * 20;
+        s.chunk_rows[i] = row_bytes < CSV_CHUNK_BYTES ? CSV_CHUNK_BYTES / row_bytes : 1;
+        s.first[i + 1] = s.first[i] + (r->rows + s.chunk_rows[i] - 1) / s.chunk_rows[i];
+    }
     pthread_t thread;
     int threaded = 0;
-    if (r->rows >= 512 && pthread_mutex_init(&h.lock, NULL) == 0) {
-        if (pthread_cond_init(&h.done, NULL) == 0) {
-            h.split = r->rows / 2;
-            threaded = pthread_create(&thread, NULL, csv_helper_run, &h) == 0;
+    if (st == SX_OK && s.first[SX_RESULT_FILES] >= 4 && pthread_mutex_init(&s.lock, NULL) == 0) {
+        if (pthread_cond_init(&s.moved, NULL) == 0) {
+            threaded = pthread_create(&thread, NULL, csv_helper_run, &s) == 0;
             if (!threaded) {
-                pthread_cond_destroy(&h.done);
+                pthread_cond_destroy(&s.moved);
             }
         }
         if (!threaded) {
-            pthread_mutex_destroy(&h.lock);
+            pthread_mutex_destroy(&s.lock);
         }
     }
-    for (int i = 0; i < SX_RESULT_FILES && st == SX_OK; i++) {
-        if (sx_interrupted()) {
-            snprintf(err, errlen, "%s: interrupted before writing %s", dir,
-                     sx_result_file_names[i]);
-            st = SX_ERR_INTERRUPTED;
-            break;
-        }
-        sx_atomic_file af;
-        st = sx_atomic_open(&af, dir, sx_result_file_names[i], err, errlen);
-        if (st != SX_OK) {
-            break;
-        }
-        csv_header(af.f, i, topo);
-        sx_text first = {0};
-        int ok = csv_format_rows(r, topo, i, 0, h.split, &first);
-        if (threaded) {
-            pthread_mutex_lock(&h.lock);
-            while (h.ready <= i) {
-                pthread_cond_wait(&h.done, &h.lock);
-            }
-            ok = ok && h.ok[i];
-            pthread_mutex_unlock(&h.lock);
-        } else if (h.split < r->rows) {
-            ok = ok && csv_format_rows(r, topo, i, h.split, r->rows, &h.text[i]);
-        }
-        if (ok && first.len > 0) {
-            fwrite(first.s, 1, first.len, af.f);
-        }
-        if (ok && h.text[i].len > 0) {
-            fwrite(h.text[i].s, 1, h.text[i].len, af.f);
-        }
-        free(first.s);
-        free(h.text[i].s);
-        h.text[i].s = NULL;
-        if (!ok) {
-            sx_atomic_abandon(&af);
-            snprintf(err, errlen, "%s: out of memory", af.final);
-            st = SX_ERR_NOMEM;
-            break;
-        }
-        st = sx_atomic_commit(&af, err, errlen);
+    if (st == SX_OK) {
+        csv_stream_run(&s, 0, threaded ? 2 : 1, threaded);
     }
     if (threaded) {
-        pthread_mutex_lock(&h.lock);
-        h.stop = 1; /* on an early failure: the files not started yet are not formatted */
-        pthread_mutex_unlock(&h.lock);
         pthread_join(thread, NULL);
-        pthread_cond_destroy(&h.done);
-        pthread_mutex_destroy(&h.lock);
+        pthread_cond_destroy(&s.moved);
+        pthread_mutex_destroy(&s.lock);
     }
-    for (int i = 0; i < SX_RESULT_FILES; i++) {
-        free(h.text[i].s);
+    if (st == SX_OK && s.failed) {
+        st = s.failed == 2 ? SX_ERR_INTERRUPTED : SX_ERR_NOMEM;
+    }
+    int closed = 0;
+    while (closed < open && st == SX_OK) {
+        st = sx_atomic_close(&af[closed++], err, errlen);
+    }
+    if (st == SX_OK && sx_interrupted()) {
+        st = SX_ERR_INTERRUPTED;
+    }
+    if (st == SX_ERR_INTERRUPTED) {
+        snprintf(err, errlen, "%s: interrupted by signal %d: no result file written", dir,
+                 sx_interrupted());
+    } else if (st == SX_ERR_NOMEM) {
+        snprintf(err, errlen, "%s: out of memory", dir);
+    }
+    for (int i = 0; i < open; i++) {
+        if (st == SX_OK) { /* then all are closed */
+            st = sx_atomic_rename(&af[i], err, errlen); /* removes its file on failure */
+        } else if (i < closed) {
+            sx_atomic_discard(&af[i]);
+        } else {
+            sx_atomic_abandon(&af[i]);
+        }
     }
     return st;
 }

@@ -22,7 +22,13 @@ sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, 
                          size_t errlen);
 /* Close, and rename into place; on a write error the temporary file is removed. */
 sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen);
+/* The commit in two steps, to rename several files only when all are complete: close
+ * (on a write error the temporary file is removed), then rename into place. */
+sx_status sx_atomic_close(sx_atomic_file *af, char *err, size_t errlen);
+sx_status sx_atomic_rename(sx_atomic_file *af, char *err, size_t errlen);
 /* Close and remove the temporary file (after a failure before the commit). */
 void sx_atomic_abandon(sx_atomic_file *af);
+/* Remove the temporary file of a closed one (a sibling failed or was interrupted). */
+void sx_atomic_discard(sx_atomic_file *af);
 
 #endif /* SX_MECHANISM_INTERNAL_H */

@@ -117,6 +117,20 @@ for run in "analytic $tmp/long.ini" "ode $data/cases/paper.ini --dt 1e-6"; do
     check "$cmd: SIGINT message" grep -q "\.ini: interrupted by signal 2 at t = " "$tmp/err"
     check "$cmd: SIGINT leaves no result files" test -z "$(ls -A "$tmp/long-$cmd" 2>/dev/null)"
 done
+# SIGINT while the CSVs are being written (a long write: 8 units, 35k rows): the three
+# are renamed into place only together at the end, so none is left
+sed -e 's/^t_end = .*/t_end = 3.5\nsample_interval = 1e-4/' "$data/cases/units-8.ini" >"$tmp/long-write.ini"
+"$bin" analytic "$tmp/long-write.ini" -o "$tmp/long-write" >/dev/null 2>"$tmp/err" &
+pid=$!
+for _ in $(seq 3000); do # until the temporary files appear (the write has begun)
+    ls -A "$tmp/long-write" 2>/dev/null | grep -q partial && break
+    sleep 0.01
+done
+kill -INT $pid
+wait $pid
+check "analytic: SIGINT while writing exits 130" test $? = 130
+check "analytic: SIGINT while writing: message" grep -q "long-write: interrupted by signal 2: no result file written" "$tmp/err"
+check "analytic: SIGINT while writing leaves no file" test -z "$(ls -A "$tmp/long-write" 2>/dev/null)"
 check "ode: SIGTERM exits 130" test "$(status timeout --preserve-status -s TERM 0.5 "$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-term")" = 130
 check "ode: SIGTERM message" grep -q "interrupted by signal 15" "$tmp/err"
 
