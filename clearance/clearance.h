@@ -194,6 +194,16 @@ typedef struct sx_clearance_range {
 sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples,
                              sx_clearance_sample *rows, sx_clearance_range *range);
 
+/* The same usable range (and the same minimum over the free grid angles) from part of
+ * the grid: every 8th angle, then all angles between two of them that differ in
+ * interference and about each local minimum of the free ones (~180 of 1000 for the
+ * paper case). Exact when interference changes at most once between two of the coarse
+ * angles and each minimum of the free ones lies next to a coarse local minimum (tests/
+ * clearance: equal to the full sweep on every case of data/cases). For summary.json's
+ * clearance block; *evaluated gets the number of angles computed. */
+sx_status sx_clearance_sweep_sparse(sx_clearance_model *m, size_t samples,
+                                    sx_clearance_range *range, size_t *evaluated);
+
 /* Pairs interfering at theta (up to max written into pairs); returns their count. */
 int sx_clearance_interfering_pairs(sx_clearance_model *m, double theta, int *pairs, int max);
 

@@ -182,7 +182,8 @@ sx_status sx_clearance_report(const sx_case *c, const sx_result *r, size_t sampl
         return st;
     }
     sx_clearance_range range;
-    st = sx_clearance_sweep(m, samples, NULL, &range);
+    size_t evaluated = 0;
+    st = sx_clearance_sweep_sparse(m, samples, &range, &evaluated);
     if (st != SX_OK) {
         snprintf(err, errlen, "clearance sweep failed: %s", sx_status_message(st));
         sx_clearance_destroy(m);
@@ -223,6 +224,7 @@ sx_status sx_clearance_report(const sx_case *c, const sx_result *r, size_t sampl
         }
     }
     cJSON_AddNumberToObject(o, "sweep_samples", (double)samples);
+    cJSON_AddNumberToObject(o, "sweep_evaluated", (double)evaluated);
     *json = o;
     sx_clearance_destroy(m);
     return SX_OK;

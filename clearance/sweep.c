@@ -63,8 +63,7 @@ static void limiting_pairs(sx_clearance_model *m, double bad, int *first, int *t
     *first = listed[0];
 }
 
-sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance_sample *rows,
-                             sx_clearance_range *range)
+static void range_init(sx_clearance_range *range)
 {
     memset(range, 0, sizeof *range);
     range->pair_min = range->pair_max = range->min_distance_pair = -1;
@@ -75,51 +74,46 @@ sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance
     }
     range->min_distance = NAN;
     range->min_distance_theta = NAN;
-    if (samples < 1) {
-        return SX_ERR_INPUT;
-    }
-    sx_clearance_sample *own = NULL;
-    if (rows == NULL) {
-        own = malloc(samples * sizeof *own);
-        if (own == NULL) {
-            return SX_ERR_NOMEM;
-        }
-        rows = own;
-    }
-    sx_status st = SX_OK;
-    for (size_t k = 0; k < samples; k++) {
-        double theta = PI * (double)(k + 1) / (double)(samples + 1);
-        st = sx_clearance_at(m, theta, &rows[k]);
-        if (st != SX_OK) {
-            free(own);
-            return st;
-        }
-    }
-    /* longest run of free samples */
-    size_t best_start = 0, best_len = 0;
-    for (size_t k = 0; k < samples;) {
+}
+
+static double grid_theta(size_t k, size_t samples)
+{
+    return PI * (double)(k + 1) / (double)(samples + 1);
+}
+
+/* The usable range from the evaluated grid angles rows[0..n), in theta order, with
+ * their grid indices idx (NULL: every angle of the grid). A maximal sequence of free
+ * evaluated angles is a free run of idx_last - idx_first + 1 grid angles (the angles
+ * skipped between two free ones are free). */
+static void find_range(sx_clearance_model *m, const sx_clearance_sample *rows, const size_t *idx,
+                       size_t n, sx_clearance_range *range)
+{
+    size_t best_start = 0, best_end = 0, best_len = 0;
+    for (size_t k = 0; k < n;) {
         if (rows[k].interfering != 0) {
             k++;
             continue;
         }
-        size_t start = k;
-        while (k < samples && rows[k].interfering == 0) {
+        const size_t start = k;
+        while (k + 1 < n && rows[k + 1].interfering == 0) {
             k++;
         }
-        if (k - start > best_len) {
-            best_len = k - start;
+        const size_t len = idx != NULL ? idx[k] - idx[start] + 1 : k - start + 1;
+        if (len > best_len) {
+            best_len = len;
             best_start = start;
+            best_end = k;
         }
+        k++;
     }
     if (best_len > 0) {
-        const size_t k0 = best_start, k1 = best_start + best_len - 1;
+        const size_t k0 = best_start, k1 = best_end;
         range->found = 1;
         double bad = 0.0;
         range->theta_min = refine_end(m, k0 == 0 ? 0.0 : rows[k0 - 1].theta, rows[k0].theta, &bad);
         range->theta_min_out = bad;
         limiting_pairs(m, bad, &range->pair_min, &range->ties_min, range->listed_min);
-        range->theta_max =
-            refine_end(m, k1 + 1 >= samples ? PI : rows[k1 + 1].theta, rows[k1].theta, &bad);
+        range->theta_max = refine_end(m, k1 + 1 >= n ? PI : rows[k1 + 1].theta, rows[k1].theta, &bad);
         range->theta_max_out = bad;
         limiting_pairs(m, bad, &range->pair_max, &range->ties_max, range->listed_max);
         range->min_distance = INFINITY;
@@ -132,9 +126,115 @@ sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance
         }
     }
     /* kept for sx_clearance_trajectory: the configuration depends on theta alone */
-    sx_clearance_cache_sweep(m, rows, samples, range);
+    sx_clearance_cache_sweep(m, rows, n, range);
+}
+
+sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance_sample *rows,
+                             sx_clearance_range *range)
+{
+    range_init(range);
+    if (samples < 1) {
+        return SX_ERR_INPUT;
+    }
+    sx_clearance_sample *own = NULL;
+    if (rows == NULL) {
+        own = malloc(samples * sizeof *own);
+        if (own == NULL) {
+            return SX_ERR_NOMEM;
+        }
+        rows = own;
+    }
+    for (size_t k = 0; k < samples; k++) {
+        sx_status st = sx_clearance_at(m, grid_theta(k, samples), &rows[k]);
+        if (st != SX_OK) {
+            free(own);
+            return st;
+        }
+    }
+    find_range(m, rows, NULL, samples, range);
     free(own);
     return SX_OK;
+}
+
+/* Every SPARSE_STRIDE-th angle of the grid first, then every angle between two of
+ * them that differ in interference, and about each local minimum of the free ones. */
+#define SPARSE_STRIDE 8
+
+static sx_status sparse_eval(sx_clearance_model *m, size_t k, size_t samples,
+                             sx_clearance_sample *row, unsigned char *done)
+{
+    if (done[k]) {
+        return SX_OK;
+    }
+    done[k] = 1;
+    return sx_clearance_at(m, grid_theta(k, samples), &row[k]);
+}
+
+static sx_status sparse_fill(sx_clearance_model *m, size_t a, size_t b, size_t samples,
+                             sx_clearance_sample *row, unsigned char *done)
+{
+    sx_status st = SX_OK;
+    for (size_t k = a; k <= b && st == SX_OK; k++) {
+        st = sparse_eval(m, k, samples, row, done);
+    }
+    return st;
+}
+
+/* A free coarse angle c is at least as close as its coarse neighbour n (an interfering
+ * or missing one counts as closer). */
+static int no_closer(const sx_clearance_sample *row, size_t c, size_t n, int have)
+{
+    return !have || row[n].interfering != 0 || row[c].min_distance <= row[n].min_distance;
+}
+
+sx_status sx_clearance_sweep_sparse(sx_clearance_model *m, size_t samples,
+                                    sx_clearance_range *range, size_t *evaluated)
+{
+    range_init(range);
+    *evaluated = 0;
+    if (samples < 1) {
+        return SX_ERR_INPUT;
+    }
+    sx_clearance_sample *row = malloc(samples * sizeof *row);
+    size_t *idx = malloc(samples * sizeof *idx);
+    unsigned char *done = calloc(samples, 1);
+    sx_status st = row != NULL && idx != NULL && done != NULL ? SX_OK : SX_ERR_NOMEM;
+    /* the coarse angles: multiples of the stride, and the last */
+    const size_t coarse = (samples - 1) / SPARSE_STRIDE + 1 + ((samples - 1) % SPARSE_STRIDE != 0);
+    size_t *cs = st == SX_OK ? malloc(coarse * sizeof *cs) : NULL;
+    if (st == SX_OK && cs == NULL) {
+        st = SX_ERR_NOMEM;
+    }
+    for (size_t j = 0; st == SX_OK && j < coarse; j++) {
+        cs[j] = j + 1 < coarse ? j * SPARSE_STRIDE : samples - 1;
+        st = sparse_eval(m, cs[j], samples, row, done);
+    }
+    for (size_t j = 0; st == SX_OK && j < coarse; j++) {
+        const size_t c = cs[j], p = j > 0 ? cs[j - 1] : c, n = j + 1 < coarse ? cs[j + 1] : c;
+        if (n > c && (row[c].interfering == 0) != (row[n].interfering == 0)) {
+            st = sparse_fill(m, c + 1, n - 1, samples, row, done);
+        }
+        if (st == SX_OK && row[c].interfering == 0 && no_closer(row, c, p, p < c) &&
+            no_closer(row, c, n, n > c)) {
+            st = sparse_fill(m, p < c ? p + 1 : c, n > c ? n - 1 : c, samples, row, done);
+        }
+    }
+    free(cs);
+    if (st == SX_OK) {
+        size_t n = 0;
+        for (size_t k = 0; k < samples; k++) {
+            if (done[k]) {
+                row[n] = row[k];
+                idx[n++] = k;
+            }
+        }
+        find_range(m, row, idx, n, range);
+        *evaluated = n;
+    }
+    free(done);
+    free(idx);
+    free(row);
+    return st;
 }
 
 /* Golden-section steps: the bracket (a sweep step, ~3e-3 rad) shrinks by 0.618 each,

@@ -1,10 +1,12 @@
 /* result.c -- the common result format: rows on the sample grid, the names of the
  * files and columns, and the figures read off a result (the peak joint force). */
+#define _DEFAULT_SOURCE /* madvise, MADV_HUGEPAGE */
 #include "mechanism.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 sx_result *sx_result_create(const sx_topology *topo)
 {
@@ -33,9 +35,33 @@ void sx_result_destroy(sx_result *r)
     free(r);
 }
 
-static int grow(double **p, size_t count)
+/* Large arrays (the hinge and force tables: megabytes) are placed on 2 MiB-aligned
+ * transparent huge pages: a fresh 4 KiB page costs ~10 us to fault in on a VM with
+ * shadow page tables, and the hinge table of the paper case alone is ~450 of them
+ * (posix_memalign's memory is released by free like realloc's). */
+enum { HUGE_PAGE = 1 << 21, HUGE_MIN = 1 << 18 };
+
+static int grow(double **p, size_t old, size_t count)
 {
-    double *q = realloc(*p, count * sizeof *q);
+    const size_t bytes = count * sizeof **p;
+#ifdef MADV_HUGEPAGE
+    if (bytes >= HUGE_MIN) {
+        const size_t size = (bytes + HUGE_PAGE - 1) / HUGE_PAGE * HUGE_PAGE;
+        void *q;
+        if (posix_memalign(&q, HUGE_PAGE, size) != 0) {
+            return 0;
+        }
+        madvise(q, size, MADV_HUGEPAGE); /* a hint: without it, ordinary pages */
+        if (old > 0) {
+            memcpy(q, *p, old * sizeof **p);
+        }
+        free(*p);
+        *p = q;
+        return 1;
+    }
+#endif
+    (void)old;
+    double *q = realloc(*p, bytes);
     if (q == NULL) {
         return 0;
     }
@@ -51,9 +77,10 @@ sx_status sx_result_reserve(sx_result *r, size_t rows)
     size_t cap = rows;
     size_t hp = (size_t)r->point_count * SX_HINGE_FIELDS;
     size_t fj = (size_t)r->joint_count * 2;
-    if (!grow(&r->t, cap) || !grow(&r->theta, cap) || !grow(&r->omega, cap) ||
-        !grow(&r->delta, cap) || !grow(&r->hinge, cap * hp) || !grow(&r->force, cap * fj) ||
-        !grow(&r->prism_x, cap)) {
+    const size_t n = r->rows;
+    if (!grow(&r->t, n, cap) || !grow(&r->theta, n, cap) || !grow(&r->omega, n, cap) ||
+        !grow(&r->delta, n, cap) || !grow(&r->hinge, n * hp, cap * hp) ||
+        !grow(&r->force, n * fj, cap * fj) || !grow(&r->prism_x, n, cap)) {
         return SX_ERR_NOMEM;
     }
     r->capacity = cap;

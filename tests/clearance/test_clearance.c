@@ -769,6 +769,60 @@ static void test_congruent_pairs(void)
     }
 }
 
+/* The sparse sweep of summary.json's block against the full sweep: the same range,
+ * limiting pairs and minimum over the free grid angles, to the bit, on every case of
+ * data/cases (and box poles), on grids that are and are not multiples of its stride;
+ * and a fraction of the angles computed. */
+static void test_sparse_sweep(void)
+{
+    static const char *const cases[] = {"paper.ini",       "units-1.ini",   "units-8.ini",
+                                        "folding.ini",     "tip-load.ini",  "slider-mass.ini",
+                                        "paper-omega0.ini", "static-equilibrium.ini", "paper.ini"};
+    static const size_t grids[] = {SX_CLEARANCE_DEFAULT_SAMPLES, 200, 37};
+    const int n_cases = (int)(sizeof cases / sizeof cases[0]);
+    for (int i = 0; i < n_cases; i++) {
+        sx_case c;
+        char path[1024], err[SX_ERRLEN];
+        snprintf(path, sizeof path, "%s/cases/%s", SX_DATA_DIR, cases[i]);
+        sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_OK, "%s", err);
+        if (i == n_cases - 1) {
+            c.pole_section = SX_SECTION_BOX;
+            c.pole_width = 0.004;
+            c.pole_depth = 0.003;
+        }
+        sx_clearance_model *m = NULL;
+        sx_test_true(sx_clearance_create(&c, &m, err, sizeof err) == SX_OK, "%s", err);
+        for (size_t g = 0; m != NULL && g < sizeof grids / sizeof grids[0]; g++) {
+            sx_clearance_range full, part;
+            size_t evaluated = 0;
+            sx_test_true(sx_clearance_sweep(m, grids[g], NULL, &full) == SX_OK &&
+                             sx_clearance_sweep_sparse(m, grids[g], &part, &evaluated) == SX_OK,
+                         "%s: sweeps of %zu", cases[i], grids[g]);
+            const char *what = cases[i];
+            sx_test_true(full.found == 1 && part.found == full.found, "%s %zu: found", what,
+                         grids[g]);
+            sx_test_abs(part.theta_min, full.theta_min, 0.0, "%s %zu: theta_min", what, grids[g]);
+            sx_test_abs(part.theta_max, full.theta_max, 0.0, "%s %zu: theta_max", what, grids[g]);
+            sx_test_abs(part.theta_min_out, full.theta_min_out, 0.0, "%s %zu: theta_min_out",
+                        what, grids[g]);
+            sx_test_abs(part.theta_max_out, full.theta_max_out, 0.0, "%s %zu: theta_max_out",
+                        what, grids[g]);
+            sx_test_true(part.pair_min == full.pair_min && part.pair_max == full.pair_max &&
+                             part.ties_min == full.ties_min && part.ties_max == full.ties_max,
+                         "%s %zu: limiting pairs", what, grids[g]);
+            sx_test_abs(part.min_distance, full.min_distance, 0.0, "%s %zu: min_distance", what,
+                        grids[g]);
+            sx_test_abs(part.min_distance_theta, full.min_distance_theta, 0.0,
+                        "%s %zu: min_distance_theta", what, grids[g]);
+            sx_test_true(part.min_distance_pair == full.min_distance_pair,
+                         "%s %zu: min_distance_pair", what, grids[g]);
+            sx_test_true(evaluated >= grids[g] / 8 && evaluated < grids[g] / 4 + 40,
+                         "%s %zu: %zu angles computed", what, grids[g], evaluated);
+        }
+        sx_clearance_destroy(m);
+    }
+}
+
 /* The minimum along a run is taken over the theta interval it covers (cached sweep
  * angles, the ends, a golden-section search about each local minimum). Against the
  * old per-row minimum (sx_clearance_at at every row): never above it (1e-11 m: two
@@ -891,6 +945,7 @@ int main(void)
     test_symmetry_and_joints();
     test_trajectory();
     test_congruent_pairs();
+    test_sparse_sweep();
     test_trajectory_interval();
     test_case_keys();
     printf("test_clearance: largest error against closed-form distances %.3g m (tolerance %.3g m)\n",
