@@ -411,30 +411,64 @@ int main(int argc, char **argv)
     /* 3b. whole commands as a user runs them (a process each: start-up, case file, solve,
      * CSVs, summary.json with its clearance block); the targets: analytic with all
      * files <= 30 ms median, >= 10x faster than ode --dt 1e-4 */
-    double command_ms[3] = {NAN, NAN, NAN};
+    double command_ms[4] = {NAN, NAN, NAN, NAN};
     if (selected(only, "commands")) {
-        char out_a[700], out_o[700];
+        char out_a[700], out_f[700], out_o[700];
         snprintf(out_a, sizeof out_a, "%s/analytic", tmpdir);
+        snprintf(out_f, sizeof out_f, "%s/analytic-fresh", tmpdir);
         snprintf(out_o, sizeof out_o, "%s/ode", tmpdir);
         char *argv_a[] = {SX_CLI_PATH, "analytic", path, "-o", out_a, "-q", NULL};
+        char *argv_f[] = {SX_CLI_PATH, "analytic", path, "-o", out_f, "-q", NULL};
         char *argv_n[] = {SX_CLI_PATH, "analytic", path, "--no-write", "-q", NULL};
         char *argv_o[] = {SX_CLI_PATH, "ode", path, "--dt", "1e-4", "-o", out_o, NULL};
-        char *const *cmds[3] = {argv_a, argv_n, argv_o};
-        static const char *const names[3] = {"analytic command, all files",
-                                             "analytic command, --no-write",
-                                             "ode command, --dt 1e-4, all files"};
-        const int r = reps < 7 ? reps : 7;
-        for (int k = 0; k < 3; k++) {
+        char *const *cmds[4] = {argv_a, argv_f, argv_n, argv_o};
+        static const char *const names[4] = {
+            "analytic command, all files", "analytic command, all files, new dir",
+            "analytic command, --no-write", "ode command, --dt 1e-4, all files"};
+        enum { CMDS = 4, MAX_REPS = 7 };
+        const int r = reps < MAX_REPS ? reps : MAX_REPS;
+        double ctimes[CMDS][MAX_REPS];
+        for (int k = 0; k < CMDS; k++) {
             run_command(cmds[k]); /* warm-up: page cache, output directory */
-            for (int i = 0; i < r; i++) {
-                times[i] = run_command(cmds[k]);
-                if (times[i] < 0.0) {
+        }
+        /* round robin, so that the load of the machine weighs on all alike */
+        for (int i = 0; i < r; i++) {
+            for (int k = 0; k < CMDS; k++) {
+                if (k == 1) { /* a directory that does not exist yet (removed untimed) */
+                    for (int f = 0; f < SX_RESULT_FILES + 1; f++) {
+                        char file[800];
+                        snprintf(file, sizeof file, "%s/%s", out_f,
+                                 f < SX_RESULT_FILES ? sx_result_file_names[f] : "summary.json");
+                        unlink(file);
+                    }
+                    rmdir(out_f);
+                }
+                ctimes[k][i] = run_command(cmds[k]);
+                if (ctimes[k][i] < 0.0) {
                     fprintf(stderr, "bench: '%s %s %s' failed\n", SX_CLI_PATH, cmds[k][1], path);
                     return 1;
                 }
             }
-            add_row(names[k], c.units, times, r, 0, "whole command, a process each run");
-            command_ms[k] = 1e3 * rows[row_count - 1].median_s;
+        }
+        for (int k = 0; k < CMDS; k++) {
+            double sorted[MAX_REPS];
+            memcpy(sorted, ctimes[k], (size_t)r * sizeof *sorted);
+            command_ms[k] = 1e3 * median(sorted, r);
+        }
+        for (int k = 0; k < CMDS; k++) {
+            char note[160];
+            if (k == 2) {
+                snprintf(note, sizeof note, "whole command, a process each run");
+            } else if (k < 2) {
+                snprintf(note, sizeof note,
+                         "whole command; target <= 30 ms median: %s; ode --dt 1e-4 / this = "
+                         "%.1fx (target >= 10x)",
+                         command_ms[k] <= 30.0 ? "met" : "NOT met", command_ms[3] / command_ms[k]);
+            } else {
+                snprintf(note, sizeof note, "whole command; %.1fx the analytic command's median",
+                         command_ms[3] / command_ms[0]);
+            }
+            add_row(names[k], c.units, ctimes[k], r, 0, note);
         }
     }
 
@@ -564,10 +598,14 @@ int main(int argc, char **argv)
                 ode_exponent);
     }
 #ifdef SX_CLI_PATH
-    if (isfinite(command_ms[0]) && isfinite(command_ms[2])) {
-        fprintf(fm, "Whole analytic command %.1f ms median (target <= 30 ms), %.1fx faster than "
-                    "the whole ode --dt 1e-4 command (target >= 10x).\n",
-                command_ms[0], command_ms[2] / command_ms[0]);
+    if (isfinite(command_ms[0]) && isfinite(command_ms[3])) {
+        fprintf(fm,
+                "Whole analytic command %.1f ms median (%.1f ms into a new directory; target "
+                "<= 30 ms: %s), %.1fx faster than the whole ode --dt 1e-4 command, %.1f ms "
+                "(target >= 10x: %s).\n",
+                command_ms[0], command_ms[1], command_ms[0] <= 30.0 ? "met" : "NOT met",
+                command_ms[3] / command_ms[0], command_ms[3],
+                command_ms[3] >= 10.0 * command_ms[0] ? "met" : "NOT met");
     }
 #endif
     if (isfinite(sweep_speedup)) {

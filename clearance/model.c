@@ -113,7 +113,8 @@ static int congruent_now(const sx_clearance_model *m, int p, int q, int flip, in
                           f * (pb->center[2] - pa->center[2])};
     const double dq[3] = {qb->center[0] - qa->center[0], qb->center[1] - qa->center[1],
                           qb->center[2] - qa->center[2]};
-    return same_solid(pa, qa, flip) && same_solid(pb, qb, flip) && close3(dq, dp, 1.0);
+    /* the offset first: it tells most pairs apart */
+    return close3(dq, dp, 1.0) && same_solid(pa, qa, flip) && same_solid(pb, qb, flip);
 }
 
 static sx_status find_classes(sx_clearance_model *m)
