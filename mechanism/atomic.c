@@ -53,6 +53,7 @@ sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, 
      * (/dev/full) are written in place, never renamed over. */
     struct stat sb;
     af->direct = 0;
+    af->write_errno = 0;
     if (lstat(af->final, &sb) == 0 && S_ISLNK(sb.st_mode)) {
         /* stat follows the kernel's magic links (/proc/self/fd/1 -> pipe:[..]) too; a
          * link into /proc (/dev/stdout) names an open file: written in place */
@@ -105,13 +106,33 @@ sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, 
     return SX_OK;
 }
 
+void sx_atomic_write(sx_atomic_file *af, const char *buf, size_t len)
+{
+    if (af->write_errno != 0 || fflush(af->f) != 0) {
+        af->write_errno = af->write_errno ? af->write_errno : errno ? errno : EIO;
+        return;
+    }
+    while (len > 0) {
+        const ssize_t n = write(fileno(af->f), buf, len);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n <= 0) {
+            af->write_errno = n < 0 ? errno : EIO;
+            return;
+        }
+        buf += n;
+        len -= (size_t)n;
+    }
+}
+
 sx_status sx_atomic_close(sx_atomic_file *af, char *err, size_t errlen)
 {
     /* No fsync: rename(2) already guarantees that a crash of the process never leaves
      * a partial file under the final name; fsync (tens of ms here) would only add
      * durability across a power loss. */
-    int bad = ferror(af->f) || fflush(af->f) != 0;
-    int saved = errno;
+    int bad = af->write_errno != 0 || ferror(af->f) || fflush(af->f) != 0;
+    int saved = af->write_errno ? af->write_errno : errno;
     if (fclose(af->f) != 0 && !bad) {
         bad = 1;
         saved = errno;

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The CSV bodies are cut into chunks of rows (~64 KiB of text), numbered in file order
+/* The CSV bodies are cut into chunks of rows (~128 KiB of text), numbered in file order
  * then row order; the calling thread formats the even chunks and a helper thread the
  * odd ones, each into its own fixed buffer, and each writes its chunk when its turn
  * comes (the number text is most of the cost: ~100 ns per value, ~130 values per row at
@@ -77,7 +77,7 @@ static int csv_format_rows(const sx_result *r, const sx_topology *topo, sx_resul
     return 1;
 }
 
-enum { CSV_CHUNK_BYTES = 1 << 16 };
+enum { CSV_CHUNK_BYTES = 1 << 17 };
 
 /* The chunks of the three files and the turn of the next one to be written. */
 typedef struct csv_stream {
@@ -117,7 +117,7 @@ static void csv_stream_run(csv_stream *s, size_t n0, size_t step, int threaded)
             s->failed = failed;
         }
         if (!s->failed) {
-            fwrite(b.s, 1, b.len, s->af[kind].f); /* errors: ferror at the close */
+            sx_atomic_write(&s->af[kind], b.s, b.len); /* errors: at the close */
             s->turn = n + 1;
         }
         const int stop = s->failed;

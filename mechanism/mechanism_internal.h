@@ -12,6 +12,7 @@ typedef struct sx_atomic_file {
     FILE *f;
     int direct; /* the final name is a device, FIFO or open file (/dev/full, /dev/stdout):
                  * appended to in place, never replaced */
+    int write_errno; /* the first error of sx_atomic_write, reported by the close */
     char tmp[4096];
     char final[4096];
 } sx_atomic_file;
@@ -22,6 +23,9 @@ sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, 
                          size_t errlen);
 /* Close, and rename into place; on a write error the temporary file is removed. */
 sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen);
+/* Append len bytes after what went through af->f, with write(2) (one call for a chunk
+ * of a CSV, no copy into the stdio buffer); an error is reported by the close. */
+void sx_atomic_write(sx_atomic_file *af, const char *buf, size_t len);
 /* The commit in two steps, to rename several files only when all are complete: close
  * (on a write error the temporary file is removed), then rename into place. */
 sx_status sx_atomic_close(sx_atomic_file *af, char *err, size_t errlen);
