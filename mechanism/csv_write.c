@@ -9,11 +9,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The CSV bodies are cut into chunks of rows (~128 KiB of text), numbered in file order
- * then row order; the calling thread formats the even chunks and a helper thread the
- * odd ones, each into its own fixed buffer, and each writes its chunk when its turn
- * comes (the number text is most of the cost: ~100 ns per value, ~130 values per row at
- * N = 4). No buffer grows: the pages stay hot (a fresh page costs ~10 us on a VM). */
+/* The CSV bodies are cut into chunks of rows (~64 KiB of text), numbered in file order
+ * then row order. Two threads (the calling one and a helper) take the next chunk to
+ * format into one of a few reused slots, and whichever finds the next chunk in order
+ * formatted writes it (the number text is most of the cost: ~100 ns per value, ~130
+ * values per row at N = 4). No buffer grows: the pages stay hot (a fresh page costs
+ * ~10 us on this VM). */
 
 /* Room in a CSV body (an sx_text) for `values` more numbers and a newline. */
 static int text_reserve(sx_text *b, size_t values)
@@ -77,64 +78,100 @@ static int csv_format_rows(const sx_result *r, const sx_topology *topo, sx_resul
     return 1;
 }
 
-enum { CSV_CHUNK_BYTES = 1 << 17 };
+enum { CSV_CHUNK_BYTES = 1 << 16, CSV_SLOTS = 4 };
 
-/* The chunks of the three files and the turn of the next one to be written. */
+/* The chunks of the three files, in order; the slots of the chunks formatted and not
+ * yet written (chunk n in slot n % CSV_SLOTS). */
 typedef struct csv_stream {
     const sx_result *r;
     const sx_topology *topo;
-    sx_atomic_file *af;                /* the three open temporary files */
+    sx_atomic_file *af;                 /* the three open temporary files */
     size_t chunk_rows[SX_RESULT_FILES]; /* rows per chunk of each file */
-    size_t first[SX_RESULT_FILES + 1]; /* first chunk number of each file; [3] = total */
-    size_t turn;                       /* the chunk to be written next (under lock) */
-    int failed;                        /* 1 out of memory, 2 interrupted (under lock) */
+    size_t first[SX_RESULT_FILES + 1];  /* first chunk number of each file; [3] = total */
+    sx_text slot[CSV_SLOTS];
+    int ready[CSV_SLOTS]; /* formatted, to be written (under lock, like the rest) */
+    size_t claimed;       /* the next chunk to be formatted */
+    size_t written;       /* the next chunk to be written */
+    int writing;          /* a thread is writing chunk `written` */
+    int failed;           /* 1 out of memory, 2 interrupted */
+    int threaded;
     pthread_mutex_t lock;
     pthread_cond_t moved;
 } csv_stream;
 
-/* Format and write chunks n0, n0 + step, ...; with two threads each write waits for its
- * turn. */
-static void csv_stream_run(csv_stream *s, size_t n0, size_t step, int threaded)
+static int chunk_kind(const csv_stream *s, size_t n)
 {
-    sx_text b = {0};
-    for (size_t n = n0; n < s->first[SX_RESULT_FILES]; n += step) {
-        int kind = 0;
-        while (n >= s->first[kind + 1]) {
-            kind++;
-        }
-        const size_t k0 = (n - s->first[kind]) * s->chunk_rows[kind];
-        const size_t k1 = k0 + s->chunk_rows[kind] < s->r->rows ? k0 + s->chunk_rows[kind]
-                                                                 : s->r->rows;
-        b.len = 0;
-        const int failed = sx_interrupted() ? 2 : !csv_format_rows(s->r, s->topo, kind, k0, k1, &b);
-        if (threaded) {
-            pthread_mutex_lock(&s->lock);
-            while (s->turn != n && !s->failed) {
-                pthread_cond_wait(&s->moved, &s->lock);
-            }
-        }
-        if (!s->failed && failed) {
-            s->failed = failed;
-        }
-        if (!s->failed) {
-            sx_atomic_write(&s->af[kind], b.s, b.len); /* errors: at the close */
-            s->turn = n + 1;
-        }
-        const int stop = s->failed;
-        if (threaded) {
+    int kind = 0;
+    while (n >= s->first[kind + 1]) {
+        kind++;
+    }
+    return kind;
+}
+
+static void stream_lock(csv_stream *s)
+{
+    if (s->threaded) {
+        pthread_mutex_lock(&s->lock);
+    }
+}
+
+static void stream_unlock(csv_stream *s, int moved)
+{
+    if (s->threaded) {
+        if (moved) {
             pthread_cond_broadcast(&s->moved);
-            pthread_mutex_unlock(&s->lock);
         }
-        if (stop) {
-            break;
+        pthread_mutex_unlock(&s->lock);
+    }
+}
+
+/* Each thread, until every chunk is written: write the next chunk if it is formatted
+ * and nobody writes, else format the next unclaimed chunk if a slot is free, else
+ * wait. Neither thread waits for the other while there is work (a thread the machine
+ * preempts holds up only the write of its own chunk). */
+static void csv_stream_run(csv_stream *s)
+{
+    const size_t total = s->first[SX_RESULT_FILES];
+    stream_lock(s);
+    while (!s->failed && s->written < total) {
+        const size_t w = s->written, n = s->claimed;
+        if (!s->writing && s->ready[w % CSV_SLOTS]) {
+            s->writing = 1;
+            stream_unlock(s, 0);
+            const sx_text *b = &s->slot[w % CSV_SLOTS];
+            sx_atomic_write(&s->af[chunk_kind(s, w)], b->s, b->len); /* errors: at the close */
+            stream_lock(s);
+            s->ready[w % CSV_SLOTS] = 0;
+            s->written = w + 1;
+            s->writing = 0;
+        } else if (n < total && n - w < CSV_SLOTS) {
+            s->claimed = n + 1;
+            stream_unlock(s, 0);
+            const int kind = chunk_kind(s, n);
+            const size_t k0 = (n - s->first[kind]) * s->chunk_rows[kind];
+            const size_t k1 = k0 + s->chunk_rows[kind] < s->r->rows ? k0 + s->chunk_rows[kind]
+                                                                     : s->r->rows;
+            sx_text *b = &s->slot[n % CSV_SLOTS];
+            b->len = 0;
+            const int failed =
+                sx_interrupted() ? 2 : !csv_format_rows(s->r, s->topo, kind, k0, k1, b);
+            stream_lock(s);
+            s->failed = s->failed ? s->failed : failed;
+            s->ready[n % CSV_SLOTS] = !failed;
+        } else {
+            pthread_cond_wait(&s->moved, &s->lock); /* only with two threads */
+            continue;
+        }
+        if (s->threaded) {
+            pthread_cond_broadcast(&s->moved);
         }
     }
-    free(b.s);
+    stream_unlock(s, 1);
 }
 
 static void *csv_helper_run(void *arg)
 {
-    csv_stream_run(arg, 1, 2, 1);
+    csv_stream_run(arg);
     return NULL;
 }
 
@@ -183,6 +220,7 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
         }
     }
     csv_stream s = {.r = r, .topo = topo, .af = af};
+    /* zeroed slots: sx_text buffers allocated at the first chunk, then reused */
     for (int i = 0; i < SX_RESULT_FILES; i++) {
         const size_t row_bytes = (size_t)sx_result_file_columns(topo, i) * 20;
         s.chunk_rows[i] = row_bytes < CSV_CHUNK_BYTES ? CSV_CHUNK_BYTES / row_bytes : 1;
@@ -192,8 +230,10 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
     int threaded = 0;
     if (st == SX_OK && s.first[SX_RESULT_FILES] >= 4 && pthread_mutex_init(&s.lock, NULL) == 0) {
         if (pthread_cond_init(&s.moved, NULL) == 0) {
+            s.threaded = 1; /* before the helper reads it */
             threaded = pthread_create(&thread, NULL, csv_helper_run, &s) == 0;
             if (!threaded) {
+                s.threaded = 0;
                 pthread_cond_destroy(&s.moved);
             }
         }
@@ -202,12 +242,15 @@ sx_status sx_result_write(const sx_result *r, const sx_topology *topo, const cha
         }
     }
     if (st == SX_OK) {
-        csv_stream_run(&s, 0, threaded ? 2 : 1, threaded);
+        csv_stream_run(&s);
     }
     if (threaded) {
         pthread_join(thread, NULL);
         pthread_cond_destroy(&s.moved);
         pthread_mutex_destroy(&s.lock);
+    }
+    for (int i = 0; i < CSV_SLOTS; i++) {
+        free(s.slot[i].s);
     }
     if (st == SX_OK && s.failed) {
         st = s.failed == 2 ? SX_ERR_INTERRUPTED : SX_ERR_NOMEM;
