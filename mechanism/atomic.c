@@ -53,6 +53,7 @@ sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, 
      * (/dev/full) are written in place, never renamed over. */
     struct stat sb;
     af->direct = 0;
+    af->write_errno = 0;
     if (lstat(af->final, &sb) == 0 && S_ISLNK(sb.st_mode)) {
         /* stat follows the kernel's magic links (/proc/self/fd/1 -> pipe:[..]) too; a
          * link into /proc (/dev/stdout) names an open file: written in place */
@@ -102,35 +103,62 @@ sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, 
         snprintf(err, errlen, "%s: cannot open file: %s", af->final, strerror(errno));
         return SX_ERR_IO;
     }
-    /* one write(2) per MiB rather than per 4 KiB: the CSVs are megabytes */
-    setvbuf(af->f, NULL, _IOFBF, (size_t)1 << 20);
     return SX_OK;
 }
 
-sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen)
+void sx_atomic_write(sx_atomic_file *af, const char *buf, size_t len)
+{
+    if (af->write_errno != 0 || fflush(af->f) != 0) {
+        af->write_errno = af->write_errno ? af->write_errno : errno ? errno : EIO;
+        return;
+    }
+    while (len > 0) {
+        const ssize_t n = write(fileno(af->f), buf, len);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n <= 0) {
+            af->write_errno = n < 0 ? errno : EIO;
+            return;
+        }
+        buf += n;
+        len -= (size_t)n;
+    }
+}
+
+sx_status sx_atomic_close(sx_atomic_file *af, char *err, size_t errlen)
 {
     /* No fsync: rename(2) already guarantees that a crash of the process never leaves
      * a partial file under the final name; fsync (tens of ms here) would only add
      * durability across a power loss. */
-    int bad = ferror(af->f) || fflush(af->f) != 0;
-    int saved = errno;
+    int bad = af->write_errno != 0 || ferror(af->f) || fflush(af->f) != 0;
+    int saved = af->write_errno ? af->write_errno : errno;
     if (fclose(af->f) != 0 && !bad) {
         bad = 1;
         saved = errno;
     }
     af->f = NULL;
     if (bad) {
-        if (!af->direct) {
-            unlink(af->tmp);
-        }
+        sx_atomic_discard(af);
         snprintf(err, errlen, "%s: write failed: %s", af->final, strerror(saved ? saved : EIO));
         return SX_ERR_IO;
     }
-    if (af->direct) {
-        return SX_OK;
+    return SX_OK;
+}
+
+sx_status sx_atomic_rename(sx_atomic_file *af, char *err, size_t errlen)
+{
+    /* A previous result is unlinked first, not renamed over: on ext4, renaming over a
+     * file starts the new file's writeback (auto_da_alloc), and freeing the old one
+     * then waits for that of the last run (~35 ms for the paper case's CSVs on this VM;
+     * an unlinked file's dirty pages are only dropped). For an instant the name is
+     * missing; it never names a partial file. */
+    struct stat sb;
+    if (!af->direct && lstat(af->final, &sb) == 0 && S_ISREG(sb.st_mode)) {
+        unlink(af->final);
     }
-    if (rename(af->tmp, af->final) != 0) {
-        saved = errno;
+    if (!af->direct && rename(af->tmp, af->final) != 0) {
+        const int saved = errno;
         unlink(af->tmp);
         snprintf(err, errlen, "%s: cannot rename into place: %s", af->final, strerror(saved));
         return SX_ERR_IO;
@@ -138,13 +166,24 @@ sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen)
     return SX_OK;
 }
 
+sx_status sx_atomic_commit(sx_atomic_file *af, char *err, size_t errlen)
+{
+    sx_status st = sx_atomic_close(af, err, errlen);
+    return st == SX_OK ? sx_atomic_rename(af, err, errlen) : st;
+}
+
+void sx_atomic_discard(sx_atomic_file *af)
+{
+    if (!af->direct) {
+        unlink(af->tmp);
+    }
+}
+
 void sx_atomic_abandon(sx_atomic_file *af)
 {
     fclose(af->f);
     af->f = NULL;
-    if (!af->direct) {
-        unlink(af->tmp);
-    }
+    sx_atomic_discard(af);
 }
 
 sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text, char *err,
