@@ -1,10 +1,11 @@
-/* clearance_summary.c -- the clearance block of a model run's summary.json: usable
+/* clearance_summary.c -- a model run's summary.json: the clearance block (usable
  * theta range, minimum clearance along the trajectory and its instant, and a warning
  * naming the limiting pair when theta0 or theta_stop lies outside the usable range.
  * The models never link clearance/: the CLI adds the block to their summaries. */
 #include "commands.h"
 
 #include "clearance.h"
+#include "compare.h"
 
 #include <cjson/cJSON.h>
 #include <string.h>
@@ -31,4 +32,14 @@ void sx_cli_clearance_summary(cJSON *summary, const sx_case *c, const sx_result 
 void sx_cli_clearance_block(cJSON *summary, const sx_case *c, const sx_result *r)
 {
     add_block(summary, c, r, 0);
+}
+
+sx_status sx_cli_write_summary(cJSON *summary, const char *dir, char *err, size_t errlen)
+{
+    if (sx_interrupted()) {
+        snprintf(err, errlen, "%s: interrupted by signal %d: summary.json not written", dir,
+                 sx_interrupted());
+        return SX_ERR_INTERRUPTED;
+    }
+    return sx_compare_json_write(summary, dir, SX_SUMMARY_FILE, err, errlen);
 }

@@ -122,7 +122,7 @@ int sx_cmd_analytic(int argc, char **argv)
                                     write_s);
         }
         if (st == SX_OK) {
-            st = sx_compare_json_write(summary, outdir, SX_SUMMARY_FILE, err, sizeof err);
+            st = sx_cli_write_summary(summary, outdir, err, sizeof err);
         }
         cJSON_Delete(summary);
         if (st != SX_OK) {

@@ -70,7 +70,7 @@ static int write_summary(const char *dir, const sx_case *c, const sx_odesim_opti
         sx_cli_clearance_summary(root, c, res);
     }
     char err[SX_ERRLEN];
-    sx_status s = sx_compare_json_write(root, dir, SX_SUMMARY_FILE, err, sizeof err);
+    sx_status s = sx_cli_write_summary(root, dir, err, sizeof err);
     cJSON_Delete(root);
     if (s != SX_OK) {
         sx_cli_error("%s", err);

@@ -69,4 +69,9 @@ struct cJSON;
 void sx_cli_clearance_summary(struct cJSON *summary, const sx_case *c, const sx_result *r);
 void sx_cli_clearance_block(struct cJSON *summary, const sx_case *c, const sx_result *r);
 
+/* Write a run's summary.json into dir, last: after a SIGINT/SIGTERM (one that came while
+ * the CSVs were written or the clearance block computed) it is not written and
+ * SX_ERR_INTERRUPTED says so, so that the command exits 130. */
+sx_status sx_cli_write_summary(struct cJSON *summary, const char *dir, char *err, size_t errlen);
+
 #endif
