@@ -118,6 +118,7 @@ static sx_status locate_event(event_ctx *e, double h, double *tau_out, double y_
 /* Per-row work shared by samples and the stop instant. */
 typedef struct recorder {
     const sx_case *c;
+    const sx_topology *topo;
     const sx_analytic_options *opt;
     const sx_eom *eom;
     sx_ic *ic;
@@ -143,6 +144,7 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
     r->theta[row] = y[0];
     r->omega[row] = y[1];
     r->delta[row] = delta;
+    r->drive_force[row] = sx_drive_force(rec->c, t);
     /* energy balance: kinetic energy gained = work of the loads */
     const double work = sx_load_work(rec->ic0, rec->ic); /* ic is at theta */
     const double energy = sx_kinetic_energy(rec->ic, y[1]);
@@ -165,6 +167,7 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
         return st;
     }
     rec->stats->k0_residual_max = fmax(rec->stats->k0_residual_max, fabs(k0_residual));
+    sx_result_base_from_row(r, rec->topo, row);
     return SX_OK;
 }
 
@@ -289,7 +292,7 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         goto done;
     }
     const double load_scale = sx_case_load_scale(c); /* energy scale floor */
-    recorder rec = {c, opt, &ctx.eom, ic, ic0, out, stats, 0.0, load_scale, 0.0};
+    recorder rec = {c, topo, opt, &ctx.eom, ic, ic0, out, stats, 0.0, load_scale, 0.0};
     /* every sample up to t_end plus the stop row, in one allocation */
     if (sx_result_reserve(out, (size_t)ceil(c->t_end / c->sample_interval) + 2) != SX_OK) {
         snprintf(err, errlen, "out of memory for %.0f samples", c->t_end / c->sample_interval);

@@ -17,6 +17,8 @@ static void copy_row(const sx_result *in, size_t k, sx_result *out, size_t row,
     memcpy(sx_result_force(out, row, 0), sx_result_force(in, k, 0),
            (size_t)topo->joint_count * 2 * sizeof(double));
     out->prism_x[row] = in->prism_x[k];
+    out->drive_force[row] = in->drive_force[k];
+    memcpy(sx_result_base(out, row), sx_result_base(in, k), SX_BASE_FIELDS * sizeof(double));
 }
 
 sx_status sx_compare_decimate(const sx_result *in, const sx_topology *topo, size_t every,

@@ -11,7 +11,15 @@
 #include <string.h>
 #include <sys/stat.h>
 
-typedef enum key_type { KEY_INT, KEY_DOUBLE, KEY_INTEGRATOR, KEY_SECTION } key_type;
+typedef enum key_type {
+    KEY_INT,
+    KEY_DOUBLE,
+    KEY_INTEGRATOR,
+    KEY_SECTION,
+    KEY_DRIVE_MODE,
+    KEY_PROFILE,
+    KEY_PATH
+} key_type;
 
 typedef struct key_spec {
     const char *section;
@@ -31,11 +39,21 @@ static const key_spec case_keys[] = {
     KEY("mechanism", "pole_mass", KEY_DOUBLE, pole_mass, 0),
     KEY("mechanism", "pole_density", KEY_DOUBLE, pole_density, 0),
     KEY("mechanism", "slider_mass", KEY_DOUBLE, slider_mass, 0),
-    KEY("load", "slider_force", KEY_DOUBLE, slider_force, 1),
+    KEY("mechanism", "pivot_stiffness", KEY_DOUBLE, pivot_stiffness, 0),
+    KEY("mechanism", "pivot_free_angle", KEY_DOUBLE, pivot_free_angle, 0),
+    KEY("mechanism", "pivot_damping", KEY_DOUBLE, pivot_damping, 0),
+    KEY("load", "slider_force", KEY_DOUBLE, slider_force, 0), /* required in force mode */
     KEY("load", "tip_force_i_x", KEY_DOUBLE, tip_force_i[0], 0),
     KEY("load", "tip_force_i_y", KEY_DOUBLE, tip_force_i[1], 0),
     KEY("load", "tip_force_j_x", KEY_DOUBLE, tip_force_j[0], 0),
     KEY("load", "tip_force_j_y", KEY_DOUBLE, tip_force_j[1], 0),
+    KEY("load", "gravity_x", KEY_DOUBLE, gravity[0], 0),
+    KEY("load", "gravity_y", KEY_DOUBLE, gravity[1], 0),
+    /* [drive]: the drive law (all optional; mode force by default) */
+    KEY("drive", "mode", KEY_DRIVE_MODE, drive_mode, 0),
+    KEY("drive", "force_table", KEY_PATH, force_table_path, 0),
+    KEY("drive", "motion_profile", KEY_PROFILE, motion_profile, 0),
+    KEY("drive", "motion_time", KEY_DOUBLE, motion_time, 0),
     KEY("initial", "theta", KEY_DOUBLE, theta0, 1),
     KEY("initial", "omega", KEY_DOUBLE, omega0, 0),
     KEY("run", "theta_stop", KEY_DOUBLE, theta_stop, 1),
@@ -302,8 +320,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
                           near);
             } else {
                 set_error(s, s->lineno,
-                          "[%s]: unknown section; expected mechanism, load, initial, run, "
-                          "tolerances or geometry",
+                          "[%s]: unknown section; expected mechanism, load, drive, initial, "
+                          "run, tolerances or geometry",
                           section);
             }
         } else {
@@ -346,6 +364,34 @@ static int on_key(void *user, const char *section, const char *name, const char 
         } else {
             set_error(s, s->lineno, "%s: expected capsule, cylinder or box, got '%s'", name,
                       value);
+        }
+        break;
+    case KEY_DRIVE_MODE:
+        if (strcmp(value, "force") == 0) {
+            s->c->drive_mode = SX_DRIVE_FORCE;
+        } else if (strcmp(value, "table") == 0) {
+            s->c->drive_mode = SX_DRIVE_TABLE;
+        } else if (strcmp(value, "motion") == 0) {
+            s->c->drive_mode = SX_DRIVE_MOTION;
+        } else {
+            set_error(s, s->lineno, "%s: expected force, table or motion, got '%s'", name, value);
+        }
+        break;
+    case KEY_PROFILE:
+        if (strcmp(value, "cycloidal") == 0) {
+            s->c->motion_profile = SX_MOTION_CYCLOIDAL;
+        } else if (strcmp(value, "quintic") == 0) {
+            s->c->motion_profile = SX_MOTION_QUINTIC;
+        } else {
+            set_error(s, s->lineno, "%s: expected cycloidal or quintic, got '%s'", name, value);
+        }
+        break;
+    case KEY_PATH:
+        if (*value == '\0' || strlen(value) >= sizeof s->c->force_table_path / 2) {
+            set_error(s, s->lineno, "%s: expected a file name (CSV t,F) of 1 to %zu characters",
+                      name, sizeof s->c->force_table_path / 2 - 1);
+        } else {
+            snprintf(s->c->force_table_path, sizeof s->c->force_table_path, "%s", value);
         }
         break;
     }
@@ -392,6 +438,9 @@ void sx_case_default(sx_case *c)
     c->tolerance = 1e-12;
     c->rk4_step = 1e-5;
     c->integrator = SX_INTEGRATOR_RK8PD;
+    c->drive_mode = SX_DRIVE_FORCE;
+    c->motion_profile = SX_MOTION_CYCLOIDAL;
+    c->motion_time = NAN;
     /* [tolerances]: not checked unless given */
     c->tolerances.theta_rel = c->tolerances.omega_rel = c->tolerances.delta_rel = NAN;
     c->tolerances.position_rel = c->tolerances.velocity_rel = NAN;
@@ -536,8 +585,71 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
         FAIL("mechanism", "slider_mass", "expected a mass >= 0 kg, got %s",
              SHOWN("mechanism", "slider_mass", c->slider_mass));
     }
-    if (!isfinite(c->slider_force)) {
-        FAIL("load", "slider_force", "expected a finite force in N");
+    if (!(c->pivot_stiffness >= 0.0)) {
+        FAIL("mechanism", "pivot_stiffness", "expected a stiffness >= 0 N m/rad, got %s",
+             SHOWN("mechanism", "pivot_stiffness", c->pivot_stiffness));
+    }
+    if (!isfinite(c->pivot_free_angle)) {
+        FAIL("mechanism", "pivot_free_angle", "expected a finite angle in rad");
+    }
+    if (!(c->pivot_damping >= 0.0)) {
+        FAIL("mechanism", "pivot_damping", "expected a damping >= 0 N m s/rad, got %s",
+             SHOWN("mechanism", "pivot_damping", c->pivot_damping));
+    }
+    if (!isfinite(c->gravity[0]) || !isfinite(c->gravity[1])) {
+        FAIL("load", isfinite(c->gravity[0]) ? "gravity_y" : "gravity_x",
+             "expected a finite acceleration in m/s^2");
+    }
+    /* [drive]: each mode's keys, and no key the mode would leave unused */
+    const char *mode = sx_drive_mode_name(c->drive_mode);
+    if (c->drive_mode == SX_DRIVE_FORCE) {
+        if (s != NULL && !given(s, "load", "slider_force") && !section_seen(s, "load")) {
+            FAIL("load", "slider_force",
+                 "missing; this key is required and the section [load] is missing");
+        }
+        if (s != NULL && !given(s, "load", "slider_force")) {
+            FAIL("load", "slider_force",
+                 "missing in [load]; this key is required (or set [drive] mode = table or "
+                 "motion)");
+        }
+        if (!isfinite(c->slider_force)) {
+            FAIL("load", "slider_force", "expected a finite force in N");
+        }
+    } else if (s != NULL && given(s, "load", "slider_force")) {
+        FAIL("load", "slider_force",
+             "not used with [drive] mode = %s (it would be silently ignored); remove it", mode);
+    }
+    if (s != NULL && c->drive_mode != SX_DRIVE_TABLE && given(s, "drive", "force_table")) {
+        FAIL("drive", "force_table", "only used with mode = table, got mode = %s", mode);
+    }
+    if (s != NULL && c->drive_mode != SX_DRIVE_MOTION) {
+        if (given(s, "drive", "motion_profile")) {
+            FAIL("drive", "motion_profile", "only used with mode = motion, got mode = %s", mode);
+        }
+        if (given(s, "drive", "motion_time")) {
+            FAIL("drive", "motion_time", "only used with mode = motion, got mode = %s", mode);
+        }
+    }
+    if (c->drive_mode == SX_DRIVE_TABLE && s != NULL && !given(s, "drive", "force_table")) {
+        FAIL("drive", "force_table", "missing; mode = table needs a CSV file t,F");
+    }
+    if (c->drive_mode == SX_DRIVE_TABLE && s == NULL && c->force_table_rows < 2) {
+        FAIL("drive", "force_table", "expected a table of at least two rows, got %d",
+             c->force_table_rows);
+    }
+    if (c->drive_mode == SX_DRIVE_MOTION) {
+        if (s != NULL && !given(s, "drive", "motion_time")) {
+            FAIL("drive", "motion_time", "missing; mode = motion needs the deployment time T > 0 s");
+        }
+        if (!(c->motion_time > 0.0)) {
+            FAIL("drive", "motion_time", "expected a time > 0 s, got %s",
+                 SHOWN("drive", "motion_time", c->motion_time));
+        }
+        if (c->omega0 != 0.0) {
+            FAIL("initial", "omega",
+                 "expected 0 with [drive] mode = motion (the profile starts at rest), got %s",
+                 SHOWN("initial", "omega", c->omega0));
+        }
     }
     if (!(c->theta0 > 0.0 && c->theta0 < pi)) {
         FAIL("initial", "theta", "expected an angle in (0, pi) rad, got %s",
@@ -562,7 +674,7 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
              SHOWN("run", "sample_interval", c->sample_interval));
     }
     /* the rows are kept in memory: at most 1e8 values (800 MB) */
-    const double row_values = 5.0 + 6.0 * (3.0 * c->units + 2.0) + 6.0 * c->units;
+    const double row_values = 9.0 + 6.0 * (3.0 * c->units + 2.0) + 6.0 * c->units;
     if ((c->t_end / c->sample_interval + 2.0) * row_values > 1e8) {
         FAIL("run", "sample_interval",
              "expected at most %.0f samples up to t_end for %d units (results are kept in "
@@ -623,6 +735,40 @@ sx_status sx_case_validate(const sx_case *c, char *err, size_t errlen)
     return check_ranges(c, NULL, err, errlen);
 }
 
+/* The force table, its path taken relative to the case file's folder. A table that
+ * cannot be opened is bad input of the force_table key (its line in the case file). */
+static sx_status read_table(sx_case *c, const char *name, int line, char *err, size_t errlen)
+{
+    char typed[sizeof c->force_table_path];
+    snprintf(typed, sizeof typed, "%s", c->force_table_path);
+    const char *slash = strrchr(name, '/');
+    if (typed[0] != '/' && slash != NULL) {
+        const int n = snprintf(c->force_table_path, sizeof c->force_table_path, "%.*s/%s",
+                               (int)(slash - name), name, typed);
+        if (n < 0 || (size_t)n >= sizeof c->force_table_path) {
+            snprintf(err, errlen, "%s:%d: force_table: path longer than %zu characters", name,
+                     line, sizeof c->force_table_path - 1);
+            return SX_ERR_INPUT;
+        }
+    }
+    struct stat info;
+    if (stat(c->force_table_path, &info) == 0 && S_ISDIR(info.st_mode)) {
+        snprintf(err, errlen, "%s:%d: force_table: '%s' is a directory; expected a CSV file t,F",
+                 name, line, typed);
+        return SX_ERR_INPUT;
+    }
+    char inner[SX_ERRLEN];
+    sx_status st = sx_force_table_read(c, inner, sizeof inner);
+    if (st == SX_ERR_IO) { /* no line of the table to point at: the key's line */
+        snprintf(err, errlen, "%s:%d: force_table: %s", name, line, inner);
+        return SX_ERR_INPUT;
+    }
+    if (st != SX_OK) {
+        snprintf(err, errlen, "%s", inner);
+    }
+    return st;
+}
+
 /* Parse an open stream; `name` is the file name for messages. */
 static sx_status case_parse(FILE *file, const char *name, sx_case *c, char *err, size_t errlen)
 {
@@ -653,6 +799,12 @@ static sx_status case_parse(FILE *file, const char *name, sx_case *c, char *err,
     st = check_ranges(c, &s, err, errlen);
     if (st != SX_OK) {
         return st;
+    }
+    if (c->drive_mode == SX_DRIVE_TABLE) {
+        st = read_table(c, name, line_of(&s, "drive", "force_table"), err, errlen);
+        if (st != SX_OK) {
+            return st;
+        }
     }
     if (c->mass_from_density) {
         const double pi = 3.14159265358979323846;
@@ -709,9 +861,19 @@ double sx_case_pole_inertia(const sx_case *c)
 
 double sx_case_load_scale(const sx_case *c)
 {
-    return (fabs(c->slider_force) + hypot(c->tip_force_i[0], c->tip_force_i[1]) +
-            hypot(c->tip_force_j[0], c->tip_force_j[1])) *
-           c->pole_length;
+    double drive = 0.0; /* motion mode: F is an output */
+    if (c->drive_mode == SX_DRIVE_FORCE) {
+        drive = fabs(c->slider_force);
+    }
+    for (int k = 0; c->drive_mode == SX_DRIVE_TABLE && k < c->force_table_rows; k++) {
+        drive = fmax(drive, fabs(c->force_table_f[k]));
+    }
+    const double weight = (2.0 * c->units * c->pole_mass + c->slider_mass) *
+                          hypot(c->gravity[0], c->gravity[1]);
+    return (drive + hypot(c->tip_force_i[0], c->tip_force_i[1]) +
+            hypot(c->tip_force_j[0], c->tip_force_j[1]) + weight) *
+               c->pole_length +
+           c->pivot_stiffness * c->units; /* a spring's energy at 1 rad from free */
 }
 
 cJSON *sx_case_to_json(const sx_case *c)
@@ -731,12 +893,29 @@ cJSON *sx_case_to_json(const sx_case *c)
     }
     cJSON_AddNumberToObject(mech, "pole_inertia", sx_case_pole_inertia(c));
     cJSON_AddNumberToObject(mech, "slider_mass", c->slider_mass);
+    cJSON_AddNumberToObject(mech, "pivot_stiffness", c->pivot_stiffness);
+    cJSON_AddNumberToObject(mech, "pivot_free_angle", c->pivot_free_angle);
+    cJSON_AddNumberToObject(mech, "pivot_damping", c->pivot_damping);
     cJSON *load = cJSON_AddObjectToObject(o, "load");
-    cJSON_AddNumberToObject(load, "slider_force", c->slider_force);
+    if (c->drive_mode == SX_DRIVE_FORCE) {
+        cJSON_AddNumberToObject(load, "slider_force", c->slider_force);
+    }
     cJSON_AddNumberToObject(load, "tip_force_i_x", c->tip_force_i[0]);
     cJSON_AddNumberToObject(load, "tip_force_i_y", c->tip_force_i[1]);
     cJSON_AddNumberToObject(load, "tip_force_j_x", c->tip_force_j[0]);
     cJSON_AddNumberToObject(load, "tip_force_j_y", c->tip_force_j[1]);
+    cJSON_AddNumberToObject(load, "gravity_x", c->gravity[0]);
+    cJSON_AddNumberToObject(load, "gravity_y", c->gravity[1]);
+    cJSON *drive = cJSON_AddObjectToObject(o, "drive");
+    cJSON_AddStringToObject(drive, "mode", sx_drive_mode_name(c->drive_mode));
+    if (c->drive_mode == SX_DRIVE_TABLE) {
+        cJSON_AddStringToObject(drive, "force_table", c->force_table_path);
+        cJSON_AddNumberToObject(drive, "force_table_rows", c->force_table_rows);
+    } else if (c->drive_mode == SX_DRIVE_MOTION) {
+        cJSON_AddStringToObject(drive, "motion_profile",
+                                sx_motion_profile_name(c->motion_profile));
+        cJSON_AddNumberToObject(drive, "motion_time", c->motion_time);
+    }
     cJSON *init = cJSON_AddObjectToObject(o, "initial");
     cJSON_AddNumberToObject(init, "theta", c->theta0);
     cJSON_AddNumberToObject(init, "omega", c->omega0);

@@ -234,11 +234,11 @@ sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_ou
         snprintf(err, errlen, "%s: out of memory", dir);
         goto done;
     }
-    for (int c = 0; c < 4 && st == SX_OK; c++) {
+    for (int c = 0; c < SX_TRAJECTORY_COLUMNS && st == SX_OK; c++) {
         st = csv_expect(&tab[0], c, sx_trajectory_column_names[c], err, errlen);
     }
-    if (st == SX_OK && tab[0].cols != 4) {
-        st = csv_expect(&tab[0], 4, "(end of header)", err, errlen);
+    if (st == SX_OK && tab[0].cols != SX_TRAJECTORY_COLUMNS) {
+        st = csv_expect(&tab[0], SX_TRAJECTORY_COLUMNS, "(end of header)", err, errlen);
     }
     st = st == SX_OK ? csv_expect(&tab[1], 0, "t", err, errlen) : st;
     for (int p = 0; p < topo->point_count && st == SX_OK; p++) {
@@ -259,9 +259,14 @@ sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_ou
     if (st == SX_OK) {
         st = csv_expect(&tab[2], 1 + 3 * topo->joint_count, SX_PRISM_COLUMN, err, errlen);
     }
-    if (st == SX_OK && tab[2].cols != 2 + 3 * topo->joint_count) {
+    for (int q = 0; q < SX_BASE_FIELDS && st == SX_OK; q++) {
+        st = csv_expect(&tab[2], 2 + 3 * topo->joint_count + q, sx_base_column_names[q], err,
+                        errlen);
+    }
+    const int force_cols = sx_result_file_columns(topo, SX_FILE_FORCES);
+    if (st == SX_OK && tab[2].cols != force_cols) {
         snprintf(err, errlen, "%s:1: %d columns; expected %d", tab[2].path, tab[2].cols,
-                 2 + 3 * topo->joint_count);
+                 force_cols);
         st = SX_ERR_INPUT;
     }
     for (int i = 1; i < SX_RESULT_FILES && st == SX_OK; i++) {
@@ -278,7 +283,7 @@ sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_ou
             snprintf(err, errlen, "%s: out of memory", dir);
             break;
         }
-        const double *tr = tab[0].values + k * 4;
+        const double *tr = tab[0].values + k * SX_TRAJECTORY_COLUMNS;
         const double *hr = tab[1].values + k * (size_t)tab[1].cols;
         const double *fr = tab[2].values + k * (size_t)tab[2].cols;
         for (int i = 1; i < SX_RESULT_FILES; i++) {
@@ -298,6 +303,7 @@ sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_ou
         r->theta[row] = tr[1];
         r->omega[row] = tr[2];
         r->delta[row] = tr[3];
+        r->drive_force[row] = tr[4];
         memcpy(sx_result_hinge(r, row, 0), hr + 1,
                (size_t)topo->point_count * SX_HINGE_FIELDS * sizeof(double));
         for (int j = 0; j < topo->joint_count; j++) {
@@ -306,6 +312,8 @@ sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_ou
             fo[1] = fr[2 + 3 * j];
         }
         r->prism_x[row] = fr[1 + 3 * topo->joint_count];
+        memcpy(sx_result_base(r, row), fr + 2 + 3 * topo->joint_count,
+               SX_BASE_FIELDS * sizeof(double));
     }
 done:
     for (int i = 0; i < SX_RESULT_FILES; i++) {

@@ -56,6 +56,7 @@ static int csv_format_rows(const sx_result *r, const sx_topology *topo, sx_resul
             text_put(b, r->theta[k], 0);
             text_put(b, r->omega[k], 0);
             text_put(b, r->delta[k], 0);
+            text_put(b, r->drive_force[k], 0);
         } else if (kind == SX_FILE_HINGES) {
             const double *h = sx_result_hinge(r, k, 0);
             for (size_t i = 0; i + 1 < values; i++) {
@@ -69,6 +70,9 @@ static int csv_format_rows(const sx_result *r, const sx_topology *topo, sx_resul
                 text_put(b, hypot(fo[0], fo[1]), 0);
             }
             text_put(b, r->prism_x[k], 0);
+            for (int q = 0; q < SX_BASE_FIELDS; q++) {
+                text_put(b, sx_result_base(r, k)[q], 0);
+            }
         }
         b->s[b->len++] = '\n';
     }
@@ -130,7 +134,11 @@ static void csv_header(FILE *f, sx_result_file kind, const sx_topology *topo)
                 fprintf(f, ",%s_%s", topo->joints[j].name, sx_force_field_names[q]);
             }
         }
-        fputs("," SX_PRISM_COLUMN "\n", f);
+        fputs("," SX_PRISM_COLUMN, f);
+        for (int q = 0; q < SX_BASE_FIELDS; q++) {
+            fprintf(f, ",%s", sx_base_column_names[q]);
+        }
+        fputc('\n', f);
     }
 }
 

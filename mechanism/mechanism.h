@@ -10,7 +10,9 @@
  * (i_t1 -> j_t2, angle -theta/2), hinged at their midpoints k_t. Neighbouring units
  * share end hinges (i_t2 = i_(t+1)1, j_t2 = j_(t+1)1). j_11 is pinned at O; i_11 rides
  * on the slide block K0, which moves along the Y axis under the force F (+Y).
- * Constant tip loads P_i at i_N2 and P_j at j_N2. No gravity, no friction. SI units.
+ * Constant tip loads P_i at i_N2 and P_j at j_N2; optional gravity on every pole centre and
+ * K0, torsion springs and dampers at the pivots, and a drive law for F ([drive]: constant,
+ * a table F(t), or a prescribed motion theta(t)). No friction. SI units.
  *
  * Joint force sign convention: the force exerted ON the first member named in the
  * joint BY the second member (pivot k_t: on a_t by b_t; i_t2: on a_t by b_(t+1);
@@ -92,6 +94,21 @@ typedef enum sx_pole_section {
     SX_SECTION_BOX = 2       /* rectangular pole_width x pole_depth, flat ends */
 } sx_pole_section;
 
+/* How the slider force F is given ([drive] mode). */
+typedef enum sx_drive_mode {
+    SX_DRIVE_FORCE = 0, /* constant [load] slider_force */
+    SX_DRIVE_TABLE = 1, /* F(t) piecewise linear from a CSV table t,F */
+    SX_DRIVE_MOTION = 2 /* theta(t) prescribed; F from inverse dynamics */
+} sx_drive_mode;
+
+/* The prescribed profile s(u), u = t/T: theta = theta0 + (theta_stop - theta0) s(u). */
+typedef enum sx_motion_profile {
+    SX_MOTION_CYCLOIDAL = 0, /* s = u - sin(2 pi u) / (2 pi) */
+    SX_MOTION_QUINTIC = 1    /* s = 10 u^3 - 15 u^4 + 6 u^5 */
+} sx_motion_profile;
+
+#define SX_FORCE_TABLE_MAX 8192 /* rows of a force table */
+
 /* The case: every key of the INI file, in SI units, angles in rad.
  * Invariants after sx_case_read: all values finite and in range (see README). */
 typedef struct sx_case {
@@ -105,11 +122,25 @@ typedef struct sx_case {
     double pole_density;  /* rho, 0 when mass was given */
     int mass_from_density;/* 1 when the file gave pole_density */
     double slider_mass;   /* m_K0 >= 0 */
+    /* [mechanism] torsion springs and dampers at every pivot k_t: torque on a_t by b_t
+     * tau = -pivot_stiffness (theta - pivot_free_angle) - pivot_damping omega, -tau on b_t */
+    double pivot_stiffness;  /* N m/rad, >= 0, default 0 */
+    double pivot_free_angle; /* rad, default 0 */
+    double pivot_damping;    /* N m s/rad, >= 0, default 0 */
 
     /* [load] */
-    double slider_force;   /* F on K0 along +Y */
+    double slider_force;   /* F on K0 along +Y (force mode) */
     double tip_force_i[2]; /* P_i at i_N2, fixed frame */
     double tip_force_j[2]; /* P_j at j_N2, fixed frame */
+    double gravity[2];     /* gravity_x, gravity_y, m/s^2, default 0: on every pole centre and K0 */
+
+    /* [drive] */
+    sx_drive_mode drive_mode;          /* SX_DRIVE_FORCE (default), SX_DRIVE_TABLE, SX_DRIVE_MOTION */
+    char force_table_path[512];        /* as resolved (relative to the case file's folder) */
+    int force_table_rows;              /* >= 2 in table mode */
+    double force_table_t[SX_FORCE_TABLE_MAX], force_table_f[SX_FORCE_TABLE_MAX];
+    sx_motion_profile motion_profile;  /* SX_MOTION_CYCLOIDAL, SX_MOTION_QUINTIC */
+    double motion_time;                /* T > 0 */
 
     /* [initial] */
     double theta0; /* in (0, pi) */
@@ -175,9 +206,28 @@ struct cJSON *sx_case_to_json(const sx_case *c);
  * J = m (l^2/12 + r^2/4), solid cylinder (docs/model.md). */
 double sx_case_pole_inertia(const sx_case *c);
 
-/* The loads' work over one pole length, (|F| + |P_i| + |P_j|) l, J: the floor of the
- * energy-residual scale (a case at rest has neither work nor kinetic energy). */
+/* The loads' work over one pole length, (|F| + |P_i| + |P_j| + weight) l + k_p, J (|F|
+ * the largest of the table in table mode): the floor of the energy-residual scale (a case
+ * at rest has neither work nor kinetic energy). */
 double sx_case_load_scale(const sx_case *c);
+
+/* ---------------------------------------------------------------- drive laws (drive.c) */
+
+/* The slider force at t: slider_force (force mode), the table's piecewise linear F(t)
+ * held at its first/last value outside it (table mode); NaN in motion mode. */
+double sx_drive_force(const sx_case *c, double t);
+/* The table's times (*t, count) in table mode; 0 (and *t = NULL) otherwise. */
+int sx_drive_breakpoints(const sx_case *c, const double **t);
+/* The prescribed theta, omega, delta at t (motion mode), held at the end for t > T
+ * (and at the start for t < 0). */
+void sx_motion_eval(const sx_case *c, double t, double *theta, double *omega, double *delta);
+/* Read the force table c->force_table_path (CSV, header t,F; at least two rows, t
+ * strictly increasing from >= 0) into c->force_table_*: SX_ERR_INPUT with
+ * "TABLE:LINE: t|F: what was expected", SX_ERR_IO for a file that cannot be read. */
+sx_status sx_force_table_read(sx_case *c, char *err, size_t errlen);
+/* "force", "table", "motion"; "cycloidal", "quintic". */
+const char *sx_drive_mode_name(sx_drive_mode m);
+const char *sx_motion_profile_name(sx_motion_profile p);
 
 /* ---------------------------------------------------------------- topology */
 
@@ -265,6 +315,8 @@ typedef struct sx_result {
     double *hinge;   /* [rows][point_count][SX_HINGE_FIELDS] */
     double *force;   /* [rows][joint_count][2]: fx, fy, docs/model.md sign convention */
     double *prism_x; /* [rows]: ground reaction on K0 along X */
+    double *drive_force; /* [rows] force on K0 along +Y, N */
+    double *base; /* [rows][3]: base_fx, base_fy (N), base_mz (N m about O) */
 } sx_result;
 
 sx_result *sx_result_create(const sx_topology *topo);
@@ -281,11 +333,22 @@ static inline double *sx_result_force(const sx_result *r, size_t row, int joint)
 {
     return r->force + ((row * (size_t)r->joint_count) + (size_t)joint) * 2;
 }
+enum { SX_BASE_FX, SX_BASE_FY, SX_BASE_MZ, SX_BASE_FIELDS };
+static inline double *sx_result_base(const sx_result *r, size_t row)
+{
+    return r->base + row * SX_BASE_FIELDS;
+}
+
+/* The base wrench of a row from its joint forces, prism_x, drive_force and K0's position
+ * (i_11's y): what the mechanism exerts on the base through the ground pin j_11 (at O),
+ * the slider guide (-prism_x along X) and the drive's mount (-drive_force along Y), the
+ * last two at K0; base_mz about O. */
+void sx_result_base_from_row(sx_result *r, const sx_topology *topo, size_t row);
 
 /* The files of a result directory and their columns, one table for every writer,
- * reader and diff: trajectory.csv "t,theta,omega,delta"; hinges.csv "t", then
+ * reader and diff: trajectory.csv "t,theta,omega,delta,drive_force"; hinges.csv "t", then
  * POINT_FIELD for every point and hinge field; forces.csv "t", then JOINT_fx, JOINT_fy,
- * JOINT_mag for every joint, then "prism_x". */
+ * JOINT_mag for every joint, then "prism_x", "base_fx", "base_fy", "base_mz". */
 typedef enum sx_result_file {
     SX_FILE_TRAJECTORY = 0,
     SX_FILE_HINGES = 1,
@@ -294,12 +357,13 @@ typedef enum sx_result_file {
 } sx_result_file;
 extern const char *const sx_result_file_names[SX_RESULT_FILES]; /* "trajectory.csv", ... */
 #define SX_SUMMARY_FILE "summary.json"
-enum { SX_TRAJECTORY_COLUMNS = 4 };
+enum { SX_TRAJECTORY_COLUMNS = 5 };
 extern const char *const sx_trajectory_column_names[SX_TRAJECTORY_COLUMNS]; /* t, theta, ... */
 extern const char *const sx_hinge_field_names[SX_HINGE_FIELDS]; /* x, y, vx, vy, ax, ay */
 enum { SX_FORCE_FX, SX_FORCE_FY, SX_FORCE_MAG, SX_FORCE_FIELDS };
 extern const char *const sx_force_field_names[SX_FORCE_FIELDS]; /* fx, fy, mag */
 #define SX_PRISM_COLUMN "prism_x"
+extern const char *const sx_base_column_names[SX_BASE_FIELDS]; /* base_fx, base_fy, base_mz */
 /* Columns of one row of a file, t included. */
 int sx_result_file_columns(const sx_topology *topo, sx_result_file file);
 

@@ -30,6 +30,8 @@ void sx_result_destroy(sx_result *r)
     free(r->hinge);
     free(r->force);
     free(r->prism_x);
+    free(r->drive_force);
+    free(r->base);
     free(r);
 }
 
@@ -53,7 +55,8 @@ sx_status sx_result_reserve(sx_result *r, size_t rows)
     size_t fj = (size_t)r->joint_count * 2;
     if (!grow(&r->t, cap) || !grow(&r->theta, cap) || !grow(&r->omega, cap) ||
         !grow(&r->delta, cap) || !grow(&r->hinge, cap * hp) || !grow(&r->force, cap * fj) ||
-        !grow(&r->prism_x, cap)) {
+        !grow(&r->prism_x, cap) || !grow(&r->drive_force, cap) ||
+        !grow(&r->base, cap * SX_BASE_FIELDS)) {
         return SX_ERR_NOMEM;
     }
     r->capacity = cap;
@@ -68,6 +71,8 @@ sx_status sx_result_append(sx_result *r, size_t *row)
     }
     size_t k = r->rows++;
     r->t[k] = r->theta[k] = r->omega[k] = r->delta[k] = r->prism_x[k] = 0.0;
+    r->drive_force[k] = 0.0;
+    memset(sx_result_base(r, k), 0, SX_BASE_FIELDS * sizeof(double));
     memset(sx_result_hinge(r, k, 0), 0, (size_t)r->point_count * SX_HINGE_FIELDS * sizeof(double));
     memset(sx_result_force(r, k, 0), 0, (size_t)r->joint_count * 2 * sizeof(double));
     *row = k;
@@ -91,7 +96,8 @@ double sx_sample_time(const sx_case *c, long k)
 const char *const sx_result_file_names[SX_RESULT_FILES] = {"trajectory.csv", "hinges.csv",
                                                            "forces.csv"};
 const char *const sx_trajectory_column_names[SX_TRAJECTORY_COLUMNS] = {"t", "theta", "omega",
-                                                                       "delta"};
+                                                                       "delta", "drive_force"};
+const char *const sx_base_column_names[SX_BASE_FIELDS] = {"base_fx", "base_fy", "base_mz"};
 const char *const sx_hinge_field_names[SX_HINGE_FIELDS] = {"x", "y", "vx", "vy", "ax", "ay"};
 const char *const sx_force_field_names[SX_FORCE_FIELDS] = {"fx", "fy", "mag"};
 
@@ -100,7 +106,7 @@ int sx_result_file_columns(const sx_topology *topo, sx_result_file file)
     switch (file) {
     case SX_FILE_TRAJECTORY: return SX_TRAJECTORY_COLUMNS;
     case SX_FILE_HINGES: return 1 + topo->point_count * SX_HINGE_FIELDS;
-    case SX_FILE_FORCES: return 2 + topo->joint_count * SX_FORCE_FIELDS;
+    case SX_FILE_FORCES: return 2 + topo->joint_count * SX_FORCE_FIELDS + SX_BASE_FIELDS;
     case SX_RESULT_FILES: break;
     }
     return 0;
@@ -129,4 +135,16 @@ int sx_result_peak_force(const sx_result *r, const sx_topology *topo, int *joint
     }
     *mag = peak;
     return 1;
+}
+
+void sx_result_base_from_row(sx_result *r, const sx_topology *topo, size_t row)
+{
+    /* the mechanism on the base = minus the base's forces on the mechanism */
+    const double *pin = sx_result_force(r, row, sx_joint_ground(topo->units)); /* on a_1 */
+    const double y_k0 = sx_result_hinge(r, row, sx_point_top(topo->units, 0))[SX_HY];
+    const double guide_x = -r->prism_x[row], mount_y = -r->drive_force[row];
+    double *b = sx_result_base(r, row);
+    b[SX_BASE_FX] = -pin[0] + guide_x;
+    b[SX_BASE_FY] = -pin[1] + mount_y;
+    b[SX_BASE_MZ] = -y_k0 * guide_x; /* j_11 at O; K0 at (0, y_K0) */
 }

@@ -28,9 +28,9 @@ for f in trajectory.csv hinges.csv forces.csv summary.json; do
     check "$f written" test -s "$tmp/paper/$f"
 done
 check "no partial files left" test -z "$(find "$tmp/paper" -name '.*partial*')"
-check "trajectory header" test "$(head -1 "$tmp/paper/trajectory.csv")" = "t,theta,omega,delta"
+check "trajectory header" test "$(head -1 "$tmp/paper/trajectory.csv")" = "t,theta,omega,delta,drive_force"
 check "hinges header starts with i_11" grep -q '^t,i_11_x,i_11_y,i_11_vx,i_11_vy,i_11_ax,i_11_ay,i_12_x' "$tmp/paper/hinges.csv"
-check "forces header" grep -q '^t,k_1_fx,k_1_fy,k_1_mag,.*,j_11_mag,prism_x$' "$tmp/paper/forces.csv"
+check "forces header" grep -q '^t,k_1_fx,k_1_fy,k_1_mag,.*,j_11_mag,prism_x,base_fx,base_fy,base_mz$' "$tmp/paper/forces.csv"
 check "summary.json names the stop" grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/paper/summary.json"
 rows=$(wc -l <"$tmp/paper/trajectory.csv")
 check "same rows in all CSVs" test "$rows" = "$(wc -l <"$tmp/paper/forces.csv")"

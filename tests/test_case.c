@@ -66,6 +66,160 @@ static void expect_error(int replace, const char *text, const char *extra, int l
     sx_test_true(strchr(err, '\n') == NULL, "one-line message");
 }
 
+static char table_path[300], table_name[64];
+
+static void write_table(const char *text)
+{
+    FILE *f = fopen(table_path, "w");
+    fputs(text, f);
+    fclose(f);
+}
+
+/* A table case: [drive] mode = table (line 17), force_table = the table (line 18), no
+ * slider_force; a bad table is reported at the table's own file and line. */
+static void expect_table_error(const char *table, int line, const char *key, const char *what)
+{
+    char extra[200];
+    snprintf(extra, sizeof extra, "[drive]\nmode = table\nforce_table = %s\n", table_name);
+    write_table(table);
+    write_case(9, "", extra);
+    sx_case c;
+    char err[SX_ERRLEN] = "", prefix[512];
+    sx_status st = sx_case_read(path, &c, err, sizeof err);
+    snprintf(prefix, sizeof prefix, "%s:%d: %s", table_path, line, key);
+    sx_test_true(st == SX_ERR_INPUT, "table '%s': status %d, expected bad input", table, st);
+    sx_test_true(strncmp(err, prefix, strlen(prefix)) == 0 && strstr(err, what) != NULL &&
+                     strchr(err, '\n') == NULL,
+                 "table: message '%s' starts with '%s' and says '%s'", err, prefix, what);
+}
+
+/* The new keys of issue 10: pivot springs and dampers, gravity, the drive modes. */
+static void check_drive_keys(void)
+{
+    sx_case c;
+    char err[SX_ERRLEN] = "";
+    snprintf(table_name, sizeof table_name, "sx-test-case-%d.csv", (int)getpid());
+    snprintf(table_path, sizeof table_path, "/tmp/%s", table_name);
+    /* defaults keep every existing case unchanged */
+    write_case(0, NULL, NULL);
+    sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_OK, "valid case: %s", err);
+    sx_test_true(c.drive_mode == SX_DRIVE_FORCE && c.pivot_stiffness == 0.0 &&
+                     c.pivot_damping == 0.0 && c.pivot_free_angle == 0.0 && c.gravity[0] == 0.0 &&
+                     c.gravity[1] == 0.0,
+                 "defaults");
+    sx_test_abs(sx_drive_force(&c, 1.7), -40.0, 0.0, "force mode: F(t) = slider_force");
+    const double *bp = NULL;
+    sx_test_true(sx_drive_breakpoints(&c, &bp) == 0 && bp == NULL, "no breakpoints");
+
+    /* values read back */
+    write_case(7, "pivot_stiffness = 2.5\npivot_free_angle = 1.25\npivot_damping = 0.125", NULL);
+    sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_OK, "springs: %s", err);
+    sx_test_true(c.pivot_stiffness == 2.5 && c.pivot_free_angle == 1.25 &&
+                     c.pivot_damping == 0.125,
+                 "spring values");
+    write_case(0, NULL, "[load]\ngravity_x = 0.5\ngravity_y = -9.81\n");
+    sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_OK, "gravity: %s", err);
+    sx_test_true(c.gravity[0] == 0.5 && c.gravity[1] == -9.81, "gravity values");
+
+    /* bad values: line and key */
+    expect_error(7, "pivot_stiffness = -1", NULL, 7, "pivot_stiffness", "got -1");
+    expect_error(7, "pivot_damping = -0.5", NULL, 7, "pivot_damping", ">= 0");
+    expect_error(7, "pivot_damping = nan", NULL, 7, "pivot_damping", "finite");
+    expect_error(7, "pivot_free_angle = inf", NULL, 7, "pivot_free_angle", "finite");
+    expect_error(0, NULL, "[load]\ngravity_y = NaN\n", 17, "gravity_y", "finite");
+    expect_error(0, NULL, "[drive]\nmode = servo\n", 17, "mode", "force, table or motion");
+    expect_error(9, "", "[drive]\nmode = motion\nmotion_profile = sine\nmotion_time = 2\n", 18,
+                 "motion_profile", "cycloidal or quintic");
+    expect_error(9, "", "[drive]\nmode = motion\nmotion_time = 0\n", 18, "motion_time", "> 0");
+    expect_error(9, "", "[drive]\nmode = motion\nmotion_time = -2\n", 18, "motion_time",
+                 "got -2");
+    expect_error(9, "", "[drive]\nmode = motion\n", 16, "motion_time", "missing");
+    /* slider_force would be silently unused with table or motion */
+    expect_error(0, NULL, "[drive]\nmode = motion\nmotion_time = 2\n", 9, "slider_force",
+                 "not used with [drive] mode = motion");
+    expect_error(0, NULL, "[drive]\nmode = table\nforce_table = x.csv\n", 9, "slider_force",
+                 "not used with [drive] mode = table");
+    /* a motion starts at rest */
+    {
+        const char *text = "[mechanism]\nunits = 1\npole_length = 0.5\npole_radius = 0.002\n"
+                           "pole_mass = 1\n[initial]\ntheta = 3\nomega = 0.5\n[run]\n"
+                           "theta_stop = 0.1\nt_end = 5\n[drive]\nmode = motion\n"
+                           "motion_time = 2\n";
+        sx_test_true(sx_case_parse_text("m.ini", text, strlen(text), &c, err, sizeof err) ==
+                             SX_ERR_INPUT &&
+                         strncmp(err, "m.ini:8: omega: expected 0 with [drive] mode = motion",
+                                 53) == 0,
+                     "omega != 0 with motion: '%s'", err);
+    }
+    /* a key of another mode */
+    expect_error(0, NULL, "[drive]\nmotion_time = 2\n", 17, "motion_time", "only used with mode = motion");
+    expect_error(0, NULL, "[drive]\nforce_table = a.csv\n", 17, "force_table", "only used with mode = table");
+    expect_error(9, "", "[drive]\nmode = table\n", 16, "force_table", "missing");
+
+    /* a motion case reads; the profile's omega and delta are the derivatives of theta */
+    write_case(9, "", "[drive]\nmode = motion\nmotion_profile = quintic\nmotion_time = 2.5\n");
+    sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_OK, "motion case: %s", err);
+    for (int p = 0; p < 2; p++) {
+        c.motion_profile = p ? SX_MOTION_QUINTIC : SX_MOTION_CYCLOIDAL;
+        double th, om, de, th1, om1, de1, th2, om2, de2;
+        sx_motion_eval(&c, 0.0, &th, &om, &de);
+        sx_test_true(th == c.theta0 && om == 0.0 && de == 0.0, "profile %d starts at rest", p);
+        sx_motion_eval(&c, 2.5, &th, &om, &de);
+        sx_test_abs(th, c.theta_stop, 1e-15, "profile %d ends at theta_stop", p);
+        sx_test_abs(om, 0.0, 1e-12, "profile %d ends at rest", p);
+        sx_motion_eval(&c, 3.0, &th, &om, &de);
+        sx_test_true(th == c.theta_stop && om == 0.0 && de == 0.0, "profile %d held after T", p);
+        const double h = 1e-5;
+        for (double t = 0.1; t < 2.5; t += 0.3) {
+            sx_motion_eval(&c, t - h, &th1, &om1, &de1);
+            sx_motion_eval(&c, t, &th, &om, &de);
+            sx_motion_eval(&c, t + h, &th2, &om2, &de2);
+            sx_test_abs((th2 - th1) / (2 * h), om, 1e-8, "profile %d omega at %g", p, t);
+            sx_test_abs((om2 - om1) / (2 * h), de, 1e-7, "profile %d delta at %g", p, t);
+        }
+    }
+
+    /* a table case: path relative to the case file's folder, F piecewise linear, held */
+    write_table("t,F\n0,-10\n0.5,-30\n\n1.5, 10 \r\n");
+    char extra[200];
+    snprintf(extra, sizeof extra, "[drive]\nmode = table\nforce_table = %s\n", table_name);
+    write_case(9, "", extra);
+    sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_OK, "table case: %s", err);
+    sx_test_true(strcmp(c.force_table_path, table_path) == 0, "table path '%s'",
+                 c.force_table_path);
+    sx_test_true(c.force_table_rows == 3, "table rows %d", c.force_table_rows);
+    sx_test_abs(sx_drive_force(&c, -1.0), -10.0, 0.0, "held before the table");
+    sx_test_abs(sx_drive_force(&c, 0.25), -20.0, 1e-14, "interpolated");
+    sx_test_abs(sx_drive_force(&c, 0.5), -30.0, 0.0, "at a row");
+    sx_test_abs(sx_drive_force(&c, 1.0), -10.0, 1e-14, "interpolated");
+    sx_test_abs(sx_drive_force(&c, 9.0), 10.0, 0.0, "held after the table");
+    sx_test_true(sx_drive_breakpoints(&c, &bp) == 3 && bp[1] == 0.5, "breakpoints");
+    sx_test_true(sx_case_validate(&c, err, sizeof err) == SX_OK, "validate a table case: %s", err);
+    /* bad tables: the table's file and line */
+    expect_table_error("t,F\n0,1\n", 2, "F", "at least two rows");
+    expect_table_error("t,F\n", 1, "F", "at least two rows");
+    expect_table_error("t,F\n0,1\n0.5,2\n0.5,3\n", 4, "t", "strictly increasing");
+    expect_table_error("t,F\n0,1\n0.5,2\n0.4,3\n", 4, "t", "strictly increasing");
+    expect_table_error("t,F\n-0.1,1\n0.5,2\n", 2, "t", ">= 0");
+    expect_table_error("t,F\n0,1\n0.5,abc\n", 3, "F", "got 'abc'");
+    expect_table_error("t,F\n0,1\nx,2\n", 3, "t", "got 'x'");
+    expect_table_error("t,F\n0,1\n0.5,nan\n", 3, "F", "finite");
+    expect_table_error("t,F\n0,1\n0.5,2,3\n", 3, "F", "two cells");
+    expect_table_error("time,force\n0,1\n0.5,2\n", 1, "t", "header 't,F'");
+    /* a missing or unreadable table: the force_table key's line in the case file */
+    unlink(table_path);
+    expect_error(9, "", extra, 18, "force_table", "No such file");
+    sx_test_true(mkdir(table_path, 0700) == 0, "mkdir");
+    expect_error(9, "", extra, 18, "force_table", "is a directory");
+    rmdir(table_path);
+    if (geteuid() != 0) { /* root reads anything */
+        write_table("t,F\n0,1\n1,2\n");
+        chmod(table_path, 0);
+        expect_error(9, "", extra, 18, "force_table", "Permission denied");
+    }
+    unlink(table_path);
+}
+
 int main(void)
 {
     snprintf(path, sizeof path, "/tmp/sx-test-case-%d.ini", (int)getpid());
@@ -194,6 +348,7 @@ int main(void)
     snprintf(want, sizeof want, "%s: is a directory; expected a case file", dir);
     sx_test_true(strncmp(err, want, strlen(want)) == 0, "directory message '%s'", err);
     rmdir(dir);
+    check_drive_keys();
     unlink(path);
     return sx_test_summary("test_case");
 }

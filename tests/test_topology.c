@@ -109,16 +109,21 @@ static void check_files(void)
             f[i] = values[(k + 3 + (size_t)i) % nv];
         }
         r->prism_x[row] = values[(k + 5) % nv];
+        r->drive_force[row] = values[(k + 6) % nv];
+        for (int q = 0; q < SX_BASE_FIELDS; q++) {
+            sx_result_base(r, row)[q] = values[(k + 7 + (size_t)q) % nv];
+        }
     }
     char dir[256], err[SX_ERRLEN] = "";
     snprintf(dir, sizeof dir, "/tmp/sx-test-topology-%d", (int)getpid());
     sx_test_true(sx_result_write(r, topo, dir, err, sizeof err) == SX_OK, "write: %s", err);
     const char *const headers[SX_RESULT_FILES] = {
-        "t,theta,omega,delta",
+        "t,theta,omega,delta,drive_force",
         "t,i_11_x,i_11_y,i_11_vx,i_11_vy,i_11_ax,i_11_ay,i_12_x,i_12_y,i_12_vx,i_12_vy,i_12_ax,"
         "i_12_ay,j_11_x,j_11_y,j_11_vx,j_11_vy,j_11_ax,j_11_ay,j_12_x,j_12_y,j_12_vx,j_12_vy,"
         "j_12_ax,j_12_ay,k_1_x,k_1_y,k_1_vx,k_1_vy,k_1_ax,k_1_ay",
-        "t,k_1_fx,k_1_fy,k_1_mag,i_11_fx,i_11_fy,i_11_mag,j_11_fx,j_11_fy,j_11_mag,prism_x"};
+        "t,k_1_fx,k_1_fy,k_1_mag,i_11_fx,i_11_fy,i_11_mag,j_11_fx,j_11_fy,j_11_mag,prism_x,"
+        "base_fx,base_fy,base_mz"};
     const char *const files[SX_RESULT_FILES] = {"trajectory.csv", "hinges.csv", "forces.csv"};
     for (int i = 0; i < SX_RESULT_FILES; i++) {
         sx_test_true(strcmp(sx_result_file_names[i], files[i]) == 0, "file name %d", i);
@@ -145,6 +150,8 @@ static void check_files(void)
                    same_values(&back->omega[k], &r->omega[k], 1) &&
                    same_values(&back->delta[k], &r->delta[k], 1) &&
                    same_values(&back->prism_x[k], &r->prism_x[k], 1) &&
+                   same_values(&back->drive_force[k], &r->drive_force[k], 1) &&
+                   same_values(sx_result_base(back, k), sx_result_base(r, k), SX_BASE_FIELDS) &&
                    same_values(sx_result_hinge(back, k, 0), sx_result_hinge(r, k, 0),
                                (size_t)topo->point_count * SX_HINGE_FIELDS) &&
                    same_values(sx_result_force(back, k, 0), sx_result_force(r, k, 0),
