@@ -19,6 +19,7 @@
  *   M = sum_poles (m J_c.J_c + I G^2) + m_K0 J_K0.J_K0      (generalized inertia)
  *   C = sum_poles (m J_c.H_c + I G H_phi) + m_K0 J_K0.H_K0   (velocity term, C = M'/2)
  *   Q = F J_i11,y + P_i.J_iN2 + P_j.J_jN2                    (generalized force)
+ *     + sum_bodies m g.J_c + tau(theta, omega) sum_pivots (G_a - G_b)  (gravity, pivots)
  * The paper's printed eq. 35 (long and short forms) is available as a method for the
  * audit; kinematics and forces are then computed from its delta.
  *
@@ -48,11 +49,12 @@ const char *sx_eom_method_name(sx_eom_method m);
 /* Parse "ic", "paper-long", "paper-short"; returns 0 if unknown. */
 int sx_eom_method_parse(const char *text, sx_eom_method *out);
 
-/* Terms of eq. 33, M(theta) delta + C(theta) omega^2 = Q(theta). */
+/* Terms of eq. 33, M(theta) delta + C(theta) omega^2 = Q(theta, omega, t). */
 typedef struct sx_eom_terms {
-    double inertia;  /* M, kg m^2 */
-    double velocity; /* C, kg m^2 (per rad) */
-    double force;    /* Q, N m */
+    double inertia;     /* M, kg m^2 */
+    double velocity;    /* C, kg m^2 (per rad) */
+    double force;       /* Q, N m: every load (motion mode: all but the drive) */
+    double drive_lever; /* dQ/dF = J_i11,y, m (the printed forms: l cos(theta/2) / 2) */
 } sx_eom_terms;
 
 /* ---------------------------------------------------------------- one state */
@@ -70,6 +72,9 @@ void sx_analytic_eval_destroy(sx_analytic_eval *e); /* NULL is a no-op */
  * Q = F l cos(theta/2) / 2, M = Q / delta(theta, 0), C = M (delta(theta, 0) - delta(theta, 1)). */
 void sx_analytic_terms(sx_analytic_eval *e, sx_eom_method method, double theta,
                        sx_eom_terms *out);
+
+/* The terms, delta and the hinge forces below are at t = 0 (the force table's F(0);
+ * motion mode: Q without the drive, and the forces with the inverse dynamics' F). */
 
 /* Angular acceleration delta at (theta, omega) by the method (what the solver uses). */
 double sx_analytic_delta(const sx_analytic_eval *e, sx_eom_method method, double theta,

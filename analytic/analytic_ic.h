@@ -65,8 +65,10 @@ void sx_ic_unit_point(const sx_ic *ic, int unit, int which, sx_ic_vec *out);
  * sum of 1/2 m v_c^2 + 1/2 I phidot^2, plus the slider's 1/2 m_K0 v^2. */
 double sx_kinetic_energy(const sx_ic *ic, double omega);
 
-/* Work done by the (constant) slider force and tip loads from the configuration of
- * `from` to that of `to` (both evaluated, at least by sx_ic_eval_bodies). */
+/* Work done by the conservative loads from the configuration of `from` to that of `to`
+ * (both evaluated, at least by sx_ic_eval_bodies): the constant slider force (force
+ * mode), the tip loads, gravity on the centres and K0, and the pivot springs (minus the
+ * change of their energy, over the relative rotations phi_a - phi_b). */
 double sx_load_work(const sx_ic *from, const sx_ic *to);
 
 /* Hinge kinematics row (x, y, vx, vy, ax, ay for every point) from (theta, omega,
@@ -86,32 +88,51 @@ typedef struct sx_eom {
     double mass[3][3];                /* sum over bodies of m c_k c_l (with K0) */
     double k0[3], tip_i[3], tip_j[3]; /* coefficients of i_11, i_N2, j_N2 */
     int poles_a, poles_b;             /* pole counts per family (spin terms) */
+    double weight[3];                 /* gravity: sum of m c_k over the bodies (with K0) */
+    int pivots;                       /* pivot count N (spring and damper terms) */
     double trig_inertia[3], trig_velocity[3], trig_force[2], spin_inertia, spin_velocity;
+    double trig_lever[2];             /* J_i11,y = trig_lever . q */
+    double pivot_lever;               /* N (G_a - G_b): IC of the pivots' relative rotation */
 } sx_eom;
+
+/* The slider force in Q at t: F(t) of the force and table modes, 0 in motion mode
+ * (where Q is Q_rest and F comes from sx_eom_inverse_drive). */
+double sx_eom_drive(const sx_case *c, double t);
+/* The torque on a_t by b_t at every pivot: -k_p (theta - theta_free) - c_p omega. */
+double sx_eom_pivot_torque(const sx_case *c, double theta, double omega);
 
 /* Build the Gram and trig forms from the ICs of the case (ic need not be evaluated). */
 void sx_eom_init(sx_eom *e, const sx_ic *ic);
 
-/* Terms of eq. 33 at the ICs' current theta, summed body by body (ic evaluated by
- * sx_ic_eval or sx_ic_eval_bodies). */
-void sx_eom_terms_eval(const sx_ic *ic, sx_eom_terms *terms);
+/* Terms of eq. 33 at the ICs' current theta and (t, omega), summed body by body (ic
+ * evaluated by sx_ic_eval or sx_ic_eval_bodies). */
+void sx_eom_terms_eval(const sx_ic *ic, double t, double omega, sx_eom_terms *terms);
 
 /* The same terms from the Gram form (O(1) in N); needs only the basis ICs of ic. */
-void sx_eom_terms_eval_gram(const sx_eom *e, const sx_ic *ic, sx_eom_terms *terms);
+void sx_eom_terms_eval_gram(const sx_eom *e, const sx_ic *ic, double t, double omega,
+                            sx_eom_terms *terms);
 
-/* The terms from the trig form at theta (the solver's right-hand side: one sine and
- * one cosine, O(1) in N). */
-void sx_eom_terms_at(const sx_eom *e, double theta, sx_eom_terms *terms);
+/* The terms from the trig form at (t, theta, omega) (the solver's right-hand side: one
+ * sine and one cosine, O(1) in N). */
+void sx_eom_terms_at(const sx_eom *e, double t, double theta, double omega,
+                     sx_eom_terms *terms);
 
-/* Angular acceleration delta at (theta, omega) by the given method. */
-double sx_eom_delta(const sx_eom *e, sx_eom_method method, double theta, double omega);
+/* Angular acceleration delta at (t, theta, omega) by the given method. */
+double sx_eom_delta(const sx_eom *e, sx_eom_method method, double t, double theta,
+                    double omega);
+
+/* Inverse dynamics: the slider force that gives delta at (t, theta, omega),
+ * F = (M delta + C omega^2 - Q_rest) / J_i11,y. */
+double sx_eom_inverse_drive(const sx_eom *e, double t, double theta, double omega,
+                            double delta);
 
 /* Forces: recursive dynamic-static solve (eqs. 36-38). Fill force_row
  * ([joint_count][2]) and *prism_x at the ICs' theta with (omega, delta); the ICs must be
  * evaluated at least by sx_ic_eval_bodies. *k0_residual gets the K0 equation's Y
- * residual m_K0 a_y - F - f_y(on K0), N. Returns SX_ERR_SINGULAR when a unit's system
+ * residual m_K0 a_y - F - m_K0 g_y - f_y(on K0), N, with F = drive. Gravity acts on
+ * every pole centre and K0, the pivot torques (at theta, omega) on both poles. Returns SX_ERR_SINGULAR when a unit's system
  * is singular (theta within 1e-12 of 0 or pi). */
-sx_status sx_forces_eval(const sx_ic *ic, double omega, double delta, double *force_row,
-                         double *prism_x, double *k0_residual);
+sx_status sx_forces_eval(const sx_ic *ic, double omega, double delta, double drive,
+                         double *force_row, double *prism_x, double *k0_residual);
 
 #endif /* SX_ANALYTIC_IC_H */

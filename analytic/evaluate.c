@@ -38,15 +38,16 @@ void sx_analytic_terms(sx_analytic_eval *e, sx_eom_method method, double theta,
 {
     if (method == SX_EOM_IC) {
         sx_ic_eval(e->ic, theta);
-        sx_eom_terms_eval(e->ic, out);
+        sx_eom_terms_eval(e->ic, 0.0, 0.0, out);
         return;
     }
     /* eq. 35's numerator 24 F l cos(theta/2) read as 48 Q */
     const sx_case *c = e->eom.mech;
     const double q = 24.0 * c->slider_force * c->pole_length * cos(0.5 * theta) / 48.0;
-    const double d0 = sx_eom_delta(&e->eom, method, theta, 0.0);
-    const double d1 = sx_eom_delta(&e->eom, method, theta, 1.0);
+    const double d0 = sx_eom_delta(&e->eom, method, 0.0, theta, 0.0);
+    const double d1 = sx_eom_delta(&e->eom, method, 0.0, theta, 1.0);
     out->force = q;
+    out->drive_lever = 0.5 * c->pole_length * cos(0.5 * theta);
     out->inertia = q / d0;
     out->velocity = out->inertia * (d0 - d1);
 }
@@ -54,7 +55,7 @@ void sx_analytic_terms(sx_analytic_eval *e, sx_eom_method method, double theta,
 double sx_analytic_delta(const sx_analytic_eval *e, sx_eom_method method, double theta,
                          double omega)
 {
-    return sx_eom_delta(&e->eom, method, theta, omega);
+    return sx_eom_delta(&e->eom, method, 0.0, theta, omega);
 }
 
 sx_status sx_analytic_forces(sx_analytic_eval *e, double theta, double omega, double delta,
@@ -62,7 +63,11 @@ sx_status sx_analytic_forces(sx_analytic_eval *e, double theta, double omega, do
 {
     double prism = 0.0, k0 = 0.0;
     sx_ic_eval_bodies(e->ic, theta);
-    sx_status st = sx_forces_eval(e->ic, omega, delta, force_row, &prism, &k0);
+    const sx_case *c = e->eom.mech;
+    const double drive = c->drive_mode == SX_DRIVE_MOTION
+                             ? sx_eom_inverse_drive(&e->eom, 0.0, theta, omega, delta)
+                             : sx_drive_force(c, 0.0);
+    sx_status st = sx_forces_eval(e->ic, omega, delta, drive, force_row, &prism, &k0);
     if (prism_x != NULL) {
         *prism_x = prism;
     }

@@ -83,8 +83,8 @@ static int solve_unit(const unit_arms *arms, const double qa[2], const double qb
     return 1;
 }
 
-sx_status sx_forces_eval(const sx_ic *ic, double omega, double delta, double *force_row,
-                         double *prism_x, double *k0_residual)
+sx_status sx_forces_eval(const sx_ic *ic, double omega, double delta, double drive,
+                         double *force_row, double *prism_x, double *k0_residual)
 {
     assert(ic->level >= SX_IC_BODIES && "evaluate the ICs (sx_ic_eval) before the forces");
     const sx_case *c = ic->mech;
@@ -93,6 +93,8 @@ sx_status sx_forces_eval(const sx_ic *ic, double omega, double delta, double *fo
     const double m = c->pole_mass;
     const double inertia = sx_case_pole_inertia(c);
     const double w2 = omega * omega;
+    const double *g = c->gravity;
+    const double tau = sx_eom_pivot_torque(c, ic->theta, omega); /* on a_t by b_t */
     /* Loads on the right end of the current unit: L^t of eq. 36 (tip loads at t = N). */
     double right_a[2] = {c->tip_force_i[0], c->tip_force_i[1]}; /* on a_t at i_t2 */
     double right_b[2] = {c->tip_force_j[0], c->tip_force_j[1]}; /* on b_t at j_t2 */
@@ -102,14 +104,16 @@ sx_status sx_forces_eval(const sx_ic *ic, double omega, double delta, double *fo
     for (int t = n; t >= 1; t--) {
         const int pa = sx_pole_index(t, SX_POLE_A), pb = sx_pole_index(t, SX_POLE_B);
         const sx_ic_vec *ca = &ic->com[pa], *cb = &ic->com[pb];
-        /* D'Alembert (eqs. 26-27): Q_F = -m (J delta + H omega^2), Q_T = -J_pole alpha. */
+        /* D'Alembert (eqs. 26-27): Q_F = -m (J delta + H omega^2), Q_T = -J_pole alpha,
+         * with the weight m g at the centre and the pivot torque +-tau (the pivot is the
+         * centre: a pure torque on each pole). */
         double qa[2], qb[2];
         for (int d = 0; d < 2; d++) {
-            qa[d] = -m * (ca->J[d] * delta + ca->H[d] * w2);
-            qb[d] = -m * (cb->J[d] * delta + cb->H[d] * w2);
+            qa[d] = -m * (ca->J[d] * delta + ca->H[d] * w2) + m * g[d];
+            qb[d] = -m * (cb->J[d] * delta + cb->H[d] * w2) + m * g[d];
         }
-        const double ta = -inertia * (ic->angle[pa].G * delta + ic->angle[pa].H * w2);
-        const double tb = -inertia * (ic->angle[pb].G * delta + ic->angle[pb].H * w2);
+        const double ta = -inertia * (ic->angle[pa].G * delta + ic->angle[pa].H * w2) + tau;
+        const double tb = -inertia * (ic->angle[pb].G * delta + ic->angle[pb].H * w2) - tau;
         /* pivot k_t: on a_t by b_t */
         if (!solve_unit(&arms, qa, qb, ta, tb, right_a, right_b, left_a, left_b,
                         &force_row[2 * (t - 1)])) {
@@ -133,11 +137,11 @@ sx_status sx_forces_eval(const sx_ic *ic, double omega, double delta, double *fo
         force_row[2 * j_i11 + d] = left_b[d];
         force_row[2 * j_j11 + d] = left_a[d];
     }
-    /* K0: m_K0 a = F e_y + prism_x e_x + (force on K0 by b_1 = -left_b). */
+    /* K0: m_K0 a = F e_y + prism_x e_x + m_K0 g + (force on K0 by b_1 = -left_b). */
     const sx_ic_vec *k0 = &ic->point[sx_point_top(n, 0)];
     const double ax = k0->J[0] * delta + k0->H[0] * w2;
     const double ay = k0->J[1] * delta + k0->H[1] * w2;
-    *prism_x = c->slider_mass * ax + left_b[0];
-    *k0_residual = c->slider_mass * ay - c->slider_force + left_b[1];
+    *prism_x = c->slider_mass * (ax - g[0]) + left_b[0];
+    *k0_residual = c->slider_mass * (ay - g[1]) - drive + left_b[1];
     return SX_OK;
 }

@@ -171,10 +171,32 @@ double sx_load_work(const sx_ic *from, const sx_ic *to)
     const double *a0 = from->point[k0].r, *b0 = to->point[k0].r;
     const double *ai = from->point[tip_i].r, *bi = to->point[tip_i].r;
     const double *aj = from->point[tip_j].r, *bj = to->point[tip_j].r;
+    const double drive = c->drive_mode == SX_DRIVE_FORCE ? c->slider_force : 0.0;
     /* Constant forces: work = F . displacement. */
-    return c->slider_force * (b0[1] - a0[1]) + c->tip_force_i[0] * (bi[0] - ai[0]) +
-           c->tip_force_i[1] * (bi[1] - ai[1]) + c->tip_force_j[0] * (bj[0] - aj[0]) +
-           c->tip_force_j[1] * (bj[1] - aj[1]);
+    double work = drive * (b0[1] - a0[1]) + c->tip_force_i[0] * (bi[0] - ai[0]) +
+                  c->tip_force_i[1] * (bi[1] - ai[1]) + c->tip_force_j[0] * (bj[0] - aj[0]) +
+                  c->tip_force_j[1] * (bj[1] - aj[1]);
+    if (c->gravity[0] != 0.0 || c->gravity[1] != 0.0) { /* weights on the centres and K0 */
+        double lift[2] = {c->slider_mass * (b0[0] - a0[0]), c->slider_mass * (b0[1] - a0[1])};
+        for (int p = 0; p < to->topo->pole_count; p++) {
+            lift[0] += c->pole_mass * (to->com[p].r[0] - from->com[p].r[0]);
+            lift[1] += c->pole_mass * (to->com[p].r[1] - from->com[p].r[1]);
+        }
+        work += dot2(c->gravity, lift);
+    }
+    if (c->pivot_stiffness != 0.0) { /* the springs: minus their energy's change */
+        for (int p = 0; p < to->topo->pole_count; p++) {
+            const sx_pole *pole = &to->topo->poles[p];
+            if (pole->family != SX_POLE_A) {
+                continue;
+            }
+            const int q = sx_pole_index(pole->unit, SX_POLE_B); /* rotation of a_t - b_t */
+            const double s0 = from->angle[p].phi - from->angle[q].phi - c->pivot_free_angle;
+            const double s1 = to->angle[p].phi - to->angle[q].phi - c->pivot_free_angle;
+            work -= 0.5 * c->pivot_stiffness * (s1 * s1 - s0 * s0);
+        }
+    }
+    return work;
 }
 
 void sx_kinematics_eval(sx_ic *ic, double theta, double omega, double delta, double *hinge_row)

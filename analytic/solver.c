@@ -16,24 +16,47 @@
 
 static const double pi = 3.14159265358979323846;
 
+/* The state: theta, omega, and (when the energy balance needs them) the drive's work
+ * and the dampers' loss, integrated along with the motion. */
+enum { STATE_THETA, STATE_OMEGA, STATE_DRIVE_WORK, STATE_DAMPER_LOSS, STATE_MAX };
+
 typedef struct run_ctx {
     sx_eom eom;
     sx_eom_method method;
     long rhs_evals;
 } run_ctx;
 
-/* y = [theta, omega]; dy/dt = [omega, delta(theta, omega)]. GSL callback shape. The
- * EOM is smooth through theta = 0 and pi (M > 0 everywhere), so trial stages outside
- * (0, pi) are evaluated; only an accepted state there is singular (sx_analytic_run). */
+/* The drive's power F v_K0,y and the dampers' loss c_p sum (omega_rel)^2 at a state. */
+static void energy_rates(const sx_eom *e, double t, double theta, double omega, double force,
+                         double *drive_power, double *damper_loss)
+{
+    sx_eom_terms terms;
+    sx_eom_terms_at(e, t, theta, omega, &terms);
+    const double rel = e->pivots > 0 ? e->pivot_lever / e->pivots : 0.0; /* G_a - G_b */
+    *drive_power = force * terms.drive_lever * omega;
+    *damper_loss = e->mech->pivot_damping * e->pivots * rel * rel * omega * omega;
+}
+
+/* y = [theta, omega (, drive work, damper loss)]; dy/dt = [omega, delta(t, theta, omega)
+ * (, F v_K0,y, c_p omega_rel^2)]. GSL callback shape. The EOM is smooth through theta = 0
+ * and pi (M > 0 everywhere), so trial stages outside (0, pi) are evaluated; only an
+ * accepted state there is singular (sx_analytic_run). */
 static int eom_rhs(double t, const double y[], double dydt[], void *params)
 {
-    (void)t;
     run_ctx *ctx = params;
     if (!isfinite(y[0]) || !isfinite(y[1])) {
         return GSL_EBADFUNC;
     }
     dydt[0] = y[1];
-    dydt[1] = sx_eom_delta(&ctx->eom, ctx->method, y[0], y[1]);
+    dydt[1] = sx_eom_delta(&ctx->eom, ctx->method, t, y[0], y[1]);
+    if (ctx->method == SX_EOM_IC && ctx->eom.mech->drive_mode == SX_DRIVE_TABLE) {
+        energy_rates(&ctx->eom, t, y[0], y[1], sx_drive_force(ctx->eom.mech, t), &dydt[2],
+                     &dydt[3]);
+    } else if (ctx->eom.mech->pivot_damping > 0.0) {
+        double unused;
+        energy_rates(&ctx->eom, t, y[0], y[1], 0.0, &unused, &dydt[3]);
+        dydt[2] = 0.0;
+    }
     ctx->rhs_evals++;
     return isfinite(dydt[1]) ? GSL_SUCCESS : GSL_EBADFUNC;
 }
@@ -52,8 +75,8 @@ sx_analytic_options sx_analytic_default_options(const sx_case *c)
 typedef struct event_ctx {
     gsl_odeiv2_step *step;
     gsl_odeiv2_system *sys;
-    double t0, y0[2], target;
-    double y[2];
+    double t0, y0[STATE_MAX], target;
+    double y[STATE_MAX];
     int failed;
 } event_ctx;
 
@@ -61,7 +84,8 @@ typedef struct event_ctx {
 static double event_function(double tau, void *params)
 {
     event_ctx *e = params;
-    double y[2] = {e->y0[0], e->y0[1]}, yerr[2];
+    double y[STATE_MAX], yerr[STATE_MAX];
+    memcpy(y, e->y0, sizeof y);
     if (tau <= 0.0) {
         return y[0] - e->target;
     }
@@ -70,13 +94,12 @@ static double event_function(double tau, void *params)
         e->failed = 1;
         return NAN;
     }
-    e->y[0] = y[0];
-    e->y[1] = y[1];
+    memcpy(e->y, y, sizeof y);
     return y[0] - e->target;
 }
 
 /* Root of theta(t0 + tau) = theta_stop on [0, h] by Brent's method (GSL). */
-static sx_status locate_event(event_ctx *e, double h, double *tau_out, double y_out[2])
+static sx_status locate_event(event_ctx *e, double h, double *tau_out, double y_out[STATE_MAX])
 {
     gsl_function fn = {event_function, e};
     double f_hi = event_function(h, e);
@@ -87,8 +110,7 @@ static sx_status locate_event(event_ctx *e, double h, double *tau_out, double y_
     if (f_hi == 0.0 || f_lo * f_hi > 0.0) {
         /* the crossing is at the step's end (rounding): take it there */
         *tau_out = h;
-        y_out[0] = e->y[0];
-        y_out[1] = e->y[1];
+        memcpy(y_out, e->y, sizeof e->y);
         return SX_OK;
     }
     gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
@@ -110,8 +132,7 @@ static sx_status locate_event(event_ctx *e, double h, double *tau_out, double y_
     gsl_root_fsolver_free(s);
     event_function(tau, e); /* state at the root */
     *tau_out = tau;
-    y_out[0] = e->y[0];
-    y_out[1] = e->y[1];
+    memcpy(y_out, e->y, sizeof e->y);
     return e->failed ? SX_ERR_NUMERIC : SX_OK;
 }
 
@@ -129,7 +150,10 @@ typedef struct recorder {
     double energy_scale, energy_error;
 } recorder;
 
-static sx_status record_row(recorder *rec, double t, const double y[2], char *err, size_t errlen)
+/* One row at state y (theta, omega, drive work, damper loss); delta and the drive force
+ * from the EOM (force and table modes) or the prescribed motion (motion mode). */
+static sx_status record_row(recorder *rec, double t, const double y[STATE_MAX], char *err,
+                            size_t errlen)
 {
     size_t row = 0;
     sx_status st = sx_result_append(rec->out, &row);
@@ -139,14 +163,24 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
     }
     sx_result *r = rec->out;
     sx_ic_eval(rec->ic, y[0]); /* every point: kinematics, forces, work */
-    const double delta = sx_eom_delta(rec->eom, rec->opt->method, y[0], y[1]);
+    double delta, drive;
+    if (rec->c->drive_mode == SX_DRIVE_MOTION) {
+        double theta_m, omega_m;
+        sx_motion_eval(rec->c, t, &theta_m, &omega_m, &delta);
+        drive = sx_eom_inverse_drive(rec->eom, t, y[0], y[1], delta);
+    } else {
+        delta = sx_eom_delta(rec->eom, rec->opt->method, t, y[0], y[1]);
+        drive = sx_drive_force(rec->c, t);
+    }
     r->t[row] = t;
     r->theta[row] = y[0];
     r->omega[row] = y[1];
     r->delta[row] = delta;
-    r->drive_force[row] = sx_drive_force(rec->c, t);
-    /* energy balance: kinetic energy gained = work of the loads */
-    const double work = sx_load_work(rec->ic0, rec->ic); /* ic is at theta */
+    r->drive_force[row] = drive;
+    /* energy balance: kinetic energy gained = work of the loads (potentials, the
+     * drive's work beyond a constant F, minus the dampers' loss) */
+    const double work = sx_load_work(rec->ic0, rec->ic) + y[STATE_DRIVE_WORK] -
+                        y[STATE_DAMPER_LOSS]; /* ic is at theta */
     const double energy = sx_kinetic_energy(rec->ic, y[1]);
     if (row == 0) {
         rec->energy0 = energy;
@@ -160,7 +194,7 @@ static sx_status record_row(recorder *rec, double t, const double y[2], char *er
     sx_kinematics_eval(rec->ic, y[0], y[1], delta, sx_result_hinge(r, row, 0));
     double k0_residual = 0.0;
     double *force = sx_result_force(r, row, 0);
-    st = sx_forces_eval(rec->ic, y[1], delta, force, &r->prism_x[row], &k0_residual);
+    st = sx_forces_eval(rec->ic, y[1], delta, drive, force, &r->prism_x[row], &k0_residual);
     if (st != SX_OK) {
         snprintf(err, errlen, "hinge forces: singular unit system at t = %.17g s, theta = %.17g rad",
                  t, y[0]);
@@ -182,28 +216,32 @@ typedef struct stepper {
     gsl_odeiv2_evolve *evolve;
     double h; /* rk8pd's current step */
     double side; /* sign of theta - theta_stop at the start */
+    const double *breaks; /* the force table's times: the integrator restarts there */
+    int break_count, next_break;
 } stepper;
 
 /* Locate theta = target within the accepted step [t_prev, *t] into (*t, y). */
-static sx_status land_on(stepper *s, double target, double t_prev, const double y_prev[2],
-                         double *t, double y[2])
+static sx_status land_on(stepper *s, double target, double t_prev, const double y_prev[],
+                         double *t, double y[])
 {
-    event_ctx ev = {s->step, &s->sys, t_prev, {y_prev[0], y_prev[1]}, target, {y[0], y[1]}, 0};
-    double tau = 0.0, y_at[2];
+    event_ctx ev = {s->step, &s->sys, t_prev, {0}, target, {0}, 0};
+    memcpy(ev.y0, y_prev, s->sys.dimension * sizeof(double));
+    memcpy(ev.y, y, s->sys.dimension * sizeof(double));
+    double tau = 0.0, y_at[STATE_MAX] = {0};
     sx_status st = locate_event(&ev, *t - t_prev, &tau, y_at);
     if (st == SX_OK) {
         *t = t_prev + tau;
-        y[0] = y_at[0];
-        y[1] = y_at[1];
+        memcpy(y, y_at, s->sys.dimension * sizeof(double));
     }
     return st;
 }
 
-/* Advance (t, y) to t_target, or to the theta_stop crossing (*stopped = 1). An
- * accepted state outside (0, pi) is singular: the crossing of 0 or pi is located and
- * reported with its state. */
-static sx_status advance(stepper *s, double t_target, double *t, double y[2], int *stopped,
-                         sx_analytic_stats *stats, char *err, size_t errlen)
+/* Advance (t, y) to t_target within one smooth piece of F(t), or to the theta_stop
+ * crossing (*stopped = 1). An accepted state outside (0, pi) is singular: the crossing
+ * of 0 or pi is located and reported with its state. */
+static sx_status advance_piece(stepper *s, double t_target, double *t, double y[],
+                               int *stopped, sx_analytic_stats *stats, char *err,
+                               size_t errlen)
 {
     const sx_case *c = s->c;
     const double t_start = *t;
@@ -215,13 +253,15 @@ static sx_status advance(stepper *s, double t_target, double *t, double y[2], in
         }
     }
     while (*t < t_target) {
-        const double t_prev = *t, y_prev[2] = {y[0], y[1]};
+        const double t_prev = *t;
+        double y_prev[STATE_MAX];
+        memcpy(y_prev, y, s->sys.dimension * sizeof(double));
         int gs;
         if (s->adaptive) {
             gs = gsl_odeiv2_evolve_apply(s->evolve, s->control, s->step, &s->sys, t, t_target,
                                          &s->h, y);
         } else {
-            double yerr[2];
+            double yerr[STATE_MAX];
             sub++;
             const double t_next =
                 sub == substeps ? t_target
@@ -262,6 +302,86 @@ static sx_status advance(stepper *s, double t_target, double *t, double y[2], in
     return SX_OK;
 }
 
+/* Advance to t_target, never stepping across a breakpoint of F(t) (a kink inside a
+ * step costs the method its order): each piece is integrated alone and the integrator
+ * restarts (a fresh step history and step size guess) at every breakpoint. */
+static sx_status advance(stepper *s, double t_target, double *t, double y[], int *stopped,
+                         sx_analytic_stats *stats, char *err, size_t errlen)
+{
+    while (*t < t_target && !*stopped) {
+        while (s->next_break < s->break_count && s->breaks[s->next_break] <= *t) {
+            s->next_break++;
+        }
+        double end = t_target;
+        int at_break = 0;
+        if (s->next_break < s->break_count && s->breaks[s->next_break] <= t_target) {
+            end = s->breaks[s->next_break];
+            at_break = 1;
+        }
+        sx_status st = advance_piece(s, end, t, y, stopped, stats, err, errlen);
+        if (st != SX_OK) {
+            return st;
+        }
+        if (at_break && !*stopped) {
+            gsl_odeiv2_evolve_reset(s->evolve);
+            gsl_odeiv2_step_reset(s->step);
+            s->h = fmin(s->h, 1e-4);
+        }
+    }
+    return SX_OK;
+}
+
+/* 4-point Gauss-Legendre nodes and weights on [-1, 1]. */
+static const double gauss_x[4] = {-0.86113631159405257522, -0.33998104358485626480,
+                                  0.33998104358485626480, 0.86113631159405257522};
+static const double gauss_w[4] = {0.34785484513745385737, 0.65214515486254614263,
+                                  0.65214515486254614263, 0.34785484513745385737};
+
+/* Motion mode: the prescribed state at t_target, the drive's work and the dampers'
+ * loss accumulated over [t, t_target] by Gauss-Legendre on the smooth profile. */
+static void advance_motion(const run_ctx *ctx, double t_target, double *t, double y[])
+{
+    const sx_case *c = ctx->eom.mech;
+    const double half = 0.5 * (t_target - *t), mid = 0.5 * (t_target + *t);
+    for (int k = 0; k < 4 && half > 0.0; k++) {
+        const double tk = mid + half * gauss_x[k];
+        double th, om, de, power, loss;
+        sx_motion_eval(c, tk, &th, &om, &de);
+        const double force = sx_eom_inverse_drive(&ctx->eom, tk, th, om, de);
+        energy_rates(&ctx->eom, tk, th, om, force, &power, &loss);
+        y[STATE_DRIVE_WORK] += half * gauss_w[k] * power;
+        y[STATE_DAMPER_LOSS] += half * gauss_w[k] * loss;
+    }
+    *t = t_target;
+    sx_motion_eval(c, t_target, &y[STATE_THETA], &y[STATE_OMEGA], &(double){0.0});
+}
+
+/* The printed eq. 35 knows only F, N, l, m and J: refuse what it cannot represent. */
+static sx_status check_method(const sx_case *c, const sx_analytic_options *opt, char *err,
+                              size_t errlen)
+{
+    if (opt->method == SX_EOM_IC) {
+        return SX_OK;
+    }
+    const char *key = NULL;
+    if (c->drive_mode != SX_DRIVE_FORCE) {
+        key = "[drive] mode";
+    } else if (c->gravity[0] != 0.0 || c->gravity[1] != 0.0) {
+        key = c->gravity[0] != 0.0 ? "[load] gravity_x" : "[load] gravity_y";
+    } else if (c->pivot_stiffness != 0.0) {
+        key = "[mechanism] pivot_stiffness";
+    } else if (c->pivot_damping != 0.0) {
+        key = "[mechanism] pivot_damping";
+    }
+    if (key == NULL) {
+        return SX_OK;
+    }
+    snprintf(err, errlen,
+             "%s: --method %s (the paper's printed eq. 35) cannot represent it; use --method ic",
+             key, sx_eom_method_name(opt->method));
+    return SX_ERR_INPUT;
+}
+
 sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
                           const sx_analytic_options *opt, sx_result *out,
                           sx_analytic_stats *stats, char *err, size_t errlen)
@@ -273,7 +393,14 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         return SX_ERR_INPUT;
     }
     gsl_set_error_handler_off(); /* GSL's default handler aborts; we check statuses */
-    sx_status st = SX_OK;
+    sx_status st = check_method(c, opt, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    const int motion = c->drive_mode == SX_DRIVE_MOTION;
+    /* the energy integrals ride along only when needed (else the steps stay as before) */
+    const size_t dim =
+        !motion && (c->drive_mode == SX_DRIVE_TABLE || c->pivot_damping > 0.0) ? 4 : 2;
     run_ctx ctx = {.method = opt->method};
     sx_ic *ic = sx_ic_create(c, topo);
     sx_ic *ic0 = sx_ic_create(c, topo);
@@ -281,11 +408,12 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         sx_eom_init(&ctx.eom, ic);
         sx_ic_eval_bodies(ic0, c->theta0);
     }
-    stepper s = {c, opt, opt->integrator == SX_INTEGRATOR_RK8PD, {eom_rhs, NULL, 2, &ctx},
-                 NULL, NULL, NULL, 0.0, c->theta0 > c->theta_stop ? 1.0 : -1.0};
-    s.step = gsl_odeiv2_step_alloc(s.adaptive ? gsl_odeiv2_step_rk8pd : gsl_odeiv2_step_rk4, 2);
+    stepper s = {c, opt, opt->integrator == SX_INTEGRATOR_RK8PD, {eom_rhs, NULL, dim, &ctx},
+                 NULL, NULL, NULL, 0.0, c->theta0 > c->theta_stop ? 1.0 : -1.0, NULL, 0, 0};
+    s.break_count = sx_drive_breakpoints(c, &s.breaks);
+    s.step = gsl_odeiv2_step_alloc(s.adaptive ? gsl_odeiv2_step_rk8pd : gsl_odeiv2_step_rk4, dim);
     s.control = gsl_odeiv2_control_y_new(opt->tolerance, opt->tolerance);
-    s.evolve = gsl_odeiv2_evolve_alloc(2);
+    s.evolve = gsl_odeiv2_evolve_alloc(dim);
     if (ic == NULL || ic0 == NULL || s.step == NULL || s.control == NULL || s.evolve == NULL) {
         snprintf(err, errlen, "out of memory");
         st = SX_ERR_NOMEM;
@@ -293,14 +421,16 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
     }
     const double load_scale = sx_case_load_scale(c); /* energy scale floor */
     recorder rec = {c, topo, opt, &ctx.eom, ic, ic0, out, stats, 0.0, load_scale, 0.0};
+    /* motion mode: the run ends at T (or t_end) */
+    const double t_end = motion ? fmin(c->motion_time, c->t_end) : c->t_end;
     /* every sample up to t_end plus the stop row, in one allocation */
-    if (sx_result_reserve(out, (size_t)ceil(c->t_end / c->sample_interval) + 2) != SX_OK) {
-        snprintf(err, errlen, "out of memory for %.0f samples", c->t_end / c->sample_interval);
+    if (sx_result_reserve(out, (size_t)ceil(t_end / c->sample_interval) + 2) != SX_OK) {
+        snprintf(err, errlen, "out of memory for %.0f samples", t_end / c->sample_interval);
         st = SX_ERR_NOMEM;
         goto done;
     }
     double t = 0.0;
-    double y[2] = {c->theta0, c->omega0};
+    double y[STATE_MAX] = {c->theta0, c->omega0, 0.0, 0.0};
     s.h = fmin(c->sample_interval, s.adaptive ? 1e-4 : opt->rk4_step);
     st = record_row(&rec, t, y, err, errlen);
     int stopped = 0;
@@ -311,11 +441,16 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
             break;
         }
         double t_target = sx_sample_time(c, k);
-        const int last = t_target >= c->t_end;
+        const int last = t_target >= t_end;
         if (last) {
-            t_target = c->t_end;
+            t_target = t_end;
         }
-        st = advance(&s, t_target, &t, y, &stopped, stats, err, errlen);
+        if (motion) {
+            advance_motion(&ctx, t_target, &t, y);
+            stopped = last && t_end == c->motion_time; /* theta = theta_stop at T */
+        } else {
+            st = advance(&s, t_target, &t, y, &stopped, stats, err, errlen);
+        }
         if (st != SX_OK) {
             break;
         }

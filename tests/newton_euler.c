@@ -24,11 +24,26 @@ static void reference_derivatives(const sx_case *c, const sx_topology *topo, dou
 double sx_test_newton_euler(const sx_case *c, const sx_topology *topo, double theta,
                             double omega, double delta, double *force, double *prism_x)
 {
+    double drive = 0.0;
+    return sx_test_newton_euler_at(c, topo, 0.0, theta, omega, delta, force, prism_x, &drive);
+}
+
+double sx_test_newton_euler_at(const sx_case *c, const sx_topology *topo, double t,
+                               double theta, double omega, double delta, double *force,
+                               double *prism_x, double *drive)
+{
     const int n = topo->units;
-    const size_t rows = (size_t)(6 * n + 2), cols = (size_t)(2 * topo->joint_count + 1);
+    const int motion = c->drive_mode == SX_DRIVE_MOTION; /* F is an unknown */
+    const size_t rows = (size_t)(6 * n + 2);
+    const size_t cols = (size_t)(2 * topo->joint_count + 1 + motion);
+    const size_t col_prism = (size_t)(2 * topo->joint_count);
+    /* the pivot torque on a_t by b_t (-tau on b_t), here from its definition */
+    const double tau =
+        -c->pivot_stiffness * (theta - c->pivot_free_angle) - c->pivot_damping * omega;
+    const double *g = c->gravity;
     gsl_matrix *a = gsl_matrix_calloc(rows, cols);
     gsl_vector *b = gsl_vector_calloc(rows);
-    gsl_vector *tau = gsl_vector_alloc(cols);
+    gsl_vector *qr_tau = gsl_vector_alloc(cols);
     gsl_vector *x = gsl_vector_alloc(cols);
     gsl_vector *resid = gsl_vector_alloc(rows);
     const double inertia = c->pole_mass * (c->pole_length * c->pole_length / 12.0 +
@@ -42,9 +57,12 @@ double sx_test_newton_euler(const sx_case *c, const sx_topology *topo, double th
         com[p % 64][0] = r[0];
         com[p % 64][1] = r[1];
         const double alpha = (pole->family == SX_POLE_A ? 0.5 : -0.5) * delta;
-        gsl_vector_set(b, (size_t)(3 * p), c->pole_mass * (j[0] * delta + h[0] * omega * omega));
-        gsl_vector_set(b, (size_t)(3 * p + 1), c->pole_mass * (j[1] * delta + h[1] * omega * omega));
-        gsl_vector_set(b, (size_t)(3 * p + 2), inertia * alpha);
+        gsl_vector_set(b, (size_t)(3 * p),
+                       c->pole_mass * (j[0] * delta + h[0] * omega * omega - g[0]));
+        gsl_vector_set(b, (size_t)(3 * p + 1),
+                       c->pole_mass * (j[1] * delta + h[1] * omega * omega - g[1]));
+        gsl_vector_set(b, (size_t)(3 * p + 2),
+                       inertia * alpha - (pole->family == SX_POLE_A ? tau : -tau));
         /* tip loads act on the poles whose end is the free hinge */
         const double *load = NULL;
         if (pole->end == sx_point_top(n, n)) {
@@ -83,24 +101,34 @@ double sx_test_newton_euler(const sx_case *c, const sx_topology *topo, double th
             }
         }
     }
-    /* K0: m_K0 a = F e_y + prism_x e_x - f(i_11) */
+    /* K0: m_K0 a = F e_y + prism_x e_x + m_K0 g - f(i_11) */
     double r[2], j[2], h[2];
     reference_derivatives(c, topo, theta, sx_point_top(n, 0), r, j, h);
-    gsl_matrix_set(a, rows - 2, cols - 1, 1.0);
-    gsl_vector_set(b, rows - 2, c->slider_mass * (j[0] * delta + h[0] * omega * omega));
-    gsl_vector_set(b, rows - 1,
-                   c->slider_mass * (j[1] * delta + h[1] * omega * omega) - c->slider_force);
+    gsl_matrix_set(a, rows - 2, col_prism, 1.0);
+    gsl_vector_set(b, rows - 2, c->slider_mass * (j[0] * delta + h[0] * omega * omega - g[0]));
+    double k0_y = c->slider_mass * (j[1] * delta + h[1] * omega * omega - g[1]);
+    if (motion) {
+        gsl_matrix_set(a, rows - 1, col_prism + 1, 1.0);
+    } else {
+        *drive = sx_drive_force(c, t);
+        k0_y -= *drive;
+    }
+    gsl_vector_set(b, rows - 1, k0_y);
     double norm = -1.0;
-    if (gsl_linalg_QR_decomp(a, tau) == 0 && gsl_linalg_QR_lssolve(a, tau, b, x, resid) == 0) {
-        for (size_t k = 0; k + 1 < cols; k++) {
+    if (gsl_linalg_QR_decomp(a, qr_tau) == 0 &&
+        gsl_linalg_QR_lssolve(a, qr_tau, b, x, resid) == 0) {
+        for (size_t k = 0; k < col_prism; k++) {
             force[k] = gsl_vector_get(x, k);
         }
-        *prism_x = gsl_vector_get(x, cols - 1);
+        *prism_x = gsl_vector_get(x, col_prism);
+        if (motion) {
+            *drive = gsl_vector_get(x, col_prism + 1);
+        }
         norm = gsl_blas_dnrm2(resid);
     }
     gsl_matrix_free(a);
     gsl_vector_free(b);
-    gsl_vector_free(tau);
+    gsl_vector_free(qr_tau);
     gsl_vector_free(x);
     gsl_vector_free(resid);
     return norm;

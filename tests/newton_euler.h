@@ -12,4 +12,12 @@
 double sx_test_newton_euler(const sx_case *c, const sx_topology *topo, double theta,
                             double omega, double delta, double *force, double *prism_x);
 
+/* The same at time t with every load of the case: gravity on the pole centres and K0,
+ * the pivot torques -k_p (theta - theta_free) - c_p omega (+ on a_t, - on b_t), the drive
+ * F(t) (*drive gets it); in motion mode F is one more unknown of the (then square)
+ * system: *drive gets the solve's F, an independent inverse dynamics. */
+double sx_test_newton_euler_at(const sx_case *c, const sx_topology *topo, double t,
+                               double theta, double omega, double delta, double *force,
+                               double *prism_x, double *drive);
+
 #endif

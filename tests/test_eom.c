@@ -1,7 +1,9 @@
 /* test_eom.c -- the virtual-work equation of motion against independent sums:
  * the generalized inertia M against a brute-force kinetic-energy sum over the bodies
  * (velocities by finite differences of docs/model.md's closed-form positions), C against
- * dM/dtheta / 2, and Q against the derivative of the loads' work. */
+ * dM/dtheta / 2, and Q against the derivative of the loads' work (slider force, tip
+ * loads, gravity on the pole centres and K0, the pivot springs' energy over the closed
+ * forms' pole angles) and the dampers' term against -c_p sum (d(phi_a - phi_b)/dtheta)^2. */
 #include "analytic_ic.h"
 #include "sx_test.h"
 
@@ -46,8 +48,36 @@ static double load_potential_work(const sx_case *c, const sx_topology *topo, dou
     sx_reference_point(c, topo, theta, sx_point_top(topo->units, 0), k0);
     sx_reference_point(c, topo, theta, sx_point_top(topo->units, topo->units), ti);
     sx_reference_point(c, topo, theta, sx_point_bottom(topo->units, topo->units), tj);
-    return c->slider_force * k0[1] + c->tip_force_i[0] * ti[0] + c->tip_force_i[1] * ti[1] +
-           c->tip_force_j[0] * tj[0] + c->tip_force_j[1] * tj[1];
+    double w = c->slider_force * k0[1] + c->tip_force_i[0] * ti[0] + c->tip_force_i[1] * ti[1] +
+               c->tip_force_j[0] * tj[0] + c->tip_force_j[1] * tj[1] +
+               c->slider_mass * (c->gravity[0] * k0[0] + c->gravity[1] * k0[1]);
+    for (int t = 1; t <= topo->units; t++) {
+        const sx_pole *a = &topo->poles[sx_pole_index(t, SX_POLE_A)];
+        const sx_pole *b = &topo->poles[sx_pole_index(t, SX_POLE_B)];
+        double k[2];
+        sx_reference_point(c, topo, theta, a->middle, k); /* both centres at k_t */
+        w += 2.0 * c->pole_mass * (c->gravity[0] * k[0] + c->gravity[1] * k[1]);
+        const double rel = sx_reference_pole_angle(a, theta) - sx_reference_pole_angle(b, theta);
+        w -= 0.5 * c->pivot_stiffness * (rel - c->pivot_free_angle) * (rel - c->pivot_free_angle);
+    }
+    return w;
+}
+
+/* sum over the pivots of (d(phi_a - phi_b)/dtheta)^2 from the closed forms. */
+static double relative_rotation_square(const sx_topology *topo, double theta)
+{
+    double sum = 0.0;
+    for (int t = 1; t <= topo->units; t++) {
+        const sx_pole *a = &topo->poles[sx_pole_index(t, SX_POLE_A)];
+        const sx_pole *b = &topo->poles[sx_pole_index(t, SX_POLE_B)];
+        const double g = (sx_reference_pole_angle(a, theta + FD_STEP) -
+                          sx_reference_pole_angle(b, theta + FD_STEP) -
+                          sx_reference_pole_angle(a, theta - FD_STEP) +
+                          sx_reference_pole_angle(b, theta - FD_STEP)) /
+                         (2 * FD_STEP);
+        sum += g * g;
+    }
+    return sum;
 }
 
 static void check(int units, double slider_mass)
@@ -64,6 +94,13 @@ static void check(int units, double slider_mass)
     c.tip_force_i[1] = -1.0;
     c.tip_force_j[0] = 0.5;
     c.tip_force_j[1] = 2.0;
+    c.gravity[0] = 0.7;
+    c.gravity[1] = -9.81;
+    c.pivot_stiffness = 3.2;
+    c.pivot_free_angle = 1.1;
+    c.pivot_damping = 0.9;
+    const double load_scale = (40.0 + 9.84 * (2.6 * units + slider_mass)) * c.pole_length * units +
+                              3.2 * units * 3.2;
     sx_topology *topo = sx_topology_create(units);
     sx_ic *ic = sx_ic_create(&c, topo);
     sx_eom eom;
@@ -73,11 +110,11 @@ static void check(int units, double slider_mass)
         const double theta = 3.14159265358979323846 * k / 40.0;
         sx_eom_terms terms, tp, tm;
         sx_ic_eval(ic, theta + FD_STEP);
-        sx_eom_terms_eval(ic, &tp);
+        sx_eom_terms_eval(ic, 0.0, 0.0, &tp);
         sx_ic_eval(ic, theta - FD_STEP);
-        sx_eom_terms_eval(ic, &tm);
+        sx_eom_terms_eval(ic, 0.0, 0.0, &tm);
         sx_ic_eval(ic, theta);
-        sx_eom_terms_eval(ic, &terms);
+        sx_eom_terms_eval(ic, 0.0, 0.0, &terms);
         sx_test_rel(terms.inertia, brute_force_inertia(&c, topo, theta), INERTIA_TOL,
                     "N=%d mK0=%g theta=%g M vs kinetic-energy sum", units, slider_mass, theta);
         double dm = (tp.inertia - tm.inertia) / (2 * FD_STEP);
@@ -85,30 +122,36 @@ static void check(int units, double slider_mass)
                     "N=%d theta=%g C vs dM/dtheta/2", units, theta);
         double dw = (load_potential_work(&c, topo, theta + FD_STEP) -
                      load_potential_work(&c, topo, theta - FD_STEP)) / (2 * FD_STEP);
-        sx_test_abs(terms.force, dw, FORCE_TOL * 40.0 * c.pole_length * units,
+        sx_test_abs(terms.force, dw, FORCE_TOL * load_scale,
                     "N=%d theta=%g Q vs dW/dtheta", units, theta);
         /* the Gram form (the solver's right-hand side) is the same sum regrouped */
         sx_eom_terms gram;
-        sx_eom_terms_eval_gram(&eom, ic, &gram);
+        sx_eom_terms_eval_gram(&eom, ic, 0.0, 0.0, &gram);
         sx_test_rel(gram.inertia, terms.inertia, GRAM_TOL, "N=%d theta=%g Gram M", units, theta);
         sx_test_abs(gram.velocity, terms.velocity, GRAM_TOL * terms.inertia,
                     "N=%d theta=%g Gram C", units, theta);
-        sx_test_abs(gram.force, terms.force, GRAM_TOL * 40.0 * c.pole_length * units,
+        sx_test_abs(gram.force, terms.force, GRAM_TOL * load_scale,
                     "N=%d theta=%g Gram Q", units, theta);
         /* the trig form read off the Gram form (the solver's right-hand side) */
         sx_eom_terms trig;
-        sx_eom_terms_at(&eom, theta, &trig);
+        sx_eom_terms_at(&eom, 0.0, theta, 0.0, &trig);
         sx_test_rel(trig.inertia, terms.inertia, GRAM_TOL, "N=%d theta=%g trig M", units, theta);
         sx_test_abs(trig.velocity, terms.velocity, GRAM_TOL * terms.inertia,
                     "N=%d theta=%g trig C", units, theta);
-        sx_test_abs(trig.force, terms.force, GRAM_TOL * 40.0 * c.pole_length * units,
+        sx_test_abs(trig.force, terms.force, GRAM_TOL * load_scale,
                     "N=%d theta=%g trig Q", units, theta);
         for (int w = 0; w < 3; w++) {
             const double omega = 2.9 * (w - 1);
-            const double body = (terms.force - terms.velocity * omega * omega) / terms.inertia;
+            sx_eom_terms moving;
+            sx_eom_terms_eval(ic, 0.0, omega, &moving);
+            sx_test_abs(moving.force - terms.force,
+                        -c.pivot_damping * omega * relative_rotation_square(topo, theta),
+                        FORCE_TOL * load_scale, "N=%d theta=%g omega=%g damper Q", units,
+                        theta, omega);
+            const double body = (moving.force - terms.velocity * omega * omega) / terms.inertia;
             const double scale = (fabs(terms.force) + fabs(terms.velocity) * omega * omega +
-                                  40.0 * c.pole_length * units) / terms.inertia;
-            sx_test_abs(sx_eom_delta(&eom, SX_EOM_IC, theta, omega), body, GRAM_TOL * scale,
+                                  load_scale) / terms.inertia;
+            sx_test_abs(sx_eom_delta(&eom, SX_EOM_IC, 0.0, theta, omega), body, GRAM_TOL * scale,
                         "N=%d theta=%g omega=%g delta vs body sum", units, theta, omega);
         }
         /* the public evaluator's terms: the IC method's against the kinetic-energy sum;
@@ -118,7 +161,7 @@ static void check(int units, double slider_mass)
         sx_analytic_terms(ev, SX_EOM_IC, theta, &pub);
         sx_test_rel(pub.inertia, brute_force_inertia(&c, topo, theta), INERTIA_TOL,
                     "N=%d theta=%g public M", units, theta);
-        sx_test_abs(pub.force, dw, FORCE_TOL * 40.0 * c.pole_length * units,
+        sx_test_abs(pub.force, dw, FORCE_TOL * load_scale,
                     "N=%d theta=%g public Q vs dW/dtheta", units, theta);
         for (int m = SX_EOM_PAPER_LONG; m <= SX_EOM_PAPER_SHORT; m++) {
             sx_analytic_terms(ev, (sx_eom_method)m, theta, &pub);

@@ -14,7 +14,9 @@
  * residual is round-off and FD error only, relative to the largest force. */
 #define RESIDUAL_TOL 1e-6
 
-static void check(int units, double slider_mass, double tip)
+/* loads: 0 the paper's; 1 with gravity, pivot springs and dampers (force mode); 2 the
+ * same in motion mode (F from the inverse dynamics against the global solve's F). */
+static void check(int units, double slider_mass, double tip, int loads)
 {
     sx_case c;
     sx_case_default(&c);
@@ -28,6 +30,20 @@ static void check(int units, double slider_mass, double tip)
     c.tip_force_i[1] = 1.5 * tip;
     c.tip_force_j[0] = -2.0 * tip;
     c.tip_force_j[1] = -0.5 * tip;
+    if (loads) {
+        c.gravity[0] = 1.5;
+        c.gravity[1] = -9.81;
+        c.pivot_stiffness = 4.0;
+        c.pivot_free_angle = 2.0;
+        c.pivot_damping = 0.7;
+    }
+    if (loads == 2) {
+        c.drive_mode = SX_DRIVE_MOTION;
+        c.slider_force = NAN;
+        c.theta_stop = 0.5;
+        c.theta0 = 3.0;
+        c.motion_time = 2.0;
+    }
     sx_topology *topo = sx_topology_create(units);
     sx_ic *ic = sx_ic_create(&c, topo);
     sx_eom eom;
@@ -40,11 +56,16 @@ static void check(int units, double slider_mass, double tip)
         const double theta = 3.14159265358979323846 * k / 24.0;
         const double omega = (k % 3 - 1) * 3.7; /* -3.7, 0, 3.7 */
         sx_ic_eval(ic, theta);
-        const double delta = sx_eom_delta(&eom, SX_EOM_IC, theta, omega);
-        double prism = 0.0, resid = 0.0, prism_g = 0.0;
-        sx_status st = sx_forces_eval(ic, omega, delta, rec, &prism, &resid);
+        /* motion mode: any delta, and the F that realises it */
+        const double delta = loads == 2 ? 7.0 * (k % 5 - 2)
+                                        : sx_eom_delta(&eom, SX_EOM_IC, 0.0, theta, omega);
+        const double drive = loads == 2 ? sx_eom_inverse_drive(&eom, 0.0, theta, omega, delta)
+                                        : c.slider_force;
+        double prism = 0.0, resid = 0.0, prism_g = 0.0, drive_g = 0.0;
+        sx_status st = sx_forces_eval(ic, omega, delta, drive, rec, &prism, &resid);
         sx_test_true(st == SX_OK, "N=%d theta=%g forces status", units, theta);
-        double norm = sx_test_newton_euler(&c, topo, theta, omega, delta, glob, &prism_g);
+        double norm = sx_test_newton_euler_at(&c, topo, 0.0, theta, omega, delta, glob, &prism_g,
+                                              &drive_g);
         double peak = 0.0;
         for (int j = 0; j < topo->joint_count; j++) {
             peak = fmax(peak, hypot(rec[2 * j], rec[2 * j + 1]));
@@ -57,9 +78,11 @@ static void check(int units, double slider_mass, double tip)
                         j % 2 ? 'y' : 'x');
         }
         sx_test_abs(prism, prism_g, FORCE_TOL * peak, "N=%d theta=%g prism_x", units, theta);
+        sx_test_abs(drive, drive_g, FORCE_TOL * peak, "N=%d loads %d theta=%g drive force", units,
+                    loads, theta);
         /* the public evaluator (audit, probe) against the global solve too */
         double prism_p = 0.0;
-        sx_test_true(sx_analytic_delta(ev, SX_EOM_IC, theta, omega) == delta &&
+        sx_test_true((loads == 2 || sx_analytic_delta(ev, SX_EOM_IC, theta, omega) == delta) &&
                          sx_analytic_forces(ev, theta, omega, delta, pub, &prism_p, NULL) == SX_OK,
                      "N=%d theta=%g public evaluator", units, theta);
         for (int j = 0; j < 2 * topo->joint_count; j++) {
@@ -96,13 +119,13 @@ static void check_singular(void)
     const double ok_angles[] = {1e-6, 0.01, 1.0, pi - 0.01, pi - 1e-6};
     for (int i = 0; i < 5; i++) {
         sx_ic_eval(ic, ok_angles[i]);
-        sx_test_true(sx_forces_eval(ic, 0.0, 0.0, f, &prism, &resid) == SX_OK,
+        sx_test_true(sx_forces_eval(ic, 0.0, 0.0, -40.0, f, &prism, &resid) == SX_OK,
                      "theta = %.17g solvable", ok_angles[i]);
     }
     const double bad_angles[] = {0.0, 1e-15, pi};
     for (int i = 0; i < 3; i++) {
         sx_ic_eval(ic, bad_angles[i]);
-        sx_test_true(sx_forces_eval(ic, 0.0, 0.0, f, &prism, &resid) == SX_ERR_SINGULAR,
+        sx_test_true(sx_forces_eval(ic, 0.0, 0.0, -40.0, f, &prism, &resid) == SX_ERR_SINGULAR,
                      "theta = %.17g refused as singular", bad_angles[i]);
     }
     sx_ic_destroy(ic);
@@ -113,8 +136,11 @@ int main(void)
 {
     check_singular();
     for (int units = 1; units <= 6; units++) {
-        check(units, 0.0, 0.0);
-        check(units, 0.5, 1.0);
+        check(units, 0.0, 0.0, 0);
+        check(units, 0.5, 1.0, 0);
+        check(units, 0.5, 1.0, 1);
+        check(units, 0.0, 1.0, 2);
+        check(units, 0.5, 0.0, 2);
     }
     return sx_test_summary("test_forces");
 }
