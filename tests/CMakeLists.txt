@@ -17,6 +17,7 @@ sx_add_test(test_ic)
 sx_add_test(test_eom)
 sx_add_test(test_forces newton_euler.c)
 sx_add_test(test_run newton_euler.c)
+sx_add_test(test_drive newton_euler.c)
 
 # The command line: exit statuses, messages, atomic outputs.
 add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
