@@ -39,6 +39,7 @@ cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c, const sx_top
     cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
     cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
     cJSON_AddItemToObject(o, "joints", sx_summary_joint_peaks(r, topo));
+    sx_summary_drive_peaks(o, r);
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", solve_s);
     cJSON_AddArrayToObject(o, "warnings");

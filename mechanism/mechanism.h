@@ -419,6 +419,12 @@ sx_status sx_write_file_atomic(const char *dir, const char *name, const char *te
  * row (0-based data row of forces.csv). */
 struct cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo);
 
+/* summary.json's "drive_force" object (peak: the sample of largest |F|, min, max:
+ * each {value (N), t (s)}) and "base" object (force: the largest |(base_fx, base_fy)|,
+ * fx, fy (N), mz (N m about O): each {value, t}, signed, at the largest magnitude),
+ * added to summary; returns "base". */
+struct cJSON *sx_summary_drive_peaks(struct cJSON *summary, const sx_result *r);
+
 /* summary.json's "stop" object, added to summary and returned: reason (theta_stop or
  * t_end), t (s), theta (rad), omega (rad/s), delta (rad/s^2), row (the stop row's index:
  * the last of `rows` data rows). */

@@ -4,6 +4,7 @@
 
 #include <cjson/cJSON.h>
 #include <math.h>
+#include <stdlib.h>
 
 cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo)
 {
@@ -46,4 +47,47 @@ cJSON *sx_summary_stop(cJSON *summary, int by_theta, double t, double theta, dou
     cJSON_AddNumberToObject(stop, "delta", delta);
     cJSON_AddNumberToObject(stop, "row", rows > 0 ? (double)(rows - 1) : 0.0);
     return stop;
+}
+
+/* {"value", "t"} of the sample of largest |v| (signed; the first on a tie), or of the
+ * smallest / largest v (sign -1 / +1 with signed = 1). */
+static void add_extreme(cJSON *o, const char *name, const sx_result *r, size_t stride,
+                        const double *v, int mode)
+{
+    size_t best = 0;
+    double key = -INFINITY;
+    for (size_t k = 0; k < r->rows; k++) {
+        const double x = v[k * stride];
+        const double score = mode == 0 ? fabs(x) : mode * x;
+        if (score > key) {
+            key = score;
+            best = k;
+        }
+    }
+    cJSON *e = cJSON_AddObjectToObject(o, name);
+    if (r->rows > 0) {
+        cJSON_AddNumberToObject(e, "value", v[best * stride]);
+        cJSON_AddNumberToObject(e, "t", r->t[best]);
+    }
+}
+
+cJSON *sx_summary_drive_peaks(cJSON *summary, const sx_result *r)
+{
+    cJSON *drive = cJSON_AddObjectToObject(summary, "drive_force");
+    add_extreme(drive, "peak", r, 1, r->drive_force, 0);
+    add_extreme(drive, "min", r, 1, r->drive_force, -1);
+    add_extreme(drive, "max", r, 1, r->drive_force, 1);
+    cJSON *base = cJSON_AddObjectToObject(summary, "base");
+    double *mag = malloc((r->rows ? r->rows : 1) * sizeof *mag);
+    if (mag != NULL) {
+        for (size_t k = 0; k < r->rows; k++) {
+            mag[k] = hypot(sx_result_base(r, k)[SX_BASE_FX], sx_result_base(r, k)[SX_BASE_FY]);
+        }
+        add_extreme(base, "force", r, 1, mag, 0);
+        free(mag);
+    }
+    for (int q = 0; q < SX_BASE_FIELDS; q++) {
+        add_extreme(base, sx_base_column_names[q] + 5, r, SX_BASE_FIELDS, r->base + q, 0);
+    }
+    return base;
 }

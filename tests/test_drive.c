@@ -7,6 +7,7 @@
 #include "newton_euler.h"
 #include "sx_test.h"
 
+#include <cjson/cJSON.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -396,6 +397,52 @@ static void check_base(int mode)
     sx_topology_destroy(topo);
 }
 
+/* summary.json's drive and base peaks: the rows' extremes. */
+static void check_summary(void)
+{
+    sx_case c;
+    char path[1024], err[SX_ERRLEN];
+    snprintf(path, sizeof path, "%s/cases/paper-smooth.ini", SX_DATA_DIR);
+    sx_test_true(sx_case_read(path, &c, err, sizeof err) == SX_OK, "paper-smooth: %s", err);
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_analytic_stats stats;
+    sx_result *r = run(&c, topo, &stats);
+    sx_analytic_options o = sx_analytic_default_options(&c);
+    cJSON *j = sx_analytic_summary_json("test", &c, topo, &o, &stats, r, 0.0);
+    double fmin = INFINITY, fmax_ = -INFINITY, mz = 0.0, t_min = 0.0, t_mz = 0.0;
+    for (size_t k = 0; k < r->rows; k++) {
+        if (r->drive_force[k] < fmin) {
+            fmin = r->drive_force[k];
+            t_min = r->t[k];
+        }
+        fmax_ = fmax(fmax_, r->drive_force[k]);
+        if (fabs(sx_result_base(r, k)[SX_BASE_MZ]) > fabs(mz)) {
+            mz = sx_result_base(r, k)[SX_BASE_MZ];
+            t_mz = r->t[k];
+        }
+    }
+    const cJSON *drive = cJSON_GetObjectItem(j, "drive_force");
+    const cJSON *base = cJSON_GetObjectItem(j, "base");
+    const cJSON *dmin = cJSON_GetObjectItem(drive, "min"), *dmax = cJSON_GetObjectItem(drive, "max");
+    const cJSON *bmz = cJSON_GetObjectItem(base, "mz");
+    sx_test_true(cJSON_GetObjectItem(dmin, "value")->valuedouble == fmin &&
+                     cJSON_GetObjectItem(dmin, "t")->valuedouble == t_min &&
+                     cJSON_GetObjectItem(dmax, "value")->valuedouble == fmax_,
+                 "summary drive_force min/max");
+    sx_test_true(cJSON_GetObjectItem(bmz, "value")->valuedouble == mz &&
+                     cJSON_GetObjectItem(bmz, "t")->valuedouble == t_mz,
+                 "summary base mz");
+    /* the issue's independent figures for this case: F in [-283.5, +18.3] N, largest
+     * hinge force ~463 N */
+    sx_test_abs(fmin, -283.5, 0.5, "paper-smooth: smallest drive force %.6g N", fmin);
+    sx_test_abs(fmax_, 18.3, 0.05, "paper-smooth: largest drive force %.6g N", fmax_);
+    sx_test_abs(stats.peak_force, 463.0, 0.5, "paper-smooth: largest hinge force %.6g N",
+                stats.peak_force);
+    cJSON_Delete(j);
+    sx_result_destroy(r);
+    sx_topology_destroy(topo);
+}
+
 /* The printed eq. 35 cannot represent the new loads: refused, naming the key. */
 static void check_paper_methods(void)
 {
@@ -424,5 +471,6 @@ int main(void)
     check_base(SX_DRIVE_TABLE);
     check_base(SX_DRIVE_MOTION);
     check_paper_methods();
+    check_summary();
     return sx_test_summary("test_drive");
 }
