@@ -302,6 +302,19 @@ static int parse_int(const char *text, int *out)
     return 1;
 }
 
+/* The index of value among names (an enum's order), or -1 after an error message. */
+static int choice(parse_state *s, const char *name, const char *value,
+                  const char *const *names, int count, const char *expected)
+{
+    for (int i = 0; i < count; i++) {
+        if (strcmp(value, names[i]) == 0) {
+            return i;
+        }
+    }
+    set_error(s, s->lineno, "%s: expected %s, got '%s'", name, expected, value);
+    return -1;
+}
+
 static int on_key(void *user, const char *section, const char *name, const char *value,
                   int line)
 {
@@ -354,38 +367,24 @@ static int on_key(void *user, const char *section, const char *name, const char 
                       value);
         }
         break;
-    case KEY_SECTION:
-        if (strcmp(value, "capsule") == 0) {
-            s->c->pole_section = SX_SECTION_CAPSULE;
-        } else if (strcmp(value, "cylinder") == 0) {
-            s->c->pole_section = SX_SECTION_CYLINDER;
-        } else if (strcmp(value, "box") == 0) {
-            s->c->pole_section = SX_SECTION_BOX;
-        } else {
-            set_error(s, s->lineno, "%s: expected capsule, cylinder or box, got '%s'", name,
-                      value);
-        }
+    case KEY_SECTION: {
+        static const char *const names[] = {"capsule", "cylinder", "box"};
+        int v = choice(s, name, value, names, 3, "capsule, cylinder or box");
+        s->c->pole_section = v >= 0 ? (sx_pole_section)v : s->c->pole_section;
         break;
-    case KEY_DRIVE_MODE:
-        if (strcmp(value, "force") == 0) {
-            s->c->drive_mode = SX_DRIVE_FORCE;
-        } else if (strcmp(value, "table") == 0) {
-            s->c->drive_mode = SX_DRIVE_TABLE;
-        } else if (strcmp(value, "motion") == 0) {
-            s->c->drive_mode = SX_DRIVE_MOTION;
-        } else {
-            set_error(s, s->lineno, "%s: expected force, table or motion, got '%s'", name, value);
-        }
+    }
+    case KEY_DRIVE_MODE: {
+        static const char *const names[] = {"force", "table", "motion"}; /* sx_drive_mode */
+        int v = choice(s, name, value, names, 3, "force, table or motion");
+        s->c->drive_mode = v >= 0 ? (sx_drive_mode)v : s->c->drive_mode;
         break;
-    case KEY_PROFILE:
-        if (strcmp(value, "cycloidal") == 0) {
-            s->c->motion_profile = SX_MOTION_CYCLOIDAL;
-        } else if (strcmp(value, "quintic") == 0) {
-            s->c->motion_profile = SX_MOTION_QUINTIC;
-        } else {
-            set_error(s, s->lineno, "%s: expected cycloidal or quintic, got '%s'", name, value);
-        }
+    }
+    case KEY_PROFILE: {
+        static const char *const names[] = {"cycloidal", "quintic"}; /* sx_motion_profile */
+        int v = choice(s, name, value, names, 2, "cycloidal or quintic");
+        s->c->motion_profile = v >= 0 ? (sx_motion_profile)v : s->c->motion_profile;
         break;
+    }
     case KEY_PATH:
         if (*value == '\0' || strlen(value) >= sizeof s->c->force_table_path / 2) {
             set_error(s, s->lineno, "%s: expected a file name (CSV t,F) of 1 to %zu characters",
