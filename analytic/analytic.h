@@ -80,6 +80,16 @@ void sx_analytic_terms(sx_analytic_eval *e, sx_eom_method method, double theta,
 double sx_analytic_delta(const sx_analytic_eval *e, sx_eom_method method, double theta,
                          double omega);
 
+/* The same at time t (the force table's F(t); motion mode: the prescribed delta is not
+ * used here, this is the free motion under Q_rest). */
+double sx_analytic_delta_at(const sx_analytic_eval *e, sx_eom_method method, double t,
+                            double theta, double omega);
+
+/* The slider force at a state: F(t) in force and table modes; in motion mode the
+ * inverse dynamics F = (M delta + C omega^2 - Q_rest) / J_i11,y. */
+double sx_analytic_drive_force(const sx_analytic_eval *e, double t, double theta, double omega,
+                               double delta);
+
 /* Hinge forces ([joint_count][2], forces.csv order and signs), the ground's X reaction
  * on K0 and the K0 equation's Y residual at (theta, omega, delta) (eqs. 36-38); NULL
  * prism_x / k0_residual are allowed. SX_ERR_SINGULAR within 1e-12 rad of 0 or pi. */

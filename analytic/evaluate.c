@@ -58,15 +58,26 @@ double sx_analytic_delta(const sx_analytic_eval *e, sx_eom_method method, double
     return sx_eom_delta(&e->eom, method, 0.0, theta, omega);
 }
 
+double sx_analytic_delta_at(const sx_analytic_eval *e, sx_eom_method method, double t,
+                            double theta, double omega)
+{
+    return sx_eom_delta(&e->eom, method, t, theta, omega);
+}
+
+double sx_analytic_drive_force(const sx_analytic_eval *e, double t, double theta, double omega,
+                               double delta)
+{
+    const sx_case *c = e->eom.mech;
+    return c->drive_mode == SX_DRIVE_MOTION ? sx_eom_inverse_drive(&e->eom, t, theta, omega, delta)
+                                            : sx_drive_force(c, t);
+}
+
 sx_status sx_analytic_forces(sx_analytic_eval *e, double theta, double omega, double delta,
                              double *force_row, double *prism_x, double *k0_residual)
 {
     double prism = 0.0, k0 = 0.0;
     sx_ic_eval_bodies(e->ic, theta);
-    const sx_case *c = e->eom.mech;
-    const double drive = c->drive_mode == SX_DRIVE_MOTION
-                             ? sx_eom_inverse_drive(&e->eom, 0.0, theta, omega, delta)
-                             : sx_drive_force(c, 0.0);
+    const double drive = sx_analytic_drive_force(e, 0.0, theta, omega, delta);
     sx_status st = sx_forces_eval(e->ic, omega, delta, drive, force_row, &prism, &k0);
     if (prism_x != NULL) {
         *prism_x = prism;

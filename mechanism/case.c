@@ -751,9 +751,10 @@ static sx_status read_table(sx_case *c, const char *name, int line, char *err, s
         }
     }
     struct stat info;
-    if (stat(c->force_table_path, &info) == 0 && S_ISDIR(info.st_mode)) {
-        snprintf(err, errlen, "%s:%d: force_table: '%s' is a directory; expected a CSV file t,F",
-                 name, line, typed);
+    if (stat(c->force_table_path, &info) == 0 && !S_ISREG(info.st_mode)) {
+        /* a directory, or a FIFO or device that could block or never end */
+        snprintf(err, errlen, "%s:%d: force_table: '%s' is %s; expected a CSV file t,F", name,
+                 line, typed, S_ISDIR(info.st_mode) ? "a directory" : "not a regular file");
         return SX_ERR_INPUT;
     }
     char inner[SX_ERRLEN];

@@ -212,6 +212,11 @@ static void check_drive_keys(void)
     sx_test_true(mkdir(table_path, 0700) == 0, "mkdir");
     expect_error(9, "", extra, 18, "force_table", "is a directory");
     rmdir(table_path);
+    {
+        char dev[200];
+        snprintf(dev, sizeof dev, "[drive]\nmode = table\nforce_table = /dev/null\n");
+        expect_error(9, "", dev, 18, "force_table", "not a regular file");
+    }
     if (geteuid() != 0) { /* root reads anything */
         write_table("t,F\n0,1\n1,2\n");
         chmod(table_path, 0);

@@ -80,6 +80,8 @@ static void check(int units, double slider_mass, double tip, int loads)
         sx_test_abs(prism, prism_g, FORCE_TOL * peak, "N=%d theta=%g prism_x", units, theta);
         sx_test_abs(drive, drive_g, FORCE_TOL * peak, "N=%d loads %d theta=%g drive force", units,
                     loads, theta);
+        sx_test_true(sx_analytic_drive_force(ev, 0.0, theta, omega, delta) == drive,
+                     "N=%d theta=%g public drive force", units, theta);
         /* the public evaluator (audit, probe) against the global solve too */
         double prism_p = 0.0;
         sx_test_true((loads == 2 || sx_analytic_delta(ev, SX_EOM_IC, theta, omega) == delta) &&
