@@ -218,6 +218,7 @@ typedef struct stepper {
     double side; /* sign of theta - theta_stop at the start */
     const double *breaks; /* the force table's times: the integrator restarts there */
     int break_count, next_break;
+    long steps_before, failed_before; /* rk8pd's counts before its last restart */
 } stepper;
 
 /* Locate theta = target within the accepted step [t_prev, *t] into (*t, y). */
@@ -323,6 +324,8 @@ static sx_status advance(stepper *s, double t_target, double *t, double y[], int
             return st;
         }
         if (at_break && !*stopped) {
+            s->steps_before += (long)s->evolve->count; /* the reset zeroes them */
+            s->failed_before += (long)s->evolve->failed_steps;
             gsl_odeiv2_evolve_reset(s->evolve);
             gsl_odeiv2_step_reset(s->step);
             s->h = fmin(s->h, 1e-4);
@@ -409,7 +412,7 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         sx_ic_eval_bodies(ic0, c->theta0);
     }
     stepper s = {c, opt, opt->integrator == SX_INTEGRATOR_RK8PD, {eom_rhs, NULL, dim, &ctx},
-                 NULL, NULL, NULL, 0.0, c->theta0 > c->theta_stop ? 1.0 : -1.0, NULL, 0, 0};
+                 NULL, NULL, NULL, 0.0, c->theta0 > c->theta_stop ? 1.0 : -1.0, NULL, 0, 0, 0, 0};
     s.break_count = sx_drive_breakpoints(c, &s.breaks);
     s.step = gsl_odeiv2_step_alloc(s.adaptive ? gsl_odeiv2_step_rk8pd : gsl_odeiv2_step_rk4, dim);
     s.control = gsl_odeiv2_control_y_new(opt->tolerance, opt->tolerance);
@@ -474,8 +477,8 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         stats->delta_stop = out->delta[last];
         stats->rhs_evals = ctx.rhs_evals;
         if (s.adaptive) {
-            stats->steps = (long)s.evolve->count;
-            stats->failed_steps = (long)s.evolve->failed_steps;
+            stats->steps = s.steps_before + (long)s.evolve->count;
+            stats->failed_steps = s.failed_before + (long)s.evolve->failed_steps;
         }
         stats->energy_residual =
             rec.energy_scale > 0.0 ? rec.energy_error / rec.energy_scale : rec.energy_error;

@@ -397,6 +397,54 @@ static void check_base(int mode)
     sx_topology_destroy(topo);
 }
 
+/* A table with one strong kink off the sample grid: the run equals the two smooth
+ * pieces integrated separately (constant F up to the kink, then the ramp from the
+ * kink's state), and the adaptive integrator, restarted at the kink, rejects no step. */
+static void check_kink(void)
+{
+    const double kink = 0.4567, end = 1.0;
+    sx_case c;
+    paper_case(&c);
+    c.t_end = end;
+    c.drive_mode = SX_DRIVE_TABLE;
+    const double tt[] = {0.0, kink, end}, ff[] = {-40.0, -40.0, -400.0};
+    c.force_table_rows = 3;
+    memcpy(c.force_table_t, tt, sizeof tt);
+    memcpy(c.force_table_f, ff, sizeof ff);
+    c.slider_force = NAN;
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_analytic_stats whole, first, second;
+    sx_result *r = run(&c, topo, &whole);
+    sx_case a;
+    paper_case(&a); /* the constant F = -40 N up to the kink */
+    a.t_end = kink;
+    sx_result *ra = run(&a, topo, &first);
+    sx_case b = c; /* the ramp from the kink's state, its clock starting there */
+    b.theta0 = first.theta_stop;
+    b.omega0 = first.omega_stop;
+    b.force_table_rows = 2;
+    b.force_table_t[0] = 0.0;
+    b.force_table_t[1] = end - kink;
+    b.force_table_f[0] = -40.0;
+    b.force_table_f[1] = -400.0;
+    b.t_end = end - kink;
+    sx_result *rb = run(&b, topo, &second);
+    sx_test_true(whole.stop_reason == SX_STOP_T_END && second.stop_reason == SX_STOP_T_END,
+                 "both end at t_end");
+    sx_test_abs(whole.theta_stop, second.theta_stop, 1e-13, "kinked table vs the two pieces: "
+                "theta at t = 1 s (%.3g apart)", whole.theta_stop - second.theta_stop);
+    sx_test_abs(whole.omega_stop, second.omega_stop, 1e-9 * fabs(second.omega_stop),
+                "kinked table vs the two pieces: omega at t = 1 s");
+    sx_test_true(whole.failed_steps == 0, "no rejected step at the kink (%ld)", whole.failed_steps);
+    printf("kink: theta %.3g rad, omega %.3g rad/s from the two pieces; %ld steps, %ld rejected\n",
+           whole.theta_stop - second.theta_stop, whole.omega_stop - second.omega_stop,
+           whole.steps, whole.failed_steps);
+    sx_result_destroy(rb);
+    sx_result_destroy(ra);
+    sx_result_destroy(r);
+    sx_topology_destroy(topo);
+}
+
 /* summary.json's drive and base peaks: the rows' extremes. */
 static void check_summary(void)
 {
@@ -472,5 +520,6 @@ int main(void)
     check_base(SX_DRIVE_MOTION);
     check_paper_methods();
     check_summary();
+    check_kink();
     return sx_test_summary("test_drive");
 }
