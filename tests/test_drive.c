@@ -445,6 +445,52 @@ static void check_kink(void)
     sx_topology_destroy(topo);
 }
 
+/* RK4 with a kinked table, springs, dampers and gravity, at h, h/2, h/4 against rk8pd
+ * at 1e-14: it restarts on the kinks (a step across one would make it second order). */
+static void check_rk4_kinks(void)
+{
+    sx_case c;
+    paper_case(&c);
+    c.drive_mode = SX_DRIVE_TABLE;
+    const double tt[] = {0.0, 0.4567, 0.9123}, ff[] = {-40.0, -70.0, -20.0};
+    c.force_table_rows = 3;
+    memcpy(c.force_table_t, tt, sizeof tt);
+    memcpy(c.force_table_f, ff, sizeof ff);
+    c.gravity[1] = -2.0;
+    c.pivot_stiffness = 0.3;
+    c.pivot_damping = 0.1;
+    c.sample_interval = 0.04;
+    c.t_end = 1.2; /* before the stop (~1.4 s) */
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_analytic_options o = sx_analytic_default_options(&c);
+    o.kinematics = 0;
+    o.tolerance = 1e-14;
+    sx_analytic_stats s;
+    char err_text[SX_ERRLEN];
+    sx_result *ref = sx_result_create(topo);
+    sx_test_true(sx_analytic_run(&c, topo, &o, ref, &s, err_text, sizeof err_text) == SX_OK,
+                 "reference run");
+    const double theta_ref = ref->theta[ref->rows - 1];
+    double err[3];
+    o.integrator = SX_INTEGRATOR_RK4;
+    for (int i = 0; i < 3; i++) {
+        o.rk4_step = 0.04 / (double)(1 << i);
+        sx_result *r = sx_result_create(topo);
+        sx_test_true(sx_analytic_run(&c, topo, &o, r, &s, err_text, sizeof err_text) == SX_OK,
+                     "rk4 run");
+        err[i] = fabs(r->theta[r->rows - 1] - theta_ref);
+        sx_result_destroy(r);
+    }
+    for (int i = 0; i < 2; i++) {
+        const double order = log2(err[i] / err[i + 1]);
+        printf("rk4 with kinks: h=%.3g err %.3g, h/2 err %.3g: observed order %.3f\n",
+               0.04 / (1 << i), err[i], err[i + 1], order);
+        sx_test_abs(order, 4.0, 0.3, "RK4 with a kinked table: observed order");
+    }
+    sx_result_destroy(ref);
+    sx_topology_destroy(topo);
+}
+
 /* summary.json's drive and base peaks: the rows' extremes. */
 static void check_summary(void)
 {
@@ -521,5 +567,6 @@ int main(void)
     check_paper_methods();
     check_summary();
     check_kink();
+    check_rk4_kinks();
     return sx_test_summary("test_drive");
 }
