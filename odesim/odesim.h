@@ -104,6 +104,11 @@ sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t 
  * by sx_odesim_world_create lacks the velocity-dependent (centripetal) part. */
 void sx_odesim_world_forces(const sx_odesim_world *w, double *force_row, double *prism_x);
 
+/* The drive force on K0 along +Y of the last step, N: F(t_n) in force and table mode,
+ * the servo's reaction from its joint feedback in motion mode (the impulse of the step
+ * over dt, belonging to t_n like every feedback). */
+double sx_odesim_world_drive_force(const sx_odesim_world *w);
+
 /* dtheta/dt from the bodies' current angular velocities (those of the last step). */
 double sx_odesim_world_omega(const sx_odesim_world *w);
 

@@ -32,6 +32,13 @@ struct sx_odesim_world {
     dJointID axis_joint;      /* massless: the i_11 axis row of the last step */
     dJointFeedback axis_feedback;
     long steps;
+    double t;                 /* time of the bodies' current positions, s */
+    /* pivot dampers: each pivot's relative spin before the previous step (omega_(n-3/2)),
+     * for the extrapolation to t_n (world.c, pivot_torques); pivot_history 0: none yet */
+    double *pivot_omega_prev; /* [units] */
+    int pivot_history;
+    int servo_start;          /* motion mode: the stagger's half step (world.c, servo) */
+    double drive_applied;     /* force or table mode: F of the last step, N */
     long messages_at_create;
     int ode_initialised;
     int broken; /* an ODE error escaped a step: ODE's state is unusable, leak it */

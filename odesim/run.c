@@ -28,14 +28,16 @@ enum {
     ROW_PRISM_X,
     ROW_KINETIC, /* kinetic energy T at t_n, J */
     ROW_WORK,    /* work of the loads from t = 0 to t_n, J */
-    ROW_K0_RES,  /* F + f_y(on K0) - m_K0 a_y, N */
+    ROW_K0_RES,  /* F + m_K0 g_y + f_y(on K0) - m_K0 a_y, N */
+    ROW_DRIVE,   /* the drive force on K0 along +Y, N */
+    ROW_DAMPING, /* the dampers' power sum c omega_t^2 at t_n, W */
     ROW_FIXED
 };
 
 /* Steps whose accelerations and forces are replaced by extrapolation (see below), and
  * the ring of step rows kept (rows 0..WARMUP+1 must all be alive at once). */
 #define WARMUP 3
-#define RING (WARMUP + 2)
+#define RING (WARMUP + 3)
 
 typedef struct run_state {
     const sx_case *c;
@@ -48,6 +50,9 @@ typedef struct run_state {
     double *rows[RING]; /* ring of step rows */
     long computed;   /* step rows computed so far */
     double load_point0[3][2]; /* i_11, i_N2, j_N2 at t = 0 */
+    double potential0;        /* gravity and spring potential at t = 0, J */
+    double drive_work, damper_loss; /* trapezoids over the steps so far, J */
+    double prev_drive, prev_y, prev_damping; /* the previous step row's */
     double kinetic0, max_res, max_work, max_kin;
     /* per joint: the two members' bodies (state index; GROUND / AXIS below) and the
      * body-frame X coordinate of the joint point on each */
@@ -84,12 +89,18 @@ static void state_point(const run_state *rs, const sx_odesim_body_state *s, int 
     out[1] = s[pole].pos[1] + lx * s[pole].axis[1];
 }
 
-/* theta of a snapshot: the angle from pole b_1's direction to a_1's, rad. */
+/* The angle of pivot k_t in a snapshot: from pole b_t's direction to a_t's, rad. */
+static double pivot_theta(const sx_odesim_body_state *s, int unit)
+{
+    const double *ua = s[sx_pole_index(unit, SX_POLE_A)].axis;
+    const double *ub = s[sx_pole_index(unit, SX_POLE_B)].axis;
+    return atan2(ub[0] * ua[1] - ub[1] * ua[0], ub[0] * ua[0] + ub[1] * ua[1]);
+}
+
+/* theta of a snapshot: pivot k_1's angle, rad. */
 static double state_theta(const sx_odesim_body_state *s)
 {
-    const double *ua = s[sx_pole_index(1, SX_POLE_A)].axis;
-    const double *ub = s[sx_pole_index(1, SX_POLE_B)].axis;
-    return atan2(ub[0] * ua[1] - ub[1] * ua[0], ub[0] * ua[0] + ub[1] * ua[1]);
+    return pivot_theta(s, 1);
 }
 
 #define SEP_GROUND (-1) /* the fixed point O */
@@ -241,6 +252,23 @@ static void fill_row(run_state *rs, long n, double *row)
         }
         kin += 0.5 * m * v2 + 0.5 * inertia * w2;
     }
+    row[ROW_DRIVE] = sx_odesim_world_drive_force(rs->w);
+    /* potential energy at t_n: gravity on every centre of mass (K0's when it is a body),
+     * the pivot springs; the dampers' power from the mean spins */
+    double potential = 0.0, damping = 0.0;
+    for (int b = 0; b < rs->bodies; b++) {
+        const double mb = b < topo->pole_count ? m : c->slider_mass;
+        potential -= mb * (c->gravity[0] * s0[b].pos[0] + c->gravity[1] * s0[b].pos[1]);
+    }
+    for (int t = 1; t <= topo->units; t++) {
+        const double dth = pivot_theta(s0, t) - c->pivot_free_angle;
+        const int a = sx_pole_index(t, SX_POLE_A), bb = sx_pole_index(t, SX_POLE_B);
+        const double spin =
+            0.5 * ((s0[a].avel[2] + s1[a].avel[2]) - (s0[bb].avel[2] + s1[bb].avel[2]));
+        potential += 0.5 * c->pivot_stiffness * dth * dth;
+        damping += c->pivot_damping * spin * spin;
+    }
+    row[ROW_DAMPING] = damping;
     row[ROW_K0_RES] = 0.0;
     if (c->slider_mass > 0.0) {
         const sx_odesim_body_state *k0 = &s0[topo->pole_count], *k1 = &s1[topo->pole_count];
@@ -252,7 +280,8 @@ static void fill_row(run_state *rs, long n, double *row)
         kin += 0.5 * c->slider_mass * v2;
         const double ay = (k1->lvel[1] - k0->lvel[1]) / dt;
         const double fy_on_b1 = row[rs->force_off + 2 * (size_t)sx_odesim_joint_i11(topo) + 1];
-        row[ROW_K0_RES] = c->slider_force - fy_on_b1 - c->slider_mass * ay;
+        row[ROW_K0_RES] =
+            row[ROW_DRIVE] + c->slider_mass * c->gravity[1] - fy_on_b1 - c->slider_mass * ay;
     }
     const int load_points[3] = {sx_point_top(topo->units, 0), sx_point_top(topo->units, topo->units),
                                 sx_point_bottom(topo->units, topo->units)};
@@ -263,8 +292,16 @@ static void fill_row(run_state *rs, long n, double *row)
     }
     if (n == 0) {
         memcpy(rs->load_point0, now, sizeof now);
+        rs->potential0 = potential;
+    } else {
+        /* the drive's work and the dampers' loss by the trapezoid rule over the step */
+        rs->drive_work += 0.5 * (rs->prev_drive + row[ROW_DRIVE]) * (now[0][1] - rs->prev_y);
+        rs->damper_loss += 0.5 * dt * (rs->prev_damping + damping);
     }
-    double work = c->slider_force * (now[0][1] - rs->load_point0[0][1]);
+    rs->prev_drive = row[ROW_DRIVE];
+    rs->prev_y = now[0][1];
+    rs->prev_damping = damping;
+    double work = rs->drive_work - rs->damper_loss - (potential - rs->potential0);
     for (int i = 0; i < 2; i++) {
         work += c->tip_force_i[i] * (now[1][i] - rs->load_point0[1][i]);
         work += c->tip_force_j[i] * (now[2][i] - rs->load_point0[2][i]);
@@ -279,6 +316,27 @@ static void extrapolate(const double *a, const double *b, double f, double *out,
 {
     for (size_t i = 0; i < n; i++) {
         out[i] = a[i] + f * (b[i] - a[i]);
+    }
+}
+
+/* The same through three later steps a, b, c (quadratic, Lagrange; f steps before a). */
+static void extrapolate3(const double *a, const double *b, const double *c, double f,
+                         double *out, size_t n)
+{
+    const double la = 0.5 * (f - 1.0) * (f - 2.0), lb = -f * (f - 2.0), lc = 0.5 * f * (f - 1.0);
+    for (size_t i = 0; i < n; i++) {
+        out[i] = la * a[i] + lb * b[i] + lc * c[i];
+    }
+}
+
+/* Warm-up row rn from the rows WARMUP.. (ra, rb, rc): fields off .. off + n. */
+static void warm_fields(double *rn, const double *ra, const double *rb, const double *rc,
+                        double f, int quadratic, size_t off, size_t n)
+{
+    if (quadratic) {
+        extrapolate3(ra + off, rb + off, rc + off, f, rn + off, n);
+    } else {
+        extrapolate(ra + off, rb + off, f, rn + off, n);
     }
 }
 
@@ -349,10 +407,12 @@ static sx_status emit(run_state *rs, sx_result *out, const double *a, const doub
     out->omega[k] = scratch[ROW_OMEGA];
     out->delta[k] = scratch[ROW_DELTA];
     out->prism_x[k] = scratch[ROW_PRISM_X];
+    out->drive_force[k] = scratch[ROW_DRIVE];
     memcpy(sx_result_hinge(out, k, 0), scratch + rs->hinge_off,
            (size_t)rs->topo->point_count * SX_HINGE_FIELDS * sizeof(double));
     memcpy(sx_result_force(out, k, 0), scratch + rs->force_off,
            (size_t)rs->topo->joint_count * 2 * sizeof(double));
+    sx_result_base_from_row(out, rs->topo, k); /* from j_11, prism_x, the drive, K0's y */
     return SX_OK;
 }
 
@@ -405,8 +465,12 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
     health_update(&rs, rs.before, 0.0);
 
     const double dt = opt->dt;
-    const long max_steps = (long)ceil(c->t_end / dt) + 4;
-    for (int i = 0; i < WARMUP + 2; i++) {
+    /* motion mode: the run ends at the profile's end T (theta reaches theta_stop there at
+     * rest: no crossing to detect), or at t_end if that is earlier */
+    const int motion = c->drive_mode == SX_DRIVE_MOTION;
+    const double t_end = motion ? fmin(c->t_end, c->motion_time) : c->t_end;
+    const long max_steps = (long)ceil(t_end / dt) + 4;
+    for (int i = 0; i < WARMUP + 3; i++) {
         st = advance(&rs, err, errlen);
         if (st != SX_OK) {
             goto done;
@@ -416,20 +480,26 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
      * the CFM slip, and the first step from the staggered start lacks the velocity-
      * dependent joint forces), so the accelerations and forces of steps 0..WARMUP-1 carry
      * a transient that decays within a few steps. Replace them by the linear
-     * extrapolation from steps WARMUP and WARMUP+1 (error O(dt^2); odesim/README.md). */
+     * extrapolation from steps WARMUP and WARMUP+1 (error O(dt^2); odesim/README.md).
+     * Motion mode: quadratic through WARMUP..WARMUP+2, as the drive force starting from
+     * the folded state (lever (l/2) cos(theta/2) near 0) curves too fast for the linear
+     * one at the coarse steps of the ladder (measured, odesim/README.md). */
     for (long n = 0; n < WARMUP; n++) {
         double *rn = rs.rows[n];
-        const double *ra = rs.rows[WARMUP], *rb = rs.rows[WARMUP + 1];
+        const double *ra = rs.rows[WARMUP], *rb = rs.rows[WARMUP + 1], *rc = rs.rows[WARMUP + 2];
         const double f = (double)(n - WARMUP);
-        extrapolate(ra + ROW_DELTA, rb + ROW_DELTA, f, rn + ROW_DELTA, 1);
-        extrapolate(ra + ROW_PRISM_X, rb + ROW_PRISM_X, f, rn + ROW_PRISM_X, 1);
-        extrapolate(ra + ROW_K0_RES, rb + ROW_K0_RES, f, rn + ROW_K0_RES, 1);
+        const int quad = motion;
+        warm_fields(rn, ra, rb, rc, f, quad, ROW_DELTA, 1);
+        warm_fields(rn, ra, rb, rc, f, quad, ROW_PRISM_X, 1);
+        warm_fields(rn, ra, rb, rc, f, quad, ROW_K0_RES, 1);
+        if (motion) { /* the servo's feedback */
+            warm_fields(rn, ra, rb, rc, f, quad, ROW_DRIVE, 1);
+        }
         for (int p = 0; p < topo->point_count; p++) {
             size_t o = rs.hinge_off + (size_t)p * SX_HINGE_FIELDS + SX_HAX; /* ax, ay */
-            extrapolate(ra + o, rb + o, f, rn + o, 2);
+            warm_fields(rn, ra, rb, rc, f, quad, o, 2);
         }
-        extrapolate(ra + rs.force_off, rb + rs.force_off, f, rn + rs.force_off,
-                    rs.row_len - rs.force_off);
+        warm_fields(rn, ra, rb, rc, f, quad, rs.force_off, rs.row_len - rs.force_off);
     }
     const double sgn0 = c->theta0 > c->theta_stop ? 1.0 : -1.0;
     long next_sample = 0;
@@ -438,13 +508,13 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
         const double *b = rs.rows[(n + 1) % RING];
         double t_stop = INFINITY;
         int by_theta = 0;
-        if (sgn0 * (b[ROW_THETA] - c->theta_stop) <= 0.0) {
+        if (!motion && sgn0 * (b[ROW_THETA] - c->theta_stop) <= 0.0) {
             const double da = a[ROW_THETA] - c->theta_stop, db = b[ROW_THETA] - c->theta_stop;
             t_stop = a[ROW_T] + (b[ROW_T] - a[ROW_T]) * (da / (da - db));
             by_theta = 1;
         }
-        if (b[ROW_T] >= c->t_end && c->t_end < t_stop) {
-            t_stop = c->t_end;
+        if (b[ROW_T] >= t_end && t_end < t_stop) {
+            t_stop = t_end;
             by_theta = 0;
         }
         const double limit = isfinite(t_stop) ? t_stop : b[ROW_T];
@@ -470,7 +540,10 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
             if (by_theta) {
                 out->theta[k] = c->theta_stop; /* by construction of the interpolation */
             }
-            stats->stop_reason = by_theta ? SX_ODESIM_STOP_THETA : SX_ODESIM_STOP_T_END;
+            /* a completed motion profile is the deployment's end, as theta_stop is */
+            stats->stop_reason = by_theta || (motion && t_stop == c->motion_time)
+                                     ? SX_ODESIM_STOP_THETA
+                                     : SX_ODESIM_STOP_T_END;
             stats->t_stop = t_stop;
             stats->theta_stop = out->theta[k];
             stats->omega_stop = out->omega[k];

@@ -86,6 +86,7 @@ void sx_odesim_world_destroy(sx_odesim_world *w)
         free(w->pole);
         free(w->joint);
         free(w->feedback);
+        free(w->pivot_omega_prev);
         free(w);
         return;
     }
@@ -98,6 +99,7 @@ void sx_odesim_world_destroy(sx_odesim_world *w)
     free(w->pole);
     free(w->joint);
     free(w->feedback);
+    free(w->pivot_omega_prev);
     if (w->ode_initialised) {
         sx_odesim_library_close();
     }
@@ -139,15 +141,18 @@ sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
     w->pole = calloc((size_t)topo->pole_count, sizeof *w->pole);
     w->joint = calloc((size_t)topo->joint_count, sizeof *w->joint);
     w->feedback = calloc((size_t)topo->joint_count, sizeof *w->feedback);
+    w->pivot_omega_prev = calloc((size_t)topo->units, sizeof *w->pivot_omega_prev);
     w->world = dWorldCreate();
     w->axis_group = dJointGroupCreate(0);
-    if (w->pole == NULL || w->joint == NULL || w->feedback == NULL || w->world == NULL ||
-        w->axis_group == NULL) {
+    if (w->pole == NULL || w->joint == NULL || w->feedback == NULL ||
+        w->pivot_omega_prev == NULL || w->world == NULL || w->axis_group == NULL) {
         sx_odesim_world_destroy(w);
         snprintf(err, errlen, "ode: out of memory");
         return SX_ERR_NOMEM;
     }
-    dWorldSetGravity(w->world, 0.0, 0.0, 0.0); /* in orbit (docs/model.md) */
+    /* on every body's centre of mass: the poles' k_t and K0 (the massless K0 has no
+     * body and carries no weight); 0 in orbit (docs/model.md) */
+    dWorldSetGravity(w->world, c->gravity[0], c->gravity[1], 0.0);
     dWorldSetERP(w->world, opt->erp);
     dWorldSetCFM(w->world, sx_odesim_effective_cfm(opt, opt->dt));
     dWorldSetQuickStepNumIterations(w->world, opt->quick_iterations);
@@ -198,6 +203,10 @@ sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
         dJointAttach(w->slider_joint, k0, 0); /* body1 = K0: f1 is the ground's force on K0 */
         dJointSetSliderAxis(w->slider_joint, 0.0, 1.0, 0.0);
         dJointSetFeedback(w->slider_joint, &w->slider_feedback);
+        if (c->drive_mode == SX_DRIVE_MOTION) {
+            /* the servo: the slider's motor row, unbounded, its velocity set every step */
+            dJointSetSliderParam(w->slider_joint, dParamFMax, dInfinity);
+        }
     }
     /* Hinges with body1 = the first member, so ODE's f1 is the docs/model.md force. */
     for (int j = 0; j < topo->joint_count; j++) {
@@ -233,20 +242,102 @@ static void body_point(const sx_odesim_world *w, int point, dBodyID *body, doubl
     out[2] = p[2];
 }
 
-/* Loads of docs/model.md, every step (ODE clears the accumulators after a step). */
-static void apply_loads(sx_odesim_world *w)
+/* The pivots' springs and dampers (issue 10): on a_t by b_t tau = -k (theta_t - theta_free)
+ * - c omega_t, -tau on b_t (dJointAddHingeTorque: body1 = a_t). The leapfrog wants the
+ * load at the step's position instant t_n: theta_t from the positions x_n is exact there,
+ * but the bodies' spins before the step belong to t_n - dt/2, so omega_t is extrapolated
+ * from the last two steps, 3/2 omega_(n-1/2) - 1/2 omega_(n-3/2) (O(dt^2); the spin before
+ * the step alone is first order: measured in odesim/README.md). A fresh world's spins
+ * are those of its state (no history needed); the stagger sets the history. */
+static void pivot_torques(sx_odesim_world *w)
+{
+    const sx_case *c = w->c;
+    if (c->pivot_stiffness == 0.0 && c->pivot_damping == 0.0) {
+        return;
+    }
+    for (int t = 1; t <= w->topo->units; t++) {
+        dBodyID a = w->pole[sx_pole_index(t, SX_POLE_A)], b = w->pole[sx_pole_index(t, SX_POLE_B)];
+        const dReal *ra = dBodyGetRotation(a), *rb = dBodyGetRotation(b);
+        /* body X axes: the first column of R */
+        const double theta = atan2(rb[0] * ra[4] - rb[4] * ra[0], rb[0] * ra[0] + rb[4] * ra[4]);
+        const double spin = dBodyGetAngularVel(a)[2] - dBodyGetAngularVel(b)[2];
+        const double omega =
+            w->pivot_history ? 1.5 * spin - 0.5 * w->pivot_omega_prev[t - 1] : spin;
+        w->pivot_omega_prev[t - 1] = spin;
+        const double tau =
+            -c->pivot_stiffness * (theta - c->pivot_free_angle) - c->pivot_damping * omega;
+        dJointAddHingeTorque(w->joint[sx_joint_pivot(w->topo->units, t)], tau);
+    }
+    w->pivot_history = 1;
+}
+
+/* Motion mode: the prescribed height of K0 (= i_11), y = l sin(theta/2), and its first
+ * two time derivatives at t, from the profile's theta(t) (sx_motion_eval). Past T the
+ * servo follows the point reflection theta(T + u) = 2 theta_stop - theta(T - u), not the
+ * held end: both profiles end with s' = s'' = 0, so the reflection keeps theta C^3 at T
+ * (held, the jerk jumps there and the steps straddling T, which the rows just before T
+ * and the stop row interpolate, are first order: measured, odesim/README.md). */
+static void motion_height(const sx_case *c, double t, double y[3])
+{
+    double theta, omega, delta;
+    if (t > c->motion_time) {
+        sx_motion_eval(c, 2.0 * c->motion_time - t, &theta, &omega, &delta);
+        theta = 2.0 * c->theta_stop - theta;
+        delta = -delta;
+    } else {
+        sx_motion_eval(c, t, &theta, &omega, &delta);
+    }
+    const double l = c->pole_length, sh = sin(0.5 * theta), ch = cos(0.5 * theta);
+    y[0] = l * sh;
+    y[1] = 0.5 * l * ch * omega;
+    y[2] = 0.5 * l * ch * delta - 0.25 * l * sh * omega * omega;
+}
+
+/* Motion mode: the servo's target velocity of K0 along Y for a step of dt from the
+ * current height y_now: deadbeat, (y(t + dt) - y_now) / dt, so the next positions are on
+ * the profile (its feedback is then the central second difference of the motion, the
+ * inverse dynamics at t_n, O(dt^2)). The stagger's half step from t = 0 instead gets
+ * the semi-implicit Euler velocity v(0) + dt y''(0), so that 2 v(0) - v(dt/2) is
+ * v(-dt/2) to O(dt^2) like every other body's. */
+static double servo_velocity(const sx_odesim_world *w, double dt, double y_now)
+{
+    double y0[3];
+    if (w->servo_start) {
+        motion_height(w->c, w->t, y0);
+        return y0[1] + dt * y0[2];
+    }
+    double y1[3];
+    motion_height(w->c, w->t + dt, y1);
+    return (y1[0] - y_now) / dt;
+}
+
+/* Loads of docs/model.md and issue 10, every step (ODE clears the accumulators after a
+ * step): F(t_n) on K0 at the step's position instant (force and table modes), the tip
+ * loads, the pivot torques; gravity is the world's. */
+static void apply_loads(sx_odesim_world *w, double dt)
 {
     const sx_case *c = w->c;
     const int n = w->topo->units;
     dBodyID b;
     double p[3];
-    if (w->slider != NULL) {
-        dBodyAddForce(w->slider, 0.0, c->slider_force, 0.0);
+    if (c->drive_mode == SX_DRIVE_MOTION) {
+        w->drive_applied = 0.0;
+        if (w->slider != NULL) {
+            const double y = dBodyGetPosition(w->slider)[1];
+            dJointSetSliderParam(w->slider_joint, dParamVel, servo_velocity(w, dt, y));
+        }
     } else {
-        /* massless K0: F passes through it to b_1 at i_11 */
-        body_point(w, sx_point_top(n, 0), &b, p);
-        dBodyAddForceAtPos(b, 0.0, c->slider_force, 0.0, p[0], p[1], p[2]);
+        const double f = sx_drive_force(c, w->t);
+        w->drive_applied = f;
+        if (w->slider != NULL) {
+            dBodyAddForce(w->slider, 0.0, f, 0.0);
+        } else {
+            /* massless K0: F passes through it to b_1 at i_11 */
+            body_point(w, sx_point_top(n, 0), &b, p);
+            dBodyAddForceAtPos(b, 0.0, f, 0.0, p[0], p[1], p[2]);
+        }
     }
+    pivot_torques(w);
     if (c->tip_force_i[0] != 0.0 || c->tip_force_i[1] != 0.0) {
         body_point(w, sx_point_top(n, n), &b, p); /* i_N2: end of a_N */
         dBodyAddForceAtPos(b, c->tip_force_i[0], c->tip_force_i[1], 0.0, p[0], p[1], p[2]);
@@ -259,7 +350,9 @@ static void apply_loads(sx_odesim_world *w)
 
 /* Massless K0: rebuild i_11's axis row at the current position of b_1's point i_11.
  * Its Jacobian is that of "i_11 moves along Y only"; the target velocity -erp x / dt
- * pulls the point back onto x = 0 as ERP does for the hinges. */
+ * pulls the point back onto x = 0 as ERP does for the hinges. In motion mode the
+ * contact's second friction direction (normal x fdir1 = world Y), also unbounded, is
+ * the servo: its target velocity is servo_velocity's, its reaction the drive force. */
 static void build_axis_row(sx_odesim_world *w, double dt)
 {
     dJointGroupEmpty(w->axis_group);
@@ -275,6 +368,11 @@ static void build_axis_row(sx_odesim_world *w, double dt)
     ct.surface.mode = dContactMu2 | dContactFDir1 | dContactMotion1 | dContactMotionN;
     ct.surface.mu = dInfinity; /* first friction direction: bilateral, unbounded */
     ct.surface.mu2 = 0.0;      /* no second friction row */
+    if (w->c->drive_mode == SX_DRIVE_MOTION) {
+        ct.surface.mode |= dContactMotion2;
+        ct.surface.mu2 = dInfinity;
+        ct.surface.motion2 = servo_velocity(w, dt, p[1]);
+    }
     ct.surface.motion1 = -w->opt.erp * p[0] / dt;
     ct.surface.motionN = AXIS_ROW_NORMAL_OFF_VELOCITY;
     ct.geom.pos[0] = p[0];
@@ -316,13 +414,14 @@ sx_status sx_odesim_world_step(sx_odesim_world *w, double dt, char *err, size_t 
         return SX_ERR_INPUT;
     }
     build_axis_row(w, dt);
-    apply_loads(w);
+    apply_loads(w, dt);
     dWorldSetCFM(w->world, sx_odesim_effective_cfm(&w->opt, dt)); /* the step's own dt */
     char inner[SX_ERRLEN];
     sx_status st = sx_odesim_guarded_step(w->world, dt,
                                           w->opt.stepper == SX_ODESIM_STEPPER_QUICK, inner,
                                           sizeof inner);
     w->steps++;
+    w->t += dt;
     if (st != SX_OK) {
         w->broken = st == SX_ERR_SOLVER;
         snprintf(err, errlen, "ode: solver breakdown at step %ld, t = %.9g s (dt %g, erp %g, cfm %g): %s",
@@ -354,9 +453,10 @@ void sx_odesim_world_forces(const sx_odesim_world *w, double *force_row, double 
     const int i11 = sx_odesim_joint_i11(topo);
     for (int j = 0; j < topo->joint_count; j++) {
         if (j == i11 && w->slider == NULL) {
-            /* on b_1 by the massless K0: the axis row's X reaction plus F itself */
+            /* on b_1 by the massless K0: the axis row's X reaction plus F itself (in
+             * motion mode the row's Y reaction is the servo's force) */
             force_row[2 * j] = w->axis_feedback.f1[0];
-            force_row[2 * j + 1] = w->axis_feedback.f1[1] + w->c->slider_force;
+            force_row[2 * j + 1] = w->axis_feedback.f1[1] + w->drive_applied;
             continue;
         }
         force_row[2 * j] = w->feedback[j].f1[0];
@@ -368,6 +468,16 @@ void sx_odesim_world_forces(const sx_odesim_world *w, double *force_row, double 
         /* K0 massless: ground X reaction on K0 = - (force on K0 by b_1)_x = f_i11,x */
         *prism_x = w->axis_feedback.f1[0];
     }
+}
+
+double sx_odesim_world_drive_force(const sx_odesim_world *w)
+{
+    if (w->c->drive_mode != SX_DRIVE_MOTION) {
+        return w->drive_applied;
+    }
+    /* the servo row's reaction along Y: on K0 by the ground (its slider's motor), or on
+     * b_1 by the massless K0, which passes the drive's force on unchanged */
+    return w->slider != NULL ? w->slider_feedback.f1[1] : w->axis_feedback.f1[1];
 }
 
 double sx_odesim_world_omega(const sx_odesim_world *w)
@@ -429,7 +539,12 @@ sx_status sx_odesim_world_stagger(sx_odesim_world *w, double dt, char *err, size
         return SX_ERR_NOMEM;
     }
     sx_odesim_world_capture(w, saved);
+    const double t0 = w->t;
+    w->pivot_history = 0; /* the half step's dampers see the state's own spins */
+    w->servo_start = 1;
     sx_status st = sx_odesim_world_step(w, 0.5 * dt, err, errlen);
+    w->servo_start = 0;
+    w->t = t0;
     for (int i = 0; st == SX_OK && i < n; i++) {
         /* back to the start with v(-dt/2) = 2 v(0) - v(dt/2) */
         dBodyID b = body_at(w, i);
@@ -446,6 +561,15 @@ sx_status sx_odesim_world_stagger(sx_odesim_world *w, double dt, char *err, size
         dBodySetLinearVel(b, nv[0], nv[1], nv[2]);
         dBodySetAngularVel(b, na[0], na[1], na[2]);
     }
+    /* the dampers' history: the spin "before the previous step" on the same linear
+     * history, 3 omega(-dt/2) - 2 omega(0), so that step 0 extrapolates to omega(0) */
+    for (int t = 1; st == SX_OK && t <= w->topo->units; t++) {
+        const int a = sx_pole_index(t, SX_POLE_A), b = sx_pole_index(t, SX_POLE_B);
+        const double spin0 = saved[a].avel[2] - saved[b].avel[2];
+        const double spin_half = dBodyGetAngularVel(w->pole[a])[2] - dBodyGetAngularVel(w->pole[b])[2];
+        w->pivot_omega_prev[t - 1] = 3.0 * spin_half - 2.0 * spin0;
+    }
+    w->pivot_history = 1;
     free(saved);
     return st;
 }

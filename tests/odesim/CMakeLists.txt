@@ -1,5 +1,5 @@
 # Tests of the ODE model alone (never linked with analytic/).
-foreach(name test_odesim test_odesim_runs)
+foreach(name test_odesim test_odesim_runs test_odesim_drive)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE sx_odesim sx_mechanism)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_SOURCE_DIR})
