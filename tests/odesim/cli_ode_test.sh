@@ -87,5 +87,25 @@ check bad-option 2 "$exe" ode "$tmp/short.ini" --frobnicate
 # after an ODE error the world is leaked on purpose (README-odesim.md): no leak check here
 ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" check breakdown 1 "$exe" ode "$tmp/short.ini" -o "$tmp/x" --cfm 0
 grep -q "solver breakdown" "$tmp/err" || { echo "FAIL breakdown message"; cat "$tmp/err"; fail=1; }
+# issue 10's drives: a force table beside the case file, and a prescribed motion (the
+# servo): drive_force in trajectory.csv, the base wrench in forces.csv, the summary's peaks
+mkdir -p "$tmp/drive"
+printf 't,F\n0,-40\n0.02,-10\n' > "$tmp/drive/F.csv"
+sed -e 's/^slider_force = -40.0$//' -e 's/^\[initial\]$/[drive]\nmode = table\nforce_table = F.csv\n[initial]/' \
+    "$tmp/short.ini" > "$tmp/drive/table.ini"
+check table 0 "$exe" ode "$tmp/drive/table.ini" -o "$tmp/dt" --dt 2e-4
+awk -F, 'NR == 1 { ok = $5 == "drive_force" } $1 == "0.01" { ok = ok && $5 == -25 } END { exit !ok }' \
+    "$tmp/dt/trajectory.csv" || { echo "FAIL table: drive_force column"; head -3 "$tmp/dt/trajectory.csv"; fail=1; }
+head -1 "$tmp/dt/forces.csv" | grep -q 'prism_x,base_fx,base_fy,base_mz$' ||
+    { echo "FAIL table: base columns"; fail=1; }
+sed -e 's/^slider_force = -40.0$/gravity_y = -9.81/' -e 's/^\[initial\]$/[drive]\nmode = motion\nmotion_profile = quintic\nmotion_time = 0.04\n[initial]/' \
+    "$tmp/short.ini" > "$tmp/drive/motion.ini"
+check motion 0 "$exe" ode "$tmp/drive/motion.ini" -o "$tmp/dm" --dt 2e-4
+grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/dm/summary.json" &&
+    grep -q '"drive_force":[[:space:]]*{' "$tmp/dm/summary.json" &&
+    grep -q '"moment_peak"' "$tmp/dm/summary.json" && grep -q '"servo: ' "$tmp/dm/summary.json" ||
+    { echo "FAIL motion: summary.json"; fail=1; }
+[ "$(tail -1 "$tmp/dm/trajectory.csv" | cut -d, -f1)" = 0.04 ] ||
+    { echo "FAIL motion: does not end at T"; tail -1 "$tmp/dm/trajectory.csv"; fail=1; }
 [ $fail = 0 ] && echo "cli_ode: all passed"
 exit $fail
