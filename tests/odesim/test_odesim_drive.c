@@ -264,7 +264,32 @@ static void test_static(void)
 }
 
 /* The energy balance with every load kind at once: T + V_gravity + V_springs + damper
- * loss - drive work - tip work constant (the run's energy_residual), O(dt^2). */
+ * loss - drive work - tip work constant (the run's energy_residual), O(dt^2). In motion
+ * mode the drive's work is the servo's force (its feedback) times dy_K0: an independent
+ * check of the ODE's inverse dynamics. */
+static void energy(const char *what, const sx_case *c, double dt0)
+{
+    sx_topology *topo = sx_topology_create(c->units);
+    double res[2];
+    for (int i = 0; i < 2; i++) {
+        sx_odesim_options o = sx_odesim_default_options();
+        o.dt = dt0 / (double)(1 << i);
+        sx_odesim_stats s;
+        sx_result *r = run(c, topo, &o, &s);
+        res[i] = s.energy_residual;
+        sx_result_destroy(r);
+    }
+    if (getenv("SX_TEST_VERBOSE") != NULL) {
+        printf("%s: energy residual %.3g (dt %g), %.3g (%g), order %.2f\n", what, res[0], dt0,
+               res[1], dt0 / 2.0, log2(res[0] / res[1]));
+    }
+    sx_test_true(res[1] <= ENERGY_TOL, "%s: energy residual %g <= %g at dt %g", what, res[1],
+                 ENERGY_TOL, dt0 / 2.0);
+    sx_test_true(log2(res[0] / res[1]) >= DRIVE_ORDER_MIN, "%s: energy residual order %.3f",
+                 what, log2(res[0] / res[1]));
+    sx_topology_destroy(topo);
+}
+
 static void test_energy(void)
 {
     sx_case c;
@@ -272,24 +297,12 @@ static void test_energy(void)
     with_gravity(&c);
     with_springs(&c);
     with_table(&c);
-    sx_topology *topo = sx_topology_create(c.units);
-    double res[2];
-    for (int i = 0; i < 2; i++) {
-        sx_odesim_options o = sx_odesim_default_options();
-        o.dt = 2e-4 / (double)(1 << i);
-        sx_odesim_stats s;
-        sx_result *r = run(&c, topo, &o, &s);
-        res[i] = s.energy_residual;
-        sx_result_destroy(r);
-    }
-    if (getenv("SX_TEST_VERBOSE") != NULL) {
-        printf("energy residual %.3g (dt 2e-4), %.3g (1e-4), order %.2f\n", res[0], res[1],
-               log2(res[0] / res[1]));
-    }
-    sx_test_true(res[1] <= ENERGY_TOL, "energy residual %g <= %g at dt 1e-4", res[1], ENERGY_TOL);
-    sx_test_true(log2(res[0] / res[1]) >= DRIVE_ORDER_MIN, "energy residual order %.3f",
-                 log2(res[0] / res[1]));
-    sx_topology_destroy(topo);
+    energy("slider-mass + gravity, springs, table", &c, 2e-4);
+    load_case("paper.ini", &c);
+    with_motion(&c, SX_MOTION_QUINTIC);
+    with_gravity(&c);
+    with_springs(&c);
+    energy("paper, quintic motion + gravity, springs", &c, 4e-3);
 }
 
 int main(void)
