@@ -11,3 +11,7 @@ endforeach()
 # The command line: exit statuses and outputs of scissor-xval ode.
 add_test(NAME cli_ode COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
+
+# Motion mode: the ODE servo's inverse dynamics against the analytic one (issue 10).
+add_test(NAME motion_vs_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_vs_analytic_test.sh
+         $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
