@@ -4,6 +4,7 @@
 
 #include <cjson/cJSON.h>
 #include <math.h>
+#include <stdio.h>
 
 /* summary.json's "drive_force" and "base" objects (issue 10): the drive force's peak |F|
  * (signed value, t), its least and greatest values and when; the base force's peak
@@ -91,11 +92,13 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
                                 : c->slider_mass > 0.0
                                       ? "servo: the slider's unbounded motor, deadbeat on K0's y(t)"
                                       : "servo: the i_11 axis contact's Y row, deadbeat on y(t)");
-    cJSON_AddStringToObject(set, "sampling",
-                            "leapfrog reading: positions at t_n; mean of the velocities before "
-                            "and after step n; their difference / dt and step n's feedback at "
-                            "t_n; linear interpolation onto the grid; steps 0-2 accelerations "
-                            "and forces extrapolated from steps 3-4");
+    char sampling[400];
+    snprintf(sampling, sizeof sampling,
+             "leapfrog reading: positions at t_n; mean of the velocities before and after step "
+             "n; their difference / dt and step n's feedback at t_n; linear interpolation onto "
+             "the grid; steps 0-2 accelerations and forces extrapolated %s",
+             c->drive_mode == SX_DRIVE_MOTION ? "quadratically from steps 3-5" : "from steps 3-4");
+    cJSON_AddStringToObject(set, "sampling", sampling);
     sx_summary_stop(o, s->stop_reason == SX_ODESIM_STOP_THETA, s->t_stop, s->theta_stop,
                     s->omega_stop, s->delta_stop, r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
