@@ -37,7 +37,7 @@ enum {
 /* Steps whose accelerations and forces are replaced by extrapolation (see below), and
  * the ring of step rows kept (rows 0..WARMUP+1 must all be alive at once). */
 #define WARMUP 3
-#define RING (WARMUP + 3)
+#define RING (3 * WARMUP + 1) /* the motion mode's quadratic reaches row 3 WARMUP */
 
 typedef struct run_state {
     const sx_case *c;
@@ -470,7 +470,7 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
     const int motion = c->drive_mode == SX_DRIVE_MOTION;
     const double t_end = motion ? fmin(c->t_end, c->motion_time) : c->t_end;
     const long max_steps = (long)ceil(t_end / dt) + 4;
-    for (int i = 0; i < WARMUP + 3; i++) {
+    for (int i = 0; i < RING; i++) {
         st = advance(&rs, err, errlen);
         if (st != SX_OK) {
             goto done;
@@ -481,14 +481,19 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
      * dependent joint forces), so the accelerations and forces of steps 0..WARMUP-1 carry
      * a transient that decays within a few steps. Replace them by the linear
      * extrapolation from steps WARMUP and WARMUP+1 (error O(dt^2); odesim/README.md).
-     * Motion mode: quadratic through WARMUP..WARMUP+2, as the drive force starting from
+     * Motion mode: quadratic through steps WARMUP, 2 WARMUP, 3 WARMUP, as the drive force from
      * the folded state (lever (l/2) cos(theta/2) near 0) curves too fast for the linear
      * one at the coarse steps of the ladder (measured, odesim/README.md). */
     for (long n = 0; n < WARMUP; n++) {
         double *rn = rs.rows[n];
-        const double *ra = rs.rows[WARMUP], *rb = rs.rows[WARMUP + 1], *rc = rs.rows[WARMUP + 2];
-        const double f = (double)(n - WARMUP);
         const int quad = motion;
+        /* linear: steps WARMUP, WARMUP + 1; quadratic: steps WARMUP, 2 WARMUP, 3 WARMUP
+         * (spread out, so that the noise of the three is amplified no more than by the
+         * linear's factor 7 at row 0, where steps 3, 4, 5 would give 31) */
+        const int stride = quad ? WARMUP : 1;
+        const double *ra = rs.rows[WARMUP], *rb = rs.rows[WARMUP + stride],
+                     *rc = rs.rows[WARMUP + 2 * stride];
+        const double f = (double)(n - WARMUP) / (double)stride;
         warm_fields(rn, ra, rb, rc, f, quad, ROW_DELTA, 1);
         warm_fields(rn, ra, rb, rc, f, quad, ROW_PRISM_X, 1);
         warm_fields(rn, ra, rb, rc, f, quad, ROW_K0_RES, 1);
