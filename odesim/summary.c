@@ -3,59 +3,7 @@
 #include "odesim.h"
 
 #include <cjson/cJSON.h>
-#include <math.h>
 #include <stdio.h>
-
-/* summary.json's "drive_force" and "base" objects (issue 10): the drive force's peak |F|
- * (signed value, t), its least and greatest values and when; the base force's peak
- * |(fx, fy)| with its components and t, the base moment's peak |mz| with its value and t.
- * From the result rows only (the first row on a tie; NaN rows skipped). */
-static void add_drive_and_base(cJSON *o, const sx_result *r)
-{
-    size_t kf = 0, kmin = 0, kmax = 0, kb = 0, km = 0;
-    double pf = -1.0, pb = -1.0, pm = -1.0;
-    for (size_t k = 0; k < r->rows; k++) {
-        const double f = r->drive_force[k];
-        if (fabs(f) > pf) {
-            pf = fabs(f);
-            kf = k;
-        }
-        if (f < r->drive_force[kmin]) {
-            kmin = k;
-        }
-        if (f > r->drive_force[kmax]) {
-            kmax = k;
-        }
-        const double *b = sx_result_base(r, k);
-        if (hypot(b[SX_BASE_FX], b[SX_BASE_FY]) > pb) {
-            pb = hypot(b[SX_BASE_FX], b[SX_BASE_FY]);
-            kb = k;
-        }
-        if (fabs(b[SX_BASE_MZ]) > pm) {
-            pm = fabs(b[SX_BASE_MZ]);
-            km = k;
-        }
-    }
-    if (r->rows == 0) {
-        return;
-    }
-    cJSON *d = cJSON_AddObjectToObject(o, "drive_force");
-    cJSON_AddNumberToObject(d, "peak", pf);
-    cJSON_AddNumberToObject(d, "value", r->drive_force[kf]);
-    cJSON_AddNumberToObject(d, "t", r->t[kf]);
-    cJSON_AddNumberToObject(d, "min", r->drive_force[kmin]);
-    cJSON_AddNumberToObject(d, "t_min", r->t[kmin]);
-    cJSON_AddNumberToObject(d, "max", r->drive_force[kmax]);
-    cJSON_AddNumberToObject(d, "t_max", r->t[kmax]);
-    cJSON *b = cJSON_AddObjectToObject(o, "base");
-    cJSON_AddNumberToObject(b, "force_peak", pb);
-    cJSON_AddNumberToObject(b, "fx", sx_result_base(r, kb)[SX_BASE_FX]);
-    cJSON_AddNumberToObject(b, "fy", sx_result_base(r, kb)[SX_BASE_FY]);
-    cJSON_AddNumberToObject(b, "force_t", r->t[kb]);
-    cJSON_AddNumberToObject(b, "moment_peak", pm);
-    cJSON_AddNumberToObject(b, "mz", sx_result_base(r, km)[SX_BASE_MZ]);
-    cJSON_AddNumberToObject(b, "moment_t", r->t[km]);
-}
 
 cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topology *topo,
                               const sx_odesim_options *opt, const sx_odesim_stats *s,
@@ -123,7 +71,7 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
     cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
     cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
     cJSON_AddItemToObject(o, "joints", sx_summary_joint_peaks(r, topo));
-    add_drive_and_base(o, r);
+    sx_summary_drive_peaks(o, r); /* drive force and base wrench peaks, issue 10 */
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
     cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");

@@ -103,7 +103,7 @@ sed -e 's/^slider_force = -40.0$/gravity_y = -9.81/' -e 's/^\[initial\]$/[drive]
 check motion 0 "$exe" ode "$tmp/drive/motion.ini" -o "$tmp/dm" --dt 2e-4
 grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/dm/summary.json" &&
     grep -q '"drive_force":[[:space:]]*{' "$tmp/dm/summary.json" &&
-    grep -q '"moment_peak"' "$tmp/dm/summary.json" && grep -q '"servo: ' "$tmp/dm/summary.json" ||
+    grep -q '"mz":[[:space:]]*{' "$tmp/dm/summary.json" && grep -q '"servo: ' "$tmp/dm/summary.json" ||
     { echo "FAIL motion: summary.json"; fail=1; }
 [ "$(tail -1 "$tmp/dm/trajectory.csv" | cut -d, -f1)" = 0.04 ] ||
     { echo "FAIL motion: does not end at T"; tail -1 "$tmp/dm/trajectory.csv"; fail=1; }
