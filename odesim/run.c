@@ -256,11 +256,13 @@ static void fill_row(run_state *rs, long n, double *row)
     /* potential energy at t_n: gravity on every centre of mass (K0's when it is a body),
      * the pivot springs; the dampers' power from the mean spins */
     double potential = 0.0, damping = 0.0;
-    for (int b = 0; b < rs->bodies; b++) {
+    const int gravity = c->gravity[0] != 0.0 || c->gravity[1] != 0.0;
+    const int pivots = c->pivot_stiffness != 0.0 || c->pivot_damping != 0.0;
+    for (int b = 0; gravity && b < rs->bodies; b++) {
         const double mb = b < topo->pole_count ? m : c->slider_mass;
         potential -= mb * (c->gravity[0] * s0[b].pos[0] + c->gravity[1] * s0[b].pos[1]);
     }
-    for (int t = 1; t <= topo->units; t++) {
+    for (int t = 1; pivots && t <= topo->units; t++) {
         const double dth = pivot_theta(s0, t) - c->pivot_free_angle;
         const int a = sx_pole_index(t, SX_POLE_A), bb = sx_pole_index(t, SX_POLE_B);
         const double spin =
