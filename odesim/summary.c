@@ -3,6 +3,7 @@
 #include "odesim.h"
 
 #include <cjson/cJSON.h>
+#include <stdio.h>
 
 cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topology *topo,
                               const sx_odesim_options *opt, const sx_odesim_stats *s,
@@ -33,11 +34,19 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
     cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
     cJSON_AddStringToObject(set, "k0", c->slider_mass > 0.0 ? "body + slider joint"
                                                             : "massless: i_11 axis row on b_1");
-    cJSON_AddStringToObject(set, "sampling",
-                            "leapfrog reading: positions at t_n; mean of the velocities before "
-                            "and after step n; their difference / dt and step n's feedback at "
-                            "t_n; linear interpolation onto the grid; steps 0-2 accelerations "
-                            "and forces extrapolated from steps 3-4");
+    cJSON_AddStringToObject(set, "drive",
+                            c->drive_mode != SX_DRIVE_MOTION
+                                ? "F(t_n) at each step's position instant"
+                                : c->slider_mass > 0.0
+                                      ? "servo: the slider's unbounded motor, deadbeat on K0's y(t)"
+                                      : "servo: the i_11 axis contact's Y row, deadbeat on y(t)");
+    char sampling[400];
+    snprintf(sampling, sizeof sampling,
+             "leapfrog reading: positions at t_n; mean of the velocities before and after step "
+             "n; their difference / dt and step n's feedback at t_n; linear interpolation onto "
+             "the grid; steps 0-2 accelerations and forces extrapolated %s",
+             c->drive_mode == SX_DRIVE_MOTION ? "quadratically from steps 3, 6, 9" : "from steps 3-4");
+    cJSON_AddStringToObject(set, "sampling", sampling);
     sx_summary_stop(o, s->stop_reason == SX_ODESIM_STOP_THETA, s->t_stop, s->theta_stop,
                     s->omega_stop, s->delta_stop, r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
@@ -62,6 +71,7 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
     cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
     cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
     cJSON_AddItemToObject(o, "joints", sx_summary_joint_peaks(r, topo));
+    sx_summary_drive_peaks(o, r); /* drive force and base wrench peaks, issue 10 */
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
     cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");

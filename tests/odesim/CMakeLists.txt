@@ -1,5 +1,5 @@
 # Tests of the ODE model alone (never linked with analytic/).
-foreach(name test_odesim test_odesim_runs)
+foreach(name test_odesim test_odesim_runs test_odesim_drive)
   add_executable(${name} ${name}.c)
   target_link_libraries(${name} PRIVATE sx_odesim sx_mechanism)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_SOURCE_DIR})
@@ -10,4 +10,8 @@ endforeach()
 
 # The command line: exit statuses and outputs of scissor-xval ode.
 add_test(NAME cli_ode COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_test.sh
+         $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
+
+# Issue 10's drives against the analytic model: the ODE servo's inverse dynamics, a table.
+add_test(NAME drive_vs_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drive_vs_analytic_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
