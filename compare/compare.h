@@ -3,8 +3,9 @@
  * What it computes. Two result directories of the common format (mechanism.h:
  * trajectory.csv, hinges.csv, forces.csv) -- analytic vs ODE, a fresh run vs golden
  * data, or results from another tool -- are compared column by column. For every
- * column c of the three files (theta, omega, delta; x, y, vx, vy, ax, ay of every
- * hinge point; fx, fy, mag of every joint and prism_x) with values a_k (run A) and
+ * column c of the three files (theta, omega, delta, drive_force; x, y, vx, vy, ax, ay
+ * of every hinge point; fx, fy, mag of every joint, prism_x and the base wrench base_fx,
+ * base_fy, base_mz) with values a_k (run A) and
  * b_k (run B) on the matched rows k:
  *   max_abs      = max_k |b_k - a_k|, and where it occurs (A's t and theta);
  *   peak         = max_k max(|a_k|, |b_k|), the column's peak magnitude over the run;
@@ -14,7 +15,8 @@
  * Plus one pseudo-column "t_stop" (trajectory) whose only sample is the time of the
  * last row: the stop-time difference of the two runs.
  *
- * Row matching. The last row of each run is its stop instant (theta_stop or t_end);
+ * Row matching. The last row of each run is its stop instant (theta_stop, t_end, or the
+ * motion time T in motion mode, where it may also lie on the sample grid);
  * the two stop rows are matched with each other whatever their times. Every other
  * ("regular") row lies on the sample grid t_k = k * sample_interval and is matched
  * with the regular row of the other run at the same time, |t_a - t_b| <= time_tol
@@ -28,7 +30,7 @@
  *   |a - b| <= abs_tol   or   |a - b| <= rel_tol * max(|a|, |b|, floor_g),
  * floor_g = floor_frac * P_g, P_g the peak magnitude of the column's quantity group
  * (sx_compare_group: theta, omega, delta, t_stop, hinge positions, velocities,
- * accelerations, forces) over all its columns and matched rows of both runs. The
+ * accelerations, joint forces, the drive force, the base force, the base moment) over all its columns and matched rows of both runs. The
  * floor keeps a relative test meaningful for values near 0 (a pinned hinge at x = 0
  * in one run and 1e-8 m in the other is 1e-8 m off, not 100 %): a magnitude below
  * floor_frac of the group's scale counts as that fraction. floor_frac = 0 gives the
@@ -62,7 +64,9 @@ typedef enum sx_compare_kind {
     SX_COMPARE_KIND_HINGE,    /* index = point, field = SX_HX..SX_HAY */
     SX_COMPARE_KIND_FORCE,    /* index = joint, field = 0 fx, 1 fy, 2 magnitude */
     SX_COMPARE_KIND_PRISM,    /* prism_x */
-    SX_COMPARE_KIND_STOP_TIME /* t of the last row (pseudo-column "t_stop") */
+    SX_COMPARE_KIND_STOP_TIME,/* t of the last row (pseudo-column "t_stop") */
+    SX_COMPARE_KIND_DRIVE,    /* drive_force (trajectory.csv) */
+    SX_COMPARE_KIND_BASE      /* field = SX_BASE_FX, SX_BASE_FY, SX_BASE_MZ (forces.csv) */
 } sx_compare_kind;
 
 /* Quantity group of a column (one unit each): the scale of the magnitude floor and of
@@ -76,6 +80,9 @@ typedef enum sx_compare_group {
     SX_COMPARE_GROUP_VELOCITY,     /* m/s: hinge vx, vy */
     SX_COMPARE_GROUP_ACCELERATION, /* m/s^2: hinge ax, ay */
     SX_COMPARE_GROUP_FORCE,        /* N: joint fx, fy, mag, prism_x */
+    SX_COMPARE_GROUP_DRIVE,        /* N: drive_force */
+    SX_COMPARE_GROUP_BASE_FORCE,   /* N: base_fx, base_fy */
+    SX_COMPARE_GROUP_BASE_MOMENT,  /* N m: base_mz */
     SX_COMPARE_GROUP_COUNT
 } sx_compare_group;
 

@@ -18,7 +18,8 @@ void sx_compare_diff_default_options(sx_compare_diff_options *opt)
 static const char *const group_names[SX_COMPARE_GROUP_COUNT][2] = {
     {"theta", "rad"},       {"omega", "rad/s"},    {"delta", "rad/s^2"},
     {"t_stop", "s"},        {"position", "m"},     {"velocity", "m/s"},
-    {"acceleration", "m/s^2"}, {"force", "N"}};
+    {"acceleration", "m/s^2"}, {"force", "N"},       {"drive_force", "N"},
+    {"base_force", "N"},    {"base_moment", "N m"}};
 
 const char *sx_compare_group_name(sx_compare_group g)
 {
@@ -44,6 +45,10 @@ static sx_compare_group column_group(sx_compare_kind kind, int field)
         return SX_COMPARE_GROUP_TIME;
     case SX_COMPARE_KIND_HINGE: /* x, y | vx, vy | ax, ay */
         return (sx_compare_group)(SX_COMPARE_GROUP_POSITION + field / 2);
+    case SX_COMPARE_KIND_DRIVE:
+        return SX_COMPARE_GROUP_DRIVE;
+    case SX_COMPARE_KIND_BASE:
+        return field == SX_BASE_MZ ? SX_COMPARE_GROUP_BASE_MOMENT : SX_COMPARE_GROUP_BASE_FORCE;
     case SX_COMPARE_KIND_FORCE:
     case SX_COMPARE_KIND_PRISM:
         break;
@@ -95,11 +100,15 @@ double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t
         return r->prism_x[row];
     case SX_COMPARE_KIND_STOP_TIME:
         return r->t[r->rows - 1];
+    case SX_COMPARE_KIND_DRIVE:
+        return r->drive_force[row];
+    case SX_COMPARE_KIND_BASE:
+        return sx_result_base(r, row)[col->field];
     }
     return NAN;
 }
 
-/* Every column of the three files, in file order, plus t_stop after delta. */
+/* Every column of the three files, in file order, plus t_stop after drive_force. */
 static size_t list_columns(const sx_topology *topo, sx_compare_column *cols)
 {
     size_t n = 0;
@@ -119,6 +128,7 @@ static size_t list_columns(const sx_topology *topo, sx_compare_column *cols)
     ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_THETA, 0, 0, sx_trajectory_column_names[1]);
     ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_OMEGA, 0, 0, sx_trajectory_column_names[2]);
     ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_DELTA, 0, 0, sx_trajectory_column_names[3]);
+    ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_DRIVE, 0, 0, sx_trajectory_column_names[4]);
     ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_STOP_TIME, 0, 0, "t_stop");
     for (int p = 0; p < topo->point_count; p++) {
         for (int q = 0; q < SX_HINGE_FIELDS; q++) {
@@ -133,6 +143,9 @@ static size_t list_columns(const sx_topology *topo, sx_compare_column *cols)
         }
     }
     ADD("%s", SX_COMPARE_FORCES, SX_COMPARE_KIND_PRISM, 0, 0, SX_PRISM_COLUMN);
+    for (int q = 0; q < SX_BASE_FIELDS; q++) {
+        ADD("%s", SX_COMPARE_FORCES, SX_COMPARE_KIND_BASE, 0, q, sx_base_column_names[q]);
+    }
 #undef ADD
     return n;
 }
@@ -381,7 +394,7 @@ sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
                 if (!hit) {
                     snprintf(err, errlen,
                              "--columns: '%s' matches no column; expected e.g. theta, "
-                             "i_12_x, k_1_fy, *_mag, prism_x, t_stop",
+                             "i_12_x, k_1_fy, *_mag, prism_x, drive_force, base_*, t_stop",
                              pat);
                     st = SX_ERR_INPUT;
                 }

@@ -34,6 +34,11 @@ static sx_result *synthetic(const sx_topology *topo, size_t regular, double t_st
             f[i] = 10.0 - i + t;
         }
         r->prism_x[row] = 5.0 * t;
+        r->drive_force[row] = -40.0 + 100.0 * t;
+        double *w = sx_result_base(r, row);
+        w[SX_BASE_FX] = 2.0 * t;
+        w[SX_BASE_FY] = 30.0 - t;
+        w[SX_BASE_MZ] = 0.5 + t;
     }
     return r;
 }
@@ -59,11 +64,12 @@ static void test_identical(const sx_topology *topo)
     sx_compare_diff *d = run(a, a, topo, &opt, SX_OK);
     sx_test_true(d != NULL && d->pass, "d != NULL && d->pass");
     sx_test_true(d != NULL && d->matched == 101, "d != NULL && d->matched == 101");
-    /* 4 trajectory (incl. t_stop) + 6 per point + 3 per joint + prism_x */
+    /* 5 trajectory (incl. drive_force, t_stop) + 6 per point + 3 per joint + prism_x +
+     * the base wrench (3) */
     sx_test_true(d != NULL && d->column_count ==
-                                  (size_t)(4 + 6 * topo->point_count + 3 * topo->joint_count + 1),
-                 "d != NULL && d->column_count == (size_t)(4 + 6 * topo->point_count + 3 * "
-                 "topo->joint_count + 1)");
+                                  (size_t)(5 + 6 * topo->point_count + 3 * topo->joint_count + 4),
+                 "d != NULL && d->column_count == (size_t)(5 + 6 * topo->point_count + 3 * "
+                 "topo->joint_count + 4)");
     for (size_t c = 0; d != NULL && c < d->column_count; c++) {
         sx_test_close(d->columns[c].max_abs, 0.0, 0.0, 0.0, "d->columns[c].max_abs");
     }
@@ -115,10 +121,10 @@ static void test_perturbed(const sx_topology *topo)
     /* relative tolerance alone: 0.5 on a force of ~9 fails at rel 1e-2, passes at 0.1 */
     opt.abs_tol = 0.0;
     opt.rel_tol = 0.1;
-    opt.columns = "*_fy";
+    opt.columns = "*_fy"; /* the joints' fy and base_fy */
     d = run(a, b, topo, &opt, SX_OK);
-    sx_test_true(d != NULL && d->pass && d->column_count == (size_t)topo->joint_count,
-                 "d != NULL && d->pass && d->column_count == (size_t)topo->joint_count");
+    sx_test_true(d != NULL && d->pass && d->column_count == (size_t)topo->joint_count + 1,
+                 "d != NULL && d->pass && d->column_count == (size_t)topo->joint_count + 1");
     sx_compare_diff_destroy(d);
     opt.rel_tol = 1e-2;
     d = run(a, b, topo, &opt, SX_OK);
@@ -232,6 +238,8 @@ static void test_subset(const sx_topology *topo)
         memcpy(sx_result_force(b, row, 0), sx_result_force(a, k, 0),
                (size_t)topo->joint_count * 2 * sizeof(double));
         b->prism_x[row] = a->prism_x[k];
+        b->drive_force[row] = a->drive_force[k];
+        memcpy(sx_result_base(b, row), sx_result_base(a, k), SX_BASE_FIELDS * sizeof(double));
     }
     sx_compare_diff_options opt;
     sx_compare_diff_default_options(&opt);
@@ -433,6 +441,60 @@ static void test_files(const sx_topology *topo, const char *dir)
     }
 }
 
+/* drive_force and the base wrench: their own groups (N, N, N m), their floors, their
+ * values and the stop-row error, in a motion-mode-like run whose last row (t = T) lies
+ * on the sample grid. */
+static void test_drive_and_base(const sx_topology *topo)
+{
+    sx_result *a = synthetic(topo, 100, 0.1); /* stop row at T = 0.1 = grid row 100 */
+    sx_result *b = synthetic(topo, 100, 0.1);
+    b->drive_force[30] += 0.02;            /* 2e-4 of the drive's peak |F| = 40 */
+    sx_result_base(b, 100)[SX_BASE_MZ] += 3e-3; /* at the stop row */
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    opt.abs_tol = 0.0;
+    opt.rel_tol = 1e-3;
+    sx_compare_diff *d = run(a, b, topo, &opt, SX_OK);
+    sx_test_true(d != NULL && !d->pass && d->failed_columns == 1 && d->matched == 101,
+                 "d != NULL && !d->pass && d->failed_columns == 1 && d->matched == 101");
+    if (d != NULL) {
+        sx_test_close(d->group_peak[SX_COMPARE_GROUP_DRIVE], 40.0, EXACT_TOL, 0.0,
+                      "drive group peak");
+        sx_test_close(d->group_peak[SX_COMPARE_GROUP_BASE_FORCE], 30.0, EXACT_TOL, 0.0,
+                      "base force group peak (base_fy at t = 0)");
+        sx_test_close(d->group_peak[SX_COMPARE_GROUP_BASE_MOMENT], 0.6 + 3e-3, EXACT_TOL, 0.0,
+                      "base moment group peak");
+        const sx_compare_column *f = sx_compare_diff_find(d, "drive_force");
+        sx_test_true(f != NULL && f->file == SX_COMPARE_TRAJECTORY &&
+                         f->group == SX_COMPARE_GROUP_DRIVE && f->max_t == 0.030,
+                     "drive_force: trajectory.csv, its group, the worst row");
+        /* 0.02 N on |F| = 37 at t = 0.03: 0.02 / (1e-3 * 37) = 0.54, passes */
+        sx_test_true(f != NULL && f->pass, "drive_force passes at rel 1e-3");
+        sx_test_close(f ? f->max_abs : 0.0, 0.02, 1e-14, 0.0, "drive_force max_abs");
+        const sx_compare_column *mz = sx_compare_diff_find(d, "base_mz");
+        sx_test_true(mz != NULL && mz->group == SX_COMPARE_GROUP_BASE_MOMENT && !mz->pass &&
+                         mz->fail_count == 1,
+                     "base_mz: its group, fails once (the stop row)");
+        sx_test_close(mz ? mz->stop_err : 0.0, 3e-3, 1e-15, 0.0, "base_mz stop_err");
+        const sx_compare_column *fx = sx_compare_diff_find(d, "base_fx");
+        sx_test_true(fx != NULL && fx->group == SX_COMPARE_GROUP_BASE_FORCE && fx->pass &&
+                         fx->max_abs == 0.0 && fx->floor == 0.01 * 30.0,
+                     "base_fx: the base force group's floor, identical");
+        sx_test_true(strcmp(sx_compare_group_unit(SX_COMPARE_GROUP_BASE_MOMENT), "N m") == 0,
+                     "base moment unit");
+    }
+    sx_compare_diff_destroy(d);
+    /* the drive error fails at rel 1e-4 */
+    opt.rel_tol = 1e-4;
+    opt.columns = "drive_force";
+    d = run(a, b, topo, &opt, SX_OK);
+    sx_test_true(d != NULL && !d->pass && d->column_count == 1,
+                 "drive_force fails at rel 1e-4");
+    sx_compare_diff_destroy(d);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+}
+
 int main(int argc, char **argv)
 {
     sx_topology *topo = sx_topology_create(UNITS);
@@ -442,6 +504,7 @@ int main(int argc, char **argv)
     test_bad_input(topo);
     test_subset(topo);
     test_floors(topo);
+    test_drive_and_base(topo);
     if (argc > 1) {
         test_files(topo, argv[1]);
     }
