@@ -214,7 +214,10 @@ sx_status sx_compare_golden_write(const sx_result *r, const sx_topology *topo, c
  * quantity q (sx_compare_quantity): max abs error over the matched rows, the peak
  * magnitude of q over the run and their ratio ("rel"). Hinge quantities take the
  * worst x/y column of every hinge point; the force takes the joint force vector,
- * |F_model - F_ref|, over every revolute joint, relative to the largest |F|.
+ * |F_model - F_ref|, over every revolute joint, relative to the largest |F|; the drive
+ * force |dF|, the base force |(dfx, dfy)| and the base moment |dmz| likewise (each
+ * relative to its own peak). In motion mode both runs end at T (no theta_stop event):
+ * the stop pair is the row at T and the stop-time error is 0 by construction.
  *
  * Convergence: between successive dt (h, h/2) the observed order
  * p = log2(e(h) / e(h/2)), over all rows and over the sample grid alone (stop rows
@@ -235,6 +238,9 @@ typedef enum sx_compare_quantity {
     SX_COMPARE_Q_VELOCITY,     /* worst hinge vx/vy */
     SX_COMPARE_Q_ACCELERATION, /* worst hinge ax/ay */
     SX_COMPARE_Q_FORCE,        /* worst joint force vector */
+    SX_COMPARE_Q_DRIVE,        /* drive_force, N (the ODE servo's force in motion mode) */
+    SX_COMPARE_Q_BASE_FORCE,   /* base force vector (base_fx, base_fy), N */
+    SX_COMPARE_Q_BASE_MOMENT,  /* base_mz, N m */
     SX_COMPARE_Q_COUNT
 } sx_compare_quantity;
 

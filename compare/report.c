@@ -264,19 +264,29 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
 {
     const sx_case *c = &s->mech;
     const sx_compare_level *fin = &s->levels[s->level_count - 1];
+    char drive[640];
+    if (c->drive_mode == SX_DRIVE_FORCE) {
+        snprintf(drive, sizeof drive, "F = %g N", c->slider_force);
+    } else if (c->drive_mode == SX_DRIVE_TABLE) {
+        snprintf(drive, sizeof drive, "F(t) from %s (%d rows)", c->force_table_path,
+                 c->force_table_rows);
+    } else {
+        snprintf(drive, sizeof drive, "prescribed %s motion over T = %g s (F by inverse dynamics)",
+                 sx_motion_profile_name(c->motion_profile), c->motion_time);
+    }
     sx_text_printf(b, "# Cross-validation report: %s\n\n", c->path);
     sx_text_printf(b,
               "Reference: the analytic influence-coefficient solution (%s, tolerance %g), "
               "t_stop = %.10g s, energy residual %.3g.\n"
               "Ladder model: **%s** at fixed step dt, %zu time steps from %g s to %g s.\n"
-              "N = %d units, l = %g m, m = %g kg, F = %g N, theta0 = %.10g rad, "
+              "N = %d units, l = %g m, m = %g kg, %s, theta0 = %.10g rad, "
               "theta_stop = %g rad.\n\n",
               sx_integrator_name(c->integrator), c->tolerance,
               s->reference.t_stop, s->reference.energy_residual,
               s->ladder == SX_COMPARE_LADDER_ODE ? "ODE multibody model"
                                                  : "analytic EOM with RK4 (self-check)",
               s->level_count, s->levels[0].run.dt, fin->run.dt, c->units, c->pole_length,
-              c->pole_mass, c->slider_force, c->theta0, c->theta_stop);
+              c->pole_mass, drive, c->theta0, c->theta_stop);
     sx_text_printf(b, "Ladder model settings at the finest dt: %s.\n\n", fin->run.settings);
     sx_text_printf(b, "## Verdict: %s\n\n", s->pass ? "PASS" : "FAIL");
     if (s->check_count == 0) {
@@ -295,9 +305,12 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
     sx_text_printf(b, "## Error table (model vs reference, max over the run)\n\n"
                  "rel = max abs error / peak magnitude of the quantity over the run. Hinge "
                  "quantities: worst x/y column of any hinge point; force: worst joint force "
-                 "vector |F_model - F_ref|. Full precision in errors.csv.\n\n");
-    static const char *const units[SX_COMPARE_Q_COUNT] = {"rad",   "rad/s", "rad/s^2", "m",
-                                                          "m/s",   "m/s^2", "N"};
+                 "vector |F_model - F_ref|; drive_force: the force on K0 along +Y (in motion "
+                 "mode the inverse dynamics of each model: the ODE's servo force); base_force: "
+                 "the vector (base_fx, base_fy) the mechanism exerts on the base; base_moment: "
+                 "base_mz about O. Full precision in errors.csv.\n\n");
+    static const char *const units[SX_COMPARE_Q_COUNT] = {
+        "rad", "rad/s", "rad/s^2", "m", "m/s", "m/s^2", "N", "N", "N", "N m"};
     sx_text_printf(b, "Max abs error:\n\n| dt (s) | t_stop err (s) |");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         sx_text_printf(b, " %s (%s) |", sx_compare_quantity_name((sx_compare_quantity)q), units[q]);

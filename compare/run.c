@@ -163,10 +163,21 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
     }
     /* the findings in words, printed last even with -q (report.md has them on top) */
     char audit_finding[2048] = "", probe_finding[2048] = "";
-    if (st == SX_OK && opt->audit) {
+    if (st == SX_OK && opt->audit && c->drive_mode != SX_DRIVE_FORCE) {
+        /* eq. 35 as printed has the constant slider force only */
+        snprintf(audit_finding, sizeof audit_finding,
+                 "not run: the paper's printed eq. 35 has a constant slider force, this case "
+                 "has [drive] mode = %s.", sx_drive_mode_name(c->drive_mode));
+    } else if (st == SX_OK && opt->audit) {
         st = run_audit(c, s, opt, audit_finding, sizeof audit_finding, err, errlen);
     }
-    if (st == SX_OK && opt->probe && opt->study.ladder == SX_COMPARE_LADDER_ODE) {
+    if (st == SX_OK && opt->probe && c->drive_mode == SX_DRIVE_MOTION) {
+        /* the probe reads the joint feedback of one free step; a servo-driven slider
+         * has no free step (its force is the servo's own unknown) */
+        snprintf(probe_finding, sizeof probe_finding,
+                 "not run: in motion mode the slider is driven by the servo, whose force is "
+                 "what the ladder compares (drive_force in the error tables).");
+    } else if (st == SX_OK && opt->probe && opt->study.ladder == SX_COMPARE_LADDER_ODE) {
         st = run_probe(c, s, opt, probe_finding, sizeof probe_finding, err, errlen);
     }
     if (st == SX_OK && sx_interrupted()) {

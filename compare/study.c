@@ -11,7 +11,8 @@
 #include <string.h>
 
 static const char *const quantity_names[SX_COMPARE_Q_COUNT] = {
-    "theta", "omega", "delta", "position", "velocity", "acceleration", "force"};
+    "theta", "omega", "delta", "position", "velocity", "acceleration", "force",
+    "drive_force", "base_force", "base_moment"};
 
 const char *sx_compare_quantity_name(sx_compare_quantity q)
 {
@@ -91,6 +92,17 @@ static void pair_errors(const sx_result *a, size_t ia, const sx_result *b, size_
             where[q] = j;
         }
         mag[q] = fmax(mag[q], fmax(hypot(fa[0], fa[1]), hypot(fb[0], fb[1])));
+    }
+    e[SX_COMPARE_Q_DRIVE] = fabs(b->drive_force[ib] - a->drive_force[ia]);
+    mag[SX_COMPARE_Q_DRIVE] = fmax(fabs(a->drive_force[ia]), fabs(b->drive_force[ib]));
+    const double *wa = sx_result_base(a, ia), *wb = sx_result_base(b, ib);
+    e[SX_COMPARE_Q_BASE_FORCE] = hypot(wb[SX_BASE_FX] - wa[SX_BASE_FX], wb[SX_BASE_FY] - wa[SX_BASE_FY]);
+    mag[SX_COMPARE_Q_BASE_FORCE] = fmax(hypot(wa[SX_BASE_FX], wa[SX_BASE_FY]),
+                                        hypot(wb[SX_BASE_FX], wb[SX_BASE_FY]));
+    e[SX_COMPARE_Q_BASE_MOMENT] = fabs(wb[SX_BASE_MZ] - wa[SX_BASE_MZ]);
+    mag[SX_COMPARE_Q_BASE_MOMENT] = fmax(fabs(wa[SX_BASE_MZ]), fabs(wb[SX_BASE_MZ]));
+    for (q = SX_COMPARE_Q_DRIVE; q < SX_COMPARE_Q_COUNT; q++) {
+        where[q] = 0;
     }
 }
 
@@ -322,7 +334,7 @@ static void verdict(sx_compare_study *s)
     const double limits[] = {tol->theta_rel,    tol->omega_rel,        tol->delta_rel,
                              tol->position_rel, tol->velocity_rel,     tol->acceleration_rel,
                              tol->force_rel};
-    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+    for (int q = 0; q <= SX_COMPARE_Q_FORCE; q++) { /* the drive and the base: no case key yet */
         add_check(s, keys[q], fin->err[q].rel, limits[q], 0, fin->err[q].where);
     }
     add_check(s, "stop_time_abs", fabs(fin->stop_time_err), tol->stop_time_abs, 0, "t_stop");

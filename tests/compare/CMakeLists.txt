@@ -68,3 +68,8 @@ add_test(NAME compare.smoke.no-gnuplot
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_smoke.cmake)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
+# issue 10: compare on the motion-mode example (short ladder) and the diff of the two
+# models' inverse dynamics (drive force, base wrench, orders, stop at T)
+add_test(NAME compare.smooth
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_smooth_test.sh
+                 $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
