@@ -202,9 +202,14 @@ static const char *const result_columns[][2] = {
     {"analytic", "stop_reason"},     {"analytic", "t_stop"},          {"analytic", "theta_stop"},
     {"analytic", "omega_stop"},      {"analytic", "peak_force"},      {"analytic", "peak_force_joint"},
     {"analytic", "peak_force_t"},    {"analytic", "peak_force_theta"}, {"analytic", "energy_residual"},
+    {"analytic", "peak_drive_force"}, {"analytic", "peak_drive_force_t"},
+    {"analytic", "drive_force_min"}, {"analytic", "drive_force_max"},
+    {"analytic", "peak_base_force"}, {"analytic", "peak_base_force_t"},
+    {"analytic", "peak_base_moment"}, {"analytic", "peak_base_moment_t"},
     {"ode", "t_stop"},               {"ode", "stop_time_err"},        {"ode", "theta_err"},
     {"ode", "omega_rel"},            {"ode", "force_rel"},            {"ode", "force_where"},
-    {"ode", "theta_order"},          {"ode", "force_order"},
+    {"ode", "theta_order"},          {"ode", "force_order"},          {"ode", "drive_force_rel"},
+    {"ode", "base_force_rel"},       {"ode", "base_moment_rel"},
 };
 #define RESULT_COLUMNS (sizeof result_columns / sizeof result_columns[0])
 

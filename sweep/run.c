@@ -26,6 +26,43 @@ static double now_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The drive force's least and greatest value and its peak |F|; the peak base force
+ * |(base_fx, base_fy)| and the peak |base_mz|, with their times. */
+static void drive_and_base_figures(const sx_result *r, cJSON *a)
+{
+    double fmin = INFINITY, fmax = -INFINITY, bf = -1.0, bm = -1.0;
+    size_t kmin = 0, kmax = 0, kbf = 0, kbm = 0;
+    for (size_t k = 0; k < r->rows; k++) {
+        const double f = r->drive_force[k], *w = sx_result_base(r, k);
+        const double mag = hypot(w[SX_BASE_FX], w[SX_BASE_FY]), mz = fabs(w[SX_BASE_MZ]);
+        if (f < fmin) {
+            fmin = f;
+            kmin = k;
+        }
+        if (f > fmax) {
+            fmax = f;
+            kmax = k;
+        }
+        if (mag > bf) {
+            bf = mag;
+            kbf = k;
+        }
+        if (mz > bm) {
+            bm = mz;
+            kbm = k;
+        }
+    }
+    size_t kpk = fabs(fmin) >= fabs(fmax) ? kmin : kmax;
+    cJSON_AddNumberToObject(a, "peak_drive_force", fabs(r->drive_force[kpk]));
+    cJSON_AddNumberToObject(a, "peak_drive_force_t", r->t[kpk]);
+    cJSON_AddNumberToObject(a, "drive_force_min", fmin);
+    cJSON_AddNumberToObject(a, "drive_force_max", fmax);
+    cJSON_AddNumberToObject(a, "peak_base_force", bf);
+    cJSON_AddNumberToObject(a, "peak_base_force_t", r->t[kbf]);
+    cJSON_AddNumberToObject(a, "peak_base_moment", bm);
+    cJSON_AddNumberToObject(a, "peak_base_moment_t", r->t[kbm]);
+}
+
 /* The analytic figures of one case. */
 static void analytic_figures(const sx_case *c, cJSON *line, char *err, size_t errlen)
 {
@@ -56,7 +93,8 @@ static void analytic_figures(const sx_case *c, cJSON *line, char *err, size_t er
         cJSON_AddStringToObject(line, "status", "ok");
         cJSON *a = cJSON_AddObjectToObject(line, "analytic");
         cJSON_AddStringToObject(a, "stop_reason",
-                                stats.stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
+                                c->drive_mode == SX_DRIVE_MOTION ? "motion_time"
+                                : stats.stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
         cJSON_AddNumberToObject(a, "t_stop", stats.t_stop);
         cJSON_AddNumberToObject(a, "theta_stop", stats.theta_stop);
         cJSON_AddNumberToObject(a, "omega_stop", stats.omega_stop);
@@ -65,6 +103,7 @@ static void analytic_figures(const sx_case *c, cJSON *line, char *err, size_t er
         cJSON_AddNumberToObject(a, "peak_force_t", r->t[peak_row]);
         cJSON_AddNumberToObject(a, "peak_force_theta", r->theta[peak_row]);
         cJSON_AddNumberToObject(a, "energy_residual", stats.energy_residual);
+        drive_and_base_figures(r, a);
     }
     sx_result_destroy(r);
     sx_topology_destroy(topo);
@@ -102,6 +141,9 @@ static void ode_figures(const sx_sweep *s, const sx_case *c, cJSON *line, char *
     cJSON_AddStringToObject(o, "force_where", lv->err[SX_COMPARE_Q_FORCE].where);
     cJSON_AddNumberToObject(o, "theta_order", study->order_grid[0][SX_COMPARE_Q_THETA]);
     cJSON_AddNumberToObject(o, "force_order", study->order_grid[0][SX_COMPARE_Q_FORCE]);
+    cJSON_AddNumberToObject(o, "drive_force_rel", lv->err[SX_COMPARE_Q_DRIVE].rel);
+    cJSON_AddNumberToObject(o, "base_force_rel", lv->err[SX_COMPARE_Q_BASE_FORCE].rel);
+    cJSON_AddNumberToObject(o, "base_moment_rel", lv->err[SX_COMPARE_Q_BASE_MOMENT].rel);
     cJSON_AddStringToObject(line, "verdict", study->pass ? "pass" : "fail");
     sx_compare_study_destroy(study);
 }
@@ -121,7 +163,13 @@ static char *case_line(const sx_sweep *s, long index)
     for (int k = 0; k < s->key_count; k++) {
         char name[128];
         snprintf(name, sizeof name, "%s.%s", s->keys[k].section, s->keys[k].name);
-        cJSON_AddNumberToObject(params, name, values[k]);
+        char text[SX_SWEEP_WORD_LEN];
+        if (s->keys[k].is_text || !sx_sweep_value_text(s, k, values[k], text, sizeof text)) {
+            sx_sweep_value_text(s, k, values[k], text, sizeof text);
+            cJSON_AddStringToObject(params, name, text); /* a word, or "-" (left out) */
+        } else {
+            cJSON_AddNumberToObject(params, name, values[k]);
+        }
     }
     double t0 = now_seconds();
     sx_case c;

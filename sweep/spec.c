@@ -52,6 +52,74 @@ static int parse_number(const char *text, double *out)
     return 1;
 }
 
+/* The case-file keys whose value is a name (mechanism/case.c). */
+static int takes_name(const sx_sweep_key *key)
+{
+    static const char *const keys[][2] = {{"drive", "mode"},         {"drive", "motion_profile"},
+                                          {"drive", "force_table"},  {"run", "integrator"},
+                                          {"mechanism", "pole_section"}};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+        if (strcmp(key->section, keys[i][0]) == 0 && strcmp(key->name, keys[i][1]) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* "-": the key is left out of that case (removed from the base case). */
+static int is_absent(const char *item)
+{
+    while (*item == ' ' || *item == '\t') {
+        item++;
+    }
+    size_t n = strlen(item);
+    while (n > 0 && (item[n - 1] == ' ' || item[n - 1] == '\t')) {
+        n--;
+    }
+    return n == 1 && item[0] == '-';
+}
+
+/* "force, motion": words (a name, no blanks inside), stored in key->words, the values
+ * their indices. Whether a word fits its key is the case reader's check (every case is
+ * built and validated). */
+static int parse_words(read_state *r, sx_sweep_key *key, char *buf, int line)
+{
+    key->is_text = 1;
+    for (char *tok = strtok(buf, ","); tok != NULL; tok = strtok(NULL, ",")) {
+        const char *a = tok, *b = tok + strlen(tok);
+        while (a < b && (*a == ' ' || *a == '\t')) {
+            a++;
+        }
+        while (b > a && (b[-1] == ' ' || b[-1] == '\t')) {
+            b--;
+        }
+        if (key->count == SX_SWEEP_MAX_WORDS) {
+            return fail(r, line, "%s.%s: more than %d words", key->section, key->name,
+                        SX_SWEEP_MAX_WORDS);
+        }
+        char word[SX_SWEEP_WORD_LEN];
+        int n = (int)(b - a);
+        if (n == 0 || n >= SX_SWEEP_WORD_LEN || memchr(a, ' ', (size_t)n) != NULL ||
+            memchr(a, ':', (size_t)n) != NULL) {
+            return fail(r, line, "%s.%s: expected a comma-separated list of names or of numbers, "
+                        "got '%.*s'", key->section, key->name, n, a);
+        }
+        snprintf(word, sizeof word, "%.*s", n, a);
+        for (int i = 0; r->s->mode != SX_SWEEP_ZIP && i < key->count; i++) {
+            if (strcmp(key->words[i], word) == 0) {
+                return fail(r, line, "%s.%s: '%s' listed twice", key->section, key->name, word);
+            }
+        }
+        memcpy(key->words[key->count], word, (size_t)n + 1);
+        key->values[key->count] = key->count;
+        key->count++;
+    }
+    if (key->count == 0) {
+        return fail(r, line, "%s.%s: expected at least one value", key->section, key->name);
+    }
+    return 0;
+}
+
 /* "a, b, c" or "start:stop:count" (grid) / "start:stop" (random). */
 static int parse_values(read_state *r, sx_sweep_key *key, const char *value, int line)
 {
@@ -84,7 +152,7 @@ static int parse_values(read_state *r, sx_sweep_key *key, const char *value, int
                 return fail(r, line, "%s.%s: expected a count from 1 to %d, got '%s'",
                             key->section, key->name, SX_SWEEP_MAX_VALUES, parts[2]);
             }
-        } else if (r->s->mode == SX_SWEEP_GRID) {
+        } else if (r->s->mode != SX_SWEEP_RANDOM) {
             return fail(r, line, "%s.%s: a grid range needs a count: start:stop:count",
                         key->section, key->name);
         }
@@ -98,7 +166,27 @@ static int parse_values(read_state *r, sx_sweep_key *key, const char *value, int
         return 0;
     }
     key->count = 0;
+    /* a list of words for a key that takes a name, when an item is neither a number nor
+     * "-" (the key left out) */
+    for (const char *p = buf; takes_name(key) && *p;) {
+        size_t n = strcspn(p, ",");
+        char item[128];
+        double probe = 0.0;
+        snprintf(item, sizeof item, "%.*s", (int)(n < sizeof item ? n : sizeof item - 1), p);
+        if (!parse_number(item, &probe) && !is_absent(item)) {
+            return parse_words(r, key, buf, line);
+        }
+        p += n + (p[n] == ',');
+    }
     for (char *tok = strtok(buf, ","); tok != NULL; tok = strtok(NULL, ",")) {
+        if (is_absent(tok)) {
+            if (key->count == SX_SWEEP_MAX_VALUES) {
+                return fail(r, line, "%s.%s: more than %d values", key->section, key->name,
+                            SX_SWEEP_MAX_VALUES);
+            }
+            key->values[key->count++] = NAN; /* the key left out of that case */
+            continue;
+        }
         if (key->count == SX_SWEEP_MAX_VALUES) {
             return fail(r, line, "%s.%s: more than %d values", key->section, key->name,
                         SX_SWEEP_MAX_VALUES);
@@ -148,8 +236,10 @@ static int on_sweep_key(void *user, const char *section, const char *name, const
                 s->mode = SX_SWEEP_GRID;
             } else if (strcmp(value, "random") == 0) {
                 s->mode = SX_SWEEP_RANDOM;
+            } else if (strcmp(value, "zip") == 0) {
+                s->mode = SX_SWEEP_ZIP;
             } else {
-                return fail(r, line, "mode: expected grid or random, got '%s'", value);
+                return fail(r, line, "mode: expected grid, random or zip, got '%s'", value);
             }
             return 0;
         }
@@ -311,6 +401,18 @@ sx_status sx_sweep_read(const char *path, sx_sweep **out, char *err, size_t errl
                 st = SX_ERR_INPUT;
             }
             s->total = (long)total;
+        } else if (s->mode == SX_SWEEP_ZIP) {
+            /* case i takes the i-th value of every key: the lists have one length */
+            s->total = s->keys[0].count;
+            for (int k = 1; k < s->key_count && st == SX_OK; k++) {
+                if (s->keys[k].count != s->keys[0].count) {
+                    snprintf(err, errlen, "%s:%d: %s.%s: zip mode: expected %d values (as %s.%s "
+                             "on line %d), got %d", path, s->keys[k].line, s->keys[k].section,
+                             s->keys[k].name, s->keys[0].count, s->keys[0].section,
+                             s->keys[0].name, s->keys[0].line, s->keys[k].count);
+                    st = SX_ERR_INPUT;
+                }
+            }
         } else {
             s->total = s->samples;
         }
@@ -370,6 +472,12 @@ void sx_sweep_params(const sx_sweep *s, long index, double *values)
         }
         return;
     }
+    if (s->mode == SX_SWEEP_ZIP) {
+        for (int k = 0; k < s->key_count; k++) {
+            values[k] = s->keys[k].values[index];
+        }
+        return;
+    }
     /* random: a generator per case, seeded by (seed, index), so that any shard draws
      * exactly the values of a single run */
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -383,6 +491,20 @@ void sx_sweep_params(const sx_sweep *s, long index, double *values)
         }
     }
     gsl_rng_free(rng);
+}
+
+int sx_sweep_value_text(const sx_sweep *s, int k, double value, char *buf, size_t len)
+{
+    const sx_sweep_key *key = &s->keys[k];
+    if (key->is_text) {
+        int i = (int)value;
+        snprintf(buf, len, "%s", i >= 0 && i < key->count ? key->words[i] : "?");
+    } else if (isnan(value)) {
+        snprintf(buf, len, "-");
+    } else {
+        snprintf(buf, len, "%.17g", value);
+    }
+    return strcmp(buf, "-") != 0;
 }
 
 /* Strip blanks around [a, b). */
@@ -431,8 +553,11 @@ sx_status sx_sweep_case(const sx_sweep *s, long index, sx_case *c, char *err, si
                     if (strcmp(section, s->keys[k].section) == 0 &&
                         strlen(s->keys[k].name) == (size_t)(kb - ka) &&
                         strncmp(s->keys[k].name, ka, (size_t)(kb - ka)) == 0) {
-                        len += (size_t)snprintf(text + len, cap - len, "%s = %.17g\n",
-                                                s->keys[k].name, values[k]);
+                        char v[SX_SWEEP_WORD_LEN];
+                        if (sx_sweep_value_text(s, k, values[k], v, sizeof v)) {
+                            len += (size_t)snprintf(text + len, cap - len, "%s = %s\n",
+                                                    s->keys[k].name, v);
+                        } /* else the key is left out: its line dropped */
                         placed[k] = 1;
                         replaced = 1;
                         break;
@@ -447,8 +572,12 @@ sx_status sx_sweep_case(const sx_sweep *s, long index, sx_case *c, char *err, si
     }
     for (int k = 0; k < s->key_count; k++) {
         if (!placed[k]) {
-            len += (size_t)snprintf(text + len, cap - len, "[%s]\n%s = %.17g\n", s->keys[k].section,
-                                    s->keys[k].name, values[k]);
+            char v[SX_SWEEP_WORD_LEN];
+            if (!sx_sweep_value_text(s, k, values[k], v, sizeof v)) {
+                continue; /* left out, and the base lacks it */
+            }
+            len += (size_t)snprintf(text + len, cap - len, "[%s]\n%s = %s\n", s->keys[k].section,
+                                    s->keys[k].name, v);
         }
     }
     char name[1200];

@@ -6,7 +6,8 @@
  *
  *   [sweep]
  *   base = ../cases/paper.ini     ; relative to the sweep file
- *   mode = grid                   ; grid (full factorial) or random
+ *   mode = grid                   ; grid (full factorial), random, or zip (case i
+ *                                 ; takes the i-th value of every key)
  *   samples = 50                  ; random mode: number of cases
  *   seed = 1                      ; random mode: GSL mt19937 seed
  *   ode = false                   ; also run the ODE model at 2 dt and dt and compare
@@ -15,6 +16,11 @@
  *   mechanism.units = 2, 4, 8     ; a list
  *   load.slider_force = -60:-20:5 ; a range start:stop:count (count values, ends
  *                                 ; included); in random mode start:stop is uniform
+ *   drive.motion_profile = cycloidal, quintic ; a list of names (keys taking a name:
+ *                                 ; drive.mode, drive.motion_profile, drive.force_table,
+ *                                 ; run.integrator, mechanism.pole_section)
+ *   load.slider_force = -40, -, - ; "-": the key left out of that case (its line dropped
+ *                                 ; from the base), e.g. with drive.mode = force, motion
  *
  * Case i of the sweep (0-based, grid in row-major order of the [vary] keys, random in
  * draw order) is the base case with those keys replaced, validated like any case file.
@@ -30,6 +36,8 @@
 
 #define SX_SWEEP_MAX_KEYS 16
 #define SX_SWEEP_MAX_VALUES 4096
+#define SX_SWEEP_MAX_WORDS 16 /* values of a list of words */
+#define SX_SWEEP_WORD_LEN 64
 
 typedef struct sx_sweep_key {
     char section[32], name[64]; /* "load", "slider_force" */
@@ -37,10 +45,17 @@ typedef struct sx_sweep_key {
     int is_range;               /* start:stop[:count] */
     double start, stop;
     int count;                  /* values of the key in grid mode */
-    double values[SX_SWEEP_MAX_VALUES]; /* list values, or the grid of a range */
+    double values[SX_SWEEP_MAX_VALUES]; /* list values, or the grid of a range; for a
+                                         * list of words, 0, 1, ... (indices into words) */
+    int is_text;                /* a list of words, e.g. drive.mode = force, motion */
+    char words[SX_SWEEP_MAX_WORDS][SX_SWEEP_WORD_LEN];
 } sx_sweep_key;
 
-typedef enum sx_sweep_mode { SX_SWEEP_GRID = 0, SX_SWEEP_RANDOM = 1 } sx_sweep_mode;
+typedef enum sx_sweep_mode {
+    SX_SWEEP_GRID = 0,   /* full factorial */
+    SX_SWEEP_RANDOM = 1, /* samples drawn */
+    SX_SWEEP_ZIP = 2     /* case i takes the i-th value of every key (lists of one length) */
+} sx_sweep_mode;
 
 typedef struct sx_sweep {
     char path[512];       /* the sweep file */
@@ -61,8 +76,13 @@ typedef struct sx_sweep {
 sx_status sx_sweep_read(const char *path, sx_sweep **out, char *err, size_t errlen);
 void sx_sweep_destroy(sx_sweep *s); /* NULL is a no-op */
 
-/* The parameter values of case `index` (key_count of them). */
+/* The parameter values of case `index` (key_count of them; a list of words gives the
+ * word's index, see sx_sweep_value_text). */
 void sx_sweep_params(const sx_sweep *s, long index, double *values);
+
+/* Key k's value as it goes into the case file: the word, or the number in %.17g; "-"
+ * and 0 when the key is left out of this case. 1 otherwise. */
+int sx_sweep_value_text(const sx_sweep *s, int k, double value, char *buf, size_t len);
 
 /* The case of `index`: the base case with the parameters applied, validated. */
 sx_status sx_sweep_case(const sx_sweep *s, long index, sx_case *c, char *err, size_t errlen);

@@ -115,5 +115,42 @@ check "bad shard exits 2" test "$(run "$bin" sweep "$spec" --shard 4/3)" = 2
 check "merge of another sweep refused" test "$(run "$bin" merge "$tmp/one" "$tmp/r1" -o "$tmp/x")" = 2
 check "merge message names the other sweep" grep -q "expected results of sweep" "$tmp/err"
 
+# issue 10: a zip sweep over the drive laws (data/sweeps/smooth-deployment.ini: constant F,
+# cycloidal, quintic at the paper case's deployment time). The figures against the
+# issue's independent derivation: constant F ends at omega = -14.8 rad/s with 8885 N at
+# k_1; the cycloidal profile's largest hinge force is 463 N, its drive force between
+# -283.5 N and +18.3 N (to the digits the issue gives).
+sspec=$data/sweeps/smooth-deployment.ini
+check "smooth sweep exits 0" test "$(run "$bin" sweep "$sspec" -o "$tmp/smooth" -q)" = 0
+check "smooth merge" test "$(run "$bin" merge "$tmp/smooth" -o "$tmp/sm")" = 0
+# col NAME ROW: the merged table's value (row 1 = case 0)
+col() { awk -F, -v c="$1" -v r="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i }
+                                     NR == r + 1 { print (k ? $k : "missing") }' "$tmp/sm/sweep.csv"; }
+near() { awk -v a="$1" -v b="$2" -v tol="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "missing" && d <= tol) }'; }
+check "smooth: 3 cases + header" test "$(wc -l <"$tmp/sm/sweep.csv")" = 4
+check "smooth: the drive laws" test "$(col drive.mode 1) $(col drive.motion_profile 2) $(col drive.motion_profile 3)" = "force cycloidal quintic"
+check "smooth: left-out key is '-'" test "$(col drive.motion_profile 1) $(col load.slider_force 2)" = "- -"
+check "constant F: omega at theta_stop -14.8 (got $(col omega_stop 1))" near "$(col omega_stop 1)" -14.8 0.05
+check "constant F: 8885 N (got $(col peak_force 1))" near "$(col peak_force 1)" 8885 0.5
+check "constant F: at k_1" test "$(col peak_force_joint 1)" = k_1
+check "constant F: drive force -40" test "$(col drive_force_min 1) $(col drive_force_max 1)" = "-40 -40"
+check "cycloidal: ends at T" test "$(col stop_reason 2) $(col t_stop 2)" = "motion_time 2.6749999999999998"
+check "cycloidal: at rest" near "$(col omega_stop 2)" 0 1e-12
+check "cycloidal: 463 N (got $(col peak_force 2))" near "$(col peak_force 2)" 463 0.5
+check "cycloidal: drive >= -283.5 N (got $(col drive_force_min 2))" near "$(col drive_force_min 2)" -283.5 0.15
+check "cycloidal: drive <= +18.3 N (got $(col drive_force_max 2))" near "$(col drive_force_max 2)" 18.3 0.05
+check "cycloidal: peak |F| = -min" test "-$(col peak_drive_force 2)" = "$(col drive_force_min 2)"
+check "quintic ends at rest" near "$(col omega_stop 3)" 0 1e-12
+check "smooth: base force peak columns" test "$(col peak_base_force 1)" != missing
+printf '[sweep]\nbase = %s/cases/paper-smooth.ini\nmode = zip\n[vary]\ndrive.motion_profile = cycloidal, quintic\ndrive.motion_time = 1, 2, 3\n' "$data" >"$tmp/bad4.ini"
+check "zip: lists of different lengths exit 2" test "$(run "$bin" sweep "$tmp/bad4.ini" -o "$tmp/x")" = 2
+check "zip: message" grep -q "^$tmp/bad4.ini:6: drive.motion_time: zip mode: expected 2 values" "$tmp/err"
+printf '[sweep]\nbase = %s/cases/paper-smooth.ini\n[vary]\ndrive.motion_profile = cycloidal, cubic\n' "$data" >"$tmp/bad5.ini"
+check "unknown profile exits 2" test "$(run "$bin" sweep "$tmp/bad5.ini" -o "$tmp/x")" = 2
+check "unknown profile: the case reader's message" grep -q "motion_profile: expected" "$tmp/err"
+printf '[sweep]\nbase = %s/cases/paper-smooth.ini\n[vary]\ndrive.motion_profile = cycloidal, my profile\n' "$data" >"$tmp/bad6.ini"
+check "a name with a blank exits 2" test "$(run "$bin" sweep "$tmp/bad6.ini" -o "$tmp/x")" = 2
+check "a name with a blank: message" grep -q "^$tmp/bad6.ini:4: drive.motion_profile: expected a comma-separated list of names" "$tmp/err"
+
 echo "sweep_test: $pass passed, $fail failed"
 test "$fail" = 0
