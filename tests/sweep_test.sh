@@ -5,15 +5,7 @@
 set -u
 bin=$1
 data=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-check() {
-    local what=$1
-    shift
-    if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $what" >&2; fi
-}
+source "$(dirname "$0")/compare/check_lib.sh"
 run() { "$@" >"$tmp/out" 2>"$tmp/err"; echo $?; }
 uniq_indices() { grep -o '"index":[0-9]*' "$1" | sort | uniq | wc -l; }
 all_indices() { grep -c '"index":' "$1"; }
@@ -124,9 +116,7 @@ sspec=$data/sweeps/smooth-deployment.ini
 check "smooth sweep exits 0" test "$(run "$bin" sweep "$sspec" -o "$tmp/smooth" -q)" = 0
 check "smooth merge" test "$(run "$bin" merge "$tmp/smooth" -o "$tmp/sm")" = 0
 # col NAME ROW: the merged table's value (row 1 = case 0)
-col() { awk -F, -v c="$1" -v r="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i }
-                                     NR == r + 1 { print (k ? $k : "missing") }' "$tmp/sm/sweep.csv"; }
-near() { awk -v a="$1" -v b="$2" -v tol="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "missing" && d <= tol) }'; }
+col() { csv_value "$tmp/sm/sweep.csv" "$@"; }
 check "smooth: 3 cases + header" test "$(wc -l <"$tmp/sm/sweep.csv")" = 4
 check "smooth: the drive laws" test "$(col drive.mode 1) $(col drive.motion_profile 2) $(col drive.motion_profile 3)" = "force cycloidal quintic"
 check "smooth: left-out key is '-'" test "$(col drive.motion_profile 1) $(col load.slider_force 2)" = "- -"

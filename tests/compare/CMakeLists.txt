@@ -73,3 +73,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
 add_test(NAME compare.smooth
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_smooth_test.sh
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
+# the README's "Smooth deployment" example (scripts/smooth-deployment, analytic) against
+# issue 10's independent figures
+add_test(NAME compare.smooth-deployment
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/smooth_deployment_test.sh
+                 $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR})

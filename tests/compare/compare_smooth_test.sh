@@ -10,20 +10,8 @@
 set -u
 bin=$1
 cases=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
-check() {
-    local what=$1
-    shift
-    if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $what" >&2; fi
-}
-# csv FILE COLUMN ROW: the value of COLUMN on data row ROW (1 = first)
-csv() { awk -F, -v c="$2" -v r="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i }
-                                      NR == r + 1 { print (k ? $k : "missing") }' "$1"; }
-ge() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 >= b + 0 && a != "missing") }'; }
-le() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 <= b + 0 && a != "missing") }'; }
+source "$(dirname "$0")/check_lib.sh"
+csv() { csv_value "$@"; }
 
 out=$tmp/cmp
 "$bin" compare "$cases/paper-smooth.ini" -o "$out" --dt 1e-3,5e-4 --no-plots -q >"$tmp/stdout" 2>"$tmp/stderr"
