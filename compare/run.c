@@ -168,6 +168,10 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
         snprintf(audit_finding, sizeof audit_finding,
                  "not run: the paper's printed eq. 35 has a constant slider force, this case "
                  "has [drive] mode = %s.", sx_drive_mode_name(c->drive_mode));
+        st = remove_in(dir, "audit.md", err, errlen); /* none of an earlier study stays */
+        if (st == SX_OK) {
+            st = remove_in(dir, "audit.json", err, errlen);
+        }
     } else if (st == SX_OK && opt->audit) {
         st = run_audit(c, s, opt, audit_finding, sizeof audit_finding, err, errlen);
     }
@@ -177,6 +181,10 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
         snprintf(probe_finding, sizeof probe_finding,
                  "not run: in motion mode the slider is driven by the servo, whose force is "
                  "what the ladder compares (drive_force in the error tables).");
+        st = remove_in(dir, "probe.md", err, errlen);
+        if (st == SX_OK) {
+            st = remove_in(dir, "probe.csv", err, errlen);
+        }
     } else if (st == SX_OK && opt->probe && opt->study.ladder == SX_COMPARE_LADDER_ODE) {
         st = run_probe(c, s, opt, probe_finding, sizeof probe_finding, err, errlen);
     }

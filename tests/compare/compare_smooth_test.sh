@@ -14,6 +14,7 @@ source "$(dirname "$0")/check_lib.sh"
 csv() { csv_value "$@"; }
 
 out=$tmp/cmp
+mkdir -p "$out" && touch "$out/audit.md" "$out/probe.md" # as an earlier force-mode study leaves
 "$bin" compare "$cases/paper-smooth.ini" -o "$out" --dt 1e-3,5e-4 --no-plots -q >"$tmp/stdout" 2>"$tmp/stderr"
 check "compare exit 0" test $? = 0
 for q in drive_force base_force base_moment; do
@@ -34,6 +35,7 @@ check "report names drive_force (N)" grep -q "drive_force (N)" "$out/report.md"
 check "report names base_moment (N m)" grep -q "base_moment (N m)" "$out/report.md"
 check "report states the motion" grep -q "prescribed cycloidal motion over T = 2.675 s" "$out/report.md"
 check "audit not run (motion)" grep -q "Paper audit: not run" "$tmp/stdout"
+check "no audit.md or probe.md" test ! -e "$out/audit.md" -a ! -e "$out/probe.md"
 
 # the diff of the two models' inverse dynamics, as a user runs it
 a=$out/analytic
