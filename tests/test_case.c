@@ -93,7 +93,7 @@ static void expect_table_error(const char *table, int line, const char *key, con
                  "table: message '%s' starts with '%s' and says '%s'", err, prefix, what);
 }
 
-/* The new keys of issue 10: pivot springs and dampers, gravity, the drive modes. */
+/* The drive-law keys: pivot springs and dampers, gravity, the drive modes. */
 static void check_drive_keys(void)
 {
     sx_case c;

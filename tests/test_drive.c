@@ -1,4 +1,4 @@
-/* test_drive.c -- whole runs with the loads of issue 10 (gravity, pivot springs and
+/* test_drive.c -- whole runs with the drive-law loads (gravity, pivot springs and
  * dampers, a force table, a prescribed motion), each checked against an independent
  * figure computed here from the written rows: the energy balance, a static
  * equilibrium, the inverse dynamics run forward, the base wrench against the rate of

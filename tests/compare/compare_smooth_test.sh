@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# compare_smooth_test.sh BIN CASES_DIR -- issue 10 in the validation layer: compare on
+# compare_smooth_test.sh BIN CASES_DIR -- the drive laws in the validation layer: compare on
 # data/cases/paper-smooth.ini (motion mode, cycloidal) with a short ladder, and the diff of
 # the analytic inverse dynamics against the ODE servo. Checks: the error tables and the
 # convergence table carry drive_force, base_force, base_moment; the observed order of the

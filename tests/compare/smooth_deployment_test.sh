@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # smooth_deployment_test.sh BIN ROOT -- scripts/smooth-deployment (analytic, quick) and its
-# table against issue 10's independent derivation, with the tolerances stated here:
+# table against an independent derivation, with the tolerances stated here:
 #   constant F = -40 N: omega at theta_stop -14.8 rad/s (+- 0.05), largest hinge force
 #     8885 N (+- 0.5) at k_1, at theta_stop;
 #   cycloidal, T = 2.675 s: largest hinge force 463 N (+- 0.5), 19x lower than the constant
