@@ -526,7 +526,7 @@ static void check_summary(void)
     sx_test_true(cJSON_GetObjectItem(bmz, "value")->valuedouble == mz &&
                      cJSON_GetObjectItem(bmz, "t")->valuedouble == t_mz,
                  "summary base mz");
-    /* the issue's independent figures for this case: F in [-283.5, +18.3] N, largest
+    /* an independent derivation's figures for this case: F in [-283.5, +18.3] N, largest
      * hinge force ~463 N */
     sx_test_abs(fmin, -283.5, 0.5, "paper-smooth: smallest drive force %.6g N", fmin);
     sx_test_abs(fmax_, 18.3, 0.05, "paper-smooth: largest drive force %.6g N", fmax_);
