@@ -331,6 +331,26 @@ int main(int argc, char **argv)
         }
         add_row("analytic paper case, three CSVs", c.units, times, reps, samples,
                 "trajectory, hinges, forces written (summary.json, ~3 kB, is the CLI's)");
+        /* the same chain deployed along a cycloid in the same time (motion mode, inverse
+         * dynamics): target at most 1.5 x the paper case, both without output */
+        const double paper_s = rows[row_count - 2].median_s;
+        static sx_case smooth; /* static: a case holds its force table (~128 KiB) */
+        char smooth_path[1100];
+        snprintf(smooth_path, sizeof smooth_path, "%s/cases/paper-smooth.ini", data);
+        if (sx_case_read(smooth_path, &smooth, err, sizeof err) != SX_OK) {
+            fprintf(stderr, "%s\n", err);
+            return 2;
+        }
+        analytic_once(&smooth, topo, NULL, &samples); /* warm-up */
+        for (int i = 0; i < reps; i++) {
+            times[i] = analytic_once(&smooth, topo, NULL, &samples);
+        }
+        char note[160];
+        snprintf(note, sizeof note, "cycloidal motion, inverse dynamics: %.2f x the paper case "
+                 "(target <= 1.5: %s)", median(times, reps) / paper_s,
+                 median(times, reps) <= 1.5 * paper_s ? "met" : "NOT met");
+        add_row("analytic paper-smooth case, no output", smooth.units, times, reps, samples,
+                note);
         sx_topology_destroy(topo);
     }
 
