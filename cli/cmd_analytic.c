@@ -5,6 +5,7 @@
 
 #include <cjson/cJSON.h>
 #include <getopt.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -133,9 +134,23 @@ int sx_cmd_analytic(int argc, char **argv)
     if (code == 0 && !quiet) {
         printf("analytic (%s, %s): stopped at %s\n", sx_eom_method_name(opt.method),
                sx_integrator_name(opt.integrator),
-               stats.stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
+               c.drive_mode == SX_DRIVE_MOTION       ? "motion_time"
+               : stats.stop_reason == SX_STOP_THETA ? "theta_stop"
+                                                    : "t_end");
         printf("  t_stop = %.12g s, theta = %.12g rad, omega = %.12g rad/s\n", stats.t_stop,
-               stats.theta_stop, stats.omega_stop);
+               stats.theta_stop, stats.omega_stop + 0.0); /* + 0.0: no "-0" at rest */
+        if (res->rows > 0) { /* the drive's range and what the base feels */
+            double f_lo = res->drive_force[0], f_hi = f_lo, base_f = 0.0, base_m = 0.0;
+            for (size_t k = 0; k < res->rows; k++) {
+                const double *b = sx_result_base(res, k);
+                f_lo = fmin(f_lo, res->drive_force[k]);
+                f_hi = fmax(f_hi, res->drive_force[k]);
+                base_f = fmax(base_f, hypot(b[0], b[1]));
+                base_m = fmax(base_m, fabs(b[2]));
+            }
+            printf("  drive force %.6g .. %.6g N; base: largest force %.6g N, moment %.6g N m\n",
+                   f_lo, f_hi, base_f, base_m);
+        }
         printf("  largest hinge force %.6g N at %s, t = %.6g s\n", stats.peak_force,
                stats.peak_force_joint >= 0 ? topo->joints[stats.peak_force_joint].name : "-",
                stats.peak_force_t);
