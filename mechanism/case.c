@@ -513,10 +513,10 @@ static const char *shown(const parse_state *s, const char *section, const char *
 
 /* Range checks, shared by the file reader (s != NULL, with lines) and
  * sx_case_validate (s == NULL). Writes the first violation into err. */
-static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err, size_t errlen)
-{
-    const double pi = 3.14159265358979323846;
-    const char *path = c->path[0] ? c->path : "<case>";
+/* The range checks of a case, one section group each; s == NULL for a case built in
+ * code (sx_case_validate): no line numbers, no given/missing keys. FAIL writes
+ * "FILE:LINE: key: ..." and returns SX_ERR_INPUT; SHOWN echoes a value as typed. */
+#define CASE_PI 3.14159265358979323846
 #define FAIL(sec, nm, ...)                                                               \
     do {                                                                                 \
         int n_ = snprintf(err, errlen, "%s:%d: %s: ", path, line_of(s, sec, nm), nm);    \
@@ -525,11 +525,13 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
         }                                                                                \
         return SX_ERR_INPUT;                                                             \
     } while (0)
-    /* two values at most in one message */
-    char shown_buf[2][48];
 #define SHOWN(sec, nm, v) shown(s, sec, nm, v, shown_buf[0])
 #define SHOWN2(sec, nm, v) shown(s, sec, nm, v, shown_buf[1])
 
+/* [mechanism] and [load] (and the required keys of every section) */
+static sx_status check_mechanism_load(const sx_case *c, const parse_state *s, const char *path,
+                                      char shown_buf[2][48], char *err, size_t errlen)
+{
     if (s != NULL) {
         for (size_t k = 0; k < KEY_COUNT; k++) {
             const key_spec *key = &case_keys[k];
@@ -599,6 +601,13 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
         FAIL("load", isfinite(c->gravity[0]) ? "gravity_y" : "gravity_x",
              "expected a finite acceleration in m/s^2");
     }
+    return SX_OK;
+}
+
+/* [drive]: each mode's keys, and no key the mode would leave unused */
+static sx_status check_drive(const sx_case *c, const parse_state *s, const char *path,
+                             char shown_buf[2][48], char *err, size_t errlen)
+{
     /* [drive]: each mode's keys, and no key the mode would leave unused */
     const char *mode = sx_drive_mode_name(c->drive_mode);
     if (c->drive_mode == SX_DRIVE_FORCE) {
@@ -650,14 +659,21 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
                  SHOWN("initial", "omega", c->omega0));
         }
     }
-    if (!(c->theta0 > 0.0 && c->theta0 < pi)) {
+    return SX_OK;
+}
+
+/* [initial] and [run] */
+static sx_status check_initial_run(const sx_case *c, const parse_state *s, const char *path,
+                                   char shown_buf[2][48], char *err, size_t errlen)
+{
+    if (!(c->theta0 > 0.0 && c->theta0 < CASE_PI)) {
         FAIL("initial", "theta", "expected an angle in (0, pi) rad, got %s",
              SHOWN("initial", "theta", c->theta0));
     }
     if (!isfinite(c->omega0)) {
         FAIL("initial", "omega", "expected a finite angular velocity in rad/s");
     }
-    if (!(c->theta_stop > 0.0 && c->theta_stop < pi)) {
+    if (!(c->theta_stop > 0.0 && c->theta_stop < CASE_PI)) {
         FAIL("run", "theta_stop", "expected an angle in (0, pi) rad, got %s",
              SHOWN("run", "theta_stop", c->theta_stop));
     }
@@ -688,6 +704,13 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
         FAIL("run", "rk4_step", "expected a step in (0, sample_interval], got %s",
              SHOWN("run", "rk4_step", c->rk4_step));
     }
+    return SX_OK;
+}
+
+/* [geometry] and [tolerances] */
+static sx_status check_geometry_tolerances(const sx_case *c, const parse_state *s, const char *path,
+                                           char shown_buf[2][48], char *err, size_t errlen)
+{
     /* [geometry]: NaN = not given, derived later */
     if (!(isnan(c->layer_gap) || (c->layer_gap >= 0.0 && isfinite(c->layer_gap)))) {
         FAIL("geometry", "layer_gap", "expected a gap >= 0 m, got %s",
@@ -723,10 +746,28 @@ static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err,
             }
         }
     }
+    return SX_OK;
+}
+
 #undef FAIL
 #undef SHOWN
 #undef SHOWN2
-    return SX_OK;
+
+static sx_status check_ranges(const sx_case *c, const parse_state *s, char *err, size_t errlen)
+{
+    const char *path = c->path[0] ? c->path : "<case>";
+    char shown_buf[2][48]; /* two values at most in one message */
+    sx_status st = check_mechanism_load(c, s, path, shown_buf, err, errlen);
+    if (st == SX_OK) {
+        st = check_drive(c, s, path, shown_buf, err, errlen);
+    }
+    if (st == SX_OK) {
+        st = check_initial_run(c, s, path, shown_buf, err, errlen);
+    }
+    if (st == SX_OK) {
+        st = check_geometry_tolerances(c, s, path, shown_buf, err, errlen);
+    }
+    return st;
 }
 
 sx_status sx_case_validate(const sx_case *c, char *err, size_t errlen)
@@ -807,8 +848,7 @@ static sx_status case_parse(FILE *file, const char *name, sx_case *c, char *err,
         }
     }
     if (c->mass_from_density) {
-        const double pi = 3.14159265358979323846;
-        c->pole_mass = c->pole_density * pi * c->pole_radius * c->pole_radius * c->pole_length;
+        c->pole_mass = c->pole_density * CASE_PI * c->pole_radius * c->pole_radius * c->pole_length;
     }
     sx_case_geometry_defaults(c);
     return SX_OK;
