@@ -14,7 +14,14 @@
 static void show_progress(void *ctx, double t, long steps)
 {
     const sx_case *c = ctx;
-    fprintf(stderr, "\rode: t = %.3f s of at most %g s, %ld steps", t, c->t_end, steps);
+    /* motion mode ends at the profile's end T (or t_end, if earlier); otherwise at
+     * theta_stop, at the latest t_end */
+    if (c->drive_mode == SX_DRIVE_MOTION && c->motion_time <= c->t_end) {
+        fprintf(stderr, "\rode: t = %.3f s of %g s (motion_time), %ld steps", t, c->motion_time,
+                steps);
+    } else {
+        fprintf(stderr, "\rode: t = %.3f s of at most %g s, %ld steps", t, c->t_end, steps);
+    }
     fflush(stderr);
 }
 
