@@ -37,7 +37,6 @@ struct sx_odesim_world {
      * for the extrapolation to t_n (world.c, pivot_torques); pivot_history 0: none yet */
     double *pivot_omega_prev; /* [units] */
     int pivot_history;
-    int servo_start;          /* motion mode: the stagger's half step (world.c, servo) */
     double drive_applied;     /* force or table mode: F of the last step, N */
     long messages_at_create;
     int ode_initialised;

@@ -37,7 +37,7 @@ enum {
 /* Steps whose accelerations and forces are replaced by extrapolation (see below), and
  * the ring of step rows kept (rows 0..WARMUP+1 must all be alive at once). */
 #define WARMUP 3
-#define RING (3 * WARMUP + 1) /* the motion mode's quadratic reaches row 3 WARMUP */
+#define RING (WARMUP + 2)
 
 typedef struct run_state {
     const sx_case *c;
@@ -321,27 +321,6 @@ static void extrapolate(const double *a, const double *b, double f, double *out,
     }
 }
 
-/* The same through three later steps a, b, c (quadratic, Lagrange; f steps before a). */
-static void extrapolate3(const double *a, const double *b, const double *c, double f,
-                         double *out, size_t n)
-{
-    const double la = 0.5 * (f - 1.0) * (f - 2.0), lb = -f * (f - 2.0), lc = 0.5 * f * (f - 1.0);
-    for (size_t i = 0; i < n; i++) {
-        out[i] = la * a[i] + lb * b[i] + lc * c[i];
-    }
-}
-
-/* Warm-up row rn from the rows WARMUP.. (ra, rb, rc): fields off .. off + n. */
-static void warm_fields(double *rn, const double *ra, const double *rb, const double *rc,
-                        double f, int quadratic, size_t off, size_t n)
-{
-    if (quadratic) {
-        extrapolate3(ra + off, rb + off, rc + off, f, rn + off, n);
-    } else {
-        extrapolate(ra + off, rb + off, f, rn + off, n);
-    }
-}
-
 /* Take step n and compute its row into the ring. */
 static sx_status advance(run_state *rs, char *err, size_t errlen)
 {
@@ -483,30 +462,21 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
      * dependent joint forces), so the accelerations and forces of steps 0..WARMUP-1 carry
      * a transient that decays within a few steps. Replace them by the linear
      * extrapolation from steps WARMUP and WARMUP+1 (error O(dt^2); odesim/README.md).
-     * Motion mode: quadratic through steps WARMUP, 2 WARMUP, 3 WARMUP, as the drive force from
-     * the folded state (lever (l/2) cos(theta/2) near 0) curves too fast for the linear
-     * one at the coarse steps of the ladder (measured, odesim/README.md). */
-    for (long n = 0; n < WARMUP; n++) {
+     * Motion mode: none, every step is read as it is (the stagger's warm-up steps before
+     * t = 0 along the profile, motion_stagger in world.c, make step 0 like the others). */
+    for (long n = 0; !motion && n < WARMUP; n++) {
         double *rn = rs.rows[n];
-        const int quad = motion;
-        /* linear: steps WARMUP, WARMUP + 1; quadratic: steps WARMUP, 2 WARMUP, 3 WARMUP
-         * (spread out, so that the noise of the three is amplified no more than by the
-         * linear's factor 7 at row 0, where steps 3, 4, 5 would give 31) */
-        const int stride = quad ? WARMUP : 1;
-        const double *ra = rs.rows[WARMUP], *rb = rs.rows[WARMUP + stride],
-                     *rc = rs.rows[WARMUP + 2 * stride];
-        const double f = (double)(n - WARMUP) / (double)stride;
-        warm_fields(rn, ra, rb, rc, f, quad, ROW_DELTA, 1);
-        warm_fields(rn, ra, rb, rc, f, quad, ROW_PRISM_X, 1);
-        warm_fields(rn, ra, rb, rc, f, quad, ROW_K0_RES, 1);
-        if (motion) { /* the servo's feedback */
-            warm_fields(rn, ra, rb, rc, f, quad, ROW_DRIVE, 1);
-        }
+        const double *ra = rs.rows[WARMUP], *rb = rs.rows[WARMUP + 1];
+        const double f = (double)(n - WARMUP);
+        extrapolate(ra + ROW_DELTA, rb + ROW_DELTA, f, rn + ROW_DELTA, 1);
+        extrapolate(ra + ROW_PRISM_X, rb + ROW_PRISM_X, f, rn + ROW_PRISM_X, 1);
+        extrapolate(ra + ROW_K0_RES, rb + ROW_K0_RES, f, rn + ROW_K0_RES, 1);
         for (int p = 0; p < topo->point_count; p++) {
             size_t o = rs.hinge_off + (size_t)p * SX_HINGE_FIELDS + SX_HAX; /* ax, ay */
-            warm_fields(rn, ra, rb, rc, f, quad, o, 2);
+            extrapolate(ra + o, rb + o, f, rn + o, 2);
         }
-        warm_fields(rn, ra, rb, rc, f, quad, rs.force_off, rs.row_len - rs.force_off);
+        extrapolate(ra + rs.force_off, rb + rs.force_off, f, rn + rs.force_off,
+                    rs.row_len - rs.force_off);
     }
     const double sgn0 = c->theta0 > c->theta_stop ? 1.0 : -1.0;
     long next_sample = 0;

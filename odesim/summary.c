@@ -44,8 +44,10 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
     snprintf(sampling, sizeof sampling,
              "leapfrog reading: positions at t_n; mean of the velocities before and after step "
              "n; their difference / dt and step n's feedback at t_n; linear interpolation onto "
-             "the grid; steps 0-2 accelerations and forces extrapolated %s",
-             c->drive_mode == SX_DRIVE_MOTION ? "quadratically from steps 3, 6, 9" : "from steps 3-4");
+             "the grid; %s",
+             c->drive_mode == SX_DRIVE_MOTION
+                 ? "start: 3 steps along the profile before t = 0, every step read as it is"
+                 : "steps 0-2 accelerations and forces extrapolated from steps 3-4");
     cJSON_AddStringToObject(set, "sampling", sampling);
     sx_summary_stop(o, s->stop_reason == SX_ODESIM_STOP_THETA, s->t_stop, s->theta_stop,
                     s->omega_stop, s->delta_stop, r->rows);

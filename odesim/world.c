@@ -271,44 +271,38 @@ static void pivot_torques(sx_odesim_world *w)
     w->pivot_history = 1;
 }
 
-/* Motion mode: the prescribed height of K0 (= i_11), y = l sin(theta/2), and its first
- * two time derivatives at t, from the profile's theta(t) (sx_motion_eval). Past T the
- * servo follows the point reflection theta(T + u) = 2 theta_stop - theta(T - u), not the
- * held end: both profiles end with s' = s'' = 0, so the reflection keeps theta C^3 at T
- * (held, the jerk jumps there and the steps straddling T, which the rows just before T
- * and the stop row interpolate, are first order: measured, odesim/README.md). */
-static void motion_height(const sx_case *c, double t, double y[3])
+/* Motion mode: the profile's theta(t) (sx_motion_eval). Before the start (the warm-up
+ * steps of motion_stagger) the same s(u) continued to u < 0, smooth through t = 0. Past T
+ * the point reflection theta(T + u) = 2 theta_stop - theta(T - u), not the held end: both
+ * profiles end with s' = s'' = 0, so the reflection keeps theta C^3 at T (held, the jerk
+ * jumps there and the steps straddling T, which the rows just before T and the stop row
+ * interpolate, are first order: measured, odesim/README.md). */
+static double motion_theta(const sx_case *c, double t)
 {
     double theta, omega, delta;
+    if (t < 0.0) {
+        const double u = t / c->motion_time;
+        const double s = c->motion_profile == SX_MOTION_QUINTIC
+                             ? u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+                             : u - sin(2.0 * M_PI * u) / (2.0 * M_PI);
+        return c->theta0 + (c->theta_stop - c->theta0) * s;
+    }
     if (t > c->motion_time) {
         sx_motion_eval(c, 2.0 * c->motion_time - t, &theta, &omega, &delta);
-        theta = 2.0 * c->theta_stop - theta;
-        delta = -delta;
-    } else {
-        sx_motion_eval(c, t, &theta, &omega, &delta);
+        return 2.0 * c->theta_stop - theta;
     }
-    const double l = c->pole_length, sh = sin(0.5 * theta), ch = cos(0.5 * theta);
-    y[0] = l * sh;
-    y[1] = 0.5 * l * ch * omega;
-    y[2] = 0.5 * l * ch * delta - 0.25 * l * sh * omega * omega;
+    sx_motion_eval(c, t, &theta, &omega, &delta);
+    return theta;
 }
 
 /* Motion mode: the servo's target velocity of K0 along Y for a step of dt from the
- * current height y_now: deadbeat, (y(t + dt) - y_now) / dt, so the next positions are on
+ * current height y_now (the profile's y = l sin(theta/2)): deadbeat, (y(t + dt) - y_now) / dt, so the next positions are on
  * the profile (its feedback is then the central second difference of the motion, the
- * inverse dynamics at t_n, O(dt^2)). The stagger's half step from t = 0 instead gets
- * the semi-implicit Euler velocity v(0) + dt y''(0), so that 2 v(0) - v(dt/2) is
- * v(-dt/2) to O(dt^2) like every other body's. */
+ * inverse dynamics at t_n, O(dt^2); step 0 too, from motion_stagger's start). */
 static double servo_velocity(const sx_odesim_world *w, double dt, double y_now)
 {
-    double y0[3];
-    if (w->servo_start) {
-        motion_height(w->c, w->t, y0);
-        return y0[1] + dt * y0[2];
-    }
-    double y1[3];
-    motion_height(w->c, w->t + dt, y1);
-    return (y1[0] - y_now) / dt;
+    const double y1 = w->c->pole_length * sin(0.5 * motion_theta(w->c, w->t + dt));
+    return (y1 - y_now) / dt;
 }
 
 /* Loads of docs/model.md and issue 10, every step (ODE clears the accumulators after a
@@ -530,8 +524,61 @@ void sx_odesim_world_capture(const sx_odesim_world *w, sx_odesim_body_state *sta
     }
 }
 
+/* Motion mode: the start is known exactly. The world (created at theta0) is put at
+ * theta(-MOTION_WARMUP dt) of the profile continued before t = 0, with the leapfrog's
+ * staggered velocities, the secants of the closed-form geometry over the step before
+ * (and the dampers' history the secant before that), and steps to t = 0 under the servo:
+ * the constraint solver is then warm (its joint errors balance the CFM slip, as on every
+ * later step) and step 0 is the central second difference of the motion like every other
+ * step, its feedback the inverse dynamics at t = 0, O(dt^2) (odesim/README.md). */
+#define MOTION_WARMUP 3
+static sx_status motion_stagger(sx_odesim_world *w, double dt, char *err, size_t errlen)
+{
+    const sx_case *c = w->c;
+    const sx_topology *topo = w->topo;
+    const double t0 = w->t, ts = t0 - MOTION_WARMUP * dt;
+    const double th0 = motion_theta(c, ts), th1 = motion_theta(c, ts - dt);
+    const double th2 = motion_theta(c, ts - 2.0 * dt);
+    for (int p = 0; p < topo->pole_count; p++) {
+        const sx_pole *pole = &topo->poles[p];
+        double x0[2], x1[2];
+        sx_reference_point(c, topo, th0, pole->middle, x0);
+        sx_reference_point(c, topo, th1, pole->middle, x1);
+        const double phi0 = sx_reference_pole_angle(pole, th0);
+        dMatrix3 R;
+        dRFromAxisAndAngle(R, 0.0, 0.0, 1.0, phi0);
+        dBodySetPosition(w->pole[p], x0[0], x0[1], 0.0);
+        dBodySetRotation(w->pole[p], R);
+        dBodySetLinearVel(w->pole[p], (x0[0] - x1[0]) / dt, (x0[1] - x1[1]) / dt, 0.0);
+        dBodySetAngularVel(w->pole[p], 0.0, 0.0, (phi0 - sx_reference_pole_angle(pole, th1)) / dt);
+    }
+    if (w->slider != NULL) {
+        const int top0 = sx_point_top(topo->units, 0);
+        double x0[2], x1[2];
+        sx_reference_point(c, topo, th0, top0, x0);
+        sx_reference_point(c, topo, th1, top0, x1);
+        dBodySetPosition(w->slider, 0.0, x0[1], 0.0);
+        dBodySetLinearVel(w->slider, 0.0, (x0[1] - x1[1]) / dt, 0.0);
+    }
+    for (int t = 1; t <= topo->units; t++) { /* a_t's spin minus b_t's: dtheta/dt */
+        w->pivot_omega_prev[t - 1] = (th1 - th2) / dt;
+    }
+    w->pivot_history = 1;
+    w->t = ts;
+    sx_status st = SX_OK;
+    for (int k = 0; k < MOTION_WARMUP && st == SX_OK; k++) {
+        st = sx_odesim_world_step(w, dt, err, errlen);
+    }
+    w->t = t0;
+    w->steps = 0;
+    return st;
+}
+
 sx_status sx_odesim_world_stagger(sx_odesim_world *w, double dt, char *err, size_t errlen)
 {
+    if (w->c->drive_mode == SX_DRIVE_MOTION) {
+        return motion_stagger(w, dt, err, errlen);
+    }
     const int n = sx_odesim_world_body_count(w);
     sx_odesim_body_state *saved = calloc((size_t)n, sizeof *saved);
     if (saved == NULL) {
@@ -541,9 +588,7 @@ sx_status sx_odesim_world_stagger(sx_odesim_world *w, double dt, char *err, size
     sx_odesim_world_capture(w, saved);
     const double t0 = w->t;
     w->pivot_history = 0; /* the half step's dampers see the state's own spins */
-    w->servo_start = 1;
     sx_status st = sx_odesim_world_step(w, 0.5 * dt, err, errlen);
-    w->servo_start = 0;
     w->t = t0;
     for (int i = 0; st == SX_OK && i < n; i++) {
         /* back to the start with v(-dt/2) = 2 v(0) - v(dt/2) */
