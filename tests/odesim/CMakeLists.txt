@@ -15,3 +15,7 @@ add_test(NAME cli_ode COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_test.sh
 # Issue 10's drives against the analytic model: the ODE servo's inverse dynamics, a table.
 add_test(NAME drive_vs_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drive_vs_analytic_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
+
+# Motion mode's start against the analytic inverse dynamics: the first rows and the order.
+add_test(NAME motion_start COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_start_test.sh
+         $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
