@@ -29,7 +29,8 @@
  * accelerations as their difference / dt, forces from step n's feedback; rows on the
  * sample grid are linear interpolations between step instants (2nd order overall).
  * The accelerations and forces of steps 0-2 (a solver warm-up transient) are
- * extrapolated from steps 3-4.
+ * extrapolated from steps 3-4; motion mode instead starts 3 steps before t = 0 along
+ * the profile and reads every step.
  *
  * Sign convention (docs/model.md): the force exerted ON the first member named in the joint
  * BY the second (sx_joint.first / .second); prism_x is the ground's X reaction on K0.
