@@ -106,6 +106,18 @@ void sx_odesim_world_destroy(sx_odesim_world *w)
     free(w);
 }
 
+/* A pole's pose at theta, the closed-form geometry (docs/model.md): centre, rotation. */
+static void pose_pole(dBodyID b, const sx_case *c, const sx_topology *topo, const sx_pole *pole,
+                      double theta)
+{
+    double xy[2];
+    sx_reference_point(c, topo, theta, pole->middle, xy);
+    dMatrix3 R;
+    dRFromAxisAndAngle(R, 0.0, 0.0, 1.0, sx_reference_pole_angle(pole, theta));
+    dBodySetPosition(b, xy[0], xy[1], 0.0);
+    dBodySetRotation(b, R);
+}
+
 sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
                                  const sx_odesim_options *opt, double theta, double omega,
                                  sx_odesim_world **out, char *err, size_t errlen)
@@ -169,14 +181,9 @@ sx_status sx_odesim_world_create(const sx_case *c, const sx_topology *topo,
         dMassSetParameters(&mass, m, 0.0, 0.0, 0.0, axial, transverse, transverse, 0.0, 0.0,
                            0.0);
         dBodySetMass(b, &mass);
-        double xy[2], vxy[2];
-        sx_reference_point(c, topo, theta, pole->middle, xy);
+        double vxy[2];
+        pose_pole(b, c, topo, pole, theta);
         reference_point_rate(c, topo, theta, pole->middle, vxy);
-        const double phi = sx_reference_pole_angle(pole, theta);
-        dMatrix3 R;
-        dRFromAxisAndAngle(R, 0.0, 0.0, 1.0, phi);
-        dBodySetPosition(b, xy[0], xy[1], 0.0);
-        dBodySetRotation(b, R);
         dBodySetLinearVel(b, omega * vxy[0], omega * vxy[1], 0.0);
         /* dphi/dtheta = +-1/2 */
         dBodySetAngularVel(b, 0.0, 0.0, pole->family == SX_POLE_A ? 0.5 * omega : -0.5 * omega);
@@ -544,13 +551,10 @@ static sx_status motion_stagger(sx_odesim_world *w, double dt, char *err, size_t
         double x0[2], x1[2];
         sx_reference_point(c, topo, th0, pole->middle, x0);
         sx_reference_point(c, topo, th1, pole->middle, x1);
-        const double phi0 = sx_reference_pole_angle(pole, th0);
-        dMatrix3 R;
-        dRFromAxisAndAngle(R, 0.0, 0.0, 1.0, phi0);
-        dBodySetPosition(w->pole[p], x0[0], x0[1], 0.0);
-        dBodySetRotation(w->pole[p], R);
+        pose_pole(w->pole[p], c, topo, pole, th0);
+        const double dphi = sx_reference_pole_angle(pole, th0) - sx_reference_pole_angle(pole, th1);
         dBodySetLinearVel(w->pole[p], (x0[0] - x1[0]) / dt, (x0[1] - x1[1]) / dt, 0.0);
-        dBodySetAngularVel(w->pole[p], 0.0, 0.0, (phi0 - sx_reference_pole_angle(pole, th1)) / dt);
+        dBodySetAngularVel(w->pole[p], 0.0, 0.0, dphi / dt);
     }
     if (w->slider != NULL) {
         const int top0 = sx_point_top(topo->units, 0);
