@@ -439,7 +439,7 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
     int stopped = 0;
     for (long k = 1; st == SX_OK && !stopped; k++) {
         if (sx_interrupted()) {
-            snprintf(err, errlen, "interrupted by signal %d at t = %.17g s", sx_interrupted(), t);
+            snprintf(err, errlen, "interrupted by signal %d at t = %.9g s", sx_interrupted(), t);
             st = SX_ERR_INTERRUPTED;
             break;
         }

@@ -326,7 +326,7 @@ static sx_status advance(run_state *rs, char *err, size_t errlen)
 {
     const long n = rs->computed;
     if (sx_interrupted()) {
-        snprintf(err, errlen, "interrupted by signal %d at t = %.17g s", sx_interrupted(),
+        snprintf(err, errlen, "interrupted by signal %d at t = %.9g s", sx_interrupted(),
                  (double)n * rs->dt);
         return SX_ERR_INTERRUPTED;
     }
