@@ -9,6 +9,14 @@ source "$(dirname "$0")/compare/check_lib.sh"
 run() { "$@" >"$tmp/out" 2>"$tmp/err"; echo $?; }
 uniq_indices() { grep -o '"index":[0-9]*' "$1" | sort | uniq | wc -l; }
 all_indices() { grep -c '"index":' "$1"; }
+# bad_sweep NAME LABEL TEXT PATTERN: a sweep file TEXT (a printf format, %s = the data
+# directory) must exit 2 with a message matching PATTERN
+bad_sweep() {
+    # shellcheck disable=SC2059
+    printf "$3" "$data" >"$tmp/$1.ini"
+    check "$2 exits 2" test "$(run "$bin" sweep "$tmp/$1.ini" -o "$tmp/x")" = 2
+    check "$2: message" grep -q "$4" "$tmp/err"
+}
 
 spec=$data/sweeps/paper-force.ini
 check "1 job" test "$(run "$bin" sweep "$spec" -o "$tmp/one" -q)" = 0
@@ -94,15 +102,12 @@ check "SIGTERM message says resume" grep -q "run again to resume" "$tmp/err"
 check "SIGTERM left the sweep partial" test "$(all_indices "$tmp/term/results.jsonl")" -lt 200
 
 # bad sweep files
-printf '[sweep]\nbase = %s/cases/paper.ini\n[vary]\nload.slider_forse = 1, 2\n' "$data" >"$tmp/bad1.ini"
-check "unknown key exits 2" test "$(run "$bin" sweep "$tmp/bad1.ini" -o "$tmp/x")" = 2
-check "unknown key message" grep -q "^$tmp/bad1.ini:4: load.slider_forse: not a case-file key" "$tmp/err"
-printf '[sweep]\nbase = %s/cases/paper.ini\n[vary]\nload.slider_force = 1, x\n' "$data" >"$tmp/bad2.ini"
-check "bad value exits 2" test "$(run "$bin" sweep "$tmp/bad2.ini" -o "$tmp/x")" = 2
-check "bad value message" grep -q "^$tmp/bad2.ini:4: load.slider_force: expected a comma-separated list" "$tmp/err"
-printf '[sweep]\nbase = %s/cases/paper.ini\n[vary]\ninitial.theta = 1:4:3\n' "$data" >"$tmp/bad3.ini"
-check "case out of range exits 2" test "$(run "$bin" sweep "$tmp/bad3.ini" -o "$tmp/x")" = 2
-check "case error names the sweep case" grep -q "sweep case 2" "$tmp/err"
+bad_sweep bad1 "unknown key" '[sweep]\nbase = %s/cases/paper.ini\n[vary]\nload.slider_forse = 1, 2\n' \
+    "^$tmp/bad1.ini:4: load.slider_forse: not a case-file key"
+bad_sweep bad2 "bad value" '[sweep]\nbase = %s/cases/paper.ini\n[vary]\nload.slider_force = 1, x\n' \
+    "^$tmp/bad2.ini:4: load.slider_force: expected a comma-separated list"
+bad_sweep bad3 "case out of range" '[sweep]\nbase = %s/cases/paper.ini\n[vary]\ninitial.theta = 1:4:3\n' \
+    "sweep case 2"
 check "bad shard exits 2" test "$(run "$bin" sweep "$spec" --shard 4/3)" = 2
 check "merge of another sweep refused" test "$(run "$bin" merge "$tmp/one" "$tmp/r1" -o "$tmp/x")" = 2
 check "merge message names the other sweep" grep -q "expected results of sweep" "$tmp/err"
@@ -132,15 +137,15 @@ check "cycloidal: drive <= +18.3 N (got $(col drive_force_max 2))" near "$(col d
 check "cycloidal: peak |F| = -min" test "-$(col peak_drive_force 2)" = "$(col drive_force_min 2)"
 check "quintic ends at rest" near "$(col omega_stop 3)" 0 1e-12
 check "smooth: base force peak columns" test "$(col peak_base_force 1)" != missing
-printf '[sweep]\nbase = %s/cases/paper-smooth.ini\nmode = zip\n[vary]\ndrive.motion_profile = cycloidal, quintic\ndrive.motion_time = 1, 2, 3\n' "$data" >"$tmp/bad4.ini"
-check "zip: lists of different lengths exit 2" test "$(run "$bin" sweep "$tmp/bad4.ini" -o "$tmp/x")" = 2
-check "zip: message" grep -q "^$tmp/bad4.ini:6: drive.motion_time: zip mode: expected 2 values" "$tmp/err"
-printf '[sweep]\nbase = %s/cases/paper-smooth.ini\n[vary]\ndrive.motion_profile = cycloidal, cubic\n' "$data" >"$tmp/bad5.ini"
-check "unknown profile exits 2" test "$(run "$bin" sweep "$tmp/bad5.ini" -o "$tmp/x")" = 2
-check "unknown profile: the case reader's message" grep -q "motion_profile: expected" "$tmp/err"
-printf '[sweep]\nbase = %s/cases/paper-smooth.ini\n[vary]\ndrive.motion_profile = cycloidal, my profile\n' "$data" >"$tmp/bad6.ini"
-check "a name with a blank exits 2" test "$(run "$bin" sweep "$tmp/bad6.ini" -o "$tmp/x")" = 2
-check "a name with a blank: message" grep -q "^$tmp/bad6.ini:4: drive.motion_profile: expected a comma-separated list of names" "$tmp/err"
+bad_sweep bad4 "zip: lists of different lengths" \
+    '[sweep]\nbase = %s/cases/paper-smooth.ini\nmode = zip\n[vary]\ndrive.motion_profile = cycloidal, quintic\ndrive.motion_time = 1, 2, 3\n' \
+    "^$tmp/bad4.ini:6: drive.motion_time: zip mode: expected 2 values"
+bad_sweep bad5 "unknown profile" \
+    '[sweep]\nbase = %s/cases/paper-smooth.ini\n[vary]\ndrive.motion_profile = cycloidal, cubic\n' \
+    "motion_profile: expected"
+bad_sweep bad6 "a name with a blank" \
+    '[sweep]\nbase = %s/cases/paper-smooth.ini\n[vary]\ndrive.motion_profile = cycloidal, my profile\n' \
+    "^$tmp/bad6.ini:4: drive.motion_profile: expected a comma-separated list of names"
 
 echo "sweep_test: $pass passed, $fail failed"
 test "$fail" = 0
