@@ -13,7 +13,8 @@
 static void analytic_usage(FILE *out)
 {
     fputs("usage: scissor-xval analytic CASE [-o DIR] [--method M] [--integrator I]\n"
-          "                             [--tolerance TOL] [--rk4-step H] [--no-write] [-q]\n\n"
+          "                             [--tolerance TOL] [--rk4-step H] [--force-table FILE]\n"
+          "                             [--no-write] [-q]\n\n"
           "Solve a case file with the influence-coefficient method (paper eqs. 11-38) and\n"
           "write DIR/trajectory.csv, hinges.csv, forces.csv and summary.json.\n\n"
           "  -o, --output DIR      output directory (default out/analytic)\n"
@@ -23,12 +24,56 @@ static void analytic_usage(FILE *out)
           "  --tolerance TOL       rk8pd absolute and relative tolerance (case: [run] tolerance,\n"
           "                        the same range [1e-15, 1e-3])\n"
           "  --rk4-step H          rk4 step in s (case: [run] rk4_step, in (0, sample_interval])\n"
+          "  --force-table FILE    also write the run's drive force as a force table (CSV t,F\n"
+          "                        on the run's rows) that `[drive] mode = table` reads: in\n"
+          "                        motion mode, the drive that deploys along the profile.\n"
+          "                        The values are mean-preserving (F - h^2 F''/12): the\n"
+          "                        table's linear interpolant keeps F's mean on every row\n"
+          "                        interval, so a table at 1 ms run forward gives back the\n"
+          "                        paper-smooth motion to 3e-11 rad (plain samples: 5e-6)\n"
           "  --no-write            solve (kinematics and forces included) but write nothing\n"
+          "                        (a --force-table is still written)\n"
           "  -q, --quiet           no summary on stdout\n"
           "  -h, --help            this help\n\n"
           "Exit status: 0 success, 1 numerical or output failure, 2 bad input,\n"
           "130 interrupted (SIGINT/SIGTERM; no output file is left half-written).\n",
           out);
+}
+
+/* The run's drive force as a mean-preserving force table (sx_force_table_mean_preserving)
+ * at path, written atomically. */
+static int write_force_table(const char *path, const sx_result *r)
+{
+    if (r->rows < 3 || r->rows > SX_FORCE_TABLE_MAX) {
+        sx_cli_error("--force-table: the run has %zu rows; a table takes 3 to %d (change [run] "
+                     "sample_interval)", r->rows, SX_FORCE_TABLE_MAX);
+        return 2;
+    }
+    double *f = malloc(r->rows * sizeof *f);
+    if (f == NULL) {
+        sx_cli_error("out of memory");
+        return 1;
+    }
+    sx_force_table_mean_preserving(r->t, r->drive_force, r->rows, f);
+    sx_text text = {0};
+    sx_text_printf(&text, "t,F\n");
+    for (size_t k = 0; k < r->rows; k++) {
+        char a[32], b[32];
+        sx_format_double(r->t[k], a, sizeof a);
+        sx_format_double(f[k], b, sizeof b);
+        sx_text_printf(&text, "%s,%s\n", a, b);
+    }
+    free(f);
+    char dir[4096], err[SX_ERRLEN];
+    const char *slash = strrchr(path, '/');
+    snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - path) : 1, slash ? path : ".");
+    sx_status st = sx_text_write(&text, slash == path ? "/" : dir, slash ? slash + 1 : path, err,
+                                 sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("--force-table: %s", err);
+        return sx_status_exit_code(st);
+    }
+    return 0;
 }
 
 static double seconds_now(void)
@@ -40,7 +85,7 @@ static double seconds_now(void)
 
 int sx_cmd_analytic(int argc, char **argv)
 {
-    enum { OPT_METHOD = SX_CLI_OPT_OWN, OPT_INTEGRATOR, OPT_TOLERANCE, OPT_RK4_STEP };
+    enum { OPT_METHOD = SX_CLI_OPT_OWN, OPT_INTEGRATOR, OPT_TOLERANCE, OPT_RK4_STEP, OPT_TABLE };
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
         SX_CLI_NO_WRITE_LONGOPT,
@@ -48,9 +93,10 @@ int sx_cmd_analytic(int argc, char **argv)
         {"integrator", required_argument, NULL, OPT_INTEGRATOR},
         {"tolerance", required_argument, NULL, OPT_TOLERANCE},
         {"rk4-step", required_argument, NULL, OPT_RK4_STEP},
+        {"force-table", required_argument, NULL, OPT_TABLE},
         {NULL, 0, NULL, 0}};
     sx_cli_common co = {.output = "out/analytic"};
-    const char *method = NULL, *integrator = NULL;
+    const char *method = NULL, *integrator = NULL, *table_path = NULL;
     double tolerance = 0.0, rk4_step = 0.0;
     int ch;
     optind = 1;
@@ -58,6 +104,7 @@ int sx_cmd_analytic(int argc, char **argv)
         switch (ch) {
         case OPT_METHOD: method = optarg; break;
         case OPT_INTEGRATOR: integrator = optarg; break;
+        case OPT_TABLE: table_path = optarg; break;
         case OPT_TOLERANCE: if (!sx_cli_parse_positive("--tolerance", optarg, &tolerance)) return 2; break;
         case OPT_RK4_STEP: if (!sx_cli_parse_positive("--rk4-step", optarg, &rk4_step)) return 2; break;
         case 'h': analytic_usage(stdout); return 0;
@@ -109,6 +156,9 @@ int sx_cmd_analytic(int argc, char **argv)
     if (st != SX_OK) {
         fprintf(stderr, "%s: %s\n", c.path, err);
         code = sx_status_exit_code(st);
+    }
+    if (code == 0 && table_path != NULL) {
+        code = write_force_table(table_path, res);
     }
     double write_s = 0.0;
     if (code == 0 && !no_write) {

@@ -330,11 +330,14 @@ static void verdict(sx_compare_study *s)
     s->check_count = 0;
     static const char *const keys[] = {"theta_rel",        "omega_rel",   "delta_rel",
                                        "position_rel",     "velocity_rel", "acceleration_rel",
-                                       "force_rel"};
-    const double limits[] = {tol->theta_rel,    tol->omega_rel,        tol->delta_rel,
-                             tol->position_rel, tol->velocity_rel,     tol->acceleration_rel,
-                             tol->force_rel};
-    for (int q = 0; q <= SX_COMPARE_Q_FORCE; q++) { /* the drive and the base: no case key yet */
+                                       "force_rel",        "drive_rel",   "base_force_rel",
+                                       "base_moment_rel"};
+    const double limits[] = {tol->theta_rel,      tol->omega_rel,        tol->delta_rel,
+                             tol->position_rel,   tol->velocity_rel,     tol->acceleration_rel,
+                             tol->force_rel,      tol->drive_rel,        tol->base_force_rel,
+                             tol->base_moment_rel};
+    _Static_assert(sizeof keys / sizeof keys[0] == SX_COMPARE_Q_COUNT, "a key per quantity");
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         add_check(s, keys[q], fin->err[q].rel, limits[q], 0, fin->err[q].where);
     }
     add_check(s, "stop_time_abs", fabs(fin->stop_time_err), tol->stop_time_abs, 0, "t_stop");

@@ -77,6 +77,9 @@ static const key_spec case_keys[] = {
     KEY("tolerances", "velocity_rel", KEY_DOUBLE, tolerances.velocity_rel, 0),
     KEY("tolerances", "acceleration_rel", KEY_DOUBLE, tolerances.acceleration_rel, 0),
     KEY("tolerances", "force_rel", KEY_DOUBLE, tolerances.force_rel, 0),
+    KEY("tolerances", "drive_rel", KEY_DOUBLE, tolerances.drive_rel, 0),
+    KEY("tolerances", "base_force_rel", KEY_DOUBLE, tolerances.base_force_rel, 0),
+    KEY("tolerances", "base_moment_rel", KEY_DOUBLE, tolerances.base_moment_rel, 0),
     KEY("tolerances", "stop_time_abs", KEY_DOUBLE, tolerances.stop_time_abs, 0),
     KEY("tolerances", "order_min", KEY_DOUBLE, tolerances.order_min, 0),
 };
@@ -445,6 +448,7 @@ void sx_case_default(sx_case *c)
     c->tolerances.position_rel = c->tolerances.velocity_rel = NAN;
     c->tolerances.acceleration_rel = c->tolerances.force_rel = NAN;
     c->tolerances.stop_time_abs = c->tolerances.order_min = NAN;
+    c->tolerances.drive_rel = c->tolerances.base_force_rel = c->tolerances.base_moment_rel = NAN;
     /* [geometry]: NaN = derived from pole_radius (sx_case_geometry_defaults) */
     c->pole_section = SX_SECTION_CAPSULE;
     c->layer_gap = NAN;

@@ -68,6 +68,19 @@ int sx_drive_breakpoints(const sx_case *c, const double **t)
     return c->force_table_rows;
 }
 
+void sx_force_table_mean_preserving(const double *t, const double *F, size_t n, double *out)
+{
+    for (size_t k = 0; k < n; k++) {
+        const size_t i = k == 0 ? 1 : (k == n - 1 ? n - 2 : k); /* node of the difference */
+        const double hl = t[i] - t[i - 1], hr = t[i + 1] - t[i];
+        const double d2 = 2.0 * ((F[i + 1] - F[i]) / hr - (F[i] - F[i - 1]) / hl) / (hl + hr);
+        const double h = k == 0 ? t[1] - t[0]
+                         : k == n - 1 ? t[n - 1] - t[n - 2]
+                                      : 0.5 * (t[k + 1] - t[k - 1]);
+        out[k] = F[k] - h * h * d2 / 12.0;
+    }
+}
+
 void sx_motion_eval(const sx_case *c, double t, double *theta, double *omega, double *delta)
 {
     const double T = c->motion_time, span = c->theta_stop - c->theta0;

@@ -169,6 +169,9 @@ typedef struct sx_case {
         double theta_rel, omega_rel, delta_rel;                 /* trajectory */
         double position_rel, velocity_rel, acceleration_rel;    /* worst hinge */
         double force_rel;          /* worst joint force vector / peak joint force */
+        double drive_rel;          /* drive_force / its peak (the ODE servo's in motion mode) */
+        double base_force_rel;     /* base force vector (base_fx, base_fy) / its peak */
+        double base_moment_rel;    /* base_mz / its peak */
         double stop_time_abs;      /* |t_stop(ODE) - t_stop(analytic)|, s */
         double order_min;          /* observed order, finest pair: theta, each force */
     } tolerances;
@@ -225,6 +228,14 @@ void sx_motion_eval(const sx_case *c, double t, double *theta, double *omega, do
  * strictly increasing from >= 0) into c->force_table_*: SX_ERR_INPUT with
  * "TABLE:LINE: t|F: what was expected", SX_ERR_IO for a file that cannot be read. */
 sx_status sx_force_table_read(sx_case *c, char *err, size_t errlen);
+/* Node values of a force table for samples F[k] of a smooth F(t) at times t[k] (n >= 3,
+ * increasing, uniform but for a shorter last interval): out[k] = F[k] - h_k^2 F''_k / 12, F'' by the three-point difference (the
+ * end nodes take their neighbour's), h_k the mean spacing beside node k. The table's
+ * piecewise linear interpolant then has F's mean over every interval to O(h^4); plain
+ * samples are off by h^2 F'' / 12 on every interval, an error the motion integrates
+ * (paper-smooth, 1 ms: theta 5.1e-6 rad from plain samples, 2.8e-11 rad from these;
+ * tests/test_drive.c). out must not alias F. */
+void sx_force_table_mean_preserving(const double *t, const double *F, size_t n, double *out);
 /* "force", "table", "motion"; "cycloidal", "quintic". */
 const char *sx_drive_mode_name(sx_drive_mode m);
 const char *sx_motion_profile_name(sx_motion_profile p);

@@ -101,6 +101,31 @@ sed -e 's/^theta = .*/theta = 0.012/' "$data/cases/folding.ini" >"$tmp/tight.ini
 check "tight case still runs" test "$(status "$bin" analytic "$tmp/tight.ini" -o "$tmp/tight")" = 0
 check "tight case warns naming the pair" grep -q "warning: theta0 = 0.012 rad is below the usable range .*: a_1/a_2 interferes" "$tmp/err"
 
+# the inverse dynamics' drive as a force table (--force-table), run forward as a user
+# would: theta(t) of the cycloidal motion comes back within 1e-6 rad (issue 10)
+mkdir -p "$tmp/replay"
+check "--force-table exits 0" test "$(status "$bin" analytic "$data/cases/paper-smooth.ini" -o "$tmp/smooth" --force-table "$tmp/replay/table.csv")" = 0
+check "--force-table: header and one row per result row" test "$(head -1 "$tmp/replay/table.csv"),$(wc -l <"$tmp/replay/table.csv")" = "t,F,$(wc -l <"$tmp/smooth/trajectory.csv")"
+sed -e 's/^mode = motion/mode = table\nforce_table = table.csv/' -e '/^motion_/d' -e 's/^theta_stop = .*/theta_stop = 0.05/' \
+    -e 's/^t_end = .*/t_end = 2.675/' "$data/cases/paper-smooth.ini" >"$tmp/replay/replay.ini"
+check "the table case runs" test "$(status "$bin" analytic "$tmp/replay/replay.ini" -o "$tmp/replay/run")" = 0
+worst=$(paste -d, "$tmp/smooth/trajectory.csv" "$tmp/replay/run/trajectory.csv" |
+    awk -F, -v n="$(head -1 "$tmp/smooth/trajectory.csv" | tr , '\n' | wc -l)" \
+        'NR > 1 { d = $2 - $(n + 2); if (d < 0) d = -d; if (d > w) w = d } END { printf "%.3g", w }')
+check "the table run forward: theta within 1e-6 rad (got $worst)" awk -v w="$worst" 'BEGIN { exit !(w + 0 <= 1e-6 && w != "") }'
+check "--force-table under a file exits 1" test "$(status "$bin" analytic "$data/cases/paper-smooth.ini" --no-write --force-table "$tmp/replay/table.csv/t.csv")" = 1
+check "--force-table error names the option" grep -q "^scissor-xval: --force-table: " "$tmp/err"
+
+# the drive and base-wrench verdict keys are checked: a limit below the measured error fails
+jqq() { jq -e "$@" >/dev/null; }
+sed -e 's/^base_moment_rel = .*/base_moment_rel = 1e-9/' -e 's/^theta_rel = .*/theta_rel = 1e-5/' "$data/cases/paper-smooth.ini" >"$tmp/replay/tight.ini"
+check "compare: a base_moment_rel below the error exits 1" test "$(status "$bin" compare "$tmp/replay/tight.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/tight-cmp")" = 1
+check "compare: the failing check is base_moment_rel" jqq '[.verdict.checks[] | select(.pass == false) | .name] == ["base_moment_rel"]' "$tmp/tight-cmp/errors.json"
+check "compare: drive_rel is checked" jqq '[.verdict.checks[] | select(.name == "drive_rel" and .pass)] | length == 1' "$tmp/tight-cmp/errors.json"
+sed -e 's/^drive_rel = .*/drive_rel = -1/' "$data/cases/paper-smooth.ini" >"$tmp/replay/neg.ini"
+check "a negative drive_rel exits 2" test "$(status "$bin" analytic "$tmp/replay/neg.ini" --no-write)" = 2
+check "a negative drive_rel: the message" grep -q "neg.ini:[0-9]*: drive_rel: expected a value >= 0, got -1" "$tmp/err"
+
 # SIGINT during a run: exit 130, no file that looks complete
 sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 500/' \
     -e 's/^theta_stop = .*/theta_stop = 3.1/' "$data/cases/paper.ini" >"$tmp/long.ini"

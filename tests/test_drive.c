@@ -207,7 +207,8 @@ static void check_equilibrium(void)
  * F(t) written as a table on those samples and run forward; the forward theta on the
  * 1 ms grid into theta_1ms (2676 rows) and the largest |theta_fwd - theta_motion|
  * returned. On the way: F and the hinge forces against the global Newton-Euler solve. */
-static double replay(double dt, double *theta_1ms, double *theta_motion)
+static double replay(double dt, int average_preserving, double *theta_1ms,
+                     double *theta_motion)
 {
     sx_case c;
     char path[1024], err[SX_ERRLEN];
@@ -245,6 +246,9 @@ static double replay(double dt, double *theta_1ms, double *theta_motion)
     f.force_table_rows = (int)m->rows;
     memcpy(f.force_table_t, m->t, m->rows * sizeof(double));
     memcpy(f.force_table_f, m->drive_force, m->rows * sizeof(double));
+    if (average_preserving) {
+        sx_force_table_mean_preserving(m->t, m->drive_force, m->rows, f.force_table_f);
+    }
     f.motion_time = NAN;
     f.theta_stop = 0.05; /* not reached: compare the whole run */
     f.t_end = c.motion_time;
@@ -267,15 +271,46 @@ static double replay(double dt, double *theta_1ms, double *theta_motion)
     return worst;
 }
 
+/* The mean-preserving node values: for a cubic F(t) on a uniform grid the linear
+ * interpolant of the values has F's exact mean over every interval away from the ends
+ * (the trapezoid error of a cubic is -h^2 F''(mid) / 12, the correction's own), and for
+ * a quadratic on every interval; the plain samples miss it by h^2 F'' / 12. */
+static void check_mean_preserving_table(void)
+{
+    enum { N = 41 };
+    double t[N], f[N], out[N];
+    for (int pass = 0; pass < 2; pass++) { /* 0: cubic; 1: quadratic */
+        for (int k = 0; k < N; k++) {
+            t[k] = 0.05 * k;
+            f[k] = pass == 0 ? 3.0 - 2.0 * t[k] + 5.0 * t[k] * t[k] - 4.0 * t[k] * t[k] * t[k]
+                             : 3.0 - 2.0 * t[k] + 5.0 * t[k] * t[k];
+        }
+        sx_force_table_mean_preserving(t, f, N, out);
+        for (int k = pass == 0 ? 1 : 0; k < (pass == 0 ? N - 2 : N - 1); k++) {
+            const double a = t[k], b = t[k + 1], h = b - a;
+            /* exact mean of F over [a, b] from its antiderivative */
+            const double A = pass == 0 ? -4.0 / 4.0 : 0.0;
+            const double Fi_b = 3.0 * b - b * b + 5.0 / 3.0 * b * b * b + A * b * b * b * b;
+            const double Fi_a = 3.0 * a - a * a + 5.0 / 3.0 * a * a * a + A * a * a * a * a;
+            const double mean = (Fi_b - Fi_a) / h;
+            sx_test_abs(0.5 * (out[k] + out[k + 1]), mean, 1e-12, "%s, interval %d: mean",
+                        pass == 0 ? "cubic" : "quadratic", k);
+            sx_test_true(fabs(0.5 * (f[k] + f[k + 1]) - mean) > 1e-5,
+                         "the plain samples miss the mean (interval %d)", k);
+        }
+    }
+}
+
 /* F(t) of the inverse dynamics as a 1 ms table, run forward, gives back theta(t). A
  * table interpolates F linearly between its samples: the forward theta carries that
  * O(h^2) error (and only that: halving h quarters it, and the Richardson combination
  * of the two runs is within REPLAY_TOL of the prescribed motion). */
 static void check_replay(void)
 {
-    static double fine[2676], coarse[2676], motion[2676];
-    const double e1 = replay(0.001, coarse, motion);
-    const double e2 = replay(0.0005, fine, motion);
+    static double fine[2676], coarse[2676], coarse_avg[2676], motion[2676];
+    const double e1 = replay(0.001, 0, coarse, motion);
+    const double e2 = replay(0.0005, 0, fine, motion);
+    const double e_avg = replay(0.001, 1, coarse_avg, motion);
     double extrapolated = 0.0;
     for (int k = 0; k < 2676; k++) {
         extrapolated = fmax(extrapolated, fabs((4.0 * fine[k] - coarse[k]) / 3.0 - motion[k]));
@@ -286,8 +321,11 @@ static void check_replay(void)
                  "order %.3f", order);
     sx_test_true(extrapolated <= REPLAY_TOL, "Richardson of the 1 ms and 0.5 ms replays: theta "
                  "within %.3g rad", extrapolated);
-    printf("replay: 1 ms table %.3g rad, 0.5 ms %.3g rad (order %.3f), extrapolated %.3g rad\n",
-           e1, e2, order, extrapolated);
+    sx_test_true(e_avg <= 1e-6, "1 ms table of mean-preserving node values run forward: "
+                 "theta within %.3g rad", e_avg);
+    printf("replay: 1 ms table %.3g rad, 0.5 ms %.3g rad (order %.3f), extrapolated %.3g rad; "
+           "1 ms mean-preserving table %.3g rad\n",
+           e1, e2, order, extrapolated, e_avg);
 }
 
 /* Linear and angular momentum (about O) of row k and their rates from the rows'
@@ -560,6 +598,7 @@ int main(void)
 {
     check_energy();
     check_equilibrium();
+    check_mean_preserving_table();
     check_replay();
     check_base(SX_DRIVE_FORCE);
     check_base(SX_DRIVE_TABLE);
