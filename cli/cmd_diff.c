@@ -9,42 +9,82 @@
 
 static void diff_usage(FILE *out)
 {
-    fputs("usage: scissor-xval diff DIR_A DIR_B [--abs A] [--rel R] [--floor F] [--columns GLOBS]\n"
-          "                         [--tolerances FILE] [--subset] [--top N] [--csv FILE] [-q]\n\n"
-          "Compare two result directories (trajectory.csv, hinges.csv, forces.csv) column by\n"
-          "column. A pseudo-column t_stop compares the two stop times.\n\n"
-          "Rows are matched by time within 1e-9 s; the last rows (stop instants) are matched\n"
-          "with each other (theta_stop, t_end, or the motion time T in motion mode). Rows\n"
-          "after the other run's stop time are left out (counted);\n"
-          "any other row without a partner is a grid mismatch (exit 2).\n\n"
-          "A value pair a, b passes when\n"
-          "    |a-b| <= A   or   |a-b| <= R * max(|a|, |b|, F * P)\n"
-          "(numdiff-style: abs OR rel), P the peak |value| of the column's quantity group over\n"
-          "both runs: theta (rad), omega (rad/s), delta (rad/s^2), t_stop (s), hinge positions\n"
-          "x, y (m), velocities vx, vy (m/s), accelerations ax, ay (m/s^2), joint forces fx,\n"
-          "fy, mag, prism_x (N), drive_force (N), base force base_fx, base_fy (N), base moment\n"
-          "base_mz (N m). The floor F * P keeps the relative test meaningful near 0: a hinge\n"
-          "pinned at x = 0 in one run and at 1e-8 m in the other is 1e-8 m off, compared with\n"
-          "R * F * P (1e-3 * 0.01 * 2 m = 2e-5 m at --rel 1e-3, paper case), not 100 % off.\n"
-          "The diff passes when every pair of every selected column passes.\n\n"
-          "options:\n"
-          "  --abs A            absolute tolerance, unit of each column (default 1e-12)\n"
+    fputs("usage: scissor-xval diff DIR_A DIR_B [--abs A] [--rel R] [--floor F] [--peak]\n"
+          "                         [--floor GROUP=V] [--columns GLOBS] [--require GLOBS]\n"
+          "                         [--tolerances FILE] [--time-tol S] [--subset]\n"
+          "                         [--common-times] [--interpolate] [--top N] [--csv FILE]\n"
+          "                         [-q]\n\n"
+          "Compare two result directories column by column: ours (trajectory.csv, hinges.csv,\n"
+          "forces.csv) or another tool's. A pseudo-column t_stop compares the two stop times.\n\n"
+          "Another tool's directory: trajectory.csv with t and any of theta, omega, delta,\n"
+          "drive_force; hinges.csv and forces.csv optional. Columns by name (ours, e.g. i_12_x,\n"
+          "k_1_fy), in any order and file, each file with its own t on trajectory.csv's times;\n"
+          "'#' comment lines, blank lines and spaces around names and numbers are accepted.\n"
+          "The columns both runs have are compared; the others are listed ('note: missing in\n"
+          "DIR: FILE: NAMES', 'note: extra in DIR'). A misspelt name of ours (i_11_vz) is bad\n"
+          "input. N is read from the names (k_N, i_N2, j_N2). Directories only, no single CSV.\n\n"
+          "Stop rows: a directory in our format (exact headers) ends with its stop row; another\n"
+          "flags its last row as its stop instant with summary.json {\"stop\": {\"t\": T}}, T the\n"
+          "last row's t. Only when both runs flag one are the stop rows paired (whatever their\n"
+          "times) and t_stop compared; else a note says the stop-row comparison is skipped.\n\n"
+          "Rows: the regular rows are matched by time within --time-tol S (default 1e-9 s). A\n"
+          "row outside the other run's span is left out (counted); any other row without a\n"
+          "partner is a grid mismatch (exit 2) unless its run may be the finer: A with\n"
+          "--subset, the run with more rows with --common-times (e.g. a 0.5 ms grid against a\n"
+          "1 ms one, either first). --interpolate instead resamples the finer run onto the\n"
+          "other's times inside its span with GSL's natural cubic spline (error O(h^4) inside:\n"
+          "2.6e-11 on sin(20 t) at h = 0.5 ms; O(h^2) near the first and last rows; exact at\n"
+          "the knots; Steffen's method, 2e-6 there, is too coarse); the 'interp' column\n"
+          "estimates the error it adds, max |I_h - I_2h| against the spline on every other\n"
+          "row (an over-estimate: ~16x inside, ~4x at the ends).\n\n",
+          out);
+    fputs("A value pair a, b passes when\n"
+          "    |a-b| <= ABS_g   or   |a-b| <= R * max(|a|, |b|, F * P_g)\n"
+          "(numdiff-style: abs OR rel), P_g the peak |value| of the column's quantity group g\n"
+          "over both runs: theta (rad), omega (rad/s), delta (rad/s^2), t_stop (s), position:\n"
+          "hinge x, y (m), velocity: vx, vy (m/s), acceleration: ax, ay (m/s^2), force: joint\n"
+          "fx, fy, mag, prism_x (N), drive_force (N), base_force: base_fx, base_fy (N),\n"
+          "base_moment: base_mz (N m). ABS_g is --floor GROUP=V when given, else --abs. The\n"
+          "floor F * P_g keeps the relative test meaningful near 0: a hinge pinned at x = 0 in\n"
+          "one run and at 1e-8 m in the other is 1e-8 m off, compared with R * F * P (1e-3 *\n"
+          "0.01 * 2 m = 2e-5 m at --rel 1e-3, paper case), not 100 % off. --peak (F = 1) makes\n"
+          "the test relative to each group's peak: 'diff A B --peak --rel 1e-4 --floor\n"
+          "rad=1e-9 --floor N=1e-6' allows 1e-4 of each peak, at least 1e-9 rad in theta and\n"
+          "1e-6 N in a force. The diff passes when every pair of every compared column passes.\n\n"
+          "Globs (--columns, --require, tolerance files): fnmatch patterns; a glob with a\n"
+          "wildcard whose last '_' part is a literal field (x, y, vx, vy, ax, ay, fx, fy, mag,\n"
+          "mz) matches only columns of that field's unit: '*_x' the hinges' x (m), not prism_x\n"
+          "(N); '*_fy' the joints' and the base's fy (N). 'prism_x', 'prism_*' name it.\n\n",
+          out);
+    fputs("options:\n"
+          "  --abs A            absolute tolerance of every group without its own (default 1e-12)\n"
           "  --rel R            relative tolerance (default 1e-9)\n"
           "  --floor F          magnitude floor of the relative test, a fraction of the\n"
           "                     group's peak, in [0, 1] (default 0.01; 0: plain numdiff)\n"
-          "  --columns GLOBS    comma-separated fnmatch globs, e.g. 'theta,*_fx,*_fy'\n"
-          "                     (default: every column); a glob matching nothing is an error\n"
+          "  --peak             the same as --floor 1: relative to each group's peak\n"
+          "  --floor GROUP=V    absolute floor ABS_g of a group (name above) or of every group\n"
+          "                     of a unit (rad, rad/s, rad/s^2, s, m, m/s, m/s^2, N, 'N m'),\n"
+          "                     in its unit; repeatable, or comma-separated\n"
+          "  --columns GLOBS    comma-separated globs, e.g. 'theta,*_fx,*_fy' (default: every\n"
+          "                     column); a glob matching no column of ours is an error\n"
+          "  --require GLOBS    columns both runs must have: exit 2 naming the missing ones\n"
           "  --tolerances FILE  per-column tolerances: header 'column,abs,rel', then lines\n"
-          "                     'GLOB,ABS,REL' (first match wins; others use --abs/--rel;\n"
+          "                     'GLOB,ABS,REL' (first match wins; others use ABS_g and --rel;\n"
           "                     the floor applies to all)\n"
+          "  --time-tol S       row matching tolerance, s (default 1e-9)\n"
           "  --subset           DIR_A may hold rows DIR_B lacks (DIR_B decimated, e.g. golden)\n"
+          "  --common-times     either run may hold rows the other lacks (the one with more)\n"
+          "  --interpolate      resample the finer run onto the other's times (see above)\n"
           "  --top N            print the N worst columns (default 12; 0: all)\n"
           "  --csv FILE         also write every column's statistics to FILE\n"
-          "  -q, --quiet        print only the two summary lines\n"
-          "  -h, --help         this help\n\n"
-          "output: 'PASS'/'FAIL' with the count of columns out of tolerance and of matched\n"
-          "rows; 'stop:' the stop rows of both runs and their time difference; 'floors:' F * P\n"
-          "of each group; then the worst columns (largest ratio first):\n"
+          "  -q, --quiet        print only the summary lines and notes\n"
+          "  -h, --help         this help\n\n",
+          out);
+    fputs("output: 'PASS'/'FAIL' with the count of columns out of tolerance and of matched\n"
+          "rows; 'stop:' the stop rows of both runs and their time difference (or why they are\n"
+          "not compared); 'note:' lines (columns missing or extra, resampling); 'verdict:' R\n"
+          "and F; 'floors' F * P_g and 'ABS_g' of each group; then the worst columns (largest\n"
+          "ratio first):\n"
           "  column     the column name (the pseudo-column t_stop: the stop times)\n"
           "  ok         ok, or FAIL when a pair is out of tolerance\n"
           "  max_abs    max |b-a| over the matched rows (unit of the column)\n"
@@ -52,16 +92,60 @@ static void diff_usage(FILE *out)
           "  t_max      t of the row of max_abs (run A's time, s)\n"
           "  theta_max  theta of that row (run A, rad)\n"
           "  rms        root mean square of b-a over the matched rows\n"
-          "  stop_err   b-a at the stop rows (signed)\n"
+          "  stop_err   b-a at the stop rows (signed; nan when they are not compared)\n"
           "  peak       max(|a|, |b|) of the column over the matched rows\n"
-          "  ratio      max over the rows of |b-a| / max(A, R * max(|a|, |b|, F * P)): the\n"
-          "             error in units of what the tolerance allows there; <= 1 passes\n"
+          "  ratio      max over the rows of |b-a| / max(ABS_g, R * max(|a|, |b|, F * P_g)):\n"
+          "             the error in units of what the tolerance allows there; <= 1 passes\n"
           "  fails      matched pairs out of tolerance\n"
+          "  interp     (--interpolate) the resampling's error estimate, unit of the column\n"
           "--csv writes the same per column, with the file, abs_tol, rel_tol, floor and pass.\n\n"
           "exit status: 0 pass; 1 fail (a column out of tolerance) or the --csv file could\n"
-          "not be written; 2 bad input (unreadable or mismatched directories, a grid\n"
-          "mismatch, a non-finite value, a glob matching nothing, a bad option).\n",
+          "not be written; 2 bad input (unreadable or mismatched directories, 'FILE:LINE:\n"
+          "column 'X': what was expected', a grid mismatch, a non-finite value, a glob\n"
+          "matching nothing, a --require column missing, no column in common, a bad option).\n",
           out);
+}
+
+static int parse_nonnegative(const char *option, const char *text, double *out);
+
+/* --floor GROUP=V[,GROUP=V...]: a group's name or a unit (every group of that unit). */
+static int parse_group_floors(const char *text, sx_compare_diff_options *opt)
+{
+    const char *p = text;
+    while (*p) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        char item[64];
+        const char *eq = memchr(p, '=', len);
+        if (len >= sizeof item || eq == NULL) {
+            sx_cli_error("--floor: expected GROUP=VALUE, got '%.*s'", (int)len, p);
+            return 0;
+        }
+        memcpy(item, p, len);
+        item[len] = '\0';
+        item[eq - p] = '\0';
+        double v = 0.0;
+        if (!parse_nonnegative("--floor", item + (eq - p) + 1, &v)) {
+            return 0;
+        }
+        int hit = 0;
+        for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
+            if (strcmp(item, sx_compare_group_name((sx_compare_group)g)) == 0 ||
+                strcmp(item, sx_compare_group_unit((sx_compare_group)g)) == 0) {
+                opt->group_abs[g] = v;
+                hit = 1;
+            }
+        }
+        if (!hit) {
+            sx_cli_error("--floor: '%s' is no group; expected theta, omega, delta, t_stop, "
+                         "position, velocity, acceleration, force, drive_force, base_force, "
+                         "base_moment or a unit (rad, rad/s, rad/s^2, s, m, m/s, m/s^2, N, N m)",
+                         item);
+            return 0;
+        }
+        p += len + (comma != NULL);
+    }
+    return 1;
 }
 
 static int parse_nonnegative(const char *option, const char *text, double *out)
@@ -94,7 +178,8 @@ int sx_cmd_diff(int argc, char **argv)
         } else if (strcmp(a, "--abs") == 0 || strcmp(a, "--rel") == 0 ||
                    strcmp(a, "--floor") == 0 ||
                    strcmp(a, "--columns") == 0 || strcmp(a, "--tolerances") == 0 ||
-                   strcmp(a, "--top") == 0 || strcmp(a, "--csv") == 0) {
+                   strcmp(a, "--top") == 0 || strcmp(a, "--csv") == 0 ||
+                   strcmp(a, "--require") == 0 || strcmp(a, "--time-tol") == 0) {
             if (!has_value) {
                 sx_cli_error("%s: missing value", a);
                 return 2;
@@ -106,7 +191,11 @@ int sx_cmd_diff(int argc, char **argv)
             if (strcmp(a, "--rel") == 0 && !parse_nonnegative(a, v, &opt.rel_tol)) {
                 return 2;
             }
-            if (strcmp(a, "--floor") == 0) {
+            if (strcmp(a, "--floor") == 0 && strchr(v, '=') != NULL) {
+                if (!parse_group_floors(v, &opt)) {
+                    return 2;
+                }
+            } else if (strcmp(a, "--floor") == 0) {
                 if (!parse_nonnegative(a, v, &opt.floor_frac)) {
                     return 2;
                 }
@@ -117,6 +206,12 @@ int sx_cmd_diff(int argc, char **argv)
             }
             if (strcmp(a, "--columns") == 0) {
                 opt.columns = v;
+            }
+            if (strcmp(a, "--require") == 0) {
+                opt.require = v;
+            }
+            if (strcmp(a, "--time-tol") == 0 && !parse_nonnegative(a, v, &opt.time_tol)) {
+                return 2;
             }
             if (strcmp(a, "--tolerances") == 0) {
                 tol_path = v;
@@ -134,6 +229,12 @@ int sx_cmd_diff(int argc, char **argv)
             }
         } else if (strcmp(a, "--subset") == 0) {
             opt.subset = 1;
+        } else if (strcmp(a, "--common-times") == 0) {
+            opt.common_times = 1;
+        } else if (strcmp(a, "--interpolate") == 0) {
+            opt.interpolate = 1;
+        } else if (strcmp(a, "--peak") == 0) {
+            opt.floor_frac = 1.0;
         } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
             quiet = 1;
         } else if (a[0] == '-' && a[1] != '\0') {

@@ -15,27 +15,35 @@
  * Plus one pseudo-column "t_stop" (trajectory) whose only sample is the time of the
  * last row: the stop-time difference of the two runs.
  *
- * Row matching. The last row of each run is its stop instant (theta_stop, t_end, or the
- * motion time T in motion mode, where it may also lie on the sample grid);
- * the two stop rows are matched with each other whatever their times. Every other
- * ("regular") row lies on the sample grid t_k = k * sample_interval and is matched
- * with the regular row of the other run at the same time, |t_a - t_b| <= time_tol
- * (default 1e-9 s). A regular row without a partner is an error (grid mismatch)
- * unless it lies after the other run's stop time (the two models stop at slightly
- * different times), or, in subset mode, it belongs to run A (A may be sampled more
- * finely than B: golden data keeps every n-th row). A different number of units,
- * a missing column or a non-finite value is an error, never a silent skip.
+ * Row matching. The last row of a run that flags it (sx_compare_input.has_stop_row:
+ * every run of ours; a foreign one through its summary.json) is its stop instant
+ * (theta_stop, t_end, or the motion time T in motion mode, where it may also lie on the
+ * sample grid); when both runs flag one, the two stop rows are matched with each other
+ * whatever their times, else no stop pair is made (t_stop is left out, a note says so)
+ * and a flagged stop row is an ordinary row that may lack a partner. Every other
+ * ("regular") row lies on a sample grid and is matched with the regular row of the
+ * other run at the same time, |t_a - t_b| <= time_tol (default 1e-9 s). A regular row
+ * without a partner is an error (grid mismatch) unless it lies outside the other run's
+ * span (the two models stop at slightly different times), or, in subset mode, it
+ * belongs to run A (A may be sampled more finely than B: golden data keeps every n-th
+ * row), or, with common_times, it belongs to the run with more regular rows (either
+ * one). With interpolate, the finer run is first resampled onto the other's times
+ * (sx_compare_resample). A different number of units or a non-finite value is an
+ * error; a column one run lacks (sx_compare_input.present) is listed in the notes and
+ * not compared, unless required (opt.require): an error, never a silent skip.
  *
  * Pass/fail (numdiff-style, abs OR rel, with a magnitude floor): a pair passes when
- *   |a - b| <= abs_tol   or   |a - b| <= rel_tol * max(|a|, |b|, floor_g),
+ *   |a - b| <= abs_g   or   |a - b| <= rel_tol * max(|a|, |b|, floor_g),
+ * abs_g the group's absolute floor (opt.group_abs, in the group's unit; else abs_tol),
  * floor_g = floor_frac * P_g, P_g the peak magnitude of the column's quantity group
  * (sx_compare_group: theta, omega, delta, t_stop, hinge positions, velocities,
  * accelerations, joint forces, the drive force, the base force, the base moment) over all its columns and matched rows of both runs. The
  * floor keeps a relative test meaningful for values near 0 (a pinned hinge at x = 0
  * in one run and 1e-8 m in the other is 1e-8 m off, not 100 %): a magnitude below
  * floor_frac of the group's scale counts as that fraction. floor_frac = 0 gives the
- * plain numdiff test. A column passes when every matched pair passes; the run passes
- * when every selected column passes. worst_ratio = max_k |a_k - b_k| / max(abs_tol,
+ * plain numdiff test, floor_frac = 1 a test relative to the group's peak. A column
+ * passes when every matched pair passes; the run passes when every selected column
+ * both runs have passes. worst_ratio = max_k |a_k - b_k| / max(abs_g,
  * rel_tol * max(|a_k|, |b_k|, floor_g)) summarizes a column: <= 1 passes. Tolerances can
  * be given per column (fnmatch globs, first match wins) over the global abs/rel pair;
  * the floor applies to them too.
@@ -99,12 +107,20 @@ typedef struct sx_compare_tolerance {
 
 /* Options of a diff; fill with sx_compare_diff_default_options. */
 typedef struct sx_compare_diff_options {
-    double abs_tol;      /* default 1e-12 */
+    double abs_tol;      /* default 1e-12, every group without its own floor */
     double rel_tol;      /* default 1e-9 */
-    double floor_frac;   /* magnitude floor, fraction of the group's peak; default 0.01 */
+    double floor_frac;   /* magnitude floor, fraction of the group's peak; default 0.01
+                          * (1: the relative test is relative to the group's peak) */
+    double group_abs[SX_COMPARE_GROUP_COUNT]; /* absolute floor per group, its unit; NaN
+                          * (default): abs_tol. A tolerance file's abs wins over both. */
     double time_tol;     /* row matching, default 1e-9 s */
-    const char *columns; /* comma-separated fnmatch globs selecting columns; NULL: all */
+    const char *columns; /* comma-separated globs selecting columns; NULL: all */
+    const char *require; /* globs every run must have (else SX_ERR_INPUT); NULL: none */
     int subset;          /* 1: run A may have regular rows that B lacks */
+    int common_times;    /* 1: either run may be the finer: the regular rows of the run with
+                          * more of them may lack a partner (compared at common times) */
+    int interpolate;     /* 1: the finer run resampled (sx_compare_resample) onto the
+                          * other's regular times inside its span */
     const sx_compare_tolerance *tolerances; /* per-column overrides, first match wins */
     size_t tolerance_count;
 } sx_compare_diff_options;
@@ -112,7 +128,8 @@ typedef struct sx_compare_diff_options {
 void sx_compare_diff_default_options(sx_compare_diff_options *opt);
 
 /* Statistics of one column. Invariants: all finite except worst_ratio, which is
- * +inf when a difference is nonzero and both tolerances are 0. */
+ * +inf when a difference is nonzero and both tolerances are 0, stop_err and
+ * interp_est (NaN when there is none). */
 typedef struct sx_compare_column {
     char name[32];          /* header name, e.g. "theta", "i_12_vx", "k_1_fy" */
     sx_compare_file file;
@@ -127,7 +144,8 @@ typedef struct sx_compare_column {
     double peak;            /* max(|a|, |b|) over matched rows */
     double max_rel_peak;    /* max_abs / peak */
     double rms;             /* root mean square of b - a over matched rows */
-    double stop_err;        /* b - a at the stop rows */
+    double stop_err;        /* b - a at the stop rows; NaN without a stop pair */
+    double interp_est;      /* --interpolate: the resampled run's error estimate (NaN: none) */
     double worst_ratio;     /* max |b - a| / allowed; <= 1 passes */
     double worst_t;         /* A's t of that row */
     size_t fail_count;      /* matched pairs out of tolerance */
@@ -135,22 +153,50 @@ typedef struct sx_compare_column {
 } sx_compare_column;
 
 /* Result of a diff. pair_a[k], pair_b[k] are the matched row indices in A and B
- * (regular rows in time order, then the stop rows as the last pair). */
+ * (regular rows in time order, then, when both runs flag one, the stop rows as the last
+ * pair). With interpolate, the finer run's indices are those of its resampled copy. */
 typedef struct sx_compare_diff {
     int units;
     size_t rows_a, rows_b;
     size_t matched;             /* pairs, stop pair included */
     size_t unmatched_a, unmatched_b; /* regular rows left over (allowed ones) */
     size_t *pair_a, *pair_b;    /* [matched] */
+    int stop_a, stop_b;         /* 1: the run flags its last row as its stop instant */
+    int stop_pair;              /* 1: both do; the last pair is the stop pair */
+    int resampled;              /* 0, or 1 / 2: run A / B resampled onto the other's times */
     double t_stop_a, t_stop_b;  /* time of the last rows */
     double theta_stop_a, theta_stop_b;
     double group_peak[SX_COMPARE_GROUP_COUNT]; /* P_g over every column of the group */
-    double floor_frac;
+    double group_abs[SX_COMPARE_GROUP_COUNT];  /* the absolute floor used per group */
+    double floor_frac, rel_tol;
     size_t column_count;
-    sx_compare_column *columns; /* selected columns, in file order */
+    sx_compare_column *columns; /* selected columns both runs have, in file order */
     size_t failed_columns;
+    char *notes;                /* lines: columns missing or extra by run and file, the
+                                 * stop rows, the resampling; NULL: none */
     int pass;
 } sx_compare_diff;
+
+/* Every column of the three files for a topology, in file order, t_stop after
+ * drive_force (cols NULL: the count alone). present[] masks follow this order. */
+size_t sx_compare_columns(const sx_topology *topo, sx_compare_column *cols);
+
+/* One run of a diff and what it holds. */
+typedef struct sx_compare_input {
+    const sx_result *result;
+    const unsigned char *present; /* [sx_compare_columns] 1: the run has it; NULL: all */
+    int has_stop_row;             /* 1: its last row is its stop instant */
+    const char *label;            /* in messages and notes, e.g. the directory */
+    const char *extra;            /* its columns of no name of ours, for the notes; NULL */
+} sx_compare_input;
+
+/* The diff of two runs that may lack columns and stop rows: the columns both have are
+ * compared, the others listed in notes (opt->require: SX_ERR_INPUT naming the missing
+ * ones); the stop rows are paired only when both runs flag one (else noted and t_stop
+ * left out). sx_compare_diff_results is this with every column and both stop rows. */
+sx_status sx_compare_diff_inputs(const sx_compare_input *a, const sx_compare_input *b,
+                                 const sx_topology *topo, const sx_compare_diff_options *opt,
+                                 sx_compare_diff **out, char *err, size_t errlen);
 
 /* Diff two results of the same topology. *out is NULL on failure; SX_ERR_INPUT for
  * a grid mismatch, different unit counts, a non-finite value, a bad glob selecting
@@ -159,7 +205,8 @@ sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
                                   const sx_topology *topo, const sx_compare_diff_options *opt,
                                   sx_compare_diff **out, char *err, size_t errlen);
 
-/* Read two result directories (sx_result_read) and diff them. */
+/* Read two result directories (sx_compare_foreign_read; the unit count from their column
+ * names, sx_compare_foreign_units) and diff them (sx_compare_diff_inputs). */
 sx_status sx_compare_diff_dirs(const char *dir_a, const char *dir_b,
                                const sx_compare_diff_options *opt, sx_compare_diff **out,
                                char *err, size_t errlen);
@@ -185,8 +232,58 @@ sx_status sx_compare_diff_write_csv(const sx_compare_diff *d, const char *dir, c
 sx_status sx_compare_tolerances_read(const char *path, sx_compare_tolerance **out,
                                      size_t *count, char *err, size_t errlen);
 
-/* 1 if name matches one of the comma-separated fnmatch globs (NULL/empty: all). */
+/* 1 if name matches one of the comma-separated globs (NULL/empty: all). A glob is an
+ * fnmatch pattern with one rule more: a glob with a wildcard whose last '_'-separated part
+ * is a literal field name (x, y, vx, vy, ax, ay, fx, fy, mag, mz) matches only columns of
+ * that field's unit. So '*_x' is the hinges' x (m), never prism_x (N); '*_fy' the joints'
+ * and the base's fy (N); '*_mz' base_mz (N m). A glob without a wildcard, or whose last
+ * part has one ('prism_*', 'k_1_*'), is plain fnmatch. Tolerance files, --columns and
+ * --require all use it. */
 int sx_compare_glob_match(const char *globs, const char *name);
+
+/* ---------------------------------------------------------------- foreign runs
+ *
+ * Another tool's results: DIR/trajectory.csv (required: t and any of theta, omega,
+ * delta, drive_force), DIR/hinges.csv and DIR/forces.csv (each optional). Columns are
+ * found by name in any order and in any of the three files (each file has its own t
+ * column, on trajectory.csv's times); '#' lines, blank lines, spaces around names and
+ * numbers and CRLF are accepted. A missing column stays NaN; a name of no column of
+ * ours is an extra (listed), except a misspelt one of ours ('i_11_vz': bad input).
+ * The stop row: a directory our strict reader accepts (sx_result_read: our format)
+ * ends with its stop row by definition; another flags its last row as the stop
+ * instant with DIR/summary.json {"stop": {"t": T}}, T the last row's t (within 1e-9,
+ * as our summary.json writes it; its stop.row counts the full run's rows and is not
+ * used, golden data being decimated). Bad input: SX_ERR_INPUT, "FILE:LINE: column 'X':
+ * what was expected". Directories only (no single CSV file). */
+
+/* Read a run directory into *out (on its own times; NaN in the columns it lacks):
+ * present[sx_compare_columns(topo)] gets 1 for each column it has (t_stop: the stop
+ * row flagged), *has_stop_row 1 when its last row is its stop instant, extra (NULL:
+ * not wanted) "FILE: NAME, ..." of its columns of no name of ours. */
+sx_status sx_compare_foreign_read(const char *dir, const sx_topology *topo, sx_result **out,
+                                  unsigned char *present, int *has_stop_row, char *extra,
+                                  size_t extra_len, char *err, size_t errlen);
+
+/* The unit count N of a run directory from its column names (k_N, i_N2, j_N2: the
+ * largest); 0 when no name tells (no hinge or joint columns). */
+int sx_compare_foreign_units(const char *dir);
+
+/* `in` resampled onto the m increasing times t (inside in's first and last rows) by
+ * GSL's natural cubic spline (gsl_interp_cspline) of each present stored column over all
+ * of in's rows (the stop row a knot like the others; a joint's magnitude from the
+ * interpolated fx, fy). The spline, not Steffen's method: measured on sin(20 t) at h =
+ * 0.5 ms, the spline's error is 2.6e-11 inside (O(h^4)) and 4.5e-6 in the first and last
+ * 10 ms (the natural end condition, O(h^2)); Steffen's is 2e-6 everywhere, its limiter
+ * flattening every extremum, too coarse for a diff at 1e-9. A kink (a force table's
+ * breakpoint) rings over a few knots only (the spline's influence falls ~0.27x per
+ * knot). At a knot the value is exact. estimate (NULL: not wanted;
+ * [sx_compare_columns]) gets per column max_t |I_h(t) - I_2h(t)|, I_2h the spline on
+ * every other row: an over-estimate of the added error where it converges (~16x inside,
+ * ~4x at the ends); NaN for absent columns or fewer than 5 rows. SX_ERR_INPUT for fewer
+ * than 3 rows or a time outside. */
+sx_status sx_compare_resample(const sx_result *in, const sx_topology *topo,
+                              const unsigned char *present, const double *t, size_t m,
+                              sx_result **out, double *estimate, char *err, size_t errlen);
 
 /* ---------------------------------------------------------------- golden data */
 

@@ -1,5 +1,5 @@
 /* diff.c -- column-by-column diff of two results of the common format. */
-#include "compare.h"
+#include "diff_internal.h"
 
 #include <fnmatch.h>
 #include <math.h>
@@ -13,6 +13,9 @@ void sx_compare_diff_default_options(sx_compare_diff_options *opt)
     opt->rel_tol = 1e-9;
     opt->floor_frac = 0.01;
     opt->time_tol = 1e-9;
+    for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
+        opt->group_abs[g] = NAN;
+    }
 }
 
 static const char *const group_names[SX_COMPARE_GROUP_COUNT][2] = {
@@ -56,6 +59,45 @@ static sx_compare_group column_group(sx_compare_kind kind, int field)
     return SX_COMPARE_GROUP_FORCE;
 }
 
+/* The unit a field name stands for ("x": m, ..., "mz": N m), NULL for none. */
+static const char *field_unit(const char *field)
+{
+    static const char *const fields[][2] = {
+        {"x", "m"},      {"y", "m"},      {"vx", "m/s"}, {"vy", "m/s"}, {"ax", "m/s^2"},
+        {"ay", "m/s^2"}, {"fx", "N"},     {"fy", "N"},   {"mag", "N"},  {"mz", "N m"}};
+    for (size_t k = 0; k < sizeof fields / sizeof fields[0]; k++) {
+        if (strcmp(field, fields[k][0]) == 0) {
+            return fields[k][1];
+        }
+    }
+    return NULL;
+}
+
+/* The unit of a column by its name: prism_x is a force, the others by their field. */
+static const char *name_unit(const char *name)
+{
+    if (strcmp(name, SX_PRISM_COLUMN) == 0) {
+        return "N";
+    }
+    const char *us = strrchr(name, '_');
+    return us != NULL ? field_unit(us + 1) : NULL;
+}
+
+/* One glob against one name, with the rule of compare.h (a literal field after a
+ * wildcard keeps to its unit). */
+static int glob_one(const char *pat, const char *name)
+{
+    if (fnmatch(pat, name, 0) != 0) {
+        return 0;
+    }
+    const char *us = strrchr(pat, '_');
+    if (us == NULL || strpbrk(us, "*?[") != NULL || strpbrk(pat, "*?[") == NULL) {
+        return 1;
+    }
+    const char *want = field_unit(us + 1), *have = name_unit(name);
+    return want == NULL || (have != NULL && strcmp(want, have) == 0);
+}
+
 int sx_compare_glob_match(const char *globs, const char *name)
 {
     if (globs == NULL || *globs == '\0') {
@@ -69,7 +111,7 @@ int sx_compare_glob_match(const char *globs, const char *name)
         if (len > 0 && len < sizeof pat) {
             memcpy(pat, p, len);
             pat[len] = '\0';
-            if (fnmatch(pat, name, 0) == 0) {
+            if (glob_one(pat, name)) {
                 return 1;
             }
         }
@@ -79,6 +121,70 @@ int sx_compare_glob_match(const char *globs, const char *name)
         }
     }
     return 0;
+}
+
+double *sx_compare_slot(sx_result *r, const sx_compare_column *col, size_t row)
+{
+    switch (col->kind) {
+    case SX_COMPARE_KIND_THETA:
+        return &r->theta[row];
+    case SX_COMPARE_KIND_OMEGA:
+        return &r->omega[row];
+    case SX_COMPARE_KIND_DELTA:
+        return &r->delta[row];
+    case SX_COMPARE_KIND_HINGE:
+        return &sx_result_hinge(r, row, col->index)[col->field];
+    case SX_COMPARE_KIND_FORCE:
+        return col->field == SX_FORCE_MAG ? NULL : &sx_result_force(r, row, col->index)[col->field];
+    case SX_COMPARE_KIND_PRISM:
+        return &r->prism_x[row];
+    case SX_COMPARE_KIND_DRIVE:
+        return &r->drive_force[row];
+    case SX_COMPARE_KIND_BASE:
+        return &sx_result_base(r, row)[col->field];
+    case SX_COMPARE_KIND_STOP_TIME:
+        break;
+    }
+    return NULL;
+}
+
+sx_result *sx_compare_nan_result(const sx_topology *topo, const double *t, size_t rows)
+{
+    sx_result *r = sx_result_create(topo);
+    if (r == NULL || sx_result_reserve(r, rows) != SX_OK) {
+        sx_result_destroy(r);
+        return NULL;
+    }
+    for (size_t k = 0; k < rows; k++) {
+        size_t row = 0;
+        if (sx_result_append(r, &row) != SX_OK) {
+            sx_result_destroy(r);
+            return NULL;
+        }
+        r->t[row] = t[k];
+        r->theta[row] = r->omega[row] = r->delta[row] = r->prism_x[row] = NAN;
+        r->drive_force[row] = NAN;
+        double *h = sx_result_hinge(r, row, 0), *f = sx_result_force(r, row, 0);
+        for (int i = 0; i < topo->point_count * SX_HINGE_FIELDS; i++) {
+            h[i] = NAN;
+        }
+        for (int i = 0; i < topo->joint_count * 2; i++) {
+            f[i] = NAN;
+        }
+        for (int i = 0; i < SX_BASE_FIELDS; i++) {
+            sx_result_base(r, row)[i] = NAN;
+        }
+    }
+    return r;
+}
+
+void sx_compare_present_derived(const sx_compare_column *all, size_t n, unsigned char *present)
+{
+    for (size_t c = 2; c < n; c++) {
+        if (all[c].kind == SX_COMPARE_KIND_FORCE && all[c].field == SX_FORCE_MAG) {
+            present[c] = present[c - 2] && present[c - 1];
+        }
+    }
 }
 
 double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t row)
@@ -108,8 +214,7 @@ double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t
     return NAN;
 }
 
-/* Every column of the three files, in file order, plus t_stop after drive_force. */
-static size_t list_columns(const sx_topology *topo, sx_compare_column *cols)
+size_t sx_compare_columns(const sx_topology *topo, sx_compare_column *cols)
 {
     size_t n = 0;
 #define ADD(nm_fmt, file_, kind_, index_, field_, ...)                                    \
@@ -158,38 +263,63 @@ void sx_compare_diff_destroy(sx_compare_diff *d)
     free(d->pair_a);
     free(d->pair_b);
     free(d->columns);
+    free(d->notes);
     free(d);
 }
 
-/* Check every value of a result is finite; names the first offender. */
-static sx_status check_finite(const sx_result *r, const sx_topology *topo, const char *label,
-                              const sx_compare_column *all, size_t n, char *err, size_t errlen)
+static int has_column(const sx_compare_input *in, size_t c)
 {
+    return in->present == NULL || in->present[c];
+}
+
+/* Check every value of a run's columns and times is finite and the times increase;
+ * names the first offender. */
+static sx_status check_run(const sx_compare_input *in, const sx_compare_column *all, size_t n,
+                           char *err, size_t errlen)
+{
+    const sx_result *r = in->result;
     for (size_t k = 0; k < r->rows; k++) {
         if (!isfinite(r->t[k])) {
-            snprintf(err, errlen, "%s: row %zu: t is not finite", label, k + 1);
+            snprintf(err, errlen, "%s: row %zu: t is not finite", in->label, k + 1);
+            return SX_ERR_INPUT;
+        }
+        if (k > 0 && !(r->t[k] > r->t[k - 1])) {
+            snprintf(err, errlen, "%s: row %zu: t = %.17g; expected times increasing", in->label,
+                     k + 1, r->t[k]);
             return SX_ERR_INPUT;
         }
         for (size_t c = 0; c < n; c++) {
+            if (!has_column(in, c) || all[c].kind == SX_COMPARE_KIND_STOP_TIME) {
+                continue;
+            }
             double v = sx_compare_value(r, &all[c], k);
             if (!isfinite(v)) {
-                snprintf(err, errlen, "%s: %s row %zu (t = %.17g): %s = %g; expected a finite number",
-                         label, sx_result_file_names[all[c].file], k + 1, r->t[k], all[c].name, v);
+                snprintf(err, errlen,
+                         "%s: %s row %zu (t = %.17g): %s = %g; expected a finite number",
+                         in->label, sx_result_file_names[all[c].file], k + 1, r->t[k],
+                         all[c].name, v);
                 return SX_ERR_INPUT;
             }
         }
     }
-    (void)topo;
     return SX_OK;
 }
 
-/* Match rows; fills d->pair_a/pair_b, d->matched and the unmatched counts. */
-static sx_status match_rows(const sx_result *a, const sx_result *b,
+/* Match rows; fills d->pair_a/pair_b, d->matched and the unmatched counts. A regular row
+ * without a partner is an error unless it lies outside the other run's span, or its run
+ * may be the finer (subset: A; common_times: the one with more regular rows). */
+static sx_status match_rows(const sx_compare_input *ia, const sx_compare_input *ib,
                             const sx_compare_diff_options *opt, sx_compare_diff *d, char *err,
                             size_t errlen)
 {
-    size_t na = a->rows - 1, nb = b->rows - 1; /* regular rows */
-    double stop_a = a->t[a->rows - 1], stop_b = b->t[b->rows - 1];
+    const sx_result *a = ia->result, *b = ib->result;
+    /* Without a stop pair a flagged stop row is a row like the others, but may lack a
+     * partner (it lies between two grid rows). */
+    const int pair_stop = ia->has_stop_row && ib->has_stop_row;
+    size_t na = a->rows - (size_t)pair_stop, nb = b->rows - (size_t)pair_stop;
+    const size_t lone_a = ia->has_stop_row && !pair_stop ? a->rows - 1 : (size_t)-1;
+    const size_t lone_b = ib->has_stop_row && !pair_stop ? b->rows - 1 : (size_t)-1;
+    double end_a = a->t[a->rows - 1], end_b = b->t[b->rows - 1];
     size_t cap = (na < nb ? na : nb) + 1;
     d->pair_a = malloc(cap * sizeof *d->pair_a);
     d->pair_b = malloc(cap * sizeof *d->pair_b);
@@ -197,6 +327,8 @@ static sx_status match_rows(const sx_result *a, const sx_result *b,
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }
+    const int free_a = opt->subset || (opt->common_times && na > nb);
+    const int free_b = opt->common_times && nb > na;
     size_t i = 0, j = 0, m = 0;
     const double tol = opt->time_tol;
     while (i < na || j < nb) {
@@ -209,30 +341,39 @@ static sx_status match_rows(const sx_result *a, const sx_result *b,
         /* The earlier of the two rows has no partner. */
         int take_a = j >= nb || (i < na && a->t[i] < b->t[j]);
         if (take_a) {
-            if (!opt->subset && a->t[i] < stop_b - tol) {
+            if (!free_a && i != lone_a && a->t[i] < end_b - tol && a->t[i] > b->t[0] - tol) {
                 snprintf(err, errlen,
-                         "grid mismatch: run A has a row at t = %.17g (row %zu), run B has none "
-                         "within %g s (B stops at t = %.17g)",
-                         a->t[i], i + 1, tol, stop_b);
+                         "grid mismatch: %s has a row at t = %.17g (row %zu), %s has none "
+                         "within %g s (it ends at t = %.17g); see --time-tol, --common-times, "
+                         "--interpolate", ia->label, a->t[i], i + 1, ib->label, tol, end_b);
                 return SX_ERR_INPUT;
             }
             d->unmatched_a++;
             i++;
         } else {
-            if (b->t[j] < stop_a - tol) {
+            if (!free_b && j != lone_b && b->t[j] < end_a - tol && b->t[j] > a->t[0] - tol) {
                 snprintf(err, errlen,
-                         "grid mismatch: run B has a row at t = %.17g (row %zu), run A has none "
-                         "within %g s (A stops at t = %.17g)",
-                         b->t[j], j + 1, tol, stop_a);
+                         "grid mismatch: %s has a row at t = %.17g (row %zu), %s has none "
+                         "within %g s (it ends at t = %.17g); see --time-tol, --common-times, "
+                         "--interpolate", ib->label, b->t[j], j + 1, ia->label, tol, end_a);
                 return SX_ERR_INPUT;
             }
             d->unmatched_b++;
             j++;
         }
     }
-    d->pair_a[m] = a->rows - 1;
-    d->pair_b[m] = b->rows - 1;
-    d->matched = m + 1;
+    if (pair_stop) {
+        d->pair_a[m] = a->rows - 1;
+        d->pair_b[m] = b->rows - 1;
+        m++;
+    }
+    d->stop_pair = pair_stop;
+    d->matched = m;
+    if (m == 0) {
+        snprintf(err, errlen, "%s and %s have no row at a common time (within %g s)", ia->label,
+                 ib->label, tol);
+        return SX_ERR_INPUT;
+    }
     return SX_OK;
 }
 
@@ -240,7 +381,7 @@ static const sx_compare_tolerance *find_tolerance(const sx_compare_diff_options 
                                                   const char *name)
 {
     for (size_t k = 0; k < opt->tolerance_count; k++) {
-        if (fnmatch(opt->tolerances[k].glob, name, 0) == 0) {
+        if (glob_one(opt->tolerances[k].glob, name)) {
             return &opt->tolerances[k];
         }
     }
@@ -255,10 +396,11 @@ static void column_stats(const sx_result *a, const sx_result *b, const sx_compar
     col->max_abs = 0.0;
     col->peak = 0.0;
     col->worst_ratio = 0.0;
-    col->max_t = a->t[0];
-    col->max_theta = a->theta[0];
-    col->worst_t = a->t[0];
+    col->max_t = a->t[d->pair_a[0]];
+    col->max_theta = a->theta[d->pair_a[0]];
+    col->worst_t = col->max_t;
     col->fail_count = 0;
+    col->stop_err = NAN;
     size_t first = col->kind == SX_COMPARE_KIND_STOP_TIME ? d->matched - 1 : 0;
     for (size_t k = first; k < d->matched; k++) {
         size_t ia = d->pair_a[k], ib = d->pair_b[k];
@@ -287,7 +429,7 @@ static void column_stats(const sx_result *a, const sx_result *b, const sx_compar
         }
         sum2 += e * e;
         samples++;
-        if (k == d->matched - 1) {
+        if (d->stop_pair && k == d->matched - 1) {
             col->stop_err = vb - va;
         }
     }
@@ -296,69 +438,245 @@ static void column_stats(const sx_result *a, const sx_result *b, const sx_compar
     col->pass = col->fail_count == 0;
 }
 
-sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
-                                  const sx_topology *topo, const sx_compare_diff_options *opt,
-                                  sx_compare_diff **out, char *err, size_t errlen)
+/* Each comma-separated glob of `globs` (option `what`) must match a column name of ours. */
+static sx_status check_globs(const char *what, const char *globs, const sx_compare_column *all,
+                             size_t n, char *err, size_t errlen)
+{
+    const char *p = globs;
+    while (p != NULL && *p) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        char pat[128];
+        if (len == 0 || len >= sizeof pat) {
+            snprintf(err, errlen, "%s: empty or over-long glob in '%s'", what, globs);
+            return SX_ERR_INPUT;
+        }
+        memcpy(pat, p, len);
+        pat[len] = '\0';
+        int hit = 0;
+        for (size_t c = 0; c < n && !hit; c++) {
+            hit = glob_one(pat, all[c].name);
+        }
+        if (!hit) {
+            snprintf(err, errlen,
+                     "%s: '%s' matches no column; expected e.g. theta, i_12_x, k_1_fy, *_mag, "
+                     "prism_x, drive_force, base_*, t_stop", what, pat);
+            return SX_ERR_INPUT;
+        }
+        p += len + (comma != NULL);
+    }
+    return SX_OK;
+}
+
+/* Notes: the selected columns a run lacks, by file ("hinges.csv: every column" when
+ * it has none of that file). */
+static void note_missing(sx_text *notes, const sx_compare_input *in, const sx_compare_column *all,
+                         size_t n, const char *columns)
+{
+    for (int f = 0; f < SX_RESULT_FILES; f++) {
+        size_t want = 0, lack = 0;
+        for (size_t c = 0; c < n; c++) {
+            if (all[c].file == (sx_compare_file)f && all[c].kind != SX_COMPARE_KIND_STOP_TIME &&
+                sx_compare_glob_match(columns, all[c].name)) {
+                want++;
+                lack += !has_column(in, c);
+            }
+        }
+        if (lack == 0) {
+            continue;
+        }
+        sx_text_printf(notes, "missing in %s: %s:", in->label, sx_result_file_names[f]);
+        if (lack == want && want > 3) {
+            sx_text_printf(notes, " all %zu columns", want);
+        }
+        for (size_t c = 0; c < n && !(lack == want && want > 3); c++) {
+            if (all[c].file == (sx_compare_file)f && all[c].kind != SX_COMPARE_KIND_STOP_TIME &&
+                sx_compare_glob_match(columns, all[c].name) && !has_column(in, c)) {
+                sx_text_printf(notes, " %s", all[c].name);
+            }
+        }
+        sx_text_printf(notes, " (not compared)\n");
+    }
+    if (in->extra != NULL && in->extra[0] != '\0') {
+        sx_text_printf(notes, "extra in %s (no column of ours, not compared): %s\n", in->label,
+                       in->extra);
+    }
+}
+
+/* --require: every column matching opt->require present in both runs. */
+static sx_status check_required(const sx_compare_input *const in[2], const sx_compare_column *all,
+                                size_t n, const char *require, char *err, size_t errlen)
+{
+    if (require == NULL || *require == '\0') {
+        return SX_OK;
+    }
+    sx_status st = check_globs("--require", require, all, n, err, errlen);
+    for (int r = 0; r < 2 && st == SX_OK; r++) {
+        size_t used = 0, count = 0;
+        for (size_t c = 0; c < n; c++) {
+            if (sx_compare_glob_match(require, all[c].name) && !has_column(in[r], c)) {
+                if (count++ == 0) {
+                    used = (size_t)snprintf(err, errlen, "--require '%s': %s lacks", require,
+                                            in[r]->label);
+                }
+                if (used < errlen) {
+                    used += (size_t)snprintf(err + used, errlen - used, " %s", all[c].name);
+                }
+            }
+        }
+        st = count > 0 ? SX_ERR_INPUT : SX_OK;
+    }
+    return st;
+}
+
+/* The finer run (more regular rows; B on a tie) resampled onto the other's regular
+ * times inside its span, its stop row kept: *fine_out replaces it in the diff. */
+static sx_status resample_finer(const sx_compare_input *in[2], const sx_topology *topo,
+                                const sx_compare_diff_options *opt, sx_compare_input *fine_out,
+                                sx_result **made, double *est, sx_compare_diff *d, char *err,
+                                size_t errlen)
+{
+    size_t reg[2];
+    for (int r = 0; r < 2; r++) {
+        reg[r] = in[r]->result->rows - (size_t)in[r]->has_stop_row;
+    }
+    const int fi = reg[0] > reg[1] ? 0 : 1;
+    const sx_result *f = in[fi]->result, *c = in[1 - fi]->result;
+    const double lo = f->t[0], hi = f->t[f->rows - 1];
+    const double stop = in[fi]->has_stop_row ? hi - opt->time_tol : INFINITY;
+    double *t = malloc((c->rows + 1) * sizeof *t);
+    if (t == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    size_t m = 0;
+    for (size_t k = 0; k < reg[1 - fi]; k++) {
+        double tk = c->t[k];
+        if (tk >= lo - opt->time_tol && tk <= hi + opt->time_tol && tk < stop) {
+            t[m++] = fmin(fmax(tk, lo), hi);
+        }
+    }
+    sx_result *r = NULL;
+    sx_status st = SX_OK;
+    if (m == 0) {
+        snprintf(err, errlen, "--interpolate: %s has no regular row inside %s's span [%.17g, "
+                 "%.17g] s", in[1 - fi]->label, in[fi]->label, lo, hi);
+        st = SX_ERR_INPUT;
+    } else {
+        st = sx_compare_resample(f, topo, in[fi]->present, t, m, &r, est, err, errlen);
+    }
+    size_t row = 0;
+    if (st == SX_OK && in[fi]->has_stop_row) {
+        st = sx_result_append(r, &row);
+        if (st == SX_OK) {
+            const size_t n = sx_compare_columns(topo, NULL);
+            sx_compare_column *all = calloc(n, sizeof *all);
+            st = all != NULL ? SX_OK : SX_ERR_NOMEM;
+            for (size_t k = 0; all != NULL && k < sx_compare_columns(topo, all); k++) {
+                double *v = sx_compare_slot(r, &all[k], row);
+                if (v != NULL) {
+                    *v = sx_compare_value(f, &all[k], f->rows - 1);
+                }
+            }
+            r->t[row] = hi;
+            free(all);
+        }
+        if (st != SX_OK) {
+            snprintf(err, errlen, "out of memory");
+        }
+    }
+    free(t);
+    if (st != SX_OK) {
+        sx_result_destroy(r);
+        return st;
+    }
+    *fine_out = *in[fi];
+    fine_out->result = r;
+    *made = r;
+    d->resampled = fi + 1;
+    return SX_OK;
+}
+
+sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_input *inb,
+                                 const sx_topology *topo, const sx_compare_diff_options *opt,
+                                 sx_compare_diff **out, char *err, size_t errlen)
 {
     *out = NULL;
+    const sx_result *a = ina->result, *b = inb->result;
     if (a->units != b->units || a->units != topo->units) {
-        snprintf(err, errlen, "run A has %d units, run B has %d; expected the same mechanism",
-                 a->units, b->units);
+        snprintf(err, errlen, "%s has %d units, %s has %d; expected the same mechanism",
+                 ina->label, a->units, inb->label, b->units);
         return SX_ERR_INPUT;
     }
     if (a->rows < 1 || b->rows < 1) {
-        snprintf(err, errlen, "run %s has no rows", a->rows < 1 ? "A" : "B");
+        snprintf(err, errlen, "%s has no rows", a->rows < 1 ? ina->label : inb->label);
         return SX_ERR_INPUT;
     }
+    int bad_abs = 0;
+    for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
+        bad_abs |= !isnan(opt->group_abs[g]) && !(opt->group_abs[g] >= 0.0);
+    }
     if (!(opt->abs_tol >= 0.0) || !(opt->rel_tol >= 0.0) || !(opt->time_tol >= 0.0) ||
-        !(opt->floor_frac >= 0.0 && opt->floor_frac <= 1.0)) {
+        !(opt->floor_frac >= 0.0 && opt->floor_frac <= 1.0) || bad_abs) {
         snprintf(err, errlen, "tolerances must be >= 0 and the floor in [0, 1] (abs %g, rel %g, "
                  "time %g, floor %g)", opt->abs_tol, opt->rel_tol, opt->time_tol, opt->floor_frac);
         return SX_ERR_INPUT;
     }
-    size_t total = list_columns(topo, NULL);
+    size_t total = sx_compare_columns(topo, NULL);
     sx_compare_column *all = calloc(total, sizeof *all);
+    double *est = calloc(total, sizeof *est);
     sx_compare_diff *d = calloc(1, sizeof *d);
-    if (all == NULL || d == NULL) {
+    if (all == NULL || d == NULL || est == NULL) {
         free(all);
+        free(est);
         free(d);
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }
-    list_columns(topo, all);
-    sx_status st = check_finite(a, topo, "run A", all, total, err, errlen);
-    if (st == SX_OK) {
-        st = check_finite(b, topo, "run B", all, total, err, errlen);
-    }
-    for (size_t k = 1; st == SX_OK && k < a->rows; k++) {
-        if (!(a->t[k] > a->t[k - 1])) {
-            snprintf(err, errlen, "run A: row %zu: t = %.17g; expected times increasing", k + 1,
-                     a->t[k]);
-            st = SX_ERR_INPUT;
-        }
-    }
-    for (size_t k = 1; st == SX_OK && k < b->rows; k++) {
-        if (!(b->t[k] > b->t[k - 1])) {
-            snprintf(err, errlen, "run B: row %zu: t = %.17g; expected times increasing", k + 1,
-                     b->t[k]);
-            st = SX_ERR_INPUT;
-        }
-    }
+    sx_compare_columns(topo, all);
+    const sx_compare_input *in[2] = {ina, inb};
+    sx_compare_input fine;
+    sx_result *made = NULL;
+    sx_text notes = {0};
+    sx_status st = check_run(ina, all, total, err, errlen);
+    st = st == SX_OK ? check_run(inb, all, total, err, errlen) : st;
+    st = st == SX_OK ? check_globs("--columns", opt->columns, all, total, err, errlen) : st;
+    st = st == SX_OK ? check_required(in, all, total, opt->require, err, errlen) : st;
     d->units = topo->units;
     d->rows_a = a->rows;
     d->rows_b = b->rows;
+    d->stop_a = ina->has_stop_row;
+    d->stop_b = inb->has_stop_row;
     d->t_stop_a = a->t[a->rows - 1];
     d->t_stop_b = b->t[b->rows - 1];
     d->theta_stop_a = a->theta[a->rows - 1];
     d->theta_stop_b = b->theta[b->rows - 1];
+    for (size_t c = 0; c < total; c++) {
+        est[c] = NAN;
+    }
+    if (st == SX_OK && opt->interpolate) {
+        st = resample_finer(in, topo, opt, &fine, &made, est, d, err, errlen);
+        if (st == SX_OK) {
+            in[d->resampled - 1] = &fine;
+            sx_text_printf(&notes, "%s resampled (GSL cspline) onto %zu times of %s\n",
+                           in[d->resampled - 1]->label, made->rows - (size_t)fine.has_stop_row,
+                           in[2 - d->resampled]->label);
+        }
+    }
+    a = in[0]->result;
+    b = in[1]->result;
     if (st == SX_OK) {
-        st = match_rows(a, b, opt, d, err, errlen);
+        st = match_rows(in[0], in[1], opt, d, err, errlen);
     }
     if (st == SX_OK) {
-        /* The groups' peaks over every column, selected or not: the floors do not
-         * depend on --columns. */
+        /* The groups' peaks over every column both runs have, selected or not: the floors
+         * do not depend on --columns. */
         d->floor_frac = opt->floor_frac;
+        d->rel_tol = opt->rel_tol;
         for (size_t c = 0; c < total; c++) {
+            if (!has_column(in[0], c) || !has_column(in[1], c)) {
+                continue;
+            }
             double *peak = &d->group_peak[all[c].group];
             size_t first = all[c].kind == SX_COMPARE_KIND_STOP_TIME ? d->matched - 1 : 0;
             for (size_t k = first; k < d->matched; k++) {
@@ -366,47 +684,45 @@ sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
                                          fabs(sx_compare_value(b, &all[c], d->pair_b[k]))));
             }
         }
-        /* Select columns; every glob must select at least one column. */
+        for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
+            d->group_abs[g] = isnan(opt->group_abs[g]) ? opt->abs_tol : opt->group_abs[g];
+        }
+        note_missing(&notes, in[0], all, total, opt->columns);
+        note_missing(&notes, in[1], all, total, opt->columns);
+        if (!d->stop_pair) {
+            sx_text_printf(&notes, "no stop row flagged in %s: the stop rows are not compared "
+                           "(t_stop left out, stop_err nan)\n",
+                           !d->stop_a && !d->stop_b ? "either run"
+                           : !d->stop_a           ? in[0]->label
+                                                  : in[1]->label);
+        }
+        /* Select columns both runs have. */
         size_t n = 0;
         for (size_t c = 0; c < total; c++) {
-            if (sx_compare_glob_match(opt->columns, all[c].name)) {
+            if (sx_compare_glob_match(opt->columns, all[c].name) && has_column(in[0], c) &&
+                has_column(in[1], c)) {
+                all[c].interp_est = est[c];
                 all[n++] = all[c];
-            }
-        }
-        if (opt->columns != NULL && *opt->columns) {
-            const char *p = opt->columns;
-            while (*p && st == SX_OK) {
-                const char *comma = strchr(p, ',');
-                size_t len = comma ? (size_t)(comma - p) : strlen(p);
-                char pat[128];
-                if (len == 0 || len >= sizeof pat) {
-                    snprintf(err, errlen, "--columns: empty or over-long glob in '%s'",
-                             opt->columns);
-                    st = SX_ERR_INPUT;
-                    break;
-                }
-                memcpy(pat, p, len);
-                pat[len] = '\0';
-                int hit = 0;
-                for (size_t c = 0; c < n && !hit; c++) {
-                    hit = fnmatch(pat, all[c].name, 0) == 0;
-                }
-                if (!hit) {
-                    snprintf(err, errlen,
-                             "--columns: '%s' matches no column; expected e.g. theta, "
-                             "i_12_x, k_1_fy, *_mag, prism_x, drive_force, base_*, t_stop",
-                             pat);
-                    st = SX_ERR_INPUT;
-                }
-                p += len + (comma != NULL);
             }
         }
         d->columns = all;
         d->column_count = n;
         all = NULL;
+        if (n == 0) {
+            snprintf(err, errlen, "%s and %s have no selected column in common", in[0]->label,
+                     in[1]->label);
+            st = SX_ERR_INPUT;
+        }
     }
     free(all);
+    free(est);
+    d->notes = notes.s;
+    if (notes.failed && st == SX_OK) {
+        snprintf(err, errlen, "out of memory");
+        st = SX_ERR_NOMEM;
+    }
     if (st != SX_OK) {
+        sx_result_destroy(made);
         sx_compare_diff_destroy(d);
         return st;
     }
@@ -414,7 +730,7 @@ sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
     for (size_t c = 0; c < d->column_count; c++) {
         sx_compare_column *col = &d->columns[c];
         const sx_compare_tolerance *tol = find_tolerance(opt, col->name);
-        col->abs_tol = tol ? tol->abs_tol : opt->abs_tol;
+        col->abs_tol = tol ? tol->abs_tol : d->group_abs[col->group];
         col->rel_tol = tol ? tol->rel_tol : opt->rel_tol;
         col->floor = opt->floor_frac * d->group_peak[col->group];
         column_stats(a, b, d, col);
@@ -423,8 +739,17 @@ sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
             d->failed_columns++;
         }
     }
+    sx_result_destroy(made);
     *out = d;
     return SX_OK;
+}
+
+sx_status sx_compare_diff_results(const sx_result *a, const sx_result *b,
+                                  const sx_topology *topo, const sx_compare_diff_options *opt,
+                                  sx_compare_diff **out, char *err, size_t errlen)
+{
+    const sx_compare_input ia = {a, NULL, 1, "run A", NULL}, ib = {b, NULL, 1, "run B", NULL};
+    return sx_compare_diff_inputs(&ia, &ib, topo, opt, out, err, errlen);
 }
 
 sx_status sx_compare_diff_dirs(const char *dir_a, const char *dir_b,
@@ -432,24 +757,38 @@ sx_status sx_compare_diff_dirs(const char *dir_a, const char *dir_b,
                                char *err, size_t errlen)
 {
     *out = NULL;
-    sx_result *a = NULL, *b = NULL;
-    sx_topology *ta = NULL, *tb = NULL;
-    sx_status st = sx_result_read(dir_a, &a, &ta, err, errlen);
-    if (st == SX_OK) {
-        st = sx_result_read(dir_b, &b, &tb, err, errlen);
-    }
-    if (st == SX_OK && ta->units != tb->units) {
+    int ua = sx_compare_foreign_units(dir_a), ub = sx_compare_foreign_units(dir_b);
+    if (ua > 0 && ub > 0 && ua != ub) {
         snprintf(err, errlen, "%s has %d units, %s has %d; expected the same mechanism", dir_a,
-                 ta->units, dir_b, tb->units);
-        st = SX_ERR_INPUT;
+                 ua, dir_b, ub);
+        return SX_ERR_INPUT;
+    }
+    sx_topology *topo = sx_topology_create(ua > 0 ? ua : ub > 0 ? ub : 1);
+    const size_t n = topo != NULL ? sx_compare_columns(topo, NULL) : 0;
+    unsigned char *present = topo != NULL ? malloc(2 * n) : NULL;
+    if (present == NULL) {
+        sx_topology_destroy(topo);
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    sx_result *r[2] = {NULL, NULL};
+    char extra[2][1024];
+    sx_compare_input in[2];
+    const char *dirs[2] = {dir_a, dir_b};
+    sx_status st = SX_OK;
+    for (int k = 0; k < 2 && st == SX_OK; k++) {
+        int stop = 0;
+        st = sx_compare_foreign_read(dirs[k], topo, &r[k], present + k * n, &stop, extra[k],
+                                     sizeof extra[k], err, errlen);
+        in[k] = (sx_compare_input){r[k], present + k * n, stop, dirs[k], extra[k]};
     }
     if (st == SX_OK) {
-        st = sx_compare_diff_results(a, b, ta, opt, out, err, errlen);
+        st = sx_compare_diff_inputs(&in[0], &in[1], topo, opt, out, err, errlen);
     }
-    sx_result_destroy(a);
-    sx_result_destroy(b);
-    sx_topology_destroy(ta);
-    sx_topology_destroy(tb);
+    sx_result_destroy(r[0]);
+    sx_result_destroy(r[1]);
+    sx_topology_destroy(topo);
+    free(present);
     return st;
 }
 
@@ -480,18 +819,38 @@ void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top)
 {
     fprintf(out,
             "%s: %zu of %zu columns out of tolerance; %zu matched rows (A %zu rows, B %zu rows, "
-            "%zu + %zu unmatched after the other's stop)\n",
+            "%zu + %zu without a partner: outside the other's span or of the finer run)\n",
             d->pass ? "PASS" : "FAIL", d->failed_columns, d->column_count, d->matched, d->rows_a,
             d->rows_b, d->unmatched_a, d->unmatched_b);
-    fprintf(out, "stop: A t = %.10g theta = %.10g, B t = %.10g theta = %.10g, dt_stop = %.3e s\n",
-            d->t_stop_a, d->theta_stop_a, d->t_stop_b, d->theta_stop_b, d->t_stop_b - d->t_stop_a);
+    if (d->stop_pair) {
+        fprintf(out,
+                "stop: A t = %.10g theta = %.10g, B t = %.10g theta = %.10g, dt_stop = %.3e s\n",
+                d->t_stop_a, d->theta_stop_a, d->t_stop_b, d->theta_stop_b,
+                d->t_stop_b - d->t_stop_a);
+    } else {
+        fprintf(out, "stop: not compared (A %s, B %s); last rows A t = %.10g, B t = %.10g\n",
+                d->stop_a ? "flags its stop row" : "flags none",
+                d->stop_b ? "flags its stop row" : "flags none", d->t_stop_a, d->t_stop_b);
+    }
+    for (const char *p = d->notes; p != NULL && *p;) {
+        size_t len = strcspn(p, "\n");
+        fprintf(out, "note: %.*s\n", (int)len, p);
+        p += len + (p[len] == '\n');
+    }
     if (top == 0) {
         return;
     }
-    fprintf(out, "floors (rel applies to at least %g of the group's peak):", d->floor_frac);
+    fprintf(out, "verdict: |a-b| <= max(ABS_g, R * max(|a|, |b|, F * P_g)), R = %g, F = %g\n",
+            d->rel_tol, d->floor_frac);
+    fprintf(out, "floors F * P_g:");
     for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
         fprintf(out, " %s %.3g %s%s", group_names[g][0], d->floor_frac * d->group_peak[g],
                 group_names[g][1], g + 1 < SX_COMPARE_GROUP_COUNT ? "," : "\n");
+    }
+    fprintf(out, "ABS_g (tolerance-file entries aside):");
+    for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
+        fprintf(out, " %s %.3g %s%s", group_names[g][0], d->group_abs[g], group_names[g][1],
+                g + 1 < SX_COMPARE_GROUP_COUNT ? "," : "\n");
     }
     const sx_compare_column **order = malloc(d->column_count * sizeof *order);
     if (order == NULL) {
@@ -504,14 +863,18 @@ void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top)
     if (top > d->column_count) {
         top = d->column_count;
     }
-    fprintf(out, "%-12s %-4s %10s %10s %9s %9s %10s %10s %10s %9s %6s\n", "column", "ok",
+    fprintf(out, "%-12s %-4s %10s %10s %9s %9s %10s %10s %10s %9s %6s%s\n", "column", "ok",
             "max_abs", "rel_peak", "t_max", "theta_max", "rms", "stop_err", "peak", "ratio",
-            "fails");
+            "fails", d->resampled ? "     interp" : "");
     for (size_t k = 0; k < top; k++) {
         const sx_compare_column *c = order[k];
-        fprintf(out, "%-12s %-4s %10.3e %10.3e %9.5f %9.5f %10.3e %10.3e %10.3e %9.3g %6zu\n",
+        fprintf(out, "%-12s %-4s %10.3e %10.3e %9.5f %9.5f %10.3e %10.3e %10.3e %9.3g %6zu",
                 c->name, c->pass ? "ok" : "FAIL", c->max_abs, c->max_rel_peak, c->max_t,
                 c->max_theta, c->rms, c->stop_err, c->peak, c->worst_ratio, c->fail_count);
+        if (d->resampled) {
+            fprintf(out, " %10.3e", c->interp_est);
+        }
+        fputc('\n', out);
     }
     free(order);
 }

@@ -26,6 +26,14 @@ sx_diff_cli_test(badglob 2 ${SX_DIFF_FIXTURES}/same-a ${SX_DIFF_FIXTURES}/off --
 sx_diff_cli_test(usage 2 ${SX_DIFF_FIXTURES}/same-a)
 sx_diff_cli_test(help 0 --help)
 
+# diff on another tool's results (foreign-style files generated from analytic runs)
+add_executable(test_compare_foreign test_foreign.c)
+target_link_libraries(test_compare_foreign PRIVATE sx_compare)
+target_include_directories(test_compare_foreign PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_test(NAME compare.diff.foreign
+         COMMAND test_compare_foreign ${PROJECT_SOURCE_DIR}/data/cases/units-1.ini
+                 ${CMAKE_CURRENT_BINARY_DIR}/diff-foreign)
+
 add_executable(test_compare_study test_study.c)
 target_link_libraries(test_compare_study PRIVATE sx_compare)
 target_include_directories(test_compare_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)

@@ -1,0 +1,17 @@
+/* diff_internal.h -- what diff.c, foreign.c and resample.c share (not public). */
+#ifndef SX_DIFF_INTERNAL_H
+#define SX_DIFF_INTERNAL_H
+
+#include "compare.h"
+
+/* The stored value of a column at a row, NULL for the derived ones (a joint's
+ * magnitude, t_stop). */
+double *sx_compare_slot(sx_result *r, const sx_compare_column *col, size_t row);
+
+/* A result with every stored value NaN and `rows` rows at the times t. */
+sx_result *sx_compare_nan_result(const sx_topology *topo, const double *t, size_t rows);
+
+/* present[] completed: a magnitude is present when its fx and fy are. */
+void sx_compare_present_derived(const sx_compare_column *all, size_t n, unsigned char *present);
+
+#endif /* SX_DIFF_INTERNAL_H */
