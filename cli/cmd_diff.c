@@ -32,11 +32,11 @@ static void diff_usage(FILE *out)
           "partner is a grid mismatch (exit 2) unless its run may be the finer: A with\n"
           "--subset, the run with more rows with --common-times (e.g. a 0.5 ms grid against a\n"
           "1 ms one, either first). --interpolate instead resamples the finer run onto the\n"
-          "other's times inside its span with GSL's natural cubic spline (error O(h^4) inside:\n"
-          "2.6e-11 on sin(20 t) at h = 0.5 ms; O(h^2) near the first and last rows; exact at\n"
-          "the knots; Steffen's method, 2e-6 there, is too coarse); the 'interp' column\n"
-          "estimates the error it adds, max |I_h - I_2h| against the spline on every other\n"
-          "row (an over-estimate: ~16x inside, ~4x at the ends).\n\n",
+          "other's times inside its span with GSL's cubic spline, 3 extrapolated knots beyond\n"
+          "each end keeping the natural end condition out (on sin(20 t) at h = 0.5 ms: error\n"
+          "2.6e-11 inside, O(h^4), 6.5e-8 at the ends; exact at the knots; Steffen's method,\n"
+          "2e-6, is too coarse); the 'interp' column estimates the error it adds, max |I_h -\n"
+          "I_2h| against the spline on every other row (an over-estimate: ~16x inside).\n\n",
           out);
     fputs("A value pair a, b passes when\n"
           "    |a-b| <= ABS_g   or   |a-b| <= R * max(|a|, |b|, F * P_g)\n"

@@ -269,18 +269,19 @@ sx_status sx_compare_foreign_read(const char *dir, const sx_topology *topo, sx_r
 int sx_compare_foreign_units(const char *dir);
 
 /* `in` resampled onto the m increasing times t (inside in's first and last rows) by
- * GSL's natural cubic spline (gsl_interp_cspline) of each present stored column over all
- * of in's rows (the stop row a knot like the others; a joint's magnitude from the
- * interpolated fx, fy). The spline, not Steffen's method: measured on sin(20 t) at h =
- * 0.5 ms, the spline's error is 2.6e-11 inside (O(h^4)) and 4.5e-6 in the first and last
- * 10 ms (the natural end condition, O(h^2)); Steffen's is 2e-6 everywhere, its limiter
- * flattening every extremum, too coarse for a diff at 1e-9. A kink (a force table's
- * breakpoint) rings over a few knots only (the spline's influence falls ~0.27x per
- * knot). At a knot the value is exact. estimate (NULL: not wanted;
- * [sx_compare_columns]) gets per column max_t |I_h(t) - I_2h(t)|, I_2h the spline on
- * every other row: an over-estimate of the added error where it converges (~16x inside,
- * ~4x at the ends); NaN for absent columns or fewer than 5 rows. SX_ERR_INPUT for fewer
- * than 3 rows or a time outside. */
+ * GSL's cubic spline (gsl_interp_cspline) of each present stored column over all of in's
+ * rows (the stop row a knot like the others; a joint's magnitude from the interpolated
+ * fx, fy), with 3 knots more beyond each end extrapolated by the cubic through the four
+ * end knots, which moves the natural end condition (y'' = 0, wrong for a motion that
+ * ends accelerating) out of the data. Measured on sin(20 t + 0.3) at h = 0.5 ms: 2.6e-11
+ * inside (O(h^4)), 6.5e-8 at the ends (4.5e-6 without the extra knots); Steffen's
+ * method, 2e-6 everywhere (its limiter flattens every extremum), is too coarse for a
+ * diff at 1e-9, hence the spline. A kink (a force table's breakpoint) rings over a few
+ * knots only (the spline's influence falls ~0.27x per knot). At a knot the value is
+ * exact. estimate (NULL: not wanted; [sx_compare_columns]) gets per column
+ * max_t |I_h(t) - I_2h(t)|, I_2h the same on every other row: an over-estimate of the
+ * added error where it converges (~16x inside); NaN for absent columns or fewer than 7
+ * rows. SX_ERR_INPUT for fewer than 4 rows or a time outside. */
 sx_status sx_compare_resample(const sx_result *in, const sx_topology *topo,
                               const unsigned char *present, const double *t, size_t m,
                               sx_result **out, double *estimate, char *err, size_t errlen);

@@ -8,15 +8,45 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Interpolate (x, y) of n knots at the m times t into v; 0 on a GSL failure. */
-static int interpolate(const double *x, const double *y, size_t n, const double *t, size_t m,
-                       double *v)
+enum { GHOSTS = 3 }; /* extrapolated knots beyond each end */
+
+/* The cubic through (x[0..3], y[0..3]) at t (Lagrange). */
+static double cubic_at(const double *x, const double *y, double t)
 {
-    gsl_interp *ip = gsl_interp_alloc(gsl_interp_cspline, n);
+    double v = 0.0;
+    for (int i = 0; i < 4; i++) {
+        double w = y[i];
+        for (int j = 0; j < 4; j++) {
+            w *= j == i ? 1.0 : (t - x[j]) / (x[i] - x[j]);
+        }
+        v += w;
+    }
+    return v;
+}
+
+/* Interpolate (x, y) of n >= 4 knots at the m times t into v; 0 on a GSL failure. The
+ * natural spline's end condition (y'' = 0) is wrong for a motion that ends
+ * accelerating (O(h^2) there); GHOSTS knots extrapolated on each side by the cubic
+ * through the four end knots move it out of the data, where its effect falls ~0.27x per
+ * knot. xs, ys: room for n + 2 GHOSTS. */
+static int interpolate(const double *x, const double *y, size_t n, const double *t, size_t m,
+                       double *v, double *xs, double *ys)
+{
+    const double hl = (x[3] - x[0]) / 3.0, hr = (x[n - 1] - x[n - 4]) / 3.0;
+    for (int g = 0; g < GHOSTS; g++) {
+        xs[g] = x[0] - hl * (GHOSTS - g);
+        ys[g] = cubic_at(x, y, xs[g]);
+        xs[GHOSTS + n + (size_t)g] = x[n - 1] + hr * (g + 1);
+        ys[GHOSTS + n + (size_t)g] = cubic_at(x + n - 4, y + n - 4, xs[GHOSTS + n + (size_t)g]);
+    }
+    memcpy(xs + GHOSTS, x, n * sizeof *x);
+    memcpy(ys + GHOSTS, y, n * sizeof *y);
+    const size_t ns = n + 2 * GHOSTS;
+    gsl_interp *ip = gsl_interp_alloc(gsl_interp_cspline, ns);
     gsl_interp_accel *acc = gsl_interp_accel_alloc();
-    int ok = ip != NULL && acc != NULL && gsl_interp_init(ip, x, y, n) == GSL_SUCCESS;
+    int ok = ip != NULL && acc != NULL && gsl_interp_init(ip, xs, ys, ns) == GSL_SUCCESS;
     for (size_t k = 0; ok && k < m; k++) {
-        ok = gsl_interp_eval_e(ip, x, y, t[k], acc, &v[k]) == GSL_SUCCESS;
+        ok = gsl_interp_eval_e(ip, xs, ys, t[k], acc, &v[k]) == GSL_SUCCESS;
     }
     gsl_interp_accel_free(acc);
     gsl_interp_free(ip);
@@ -47,9 +77,10 @@ sx_status sx_compare_resample(const sx_result *in, const sx_topology *topo,
     const size_t nh = (n + 1) / 2 + (n % 2 == 0);
     double *y = malloc((n + nh + m + m) * sizeof *y);
     double *xh = malloc(nh * sizeof *xh);
+    double *xs = malloc(2 * (n + 2 * GHOSTS) * sizeof *xs), *ys = xs + n + 2 * GHOSTS;
     sx_result *r = sx_compare_nan_result(topo, t, m);
     gsl_error_handler_t *old = gsl_set_error_handler_off();
-    sx_status st = all && y && xh && r ? SX_OK : SX_ERR_NOMEM;
+    sx_status st = all && y && xh && xs && r ? SX_OK : SX_ERR_NOMEM;
     if (st == SX_OK) {
         sx_compare_columns(topo, all);
     }
@@ -70,13 +101,13 @@ sx_status sx_compare_resample(const sx_result *in, const sx_topology *topo,
         for (size_t k = 0; k < nh; k++) {
             yh[k] = y[k + 1 < nh ? 2 * k : n - 1];
         }
-        if (!interpolate(in->t, y, n, t, m, v)) {
+        if (!interpolate(in->t, y, n, t, m, v, xs, ys)) {
             snprintf(err, errlen, "resample: column '%s': GSL's cubic spline failed", all[c].name);
             st = SX_ERR_NUMERIC;
             break;
         }
         double est = NAN;
-        if (estimate != NULL && nh >= 3 && interpolate(xh, yh, nh, t, m, vh)) {
+        if (estimate != NULL && nh >= 4 && interpolate(xh, yh, nh, t, m, vh, xs, ys)) {
             est = 0.0;
             for (size_t k = 0; k < m; k++) {
                 est = fmax(est, fabs(v[k] - vh[k]));
@@ -102,6 +133,7 @@ sx_status sx_compare_resample(const sx_result *in, const sx_topology *topo,
     free(all);
     free(y);
     free(xh);
+    free(xs);
     if (st != SX_OK) {
         sx_result_destroy(r);
         return st;

@@ -33,6 +33,10 @@ target_include_directories(test_compare_foreign PRIVATE ${PROJECT_SOURCE_DIR}/te
 add_test(NAME compare.diff.foreign
          COMMAND test_compare_foreign ${PROJECT_SOURCE_DIR}/data/cases/units-1.ini
                  ${CMAKE_CURRENT_BINARY_DIR}/diff-foreign)
+# the same from the CLI: exit codes, notes, --require, FILE:LINE errors, grids, floors
+add_test(NAME compare.diff.foreign-cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diff_foreign_cli.sh $<TARGET_FILE:scissor-xval>
+                 ${PROJECT_SOURCE_DIR}/data/cases)
 
 add_executable(test_compare_study test_study.c)
 target_link_libraries(test_compare_study PRIVATE sx_compare)

@@ -392,8 +392,8 @@ static void test_globs(const sx_topology *topo)
 
 /* The resampler against a known smooth function: theta = sin(20 t + 0.3) and a hinge
  * x = cos(15 t) sampled every h on [0, 0.2] s, resampled onto times between the knots:
- * inside [0.02, 0.18] the error falls as h^4 and is below the estimate; near the ends
- * (natural spline, O(h^2)) too it is below the estimate. */
+ * inside [0.02, 0.18] the error falls as h^4 and is below the estimate; with the ends
+ * too. */
 static double resample_case(const sx_topology *topo, double h, double lo, double hi,
                             double *estimate)
 {
@@ -463,9 +463,10 @@ static void test_resample(const sx_topology *topo)
     sx_test_true(e1 / e2 > 12.0, "error ratio %.2f at h / 2, expected ~16", e1 / e2);
     sx_test_true(e2 < 1e-10 && est2 < 1e-9, "inside at 0.5 ms: error %.3e, estimate %.3e", e2,
                  est2);
-    /* the whole span, the ends included: still below the estimate */
+    /* the whole span, the ends included: still below the estimate, and the ghost knots
+     * keep the natural end condition out (measured 6.5e-8; 4.5e-6 without them) */
     e1 = resample_case(topo, 5e-4, 0.0, 0.2, &est1);
-    sx_test_true(e1 < 1e-5, "with the ends at 0.5 ms: error %.3e", e1);
+    sx_test_true(e1 < 2e-7, "with the ends at 0.5 ms: error %.3e", e1);
 }
 
 int main(int argc, char **argv)
