@@ -259,7 +259,8 @@ int sx_compare_glob_match(const char *globs, const char *name);
 /* Read a run directory into *out (on its own times; NaN in the columns it lacks):
  * present[sx_compare_columns(topo)] gets 1 for each column it has (t_stop: the stop
  * row flagged), *has_stop_row 1 when its last row is its stop instant, extra (NULL:
- * not wanted) "FILE: NAME, ..." of its columns of no name of ours. */
+ * not wanted) "FILE: NAME, ..." of its columns of no name of ours. Columns naming
+ * another unit count than topo's (sx_compare_foreign_units) are bad input. */
 sx_status sx_compare_foreign_read(const char *dir, const sx_topology *topo, sx_result **out,
                                   unsigned char *present, int *has_stop_row, char *extra,
                                   size_t extra_len, char *err, size_t errlen);

@@ -253,6 +253,15 @@ static void test_files(const sx_result *r1, const sx_result *r05, const sx_topol
                      "NaN where absent, the values where present");
     }
     sx_result_destroy(fr);
+    /* another unit count than the topology's is bad input */
+    sx_topology *t3 = sx_topology_create(3);
+    unsigned char *p3 = calloc(sx_compare_columns(t3, NULL), 1);
+    sx_test_true(sx_compare_foreign_read(f, t3, &fr, p3, &stop, NULL, 0, err, sizeof err) ==
+                         SX_ERR_INPUT &&
+                     fr == NULL && strstr(err, "name 1 units (k_1); expected 3") != NULL,
+                 "units: %s", err);
+    free(p3);
+    sx_topology_destroy(t3);
     free(present);
 
     /* 3. a 0.5 ms grid against a 1 ms one, either first: a mismatch without
