@@ -223,7 +223,8 @@ const sx_compare_column *sx_compare_diff_find(const sx_compare_diff *d, const ch
  * the groups and the `top` worst columns (by worst_ratio) as a table. */
 void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top);
 
-/* Write every column's statistics as CSV (one header line, %.17g) to dir/name. */
+/* Write every column's statistics as CSV (one header line, %.17g) to dir/name; the last
+ * column interp_est (nan without resampling). */
 sx_status sx_compare_diff_write_csv(const sx_compare_diff *d, const char *dir, const char *name,
                                     char *err, size_t errlen);
 

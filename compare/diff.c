@@ -882,7 +882,7 @@ void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top)
 sx_status sx_compare_diff_write_csv(const sx_compare_diff *d, const char *dir, const char *name,
                                     char *err, size_t errlen)
 {
-    size_t cap = 512 + d->column_count * 400, len = 0;
+    size_t cap = 512 + d->column_count * 440, len = 0;
     char *buf = malloc(cap);
     if (buf == NULL) {
         snprintf(err, errlen, "out of memory");
@@ -890,17 +890,18 @@ sx_status sx_compare_diff_write_csv(const sx_compare_diff *d, const char *dir, c
     }
     len += (size_t)snprintf(buf + len, cap - len,
                             "column,file,max_abs,t_at_max,theta_at_max,peak,max_rel_peak,rms,"
-                            "stop_err,abs_tol,rel_tol,floor,worst_ratio,fail_count,pass\n");
+                            "stop_err,abs_tol,rel_tol,floor,worst_ratio,fail_count,pass,"
+                            "interp_est\n");
     for (size_t c = 0; c < d->column_count && len < cap; c++) {
         const sx_compare_column *col = &d->columns[c];
         len += (size_t)snprintf(buf + len, cap - len,
                                 "%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                                "%.17g,%.17g,%zu,%d\n",
+                                "%.17g,%.17g,%zu,%d,%.17g\n",
                                 col->name, sx_result_file_names[col->file], col->max_abs, col->max_t,
                                 col->max_theta, col->peak, col->max_rel_peak, col->rms,
                                 col->stop_err, col->abs_tol, col->rel_tol, col->floor,
                                 col->worst_ratio,
-                                col->fail_count, col->pass);
+                                col->fail_count, col->pass, col->interp_est);
     }
     sx_status st = sx_write_file_atomic(dir, name, buf, err, errlen);
     free(buf);
