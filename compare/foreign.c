@@ -339,9 +339,6 @@ sx_status sx_compare_foreign_read(const char *dir, const sx_topology *topo, sx_r
         for (int c = 0; c < tab[i].cols && st == SX_OK; c++) {
             map[i][c] = -1;
             if (strcmp(tab[i].names[c], "t") == 0) {
-                if (c != 0) {
-                    map[i][c] = -3; /* t, moved to column 0 below */
-                }
                 has_t++;
                 continue;
             }
