@@ -18,6 +18,17 @@ sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
                                   sx_compare_run_info *info, struct cJSON **summary,
                                   char *err, size_t errlen);
 
+/* One run of mujoco for compare's ladders. setting: the fixed step dt, s. variant: "rk4",
+ * "euler", "implicit" (the tuned settings) or "defaults" (MuJoCo's own settings, Euler).
+ * Fills info (memset first): label ("mujoco-rk4-dt0.00025"), dt, wall_time (the run
+ * alone), t_stop, stopped_at_theta, constraint_separation (largest connect violation,
+ * m), energy_residual, steps, settings (one line); *summary (may be NULL) from
+ * sx_mujoco_summary_json with tool "scissor-xval compare". */
+sx_status sx_compare_model_mujoco(const sx_case *c, const sx_topology *topo,
+                                  double setting, const char *variant, sx_result *out,
+                                  sx_compare_run_info *info, struct cJSON **summary,
+                                  char *err, size_t errlen);
+
 /* Write a run's directory under opt->output_dir (nothing without one): the result
  * files and its summary.json (the model's own builder, plus opt->decorate_summary's
  * blocks). Takes (frees) the summary. */

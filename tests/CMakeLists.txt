@@ -28,6 +28,7 @@ add_subdirectory(fuzz)
 foreach(module odesim clearance compare)
   add_subdirectory(${module})
 endforeach()
+add_subdirectory(mujoco)
 
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})

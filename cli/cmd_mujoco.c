@@ -1,0 +1,176 @@
+/* cmd_mujoco.c -- scissor-xval mujoco: solve a case with the MuJoCo model. */
+#include "commands.h"
+#include "mechanism.h"
+#include "mujocosim.h"
+
+#include <cjson/cJSON.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+static void show_progress(void *ctx, double t, long steps)
+{
+    const sx_case *c = ctx;
+    fprintf(stderr, "\rmujoco: t = %.3f s of at most %g s, %ld steps", t, c->t_end, steps);
+    fflush(stderr);
+}
+
+static void mujoco_usage(FILE *out)
+{
+    fputs("usage: scissor-xval mujoco CASE [-o DIR] [--dt DT] [--integrator rk4|euler|implicit]\n"
+          "                            [--settings tuned|defaults] [--no-write] [-q]\n\n"
+          "Simulate the case with MuJoCo (a kinematic tree of the poles, the loops closed by\n"
+          "connect equality constraints; mujoco/README.md) and write trajectory.csv,\n"
+          "hinges.csv, forces.csv and summary.json into DIR (default out/mujoco).\n\n"
+          "options:\n"
+          "  -o, --output DIR   output directory (default out/mujoco)\n"
+          "  --dt DT            fixed step, s (default 2.5e-4)\n"
+          "  --integrator I     rk4 (default), euler (MuJoCo's default) or implicit\n"
+          "  --settings S       tuned (default: nearly hard constraints, Newton at tolerance\n"
+          "                     1e-14) or defaults (MuJoCo's own solref/solimp/solver: what\n"
+          "                     a plain model gets; the motion is visibly wrong)\n"
+          "  --no-write         solve but write nothing\n"
+          "  -q, --quiet        no summary on stdout\n"
+          "  -h, --help         this text\n\n"
+          "DT must divide the sample interval into whole steps or be a whole multiple of it,\n"
+          "and the run may take at most 1e9 steps. [drive] mode = motion is refused.\n\n"
+          "exit status: 0 ok, 1 solver or output failure, 2 bad input or usage (a case key\n"
+          "the engine does not model included), 130 interrupted (SIGINT/SIGTERM; nothing\n"
+          "half-written).\n",
+          out);
+}
+
+static int write_summary(const char *dir, const sx_case *c, const sx_mujoco_options *opt,
+                         const sx_mujoco_stats *stats, const sx_topology *topo,
+                         const sx_result *res)
+{
+    cJSON *root = sx_mujoco_summary_json("scissor-xval " SX_VERSION, c, topo, opt, stats, res);
+    if (root != NULL) {
+        sx_cli_clearance_summary(root, c, res);
+    }
+    char err[SX_ERRLEN];
+    sx_status s = sx_cli_write_summary(root, dir, err, sizeof err);
+    cJSON_Delete(root);
+    if (s != SX_OK) {
+        sx_cli_error("%s", err);
+        return sx_status_exit_code(s);
+    }
+    return 0;
+}
+
+int sx_cmd_mujoco(int argc, char **argv)
+{
+    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_INTEGRATOR, OPT_SETTINGS };
+    static const struct option longopts[] = {
+        SX_CLI_COMMON_LONGOPTS,
+        SX_CLI_NO_WRITE_LONGOPT,
+        {"dt", required_argument, NULL, OPT_DT},
+        {"integrator", required_argument, NULL, OPT_INTEGRATOR},
+        {"settings", required_argument, NULL, OPT_SETTINGS},
+        {NULL, 0, NULL, 0}};
+    sx_cli_common co = {.output = "out/mujoco"};
+    sx_mujoco_options opt = sx_mujoco_default_options();
+    int ch;
+    optind = 1;
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
+        switch (ch) {
+        case OPT_DT:
+            if (!sx_cli_parse_positive("--dt", optarg, &opt.dt)) {
+                return 2;
+            }
+            break;
+        case OPT_INTEGRATOR:
+            if (!sx_mujoco_integrator_parse(optarg, &opt.integrator)) {
+                sx_cli_error("--integrator: expected rk4, euler or implicit, got '%s'", optarg);
+                return 2;
+            }
+            break;
+        case OPT_SETTINGS:
+            if (!sx_mujoco_settings_parse(optarg, &opt.settings)) {
+                sx_cli_error("--settings: expected tuned or defaults, got '%s'", optarg);
+                return 2;
+            }
+            break;
+        case 'h':
+            mujoco_usage(stdout);
+            return 0;
+        default:
+            mujoco_usage(stderr);
+            return 2;
+        }
+    }
+    if (optind != argc - 1) {
+        sx_cli_error("mujoco: expected exactly one CASE file");
+        mujoco_usage(stderr);
+        return 2;
+    }
+    const char *case_path = argv[optind], *dir = co.output;
+    char err[SX_ERRLEN];
+    sx_case c;
+    int rc = sx_cli_read_case(case_path, &c);
+    if (rc != 0) {
+        return rc;
+    }
+    if (sx_mujoco_check_case(&c, err, sizeof err) != SX_OK ||
+        sx_mujoco_dt_check(&c, opt.dt, err, sizeof err) != SX_OK) {
+        sx_cli_error("%s: %s", case_path, err);
+        return 2;
+    }
+    if (!co.no_write && (rc = sx_cli_output_ready(dir)) != 0) {
+        return rc;
+    }
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
+    if (res == NULL) {
+        sx_topology_destroy(topo);
+        sx_cli_error("out of memory");
+        return 1;
+    }
+    sx_mujoco_stats stats;
+    const int tty = isatty(STDERR_FILENO);
+    if (tty) {
+        opt.progress = show_progress;
+        opt.progress_ctx = &c;
+    }
+    sx_interrupt_install();
+    sx_status st = sx_mujoco_run(&c, topo, &opt, res, &stats, err, sizeof err);
+    if (tty && stats.steps >= 1024) {
+        fputs("\r\033[K", stderr);
+    }
+    if (st != SX_OK) {
+        fprintf(stderr, "%s: %s\n", c.path, err);
+        rc = sx_status_exit_code(st);
+        goto done;
+    }
+    if (!co.no_write) {
+        st = sx_result_write(res, topo, dir, err, sizeof err);
+        if (st != SX_OK) {
+            sx_cli_error("%s", err);
+            rc = sx_status_exit_code(st);
+            goto done;
+        }
+        if ((rc = write_summary(dir, &c, &opt, &stats, topo, res)) != 0) {
+            goto done;
+        }
+    }
+    if (!co.quiet) {
+        char line[256];
+        sx_mujoco_settings_line(&opt, line, sizeof line);
+        printf("mujoco %s: %s, %s\n", case_path, stats.version, line);
+        printf("  stop: %s at t = %.9g s, theta = %.9g rad, omega = %.9g rad/s\n",
+               stats.stop_reason == SX_MUJOCO_STOP_THETA ? "theta_stop" : "t_end", stats.t_stop,
+               stats.theta_stop, stats.omega_stop);
+        printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.peak_force,
+               topo->joints[stats.peak_force_joint].name, stats.peak_force_t);
+        printf("  checks: constraint violation %.3g m (%s), energy residual %.3g, K0 residual "
+               "%.3g N, MuJoCo warnings %ld\n",
+               stats.max_violation, topo->joints[stats.max_violation_joint].name,
+               stats.energy_residual, stats.k0_residual_max, stats.warnings);
+        printf("  %ld steps, %.3g us/step%s%s\n", stats.steps, stats.us_per_step,
+               co.no_write ? "" : "; wrote ", co.no_write ? "" : dir);
+    }
+done:
+    sx_result_destroy(res);
+    sx_topology_destroy(topo);
+    return rc;
+}

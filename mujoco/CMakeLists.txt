@@ -1,0 +1,19 @@
+# The MuJoCo model of the chain (libmujoco 2.2.2, Debian libmujoco-dev). Never links
+# analytic/ or odesim/ (the models stay apart). Only this folder is on the include path
+# (never the project root: <mujoco/mujoco.h> must be the library's).
+find_package(mujoco CONFIG REQUIRED)
+# Debian's 2.2.2 config names /usr/include/libqhull_r/ (a build-time path, absent unless
+# libqhull-dev is installed) as an include directory: keep only the paths that exist.
+get_target_property(sx_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(sx_mujoco_existing)
+foreach(dir IN LISTS sx_mujoco_includes)
+  if(EXISTS "${dir}")
+    list(APPEND sx_mujoco_existing "${dir}")
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${sx_mujoco_existing}")
+
+add_library(sx_mujoco STATIC options.c model.c run.c summary.c)
+target_include_directories(sx_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sx_mujoco PUBLIC sx_mechanism PRIVATE mujoco::mujoco PkgConfig::CJSON
+                      ${MATH_LIBRARY})

@@ -1,0 +1,412 @@
+/* model.c -- the chain as MJCF (generated in memory, loaded from a virtual file), the
+ * tuning through the API, the passive callback that applies the drive and the tip
+ * loads, and MuJoCo's error handler routed into the project's error path. */
+#include "mujoco_internal.h"
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Exported by libmujoco 2.2.2 but missing from its header (public from 2.3 on). */
+void mj_implicit(const mjModel *m, mjData *d);
+
+#define MJCF_NAME "scissor-xval-chain.xml"
+
+/* ------------------------------------------------------------ MJCF text */
+
+static void quat_z(double angle, double q[4])
+{
+    q[0] = cos(0.5 * angle);
+    q[1] = 0.0;
+    q[2] = 0.0;
+    q[3] = sin(0.5 * angle);
+}
+
+/* Opening tag of pole p's body (its frame: origin at the centre k_t, X along the pole),
+ * placed relative to its parent (the previous pole, or the world for a_1). */
+static void pole_body_open(sx_text *x, const sx_case *c, const sx_topology *topo, int p)
+{
+    const double th = c->theta0, l = c->pole_length;
+    const sx_pole *pole = &topo->poles[p];
+    double pos[2], ang;
+    double centre[2];
+    sx_reference_point(c, topo, th, pole->middle, centre);
+    if (p == 0) {
+        pos[0] = centre[0];
+        pos[1] = centre[1];
+        ang = sx_reference_pole_angle(pole, th);
+    } else {
+        const sx_pole *par = &topo->poles[p - 1];
+        double pc[2];
+        sx_reference_point(c, topo, th, par->middle, pc);
+        const double pa = sx_reference_pole_angle(par, th);
+        const double dx = centre[0] - pc[0], dy = centre[1] - pc[1];
+        pos[0] = cos(pa) * dx + sin(pa) * dy; /* R(-pa) (centre - parent centre) */
+        pos[1] = -sin(pa) * dx + cos(pa) * dy;
+        ang = sx_reference_pole_angle(pole, th) - pa;
+    }
+    double q[4];
+    quat_z(ang, q);
+    sx_text_printf(x, "<body name=\"%s\" pos=\"%.17g %.17g 0\" quat=\"%.17g 0 0 %.17g\">\n",
+                   pole->name, pos[0], pos[1], q[0], q[3]);
+    /* a_1's hinge j_11 at its start (to the world), a_(t+1)'s j_t2 at its start (to b_t),
+     * b_t's k_t at its centre (to a_t) */
+    const double hinge_x = pole->family == SX_POLE_A ? -0.5 * l : 0.0;
+    sx_text_printf(x, "<joint name=\"h_%s\" type=\"hinge\" axis=\"0 0 1\" pos=\"%.17g 0 0\"",
+                   pole->name, hinge_x);
+    if (pole->family == SX_POLE_B && (c->pivot_stiffness != 0.0 || c->pivot_damping != 0.0)) {
+        /* q = theta_ref - theta (b_t turns by -theta relative to a_t), so the spring
+         * -k (theta - theta_free) is the joint's -k (q - (theta_ref - theta_free)) */
+        sx_text_printf(x, " stiffness=\"%.17g\" damping=\"%.17g\" springref=\"%.17g\"",
+                       c->pivot_stiffness, c->pivot_damping, th - c->pivot_free_angle);
+    }
+    sx_text_printf(x, "/>\n");
+    const double m = c->pole_mass, r = c->pole_radius;
+    const double jt = sx_case_pole_inertia(c);
+    sx_text_printf(x, "<inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n",
+                   m, 0.5 * m * r * r, jt, jt);
+    sx_text_printf(x, "<site name=\"%s_start\" pos=\"%.17g 0 0\"/>\n", pole->name, -0.5 * l);
+    sx_text_printf(x, "<site name=\"%s_end\" pos=\"%.17g 0 0\"/>\n", pole->name, 0.5 * l);
+    sx_text_printf(x, "<site name=\"%s_mid\" pos=\"0 0 0\"/>\n", pole->name);
+}
+
+char *sx_mujoco_mjcf(const sx_case *c, const sx_mujoco_options *opt)
+{
+    sx_topology *topo = sx_topology_create(c->units);
+    if (topo == NULL) {
+        return NULL;
+    }
+    const int tuned = opt->settings == SX_MUJOCO_TUNED;
+    static const char *const integ[] = {"RK4", "Euler", "implicit"};
+    sx_text x = {0};
+    sx_text_printf(&x, "<mujoco model=\"scissor-xval\">\n<compiler angle=\"radian\"/>\n");
+    sx_text_printf(&x, "<option timestep=\"%.17g\" integrator=\"%s\" gravity=\"%.17g %.17g 0\"",
+                   opt->dt, integ[opt->integrator], c->gravity[0], c->gravity[1]);
+    if (tuned) {
+        sx_text_printf(&x, " solver=\"Newton\" tolerance=\"%g\" iterations=\"%d\"",
+                       SX_MUJOCO_TOLERANCE, SX_MUJOCO_ITERATIONS);
+    }
+    sx_text_printf(&x, ">\n<flag contact=\"disable\" energy=\"enable\"%s/>\n</option>\n",
+                   tuned ? " refsafe=\"disable\"" : "");
+    sx_text_printf(&x, "<worldbody>\n");
+    /* K0 on its slide along Y at i_11 */
+    double i11[2];
+    sx_reference_point(c, topo, c->theta0, sx_point_top(c->units, 0), i11);
+    const double mk = c->slider_mass > 0.0 ? c->slider_mass : SX_MUJOCO_K0_MASS;
+    sx_text_printf(&x, "<body name=\"K0\" pos=\"0 %.17g 0\">\n", i11[1]);
+    sx_text_printf(&x, "<joint name=\"slide\" type=\"slide\" axis=\"0 1 0\"/>\n");
+    sx_text_printf(&x, "<inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n",
+                   mk, 1e-3 * mk, 1e-3 * mk, 1e-3 * mk);
+    sx_text_printf(&x, "<site name=\"K0_i\" pos=\"0 0 0\"/>\n</body>\n");
+    for (int p = 0; p < topo->pole_count; p++) {
+        pole_body_open(&x, c, topo, p);
+    }
+    for (int p = 0; p < topo->pole_count; p++) {
+        sx_text_printf(&x, "</body>\n");
+    }
+    sx_text_printf(&x, "</worldbody>\n<equality>\n");
+    char soft[160] = "";
+    if (tuned) {
+        const double s = SX_MUJOCO_SOLIMP;
+        snprintf(soft, sizeof soft, " solref=\"%.17g %g\" solimp=\"%g %g 0.001 0.5 2\"",
+                 SX_MUJOCO_TIMECONST_PER_DT * opt->dt, SX_MUJOCO_DAMPRATIO, s, s);
+    }
+    for (int t = 1; t < c->units; t++) { /* i_t2: a_t's end on b_(t+1)'s start */
+        sx_text_printf(&x, "<connect name=\"top_%d\" body1=\"a_%d\" body2=\"b_%d\" anchor=\"%.17g 0 0\"%s/>\n",
+                       t, t, t + 1, 0.5 * c->pole_length, soft);
+    }
+    sx_text_printf(&x, "<connect name=\"i_11\" body1=\"b_1\" body2=\"K0\" anchor=\"%.17g 0 0\"%s/>\n",
+                   -0.5 * c->pole_length, soft);
+    sx_text_printf(&x, "</equality>\n</mujoco>\n");
+    sx_topology_destroy(topo);
+    if (x.failed) {
+        free(x.s);
+        return NULL;
+    }
+    return x.s;
+}
+
+/* ------------------------------------------------------------ errors and warnings */
+
+static _Thread_local jmp_buf *guard_target;
+static _Thread_local char guard_message[512];
+static _Thread_local long warning_count;
+
+static void error_handler(const char *msg)
+{
+    snprintf(guard_message, sizeof guard_message, "MuJoCo error: %s", msg);
+    if (guard_target != NULL) {
+        jmp_buf *target = guard_target;
+        guard_target = NULL;
+        longjmp(*target, 1);
+    }
+    fprintf(stderr, "scissor-xval: %s\n", guard_message);
+    abort(); /* outside a guarded call MuJoCo cannot go on */
+}
+
+static void warning_handler(const char *msg)
+{
+    (void)msg;
+    warning_count++;
+}
+
+long sx_mujoco_warning_count(void)
+{
+    return warning_count;
+}
+
+static void install_handlers(void)
+{
+    mju_user_error = error_handler;
+    mju_user_warning = warning_handler;
+}
+
+/* ------------------------------------------------------------ the passive callback */
+
+static _Thread_local const sx_mujoco_world *active;
+
+/* F(t) on K0's slide DOF and the tip loads at i_N2, j_N2, at every evaluation (every RK4
+ * stage sees its own time and positions); the weight of the 1e-9 kg K0 cancelled. */
+static void passive_loads(const mjModel *m, mjData *d)
+{
+    const sx_mujoco_world *w = active;
+    if (w == NULL || w->m != m) {
+        return;
+    }
+    const sx_case *c = w->c;
+    d->qfrc_passive[w->k0_dof] += sx_drive_force(c, d->time) - w->k0_cancel * c->gravity[1];
+    const double zero[3] = {0.0, 0.0, 0.0};
+    if (c->tip_force_i[0] != 0.0 || c->tip_force_i[1] != 0.0) {
+        const double f[3] = {c->tip_force_i[0], c->tip_force_i[1], 0.0};
+        mj_applyFT(m, d, f, zero, d->site_xpos + 3 * w->tip_i_site,
+                   m->site_bodyid[w->tip_i_site], d->qfrc_passive);
+    }
+    if (c->tip_force_j[0] != 0.0 || c->tip_force_j[1] != 0.0) {
+        const double f[3] = {c->tip_force_j[0], c->tip_force_j[1], 0.0};
+        mj_applyFT(m, d, f, zero, d->site_xpos + 3 * w->tip_j_site,
+                   m->site_bodyid[w->tip_j_site], d->qfrc_passive);
+    }
+}
+
+void sx_mujoco_world_activate(const sx_mujoco_world *w)
+{
+    active = w;
+    mjcb_passive = passive_loads;
+}
+
+sx_status sx_mujoco_guarded(sx_mujoco_world *w, int what, sx_mujoco_integrator integ, char *err,
+                            size_t errlen)
+{
+    jmp_buf target;
+    if (setjmp(target) == 0) {
+        guard_target = &target;
+        if (what == 0) {
+            mj_forward(w->m, w->d);
+        } else if (integ == SX_MUJOCO_RK4) {
+            mj_RungeKutta(w->m, w->d, 4);
+        } else if (integ == SX_MUJOCO_EULER) {
+            mj_Euler(w->m, w->d);
+        } else {
+            mj_implicit(w->m, w->d);
+        }
+        guard_target = NULL;
+        return SX_OK;
+    }
+    snprintf(err, errlen, "%s", guard_message);
+    return SX_ERR_SOLVER;
+}
+
+/* ------------------------------------------------------------ building */
+
+static int find_id(const mjModel *m, int type, const char *name, char *err, size_t errlen)
+{
+    const int id = mj_name2id(m, type, name);
+    if (id < 0) {
+        snprintf(err, errlen, "mujoco: internal error: no object '%s' in the model", name);
+    }
+    return id;
+}
+
+static mjModel *load_text(const char *text, char *err, size_t errlen)
+{
+    mjVFS *vfs = malloc(sizeof *vfs); /* ~2 MB of name table: never on the stack */
+    if (vfs == NULL) {
+        snprintf(err, errlen, "mujoco: out of memory");
+        return NULL;
+    }
+    mj_defaultVFS(vfs);
+    const int len = (int)strlen(text);
+    mjModel *m = NULL;
+    if (mj_makeEmptyFileVFS(vfs, MJCF_NAME, len) != 0) {
+        snprintf(err, errlen, "mujoco: cannot make the model's virtual file");
+    } else {
+        memcpy(vfs->filedata[mj_findFileVFS(vfs, MJCF_NAME)], text, (size_t)len);
+        char msg[1000] = "";
+        jmp_buf target;
+        if (setjmp(target) == 0) {
+            guard_target = &target;
+            m = mj_loadXML(MJCF_NAME, vfs, msg, (int)sizeof msg);
+            guard_target = NULL;
+            if (m == NULL) {
+                snprintf(err, errlen, "mujoco: the model did not load: %s", msg);
+            }
+        } else {
+            snprintf(err, errlen, "mujoco: the model did not load: %s", guard_message);
+        }
+    }
+    mj_deleteVFS(vfs);
+    free(vfs);
+    return m;
+}
+
+sx_status sx_mujoco_world_create(const sx_case *c, const sx_topology *topo,
+                                 const sx_mujoco_options *opt, sx_mujoco_world **out, char *err,
+                                 size_t errlen)
+{
+    *out = NULL;
+    sx_status st = sx_mujoco_options_validate(opt, err, errlen);
+    if (st == SX_OK) {
+        st = sx_mujoco_check_case(c, err, errlen);
+    }
+    if (st != SX_OK) {
+        return st;
+    }
+    install_handlers();
+    sx_mujoco_world *w = calloc(1, sizeof *w);
+    char *text = sx_mujoco_mjcf(c, opt);
+    if (w == NULL || text == NULL) {
+        free(w);
+        free(text);
+        snprintf(err, errlen, "mujoco: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    w->c = c;
+    w->topo = topo;
+    w->theta_ref = c->theta0;
+    w->m = load_text(text, err, errlen);
+    free(text);
+    if (w->m == NULL) {
+        free(w);
+        return SX_ERR_SOLVER;
+    }
+    mjModel *m = w->m;
+    w->d = mj_makeData(m);
+    w->pole_body = calloc((size_t)topo->pole_count, sizeof *w->pole_body);
+    w->pole_dof = calloc((size_t)topo->pole_count, sizeof *w->pole_dof);
+    w->point_site = calloc((size_t)topo->point_count, sizeof *w->point_site);
+    w->eq_joint = calloc((size_t)m->neq, sizeof *w->eq_joint);
+    w->eq_body1 = calloc((size_t)m->neq, sizeof *w->eq_body1);
+    w->eq_body2 = calloc((size_t)m->neq, sizeof *w->eq_body2);
+    if (w->d == NULL || w->pole_body == NULL || w->pole_dof == NULL || w->point_site == NULL ||
+        w->eq_joint == NULL || w->eq_body1 == NULL || w->eq_body2 == NULL) {
+        sx_mujoco_world_destroy(w);
+        snprintf(err, errlen, "mujoco: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    char name[64];
+    int bad = 0;
+    for (int p = 0; p < topo->pole_count && !bad; p++) {
+        w->pole_body[p] = find_id(m, mjOBJ_BODY, topo->poles[p].name, err, errlen);
+        snprintf(name, sizeof name, "h_%s", topo->poles[p].name);
+        const int j = find_id(m, mjOBJ_JOINT, name, err, errlen);
+        bad = w->pole_body[p] < 0 || j < 0;
+        w->pole_dof[p] = bad ? 0 : m->jnt_dofadr[j];
+    }
+    w->k0_body = find_id(m, mjOBJ_BODY, "K0", err, errlen);
+    const int slide = find_id(m, mjOBJ_JOINT, "slide", err, errlen);
+    bad = bad || w->k0_body < 0 || slide < 0;
+    w->k0_dof = bad ? 0 : m->jnt_dofadr[slide];
+    /* each point's site on its owner pole (docs/model.md: who meets where) */
+    const int n = c->units;
+    for (int p = 0; p < topo->point_count && !bad; p++) {
+        const sx_point *pt = &topo->points[p];
+        if (pt->kind == SX_POINT_PIVOT) {
+            snprintf(name, sizeof name, "a_%d_mid", pt->column);
+        } else if (pt->kind == SX_POINT_TOP) {
+            if (pt->column == 0) {
+                snprintf(name, sizeof name, "b_1_start");
+            } else {
+                snprintf(name, sizeof name, "a_%d_end", pt->column);
+            }
+        } else if (pt->column == 0) {
+            snprintf(name, sizeof name, "a_1_start");
+        } else {
+            snprintf(name, sizeof name, "b_%d_end", pt->column);
+        }
+        w->point_site[p] = find_id(m, mjOBJ_SITE, name, err, errlen);
+        bad = w->point_site[p] < 0;
+    }
+    for (int e = 0; e < m->neq && !bad; e++) {
+        const char *eq = mj_id2name(m, mjOBJ_EQUALITY, e);
+        int t = 0;
+        if (eq != NULL && strcmp(eq, "i_11") == 0) {
+            w->eq_joint[e] = sx_joint_slider(n);
+            w->eq_body1[e] = sx_pole_index(1, SX_POLE_B);
+            w->eq_body2[e] = -1;
+        } else if (eq != NULL && sscanf(eq, "top_%d", &t) == 1 && t >= 1 && t < n) {
+            w->eq_joint[e] = sx_joint_top(n, t);
+            w->eq_body1[e] = sx_pole_index(t, SX_POLE_A);
+            w->eq_body2[e] = sx_pole_index(t + 1, SX_POLE_B);
+        } else {
+            snprintf(err, errlen, "mujoco: internal error: unknown equality %d", e);
+            bad = 1;
+        }
+    }
+    if (bad) {
+        sx_mujoco_world_destroy(w);
+        return SX_ERR_SOLVER;
+    }
+    w->tip_i_site = w->point_site[sx_point_top(n, n)];
+    w->tip_j_site = w->point_site[sx_point_bottom(n, n)];
+    w->k0_mass = m->body_mass[w->k0_body];
+    w->k0_cancel = c->slider_mass > 0.0 ? 0.0 : w->k0_mass;
+    if (opt->settings == SX_MUJOCO_TUNED) {
+        /* the regulariser R ~ (1 - d)/d * invweight: 1e-4 below solimp's ceiling */
+        for (int b = 0; b < 2 * m->nbody; b++) {
+            m->body_invweight0[b] *= SX_MUJOCO_INVWEIGHT_SCALE;
+        }
+        /* K0's stand-in mass makes its invweight0 ~1/1e-9: no softer than b_1's */
+        const int pb = w->pole_body[sx_pole_index(1, SX_POLE_B)];
+        for (int k = 0; k < 2; k++) {
+            m->body_invweight0[2 * w->k0_body + k] =
+                fmin(m->body_invweight0[2 * w->k0_body + k], m->body_invweight0[2 * pb + k]);
+        }
+    }
+    /* initial velocities from omega0 (qpos = 0 is the built configuration theta0):
+     * a_1 turns at omega/2, b_t against a_t at -omega, a_(t+1) against b_t at +omega,
+     * K0 at d/dt (l sin(theta/2)) */
+    const double om = c->omega0;
+    for (int p = 0; p < topo->pole_count; p++) {
+        const sx_pole *pole = &topo->poles[p];
+        w->d->qvel[w->pole_dof[p]] = p == 0 ? 0.5 * om : pole->family == SX_POLE_B ? -om : om;
+    }
+    w->d->qvel[w->k0_dof] = 0.5 * c->pole_length * cos(0.5 * c->theta0) * om;
+    w->d->time = 0.0;
+    *out = w;
+    return SX_OK;
+}
+
+void sx_mujoco_world_destroy(sx_mujoco_world *w)
+{
+    if (w == NULL) {
+        return;
+    }
+    if (active == w) {
+        active = NULL;
+    }
+    if (w->d != NULL) {
+        mj_deleteData(w->d);
+    }
+    if (w->m != NULL) {
+        mj_deleteModel(w->m);
+    }
+    free(w->pole_body);
+    free(w->pole_dof);
+    free(w->point_site);
+    free(w->eq_joint);
+    free(w->eq_body1);
+    free(w->eq_body2);
+    free(w);
+}

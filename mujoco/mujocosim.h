@@ -1,0 +1,146 @@
+/* mujocosim.h -- the scissor chain through MuJoCo's C API (libmujoco 2.2.2).
+ *
+ * Problem: the 1-DOF planar chain of docs/model.md as a MuJoCo model, a kinematic tree
+ * closed by soft equality constraints, with none of the influence-coefficient
+ * derivation; the engine's constraint solver finds the motion and the forces.
+ *
+ * Model (generated MJCF, loaded from a virtual file; mujoco/README.md):
+ *   tree  world -hinge j_11- a_1 -hinge k_1- b_1 -hinge j_12- a_2 -hinge k_2- b_2 ... b_N,
+ *         world -slide (Y)- K0 (slider_mass; 1e-9 kg when massless: 2.2.2 refuses a
+ *         massless moving body, and its weight is cancelled);
+ *   loops `connect` equalities at i_t2 (a_t, b_(t+1)), t < N, and i_11 (b_1, K0):
+ *         2N + 1 tree DOFs, 2N planar closure rows, 1 DOF.
+ * Each pole: mass m at its midpoint k_t, inertias m r^2/2 (axial) and m (l^2/12 + r^2/4).
+ * Loads: F(t) on K0's slide DOF, P_i at i_N2 and P_j at j_N2 (both through the passive
+ * callback, at every evaluation, so RK4's stages see them), gravity (opt.gravity), the
+ * pivot springs and dampers as stiffness/damping of the k_t hinges.
+ *
+ * Settings: `tuned` (default): the constraints made nearly hard (solimp 0.9999, solref
+ * time constant 2 dt with damping ratio 0.7 and refsafe off, body_invweight0 x 1e-4 after
+ * loading and K0's no larger than b_1's), Newton at tolerance 1e-14; `defaults`: MuJoCo's own solref/solimp/solver
+ * settings, only the timestep and integrator set. Measured effect of each: README.
+ *
+ * Reading a step: mj_forward at the state of t_n (positions, velocities, qacc and the
+ * constraint forces of that state), then the integrator (mj_Euler, mj_RungeKutta(4),
+ * mj_implicit) advances it. Rows on the sample grid are linear interpolations between
+ * step instants; the stop is located linearly between steps (as odesim does).
+ * Forces: each connect's efc_force (3 rows, world frame, ON body1 BY body2); the tree
+ * hinges by Newton's second law from the free end b_N back to the ground.
+ *
+ * Sign convention (docs/model.md): the force ON the first member named in the joint BY
+ * the second; prism_x the ground's X reaction on K0.
+ *
+ * Checked against (tests/mujoco): the analytic IC solution (in the tests only; this
+ * module never includes or links analytic/ or odesim/), a hand-computed static case.
+ */
+#ifndef SX_MUJOCOSIM_H
+#define SX_MUJOCOSIM_H
+
+#include "mechanism.h"
+
+typedef enum sx_mujoco_integrator {
+    SX_MUJOCO_RK4 = 0,     /* mjINT_RK4 */
+    SX_MUJOCO_EULER = 1,   /* mjINT_EULER: semi-implicit Euler (MuJoCo's default) */
+    SX_MUJOCO_IMPLICIT = 2 /* mjINT_IMPLICIT: implicit in velocity */
+} sx_mujoco_integrator;
+
+typedef enum sx_mujoco_settings {
+    SX_MUJOCO_TUNED = 0,   /* the constraint settings of mujoco/README.md */
+    SX_MUJOCO_DEFAULTS = 1 /* what a plain model gets: MuJoCo's defaults */
+} sx_mujoco_settings;
+
+/* "rk4", "euler", "implicit"; "tuned", "defaults". Parsers return 0 if unknown. */
+const char *sx_mujoco_integrator_name(sx_mujoco_integrator i);
+int sx_mujoco_integrator_parse(const char *text, sx_mujoco_integrator *out);
+const char *sx_mujoco_settings_name(sx_mujoco_settings s);
+int sx_mujoco_settings_parse(const char *text, sx_mujoco_settings *out);
+
+/* Options of a run. Invariants after validation: dt > 0 and finite, enums in range. */
+typedef struct sx_mujoco_options {
+    double dt;                       /* fixed step, s (default 2.5e-4) */
+    sx_mujoco_integrator integrator; /* default rk4 */
+    sx_mujoco_settings settings;     /* default tuned */
+    /* Called about every 0.25 s of wall time with the time reached and the steps taken;
+     * NULL (default): none. */
+    void (*progress)(void *ctx, double t, long steps);
+    void *progress_ctx;
+} sx_mujoco_options;
+
+/* The tuned settings (mujoco/README.md says why each). */
+#define SX_MUJOCO_SOLIMP 0.9999         /* dmin = dmax: MuJoCo's ceiling (mjMAXIMP) */
+#define SX_MUJOCO_TIMECONST_PER_DT 2.0  /* solref time constant / dt */
+#define SX_MUJOCO_DAMPRATIO 0.7         /* solref damping ratio */
+#define SX_MUJOCO_INVWEIGHT_SCALE 1e-4  /* body_invweight0 factor after loading */
+#define SX_MUJOCO_TOLERANCE 1e-14       /* Newton solver tolerance */
+#define SX_MUJOCO_ITERATIONS 100        /* Newton iterations at most */
+#define SX_MUJOCO_K0_MASS 1e-9          /* kg, K0's body when slider_mass = 0 */
+
+sx_mujoco_options sx_mujoco_default_options(void);
+
+/* SX_ERR_INPUT with a one-line "mujoco: ..." message when out of range. */
+sx_status sx_mujoco_options_validate(const sx_mujoco_options *opt, char *err, size_t errlen);
+
+/* The case keys this engine cannot model: SX_ERR_INPUT and one line naming the key and
+ * the engine ("mujoco: [drive] mode = motion is not supported by this engine"). */
+sx_status sx_mujoco_check_case(const sx_case *c, char *err, size_t errlen);
+
+/* The step rule of every fixed-step run on the sample grid (the rule of odesim.h's
+ * sx_odesim_dt_check): dt divides the sample interval or is a whole multiple of it, and
+ * at most SX_MUJOCO_MAX_STEPS steps up to t_end. SX_ERR_INPUT with "--dt: ...". */
+#define SX_MUJOCO_MAX_STEPS 1e9
+sx_status sx_mujoco_dt_check(const sx_case *c, double dt, char *err, size_t errlen);
+
+/* "MuJoCo 2.2.2" (the library's own version string). */
+const char *sx_mujoco_engine_version(void);
+
+typedef enum sx_mujoco_stop_reason {
+    SX_MUJOCO_STOP_THETA = 0, /* theta crossed theta_stop */
+    SX_MUJOCO_STOP_T_END = 1  /* t_end reached */
+} sx_mujoco_stop_reason;
+
+/* Figures of a run, for summary.json and the tests. */
+typedef struct sx_mujoco_stats {
+    sx_mujoco_stop_reason stop_reason;
+    double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
+    long steps;                /* integrator steps taken */
+    double wall_seconds;       /* wall time of the whole run (model build included) */
+    double us_per_step;        /* CPU (thread) microseconds per step, stepping loop */
+    double max_violation;      /* largest connect violation |p1 - p2| over the steps, m */
+    int max_violation_joint;   /* its joint (forces.csv index) */
+    double max_violation_t;
+    double energy_residual;    /* max |T - T0 - W| / max(max|W|, max T, load scale) */
+    double k0_residual_max;    /* max |F + m_K0 g_y - f_y(i_11) - m_K0 a_y|, N */
+    double max_solver_iterations; /* largest Newton iteration count of a step */
+    double peak_force;         /* largest |joint force| on the grid, N */
+    int peak_force_joint;
+    double peak_force_t;
+    long warnings;             /* MuJoCo warnings raised (mjData.warning counts) */
+    char version[32];          /* engine version, "MuJoCo 2.2.2" */
+} sx_mujoco_stats;
+
+/* Simulate case c from t = 0 to the first crossing of theta_stop (located linearly
+ * between steps) or t_end, and fill `out` (empty) with one row per sample time
+ * t_k = sx_sample_time(c, k) < t_stop plus one at t_stop. Polls sx_interrupted() every
+ * step: SX_ERR_INTERRUPTED, "interrupted by signal N at t = T s". A case key the engine
+ * does not model is SX_ERR_INPUT (sx_mujoco_check_case); MuJoCo's own errors and a
+ * non-finite state are SX_ERR_SOLVER with the step and time. Not thread-safe against
+ * another run in the same thread (one at a time per thread). */
+sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujoco_options *opt,
+                        sx_result *out, sx_mujoco_stats *stats, char *err, size_t errlen);
+
+/* The MJCF text of the model of case c (what the run loads, before the tuning through
+ * the API); malloc'ed, NULL on allocation failure. For the README and debugging. */
+char *sx_mujoco_mjcf(const sx_case *c, const sx_mujoco_options *opt);
+
+/* One line of the settings as a user would quote them ("tuned rk4 dt 0.00025 ..."). */
+void sx_mujoco_settings_line(const sx_mujoco_options *opt, char *buf, size_t len);
+
+/* summary.json of a run, shaped like odesim's: tool, model, engine, case, settings,
+ * stop, steps, checks, peak_force, joints, drive and base peaks, wall_time_s, warnings.
+ * NULL on allocation failure. */
+struct cJSON;
+struct cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c,
+                                     const sx_topology *topo, const sx_mujoco_options *opt,
+                                     const sx_mujoco_stats *s, const sx_result *r);
+
+#endif /* SX_MUJOCOSIM_H */

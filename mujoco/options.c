@@ -1,0 +1,136 @@
+/* options.c -- names, options, the case keys the engine refuses and the step rule. */
+#include "mujocosim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <mujoco/mujoco.h>
+
+static const char *const integrator_names[] = {"rk4", "euler", "implicit"};
+static const char *const settings_names[] = {"tuned", "defaults"};
+
+const char *sx_mujoco_integrator_name(sx_mujoco_integrator i)
+{
+    return (unsigned)i < 3 ? integrator_names[i] : "?";
+}
+
+int sx_mujoco_integrator_parse(const char *text, sx_mujoco_integrator *out)
+{
+    for (int i = 0; i < 3; i++) {
+        if (strcmp(text, integrator_names[i]) == 0) {
+            *out = (sx_mujoco_integrator)i;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+const char *sx_mujoco_settings_name(sx_mujoco_settings s)
+{
+    return (unsigned)s < 2 ? settings_names[s] : "?";
+}
+
+int sx_mujoco_settings_parse(const char *text, sx_mujoco_settings *out)
+{
+    for (int i = 0; i < 2; i++) {
+        if (strcmp(text, settings_names[i]) == 0) {
+            *out = (sx_mujoco_settings)i;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+sx_mujoco_options sx_mujoco_default_options(void)
+{
+    sx_mujoco_options o;
+    memset(&o, 0, sizeof o);
+    o.dt = 2.5e-4;
+    o.integrator = SX_MUJOCO_RK4;
+    o.settings = SX_MUJOCO_TUNED;
+    return o;
+}
+
+sx_status sx_mujoco_options_validate(const sx_mujoco_options *opt, char *err, size_t errlen)
+{
+    if (!isfinite(opt->dt) || !(opt->dt > 0.0)) {
+        snprintf(err, errlen, "mujoco: dt: expected a positive number, got %g", opt->dt);
+        return SX_ERR_INPUT;
+    }
+    if ((unsigned)opt->integrator > SX_MUJOCO_IMPLICIT) {
+        snprintf(err, errlen, "mujoco: integrator: expected rk4, euler or implicit");
+        return SX_ERR_INPUT;
+    }
+    if ((unsigned)opt->settings > SX_MUJOCO_DEFAULTS) {
+        snprintf(err, errlen, "mujoco: settings: expected tuned or defaults");
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
+}
+
+sx_status sx_mujoco_check_case(const sx_case *c, char *err, size_t errlen)
+{
+    /* Every other key is modelled (mujoco/README.md); [tolerances] and [geometry] are
+     * compare's and clearance's, the analytic integrator keys the analytic solver's. */
+    if (c->drive_mode == SX_DRIVE_MOTION) {
+        snprintf(err, errlen, "mujoco: [drive] mode = motion is not supported by this engine");
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
+}
+
+/* n if x is within a relative 1e-9 of a whole number n >= 1, else 0. */
+static double whole(double x)
+{
+    const double n = nearbyint(x);
+    return n >= 1.0 && fabs(x - n) <= 1e-9 * n ? n : 0.0;
+}
+
+sx_status sx_mujoco_dt_check(const sx_case *c, double dt, char *err, size_t errlen)
+{
+    if (!(dt > 0.0) || !isfinite(dt)) {
+        snprintf(err, errlen, "--dt: expected a positive step, got %g", dt);
+        return SX_ERR_INPUT;
+    }
+    const double steps = ceil(c->t_end / dt);
+    if (!(steps <= SX_MUJOCO_MAX_STEPS)) {
+        snprintf(err, errlen,
+                 "--dt: %g s needs %.3g steps up to t_end = %g s (at most %.0e); choose a "
+                 "larger step",
+                 dt, steps, c->t_end, SX_MUJOCO_MAX_STEPS);
+        return SX_ERR_INPUT;
+    }
+    if (whole(c->sample_interval / dt) == 0.0 && whole(dt / c->sample_interval) == 0.0) {
+        snprintf(err, errlen,
+                 "--dt: %g s does not divide the sample interval %g s into whole steps (nor "
+                 "is it a whole multiple of it)",
+                 dt, c->sample_interval);
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
+}
+
+const char *sx_mujoco_engine_version(void)
+{
+    static char text[32];
+    if (text[0] == '\0') {
+        snprintf(text, sizeof text, "MuJoCo %s", mj_versionString());
+    }
+    return text;
+}
+
+void sx_mujoco_settings_line(const sx_mujoco_options *opt, char *buf, size_t len)
+{
+    if (opt->settings == SX_MUJOCO_TUNED) {
+        snprintf(buf, len,
+                 "tuned %s dt %g solimp %g solref %g*dt/%g refsafe off invweight0 x%g newton "
+                 "tol %g",
+                 sx_mujoco_integrator_name(opt->integrator), opt->dt, SX_MUJOCO_SOLIMP,
+                 SX_MUJOCO_TIMECONST_PER_DT, SX_MUJOCO_DAMPRATIO, SX_MUJOCO_INVWEIGHT_SCALE,
+                 SX_MUJOCO_TOLERANCE);
+    } else {
+        snprintf(buf, len, "defaults %s dt %g (MuJoCo's solref/solimp/solver)",
+                 sx_mujoco_integrator_name(opt->integrator), opt->dt);
+    }
+}

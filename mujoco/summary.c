@@ -1,0 +1,89 @@
+/* summary.c -- summary.json of a MuJoCo run, shaped like odesim's (the clearance block
+ * is the caller's). */
+#include "mujocosim.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+
+cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topology *topo,
+                              const sx_mujoco_options *opt, const sx_mujoco_stats *s,
+                              const sx_result *r)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (o == NULL) {
+        return NULL;
+    }
+    cJSON_AddStringToObject(o, "tool", tool);
+    cJSON_AddStringToObject(o, "model", "mujoco");
+    cJSON_AddStringToObject(o, "engine", s->version);
+    cJSON *echo = sx_case_to_json(c);
+    cJSON *run = cJSON_GetObjectItem(echo, "run");
+    for (const char *const *k = (const char *const[]){"integrator", "tolerance", "rk4_step", NULL};
+         *k != NULL; k++) {
+        cJSON_DeleteItemFromObject(run, *k); /* the analytic solver's settings */
+    }
+    cJSON_AddItemToObject(o, "case", echo);
+    cJSON *set = cJSON_AddObjectToObject(o, "settings");
+    const int tuned = opt->settings == SX_MUJOCO_TUNED;
+    cJSON_AddStringToObject(set, "settings", sx_mujoco_settings_name(opt->settings));
+    cJSON_AddStringToObject(set, "integrator", sx_mujoco_integrator_name(opt->integrator));
+    cJSON_AddNumberToObject(set, "dt", opt->dt);
+    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
+    char line[256];
+    sx_mujoco_settings_line(opt, line, sizeof line);
+    cJSON_AddStringToObject(set, "line", line);
+    if (tuned) {
+        cJSON_AddStringToObject(set, "solver", "Newton");
+        cJSON_AddNumberToObject(set, "tolerance", SX_MUJOCO_TOLERANCE);
+        cJSON_AddNumberToObject(set, "iterations", SX_MUJOCO_ITERATIONS);
+        cJSON_AddNumberToObject(set, "solref_timeconst", SX_MUJOCO_TIMECONST_PER_DT * opt->dt);
+        cJSON_AddNumberToObject(set, "solref_dampratio", SX_MUJOCO_DAMPRATIO);
+        cJSON_AddNumberToObject(set, "solimp", SX_MUJOCO_SOLIMP);
+        cJSON_AddStringToObject(set, "refsafe", "disabled");
+        cJSON_AddNumberToObject(set, "invweight0_scale", SX_MUJOCO_INVWEIGHT_SCALE);
+    } else {
+        cJSON_AddStringToObject(set, "solver", "MuJoCo's defaults (solref 0.02 1, solimp 0.9 "
+                                               "0.95 0.001, Newton tol 1e-8, refsafe on)");
+    }
+    cJSON_AddStringToObject(set, "k0", c->slider_mass > 0.0
+                                           ? "body on a slide joint"
+                                           : "1e-9 kg body on a slide joint, its weight cancelled");
+    cJSON_AddStringToObject(set, "sampling",
+                            "mj_forward at each step instant t_n; linear interpolation onto the "
+                            "grid; stop located linearly between steps");
+    sx_summary_stop(o, s->stop_reason == SX_MUJOCO_STOP_THETA, s->t_stop, s->theta_stop,
+                    s->omega_stop, s->delta_stop, r->rows);
+    cJSON *steps = cJSON_AddObjectToObject(o, "steps");
+    cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
+    cJSON_AddNumberToObject(steps, "rows", (double)r->rows);
+    cJSON_AddNumberToObject(steps, "us_per_step", s->us_per_step);
+    cJSON_AddNumberToObject(steps, "max_solver_iterations", s->max_solver_iterations);
+    cJSON *h = cJSON_AddObjectToObject(o, "checks");
+    if (isfinite(s->energy_residual)) {
+        cJSON_AddNumberToObject(h, "energy_residual", s->energy_residual);
+    } else {
+        cJSON_AddNullToObject(h, "energy_residual");
+    }
+    cJSON_AddNumberToObject(h, "k0_residual_max", s->k0_residual_max);
+    cJSON_AddNumberToObject(h, "max_constraint_violation", s->max_violation);
+    cJSON_AddStringToObject(h, "max_constraint_violation_joint",
+                            topo->joints[s->max_violation_joint].name);
+    cJSON_AddNumberToObject(h, "max_constraint_violation_t", s->max_violation_t);
+    cJSON_AddNumberToObject(h, "mujoco_warnings", (double)s->warnings);
+    cJSON *peak = cJSON_AddObjectToObject(o, "peak_force");
+    cJSON_AddStringToObject(peak, "joint", topo->joints[s->peak_force_joint].name);
+    cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
+    cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
+    cJSON_AddItemToObject(o, "joints", sx_summary_joint_peaks(r, topo));
+    sx_summary_drive_peaks(o, r);
+    cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
+    cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
+    cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");
+    if (s->warnings > 0) {
+        char text[128];
+        snprintf(text, sizeof text, "MuJoCo raised %ld warnings", s->warnings);
+        cJSON_AddItemToArray(warnings, cJSON_CreateString(text));
+    }
+    return o;
+}

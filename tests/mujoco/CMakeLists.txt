@@ -1,0 +1,20 @@
+# Tests of the MuJoCo model. The analytic solver is linked here only, as the reference.
+foreach(name test_mujoco test_mujoco_runs)
+  add_executable(${name} ${name}.c)
+  target_link_libraries(${name} PRIVATE sx_mujoco sx_analytic sx_mechanism)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endforeach()
+
+# compare's adapter, called once.
+add_executable(test_mujoco_compare test_mujoco_compare.c)
+target_link_libraries(test_mujoco_compare PRIVATE sx_compare sx_mujoco)
+target_include_directories(test_mujoco_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_definitions(test_mujoco_compare PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_test(NAME test_mujoco_compare COMMAND test_mujoco_compare)
+
+# The command line: exit statuses, refusals, outputs, Ctrl-C.
+add_test(NAME cli_mujoco COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_mujoco_test.sh
+         $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)

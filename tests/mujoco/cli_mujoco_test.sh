@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# scissor-xval mujoco: outputs, exit statuses (0 ok, 2 bad input, 130 interrupted), the
+# refusal of a case key the engine does not model, --help.
+set -u
+exe=$1 data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { # name expected-status command...
+    local name=$1 want=$2; shift 2
+    "$@" >"$tmp/out" 2>"$tmp/err"
+    local got=$?
+    if [ "$got" != "$want" ]; then
+        echo "FAIL $name: exit $got, expected $want"; cat "$tmp/err"; fail=1
+    fi
+}
+check help 0 "$exe" mujoco --help
+grep -q "usage: scissor-xval mujoco" "$tmp/out" && grep -q -- "--settings S" "$tmp/out" ||
+    { echo "FAIL help text"; fail=1; }
+cat > "$tmp/short.ini" <<'INI'
+[mechanism]
+units = 2
+pole_length = 0.5
+pole_radius = 0.002
+pole_mass = 1.0
+[load]
+slider_force = -40.0
+[initial]
+theta = 2.5
+[run]
+theta_stop = 0.1
+t_end = 0.05
+INI
+check run 0 "$exe" mujoco "$tmp/short.ini" -o "$tmp/o"
+for f in trajectory.csv hinges.csv forces.csv summary.json; do
+    [ -s "$tmp/o/$f" ] || { echo "FAIL run: $f missing"; fail=1; }
+done
+grep -q '"model":[[:space:]]*"mujoco"' "$tmp/o/summary.json" &&
+    grep -q '"engine":[[:space:]]*"MuJoCo 2' "$tmp/o/summary.json" &&
+    grep -q '"max_constraint_violation"' "$tmp/o/summary.json" &&
+    grep -q '"clearance"' "$tmp/o/summary.json" &&
+    grep -q '"reason":[[:space:]]*"t_end"' "$tmp/o/summary.json" ||
+    { echo "FAIL summary.json lacks model/engine/checks/clearance/stop"; fail=1; }
+[ "$(wc -l <"$tmp/o/trajectory.csv")" = 52 ] || { echo "FAIL rows: $(wc -l <"$tmp/o/trajectory.csv")"; fail=1; }
+grep -q "tuned rk4 dt 0.00025" "$tmp/out" || { echo "FAIL stdout"; cat "$tmp/out"; fail=1; }
+# the same columns as ode's: diff takes the two (exit 0 or 1, never 2)
+"$exe" ode "$tmp/short.ini" -o "$tmp/ode" -q 2>/dev/null
+"$exe" diff "$tmp/ode" "$tmp/o" -q >/dev/null 2>&1
+[ $? -le 1 ] || { echo "FAIL diff against ode: not comparable"; fail=1; }
+for args in "--integrator euler" "--integrator implicit" "--settings defaults" "--dt 1e-3"; do
+    # shellcheck disable=SC2086
+    check "run $args" 0 "$exe" mujoco "$tmp/short.ini" -o "$tmp/v" -q $args
+done
+check no-write 0 "$exe" mujoco "$tmp/short.ini" -o "$tmp/nw" --no-write -q
+[ ! -e "$tmp/nw" ] || { echo "FAIL no-write wrote"; fail=1; }
+# a case key the engine does not model: exit 2, one line naming the key and the engine
+sed -e 's/^slider_force = -40.0$//' -e 's/^\[initial\]$/[drive]\nmode = motion\nmotion_time = 0.04\n[initial]/' \
+    "$tmp/short.ini" > "$tmp/motion.ini"
+check motion 2 "$exe" mujoco "$tmp/motion.ini" -o "$tmp/m"
+grep -qx "scissor-xval: $tmp/motion.ini: mujoco: \[drive\] mode = motion is not supported by this engine" "$tmp/err" &&
+    [ "$(wc -l <"$tmp/err")" = 1 ] || { echo "FAIL motion message"; cat "$tmp/err"; fail=1; }
+[ ! -e "$tmp/m" ] || { echo "FAIL motion: output written"; fail=1; }
+# a force table is modelled
+mkdir -p "$tmp/drive"
+printf 't,F\n0,-40\n0.02,-10\n' > "$tmp/drive/F.csv"
+sed -e 's/^slider_force = -40.0$//' -e 's/^\[initial\]$/[drive]\nmode = table\nforce_table = F.csv\n[initial]/' \
+    "$tmp/short.ini" > "$tmp/drive/table.ini"
+check table 0 "$exe" mujoco "$tmp/drive/table.ini" -o "$tmp/dt"
+awk -F, 'NR == 1 { ok = $5 == "drive_force" } $1 == "0.01" { ok = ok && $5 == -25 } END { exit !ok }' \
+    "$tmp/dt/trajectory.csv" || { echo "FAIL table: drive_force column"; fail=1; }
+check off-grid 2 "$exe" mujoco "$data/cases/paper.ini" -o "$tmp/g" --dt 0.0015
+grep -q -- "--dt: 0.0015 s does not divide the sample interval 0.001 s" "$tmp/err" ||
+    { echo "FAIL off-grid message"; cat "$tmp/err"; fail=1; }
+check tiny-dt 2 "$exe" mujoco "$data/cases/paper.ini" -o "$tmp/t" --dt 1e-12
+check bad-integrator 2 "$exe" mujoco "$tmp/short.ini" --integrator rk45
+grep -q "scissor-xval: --integrator: expected rk4, euler or implicit, got 'rk45'" "$tmp/err" ||
+    { echo "FAIL bad-integrator message"; cat "$tmp/err"; fail=1; }
+check bad-settings 2 "$exe" mujoco "$tmp/short.ini" --settings tight
+check bad-dt 2 "$exe" mujoco "$tmp/short.ini" --dt -1
+check bad-option 2 "$exe" mujoco "$tmp/short.ini" --frobnicate
+check two-cases 2 "$exe" mujoco "$tmp/short.ini" "$tmp/short.ini"
+check missing-case 2 "$exe" mujoco "$tmp/nope.ini"
+# Ctrl-C: exit 130, the message with the time, nothing written
+sed -e 's/^t_end = 0.05$/t_end = 1000/' -e 's/^theta_stop = 0.1$/theta_stop = 3.1/' \
+    -e 's/^slider_force = -40.0$/slider_force = 0/' "$tmp/short.ini" > "$tmp/long.ini"
+check interrupt 130 timeout --preserve-status -s INT 1 "$exe" mujoco "$tmp/long.ini" -o "$tmp/i"
+grep -q "interrupted by signal 2 at t = " "$tmp/err" || { echo "FAIL interrupt message"; cat "$tmp/err"; fail=1; }
+[ ! -e "$tmp/i/summary.json" ] || { echo "FAIL interrupt: summary.json written"; fail=1; }
+[ $fail = 0 ] && echo "cli_mujoco: all passed"
+exit $fail

@@ -1,0 +1,99 @@
+/* test_mujoco_runs.c -- whole MuJoCo runs against the analytic IC solution: the paper
+ * case (issue 13's targets, tuned RK4 at dt 2.5e-4, and MuJoCo's defaults giving a wrong
+ * motion), N = 1, 6 and 8, a slider mass, tip loads, omega0 != 0, gravity with springs
+ * and dampers, a force table; the run's own checks (closure violation, energy balance,
+ * the K0 equation).
+ * SX_VALGRIND_SKIP: about 1e5 MuJoCo steps, too slow for memcheck (test_mujoco.c runs
+ * the same code paths on short runs). */
+#include "mujoco_test_util.h"
+
+/* Issue 13's targets for tuned RK4 at dt 2.5e-4 on every case here. */
+#define TARGET_THETA 1e-6 /* rad */
+#define TARGET_FORCE 1e-4 /* of the peak joint force */
+/* Measured on the paper case (theta 2.7e-10 rad, forces 2.5e-7 of peak, hinge
+ * kinematics 5e-8 .. 3e-7 of their peaks): bounds with ~30x headroom. */
+#define PAPER_THETA 1e-8
+#define PAPER_FORCE 1e-5
+#define PAPER_KINEMATICS 1e-5
+/* The run's own checks, measured 1e-7 .. 1.4e-6 (energy), 1e-7 .. 7e-7 m (closures),
+ * below 6e-8 N (K0) on these cases. */
+#define ENERGY_TOL 1e-5
+#define VIOLATION_TOL 5e-6 /* m */
+#define K0_TOL 1e-6        /* N */
+
+static void check_case(sx_case *c, const char *label, double theta_tol, double force_tol,
+                       double kin_tol)
+{
+    sx_topology *topo = sx_topology_create(c->units);
+    sx_result *ref = run_analytic(c, topo);
+    sx_mujoco_options o = sx_mujoco_default_options();
+    sx_mujoco_stats s;
+    sx_result *r = run_mujoco(c, topo, &o, &s);
+    const run_errors e = errors_against(ref, r, topo);
+    printf("%s: theta %.3g rad, forces %.3g, positions %.3g, velocities %.3g, accelerations "
+           "%.3g, prism_x %.3g, base %.3g of peak; t_stop %+.3g s; energy %.3g, violation "
+           "%.3g m, K0 %.3g N; %.3g us/step\n",
+           label, e.theta, e.force, e.position, e.velocity, e.acceleration, e.prism, e.base,
+           s.t_stop - ref->t[ref->rows - 1], s.energy_residual, s.max_violation,
+           s.k0_residual_max, s.us_per_step);
+    sx_test_true(e.rows > 100, "%s: %zu rows compared", label, e.rows);
+    sx_test_true(e.theta <= theta_tol, "%s: theta error %g rad <= %g", label, e.theta, theta_tol);
+    sx_test_true(e.force <= force_tol, "%s: joint forces %g of peak <= %g", label, e.force,
+                 force_tol);
+    sx_test_true(e.prism <= force_tol && e.base <= force_tol, "%s: prism_x %g, base %g <= %g",
+                 label, e.prism, e.base, force_tol);
+    sx_test_true(e.position <= kin_tol && e.velocity <= kin_tol && e.acceleration <= kin_tol,
+                 "%s: hinge x %g, v %g, a %g of peak <= %g", label, e.position, e.velocity,
+                 e.acceleration, kin_tol);
+    sx_test_true(s.stop_reason == SX_MUJOCO_STOP_THETA, "%s: stops at theta_stop", label);
+    sx_test_abs(s.t_stop, ref->t[ref->rows - 1], 1e-6, "%s: stop time", label);
+    sx_test_true(s.energy_residual <= ENERGY_TOL, "%s: energy residual %g", label,
+                 s.energy_residual);
+    sx_test_true(s.max_violation <= VIOLATION_TOL, "%s: closure violation %g m", label,
+                 s.max_violation);
+    sx_test_true(s.k0_residual_max <= K0_TOL, "%s: K0 residual %g N", label, s.k0_residual_max);
+    sx_test_true(s.warnings == 0, "%s: %ld MuJoCo warnings", label, s.warnings);
+    sx_result_destroy(r);
+    sx_result_destroy(ref);
+    sx_topology_destroy(topo);
+}
+
+/* MuJoCo's defaults (Euler, its solref/solimp) give a wrong motion: theta off by more
+ * than 0.1 rad (measured 2.8 rad: the soft i_11 closure lets the chain run away). */
+static void test_defaults_wrong(void)
+{
+    sx_case c;
+    load_case("paper.ini", &c);
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *ref = run_analytic(&c, topo);
+    sx_mujoco_options o = sx_mujoco_default_options();
+    o.settings = SX_MUJOCO_DEFAULTS;
+    o.integrator = SX_MUJOCO_EULER;
+    sx_mujoco_stats s;
+    sx_result *r = run_mujoco(&c, topo, &o, &s);
+    const run_errors e = errors_against(ref, r, topo);
+    printf("defaults: theta %.3g rad, forces %.3g of peak, t_stop %+.3g s\n", e.theta, e.force,
+           s.t_stop - ref->t[ref->rows - 1]);
+    sx_test_true(e.theta > 0.1, "defaults: theta error %g rad > 0.1 (wrong motion)", e.theta);
+    sx_result_destroy(r);
+    sx_result_destroy(ref);
+    sx_topology_destroy(topo);
+}
+
+int main(void)
+{
+    sx_case c;
+    load_case("paper.ini", &c);
+    check_case(&c, "paper", PAPER_THETA, PAPER_FORCE, PAPER_KINEMATICS);
+    test_defaults_wrong();
+    const char *cases[] = {"units-1.ini", "units-8.ini", "slider-mass.ini", "tip-load.ini",
+                           "paper-omega0.ini", "springs-gravity.ini", "force-table.ini"};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        load_case(cases[i], &c);
+        check_case(&c, cases[i], TARGET_THETA, TARGET_FORCE, TARGET_FORCE);
+    }
+    load_case("paper.ini", &c);
+    c.units = 6;
+    check_case(&c, "paper N = 6", TARGET_THETA, TARGET_FORCE, TARGET_FORCE);
+    return sx_test_summary("test_mujoco_runs");
+}
