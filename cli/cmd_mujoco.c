@@ -169,6 +169,11 @@ int sx_cmd_mujoco(int argc, char **argv)
         printf("  %ld steps, %.3g us/step%s%s\n", stats.steps, stats.us_per_step,
                co.no_write ? "" : "; wrote ", co.no_write ? "" : dir);
     }
+    char warning[256];
+    sx_mujoco_run_warning(&c, topo, &stats, warning, sizeof warning);
+    if (warning[0] != '\0') {
+        sx_cli_error("warning: mujoco %s: %s", case_path, warning);
+    }
 done:
     sx_result_destroy(res);
     sx_topology_destroy(topo);

@@ -135,8 +135,20 @@ char *sx_mujoco_mjcf(const sx_case *c, const sx_mujoco_options *opt);
 /* One line of the settings as a user would quote them ("tuned rk4 dt 0.00025 ..."). */
 void sx_mujoco_settings_line(const sx_mujoco_options *opt, char *buf, size_t len);
 
+/* A closure violated by more than this fraction of the pole length: the run is no
+ * motion of the mechanism (MuJoCo's defaults on the paper case: 2.7e5 m). The run is
+ * kept (it is what a user of those settings gets) and flagged. */
+#define SX_MUJOCO_VIOLATION_WARN 1e-3
+
+/* The warning of a finished run (one line, no "warning:" prefix), "" when its closure
+ * violation is below SX_MUJOCO_VIOLATION_WARN of the pole length and MuJoCo raised no
+ * warning. */
+void sx_mujoco_run_warning(const sx_case *c, const sx_topology *topo, const sx_mujoco_stats *s,
+                           char *buf, size_t len);
+
 /* summary.json of a run, shaped like odesim's: tool, model, engine, case, settings,
- * stop, steps, checks, peak_force, joints, drive and base peaks, wall_time_s, warnings.
+ * stop, steps, checks, peak_force, joints, drive and base peaks, wall_time_s, warnings
+ * (sx_mujoco_run_warning's, if any).
  * NULL on allocation failure. */
 struct cJSON;
 struct cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c,

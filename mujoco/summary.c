@@ -6,6 +6,22 @@
 #include <math.h>
 #include <stdio.h>
 
+void sx_mujoco_run_warning(const sx_case *c, const sx_topology *topo, const sx_mujoco_stats *s,
+                           char *buf, size_t len)
+{
+    buf[0] = '\0';
+    const double limit = SX_MUJOCO_VIOLATION_WARN * c->pole_length;
+    if (s->max_violation > limit) {
+        snprintf(buf, len,
+                 "the closure at %s is violated by %.3g m at t = %.6g s (more than %g of the "
+                 "pole length): this is not the mechanism's motion",
+                 topo->joints[s->max_violation_joint].name, s->max_violation, s->max_violation_t,
+                 SX_MUJOCO_VIOLATION_WARN);
+    } else if (s->warnings > 0) {
+        snprintf(buf, len, "MuJoCo raised %ld warnings", s->warnings);
+    }
+}
+
 cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topology *topo,
                               const sx_mujoco_options *opt, const sx_mujoco_stats *s,
                               const sx_result *r)
@@ -80,9 +96,9 @@ cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topol
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
     cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");
-    if (s->warnings > 0) {
-        char text[128];
-        snprintf(text, sizeof text, "MuJoCo raised %ld warnings", s->warnings);
+    char text[256];
+    sx_mujoco_run_warning(c, topo, s, text, sizeof text);
+    if (text[0] != '\0') {
         cJSON_AddItemToArray(warnings, cJSON_CreateString(text));
     }
     return o;

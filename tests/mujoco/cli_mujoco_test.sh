@@ -51,6 +51,13 @@ for args in "--integrator euler" "--integrator implicit" "--settings defaults" "
     # shellcheck disable=SC2086
     check "run $args" 0 "$exe" mujoco "$tmp/short.ini" -o "$tmp/v" -q $args
 done
+# MuJoCo's defaults on the paper case: written, flagged (stderr and summary.json)
+check defaults-flagged 0 "$exe" mujoco "$data/cases/paper.ini" -o "$tmp/d" --settings defaults --integrator euler
+grep -q "warning: mujoco .*: the closure at i_11 is violated by .* m at t = .*: this is not the mechanism's motion" "$tmp/err" ||
+    { echo "FAIL defaults: no warning"; cat "$tmp/err"; fail=1; }
+grep -q '"warnings":[[:space:]]*\[[[:space:]]*"the closure at i_11' "$tmp/d/summary.json" ||
+    { echo "FAIL defaults: warning not in summary.json"; fail=1; }
+grep -q '"warnings":[[:space:]]*\[\]' "$tmp/o/summary.json" || { echo "FAIL tuned run warned"; fail=1; }
 check no-write 0 "$exe" mujoco "$tmp/short.ini" -o "$tmp/nw" --no-write -q
 [ ! -e "$tmp/nw" ] || { echo "FAIL no-write wrote"; fail=1; }
 # a case key the engine does not model: exit 2, one line naming the key and the engine
