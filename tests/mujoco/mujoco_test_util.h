@@ -49,10 +49,11 @@ static inline sx_result *run_analytic(const sx_case *c, const sx_topology *topo)
 
 /* Errors of a run against the reference on the sample rows both have (the stop rows
  * left out: they sit at different instants): theta (rad); each quantity group's worst
- * error over its peak in the reference: joint force vectors, hinge positions,
+ * error over its peak in the reference: joint force vectors (force: over the largest
+ * joint force; force_own: the worst joint's error over its own peak), hinge positions,
  * velocities, accelerations; prism_x and the base force against the joint-force peak. */
 typedef struct run_errors {
-    double theta, force, position, velocity, acceleration, prism, base;
+    double theta, force, force_own, position, velocity, acceleration, prism, base;
     size_t rows;
 } run_errors;
 
@@ -63,14 +64,18 @@ static inline run_errors errors_against(const sx_result *ref, const sx_result *r
     memset(&e, 0, sizeof e);
     const size_t n = (ref->rows < r->rows ? ref->rows : r->rows) - 1;
     double peak[4] = {0.0, 0.0, 0.0, 0.0}, err[4] = {0.0, 0.0, 0.0, 0.0}, prism = 0.0, base = 0.0;
+    double *jpeak = calloc((size_t)topo->joint_count, sizeof *jpeak);
+    double *jerr = calloc((size_t)topo->joint_count, sizeof *jerr);
     for (size_t k = 0; k < n; k++) {
         sx_test_true(fabs(ref->t[k] - r->t[k]) < 1e-12, "row %zu at t %g and %g", k, ref->t[k],
                      r->t[k]);
         e.theta = fmax(e.theta, fabs(ref->theta[k] - r->theta[k]));
         for (int j = 0; j < topo->joint_count; j++) {
             const double *fa = sx_result_force(ref, k, j), *fb = sx_result_force(r, k, j);
-            peak[0] = fmax(peak[0], hypot(fa[0], fa[1]));
-            err[0] = fmax(err[0], hypot(fa[0] - fb[0], fa[1] - fb[1]));
+            jpeak[j] = fmax(jpeak[j], hypot(fa[0], fa[1]));
+            jerr[j] = fmax(jerr[j], hypot(fa[0] - fb[0], fa[1] - fb[1]));
+            peak[0] = fmax(peak[0], jpeak[j]);
+            err[0] = fmax(err[0], jerr[j]);
         }
         for (int p = 0; p < topo->point_count; p++) {
             const double *ha = sx_result_hinge(ref, k, p), *hb = sx_result_hinge(r, k, p);
@@ -85,6 +90,11 @@ static inline run_errors errors_against(const sx_result *ref, const sx_result *r
         base = fmax(base, hypot(ba[0] - bb[0], ba[1] - bb[1]));
     }
     e.force = err[0] / peak[0];
+    for (int j = 0; j < topo->joint_count; j++) {
+        e.force_own = fmax(e.force_own, jerr[j] / jpeak[j]);
+    }
+    free(jpeak);
+    free(jerr);
     e.position = err[1] / peak[1];
     e.velocity = err[2] / peak[2];
     e.acceleration = err[3] / peak[3];

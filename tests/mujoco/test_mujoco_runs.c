@@ -10,10 +10,12 @@
 /* Issue 13's targets for tuned RK4 at dt 2.5e-4 on every case here. */
 #define TARGET_THETA 1e-6 /* rad */
 #define TARGET_FORCE 1e-4 /* of the peak joint force */
-/* Measured on the paper case (theta 2.7e-10 rad, forces 2.5e-7 of peak, hinge
- * kinematics 5e-8 .. 3e-7 of their peaks): bounds with ~30x headroom. */
+/* Measured on the paper case (theta 2.7e-10 rad, forces 2.6e-7 of the peak and 6e-7 of
+ * each joint's own, hinge kinematics 1e-10 .. 1.4e-7 of their peaks): bounds with ~30x
+ * headroom. */
 #define PAPER_THETA 1e-8
 #define PAPER_FORCE 1e-5
+#define PAPER_FORCE_OWN 2e-5
 #define PAPER_KINEMATICS 1e-5
 /* The run's own checks, measured 1e-7 .. 1.4e-6 (energy), 1e-7 .. 7e-7 m (closures),
  * below 6e-8 N (K0) on these cases. */
@@ -22,7 +24,7 @@
 #define K0_TOL 1e-6        /* N */
 
 static void check_case(sx_case *c, const char *label, double theta_tol, double force_tol,
-                       double kin_tol)
+                       double own_tol, double kin_tol)
 {
     sx_topology *topo = sx_topology_create(c->units);
     sx_result *ref = run_analytic(c, topo);
@@ -30,16 +32,18 @@ static void check_case(sx_case *c, const char *label, double theta_tol, double f
     sx_mujoco_stats s;
     sx_result *r = run_mujoco(c, topo, &o, &s);
     const run_errors e = errors_against(ref, r, topo);
-    printf("%s: theta %.3g rad, forces %.3g, positions %.3g, velocities %.3g, accelerations "
+    printf("%s: theta %.3g rad, forces %.3g (each over its own peak: %.3g), positions %.3g, velocities %.3g, accelerations "
            "%.3g, prism_x %.3g, base %.3g of peak; t_stop %+.3g s; energy %.3g, violation "
            "%.3g m, K0 %.3g N; %.3g us/step\n",
-           label, e.theta, e.force, e.position, e.velocity, e.acceleration, e.prism, e.base,
+           label, e.theta, e.force, e.force_own, e.position, e.velocity, e.acceleration, e.prism, e.base,
            s.t_stop - ref->t[ref->rows - 1], s.energy_residual, s.max_violation,
            s.k0_residual_max, s.us_per_step);
     sx_test_true(e.rows > 100, "%s: %zu rows compared", label, e.rows);
     sx_test_true(e.theta <= theta_tol, "%s: theta error %g rad <= %g", label, e.theta, theta_tol);
     sx_test_true(e.force <= force_tol, "%s: joint forces %g of peak <= %g", label, e.force,
                  force_tol);
+    sx_test_true(e.force_own <= own_tol, "%s: every joint force within %g of its own peak <= %g",
+                 label, e.force_own, own_tol);
     sx_test_true(e.prism <= force_tol && e.base <= force_tol, "%s: prism_x %g, base %g <= %g",
                  label, e.prism, e.base, force_tol);
     sx_test_true(e.position <= kin_tol && e.velocity <= kin_tol && e.acceleration <= kin_tol,
@@ -84,16 +88,16 @@ int main(void)
 {
     sx_case c;
     load_case("paper.ini", &c);
-    check_case(&c, "paper", PAPER_THETA, PAPER_FORCE, PAPER_KINEMATICS);
+    check_case(&c, "paper", PAPER_THETA, PAPER_FORCE, PAPER_FORCE_OWN, PAPER_KINEMATICS);
     test_defaults_wrong();
     const char *cases[] = {"units-1.ini", "units-8.ini", "slider-mass.ini", "tip-load.ini",
                            "paper-omega0.ini", "springs-gravity.ini", "force-table.ini"};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         load_case(cases[i], &c);
-        check_case(&c, cases[i], TARGET_THETA, TARGET_FORCE, TARGET_FORCE);
+        check_case(&c, cases[i], TARGET_THETA, TARGET_FORCE, TARGET_FORCE, TARGET_FORCE);
     }
     load_case("paper.ini", &c);
     c.units = 6;
-    check_case(&c, "paper N = 6", TARGET_THETA, TARGET_FORCE, TARGET_FORCE);
+    check_case(&c, "paper N = 6", TARGET_THETA, TARGET_FORCE, TARGET_FORCE, TARGET_FORCE);
     return sx_test_summary("test_mujoco_runs");
 }
