@@ -229,6 +229,20 @@ static int find_id(const mjModel *m, int type, const char *name, char *err, size
     return id;
 }
 
+/* mj_loadXML with MuJoCo's errors caught (msg gets either kind of message). */
+static mjModel *guarded_load(const mjVFS *vfs, char *msg, int msglen)
+{
+    jmp_buf target;
+    if (setjmp(target) == 0) {
+        guard_target = &target;
+        mjModel *m = mj_loadXML(MJCF_NAME, vfs, msg, msglen);
+        guard_target = NULL;
+        return m;
+    }
+    snprintf(msg, (size_t)msglen, "%s", guard_message);
+    return NULL;
+}
+
 static mjModel *load_text(const char *text, char *err, size_t errlen)
 {
     mjVFS *vfs = malloc(sizeof *vfs); /* ~2 MB of name table: never on the stack */
@@ -244,16 +258,9 @@ static mjModel *load_text(const char *text, char *err, size_t errlen)
     } else {
         memcpy(vfs->filedata[mj_findFileVFS(vfs, MJCF_NAME)], text, (size_t)len);
         char msg[1000] = "";
-        jmp_buf target;
-        if (setjmp(target) == 0) {
-            guard_target = &target;
-            m = mj_loadXML(MJCF_NAME, vfs, msg, (int)sizeof msg);
-            guard_target = NULL;
-            if (m == NULL) {
-                snprintf(err, errlen, "mujoco: the model did not load: %s", msg);
-            }
-        } else {
-            snprintf(err, errlen, "mujoco: the model did not load: %s", guard_message);
+        m = guarded_load(vfs, msg, (int)sizeof msg);
+        if (m == NULL) {
+            snprintf(err, errlen, "mujoco: the model did not load: %s", msg);
         }
     }
     mj_deleteVFS(vfs);

@@ -113,7 +113,7 @@ sx_status sx_mujoco_dt_check(const sx_case *c, double dt, char *err, size_t errl
 
 const char *sx_mujoco_engine_version(void)
 {
-    static char text[32];
+    static _Thread_local char text[32];
     if (text[0] == '\0') {
         snprintf(text, sizeof text, "MuJoCo %s", mj_versionString());
     }
