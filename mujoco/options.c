@@ -10,6 +10,17 @@
 static const char *const integrator_names[] = {"rk4", "euler", "implicit"};
 static const char *const settings_names[] = {"tuned", "defaults"};
 
+/* The index of text in names[0..n-1], or -1. */
+static int name_index(const char *const *names, int n, const char *text)
+{
+    for (int i = 0; i < n; i++) {
+        if (strcmp(text, names[i]) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
 const char *sx_mujoco_integrator_name(sx_mujoco_integrator i)
 {
     return (unsigned)i < 3 ? integrator_names[i] : "?";
@@ -17,13 +28,11 @@ const char *sx_mujoco_integrator_name(sx_mujoco_integrator i)
 
 int sx_mujoco_integrator_parse(const char *text, sx_mujoco_integrator *out)
 {
-    for (int i = 0; i < 3; i++) {
-        if (strcmp(text, integrator_names[i]) == 0) {
-            *out = (sx_mujoco_integrator)i;
-            return 1;
-        }
+    const int i = name_index(integrator_names, 3, text);
+    if (i >= 0) {
+        *out = (sx_mujoco_integrator)i;
     }
-    return 0;
+    return i >= 0;
 }
 
 const char *sx_mujoco_settings_name(sx_mujoco_settings s)
@@ -33,13 +42,11 @@ const char *sx_mujoco_settings_name(sx_mujoco_settings s)
 
 int sx_mujoco_settings_parse(const char *text, sx_mujoco_settings *out)
 {
-    for (int i = 0; i < 2; i++) {
-        if (strcmp(text, settings_names[i]) == 0) {
-            *out = (sx_mujoco_settings)i;
-            return 1;
-        }
+    const int i = name_index(settings_names, 2, text);
+    if (i >= 0) {
+        *out = (sx_mujoco_settings)i;
     }
-    return 0;
+    return i >= 0;
 }
 
 sx_mujoco_options sx_mujoco_default_options(void)
