@@ -11,6 +11,7 @@
  * log-log plot, when gnuplot is installed).
  */
 #include "analytic.h"
+#include "mujocosim.h"
 #include "odesim.h"
 #include "sweep.h"
 #include "clearance.h"
@@ -415,6 +416,30 @@ int main(int argc, char **argv)
         }
         ode_exponent = fit_exponent(oxs + 2, oys + 2, 4);
         fprintf(stderr, "bench: ODE cost per step ~ N^%.3f (fit over N = 4..32)\n", ode_exponent);
+        /* beside it, MuJoCo (tuned) on the same case: RK4 and Euler at dt 2.5e-4 */
+        for (int k = 0; k < 2; k++) {
+            sx_mujoco_options mo = sx_mujoco_default_options();
+            mo.integrator = k == 0 ? SX_MUJOCO_RK4 : SX_MUJOCO_EULER;
+            sx_topology *mtopo = sx_topology_create(c.units);
+            long steps = 0;
+            for (int i = 0; i < 5; i++) {
+                sx_result *res = sx_result_create(mtopo);
+                sx_mujoco_stats ms;
+                double t0 = now_seconds();
+                if (sx_mujoco_run(&c, mtopo, &mo, res, &ms, err, sizeof err) != SX_OK) {
+                    fprintf(stderr, "bench: %s\n", err);
+                    exit(1);
+                }
+                times[i] = now_seconds() - t0;
+                steps = ms.steps;
+                sx_result_destroy(res);
+            }
+            sx_topology_destroy(mtopo);
+            char name[64];
+            snprintf(name, sizeof name, "mujoco paper case, %s dt 2.5e-4",
+                     sx_mujoco_integrator_name(mo.integrator));
+            add_row(name, c.units, times, 5, steps, "us/sample column is us per MuJoCo step");
+        }
     }
 
 #ifdef SX_CLI_PATH
