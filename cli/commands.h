@@ -10,6 +10,7 @@
 
 int sx_cmd_analytic(int argc, char **argv);
 int sx_cmd_ode(int argc, char **argv);
+int sx_cmd_simbody(int argc, char **argv);
 int sx_cmd_clearance(int argc, char **argv);
 int sx_cmd_diff(int argc, char **argv);
 int sx_cmd_compare(int argc, char **argv);

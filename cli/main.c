@@ -13,6 +13,7 @@ typedef struct command {
 static const command commands[] = {
     {"analytic", sx_cmd_analytic, "solve a case with the influence-coefficient method"},
     {"ode", sx_cmd_ode, "solve a case with the ODE multibody model"},
+    {"simbody", sx_cmd_simbody, "solve a case with the Simbody multibody model"},
     {"clearance", sx_cmd_clearance, "pole interference and hinge clearance (libccd)"},
     {"sweep", sx_cmd_sweep, "run a parameter sweep (jobs, shards, resumable)"},
     {"merge", sx_cmd_merge, "join sweep results into one table"},

@@ -18,6 +18,17 @@ sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
                                   sx_compare_run_info *info, struct cJSON **summary,
                                   char *err, size_t errlen);
 
+/* One run of simbody for compare's ladders. setting: the relative accuracy (1e-6 ...
+ * 1e-12). variant: "rkm" (RungeKuttaMersonIntegrator) or "cpodes"; NULL: rkm.
+ * Fills info (memset first): label ("simbody-rkm-acc1e-10"), dt (0: adaptive), wall_time
+ * (s, the run alone), t_stop, stopped_at_theta, constraint_separation (m: the largest
+ * position constraint error), energy_residual (NaN where not computed), steps, settings;
+ * *summary (may be NULL) from sx_simbody_summary_json with tool "scissor-xval compare". */
+sx_status sx_compare_model_simbody(const sx_case *c, const sx_topology *topo,
+                                   double setting, const char *variant, sx_result *out,
+                                   sx_compare_run_info *info, struct cJSON **summary,
+                                   char *err, size_t errlen);
+
 /* Write a run's directory under opt->output_dir (nothing without one): the result
  * files and its summary.json (the model's own builder, plus opt->decorate_summary's
  * blocks). Takes (frees) the summary. */

@@ -25,7 +25,7 @@ add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
 
 add_subdirectory(fuzz)
 
-foreach(module odesim clearance compare)
+foreach(module odesim simbody clearance compare)
   add_subdirectory(${module})
 endforeach()
 

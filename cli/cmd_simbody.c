@@ -1,0 +1,154 @@
+/* cmd_simbody.c -- scissor-xval simbody: solve a case with the Simbody multibody model. */
+#include "commands.h"
+#include "mechanism.h"
+#include "simbodysim.h"
+
+#include <cjson/cJSON.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void simbody_usage(FILE *out)
+{
+    fputs("usage: scissor-xval simbody CASE [-o DIR] [--accuracy A] [--integrator rkm|cpodes]\n"
+          "                             [--no-write] [-q]\n\n"
+          "Simulate the case with the Simbody model (a tree of pin mobilizers in joint\n"
+          "coordinates, the loops closed by constraints with Lagrange multipliers, an\n"
+          "error-controlled integrator) and write trajectory.csv, hinges.csv, forces.csv\n"
+          "and summary.json into DIR (default out/simbody).\n\n"
+          "options:\n"
+          "  -o, --output DIR     output directory (default out/simbody)\n"
+          "  --accuracy A         relative accuracy of the integrator and the constraint\n"
+          "                       tolerance, in (0, 1) (default 1e-10)\n"
+          "  --integrator I       rkm (Runge-Kutta-Merson, default) or cpodes (BDF)\n"
+          "  --no-write           solve but write nothing\n"
+          "  -q, --quiet          no summary on stdout\n"
+          "  -h, --help           this text\n\n"
+          "Every row is a state the integrator stepped to (no interpolation); the stop at\n"
+          "theta_stop is located to 1e-12 s. Not supported by this engine: [drive] mode =\n"
+          "motion (exit 2).\n\n"
+          "exit status: 0 ok, 1 solver or output failure, 2 bad input or usage, 130\n"
+          "interrupted (SIGINT/SIGTERM; nothing half-written).\n",
+          out);
+}
+
+static int write_summary(const char *dir, const sx_case *c, const sx_simbody_options *opt,
+                         const sx_simbody_stats *stats, const sx_topology *topo,
+                         const sx_result *res)
+{
+    cJSON *root = sx_simbody_summary_json("scissor-xval " SX_VERSION, c, topo, opt, stats, res);
+    if (root != NULL) {
+        sx_cli_clearance_summary(root, c, res);
+    }
+    char err[SX_ERRLEN];
+    sx_status s = sx_cli_write_summary(root, dir, err, sizeof err);
+    cJSON_Delete(root);
+    if (s != SX_OK) {
+        sx_cli_error("%s", err);
+        return sx_status_exit_code(s);
+    }
+    return 0;
+}
+
+int sx_cmd_simbody(int argc, char **argv)
+{
+    enum { OPT_ACCURACY = SX_CLI_OPT_OWN, OPT_INTEGRATOR };
+    static const struct option longopts[] = {
+        SX_CLI_COMMON_LONGOPTS,
+        SX_CLI_NO_WRITE_LONGOPT,
+        {"accuracy", required_argument, NULL, OPT_ACCURACY},
+        {"integrator", required_argument, NULL, OPT_INTEGRATOR},
+        {NULL, 0, NULL, 0}};
+    sx_cli_common co = {.output = "out/simbody"};
+    sx_simbody_options opt = sx_simbody_default_options();
+    int ch;
+    optind = 1;
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
+        switch (ch) {
+        case OPT_ACCURACY:
+            if (!sx_cli_parse_positive("--accuracy", optarg, &opt.accuracy)) {
+                return 2;
+            }
+            if (!(opt.accuracy < 1.0)) {
+                sx_cli_error("--accuracy: expected a number in (0, 1), got '%s'", optarg);
+                return 2;
+            }
+            break;
+        case OPT_INTEGRATOR:
+            if (!sx_simbody_integrator_parse(optarg, &opt.integrator)) {
+                sx_cli_error("--integrator: expected rkm or cpodes, got '%s'", optarg);
+                return 2;
+            }
+            break;
+        case 'h':
+            simbody_usage(stdout);
+            return 0;
+        default:
+            simbody_usage(stderr);
+            return 2;
+        }
+    }
+    if (optind != argc - 1) {
+        sx_cli_error("simbody: expected exactly one CASE file");
+        simbody_usage(stderr);
+        return 2;
+    }
+    const char *case_path = argv[optind], *dir = co.output;
+    char err[SX_ERRLEN];
+    sx_case c;
+    int rc = sx_cli_read_case(case_path, &c);
+    if (rc != 0) {
+        return rc;
+    }
+    if (sx_simbody_check_case(&c, err, sizeof err) != SX_OK) {
+        sx_cli_error("%s: %s", case_path, err);
+        return 2;
+    }
+    if (!co.no_write && (rc = sx_cli_output_ready(dir)) != 0) {
+        return rc;
+    }
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
+    if (res == NULL) {
+        sx_topology_destroy(topo);
+        sx_cli_error("out of memory");
+        return 1;
+    }
+    sx_simbody_stats stats;
+    sx_interrupt_install();
+    sx_status st = sx_simbody_run(&c, topo, &opt, res, &stats, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s: %s\n", c.path, err);
+        rc = sx_status_exit_code(st);
+        goto done;
+    }
+    if (!co.no_write) {
+        st = sx_result_write(res, topo, dir, err, sizeof err);
+        if (st != SX_OK) {
+            sx_cli_error("%s", err);
+            rc = sx_status_exit_code(st);
+            goto done;
+        }
+        rc = write_summary(dir, &c, &opt, &stats, topo, res);
+        if (rc != 0) {
+            goto done;
+        }
+    }
+    if (!co.quiet) {
+        printf("simbody %s: %s, %s accuracy %g\n", case_path, stats.version,
+               opt.integrator == SX_SIMBODY_CPODES ? "CPodes" : "RK-Merson", opt.accuracy);
+        printf("  stop: %s at t = %.12g s, theta = %.12g rad, omega = %.9g rad/s\n",
+               stats.stop_reason == SX_SIMBODY_STOP_THETA ? "theta_stop" : "t_end",
+               stats.t_stop, stats.theta_stop, stats.omega_stop);
+        printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.peak_force,
+               topo->joints[stats.peak_force_joint].name, stats.peak_force_t);
+        printf("  checks: constraint violation %.3g m, energy residual %.3g\n",
+               stats.max_violation, stats.energy_residual);
+        printf("  %ld steps, %.3g us/step, %.3g s%s%s\n", stats.steps, stats.us_per_step,
+               stats.wall_seconds, co.no_write ? "" : "; wrote ", co.no_write ? "" : dir);
+    }
+done:
+    sx_result_destroy(res);
+    sx_topology_destroy(topo);
+    return rc;
+}

@@ -1,0 +1,563 @@
+// run.cc -- the chain in Simbody (simbodysim.h): the model, a run on the sample grid, the
+// stop's refinement, the joint forces in the docs/model.md convention. Every Simbody call
+// runs inside one try block per entry point: an exception is SX_ERR_SOLVER with its text.
+#include <cstddef>
+#include <cstdio>
+
+#include "simbodysim.h"
+
+#include <Simbody.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <exception>
+#include <memory>
+#include <vector>
+
+using namespace SimTK;
+
+namespace {
+
+double clock_now(clockid_t id)
+{
+    struct timespec ts;
+    clock_gettime(id, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// F(t) on K0 (or on b_1 at i_11 for a massless K0) along +Y, and the tip loads P_i at
+// i_N2 (on a_N) and P_j at j_N2 (on b_N), in the fixed frame.
+class Loads : public Force::Custom::Implementation {
+public:
+    Loads(const sx_case *c, MobilizedBody drive_body, Vec3 drive_station, MobilizedBody a_n,
+          MobilizedBody b_n)
+        : c_(c), drive_body_(drive_body), drive_station_(drive_station), a_n_(a_n), b_n_(b_n)
+    {
+    }
+    void calcForce(const State &s, Vector_<SpatialVec> &body_forces, Vector_<Vec3> &,
+                   Vector &) const override
+    {
+        const Real half = 0.5 * c_->pole_length;
+        const Real f = sx_drive_force(c_, s.getTime());
+        drive_body_.applyForceToBodyPoint(s, drive_station_, Vec3(0, f, 0), body_forces);
+        a_n_.applyForceToBodyPoint(s, Vec3(half, 0, 0),
+                                   Vec3(c_->tip_force_i[0], c_->tip_force_i[1], 0), body_forces);
+        b_n_.applyForceToBodyPoint(s, Vec3(half, 0, 0),
+                                   Vec3(c_->tip_force_j[0], c_->tip_force_j[1], 0), body_forces);
+    }
+    Real calcPotentialEnergy(const State &) const override { return 0; } // see energy_work
+private:
+    const sx_case *c_;
+    MobilizedBody drive_body_;
+    Vec3 drive_station_;
+    MobilizedBody a_n_, b_n_;
+};
+
+// The model. Poles: body frame at the centre (k_t), X along the pole (a_t from j_t1 to
+// i_t2, b_t from i_t1 to j_t2). Pin q's: a_1 +theta/2 (from ground X), b_t -theta
+// (from a_t), a_(t+1) +theta (from b_t).
+struct Chain {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter;
+    GeneralForceSubsystem forces;
+    std::vector<MobilizedBody> pole;        // sx_pole_index order
+    MobilizedBody k0;                       // massive K0 only
+    std::vector<Constraint::PointOnLine> top; // i_t2, t = 1..N-1 (index t-1)
+    Constraint::PointInPlane axis;          // massless K0: i_11 on x = 0
+    Constraint::PointOnLine k0_pin;         // massive K0: i_11 (K0, b_1)
+    bool massive = false;
+    const sx_case *c = nullptr;
+    // hinges.csv point -> (pole, station along the body X axis)
+    std::vector<int> point_pole;
+    std::vector<double> point_station;
+
+    Chain() : matter(system), forces(system) {}
+};
+
+const MobilizedBody &pole_of(const Chain &ch, int unit, sx_pole_family fam)
+{
+    return ch.pole[static_cast<size_t>(sx_pole_index(unit, fam))];
+}
+
+std::unique_ptr<Chain> build(const sx_case *c, const sx_topology *topo)
+{
+    auto ch = std::make_unique<Chain>();
+    ch->c = c;
+    const int n = c->units;
+    const Real l = c->pole_length, half = 0.5 * l, m = c->pole_mass;
+    const Real jt = sx_case_pole_inertia(c);
+    Body::Rigid pole_body(MassProperties(m, Vec3(0), Inertia(0.5 * m * c->pole_radius *
+                                                                 c->pole_radius, jt, jt)));
+    ch->pole.resize(static_cast<size_t>(2 * n));
+    MobilizedBody parent = ch->matter.Ground();
+    for (int t = 1; t <= n; t++) {
+        // a_t: on the ground at j_11 (t = 1) or on b_(t-1) at j_(t-1)2
+        const Transform x_pf = t == 1 ? Transform() : Transform(Vec3(half, 0, 0));
+        MobilizedBody::Pin a(parent, x_pf, pole_body, Transform(Vec3(-half, 0, 0)));
+        // b_t on a_t at the pivot k_t (both centres)
+        MobilizedBody::Pin b(a, Transform(), pole_body, Transform());
+        ch->pole[static_cast<size_t>(sx_pole_index(t, SX_POLE_A))] = a;
+        ch->pole[static_cast<size_t>(sx_pole_index(t, SX_POLE_B))] = b;
+        parent = b;
+        if (c->pivot_stiffness > 0.0) {
+            // generalized force -k (q - q0) on b_t with q = -theta: -tau on b_t
+            Force::MobilityLinearSpring(ch->forces, b, MobilizerUIndex(0), c->pivot_stiffness,
+                                        -c->pivot_free_angle);
+        }
+        if (c->pivot_damping > 0.0) {
+            Force::MobilityLinearDamper(ch->forces, b, MobilizerUIndex(0), c->pivot_damping);
+        }
+    }
+    for (int t = 1; t < n; t++) { // the top hinges close the loops: i_t2 (a_t end, b_(t+1) start)
+        MobilizedBody a = pole_of(*ch, t, SX_POLE_A), b = pole_of(*ch, t + 1, SX_POLE_B);
+        ch->top.emplace_back(a, UnitVec3(ZAxis), Vec3(half, 0, 0), b, Vec3(-half, 0, 0));
+    }
+    MobilizedBody b1 = pole_of(*ch, 1, SX_POLE_B);
+    MobilizedBody drive_body = b1;
+    Vec3 drive_station(-half, 0, 0);
+    if (c->slider_mass > 0.0) {
+        ch->massive = true;
+        // K0 translates along ground Y: the slider's X axis turned onto Y, K0 unrotated
+        const Transform onto_y(Rotation(Pi / 2, ZAxis), Vec3(0));
+        Body::Rigid k0_body(MassProperties(c->slider_mass, Vec3(0), Inertia(0)));
+        ch->k0 = MobilizedBody::Slider(ch->matter.Ground(), onto_y, k0_body, onto_y);
+        ch->k0_pin = Constraint::PointOnLine(ch->k0, UnitVec3(ZAxis), Vec3(0), b1,
+                                             Vec3(-half, 0, 0));
+        drive_body = ch->k0;
+        drive_station = Vec3(0);
+    } else {
+        ch->axis = Constraint::PointInPlane(ch->matter.Ground(), UnitVec3(XAxis), 0, b1,
+                                            Vec3(-half, 0, 0));
+    }
+    if (c->gravity[0] != 0.0 || c->gravity[1] != 0.0) {
+        Force::UniformGravity(ch->forces, ch->matter, Vec3(c->gravity[0], c->gravity[1], 0));
+    }
+    Force::Custom(ch->forces, new Loads(c, drive_body, drive_station,
+                                        pole_of(*ch, n, SX_POLE_A), pole_of(*ch, n, SX_POLE_B)));
+    ch->point_pole.resize(static_cast<size_t>(topo->point_count));
+    ch->point_station.resize(static_cast<size_t>(topo->point_count));
+    for (int col = 0; col <= n; col++) {
+        const int top_p = sx_point_top(n, col), bot_p = sx_point_bottom(n, col);
+        // i_11 is b_1's start, i_c2 a_c's end; j_11 is a_1's start, j_c2 b_c's end
+        ch->point_pole[static_cast<size_t>(top_p)] =
+            col == 0 ? sx_pole_index(1, SX_POLE_B) : sx_pole_index(col, SX_POLE_A);
+        ch->point_station[static_cast<size_t>(top_p)] = col == 0 ? -half : half;
+        ch->point_pole[static_cast<size_t>(bot_p)] =
+            col == 0 ? sx_pole_index(1, SX_POLE_A) : sx_pole_index(col, SX_POLE_B);
+        ch->point_station[static_cast<size_t>(bot_p)] = col == 0 ? -half : half;
+    }
+    for (int t = 1; t <= n; t++) {
+        ch->point_pole[static_cast<size_t>(sx_point_pivot(n, t))] = sx_pole_index(t, SX_POLE_A);
+        ch->point_station[static_cast<size_t>(sx_point_pivot(n, t))] = 0.0;
+    }
+    ch->system.realizeTopology();
+    return ch;
+}
+
+// The state at (theta, omega) from the closed-form geometry (exact on the constraints).
+State initial_state(const Chain &ch, double theta, double omega)
+{
+    State s = ch.system.getDefaultState();
+    const sx_case *c = ch.c;
+    for (int t = 1; t <= c->units; t++) {
+        const MobilizedBody &a = pole_of(ch, t, SX_POLE_A), &b = pole_of(ch, t, SX_POLE_B);
+        a.setOneQ(s, 0, t == 1 ? 0.5 * theta : theta);
+        a.setOneU(s, 0, t == 1 ? 0.5 * omega : omega);
+        b.setOneQ(s, 0, -theta);
+        b.setOneU(s, 0, -omega);
+    }
+    if (ch.massive) { // K0 at i_11: y = l sin(theta/2)
+        ch.k0.setOneQ(s, 0, c->pole_length * std::sin(0.5 * theta));
+        ch.k0.setOneU(s, 0, 0.5 * c->pole_length * std::cos(0.5 * theta) * omega);
+    }
+    return s;
+}
+
+double theta_of(const Chain &ch, const State &s)
+{
+    return -pole_of(ch, 1, SX_POLE_B).getOneQ(s, 0);
+}
+
+// Simbody's force of a constraint on one of its bodies, in ground: the negative of
+// getConstraintForcesAsVectors' entry (those have the sign of the equations' left side).
+Vec3 constraint_force_on(const Constraint &con, const State &s, const MobilizedBody &body)
+{
+    Vector_<SpatialVec> bf;
+    Vector mf;
+    con.getConstraintForcesAsVectors(s, bf, mf);
+    for (int i = 0; i < con.getNumConstrainedBodies(); i++) {
+        const MobilizedBody &mb = con.getMobilizedBodyFromConstrainedBody(ConstrainedBodyIndex(i));
+        if (mb.getMobilizedBodyIndex() == body.getMobilizedBodyIndex()) {
+            return -bf[i][1];
+        }
+    }
+    return Vec3(NaN);
+}
+
+Vec3 on(const Vector_<SpatialVec> &reactions, const MobilizedBody &mb)
+{
+    return reactions[mb.getMobilizedBodyIndex()][1];
+}
+
+// One output row from a state realized through Acceleration.
+void fill_row(const Chain &ch, const sx_topology *topo, const State &s, double time,
+              sx_result *out, size_t k)
+{
+    const sx_case *c = ch.c;
+    const int n = c->units;
+    const MobilizedBody &b1 = pole_of(ch, 1, SX_POLE_B);
+    out->t[k] = time;
+    out->theta[k] = theta_of(ch, s);
+    out->omega[k] = -b1.getOneU(s, 0);
+    out->delta[k] = -b1.getOneUDot(s, 0);
+    for (int p = 0; p < topo->point_count; p++) {
+        const MobilizedBody &mb = ch.pole[static_cast<size_t>(ch.point_pole[static_cast<size_t>(p)])];
+        const Vec3 st(ch.point_station[static_cast<size_t>(p)], 0, 0);
+        const Vec3 x = mb.findStationLocationInGround(s, st);
+        const Vec3 v = mb.findStationVelocityInGround(s, st);
+        const Vec3 a = mb.findStationAccelerationInGround(s, st);
+        double *h = sx_result_hinge(out, k, p);
+        h[SX_HX] = x[0];
+        h[SX_HY] = x[1];
+        h[SX_HVX] = v[0];
+        h[SX_HVY] = v[1];
+        h[SX_HAX] = a[0];
+        h[SX_HAY] = a[1];
+    }
+    Vector_<SpatialVec> rf;
+    ch.matter.calcMobilizerReactionForces(s, rf); // on each child by its parent
+    auto put = [&](int joint, Vec3 f) {
+        double *o = sx_result_force(out, k, joint);
+        o[0] = f[0];
+        o[1] = f[1];
+    };
+    put(sx_joint_ground(n), on(rf, pole_of(ch, 1, SX_POLE_A))); // on a_1 by the ground
+    for (int t = 1; t <= n; t++) {
+        put(sx_joint_pivot(n, t), -on(rf, pole_of(ch, t, SX_POLE_B))); // on a_t by b_t
+    }
+    for (int t = 1; t < n; t++) {
+        put(sx_joint_bottom(n, t), -on(rf, pole_of(ch, t + 1, SX_POLE_A))); // on b_t by a_(t+1)
+        put(sx_joint_top(n, t), constraint_force_on(ch.top[static_cast<size_t>(t - 1)], s,
+                                                    pole_of(ch, t, SX_POLE_A))); // on a_t
+    }
+    const double drive = sx_drive_force(c, time);
+    if (ch.massive) {
+        put(sx_joint_slider(n), constraint_force_on(ch.k0_pin, s, b1)); // on b_1 by K0
+        out->prism_x[k] = on(rf, ch.k0)[0]; // on K0 by the ground's guide
+    } else {
+        // massless K0: the guide's X force and F pass through it unchanged
+        const Vec3 f = constraint_force_on(ch.axis, s, b1);
+        put(sx_joint_slider(n), Vec3(f[0], drive, 0));
+        out->prism_x[k] = f[0];
+    }
+    out->drive_force[k] = drive;
+    sx_result_base_from_row(out, topo, k);
+}
+
+sx_status append_row(const Chain &ch, const sx_topology *topo, const State &s, double t,
+                     sx_result *out, char *err, size_t errlen)
+{
+    size_t k = 0;
+    if (sx_result_append(out, &k) != SX_OK) {
+        snprintf(err, errlen, "simbody: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    ch.system.realize(s, Stage::Acceleration);
+    fill_row(ch, topo, s, t, out, k);
+    return SX_OK;
+}
+
+std::unique_ptr<Integrator> make_integrator(const Chain &ch, const sx_simbody_options *opt)
+{
+    std::unique_ptr<Integrator> in;
+    if (opt->integrator == SX_SIMBODY_CPODES) {
+        in = std::make_unique<CPodesIntegrator>(ch.system, CPodes::BDF, CPodes::Newton);
+    } else {
+        in = std::make_unique<RungeKuttaMersonIntegrator>(ch.system);
+    }
+    in->setAccuracy(opt->accuracy);
+    in->setConstraintTolerance(opt->accuracy);
+    in->setAllowInterpolation(false); // every row a state stepped to
+    return in;
+}
+
+// Energy bookkeeping for the conservative loads (force mode, no dampers): the work of F and
+// the tip loads from the start, W = F (y - y0) + P_i . (x_iN2 - x0) + P_j . (x_jN2 - x0).
+struct Energy {
+    bool on = false;
+    double e0 = 0, w0_y = 0, xi0[2] = {0, 0}, xj0[2] = {0, 0};
+    double max_res = 0, max_work = 0, max_kin = 0;
+};
+
+void energy_row(const Chain &ch, const sx_topology *topo, const State &s, const sx_result *r,
+                size_t k, Energy *e, bool first)
+{
+    if (!e->on) {
+        return;
+    }
+    const sx_case *c = ch.c;
+    const int n = c->units;
+    const double *i11 = sx_result_hinge(r, k, sx_point_top(n, 0));
+    const double *ip = sx_result_hinge(r, k, sx_point_top(n, n));
+    const double *jp = sx_result_hinge(r, k, sx_point_bottom(n, n));
+    (void)topo;
+    const double kin = ch.system.calcKineticEnergy(s);
+    const double pot = ch.system.calcPotentialEnergy(s);
+    if (first) {
+        e->e0 = kin + pot;
+        e->w0_y = i11[SX_HY];
+        e->xi0[0] = ip[SX_HX];
+        e->xi0[1] = ip[SX_HY];
+        e->xj0[0] = jp[SX_HX];
+        e->xj0[1] = jp[SX_HY];
+    }
+    const double w = c->slider_force * (i11[SX_HY] - e->w0_y) +
+                     c->tip_force_i[0] * (ip[SX_HX] - e->xi0[0]) +
+                     c->tip_force_i[1] * (ip[SX_HY] - e->xi0[1]) +
+                     c->tip_force_j[0] * (jp[SX_HX] - e->xj0[0]) +
+                     c->tip_force_j[1] * (jp[SX_HY] - e->xj0[1]);
+    e->max_res = std::max(e->max_res, std::fabs(kin + pot - e->e0 - w));
+    e->max_work = std::max(e->max_work, std::fabs(w));
+    e->max_kin = std::max(e->max_kin, kin);
+}
+
+double violation(const Chain &ch, const State &s)
+{
+    ch.system.realize(s, Stage::Position);
+    const Vector &qerr = s.getQErr();
+    double v = 0;
+    for (int i = 0; i < qerr.size(); i++) {
+        v = std::max(v, std::fabs(qerr[i]));
+    }
+    return v;
+}
+
+// The stop in [ta, tb] (theta - theta_stop changes sign): safeguarded Newton on
+// g(t) = theta(t) - theta_stop with g' = omega, each g a re-integration from the state at
+// ta (the last sample row). Leaves the state at the stop in *stop.
+sx_status refine_stop(const Chain &ch, const sx_simbody_options *opt, const State &from,
+                      double ta, double ga, double tb, double gb, State *stop, long *steps,
+                      long *iterations, char *err, size_t errlen)
+{
+    auto in = make_integrator(ch, opt);
+    double t = ta + (tb - ta) * (ga / (ga - gb)); // linear guess
+    const double theta_stop = ch.c->theta_stop;
+    for (int it = 0; it < 100; it++) {
+        in->initialize(from);
+        // the first call may return at the start of the interval without a step
+        for (int calls = 0; in->getTime() < t; calls++) {
+            if (calls > 2 || in->stepTo(t) == Integrator::EndOfSimulation) {
+                snprintf(err, errlen, "simbody: no step to t = %.17g s", t);
+                return SX_ERR_SOLVER;
+            }
+        }
+        *steps += in->getNumStepsTaken();
+        ++*iterations;
+        const State &s = in->getState();
+        const double g = theta_of(ch, s) - theta_stop;
+        const double w = -pole_of(ch, 1, SX_POLE_B).getOneU(s, 0);
+        if (g == 0.0 || (ga < 0) == (g < 0)) { // keep the bracket
+            ta = t;
+            ga = g;
+        } else {
+            tb = t;
+            gb = g;
+        }
+        double next = w != 0.0 ? t - g / w : 0.5 * (ta + tb);
+        if (!(next > ta && next < tb)) {
+            next = 0.5 * (ta + tb);
+        }
+        if (g == 0.0 || std::fabs(next - t) <= SX_SIMBODY_STOP_TOLERANCE ||
+            tb - ta <= SX_SIMBODY_STOP_TOLERANCE) {
+            *stop = s;
+            return SX_OK;
+        }
+        t = next;
+    }
+    snprintf(err, errlen, "simbody: the stop between t = %.9g s and %.9g s did not converge", ta,
+             tb);
+    return SX_ERR_NUMERIC;
+}
+
+sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_options *opt,
+              sx_result *out, sx_simbody_stats *stats, char *err, size_t errlen)
+{
+    std::unique_ptr<Chain> ch = build(c, topo);
+    auto in = make_integrator(*ch, opt);
+    in->setReturnEveryInternalStep(true); // the interrupt and the stop, every step
+    in->initialize(initial_state(*ch, c->theta0, c->omega0));
+    Energy energy;
+    energy.on = c->drive_mode == SX_DRIVE_FORCE && !(c->pivot_damping > 0.0);
+    const double t_end = c->t_end;
+    const double sgn0 = c->theta0 > c->theta_stop ? 1.0 : -1.0;
+    State sample = in->getState(); // the last sample row's state
+    double t_sample = 0.0;
+    sx_status st = append_row(*ch, topo, sample, 0.0, out, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    energy_row(*ch, topo, sample, out, 0, &energy, true);
+    stats->max_violation = violation(*ch, sample);
+    double t_prev = 0.0;
+    long refine_steps = 0;
+    for (long k = 1;;) {
+        const double tk = sx_sample_time(c, k), target = std::min(tk, t_end);
+        const Integrator::SuccessfulStepStatus status = in->stepTo(target);
+        const State &s = in->getState();
+        const double t = s.getTime();
+        if (const int sig = sx_interrupted()) {
+            snprintf(err, errlen, "interrupted by signal %d at t = %.9g s", sig, t);
+            return SX_ERR_INTERRUPTED;
+        }
+        if (status == Integrator::EndOfSimulation) {
+            snprintf(err, errlen, "simbody: the integrator ended the simulation at t = %.9g s", t);
+            return SX_ERR_SOLVER;
+        }
+        if (t <= t_prev && status != Integrator::ReachedReportTime) {
+            continue; // no step (start of the continuous interval)
+        }
+        stats->max_violation = std::max(stats->max_violation, violation(*ch, s));
+        const double g = theta_of(*ch, s) - c->theta_stop;
+        if (sgn0 * g <= 0.0) { // crossed in (t_prev, t]: from the last sample row
+            State stop;
+            const double ga = theta_of(*ch, sample) - c->theta_stop;
+            st = refine_stop(*ch, opt, sample, t_sample, ga, t, g, &stop, &refine_steps,
+                             &stats->refine_iterations, err, errlen);
+            if (st == SX_OK) {
+                st = append_row(*ch, topo, stop, stop.getTime(), out, err, errlen);
+            }
+            if (st != SX_OK) {
+                return st;
+            }
+            stats->stop_reason = SX_SIMBODY_STOP_THETA;
+            energy_row(*ch, topo, stop, out, out->rows - 1, &energy, false);
+            stats->max_violation = std::max(stats->max_violation, violation(*ch, stop));
+            break;
+        }
+        t_prev = t;
+        if (status != Integrator::ReachedReportTime) {
+            continue;
+        }
+        st = append_row(*ch, topo, s, target, out, err, errlen);
+        if (st != SX_OK) {
+            return st;
+        }
+        energy_row(*ch, topo, s, out, out->rows - 1, &energy, false);
+        if (target >= t_end) {
+            stats->stop_reason = SX_SIMBODY_STOP_T_END;
+            break;
+        }
+        sample = s;
+        t_sample = target;
+        k++;
+    }
+    const size_t last = out->rows - 1;
+    stats->t_stop = out->t[last];
+    stats->theta_stop = out->theta[last];
+    stats->omega_stop = out->omega[last];
+    stats->delta_stop = out->delta[last];
+    stats->steps = in->getNumStepsTaken() + refine_steps;
+    size_t peak_row = 0;
+    if (sx_result_peak_force(out, topo, &stats->peak_force_joint, &peak_row, &stats->peak_force)) {
+        stats->peak_force_t = out->t[peak_row];
+    }
+    stats->max_kinetic = energy.max_kin;
+    stats->energy_residual =
+        energy.on ? energy.max_res / std::max({energy.max_work, energy.max_kin,
+                                               sx_case_load_scale(c), 1e-300})
+                  : NaN;
+    return SX_OK;
+}
+
+} // namespace
+
+extern "C" {
+
+const char *sx_simbody_integrator_name(sx_simbody_integrator i)
+{
+    return i == SX_SIMBODY_CPODES ? "cpodes" : "rkm";
+}
+
+int sx_simbody_integrator_parse(const char *text, sx_simbody_integrator *out)
+{
+    if (std::strcmp(text, "rkm") == 0) {
+        *out = SX_SIMBODY_RKM;
+    } else if (std::strcmp(text, "cpodes") == 0) {
+        *out = SX_SIMBODY_CPODES;
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+sx_simbody_options sx_simbody_default_options(void)
+{
+    sx_simbody_options o;
+    o.accuracy = SX_SIMBODY_DEFAULT_ACCURACY;
+    o.integrator = SX_SIMBODY_RKM;
+    return o;
+}
+
+sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, size_t errlen)
+{
+    if (!std::isfinite(opt->accuracy) || !(opt->accuracy > 0.0) || !(opt->accuracy < 1.0)) {
+        snprintf(err, errlen, "simbody: accuracy: expected a number in (0, 1), got %g",
+                 opt->accuracy);
+        return SX_ERR_INPUT;
+    }
+    if (opt->integrator != SX_SIMBODY_RKM && opt->integrator != SX_SIMBODY_CPODES) {
+        snprintf(err, errlen, "simbody: integrator: expected rkm or cpodes");
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
+}
+
+sx_status sx_simbody_check_case(const sx_case *c, char *err, size_t errlen)
+{
+    if (c->drive_mode == SX_DRIVE_MOTION) {
+        snprintf(err, errlen, "simbody: [drive] mode = motion is not supported by this engine");
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
+}
+
+sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
+                         const sx_simbody_options *opt, sx_result *out, sx_simbody_stats *stats,
+                         char *err, size_t errlen)
+{
+    std::memset(stats, 0, sizeof *stats);
+    stats->energy_residual = NaN;
+    int major = 0, minor = 0, build_no = 0;
+    SimTK_version_simbody(&major, &minor, &build_no);
+    snprintf(stats->version, sizeof stats->version, "Simbody %d.%d.%d", major, minor, build_no);
+    if (out->rows != 0) {
+        snprintf(err, errlen, "simbody: result must be empty");
+        return SX_ERR_INPUT;
+    }
+    sx_status st = sx_simbody_options_validate(opt, err, errlen);
+    if (st == SX_OK) {
+        st = sx_simbody_check_case(c, err, errlen);
+    }
+    if (st != SX_OK) {
+        return st;
+    }
+    const double start = clock_now(CLOCK_MONOTONIC);
+    const double cpu_start = clock_now(CLOCK_THREAD_CPUTIME_ID);
+    try {
+        st = run(c, topo, opt, out, stats, err, errlen);
+    } catch (const std::bad_alloc &) {
+        snprintf(err, errlen, "simbody: out of memory");
+        st = SX_ERR_NOMEM;
+    } catch (const std::exception &e) {
+        snprintf(err, errlen, "simbody: %s", e.what());
+        st = SX_ERR_SOLVER;
+    }
+    stats->wall_seconds = clock_now(CLOCK_MONOTONIC) - start;
+    const double cpu = clock_now(CLOCK_THREAD_CPUTIME_ID) - cpu_start;
+    stats->us_per_step = stats->steps > 0 ? 1e6 * cpu / static_cast<double>(stats->steps) : 0.0;
+    return st;
+}
+
+} // extern "C"

@@ -1,0 +1,111 @@
+/* simbodysim.h -- the scissor chain in Simbody 3.7 (joint coordinates, Lagrange-multiplier
+ * loop closures, error-controlled integration), behind a C interface.
+ *
+ * Problem: the 1-DOF planar chain of docs/model.md, built without the influence-coefficient
+ * derivation: a tree of MobilizedBody::Pin (axis Z) a_1 (on the ground at j_11) - b_1 (at
+ * k_1) - a_2 (at j_12) - b_2 (at k_2) - ... - b_N, closed by Constraint::PointOnLine (line
+ * along Z: two equations in the plane) at the top hinges i_t2 (a_t, b_(t+1)). K0:
+ * slider_mass = 0 -> no body, Constraint::PointInPlane (normal X) holds b_1's point i_11 on
+ * the Y axis and F acts on b_1 at i_11; slider_mass > 0 -> a K0 body on a
+ * MobilizedBody::Slider along Y from the ground, one more PointOnLine at i_11 (K0, b_1), F
+ * on K0. No redundant equation: 2N (+1) mobilities, 2(N-1) + 1 (+1) constraint equations.
+ * Loads: F(t) (force and table modes) and the tip loads by one Force::Custom, gravity by
+ * Force::UniformGravity, the pivot springs and dampers by MobilityLinearSpring /
+ * MobilityLinearDamper on the pivot mobilizers (q = -theta). Motion mode is refused.
+ *
+ * Integration: RungeKuttaMersonIntegrator (default) or CPodesIntegrator (BDF, Newton) at a
+ * relative accuracy (default 1e-10) with the constraint tolerance equal to it; no
+ * interpolation: every sample row is a state the integrator stepped to. The stop (theta
+ * crossing theta_stop) is located to 1e-12 s by Newton iterations on theta(t), each one a
+ * re-integration from the last sample row's state.
+ *
+ * Outputs (docs/model.md convention: the force ON the first member of a joint BY the
+ * second): joint forces from calcMobilizerReactionForces (j_11, the pivots k_t, the bottom
+ * hinges j_t2; the mobilizer's force is on its child, so k_t and j_t2 are negated) and
+ * from the constraints' getConstraintForcesAsVectors (i_t2, i_11; Simbody's constraint
+ * forces have the sign of a left-hand side, so they are negated); prism_x from the slider's
+ * reaction (massive K0) or i_11's X force (massless K0); hinge kinematics from
+ * findStationLocation/Velocity/AccelerationInGround. Never includes analytic/ or odesim/.
+ */
+#ifndef SX_SIMBODYSIM_H
+#define SX_SIMBODYSIM_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#include "mechanism.h"
+
+typedef enum sx_simbody_integrator {
+    SX_SIMBODY_RKM = 0,   /* RungeKuttaMersonIntegrator (4th order, 5-stage, embedded 3rd) */
+    SX_SIMBODY_CPODES = 1 /* CPodesIntegrator: BDF with Newton iterations */
+} sx_simbody_integrator;
+
+const char *sx_simbody_integrator_name(sx_simbody_integrator i); /* "rkm", "cpodes" */
+/* Parse "rkm" or "cpodes"; returns 0 if unknown. */
+int sx_simbody_integrator_parse(const char *text, sx_simbody_integrator *out);
+
+/* Settings. Invariants after validation: 0 < accuracy < 1, finite. */
+typedef struct sx_simbody_options {
+    double accuracy;                  /* relative accuracy, default 1e-10 */
+    sx_simbody_integrator integrator; /* default rkm */
+} sx_simbody_options;
+
+#define SX_SIMBODY_DEFAULT_ACCURACY 1e-10
+/* The stop instant is located to this (s). */
+#define SX_SIMBODY_STOP_TOLERANCE 1e-12
+
+sx_simbody_options sx_simbody_default_options(void);
+/* SX_ERR_INPUT with a one-line "simbody: ..." message when out of range. */
+sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, size_t errlen);
+
+/* SX_OK, or SX_ERR_INPUT with one line naming the key this engine does not support
+ * ("simbody: [drive] mode = motion is not supported by this engine"). */
+sx_status sx_simbody_check_case(const sx_case *c, char *err, size_t errlen);
+
+typedef enum sx_simbody_stop_reason {
+    SX_SIMBODY_STOP_THETA = 0, /* theta crossed theta_stop */
+    SX_SIMBODY_STOP_T_END = 1  /* t_end reached */
+} sx_simbody_stop_reason;
+
+typedef struct sx_simbody_stats {
+    sx_simbody_stop_reason stop_reason;
+    double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
+    long steps;              /* integrator steps of the run (the stop refinement's included) */
+    long refine_iterations;  /* re-integrations that located the stop */
+    double wall_seconds;     /* wall time of the run */
+    double us_per_step;      /* CPU (thread) microseconds per step, whole run */
+    double max_violation;    /* largest position constraint error over the rows, m */
+    double energy_residual;  /* max |T + V - T0 - V0 - W| / max(max|W|, max T, load scale)
+                                over the rows (conservative loads); NaN with dampers or a
+                                force table */
+    double max_kinetic;      /* max T, J */
+    double peak_force;       /* largest |joint force| on the rows, N */
+    int peak_force_joint;
+    double peak_force_t;
+    char version[32];        /* "Simbody 3.7.0" */
+} sx_simbody_stats;
+
+/* Simulate case c from t = 0 to the first crossing of theta_stop (either direction) or
+ * t_end, and fill `out` (empty) with one row per sample time t_k = sx_sample_time(c, k) <
+ * t_stop plus one at t_stop. Polls sx_interrupted() every integrator step: SX_ERR_INTERRUPTED,
+ * "interrupted by signal N at t = T s". Simbody's exceptions are SX_ERR_SOLVER with their
+ * text; a case this engine cannot model, SX_ERR_INPUT (sx_simbody_check_case). */
+sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
+                         const sx_simbody_options *opt, sx_result *out, sx_simbody_stats *stats,
+                         char *err, size_t errlen);
+
+struct cJSON;
+/* summary.json of a run, shaped like sx_odesim_summary_json: tool, model ("simbody"), case
+ * (without the analytic solver's integrator settings), settings, stop, steps, checks,
+ * peak_force, joints, drive_force/base peaks, wall_time_s, warnings (empty). NULL on
+ * allocation failure. */
+struct cJSON *sx_simbody_summary_json(const char *tool, const sx_case *c,
+                                      const sx_topology *topo, const sx_simbody_options *opt,
+                                      const sx_simbody_stats *s, const sx_result *r);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SX_SIMBODYSIM_H */

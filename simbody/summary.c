@@ -1,0 +1,64 @@
+/* summary.c -- summary.json of a Simbody run, the one builder of every command (simbody,
+ * compare's simbody runs), shaped like odesim/summary.c. The clearance block is the
+ * caller's. */
+#include "simbodysim.h"
+
+#include <cjson/cJSON.h>
+#include <stdio.h>
+
+cJSON *sx_simbody_summary_json(const char *tool, const sx_case *c, const sx_topology *topo,
+                               const sx_simbody_options *opt, const sx_simbody_stats *s,
+                               const sx_result *r)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (o == NULL) {
+        return NULL;
+    }
+    cJSON_AddStringToObject(o, "tool", tool);
+    cJSON_AddStringToObject(o, "model", "simbody");
+    cJSON *echo = sx_case_to_json(c);
+    cJSON *run = cJSON_GetObjectItem(echo, "run");
+    for (const char *const *k = (const char *const[]){"integrator", "tolerance", "rk4_step", NULL};
+         *k != NULL; k++) {
+        cJSON_DeleteItemFromObject(run, *k); /* the analytic solver's settings */
+    }
+    cJSON_AddItemToObject(o, "case", echo);
+    cJSON *set = cJSON_AddObjectToObject(o, "settings");
+    cJSON_AddStringToObject(set, "engine", s->version);
+    cJSON_AddStringToObject(set, "integrator",
+                            opt->integrator == SX_SIMBODY_CPODES
+                                ? "CPodesIntegrator (BDF, Newton)"
+                                : "RungeKuttaMersonIntegrator");
+    cJSON_AddNumberToObject(set, "accuracy", opt->accuracy);
+    cJSON_AddNumberToObject(set, "constraint_tolerance", opt->accuracy);
+    cJSON_AddNumberToObject(set, "stop_tolerance_s", SX_SIMBODY_STOP_TOLERANCE);
+    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
+    cJSON_AddStringToObject(set, "k0", c->slider_mass > 0.0
+                                           ? "body on a Slider + PointOnLine at i_11"
+                                           : "massless: PointInPlane (normal X) on b_1's i_11");
+    cJSON_AddStringToObject(set, "sampling",
+                            "no interpolation: every row a state stepped to; the stop by "
+                            "Newton re-integrations from the last sample row");
+    sx_summary_stop(o, s->stop_reason == SX_SIMBODY_STOP_THETA, s->t_stop, s->theta_stop,
+                    s->omega_stop, s->delta_stop, r->rows);
+    cJSON *steps = cJSON_AddObjectToObject(o, "steps");
+    cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
+    cJSON_AddNumberToObject(steps, "rows", (double)r->rows);
+    cJSON_AddNumberToObject(steps, "stop_refinements", (double)s->refine_iterations);
+    cJSON_AddNumberToObject(steps, "us_per_step", s->us_per_step);
+    cJSON *h = cJSON_AddObjectToObject(o, "checks");
+    /* cJSON writes NaN as null: "not computed" */
+    cJSON_AddNumberToObject(h, "energy_residual", s->energy_residual);
+    cJSON_AddNumberToObject(h, "max_constraint_violation", s->max_violation);
+    cJSON_AddNumberToObject(h, "max_kinetic_energy", s->max_kinetic);
+    cJSON *peak = cJSON_AddObjectToObject(o, "peak_force");
+    cJSON_AddStringToObject(peak, "joint", topo->joints[s->peak_force_joint].name);
+    cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
+    cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
+    cJSON_AddItemToObject(o, "joints", sx_summary_joint_peaks(r, topo));
+    sx_summary_drive_peaks(o, r);
+    cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
+    cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
+    cJSON_AddArrayToObject(o, "warnings");
+    return o;
+}

@@ -1,0 +1,107 @@
+/* test_simbody_runs.c -- the Simbody model against the analytic IC solution (computed here,
+ * at the case's default tolerance 1e-12; analytic/ is linked into this test only), on the
+ * paper case, N = 1, 6, 8, a slider mass, tip loads, omega0 != 0 and springs + gravity:
+ * theta within 1e-9 rad, every hinge position within 1e-9 m, every joint force within
+ * 1e-8 of its own peak, the stop time within 1e-9 s (issue 13's targets at the default
+ * accuracy 1e-10). SX_VALGRIND_SKIP: whole deployments, too slow for memcheck (test_simbody.c
+ * covers the same code on short runs). */
+#include "analytic.h"
+#include "simbody_test_util.h"
+
+#define THETA_TOL 1e-9    /* rad */
+#define POSITION_TOL 1e-9 /* m */
+#define FORCE_REL_TOL 1e-8 /* of each joint's peak */
+#define STOP_TIME_TOL 1e-9 /* s */
+
+static sx_result *run_analytic(const sx_case *c, const sx_topology *topo)
+{
+    sx_analytic_options o = sx_analytic_default_options(c);
+    sx_analytic_stats s;
+    sx_result *r = sx_result_create(topo);
+    char err[SX_ERRLEN];
+    if (r == NULL || sx_analytic_run(c, topo, &o, r, &s, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "analytic run failed: %s\n", err);
+        exit(1);
+    }
+    return r;
+}
+
+/* Both runs row by row (the same sample grid; the stop rows as a pair). */
+static void check_against_analytic(const char *label, const sx_case *c)
+{
+    sx_topology *topo = sx_topology_create(c->units);
+    sx_simbody_stats s;
+    sx_result *b = run_simbody(c, topo, 0.0, &s);
+    sx_result *a = run_analytic(c, topo);
+    sx_test_true(a->rows == b->rows, "%s: rows %zu (simbody) vs %zu (analytic)", label, b->rows,
+                 a->rows);
+    const size_t rows = a->rows < b->rows ? a->rows : b->rows;
+    double dtheta = 0.0, dpos = 0.0, worst_rel = 0.0;
+    int worst_joint = 0;
+    for (size_t k = 0; k + 1 < rows; k++) {
+        sx_test_abs(b->t[k], a->t[k], 0.0, "%s row %zu: t", label, k);
+    }
+    sx_test_abs(b->t[rows - 1], a->t[rows - 1], STOP_TIME_TOL, "%s: stop time", label);
+    for (int j = 0; j < topo->joint_count; j++) {
+        double peak = 0.0, err = 0.0;
+        for (size_t k = 0; k < rows; k++) {
+            const double *fa = sx_result_force(a, k, j), *fb = sx_result_force(b, k, j);
+            peak = fmax(peak, hypot(fa[0], fa[1]));
+            err = fmax(err, hypot(fb[0] - fa[0], fb[1] - fa[1]));
+        }
+        sx_test_true(err <= FORCE_REL_TOL * peak, "%s: joint %s error %.3g N of peak %.6g N",
+                     label, topo->joints[j].name, err, peak);
+        if (peak > 0.0 && err / peak > worst_rel) {
+            worst_rel = err / peak;
+            worst_joint = j;
+        }
+    }
+    for (size_t k = 0; k < rows; k++) {
+        dtheta = fmax(dtheta, fabs(b->theta[k] - a->theta[k]));
+        for (int p = 0; p < topo->point_count; p++) {
+            const double *ha = sx_result_hinge(a, k, p), *hb = sx_result_hinge(b, k, p);
+            dpos = fmax(dpos, hypot(hb[SX_HX] - ha[SX_HX], hb[SX_HY] - ha[SX_HY]));
+        }
+    }
+    sx_test_true(dtheta <= THETA_TOL, "%s: theta error %.3g rad", label, dtheta);
+    sx_test_true(dpos <= POSITION_TOL, "%s: position error %.3g m", label, dpos);
+    sx_test_true(s.max_violation <= 1e-9, "%s: constraint violation %.3g m", label,
+                 s.max_violation);
+    printf("%s: theta %.2g rad, position %.2g m, force %.2g of peak (%s), stop %.2g s, "
+           "%ld steps, %.0f us/step, %.3f s, energy %.2g\n",
+           label, dtheta, dpos, worst_rel, topo->joints[worst_joint].name,
+           fabs(b->t[rows - 1] - a->t[rows - 1]), s.steps, s.us_per_step, s.wall_seconds,
+           s.energy_residual);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+    sx_topology_destroy(topo);
+}
+
+int main(void)
+{
+    sx_case c;
+    load_case("paper.ini", &c);
+    check_against_analytic("paper", &c);
+    load_case("units-1.ini", &c);
+    check_against_analytic("N=1", &c);
+    load_case("paper.ini", &c);
+    c.units = 6;
+    c.theta_stop = 2.0; /* part of the deployment: keeps the test short */
+    check_against_analytic("N=6", &c);
+    load_case("units-8.ini", &c);
+    c.theta_stop = 2.0;
+    check_against_analytic("N=8", &c);
+    load_case("slider-mass.ini", &c);
+    check_against_analytic("slider-mass", &c);
+    load_case("tip-load.ini", &c);
+    check_against_analytic("tip-load", &c);
+    load_case("paper-omega0.ini", &c);
+    check_against_analytic("omega0", &c);
+    load_case("springs-gravity.ini", &c);
+    c.t_end = 0.5;
+    check_against_analytic("springs-gravity", &c);
+    load_case("force-table.ini", &c);
+    c.t_end = fmin(c.t_end, 1.0);
+    check_against_analytic("force-table", &c);
+    return sx_test_summary("test_simbody_runs");
+}
