@@ -86,22 +86,24 @@ int main(void)
     check_against_analytic("N=1", &c);
     load_case("paper.ini", &c);
     c.units = 6;
-    c.theta_stop = 2.0; /* part of the deployment: keeps the test short */
+    c.theta0 = 1.5; /* the deployment's fast end only (its peak forces): a short test */
     check_against_analytic("N=6", &c);
     load_case("units-8.ini", &c);
-    c.theta_stop = 2.0;
+    c.theta0 = 1.5;
     check_against_analytic("N=8", &c);
     load_case("slider-mass.ini", &c);
+    c.theta0 = 1.5;
     check_against_analytic("slider-mass", &c);
     load_case("tip-load.ini", &c);
+    c.theta0 = 1.5;
     check_against_analytic("tip-load", &c);
     load_case("paper-omega0.ini", &c);
     check_against_analytic("omega0", &c);
     load_case("springs-gravity.ini", &c);
-    c.t_end = 0.5;
+    c.t_end = 1.5;
     check_against_analytic("springs-gravity", &c);
     load_case("force-table.ini", &c);
-    c.t_end = fmin(c.t_end, 1.0);
+    c.t_end = fmin(c.t_end, 1.8); /* past the table's breakpoints 0.5 and 1.2 s */
     check_against_analytic("force-table", &c);
     return sx_test_summary("test_simbody_runs");
 }
