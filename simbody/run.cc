@@ -28,31 +28,57 @@ double clock_now(clockid_t id)
 }
 
 // F(t) on K0 (or on b_1 at i_11 for a massless K0) along +Y, and the tip loads P_i at
-// i_N2 (on a_N) and P_j at j_N2 (on b_N), in the fixed frame.
+// i_N2 (on a_N) and P_j at j_N2 (on b_N), in the fixed frame. One state variable z
+// integrates the power of the loads that have no potential in Simbody's bookkeeping (F,
+// the tip loads, the pivot dampers), for the energy balance T + V - z = const.
 class Loads : public Force::Custom::Implementation {
 public:
-    Loads(const sx_case *c, MobilizedBody drive_body, Vec3 drive_station, MobilizedBody a_n,
-          MobilizedBody b_n)
-        : c_(c), drive_body_(drive_body), drive_station_(drive_station), a_n_(a_n), b_n_(b_n)
+    Loads(const sx_case *c, const GeneralForceSubsystem &forces, MobilizedBody drive_body,
+          Vec3 drive_station, MobilizedBody a_n, MobilizedBody b_n,
+          std::vector<MobilizedBody> pivots)
+        : c_(c), forces_(forces), drive_body_(drive_body), drive_station_(drive_station),
+          a_n_(a_n), b_n_(b_n), pivots_(std::move(pivots))
     {
     }
     void calcForce(const State &s, Vector_<SpatialVec> &body_forces, Vector_<Vec3> &,
                    Vector &) const override
     {
-        const Real half = 0.5 * c_->pole_length;
         const Real f = sx_drive_force(c_, s.getTime());
         drive_body_.applyForceToBodyPoint(s, drive_station_, Vec3(0, f, 0), body_forces);
-        a_n_.applyForceToBodyPoint(s, Vec3(half, 0, 0),
-                                   Vec3(c_->tip_force_i[0], c_->tip_force_i[1], 0), body_forces);
-        b_n_.applyForceToBodyPoint(s, Vec3(half, 0, 0),
-                                   Vec3(c_->tip_force_j[0], c_->tip_force_j[1], 0), body_forces);
+        a_n_.applyForceToBodyPoint(s, tip_, tip_i(), body_forces);
+        b_n_.applyForceToBodyPoint(s, tip_, tip_j(), body_forces);
     }
-    Real calcPotentialEnergy(const State &) const override { return 0; } // see energy_work
+    Real calcPotentialEnergy(const State &) const override { return 0; } // in z instead
+    void realizeTopology(State &s) const override
+    {
+        tip_ = Vec3(0.5 * c_->pole_length, 0, 0);
+        work_ = s.allocateZ(forces_.getMySubsystemIndex(), Vector(1, 0.0));
+    }
+    void realizeDynamics(const State &s) const override
+    {
+        Real power = sx_drive_force(c_, s.getTime()) *
+                         drive_body_.findStationVelocityInGround(s, drive_station_)[1] +
+                     ~tip_i() * a_n_.findStationVelocityInGround(s, tip_) +
+                     ~tip_j() * b_n_.findStationVelocityInGround(s, tip_);
+        for (const MobilizedBody &p : pivots_) { // the dampers: -c u^2 each
+            const Real u = p.getOneU(s, 0);
+            power -= c_->pivot_damping * u * u;
+        }
+        s.updZDot(forces_.getMySubsystemIndex())[work_] = power;
+    }
+    Real work(const State &s) const { return s.getZ(forces_.getMySubsystemIndex())[work_]; }
+
 private:
+    Vec3 tip_i() const { return Vec3(c_->tip_force_i[0], c_->tip_force_i[1], 0); }
+    Vec3 tip_j() const { return Vec3(c_->tip_force_j[0], c_->tip_force_j[1], 0); }
     const sx_case *c_;
+    const GeneralForceSubsystem &forces_;
     MobilizedBody drive_body_;
     Vec3 drive_station_;
     MobilizedBody a_n_, b_n_;
+    std::vector<MobilizedBody> pivots_;
+    mutable Vec3 tip_;
+    mutable ZIndex work_;
 };
 
 // The model. Poles: body frame at the centre (k_t), X along the pole (a_t from j_t1 to
@@ -69,6 +95,7 @@ struct Chain {
     Constraint::PointOnLine k0_pin;         // massive K0: i_11 (K0, b_1)
     bool massive = false;
     const sx_case *c = nullptr;
+    const Loads *loads = nullptr; // owned by the force subsystem
     // hinges.csv point -> (pole, station along the body X axis)
     std::vector<int> point_pole;
     std::vector<double> point_station;
@@ -134,8 +161,14 @@ std::unique_ptr<Chain> build(const sx_case *c, const sx_topology *topo)
     if (c->gravity[0] != 0.0 || c->gravity[1] != 0.0) {
         Force::UniformGravity(ch->forces, ch->matter, Vec3(c->gravity[0], c->gravity[1], 0));
     }
-    Force::Custom(ch->forces, new Loads(c, drive_body, drive_station,
-                                        pole_of(*ch, n, SX_POLE_A), pole_of(*ch, n, SX_POLE_B)));
+    std::vector<MobilizedBody> pivots;
+    for (int t = 1; t <= n; t++) {
+        pivots.push_back(pole_of(*ch, t, SX_POLE_B));
+    }
+    auto *loads = new Loads(c, ch->forces, drive_body, drive_station, pole_of(*ch, n, SX_POLE_A),
+                            pole_of(*ch, n, SX_POLE_B), std::move(pivots));
+    ch->loads = loads;
+    Force::Custom(ch->forces, loads);
     ch->point_pole.resize(static_cast<size_t>(topo->point_count));
     ch->point_station.resize(static_cast<size_t>(topo->point_count));
     for (int col = 0; col <= n; col++) {
@@ -283,43 +316,25 @@ std::unique_ptr<Integrator> make_integrator(const Chain &ch, const sx_simbody_op
     return in;
 }
 
-// Energy bookkeeping for the conservative loads (force mode, no dampers): the work of F and
-// the tip loads from the start, W = F (y - y0) + P_i . (x_iN2 - x0) + P_j . (x_jN2 - x0).
+// The energy balance on the rows: E = T + V - W (V: gravity and springs, W: the work of
+// the other loads, the state variable z) stays at E0; the scale is the largest |W + V0 - V|
+// (all the work done) or T, floored by the case's load scale (like the ODE model's).
 struct Energy {
-    bool on = false;
-    double e0 = 0, w0_y = 0, xi0[2] = {0, 0}, xj0[2] = {0, 0};
+    double e0 = 0, v0 = 0;
     double max_res = 0, max_work = 0, max_kin = 0;
 };
 
-void energy_row(const Chain &ch, const sx_topology *topo, const State &s, const sx_result *r,
-                size_t k, Energy *e, bool first)
+void energy_row(const Chain &ch, const State &s, Energy *e, bool first)
 {
-    if (!e->on) {
-        return;
-    }
-    const sx_case *c = ch.c;
-    const int n = c->units;
-    const double *i11 = sx_result_hinge(r, k, sx_point_top(n, 0));
-    const double *ip = sx_result_hinge(r, k, sx_point_top(n, n));
-    const double *jp = sx_result_hinge(r, k, sx_point_bottom(n, n));
-    (void)topo;
     const double kin = ch.system.calcKineticEnergy(s);
     const double pot = ch.system.calcPotentialEnergy(s);
+    const double w = ch.loads->work(s);
     if (first) {
-        e->e0 = kin + pot;
-        e->w0_y = i11[SX_HY];
-        e->xi0[0] = ip[SX_HX];
-        e->xi0[1] = ip[SX_HY];
-        e->xj0[0] = jp[SX_HX];
-        e->xj0[1] = jp[SX_HY];
+        e->e0 = kin + pot - w;
+        e->v0 = pot;
     }
-    const double w = c->slider_force * (i11[SX_HY] - e->w0_y) +
-                     c->tip_force_i[0] * (ip[SX_HX] - e->xi0[0]) +
-                     c->tip_force_i[1] * (ip[SX_HY] - e->xi0[1]) +
-                     c->tip_force_j[0] * (jp[SX_HX] - e->xj0[0]) +
-                     c->tip_force_j[1] * (jp[SX_HY] - e->xj0[1]);
-    e->max_res = std::max(e->max_res, std::fabs(kin + pot - e->e0 - w));
-    e->max_work = std::max(e->max_work, std::fabs(w));
+    e->max_res = std::max(e->max_res, std::fabs(kin + pot - w - e->e0));
+    e->max_work = std::max(e->max_work, std::fabs(w + e->v0 - pot));
     e->max_kin = std::max(e->max_kin, kin);
 }
 
@@ -389,7 +404,6 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
     in->setReturnEveryInternalStep(true); // the interrupt and the stop, every step
     in->initialize(initial_state(*ch, c->theta0, c->omega0));
     Energy energy;
-    energy.on = c->drive_mode == SX_DRIVE_FORCE && !(c->pivot_damping > 0.0);
     const double t_end = c->t_end;
     const double sgn0 = c->theta0 > c->theta_stop ? 1.0 : -1.0;
     State sample = in->getState(); // the last sample row's state
@@ -398,7 +412,7 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
     if (st != SX_OK) {
         return st;
     }
-    energy_row(*ch, topo, sample, out, 0, &energy, true);
+    energy_row(*ch, sample, &energy, true);
     stats->max_violation = violation(*ch, sample);
     double t_prev = 0.0;
     long refine_steps = 0;
@@ -432,7 +446,7 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
                 return st;
             }
             stats->stop_reason = SX_SIMBODY_STOP_THETA;
-            energy_row(*ch, topo, stop, out, out->rows - 1, &energy, false);
+            energy_row(*ch, stop, &energy, false);
             stats->max_violation = std::max(stats->max_violation, violation(*ch, stop));
             break;
         }
@@ -444,7 +458,7 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
         if (st != SX_OK) {
             return st;
         }
-        energy_row(*ch, topo, s, out, out->rows - 1, &energy, false);
+        energy_row(*ch, s, &energy, false);
         if (target >= t_end) {
             stats->stop_reason = SX_SIMBODY_STOP_T_END;
             break;
@@ -465,9 +479,8 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
     }
     stats->max_kinetic = energy.max_kin;
     stats->energy_residual =
-        energy.on ? energy.max_res / std::max({energy.max_work, energy.max_kin,
-                                               sx_case_load_scale(c), 1e-300})
-                  : NaN;
+        energy.max_res /
+        std::max({energy.max_work, energy.max_kin, sx_case_load_scale(c), 1e-300});
     return SX_OK;
 }
 

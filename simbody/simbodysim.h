@@ -11,7 +11,9 @@
  * on K0. No redundant equation: 2N (+1) mobilities, 2(N-1) + 1 (+1) constraint equations.
  * Loads: F(t) (force and table modes) and the tip loads by one Force::Custom, gravity by
  * Force::UniformGravity, the pivot springs and dampers by MobilityLinearSpring /
- * MobilityLinearDamper on the pivot mobilizers (q = -theta). Motion mode is refused.
+ * MobilityLinearDamper on the pivot mobilizers (q = -theta). Motion mode is refused. One
+ * state variable integrates the power of F, the tip loads and the dampers (the energy
+ * balance of summary.json's checks).
  *
  * Integration: RungeKuttaMersonIntegrator (default) or CPodesIntegrator (BDF, Newton) at a
  * relative accuracy (default 1e-10) with the constraint tolerance equal to it; no
@@ -76,9 +78,10 @@ typedef struct sx_simbody_stats {
     double wall_seconds;     /* wall time of the run */
     double us_per_step;      /* CPU (thread) microseconds per step, whole run */
     double max_violation;    /* largest position constraint error over the rows, m */
-    double energy_residual;  /* max |T + V - T0 - V0 - W| / max(max|W|, max T, load scale)
-                                over the rows (conservative loads); NaN with dampers or a
-                                force table */
+    double energy_residual;  /* max |T + V - W - E0| / max(max|W + V0 - V|, max T, load
+                                scale) over the rows: V gravity and springs, W the work of F,
+                                the tip loads and the dampers (a state variable integrated
+                                with the motion); relative, like the ODE model's */
     double max_kinetic;      /* max T, J */
     double peak_force;       /* largest |joint force| on the rows, N */
     int peak_force_joint;

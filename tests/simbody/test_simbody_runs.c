@@ -1,10 +1,10 @@
 /* test_simbody_runs.c -- the Simbody model against the analytic IC solution (computed here,
  * at the case's default tolerance 1e-12; analytic/ is linked into this test only), on the
- * paper case, N = 1, 6, 8, a slider mass, tip loads, omega0 != 0 and springs + gravity:
- * theta within 1e-9 rad, every hinge position within 1e-9 m, every joint force within
- * 1e-8 of its own peak, the stop time within 1e-9 s (issue 13's targets at the default
- * accuracy 1e-10). SX_VALGRIND_SKIP: whole deployments, too slow for memcheck (test_simbody.c
- * covers the same code on short runs). */
+ * paper case, N = 1, 6, 8, a slider mass, tip loads, omega0 != 0, springs + gravity and a
+ * force table: theta within 1e-9 rad, every hinge position within 1e-9 m, every joint force
+ * within 1e-8 of its own peak, the stop time within 1e-9 s (issue 13's targets at the
+ * default accuracy 1e-10), and the energy balance within 1e-9. SX_VALGRIND_SKIP: whole
+ * deployments, too slow for memcheck (test_simbody.c covers the same code on short runs). */
 #include "analytic.h"
 #include "simbody_test_util.h"
 
@@ -42,6 +42,11 @@ static void check_against_analytic(const char *label, const sx_case *c)
         sx_test_abs(b->t[k], a->t[k], 0.0, "%s row %zu: t", label, k);
     }
     sx_test_abs(b->t[rows - 1], a->t[rows - 1], STOP_TIME_TOL, "%s: stop time", label);
+    if (s.stop_reason == SX_SIMBODY_STOP_THETA) { /* located to 1e-12 s on its own trajectory */
+        sx_test_abs(s.theta_stop, c->theta_stop,
+                    SX_SIMBODY_STOP_TOLERANCE * fabs(s.omega_stop) + 1e-15, "%s: stop theta",
+                    label);
+    }
     for (int j = 0; j < topo->joint_count; j++) {
         double peak = 0.0, err = 0.0;
         for (size_t k = 0; k < rows; k++) {
@@ -67,6 +72,8 @@ static void check_against_analytic(const char *label, const sx_case *c)
     sx_test_true(dpos <= POSITION_TOL, "%s: position error %.3g m", label, dpos);
     sx_test_true(s.max_violation <= 1e-9, "%s: constraint violation %.3g m", label,
                  s.max_violation);
+    /* the energy balance of summary.json, with F(t), the tip loads and the dampers' work */
+    sx_test_true(s.energy_residual <= 1e-9, "%s: energy residual %.3g", label, s.energy_residual);
     printf("%s: theta %.2g rad, position %.2g m, force %.2g of peak (%s), stop %.2g s, "
            "%ld steps, %.0f us/step, %.3f s, energy %.2g\n",
            label, dtheta, dpos, worst_rel, topo->joints[worst_joint].name,
