@@ -25,8 +25,9 @@ static void simbody_usage(FILE *out)
           "  -q, --quiet          no summary on stdout\n"
           "  -h, --help           this text\n\n"
           "Every row is a state the integrator stepped to (no interpolation); the stop at\n"
-          "theta_stop is located to 1e-12 s. Not supported by this engine: [drive] mode =\n"
-          "motion (exit 2).\n\n"
+          "theta_stop is located to 1e-12 s. Every key of the case format is modelled; in\n"
+          "[drive] mode = motion the drive force is a constraint's multiplier and the run\n"
+          "ends at motion_time.\n\n"
           "exit status: 0 ok, 1 solver or output failure, 2 bad input or usage, 130\n"
           "interrupted (SIGINT/SIGTERM; nothing half-written).\n",
           out);

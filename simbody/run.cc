@@ -43,7 +43,7 @@ public:
     void calcForce(const State &s, Vector_<SpatialVec> &body_forces, Vector_<Vec3> &,
                    Vector &) const override
     {
-        const Real f = sx_drive_force(c_, s.getTime());
+        const Real f = applied_drive(s.getTime());
         drive_body_.applyForceToBodyPoint(s, drive_station_, Vec3(0, f, 0), body_forces);
         a_n_.applyForceToBodyPoint(s, tip_, tip_i(), body_forces);
         b_n_.applyForceToBodyPoint(s, tip_, tip_j(), body_forces);
@@ -56,7 +56,7 @@ public:
     }
     void realizeDynamics(const State &s) const override
     {
-        Real power = sx_drive_force(c_, s.getTime()) *
+        Real power = applied_drive(s.getTime()) *
                          drive_body_.findStationVelocityInGround(s, drive_station_)[1] +
                      ~tip_i() * a_n_.findStationVelocityInGround(s, tip_) +
                      ~tip_j() * b_n_.findStationVelocityInGround(s, tip_);
@@ -69,6 +69,11 @@ public:
     Real work(const State &s) const { return s.getZ(forces_.getMySubsystemIndex())[work_]; }
 
 private:
+    // F(t) as a load (force and table modes); in motion mode F is the drive constraint's
+    Real applied_drive(Real t) const
+    {
+        return c_->drive_mode == SX_DRIVE_MOTION ? 0.0 : sx_drive_force(c_, t);
+    }
     Vec3 tip_i() const { return Vec3(c_->tip_force_i[0], c_->tip_force_i[1], 0); }
     Vec3 tip_j() const { return Vec3(c_->tip_force_j[0], c_->tip_force_j[1], 0); }
     const sx_case *c_;
@@ -79,6 +84,62 @@ private:
     std::vector<MobilizedBody> pivots_;
     mutable Vec3 tip_;
     mutable ZIndex work_;
+};
+
+// Motion mode: the drive point (i_11 on b_1, or K0's origin) at the prescribed height
+// y(t) = l sin(theta(t)/2) (docs/model.md), one rheonomic equation whose multiplier is the
+// drive force F along +Y (inverse dynamics). Ground is a constrained body too, so that the
+// constraint's ancestor frame is the ground.
+class DriveHeight : public Constraint::Custom::Implementation {
+public:
+    DriveHeight(SimbodyMatterSubsystem &matter, const sx_case *c, const MobilizedBody &body,
+                Vec3 station)
+        : Implementation(matter, 1, 0, 0), c_(c), station_(station)
+    {
+        addConstrainedBody(matter.Ground());
+        body_ = addConstrainedBody(body);
+    }
+    Implementation *clone() const override { return new DriveHeight(*this); }
+    void calcPositionErrors(const State &s, const Array_<Transform, ConstrainedBodyIndex> &x,
+                            const Array_<Real, ConstrainedQIndex> &,
+                            Array_<Real> &perr) const override
+    {
+        perr[0] = findStationLocation(x, body_, station_)[1] - target(s.getTime(), 0);
+    }
+    void calcPositionDotErrors(const State &s, const Array_<SpatialVec, ConstrainedBodyIndex> &v,
+                               const Array_<Real, ConstrainedQIndex> &,
+                               Array_<Real> &pverr) const override
+    {
+        pverr[0] = findStationVelocity(s, v, body_, station_)[1] - target(s.getTime(), 1);
+    }
+    void calcPositionDotDotErrors(const State &s,
+                                  const Array_<SpatialVec, ConstrainedBodyIndex> &a,
+                                  const Array_<Real, ConstrainedQIndex> &,
+                                  Array_<Real> &paerr) const override
+    {
+        paerr[0] = findStationAcceleration(s, a, body_, station_)[1] - target(s.getTime(), 2);
+    }
+    void addInPositionConstraintForces(const State &s, const Array_<Real> &lambda,
+                                       Array_<SpatialVec, ConstrainedBodyIndex> &body_forces,
+                                       Array_<Real, ConstrainedQIndex> &) const override
+    {
+        addInStationForce(s, body_, station_, Vec3(0, lambda[0], 0), body_forces);
+    }
+
+private:
+    // y, dy/dt or d2y/dt2 of the drive point at t along the profile
+    Real target(Real t, int order) const
+    {
+        double th = 0, w = 0, d = 0;
+        sx_motion_eval(c_, t, &th, &w, &d);
+        const Real l = c_->pole_length, sn = std::sin(0.5 * th), cs = std::cos(0.5 * th);
+        return order == 0 ? l * sn
+               : order == 1 ? 0.5 * l * cs * w
+                            : 0.5 * l * cs * d - 0.25 * l * sn * w * w;
+    }
+    const sx_case *c_;
+    Vec3 station_;
+    ConstrainedBodyIndex body_;
 };
 
 // The model. Poles: body frame at the centre (k_t), X along the pole (a_t from j_t1 to
@@ -93,6 +154,8 @@ struct Chain {
     std::vector<Constraint::PointOnLine> top; // i_t2, t = 1..N-1 (index t-1)
     Constraint::PointInPlane axis;          // massless K0: i_11 on x = 0
     Constraint::PointOnLine k0_pin;         // massive K0: i_11 (K0, b_1)
+    Constraint::Custom drive;               // motion mode: the drive point's height
+    MobilizedBody drive_body;               // F's body: K0, or b_1 (massless K0)
     bool massive = false;
     const sx_case *c = nullptr;
     const Loads *loads = nullptr; // owned by the force subsystem
@@ -157,6 +220,10 @@ std::unique_ptr<Chain> build(const sx_case *c, const sx_topology *topo)
     } else {
         ch->axis = Constraint::PointInPlane(ch->matter.Ground(), UnitVec3(XAxis), 0, b1,
                                             Vec3(-half, 0, 0));
+    }
+    ch->drive_body = drive_body;
+    if (c->drive_mode == SX_DRIVE_MOTION) {
+        ch->drive = Constraint::Custom(new DriveHeight(ch->matter, c, drive_body, drive_station));
     }
     if (c->gravity[0] != 0.0 || c->gravity[1] != 0.0) {
         Force::UniformGravity(ch->forces, ch->matter, Vec3(c->gravity[0], c->gravity[1], 0));
@@ -275,7 +342,9 @@ void fill_row(const Chain &ch, const sx_topology *topo, const State &s, double t
         put(sx_joint_top(n, t), constraint_force_on(ch.top[static_cast<size_t>(t - 1)], s,
                                                     pole_of(ch, t, SX_POLE_A))); // on a_t
     }
-    const double drive = sx_drive_force(c, time);
+    const double drive = c->drive_mode == SX_DRIVE_MOTION
+                             ? constraint_force_on(ch.drive, s, ch.drive_body)[1]
+                             : sx_drive_force(c, time);
     if (ch.massive) {
         put(sx_joint_slider(n), constraint_force_on(ch.k0_pin, s, b1)); // on b_1 by K0
         out->prism_x[k] = on(rf, ch.k0)[0]; // on K0 by the ground's guide
@@ -404,7 +473,10 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
     in->setReturnEveryInternalStep(true); // the interrupt and the stop, every step
     in->initialize(initial_state(*ch, c->theta0, c->omega0));
     Energy energy;
-    const double t_end = c->t_end;
+    // motion mode: the run ends at the profile's end T (theta_stop reached at rest: no
+    // crossing to detect), or at t_end if that is earlier
+    const bool motion = c->drive_mode == SX_DRIVE_MOTION;
+    const double t_end = motion ? std::min(c->t_end, c->motion_time) : c->t_end;
     const double sgn0 = c->theta0 > c->theta_stop ? 1.0 : -1.0;
     State sample = in->getState(); // the last sample row's state
     double t_sample = 0.0;
@@ -434,7 +506,7 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
         }
         stats->max_violation = std::max(stats->max_violation, violation(*ch, s));
         const double g = theta_of(*ch, s) - c->theta_stop;
-        if (sgn0 * g <= 0.0) { // crossed in (t_prev, t]: from the last sample row
+        if (!motion && sgn0 * g <= 0.0) { // crossed in (t_prev, t]: from the last sample
             State stop;
             const double ga = theta_of(*ch, sample) - c->theta_stop;
             st = refine_stop(*ch, opt, sample, t_sample, ga, t, g, &stop, &refine_steps,
@@ -459,8 +531,9 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
             return st;
         }
         energy_row(*ch, s, &energy, false);
-        if (target >= t_end) {
-            stats->stop_reason = SX_SIMBODY_STOP_T_END;
+        if (target >= t_end) { // a completed motion profile is the deployment's end
+            stats->stop_reason = motion && t_end == c->motion_time ? SX_SIMBODY_STOP_THETA
+                                                                   : SX_SIMBODY_STOP_T_END;
             break;
         }
         sample = s;
@@ -478,9 +551,11 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
         stats->peak_force_t = out->t[peak_row];
     }
     stats->max_kinetic = energy.max_kin;
+    // motion mode: the drive's work is the constraint's, not in z: not computed
     stats->energy_residual =
-        energy.max_res /
-        std::max({energy.max_work, energy.max_kin, sx_case_load_scale(c), 1e-300});
+        motion ? NaN
+               : energy.max_res /
+                     std::max({energy.max_work, energy.max_kin, sx_case_load_scale(c), 1e-300});
     return SX_OK;
 }
 
@@ -529,10 +604,9 @@ sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, 
 
 sx_status sx_simbody_check_case(const sx_case *c, char *err, size_t errlen)
 {
-    if (c->drive_mode == SX_DRIVE_MOTION) {
-        snprintf(err, errlen, "simbody: [drive] mode = motion is not supported by this engine");
-        return SX_ERR_INPUT;
-    }
+    (void)c; /* every key of the case format is modelled */
+    (void)err;
+    (void)errlen;
     return SX_OK;
 }
 

@@ -11,7 +11,9 @@
  * on K0. No redundant equation: 2N (+1) mobilities, 2(N-1) + 1 (+1) constraint equations.
  * Loads: F(t) (force and table modes) and the tip loads by one Force::Custom, gravity by
  * Force::UniformGravity, the pivot springs and dampers by MobilityLinearSpring /
- * MobilityLinearDamper on the pivot mobilizers (q = -theta). Motion mode is refused. One
+ * MobilityLinearDamper on the pivot mobilizers (q = -theta). Motion mode: no applied F; a
+ * Constraint::Custom holds the drive point (i_11 on b_1, or K0) at the prescribed height
+ * l sin(theta(t)/2), and its multiplier is F (inverse dynamics); the run ends at T. One
  * state variable integrates the power of F, the tip loads and the dampers (the energy
  * balance of summary.json's checks).
  *
@@ -61,8 +63,10 @@ sx_simbody_options sx_simbody_default_options(void);
 /* SX_ERR_INPUT with a one-line "simbody: ..." message when out of range. */
 sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, size_t errlen);
 
-/* SX_OK, or SX_ERR_INPUT with one line naming the key this engine does not support
- * ("simbody: [drive] mode = motion is not supported by this engine"). */
+/* SX_OK, or SX_ERR_INPUT with one line naming a key this engine does not support ("simbody:
+ * [section] key = value is not supported by this engine"). Every key of the current case
+ * format is supported (motion mode included), so today it always returns SX_OK; the run
+ * calls it, so that a key added to the format is refused here rather than ignored. */
 sx_status sx_simbody_check_case(const sx_case *c, char *err, size_t errlen);
 
 typedef enum sx_simbody_stop_reason {
@@ -81,7 +85,8 @@ typedef struct sx_simbody_stats {
     double energy_residual;  /* max |T + V - W - E0| / max(max|W + V0 - V|, max T, load
                                 scale) over the rows: V gravity and springs, W the work of F,
                                 the tip loads and the dampers (a state variable integrated
-                                with the motion); relative, like the ODE model's */
+                                with the motion); relative, like the ODE model's; NaN in
+                                motion mode (the drive's work is a constraint's) */
     double max_kinetic;      /* max T, J */
     double peak_force;       /* largest |joint force| on the rows, N */
     int peak_force_joint;
@@ -90,10 +95,11 @@ typedef struct sx_simbody_stats {
 } sx_simbody_stats;
 
 /* Simulate case c from t = 0 to the first crossing of theta_stop (either direction) or
- * t_end, and fill `out` (empty) with one row per sample time t_k = sx_sample_time(c, k) <
- * t_stop plus one at t_stop. Polls sx_interrupted() every integrator step: SX_ERR_INTERRUPTED,
- * "interrupted by signal N at t = T s". Simbody's exceptions are SX_ERR_SOLVER with their
- * text; a case this engine cannot model, SX_ERR_INPUT (sx_simbody_check_case). */
+ * t_end (motion mode: to the profile's end T, no crossing), and fill `out` (empty) with one
+ * row per sample time t_k = sx_sample_time(c, k) < t_stop plus one at t_stop. Polls
+ * sx_interrupted() every integrator step: SX_ERR_INTERRUPTED, "interrupted by signal N at
+ * t = T s". Simbody's exceptions are SX_ERR_SOLVER with their text; bad options or a case
+ * this engine cannot model, SX_ERR_INPUT (sx_simbody_check_case). */
 sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
                          const sx_simbody_options *opt, sx_result *out, sx_simbody_stats *stats,
                          char *err, size_t errlen);

@@ -36,6 +36,11 @@ cJSON *sx_simbody_summary_json(const char *tool, const sx_case *c, const sx_topo
     cJSON_AddStringToObject(set, "k0", c->slider_mass > 0.0
                                            ? "body on a Slider + PointOnLine at i_11"
                                            : "massless: PointInPlane (normal X) on b_1's i_11");
+    cJSON_AddStringToObject(set, "drive",
+                            c->drive_mode == SX_DRIVE_MOTION
+                                ? "prescribed height of the drive point (Constraint::Custom); "
+                                  "F = its multiplier"
+                                : "F(t) applied at the state's time (Force::Custom)");
     cJSON_AddStringToObject(set, "sampling",
                             "no interpolation: every row a state stepped to; the stop by "
                             "Newton re-integrations from the last sample row");

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scissor-xval simbody: outputs, exit statuses (0 ok, 1 failure, 2 bad input, 130
-# interrupted), the refusal of an unsupported key, --help.
+# interrupted), motion mode, --help.
 set -u
 exe=$1 data=$2
 tmp=$(mktemp -d)
@@ -45,14 +45,15 @@ check diff 0 "$exe" diff "$tmp/a" "$tmp/o" --rel 1e-6 --abs 1e-6
 check cpodes 0 "$exe" simbody "$tmp/short.ini" -o "$tmp/c" --integrator cpodes --accuracy 1e-8 -q
 check no-write 0 "$exe" simbody "$tmp/short.ini" -o "$tmp/n" --no-write -q
 [ -e "$tmp/n" ] && { echo "FAIL no-write wrote $tmp/n"; fail=1; }
-# unsupported by this engine: exit 2, one line naming the key and the engine, nothing written
+# motion mode (every key of the format is modelled): the drive force is the inverse
+# dynamics, non-zero, and the run ends at T with the stop row
 grep -v '^slider_force' "$tmp/short.ini" >"$tmp/motion.ini"
 printf '[drive]\nmode = motion\nmotion_time = 0.04\n' >>"$tmp/motion.ini"
-check motion 2 "$exe" simbody "$tmp/motion.ini" -o "$tmp/m"
-grep -q "simbody: \[drive\] mode = motion is not supported by this engine" "$tmp/err" ||
-    { echo "FAIL motion message: $(cat "$tmp/err")"; fail=1; }
-[ "$(wc -l <"$tmp/err")" = 1 ] || { echo "FAIL motion: more than one line"; fail=1; }
-[ -e "$tmp/m" ] && { echo "FAIL motion wrote $tmp/m"; fail=1; }
+check motion 0 "$exe" simbody "$tmp/motion.ini" -o "$tmp/m" -q
+[ "$(wc -l <"$tmp/m/trajectory.csv")" = 42 ] || { echo "FAIL motion rows: $(wc -l <"$tmp/m/trajectory.csv")"; fail=1; }
+awk -F, 'NR > 2 && $5 != 0 { found = 1 } END { exit !found }' "$tmp/m/trajectory.csv" ||
+    { echo "FAIL motion: drive_force all zero"; fail=1; }
+grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/m/summary.json" || { echo "FAIL motion stop"; fail=1; }
 check missing-case 2 "$exe" simbody "$tmp/nope.ini"
 check bad-accuracy 2 "$exe" simbody "$tmp/short.ini" --accuracy 1.5
 check bad-accuracy2 2 "$exe" simbody "$tmp/short.ini" --accuracy -1

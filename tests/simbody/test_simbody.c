@@ -1,6 +1,6 @@
 /* test_simbody.c -- the Simbody model on short runs: the sign convention of every joint
- * force against a static case derived by hand, the refusal of what the engine does not
- * model, the options, compare's adapter (both integrators) and summary.json. */
+ * force against a static case derived by hand, K0's equation, the options, compare's
+ * adapter (both integrators) and summary.json. */
 #include "models.h"
 #include "simbody_test_util.h"
 
@@ -77,31 +77,31 @@ static void test_k0_equation(void)
     sx_topology_destroy(topo);
 }
 
-static void test_refusals(void)
+/* Every key of the case format is modelled (motion mode included): nothing to refuse; bad
+ * options are. */
+static void test_options(void)
 {
     sx_case c;
     load_case("paper.ini", &c);
     char err[SX_ERRLEN] = "";
     sx_test_true(sx_simbody_check_case(&c, err, sizeof err) == SX_OK, "paper case supported");
-    c.drive_mode = SX_DRIVE_MOTION;
-    c.motion_time = 1.0;
-    sx_test_true(sx_simbody_check_case(&c, err, sizeof err) == SX_ERR_INPUT, "motion refused");
-    sx_test_true(strcmp(err, "simbody: [drive] mode = motion is not supported by this engine") == 0,
-                 "motion message: %s", err);
-    sx_topology *topo = sx_topology_create(c.units);
-    sx_result *r = sx_result_create(topo);
+    load_case("paper-smooth.ini", &c);
+    sx_test_true(sx_simbody_check_case(&c, err, sizeof err) == SX_OK, "motion mode supported");
     sx_simbody_options o = sx_simbody_default_options();
-    sx_simbody_stats s;
-    sx_test_true(sx_simbody_run(&c, topo, &o, r, &s, err, sizeof err) == SX_ERR_INPUT &&
-                     r->rows == 0,
-                 "the run refuses motion mode and writes no row");
-    load_case("paper.ini", &c);
+    sx_test_abs(o.accuracy, 1e-10, 0.0, "default accuracy");
+    sx_test_true(o.integrator == SX_SIMBODY_RKM, "default integrator rkm");
     const double bad[] = {0.0, -1e-8, 1.0, NAN, INFINITY};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         o.accuracy = bad[i];
         sx_test_true(sx_simbody_options_validate(&o, err, sizeof err) == SX_ERR_INPUT,
                      "accuracy %g refused", bad[i]);
     }
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *r = sx_result_create(topo);
+    sx_simbody_stats s;
+    sx_test_true(sx_simbody_run(&c, topo, &o, r, &s, err, sizeof err) == SX_ERR_INPUT &&
+                     r->rows == 0 && strstr(err, "accuracy") != NULL,
+                 "a run with a bad accuracy refused, no row: %s", err);
     sx_simbody_integrator in;
     sx_test_true(sx_simbody_integrator_parse("cpodes", &in) && in == SX_SIMBODY_CPODES, "cpodes");
     sx_test_true(!sx_simbody_integrator_parse("euler", &in), "euler unknown");
@@ -158,7 +158,7 @@ int main(void)
 {
     test_statics();
     test_k0_equation();
-    test_refusals();
+    test_options();
     test_compare_adapter();
     return sx_test_summary("test_simbody");
 }

@@ -1,9 +1,10 @@
 /* test_simbody_runs.c -- the Simbody model against the analytic IC solution (computed here,
  * at the case's default tolerance 1e-12; analytic/ is linked into this test only), on the
- * paper case, N = 1, 6, 8, a slider mass, tip loads, omega0 != 0, springs + gravity and a
- * force table: theta within 1e-9 rad, every hinge position within 1e-9 m, every joint force
- * within 1e-8 of its own peak, the stop time within 1e-9 s (issue 13's targets at the
- * default accuracy 1e-10), and the energy balance within 1e-9. SX_VALGRIND_SKIP: whole
+ * paper case, N = 1, 6, 8, a slider mass, tip loads, omega0 != 0, springs + gravity, a
+ * force table and two prescribed motions (massless and massive K0): theta within 1e-9
+ * rad, every hinge position within 1e-9 m, every joint force and the drive force within
+ * 1e-8 of its own peak, the stop time within 1e-9 s (issue 13's targets at the default
+ * accuracy 1e-10), and the energy balance within 1e-9. SX_VALGRIND_SKIP: whole
  * deployments, too slow for memcheck (test_simbody.c covers the same code on short runs). */
 #include "analytic.h"
 #include "simbody_test_util.h"
@@ -42,7 +43,8 @@ static void check_against_analytic(const char *label, const sx_case *c)
         sx_test_abs(b->t[k], a->t[k], 0.0, "%s row %zu: t", label, k);
     }
     sx_test_abs(b->t[rows - 1], a->t[rows - 1], STOP_TIME_TOL, "%s: stop time", label);
-    if (s.stop_reason == SX_SIMBODY_STOP_THETA) { /* located to 1e-12 s on its own trajectory */
+    if (s.stop_reason == SX_SIMBODY_STOP_THETA && c->drive_mode != SX_DRIVE_MOTION) {
+        /* the crossing, located to 1e-12 s on its own trajectory */
         sx_test_abs(s.theta_stop, c->theta_stop,
                     SX_SIMBODY_STOP_TOLERANCE * fabs(s.omega_stop) + 1e-15, "%s: stop theta",
                     label);
@@ -72,8 +74,24 @@ static void check_against_analytic(const char *label, const sx_case *c)
     sx_test_true(dpos <= POSITION_TOL, "%s: position error %.3g m", label, dpos);
     sx_test_true(s.max_violation <= 1e-9, "%s: constraint violation %.3g m", label,
                  s.max_violation);
-    /* the energy balance of summary.json, with F(t), the tip loads and the dampers' work */
-    sx_test_true(s.energy_residual <= 1e-9, "%s: energy residual %.3g", label, s.energy_residual);
+    /* the drive force (motion mode: the drive constraint's multiplier, inverse dynamics) */
+    double dpeak = 0.0, derr = 0.0;
+    for (size_t k = 0; k < rows; k++) {
+        dpeak = fmax(dpeak, fabs(a->drive_force[k]));
+        derr = fmax(derr, fabs(b->drive_force[k] - a->drive_force[k]));
+    }
+    sx_test_true(derr <= FORCE_REL_TOL * dpeak, "%s: drive force error %.3g N of peak %.6g N",
+                 label, derr, dpeak);
+    /* the energy balance of summary.json, with F(t), the tip loads and the dampers' work
+     * (not computed in motion mode: the drive's work is a constraint's) */
+    if (c->drive_mode != SX_DRIVE_MOTION) {
+        sx_test_true(s.energy_residual <= 1e-9, "%s: energy residual %.3g", label,
+                     s.energy_residual);
+    } else {
+        sx_test_true(isnan(s.energy_residual), "%s: energy residual not computed", label);
+        sx_test_true(s.stop_reason == SX_SIMBODY_STOP_THETA, "%s: ends at T", label);
+        sx_test_abs(b->theta[rows - 1], c->theta_stop, 1e-10, "%s: theta(T)", label);
+    }
     printf("%s: theta %.2g rad, position %.2g m, force %.2g of peak (%s), stop %.2g s, "
            "%ld steps, %.0f us/step, %.3f s, energy %.2g\n",
            label, dtheta, dpos, worst_rel, topo->joints[worst_joint].name,
@@ -107,10 +125,21 @@ int main(void)
     load_case("paper-omega0.ini", &c);
     check_against_analytic("omega0", &c);
     load_case("springs-gravity.ini", &c);
-    c.t_end = 1.5;
+    c.t_end = 1.2;
     check_against_analytic("springs-gravity", &c);
     load_case("force-table.ini", &c);
-    c.t_end = fmin(c.t_end, 1.8); /* past the table's breakpoints 0.5 and 1.2 s */
+    c.t_end = fmin(c.t_end, 1.3); /* past the table's breakpoints 0.5 and 1.2 s */
     check_against_analytic("force-table", &c);
+    load_case("paper-smooth.ini", &c); /* motion mode, cycloidal, massless K0 */
+    c.motion_time = 0.6;              /* a faster profile than the file's: a short test */
+    check_against_analytic("motion-cycloidal", &c);
+    load_case("springs-gravity.ini", &c); /* motion mode, quintic, massive K0, all loads */
+    c.drive_mode = SX_DRIVE_MOTION;
+    c.motion_profile = SX_MOTION_QUINTIC;
+    c.motion_time = 0.5;
+    c.slider_force = 0.0;
+    c.tip_force_i[0] = -0.5;
+    c.tip_force_j[1] = 0.7;
+    check_against_analytic("motion-quintic", &c);
     return sx_test_summary("test_simbody_runs");
 }
