@@ -19,7 +19,7 @@ static void simbody_usage(FILE *out)
           "options:\n"
           "  -o, --output DIR     output directory (default out/simbody)\n"
           "  --accuracy A         relative accuracy of the integrator and the constraint\n"
-          "                       tolerance, in (0, 1) (default 1e-10)\n"
+          "                       tolerance, in [1e-14, 1) (default 1e-10)\n"
           "  --integrator I       rkm (Runge-Kutta-Merson, default) or cpodes (BDF)\n"
           "  --no-write           solve but write nothing\n"
           "  -q, --quiet          no summary on stdout\n"
@@ -70,8 +70,9 @@ int sx_cmd_simbody(int argc, char **argv)
             if (!sx_cli_parse_positive("--accuracy", optarg, &opt.accuracy)) {
                 return 2;
             }
-            if (!(opt.accuracy < 1.0)) {
-                sx_cli_error("--accuracy: expected a number in (0, 1), got '%s'", optarg);
+            if (!(opt.accuracy >= SX_SIMBODY_MIN_ACCURACY && opt.accuracy < 1.0)) {
+                sx_cli_error("--accuracy: expected a number in [%g, 1), got '%s'",
+                             SX_SIMBODY_MIN_ACCURACY, optarg);
                 return 2;
             }
             break;

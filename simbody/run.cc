@@ -590,9 +590,10 @@ sx_simbody_options sx_simbody_default_options(void)
 
 sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, size_t errlen)
 {
-    if (!std::isfinite(opt->accuracy) || !(opt->accuracy > 0.0) || !(opt->accuracy < 1.0)) {
-        snprintf(err, errlen, "simbody: accuracy: expected a number in (0, 1), got %g",
-                 opt->accuracy);
+    if (!std::isfinite(opt->accuracy) || !(opt->accuracy >= SX_SIMBODY_MIN_ACCURACY) ||
+        !(opt->accuracy < 1.0)) {
+        snprintf(err, errlen, "simbody: accuracy: expected a number in [%g, 1), got %g",
+                 SX_SIMBODY_MIN_ACCURACY, opt->accuracy);
         return SX_ERR_INPUT;
     }
     if (opt->integrator != SX_SIMBODY_RKM && opt->integrator != SX_SIMBODY_CPODES) {

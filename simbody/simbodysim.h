@@ -49,13 +49,17 @@ const char *sx_simbody_integrator_name(sx_simbody_integrator i); /* "rkm", "cpod
 /* Parse "rkm" or "cpodes"; returns 0 if unknown. */
 int sx_simbody_integrator_parse(const char *text, sx_simbody_integrator *out);
 
-/* Settings. Invariants after validation: 0 < accuracy < 1, finite. */
+/* Settings. Invariants after validation: SX_SIMBODY_MIN_ACCURACY <= accuracy < 1. */
 typedef struct sx_simbody_options {
     double accuracy;                  /* relative accuracy, default 1e-10 */
     sx_simbody_integrator integrator; /* default rkm */
 } sx_simbody_options;
 
 #define SX_SIMBODY_DEFAULT_ACCURACY 1e-10
+/* Below this the error control asks for less than the states' round-off and the steps
+ * shrink without end (1e-300 crawled at t = 1.4e-6 s after a minute; 1e-14 runs: paper
+ * case 7477 steps). */
+#define SX_SIMBODY_MIN_ACCURACY 1e-14
 /* The stop instant is located to this (s). */
 #define SX_SIMBODY_STOP_TOLERANCE 1e-12
 

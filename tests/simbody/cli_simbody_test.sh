@@ -57,6 +57,7 @@ grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/m/summary.json" || { echo "FAI
 check missing-case 2 "$exe" simbody "$tmp/nope.ini"
 check bad-accuracy 2 "$exe" simbody "$tmp/short.ini" --accuracy 1.5
 check bad-accuracy2 2 "$exe" simbody "$tmp/short.ini" --accuracy -1
+check bad-accuracy3 2 "$exe" simbody "$tmp/short.ini" --accuracy 1e-300   # would crawl
 check bad-integrator 2 "$exe" simbody "$tmp/short.ini" --integrator euler
 check bad-option 2 "$exe" simbody "$tmp/short.ini" --frobnicate
 check usage 2 "$exe" simbody

@@ -90,7 +90,7 @@ static void test_options(void)
     sx_simbody_options o = sx_simbody_default_options();
     sx_test_abs(o.accuracy, 1e-10, 0.0, "default accuracy");
     sx_test_true(o.integrator == SX_SIMBODY_RKM, "default integrator rkm");
-    const double bad[] = {0.0, -1e-8, 1.0, NAN, INFINITY};
+    const double bad[] = {0.0, -1e-8, 1e-15, 1.0, NAN, INFINITY};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         o.accuracy = bad[i];
         sx_test_true(sx_simbody_options_validate(&o, err, sizeof err) == SX_ERR_INPUT,
