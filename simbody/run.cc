@@ -494,6 +494,7 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
         const State &s = in->getState();
         const double t = s.getTime();
         if (const int sig = sx_interrupted()) {
+            stats->steps = in->getNumStepsTaken() + refine_steps;
             snprintf(err, errlen, "interrupted by signal %d at t = %.9g s", sig, t);
             return SX_ERR_INTERRUPTED;
         }
