@@ -11,23 +11,42 @@
 
 static void compare_usage(FILE *out)
 {
-    fputs("usage: scissor-xval compare CASE [-o DIR] [--dt LIST] [--ladder ode|rk4]\n"
+    fputs("usage: scissor-xval compare CASE [-o DIR] [--engines LIST] [--dt LIST]\n"
+          "                               [--ladder ENGINE=LIST] [--external DIR [--label NAME]]\n"
           "                               [--jobs N] [--no-plots] [--no-audit] [--no-probe] [-q]\n\n"
-          "Run the analytic solver (the reference) and the ODE model over a ladder of time\n"
-          "steps and write into DIR: analytic/, ode-dt*/ (result files), errors.csv (one row\n"
-          "per dt: theta, omega, delta, worst hinge position/velocity/acceleration, worst\n"
-          "joint force, as max abs and relative to peak; constraint separation, energy\n"
-          "residual, wall time), convergence.csv (observed order between successive dt),\n"
-          "joints.csv (per-joint force errors at the finest dt), theta-bins.csv (errors by\n"
-          "theta), errors.json (all tables, Richardson estimate, verdict), report.md and\n"
-          "plots/ (gnuplot PNG + SVG; a missing gnuplot is a warning).\n\n"
+          "Run the analytic solver (the reference) and every engine over its ladder of\n"
+          "settings and write into DIR: analytic/, one directory per run (ode-dt*/, ...),\n"
+          "errors.csv (the first engine's ladder, one row per dt: theta, omega, delta, worst\n"
+          "hinge position/velocity/acceleration, worst joint force, as max abs and relative\n"
+          "to peak; constraint separation, energy residual, wall time), errors-ENGINE.csv\n"
+          "(the same for every other engine and the external run), work-precision.csv (one\n"
+          "row per run of every engine: engine, setting, wall_s, steps, theta_err,\n"
+          "force_rel_err, ...), engines.csv (engine against engine, finest runs),\n"
+          "convergence.csv (observed order between successive dt), joints.csv (per-joint\n"
+          "force errors at the finest dt), theta-bins.csv (errors by theta), errors.json\n"
+          "(all tables, Richardson estimate, verdict), report.md and plots/ (gnuplot PNG +\n"
+          "SVG, plots/work-precision.png among them; a missing gnuplot is a warning).\n\n"
           "  -o, --output DIR   output directory (default out/compare/<case name>)\n"
-          "  --dt LIST          comma-separated decreasing steps in s, each dividing the\n"
-          "                     sample interval (default 1e-3,5e-4,...,3.125e-5)\n"
-          "  --ladder M         ode (default): the ODE multibody model; rk4: the analytic\n"
-          "                     equation with fixed-step RK4 (self-check of the study)\n"
-          "  --jobs N           1: run everything in this process; 2 (default): the finest\n"
-          "                     dt in a second process (read back from its files)\n"
+          "  --engines LIST     comma-separated engines (ode, simbody, mujoco as built; rk4:\n"
+          "                     the analytic equation by fixed-step RK4, the self-check);\n"
+          "                     default: every built engine of the default list. The first\n"
+          "                     is the primary: its ladder gives the convergence study and\n"
+          "                     the verdict. A named engine that cannot model the case is an\n"
+          "                     error (exit 2); from the default list it is skipped (stderr\n"
+          "                     and report.md say why)\n"
+          "  --dt LIST          the ode (and rk4) ladder: comma-separated decreasing steps in\n"
+          "                     s, each dividing the sample interval (default\n"
+          "                     1e-3,5e-4,...,3.125e-5)\n"
+          "  --ladder ENGINE=LIST  an engine's ladder: comma-separated [VARIANT:]SETTING\n"
+          "                     (dt in s, or Simbody's accuracy), e.g. mujoco=rk4:1e-3,\n"
+          "                     defaults:2e-3; repeatable. --ladder ode|rk4 (no '='): the\n"
+          "                     old form, the primary engine alone\n"
+          "  --external DIR     a foreign run (result directory of the common format) as one\n"
+          "                     more model in the tables and report.md\n"
+          "  --label NAME       its name in the tables (default: the directory's name)\n"
+          "  --jobs N           1: run everything in this process; N >= 2 (default 2): the\n"
+          "                     runs of every engine in up to N worker processes (read back\n"
+          "                     from their files: the same tables)\n"
           "  --no-plots         skip the plots\n"
           "  --no-probe         skip the force probe (probe.md, probe.csv: one ODE step from\n"
           "                     exact states vs the analytic forces)\n"
@@ -35,16 +54,104 @@ static void compare_usage(FILE *out)
           "                     printed vs the IC solution and the ODE model)\n"
           "  -q, --quiet        no tables or progress (the findings are still printed)\n"
           "  -h, --help         this help\n\n"
-          "The verdict checks the [tolerances] section of the case file at the finest dt:\n"
-          "theta_rel, omega_rel, delta_rel, position_rel, velocity_rel, acceleration_rel,\n"
-          "force_rel (max abs error / peak), stop_time_abs (s), order_min (observed order of\n"
-          "theta and of every joint force between the two finest dt).\n\n"
-          "A progress line per run (model, dt, steps, seconds) goes to stderr (-q: none).\n"
+          "The verdict checks the [tolerances] section of the case file at the primary\n"
+          "engine's finest rung: theta_rel, omega_rel, delta_rel, position_rel,\n"
+          "velocity_rel, acceleration_rel, force_rel (max abs error / peak), stop_time_abs\n"
+          "(s), order_min (observed order of theta and of every joint force between the two\n"
+          "finest dt).\n\n"
+          "A progress line per run (model, setting, steps, seconds) goes to stderr (-q: none).\n"
           "DIR holds a file .incomplete until the whole study is written: a directory\n"
           "with it (after a failure or an interrupt) is not a finished study.\n\n"
           "exit status: 0 pass, 1 fail (or a model failed), 2 bad input, 130 interrupted\n"
-          "(SIGINT/SIGTERM; the worker process is stopped too, .incomplete stays).\n",
+          "(SIGINT/SIGTERM; the worker processes are stopped too, .incomplete stays).\n",
           out);
+}
+
+/* --engines a,b,c */
+static int parse_engines(const char *text, sx_compare_study_options *opt)
+{
+    opt->engine_count = 0;
+    const char *p = text;
+    while (*p) {
+        size_t n = strcspn(p, ",");
+        if (n == 0 || n >= sizeof opt->engines[0]) {
+            sx_cli_error("--engines: expected comma-separated engine names, got '%s'", text);
+            return 0;
+        }
+        if (opt->engine_count == SX_COMPARE_MAX_ENGINES) {
+            sx_cli_error("--engines: at most %d engines", SX_COMPARE_MAX_ENGINES);
+            return 0;
+        }
+        snprintf(opt->engines[opt->engine_count++], sizeof opt->engines[0], "%.*s", (int)n, p);
+        p += n + (p[n] == ',');
+    }
+    if (opt->engine_count == 0) {
+        sx_cli_error("--engines: empty list");
+        return 0;
+    }
+    opt->engines_explicit = 1;
+    return 1;
+}
+
+/* --ladder ENGINE=[VARIANT:]SETTING,... */
+static int parse_ladder(const char *text, sx_compare_study_options *opt)
+{
+    const char *eq = strchr(text, '=');
+    size_t n = (size_t)(eq - text);
+    sx_compare_ladder_spec spec;
+    memset(&spec, 0, sizeof spec);
+    if (n == 0 || n >= sizeof spec.engine) {
+        sx_cli_error("--ladder: expected ENGINE=LIST, got '%s'", text);
+        return 0;
+    }
+    snprintf(spec.engine, sizeof spec.engine, "%.*s", (int)n, text);
+    const char *p = eq + 1;
+    while (*p) {
+        if (spec.count == SX_COMPARE_MAX_LEVELS) {
+            sx_cli_error("--ladder: at most %d settings", SX_COMPARE_MAX_LEVELS);
+            return 0;
+        }
+        sx_compare_rung *r = &spec.rungs[spec.count];
+        size_t item = strcspn(p, ",");
+        const char *colon = memchr(p, ':', item);
+        if (colon != NULL) {
+            size_t vn = (size_t)(colon - p);
+            if (vn == 0 || vn >= sizeof r->variant) {
+                sx_cli_error("--ladder: expected [VARIANT:]SETTING, got '%.*s'", (int)item, p);
+                return 0;
+            }
+            snprintf(r->variant, sizeof r->variant, "%.*s", (int)vn, p);
+            p = colon + 1;
+        }
+        char *end = NULL;
+        errno = 0;
+        double v = strtod(p, &end);
+        if (end == p || (*end != ',' && *end != '\0') || errno == ERANGE || !isfinite(v) ||
+            !(v > 0.0)) {
+            sx_cli_error("--ladder: expected comma-separated [VARIANT:]SETTING with positive "
+                         "settings, got '%s'", text);
+            return 0;
+        }
+        r->setting = v;
+        spec.count++;
+        p = end + (*end == ',');
+    }
+    if (spec.count == 0) {
+        sx_cli_error("--ladder: empty list for %s", spec.engine);
+        return 0;
+    }
+    for (size_t k = 0; k < opt->ladder_count; k++) {
+        if (strcmp(opt->ladders[k].engine, spec.engine) == 0) {
+            opt->ladders[k] = spec; /* the last one wins */
+            return 1;
+        }
+    }
+    if (opt->ladder_count == SX_COMPARE_MAX_ENGINES) {
+        sx_cli_error("--ladder: at most %d engines", SX_COMPARE_MAX_ENGINES);
+        return 0;
+    }
+    opt->ladders[opt->ladder_count++] = spec;
+    return 1;
 }
 
 static int parse_dt_list(const char *text, sx_compare_study_options *opt)
@@ -77,7 +184,7 @@ static int parse_dt_list(const char *text, sx_compare_study_options *opt)
 int sx_cmd_compare(int argc, char **argv)
 {
     enum { OPT_DT = SX_CLI_OPT_OWN, OPT_LADDER, OPT_NO_PLOTS, OPT_NO_AUDIT, OPT_JOBS,
-           OPT_NO_PROBE };
+           OPT_NO_PROBE, OPT_ENGINES, OPT_EXTERNAL, OPT_LABEL };
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
         {"dt", required_argument, NULL, OPT_DT},
@@ -86,6 +193,9 @@ int sx_cmd_compare(int argc, char **argv)
         {"no-audit", no_argument, NULL, OPT_NO_AUDIT},
         {"jobs", required_argument, NULL, OPT_JOBS},
         {"no-probe", no_argument, NULL, OPT_NO_PROBE},
+        {"engines", required_argument, NULL, OPT_ENGINES},
+        {"external", required_argument, NULL, OPT_EXTERNAL},
+        {"label", required_argument, NULL, OPT_LABEL},
         {NULL, 0, NULL, 0}};
     sx_compare_run_options run;
     sx_compare_run_default_options(&run);
@@ -101,14 +211,34 @@ int sx_cmd_compare(int argc, char **argv)
             }
             break;
         case OPT_LADDER:
-            if (strcmp(optarg, "ode") == 0) {
+            if (strchr(optarg, '=') != NULL) {
+                if (!parse_ladder(optarg, &opt)) {
+                    return 2;
+                }
+            } else if (strcmp(optarg, "ode") == 0) {
                 opt.ladder = SX_COMPARE_LADDER_ODE;
             } else if (strcmp(optarg, "rk4") == 0) {
                 opt.ladder = SX_COMPARE_LADDER_RK4;
             } else {
-                sx_cli_error("--ladder: expected ode or rk4, got '%s'", optarg);
+                sx_cli_error("--ladder: expected ENGINE=LIST, ode or rk4, got '%s'", optarg);
                 return 2;
             }
+            break;
+        case OPT_ENGINES:
+            if (!parse_engines(optarg, &opt)) {
+                return 2;
+            }
+            break;
+        case OPT_EXTERNAL:
+            opt.external_dir = optarg;
+            break;
+        case OPT_LABEL:
+            if (optarg[0] == '\0' || strlen(optarg) >= 32 || strpbrk(optarg, "/,\n") != NULL) {
+                sx_cli_error("--label: expected a name of 1 to 31 characters without '/' or "
+                             "',', got '%s'", optarg);
+                return 2;
+            }
+            opt.external_label = optarg;
             break;
         case OPT_NO_PLOTS:
             no_plots = 1;
@@ -121,11 +251,12 @@ int sx_cmd_compare(int argc, char **argv)
             break;
         case OPT_JOBS: {
             double jobs = 0.0;
-            if (!sx_cli_parse_positive("--jobs", optarg, &jobs) || jobs != floor(jobs)) {
-                sx_cli_error("--jobs: expected 1 or 2, got '%s'", optarg);
+            if (!sx_cli_parse_positive("--jobs", optarg, &jobs) || jobs != floor(jobs) ||
+                jobs > 64.0) {
+                sx_cli_error("--jobs: expected a whole number from 1 to 64, got '%s'", optarg);
                 return 2;
             }
-            opt.jobs = jobs >= 2.0 ? 2 : 1;
+            opt.jobs = (int)jobs;
             break;
         }
         case 'h':
@@ -135,6 +266,10 @@ int sx_cmd_compare(int argc, char **argv)
             compare_usage(stderr);
             return 2;
         }
+    }
+    if (opt.external_label != NULL && opt.external_dir == NULL) {
+        sx_cli_error("--label: needs --external DIR");
+        return 2;
     }
     if (optind != argc - 1) {
         sx_cli_error("compare: expected exactly one CASE file");

@@ -310,16 +310,43 @@ typedef struct sx_compare_check {
     char detail[64]; /* which column/joint decides */
 } sx_compare_check;
 
-enum { SX_COMPARE_MAX_LEVELS = 16, SX_COMPARE_THETA_BINS = 12 };
+enum { SX_COMPARE_MAX_LEVELS = 16, SX_COMPARE_THETA_BINS = 12, SX_COMPARE_MAX_ENGINES = 8 };
+
+/* One rung of an engine's ladder: its variant (integrator/settings) and setting (dt in s
+ * for fixed-step engines, the accuracy otherwise). */
+typedef struct sx_compare_rung {
+    char variant[16];
+    double setting;
+} sx_compare_rung;
+
+/* An engine's ladder given by the user (--ladder ENGINE=LIST), over the registry's. */
+typedef struct sx_compare_ladder_spec {
+    char engine[16];
+    size_t count;
+    sx_compare_rung rungs[SX_COMPARE_MAX_LEVELS];
+} sx_compare_ladder_spec;
 
 /* Options of a study; fill with sx_compare_study_default_options. */
 typedef struct sx_compare_study_options {
-    sx_compare_ladder ladder;
+    sx_compare_ladder ladder; /* with engine_count 0: RK4 runs the rk4 engine alone */
     size_t dt_count;
-    double dt[SX_COMPARE_MAX_LEVELS]; /* strictly decreasing, each dividing sample_interval */
+    double dt[SX_COMPARE_MAX_LEVELS]; /* the ode and rk4 ladders: strictly decreasing, each
+                                       * dividing sample_interval (or a whole multiple) */
+    /* The engines (registry names, compare/models.c); the first is the primary: its
+     * ladder gives the levels, the convergence and the verdict. engine_count 0: the
+     * registry's default list (every built engine marked for it). */
+    size_t engine_count;
+    char engines[SX_COMPARE_MAX_ENGINES][16];
+    int engines_explicit; /* 1: the user named them: a refusing engine is an error (2);
+                           * 0: it is skipped with a line on stderr and in report.md */
+    size_t ladder_count;  /* ladders over the registry's (and over dt for ode and rk4) */
+    sx_compare_ladder_spec ladders[SX_COMPARE_MAX_ENGINES];
+    const char *external_dir;   /* a foreign run added as one more model; NULL: none */
+    const char *external_label; /* its name in the tables (NULL: the directory's name) */
     const char *output_dir;           /* NULL: run in memory only */
-    int jobs;  /* 2: the finest rung runs in a child process (needs output_dir; its result
-                * is read back from the files, %.17g round trip); default 1 */
+    int jobs;  /* >= 2: the runs of every engine in up to `jobs` worker processes (needs
+                * output_dir; results read back from the files, %.17g round trip: the same
+                * tables); default 1 */
     FILE *progress; /* one line per finished run (model, dt, steps, seconds); NULL: none */
     /* Adds the caller's blocks (the CLI: clearance) to each run's summary.json (built
      * by the model's own builder) before it is written; NULL: none. */
@@ -334,8 +361,42 @@ sx_status sx_compare_json_write(const struct cJSON *json, const char *dir, const
 /* Default: ladder ODE, dt = 1e-3, 5e-4, ..., 3.125e-5. */
 void sx_compare_study_default_options(sx_compare_study_options *opt);
 
+/* The runs of one engine (or of the external run) against the reference. */
+typedef struct sx_compare_engine_runs {
+    char name[32];     /* registry name, or the external run's label */
+    char title[32];    /* "ODE", "Simbody", ... (the label for an external run) */
+    int external;      /* 1: the --external run */
+    int fixed_step;
+    char main_variant[16];
+    size_t count;
+    sx_compare_rung rungs[SX_COMPARE_MAX_LEVELS];
+    sx_compare_level levels[SX_COMPARE_MAX_LEVELS]; /* run, err, err_grid, stop_err, stop_time_err
+                                                     * (joint arrays NULL) */
+    size_t finest;     /* the last rung of the main variant: the engine-vs-engine run */
+} sx_compare_engine_runs;
+
+/* Finest run of engine a against that of engine b (b minus a): how well one engine
+ * validates the other without the reference. err[q] as in the error tables (rel: to
+ * the larger peak of the two). */
+typedef struct sx_compare_engine_pair {
+    size_t a, b;       /* indices into sx_compare_study.engines */
+    sx_compare_error err[SX_COMPARE_Q_COUNT];
+    double stop_time_diff; /* t_stop(b) - t_stop(a), s */
+} sx_compare_engine_pair;
+
+/* A theta error above this is a wrong motion (report.md says so). */
+#define SX_COMPARE_WRONG_MOTION_RAD 0.1
+
 typedef struct sx_compare_study {
     sx_case mech;
+    char primary[16];       /* the primary engine's name ("ode") and title ("ODE") */
+    char primary_title[32];
+    size_t engine_count;    /* engines that ran, then the external run (if any) */
+    sx_compare_engine_runs engines[SX_COMPARE_MAX_ENGINES + 1];
+    size_t skipped_count;   /* default-list engines that refused the case */
+    char skipped[SX_COMPARE_MAX_ENGINES][SX_ERRLEN]; /* "simbody: <its message>" */
+    size_t pair_count;
+    sx_compare_engine_pair pairs[(SX_COMPARE_MAX_ENGINES + 1) * SX_COMPARE_MAX_ENGINES / 2];
     sx_topology *topo;
     sx_compare_ladder ladder;
     sx_compare_run_info reference;
@@ -373,8 +434,12 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
 
 void sx_compare_study_destroy(sx_compare_study *s); /* NULL is a no-op */
 
-/* Write errors.csv, convergence.csv, joints.csv, theta-bins.csv, errors.json and
- * report.md into dir. plots_note: a line for the report about the plots (may be
+/* Write errors.csv (the primary engine's ladder), errors-<engine>.csv (the same columns
+ * for every other engine and the external run), work-precision.csv (one row per run of
+ * every engine: engine, setting, wall_s, steps, theta_err, force_rel_err, then variant,
+ * us_per_step, label, position_err, stop_time_err; "n/a" where a run lacks the column),
+ * engines.csv (engine against engine, finest runs), convergence.csv, joints.csv,
+ * theta-bins.csv, errors.json and report.md into dir. plots_note: a line for the report about the plots (may be
  * NULL); plots: 1 when the plots were made (links in report.md). */
 sx_status sx_compare_study_write(const sx_compare_study *s, const char *dir, int plots,
                                  const char *plots_note, char *err, size_t errlen);
@@ -384,6 +449,13 @@ sx_status sx_compare_study_write(const sx_compare_study *s, const char *dir, int
  * gives SX_OK, *made = 0 and a warning in `warning`. */
 sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int *made,
                                 char *warning, size_t warnlen);
+
+/* The engines in words (report.md's Engines section and the finding printed by
+ * compare): the cheapest run reaching a worst hinge-force error of 1e-2, 1e-4, 1e-6,
+ * 1e-8 of its peak (wall time), every run whose theta error exceeds
+ * SX_COMPARE_WRONG_MOTION_RAD (a wrong motion: never counted as reaching an accuracy),
+ * the engines skipped. Into buf (truncated); returns buf. */
+const char *sx_compare_engines_headline(const sx_compare_study *s, char *buf, size_t len);
 
 /* Print the error and convergence tables and the verdict. */
 void sx_compare_study_print(const sx_compare_study *s, FILE *out);

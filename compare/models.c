@@ -59,13 +59,20 @@ sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, 
     return run_analytic(c, topo, &opt, out, info, summary, err, errlen);
 }
 
-/* The ODE model at step dt with its default (measured) ERP, CFM and stepper. */
-static sx_status sx_compare_model_ode(const sx_case *c, const sx_topology *topo, double dt,
-                                      sx_result *out, sx_compare_run_info *info,
-                                      cJSON **summary, char *err, size_t errlen)
+/* The ODE model at step dt with its default (measured) ERP and CFM. */
+sx_status sx_compare_engine_ode(const sx_case *c, const sx_topology *topo, double setting,
+                                const char *variant, sx_result *out, sx_compare_run_info *info,
+                                cJSON **summary, char *err, size_t errlen)
 {
+    memset(info, 0, sizeof *info);
+    info->dt = setting;
+    snprintf(info->label, sizeof info->label, "ode-dt%g", setting);
     sx_odesim_options opt = sx_odesim_default_options();
-    opt.dt = dt;
+    opt.dt = setting;
+    if (!sx_odesim_stepper_parse(variant, &opt.stepper)) {
+        snprintf(err, errlen, "unknown variant '%s' (expected world or quick)", variant);
+        return SX_ERR_INPUT;
+    }
     sx_status st = sx_odesim_options_validate(&opt, err, errlen);
     if (st != SX_OK) {
         return st;
@@ -89,25 +96,75 @@ static sx_status sx_compare_model_ode(const sx_case *c, const sx_topology *topo,
         *summary = sx_odesim_summary_json(TOOL, c, topo, &opt, &stats, out, health);
     }
     snprintf(info->settings, sizeof info->settings, "%s dt %g erp %g cfm %g",
-             sx_odesim_stepper_name(opt.stepper), dt, opt.erp,
-             sx_odesim_effective_cfm(&opt, dt));
+             sx_odesim_stepper_name(opt.stepper), setting, opt.erp,
+             sx_odesim_effective_cfm(&opt, setting));
     return SX_OK;
 }
 
-sx_status sx_compare_model_ladder(sx_compare_ladder ladder, const sx_case *c,
-                                  const sx_topology *topo, double dt, sx_result *out,
-                                  sx_compare_run_info *info, cJSON **summary, char *err,
-                                  size_t errlen)
+sx_status sx_compare_engine_rk4(const sx_case *c, const sx_topology *topo, double setting,
+                                const char *variant, sx_result *out, sx_compare_run_info *info,
+                                cJSON **summary, char *err, size_t errlen)
 {
     memset(info, 0, sizeof *info);
-    info->dt = dt;
-    if (ladder == SX_COMPARE_LADDER_RK4) {
-        snprintf(info->label, sizeof info->label, "rk4-dt%g", dt);
-        sx_analytic_options opt = sx_analytic_default_options(c);
-        opt.integrator = SX_INTEGRATOR_RK4;
-        opt.rk4_step = dt;
-        return run_analytic(c, topo, &opt, out, info, summary, err, errlen);
+    info->dt = setting;
+    snprintf(info->label, sizeof info->label, "rk4-dt%g", setting);
+    if (strcmp(variant, "rk4") != 0) {
+        snprintf(err, errlen, "unknown variant '%s' (expected rk4)", variant);
+        return SX_ERR_INPUT;
     }
-    snprintf(info->label, sizeof info->label, "ode-dt%g", dt);
-    return sx_compare_model_ode(c, topo, dt, out, info, summary, err, errlen);
+    sx_analytic_options opt = sx_analytic_default_options(c);
+    opt.integrator = SX_INTEGRATOR_RK4;
+    opt.rk4_step = setting;
+    return run_analytic(c, topo, &opt, out, info, summary, err, errlen);
+}
+
+/* The registry. Adding an engine: its adapter (models.h) and one row here with its
+ * default ladder. Rows with run == NULL are engines not built into this binary (the
+ * lead wires sx_compare_engine_simbody and sx_compare_engine_mujoco at the merge). */
+#define ODE_LADDER {{"world", 1e-3}, {"world", 5e-4}, {"world", 2.5e-4}, {"world", 1.25e-4}, \
+                    {"world", 6.25e-5}, {"world", 3.125e-5}}
+const sx_compare_engine sx_compare_engines[] = {
+    {"ode", "ODE", sx_compare_engine_ode, 1, 1, "world", 6, ODE_LADDER},
+    {"simbody", "Simbody", NULL, 1, 0, "rkm", 7,
+     {{"rkm", 1e-6}, {"rkm", 1e-7}, {"rkm", 1e-8}, {"rkm", 1e-9}, {"rkm", 1e-10},
+      {"rkm", 1e-11}, {"rkm", 1e-12}}},
+    {"mujoco", "MuJoCo", NULL, 1, 1, "rk4", 5,
+     {{"rk4", 1e-3}, {"rk4", 5e-4}, {"rk4", 2.5e-4}, {"rk4", 1.25e-4}, {"defaults", 2e-3}}},
+    /* the analytic EOM by RK4: the machinery's self-check, only when named */
+    {"rk4", "RK4 (analytic EOM)", sx_compare_engine_rk4, 0, 1, "rk4", 6,
+     {{"rk4", 1e-3}, {"rk4", 5e-4}, {"rk4", 2.5e-4}, {"rk4", 1.25e-4}, {"rk4", 6.25e-5},
+      {"rk4", 3.125e-5}}},
+};
+const size_t sx_compare_engine_count = sizeof sx_compare_engines / sizeof sx_compare_engines[0];
+
+const sx_compare_engine *sx_compare_engine_find(const char *name)
+{
+    for (size_t k = 0; k < sx_compare_engine_count; k++) {
+        if (strcmp(sx_compare_engines[k].name, name) == 0) {
+            return &sx_compare_engines[k];
+        }
+    }
+    return NULL;
+}
+
+void sx_compare_engine_label(const sx_compare_engine *e, const char *variant, double setting,
+                             char *buf, size_t len)
+{
+    const char *what = e->fixed_step ? "dt" : "acc";
+    if (strcmp(variant, e->main_variant) == 0) {
+        snprintf(buf, len, "%s-%s%g", e->name, what, setting);
+    } else {
+        snprintf(buf, len, "%s-%s-%s%g", e->name, variant, what, setting);
+    }
+}
+
+sx_status sx_compare_engine_run_one(const sx_compare_engine *e, const sx_case *c,
+                                    const sx_topology *topo, const sx_compare_rung *rung,
+                                    sx_result *out, sx_compare_run_info *info, cJSON **summary,
+                                    char *err, size_t errlen)
+{
+    sx_status st = e->run(c, topo, rung->setting, rung->variant, out, info, summary, err, errlen);
+    sx_compare_engine_label(e, rung->variant, rung->setting, info->label, sizeof info->label);
+    info->dt = e->fixed_step ? rung->setting : 0.0;
+    return st;
 }

@@ -406,6 +406,100 @@ static void paper_figure(sx_text *g, const sx_compare_study *s, const char *name
     free(body.s);
 }
 
+/* Work-precision: plots/work-precision.dat, one block per engine and variant (gnuplot
+ * `index`), rows by wall time: wall_s theta_err force_rel_err; and the figure's body
+ * (two panels: worst hinge-force error / peak and theta error against wall time,
+ * log-log). Returns the block count (0: no run with a wall time). */
+static size_t work_precision(const sx_compare_study *s, const char *plots, sx_text *body,
+                             char *err, size_t errlen, sx_status *st)
+{
+    sx_text d = {0};
+    char titles[SX_COMPARE_MAX_ENGINES * SX_COMPARE_MAX_LEVELS + 1][64];
+    size_t blocks = 0;
+    sx_text_printf(&d, "# wall_s theta_err force_rel_err (one block per engine and variant)\n");
+    for (size_t e = 0; e < s->engine_count; e++) {
+        const sx_compare_engine_runs *er = &s->engines[e];
+        for (size_t k = 0; k < er->count; k++) {
+            int first = 1; /* variant k's block starts at its first rung */
+            for (size_t i = 0; i < k; i++) {
+                first = first && strcmp(er->rungs[i].variant, er->rungs[k].variant) != 0;
+            }
+            if (!first) {
+                continue;
+            }
+            size_t idx[SX_COMPARE_MAX_LEVELS], n = 0;
+            for (size_t i = k; i < er->count; i++) {
+                if (strcmp(er->rungs[i].variant, er->rungs[k].variant) == 0 &&
+                    isfinite(er->levels[i].run.wall_time)) {
+                    size_t at = n++;
+                    while (at > 0 && er->levels[idx[at - 1]].run.wall_time >
+                                         er->levels[i].run.wall_time) {
+                        idx[at] = idx[at - 1];
+                        at--;
+                    }
+                    idx[at] = i;
+                }
+            }
+            if (n == 0) {
+                continue;
+            }
+            sx_text_printf(&d, "%s# %s %s\n", blocks ? "\n\n" : "", er->name, er->rungs[k].variant);
+            for (size_t i = 0; i < n; i++) {
+                const sx_compare_level *lv = &er->levels[idx[i]];
+                sx_text_printf(&d, "%.17g %.17g %.17g\n", lv->run.wall_time,
+                               lv->err[SX_COMPARE_Q_THETA].max_abs,
+                               lv->err[SX_COMPARE_Q_FORCE].rel);
+            }
+            if (er->external || strcmp(er->rungs[k].variant, er->main_variant) == 0) {
+                snprintf(titles[blocks], sizeof titles[0], "%s%s", er->title,
+                         er->external ? " (external)" : "");
+            } else {
+                snprintf(titles[blocks], sizeof titles[0], "%s %s", er->title,
+                         er->rungs[k].variant);
+            }
+            if (!er->external && strcmp(er->rungs[k].variant, er->main_variant) == 0 &&
+                strcmp(er->name, "ode") != 0 && strcmp(er->name, "rk4") != 0) {
+                size_t n0 = strlen(titles[blocks]); /* "Simbody rkm": the integrator too */
+                snprintf(titles[blocks] + n0, sizeof titles[0] - n0, " %s", er->main_variant);
+            }
+            blocks++;
+        }
+    }
+    *st = sx_text_write(&d, plots, "work-precision.dat", err, errlen);
+    if (*st != SX_OK || blocks == 0) {
+        return 0;
+    }
+    /* filled and open markers, the palette's colours */
+    static const int markers[] = {7, 5, 9, 11, 13, 6, 4, 8, 10, 12};
+    const size_t nm = sizeof markers / sizeof markers[0];
+    sx_text_printf(body, "set multiplot layout 1,2 title 'Work-precision: error against the "
+                         "analytic reference vs wall time (%s)'\n"
+                         "set logscale xy\nset format x '%%.0e'\nset format y '%%.0e'\n"
+                         "set xlabel 'wall time of the run (s)'\nset key inside bottom left opaque box\n"
+                         "WP = 'plots/work-precision.dat'\nset datafile separator whitespace\n",
+                   s->mech.path);
+    for (int panel = 0; panel < 2; panel++) {
+        sx_text_printf(body, "set ylabel '%s'\nplot ",
+                       panel == 0 ? "worst hinge-force error / its peak"
+                                  : "max theta error (rad)");
+        for (size_t k = 0; k < blocks; k++) {
+            sx_text_printf(body, "%sWP index %zu using 1:%d with linespoints lw 2 pt %d ps 1.6 "
+                                 "lc rgb '%s' title '%s'",
+                           k ? ", " : "", k, panel == 0 ? 3 : 2, markers[k % nm],
+                           palette[k % PALETTE_COUNT], titles[k]);
+        }
+        if (panel == 1) {
+            sx_text_printf(body, ", %g with lines lc rgb 'black' dt 2 title 'wrong motion above "
+                                 "%g rad'", SX_COMPARE_WRONG_MOTION_RAD,
+                           SX_COMPARE_WRONG_MOTION_RAD);
+        }
+        sx_text_printf(body, "\n");
+    }
+    sx_text_printf(body, "unset multiplot\nset datafile separator comma\nunset logscale\n"
+                         "set format x '%%g'\nset format y '%%g'\nset key default");
+    return blocks;
+}
+
 /* Start gnuplot in dir on plots/plots.gp for one format; output to
  * plots/gnuplot-FORMAT.log. Returns the child's pid, or -1. */
 static pid_t start_gnuplot(const char *dir, const char *format)
@@ -474,11 +568,11 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
     char plots[4096];
     snprintf(plots, sizeof plots, "%s/plots", dir);
     char err[SX_ERRLEN];
-    const char *model = s->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "rk4";
+    const char *model = s->primary;
     char model_file[64], model_label[96];
     snprintf(model_file, sizeof model_file, "figs-%s-marks.csv", model);
     snprintf(model_label, sizeof model_label, "%s dt = %g s",
-             s->ladder == SX_COMPARE_LADDER_ODE ? "ODE" : "RK4",
+             strcmp(s->primary, "rk4") == 0 ? "RK4" : s->primary_title,
              s->levels[s->level_count - 1].run.dt);
     sx_status st = write_fig_data(s->reference_result, s->topo, plots, "figs-analytic.csv", 0,
                                   err, sizeof err);
@@ -580,7 +674,7 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
                    "set key outside right\nset title 'Error vs dt (%s vs analytic), max over the "
                    "sample grid'\nplot ",
                    0.7 * s->levels[s->level_count - 1].run.dt, 1.4 * dt0,
-                   s->ladder == SX_COMPARE_LADDER_ODE ? "ODE" : "RK4");
+                   strcmp(s->primary, "rk4") == 0 ? "RK4" : s->primary_title);
         size_t nq = sizeof cols / sizeof cols[0];
         for (size_t k = 0; k < nq; k++) {
             sx_text_printf(&body, "%sE using 'dt':'%s' with linespoints lw 1.5 pt %zu ",
@@ -660,6 +754,21 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
             g.failed = 1;
         }
         free(body.s);
+    }
+    {
+        sx_text body = {0};
+        if (work_precision(s, plots, &body, err, sizeof err, &st) > 0 && body.s != NULL &&
+            !body.failed) {
+            figure(&g, "work-precision", "1500,650", body.s);
+        } else if (st == SX_OK && body.failed) {
+            g.failed = 1;
+        }
+        free(body.s);
+        if (st != SX_OK) {
+            snprintf(warning, warnlen, "plots not made: %s", err);
+            free(g.s);
+            return SX_OK;
+        }
     }
     st = sx_text_write(&g, plots, "plots.gp", err, sizeof err);
     if (st != SX_OK) {

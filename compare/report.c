@@ -11,7 +11,18 @@
 
 static const char *ladder_name(const sx_compare_study *s)
 {
-    return s->ladder == SX_COMPARE_LADDER_ODE ? "ode" : "rk4";
+    return s->primary;
+}
+
+/* A CSV number at full precision, "n/a" when not finite (an absent column: pandas and
+ * gnuplot's `set datafile missing "n/a"` read it as missing). */
+static void csv_num(sx_text *b, double v)
+{
+    if (isnan(v)) {
+        sx_text_printf(b, ",n/a");
+    } else {
+        sx_text_printf(b, ",%.17g", v);
+    }
 }
 
 /* JSON number that is null when not finite (JSON has no NaN). */
@@ -24,7 +35,9 @@ static void json_num(cJSON *o, const char *name, double v)
     }
 }
 
-static void csv_errors(const sx_compare_study *s, sx_text *b)
+/* errors.csv's columns for one engine's runs (errors.csv: the primary's ladder;
+ * errors-<engine>.csv: the others', the same columns). */
+static void csv_errors_levels(const sx_compare_level *levels, size_t count, sx_text *b)
 {
     sx_text_printf(b, "dt,label,t_stop,stop_time_err");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
@@ -40,24 +53,88 @@ static void csv_errors(const sx_compare_study *s, sx_text *b)
         sx_text_printf(b, ",%s_where", sx_compare_quantity_name((sx_compare_quantity)q));
     }
     sx_text_printf(b, ",settings\n");
-    for (size_t k = 0; k < s->level_count; k++) {
-        const sx_compare_level *lv = &s->levels[k];
-        sx_text_printf(b, "%.17g,%s,%.17g,%.17g", lv->run.dt, lv->run.label, lv->run.t_stop,
-                  lv->stop_time_err);
+    for (size_t k = 0; k < count; k++) {
+        const sx_compare_level *lv = &levels[k];
+        sx_text_printf(b, "%.17g,%s", lv->run.dt, lv->run.label);
+        csv_num(b, lv->run.t_stop);
+        csv_num(b, lv->stop_time_err);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            sx_text_printf(b, ",%.17g,%.17g,%.17g,%.17g", lv->err[q].max_abs, lv->err[q].rel,
-                      lv->err[q].t, lv->err[q].theta);
+            csv_num(b, lv->err[q].max_abs);
+            csv_num(b, lv->err[q].rel);
+            csv_num(b, lv->err[q].t);
+            csv_num(b, lv->err[q].theta);
         }
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            sx_text_printf(b, ",%.17g,%.17g,%.17g", lv->err_grid[q].max_abs, lv->err_grid[q].rel,
-                      lv->stop_err[q]);
+            csv_num(b, lv->err_grid[q].max_abs);
+            csv_num(b, lv->err_grid[q].rel);
+            csv_num(b, lv->stop_err[q]);
         }
-        sx_text_printf(b, ",%.17g,%.17g,%.17g,%ld", lv->run.constraint_separation,
-                  lv->run.energy_residual, lv->run.wall_time, lv->run.steps);
+        csv_num(b, lv->run.constraint_separation);
+        csv_num(b, lv->run.energy_residual);
+        csv_num(b, lv->run.wall_time);
+        sx_text_printf(b, ",%ld", lv->run.steps);
         for (int q = SX_COMPARE_Q_POSITION; q < SX_COMPARE_Q_COUNT; q++) {
             sx_text_printf(b, ",%s", lv->err[q].where);
         }
         sx_text_printf(b, ",%s\n", lv->run.settings);
+    }
+}
+
+static void csv_errors(const sx_compare_study *s, sx_text *b)
+{
+    csv_errors_levels(s->levels, s->level_count, b);
+}
+
+/* work-precision.csv: one row per run of every engine (and the external run). */
+static void csv_work_precision(const sx_compare_study *s, sx_text *b)
+{
+    sx_text_printf(b, "engine,setting,wall_s,steps,theta_err,force_rel_err,variant,us_per_step,"
+                      "label,position_err,stop_time_err,wrong_motion\n");
+    for (size_t e = 0; e < s->engine_count; e++) {
+        const sx_compare_engine_runs *er = &s->engines[e];
+        for (size_t k = 0; k < er->count; k++) {
+            const sx_compare_level *lv = &er->levels[k];
+            double us = lv->run.steps > 0 ? 1e6 * lv->run.wall_time / (double)lv->run.steps : NAN;
+            double theta = lv->err[SX_COMPARE_Q_THETA].max_abs;
+            sx_text_printf(b, "%s", er->name);
+            csv_num(b, er->rungs[k].setting);
+            csv_num(b, lv->run.wall_time);
+            if (lv->run.steps >= 0) {
+                sx_text_printf(b, ",%ld", lv->run.steps);
+            } else {
+                sx_text_printf(b, ",n/a");
+            }
+            csv_num(b, theta);
+            csv_num(b, lv->err[SX_COMPARE_Q_FORCE].rel);
+            sx_text_printf(b, ",%s", er->rungs[k].variant);
+            csv_num(b, us);
+            sx_text_printf(b, ",%s", lv->run.label);
+            csv_num(b, lv->err[SX_COMPARE_Q_POSITION].max_abs);
+            csv_num(b, lv->stop_time_err);
+            sx_text_printf(b, ",%d\n", theta > SX_COMPARE_WRONG_MOTION_RAD);
+        }
+    }
+}
+
+/* engines.csv: the finest runs of every pair of engines, b minus a. */
+static void csv_engines(const sx_compare_study *s, sx_text *b)
+{
+    sx_text_printf(b, "engine_a,engine_b,label_a,label_b,theta_abs,position_abs,velocity_abs,"
+                      "force_abs,force_rel,stop_time_diff,force_rel_ref_a,force_rel_ref_b\n");
+    for (size_t k = 0; k < s->pair_count; k++) {
+        const sx_compare_engine_pair *p = &s->pairs[k];
+        const sx_compare_engine_runs *a = &s->engines[p->a], *e = &s->engines[p->b];
+        const sx_compare_level *la = &a->levels[a->finest], *lb = &e->levels[e->finest];
+        sx_text_printf(b, "%s,%s,%s,%s", a->name, e->name, la->run.label, lb->run.label);
+        csv_num(b, p->err[SX_COMPARE_Q_THETA].max_abs);
+        csv_num(b, p->err[SX_COMPARE_Q_POSITION].max_abs);
+        csv_num(b, p->err[SX_COMPARE_Q_VELOCITY].max_abs);
+        csv_num(b, p->err[SX_COMPARE_Q_FORCE].max_abs);
+        csv_num(b, p->err[SX_COMPARE_Q_FORCE].rel);
+        csv_num(b, p->stop_time_diff);
+        csv_num(b, la->err[SX_COMPARE_Q_FORCE].rel);
+        csv_num(b, lb->err[SX_COMPARE_Q_FORCE].rel);
+        sx_text_printf(b, "\n");
     }
 }
 
@@ -256,8 +333,258 @@ static cJSON *json_study(const sx_compare_study *s)
         cJSON_AddStringToObject(x, "detail", c->detail);
         cJSON_AddItemToArray(checks, x);
     }
+    cJSON *engines = cJSON_AddArrayToObject(o, "engines");
+    for (size_t e = 0; e < s->engine_count; e++) {
+        const sx_compare_engine_runs *er = &s->engines[e];
+        cJSON *x = cJSON_CreateObject();
+        cJSON_AddStringToObject(x, "engine", er->name);
+        cJSON_AddStringToObject(x, "title", er->title);
+        cJSON_AddBoolToObject(x, "external", er->external);
+        cJSON_AddStringToObject(x, "finest", er->levels[er->finest].run.label);
+        cJSON *runs = cJSON_AddArrayToObject(x, "runs");
+        for (size_t k = 0; k < er->count; k++) {
+            const sx_compare_level *lv = &er->levels[k];
+            cJSON *r = cJSON_CreateObject();
+            cJSON_AddStringToObject(r, "label", lv->run.label);
+            cJSON_AddStringToObject(r, "variant", er->rungs[k].variant);
+            json_num(r, "setting", er->rungs[k].setting);
+            json_num(r, "wall_s", lv->run.wall_time);
+            cJSON_AddNumberToObject(r, "steps", (double)lv->run.steps);
+            json_num(r, "theta_err", lv->err[SX_COMPARE_Q_THETA].max_abs);
+            json_num(r, "position_err", lv->err[SX_COMPARE_Q_POSITION].max_abs);
+            json_num(r, "force_rel_err", lv->err[SX_COMPARE_Q_FORCE].rel);
+            json_num(r, "stop_time_err", lv->stop_time_err);
+            cJSON_AddBoolToObject(r, "wrong_motion",
+                                  lv->err[SX_COMPARE_Q_THETA].max_abs > SX_COMPARE_WRONG_MOTION_RAD);
+            cJSON_AddItemToArray(runs, r);
+        }
+        cJSON_AddItemToArray(engines, x);
+    }
+    cJSON *skipped = cJSON_AddArrayToObject(o, "engines_skipped");
+    for (size_t k = 0; k < s->skipped_count; k++) {
+        cJSON_AddItemToArray(skipped, cJSON_CreateString(s->skipped[k]));
+    }
+    cJSON *pairs = cJSON_AddArrayToObject(o, "engine_pairs");
+    for (size_t k = 0; k < s->pair_count; k++) {
+        const sx_compare_engine_pair *p = &s->pairs[k];
+        cJSON *x = cJSON_CreateObject();
+        cJSON_AddStringToObject(x, "a", s->engines[p->a].levels[s->engines[p->a].finest].run.label);
+        cJSON_AddStringToObject(x, "b", s->engines[p->b].levels[s->engines[p->b].finest].run.label);
+        json_num(x, "theta_abs", p->err[SX_COMPARE_Q_THETA].max_abs);
+        json_num(x, "position_abs", p->err[SX_COMPARE_Q_POSITION].max_abs);
+        json_num(x, "force_abs", p->err[SX_COMPARE_Q_FORCE].max_abs);
+        json_num(x, "force_rel", p->err[SX_COMPARE_Q_FORCE].rel);
+        json_num(x, "stop_time_diff", p->stop_time_diff);
+        cJSON_AddItemToArray(pairs, x);
+    }
     json_num(o, "wall_time_s", s->wall_time);
     return o;
+}
+
+/* ---------------------------------------------------------------- engines in words */
+
+/* The accuracies of the cheapest-run sentence: worst hinge-force error / its peak. */
+static const double force_levels[] = {1e-2, 1e-4, 1e-6, 1e-8};
+#define FORCE_LEVEL_COUNT (sizeof force_levels / sizeof force_levels[0])
+
+/* "ODE dt 3.125e-05 s", "MuJoCo defaults dt 0.002 s", "Simbody accuracy 1e-08",
+ * "theirs (external)". */
+static void run_name(const sx_compare_engine_runs *er, size_t k, char *buf, size_t len)
+{
+    const sx_compare_rung *r = &er->rungs[k];
+    if (er->external) {
+        snprintf(buf, len, "%s (external)", er->title);
+        return;
+    }
+    char variant[24] = "";
+    if (strcmp(r->variant, er->main_variant) != 0) {
+        snprintf(variant, sizeof variant, " %s", r->variant);
+    }
+    if (er->fixed_step) {
+        snprintf(buf, len, "%s%s dt %g s", er->title, variant, r->setting);
+    } else {
+        snprintf(buf, len, "%s%s accuracy %g", er->title, variant, r->setting);
+    }
+}
+
+static int wrong_motion(const sx_compare_level *lv)
+{
+    return lv->err[SX_COMPARE_Q_THETA].max_abs > SX_COMPARE_WRONG_MOTION_RAD;
+}
+
+/* The cheapest run (of engine `only`, or of any when only < 0) whose force error is
+ * at most `level` of peak and whose motion is right; 0 when none. */
+static int cheapest_run(const sx_compare_study *s, double level, long only, size_t *e_out,
+                        size_t *k_out)
+{
+    int found = 0;
+    double best = INFINITY;
+    for (size_t e = 0; e < s->engine_count; e++) {
+        const sx_compare_engine_runs *er = &s->engines[e];
+        if (only >= 0 && (size_t)only != e) {
+            continue;
+        }
+        for (size_t k = 0; k < er->count; k++) {
+            const sx_compare_level *lv = &er->levels[k];
+            double f = lv->err[SX_COMPARE_Q_FORCE].rel;
+            if (!(f <= level) || wrong_motion(lv) || !isfinite(lv->run.wall_time)) {
+                continue;
+            }
+            if (lv->run.wall_time < best) {
+                best = lv->run.wall_time;
+                *e_out = e;
+                *k_out = k;
+                found = 1;
+            }
+        }
+    }
+    return found;
+}
+
+const char *sx_compare_engines_headline(const sx_compare_study *s, char *buf, size_t len)
+{
+    sx_text t = {0};
+    sx_text_printf(&t, "cheapest run with the worst hinge force within");
+    for (size_t i = 0; i < FORCE_LEVEL_COUNT; i++) {
+        size_t e, k;
+        if (cheapest_run(s, force_levels[i], -1, &e, &k)) {
+            char name[96];
+            run_name(&s->engines[e], k, name, sizeof name);
+            sx_text_printf(&t, "%s %g of its peak: %s (%.3g s)", i ? ";" : "", force_levels[i],
+                           name, s->engines[e].levels[k].run.wall_time);
+        } else {
+            sx_text_printf(&t, "%s %g of its peak: none of the runs", i ? ";" : "",
+                           force_levels[i]);
+        }
+    }
+    sx_text_printf(&t, ".");
+    for (size_t e = 0; e < s->engine_count; e++) {
+        const sx_compare_engine_runs *er = &s->engines[e];
+        for (size_t k = 0; k < er->count; k++) {
+            const sx_compare_level *lv = &er->levels[k];
+            if (wrong_motion(lv)) {
+                char name[96];
+                run_name(er, k, name, sizeof name);
+                sx_text_printf(&t, " %s: theta off by %.2g rad: a wrong motion.", name,
+                               lv->err[SX_COMPARE_Q_THETA].max_abs);
+            }
+        }
+    }
+    for (size_t k = 0; k < s->skipped_count; k++) {
+        sx_text_printf(&t, " Skipped %s.", s->skipped[k]);
+    }
+    snprintf(buf, len, "%s", t.s != NULL && !t.failed ? t.s : "");
+    free(t.s);
+    return buf;
+}
+
+/* "1.2e-05" or "n/a" */
+static const char *fmt_e(double v, char *buf, size_t len)
+{
+    if (isnan(v)) {
+        snprintf(buf, len, "n/a");
+    } else {
+        snprintf(buf, len, "%.3e", v);
+    }
+    return buf;
+}
+
+static void md_engines(const sx_compare_study *s, sx_text *b, int plots)
+{
+    sx_text_printf(b, "## Engines\n\nEvery engine's ladder against the analytic reference "
+                      "(work-precision.csv: one row per run; errors.csv: %s's ladder, "
+                      "errors-<engine>.csv: the others', the same columns; engines.csv: engine "
+                      "against engine).\n\n", s->primary_title);
+    for (size_t k = 0; k < s->skipped_count; k++) {
+        sx_text_printf(b, "- skipped (cannot model this case): %s\n", s->skipped[k]);
+    }
+    if (s->skipped_count > 0) {
+        sx_text_printf(b, "\n");
+    }
+    char head[4096];
+    sx_compare_engines_headline(s, head, sizeof head);
+    sx_text_printf(b, "In words: the %s\n\n", head);
+    sx_text_printf(b, "| accuracy (force err / peak) | cheapest run | wall (s) |");
+    for (size_t e = 0; e < s->engine_count; e++) {
+        sx_text_printf(b, " cheapest of %s |", s->engines[e].title);
+    }
+    sx_text_printf(b, "\n|---|---|---|");
+    for (size_t e = 0; e < s->engine_count; e++) {
+        sx_text_printf(b, "---|");
+    }
+    sx_text_printf(b, "\n");
+    for (size_t i = 0; i < FORCE_LEVEL_COUNT; i++) {
+        size_t e, k;
+        char name[96] = "none";
+        double wall = NAN;
+        if (cheapest_run(s, force_levels[i], -1, &e, &k)) {
+            run_name(&s->engines[e], k, name, sizeof name);
+            wall = s->engines[e].levels[k].run.wall_time;
+        }
+        sx_text_printf(b, "| %g | %s | %.3g |", force_levels[i], name, wall);
+        for (size_t x = 0; x < s->engine_count; x++) {
+            if (cheapest_run(s, force_levels[i], (long)x, &e, &k)) {
+                run_name(&s->engines[e], k, name, sizeof name);
+                sx_text_printf(b, " %s (%.3g s) |", name, s->engines[e].levels[k].run.wall_time);
+            } else {
+                sx_text_printf(b, " none |");
+            }
+        }
+        sx_text_printf(b, "\n");
+    }
+    sx_text_printf(b, "\nRuns with theta off by more than %g rad are wrong motions and "
+                      "never count as reaching an accuracy.\n\n"
+                      "| run | wall (s) | steps | us/step | theta err (rad) | position err (m) | "
+                      "force err / peak | t_stop err (s) | motion |\n"
+                      "|---|---|---|---|---|---|---|---|---|\n",
+                   SX_COMPARE_WRONG_MOTION_RAD);
+    for (size_t e = 0; e < s->engine_count; e++) {
+        const sx_compare_engine_runs *er = &s->engines[e];
+        for (size_t k = 0; k < er->count; k++) {
+            const sx_compare_level *lv = &er->levels[k];
+            char name[96], a[24], p[24], f[24], t[24];
+            run_name(er, k, name, sizeof name);
+            double us = lv->run.steps > 0 ? 1e6 * lv->run.wall_time / (double)lv->run.steps : NAN;
+            sx_text_printf(b, "| %s | %.3g | %ld | %.3g | %s | %s | %s | %s | %s |\n", name,
+                           lv->run.wall_time, lv->run.steps, us,
+                           fmt_e(lv->err[SX_COMPARE_Q_THETA].max_abs, a, sizeof a),
+                           fmt_e(lv->err[SX_COMPARE_Q_POSITION].max_abs, p, sizeof p),
+                           fmt_e(lv->err[SX_COMPARE_Q_FORCE].rel, f, sizeof f),
+                           fmt_e(lv->stop_time_err, t, sizeof t),
+                           wrong_motion(lv) ? "**wrong**" : "right");
+        }
+    }
+    if (s->pair_count > 0) {
+        sx_text_printf(b, "\n### Engine against engine\n\nThe finest run of each engine "
+                          "against the other's, without the reference: how closely two "
+                          "engines agree bounds what the harness can validate on a mechanism "
+                          "that has no analytic solution. Force relative to the larger peak "
+                          "of the two; next to it each run's own error against the "
+                          "reference.\n\n| pair | theta (rad) | position (m) | force (N) | "
+                          "force / peak | t_stop diff (s) | A vs ref. | B vs ref. |\n"
+                          "|---|---|---|---|---|---|---|---|\n");
+        for (size_t k = 0; k < s->pair_count; k++) {
+            const sx_compare_engine_pair *pr = &s->pairs[k];
+            const sx_compare_engine_runs *ea = &s->engines[pr->a], *eb = &s->engines[pr->b];
+            char na[96], nb[96], v[7][24];
+            run_name(ea, ea->finest, na, sizeof na);
+            run_name(eb, eb->finest, nb, sizeof nb);
+            sx_text_printf(b, "| %s (B) vs %s (A) | %s | %s | %s | %s | %s | %s | %s |\n", nb,
+                           na,
+                           fmt_e(pr->err[SX_COMPARE_Q_THETA].max_abs, v[0], 24),
+                           fmt_e(pr->err[SX_COMPARE_Q_POSITION].max_abs, v[1], 24),
+                           fmt_e(pr->err[SX_COMPARE_Q_FORCE].max_abs, v[2], 24),
+                           fmt_e(pr->err[SX_COMPARE_Q_FORCE].rel, v[3], 24),
+                           fmt_e(pr->stop_time_diff, v[4], 24),
+                           fmt_e(ea->levels[ea->finest].err[SX_COMPARE_Q_FORCE].rel, v[5], 24),
+                           fmt_e(eb->levels[eb->finest].err[SX_COMPARE_Q_FORCE].rel, v[6], 24));
+        }
+    }
+    if (plots) {
+        sx_text_printf(b, "\n![Work-precision](plots/work-precision.png)\n\n"
+                          "[SVG](plots/work-precision.svg)\n");
+    }
+    sx_text_printf(b, "\n");
 }
 
 static void md_report(const sx_compare_study *s, sx_text *b, int plots, const char *plots_note)
@@ -283,8 +610,9 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
               "theta_stop = %g rad.\n\n",
               sx_integrator_name(c->integrator), c->tolerance,
               s->reference.t_stop, s->reference.energy_residual,
-              s->ladder == SX_COMPARE_LADDER_ODE ? "ODE multibody model"
-                                                 : "analytic EOM with RK4 (self-check)",
+              strcmp(s->primary, "ode") == 0   ? "ODE multibody model"
+              : strcmp(s->primary, "rk4") == 0 ? "analytic EOM with RK4 (self-check)"
+                                               : s->primary_title,
               s->level_count, s->levels[0].run.dt, fin->run.dt, c->units, c->pole_length,
               c->pole_mass, drive, c->theta0, c->theta_stop);
     sx_text_printf(b, "Ladder model settings at the finest dt: %s.\n\n", fin->run.settings);
@@ -302,6 +630,7 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
         }
         sx_text_printf(b, "\n");
     }
+    md_engines(s, b, plots);
     sx_text_printf(b, "## Error table (model vs reference, max over the run)\n\n"
                  "rel = max abs error / peak magnitude of the quantity over the run. Hinge "
                  "quantities: worst x/y column of any hinge point; force: worst joint force "
@@ -479,6 +808,20 @@ sx_status sx_compare_study_write(const sx_compare_study *s, const char *dir, int
     sx_text b = {0};
     csv_errors(s, &b);
     sx_status st = sx_text_write(&b, dir, "errors.csv", err, errlen);
+    for (size_t e = 1; st == SX_OK && e < s->engine_count; e++) {
+        char name[64];
+        snprintf(name, sizeof name, "errors-%s.csv", s->engines[e].name);
+        csv_errors_levels(s->engines[e].levels, s->engines[e].count, &b);
+        st = sx_text_write(&b, dir, name, err, errlen);
+    }
+    if (st == SX_OK) {
+        csv_work_precision(s, &b);
+        st = sx_text_write(&b, dir, "work-precision.csv", err, errlen);
+    }
+    if (st == SX_OK) {
+        csv_engines(s, &b);
+        st = sx_text_write(&b, dir, "engines.csv", err, errlen);
+    }
     if (st == SX_OK) {
         csv_convergence(s, &b);
         st = sx_text_write(&b, dir, "convergence.csv", err, errlen);
@@ -536,6 +879,19 @@ void sx_compare_study_print(const sx_compare_study *s, FILE *out)
         const sx_compare_check *c = &s->checks[k];
         fprintf(out, "  %-18s %12.4g  limit %-10.4g %-22s %s\n", c->name, c->value, c->limit,
                 c->detail, c->pass ? "pass" : "FAIL");
+    }
+    if (s->engine_count > 1) { /* every engine's runs: the work-precision table */
+        fprintf(out, "%-28s %10s %10s %12s %12s\n", "run", "wall_s", "steps", "theta_err",
+                "force_rel");
+        for (size_t e = 0; e < s->engine_count; e++) {
+            const sx_compare_engine_runs *er = &s->engines[e];
+            for (size_t k = 0; k < er->count; k++) {
+                const sx_compare_level *lv = &er->levels[k];
+                fprintf(out, "%-28s %10.3f %10ld %12.3e %12.3e%s\n", lv->run.label,
+                        lv->run.wall_time, lv->run.steps, lv->err[SX_COMPARE_Q_THETA].max_abs,
+                        lv->err[SX_COMPARE_Q_FORCE].rel, wrong_motion(lv) ? "  wrong motion" : "");
+            }
+        }
     }
     fprintf(out, "verdict: %s (%s, whole study %.3f s)\n", s->pass ? "PASS" : "FAIL",
             s->check_count ? "against [tolerances]" : "no [tolerances] in the case",

@@ -59,7 +59,7 @@ static sx_status run_audit(const sx_case *c, const sx_compare_study *s,
     double dt = s->levels[s->level_count - 1].run.dt;
     sx_status st = sx_compare_audit_compute(
         c, s->topo, s->reference_result,
-        opt->study.ladder == SX_COMPARE_LADDER_ODE ? s->finest_result : NULL, dt, &audit, err,
+        strcmp(s->primary, "ode") == 0 ? s->finest_result : NULL, dt, &audit, err,
         errlen);
     if (st == SX_OK) {
         st = sx_compare_audit_write(&audit, c, opt->study.output_dir, err, errlen);
@@ -162,7 +162,11 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
         }
     }
     /* the findings in words, printed last even with -q (report.md has them on top) */
-    char audit_finding[2048] = "", probe_finding[2048] = "";
+    char audit_finding[2048] = "", probe_finding[2048] = "", engines_finding[2048] = "";
+    if (st == SX_OK) {
+        sx_compare_engines_headline(s, engines_finding, sizeof engines_finding);
+        st = sx_compare_report_put_finding(dir, "Engines", engines_finding, err, errlen);
+    }
     if (st == SX_OK && opt->audit && c->drive_mode != SX_DRIVE_FORCE) {
         /* eq. 35 as printed has the constant slider force only */
         snprintf(audit_finding, sizeof audit_finding,
@@ -185,7 +189,7 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
         if (st == SX_OK) {
             st = remove_in(dir, "probe.csv", err, errlen);
         }
-    } else if (st == SX_OK && opt->probe && opt->study.ladder == SX_COMPARE_LADDER_ODE) {
+    } else if (st == SX_OK && opt->probe && strcmp(s->primary, "ode") == 0) {
         st = run_probe(c, s, opt, probe_finding, sizeof probe_finding, err, errlen);
     }
     if (st == SX_OK && sx_interrupted()) {
@@ -205,6 +209,9 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
         }
         if (probe_finding[0] != '\0') {
             fprintf(opt->findings, "Force probe: %s\n", probe_finding);
+        }
+        if (s->engine_count > 1 || s->skipped_count > 0) { /* one engine: report.md only */
+            fprintf(opt->findings, "Engines: %s\n", engines_finding);
         }
     }
     if (st == SX_OK) {

@@ -65,14 +65,15 @@ static void pair_errors(const sx_result *a, size_t ia, const sx_result *b, size_
     }
     for (int g = 0; g < 3; g++) { /* position, velocity, acceleration */
         int q = SX_COMPARE_Q_POSITION + g;
-        e[q] = mag[q] = 0.0;
+        e[q] = NAN; /* stays NaN when the columns are absent (NaN) in a run */
+        mag[q] = 0.0;
         where[q] = 0;
         for (int p = 0; p < topo->point_count; p++) {
             const double *ha = sx_result_hinge(a, ia, p);
             const double *hb = sx_result_hinge(b, ib, p);
             for (int f = 2 * g; f < 2 * g + 2; f++) {
                 double d = fabs(hb[f] - ha[f]);
-                if (d > e[q]) {
+                if (!isnan(d) && (isnan(e[q]) || d > e[q])) {
                     e[q] = d;
                     where[q] = p * SX_HINGE_FIELDS + f;
                 }
@@ -81,13 +82,14 @@ static void pair_errors(const sx_result *a, size_t ia, const sx_result *b, size_
         }
     }
     int q = SX_COMPARE_Q_FORCE;
-    e[q] = mag[q] = 0.0;
+    e[q] = NAN;
+    mag[q] = 0.0;
     where[q] = 0;
     for (int j = 0; j < topo->joint_count; j++) {
         const double *fa = sx_result_force(a, ia, j);
         const double *fb = sx_result_force(b, ib, j);
         double d = hypot(fb[0] - fa[0], fb[1] - fa[1]);
-        if (d > e[q]) {
+        if (!isnan(d) && (isnan(e[q]) || d > e[q])) {
             e[q] = d;
             where[q] = j;
         }
@@ -118,18 +120,21 @@ static void where_name(const sx_topology *topo, int q, int where, char *buf, siz
     }
 }
 
-/* Match rows of a (reference) and b (model) with the diff engine. */
+/* Match rows of a (reference) and b (model) with the diff engine; a may have rows that
+ * b lacks (an engine sampled at a step coarser than the sample interval). */
 static sx_status match(const sx_result *a, const sx_result *b, const sx_topology *topo,
                        sx_compare_diff **d, char *err, size_t errlen)
 {
     sx_compare_diff_options opt;
     sx_compare_diff_default_options(&opt);
     opt.columns = "theta";
+    opt.subset = 1;
     return sx_compare_diff_results(a, b, topo, &opt, d, err, errlen);
 }
 
 /* Per-quantity errors of b against a over the matched rows; optional per-joint
- * maxima (joint_max_abs[joint_count]) and per-joint detail. */
+ * maxima (joint_max_abs[joint_count]) and per-joint detail. A quantity absent (NaN)
+ * in a run is skipped row by row; absent throughout, its error is NaN ("n/a"). */
 static void errors_over_run(const sx_result *a, const sx_result *b, const sx_topology *topo,
                             const sx_compare_diff *d, size_t pairs,
                             sx_compare_error err[SX_COMPARE_Q_COUNT], double *joint_max_abs,
@@ -137,6 +142,7 @@ static void errors_over_run(const sx_result *a, const sx_result *b, const sx_top
 {
     memset(err, 0, SX_COMPARE_Q_COUNT * sizeof err[0]);
     int where_max[SX_COMPARE_Q_COUNT] = {0};
+    int seen[SX_COMPARE_Q_COUNT] = {0};
     for (int j = 0; joints != NULL && j < topo->joint_count; j++) {
         memset(&joints[j], 0, sizeof joints[j]);
         snprintf(joints[j].joint, sizeof joints[j].joint, "%s", topo->joints[j].name);
@@ -150,7 +156,8 @@ static void errors_over_run(const sx_result *a, const sx_result *b, const sx_top
         int where[SX_COMPARE_Q_COUNT];
         pair_errors(a, ia, b, ib, topo, e, mag, where);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            if (k == 0 || e[q] > err[q].max_abs) {
+            if (!isnan(e[q]) && (!seen[q] || e[q] > err[q].max_abs)) {
+                seen[q] = 1;
                 err[q].max_abs = e[q];
                 err[q].t = a->t[ia];
                 err[q].theta = a->theta[ia];
@@ -182,6 +189,10 @@ static void errors_over_run(const sx_result *a, const sx_result *b, const sx_top
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         err[q].rel = err[q].peak > 0.0 ? err[q].max_abs / err[q].peak : 0.0;
         where_name(topo, q, where_max[q], err[q].where, sizeof err[q].where);
+        if (!seen[q]) {
+            err[q].max_abs = err[q].rel = err[q].t = err[q].theta = NAN;
+            snprintf(err[q].where, sizeof err[q].where, "n/a");
+        }
     }
     for (int j = 0; joints != NULL && j < topo->joint_count; j++) {
         joints[j].rel = joints[j].peak > 0.0 ? joints[j].max_abs / joints[j].peak : 0.0;
@@ -226,29 +237,6 @@ static double observed_order(double coarse, double fine, double ratio)
     return log(coarse / fine) / log(ratio);
 }
 
-static sx_status check_ladder(const sx_case *c, const sx_compare_study_options *opt, char *err,
-                              size_t errlen)
-{
-    if (opt->dt_count < 1 || opt->dt_count > SX_COMPARE_MAX_LEVELS) {
-        snprintf(err, errlen, "--dt: expected 1 to %d time steps, got %zu", SX_COMPARE_MAX_LEVELS,
-                 opt->dt_count);
-        return SX_ERR_INPUT;
-    }
-    for (size_t k = 0; k < opt->dt_count; k++) {
-        double dt = opt->dt[k];
-        sx_status st = sx_odesim_dt_check(c, dt, err, errlen); /* the rule of `ode` too */
-        if (st != SX_OK) {
-            return st;
-        }
-        if (k > 0 && !(dt < opt->dt[k - 1])) {
-            snprintf(err, errlen, "--dt: expected decreasing time steps, got %g after %g", dt,
-                     opt->dt[k - 1]);
-            return SX_ERR_INPUT;
-        }
-    }
-    return SX_OK;
-}
-
 sx_status sx_compare_json_write(const cJSON *json, const char *dir, const char *name,
                                 char *err, size_t errlen)
 {
@@ -289,18 +277,33 @@ sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const 
 }
 
 /* One progress line for a finished run. */
-static void progress_line(const sx_compare_study_options *opt, const sx_compare_run_info *info)
+static void progress_line(FILE *out, const sx_compare_run_info *info, const char *setting)
 {
-    if (opt->progress == NULL) {
+    if (out == NULL) {
         return;
     }
-    char dt[32] = "reference";
-    if (info->dt > 0.0) {
-        snprintf(dt, sizeof dt, "dt %g s", info->dt);
+    fprintf(out, "compare: %-16s %-15s %9ld steps %8.2f s\n", info->label, setting, info->steps,
+            info->wall_time);
+    fflush(out);
+}
+
+/* "dt 0.001 s" or "acc 1e-08" of a job. */
+static void setting_text(const sx_compare_job *job, char *buf, size_t len)
+{
+    if (job->engine->fixed_step) {
+        snprintf(buf, len, "dt %g s", job->rung.setting);
+    } else {
+        snprintf(buf, len, "acc %g", job->rung.setting);
     }
-    fprintf(opt->progress, "compare: %-16s %-15s %9ld steps %8.2f s\n", info->label, dt,
-            info->steps, info->wall_time);
-    fflush(opt->progress);
+}
+
+static void job_done(const sx_compare_job *job, const sx_compare_study_options *opt)
+{
+    if (job->status == SX_OK) {
+        char setting[32];
+        setting_text(job, setting, sizeof setting);
+        progress_line(opt->progress, &job->info, setting);
+    }
 }
 
 static void add_check(sx_compare_study *s, const char *name, double value, double limit,
@@ -357,124 +360,196 @@ static void verdict(sx_compare_study *s)
     }
 }
 
-sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options *opt,
-                               sx_compare_study **out, char *err, size_t errlen)
+/* The engines of the study: opt's list (or the default list), each with its ladder and
+ * whether a refusal is an error (named by the user, or given a ladder). */
+typedef struct engine_plan {
+    const sx_compare_engine *engine;
+    int explicit_;
+    size_t count;
+    sx_compare_rung rungs[SX_COMPARE_MAX_LEVELS];
+} engine_plan;
+
+static void known_engines(char *buf, size_t len)
 {
-    *out = NULL;
-    double t_start = sx_compare_seconds();
-    sx_status st = check_ladder(c, opt, err, errlen);
+    buf[0] = '\0';
+    for (size_t k = 0; k < sx_compare_engine_count; k++) {
+        size_t n = strlen(buf);
+        snprintf(buf + n, len - n, "%s%s", k ? ", " : "", sx_compare_engines[k].name);
+    }
+}
+
+static sx_status plan_ladder(const sx_case *c, const sx_compare_study_options *opt,
+                             engine_plan *p, int primary, char *err, size_t errlen)
+{
+    const sx_compare_engine *e = p->engine;
+    const sx_compare_ladder_spec *spec = NULL;
+    for (size_t k = 0; k < opt->ladder_count; k++) {
+        if (strcmp(opt->ladders[k].engine, e->name) == 0) {
+            spec = &opt->ladders[k];
+        }
+    }
+    const char *what = "--dt";
+    if (spec != NULL) {
+        p->explicit_ = 1; /* the user's ladder: a refusal is the user's error */
+        p->count = spec->count;
+        memcpy(p->rungs, spec->rungs, sizeof p->rungs);
+        what = "--ladder";
+        for (size_t k = 0; k < p->count; k++) {
+            if (p->rungs[k].variant[0] == '\0') { /* no VARIANT: the main one */
+                snprintf(p->rungs[k].variant, sizeof p->rungs[k].variant, "%s", e->main_variant);
+            }
+        }
+    } else if (strcmp(e->name, "ode") == 0 || strcmp(e->name, "rk4") == 0) {
+        p->count = opt->dt_count;
+        for (size_t k = 0; k < opt->dt_count && k < SX_COMPARE_MAX_LEVELS; k++) {
+            snprintf(p->rungs[k].variant, sizeof p->rungs[k].variant, "%s", e->main_variant);
+            p->rungs[k].setting = opt->dt[k];
+        }
+    } else {
+        p->count = e->rung_count;
+        memcpy(p->rungs, e->rungs, sizeof p->rungs);
+        what = "--ladder";
+    }
+    if (p->count < 1 || p->count > SX_COMPARE_MAX_LEVELS) {
+        snprintf(err, errlen, "%s: expected 1 to %d time steps, got %zu", what,
+                 SX_COMPARE_MAX_LEVELS, p->count);
+        return SX_ERR_INPUT;
+    }
+    for (size_t k = 0; k < p->count; k++) {
+        const sx_compare_rung *r = &p->rungs[k];
+        if (!(r->setting > 0.0) || !isfinite(r->setting)) {
+            snprintf(err, errlen, "%s: %s: expected positive settings, got %g", what, e->name,
+                     r->setting);
+            return SX_ERR_INPUT;
+        }
+        if (e->fixed_step) {
+            sx_status st = sx_odesim_dt_check(c, r->setting, err, errlen); /* `ode`'s rule */
+            if (st != SX_OK) {
+                return st;
+            }
+        }
+        for (size_t i = 0; i < k; i++) {
+            if (p->rungs[i].setting == r->setting && strcmp(p->rungs[i].variant, r->variant) == 0) {
+                snprintf(err, errlen, "%s: %s: %s %g twice", what, e->name, r->variant,
+                         r->setting);
+                return SX_ERR_INPUT;
+            }
+        }
+        if (primary && k > 0 && !(r->setting < p->rungs[k - 1].setting)) {
+            /* the primary's ladder: the convergence study */
+            snprintf(err, errlen, "%s: expected decreasing %s, got %g after %g", what,
+                     e->fixed_step ? "time steps" : "settings", r->setting,
+                     p->rungs[k - 1].setting);
+            return SX_ERR_INPUT;
+        }
+    }
+    return SX_OK;
+}
+
+static sx_status plan_engines(const sx_case *c, const sx_compare_study_options *opt,
+                              engine_plan *plan, size_t *count, char *err, size_t errlen)
+{
+    *count = 0;
+    if (opt->engine_count > SX_COMPARE_MAX_ENGINES) {
+        snprintf(err, errlen, "--engines: at most %d engines", SX_COMPARE_MAX_ENGINES);
+        return SX_ERR_INPUT;
+    }
+    if (opt->engine_count == 0 && opt->ladder == SX_COMPARE_LADDER_RK4) {
+        plan[(*count)++] = (engine_plan){.engine = sx_compare_engine_find("rk4"), .explicit_ = 1};
+    } else if (opt->engine_count == 0) {
+        for (size_t k = 0; k < sx_compare_engine_count; k++) {
+            const sx_compare_engine *e = &sx_compare_engines[k];
+            if (e->in_default_list && e->run != NULL && *count < SX_COMPARE_MAX_ENGINES) {
+                plan[(*count)++] = (engine_plan){.engine = e, .explicit_ = 0};
+            }
+        }
+    }
+    for (size_t k = 0; k < opt->engine_count; k++) {
+        char known[256];
+        known_engines(known, sizeof known);
+        const sx_compare_engine *e = sx_compare_engine_find(opt->engines[k]);
+        if (e == NULL) {
+            snprintf(err, errlen, "--engines: unknown engine '%s' (expected %s)", opt->engines[k],
+                     known);
+            return SX_ERR_INPUT;
+        }
+        if (e->run == NULL) {
+            snprintf(err, errlen, "--engines: %s is not built into this binary", e->name);
+            return SX_ERR_INPUT;
+        }
+        for (size_t i = 0; i < *count; i++) {
+            if (plan[i].engine == e) {
+                snprintf(err, errlen, "--engines: %s named twice", e->name);
+                return SX_ERR_INPUT;
+            }
+        }
+        plan[(*count)++] = (engine_plan){.engine = e, .explicit_ = opt->engines_explicit};
+    }
+    if (*count == 0) {
+        snprintf(err, errlen, "--engines: no engine to run");
+        return SX_ERR_INPUT;
+    }
+    for (size_t k = 0; k < opt->ladder_count; k++) {
+        size_t i = 0;
+        while (i < *count && strcmp(plan[i].engine->name, opt->ladders[k].engine) != 0) {
+            i++;
+        }
+        if (i == *count) {
+            snprintf(err, errlen, "--ladder: %s is not among the engines of this study",
+                     opt->ladders[k].engine);
+            return SX_ERR_INPUT;
+        }
+    }
+    for (size_t k = 0; k < *count; k++) {
+        sx_status st = plan_ladder(c, opt, &plan[k], k == 0, err, errlen);
+        if (st != SX_OK) {
+            return st;
+        }
+    }
+    return SX_OK;
+}
+
+/* Errors of one run against the reference into lv; with joints (the primary's rungs)
+ * the per-joint maxima, and at its finest rung the joint table and the theta bins. */
+static sx_status level_errors(sx_compare_study *s, const sx_result *run, sx_compare_level *lv,
+                              int joints, int finest, char *err, size_t errlen)
+{
+    sx_compare_diff *d = NULL;
+    char msg[SX_ERRLEN];
+    sx_status st = match(s->reference_result, run, s->topo, &d, msg, sizeof msg);
     if (st != SX_OK) {
+        snprintf(err, errlen, "%s vs analytic: %s", lv->run.label, msg);
         return st;
     }
-    sx_compare_study *s = calloc(1, sizeof *s);
-    sx_result *runs[SX_COMPARE_MAX_LEVELS] = {NULL};
-    sx_compare_worker job = {-1, -1};
-    size_t child_level = (size_t)-1;
-    if (s == NULL) {
-        snprintf(err, errlen, "out of memory");
-        return SX_ERR_NOMEM;
+    errors_over_run(s->reference_result, run, s->topo, d, d->matched, lv->err,
+                    joints ? lv->joint_max_abs : NULL, finest ? s->joints : NULL);
+    errors_over_run(s->reference_result, run, s->topo, d, d->matched - 1, lv->err_grid,
+                    joints ? lv->joint_max_abs_grid : NULL, NULL);
+    double e[SX_COMPARE_Q_COUNT], mag[SX_COMPARE_Q_COUNT];
+    int where[SX_COMPARE_Q_COUNT];
+    pair_errors(s->reference_result, d->pair_a[d->matched - 1], run, d->pair_b[d->matched - 1],
+                s->topo, e, mag, where);
+    memcpy(lv->stop_err, e, sizeof e);
+    lv->stop_time_err = lv->run.t_stop - s->reference.t_stop;
+    if (finest) {
+        theta_bins(s->reference_result, run, s->topo, d, s->bins);
     }
-    s->mech = *c;
-    s->ladder = opt->ladder;
-    s->level_count = opt->dt_count;
-    s->topo = sx_topology_create(c->units);
-    s->reference_result = s->topo ? sx_result_create(s->topo) : NULL;
-    size_t nj = s->topo ? (size_t)s->topo->joint_count : 0;
-    s->joints = calloc(nj ? nj : 1, sizeof *s->joints);
-    s->joint_order = calloc(nj * opt->dt_count + 1, sizeof *s->joint_order);
-    s->joint_order_grid = calloc(nj * opt->dt_count + 1, sizeof *s->joint_order_grid);
-    if (s->reference_result == NULL || s->joints == NULL || s->joint_order == NULL ||
-        s->joint_order_grid == NULL) {
-        snprintf(err, errlen, "out of memory");
-        st = SX_ERR_NOMEM;
-        goto fail;
-    }
-    if (opt->jobs >= 2 && opt->output_dir != NULL && opt->dt_count >= 2) {
-        child_level = opt->dt_count - 1;
-        st = sx_compare_worker_start(c, s->topo, opt, child_level, &job, err, errlen);
-        if (st != SX_OK) {
-            goto fail;
-        }
-    }
-    cJSON *summary = NULL;
-    st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference, &summary,
-                                    err, errlen);
-    if (st != SX_OK) {
-        goto fail;
-    }
-    progress_line(opt, &s->reference);
-    st = sx_compare_run_write(c, s->topo, s->reference_result, &s->reference, summary, opt, err, errlen);
-    if (st != SX_OK) {
-        goto fail;
-    }
-    for (size_t k = 0; k < opt->dt_count; k++) {
-        sx_compare_level *lv = &s->levels[k];
-        runs[k] = sx_result_create(s->topo);
-        lv->joint_max_abs = calloc(nj, sizeof *lv->joint_max_abs);
-        lv->joint_max_abs_grid = calloc(nj, sizeof *lv->joint_max_abs_grid);
-        if (runs[k] == NULL || lv->joint_max_abs == NULL || lv->joint_max_abs_grid == NULL) {
-            snprintf(err, errlen, "out of memory");
-            st = SX_ERR_NOMEM;
-            goto fail;
-        }
-        char msg[SX_ERRLEN] = "";
-        if (k == child_level) {
-            st = sx_compare_worker_finish(&job, opt, lv, &runs[k], err, errlen);
-            if (st != SX_OK) {
-                goto fail;
-            }
-        } else {
-            summary = NULL;
-            st = sx_compare_model_ladder(opt->ladder, c, s->topo, opt->dt[k], runs[k], &lv->run,
-                                         &summary, msg, sizeof msg);
-            if (st != SX_OK) {
-                snprintf(err, errlen, "%s at dt = %g s: %s", lv->run.label, opt->dt[k], msg);
-                goto fail;
-            }
-            st = sx_compare_run_write(c, s->topo, runs[k], &lv->run, summary, opt, err, errlen);
-            if (st != SX_OK) {
-                goto fail;
-            }
-        }
-        progress_line(opt, &lv->run);
-        if (sx_interrupted()) { /* between runs (a run itself polls every step) */
-            snprintf(err, errlen, "interrupted by signal %d after %s", sx_interrupted(),
-                     lv->run.label);
-            st = SX_ERR_INTERRUPTED;
-            goto fail;
-        }
-        sx_compare_diff *d = NULL;
-        st = match(s->reference_result, runs[k], s->topo, &d, msg, sizeof msg);
-        if (st != SX_OK) {
-            snprintf(err, errlen, "%s vs analytic: %s", lv->run.label, msg);
-            goto fail;
-        }
-        int finest = k == opt->dt_count - 1;
-        errors_over_run(s->reference_result, runs[k], s->topo, d, d->matched, lv->err,
-                        lv->joint_max_abs, finest ? s->joints : NULL);
-        errors_over_run(s->reference_result, runs[k], s->topo, d, d->matched - 1, lv->err_grid,
-                        lv->joint_max_abs_grid, NULL);
-        {
-            double e[SX_COMPARE_Q_COUNT], mag[SX_COMPARE_Q_COUNT];
-            int where[SX_COMPARE_Q_COUNT];
-            pair_errors(s->reference_result, d->pair_a[d->matched - 1], runs[k],
-                        d->pair_b[d->matched - 1], s->topo, e, mag, where);
-            memcpy(lv->stop_err, e, sizeof e);
-        }
-        lv->stop_time_err = lv->run.t_stop - s->reference.t_stop;
-        if (finest) {
-            theta_bins(s->reference_result, runs[k], s->topo, d, s->bins);
-        }
-        sx_compare_diff_destroy(d);
-    }
-    /* Convergence between successive rungs. */
+    sx_compare_diff_destroy(d);
+    return SX_OK;
+}
+
+/* Convergence between successive rungs of the primary, and Richardson from the model
+ * alone. dt: the primary's settings. */
+static void convergence(sx_compare_study *s, sx_result *const *runs, const double *dt)
+{
+    size_t nj = (size_t)s->topo->joint_count;
     for (size_t k = 0; k < SX_COMPARE_MAX_LEVELS; k++) {
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
             s->order[k][q] = s->order_grid[k][q] = NAN;
         }
     }
     for (size_t k = 0; k + 1 < s->level_count; k++) {
-        double ratio = opt->dt[k] / opt->dt[k + 1];
+        double ratio = dt[k] / dt[k + 1];
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
             s->order[k][q] =
                 observed_order(s->levels[k].err[q].max_abs, s->levels[k + 1].err[q].max_abs, ratio);
@@ -489,53 +564,264 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
                                s->levels[k + 1].joint_max_abs_grid[j], ratio);
         }
     }
-    /* Richardson from the model alone. */
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         s->richardson[q] = s->richardson_order[q] = NAN;
     }
-    if (s->level_count >= 2) {
-        size_t n = s->level_count;
-        sx_compare_error e1[SX_COMPARE_Q_COUNT], e2[SX_COMPARE_Q_COUNT];
-        sx_compare_diff *d = NULL;
-        char msg[SX_ERRLEN];
-        st = match(runs[n - 2], runs[n - 1], s->topo, &d, msg, sizeof msg);
-        if (st == SX_OK) {
-            errors_over_run(runs[n - 2], runs[n - 1], s->topo, d, d->matched - 1, e1, NULL, NULL);
-            sx_compare_diff_destroy(d);
-            d = NULL;
-            int have_e2 = 0;
-            if (n >= 3 && match(runs[n - 3], runs[n - 2], s->topo, &d, msg, sizeof msg) == SX_OK) {
-                errors_over_run(runs[n - 3], runs[n - 2], s->topo, d, d->matched - 1, e2, NULL,
-                                NULL);
-                sx_compare_diff_destroy(d);
-                have_e2 = 1;
+    if (s->level_count < 2) {
+        return;
+    }
+    size_t n = s->level_count;
+    sx_compare_error e1[SX_COMPARE_Q_COUNT], e2[SX_COMPARE_Q_COUNT];
+    sx_compare_diff *d = NULL;
+    char msg[SX_ERRLEN];
+    if (match(runs[n - 2], runs[n - 1], s->topo, &d, msg, sizeof msg) != SX_OK) {
+        return; /* a failed model-vs-model match leaves the estimate NaN */
+    }
+    errors_over_run(runs[n - 2], runs[n - 1], s->topo, d, d->matched - 1, e1, NULL, NULL);
+    sx_compare_diff_destroy(d);
+    d = NULL;
+    int have_e2 = 0;
+    if (n >= 3 && match(runs[n - 3], runs[n - 2], s->topo, &d, msg, sizeof msg) == SX_OK) {
+        errors_over_run(runs[n - 3], runs[n - 2], s->topo, d, d->matched - 1, e2, NULL, NULL);
+        sx_compare_diff_destroy(d);
+        have_e2 = 1;
+    }
+    double r1 = dt[n - 2] / dt[n - 1];
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        double p = have_e2 ? observed_order(e2[q].max_abs, e1[q].max_abs, dt[n - 3] / dt[n - 2])
+                           : s->order_grid[n - 2][q];
+        s->richardson_order[q] = p;
+        double denom = pow(r1, p) - 1.0;
+        s->richardson[q] = (isfinite(p) && denom > 0.0) ? e1[q].max_abs / denom : NAN;
+    }
+}
+
+/* Engine against engine: the finest runs of every pair (b minus a). */
+static void engine_pairs(sx_compare_study *s, sx_result *const *finest)
+{
+    s->pair_count = 0;
+    for (size_t a = 0; a < s->engine_count; a++) {
+        for (size_t b = a + 1; b < s->engine_count; b++) {
+            sx_compare_engine_pair *p = &s->pairs[s->pair_count++];
+            p->a = a;
+            p->b = b;
+            p->stop_time_diff = s->engines[b].levels[s->engines[b].finest].run.t_stop -
+                                s->engines[a].levels[s->engines[a].finest].run.t_stop;
+            sx_compare_diff *d = NULL;
+            char msg[SX_ERRLEN];
+            if (match(finest[a], finest[b], s->topo, &d, msg, sizeof msg) != SX_OK) {
+                for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) { /* no common grid: n/a */
+                    p->err[q] = (sx_compare_error){NAN, NAN, NAN, NAN, NAN, "n/a"};
+                }
+                continue;
             }
-            double r1 = opt->dt[n - 2] / opt->dt[n - 1];
-            for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-                double p = have_e2 ? observed_order(e2[q].max_abs, e1[q].max_abs,
-                                                    opt->dt[n - 3] / opt->dt[n - 2])
-                                   : s->order_grid[n - 2][q];
-                s->richardson_order[q] = p;
-                double denom = pow(r1, p) - 1.0;
-                s->richardson[q] = (isfinite(p) && denom > 0.0) ? e1[q].max_abs / denom : NAN;
+            errors_over_run(finest[a], finest[b], s->topo, d, d->matched, p->err, NULL, NULL);
+            sx_compare_diff_destroy(d);
+        }
+    }
+}
+
+/* The engine's index of the finest run of its main variant. */
+static size_t finest_rung(const engine_plan *p)
+{
+    size_t f = 0;
+    for (size_t k = 0; k < p->count; k++) {
+        if (strcmp(p->rungs[k].variant, p->engine->main_variant) == 0) {
+            if (strcmp(p->rungs[f].variant, p->engine->main_variant) != 0 ||
+                p->rungs[k].setting < p->rungs[f].setting) {
+                f = k;
             }
         }
-        st = SX_OK; /* a failed model-vs-model match leaves the estimate NaN */
     }
+    return f;
+}
+
+sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options *opt,
+                               sx_compare_study **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    double t_start = sx_compare_seconds();
+    engine_plan plan[SX_COMPARE_MAX_ENGINES];
+    size_t np = 0;
+    sx_status st = plan_engines(c, opt, plan, &np, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_compare_study *s = calloc(1, sizeof *s);
+    size_t njobs = 0;
+    sx_compare_job *jobs = calloc(np * SX_COMPARE_MAX_LEVELS, sizeof *jobs);
+    sx_result *finest[SX_COMPARE_MAX_ENGINES + 1] = {NULL};
+    sx_result *external = NULL;
+    size_t job_of[SX_COMPARE_MAX_ENGINES][SX_COMPARE_MAX_LEVELS];
+    if (s == NULL || jobs == NULL) {
+        free(jobs);
+        free(s);
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    const engine_plan *pp = &plan[0];
+    s->mech = *c;
+    snprintf(s->primary, sizeof s->primary, "%s", pp->engine->name);
+    snprintf(s->primary_title, sizeof s->primary_title, "%s", pp->engine->title);
+    s->ladder = strcmp(pp->engine->name, "rk4") == 0 ? SX_COMPARE_LADDER_RK4 : SX_COMPARE_LADDER_ODE;
+    s->level_count = pp->count;
+    s->topo = sx_topology_create(c->units);
+    s->reference_result = s->topo ? sx_result_create(s->topo) : NULL;
+    size_t nj = s->topo ? (size_t)s->topo->joint_count : 0;
+    s->joints = calloc(nj ? nj : 1, sizeof *s->joints);
+    s->joint_order = calloc(nj * pp->count + 1, sizeof *s->joint_order);
+    s->joint_order_grid = calloc(nj * pp->count + 1, sizeof *s->joint_order_grid);
+    int oom = s->reference_result == NULL || s->joints == NULL || s->joint_order == NULL ||
+              s->joint_order_grid == NULL;
+    for (size_t k = 0; k < pp->count && !oom; k++) {
+        s->levels[k].joint_max_abs = calloc(nj, sizeof *s->levels[k].joint_max_abs);
+        s->levels[k].joint_max_abs_grid = calloc(nj, sizeof *s->levels[k].joint_max_abs_grid);
+        oom = s->levels[k].joint_max_abs == NULL || s->levels[k].joint_max_abs_grid == NULL;
+    }
+    if (oom) {
+        snprintf(err, errlen, "out of memory");
+        st = SX_ERR_NOMEM;
+        goto fail;
+    }
+    cJSON *summary = NULL;
+    st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference, &summary,
+                                    err, errlen);
+    if (st != SX_OK) {
+        goto fail;
+    }
+    progress_line(opt->progress, &s->reference, "reference");
+    st = sx_compare_run_write(c, s->topo, s->reference_result, &s->reference, summary, opt, err,
+                              errlen);
+    if (st != SX_OK) {
+        goto fail;
+    }
+    /* The jobs, finest rung first and the engines interleaved: the long runs start
+     * first, the workers end together. */
+    for (size_t depth = 0; depth < SX_COMPARE_MAX_LEVELS; depth++) {
+        for (size_t e = 0; e < np; e++) {
+            if (depth < plan[e].count) {
+                size_t k = plan[e].count - 1 - depth;
+                jobs[njobs].engine = plan[e].engine;
+                jobs[njobs].rung = plan[e].rungs[k];
+                job_of[e][k] = njobs++;
+            }
+        }
+    }
+    st = sx_compare_pool_run(c, s->topo, opt, jobs, njobs, job_done, err, errlen);
+    if (st != SX_OK) {
+        goto fail;
+    }
+    for (size_t e = 0; e < np; e++) {
+        const engine_plan *p = &plan[e];
+        const sx_compare_job *refused = NULL;
+        for (size_t k = 0; k < p->count; k++) {
+            const sx_compare_job *job = &jobs[job_of[e][k]];
+            if (job->status == SX_ERR_INPUT && refused == NULL) {
+                refused = job;
+            } else if (job->status != SX_OK && job->status != SX_ERR_INPUT) {
+                char setting[32];
+                setting_text(job, setting, sizeof setting);
+                snprintf(err, errlen, "%s at %s: %s", job->info.label, setting, job->msg);
+                st = job->status;
+                goto fail;
+            }
+        }
+        if (refused != NULL && (p->explicit_ || e == 0)) {
+            snprintf(err, errlen, "%s: %s", p->engine->name, refused->msg);
+            st = SX_ERR_INPUT;
+            goto fail;
+        }
+        if (refused != NULL) { /* a default-list engine that cannot model the case */
+            snprintf(s->skipped[s->skipped_count++], SX_ERRLEN, "%s: %.900s", p->engine->name,
+                     refused->msg);
+            if (opt->progress != NULL) {
+                fprintf(opt->progress, "compare: skipping %s\n", s->skipped[s->skipped_count - 1]);
+            }
+            continue;
+        }
+        sx_compare_engine_runs *er = &s->engines[s->engine_count];
+        snprintf(er->name, sizeof er->name, "%s", p->engine->name);
+        snprintf(er->title, sizeof er->title, "%s", p->engine->title);
+        snprintf(er->main_variant, sizeof er->main_variant, "%s", p->engine->main_variant);
+        er->fixed_step = p->engine->fixed_step;
+        er->count = p->count;
+        memcpy(er->rungs, p->rungs, sizeof er->rungs);
+        er->finest = finest_rung(p);
+        for (size_t k = 0; k < p->count; k++) {
+            const sx_compare_job *job = &jobs[job_of[e][k]];
+            sx_compare_level *lv = e == 0 ? &s->levels[k] : &er->levels[k];
+            lv->run = job->info;
+            st = level_errors(s, job->result, lv, e == 0, e == 0 && k == p->count - 1, err,
+                              errlen);
+            if (st != SX_OK) {
+                goto fail;
+            }
+            if (e == 0) {
+                er->levels[k] = *lv;
+                er->levels[k].joint_max_abs = er->levels[k].joint_max_abs_grid = NULL;
+            }
+        }
+        finest[s->engine_count] = jobs[job_of[e][er->finest]].result;
+        s->engine_count++;
+    }
+    if (opt->external_dir != NULL) {
+        sx_compare_engine_runs *er = &s->engines[s->engine_count];
+        st = sx_compare_external_read(opt->external_dir, opt->external_label, s->topo, &external,
+                                      &er->levels[0].run, err, errlen);
+        if (st != SX_OK) {
+            goto fail;
+        }
+        er->external = 1;
+        er->count = 1;
+        er->finest = 0;
+        er->rungs[0].setting = NAN;
+        memcpy(er->name, er->levels[0].run.label, sizeof er->name); /* both 32 chars */
+        memcpy(er->title, er->levels[0].run.label, sizeof er->title);
+        snprintf(er->rungs[0].variant, sizeof er->rungs[0].variant, "external");
+        snprintf(er->main_variant, sizeof er->main_variant, "external");
+        for (size_t e = 0; e < s->engine_count; e++) {
+            if (strcmp(s->engines[e].name, er->name) == 0) {
+                snprintf(err, errlen, "--label: '%s' is an engine's name: choose another",
+                         er->name);
+                st = SX_ERR_INPUT;
+                goto fail;
+            }
+        }
+        char msg[SX_ERRLEN];
+        st = level_errors(s, external, &er->levels[0], 0, 0, msg, sizeof msg);
+        if (st != SX_OK) { /* resampling another grid: the tolerant reader's part */
+            snprintf(err, errlen, "--external %s: its rows must lie on the case's sample grid "
+                     "(every %g s) for now: %s", opt->external_dir, c->sample_interval, msg);
+            st = SX_ERR_INPUT;
+            goto fail;
+        }
+        finest[s->engine_count++] = external;
+    }
+    double dt[SX_COMPARE_MAX_LEVELS];
+    sx_result *runs[SX_COMPARE_MAX_LEVELS];
+    for (size_t k = 0; k < pp->count; k++) {
+        dt[k] = pp->rungs[k].setting;
+        runs[k] = jobs[job_of[0][k]].result;
+    }
+    convergence(s, runs, dt);
+    engine_pairs(s, finest);
     verdict(s);
-    s->finest_result = runs[s->level_count - 1];
-    runs[s->level_count - 1] = NULL;
-    for (size_t k = 0; k < SX_COMPARE_MAX_LEVELS; k++) {
-        sx_result_destroy(runs[k]);
+    s->finest_result = runs[pp->count - 1];
+    jobs[job_of[0][pp->count - 1]].result = NULL;
+    for (size_t k = 0; k < njobs; k++) {
+        sx_result_destroy(jobs[k].result);
     }
+    free(jobs);
+    sx_result_destroy(external);
     s->wall_time = sx_compare_seconds() - t_start;
     *out = s;
     return SX_OK;
 fail:
-    sx_compare_worker_stop(&job);
-    for (size_t k = 0; k < SX_COMPARE_MAX_LEVELS; k++) {
-        sx_result_destroy(runs[k]);
+    for (size_t k = 0; k < njobs; k++) {
+        sx_result_destroy(jobs[k].result);
     }
+    free(jobs);
+    sx_result_destroy(external);
     sx_compare_study_destroy(s);
     return st;
 }

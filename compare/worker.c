@@ -1,7 +1,8 @@
-/* worker.c -- the finest rung of the ladder in a forked worker process: it runs the
- * model, writes its run directory and sends its status, figures and message back
+/* worker.c -- the pool of runs: every rung of every engine in a forked worker process
+ * (at most opt->jobs at a time), or one after the other in this process. A worker runs
+ * its engine, writes its run directory and sends its status, figures and message back
  * through a pipe; the parent reads the result back from the files. A signalled parent
- * forwards SIGTERM to it and waits: the worker is never left running. */
+ * forwards SIGTERM to every worker and waits: no worker is ever left running. */
 #include "models.h"
 
 #include <cjson/cJSON.h>
@@ -12,17 +13,46 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-/* The finest rung in a child process: it runs the model, writes its directory and
- * sends back its status, figures and message through a pipe. */
+/* What a worker sends back. */
 typedef struct child_report {
     sx_status status;
     sx_compare_run_info info;
     char msg[SX_ERRLEN];
 } child_report;
 
-sx_status sx_compare_worker_start(const sx_case *c, const sx_topology *topo,
-                             const sx_compare_study_options *opt, size_t level, sx_compare_worker *job,
-                             char *err, size_t errlen)
+/* Run one job here: the engine, then its directory (when opt->output_dir). */
+static void run_here(const sx_case *c, const sx_topology *topo,
+                     const sx_compare_study_options *opt, sx_compare_job *job)
+{
+    job->msg[0] = '\0';
+    job->result = sx_result_create(topo);
+    cJSON *summary = NULL;
+    job->status = job->result ? sx_compare_engine_run_one(job->engine, c, topo, &job->rung,
+                                                          job->result, &job->info, &summary,
+                                                          job->msg, sizeof job->msg)
+                              : SX_ERR_NOMEM;
+    if (job->status == SX_OK) {
+        job->status = sx_compare_run_write(c, topo, job->result, &job->info, summary, opt,
+                                           job->msg, sizeof job->msg);
+    } else {
+        cJSON_Delete(summary);
+    }
+    if (job->status != SX_OK) {
+        sx_result_destroy(job->result);
+        job->result = NULL;
+    }
+}
+
+/* A running worker. */
+typedef struct worker {
+    pid_t pid; /* > 0 while running */
+    int fd;    /* the report pipe */
+    size_t job;
+} worker;
+
+static sx_status worker_start(const sx_case *c, const sx_topology *topo,
+                              const sx_compare_study_options *opt, sx_compare_job *job,
+                              worker *w, char *err, size_t errlen)
 {
     int fds[2];
     if (pipe(fds) != 0) {
@@ -39,16 +69,12 @@ sx_status sx_compare_worker_start(const sx_case *c, const sx_topology *topo,
     }
     if (pid == 0) {
         close(fds[0]);
+        run_here(c, topo, opt, job);
         child_report rep;
         memset(&rep, 0, sizeof rep);
-        sx_result *r = sx_result_create(topo);
-        cJSON *summary = NULL;
-        rep.status = r ? sx_compare_model_ladder(opt->ladder, c, topo, opt->dt[level], r,
-                                                 &rep.info, &summary, rep.msg, sizeof rep.msg)
-                       : SX_ERR_NOMEM;
-        if (rep.status == SX_OK) {
-            rep.status = sx_compare_run_write(c, topo, r, &rep.info, summary, opt, rep.msg, sizeof rep.msg);
-        }
+        rep.status = job->status;
+        rep.info = job->info;
+        memcpy(rep.msg, job->msg, sizeof rep.msg);
         const char *p = (const char *)&rep;
         size_t left = sizeof rep;
         while (left > 0) {
@@ -65,72 +91,156 @@ sx_status sx_compare_worker_start(const sx_case *c, const sx_topology *topo,
         _exit(0);
     }
     close(fds[1]);
-    job->pid = pid;
-    job->fd = fds[0];
+    w->pid = pid;
+    w->fd = fds[0];
     return SX_OK;
 }
 
-/* Wait for the child, read its report and its result back from its directory. */
-sx_status sx_compare_worker_finish(sx_compare_worker *job, const sx_compare_study_options *opt,
-                              sx_compare_level *lv, sx_result **result, char *err, size_t errlen)
+/* Read the report of a worker that ended (its pipe holds it whole), take its result
+ * back from its directory. */
+static sx_status worker_collect(worker *w, int status, const sx_topology *topo,
+                                const sx_compare_study_options *opt, sx_compare_job *job,
+                                char *err, size_t errlen)
 {
     child_report rep;
     char *p = (char *)&rep;
     size_t got = 0;
-    int forwarded = 0;
     while (got < sizeof rep) {
-        ssize_t n = read(job->fd, p + got, sizeof rep - got);
+        ssize_t n = read(w->fd, p + got, sizeof rep - got);
         if (n <= 0) {
             if (n < 0 && errno == EINTR) {
-                if (sx_interrupted() && !forwarded) { /* the worker stops and reports */
-                    kill(job->pid, SIGTERM);
-                    forwarded = 1;
-                }
                 continue;
             }
             break;
         }
         got += (size_t)n;
     }
-    close(job->fd);
-    job->fd = -1;
-    int status = 0;
-    while (waitpid(job->pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    job->pid = -1;
+    close(w->fd);
+    w->fd = -1;
+    w->pid = -1;
     if (got != sizeof rep) {
-        snprintf(err, errlen, "the child process of the finest rung died (status %d)", status);
+        snprintf(err, errlen, "the worker process of %s died (status %d)", job->engine->name,
+                 status);
         return SX_ERR_IO;
     }
-    lv->run = rep.info;
-    if (rep.status != SX_OK) {
-        snprintf(err, errlen, "%s at dt = %g s: %s", rep.info.label, rep.info.dt, rep.msg);
-        return rep.status;
+    job->status = rep.status;
+    job->info = rep.info;
+    memcpy(job->msg, rep.msg, sizeof job->msg);
+    if (job->status != SX_OK) {
+        return SX_OK;
     }
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, rep.info.label);
-    sx_result *r = NULL;
     sx_topology *t = NULL;
-    sx_status st = sx_result_read(dir, &r, &t, err, errlen);
-    sx_topology_destroy(t);
-    if (st != SX_OK) {
-        return st;
+    sx_status st = sx_result_read(dir, &job->result, &t, err, errlen);
+    if (st == SX_OK && t->joint_count != topo->joint_count) {
+        snprintf(err, errlen, "%s: read back with another topology", dir);
+        st = SX_ERR_IO;
     }
-    sx_result_destroy(*result);
-    *result = r;
-    return SX_OK;
+    sx_topology_destroy(t);
+    return st;
 }
 
-
-void sx_compare_worker_stop(sx_compare_worker *job)
+/* SIGTERM to every running worker, then wait for each. */
+static void workers_stop(worker *w, size_t n)
 {
-    if (job->pid <= 0) {
-        return;
+    for (size_t i = 0; i < n; i++) {
+        if (w[i].pid > 0) {
+            kill(w[i].pid, SIGTERM);
+        }
     }
-    kill(job->pid, SIGTERM); /* ours: stop it and wait, never leave it behind */
-    close(job->fd);
-    int status = 0;
-    while (waitpid(job->pid, &status, 0) < 0 && errno == EINTR) {
+    for (size_t i = 0; i < n; i++) {
+        if (w[i].pid > 0) {
+            int status = 0;
+            while (waitpid(w[i].pid, &status, 0) < 0 && errno == EINTR) {
+            }
+            close(w[i].fd);
+            w[i].pid = -1;
+        }
     }
-    job->pid = -1;
+}
+
+sx_status sx_compare_pool_run(const sx_case *c, const sx_topology *topo,
+                              const sx_compare_study_options *opt, sx_compare_job *jobs,
+                              size_t count, void (*on_done)(const sx_compare_job *job,
+                                                            const sx_compare_study_options *opt),
+                              char *err, size_t errlen)
+{
+    for (size_t k = 0; k < count; k++) {
+        jobs[k].status = SX_OK;
+        jobs[k].result = NULL;
+        jobs[k].msg[0] = '\0';
+        memset(&jobs[k].info, 0, sizeof jobs[k].info);
+    }
+    if (opt->jobs < 2 || opt->output_dir == NULL || count < 2) {
+        for (size_t k = 0; k < count; k++) {
+            run_here(c, topo, opt, &jobs[k]);
+            if (sx_interrupted()) { /* between runs (a run itself polls every step) */
+                snprintf(err, errlen, "interrupted by signal %d after %s", sx_interrupted(),
+                         jobs[k].info.label);
+                return SX_ERR_INTERRUPTED;
+            }
+            if (on_done != NULL) {
+                on_done(&jobs[k], opt);
+            }
+        }
+        return SX_OK;
+    }
+    size_t nw = (size_t)opt->jobs < count ? (size_t)opt->jobs : count;
+    worker w[64];
+    nw = nw > 64 ? 64 : nw;
+    for (size_t i = 0; i < nw; i++) {
+        w[i].pid = -1;
+        w[i].fd = -1;
+    }
+    size_t next = 0, running = 0;
+    sx_status st = SX_OK;
+    while (next < count || running > 0) {
+        while (st == SX_OK && next < count && running < nw && !sx_interrupted()) {
+            size_t i = 0;
+            while (w[i].pid > 0) {
+                i++;
+            }
+            w[i].job = next;
+            st = worker_start(c, topo, opt, &jobs[next], &w[i], err, errlen);
+            if (st != SX_OK) {
+                break;
+            }
+            next++;
+            running++;
+        }
+        if (st != SX_OK || sx_interrupted()) {
+            break;
+        }
+        int status = 0;
+        pid_t pid = waitpid(-1, &status, 0);
+        if (pid < 0) {
+            if (errno == EINTR) {
+                continue; /* sx_interrupted() is checked above */
+            }
+            snprintf(err, errlen, "waitpid: %s", strerror(errno));
+            st = SX_ERR_IO;
+            break;
+        }
+        for (size_t i = 0; i < nw; i++) {
+            if (w[i].pid == pid) {
+                running--;
+                sx_compare_job *job = &jobs[w[i].job];
+                st = worker_collect(&w[i], status, topo, opt, job, err, errlen);
+                if (st == SX_OK && on_done != NULL) {
+                    on_done(job, opt);
+                }
+                break;
+            }
+        }
+        if (st != SX_OK) {
+            break;
+        }
+    }
+    if (st == SX_OK && sx_interrupted()) {
+        snprintf(err, errlen, "interrupted by signal %d", sx_interrupted());
+        st = SX_ERR_INTERRUPTED;
+    }
+    workers_stop(w, nw); /* ours: stop them and wait, never leave one behind */
+    return st;
 }

@@ -78,3 +78,15 @@ add_test(NAME compare.smooth
 add_test(NAME compare.smooth-deployment
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/smooth_deployment_test.sh
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR})
+
+# issue 13: the multi-engine study (ODE and the RK4 self-check): work-precision.csv
+# against the runs' files, the cheapest-run sentence, --external, jobs 1 vs 2
+add_executable(test_compare_engines test_engines.c)
+target_link_libraries(test_compare_engines PRIVATE sx_compare)
+target_include_directories(test_compare_engines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+add_test(NAME compare.engines COMMAND test_compare_engines ${PROJECT_SOURCE_DIR}/data/cases/paper.ini
+         ${CMAKE_CURRENT_BINARY_DIR}/engines-work)
+# the CLI: --engines subsets, bad names and options (exit 2), --external, the report
+add_test(NAME compare.engines.cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_engines_test.sh
+                 $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
