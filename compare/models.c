@@ -59,21 +59,38 @@ sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, 
     return run_analytic(c, topo, &opt, out, info, summary, err, errlen);
 }
 
+/* The start of a fixed-step adapter: info cleared, its step and label; SX_ERR_INPUT
+ * unless variant is one of `known` (NUL-separated, the first is the default). */
+static sx_status fixed_step_start(const char *engine, double setting, const char *variant,
+                                  const char *known, const char *expected,
+                                  sx_compare_run_info *info, char *err, size_t errlen)
+{
+    memset(info, 0, sizeof *info);
+    info->dt = setting;
+    snprintf(info->label, sizeof info->label, "%s-dt%g", engine, setting);
+    for (const char *k = known; *k; k += strlen(k) + 1) {
+        if (strcmp(k, variant) == 0) {
+            return SX_OK;
+        }
+    }
+    snprintf(err, errlen, "unknown variant '%s' (expected %s)", variant, expected);
+    return SX_ERR_INPUT;
+}
+
 /* The ODE model at step dt with its default (measured) ERP and CFM. */
 sx_status sx_compare_engine_ode(const sx_case *c, const sx_topology *topo, double setting,
                                 const char *variant, sx_result *out, sx_compare_run_info *info,
                                 cJSON **summary, char *err, size_t errlen)
 {
-    memset(info, 0, sizeof *info);
-    info->dt = setting;
-    snprintf(info->label, sizeof info->label, "ode-dt%g", setting);
+    sx_status st = fixed_step_start("ode", setting, variant, "world\0quick\0", "world or quick",
+                                    info, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
     sx_odesim_options opt = sx_odesim_default_options();
     opt.dt = setting;
-    if (!sx_odesim_stepper_parse(variant, &opt.stepper)) {
-        snprintf(err, errlen, "unknown variant '%s' (expected world or quick)", variant);
-        return SX_ERR_INPUT;
-    }
-    sx_status st = sx_odesim_options_validate(&opt, err, errlen);
+    sx_odesim_stepper_parse(variant, &opt.stepper);
+    st = sx_odesim_options_validate(&opt, err, errlen);
     if (st != SX_OK) {
         return st;
     }
@@ -105,12 +122,9 @@ sx_status sx_compare_engine_rk4(const sx_case *c, const sx_topology *topo, doubl
                                 const char *variant, sx_result *out, sx_compare_run_info *info,
                                 cJSON **summary, char *err, size_t errlen)
 {
-    memset(info, 0, sizeof *info);
-    info->dt = setting;
-    snprintf(info->label, sizeof info->label, "rk4-dt%g", setting);
-    if (strcmp(variant, "rk4") != 0) {
-        snprintf(err, errlen, "unknown variant '%s' (expected rk4)", variant);
-        return SX_ERR_INPUT;
+    sx_status st = fixed_step_start("rk4", setting, variant, "rk4\0", "rk4", info, err, errlen);
+    if (st != SX_OK) {
+        return st;
     }
     sx_analytic_options opt = sx_analytic_default_options(c);
     opt.integrator = SX_INTEGRATOR_RK4;

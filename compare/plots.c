@@ -407,7 +407,7 @@ static void paper_figure(sx_text *g, const sx_compare_study *s, const char *name
 }
 
 /* Work-precision: plots/work-precision.dat, one block per engine and variant (gnuplot
- * `index`), rows by wall time: wall_s theta_err force_rel_err; and the figure's body
+ * `index`), rows in the ladder's order: wall_s theta_err force_rel_err; and the figure's body
  * (two panels: worst hinge-force error / peak and theta error against wall time,
  * log-log). Returns the block count (0: no run with a wall time). */
 static size_t work_precision(const sx_compare_study *s, const char *plots, sx_text *body,
@@ -427,17 +427,11 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
             if (!first) {
                 continue;
             }
-            size_t idx[SX_COMPARE_MAX_LEVELS], n = 0;
+            size_t idx[SX_COMPARE_MAX_LEVELS], n = 0; /* the ladder's order of settings */
             for (size_t i = k; i < er->count; i++) {
                 if (strcmp(er->rungs[i].variant, er->rungs[k].variant) == 0 &&
                     isfinite(er->levels[i].run.wall_time)) {
-                    size_t at = n++;
-                    while (at > 0 && er->levels[idx[at - 1]].run.wall_time >
-                                         er->levels[i].run.wall_time) {
-                        idx[at] = idx[at - 1];
-                        at--;
-                    }
-                    idx[at] = i;
+                    idx[n++] = i;
                 }
             }
             if (n == 0) {
@@ -475,7 +469,7 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
     sx_text_printf(body, "set multiplot layout 1,2 title 'Work-precision: error against the "
                          "analytic reference vs wall time (%s)'\n"
                          "set logscale xy\nset format x '%%.0e'\nset format y '%%.0e'\n"
-                         "set xlabel 'wall time of the run (s)'\nset key inside bottom left opaque box\n"
+                         "set xlabel 'wall time of the run (s)'\nset key below\n"
                          "WP = 'plots/work-precision.dat'\nset datafile separator whitespace\n",
                    s->mech.path);
     for (int panel = 0; panel < 2; panel++) {

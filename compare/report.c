@@ -796,9 +796,12 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
                  "and of CFM: [probe.md](probe.md) (ODE ladder only; not written with "
                  "--no-probe).\n\n");
     sx_text_printf(b, "## Files\n\n- `analytic/`, `%s-dt*/`: the runs (common result format, "
-                 "summary.json)\n- `errors.csv`, `convergence.csv`, `joints.csv`, "
-                 "`theta-bins.csv`: the tables at full precision\n- `errors.json`: all of "
-                 "them and the verdict\n\nWhole study: %.3f s.\n",
+                 "summary.json), one directory per run of every engine\n- `errors.csv`, "
+                 "`convergence.csv`, `joints.csv`, `theta-bins.csv`: the tables at full "
+                 "precision\n- `errors-<engine>.csv`, `work-precision.csv`, `engines.csv`: "
+                 "the other engines' errors, every run's cost and errors, engine against "
+                 "engine\n- `errors.json`: all of them and the verdict\n\nWhole study: "
+                 "%.3f s.\n",
               ladder_name(s), s->wall_time);
 }
 

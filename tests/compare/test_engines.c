@@ -7,6 +7,7 @@
  * jobs 1 vs jobs 2: the same tables bit for bit.
  * usage: test_engines CASE WORKDIR */
 #include "compare.h"
+#include "case_arg.h"
 #include "md_check.h"
 #include "sx_test.h"
 
@@ -211,16 +212,12 @@ static void check_sentence(const sx_compare_study *s, const wp_row *rows, int n)
 
 int main(int argc, char **argv)
 {
-    if (argc < 3) {
-        fprintf(stderr, "usage: test_engines CASE WORKDIR\n");
-        return 2;
+    sx_case c;
+    int rc = sx_test_case_arg(argc, argv, 2, "test_engines CASE WORKDIR", &c);
+    if (rc != 0) {
+        return rc;
     }
     char err[SX_ERRLEN];
-    sx_case c;
-    if (sx_case_read(argv[1], &c, err, sizeof err) != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 1;
-    }
     c.sample_interval = 2e-3; /* fewer rows: the ladder 2e-3, 1e-3 divides it */
     char d1[4096], d2[4096], d3[4096], own[4096], wrong[4096];
     snprintf(d1, sizeof d1, "%.3000s/jobs1", argv[2]);

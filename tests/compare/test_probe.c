@@ -6,6 +6,7 @@
  * And the probe's headline: its figures from the series, at the top of report.md
  * (after the audit's), and probe.md's tables well-formed. */
 #include "compare.h"
+#include "case_arg.h"
 #include "md_check.h"
 #include "sx_test.h"
 
@@ -70,16 +71,12 @@ static void check_headline(const sx_compare_probe *const *p, size_t count, const
 
 int main(int argc, char **argv)
 {
-    if (argc < 2) {
-        fprintf(stderr, "usage: test_probe CASE\n");
-        return 2;
+    sx_case c;
+    int rc = sx_test_case_arg(argc, argv, 1, "test_probe CASE", &c);
+    if (rc != 0) {
+        return rc;
     }
     char err[SX_ERRLEN];
-    sx_case c;
-    if (sx_case_read(argv[1], &c, err, sizeof err) != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 1;
-    }
     sx_compare_probe_options po;
     sx_compare_probe_default_options(&po);
     po.theta_count = 4;

@@ -6,6 +6,7 @@
  * report.md, every Markdown table well-formed, and the loads eq. 35 ignores named. */
 #include "analytic.h"
 #include "compare.h"
+#include "case_arg.h"
 #include "md_check.h"
 #include "sx_test.h"
 
@@ -281,16 +282,12 @@ static void check_report(const sx_case *c, const sx_compare_study *s, const char
 
 int main(int argc, char **argv)
 {
-    if (argc < 2) {
-        fprintf(stderr, "usage: test_study CASE\n");
-        return 2;
+    sx_case c;
+    int rc = sx_test_case_arg(argc, argv, 1, "test_study CASE", &c);
+    if (rc != 0) {
+        return rc;
     }
     char err[SX_ERRLEN];
-    sx_case c;
-    if (sx_case_read(argv[1], &c, err, sizeof err) != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 1;
-    }
     c.sample_interval = 0.02;
     c.rk4_step = 0.02;
     sx_compare_study_options opt;
