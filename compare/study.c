@@ -695,6 +695,41 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     if (st != SX_OK) {
         goto fail;
     }
+    /* the foreign run first: a bad one fails before the engines run */
+    sx_compare_engine_runs ext;
+    memset(&ext, 0, sizeof ext);
+    if (opt->external_dir != NULL) {
+        sx_compare_engine_runs *er = &ext;
+        st = sx_compare_external_read(opt->external_dir, opt->external_label, s->topo, &external,
+                                      &er->levels[0].run, err, errlen);
+        if (st != SX_OK) {
+            goto fail;
+        }
+        er->external = 1;
+        er->count = 1;
+        er->finest = 0;
+        er->rungs[0].setting = NAN;
+        memcpy(er->name, er->levels[0].run.label, sizeof er->name); /* both 32 chars */
+        memcpy(er->title, er->levels[0].run.label, sizeof er->title);
+        snprintf(er->rungs[0].variant, sizeof er->rungs[0].variant, "external");
+        snprintf(er->main_variant, sizeof er->main_variant, "external");
+        for (size_t e = 0; e < sx_compare_engine_count; e++) { /* errors-NAME.csv is unique */
+            if (strcmp(sx_compare_engines[e].name, er->name) == 0) {
+                snprintf(err, errlen, "--label: '%s' is an engine's name: choose another",
+                         er->name);
+                st = SX_ERR_INPUT;
+                goto fail;
+            }
+        }
+        char msg[SX_ERRLEN];
+        st = level_errors(s, external, &er->levels[0], 0, 0, msg, sizeof msg);
+        if (st != SX_OK) { /* resampling another grid: the tolerant reader's part */
+            snprintf(err, errlen, "--external %s: its rows must lie on the case's sample grid "
+                     "(every %g s) for now: %s", opt->external_dir, c->sample_interval, msg);
+            st = SX_ERR_INPUT;
+            goto fail;
+        }
+    }
     /* The jobs, finest rung first and the engines interleaved: the long runs start
      * first, the workers end together. */
     for (size_t depth = 0; depth < SX_COMPARE_MAX_LEVELS; depth++) {
@@ -764,37 +799,8 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         finest[s->engine_count] = jobs[job_of[e][er->finest]].result;
         s->engine_count++;
     }
-    if (opt->external_dir != NULL) {
-        sx_compare_engine_runs *er = &s->engines[s->engine_count];
-        st = sx_compare_external_read(opt->external_dir, opt->external_label, s->topo, &external,
-                                      &er->levels[0].run, err, errlen);
-        if (st != SX_OK) {
-            goto fail;
-        }
-        er->external = 1;
-        er->count = 1;
-        er->finest = 0;
-        er->rungs[0].setting = NAN;
-        memcpy(er->name, er->levels[0].run.label, sizeof er->name); /* both 32 chars */
-        memcpy(er->title, er->levels[0].run.label, sizeof er->title);
-        snprintf(er->rungs[0].variant, sizeof er->rungs[0].variant, "external");
-        snprintf(er->main_variant, sizeof er->main_variant, "external");
-        for (size_t e = 0; e < s->engine_count; e++) {
-            if (strcmp(s->engines[e].name, er->name) == 0) {
-                snprintf(err, errlen, "--label: '%s' is an engine's name: choose another",
-                         er->name);
-                st = SX_ERR_INPUT;
-                goto fail;
-            }
-        }
-        char msg[SX_ERRLEN];
-        st = level_errors(s, external, &er->levels[0], 0, 0, msg, sizeof msg);
-        if (st != SX_OK) { /* resampling another grid: the tolerant reader's part */
-            snprintf(err, errlen, "--external %s: its rows must lie on the case's sample grid "
-                     "(every %g s) for now: %s", opt->external_dir, c->sample_interval, msg);
-            st = SX_ERR_INPUT;
-            goto fail;
-        }
+    if (external != NULL) { /* read and checked before the runs: last in the tables */
+        s->engines[s->engine_count] = ext;
         finest[s->engine_count++] = external;
     }
     double dt[SX_COMPARE_MAX_LEVELS];

@@ -69,8 +69,15 @@ bad "engine twice" "--engines: ode named twice" --engines ode,ode
 bad "--ladder not in the study" "--ladder: rk4 is not among the engines" --engines ode --ladder rk4=1e-3
 bad "--ladder bad list" "--ladder: expected comma-separated" --ladder rk4=1e-3,x
 bad "--label alone" "--label: needs --external DIR" --label x
+bad "label of an engine" "--label: 'rk4' is an engine's name" --external "$out/ode-dt0.001" --label rk4 --dt 2e-3
 bad "missing external" "--external $tmp/nosuch" --external "$tmp/nosuch" --dt 2e-3
 "$bin" analytic "$cases/paper.ini" -o "$tmp/paper" -q >/dev/null 2>&1
 bad "external of another chain" "--external $tmp/paper: 4 units, the case has 1" --external "$tmp/paper" --dt 2e-3
+# a foreign run on another grid (1.5 ms): refused with a message until diff's reader resamples
+sed 's/^\[run\]$/[run]\nsample_interval = 0.0015/' "$case" >"$tmp/grid.ini"
+"$bin" ode "$tmp/grid.ini" -o "$tmp/grid" --dt 5e-4 -q >/dev/null 2>&1
+check "the 1.5 ms run exists" test -f "$tmp/grid/trajectory.csv"
+bad "external on another grid" "its rows must lie on the case's sample grid (every 0.001 s)" \
+    --external "$tmp/grid" --dt 2e-3
 echo "compare_engines_test: $pass passed, $fail failed"
 test $fail = 0
