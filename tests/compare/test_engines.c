@@ -295,6 +295,16 @@ int main(int argc, char **argv)
         char *t = md_read(path);
         sx_test_true(t != NULL, "errors-mine.csv written");
         free(t);
+        /* report.md: the Engines tables well-formed, the external run in them */
+        snprintf(path, sizeof path, "%.3000s/report.md", d3);
+        t = md_read(path);
+        int tables = 0;
+        sx_test_true(t != NULL && md_tables_bad(t, path, &tables) == 0 && tables >= 4,
+                     "report.md's tables well-formed (%d)", tables);
+        sx_test_true(t != NULL && strstr(t, "| mine (external) |") != NULL &&
+                         strstr(t, "mine (external) (B) vs ODE dt 0.001 s (A)") != NULL,
+                     "report.md: the external run and its pairs");
+        free(t);
     }
     sx_compare_study_destroy(s3);
     /* a wrong motion: theta + 0.2 rad, no summary.json (no cost) */
