@@ -343,6 +343,8 @@ typedef struct sx_compare_study_options {
     sx_compare_ladder_spec ladders[SX_COMPARE_MAX_ENGINES];
     const char *external_dir;   /* a foreign run added as one more model; NULL: none */
     const char *external_label; /* its name in the tables (NULL: the directory's name) */
+    const sx_result *external_result; /* instead of external_dir: a foreign run in memory
+                                       * (the caller's; absent quantities as NaN) */
     const char *output_dir;           /* NULL: run in memory only */
     int jobs;  /* >= 2: the runs of every engine in up to `jobs` worker processes (needs
                 * output_dir; results read back from the files, %.17g round trip: the same

@@ -76,8 +76,17 @@ sx_status sx_compare_external_read(const char *dir, const char *label, const sx_
         *out = NULL;
         return SX_ERR_INPUT;
     }
+    sx_compare_external_info(*out, label, dir, info);
+    read_cost(dir, &info->wall_time, &info->steps);
+    return SX_OK;
+}
+
+void sx_compare_external_info(const sx_result *r, const char *label, const char *dir,
+                              sx_compare_run_info *info)
+{
+    memset(info, 0, sizeof *info);
     if (label == NULL || label[0] == '\0') { /* the directory's own name */
-        size_t n = strlen(dir);
+        size_t n = dir != NULL ? strlen(dir) : 0;
         while (n > 1 && dir[n - 1] == '/') {
             n--;
         }
@@ -85,15 +94,17 @@ sx_status sx_compare_external_read(const char *dir, const char *label, const sx_
         while (b > 0 && dir[b - 1] != '/') {
             b--;
         }
-        snprintf(info->label, sizeof info->label, "%.*s", (int)(n - b), dir + b);
+        snprintf(info->label, sizeof info->label, "%.*s", (int)(n - b), n > 0 ? dir + b : "");
+        if (info->label[0] == '\0') {
+            snprintf(info->label, sizeof info->label, "external");
+        }
     } else {
         snprintf(info->label, sizeof info->label, "%s", label);
     }
-    const sx_result *r = *out;
     info->t_stop = r->rows > 0 ? r->t[r->rows - 1] : NAN;
     info->stopped_at_theta = 1;
-    info->constraint_separation = info->energy_residual = NAN;
-    read_cost(dir, &info->wall_time, &info->steps);
-    snprintf(info->settings, sizeof info->settings, "external run %.100s", dir);
-    return SX_OK;
+    info->constraint_separation = info->energy_residual = info->wall_time = NAN;
+    info->steps = -1;
+    snprintf(info->settings, sizeof info->settings, "external run %.100s",
+             dir != NULL ? dir : "(in memory)");
 }

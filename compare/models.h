@@ -109,6 +109,11 @@ sx_status sx_compare_external_read(const char *dir, const char *label, const sx_
                                    sx_result **out, sx_compare_run_info *info, char *err,
                                    size_t errlen);
 
+/* The run info of a foreign run r: label (NULL or empty: dir's last name, else
+ * "external"), t_stop its last row's t, wall time, separation and energy NaN, steps -1. */
+void sx_compare_external_info(const sx_result *r, const char *label, const char *dir,
+                              sx_compare_run_info *info);
+
 /* Monotonic clock, s. */
 double sx_compare_seconds(void);
 

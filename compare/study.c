@@ -120,16 +120,60 @@ static void where_name(const sx_topology *topo, int q, int where, char *buf, siz
     }
 }
 
-/* Match rows of a (reference) and b (model) with the diff engine; a may have rows that
- * b lacks (an engine sampled at a step coarser than the sample interval). */
+#define MATCH_TOL 1e-9 /* s: rows at the same sample time (the diff's default) */
+
+/* Rows of b (a model) paired with rows of a (the reference) at the same time, the last
+ * rows (the stop instants) with each other, as the diff pairs them in subset mode: a
+ * may have rows b lacks (an engine sampled coarser than the sample interval), a row of b
+ * before a's stop without a partner is a grid mismatch, b's rows after it are left
+ * out. Only t is read, so a run's absent (NaN) columns do not stop it. The pairs go
+ * into a diff structure (pair_a, pair_b, matched) for errors_over_run. */
 static sx_status match(const sx_result *a, const sx_result *b, const sx_topology *topo,
-                       sx_compare_diff **d, char *err, size_t errlen)
+                       sx_compare_diff **out, char *err, size_t errlen)
 {
-    sx_compare_diff_options opt;
-    sx_compare_diff_default_options(&opt);
-    opt.columns = "theta";
-    opt.subset = 1;
-    return sx_compare_diff_results(a, b, topo, &opt, d, err, errlen);
+    *out = NULL;
+    if (a->rows < 1 || b->rows < 1 || a->joint_count != b->joint_count ||
+        a->joint_count != topo->joint_count) {
+        snprintf(err, errlen, "the runs have no rows or another chain (%d and %d joints)",
+                 a->joint_count, b->joint_count);
+        return SX_ERR_INPUT;
+    }
+    sx_compare_diff *d = calloc(1, sizeof *d);
+    size_t cap = a->rows < b->rows ? a->rows : b->rows;
+    if (d != NULL) {
+        d->pair_a = malloc(cap * sizeof *d->pair_a);
+        d->pair_b = malloc(cap * sizeof *d->pair_b);
+    }
+    if (d == NULL || d->pair_a == NULL || d->pair_b == NULL) {
+        sx_compare_diff_destroy(d);
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    const double stop_a = a->t[a->rows - 1];
+    size_t i = 0, m = 0;
+    for (size_t j = 0; j + 1 < b->rows; j++) {
+        while (i + 1 < a->rows && a->t[i] < b->t[j] - MATCH_TOL) {
+            i++;
+        }
+        if (i + 1 < a->rows && fabs(a->t[i] - b->t[j]) <= MATCH_TOL) {
+            d->pair_a[m] = i++;
+            d->pair_b[m++] = j;
+        } else if (!(b->t[j] >= stop_a - MATCH_TOL)) { /* NaN t too */
+            snprintf(err, errlen,
+                     "grid mismatch: run B has a row at t = %.17g (row %zu), run A has none "
+                     "within %g s (A stops at t = %.17g)",
+                     b->t[j], j + 1, MATCH_TOL, stop_a);
+            sx_compare_diff_destroy(d);
+            return SX_ERR_INPUT;
+        }
+    }
+    d->pair_a[m] = a->rows - 1;
+    d->pair_b[m] = b->rows - 1;
+    d->matched = m + 1;
+    d->rows_a = a->rows;
+    d->rows_b = b->rows;
+    *out = d;
+    return SX_OK;
 }
 
 /* Per-quantity errors of b against a over the matched rows; optional per-joint
@@ -597,7 +641,7 @@ static void convergence(sx_compare_study *s, sx_result *const *runs, const doubl
 }
 
 /* Engine against engine: the finest runs of every pair (b minus a). */
-static void engine_pairs(sx_compare_study *s, sx_result *const *finest)
+static void engine_pairs(sx_compare_study *s, const sx_result *const *finest)
 {
     s->pair_count = 0;
     for (size_t a = 0; a < s->engine_count; a++) {
@@ -650,7 +694,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     sx_compare_study *s = calloc(1, sizeof *s);
     size_t njobs = 0;
     sx_compare_job *jobs = calloc(np * SX_COMPARE_MAX_LEVELS, sizeof *jobs);
-    sx_result *finest[SX_COMPARE_MAX_ENGINES + 1] = {NULL};
+    const sx_result *finest[SX_COMPARE_MAX_ENGINES + 1] = {NULL};
     sx_result *external = NULL;
     size_t job_of[SX_COMPARE_MAX_ENGINES][SX_COMPARE_MAX_LEVELS];
     if (s == NULL || jobs == NULL) {
@@ -698,13 +742,19 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     /* the foreign run first: a bad one fails before the engines run */
     sx_compare_engine_runs ext;
     memset(&ext, 0, sizeof ext);
-    if (opt->external_dir != NULL) {
-        sx_compare_engine_runs *er = &ext;
+    const sx_result *ext_run = opt->external_result;
+    if (ext_run != NULL) {
+        sx_compare_external_info(ext_run, opt->external_label, NULL, &ext.levels[0].run);
+    } else if (opt->external_dir != NULL) {
         st = sx_compare_external_read(opt->external_dir, opt->external_label, s->topo, &external,
-                                      &er->levels[0].run, err, errlen);
+                                      &ext.levels[0].run, err, errlen);
         if (st != SX_OK) {
             goto fail;
         }
+        ext_run = external;
+    }
+    if (ext_run != NULL) {
+        sx_compare_engine_runs *er = &ext;
         er->external = 1;
         er->count = 1;
         er->finest = 0;
@@ -722,10 +772,11 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
             }
         }
         char msg[SX_ERRLEN];
-        st = level_errors(s, external, &er->levels[0], 0, 0, msg, sizeof msg);
+        st = level_errors(s, ext_run, &er->levels[0], 0, 0, msg, sizeof msg);
         if (st != SX_OK) { /* resampling another grid: the tolerant reader's part */
             snprintf(err, errlen, "--external %s: its rows must lie on the case's sample grid "
-                     "(every %g s) for now: %s", opt->external_dir, c->sample_interval, msg);
+                     "(every %g s) for now: %s",
+                     opt->external_dir ? opt->external_dir : er->name, c->sample_interval, msg);
             st = SX_ERR_INPUT;
             goto fail;
         }
@@ -799,9 +850,9 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         finest[s->engine_count] = jobs[job_of[e][er->finest]].result;
         s->engine_count++;
     }
-    if (external != NULL) { /* read and checked before the runs: last in the tables */
+    if (ext_run != NULL) { /* read and checked before the runs: last in the tables */
         s->engines[s->engine_count] = ext;
-        finest[s->engine_count++] = external;
+        finest[s->engine_count++] = ext_run;
     }
     double dt[SX_COMPARE_MAX_LEVELS];
     sx_result *runs[SX_COMPARE_MAX_LEVELS];

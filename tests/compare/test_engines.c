@@ -66,8 +66,8 @@ static int read_wp(const char *dir, wp_row *rows)
             r->setting = strcmp(f[1], "n/a") ? strtod(f[1], NULL) : NAN;
             r->wall = strcmp(f[2], "n/a") ? strtod(f[2], NULL) : NAN;
             r->steps = strcmp(f[3], "n/a") ? strtol(f[3], NULL, 10) : -1;
-            r->theta_err = strtod(f[4], NULL);
-            r->force_rel = strtod(f[5], NULL);
+            r->theta_err = strcmp(f[4], "n/a") ? strtod(f[4], NULL) : NAN;
+            r->force_rel = strcmp(f[5], "n/a") ? strtod(f[5], NULL) : NAN;
             snprintf(r->variant, sizeof r->variant, "%s", f[6]);
             snprintf(r->label, sizeof r->label, "%s", f[8]);
             r->wrong = atoi(f[11]);
@@ -140,8 +140,9 @@ static long summary_steps(const char *dir)
     return n;
 }
 
-static sx_compare_study *study(const sx_case *c, const char *dir, int jobs, const char *external,
-                               const char *label)
+static sx_compare_study *study_mem(const sx_case *c, const char *dir, int jobs,
+                                   const char *external, const char *label,
+                                   const sx_result *in_memory)
 {
     sx_compare_study_options opt;
     sx_compare_study_default_options(&opt);
@@ -156,6 +157,7 @@ static sx_compare_study *study(const sx_case *c, const char *dir, int jobs, cons
     opt.jobs = jobs;
     opt.external_dir = external;
     opt.external_label = label;
+    opt.external_result = in_memory;
     sx_compare_study *s = NULL;
     char err[SX_ERRLEN];
     sx_status st = sx_compare_study_run(c, &opt, &s, err, sizeof err);
@@ -169,6 +171,12 @@ static sx_compare_study *study(const sx_case *c, const char *dir, int jobs, cons
         return NULL;
     }
     return s;
+}
+
+static sx_compare_study *study(const sx_case *c, const char *dir, int jobs, const char *external,
+                               const char *label)
+{
+    return study_mem(c, dir, jobs, external, label, NULL);
 }
 
 /* The report's name of a work-precision row (report.c's run_name). */
@@ -330,6 +338,45 @@ int main(int argc, char **argv)
         sx_compare_study_destroy(s4);
     } else {
         sx_test_true(0, "read %s: %s", own, err);
+    }
+    sx_result_destroy(r);
+    sx_topology_destroy(topo);
+    /* absent quantities (NaN, as the tolerant reader gives them): every joint force and
+     * one hinge column of the run; its theta and positions are still compared */
+    r = NULL;
+    topo = NULL;
+    if (sx_result_read(own, &r, &topo, err, sizeof err) == SX_OK) {
+        for (size_t k = 0; k < r->rows * (size_t)r->joint_count * 2; k++) {
+            r->force[k] = NAN;
+        }
+        for (size_t k = 0; k < r->rows; k++) {
+            r->hinge[k * (size_t)r->point_count * SX_HINGE_FIELDS + SX_HX] = NAN;
+        }
+        char d5[4096];
+        snprintf(d5, sizeof d5, "%.3000s/partial", argv[2]);
+        sx_compare_study *s5 = study_mem(&c, d5, 1, NULL, "partial", r);
+        if (s5 != NULL) {
+            const sx_compare_level *x = &s5->engines[s5->engine_count - 1].levels[0];
+            const sx_compare_level *o = &s1->engines[0].levels[1];
+            sx_test_true(isnan(x->err[SX_COMPARE_Q_FORCE].max_abs) &&
+                             isnan(x->err[SX_COMPARE_Q_FORCE].rel) &&
+                             strcmp(x->err[SX_COMPARE_Q_FORCE].where, "n/a") == 0,
+                         "absent forces: n/a, not an error and not 0");
+            sx_test_true(x->err[SX_COMPARE_Q_THETA].max_abs == o->err[SX_COMPARE_Q_THETA].max_abs,
+                         "theta compared as for the full run");
+            sx_test_true(x->err[SX_COMPARE_Q_POSITION].max_abs <= o->err[SX_COMPARE_Q_POSITION].max_abs &&
+                             x->err[SX_COMPARE_Q_POSITION].max_abs > 0.0,
+                         "positions from the columns it has (%g <= %g)",
+                         x->err[SX_COMPARE_Q_POSITION].max_abs, o->err[SX_COMPARE_Q_POSITION].max_abs);
+            sx_test_true(isnan(s5->pairs[s5->pair_count - 1].err[SX_COMPARE_Q_FORCE].rel),
+                         "its pair's force: n/a");
+            wp_row r5[MAX_ROWS];
+            int n5 = read_wp(d5, r5);
+            sx_test_true(n5 == 5 && isnan(r5[4].force_rel) && isnan(r5[4].wall) &&
+                             r5[4].steps == -1 && r5[4].theta_err == rows[1].theta_err,
+                         "work-precision.csv: its force error and cost n/a, theta as the run's");
+        }
+        sx_compare_study_destroy(s5);
     }
     sx_result_destroy(r);
     sx_topology_destroy(topo);
