@@ -326,7 +326,7 @@ static void progress_line(FILE *out, const sx_compare_run_info *info, const char
     if (out == NULL) {
         return;
     }
-    fprintf(out, "compare: %-16s %-15s %9ld steps %8.2f s\n", info->label, setting, info->steps,
+    fprintf(out, "compare: %-24s %-15s %9ld steps %8.2f s\n", info->label, setting, info->steps,
             info->wall_time);
     fflush(out);
 }
