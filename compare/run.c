@@ -147,6 +147,10 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
     if (st != SX_OK) {
         return st;
     }
+    for (size_t k = 0; k < s->skipped_count; k++) { /* also with -q: a model is missing */
+        fprintf(stderr, "scissor-xval: warning: engine skipped (cannot model this case): %s\n",
+                s->skipped[k]);
+    }
     /* Tables first (the plots read them), then the plots, then the report again
      * with the plot links. */
     int made = 0;

@@ -820,9 +820,6 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         if (refused != NULL) { /* a default-list engine that cannot model the case */
             snprintf(s->skipped[s->skipped_count++], SX_ERRLEN, "%s: %.900s", p->engine->name,
                      refused->msg);
-            if (opt->progress != NULL) {
-                fprintf(opt->progress, "compare: skipping %s\n", s->skipped[s->skipped_count - 1]);
-            }
             continue;
         }
         sx_compare_engine_runs *er = &s->engines[s->engine_count];
