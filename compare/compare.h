@@ -345,6 +345,10 @@ typedef struct sx_compare_study_options {
     const char *external_label; /* its name in the tables (NULL: the directory's name) */
     const sx_result *external_result; /* instead of external_dir: a foreign run in memory
                                        * (the caller's; absent quantities as NaN) */
+    /* Engines of the caller's beside the registry's (models.h: sx_compare_engine), e.g.
+     * an adapter outside this library; those with in_default_list join the default list. */
+    const struct sx_compare_engine *extra_engines;
+    size_t extra_engine_count;
     const char *output_dir;           /* NULL: run in memory only */
     int jobs;  /* >= 2: the runs of every engine in up to `jobs` worker processes (needs
                 * output_dir; results read back from the files, %.17g round trip: the same

@@ -501,8 +501,10 @@ static sx_status plan_engines(const sx_case *c, const sx_compare_study_options *
     if (opt->engine_count == 0 && opt->ladder == SX_COMPARE_LADDER_RK4) {
         plan[(*count)++] = (engine_plan){.engine = sx_compare_engine_find("rk4"), .explicit_ = 1};
     } else if (opt->engine_count == 0) {
-        for (size_t k = 0; k < sx_compare_engine_count; k++) {
-            const sx_compare_engine *e = &sx_compare_engines[k];
+        for (size_t k = 0; k < sx_compare_engine_count + opt->extra_engine_count; k++) {
+            const sx_compare_engine *e = k < sx_compare_engine_count
+                                             ? &sx_compare_engines[k]
+                                             : &opt->extra_engines[k - sx_compare_engine_count];
             if (e->in_default_list && e->run != NULL && *count < SX_COMPARE_MAX_ENGINES) {
                 plan[(*count)++] = (engine_plan){.engine = e, .explicit_ = 0};
             }
@@ -512,6 +514,11 @@ static sx_status plan_engines(const sx_case *c, const sx_compare_study_options *
         char known[256];
         known_engines(known, sizeof known);
         const sx_compare_engine *e = sx_compare_engine_find(opt->engines[k]);
+        for (size_t i = 0; e == NULL && i < opt->extra_engine_count; i++) {
+            if (strcmp(opt->extra_engines[i].name, opt->engines[k]) == 0) {
+                e = &opt->extra_engines[i];
+            }
+        }
         if (e == NULL) {
             snprintf(err, errlen, "--engines: unknown engine '%s' (expected %s)", opt->engines[k],
                      known);

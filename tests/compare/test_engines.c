@@ -3,12 +3,16 @@
  * runs' own directories (theta and force errors recomputed here from the result files,
  * steps from each run's summary.json), the cheapest-run sentence against that table,
  * --external with one of the study's own runs (its errors equal the study's for that
- * run) and with a wrong motion (theta + 0.2 rad: flagged, never the cheapest), and
- * jobs 1 vs jobs 2: the same tables bit for bit.
+ * run) and with a wrong motion (theta + 0.2 rad: flagged, never the cheapest), a
+ * foreign run with absent (NaN) forces and one absent hinge column (n/a, the rest
+ * compared), an engine that refuses the case (skipped from the default list with its
+ * reason in report.md; named, bad input), and jobs 1 vs jobs 2: the same tables bit for
+ * bit.
  * usage: test_engines CASE WORKDIR */
 #include "compare.h"
 #include "case_arg.h"
 #include "md_check.h"
+#include "models.h"
 #include "sx_test.h"
 
 #include <cjson/cJSON.h>
@@ -177,6 +181,58 @@ static sx_compare_study *study(const sx_case *c, const char *dir, int jobs, cons
                                const char *label)
 {
     return study_mem(c, dir, jobs, external, label, NULL);
+}
+
+/* An engine that cannot model any case: the skip (default list) and the error (named). */
+#define REFUSAL "tip_force: not supported by this engine"
+static sx_status refuse(const sx_case *c, const sx_topology *topo, double setting,
+                        const char *variant, sx_result *out, sx_compare_run_info *info,
+                        cJSON **summary, char *err, size_t errlen)
+{
+    (void)c, (void)topo, (void)setting, (void)variant, (void)out, (void)info, (void)summary;
+    snprintf(err, errlen, "%s", REFUSAL);
+    return SX_ERR_INPUT;
+}
+static const sx_compare_engine refuser = {"refuser", "Refuser", refuse, 1, 1, "x", 1, {{"x", 1e-3}}};
+
+static void check_refusal(const sx_case *c, const char *dir)
+{
+    sx_compare_study_options opt;
+    sx_compare_study_default_options(&opt);
+    opt.dt_count = 2;
+    opt.dt[0] = 2e-3;
+    opt.dt[1] = 1e-3;
+    opt.extra_engines = &refuser;
+    opt.extra_engine_count = 1;
+    opt.output_dir = dir;
+    sx_compare_study *s = NULL;
+    char err[SX_ERRLEN] = "";
+    sx_status st = sx_compare_study_run(c, &opt, &s, err, sizeof err); /* the default list */
+    if (st == SX_OK) {
+        st = sx_compare_study_write(s, dir, 0, NULL, err, sizeof err);
+    }
+    sx_test_true(st == SX_OK, "default list with a refusing engine: runs (%s)", err);
+    if (st == SX_OK) {
+        sx_test_true(s->engine_count == 1 && s->skipped_count == 1 &&
+                         strcmp(s->skipped[0], "refuser: " REFUSAL) == 0,
+                     "the refusing engine skipped, with why");
+        char path[4096];
+        snprintf(path, sizeof path, "%.3000s/report.md", dir);
+        char *t = md_read(path);
+        sx_test_true(t != NULL && strstr(t, "- skipped (cannot model this case): refuser: " REFUSAL),
+                     "report.md says which engine was skipped and why");
+        free(t);
+    }
+    sx_compare_study_destroy(s);
+    s = NULL;
+    opt.engine_count = 2; /* named: an error */
+    snprintf(opt.engines[0], sizeof opt.engines[0], "ode");
+    snprintf(opt.engines[1], sizeof opt.engines[1], "refuser");
+    opt.engines_explicit = 1;
+    st = sx_compare_study_run(c, &opt, &s, err, sizeof err);
+    sx_test_true(st == SX_ERR_INPUT && s == NULL && strcmp(err, "refuser: " REFUSAL) == 0,
+                 "named, the refusal is bad input: %s", err);
+    sx_compare_study_destroy(s);
 }
 
 /* The report's name of a work-precision row (report.c's run_name). */
@@ -380,6 +436,9 @@ int main(int argc, char **argv)
     }
     sx_result_destroy(r);
     sx_topology_destroy(topo);
+    char d6[4096];
+    snprintf(d6, sizeof d6, "%.3000s/refusal", argv[2]);
+    check_refusal(&c, d6);
     sx_compare_study_destroy(s1);
     sx_compare_study_destroy(s2);
     return sx_test_summary("test_engines");
