@@ -133,16 +133,15 @@ sx_status sx_compare_engine_rk4(const sx_case *c, const sx_topology *topo, doubl
 }
 
 /* The registry. Adding an engine: its adapter (models.h) and one row here with its
- * default ladder. Rows with run == NULL are engines not built into this binary (the
- * lead wires sx_compare_engine_simbody and sx_compare_engine_mujoco at the merge). */
+ * default ladder. A row with run == NULL would be an engine not built into this binary. */
 #define ODE_LADDER {{"world", 1e-3}, {"world", 5e-4}, {"world", 2.5e-4}, {"world", 1.25e-4}, \
                     {"world", 6.25e-5}, {"world", 3.125e-5}}
 const sx_compare_engine sx_compare_engines[] = {
     {"ode", "ODE", sx_compare_engine_ode, 1, 1, "world", 6, ODE_LADDER},
-    {"simbody", "Simbody", NULL, 1, 0, "rkm", 7,
+    {"simbody", "Simbody", sx_compare_model_simbody, 1, 0, "rkm", 7,
      {{"rkm", 1e-6}, {"rkm", 1e-7}, {"rkm", 1e-8}, {"rkm", 1e-9}, {"rkm", 1e-10},
       {"rkm", 1e-11}, {"rkm", 1e-12}}},
-    {"mujoco", "MuJoCo", NULL, 1, 1, "rk4", 5,
+    {"mujoco", "MuJoCo", sx_compare_model_mujoco, 1, 1, "rk4", 5,
      {{"rk4", 1e-3}, {"rk4", 5e-4}, {"rk4", 2.5e-4}, {"rk4", 1.25e-4}, {"defaults", 2e-3}}},
     /* the analytic EOM by RK4: the machinery's self-check, only when named */
     {"rk4", "RK4 (analytic EOM)", sx_compare_engine_rk4, 0, 1, "rk4", 6,
