@@ -119,7 +119,7 @@ check "--force-table error names the option" grep -q "^scissor-xval: --force-tab
 # the drive and base-wrench verdict keys are checked: a limit below the measured error fails
 jqq() { jq -e "$@" >/dev/null; }
 sed -e 's/^base_moment_rel = .*/base_moment_rel = 1e-9/' -e 's/^theta_rel = .*/theta_rel = 1e-5/' "$data/cases/paper-smooth.ini" >"$tmp/replay/tight.ini"
-check "compare: a base_moment_rel below the error exits 1" test "$(status "$bin" compare "$tmp/replay/tight.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/tight-cmp")" = 1
+check "compare: a base_moment_rel below the error exits 1" test "$(status "$bin" compare "$tmp/replay/tight.ini" --engines ode --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/tight-cmp")" = 1
 check "compare: the failing check is base_moment_rel" jqq '[.verdict.checks[] | select(.pass == false) | .name] == ["base_moment_rel"]' "$tmp/tight-cmp/errors.json"
 check "compare: drive_rel is checked" jqq '[.verdict.checks[] | select(.name == "drive_rel" and .pass)] | length == 1' "$tmp/tight-cmp/errors.json"
 sed -e 's/^drive_rel = .*/drive_rel = -1/' "$data/cases/paper-smooth.ini" >"$tmp/replay/neg.ini"
@@ -162,10 +162,10 @@ check "ode: SIGTERM message" grep -q "interrupted by signal 15" "$tmp/err"
 # compare: a progress line per run on stderr (-q: none); interrupted (the whole process
 # group as Ctrl-C does, or the parent alone), exit 130, the worker stopped and waited
 # for, the study marked incomplete and no report
-check "compare -q exits 0" test "$(status "$bin" compare "$data/cases/units-1.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/cmp-q")" = 0
+check "compare -q exits 0" test "$(status "$bin" compare "$data/cases/units-1.ini" --engines ode --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/cmp-q")" = 0
 check "compare -q: no progress" test ! -s "$tmp/err"
 check "compare -q: complete" test -s "$tmp/cmp-q/report.md" -a ! -e "$tmp/cmp-q/.incomplete"
-check "compare exits 0" test "$(status "$bin" compare "$data/cases/units-1.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -o "$tmp/cmp-p")" = 0
+check "compare exits 0" test "$(status "$bin" compare "$data/cases/units-1.ini" --engines ode --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -o "$tmp/cmp-p")" = 0
 check "compare: progress line per run" test "$(grep -c '^compare: .* steps .* s$' "$tmp/err")" = 3
 check "compare: progress names dt" grep -q '^compare: ode-dt0.0005 *dt 0.0005 s ' "$tmp/err"
 for sig in INT TERM; do
@@ -228,7 +228,7 @@ check "sweep -o /proc/nope/x exits 1" test "$(status "$bin" sweep "$data/sweeps/
 # one key for step counts, no analytic-only settings in the ODE summary
 if command -v jq >/dev/null; then
     jqe() { jq -e "$@" >/dev/null; }
-    "$bin" compare "$data/cases/units-1.ini" --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/cmp-s" >/dev/null 2>&1
+    "$bin" compare "$data/cases/units-1.ini" --engines ode --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/cmp-s" >/dev/null 2>&1
     "$bin" analytic "$data/cases/units-1.ini" -q -o "$tmp/an-s" >/dev/null 2>&1
     "$bin" ode "$data/cases/units-1.ini" --dt 5e-4 -q -o "$tmp/ode-s" >/dev/null 2>&1
     keys() { jq -c '[paths(type != "object" and type != "array") | map(tostring) | join(".")] | map(select(test("^(case|clearance|joints|wall_time_s)") | not)) | sort' "$1"; }

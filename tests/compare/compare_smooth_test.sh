@@ -15,7 +15,7 @@ csv() { csv_value "$@"; }
 
 out=$tmp/cmp
 mkdir -p "$out" && touch "$out/audit.md" "$out/probe.md" # as an earlier force-mode study leaves
-"$bin" compare "$cases/paper-smooth.ini" -o "$out" --dt 1e-3,5e-4 --no-plots -q >"$tmp/stdout" 2>"$tmp/stderr"
+"$bin" compare "$cases/paper-smooth.ini" -o "$out" --engines ode --dt 1e-3,5e-4 --no-plots -q >"$tmp/stdout" 2>"$tmp/stderr"
 check "compare exit 0" test $? = 0
 for q in drive_force base_force base_moment; do
     check "errors.csv has ${q}_max_abs" test "$(csv "$out/errors.csv" ${q}_max_abs 1)" != missing

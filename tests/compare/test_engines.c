@@ -213,7 +213,7 @@ static void check_refusal(const sx_case *c, const char *dir)
     }
     sx_test_true(st == SX_OK, "default list with a refusing engine: runs (%s)", err);
     if (st == SX_OK) {
-        sx_test_true(s->engine_count == 1 && s->skipped_count == 1 &&
+        sx_test_true(s->engine_count == 3 && s->skipped_count == 1 && /* ode, simbody, mujoco */
                          strcmp(s->skipped[0], "refuser: " REFUSAL) == 0,
                      "the refusing engine skipped, with why");
         char path[4096];
