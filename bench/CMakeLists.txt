@@ -1,6 +1,7 @@
 # Benchmarks: not part of the tests. Run with scripts/bench.
 add_executable(sx-bench bench.c)
-target_link_libraries(sx-bench PRIVATE sx_analytic sx_odesim sx_mujoco sx_sweep sx_clearance sx_mechanism)
+target_link_libraries(sx-bench PRIVATE sx_analytic sx_odesim sx_simbody sx_mujoco sx_sweep sx_clearance
+                                       sx_mechanism)
 add_dependencies(sx-bench scissor-xval)
 target_compile_definitions(sx-bench PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                            SX_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -13,6 +13,7 @@
 #include "analytic.h"
 #include "mujocosim.h"
 #include "odesim.h"
+#include "simbodysim.h"
 #include "sweep.h"
 #include "clearance.h"
 
@@ -124,6 +125,90 @@ static long ode_runs(const sx_case *c, const sx_odesim_options *oo, int reps, do
 }
 
 /* Least-squares slope of log(y) on log(x). */
+/* One whole run of an engine; returns its steps (exits on failure). */
+typedef long (*engine_run_fn)(const sx_case *c, const sx_topology *topo, int variant);
+
+static long run_ode_variant(const sx_case *c, const sx_topology *topo, int variant)
+{
+    (void)variant;
+    char err[SX_ERRLEN];
+    sx_odesim_options oo = sx_odesim_default_options();
+    oo.dt = 2.5e-4;
+    sx_result *res = sx_result_create(topo);
+    sx_odesim_stats st;
+    if (sx_odesim_run(c, topo, &oo, res, &st, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "bench: ode: %s\n", err);
+        exit(1);
+    }
+    sx_result_destroy(res);
+    return st.steps;
+}
+
+static long run_mujoco_variant(const sx_case *c, const sx_topology *topo, int variant)
+{
+    char err[SX_ERRLEN];
+    sx_mujoco_options mo = sx_mujoco_default_options();
+    mo.dt = 2.5e-4;
+    mo.integrator = variant == 0 ? SX_MUJOCO_RK4 : SX_MUJOCO_EULER;
+    sx_result *res = sx_result_create(topo);
+    sx_mujoco_stats st;
+    if (sx_mujoco_run(c, topo, &mo, res, &st, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "bench: mujoco: %s\n", err);
+        exit(1);
+    }
+    sx_result_destroy(res);
+    return st.steps;
+}
+
+static long run_simbody_variant(const sx_case *c, const sx_topology *topo, int variant)
+{
+    char err[SX_ERRLEN];
+    sx_simbody_options so = sx_simbody_default_options();
+    so.integrator = variant == 0 ? SX_SIMBODY_RKM : SX_SIMBODY_CPODES;
+    sx_result *res = sx_result_create(topo);
+    sx_simbody_stats st;
+    if (sx_simbody_run(c, topo, &so, res, &st, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "bench: simbody: %s\n", err);
+        exit(1);
+    }
+    sx_result_destroy(res);
+    return st.steps;
+}
+
+/* The engines' rows: the same case, round robin over the engines (REPS rounds), so a
+ * shared machine's load falls on all of them alike. */
+static void engine_rows(const sx_case *c)
+{
+    enum { ENGINES = 5, REPS = 5 };
+    static const struct {
+        const char *name;
+        engine_run_fn run;
+        int variant;
+    } engines[ENGINES] = {
+        {"engines: ode world, dt 2.5e-4", run_ode_variant, 0},
+        {"engines: mujoco tuned rk4, dt 2.5e-4", run_mujoco_variant, 0},
+        {"engines: mujoco tuned euler, dt 2.5e-4", run_mujoco_variant, 1},
+        {"engines: simbody rkm, accuracy 1e-10", run_simbody_variant, 0},
+        {"engines: simbody cpodes, accuracy 1e-10", run_simbody_variant, 1},
+    };
+    double times[ENGINES][REPS];
+    long steps[ENGINES] = {0};
+    sx_topology *topo = sx_topology_create(c->units);
+    for (int i = 0; i < REPS; i++) {
+        for (int e = 0; e < ENGINES; e++) {
+            double t0 = now_seconds();
+            steps[e] = engines[e].run(c, topo, engines[e].variant);
+            times[e][i] = now_seconds() - t0;
+        }
+    }
+    sx_topology_destroy(topo);
+    for (int e = 0; e < ENGINES; e++) {
+        char note[96];
+        snprintf(note, sizeof note, "%ld steps: us/sample column is us per engine step", steps[e]);
+        add_row(engines[e].name, c->units, times[e], REPS, steps[e], note);
+    }
+}
+
 static double fit_exponent(const double *x, const double *y, int n)
 {
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -277,7 +362,8 @@ int main(int argc, char **argv)
                  "\n"
                  "  -r, --repetitions R  repetitions of the short benchmarks (default 21)\n"
                  "  --only LIST          comma-separated sections: analytic, scaling, ode,\n"
-                 "                       commands, compare, clearance, sweep (default all)\n"
+                 "                       engines, commands, compare, clearance, sweep (default\n"
+                 "                       all)\n"
                  "  --data DIR           the data folder (default the source tree's)");
             return 0;
         default: return 2;
@@ -287,8 +373,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "sx-bench: -r: expected 1..1000\n");
         return 2;
     }
-    static const char *const sections[] = {"analytic", "scaling", "ode",      "commands",
-                                           "compare",  "clearance", "sweep"};
+    static const char *const sections[] = {"analytic", "scaling",   "ode",  "engines",
+                                           "commands", "compare",   "clearance", "sweep"};
     if (only != NULL) {
         for (const char *p = only; *p;) {
             size_t len = strcspn(p, ",");
@@ -298,7 +384,7 @@ int main(int argc, char **argv)
             }
             if (!known) {
                 fprintf(stderr, "sx-bench: --only: unknown section '%.*s' (expected analytic, "
-                                "scaling, ode, commands, compare, clearance or sweep)\n",
+                                "scaling, ode, engines, commands, compare, clearance or sweep)\n",
                         (int)len, p);
                 return 2;
             }
@@ -416,31 +502,15 @@ int main(int argc, char **argv)
         }
         ode_exponent = fit_exponent(oxs + 2, oys + 2, 4);
         fprintf(stderr, "bench: ODE cost per step ~ N^%.3f (fit over N = 4..32)\n", ode_exponent);
-        /* beside it, MuJoCo (tuned) on the same case: RK4 and Euler at dt 2.5e-4 */
-        for (int k = 0; k < 2; k++) {
-            sx_mujoco_options mo = sx_mujoco_default_options();
-            mo.integrator = k == 0 ? SX_MUJOCO_RK4 : SX_MUJOCO_EULER;
-            sx_topology *mtopo = sx_topology_create(c.units);
-            long steps = 0;
-            for (int i = 0; i < 5; i++) {
-                sx_result *res = sx_result_create(mtopo);
-                sx_mujoco_stats ms;
-                double t0 = now_seconds();
-                if (sx_mujoco_run(&c, mtopo, &mo, res, &ms, err, sizeof err) != SX_OK) {
-                    fprintf(stderr, "bench: %s\n", err);
-                    exit(1);
-                }
-                times[i] = now_seconds() - t0;
-                steps = ms.steps;
-                sx_result_destroy(res);
-            }
-            sx_topology_destroy(mtopo);
-            char name[64];
-            snprintf(name, sizeof name, "mujoco paper case, %s dt 2.5e-4",
-                     sx_mujoco_integrator_name(mo.integrator));
-            add_row(name, c.units, times, 5, steps, "us/sample column is us per MuJoCo step");
-        }
     }
+
+    /* 3a. the engines side by side in the same run, paper case: cost per step and per run
+     * (ODE and MuJoCo at dt 2.5e-4, MuJoCo tuned RK4 and Euler; Simbody RK-Merson and CPodes
+     * at accuracy 1e-10, adaptive) */
+    if (selected(only, "engines")) {
+        engine_rows(&c);
+    }
+
 
 #ifdef SX_CLI_PATH
     /* 3b. whole commands as a user runs them (a process each: start-up, case file, solve,
