@@ -469,7 +469,8 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
     sx_text_printf(body, "set multiplot layout 1,2 title 'Work-precision: error against the "
                          "analytic reference vs wall time (%s)'\n"
                          "set logscale xy\nset format x '%%.0e'\nset format y '%%.0e'\n"
-                         "set xlabel 'wall time of the run (s)'\nset key below\n"
+                         "set xlabel 'wall time of the run (s)'\nset key below maxrows 3\n"
+                         "set bmargin 9\n"
                          "WP = 'plots/work-precision.dat'\nset datafile separator whitespace\n",
                    s->mech.path);
     for (int panel = 0; panel < 2; panel++) {
@@ -490,7 +491,7 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
         sx_text_printf(body, "\n");
     }
     sx_text_printf(body, "unset multiplot\nset datafile separator comma\nunset logscale\n"
-                         "set format x '%%g'\nset format y '%%g'\nset key default");
+                         "set format x '%%g'\nset format y '%%g'\nset key default\nset bmargin");
     return blocks;
 }
 
