@@ -122,6 +122,9 @@ static void ode_figures(const sx_sweep *s, const sx_case *c, cJSON *line, char *
     opt.dt[1] = s->dt;
     opt.output_dir = NULL;
     opt.jobs = 1;
+    opt.engine_count = 1; /* ODE's ladder alone (the default list runs every engine) */
+    snprintf(opt.engines[0], sizeof opt.engines[0], "ode");
+    opt.engines_explicit = 1;
     sx_compare_study *study = NULL;
     sx_status st = sx_compare_study_run(c, &opt, &study, err, errlen);
     cJSON *o = cJSON_AddObjectToObject(line, "ode");
