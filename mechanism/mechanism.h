@@ -425,6 +425,21 @@ sx_status sx_text_write(sx_text *b, const char *dir, const char *name, char *err
 sx_status sx_write_file_atomic(const char *dir, const char *name, const char *text,
                                char *err, size_t errlen);
 
+/* A run's summary.json object with "tool" and "model" (the engine's name); NULL on
+ * allocation failure. */
+struct cJSON *sx_summary_create(const char *tool, const char *model);
+
+/* summary.json's "case": the case echo (sx_case_to_json) without the analytic solver's
+ * [run] integrator, tolerance and rk4_step, which an engine does not read; added to
+ * summary. */
+void sx_summary_case(struct cJSON *summary, const sx_case *c);
+
+/* summary.json's force peaks: "peak_force" {joint (topo's joint peak_joint), magnitude
+ * (N), t (s)}, "joints" (sx_summary_joint_peaks), "drive_force" and "base"
+ * (sx_summary_drive_peaks), added to summary. */
+void sx_summary_force_peaks(struct cJSON *summary, const sx_result *r, const sx_topology *topo,
+                            int peak_joint, double peak, double peak_t);
+
 /* summary.json's per-joint peak table: one object per joint (forces.csv order) with
  * the row of its largest |F|: joint, magnitude (N), fx, fy (N), t (s), theta (rad),
  * row (0-based data row of forces.csv). */

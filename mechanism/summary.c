@@ -1,10 +1,44 @@
-/* summary.c -- the parts of a run's summary.json that both models share: the
- * per-joint peak table and the stop row, read from the result itself. */
+/* summary.c -- the parts of a run's summary.json that the models share: the head, the
+ * case echo, the per-joint peak table, the drive and base peaks and the stop row, read
+ * from the result itself. */
 #include "mechanism.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdlib.h>
+
+cJSON *sx_summary_create(const char *tool, const char *model)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (o == NULL) {
+        return NULL;
+    }
+    cJSON_AddStringToObject(o, "tool", tool);
+    cJSON_AddStringToObject(o, "model", model);
+    return o;
+}
+
+void sx_summary_case(cJSON *summary, const sx_case *c)
+{
+    cJSON *echo = sx_case_to_json(c);
+    cJSON *run = cJSON_GetObjectItem(echo, "run");
+    for (const char *const *k = (const char *const[]){"integrator", "tolerance", "rk4_step", NULL};
+         *k != NULL; k++) {
+        cJSON_DeleteItemFromObject(run, *k); /* the analytic solver's settings */
+    }
+    cJSON_AddItemToObject(summary, "case", echo);
+}
+
+void sx_summary_force_peaks(cJSON *summary, const sx_result *r, const sx_topology *topo,
+                            int peak_joint, double peak, double peak_t)
+{
+    cJSON *o = cJSON_AddObjectToObject(summary, "peak_force");
+    cJSON_AddStringToObject(o, "joint", topo->joints[peak_joint].name);
+    cJSON_AddNumberToObject(o, "magnitude", peak);
+    cJSON_AddNumberToObject(o, "t", peak_t);
+    cJSON_AddItemToObject(summary, "joints", sx_summary_joint_peaks(r, topo));
+    sx_summary_drive_peaks(summary, r); /* drive force and base wrench peaks, issue 10 */
+}
 
 cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo)
 {

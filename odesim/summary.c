@@ -9,19 +9,11 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
                               const sx_odesim_options *opt, const sx_odesim_stats *s,
                               const sx_result *r, const char *warning)
 {
-    cJSON *o = cJSON_CreateObject();
+    cJSON *o = sx_summary_create(tool, "ode");
     if (o == NULL) {
         return NULL;
     }
-    cJSON_AddStringToObject(o, "tool", tool);
-    cJSON_AddStringToObject(o, "model", "ode");
-    cJSON *echo = sx_case_to_json(c);
-    cJSON *run = cJSON_GetObjectItem(echo, "run");
-    for (const char *const *k = (const char *const[]){"integrator", "tolerance", "rk4_step", NULL};
-         *k != NULL; k++) {
-        cJSON_DeleteItemFromObject(run, *k); /* the analytic solver's settings */
-    }
-    cJSON_AddItemToObject(o, "case", echo);
+    sx_summary_case(o, c);
     cJSON *set = cJSON_AddObjectToObject(o, "settings");
     cJSON_AddStringToObject(set, "stepper", sx_odesim_stepper_name(opt->stepper));
     cJSON_AddNumberToObject(set, "dt", opt->dt);
@@ -68,12 +60,7 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
     cJSON_AddNumberToObject(h, "max_kinetic_energy", s->max_kinetic);
     cJSON_AddNumberToObject(h, "ode_messages", (double)s->messages);
     cJSON_AddStringToObject(h, "ode_last_message", s->last_message);
-    cJSON *peak = cJSON_AddObjectToObject(o, "peak_force");
-    cJSON_AddStringToObject(peak, "joint", topo->joints[s->peak_force_joint].name);
-    cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
-    cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
-    cJSON_AddItemToObject(o, "joints", sx_summary_joint_peaks(r, topo));
-    sx_summary_drive_peaks(o, r); /* drive force and base wrench peaks, issue 10 */
+    sx_summary_force_peaks(o, r, topo, s->peak_force_joint, s->peak_force, s->peak_force_t);
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
     cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");

@@ -10,19 +10,11 @@ cJSON *sx_simbody_summary_json(const char *tool, const sx_case *c, const sx_topo
                                const sx_simbody_options *opt, const sx_simbody_stats *s,
                                const sx_result *r)
 {
-    cJSON *o = cJSON_CreateObject();
+    cJSON *o = sx_summary_create(tool, "simbody");
     if (o == NULL) {
         return NULL;
     }
-    cJSON_AddStringToObject(o, "tool", tool);
-    cJSON_AddStringToObject(o, "model", "simbody");
-    cJSON *echo = sx_case_to_json(c);
-    cJSON *run = cJSON_GetObjectItem(echo, "run");
-    for (const char *const *k = (const char *const[]){"integrator", "tolerance", "rk4_step", NULL};
-         *k != NULL; k++) {
-        cJSON_DeleteItemFromObject(run, *k); /* the analytic solver's settings */
-    }
-    cJSON_AddItemToObject(o, "case", echo);
+    sx_summary_case(o, c);
     cJSON *set = cJSON_AddObjectToObject(o, "settings");
     cJSON_AddStringToObject(set, "engine", s->version);
     cJSON_AddStringToObject(set, "integrator",
@@ -56,12 +48,7 @@ cJSON *sx_simbody_summary_json(const char *tool, const sx_case *c, const sx_topo
     cJSON_AddNumberToObject(h, "energy_residual", s->energy_residual);
     cJSON_AddNumberToObject(h, "max_constraint_violation", s->max_violation);
     cJSON_AddNumberToObject(h, "max_kinetic_energy", s->max_kinetic);
-    cJSON *peak = cJSON_AddObjectToObject(o, "peak_force");
-    cJSON_AddStringToObject(peak, "joint", topo->joints[s->peak_force_joint].name);
-    cJSON_AddNumberToObject(peak, "magnitude", s->peak_force);
-    cJSON_AddNumberToObject(peak, "t", s->peak_force_t);
-    cJSON_AddItemToObject(o, "joints", sx_summary_joint_peaks(r, topo));
-    sx_summary_drive_peaks(o, r);
+    sx_summary_force_peaks(o, r, topo, s->peak_force_joint, s->peak_force, s->peak_force_t);
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
     cJSON_AddArrayToObject(o, "warnings");
