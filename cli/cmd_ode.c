@@ -67,25 +67,6 @@ static int parse_nonnegative(const char *option, const char *text, double *out)
     return 1;
 }
 
-static int write_summary(const char *dir, const sx_case *c, const sx_odesim_options *opt,
-                         const sx_odesim_stats *stats, const sx_topology *topo,
-                         const sx_result *res, const char *warning)
-{
-    cJSON *root =
-        sx_odesim_summary_json("scissor-xval " SX_VERSION, c, topo, opt, stats, res, warning);
-    if (root != NULL) {
-        sx_cli_clearance_summary(root, c, res);
-    }
-    char err[SX_ERRLEN];
-    sx_status s = sx_cli_write_summary(root, dir, err, sizeof err);
-    cJSON_Delete(root);
-    if (s != SX_OK) {
-        sx_cli_error("%s", err);
-        return sx_status_exit_code(s);
-    }
-    return 0;
-}
-
 int sx_cmd_ode(int argc, char **argv)
 {
     enum { OPT_DT = SX_CLI_OPT_OWN, OPT_STEPPER, OPT_ERP, OPT_CFM, OPT_ALLOW_COARSE };
@@ -128,20 +109,15 @@ int sx_cmd_ode(int argc, char **argv)
         case OPT_ALLOW_COARSE:
             allow_coarse = 1;
             break;
-        case 'h':
-            ode_usage(stdout);
-            return 0;
         default:
-            ode_usage(stderr);
-            return 2;
+            return sx_cli_usage_exit(ch, ode_usage);
         }
     }
-    if (optind != argc - 1) {
-        sx_cli_error("ode: expected exactly one CASE file");
-        ode_usage(stderr);
+    const char *dir = co.output;
+    const char *case_path = sx_cli_case_operand(argc, argv, "ode", ode_usage);
+    if (case_path == NULL) {
         return 2;
     }
-    const char *case_path = argv[optind], *dir = co.output;
     char err[SX_ERRLEN];
     sx_status st = sx_odesim_options_validate(&opt, err, sizeof err);
     if (st != SX_OK) {
@@ -161,12 +137,10 @@ int sx_cmd_ode(int argc, char **argv)
     if (!co.no_write && (rc = sx_cli_output_ready(dir)) != 0) {
         return rc;
     }
-    sx_topology *topo = sx_topology_create(c.units);
-    sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
-    if (res == NULL) {
-        sx_topology_destroy(topo);
-        sx_cli_error("out of memory");
-        return 1;
+    sx_topology *topo;
+    sx_result *res;
+    if ((rc = sx_cli_run_buffers(&c, &topo, &res)) != 0) {
+        return rc;
     }
     sx_odesim_stats stats;
     const int tty = isatty(STDERR_FILENO);
@@ -196,14 +170,9 @@ int sx_cmd_ode(int argc, char **argv)
         goto done;
     }
     if (!co.no_write) {
-        st = sx_result_write(res, topo, dir, err, sizeof err);
-        if (st != SX_OK) {
-            sx_cli_error("%s", err);
-            rc = sx_status_exit_code(st);
-            goto done;
-        }
-        rc = write_summary(dir, &c, &opt, &stats, topo, res, health);
-        if (rc != 0) {
+        cJSON *summary =
+            sx_odesim_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt, &stats, res, health);
+        if ((rc = sx_cli_write_run(dir, &c, topo, res, summary)) != 0) {
             goto done;
         }
     }

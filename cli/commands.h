@@ -64,7 +64,26 @@ int sx_cli_case_value(sx_case *c, const char *option, double *field, double valu
  * work; 0, or 1 with the message printed. */
 int sx_cli_output_ready(const char *dir);
 
+/* A command's -h/--help (ch 'h': usage on stdout, 0) or any other option getopt
+ * refused (usage on stderr, 2): the exit code. */
+int sx_cli_usage_exit(int ch, void (*usage)(FILE *out));
+
+/* The one CASE operand left after the options (argv[optind]), or NULL with
+ * "COMMAND: expected exactly one CASE file" and the usage printed on stderr (exit 2). */
+const char *sx_cli_case_operand(int argc, char **argv, const char *command,
+                                void (*usage)(FILE *out));
+
+/* A model run's topology and result buffers for case c; 0, or 1 with "out of memory"
+ * printed (nothing left allocated). */
+int sx_cli_run_buffers(const sx_case *c, sx_topology **topo, sx_result **res);
+
 struct cJSON;
+/* Write a model run into dir: trajectory.csv, hinges.csv, forces.csv, then summary
+ * (the engine's summary.json, NULL on allocation failure; freed here) with the clearance
+ * block, last (sx_cli_write_summary). 0, or the exit code with the message printed. */
+int sx_cli_write_run(const char *dir, const sx_case *c, const sx_topology *topo,
+                     const sx_result *res, struct cJSON *summary);
+
 /* Add the "clearance" block (usable range, trajectory minimum, warnings) to a run's
  * summary.json and print its warnings (the _block variant: silently, for compare's
  * run directories, whose command prints the warnings once). */

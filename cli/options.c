@@ -1,8 +1,11 @@
 /* options.c -- what every command shares: the common options (-o/--output, -q/--quiet,
- * --no-write; -h/--help is each command's own text), reading the case (exit 2 for any
- * case that cannot be used, a missing file included), the command-line ranges of case
- * keys, and the check that the output directory can be written before the work. */
+ * --no-write; -h/--help is each command's own text), the CASE operand, reading the case
+ * (exit 2 for any case that cannot be used, a missing file included), the command-line
+ * ranges of case keys, the check that the output directory can be written before the
+ * work, and a model run's buffers and output files. */
 #include "commands.h"
+
+#include <cjson/cJSON.h>
 
 #include <errno.h>
 #include <math.h>
@@ -60,6 +63,55 @@ int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co)
     default:
         return 0;
     }
+}
+
+int sx_cli_usage_exit(int ch, void (*usage)(FILE *out))
+{
+    usage(ch == 'h' ? stdout : stderr);
+    return ch == 'h' ? 0 : 2;
+}
+
+const char *sx_cli_case_operand(int argc, char **argv, const char *command,
+                                void (*usage)(FILE *out))
+{
+    if (optind != argc - 1) {
+        sx_cli_error("%s: expected exactly one CASE file", command);
+        usage(stderr);
+        return NULL;
+    }
+    return argv[optind];
+}
+
+int sx_cli_run_buffers(const sx_case *c, sx_topology **topo, sx_result **res)
+{
+    *topo = sx_topology_create(c->units);
+    *res = *topo != NULL ? sx_result_create(*topo) : NULL;
+    if (*res == NULL) {
+        sx_topology_destroy(*topo);
+        *topo = NULL;
+        sx_cli_error("out of memory");
+        return 1;
+    }
+    return 0;
+}
+
+int sx_cli_write_run(const char *dir, const sx_case *c, const sx_topology *topo,
+                     const sx_result *res, cJSON *summary)
+{
+    char err[SX_ERRLEN];
+    sx_status st = sx_result_write(res, topo, dir, err, sizeof err);
+    if (st == SX_OK) {
+        if (summary != NULL) {
+            sx_cli_clearance_summary(summary, c, res);
+        }
+        st = sx_cli_write_summary(summary, dir, err, sizeof err);
+    }
+    cJSON_Delete(summary);
+    if (st != SX_OK) {
+        sx_cli_error("%s", err);
+        return sx_status_exit_code(st);
+    }
+    return 0;
 }
 
 int sx_cli_read_case(const char *path, sx_case *c)
