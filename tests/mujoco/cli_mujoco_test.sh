@@ -1,47 +1,19 @@
 #!/usr/bin/env bash
 # scissor-xval mujoco: outputs, exit statuses (0 ok, 2 bad input, 130 interrupted), the
 # refusal of a case key the engine does not model, --help.
-set -u
-exe=$1 data=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { # name expected-status command...
-    local name=$1 want=$2; shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" != "$want" ]; then
-        echo "FAIL $name: exit $got, expected $want"; cat "$tmp/err"; fail=1
-    fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../engine_cli.sh" "$@"
 check help 0 "$exe" mujoco --help
 grep -q "usage: scissor-xval mujoco" "$tmp/out" && grep -q -- "--settings S" "$tmp/out" ||
     { echo "FAIL help text"; fail=1; }
-cat > "$tmp/short.ini" <<'INI'
-[mechanism]
-units = 2
-pole_length = 0.5
-pole_radius = 0.002
-pole_mass = 1.0
-[load]
-slider_force = -40.0
-[initial]
-theta = 2.5
-[run]
-theta_stop = 0.1
-t_end = 0.05
-INI
 check run 0 "$exe" mujoco "$tmp/short.ini" -o "$tmp/o"
-for f in trajectory.csv hinges.csv forces.csv summary.json; do
-    [ -s "$tmp/o/$f" ] || { echo "FAIL run: $f missing"; fail=1; }
-done
+check_written "$tmp/o"
 grep -q '"model":[[:space:]]*"mujoco"' "$tmp/o/summary.json" &&
     grep -q '"engine":[[:space:]]*"MuJoCo 2' "$tmp/o/summary.json" &&
     grep -q '"max_constraint_violation"' "$tmp/o/summary.json" &&
     grep -q '"clearance"' "$tmp/o/summary.json" &&
     grep -q '"reason":[[:space:]]*"t_end"' "$tmp/o/summary.json" ||
     { echo "FAIL summary.json lacks model/engine/checks/clearance/stop"; fail=1; }
-[ "$(wc -l <"$tmp/o/trajectory.csv")" = 52 ] || { echo "FAIL rows: $(wc -l <"$tmp/o/trajectory.csv")"; fail=1; }
+check_rows "$tmp/o" 52
 grep -q "tuned rk4 dt 0.00025" "$tmp/out" || { echo "FAIL stdout"; cat "$tmp/out"; fail=1; }
 # the same columns as ode's: diff takes the two (exit 0 or 1, never 2)
 "$exe" ode "$tmp/short.ini" -o "$tmp/ode" -q 2>/dev/null
@@ -93,5 +65,4 @@ sed -e 's/^t_end = 0.05$/t_end = 1000/' -e 's/^theta_stop = 0.1$/theta_stop = 3.
 check interrupt 130 timeout --preserve-status -s INT 1 "$exe" mujoco "$tmp/long.ini" -o "$tmp/i"
 grep -q "interrupted by signal 2 at t = " "$tmp/err" || { echo "FAIL interrupt message"; cat "$tmp/err"; fail=1; }
 [ ! -e "$tmp/i/summary.json" ] || { echo "FAIL interrupt: summary.json written"; fail=1; }
-[ $fail = 0 ] && echo "cli_mujoco: all passed"
-exit $fail
+finish cli_mujoco

@@ -6,20 +6,11 @@
 #include "analytic.h"
 #include "mujocosim.h"
 #include "sx_test.h"
+#include "sx_test_case.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-static inline void load_case(const char *name, sx_case *c)
-{
-    char path[1024], err[SX_ERRLEN];
-    snprintf(path, sizeof path, "%s/cases/%s", SX_DATA_DIR, name);
-    if (sx_case_read(path, c, err, sizeof err) != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        exit(1);
-    }
-}
 
 static inline sx_result *run_mujoco(const sx_case *c, const sx_topology *topo,
                                     const sx_mujoco_options *o, sx_mujoco_stats *stats)

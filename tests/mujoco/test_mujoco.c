@@ -60,7 +60,7 @@ static void test_static_by_hand(void)
 static void test_rows_and_integrators(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     c.t_end = 0.02;
     sx_topology *topo = sx_topology_create(c.units);
     sx_result *ref = run_analytic(&c, topo);
@@ -103,7 +103,7 @@ static void test_rows_and_integrators(void)
 static void test_refusals(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     sx_topology *topo = sx_topology_create(c.units);
     char err[SX_ERRLEN] = "";
     sx_mujoco_options o = sx_mujoco_default_options();
@@ -147,7 +147,7 @@ static void test_refusals(void)
 static void test_interrupt(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     sx_topology *topo = sx_topology_create(c.units);
     sx_interrupt_install();
     raise(SIGINT);
@@ -166,7 +166,7 @@ static void test_interrupt(void)
 static void test_mjcf(void)
 {
     sx_case c;
-    load_case("springs-gravity.ini", &c);
+    sx_test_load_case("springs-gravity.ini", &c);
     sx_mujoco_options o = sx_mujoco_default_options();
     char *x = sx_mujoco_mjcf(&c, &o);
     sx_test_true(x != NULL && strstr(x, "refsafe=\"disable\"") != NULL &&

@@ -67,7 +67,7 @@ static void check_case(sx_case *c, const char *label, double theta_tol, double f
 static void test_defaults_wrong(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     sx_topology *topo = sx_topology_create(c.units);
     sx_result *ref = run_analytic(&c, topo);
     sx_mujoco_options o = sx_mujoco_default_options();
@@ -87,16 +87,16 @@ static void test_defaults_wrong(void)
 int main(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     check_case(&c, "paper", PAPER_THETA, PAPER_FORCE, PAPER_FORCE_OWN, PAPER_KINEMATICS);
     test_defaults_wrong();
     const char *cases[] = {"units-1.ini", "units-8.ini", "slider-mass.ini", "tip-load.ini",
                            "paper-omega0.ini", "springs-gravity.ini", "force-table.ini"};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        load_case(cases[i], &c);
+        sx_test_load_case(cases[i], &c);
         check_case(&c, cases[i], TARGET_THETA, TARGET_FORCE, TARGET_FORCE, TARGET_FORCE);
     }
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     c.units = 6;
     check_case(&c, "paper N = 6", TARGET_THETA, TARGET_FORCE, TARGET_FORCE, TARGET_FORCE);
     return sx_test_summary("test_mujoco_runs");

@@ -1,42 +1,14 @@
 #!/usr/bin/env bash
 # scissor-xval ode: outputs, exit statuses (0 ok, 1 failure, 2 bad input), --help.
-set -u
-exe=$1 data=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { # name expected-status command...
-    local name=$1 want=$2; shift 2
-    "$@" >"$tmp/out" 2>"$tmp/err"
-    local got=$?
-    if [ "$got" != "$want" ]; then
-        echo "FAIL $name: exit $got, expected $want"; cat "$tmp/err"; fail=1
-    fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../engine_cli.sh" "$@"
 check help 0 "$exe" ode --help
 grep -q "usage: scissor-xval ode" "$tmp/out" || { echo "FAIL help text"; fail=1; }
-cat > "$tmp/short.ini" <<'INI'
-[mechanism]
-units = 2
-pole_length = 0.5
-pole_radius = 0.002
-pole_mass = 1.0
-[load]
-slider_force = -40.0
-[initial]
-theta = 2.5
-[run]
-theta_stop = 0.1
-t_end = 0.05
-INI
 check run 0 "$exe" ode "$tmp/short.ini" -o "$tmp/o" --dt 2e-4
-for f in trajectory.csv hinges.csv forces.csv summary.json; do
-    [ -s "$tmp/o/$f" ] || { echo "FAIL run: $f missing"; fail=1; }
-done
+check_written "$tmp/o"
 grep -q '"erp"' "$tmp/o/summary.json" && grep -q '"max_joint_separation"' "$tmp/o/summary.json" &&
     grep -q '"reason":[[:space:]]*"t_end"' "$tmp/o/summary.json" ||
     { echo "FAIL summary.json lacks settings/health"; fail=1; }
-[ "$(wc -l <"$tmp/o/trajectory.csv")" = 52 ] || { echo "FAIL rows: $(wc -l <"$tmp/o/trajectory.csv")"; fail=1; }
+check_rows "$tmp/o" 52
 check rerun 0 "$exe" ode "$tmp/short.ini" -o "$tmp/o2" --dt 2e-4
 for f in trajectory.csv hinges.csv forces.csv; do   # two processes, bit-identical files
     cmp -s "$tmp/o/$f" "$tmp/o2/$f" || { echo "FAIL rerun: $f differs"; fail=1; }
@@ -108,5 +80,4 @@ grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/dm/summary.json" &&
     { echo "FAIL motion: summary.json"; fail=1; }
 [ "$(tail -1 "$tmp/dm/trajectory.csv" | cut -d, -f1)" = 0.04 ] ||
     { echo "FAIL motion: does not end at T"; tail -1 "$tmp/dm/trajectory.csv"; fail=1; }
-[ $fail = 0 ] && echo "cli_ode: all passed"
-exit $fail
+finish cli_ode

@@ -4,6 +4,7 @@
 
 #include "odesim.h"
 #include "sx_test.h"
+#include "sx_test_case.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -28,16 +29,6 @@
 /* Self-convergence: observed order of theta and of |f_k1| between dt, dt/2, dt/4;
  * second order expected, measured 1.99-2.00. */
 #define ORDER_MIN 1.85
-
-static inline void load_case(const char *name, sx_case *c)
-{
-    char path[1024], err[SX_ERRLEN];
-    snprintf(path, sizeof path, "%s/cases/%s", SX_DATA_DIR, name);
-    if (sx_case_read(path, c, err, sizeof err) != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        exit(1);
-    }
-}
 
 static inline sx_result *run(const sx_case *c, const sx_topology *topo, const sx_odesim_options *o,
                       sx_odesim_stats *stats)

@@ -9,7 +9,7 @@
 static void test_k0_equation(void)
 {
     sx_case c;
-    load_case("slider-mass.ini", &c);
+    sx_test_load_case("slider-mass.ini", &c);
     c.t_end = 0.5;
     sx_topology *topo = sx_topology_create(c.units);
     sx_odesim_options o = sx_odesim_default_options();
@@ -29,7 +29,7 @@ static void test_k0_equation(void)
     sx_result_destroy(r);
 
     /* massless K0: the force on b_1 at i_11 has y = F exactly */
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     c.t_end = 0.5;
     r = run(&c, topo, &o, &s);
     worst = 0.0;
@@ -51,7 +51,7 @@ static void test_k0_equation(void)
 static void test_statics(void)
 {
     sx_case c;
-    load_case("static-equilibrium.ini", &c);
+    sx_test_load_case("static-equilibrium.ini", &c);
     sx_topology *topo = sx_topology_create(c.units);
     sx_odesim_options o = sx_odesim_default_options();
     sx_odesim_stats s;
@@ -82,7 +82,7 @@ static void test_units(void)
 {
     for (int n = 1; n <= 8; n++) {
         sx_case c;
-        load_case("paper.ini", &c);
+        sx_test_load_case("paper.ini", &c);
         c.units = n;
         c.theta0 = 2.5;
         c.omega0 = -1.0;
@@ -114,7 +114,7 @@ static void test_units(void)
 static void test_determinism(void)
 {
     sx_case c;
-    load_case("tip-load.ini", &c);
+    sx_test_load_case("tip-load.ini", &c);
     c.t_end = 0.2;
     sx_topology *topo = sx_topology_create(c.units);
     sx_odesim_options o = sx_odesim_default_options();
@@ -148,7 +148,7 @@ static void test_determinism(void)
 static void test_probe(void)
 {
     sx_case c;
-    load_case("paper-omega0.ini", &c);
+    sx_test_load_case("paper-omega0.ini", &c);
     c.t_end = 0.3;
     sx_topology *topo = sx_topology_create(c.units);
     sx_odesim_options o = sx_odesim_default_options();

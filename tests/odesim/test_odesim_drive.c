@@ -119,29 +119,29 @@ static void with_motion(sx_case *c, sx_motion_profile p)
 static void test_orders(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     with_gravity(&c);
     convergence("paper + gravity", &c, 4e-4, 0);
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     with_springs(&c);
     convergence("paper + springs, dampers", &c, 4e-4, 0);
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     with_table(&c);
     convergence("paper, force table", &c, 4e-4, 0);
-    load_case("slider-mass.ini", &c);
+    sx_test_load_case("slider-mass.ini", &c);
     with_gravity(&c);
     with_springs(&c);
     with_table(&c);
     convergence("slider-mass + gravity, springs, table", &c, 4e-4, 0);
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     with_motion(&c, SX_MOTION_CYCLOIDAL);
     convergence("paper, cycloidal motion", &c, 4e-3, 1);
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     with_motion(&c, SX_MOTION_QUINTIC);
     with_gravity(&c);
     with_springs(&c);
     convergence("paper, quintic motion + gravity, springs", &c, 4e-3, 1);
-    load_case("slider-mass.ini", &c);
+    sx_test_load_case("slider-mass.ini", &c);
     with_motion(&c, SX_MOTION_CYCLOIDAL);
     with_gravity(&c);
     convergence("slider-mass, cycloidal motion + gravity", &c, 4e-3, 1);
@@ -202,15 +202,15 @@ static void base_balance(const char *what, const sx_case *c)
 static void test_base(void)
 {
     sx_case c;
-    load_case("tip-load.ini", &c);
+    sx_test_load_case("tip-load.ini", &c);
     with_gravity(&c);
     with_springs(&c);
     base_balance("tip-load + gravity, springs", &c);
-    load_case("slider-mass.ini", &c);
+    sx_test_load_case("slider-mass.ini", &c);
     with_gravity(&c);
     with_table(&c);
     base_balance("slider-mass + gravity, table", &c);
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     with_motion(&c, SX_MOTION_CYCLOIDAL);
     with_gravity(&c);
     base_balance("paper, cycloidal motion + gravity", &c);
@@ -224,7 +224,7 @@ static void test_base(void)
 static void test_static(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     c.theta0 = M_PI / 2.0;
     c.slider_force = 0.0;
     c.gravity[0] = 0.0;
@@ -293,12 +293,12 @@ static void energy(const char *what, const sx_case *c, double dt0)
 static void test_energy(void)
 {
     sx_case c;
-    load_case("slider-mass.ini", &c);
+    sx_test_load_case("slider-mass.ini", &c);
     with_gravity(&c);
     with_springs(&c);
     with_table(&c);
     energy("slider-mass + gravity, springs, table", &c, 2e-4);
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     with_motion(&c, SX_MOTION_QUINTIC);
     with_gravity(&c);
     with_springs(&c);

@@ -9,7 +9,7 @@
 static void test_joints_hold(const char *name)
 {
     sx_case c;
-    load_case(name, &c);
+    sx_test_load_case(name, &c);
     sx_topology *topo = sx_topology_create(c.units);
     const double dts[] = {1e-3, 2.5e-4, 1e-4};
     for (size_t i = 0; i < sizeof dts / sizeof dts[0]; i++) {
@@ -55,7 +55,7 @@ static void differences(const sx_result *a, const sx_result *b, int joint, doubl
 static void test_self_convergence(const char *name)
 {
     sx_case c;
-    load_case(name, &c);
+    sx_test_load_case(name, &c);
     /* The whole run: in its slow first half the forces' truncation error is below the
      * model's noise floor (~1e-6 of the force, README-odesim.md), so only the full run
      * up to the stiff end near theta_stop measures an order. */
@@ -86,7 +86,7 @@ static void test_self_convergence(const char *name)
 static void test_breakdown(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     sx_topology *topo = sx_topology_create(c.units);
     sx_odesim_options o = sx_odesim_default_options();
     sx_result *r;

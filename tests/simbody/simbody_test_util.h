@@ -4,21 +4,12 @@
 
 #include "simbodysim.h"
 #include "sx_test.h"
+#include "sx_test_case.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void load_case(const char *name, sx_case *c)
-{
-    char path[1024], err[SX_ERRLEN];
-    snprintf(path, sizeof path, "%s/cases/%s", SX_DATA_DIR, name);
-    if (sx_case_read(path, c, err, sizeof err) != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        exit(1);
-    }
-}
 
 /* A Simbody run at the default options (accuracy `accuracy` if > 0); exits on failure. */
 static sx_result *run_simbody(const sx_case *c, const sx_topology *topo, double accuracy,

@@ -18,7 +18,7 @@
 static void test_statics(void)
 {
     sx_case c;
-    load_case("static-equilibrium.ini", &c);
+    sx_test_load_case("static-equilibrium.ini", &c);
     sx_topology *topo = sx_topology_create(c.units);
     sx_simbody_stats s;
     sx_result *r = run_simbody(&c, topo, 0.0, &s);
@@ -60,7 +60,7 @@ static void test_statics(void)
 static void test_k0_equation(void)
 {
     sx_case c;
-    load_case("slider-mass.ini", &c);
+    sx_test_load_case("slider-mass.ini", &c);
     c.gravity[1] = -9.81;
     c.t_end = 0.05;
     sx_topology *topo = sx_topology_create(c.units);
@@ -82,10 +82,10 @@ static void test_k0_equation(void)
 static void test_options(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     char err[SX_ERRLEN] = "";
     sx_test_true(sx_simbody_check_case(&c, err, sizeof err) == SX_OK, "paper case supported");
-    load_case("paper-smooth.ini", &c);
+    sx_test_load_case("paper-smooth.ini", &c);
     sx_test_true(sx_simbody_check_case(&c, err, sizeof err) == SX_OK, "motion mode supported");
     sx_simbody_options o = sx_simbody_default_options();
     sx_test_abs(o.accuracy, 1e-10, 0.0, "default accuracy");
@@ -114,7 +114,7 @@ static void test_options(void)
 static void test_compare_adapter(void)
 {
     sx_case c;
-    load_case("units-1.ini", &c);
+    sx_test_load_case("units-1.ini", &c);
     c.t_end = 0.1;
     sx_topology *topo = sx_topology_create(c.units);
     sx_result *rk = sx_result_create(topo), *cp = sx_result_create(topo);

@@ -105,35 +105,35 @@ static void check_against_analytic(const char *label, const sx_case *c)
 int main(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     check_against_analytic("paper", &c);
-    load_case("units-1.ini", &c);
+    sx_test_load_case("units-1.ini", &c);
     check_against_analytic("N=1", &c);
-    load_case("paper.ini", &c);
+    sx_test_load_case("paper.ini", &c);
     c.units = 6;
     c.theta0 = 1.5; /* the deployment's fast end only (its peak forces): a short test */
     check_against_analytic("N=6", &c);
-    load_case("units-8.ini", &c);
+    sx_test_load_case("units-8.ini", &c);
     c.theta0 = 1.5;
     check_against_analytic("N=8", &c);
-    load_case("slider-mass.ini", &c);
+    sx_test_load_case("slider-mass.ini", &c);
     c.theta0 = 1.5;
     check_against_analytic("slider-mass", &c);
-    load_case("tip-load.ini", &c);
+    sx_test_load_case("tip-load.ini", &c);
     c.theta0 = 1.5;
     check_against_analytic("tip-load", &c);
-    load_case("paper-omega0.ini", &c);
+    sx_test_load_case("paper-omega0.ini", &c);
     check_against_analytic("omega0", &c);
-    load_case("springs-gravity.ini", &c);
+    sx_test_load_case("springs-gravity.ini", &c);
     c.t_end = 1.2;
     check_against_analytic("springs-gravity", &c);
-    load_case("force-table.ini", &c);
+    sx_test_load_case("force-table.ini", &c);
     c.t_end = fmin(c.t_end, 1.3); /* past the table's breakpoints 0.5 and 1.2 s */
     check_against_analytic("force-table", &c);
-    load_case("paper-smooth.ini", &c); /* motion mode, cycloidal, massless K0 */
+    sx_test_load_case("paper-smooth.ini", &c); /* motion mode, cycloidal, massless K0 */
     c.motion_time = 0.6;              /* a faster profile than the file's: a short test */
     check_against_analytic("motion-cycloidal", &c);
-    load_case("springs-gravity.ini", &c); /* motion mode, quintic, massive K0, all loads */
+    sx_test_load_case("springs-gravity.ini", &c); /* motion mode, quintic, massive K0, all loads */
     c.drive_mode = SX_DRIVE_MOTION;
     c.motion_profile = SX_MOTION_QUINTIC;
     c.motion_time = 0.5;
