@@ -23,7 +23,9 @@
  * Reading a step: mj_forward at the state of t_n (positions, velocities, qacc and the
  * constraint forces of that state), then the integrator (mj_Euler, mj_RungeKutta(4),
  * mj_implicit) advances it. Rows on the sample grid are linear interpolations between
- * step instants; the stop is located linearly between steps (as odesim does).
+ * step instants. The stop row is a state of its own: one step of size tau from the
+ * state before the crossing, tau by a cubic Hermite on theta and omega and refined by
+ * Newton until theta = theta_stop to rounding (a step of t_end - t_n likewise).
  * Forces: each connect's efc_force (3 rows, world frame, ON body1 BY body2); the tree
  * hinges by Newton's second law from the free end b_N back to the ground.
  *
@@ -102,7 +104,8 @@ typedef enum sx_mujoco_stop_reason {
 typedef struct sx_mujoco_stats {
     sx_mujoco_stop_reason stop_reason;
     double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
-    long steps;                /* integrator steps taken */
+    long steps;                /* integrator steps taken on the grid */
+    long stop_steps;           /* steps from the saved state that located the stop row */
     double wall_seconds;       /* wall time of the whole run (model build included) */
     double us_per_step;        /* CPU (thread) microseconds per step, stepping loop */
     double max_violation;      /* largest connect violation |p1 - p2| over the steps, m */
@@ -118,8 +121,8 @@ typedef struct sx_mujoco_stats {
     char version[32];          /* engine version, "MuJoCo 2.2.2" */
 } sx_mujoco_stats;
 
-/* Simulate case c from t = 0 to the first crossing of theta_stop (located linearly
- * between steps) or t_end, and fill `out` (empty) with one row per sample time
+/* Simulate case c from t = 0 to the first crossing of theta_stop (located by a step
+ * from the state before it, refined to rounding) or t_end, and fill `out` (empty) with one row per sample time
  * t_k = sx_sample_time(c, k) < t_stop plus one at t_stop. Polls sx_interrupted() every
  * step: SX_ERR_INTERRUPTED, "interrupted by signal N at t = T s". A case key the engine
  * does not model is SX_ERR_INPUT (sx_mujoco_check_case); MuJoCo's own errors and a

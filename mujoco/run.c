@@ -1,9 +1,12 @@
 /* run.c -- a whole MuJoCo run: at every step instant t_n = n dt, mj_forward at the state
  * (every row value belongs to t_n: positions, velocities, qacc, constraint forces), then
- * the integrator; rows on the sample grid by linear interpolation between step rows,
- * the stop located linearly between the two steps around the theta_stop crossing. */
+ * the integrator; rows on the sample grid by linear interpolation between step rows.
+ * The stop row is a state of its own: one step of size tau from the state before the
+ * crossing (tau from a cubic Hermite on theta and omega, refined by Newton), or of
+ * t_end - t_n when t_end falls between steps. */
 #include "mujoco_internal.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,6 +31,8 @@ typedef struct run_state {
     double *f_parent; /* [2N][2] force on each pole by its tree parent */
     double *f_loop;   /* [2N][2] sum of the connect forces on each pole */
     sx_mujoco_stats *stats;
+    /* the state before the last step (mj_getState-like: what mj_forward reads) */
+    double *save_qpos, *save_qvel, *save_act, *save_warm, save_time;
     /* energy balance */
     double kinetic0, potential0, tip0[2][2], prev_drive, prev_y, prev_damping;
     double drive_work, damper_loss, max_res, max_work, max_kin;
@@ -40,7 +45,8 @@ static double clock_now(clockid_t id)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Step row n from the data of mj_forward + mj_rnePostConstraint at t_n. */
+/* The row at t from the data of mj_forward + mj_rnePostConstraint; n: the step (0 starts
+ * the energy balance), -1 for the stop row (kept out of the balance's sums). */
 static void fill_row(run_state *rs, long n, double t, double *row)
 {
     const sx_case *c = rs->c;
@@ -153,6 +159,10 @@ static void fill_row(run_state *rs, long n, double t, double *row)
     }
     const double kin = d->energy[1], pot = d->energy[0];
     const int tips[2] = {w->tip_i_site, w->tip_j_site};
+    rs->stats->max_solver_iterations = fmax(rs->stats->max_solver_iterations, d->solver_iter);
+    if (n < 0) {
+        return;
+    }
     if (n == 0) {
         rs->kinetic0 = kin;
         rs->potential0 = pot;
@@ -175,14 +185,13 @@ static void fill_row(run_state *rs, long n, double t, double *row)
     rs->max_res = fmax(rs->max_res, fabs(kin - rs->kinetic0 - work));
     rs->max_work = fmax(rs->max_work, fabs(work));
     rs->max_kin = fmax(rs->max_kin, kin);
-    rs->stats->max_solver_iterations = fmax(rs->stats->max_solver_iterations, d->solver_iter);
 }
 
-/* Evaluate the state at t_n = n dt and fill its row; a non-finite state is an error. */
-static sx_status evaluate(run_state *rs, long n, double dt, double *row, char *err, size_t errlen)
+/* Evaluate the state at t (t_n = n dt, or the stop with n = -1) and fill its row; a
+ * non-finite state is an error. */
+static sx_status evaluate(run_state *rs, long n, double t, double *row, char *err, size_t errlen)
 {
     sx_mujoco_world *w = rs->w;
-    const double t = (double)n * dt;
     w->d->time = t; /* never accumulated */
     sx_status st = sx_mujoco_guarded(w, 0, SX_MUJOCO_RK4, err, errlen);
     if (st != SX_OK) {
@@ -190,12 +199,106 @@ static sx_status evaluate(run_state *rs, long n, double dt, double *row, char *e
     }
     for (int i = 0; i < w->m->nv; i++) {
         if (!isfinite(w->d->qpos[i]) || !isfinite(w->d->qvel[i]) || !isfinite(w->d->qacc[i])) {
-            snprintf(err, errlen, "mujoco: non-finite state at step %ld, t = %.9g s", n, t);
+            snprintf(err, errlen, "mujoco: non-finite state at %s %ld, t = %.9g s",
+                     n < 0 ? "the stop, step" : "step", n < 0 ? rs->stats->steps : n, t);
             return SX_ERR_SOLVER;
         }
     }
     mj_rnePostConstraint(w->m, w->d);
     fill_row(rs, n, t, row);
+    return SX_OK;
+}
+
+/* Keep the state of the data (at t, mj_forward done) before a step. */
+static void save_state(run_state *rs, double t)
+{
+    const mjModel *m = rs->w->m;
+    const mjData *d = rs->w->d;
+    memcpy(rs->save_qpos, d->qpos, (size_t)m->nq * sizeof(double));
+    memcpy(rs->save_qvel, d->qvel, (size_t)m->nv * sizeof(double));
+    memcpy(rs->save_act, d->act, (size_t)m->na * sizeof(double));
+    memcpy(rs->save_warm, d->qacc_warmstart, (size_t)m->nv * sizeof(double));
+    rs->save_time = t;
+}
+
+/* The row at save_time + tau: the saved state, mj_forward, ONE step of size tau with the
+ * run's integrator (opt.timestep restored after it; solref's time constant is absolute,
+ * so the constraints stay as built), the evaluation. */
+static sx_status step_from_saved(run_state *rs, sx_mujoco_integrator integ, double tau,
+                                 double *row, char *err, size_t errlen)
+{
+    sx_mujoco_world *w = rs->w;
+    mjModel *m = w->m;
+    mjData *d = w->d;
+    memcpy(d->qpos, rs->save_qpos, (size_t)m->nq * sizeof(double));
+    memcpy(d->qvel, rs->save_qvel, (size_t)m->nv * sizeof(double));
+    memcpy(d->act, rs->save_act, (size_t)m->na * sizeof(double));
+    memcpy(d->qacc_warmstart, rs->save_warm, (size_t)m->nv * sizeof(double));
+    d->time = rs->save_time;
+    sx_status st = sx_mujoco_guarded(w, 0, integ, err, errlen);
+    if (st == SX_OK && tau > 0.0) {
+        const double dt = m->opt.timestep;
+        m->opt.timestep = tau;
+        st = sx_mujoco_guarded(w, 1, integ, err, errlen);
+        m->opt.timestep = dt;
+    }
+    rs->stats->stop_steps++;
+    return st != SX_OK ? st : evaluate(rs, -1, rs->save_time + tau, row, err, errlen);
+}
+
+/* The root s in [0, 1] of the cubic Hermite through (0, ya, h ya') and (1, yb, h yb')
+ * (y = theta - theta_stop, ya and yb of opposite signs or yb = 0): bisection to rounding. */
+static double hermite_root(double ya, double yb, double ha, double hb)
+{
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 60 && hi - lo > DBL_EPSILON; i++) {
+        const double s = 0.5 * (lo + hi), s2 = s * s, s3 = s2 * s;
+        const double y = (2.0 * s3 - 3.0 * s2 + 1.0) * ya + (s3 - 2.0 * s2 + s) * ha +
+                         (3.0 * s2 - 2.0 * s3) * yb + (s3 - s2) * hb;
+        if ((y > 0.0) == (ya > 0.0) && y != 0.0) {
+            lo = s;
+        } else {
+            hi = s;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* Iterations on tau after the Hermite estimate (each one step from the saved state):
+ * Newton with omega, then secant on the integrator's own map (Euler's theta is not
+ * omega's integral); measured 1 (RK4) to 3 (Euler, implicit) on the paper case. */
+#define STOP_ITERATIONS 4
+
+/* The theta_stop crossing between the step rows a (the saved state) and b: the stop row
+ * in row, its instant in *t_stop. */
+static sx_status locate_stop(run_state *rs, const sx_mujoco_options *opt, const double *a,
+                             const double *b, double *row, double *t_stop, char *err,
+                             size_t errlen)
+{
+    const double ts = rs->c->theta_stop, h = b[ROW_T] - a[ROW_T];
+    const double s = hermite_root(a[ROW_THETA] - ts, b[ROW_THETA] - ts, h * a[ROW_OMEGA],
+                                  h * b[ROW_OMEGA]);
+    double tau = s * h, tau_prev = NAN, y_prev = NAN;
+    /* rounding: of theta (theta_ref - q) and of the stop instant */
+    const double tol = 4.0 * DBL_EPSILON * fmax(fabs(ts), fabs(rs->w->theta_ref));
+    const double dtau_min = 4.0 * DBL_EPSILON * b[ROW_T];
+    for (int i = 0;; i++) {
+        sx_status st = step_from_saved(rs, opt->integrator, tau, row, err, errlen);
+        if (st != SX_OK) {
+            return st;
+        }
+        const double y = row[ROW_THETA] - ts;
+        const double slope = i > 0 && tau != tau_prev && y != y_prev ? (y - y_prev) / (tau - tau_prev)
+                                                                     : row[ROW_OMEGA];
+        const double dtau = slope != 0.0 ? -y / slope : 0.0;
+        if (fabs(y) <= tol || fabs(dtau) <= dtau_min || i == STOP_ITERATIONS || !isfinite(dtau)) {
+            break;
+        }
+        tau_prev = tau;
+        y_prev = y;
+        tau = fmin(fmax(tau + dtau, 0.0), h);
+    }
+    *t_stop = row[ROW_T];
     return SX_OK;
 }
 
@@ -257,9 +360,17 @@ sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujo
     rs.row_len = rs.force_off + (size_t)topo->joint_count * 2;
     double *a = calloc(rs.row_len, sizeof *a), *b = calloc(rs.row_len, sizeof *b);
     double *scratch = calloc(rs.row_len, sizeof *scratch);
+    double *stop = calloc(rs.row_len, sizeof *stop);
+    const mjModel *mm = rs.w->m;
+    rs.save_qpos = calloc((size_t)mm->nq + 1, sizeof(double));
+    rs.save_qvel = calloc((size_t)mm->nv + 1, sizeof(double));
+    rs.save_act = calloc((size_t)mm->na + 1, sizeof(double));
+    rs.save_warm = calloc((size_t)mm->nv + 1, sizeof(double));
     rs.f_parent = calloc((size_t)topo->pole_count * 2, sizeof *rs.f_parent);
     rs.f_loop = calloc((size_t)topo->pole_count * 2, sizeof *rs.f_loop);
-    if (a == NULL || b == NULL || scratch == NULL || rs.f_parent == NULL || rs.f_loop == NULL) {
+    if (a == NULL || b == NULL || scratch == NULL || stop == NULL || rs.save_qpos == NULL ||
+        rs.save_qvel == NULL || rs.save_act == NULL || rs.save_warm == NULL ||
+        rs.f_parent == NULL || rs.f_loop == NULL) {
         snprintf(err, errlen, "mujoco: out of memory");
         st = SX_ERR_NOMEM;
         goto done;
@@ -267,7 +378,7 @@ sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujo
     const double dt = opt->dt;
     const double cpu_start = clock_now(CLOCK_THREAD_CPUTIME_ID);
     double next_progress = 0.0;
-    st = evaluate(&rs, 0, dt, b, err, errlen);
+    st = evaluate(&rs, 0, 0.0, b, err, errlen);
     if (st != SX_OK) {
         goto done;
     }
@@ -294,6 +405,7 @@ sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujo
                 next_progress = now + 0.25;
             }
         }
+        save_state(&rs, b[ROW_T]);
         st = sx_mujoco_guarded(rs.w, 1, opt->integrator, err, errlen);
         if (st != SX_OK) {
             goto done;
@@ -302,20 +414,30 @@ sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujo
         double *tmp = a;
         a = b;
         b = tmp;
-        st = evaluate(&rs, n, dt, b, err, errlen);
+        st = evaluate(&rs, n, (double)n * dt, b, err, errlen);
         if (st != SX_OK) {
             goto done;
         }
         double t_stop = INFINITY;
         int by_theta = 0;
         if (sgn0 * (b[ROW_THETA] - c->theta_stop) <= 0.0) {
-            const double da = a[ROW_THETA] - c->theta_stop, db = b[ROW_THETA] - c->theta_stop;
-            t_stop = a[ROW_T] + (b[ROW_T] - a[ROW_T]) * (da / (da - db));
+            st = locate_stop(&rs, opt, a, b, stop, &t_stop, err, errlen);
+            if (st != SX_OK) {
+                goto done;
+            }
             by_theta = 1;
         }
         if (b[ROW_T] >= c->t_end && c->t_end < t_stop) {
+            /* on a step (the step rule, to rounding): that row; else a step to t_end */
             t_stop = c->t_end;
             by_theta = 0;
+            if (b[ROW_T] - c->t_end <= 1e-9 * dt) {
+                memcpy(stop, b, rs.row_len * sizeof *stop);
+            } else if ((st = step_from_saved(&rs, opt->integrator, c->t_end - a[ROW_T], stop,
+                                             err, errlen)) != SX_OK) {
+                goto done;
+            }
+            stop[ROW_T] = c->t_end;
         }
         const double limit = isfinite(t_stop) ? t_stop : b[ROW_T];
         for (double tk = sx_sample_time(c, next_sample); tk < limit;
@@ -326,14 +448,11 @@ sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujo
             }
         }
         if (isfinite(t_stop)) {
-            if ((st = emit(&rs, out, a, b, t_stop, scratch)) != SX_OK) {
+            if ((st = emit(&rs, out, stop, stop, t_stop, scratch)) != SX_OK) {
                 snprintf(err, errlen, "mujoco: out of memory");
                 goto done;
             }
             const size_t k = out->rows - 1;
-            if (by_theta) {
-                out->theta[k] = c->theta_stop; /* by construction of the interpolation */
-            }
             stats->stop_reason = by_theta ? SX_MUJOCO_STOP_THETA : SX_MUJOCO_STOP_T_END;
             stats->t_stop = t_stop;
             stats->theta_stop = out->theta[k];
@@ -367,6 +486,11 @@ done:
     free(a);
     free(b);
     free(scratch);
+    free(stop);
+    free(rs.save_qpos);
+    free(rs.save_qvel);
+    free(rs.save_act);
+    free(rs.save_warm);
     free(rs.f_parent);
     free(rs.f_loop);
     return st;

@@ -104,4 +104,47 @@ static inline run_errors errors_against(const sx_result *ref, const sx_result *r
     return e;
 }
 
+/* Errors of the stop rows (each run's last row, paired whatever their instants) over the
+ * reference's peaks of every row: theta (rad), joint force vectors, hinge positions,
+ * velocities, accelerations; rows = 1. */
+static inline run_errors stop_row_errors(const sx_result *ref, const sx_result *r,
+                                         const sx_topology *topo)
+{
+    run_errors e;
+    memset(&e, 0, sizeof e);
+    const size_t ka = ref->rows - 1, kb = r->rows - 1;
+    double peak[4] = {0.0, 0.0, 0.0, 0.0}, err[4] = {0.0, 0.0, 0.0, 0.0};
+    for (size_t k = 0; k < ref->rows; k++) {
+        for (int j = 0; j < topo->joint_count; j++) {
+            const double *f = sx_result_force(ref, k, j);
+            peak[0] = fmax(peak[0], hypot(f[0], f[1]));
+        }
+        for (int p = 0; p < topo->point_count; p++) {
+            const double *h = sx_result_hinge(ref, k, p);
+            for (int g = 0; g < 3; g++) {
+                peak[1 + g] = fmax(peak[1 + g], hypot(h[2 * g], h[2 * g + 1]));
+            }
+        }
+    }
+    for (int j = 0; j < topo->joint_count; j++) {
+        const double *fa = sx_result_force(ref, ka, j), *fb = sx_result_force(r, kb, j);
+        err[0] = fmax(err[0], hypot(fa[0] - fb[0], fa[1] - fb[1]));
+    }
+    for (int p = 0; p < topo->point_count; p++) {
+        const double *ha = sx_result_hinge(ref, ka, p), *hb = sx_result_hinge(r, kb, p);
+        for (int g = 0; g < 3; g++) {
+            const int i = 2 * g;
+            err[1 + g] = fmax(err[1 + g], hypot(ha[i] - hb[i], ha[i + 1] - hb[i + 1]));
+        }
+    }
+    e.theta = fabs(ref->theta[ka] - r->theta[kb]);
+    e.force = err[0] / peak[0];
+    e.position = err[1] / peak[1];
+    e.velocity = err[2] / peak[2];
+    e.acceleration = err[3] / peak[3];
+    e.prism = fabs(ref->prism_x[ka] - r->prism_x[kb]) / peak[0];
+    e.rows = 1;
+    return e;
+}
+
 #endif

@@ -1,6 +1,7 @@
 /* test_mujoco.c -- the MuJoCo model on short runs: the sign convention against a static
- * case solved by hand, the rows of a run (grid, stop row), the refusals (case keys,
- * options, the step rule), each integrator, determinism, the interrupt. */
+ * case solved by hand, the rows of a run (grid, stop row, a t_end between steps), the
+ * refusals (case keys, options, the step rule), each integrator, determinism, the
+ * interrupt. */
 #include "mujoco_test_util.h"
 
 #include <signal.h>
@@ -55,15 +56,22 @@ static void test_static_by_hand(void)
     sx_topology_destroy(topo);
 }
 
+/* The paper case up to t_end, its topology and the analytic reference. */
+static sx_result *short_paper(sx_case *c, double t_end, sx_topology **topo)
+{
+    load_case("paper.ini", c);
+    c->t_end = t_end;
+    *topo = sx_topology_create(c->units);
+    return run_analytic(c, *topo);
+}
+
 /* The rows of a short run: the sample grid, then the stop row at t_end; one run per
  * integrator, each deterministic; a step of several sample intervals interpolates. */
 static void test_rows_and_integrators(void)
 {
     sx_case c;
-    load_case("paper.ini", &c);
-    c.t_end = 0.02;
-    sx_topology *topo = sx_topology_create(c.units);
-    sx_result *ref = run_analytic(&c, topo);
+    sx_topology *topo;
+    sx_result *ref = short_paper(&c, 0.02, &topo);
     for (int i = 0; i < 3; i++) {
         sx_mujoco_options o = sx_mujoco_default_options();
         o.integrator = (sx_mujoco_integrator)i;
@@ -72,6 +80,8 @@ static void test_rows_and_integrators(void)
         const char *name = sx_mujoco_integrator_name(o.integrator);
         sx_test_true(a->rows == 21 && s1.steps == 80, "%s: %zu rows, %ld steps", name, a->rows,
                      s1.steps);
+        sx_test_true(s1.stop_steps == 0, "%s: t_end on a step is that step's row (%ld more)",
+                     name, s1.stop_steps);
         for (size_t k = 0; k + 1 < a->rows; k++) {
             sx_test_abs(a->t[k], sx_sample_time(&c, (long)k), 0.0, "%s: row %zu time", name, k);
         }
@@ -95,6 +105,38 @@ static void test_rows_and_integrators(void)
     sx_test_true(r->rows == 21 && s.steps == 10, "dt 2e-3: %zu rows, %ld steps", r->rows, s.steps);
     sx_test_abs(r->theta[1], 0.5 * (r->theta[0] + r->theta[2]), 1e-15, "dt 2e-3: row 1 halfway");
     sx_result_destroy(r);
+    sx_result_destroy(ref);
+    sx_topology_destroy(topo);
+}
+
+/* t_end between two steps (dt 1e-3, t_end 20.5 ms): the stop row is one step of 0.5 ms
+ * from the state at 20 ms, not an interpolation. Against the analytic row at t_end, RK4:
+ * theta 9e-12 rad, positions 5e-12 of peak (linear interpolation: 2.4e-8, 4.6e-8); Euler
+ * and implicit as good as their own grid rows (1.9e-6 rad). */
+static void test_stop_between_steps(void)
+{
+    sx_case c;
+    sx_topology *topo;
+    sx_result *ref = short_paper(&c, 0.0205, &topo);
+    const double theta_tol[3] = {1e-10, 1e-5, 1e-5}, kin_tol[3] = {1e-10, 1e-4, 1e-4};
+    for (int i = 0; i < 3; i++) {
+        sx_mujoco_options o = sx_mujoco_default_options();
+        o.dt = 1e-3;
+        o.integrator = (sx_mujoco_integrator)i;
+        const char *name = sx_mujoco_integrator_name(o.integrator);
+        sx_mujoco_stats s;
+        sx_result *r = run_mujoco(&c, topo, &o, &s);
+        const run_errors e = stop_row_errors(ref, r, topo);
+        sx_test_true(s.stop_reason == SX_MUJOCO_STOP_T_END && r->rows == 22 && s.steps == 21 &&
+                         s.stop_steps == 1,
+                     "%s t_end 20.5 ms: %zu rows, %ld steps, %ld to the stop", name, r->rows,
+                     s.steps, s.stop_steps);
+        sx_test_abs(r->t[r->rows - 1], 0.0205, 0.0, "%s: the stop row at t_end", name);
+        sx_test_true(e.theta <= theta_tol[i] && e.position <= kin_tol[i],
+                     "%s: the t_end row off the analytic one by %g rad, positions %g of peak",
+                     name, e.theta, e.position);
+        sx_result_destroy(r);
+    }
     sx_result_destroy(ref);
     sx_topology_destroy(topo);
 }
@@ -189,6 +231,7 @@ int main(void)
 {
     test_static_by_hand();
     test_rows_and_integrators();
+    test_stop_between_steps();
     test_refusals();
     test_mjcf();
     test_interrupt(); /* last: the flag stays set */

@@ -1,8 +1,9 @@
 /* test_mujoco_runs.c -- whole MuJoCo runs against the analytic IC solution: the paper
  * case (issue 13's targets, tuned RK4 at dt 2.5e-4, and MuJoCo's defaults giving a wrong
  * motion), N = 1, 6 and 8, a slider mass, tip loads, omega0 != 0, gravity with springs
- * and dampers, a force table; the run's own checks (closure violation, energy balance,
- * the K0 equation).
+ * and dampers, a force table; the stop row (theta at theta_stop to rounding, and on the
+ * paper case t_stop and the row's forces against the analytic stop row); the run's own
+ * checks (closure violation, energy balance, the K0 equation).
  * SX_VALGRIND_SKIP: about 1e5 MuJoCo steps, too slow for memcheck (test_mujoco.c runs
  * the same code paths on short runs). */
 #include "mujoco_test_util.h"
@@ -22,16 +23,29 @@
 #define ENERGY_TOL 1e-5
 #define VIOLATION_TOL 5e-6 /* m */
 #define K0_TOL 1e-6        /* N */
+/* The stop row, a state of its own (a step from the state before the crossing, refined):
+ * theta at theta_stop to rounding (measured <= 2e-15 rad); on the paper case t_stop
+ * within 1e-9 s of the analytic one (measured 2.1e-11 s; the linear location was 7.1e-8
+ * s early) and its forces within 1e-5 of peak of the analytic stop row (measured 3.2e-7;
+ * linearly 1.3e-4). */
+#define STOP_THETA_TOL 1e-12 /* rad */
+#define PAPER_STOP_T 1e-9    /* s */
+#define STOP_STEPS_MAX 5     /* the Hermite estimate and at most 4 iterations */
 
 static void check_case(sx_case *c, const char *label, double theta_tol, double force_tol,
-                       double own_tol, double kin_tol)
+                       double own_tol, double kin_tol, double stop_t_tol)
 {
     sx_topology *topo = sx_topology_create(c->units);
     sx_result *ref = run_analytic(c, topo);
     sx_mujoco_options o = sx_mujoco_default_options();
     sx_mujoco_stats s;
     sx_result *r = run_mujoco(c, topo, &o, &s);
-    const run_errors e = errors_against(ref, r, topo);
+    const run_errors e = errors_against(ref, r, topo), se = stop_row_errors(ref, r, topo);
+    const double theta_end = r->theta[r->rows - 1];
+    printf("%s: stop row: theta - theta_stop %.3g rad, forces %.3g, positions %.3g, velocities %.3g, "
+           "accelerations %.3g of peak; %ld steps to locate it\n",
+           label, theta_end - c->theta_stop, se.force, se.position, se.velocity, se.acceleration,
+           s.stop_steps);
     printf("%s: theta %.3g rad, forces %.3g (each over its own peak: %.3g), positions %.3g, velocities %.3g, accelerations "
            "%.3g, prism_x %.3g, base %.3g of peak; t_stop %+.3g s; energy %.3g, violation "
            "%.3g m, K0 %.3g N; %.3g us/step\n",
@@ -51,6 +65,18 @@ static void check_case(sx_case *c, const char *label, double theta_tol, double f
                  e.acceleration, kin_tol);
     sx_test_true(s.stop_reason == SX_MUJOCO_STOP_THETA, "%s: stops at theta_stop", label);
     sx_test_abs(s.t_stop, ref->t[ref->rows - 1], 1e-6, "%s: stop time", label);
+    sx_test_abs(s.t_stop, ref->t[ref->rows - 1], stop_t_tol, "%s: stop time within %g s", label,
+                stop_t_tol);
+    sx_test_abs(theta_end, c->theta_stop, STOP_THETA_TOL, "%s: the stop row's theta", label);
+    sx_test_abs(s.t_stop, r->t[r->rows - 1], 0.0, "%s: t_stop is the stop row's t", label);
+    sx_test_true(se.force <= force_tol && se.prism <= force_tol,
+                 "%s: the stop row's forces %g, prism_x %g of peak <= %g", label, se.force,
+                 se.prism, force_tol);
+    sx_test_true(se.position <= kin_tol && se.velocity <= kin_tol && se.acceleration <= kin_tol,
+                 "%s: the stop row's hinge x %g, v %g, a %g of peak <= %g", label, se.position,
+                 se.velocity, se.acceleration, kin_tol);
+    sx_test_true(s.stop_steps >= 1 && s.stop_steps <= STOP_STEPS_MAX,
+                 "%s: %ld steps located the stop", label, s.stop_steps);
     sx_test_true(s.energy_residual <= ENERGY_TOL, "%s: energy residual %g", label,
                  s.energy_residual);
     sx_test_true(s.max_violation <= VIOLATION_TOL, "%s: closure violation %g m", label,
@@ -88,16 +114,17 @@ int main(void)
 {
     sx_case c;
     load_case("paper.ini", &c);
-    check_case(&c, "paper", PAPER_THETA, PAPER_FORCE, PAPER_FORCE_OWN, PAPER_KINEMATICS);
+    check_case(&c, "paper", PAPER_THETA, PAPER_FORCE, PAPER_FORCE_OWN, PAPER_KINEMATICS,
+               PAPER_STOP_T);
     test_defaults_wrong();
     const char *cases[] = {"units-1.ini", "units-8.ini", "slider-mass.ini", "tip-load.ini",
                            "paper-omega0.ini", "springs-gravity.ini", "force-table.ini"};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         load_case(cases[i], &c);
-        check_case(&c, cases[i], TARGET_THETA, TARGET_FORCE, TARGET_FORCE, TARGET_FORCE);
+        check_case(&c, cases[i], TARGET_THETA, TARGET_FORCE, TARGET_FORCE, TARGET_FORCE, 1e-6);
     }
     load_case("paper.ini", &c);
     c.units = 6;
-    check_case(&c, "paper N = 6", TARGET_THETA, TARGET_FORCE, TARGET_FORCE, TARGET_FORCE);
+    check_case(&c, "paper N = 6", TARGET_THETA, TARGET_FORCE, TARGET_FORCE, TARGET_FORCE, 1e-6);
     return sx_test_summary("test_mujoco_runs");
 }
