@@ -59,7 +59,8 @@ cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topol
                                            : "1e-9 kg body on a slide joint, its weight cancelled");
     cJSON_AddStringToObject(set, "sampling",
                             "mj_forward at each step instant t_n; linear interpolation onto the "
-                            "grid; stop located linearly between steps");
+                            "grid; the stop row one step from the state before the crossing, refined "
+                            "to theta_stop");
     sx_summary_stop(o, s->stop_reason == SX_MUJOCO_STOP_THETA, s->t_stop, s->theta_stop,
                     s->omega_stop, s->delta_stop, r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");

@@ -40,7 +40,7 @@ check "ode dt 1e-3: theta_err = errors.csv's" \
 check "rk4 dt 4e-3: force_rel_err = errors-rk4.csv's" \
     test "$(csv "$out/work-precision.csv" force_rel_err 3)" = "$(csv "$out/errors-rk4.csv" force_rel 1)"
 check "progress lines of the rk4 runs" grep -q 'compare: rk4-dt0.004' "$tmp/stderr"
-check "Engines finding on stdout" grep -q '^Engines: cheapest run with the worst hinge force within 0.01 of its peak: RK4 (analytic EOM) dt' "$tmp/stdout"
+check "Engines finding on stdout" grep -Eq '^Engines: cheapest run with the worst hinge force within 0.01 of its peak: (RK4 \(analytic EOM\)|ODE) dt' "$tmp/stdout" # which is cheaper depends on the machine's load
 check "report.md: Engines section" grep -q '^## Engines' "$out/report.md"
 check "report.md: engine against engine" grep -q 'RK4 (analytic EOM) dt 0.001 s (B) vs ODE dt 0.001 s (A)' "$out/report.md"
 
