@@ -526,6 +526,7 @@ typedef struct sx_compare_study {
     sx_compare_check checks[16];
     int pass;               /* every check passed (no checks: pass) */
     double wall_time;       /* whole study, s */
+    char *external_notes;   /* report.md's paragraph on the --external run; NULL: none */
     /* results kept for the plots: reference and finest model run */
     sx_result *reference_result;
     sx_result *finest_result;

@@ -123,13 +123,59 @@ sx_status sx_compare_pool_run(const sx_case *c, const sx_topology *topo,
                                                             const sx_compare_study_options *opt),
                               char *err, size_t errlen);
 
-/* A foreign run directory (compare/external.c): read into *out (its own topology
- * checked against topo), info filled (label, t_stop, wall_time and steps from its
- * summary.json when it has them, else NaN and -1). Absent quantities are NaN columns:
- * every error computation of the study skips them. */
+/* A foreign run (compare/external.c): its rows on its own times (NaN in the columns it
+ * lacks), which columns it has, whether its last row is its stop instant, its columns
+ * of no name of ours, and its run info (label; t_stop NaN without a stop row; wall time
+ * and steps from its summary.json when it has them, else NaN and -1). */
+typedef struct sx_compare_external {
+    const sx_result *run;
+    sx_result *owned;           /* run when read from a directory */
+    unsigned char *present;     /* [sx_compare_columns(topo)] */
+    int has_stop_row;
+    char extra[1024];           /* "FILE: NAME, ..." */
+    sx_compare_run_info info;
+} sx_compare_external;
+
+/* Read DIR with the tolerant reader (sx_compare_foreign_read). SX_ERR_INPUT, one line
+ * naming the file: not a result directory, unreadable, columns of another unit count. */
 sx_status sx_compare_external_read(const char *dir, const char *label, const sx_topology *topo,
-                                   sx_result **out, sx_compare_run_info *info, char *err,
-                                   size_t errlen);
+                                   sx_compare_external *x, char *err, size_t errlen);
+
+/* A caller's result in memory (not copied) as the foreign run: the columns its first
+ * row has, its last row its stop instant. */
+sx_status sx_compare_external_of(const sx_result *r, const char *label, const sx_topology *topo,
+                                 sx_compare_external *x, char *err, size_t errlen);
+
+void sx_compare_external_free(sx_compare_external *x);
+
+/* How a foreign run was brought onto common times with a run of ours. */
+enum { SX_ALIGN_SAME = 0, SX_ALIGN_EXT_RESAMPLED = 1, SX_ALIGN_REF_RESAMPLED = 2 };
+typedef struct sx_compare_alignment {
+    int mode;          /* SAME: its regular rows on ref's sample times (no resampling);
+                        * EXT_RESAMPLED: another grid as fine as ref's: it is resampled
+                        * onto ref's regular times inside its span; REF_RESAMPLED: a
+                        * coarser grid: ref resampled onto its regular times */
+    double h_ref, h_ext; /* mean sample spacing of the regular rows, s */
+    size_t compared;   /* regular rows compared */
+    size_t left_out;   /* times outside the other run's span */
+    int stop_pair;     /* 1: the last rows of *a, *b are the two stop instants */
+    double estimate[SX_COMPARE_Q_COUNT]; /* the resampling's error estimate (sx_compare_resample)
+                                          * of the worst column per quantity; NaN: none */
+} sx_compare_alignment;
+
+/* ref (the reference or an engine's run, ending with its stop row) and x on common
+ * times: *a ref's values, *b x's, row k of both at the same time, the stop pair last
+ * when x flags its stop row. Resampling with GSL's cubic spline (sx_compare_resample). */
+sx_status sx_compare_external_align(const sx_result *ref, const sx_compare_external *x,
+                                    const sx_topology *topo, sx_result **a, sx_result **b,
+                                    sx_compare_alignment *al, char *err, size_t errlen);
+
+/* report.md's paragraph and table on the foreign run (malloc'ed markdown; NULL: out of
+ * memory): where it was read from, its columns (absent, partly there, extra), its stop
+ * row, its grid and how it was compared, its errors lv beside the resampling estimate. */
+char *sx_compare_external_notes(const sx_compare_external *x, const sx_compare_alignment *al,
+                                const sx_compare_level *lv, const sx_topology *topo,
+                                const char *dir);
 
 /* The run info of a foreign run r: label (NULL or empty: dir's last name, else
  * "external"), t_stop its last row's t, wall time, separation and energy NaN, steps -1. */

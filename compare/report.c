@@ -545,8 +545,18 @@ static void md_engines(const sx_compare_study *s, sx_text *b, int plots)
             char name[96], a[24], p[24], f[24], t[24];
             run_name(er, k, name, sizeof name);
             double us = lv->run.steps > 0 ? 1e6 * lv->run.wall_time / (double)lv->run.steps : NAN;
-            sx_text_printf(b, "| %s | %.3g | %ld | %.3g | %s | %s | %s | %s | %s |\n", name,
-                           lv->run.wall_time, lv->run.steps, us,
+            char wall[24] = "n/a", steps[24] = "n/a", usps[24] = "n/a"; /* an external run */
+            if (!isnan(lv->run.wall_time)) {
+                snprintf(wall, sizeof wall, "%.3g", lv->run.wall_time);
+            }
+            if (lv->run.steps >= 0) {
+                snprintf(steps, sizeof steps, "%ld", lv->run.steps);
+            }
+            if (!isnan(us)) {
+                snprintf(usps, sizeof usps, "%.3g", us);
+            }
+            sx_text_printf(b, "| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", name, wall,
+                           steps, usps,
                            fmt_e(lv->err[SX_COMPARE_Q_THETA].max_abs, a, sizeof a),
                            fmt_e(lv->err[SX_COMPARE_Q_POSITION].max_abs, p, sizeof p),
                            fmt_e(lv->err[SX_COMPARE_Q_FORCE].rel, f, sizeof f),
@@ -579,6 +589,9 @@ static void md_engines(const sx_compare_study *s, sx_text *b, int plots)
                            fmt_e(ea->levels[ea->finest].err[SX_COMPARE_Q_FORCE].rel, v[5], 24),
                            fmt_e(eb->levels[eb->finest].err[SX_COMPARE_Q_FORCE].rel, v[6], 24));
         }
+    }
+    if (s->external_notes != NULL) {
+        sx_text_printf(b, "\n%s", s->external_notes);
     }
     if (plots) {
         sx_text_printf(b, "\n![Work-precision](plots/work-precision.png)\n\n"

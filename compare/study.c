@@ -45,6 +45,7 @@ void sx_compare_study_destroy(sx_compare_study *s)
     sx_result_destroy(s->reference_result);
     sx_result_destroy(s->finest_result);
     sx_topology_destroy(s->topo);
+    free(s->external_notes);
     free(s);
 }
 
@@ -592,6 +593,51 @@ static sx_status level_errors(sx_compare_study *s, const sx_result *run, sx_comp
     return SX_OK;
 }
 
+/* The foreign run's errors against ref (the reference, or an engine's finest run) on
+ * common times (sx_compare_external_align): err over every compared row, err_grid
+ * (may be NULL) without the stop pair, stop_err (may be NULL) n/a without one. */
+static sx_status external_errors(const sx_result *ref, const sx_compare_external *x,
+                                 const sx_topology *topo, sx_compare_error *err,
+                                 sx_compare_error *err_grid, double *stop_err,
+                                 sx_compare_alignment *al, char *msg, size_t len)
+{
+    sx_result *a = NULL, *b = NULL;
+    sx_status st = sx_compare_external_align(ref, x, topo, &a, &b, al, msg, len);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_compare_diff d = {.matched = a->rows, .rows_a = a->rows, .rows_b = b->rows};
+    d.pair_a = malloc((a->rows + 1) * sizeof *d.pair_a);
+    d.pair_b = malloc((a->rows + 1) * sizeof *d.pair_b);
+    if (d.pair_a == NULL || d.pair_b == NULL) {
+        snprintf(msg, len, "out of memory");
+        st = SX_ERR_NOMEM;
+    }
+    for (size_t k = 0; st == SX_OK && k < a->rows; k++) {
+        d.pair_a[k] = d.pair_b[k] = k;
+    }
+    if (st == SX_OK) {
+        errors_over_run(a, b, topo, &d, d.matched, err, NULL, NULL);
+        if (err_grid != NULL) {
+            errors_over_run(a, b, topo, &d, d.matched - (size_t)al->stop_pair, err_grid, NULL,
+                            NULL);
+        }
+        double mag[SX_COMPARE_Q_COUNT];
+        int where[SX_COMPARE_Q_COUNT];
+        for (int q = 0; stop_err != NULL && q < SX_COMPARE_Q_COUNT; q++) {
+            stop_err[q] = NAN;
+        }
+        if (stop_err != NULL && al->stop_pair) {
+            pair_errors(a, a->rows - 1, b, b->rows - 1, topo, stop_err, mag, where);
+        }
+    }
+    free(d.pair_a);
+    free(d.pair_b);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+    return st;
+}
+
 /* Convergence between successive rungs of the primary, and Richardson from the model
  * alone. dt: the primary's settings. */
 static void convergence(sx_compare_study *s, sx_result *const *runs, const double *dt)
@@ -650,8 +696,10 @@ static void convergence(sx_compare_study *s, sx_result *const *runs, const doubl
     }
 }
 
-/* Engine against engine: the finest runs of every pair (b minus a). */
-static void engine_pairs(sx_compare_study *s, const sx_result *const *finest)
+/* Engine against engine: the finest runs of every pair (b minus a); x: the foreign run
+ * (the last engine, on common times with each engine's run) or NULL. */
+static void engine_pairs(sx_compare_study *s, const sx_result *const *finest,
+                         const sx_compare_external *x)
 {
     s->pair_count = 0;
     for (size_t a = 0; a < s->engine_count; a++) {
@@ -663,6 +711,17 @@ static void engine_pairs(sx_compare_study *s, const sx_result *const *finest)
                                 s->engines[a].levels[s->engines[a].finest].run.t_stop;
             sx_compare_diff *d = NULL;
             char msg[SX_ERRLEN];
+            if (x != NULL && s->engines[b].external) {
+                sx_compare_alignment al;
+                if (external_errors(finest[a], x, s->topo, p->err, NULL, NULL, &al, msg,
+                                    sizeof msg) != SX_OK) {
+                    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) { /* no common times: n/a */
+                        p->err[q] = (sx_compare_error){NAN, NAN, NAN, NAN, NAN, "n/a"};
+                    }
+                }
+                p->stop_time_diff = al.stop_pair ? p->stop_time_diff : NAN;
+                continue;
+            }
             if (match(finest[a], finest[b], s->topo, &d, msg, sizeof msg) != SX_OK) {
                 for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) { /* no common grid: n/a */
                     p->err[q] = (sx_compare_error){NAN, NAN, NAN, NAN, NAN, "n/a"};
@@ -705,7 +764,8 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     size_t njobs = 0;
     sx_compare_job *jobs = calloc(np * SX_COMPARE_MAX_LEVELS, sizeof *jobs);
     const sx_result *finest[SX_COMPARE_MAX_ENGINES + 1] = {NULL};
-    sx_result *external = NULL;
+    sx_compare_external xr;
+    memset(&xr, 0, sizeof xr);
     size_t job_of[SX_COMPARE_MAX_ENGINES][SX_COMPARE_MAX_LEVELS];
     if (s == NULL || jobs == NULL) {
         free(jobs);
@@ -752,23 +812,23 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     /* the foreign run first: a bad one fails before the engines run */
     sx_compare_engine_runs ext;
     memset(&ext, 0, sizeof ext);
-    const sx_result *ext_run = opt->external_result;
-    if (ext_run != NULL) {
-        sx_compare_external_info(ext_run, opt->external_label, NULL, &ext.levels[0].run);
+    if (opt->external_result != NULL) {
+        st = sx_compare_external_of(opt->external_result, opt->external_label, s->topo, &xr, err,
+                                    errlen);
     } else if (opt->external_dir != NULL) {
-        st = sx_compare_external_read(opt->external_dir, opt->external_label, s->topo, &external,
-                                      &ext.levels[0].run, err, errlen);
-        if (st != SX_OK) {
-            goto fail;
-        }
-        ext_run = external;
+        st = sx_compare_external_read(opt->external_dir, opt->external_label, s->topo, &xr, err,
+                                      errlen);
     }
-    if (ext_run != NULL) {
+    if (st != SX_OK) {
+        goto fail;
+    }
+    if (xr.run != NULL) {
         sx_compare_engine_runs *er = &ext;
         er->external = 1;
         er->count = 1;
         er->finest = 0;
         er->rungs[0].setting = NAN;
+        er->levels[0].run = xr.info;
         memcpy(er->name, er->levels[0].run.label, sizeof er->name); /* both 32 chars */
         memcpy(er->title, er->levels[0].run.label, sizeof er->title);
         snprintf(er->rungs[0].variant, sizeof er->rungs[0].variant, "external");
@@ -782,14 +842,19 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
             }
         }
         char msg[SX_ERRLEN];
-        st = level_errors(s, ext_run, &er->levels[0], 0, 0, msg, sizeof msg);
-        if (st != SX_OK) { /* resampling another grid: the tolerant reader's part */
-            snprintf(err, errlen, "--external %s: its rows must lie on the case's sample grid "
-                     "(every %g s) for now: %s",
-                     opt->external_dir ? opt->external_dir : er->name, c->sample_interval, msg);
-            st = SX_ERR_INPUT;
+        sx_compare_level *lv = &er->levels[0];
+        sx_compare_alignment al;
+        st = external_errors(s->reference_result, &xr, s->topo, lv->err, lv->err_grid,
+                             lv->stop_err, &al, msg, sizeof msg);
+        if (st != SX_OK) {
+            snprintf(err, errlen, "--external %s: %s",
+                     opt->external_dir ? opt->external_dir : er->name, msg);
+            st = st == SX_ERR_NOMEM ? st : SX_ERR_INPUT;
             goto fail;
         }
+        lv->stop_time_err = al.stop_pair ? lv->run.t_stop - s->reference.t_stop : NAN;
+        s->external_notes =
+            sx_compare_external_notes(&xr, &al, lv, s->topo, opt->external_dir);
     }
     /* The jobs, finest rung first and the engines interleaved: the long runs start
      * first, the workers end together. */
@@ -857,9 +922,9 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         finest[s->engine_count] = jobs[job_of[e][er->finest]].result;
         s->engine_count++;
     }
-    if (ext_run != NULL) { /* read and checked before the runs: last in the tables */
+    if (xr.run != NULL) { /* read and checked before the runs: last in the tables */
         s->engines[s->engine_count] = ext;
-        finest[s->engine_count++] = ext_run;
+        finest[s->engine_count++] = xr.run;
     }
     double dt[SX_COMPARE_MAX_LEVELS];
     sx_result *runs[SX_COMPARE_MAX_LEVELS];
@@ -868,7 +933,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         runs[k] = jobs[job_of[0][k]].result;
     }
     convergence(s, runs, dt);
-    engine_pairs(s, finest);
+    engine_pairs(s, finest, xr.run != NULL ? &xr : NULL);
     verdict(s);
     s->finest_result = runs[pp->count - 1];
     jobs[job_of[0][pp->count - 1]].result = NULL;
@@ -876,7 +941,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         sx_result_destroy(jobs[k].result);
     }
     free(jobs);
-    sx_result_destroy(external);
+    sx_compare_external_free(&xr);
     s->wall_time = sx_compare_seconds() - t_start;
     *out = s;
     return SX_OK;
@@ -885,7 +950,7 @@ fail:
         sx_result_destroy(jobs[k].result);
     }
     free(jobs);
-    sx_result_destroy(external);
+    sx_compare_external_free(&xr);
     sx_compare_study_destroy(s);
     return st;
 }

@@ -98,6 +98,11 @@ target_link_libraries(test_compare_engines PRIVATE sx_compare)
 target_include_directories(test_compare_engines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME compare.engines COMMAND test_compare_engines ${PROJECT_SOURCE_DIR}/data/cases/paper.ini
          ${CMAKE_CURRENT_BINARY_DIR}/engines-work)
+# compare --external with a foreign-style run (columns dropped, reordered, extra, comments,
+# another grid, no stop flag) against a direct computation; a coarser grid; bad DIRs
+add_test(NAME compare.external
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/external_test.sh
+                 $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
 # the CLI: --engines subsets, bad names and options (exit 2), --external, the report
 add_test(NAME compare.engines.cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_engines_test.sh

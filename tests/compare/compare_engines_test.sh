@@ -6,7 +6,8 @@
 # --external with one of the study's own runs (its row equals that run's), and the bad
 # input: an unknown engine, an engine named twice, --ladder for an engine not in the
 # study, --label without --external, a missing external directory, a foreign run of
-# another chain: exit 2 and one line naming the problem.
+# another chain: exit 2 and one line naming the problem; a foreign run on a coarser grid
+# is compared (external_test.sh has the foreign-style cases).
 set -u
 bin=$1
 cases=$2
@@ -73,11 +74,14 @@ bad "label of an engine" "--label: 'rk4' is an engine's name" --external "$out/o
 bad "missing external" "--external $tmp/nosuch" --external "$tmp/nosuch" --dt 2e-3
 "$bin" analytic "$cases/paper.ini" -o "$tmp/paper" -q >/dev/null 2>&1
 bad "external of another chain" "--external $tmp/paper: 4 units, the case has 1" --external "$tmp/paper" --dt 2e-3
-# a foreign run on another grid (1.5 ms): refused with a message until diff's reader resamples
+# a foreign run on another grid (1.5 ms, coarser): accepted since the tolerant reader and
+# the resampler (compared at its times, the reference resampled there: external_test.sh)
 sed 's/^\[run\]$/[run]\nsample_interval = 0.0015/' "$case" >"$tmp/grid.ini"
 "$bin" ode "$tmp/grid.ini" -o "$tmp/grid" --dt 5e-4 -q >/dev/null 2>&1
 check "the 1.5 ms run exists" test -f "$tmp/grid/trajectory.csv"
-bad "external on another grid" "its rows must lie on the case's sample grid (every 0.001 s)" \
-    --external "$tmp/grid" --dt 2e-3
+"$bin" compare "$case" -o "$tmp/gridcmp" --engines ode --dt 2e-3 --external "$tmp/grid" \
+    --no-plots --no-probe --no-audit -q >/dev/null 2>"$tmp/stderr"
+check "external on another grid: exit 0 or 1" test $? -le 1
+check "external on another grid: compared at its times" grep -q 'Grid: coarser than the reference' "$tmp/gridcmp/report.md"
 echo "compare_engines_test: $pass passed, $fail failed"
 test $fail = 0
