@@ -500,6 +500,15 @@ char *sx_compare_external_notes(const sx_compare_external *x, const sx_compare_a
                        num(lv->err[q].max_abs, e, sizeof e), num(lv->err[q].rel, r, sizeof r),
                        num(al->estimate[q], s, sizeof s), num(lv->stop_err[q], z, sizeof z));
     }
+    int zero = 0;
+    for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        zero |= al->estimate[q] == 0.0;
+    }
+    if (zero) {
+        sx_text_printf(&t, "\nAn estimate of 0: every compared time is a knot of the "
+                           "resampled run and of its every-other-row interpolant (their values "
+                           "are the run's own).\n");
+    }
     sx_text_printf(&t, "\n");
     free(all);
     if (t.failed) {

@@ -903,9 +903,16 @@ void sx_compare_study_print(const sx_compare_study *s, FILE *out)
             const sx_compare_engine_runs *er = &s->engines[e];
             for (size_t k = 0; k < er->count; k++) {
                 const sx_compare_level *lv = &er->levels[k];
-                fprintf(out, "%-28s %10.3f %10ld %12.3e %12.3e%s\n", lv->run.label,
-                        lv->run.wall_time, lv->run.steps, lv->err[SX_COMPARE_Q_THETA].max_abs,
-                        lv->err[SX_COMPARE_Q_FORCE].rel, wrong_motion(lv) ? "  wrong motion" : "");
+                char wall[24] = "n/a", steps[24] = "n/a"; /* an external run's may be unknown */
+                if (!isnan(lv->run.wall_time)) {
+                    snprintf(wall, sizeof wall, "%.3f", lv->run.wall_time);
+                }
+                if (lv->run.steps >= 0) {
+                    snprintf(steps, sizeof steps, "%ld", lv->run.steps);
+                }
+                fprintf(out, "%-28s %10s %10s %12.3e %12.3e%s\n", lv->run.label, wall, steps,
+                        lv->err[SX_COMPARE_Q_THETA].max_abs, lv->err[SX_COMPARE_Q_FORCE].rel,
+                        wrong_motion(lv) ? "  wrong motion" : "");
             }
         }
     }
