@@ -274,7 +274,7 @@ sx_status sx_compare_external_align(const sx_result *ref, const sx_compare_exter
             tt[m] = (double)j; /* x's row, ref's in idx */
             idx[m++] = i++;
         } else if (e->t[j] >= r_end - ALIGN_TOL) {
-            al->left_out++;
+            continue; /* after ref's stop: no time of ref there */
         } else {
             al->mode = al->h_ext > al->h_ref * (1.0 + 1e-6) ? SX_ALIGN_REF_RESAMPLED
                                                            : SX_ALIGN_EXT_RESAMPLED;
