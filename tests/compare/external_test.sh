@@ -7,7 +7,8 @@
 # (awk), the n/a quantities, the notes in report.md; a run on a coarser 1.5 ms grid:
 # compared at its own times with the reference resampled there, against the analytic
 # solution sampled at 1.5 ms by the solver itself; bad directories: exit 2, one line
-# naming the file.
+# naming the file. A run that flags its stop row and cost in a summary.json of its own:
+# the stop instants compared, its cost in work-precision.csv.
 set -u
 bin=$1
 cases=$2
@@ -84,6 +85,24 @@ check "report: the absent quantities" grep -q 'Absent (n/a in every table): omeg
 check "report: no stop flag" grep -q 'Stop row: none flagged' "$r"
 check "report: no cost" grep -q '| mytool (external) | n/a | n/a | n/a |' "$r"
 check "report: the resampling estimate beside theta's error" grep -q '^| theta (rad) | [0-9.e+-]* | [0-9.e+-]* | [0-9.e+-]* | n/a |$' "$r"
+
+# --- the same run whole, its stop row and cost flagged in a summary.json of its own
+g=$tmp/flagged
+mkdir -p "$g"
+awk -F, 'NR == 1 { print "t,theta"; next } { print $1 "," $2 }' "$tmp/fine/trajectory.csv" >"$g/trajectory.csv"
+tl=$(tail -1 "$g/trajectory.csv" | cut -d, -f1)
+printf '{"stop": {"t": %s}, "wall_time_s": {"solve": 0.25}, "steps": {"taken": 900}}\n' "$tl" >"$g/summary.json"
+"$bin" compare "$case" -o "$tmp/flag" --engines ode --dt 2e-3,1e-3 --external "$g" --label flagged \
+    --no-plots --no-probe --no-audit -q >/dev/null 2>"$tmp/stderr"
+check "flagged: exit 0 or 1 (got $?)" test $? -le 1
+ts=$(tail -1 "$tmp/flag/analytic/trajectory.csv" | cut -d, -f1)
+want=$(awk -v a="$tl" -v b="$ts" 'BEGIN { printf "%.17g", a - b }')
+check "flagged: stop_time_err $(csv "$tmp/flag/errors-flagged.csv" stop_time_err 1) = $want" \
+    near "$(csv "$tmp/flag/errors-flagged.csv" stop_time_err 1)" "$want" 1e-15
+check "flagged: its stop theta compared" test "$(csv "$tmp/flag/errors-flagged.csv" theta_stop_err 1)" != n/a
+check "flagged: its cost from its summary.json" \
+    test "$(csv "$tmp/flag/work-precision.csv" wall_s 3),$(csv "$tmp/flag/work-precision.csv" steps 3)" = "0.25,900"
+check "flagged: report says so" grep -q 'Stop row: its last row (t = [0-9.]* s) is flagged' "$tmp/flag/report.md"
 
 # --- a coarser grid (1.5 ms) with our stop row: the reference resampled onto its times
 with_sample 0.0015 >"$tmp/grid.ini"
