@@ -117,7 +117,7 @@ sx_status sx_compare_external_read(const char *dir, const char *label, const sx_
         return SX_ERR_NOMEM;
     }
     int units = sx_compare_foreign_units(dir);
-    if (units > 0 && units != topo->units) {
+    if (units > topo->units) { /* fewer is fine: a run with some units' columns */
         char file[4200];
         unit_file(dir, units, file, sizeof file);
         snprintf(err, errlen, "--external %s: %d units, the case has %d (%s names k_%d)", dir,

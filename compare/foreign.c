@@ -302,7 +302,7 @@ sx_status sx_compare_foreign_read(const char *dir, const sx_topology *topo, sx_r
     sx_result_destroy(own);
     sx_topology_destroy(own_topo);
     const int units = sx_compare_foreign_units(dir);
-    if (units > 0 && units != topo->units) {
+    if (units > topo->units) { /* fewer: a run with only some units' columns */
         snprintf(err, errlen, "%s: its columns name %d units (k_%d); expected %d", dir, units,
                  units, topo->units);
         free(all);

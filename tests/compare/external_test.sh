@@ -146,5 +146,13 @@ bad "a misspelt column" "$tmp/misspelt/hinges.csv:1: column 'i_12_vz'" "$tmp/mis
 cp -r "$f" "$tmp/two"
 sed -i '1s/i_12_x/k_2_x/' "$tmp/two/hinges.csv"
 bad "another unit count" "--external $tmp/two: 2 units, the case has 1 ($tmp/two/hinges.csv names k_2)" "$tmp/two"
+# a run with the columns of some units only (here unit 1 of a 2-unit case): compared on
+# what it has, never refused as "1 unit"
+sed 's/^units = 1$/units = 2/' "$case" >"$tmp/two-units.ini"
+"$bin" compare "$tmp/two-units.ini" -o "$tmp/partial" --engines ode --dt 2e-3 --external "$f" \
+    --label partial --no-plots -q >/dev/null 2>"$tmp/stderr"
+rc=$?
+check "some units' columns: exit 0 or 1 (got $rc; $(head -c 200 "$tmp/stderr"))" test $rc -le 1
+check "some units' columns: its theta compared" test "$(csv "$tmp/partial/errors-partial.csv" theta_max_abs 1)" != n/a
 echo "external_test: $pass passed, $fail failed"
 test $fail = 0

@@ -253,13 +253,21 @@ static void test_files(const sx_result *r1, const sx_result *r05, const sx_topol
                      "NaN where absent, the values where present");
     }
     sx_result_destroy(fr);
-    /* another unit count than the topology's is bad input */
+    /* a topology of more units than the run's columns name: read (a run may give some
+     * units' columns only), the other units' columns absent */
     sx_topology *t3 = sx_topology_create(3);
-    unsigned char *p3 = calloc(sx_compare_columns(t3, NULL), 1);
+    const size_t n3 = sx_compare_columns(t3, NULL);
+    unsigned char *p3 = calloc(n3, 1);
     sx_test_true(sx_compare_foreign_read(f, t3, &fr, p3, &stop, NULL, 0, err, sizeof err) ==
-                         SX_ERR_INPUT &&
-                     fr == NULL && strstr(err, "name 1 units (k_1); expected 3") != NULL,
-                 "units: %s", err);
+                         SX_OK && fr != NULL,
+                 "fewer units than the topology's: read (%s)", err);
+    size_t count3 = 0;
+    for (size_t c = 0; c < n3; c++) {
+        count3 += p3[c];
+    }
+    sx_test_true(count3 == 1 + 6, "the same seven columns present of 3 units' (%zu)", count3);
+    sx_result_destroy(fr);
+    fr = NULL;
     free(p3);
     sx_topology_destroy(t3);
     free(present);
