@@ -164,10 +164,11 @@ void sx_compare_engine_label(const sx_compare_engine *e, const char *variant, do
                              char *buf, size_t len)
 {
     const char *what = e->fixed_step ? "dt" : "acc";
-    if (strcmp(variant, e->main_variant) == 0) {
-        snprintf(buf, len, "%s-%s%g", e->name, what, setting);
-    } else {
-        snprintf(buf, len, "%s-%s-%s%g", e->name, variant, what, setting);
+    const int main = strcmp(variant, e->main_variant) == 0;
+    int n = main ? snprintf(buf, len, "%s-%s%g", e->name, what, setting)
+                 : snprintf(buf, len, "%s-%s-%s%g", e->name, variant, what, setting);
+    if (n < 0 || (size_t)n >= len) { /* names and settings are short; never seen */
+        buf[len - 1] = '\0';
     }
 }
 
