@@ -1,7 +1,53 @@
-/* main.c -- scissor-xval: a thin command-line layer over the libraries. */
+/* main.c -- scissor-xval: a thin command-line layer over the libraries.
+ *
+ * Two programs from these sources: scissor-xval-engines (SX_ENGINES_BUILT 1) runs every
+ * command; scissor-xval (0), the one users call, is the same without Simbody and MuJoCo
+ * and hands `simbody`, `mujoco` and `compare` (which runs every engine) to the engine
+ * build next to it by exec (same process, same signals, same exit status). The front end
+ * so starts without mapping and relocating Simbody's and MuJoCo's libraries (~11M
+ * cycles of the dynamic loader's, LD_DEBUG=statistics) for the commands that never use
+ * them. */
 #include "commands.h"
 
+#include <errno.h>
+#include <limits.h>
 #include <string.h>
+#include <unistd.h>
+
+#if !SX_ENGINES_BUILT
+/* Replace this process by scissor-xval-engines (the directory of /proc/self/exe) with the
+ * same arguments; returns (1) only if that fails. */
+static int exec_engine_build(char **argv)
+{
+    char self[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+        sx_cli_error("cannot find this program's directory: %s", strerror(errno));
+        return 1;
+    }
+    self[n] = '\0';
+    char *slash = strrchr(self, '/');
+    char path[PATH_MAX + 32];
+    snprintf(path, sizeof path, "%.*s/scissor-xval-engines", slash ? (int)(slash - self) : 1,
+             slash ? self : ".");
+    execv(path, argv);
+    sx_cli_error("%s: cannot run the engine build %s: %s", argv[1], path, strerror(errno));
+    return 1;
+}
+
+static int run_in_engine_build(int argc, char **argv)
+{
+    (void)argc;
+    return exec_engine_build(argv - 1); /* argv[0] is the command here */
+}
+#define SX_CMD_SIMBODY run_in_engine_build
+#define SX_CMD_MUJOCO run_in_engine_build
+#define SX_CMD_COMPARE run_in_engine_build
+#else
+#define SX_CMD_SIMBODY sx_cmd_simbody
+#define SX_CMD_MUJOCO sx_cmd_mujoco
+#define SX_CMD_COMPARE sx_cmd_compare
+#endif
 
 typedef struct command {
     const char *name;
@@ -13,13 +59,13 @@ typedef struct command {
 static const command commands[] = {
     {"analytic", sx_cmd_analytic, "solve a case with the influence-coefficient method"},
     {"ode", sx_cmd_ode, "solve a case with the ODE multibody model"},
-    {"simbody", sx_cmd_simbody, "solve a case with the Simbody multibody model"},
-    {"mujoco", sx_cmd_mujoco, "solve a case with the MuJoCo model"},
+    {"simbody", SX_CMD_SIMBODY, "solve a case with the Simbody multibody model"},
+    {"mujoco", SX_CMD_MUJOCO, "solve a case with the MuJoCo model"},
     {"clearance", sx_cmd_clearance, "pole interference and hinge clearance (libccd)"},
     {"sweep", sx_cmd_sweep, "run a parameter sweep (jobs, shards, resumable)"},
     {"merge", sx_cmd_merge, "join sweep results into one table"},
     {"diff", sx_cmd_diff, "compare two result directories column by column"},
-    {"compare", sx_cmd_compare, "run both models over a dt ladder and write the report"},
+    {"compare", SX_CMD_COMPARE, "run every engine over its ladder against the reference, report"},
 };
 #define COMMAND_COUNT (sizeof commands / sizeof commands[0])
 

@@ -133,7 +133,10 @@ sx_status sx_compare_engine_rk4(const sx_case *c, const sx_topology *topo, doubl
 }
 
 /* The registry. Adding an engine: its adapter (models.h) and one row here with its
- * default ladder. A row with run == NULL would be an engine not built into this binary. */
+ * default ladder. Simbody's and MuJoCo's adapters are weak references: NULL (the engine
+ * "not built into this binary") in a program that does not link sx_compare_engines. */
+#pragma weak sx_compare_model_simbody
+#pragma weak sx_compare_model_mujoco
 #define ODE_LADDER {{"world", 1e-3}, {"world", 5e-4}, {"world", 2.5e-4}, {"world", 1.25e-4}, \
                     {"world", 6.25e-5}, {"world", 3.125e-5}}
 const sx_compare_engine sx_compare_engines[] = {
