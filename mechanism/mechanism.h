@@ -389,6 +389,17 @@ int sx_result_peak_force(const sx_result *r, const sx_topology *topo, int *joint
  * accumulated, so both models agree). */
 double sx_sample_time(const sx_case *c, long k);
 
+/* n if x is within a relative 1e-9 of a whole number n >= 1, else 0. */
+double sx_whole_number(double x);
+
+/* The step rule of a fixed-step engine on the sample grid (ODE, MuJoCo, compare's
+ * ladders): dt divides the sample interval into whole steps or is a whole multiple of
+ * it (the sample instants fall on a fixed pattern of step instants), and the run needs
+ * at most max_steps steps up to t_end. SX_ERR_INPUT with a one-line "--dt: ..." message
+ * otherwise (the step count in it). */
+sx_status sx_fixed_step_check(const sx_case *c, double dt, double max_steps, char *err,
+                              size_t errlen);
+
 /* Write trajectory.csv, hinges.csv and forces.csv into dir (created if missing),
  * each to a temporary file renamed into place: plain CSV, one header line, every number
  * the shortest text that reads back exactly (sx_format_double). */

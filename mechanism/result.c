@@ -107,6 +107,38 @@ sx_status sx_result_append(sx_result *r, size_t *row)
     return SX_OK;
 }
 
+double sx_whole_number(double x)
+{
+    const double n = nearbyint(x);
+    return n >= 1.0 && fabs(x - n) <= 1e-9 * n ? n : 0.0;
+}
+
+sx_status sx_fixed_step_check(const sx_case *c, double dt, double max_steps, char *err,
+                              size_t errlen)
+{
+    if (!(dt > 0.0) || !isfinite(dt)) {
+        snprintf(err, errlen, "--dt: expected a positive step, got %g", dt);
+        return SX_ERR_INPUT;
+    }
+    const double steps = ceil(c->t_end / dt);
+    if (!(steps <= max_steps)) {
+        snprintf(err, errlen,
+                 "--dt: %g s needs %.3g steps up to t_end = %g s (at most %.0e); choose a "
+                 "larger step",
+                 dt, steps, c->t_end, max_steps);
+        return SX_ERR_INPUT;
+    }
+    if (sx_whole_number(c->sample_interval / dt) == 0.0 &&
+        sx_whole_number(dt / c->sample_interval) == 0.0) {
+        snprintf(err, errlen,
+                 "--dt: %g s does not divide the sample interval %g s into whole steps (nor "
+                 "is it a whole multiple of it)",
+                 dt, c->sample_interval);
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
+}
+
 double sx_sample_time(const sx_case *c, long k)
 {
     /* The double nearest the decimal k * interval: with interval = n / 10^p (n and 10^p

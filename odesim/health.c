@@ -5,35 +5,10 @@
 #include <math.h>
 #include <stdio.h>
 
-/* n if x is within a relative 1e-9 of a whole number n >= 1, else 0. */
-static double whole(double x)
-{
-    const double n = nearbyint(x);
-    return n >= 1.0 && fabs(x - n) <= 1e-9 * n ? n : 0.0;
-}
 
 sx_status sx_odesim_dt_check(const sx_case *c, double dt, char *err, size_t errlen)
 {
-    if (!(dt > 0.0) || !isfinite(dt)) {
-        snprintf(err, errlen, "--dt: expected a positive step, got %g", dt);
-        return SX_ERR_INPUT;
-    }
-    const double steps = ceil(c->t_end / dt);
-    if (!(steps <= SX_ODESIM_MAX_STEPS)) {
-        snprintf(err, errlen,
-                 "--dt: %g s needs %.3g steps up to t_end = %g s (at most %.0e); choose a "
-                 "larger step",
-                 dt, steps, c->t_end, SX_ODESIM_MAX_STEPS);
-        return SX_ERR_INPUT;
-    }
-    if (whole(c->sample_interval / dt) == 0.0 && whole(dt / c->sample_interval) == 0.0) {
-        snprintf(err, errlen,
-                 "--dt: %g s does not divide the sample interval %g s into whole steps (nor "
-                 "is it a whole multiple of it)",
-                 dt, c->sample_interval);
-        return SX_ERR_INPUT;
-    }
-    return SX_OK;
+    return sx_fixed_step_check(c, dt, SX_ODESIM_MAX_STEPS, err, errlen);
 }
 
 /* The largest step <= dt that satisfies the step rule. */
