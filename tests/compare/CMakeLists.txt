@@ -94,7 +94,7 @@ add_test(NAME compare.smooth-deployment
 # issue 13: the multi-engine study (ODE and the RK4 self-check): work-precision.csv
 # against the runs' files, the cheapest-run sentence, --external, jobs 1 vs 2
 add_executable(test_compare_engines test_engines.c)
-target_link_libraries(test_compare_engines PRIVATE sx_compare sx_compare_engines)
+target_link_libraries(test_compare_engines PRIVATE sx_compare)
 target_include_directories(test_compare_engines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME compare.engines COMMAND test_compare_engines ${PROJECT_SOURCE_DIR}/data/cases/paper.ini
          ${CMAKE_CURRENT_BINARY_DIR}/engines-work)
