@@ -454,8 +454,14 @@ static sx_status plan_ladder(const sx_case *c, const sx_compare_study_options *o
             p->rungs[k].setting = opt->dt[k];
         }
     } else {
-        p->count = e->rung_count;
-        memcpy(p->rungs, e->rungs, sizeof p->rungs);
+        /* the default ladder; the primary's is its convergence study: its main variant
+         * alone (MuJoCo's one run at its defaults joins only as a second engine) */
+        p->count = 0;
+        for (size_t k = 0; k < e->rung_count; k++) {
+            if (!primary || strcmp(e->rungs[k].variant, e->main_variant) == 0) {
+                p->rungs[p->count++] = e->rungs[k];
+            }
+        }
         what = "--ladder";
     }
     if (p->count < 1 || p->count > SX_COMPARE_MAX_LEVELS) {

@@ -83,5 +83,12 @@ check "the 1.5 ms run exists" test -f "$tmp/grid/trajectory.csv"
     --no-plots --no-probe --no-audit -q >/dev/null 2>"$tmp/stderr"
 check "external on another grid: exit 0 or 1" test $? -le 1
 check "external on another grid: compared at its times" grep -q 'Grid: coarser than the reference' "$tmp/gridcmp/report.md"
+# MuJoCo as the primary engine: its convergence ladder is its main variant (rk4) alone,
+# decreasing; the one run at its defaults is not part of it (it joins as a second engine)
+"$bin" compare "$cases/units-1.ini" -o "$tmp/mjfirst" --engines mujoco --no-plots --no-probe \
+    --no-audit -q >/dev/null 2>"$tmp/stderr"
+rc=$?
+check "mujoco first: exit 0 or 1 (got $rc: $(head -c 200 "$tmp/stderr"))" test $rc -le 1
+check "mujoco first: rk4 rungs only" test "$(cut -d, -f7 "$tmp/mjfirst/work-precision.csv" | sed 1d | sort -u)" = rk4
 echo "compare_engines_test: $pass passed, $fail failed"
 test $fail = 0
