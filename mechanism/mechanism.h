@@ -336,6 +336,15 @@ void sx_result_destroy(sx_result *r); /* NULL is a no-op */
 sx_status sx_result_reserve(sx_result *r, size_t rows);
 /* Append a zeroed row; returns SX_ERR_NOMEM on failure. *row gets its index. */
 sx_status sx_result_append(sx_result *r, size_t *row);
+/* The values of one row, as an engine has them (hinges: point_count * SX_HINGE_FIELDS in
+ * point order, forces: joint_count * 2 in joint order, docs/model.md convention). */
+typedef struct sx_row_values {
+    double t, theta, omega, delta, prism_x, drive_force;
+    const double *hinges, *forces;
+} sx_row_values;
+/* Append a row with these values and its base wrench (sx_result_base_from_row). */
+sx_status sx_result_append_values(sx_result *r, const sx_topology *topo,
+                                  const sx_row_values *v);
 static inline double *sx_result_hinge(const sx_result *r, size_t row, int point)
 {
     return r->hinge + ((row * (size_t)r->point_count) + (size_t)point) * SX_HINGE_FIELDS;

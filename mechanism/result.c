@@ -107,6 +107,26 @@ sx_status sx_result_append(sx_result *r, size_t *row)
     return SX_OK;
 }
 
+sx_status sx_result_append_values(sx_result *r, const sx_topology *topo, const sx_row_values *v)
+{
+    size_t k;
+    sx_status st = sx_result_append(r, &k);
+    if (st != SX_OK) {
+        return st;
+    }
+    r->t[k] = v->t;
+    r->theta[k] = v->theta;
+    r->omega[k] = v->omega;
+    r->delta[k] = v->delta;
+    r->prism_x[k] = v->prism_x;
+    r->drive_force[k] = v->drive_force;
+    memcpy(sx_result_hinge(r, k, 0), v->hinges,
+           (size_t)topo->point_count * SX_HINGE_FIELDS * sizeof(double));
+    memcpy(sx_result_force(r, k, 0), v->forces, (size_t)topo->joint_count * 2 * sizeof(double));
+    sx_result_base_from_row(r, topo, k); /* from j_11, prism_x, the drive, K0's y */
+    return SX_OK;
+}
+
 double sx_whole_number(double x)
 {
     const double n = nearbyint(x);

@@ -311,23 +311,15 @@ static sx_status emit(const run_state *rs, sx_result *out, const double *a, cons
     for (size_t i = 0; i < rs->row_len; i++) {
         scratch[i] = a[i] + f * (b[i] - a[i]);
     }
-    size_t k;
-    sx_status st = sx_result_append(out, &k);
-    if (st != SX_OK) {
-        return st;
-    }
-    out->t[k] = t;
-    out->theta[k] = scratch[ROW_THETA];
-    out->omega[k] = scratch[ROW_OMEGA];
-    out->delta[k] = scratch[ROW_DELTA];
-    out->prism_x[k] = scratch[ROW_PRISM_X];
-    out->drive_force[k] = scratch[ROW_DRIVE];
-    memcpy(sx_result_hinge(out, k, 0), scratch + rs->hinge_off,
-           (size_t)rs->topo->point_count * SX_HINGE_FIELDS * sizeof(double));
-    memcpy(sx_result_force(out, k, 0), scratch + rs->force_off,
-           (size_t)rs->topo->joint_count * 2 * sizeof(double));
-    sx_result_base_from_row(out, rs->topo, k);
-    return SX_OK;
+    const sx_row_values v = {.t = t,
+                             .theta = scratch[ROW_THETA],
+                             .omega = scratch[ROW_OMEGA],
+                             .delta = scratch[ROW_DELTA],
+                             .prism_x = scratch[ROW_PRISM_X],
+                             .drive_force = scratch[ROW_DRIVE],
+                             .hinges = scratch + rs->hinge_off,
+                             .forces = scratch + rs->force_off};
+    return sx_result_append_values(out, rs->topo, &v);
 }
 
 /* The closures hold at the start within this (the built geometry is exact to rounding). */
