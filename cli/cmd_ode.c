@@ -134,12 +134,9 @@ int sx_cmd_ode(int argc, char **argv)
         sx_cli_error("ode %s: %s", case_path, err);
         return 2;
     }
-    if (!co.no_write && (rc = sx_cli_output_ready(dir)) != 0) {
-        return rc;
-    }
     sx_topology *topo;
     sx_result *res;
-    if ((rc = sx_cli_run_buffers(&c, &topo, &res)) != 0) {
+    if ((rc = sx_cli_run_buffers(&co, &c, &topo, &res)) != 0) {
         return rc;
     }
     sx_odesim_stats stats;

@@ -73,9 +73,12 @@ int sx_cli_usage_exit(int ch, void (*usage)(FILE *out));
 const char *sx_cli_case_operand(int argc, char **argv, const char *command,
                                 void (*usage)(FILE *out));
 
-/* A model run's topology and result buffers for case c; 0, or 1 with "out of memory"
- * printed (nothing left allocated). */
-int sx_cli_run_buffers(const sx_case *c, sx_topology **topo, sx_result **res);
+/* The start of a model run once its case is checked: the output directory co->output
+ * ready (sx_cli_output_ready; skipped with --no-write), then the topology and result
+ * buffers for case c. 0, or the exit code with the message printed (nothing left
+ * allocated). */
+int sx_cli_run_buffers(const sx_cli_common *co, const sx_case *c, sx_topology **topo,
+                       sx_result **res);
 
 struct cJSON;
 /* Write a model run into dir: trajectory.csv, hinges.csv, forces.csv, then summary

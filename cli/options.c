@@ -82,8 +82,15 @@ const char *sx_cli_case_operand(int argc, char **argv, const char *command,
     return argv[optind];
 }
 
-int sx_cli_run_buffers(const sx_case *c, sx_topology **topo, sx_result **res)
+int sx_cli_run_buffers(const sx_cli_common *co, const sx_case *c, sx_topology **topo,
+                       sx_result **res)
 {
+    *topo = NULL;
+    *res = NULL;
+    int rc;
+    if (!co->no_write && (rc = sx_cli_output_ready(co->output)) != 0) {
+        return rc;
+    }
     *topo = sx_topology_create(c->units);
     *res = *topo != NULL ? sx_result_create(*topo) : NULL;
     if (*res == NULL) {
