@@ -95,7 +95,17 @@ sx_status sx_atomic_open(sx_atomic_file *af, const char *dir, const char *name, 
         snprintf(err, errlen, "%s: cannot create file: %s", af->final, strerror(errno));
         return SX_ERR_IO;
     }
-    fchmod(fd, 0644);
+    /* mkstemp creates 0600; a result file gets what open(2) would give: 0666 less the
+     * umask (umask(2) reads it only by setting it: set and restored at once) */
+    const mode_t mask = umask(022);
+    umask(mask);
+    if (fchmod(fd, 0666 & ~mask) != 0) {
+        const int saved = errno;
+        close(fd);
+        unlink(af->tmp);
+        snprintf(err, errlen, "%s: cannot set the file mode: %s", af->final, strerror(saved));
+        return SX_ERR_IO;
+    }
     af->f = fdopen(fd, "w");
     if (af->f == NULL) {
         close(fd);
@@ -148,20 +158,50 @@ sx_status sx_atomic_close(sx_atomic_file *af, char *err, size_t errlen)
 
 sx_status sx_atomic_rename(sx_atomic_file *af, char *err, size_t errlen)
 {
-    /* A previous result is unlinked first, not renamed over: on ext4, renaming over a
-     * file starts the new file's writeback (auto_da_alloc), and freeing the old one
-     * then waits for that of the last run (~35 ms for the paper case's CSVs on this VM;
-     * an unlinked file's dirty pages are only dropped). For an instant the name is
-     * missing; it never names a partial file. */
-    struct stat sb;
-    if (!af->direct && lstat(af->final, &sb) == 0 && S_ISREG(sb.st_mode)) {
-        unlink(af->final);
+    if (af->direct) {
+        return SX_OK;
     }
-    if (!af->direct && rename(af->tmp, af->final) != 0) {
+    /* A previous result is first renamed aside (to a fresh name beside it), then the new
+     * file is renamed onto the free name and only then is the old one unlinked; a failed
+     * rename puts the old one back, so a previous result is never lost. Not renaming over
+     * it keeps ext4 from starting the new file's writeback (auto_da_alloc, which made the
+     * unlink of the replaced file wait ~35 ms for the paper case's CSVs on this VM); an
+     * unlinked file's dirty pages are only dropped. For an instant the name is missing;
+     * it never names a partial file. */
+    char aside[sizeof af->tmp];
+    int have_aside = 0;
+    struct stat sb;
+    if (lstat(af->final, &sb) == 0 && S_ISREG(sb.st_mode)) {
+        /* the temporary name with its random part, and ".old": unique in the directory */
+        if (snprintf(aside, sizeof aside, "%s.old", af->tmp) >= (int)sizeof aside) {
+            unlink(af->tmp);
+            snprintf(err, errlen, "%s: path too long", af->final);
+            return SX_ERR_IO;
+        }
+        if (rename(af->final, aside) != 0) {
+            const int saved = errno;
+            unlink(af->tmp);
+            snprintf(err, errlen, "%s: cannot move the previous file aside: %s", af->final,
+                     strerror(saved));
+            return SX_ERR_IO;
+        }
+        have_aside = 1;
+    }
+    if (rename(af->tmp, af->final) != 0) {
         const int saved = errno;
         unlink(af->tmp);
-        snprintf(err, errlen, "%s: cannot rename into place: %s", af->final, strerror(saved));
+        if (have_aside && rename(aside, af->final) != 0) {
+            snprintf(err, errlen,
+                     "%s: cannot rename into place: %s; the previous file is kept as %s",
+                     af->final, strerror(saved), aside);
+            return SX_ERR_IO;
+        }
+        snprintf(err, errlen, "%s: cannot rename into place: %s (the previous file is kept)",
+                 af->final, strerror(saved));
         return SX_ERR_IO;
+    }
+    if (have_aside) {
+        unlink(aside);
     }
     return SX_OK;
 }
