@@ -11,11 +11,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define ENERGY_TOL 1e-9      /* relative: the energy balance from the rows */
-#define STATIC_DRIFT_TOL 1e-9 /* rad: the spring-held case stays put */
-#define REPLAY_TOL 1e-9      /* rad: the replays, Richardson-extrapolated, vs the motion */
-#define BASE_TOL 1e-9        /* relative to the peak: base wrench vs momentum (accelerations) */
-#define BASE_FD_TOL 1e-4     /* relative to the peak: vs finite differences of the momentum */
+#define ENERGY_TOL 1e-13     /* relative: the energy balance from the rows (1.1e-14 measured) */
+#define STATIC_DRIFT_TOL 4e-10 /* rad: the spring-held case stays put (3.7e-11 measured) */
+#define REPLAY_TOL 5e-11     /* rad: the replays, Richardson-extrapolated, vs the motion
+                              * (5.2e-12 measured) */
+#define BASE_TOL 2e-13       /* relative to the peak: base wrench vs momentum (accelerations;
+                              * 2.1e-14 measured) */
+#define BASE_FD_TOL 1e-4     /* relative to the peak: vs finite differences of the momentum
+                              * (1.2e-5 measured: the differences' own O(h^2)) */
 
 static void paper_case(sx_case *c)
 {
@@ -188,12 +191,12 @@ static void check_equilibrium(void)
         drift = fmax(drift, fabs(r->theta[k] - theta));
     }
     sx_test_true(drift <= STATIC_DRIFT_TOL, "spring-held equilibrium: drift %.3g rad", drift);
-    sx_test_true(fabs(stats.omega_stop) < 1e-8, "at rest: omega %.3g", stats.omega_stop);
+    sx_test_true(fabs(stats.omega_stop) < 2e-9, "at rest: omega %.3g (2.0e-10 measured)", stats.omega_stop);
     double *glob = calloc((size_t)(2 * topo->joint_count), sizeof *glob);
     double prism = 0.0, drive = 0.0;
     sx_test_newton_euler_at(&c, topo, 0.0, theta, 0.0, 0.0, glob, &prism, &drive);
     for (int j = 0; j < 2 * topo->joint_count; j++) {
-        sx_test_abs(sx_result_force(r, r->rows - 1, 0)[j], glob[j], 1e-6,
+        sx_test_abs(sx_result_force(r, r->rows - 1, 0)[j], glob[j], 2e-8, /* 2.4e-9 N measured */
                     "static %s_f%c vs the global solve", topo->joints[j / 2].name,
                     j % 2 ? 'y' : 'x');
     }
@@ -321,7 +324,8 @@ static void check_replay(void)
                  "order %.3f", order);
     sx_test_true(extrapolated <= REPLAY_TOL, "Richardson of the 1 ms and 0.5 ms replays: theta "
                  "within %.3g rad", extrapolated);
-    sx_test_true(e_avg <= 1e-6, "1 ms table of mean-preserving node values run forward: "
+    sx_test_true(e_avg <= 3e-10, "1 ms table of mean-preserving node values run forward "
+                 "(2.8e-11 measured): "
                  "theta within %.3g rad", e_avg);
     printf("replay: 1 ms table %.3g rad, 0.5 ms %.3g rad (order %.3f), extrapolated %.3g rad; "
            "1 ms mean-preserving table %.3g rad\n",
@@ -471,7 +475,8 @@ static void check_kink(void)
                  "both end at t_end");
     sx_test_abs(whole.theta_stop, second.theta_stop, 1e-13, "kinked table vs the two pieces: "
                 "theta at t = 1 s (%.3g apart)", whole.theta_stop - second.theta_stop);
-    sx_test_abs(whole.omega_stop, second.omega_stop, 1e-9 * fabs(second.omega_stop),
+    sx_test_abs(whole.omega_stop, second.omega_stop, 3e-14 * fabs(second.omega_stop),
+                /* 2.4e-15 relative measured */
                 "kinked table vs the two pieces: omega at t = 1 s");
     sx_test_true(whole.failed_steps == 0, "no rejected step at the kink (%ld)", whole.failed_steps);
     printf("kink: theta %.3g rad, omega %.3g rad/s from the two pieces; %ld steps, %ld rejected\n",

@@ -7,11 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define ENERGY_TOL 1e-9     /* relative: work of the loads = kinetic energy gained */
+#define ENERGY_TOL 5e-14    /* relative: work of the loads = kinetic energy gained (4.5e-15
+                            * measured, units-8) */
 #define EVENT_THETA_TOL 1e-13 /* rad: theta at the stop row vs theta_stop */
 #define EVENT_TIME_TOL 1e-12  /* s: event residual / |omega| */
-#define STATIC_DRIFT_TOL 1e-12 /* rad: the equilibrium case stays put */
-#define STATIC_FORCE_TOL 1e-9  /* N: statics forces, 40 N loads */
+#define STATIC_DRIFT_TOL 1e-15 /* rad: the equilibrium case stays put (exactly, measured) */
+#define STATIC_FORCE_TOL 1e-12 /* N: statics forces, 40 N loads (1.2e-13 measured) */
 
 static void load_case(const char *name, sx_case *c)
 {
