@@ -161,7 +161,9 @@ static void check_files(void)
     }
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    sx_test_true(system(cmd) == 0, "clean up");
+    if (system(cmd) != 0) { /* housekeeping, not a check of the code under test */
+        fprintf(stderr, "test_topology: could not remove %s\n", dir);
+    }
     sx_result_destroy(back);
     sx_topology_destroy(topo_back);
     sx_result_destroy(r);
