@@ -560,8 +560,9 @@ static sx_status check_mechanism_load(const sx_case *c, const parse_state *s, co
                  "missing; expected exactly one of pole_mass or pole_density");
         }
     }
-    if (!(c->units >= 1 && c->units <= 4096)) {
-        FAIL("mechanism", "units", "expected an integer from 1 to 4096, got %d", c->units);
+    if (!(c->units >= 1 && c->units <= SX_UNITS_MAX)) {
+        FAIL("mechanism", "units", "expected an integer from 1 to %d, got %d", SX_UNITS_MAX,
+             c->units);
     }
     if (!(c->pole_length > 0.0)) {
         FAIL("mechanism", "pole_length", "expected a length > 0 m, got %s",

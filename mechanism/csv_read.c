@@ -4,9 +4,11 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 typedef struct csv_table {
     char path[4096];
@@ -30,12 +32,22 @@ static void csv_free(csv_table *t)
     memset(t, 0, sizeof *t);
 }
 
-static char *read_all(const char *path, char *err, size_t errlen)
+/* The whole file as a NUL-terminated string in *text. A file that cannot be opened or
+ * holds a NUL byte is bad input; a read error is an I/O error and an allocation failure
+ * is out of memory (exit 1, not 2: the file may be fine). */
+static sx_status read_all(const char *path, char **text, char *err, size_t errlen)
 {
+    *text = NULL;
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
         snprintf(err, errlen, "%s:0: cannot open: %s", path, strerror(errno));
-        return NULL;
+        return SX_ERR_INPUT;
+    }
+    struct stat sb;
+    if (fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        fclose(f);
+        snprintf(err, errlen, "%s:0: is a directory; expected a CSV file", path);
+        return SX_ERR_INPUT;
     }
     size_t cap = 1 << 16, len = 0;
     char *buf = malloc(cap);
@@ -45,29 +57,34 @@ static char *read_all(const char *path, char *err, size_t errlen)
         if (len + 1 < cap) {
             break;
         }
-        cap *= 2;
-        char *nb = realloc(buf, cap);
+        char *nb = cap <= SIZE_MAX / 2 ? realloc(buf, 2 * cap) : NULL;
         if (nb == NULL) {
             free(buf);
             buf = NULL;
         } else {
             buf = nb;
+            cap *= 2;
         }
     }
-    int bad = ferror(f);
+    const int read_errno = ferror(f) ? (errno ? errno : EIO) : 0;
     fclose(f);
-    if (buf == NULL || bad) {
+    if (buf == NULL) {
+        snprintf(err, errlen, "%s: out of memory reading %zu bytes", path, cap);
+        return SX_ERR_NOMEM;
+    }
+    if (read_errno != 0) {
         free(buf);
-        snprintf(err, errlen, "%s:0: read failed", path);
-        return NULL;
+        snprintf(err, errlen, "%s: read failed: %s", path, strerror(read_errno));
+        return SX_ERR_IO;
     }
     if (memchr(buf, '\0', len) != NULL) {
         free(buf);
         snprintf(err, errlen, "%s:0: contains a NUL byte; expected a text CSV file", path);
-        return NULL;
+        return SX_ERR_INPUT;
     }
     buf[len] = '\0';
-    return buf;
+    *text = buf;
+    return SX_OK;
 }
 
 /* Parse a CSV of numbers with one header line. Blank lines are refused, a trailing
@@ -76,11 +93,11 @@ static sx_status csv_read(const char *path, csv_table *t, char *err, size_t errl
 {
     memset(t, 0, sizeof *t);
     snprintf(t->path, sizeof t->path, "%s", path);
-    char *text = read_all(path, err, errlen);
-    if (text == NULL) {
-        return SX_ERR_INPUT;
+    char *text = NULL;
+    sx_status st = read_all(path, &text, err, errlen);
+    if (st != SX_OK) {
+        return st;
     }
-    sx_status st = SX_OK;
     char *save = NULL;
     int line = 0;
     size_t cap = 0;
@@ -130,7 +147,9 @@ static sx_status csv_read(const char *path, csv_table *t, char *err, size_t errl
         }
         if (t->rows == cap) {
             cap = cap ? 2 * cap : 256;
-            double *v = realloc(t->values, cap * (size_t)t->cols * sizeof *v);
+            /* the size product checked: cols can be anything a header line holds */
+            const int fits = cap <= SIZE_MAX / sizeof(double) / (size_t)t->cols;
+            double *v = fits ? realloc(t->values, cap * (size_t)t->cols * sizeof *v) : NULL;
             if (v != NULL) {
                 t->values = v;
             }
@@ -180,7 +199,8 @@ static sx_status csv_read(const char *path, csv_table *t, char *err, size_t errl
         st = SX_ERR_INPUT;
     }
     if (st == SX_ERR_NOMEM) {
-        snprintf(err, errlen, "%s: out of memory", path);
+        snprintf(err, errlen, "%s:%d: out of memory (%zu rows of %d columns)", path, line,
+                 t->rows, t->cols);
     }
     free(text);
     if (st != SX_OK) {
@@ -227,6 +247,12 @@ sx_status sx_result_read(const char *dir, sx_result **out, sx_topology **topo_ou
         goto done;
     }
     int units = (hcols / 6 - 2) / 3;
+    if (units > SX_UNITS_MAX) {
+        snprintf(err, errlen, "%s:1: %d columns: %d units; expected at most %d", tab[1].path,
+                 tab[1].cols, units, SX_UNITS_MAX);
+        st = SX_ERR_INPUT;
+        goto done;
+    }
     topo = sx_topology_create(units);
     r = topo ? sx_result_create(topo) : NULL;
     if (r == NULL) {

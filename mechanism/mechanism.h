@@ -109,13 +109,16 @@ typedef enum sx_motion_profile {
 
 #define SX_FORCE_TABLE_MAX 8192 /* rows of a force table */
 
+/* The largest chain a case file or a result directory may describe. */
+#define SX_UNITS_MAX 4096
+
 /* The case: every key of the INI file, in SI units, angles in rad.
  * Invariants after sx_case_read: all values finite and in range (see README). */
 typedef struct sx_case {
     char path[512]; /* file it came from, for messages */
 
     /* [mechanism] */
-    int units;            /* N >= 1 */
+    int units;            /* 1 <= N <= SX_UNITS_MAX */
     double pole_length;   /* l > 0 */
     double pole_radius;   /* r > 0, 2r < l */
     double pole_mass;     /* m > 0 (given, or from pole_density) */
