@@ -6,6 +6,7 @@
 #include <cjson/cJSON.h>
 #include <getopt.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -125,8 +126,10 @@ int sx_cmd_analytic(int argc, char **argv)
         return code;
     }
     /* the case file's ranges hold on the command line too */
-    if ((tolerance > 0.0 && sx_cli_case_value(&c, "--tolerance", &c.tolerance, tolerance)) ||
-        (rk4_step > 0.0 && sx_cli_case_value(&c, "--rk4-step", &c.rk4_step, rk4_step))) {
+    if ((tolerance > 0.0 &&
+         sx_cli_case_value(&c, "--tolerance", offsetof(sx_case, tolerance), tolerance)) ||
+        (rk4_step > 0.0 &&
+         sx_cli_case_value(&c, "--rk4-step", offsetof(sx_case, rk4_step), rk4_step))) {
         return 2;
     }
     sx_analytic_options opt = sx_analytic_default_options(&c);

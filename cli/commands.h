@@ -56,9 +56,10 @@ int sx_cli_next_option(int argc, char **argv, const char *shortopts,
  * missing file, a directory, a bad key. */
 int sx_cli_read_case(const char *path, sx_case *c);
 
-/* Set a case field (a member of *c) from the command line with the case file's range
- * (sx_case_validate); 0, or 2 with "OPTION: expected ..." printed. */
-int sx_cli_case_value(sx_case *c, const char *option, double *field, double value);
+/* Set the double at offset (offsetof(sx_case, member)) of *c from the command line with
+ * the case file's range (sx_case_validate); 0, or 2 with "OPTION: expected ..." printed
+ * and *c unchanged. */
+int sx_cli_case_value(sx_case *c, const char *option, size_t offset, double value);
 
 /* Create the output directory and check that a file can be created in it, before the
  * work; 0, or 1 with the message printed. */

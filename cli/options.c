@@ -131,18 +131,21 @@ int sx_cli_read_case(const char *path, sx_case *c)
     return 0;
 }
 
-int sx_cli_case_value(sx_case *c, const char *option, double *field, double value)
+int sx_cli_case_value(sx_case *c, const char *option, size_t offset, double value)
 {
-    sx_case trial = *c;
-    *(double *)((char *)&trial + ((char *)field - (char *)c)) = value;
+    /* set in place and validated; the old value back on failure (no copy of the case,
+     * ~132 KB with its force table) */
+    double *field = (double *)((char *)c + offset);
+    const double old = *field;
+    *field = value;
     char err[SX_ERRLEN];
-    if (sx_case_validate(&trial, err, sizeof err) != SX_OK) {
+    if (sx_case_validate(c, err, sizeof err) != SX_OK) {
+        *field = old;
         /* the case's message "FILE:LINE: key: expected ..." without its location */
         const char *what = strstr(err, ": expected");
         sx_cli_error("%s: %s", option, what != NULL ? what + 2 : err);
         return 2;
     }
-    *field = value;
     return 0;
 }
 
