@@ -4,6 +4,7 @@
 #include "mechanism.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -45,6 +46,9 @@ enum { HUGE_PAGE = 1 << 21, HUGE_MIN = 1 << 18 };
 
 static int grow(double **p, size_t old, size_t count)
 {
+    if (count > (SIZE_MAX - HUGE_PAGE) / sizeof **p) {
+        return 0; /* the byte count (and its rounding to huge pages) would overflow */
+    }
     const size_t bytes = count * sizeof **p;
 #ifdef MADV_HUGEPAGE
     if (bytes >= HUGE_MIN) {
@@ -80,6 +84,9 @@ sx_status sx_result_reserve(sx_result *r, size_t rows)
     size_t hp = (size_t)r->point_count * SX_HINGE_FIELDS;
     size_t fj = (size_t)r->joint_count * 2;
     const size_t n = r->rows;
+    if (cap > SIZE_MAX / (hp > fj ? hp : fj)) { /* the widest table; base has 3 < hp */
+        return SX_ERR_NOMEM; /* rows x columns would overflow size_t */
+    }
     if (!grow(&r->t, n, cap) || !grow(&r->theta, n, cap) || !grow(&r->omega, n, cap) ||
         !grow(&r->delta, n, cap) || !grow(&r->hinge, n * hp, cap * hp) ||
         !grow(&r->force, n * fj, cap * fj) || !grow(&r->prism_x, n, cap) ||
