@@ -30,4 +30,24 @@ const sx_clearance_sample *sx_clearance_cached_sweep(const sx_clearance_model *m
 void sx_clearance_cache_sweep(sx_clearance_model *m, const sx_clearance_sample *rows,
                               size_t samples, const sx_clearance_range *range);
 
+/* Pairs interfering at theta or within tol of touching (every pair, not one per class):
+ * their number, the lowest max of them ascending in pairs (the limiting pairs). */
+int sx_clearance_touching_pairs(sx_clearance_model *m, double theta, double tol, int *pairs,
+                                int max);
+
+/* SX_OK, or the first allocation failure met inside a broad phase (sticky): the sweeps
+ * return it. */
+sx_status sx_clearance_failure(const sx_clearance_model *m);
+
+/* The reference path, for tests: with on, every query loops over all pairs in index
+ * order and takes the congruence classes from the first version's numerical test (one
+ * motion carries a pair onto an earlier one at three angles), O(P^2) time and O(P)
+ * memory for P pairs: small chains only (N = 16: 3e3 pairs). Off (the default): the
+ * broad phase and the classes from the chain's structure. */
+sx_status sx_clearance_set_all_pairs(sx_clearance_model *m, int on);
+
+/* The class of a pair: its lowest pair and the number of pairs in it (the reference
+ * path's when on). */
+void sx_clearance_pair_class(sx_clearance_model *m, int pair, int *rep, int *size);
+
 #endif

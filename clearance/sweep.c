@@ -38,28 +38,8 @@ static void limiting_pairs(sx_clearance_model *m, double bad, int *first, int *t
     }
     /* the pairs interfering there, and those within the tie tolerance of touching
      * (mirror images differ by rounding only) */
-    sx_clearance_place(m, bad);
-    for (int p = 0; p < sx_clearance_pair_count(m); p++) {
-        int a, b;
-        sx_clearance_pair(m, p, &a, &b);
-        const sx_clearance_solid *sa = sx_clearance_solid_get(m, a);
-        const sx_clearance_solid *sb = sx_clearance_solid_get(m, b);
-        double lower = sx_clearance_lower_bound(sa, sb);
-        if (lower > SX_CLEARANCE_TIE_TOL) {
-            continue;
-        }
-        double d = 0.0;
-        int hit = 0, calls = 0;
-        if (sx_clearance_distance_bounded(sa, sb, lower, &d, &hit, &calls) != SX_OK) {
-            continue;
-        }
-        if (hit || d <= SX_CLEARANCE_TIE_TOL) {
-            if (*ties < SX_CLEARANCE_MAX_LISTED) {
-                listed[*ties] = p;
-            }
-            (*ties)++;
-        }
-    }
+    *ties = sx_clearance_touching_pairs(m, bad, SX_CLEARANCE_TIE_TOL, listed,
+                                        SX_CLEARANCE_MAX_LISTED);
     *first = listed[0];
 }
 
@@ -153,7 +133,7 @@ sx_status sx_clearance_sweep(sx_clearance_model *m, size_t samples, sx_clearance
     }
     find_range(m, rows, NULL, samples, range);
     free(own);
-    return SX_OK;
+    return sx_clearance_failure(m); /* an allocation failure in a broad phase */
 }
 
 /* Every SPARSE_STRIDE-th angle of the grid first, then every angle between two of
@@ -230,6 +210,7 @@ sx_status sx_clearance_sweep_sparse(sx_clearance_model *m, size_t samples,
         }
         find_range(m, row, idx, n, range);
         *evaluated = n;
+        st = sx_clearance_failure(m);
     }
     free(done);
     free(idx);
@@ -413,7 +394,7 @@ sx_status sx_clearance_trajectory(sx_clearance_model *m, const sx_result *r,
         return st;
     }
     out->interfering_rows = interfering_rows(m, r);
-    return SX_OK;
+    return sx_clearance_failure(m);
 }
 
 static size_t check_one(const sx_clearance_model *m, const sx_clearance_range *range,
