@@ -176,6 +176,10 @@ sx_status sx_clearance_report(const sx_case *c, const sx_result *r, size_t sampl
     if (samples == 0) {
         samples = SX_CLEARANCE_DEFAULT_SAMPLES;
     }
+    if (getenv("SX_CLEARANCE_FAULT") != NULL) { /* the callers' error path, for tests */
+        snprintf(err, errlen, "out of memory (injected: SX_CLEARANCE_FAULT is set)");
+        return SX_ERR_NOMEM;
+    }
     sx_clearance_model *m = NULL;
     sx_status st = sx_clearance_create(c, &m, err, errlen);
     if (st != SX_OK) {

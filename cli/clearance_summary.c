@@ -10,23 +10,31 @@
 #include <cjson/cJSON.h>
 #include <string.h>
 
-static void add_block(cJSON *summary, const sx_case *c, const sx_result *r, int print)
+/* 0, or 1 with the message printed (as an error, or as a warning for compare's runs). */
+static int add_block(cJSON *summary, const sx_case *c, const sx_result *r, int print)
 {
     cJSON *block = NULL;
     char warn[2048] = "", err[SX_ERRLEN] = "";
     if (sx_clearance_report(c, r, 0, &block, warn, sizeof warn, err, sizeof err) != SX_OK) {
-        sx_cli_error("warning: clearance not computed: %s", err);
-        return;
+        if (print) {
+            sx_cli_error("%s: clearance block not computed: %s; nothing written "
+                         "(--no-clearance skips the block)",
+                         c->path, err);
+        } else {
+            sx_cli_error("warning: %s: clearance block not computed: %s", c->path, err);
+        }
+        return 1;
     }
     cJSON_AddItemToObject(summary, "clearance", block);
     for (char *line = strtok(warn, "\n"); print && line != NULL; line = strtok(NULL, "\n")) {
         sx_cli_error("%s", line); /* the line says "warning: ..." */
     }
+    return 0;
 }
 
-void sx_cli_clearance_summary(cJSON *summary, const sx_case *c, const sx_result *r)
+int sx_cli_clearance_summary(cJSON *summary, const sx_case *c, const sx_result *r)
 {
-    add_block(summary, c, r, 1);
+    return add_block(summary, c, r, 1);
 }
 
 void sx_cli_clearance_block(cJSON *summary, const sx_case *c, const sx_result *r)

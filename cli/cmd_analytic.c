@@ -14,7 +14,7 @@ static void analytic_usage(FILE *out)
 {
     fputs("usage: scissor-xval analytic CASE [-o DIR] [--method M] [--integrator I]\n"
           "                             [--tolerance TOL] [--rk4-step H] [--force-table FILE]\n"
-          "                             [--no-write] [-q]\n\n"
+          "                             [--no-write] [--no-clearance] [-q]\n\n"
           "Solve a case file with the influence-coefficient method (paper eqs. 11-38) and\n"
           "write DIR/trajectory.csv, hinges.csv, forces.csv and summary.json.\n\n"
           "  -o, --output DIR      output directory (default out/analytic)\n"
@@ -33,6 +33,10 @@ static void analytic_usage(FILE *out)
           "                        paper-smooth motion to 3e-11 rad (plain samples: 5e-6)\n"
           "  --no-write            solve (kinematics and forces included) but write nothing\n"
           "                        (a --force-table is still written)\n"
+          "  --no-clearance        no clearance block in summary.json (usable theta range,\n"
+          "                        minimum clearance along the run: computed by default, and\n"
+          "                        a failure to compute it is exit 1 with nothing written;\n"
+          "                        `scissor-xval clearance` gives them on its own)\n"
           "  -q, --quiet           no summary on stdout\n"
           "  -h, --help            this help\n\n"
           "Exit status: 0 success, 1 numerical or output failure, 2 bad input,\n"
@@ -89,6 +93,7 @@ int sx_cmd_analytic(int argc, char **argv)
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
         SX_CLI_NO_WRITE_LONGOPT,
+        SX_CLI_NO_CLEARANCE_LONGOPT,
         {"method", required_argument, NULL, OPT_METHOD},
         {"integrator", required_argument, NULL, OPT_INTEGRATOR},
         {"tolerance", required_argument, NULL, OPT_TOLERANCE},
@@ -162,24 +167,29 @@ int sx_cmd_analytic(int argc, char **argv)
     }
     double write_s = 0.0;
     if (code == 0 && !no_write) {
-        t0 = seconds_now();
-        st = sx_result_write(res, topo, outdir, err, sizeof err);
-        write_s = seconds_now() - t0;
         cJSON *summary = sx_analytic_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt,
                                                   &stats, res, solve_s);
-        if (summary != NULL) {
-            sx_cli_clearance_summary(summary, &c, res);
-            cJSON_AddNumberToObject(cJSON_GetObjectItem(summary, "wall_time_s"), "write_csv",
-                                    write_s);
+        /* the clearance block first: when it fails, nothing is written */
+        if (summary != NULL && !co.no_clearance) {
+            code = sx_cli_clearance_summary(summary, &c, res);
         }
-        if (st == SX_OK) {
-            st = sx_cli_write_summary(summary, outdir, err, sizeof err);
+        if (code == 0) {
+            t0 = seconds_now();
+            st = sx_result_write(res, topo, outdir, err, sizeof err);
+            write_s = seconds_now() - t0;
+            if (summary != NULL) {
+                cJSON_AddNumberToObject(cJSON_GetObjectItem(summary, "wall_time_s"),
+                                        "write_csv", write_s);
+            }
+            if (st == SX_OK) {
+                st = sx_cli_write_summary(summary, outdir, err, sizeof err);
+            }
+            if (st != SX_OK) {
+                sx_cli_error("%s", err);
+                code = sx_status_exit_code(st);
+            }
         }
         cJSON_Delete(summary);
-        if (st != SX_OK) {
-            sx_cli_error("%s", err);
-            code = sx_status_exit_code(st);
-        }
     }
     if (code == 0 && !quiet) {
         printf("analytic (%s, %s): stopped at %s\n", sx_eom_method_name(opt.method),

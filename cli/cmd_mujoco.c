@@ -18,7 +18,8 @@ static void show_progress(void *ctx, double t, long steps)
 static void mujoco_usage(FILE *out)
 {
     fputs("usage: scissor-xval mujoco CASE [-o DIR] [--dt DT] [--integrator rk4|euler|implicit]\n"
-          "                            [--settings tuned|defaults] [--no-write] [-q]\n\n"
+          "                            [--settings tuned|defaults] [--no-write]\n"
+          "                            [--no-clearance] [-q]\n\n"
           "Simulate the case with MuJoCo (a kinematic tree of the poles, the loops closed by\n"
           "connect equality constraints; mujoco/README.md) and write trajectory.csv,\n"
           "hinges.csv, forces.csv and summary.json into DIR (default out/mujoco).\n\n"
@@ -30,6 +31,10 @@ static void mujoco_usage(FILE *out)
           "                     1e-14) or defaults (MuJoCo's own solref/solimp/solver: what\n"
           "                     a plain model gets; the motion is visibly wrong)\n"
           "  --no-write         solve but write nothing\n"
+          "  --no-clearance     no clearance block in summary.json (usable theta range,\n"
+          "                     minimum clearance along the run: computed by default and\n"
+          "                     a failure to compute it is exit 1; `scissor-xval\n"
+          "                     clearance` gives them on its own)\n"
           "  -q, --quiet        no summary on stdout\n"
           "  -h, --help         this text\n\n"
           "DT must divide the sample interval into whole steps or be a whole multiple of it,\n"
@@ -46,6 +51,7 @@ int sx_cmd_mujoco(int argc, char **argv)
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
         SX_CLI_NO_WRITE_LONGOPT,
+        SX_CLI_NO_CLEARANCE_LONGOPT,
         {"dt", required_argument, NULL, OPT_DT},
         {"integrator", required_argument, NULL, OPT_INTEGRATOR},
         {"settings", required_argument, NULL, OPT_SETTINGS},
@@ -117,7 +123,7 @@ int sx_cmd_mujoco(int argc, char **argv)
     if (!co.no_write) {
         cJSON *summary =
             sx_mujoco_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt, &stats, res);
-        if ((rc = sx_cli_write_run(dir, &c, topo, res, summary)) != 0) {
+        if ((rc = sx_cli_write_run(&co, &c, topo, res, summary)) != 0) {
             goto done;
         }
     }

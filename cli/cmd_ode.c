@@ -29,7 +29,8 @@ static void show_progress(void *ctx, double t, long steps)
 static void ode_usage(FILE *out)
 {
     fputs("usage: scissor-xval ode CASE [-o DIR] [--dt DT] [--stepper world|quick]\n"
-          "                         [--erp E] [--cfm C] [--allow-coarse] [--no-write] [-q]\n\n"
+          "                         [--erp E] [--cfm C] [--allow-coarse] [--no-write]\n"
+          "                         [--no-clearance] [-q]\n\n"
           "Simulate the case with the Open Dynamics Engine multibody model (every pole a\n"
           "rigid body, every hinge an ODE joint) and write trajectory.csv, hinges.csv,\n"
           "forces.csv and summary.json into DIR (default out/ode).\n\n"
@@ -42,6 +43,10 @@ static void ode_usage(FILE *out)
           "  --allow-coarse     write the results even when the run's health figures are\n"
           "                     past the hard limits (see below)\n"
           "  --no-write         solve (health figures included) but write nothing\n"
+          "  --no-clearance     no clearance block in summary.json (usable theta range,\n"
+          "                     minimum clearance along the run: computed by default and\n"
+          "                     a failure to compute it is exit 1; `scissor-xval\n"
+          "                     clearance` gives them on its own)\n"
           "  -q, --quiet        no summary on stdout\n"
           "  -h, --help         this text\n\n"
           "DT must divide the sample interval into whole steps or be a whole multiple of it,\n"
@@ -73,6 +78,7 @@ int sx_cmd_ode(int argc, char **argv)
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
         SX_CLI_NO_WRITE_LONGOPT,
+        SX_CLI_NO_CLEARANCE_LONGOPT,
         {"dt", required_argument, NULL, OPT_DT},
         {"stepper", required_argument, NULL, OPT_STEPPER},
         {"erp", required_argument, NULL, OPT_ERP},
@@ -169,7 +175,7 @@ int sx_cmd_ode(int argc, char **argv)
     if (!co.no_write) {
         cJSON *summary =
             sx_odesim_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt, &stats, res, health);
-        if ((rc = sx_cli_write_run(dir, &c, topo, res, summary)) != 0) {
+        if ((rc = sx_cli_write_run(&co, &c, topo, res, summary)) != 0) {
             goto done;
         }
     }

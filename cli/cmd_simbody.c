@@ -11,7 +11,7 @@
 static void simbody_usage(FILE *out)
 {
     fputs("usage: scissor-xval simbody CASE [-o DIR] [--accuracy A] [--integrator rkm|cpodes]\n"
-          "                             [--no-write] [-q]\n\n"
+          "                             [--no-write] [--no-clearance] [-q]\n\n"
           "Simulate the case with the Simbody model (a tree of pin mobilizers in joint\n"
           "coordinates, the loops closed by constraints with Lagrange multipliers, an\n"
           "error-controlled integrator) and write trajectory.csv, hinges.csv, forces.csv\n"
@@ -22,6 +22,10 @@ static void simbody_usage(FILE *out)
           "                       tolerance, in [1e-14, 1) (default 1e-10)\n"
           "  --integrator I       rkm (Runge-Kutta-Merson, default) or cpodes (BDF)\n"
           "  --no-write           solve but write nothing\n"
+          "  --no-clearance       no clearance block in summary.json (usable theta range,\n"
+          "                       minimum clearance along the run: computed by default and\n"
+          "                       a failure to compute it is exit 1; `scissor-xval\n"
+          "                       clearance` gives them on its own)\n"
           "  -q, --quiet          no summary on stdout\n"
           "  -h, --help           this text\n\n"
           "Every row is a state the integrator stepped to (no interpolation); the stop at\n"
@@ -39,6 +43,7 @@ int sx_cmd_simbody(int argc, char **argv)
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
         SX_CLI_NO_WRITE_LONGOPT,
+        SX_CLI_NO_CLEARANCE_LONGOPT,
         {"accuracy", required_argument, NULL, OPT_ACCURACY},
         {"integrator", required_argument, NULL, OPT_INTEGRATOR},
         {NULL, 0, NULL, 0}};
@@ -99,7 +104,7 @@ int sx_cmd_simbody(int argc, char **argv)
     if (!co.no_write) {
         cJSON *summary =
             sx_simbody_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt, &stats, res);
-        if ((rc = sx_cli_write_run(dir, &c, topo, res, summary)) != 0) {
+        if ((rc = sx_cli_write_run(&co, &c, topo, res, summary)) != 0) {
             goto done;
         }
     }

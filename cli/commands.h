@@ -35,15 +35,17 @@ typedef struct sx_cli_common {
     const char *output; /* the command's default until -o */
     int quiet;          /* nothing on stdout */
     int no_write;       /* compute, write nothing */
+    int no_clearance;   /* model runs: no clearance block in summary.json */
 } sx_cli_common;
 
-enum { SX_CLI_OPT_NO_WRITE = 0x100, SX_CLI_OPT_OWN = 0x110 };
+enum { SX_CLI_OPT_NO_WRITE = 0x100, SX_CLI_OPT_NO_CLEARANCE = 0x101, SX_CLI_OPT_OWN = 0x110 };
 #define SX_CLI_COMMON_SHORTOPTS "o:qh"
 #define SX_CLI_COMMON_LONGOPTS                                                       \
     {"output", required_argument, NULL, 'o'}, {"quiet", no_argument, NULL, 'q'},     \
         {"help", no_argument, NULL, 'h'}
 #define SX_CLI_NO_WRITE_LONGOPT {"no-write", no_argument, NULL, SX_CLI_OPT_NO_WRITE}
-
+/* The model runs' --no-clearance (analytic, ode, simbody, mujoco). */
+#define SX_CLI_NO_CLEARANCE_LONGOPT {"no-clearance", no_argument, NULL, SX_CLI_OPT_NO_CLEARANCE}
 /* 1 if getopt's ch is a common option (stored into co), 0 otherwise. */
 int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co);
 
@@ -81,16 +83,20 @@ int sx_cli_run_buffers(const sx_cli_common *co, const sx_case *c, sx_topology **
                        sx_result **res);
 
 struct cJSON;
-/* Write a model run into dir: trajectory.csv, hinges.csv, forces.csv, then summary
- * (the engine's summary.json, NULL on allocation failure; freed here) with the clearance
- * block, last (sx_cli_write_summary). 0, or the exit code with the message printed. */
-int sx_cli_write_run(const char *dir, const sx_case *c, const sx_topology *topo,
+/* Write a model run into co->output: first the clearance block into summary (unless
+ * co->no_clearance; a failure writes nothing), then trajectory.csv, hinges.csv,
+ * forces.csv, and summary (the engine's summary.json, NULL on allocation failure; freed
+ * here) last (sx_cli_write_summary). 0, or the exit code with the message printed. */
+int sx_cli_write_run(const sx_cli_common *co, const sx_case *c, const sx_topology *topo,
                      const sx_result *res, struct cJSON *summary);
 
 /* Add the "clearance" block (usable range, trajectory minimum, warnings) to a run's
- * summary.json and print its warnings (the _block variant: silently, for compare's
- * run directories, whose command prints the warnings once). */
-void sx_cli_clearance_summary(struct cJSON *summary, const sx_case *c, const sx_result *r);
+ * summary.json and print its warnings: 0, or 1 with "clearance block not computed: ..."
+ * printed when it cannot be computed (the run must then write nothing and exit 1:
+ * --no-clearance is the way to a summary without it). The _block variant, for
+ * compare's run directories (whose command prints the warnings once), adds it silently
+ * and only warns on a failure. */
+int sx_cli_clearance_summary(struct cJSON *summary, const sx_case *c, const sx_result *r);
 void sx_cli_clearance_block(struct cJSON *summary, const sx_case *c, const sx_result *r);
 
 /* Write a run's summary.json into dir, last: after a SIGINT/SIGTERM (one that came while

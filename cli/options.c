@@ -60,6 +60,9 @@ int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co)
     case SX_CLI_OPT_NO_WRITE:
         co->no_write = 1;
         return 1;
+    case SX_CLI_OPT_NO_CLEARANCE:
+        co->no_clearance = 1;
+        return 1;
     default:
         return 0;
     }
@@ -102,15 +105,19 @@ int sx_cli_run_buffers(const sx_cli_common *co, const sx_case *c, sx_topology **
     return 0;
 }
 
-int sx_cli_write_run(const char *dir, const sx_case *c, const sx_topology *topo,
+int sx_cli_write_run(const sx_cli_common *co, const sx_case *c, const sx_topology *topo,
                      const sx_result *res, cJSON *summary)
 {
+    const char *dir = co->output;
     char err[SX_ERRLEN];
+    /* the clearance block first: when it fails, nothing is written */
+    int rc = summary != NULL && !co->no_clearance ? sx_cli_clearance_summary(summary, c, res) : 0;
+    if (rc != 0) {
+        cJSON_Delete(summary);
+        return rc;
+    }
     sx_status st = sx_result_write(res, topo, dir, err, sizeof err);
     if (st == SX_OK) {
-        if (summary != NULL) {
-            sx_cli_clearance_summary(summary, c, res);
-        }
         st = sx_cli_write_summary(summary, dir, err, sizeof err);
     }
     cJSON_Delete(summary);
