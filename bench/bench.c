@@ -10,6 +10,7 @@
  * bench.md (the table, the machine, the fitted exponents) and scaling.png / .svg (a
  * log-log plot, when gnuplot is installed).
  */
+#define _DEFAULT_SOURCE /* wait4 */
 #include "analytic.h"
 #include "mujocosim.h"
 #include "odesim.h"
@@ -17,7 +18,10 @@
 #include "sweep.h"
 #include "clearance.h"
 
+#include <cjson/cJSON.h>
+
 #include <getopt.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <math.h>
 #include <stdio.h>
@@ -298,6 +302,55 @@ static double run_command(char *const argv[])
         return -1.0;
     }
     return now_seconds() - t0;
+}
+
+/* Run a command like run_command; *rss_kb gets its peak resident set (wait4). */
+static double run_command_rss(char *const argv[], long *rss_kb)
+{
+    double t0 = now_seconds();
+    pid_t pid = fork();
+    if (pid < 0) {
+        return -1.0;
+    }
+    if (pid == 0) {
+        if (freopen("/dev/null", "w", stdout) == NULL) {
+            _exit(127);
+        }
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    int status = 0;
+    struct rusage ru;
+    if (wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        return -1.0;
+    }
+    *rss_kb = ru.ru_maxrss;
+    return now_seconds() - t0;
+}
+
+/* The case file src with `units` units (and a sample interval of 0.01 s, so that the
+ * case file's limit on kept samples holds up to 4096 units) written to dst. */
+static int write_units_case(const char *src, int units, const char *dst)
+{
+    FILE *in = fopen(src, "r"), *out = in != NULL ? fopen(dst, "w") : NULL;
+    if (out == NULL) {
+        if (in != NULL) {
+            fclose(in);
+        }
+        return -1;
+    }
+    char line[1024];
+    while (fgets(line, sizeof line, in) != NULL) {
+        if (strncmp(line, "units", 5) == 0) {
+            fprintf(out, "units = %d\n", units);
+        } else if (strncmp(line, "sample_interval", 15) == 0) {
+            fputs("sample_interval = 0.01\n", out);
+        } else {
+            fputs(line, out);
+        }
+    }
+    fclose(in);
+    return fclose(out) == 0 ? 0 : -1;
 }
 
 /* The log-log plot of cost per sample against N (gnuplot; skipped without it). */
@@ -597,32 +650,140 @@ int main(int argc, char **argv)
     }
 #endif
 
-    /* 5. the clearance sweep: 1000 angles, every pair of solids that share no joint */
+    /* 5. the clearance sweep: 1000 angles, every pair of solids that share no joint
+     * (broad phase, then libccd on the pairs kept), for 4 to 4096 units; the summary.json
+     * block against the whole analytic command; the whole clearance command with its
+     * peak memory. Targets: clearance --no-write at N = 64 < 1 s and at N = 4096 < 30 s,
+     * peak memory < 1 GB; the block <= 20 % of a whole analytic -o at N = 64. */
     if (selected(only, "clearance")) {
-        sx_clearance_model *m = NULL;
-        if (sx_clearance_create(&c, &m, err, sizeof err) != SX_OK) {
-            fprintf(stderr, "bench: %s\n", err);
+        static const int chain[] = {4, 64, 1024, 4096};
+        for (size_t u = 0; u < sizeof chain / sizeof chain[0]; u++) {
+            sx_case cu = c;
+            cu.units = chain[u];
+            cu.sample_interval = chain[u] > 64 ? 0.01 : c.sample_interval;
+            sx_clearance_model *m = NULL;
+            if (sx_clearance_create(&cu, &m, err, sizeof err) != SX_OK) {
+                fprintf(stderr, "bench: %s\n", err);
+                return 1;
+            }
+            const size_t angles = SX_CLEARANCE_DEFAULT_SAMPLES;
+            sx_clearance_sample *sweep_rows = calloc(angles, sizeof *sweep_rows);
+            int r = reps > 11 ? 11 : reps;
+            r = chain[u] >= 1024 ? (r > 3 ? 3 : r) : r;
+            for (int i = 0; i < r; i++) {
+                sx_clearance_range range;
+                double t0 = now_seconds();
+                if (sweep_rows == NULL ||
+                    sx_clearance_sweep(m, angles, sweep_rows, &range) != SX_OK) {
+                    fprintf(stderr, "bench: clearance sweep failed\n");
+                    return 1;
+                }
+                times[i] = now_seconds() - t0;
+            }
+            char note[160];
+            snprintf(note, sizeof note,
+                     "libccd after the broad phase, %d solids, %d pairs: us/sample column is us "
+                     "per angle",
+                     sx_clearance_solid_count(m), sx_clearance_pair_count(m));
+            add_row("clearance sweep, 1000 angles", cu.units, times, r, (long)angles, note);
+            free(sweep_rows);
+            sx_clearance_destroy(m);
+        }
+        /* the block of summary.json (sparse sweep, the run's minimum) at 64 units */
+        sx_case c64 = c;
+        c64.units = 64;
+        sx_topology *t64 = sx_topology_create(c64.units);
+        sx_result *r64 = t64 != NULL ? sx_result_create(t64) : NULL;
+        sx_analytic_options o64 = sx_analytic_default_options(&c64);
+        sx_analytic_stats s64;
+        if (r64 == NULL || sx_analytic_run(&c64, t64, &o64, r64, &s64, err, sizeof err) != SX_OK) {
+            fprintf(stderr, "bench: analytic at 64 units: %s\n", err);
             return 1;
         }
-        const size_t angles = SX_CLEARANCE_DEFAULT_SAMPLES;
-        sx_clearance_sample *sweep_rows = calloc(angles, sizeof *sweep_rows);
-        int r = reps > 11 ? 11 : reps;
-        for (int i = 0; i < r; i++) {
-            sx_clearance_range range;
+        const int rb = reps > 11 ? 11 : reps;
+        for (int i = 0; i < rb; i++) {
+            cJSON *block = NULL;
+            char warn[256];
             double t0 = now_seconds();
-            if (sweep_rows == NULL ||
-                sx_clearance_sweep(m, angles, sweep_rows, &range) != SX_OK) {
-                fprintf(stderr, "bench: clearance sweep failed\n");
+            if (sx_clearance_report(&c64, r64, 0, &block, warn, sizeof warn, err, sizeof err) !=
+                SX_OK) {
+                fprintf(stderr, "bench: clearance block: %s\n", err);
                 return 1;
             }
             times[i] = now_seconds() - t0;
+            cJSON_Delete(block);
         }
-        char note[96];
-        snprintf(note, sizeof note, "libccd, %d solids, %d pairs: us/sample column is us per angle",
-                 sx_clearance_solid_count(m), sx_clearance_pair_count(m));
-        add_row("clearance sweep, 1000 angles", c.units, times, r, (long)angles, note);
-        free(sweep_rows);
-        sx_clearance_destroy(m);
+        const double block_ms = 1e3 * median(times, rb);
+        add_row("clearance block of summary.json", 64, times, rb, (long)r64->rows,
+                "sx_clearance_report: sparse sweep of 1000 angles and the run's minimum");
+        sx_result_destroy(r64);
+        sx_topology_destroy(t64);
+#ifdef SX_CLI_PATH
+        char case64[700], case4096[700], out64[700], out64n[700];
+        snprintf(case64, sizeof case64, "%s/units-64.ini", tmpdir);
+        snprintf(case4096, sizeof case4096, "%s/units-4096.ini", tmpdir);
+        snprintf(out64, sizeof out64, "%s/analytic-64", tmpdir);
+        snprintf(out64n, sizeof out64n, "%s/analytic-64-no-clearance", tmpdir);
+        if (sx_mkdir_p(tmpdir, err, sizeof err) != SX_OK ||
+            write_units_case(path, 64, case64) != 0 || write_units_case(path, 4096, case4096) != 0) {
+            fprintf(stderr, "bench: cannot write the case files in %s\n", tmpdir);
+            return 1;
+        }
+        /* the whole analytic command at 64 units with and without the block, round robin */
+        char *argv_w[] = {SX_CLI_PATH, "analytic", case64, "-o", out64, "-q", NULL};
+        char *argv_n[] = {SX_CLI_PATH, "analytic", case64, "-o", out64n, "--no-clearance", "-q",
+                          NULL};
+        enum { MAX_CREPS = 7 };
+        const int rc = reps < MAX_CREPS ? reps : MAX_CREPS;
+        double tw[MAX_CREPS], tn[MAX_CREPS];
+        run_command(argv_w);
+        run_command(argv_n);
+        for (int i = 0; i < rc; i++) {
+            tw[i] = run_command(argv_w);
+            tn[i] = run_command(argv_n);
+            if (tw[i] < 0.0 || tn[i] < 0.0) {
+                fprintf(stderr, "bench: analytic %s failed\n", case64);
+                return 1;
+            }
+        }
+        const double whole_ms = 1e3 * median(tw, rc), bare_ms = 1e3 * median(tn, rc);
+        char note[160];
+        snprintf(note, sizeof note,
+                 "whole command; the block (%.1f ms) is %.1f %% of it (target <= 20 %%: %s)",
+                 block_ms, 100.0 * block_ms / whole_ms,
+                 block_ms <= 0.2 * whole_ms ? "met" : "NOT met");
+        add_row("analytic command, 64 units, all files", 64, tw, rc, 0, note);
+        snprintf(note, sizeof note, "whole command; the median with the block minus this one: %.1f ms",
+                 whole_ms - bare_ms);
+        add_row("analytic command, 64 units, --no-clearance", 64, tn, rc, 0, note);
+        /* the whole clearance command, 1000 angles, and its peak memory */
+        char *cases[2] = {case64, case4096};
+        const int cunits[2] = {64, 4096};
+        const double target_s[2] = {1.0, 30.0};
+        for (int k = 0; k < 2; k++) {
+            char *argv_c[] = {SX_CLI_PATH, "clearance", cases[k], "--no-write", "-q",
+                              NULL};
+            const int rk = k == 0 ? rc : (rc > 3 ? 3 : rc);
+            long rss = 0, peak = 0;
+            for (int i = 0; i < rk; i++) {
+                times[i] = run_command_rss(argv_c, &rss);
+                if (times[i] < 0.0) {
+                    fprintf(stderr, "bench: clearance %s failed\n", cases[k]);
+                    return 1;
+                }
+                peak = rss > peak ? rss : peak;
+            }
+            double sorted[MAX_CREPS];
+            memcpy(sorted, times, (size_t)rk * sizeof *sorted);
+            const double med = median(sorted, rk);
+            snprintf(note, sizeof note,
+                     "whole command, 1000 angles; target < %.0f s: %s; peak RSS %.1f MB (target "
+                     "< 1 GB: %s)",
+                     target_s[k], med < target_s[k] ? "met" : "NOT met", (double)peak / 1024.0,
+                     peak < 1024L * 1024L ? "met" : "NOT met");
+            add_row("clearance command, --no-write", cunits[k], times, rk, 1000, note);
+        }
+#endif
     }
 
     /* 6. sweep throughput, 1 and 2 worker processes: the 24 cases of
