@@ -42,5 +42,32 @@ if "$bin" analytic --help >/dev/null 2>&1; then
     grep -q "theta_stop = 0.01 rad is below the usable range.*a_1/a_2 interferes" "$tmp/stderr" || { echo "FAIL analytic warning"; cat "$tmp/stderr"; fail=1; }
     grep -q '"warnings":.*theta_stop = 0.01 rad is below' <(tr -d '\n' <"$tmp/an-stop/summary.json") || { echo "FAIL analytic summary warning"; fail=1; }
 fi
+# the clearance block of long chains: 100 units (the first version: "out of memory", a
+# warning and exit 0 with no block)
+sed -e 's/^units = .*/units = 100/' -e 's/^sample_interval = .*/sample_interval = 0.01/' \
+    "$data/cases/paper.ini" >"$tmp/units-100.ini"
+if "$bin" analytic --help >/dev/null 2>&1; then
+    "$bin" analytic "$tmp/units-100.ini" -o "$tmp/an-100" -q 2>"$tmp/stderr"; check analytic-100 0 $?
+    grep -q '"usable_range":' "$tmp/an-100/summary.json" || { echo "FAIL 100 units: no clearance block"; cat "$tmp/stderr"; fail=1; }
+    grep -q "not computed" "$tmp/stderr" && { echo "FAIL 100 units: clearance not computed"; fail=1; }
+fi
+# a clearance block that cannot be computed (an allocation failure, injected) is an
+# error: exit 1, nothing written; --no-clearance leaves the block out (and never computes
+# it); every model command takes it
+for cmd in analytic ode simbody mujoco; do
+    "$bin" $cmd --help >"$tmp/help-$cmd" 2>&1 || continue
+    grep -q -- "--no-clearance" "$tmp/help-$cmd" || { echo "FAIL $cmd --help: no --no-clearance"; fail=1; }
+    extra=""; [ $cmd = ode ] && extra="--dt 1e-3"
+    SX_CLEARANCE_FAULT=1 "$bin" $cmd "$data/cases/units-1.ini" $extra -o "$tmp/fault-$cmd" -q 2>"$tmp/stderr"
+    check "$cmd-clearance-failure" 1 $?
+    grep -q "clearance block not computed: out of memory" "$tmp/stderr" || { echo "FAIL $cmd: failure message"; cat "$tmp/stderr"; fail=1; }
+    [ -e "$tmp/fault-$cmd" ] && { echo "FAIL $cmd: written despite the failure: $(ls "$tmp/fault-$cmd")"; fail=1; }
+    SX_CLEARANCE_FAULT=1 "$bin" $cmd "$data/cases/units-1.ini" $extra -o "$tmp/noc-$cmd" --no-clearance -q 2>"$tmp/stderr"
+    check "$cmd-no-clearance" 0 $?
+    [ -s "$tmp/noc-$cmd/summary.json" ] || { echo "FAIL $cmd --no-clearance: no summary.json"; cat "$tmp/stderr"; fail=1; }
+    grep -q '"clearance":' "$tmp/noc-$cmd/summary.json" && { echo "FAIL $cmd --no-clearance: a clearance block"; fail=1; }
+    "$bin" $cmd "$data/cases/units-1.ini" $extra -o "$tmp/with-$cmd" -q 2>/dev/null; check "$cmd-with-clearance" 0 $?
+    grep -q '"clearance":' "$tmp/with-$cmd/summary.json" || { echo "FAIL $cmd: no clearance block by default"; fail=1; }
+done
 [ $fail = 0 ] && echo "cli_clearance: ok"
 exit $fail
