@@ -10,19 +10,15 @@
 #include <cjson/cJSON.h>
 #include <string.h>
 
-/* 0, or 1 with the message printed (as an error, or as a warning for compare's runs). */
+/* 0, or 1 with the message printed. print: also print the block's warnings. */
 static int add_block(cJSON *summary, const sx_case *c, const sx_result *r, int print)
 {
     cJSON *block = NULL;
     char warn[2048] = "", err[SX_ERRLEN] = "";
     if (sx_clearance_report(c, r, 0, &block, warn, sizeof warn, err, sizeof err) != SX_OK) {
-        if (print) {
-            sx_cli_error("%s: clearance block not computed: %s; nothing written "
-                         "(--no-clearance skips the block)",
-                         c->path, err);
-        } else {
-            sx_cli_error("warning: %s: clearance block not computed: %s", c->path, err);
-        }
+        sx_cli_error("%s: clearance block not computed: %s; nothing written "
+                     "(--no-clearance skips the block)",
+                     c->path, err);
         return 1;
     }
     cJSON_AddItemToObject(summary, "clearance", block);
@@ -37,9 +33,9 @@ int sx_cli_clearance_summary(cJSON *summary, const sx_case *c, const sx_result *
     return add_block(summary, c, r, 1);
 }
 
-void sx_cli_clearance_block(cJSON *summary, const sx_case *c, const sx_result *r)
+int sx_cli_clearance_block(cJSON *summary, const sx_case *c, const sx_result *r)
 {
-    add_block(summary, c, r, 0);
+    return add_block(summary, c, r, 0);
 }
 
 sx_status sx_cli_write_summary(cJSON *summary, const char *dir, char *err, size_t errlen)

@@ -13,7 +13,8 @@ static void compare_usage(FILE *out)
 {
     fputs("usage: scissor-xval compare CASE [-o DIR] [--engines LIST] [--dt LIST]\n"
           "                               [--ladder ENGINE=LIST] [--external DIR [--label NAME]]\n"
-          "                               [--jobs N] [--no-plots] [--no-audit] [--no-probe] [-q]\n\n"
+          "                               [--jobs N] [--no-plots] [--no-audit] [--no-probe]\n"
+          "                               [--no-clearance] [-q]\n\n"
           "Run the analytic solver (the reference) and every engine over its ladder of\n"
           "settings and write into DIR: analytic/, one directory per run (ode-dt*/, ...),\n"
           "errors.csv (the first engine's ladder, one row per dt: theta, omega, delta, worst\n"
@@ -54,9 +55,12 @@ static void compare_usage(FILE *out)
           "                     exact states vs the analytic forces)\n"
           "  --no-audit         skip the paper audit (audit.md, audit.json: eq. 35 as\n"
           "                     printed vs the IC solution and the ODE model)\n"
+          "  --no-clearance     no clearance block in the runs' summary.json (computed by\n"
+          "                     default; a failure to compute it is exit 1)\n"
           "  -q, --quiet        no tables or progress (the findings are still printed)\n"
-          "  -h, --help         this help\n\n"
-          "The verdict checks the [tolerances] section of the case file at the primary\n"
+          "  -h, --help         this help\n\n",
+          out);
+    fputs("The verdict checks the [tolerances] section of the case file at the primary\n"
           "engine's finest rung: theta_rel, omega_rel, delta_rel, position_rel,\n"
           "velocity_rel, acceleration_rel, force_rel, drive_rel, base_force_rel,\n"
           "base_moment_rel (max abs error / peak), stop_time_abs (s), order_min (observed\n"
@@ -189,6 +193,7 @@ int sx_cmd_compare(int argc, char **argv)
            OPT_NO_PROBE, OPT_ENGINES, OPT_EXTERNAL, OPT_LABEL };
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
+        SX_CLI_NO_CLEARANCE_LONGOPT,
         {"dt", required_argument, NULL, OPT_DT},
         {"ladder", required_argument, NULL, OPT_LADDER},
         {"no-plots", no_argument, NULL, OPT_NO_PLOTS},
@@ -302,7 +307,7 @@ int sx_cmd_compare(int argc, char **argv)
     if ((rc = sx_cli_output_ready(outdir)) != 0) {
         return rc;
     }
-    opt.decorate_summary = sx_cli_clearance_block;
+    opt.decorate_summary = co.no_clearance ? NULL : sx_cli_clearance_block;
     run.study = opt;
     run.out = quiet ? NULL : stdout;
     run.findings = stdout; /* the findings, also with -q */

@@ -92,12 +92,12 @@ int sx_cli_write_run(const sx_cli_common *co, const sx_case *c, const sx_topolog
 
 /* Add the "clearance" block (usable range, trajectory minimum, warnings) to a run's
  * summary.json and print its warnings: 0, or 1 with "clearance block not computed: ..."
- * printed when it cannot be computed (the run must then write nothing and exit 1:
- * --no-clearance is the way to a summary without it). The _block variant, for
- * compare's run directories (whose command prints the warnings once), adds it silently
- * and only warns on a failure. */
+ * printed when it cannot be computed (the run then writes nothing and exits 1:
+ * --no-clearance is the way to a summary without the block). The _block variant, for
+ * compare's run directories (whose command prints the warnings once), prints no
+ * warnings. */
 int sx_cli_clearance_summary(struct cJSON *summary, const sx_case *c, const sx_result *r);
-void sx_cli_clearance_block(struct cJSON *summary, const sx_case *c, const sx_result *r);
+int sx_cli_clearance_block(struct cJSON *summary, const sx_case *c, const sx_result *r);
 
 /* Write a run's summary.json into dir, last: after a SIGINT/SIGTERM (one that came while
  * the CSVs were written or the clearance block computed) it is not written and

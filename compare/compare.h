@@ -455,8 +455,9 @@ typedef struct sx_compare_study_options {
                 * tables); default 1 */
     FILE *progress; /* one line per finished run (model, dt, steps, seconds); NULL: none */
     /* Adds the caller's blocks (the CLI: clearance) to each run's summary.json (built
-     * by the model's own builder) before it is written; NULL: none. */
-    void (*decorate_summary)(struct cJSON *summary, const sx_case *c, const sx_result *r);
+     * by the model's own builder) before anything of the run is written; NULL: none.
+     * Non-zero (the message printed): the run fails, nothing of it written. */
+    int (*decorate_summary)(struct cJSON *summary, const sx_case *c, const sx_result *r);
 } sx_compare_study_options;
 
 struct cJSON;

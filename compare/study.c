@@ -310,9 +310,13 @@ sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const 
     }
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, info->label);
-    sx_status st = sx_result_write(r, topo, dir, err, errlen);
-    if (st == SX_OK && summary != NULL && opt->decorate_summary != NULL) {
-        opt->decorate_summary(summary, c, r);
+    sx_status st = SX_OK;
+    if (summary != NULL && opt->decorate_summary != NULL && opt->decorate_summary(summary, c, r)) {
+        snprintf(err, errlen, "%s: summary.json block not computed; nothing written", dir);
+        st = SX_ERR_NUMERIC;
+    }
+    if (st == SX_OK) {
+        st = sx_result_write(r, topo, dir, err, errlen);
     }
     if (st == SX_OK) {
         st = sx_compare_json_write(summary, dir, SX_SUMMARY_FILE, err, errlen);

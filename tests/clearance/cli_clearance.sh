@@ -69,5 +69,17 @@ for cmd in analytic ode simbody mujoco; do
     "$bin" $cmd "$data/cases/units-1.ini" $extra -o "$tmp/with-$cmd" -q 2>/dev/null; check "$cmd-with-clearance" 0 $?
     grep -q '"clearance":' "$tmp/with-$cmd/summary.json" || { echo "FAIL $cmd: no clearance block by default"; fail=1; }
 done
+# compare's run directories alike
+if "$bin" compare --help 2>/dev/null | grep -q -- "--no-clearance"; then
+    copts="--engines ode --dt 2e-3,1e-3 --no-plots --no-audit --no-probe -q"
+    SX_CLEARANCE_FAULT=1 "$bin" compare "$data/cases/units-1.ini" $copts -o "$tmp/cmp-fault" >/dev/null 2>"$tmp/stderr"
+    check compare-clearance-failure 1 $?
+    grep -q "clearance block not computed" "$tmp/stderr" || { echo "FAIL compare: failure message"; cat "$tmp/stderr"; fail=1; }
+    "$bin" compare "$data/cases/units-1.ini" $copts --no-clearance -o "$tmp/cmp-noc" >/dev/null 2>&1
+    check compare-no-clearance 0 $?
+    grep -q '"clearance":' "$tmp/cmp-noc/analytic/summary.json" && { echo "FAIL compare --no-clearance: a block"; fail=1; }
+else
+    echo "FAIL compare --help: no --no-clearance"; fail=1
+fi
 [ $fail = 0 ] && echo "cli_clearance: ok"
 exit $fail
