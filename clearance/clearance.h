@@ -47,6 +47,13 @@
  * of pairs congruent at every theta is computed. Accuracy against closed forms: the
  * largest error in the tests is 4.9e-12 m (test_clearance prints it).
  *
+ * Scale: a broad phase (the solids' axis-aligned boxes at each angle, sorted along X,
+ * swept and pruned) keeps only the pairs whose boxes come within the current bound, so
+ * a pair left out cannot be the closest, interfere or tie (exact, for any geometry);
+ * pairs are indexed by rank, not stored, and congruence classes follow from the chain's
+ * structure: time and memory linear in N (4096 units: 2.1e8 pairs, 1000 angles in
+ * ~2 s, 12 MB). Pair names (sx_clearance_pair_name) are made on demand. 
+ *
  * Checked against (tests/clearance/): closed-form distances of parallel, skew and
  * crossing capsules, offset and coaxial cylinders and boxes (1e-9 m); the usable range
  * of data/cases/paper.ini against the closed-form limits (same-layer neighbour axis
@@ -143,7 +150,8 @@ int sx_clearance_jointed(const sx_clearance_model *m, int solid_a, int solid_b);
 /* Checked pairs (i < j, not jointed), in order of i then j. */
 int sx_clearance_pair_count(const sx_clearance_model *m);
 void sx_clearance_pair(const sx_clearance_model *m, int pair, int *solid_a, int *solid_b);
-/* "a_1/a_2" */
+/* "a_1/a_2" ("none" for -1): made on demand in a small ring of buffers, valid for the
+ * next 7 calls (copy it to keep it). */
 const char *sx_clearance_pair_name(const sx_clearance_model *m, int pair);
 /* Pair index of two solids (either order), -1 if they are not a checked pair. */
 int sx_clearance_pair_find(const sx_clearance_model *m, int solid_a, int solid_b);
