@@ -132,10 +132,22 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
                           const sx_analytic_options *opt, sx_result *out,
                           sx_analytic_stats *stats, char *err, size_t errlen);
 
+/* The printed eq. 35 (paper-long, paper-short) in one sentence, from a run's own checks:
+ * an energy residual above SX_ANALYTIC_CONSISTENT_ENERGY or a K0 residual above
+ * SX_ANALYTIC_CONSISTENT_K0 times the run's peak hinge force say that it is not a
+ * consistent equation of motion (the work done is not the kinetic energy gained; the
+ * slider block's forces do not balance). "" for ic, or when both are small. Into buf
+ * (truncated); returns buf. summary.json's "findings" and `analytic`'s stdout have it. */
+#define SX_ANALYTIC_CONSISTENT_ENERGY 1e-3
+#define SX_ANALYTIC_CONSISTENT_K0 1e-3
+const char *sx_analytic_consistency_note(sx_eom_method method, const sx_analytic_stats *s,
+                                         char *buf, size_t len);
+
 /* summary.json of a run (analytic/summary.c), the one builder of every command: tool,
  * model, case, settings, stop (with the stop row's index), steps (taken, rejected,
  * rhs_evaluations, rows), checks, peak_force, joints (per-joint peaks), wall_time_s
- * (solve), warnings (empty). r is the run's result. NULL on allocation failure. */
+ * (solve), warnings (empty), findings (sx_analytic_consistency_note, when it says
+ * something). r is the run's result. NULL on allocation failure. */
 struct cJSON;
 struct cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c,
                                        const sx_topology *topo, const sx_analytic_options *opt,

@@ -42,5 +42,27 @@ cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c, const sx_top
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", solve_s);
     cJSON_AddArrayToObject(o, "warnings");
+    char note[512];
+    if (*sx_analytic_consistency_note(opt->method, s, note, sizeof note)) {
+        cJSON_AddItemToArray(cJSON_AddArrayToObject(o, "findings"), cJSON_CreateString(note));
+    }
     return o;
+}
+
+const char *sx_analytic_consistency_note(sx_eom_method method, const sx_analytic_stats *s,
+                                         char *buf, size_t len)
+{
+    buf[0] = '\0';
+    int energy = s->energy_residual > SX_ANALYTIC_CONSISTENT_ENERGY;
+    int k0 = s->k0_residual_max > SX_ANALYTIC_CONSISTENT_K0 * s->peak_force;
+    if (method == SX_EOM_IC || !(energy || k0)) {
+        return buf;
+    }
+    snprintf(buf, len,
+             "eq. 35 as printed (%s form) is not a consistent equation of motion: its energy "
+             "residual is %.3g (the work done is not the kinetic energy gained) and its K0 "
+             "residual %.3g N (the forces on the slider block K0 do not balance).",
+             method == SX_EOM_PAPER_LONG ? "long" : "short", s->energy_residual,
+             s->k0_residual_max);
+    return buf;
 }

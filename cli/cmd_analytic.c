@@ -208,6 +208,10 @@ int sx_cmd_analytic(int argc, char **argv)
                stats.energy_residual, stats.k0_residual_max, stats.steps, stats.failed_steps);
         printf("  %zu rows, solve %.3f ms%s%s\n", res->rows, 1e3 * solve_s,
                no_write ? "" : ", written to ", no_write ? "" : outdir);
+        char note[512];
+        if (*sx_analytic_consistency_note(opt.method, &stats, note, sizeof note)) {
+            printf("  finding: %s\n", note);
+        }
     }
     sx_result_destroy(res);
     sx_topology_destroy(topo);

@@ -112,19 +112,31 @@ static double first_exceed(const sx_result *r, const double *v, double factor)
     return NAN;
 }
 
+/* 1 when a run of ours ended at theta_stop: its last theta is theta_stop (the event is
+ * located to ~1e-12 rad), or it ended before t_end. */
+static int reached_theta_stop(const sx_case *c, const sx_result *r)
+{
+    double theta = r->theta[r->rows - 1], t = r->t[r->rows - 1];
+    return fabs(theta - c->theta_stop) <= 1e-9 * fmax(1.0, fabs(c->theta_stop)) ||
+           t < c->t_end * (1.0 - 1e-12);
+}
+
 sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
                                const sx_result *ic_result, const sx_result *ode, double ode_dt,
                                sx_compare_audit *audit, char *err, size_t errlen)
 {
     memset(audit, 0, sizeof *audit);
     audit->ode_t_stop = ode ? ode->t[ode->rows - 1] : NAN;
+    audit->ic_theta_end = ic_result->theta[ic_result->rows - 1];
     audit->ode_dt = ode ? ode_dt : NAN;
     for (int i = 0; i < 3; i++) {
         sx_compare_audit_run *run = &audit->runs[i];
         snprintf(run->method, sizeof run->method, "%s", sx_eom_method_name(audit_methods[i]));
         run->ok = 1;
+        run->energy_residual = run->k0_residual = NAN;
         if (i == 0) {
             audit_compare(ic_result, ic_result, topo, run);
+            run->reached_stop = reached_theta_stop(c, ic_result);
             continue;
         }
         sx_result *r = sx_result_create(topo);
@@ -141,6 +153,11 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
             snprintf(run->error, sizeof run->error, "%.250s", msg);
         } else {
             audit_compare(ic_result, r, topo, run);
+            run->reached_stop = stats.stop_reason == SX_STOP_THETA;
+            run->energy_residual = stats.energy_residual;
+            run->k0_residual = stats.k0_residual_max;
+            sx_analytic_consistency_note(opt.method, &stats, run->consistency,
+                                         sizeof run->consistency);
         }
         sx_result_destroy(r);
     }
@@ -247,6 +264,11 @@ static const char *ignored_loads(const sx_case *c, char *buf, size_t len)
     return buf;
 }
 
+static double ic_result_theta_end(const sx_compare_audit *a)
+{
+    return a->ic_theta_end;
+}
+
 const char *sx_compare_audit_headline(const sx_compare_audit *a, const sx_case *c, char *buf,
                                       size_t len)
 {
@@ -254,22 +276,52 @@ const char *sx_compare_audit_headline(const sx_compare_audit *a, const sx_case *
     const sx_compare_audit_run *ic = &a->runs[0], *lf = &a->runs[1], *sf = &a->runs[2];
     if (!lf->ok) {
         sx_text_printf(&b, "The printed eq. 35 (long form) fails on this case: %s.", lf->error);
+    } else if (!ic->reached_stop || !lf->reached_stop) {
+        /* a static case, or one that does not deploy by t_end: no stop times to compare */
+        if (!ic->reached_stop) {
+            sx_text_printf(&b, "The IC solution does not reach theta_stop = %g rad by t_end = "
+                           "%g s (theta %.4g rad at the end)%s", c->theta_stop, c->t_end,
+                           ic_result_theta_end(a), lf->reached_stop ? "" : ", nor does");
+        } else {
+            sx_text_printf(&b, "The IC solution reaches theta_stop at t = %.4g s", ic->t_stop);
+        }
+        if (lf->reached_stop) {
+            sx_text_printf(&b, "; the printed eq. 35 (long form) reaches it at t = %.4g s",
+                           lf->t_stop);
+        } else {
+            sx_text_printf(&b, "%s the printed eq. 35 (long form)%s", ic->reached_stop ? "; not" : "",
+                           ic->reached_stop ? " by t_end" : "");
+        }
+        sx_text_printf(&b, "; its peak joint force is %.3g times the IC's (%.4g N vs %.4g N).",
+                       ratio(lf->peak_force, ic->peak_force), lf->peak_force, ic->peak_force);
     } else {
         double rel = (lf->t_stop - ic->t_stop) / ic->t_stop;
-        sx_text_printf(&b, "The printed eq. 35 (long form) deploys this case %.1f %% %s: theta_stop "
-                       "at t = %.4g s instead of %.4g s (IC solution",
-                       100.0 * fabs(rel), rel < 0.0 ? "early" : "late", lf->t_stop, ic->t_stop);
+        if (fabs(rel) < 5e-4) { /* "0.0 % late" says nothing */
+            sx_text_printf(&b, "The printed eq. 35 (long form) deploys this case when the IC "
+                           "solution does: theta_stop at t = %.4g s (IC solution %.4g s",
+                           lf->t_stop, ic->t_stop);
+        } else {
+            sx_text_printf(&b, "The printed eq. 35 (long form) deploys this case %.1f %% %s: "
+                           "theta_stop at t = %.4g s instead of %.4g s (IC solution",
+                           100.0 * fabs(rel), rel < 0.0 ? "early" : "late", lf->t_stop,
+                           ic->t_stop);
+        }
         if (isfinite(a->ode_t_stop)) {
             sx_text_printf(&b, "; ODE model at dt = %g s: %.4g s", a->ode_dt, a->ode_t_stop);
         }
         sx_text_printf(&b, "), with a peak joint force %.3g times the IC's (%.4g N vs %.4g N)",
                        ratio(lf->peak_force, ic->peak_force), lf->peak_force, ic->peak_force);
-        if (sf->ok) {
+        if (sf->ok && sf->reached_stop) {
             double rs = (sf->t_stop - ic->t_stop) / ic->t_stop;
             sx_text_printf(&b, "; the short form deploys %.1f %% %s (t = %.4g s)",
                            100.0 * fabs(rs), rs < 0.0 ? "early" : "late", sf->t_stop);
+        } else if (sf->ok) {
+            sx_text_printf(&b, "; the short form does not reach theta_stop by t_end");
         }
         sx_text_printf(&b, ".");
+    }
+    if (lf->ok && lf->consistency[0] != '\0') { /* "eq. 35 as printed (long form) is ..." */
+        sx_text_printf(&b, " E%s", lf->consistency + 1);
     }
     char loads[128];
     if (*ignored_loads(c, loads, sizeof loads)) {
@@ -436,6 +488,14 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
             cJSON_AddNumberToObject(x, "peak_force", r->peak_force);
             cJSON_AddStringToObject(x, "peak_joint", r->peak_joint);
             cJSON_AddNumberToObject(x, "force_err_max", r->force_err_max);
+            cJSON_AddBoolToObject(x, "reached_theta_stop", r->reached_stop);
+            if (isfinite(r->energy_residual)) {
+                cJSON_AddNumberToObject(x, "energy_residual", r->energy_residual);
+                cJSON_AddNumberToObject(x, "k0_residual_max", r->k0_residual);
+            }
+            if (r->consistency[0] != '\0') {
+                cJSON_AddStringToObject(x, "finding", r->consistency);
+            }
         }
         cJSON_AddItemToArray(runs, x);
     }

@@ -360,7 +360,37 @@ typedef struct sx_compare_error {
     double rel;        /* max_abs / peak (0 if peak is 0) */
     double t, theta;   /* reference t and theta where max_abs occurs */
     char where[32];    /* worst column or joint */
+    double scale;      /* what rel is relative to: peak, or, when the reference is zero to
+                        * rounding (zero_ref), the quantity's scale from the case
+                        * (sx_compare_quantity_scales) */
+    int zero_ref;      /* 1: the reference's peak is below SX_COMPARE_ROUNDING x that scale */
 } sx_compare_error;
+
+/* Rounding level: an error (or a reference peak) at most SX_COMPARE_ROUNDING times the
+ * quantity's scale is rounding, 1e3 eps (2.2e-13): an observed order from it is
+ * reported as "at rounding", never as a number, and a quantity whose reference is zero
+ * to that level (every velocity of a static case) is relative to its scale. */
+#define SX_COMPARE_ROUNDING (1e3 * 2.220446049250313e-16)
+
+/* Scales of the quantities of a reference run for which the peak is no scale (zero at
+ * rest): L the peak hinge position, F the largest of the peak joint force, drive force
+ * and base force, m the pole mass, A = F / m; theta pi, omega sqrt(A / L), delta A / L,
+ * position L, velocity sqrt(A L), acceleration A, forces F, base moment F L (the values
+ * the largest force would give one pole, unbalanced). 0 where F or L is 0. */
+void sx_compare_quantity_scales(const sx_result *reference, const sx_topology *topo,
+                                double pole_mass, double scale[]);
+
+/* A ladder that stops converging: from rung `from` (setting h_from) to the finest, the
+ * error of the quantity never falls below err_floor (relative to its scale), and falls
+ * at an observed order below SX_COMPARE_FLOOR_ORDER over that span. */
+#define SX_COMPARE_FLOOR_ORDER 0.5
+typedef struct sx_compare_floor {
+    size_t engine;      /* index into sx_compare_study.engines */
+    int quantity;       /* sx_compare_quantity */
+    double setting;     /* h_from: the error does not fall below err_floor below it */
+    double err_floor;   /* min error over rungs from..finest, relative (rel) */
+    double order;       /* observed order from h_from to the finest rung */
+} sx_compare_floor;
 
 /* Figures of one model run. */
 typedef struct sx_compare_run_info {
@@ -516,6 +546,16 @@ typedef struct sx_compare_study {
      * the stop falls within a step; the order of the dynamics is read on the grid */
     double order_grid[SX_COMPARE_MAX_LEVELS][SX_COMPARE_Q_COUNT];
     double *joint_order_grid;
+    /* 1: the order is not a number: the finer error is at rounding (SX_COMPARE_ROUNDING
+     * times the quantity's scale); order[k][q] / order_grid[k][q] are NaN there */
+    unsigned char order_rounding[SX_COMPARE_MAX_LEVELS][SX_COMPARE_Q_COUNT];
+    unsigned char order_grid_rounding[SX_COMPARE_MAX_LEVELS][SX_COMPARE_Q_COUNT];
+    /* ladders whose error does not fall with the setting (every engine's main variant,
+     * every quantity; sample grid): a finding, and the check order_floor of the primary's
+     * theta and force when [tolerances] order_min is set */
+    size_t floor_count;
+    sx_compare_floor floors[(SX_COMPARE_MAX_ENGINES + 1) * SX_COMPARE_Q_COUNT];
+    double scale[SX_COMPARE_Q_COUNT]; /* sx_compare_quantity_scales of the reference */
     /* Richardson estimate of the remaining error at the finest dt, per quantity,
      * and the model-only order it used */
     double richardson[SX_COMPARE_Q_COUNT];
@@ -564,6 +604,16 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
  * the engines skipped. Into buf (truncated); returns buf. */
 const char *sx_compare_engines_headline(const sx_compare_study *s, char *buf, size_t len);
 
+/* The ladders that stop converging in words (report.md's Findings, the "Ladders:" line
+ * compare prints), e.g. "MuJoCo: force error does not fall below 1.1e-06 of peak at
+ * dt < 0.0005 s (order 0.1 from there): a floor"; "" when every ladder falls. */
+const char *sx_compare_floors_headline(const sx_compare_study *s, char *buf, size_t len);
+
+/* The verdict in one line: "verdict: PASS (against [tolerances], whole study 3.2 s)", or
+ * FAIL and every failing check ("; failed: theta_rel 0.012 > 0.001 (i_42_x), ..."). The
+ * last line of compare's output, with -q too. */
+const char *sx_compare_verdict_line(const sx_compare_study *s, char *buf, size_t len);
+
 /* Print the error and convergence tables and the verdict. */
 void sx_compare_study_print(const sx_compare_study *s, FILE *out);
 
@@ -598,6 +648,10 @@ typedef struct sx_compare_audit_run {
     char peak_joint[SX_NAMELEN];
     double peak_force_theta;
     double force_err_max; /* max |F - F_IC| (vector) over the common rows, N */
+    int reached_stop;     /* 1: the run ended at theta_stop (0: at t_end) */
+    double energy_residual, k0_residual; /* the run's own checks (sx_analytic_stats); NaN
+                                          * for the IC run the study made */
+    char consistency[512]; /* sx_analytic_consistency_note of the printed forms, or "" */
 } sx_compare_audit_run;
 
 enum { SX_COMPARE_AUDIT_THETAS = 7 };
@@ -612,6 +666,7 @@ typedef struct sx_compare_audit_terms {
 
 typedef struct sx_compare_audit {
     sx_compare_audit_run runs[3];
+    double ic_theta_end;  /* theta at the IC run's last row, rad */
     double ode_t_stop;    /* finest ODE run, NaN if none */
     double ode_dt;
     /* fitted decomposition M = M0 + M2 sin^2(theta/2), C = C1 sin(theta), x 48 */

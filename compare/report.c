@@ -18,11 +18,21 @@ static const char *ladder_name(const sx_compare_study *s)
  * gnuplot's `set datafile missing "n/a"` read it as missing). */
 static void csv_num(sx_text *b, double v)
 {
+    char t[32];
     if (isnan(v)) {
         sx_text_printf(b, ",n/a");
     } else {
-        sx_text_printf(b, ",%.17g", v);
+        sx_format_double(v, t, sizeof t); /* the shortest text that reads back, as mechanism/ */
+        sx_text_printf(b, ",%s", t);
     }
+}
+
+/* A CSV number, shortest round trip, "nan" when NaN (convergence.csv and the other
+ * tables that always wrote it so). */
+static const char *num(double v, char *buf)
+{
+    sx_format_double(v, buf, 32);
+    return buf;
 }
 
 /* JSON number that is null when not finite (JSON has no NaN). */
@@ -55,7 +65,8 @@ static void csv_errors_levels(const sx_compare_level *levels, size_t count, sx_t
     sx_text_printf(b, ",settings\n");
     for (size_t k = 0; k < count; k++) {
         const sx_compare_level *lv = &levels[k];
-        sx_text_printf(b, "%.17g,%s", lv->run.dt, lv->run.label);
+        char t[32];
+        sx_text_printf(b, "%s,%s", num(lv->run.dt, t), lv->run.label);
         csv_num(b, lv->run.t_stop);
         csv_num(b, lv->stop_time_err);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
@@ -156,18 +167,19 @@ static void csv_convergence(const sx_compare_study *s, sx_text *b)
     sx_text_printf(b, "\n");
     size_t nj = (size_t)s->topo->joint_count;
     for (size_t k = 0; k + 1 < s->level_count; k++) {
-        sx_text_printf(b, "%.17g,%.17g", s->levels[k].run.dt, s->levels[k + 1].run.dt);
+        char t[32], u[32];
+        sx_text_printf(b, "%s,%s", num(s->levels[k].run.dt, t), num(s->levels[k + 1].run.dt, u));
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            sx_text_printf(b, ",%.17g", s->order[k][q]);
+            sx_text_printf(b, ",%s", num(s->order[k][q], t));
         }
         for (size_t j = 0; j < nj; j++) {
-            sx_text_printf(b, ",%.17g", s->joint_order[k * nj + j]);
+            sx_text_printf(b, ",%s", num(s->joint_order[k * nj + j], t));
         }
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            sx_text_printf(b, ",%.17g", s->order_grid[k][q]);
+            sx_text_printf(b, ",%s", num(s->order_grid[k][q], t));
         }
         for (size_t j = 0; j < nj; j++) {
-            sx_text_printf(b, ",%.17g", s->joint_order_grid[k * nj + j]);
+            sx_text_printf(b, ",%s", num(s->joint_order_grid[k * nj + j], t));
         }
         sx_text_printf(b, "\n");
     }
@@ -195,9 +207,11 @@ static void csv_joints(const sx_compare_study *s, sx_text *b)
                  "order_grid_finest\n");
     for (int j = 0; j < s->topo->joint_count; j++) {
         const sx_compare_joint_error *e = &s->joints[j];
-        sx_text_printf(b, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", e->joint, e->max_abs,
-                  e->peak, e->rel, e->t, e->theta, e->stop_err, finest_joint_order(s, j),
-                  finest_joint_order_grid(s, j));
+        char v[8][32];
+        sx_text_printf(b, "%s,%s,%s,%s,%s,%s,%s,%s,%s\n", e->joint, num(e->max_abs, v[0]),
+                       num(e->peak, v[1]), num(e->rel, v[2]), num(e->t, v[3]),
+                       num(e->theta, v[4]), num(e->stop_err, v[5]),
+                       num(finest_joint_order(s, j), v[6]), num(finest_joint_order_grid(s, j), v[7]));
     }
 }
 
@@ -211,11 +225,13 @@ static void csv_bins(const sx_compare_study *s, sx_text *b)
     sx_text_printf(b, "\n");
     for (int i = 0; i < SX_COMPARE_THETA_BINS; i++) {
         const sx_compare_theta_bin *bin = &s->bins[i];
-        sx_text_printf(b, "%.17g,%.17g,%.17g,%zu", bin->theta_lo, bin->theta_hi,
-                  0.5 * (bin->theta_lo + bin->theta_hi), bin->rows);
+        char v[3][32];
+        sx_text_printf(b, "%s,%s,%s,%zu", num(bin->theta_lo, v[0]), num(bin->theta_hi, v[1]),
+                       num(0.5 * (bin->theta_lo + bin->theta_hi), v[2]), bin->rows);
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
             double rel = bin->peak[q] > 0.0 ? bin->err[q] / bin->peak[q] : 0.0;
-            sx_text_printf(b, ",%.17g,%.17g,%.17g", bin->err[q], bin->peak[q], rel);
+            sx_text_printf(b, ",%s,%s,%s", num(bin->err[q], v[0]), num(bin->peak[q], v[1]),
+                           num(rel, v[2]));
         }
         sx_text_printf(b, "\n");
     }
@@ -282,7 +298,26 @@ static cJSON *json_study(const sx_compare_study *s)
         for (size_t j = 0; j < nj; j++) {
             json_num(jg, s->topo->joints[j].name, s->joint_order_grid[k * nj + j]);
         }
+        cJSON *ar = cJSON_AddArrayToObject(c, "grid_at_rounding"); /* orders left null */
+        for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+            if (s->order_grid_rounding[k][q]) {
+                cJSON_AddItemToArray(
+                    ar, cJSON_CreateString(sx_compare_quantity_name((sx_compare_quantity)q)));
+            }
+        }
         cJSON_AddItemToArray(conv, c);
+    }
+    cJSON *floors = cJSON_AddArrayToObject(o, "floors");
+    for (size_t f = 0; f < s->floor_count; f++) {
+        const sx_compare_floor *fl = &s->floors[f];
+        cJSON *x = cJSON_CreateObject();
+        cJSON_AddStringToObject(x, "engine", s->engines[fl->engine].name);
+        cJSON_AddStringToObject(x, "quantity",
+                                sx_compare_quantity_name((sx_compare_quantity)fl->quantity));
+        json_num(x, "below_setting", fl->setting);
+        json_num(x, "error_floor_rel", fl->err_floor);
+        json_num(x, "order", fl->order);
+        cJSON_AddItemToArray(floors, x);
     }
     cJSON *rich = cJSON_AddObjectToObject(o, "richardson");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
@@ -478,6 +513,79 @@ const char *sx_compare_engines_headline(const sx_compare_study *s, char *buf, si
     return buf;
 }
 
+/* An observed order as text: "1.998", "at rounding", "nan". */
+static const char *order_text(const sx_compare_study *s, size_t k, int q, int grid, char *buf,
+                              size_t len)
+{
+    if (grid ? s->order_grid_rounding[k][q] : s->order_rounding[k][q]) {
+        snprintf(buf, len, "at rounding");
+    } else {
+        snprintf(buf, len, "%.3f", grid ? s->order_grid[k][q] : s->order[k][q]);
+    }
+    return buf;
+}
+
+/* "dt < 0.0005 s" or "accuracy < 1e-08" of a floor. */
+static void floor_setting(const sx_compare_engine_runs *er, double h, char *buf, size_t len)
+{
+    if (er->fixed_step) {
+        snprintf(buf, len, "dt < %g s", h);
+    } else {
+        snprintf(buf, len, "accuracy < %g", h);
+    }
+}
+
+const char *sx_compare_floors_headline(const sx_compare_study *s, char *buf, size_t len)
+{
+    sx_text t = {0};
+    for (size_t f = 0; f < s->floor_count; f++) {
+        const sx_compare_floor *fl = &s->floors[f];
+        const sx_compare_engine_runs *er = &s->engines[fl->engine];
+        char at[64];
+        floor_setting(er, fl->setting, at, sizeof at);
+        sx_text_printf(&t, "%s%s: %s error does not fall below %.2g of its %s at %s (order "
+                       "%.2f from there): a floor", f ? "; " : "", er->title,
+                       sx_compare_quantity_name((sx_compare_quantity)fl->quantity), fl->err_floor,
+                       er->levels[er->finest].err_grid[fl->quantity].zero_ref ? "scale" : "peak",
+                       at, fl->order);
+    }
+    if (s->floor_count > 0) {
+        sx_text_printf(&t, ".");
+    }
+    snprintf(buf, len, "%s", t.s != NULL && !t.failed ? t.s : "");
+    free(t.s);
+    return buf;
+}
+
+const char *sx_compare_verdict_line(const sx_compare_study *s, char *buf, size_t len)
+{
+    sx_text t = {0};
+    sx_text_printf(&t, "verdict: %s (%s, whole study %.3f s)", s->pass ? "PASS" : "FAIL",
+                   s->check_count ? "against [tolerances]" : "no [tolerances] in the case",
+                   s->wall_time);
+    int n = 0;
+    for (size_t k = 0; k < s->check_count; k++) {
+        const sx_compare_check *c = &s->checks[k];
+        if (c->pass) {
+            continue;
+        }
+        char v[32];
+        if (isnan(c->value)) {
+            snprintf(v, sizeof v, "not measured");
+        } else {
+            snprintf(v, sizeof v, "%.4g", c->value);
+        }
+        sx_text_printf(&t, "%s %s %s %s %.4g (%s)", n++ ? "," : "; failed:", c->name, v,
+                       strcmp(c->name, "order_min") == 0 || strcmp(c->name, "order_floor") == 0
+                           ? "<"
+                           : ">",
+                       c->limit, c->detail);
+    }
+    snprintf(buf, len, "%s", t.s != NULL && !t.failed ? t.s : "");
+    free(t.s);
+    return buf;
+}
+
 /* "1.2e-05" or "n/a" */
 static const char *fmt_e(double v, char *buf, size_t len)
 {
@@ -638,7 +746,13 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
                   fin->run.dt);
         for (size_t k = 0; k < s->check_count; k++) {
             const sx_compare_check *ck = &s->checks[k];
-            sx_text_printf(b, "| %s | %.4g | %.4g | %s | %s |\n", ck->name, ck->value, ck->limit,
+            char v[32];
+            if (isnan(ck->value)) {
+                snprintf(v, sizeof v, "n/a");
+            } else {
+                snprintf(v, sizeof v, "%.4g", ck->value);
+            }
+            sx_text_printf(b, "| %s | %s | %.4g | %s | %s |\n", ck->name, v, ck->limit,
                       ck->detail, ck->pass ? "pass" : "**FAIL**");
         }
         sx_text_printf(b, "\n");
@@ -673,8 +787,14 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
     }
     sx_text_printf(b, "\nRelative to the peak magnitude over the run (the peak: ");
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        sx_text_printf(b, "%s %.4g%s", sx_compare_quantity_name((sx_compare_quantity)q),
-                  fin->err[q].peak, q + 1 < SX_COMPARE_Q_COUNT ? ", " : "):\n\n| dt (s) |");
+        if (fin->err[q].zero_ref) { /* 0 at rest: its scale from the case instead */
+            sx_text_printf(b, "%s 0 in the reference, relative to its scale %.4g",
+                           sx_compare_quantity_name((sx_compare_quantity)q), fin->err[q].scale);
+        } else {
+            sx_text_printf(b, "%s %.4g", sx_compare_quantity_name((sx_compare_quantity)q),
+                           fin->err[q].peak);
+        }
+        sx_text_printf(b, "%s", q + 1 < SX_COMPARE_Q_COUNT ? ", " : "):\n\n| dt (s) |");
     }
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
         sx_text_printf(b, " %s |", sx_compare_quantity_name((sx_compare_quantity)q));
@@ -720,14 +840,42 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
         for (size_t k = 0; k + 1 < s->level_count; k++) {
             sx_text_printf(b, "| %g -> %g | ", s->levels[k].run.dt, s->levels[k + 1].run.dt);
             for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-                sx_text_printf(b, "%.3f | ", pass == 0 ? s->order_grid[k][q] : s->order[k][q]);
+                char o[32];
+                sx_text_printf(b, "%s | ", order_text(s, k, q, pass == 0, o, sizeof o));
             }
             double pmin = INFINITY;
-            for (size_t j = 0; j < nj; j++) {
+            for (size_t j = 0; j < nj; j++) { /* fmin skips the joints at rounding (NaN) */
                 pmin = fmin(pmin, pass == 0 ? s->joint_order_grid[k * nj + j]
                                             : s->joint_order[k * nj + j]);
             }
-            sx_text_printf(b, "%.3f |\n", pmin);
+            if (isinf(pmin)) {
+                sx_text_printf(b, "at rounding |\n");
+            } else {
+                sx_text_printf(b, "%.3f |\n", pmin);
+            }
+        }
+    }
+    sx_text_printf(b, "\n\"at rounding\": the finer error is at most %g (1e3 eps) times the "
+                   "quantity's scale (its peak, or, for a quantity zero in the reference, the "
+                   "scale from the case), and an order from it would be noise.\n",
+                   SX_COMPARE_ROUNDING);
+    sx_text_printf(b, "\n### Ladders that stop converging\n\nEvery engine's main ladder, every "
+                   "quantity on the sample grid: from the first rung after which the error "
+                   "never falls below err(h) (h_finest / h)^%g, the error has a floor (a "
+                   "finding; with [tolerances] order_min, a floor in the primary's theta or "
+                   "force fails the check order_floor).\n\n", SX_COMPARE_FLOOR_ORDER);
+    if (s->floor_count == 0) {
+        sx_text_printf(b, "None: every error falls with the setting (or reaches rounding).\n");
+    } else {
+        sx_text_printf(b, "| engine | quantity | below | error floor (rel) | order from there |\n"
+                          "|---|---|---|---|---|\n");
+        for (size_t f = 0; f < s->floor_count; f++) {
+            const sx_compare_floor *fl = &s->floors[f];
+            char at[64];
+            floor_setting(&s->engines[fl->engine], fl->setting, at, sizeof at);
+            sx_text_printf(b, "| %s | %s | %s | %.3e | %.2f |\n", s->engines[fl->engine].title,
+                           sx_compare_quantity_name((sx_compare_quantity)fl->quantity), at,
+                           fl->err_floor, fl->order);
         }
     }
     sx_text_printf(b, "\nErrors at the stop rows alone (the stop instants of the two runs, "
@@ -884,17 +1032,26 @@ void sx_compare_study_print(const sx_compare_study *s, FILE *out)
         for (int g = 0; g < 2; g++) {
             fprintf(out, "order, two finest dt, %s:", g == 0 ? "sample grid" : "all rows   ");
             for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-                fprintf(out, " %s %.2f", sx_compare_quantity_name((sx_compare_quantity)q),
-                        g == 0 ? s->order_grid[s->level_count - 2][q]
-                               : s->order[s->level_count - 2][q]);
+                size_t k = s->level_count - 2;
+                if (g == 0 ? s->order_grid_rounding[k][q] : s->order_rounding[k][q]) {
+                    fprintf(out, " %s at-rounding", sx_compare_quantity_name((sx_compare_quantity)q));
+                } else {
+                    fprintf(out, " %s %.2f", sx_compare_quantity_name((sx_compare_quantity)q),
+                            g == 0 ? s->order_grid[k][q] : s->order[k][q]);
+                }
             }
             fprintf(out, "\n");
         }
     }
     for (size_t k = 0; k < s->check_count; k++) {
         const sx_compare_check *c = &s->checks[k];
-        fprintf(out, "  %-18s %12.4g  limit %-10.4g %-22s %s\n", c->name, c->value, c->limit,
-                c->detail, c->pass ? "pass" : "FAIL");
+        if (isnan(c->value)) {
+            fprintf(out, "  %-18s %12s  limit %-10.4g %-22s %s\n", c->name, "n/a", c->limit,
+                    c->detail, c->pass ? "pass" : "FAIL");
+        } else {
+            fprintf(out, "  %-18s %12.4g  limit %-10.4g %-22s %s\n", c->name, c->value, c->limit,
+                    c->detail, c->pass ? "pass" : "FAIL");
+        }
     }
     if (s->engine_count > 1) { /* every engine's runs: the work-precision table */
         fprintf(out, "%-28s %10s %10s %12s %12s\n", "run", "wall_s", "steps", "theta_err",
@@ -916,9 +1073,8 @@ void sx_compare_study_print(const sx_compare_study *s, FILE *out)
             }
         }
     }
-    fprintf(out, "verdict: %s (%s, whole study %.3f s)\n", s->pass ? "PASS" : "FAIL",
-            s->check_count ? "against [tolerances]" : "no [tolerances] in the case",
-            s->wall_time);
+    char line[2048];
+    fprintf(out, "%s\n", sx_compare_verdict_line(s, line, sizeof line));
 }
 
 /* ---------------------------------------------------------------- headline */

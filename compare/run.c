@@ -167,9 +167,13 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
     }
     /* the findings in words, printed last even with -q (report.md has them on top) */
     char audit_finding[2048] = "", probe_finding[2048] = "", engines_finding[2048] = "";
+    char floors_finding[2048] = "";
     if (st == SX_OK) {
         sx_compare_engines_headline(s, engines_finding, sizeof engines_finding);
         st = sx_compare_report_put_finding(dir, "Engines", engines_finding, err, errlen);
+    }
+    if (st == SX_OK && *sx_compare_floors_headline(s, floors_finding, sizeof floors_finding)) {
+        st = sx_compare_report_put_finding(dir, "Ladders", floors_finding, err, errlen);
     }
     if (st == SX_OK && opt->audit && c->drive_mode != SX_DRIVE_FORCE) {
         /* eq. 35 as printed has the constant slider force only */
@@ -216,6 +220,13 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
         }
         if (s->engine_count > 1 || s->skipped_count > 0) { /* one engine: report.md only */
             fprintf(opt->findings, "Engines: %s\n", engines_finding);
+        }
+        if (floors_finding[0] != '\0') {
+            fprintf(opt->findings, "Ladders: %s\n", floors_finding);
+        }
+        if (opt->out == NULL) { /* -q: the verdict still (the tables end with it otherwise) */
+            char line[2048];
+            fprintf(opt->findings, "%s\n", sx_compare_verdict_line(s, line, sizeof line));
         }
     }
     if (st == SX_OK) {

@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static const char *const quantity_names[SX_COMPARE_Q_COUNT] = {
     "theta", "omega", "delta", "position", "velocity", "acceleration", "force",
@@ -183,9 +184,10 @@ static sx_status match(const sx_result *a, const sx_result *b, const sx_topology
 static void errors_over_run(const sx_result *a, const sx_result *b, const sx_topology *topo,
                             const sx_compare_diff *d, size_t pairs,
                             sx_compare_error err[SX_COMPARE_Q_COUNT], double *joint_max_abs,
-                            sx_compare_joint_error *joints)
+                            sx_compare_joint_error *joints, const double *scales)
 {
     memset(err, 0, SX_COMPARE_Q_COUNT * sizeof err[0]);
+    double ref_peak[SX_COMPARE_Q_COUNT] = {0};
     int where_max[SX_COMPARE_Q_COUNT] = {0};
     int seen[SX_COMPARE_Q_COUNT] = {0};
     for (int j = 0; joints != NULL && j < topo->joint_count; j++) {
@@ -200,6 +202,14 @@ static void errors_over_run(const sx_result *a, const sx_result *b, const sx_top
         double e[SX_COMPARE_Q_COUNT], mag[SX_COMPARE_Q_COUNT];
         int where[SX_COMPARE_Q_COUNT];
         pair_errors(a, ia, b, ib, topo, e, mag, where);
+        if (scales != NULL) { /* a's own magnitudes: is the reference zero? */
+            double ea[SX_COMPARE_Q_COUNT], ma[SX_COMPARE_Q_COUNT];
+            int wa[SX_COMPARE_Q_COUNT];
+            pair_errors(a, ia, a, ia, topo, ea, ma, wa);
+            for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
+                ref_peak[q] = fmax(ref_peak[q], ma[q]);
+            }
+        }
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
             if (!isnan(e[q]) && (!seen[q] || e[q] > err[q].max_abs)) {
                 seen[q] = 1;
@@ -232,7 +242,14 @@ static void errors_over_run(const sx_result *a, const sx_result *b, const sx_top
         }
     }
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-        err[q].rel = err[q].peak > 0.0 ? err[q].max_abs / err[q].peak : 0.0;
+        err[q].scale = err[q].peak;
+        if (scales != NULL && scales[q] > 0.0 && ref_peak[q] <= SX_COMPARE_ROUNDING * scales[q]) {
+            /* zero in the reference (at rest): relative to the case's scale, not to the
+             * other run's rounding noise (which made rel 1 exactly) */
+            err[q].zero_ref = 1;
+            err[q].scale = scales[q];
+        }
+        err[q].rel = err[q].scale > 0.0 ? err[q].max_abs / err[q].scale : 0.0;
         where_name(topo, q, where_max[q], err[q].where, sizeof err[q].where);
         if (!seen[q]) {
             err[q].max_abs = err[q].rel = err[q].t = err[q].theta = NAN;
@@ -272,6 +289,31 @@ static void theta_bins(const sx_result *a, const sx_result *b, const sx_topology
             bins[i].peak[q] = fmax(bins[i].peak[q], mag[q]);
         }
     }
+}
+
+void sx_compare_quantity_scales(const sx_result *r, const sx_topology *topo, double pole_mass,
+                                double scale[])
+{
+    double length = 0.0, force = 0.0;
+    for (size_t k = 0; k < r->rows; k++) {
+        double e[SX_COMPARE_Q_COUNT], mag[SX_COMPARE_Q_COUNT];
+        int where[SX_COMPARE_Q_COUNT];
+        pair_errors(r, k, r, k, topo, e, mag, where);
+        length = fmax(length, mag[SX_COMPARE_Q_POSITION]);
+        force = fmax(force, fmax(mag[SX_COMPARE_Q_FORCE],
+                                 fmax(mag[SX_COMPARE_Q_DRIVE], mag[SX_COMPARE_Q_BASE_FORCE])));
+    }
+    double accel = pole_mass > 0.0 ? force / pole_mass : 0.0;
+    int ok = length > 0.0 && accel > 0.0 && isfinite(accel) && isfinite(length);
+    scale[SX_COMPARE_Q_THETA] = 3.14159265358979323846;
+    scale[SX_COMPARE_Q_OMEGA] = ok ? sqrt(accel / length) : 0.0;
+    scale[SX_COMPARE_Q_DELTA] = ok ? accel / length : 0.0;
+    scale[SX_COMPARE_Q_POSITION] = isfinite(length) ? length : 0.0;
+    scale[SX_COMPARE_Q_VELOCITY] = ok ? sqrt(accel * length) : 0.0;
+    scale[SX_COMPARE_Q_ACCELERATION] = ok ? accel : 0.0;
+    scale[SX_COMPARE_Q_FORCE] = scale[SX_COMPARE_Q_DRIVE] = scale[SX_COMPARE_Q_BASE_FORCE] =
+        isfinite(force) ? force : 0.0;
+    scale[SX_COMPARE_Q_BASE_MOMENT] = ok ? force * length : 0.0;
 }
 
 static double observed_order(double coarse, double fine, double ratio)
@@ -390,21 +432,57 @@ static void verdict(sx_compare_study *s)
     }
     add_check(s, "stop_time_abs", fabs(fin->stop_time_err), tol->stop_time_abs, 0, "t_stop");
     if (!isnan(tol->order_min)) {
-        double worst = NAN;
+        /* theta and every joint force between the two finest dt; an order at rounding
+         * (the finer error within SX_COMPARE_ROUNDING of its scale) is no number and
+         * holds (the model is the reference to rounding); a missing one fails */
+        double worst = INFINITY;
+        int measured = 0, missing = 0;
         char detail[64] = "needs two time steps";
         if (s->level_count >= 2) {
             size_t k = s->level_count - 2;
-            worst = s->order_grid[k][SX_COMPARE_Q_THETA];
-            snprintf(detail, sizeof detail, "theta (grid)");
-            for (int j = 0; j < s->topo->joint_count; j++) {
-                double p = s->joint_order_grid[k * (size_t)s->topo->joint_count + (size_t)j];
-                if (!(p >= worst)) { /* NaN counts as the worst */
+            size_t nj = (size_t)s->topo->joint_count;
+            double fscale = fin->err[SX_COMPARE_Q_FORCE].scale;
+            snprintf(detail, sizeof detail, "theta, forces at rounding");
+            if (!s->order_grid_rounding[k][SX_COMPARE_Q_THETA]) {
+                worst = s->order_grid[k][SX_COMPARE_Q_THETA];
+                measured = 1;
+                missing = isnan(worst);
+                snprintf(detail, sizeof detail, "theta (grid)");
+            }
+            for (size_t j = 0; j < nj; j++) {
+                double p = s->joint_order_grid[k * nj + j];
+                if (isnan(p) && fin->joint_max_abs_grid[j] <= SX_COMPARE_ROUNDING * fscale) {
+                    continue; /* at rounding */
+                }
+                if (!measured || !(p >= worst)) { /* NaN counts as the worst */
                     worst = p;
+                    missing = missing || isnan(p);
                     snprintf(detail, sizeof detail, "force %s (grid)", s->topo->joints[j].name);
                 }
+                measured = 1;
             }
         }
-        add_check(s, "order_min", isnan(worst) ? -INFINITY : worst, tol->order_min, 1, detail);
+        if (s->level_count < 2 || missing) { /* not measured: the check cannot hold */
+            add_check(s, "order_min", NAN, tol->order_min, 1, detail);
+        } else if (!measured) {
+            add_check(s, "order_min", NAN, tol->order_min, 1, detail);
+            s->checks[s->check_count - 1].pass = 1; /* exact to rounding: holds */
+        } else {
+            add_check(s, "order_min", worst, tol->order_min, 1, detail);
+        }
+        /* a ladder that stops converging (theta or the force) fails it too, wherever along
+         * the ladder the floor starts */
+        for (size_t f = 0; s->level_count >= 2 && f < s->floor_count; f++) {
+            const sx_compare_floor *fl = &s->floors[f];
+            if (fl->engine == 0 &&
+                (fl->quantity == SX_COMPARE_Q_THETA || fl->quantity == SX_COMPARE_Q_FORCE)) {
+                char what[64];
+                snprintf(what, sizeof what, "%s floor %.2g below dt %g",
+                         sx_compare_quantity_name((sx_compare_quantity)fl->quantity),
+                         fl->err_floor, fl->setting);
+                add_check(s, "order_floor", fl->order, SX_COMPARE_FLOOR_ORDER, 1, what);
+            }
+        }
     }
 }
 
@@ -583,9 +661,9 @@ static sx_status level_errors(sx_compare_study *s, const sx_result *run, sx_comp
         return st;
     }
     errors_over_run(s->reference_result, run, s->topo, d, d->matched, lv->err,
-                    joints ? lv->joint_max_abs : NULL, finest ? s->joints : NULL);
+                    joints ? lv->joint_max_abs : NULL, finest ? s->joints : NULL, s->scale);
     errors_over_run(s->reference_result, run, s->topo, d, d->matched - 1, lv->err_grid,
-                    joints ? lv->joint_max_abs_grid : NULL, NULL);
+                    joints ? lv->joint_max_abs_grid : NULL, NULL, s->scale);
     double e[SX_COMPARE_Q_COUNT], mag[SX_COMPARE_Q_COUNT];
     int where[SX_COMPARE_Q_COUNT];
     pair_errors(s->reference_result, d->pair_a[d->matched - 1], run, d->pair_b[d->matched - 1],
@@ -605,7 +683,8 @@ static sx_status level_errors(sx_compare_study *s, const sx_result *run, sx_comp
 static sx_status external_errors(const sx_result *ref, const sx_compare_external *x,
                                  const sx_topology *topo, sx_compare_error *err,
                                  sx_compare_error *err_grid, double *stop_err,
-                                 sx_compare_alignment *al, char *msg, size_t len)
+                                 sx_compare_alignment *al, const double *scales, char *msg,
+                                 size_t len)
 {
     sx_result *a = NULL, *b = NULL;
     sx_status st = sx_compare_external_align(ref, x, topo, &a, &b, al, msg, len);
@@ -623,10 +702,10 @@ static sx_status external_errors(const sx_result *ref, const sx_compare_external
         d.pair_a[k] = d.pair_b[k] = k;
     }
     if (st == SX_OK) {
-        errors_over_run(a, b, topo, &d, d.matched, err, NULL, NULL);
+        errors_over_run(a, b, topo, &d, d.matched, err, NULL, NULL, scales);
         if (err_grid != NULL) {
             errors_over_run(a, b, topo, &d, d.matched - (size_t)al->stop_pair, err_grid, NULL,
-                            NULL);
+                            NULL, scales);
         }
         double mag[SX_COMPARE_Q_COUNT];
         int where[SX_COMPARE_Q_COUNT];
@@ -644,6 +723,64 @@ static sx_status external_errors(const sx_result *ref, const sx_compare_external
     return st;
 }
 
+/* 1: the error is rounding (at most SX_COMPARE_ROUNDING times its scale; an exact 0 too). */
+static int at_rounding(const sx_compare_error *e)
+{
+    return e->max_abs <= SX_COMPARE_ROUNDING * e->scale;
+}
+
+/* Ladders that stop converging (sx_compare_floor): for every engine's main variant
+ * (settings decreasing) and every quantity on the sample grid, the first rung `from`
+ * from which the error never falls below err[from] (h_fine / h_from)^FLOOR_ORDER, unless
+ * the finest error is at rounding. */
+static void ladder_floors(sx_compare_study *s)
+{
+    s->floor_count = 0;
+    for (size_t e = 0; e < s->engine_count; e++) {
+        const sx_compare_engine_runs *er = &s->engines[e];
+        size_t idx[SX_COMPARE_MAX_LEVELS], n = 0;
+        for (size_t k = 0; k < er->count; k++) {
+            if (strcmp(er->rungs[k].variant, er->main_variant) == 0) {
+                size_t i = n++;
+                while (i > 0 && er->rungs[idx[i - 1]].setting < er->rungs[k].setting) {
+                    idx[i] = idx[i - 1];
+                    i--;
+                }
+                idx[i] = k;
+            }
+        }
+        for (int q = 0; n >= 2 && q < SX_COMPARE_Q_COUNT; q++) {
+            const sx_compare_error *last = &er->levels[idx[n - 1]].err_grid[q];
+            if (!(last->max_abs > 0.0) || at_rounding(last)) {
+                continue; /* absent, exact, or converged to rounding */
+            }
+            double h_fine = er->rungs[idx[n - 1]].setting;
+            for (size_t k = 0; k + 1 < n; k++) {
+                const sx_compare_error *ek = &er->levels[idx[k]].err_grid[q];
+                double h = er->rungs[idx[k]].setting;
+                double lowest = INFINITY;
+                for (size_t j = k + 1; j < n; j++) {
+                    lowest = fmin(lowest, er->levels[idx[j]].err_grid[q].max_abs);
+                }
+                if (!(ek->max_abs > 0.0) ||
+                    !(lowest >= ek->max_abs * pow(h_fine / h, SX_COMPARE_FLOOR_ORDER))) {
+                    continue;
+                }
+                sx_compare_floor *f = &s->floors[s->floor_count++];
+                f->engine = e;
+                f->quantity = q;
+                f->setting = h;
+                f->err_floor = INFINITY;
+                for (size_t j = k; j < n; j++) {
+                    f->err_floor = fmin(f->err_floor, er->levels[idx[j]].err_grid[q].rel);
+                }
+                f->order = log(ek->max_abs / last->max_abs) / log(h / h_fine);
+                break;
+            }
+        }
+    }
+}
+
 /* Convergence between successive rungs of the primary, and Richardson from the model
  * alone. dt: the primary's settings. */
 static void convergence(sx_compare_study *s, sx_result *const *runs, const double *dt)
@@ -656,18 +793,32 @@ static void convergence(sx_compare_study *s, sx_result *const *runs, const doubl
     }
     for (size_t k = 0; k + 1 < s->level_count; k++) {
         double ratio = dt[k] / dt[k + 1];
+        const sx_compare_level *fine = &s->levels[k + 1];
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            s->order[k][q] =
-                observed_order(s->levels[k].err[q].max_abs, s->levels[k + 1].err[q].max_abs, ratio);
-            s->order_grid[k][q] = observed_order(s->levels[k].err_grid[q].max_abs,
-                                                 s->levels[k + 1].err_grid[q].max_abs, ratio);
+            s->order_rounding[k][q] = at_rounding(&fine->err[q]);
+            s->order_grid_rounding[k][q] = at_rounding(&fine->err_grid[q]);
+            s->order[k][q] = s->order_rounding[k][q]
+                                 ? NAN
+                                 : observed_order(s->levels[k].err[q].max_abs,
+                                                  fine->err[q].max_abs, ratio);
+            s->order_grid[k][q] = s->order_grid_rounding[k][q]
+                                      ? NAN
+                                      : observed_order(s->levels[k].err_grid[q].max_abs,
+                                                       fine->err_grid[q].max_abs, ratio);
         }
+        /* a joint at rounding: NaN (the verdict tells it from a missing order by
+         * joint_at_rounding) */
+        double fscale = fine->err[SX_COMPARE_Q_FORCE].scale;
         for (size_t j = 0; j < nj; j++) {
-            s->joint_order[k * nj + j] = observed_order(s->levels[k].joint_max_abs[j],
-                                                        s->levels[k + 1].joint_max_abs[j], ratio);
+            s->joint_order[k * nj + j] =
+                fine->joint_max_abs[j] <= SX_COMPARE_ROUNDING * fscale
+                    ? NAN
+                    : observed_order(s->levels[k].joint_max_abs[j], fine->joint_max_abs[j], ratio);
             s->joint_order_grid[k * nj + j] =
-                observed_order(s->levels[k].joint_max_abs_grid[j],
-                               s->levels[k + 1].joint_max_abs_grid[j], ratio);
+                fine->joint_max_abs_grid[j] <= SX_COMPARE_ROUNDING * fscale
+                    ? NAN
+                    : observed_order(s->levels[k].joint_max_abs_grid[j],
+                                     fine->joint_max_abs_grid[j], ratio);
         }
     }
     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
@@ -683,12 +834,12 @@ static void convergence(sx_compare_study *s, sx_result *const *runs, const doubl
     if (match(runs[n - 2], runs[n - 1], s->topo, &d, msg, sizeof msg) != SX_OK) {
         return; /* a failed model-vs-model match leaves the estimate NaN */
     }
-    errors_over_run(runs[n - 2], runs[n - 1], s->topo, d, d->matched - 1, e1, NULL, NULL);
+    errors_over_run(runs[n - 2], runs[n - 1], s->topo, d, d->matched - 1, e1, NULL, NULL, NULL);
     sx_compare_diff_destroy(d);
     d = NULL;
     int have_e2 = 0;
     if (n >= 3 && match(runs[n - 3], runs[n - 2], s->topo, &d, msg, sizeof msg) == SX_OK) {
-        errors_over_run(runs[n - 3], runs[n - 2], s->topo, d, d->matched - 1, e2, NULL, NULL);
+        errors_over_run(runs[n - 3], runs[n - 2], s->topo, d, d->matched - 1, e2, NULL, NULL, NULL);
         sx_compare_diff_destroy(d);
         have_e2 = 1;
     }
@@ -719,10 +870,10 @@ static void engine_pairs(sx_compare_study *s, const sx_result *const *finest,
             char msg[SX_ERRLEN];
             if (x != NULL && s->engines[b].external) {
                 sx_compare_alignment al;
-                if (external_errors(finest[a], x, s->topo, p->err, NULL, NULL, &al, msg,
-                                    sizeof msg) != SX_OK) {
+                if (external_errors(finest[a], x, s->topo, p->err, NULL, NULL, &al, s->scale,
+                                    msg, sizeof msg) != SX_OK) {
                     for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) { /* no common times: n/a */
-                        p->err[q] = (sx_compare_error){NAN, NAN, NAN, NAN, NAN, "n/a"};
+                        p->err[q] = (sx_compare_error){NAN, NAN, NAN, NAN, NAN, "n/a", NAN, 0};
                     }
                 }
                 p->stop_time_diff = al.stop_pair ? p->stop_time_diff : NAN;
@@ -730,14 +881,31 @@ static void engine_pairs(sx_compare_study *s, const sx_result *const *finest,
             }
             if (match(finest[a], finest[b], s->topo, &d, msg, sizeof msg) != SX_OK) {
                 for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) { /* no common grid: n/a */
-                    p->err[q] = (sx_compare_error){NAN, NAN, NAN, NAN, NAN, "n/a"};
+                    p->err[q] = (sx_compare_error){NAN, NAN, NAN, NAN, NAN, "n/a", NAN, 0};
                 }
                 continue;
             }
-            errors_over_run(finest[a], finest[b], s->topo, d, d->matched, p->err, NULL, NULL);
+            errors_over_run(finest[a], finest[b], s->topo, d, d->matched, p->err, NULL, NULL,
+                            s->scale);
             sx_compare_diff_destroy(d);
         }
     }
+}
+
+/* An --external DIR that is not there is reported before any model runs, in one line. */
+static sx_status external_dir_check(const char *dir, char *err, size_t errlen)
+{
+    struct stat sb;
+    if (stat(dir, &sb) != 0) {
+        snprintf(err, errlen, "--external %.900s: %s", dir, strerror(errno));
+        return SX_ERR_INPUT;
+    }
+    if (!S_ISDIR(sb.st_mode)) {
+        snprintf(err, errlen, "--external %.900s: not a directory (expected a run directory "
+                 "with trajectory.csv)", dir);
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
 }
 
 /* The engine's index of the finest run of its main variant. */
@@ -803,6 +971,22 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         st = SX_ERR_NOMEM;
         goto fail;
     }
+    /* the foreign run first: a bad one fails before any model runs */
+    sx_compare_engine_runs ext;
+    memset(&ext, 0, sizeof ext);
+    if (opt->external_result != NULL) {
+        st = sx_compare_external_of(opt->external_result, opt->external_label, s->topo, &xr, err,
+                                    errlen);
+    } else if (opt->external_dir != NULL) {
+        st = external_dir_check(opt->external_dir, err, errlen);
+        if (st == SX_OK) {
+            st = sx_compare_external_read(opt->external_dir, opt->external_label, s->topo, &xr,
+                                          err, errlen);
+        }
+    }
+    if (st != SX_OK) {
+        goto fail;
+    }
     cJSON *summary = NULL;
     st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference, &summary,
                                     err, errlen);
@@ -815,19 +999,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     if (st != SX_OK) {
         goto fail;
     }
-    /* the foreign run first: a bad one fails before the engines run */
-    sx_compare_engine_runs ext;
-    memset(&ext, 0, sizeof ext);
-    if (opt->external_result != NULL) {
-        st = sx_compare_external_of(opt->external_result, opt->external_label, s->topo, &xr, err,
-                                    errlen);
-    } else if (opt->external_dir != NULL) {
-        st = sx_compare_external_read(opt->external_dir, opt->external_label, s->topo, &xr, err,
-                                      errlen);
-    }
-    if (st != SX_OK) {
-        goto fail;
-    }
+    sx_compare_quantity_scales(s->reference_result, s->topo, c->pole_mass, s->scale);
     if (xr.run != NULL) {
         sx_compare_engine_runs *er = &ext;
         er->external = 1;
@@ -851,7 +1023,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         sx_compare_level *lv = &er->levels[0];
         sx_compare_alignment al;
         st = external_errors(s->reference_result, &xr, s->topo, lv->err, lv->err_grid,
-                             lv->stop_err, &al, msg, sizeof msg);
+                             lv->stop_err, &al, s->scale, msg, sizeof msg);
         if (st != SX_OK) {
             snprintf(err, errlen, "--external %s: %s",
                      opt->external_dir ? opt->external_dir : er->name, msg);
@@ -940,6 +1112,7 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     }
     convergence(s, runs, dt);
     engine_pairs(s, finest, xr.run != NULL ? &xr : NULL);
+    ladder_floors(s);
     verdict(s);
     s->finest_result = runs[pp->count - 1];
     jobs[job_of[0][pp->count - 1]].result = NULL;
