@@ -51,6 +51,12 @@ typedef struct sx_compare_engine {
     sx_compare_rung rungs[SX_COMPARE_MAX_LEVELS];
 } sx_compare_engine;
 
+/* The study's bad input before anything runs or is written: the engines and their
+ * ladders (as sx_compare_study_run plans them) and an --external directory that is not
+ * there. SX_ERR_INPUT with the one-line message. */
+sx_status sx_compare_study_check(const sx_case *c, const sx_compare_study_options *opt,
+                                 char *err, size_t errlen);
+
 /* The registry, in the order of the default list. */
 extern const sx_compare_engine sx_compare_engines[];
 extern const size_t sx_compare_engine_count;

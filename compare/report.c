@@ -569,13 +569,13 @@ const char *sx_compare_verdict_line(const sx_compare_study *s, char *buf, size_t
         if (c->pass) {
             continue;
         }
-        char v[32];
         if (isnan(c->value)) {
-            snprintf(v, sizeof v, "not measured");
-        } else {
-            snprintf(v, sizeof v, "%.4g", c->value);
+            sx_text_printf(&t, "%s %s not measured (%s)", n++ ? "," : "; failed:", c->name,
+                           c->detail);
+            continue;
         }
-        sx_text_printf(&t, "%s %s %s %s %.4g (%s)", n++ ? "," : "; failed:", c->name, v,
+        sx_text_printf(&t, "%s %s %.4g %s %.4g (%s)", n++ ? "," : "; failed:", c->name,
+                       c->value,
                        strcmp(c->name, "order_min") == 0 || strcmp(c->name, "order_floor") == 0
                            ? "<"
                            : ">",

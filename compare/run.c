@@ -2,10 +2,17 @@
  * tables, the plots, the report, the paper audit and the force probe, in one directory
  * that is marked incomplete until everything is written. */
 #include "compare.h"
+#include "models.h"
 
+#include <cjson/cJSON.h>
+#include <dirent.h>
 #include <errno.h>
+#include <fnmatch.h>
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* The study directory is complete only when this marker is gone (and report.md is
@@ -37,6 +44,214 @@ static sx_status remove_in(const char *dir, const char *name, char *err, size_t 
         return SX_ERR_IO;
     }
     return SX_OK;
+}
+
+/* ---------------------------------------------------------------- an earlier study
+ *
+ * A second study into the same directory leaves nothing of the first: DIR is a study
+ * when it holds the marker .incomplete or an errors.json (or a run's summary.json) of
+ * "tool": "scissor-xval compare"; then every entry must be one a study writes (the
+ * tables below, plots/, a run directory of result files and summary.json, the partial
+ * files of an atomic write), and all of them are removed before the new study starts.
+ * Anything else (a file of the user's, a directory that is no run of a study) and
+ * nothing is removed: the study is refused (bad input), so that nothing but a study's
+ * own output is ever deleted. */
+static const char *const study_files[] = {
+    INCOMPLETE_MARKER, "errors.csv", "errors-*.csv", "work-precision.csv", "engines.csv",
+    "convergence.csv", "joints.csv", "theta-bins.csv", "force-error.csv", "errors.json",
+    "report.md", "audit.md", "audit.json", "probe.md", "probe.csv", ".*.partial.*"};
+static const char *const plot_files[] = {"*.png", "*.svg", "plots.gp", "*.csv", "*.dat",
+                                         "gnuplot-*.log", ".*.partial.*"};
+static const char *const run_files[] = {"trajectory.csv", "hinges.csv", "forces.csv",
+                                        SX_SUMMARY_FILE, ".*.partial.*"};
+
+static int name_in(const char *name, const char *const *globs, size_t n)
+{
+    for (size_t k = 0; k < n; k++) {
+        if (fnmatch(globs[k], name, 0) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* 1 when path/name is a JSON file whose "tool" is compare's. */
+static int compare_json(const char *path, const char *name)
+{
+    char file[4400];
+    snprintf(file, sizeof file, "%.4000s/%s", path, name);
+    FILE *f = fopen(file, "rb");
+    if (f == NULL) {
+        return 0;
+    }
+    char buf[1 << 16];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    cJSON *o = cJSON_Parse(buf);
+    const cJSON *tool = cJSON_GetObjectItemCaseSensitive(o, "tool");
+    int yes = cJSON_IsString(tool) && strcmp(tool->valuestring, "scissor-xval compare") == 0;
+    cJSON_Delete(o);
+    return yes;
+}
+
+/* Every entry of a directory matches one of globs (n = 0: a run directory: result files
+ * and summary.json); *count gets the entries. -1 when it cannot be read. */
+static int dir_only(const char *path, const char *const *globs, size_t n, size_t *count)
+{
+    DIR *d = opendir(path);
+    if (d == NULL) {
+        return -1;
+    }
+    int ok = 1;
+    *count = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) {
+            continue;
+        }
+        (*count)++;
+        ok = ok && name_in(e->d_name, globs, n);
+    }
+    closedir(d);
+    return ok;
+}
+
+/* Remove the entries of path (files only: dir_only has checked them) and path itself. */
+static sx_status remove_tree(const char *path, char *err, size_t errlen)
+{
+    DIR *d = opendir(path);
+    if (d == NULL) {
+        snprintf(err, errlen, "%.900s: cannot read: %s", path, strerror(errno));
+        return SX_ERR_IO;
+    }
+    sx_status st = SX_OK;
+    struct dirent *e;
+    while (st == SX_OK && (e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
+            st = remove_in(path, e->d_name, err, errlen);
+        }
+    }
+    closedir(d);
+    if (st == SX_OK && rmdir(path) != 0) {
+        snprintf(err, errlen, "%.900s: cannot remove: %s", path, strerror(errno));
+        st = SX_ERR_IO;
+    }
+    return st;
+}
+
+/* Entry `name` of dir is a study's: 1 (is_run: 1 for a run directory, 2 for plots/), 0 not,
+ * -1 unreadable. */
+static int study_entry(const char *dir, const char *name, int *kind)
+{
+    char path[4400];
+    snprintf(path, sizeof path, "%.4000s/%s", dir, name);
+    struct stat sb;
+    *kind = 0;
+    if (lstat(path, &sb) != 0) {
+        return -1;
+    }
+    if (S_ISREG(sb.st_mode)) {
+        return name_in(name, study_files, sizeof study_files / sizeof study_files[0]);
+    }
+    if (!S_ISDIR(sb.st_mode)) {
+        return 0; /* a link, a device: never ours */
+    }
+    size_t count = 0;
+    if (strcmp(name, "plots") == 0) {
+        *kind = 2;
+        return dir_only(path, plot_files, sizeof plot_files / sizeof plot_files[0], &count);
+    }
+    *kind = 1;
+    int only = dir_only(path, run_files, sizeof run_files / sizeof run_files[0], &count);
+    if (only != 1) {
+        return only;
+    }
+    if (compare_json(path, SX_SUMMARY_FILE)) { /* a run of a study: its summary says so */
+        return 1;
+    }
+    /* a run cut short (no summary.json yet): named as the study names its runs */
+    char summary[4500];
+    snprintf(summary, sizeof summary, "%s/%s", path, SX_SUMMARY_FILE);
+    if (access(summary, F_OK) == 0) {
+        return 0;
+    }
+    if (strcmp(name, "analytic") == 0) {
+        return 1;
+    }
+    for (size_t k = 0; k < sx_compare_engine_count; k++) {
+        size_t len = strlen(sx_compare_engines[k].name);
+        if (strncmp(name, sx_compare_engines[k].name, len) == 0 && name[len] == '-') {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Remove an earlier study from dir (see above), or refuse a directory that holds
+ * anything else: SX_ERR_INPUT with a message saying what to do. A missing or empty
+ * dir is ready. */
+static sx_status clear_earlier_study(const char *dir, char *err, size_t errlen)
+{
+    DIR *d = opendir(dir);
+    if (d == NULL) {
+        if (errno == ENOENT) {
+            return SX_OK;
+        }
+        snprintf(err, errlen, "%.900s: cannot read: %s", dir, strerror(errno));
+        return errno == ENOTDIR ? SX_ERR_INPUT : SX_ERR_IO;
+    }
+    char (*names)[256] = NULL;
+    size_t n = 0, cap = 0;
+    struct dirent *e;
+    sx_status st = SX_OK;
+    while ((e = readdir(d)) != NULL) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) {
+            continue;
+        }
+        if (n == cap) {
+            cap = cap ? 2 * cap : 64;
+            void *grown = realloc(names, cap * sizeof *names);
+            if (grown == NULL) {
+                st = SX_ERR_NOMEM;
+                snprintf(err, errlen, "out of memory");
+                break;
+            }
+            names = grown;
+        }
+        snprintf(names[n++], sizeof names[0], "%s", e->d_name);
+    }
+    closedir(d);
+    int study = 0;
+    for (size_t k = 0; st == SX_OK && k < n; k++) {
+        study = study || strcmp(names[k], INCOMPLETE_MARKER) == 0 ||
+                (strcmp(names[k], "errors.json") == 0 && compare_json(dir, "errors.json"));
+    }
+    for (size_t k = 0; st == SX_OK && k < n; k++) {
+        int kind = 0;
+        int ours = study_entry(dir, names[k], &kind);
+        if (ours != 1 || !study) {
+            snprintf(err, errlen,
+                     "%.900s: %s (it holds '%.200s'); nothing was removed: give another -o DIR, "
+                     "or empty it",
+                     dir, study ? "holds something a compare study does not write"
+                                : "is not empty and is not a compare study",
+                     names[k]);
+            st = ours < 0 ? SX_ERR_IO : SX_ERR_INPUT;
+        }
+    }
+    for (size_t k = 0; st == SX_OK && k < n; k++) {
+        char path[4400];
+        snprintf(path, sizeof path, "%.4000s/%s", dir, names[k]);
+        struct stat sb;
+        if (lstat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+            st = remove_tree(path, err, errlen);
+        } else if (strcmp(names[k], INCOMPLETE_MARKER) != 0) { /* the marker is rewritten */
+            st = remove_in(dir, names[k], err, errlen);
+        }
+    }
+    free(names);
+    return st;
 }
 
 static sx_status mark_incomplete(const char *dir, char *err, size_t errlen)
@@ -138,7 +353,14 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
         snprintf(err, errlen, "compare: no output directory");
         return SX_ERR_INPUT;
     }
-    sx_status st = mark_incomplete(dir, err, errlen);
+    /* bad input first, while an earlier study in dir is still whole */
+    sx_status st = sx_compare_study_check(c, &opt->study, err, errlen);
+    if (st == SX_OK) {
+        st = clear_earlier_study(dir, err, errlen);
+    }
+    if (st == SX_OK) {
+        st = mark_incomplete(dir, err, errlen);
+    }
     if (st != SX_OK) {
         return st;
     }

@@ -908,6 +908,18 @@ static sx_status external_dir_check(const char *dir, char *err, size_t errlen)
     return SX_OK;
 }
 
+sx_status sx_compare_study_check(const sx_case *c, const sx_compare_study_options *opt,
+                                 char *err, size_t errlen)
+{
+    engine_plan plan[SX_COMPARE_MAX_ENGINES];
+    size_t np = 0;
+    sx_status st = plan_engines(c, opt, plan, &np, err, errlen);
+    if (st == SX_OK && opt->external_result == NULL && opt->external_dir != NULL) {
+        st = external_dir_check(opt->external_dir, err, errlen);
+    }
+    return st;
+}
+
 /* The engine's index of the finest run of its main variant. */
 static size_t finest_rung(const engine_plan *p)
 {
