@@ -905,6 +905,13 @@ static sx_status external_dir_check(const char *dir, char *err, size_t errlen)
                  "with trajectory.csv)", dir);
         return SX_ERR_INPUT;
     }
+    char path[4200];
+    snprintf(path, sizeof path, "%.4000s/trajectory.csv", dir);
+    if (stat(path, &sb) != 0 && errno == ENOENT) {
+        snprintf(err, errlen, "--external %.900s: no trajectory.csv in it (expected a run "
+                 "directory: trajectory.csv, optional hinges.csv and forces.csv)", dir);
+        return SX_ERR_INPUT;
+    }
     return SX_OK;
 }
 

@@ -14,7 +14,7 @@ source "$(dirname "$0")/check_lib.sh"
 csv() { csv_value "$@"; }
 
 out=$tmp/cmp
-mkdir -p "$out" && touch "$out/audit.md" "$out/probe.md" # as an earlier force-mode study leaves
+mkdir -p "$out" && touch "$out/.incomplete" "$out/audit.md" "$out/probe.md" # as an earlier force-mode study leaves (interrupted)
 "$bin" compare "$cases/paper-smooth.ini" -o "$out" --engines ode --dt 1e-3,5e-4 --no-plots -q >"$tmp/stdout" 2>"$tmp/stderr"
 check "compare exit 0" test $? = 0
 for q in drive_force base_force base_moment; do
@@ -27,7 +27,8 @@ done
 p=$(csv "$out/convergence.csv" order_grid_force 1)
 check "order of the hinge forces >= 1.8 (got $p)" ge "$p" 1.8
 # motion mode ends at T = 2.675 s in both models: no stop-time error
-check "t_stop = T" test "$(csv "$out/errors.csv" t_stop 2)" = 2.6749999999999998
+same() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && a + 0 == b + 0) }'; } # one double
+check "t_stop = T" same "$(csv "$out/errors.csv" t_stop 2)" 2.6749999999999998
 check "stop-time error 0" test "$(csv "$out/errors.csv" stop_time_err 2)" = 0
 rel=$(csv "$out/errors.csv" drive_force_rel 2)
 check "drive force within 1e-5 of its peak at dt 5e-4 (got $rel)" le "$rel" 1e-5
@@ -47,7 +48,7 @@ check "diff: both stop at T" grep -q "dt_stop = 0.000e+00 s" "$tmp/diff.out"
 check "diff: the floors of the new groups" grep -q "drive_force 2.84 N, base_force 0.099 N, base_moment 0.0258 N m" "$tmp/diff.out"
 d_diff=$(awk -F, '$1 == "drive_force" { print $3 }' "$tmp/diff.csv")
 d_study=$(csv "$out/errors.csv" drive_force_max_abs 2)
-check "diff's drive_force max_abs = the study's ($d_diff, $d_study)" test "$d_diff" = "$d_study"
+check "diff's drive_force max_abs = the study's ($d_diff, $d_study)" same "$d_diff" "$d_study"
 "$bin" diff "$a" "$o" --rel 1e-8 --columns drive_force -q >/dev/null
 check "diff fails on drive_force at --rel 1e-8" test $? = 1
 "$bin" diff "$a" "$o" --rel 1e-8 --columns 'base_*' -q >/dev/null

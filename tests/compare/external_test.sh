@@ -135,9 +135,13 @@ bad() {
     check "$what: one line" test "$(wc -l <"$tmp/stderr")" = 1
 }
 mkdir -p "$tmp/empty"
-bad "not a result directory" "--external $tmp/empty: $tmp/empty/trajectory.csv:0: cannot open" "$tmp/empty"
+bad "not a result directory" "--external $tmp/empty: no trajectory.csv in it" "$tmp/empty"
 echo x >"$tmp/afile"
-bad "a file" "--external $tmp/afile: $tmp/afile/trajectory.csv:0: cannot open" "$tmp/afile"
+bad "a file" "--external $tmp/afile: not a directory" "$tmp/afile"
+bad "no such directory" "--external $tmp/nosuch: No such file or directory" "$tmp/nosuch"
+check "no such directory: reported before the reference run (no run directory)" \
+    test ! -e "$tmp/bad/analytic"
+check "no such directory: no ':0:' in the message" test -z "$(grep ':0:' "$tmp/stderr")"
 mkdir -p "$tmp/unread/trajectory.csv"
 bad "unreadable" "$tmp/unread/trajectory.csv" "$tmp/unread"
 cp -r "$f" "$tmp/misspelt"
