@@ -107,3 +107,8 @@ add_test(NAME compare.external
 add_test(NAME compare.engines.cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_engines_test.sh
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
+# issue 17: compare says what it found: -q's verdict line, a second study into the same
+# directory, a static case (scales, rounding, the audit), eq. 35's residuals, floors
+add_test(NAME compare.findings
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_findings_test.sh
+                 $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
