@@ -228,8 +228,11 @@ static void csv_bins(const sx_compare_study *s, sx_text *b)
         char v[3][32];
         sx_text_printf(b, "%s,%s,%s,%zu", num(bin->theta_lo, v[0]), num(bin->theta_hi, v[1]),
                        num(0.5 * (bin->theta_lo + bin->theta_hi), v[2]), bin->rows);
+        const sx_compare_error *fin = s->levels[s->level_count - 1].err;
         for (int q = 0; q < SX_COMPARE_Q_COUNT; q++) {
-            double rel = bin->peak[q] > 0.0 ? bin->err[q] / bin->peak[q] : 0.0;
+            /* a quantity zero in the reference: relative to its scale, as errors.csv */
+            double den = fin[q].zero_ref ? fin[q].scale : bin->peak[q];
+            double rel = den > 0.0 ? bin->err[q] / den : 0.0;
             sx_text_printf(b, ",%s,%s,%s", num(bin->err[q], v[0]), num(bin->peak[q], v[1]),
                            num(rel, v[2]));
         }
@@ -922,9 +925,9 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
                  "force err (N) | force rel |\n|---|---|---|---|---|---|---|---|\n");
     for (int i = SX_COMPARE_THETA_BINS - 1; i >= 0; i--) {
         const sx_compare_theta_bin *bin = &s->bins[i];
-        double frel = bin->peak[SX_COMPARE_Q_FORCE] > 0.0
-                          ? bin->err[SX_COMPARE_Q_FORCE] / bin->peak[SX_COMPARE_Q_FORCE]
-                          : 0.0;
+        const sx_compare_error *ff = &fin->err[SX_COMPARE_Q_FORCE];
+        double fden = ff->zero_ref ? ff->scale : bin->peak[SX_COMPARE_Q_FORCE];
+        double frel = fden > 0.0 ? bin->err[SX_COMPARE_Q_FORCE] / fden : 0.0;
         sx_text_printf(b, "| %.3f-%.3f | %zu | %.3e | %.3e | %.3e | %.3e | %.3e | %.3e |\n",
                   bin->theta_lo, bin->theta_hi, bin->rows, bin->err[SX_COMPARE_Q_THETA],
                   bin->err[SX_COMPARE_Q_OMEGA], bin->err[SX_COMPARE_Q_DELTA],

@@ -91,6 +91,8 @@ for q in omega velocity acceleration delta; do
     r=$(csv "$s/errors.csv" ${q}_rel 1)
     check "static: $q at rest relative to its scale, not 1 (got $r)" le "$r" 1e-6
 done
+r=$(csv "$s/theta-bins.csv" omega_rel 1)
+check "static: theta-bins.csv's omega_rel relative to its scale too (got $r)" le "$r" 1e-6
 check "static: report.md says which quantities are 0" grep -q 'omega 0 in the reference, relative to its scale 7.071' "$s/report.md"
 # ODE's forces at rest: CFM's regularization grows as dt shrinks (measured 6.8e-8,
 # 3.7e-7, 5.7e-7 N): a finding, no failed check without order_min
