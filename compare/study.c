@@ -806,8 +806,8 @@ static void convergence(sx_compare_study *s, sx_result *const *runs, const doubl
                                       : observed_order(s->levels[k].err_grid[q].max_abs,
                                                        fine->err_grid[q].max_abs, ratio);
         }
-        /* a joint at rounding: NaN (the verdict tells it from a missing order by
-         * joint_at_rounding) */
+        /* a joint at rounding: NaN (the verdict tells it from a missing order by its
+         * error against the force's scale) */
         double fscale = fine->err[SX_COMPARE_Q_FORCE].scale;
         for (size_t j = 0; j < nj; j++) {
             s->joint_order[k * nj + j] =
@@ -923,6 +923,19 @@ sx_status sx_compare_study_check(const sx_case *c, const sx_compare_study_option
     sx_status st = plan_engines(c, opt, plan, &np, err, errlen);
     if (st == SX_OK && opt->external_result == NULL && opt->external_dir != NULL) {
         st = external_dir_check(opt->external_dir, err, errlen);
+        sx_topology *topo = st == SX_OK ? sx_topology_create(c->units) : NULL;
+        if (st == SX_OK && topo == NULL) {
+            snprintf(err, errlen, "out of memory");
+            st = SX_ERR_NOMEM;
+        }
+        if (st == SX_OK) { /* read in full: a bad file is bad input before anything runs */
+            sx_compare_external xr;
+            memset(&xr, 0, sizeof xr);
+            st = sx_compare_external_read(opt->external_dir, opt->external_label, topo, &xr, err,
+                                          errlen);
+            sx_compare_external_free(&xr);
+        }
+        sx_topology_destroy(topo);
     }
     return st;
 }

@@ -77,6 +77,12 @@ check "a directory that is no study: says so" grep -q "is not empty and is not a
 check "a directory that is no study: nothing added or removed" test "$(ls -A "$tmp/other")" = data.txt
 "$bin" compare "$cases/units-1.ini" -o "$d" --engines ode --dt 1e-3 --ladder nosuch=1 -q >/dev/null 2>&1
 check "bad input: the earlier study stays" test -f "$d/ode-dt0.0005/trajectory.csv" -a -f "$d/report.md"
+cp -r "$d/ode-dt0.0005" "$tmp/misspelt" && sed -i '1s/i_12_x/i_12_vz/' "$tmp/misspelt/hinges.csv"
+"$bin" compare "$cases/units-1.ini" -o "$d" --engines ode --dt 1e-3 --external "$tmp/misspelt" \
+    --no-plots -q >/dev/null 2>"$tmp/stderr"
+rc=$?
+check "a bad --external file: exit 2 (got $rc)" test $rc = 2
+check "a bad --external file: the earlier study stays" test "$(ls -R "$d" | md5sum)" = "$before"
 
 # --- a static case (the chain at rest until t_end)
 s=$tmp/static
