@@ -381,9 +381,12 @@ void sx_compare_quantity_scales(const sx_result *reference, const sx_topology *t
                                 double pole_mass, double scale[]);
 
 /* A ladder that stops converging: from rung `from` (setting h_from) to the finest, the
- * error of the quantity never falls below err_floor (relative to its scale), and falls
- * at an observed order below SX_COMPARE_FLOOR_ORDER over that span. */
+ * error of the quantity never falls below err_floor (relative to its scale): for a
+ * fixed-step ladder it falls at an observed order below SX_COMPARE_FLOOR_ORDER in dt
+ * over that span, for an accuracy ladder (Simbody) by less than SX_COMPARE_FLOOR_FACTOR
+ * in all. */
 #define SX_COMPARE_FLOOR_ORDER 0.5
+#define SX_COMPARE_FLOOR_FACTOR 2.0
 typedef struct sx_compare_floor {
     size_t engine;      /* index into sx_compare_study.engines */
     int quantity;       /* sx_compare_quantity */

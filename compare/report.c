@@ -864,9 +864,10 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
                    SX_COMPARE_ROUNDING);
     sx_text_printf(b, "\n### Ladders that stop converging\n\nEvery engine's main ladder, every "
                    "quantity on the sample grid: from the first rung after which the error "
-                   "never falls below err(h) (h_finest / h)^%g, the error has a floor (a "
-                   "finding; with [tolerances] order_min, a floor in the primary's theta or "
-                   "force fails the check order_floor).\n\n", SX_COMPARE_FLOOR_ORDER);
+                   "never falls below err(h) (h_finest / h)^%g (an accuracy ladder: below "
+                   "err(h) / %g), the error has a floor (a finding; with [tolerances] "
+                   "order_min, a floor in the primary's theta or force fails the check "
+                   "order_floor).\n\n", SX_COMPARE_FLOOR_ORDER, SX_COMPARE_FLOOR_FACTOR);
     if (s->floor_count == 0) {
         sx_text_printf(b, "None: every error falls with the setting (or reaches rounding).\n");
     } else {

@@ -731,8 +731,9 @@ static int at_rounding(const sx_compare_error *e)
 
 /* Ladders that stop converging (sx_compare_floor): for every engine's main variant
  * (settings decreasing) and every quantity on the sample grid, the first rung `from`
- * from which the error never falls below err[from] (h_fine / h_from)^FLOOR_ORDER, unless
- * the finest error is at rounding. */
+ * from which the error never falls below err[from] (h_fine / h_from)^FLOOR_ORDER (a
+ * fixed-step ladder) or err[from] / FLOOR_FACTOR (an accuracy ladder), unless the
+ * finest error is at rounding. */
 static void ladder_floors(sx_compare_study *s)
 {
     s->floor_count = 0;
@@ -762,8 +763,13 @@ static void ladder_floors(sx_compare_study *s)
                 for (size_t j = k + 1; j < n; j++) {
                     lowest = fmin(lowest, er->levels[idx[j]].err_grid[q].max_abs);
                 }
-                if (!(ek->max_abs > 0.0) ||
-                    !(lowest >= ek->max_abs * pow(h_fine / h, SX_COMPARE_FLOOR_ORDER))) {
+                /* fixed step: order in dt below FLOOR_ORDER; an accuracy ladder (whose
+                 * error need not follow the setting at any order: Simbody's falls as
+                 * accuracy^0.45 on the paper case): less than FLOOR_FACTOR in all */
+                double expected = er->fixed_step
+                                      ? ek->max_abs * pow(h_fine / h, SX_COMPARE_FLOOR_ORDER)
+                                      : ek->max_abs / SX_COMPARE_FLOOR_FACTOR;
+                if (!(ek->max_abs > 0.0) || !(lowest >= expected)) {
                     continue;
                 }
                 sx_compare_floor *f = &s->floors[s->floor_count++];
