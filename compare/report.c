@@ -265,6 +265,8 @@ static cJSON *json_study(const sx_compare_study *s)
             json_num(e, "max_abs", lv->err[q].max_abs);
             json_num(e, "peak", lv->err[q].peak);
             json_num(e, "rel", lv->err[q].rel);
+            json_num(e, "scale", lv->err[q].scale); /* rel = max_abs / scale */
+            cJSON_AddBoolToObject(e, "zero_in_reference", lv->err[q].zero_ref);
             json_num(e, "t", lv->err[q].t);
             json_num(e, "theta", lv->err[q].theta);
             cJSON_AddStringToObject(e, "where", lv->err[q].where);

@@ -99,6 +99,8 @@ for q in omega velocity acceleration delta; do
 done
 r=$(csv "$s/theta-bins.csv" omega_rel 1)
 check "static: theta-bins.csv's omega_rel relative to its scale too (got $r)" le "$r" 1e-6
+check "static: errors.json: omega zero in the reference, rel = max_abs / scale" \
+    python3 -c "import json,sys; e=json.load(open(sys.argv[1]))['errors'][0]['omega']; sys.exit(not (e['zero_in_reference'] and e['rel'] == e['max_abs'] / e['scale'] and e['scale'] > 1))" "$s/errors.json"
 check "static: report.md says which quantities are 0" grep -q 'omega 0 in the reference, relative to its scale 7.071' "$s/report.md"
 # ODE's forces at rest: CFM's regularization grows as dt shrinks (measured 6.8e-8,
 # 3.7e-7, 5.7e-7 N): a finding, no failed check without order_min
