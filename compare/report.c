@@ -1033,7 +1033,15 @@ void sx_compare_study_print(const sx_compare_study *s, FILE *out)
         }
         fprintf(out, " %8.3f\n", lv->run.wall_time);
     }
-    fprintf(out, "(relative to peak)\n");
+    fprintf(out, "(relative to peak");
+    const sx_compare_level *fin = &s->levels[s->level_count - 1];
+    for (int q = 0, n = 0; q < SX_COMPARE_Q_COUNT; q++) {
+        if (fin->err[q].zero_ref) { /* at rest: relative to the case's scale */
+            fprintf(out, "%s%s", n++ ? ", " : "; zero in the reference, relative to its scale: ",
+                    sx_compare_quantity_name((sx_compare_quantity)q));
+        }
+    }
+    fprintf(out, ")\n");
     if (s->level_count >= 2) {
         for (int g = 0; g < 2; g++) {
             fprintf(out, "order, two finest dt, %s:", g == 0 ? "sample grid" : "all rows   ");
