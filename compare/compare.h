@@ -612,6 +612,13 @@ const char *sx_compare_engines_headline(const sx_compare_study *s, char *buf, si
  * dt < 0.0005 s (order 0.1 from there): a floor"; "" when every ladder falls. */
 const char *sx_compare_floors_headline(const sx_compare_study *s, char *buf, size_t len);
 
+/* The runs that end for another reason than the reference (theta_stop against t_end:
+ * a case whose theta_stop falls at t_end, or a model that deploys too slowly), e.g.
+ * "the reference ends at theta_stop (t = 2.675 s), ODE dt 0.0005 s at t_end (t = 2.675 s,
+ * 3.9e-12 s later): its stop row is another event"; "" when every finest run ends as the
+ * reference does. */
+const char *sx_compare_stop_headline(const sx_compare_study *s, char *buf, size_t len);
+
 /* The verdict in one line: "verdict: PASS (against [tolerances], whole study 3.2 s)", or
  * FAIL and every failing check ("; failed: theta_rel 0.012 > 0.001 (i_42_x), ..."). The
  * last line of compare's output, with -q too. */

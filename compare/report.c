@@ -562,6 +562,35 @@ const char *sx_compare_floors_headline(const sx_compare_study *s, char *buf, siz
     return buf;
 }
 
+const char *sx_compare_stop_headline(const sx_compare_study *s, char *buf, size_t len)
+{
+    sx_text t = {0};
+    const char *ref_reason = s->reference.stopped_at_theta ? "theta_stop" : "t_end";
+    for (size_t e = 0; e < s->engine_count; e++) {
+        const sx_compare_engine_runs *er = &s->engines[e];
+        const sx_compare_level *lv = &er->levels[er->finest];
+        if (er->external || lv->run.stopped_at_theta == s->reference.stopped_at_theta) {
+            continue; /* an external run's reason is not known */
+        }
+        char name[96];
+        run_name(er, er->finest, name, sizeof name);
+        if (t.len == 0) {
+            sx_text_printf(&t, "the reference ends at %s (t = %.12g s)", ref_reason,
+                           s->reference.t_stop);
+        }
+        sx_text_printf(&t, "; %s at %s (t = %.12g s, %.2g s %s)", name,
+                       lv->run.stopped_at_theta ? "theta_stop" : "t_end", lv->run.t_stop,
+                       fabs(lv->stop_time_err), lv->stop_time_err < 0.0 ? "earlier" : "later");
+    }
+    if (t.len > 0) {
+        sx_text_printf(&t, ": the stop rows are of different events (theta_stop falls at "
+                           "t_end, or a run is too slow), the stop-row errors say little.");
+    }
+    snprintf(buf, len, "%s", t.s != NULL && !t.failed ? t.s : "");
+    free(t.s);
+    return buf;
+}
+
 const char *sx_compare_verdict_line(const sx_compare_study *s, char *buf, size_t len)
 {
     sx_text t = {0};
@@ -742,6 +771,10 @@ static void md_report(const sx_compare_study *s, sx_text *b, int plots, const ch
               s->level_count, s->levels[0].run.dt, fin->run.dt, c->units, c->pole_length,
               c->pole_mass, drive, c->theta0, c->theta_stop);
     sx_text_printf(b, "Ladder model settings at the finest dt: %s.\n\n", fin->run.settings);
+    char stop[2048];
+    if (*sx_compare_stop_headline(s, stop, sizeof stop)) {
+        sx_text_printf(b, "Stop: %c%s\n\n", 'T', stop + 1);
+    }
     sx_text_printf(b, "## Verdict: %s\n\n", s->pass ? "PASS" : "FAIL");
     if (s->check_count == 0) {
         sx_text_printf(b, "The case file has no [tolerances] section: nothing to check.\n\n");

@@ -397,6 +397,10 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
     if (st == SX_OK && *sx_compare_floors_headline(s, floors_finding, sizeof floors_finding)) {
         st = sx_compare_report_put_finding(dir, "Ladders", floors_finding, err, errlen);
     }
+    char stop_finding[2048] = "";
+    if (st == SX_OK && *sx_compare_stop_headline(s, stop_finding, sizeof stop_finding)) {
+        st = sx_compare_report_put_finding(dir, "Stop", stop_finding, err, errlen);
+    }
     if (st == SX_OK && opt->audit && c->drive_mode != SX_DRIVE_FORCE) {
         /* eq. 35 as printed has the constant slider force only */
         snprintf(audit_finding, sizeof audit_finding,
@@ -445,6 +449,9 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
         }
         if (floors_finding[0] != '\0') {
             fprintf(opt->findings, "Ladders: %s\n", floors_finding);
+        }
+        if (stop_finding[0] != '\0') {
+            fprintf(opt->findings, "Stop: %s\n", stop_finding);
         }
         if (opt->out == NULL) { /* -q: the verdict still (the tables end with it otherwise) */
             char line[2048];

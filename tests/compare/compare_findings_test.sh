@@ -7,6 +7,7 @@
 # - a static case: relative errors of the quantities at rest against their scale (not 1),
 #   no "0.0 % late", orders at rounding named so (the RK4 ladder of a case at rest);
 # - a case that does not deploy by t_end: the audit says so instead of comparing stop times;
+#   a case whose theta_stop falls at t_end: the runs that end otherwise are named;
 # - the printed eq. 35's energy and K0 residuals in one sentence (analytic and compare),
 #   with the numbers of the run's own summary.json;
 # - a ladder whose error does not fall (ODE's forces at rest grow as dt shrinks) is a
@@ -31,6 +32,7 @@ check "-q: order_min not measured with one dt" \
 check "-q: no -inf anywhere" test -z "$(grep -l -- '-inf' "$tmp/stdout" "$tmp/q/report.md" "$tmp/q/errors.json")"
 check "-q: the findings still" grep -q '^Paper audit: ' "$tmp/stdout"
 check "-q: verdict last" test "$(tail -1 "$tmp/stdout" | cut -c1-8)" = "verdict:"
+cp "$tmp/stdout" "$tmp/q.out"
 check "errors.json: order_min null, failed" \
     python3 -c "import json,sys; c=[x for x in json.load(open(sys.argv[1]))['verdict']['checks'] if x['name']=='order_min'][0]; sys.exit(not (c['value'] is None and not c['pass']))" "$tmp/q/errors.json"
 
@@ -136,6 +138,16 @@ grep -q '^t_end = 2.0' "$tmp/short.ini" || printf '[run]\nt_end = 2.0\n' >>"$tmp
     -q >"$tmp/stdout" 2>"$tmp/stderr"
 check "short t_end: the IC does not reach theta_stop" \
     grep -q 'The IC solution does not reach theta_stop = 0.1 rad by t_end = 2 s.*; the printed eq. 35 (long form) reaches it at t = 1.876 s' "$tmp/stdout"
+
+# --- theta_stop reached at t_end: t_end = the IC's t_stop to 11 digits; the ODE run (whose
+# crossing is 1e-5 s later) ends at t_end: the stop rows are of different events
+sed 's/^t_end = .*/t_end = 2.6753566301/' "$cases/paper.ini" >"$tmp/at-end.ini"
+"$bin" compare "$tmp/at-end.ini" -o "$tmp/at-end" --engines ode --dt 1e-3,5e-4 --no-plots --no-probe \
+    --no-audit -q >"$tmp/stdout" 2>"$tmp/stderr"
+check "theta_stop at t_end: the Stop finding" \
+    grep -q '^Stop: the reference ends at theta_stop (t = 2.6753566301 s); ODE dt 0.0005 s at t_end' "$tmp/stdout"
+check "theta_stop at t_end: in report.md's findings" grep -q '^- \*\*Stop:\*\* the reference ends at theta_stop' "$tmp/at-end/report.md"
+check "paper: no Stop finding (both end at theta_stop)" test -z "$(grep '^Stop:' "$tmp/q.out")"
 
 echo "compare_findings: $pass passed, $fail failed"
 test $fail = 0
