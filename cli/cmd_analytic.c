@@ -20,7 +20,10 @@ static void analytic_usage(FILE *out)
           "write DIR/trajectory.csv, hinges.csv, forces.csv and summary.json.\n\n"
           "  -o, --output DIR      output directory (default out/analytic)\n"
           "  --method M            ic (default; eq. 33 from the influence coefficients),\n"
-          "                        paper-long or paper-short (eq. 35 as printed)\n"
+          "                        paper-long or paper-short (eq. 35 as printed; a\n"
+          "                        'finding:' line, and summary.json's findings, say when\n"
+          "                        its energy and K0 residuals show it is no consistent\n"
+          "                        equation of motion)\n"
           "  --integrator I        rk8pd (adaptive, default) or rk4 (fixed step)\n"
           "  --tolerance TOL       rk8pd absolute and relative tolerance (case: [run] tolerance,\n"
           "                        the same range [1e-15, 1e-3])\n"
@@ -221,6 +224,10 @@ int sx_cmd_analytic(int argc, char **argv)
                stats.energy_residual, stats.k0_residual_max, stats.steps, stats.failed_steps);
         printf("  %zu rows, solve %.3f ms%s%s\n", res->rows, 1e3 * solve_s,
                no_write ? "" : ", written to ", no_write ? "" : outdir);
+        char note[512];
+        if (*sx_analytic_consistency_note(opt.method, &stats, note, sizeof note)) {
+            printf("  finding: %s\n", note);
+        }
     }
     sx_result_destroy(res);
     sx_topology_destroy(topo);
