@@ -162,6 +162,32 @@ static int parse_nonnegative(const char *option, const char *text, double *out)
     return 1;
 }
 
+/* A time in s (any finite number). */
+static int parse_time(const char *option, const char *text, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+        sx_cli_error("%s: expected a time in s, got '%s'", option, text);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+/* The last value given to `option` (for messages). */
+static const char *argv_value(int argc, char **argv, const char *option)
+{
+    const char *v = "";
+    for (int i = 1; i + 1 < argc; i++) {
+        if (strcmp(argv[i], option) == 0) {
+            v = argv[i + 1];
+        }
+    }
+    return v;
+}
+
 int sx_cmd_diff(int argc, char **argv)
 {
     sx_compare_diff_options opt;
@@ -180,7 +206,9 @@ int sx_cmd_diff(int argc, char **argv)
                    strcmp(a, "--floor") == 0 ||
                    strcmp(a, "--columns") == 0 || strcmp(a, "--tolerances") == 0 ||
                    strcmp(a, "--top") == 0 || strcmp(a, "--csv") == 0 ||
-                   strcmp(a, "--require") == 0 || strcmp(a, "--time-tol") == 0) {
+                   strcmp(a, "--require") == 0 || strcmp(a, "--time-tol") == 0 ||
+                   strcmp(a, "--t-min") == 0 || strcmp(a, "--t-max") == 0 ||
+                   strcmp(a, "--units") == 0) {
             if (!has_value) {
                 sx_cli_error("%s: missing value", a);
                 return 2;
@@ -214,6 +242,18 @@ int sx_cmd_diff(int argc, char **argv)
             if (strcmp(a, "--time-tol") == 0 && !parse_nonnegative(a, v, &opt.time_tol)) {
                 return 2;
             }
+            if ((strcmp(a, "--t-min") == 0 || strcmp(a, "--t-max") == 0) &&
+                !parse_time(a, v, a[4] == 'i' ? &opt.t_min : &opt.t_max)) {
+                return 2;
+            }
+            if (strcmp(a, "--units") == 0) {
+                double n = 0.0;
+                if (!parse_nonnegative(a, v, &n) || n != floor(n) || n < 1.0 || n > 4096.0) {
+                    sx_cli_error("--units: expected a whole number from 1 to 4096, got '%s'", v);
+                    return 2;
+                }
+                opt.units = (int)n;
+            }
             if (strcmp(a, "--tolerances") == 0) {
                 tol_path = v;
             }
@@ -228,6 +268,8 @@ int sx_cmd_diff(int argc, char **argv)
                 }
                 top = n == 0.0 ? (size_t)-1 : (size_t)n;
             }
+        } else if (strcmp(a, "--allow-missing") == 0) {
+            opt.allow_missing = 1;
         } else if (strcmp(a, "--subset") == 0) {
             opt.subset = 1;
         } else if (strcmp(a, "--common-times") == 0) {
@@ -263,6 +305,13 @@ int sx_cmd_diff(int argc, char **argv)
             return 2;
         }
         opt.tolerances = tol;
+        opt.tolerances_path = tol_path;
+    }
+    if (!isnan(opt.t_min) && !isnan(opt.t_max) && !(opt.t_min < opt.t_max)) {
+        sx_cli_error("--t-min %s, --t-max %s: expected T_MIN < T_MAX", argv_value(argc, argv, "--t-min"),
+                     argv_value(argc, argv, "--t-max"));
+        free(tol);
+        return 2;
     }
     sx_compare_diff *d = NULL;
     sx_status st = sx_compare_diff_dirs(dirs[0], dirs[1], &opt, &d, err, sizeof err);

@@ -103,6 +103,7 @@ typedef struct sx_compare_tolerance {
     char glob[64];
     double abs_tol; /* >= 0, unit of the column */
     double rel_tol; /* >= 0, dimensionless */
+    int line;       /* its line in the tolerance file (messages); 0: none */
 } sx_compare_tolerance;
 
 /* Options of a diff; fill with sx_compare_diff_default_options. */
@@ -121,8 +122,15 @@ typedef struct sx_compare_diff_options {
                           * more of them may lack a partner (compared at common times) */
     int interpolate;     /* 1: the finer run resampled (sx_compare_resample) onto the
                           * other's regular times inside its span */
-    const sx_compare_tolerance *tolerances; /* per-column overrides, first match wins */
+    const sx_compare_tolerance *tolerances; /* per-column overrides, first match wins; a
+                          * glob matching no column is SX_ERR_INPUT */
     size_t tolerance_count;
+    const char *tolerances_path; /* the file they came from, for messages; NULL */
+    double t_min, t_max; /* time window, s: rows outside it are left out (counted), the
+                          * comparison narrowed to it; NaN (default): open */
+    int allow_missing;   /* 1: selected columns a run lacks are listed (notes), not a failure */
+    int units;           /* sx_compare_diff_dirs: the mechanism's unit count; 0 (default):
+                          * inferred (sx_compare_run_units) */
 } sx_compare_diff_options;
 
 void sx_compare_diff_default_options(sx_compare_diff_options *opt);
@@ -159,15 +167,33 @@ typedef struct sx_compare_diff {
     int units;
     size_t rows_a, rows_b;
     size_t matched;             /* pairs, stop pair included */
-    size_t unmatched_a, unmatched_b; /* regular rows left over (allowed ones) */
+    size_t unmatched_a, unmatched_b; /* rows of A / B inside the window without a partner */
+    /* Of those, by reason ([0]: A, [1]: B). Allowed: between the other's rows when that
+     * run may be the finer (subset, common_times, interpolate), after the other's stop
+     * row when the stop rows are paired and t_stop is compared, outside the other's span
+     * with subset (A). Every other row outside the other's span is not compared: the
+     * diff fails (pass = 0), not_compared_t its first and last time. */
+    size_t finer[2], after_stop[2], subset_outside[2], not_compared[2];
+    double not_compared_t[2][2];
+    double span_t[2][2];        /* first and last time of each run inside the window */
+    size_t outside_window[2];   /* rows left out by t_min / t_max */
+    size_t missing_columns;     /* selected columns a run lacks (t_stop: no stop row
+                                 * flagged): the diff fails unless allow_missing */
+    int allow_missing;
     size_t *pair_a, *pair_b;    /* [matched] */
     int stop_a, stop_b;         /* 1: the run flags its last row as its stop instant */
     int stop_pair;              /* 1: both do; the last pair is the stop pair */
     int resampled;              /* 0, or 1 / 2: run A / B resampled onto the other's times */
+    size_t resampled_rows;      /* the times it was resampled at */
     double t_stop_a, t_stop_b;  /* time of the last rows */
     double theta_stop_a, theta_stop_b;
     double group_peak[SX_COMPARE_GROUP_COUNT]; /* P_g over every column of the group */
     double group_abs[SX_COMPARE_GROUP_COUNT];  /* the absolute floor used per group */
+    double group_scale[SX_COMPARE_GROUP_COUNT]; /* S_g, the case's kinematic scale of omega,
+                                 * delta, velocity, acceleration (theta peak / T, / T^2,
+                                 * position peak / T, / T^2, T the longer run's duration);
+                                 * 0 for the other groups. The floor is F * max(P_g, S_g) */
+    double duration;            /* T, s */
     double floor_frac, rel_tol;
     size_t column_count;
     sx_compare_column *columns; /* selected columns both runs have, in file order */
@@ -269,6 +295,13 @@ sx_status sx_compare_foreign_read(const char *dir, const sx_topology *topo, sx_r
 /* The unit count N of a run directory from its column names (k_N, i_N2, j_N2: the
  * largest); 0 when no name tells (no hinge or joint columns). */
 int sx_compare_foreign_units(const char *dir);
+
+/* The same, with *own (NULL: not wanted) 1 when the three files' headers are exactly
+ * those of our format for that count, and file (NULL: not wanted) the file whose header
+ * names the largest unit. One rule for diff and compare --external: a run whose columns
+ * name more units than the mechanism's is bad input, one naming fewer (the columns of
+ * some units only) is read, the other units' columns absent. */
+int sx_compare_run_units(const char *dir, int *own, char *file, size_t filelen);
 
 /* `in` resampled onto the m increasing times t (inside in's first and last rows) by
  * GSL's cubic spline (gsl_interp_cspline) of each present stored column over all of in's

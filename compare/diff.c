@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define DIFF_MAX_UNITS 4096 /* as a case file allows ([mechanism] units) */
+
 void sx_compare_diff_default_options(sx_compare_diff_options *opt)
 {
     memset(opt, 0, sizeof *opt);
@@ -13,6 +15,7 @@ void sx_compare_diff_default_options(sx_compare_diff_options *opt)
     opt->rel_tol = 1e-9;
     opt->floor_frac = 0.01;
     opt->time_tol = 1e-9;
+    opt->t_min = opt->t_max = NAN;
     for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
         opt->group_abs[g] = NAN;
     }
@@ -305,21 +308,103 @@ static sx_status check_run(const sx_compare_input *in, const sx_compare_column *
     return SX_OK;
 }
 
-/* Match rows; fills d->pair_a/pair_b, d->matched and the unmatched counts. A regular row
- * without a partner is an error unless it lies outside the other run's span, or its run
- * may be the finer (subset: A; common_times: the one with more regular rows). */
+/* 1 if t lies inside the window [t_min, t_max] (NaN: open), within time_tol. */
+static int in_window(const sx_compare_diff_options *opt, double t)
+{
+    return !(t < opt->t_min - opt->time_tol) && !(t > opt->t_max + opt->time_tol);
+}
+
+/* 1 if the stop rows of both runs are paired: both flag one and both lie in the window. */
+static int stops_paired(const sx_compare_input *ia, const sx_compare_input *ib,
+                        const sx_compare_diff_options *opt)
+{
+    return ia->has_stop_row && ib->has_stop_row &&
+           in_window(opt, ia->result->t[ia->result->rows - 1]) &&
+           in_window(opt, ib->result->t[ib->result->rows - 1]);
+}
+
+/* First and last time of r's rows inside the window; 0 when it has none. */
+static int window_span(const sx_result *r, const sx_compare_diff_options *opt, double span[2])
+{
+    int any = 0;
+    for (size_t k = 0; k < r->rows; k++) {
+        if (in_window(opt, r->t[k])) {
+            span[0] = any ? span[0] : r->t[k];
+            span[1] = r->t[k];
+            any = 1;
+        }
+    }
+    return any;
+}
+
+/* A row of run `self` (0: A, 1: B) at time t without a partner: allowed by its reason
+ * (counted in d) or not compared (counted; the diff fails); SX_ERR_INPUT for a grid
+ * mismatch (a row between the other's rows that its run may not have). */
+static sx_status row_without_partner(const sx_compare_input *const in[2], int self, size_t row,
+                                     int is_lone_stop, int free_self, int pair_stop,
+                                     int t_stop_compared, const sx_compare_diff_options *opt,
+                                     sx_compare_diff *d, char *err, size_t errlen)
+{
+    const double t = in[self]->result->t[row], tol = opt->time_tol;
+    const double *span = d->span_t[1 - self];
+    const char *me = in[self]->label, *other = in[1 - self]->label;
+    if (self == 0) {
+        d->unmatched_a++;
+    } else {
+        d->unmatched_b++;
+    }
+    if (is_lone_stop && !(t >= span[1] - tol && d->not_compared[self] > 0)) {
+        /* a stop row the other does not flag (noted with the stop line) between the
+         * other's last row and the next time of a grid; after a cut-off tail of its run,
+         * it is not compared like the tail */
+        return SX_OK;
+    }
+    if (!is_lone_stop && t > span[0] - tol && t < span[1] - tol) { /* between the other's rows */
+        if (free_self) {
+            d->finer[self]++;
+            return SX_OK;
+        }
+        snprintf(err, errlen,
+                 "grid mismatch: %s has a row at t = %.17g (row %zu), %s has none within %g s "
+                 "(it ends at t = %.17g); see --time-tol, --common-times, --interpolate", me, t,
+                 row + 1, other, tol, span[1]);
+        return SX_ERR_INPUT;
+    }
+    if (t >= span[1] - tol && pair_stop && t_stop_compared) {
+        d->after_stop[self]++; /* the other stopped earlier: t_stop's verdict covers it */
+    } else if (self == 0 && opt->subset) {
+        d->subset_outside[self]++;
+    } else {
+        if (d->not_compared[self]++ == 0) {
+            d->not_compared_t[self][0] = t;
+        }
+        d->not_compared_t[self][1] = t;
+    }
+    return SX_OK;
+}
+
+/* Match rows; fills d->pair_a/pair_b, d->matched and the counts of rows without a
+ * partner by reason (row_without_partner). Rows outside the window take no part. */
 static sx_status match_rows(const sx_compare_input *ia, const sx_compare_input *ib,
                             const sx_compare_diff_options *opt, sx_compare_diff *d, char *err,
                             size_t errlen)
 {
+    const sx_compare_input *const in[2] = {ia, ib};
     const sx_result *a = ia->result, *b = ib->result;
     /* Without a stop pair a flagged stop row is a row like the others, but may lack a
      * partner (it lies between two grid rows). */
-    const int pair_stop = ia->has_stop_row && ib->has_stop_row;
+    const int pair_stop = stops_paired(ia, ib, opt);
+    const int t_stop_compared = pair_stop && sx_compare_glob_match(opt->columns, "t_stop");
     size_t na = a->rows - (size_t)pair_stop, nb = b->rows - (size_t)pair_stop;
     const size_t lone_a = ia->has_stop_row && !pair_stop ? a->rows - 1 : (size_t)-1;
     const size_t lone_b = ib->has_stop_row && !pair_stop ? b->rows - 1 : (size_t)-1;
-    double end_a = a->t[a->rows - 1], end_b = b->t[b->rows - 1];
+    for (int r = 0; r < 2; r++) {
+        if (!window_span(in[r]->result, opt, d->span_t[r])) {
+            snprintf(err, errlen, "%s has no row inside the window [%g, %g] s (--t-min, --t-max)",
+                     in[r]->label, opt->t_min, opt->t_max);
+            return SX_ERR_INPUT;
+        }
+    }
     size_t cap = (na < nb ? na : nb) + 1;
     d->pair_a = malloc(cap * sizeof *d->pair_a);
     d->pair_b = malloc(cap * sizeof *d->pair_b);
@@ -331,7 +416,16 @@ static sx_status match_rows(const sx_compare_input *ia, const sx_compare_input *
     const int free_b = opt->common_times && nb > na;
     size_t i = 0, j = 0, m = 0;
     const double tol = opt->time_tol;
-    while (i < na || j < nb) {
+    sx_status st = SX_OK;
+    while ((i < na || j < nb) && st == SX_OK) {
+        if (i < na && !in_window(opt, a->t[i])) {
+            i++;
+            continue;
+        }
+        if (j < nb && !in_window(opt, b->t[j])) {
+            j++;
+            continue;
+        }
         if (i < na && j < nb && fabs(a->t[i] - b->t[j]) <= tol) {
             d->pair_a[m] = i++;
             d->pair_b[m] = j++;
@@ -341,26 +435,17 @@ static sx_status match_rows(const sx_compare_input *ia, const sx_compare_input *
         /* The earlier of the two rows has no partner. */
         int take_a = j >= nb || (i < na && a->t[i] < b->t[j]);
         if (take_a) {
-            if (!free_a && i != lone_a && a->t[i] < end_b - tol && a->t[i] > b->t[0] - tol) {
-                snprintf(err, errlen,
-                         "grid mismatch: %s has a row at t = %.17g (row %zu), %s has none "
-                         "within %g s (it ends at t = %.17g); see --time-tol, --common-times, "
-                         "--interpolate", ia->label, a->t[i], i + 1, ib->label, tol, end_b);
-                return SX_ERR_INPUT;
-            }
-            d->unmatched_a++;
+            st = row_without_partner(in, 0, i, i == lone_a, free_a, pair_stop, t_stop_compared,
+                                     opt, d, err, errlen);
             i++;
         } else {
-            if (!free_b && j != lone_b && b->t[j] < end_a - tol && b->t[j] > a->t[0] - tol) {
-                snprintf(err, errlen,
-                         "grid mismatch: %s has a row at t = %.17g (row %zu), %s has none "
-                         "within %g s (it ends at t = %.17g); see --time-tol, --common-times, "
-                         "--interpolate", ib->label, b->t[j], j + 1, ia->label, tol, end_a);
-                return SX_ERR_INPUT;
-            }
-            d->unmatched_b++;
+            st = row_without_partner(in, 1, j, j == lone_b, free_b, pair_stop, t_stop_compared,
+                                     opt, d, err, errlen);
             j++;
         }
+    }
+    if (st != SX_OK) {
+        return st;
     }
     if (pair_stop) {
         d->pair_a[m] = a->rows - 1;
@@ -468,34 +553,51 @@ static sx_status check_globs(const char *what, const char *globs, const sx_compa
     return SX_OK;
 }
 
+size_t sx_compare_missing_in_file(sx_text *t, const unsigned char *present,
+                                  const sx_compare_column *all, size_t n, const char *columns,
+                                  int file)
+{
+    size_t want = 0, lack = 0;
+    for (size_t c = 0; c < n; c++) {
+        if (all[c].file == (sx_compare_file)file && all[c].kind != SX_COMPARE_KIND_STOP_TIME &&
+            sx_compare_glob_match(columns, all[c].name)) {
+            want++;
+            lack += present != NULL && !present[c];
+        }
+    }
+    if (lack == 0) {
+        return 0;
+    }
+    sx_text_printf(t, "%s:", sx_result_file_names[file]);
+    /* the shorter list: the ones it lacks, or all but the ones it has */
+    const int all_but = lack > 3 && want - lack < lack;
+    if (lack == want && want > 3) {
+        sx_text_printf(t, " all %zu columns", want);
+    } else if (all_but) {
+        sx_text_printf(t, " %zu of %zu columns, all but", lack, want);
+    }
+    for (size_t c = 0; c < n && !(lack == want && want > 3); c++) {
+        if (all[c].file == (sx_compare_file)file && all[c].kind != SX_COMPARE_KIND_STOP_TIME &&
+            sx_compare_glob_match(columns, all[c].name) && !present[c] == !all_but) {
+            sx_text_printf(t, " %s", all[c].name);
+        }
+    }
+    return lack;
+}
+
 /* Notes: the selected columns a run lacks, by file ("hinges.csv: every column" when
  * it has none of that file). */
 static void note_missing(sx_text *notes, const sx_compare_input *in, const sx_compare_column *all,
                          size_t n, const char *columns)
 {
-    for (int f = 0; f < SX_RESULT_FILES; f++) {
-        size_t want = 0, lack = 0;
-        for (size_t c = 0; c < n; c++) {
-            if (all[c].file == (sx_compare_file)f && all[c].kind != SX_COMPARE_KIND_STOP_TIME &&
-                sx_compare_glob_match(columns, all[c].name)) {
-                want++;
-                lack += !has_column(in, c);
-            }
+    for (int f = 0; f < SX_RESULT_FILES && in->present != NULL; f++) {
+        sx_text line = {0};
+        if (sx_compare_missing_in_file(&line, in->present, all, n, columns, f) > 0) {
+            sx_text_printf(notes, "missing in %s: %s (not compared)\n", in->label,
+                           line.s != NULL ? line.s : "");
         }
-        if (lack == 0) {
-            continue;
-        }
-        sx_text_printf(notes, "missing in %s: %s:", in->label, sx_result_file_names[f]);
-        if (lack == want && want > 3) {
-            sx_text_printf(notes, " all %zu columns", want);
-        }
-        for (size_t c = 0; c < n && !(lack == want && want > 3); c++) {
-            if (all[c].file == (sx_compare_file)f && all[c].kind != SX_COMPARE_KIND_STOP_TIME &&
-                sx_compare_glob_match(columns, all[c].name) && !has_column(in, c)) {
-                sx_text_printf(notes, " %s", all[c].name);
-            }
-        }
-        sx_text_printf(notes, " (not compared)\n");
+        notes->failed |= line.failed;
+        free(line.s);
     }
     if (in->extra != NULL && in->extra[0] != '\0') {
         sx_text_printf(notes, "extra in %s (no column of ours, not compared): %s\n", in->label,
@@ -529,8 +631,92 @@ static sx_status check_required(const sx_compare_input *const in[2], const sx_co
     return st;
 }
 
+/* Every glob of the tolerance file must match a column of ours (a glob matching nothing
+ * is a typo that would leave its columns on the defaults). */
+static sx_status check_tolerances(const sx_compare_diff_options *opt, const sx_compare_column *all,
+                                  size_t n, char *err, size_t errlen)
+{
+    for (size_t k = 0; k < opt->tolerance_count; k++) {
+        const sx_compare_tolerance *t = &opt->tolerances[k];
+        int hit = 0;
+        for (size_t c = 0; c < n && !hit; c++) {
+            hit = glob_one(t->glob, all[c].name);
+        }
+        if (!hit) {
+            snprintf(err, errlen,
+                     "%s:%d: column '%s' matches no column; expected e.g. theta, i_12_x, k_1_fy, "
+                     "*_mag, prism_x, drive_force, base_*, t_stop",
+                     opt->tolerances_path ? opt->tolerances_path : "--tolerances", t->line,
+                     t->glob);
+            return SX_ERR_INPUT;
+        }
+    }
+    return SX_OK;
+}
+
+/* S_g, the case's kinematic scales: a quantity that is zero in both runs up to numerical
+ * noise (every velocity of a static case) is judged against what the motion's scales
+ * make of it, not against its own noise. An error below R * S_omega = R * theta_peak / T
+ * in omega sustained over the run moves theta by less than R * theta_peak, which the
+ * theta column allows anyway; likewise delta (theta_peak / T^2), the hinge velocities
+ * (position peak / T) and accelerations (position peak / T^2). */
+static void group_scales(sx_compare_diff *d)
+{
+    const double T = d->duration, th = d->group_peak[SX_COMPARE_GROUP_THETA];
+    const double L = d->group_peak[SX_COMPARE_GROUP_POSITION];
+    if (T > 0.0) {
+        d->group_scale[SX_COMPARE_GROUP_OMEGA] = th / T;
+        d->group_scale[SX_COMPARE_GROUP_DELTA] = th / (T * T);
+        d->group_scale[SX_COMPARE_GROUP_VELOCITY] = L / T;
+        d->group_scale[SX_COMPARE_GROUP_ACCELERATION] = L / (T * T);
+    }
+}
+
+/* A note naming the compared groups (compared[g]) whose floor comes from S_g. */
+static void note_zero_quantities(sx_text *notes, const sx_compare_diff *d,
+                                 const int compared[SX_COMPARE_GROUP_COUNT])
+{
+    const char *sep = NULL;
+    for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
+        if (compared[g] && d->group_scale[g] > d->group_peak[g]) {
+            if (sep == NULL) {
+                sx_text_printf(notes, "peak below the case's kinematic scale S_g (T = %.6g s, "
+                               "the longer run's duration), floor F * S_g:", d->duration);
+            }
+            sx_text_printf(notes, "%s %s (peak %.3g, S_g %.3g %s)", sep ? sep : "",
+                           group_names[g][0], d->group_peak[g], d->group_scale[g],
+                           group_names[g][1]);
+            sep = ",";
+        }
+    }
+    if (sep != NULL) {
+        sx_text_printf(notes, "\n");
+    }
+}
+
+/* Row j of r appended to o (every stored column). */
+static sx_status append_copy(sx_result *o, const sx_result *r, size_t j,
+                             const sx_compare_column *all, size_t n)
+{
+    size_t row = 0;
+    sx_status st = sx_result_append(o, &row);
+    if (st != SX_OK) {
+        return st;
+    }
+    o->t[row] = r->t[j];
+    for (size_t c = 0; c < n; c++) {
+        double *v = sx_compare_slot(o, &all[c], row);
+        if (v != NULL) {
+            *v = sx_compare_value(r, &all[c], j);
+        }
+    }
+    return SX_OK;
+}
+
 /* The finer run (more regular rows; B on a tie) resampled onto the other's regular
- * times inside its span, its stop row kept: *fine_out replaces it in the diff. */
+ * times inside its span and the window; its own rows outside the other's span kept as
+ * they are (so that match_rows counts them: a finer run that goes on after the coarser
+ * ends is not silently cut), its stop row kept: *fine_out replaces it in the diff. */
 static sx_status resample_finer(const sx_compare_input *in[2], const sx_topology *topo,
                                 const sx_compare_diff_options *opt, sx_compare_input *fine_out,
                                 sx_result **made, double *est, sx_compare_diff *d, char *err,
@@ -542,21 +728,28 @@ static sx_status resample_finer(const sx_compare_input *in[2], const sx_topology
     }
     const int fi = reg[0] > reg[1] ? 0 : 1;
     const sx_result *f = in[fi]->result, *c = in[1 - fi]->result;
-    const double lo = f->t[0], hi = f->t[f->rows - 1];
-    const double stop = in[fi]->has_stop_row ? hi - opt->time_tol : INFINITY;
+    const double lo = f->t[0], hi = f->t[f->rows - 1], tol = opt->time_tol;
+    const double stop = in[fi]->has_stop_row ? hi - tol : INFINITY;
+    double cspan[2] = {0.0, 0.0};
+    window_span(c, opt, cspan);
     double *t = malloc((c->rows + 1) * sizeof *t);
-    if (t == NULL) {
+    const size_t n = sx_compare_columns(topo, NULL);
+    sx_compare_column *all = calloc(n, sizeof *all);
+    if (t == NULL || all == NULL) {
+        free(t);
+        free(all);
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }
+    sx_compare_columns(topo, all);
     size_t m = 0;
     for (size_t k = 0; k < reg[1 - fi]; k++) {
         double tk = c->t[k];
-        if (tk >= lo - opt->time_tol && tk <= hi + opt->time_tol && tk < stop) {
+        if (tk >= lo - tol && tk <= hi + tol && tk < stop && in_window(opt, tk)) {
             t[m++] = fmin(fmax(tk, lo), hi);
         }
     }
-    sx_result *r = NULL;
+    sx_result *r = NULL, *o = NULL;
     sx_status st = SX_OK;
     if (m == 0) {
         snprintf(err, errlen, "--interpolate: %s has no regular row inside %s's span [%.17g, "
@@ -565,35 +758,39 @@ static sx_status resample_finer(const sx_compare_input *in[2], const sx_topology
     } else {
         st = sx_compare_resample(f, topo, in[fi]->present, t, m, &r, est, err, errlen);
     }
-    size_t row = 0;
-    if (st == SX_OK && in[fi]->has_stop_row) {
-        st = sx_result_append(r, &row);
-        if (st == SX_OK) {
-            const size_t n = sx_compare_columns(topo, NULL);
-            sx_compare_column *all = calloc(n, sizeof *all);
-            st = all != NULL ? SX_OK : SX_ERR_NOMEM;
-            for (size_t k = 0; all != NULL && k < sx_compare_columns(topo, all); k++) {
-                double *v = sx_compare_slot(r, &all[k], row);
-                if (v != NULL) {
-                    *v = sx_compare_value(f, &all[k], f->rows - 1);
-                }
+    if (st == SX_OK) {
+        o = sx_result_create(topo);
+        st = o != NULL ? sx_result_reserve(o, f->rows + m) : SX_ERR_NOMEM;
+        for (size_t k = 0; st == SX_OK && k < reg[fi] && f->t[k] < cspan[0] - tol; k++) {
+            st = in_window(opt, f->t[k]) ? append_copy(o, f, k, all, n) : SX_OK;
+        }
+        for (size_t k = 0; st == SX_OK && k < m; k++) {
+            st = append_copy(o, r, k, all, n);
+        }
+        for (size_t k = 0; st == SX_OK && k < reg[fi]; k++) {
+            if (f->t[k] > cspan[1] + tol && in_window(opt, f->t[k])) {
+                st = append_copy(o, f, k, all, n);
             }
-            r->t[row] = hi;
-            free(all);
+        }
+        if (st == SX_OK && in[fi]->has_stop_row) {
+            st = append_copy(o, f, f->rows - 1, all, n);
         }
         if (st != SX_OK) {
             snprintf(err, errlen, "out of memory");
         }
     }
+    sx_result_destroy(r);
     free(t);
+    free(all);
     if (st != SX_OK) {
-        sx_result_destroy(r);
+        sx_result_destroy(o);
         return st;
     }
     *fine_out = *in[fi];
-    fine_out->result = r;
-    *made = r;
+    fine_out->result = o;
+    *made = o;
     d->resampled = fi + 1;
+    d->resampled_rows = m;
     return SX_OK;
 }
 
@@ -622,6 +819,11 @@ sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_i
                  "time %g, floor %g)", opt->abs_tol, opt->rel_tol, opt->time_tol, opt->floor_frac);
         return SX_ERR_INPUT;
     }
+    if (!isnan(opt->t_min) && !isnan(opt->t_max) && !(opt->t_min < opt->t_max)) {
+        snprintf(err, errlen, "--t-min %g, --t-max %g: expected t_min < t_max", opt->t_min,
+                 opt->t_max);
+        return SX_ERR_INPUT;
+    }
     size_t total = sx_compare_columns(topo, NULL);
     sx_compare_column *all = calloc(total, sizeof *all);
     double *est = calloc(total, sizeof *est);
@@ -642,7 +844,16 @@ sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_i
     st = st == SX_OK ? check_run(inb, all, total, err, errlen) : st;
     st = st == SX_OK ? check_globs("--columns", opt->columns, all, total, err, errlen) : st;
     st = st == SX_OK ? check_required(in, all, total, opt->require, err, errlen) : st;
+    st = st == SX_OK ? check_tolerances(opt, all, total, err, errlen) : st;
     d->units = topo->units;
+    d->allow_missing = opt->allow_missing;
+    for (int r = 0; r < 2; r++) {
+        const sx_result *x = in[r]->result;
+        for (size_t k = 0; k < x->rows; k++) {
+            d->outside_window[r] += !in_window(opt, x->t[k]);
+        }
+        d->duration = fmax(d->duration, x->t[x->rows - 1] - x->t[0]);
+    }
     d->rows_a = a->rows;
     d->rows_b = b->rows;
     d->stop_a = ina->has_stop_row;
@@ -659,7 +870,7 @@ sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_i
         if (st == SX_OK) {
             in[d->resampled - 1] = &fine;
             sx_text_printf(&notes, "%s resampled (GSL cspline) onto %zu times of %s\n",
-                           in[d->resampled - 1]->label, made->rows - (size_t)fine.has_stop_row,
+                           in[d->resampled - 1]->label, d->resampled_rows,
                            in[2 - d->resampled]->label);
         }
     }
@@ -673,10 +884,13 @@ sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_i
          * do not depend on --columns. */
         d->floor_frac = opt->floor_frac;
         d->rel_tol = opt->rel_tol;
+        int compared[SX_COMPARE_GROUP_COUNT] = {0};
         for (size_t c = 0; c < total; c++) {
-            if (!has_column(in[0], c) || !has_column(in[1], c)) {
+            if (!has_column(in[0], c) || !has_column(in[1], c) ||
+                (all[c].kind == SX_COMPARE_KIND_STOP_TIME && !d->stop_pair)) {
                 continue;
             }
+            compared[all[c].group] |= sx_compare_glob_match(opt->columns, all[c].name);
             double *peak = &d->group_peak[all[c].group];
             size_t first = all[c].kind == SX_COMPARE_KIND_STOP_TIME ? d->matched - 1 : 0;
             for (size_t k = first; k < d->matched; k++) {
@@ -687,20 +901,32 @@ sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_i
         for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
             d->group_abs[g] = isnan(opt->group_abs[g]) ? opt->abs_tol : opt->group_abs[g];
         }
+        group_scales(d);
         note_missing(&notes, in[0], all, total, opt->columns);
         note_missing(&notes, in[1], all, total, opt->columns);
-        if (!d->stop_pair) {
+        if (!d->stop_pair && d->stop_a && d->stop_b) {
+            sx_text_printf(&notes, "the stop rows lie outside --t-min/--t-max: not compared "
+                           "(t_stop left out, stop_err nan)\n");
+        } else if (!d->stop_pair) {
             sx_text_printf(&notes, "no stop row flagged in %s: the stop rows are not compared "
                            "(t_stop left out, stop_err nan)\n",
                            !d->stop_a && !d->stop_b ? "either run"
                            : !d->stop_a           ? in[0]->label
                                                   : in[1]->label);
         }
-        /* Select columns both runs have. */
+        note_zero_quantities(&notes, d, compared);
+        /* Select columns both runs have; count the selected ones a run lacks (t_stop: a
+         * run flags no stop row; left out by the window it is not missing). */
         size_t n = 0;
         for (size_t c = 0; c < total; c++) {
-            if (sx_compare_glob_match(opt->columns, all[c].name) && has_column(in[0], c) &&
-                has_column(in[1], c)) {
+            if (!sx_compare_glob_match(opt->columns, all[c].name)) {
+                continue;
+            }
+            const int is_stop = all[c].kind == SX_COMPARE_KIND_STOP_TIME;
+            if (!has_column(in[0], c) || !has_column(in[1], c) ||
+                (is_stop && !(d->stop_a && d->stop_b))) {
+                d->missing_columns++;
+            } else if (!is_stop || d->stop_pair) {
                 all[c].interp_est = est[c];
                 all[n++] = all[c];
             }
@@ -726,13 +952,18 @@ sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_i
         sx_compare_diff_destroy(d);
         return st;
     }
-    d->pass = 1;
+    /* What was asked for and not compared fails the diff. */
+    d->pass = d->not_compared[0] == 0 && d->not_compared[1] == 0 &&
+              (d->missing_columns == 0 || opt->allow_missing);
     for (size_t c = 0; c < d->column_count; c++) {
         sx_compare_column *col = &d->columns[c];
         const sx_compare_tolerance *tol = find_tolerance(opt, col->name);
         col->abs_tol = tol ? tol->abs_tol : d->group_abs[col->group];
         col->rel_tol = tol ? tol->rel_tol : opt->rel_tol;
-        col->floor = opt->floor_frac * d->group_peak[col->group];
+        /* a tolerance-file entry sizes its own abs for the zero crossings (golden data):
+         * the floor of its group's peak alone */
+        const double scale = tol ? 0.0 : d->group_scale[col->group];
+        col->floor = opt->floor_frac * fmax(d->group_peak[col->group], scale);
         column_stats(a, b, d, col);
         if (!col->pass) {
             d->pass = 0;
@@ -757,13 +988,43 @@ sx_status sx_compare_diff_dirs(const char *dir_a, const char *dir_b,
                                char *err, size_t errlen)
 {
     *out = NULL;
-    int ua = sx_compare_foreign_units(dir_a), ub = sx_compare_foreign_units(dir_b);
-    if (ua > 0 && ub > 0 && ua != ub) {
-        snprintf(err, errlen, "%s has %d units, %s has %d; expected the same mechanism", dir_a,
-                 ua, dir_b, ub);
+    /* The unit count N (one rule with compare --external): --units N; else that of a
+     * result of ours (its headers say it exactly); else the largest either run's columns
+     * name. A run naming more units than N is bad input, one naming fewer a run with
+     * the columns of some units only (the others missing). */
+    const char *dirs[2] = {dir_a, dir_b};
+    int u[2], own[2];
+    char file[2][4200];
+    for (int k = 0; k < 2; k++) {
+        u[k] = sx_compare_run_units(dirs[k], &own[k], file[k], sizeof file[k]);
+    }
+    if (opt->units < 0 || opt->units > DIFF_MAX_UNITS) {
+        snprintf(err, errlen, "--units %d: expected 1 to %d", opt->units, DIFF_MAX_UNITS);
         return SX_ERR_INPUT;
     }
-    sx_topology *topo = sx_topology_create(ua > 0 ? ua : ub > 0 ? ub : 1);
+    if (opt->units == 0 && own[0] && own[1] && u[0] != u[1]) {
+        snprintf(err, errlen, "%s has %d units, %s has %d; expected the same mechanism", dir_a,
+                 u[0], dir_b, u[1]);
+        return SX_ERR_INPUT;
+    }
+    const int units = opt->units > 0 ? opt->units
+                      : own[0]       ? u[0]
+                      : own[1]       ? u[1]
+                                     : (u[0] > u[1] ? u[0] : u[1] > 0 ? u[1] : 1);
+    const char *source = opt->units > 0 ? "--units" : own[0] ? dir_a : own[1] ? dir_b : NULL;
+    for (int k = 0; k < 2; k++) {
+        if (own[k] && u[k] != units) {
+            snprintf(err, errlen, "%s: a result of %d units; expected %d (%s)", dirs[k], u[k],
+                     units, source);
+            return SX_ERR_INPUT;
+        }
+        if (u[k] > units) {
+            snprintf(err, errlen, "%s: %d units, %s has %d (%s names k_%d)", dirs[k], u[k],
+                     source, units, file[k], u[k]);
+            return SX_ERR_INPUT;
+        }
+    }
+    sx_topology *topo = sx_topology_create(units);
     const size_t n = topo != NULL ? sx_compare_columns(topo, NULL) : 0;
     unsigned char *present = topo != NULL ? malloc(2 * n) : NULL;
     if (present == NULL) {
@@ -774,7 +1035,6 @@ sx_status sx_compare_diff_dirs(const char *dir_a, const char *dir_b,
     sx_result *r[2] = {NULL, NULL};
     char extra[2][1024];
     sx_compare_input in[2];
-    const char *dirs[2] = {dir_a, dir_b};
     sx_status st = SX_OK;
     for (int k = 0; k < 2 && st == SX_OK; k++) {
         int stop = 0;
@@ -815,13 +1075,75 @@ static int by_ratio_desc(const void *x, const void *y)
     return strcmp(a->name, b->name);
 }
 
+/* "A" / "B" and the other's label for the summary lines. */
+static const char *const run_names[2] = {"A", "B"};
+
+/* The summary lines of what was not compared and what was left out (allowed). */
+static void print_coverage(const sx_compare_diff *d, FILE *out)
+{
+    for (int r = 0; r < 2; r++) {
+        const char *me = run_names[r], *other = run_names[1 - r];
+        if (d->not_compared[r] == 0) {
+            continue;
+        }
+        const double *span = d->span_t[1 - r], *t = d->not_compared_t[r];
+        const int after = t[0] >= span[1];
+        fprintf(out,
+                "not compared: %zu rows of %s, t = %.10g .. %.10g s, %s %s's %s row (t = %.10g "
+                "s)%s: narrow the comparison with %s %.10g%s\n",
+                d->not_compared[r], me, t[0], t[1], after ? "after" : "before", other,
+                after ? "last" : "first", after ? span[1] : span[0],
+                after && d->stop_pair ? " and t_stop is not selected" : "",
+                after ? "--t-max" : "--t-min", after ? span[1] : span[0],
+                r == 0 ? " (or --subset: B holds a subset of A's times)" : "");
+    }
+    if (d->missing_columns > 0) {
+        fprintf(out, "%s: %zu selected columns that a run lacks (notes below)%s\n",
+                d->allow_missing ? "left out (--allow-missing)" : "not compared",
+                d->missing_columns,
+                d->allow_missing ? ""
+                                 : ": deselect them with --columns, or compare the columns "
+                                   "both runs have with --allow-missing");
+    }
+    const size_t allowed[4][2] = {{d->finer[0], d->finer[1]},
+                                  {d->after_stop[0], d->after_stop[1]},
+                                  {d->subset_outside[0], d->subset_outside[1]},
+                                  {d->outside_window[0], d->outside_window[1]}};
+    const char *const why[4] = {"between the other's rows (the finer run)",
+                                "after the other's stop (t_stop compares the stop times)",
+                                "outside B's span (--subset)", "outside --t-min/--t-max"};
+    const char *sep = "left out:";
+    for (int k = 0; k < 4; k++) {
+        if (allowed[k][0] + allowed[k][1] == 0) {
+            continue;
+        }
+        fprintf(out, "%s %zu + %zu rows %s", sep, allowed[k][0], allowed[k][1], why[k]);
+        sep = ";";
+    }
+    if (sep[0] == ';') {
+        fputc('\n', out);
+    }
+}
+
 void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top)
 {
-    fprintf(out,
-            "%s: %zu of %zu columns out of tolerance; %zu matched rows (A %zu rows, B %zu rows, "
-            "%zu + %zu without a partner: outside the other's span or of the finer run)\n",
-            d->pass ? "PASS" : "FAIL", d->failed_columns, d->column_count, d->matched, d->rows_a,
-            d->rows_b, d->unmatched_a, d->unmatched_b);
+    const size_t rows_out = d->not_compared[0] + d->not_compared[1];
+    const size_t cols_out = d->allow_missing ? 0 : d->missing_columns;
+    fprintf(out, "%s: %zu of %zu columns out of tolerance; %zu matched rows (A %zu rows, B %zu "
+            "rows)", d->pass ? "PASS" : "FAIL", d->failed_columns, d->column_count, d->matched,
+            d->rows_a, d->rows_b);
+    if (rows_out > 0 || cols_out > 0) {
+        fprintf(out, "; NOT COMPARED:");
+        if (rows_out > 0) {
+            fprintf(out, " %zu rows (A %zu, B %zu) outside the other run's span", rows_out,
+                    d->not_compared[0], d->not_compared[1]);
+        }
+        if (cols_out > 0) {
+            fprintf(out, "%s %zu columns a run lacks", rows_out > 0 ? "," : "", cols_out);
+        }
+    }
+    fputc('\n', out);
+    print_coverage(d, out);
     if (d->stop_pair) {
         fprintf(out,
                 "stop: A t = %.10g theta = %.10g, B t = %.10g theta = %.10g, dt_stop = %.3e s\n",
@@ -840,12 +1162,13 @@ void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top)
     if (top == 0) {
         return;
     }
-    fprintf(out, "verdict: |a-b| <= max(ABS_g, R * max(|a|, |b|, F * P_g)), R = %g, F = %g\n",
-            d->rel_tol, d->floor_frac);
-    fprintf(out, "floors F * P_g:");
+    fprintf(out, "verdict: |a-b| <= max(ABS_g, R * max(|a|, |b|, F * max(P_g, S_g))), R = %g, "
+            "F = %g\n", d->rel_tol, d->floor_frac);
+    fprintf(out, "floors F * max(P_g, S_g):");
     for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
-        fprintf(out, " %s %.3g %s%s", group_names[g][0], d->floor_frac * d->group_peak[g],
-                group_names[g][1], g + 1 < SX_COMPARE_GROUP_COUNT ? "," : "\n");
+        fprintf(out, " %s %.3g %s%s", group_names[g][0],
+                d->floor_frac * fmax(d->group_peak[g], d->group_scale[g]), group_names[g][1],
+                g + 1 < SX_COMPARE_GROUP_COUNT ? "," : "\n");
     }
     fprintf(out, "ABS_g (tolerance-file entries aside):");
     for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
@@ -882,30 +1205,25 @@ void sx_compare_diff_print(const sx_compare_diff *d, FILE *out, size_t top)
 sx_status sx_compare_diff_write_csv(const sx_compare_diff *d, const char *dir, const char *name,
                                     char *err, size_t errlen)
 {
-    size_t cap = 512 + d->column_count * 440, len = 0;
-    char *buf = malloc(cap);
-    if (buf == NULL) {
-        snprintf(err, errlen, "out of memory");
-        return SX_ERR_NOMEM;
-    }
-    len += (size_t)snprintf(buf + len, cap - len,
-                            "column,file,max_abs,t_at_max,theta_at_max,peak,max_rel_peak,rms,"
-                            "stop_err,abs_tol,rel_tol,floor,worst_ratio,fail_count,pass,"
-                            "interp_est\n");
-    for (size_t c = 0; c < d->column_count && len < cap; c++) {
+    sx_text b = {0};
+    sx_text_printf(&b, "column,file,max_abs,t_at_max,theta_at_max,peak,max_rel_peak,rms,"
+                       "stop_err,abs_tol,rel_tol,floor,worst_ratio,fail_count,pass,"
+                       "interp_est\n");
+    for (size_t c = 0; c < d->column_count; c++) {
         const sx_compare_column *col = &d->columns[c];
-        len += (size_t)snprintf(buf + len, cap - len,
-                                "%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                                "%.17g,%.17g,%zu,%d,%.17g\n",
-                                col->name, sx_result_file_names[col->file], col->max_abs, col->max_t,
-                                col->max_theta, col->peak, col->max_rel_peak, col->rms,
-                                col->stop_err, col->abs_tol, col->rel_tol, col->floor,
-                                col->worst_ratio,
-                                col->fail_count, col->pass, col->interp_est);
+        const double v[12] = {col->max_abs, col->max_t, col->max_theta, col->peak,
+                              col->max_rel_peak, col->rms, col->stop_err, col->abs_tol,
+                              col->rel_tol, col->floor, col->worst_ratio, col->interp_est};
+        char num[12][32]; /* the shortest text that reads back, as every other CSV */
+        for (int k = 0; k < 12; k++) {
+            sx_format_double(v[k], num[k], sizeof num[k]);
+        }
+        sx_text_printf(&b, "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%zu,%d,%s\n", col->name,
+                       sx_result_file_names[col->file], num[0], num[1], num[2], num[3], num[4],
+                       num[5], num[6], num[7], num[8], num[9], num[10], col->fail_count,
+                       col->pass, num[11]);
     }
-    sx_status st = sx_write_file_atomic(dir, name, buf, err, errlen);
-    free(buf);
-    return st;
+    return sx_text_write(&b, dir, name, err, errlen);
 }
 
 sx_status sx_compare_tolerances_read(const char *path, sx_compare_tolerance **out, size_t *count,
@@ -964,6 +1282,7 @@ sx_status sx_compare_tolerances_read(const char *path, sx_compare_tolerance **ou
         memcpy(tol[n].glob, glob, strlen(glob) + 1); /* length checked above */
         tol[n].abs_tol = abs_tol;
         tol[n].rel_tol = rel_tol;
+        tol[n].line = lineno;
         n++;
     }
     fclose(f);

@@ -14,4 +14,12 @@ sx_result *sx_compare_nan_result(const sx_topology *topo, const double *t, size_
 /* present[] completed: a magnitude is present when its fx and fy are. */
 void sx_compare_present_derived(const sx_compare_column *all, size_t n, unsigned char *present);
 
+/* Appends "FILE: NAMES" to t, the columns of result file `file` selected by `columns`
+ * (NULL: all) that present[] lacks ("FILE: all N columns", or "FILE: K of N columns,
+ * all but NAMES" when that is shorter); returns how many it lacks (0: nothing
+ * appended). present NULL: none lacking. */
+size_t sx_compare_missing_in_file(sx_text *t, const unsigned char *present,
+                                  const sx_compare_column *all, size_t n, const char *columns,
+                                  int file);
+
 #endif /* SX_DIFF_INTERNAL_H */

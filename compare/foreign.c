@@ -192,23 +192,65 @@ static int name_unit(const char *name)
     return v % 10 == 2 || v == 11 ? (v == 11 ? 1 : (int)(v / 10)) : 0;
 }
 
-int sx_compare_foreign_units(const char *dir)
+int sx_compare_run_units(const char *dir, int *own, char *file, size_t filelen)
 {
     int units = 0;
+    ftable t[SX_RESULT_FILES];
+    if (file != NULL && filelen > 0) {
+        file[0] = '\0';
+    }
     for (int i = 0; i < SX_RESULT_FILES; i++) {
         char path[4200], err[SX_ERRLEN];
         snprintf(path, sizeof path, "%s/%s", dir, sx_result_file_names[i]);
-        ftable t;
-        if (ftable_read(path, &t, 1, err, sizeof err) != SX_OK) {
+        if (ftable_read(path, &t[i], 1, err, sizeof err) != SX_OK) {
+            memset(&t[i], 0, sizeof t[i]);
             continue;
         }
-        for (int c = 0; c < t.cols; c++) {
-            int u = name_unit(t.names[c]);
-            units = u > units ? u : units;
+        for (int c = 0; c < t[i].cols; c++) {
+            int u = name_unit(t[i].names[c]);
+            if (u > units) {
+                units = u;
+                if (file != NULL && filelen > 0) {
+                    snprintf(file, filelen, "%s", path);
+                }
+            }
         }
-        ftable_free(&t);
+    }
+    if (own != NULL) { /* the headers exactly ours for that count, in our order */
+        *own = 0;
+        sx_topology *topo = units > 0 ? sx_topology_create(units) : NULL;
+        const size_t n = topo != NULL ? sx_compare_columns(topo, NULL) : 0;
+        sx_compare_column *all = n > 0 ? calloc(n, sizeof *all) : NULL;
+        if (all != NULL) {
+            sx_compare_columns(topo, all);
+            int same = 1, col[SX_RESULT_FILES] = {1, 1, 1};
+            for (int i = 0; i < SX_RESULT_FILES; i++) {
+                same &= t[i].cols > 0 && strcmp(t[i].names[0], "t") == 0;
+            }
+            for (size_t k = 0; k < n && same; k++) {
+                const int f = (int)all[k].file;
+                if (all[k].kind != SX_COMPARE_KIND_STOP_TIME) {
+                    same = col[f] < t[f].cols && strcmp(t[f].names[col[f]], all[k].name) == 0;
+                    col[f]++;
+                }
+            }
+            for (int i = 0; i < SX_RESULT_FILES && same; i++) {
+                same = col[i] == t[i].cols;
+            }
+            *own = same;
+        }
+        free(all);
+        sx_topology_destroy(topo);
+    }
+    for (int i = 0; i < SX_RESULT_FILES; i++) {
+        ftable_free(&t[i]);
     }
     return units;
+}
+
+int sx_compare_foreign_units(const char *dir)
+{
+    return sx_compare_run_units(dir, NULL, NULL, 0);
 }
 
 /* The column of `name`, or -1; -2 (message in err) for a name that starts with a point

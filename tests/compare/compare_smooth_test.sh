@@ -47,7 +47,9 @@ check "diff: both stop at T" grep -q "dt_stop = 0.000e+00 s" "$tmp/diff.out"
 check "diff: the floors of the new groups" grep -q "drive_force 2.84 N, base_force 0.099 N, base_moment 0.0258 N m" "$tmp/diff.out"
 d_diff=$(awk -F, '$1 == "drive_force" { print $3 }' "$tmp/diff.csv")
 d_study=$(csv "$out/errors.csv" drive_force_max_abs 2)
-check "diff's drive_force max_abs = the study's ($d_diff, $d_study)" test "$d_diff" = "$d_study"
+# the same double (the two CSVs may print it differently: shortest text or %.17g)
+check "diff's drive_force max_abs = the study's ($d_diff, $d_study)" \
+    awk -v a="$d_diff" -v b="$d_study" 'BEGIN { exit !(a + 0 == b + 0 && a != "") }'
 "$bin" diff "$a" "$o" --rel 1e-8 --columns drive_force -q >/dev/null
 check "diff fails on drive_force at --rel 1e-8" test $? = 1
 "$bin" diff "$a" "$o" --rel 1e-8 --columns 'base_*' -q >/dev/null

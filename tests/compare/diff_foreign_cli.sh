@@ -27,12 +27,18 @@ run() { # run EXPECTED_EXIT NAME ARGS...: output in $tmp/out, $tmp/err
     check "$name: exit $rc, expected $want" test $rc = "$want"
     [ $rc = "$want" ] || cat "$tmp/out" "$tmp/err" >&2
 }
-run 0 "foreign theta" "$tmp/ours" "$tmp/f"
+# columns one run lacks fail the diff (exit 1), the message names the way out
+run 1 "foreign theta, columns missing" "$tmp/ours" "$tmp/f"
+check "missing columns: the summary says so" \
+    grep -q "^FAIL: 0 of 1 columns out of tolerance; 451 matched rows (A 451 rows, B 451 rows); NOT COMPARED: 47 columns a run lacks$" "$tmp/out"
+check "missing columns: --allow-missing named" grep -q "^not compared: 47 selected columns.*--allow-missing$" "$tmp/out"
+run 0 "foreign theta, --allow-missing" "$tmp/ours" "$tmp/f" --allow-missing
 check "one column compared" grep -q "^PASS: 0 of 1 columns" "$tmp/out"
 check "missing listed by file" grep -q "^note: missing in $tmp/f: hinges.csv: all 30 columns" "$tmp/out"
 check "extra listed" grep -q "^note: extra in $tmp/f.*trajectory.csv: energy" "$tmp/out"
 check "stop rows not compared" grep -q "^stop: not compared (A flags its stop row, B flags none)" "$tmp/out"
 run 0 "--columns theta" "$tmp/f" "$tmp/ours" --columns theta -q
+run 1 "--columns theta,omega" "$tmp/f" "$tmp/ours" --columns theta,omega -q
 run 2 "--require" "$tmp/f" "$tmp/ours" --require 'theta,*_x'
 check "--require names them" grep -q "lacks i_11_x i_12_x j_11_x j_12_x k_1_x$" "$tmp/err"
 # a bad cell: one line FILE:LINE: column 'X': what was expected

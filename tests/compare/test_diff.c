@@ -133,7 +133,7 @@ static void test_perturbed(const sx_topology *topo)
     sx_compare_diff_destroy(d);
 
     /* per-column override: theta loose, everything else default */
-    sx_compare_tolerance tol[2] = {{"theta", 1e-5, 0.0}, {"*_fy", 1.0, 0.0}};
+    sx_compare_tolerance tol[2] = {{"theta", 1e-5, 0.0, 0}, {"*_fy", 1.0, 0.0, 0}};
     sx_compare_diff_default_options(&opt);
     opt.columns = "theta,*_fy";
     opt.tolerances = tol;

@@ -372,7 +372,7 @@ static void test_globs(const sx_topology *topo)
         sx_result_hinge(b, row, 1)[SX_HX] = 1e-3;
         b->prism_x[row] = 1e-3;
     }
-    sx_compare_tolerance tol[1] = {{"*_x", 1e-2, 0.0}};
+    sx_compare_tolerance tol[1] = {{"*_x", 1e-2, 0.0, 0}};
     sx_compare_diff_options opt;
     sx_compare_diff_default_options(&opt);
     opt.tolerances = tol;
