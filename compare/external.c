@@ -57,37 +57,6 @@ static void read_cost(const char *dir, double *wall, long *steps)
     cJSON_Delete(o);
 }
 
-/* The file of dir whose header names a column of unit `units` (k_N_..., i_N2_...), for
- * the message; "" when none does. */
-static void unit_file(const char *dir, int units, char *path, size_t len)
-{
-    path[0] = '\0';
-    char k[32], i[32];
-    snprintf(k, sizeof k, "k_%d_", units);
-    snprintf(i, sizeof i, "i_%d2_", units);
-    for (int f = 0; f < SX_RESULT_FILES && path[0] == '\0'; f++) {
-        char p[4200];
-        snprintf(p, sizeof p, "%.4000s/%s", dir, sx_result_file_names[f]);
-        FILE *fp = fopen(p, "rb");
-        char *line = NULL;
-        size_t cap = 0;
-        while (fp != NULL && getline(&line, &cap, fp) >= 0) {
-            const char *q = line + strspn(line, " \t");
-            if (*q == '#' || *q == '\n' || *q == '\r' || *q == '\0') {
-                continue;
-            }
-            if (strstr(q, k) != NULL || strstr(q, i) != NULL) {
-                snprintf(path, len, "%s", p);
-            }
-            break; /* the header */
-        }
-        free(line);
-        if (fp != NULL) {
-            fclose(fp);
-        }
-    }
-}
-
 /* present[c] = 1 where r's first row has a value (the columns a run of ours or a caller's
  * result in memory has; absent ones are NaN throughout). */
 static void present_of(const sx_result *r, const sx_compare_column *all, size_t n,
@@ -116,10 +85,9 @@ sx_status sx_compare_external_read(const char *dir, const char *label, const sx_
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }
-    int units = sx_compare_foreign_units(dir);
+    char file[4200];
+    int units = sx_compare_run_units(dir, NULL, file, sizeof file); /* the rule of diff */
     if (units > topo->units) { /* fewer is fine: a run with some units' columns */
-        char file[4200];
-        unit_file(dir, units, file, sizeof file);
         snprintf(err, errlen, "--external %s: %d units, the case has %d (%s names k_%d)", dir,
                  units, topo->units, file[0] ? file : dir, units);
         sx_compare_external_free(x);
@@ -448,7 +416,21 @@ char *sx_compare_external_notes(const sx_compare_external *x, const sx_compare_a
             sep = ",";
         }
     }
-    sx_text_printf(&t, ".\n- Extra columns (no name of ours, not compared): %s.\n",
+    sx_text_printf(&t, ".\n");
+    sx_text lack = {0}; /* by file, as diff's notes list them */
+    for (int f = 0; f < SX_RESULT_FILES; f++) {
+        sx_text one = {0};
+        if (sx_compare_missing_in_file(&one, x->present, all, n, NULL, f) > 0) {
+            sx_text_printf(&lack, "%s%s", lack.len > 0 ? "; " : "", one.s ? one.s : "");
+        }
+        lack.failed |= one.failed;
+        free(one.s);
+    }
+    sx_text_printf(&t, "- Columns it does not have (n/a, not compared): %s.\n",
+                   lack.len > 0 && lack.s != NULL ? lack.s : "none");
+    t.failed |= lack.failed;
+    free(lack.s);
+    sx_text_printf(&t, "- Extra columns (no name of ours, not compared): %s.\n",
                    x->extra[0] ? x->extra : "none");
     const double t_last = x->run->t[x->run->rows - 1];
     if (x->has_stop_row) {

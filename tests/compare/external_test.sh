@@ -81,6 +81,7 @@ r=$out/report.md
 check "report: resampled, $left reference times left out" \
     grep -q "resampled onto the reference's 401 sample times inside its span by GSL's cubic spline (as \`diff --interpolate\`); $left reference times outside the run's span left out" "$r"
 check "report: the extra column" grep -q 'Extra columns (no name of ours, not compared): trajectory.csv: energy\.' "$r"
+check "report: the columns it lacks, by file" grep -q 'Columns it does not have (n/a, not compared): trajectory.csv: omega drive_force; hinges.csv: 28 of 30 columns, all but i_12_x i_12_y; forces.csv: all 13 columns\.' "$r"
 check "report: the absent quantities" grep -q 'Absent (n/a in every table): omega, velocity, acceleration, force,' "$r"
 check "report: no stop flag" grep -q 'Stop row: none flagged' "$r"
 check "report: no cost" grep -q '| mytool (external) | n/a | n/a | n/a |' "$r"
