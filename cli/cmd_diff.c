@@ -243,7 +243,7 @@ int sx_cmd_diff(int argc, char **argv)
                 return 2;
             }
             if ((strcmp(a, "--t-min") == 0 || strcmp(a, "--t-max") == 0) &&
-                !parse_time(a, v, a[4] == 'i' ? &opt.t_min : &opt.t_max)) {
+                !parse_time(a, v, strcmp(a, "--t-min") == 0 ? &opt.t_min : &opt.t_max)) {
                 return 2;
             }
             if (strcmp(a, "--units") == 0) {

@@ -38,6 +38,13 @@ add_test(NAME compare.diff.foreign-cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diff_foreign_cli.sh $<TARGET_FILE:scissor-xval>
                  ${PROJECT_SOURCE_DIR}/data/cases)
 
+# issue 17: diff passes only what it compared (rows outside the other run's span,
+# columns a run lacks, the unit rule of compare --external, --tolerances globs, the
+# zero quantities of the static case, --csv number text)
+add_test(NAME compare.diff.coverage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diff_coverage_cli.sh $<TARGET_FILE:scissor-xval>
+                 ${PROJECT_SOURCE_DIR}/data/cases)
+
 add_executable(test_compare_study test_study.c)
 target_link_libraries(test_compare_study PRIVATE sx_compare)
 target_include_directories(test_compare_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
