@@ -356,6 +356,253 @@ static void test_floors(const sx_topology *topo)
     sx_result_destroy(b);
 }
 
+/* A copy of r's first `rows` rows. */
+static sx_result *head_rows(const sx_topology *topo, const sx_result *r, size_t rows)
+{
+    sx_result *o = sx_result_create(topo);
+    for (size_t k = 0; k < rows; k++) {
+        size_t row = 0;
+        sx_result_append(o, &row);
+        o->t[row] = r->t[k];
+        o->theta[row] = r->theta[k];
+        o->omega[row] = r->omega[k];
+        o->delta[row] = r->delta[k];
+        memcpy(sx_result_hinge(o, row, 0), sx_result_hinge(r, k, 0),
+               (size_t)topo->point_count * SX_HINGE_FIELDS * sizeof(double));
+        memcpy(sx_result_force(o, row, 0), sx_result_force(r, k, 0),
+               (size_t)topo->joint_count * 2 * sizeof(double));
+        o->prism_x[row] = r->prism_x[k];
+        o->drive_force[row] = r->drive_force[k];
+        memcpy(sx_result_base(o, row), sx_result_base(r, k), SX_BASE_FIELDS * sizeof(double));
+    }
+    return o;
+}
+
+static sx_compare_diff *run_inputs(const sx_compare_input *a, const sx_compare_input *b,
+                                   const sx_topology *topo, const sx_compare_diff_options *opt,
+                                   sx_status expect, char *err)
+{
+    sx_compare_diff *d = NULL;
+    err[0] = '\0';
+    sx_status st = sx_compare_diff_inputs(a, b, topo, opt, &d, err, SX_ERRLEN);
+    sx_test_true(st == expect, "status %d (%s), expected %d", st, err, expect);
+    return d;
+}
+
+/* Rows outside the other run's span (issue 17): B stops early (rows t = 0, 0.001, 0.002
+ * of A's, no stop flag). A's 97 regular rows after 0.002 and its stop row are not
+ * compared: the diff fails unless narrowed (t_max, subset); common times and the
+ * resampler do not hide them; with both stop rows flagged they are after B's stop, left
+ * to t_stop's verdict, and not compared when t_stop is not selected. */
+static void test_coverage(const sx_topology *topo)
+{
+    sx_result *a = synthetic(topo, 100, 0.0995);
+    sx_result *b = head_rows(topo, a, 3);
+    sx_compare_input ia = {a, NULL, 1, "A", NULL}, ib = {b, NULL, 0, "B", NULL};
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    opt.columns = "theta";
+    char err[SX_ERRLEN];
+    sx_compare_diff *d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && !d->pass && d->failed_columns == 0 && d->matched == 3 &&
+                     d->not_compared[0] == 98 && d->not_compared[1] == 0,
+                 "stopped early: fails, 98 rows of A not compared (%zu)",
+                 d ? d->not_compared[0] : 0);
+    sx_test_true(d != NULL && d->not_compared_t[0][0] == 0.003 &&
+                     d->not_compared_t[0][1] == 0.0995 && d->span_t[1][1] == 0.002,
+                 "their times 0.003 .. 0.0995 s, B ends at 0.002 s");
+    sx_compare_diff_destroy(d);
+    ia.has_stop_row = 0; /* either order, no flag at all */
+    d = run_inputs(&ib, &ia, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && !d->pass && d->not_compared[1] == 98, "B first: the same");
+    sx_compare_diff_destroy(d);
+    ia.has_stop_row = 1;
+    opt.t_max = 0.002;
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && d->pass && d->outside_window[0] == 98 && d->matched == 3,
+                 "--t-max 0.002: passes, 98 rows outside the window");
+    sx_compare_diff_destroy(d);
+    opt.t_max = NAN;
+    opt.t_min = 0.001; /* the start narrowed, not the end */
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && !d->pass && d->outside_window[0] == 1 && d->outside_window[1] == 1,
+                 "--t-min alone: still fails");
+    sx_compare_diff_destroy(d);
+    opt.t_min = NAN;
+    opt.subset = 1;
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && d->pass && d->subset_outside[0] == 97,
+                 "--subset: passes, 97 rows outside B's span left out");
+    sx_compare_diff_destroy(d);
+    opt.subset = 0;
+    opt.common_times = 1;
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && !d->pass && d->not_compared[0] == 98, "--common-times: fails");
+    sx_compare_diff_destroy(d);
+    opt.common_times = 0;
+    opt.interpolate = 1;
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && !d->pass && d->resampled == 1 && d->not_compared[0] == 98,
+                 "--interpolate: A's rows after B's end kept and not compared (%zu)",
+                 d ? d->not_compared[0] : 0);
+    sx_compare_diff_destroy(d);
+    opt.interpolate = 0;
+    /* both flag their stop rows: B stopped at 0.002 (its row there its stop row: A's
+     * 0.002 .. 0.099 after it) */
+    ib.has_stop_row = 1;
+    opt.columns = "theta,t_stop";
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && !d->pass && d->stop_pair && d->after_stop[0] == 98 &&
+                     d->not_compared[0] == 0 && !sx_compare_diff_find(d, "t_stop")->pass,
+                 "stop rows paired: the rows after B's stop left to t_stop, which fails");
+    sx_compare_diff_destroy(d);
+    opt.columns = "theta";
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && !d->pass && d->not_compared[0] == 98,
+                 "t_stop not selected: those rows not compared");
+    sx_compare_diff_destroy(d);
+    /* a window that cuts the stop rows: no stop pair, t_stop not missing */
+    opt.columns = NULL;
+    opt.t_max = 0.002;
+    sx_result *c = synthetic(topo, 100, 0.0995);
+    d = run(a, c, topo, &opt, SX_OK);
+    sx_test_true(d != NULL && d->pass && !d->stop_pair && d->missing_columns == 0 &&
+                     sx_compare_diff_find(d, "t_stop") == NULL && d->matched == 3,
+                 "window before the stops: passes on 3 rows, t_stop left out");
+    sx_compare_diff_destroy(d);
+    opt.t_min = 0.005; /* empty window */
+    d = run(a, c, topo, &opt, SX_ERR_INPUT);
+    sx_compare_diff_destroy(d);
+    sx_result_destroy(c);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+}
+
+/* Columns one run lacks fail the diff unless allow_missing or deselected. */
+static void test_missing_columns(const sx_topology *topo)
+{
+    sx_result *a = synthetic(topo, 100, 0.0995), *b = synthetic(topo, 100, 0.0995);
+    const size_t n = sx_compare_columns(topo, NULL);
+    sx_compare_column *all = calloc(n, sizeof *all);
+    unsigned char *present = malloc(n);
+    sx_compare_columns(topo, all);
+    size_t lack = 0;
+    for (size_t c = 0; c < n; c++) { /* point 1's six hinge fields missing */
+        present[c] = !(all[c].kind == SX_COMPARE_KIND_HINGE && all[c].index == 1);
+        lack += !present[c];
+    }
+    sx_compare_input ia = {a, NULL, 1, "A", NULL}, ib = {b, present, 1, "B", NULL};
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    char err[SX_ERRLEN];
+    sx_compare_diff *d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(lack == 6 && d != NULL && !d->pass && d->missing_columns == 6 &&
+                     d->failed_columns == 0 && d->column_count == n - 6,
+                 "six columns missing: fails (%zu)", d ? d->missing_columns : 0);
+    sx_compare_diff_destroy(d);
+    opt.allow_missing = 1;
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && d->pass && d->missing_columns == 6, "allow_missing: passes");
+    sx_compare_diff_destroy(d);
+    opt.allow_missing = 0;
+    opt.columns = "theta,*_fx";
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && d->pass && d->missing_columns == 0, "deselected: passes");
+    sx_compare_diff_destroy(d);
+    /* t_stop: a run that flags no stop row lacks it */
+    opt.columns = "theta,t_stop";
+    ib.present = NULL;
+    ib.has_stop_row = 0;
+    d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
+    sx_test_true(d != NULL && !d->pass && d->missing_columns == 1, "t_stop missing: fails");
+    sx_compare_diff_destroy(d);
+    free(present);
+    free(all);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+}
+
+/* A tolerance glob that matches no column is bad input, FILE:LINE. */
+static void test_tolerance_globs(const sx_topology *topo)
+{
+    sx_result *a = synthetic(topo, 100, 0.0995);
+    sx_compare_tolerance tol[2] = {{"theta", 1e-5, 0.0, 2}, {"i_99_*", 1.0, 0.0, 3}};
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    opt.tolerances = tol;
+    opt.tolerance_count = 2;
+    opt.tolerances_path = "tol.csv";
+    sx_compare_diff *d = NULL;
+    char err[SX_ERRLEN] = "";
+    sx_test_true(sx_compare_diff_results(a, a, topo, &opt, &d, err, sizeof err) == SX_ERR_INPUT &&
+                     d == NULL && strncmp(err, "tol.csv:3: column 'i_99_*' matches no column",
+                                          44) == 0,
+                 "a tolerance glob matching nothing: %s", err);
+    opt.tolerance_count = 1;
+    sx_test_true(sx_compare_diff_results(a, a, topo, &opt, &d, err, sizeof err) == SX_OK,
+                 "the matching one alone: %s", err);
+    sx_compare_diff_destroy(d);
+    sx_result_destroy(a);
+}
+
+/* Zero quantities (a run at rest): omega, delta, the hinge velocities and
+ * accelerations 0 in A, numerical noise (1e-10) in B. With --peak --rel 1e-3 each is
+ * judged against the kinematic scale S_g (theta peak / T, position peak / T, ...), not
+ * its noise: passes; 1e-2 S_g off fails; a tolerance-file entry keeps F * P_g. */
+static void test_zero_quantities(const sx_topology *topo)
+{
+    sx_result *a = synthetic(topo, 100, 0.0995), *b = synthetic(topo, 100, 0.0995);
+    for (size_t k = 0; k < a->rows; k++) {
+        const double noise = 1e-10 * (double)((int)(k % 3) - 1);
+        a->omega[k] = a->delta[k] = 0.0;
+        b->omega[k] = b->delta[k] = noise;
+        for (int p = 0; p < topo->point_count; p++) {
+            for (int q = SX_HVX; q < SX_HINGE_FIELDS; q++) {
+                sx_result_hinge(a, k, p)[q] = 0.0;
+                sx_result_hinge(b, k, p)[q] = noise;
+            }
+        }
+    }
+    sx_compare_diff_options opt;
+    sx_compare_diff_default_options(&opt);
+    opt.floor_frac = 1.0;
+    opt.rel_tol = 1e-3;
+    sx_compare_diff *d = run(a, b, topo, &opt, SX_OK);
+    sx_test_true(d != NULL && d->pass, "at rest, noise 1e-10: passes (%zu columns fail)",
+                 d ? d->failed_columns : 0);
+    if (d != NULL) {
+        const double T = 0.0995, L = d->group_peak[SX_COMPARE_GROUP_POSITION];
+        sx_test_close(d->group_scale[SX_COMPARE_GROUP_OMEGA], 3.0 / T, EXACT_TOL, 0.0,
+                      "S_omega = theta peak / T");
+        sx_test_close(d->group_scale[SX_COMPARE_GROUP_ACCELERATION], L / (T * T), EXACT_TOL,
+                      0.0, "S_acceleration = position peak / T^2");
+        const sx_compare_column *w = sx_compare_diff_find(d, "omega");
+        sx_test_close(w ? w->floor : 0.0, 3.0 / T, EXACT_TOL, 0.0, "omega's floor F * S");
+        sx_test_true(d->group_scale[SX_COMPARE_GROUP_THETA] == 0.0 &&
+                         d->group_scale[SX_COMPARE_GROUP_FORCE] == 0.0,
+                     "no scale for theta and forces");
+    }
+    sx_compare_diff_destroy(d);
+    b->omega[40] = 1e-2 * 3.0 / 0.0995; /* 10x what rel 1e-3 of S allows */
+    d = run(a, b, topo, &opt, SX_OK);
+    sx_test_true(d != NULL && !d->pass && d->failed_columns == 1 &&
+                     !sx_compare_diff_find(d, "omega")->pass,
+                 "omega 1e-2 S off: fails");
+    sx_compare_diff_destroy(d);
+    b->omega[40] = 0.0;
+    sx_compare_tolerance tol[1] = {{"*_vx", 0.0, 1e-3, 1}};
+    opt.tolerances = tol;
+    opt.tolerance_count = 1;
+    d = run(a, b, topo, &opt, SX_OK);
+    sx_test_true(d != NULL && !d->pass &&
+                     d->failed_columns == (size_t)topo->point_count &&
+                     !sx_compare_diff_find(d, "k_1_vx")->pass,
+                 "a tolerance-file entry: its own abs, the floor F * P_g alone: the vx fail");
+    sx_compare_diff_destroy(d);
+    sx_result_destroy(a);
+    sx_result_destroy(b);
+}
+
 static void test_files(const sx_topology *topo, const char *dir)
 {
     /* Round trip through the CSV files; leaves fixtures for the CLI tests:
@@ -395,6 +642,33 @@ static void test_files(const sx_topology *topo, const char *dir)
             sx_compare_diff_write_csv(d, dir, "off-diff.csv", err, sizeof err) == SX_OK,
             "sx_compare_diff_write_csv(d, dir, \"off-diff.csv\", err, sizeof err) == SX_OK");
     }
+    /* --csv: every number the shortest text that reads back (sx_format_double), as the
+     * other CSVs (%.17g wrote 1e-12 as 9.9999999999999998e-13) */
+    snprintf(path, sizeof path, "%s/off-diff.csv", dir);
+    FILE *csv = fopen(path, "r");
+    char line[2048];
+    size_t fields = 0, shortest = 0, lines = 0;
+    while (csv != NULL && fgets(line, sizeof line, csv) != NULL) {
+        if (lines++ == 0) {
+            continue; /* header */
+        }
+        line[strcspn(line, "\n")] = '\0';
+        int col = 0;
+        for (char *save = NULL, *f = strtok_r(line, ",", &save); f; f = strtok_r(NULL, ",", &save)) {
+            if (col++ < 2) {
+                continue; /* column, file */
+            }
+            char text[32];
+            sx_format_double(strtod(f, NULL), text, sizeof text);
+            fields++;
+            shortest += strcmp(text, f) == 0;
+        }
+    }
+    if (csv != NULL) {
+        fclose(csv);
+    }
+    sx_test_true(lines > 10 && fields > 0 && shortest == fields,
+                 "--csv: %zu of %zu numbers the shortest text", shortest, fields);
     sx_compare_diff_destroy(d);
     sx_result_destroy(a);
 
@@ -505,6 +779,10 @@ int main(int argc, char **argv)
     test_subset(topo);
     test_floors(topo);
     test_drive_and_base(topo);
+    test_coverage(topo);
+    test_missing_columns(topo);
+    test_tolerance_globs(topo);
+    test_zero_quantities(topo);
     if (argc > 1) {
         test_files(topo, argv[1]);
     }
