@@ -190,9 +190,9 @@ static void test_files(const sx_result *r1, const sx_result *r05, const sx_topol
     sx_compare_diff *d = diff_dirs(ours, f, &opt, SX_OK, err);
     if (d != NULL) {
         sx_test_true(d->column_count == 3, "three common columns, got %zu", d->column_count);
-        /* 3 of trajectory.csv's 5 and t_stop (no stop flag), 30 of hinges.csv, 12 of
+        /* delta, drive_force and t_stop (no stop flag), 30 of hinges.csv, 12 of
          * forces.csv's 13: the diff fails on them (issue 17) */
-        sx_test_true(d->missing_columns == 3 + 1 + 30 + 12 && !d->pass,
+        sx_test_true(d->missing_columns == 2 + 1 + 30 + 12 && !d->pass,
                      "the missing columns (%zu) fail the diff", d->missing_columns);
         const sx_compare_column *th = sx_compare_diff_find(d, "theta");
         sx_test_close(th ? th->max_abs : -1.0, direct_theta(r1, r1, 0, 1e-7), 1e-15, 0.0,
