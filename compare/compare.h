@@ -23,27 +23,37 @@
  * and a flagged stop row is an ordinary row that may lack a partner. Every other
  * ("regular") row lies on a sample grid and is matched with the regular row of the
  * other run at the same time, |t_a - t_b| <= time_tol (default 1e-9 s). A regular row
- * without a partner is an error (grid mismatch) unless it lies outside the other run's
- * span (the two models stop at slightly different times), or, in subset mode, it
- * belongs to run A (A may be sampled more finely than B: golden data keeps every n-th
- * row), or, with common_times, it belongs to the run with more regular rows (either
- * one). With interpolate, the finer run is first resampled onto the other's times
- * (sx_compare_resample). A different number of units or a non-finite value is an
- * error; a column one run lacks (sx_compare_input.present) is listed in the notes and
- * not compared, unless required (opt.require): an error, never a silent skip.
+ * without a partner between the other run's rows is an error (grid mismatch) unless,
+ * in subset mode, it belongs to run A (A may be sampled more finely than B: golden data
+ * keeps every n-th row), or, with common_times, it belongs to the run with more regular
+ * rows (either one). With interpolate, the finer run is first resampled onto the
+ * other's times (sx_compare_resample). A row before the other run's first or after its
+ * last row is not compared and fails the diff (a run that stopped early never passes),
+ * unless it lies after the other's stop row with the stop rows paired and t_stop
+ * selected (t_stop's verdict judges the stop times), or belongs to A in subset mode, or
+ * lies outside the window [t_min, t_max], which narrows the comparison. A different
+ * number of units or a non-finite value is an error; a selected column one run lacks
+ * (sx_compare_input.present; t_stop when a run flags no stop row) is listed in the
+ * notes and fails the diff unless allow_missing (then the columns both have are
+ * compared), or is an error when required (opt.require): never a silent skip.
  *
  * Pass/fail (numdiff-style, abs OR rel, with a magnitude floor): a pair passes when
  *   |a - b| <= abs_g   or   |a - b| <= rel_tol * max(|a|, |b|, floor_g),
  * abs_g the group's absolute floor (opt.group_abs, in the group's unit; else abs_tol),
- * floor_g = floor_frac * P_g, P_g the peak magnitude of the column's quantity group
- * (sx_compare_group: theta, omega, delta, t_stop, hinge positions, velocities,
- * accelerations, joint forces, the drive force, the base force, the base moment) over all its columns and matched rows of both runs. The
+ * floor_g = floor_frac * max(P_g, S_g), P_g the peak magnitude of the column's
+ * quantity group (sx_compare_group: theta, omega, delta, t_stop, hinge positions,
+ * velocities, accelerations, joint forces, the drive force, the base force, the base
+ * moment) over all its columns and matched rows of both runs, S_g the case's kinematic
+ * scale of omega, delta, the velocities and accelerations (sx_compare_diff.group_scale:
+ * a quantity zero up to numerical noise, as in a static case, is judged against it, not
+ * against its noise; 0 for the other groups and for tolerance-file entries). The
  * floor keeps a relative test meaningful for values near 0 (a pinned hinge at x = 0
  * in one run and 1e-8 m in the other is 1e-8 m off, not 100 %): a magnitude below
  * floor_frac of the group's scale counts as that fraction. floor_frac = 0 gives the
  * plain numdiff test, floor_frac = 1 a test relative to the group's peak. A column
  * passes when every matched pair passes; the run passes when every selected column
- * both runs have passes. worst_ratio = max_k |a_k - b_k| / max(abs_g,
+ * both runs have passes and nothing was left uncompared (above). A tolerance glob that
+ * matches no column is an error. worst_ratio = max_k |a_k - b_k| / max(abs_g,
  * rel_tol * max(|a_k|, |b_k|, floor_g)) summarizes a column: <= 1 passes. Tolerances can
  * be given per column (fnmatch globs, first match wins) over the global abs/rel pair;
  * the floor applies to them too.
