@@ -280,8 +280,9 @@ int sx_cmd_diff(int argc, char **argv)
                 return 2;
             }
             if (strcmp(a, "--units") == 0) {
-                double n = 0.0;
-                if (!parse_nonnegative(a, v, &n) || n != floor(n) || n < 1.0 || n > 4096.0) {
+                char *end = NULL;
+                const long n = strtol(v, &end, 10);
+                if (end == v || *end != '\0' || n < 1 || n > 4096) {
                     sx_cli_error("--units: expected a whole number from 1 to 4096, got '%s'", v);
                     return 2;
                 }

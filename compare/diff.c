@@ -401,7 +401,8 @@ static sx_status match_rows(const sx_compare_input *ia, const sx_compare_input *
     for (int r = 0; r < 2; r++) {
         if (!window_span(in[r]->result, opt, d->span_t[r])) {
             snprintf(err, errlen, "%s has no row inside the window [%g, %g] s (--t-min, --t-max)",
-                     in[r]->label, opt->t_min, opt->t_max);
+                     in[r]->label, isnan(opt->t_min) ? -INFINITY : opt->t_min,
+                     isnan(opt->t_max) ? INFINITY : opt->t_max);
             return SX_ERR_INPUT;
         }
     }
