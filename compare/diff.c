@@ -1015,13 +1015,13 @@ sx_status sx_compare_diff_dirs(const char *dir_a, const char *dir_b,
     const char *source = opt->units > 0 ? "--units" : own[0] ? dir_a : own[1] ? dir_b : NULL;
     for (int k = 0; k < 2; k++) {
         if (own[k] && u[k] != units) {
-            snprintf(err, errlen, "%s: a result of %d units; expected %d (%s)", dirs[k], u[k],
-                     units, source);
+            snprintf(err, errlen, "%s: a result of %d units; expected %d (%s%s)", dirs[k], u[k],
+                     units, opt->units > 0 ? "" : "as ", source);
             return SX_ERR_INPUT;
         }
         if (u[k] > units) {
-            snprintf(err, errlen, "%s: %d units, %s has %d (%s names k_%d)", dirs[k], u[k],
-                     source, units, file[k], u[k]);
+            snprintf(err, errlen, "%s: %d units (%s names k_%d); expected %d (%s%s)", dirs[k],
+                     u[k], file[k], u[k], units, opt->units > 0 ? "" : "as ", source);
             return SX_ERR_INPUT;
         }
     }

@@ -80,6 +80,11 @@ run 0 "unit 1's columns only, --units 4" "$tmp/unit1" "$tmp/unit1" --units 4 --a
 run 2 "--units 2 against a 4-unit result of ours" "$tmp/unit1" "$p" --units 2
 check "--units: named" grep -q "$p: a result of 4 units; expected 2 (--units)" "$tmp/err"
 run 2 "--units 0" "$p" "$p" --units 0
+mkdir -p "$tmp/unit5"
+cp "$p/trajectory.csv" "$tmp/unit5/"
+printf 't,k_5_fx\n0,1\n' >"$tmp/unit5/forces.csv"
+run 2 "a run naming more units than the reference" "$p" "$tmp/unit5"
+check "more units: named" grep -q "$tmp/unit5: 5 units ($tmp/unit5/forces.csv names k_5); expected 4 (as $p)" "$tmp/err"
 "$bin" analytic "$cases/units-1.ini" -o "$tmp/one" -q >/dev/null
 run 2 "two results of ours, 4 and 1 units" "$p" "$tmp/one"
 check "two results: named" grep -q "has 4 units, $tmp/one has 1; expected the same mechanism" "$tmp/err"
