@@ -11,27 +11,39 @@ static void diff_usage(FILE *out)
 {
     fputs("usage: scissor-xval diff DIR_A DIR_B [--abs A] [--rel R] [--floor F] [--peak]\n"
           "                         [--floor GROUP=V] [--columns GLOBS] [--require GLOBS]\n"
-          "                         [--tolerances FILE] [--time-tol S] [--subset]\n"
-          "                         [--common-times] [--interpolate] [--top N] [--csv FILE]\n"
-          "                         [-q]\n\n"
+          "                         [--allow-missing] [--tolerances FILE] [--time-tol S]\n"
+          "                         [--t-min T] [--t-max T] [--subset] [--common-times]\n"
+          "                         [--interpolate] [--units N] [--top N] [--csv FILE] [-q]\n\n"
           "Compare two result directories column by column: ours (trajectory.csv, hinges.csv,\n"
           "forces.csv) or another tool's. A pseudo-column t_stop compares the two stop times.\n\n"
           "Another tool's directory: trajectory.csv with t and any of theta, omega, delta,\n"
           "drive_force; hinges.csv and forces.csv optional. Columns by name (ours, e.g. i_12_x,\n"
           "k_1_fy), in any order and file, each file with its own t on trajectory.csv's times;\n"
           "'#' comment lines, blank lines and spaces around names and numbers are accepted.\n"
-          "The columns both runs have are compared; the others are listed ('note: missing in\n"
-          "DIR: FILE: NAMES', 'note: extra in DIR'). A misspelt name of ours (i_11_vz) is bad\n"
-          "input. N is read from the names (k_N, i_N2, j_N2). Directories only, no single CSV.\n\n"
+          "The diff passes only what it compared: a selected column that a run lacks (listed:\n"
+          "'note: missing in DIR: FILE: NAMES') fails it (exit 1) unless deselected with\n"
+          "--columns or allowed with --allow-missing (then the columns both runs have are\n"
+          "compared); t_stop is lacking when a run flags no stop row. Columns of no name of\n"
+          "ours are listed ('note: extra in DIR'); a misspelt name of ours (i_11_vz) is bad\n"
+          "input. Units N: --units N, else that of a result of ours among the two, else the\n"
+          "largest the names give (k_N, i_N2, j_N2); a run whose names give more is bad input,\n"
+          "one with the columns of some units only lacks the others (as compare --external\n"
+          "reads it). Directories only, no single CSV.\n\n"
           "Stop rows: a directory in our format (exact headers) ends with its stop row; another\n"
           "flags its last row as its stop instant with summary.json {\"stop\": {\"t\": T}}, T the\n"
           "last row's t. Only when both runs flag one are the stop rows paired (whatever their\n"
           "times) and t_stop compared; else a note says the stop-row comparison is skipped.\n\n"
           "Rows: the regular rows are matched by time within --time-tol S (default 1e-9 s). A\n"
-          "row outside the other run's span is left out (counted); any other row without a\n"
-          "partner is a grid mismatch (exit 2) unless its run may be the finer: A with\n"
-          "--subset, the run with more rows with --common-times (e.g. a 0.5 ms grid against a\n"
-          "1 ms one, either first). --interpolate instead resamples the finer run onto the\n"
+          "row without a partner between the other's rows is a grid mismatch (exit 2) unless\n"
+          "its run may be the finer: A with --subset, the run with more rows with\n"
+          "--common-times (e.g. a 0.5 ms grid against a 1 ms one, either first). A row before\n"
+          "the other run's first or after its last row is not compared and fails the diff\n"
+          "(exit 1; 'not compared: N rows of A, t = .. s'): a run that stopped early never\n"
+          "passes, whatever the grid options. Allowed are the rows after the other's stop row\n"
+          "when the stop rows are paired and t_stop is selected (its verdict judges the stop\n"
+          "times), A's rows with --subset, and rows outside --t-min/--t-max, which narrow the\n"
+          "comparison to a time window (rows outside it left out and counted; stop rows\n"
+          "outside it not paired). --interpolate instead resamples the finer run onto the\n"
           "other's times inside its span with GSL's cubic spline, 3 extrapolated knots beyond\n"
           "each end keeping the natural end condition out (on sin(20 t) at h = 0.5 ms: error\n"
           "2.6e-11 inside, O(h^4), 6.5e-8 at the ends; exact at the knots; Steffen's method,\n"
@@ -39,18 +51,27 @@ static void diff_usage(FILE *out)
           "I_2h| against the spline on every other row (an over-estimate: ~16x inside).\n\n",
           out);
     fputs("A value pair a, b passes when\n"
-          "    |a-b| <= ABS_g   or   |a-b| <= R * max(|a|, |b|, F * P_g)\n"
+          "    |a-b| <= ABS_g   or   |a-b| <= R * max(|a|, |b|, F * max(P_g, S_g))\n"
           "(numdiff-style: abs OR rel), P_g the peak |value| of the column's quantity group g\n"
-          "over both runs: theta (rad), omega (rad/s), delta (rad/s^2), t_stop (s), position:\n"
-          "hinge x, y (m), velocity: vx, vy (m/s), acceleration: ax, ay (m/s^2), force: joint\n"
-          "fx, fy, mag, prism_x (N), drive_force (N), base_force: base_fx, base_fy (N),\n"
-          "base_moment: base_mz (N m). ABS_g is --floor GROUP=V when given, else --abs. The\n"
-          "floor F * P_g keeps the relative test meaningful near 0: a hinge pinned at x = 0 in\n"
-          "one run and at 1e-8 m in the other is 1e-8 m off, compared with R * F * P (1e-3 *\n"
+          "over both runs (S_g below): theta (rad), omega (rad/s), delta (rad/s^2), t_stop (s),\n"
+          "position: hinge x, y (m), velocity: vx, vy (m/s), acceleration: ax, ay (m/s^2),\n"
+          "force: joint fx, fy, mag, prism_x (N), drive_force (N), base_force: base_fx, base_fy\n"
+          "(N), base_moment: base_mz (N m). ABS_g is --floor GROUP=V when given, else --abs.\n"
+          "The floor F * P_g keeps the relative test meaningful near 0: a hinge pinned at x = 0\n"
+          "in one run and at 1e-8 m in the other is 1e-8 m off, compared with R * F * P (1e-3 *\n"
           "0.01 * 2 m = 2e-5 m at --rel 1e-3, paper case), not 100 % off. --peak (F = 1) makes\n"
-          "the test relative to each group's peak: 'diff A B --peak --rel 1e-4 --floor\n"
-          "rad=1e-9 --floor N=1e-6' allows 1e-4 of each peak, at least 1e-9 rad in theta and\n"
-          "1e-6 N in a force. The diff passes when every pair of every compared column passes.\n\n"
+          "the test relative to each group's peak: 'diff A B --peak --rel 1e-4 --floor rad=1e-9\n"
+          "--floor N=1e-6' allows 1e-4 of each peak, at least 1e-9 rad in theta and 1e-6 N in a\n"
+          "force. Zero quantities: S_g, the case's kinematic scale, is theta's peak / T for\n"
+          "omega, / T^2 for delta, the positions' peak / T and / T^2 for the hinge velocities\n"
+          "and accelerations (T the longer run's duration; 0 for the other groups). It matters\n"
+          "where P_g is below it, as for every velocity of a static case (static-equilibrium:\n"
+          "the ODE run's noise, 7e-11 m/s, is judged against S_g = 5.66 m/s, not against\n"
+          "itself); an omega error below R * S_g over the run moves theta by less than R *\n"
+          "theta's peak, which theta allows anyway. Every moving case of data/cases has P_g >=\n"
+          "1.06 S_g (its verdicts unchanged). A tolerance-file entry sizes its own ABS for\n"
+          "values at 0 and keeps F * P_g. The diff passes when every pair of every compared\n"
+          "column passes and nothing asked for was left uncompared.\n\n"
           "Globs (--columns, --require, tolerance files): fnmatch patterns; a glob with a\n"
           "wildcard whose last '_' part is a literal field (x, y, vx, vy, ax, ay, fx, fy, mag,\n"
           "mz) matches only columns of that field's unit: '*_x' the hinges' x (m), not prism_x\n"
@@ -68,23 +89,32 @@ static void diff_usage(FILE *out)
           "  --columns GLOBS    comma-separated globs, e.g. 'theta,*_fx,*_fy' (default: every\n"
           "                     column); a glob matching no column of ours is an error\n"
           "  --require GLOBS    columns both runs must have: exit 2 naming the missing ones\n"
+          "  --allow-missing    compare the selected columns both runs have; the others are\n"
+          "                     listed, not a failure\n"
           "  --tolerances FILE  per-column tolerances: header 'column,abs,rel', then lines\n"
           "                     'GLOB,ABS,REL' (first match wins; others use ABS_g and --rel;\n"
-          "                     the floor applies to all)\n"
+          "                     the floor F * P_g applies to all); a glob matching no column\n"
+          "                     is an error (FILE:LINE)\n"
           "  --time-tol S       row matching tolerance, s (default 1e-9)\n"
-          "  --subset           DIR_A may hold rows DIR_B lacks (DIR_B decimated, e.g. golden)\n"
+          "  --t-min T, --t-max T  compare the rows with T_MIN <= t <= T_MAX only (s)\n"
+          "  --subset           DIR_A may hold rows DIR_B lacks (DIR_B decimated, e.g. golden,\n"
+          "                     or covering part of A's span)\n"
           "  --common-times     either run may hold rows the other lacks (the one with more)\n"
           "  --interpolate      resample the finer run onto the other's times (see above)\n"
+          "  --units N          the mechanism's unit count (default: inferred, see above)\n"
           "  --top N            print the N worst columns (default 12; 0: all)\n"
           "  --csv FILE         also write every column's statistics to FILE\n"
           "  -q, --quiet        print only the summary lines and notes\n"
           "  -h, --help         this help\n\n",
           out);
     fputs("output: 'PASS'/'FAIL' with the count of columns out of tolerance and of matched\n"
-          "rows; 'stop:' the stop rows of both runs and their time difference (or why they are\n"
-          "not compared); 'note:' lines (columns missing or extra, resampling); 'verdict:' R\n"
-          "and F; 'floors' F * P_g and 'ABS_g' of each group; then the worst columns (largest\n"
-          "ratio first):\n"
+          "rows, and 'NOT COMPARED:' the rows and columns that fail the diff uncompared; 'not\n"
+          "compared:' lines saying which and how to narrow or allow them; 'left out:' the rows\n"
+          "without a partner that are allowed, by reason (A + B); 'stop:' the stop rows of both\n"
+          "runs and their time difference (or why they are not compared); 'note:' lines\n"
+          "(columns missing or extra, resampling, the groups floored by S_g); 'verdict:' R and\n"
+          "F; 'floors' F * max(P_g, S_g) and 'ABS_g' of each group; then the worst columns\n"
+          "(largest ratio first):\n"
           "  column     the column name (the pseudo-column t_stop: the stop times)\n"
           "  ok         ok, or FAIL when a pair is out of tolerance\n"
           "  max_abs    max |b-a| over the matched rows (unit of the column)\n"
@@ -99,11 +129,14 @@ static void diff_usage(FILE *out)
           "  fails      matched pairs out of tolerance\n"
           "  interp     (--interpolate) the resampling's error estimate, unit of the column\n"
           "--csv writes the same per column, with the file, abs_tol, rel_tol, floor, pass and\n"
-          "interp_est (the interp column; nan without --interpolate).\n\n"
-          "exit status: 0 pass; 1 fail (a column out of tolerance) or the --csv file could\n"
-          "not be written; 2 bad input (unreadable or mismatched directories, 'FILE:LINE:\n"
-          "column 'X': what was expected', a grid mismatch, a non-finite value, a glob\n"
-          "matching nothing, a --require column missing, no column in common, a bad option).\n",
+          "interp_est (the interp column; nan without --interpolate), each number the shortest\n"
+          "text that reads back to the same double, as in the result files.\n\n"
+          "exit status: 0 pass; 1 fail (a column out of tolerance, rows or columns not\n"
+          "compared) or the --csv file could not be written; 2 bad input (unreadable or\n"
+          "mismatched directories, 'FILE:LINE: column 'X': what was expected', a grid\n"
+          "mismatch, a non-finite value, a glob of --columns, --require or --tolerances\n"
+          "matching nothing, a --require column missing, no column in common, an empty time\n"
+          "window, a bad option).\n",
           out);
 }
 
@@ -162,6 +195,32 @@ static int parse_nonnegative(const char *option, const char *text, double *out)
     return 1;
 }
 
+/* A time in s (any finite number). */
+static int parse_time(const char *option, const char *text, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+        sx_cli_error("%s: expected a time in s, got '%s'", option, text);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+/* The last value given to `option` (for messages). */
+static const char *argv_value(int argc, char **argv, const char *option)
+{
+    const char *v = "";
+    for (int i = 1; i + 1 < argc; i++) {
+        if (strcmp(argv[i], option) == 0) {
+            v = argv[i + 1];
+        }
+    }
+    return v;
+}
+
 int sx_cmd_diff(int argc, char **argv)
 {
     sx_compare_diff_options opt;
@@ -180,7 +239,9 @@ int sx_cmd_diff(int argc, char **argv)
                    strcmp(a, "--floor") == 0 ||
                    strcmp(a, "--columns") == 0 || strcmp(a, "--tolerances") == 0 ||
                    strcmp(a, "--top") == 0 || strcmp(a, "--csv") == 0 ||
-                   strcmp(a, "--require") == 0 || strcmp(a, "--time-tol") == 0) {
+                   strcmp(a, "--require") == 0 || strcmp(a, "--time-tol") == 0 ||
+                   strcmp(a, "--t-min") == 0 || strcmp(a, "--t-max") == 0 ||
+                   strcmp(a, "--units") == 0) {
             if (!has_value) {
                 sx_cli_error("%s: missing value", a);
                 return 2;
@@ -214,6 +275,19 @@ int sx_cmd_diff(int argc, char **argv)
             if (strcmp(a, "--time-tol") == 0 && !parse_nonnegative(a, v, &opt.time_tol)) {
                 return 2;
             }
+            if ((strcmp(a, "--t-min") == 0 || strcmp(a, "--t-max") == 0) &&
+                !parse_time(a, v, strcmp(a, "--t-min") == 0 ? &opt.t_min : &opt.t_max)) {
+                return 2;
+            }
+            if (strcmp(a, "--units") == 0) {
+                char *end = NULL;
+                const long n = strtol(v, &end, 10);
+                if (end == v || *end != '\0' || n < 1 || n > 4096) {
+                    sx_cli_error("--units: expected a whole number from 1 to 4096, got '%s'", v);
+                    return 2;
+                }
+                opt.units = (int)n;
+            }
             if (strcmp(a, "--tolerances") == 0) {
                 tol_path = v;
             }
@@ -228,6 +302,8 @@ int sx_cmd_diff(int argc, char **argv)
                 }
                 top = n == 0.0 ? (size_t)-1 : (size_t)n;
             }
+        } else if (strcmp(a, "--allow-missing") == 0) {
+            opt.allow_missing = 1;
         } else if (strcmp(a, "--subset") == 0) {
             opt.subset = 1;
         } else if (strcmp(a, "--common-times") == 0) {
@@ -263,6 +339,13 @@ int sx_cmd_diff(int argc, char **argv)
             return 2;
         }
         opt.tolerances = tol;
+        opt.tolerances_path = tol_path;
+    }
+    if (!isnan(opt.t_min) && !isnan(opt.t_max) && !(opt.t_min < opt.t_max)) {
+        sx_cli_error("--t-min %s, --t-max %s: expected T_MIN < T_MAX", argv_value(argc, argv, "--t-min"),
+                     argv_value(argc, argv, "--t-max"));
+        free(tol);
+        return 2;
     }
     sx_compare_diff *d = NULL;
     sx_status st = sx_compare_diff_dirs(dirs[0], dirs[1], &opt, &d, err, sizeof err);

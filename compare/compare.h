@@ -23,27 +23,37 @@
  * and a flagged stop row is an ordinary row that may lack a partner. Every other
  * ("regular") row lies on a sample grid and is matched with the regular row of the
  * other run at the same time, |t_a - t_b| <= time_tol (default 1e-9 s). A regular row
- * without a partner is an error (grid mismatch) unless it lies outside the other run's
- * span (the two models stop at slightly different times), or, in subset mode, it
- * belongs to run A (A may be sampled more finely than B: golden data keeps every n-th
- * row), or, with common_times, it belongs to the run with more regular rows (either
- * one). With interpolate, the finer run is first resampled onto the other's times
- * (sx_compare_resample). A different number of units or a non-finite value is an
- * error; a column one run lacks (sx_compare_input.present) is listed in the notes and
- * not compared, unless required (opt.require): an error, never a silent skip.
+ * without a partner between the other run's rows is an error (grid mismatch) unless,
+ * in subset mode, it belongs to run A (A may be sampled more finely than B: golden data
+ * keeps every n-th row), or, with common_times, it belongs to the run with more regular
+ * rows (either one). With interpolate, the finer run is first resampled onto the
+ * other's times (sx_compare_resample). A row before the other run's first or after its
+ * last row is not compared and fails the diff (a run that stopped early never passes),
+ * unless it lies after the other's stop row with the stop rows paired and t_stop
+ * selected (t_stop's verdict judges the stop times), or belongs to A in subset mode, or
+ * lies outside the window [t_min, t_max], which narrows the comparison. A different
+ * number of units or a non-finite value is an error; a selected column one run lacks
+ * (sx_compare_input.present; t_stop when a run flags no stop row) is listed in the
+ * notes and fails the diff unless allow_missing (then the columns both have are
+ * compared), or is an error when required (opt.require): never a silent skip.
  *
  * Pass/fail (numdiff-style, abs OR rel, with a magnitude floor): a pair passes when
  *   |a - b| <= abs_g   or   |a - b| <= rel_tol * max(|a|, |b|, floor_g),
  * abs_g the group's absolute floor (opt.group_abs, in the group's unit; else abs_tol),
- * floor_g = floor_frac * P_g, P_g the peak magnitude of the column's quantity group
- * (sx_compare_group: theta, omega, delta, t_stop, hinge positions, velocities,
- * accelerations, joint forces, the drive force, the base force, the base moment) over all its columns and matched rows of both runs. The
+ * floor_g = floor_frac * max(P_g, S_g), P_g the peak magnitude of the column's
+ * quantity group (sx_compare_group: theta, omega, delta, t_stop, hinge positions,
+ * velocities, accelerations, joint forces, the drive force, the base force, the base
+ * moment) over all its columns and matched rows of both runs, S_g the case's kinematic
+ * scale of omega, delta, the velocities and accelerations (sx_compare_diff.group_scale:
+ * a quantity zero up to numerical noise, as in a static case, is judged against it, not
+ * against its noise; 0 for the other groups and for tolerance-file entries). The
  * floor keeps a relative test meaningful for values near 0 (a pinned hinge at x = 0
  * in one run and 1e-8 m in the other is 1e-8 m off, not 100 %): a magnitude below
  * floor_frac of the group's scale counts as that fraction. floor_frac = 0 gives the
  * plain numdiff test, floor_frac = 1 a test relative to the group's peak. A column
  * passes when every matched pair passes; the run passes when every selected column
- * both runs have passes. worst_ratio = max_k |a_k - b_k| / max(abs_g,
+ * both runs have passes and nothing was left uncompared (above). A tolerance glob that
+ * matches no column is an error. worst_ratio = max_k |a_k - b_k| / max(abs_g,
  * rel_tol * max(|a_k|, |b_k|, floor_g)) summarizes a column: <= 1 passes. Tolerances can
  * be given per column (fnmatch globs, first match wins) over the global abs/rel pair;
  * the floor applies to them too.
@@ -103,6 +113,7 @@ typedef struct sx_compare_tolerance {
     char glob[64];
     double abs_tol; /* >= 0, unit of the column */
     double rel_tol; /* >= 0, dimensionless */
+    int line;       /* its line in the tolerance file (messages); 0: none */
 } sx_compare_tolerance;
 
 /* Options of a diff; fill with sx_compare_diff_default_options. */
@@ -121,8 +132,15 @@ typedef struct sx_compare_diff_options {
                           * more of them may lack a partner (compared at common times) */
     int interpolate;     /* 1: the finer run resampled (sx_compare_resample) onto the
                           * other's regular times inside its span */
-    const sx_compare_tolerance *tolerances; /* per-column overrides, first match wins */
+    const sx_compare_tolerance *tolerances; /* per-column overrides, first match wins; a
+                          * glob matching no column is SX_ERR_INPUT */
     size_t tolerance_count;
+    const char *tolerances_path; /* the file they came from, for messages; NULL */
+    double t_min, t_max; /* time window, s: rows outside it are left out (counted), the
+                          * comparison narrowed to it; NaN (default): open */
+    int allow_missing;   /* 1: selected columns a run lacks are listed (notes), not a failure */
+    int units;           /* sx_compare_diff_dirs: the mechanism's unit count; 0 (default):
+                          * inferred (sx_compare_run_units) */
 } sx_compare_diff_options;
 
 void sx_compare_diff_default_options(sx_compare_diff_options *opt);
@@ -159,15 +177,33 @@ typedef struct sx_compare_diff {
     int units;
     size_t rows_a, rows_b;
     size_t matched;             /* pairs, stop pair included */
-    size_t unmatched_a, unmatched_b; /* regular rows left over (allowed ones) */
+    size_t unmatched_a, unmatched_b; /* rows of A / B inside the window without a partner */
+    /* Of those, by reason ([0]: A, [1]: B). Allowed: between the other's rows when that
+     * run may be the finer (subset, common_times, interpolate), after the other's stop
+     * row when the stop rows are paired and t_stop is compared, outside the other's span
+     * with subset (A). Every other row outside the other's span is not compared: the
+     * diff fails (pass = 0), not_compared_t its first and last time. */
+    size_t finer[2], after_stop[2], subset_outside[2], not_compared[2];
+    double not_compared_t[2][2];
+    double span_t[2][2];        /* first and last time of each run inside the window */
+    size_t outside_window[2];   /* rows left out by t_min / t_max */
+    size_t missing_columns;     /* selected columns a run lacks (t_stop: no stop row
+                                 * flagged): the diff fails unless allow_missing */
+    int allow_missing;
     size_t *pair_a, *pair_b;    /* [matched] */
     int stop_a, stop_b;         /* 1: the run flags its last row as its stop instant */
     int stop_pair;              /* 1: both do; the last pair is the stop pair */
     int resampled;              /* 0, or 1 / 2: run A / B resampled onto the other's times */
+    size_t resampled_rows;      /* the times it was resampled at */
     double t_stop_a, t_stop_b;  /* time of the last rows */
     double theta_stop_a, theta_stop_b;
     double group_peak[SX_COMPARE_GROUP_COUNT]; /* P_g over every column of the group */
     double group_abs[SX_COMPARE_GROUP_COUNT];  /* the absolute floor used per group */
+    double group_scale[SX_COMPARE_GROUP_COUNT]; /* S_g, the case's kinematic scale of omega,
+                                 * delta, velocity, acceleration (theta peak / T, / T^2,
+                                 * position peak / T, / T^2, T the longer run's duration);
+                                 * 0 for the other groups. The floor is F * max(P_g, S_g) */
+    double duration;            /* T, s */
     double floor_frac, rel_tol;
     size_t column_count;
     sx_compare_column *columns; /* selected columns both runs have, in file order */
@@ -269,6 +305,13 @@ sx_status sx_compare_foreign_read(const char *dir, const sx_topology *topo, sx_r
 /* The unit count N of a run directory from its column names (k_N, i_N2, j_N2: the
  * largest); 0 when no name tells (no hinge or joint columns). */
 int sx_compare_foreign_units(const char *dir);
+
+/* The same, with *own (NULL: not wanted) 1 when the three files' headers are exactly
+ * those of our format for that count, and file (NULL: not wanted) the file whose header
+ * names the largest unit. One rule for diff and compare --external: a run whose columns
+ * name more units than the mechanism's is bad input, one naming fewer (the columns of
+ * some units only) is read, the other units' columns absent. */
+int sx_compare_run_units(const char *dir, int *own, char *file, size_t filelen);
 
 /* `in` resampled onto the m increasing times t (inside in's first and last rows) by
  * GSL's cubic spline (gsl_interp_cspline) of each present stored column over all of in's
