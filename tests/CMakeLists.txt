@@ -32,3 +32,5 @@ add_subdirectory(mujoco)
 
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+add_test(NAME cli_sweep_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_interrupt_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
