@@ -642,9 +642,9 @@ int main(int argc, char **argv)
                 snprintf(dir2, sizeof dir2, "%s/results.jsonl", dir1);
                 unlink(dir2);
                 sx_sweep_options so = {jobs, 1, 1, 0};
-                long done = 0, shard_total = 0;
+                sx_sweep_tally tally;
                 double t0 = now_seconds();
-                if (sx_sweep_run(sw, &so, dir1, &done, &shard_total, err, sizeof err) != SX_OK) {
+                if (sx_sweep_run(sw, &so, dir1, &tally, err, sizeof err) != SX_OK) {
                     fprintf(stderr, "bench: %s\n", err);
                     return 1;
                 }

@@ -251,16 +251,11 @@ int sx_cmd_compare(int argc, char **argv)
         case OPT_NO_PROBE:
             no_probe = 1;
             break;
-        case OPT_JOBS: {
-            double jobs = 0.0;
-            if (!sx_cli_parse_positive("--jobs", optarg, &jobs) || jobs != floor(jobs) ||
-                jobs > 64.0) {
-                sx_cli_error("--jobs: expected a whole number from 1 to 64, got '%s'", optarg);
+        case OPT_JOBS:
+            if (!sx_cli_parse_jobs(optarg, &opt.jobs)) {
                 return 2;
             }
-            opt.jobs = (int)jobs;
             break;
-        }
         case 'h':
             compare_usage(stdout);
             return 0;

@@ -19,7 +19,9 @@ static void sweep_usage(FILE *out)
           "                     with 'scissor-xval merge'\n"
           "  -q, --quiet        no progress line (it is shown only on a terminal)\n"
           "  -h, --help         this help\n\n"
-          "Exit status: 0 all cases of the shard done, 1 failure, 2 bad input, 130 interrupted.\n",
+          "Exit status: 0 every case of the shard done and none failed; 1 cases failed (an\n"
+          "error, or an ODE verdict fail: their indices on stderr) or a write failed; 2 bad\n"
+          "input; 130 interrupted (the cases in flight are not recorded: run again).\n",
           out);
 }
 
@@ -40,6 +42,22 @@ static int parse_shard(const char *text, int *k, int *m)
     return 1;
 }
 
+/* The missing and the failed cases of a sweep or shard on stderr: 0 if none, else 1. */
+static int report_tally(const sx_sweep_tally *t, const char *whose)
+{
+    if (t->done < t->total) {
+        sx_cli_error("%ld of %ld cases %s are missing: %s; run the sweep (or its missing "
+                     "shards) again, then merge", t->total - t->done, t->total, whose,
+                     t->missing);
+    }
+    if (t->failed > 0) {
+        sx_cli_error("%ld of %ld cases %s failed: %s (%s); see the status, verdict and error "
+                     "columns of the merged table", t->failed, t->total, whose, t->failed_list,
+                     t->first_failure);
+    }
+    return t->done < t->total || t->failed > 0 ? 1 : 0;
+}
+
 int sx_cmd_sweep(int argc, char **argv)
 {
     static const struct option longopts[] = {SX_CLI_COMMON_LONGOPTS,
@@ -52,17 +70,11 @@ int sx_cmd_sweep(int argc, char **argv)
     optind = 1;
     while ((ch = sx_cli_next_option(argc, argv, "j:" SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
         switch (ch) {
-        case 'j': {
-            char *end = NULL;
-            long j = strtol(optarg, &end, 10);
-            if (end == optarg || *end != '\0' || j < 1 || j > 256) {
-                sx_cli_error("--jobs: expected a number of processes from 1 to 256, got '%s'",
-                             optarg);
+        case 'j':
+            if (!sx_cli_parse_jobs(optarg, &opt.jobs)) {
                 return 2;
             }
-            opt.jobs = (int)j;
             break;
-        }
         case 's':
             if (!parse_shard(optarg, &opt.shard, &opt.shards)) {
                 sx_cli_error("--shard: expected K/M with 1 <= K <= M, got '%s'", optarg);
@@ -97,17 +109,21 @@ int sx_cmd_sweep(int argc, char **argv)
         return rc;
     }
     sx_interrupt_install();
-    long done = 0, shard_total = 0;
-    st = sx_sweep_run(s, &opt, outdir, &done, &shard_total, err, sizeof err);
+    sx_sweep_tally t;
+    st = sx_sweep_run(s, &opt, outdir, &t, err, sizeof err);
+    rc = sx_status_exit_code(st);
     if (st != SX_OK) {
         sx_cli_error("%s", err);
-    } else if (opt.progress) {
-        printf("sweep %s: shard %d/%d, %ld of %ld cases done (%ld in the whole sweep), "
-               "results in %s/results.jsonl\n",
-               s->id, opt.shard, opt.shards, done, shard_total, s->total, outdir);
+    } else {
+        if (opt.progress) {
+            printf("sweep %s: shard %d/%d, %ld of %ld cases done (%ld in the whole sweep), "
+                   "results in %s/results.jsonl\n",
+                   s->id, opt.shard, opt.shards, t.done, t.total, s->total, outdir);
+        }
+        rc = report_tally(&t, "of this shard");
     }
     sx_sweep_destroy(s);
-    return sx_status_exit_code(st);
+    return rc;
 }
 
 static void merge_usage(FILE *out)
@@ -119,7 +135,8 @@ static void merge_usage(FILE *out)
           "  -o, --output DIR   output directory (default out/sweep)\n"
           "  -q, --quiet        nothing on stdout\n"
           "  -h, --help         this help\n\n"
-          "Exit status: 0 complete, 1 cases missing (the table is written), 2 bad input.\n",
+          "Exit status: 0 every case present and none failed; 1 cases missing or failed\n"
+          "(the table is written; their indices on stderr); 2 bad input.\n",
           out);
 }
 
@@ -146,23 +163,22 @@ int sx_cmd_merge(int argc, char **argv)
         return 2;
     }
     char err[SX_ERRLEN];
-    long rows = 0, missing = 0;
+    sx_sweep_tally t;
     sx_status st = sx_sweep_merge((const char *const *)(argv + optind), argc - optind, outdir,
-                                  &rows, &missing, err, sizeof err);
+                                  &t, err, sizeof err);
     if (st != SX_OK) {
         fprintf(stderr, "%s\n", err);
         return sx_status_exit_code(st);
     }
     if (!co.quiet) {
-        printf("merge: %ld cases into %s/sweep.csv and sweep.md", rows, outdir);
-        if (missing > 0) {
-            printf(", %ld MISSING", missing);
+        printf("merge: %ld cases into %s/sweep.csv and sweep.md", t.done, outdir);
+        if (t.done < t.total) {
+            printf(", %ld MISSING", t.total - t.done);
+        }
+        if (t.failed > 0) {
+            printf(", %ld FAILED", t.failed);
         }
         printf("\n");
     }
-    if (missing > 0) {
-        sx_cli_error("%ld cases of the sweep are missing; run the missing shards", missing);
-        return 1;
-    }
-    return 0;
+    return report_tally(&t, "of the sweep");
 }

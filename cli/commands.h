@@ -27,6 +27,11 @@ void sx_cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * printed naming the option). */
 int sx_cli_parse_positive(const char *option, const char *text, double *out);
 
+/* Parse --jobs (compare, sweep): a whole number of worker processes from 1 to
+ * SX_CLI_MAX_JOBS; 0 on failure (one message printed). */
+#define SX_CLI_MAX_JOBS 64
+int sx_cli_parse_jobs(const char *text, int *jobs);
+
 /* The options every command takes: -o/--output DIR, -q/--quiet, --no-write (where it
  * makes sense), -h/--help (each command prints its own help). A command's getopt_long
  * table starts with SX_CLI_COMMON_LONGOPTS (and SX_CLI_NO_WRITE_LONGOPT); its own

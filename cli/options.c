@@ -38,6 +38,20 @@ int sx_cli_parse_positive(const char *option, const char *text, double *out)
     return 1;
 }
 
+int sx_cli_parse_jobs(const char *text, int *jobs)
+{
+    char *end = NULL;
+    errno = 0;
+    long j = strtol(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE || j < 1 || j > SX_CLI_MAX_JOBS) {
+        sx_cli_error("--jobs: expected a whole number of worker processes from 1 to %d, got '%s'",
+                     SX_CLI_MAX_JOBS, text);
+        return 0;
+    }
+    *jobs = (int)j;
+    return 1;
+}
+
 int sx_cli_next_option(int argc, char **argv, const char *shortopts,
                        const struct option *longopts, sx_cli_common *co)
 {

@@ -40,136 +40,310 @@ static char *read_text(const char *path, size_t *len, int *missing)
     return buf;
 }
 
-/* Visit the complete lines of a results file. cb returns non-OK to stop. */
-typedef sx_status (*line_fn)(void *user, cJSON *line, int lineno, char *err, size_t errlen);
-
-static sx_status for_each_line(const char *path, int cut_torn, line_fn cb, void *user, char *err,
-                               size_t errlen)
-{
-    size_t len = 0;
-    int missing = 0;
-    char *text = read_text(path, &len, &missing);
-    if (text == NULL) {
-        if (missing) {
-            return SX_OK;
-        }
-        snprintf(err, errlen, "%s:0: cannot read: %s", path, strerror(errno));
-        return SX_ERR_IO;
-    }
-    size_t complete = len;
-    while (complete > 0 && text[complete - 1] != '\n') {
-        complete--; /* a torn last line: its case is run again */
-    }
-    if (complete < len && cut_torn) {
-        if (truncate(path, (off_t)complete) != 0) {
-            snprintf(err, errlen, "%s: cannot cut the torn last line: %s", path, strerror(errno));
-            free(text);
-            return SX_ERR_IO;
-        }
-    }
-    text[complete] = '\0';
-    sx_status st = SX_OK;
-    int lineno = 0;
-    for (char *ln = text; *ln && st == SX_OK;) {
-        char *eol = strchr(ln, '\n');
-        *eol = '\0';
-        lineno++;
-        cJSON *line = cJSON_Parse(ln);
-        if (line == NULL || !cJSON_IsObject(line)) {
-            snprintf(err, errlen, "%s:%d: expected a JSON result line", path, lineno);
-            st = SX_ERR_INPUT;
-        } else {
-            st = cb(user, line, lineno, err, errlen);
-        }
-        cJSON_Delete(line);
-        ln = eol + 1;
-    }
-    free(text);
-    return st;
-}
-
-typedef struct scan_ctx {
+/* A results file being read: its path, the sweep its lines must belong to ("" takes the
+ * first line's), whether skipped lines are reported. */
+typedef struct results_reader {
     const char *path;
     char id[17];
     long total;
-    unsigned char *seen;
-    long present;
-} scan_ctx;
+    int quiet;
+} results_reader;
 
-static sx_status check_line(scan_ctx *s, const cJSON *line, int lineno, long *index, char *err,
-                            size_t errlen)
+/* A result line of the sweep: its parsed object, case index and text. cb returns
+ * non-OK to stop. */
+typedef sx_status (*result_fn)(void *user, cJSON *line, long index, int lineno, char *err,
+                               size_t errlen);
+
+static sx_status check_line(results_reader *rd, const cJSON *line, int lineno, long *index,
+                            char *err, size_t errlen)
 {
     const cJSON *id = cJSON_GetObjectItem(line, "sweep");
     const cJSON *ix = cJSON_GetObjectItem(line, "index");
     const cJSON *total = cJSON_GetObjectItem(line, "total");
     if (!cJSON_IsString(id) || !cJSON_IsNumber(ix) || !cJSON_IsNumber(total)) {
-        snprintf(err, errlen, "%s:%d: expected sweep, index and total in a result line", s->path,
-                 lineno);
+        snprintf(err, errlen, "%s:%d: expected sweep, index and total in a result line",
+                 rd->path, lineno);
         return SX_ERR_INPUT;
     }
-    if (s->id[0] == '\0') {
-        snprintf(s->id, sizeof s->id, "%s", id->valuestring);
-        s->total = (long)total->valuedouble;
+    if (rd->id[0] == '\0') {
+        snprintf(rd->id, sizeof rd->id, "%s", id->valuestring);
+        rd->total = (long)total->valuedouble;
     }
-    if (strcmp(id->valuestring, s->id) != 0 || (long)total->valuedouble != s->total) {
+    if (strcmp(id->valuestring, rd->id) != 0 || (long)total->valuedouble != rd->total) {
         snprintf(err, errlen, "%s:%d: sweep %s; expected results of sweep %s (another sweep "
-                 "file or base case)", s->path, lineno, id->valuestring, s->id);
+                 "file or base case)", rd->path, lineno, id->valuestring, rd->id);
         return SX_ERR_INPUT;
     }
     double v = ix->valuedouble;
-    if (!(v >= 0 && v < (double)s->total) || v != floor(v)) {
-        snprintf(err, errlen, "%s:%d: index %.17g; expected 0..%ld", s->path, lineno, v,
-                 s->total - 1);
+    if (!(v >= 0 && v < (double)rd->total) || v != floor(v)) {
+        snprintf(err, errlen, "%s:%d: index %.17g; expected 0..%ld", rd->path, lineno, v,
+                 rd->total - 1);
         return SX_ERR_INPUT;
     }
     *index = (long)v;
     return SX_OK;
 }
 
-static sx_status scan_cb(void *user, cJSON *line, int lineno, char *err, size_t errlen)
+/* A line that an older scissor-xval wrote for a case whose run a signal cut short
+ * (status ok, the ODE's error "interrupted by signal 15 ..."): not a result. */
+static int interrupted_line(const cJSON *line)
 {
-    scan_ctx *s = user;
-    long index = 0;
-    sx_status st = check_line(s, line, lineno, &index, err, errlen);
-    if (st == SX_OK && !s->seen[index]) {
-        s->seen[index] = 1;
-        s->present++;
+    const cJSON *status = cJSON_GetObjectItem(line, "status");
+    if (cJSON_IsString(status) && strcmp(status->valuestring, "interrupted") == 0) {
+        return 1;
     }
+    const cJSON *ode = cJSON_GetObjectItem(line, "ode");
+    const cJSON *errors[2] = {cJSON_GetObjectItem(line, "error"),
+                              ode != NULL ? cJSON_GetObjectItem(ode, "error") : NULL};
+    for (int k = 0; k < 2; k++) {
+        if (cJSON_IsString(errors[k]) && strstr(errors[k]->valuestring, "interrupted by signal")) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Visit the result lines of a results file (missing: none). A torn last line (no
+ * newline: a writer killed mid-line), a line that is not a whole JSON object (a write
+ * cut short, then other lines appended) and an interrupted case's line are skipped with
+ * a message; with repair_dir the file dir/results.jsonl is rewritten without them. */
+static sx_status for_each_result(results_reader *rd, const char *repair_dir, result_fn cb,
+                                 void *user, char *err, size_t errlen)
+{
+    size_t len = 0;
+    int missing = 0;
+    char *text = read_text(rd->path, &len, &missing);
+    if (text == NULL) {
+        if (missing) {
+            return SX_OK;
+        }
+        snprintf(err, errlen, "%s:0: cannot read: %s", rd->path, strerror(errno));
+        return SX_ERR_IO;
+    }
+    const char *fate = repair_dir != NULL ? "dropped, its case runs again"
+                                          : "ignored (run the sweep again to redo its case)";
+    size_t complete = len;
+    while (complete > 0 && text[complete - 1] != '\n') {
+        complete--;
+    }
+    text[complete] = '\0';
+    /* with repair_dir, the lines kept, in order */
+    char *kept = NULL;
+    size_t kept_len = 0;
+    FILE *keep = repair_dir != NULL ? open_memstream(&kept, &kept_len) : NULL;
+    if (repair_dir != NULL && keep == NULL) {
+        free(text);
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    sx_status st = SX_OK;
+    int lineno = 0;
+    long skipped = 0;
+    for (char *ln = text; *ln && st == SX_OK;) {
+        char *eol = strchr(ln, '\n');
+        *eol = '\0';
+        lineno++;
+        /* the whole line one JSON object: "{...}{..." of a short write and a line
+         * appended after it is not one */
+        cJSON *line = cJSON_ParseWithOpts(ln, NULL, 1);
+        long index = 0;
+        if (line == NULL || !cJSON_IsObject(line)) {
+            skipped++;
+            if (!rd->quiet) {
+                fprintf(stderr, "scissor-xval: %s:%d: not a complete result line (a write cut "
+                        "short): %s\n", rd->path, lineno, fate);
+            }
+        } else if ((st = check_line(rd, line, lineno, &index, err, errlen)) != SX_OK) {
+            /* a line of another sweep, or not a result line: refused */
+        } else if (interrupted_line(line)) {
+            skipped++;
+            if (!rd->quiet) {
+                fprintf(stderr, "scissor-xval: %s:%d: case %ld was recorded although its run "
+                        "was interrupted (by an older scissor-xval): %s\n", rd->path, lineno,
+                        index, fate);
+            }
+        } else {
+            st = cb(user, line, index, lineno, err, errlen);
+            if (keep != NULL) {
+                fputs(ln, keep);
+                fputc('\n', keep);
+            }
+        }
+        cJSON_Delete(line);
+        ln = eol + 1;
+    }
+    if (st == SX_OK && complete < len && !rd->quiet) {
+        fprintf(stderr, "scissor-xval: %s: a torn last line (%zu bytes, a writer killed "
+                "mid-line): %s\n", rd->path, len - complete,
+                repair_dir != NULL ? "cut, its case runs again" : fate);
+    }
+    if (keep != NULL) {
+        if (fclose(keep) != 0 || kept == NULL) {
+            st = st == SX_OK ? SX_ERR_NOMEM : st;
+            snprintf(err, errlen, "out of memory");
+        } else if (st == SX_OK && skipped > 0) {
+            st = sx_write_file_atomic(repair_dir, "results.jsonl", kept, err, errlen);
+        } else if (st == SX_OK && complete < len && truncate(rd->path, (off_t)complete) != 0) {
+            snprintf(err, errlen, "%s: cannot cut the torn last line: %s", rd->path,
+                     strerror(errno));
+            st = SX_ERR_IO;
+        }
+        free(kept);
+    }
+    free(text);
     return st;
 }
 
-sx_status sx_sweep_scan_results(const char *path, const char *id, long total,
-                                unsigned char *seen, long *present, char *err, size_t errlen)
+/* Compact ranges of indices: "3-5, 9", cut with ", ..." when the buffer is full. */
+typedef struct range_list {
+    char *buf;
+    size_t cap, len;
+    long first, last; /* the open range, first = -1 if none */
+    int cut;
+} range_list;
+
+static void range_flush(range_list *r)
 {
-    scan_ctx s = {path, "", total, seen, 0};
-    snprintf(s.id, sizeof s.id, "%s", id);
-    sx_status st = for_each_line(path, 1, scan_cb, &s, err, errlen);
-    *present = s.present;
-    return st;
+    if (r->first < 0 || r->cut) {
+        return;
+    }
+    char item[48];
+    int n = r->last == r->first ? snprintf(item, sizeof item, "%ld", r->first)
+                                : snprintf(item, sizeof item, "%ld-%ld", r->first, r->last);
+    const char *sep = r->len > 0 ? ", " : "";
+    if (r->len + strlen(sep) + (size_t)n + 6 > r->cap) { /* room for ", ..." */
+        snprintf(r->buf + r->len, r->cap - r->len, "%s...", sep);
+        r->cut = 1;
+        return;
+    }
+    r->len += (size_t)snprintf(r->buf + r->len, r->cap - r->len, "%s%s", sep, item);
+}
+
+static void range_add(range_list *r, long i, long step)
+{
+    if (r->first >= 0 && i == r->last + step && step == 1) {
+        r->last = i;
+        return;
+    }
+    range_flush(r);
+    r->first = r->last = i;
+}
+
+void sx_sweep_tally_cases(const sx_sweep_seen *seen, long first, long step, sx_sweep_tally *t)
+{
+    memset(t, 0, sizeof *t);
+    range_list miss = {t->missing, sizeof t->missing, 0, -1, -1, 0};
+    range_list bad = {t->failed_list, sizeof t->failed_list, 0, -1, -1, 0};
+    long first_failed = -1;
+    for (long i = first; i < seen->total; i += step) {
+        t->total++;
+        if (seen->state[i] == 0) {
+            range_add(&miss, i, step);
+            continue;
+        }
+        t->done++;
+        if (seen->state[i] == 2) {
+            t->failed++;
+            range_add(&bad, i, step);
+            if (first_failed < 0) {
+                first_failed = i;
+            }
+        }
+    }
+    range_flush(&miss);
+    range_flush(&bad);
+    if (first_failed >= 0 && first_failed == seen->first_failed) {
+        snprintf(t->first_failure, sizeof t->first_failure, "%s", seen->first_failure);
+    } else if (first_failed >= 0) {
+        snprintf(t->first_failure, sizeof t->first_failure, "case %ld", first_failed);
+    }
+}
+
+/* 1 if a result line's case failed: status error, or its ODE verdict fail or error;
+ * why in buf. */
+static int failed_line(const cJSON *line, long index, char *buf, size_t len)
+{
+    const cJSON *status = cJSON_GetObjectItem(line, "status");
+    const cJSON *error = cJSON_GetObjectItem(line, "error");
+    const cJSON *verdict = cJSON_GetObjectItem(line, "verdict");
+    const cJSON *ode = cJSON_GetObjectItem(line, "ode");
+    const cJSON *ode_error = ode != NULL ? cJSON_GetObjectItem(ode, "error") : NULL;
+    if (!cJSON_IsString(status) || strcmp(status->valuestring, "ok") != 0) {
+        snprintf(buf, len, "case %ld: %s", index,
+                 cJSON_IsString(error) ? error->valuestring : "status not ok");
+        return 1;
+    }
+    if (cJSON_IsString(verdict) && strcmp(verdict->valuestring, "pass") != 0) {
+        if (cJSON_IsString(ode_error)) {
+            snprintf(buf, len, "case %ld: ode: %s", index, ode_error->valuestring);
+        } else {
+            snprintf(buf, len, "case %ld: verdict %s (the ODE model against the analytic "
+                     "solution, the case's [tolerances])", index, verdict->valuestring);
+        }
+        return 1;
+    }
+    return 0;
+}
+
+/* Mark a case's state (1 done, 2 failed; the first line of a case counts). */
+static void mark_case(sx_sweep_seen *seen, const cJSON *line, long index)
+{
+    if (seen->state[index] != 0) {
+        return;
+    }
+    char why[sizeof seen->first_failure];
+    int failed = failed_line(line, index, why, sizeof why);
+    seen->state[index] = failed ? 2 : 1;
+    if (failed && (seen->first_failed < 0 || index < seen->first_failed)) {
+        seen->first_failed = index;
+        snprintf(seen->first_failure, sizeof seen->first_failure, "%s", why);
+    }
+}
+
+static sx_status scan_cb(void *user, cJSON *line, long index, int lineno, char *err,
+                         size_t errlen)
+{
+    (void)lineno;
+    (void)err;
+    (void)errlen;
+    mark_case(user, line, index);
+    return SX_OK;
+}
+
+sx_status sx_sweep_scan_results(const char *dir, const char *id, int repair, int quiet,
+                                sx_sweep_seen *seen, char *err, size_t errlen)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/results.jsonl", dir);
+    results_reader rd = {path, "", seen->total, quiet};
+    snprintf(rd.id, sizeof rd.id, "%s", id);
+    memset(seen->state, 0, (size_t)seen->total);
+    seen->first_failed = -1;
+    seen->first_failure[0] = '\0';
+    return for_each_result(&rd, repair ? dir : NULL, scan_cb, seen, err, errlen);
 }
 
 /* ---------------------------------------------------------------- merge */
 
 typedef struct merge_ctx {
-    scan_ctx scan;
+    results_reader rd;     /* the input being read; the sweep's id and size */
     char **lines;          /* [total] canonical JSON without wall time */
+    sx_sweep_seen seen;    /* what each case's line says */
     char *param_names[SX_SWEEP_MAX_KEYS];
     int param_count;
 } merge_ctx;
 
-static sx_status merge_cb(void *user, cJSON *line, int lineno, char *err, size_t errlen)
+static sx_status merge_cb(void *user, cJSON *line, long index, int lineno, char *err,
+                          size_t errlen)
 {
     merge_ctx *m = user;
-    long index = 0;
-    int first = m->scan.id[0] == '\0';
-    sx_status st = check_line(&m->scan, line, lineno, &index, err, errlen);
-    if (st != SX_OK) {
-        return st;
-    }
-    if (first) {
-        m->lines = calloc((size_t)m->scan.total, sizeof *m->lines);
-        if (m->lines == NULL) {
-            snprintf(err, errlen, "out of memory for %ld cases", m->scan.total);
+    if (m->lines == NULL) { /* the first line: the sweep's size is known */
+        m->lines = calloc((size_t)m->rd.total, sizeof *m->lines);
+        m->seen.total = m->rd.total;
+        m->seen.state = calloc((size_t)m->rd.total, 1);
+        m->seen.first_failed = -1;
+        if (m->lines == NULL || m->seen.state == NULL) {
+            snprintf(err, errlen, "out of memory for %ld cases", m->rd.total);
             return SX_ERR_NOMEM;
         }
         const cJSON *params = cJSON_GetObjectItem(line, "params");
@@ -188,12 +362,13 @@ static sx_status merge_cb(void *user, cJSON *line, int lineno, char *err, size_t
         free(text);
         if (!same) {
             snprintf(err, errlen, "%s:%d: case %ld appears twice with different results",
-                     m->scan.path, lineno, index);
+                     m->rd.path, lineno, index);
             return SX_ERR_INPUT;
         }
         return SX_OK;
     }
     m->lines[index] = text;
+    mark_case(&m->seen, line, index);
     return SX_OK;
 }
 
@@ -216,7 +391,15 @@ static const char *const result_columns[][2] = {
 static void put_value(FILE *f, const cJSON *v, int markdown)
 {
     if (cJSON_IsNumber(v)) {
-        fprintf(f, markdown ? "%.6g" : "%.17g", v->valuedouble);
+        /* CSV: the shortest text that reads back exactly, as the other CSVs; Markdown:
+         * 6 digits, and 0 for -0 */
+        char text[32];
+        if (markdown) {
+            snprintf(text, sizeof text, "%.6g", v->valuedouble == 0.0 ? 0.0 : v->valuedouble);
+        } else {
+            sx_format_double(v->valuedouble, text, sizeof text);
+        }
+        fputs(text, f);
     } else if (cJSON_IsString(v)) {
         /* CSV: quote when needed; Markdown: escape pipes */
         const char *s = v->valuestring;
@@ -275,7 +458,7 @@ static sx_status write_tables(const merge_ctx *m, const char *out_dir, char *err
         fputs("|---", fm);
     }
     fputs("|\n", fm);
-    for (long i = 0; i < m->scan.total; i++) {
+    for (long i = 0; i < m->rd.total; i++) {
         if (m->lines[i] == NULL) {
             continue;
         }
@@ -329,12 +512,11 @@ static sx_status write_tables(const merge_ctx *m, const char *out_dir, char *err
 }
 
 sx_status sx_sweep_merge(const char *const *inputs, int input_count, const char *out_dir,
-                         long *rows, long *missing, char *err, size_t errlen)
+                         sx_sweep_tally *tally, char *err, size_t errlen)
 {
     merge_ctx m;
     memset(&m, 0, sizeof m);
-    *rows = 0;
-    *missing = 0;
+    memset(tally, 0, sizeof *tally);
     sx_status st = SX_OK;
     for (int i = 0; i < input_count && st == SX_OK; i++) {
         char path[4096];
@@ -349,26 +531,24 @@ sx_status sx_sweep_merge(const char *const *inputs, int input_count, const char 
             st = SX_ERR_INPUT;
             break;
         }
-        m.scan.path = path;
-        st = for_each_line(path, 0, merge_cb, &m, err, errlen);
+        m.rd.path = path;
+        st = for_each_result(&m.rd, NULL, merge_cb, &m, err, errlen);
     }
     if (st == SX_OK && m.lines == NULL) {
         snprintf(err, errlen, "%s: no result lines", input_count > 0 ? inputs[0] : "(no input)");
         st = SX_ERR_INPUT;
     }
     if (st == SX_OK) {
-        for (long i = 0; i < m.scan.total; i++) {
-            *rows += m.lines[i] != NULL;
-        }
-        *missing = m.scan.total - *rows;
+        sx_sweep_tally_cases(&m.seen, 0, 1, tally);
         st = write_tables(&m, out_dir, err, errlen);
     }
     if (m.lines != NULL) {
-        for (long i = 0; i < m.scan.total; i++) {
+        for (long i = 0; i < m.rd.total; i++) {
             free(m.lines[i]);
         }
         free(m.lines);
     }
+    free(m.seen.state);
     for (int p = 0; p < m.param_count; p++) {
         free(m.param_names[p]);
     }

@@ -13,6 +13,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -26,22 +27,22 @@ static double now_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* The drive force's least and greatest value and its peak |F|; the peak base force
- * |(base_fx, base_fy)| and the peak |base_mz|, with their times. */
+/* The drive force's least and greatest value and its peak: F (signed, along +Y as in
+ * docs/model.md: negative deploys) at the first sample of largest |F|, as summary.json's
+ * drive_force.peak; the peak base force |(base_fx, base_fy)| and the peak |base_mz|,
+ * with their times. */
 static void drive_and_base_figures(const sx_result *r, cJSON *a)
 {
-    double fmin = INFINITY, fmax = -INFINITY, bf = -1.0, bm = -1.0;
-    size_t kmin = 0, kmax = 0, kbf = 0, kbm = 0;
+    double fmin = INFINITY, fmax = -INFINITY, bf = -1.0, bm = -1.0, fpk = -1.0;
+    size_t kbf = 0, kbm = 0, kpk = 0;
     for (size_t k = 0; k < r->rows; k++) {
         const double f = r->drive_force[k], *w = sx_result_base(r, k);
         const double mag = hypot(w[SX_BASE_FX], w[SX_BASE_FY]), mz = fabs(w[SX_BASE_MZ]);
-        if (f < fmin) {
-            fmin = f;
-            kmin = k;
-        }
-        if (f > fmax) {
-            fmax = f;
-            kmax = k;
+        fmin = fmin < f ? fmin : f;
+        fmax = fmax > f ? fmax : f;
+        if (fabs(f) > fpk) {
+            fpk = fabs(f);
+            kpk = k;
         }
         if (mag > bf) {
             bf = mag;
@@ -52,8 +53,7 @@ static void drive_and_base_figures(const sx_result *r, cJSON *a)
             kbm = k;
         }
     }
-    size_t kpk = fabs(fmin) >= fabs(fmax) ? kmin : kmax;
-    cJSON_AddNumberToObject(a, "peak_drive_force", fabs(r->drive_force[kpk]));
+    cJSON_AddNumberToObject(a, "peak_drive_force", r->drive_force[kpk]);
     cJSON_AddNumberToObject(a, "peak_drive_force_t", r->t[kpk]);
     cJSON_AddNumberToObject(a, "drive_force_min", fmin);
     cJSON_AddNumberToObject(a, "drive_force_max", fmax);
@@ -128,6 +128,11 @@ static void ode_figures(const sx_sweep *s, const sx_case *c, cJSON *line, char *
     sx_compare_study *study = NULL;
     sx_status st = sx_compare_study_run(c, &opt, &study, err, errlen);
     cJSON *o = cJSON_AddObjectToObject(line, "ode");
+    if (st == SX_ERR_INTERRUPTED) {
+        cJSON_ReplaceItemInObject(line, "status", cJSON_CreateString("interrupted"));
+        sx_compare_study_destroy(study);
+        return;
+    }
     if (st != SX_OK) {
         cJSON_AddStringToObject(o, "error", err);
         cJSON_AddStringToObject(line, "verdict", "error");
@@ -152,7 +157,9 @@ static void ode_figures(const sx_sweep *s, const sx_case *c, cJSON *line, char *
 }
 
 /* Evaluate case `index` into one JSON line (newline-terminated, malloc'd). NULL when
- * the run was interrupted: an interrupted case is not a result. */
+ * a SIGINT/SIGTERM came before the line was complete: a case whose run may have been
+ * cut short (an analytic or ODE run, the comparison) is not a result, and the resume
+ * runs it again. */
 static char *case_line(const sx_sweep *s, long index)
 {
     char err[SX_ERRLEN] = "";
@@ -189,7 +196,8 @@ static char *case_line(const sx_sweep *s, long index)
     cJSON_AddNumberToObject(line, "wall_time_s", now_seconds() - t0);
     char *text = NULL;
     const cJSON *status = cJSON_GetObjectItem(line, "status");
-    if (!cJSON_IsString(status) || strcmp(status->valuestring, "interrupted") != 0) {
+    if (!sx_interrupted() &&
+        (!cJSON_IsString(status) || strcmp(status->valuestring, "interrupted") != 0)) {
         char *json = cJSON_PrintUnformatted(line);
         if (json != NULL) {
             size_t n = strlen(json);
@@ -206,12 +214,24 @@ static char *case_line(const sx_sweep *s, long index)
     return text;
 }
 
-/* One write(2) per line on an O_APPEND descriptor: lines never interleave. */
-static int append_line(int fd, const char *text)
+/* One write(2) per line on an O_APPEND descriptor: lines never interleave. A write cut
+ * short (a full disk) gets a newline after its fragment where it can, so that the lines
+ * the other workers append stay whole (the next start drops the fragment). 0, or -1
+ * with the message in err. */
+static int append_line(int fd, const char *text, const char *path, char *err, size_t errlen)
 {
     size_t n = strlen(text);
     ssize_t w = write(fd, text, n);
-    return w == (ssize_t)n ? 0 : -1;
+    if (w == (ssize_t)n) {
+        return 0;
+    }
+    int e = w < 0 ? errno : ENOSPC;
+    if (w > 0) {
+        ssize_t nl = write(fd, "\n", 1);
+        (void)nl;
+    }
+    snprintf(err, errlen, "%s: write failed: %s", path, strerror(e));
+    return -1;
 }
 
 static void progress_line(long done, long total, double started)
@@ -225,26 +245,31 @@ static void progress_line(long done, long total, double started)
 
 /* Run the listed cases, appending to fd. With `next` (shared by the worker processes)
  * each worker takes the next case not yet taken, so that the work balances itself;
- * without it the cases are run in order. Returns 0, 1 on a write error, 130 when
- * interrupted. */
+ * without it the cases are run in order. Returns 0, 1 on a write error (message in
+ * err), 130 when interrupted (the case in flight not written). */
 static int run_list(const sx_sweep *s, const long *cases, long count, long *next, int fd,
-                    int progress, long done_before, long total_shard)
+                    const char *path, int progress, long done_before, long total_shard,
+                    char *err, size_t errlen)
 {
     double started = now_seconds();
     long done = done_before;
     for (long taken = 0;; taken++) {
+        if (sx_interrupted()) {
+            return 130;
+        }
         long i = next != NULL ? __atomic_fetch_add(next, 1, __ATOMIC_RELAXED) : taken;
         if (i >= count) {
             return 0;
         }
-        if (sx_interrupted()) {
-            return 130;
-        }
         char *text = case_line(s, cases[i]);
         if (text == NULL) {
-            return sx_interrupted() ? 130 : 1;
+            if (sx_interrupted()) {
+                return 130;
+            }
+            snprintf(err, errlen, "out of memory for the result line of case %ld", cases[i]);
+            return 1;
         }
-        int bad = append_line(fd, text);
+        int bad = append_line(fd, text, path, err, errlen);
         free(text);
         if (bad) {
             return 1;
@@ -272,51 +297,181 @@ static long count_lines(const char *path)
     return n;
 }
 
-sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const char *dir,
-                       long *done_out, long *total_shard_out, char *err, size_t errlen)
+/* The sweep's hold on its directory (flock(2), released when the descriptor closes):
+ * exclusive when no other sweep is writing into it, so that results.jsonl may be
+ * repaired (*alone = 1), shared otherwise. -1 (and *alone = 1: as before there were
+ * locks) where the file system has no flock. */
+static int lock_dir(const char *dir, int *alone)
 {
-    *done_out = 0;
-    *total_shard_out = 0;
+    *alone = 1;
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) {
+        return -1;
+    }
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        return fd;
+    }
+    if (errno == EWOULDBLOCK) {
+        *alone = 0; /* another sweep appends: wait only for its start (its repair) */
+        while (flock(fd, LOCK_SH) != 0 && errno == EINTR && !sx_interrupted()) {
+        }
+        return fd;
+    }
+    close(fd);
+    return -1;
+}
+
+/* Run the pending cases on `jobs` worker processes (fork) appending to fd, the parent
+ * waiting for its own workers (and forwarding SIGINT/SIGTERM to them, also when only
+ * the parent was signalled). 0, 1 (message in err), 130 interrupted. */
+static int run_workers(const sx_sweep *s, const long *cases, long pending, int jobs, int fd,
+                       const char *path, int progress, long shard_done, long shard_total,
+                       char *err, size_t errlen)
+{
+    pid_t pids[256];
+    int alive[256];
+    if (jobs > 256) {
+        jobs = 256;
+    }
+    fflush(NULL);
+    /* the index of the next pending case, shared by the workers */
+    long *next = mmap(NULL, sizeof *next, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS,
+                      -1, 0);
+    if (next == MAP_FAILED) {
+        snprintf(err, errlen, "mmap failed: %s", strerror(errno));
+        return 1;
+    }
+    *next = 0;
+    int code = 0, started_jobs = 0;
+    for (int w = 0; w < jobs; w++) {
+        pid_t pid = fork();
+        if (pid == 0) {
+            char werr[SX_ERRLEN] = "";
+            int rc = run_list(s, cases, pending, next, fd, path, 0, 0, 0, werr, sizeof werr);
+            if (rc == 1) {
+                fprintf(stderr, "scissor-xval: %s\n", werr);
+            }
+            _exit(rc);
+        }
+        if (pid < 0) {
+            code = 1;
+            snprintf(err, errlen, "fork failed: %s", strerror(errno));
+            *next = pending; /* the workers started take no new case */
+            break;
+        }
+        pids[started_jobs] = pid;
+        alive[started_jobs++] = 1;
+    }
+    double t0 = now_seconds();
+    long lines_before = progress ? count_lines(path) : 0;
+    int running = started_jobs, forwarded = 0, killed_by = 0;
+    while (running > 0) {
+        /* poll the workers every 50 ms (a signal cuts the pause short) */
+        for (int w = 0; w < started_jobs; w++) {
+            int wstatus = 0;
+            pid_t pid = alive[w] ? waitpid(pids[w], &wstatus, WNOHANG) : 0;
+            if (pid == 0 || (pid < 0 && errno == EINTR)) {
+                continue;
+            }
+            alive[w] = 0;
+            running--;
+            int rc = pid < 0 ? 1 : WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 1;
+            if (pid > 0 && WIFSIGNALED(wstatus)) {
+                killed_by = WTERMSIG(wstatus);
+            }
+            if (rc != 0 && (code == 0 || code == 130)) {
+                code = rc == 130 ? 130 : 1;
+            }
+        }
+        if (sx_interrupted() && !forwarded) {
+            for (int w = 0; w < started_jobs; w++) {
+                if (alive[w]) {
+                    kill(pids[w], SIGTERM);
+                }
+            }
+            forwarded = 1;
+        }
+        if (running == 0) {
+            break;
+        }
+        if (progress) {
+            long now_done = shard_done + count_lines(path) - lines_before;
+            double elapsed = now_seconds() - t0;
+            double rate = elapsed > 0 ? (double)(now_done - shard_done) / elapsed : 0.0;
+            fprintf(stderr, "\rsweep: %ld/%ld cases, %.1f/s, ETA %.0f s   ", now_done,
+                    shard_total, rate, rate > 0 ? (double)(shard_total - now_done) / rate : 0.0);
+            fflush(stderr);
+        }
+        struct timespec pause = {0, 50000000};
+        nanosleep(&pause, NULL);
+    }
+    munmap(next, sizeof *next);
+    if (sx_interrupted()) {
+        return 130;
+    }
+    if (code == 1 && err[0] == '\0') {
+        if (killed_by != 0) {
+            snprintf(err, errlen, "a worker process was killed by signal %d; run again to "
+                     "resume (its case runs again)", killed_by);
+        } else {
+            snprintf(err, errlen, "%s: a worker process failed (its message above)", path);
+        }
+    }
+    return code;
+}
+
+sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const char *dir,
+                       sx_sweep_tally *tally, char *err, size_t errlen)
+{
+    memset(tally, 0, sizeof *tally);
+    err[0] = '\0';
     sx_status st = sx_mkdir_p(dir, err, errlen);
     if (st != SX_OK) {
         return st;
     }
     char path[4096];
     snprintf(path, sizeof path, "%s/results.jsonl", dir);
-    /* What is there already: a killed sweep may have left a torn last line. */
-    unsigned char *seen = calloc((size_t)s->total, 1);
-    if (seen == NULL) {
+    sx_sweep_seen seen = {s->total, calloc((size_t)s->total, 1), -1, ""};
+    long *cases = malloc(sizeof *cases * (size_t)(s->total / opt->shards + 1));
+    if (seen.state == NULL || cases == NULL) {
+        free(seen.state);
+        free(cases);
         snprintf(err, errlen, "out of memory for %ld cases", s->total);
         return SX_ERR_NOMEM;
     }
-    long present = 0;
-    st = sx_sweep_scan_results(path, s->id, s->total, seen, &present, err, errlen);
+    /* What is there already: a killed sweep may have left a torn last line, a full disk
+     * a fragment; cut and dropped when no other sweep is appending to the file. */
+    int alone = 1;
+    int lock = lock_dir(dir, &alone);
+    st = sx_sweep_scan_results(dir, s->id, alone, !alone, &seen, err, errlen);
+    if (lock >= 0 && alone) {
+        flock(lock, LOCK_SH); /* the repair is done: other sweeps may append too */
+    }
+    int fd = -1;
+    if (st == SX_OK) {
+        fd = open(path, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+        if (fd < 0) {
+            snprintf(err, errlen, "%s: cannot open for appending: %s", path, strerror(errno));
+            st = SX_ERR_IO;
+        }
+    }
     if (st != SX_OK) {
-        free(seen);
+        if (lock >= 0) {
+            close(lock);
+        }
+        free(seen.state);
+        free(cases);
         return st;
     }
     /* this shard's pending cases, in index order */
-    long *cases = malloc(sizeof *cases * (size_t)(s->total / opt->shards + 1));
     long pending = 0, shard_total = 0, shard_done = 0;
-    for (long i = opt->shard - 1; cases != NULL && i < s->total; i += opt->shards) {
+    for (long i = opt->shard - 1; i < s->total; i += opt->shards) {
         shard_total++;
-        if (seen[i]) {
+        if (seen.state[i]) {
             shard_done++;
         } else {
             cases[pending++] = i;
         }
-    }
-    free(seen);
-    if (cases == NULL) {
-        snprintf(err, errlen, "out of memory for %ld cases", s->total);
-        return SX_ERR_NOMEM;
-    }
-    *total_shard_out = shard_total;
-    int fd = open(path, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (fd < 0) {
-        snprintf(err, errlen, "%s: cannot open for appending: %s", path, strerror(errno));
-        free(cases);
-        return SX_ERR_IO;
     }
     int progress = opt->progress && isatty(2);
     int code = 0;
@@ -325,106 +480,37 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
         jobs = pending > 0 ? (int)pending : 1;
     }
     if (jobs == 1) {
-        code = run_list(s, cases, pending, NULL, fd, progress, shard_done, shard_total);
+        code = run_list(s, cases, pending, NULL, fd, path, progress, shard_done, shard_total,
+                        err, errlen);
     } else {
-        pid_t pids[256];
-        if (jobs > 256) {
-            jobs = 256;
-        }
-        fflush(NULL);
-        /* the index of the next pending case, shared by the workers */
-        long *next = mmap(NULL, sizeof *next, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS,
-                          -1, 0);
-        if (next == MAP_FAILED) {
-            snprintf(err, errlen, "mmap failed: %s", strerror(errno));
-            close(fd);
-            free(cases);
-            return SX_ERR_NOMEM;
-        }
-        *next = 0;
-        int started_jobs = 0;
-        for (int w = 0; w < jobs; w++) {
-            pid_t pid = fork();
-            if (pid == 0) {
-                _exit(run_list(s, cases, pending, next, fd, 0, 0, 0));
-            }
-            if (pid < 0) {
-                code = 1;
-                snprintf(err, errlen, "fork failed: %s", strerror(errno));
-                break;
-            }
-            pids[started_jobs++] = pid;
-        }
-        double t0 = now_seconds();
-        long lines_before = count_lines(path);
-        int running = started_jobs;
-        int forwarded = 0;
-        while (running > 0) {
-            int wstatus = 0;
-            /* without a progress line, block until a worker ends (a signal interrupts
-             * the wait: no SA_RESTART); with one, poll every 50 ms */
-            pid_t pid = waitpid(-1, &wstatus, progress ? WNOHANG : 0);
-            if (pid > 0) {
-                running--;
-                int rc = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 1;
-                if (rc != 0 && code == 0) {
-                    code = rc;
-                }
-                continue;
-            }
-            if (pid < 0 && errno == ECHILD) {
-                break;
-            }
-            if (sx_interrupted() && !forwarded) {
-                for (int w = 0; w < started_jobs; w++) {
-                    kill(pids[w], SIGTERM);
-                }
-                forwarded = 1;
-            }
-            if (progress && pid == 0) {
-                long now_done = shard_done + count_lines(path) - lines_before;
-                double elapsed = now_seconds() - t0;
-                double rate = elapsed > 0 ? (double)(now_done - shard_done) / elapsed : 0.0;
-                fprintf(stderr, "\rsweep: %ld/%ld cases, %.1f/s, ETA %.0f s   ", now_done,
-                        shard_total, rate, rate > 0 ? (double)(shard_total - now_done) / rate : 0.0);
-                fflush(stderr);
-            }
-            if (progress) {
-                struct timespec pause = {0, 50000000};
-                nanosleep(&pause, NULL);
-            }
-        }
-        if (sx_interrupted()) {
-            code = 130;
-        }
-        munmap(next, sizeof *next);
+        code = run_workers(s, cases, pending, jobs, fd, path, progress, shard_done,
+                           shard_total, err, errlen);
     }
     if (progress) {
         fputc('\n', stderr);
     }
     if (close(fd) != 0 && code == 0) {
+        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
         code = 1;
     }
     free(cases);
-    /* what this shard has now */
-    seen = calloc((size_t)s->total, 1);
-    if (seen != NULL) {
-        char err2[SX_ERRLEN];
-        if (sx_sweep_scan_results(path, s->id, s->total, seen, &present, err2, sizeof err2) ==
-            SX_OK) {
-            for (long i = opt->shard - 1; i < s->total; i += opt->shards) {
-                *done_out += seen[i];
-            }
-        }
-        free(seen);
+    /* what this shard has now (quietly: the start reported what it skipped) */
+    char err2[SX_ERRLEN];
+    if (sx_sweep_scan_results(dir, s->id, 0, 1, &seen, err2, sizeof err2) == SX_OK) {
+        sx_sweep_tally_cases(&seen, opt->shard - 1, opt->shards, tally);
+    } else {
+        tally->total = shard_total;
+    }
+    free(seen.state);
+    if (lock >= 0) {
+        close(lock);
     }
     if (code == 130) {
         snprintf(err, errlen, "interrupted: %ld of %ld cases of this shard done; run again to "
-                 "resume", *done_out, shard_total);
+                 "resume", tally->done, tally->total);
         return SX_ERR_INTERRUPTED;
     }
     if (code != 0) {
-        snprintf(err, errlen, "%s: a worker failed writing results", path);
         return SX_ERR_IO;
     }
     return SX_OK;

@@ -26,8 +26,14 @@
  * draw order) is the base case with those keys replaced, validated like any case file.
  * Shard K/M runs the cases with i mod M == K-1. Each finished case appends one JSON
  * line to DIR/results.jsonl with a single write(2) on an O_APPEND descriptor, so lines
- * from concurrent workers never interleave and a killed sweep loses at most the case
- * in flight; a restart skips the indices already present.
+ * from concurrent workers never interleave and a killed sweep loses at most the cases
+ * in flight; a restart skips the indices already present. A case during which a
+ * SIGINT/SIGTERM arrived is never written (its run may have been cut short): the
+ * restart runs it again. On a restart a torn last line (a writer killed mid-line) is
+ * cut, and a line that is not a complete result (a write cut short) or a case recorded
+ * although its run was interrupted (older versions) is dropped, each with a message;
+ * their cases run again. The sweep holds a flock(2) on DIR while it runs: shared, or
+ * exclusive while it repairs the file (never while another sweep appends to it).
  */
 #ifndef SX_SWEEP_H
 #define SX_SWEEP_H
@@ -94,15 +100,30 @@ typedef struct sx_sweep_options {
     int progress;    /* progress line on stderr */
 } sx_sweep_options;
 
-/* Run the pending cases of this shard into dir/results.jsonl (resuming). *done gets the
- * number of this shard's cases present at the end, *total_shard its size. */
+/* What the results of a sweep (all of it, or one shard) hold: the cases asked for, those
+ * with a result line, those of them that failed (status error, or an ODE verdict fail
+ * or error); the indices of the missing and of the failed ones as compact ranges
+ * ("3-5, 9", cut with ", ..." when long), and the lowest failed case's reason. */
+typedef struct sx_sweep_tally {
+    long total, done, failed;
+    char missing[240];
+    char failed_list[240];
+    char first_failure[400]; /* "case 3: theta reached ..." */
+} sx_sweep_tally;
+
+/* Run the pending cases of this shard into dir/results.jsonl (resuming); *tally gets
+ * this shard's cases at the end (done, failed, missing). SX_OK when every case of the
+ * shard has a result line (failed ones included: see tally->failed),
+ * SX_ERR_INTERRUPTED after a SIGINT/SIGTERM. */
 sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const char *dir,
-                       long *done, long *total_shard, char *err, size_t errlen);
+                       sx_sweep_tally *tally, char *err, size_t errlen);
 
 /* Merge result lines of one sweep (files or directories holding results.jsonl) into
  * out_dir/sweep.csv and out_dir/sweep.md, one row per case in index order. Refuses
- * lines of another sweep, conflicting duplicates, and reports missing cases. */
+ * lines of another sweep and conflicting duplicates; skips (with a message on stderr)
+ * torn lines and cases recorded although interrupted; *tally gets the whole sweep's
+ * cases (missing and failed ones). */
 sx_status sx_sweep_merge(const char *const *inputs, int input_count, const char *out_dir,
-                         long *rows, long *missing, char *err, size_t errlen);
+                         sx_sweep_tally *tally, char *err, size_t errlen);
 
 #endif /* SX_SWEEP_H */

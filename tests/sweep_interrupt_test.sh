@@ -93,9 +93,12 @@ check "merge names the stale interrupted case" grep -q "case 2 .*interrupted.*ig
 check "merge names the missing cases" grep -q "missing: 2, 5, 7" "$tmp/err"
 check "resume of the torn file exits 0" test "$(run "$bin" sweep "$tmp/spec.ini" -o "$tmp/torn" -q)" = 0
 check "resume says the torn last line is cut" grep -q "torn last line.*cut" "$tmp/err"
-check "resume names the torn middle line" grep -q "results.jsonl:4: .*ignored" "$tmp/err"
-check "resume names the stale interrupted case" grep -q "case 2 .*interrupted.*ignored" "$tmp/err"
+check "resume names the torn middle line" grep -q "results.jsonl:4: .*dropped" "$tmp/err"
+check "resume names the stale interrupted case" grep -q "case 2 .*interrupted.*dropped" "$tmp/err"
+check "resumed torn file: $total lines" test "$(lines "$tmp/torn/results.jsonl")" = $total
+check "resumed torn file: $total distinct cases" test "$(distinct "$tmp/torn/results.jsonl")" = $total
 check "resumed torn file: merge exits 0" test "$(run "$bin" merge "$tmp/torn" -o "$tmp/tornm" -q)" = 0
+check "resumed torn file: merge has nothing to say" test ! -s "$tmp/err"
 check "resumed torn file = uninterrupted (sweep.csv)" cmp -s "$tmp/refm/sweep.csv" "$tmp/tornm/sweep.csv"
 check "resumed torn file = uninterrupted (sweep.md)" cmp -s "$tmp/refm/sweep.md" "$tmp/tornm/sweep.md"
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # sweep_test.sh BIN DATA_DIR -- sweeps: 1 job, 2 jobs and 3 shards merge into the same
 # table; a sweep killed half-way and restarted ends with every case once; a torn last
-# line is cut and its case rerun; bad sweep files give FILE:LINE errors.
+# line is cut and its case rerun; failed and missing cases exit 1 naming them; the
+# number text of sweep.csv and sweep.md; bad sweep files give FILE:LINE errors.
+# (Interrupts at many moments: sweep_interrupt_test.sh.)
 set -u
 bin=$1
 data=$2
@@ -32,7 +34,11 @@ check "1 job = 3 shards (csv)" cmp -s "$tmp/m1/sweep.csv" "$tmp/m3/sweep.csv"
 check "1 job = 3 shards (md)" cmp -s "$tmp/m1/sweep.md" "$tmp/m3/sweep.md"
 check "15 rows + header" test "$(wc -l <"$tmp/m1/sweep.csv")" = 16
 check "missing shard: exit 1" test "$(run "$bin" merge "$tmp/shard1" "$tmp/shard2" -o "$tmp/m4")" = 1
-check "missing shard: message" grep -q "missing" "$tmp/err"
+check "missing shard: names the cases" grep -q "5 of 15 cases of the sweep are missing: 2, 5, 8, 11, 14;" "$tmp/err"
+check "missing shard: stdout" grep -q "10 cases into .*, 5 MISSING" "$tmp/out"
+grep -v -E '"index":([345]|9),' "$tmp/one/results.jsonl" >"$tmp/gaps.jsonl"
+check "missing cases: exit 1" test "$(run "$bin" merge "$tmp/gaps.jsonl" -o "$tmp/m5")" = 1
+check "missing cases: compact ranges" grep -q "4 of 15 cases of the sweep are missing: 3-5, 9;" "$tmp/err"
 check "a rerun adds nothing" test "$(run "$bin" sweep "$spec" -o "$tmp/one" -q)" = 0
 check "a rerun adds nothing (lines)" test "$(all_indices "$tmp/one/results.jsonl")" = 15
 
@@ -55,6 +61,8 @@ if "$bin" ode --help >/dev/null 2>&1; then
     "$bin" merge "$tmp/o2" "$tmp/o3" -o "$tmp/om2" >/dev/null
     check "ode sweep: 2 jobs = 2 shards" cmp -s "$tmp/om1/sweep.csv" "$tmp/om2/sweep.csv"
     check "ode sweep: 6 verdicts pass" test "$(grep -c ',pass,' "$tmp/om1/sweep.csv")" = 6
+    # the shortest text that reads back, as the other CSVs (not %.17g's 1.0000000000000001e-05)
+    check "ode sweep: shortest number text" test "$(grep -c '^0,-60,0,1e-05,1e-05,ok,theta_stop,' "$tmp/om1/sweep.csv") $(grep -c '0000000000\|9999999999' "$tmp/om1/sweep.csv")" = "1 0"
 fi
 
 # killed half-way (SIGKILL, 2 jobs), then resumed: every case exactly once. The sample
@@ -67,14 +75,15 @@ load.slider_force = -80:-20:20
 initial.theta = 2.6:3.0:10
 run.sample_interval = 2e-4
 EOS
+set -m # its own process group, so that the workers are killed too
 "$bin" sweep "$tmp/big.ini" -o "$tmp/big" -j 2 -q >/dev/null 2>&1 &
 pid=$!
+set +m
 for _ in $(seq 100); do
     [ -s "$tmp/big/results.jsonl" ] && [ "$(wc -l <"$tmp/big/results.jsonl")" -ge 20 ] && break
     sleep 0.05
 done
-kill -KILL $pid 2>/dev/null
-pkill -KILL -f "sweep $tmp/big.ini" 2>/dev/null
+kill -KILL -- -$pid 2>/dev/null
 wait $pid 2>/dev/null
 partial=$(all_indices "$tmp/big/results.jsonl")
 check "killed sweep is partial ($partial of 200)" test "$partial" -lt 200
@@ -83,6 +92,7 @@ check "resume exits 0" test "$(run "$bin" sweep "$tmp/big.ini" -o "$tmp/big" -j 
 check "resumed: 200 lines" test "$(all_indices "$tmp/big/results.jsonl")" = 200
 check "resumed: 200 distinct cases" test "$(uniq_indices "$tmp/big/results.jsonl")" = 200
 check "resumed: no torn line" test "$(grep -c torn "$tmp/big/results.jsonl")" = 0
+check "resume says the torn line is cut" grep -q "results.jsonl: a torn last line (14 bytes.*cut" "$tmp/err"
 "$bin" sweep "$tmp/big.ini" -o "$tmp/bigclean" -q >/dev/null 2>&1
 "$bin" merge "$tmp/big" -o "$tmp/bm1" >/dev/null
 "$bin" merge "$tmp/bigclean" -o "$tmp/bm2" >/dev/null
@@ -100,6 +110,30 @@ wait $pid
 check "SIGTERM exits 130" test $? = 130
 check "SIGTERM message says resume" grep -q "run again to resume" "$tmp/err"
 check "SIGTERM left the sweep partial" test "$(all_indices "$tmp/term/results.jsonl")" -lt 200
+
+# failed cases: a drive that folds the chain (F > 0) ends at theta = pi, an error
+cat >"$tmp/fold.ini" <<EOS
+[sweep]
+base = $data/cases/paper.ini
+[vary]
+load.slider_force = -40, 40, -20, 30
+EOS
+check "failed cases: sweep exits 1" test "$(run "$bin" sweep "$tmp/fold.ini" -o "$tmp/fold")" = 1
+check "failed cases: sweep names them" grep -q "2 of 4 cases of this shard failed: 1, 3 (case 1: theta reached a singular configuration" "$tmp/err"
+check "failed cases: all 4 done" grep -q "4 of 4 cases done" "$tmp/out"
+check "failed cases: a rerun exits 1 too" test "$(run "$bin" sweep "$tmp/fold.ini" -o "$tmp/fold" -q)" = 1
+check "failed cases: merge exits 1" test "$(run "$bin" merge "$tmp/fold" -o "$tmp/foldm")" = 1
+check "failed cases: merge names them" grep -q "2 of 4 cases of the sweep failed: 1, 3 (case 1: theta" "$tmp/err"
+check "failed cases: merge stdout" grep -q "4 cases into .*, 2 FAILED" "$tmp/out"
+check "failed cases: the table is written" test "$(grep -c ',error,' "$tmp/foldm/sweep.csv")" = 2
+
+# --jobs: one parser, one message (sweep and compare)
+check "sweep --jobs 0 exits 2" test "$(run "$bin" sweep "$spec" -o "$tmp/x" --jobs 0)" = 2
+check "sweep --jobs 0: one line" test "$(wc -l <"$tmp/err")" = 1
+check "sweep --jobs 0: message" grep -q "^scissor-xval: --jobs: expected a whole number of worker processes from 1 to 64, got '0'$" "$tmp/err"
+check "sweep --jobs 65 exits 2" test "$(run "$bin" sweep "$spec" -o "$tmp/x" -j 65)" = 2
+check "compare --jobs 0 exits 2" test "$(run "$bin" compare "$data/cases/paper.ini" -o "$tmp/x" --jobs 0)" = 2
+check "compare --jobs 0: the same one line" test "$(cat "$tmp/err")" = "scissor-xval: --jobs: expected a whole number of worker processes from 1 to 64, got '0'"
 
 # bad sweep files
 bad_sweep bad1 "unknown key" '[sweep]\nbase = %s/cases/paper.ini\n[vary]\nload.slider_forse = 1, 2\n' \
@@ -129,12 +163,18 @@ check "constant F: omega at theta_stop -14.8 (got $(col omega_stop 1))" near "$(
 check "constant F: 8885 N (got $(col peak_force 1))" near "$(col peak_force 1)" 8885 0.5
 check "constant F: at k_1" test "$(col peak_force_joint 1)" = k_1
 check "constant F: drive force -40" test "$(col drive_force_min 1) $(col drive_force_max 1)" = "-40 -40"
-check "cycloidal: ends at T" test "$(col stop_reason 2) $(col t_stop 2)" = "motion_time 2.6749999999999998"
+check "cycloidal: ends at T (shortest number text)" test "$(col stop_reason 2) $(col t_stop 2)" = "motion_time 2.675"
 check "cycloidal: at rest" near "$(col omega_stop 2)" 0 1e-12
 check "cycloidal: 463 N (got $(col peak_force 2))" near "$(col peak_force 2)" 463 0.5
 check "cycloidal: drive >= -283.5 N (got $(col drive_force_min 2))" near "$(col drive_force_min 2)" -283.5 0.15
 check "cycloidal: drive <= +18.3 N (got $(col drive_force_max 2))" near "$(col drive_force_max 2)" 18.3 0.05
-check "cycloidal: peak |F| = -min" test "-$(col peak_drive_force 2)" = "$(col drive_force_min 2)"
+check "cycloidal: peak F (signed) = min" test "$(col peak_drive_force 2)" = "$(col drive_force_min 2)"
+# the sign convention of summary.json's drive_force.peak (F along +Y, docs/model.md)
+"$bin" analytic "$data/cases/paper-smooth.ini" -o "$tmp/an-smooth" -q
+check "cycloidal: peak F as summary.json's" test "$(col peak_drive_force 2) $(col peak_drive_force_t 2)" = \
+    "$(jq -r '"\(.drive_force.peak.value) \(.drive_force.peak.t)"' "$tmp/an-smooth/summary.json")"
+check "constant F: peak F -40" test "$(col peak_drive_force 1)" = -40
+check "sweep.md: at rest is 0, not -0" test "$(grep -c -- '| -0 ' "$tmp/sm/sweep.md") $(grep -c '| motion_time | 2.675 | 0.1 | 0 |' "$tmp/sm/sweep.md")" = "0 2"
 check "quintic ends at rest" near "$(col omega_stop 3)" 0 1e-12
 check "smooth: base force peak columns" test "$(col peak_base_force 1)" != missing
 bad_sweep bad4 "zip: lists of different lengths" \
