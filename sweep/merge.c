@@ -179,8 +179,10 @@ static sx_status for_each_result(results_reader *rd, const char *repair_dir, res
     }
     if (keep != NULL) {
         if (fclose(keep) != 0 || kept == NULL) {
-            st = st == SX_OK ? SX_ERR_NOMEM : st;
-            snprintf(err, errlen, "out of memory");
+            if (st == SX_OK) {
+                st = SX_ERR_NOMEM;
+                snprintf(err, errlen, "out of memory");
+            }
         } else if (st == SX_OK && skipped > 0) {
             st = sx_write_file_atomic(repair_dir, "results.jsonl", kept, err, errlen);
         } else if (st == SX_OK && complete < len && truncate(rd->path, (off_t)complete) != 0) {
