@@ -365,8 +365,9 @@ static int run_workers(const sx_sweep *s, const long *cases, long pending, int j
     double t0 = now_seconds();
     long lines_before = progress ? count_lines(path) : 0;
     int running = started_jobs, forwarded = 0, killed_by = 0;
+    double shown = 0.0;
     while (running > 0) {
-        /* poll the workers every 50 ms (a signal cuts the pause short) */
+        /* poll the workers every 20 ms (a signal cuts the pause short) */
         for (int w = 0; w < started_jobs; w++) {
             int wstatus = 0;
             pid_t pid = alive[w] ? waitpid(pids[w], &wstatus, WNOHANG) : 0;
@@ -391,10 +392,9 @@ static int run_workers(const sx_sweep *s, const long *cases, long pending, int j
             }
             forwarded = 1;
         }
-        if (running == 0) {
-            break;
-        }
-        if (progress) {
+        if (progress && (running == 0 || now_seconds() - shown >= 0.25)) {
+            /* 4 per second (it reads the file), and the last count */
+            shown = now_seconds();
             long now_done = shard_done + count_lines(path) - lines_before;
             double elapsed = now_seconds() - t0;
             double rate = elapsed > 0 ? (double)(now_done - shard_done) / elapsed : 0.0;
@@ -402,7 +402,10 @@ static int run_workers(const sx_sweep *s, const long *cases, long pending, int j
                     shard_total, rate, rate > 0 ? (double)(shard_total - now_done) / rate : 0.0);
             fflush(stderr);
         }
-        struct timespec pause = {0, 50000000};
+        if (running == 0) {
+            break;
+        }
+        struct timespec pause = {0, 20000000};
         nanosleep(&pause, NULL);
     }
     munmap(next, sizeof *next);
