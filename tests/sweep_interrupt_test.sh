@@ -16,7 +16,7 @@ run() { "$@" >"$tmp/out" 2>"$tmp/err"; echo $?; }
 lines() { if [ -f "$1" ]; then wc -l <"$1"; else echo 0; fi; }
 distinct() { grep -o '"index":[0-9]*' "$1" | sort -u | wc -l; }
 
-# 12 cases with the ODE check (the path where an interrupted ODE run was recorded as a
+# 16 cases with the ODE check (the path where an interrupted ODE run was recorded as a
 # result); dt 1e-3 makes a case ~0.1 s, so that every signal lands inside a case.
 cat >"$tmp/spec.ini" <<EOS
 [sweep]
@@ -24,14 +24,14 @@ base = $data/cases/paper.ini
 ode = true
 dt = 1e-3
 [vary]
-load.slider_force = -60, -55, -50, -45, -40, -35
+load.slider_force = -65, -60, -55, -50, -45, -40, -35, -30
 mechanism.slider_mass = 0, 0.5
 tolerances.theta_rel = 1e-3
 tolerances.stop_time_abs = 1e-3
 tolerances.force_rel = 1e-2
 tolerances.order_min = 1.5
 EOS
-total=12
+total=16
 check "uninterrupted run exits 0" test "$(run "$bin" sweep "$tmp/spec.ini" -o "$tmp/ref" -j 2 -q)" = 0
 check "uninterrupted merge exits 0" test "$(run "$bin" merge "$tmp/ref" -o "$tmp/refm" -q)" = 0
 check "uninterrupted: every verdict passes" test "$(grep -c ',pass,' "$tmp/refm/sweep.csv")" = $total
@@ -56,7 +56,7 @@ interrupt() {
     local rc=$?
     check "$label: exit 130 (got $rc)" test "$rc" = 130
     check "$label: says to resume" grep -q "run again to resume" "$tmp/err"
-    check "$label: sweep still partial" test "$(lines "$res")" -lt $total
+    check "$label: sweep still partial ($(lines "$res") of $total)" test "$(lines "$res")" -lt $total
     check "$label: nothing interrupted recorded" test "$(grep -c interrupted "$res")" = 0
     check "$label: every case once" test "$(distinct "$res")" = "$(lines "$res")"
 }
