@@ -48,7 +48,10 @@ enum { SX_CLI_OPT_NO_WRITE = 0x100, SX_CLI_OPT_OWN = 0x110 };
 int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co);
 
 /* getopt_long with the common options taken into co: the next other option code (its
- * argument in optarg), or -1. Set optind = 1 before the first call. */
+ * argument in optarg), or -1. Set optind = 1 before the first call. An unknown option or
+ * a missing value ends the process here with exit status 2 and one line on stderr:
+ * "scissor-xval CMD: unknown option '--foo'; see 'scissor-xval CMD --help'" (argv[0] is
+ * the command's name), not the whole help. */
 int sx_cli_next_option(int argc, char **argv, const char *shortopts,
                        const struct option *longopts, sx_cli_common *co);
 

@@ -41,9 +41,28 @@ int sx_cli_parse_positive(const char *option, const char *text, double *out)
 int sx_cli_next_option(int argc, char **argv, const char *shortopts,
                        const struct option *longopts, sx_cli_common *co)
 {
+    /* getopt's own messages off and ':' first, so that a missing value ('?' otherwise)
+     * is told apart from an unknown option; either gets one line here, not the help */
+    char opts[128];
+    snprintf(opts, sizeof opts, "%s%s", shortopts[0] == ':' ? "" : ":", shortopts);
+    opterr = 0;
     int ch;
-    while ((ch = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1 &&
+    while ((ch = getopt_long(argc, argv, opts, longopts, NULL)) != -1 &&
            sx_cli_common_option(ch, optarg, co)) {
+    }
+    if (ch == '?' || ch == ':') {
+        const char *arg = optind >= 1 && optind <= argc ? argv[optind - 1] : "";
+        char shown[8];
+        if (strncmp(arg, "--", 2) != 0) { /* a short option, perhaps inside a cluster */
+            snprintf(shown, sizeof shown, "-%c", optopt > ' ' && optopt < 127 ? optopt : '?');
+            arg = shown;
+        }
+        const char *what = ch == ':' ? "missing value for option"
+                           : optopt != 0 && arg != shown ? "no value expected for option"
+                                                         : "unknown option";
+        fprintf(stderr, "scissor-xval %s: %s '%s'; see 'scissor-xval %s --help'\n", argv[0],
+                what, arg, argv[0]);
+        exit(2);
     }
     return ch;
 }

@@ -893,13 +893,21 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
                 goto fail;
             }
         }
+        /* the engine's own messages may already start with "NAME: " (mujoco's do) */
+        const size_t name_len = strlen(p->engine->name);
+        const char *prefix = refused != NULL && strncmp(refused->msg, p->engine->name,
+                                                        name_len) == 0 &&
+                                     refused->msg[name_len] == ':'
+                                 ? ""
+                                 : p->engine->name;
+        const char *colon = prefix[0] != '\0' ? ": " : "";
         if (refused != NULL && (p->explicit_ || e == 0)) {
-            snprintf(err, errlen, "%s: %s", p->engine->name, refused->msg);
+            snprintf(err, errlen, "%s%s%s", prefix, colon, refused->msg);
             st = SX_ERR_INPUT;
             goto fail;
         }
         if (refused != NULL) { /* a default-list engine that cannot model the case */
-            snprintf(s->skipped[s->skipped_count++], SX_ERRLEN, "%s: %.900s", p->engine->name,
+            snprintf(s->skipped[s->skipped_count++], SX_ERRLEN, "%s%s%.900s", prefix, colon,
                      refused->msg);
             continue;
         }

@@ -22,6 +22,8 @@ sx_add_test(test_drive newton_euler.c)
 # The command line: exit statuses, messages, atomic outputs.
 add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+add_test(NAME cli_messages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_messages_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 
 add_subdirectory(fuzz)
 
