@@ -110,11 +110,9 @@ typedef struct sx_analytic_options {
 /* Options from the case (integrator, tolerance, rk4_step), method ic, kinematics on. */
 sx_analytic_options sx_analytic_default_options(const sx_case *c);
 
-typedef enum sx_stop_reason { SX_STOP_THETA = 0, SX_STOP_T_END = 1 } sx_stop_reason;
-
 /* Figures of a run, for summary.json and the tests. */
 typedef struct sx_analytic_stats {
-    sx_stop_reason stop_reason;
+    sx_stop_reason stop_reason; /* mechanism.h's table */
     double t_stop, theta_stop, omega_stop, delta_stop;
     double event_residual;     /* |theta(t_stop) - theta_stop| at the located event, rad */
     long steps, failed_steps;  /* accepted steps, rejected trials */

@@ -457,8 +457,8 @@ sx_status sx_analytic_run(const sx_case *c, const sx_topology *topo,
         if (st != SX_OK) {
             break;
         }
-        if (stopped) {
-            stats->stop_reason = SX_STOP_THETA;
+        if (stopped) { /* theta_stop, or motion mode's end T */
+            stats->stop_reason = motion ? SX_STOP_MOTION_TIME : SX_STOP_THETA;
             stats->event_residual = fabs(y[0] - c->theta_stop);
         } else {
             t = t_target; /* exact sample time */

@@ -21,7 +21,7 @@ cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c, const sx_top
     cJSON_AddNumberToObject(set, "tolerance", opt->tolerance);
     cJSON_AddNumberToObject(set, "rk4_step", opt->rk4_step);
     cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
-    cJSON *stop = sx_summary_stop(o, s->stop_reason == SX_STOP_THETA, s->t_stop, s->theta_stop,
+    cJSON *stop = sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop,
                                   s->omega_stop, s->delta_stop, r->rows);
     cJSON_AddNumberToObject(stop, "event_residual", s->event_residual);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
@@ -41,6 +41,6 @@ cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c, const sx_top
     sx_summary_drive_peaks(o, r);
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", solve_s);
-    cJSON_AddArrayToObject(o, "warnings");
+    sx_summary_warnings(o, c);
     return o;
 }

@@ -184,9 +184,7 @@ int sx_cmd_analytic(int argc, char **argv)
     if (code == 0 && !quiet) {
         printf("analytic (%s, %s): stopped at %s\n", sx_eom_method_name(opt.method),
                sx_integrator_name(opt.integrator),
-               c.drive_mode == SX_DRIVE_MOTION       ? "motion_time"
-               : stats.stop_reason == SX_STOP_THETA ? "theta_stop"
-                                                    : "t_end");
+               sx_stop_reason_name(stats.stop_reason));
         printf("  t_stop = %.12g s, theta = %.12g rad, omega = %.12g rad/s\n", stats.t_stop,
                stats.theta_stop, stats.omega_stop + 0.0); /* + 0.0: no "-0" at rest */
         if (res->rows > 0) { /* the drive's range and what the base feels */
@@ -208,6 +206,9 @@ int sx_cmd_analytic(int argc, char **argv)
                stats.energy_residual, stats.k0_residual_max, stats.steps, stats.failed_steps);
         printf("  %zu rows, solve %.3f ms%s%s\n", res->rows, 1e3 * solve_s,
                no_write ? "" : ", written to ", no_write ? "" : outdir);
+    }
+    if (code == 0) {
+        sx_cli_case_warnings("analytic", argv[optind], &c);
     }
     sx_result_destroy(res);
     sx_topology_destroy(topo);

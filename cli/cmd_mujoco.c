@@ -126,7 +126,7 @@ int sx_cmd_mujoco(int argc, char **argv)
         sx_mujoco_settings_line(&opt, line, sizeof line);
         printf("mujoco %s: %s, %s\n", case_path, stats.version, line);
         printf("  stop: %s at t = %.9g s, theta = %.9g rad, omega = %.9g rad/s\n",
-               stats.stop_reason == SX_MUJOCO_STOP_THETA ? "theta_stop" : "t_end", stats.t_stop,
+               sx_stop_reason_name(stats.stop_reason), stats.t_stop,
                stats.theta_stop, stats.omega_stop);
         printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.peak_force,
                topo->joints[stats.peak_force_joint].name, stats.peak_force_t);
@@ -137,6 +137,7 @@ int sx_cmd_mujoco(int argc, char **argv)
         printf("  %ld steps, %.3g us/step%s%s\n", stats.steps, stats.us_per_step,
                co.no_write ? "" : "; wrote ", co.no_write ? "" : dir);
     }
+    sx_cli_case_warnings("mujoco", case_path, &c);
     char warning[256];
     sx_mujoco_run_warning(&c, topo, &stats, warning, sizeof warning);
     if (warning[0] != '\0') {

@@ -177,7 +177,7 @@ int sx_cmd_ode(int argc, char **argv)
     printf("ode %s: %s dt %g erp %g cfm %g\n", case_path, sx_odesim_stepper_name(opt.stepper),
            opt.dt, opt.erp, sx_odesim_effective_cfm(&opt, opt.dt));
     printf("  stop: %s at t = %.9g s, theta = %.9g rad, omega = %.9g rad/s\n",
-           stats.stop_reason == SX_ODESIM_STOP_THETA ? "theta_stop" : "t_end", stats.t_stop,
+           sx_stop_reason_name(stats.stop_reason), stats.t_stop,
            stats.theta_stop, stats.omega_stop);
     printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.peak_force,
            topo->joints[stats.peak_force_joint].name, stats.peak_force_t);
@@ -189,6 +189,7 @@ int sx_cmd_ode(int argc, char **argv)
     printf("  %ld steps, %.3g us/step%s%s\n", stats.steps, stats.us_per_step,
            co.no_write ? "" : "; wrote ", co.no_write ? "" : dir);
     }
+    sx_cli_case_warnings("ode", case_path, &c);
     if (verdict != SX_ODESIM_HEALTH_OK) {
         sx_cli_error("warning: ode %s: %s", case_path, health);
     }

@@ -107,7 +107,7 @@ int sx_cmd_simbody(int argc, char **argv)
         printf("simbody %s: %s, %s accuracy %g\n", case_path, stats.version,
                opt.integrator == SX_SIMBODY_CPODES ? "CPodes" : "RK-Merson", opt.accuracy);
         printf("  stop: %s at t = %.12g s, theta = %.12g rad, omega = %.9g rad/s\n",
-               stats.stop_reason == SX_SIMBODY_STOP_THETA ? "theta_stop" : "t_end",
+               sx_stop_reason_name(stats.stop_reason),
                stats.t_stop, stats.theta_stop, stats.omega_stop);
         printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.peak_force,
                topo->joints[stats.peak_force_joint].name, stats.peak_force_t);
@@ -116,6 +116,7 @@ int sx_cmd_simbody(int argc, char **argv)
         printf("  %ld steps, %.3g us/step, %.3g s%s%s\n", stats.steps, stats.us_per_step,
                stats.wall_seconds, co.no_write ? "" : "; wrote ", co.no_write ? "" : dir);
     }
+    sx_cli_case_warnings("simbody", case_path, &c);
 done:
     sx_result_destroy(res);
     sx_topology_destroy(topo);

@@ -67,6 +67,10 @@ int sx_cli_case_value(sx_case *c, const char *option, double *field, double valu
  * work; 0, or 1 with the message printed. */
 int sx_cli_output_ready(const char *dir);
 
+/* The case's own warnings about a finished run on stderr ("scissor-xval: warning: MODEL
+ * CASE: ..."): a motion profile cut short by t_end (sx_motion_cut_short). */
+void sx_cli_case_warnings(const char *model, const char *case_path, const sx_case *c);
+
 /* A command's -h/--help (ch 'h': usage on stdout, 0) or any other option getopt
  * refused (usage on stderr, 2): the exit code. */
 int sx_cli_usage_exit(int ch, void (*usage)(FILE *out));

@@ -84,6 +84,14 @@ int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co)
     }
 }
 
+void sx_cli_case_warnings(const char *model, const char *case_path, const sx_case *c)
+{
+    char msg[512];
+    if (sx_motion_cut_short(c, msg, sizeof msg)) {
+        sx_cli_error("warning: %s %s: %s", model, case_path, msg);
+    }
+}
+
 int sx_cli_usage_exit(int ch, void (*usage)(FILE *out))
 {
     usage(ch == 'h' ? stdout : stderr);

@@ -368,7 +368,7 @@ typedef struct sx_compare_run_info {
     double dt;              /* s; 0 for the reference */
     double wall_time;       /* s, the solve alone */
     double t_stop;          /* time of the last row */
-    int stopped_at_theta;   /* 1: reached theta_stop; 0: t_end */
+    int stopped_at_theta;   /* 1: reached theta_stop (motion mode: T); 0: t_end */
     double constraint_separation; /* largest joint separation over the run, m (NaN: n/a) */
     double energy_residual; /* the run's own energy balance residual, relative (NaN: n/a) */
     long steps;             /* steps taken */

@@ -34,7 +34,7 @@ sx_status sx_compare_model_simbody(const sx_case *c, const sx_topology *topo, do
         return st;
     }
     info->t_stop = stats.t_stop;
-    info->stopped_at_theta = stats.stop_reason == SX_SIMBODY_STOP_THETA;
+    info->stopped_at_theta = stats.stop_reason != SX_STOP_T_END;
     info->constraint_separation = stats.max_violation;
     info->energy_residual = stats.energy_residual;
     info->steps = stats.steps;

@@ -32,7 +32,7 @@ static sx_status run_analytic(const sx_case *c, const sx_topology *topo,
         return st;
     }
     info->t_stop = stats.t_stop;
-    info->stopped_at_theta = stats.stop_reason == SX_STOP_THETA;
+    info->stopped_at_theta = stats.stop_reason != SX_STOP_T_END;
     info->constraint_separation = 0.0; /* closed-form kinematics: exact */
     info->energy_residual = stats.energy_residual;
     info->steps = stats.steps;
@@ -102,7 +102,7 @@ sx_status sx_compare_engine_ode(const sx_case *c, const sx_topology *topo, doubl
         return st;
     }
     info->t_stop = stats.t_stop;
-    info->stopped_at_theta = stats.stop_reason == SX_ODESIM_STOP_THETA;
+    info->stopped_at_theta = stats.stop_reason != SX_STOP_T_END;
     info->constraint_separation = stats.max_separation;
     info->energy_residual = stats.energy_residual;
     info->steps = stats.steps;

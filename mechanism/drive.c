@@ -29,6 +29,43 @@ const char *sx_motion_profile_name(sx_motion_profile p)
     return "unknown";
 }
 
+const char *sx_stop_reason_name(sx_stop_reason r)
+{
+    static const char *const names[] = {
+#define SX_STOP_REASON_TEXT(name, text) text,
+        SX_STOP_REASON_LIST(SX_STOP_REASON_TEXT)
+#undef SX_STOP_REASON_TEXT
+    };
+    return (size_t)r < sizeof names / sizeof names[0] ? names[r] : "unknown";
+}
+
+sx_stop_reason sx_stop_reason_of(const sx_case *c, int by_theta, double t_stop)
+{
+    if (by_theta) {
+        return SX_STOP_THETA;
+    }
+    return c->drive_mode == SX_DRIVE_MOTION && t_stop == c->motion_time ? SX_STOP_MOTION_TIME
+                                                                       : SX_STOP_T_END;
+}
+
+int sx_motion_cut_short(const sx_case *c, char *msg, size_t msglen)
+{
+    if (msglen > 0) {
+        msg[0] = '\0';
+    }
+    if (c->drive_mode != SX_DRIVE_MOTION || !(c->t_end < c->motion_time)) {
+        return 0;
+    }
+    double theta, omega, delta;
+    sx_motion_eval(c, c->t_end, &theta, &omega, &delta);
+    snprintf(msg, msglen,
+             "the prescribed motion is cut short: [run] t_end = %g s is before [drive] "
+             "motion_time = %g s, so the run stops at t_end with theta = %.6g rad, not at "
+             "theta_stop = %g rad (set t_end >= motion_time for the whole deployment)",
+             c->t_end, c->motion_time, theta, c->theta_stop);
+    return 1;
+}
+
 double sx_drive_force(const sx_case *c, double t)
 {
     if (c->drive_mode == SX_DRIVE_FORCE) {

@@ -240,6 +240,30 @@ void sx_force_table_mean_preserving(const double *t, const double *F, size_t n, 
 const char *sx_drive_mode_name(sx_drive_mode m);
 const char *sx_motion_profile_name(sx_motion_profile p);
 
+/* Why a run stopped: the one table of the reasons and their names, used by every model
+ * (stats.stop_reason) and wherever a reason is shown: stdout, summary.json "stop"
+ * "reason", sweep results, compare's run directories. */
+#define SX_STOP_REASON_LIST(X)                                                         \
+    X(SX_STOP_THETA, "theta_stop")        /* theta crossed [run] theta_stop */         \
+    X(SX_STOP_T_END, "t_end")             /* [run] t_end reached (in motion mode:      \
+                                             before T, the profile cut short) */       \
+    X(SX_STOP_MOTION_TIME, "motion_time") /* motion mode: the profile completed at T  \
+                                             ([drive] motion_time; theta = theta_stop) */
+typedef enum sx_stop_reason {
+#define SX_STOP_REASON_ENUM(name, text) name,
+    SX_STOP_REASON_LIST(SX_STOP_REASON_ENUM)
+#undef SX_STOP_REASON_ENUM
+} sx_stop_reason;
+/* "theta_stop", "t_end", "motion_time" ("unknown" otherwise). */
+const char *sx_stop_reason_name(sx_stop_reason r);
+/* The reason of a run that ended by a theta_stop crossing (by_theta) or at its end time
+ * t_stop: motion_time when the case is in motion mode and t_stop is T, else t_end. */
+sx_stop_reason sx_stop_reason_of(const sx_case *c, int by_theta, double t_stop);
+/* Motion mode with t_end < motion_time: the profile is cut short (the run ends at t_end
+ * before theta reaches theta_stop). 1 and a one-line warning in msg (no "warning:"
+ * prefix), or 0 and "". */
+int sx_motion_cut_short(const sx_case *c, char *msg, size_t msglen);
+
 /* ---------------------------------------------------------------- topology */
 
 #define SX_NAMELEN 16
@@ -471,11 +495,15 @@ struct cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo
  * added to summary; returns "base". */
 struct cJSON *sx_summary_drive_peaks(struct cJSON *summary, const sx_result *r);
 
-/* summary.json's "stop" object, added to summary and returned: reason (theta_stop or
- * t_end), t (s), theta (rad), omega (rad/s), delta (rad/s^2), row (the stop row's index:
- * the last of `rows` data rows). */
-struct cJSON *sx_summary_stop(struct cJSON *summary, int by_theta, double t, double theta,
-                              double omega, double delta, size_t rows);
+/* summary.json's "stop" object, added to summary and returned: reason
+ * (sx_stop_reason_name), t (s), theta (rad), omega (rad/s), delta (rad/s^2), row (the
+ * stop row's index: the last of `rows` data rows). */
+struct cJSON *sx_summary_stop(struct cJSON *summary, sx_stop_reason reason, double t,
+                              double theta, double omega, double delta, size_t rows);
+
+/* summary.json's "warnings" array, added to summary and returned (the model appends its
+ * own): the case's own warnings first (a motion profile cut short, sx_motion_cut_short). */
+struct cJSON *sx_summary_warnings(struct cJSON *summary, const sx_case *c);
 
 /* Create a directory and its parents if needed. */
 sx_status sx_mkdir_p(const char *dir, char *err, size_t errlen);

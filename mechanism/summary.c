@@ -70,17 +70,27 @@ cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo)
     return list;
 }
 
-cJSON *sx_summary_stop(cJSON *summary, int by_theta, double t, double theta, double omega,
-                       double delta, size_t rows)
+cJSON *sx_summary_stop(cJSON *summary, sx_stop_reason reason, double t, double theta,
+                       double omega, double delta, size_t rows)
 {
     cJSON *stop = cJSON_AddObjectToObject(summary, "stop");
-    cJSON_AddStringToObject(stop, "reason", by_theta ? "theta_stop" : "t_end");
+    cJSON_AddStringToObject(stop, "reason", sx_stop_reason_name(reason));
     cJSON_AddNumberToObject(stop, "t", t);
     cJSON_AddNumberToObject(stop, "theta", theta);
     cJSON_AddNumberToObject(stop, "omega", omega);
     cJSON_AddNumberToObject(stop, "delta", delta);
     cJSON_AddNumberToObject(stop, "row", rows > 0 ? (double)(rows - 1) : 0.0);
     return stop;
+}
+
+cJSON *sx_summary_warnings(cJSON *summary, const sx_case *c)
+{
+    cJSON *warnings = cJSON_AddArrayToObject(summary, "warnings");
+    char msg[512];
+    if (warnings != NULL && sx_motion_cut_short(c, msg, sizeof msg)) {
+        cJSON_AddItemToArray(warnings, cJSON_CreateString(msg));
+    }
+    return warnings;
 }
 
 /* {"value", "t"} of the sample of largest |v| (signed; the first on a tie), or of the

@@ -95,14 +95,9 @@ sx_status sx_mujoco_dt_check(const sx_case *c, double dt, char *err, size_t errl
 /* "MuJoCo 2.2.2" (the library's own version string). */
 const char *sx_mujoco_engine_version(void);
 
-typedef enum sx_mujoco_stop_reason {
-    SX_MUJOCO_STOP_THETA = 0, /* theta crossed theta_stop */
-    SX_MUJOCO_STOP_T_END = 1  /* t_end reached */
-} sx_mujoco_stop_reason;
-
 /* Figures of a run, for summary.json and the tests. */
 typedef struct sx_mujoco_stats {
-    sx_mujoco_stop_reason stop_reason;
+    sx_stop_reason stop_reason; /* mechanism.h's table */
     double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
     long steps;                /* integrator steps taken on the grid */
     long stop_steps;           /* steps from the saved state that located the stop row */

@@ -445,7 +445,7 @@ sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujo
                 goto done;
             }
             const size_t k = out->rows - 1;
-            stats->stop_reason = by_theta ? SX_MUJOCO_STOP_THETA : SX_MUJOCO_STOP_T_END;
+            stats->stop_reason = sx_stop_reason_of(c, by_theta, t_stop);
             stats->t_stop = t_stop;
             stats->theta_stop = out->theta[k];
             stats->omega_stop = out->omega[k];

@@ -61,7 +61,7 @@ cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topol
                             "mj_forward at each step instant t_n; linear interpolation onto the "
                             "grid; the stop row one step from the state before the crossing, refined "
                             "to theta_stop");
-    sx_summary_stop(o, s->stop_reason == SX_MUJOCO_STOP_THETA, s->t_stop, s->theta_stop,
+    sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop,
                     s->omega_stop, s->delta_stop, r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
     cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
@@ -83,7 +83,7 @@ cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topol
     sx_summary_force_peaks(o, r, topo, s->peak_force_joint, s->peak_force, s->peak_force_t);
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
-    cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");
+    cJSON *warnings = sx_summary_warnings(o, c);
     char text[256];
     sx_mujoco_run_warning(c, topo, s, text, sizeof text);
     if (text[0] != '\0') {

@@ -130,14 +130,9 @@ sx_status sx_odesim_probe_forces(const sx_case *c, const sx_topology *topo,
 
 /* ----------------------------------------------------------- a whole run */
 
-typedef enum sx_odesim_stop_reason {
-    SX_ODESIM_STOP_THETA = 0, /* theta crossed theta_stop */
-    SX_ODESIM_STOP_T_END = 1  /* t_end reached */
-} sx_odesim_stop_reason;
-
 /* Figures of a run, for summary.json and the tests. */
 typedef struct sx_odesim_stats {
-    sx_odesim_stop_reason stop_reason;
+    sx_stop_reason stop_reason; /* mechanism.h's table */
     double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
     long steps;             /* ODE steps taken (incl. the start half step) */
     double wall_seconds;    /* wall time of the stepping loop */

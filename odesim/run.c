@@ -510,9 +510,7 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
                 out->theta[k] = c->theta_stop; /* by construction of the interpolation */
             }
             /* a completed motion profile is the deployment's end, as theta_stop is */
-            stats->stop_reason = by_theta || (motion && t_stop == c->motion_time)
-                                     ? SX_ODESIM_STOP_THETA
-                                     : SX_ODESIM_STOP_T_END;
+            stats->stop_reason = sx_stop_reason_of(c, by_theta, t_stop);
             stats->t_stop = t_stop;
             stats->theta_stop = out->theta[k];
             stats->omega_stop = out->omega[k];

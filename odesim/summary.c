@@ -41,7 +41,7 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
                  ? "start: 3 steps along the profile before t = 0, every step read as it is"
                  : "steps 0-2 accelerations and forces extrapolated from steps 3-4");
     cJSON_AddStringToObject(set, "sampling", sampling);
-    sx_summary_stop(o, s->stop_reason == SX_ODESIM_STOP_THETA, s->t_stop, s->theta_stop,
+    sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop,
                     s->omega_stop, s->delta_stop, r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
     cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
@@ -63,7 +63,7 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
     sx_summary_force_peaks(o, r, topo, s->peak_force_joint, s->peak_force, s->peak_force_t);
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
-    cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");
+    cJSON *warnings = sx_summary_warnings(o, c);
     if (warning != NULL && warning[0] != '\0') {
         cJSON_AddItemToArray(warnings, cJSON_CreateString(warning));
     }

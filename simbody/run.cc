@@ -518,7 +518,7 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
             if (st != SX_OK) {
                 return st;
             }
-            stats->stop_reason = SX_SIMBODY_STOP_THETA;
+            stats->stop_reason = SX_STOP_THETA;
             energy_row(*ch, stop, &energy, false);
             stats->max_violation = std::max(stats->max_violation, violation(*ch, stop));
             break;
@@ -533,8 +533,7 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
         }
         energy_row(*ch, s, &energy, false);
         if (target >= t_end) { // a completed motion profile is the deployment's end
-            stats->stop_reason = motion && t_end == c->motion_time ? SX_SIMBODY_STOP_THETA
-                                                                   : SX_SIMBODY_STOP_T_END;
+            stats->stop_reason = sx_stop_reason_of(c, 0, t_end);
             break;
         }
         sample = s;

@@ -73,13 +73,8 @@ sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, 
  * calls it, so that a key added to the format is refused here rather than ignored. */
 sx_status sx_simbody_check_case(const sx_case *c, char *err, size_t errlen);
 
-typedef enum sx_simbody_stop_reason {
-    SX_SIMBODY_STOP_THETA = 0, /* theta crossed theta_stop */
-    SX_SIMBODY_STOP_T_END = 1  /* t_end reached */
-} sx_simbody_stop_reason;
-
 typedef struct sx_simbody_stats {
-    sx_simbody_stop_reason stop_reason;
+    sx_stop_reason stop_reason; /* mechanism.h's table */
     double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
     long steps;              /* integrator steps of the run (the stop refinement's included) */
     long refine_iterations;  /* re-integrations that located the stop */

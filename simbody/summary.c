@@ -36,7 +36,7 @@ cJSON *sx_simbody_summary_json(const char *tool, const sx_case *c, const sx_topo
     cJSON_AddStringToObject(set, "sampling",
                             "no interpolation: every row a state stepped to; the stop by "
                             "Newton re-integrations from the last sample row");
-    sx_summary_stop(o, s->stop_reason == SX_SIMBODY_STOP_THETA, s->t_stop, s->theta_stop,
+    sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop,
                     s->omega_stop, s->delta_stop, r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
     cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
@@ -51,6 +51,6 @@ cJSON *sx_simbody_summary_json(const char *tool, const sx_case *c, const sx_topo
     sx_summary_force_peaks(o, r, topo, s->peak_force_joint, s->peak_force, s->peak_force_t);
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
-    cJSON_AddArrayToObject(o, "warnings");
+    sx_summary_warnings(o, c);
     return o;
 }

@@ -92,9 +92,7 @@ static void analytic_figures(const sx_case *c, cJSON *line, char *err, size_t er
         }
         cJSON_AddStringToObject(line, "status", "ok");
         cJSON *a = cJSON_AddObjectToObject(line, "analytic");
-        cJSON_AddStringToObject(a, "stop_reason",
-                                c->drive_mode == SX_DRIVE_MOTION ? "motion_time"
-                                : stats.stop_reason == SX_STOP_THETA ? "theta_stop" : "t_end");
+        cJSON_AddStringToObject(a, "stop_reason", sx_stop_reason_name(stats.stop_reason));
         cJSON_AddNumberToObject(a, "t_stop", stats.t_stop);
         cJSON_AddNumberToObject(a, "theta_stop", stats.theta_stop);
         cJSON_AddNumberToObject(a, "omega_stop", stats.omega_stop);

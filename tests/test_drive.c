@@ -218,7 +218,7 @@ static double replay(double dt, int average_preserving, double *theta_1ms,
     sx_topology *topo = sx_topology_create(c.units);
     sx_analytic_stats stats;
     sx_result *m = run(&c, topo, &stats);
-    sx_test_true(stats.stop_reason == SX_STOP_THETA && stats.t_stop == c.motion_time &&
+    sx_test_true(stats.stop_reason == SX_STOP_MOTION_TIME && stats.t_stop == c.motion_time &&
                      stats.theta_stop == c.theta_stop && stats.omega_stop == 0.0,
                  "the motion ends at T at rest on theta_stop");
     double *glob = calloc((size_t)(2 * topo->joint_count), sizeof *glob);

@@ -50,7 +50,7 @@ static void test_static_by_hand(void)
         sx_test_abs(r->drive_force[k], -40.0, 0.0, "static row %zu: drive_force", k);
     }
     sx_test_true(worst_theta < 1e-10, "static: theta stays, off by %g rad", worst_theta);
-    sx_test_true(s.stop_reason == SX_MUJOCO_STOP_T_END && r->rows == 51,
+    sx_test_true(s.stop_reason == SX_STOP_T_END && r->rows == 51,
                  "static: 50 grid rows and the t_end row, got %zu", r->rows);
     sx_result_destroy(r);
     sx_topology_destroy(topo);
@@ -127,7 +127,7 @@ static void test_stop_between_steps(void)
         sx_mujoco_stats s;
         sx_result *r = run_mujoco(&c, topo, &o, &s);
         const run_errors e = stop_row_errors(ref, r, topo);
-        sx_test_true(s.stop_reason == SX_MUJOCO_STOP_T_END && r->rows == 22 && s.steps == 21 &&
+        sx_test_true(s.stop_reason == SX_STOP_T_END && r->rows == 22 && s.steps == 21 &&
                          s.stop_steps == 1,
                      "%s t_end 20.5 ms: %zu rows, %ld steps, %ld to the stop", name, r->rows,
                      s.steps, s.stop_steps);

@@ -63,7 +63,7 @@ static void check_case(sx_case *c, const char *label, double theta_tol, double f
     sx_test_true(e.position <= kin_tol && e.velocity <= kin_tol && e.acceleration <= kin_tol,
                  "%s: hinge x %g, v %g, a %g of peak <= %g", label, e.position, e.velocity,
                  e.acceleration, kin_tol);
-    sx_test_true(s.stop_reason == SX_MUJOCO_STOP_THETA, "%s: stops at theta_stop", label);
+    sx_test_true(s.stop_reason == SX_STOP_THETA, "%s: stops at theta_stop", label);
     sx_test_abs(s.t_stop, ref->t[ref->rows - 1], 1e-6, "%s: stop time", label);
     sx_test_abs(s.t_stop, ref->t[ref->rows - 1], stop_t_tol, "%s: stop time within %g s", label,
                 stop_t_tol);

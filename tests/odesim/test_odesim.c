@@ -56,7 +56,7 @@ static void test_statics(void)
     sx_odesim_options o = sx_odesim_default_options();
     sx_odesim_stats s;
     sx_result *r = run(&c, topo, &o, &s);
-    sx_test_true(s.stop_reason == SX_ODESIM_STOP_T_END, "statics: runs to t_end");
+    sx_test_true(s.stop_reason == SX_STOP_T_END, "statics: runs to t_end");
     const int j11 = joint_index(topo, "j_11"), i11 = joint_index(topo, "i_11"),
               k4 = joint_index(topo, "k_4");
     for (size_t k = 0; k < r->rows; k++) {
@@ -96,7 +96,7 @@ static void test_units(void)
         sx_odesim_options o = sx_odesim_default_options();
         sx_odesim_stats s;
         sx_result *r = run(&c, topo, &o, &s);
-        sx_test_true(r->rows == 101 || (s.stop_reason == SX_ODESIM_STOP_THETA && r->rows > 10),
+        sx_test_true(r->rows == 101 || (s.stop_reason == SX_STOP_THETA && r->rows > 10),
                      "N = %d: %zu rows (100 samples + t_end, or an earlier theta_stop)", n,
                      r->rows);
         /* short chains spin faster (N = 1 reaches theta_stop at 11 rad/s): 2x the bound */

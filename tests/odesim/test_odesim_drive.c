@@ -238,7 +238,7 @@ static void test_static(void)
     sx_odesim_options o = sx_odesim_default_options();
     sx_odesim_stats s;
     sx_result *r = run(&c, topo, &o, &s);
-    sx_test_true(s.stop_reason == SX_ODESIM_STOP_T_END, "static: runs to t_end");
+    sx_test_true(s.stop_reason == SX_STOP_T_END, "static: runs to t_end");
     double mz = 0.0;
     for (int t = 1; t <= c.units; t++) {
         mz -= 2.0 * m * gy * ((double)t - 0.5) * l * cos(0.5 * c.theta0);

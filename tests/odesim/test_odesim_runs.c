@@ -31,7 +31,7 @@ static void test_joints_hold(const char *name)
         sx_test_abs(s.max_tilt, 0.0, 1e-12, "%s dt %g: tilt", name, o.dt);
         sx_test_true(s.messages == 0, "%s dt %g: %ld ODE messages (%s)", name, o.dt, s.messages,
                      s.last_message);
-        sx_test_true(s.stop_reason == SX_ODESIM_STOP_THETA, "%s: stops at theta_stop", name);
+        sx_test_true(s.stop_reason == SX_STOP_THETA, "%s: stops at theta_stop", name);
         sx_test_abs(r->theta[r->rows - 1], c.theta_stop, 1e-15, "%s: stop row theta", name);
         sx_result_destroy(r);
     }

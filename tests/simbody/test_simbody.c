@@ -23,7 +23,7 @@ static void test_statics(void)
     sx_simbody_stats s;
     sx_result *r = run_simbody(&c, topo, 0.0, &s);
     const int n = c.units;
-    sx_test_true(s.stop_reason == SX_SIMBODY_STOP_T_END, "statics: runs to t_end");
+    sx_test_true(s.stop_reason == SX_STOP_T_END, "statics: runs to t_end");
     sx_test_true(r->rows == 251, "statics: %zu rows (250 samples and the stop)", r->rows);
     sx_test_abs(r->t[r->rows - 1], c.t_end, 0.0, "statics: stop row at t_end");
     const double tol = 1e-9; /* N */

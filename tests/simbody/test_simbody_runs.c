@@ -43,7 +43,7 @@ static void check_against_analytic(const char *label, const sx_case *c)
         sx_test_abs(b->t[k], a->t[k], 0.0, "%s row %zu: t", label, k);
     }
     sx_test_abs(b->t[rows - 1], a->t[rows - 1], STOP_TIME_TOL, "%s: stop time", label);
-    if (s.stop_reason == SX_SIMBODY_STOP_THETA && c->drive_mode != SX_DRIVE_MOTION) {
+    if (s.stop_reason == SX_STOP_THETA && c->drive_mode != SX_DRIVE_MOTION) {
         /* the crossing, located to 1e-12 s on its own trajectory */
         sx_test_abs(s.theta_stop, c->theta_stop,
                     SX_SIMBODY_STOP_TOLERANCE * fabs(s.omega_stop) + 1e-15, "%s: stop theta",
@@ -89,7 +89,7 @@ static void check_against_analytic(const char *label, const sx_case *c)
                      s.energy_residual);
     } else {
         sx_test_true(isnan(s.energy_residual), "%s: energy residual not computed", label);
-        sx_test_true(s.stop_reason == SX_SIMBODY_STOP_THETA, "%s: ends at T", label);
+        sx_test_true(s.stop_reason == SX_STOP_MOTION_TIME, "%s: ends at T", label);
         sx_test_abs(b->theta[rows - 1], c->theta_stop, 1e-10, "%s: theta(T)", label);
     }
     printf("%s: theta %.2g rad, position %.2g m, force %.2g of peak (%s), stop %.2g s, "
