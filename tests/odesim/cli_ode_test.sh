@@ -74,7 +74,7 @@ head -1 "$tmp/dt/forces.csv" | grep -q 'prism_x,base_fx,base_fy,base_mz$' ||
 sed -e 's/^slider_force = -40.0$/gravity_y = -9.81/' -e 's/^\[initial\]$/[drive]\nmode = motion\nmotion_profile = quintic\nmotion_time = 0.04\n[initial]/' \
     "$tmp/short.ini" > "$tmp/drive/motion.ini"
 check motion 0 "$exe" ode "$tmp/drive/motion.ini" -o "$tmp/dm" --dt 2e-4
-grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/dm/summary.json" &&
+grep -q '"reason":[[:space:]]*"motion_time"' "$tmp/dm/summary.json" &&
     grep -q '"drive_force":[[:space:]]*{' "$tmp/dm/summary.json" &&
     grep -q '"mz":[[:space:]]*{' "$tmp/dm/summary.json" && grep -q '"servo: ' "$tmp/dm/summary.json" ||
     { echo "FAIL motion: summary.json"; fail=1; }

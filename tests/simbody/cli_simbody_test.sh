@@ -25,7 +25,7 @@ check motion 0 "$exe" simbody "$tmp/motion.ini" -o "$tmp/m" -q
 [ "$(wc -l <"$tmp/m/trajectory.csv")" = 42 ] || { echo "FAIL motion rows: $(wc -l <"$tmp/m/trajectory.csv")"; fail=1; }
 awk -F, 'NR > 2 && $5 != 0 { found = 1 } END { exit !found }' "$tmp/m/trajectory.csv" ||
     { echo "FAIL motion: drive_force all zero"; fail=1; }
-grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/m/summary.json" || { echo "FAIL motion stop"; fail=1; }
+grep -q '"reason":[[:space:]]*"motion_time"' "$tmp/m/summary.json" || { echo "FAIL motion stop"; fail=1; }
 check missing-case 2 "$exe" simbody "$tmp/nope.ini"
 check bad-accuracy 2 "$exe" simbody "$tmp/short.ini" --accuracy 1.5
 check bad-accuracy2 2 "$exe" simbody "$tmp/short.ini" --accuracy -1
