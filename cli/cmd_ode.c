@@ -5,6 +5,7 @@
 #include "odesim.h"
 
 #include <cjson/cJSON.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,6 +42,8 @@ static void ode_usage(FILE *out)
           "  --cfm C            constraint force mixing >= 0 (default 1e-8 * dt)\n"
           "  --allow-coarse     write the results even when the run's health figures are\n"
           "                     past the hard limits (see below)\n"
+          "  --no-estimate      skip the second run at 2 dt that estimates the peak-force\n"
+          "                     error (it adds ~1/2 of the run's stepping)\n"
           "  --no-write         solve (health figures included) but write nothing\n"
           "  -q, --quiet        no summary on stdout\n"
           "  -h, --help         this text\n\n"
@@ -48,8 +51,13 @@ static void ode_usage(FILE *out)
           "and the run may take at most 1e9 steps.\n"
           "Health: a joint separation above 1e-3 of the pole length or an energy residual\n"
           "above 1e-2 is a warning (in summary.json \"warnings\"); above 1e-2 of the pole\n"
-          "length or 5e-2 the run is no result: nothing is written, exit 1, and the message\n"
-          "names a --dt that should do (unless --allow-coarse).\n\n"
+          "length or 5e-2 the run is no result: nothing is written, exit 1 (unless\n"
+          "--allow-coarse).\n"
+          "Peak-force error: a second run at 2 dt; each run's peak read on the quadratic\n"
+          "through the steps around it, then Richardson for order 2 (summary.json\n"
+          "\"force_error\"). Above 1 % of the peak it is a warning. A warned run names a\n"
+          "--dt that should do: the largest step sample_interval * 2^k below DT whose run\n"
+          "is healthy with an estimated error under 1 %, found by running them.\n\n"
           "exit status: 0 ok, 1 solver or output failure or a run past the health limits,\n"
           "2 bad input or usage, 130 interrupted (SIGINT/SIGTERM; nothing half-written).\n",
           out);
@@ -69,7 +77,7 @@ static int parse_nonnegative(const char *option, const char *text, double *out)
 
 int sx_cmd_ode(int argc, char **argv)
 {
-    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_STEPPER, OPT_ERP, OPT_CFM, OPT_ALLOW_COARSE };
+    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_STEPPER, OPT_ERP, OPT_CFM, OPT_ALLOW_COARSE, OPT_NO_ESTIMATE };
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
         SX_CLI_NO_WRITE_LONGOPT,
@@ -78,10 +86,11 @@ int sx_cmd_ode(int argc, char **argv)
         {"erp", required_argument, NULL, OPT_ERP},
         {"cfm", required_argument, NULL, OPT_CFM},
         {"allow-coarse", no_argument, NULL, OPT_ALLOW_COARSE},
+        {"no-estimate", no_argument, NULL, OPT_NO_ESTIMATE},
         {NULL, 0, NULL, 0}};
     sx_cli_common co = {.output = "out/ode"};
     sx_odesim_options opt = sx_odesim_default_options();
-    int allow_coarse = 0, ch;
+    int allow_coarse = 0, estimate = 1, ch;
     optind = 1;
     while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
         switch (ch) {
@@ -108,6 +117,9 @@ int sx_cmd_ode(int argc, char **argv)
             break;
         case OPT_ALLOW_COARSE:
             allow_coarse = 1;
+            break;
+        case OPT_NO_ESTIMATE:
+            estimate = 0;
             break;
         default:
             return sx_cli_usage_exit(ch, ode_usage);
@@ -157,18 +169,72 @@ int sx_cmd_ode(int argc, char **argv)
     }
     /* a run that holds its joints this badly is no result: refused, or flagged */
     char health[512];
-    double dt_ok = opt.dt;
-    sx_odesim_health verdict = sx_odesim_health_check(&c, &opt, &stats, &dt_ok, health,
-                                                      sizeof health);
+    sx_odesim_health verdict = sx_odesim_health_check(&c, &opt, &stats, health, sizeof health);
+    /* the peak-force error, from one more run at 2 dt (odesim/README.md) */
+    sx_odesim_force_error fe = {.dt = opt.dt, .coarse_dt = NAN};
+    if (verdict == SX_ODESIM_HEALTH_HOPELESS) {
+        snprintf(fe.note, sizeof fe.note, "not estimated: the run is past the health limits");
+    } else if (!estimate) {
+        snprintf(fe.note, sizeof fe.note, "not estimated (--no-estimate)");
+    } else if ((st = sx_odesim_force_error_estimate(&c, topo, &opt, &stats, &fe, err,
+                                                    sizeof err)) != SX_OK) {
+        fprintf(stderr, "%s: %s\n", c.path, err);
+        rc = sx_status_exit_code(st);
+        goto done;
+    }
+    const int force_bad = fe.estimated && fe.rel_error > SX_ODESIM_FORCE_ERROR_WARN;
+    double dt_ok = NAN;
+    sx_odesim_force_error at_ok = {0};
+    char advice[320] = "";
+    if (verdict != SX_ODESIM_HEALTH_OK || force_bad) {
+        if ((st = sx_odesim_suggest_dt(&c, topo, &opt, &stats, &dt_ok, &at_ok, err,
+                                       sizeof err)) != SX_OK) {
+            fprintf(stderr, "%s: %s\n", c.path, err);
+            rc = sx_status_exit_code(st);
+            goto done;
+        }
+        if (isfinite(dt_ok)) {
+            snprintf(advice, sizeof advice,
+                     "; --dt %g should do (its estimated peak-force error %.2g %%, from runs at "
+                     "%g and %g s)",
+                     dt_ok, 100.0 * at_ok.rel_error, dt_ok, at_ok.coarse_dt);
+        } else {
+            snprintf(advice, sizeof advice,
+                     "; no step down to %g s brought the estimated peak-force error under 1 %%",
+                     opt.dt / 65536.0);
+        }
+    }
+    char health_line[900] = "", force_line[900] = "";
+    if (verdict != SX_ODESIM_HEALTH_OK) {
+        snprintf(health_line, sizeof health_line, "%s%s", health, advice);
+    }
+    if (force_bad) {
+        snprintf(force_line, sizeof force_line,
+                 "estimated peak-force error %.2g %% of the peak (%.6g N against %.6g N "
+                 "extrapolated from this run and one at dt %g s; above %g %%%s)%s",
+                 100.0 * fe.rel_error, fe.peak_force, fe.peak_extrapolated, fe.coarse_dt,
+                 100.0 * SX_ODESIM_FORCE_ERROR_WARN,
+                 fe.reliable ? "" : "; indicative only: a run of the two is past the health warning levels",
+                 verdict == SX_ODESIM_HEALTH_OK ? advice : "");
+    } else if (!fe.estimated && verdict != SX_ODESIM_HEALTH_HOPELESS && estimate) {
+        snprintf(force_line, sizeof force_line, "peak-force error %s", fe.note);
+    }
     if (verdict == SX_ODESIM_HEALTH_HOPELESS && !allow_coarse) {
         sx_cli_error("ode %s: %s; nothing written (--allow-coarse writes it anyway)", case_path,
-                     health);
+                     health_line);
         rc = 1;
         goto done;
     }
     if (!co.no_write) {
-        cJSON *summary =
-            sx_odesim_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt, &stats, res, health);
+        cJSON *summary = sx_odesim_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt,
+                                                &stats, res, health_line);
+        if (summary != NULL) {
+            sx_odesim_summary_force_error(summary, &fe, dt_ok, &at_ok);
+            if (force_line[0] != '\0') {
+                cJSON_AddItemToArray(cJSON_GetObjectItem(summary, "warnings"),
+                                     cJSON_CreateString(force_line));
+            }
+        }
         if ((rc = sx_cli_write_run(dir, &c, topo, res, summary)) != 0) {
             goto done;
         }
@@ -181,6 +247,14 @@ int sx_cmd_ode(int argc, char **argv)
            stats.theta_stop, stats.omega_stop);
     printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.peak_force,
            topo->joints[stats.peak_force_joint].name, stats.peak_force_t);
+    if (fe.estimated) {
+        printf("  peak-force error: estimated %.2g %% (%.6g N extrapolated from this run and "
+               "one at dt %g s)%s\n",
+               100.0 * fe.rel_error, fe.peak_extrapolated, fe.coarse_dt,
+               fe.reliable ? "" : ", indicative only");
+    } else {
+        printf("  peak-force error: %s\n", fe.note);
+    }
     printf("  health: separation %.3g m (%s), i_11 off axis %.3g m, z %.3g m, tilt %.3g rad, "
            "energy residual %.3g, ODE messages %ld\n",
            stats.max_separation, topo->joints[stats.max_separation_joint].name,
@@ -191,7 +265,10 @@ int sx_cmd_ode(int argc, char **argv)
     }
     sx_cli_case_warnings("ode", case_path, &c);
     if (verdict != SX_ODESIM_HEALTH_OK) {
-        sx_cli_error("warning: ode %s: %s", case_path, health);
+        sx_cli_error("warning: ode %s: %s", case_path, health_line);
+    }
+    if (force_line[0] != '\0') {
+        sx_cli_error("warning: ode %s: %s", case_path, force_line);
     }
 done:
     sx_result_destroy(res);

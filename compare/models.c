@@ -108,8 +108,7 @@ sx_status sx_compare_engine_ode(const sx_case *c, const sx_topology *topo, doubl
     info->steps = stats.steps;
     if (summary != NULL) {
         char health[512];
-        double dt_ok;
-        sx_odesim_health_check(c, &opt, &stats, &dt_ok, health, sizeof health);
+        sx_odesim_health_check(c, &opt, &stats, health, sizeof health);
         *summary = sx_odesim_summary_json(TOOL, c, topo, &opt, &stats, out, health);
     }
     snprintf(info->settings, sizeof info->settings, "%s dt %g erp %g cfm %g",

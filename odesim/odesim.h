@@ -149,6 +149,9 @@ typedef struct sx_odesim_stats {
     double peak_force;      /* largest |joint force| on the grid, N */
     int peak_force_joint;
     double peak_force_t;
+    double peak_force_interp; /* the error of reading peak_force by linear interpolation
+                                 between two steps: f (1 - f)/2 times the steps' second
+                                 difference (0 on a step), N; odesim/README.md */
     long messages;          /* ODE messages (warnings) received */
     char last_message[256]; /* the last one, "" if none */
 } sx_odesim_stats;
@@ -189,12 +192,50 @@ typedef enum sx_odesim_health {
 } sx_odesim_health;
 
 /* Judge a finished run. msg gets the figures against their levels (one line, no
- * "warning:" prefix, "" when OK); *dt_ok a step that should bring both figures below
- * their warning levels, from an order-1.5 scaling (dt * (level / figure)^(2/3), 0.8
- * margin, snapped to the step rule above; order 2 proved too hopeful far out). */
+ * "warning:" prefix, "" when OK). The step to use instead: sx_odesim_suggest_dt. */
 sx_odesim_health sx_odesim_health_check(const sx_case *c, const sx_odesim_options *opt,
-                                        const sx_odesim_stats *s, double *dt_ok, char *msg,
-                                        size_t msglen);
+                                        const sx_odesim_stats *s, char *msg, size_t msglen);
+
+/* The peak-force error of a run, estimated from a second run at the next step >= 2 dt
+ * that the step rule takes (r = coarse_dt / dt, 2 unless the rule forbids it): each
+ * run's peak read on the quadratic through the three steps around it (Q = peak_force -
+ * peak_force_interp), then Richardson for order 2, P_ex = Q + (Q - Q_coarse)/(r^2 - 1),
+ * and error = peak_force - P_ex (odesim/README.md "Peak-force error": within a factor
+ * 1.5 of the true error on the paper case from dt 1e-4 to 5e-3). Above
+ * SX_ODESIM_FORCE_ERROR_WARN of the peak `ode` warns. */
+#define SX_ODESIM_FORCE_ERROR_WARN 1e-2
+typedef struct sx_odesim_force_error {
+    int estimated;            /* 1: the figures hold; 0: see note */
+    double dt, coarse_dt;     /* the two runs' steps, s */
+    double peak_force;        /* this run's, N */
+    double coarse_peak_force; /* the coarse run's, N */
+    double peak_extrapolated; /* P_ex, N */
+    double error;             /* peak_force - P_ex, N */
+    double rel_error;         /* |error| / max(|P_ex|, peak_force) */
+    int reliable;             /* both runs below the health warning levels (else the two
+                                 are too far from the asymptotic range to trust it) */
+    char note[256];           /* why not estimated ("" when estimated) */
+} sx_odesim_force_error;
+
+/* Estimate run s's (made with opt) peak-force error: one more run at coarse_dt (its
+ * progress callback off). SX_OK with fe->estimated = 0 and fe->note when the coarse run
+ * fails; SX_ERR_INTERRUPTED / SX_ERR_NOMEM passed on. */
+sx_status sx_odesim_force_error_estimate(const sx_case *c, const sx_topology *topo,
+                                         const sx_odesim_options *opt,
+                                         const sx_odesim_stats *s, sx_odesim_force_error *fe,
+                                         char *err, size_t errlen);
+
+/* A step to use instead of opt->dt: the largest rung h 2^k (h the sample interval) below
+ * opt->dt whose run is healthy and whose peak-force estimate (against the rung above it)
+ * is under 1 %, found by running the rungs downwards (their cost is at most twice the
+ * run at the answer's step); *at_ok its estimate. *dt_ok = NaN when no rung down to
+ * opt->dt / 65536 qualifies. Each rung's verdict depends on that rung alone, so the
+ * suggestion is monotonic (non-decreasing) in opt->dt. s is the run at opt->dt (reused
+ * when it is the rung above). */
+sx_status sx_odesim_suggest_dt(const sx_case *c, const sx_topology *topo,
+                               const sx_odesim_options *opt, const sx_odesim_stats *s,
+                               double *dt_ok, sx_odesim_force_error *at_ok, char *err,
+                               size_t errlen);
 
 /* summary.json of a run (odesim/summary.c), the one builder of every command: tool,
  * model, case (without the analytic solver's integrator settings), settings, stop (with
@@ -206,5 +247,11 @@ struct cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c,
                                      const sx_topology *topo, const sx_odesim_options *opt,
                                      const sx_odesim_stats *s, const sx_result *r,
                                      const char *warning);
+
+/* summary.json's "force_error" object (estimated, method, dt, coarse_dt, peak_force,
+ * coarse_peak_force, peak_extrapolated, error, rel_error, warn_above, or note) and, when
+ * dt_ok is finite, "suggested_dt" {dt, rel_error, coarse_dt}; added to summary. */
+void sx_odesim_summary_force_error(struct cJSON *summary, const sx_odesim_force_error *fe,
+                                   double dt_ok, const sx_odesim_force_error *at_ok);
 
 #endif /* SX_ODESIM_H */

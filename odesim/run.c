@@ -44,6 +44,8 @@ typedef struct run_state {
     const sx_topology *topo;
     sx_odesim_world *w;
     double dt;
+    double peak_seen;   /* the largest |joint force| emitted so far, N */
+    double peak_interp; /* its linear interpolation's error, N (peak_force_interp) */
     int bodies;
     size_t row_len, hinge_off, force_off;
     sx_odesim_body_state *before, *after;
@@ -364,9 +366,35 @@ static sx_status advance(run_state *rs, char *err, size_t errlen)
     return SX_OK;
 }
 
-/* Emit a grid row at time t, interpolated between step rows A (t_A) and B (t_B). */
-static sx_status emit(run_state *rs, sx_result *out, const double *a, const double *b, double t,
-                      double *scratch)
+/* The row's largest |joint force| so far: its value and the error of reading it by
+ * linear interpolation between steps A and B at fraction f, f (1 - f)/2 |F''| dt^2 with
+ * dt^2 F'' the second difference of the steps PREV, A, B (PREV NULL: none; odesim/README.md
+ * "Peak-force error"). */
+static void track_peak(run_state *rs, const double *prev, const double *a, const double *b,
+                       double f, const double *row)
+{
+    for (int j = 0; j < rs->topo->joint_count; j++) {
+        const double *v = row + rs->force_off + 2 * (size_t)j;
+        const double mag = hypot(v[0], v[1]);
+        if (!(mag > rs->peak_seen)) {
+            continue;
+        }
+        rs->peak_seen = mag;
+        rs->peak_interp = 0.0;
+        if (prev != NULL && f > 0.0 && f < 1.0) {
+            const size_t o = rs->force_off + 2 * (size_t)j;
+            const double w = 0.5 * f * (1.0 - f);
+            const double qx = v[0] - w * (b[o] - 2.0 * a[o] + prev[o]);
+            const double qy = v[1] - w * (b[o + 1] - 2.0 * a[o + 1] + prev[o + 1]);
+            rs->peak_interp = mag - hypot(qx, qy); /* linear minus quadratic reading */
+        }
+    }
+}
+
+/* Emit a grid row at time t, interpolated between step rows A (t_A) and B (t_B); PREV the
+ * step before A (or NULL), for the peak's interpolation error. */
+static sx_status emit(run_state *rs, sx_result *out, const double *prev, const double *a,
+                      const double *b, double t, double *scratch)
 {
     const double span = b[ROW_T] - a[ROW_T];
     double f = span > 0.0 ? (t - a[ROW_T]) / span : 0.0;
@@ -378,6 +406,7 @@ static sx_status emit(run_state *rs, sx_result *out, const double *a, const doub
     for (size_t i = 0; i < rs->row_len; i++) {
         scratch[i] = a[i] + f * (b[i] - a[i]);
     }
+    track_peak(rs, prev, a, b, f, scratch);
     const sx_row_values v = {.t = t,
                              .theta = scratch[ROW_THETA],
                              .omega = scratch[ROW_OMEGA],
@@ -475,6 +504,7 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
     for (long n = 0;; n++) {
         const double *a = rs.rows[n % RING];
         const double *b = rs.rows[(n + 1) % RING];
+        const double *prev = n >= 1 ? rs.rows[(n - 1) % RING] : NULL;
         double t_stop = INFINITY;
         int by_theta = 0;
         if (!motion && sgn0 * (b[ROW_THETA] - c->theta_stop) <= 0.0) {
@@ -492,7 +522,7 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
             if (!(tk < limit)) {
                 break;
             }
-            st = emit(&rs, out, a, b, tk, scratch);
+            st = emit(&rs, out, prev, a, b, tk, scratch);
             if (st != SX_OK) {
                 snprintf(err, errlen, "ode: out of memory");
                 goto done;
@@ -500,7 +530,7 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
             next_sample++;
         }
         if (isfinite(t_stop)) {
-            st = emit(&rs, out, a, b, t_stop, scratch);
+            st = emit(&rs, out, prev, a, b, t_stop, scratch);
             if (st != SX_OK) {
                 snprintf(err, errlen, "ode: out of memory");
                 goto done;
@@ -534,6 +564,7 @@ sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odes
     if (sx_result_peak_force(out, topo, &stats->peak_force_joint, &peak_row, &stats->peak_force)) {
         stats->peak_force_t = out->t[peak_row];
     }
+    stats->peak_force_interp = rs.peak_interp;
     stats->energy_residual =
         rs.max_res / fmax(fmax(fmax(rs.max_work, rs.max_kin), sx_case_load_scale(c)), 1e-300);
     stats->max_kinetic = rs.max_kin;

@@ -3,6 +3,7 @@
 #include "odesim.h"
 
 #include <cjson/cJSON.h>
+#include <math.h>
 #include <stdio.h>
 
 cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topology *topo,
@@ -68,4 +69,33 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
         cJSON_AddItemToArray(warnings, cJSON_CreateString(warning));
     }
     return o;
+}
+
+void sx_odesim_summary_force_error(cJSON *summary, const sx_odesim_force_error *fe, double dt_ok,
+                                   const sx_odesim_force_error *at_ok)
+{
+    cJSON *o = cJSON_AddObjectToObject(summary, "force_error");
+    cJSON_AddBoolToObject(o, "estimated", fe->estimated);
+    cJSON_AddStringToObject(o, "method",
+                            "peak force of this run and of one at coarse_dt, each read on the "
+                            "quadratic through the steps around it, Richardson for order 2");
+    cJSON_AddNumberToObject(o, "dt", fe->dt);
+    cJSON_AddNumberToObject(o, "coarse_dt", fe->coarse_dt);
+    if (fe->estimated) {
+        cJSON_AddNumberToObject(o, "peak_force", fe->peak_force);
+        cJSON_AddNumberToObject(o, "coarse_peak_force", fe->coarse_peak_force);
+        cJSON_AddNumberToObject(o, "peak_extrapolated", fe->peak_extrapolated);
+        cJSON_AddNumberToObject(o, "error", fe->error);
+        cJSON_AddNumberToObject(o, "rel_error", fe->rel_error);
+        cJSON_AddBoolToObject(o, "reliable", fe->reliable);
+    } else {
+        cJSON_AddStringToObject(o, "note", fe->note);
+    }
+    cJSON_AddNumberToObject(o, "warn_above", SX_ODESIM_FORCE_ERROR_WARN);
+    if (isfinite(dt_ok)) {
+        cJSON *g = cJSON_AddObjectToObject(summary, "suggested_dt");
+        cJSON_AddNumberToObject(g, "dt", dt_ok);
+        cJSON_AddNumberToObject(g, "rel_error", at_ok->rel_error);
+        cJSON_AddNumberToObject(g, "coarse_dt", at_ok->coarse_dt);
+    }
 }

@@ -18,6 +18,9 @@ sx_add_test(test_eom)
 sx_add_test(test_forces newton_euler.c)
 sx_add_test(test_run newton_euler.c)
 sx_add_test(test_drive newton_euler.c)
+# the ODE run's peak-force error estimate and dt advice against the analytic peak
+sx_add_test(test_odesim_advice)
+target_link_libraries(test_odesim_advice PRIVATE sx_odesim)
 
 # The command line: exit statuses, messages, atomic outputs.
 add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh

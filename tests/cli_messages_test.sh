@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # cli_messages_test.sh BIN DATA_DIR -- the one-line messages of every command: an unknown
 # option or a missing value is one line naming the command and pointing to its --help
-# (exit 2, not the whole help), and an engine's refusal is prefixed by its name once.
+# (exit 2, not the whole help), an engine's refusal is prefixed by its name once, and
+# ode's peak-force warning and --dt advice.
 set -u
 bin=$1
 data=$2
@@ -38,5 +39,24 @@ expect "mujoco refuses motion mode" 2 \
 expect "compare --engines mujoco refuses motion mode" 2 \
     "scissor-xval: compare $data/cases/paper-smooth.ini: mujoco: [drive] mode = motion is not supported by this engine" \
     "$bin" compare "$data/cases/paper-smooth.ini" --engines mujoco -q -o "$tmp/cmp"
+# ode's advice: the same --dt from every coarse run (0.5 s suggested 0.005 s and 0.3 s
+# 0.001 s before), and a run whose estimated peak-force error is above 1 % says so
+suggestion() { # DT -> the suggested --dt of `ode --dt DT`
+    "$bin" ode "$data/cases/paper.ini" --no-write -q --dt "$1" 2>&1 |
+        sed -n 's/.*--dt \([0-9.e-]*\) should do.*/\1/p' | head -1
+}
+for dt in 0.5 0.3 0.1 0.01 0.005; do
+    got=$(suggestion $dt)
+    [ "$got" = 0.002 ] || { echo "FAIL ode --dt $dt suggests '$got', expected 0.002"; fail=1; }
+done
+"$bin" ode "$data/cases/paper.ini" -o "$tmp/o5" -q --dt 0.005 2>"$tmp/err"
+grep -q "warning: ode .*: estimated peak-force error 7.1 % of the peak (9458.22 N" "$tmp/err" ||
+    { echo "FAIL ode --dt 0.005: no peak-force warning:"; cat "$tmp/err"; fail=1; }
+grep -q '"rel_error":[[:space:]]*0.071' "$tmp/o5/summary.json" &&
+    grep -q '"estimated peak-force error 7.1 %' "$tmp/o5/summary.json" ||
+    { echo "FAIL ode --dt 0.005: summary.json lacks the estimate"; fail=1; }
+"$bin" ode "$data/cases/paper.ini" --no-write --dt 0.001 >"$tmp/out" 2>"$tmp/err"
+[ ! -s "$tmp/err" ] && grep -q "peak-force error: estimated 0.24 %" "$tmp/out" ||
+    { echo "FAIL ode --dt 0.001: expected no warning and the estimate on stdout"; fail=1; }
 [ $fail = 0 ] && echo "cli_messages: all passed"
 exit $fail

@@ -25,7 +25,7 @@ grep -q '"warnings":[[:space:]]*\[[[:space:]]*"dt 0.05 s is too coarse' "$tmp/c/
 # and the suggested dt does do: one run at it, clean (no warning, empty warnings list)
 for dt in 0.5 0.05; do
     check hopeless-$dt 1 "$exe" ode "$data/cases/paper.ini" -o "$tmp/h$dt" --dt $dt
-    grep -q "dt $dt s is too coarse for this case: joint separation .* (.* of the pole length; limit 0.01), energy residual .* (limit 0.05); --dt .* should do; nothing written" "$tmp/err" ||
+    grep -q "dt $dt s is too coarse for this case: joint separation .* (.* of the pole length; limit 0.01), energy residual .* (limit 0.05); --dt .* should do (its estimated peak-force error .* %, from runs at .*); nothing written" "$tmp/err" ||
         { echo "FAIL hopeless-$dt: message"; cat "$tmp/err"; fail=1; }
     [ ! -e "$tmp/h$dt" ] || { echo "FAIL hopeless-$dt: files written"; fail=1; }
     ok_dt=$(sed -n 's/.*--dt \([0-9.e-]*\) should do.*/\1/p' "$tmp/err")
