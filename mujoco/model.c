@@ -110,8 +110,10 @@ char *sx_mujoco_mjcf(const sx_case *c, const sx_mujoco_options *opt)
     char soft[160] = "";
     if (tuned) {
         const double s = SX_MUJOCO_SOLIMP;
-        snprintf(soft, sizeof soft, " solref=\"%.17g %g\" solimp=\"%g %g 0.001 0.5 2\"",
-                 SX_MUJOCO_TIMECONST_PER_DT * opt->dt, SX_MUJOCO_DAMPRATIO, s, s);
+        const double tc = opt->timeconst > 0.0 ? opt->timeconst
+                                                : SX_MUJOCO_TIMECONST_PER_DT * opt->dt;
+        snprintf(soft, sizeof soft, " solref=\"%.17g %g\" solimp=\"%g %g 0.001 0.5 2\"", tc,
+                 SX_MUJOCO_DAMPRATIO, s, s);
     }
     for (int t = 1; t < c->units; t++) { /* i_t2: a_t's end on b_(t+1)'s start */
         sx_text_printf(&x, "<connect name=\"top_%d\" body1=\"a_%d\" body2=\"b_%d\" anchor=\"%.17g 0 0\"%s/>\n",

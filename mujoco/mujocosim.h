@@ -62,6 +62,9 @@ typedef struct sx_mujoco_options {
     double dt;                       /* fixed step, s (default 2.5e-4) */
     sx_mujoco_integrator integrator; /* default rk4 */
     sx_mujoco_settings settings;     /* default tuned */
+    double timeconst; /* tuned solref time constant, s; 0 (default): TIMECONST_PER_DT * dt.
+                         Held fixed over a ladder, it shows what limits RK4 (the
+                         compliance, not the integrator; mujoco/README.md) */
     /* Called about every 0.25 s of wall time with the time reached and the steps taken;
      * NULL (default): none. */
     void (*progress)(void *ctx, double t, long steps);

@@ -69,6 +69,11 @@ sx_status sx_mujoco_options_validate(const sx_mujoco_options *opt, char *err, si
         snprintf(err, errlen, "mujoco: integrator: expected rk4, euler or implicit");
         return SX_ERR_INPUT;
     }
+    if (!(opt->timeconst >= 0.0) || !isfinite(opt->timeconst)) {
+        snprintf(err, errlen, "mujoco: timeconst: expected 0 (2 dt) or a time > 0 s, got %g",
+                 opt->timeconst);
+        return SX_ERR_INPUT;
+    }
     if ((unsigned)opt->settings > SX_MUJOCO_DEFAULTS) {
         snprintf(err, errlen, "mujoco: settings: expected tuned or defaults");
         return SX_ERR_INPUT;

@@ -110,8 +110,53 @@ static void test_defaults_wrong(void)
     sx_topology_destroy(topo);
 }
 
+/* What limits tuned RK4 (mujoco/README.md "What limits RK4"): with solref's time
+ * constant at its default 2 dt the theta error falls as dt^2 (order ~2, not RK4's 4:
+ * measured 6.3e-9, 1.6e-9 rad at dt 1e-3, 5e-4); with the time constant held at 2e-3 s
+ * it does not move with dt (6.3e-9, 6.2e-9): the error is the constraints' compliance
+ * (~tc^2), not the integrator's truncation. */
+static void test_rk4_limit(void)
+{
+    sx_case c;
+    sx_test_load_case("paper.ini", &c);
+    sx_topology *topo = sx_topology_create(c.units);
+    sx_result *ref = run_analytic(&c, topo);
+    double theta[2][2], force[2][2];
+    const double dts[2] = {1e-3, 5e-4};
+    for (int held = 0; held < 2; held++) {
+        for (int k = 0; k < 2; k++) {
+            sx_mujoco_options o = sx_mujoco_default_options();
+            o.dt = dts[k];
+            o.timeconst = held ? 2e-3 : 0.0;
+            sx_mujoco_stats s;
+            sx_result *r = run_mujoco(&c, topo, &o, &s);
+            const run_errors e = errors_against(ref, r, topo);
+            theta[held][k] = e.theta;
+            force[held][k] = e.force;
+            sx_result_destroy(r);
+        }
+    }
+    const double order = log2(theta[0][0] / theta[0][1]);
+    const double order_f = log2(force[0][0] / force[0][1]);
+    printf("rk4, tc = 2 dt: theta %.3g, %.3g rad (order %.2f), forces %.3g, %.3g (order "
+           "%.2f); tc = 2e-3 s: theta %.3g, %.3g, forces %.3g, %.3g\n",
+           theta[0][0], theta[0][1], order, force[0][0], force[0][1], order_f, theta[1][0],
+           theta[1][1], force[1][0], force[1][1]);
+    sx_test_true(order > 1.6 && order < 2.6, "tuned rk4: theta order %.2f is ~2, not 4", order);
+    sx_test_true(fabs(theta[1][1] / theta[1][0] - 1.0) < 0.05 &&
+                     fabs(force[1][1] / force[1][0] - 1.0) < 0.05,
+                 "time constant held: the error does not fall with dt (theta %.3g -> %.3g, "
+                 "forces %.3g -> %.3g)",
+                 theta[1][0], theta[1][1], force[1][0], force[1][1]);
+    sx_test_true(fabs(theta[1][0] / theta[0][0] - 1.0) < 0.05,
+                 "at dt 1e-3 the held 2e-3 s is the default 2 dt: the same run");
+    sx_result_destroy(ref);
+    sx_topology_destroy(topo);
+}
+
 int main(void)
 {
+    test_rk4_limit();
     sx_case c;
     sx_test_load_case("paper.ini", &c);
     check_case(&c, "paper", PAPER_THETA, PAPER_FORCE, PAPER_FORCE_OWN, PAPER_KINEMATICS,
