@@ -248,9 +248,11 @@ struct cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c,
                                      const sx_odesim_stats *s, const sx_result *r,
                                      const char *warning);
 
-/* summary.json's "force_error" object (estimated, method, dt, coarse_dt, peak_force,
- * coarse_peak_force, peak_extrapolated, error, rel_error, warn_above, or note) and, when
- * dt_ok is finite, "suggested_dt" {dt, rel_error, coarse_dt}; added to summary. */
+/* summary.json's "force_error" object, replacing the builder's "not estimated" one: the
+ * same keys in every ODE summary (estimated, method, dt, coarse_dt, peak_force,
+ * coarse_peak_force, peak_extrapolated, error, rel_error, reliable, warn_above, note,
+ * suggested_dt, suggested_dt_rel_error; null where not estimated or none suggested,
+ * dt_ok NaN). */
 void sx_odesim_summary_force_error(struct cJSON *summary, const sx_odesim_force_error *fe,
                                    double dt_ok, const sx_odesim_force_error *at_ok);
 

@@ -6,6 +6,9 @@
 #include <math.h>
 #include <stdio.h>
 
+static void add_force_error(cJSON *summary, const sx_odesim_force_error *fe, double dt_ok,
+                            const sx_odesim_force_error *at_ok);
+
 cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topology *topo,
                               const sx_odesim_options *opt, const sx_odesim_stats *s,
                               const sx_result *r, const char *warning)
@@ -62,6 +65,10 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
     cJSON_AddNumberToObject(h, "ode_messages", (double)s->messages);
     cJSON_AddStringToObject(h, "ode_last_message", s->last_message);
     sx_summary_force_peaks(o, r, topo, s->peak_force_joint, s->peak_force, s->peak_force_t);
+    /* not estimated until the caller adds the estimate (sx_odesim_summary_force_error) */
+    sx_odesim_force_error none = {.dt = opt->dt, .coarse_dt = NAN};
+    snprintf(none.note, sizeof none.note, "not estimated (no second run at 2 dt)");
+    add_force_error(o, &none, NAN, &none);
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->wall_seconds);
     cJSON *warnings = sx_summary_warnings(o, c);
@@ -71,31 +78,53 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
     return o;
 }
 
-void sx_odesim_summary_force_error(cJSON *summary, const sx_odesim_force_error *fe, double dt_ok,
-                                   const sx_odesim_force_error *at_ok)
+/* summary.json's "force_error", the same keys whether estimated or not (null where not). */
+static void add_force_error(cJSON *summary, const sx_odesim_force_error *fe, double dt_ok,
+                            const sx_odesim_force_error *at_ok)
 {
+    cJSON_DeleteItemFromObject(summary, "force_error");
     cJSON *o = cJSON_AddObjectToObject(summary, "force_error");
-    cJSON_AddBoolToObject(o, "estimated", fe->estimated);
+    const int e = fe->estimated;
+    cJSON_AddBoolToObject(o, "estimated", e);
     cJSON_AddStringToObject(o, "method",
                             "peak force of this run and of one at coarse_dt, each read on the "
                             "quadratic through the steps around it, Richardson for order 2");
     cJSON_AddNumberToObject(o, "dt", fe->dt);
-    cJSON_AddNumberToObject(o, "coarse_dt", fe->coarse_dt);
-    if (fe->estimated) {
-        cJSON_AddNumberToObject(o, "peak_force", fe->peak_force);
-        cJSON_AddNumberToObject(o, "coarse_peak_force", fe->coarse_peak_force);
-        cJSON_AddNumberToObject(o, "peak_extrapolated", fe->peak_extrapolated);
-        cJSON_AddNumberToObject(o, "error", fe->error);
-        cJSON_AddNumberToObject(o, "rel_error", fe->rel_error);
+    if (isfinite(fe->coarse_dt)) {
+        cJSON_AddNumberToObject(o, "coarse_dt", fe->coarse_dt);
+    } else {
+        cJSON_AddNullToObject(o, "coarse_dt");
+    }
+    const char *names[] = {"peak_force", "coarse_peak_force", "peak_extrapolated", "error",
+                           "rel_error"};
+    const double values[] = {fe->peak_force, fe->coarse_peak_force, fe->peak_extrapolated,
+                             fe->error, fe->rel_error};
+    for (int k = 0; k < 5; k++) {
+        if (e) {
+            cJSON_AddNumberToObject(o, names[k], values[k]);
+        } else {
+            cJSON_AddNullToObject(o, names[k]);
+        }
+    }
+    if (e) {
         cJSON_AddBoolToObject(o, "reliable", fe->reliable);
     } else {
-        cJSON_AddStringToObject(o, "note", fe->note);
+        cJSON_AddNullToObject(o, "reliable");
     }
     cJSON_AddNumberToObject(o, "warn_above", SX_ODESIM_FORCE_ERROR_WARN);
+    cJSON_AddStringToObject(o, "note", fe->note);
+    /* the step a warned run suggests, and its own estimate (null: none suggested) */
     if (isfinite(dt_ok)) {
-        cJSON *g = cJSON_AddObjectToObject(summary, "suggested_dt");
-        cJSON_AddNumberToObject(g, "dt", dt_ok);
-        cJSON_AddNumberToObject(g, "rel_error", at_ok->rel_error);
-        cJSON_AddNumberToObject(g, "coarse_dt", at_ok->coarse_dt);
+        cJSON_AddNumberToObject(o, "suggested_dt", dt_ok);
+        cJSON_AddNumberToObject(o, "suggested_dt_rel_error", at_ok->rel_error);
+    } else {
+        cJSON_AddNullToObject(o, "suggested_dt");
+        cJSON_AddNullToObject(o, "suggested_dt_rel_error");
     }
+}
+
+void sx_odesim_summary_force_error(cJSON *summary, const sx_odesim_force_error *fe, double dt_ok,
+                                   const sx_odesim_force_error *at_ok)
+{
+    add_force_error(summary, fe, dt_ok, at_ok);
 }
