@@ -30,7 +30,8 @@ static void show_progress(void *ctx, double t, long steps)
 static void ode_usage(FILE *out)
 {
     fputs("usage: scissor-xval ode CASE [-o DIR] [--dt DT] [--stepper world|quick]\n"
-          "                         [--erp E] [--cfm C] [--allow-coarse] [--no-write] [-q]\n\n"
+          "                         [--erp E] [--cfm C] [--allow-coarse] [--no-estimate]\n"
+          "                         [--no-write] [-q]\n\n"
           "Simulate the case with the Open Dynamics Engine multibody model (every pole a\n"
           "rigid body, every hinge an ODE joint) and write trajectory.csv, hinges.csv,\n"
           "forces.csv and summary.json into DIR (default out/ode).\n\n"

@@ -1,6 +1,8 @@
 /* test_odesim_advice.c -- the ODE run's peak-force error estimate and the step it
  * suggests, against the true error: the analytic model's peak force (linked here in the
- * test only; odesim never links analytic). Paper case. */
+ * test only; odesim never links analytic). Paper case.
+ * SX_VALGRIND_SKIP: about 1.2e5 ODE steps and the analytic run, too slow for memcheck
+ * (test_odesim.c's short runs cover the run's code paths). */
 #include "analytic.h"
 #include "odesim.h"
 #include "sx_test.h"
