@@ -3,7 +3,8 @@
 # SX_STOP_REASON_LIST), the same on stdout and in summary.json for every model, and in a
 # sweep's results: paper.ini stops at theta_stop, paper-smooth.ini (motion mode) at
 # motion_time, a derived case with motion_time 20 s and t_end 10 s at t_end with a
-# warning on stderr and in summary.json that the profile was cut short (at theta 1.57).
+# warning on stderr and in summary.json that the profile was cut short (at theta 1.57);
+# compare's run directories alike.
 set -u
 bin=$1
 data=$2
@@ -66,5 +67,13 @@ SPEC
 "$bin" sweep "$tmp/sweep.ini" -o "$tmp/sw" -q >/dev/null 2>"$tmp/err" || { bad "sweep failed"; cat "$tmp/err"; }
 reasons=$(grep -o '"stop_reason":"[a-z_]*"' "$tmp/sw/results.jsonl" | cut -d'"' -f4 | tr '\n' ' ')
 [ "$reasons" = "motion_time t_end " ] || bad "sweep stop_reason: '$reasons', expected 'motion_time t_end'"
+# compare's run directories: every model's summary.json names the motion-mode end alike
+"$bin" compare "$tmp/smooth.ini" --engines ode,simbody --dt 2e-3,1e-3 --ladder simbody=1e-6 \
+    --no-plots --no-audit --no-probe -q -o "$tmp/cmp" >/dev/null 2>"$tmp/err" ||
+    { bad "compare failed"; cat "$tmp/err"; }
+for d in analytic ode-dt0.002 ode-dt0.001 simbody-acc1e-06; do
+    got=$(reason_of "$tmp/cmp/$d/summary.json")
+    [ "$got" = motion_time ] || bad "compare $d: summary.json reason '$got', expected motion_time"
+done
 [ $fail = 0 ] && echo "stop_reason: all passed"
 exit $fail
