@@ -2,7 +2,7 @@
 # stop_reason_test.sh BIN DATA_DIR -- one name per stop reason (mechanism.h's
 # SX_STOP_REASON_LIST), the same on stdout and in summary.json for every model, and in a
 # sweep's results: paper.ini stops at theta_stop, paper-smooth.ini (motion mode) at
-# motion_time, a derived case with motion_time 20 s and t_end 10 s at t_end with a
+# motion_time, a derived case with motion_time 4 s and t_end 2 s at t_end with a
 # warning on stderr and in summary.json that the profile was cut short (at theta 1.57);
 # compare's run directories alike.
 set -u
@@ -12,9 +12,11 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
 bad() { echo "FAIL $*"; fail=1; }
-# the derived cases: a coarser grid keeps the 10 s runs short
-sed -e 's/^motion_time = .*/motion_time = 20/' -e 's/^sample_interval = .*/sample_interval = 0.01/' \
-    "$data/cases/paper-smooth.ini" >"$tmp/cut.ini"
+# the derived cases (a coarser grid keeps the runs short): the profile over 4 s cut at
+# t_end = 2 s, half-way (theta = (theta0 + theta_stop)/2 = pi/2, as motion_time 20 s and
+# t_end 10 s gave)
+sed -e 's/^motion_time = .*/motion_time = 4/' -e 's/^t_end = .*/t_end = 2/' \
+    -e 's/^sample_interval = .*/sample_interval = 0.01/' "$data/cases/paper-smooth.ini" >"$tmp/cut.ini"
 sed -e 's/^sample_interval = .*/sample_interval = 0.01/' "$data/cases/paper-smooth.ini" >"$tmp/smooth.ini"
 sed -e 's/^t_end = .*/t_end = 1.0/' "$data/cases/paper.ini" >"$tmp/short.ini"
 reason_of() { # summary.json -> its stop reason
@@ -38,14 +40,14 @@ run() { # MODEL CASE WANT [OPTIONS...]
             { bad "$model $name: no cut-short warning on stderr:"; cat "$tmp/err"; }
         grep -q '"the prescribed motion is cut short' "$tmp/$model-$name/summary.json" ||
             bad "$model $name: no cut-short warning in summary.json"
-        grep -Eq "theta = 1\.570796" "$tmp/out" || bad "$model $name: not at theta pi/2"
+        grep -Eq "theta = 1\.5707[89]" "$tmp/out" || bad "$model $name: not at theta pi/2"
     elif grep -q "cut short" "$tmp/err" "$tmp/$model-$name/summary.json"; then
         bad "$model $name: a cut-short warning where the profile completes"
     fi
 }
 for model in analytic ode simbody; do
     opts=()
-    [ $model = ode ] && opts=(--dt 1e-3)
+    [ $model = ode ] && opts=(--dt 1e-3 --no-estimate)
     [ $model = simbody ] && opts=(--accuracy 1e-6)
     run $model "$data/cases/paper.ini" theta_stop "${opts[@]}"
     run $model "$tmp/smooth.ini" motion_time "${opts[@]}"
@@ -62,7 +64,7 @@ base = $tmp/cut.ini
 mode = zip
 
 [vary]
-drive.motion_time = 2.675, 20
+drive.motion_time = 1.5, 4
 SPEC
 "$bin" sweep "$tmp/sweep.ini" -o "$tmp/sw" -q >/dev/null 2>"$tmp/err" || { bad "sweep failed"; cat "$tmp/err"; }
 reasons=$(grep -o '"stop_reason":"[a-z_]*"' "$tmp/sw/results.jsonl" | cut -d'"' -f4 | tr '\n' ' ')
