@@ -21,8 +21,8 @@ cJSON *sx_analytic_summary_json(const char *tool, const sx_case *c, const sx_top
     cJSON_AddNumberToObject(set, "tolerance", opt->tolerance);
     cJSON_AddNumberToObject(set, "rk4_step", opt->rk4_step);
     cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
-    cJSON *stop = sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop,
-                                  s->omega_stop, s->delta_stop, r->rows);
+    cJSON *stop = sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop, s->omega_stop,
+                                  s->delta_stop, r->rows);
     cJSON_AddNumberToObject(stop, "event_residual", s->event_residual);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
     cJSON_AddNumberToObject(steps, "taken", (double)s->steps);

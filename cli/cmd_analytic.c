@@ -183,8 +183,7 @@ int sx_cmd_analytic(int argc, char **argv)
     }
     if (code == 0 && !quiet) {
         printf("analytic (%s, %s): stopped at %s\n", sx_eom_method_name(opt.method),
-               sx_integrator_name(opt.integrator),
-               sx_stop_reason_name(stats.stop_reason));
+               sx_integrator_name(opt.integrator), sx_stop_reason_name(stats.stop_reason));
         printf("  t_stop = %.12g s, theta = %.12g rad, omega = %.12g rad/s\n", stats.t_stop,
                stats.theta_stop, stats.omega_stop + 0.0); /* + 0.0: no "-0" at rest */
         if (res->rows > 0) { /* the drive's range and what the base feels */

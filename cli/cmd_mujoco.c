@@ -126,8 +126,8 @@ int sx_cmd_mujoco(int argc, char **argv)
         sx_mujoco_settings_line(&opt, line, sizeof line);
         printf("mujoco %s: %s, %s\n", case_path, stats.version, line);
         printf("  stop: %s at t = %.9g s, theta = %.9g rad, omega = %.9g rad/s\n",
-               sx_stop_reason_name(stats.stop_reason), stats.t_stop,
-               stats.theta_stop, stats.omega_stop);
+               sx_stop_reason_name(stats.stop_reason), stats.t_stop, stats.theta_stop,
+               stats.omega_stop);
         printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.peak_force,
                topo->joints[stats.peak_force_joint].name, stats.peak_force_t);
         printf("  checks: constraint violation %.3g m (%s), energy residual %.3g, K0 residual "

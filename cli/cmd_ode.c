@@ -78,7 +78,8 @@ static int parse_nonnegative(const char *option, const char *text, double *out)
 
 int sx_cmd_ode(int argc, char **argv)
 {
-    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_STEPPER, OPT_ERP, OPT_CFM, OPT_ALLOW_COARSE, OPT_NO_ESTIMATE };
+    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_STEPPER, OPT_ERP, OPT_CFM, OPT_ALLOW_COARSE };
+    enum { OPT_NO_ESTIMATE = OPT_ALLOW_COARSE + 1 };
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
         SX_CLI_NO_WRITE_LONGOPT,
@@ -215,7 +216,7 @@ int sx_cmd_ode(int argc, char **argv)
                  "extrapolated from this run and one at dt %g s; above %g %%%s)%s",
                  100.0 * fe.rel_error, fe.peak_force, fe.peak_extrapolated, fe.coarse_dt,
                  100.0 * SX_ODESIM_FORCE_ERROR_WARN,
-                 fe.reliable ? "" : "; indicative only: a run of the two is past the health warning levels",
+                 fe.reliable ? "" : "; indicative only: a run is past the health warning levels",
                  verdict == SX_ODESIM_HEALTH_OK ? advice : "");
     } else if (!fe.estimated && verdict != SX_ODESIM_HEALTH_HOPELESS && estimate) {
         snprintf(force_line, sizeof force_line, "peak-force error %s", fe.note);

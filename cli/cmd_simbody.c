@@ -107,8 +107,8 @@ int sx_cmd_simbody(int argc, char **argv)
         printf("simbody %s: %s, %s accuracy %g\n", case_path, stats.version,
                opt.integrator == SX_SIMBODY_CPODES ? "CPodes" : "RK-Merson", opt.accuracy);
         printf("  stop: %s at t = %.12g s, theta = %.12g rad, omega = %.9g rad/s\n",
-               sx_stop_reason_name(stats.stop_reason),
-               stats.t_stop, stats.theta_stop, stats.omega_stop);
+               sx_stop_reason_name(stats.stop_reason), stats.t_stop, stats.theta_stop,
+               stats.omega_stop);
         printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.peak_force,
                topo->joints[stats.peak_force_joint].name, stats.peak_force_t);
         printf("  checks: constraint violation %.3g m, energy residual %.3g\n",

@@ -57,11 +57,11 @@ int sx_cli_next_option(int argc, char **argv, const char *shortopts,
             snprintf(shown, sizeof shown, "-%c", optopt > ' ' && optopt < 127 ? optopt : '?');
             arg = shown;
         }
-        const char *what = ch == ':' ? "missing value for option"
+        const char *what = ch == ':'                     ? "missing value for option"
                            : optopt != 0 && arg != shown ? "no value expected for option"
                                                          : "unknown option";
-        fprintf(stderr, "scissor-xval %s: %s '%s'; see 'scissor-xval %s --help'\n", argv[0],
-                what, arg, argv[0]);
+        fprintf(stderr, "scissor-xval %s: %s '%s'; see 'scissor-xval %s --help'\n", argv[0], what,
+                arg, argv[0]);
         exit(2);
     }
     return ch;

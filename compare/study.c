@@ -895,8 +895,8 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         }
         /* the engine's own messages may already start with "NAME: " (mujoco's do) */
         const size_t name_len = strlen(p->engine->name);
-        const char *prefix = refused != NULL && strncmp(refused->msg, p->engine->name,
-                                                        name_len) == 0 &&
+        const char *prefix = refused != NULL &&
+                                     strncmp(refused->msg, p->engine->name, name_len) == 0 &&
                                      refused->msg[name_len] == ':'
                                  ? ""
                                  : p->engine->name;

@@ -45,7 +45,7 @@ sx_stop_reason sx_stop_reason_of(const sx_case *c, int by_theta, double t_stop)
         return SX_STOP_THETA;
     }
     return c->drive_mode == SX_DRIVE_MOTION && t_stop == c->motion_time ? SX_STOP_MOTION_TIME
-                                                                       : SX_STOP_T_END;
+                                                                        : SX_STOP_T_END;
 }
 
 int sx_motion_cut_short(const sx_case *c, char *msg, size_t msglen)

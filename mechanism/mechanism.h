@@ -243,12 +243,13 @@ const char *sx_motion_profile_name(sx_motion_profile p);
 /* Why a run stopped: the one table of the reasons and their names, used by every model
  * (stats.stop_reason) and wherever a reason is shown: stdout, summary.json "stop"
  * "reason", sweep results, compare's run directories. */
-#define SX_STOP_REASON_LIST(X)                                                         \
-    X(SX_STOP_THETA, "theta_stop")        /* theta crossed [run] theta_stop */         \
-    X(SX_STOP_T_END, "t_end")             /* [run] t_end reached (in motion mode:      \
-                                             before T, the profile cut short) */       \
-    X(SX_STOP_MOTION_TIME, "motion_time") /* motion mode: the profile completed at T  \
-                                             ([drive] motion_time; theta = theta_stop) */
+/* theta_stop: theta crossed [run] theta_stop; t_end: [run] t_end reached (in motion mode
+ * before T: the profile cut short); motion_time: motion mode, the profile completed at T =
+ * [drive] motion_time (theta = theta_stop there). */
+#define SX_STOP_REASON_LIST(X)                                                             \
+    X(SX_STOP_THETA, "theta_stop")                                                         \
+    X(SX_STOP_T_END, "t_end")                                                              \
+    X(SX_STOP_MOTION_TIME, "motion_time")
 typedef enum sx_stop_reason {
 #define SX_STOP_REASON_ENUM(name, text) name,
     SX_STOP_REASON_LIST(SX_STOP_REASON_ENUM)
@@ -498,8 +499,8 @@ struct cJSON *sx_summary_drive_peaks(struct cJSON *summary, const sx_result *r);
 /* summary.json's "stop" object, added to summary and returned: reason
  * (sx_stop_reason_name), t (s), theta (rad), omega (rad/s), delta (rad/s^2), row (the
  * stop row's index: the last of `rows` data rows). */
-struct cJSON *sx_summary_stop(struct cJSON *summary, sx_stop_reason reason, double t,
-                              double theta, double omega, double delta, size_t rows);
+struct cJSON *sx_summary_stop(struct cJSON *summary, sx_stop_reason reason, double t, double theta,
+                              double omega, double delta, size_t rows);
 
 /* summary.json's "warnings" array, added to summary and returned (the model appends its
  * own): the case's own warnings first (a motion profile cut short, sx_motion_cut_short). */

@@ -70,8 +70,8 @@ cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo)
     return list;
 }
 
-cJSON *sx_summary_stop(cJSON *summary, sx_stop_reason reason, double t, double theta,
-                       double omega, double delta, size_t rows)
+cJSON *sx_summary_stop(cJSON *summary, sx_stop_reason reason, double t, double theta, double omega,
+                       double delta, size_t rows)
 {
     cJSON *stop = cJSON_AddObjectToObject(summary, "stop");
     cJSON_AddStringToObject(stop, "reason", sx_stop_reason_name(reason));

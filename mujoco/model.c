@@ -110,8 +110,8 @@ char *sx_mujoco_mjcf(const sx_case *c, const sx_mujoco_options *opt)
     char soft[160] = "";
     if (tuned) {
         const double s = SX_MUJOCO_SOLIMP;
-        const double tc = opt->timeconst > 0.0 ? opt->timeconst
-                                                : SX_MUJOCO_TIMECONST_PER_DT * opt->dt;
+        const double tc =
+            opt->timeconst > 0.0 ? opt->timeconst : SX_MUJOCO_TIMECONST_PER_DT * opt->dt;
         snprintf(soft, sizeof soft, " solref=\"%.17g %g\" solimp=\"%g %g 0.001 0.5 2\"", tc,
                  SX_MUJOCO_DAMPRATIO, s, s);
     }

@@ -100,7 +100,7 @@ const char *sx_mujoco_engine_version(void);
 
 /* Figures of a run, for summary.json and the tests. */
 typedef struct sx_mujoco_stats {
-    sx_stop_reason stop_reason; /* mechanism.h's table */
+    sx_stop_reason stop_reason;                        /* mechanism.h's table */
     double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
     long steps;                /* integrator steps taken on the grid */
     long stop_steps;           /* steps from the saved state that located the stop row */

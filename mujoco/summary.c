@@ -61,8 +61,8 @@ cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topol
                             "mj_forward at each step instant t_n; linear interpolation onto the "
                             "grid; the stop row one step from the state before the crossing, refined "
                             "to theta_stop");
-    sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop,
-                    s->omega_stop, s->delta_stop, r->rows);
+    sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop, s->omega_stop, s->delta_stop,
+                    r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
     cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
     cJSON_AddNumberToObject(steps, "rows", (double)r->rows);

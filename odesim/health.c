@@ -7,7 +7,6 @@
 #include <stdio.h>
 #include <string.h>
 
-
 sx_status sx_odesim_dt_check(const sx_case *c, double dt, char *err, size_t errlen)
 {
     return sx_fixed_step_check(c, dt, SX_ODESIM_MAX_STEPS, err, errlen);
@@ -93,9 +92,8 @@ static void estimate_from(double dt, const sx_odesim_stats *fine, double dt2,
 }
 
 sx_status sx_odesim_force_error_estimate(const sx_case *c, const sx_topology *topo,
-                                         const sx_odesim_options *opt,
-                                         const sx_odesim_stats *s, sx_odesim_force_error *fe,
-                                         char *err, size_t errlen)
+                                         const sx_odesim_options *opt, const sx_odesim_stats *s,
+                                         sx_odesim_force_error *fe, char *err, size_t errlen)
 {
     memset(fe, 0, sizeof *fe);
     fe->dt = opt->dt;
@@ -144,8 +142,8 @@ sx_status sx_odesim_suggest_dt(const sx_case *c, const sx_topology *topo,
     if (fabs(2.0 * rung - opt->dt) <= 1e-12 * opt->dt) {
         above = *s; /* the run itself is the rung above */
         have_above = 1;
-    } else if ((st = run_at(c, topo, opt, 2.0 * rung, &above, &health_above, why,
-                            sizeof why)) == SX_OK) {
+    } else if ((st = run_at(c, topo, opt, 2.0 * rung, &above, &health_above, why, sizeof why)) ==
+               SX_OK) {
         have_above = 1;
     } else if (st == SX_ERR_INTERRUPTED || st == SX_ERR_NOMEM) {
         snprintf(err, errlen, "%s", why);

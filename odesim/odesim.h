@@ -221,9 +221,8 @@ typedef struct sx_odesim_force_error {
  * progress callback off). SX_OK with fe->estimated = 0 and fe->note when the coarse run
  * fails; SX_ERR_INTERRUPTED / SX_ERR_NOMEM passed on. */
 sx_status sx_odesim_force_error_estimate(const sx_case *c, const sx_topology *topo,
-                                         const sx_odesim_options *opt,
-                                         const sx_odesim_stats *s, sx_odesim_force_error *fe,
-                                         char *err, size_t errlen);
+                                         const sx_odesim_options *opt, const sx_odesim_stats *s,
+                                         sx_odesim_force_error *fe, char *err, size_t errlen);
 
 /* A step to use instead of opt->dt: the largest rung h 2^k (h the sample interval) below
  * opt->dt whose run is healthy and whose peak-force estimate (against the rung above it)

@@ -45,8 +45,8 @@ cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c, const sx_topol
                  ? "start: 3 steps along the profile before t = 0, every step read as it is"
                  : "steps 0-2 accelerations and forces extrapolated from steps 3-4");
     cJSON_AddStringToObject(set, "sampling", sampling);
-    sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop,
-                    s->omega_stop, s->delta_stop, r->rows);
+    sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop, s->omega_stop, s->delta_stop,
+                    r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
     cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
     cJSON_AddNumberToObject(steps, "rows", (double)r->rows);

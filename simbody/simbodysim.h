@@ -74,7 +74,7 @@ sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, 
 sx_status sx_simbody_check_case(const sx_case *c, char *err, size_t errlen);
 
 typedef struct sx_simbody_stats {
-    sx_stop_reason stop_reason; /* mechanism.h's table */
+    sx_stop_reason stop_reason;                        /* mechanism.h's table */
     double t_stop, theta_stop, omega_stop, delta_stop; /* the stop row */
     long steps;              /* integrator steps of the run (the stop refinement's included) */
     long refine_iterations;  /* re-integrations that located the stop */

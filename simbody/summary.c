@@ -36,8 +36,8 @@ cJSON *sx_simbody_summary_json(const char *tool, const sx_case *c, const sx_topo
     cJSON_AddStringToObject(set, "sampling",
                             "no interpolation: every row a state stepped to; the stop by "
                             "Newton re-integrations from the last sample row");
-    sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop,
-                    s->omega_stop, s->delta_stop, r->rows);
+    sx_summary_stop(o, s->stop_reason, s->t_stop, s->theta_stop, s->omega_stop, s->delta_stop,
+                    r->rows);
     cJSON *steps = cJSON_AddObjectToObject(o, "steps");
     cJSON_AddNumberToObject(steps, "taken", (double)s->steps);
     cJSON_AddNumberToObject(steps, "rows", (double)r->rows);

@@ -23,8 +23,8 @@ static double analytic_peak(const sx_case *c, const sx_topology *topo)
     return s.peak_force;
 }
 
-static sx_status ode_run(const sx_case *c, const sx_topology *topo, double dt,
-                         sx_odesim_options *o, sx_odesim_stats *s)
+static sx_status ode_run(const sx_case *c, const sx_topology *topo, double dt, sx_odesim_options *o,
+                         sx_odesim_stats *s)
 {
     char err[SX_ERRLEN];
     *o = sx_odesim_default_options();
@@ -87,8 +87,8 @@ static void check_suggestion(const sx_case *c, const sx_topology *topo, double e
         sx_status st = sx_odesim_suggest_dt(c, topo, &o, &s, &dt_ok, &at_ok, err, sizeof err);
         sx_test_true(st == SX_OK && isfinite(dt_ok) && dt_ok < dts[i],
                      "dt %g: a smaller step suggested (%g)", dts[i], dt_ok);
-        sx_test_true(dt_ok >= previous, "dt %g: suggestion %g not below the finer run's %g",
-                     dts[i], dt_ok, previous);
+        sx_test_true(dt_ok >= previous, "dt %g: suggestion %g not below the finer run's %g", dts[i],
+                     dt_ok, previous);
         sx_test_true(at_ok.rel_error < SX_ODESIM_FORCE_ERROR_WARN && at_ok.dt == dt_ok,
                      "dt %g: estimate %.3g at the suggestion", dts[i], at_ok.rel_error);
         previous = fmax(previous, dt_ok);
