@@ -55,7 +55,10 @@ enum { SX_CLI_OPT_NO_WRITE = 0x100, SX_CLI_OPT_NO_CLEARANCE = 0x101, SX_CLI_OPT_
 int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co);
 
 /* getopt_long with the common options taken into co: the next other option code (its
- * argument in optarg), or -1. Set optind = 1 before the first call. */
+ * argument in optarg), or -1. Set optind = 1 before the first call. An unknown option or
+ * a missing value ends the process here with exit status 2 and one line on stderr:
+ * "scissor-xval CMD: unknown option '--foo'; see 'scissor-xval CMD --help'" (argv[0] is
+ * the command's name), not the whole help. */
 int sx_cli_next_option(int argc, char **argv, const char *shortopts,
                        const struct option *longopts, sx_cli_common *co);
 
@@ -71,6 +74,10 @@ int sx_cli_case_value(sx_case *c, const char *option, size_t offset, double valu
 /* Create the output directory and check that a file can be created in it, before the
  * work; 0, or 1 with the message printed. */
 int sx_cli_output_ready(const char *dir);
+
+/* The case's own warnings about a finished run on stderr ("scissor-xval: warning: MODEL
+ * CASE: ..."): a motion profile cut short by t_end (sx_motion_cut_short). */
+void sx_cli_case_warnings(const char *model, const char *case_path, const sx_case *c);
 
 /* A command's -h/--help (ch 'h': usage on stdout, 0) or any other option getopt
  * refused (usage on stderr, 2): the exit code. */
