@@ -62,7 +62,7 @@ check missing-case 2 "$exe" mujoco "$tmp/nope.ini"
 # Ctrl-C: exit 130, the message with the time, nothing written
 sed -e 's/^t_end = 0.05$/t_end = 1000/' -e 's/^theta_stop = 0.1$/theta_stop = 3.1/' \
     -e 's/^slider_force = -40.0$/slider_force = 0/' "$tmp/short.ini" > "$tmp/long.ini"
-check interrupt 130 timeout --preserve-status -s INT 1 "$exe" mujoco "$tmp/long.ini" -o "$tmp/i"
+check_signal interrupt 130 INT 0.2 "$exe" mujoco "$tmp/long.ini" -o "$tmp/i"
 grep -q "interrupted by signal 2 at t = " "$tmp/err" || { echo "FAIL interrupt message"; cat "$tmp/err"; fail=1; }
 [ ! -e "$tmp/i/summary.json" ] || { echo "FAIL interrupt: summary.json written"; fail=1; }
 finish cli_mujoco

@@ -34,7 +34,7 @@ check bad-integrator 2 "$exe" simbody "$tmp/short.ini" --integrator euler
 check bad-option 2 "$exe" simbody "$tmp/short.ini" --frobnicate
 check usage 2 "$exe" simbody
 # SIGINT during a run: exit 130, the message, nothing written
-check interrupt 130 timeout --preserve-status -s INT 0.3 "$exe" simbody "$data/cases/paper.ini" -o "$tmp/i"
+check_signal interrupt 130 INT 0.1 "$exe" simbody "$data/cases/paper.ini" -o "$tmp/i"
 grep -q "interrupted by signal 2 at t = " "$tmp/err" || { echo "FAIL interrupt message"; fail=1; }
 [ -e "$tmp/i/summary.json" ] && { echo "FAIL interrupt wrote summary.json"; fail=1; }
 finish cli_simbody
