@@ -614,6 +614,10 @@ typedef struct sx_compare_study {
     int pass;               /* every check passed (no checks: pass) */
     double wall_time;       /* whole study, s */
     char *external_notes;   /* report.md's paragraph on the --external run; NULL: none */
+    size_t external_uncovered; /* reference rows after the --external run's last row when
+                                * that row is not its stop instant (a run cut short): the
+                                * verdict's external_span check fails on them */
+    double external_end;       /* that last row's t, s */
     /* results kept for the plots: reference and finest model run */
     sx_result *reference_result;
     sx_result *finest_result;

@@ -435,6 +435,12 @@ static void verdict(sx_compare_study *s)
         add_check(s, keys[q], fin->err[q].rel, limits[q], 0, fin->err[q].where);
     }
     add_check(s, "stop_time_abs", fabs(fin->stop_time_err), tol->stop_time_abs, 0, "t_stop");
+    if (s->external_uncovered > 0) { /* what the --external run does not cover: no pass */
+        char what[64];
+        snprintf(what, sizeof what, "reference rows after its end t = %.6g s",
+                 s->external_end);
+        add_check(s, "external_span", (double)s->external_uncovered, 0.0, 0, what);
+    }
     if (!isnan(tol->order_min)) {
         /* theta and every joint force between the two finest dt; an order at rounding
          * (the finer error within SX_COMPARE_ROUNDING of its scale) is no number and
@@ -1073,6 +1079,15 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
             goto fail;
         }
         lv->stop_time_err = al.stop_pair ? lv->run.t_stop - s->reference.t_stop : NAN;
+        /* a run that ends before the reference without flagging its last row as its
+         * stop was cut short: the reference rows after it were not compared (as diff:
+         * a flagged stop row lets the stop time's error speak instead) */
+        const sx_result *ref = s->reference_result;
+        s->external_end = xr.run->t[xr.run->rows - 1];
+        s->external_uncovered = 0;
+        for (size_t k = 0; !xr.has_stop_row && k < ref->rows; k++) {
+            s->external_uncovered += ref->t[k] > s->external_end + 1e-9;
+        }
         s->external_notes =
             sx_compare_external_notes(&xr, &al, lv, s->topo, opt->external_dir);
     }

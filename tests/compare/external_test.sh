@@ -55,9 +55,13 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; print "t,i_12_y,i_12_x";
     "$tmp/fine/hinges.csv" >"$f/hinges.csv"
 out=$tmp/cmp
 "$bin" compare "$case" -o "$out" --engines ode --dt 2e-3,1e-3 --external "$f" --label mytool \
-    --no-plots --no-probe --no-audit -q >/dev/null 2>"$tmp/stderr"
+    --no-plots --no-probe --no-audit -q >"$tmp/stdout" 2>"$tmp/stderr"
 rc=$?
-check "foreign run: exit 0 or 1 (got $rc)" test $rc -le 1
+# cut short at 0.4 s without a stop flag: the reference rows after it were not compared,
+# and the verdict says so (before: the study passed on what it had)
+check "foreign run cut short: exit 1 (got $rc)" test $rc = 1
+check "foreign run cut short: the external_span check fails" \
+    grep -q "external_span .*reference rows after its end t = 0.4" "$tmp/stdout"
 e=$out/errors-mytool.csv
 read -r want rows <<<"$(maxdiff "$out/analytic/trajectory.csv" "$f/trajectory.csv" 0.4 theta:theta)"
 check "foreign run: compared on 0.4 s of the 1 ms grid ($rows rows)" test "$rows" = 401
