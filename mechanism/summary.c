@@ -37,7 +37,7 @@ void sx_summary_force_peaks(cJSON *summary, const sx_result *r, const sx_topolog
     cJSON_AddNumberToObject(o, "magnitude", peak);
     cJSON_AddNumberToObject(o, "t", peak_t);
     cJSON_AddItemToObject(summary, "joints", sx_summary_joint_peaks(r, topo));
-    sx_summary_drive_peaks(summary, r); /* drive force and base wrench peaks, issue 10 */
+    sx_summary_drive_peaks(summary, r); /* drive force and base wrench peaks */
 }
 
 cJSON *sx_summary_joint_peaks(const sx_result *r, const sx_topology *topo)

@@ -16,7 +16,7 @@
  * infinite friction, its normal row disabled), and F acts on b_1 at i_11.
  * Loads every step: F along +Y on K0 (or on b_1 at i_11), P_i at i_N2 on a_N, P_j at
  * j_N2 on b_N; gravity by the world; the pivot springs and dampers by hinge torques on
- * k_t; in motion mode a servo on K0's height instead of F (odesim/README.md, issue 10).
+ * k_t; in motion mode a servo on K0's height instead of F (odesim/README.md).
  * No friction. Initial body velocities from omega0 and the
  * closed-form geometry (velocity of each centre of mass; angular velocity +-omega/2).
  *

@@ -249,7 +249,7 @@ static void body_point(const sx_odesim_world *w, int point, dBodyID *body, doubl
     out[2] = p[2];
 }
 
-/* The pivots' springs and dampers (issue 10): on a_t by b_t tau = -k (theta_t - theta_free)
+/* The pivots' springs and dampers : on a_t by b_t tau = -k (theta_t - theta_free)
  * - c omega_t, -tau on b_t (dJointAddHingeTorque: body1 = a_t). The leapfrog wants the
  * load at the step's position instant t_n: theta_t from the positions x_n is exact there,
  * but the bodies' spins before the step belong to t_n - dt/2, so omega_t is extrapolated
@@ -312,7 +312,7 @@ static double servo_velocity(const sx_odesim_world *w, double dt, double y_now)
     return (y1 - y_now) / dt;
 }
 
-/* Loads of docs/model.md and issue 10, every step (ODE clears the accumulators after a
+/* Loads of docs/model.md (drive laws, springs, gravity), every step (ODE clears the accumulators after a
  * step): F(t_n) on K0 at the step's position instant (force and table modes), the tip
  * loads, the pivot torques; gravity is the world's. */
 static void apply_loads(sx_odesim_world *w, double dt)

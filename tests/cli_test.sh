@@ -102,7 +102,7 @@ check "tight case still runs" test "$(status "$bin" analytic "$tmp/tight.ini" -o
 check "tight case warns naming the pair" grep -q "warning: theta0 = 0.012 rad is below the usable range .*: a_1/a_2 interferes" "$tmp/err"
 
 # the inverse dynamics' drive as a force table (--force-table), run forward as a user
-# would: theta(t) of the cycloidal motion comes back within 1e-6 rad (issue 10)
+# would: theta(t) of the cycloidal motion comes back within 1e-6 rad
 mkdir -p "$tmp/replay"
 check "--force-table exits 0" test "$(status "$bin" analytic "$data/cases/paper-smooth.ini" -o "$tmp/smooth" --force-table "$tmp/replay/table.csv")" = 0
 check "--force-table: header and one row per result row" test "$(head -1 "$tmp/replay/table.csv"),$(wc -l <"$tmp/replay/table.csv")" = "t,F,$(wc -l <"$tmp/smooth/trajectory.csv")"

@@ -146,7 +146,7 @@ check "bad shard exits 2" test "$(run "$bin" sweep "$spec" --shard 4/3)" = 2
 check "merge of another sweep refused" test "$(run "$bin" merge "$tmp/one" "$tmp/r1" -o "$tmp/x")" = 2
 check "merge message names the other sweep" grep -q "expected results of sweep" "$tmp/err"
 
-# issue 10: a zip sweep over the drive laws (data/sweeps/smooth-deployment.ini: constant F,
+# the drive laws: a zip sweep over the drive laws (data/sweeps/smooth-deployment.ini: constant F,
 # cycloidal, quintic at the paper case's deployment time). The figures against the
 # issue's independent derivation: constant F ends at omega = -14.8 rad/s with 8885 N at
 # k_1; the cycloidal profile's largest hinge force is 463 N, its drive force between

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# compare_engines_test.sh BIN CASES_DIR -- compare's engines from the CLI (issue 13):
+# compare_engines_test.sh BIN CASES_DIR -- compare's engines from the CLI:
 # --engines ode (the default list's layout: no errors-*.csv, one engine in the report),
 # --engines ode,rk4 (errors-rk4.csv, work-precision.csv with a row per run, engines.csv
 # with the pair, report.md's Engines section and the "Engines:" finding on stdout),

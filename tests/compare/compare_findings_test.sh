@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# compare_findings_test.sh BIN CASES_DIR -- compare says what it found (issue 17, 3):
+# compare_findings_test.sh BIN CASES_DIR -- compare says what it found:
 # - -q prints the verdict line, FAIL with the failing checks (an order_min that one dt
 #   cannot measure is "not measured", never -inf);
 # - a second study into the same directory leaves nothing of the first, and a directory

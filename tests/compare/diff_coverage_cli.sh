@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # diff_coverage_cli.sh BIN CASES_DIR -- `scissor-xval diff` passes only what it compared
-# (issue 17, section 2), as a user runs it on the paper case (4 units):
+# as a user runs it on the paper case (4 units):
 # - a foreign run that stops early (t = 0 .. 0.002 s): the reference's rows after its
 #   end are not compared and fail the diff (exit 1, the summary says how many and where)
 #   unless the comparison is narrowed (--t-max, --subset); --common-times and

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # external_test.sh BIN CASES_DIR -- compare --external with another tool's results
-# (issue 13): a foreign-style directory made here from one of our ODE runs (columns
+# a foreign-style directory made here from one of our ODE runs (columns
 # dropped and reordered, an extra column, comments, a 0.5 ms grid against the case's
 # 1 ms, cut short, no summary.json: no stop flag, no cost): its errors in
 # errors-mytool.csv and engines.csv against a direct computation on the common times

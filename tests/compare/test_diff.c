@@ -389,7 +389,7 @@ static sx_compare_diff *run_inputs(const sx_compare_input *a, const sx_compare_i
     return d;
 }
 
-/* Rows outside the other run's span (issue 17): B stops early (rows t = 0, 0.001, 0.002
+/* Rows outside the other run's span: B stops early (rows t = 0, 0.001, 0.002
  * of A's, no stop flag). A's 97 regular rows after 0.002 and its stop row are not
  * compared: the diff fails unless narrowed (t_max, subset); common times and the
  * resampler do not hide them; with both stop rows flagged they are after B's stop, left

@@ -191,7 +191,7 @@ static void test_files(const sx_result *r1, const sx_result *r05, const sx_topol
     if (d != NULL) {
         sx_test_true(d->column_count == 3, "three common columns, got %zu", d->column_count);
         /* delta, drive_force and t_stop (no stop flag), 30 of hinges.csv, 12 of
-         * forces.csv's 13: the diff fails on them (issue 17) */
+         * forces.csv's 13: the diff fails on them */
         sx_test_true(d->missing_columns == 2 + 1 + 30 + 12 && !d->pass,
                      "the missing columns (%zu) fail the diff", d->missing_columns);
         const sx_compare_column *th = sx_compare_diff_find(d, "theta");

@@ -1,5 +1,5 @@
 /* test_mujoco_runs.c -- whole MuJoCo runs against the analytic IC solution: the paper
- * case (issue 13's targets, tuned RK4 at dt 2.5e-4, and MuJoCo's defaults giving a wrong
+ * case (the engine's targets, tuned RK4 at dt 2.5e-4, and MuJoCo's defaults giving a wrong
  * motion), N = 1, 6 and 8, a slider mass, tip loads, omega0 != 0, gravity with springs
  * and dampers, a force table; the stop row (theta at theta_stop to rounding, and on the
  * paper case t_stop and the row's forces against the analytic stop row); the run's own
@@ -8,7 +8,7 @@
  * the same code paths on short runs). */
 #include "mujoco_test_util.h"
 
-/* Issue 13's targets for tuned RK4 at dt 2.5e-4 on every case here. */
+/* The targets for tuned RK4 at dt 2.5e-4 on every case here. */
 #define TARGET_THETA 1e-6 /* rad */
 #define TARGET_FORCE 1e-4 /* of the peak joint force */
 /* Measured on the paper case (theta 2.7e-10 rad, forces 2.6e-7 of the peak and 6e-7 of

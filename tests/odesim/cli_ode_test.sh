@@ -60,7 +60,7 @@ check bad-option 2 "$exe" ode "$tmp/short.ini" --frobnicate
 # after an ODE error the world is leaked on purpose (README-odesim.md): no leak check here
 ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" check breakdown 1 "$exe" ode "$tmp/short.ini" -o "$tmp/x" --cfm 0
 grep -q "solver breakdown" "$tmp/err" || { echo "FAIL breakdown message"; cat "$tmp/err"; fail=1; }
-# issue 10's drives: a force table beside the case file, and a prescribed motion (the
+# the drive laws: a force table beside the case file, and a prescribed motion (the
 # servo): drive_force in trajectory.csv, the base wrench in forces.csv, the summary's peaks
 mkdir -p "$tmp/drive"
 printf 't,F\n0,-40\n0.02,-10\n' > "$tmp/drive/F.csv"

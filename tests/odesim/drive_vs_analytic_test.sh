@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Issue 10's drives, the two models against each other at dt = 2.5e-4 (ODE). Motion
+# The drive laws, the two models against each other at dt = 2.5e-4 (ODE). Motion
 # mode: the ODE servo's drive force within 1e-3 of the peak of the analytic inverse
-# dynamics' (issue 10's target); in every case the base wrench likewise, and (through
+# dynamics' (its target); in every case the base wrench likewise, and (through
 # scissor-xval diff) theta and every hinge force within 1e-3 of the forces' peak. Cases:
 # the paper chain along a cycloid over 2.675 s (massless K0); the slider-mass chain along
 # a quintic with gravity, pivot springs and dampers (massive K0: the slider's motor as

@@ -1,4 +1,4 @@
-/* test_odesim_drive.c -- the ODE model under issue 10's loads: gravity, pivot springs
+/* test_odesim_drive.c -- the ODE model under the drive-law loads: gravity, pivot springs
  * and dampers, a force table F(t), a prescribed motion (the servo). Self-convergence of
  * theta, every hinge force and the drive force over dt, dt/2, dt/4 (order >= 1.8); the
  * base wrench against the momentum balance from the bodies' accelerations; a static

@@ -3,7 +3,7 @@
  * paper case, N = 1, 6, 8, a slider mass, tip loads, omega0 != 0, springs + gravity, a
  * force table and two prescribed motions (massless and massive K0): theta within 1e-9
  * rad, every hinge position within 1e-9 m, every joint force and the drive force within
- * 1e-8 of its own peak, the stop time within 1e-9 s (issue 13's targets at the default
+ * 1e-8 of its own peak, the stop time within 1e-9 s (the engine's targets at the default
  * accuracy 1e-10), and the energy balance within 1e-9. SX_VALGRIND_SKIP: whole
  * deployments, too slow for memcheck (test_simbody.c covers the same code on short runs). */
 #include "analytic.h"
