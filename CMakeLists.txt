@@ -52,7 +52,7 @@ find_library(MATH_LIBRARY m REQUIRED)
 find_package(Threads REQUIRED)
 
 # Every module is always built (the CLI, bench and tests use them all).
-foreach(module mechanism analytic odesim simbody mujoco clearance compare sweep cli bench)
+foreach(module mechanism analytic odesim simbody mujoco clearance compare drives sweep cli bench)
   add_subdirectory(${module})
 endforeach()
 

@@ -17,6 +17,7 @@ int sx_cmd_diff(int argc, char **argv);
 int sx_cmd_compare(int argc, char **argv);
 int sx_cmd_sweep(int argc, char **argv);
 int sx_cmd_merge(int argc, char **argv);
+int sx_cmd_drives(int argc, char **argv);
 
 /* ---------------------------------------------------------------- cli/options.c */
 

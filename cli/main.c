@@ -43,7 +43,26 @@ static int run_in_engine_build(int argc, char **argv)
 #define SX_CMD_SIMBODY run_in_engine_build
 #define SX_CMD_MUJOCO run_in_engine_build
 #define SX_CMD_COMPARE run_in_engine_build
+
+/* drives: in the engine build when --engines names Simbody or MuJoCo. */
+static int drives_entry(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *list = NULL;
+        if (strcmp(argv[i], "--engines") == 0 && i + 1 < argc) {
+            list = argv[i + 1];
+        } else if (strncmp(argv[i], "--engines=", 10) == 0) {
+            list = argv[i] + 10;
+        }
+        if (list != NULL && (strstr(list, "simbody") != NULL || strstr(list, "mujoco") != NULL)) {
+            return exec_engine_build(argv - 1);
+        }
+    }
+    return sx_cmd_drives(argc, argv);
+}
+#define SX_CMD_DRIVES drives_entry
 #else
+#define SX_CMD_DRIVES sx_cmd_drives
 #define SX_CMD_SIMBODY sx_cmd_simbody
 #define SX_CMD_MUJOCO sx_cmd_mujoco
 #define SX_CMD_COMPARE sx_cmd_compare
@@ -66,6 +85,7 @@ static const command commands[] = {
     {"merge", sx_cmd_merge, "join sweep results into one table"},
     {"diff", sx_cmd_diff, "compare two result directories column by column"},
     {"compare", SX_CMD_COMPARE, "run every engine over its ladder against the reference, report"},
+    {"drives", SX_CMD_DRIVES, "the case's own drive against smooth profiles, force envelopes"},
 };
 #define COMMAND_COUNT (sizeof commands / sizeof commands[0])
 

@@ -854,4 +854,21 @@ void sx_compare_run_default_options(sx_compare_run_options *opt);
 sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, int *pass,
                          char *err, size_t errlen);
 
+/* ---------------------------------------------------------------- one engine run */
+
+/* For callers beside the study (drives/): whether `name` is a registry engine
+ * (compare/models.c): 1 built into this program, -1 a registry engine this program does
+ * not link (simbody and mujoco in the scissor-xval front end), 0 no such engine. */
+int sx_compare_engine_available(const char *name);
+
+/* One run of the registry engine `name` on its main variant at `setting` (the step dt in
+ * s for fixed-step engines, the accuracy for Simbody: *fixed_step says which), through
+ * the adapter the study uses; settings (may be NULL) gets the engine's settings line.
+ * SX_ERR_INPUT with the engine's one-line message when it does not support the case
+ * (MuJoCo in motion mode) or is not built in. out must be empty. */
+sx_status sx_compare_engine_run_main(const char *name, double setting, const sx_case *c,
+                                     const sx_topology *topo, sx_result *out,
+                                     int *fixed_step, char *settings, size_t settings_len,
+                                     char *err, size_t errlen);
+
 #endif /* SX_COMPARE_H */

@@ -185,3 +185,35 @@ sx_status sx_compare_engine_run_one(const sx_compare_engine *e, const sx_case *c
     info->dt = e->fixed_step ? rung->setting : 0.0;
     return st;
 }
+
+int sx_compare_engine_available(const char *name)
+{
+    const sx_compare_engine *e = sx_compare_engine_find(name);
+    return e == NULL ? 0 : e->run != NULL ? 1 : -1;
+}
+
+sx_status sx_compare_engine_run_main(const char *name, double setting, const sx_case *c,
+                                     const sx_topology *topo, sx_result *out,
+                                     int *fixed_step, char *settings, size_t settings_len,
+                                     char *err, size_t errlen)
+{
+    const sx_compare_engine *e = sx_compare_engine_find(name);
+    if (e == NULL || e->run == NULL) {
+        snprintf(err, errlen, "engine '%s' is %s", name,
+                 e == NULL ? "unknown" : "not built into this program");
+        return SX_ERR_INPUT;
+    }
+    if (fixed_step != NULL) {
+        *fixed_step = e->fixed_step;
+    }
+    sx_compare_rung rung;
+    memset(&rung, 0, sizeof rung);
+    snprintf(rung.variant, sizeof rung.variant, "%s", e->main_variant);
+    rung.setting = setting;
+    sx_compare_run_info info;
+    sx_status st = sx_compare_engine_run_one(e, c, topo, &rung, out, &info, NULL, err, errlen);
+    if (st == SX_OK && settings != NULL) {
+        snprintf(settings, settings_len, "%s", info.settings);
+    }
+    return st;
+}
