@@ -152,7 +152,7 @@ static sx_status run_figures(sx_drives_run *run, const sx_topology *topo)
     size_t last = r->rows - 1;
     run->t_end = r->t[last];
     run->theta_end = r->theta[last];
-    run->omega_end = r->omega[last];
+    run->omega_end = r->omega[last] + 0.0; /* no "-0" in the tables */
     run->joints = calloc((size_t)topo->joint_count, sizeof *run->joints);
     if (run->joints == NULL) {
         return SX_ERR_NOMEM;
@@ -280,7 +280,7 @@ static void own_label(const sx_case *c, double T, char *name, size_t nlen, char 
         break;
     default:
         snprintf(name, nlen, "%s", sx_motion_profile_name(c->motion_profile));
-        snprintf(label, llen, "%s, T = %g s (the case's)", sx_motion_profile_name(c->motion_profile),
+        snprintf(label, llen, "%s in T = %g s (the case's)", sx_motion_profile_name(c->motion_profile),
                  T);
         break;
     }
@@ -379,7 +379,7 @@ sx_status sx_drives_run_all(const sx_case *c, const sx_drives_options *opt, sx_d
         }
         sx_drives_drive *dr = &d->drives[d->drive_count++];
         snprintf(dr->name, sizeof dr->name, "%s", sx_motion_profile_name(prof));
-        snprintf(dr->label, sizeof dr->label, "%s, T = %g s", sx_motion_profile_name(prof),
+        snprintf(dr->label, sizeof dr->label, "%s in T = %g s", sx_motion_profile_name(prof),
                  d->time);
         dr->kase = malloc(sizeof *dr->kase);
         if (dr->kase == NULL) {

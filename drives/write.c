@@ -100,13 +100,14 @@ char *sx_drives_table_md(const sx_drives *d)
     return b.s;
 }
 
-/* A number for the CSVs (empty for NaN: pandas and spreadsheets read it as missing). */
+/* A number for the CSVs, the shortest text that reads back exactly (empty for NaN: pandas and spreadsheets read it as missing). */
 static void num(sx_text *b, double v)
 {
-    if (isnan(v)) {
+    char text[32];
+    if (isnan(v) || sx_format_double(v, text, sizeof text) < 0) {
         sx_text_printf(b, ",");
     } else {
-        sx_text_printf(b, ",%.10g", v);
+        sx_text_printf(b, ",%s", text);
     }
 }
 
@@ -127,11 +128,11 @@ static void field(sx_text *b, const char *s)
 static sx_status write_tables(const sx_drives *d, const char *dir, char *err, size_t errlen)
 {
     sx_text b = {0};
-    sx_text_printf(&b, "drive,label,model,settings,status,message,t_end,theta_end,omega_end,"
+    sx_text_printf(&b, "drive,label,model,settings,status,t_end,theta_end,omega_end,"
                    "peak_hinge_force,peak_hinge_joint,peak_hinge_t,peak_hinge_theta,"
                    "peak_hinge_ratio,drive_force_min,drive_force_max,peak_drive_force,"
                    "peak_drive_force_t,peak_base_force,peak_base_force_t,peak_base_moment,"
-                   "peak_base_moment_t\n");
+                   "peak_base_moment_t,message\n");
     for (size_t k = 0; k < d->drive_count; k++) {
         const sx_drives_drive *dr = &d->drives[k];
         for (size_t m = 0; m < d->model_count; m++) {
@@ -141,9 +142,10 @@ static sx_status write_tables(const sx_drives *d, const char *dir, char *err, si
             field(&b, model_of(d, m));
             field(&b, r->settings);
             field(&b, r->status == SX_OK ? "ok" : r->status == SX_ERR_INPUT ? "refused" : "failed");
-            field(&b, r->status == SX_OK ? "" : r->msg);
             if (r->status != SX_OK) {
-                sx_text_printf(&b, ",,,,,,,,,,,,,,,,\n");
+                sx_text_printf(&b, ",,,,,,,,,,,,,,,,");
+                field(&b, r->msg);
+                sx_text_printf(&b, "\n");
                 continue;
             }
             num(&b, r->t_end);
@@ -162,7 +164,7 @@ static sx_status write_tables(const sx_drives *d, const char *dir, char *err, si
             num(&b, r->base_force_t);
             num(&b, r->base_moment);
             num(&b, r->base_moment_t);
-            sx_text_printf(&b, "\n");
+            sx_text_printf(&b, ",\n");
         }
     }
     sx_status st = sx_text_write(&b, dir, "drives.csv", err, errlen);
@@ -388,7 +390,7 @@ static sx_status write_script(const sx_drives *d, const char *dir, char *err, si
     sx_text_printf(&b, "\nset xrange [*:*] noreverse\nset title 'largest |F| per joint'\n"
                    "set xlabel 'joint'\nset style data histograms\n"
                    "set style histogram clustered gap 1\nset boxwidth 0.9\n"
-                   "set xtics rotate by -60 font ',8'\nset key top right\n");
+                   "set xtics rotate by -60 font ',8'\nset key below\n");
     first = 1;
     size_t col = 2;
     for (size_t k = 0; k < d->drive_count; k++) {

@@ -92,11 +92,16 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
 add_test(NAME compare.smooth
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_smooth_test.sh
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
-# the README's "Smooth deployment" example (scripts/smooth-deployment, analytic) against
+# the README's "Smooth deployment" example (scissor-xval drives on paper.ini) against
 # issue 10's independent figures
 add_test(NAME compare.smooth-deployment
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/smooth_deployment_test.sh
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR})
+# issue 23: scissor-xval drives on six units under gravity against the direct runs
+# (summary.json's peaks, an awk binning of their forces.csv for the envelope)
+add_test(NAME compare.drives
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drives_test.sh
+                 $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
 
 # issue 13: the multi-engine study (ODE and the RK4 self-check): work-precision.csv
 # against the runs' files, the cheapest-run sentence, --external, jobs 1 vs 2
