@@ -617,6 +617,9 @@ typedef struct sx_compare_study {
     /* results kept for the plots: reference and finest model run */
     sx_result *reference_result;
     sx_result *finest_result;
+    /* [e]: the finest run of engines[e] for the figures (e >= 1; NULL for the primary,
+     * whose run is finest_result, and for the external run) */
+    sx_result *engine_results[SX_COMPARE_MAX_ENGINES + 1];
 } sx_compare_study;
 
 /* Run the reference and the ladder; with opt->output_dir, write DIR/analytic/ and one

@@ -21,6 +21,18 @@
  * i_11, i_12, i_22, j_12 (= the paper's j21), j_32 and j_22 (docs/model.md numbering). */
 static const char *const paper_hinges[] = {"i_11", "i_12", "i_22", "j_12", "j_22", "j_32"};
 #define PAPER_HINGE_COUNT (sizeof paper_hinges / sizeof paper_hinges[0])
+/* Fig. 8 covers every joint group: beside the paper's hinges (the top i_t2, the bottom
+ * j_t2, the slider's i_11) the ground pin j_11 and the first pivots k_1..k_3, the
+ * joints with the largest forces (the data files carry their fx, fy after the hinges). */
+static const char *const force_extra[] = {"j_11", "k_1", "k_2", "k_3"};
+#define FORCE_EXTRA_COUNT (sizeof force_extra / sizeof force_extra[0])
+/* Point types of the models' markers: the primary engine's circles, then squares,
+ * triangles, diamonds, inverted triangles (one per engine, keyed). */
+static const int model_points[] = {6, 4, 8, 12, 10, 14, 2, 1, 3};
+static const char *const model_point_names[] = {"circles", "squares", "triangles", "diamonds",
+                                                "inverted triangles", "pentagons", "crosses",
+                                                "pluses", "stars"};
+#define MODEL_POINT_COUNT (sizeof model_points / sizeof model_points[0])
 
 /* Points per curve in the figures: gnuplot's time grows with the points drawn, and
  * 800 per curve is finer than the pixels of the figures. The time histories keep
@@ -76,10 +88,19 @@ static size_t paper_hinges_present(const sx_topology *topo, int *point, int *joi
     return n;
 }
 
+/* The joints of force_extra in this chain (-1: absent). */
+static void force_extra_present(const sx_topology *topo, int *extra)
+{
+    for (size_t e = 0; e < FORCE_EXTRA_COUNT; e++) {
+        extra[e] = find_joint(topo, force_extra[e]);
+    }
+}
+
 /* The figures' values of row k of r: theta, omega, delta, then x, y, vx, vy, ax, ay,
- * fx, fy of every paper hinge present; returns the count. */
+ * fx, fy of every paper hinge present, then fx, fy of every force_extra joint present
+ * (extra NULL: none); returns the count. */
 static size_t fig_values(const sx_result *r, size_t k, const int *point, const int *joint,
-                         double *v)
+                         const int *extra, double *v)
 {
     size_t n = 0;
     v[n++] = r->theta[k];
@@ -97,11 +118,19 @@ static size_t fig_values(const sx_result *r, size_t k, const int *point, const i
         v[n++] = fv[0];
         v[n++] = fv[1];
     }
+    for (size_t e = 0; extra != NULL && e < FORCE_EXTRA_COUNT; e++) {
+        if (extra[e] >= 0) {
+            const double *fv = sx_result_force(r, k, extra[e]);
+            v[n++] = fv[0];
+            v[n++] = fv[1];
+        }
+    }
     return n;
 }
 
 /* Header of the figures' columns after t (and theta): prefix "" or "d_". */
-static void fig_header(sx_text *b, const int *point, const int *joint, const char *prefix)
+static void fig_header(sx_text *b, const int *point, const int *joint, const int *extra,
+                       const char *prefix)
 {
     sx_text_printf(b, ",%stheta,%somega,%sdelta", prefix, prefix, prefix);
     for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
@@ -115,10 +144,15 @@ static void fig_header(sx_text *b, const int *point, const int *joint, const cha
             sx_text_printf(b, ",%s%s_%s", prefix, paper_hinges[h], sx_force_field_names[f]);
         }
     }
+    for (size_t e = 0; e < FORCE_EXTRA_COUNT; e++) {
+        for (int f = SX_FORCE_FX; extra[e] >= 0 && f <= SX_FORCE_FY; f++) {
+            sx_text_printf(b, ",%s%s_%s", prefix, force_extra[e], sx_force_field_names[f]);
+        }
+    }
     sx_text_printf(b, "\n");
 }
 
-enum { FIG_VALUES = 3 + PAPER_HINGE_COUNT * (SX_HINGE_FIELDS + 2) };
+enum { FIG_VALUES = 3 + PAPER_HINGE_COUNT * (SX_HINGE_FIELDS + 2) + FORCE_EXTRA_COUNT * 2 };
 
 /* Markers of the model's curves: a row is marked when t and theta together have
  * moved on by 1/PLOT_MARKS of their ranges since the last mark (|dt|/T + |dtheta|/range),
@@ -132,11 +166,12 @@ enum { FIG_VALUES = 3 + PAPER_HINGE_COUNT * (SX_HINGE_FIELDS + 2) };
 static sx_status write_fig_data(const sx_result *r, const sx_topology *topo, const char *dir,
                                 const char *name, int marks, char *err, size_t errlen)
 {
-    int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT];
+    int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT], extra[FORCE_EXTRA_COUNT];
     paper_hinges_present(topo, point, joint);
+    force_extra_present(topo, extra);
     sx_text b = {0};
     sx_text_printf(&b, "t");
-    fig_header(&b, point, joint, "");
+    fig_header(&b, point, joint, extra, "");
     size_t every = (r->rows + PLOT_POINTS - 1) / PLOT_POINTS;
     double t_span = fabs(r->t[r->rows - 1] - r->t[0]);
     double th_span = fabs(r->theta[r->rows - 1] - r->theta[0]);
@@ -153,7 +188,7 @@ static sx_status write_fig_data(const sx_result *r, const sx_topology *topo, con
         } else if (k % every != 0 && k != r->rows - 1) {
             continue;
         }
-        size_t n = fig_values(r, k, point, joint, v);
+        size_t n = fig_values(r, k, point, joint, extra, v);
         sx_text_printf(&b, "%.17g", r->t[k]);
         for (size_t i = 0; i < n; i++) {
             sx_text_printf(&b, ",%.17g", v[i]);
@@ -169,17 +204,18 @@ static sx_status write_fig_data(const sx_result *r, const sx_topology *topo, con
 static sx_status write_fig_errors(const sx_compare_study *s, const sx_compare_diff *d,
                                   const char *dir, char *err, size_t errlen)
 {
-    int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT];
+    int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT], extra[FORCE_EXTRA_COUNT];
     paper_hinges_present(s->topo, point, joint);
+    force_extra_present(s->topo, extra);
     sx_text b = {0};
     sx_text_printf(&b, "t,theta");
-    fig_header(&b, point, joint, "d_");
+    fig_header(&b, point, joint, extra, "d_");
     size_t every = (d->matched + PLOT_POINTS - 1) / PLOT_POINTS, in_window = 0, n = 0;
     double va[FIG_VALUES], vb[FIG_VALUES], win[FIG_VALUES];
     for (size_t k = 0; k < d->matched; k++) {
         size_t ia = d->pair_a[k];
-        n = fig_values(s->reference_result, ia, point, joint, va);
-        fig_values(s->finest_result, d->pair_b[k], point, joint, vb);
+        n = fig_values(s->reference_result, ia, point, joint, extra, va);
+        fig_values(s->finest_result, d->pair_b[k], point, joint, extra, vb);
         for (size_t i = 0; i < n; i++) {
             double e = vb[i] - va[i];
             win[i] = in_window == 0 || fabs(e) > fabs(win[i]) ? e : win[i];
@@ -291,13 +327,26 @@ static void figure(sx_text *g, const char *name, const char *size, const char *b
                size, name, body, size, name, body);
 }
 
-/* Key entries that name the two line styles: the reference as a line, the model as
- * circles (NaN: drawn in the key only). */
-static void style_key(sx_text *b, const char *model_label)
+/* A model drawn as markers in the figures: its gnuplot variable (its data file), its
+ * label and its marker. */
+typedef struct fig_model {
+    char var[8];       /* "M" (the primary engine), "M1", "M2", ... */
+    char file[64];     /* figs-<engine>-marks.csv */
+    char label[96];    /* "ODE dt = 3.125e-05 s", "Simbody rkm acc 1e-12" */
+    char title[32];    /* in the keys: "ODE", "Simbody" */
+    const sx_result *run;
+} fig_model;
+
+/* Key entries that name the line styles: the reference as a line, each model by its
+ * marker (NaN: drawn in the key only). */
+static void style_key(sx_text *b, const fig_model *models, size_t count)
 {
-    sx_text_printf(b, ", NaN with lines lw 1.5 lc rgb 'black' dt 1 title 'analytic (IC): lines', "
-                      "NaN with points pt 6 ps 0.7 lc rgb 'black' title '%s: circles'",
-                   model_label);
+    sx_text_printf(b, ", NaN with lines lw 1.5 lc rgb 'black' dt 1 title 'analytic (IC): lines'");
+    for (size_t m = 0; m < count; m++) {
+        sx_text_printf(b, ", NaN with points pt %d ps 0.7 lc rgb 'black' title '%s: %s'",
+                       model_points[m % MODEL_POINT_COUNT], models[m].title,
+                       model_point_names[m % MODEL_POINT_COUNT]);
+    }
 }
 
 /* The paper's figure for the two components fx, fy: one column each; rows: both
@@ -311,14 +360,35 @@ static void value_range(sx_text *b, const sx_compare_study *s, const int *point,
                         const int *joint, int f)
 {
     double lo = INFINITY, hi = -INFINITY;
-    const sx_result *runs[2] = {s->reference_result, s->finest_result};
+    int extra[FORCE_EXTRA_COUNT];
+    force_extra_present(s->topo, extra);
+    size_t hinges = 0, extras = 0;
+    for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
+        hinges += point[h] >= 0 && joint[h] >= 0;
+    }
+    for (size_t e = 0; e < FORCE_EXTRA_COUNT; e++) {
+        extras += extra[e] >= 0;
+    }
+    const size_t n_hinges = 3 + hinges * (SX_HINGE_FIELDS + 2);
+    const sx_result *runs[SX_COMPARE_MAX_ENGINES + 2] = {s->reference_result, s->finest_result};
+    size_t nr = 2;
+    for (size_t e = 1; e < s->engine_count; e++) {
+        if (s->engine_results[e] != NULL) {
+            runs[nr++] = s->engine_results[e];
+        }
+    }
     double v[FIG_VALUES];
-    for (int r = 0; r < 2; r++) {
+    for (size_t r = 0; r < nr; r++) {
         for (size_t k = 0; k < runs[r]->rows; k++) {
-            size_t n = fig_values(runs[r], k, point, joint, v);
-            for (size_t i = 3 + (size_t)f; i < n; i += SX_HINGE_FIELDS + 2) {
+            fig_values(runs[r], k, point, joint, extra, v);
+            for (size_t i = 3 + (size_t)f; i < n_hinges; i += SX_HINGE_FIELDS + 2) {
                 lo = fmin(lo, v[i]);
                 hi = fmax(hi, v[i]);
+            }
+            for (size_t e = 0; f >= SX_HINGE_FIELDS && e < extras; e++) {
+                double x = v[n_hinges + 2 * e + (size_t)(f - SX_HINGE_FIELDS)];
+                lo = fmin(lo, x);
+                hi = fmax(hi, x);
             }
         }
     }
@@ -341,15 +411,37 @@ static const char *fig_field_name(int i)
 
 static void paper_figure(sx_text *g, const sx_compare_study *s, const char *name,
                          const char *title, int fx_index, const char *unit,
-                         const char *model_label)
+                         const fig_model *models, size_t nmodels)
 {
-    int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT];
+    int point[PAPER_HINGE_COUNT], joint[PAPER_HINGE_COUNT], extra[FORCE_EXTRA_COUNT];
     paper_hinges_present(s->topo, point, joint);
+    force_extra_present(s->topo, extra);
+    const int force = fx_index >= SX_HINGE_FIELDS;
     const char *fx = fig_field_name(fx_index), *fy = fig_field_name(fx_index + 1);
+    /* the curves: the paper's hinges, and for the force the extra joints */
+    const char *names[PAPER_HINGE_COUNT + FORCE_EXTRA_COUNT];
+    size_t count = 0;
+    for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
+        if (point[h] >= 0 && joint[h] >= 0) {
+            names[count++] = paper_hinges[h];
+        }
+    }
+    for (size_t e = 0; force && e < FORCE_EXTRA_COUNT; e++) {
+        if (extra[e] >= 0) {
+            names[count++] = force_extra[e];
+        }
+    }
     sx_text body = {0};
     /* the title's second, empty line leaves room for the keys above the top row */
-    sx_text_printf(&body, "set multiplot layout 3,2 title \"%s: analytic (lines) and %s "
-                          "(circles); colours: hinges\\n\"\n", title, model_label);
+    sx_text_printf(&body, "set multiplot layout 3,2 title \"%s; colours: %s; bottom row: "
+                          "%s - analytic\\nanalytic (lines), ", title,
+                   force ? "joints (top, bottom hinges, ends i_11 j_11, pivots)" : "hinges",
+                   models[0].label);
+    for (size_t m = 0; m < nmodels; m++) {
+        sx_text_printf(&body, "%s%s (%s)", m == 0 ? "" : ", ", models[m].label,
+                       model_point_names[m % MODEL_POINT_COUNT]);
+    }
+    sx_text_printf(&body, "\\n\"\n");
     static const char *const rows[3][3] = {
         {"'t'", "set xrange [0:T_STOP]\nset xlabel 't (s)'", "A"},
         {"'theta'", "set xrange [THETA_FROM:THETA_TO]\nset xlabel 'theta (rad), the chain "
@@ -366,33 +458,34 @@ static void paper_figure(sx_text *g, const sx_compare_study *s, const char *name
                 value_range(&body, s, point, joint, fx_index + panel);
             } else {
                 sx_text_printf(&body, "set ylabel '%s: %s - analytic (%s)'\nset autoscale y\n",
-                               field, model_label, unit);
+                               field, models[0].label, unit);
             }
-            sx_text_printf(&body, row == 0 ? "set key outside top center horizontal\n" : "unset key\n");
+            sx_text_printf(&body, row == 0 ? "set key outside top center horizontal font ',9'\n"
+                                           : "unset key\n");
             sx_text_printf(&body, "plot ");
-            size_t k = 0;
-            for (size_t h = 0; h < PAPER_HINGE_COUNT; h++) {
-                if (point[h] < 0 || joint[h] < 0) {
-                    continue;
-                }
-                const char *hn = paper_hinges[h];
+            for (size_t k = 0; k < count; k++) {
+                const char *hn = names[k];
                 if (row < 2) {
                     sx_text_printf(&body, "%sA using %s:'%s_%s' with lines lw 1.5 ",
                                    k ? ", " : "", rows[row][0], hn, field);
                     line_style(&body, k);
-                    sx_text_printf(&body, " title '%s', M using %s:'%s_%s' with "
-                                          "points pt 6 ps 0.7 lc rgb '%s' notitle",
-                                   hn, rows[row][0], hn, field, palette[k % PALETTE_COUNT]);
+                    sx_text_printf(&body, " title '%s'", hn);
+                    for (size_t m = 0; m < nmodels; m++) {
+                        sx_text_printf(&body, ", %s using %s:'%s_%s' with points pt %d ps 0.7 "
+                                              "lc rgb '%s' notitle",
+                                       models[m].var, rows[row][0], hn, field,
+                                       model_points[m % MODEL_POINT_COUNT],
+                                       palette[k % PALETTE_COUNT]);
+                    }
                 } else {
                     sx_text_printf(&body, "%sD using 'theta':'d_%s_%s' with lines lw 1.2 ",
                                    k ? ", " : "", hn, field);
                     line_style(&body, k);
                     sx_text_printf(&body, " title '%s'", hn);
                 }
-                k++;
             }
             if (row == 0) {
-                style_key(&body, model_label);
+                style_key(&body, models, nmodels);
             }
             sx_text_printf(&body, "\n");
         }
@@ -563,16 +656,37 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
     char plots[4096];
     snprintf(plots, sizeof plots, "%s/plots", dir);
     char err[SX_ERRLEN];
-    const char *model = s->primary;
-    char model_file[64], model_label[96];
-    snprintf(model_file, sizeof model_file, "figs-%s-marks.csv", model);
-    snprintf(model_label, sizeof model_label, "%s dt = %g s",
-             strcmp(s->primary, "rk4") == 0 ? "RK4" : s->primary_title,
-             s->levels[s->level_count - 1].run.dt);
+    /* every engine that ran: the primary (its finest run), then the others' finest */
+    fig_model models[SX_COMPARE_MAX_ENGINES + 1];
+    size_t nmodels = 0;
+    for (size_t e = 0; e < s->engine_count; e++) {
+        const sx_compare_engine_runs *er = &s->engines[e];
+        const sx_result *run = e == 0 ? s->finest_result : s->engine_results[e];
+        if (run == NULL || run->rows == 0) {
+            continue;
+        }
+        fig_model *fm = &models[nmodels];
+        fm->run = run;
+        snprintf(fm->title, sizeof fm->title, "%s",
+                 strcmp(er->name, "rk4") == 0 ? "RK4" : er->title);
+        snprintf(fm->var, sizeof fm->var, nmodels == 0 ? "M" : "M%zu", nmodels);
+        snprintf(fm->file, sizeof fm->file, "figs-%s-marks.csv", er->name);
+        if (e == 0) {
+            snprintf(fm->label, sizeof fm->label, "%s dt = %g s",
+                     strcmp(s->primary, "rk4") == 0 ? "RK4" : s->primary_title,
+                     s->levels[s->level_count - 1].run.dt);
+        } else {
+            const sx_compare_rung *r = &er->rungs[er->finest];
+            snprintf(fm->label, sizeof fm->label, er->fixed_step ? "%s %s dt = %g s" : "%s %s acc %g",
+                     er->title, r->variant, r->setting);
+        }
+        nmodels++;
+    }
+    const char *model_file = models[0].file, *model_label = models[0].label;
     sx_status st = write_fig_data(s->reference_result, s->topo, plots, "figs-analytic.csv", 0,
                                   err, sizeof err);
-    if (st == SX_OK) {
-        st = write_fig_data(s->finest_result, s->topo, plots, model_file, 1, err, sizeof err);
+    for (size_t m = 0; m < nmodels && st == SX_OK; m++) {
+        st = write_fig_data(models[m].run, s->topo, plots, models[m].file, 1, err, sizeof err);
     }
     if (st == SX_OK) {
         st = write_force_error(s, dir, plots, err, sizeof err);
@@ -600,23 +714,27 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
                    "set datafile separator comma\nset grid\n"
                    "A = 'plots/figs-analytic.csv'\nM = 'plots/%s'\nD = 'plots/figs-error.csv'\n"
                    "E = 'errors.csv'\nFE = 'plots/force-error.csv'\nT_STOP = %.17g\n"
-                   "THETA_FROM = %.17g\nTHETA_TO = %.17g\n\n",
+                   "THETA_FROM = %.17g\nTHETA_TO = %.17g\n",
                model_file, fmax(s->reference.t_stop, s->levels[s->level_count - 1].run.t_stop),
                theta_from, theta_to);
+    for (size_t m = 1; m < nmodels; m++) {
+        sx_text_printf(&g, "%s = 'plots/%s'\n", models[m].var, models[m].file);
+    }
+    sx_text_printf(&g, "\n");
     paper_figure(&g, s, "fig5-displacement", "Paper Fig. 5: hinge displacement", SX_HX, "m",
-                 model_label);
+                 models, nmodels);
     paper_figure(&g, s, "fig6-velocity", "Paper Fig. 6: hinge velocity", SX_HVX, "m/s",
-                 model_label);
+                 models, nmodels);
     paper_figure(&g, s, "fig7-acceleration", "Paper Fig. 7: hinge acceleration", SX_HAX,
-                 "m/s^2", model_label);
+                 "m/s^2", models, nmodels);
     paper_figure(&g, s, "fig8-force", "Paper Fig. 8: constraint force (on the first member)",
-                 SX_HINGE_FIELDS, "N", model_label);
+                 SX_HINGE_FIELDS, "N", models, nmodels);
     {
         /* theta, omega, delta vs t, and model minus analytic vs theta below each */
         sx_text body = {0};
         sx_text_printf(&body, "set multiplot layout 2,3 title 'theta, omega, delta: analytic "
-                              "(lines) and %s (circles)'\nset xlabel 't (s)'\n"
-                              "set xrange [0:T_STOP]\n", model_label);
+                              "(line) and every engine (markers); bottom row: %s - analytic'\n"
+                              "set xlabel 't (s)'\nset xrange [0:T_STOP]\n", model_label);
         static const char *const q[3][2] = {
             {"theta", "rad"}, {"omega", "rad/s"}, {"delta", "rad/s^2"}};
         for (int i = 0; i < 3; i++) {
@@ -624,9 +742,14 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
                                   "plot A using 't':'%s' with lines lw 1.5 ",
                            q[i][0], q[i][1], q[i][0]);
             line_style(&body, 0);
-            sx_text_printf(&body, " title 'analytic (IC): line', M using 't':'%s' with "
-                                  "points pt 6 ps 0.7 lc rgb '%s' title '%s: circles'\n",
-                           q[i][0], palette[1], model_label);
+            sx_text_printf(&body, " title 'analytic (IC): line'");
+            for (size_t m = 0; m < nmodels; m++) {
+                sx_text_printf(&body, ", %s using 't':'%s' with points pt %d ps 0.7 lc rgb '%s' "
+                                      "title '%s: %s'", models[m].var, q[i][0],
+                               model_points[m % MODEL_POINT_COUNT], palette[1 + m % (PALETTE_COUNT - 1)],
+                               models[m].label, model_point_names[m % MODEL_POINT_COUNT]);
+            }
+            sx_text_printf(&body, "\n");
         }
         sx_text_printf(&body, "set xrange [THETA_FROM:THETA_TO]\nset xlabel 'theta (rad), the "
                               "chain deploying left to right'\n");

@@ -45,6 +45,9 @@ void sx_compare_study_destroy(sx_compare_study *s)
     free(s->joints);
     sx_result_destroy(s->reference_result);
     sx_result_destroy(s->finest_result);
+    for (size_t e = 0; e < SX_COMPARE_MAX_ENGINES + 1; e++) {
+        sx_result_destroy(s->engine_results[e]);
+    }
     sx_topology_destroy(s->topo);
     free(s->external_notes);
     free(s);
@@ -1140,6 +1143,9 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
             }
         }
         finest[s->engine_count] = jobs[job_of[e][er->finest]].result;
+        if (e > 0) { /* kept for the figures (the primary's: finest_result) */
+            s->engine_results[s->engine_count] = jobs[job_of[e][er->finest]].result;
+        }
         s->engine_count++;
     }
     if (xr.run != NULL) { /* read and checked before the runs: last in the tables */
@@ -1159,7 +1165,13 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     s->finest_result = runs[pp->count - 1];
     jobs[job_of[0][pp->count - 1]].result = NULL;
     for (size_t k = 0; k < njobs; k++) {
-        sx_result_destroy(jobs[k].result);
+        int kept = 0;
+        for (size_t e = 1; e < s->engine_count; e++) {
+            kept |= jobs[k].result != NULL && jobs[k].result == s->engine_results[e];
+        }
+        if (!kept) {
+            sx_result_destroy(jobs[k].result);
+        }
     }
     free(jobs);
     sx_compare_external_free(&xr);
@@ -1167,6 +1179,9 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     *out = s;
     return SX_OK;
 fail:
+    for (size_t e = 0; s != NULL && e < SX_COMPARE_MAX_ENGINES + 1; e++) {
+        s->engine_results[e] = NULL; /* still the jobs' */
+    }
     for (size_t k = 0; k < njobs; k++) {
         sx_result_destroy(jobs[k].result);
     }
