@@ -99,6 +99,11 @@ add_test(NAME compare.smooth-deployment
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR})
 # issue 23: scissor-xval drives on six units under gravity against the direct runs
 # (summary.json's peaks, an awk binning of their forces.csv for the envelope)
+# issue 23: Figs. 5-8 and the trajectory figure draw and key every engine that ran; Fig. 8
+# every joint group (plots.gp against the run directories)
+add_test(NAME compare.figures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_figures_test.sh
+                 $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
 add_test(NAME compare.drives
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drives_test.sh
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
