@@ -802,7 +802,7 @@ int main(int argc, char **argv)
             for (int i = 0; i < 3; i++) {
                 snprintf(dir2, sizeof dir2, "%s/results.jsonl", dir1);
                 unlink(dir2);
-                sx_sweep_options so = {jobs, 1, 1, 0};
+                sx_sweep_options so = {.jobs = jobs, .shard = 1, .shards = 1, .progress = 0};
                 sx_sweep_tally tally;
                 double t0 = now_seconds();
                 if (sx_sweep_run(sw, &so, dir1, &tally, err, sizeof err) != SX_OK) {

@@ -8,16 +8,21 @@
 
 static void sweep_usage(FILE *out)
 {
-    fputs("usage: scissor-xval sweep SPEC [-o DIR] [--jobs J] [--shard K/M] [-q]\n\n"
+    fputs("usage: scissor-xval sweep SPEC [-o DIR] [--jobs J] [--shard K/M] [--keep-runs] [-q]\n\n"
           "Run every case of a sweep file (a base case and the keys to vary; see README)\n"
           "and append one JSON line per case to DIR/results.jsonl. An interrupted sweep\n"
           "(Ctrl-C, SIGTERM) records no case it was running and resumes where it stopped\n"
-          "when run again with the same DIR.\n\n"
+          "when run again with the same DIR. Each case's generated case file is kept in\n"
+          "DIR/cases/case-INDEX.ini (INDEX: sweep.csv's index column), so that any row can\n"
+          "be rerun (`scissor-xval analytic DIR/cases/case-3.ini`) or diffed; relative\n"
+          "paths in it (force_table) are the base case's, relative to the base's folder.\n\n"
           "  -o, --output DIR   output directory (default out/sweep)\n"
           "  -j, --jobs J       worker processes on this machine, 1 to 64 (default 1)\n"
           "  --shard K/M        run only the cases i with i mod M == K-1 (K = 1..M): one\n"
           "                     slice of a sweep spread over a cluster; join the slices\n"
           "                     with 'scissor-xval merge'\n"
+          "  --keep-runs        also keep each case's analytic result files (trajectory.csv,\n"
+          "                     hinges.csv, forces.csv) in DIR/runs/case-INDEX/\n"
           "  -q, --quiet        no progress line (it is shown only on a terminal)\n"
           "  -h, --help         this help\n\n"
           "Exit status: 0 every case of the shard done and none failed; 1 cases failed (an\n"
@@ -64,9 +69,10 @@ int sx_cmd_sweep(int argc, char **argv)
     static const struct option longopts[] = {SX_CLI_COMMON_LONGOPTS,
                                              {"jobs", required_argument, NULL, 'j'},
                                              {"shard", required_argument, NULL, 's'},
+                                             {"keep-runs", no_argument, NULL, 'K'},
                                              {NULL, 0, NULL, 0}};
     sx_cli_common co = {.output = "out/sweep"};
-    sx_sweep_options opt = {1, 1, 1, 1};
+    sx_sweep_options opt = {.jobs = 1, .shard = 1, .shards = 1, .progress = 1};
     int ch;
     optind = 1;
     while ((ch = sx_cli_next_option(argc, argv, "j:" SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
@@ -81,6 +87,9 @@ int sx_cmd_sweep(int argc, char **argv)
                 sx_cli_error("--shard: expected K/M with 1 <= K <= M, got '%s'", optarg);
                 return 2;
             }
+            break;
+        case 'K':
+            opt.keep_runs = 1;
             break;
         case 'h':
             sweep_usage(stdout);

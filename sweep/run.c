@@ -63,8 +63,15 @@ static void drive_and_base_figures(const sx_result *r, cJSON *a)
     cJSON_AddNumberToObject(a, "peak_base_moment_t", r->t[kbm]);
 }
 
-/* The analytic figures of one case. */
-static void analytic_figures(const sx_case *c, cJSON *line, char *err, size_t errlen)
+/* Where each case's generated case file (always) and, with keep_runs, its analytic
+ * result files go: dir/cases/case-INDEX.ini and dir/runs/case-INDEX/ (set by
+ * sx_sweep_run before any case runs; the worker processes inherit them). */
+static char sweep_dir[4096];
+static int sweep_keep_runs;
+
+/* The analytic figures of one case (run_dir: its result files there; NULL: none). */
+static void analytic_figures(const sx_case *c, const char *run_dir, cJSON *line, char *err,
+                             size_t errlen)
 {
     sx_topology *topo = sx_topology_create(c->units);
     sx_result *r = topo ? sx_result_create(topo) : NULL;
@@ -104,6 +111,10 @@ static void analytic_figures(const sx_case *c, cJSON *line, char *err, size_t er
         cJSON_AddNumberToObject(a, "peak_force_theta", r->theta[peak_row]);
         cJSON_AddNumberToObject(a, "energy_residual", stats.energy_residual);
         drive_and_base_figures(r, a);
+        if (run_dir != NULL && sx_result_write(r, topo, run_dir, err, errlen) != SX_OK) {
+            cJSON_ReplaceItemInObject(line, "status", cJSON_CreateString("error"));
+            cJSON_AddStringToObject(line, "error", err);
+        }
     }
     sx_result_destroy(r);
     sx_topology_destroy(topo);
@@ -183,11 +194,27 @@ static char *case_line(const sx_sweep *s, long index)
     }
     double t0 = now_seconds();
     sx_case c;
-    if (sx_sweep_case(s, index, &c, err, sizeof err) != SX_OK) {
+    /* the generated case file, kept beside the results (any row can be rerun) */
+    char *case_text = NULL, case_name[64], run_dir[4200];
+    size_t case_len = 0;
+    snprintf(case_name, sizeof case_name, "case-%ld.ini", index);
+    snprintf(run_dir, sizeof run_dir, "%s/runs/case-%ld", sweep_dir, index);
+    sx_status kept = SX_OK;
+    if (sweep_dir[0] != '\0' &&
+        (kept = sx_sweep_case_text(s, index, &case_text, &case_len, err, sizeof err)) == SX_OK) {
+        char cases_dir[4200];
+        snprintf(cases_dir, sizeof cases_dir, "%s/cases", sweep_dir);
+        kept = sx_write_file_atomic(cases_dir, case_name, case_text, err, sizeof err);
+    }
+    free(case_text);
+    if (kept != SX_OK) {
+        cJSON_AddStringToObject(line, "status", "error");
+        cJSON_AddStringToObject(line, "error", err);
+    } else if (sx_sweep_case(s, index, &c, err, sizeof err) != SX_OK) {
         cJSON_AddStringToObject(line, "status", "error");
         cJSON_AddStringToObject(line, "error", err);
     } else {
-        analytic_figures(&c, line, err, sizeof err);
+        analytic_figures(&c, sweep_keep_runs ? run_dir : NULL, line, err, sizeof err);
         const cJSON *ok = cJSON_GetObjectItem(line, "status");
         if (s->run_ode && cJSON_IsString(ok) && strcmp(ok->valuestring, "ok") == 0) {
             ode_figures(s, &c, line, err, sizeof err);
@@ -433,6 +460,17 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
         return st;
     }
     char path[4096];
+    snprintf(path, sizeof path, "%s/cases", dir);
+    st = sx_mkdir_p(path, err, errlen);
+    if (st == SX_OK && opt->keep_runs) {
+        snprintf(path, sizeof path, "%s/runs", dir);
+        st = sx_mkdir_p(path, err, errlen);
+    }
+    if (st != SX_OK) {
+        return st;
+    }
+    snprintf(sweep_dir, sizeof sweep_dir, "%s", dir);
+    sweep_keep_runs = opt->keep_runs;
     snprintf(path, sizeof path, "%s/results.jsonl", dir);
     sx_sweep_seen seen = {s->total, calloc((size_t)s->total, 1), -1, ""};
     long *cases = malloc(sizeof *cases * (size_t)(s->total / opt->shards + 1));

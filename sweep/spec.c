@@ -518,7 +518,8 @@ static void trim(const char **a, const char **b)
     }
 }
 
-sx_status sx_sweep_case(const sx_sweep *s, long index, sx_case *c, char *err, size_t errlen)
+sx_status sx_sweep_case_text(const sx_sweep *s, long index, char **out, size_t *out_len,
+                            char *err, size_t errlen)
 {
     double values[SX_SWEEP_MAX_KEYS];
     sx_sweep_params(s, index, values);
@@ -580,9 +581,22 @@ sx_status sx_sweep_case(const sx_sweep *s, long index, sx_case *c, char *err, si
                                     s->keys[k].name, v);
         }
     }
+    *out = text;
+    *out_len = len;
+    return SX_OK;
+}
+
+sx_status sx_sweep_case(const sx_sweep *s, long index, sx_case *c, char *err, size_t errlen)
+{
+    char *text = NULL;
+    size_t len = 0;
+    sx_status st = sx_sweep_case_text(s, index, &text, &len, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
     char name[1200];
     snprintf(name, sizeof name, "%s (sweep case %ld)", s->base_path, index);
-    sx_status st = sx_case_parse_text(name, text, len, c, err, errlen);
+    st = sx_case_parse_text(name, text, len, c, err, errlen);
     free(text);
     if (st == SX_OK) {
         snprintf(c->path, sizeof c->path, "%.*s", (int)sizeof c->path - 1, s->base_path);

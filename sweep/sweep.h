@@ -90,6 +90,12 @@ void sx_sweep_params(const sx_sweep *s, long index, double *values);
  * and 0 when the key is left out of this case. 1 otherwise. */
 int sx_sweep_value_text(const sx_sweep *s, int k, double value, char *buf, size_t len);
 
+/* The case file text of `index` (malloc'ed into *text, *len bytes, NUL-terminated): the
+ * base case's text with the varied keys' lines replaced in place (a key left out: its
+ * line dropped) and keys the base lacks appended. */
+sx_status sx_sweep_case_text(const sx_sweep *s, long index, char **text, size_t *len,
+                             char *err, size_t errlen);
+
 /* The case of `index`: the base case with the parameters applied, validated. */
 sx_status sx_sweep_case(const sx_sweep *s, long index, sx_case *c, char *err, size_t errlen);
 
@@ -98,6 +104,9 @@ typedef struct sx_sweep_options {
     int jobs;        /* worker processes, >= 1 */
     int shard, shards; /* this is shard `shard` (1-based) of `shards` */
     int progress;    /* progress line on stderr */
+    int keep_runs;   /* 1: each case's analytic result files into dir/runs/case-INDEX/
+                      * (every case's generated case file is always kept, in
+                      * dir/cases/case-INDEX.ini) */
 } sx_sweep_options;
 
 /* What the results of a sweep (all of it, or one shard) hold: the cases asked for, those

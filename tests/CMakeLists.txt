@@ -37,3 +37,6 @@ add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 add_test(NAME cli_sweep_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_interrupt_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+# issue 23: each case's case file (always) and result directory (--keep-runs) kept
+add_test(NAME cli_sweep_keep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_keep_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
