@@ -420,7 +420,7 @@ static sx_status write_script(const sx_drives *d, const char *dir, char *err, si
                    "set multiplot layout %d,%d title 'Force envelope: the largest |F| per joint "
                    "and theta bin over the drives (%s)'\n"
                    "set xlabel 'theta (rad)'\nset ylabel '|F| (N, log scale)'\n"
-                   "set xrange [*:*] reverse\nset logscale y\nset key outside right font ',8'\n",
+                   "set xrange [*:*] reverse\nset logscale y\nset key inside bottom center font ',8' box opaque\n",
                    panels > 2 ? 2 : 1, panels > 1 ? 2 : 1, c->path);
     for (int g = 0; g < 5; g++) {
         if (!groups[g]) {
@@ -442,7 +442,7 @@ static sx_status write_script(const sx_drives *d, const char *dir, char *err, si
                     sx_text_printf(&b, " w lp lw 2 pt 7 ps 0.5 lc rgb '%s'",
                                    joint_colours[n % 8]);
                 } else {
-                    sx_text_printf(&b, " w p pt %zu ps 1 lc rgb '%s'", 4 + 2 * m,
+                    sx_text_printf(&b, " w p pt %zu ps 1.6 lc rgb '%s'", 4 + 2 * m,
                                    joint_colours[n % 8]);
                 }
                 sx_text_printf(&b, " t '%s, %s'", name, d->model_titles[m]);
