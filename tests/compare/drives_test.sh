@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # drives_test.sh BIN DATA -- `scissor-xval drives` on a chain of six units under gravity
-# (data/cases/units-6-gravity.ini) against the direct runs: `scissor-xval analytic` on the
+# (data/examples/units-6-gravity.ini) against the direct runs: `scissor-xval analytic` on the
 # case and on a case file written here by hand for each profile ([drive] mode = motion,
 # the same travel in the first run's t_stop, read from its summary.json). Per drive: the
 # end time, the end speed, the largest hinge force and its joint, each joint's peak (from
@@ -12,7 +12,7 @@ set -u
 bin=$1
 data=$2
 source "$(dirname "$0")/check_lib.sh"
-case6=$data/units-6-gravity.ini
+case6=$data/../examples/units-6-gravity.ini
 "$bin" drives "$case6" -o "$tmp/d" --no-plots -q --theta-bins 10 >"$tmp/out" 2>"$tmp/err"
 check "drives exit 0" test $? = 0
 "$bin" analytic "$case6" -o "$tmp/constant" -q --no-clearance

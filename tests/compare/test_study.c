@@ -140,7 +140,9 @@ static int check_plot_script(const sx_compare_study *s, const char *dir)
     if (gp == NULL) {
         return 0;
     }
-    snprintf(label, sizeof label, "title 'RK4 dt = %g s", s->levels[s->level_count - 1].run.dt);
+    /* the model's settings (in the figure's title and the error panels' labels) and its
+     * marker in the key: "RK4: circles" (Figs. 5-8), "RK4 dt = ... s: circles" */
+    snprintf(label, sizeof label, "RK4 dt = %g s", s->levels[s->level_count - 1].run.dt);
     static const char *const figs[] = {"fig5-displacement", "fig6-velocity",
                                        "fig7-acceleration", "fig8-force", "trajectory",
                                        "convergence", "force-error-theta"};
@@ -161,6 +163,8 @@ static int check_plot_script(const sx_compare_study *s, const char *dir)
             sx_test_true(strstr(text, "title 'analytic (IC)") != NULL,
                          "strstr(text, \"title 'analytic (IC)\") != NULL");
             sx_test_true(strstr(text, label) != NULL, "strstr(text, label) != NULL");
+            sx_test_true(strstr(text, f <= 3 ? "title 'RK4: circles'" : ": circles'") != NULL,
+                         "the model's marker keyed");
             sx_test_true(strstr(text, "D using") != NULL,
                          "strstr(text, \"D using\") != NULL"); /* the error panels */
         }
