@@ -149,3 +149,62 @@ int sx_cmd_drives(int argc, char **argv)
     sx_drives_destroy(d);
     return failed > 0 ? 1 : 0;
 }
+
+static void envelope_usage(FILE *out)
+{
+    fputs("usage: scissor-xval envelope DIR... [-o OUT] [--theta-bins N]\n\n"
+          "The force envelope over result directories of one chain (a sweep's\n"
+          "runs/case-* with --keep-runs, a drives comparison's runs/*, any model runs):\n"
+          "per joint and theta bin (over the smallest to the largest theta of the rows)\n"
+          "the largest |F| and the directory that sets it, into OUT/envelope.csv\n"
+          "(joint,group,bin,theta_lo,theta_hi,max_force,run,t; group 0 pivots, 1 top,\n"
+          "2 bottom hinges, 3 the ends i_11 and j_11).\n\n"
+          "  -o, --output OUT   output directory (default out/envelope)\n"
+          "  --theta-bins N     theta bins (default 24)\n"
+          "  -h, --help         this help\n\n"
+          "Exit status: 0 written; 1 an output failure; 2 bad input (a directory that is\n"
+          "not a result directory, runs of different chains).\n",
+          out);
+}
+
+int sx_cmd_envelope(int argc, char **argv)
+{
+    enum { OPT_BINS = SX_CLI_OPT_OWN };
+    static const struct option longopts[] = {
+        SX_CLI_COMMON_LONGOPTS, {"theta-bins", required_argument, NULL, OPT_BINS}, {NULL, 0, NULL, 0}};
+    sx_cli_common co = {.output = "out/envelope"};
+    size_t bins = 24;
+    int ch;
+    optind = 1;
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
+        if (ch == OPT_BINS) {
+            char *end = NULL;
+            long n = strtol(optarg, &end, 10);
+            if (end == optarg || *end != '\0' || n < 1 || n > 10000) {
+                sx_cli_error("--theta-bins: expected a whole number from 1 to 10000, got '%s'",
+                             optarg);
+                return 2;
+            }
+            bins = (size_t)n;
+            continue;
+        }
+        return sx_cli_usage_exit(ch, envelope_usage);
+    }
+    if (optind >= argc) {
+        sx_cli_error("envelope: expected one or more result directories");
+        envelope_usage(stderr);
+        return 2;
+    }
+    char err[SX_ERRLEN];
+    sx_status st = sx_drives_envelope_dirs((const char *const *)(argv + optind), argc - optind,
+                                           bins, co.output, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("%s", err);
+        return sx_status_exit_code(st);
+    }
+    if (!co.quiet) {
+        printf("written: %s/envelope.csv (%d runs, %zu theta bins)\n", co.output, argc - optind,
+               bins);
+    }
+    return 0;
+}

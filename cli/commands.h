@@ -18,6 +18,7 @@ int sx_cmd_compare(int argc, char **argv);
 int sx_cmd_sweep(int argc, char **argv);
 int sx_cmd_merge(int argc, char **argv);
 int sx_cmd_drives(int argc, char **argv);
+int sx_cmd_envelope(int argc, char **argv);
 
 /* ---------------------------------------------------------------- cli/options.c */
 

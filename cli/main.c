@@ -86,6 +86,7 @@ static const command commands[] = {
     {"diff", sx_cmd_diff, "compare two result directories column by column"},
     {"compare", SX_CMD_COMPARE, "run every engine over its ladder against the reference, report"},
     {"drives", SX_CMD_DRIVES, "the case's own drive against smooth profiles, force envelopes"},
+    {"envelope", sx_cmd_envelope, "force envelope (largest |F| per joint and theta bin) over runs"},
 };
 #define COMMAND_COUNT (sizeof commands / sizeof commands[0])
 

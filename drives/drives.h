@@ -139,4 +139,12 @@ void sx_drives_envelope_add(sx_drives_envelope *env, const sx_topology *topo,
                             const sx_result *r, int drive_index);
 void sx_drives_envelope_free(sx_drives_envelope *env);
 
+/* The envelope over result directories (a sweep's runs/case-INDEX, a drives comparison's
+ * runs/ directories, any runs of one chain): every directory read (sx_result_read; all of the same
+ * unit count), bins over the smallest to the largest theta of their rows, written to
+ * out_dir/envelope.csv: joint,group,bin,theta_lo,theta_hi,max_force,run,t (run: the
+ * directory that sets the bin). SX_ERR_INPUT with a message naming the directory. */
+sx_status sx_drives_envelope_dirs(const char *const *dirs, int count, size_t bins,
+                                  const char *out_dir, char *err, size_t errlen);
+
 #endif /* SX_DRIVES_H */

@@ -549,3 +549,86 @@ sx_status sx_drives_write(const sx_drives *d, const char *dir, int plots, char *
     }
     return SX_OK;
 }
+
+sx_status sx_drives_envelope_dirs(const char *const *dirs, int count, size_t bins,
+                                  const char *out_dir, char *err, size_t errlen)
+{
+    if (count < 1 || bins < 1) {
+        snprintf(err, errlen, "envelope: expected at least one result directory and one bin");
+        return SX_ERR_INPUT;
+    }
+    sx_result **runs = calloc((size_t)count, sizeof *runs);
+    if (runs == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    sx_topology *topo = NULL;
+    sx_status st = SX_OK;
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < count && st == SX_OK; k++) {
+        sx_topology *t = NULL;
+        char msg[SX_ERRLEN];
+        st = sx_result_read(dirs[k], &runs[k], &t, msg, sizeof msg);
+        if (st != SX_OK) {
+            snprintf(err, errlen, "%s: %s", dirs[k], msg);
+            st = st == SX_ERR_NOMEM ? st : SX_ERR_INPUT;
+        } else if (topo != NULL && t->units != topo->units) {
+            snprintf(err, errlen, "%s: a chain of %d units, %s has %d: an envelope is over runs "
+                     "of one chain", dirs[k], t->units, dirs[0], topo->units);
+            st = SX_ERR_INPUT;
+        } else if (runs[k]->rows == 0) {
+            snprintf(err, errlen, "%s: no rows", dirs[k]);
+            st = SX_ERR_INPUT;
+        }
+        if (topo == NULL) {
+            topo = t;
+        } else {
+            sx_topology_destroy(t);
+        }
+        for (size_t r = 0; st == SX_OK && r < runs[k]->rows; r++) {
+            lo = fmin(lo, runs[k]->theta[r]);
+            hi = fmax(hi, runs[k]->theta[r]);
+        }
+    }
+    sx_drives_envelope env = {0};
+    if (st == SX_OK) {
+        st = sx_drives_envelope_init(&env, topo, bins, lo, hi > lo ? hi : lo + 1e-9);
+        if (st != SX_OK) {
+            snprintf(err, errlen, "out of memory");
+        }
+    }
+    if (st == SX_OK) {
+        for (int k = 0; k < count; k++) {
+            sx_drives_envelope_add(&env, topo, runs[k], k);
+        }
+        sx_text b = {0};
+        sx_text_printf(&b, "joint,group,bin,theta_lo,theta_hi,max_force,run,t\n");
+        double w = (env.theta_hi - env.theta_lo) / (double)env.bins;
+        for (int j = 0; j < topo->joint_count; j++) {
+            const char *name = topo->joints[j].name;
+            for (size_t bin = 0; bin < env.bins; bin++) {
+                size_t i = (size_t)j * env.bins + bin;
+                sx_text_printf(&b, "%s,%d,%zu", name, joint_group(name), bin);
+                num(&b, env.theta_lo + w * (double)bin);
+                num(&b, env.theta_lo + w * (double)(bin + 1));
+                num(&b, env.force[i]);
+                field(&b, env.drive[i] >= 0 ? dirs[env.drive[i]] : "");
+                num(&b, env.t[i]);
+                sx_text_printf(&b, "\n");
+            }
+        }
+        st = make_dir(out_dir, err, errlen);
+        if (st == SX_OK) {
+            st = sx_text_write(&b, out_dir, "envelope.csv", err, errlen);
+        } else {
+            free(b.s);
+        }
+    }
+    sx_drives_envelope_free(&env);
+    for (int k = 0; k < count; k++) {
+        sx_result_destroy(runs[k]);
+    }
+    free(runs);
+    sx_topology_destroy(topo);
+    return st;
+}

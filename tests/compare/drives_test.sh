@@ -85,6 +85,18 @@ for j in k_1 j_11; do
 done
 check "envelope-runs.csv: 3 drives x 18 joints x 10 bins" test "$(($(wc -l <"$tmp/d/envelope-runs.csv") - 1))" = 540
 
+# `scissor-xval envelope` over the comparison's run directories: drives' envelope.csv
+"$bin" envelope "$tmp/d/runs/analytic-constant" "$tmp/d/runs/analytic-cycloidal" \
+    "$tmp/d/runs/analytic-quintic" -o "$tmp/env" --theta-bins 10 -q
+check "envelope: written" test -s "$tmp/env/envelope.csv"
+check "envelope over the runs = drives' envelope.csv (every joint and bin, and who sets it)" \
+    awk -F, 'NR == FNR { if (FNR > 1 && $1 == "analytic") { v[$2, $4] = $7; w[$2, $4] = $8 }; next }
+             FNR > 1 { n = split($7, p, "/"); who = p[n]; sub(/^analytic-/, "", who)
+                       if (v[$1, $3] != $6 || w[$1, $3] != who) bad++; rows++ }
+             END { exit !(rows == 180 && bad == 0) }' "$tmp/d/envelope.csv" "$tmp/env/envelope.csv"
+"$bin" envelope "$tmp/d/runs/analytic-constant" "$tmp/constant" "$data/paper.ini" -o "$tmp/env2" 2>"$tmp/e"
+check "envelope: a case file is no result directory: exit 2" test $? = 2
+check "envelope: one line naming it" test "$(grep -c "paper.ini" "$tmp/e")" = 1
 # --time: the profiles take the time asked for
 "$bin" drives "$case6" -o "$tmp/d2" --no-plots -q --time 3 --profiles quintic
 check "--time 3: quintic ends at 3 s" near "$(awk -F, '$1 == "quintic" { print $6 }' "$tmp/d2/drives.csv")" 3 1e-12
