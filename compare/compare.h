@@ -621,6 +621,9 @@ typedef struct sx_compare_study {
     /* results kept for the plots: reference and finest model run */
     sx_result *reference_result;
     sx_result *finest_result;
+    /* [e]: the finest run of engines[e] for the figures (e >= 1; NULL for the primary,
+     * whose run is finest_result, and for the external run) */
+    sx_result *engine_results[SX_COMPARE_MAX_ENGINES + 1];
 } sx_compare_study;
 
 /* Run the reference and the ladder; with opt->output_dir, write DIR/analytic/ and one
@@ -857,5 +860,22 @@ void sx_compare_run_default_options(sx_compare_run_options *opt);
  * SIGINT/SIGTERM (the marker stays). */
 sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, int *pass,
                          char *err, size_t errlen);
+
+/* ---------------------------------------------------------------- one engine run */
+
+/* For callers beside the study (drives/): whether `name` is a registry engine
+ * (compare/models.c): 1 built into this program, -1 a registry engine this program does
+ * not link (simbody and mujoco in the scissor-xval front end), 0 no such engine. */
+int sx_compare_engine_available(const char *name);
+
+/* One run of the registry engine `name` on its main variant at `setting` (the step dt in
+ * s for fixed-step engines, the accuracy for Simbody: *fixed_step says which), through
+ * the adapter the study uses; settings (may be NULL) gets the engine's settings line.
+ * SX_ERR_INPUT with the engine's one-line message when it does not support the case
+ * (MuJoCo in motion mode) or is not built in. out must be empty. */
+sx_status sx_compare_engine_run_main(const char *name, double setting, const sx_case *c,
+                                     const sx_topology *topo, sx_result *out,
+                                     int *fixed_step, char *settings, size_t settings_len,
+                                     char *err, size_t errlen);
 
 #endif /* SX_COMPARE_H */
