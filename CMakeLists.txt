@@ -5,6 +5,12 @@ option(SX_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(SX_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SX_BUILD_TESTS "Build the CTest suite" ON)
 option(SX_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
+# The three multibody engines. Off: the engine's module, its command, its adapter in
+# compare's registry and its tests are not built; the analytic solver, diff, compare (rk4)
+# and clearance are.
+option(SX_WITH_ODE "Build the ODE model (odesim/, scissor-xval ode)" ON)
+option(SX_WITH_SIMBODY "Build the Simbody model (simbody/, scissor-xval simbody)" ON)
+option(SX_WITH_MUJOCO "Build the MuJoCo model (mujoco/, scissor-xval mujoco)" ON)
 
 set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -45,16 +51,55 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
-pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+if(SX_WITH_ODE)
+  pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+endif()
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 pkg_check_modules(FMT REQUIRED IMPORTED_TARGET fmt)
 find_library(MATH_LIBRARY m REQUIRED)
 find_package(Threads REQUIRED)
 
-# Every module is always built (the CLI, bench and tests use them all).
-foreach(module mechanism analytic odesim simbody mujoco clearance compare sweep cli bench)
+include(GNUInstallDirs)
+# sx_library_headers(TARGET HEADER...): HEADERs (in the current source directory) are the
+# library's public headers, installed as include/scissor_xval/HEADER (consumers write
+# #include <scissor_xval/analytic.h>). In the build tree the target's PUBLIC include
+# directory is build/public/TARGET/, holding links to these headers only: the module's
+# private headers (*_internal.h, models.h, ...) stay on its own PRIVATE path, never on a
+# consumer's, and a module sees another's public headers only if it links that module.
+function(sx_library_headers target)
+  set(stage ${PROJECT_BINARY_DIR}/public/${target})
+  file(REMOVE_RECURSE ${stage})
+  file(MAKE_DIRECTORY ${stage})
+  set(files)
+  foreach(header ${ARGN})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${header} ${stage}/${header} SYMBOLIC)
+    list(APPEND files ${CMAKE_CURRENT_SOURCE_DIR}/${header})
+  endforeach()
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${stage}>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  install(FILES ${files} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/scissor_xval)
+endfunction()
+
+# The modules: the engines as configured (SX_WITH_*), the rest always.
+set(sx_modules mechanism analytic)
+foreach(engine ODE SIMBODY MUJOCO)
+  string(TOLOWER ${engine} module)
+  if(module STREQUAL "ode")
+    set(module odesim)
+  endif()
+  if(SX_WITH_${engine})
+    list(APPEND sx_modules ${module})
+  endif()
+endforeach()
+list(APPEND sx_modules clearance compare sweep cli)
+if(SX_WITH_ODE AND SX_WITH_SIMBODY AND SX_WITH_MUJOCO)
+  list(APPEND sx_modules bench) # sx-bench times every engine
+endif()
+foreach(module ${sx_modules})
   add_subdirectory(${module})
 endforeach()
+include(cmake/install.cmake)
 
 if(SX_BUILD_TESTS)
   enable_testing()
@@ -67,7 +112,7 @@ function(sx_apply_flags dir)
   foreach(target ${targets})
     get_target_property(type ${target} TYPE)
     if(type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")
-      target_link_libraries(${target} PRIVATE sx_flags)
+      target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:sx_flags>) # not exported
     endif()
   endforeach()
   get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)

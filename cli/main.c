@@ -15,8 +15,10 @@
 #include <unistd.h>
 
 #if !SX_ENGINES_BUILT
-/* Replace this process by scissor-xval-engines (the directory of /proc/self/exe) with the
- * same arguments; returns (1) only if that fails. */
+/* Replace this process by scissor-xval-engines with the same arguments: the one beside
+ * this program (/proc/self/exe: the build tree), else the installed one
+ * (SX_ENGINES_FROM_BIN, relative to this program's directory: ../libexec/scissor-xval);
+ * returns (1) only if that fails. */
 static int exec_engine_build(char **argv)
 {
     char self[PATH_MAX];
@@ -27,9 +29,14 @@ static int exec_engine_build(char **argv)
     }
     self[n] = '\0';
     char *slash = strrchr(self, '/');
-    char path[PATH_MAX + 32];
-    snprintf(path, sizeof path, "%.*s/scissor-xval-engines", slash ? (int)(slash - self) : 1,
-             slash ? self : ".");
+    int dirlen = slash ? (int)(slash - self) : 1;
+    const char *dir = slash ? self : ".";
+    char path[2 * PATH_MAX];
+    snprintf(path, sizeof path, "%.*s/scissor-xval-engines", dirlen, dir);
+    if (access(path, X_OK) != 0) {
+        snprintf(path, sizeof path, "%.*s/%s/scissor-xval-engines", dirlen, dir,
+                 SX_ENGINES_FROM_BIN);
+    }
     execv(path, argv);
     sx_cli_error("%s: cannot run the engine build %s: %s", argv[1], path, strerror(errno));
     return 1;
@@ -40,14 +47,53 @@ static int run_in_engine_build(int argc, char **argv)
     (void)argc;
     return exec_engine_build(argv - 1); /* argv[0] is the command here */
 }
-#define SX_CMD_SIMBODY run_in_engine_build
-#define SX_CMD_MUJOCO run_in_engine_build
-#define SX_CMD_COMPARE run_in_engine_build
+#define SX_ENGINE_CMD(cmd) run_in_engine_build
 #else
-#define SX_CMD_SIMBODY sx_cmd_simbody
-#define SX_CMD_MUJOCO sx_cmd_mujoco
-#define SX_CMD_COMPARE sx_cmd_compare
+#define SX_ENGINE_CMD(cmd) cmd
 #endif
+
+#if !SX_HAVE_ODE || !SX_HAVE_SIMBODY || !SX_HAVE_MUJOCO
+/* The command of an engine this build was configured without (SX_WITH_*=OFF): exit 2. */
+static int no_engine(const char *engine, const char *option)
+{
+    sx_cli_error("this build has no %s engine (configure with -D%s=ON)", engine, option);
+    return 2;
+}
+#endif
+#if SX_HAVE_ODE
+#define SX_CMD_ODE sx_cmd_ode
+#else
+static int no_ode(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return no_engine("ODE", "SX_WITH_ODE");
+}
+#define SX_CMD_ODE no_ode
+#endif
+#if SX_HAVE_SIMBODY
+#define SX_CMD_SIMBODY SX_ENGINE_CMD(sx_cmd_simbody)
+#else
+static int no_simbody(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return no_engine("Simbody", "SX_WITH_SIMBODY");
+}
+#define SX_CMD_SIMBODY no_simbody
+#endif
+#if SX_HAVE_MUJOCO
+#define SX_CMD_MUJOCO SX_ENGINE_CMD(sx_cmd_mujoco)
+#else
+static int no_mujoco(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return no_engine("MuJoCo", "SX_WITH_MUJOCO");
+}
+#define SX_CMD_MUJOCO no_mujoco
+#endif
+#define SX_CMD_COMPARE SX_ENGINE_CMD(sx_cmd_compare)
 
 typedef struct command {
     const char *name;
@@ -58,7 +104,7 @@ typedef struct command {
 /* One line per subcommand. */
 static const command commands[] = {
     {"analytic", sx_cmd_analytic, "solve a case with the influence-coefficient method"},
-    {"ode", sx_cmd_ode, "solve a case with the ODE multibody model"},
+    {"ode", SX_CMD_ODE, "solve a case with the ODE multibody model"},
     {"simbody", SX_CMD_SIMBODY, "solve a case with the Simbody multibody model"},
     {"mujoco", SX_CMD_MUJOCO, "solve a case with the MuJoCo model"},
     {"clearance", sx_cmd_clearance, "pole interference and hinge clearance (libccd)"},

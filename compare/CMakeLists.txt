@@ -1,13 +1,55 @@
 # compare/: diff of two result directories, golden data, the dt-ladder study, report
 # and plots. The study runs the models through their public APIs.
-add_library(sx_compare STATIC diff.c foreign.c resample.c golden.c models.c study.c worker.c run.c
+add_library(sx_compare STATIC diff.c foreign.c resample.c golden.c study.c worker.c run.c
             report.c plots.c external.c audit.c probe.c)
-target_include_directories(sx_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sx_compare PUBLIC sx_mechanism sx_analytic sx_odesim PkgConfig::GSL
+sx_library_headers(sx_compare compare.h)
+target_link_libraries(sx_compare PUBLIC sx_mechanism sx_analytic PkgConfig::GSL
                       PkgConfig::CJSON ${MATH_LIBRARY})
-# The Simbody and MuJoCo adapters: objects linked into the programs that run those
-# engines (scissor-xval-engines, the tests). The registry (models.c) refers to them
-# weakly, so a program without them (the scissor-xval front end) neither links nor loads
-# Simbody and MuJoCo: their libraries cost ~11M cycles of relocation at every start.
-add_library(sx_compare_engines OBJECT model_simbody.c model_mujoco.c)
-target_link_libraries(sx_compare_engines PUBLIC sx_compare sx_simbody sx_mujoco)
+# SX_HAVE_ODE: the ODE rule of fixed steps (study.c) and the force probe (probe.c).
+target_compile_definitions(sx_compare PRIVATE SX_HAVE_ODE=$<BOOL:${SX_WITH_ODE}>)
+if(SX_WITH_ODE)
+  target_link_libraries(sx_compare PUBLIC sx_odesim)
+endif()
+
+# The engine registry (models.c: the adapters and their ladders), built from what is
+# compiled in (SX_HAVE_ODE, SX_HAVE_SIMBODY, SX_HAVE_MUJOCO), in two flavours:
+#   sx_compare_registry          ODE (SX_WITH_ODE) and rk4; Simbody and MuJoCo are rows
+#                                "not built into this binary": a program with it neither
+#                                links nor loads their libraries (~11M cycles of
+#                                relocation at every start): the scissor-xval front end,
+#                                sweep, the tests of compare;
+#   sx_compare_registry_engines  every engine configured, with the Simbody and MuJoCo
+#                                adapters (model_simbody.c, model_mujoco.c): a program
+#                                gets it with the target property SX_ALL_ENGINES ON
+#                                (scissor-xval-engines, the engine tests); the installed
+#                                package's scissor_xval::compare always has it.
+# sx_compare links the flavour its program asks for (the program is the head target of
+# $<TARGET_PROPERTY:...> in a link interface), so no program has both.
+function(sx_compare_registry target simbody mujoco)
+  set(sources models.c)
+  if(simbody)
+    list(APPEND sources model_simbody.c)
+  endif()
+  if(mujoco)
+    list(APPEND sources model_mujoco.c)
+  endif()
+  add_library(${target} STATIC ${sources})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${target} PUBLIC sx_mechanism sx_analytic PkgConfig::CJSON ${MATH_LIBRARY})
+  target_compile_definitions(${target} PRIVATE SX_HAVE_ODE=$<BOOL:${SX_WITH_ODE}>
+                             SX_HAVE_SIMBODY=$<BOOL:${simbody}> SX_HAVE_MUJOCO=$<BOOL:${mujoco}>)
+  if(SX_WITH_ODE)
+    target_link_libraries(${target} PUBLIC sx_odesim)
+  endif()
+  if(simbody)
+    target_link_libraries(${target} PUBLIC sx_simbody)
+  endif()
+  if(mujoco)
+    target_link_libraries(${target} PUBLIC sx_mujoco)
+  endif()
+endfunction()
+sx_compare_registry(sx_compare_registry OFF OFF)
+sx_compare_registry(sx_compare_registry_engines "${SX_WITH_SIMBODY}" "${SX_WITH_MUJOCO}")
+target_link_libraries(sx_compare PUBLIC
+  "$<BUILD_INTERFACE:$<IF:$<BOOL:$<TARGET_PROPERTY:SX_ALL_ENGINES>>,sx_compare_registry_engines,sx_compare_registry>>"
+  "$<INSTALL_INTERFACE:scissor_xval::compare_registry>")

@@ -3,7 +3,9 @@
 #include "models.h"
 
 #include "analytic.h"
+#if SX_HAVE_ODE
 #include "odesim.h"
+#endif
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -77,6 +79,7 @@ static sx_status fixed_step_start(const char *engine, double setting, const char
     return SX_ERR_INPUT;
 }
 
+#if SX_HAVE_ODE
 /* The ODE model at step dt with its default (measured) ERP and CFM. */
 sx_status sx_compare_engine_ode(const sx_case *c, const sx_topology *topo, double setting,
                                 const char *variant, sx_result *out, sx_compare_run_info *info,
@@ -117,6 +120,7 @@ sx_status sx_compare_engine_ode(const sx_case *c, const sx_topology *topo, doubl
              sx_odesim_effective_cfm(&opt, setting));
     return SX_OK;
 }
+#endif
 
 sx_status sx_compare_engine_rk4(const sx_case *c, const sx_topology *topo, double setting,
                                 const char *variant, sx_result *out, sx_compare_run_info *info,
@@ -133,18 +137,31 @@ sx_status sx_compare_engine_rk4(const sx_case *c, const sx_topology *topo, doubl
 }
 
 /* The registry. Adding an engine: its adapter (models.h) and one row here with its
- * default ladder. Simbody's and MuJoCo's adapters are weak references: NULL (the engine
- * "not built into this binary") in a program that does not link sx_compare_engines. */
-#pragma weak sx_compare_model_simbody
-#pragma weak sx_compare_model_mujoco
+ * default ladder. An engine not compiled into this flavour of the registry (SX_HAVE_*,
+ * compare/CMakeLists.txt) keeps its row with a NULL adapter: "not built into this binary". */
+#if SX_HAVE_ODE
+#define ODE_RUN sx_compare_engine_ode
+#else
+#define ODE_RUN NULL
+#endif
+#if SX_HAVE_SIMBODY
+#define SIMBODY_RUN sx_compare_model_simbody
+#else
+#define SIMBODY_RUN NULL
+#endif
+#if SX_HAVE_MUJOCO
+#define MUJOCO_RUN sx_compare_model_mujoco
+#else
+#define MUJOCO_RUN NULL
+#endif
 #define ODE_LADDER {{"world", 1e-3}, {"world", 5e-4}, {"world", 2.5e-4}, {"world", 1.25e-4}, \
                     {"world", 6.25e-5}, {"world", 3.125e-5}}
 const sx_compare_engine sx_compare_engines[] = {
-    {"ode", "ODE", sx_compare_engine_ode, 1, 1, "world", 6, ODE_LADDER},
-    {"simbody", "Simbody", sx_compare_model_simbody, 1, 0, "rkm", 7,
+    {"ode", "ODE", ODE_RUN, 1, 1, "world", 6, ODE_LADDER},
+    {"simbody", "Simbody", SIMBODY_RUN, 1, 0, "rkm", 7,
      {{"rkm", 1e-6}, {"rkm", 1e-7}, {"rkm", 1e-8}, {"rkm", 1e-9}, {"rkm", 1e-10},
       {"rkm", 1e-11}, {"rkm", 1e-12}}},
-    {"mujoco", "MuJoCo", sx_compare_model_mujoco, 1, 1, "rk4", 5,
+    {"mujoco", "MuJoCo", MUJOCO_RUN, 1, 1, "rk4", 5,
      {{"rk4", 1e-3}, {"rk4", 5e-4}, {"rk4", 2.5e-4}, {"rk4", 1.25e-4}, {"defaults", 2e-3}}},
     /* the analytic EOM by RK4: the machinery's self-check, only when named */
     {"rk4", "RK4 (analytic EOM)", sx_compare_engine_rk4, 0, 1, "rk4", 6,

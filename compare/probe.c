@@ -3,7 +3,9 @@
 #include "compare.h"
 
 #include "analytic.h"
+#if SX_HAVE_ODE
 #include "odesim.h"
+#endif
 
 #include <math.h>
 #include <stdarg.h>
@@ -30,6 +32,7 @@ void sx_compare_probe_destroy(sx_compare_probe *p)
     free(p);
 }
 
+#if SX_HAVE_ODE
 /* Analytic forces at (theta, omega, delta). */
 static sx_status analytic_forces(sx_analytic_eval *ev, double theta, double omega, double delta,
                                  double *force, char *err, size_t errlen)
@@ -183,6 +186,19 @@ done:
     *out = p;
     return SX_OK;
 }
+#else
+sx_status sx_compare_probe_run(const sx_case *c, const sx_result *reference,
+                               const sx_compare_probe_options *opt, sx_compare_probe **out,
+                               char *err, size_t errlen)
+{
+    (void)c;
+    (void)reference;
+    (void)opt;
+    *out = NULL;
+    snprintf(err, errlen, "probe: this build has no ODE engine (configure with -DSX_WITH_ODE=ON)");
+    return SX_ERR_INPUT;
+}
+#endif
 
 /* ---------------------------------------------------------------- output */
 

@@ -31,7 +31,8 @@ void sx_compare_run_default_options(sx_compare_run_options *opt)
     memset(opt, 0, sizeof *opt);
     sx_compare_study_default_options(&opt->study);
     opt->study.jobs = 2; /* the finest rung in a second process */
-    opt->plots = opt->audit = opt->probe = 1;
+    opt->plots = opt->audit = 1;
+    opt->probe = SX_HAVE_ODE; /* the probe measures ODE's forces */
 }
 
 /* Remove dir/name; a missing file is no error. */

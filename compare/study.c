@@ -2,7 +2,9 @@
  * tables, per-joint errors, theta bins and the verdict. */
 #include "compare.h"
 #include "models.h"
+#if SX_HAVE_ODE
 #include "odesim.h"
+#endif
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -558,12 +560,14 @@ static sx_status plan_ladder(const sx_case *c, const sx_compare_study_options *o
                      r->setting);
             return SX_ERR_INPUT;
         }
+#if SX_HAVE_ODE
         if (e->fixed_step) {
             sx_status st = sx_odesim_dt_check(c, r->setting, err, errlen); /* `ode`'s rule */
             if (st != SX_OK) {
                 return st;
             }
         }
+#endif
         for (size_t i = 0; i < k; i++) {
             if (p->rungs[i].setting == r->setting && strcmp(p->rungs[i].variant, r->variant) == 0) {
                 snprintf(err, errlen, "%s: %s: %s %g twice", what, e->name, r->variant,

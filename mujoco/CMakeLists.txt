@@ -14,6 +14,6 @@ endforeach()
 set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${sx_mujoco_existing}")
 
 add_library(sx_mujoco STATIC options.c model.c run.c summary.c)
-target_include_directories(sx_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+sx_library_headers(sx_mujoco mujocosim.h)
 target_link_libraries(sx_mujoco PUBLIC sx_mechanism PRIVATE mujoco::mujoco PkgConfig::CJSON
                       ${MATH_LIBRARY})

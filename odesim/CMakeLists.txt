@@ -1,6 +1,6 @@
 # The ODE multibody model of the chain. Never links analytic/ (the models stay apart).
 add_library(sx_odesim STATIC library.c world.c run.c health.c summary.c)
-target_include_directories(sx_odesim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+sx_library_headers(sx_odesim odesim.h)
 target_link_libraries(sx_odesim PUBLIC sx_mechanism PkgConfig::ODE ${MATH_LIBRARY})
 
 # Benchmark (not a test): bare dWorldStep loop against the whole harness.

@@ -1,7 +1,7 @@
 # The Simbody model of the chain (simbodysim.h). Never links analytic/ or odesim/.
 find_package(Simbody CONFIG REQUIRED)
 add_library(sx_simbody STATIC run.cc summary.c)
-target_include_directories(sx_simbody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+sx_library_headers(sx_simbody simbodysim.h)
 # Simbody's headers are not ours: included as system headers (no -Werror on them)
 target_include_directories(sx_simbody SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(sx_simbody PUBLIC sx_mechanism ${MATH_LIBRARY} PRIVATE ${Simbody_LIBRARIES})

@@ -21,6 +21,9 @@ sx_add_test(test_eom)
 sx_add_test(test_forces newton_euler.c)
 sx_add_test(test_run newton_euler.c)
 sx_add_test(test_drive newton_euler.c)
+foreach(name test_ic test_eom test_forces)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/analytic) # analytic_ic.h
+endforeach()
 
 # The command line: exit statuses, messages, atomic outputs.
 add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
@@ -28,10 +31,19 @@ add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
 
 add_subdirectory(fuzz)
 
-foreach(module odesim simbody clearance compare)
+# The engines' tests where the engine is built (SX_WITH_*).
+foreach(engine ODE SIMBODY MUJOCO)
+  string(TOLOWER ${engine} module)
+  if(module STREQUAL "ode")
+    set(module odesim)
+  endif()
+  if(SX_WITH_${engine})
+    add_subdirectory(${module})
+  endif()
+endforeach()
+foreach(module clearance compare)
   add_subdirectory(${module})
 endforeach()
-add_subdirectory(mujoco)
 
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})

@@ -2,7 +2,8 @@
 # symmetry, jointed pairs, trajectories, [geometry] case keys.
 add_executable(test_clearance test_clearance.c)
 target_link_libraries(test_clearance PRIVATE sx_clearance sx_mechanism)
-target_include_directories(test_clearance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..) # sx_test.h
+target_include_directories(test_clearance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. # sx_test.h
+                                         ${PROJECT_SOURCE_DIR}/clearance) # clearance_internal.h
 target_compile_definitions(test_clearance PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_test(NAME test_clearance COMMAND test_clearance)
 
@@ -13,6 +14,7 @@ add_test(NAME cli_clearance COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_clearan
 # Long chains (100 and 4096 units) and the broad phase against the all-pairs reference.
 add_executable(test_broad_phase test_broad_phase.c)
 target_link_libraries(test_broad_phase PRIVATE sx_clearance sx_mechanism)
-target_include_directories(test_broad_phase PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..) # sx_test.h
+target_include_directories(test_broad_phase PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. # sx_test.h
+                                         ${PROJECT_SOURCE_DIR}/clearance) # clearance_internal.h
 target_compile_definitions(test_broad_phase PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_test(NAME test_broad_phase COMMAND test_broad_phase)

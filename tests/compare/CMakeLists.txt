@@ -102,7 +102,8 @@ add_test(NAME compare.smooth-deployment
 # against the runs' files, the cheapest-run sentence, --external, jobs 1 vs 2
 add_executable(test_compare_engines test_engines.c)
 target_link_libraries(test_compare_engines PRIVATE sx_compare)
-target_include_directories(test_compare_engines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(test_compare_engines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
+                                                        ${PROJECT_SOURCE_DIR}/compare) # models.h
 add_test(NAME compare.engines COMMAND test_compare_engines ${PROJECT_SOURCE_DIR}/data/cases/paper.ini
          ${CMAKE_CURRENT_BINARY_DIR}/engines-work)
 # compare --external with a foreign-style run (columns dropped, reordered, extra, comments,

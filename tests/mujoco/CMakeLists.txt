@@ -10,8 +10,10 @@ endforeach()
 
 # compare's adapter, called once.
 add_executable(test_mujoco_compare test_mujoco_compare.c)
-target_link_libraries(test_mujoco_compare PRIVATE sx_compare sx_compare_engines sx_mujoco)
-target_include_directories(test_mujoco_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(test_mujoco_compare PRIVATE sx_compare sx_mujoco)
+set_target_properties(test_mujoco_compare PROPERTIES SX_ALL_ENGINES ON) # compare's registry with the adapters
+target_include_directories(test_mujoco_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..
+                                                       ${PROJECT_SOURCE_DIR}/compare) # models.h
 target_compile_definitions(test_mujoco_compare PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_test(NAME test_mujoco_compare COMMAND test_mujoco_compare)
 

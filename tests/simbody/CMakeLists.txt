@@ -1,7 +1,9 @@
 # Tests of the Simbody model. test_simbody_runs links sx_analytic (the reference, in the test
 # only); the module itself never does.
 add_executable(test_simbody test_simbody.c)
-target_link_libraries(test_simbody PRIVATE sx_simbody sx_compare sx_compare_engines sx_mechanism)
+target_link_libraries(test_simbody PRIVATE sx_simbody sx_compare sx_mechanism)
+set_target_properties(test_simbody PROPERTIES SX_ALL_ENGINES ON) # compare's registry with the adapters
+target_include_directories(test_simbody PRIVATE ${PROJECT_SOURCE_DIR}/compare) # models.h
 add_executable(test_simbody_runs test_simbody_runs.c)
 target_link_libraries(test_simbody_runs PRIVATE sx_simbody sx_analytic sx_mechanism)
 foreach(name test_simbody test_simbody_runs)
