@@ -61,6 +61,9 @@ list(JOIN sx_pc_libraries " " SX_PC_LIBS)
 list(APPEND sx_pc_private_libs -lstdc++ -lm -pthread)
 list(JOIN sx_pc_private_libs " " SX_PC_LIBS_PRIVATE)
 set(SX_PC_REQUIRES_PRIVATE "${sx_pc_requires}")
+# prefix relative to the .pc file: right for any `cmake --install --prefix`
+file(RELATIVE_PATH SX_PC_PREFIX_FROM_PCFILEDIR /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+string(REGEX REPLACE "/$" "" SX_PC_PREFIX_FROM_PCFILEDIR "${SX_PC_PREFIX_FROM_PCFILEDIR}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/scissor_xval.pc.in ${PROJECT_BINARY_DIR}/scissor_xval.pc
                @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/scissor_xval.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

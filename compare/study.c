@@ -567,6 +567,13 @@ static sx_status plan_ladder(const sx_case *c, const sx_compare_study_options *o
                 return st;
             }
         }
+#else
+        if (e->fixed_step) { /* `ode`'s rule without ODE: odesim.h's SX_ODESIM_MAX_STEPS 1e9 */
+            sx_status st = sx_fixed_step_check(c, r->setting, 1e9, err, errlen);
+            if (st != SX_OK) {
+                return st;
+            }
+        }
 #endif
         for (size_t i = 0; i < k; i++) {
             if (p->rungs[i].setting == r->setting && strcmp(p->rungs[i].variant, r->variant) == 0) {

@@ -45,7 +45,27 @@ foreach(module clearance compare)
   add_subdirectory(${module})
 endforeach()
 
+# The installed library (cmake --install into a temporary prefix, examples/downstream
+# through find_package and pkg-config). Not in sanitizer or fuzz builds: their libraries
+# need the sanitizer runtime in every consumer's link.
+if(NOT SX_SANITIZE AND NOT SX_FUZZ)
+  add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_SOURCE_DIR}
+                                ${PROJECT_BINARY_DIR})
+  set_tests_properties(install PROPERTIES LABELS install TIMEOUT 300)
+endif()
+
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 add_test(NAME cli_sweep_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_interrupt_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+
+# Without ODE the CLI scripts that also run `ode` or `compare` over it are reported as
+# "Disabled"; cli_no_engine checks what such a build says instead.
+if(NOT SX_WITH_ODE)
+  set_tests_properties(cli_analytic cli_sweep_interrupt PROPERTIES DISABLED TRUE)
+endif()
+if(NOT SX_WITH_ODE OR NOT SX_WITH_SIMBODY OR NOT SX_WITH_MUJOCO)
+  add_test(NAME cli_no_engine COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_engine_test.sh
+           $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR} ${SX_WITH_ODE} ${SX_WITH_SIMBODY}
+           ${SX_WITH_MUJOCO})
+endif()
