@@ -42,8 +42,7 @@ set_target_properties(sx_compare_registry_engines PROPERTIES EXPORT_NAME compare
 list(APPEND sx_export_targets sx_compare_registry_engines)
 
 install(TARGETS ${sx_export_targets} EXPORT scissor_xvalTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}) # headers: sx_library_headers
 set(sx_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/scissor_xval)
 install(EXPORT scissor_xvalTargets NAMESPACE scissor_xval:: DESTINATION ${sx_cmake_dir})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/scissor_xvalConfig.cmake.in

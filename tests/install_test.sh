@@ -91,5 +91,44 @@ check "pkg-config: make" test "$(status env PKG_CONFIG_PATH="$prefix/lib/pkgconf
     make -C "$tmp/pc-build" peak_force)" = 0 || cat "$tmp/out" "$tmp/err" >&2
 check_run pkg-config "$tmp/pc-build/peak_force"
 
+# the installed compare holds every engine of this build: naming Simbody twice gets past
+# "not built into this binary" to "named twice" (the front end's registry flavour stops
+# at the first); linked by pkg-config's full line (every library in order)
+cat >"$tmp/registry.c" <<'C'
+#include <scissor_xval/compare.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+int main(int argc, char **argv)
+{
+    (void)argc;
+    char err[SX_ERRLEN] = "";
+    sx_case *c = malloc(sizeof *c);
+    if (c == NULL || sx_case_read(argv[1], c, err, sizeof err) != SX_OK) {
+        return 2;
+    }
+    sx_compare_study_options opt;
+    sx_compare_study_default_options(&opt);
+    opt.engine_count = 2;
+    opt.engines_explicit = 1;
+    snprintf(opt.engines[0], sizeof opt.engines[0], "%s", argv[2]);
+    snprintf(opt.engines[1], sizeof opt.engines[1], "%s", argv[2]);
+    sx_compare_study *s = NULL;
+    sx_status st = sx_compare_study_run(c, &opt, &s, err, sizeof err);
+    printf("%d %s\n", (int)st, err);
+    sx_compare_study_destroy(s);
+    free(c);
+    return 0;
+}
+C
+for engine in simbody mujoco; do
+    [ -f "$prefix/lib/libsx_$engine.a" ] || continue
+    check "registry: $engine program links" test "$(status env PKG_CONFIG_PATH="$prefix/lib/pkgconfig" \
+        sh -c 'cc -std=c17 -o "$1" "$2" $(pkg-config --cflags --libs --static scissor_xval)' sh \
+        "$tmp/registry" "$tmp/registry.c")" = 0 || cat "$tmp/err" >&2
+    check "registry: $engine is built in" \
+        grep -q "$engine named twice" <("$tmp/registry" "$src/data/cases/units-1.ini" "$engine")
+done
+
 echo "$pass passed, $fail failed"
 test "$fail" = 0
