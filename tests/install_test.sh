@@ -33,6 +33,8 @@ check "no header outside include/scissor_xval/" \
     test -z "$(find "$prefix/include" -mindepth 1 -maxdepth 1 ! -name scissor_xval)"
 check "the CMake package" test -f "$prefix/lib/cmake/scissor_xval/scissor_xvalConfig.cmake"
 check "scissor_xval.pc" test -f "$prefix/lib/pkgconfig/scissor_xval.pc"
+check "pkg-config --cflags: C flags only (no -std=c++)" test -z "$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" \
+    pkg-config --cflags scissor_xval | grep -e -std=)"
 check "bin/scissor-xval" test -x "$prefix/bin/scissor-xval"
 check "the engine build under libexec/" test -x "$prefix/libexec/scissor-xval/scissor-xval-engines"
 check "nothing but scissor-xval in bin/" test "$(ls "$prefix/bin")" = scissor-xval
