@@ -18,7 +18,7 @@ target_include_directories(test_broad_phase PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
                                          ${PROJECT_SOURCE_DIR}/clearance) # clearance_internal.h
 target_compile_definitions(test_broad_phase PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_test(NAME test_broad_phase COMMAND test_broad_phase)
-# cli_clearance also runs ode, simbody, mujoco and compare: "Disabled" without ODE
-if(NOT SX_WITH_ODE)
+# cli_clearance also runs ode, simbody, mujoco and compare: "Disabled" without them
+if(NOT SX_WITH_ODE OR NOT SX_WITH_SIMBODY OR NOT SX_WITH_MUJOCO)
   set_tests_properties(cli_clearance PROPERTIES DISABLED TRUE)
 endif()

@@ -131,4 +131,6 @@ if(NOT SX_WITH_ODE)
     list(APPEND sx_needs_ode compare.smoke)
   endif()
   set_tests_properties(${sx_needs_ode} PROPERTIES DISABLED TRUE)
+elseif(NOT SX_WITH_MUJOCO)
+  set_tests_properties(compare.engines.cli PROPERTIES DISABLED TRUE) # --engines mujoco
 endif()
