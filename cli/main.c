@@ -3,10 +3,11 @@
  * Two programs from these sources: scissor-xval-engines (SX_ENGINES_BUILT 1) runs every
  * command; scissor-xval (0), the one users call, is the same without Simbody and MuJoCo
  * and hands `simbody`, `mujoco` and `compare` (which runs every engine) to the engine
- * build next to it by exec (same process, same signals, same exit status). The front end
- * so starts without mapping and relocating Simbody's and MuJoCo's libraries (~11M
- * cycles of the dynamic loader's, LD_DEBUG=statistics) for the commands that never use
- * them. */
+ * build next to it (installed: in libexec/scissor-xval/) by exec (same process, same
+ * signals, same exit status). The front end so starts without mapping and relocating
+ * Simbody's and MuJoCo's libraries (~11M cycles of the dynamic loader's,
+ * LD_DEBUG=statistics) for the commands that never use them. An engine configured off
+ * (SX_WITH_*) leaves its command saying so, exit 2. */
 #include "commands.h"
 
 #include <errno.h>
@@ -15,8 +16,10 @@
 #include <unistd.h>
 
 #if !SX_ENGINES_BUILT
-/* Replace this process by scissor-xval-engines (the directory of /proc/self/exe) with the
- * same arguments; returns (1) only if that fails. */
+/* Replace this process by scissor-xval-engines with the same arguments: the one beside
+ * this program (/proc/self/exe: the build tree), else the installed one
+ * (SX_ENGINES_FROM_BIN, relative to this program's directory: ../libexec/scissor-xval);
+ * returns (1) only if that fails. */
 static int exec_engine_build(char **argv)
 {
     char self[PATH_MAX];
@@ -27,9 +30,14 @@ static int exec_engine_build(char **argv)
     }
     self[n] = '\0';
     char *slash = strrchr(self, '/');
-    char path[PATH_MAX + 32];
-    snprintf(path, sizeof path, "%.*s/scissor-xval-engines", slash ? (int)(slash - self) : 1,
-             slash ? self : ".");
+    int dirlen = slash ? (int)(slash - self) : 1;
+    const char *dir = slash ? self : ".";
+    char path[2 * PATH_MAX];
+    snprintf(path, sizeof path, "%.*s/scissor-xval-engines", dirlen, dir);
+    if (access(path, X_OK) != 0) {
+        snprintf(path, sizeof path, "%.*s/%s/scissor-xval-engines", dirlen, dir,
+                 SX_ENGINES_FROM_BIN);
+    }
     execv(path, argv);
     sx_cli_error("%s: cannot run the engine build %s: %s", argv[1], path, strerror(errno));
     return 1;
@@ -40,9 +48,7 @@ static int run_in_engine_build(int argc, char **argv)
     (void)argc;
     return exec_engine_build(argv - 1); /* argv[0] is the command here */
 }
-#define SX_CMD_SIMBODY run_in_engine_build
-#define SX_CMD_MUJOCO run_in_engine_build
-#define SX_CMD_COMPARE run_in_engine_build
+#define SX_ENGINE_CMD(cmd) run_in_engine_build
 
 /* drives: in the engine build when --engines names Simbody or MuJoCo. */
 static int drives_entry(int argc, char **argv)
@@ -62,11 +68,52 @@ static int drives_entry(int argc, char **argv)
 }
 #define SX_CMD_DRIVES drives_entry
 #else
+#define SX_ENGINE_CMD(cmd) cmd
 #define SX_CMD_DRIVES sx_cmd_drives
-#define SX_CMD_SIMBODY sx_cmd_simbody
-#define SX_CMD_MUJOCO sx_cmd_mujoco
-#define SX_CMD_COMPARE sx_cmd_compare
 #endif
+
+#if !SX_HAVE_ODE || !SX_HAVE_SIMBODY || !SX_HAVE_MUJOCO
+/* The command of an engine this build was configured without (SX_WITH_*=OFF): exit 2. */
+static int no_engine(const char *engine, const char *option)
+{
+    sx_cli_error("this build has no %s engine (configure with -D%s=ON)", engine, option);
+    return 2;
+}
+#endif
+#if SX_HAVE_ODE
+#define SX_CMD_ODE sx_cmd_ode
+#else
+static int no_ode(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return no_engine("ODE", "SX_WITH_ODE");
+}
+#define SX_CMD_ODE no_ode
+#endif
+#if SX_HAVE_SIMBODY
+#define SX_CMD_SIMBODY SX_ENGINE_CMD(sx_cmd_simbody)
+#else
+static int no_simbody(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return no_engine("Simbody", "SX_WITH_SIMBODY");
+}
+#define SX_CMD_SIMBODY no_simbody
+#endif
+#if SX_HAVE_MUJOCO
+#define SX_CMD_MUJOCO SX_ENGINE_CMD(sx_cmd_mujoco)
+#else
+static int no_mujoco(int argc, char **argv)
+{
+    (void)argc;
+    (void)argv;
+    return no_engine("MuJoCo", "SX_WITH_MUJOCO");
+}
+#define SX_CMD_MUJOCO no_mujoco
+#endif
+#define SX_CMD_COMPARE SX_ENGINE_CMD(sx_cmd_compare)
 
 typedef struct command {
     const char *name;
@@ -77,7 +124,7 @@ typedef struct command {
 /* One line per subcommand. */
 static const command commands[] = {
     {"analytic", sx_cmd_analytic, "solve a case with the influence-coefficient method"},
-    {"ode", sx_cmd_ode, "solve a case with the ODE multibody model"},
+    {"ode", SX_CMD_ODE, "solve a case with the ODE multibody model"},
     {"simbody", SX_CMD_SIMBODY, "solve a case with the Simbody multibody model"},
     {"mujoco", SX_CMD_MUJOCO, "solve a case with the MuJoCo model"},
     {"clearance", sx_cmd_clearance, "pole interference and hinge clearance (libccd)"},

@@ -21,9 +21,14 @@ sx_add_test(test_eom)
 sx_add_test(test_forces newton_euler.c)
 sx_add_test(test_run newton_euler.c)
 sx_add_test(test_drive newton_euler.c)
-# the ODE run's peak-force error estimate and dt advice against the analytic peak
-sx_add_test(test_odesim_advice)
-target_link_libraries(test_odesim_advice PRIVATE sx_odesim)
+if(SX_WITH_ODE)
+  # the ODE run's peak-force error estimate and dt advice against the analytic peak
+  sx_add_test(test_odesim_advice)
+  target_link_libraries(test_odesim_advice PRIVATE sx_odesim)
+endif()
+foreach(name test_ic test_eom test_forces)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/analytic) # analytic_ic.h
+endforeach()
 
 # The command line: exit statuses, messages, atomic outputs.
 add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
@@ -35,10 +40,28 @@ add_test(NAME stop_reason COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stop_reason_t
 
 add_subdirectory(fuzz)
 
-foreach(module odesim simbody clearance compare)
+# The engines' tests where the engine is built (SX_WITH_*).
+foreach(engine ODE SIMBODY MUJOCO)
+  string(TOLOWER ${engine} module)
+  if(module STREQUAL "ode")
+    set(module odesim)
+  endif()
+  if(SX_WITH_${engine})
+    add_subdirectory(${module})
+  endif()
+endforeach()
+foreach(module clearance compare)
   add_subdirectory(${module})
 endforeach()
-add_subdirectory(mujoco)
+
+# The installed library (cmake --install into a temporary prefix, examples/downstream
+# through find_package and pkg-config). Not in sanitizer or fuzz builds: their libraries
+# need the sanitizer runtime in every consumer's link.
+if(NOT SX_SANITIZE AND NOT SX_FUZZ)
+  add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_SOURCE_DIR}
+                                ${PROJECT_BINARY_DIR})
+  set_tests_properties(install PROPERTIES LABELS install TIMEOUT 300)
+endif()
 
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
@@ -47,3 +70,14 @@ add_test(NAME cli_sweep_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep
 # issue 23: each case's case file (always) and result directory (--keep-runs) kept
 add_test(NAME cli_sweep_keep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_keep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+
+# Without ODE the CLI scripts that also run `ode` or `compare` over it are reported as
+# "Disabled"; cli_no_engine checks what such a build says instead.
+if(NOT SX_WITH_ODE)
+  set_tests_properties(cli_analytic cli_sweep_interrupt PROPERTIES DISABLED TRUE)
+endif()
+if(NOT SX_WITH_ODE OR NOT SX_WITH_SIMBODY OR NOT SX_WITH_MUJOCO)
+  add_test(NAME cli_no_engine COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_engine_test.sh
+           $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR} ${SX_WITH_ODE} ${SX_WITH_SIMBODY}
+           ${SX_WITH_MUJOCO})
+endif()

@@ -112,7 +112,8 @@ add_test(NAME compare.drives
 # against the runs' files, the cheapest-run sentence, --external, jobs 1 vs 2
 add_executable(test_compare_engines test_engines.c)
 target_link_libraries(test_compare_engines PRIVATE sx_compare)
-target_include_directories(test_compare_engines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(test_compare_engines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
+                                                        ${PROJECT_SOURCE_DIR}/compare) # models.h
 add_test(NAME compare.engines COMMAND test_compare_engines ${PROJECT_SOURCE_DIR}/data/cases/paper.ini
          ${CMAKE_CURRENT_BINARY_DIR}/engines-work)
 # compare --external with a foreign-style run (columns dropped, reordered, extra, comments,
@@ -129,3 +130,17 @@ add_test(NAME compare.engines.cli
 add_test(NAME compare.findings
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_findings_test.sh
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
+
+# Without ODE (SX_WITH_ODE=OFF) the tests above that run it (the default ladder, ode
+# runs in their scripts, the probe) are reported as "Disabled", never silently passed.
+if(NOT SX_WITH_ODE)
+  set(sx_needs_ode compare.diff.coverage compare.probe compare.paper compare.diff.readme
+                   compare.smoke.no-gnuplot compare.smooth compare.engines compare.external
+                   compare.engines.cli compare.findings)
+  if(SX_GNUPLOT)
+    list(APPEND sx_needs_ode compare.smoke)
+  endif()
+  set_tests_properties(${sx_needs_ode} PROPERTIES DISABLED TRUE)
+elseif(NOT SX_WITH_MUJOCO)
+  set_tests_properties(compare.engines.cli PROPERTIES DISABLED TRUE) # --engines mujoco
+endif()
