@@ -98,7 +98,13 @@ int main(int argc, char **argv)
     }
     for (size_t i = 0; i < COMMAND_COUNT; i++) {
         if (strcmp(argv[1], commands[i].name) == 0) {
-            return commands[i].run(argc - 1, argv + 1);
+            int rc = commands[i].run(argc - 1, argv + 1);
+            if (rc == 130) {
+                /* cleaned up and said so: now die of the signal itself, so that a
+                 * shell, make or xargs sees it (bash: 130 for SIGINT, 143 for SIGTERM) */
+                sx_interrupt_reraise();
+            }
+            return rc;
         }
     }
     sx_cli_error("unknown command '%s'; expected one of the commands below", argv[1]);

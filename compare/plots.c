@@ -11,6 +11,8 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <poll.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -519,16 +521,30 @@ static pid_t start_gnuplot(const char *dir, const char *format)
     _exit(127);
 }
 
-/* Exit status of a child, 127 if gnuplot could not be started. */
+/* Exit status of a child, 127 if gnuplot could not be started. A SIGINT/SIGTERM of ours
+ * is passed on to it (SIGTERM) and it is still waited for: no gnuplot left running. The
+ * wait polls (20 ms, or at once on the interrupt pipe), never blocks past a signal. */
 static int wait_child(pid_t pid)
 {
     if (pid < 0) {
         return -1;
     }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0) {
-        if (errno != EINTR) {
+    int status = 0, told = 0;
+    for (;;) {
+        pid_t r = waitpid(pid, &status, WNOHANG);
+        if (r == pid) {
+            break;
+        }
+        if (r < 0 && errno != EINTR) {
             return -1;
+        }
+        if (sx_interrupted() && !told) {
+            kill(pid, SIGTERM);
+            told = 1;
+        }
+        struct pollfd pf = {sx_interrupt_fd(), POLLIN, 0};
+        if (poll(&pf, 1, 20) > 0) {
+            sx_interrupt_drain();
         }
     }
     if (WIFEXITED(status)) {

@@ -1,12 +1,16 @@
 /* worker.c -- the pool of runs: every rung of every engine in a forked worker process
  * (at most opt->jobs at a time), or one after the other in this process. A worker runs
  * its engine, writes its run directory and sends its status, figures and message back
- * through a pipe; the parent reads the result back from the files. A signalled parent
- * forwards SIGTERM to every worker and waits: no worker is ever left running. */
+ * through a pipe; the parent reads the result back from the files. The parent waits on
+ * its own workers only: poll() on their report pipes (end of file once a worker ended)
+ * and on the interrupt self-pipe (so that a signal arriving just before the wait still
+ * wakes it), then waitpid() on that worker's pid. A signalled parent forwards SIGTERM to
+ * every worker and waits: no worker is ever left running. */
 #include "models.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -96,9 +100,9 @@ static sx_status worker_start(const sx_case *c, const sx_topology *topo,
     return SX_OK;
 }
 
-/* Read the report of a worker that ended (its pipe holds it whole), take its result
- * back from its directory. */
-static sx_status worker_collect(worker *w, int status, const sx_topology *topo,
+/* Read the report of a worker whose pipe is readable (the report, or end of file), reap
+ * that worker, take its result back from its directory. */
+static sx_status worker_collect(worker *w, const sx_topology *topo,
                                 const sx_compare_study_options *opt, sx_compare_job *job,
                                 char *err, size_t errlen)
 {
@@ -117,6 +121,9 @@ static sx_status worker_collect(worker *w, int status, const sx_topology *topo,
     }
     close(w->fd);
     w->fd = -1;
+    int status = 0;
+    while (waitpid(w->pid, &status, 0) < 0 && errno == EINTR) {
+    }
     w->pid = -1;
     if (got != sizeof rep) {
         snprintf(err, errlen, "the worker process of %s died (status %d)", job->engine->name,
@@ -212,25 +219,39 @@ sx_status sx_compare_pool_run(const sx_case *c, const sx_topology *topo,
         if (st != SX_OK || sx_interrupted()) {
             break;
         }
-        int status = 0;
-        pid_t pid = waitpid(-1, &status, 0);
-        if (pid < 0) {
+        /* wait for a report pipe (a worker done) or the interrupt pipe: no race */
+        struct pollfd pf[65];
+        size_t slot[65], np = 0;
+        for (size_t i = 0; i < nw; i++) {
+            if (w[i].pid > 0) {
+                pf[np].fd = w[i].fd;
+                pf[np].events = POLLIN;
+                slot[np++] = i;
+            }
+        }
+        pf[np].fd = sx_interrupt_fd(); /* -1 (ignored by poll) if not installed */
+        pf[np].events = POLLIN;
+        if (poll(pf, np + 1, -1) < 0) {
             if (errno == EINTR) {
                 continue; /* sx_interrupted() is checked above */
             }
-            snprintf(err, errlen, "waitpid: %s", strerror(errno));
+            snprintf(err, errlen, "poll: %s", strerror(errno));
             st = SX_ERR_IO;
             break;
         }
-        for (size_t i = 0; i < nw; i++) {
-            if (w[i].pid == pid) {
-                running--;
-                sx_compare_job *job = &jobs[w[i].job];
-                st = worker_collect(&w[i], status, topo, opt, job, err, errlen);
-                if (st == SX_OK && on_done != NULL) {
-                    on_done(job, opt);
-                }
-                break;
+        if (pf[np].revents != 0) {
+            sx_interrupt_drain(); /* a signal here or in a worker: checked above */
+        }
+        for (size_t k = 0; k < np && st == SX_OK; k++) {
+            if (pf[k].revents == 0) {
+                continue;
+            }
+            worker *wk = &w[slot[k]];
+            running--;
+            sx_compare_job *job = &jobs[wk->job];
+            st = worker_collect(wk, topo, opt, job, err, errlen);
+            if (st == SX_OK && on_done != NULL) {
+                on_done(job, opt);
             }
         }
         if (st != SX_OK) {

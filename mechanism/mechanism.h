@@ -54,6 +54,15 @@ int sx_status_exit_code(sx_status status);
  * sx_interrupted() and return SX_ERR_INTERRUPTED. Returns the signal number or 0. */
 void sx_interrupt_install(void);
 int sx_interrupted(void);
+/* The read end of the handler's self-pipe (-1 before sx_interrupt_install): readable
+ * once a signal came, for poll() beside other descriptors; sx_interrupt_drain() empties
+ * it (a forked child's signal writes there too: check sx_interrupted() after a wake-up). */
+int sx_interrupt_fd(void);
+void sx_interrupt_drain(void);
+/* After the cleanup of an interrupted run: end the process by the signal that
+ * interrupted it (its default action), so that the caller sees death by signal (a
+ * shell's $? 130 for SIGINT, 143 for SIGTERM). Returns only when no signal came. */
+void sx_interrupt_reraise(void);
 
 /* Error text buffer size used across the project ("FILE:LINE: key: expected"). */
 #define SX_ERRLEN 1024

@@ -156,8 +156,31 @@ wait $pid
 check "analytic: SIGINT while writing exits 130" test $? = 130
 check "analytic: SIGINT while writing: message" grep -q "long-write: interrupted by signal 2: no result file written" "$tmp/err"
 check "analytic: SIGINT while writing leaves no file" test -z "$(ls -A "$tmp/long-write" 2>/dev/null)"
-check "ode: SIGTERM exits 130" test "$(status timeout --preserve-status -s TERM 0.5 "$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-term")" = 130
+check "ode: SIGTERM exits 143 (killed by SIGTERM)" test "$(status timeout --preserve-status -s TERM 0.5 "$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-term")" = 143
 check "ode: SIGTERM message" grep -q "interrupted by signal 15" "$tmp/err"
+# after its cleanup the program dies of the signal itself (default action, re-raised):
+# what waitpid sees is WIFSIGNALED with that signal, not exit(130). python3's Popen
+# returns -N for "killed by signal N" (WIFSIGNALED && WTERMSIG == N).
+killed_by() { # killed_by SIG SECONDS CMD... -> the child's returncode
+    python3 -c '
+import signal, subprocess, sys, time
+p = subprocess.Popen(sys.argv[3:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+time.sleep(float(sys.argv[2]))
+p.send_signal(getattr(signal, "SIG" + sys.argv[1]))
+print(p.wait())' "$@"
+}
+for sig in INT TERM; do
+    want=-$(kill -l $sig)
+    for run in "analytic $tmp/long.ini" "ode $data/cases/paper.ini --dt 1e-6" \
+        "compare $data/cases/paper.ini --no-plots"; do
+        cmd=${run%% *}
+        # shellcheck disable=SC2086
+        check "$cmd: SIG$sig: WIFSIGNALED, WTERMSIG = $((-want))" \
+            test "$(killed_by $sig 0.5 "$bin" $run -o "$tmp/sig-$cmd-$sig")" = "$want"
+        check "$cmd: SIG$sig: no result left" test ! -e "$tmp/sig-$cmd-$sig/summary.json" -a ! -e "$tmp/sig-$cmd-$sig/report.md"
+    done
+done
+check "compare: SIGTERM by signal leaves no worker" test -z "$(pgrep -f -- "$tmp/sig-compare")"
 
 # compare: a progress line per run on stderr (-q: none); interrupted (the whole process
 # group as Ctrl-C does, or the parent alone), exit 130, the worker stopped and waited
@@ -170,7 +193,8 @@ check "compare: progress line per run" test "$(grep -c '^compare: .* steps .* s$
 check "compare: progress names dt" grep -q '^compare: ode-dt0.0005 *dt 0.0005 s ' "$tmp/err"
 for sig in INT TERM; do
     cmp="$tmp/cmp-$sig"
-    check "compare: SIG$sig to the group exits 130" test "$(status timeout --preserve-status -s $sig 1 "$bin" compare "$data/cases/paper.ini" -o "$cmp")" = 130
+    want=$((128 + $(kill -l $sig)))
+    check "compare: SIG$sig to the group exits $want (killed by it)" test "$(status timeout --preserve-status -s $sig 1 "$bin" compare "$data/cases/paper.ini" -o "$cmp")" = $want
     check "compare: SIG$sig message" grep -q "compare .*paper.ini: .*interrupted" "$tmp/err"
     check "compare: SIG$sig leaves no report" test ! -e "$cmp/report.md"
     check "compare: SIG$sig marks the study incomplete" test -e "$cmp/.incomplete"
@@ -182,7 +206,7 @@ pid=$!
 sleep 1
 kill -TERM $pid
 wait $pid
-check "compare: SIGTERM to the parent alone exits 130" test $? = 130
+check "compare: SIGTERM to the parent alone exits 143 (killed by SIGTERM)" test $? = 143
 check "compare: parent alone leaves no worker" test -z "$(pgrep -f -- "$cmp")"
 check "compare: parent alone leaves no report" test ! -e "$cmp/report.md" -a -e "$cmp/.incomplete"
 check "compare: the worker wrote no run" test ! -e "$cmp/ode-dt3.125e-05"

@@ -3,7 +3,7 @@
 # interrupts (SIGTERM and SIGINT, to the parent alone as a cluster's preemption sends it
 # and to the whole process group as Ctrl-C does, with 2 workers and with 1, at several
 # moments) and resumes ends with the merged table of an uninterrupted run, byte for
-# byte (merge leaves the wall times out); every interrupted run exits 130 and says how
+# byte (merge leaves the wall times out); every interrupted run dies of its signal (bash: 130 INT, 143 TERM) and says how
 # to resume, and no case in flight is ever recorded. Then torn and stale lines: a torn
 # last line, a torn line in the middle (a failed write), and a case an older version
 # recorded as done although its ODE run was interrupted are each ignored with a message
@@ -54,7 +54,8 @@ interrupt() {
     if [ "$who" = parent ]; then kill -"$sig" "$pid"; else kill -"$sig" -- -"$pid"; fi
     wait "$pid"
     local rc=$?
-    check "$label: exit 130 (got $rc)" test "$rc" = 130
+    local want=$((128 + $(kill -l "$sig"))) # killed by the signal (130 INT, 143 TERM)
+    check "$label: exit $want (got $rc)" test "$rc" = "$want"
     check "$label: says to resume" grep -q "run again to resume" "$tmp/err"
     check "$label: sweep still partial ($(lines "$res") of $total)" test "$(lines "$res")" -lt $total
     check "$label: nothing interrupted recorded" test "$(grep -c interrupted "$res")" = 0

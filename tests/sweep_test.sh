@@ -107,7 +107,7 @@ for _ in $(seq 200); do # until a few cases are done (not a fixed sleep)
 done
 kill -TERM $pid
 wait $pid
-check "SIGTERM exits 130" test $? = 130
+check "SIGTERM exits 143 (killed by SIGTERM)" test $? = 143
 check "SIGTERM message says resume" grep -q "run again to resume" "$tmp/err"
 check "SIGTERM left the sweep partial" test "$(all_indices "$tmp/term/results.jsonl")" -lt 200
 

@@ -18,7 +18,7 @@ rows() { echo $(($(wc -l <"$1") - 1)); }
 
 "$bin" compare "$case" -o "$tmp/ode" --engines ode --dt 2e-3,1e-3 --no-plots -q >"$tmp/stdout" 2>"$tmp/stderr"
 rc=$?
-check "--engines ode: exit 0 or 1 (got $rc)" test $rc -le 1
+check "--engines ode: exit 0 (got $rc)" test $rc = 0
 check "--engines ode: work-precision.csv has 2 rows" test "$(rows "$tmp/ode/work-precision.csv")" = 2
 check "--engines ode: no errors-*.csv" test -z "$(ls "$tmp/ode" | grep '^errors-')"
 check "--engines ode: no Engines line on stdout (one engine)" test -z "$(grep '^Engines:' "$tmp/stdout")"
@@ -28,7 +28,7 @@ out=$tmp/two
 "$bin" compare "$case" -o "$out" --engines ode,rk4 --dt 2e-3,1e-3 --ladder rk4=4e-3,2e-3,1e-3 \
     --no-plots --no-probe --no-audit --jobs 2 >"$tmp/stdout" 2>"$tmp/stderr"
 rc=$?
-check "--engines ode,rk4: exit 0 or 1 (got $rc)" test $rc -le 1
+check "--engines ode,rk4: exit 0 (got $rc)" test $rc = 0
 check "work-precision.csv: 5 rows (2 ode, 3 rk4)" test "$(rows "$out/work-precision.csv")" = 5
 check "work-precision.csv: the documented columns first" \
     test "$(head -1 "$out/work-precision.csv" | cut -d, -f1-6)" = "engine,setting,wall_s,steps,theta_err,force_rel_err"
@@ -48,7 +48,7 @@ check "report.md: engine against engine" grep -q 'RK4 (analytic EOM) dt 0.001 s 
 "$bin" compare "$case" -o "$tmp/ext" --engines ode --dt 2e-3,1e-3 --external "$out/ode-dt0.001" \
     --label theirs --no-plots --no-probe --no-audit -q >"$tmp/stdout" 2>"$tmp/stderr"
 rc=$?
-check "--external: exit 0 or 1 (got $rc)" test $rc -le 1
+check "--external: exit 0 (got $rc)" test $rc = 0
 check "--external: its row in work-precision.csv" test "$(csv "$tmp/ext/work-precision.csv" engine 3)" = theirs
 check "--external: its theta error = the run's own" \
     test "$(csv "$tmp/ext/work-precision.csv" theta_err 3)" = "$(csv "$out/work-precision.csv" theta_err 2)"
@@ -81,14 +81,14 @@ sed 's/^\[run\]$/[run]\nsample_interval = 0.0015/' "$case" >"$tmp/grid.ini"
 check "the 1.5 ms run exists" test -f "$tmp/grid/trajectory.csv"
 "$bin" compare "$case" -o "$tmp/gridcmp" --engines ode --dt 2e-3 --external "$tmp/grid" \
     --no-plots --no-probe --no-audit -q >/dev/null 2>"$tmp/stderr"
-check "external on another grid: exit 0 or 1" test $? -le 1
+check "external on another grid: exit 0" test $? = 0
 check "external on another grid: compared at its times" grep -q 'Grid: coarser than the reference' "$tmp/gridcmp/report.md"
 # MuJoCo as the primary engine: its convergence ladder is its main variant (rk4) alone,
 # decreasing; the one run at its defaults is not part of it (it joins as a second engine)
 "$bin" compare "$cases/units-1.ini" -o "$tmp/mjfirst" --engines mujoco --no-plots --no-probe \
     --no-audit -q >/dev/null 2>"$tmp/stderr"
 rc=$?
-check "mujoco first: exit 0 or 1 (got $rc: $(head -c 200 "$tmp/stderr"))" test $rc -le 1
+check "mujoco first: exit 0 (no [tolerances]; got $rc: $(head -c 200 "$tmp/stderr"))" test $rc = 0
 check "mujoco first: rk4 rungs only" test "$(cut -d, -f7 "$tmp/mjfirst/work-precision.csv" | sed 1d | sort -u)" = rk4
 echo "compare_engines_test: $pass passed, $fail failed"
 test $fail = 0

@@ -56,7 +56,7 @@ check "first study: errors-rk4.csv and rk4 runs" test -f "$d/errors-rk4.csv" -a 
 "$bin" compare "$cases/units-1.ini" -o "$d" --engines ode --dt 5e-4 --no-probe --no-audit \
     --no-plots -q >/dev/null 2>"$tmp/stderr"
 rc=$?
-check "second study: exit 0 or 1 (got $rc: $(head -c 300 "$tmp/stderr"))" test $rc -le 1
+check "second study: exit 0 (got $rc: $(head -c 300 "$tmp/stderr"))" test $rc = 0
 check "second study: no errors-rk4.csv" test ! -e "$d/errors-rk4.csv"
 check "second study: no run directory of the first" \
     test -z "$(ls "$d" | grep -e '^rk4-' -e '^ode-dt0.002' -e '^ode-dt0.001$')"

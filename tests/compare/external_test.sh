@@ -57,7 +57,7 @@ out=$tmp/cmp
 "$bin" compare "$case" -o "$out" --engines ode --dt 2e-3,1e-3 --external "$f" --label mytool \
     --no-plots --no-probe --no-audit -q >/dev/null 2>"$tmp/stderr"
 rc=$?
-check "foreign run: exit 0 or 1 (got $rc)" test $rc -le 1
+check "foreign run: exit 0 (got $rc)" test $rc = 0
 e=$out/errors-mytool.csv
 read -r want rows <<<"$(maxdiff "$out/analytic/trajectory.csv" "$f/trajectory.csv" 0.4 theta:theta)"
 check "foreign run: compared on 0.4 s of the 1 ms grid ($rows rows)" test "$rows" = 401
@@ -95,7 +95,7 @@ tl=$(tail -1 "$g/trajectory.csv" | cut -d, -f1)
 printf '{"stop": {"t": %s}, "wall_time_s": {"solve": 0.25}, "steps": {"taken": 900}}\n' "$tl" >"$g/summary.json"
 "$bin" compare "$case" -o "$tmp/flag" --engines ode --dt 2e-3,1e-3 --external "$g" --label flagged \
     --no-plots --no-probe --no-audit -q >/dev/null 2>"$tmp/stderr"
-check "flagged: exit 0 or 1 (got $?)" test $? -le 1
+check "flagged: exit 0 (got $?)" test $? = 0
 ts=$(tail -1 "$tmp/flag/analytic/trajectory.csv" | cut -d, -f1)
 want=$(awk -v a="$tl" -v b="$ts" 'BEGIN { printf "%.17g", a - b }')
 check "flagged: stop_time_err $(csv "$tmp/flag/errors-flagged.csv" stop_time_err 1) = $want" \
@@ -112,7 +112,7 @@ with_sample 0.0015 >"$tmp/grid.ini"
 "$bin" compare "$case" -o "$tmp/coarse" --engines ode --dt 2e-3,1e-3 --external "$tmp/grid" \
     --no-plots --no-probe --no-audit -q >/dev/null 2>"$tmp/stderr"
 rc=$?
-check "coarse grid: exit 0 or 1 (got $rc)" test $rc -le 1
+check "coarse grid: exit 0 (got $rc)" test $rc = 0
 e=$tmp/coarse/errors-grid.csv
 read -r want rows <<<"$(maxdiff "$tmp/ref15/trajectory.csv" "$tmp/grid/trajectory.csv" 9 theta:theta)"
 check "coarse: $rows common rows" ge "$rows" 290
@@ -157,7 +157,7 @@ sed 's/^units = 1$/units = 2/' "$case" >"$tmp/two-units.ini"
 "$bin" compare "$tmp/two-units.ini" -o "$tmp/partial" --engines ode --dt 2e-3 --external "$f" \
     --label partial --no-plots -q >/dev/null 2>"$tmp/stderr"
 rc=$?
-check "some units' columns: exit 0 or 1 (got $rc; $(head -c 200 "$tmp/stderr"))" test $rc -le 1
+check "some units' columns: exit 0 (got $rc; $(head -c 200 "$tmp/stderr"))" test $rc = 0
 check "some units' columns: its theta compared" test "$(csv "$tmp/partial/errors-partial.csv" theta_max_abs 1)" != n/a
 echo "external_test: $pass passed, $fail failed"
 test $fail = 0
