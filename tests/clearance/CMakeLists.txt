@@ -16,3 +16,4 @@ target_link_libraries(test_broad_phase PRIVATE sx_clearance sx_mechanism)
 target_include_directories(test_broad_phase PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..) # sx_test.h
 target_compile_definitions(test_broad_phase PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_test(NAME test_broad_phase COMMAND test_broad_phase)
+sx_test_properties()

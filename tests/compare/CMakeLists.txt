@@ -119,3 +119,4 @@ add_test(NAME compare.engines.cli
 add_test(NAME compare.findings
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_findings_test.sh
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
+sx_test_properties()

@@ -5,7 +5,6 @@ foreach(name test_mujoco test_mujoco_runs)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
 endforeach()
 
 # compare's adapter, called once.
@@ -18,3 +17,4 @@ add_test(NAME test_mujoco_compare COMMAND test_mujoco_compare)
 # The command line: exit statuses, refusals, outputs, Ctrl-C.
 add_test(NAME cli_mujoco COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_mujoco_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
+sx_test_properties()

@@ -5,7 +5,6 @@ foreach(name test_odesim test_odesim_runs test_odesim_drive)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
 endforeach()
 
 # The command line: exit statuses and outputs of scissor-xval ode.
@@ -19,3 +18,4 @@ add_test(NAME drive_vs_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drive_v
 # Motion mode's start against the analytic inverse dynamics: the first rows and the order.
 add_test(NAME motion_start COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_start_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
+sx_test_properties()

@@ -8,9 +8,9 @@ foreach(name test_simbody test_simbody_runs)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
 endforeach()
 
 # The command line: exit statuses, outputs, the refusal of an unsupported key, SIGINT.
 add_test(NAME cli_simbody COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_simbody_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
+sx_test_properties()
