@@ -76,6 +76,10 @@ static void audit_compare(const sx_result *ic, const sx_result *r, const sx_topo
         run->peak_force_theta = r->theta[peak_row];
         snprintf(run->peak_joint, sizeof run->peak_joint, "%s", topo->joints[peak_joint].name);
     }
+    run->theta_err_max = run->theta_err_t = run->force_err_max = NAN;
+    if (ic == NULL) {
+        return; /* r is the reference: nothing to compare it with */
+    }
     sx_compare_diff_options opt;
     sx_compare_diff_default_options(&opt);
     opt.columns = "theta";
@@ -134,8 +138,8 @@ sx_status sx_compare_audit_compute(const sx_case *c, const sx_topology *topo,
         snprintf(run->method, sizeof run->method, "%s", sx_eom_method_name(audit_methods[i]));
         run->ok = 1;
         run->energy_residual = run->k0_residual = NAN;
-        if (i == 0) {
-            audit_compare(ic_result, ic_result, topo, run);
+        if (i == 0) { /* the reference itself: its stop and peak, no errors against itself */
+            audit_compare(NULL, ic_result, topo, run);
             run->reached_stop = reached_theta_stop(c, ic_result);
             continue;
         }
@@ -361,11 +365,16 @@ sx_status sx_compare_audit_write(const sx_compare_audit *a, const sx_case *c, co
         if (isfinite(a->ode_t_stop)) {
             snprintf(vs_ode, sizeof vs_ode, "%+.4g", r->t_stop - a->ode_t_stop);
         }
-        sx_text_printf(&b, "| %s | %.4g | %+.4g | %+.4g | %s | %.4g | %.4g | %.5g | %s | %.4f | %.4g | %.4g |\n",
+        char th_err[32] = "n/a (reference)", th_at[32] = "n/a", f_err[32] = "n/a (reference)";
+        if (!isnan(r->theta_err_max)) {
+            snprintf(th_err, sizeof th_err, "%.4g", r->theta_err_max);
+            snprintf(th_at, sizeof th_at, "%.4g", r->theta_err_t);
+            snprintf(f_err, sizeof f_err, "%.4g", r->force_err_max);
+        }
+        sx_text_printf(&b, "| %s | %.4g | %+.4g | %+.4g | %s | %s | %s | %.5g | %s | %.4f | %.4g | %s |\n",
            r->method, r->t_stop, r->t_stop - ic->t_stop, (r->t_stop - ic->t_stop) / ic->t_stop,
-           vs_ode, r->theta_err_max, r->theta_err_t, r->peak_force,
-           r->peak_joint, r->peak_force_theta, ratio(r->peak_force, ic->peak_force),
-           r->force_err_max);
+           vs_ode, th_err, th_at, r->peak_force,
+           r->peak_joint, r->peak_force_theta, ratio(r->peak_force, ic->peak_force), f_err);
     }
     if (isfinite(a->ode_t_stop)) {
         sx_text_printf(&b, "\nt_ODE = %.10g s (ODE model at dt = %g s).", a->ode_t_stop, a->ode_dt);

@@ -14,12 +14,55 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The paper case's finding, measured (IC rk8pd at 1e-12 vs the printed long form):
+/* The paper case's finding, measured (IC rk8pd at 1e-12 vs the printed long form; the
+ * quadratures below agree to 6e-11 s):
  * t_stop 2.67535663 s vs 1.87597 s, (t_long - t_IC) / t_IC = -0.29879. */
 #define PAPER_T_IC 2.675
 #define PAPER_T_LONG 1.876
-#define PAPER_EARLY 0.2988
 #define PAPER_T_TOL 5e-4 /* s: the headline's 4 significant digits */
+#define QUADRATURE_T_TOL 6e-10 /* s: 10x the measured 5.9e-11 s (IC) and 4.1e-11 s (long form) */
+
+/* t_stop independently of every solver: eq. 33 in the form D(theta) delta + D'(theta)/2
+ * omega^2 = 24 F l cos(theta/2) (the printed long form of eq. 35 as printed, and the IC
+ * equation from docs/model.md's closed forms for m_K0 = 0, no tip loads: C = M'/2) has
+ * the energy integral D omega^2 = D(theta0) omega0^2 + 96 F l (sin(theta/2) -
+ * sin(theta0/2)); t_stop is the quadrature of dtheta / |omega(theta)| from theta_stop to
+ * theta0. theta = theta0 - u^2 removes the 1/sqrt end singularity at rest; then
+ * composite 5-point Gauss-Legendre over 400 panels (no node at u = 0). */
+static double quadrature_denominator(const sx_case *c, int ic_form, double theta)
+{
+    const double n = c->units, m = c->pole_mass, l = c->pole_length;
+    const double j = m * (l * l / 12.0 + c->pole_radius * c->pole_radius / 4.0);
+    const double a = n * (n * n - 1.0), s2 = sin(0.5 * theta);
+    if (ic_form) { /* 48 M_IC = 24 N J + 6 N m l^2 + 8 N(N^2-1) m l^2 sin^2(theta/2) */
+        return 24.0 * n * j + 6.0 * n * m * l * l + 8.0 * a * m * l * l * s2 * s2;
+    }
+    return 3.0 * n * j + 3.0 * n * m * l * l + 4.0 * a * m * l * l * s2 * s2;
+}
+
+static double quadrature_t_stop(const sx_case *c, int ic_form)
+{
+    static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                 0.5384693101056831, 0.9061798459386640};
+    static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                0.4786286704993665, 0.2369268850561891};
+    const double th0 = c->theta0, f = c->slider_force, l = c->pole_length;
+    const double e0 = quadrature_denominator(c, ic_form, th0) * c->omega0 * c->omega0;
+    const double span = sqrt(th0 - c->theta_stop);
+    const int panels = 400;
+    double t = 0.0;
+    for (int p = 0; p < panels; p++) {
+        double lo = span * p / panels, hi = span * (p + 1) / panels;
+        for (int k = 0; k < 5; k++) {
+            double u = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x[k];
+            double th = th0 - u * u;
+            double w2 = (e0 + 96.0 * f * l * (sin(0.5 * th) - sin(0.5 * th0))) /
+                        quadrature_denominator(c, ic_form, th);
+            t += 0.5 * (hi - lo) * w[k] * 2.0 * u / sqrt(w2);
+        }
+    }
+    return t;
+}
 
 /* The IC run of case c (the audit's reference). */
 static sx_result *ic_run(const sx_case *c, const sx_topology *topo)
@@ -221,18 +264,27 @@ static void check_report(const sx_case *c, const sx_compare_study *s, const char
     /* the numbers from the runs: the IC reference and the printed long form */
     const sx_compare_audit_run *ic = &audit.runs[0], *lf = &audit.runs[1];
     sx_test_true(ic->ok && lf->ok, "ic->ok && lf->ok");
-    sx_test_close(ic->t_stop, s->reference.t_stop, 0.0, 0.0, "ic->t_stop");
+    /* against the quadrature of the energy integral (no solver): the study's reference
+     * and the audit's printed long form at the event location's precision */
+    double t_ic = quadrature_t_stop(c, 1), t_long = quadrature_t_stop(c, 0);
+    printf("quadrature: t_stop IC %.12g s, printed long form %.12g s\n", t_ic, t_long);
+    sx_test_close(ic->t_stop, t_ic, QUADRATURE_T_TOL, 0.0, "IC t_stop vs quadrature");
+    sx_test_close(lf->t_stop, t_long, QUADRATURE_T_TOL, 0.0, "long-form t_stop vs quadrature");
     sx_test_close(ic->t_stop, PAPER_T_IC, PAPER_T_TOL, 0.0, "ic->t_stop");
     sx_test_close(lf->t_stop, PAPER_T_LONG, PAPER_T_TOL, 0.0, "lf->t_stop");
     double early = (ic->t_stop - lf->t_stop) / ic->t_stop;
-    sx_test_close(early, PAPER_EARLY, 1e-4, 0.0, "early");
+    sx_test_close(early, (t_ic - t_long) / t_ic, 1e-8, 0.0, "early vs the quadratures'");
+    /* the audit's IC row is the reference itself: no error against itself is claimed */
+    sx_test_true(isnan(ic->theta_err_max) && isnan(ic->force_err_max),
+                 "the IC row's errors are n/a (%g, %g), not a self-diff", ic->theta_err_max,
+                 ic->force_err_max);
     /* the headline says them, at the precision it prints them */
     char head[1024], want[128];
     sx_compare_audit_headline(&audit, c, head, sizeof head);
-    snprintf(want, sizeof want, "deploys this case %.1f %% early", 100.0 * early);
+    snprintf(want, sizeof want, "deploys this case %.1f %% early", 100.0 * (t_ic - t_long) / t_ic);
     sx_test_true(strstr(head, want) != NULL && strstr(head, "29.9 % early") != NULL,
                  "strstr(head, want) != NULL && strstr(head, \"29.9 %% early\") != NULL");
-    snprintf(want, sizeof want, "t = %.4g s instead of %.4g s", lf->t_stop, ic->t_stop);
+    snprintf(want, sizeof want, "t = %.4g s instead of %.4g s", t_long, t_ic);
     sx_test_true(strstr(head, want) != NULL && strstr(head, "t = 1.876 s instead of 2.675 s"),
                  "strstr(head, want) != NULL && strstr(head, \"t = 1.876 s instead of 2.675 s\")");
     sx_test_true(sx_compare_audit_write(&audit, c, dir, err, sizeof err) == SX_OK,
