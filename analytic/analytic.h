@@ -80,11 +80,6 @@ void sx_analytic_terms(sx_analytic_eval *e, sx_eom_method method, double theta,
 double sx_analytic_delta(const sx_analytic_eval *e, sx_eom_method method, double theta,
                          double omega);
 
-/* The same at time t (the force table's F(t); motion mode: the prescribed delta is not
- * used here, this is the free motion under Q_rest). */
-double sx_analytic_delta_at(const sx_analytic_eval *e, sx_eom_method method, double t,
-                            double theta, double omega);
-
 /* The slider force at a state: F(t) in force and table modes; in motion mode the
  * inverse dynamics F = (M delta + C omega^2 - Q_rest) / J_i11,y. */
 double sx_analytic_drive_force(const sx_analytic_eval *e, double t, double theta, double omega,

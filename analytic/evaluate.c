@@ -58,12 +58,6 @@ double sx_analytic_delta(const sx_analytic_eval *e, sx_eom_method method, double
     return sx_eom_delta(&e->eom, method, 0.0, theta, omega);
 }
 
-double sx_analytic_delta_at(const sx_analytic_eval *e, sx_eom_method method, double t,
-                            double theta, double omega)
-{
-    return sx_eom_delta(&e->eom, method, t, theta, omega);
-}
-
 double sx_analytic_drive_force(const sx_analytic_eval *e, double t, double theta, double omega,
                                double delta)
 {

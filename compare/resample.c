@@ -77,14 +77,19 @@ sx_status sx_compare_resample(const sx_result *in, const sx_topology *topo,
     const size_t nh = (n + 1) / 2 + (n % 2 == 0);
     double *y = malloc((n + nh + m + m) * sizeof *y);
     double *xh = malloc(nh * sizeof *xh);
-    double *xs = malloc(2 * (n + 2 * GHOSTS) * sizeof *xs), *ys = xs + n + 2 * GHOSTS;
+    double *xs = malloc(2 * (n + 2 * GHOSTS) * sizeof *xs);
     sx_result *r = sx_compare_nan_result(topo, t, m);
     gsl_error_handler_t *old = gsl_set_error_handler_off();
     sx_status st = all && y && xh && xs && r ? SX_OK : SX_ERR_NOMEM;
+    /* pointers into the blocks only once they exist (no arithmetic on NULL) */
+    double *ys = NULL, *yh = NULL, *v = NULL, *vh = NULL;
     if (st == SX_OK) {
         sx_compare_columns(topo, all);
+        ys = xs + n + 2 * GHOSTS;
+        yh = y + n;
+        v = yh + nh;
+        vh = v + m;
     }
-    double *yh = y + n, *v = yh + nh, *vh = v + m;
     for (size_t k = 0; st == SX_OK && k < nh; k++) {
         xh[k] = in->t[k + 1 < nh ? 2 * k : n - 1];
     }

@@ -43,9 +43,8 @@ struct sx_odesim_world {
     int broken; /* an ODE error escaped a step: ODE's state is unusable, leak it */
 };
 
-/* Index of joint i_11 and j_11 in the topology (forces.csv order). */
+/* Index of joint i_11 in the topology (forces.csv order). */
 static inline int sx_odesim_joint_i11(const sx_topology *topo) { return topo->joint_count - 2; }
-static inline int sx_odesim_joint_j11(const sx_topology *topo) { return topo->joint_count - 1; }
 
 /* Body-frame X coordinate of a point of `pole`: -l/2 at its start, +l/2 at its end,
  * 0 at the pivot (its centre). */
