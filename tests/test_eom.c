@@ -11,7 +11,7 @@
 #define FD_STEP 1e-5
 #define INERTIA_TOL 1e-8  /* relative, M vs brute-force 2T/omega^2 */
 #define VELOCITY_TOL 1e-6 /* relative to max(|C|, M): second-level FD of M */
-#define FORCE_TOL 1e-8    /* relative to |F| l: Q vs dW/dtheta */
+#define FORCE_TOL 1e-10   /* relative to |F| l: Q vs dW/dtheta (measured 9.1e-12) */
 #define GRAM_TOL 1e-13    /* the same sums in another order: round-off only */
 
 static void reference_com_velocity(const sx_case *c, const sx_topology *topo, double theta,

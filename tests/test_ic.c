@@ -8,9 +8,9 @@
 /* Central difference step for J = dr/dtheta: truncation ~ l h^2 / 24 ~ 2e-12 m and
  * round-off ~ eps l / h ~ 1e-11 m at h = 1e-5. */
 #define FD_STEP 1e-5
-/* J and H residual bound, m/rad and m/rad^2: 100x the combined error above, scaled
- * by N (the furthest point's position grows with N l). */
-#define FD_TOL_PER_UNIT 5e-9
+/* J and H residual bound, m/rad and m/rad^2, scaled by N (the furthest point's position
+ * grows with N l): about 10x the measured 8.3e-12 per unit (round-off dominates). */
+#define FD_TOL_PER_UNIT 1e-10
 /* Positions agree with the closed forms to a few ulps of N l. */
 #define POSITION_TOL_PER_UNIT 1e-15
 

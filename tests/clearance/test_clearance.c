@@ -22,20 +22,22 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The issue's target for clearance against closed forms. The bisection runs to 1e-12 m;
- * MPR's portal planes through sliver triangles on long capsules add up to ~1e-11 m
- * (largest measured 4.9e-12 m, printed at the end). */
-#define CLOSED_FORM_TOL 1e-9
+/* Clearance against closed forms. The bisection runs to 1e-12 m; MPR's portal planes
+ * through sliver triangles on long capsules add up to a few 1e-12 m (largest measured
+ * 4.9e-12 m, printed at the end): 10x that. */
+#define CLOSED_FORM_TOL 5e-11
 /* Capsule penetration depths come from the same bisection on eroded cores. */
 #define CAPSULE_DEPTH_TOL 1e-9
 /* Depths of flat-sided solids come from libccd's EPA, stopped at 1e-10 m of progress
- * per step on a curved (cylinder) surface; its facets leave up to ~1e-6 m. */
-#define EPA_DEPTH_TOL 1e-6
+ * per step on a curved (cylinder) surface; its facets leave 2.35e-9 m (measured, the
+ * worst case here): 10x that. */
+#define EPA_DEPTH_TOL 2.5e-8
 /* EPA's contact normal on a curved surface: facet angle, about sqrt(1e-6 m / 2 mm). */
 #define EPA_DIRECTION_TOL 3e-2
 /* Ends of the usable range: bisection to 1e-12 rad plus the 1e-12 m distance
- * tolerance divided by d(clearance)/d(theta) ~ 0.25 m/rad. */
-#define RANGE_TOL 1e-10
+ * tolerance divided by d(clearance)/d(theta) ~ 0.25 m/rad; measured 6.6e-13 rad at
+ * most: 10x that. */
+#define RANGE_TOL 7e-12
 /* Mirror images: two independent bisections (1e-12 m each) and rounding. */
 #define SYMMETRY_TOL 1e-11
 

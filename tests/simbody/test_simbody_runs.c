@@ -9,10 +9,10 @@
 #include "analytic.h"
 #include "simbody_test_util.h"
 
-#define THETA_TOL 1e-9    /* rad */
-#define POSITION_TOL 1e-9 /* m */
-#define FORCE_REL_TOL 1e-8 /* of each joint's peak */
-#define STOP_TIME_TOL 1e-9 /* s */
+#define THETA_TOL 1e-9    /* rad: measured 1.0e-10 rad at most */
+#define POSITION_TOL 3e-10 /* m: measured 2.6e-11 m at most */
+#define FORCE_REL_TOL 1e-8 /* of each joint's peak: measured 6.2e-10 */
+#define STOP_TIME_TOL 1e-10 /* s: measured 7.3e-12 s at most */
 
 static sx_result *run_analytic(const sx_case *c, const sx_topology *topo)
 {
