@@ -9,9 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Exported by libmujoco 2.2.2 but missing from its header (public from 2.3 on). */
-void mj_implicit(const mjModel *m, mjData *d);
-
 #define MJCF_NAME "scissor-xval-chain.xml"
 
 /* ------------------------------------------------------------ MJCF text */
@@ -134,6 +131,18 @@ static _Thread_local jmp_buf *guard_target;
 static _Thread_local char guard_message[512];
 static _Thread_local long warning_count;
 
+/* MuJoCo's process-global hooks (error, warning, passive callback) as they were before
+ * the first live world: restored when the last one is destroyed. */
+static int live_worlds;
+static void (*saved_user_error)(const char *);
+static void (*saved_user_warning)(const char *);
+static mjfGeneric saved_passive;
+static void passive_loads(const mjModel *m, mjData *d);
+
+/* Every call of ours into MuJoCo that can raise an error is guarded (load, make data,
+ * forward, step): the error comes back as a status. An error outside our guards is
+ * someone else's MuJoCo call while a world of ours is alive: it goes to the handler that
+ * was there before ours (or, if none, to MuJoCo's own behaviour: message and exit). */
 static void error_handler(const char *msg)
 {
     snprintf(guard_message, sizeof guard_message, "MuJoCo error: %s", msg);
@@ -142,14 +151,20 @@ static void error_handler(const char *msg)
         guard_target = NULL;
         longjmp(*target, 1);
     }
+    if (saved_user_error != NULL) {
+        saved_user_error(msg);
+        return;
+    }
     fprintf(stderr, "scissor-xval: %s\n", guard_message);
-    abort(); /* outside a guarded call MuJoCo cannot go on */
+    exit(EXIT_FAILURE); /* what mju_error does without a user handler */
 }
 
 static void warning_handler(const char *msg)
 {
-    (void)msg;
     warning_count++;
+    if (saved_user_warning != NULL) {
+        saved_user_warning(msg);
+    }
 }
 
 long sx_mujoco_warning_count(void)
@@ -157,10 +172,31 @@ long sx_mujoco_warning_count(void)
     return warning_count;
 }
 
+/* Ours while a world lives (the passive callback too: the model's compilation calls it,
+ * a no-op until a world is active); the previous ones back after the last (not
+ * thread-safe: worlds are created and destroyed on one thread, as MuJoCo's globals
+ * require). */
 static void install_handlers(void)
 {
-    mju_user_error = error_handler;
-    mju_user_warning = warning_handler;
+    if (live_worlds++ == 0) {
+        saved_user_error = mju_user_error;
+        saved_user_warning = mju_user_warning;
+        saved_passive = mjcb_passive;
+        mju_user_error = error_handler;
+        mju_user_warning = warning_handler;
+        mjcb_passive = passive_loads;
+    }
+}
+
+static void restore_handlers(void)
+{
+    if (live_worlds > 0 && --live_worlds == 0) {
+        mju_user_error = saved_user_error;
+        mju_user_warning = saved_user_warning;
+        mjcb_passive = saved_passive;
+        saved_user_error = saved_user_warning = NULL;
+        saved_passive = NULL;
+    }
 }
 
 /* ------------------------------------------------------------ the passive callback */
@@ -192,8 +228,7 @@ static void passive_loads(const mjModel *m, mjData *d)
 
 void sx_mujoco_world_activate(const sx_mujoco_world *w)
 {
-    active = w;
-    mjcb_passive = passive_loads;
+    active = w; /* passive_loads is installed while any world lives */
 }
 
 sx_status sx_mujoco_guarded(sx_mujoco_world *w, int what, sx_mujoco_integrator integ, char *err,
@@ -209,7 +244,16 @@ sx_status sx_mujoco_guarded(sx_mujoco_world *w, int what, sx_mujoco_integrator i
         } else if (integ == SX_MUJOCO_EULER) {
             mj_Euler(w->m, w->d);
         } else {
-            mj_implicit(w->m, w->d);
+            /* the public path to MuJoCo's implicit integrator: mj_step2 with the model's
+             * integrator implicit (the MJCF sets it); after our mj_forward it redoes the
+             * acceleration and constraint stages from the same state (same numbers) */
+            if (w->m->opt.integrator != mjINT_IMPLICIT) {
+                guard_target = NULL;
+                snprintf(err, errlen, "mujoco: internal error: the model's integrator is not "
+                         "implicit");
+                return SX_ERR_SOLVER;
+            }
+            mj_step2(w->m, w->d);
         }
         guard_target = NULL;
         return SX_OK;
@@ -240,6 +284,20 @@ static mjModel *guarded_load(const mjVFS *vfs, char *msg, int msglen)
         return m;
     }
     snprintf(msg, (size_t)msglen, "%s", guard_message);
+    return NULL;
+}
+
+/* mj_makeData with MuJoCo's errors caught (out of memory raises one). */
+static mjData *guarded_make_data(const mjModel *m, char *err, size_t errlen)
+{
+    jmp_buf target;
+    if (setjmp(target) == 0) {
+        guard_target = &target;
+        mjData *d = mj_makeData(m);
+        guard_target = NULL;
+        return d;
+    }
+    snprintf(err, errlen, "mujoco: %s", guard_message);
     return NULL;
 }
 
@@ -280,7 +338,6 @@ sx_status sx_mujoco_world_create(const sx_case *c, const sx_topology *topo,
     if (st != SX_OK) {
         return st;
     }
-    install_handlers();
     sx_mujoco_world *w = calloc(1, sizeof *w);
     char *text = sx_mujoco_mjcf(c, opt);
     if (w == NULL || text == NULL) {
@@ -289,17 +346,19 @@ sx_status sx_mujoco_world_create(const sx_case *c, const sx_topology *topo,
         snprintf(err, errlen, "mujoco: out of memory");
         return SX_ERR_NOMEM;
     }
+    install_handlers(); /* restored by sx_mujoco_world_destroy */
+    w->handlers = 1;
     w->c = c;
     w->topo = topo;
     w->theta_ref = c->theta0;
     w->m = load_text(text, err, errlen);
     free(text);
     if (w->m == NULL) {
-        free(w);
+        sx_mujoco_world_destroy(w);
         return SX_ERR_SOLVER;
     }
     mjModel *m = w->m;
-    w->d = mj_makeData(m);
+    w->d = guarded_make_data(m, err, errlen);
     w->pole_body = calloc((size_t)topo->pole_count, sizeof *w->pole_body);
     w->pole_dof = calloc((size_t)topo->pole_count, sizeof *w->pole_dof);
     w->point_site = calloc((size_t)topo->point_count, sizeof *w->point_site);
@@ -415,5 +474,8 @@ void sx_mujoco_world_destroy(sx_mujoco_world *w)
     free(w->eq_joint);
     free(w->eq_body1);
     free(w->eq_body2);
+    if (w->handlers) {
+        restore_handlers();
+    }
     free(w);
 }

@@ -13,6 +13,7 @@ typedef struct sx_mujoco_world {
     mjModel *m;
     mjData *d;
     double theta_ref;   /* theta of the built configuration (qpos = 0): theta0 */
+    int handlers;       /* 1 once MuJoCo's error hooks are ours (restored on destroy) */
     double k0_mass;     /* the K0 body's mass in the model, kg */
     double k0_cancel;   /* mass whose weight the callback cancels (the 1e-9 kg stand-in) */
     int *pole_body;     /* [2N] body id of each pole */

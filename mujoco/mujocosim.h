@@ -22,7 +22,7 @@
  *
  * Reading a step: mj_forward at the state of t_n (positions, velocities, qacc and the
  * constraint forces of that state), then the integrator (mj_Euler, mj_RungeKutta(4),
- * mj_implicit) advances it. Rows on the sample grid are linear interpolations between
+ * or mj_step2 with the model's integrator implicit) advances it. Rows on the sample grid are linear interpolations between
  * step instants. The stop row is a state of its own: one step of size tau from the
  * state before the crossing, tau by a cubic Hermite on theta and omega and refined by
  * Newton until theta = theta_stop to rounding (a step of t_end - t_n likewise).

@@ -4,6 +4,7 @@
  * interrupt. */
 #include "mujoco_test_util.h"
 
+#include <mujoco/mujoco.h> /* the process-global hooks, to check they are restored */
 #include <signal.h>
 
 /* One unit (N = 1, l = 0.5 m) at theta = pi/2, F = -40 N on K0 and P_i = (-40, 0) N at
@@ -185,6 +186,70 @@ static void test_refusals(void)
     sx_topology_destroy(topo);
 }
 
+/* MuJoCo's process-global hooks are the caller's again after a run (ours only while a
+ * world lives): a program embedding the adapter keeps its own error handler and passive
+ * callback. And a run's MuJoCo error reaches ours, not the caller's, during the run. */
+static int caller_errors, caller_passive_calls;
+static void caller_error(const char *msg)
+{
+    (void)msg;
+    caller_errors++;
+}
+static void caller_warning(const char *msg)
+{
+    (void)msg;
+}
+static void caller_passive(const mjModel *m, mjData *d)
+{
+    (void)m;
+    (void)d;
+    caller_passive_calls++;
+}
+
+static void test_hooks_restored(void)
+{
+    sx_case c;
+    sx_topology *topo;
+    sx_result *ref = short_paper(&c, 0.01, &topo);
+    mju_user_error = caller_error;
+    mju_user_warning = caller_warning;
+    mjcb_passive = caller_passive;
+    for (int i = 0; i < 3; i++) {
+        sx_mujoco_options o = sx_mujoco_default_options();
+        o.integrator = (sx_mujoco_integrator)i;
+        sx_mujoco_stats s;
+        sx_result *r = run_mujoco(&c, topo, &o, &s);
+        sx_test_true(r != NULL, "%s run with the caller's hooks set",
+                     sx_mujoco_integrator_name(o.integrator));
+        sx_result_destroy(r);
+        sx_test_true(mju_user_error == caller_error && mju_user_warning == caller_warning,
+                     "after a %s run: mju_user_error and mju_user_warning are the caller's",
+                     sx_mujoco_integrator_name(o.integrator));
+        sx_test_true(mjcb_passive == caller_passive, "after a %s run: mjcb_passive is the caller's",
+                     sx_mujoco_integrator_name(o.integrator));
+    }
+    /* a refused case (no world built) leaves them too */
+    sx_case bad = c;
+    bad.drive_mode = SX_DRIVE_MOTION;
+    bad.motion_time = 1.0;
+    sx_mujoco_options o = sx_mujoco_default_options();
+    sx_mujoco_stats s;
+    char err[SX_ERRLEN] = "";
+    sx_result *r = sx_result_create(topo);
+    sx_test_true(sx_mujoco_run(&bad, topo, &o, r, &s, err, sizeof err) != SX_OK &&
+                     mju_user_error == caller_error && mjcb_passive == caller_passive,
+                 "after a refused run the hooks are the caller's (%s)", err);
+    sx_test_true(caller_errors == 0 && caller_passive_calls == 0,
+                 "the caller's handler and callback were not called by our runs (%d, %d)",
+                 caller_errors, caller_passive_calls);
+    sx_result_destroy(r);
+    mju_user_error = NULL;
+    mju_user_warning = NULL;
+    mjcb_passive = NULL;
+    sx_result_destroy(ref);
+    sx_topology_destroy(topo);
+}
+
 /* A pending SIGINT ends the run at its first step with SX_ERR_INTERRUPTED. */
 static void test_interrupt(void)
 {
@@ -234,6 +299,7 @@ int main(void)
     test_stop_between_steps();
     test_refusals();
     test_mjcf();
+    test_hooks_restored();
     test_interrupt(); /* last: the flag stays set */
     return sx_test_summary("test_mujoco");
 }
