@@ -15,10 +15,13 @@ grep -q '"model":[[:space:]]*"mujoco"' "$tmp/o/summary.json" &&
     { echo "FAIL summary.json lacks model/engine/checks/clearance/stop"; fail=1; }
 check_rows "$tmp/o" 52
 grep -q "tuned rk4 dt 0.00025" "$tmp/out" || { echo "FAIL stdout"; cat "$tmp/out"; fail=1; }
-# the same columns as ode's: diff takes the two (exit 0 or 1, never 2)
+# the same columns as ode's: diff takes the two (comparable, never 2) and, both engines
+# deterministic, fails at diff's default tolerances: exit 1 (60 of 75 columns out,
+# errors ~1e-6 of the peaks at dt 1e-3)
 "$exe" ode "$tmp/short.ini" -o "$tmp/ode" -q 2>/dev/null
 "$exe" diff "$tmp/ode" "$tmp/o" -q >/dev/null 2>&1
-[ $? -le 1 ] || { echo "FAIL diff against ode: not comparable"; fail=1; }
+rc=$?
+[ $rc = 1 ] || { echo "FAIL diff against ode: exit $rc, expected 1 (compared, out of tolerance)"; fail=1; }
 for args in "--integrator euler" "--integrator implicit" "--settings defaults" "--dt 1e-3"; do
     # shellcheck disable=SC2086
     check "run $args" 0 "$exe" mujoco "$tmp/short.ini" -o "$tmp/v" -q $args
