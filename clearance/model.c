@@ -936,7 +936,9 @@ static sx_status list_classes(sx_clearance_model *m, double margin, int skip)
     if (m->failure != SX_OK) {
         return m->failure;
     }
-    qsort(m->listed, m->listed_count, sizeof *m->listed, by_rep);
+    if (m->listed_count > 1) { /* listed may be NULL when nothing is: qsort's pointer is nonnull */
+        qsort(m->listed, m->listed_count, sizeof *m->listed, by_rep);
+    }
     return SX_OK;
 }
 

@@ -44,7 +44,8 @@ static void analytic_usage(FILE *out)
           "  -q, --quiet           no summary on stdout\n"
           "  -h, --help            this help\n\n"
           "Exit status: 0 success, 1 numerical or output failure, 2 bad input,\n"
-          "130 interrupted (SIGINT/SIGTERM; no output file is left half-written).\n",
+          "130 interrupted (SIGINT/SIGTERM; no output file is left half-written; then\n"
+          "killed by that signal, so a shell shows 130 or 143).\n",
           out);
 }
 

@@ -79,7 +79,8 @@ static void compare_usage(FILE *out)
           "DIR holds a file .incomplete until the whole study is written: a directory\n"
           "with it (after a failure or an interrupt) is not a finished study.\n\n"
           "exit status: 0 pass, 1 fail (or a model failed), 2 bad input, 130 interrupted\n"
-          "(SIGINT/SIGTERM; the worker processes are stopped too, .incomplete stays).\n",
+          "(SIGINT/SIGTERM; the worker processes are stopped too, .incomplete stays; then\n"
+          "killed by that signal, so a shell shows 130 or 143).\n",
           out);
 }
 

@@ -41,7 +41,7 @@ static void mujoco_usage(FILE *out)
           "and the run may take at most 1e9 steps. [drive] mode = motion is refused.\n\n"
           "exit status: 0 ok, 1 solver or output failure, 2 bad input or usage (a case key\n"
           "the engine does not model included), 130 interrupted (SIGINT/SIGTERM; nothing\n"
-          "half-written).\n",
+          "half-written; then killed by that signal: a shell shows 130 or 143).\n",
           out);
 }
 

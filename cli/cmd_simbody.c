@@ -33,7 +33,8 @@ static void simbody_usage(FILE *out)
           "[drive] mode = motion the drive force is a constraint's multiplier and the run\n"
           "ends at motion_time.\n\n"
           "exit status: 0 ok, 1 solver or output failure, 2 bad input or usage, 130\n"
-          "interrupted (SIGINT/SIGTERM; nothing half-written).\n",
+          "interrupted (SIGINT/SIGTERM; nothing half-written; then killed by that signal:\n"
+          "a shell shows 130 or 143).\n",
           out);
 }
 

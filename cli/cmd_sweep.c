@@ -22,7 +22,8 @@ static void sweep_usage(FILE *out)
           "  -h, --help         this help\n\n"
           "Exit status: 0 every case of the shard done and none failed; 1 cases failed (an\n"
           "error, or an ODE verdict fail: their indices on stderr) or a write failed; 2 bad\n"
-          "input; 130 interrupted (the cases in flight are not recorded: run again).\n",
+          "input; 130 interrupted (the cases in flight are not recorded: run again; then\n"
+          "killed by that signal, so a shell shows 130 or 143).\n",
           out);
 }
 

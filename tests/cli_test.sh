@@ -126,6 +126,14 @@ sed -e 's/^drive_rel = .*/drive_rel = -1/' "$data/cases/paper-smooth.ini" >"$tmp
 check "a negative drive_rel exits 2" test "$(status "$bin" analytic "$tmp/replay/neg.ini" --no-write)" = 2
 check "a negative drive_rel: the message" grep -q "neg.ini:[0-9]*: drive_rel: expected a value >= 0, got -1" "$tmp/err"
 
+handler_ready() { # handler_ready PID SIGNUM: PID has installed its handler (SigCgt mask)
+    local m
+    m=$(sed -n 's/^SigCgt:[[:space:]]*//p' "/proc/$1/status" 2>/dev/null)
+    [ -n "$m" ] && [ $((0x$m >> ($2 - 1) & 1)) = 1 ]
+}
+killed_by() { # killed_by SIG SECONDS CMD... -> the child's returncode (-N: killed by N)
+    python3 "$(dirname "$0")/signal_when_ready.py" "$1" "$2" parent "$tmp/err" "${@:3}"
+}
 # SIGINT during a run: exit 130, no file that looks complete
 sed -e 's/^slider_force = .*/slider_force = 0.0/' -e 's/^t_end = .*/t_end = 500/' \
     -e 's/^theta_stop = .*/theta_stop = 3.1/' "$data/cases/paper.ini" >"$tmp/long.ini"
@@ -135,6 +143,10 @@ for run in "analytic $tmp/long.ini" "ode $data/cases/paper.ini --dt 1e-6"; do
     # shellcheck disable=SC2086
     "$bin" $run -o "$tmp/long-$cmd" >/dev/null 2>"$tmp/err" &
     pid=$!
+    for _ in $(seq 12000); do # until its handler is installed (not a fixed sleep alone)
+        handler_ready $pid 2 && break
+        sleep 0.01
+    done
     sleep 0.5
     kill -INT $pid
     wait $pid
@@ -156,19 +168,9 @@ wait $pid
 check "analytic: SIGINT while writing exits 130" test $? = 130
 check "analytic: SIGINT while writing: message" grep -q "long-write: interrupted by signal 2: no result file written" "$tmp/err"
 check "analytic: SIGINT while writing leaves no file" test -z "$(ls -A "$tmp/long-write" 2>/dev/null)"
-check "ode: SIGTERM exits 143 (killed by SIGTERM)" test "$(status timeout --preserve-status -s TERM 0.5 "$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-term")" = 143
-check "ode: SIGTERM message" grep -q "interrupted by signal 15" "$tmp/err"
 # after its cleanup the program dies of the signal itself (default action, re-raised):
 # what waitpid sees is WIFSIGNALED with that signal, not exit(130). python3's Popen
 # returns -N for "killed by signal N" (WIFSIGNALED && WTERMSIG == N).
-killed_by() { # killed_by SIG SECONDS CMD... -> the child's returncode
-    python3 -c '
-import signal, subprocess, sys, time
-p = subprocess.Popen(sys.argv[3:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-time.sleep(float(sys.argv[2]))
-p.send_signal(getattr(signal, "SIG" + sys.argv[1]))
-print(p.wait())' "$@"
-}
 for sig in INT TERM; do
     want=-$(kill -l $sig)
     for run in "analytic $tmp/long.ini" "ode $data/cases/paper.ini --dt 1e-6" \
@@ -181,6 +183,8 @@ for sig in INT TERM; do
     done
 done
 check "compare: SIGTERM by signal leaves no worker" test -z "$(pgrep -f -- "$tmp/sig-compare")"
+check "ode: SIGTERM: killed by it" test "$(killed_by TERM 0.5 "$bin" ode "$data/cases/paper.ini" --dt 1e-6 -o "$tmp/ode-term")" = -15
+check "ode: SIGTERM message" grep -q "interrupted by signal 15" "$tmp/err"
 
 # compare: a progress line per run on stderr (-q: none); interrupted (the whole process
 # group as Ctrl-C does, or the parent alone), exit 130, the worker stopped and waited
@@ -193,8 +197,8 @@ check "compare: progress line per run" test "$(grep -c '^compare: .* steps .* s$
 check "compare: progress names dt" grep -q '^compare: ode-dt0.0005 *dt 0.0005 s ' "$tmp/err"
 for sig in INT TERM; do
     cmp="$tmp/cmp-$sig"
-    want=$((128 + $(kill -l $sig)))
-    check "compare: SIG$sig to the group exits $want (killed by it)" test "$(status timeout --preserve-status -s $sig 1 "$bin" compare "$data/cases/paper.ini" -o "$cmp")" = $want
+    want=-$(kill -l $sig)
+    check "compare: SIG$sig to the group: killed by it" test "$(python3 "$(dirname "$0")/signal_when_ready.py" $sig 1 group "$tmp/err" "$bin" compare "$data/cases/paper.ini" -o "$cmp")" = $want
     check "compare: SIG$sig message" grep -q "compare .*paper.ini: .*interrupted" "$tmp/err"
     check "compare: SIG$sig leaves no report" test ! -e "$cmp/report.md"
     check "compare: SIG$sig marks the study incomplete" test -e "$cmp/.incomplete"
@@ -203,6 +207,10 @@ done
 cmp="$tmp/cmp-parent"
 "$bin" compare "$data/cases/paper.ini" -o "$cmp" >/dev/null 2>"$tmp/err" &
 pid=$!
+for _ in $(seq 12000); do # until its SIGTERM handler is installed, then 1 s into the run
+    handler_ready $pid 15 && break
+    sleep 0.01
+done
 sleep 1
 kill -TERM $pid
 wait $pid
