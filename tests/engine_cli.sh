@@ -14,6 +14,14 @@ check() { # name expected-status command...
         echo "FAIL $name: exit $got, expected $want"; cat "$tmp/err"; fail=1
     fi
 }
+interrupted() { # interrupted NAME SIG DELAY CMD...: SIG once CMD's handler is installed
+    # (tests/signal_when_ready.py; stderr to $tmp/err): killed by SIG, as a shell sees it
+    local name=$1 sig=$2 delay=$3 got; shift 3
+    got=$(python3 "$(dirname "${BASH_SOURCE[0]}")/signal_when_ready.py" "$sig" "$delay" parent "$tmp/err" "$@")
+    if [ "$got" != "-$(kill -l "$sig")" ]; then
+        echo "FAIL $name: status $got, expected death by SIG$sig"; cat "$tmp/err"; fail=1
+    fi
+}
 check_written() { # DIR: a run's four files, none empty
     local f
     for f in trajectory.csv hinges.csv forces.csv summary.json; do

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scissor-xval mujoco: outputs, exit statuses (0 ok, 2 bad input, 130 interrupted), the
+# scissor-xval mujoco: outputs, exit statuses (0 ok, 2 bad input, killed by SIGINT), the
 # refusal of a case key the engine does not model, --help.
 source "$(dirname "${BASH_SOURCE[0]}")/../engine_cli.sh" "$@"
 check help 0 "$exe" mujoco --help
@@ -62,10 +62,10 @@ check bad-dt 2 "$exe" mujoco "$tmp/short.ini" --dt -1
 check bad-option 2 "$exe" mujoco "$tmp/short.ini" --frobnicate
 check two-cases 2 "$exe" mujoco "$tmp/short.ini" "$tmp/short.ini"
 check missing-case 2 "$exe" mujoco "$tmp/nope.ini"
-# Ctrl-C: exit 130, the message with the time, nothing written
+# Ctrl-C: the message with the time, nothing written, then death by SIGINT (a shell's 130)
 sed -e 's/^t_end = 0.05$/t_end = 1000/' -e 's/^theta_stop = 0.1$/theta_stop = 3.1/' \
     -e 's/^slider_force = -40.0$/slider_force = 0/' "$tmp/short.ini" > "$tmp/long.ini"
-check interrupt 130 timeout --preserve-status -s INT 1 "$exe" mujoco "$tmp/long.ini" -o "$tmp/i"
+interrupted interrupt INT 1 "$exe" mujoco "$tmp/long.ini" -o "$tmp/i"
 grep -q "interrupted by signal 2 at t = " "$tmp/err" || { echo "FAIL interrupt message"; cat "$tmp/err"; fail=1; }
 [ ! -e "$tmp/i/summary.json" ] || { echo "FAIL interrupt: summary.json written"; fail=1; }
 finish cli_mujoco

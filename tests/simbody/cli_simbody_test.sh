@@ -33,8 +33,8 @@ check bad-accuracy3 2 "$exe" simbody "$tmp/short.ini" --accuracy 1e-300   # woul
 check bad-integrator 2 "$exe" simbody "$tmp/short.ini" --integrator euler
 check bad-option 2 "$exe" simbody "$tmp/short.ini" --frobnicate
 check usage 2 "$exe" simbody
-# SIGINT during a run: exit 130, the message, nothing written
-check interrupt 130 timeout --preserve-status -s INT 0.3 "$exe" simbody "$data/cases/paper.ini" -o "$tmp/i"
+# SIGINT during a run: the message, nothing written, then death by SIGINT (a shell's 130)
+interrupted interrupt INT 0.3 "$exe" simbody "$data/cases/paper.ini" -o "$tmp/i"
 grep -q "interrupted by signal 2 at t = " "$tmp/err" || { echo "FAIL interrupt message"; fail=1; }
 [ -e "$tmp/i/summary.json" ] && { echo "FAIL interrupt wrote summary.json"; fail=1; }
 finish cli_simbody
