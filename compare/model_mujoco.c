@@ -33,7 +33,6 @@ sx_status sx_compare_model_mujoco(const sx_case *c, const sx_topology *topo, dou
     if (st != SX_OK) {
         return st;
     }
-    snprintf(info->label, sizeof info->label, "mujoco-%s-dt%g", variant, opt.dt);
     info->dt = opt.dt;
     sx_mujoco_settings_line(&opt, info->settings, sizeof info->settings);
     sx_mujoco_stats stats;

@@ -23,8 +23,6 @@ sx_status sx_compare_model_simbody(const sx_case *c, const sx_topology *topo, do
     if (st != SX_OK) {
         return st;
     }
-    const char *name = sx_simbody_integrator_name(opt.integrator);
-    snprintf(info->label, sizeof info->label, "simbody-%s-acc%g", name, opt.accuracy);
     info->dt = 0.0; /* adaptive */
     sx_simbody_stats stats;
     const double t0 = sx_compare_seconds();

@@ -59,15 +59,14 @@ sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, 
     return run_analytic(c, topo, &opt, out, info, summary, err, errlen);
 }
 
-/* The start of a fixed-step adapter: info cleared, its step and label; SX_ERR_INPUT
- * unless variant is one of `known` (NUL-separated, the first is the default). */
-static sx_status fixed_step_start(const char *engine, double setting, const char *variant,
+/* The start of a fixed-step adapter: info cleared, its step; SX_ERR_INPUT unless variant
+ * is one of `known` (NUL-separated, the first is the default). */
+static sx_status fixed_step_start(double setting, const char *variant,
                                   const char *known, const char *expected,
                                   sx_compare_run_info *info, char *err, size_t errlen)
 {
     memset(info, 0, sizeof *info);
     info->dt = setting;
-    snprintf(info->label, sizeof info->label, "%s-dt%g", engine, setting);
     for (const char *k = known; *k; k += strlen(k) + 1) {
         if (strcmp(k, variant) == 0) {
             return SX_OK;
@@ -82,7 +81,7 @@ sx_status sx_compare_engine_ode(const sx_case *c, const sx_topology *topo, doubl
                                 const char *variant, sx_result *out, sx_compare_run_info *info,
                                 cJSON **summary, char *err, size_t errlen)
 {
-    sx_status st = fixed_step_start("ode", setting, variant, "world\0quick\0", "world or quick",
+    sx_status st = fixed_step_start(setting, variant, "world\0quick\0", "world or quick",
                                     info, err, errlen);
     if (st != SX_OK) {
         return st;
@@ -122,7 +121,7 @@ sx_status sx_compare_engine_rk4(const sx_case *c, const sx_topology *topo, doubl
                                 const char *variant, sx_result *out, sx_compare_run_info *info,
                                 cJSON **summary, char *err, size_t errlen)
 {
-    sx_status st = fixed_step_start("rk4", setting, variant, "rk4\0", "rk4", info, err, errlen);
+    sx_status st = fixed_step_start(setting, variant, "rk4\0", "rk4", info, err, errlen);
     if (st != SX_OK) {
         return st;
     }

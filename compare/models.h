@@ -20,8 +20,9 @@ sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, 
  * "implicit"|"defaults" for MuJoCo; for ODE "world"|"quick"). Fills info (label, dt (0 for
  * adaptive), wall_time, t_stop, stopped_at_theta, constraint_separation, energy_residual,
  * steps, settings) and *summary (may be NULL). SX_ERR_INPUT with a one-line message when
- * the engine does not support the case (a key it cannot model). The study replaces the
- * label by its own (sx_compare_engine_label: a unique directory name). */
+ * the engine does not support the case (a key it cannot model). The label is not the
+ * adapter's: sx_compare_engine_run_one sets it (sx_compare_engine_label: a unique
+ * directory name). */
 typedef sx_status (*sx_compare_engine_fn)(const sx_case *c, const sx_topology *topo,
         double setting, const char *variant, sx_result *out, sx_compare_run_info *info,
         struct cJSON **summary, char *err, size_t errlen);

@@ -23,7 +23,8 @@ int main(void)
     sx_status st = sx_compare_model_mujoco(&c, topo, 2.5e-4, "rk4", r, &info, &summary, err,
                                            sizeof err);
     sx_test_true(st == SX_OK, "rk4 run: %s", err);
-    sx_test_true(strcmp(info.label, "mujoco-rk4-dt0.00025") == 0, "label %s", info.label);
+    sx_test_true(info.label[0] == '\0', "the adapter leaves the label to the study: '%s'",
+                 info.label);
     sx_test_true(info.dt == 2.5e-4 && info.steps == 200 && !info.stopped_at_theta &&
                      info.t_stop == 0.05 && info.wall_time > 0.0,
                  "info: dt %g, %ld steps, t_stop %g", info.dt, info.steps, info.t_stop);
@@ -47,9 +48,19 @@ int main(void)
     sx_result_destroy(r);
     r = sx_result_create(topo);
     st = sx_compare_model_mujoco(&c, topo, 2.5e-4, "defaults", r, &info, NULL, err, sizeof err);
-    sx_test_true(st == SX_OK && strcmp(info.label, "mujoco-defaults-dt0.00025") == 0 &&
-                     strncmp(info.settings, "defaults euler", 14) == 0,
-                 "defaults: %s, %s", info.label, info.settings);
+    sx_test_true(st == SX_OK && strncmp(info.settings, "defaults euler", 14) == 0,
+                 "defaults: %s", info.settings);
+    /* the study's labels: the main variant (rk4) unnamed, another named */
+    const sx_compare_engine *e = sx_compare_engine_find("mujoco");
+    const sx_compare_rung rungs[2] = {{"rk4", 2.5e-4}, {"defaults", 2.5e-4}};
+    const char *const labels[2] = {"mujoco-dt0.00025", "mujoco-defaults-dt0.00025"};
+    for (int k = 0; k < 2; k++) {
+        sx_result_destroy(r);
+        r = sx_result_create(topo);
+        st = sx_compare_engine_run_one(e, &c, topo, &rungs[k], r, &info, NULL, err, sizeof err);
+        sx_test_true(st == SX_OK && strcmp(info.label, labels[k]) == 0, "run_one label %s",
+                     info.label);
+    }
     sx_result_destroy(r);
     r = sx_result_create(topo);
     st = sx_compare_model_mujoco(&c, topo, 2.5e-4, "rk45", r, &info, NULL, err, sizeof err);

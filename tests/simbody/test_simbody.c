@@ -124,7 +124,8 @@ static void test_compare_adapter(void)
     sx_status st = sx_compare_model_simbody(&c, topo, 1e-10, "rkm", rk, &info, &summary, err,
                                             sizeof err);
     sx_test_true(st == SX_OK, "adapter rkm: %s", st == SX_OK ? "" : err);
-    sx_test_true(strcmp(info.label, "simbody-rkm-acc1e-10") == 0, "label %s", info.label);
+    sx_test_true(info.label[0] == '\0', "the adapter leaves the label to the study: '%s'",
+                 info.label);
     sx_test_abs(info.dt, 0.0, 0.0, "adaptive: dt 0");
     sx_test_abs(info.t_stop, 0.1, 0.0, "t_stop = t_end");
     sx_test_true(!info.stopped_at_theta && info.steps > 0 && info.wall_time > 0.0,
@@ -141,7 +142,16 @@ static void test_compare_adapter(void)
     cJSON_Delete(summary);
     st = sx_compare_model_simbody(&c, topo, 1e-8, "cpodes", cp, &info, NULL, err, sizeof err);
     sx_test_true(st == SX_OK, "adapter cpodes: %s", st == SX_OK ? "" : err);
-    sx_test_true(strcmp(info.label, "simbody-cpodes-acc1e-08") == 0, "label %s", info.label);
+    {   /* the study's label of a variant other than the main one (rkm) */
+        const sx_compare_rung rung = {"cpodes", 1e-8};
+        sx_compare_run_info ri;
+        sx_result *again = sx_result_create(topo);
+        sx_status s2 = sx_compare_engine_run_one(sx_compare_engine_find("simbody"), &c, topo,
+                                                 &rung, again, &ri, NULL, err, sizeof err);
+        sx_test_true(s2 == SX_OK && strcmp(ri.label, "simbody-cpodes-acc1e-08") == 0,
+                     "run_one label %s", ri.label);
+        sx_result_destroy(again);
+    }
     sx_test_true(cp->rows == rk->rows, "cpodes rows %zu vs %zu", cp->rows, rk->rows);
     for (size_t k = 0; k < cp->rows && k < rk->rows; k++) {
         sx_test_abs(cp->theta[k], rk->theta[k], 1e-5, "cpodes row %zu theta", k);
