@@ -1094,13 +1094,16 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
         }
         lv->stop_time_err = al.stop_pair ? lv->run.t_stop - s->reference.t_stop : NAN;
         /* a run that ends before the reference without flagging its last row as its
-         * stop was cut short: the reference rows after it were not compared (as diff:
-         * a flagged stop row lets the stop time's error speak instead) */
+         * stop was cut short: the reference's sample rows after it were not compared (as
+         * diff: a flagged stop row lets the stop time's error speak instead). One sample
+         * interval of either grid is slack: an unflagged last row may be the run's own
+         * stop, a little before the reference's last sample row. */
         const sx_result *ref = s->reference_result;
+        const double slack = (isnan(al.h_ext) ? al.h_ref : fmax(al.h_ref, al.h_ext)) + 1e-9;
         s->external_end = xr.run->t[xr.run->rows - 1];
         s->external_uncovered = 0;
-        for (size_t k = 0; !xr.has_stop_row && k < ref->rows; k++) {
-            s->external_uncovered += ref->t[k] > s->external_end + 1e-9;
+        for (size_t k = 0; !xr.has_stop_row && k + 1 < ref->rows; k++) { /* not its stop row */
+            s->external_uncovered += ref->t[k] > s->external_end + slack;
         }
         s->external_notes =
             sx_compare_external_notes(&xr, &al, lv, s->topo, opt->external_dir);

@@ -1,6 +1,41 @@
 # Unit and regression tests (CTest). Each test program prints "N passed, N failed".
 set(SX_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
 
+# Labels and timeouts of every test of the calling directory (each tests/ CMakeLists.txt
+# calls it last; README "Tests" lists the labels): `unit` a C test program linked with
+# the libraries, `cli` a script running the scissor-xval program, `golden` the golden
+# regression entries (also `cli`), `fuzz` the corpus replays (also `unit`), `slow` over
+# ~15 s on the 2-core CI machine (measured; `ctest -LE slow` skips them). TIMEOUT: 900 s
+# for `slow`, 300 s otherwise (~10x the slowest measured under load, ASan builds ~3x).
+set(SX_SLOW_TESTS compare.paper cli_sweep cli_analytic compare.findings test_simbody_runs
+    cli_sweep_interrupt test_mujoco_runs stop_reason compare.figures cli_sweep_keep)
+set(SX_UNIT_TESTS compare.diff.library compare.diff.foreign compare.study.rk4 compare.probe
+    compare.engines)
+function(sx_test_properties)
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  foreach(t ${tests})
+    if(t MATCHES "^fuzz_")
+      set(labels unit fuzz)
+    elseif(t MATCHES "^golden\\.")
+      set(labels cli golden)
+    elseif(t MATCHES "^test_" OR t IN_LIST SX_UNIT_TESTS)
+      set(labels unit)
+    else()
+      set(labels cli)
+    endif()
+    set(timeout 300)
+    if(t IN_LIST SX_SLOW_TESTS)
+      list(APPEND labels slow)
+      set(timeout 900)
+    endif()
+    get_test_property(${t} LABELS own) # a label set at registration (install) is kept
+    if(own)
+      list(APPEND labels ${own})
+    endif()
+    set_tests_properties(${t} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout})
+  endforeach()
+endfunction()
+
 function(sx_add_test name)
   add_executable(${name} ${name}.c ${ARGN})
   target_link_libraries(${name} PRIVATE sx_analytic sx_mechanism PkgConfig::GSL)
@@ -81,3 +116,4 @@ if(NOT SX_WITH_ODE OR NOT SX_WITH_SIMBODY OR NOT SX_WITH_MUJOCO)
            $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR} ${SX_WITH_ODE} ${SX_WITH_SIMBODY}
            ${SX_WITH_MUJOCO})
 endif()
+sx_test_properties()

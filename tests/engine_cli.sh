@@ -15,26 +15,12 @@ check() { # name expected-status command...
         echo "FAIL $name: exit $got, expected $want"; cat "$tmp/err"; fail=1
     fi
 }
-# check_signal NAME EXPECTED SIG DELAY command...: run the command in the background,
-# wait until it has installed its SIGINT/SIGTERM handler (the SIGINT bit of SigCgt in
-# /proc/PID/status: a fixed sleep raced with a slow sanitizer build's start-up), wait
-# DELAY more seconds, send SIG and check the exit status.
-check_signal() {
-    local name=$1 want=$2 sig=$3 delay=$4; shift 4
-    "$@" >"$tmp/out" 2>"$tmp/err" &
-    local pid=$! i
-    for i in $(seq 2000); do # 20 s at most
-        local cgt
-        cgt=$(sed -n 's/^SigCgt:[[:space:]]*//p' "/proc/$pid/status" 2>/dev/null)
-        [ -n "$cgt" ] && (( (16#$cgt >> 1) & 1 )) && break
-        sleep 0.01
-    done
-    sleep "$delay"
-    kill -s "$sig" "$pid" 2>/dev/null
-    wait "$pid"
-    local got=$?
-    if [ "$got" != "$want" ]; then
-        echo "FAIL $name: exit $got, expected $want"; cat "$tmp/err"; fail=1
+interrupted() { # interrupted NAME SIG DELAY CMD...: SIG once CMD's handler is installed
+    # (tests/signal_when_ready.py; stderr to $tmp/err): killed by SIG, as a shell sees it
+    local name=$1 sig=$2 delay=$3 got; shift 3
+    got=$(python3 "$(dirname "${BASH_SOURCE[0]}")/signal_when_ready.py" "$sig" "$delay" parent "$tmp/err" "$@")
+    if [ "$got" != "-$(kill -l "$sig")" ]; then
+        echo "FAIL $name: status $got, expected death by SIG$sig"; cat "$tmp/err"; fail=1
     fi
 }
 check_written() { # DIR: a run's four files, none empty

@@ -144,3 +144,4 @@ if(NOT SX_WITH_ODE)
 elseif(NOT SX_WITH_MUJOCO)
   set_tests_properties(compare.engines.cli PROPERTIES DISABLED TRUE) # --engines mujoco
 endif()
+sx_test_properties()

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scissor-xval mujoco: outputs, exit statuses (0 ok, 2 bad input, 130 interrupted), the
+# scissor-xval mujoco: outputs, exit statuses (0 ok, 2 bad input, killed by SIGINT), the
 # refusal of a case key the engine does not model, --help.
 source "$(dirname "${BASH_SOURCE[0]}")/../engine_cli.sh" "$@"
 check help 0 "$exe" mujoco --help
@@ -15,10 +15,13 @@ grep -q '"model":[[:space:]]*"mujoco"' "$tmp/o/summary.json" &&
     { echo "FAIL summary.json lacks model/engine/checks/clearance/stop"; fail=1; }
 check_rows "$tmp/o" 52
 grep -q "tuned rk4 dt 0.00025" "$tmp/out" || { echo "FAIL stdout"; cat "$tmp/out"; fail=1; }
-# the same columns as ode's: diff takes the two (exit 0 or 1, never 2)
+# the same columns as ode's: diff takes the two (comparable, never 2) and, both engines
+# deterministic, fails at diff's default tolerances: exit 1 (60 of 75 columns out,
+# errors ~1e-6 of the peaks at dt 1e-3)
 "$exe" ode "$tmp/short.ini" -o "$tmp/ode" -q 2>/dev/null
 "$exe" diff "$tmp/ode" "$tmp/o" -q >/dev/null 2>&1
-[ $? -le 1 ] || { echo "FAIL diff against ode: not comparable"; fail=1; }
+rc=$?
+[ $rc = 1 ] || { echo "FAIL diff against ode: exit $rc, expected 1 (compared, out of tolerance)"; fail=1; }
 for args in "--integrator euler" "--integrator implicit" "--settings defaults" "--dt 1e-3"; do
     # shellcheck disable=SC2086
     check "run $args" 0 "$exe" mujoco "$tmp/short.ini" -o "$tmp/v" -q $args
@@ -59,10 +62,10 @@ check bad-dt 2 "$exe" mujoco "$tmp/short.ini" --dt -1
 check bad-option 2 "$exe" mujoco "$tmp/short.ini" --frobnicate
 check two-cases 2 "$exe" mujoco "$tmp/short.ini" "$tmp/short.ini"
 check missing-case 2 "$exe" mujoco "$tmp/nope.ini"
-# Ctrl-C: exit 130, the message with the time, nothing written
+# Ctrl-C: the message with the time, nothing written, then death by SIGINT (a shell's 130)
 sed -e 's/^t_end = 0.05$/t_end = 1000/' -e 's/^theta_stop = 0.1$/theta_stop = 3.1/' \
     -e 's/^slider_force = -40.0$/slider_force = 0/' "$tmp/short.ini" > "$tmp/long.ini"
-check_signal interrupt 130 INT 0.2 "$exe" mujoco "$tmp/long.ini" -o "$tmp/i"
+interrupted interrupt INT 1 "$exe" mujoco "$tmp/long.ini" -o "$tmp/i"
 grep -q "interrupted by signal 2 at t = " "$tmp/err" || { echo "FAIL interrupt message"; cat "$tmp/err"; fail=1; }
 [ ! -e "$tmp/i/summary.json" ] || { echo "FAIL interrupt: summary.json written"; fail=1; }
 finish cli_mujoco
