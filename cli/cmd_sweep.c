@@ -2,13 +2,18 @@
 #include "commands.h"
 #include "sweep.h"
 
+#include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static void sweep_usage(FILE *out)
 {
-    fputs("usage: scissor-xval sweep SPEC [-o DIR] [--jobs J] [--shard K/M] [-q]\n\n"
+    fputs("usage: scissor-xval sweep SPEC [-o DIR] [--jobs J] [--shard K/M] [-q]\n"
+          "       scissor-xval sweep SPEC --slurm [--shards M] [--array-max N]\n"
+          "                          [--max-concurrent C] [--jobs J] [-o DIR]\n\n"
           "Run every case of a sweep file (a base case and the keys to vary; see README)\n"
           "and append one JSON line per case to DIR/results.jsonl. An interrupted sweep\n"
           "(Ctrl-C, SIGTERM) records no case it was running and resumes where it stopped\n"
@@ -19,10 +24,20 @@ static void sweep_usage(FILE *out)
           "                     slice of a sweep spread over a cluster; join the slices\n"
           "                     with 'scissor-xval merge'\n"
           "  -q, --quiet        no progress line (it is shown only on a terminal)\n"
+          "  --slurm            run nothing: write DIR/sweep.sbatch (a job array, task K\n"
+          "                     running --shard K/M into DIR/shards/K) and DIR/merge.sbatch\n"
+          "                     (the table into DIR after the array), and print the sbatch\n"
+          "                     commands of the shards not yet complete: run it again to\n"
+          "                     resubmit what a cancelled or failed array left\n"
+          "  --shards M         array tasks (default: one per case, at most 100)\n"
+          "  --array-max N      the cluster's MaxArraySize (default 1001; scontrol show\n"
+          "                     config): arrays of more than N - 1 shards are split\n"
+          "  --max-concurrent C at most C tasks of an array at once (--array=...%C)\n"
           "  -h, --help         this help\n\n"
           "Exit status: 0 every case of the shard done and none failed; 1 cases failed (an\n"
           "error, or an ODE verdict fail: their indices on stderr) or a write failed; 2 bad\n"
-          "input; 130 interrupted (the cases in flight are not recorded: run again).\n",
+          "input; 130 interrupted (the cases in flight are not recorded: run again). The\n"
+          "array tasks exit with these; --slurm itself 0, or 2 on bad input.\n",
           out);
 }
 
@@ -59,12 +74,44 @@ static int report_tally(const sx_sweep_tally *t, const char *whose)
     return t->done < t->total || t->failed > 0 ? 1 : 0;
 }
 
+/* sweep --slurm: the job scripts for this program (its absolute path), the commands. */
+static int slurm_scripts(const sx_sweep *s, sx_sweep_slurm_options *so, int jobs,
+                         const char *outdir)
+{
+    char self[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+        sx_cli_error("cannot find this program's path (/proc/self/exe): %s", strerror(errno));
+        return 1;
+    }
+    self[n] = '\0';
+    so->program = self;
+    so->jobs = jobs;
+    if (so->shards == 0) {
+        so->shards = s->total < 100 ? (int)s->total : 100;
+    }
+    char err[SX_ERRLEN];
+    int pending = 0;
+    sx_status st = sx_sweep_slurm_write(s, so, outdir, stdout, &pending, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("%s", err);
+        return sx_status_exit_code(st);
+    }
+    return 0;
+}
+
 int sx_cmd_sweep(int argc, char **argv)
 {
     static const struct option longopts[] = {SX_CLI_COMMON_LONGOPTS,
                                              {"jobs", required_argument, NULL, 'j'},
                                              {"shard", required_argument, NULL, 's'},
+                                             {"slurm", no_argument, NULL, 'S'},
+                                             {"shards", required_argument, NULL, 'M'},
+                                             {"array-max", required_argument, NULL, 'A'},
+                                             {"max-concurrent", required_argument, NULL, 'C'},
                                              {NULL, 0, NULL, 0}};
+    int slurm = 0, shard_given = 0, slurm_only = 0;
+    sx_sweep_slurm_options so = {0, 1001, 0, 1, NULL};
     sx_cli_common co = {.output = "out/sweep"};
     sx_sweep_options opt = {1, 1, 1, 1};
     int ch;
@@ -81,7 +128,27 @@ int sx_cmd_sweep(int argc, char **argv)
                 sx_cli_error("--shard: expected K/M with 1 <= K <= M, got '%s'", optarg);
                 return 2;
             }
+            shard_given = 1;
             break;
+        case 'S':
+            slurm = 1;
+            break;
+        case 'M':
+        case 'A':
+        case 'C': {
+            char *end = NULL;
+            long v = strtol(optarg, &end, 10);
+            const long lo = ch == 'M' ? 1 : ch == 'A' ? 2 : 1;
+            if (end == optarg || *end != '\0' || v < lo || v > 1000000) {
+                sx_cli_error("--%s: expected a whole number from %ld to 1000000, got '%s'",
+                             ch == 'M' ? "shards" : ch == 'A' ? "array-max" : "max-concurrent",
+                             lo, optarg);
+                return 2;
+            }
+            *(ch == 'M' ? &so.shards : ch == 'A' ? &so.array_max : &so.max_concurrent) = (int)v;
+            slurm_only = 1;
+            break;
+        }
         case 'h':
             sweep_usage(stdout);
             return 0;
@@ -95,6 +162,15 @@ int sx_cmd_sweep(int argc, char **argv)
         sweep_usage(stderr);
         return 2;
     }
+    if (slurm && shard_given) {
+        sx_cli_error("--slurm and --shard: the array's task K runs --shard K/M; give --shards M");
+        return 2;
+    }
+    if (slurm_only && !slurm) {
+        sx_cli_error("--shards, --array-max and --max-concurrent go with --slurm (a single "
+                     "shard: --shard K/M)");
+        return 2;
+    }
     const char *outdir = co.output;
     opt.progress = !co.quiet;
     char err[SX_ERRLEN];
@@ -103,6 +179,11 @@ int sx_cmd_sweep(int argc, char **argv)
     if (st != SX_OK) {
         fprintf(stderr, "%s\n", err);
         return 2;
+    }
+    if (slurm) {
+        int rc = slurm_scripts(s, &so, opt.jobs, outdir);
+        sx_sweep_destroy(s);
+        return rc;
     }
     int rc = sx_cli_output_ready(outdir);
     if (rc != 0) {

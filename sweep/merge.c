@@ -1,5 +1,6 @@
 /* merge.c -- results.jsonl files of one sweep (any split into jobs and shards) into one
  * table in index order: sweep.csv and sweep.md. */
+#include "provenance.h"
 #include "sweep_internal.h"
 
 #include <cjson/cJSON.h>
@@ -327,13 +328,94 @@ sx_status sx_sweep_scan_results(const char *dir, const char *id, int repair, int
 
 /* ---------------------------------------------------------------- merge */
 
+/* The cases made by one build on one kind of machine: one distinct provenance (the
+ * shard left out), the shards and inputs its records came from. */
+#define MERGE_MAX_GROUPS 64
+#define MERGE_MAX_SHARDS 64
+#define MERGE_MAX_INPUTS 4
+typedef struct prov_group {
+    char *key;               /* its provenance as JSON, "" for records without one */
+    sx_provenance p;
+    int shard_count, shards_cut;
+    int shards[MERGE_MAX_SHARDS][2]; /* K, M */
+    int input_count, inputs_cut;
+    char *inputs[MERGE_MAX_INPUTS];
+} prov_group;
+
 typedef struct merge_ctx {
     results_reader rd;     /* the input being read; the sweep's id and size */
-    char **lines;          /* [total] canonical JSON without wall time */
+    char **lines;          /* [total] canonical JSON without wall time and provenance */
     sx_sweep_seen seen;    /* what each case's line says */
     char *param_names[SX_SWEEP_MAX_KEYS];
     int param_count;
+    unsigned char *group_of; /* [total]: the case's provenance group */
+    prov_group groups[MERGE_MAX_GROUPS];
+    int group_count;
 } merge_ctx;
+
+/* The group of a record's provenance (taken out of the line); the last group takes in
+ * every provenance beyond MERGE_MAX_GROUPS - 1. */
+static int provenance_group(merge_ctx *m, cJSON *line)
+{
+    cJSON *prov = cJSON_DetachItemFromObject(line, "provenance");
+    int shard_k = 0, shard_m = 0;
+    char *key = NULL;
+    if (cJSON_IsObject(prov)) {
+        const cJSON *shard = cJSON_GetObjectItem(prov, "shard");
+        if (!cJSON_IsString(shard) || sscanf(shard->valuestring, "%d/%d", &shard_k, &shard_m) != 2) {
+            shard_k = shard_m = 0;
+        }
+        cJSON_DeleteItemFromObject(prov, "shard");
+        key = cJSON_PrintUnformatted(prov);
+    }
+    if (key == NULL) {
+        key = strdup("");
+    }
+    int g = 0;
+    while (g < m->group_count && strcmp(m->groups[g].key, key) != 0) {
+        g++;
+    }
+    if (g == m->group_count && m->group_count < MERGE_MAX_GROUPS) {
+        prov_group *pg = &m->groups[m->group_count++];
+        pg->key = key;
+        key = NULL;
+        for (int k = 0; k < sx_provenance_count; k++) {
+            const cJSON *v = prov ? cJSON_GetObjectItem(prov, sx_provenance_names[k]) : NULL;
+            char *field = sx_provenance_slot(&pg->p, k);
+            snprintf(field, sizeof pg->p.commit, "%s",
+                     cJSON_IsString(v) ? v->valuestring : "not recorded");
+        }
+    } else if (g == m->group_count) {
+        g = MERGE_MAX_GROUPS - 1;
+    }
+    free(key);
+    cJSON_Delete(prov);
+    prov_group *pg = &m->groups[g];
+    int have = 0;
+    for (int k = 0; k < pg->shard_count; k++) {
+        have |= pg->shards[k][0] == shard_k && pg->shards[k][1] == shard_m;
+    }
+    if (!have && shard_m > 0) {
+        if (pg->shard_count < MERGE_MAX_SHARDS) {
+            pg->shards[pg->shard_count][0] = shard_k;
+            pg->shards[pg->shard_count++][1] = shard_m;
+        } else {
+            pg->shards_cut = 1;
+        }
+    }
+    have = 0;
+    for (int k = 0; k < pg->input_count; k++) {
+        have |= strcmp(pg->inputs[k], m->rd.path) == 0;
+    }
+    if (!have) {
+        if (pg->input_count < MERGE_MAX_INPUTS) {
+            pg->inputs[pg->input_count++] = strdup(m->rd.path);
+        } else {
+            pg->inputs_cut = 1;
+        }
+    }
+    return g;
+}
 
 static sx_status merge_cb(void *user, cJSON *line, long index, int lineno, char *err,
                           size_t errlen)
@@ -344,7 +426,8 @@ static sx_status merge_cb(void *user, cJSON *line, long index, int lineno, char 
         m->seen.total = m->rd.total;
         m->seen.state = calloc((size_t)m->rd.total, 1);
         m->seen.first_failed = -1;
-        if (m->lines == NULL || m->seen.state == NULL) {
+        m->group_of = calloc((size_t)m->rd.total, 1);
+        if (m->lines == NULL || m->seen.state == NULL || m->group_of == NULL) {
             snprintf(err, errlen, "out of memory for %ld cases", m->rd.total);
             return SX_ERR_NOMEM;
         }
@@ -354,7 +437,11 @@ static sx_status merge_cb(void *user, cJSON *line, long index, int lineno, char 
             m->param_names[m->param_count++] = strdup(p->string);
         }
     }
-    cJSON_DeleteItemFromObject(line, "wall_time_s"); /* the only field that may differ */
+    /* the fields that may differ between runs of a case: the wall time, and the build
+     * and machine (grouped, for sweep.md's header and provenance.csv) */
+    cJSON_DeleteItemFromObject(line, "wall_time_s");
+    int group = m->lines[index] == NULL ? provenance_group(m, line) : -1;
+    cJSON_DeleteItemFromObject(line, "provenance");
     char *text = cJSON_PrintUnformatted(line);
     if (text == NULL) {
         return SX_ERR_NOMEM;
@@ -370,6 +457,7 @@ static sx_status merge_cb(void *user, cJSON *line, long index, int lineno, char 
         return SX_OK;
     }
     m->lines[index] = text;
+    m->group_of[index] = (unsigned char)group;
     mark_case(&m->seen, line, index);
     return SX_OK;
 }
@@ -427,7 +515,139 @@ static void put_value(FILE *f, const cJSON *v, int markdown)
     }
 }
 
-static sx_status write_tables(const merge_ctx *m, const char *out_dir, char *err, size_t errlen)
+/* Group g's cases as compact ranges, its shards ("1/4, 3/4") and inputs. */
+static void group_cases(const merge_ctx *m, int g, char *buf, size_t len)
+{
+    range_list r = {buf, len, 0, -1, -1, 0};
+    buf[0] = '\0';
+    for (long i = 0; i < m->rd.total; i++) {
+        if (m->lines[i] != NULL && m->group_of[i] == g) {
+            range_add(&r, i, 1);
+        }
+    }
+    range_flush(&r);
+}
+
+static int shard_order(const void *a, const void *b)
+{
+    const int *x = a, *y = b;
+    return x[1] != y[1] ? (x[1] > y[1]) - (x[1] < y[1]) : (x[0] > y[0]) - (x[0] < y[0]);
+}
+
+static void group_shards(prov_group *pg, char *buf, size_t len)
+{
+    qsort(pg->shards, (size_t)pg->shard_count, sizeof pg->shards[0], shard_order);
+    size_t n = 0;
+    buf[0] = '\0';
+    for (int k = 0; k < pg->shard_count && n < len; k++) {
+        n += (size_t)snprintf(buf + n, len - n, "%s%d/%d", k ? ", " : "", pg->shards[k][0],
+                              pg->shards[k][1]);
+    }
+    if (pg->shards_cut && n < len) {
+        snprintf(buf + n, len - n, ", ...");
+    }
+    if (pg->shard_count == 0) {
+        snprintf(buf, len, "not recorded");
+    }
+}
+
+/* A Markdown cell or a CSV field of text. */
+static void put_text(FILE *f, const char *text, int markdown)
+{
+    cJSON *v = cJSON_CreateString(text);
+    put_value(f, v, markdown);
+    cJSON_Delete(v);
+}
+
+/* 1 if the groups differ in field k. */
+static int field_differs(const merge_ctx *m, int k)
+{
+    for (int g = 1; g < m->group_count; g++) {
+        if (strcmp(sx_provenance_field(&m->groups[g].p, k),
+                   sx_provenance_field(&m->groups[0].p, k)) != 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* What made the records: sweep.md's header (fm) and provenance.csv (fc), one row per
+ * build and kind of machine; where there are several, the fields they differ in (also
+ * on stderr, with the shards and inputs of each value). */
+static void provenance_summary(merge_ctx *m, FILE *fm, FILE *fc, int quiet)
+{
+    char cases[240], shards[400];
+    fputs("cases,shards", fc);
+    fputs("| cases", fm);
+    for (int k = 0; k < sx_provenance_count; k++) {
+        fprintf(fc, ",%s", sx_provenance_names[k]);
+        fprintf(fm, " | %s", sx_provenance_names[k]);
+    }
+    fputs("\n", fc);
+    fputs(" |\n|---", fm);
+    for (int k = 0; k < sx_provenance_count; k++) {
+        fputs("|---", fm);
+    }
+    fputs("|\n", fm);
+    for (int g = 0; g < m->group_count; g++) {
+        group_cases(m, g, cases, sizeof cases);
+        group_shards(&m->groups[g], shards, sizeof shards);
+        put_text(fc, cases, 0);
+        fputc(',', fc);
+        put_text(fc, shards, 0);
+        fputs("| ", fm);
+        put_text(fm, cases, 1);
+        for (int k = 0; k < sx_provenance_count; k++) {
+            const char *v = sx_provenance_field(&m->groups[g].p, k);
+            fputc(',', fc);
+            put_text(fc, v, 0);
+            fputs(" | ", fm);
+            put_text(fm, v, 1);
+        }
+        fputc('\n', fc);
+        fputs(" |\n", fm);
+    }
+    char differ[400] = "";
+    size_t n = 0;
+    for (int k = 0; k < sx_provenance_count; k++) {
+        if (!field_differs(m, k)) {
+            continue;
+        }
+        n += (size_t)snprintf(differ + n, sizeof differ - n, "%s%s", n ? ", " : "",
+                              sx_provenance_names[k]);
+        if (quiet) {
+            continue;
+        }
+        /* on stderr: each value with its shards and inputs */
+        fprintf(stderr, "scissor-xval: merge: the shards differ in %s:", sx_provenance_names[k]);
+        for (int g = 0; g < m->group_count; g++) {
+            group_shards(&m->groups[g], shards, sizeof shards);
+            fprintf(stderr, "%s '%s' (shard%s %s: ", g ? ";" : "",
+                    sx_provenance_field(&m->groups[g].p, k),
+                    m->groups[g].shard_count > 1 ? "s" : "", shards);
+            for (int i = 0; i < m->groups[g].input_count; i++) {
+                fprintf(stderr, "%s%s", i ? ", " : "", m->groups[g].inputs[i]);
+            }
+            fprintf(stderr, "%s)", m->groups[g].inputs_cut ? ", ..." : "");
+        }
+        fputc('\n', stderr);
+    }
+    if (n > 0) {
+        fprintf(fm, "\n**The records come from %d different builds or machines: they differ in "
+                "%s.** MuJoCo's results are known to change between its versions and between "
+                "CPUs with and without AVX-512, and any engine's with the compiler and library "
+                "versions: compare rows of one group with one another, or rerun the sweep on "
+                "one kind of node.\n", m->group_count, differ);
+        if (!quiet) {
+            fprintf(stderr, "scissor-xval: merge: the merged table mixes %d builds or machines "
+                    "(%s); sweep.md and provenance.csv say which cases came from which\n",
+                    m->group_count, differ);
+        }
+    }
+}
+
+static sx_status write_tables(merge_ctx *m, const char *out_dir, int quiet, char *err,
+                              size_t errlen)
 {
     char *csv = NULL, *md = NULL;
     size_t csv_len = 0, md_len = 0;
@@ -441,6 +661,25 @@ static sx_status write_tables(const merge_ctx *m, const char *out_dir, char *err
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }
+    /* sweep.md: what made the records, then the table */
+    char *prov = NULL;
+    size_t prov_len = 0;
+    FILE *fp = open_memstream(&prov, &prov_len);
+    if (fp == NULL) {
+        fclose(fc);
+        fclose(fm);
+        free(csv);
+        free(md);
+        snprintf(err, errlen, "out of memory");
+        return SX_ERR_NOMEM;
+    }
+    fprintf(fm, "# Sweep %s\n\nWhat made the records: the scissor-xval commit, the compiler, "
+            "the libraries the sweep process had loaded (\"not linked\": not in that program), "
+            "the CPU and its vector extensions, the host (provenance.csv also names the "
+            "shards).\n\n", m->rd.id);
+    provenance_summary(m, fm, fp, quiet);
+    fclose(fp);
+    fputs("\n## Cases\n\n", fm);
     fputs("index", fc);
     fputs("| index", fm);
     for (int p = 0; p < m->param_count; p++) {
@@ -508,6 +747,10 @@ static sx_status write_tables(const merge_ctx *m, const char *out_dir, char *err
     if (st == SX_OK) {
         st = sx_write_file_atomic(out_dir, "sweep.md", md, err, errlen);
     }
+    if (st == SX_OK && prov != NULL) {
+        st = sx_write_file_atomic(out_dir, "provenance.csv", prov, err, errlen);
+    }
+    free(prov);
     free(csv);
     free(md);
     return st;
@@ -542,7 +785,7 @@ sx_status sx_sweep_merge(const char *const *inputs, int input_count, const char 
     }
     if (st == SX_OK) {
         sx_sweep_tally_cases(&m.seen, 0, 1, tally);
-        st = write_tables(&m, out_dir, err, errlen);
+        st = write_tables(&m, out_dir, 0, err, errlen);
     }
     if (m.lines != NULL) {
         for (long i = 0; i < m.rd.total; i++) {
@@ -551,6 +794,13 @@ sx_status sx_sweep_merge(const char *const *inputs, int input_count, const char 
         free(m.lines);
     }
     free(m.seen.state);
+    free(m.group_of);
+    for (int g = 0; g < m.group_count; g++) {
+        free(m.groups[g].key);
+        for (int i = 0; i < m.groups[g].input_count; i++) {
+            free(m.groups[g].inputs[i]);
+        }
+    }
     for (int p = 0; p < m.param_count; p++) {
         free(m.param_names[p]);
     }

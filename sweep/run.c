@@ -3,6 +3,7 @@
 #define _DEFAULT_SOURCE /* MAP_ANONYMOUS */
 #include "analytic.h"
 #include "compare.h"
+#include "provenance.h"
 #include "sweep.h"
 #include "sweep_internal.h"
 
@@ -19,6 +20,10 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+/* "K/M" of the shard being run, for the records' provenance (set by sx_sweep_run before
+ * the workers fork) */
+static char shard_text[32] = "1/1";
 
 static double now_seconds(void)
 {
@@ -194,6 +199,13 @@ static char *case_line(const sx_sweep *s, long index)
         }
     }
     cJSON_AddNumberToObject(line, "wall_time_s", now_seconds() - t0);
+    /* what made the record (merge leaves it and the wall time out of the table) */
+    const sx_provenance *p = sx_provenance_get();
+    cJSON *prov = cJSON_AddObjectToObject(line, "provenance");
+    for (int k = 0; k < sx_provenance_count; k++) {
+        cJSON_AddStringToObject(prov, sx_provenance_names[k], sx_provenance_field(p, k));
+    }
+    cJSON_AddStringToObject(prov, "shard", shard_text);
     char *text = NULL;
     const cJSON *status = cJSON_GetObjectItem(line, "status");
     if (!sx_interrupted() &&
@@ -428,6 +440,8 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
 {
     memset(tally, 0, sizeof *tally);
     err[0] = '\0';
+    snprintf(shard_text, sizeof shard_text, "%d/%d", opt->shard, opt->shards);
+    (void)sx_provenance_get(); /* once, before the workers fork */
     sx_status st = sx_mkdir_p(dir, err, errlen);
     if (st != SX_OK) {
         return st;

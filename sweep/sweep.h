@@ -40,6 +40,8 @@
 
 #include "mechanism.h"
 
+#include <stdio.h>
+
 #define SX_SWEEP_MAX_KEYS 16
 #define SX_SWEEP_MAX_VALUES 4096
 #define SX_SWEEP_MAX_WORDS 16 /* values of a list of words */
@@ -125,5 +127,26 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
  * cases (missing and failed ones). */
 sx_status sx_sweep_merge(const char *const *inputs, int input_count, const char *out_dir,
                          sx_sweep_tally *tally, char *err, size_t errlen);
+
+/* A sweep as a Slurm job array, one array task per shard. */
+typedef struct sx_sweep_slurm_options {
+    int shards;          /* M: array tasks, task K running --shard K/M */
+    int array_max;       /* the cluster's MaxArraySize: arrays of at most array_max - 1
+                          * tasks (indices 1 .. array_max - 1), more are split */
+    int max_concurrent;  /* the arrays' throttle (--array=...%C), 0: none */
+    int jobs;            /* --jobs of each task (its --cpus-per-task) */
+    const char *program; /* absolute path of the scissor-xval to run */
+} sx_sweep_slurm_options;
+
+/* Write dir/sweep.sbatch (array task A of an array submitted with argument OFFSET runs
+ * shard OFFSET + A into dir/shards/K, its output in dir/logs/shard-K.log) and
+ * dir/merge.sbatch (dir/shards/x/results.jsonl into dir/sweep.csv, sweep.md and
+ * provenance.csv); print on `commands` the sbatch commands of the shards not yet
+ * complete (one array per array_max - 1 shards, then the merge with
+ * --dependency=afterok on them); *pending gets their number. Paths in the scripts
+ * are absolute. */
+sx_status sx_sweep_slurm_write(const sx_sweep *s, const sx_sweep_slurm_options *o,
+                               const char *dir, FILE *commands, int *pending, char *err,
+                               size_t errlen);
 
 #endif /* SX_SWEEP_H */
