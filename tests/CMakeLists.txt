@@ -37,3 +37,9 @@ add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 add_test(NAME cli_sweep_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_interrupt_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+
+# sweep --slurm on a real one-node Slurm cluster the test starts (slurm-wlm, munge; as
+# root); 77 = skipped where the daemons cannot start. Label slurm: `ctest -L slurm`.
+add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 180)
