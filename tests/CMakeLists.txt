@@ -37,6 +37,11 @@ add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 add_test(NAME cli_sweep_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_interrupt_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+add_test(NAME cli_sweep_slurm_scripts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_script_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+add_test(NAME cli_sweep_parallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_parallel_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+set_tests_properties(cli_sweep_parallel PROPERTIES LABELS parallel SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # sweep --slurm on a real one-node Slurm cluster the test starts (slurm-wlm, munge; as
 # root); 77 = skipped where the daemons cannot start. Label slurm: `ctest -L slurm`.
