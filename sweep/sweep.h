@@ -34,6 +34,8 @@
  * although its run was interrupted (older versions) is dropped, each with a message;
  * their cases run again. The sweep holds a flock(2) on DIR while it runs: shared, or
  * exclusive while it repairs the file (never while another sweep appends to it).
+ * Each line ends with "provenance" (provenance.h: the commit, compiler, loaded library
+ * versions, CPU, host and shard that made it).
  */
 #ifndef SX_SWEEP_H
 #define SX_SWEEP_H
@@ -121,7 +123,10 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
                        sx_sweep_tally *tally, char *err, size_t errlen);
 
 /* Merge result lines of one sweep (files or directories holding results.jsonl) into
- * out_dir/sweep.csv and out_dir/sweep.md, one row per case in index order. Refuses
+ * out_dir/sweep.csv and out_dir/sweep.md, one row per case in index order, and
+ * out_dir/provenance.csv: the builds and machines that made the records (also
+ * sweep.md's header; a warning on stderr naming the fields and shards where they
+ * differ; the table itself has no provenance columns). Refuses
  * lines of another sweep and conflicting duplicates; skips (with a message on stderr)
  * torn lines and cases recorded although interrupted; *tally gets the whole sweep's
  * cases (missing and failed ones). */
