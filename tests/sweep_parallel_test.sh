@@ -37,7 +37,8 @@ stopped=0
 for _ in $(seq 1200); do
     n=$(lines "$out/shard2/results.jsonl")
     if [ "$n" -ge 1 ] && [ "$n" -lt 3 ]; then
-        for p in $(pgrep -f -- "--shard 2/4"); do
+        # this test's shard 2 alone (its output directory in the command line)
+        for p in $(pgrep -f -- "-o $out/shard2 --shard 2/4"); do
             if [ "$(cat "/proc/$p/comm" 2>/dev/null)" = scissor-xval ]; then
                 kill -TERM "$p" && stopped=1
             fi

@@ -58,7 +58,7 @@ stop_cluster() {
     wait "${pids[@]}" 2>/dev/null
     # job steps of this cluster (slurmstepd carries its SLURM_CONF)
     for p in $(pgrep -x slurmstepd); do
-        if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "SLURM_CONF=$SLURM_CONF"; then
+        if { tr '\0' '\n' <"/proc/$p/environ"; } 2>/dev/null | grep -qx "SLURM_CONF=$SLURM_CONF"; then
             kill -KILL "$p" 2>/dev/null
         fi
     done
@@ -238,6 +238,10 @@ check "the complete shards' results untouched" md5sum --quiet -c "$tmp/others.md
 check "now every shard is complete" grep -q "4 shards, 0 of them to run" <("$bin" "${slurm_args[@]}")
 
 echo "slurm test: $(($(date +%s) - started)) s; shard $cancelled cancelled and rerun alone"
+if [ "$fail" != 0 ]; then # what the cluster did
+    for f in "$dir"/logs/*; do echo "== $f"; cat "$f"; done
+    scontrol show job | grep -E "JobId|JobState|ExitCode"
+fi
 stop_cluster
 left=0
 for p in "${pids[@]}"; do
