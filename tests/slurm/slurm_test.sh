@@ -33,14 +33,14 @@ chmod 700 "$cl/munge"
 export SLURM_CONF=$cl/slurm.conf
 pids=()
 
-# stop everything this test started, whatever happened; then check nothing is left
-stopped=0
+# a process that has not ended (a zombie has)
+alive() { [ -e "/proc/$1" ] && ! grep -q '^State:.*Z' "/proc/$1/status" 2>/dev/null; }
+# stop everything this test started, whatever happened (also when a signal cut the
+# first call short); then check nothing is left
 ctld_pid=""
 stop_cluster() {
-    [ $stopped = 1 ] && return
-    stopped=1
-    # (a client waits for a dead controller for tens of seconds: ask only a live one)
-    if [ -n "$ctld_pid" ] && kill -0 "$ctld_pid" 2>/dev/null; then
+    # (a client waits tens of seconds for a dead controller: ask only a live one)
+    if [ -n "$ctld_pid" ] && alive "$ctld_pid"; then
         scancel --quiet --user=root 2>/dev/null # the jobs of this cluster (SLURM_CONF)
         for _ in $(seq 50); do
             [ -z "$(squeue -h 2>/dev/null)" ] && break
@@ -49,12 +49,12 @@ stop_cluster() {
     fi
     for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
     for _ in $(seq 50); do
-        alive=0
-        for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
-        [ $alive = 0 ] && break
+        left=0
+        for p in "${pids[@]}"; do alive "$p" && left=1; done
+        [ $left = 0 ] && break
         sleep 0.1
     done
-    for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+    for p in "${pids[@]}"; do alive "$p" && kill -KILL "$p" 2>/dev/null; done
     wait "${pids[@]}" 2>/dev/null
     # job steps of this cluster (slurmstepd carries its SLURM_CONF)
     for p in $(pgrep -x slurmstepd); do
@@ -64,20 +64,23 @@ stop_cluster() {
     done
 }
 cleanup() {
+    trap '' INT TERM
     stop_cluster
     left=""
-    for p in "${pids[@]}"; do
-        if [ -e "/proc/$p" ] && ! grep -q '^State:.*Z' "/proc/$p/status" 2>/dev/null; then
-            left="$left $p"
-        fi
-    done
+    for p in "${pids[@]}"; do alive "$p" && left="$left $p"; done
     if [ -n "$left" ]; then
         echo "FAIL: daemons still running after the test:$left"
+        rm -rf "$cl" "$tmp"
+        exit 1
     fi
     rm -rf "$cl" "$tmp"
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
+# the Slurm clients, bounded (they retry a controller that is gone for a minute)
+for tool in squeue scancel scontrol sinfo; do
+    eval "$tool() { timeout 10 $(type -P $tool) \"\$@\"; }"
+done
 
 # two free unprivileged ports
 free_port() {
@@ -91,7 +94,9 @@ host=$(hostname -s)
 
 dd if=/dev/urandom of="$cl/munge/key" bs=1024 count=1 2>/dev/null
 chmod 400 "$cl/munge/key"
-munged -F -f --socket="$cl/munge/sock" --key-file="$cl/munge/key" --pid-file="$cl/munge/pid" \
+# the daemons in a session of their own (setsid): a Ctrl-C reaches the test, whose
+# trap stops them in order, not them directly
+setsid munged -F -f --socket="$cl/munge/sock" --key-file="$cl/munge/key" --pid-file="$cl/munge/pid" \
     --log-file="$cl/munge/log" --seed-file="$cl/munge/seed" 2>"$cl/munge/stderr" &
 pids+=($!)
 for _ in $(seq 50); do [ -S "$cl/munge/sock" ] && break; sleep 0.1; done
@@ -128,10 +133,10 @@ MaxArraySize=4
 NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
-slurmctld -D -i >"$cl/log/slurmctld.stderr" 2>&1 &
+setsid slurmctld -D -i >"$cl/log/slurmctld.stderr" 2>&1 &
 ctld_pid=$!
 pids+=($!)
-slurmd -D -N "$host" >"$cl/log/slurmd.stderr" 2>&1 &
+setsid slurmd -D -N "$host" >"$cl/log/slurmd.stderr" 2>&1 &
 pids+=($!)
 state=""
 for _ in $(seq 200); do
@@ -163,7 +168,7 @@ slurm_args=(sweep "$tmp/sweep.ini" --slurm --shards 4 --max-concurrent 2 --array
 submit() {
     "$bin" "${slurm_args[@]}" >"$tmp/printed" 2>"$tmp/printed.err" || return 1
     sed -n 's/^  //p' "$tmp/printed" >"$tmp/submit.sh"
-    bash -c "set -e; $(cat "$tmp/submit.sh") >\"$tmp/merge_job\"; echo \$a1 \${a2:-}" 2>"$tmp/submit.err"
+    timeout 30 bash -c "set -e; $(cat "$tmp/submit.sh") >\"$tmp/merge_job\"; echo \$a1 \${a2:-}" 2>"$tmp/submit.err"
 }
 # wait (at most $1 s) until no job is left in the queue
 drain() {
@@ -244,9 +249,7 @@ if [ "$fail" != 0 ]; then # what the cluster did
 fi
 stop_cluster
 left=0
-for p in "${pids[@]}"; do
-    [ -e "/proc/$p" ] && ! grep -q '^State:.*Z' "/proc/$p/status" 2>/dev/null && left=1
-done
+for p in "${pids[@]}"; do alive "$p" && left=1; done
 check "no daemon left running" test $left = 0
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
