@@ -330,7 +330,7 @@ sx_status sx_sweep_scan_results(const char *dir, const char *id, int repair, int
 
 /* The cases made by one build on one kind of machine: one distinct provenance (the
  * shard left out), the shards and inputs its records came from. */
-#define MERGE_MAX_GROUPS 64
+#define MERGE_MAX_GROUPS 255 /* group_of is an unsigned char */
 #define MERGE_MAX_SHARDS 64
 #define MERGE_MAX_INPUTS 4
 typedef struct prov_group {
@@ -349,7 +349,7 @@ typedef struct merge_ctx {
     char *param_names[SX_SWEEP_MAX_KEYS];
     int param_count;
     unsigned char *group_of; /* [total]: the case's provenance group */
-    prov_group groups[MERGE_MAX_GROUPS];
+    prov_group *groups;      /* [MERGE_MAX_GROUPS] */
     int group_count;
 } merge_ctx;
 
@@ -386,7 +386,16 @@ static int provenance_group(merge_ctx *m, cJSON *line)
                      cJSON_IsString(v) ? v->valuestring : "not recorded");
         }
     } else if (g == m->group_count) {
+        /* beyond the last group: it takes them all, its differing fields "various" */
         g = MERGE_MAX_GROUPS - 1;
+        for (int k = 0; k < sx_provenance_count; k++) {
+            const cJSON *v = prov ? cJSON_GetObjectItem(prov, sx_provenance_names[k]) : NULL;
+            char *field = sx_provenance_slot(&m->groups[g].p, k);
+            if (!cJSON_IsString(v) || strcmp(v->valuestring, field) != 0) {
+                snprintf(field, sizeof m->groups[g].p.commit, "various (more than %d builds "
+                         "or machines)", MERGE_MAX_GROUPS);
+            }
+        }
     }
     free(key);
     cJSON_Delete(prov);
@@ -427,7 +436,9 @@ static sx_status merge_cb(void *user, cJSON *line, long index, int lineno, char 
         m->seen.state = calloc((size_t)m->rd.total, 1);
         m->seen.first_failed = -1;
         m->group_of = calloc((size_t)m->rd.total, 1);
-        if (m->lines == NULL || m->seen.state == NULL || m->group_of == NULL) {
+        m->groups = calloc(MERGE_MAX_GROUPS, sizeof *m->groups);
+        if (m->lines == NULL || m->seen.state == NULL || m->group_of == NULL ||
+            m->groups == NULL) {
             snprintf(err, errlen, "out of memory for %ld cases", m->rd.total);
             return SX_ERR_NOMEM;
         }
@@ -621,6 +632,10 @@ static void provenance_summary(merge_ctx *m, FILE *fm, FILE *fc, int quiet)
         /* on stderr: each value with its shards and inputs */
         fprintf(stderr, "scissor-xval: merge: the shards differ in %s:", sx_provenance_names[k]);
         for (int g = 0; g < m->group_count; g++) {
+            if (g == 8) { /* the rest in provenance.csv */
+                fprintf(stderr, "; and %d more", m->group_count - g);
+                break;
+            }
             group_shards(&m->groups[g], shards, sizeof shards);
             fprintf(stderr, "%s '%s' (shard%s %s: ", g ? ";" : "",
                     sx_provenance_field(&m->groups[g].p, k),
@@ -801,6 +816,7 @@ sx_status sx_sweep_merge(const char *const *inputs, int input_count, const char 
             free(m.groups[g].inputs[i]);
         }
     }
+    free(m.groups);
     for (int p = 0; p < m.param_count; p++) {
         free(m.param_names[p]);
     }
