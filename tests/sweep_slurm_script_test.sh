@@ -97,5 +97,16 @@ sed 's/,"provenance":{[^}]*}//' "$tmp/local/results.jsonl" >"$tmp/old.jsonl"
 check "old records: not recorded" grep -q "^| 0-14 | not recorded |" "$tmp/old/sweep.md"
 check "old records: the same table" cmp "$tmp/local/sweep.csv" "$tmp/old/sweep.csv"
 
+# 300 hosts (a cluster's nodes): 254 groups named, the rest lumped as "various"
+printf '[sweep]\nbase = %s/cases/paper.ini\n[vary]\nload.slider_force = -80:-20:20\ninitial.theta = 2.6:3.0:15\n' "$data" >"$tmp/hosts.ini"
+"$bin" sweep "$tmp/hosts.ini" -o "$tmp/h" -j 2 -q
+"$bin" merge "$tmp/h" -o "$tmp/h" -q
+awk '{ sub(/"host":"[^"]*"/, "\"host\":\"node" NR "\""); print }' "$tmp/h/results.jsonl" >"$tmp/hosts.jsonl"
+check "300 hosts: merge exits 0" test "$(run "$bin" merge "$tmp/hosts.jsonl" -o "$tmp/hm")" = 0
+check "300 hosts: the same table" cmp "$tmp/h/sweep.csv" "$tmp/hm/sweep.csv"
+check "300 hosts: 255 groups" test "$(($(wc -l <"$tmp/hm/provenance.csv") - 1))" = 255
+check "300 hosts: the last lumped" grep -q '^254-299,1/1,.*,various (more than 255 builds or machines)$' "$tmp/hm/provenance.csv"
+check "300 hosts: the warning lists 8" grep -q "'node8' (shard 1/1: .*); and 247 more$" "$tmp/err"
+
 echo "sweep_slurm_script_test: $pass passed, $fail failed"
 test "$fail" = 0
