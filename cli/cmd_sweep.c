@@ -142,7 +142,9 @@ int sx_cmd_sweep(int argc, char **argv)
             const long lo = ch == 'M' ? 1 : ch == 'A' ? 2 : 1;
             if (end == optarg || *end != '\0' || v < lo || v > 1000000) {
                 sx_cli_error("--%s: expected a whole number from %ld to 1000000, got '%s'",
-                             ch == 'M' ? "shards" : ch == 'A' ? "array-max" : "max-concurrent",
+                             ch == 'M'   ? "shards"
+                             : ch == 'A' ? "array-max"
+                                         : "max-concurrent",
                              lo, optarg);
                 return 2;
             }

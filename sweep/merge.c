@@ -334,7 +334,7 @@ sx_status sx_sweep_scan_results(const char *dir, const char *id, int repair, int
 #define MERGE_MAX_SHARDS 64
 #define MERGE_MAX_INPUTS 4
 typedef struct prov_group {
-    char *key;               /* its provenance as JSON, "" for records without one */
+    char *key; /* its provenance as JSON, "" for records without one */
     sx_provenance p;
     int shard_count, shards_cut;
     int shards[MERGE_MAX_SHARDS][2]; /* K, M */
@@ -362,7 +362,8 @@ static int provenance_group(merge_ctx *m, cJSON *line)
     char *key = NULL;
     if (cJSON_IsObject(prov)) {
         const cJSON *shard = cJSON_GetObjectItem(prov, "shard");
-        if (!cJSON_IsString(shard) || sscanf(shard->valuestring, "%d/%d", &shard_k, &shard_m) != 2) {
+        if (!cJSON_IsString(shard) ||
+            sscanf(shard->valuestring, "%d/%d", &shard_k, &shard_m) != 2) {
             shard_k = shard_m = 0;
         }
         cJSON_DeleteItemFromObject(prov, "shard");
@@ -392,8 +393,10 @@ static int provenance_group(merge_ctx *m, cJSON *line)
             const cJSON *v = prov ? cJSON_GetObjectItem(prov, sx_provenance_names[k]) : NULL;
             char *field = sx_provenance_slot(&m->groups[g].p, k);
             if (!cJSON_IsString(v) || strcmp(v->valuestring, field) != 0) {
-                snprintf(field, sizeof m->groups[g].p.commit, "various (more than %d builds "
-                         "or machines)", MERGE_MAX_GROUPS);
+                snprintf(field, sizeof m->groups[g].p.commit,
+                         "various (more than %d builds "
+                         "or machines)",
+                         MERGE_MAX_GROUPS);
             }
         }
     }
@@ -437,8 +440,7 @@ static sx_status merge_cb(void *user, cJSON *line, long index, int lineno, char 
         m->seen.first_failed = -1;
         m->group_of = calloc((size_t)m->rd.total, 1);
         m->groups = calloc(MERGE_MAX_GROUPS, sizeof *m->groups);
-        if (m->lines == NULL || m->seen.state == NULL || m->group_of == NULL ||
-            m->groups == NULL) {
+        if (m->lines == NULL || m->seen.state == NULL || m->group_of == NULL || m->groups == NULL) {
             snprintf(err, errlen, "out of memory for %ld cases", m->rd.total);
             return SX_ERR_NOMEM;
         }
@@ -648,13 +650,16 @@ static void provenance_summary(merge_ctx *m, FILE *fm, FILE *fc, int quiet)
         fputc('\n', stderr);
     }
     if (n > 0) {
-        fprintf(fm, "\n**The records come from %d different builds or machines: they differ in "
+        fprintf(fm,
+                "\n**The records come from %d different builds or machines: they differ in "
                 "%s.** MuJoCo's results are known to change between its versions and between "
                 "CPUs with and without AVX-512, and any engine's with the compiler and library "
                 "versions: compare rows of one group with one another, or rerun the sweep on "
-                "one kind of node.\n", m->group_count, differ);
+                "one kind of node.\n",
+                m->group_count, differ);
         if (!quiet) {
-            fprintf(stderr, "scissor-xval: merge: the merged table mixes %d builds or machines "
+            fprintf(stderr,
+                    "scissor-xval: merge: the merged table mixes %d builds or machines "
                     "(%s); sweep.md and provenance.csv say which cases came from which\n",
                     m->group_count, differ);
         }
@@ -688,10 +693,12 @@ static sx_status write_tables(merge_ctx *m, const char *out_dir, int quiet, char
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }
-    fprintf(fm, "# Sweep %s\n\nWhat made the records: the scissor-xval commit, the compiler, "
+    fprintf(fm,
+            "# Sweep %s\n\nWhat made the records: the scissor-xval commit, the compiler, "
             "the libraries the sweep process had loaded (\"not linked\": not in that program), "
             "the CPU and its vector extensions, the host (provenance.csv also names the "
-            "shards).\n\n", m->rd.id);
+            "shards).\n\n",
+            m->rd.id);
     provenance_summary(m, fm, fp, quiet);
     fclose(fp);
     fputs("\n## Cases\n\n", fm);

@@ -122,10 +122,12 @@ static void library_versions(sx_provenance *p)
     if (loaded("libode.so", file, sizeof file)) {
         text_fn config = text_function("dGetConfiguration");
         const char *cfg = config ? config() : NULL;
-        const char *precision = cfg == NULL ? "" : strstr(cfg, "ODE_double_precision") ? ", double precision"
-                                : strstr(cfg, "ODE_single_precision") ? ", single precision" : "";
-        snprintf(p->ode, sizeof p->ode, "%s (pkg-config at build; %s loaded%s)",
-                 SX_ODE_PKG_VERSION, file, precision);
+        const char *precision = cfg == NULL                           ? ""
+                                : strstr(cfg, "ODE_double_precision") ? ", double precision"
+                                : strstr(cfg, "ODE_single_precision") ? ", single precision"
+                                                                      : "";
+        snprintf(p->ode, sizeof p->ode, "%s (pkg-config at build; %s loaded%s)", SX_ODE_PKG_VERSION,
+                 file, precision);
     } else {
         snprintf(p->ode, sizeof p->ode, "not linked");
     }

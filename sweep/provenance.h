@@ -9,16 +9,16 @@
 #include <stddef.h>
 
 /* The fields, in the order of the JSON object and of provenance.csv's columns. */
-#define SX_PROVENANCE_FIELDS(X)                                                           \
-    X(commit)    /* git describe --always --dirty at build time, or "unknown" */         \
-    X(compiler)  /* the compiler of the sweep code (__VERSION__) */                      \
-    X(ode)       /* versions of the libraries loaded in this process, "not linked" */    \
-    X(simbody)                                                                           \
-    X(mujoco)                                                                            \
-    X(gsl)                                                                               \
-    X(libccd)                                                                            \
-    X(cpu)       /* /proc/cpuinfo's model name */                                        \
-    X(cpu_flags) /* its vector extensions among sse4_2 avx fma avx2 avx512f */           \
+#define SX_PROVENANCE_FIELDS(X)                                                      \
+    X(commit)   /* git describe --always --dirty at build time, or "unknown" */      \
+    X(compiler) /* the compiler of the sweep code (__VERSION__) */                   \
+    X(ode)      /* versions of the libraries loaded in this process, "not linked" */ \
+    X(simbody)                                                                       \
+    X(mujoco)                                                                        \
+    X(gsl)                                                                           \
+    X(libccd)                                                                        \
+    X(cpu)       /* /proc/cpuinfo's model name */                                    \
+    X(cpu_flags) /* its vector extensions among sse4_2 avx fma avx2 avx512f */       \
     X(host)      /* gethostname */
 
 typedef struct sx_provenance {

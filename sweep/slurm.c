@@ -35,8 +35,8 @@ static int sbatch_safe(const char *path)
 }
 
 /* 1 when every case of shard k (1-based) of m has a result in dir/shards/k. */
-static sx_status shard_complete(const sx_sweep *s, const char *dir, int k, int m,
-                                int *complete, char *err, size_t errlen)
+static sx_status shard_complete(const sx_sweep *s, const char *dir, int k, int m, int *complete,
+                                char *err, size_t errlen)
 {
     char shard_dir[PATH_MAX + 32];
     snprintf(shard_dir, sizeof shard_dir, "%s/shards/%d", dir, k);
@@ -78,8 +78,8 @@ static int array_ranges(FILE *f, const unsigned char *todo, int first, int last,
     return any;
 }
 
-static sx_status write_scripts(const sx_sweep *s, const sx_sweep_slurm_options *o,
-                               const char *spec, const char *dir, char *err, size_t errlen)
+static sx_status write_scripts(const sx_sweep *s, const sx_sweep_slurm_options *o, const char *spec,
+                               const char *dir, char *err, size_t errlen)
 {
     char *text = NULL;
     size_t len = 0;
@@ -106,25 +106,27 @@ static sx_status write_scripts(const sx_sweep *s, const sx_sweep_slurm_options *
     put_quoted(f, spec);
     fputs("\ndir=", f);
     put_quoted(f, dir);
-    fprintf(f,
-            "\nshards=%d\n"
-            "offset=${1:-0}\n"
-            "if [ -z \"${SLURM_ARRAY_TASK_ID:-}\" ]; then\n"
-            "    echo \"sweep.sbatch: not an array task; submit it with sbatch --array (see\" \\\n"
-            "        \"the commands 'scissor-xval sweep --slurm' printed)\" >&2\n"
-            "    exit 2\n"
-            "fi\n"
-            "k=$((offset + SLURM_ARRAY_TASK_ID))\n"
-            "if [ \"$k\" -lt 1 ] || [ \"$k\" -gt \"$shards\" ]; then\n"
-            "    echo \"sweep.sbatch: array task $SLURM_ARRAY_TASK_ID + offset $offset is shard $k;\" \\\n"
-            "        \"expected 1..$shards\" >&2\n"
-            "    exit 2\n"
-            "fi\n"
-            "exec >>\"$dir/logs/shard-$k.log\" 2>&1\n"
-            "echo \"shard $k/$shards: job ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} on\" \\\n"
-            "    \"$(hostname) at $(date -u +%%Y-%%m-%%dT%%H:%%M:%%SZ)\"\n"
-            "exec \"$bin\" sweep \"$spec\" -o \"$dir/shards/$k\" --shard \"$k/$shards\" --jobs %d\n",
-            o->shards, o->jobs);
+    fprintf(
+        f,
+        "\nshards=%d\n"
+        "offset=${1:-0}\n"
+        "if [ -z \"${SLURM_ARRAY_TASK_ID:-}\" ]; then\n"
+        "    echo \"sweep.sbatch: not an array task; submit it with sbatch --array (see\" \\\n"
+        "        \"the commands 'scissor-xval sweep --slurm' printed)\" >&2\n"
+        "    exit 2\n"
+        "fi\n"
+        "k=$((offset + SLURM_ARRAY_TASK_ID))\n"
+        "if [ \"$k\" -lt 1 ] || [ \"$k\" -gt \"$shards\" ]; then\n"
+        "    echo \"sweep.sbatch: array task $SLURM_ARRAY_TASK_ID + offset $offset is shard $k;\" "
+        "\\\n"
+        "        \"expected 1..$shards\" >&2\n"
+        "    exit 2\n"
+        "fi\n"
+        "exec >>\"$dir/logs/shard-$k.log\" 2>&1\n"
+        "echo \"shard $k/$shards: job ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID} on\" \\\n"
+        "    \"$(hostname) at $(date -u +%%Y-%%m-%%dT%%H:%%M:%%SZ)\"\n"
+        "exec \"$bin\" sweep \"$spec\" -o \"$dir/shards/$k\" --shard \"$k/$shards\" --jobs %d\n",
+        o->shards, o->jobs);
     if (fclose(f) != 0 || text == NULL) {
         free(text);
         snprintf(err, errlen, "out of memory");
@@ -156,22 +158,23 @@ static sx_status write_scripts(const sx_sweep *s, const sx_sweep_slurm_options *
     put_quoted(f, o->program);
     fputs("\ndir=", f);
     put_quoted(f, dir);
-    fprintf(f,
-            "\nset --\n"
-            "k=1\n"
-            "while [ \"$k\" -le %d ]; do\n"
-            "    if [ -e \"$dir/shards/$k/results.jsonl\" ]; then\n"
-            "        set -- \"$@\" \"$dir/shards/$k/results.jsonl\"\n"
-            "    fi\n"
-            "    k=$((k + 1))\n"
-            "done\n"
-            "if [ $# -eq 0 ]; then\n"
-            "    echo \"merge.sbatch: no shard has results in $dir/shards; submit sweep.sbatch\" \\\n"
-            "        \"first\" >&2\n"
-            "    exit 2\n"
-            "fi\n"
-            "exec \"$bin\" merge \"$@\" -o \"$dir\"\n",
-            o->shards);
+    fprintf(
+        f,
+        "\nset --\n"
+        "k=1\n"
+        "while [ \"$k\" -le %d ]; do\n"
+        "    if [ -e \"$dir/shards/$k/results.jsonl\" ]; then\n"
+        "        set -- \"$@\" \"$dir/shards/$k/results.jsonl\"\n"
+        "    fi\n"
+        "    k=$((k + 1))\n"
+        "done\n"
+        "if [ $# -eq 0 ]; then\n"
+        "    echo \"merge.sbatch: no shard has results in $dir/shards; submit sweep.sbatch\" \\\n"
+        "        \"first\" >&2\n"
+        "    exit 2\n"
+        "fi\n"
+        "exec \"$bin\" merge \"$@\" -o \"$dir\"\n",
+        o->shards);
     if (fclose(f) != 0 || text == NULL) {
         free(text);
         snprintf(err, errlen, "out of memory");
@@ -183,8 +186,8 @@ static sx_status write_scripts(const sx_sweep *s, const sx_sweep_slurm_options *
 }
 
 sx_status sx_sweep_slurm_write(const sx_sweep *s, const sx_sweep_slurm_options *o,
-                               const char *out_dir, FILE *commands, int *pending,
-                               char *err, size_t errlen)
+                               const char *out_dir, FILE *commands, int *pending, char *err,
+                               size_t errlen)
 {
     *pending = 0;
     if (o->shards < 1 || o->shards > s->total) {
@@ -193,8 +196,10 @@ sx_status sx_sweep_slurm_write(const sx_sweep *s, const sx_sweep_slurm_options *
         return SX_ERR_INPUT;
     }
     if (o->array_max < 2) {
-        snprintf(err, errlen, "--array-max %d: expected the cluster's MaxArraySize, 2 or more "
-                 "(scontrol show config | grep MaxArraySize)", o->array_max);
+        snprintf(err, errlen,
+                 "--array-max %d: expected the cluster's MaxArraySize, 2 or more "
+                 "(scontrol show config | grep MaxArraySize)",
+                 o->array_max);
         return SX_ERR_INPUT;
     }
     if (o->program[0] != '/') {
@@ -215,8 +220,10 @@ sx_status sx_sweep_slurm_write(const sx_sweep *s, const sx_sweep_slurm_options *
         return SX_ERR_IO;
     }
     if (!sbatch_safe(dir)) {
-        snprintf(err, errlen, "%s: a directory for Slurm may not contain '\"', '\\', '%%' or a "
-                 "newline (its #SBATCH --output lines); choose another -o DIR", dir);
+        snprintf(err, errlen,
+                 "%s: a directory for Slurm may not contain '\"', '\\', '%%' or a "
+                 "newline (its #SBATCH --output lines); choose another -o DIR",
+                 dir);
         return SX_ERR_INPUT;
     }
     snprintf(sub, sizeof sub, "%s/shards", dir);

@@ -150,8 +150,7 @@ typedef struct sx_sweep_slurm_options {
  * complete (one array per array_max - 1 shards, then the merge with
  * --dependency=afterok on them); *pending gets their number. Paths in the scripts
  * are absolute. */
-sx_status sx_sweep_slurm_write(const sx_sweep *s, const sx_sweep_slurm_options *o,
-                               const char *dir, FILE *commands, int *pending, char *err,
-                               size_t errlen);
+sx_status sx_sweep_slurm_write(const sx_sweep *s, const sx_sweep_slurm_options *o, const char *dir,
+                               FILE *commands, int *pending, char *err, size_t errlen);
 
 #endif /* SX_SWEEP_H */
