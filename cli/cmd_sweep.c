@@ -38,7 +38,8 @@ static void sweep_usage(FILE *out)
           "Exit status: 0 every case of the shard done and none failed; 1 cases failed (an\n"
           "error, or an ODE verdict fail: their indices on stderr) or a write failed; 2 bad\n"
           "input; 130 interrupted (the cases in flight are not recorded: run again). The\n"
-          "array tasks exit with these; --slurm itself 0, or 2 on bad input.\n",
+          "array tasks exit with these; --slurm itself 0, 1 if a write failed, 2 on bad\n"
+          "input.\n",
           out);
 }
 
