@@ -34,11 +34,15 @@
  * although its run was interrupted (older versions) is dropped, each with a message;
  * their cases run again. The sweep holds a flock(2) on DIR while it runs: shared, or
  * exclusive while it repairs the file (never while another sweep appends to it).
+ * Each line ends with "provenance" (provenance.h: the commit, compiler, loaded library
+ * versions, CPU, host and shard that made it).
  */
 #ifndef SX_SWEEP_H
 #define SX_SWEEP_H
 
 #include "mechanism.h"
+
+#include <stdio.h>
 
 #define SX_SWEEP_MAX_KEYS 16
 #define SX_SWEEP_MAX_VALUES 4096
@@ -128,11 +132,34 @@ sx_status sx_sweep_run(const sx_sweep *s, const sx_sweep_options *opt, const cha
                        sx_sweep_tally *tally, char *err, size_t errlen);
 
 /* Merge result lines of one sweep (files or directories holding results.jsonl) into
- * out_dir/sweep.csv and out_dir/sweep.md, one row per case in index order. Refuses
+ * out_dir/sweep.csv and out_dir/sweep.md, one row per case in index order, and
+ * out_dir/provenance.csv: the builds and machines that made the records (also
+ * sweep.md's header; a warning on stderr naming the fields and shards where they
+ * differ; the table itself has no provenance columns). Refuses
  * lines of another sweep and conflicting duplicates; skips (with a message on stderr)
  * torn lines and cases recorded although interrupted; *tally gets the whole sweep's
  * cases (missing and failed ones). */
 sx_status sx_sweep_merge(const char *const *inputs, int input_count, const char *out_dir,
                          sx_sweep_tally *tally, char *err, size_t errlen);
+
+/* A sweep as a Slurm job array, one array task per shard. */
+typedef struct sx_sweep_slurm_options {
+    int shards;          /* M: array tasks, task K running --shard K/M */
+    int array_max;       /* the cluster's MaxArraySize: arrays of at most array_max - 1
+                          * tasks (indices 1 .. array_max - 1), more are split */
+    int max_concurrent;  /* the arrays' throttle (--array=...%C), 0: none */
+    int jobs;            /* --jobs of each task (its --cpus-per-task) */
+    const char *program; /* absolute path of the scissor-xval to run */
+} sx_sweep_slurm_options;
+
+/* Write dir/sweep.sbatch (array task A of an array submitted with argument OFFSET runs
+ * shard OFFSET + A into dir/shards/K, its output in dir/logs/shard-K.log) and
+ * dir/merge.sbatch (dir/shards/x/results.jsonl into dir/sweep.csv, sweep.md and
+ * provenance.csv); print on `commands` the sbatch commands of the shards not yet
+ * complete (one array per array_max - 1 shards, then the merge with
+ * --dependency=afterok on them); *pending gets their number. Paths in the scripts
+ * are absolute. */
+sx_status sx_sweep_slurm_write(const sx_sweep *s, const sx_sweep_slurm_options *o, const char *dir,
+                               FILE *commands, int *pending, char *err, size_t errlen);
 
 #endif /* SX_SWEEP_H */

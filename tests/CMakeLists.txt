@@ -116,4 +116,15 @@ if(NOT SX_WITH_ODE OR NOT SX_WITH_SIMBODY OR NOT SX_WITH_MUJOCO)
            $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR} ${SX_WITH_ODE} ${SX_WITH_SIMBODY}
            ${SX_WITH_MUJOCO})
 endif()
+add_test(NAME cli_sweep_slurm_scripts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_script_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+add_test(NAME cli_sweep_parallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_parallel_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+set_tests_properties(cli_sweep_parallel PROPERTIES LABELS parallel SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# sweep --slurm on a real one-node Slurm cluster the test starts (slurm-wlm, munge; as
+# root); 77 = skipped where the daemons cannot start. Label slurm: `ctest -L slurm`.
+add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 180)
 sx_test_properties()
