@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # sweep_parallel_test.sh BIN DATA_DIR -- the README's GNU parallel recipe, as typed: 4
 # shards, 2 at once, --joblog and --resume-failed. One shard's sweep is stopped
-# (SIGTERM) while it runs: parallel records its exit 130 and exits 1; the same command
+# (SIGTERM) while it runs: parallel records its death by signal 15 and exits 1; the same command
 # again runs that shard alone (the joblog gets one line, the other shards' results are
 # untouched) and the merge is the table of a local `sweep -j 2`, byte for byte.
 # Exit 77 (skipped) where GNU parallel is not installed.
@@ -52,7 +52,10 @@ wait $recipe_pid
 rc=$?
 check "shard 2's sweep caught running and stopped" test $stopped = 1
 check "parallel: exit 1 (one job failed)" test $rc = 1
-check "joblog: shard 2 exit 130" test "$(awk -F'\t' '$9 ~ /--shard 2\/4/ { print $7 }' "$out/sweep.joblog")" = 130
+# the sweep dies of the signal after its clean-up (as a shell sees it: 143): the joblog's
+# Exitval 0 and Signal 15
+check "joblog: shard 2 killed by signal 15" \
+    test "$(awk -F'\t' '$9 ~ /--shard 2\/4/ { print $7 ":" $8 }' "$out/sweep.joblog")" = 0:15
 check "shard 2 incomplete" test "$(lines "$out/shard2/results.jsonl")" -lt 3
 md5sum "$out"/shard[134]/results.jsonl >"$tmp/others.md5"
 joblines=$(wc -l <"$out/sweep.joblog")

@@ -209,7 +209,7 @@ check "first run: every job ended" test -z "$(squeue -h)"
 check "first run: the merge job did not run (a task was cancelled)" test ! -e "$dir/sweep.csv"
 check "the cancelled shard is incomplete" test "$(lines "$dir/shards/$cancelled/results.jsonl")" -lt 3
 check "the throttle: ArrayTaskThrottle=2" grep -q "ArrayTaskThrottle=2" <(scontrol show job "$a1")
-check "the cancelled task: CANCELLED, the sweep's exit 130" grep -q "ExitCode=130:0" \
+check "the cancelled task: CANCELLED, killed by signal 15 (ExitCode=0:15)" grep -q "ExitCode=0:15" \
     <(scontrol show job "$task" | grep -A2 "JobState=CANCELLED")
 check "the cancelled sweep exited as interrupted" grep -q "interrupted: [0-9] of 3 cases of this shard done" \
     "$dir/logs/shard-$cancelled.log"
