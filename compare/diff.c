@@ -695,9 +695,8 @@ static void note_zero_quantities(sx_text *notes, const sx_compare_diff *d,
     }
 }
 
-/* Row j of r appended to o (every stored column). */
-static sx_status append_copy(sx_result *o, const sx_result *r, size_t j,
-                             const sx_compare_column *all, size_t n)
+sx_status sx_compare_row_append(sx_result *o, const sx_result *r, size_t j,
+                                const sx_compare_column *all, size_t n)
 {
     size_t row = 0;
     sx_status st = sx_result_append(o, &row);
@@ -763,18 +762,18 @@ static sx_status resample_finer(const sx_compare_input *in[2], const sx_topology
         o = sx_result_create(topo);
         st = o != NULL ? sx_result_reserve(o, f->rows + m) : SX_ERR_NOMEM;
         for (size_t k = 0; st == SX_OK && k < reg[fi] && f->t[k] < cspan[0] - tol; k++) {
-            st = in_window(opt, f->t[k]) ? append_copy(o, f, k, all, n) : SX_OK;
+            st = in_window(opt, f->t[k]) ? sx_compare_row_append(o, f, k, all, n) : SX_OK;
         }
         for (size_t k = 0; st == SX_OK && k < m; k++) {
-            st = append_copy(o, r, k, all, n);
+            st = sx_compare_row_append(o, r, k, all, n);
         }
         for (size_t k = 0; st == SX_OK && k < reg[fi]; k++) {
             if (f->t[k] > cspan[1] + tol && in_window(opt, f->t[k])) {
-                st = append_copy(o, f, k, all, n);
+                st = sx_compare_row_append(o, f, k, all, n);
             }
         }
         if (st == SX_OK && in[fi]->has_stop_row) {
-            st = append_copy(o, f, f->rows - 1, all, n);
+            st = sx_compare_row_append(o, f, f->rows - 1, all, n);
         }
         if (st != SX_OK) {
             snprintf(err, errlen, "out of memory");

@@ -8,6 +8,10 @@
  * magnitude, t_stop). */
 double *sx_compare_slot(sx_result *r, const sx_compare_column *col, size_t row);
 
+/* Row j of r appended to o: its time and every stored column of all[0..n). */
+sx_status sx_compare_row_append(sx_result *o, const sx_result *r, size_t j,
+                                const sx_compare_column *all, size_t n);
+
 /* A result with every stored value NaN and `rows` rows at the times t. */
 sx_result *sx_compare_nan_result(const sx_topology *topo, const double *t, size_t rows);
 

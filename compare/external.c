@@ -156,25 +156,6 @@ static sx_result *pick_rows(const sx_result *r, const size_t *idx, size_t m,
     return o;
 }
 
-/* Row j of r appended to o. */
-static sx_status append_row(sx_result *o, const sx_result *r, size_t j,
-                            const sx_compare_column *all, size_t n)
-{
-    size_t row = 0;
-    sx_status st = sx_result_append(o, &row);
-    if (st != SX_OK) {
-        return st;
-    }
-    o->t[row] = r->t[j];
-    for (size_t c = 0; c < n; c++) {
-        double *v = sx_compare_slot(o, &all[c], row);
-        if (v != NULL) {
-            *v = sx_compare_value(r, &all[c], j);
-        }
-    }
-    return SX_OK;
-}
-
 /* The study's quantity of a stored column (-1: none, e.g. a magnitude or prism_x). */
 static int column_quantity(const sx_compare_column *c)
 {
@@ -315,8 +296,8 @@ sx_status sx_compare_external_align(const sx_result *ref, const sx_compare_exter
     }
     al->compared = m;
     if (st == SX_OK && x->has_stop_row) { /* the stop instants paired */
-        st = append_row(*a, ref, nr - 1, all, n);
-        st = st == SX_OK ? append_row(*b, e, ne - 1, all, n) : st;
+        st = sx_compare_row_append(*a, ref, nr - 1, all, n);
+        st = st == SX_OK ? sx_compare_row_append(*b, e, ne - 1, all, n) : st;
         al->stop_pair = 1;
         if (st != SX_OK) {
             snprintf(err, errlen, "out of memory");
