@@ -101,7 +101,9 @@ check "old records: the same table" cmp "$tmp/local/sweep.csv" "$tmp/old/sweep.c
 printf '[sweep]\nbase = %s/cases/paper.ini\n[vary]\nload.slider_force = -80:-20:20\ninitial.theta = 2.6:3.0:15\n' "$data" >"$tmp/hosts.ini"
 "$bin" sweep "$tmp/hosts.ini" -o "$tmp/h" -j 2 -q
 "$bin" merge "$tmp/h" -o "$tmp/h" -q
-awk '{ sub(/"host":"[^"]*"/, "\"host\":\"node" NR "\""); print }' "$tmp/h/results.jsonl" >"$tmp/hosts.jsonl"
+# node N for case N-1: the records in index order first (-j 2 appends them as they end)
+jq -c -s 'sort_by(.index)[]' "$tmp/h/results.jsonl" |
+    awk '{ sub(/"host":"[^"]*"/, "\"host\":\"node" NR "\""); print }' >"$tmp/hosts.jsonl"
 check "300 hosts: merge exits 0" test "$(run "$bin" merge "$tmp/hosts.jsonl" -o "$tmp/hm")" = 0
 check "300 hosts: the same table" cmp "$tmp/h/sweep.csv" "$tmp/hm/sweep.csv"
 check "300 hosts: 255 groups" test "$(($(wc -l <"$tmp/hm/provenance.csv") - 1))" = 255
