@@ -127,4 +127,13 @@ set_tests_properties(cli_sweep_parallel PROPERTIES LABELS parallel SKIP_RETURN_C
 add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 180)
+# Tests that run every engine (stop names, CLI messages in ode/simbody/mujoco) or the
+# ODE check of a sweep: "Disabled" in a build with one of them off.
+if(NOT SX_WITH_ODE OR NOT SX_WITH_SIMBODY OR NOT SX_WITH_MUJOCO)
+  set_tests_properties(cli_messages stop_reason PROPERTIES DISABLED TRUE)
+endif()
+if(NOT SX_WITH_ODE)
+  set_tests_properties(cli_sweep_slurm_scripts cli_sweep_parallel sweep_slurm
+                       PROPERTIES DISABLED TRUE)
+endif()
 sx_test_properties()

@@ -144,4 +144,8 @@ if(NOT SX_WITH_ODE)
 elseif(NOT SX_WITH_MUJOCO)
   set_tests_properties(compare.engines.cli PROPERTIES DISABLED TRUE) # --engines mujoco
 endif()
+# drives with ODE and MuJoCo beside the analytic model; compare's figures of three engines
+if(NOT SX_WITH_ODE OR NOT SX_WITH_SIMBODY OR NOT SX_WITH_MUJOCO)
+  set_tests_properties(compare.smooth-deployment compare.figures PROPERTIES DISABLED TRUE)
+endif()
 sx_test_properties()
