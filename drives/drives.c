@@ -392,7 +392,11 @@ sx_status sx_drives_run_all(const sx_case *c, const sx_drives_options *opt, sx_d
             snprintf(run->model, sizeof run->model, "%s", d->models[m]);
             if (dr->status != SX_OK) {
                 run->status = dr->status;
-                snprintf(run->msg, sizeof run->msg, "%s", dr->msg);
+                /* dr->msg holds the runs: copied by length (snprintf's source may not
+                 * overlap its destination's object) */
+                const size_t n = strnlen(dr->msg, sizeof run->msg - 1);
+                memmove(run->msg, dr->msg, n);
+                run->msg[n] = '\0';
             } else {
                 st = run_model(run, dr->kase, d->topo, settings[m]);
             }
