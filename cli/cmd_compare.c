@@ -14,7 +14,7 @@ static void compare_usage(FILE *out)
     fputs("usage: scissor-xval compare CASE [-o DIR] [--engines LIST] [--dt LIST]\n"
           "                               [--ladder ENGINE=LIST] [--external DIR [--label NAME]]\n"
           "                               [--jobs N] [--no-plots] [--no-audit] [--no-probe]\n"
-          "                               [--no-clearance] [-q]\n\n"
+          "                               [--no-clearance] [--fresh] [-q]\n\n"
           "Run the analytic solver (the reference) and every engine over its ladder of\n"
           "settings and write into DIR: analytic/, one directory per run (ode-dt*/, ...),\n"
           "errors.csv (the first engine's ladder, one row per dt: theta, omega, delta, worst\n"
@@ -60,6 +60,9 @@ static void compare_usage(FILE *out)
           "                     printed vs the IC solution and the ODE model)\n"
           "  --no-clearance     no clearance block in the runs' summary.json (computed by\n"
           "                     default; a failure to compute it is exit 1)\n"
+          "  --fresh            run everything again (default: reuse the run directories\n"
+          "                     of an earlier study in DIR made from the same case and\n"
+          "                     settings, see below)\n"
           "  -q, --quiet        no tables or progress (the findings and the verdict line,\n"
           "                     PASS or FAIL with the failing checks, are still printed)\n"
           "  -h, --help         this help\n\n",
@@ -74,10 +77,16 @@ static void compare_usage(FILE *out)
           "whose theta or force error stops falling). A ladder of any engine whose error\n"
           "stops falling with dt is a finding (\"Ladders:\"). A quantity zero in the\n"
           "reference (at rest) is relative to its scale from the case, not to its peak.\n\n"
-          "DIR may hold an earlier study (its .incomplete or errors.json): everything of it\n"
-          "is removed first. A DIR holding anything a study does not write is refused\n"
-          "(exit 2, nothing removed).\n\n"
-          "A progress line per run (model, setting, steps, seconds) goes to stderr (-q: none).\n"
+          "DIR may hold an earlier study (its .incomplete or errors.json), finished or\n"
+          "interrupted: a run directory of it that is complete and was made from the same\n"
+          "case and settings (summary.json's fingerprint: the case file's text, force\n"
+          "table, engine, variant, setting, sample interval, clearance, scissor-xval's\n"
+          "version; each result file as written) is reused, its progress line says\n"
+          "\"reused\"; everything else of it is removed first (with --fresh: everything).\n"
+          "A DIR holding anything a study does not write is refused (exit 2, nothing\n"
+          "removed).\n\n"
+          "A progress line per run (model, setting, steps, seconds; a reused run its own, and\n"
+          "\"reused\") goes to stderr (-q: none).\n"
           "DIR holds a file .incomplete until the whole study is written: a directory\n"
           "with it (after a failure or an interrupt) is not a finished study.\n\n"
           "exit status: 0 pass, 1 fail (or a model failed), 2 bad input, 130 interrupted\n"
@@ -203,7 +212,7 @@ static int parse_dt_list(const char *text, sx_compare_study_options *opt)
 int sx_cmd_compare(int argc, char **argv)
 {
     enum { OPT_DT = SX_CLI_OPT_OWN, OPT_LADDER, OPT_NO_PLOTS, OPT_NO_AUDIT, OPT_JOBS,
-           OPT_NO_PROBE, OPT_ENGINES, OPT_EXTERNAL, OPT_LABEL };
+           OPT_NO_PROBE, OPT_ENGINES, OPT_EXTERNAL, OPT_LABEL, OPT_FRESH };
     static const struct option longopts[] = {
         SX_CLI_COMMON_LONGOPTS,
         SX_CLI_NO_CLEARANCE_LONGOPT,
@@ -216,6 +225,7 @@ int sx_cmd_compare(int argc, char **argv)
         {"engines", required_argument, NULL, OPT_ENGINES},
         {"external", required_argument, NULL, OPT_EXTERNAL},
         {"label", required_argument, NULL, OPT_LABEL},
+        {"fresh", no_argument, NULL, OPT_FRESH},
         {NULL, 0, NULL, 0}};
     sx_compare_run_options run;
     sx_compare_run_default_options(&run);
@@ -268,6 +278,9 @@ int sx_cmd_compare(int argc, char **argv)
             break;
         case OPT_NO_PROBE:
             no_probe = 1;
+            break;
+        case OPT_FRESH:
+            opt.resume = 0;
             break;
         case OPT_JOBS:
             if (!sx_cli_parse_jobs(optarg, &opt.jobs)) {

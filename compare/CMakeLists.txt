@@ -1,12 +1,14 @@
 # compare/: diff of two result directories, golden data, the dt-ladder study, report
 # and plots. The study runs the models through their public APIs.
 add_library(sx_compare STATIC diff.c foreign.c resample.c golden.c study.c worker.c run.c
-            report.c plots.c external.c audit.c probe.c)
+            resume.c report.c plots.c external.c audit.c probe.c)
 sx_library_headers(sx_compare compare.h)
 target_link_libraries(sx_compare PUBLIC sx_mechanism sx_analytic PkgConfig::GSL
                       PkgConfig::CJSON ${MATH_LIBRARY})
 # SX_HAVE_ODE: the ODE rule of fixed steps (study.c) and the force probe (probe.c).
-target_compile_definitions(sx_compare PRIVATE SX_HAVE_ODE=$<BOOL:${SX_WITH_ODE}>)
+# SX_VERSION: part of a run's fingerprint (resume.c): another version never reuses a run.
+target_compile_definitions(sx_compare PRIVATE SX_HAVE_ODE=$<BOOL:${SX_WITH_ODE}>
+                           SX_VERSION="${PROJECT_VERSION}")
 if(SX_WITH_ODE)
   target_link_libraries(sx_compare PUBLIC sx_odesim)
 endif()

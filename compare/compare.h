@@ -526,6 +526,9 @@ typedef struct sx_compare_study_options {
     const struct sx_compare_engine *extra_engines;
     size_t extra_engine_count;
     const char *output_dir;           /* NULL: run in memory only */
+    int resume; /* 1: a run directory in output_dir that is complete and of the same case
+                 * and settings (its summary.json's fingerprint, models.h) is read back
+                 * instead of run again; 0 (default; compare --fresh): every run is made */
     int jobs;  /* >= 2: the runs of every engine in up to `jobs` worker processes (needs
                 * output_dir; results read back from the files, %.17g round trip: the same
                 * tables); default 1 */

@@ -4,6 +4,8 @@
 
 #include "compare.h"
 
+#include <stdint.h>
+
 struct cJSON;
 
 /* The analytic IC solution with the case's integrator settings: the reference.
@@ -100,10 +102,48 @@ sx_status sx_compare_model_mujoco(const sx_case *c, const sx_topology *topo,
 
 /* Write a run's directory under opt->output_dir (nothing without one): the result
  * files and its summary.json (the model's own builder, plus opt->decorate_summary's
- * blocks). Takes (frees) the summary. */
+ * blocks, plus with a fingerprint (not NULL or "") the resume block,
+ * sx_compare_resume_block). Takes (frees) the summary. */
 sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const sx_result *r,
                                const sx_compare_run_info *info, struct cJSON *summary,
-                               const sx_compare_study_options *opt, char *err, size_t errlen);
+                               const char *fingerprint, const sx_compare_study_options *opt,
+                               char *err, size_t errlen);
+
+/* ---------------------------------------------------------------- resume (resume.c)
+ *
+ * A run's fingerprint: FNV-1a 64 of the scissor-xval version, the case file's text (and
+ * in table mode the force table's text and values), the engine's name, variant and
+ * setting, the sample interval and whether the summary is decorated (clearance). */
+
+/* The case's part, read from c->path (and c->force_table_path): 0 when there is no file
+ * to read (a case made in memory): its runs get no fingerprint and are never reused. */
+int sx_compare_case_hash(const sx_case *c, uint64_t *hash);
+
+/* "0123456789abcdef" (16 hex digits) into out. The reference is engine "analytic",
+ * variant "", setting 0. */
+void sx_compare_fingerprint(uint64_t case_hash, const char *engine, const char *variant,
+                            double setting, const sx_case *c, int decorated, char *out,
+                            size_t len);
+
+/* Add summary.json's "compare_resume" block for the run written in dir: the
+ * fingerprint, the version, each result file's size and FNV-1a 64, the run info (doubles
+ * exact, NaN as null). */
+sx_status sx_compare_resume_block(struct cJSON *summary, const char *dir,
+                                  const char *fingerprint, const sx_compare_run_info *info,
+                                  char *err, size_t errlen);
+
+/* 1 when dir is a complete run of this fingerprint: summary.json parses, its
+ * compare_resume block has the fingerprint and the run info, and each result file is
+ * there with the size and hash it was written with (so a truncated or rewritten file,
+ * a run of an older version, a run whose write was interrupted never match); *info
+ * (may be NULL) gets the stored run info. */
+int sx_compare_run_reusable(const char *dir, const char *fingerprint, sx_compare_run_info *info);
+
+/* 1 when the study (c, opt, as sx_compare_study_run plans it) would reuse the run
+ * directory opt->output_dir/name (the reference's or one of its rungs'), with
+ * opt->resume; the earlier study's clean-up keeps exactly these. */
+int sx_compare_study_reusable(const sx_case *c, const sx_compare_study_options *opt,
+                              const char *name);
 
 /* The pool of runs (compare/worker.c): with jobs >= 2 and an output directory, every
  * run in a forked worker process (at most `jobs` at a time; each writes DIR/<label>/,
@@ -112,7 +152,9 @@ sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const 
 typedef struct sx_compare_job {
     const sx_compare_engine *engine;
     sx_compare_rung rung;
+    char fingerprint[24];      /* "" : none (never reused, none stored) */
     /* filled by sx_compare_pool_run: */
+    int reused;                /* 1: read back from its complete directory, not run */
     sx_status status;          /* the run's (SX_ERR_INPUT: the engine refuses the case) */
     char msg[SX_ERRLEN];       /* its message when status != SX_OK */
     sx_compare_run_info info;

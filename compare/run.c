@@ -31,6 +31,7 @@ void sx_compare_run_default_options(sx_compare_run_options *opt)
     memset(opt, 0, sizeof *opt);
     sx_compare_study_default_options(&opt->study);
     opt->study.jobs = 2; /* the finest rung in a second process */
+    opt->study.resume = 1; /* a finished run of the same case and settings is reused */
     opt->plots = opt->audit = 1;
     opt->probe = SX_HAVE_ODE; /* the probe measures ODE's forces */
 }
@@ -49,7 +50,8 @@ static sx_status remove_in(const char *dir, const char *name, char *err, size_t 
 
 /* ---------------------------------------------------------------- an earlier study
  *
- * A second study into the same directory leaves nothing of the first: DIR is a study
+ * A second study into the same directory leaves nothing of the first but the run
+ * directories it reuses (with resume, below: clear_earlier_study): DIR is a study
  * when it holds the marker .incomplete or an errors.json (or a run's summary.json) of
  * "tool": "scissor-xval compare"; then every entry must be one a study writes (the
  * tables below, plots/, a run directory of result files and summary.json, the partial
@@ -191,9 +193,14 @@ static int study_entry(const char *dir, const char *name, int *kind)
 
 /* Remove an earlier study from dir (see above), or refuse a directory that holds
  * anything else: SX_ERR_INPUT with a message saying what to do. A missing or empty
- * dir is ready. */
-static sx_status clear_earlier_study(const char *dir, char *err, size_t errlen)
+ * dir is ready. With opt->resume the run directories the new study reuses stay
+ * (sx_compare_study_reusable: complete, of the same case and settings); every other
+ * run directory (another case, settings, engine or rung, cut short, of an older
+ * version) and every other output goes. */
+static sx_status clear_earlier_study(const sx_case *c, const sx_compare_study_options *opt,
+                                     char *err, size_t errlen)
 {
+    const char *dir = opt->output_dir;
     DIR *d = opendir(dir);
     if (d == NULL) {
         if (errno == ENOENT) {
@@ -246,6 +253,9 @@ static sx_status clear_earlier_study(const char *dir, char *err, size_t errlen)
         snprintf(path, sizeof path, "%.4000s/%s", dir, names[k]);
         struct stat sb;
         if (lstat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+            if (strcmp(names[k], "plots") != 0 && sx_compare_study_reusable(c, opt, names[k])) {
+                continue; /* a run the new study reads back */
+            }
             st = remove_tree(path, err, errlen);
         } else if (strcmp(names[k], INCOMPLETE_MARKER) != 0) { /* the marker is rewritten */
             st = remove_in(dir, names[k], err, errlen);
@@ -357,7 +367,7 @@ sx_status sx_compare_run(const sx_case *c, const sx_compare_run_options *opt, in
     /* bad input first, while an earlier study in dir is still whole */
     sx_status st = sx_compare_study_check(c, &opt->study, err, errlen);
     if (st == SX_OK) {
-        st = clear_earlier_study(dir, err, errlen);
+        st = clear_earlier_study(c, &opt->study, err, errlen);
     }
     if (st == SX_OK) {
         st = mark_incomplete(dir, err, errlen);

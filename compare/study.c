@@ -348,8 +348,9 @@ sx_status sx_compare_json_write(const cJSON *json, const char *dir, const char *
 }
 
 sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const sx_result *r,
-                           const sx_compare_run_info *info, cJSON *summary,
-                           const sx_compare_study_options *opt, char *err, size_t errlen)
+                               const sx_compare_run_info *info, cJSON *summary,
+                               const char *fingerprint, const sx_compare_study_options *opt,
+                               char *err, size_t errlen)
 {
     if (opt->output_dir == NULL) {
         cJSON_Delete(summary);
@@ -365,21 +366,25 @@ sx_status sx_compare_run_write(const sx_case *c, const sx_topology *topo, const 
     if (st == SX_OK) {
         st = sx_result_write(r, topo, dir, err, errlen);
     }
-    if (st == SX_OK) {
+    if (st == SX_OK && summary != NULL && fingerprint != NULL && fingerprint[0] != '\0') {
+        st = sx_compare_resume_block(summary, dir, fingerprint, info, err, errlen);
+    }
+    if (st == SX_OK) { /* last: a run without it was cut short and is never reused */
         st = sx_compare_json_write(summary, dir, SX_SUMMARY_FILE, err, errlen);
     }
     cJSON_Delete(summary);
     return st;
 }
 
-/* One progress line for a finished run. */
-static void progress_line(FILE *out, const sx_compare_run_info *info, const char *setting)
+/* One progress line for a finished run (a reused one: its own figures, "reused"). */
+static void progress_line(FILE *out, const sx_compare_run_info *info, const char *setting,
+                          int reused)
 {
     if (out == NULL) {
         return;
     }
-    fprintf(out, "compare: %-24s %-15s %9ld steps %8.2f s\n", info->label, setting, info->steps,
-            info->wall_time);
+    fprintf(out, "compare: %-24s %-15s %9ld steps %8.2f s%s\n", info->label, setting,
+            info->steps, info->wall_time, reused ? " reused" : "");
     fflush(out);
 }
 
@@ -398,7 +403,7 @@ static void job_done(const sx_compare_job *job, const sx_compare_study_options *
     if (job->status == SX_OK) {
         char setting[32];
         setting_text(job, setting, sizeof setting);
-        progress_line(opt->progress, &job->info, setting);
+        progress_line(opt->progress, &job->info, setting, job->reused);
     }
 }
 
@@ -970,6 +975,66 @@ sx_status sx_compare_study_check(const sx_case *c, const sx_compare_study_option
     return st;
 }
 
+/* The fingerprint of one run of the study ("" when the case has no file to hash). */
+static void run_fingerprint(const sx_case *c, const sx_compare_study_options *opt, int have_hash,
+                            uint64_t case_hash, const char *engine, const char *variant,
+                            double setting, char *out, size_t len)
+{
+    out[0] = '\0';
+    if (have_hash && opt->output_dir != NULL) {
+        sx_compare_fingerprint(case_hash, engine, variant, setting, c,
+                               opt->decorate_summary != NULL, out, len);
+    }
+}
+
+/* opt->output_dir/name is reusable with fingerprint fp and holds the run `name`. */
+static int dir_reusable(const sx_compare_study_options *opt, const char *name, const char *fp,
+                        sx_compare_run_info *info)
+{
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, name);
+    sx_compare_run_info in;
+    if (!sx_compare_run_reusable(dir, fp, &in) || strcmp(in.label, name) != 0) {
+        return 0;
+    }
+    if (info != NULL) {
+        *info = in;
+    }
+    return 1;
+}
+
+int sx_compare_study_reusable(const sx_case *c, const sx_compare_study_options *opt,
+                              const char *name)
+{
+    uint64_t h = 0;
+    if (!opt->resume || opt->output_dir == NULL || !sx_compare_case_hash(c, &h)) {
+        return 0;
+    }
+    char fp[24], err[SX_ERRLEN];
+    if (strcmp(name, "analytic") == 0) {
+        run_fingerprint(c, opt, 1, h, "analytic", "", 0.0, fp, sizeof fp);
+        return dir_reusable(opt, name, fp, NULL);
+    }
+    engine_plan plan[SX_COMPARE_MAX_ENGINES];
+    size_t np = 0;
+    if (plan_engines(c, opt, plan, &np, err, sizeof err) != SX_OK) {
+        return 0;
+    }
+    for (size_t e = 0; e < np; e++) {
+        for (size_t k = 0; k < plan[e].count; k++) {
+            char label[32];
+            sx_compare_engine_label(plan[e].engine, plan[e].rungs[k].variant,
+                                    plan[e].rungs[k].setting, label, sizeof label);
+            if (strcmp(label, name) == 0) {
+                run_fingerprint(c, opt, 1, h, plan[e].engine->name, plan[e].rungs[k].variant,
+                                plan[e].rungs[k].setting, fp, sizeof fp);
+                return dir_reusable(opt, name, fp, NULL);
+            }
+        }
+    }
+    return 0;
+}
+
 /* The engine's index of the finest run of its main variant. */
 static size_t finest_rung(const engine_plan *p)
 {
@@ -1049,17 +1114,40 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     if (st != SX_OK) {
         goto fail;
     }
-    cJSON *summary = NULL;
-    st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference, &summary,
-                                    err, errlen);
-    if (st != SX_OK) {
-        goto fail;
+    /* the case's text hashed once, before any run: what the runs were made from */
+    uint64_t case_hash = 0;
+    const int have_hash = opt->output_dir != NULL && sx_compare_case_hash(c, &case_hash);
+    char ref_fp[24];
+    run_fingerprint(c, opt, have_hash, case_hash, "analytic", "", 0.0, ref_fp, sizeof ref_fp);
+    sx_result *reused = NULL;
+    if (opt->resume && ref_fp[0] != '\0' && dir_reusable(opt, "analytic", ref_fp, &s->reference)) {
+        char dir[4096], msg[SX_ERRLEN];
+        snprintf(dir, sizeof dir, "%s/analytic", opt->output_dir);
+        sx_topology *t = NULL;
+        if (sx_result_read(dir, &reused, &t, msg, sizeof msg) != SX_OK ||
+            t->joint_count != s->topo->joint_count) { /* then it is run again */
+            sx_result_destroy(reused);
+            reused = NULL;
+        }
+        sx_topology_destroy(t);
     }
-    progress_line(opt->progress, &s->reference, "reference");
-    st = sx_compare_run_write(c, s->topo, s->reference_result, &s->reference, summary, opt, err,
-                              errlen);
-    if (st != SX_OK) {
-        goto fail;
+    if (reused != NULL) {
+        sx_result_destroy(s->reference_result);
+        s->reference_result = reused;
+        progress_line(opt->progress, &s->reference, "reference", 1);
+    } else {
+        cJSON *summary = NULL;
+        st = sx_compare_model_reference(c, s->topo, s->reference_result, &s->reference,
+                                        &summary, err, errlen);
+        if (st != SX_OK) {
+            goto fail;
+        }
+        progress_line(opt->progress, &s->reference, "reference", 0);
+        st = sx_compare_run_write(c, s->topo, s->reference_result, &s->reference, summary,
+                                  ref_fp, opt, err, errlen);
+        if (st != SX_OK) {
+            goto fail;
+        }
     }
     sx_compare_quantity_scales(s->reference_result, s->topo, c->pole_mass, s->scale);
     if (xr.run != NULL) {
@@ -1116,6 +1204,9 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
                 size_t k = plan[e].count - 1 - depth;
                 jobs[njobs].engine = plan[e].engine;
                 jobs[njobs].rung = plan[e].rungs[k];
+                run_fingerprint(c, opt, have_hash, case_hash, plan[e].engine->name,
+                                plan[e].rungs[k].variant, plan[e].rungs[k].setting,
+                                jobs[njobs].fingerprint, sizeof jobs[njobs].fingerprint);
                 job_of[e][k] = njobs++;
             }
         }

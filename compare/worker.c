@@ -36,8 +36,8 @@ static void run_here(const sx_case *c, const sx_topology *topo,
                                                           job->msg, sizeof job->msg)
                               : SX_ERR_NOMEM;
     if (job->status == SX_OK) {
-        job->status = sx_compare_run_write(c, topo, job->result, &job->info, summary, opt,
-                                           job->msg, sizeof job->msg);
+        job->status = sx_compare_run_write(c, topo, job->result, &job->info, summary,
+                                           job->fingerprint, opt, job->msg, sizeof job->msg);
     } else {
         cJSON_Delete(summary);
     }
@@ -100,6 +100,49 @@ static sx_status worker_start(const sx_case *c, const sx_topology *topo,
     return SX_OK;
 }
 
+/* The result of a run from its directory (the worker's, or a reused run's). */
+static sx_status read_back(const sx_topology *topo, const sx_compare_study_options *opt,
+                           sx_compare_job *job, char *err, size_t errlen)
+{
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, job->info.label);
+    sx_topology *t = NULL;
+    sx_status st = sx_result_read(dir, &job->result, &t, err, errlen);
+    if (st == SX_OK && t->joint_count != topo->joint_count) {
+        snprintf(err, errlen, "%s: read back with another topology", dir);
+        st = SX_ERR_IO;
+    }
+    sx_topology_destroy(t);
+    return st;
+}
+
+/* With opt->resume: the job's directory is complete and of its fingerprint: its result
+ * and run info read back, job->reused = 1. */
+static void try_reuse(const sx_topology *topo, const sx_compare_study_options *opt,
+                      sx_compare_job *job)
+{
+    if (!opt->resume || opt->output_dir == NULL || job->fingerprint[0] == '\0') {
+        return;
+    }
+    char label[32], dir[4096];
+    sx_compare_engine_label(job->engine, job->rung.variant, job->rung.setting, label,
+                            sizeof label);
+    snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, label);
+    sx_compare_run_info info;
+    if (!sx_compare_run_reusable(dir, job->fingerprint, &info) || strcmp(info.label, label) != 0) {
+        return;
+    }
+    job->info = info;
+    char msg[SX_ERRLEN];
+    if (read_back(topo, opt, job, msg, sizeof msg) != SX_OK) { /* then it is run again */
+        sx_result_destroy(job->result);
+        job->result = NULL;
+        memset(&job->info, 0, sizeof job->info);
+        return;
+    }
+    job->reused = 1;
+}
+
 /* Read the report of a worker whose pipe is readable (the report, or end of file), reap
  * that worker, take its result back from its directory. */
 static sx_status worker_collect(worker *w, const sx_topology *topo,
@@ -136,16 +179,7 @@ static sx_status worker_collect(worker *w, const sx_topology *topo,
     if (job->status != SX_OK) {
         return SX_OK;
     }
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, rep.info.label);
-    sx_topology *t = NULL;
-    sx_status st = sx_result_read(dir, &job->result, &t, err, errlen);
-    if (st == SX_OK && t->joint_count != topo->joint_count) {
-        snprintf(err, errlen, "%s: read back with another topology", dir);
-        st = SX_ERR_IO;
-    }
-    sx_topology_destroy(t);
-    return st;
+    return read_back(topo, opt, job, err, errlen);
 }
 
 /* SIGTERM to every running worker, then wait for each. */
@@ -177,10 +211,22 @@ sx_status sx_compare_pool_run(const sx_case *c, const sx_topology *topo,
         jobs[k].status = SX_OK;
         jobs[k].result = NULL;
         jobs[k].msg[0] = '\0';
+        jobs[k].reused = 0;
         memset(&jobs[k].info, 0, sizeof jobs[k].info);
     }
-    if (opt->jobs < 2 || opt->output_dir == NULL || count < 2) {
+    size_t to_run = 0;
+    for (size_t k = 0; k < count; k++) { /* the runs a study before made: read back */
+        try_reuse(topo, opt, &jobs[k]);
+        if (jobs[k].reused && on_done != NULL) {
+            on_done(&jobs[k], opt);
+        }
+        to_run += !jobs[k].reused;
+    }
+    if (opt->jobs < 2 || opt->output_dir == NULL || to_run < 2) {
         for (size_t k = 0; k < count; k++) {
+            if (jobs[k].reused) {
+                continue;
+            }
             run_here(c, topo, opt, &jobs[k]);
             if (sx_interrupted()) { /* between runs (a run itself polls every step) */
                 snprintf(err, errlen, "interrupted by signal %d after %s", sx_interrupted(),
@@ -193,7 +239,7 @@ sx_status sx_compare_pool_run(const sx_case *c, const sx_topology *topo,
         }
         return SX_OK;
     }
-    size_t nw = (size_t)opt->jobs < count ? (size_t)opt->jobs : count;
+    size_t nw = (size_t)opt->jobs < to_run ? (size_t)opt->jobs : to_run;
     worker w[64];
     nw = nw > 64 ? 64 : nw;
     for (size_t i = 0; i < nw; i++) {
@@ -202,6 +248,9 @@ sx_status sx_compare_pool_run(const sx_case *c, const sx_topology *topo,
     }
     size_t next = 0, running = 0;
     sx_status st = SX_OK;
+    while (next < count && jobs[next].reused) {
+        next++;
+    }
     while (next < count || running > 0) {
         while (st == SX_OK && next < count && running < nw && !sx_interrupted()) {
             size_t i = 0;
@@ -215,6 +264,9 @@ sx_status sx_compare_pool_run(const sx_case *c, const sx_topology *topo,
             }
             next++;
             running++;
+            while (next < count && jobs[next].reused) {
+                next++;
+            }
         }
         if (st != SX_OK || sx_interrupted()) {
             break;

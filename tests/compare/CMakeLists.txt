@@ -130,13 +130,18 @@ add_test(NAME compare.engines.cli
 add_test(NAME compare.findings
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_findings_test.sh
                  $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
+# issue 23: compare resumes: an identical study reuses every run (files and tables
+# unchanged), damaged runs, another ladder, case or --fresh do not reuse
+add_test(NAME compare.resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_resume_test.sh
+                 $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/cases)
 
 # Without ODE (SX_WITH_ODE=OFF) the tests above that run it (the default ladder, ode
 # runs in their scripts, the probe) are reported as "Disabled", never silently passed.
 if(NOT SX_WITH_ODE)
   set(sx_needs_ode compare.diff.coverage compare.probe compare.paper compare.diff.readme
                    compare.smoke.no-gnuplot compare.smooth compare.engines compare.external
-                   compare.engines.cli compare.findings)
+                   compare.engines.cli compare.findings compare.resume)
   if(SX_GNUPLOT)
     list(APPEND sx_needs_ode compare.smoke)
   endif()

@@ -2,8 +2,8 @@
 # compare_findings_test.sh BIN CASES_DIR -- compare says what it found:
 # - -q prints the verdict line, FAIL with the failing checks (an order_min that one dt
 #   cannot measure is "not measured", never -inf);
-# - a second study into the same directory leaves nothing of the first, and a directory
-#   that holds anything else is refused with nothing removed;
+# - a second study into the same directory leaves nothing of the first but the runs it
+#   reuses, and a directory that holds anything else is refused with nothing removed;
 # - a static case: relative errors of the quantities at rest against their scale (not 1),
 #   no "0.0 % late", orders at rounding named so (the RK4 ladder of a case at rest);
 # - a case that does not deploy by t_end: the audit says so instead of comparing stop times;
@@ -53,13 +53,20 @@ d=$tmp/again
 "$bin" compare "$cases/units-1.ini" -o "$d" --engines ode,rk4 --dt 2e-3,1e-3 --no-probe --no-audit \
     --no-plots -q >/dev/null 2>&1
 check "first study: errors-rk4.csv and rk4 runs" test -f "$d/errors-rk4.csv" -a -d "$d/rk4-dt0.001"
-"$bin" compare "$cases/units-1.ini" -o "$d" --engines ode --dt 5e-4 --no-probe --no-audit \
+kept_before=$(cd "$d" && stat -c '%n %.9Y %s' analytic/* ode-dt0.001/*)
+"$bin" compare "$cases/units-1.ini" -o "$d" --engines ode --dt 1e-3,5e-4 --no-probe --no-audit \
     --no-plots -q >/dev/null 2>"$tmp/stderr"
 rc=$?
 check "second study: exit 0 (got $rc: $(head -c 300 "$tmp/stderr"))" test $rc = 0
 check "second study: no errors-rk4.csv" test ! -e "$d/errors-rk4.csv"
-check "second study: no run directory of the first" \
-    test -z "$(ls "$d" | grep -e '^rk4-' -e '^ode-dt0.002' -e '^ode-dt0.001$')"
+# what stays of the first is exactly the runs the second reuses (same case and settings:
+# the reference and ode-dt0.001), untouched; another engine's runs and rungs are gone
+check "second study: exactly its own runs (got $(ls "$d" | tr '\n' ' '))" \
+    test "$(ls -d "$d"/*/ | xargs -n1 basename | tr '\n' ' ')" = "analytic ode-dt0.0005 ode-dt0.001 "
+check "second study: the reused runs are the first's, untouched" \
+    test "$(cd "$d" && stat -c '%n %.9Y %s' analytic/* ode-dt0.001/*)" = "$kept_before"
+check "second study: the first's other outputs gone (no work-precision row of rk4)" \
+    test -z "$(grep -l rk4 "$d"/*.csv "$d"/errors.json)"
 check "second study: its own run" test -f "$d/ode-dt0.0005/trajectory.csv"
 check "second study: no audit or probe of the first (none asked)" test ! -e "$d/audit.md" -a ! -e "$d/probe.md"
 before=$(ls -R "$d" | md5sum)
