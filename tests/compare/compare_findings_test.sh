@@ -65,8 +65,8 @@ check "second study: exactly its own runs (got $(ls "$d" | tr '\n' ' '))" \
     test "$(ls -d "$d"/*/ | xargs -n1 basename | tr '\n' ' ')" = "analytic ode-dt0.0005 ode-dt0.001 "
 check "second study: the reused runs are the first's, untouched" \
     test "$(cd "$d" && stat -c '%n %.9Y %s' analytic/* ode-dt0.001/*)" = "$kept_before"
-check "second study: the first's other outputs gone (no work-precision row of rk4)" \
-    test -z "$(grep -l rk4 "$d"/*.csv "$d"/errors.json)"
+check "second study: the first's other outputs gone (no rk4 run in its tables)" \
+    test -z "$(grep -l -e '^rk4,' -e 'rk4-dt' "$d"/*.csv "$d"/errors.json)"
 check "second study: its own run" test -f "$d/ode-dt0.0005/trajectory.csv"
 check "second study: no audit or probe of the first (none asked)" test ! -e "$d/audit.md" -a ! -e "$d/probe.md"
 before=$(ls -R "$d" | md5sum)

@@ -6,7 +6,7 @@
 # - summary.json's compare_resume block: each result file's size and FNV-1a 64 (checked
 #   here by an independent Python FNV-1a);
 # - a run with a truncated forces.csv, a summary.json without the fingerprint (an older
-#   version's) or a summary.json cut short (an interrupted write) is run again;
+#   version's) or without summary.json (written last: an interrupted run) is run again;
 # - a changed ladder reuses the common rungs only and removes the others;
 # - a changed case file (another slider_force, same path) and --no-clearance reuse
 #   nothing; --fresh reuses nothing and the next study reuses its runs.
@@ -79,13 +79,12 @@ check "second study: work-precision.csv the first's" cmp -s "$tmp/wp1.csv" "$d/w
 check "second study: complete (no .incomplete, a report)" test ! -e "$d/.incomplete" -a -f "$d/report.md"
 
 # --- damaged runs are run again: a truncated forces.csv, a summary.json of an older
-# version (no fingerprint), a summary.json cut short (an interrupted write)
+# version (no fingerprint), no summary.json (a run interrupted before its last write)
 rows=$(wc -l <"$d/ode-dt0.001/forces.csv")
 head -n $((rows / 2)) "$d/ode-dt0.001/forces.csv" >"$tmp/f" && cat "$tmp/f" >"$d/ode-dt0.001/forces.csv"
 python3 -c "import json,sys; p=sys.argv[1]; o=json.load(open(p)); del o['compare_resume']; json.dump(o, open(p, 'w'), indent=2)" \
     "$d/ode-dt0.002/summary.json"
-size=$(stat -c %s "$d/ode-dt0.0005/summary.json")
-truncate -s $((size / 2)) "$d/ode-dt0.0005/summary.json"
+rm "$d/ode-dt0.0005/summary.json" # written last: what an interrupted run leaves
 study "$tmp/e3" --dt 2e-3,1e-3,5e-4
 rc=$?
 check "damaged runs: exit 0 (got $rc)" test $rc = 0
