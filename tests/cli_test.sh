@@ -263,7 +263,9 @@ if command -v jq >/dev/null; then
     "$bin" compare "$data/cases/units-1.ini" --engines ode --dt 1e-3,5e-4 --no-plots --no-audit --no-probe -q -o "$tmp/cmp-s" >/dev/null 2>&1
     "$bin" analytic "$data/cases/units-1.ini" -q -o "$tmp/an-s" >/dev/null 2>&1
     "$bin" ode "$data/cases/units-1.ini" --dt 5e-4 -q -o "$tmp/ode-s" >/dev/null 2>&1
-    keys() { jq -c '[paths(type != "object" and type != "array") | map(tostring) | join(".")] | map(select(test("^(case|clearance|joints|wall_time_s)") | not)) | sort' "$1"; }
+    # (compare_resume: compare's own block, the run's fingerprint for resuming)
+    keys() { jq -c '[paths(type != "object" and type != "array") | map(tostring) | join(".")] | map(select(test("^(case|clearance|joints|wall_time_s|compare_resume)") | not)) | sort' "$1"; }
+    check "compare's run summaries carry the resume block" jqe '.compare_resume.fingerprint | test("^[0-9a-f]{16}$")' "$tmp/cmp-s/ode-dt0.0005/summary.json"
     check "compare's analytic/summary.json has the analytic command's schema" test "$(keys "$tmp/cmp-s/analytic/summary.json")" = "$(keys "$tmp/an-s/summary.json")"
     check "compare's ode summary has the ode command's schema" test "$(keys "$tmp/cmp-s/ode-dt0.0005/summary.json")" = "$(keys "$tmp/ode-s/summary.json")"
     check "compare's run summaries carry the clearance block" jqe '.clearance.trajectory.min_clearance != null' "$tmp/cmp-s/ode-dt0.0005/summary.json"
