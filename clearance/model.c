@@ -535,7 +535,7 @@ static sx_status build_codes(sx_clearance_model *m)
         solid_code *cd = &m->code[s];
         if (s < m->pole_count) {
             const sx_pole *pole = &topo->poles[s];
-            int x0, y0, x1, y1;
+            int x0 = 0, y0 = 0, x1 = 0, y1 = 0; /* point_code sets them; -O3 cannot see it */
             point_code(topo, pole->start, &x0, &y0);
             point_code(topo, pole->end, &x1, &y1);
             cd->x = (x0 + x1) / 2;
