@@ -65,6 +65,8 @@
 
 #include "mechanism.h"
 
+#include <sys/types.h>
+
 #include <stdio.h>
 
 /* Which result file a column comes from. */
@@ -651,6 +653,14 @@ sx_status sx_compare_study_write(const sx_compare_study *s, const char *dir, int
 /* Make the plots (PNG + SVG) into dir/plots with gnuplot from the files the study
  * wrote. Returns SX_OK and sets *made = 1 on success; a missing or failing gnuplot
  * gives SX_OK, *made = 0 and a warning in `warning`. */
+/* gnuplot started in dir with `-e "VARIABLE='FORMAT'" SCRIPT` (SCRIPT relative to dir),
+ * its output in LOG_DIR/gnuplot-FORMAT.log (relative to dir); the pid, -1 if fork fails. */
+pid_t sx_compare_gnuplot_start(const char *dir, const char *variable, const char *format,
+                               const char *script, const char *log_dir);
+/* Its exit status (127: gnuplot could not be started), waited for; a SIGINT/SIGTERM of
+ * ours is passed on to it (SIGTERM) and it is still reaped: no gnuplot left running. */
+int sx_compare_gnuplot_wait(pid_t pid);
+
 sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int *made,
                                 char *warning, size_t warnlen);
 

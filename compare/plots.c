@@ -592,7 +592,8 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
 
 /* Start gnuplot in dir on plots/plots.gp for one format; output to
  * plots/gnuplot-FORMAT.log. Returns the child's pid, or -1. */
-static pid_t start_gnuplot(const char *dir, const char *format)
+pid_t sx_compare_gnuplot_start(const char *dir, const char *variable, const char *format,
+                               const char *script, const char *log_dir)
 {
     pid_t pid = fork();
     if (pid != 0) {
@@ -601,23 +602,23 @@ static pid_t start_gnuplot(const char *dir, const char *format)
     if (chdir(dir) != 0) {
         _exit(126);
     }
-    char log[64], expr[64];
-    snprintf(log, sizeof log, "plots/gnuplot-%s.log", format);
-    snprintf(expr, sizeof expr, "FORMATS='%s'", format);
+    char log[256], expr[64];
+    snprintf(log, sizeof log, "%s/gnuplot-%s.log", log_dir, format);
+    snprintf(expr, sizeof expr, "%s='%s'", variable, format);
     int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
         dup2(fd, 2);
         dup2(fd, 1);
         close(fd);
     }
-    execlp("gnuplot", "gnuplot", "-e", expr, "plots/plots.gp", (char *)NULL);
+    execlp("gnuplot", "gnuplot", "-e", expr, script, (char *)NULL);
     _exit(127);
 }
 
 /* Exit status of a child, 127 if gnuplot could not be started. A SIGINT/SIGTERM of ours
  * is passed on to it (SIGTERM) and it is still waited for: no gnuplot left running. The
  * wait polls (20 ms, or at once on the interrupt pipe), never blocks past a signal. */
-static int wait_child(pid_t pid)
+int sx_compare_gnuplot_wait(pid_t pid)
 {
     if (pid < 0) {
         return -1;
@@ -652,11 +653,11 @@ static int run_gnuplot(const char *dir, char *failed_format, size_t len)
     static const char *const formats[2] = {"png", "svg"};
     pid_t pid[2];
     for (int i = 0; i < 2; i++) {
-        pid[i] = start_gnuplot(dir, formats[i]);
+        pid[i] = sx_compare_gnuplot_start(dir, "FORMATS", formats[i], "plots/plots.gp", "plots");
     }
     int rc = 0;
     for (int i = 0; i < 2; i++) {
-        int r = wait_child(pid[i]);
+        int r = sx_compare_gnuplot_wait(pid[i]);
         if (r != 0 && rc == 0) {
             rc = r;
             snprintf(failed_format, len, "%s", formats[i]);

@@ -3,6 +3,7 @@
  * (gnuplot, as compare/plots.c: a script plots.gp that is kept and the data it reads in
  * series/; a missing gnuplot is a warning). */
 #include "drives.h"
+#include "compare.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -457,35 +458,12 @@ static sx_status write_script(const sx_drives *d, const char *dir, char *err, si
 }
 
 /* gnuplot on plots.gp in dir/series for one format: its exit status (127: not found). */
+/* The figures of one format: gnuplot in the series directory (the compare module's
+ * runner: an interrupt is passed on to it, and it is reaped). */
 static int run_gnuplot(const char *series_dir, const char *format)
 {
-    pid_t pid = fork();
-    if (pid < 0) {
-        return -1;
-    }
-    if (pid == 0) {
-        if (chdir(series_dir) != 0) {
-            _exit(126);
-        }
-        char expr[64], log[64];
-        snprintf(expr, sizeof expr, "FORMAT='%s'", format);
-        snprintf(log, sizeof log, "gnuplot-%s.log", format);
-        int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-            dup2(fd, 1);
-            dup2(fd, 2);
-            close(fd);
-        }
-        execlp("gnuplot", "gnuplot", "-e", expr, "../plots.gp", (char *)NULL);
-        _exit(127);
-    }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0) {
-        if (errno != EINTR) {
-            return -1;
-        }
-    }
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    return sx_compare_gnuplot_wait(
+        sx_compare_gnuplot_start(series_dir, "FORMAT", format, "../plots.gp", "."));
 }
 
 static sx_status make_dir(const char *path, char *err, size_t errlen)
