@@ -6,7 +6,7 @@
 set(sx_cli_sources main.c options.c run_output.c cmd_analytic.c cmd_linkage.c cmd_benchmark.c
                    cmd_clearance.c
                    cmd_diff.c cmd_compare.c cmd_sweep.c cmd_drives.c)
-set(sx_cli_libraries sx_mechanism sx_analytic sx_linkage_ic sx_linkage_scissor_out sx_benchmark
+set(sx_cli_libraries sx_mechanism sx_analytic sx_linkage_ic sx_benchmark
                      sx_clearance sx_compare sx_sweep sx_drives)
 if(SX_WITH_ODE)
   list(APPEND sx_cli_sources cmd_ode.c)

@@ -2,7 +2,6 @@
  * any planar one-degree-of-freedom linkage (linkage/, docs/linkage.md). */
 #include "commands.h"
 #include "linkage_scissor.h"
-#include "linkage_scissor_out.h"
 #include "linkage_solver.h"
 
 #include <cjson/cJSON.h>

@@ -6,10 +6,10 @@
 include(CMakePackageConfigHelpers)
 
 # Exported as scissor_xval::<name>: the library target and its name in the package.
-set(sx_export_libraries mechanism analytic linkage_ic linkage_scissor_out clearance compare_diff
+set(sx_export_libraries mechanism analytic linkage_ic clearance compare_diff
                         compare sweep)
 set(sx_pc_libraries -lsx_sweep -lsx_compare -lsx_compare_registry_engines -lsx_compare_diff
-                    -lsx_clearance -lsx_analytic -lsx_linkage_scissor_out -lsx_linkage_ic)
+                    -lsx_clearance -lsx_analytic -lsx_linkage_ic)
 set(sx_pc_requires "gsl inih libcjson fmt ccd")
 set(sx_pc_private_libs)
 set(sx_config_dependencies)

@@ -23,32 +23,8 @@
 #define SX_LINKAGE_SOLVER_H
 
 #include "linkage.h"
+#include "linkage_result.h"
 #include "mechanism.h"
-
-/* Per body and sample: pose, velocity, acceleration of the centre of mass. */
-enum {
-    SX_LB_X, SX_LB_Y, SX_LB_PHI,       /* centre of mass (m), body angle (rad) */
-    SX_LB_VX, SX_LB_VY, SX_LB_OMEGA,   /* m/s, rad/s */
-    SX_LB_AX, SX_LB_AY, SX_LB_ALPHA,   /* m/s^2, rad/s^2 */
-    SX_LB_FIELDS
-};
-/* Per joint and sample: the reaction on body[0] by body[1] at point[0], fixed frame. */
-enum { SX_LJ_FX, SX_LJ_FY, SX_LJ_MZ, SX_LJ_FIELDS };
-
-typedef struct sx_linkage_result {
-    int body_count, point_count, joint_count; /* as the linkage's (the ground included) */
-    size_t rows, capacity;
-    double *t;
-    double *input;      /* [rows][3]: s, s', s'' */
-    double *body;       /* [rows][body_count][SX_LB_FIELDS] (the ground's are zero) */
-    double *point;      /* [rows][point_count][SX_HINGE_FIELDS]: x, y, vx, vy, ax, ay */
-    double *reaction;   /* [rows][joint_count][SX_LJ_FIELDS] */
-    double *drive;      /* [rows]: the drive's magnitude (N or N m; the inverse dynamics'
-                           in motion mode), 0 without a drive */
-    double *input_force; /* [rows]: Q, the generalized force on the input, every load */
-    double *energy;     /* [rows]: kinetic + spring energy - work of the other loads since
-                           t = 0, J (constant for an exact solution) */
-} sx_linkage_result;
 
 typedef struct sx_linkage_options {
     double tolerance;   /* NaN: the linkage's */
@@ -80,21 +56,6 @@ typedef struct sx_linkage_stats {
 sx_status sx_linkage_solve(const sx_linkage *L, const sx_linkage_options *opt,
                            sx_linkage_result **out, sx_linkage_stats *stats, char *err,
                            size_t errlen);
-
-void sx_linkage_result_destroy(sx_linkage_result *r); /* NULL is a no-op */
-
-static inline double *sx_linkage_result_body(const sx_linkage_result *r, size_t row, int b)
-{
-    return r->body + (row * (size_t)r->body_count + (size_t)b) * SX_LB_FIELDS;
-}
-static inline double *sx_linkage_result_point(const sx_linkage_result *r, size_t row, int p)
-{
-    return r->point + (row * (size_t)r->point_count + (size_t)p) * SX_HINGE_FIELDS;
-}
-static inline double *sx_linkage_result_reaction(const sx_linkage_result *r, size_t row, int j)
-{
-    return r->reaction + (row * (size_t)r->joint_count + (size_t)j) * SX_LJ_FIELDS;
-}
 
 /* Write the general outputs into dir: bodies.csv (t, then BODY_x, BODY_y, BODY_phi, ..._vx,
  * _vy, _omega, _ax, _ay, _alpha per moving body), points.csv (t, POINT@BODY_x ... per point),

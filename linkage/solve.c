@@ -36,47 +36,6 @@ sx_linkage_options sx_linkage_options_default(void)
     return o;
 }
 
-void sx_linkage_result_destroy(sx_linkage_result *r)
-{
-    if (r == NULL)
-        return;
-    free(r->t);
-    free(r->input);
-    free(r->body);
-    free(r->point);
-    free(r->reaction);
-    free(r->drive);
-    free(r->input_force);
-    free(r->energy);
-    free(r);
-}
-
-static sx_linkage_result *result_create(const sx_linkage *L, size_t rows)
-{
-    sx_linkage_result *r = calloc(1, sizeof *r);
-    if (r == NULL)
-        return NULL;
-    r->body_count = L->body_count;
-    r->point_count = L->point_count;
-    r->joint_count = L->joint_count;
-    r->capacity = rows;
-    r->t = malloc(rows * sizeof *r->t);
-    r->input = malloc(rows * 3 * sizeof *r->input);
-    r->body = calloc(rows * (size_t)L->body_count * SX_LB_FIELDS, sizeof *r->body);
-    r->point = calloc(rows * (size_t)(L->point_count ? L->point_count : 1) * SX_HINGE_FIELDS,
-                      sizeof *r->point);
-    r->reaction = calloc(rows * (size_t)(L->joint_count ? L->joint_count : 1) * SX_LJ_FIELDS,
-                         sizeof *r->reaction);
-    r->drive = malloc(rows * sizeof *r->drive);
-    r->input_force = malloc(rows * sizeof *r->input_force);
-    r->energy = malloc(rows * sizeof *r->energy);
-    if (!r->t || !r->input || !r->body || !r->point || !r->reaction || !r->drive ||
-        !r->input_force || !r->energy) {
-        sx_linkage_result_destroy(r);
-        return NULL;
-    }
-    return r;
-}
 
 /* ---------------------------------------------------------------- the run's context */
 
@@ -910,7 +869,7 @@ sx_status sx_linkage_solve(const sx_linkage *L, const sx_linkage_options *opt,
         st = check_start(&R, &rows_d, err, errlen);
     if (st != SX_OK)
         goto done;
-    res = result_create(L, (size_t)rows_d);
+    res = sx_linkage_result_create(L, (size_t)rows_d);
     if (res == NULL) {
         snprintf(err, errlen, "out of memory for %.0f rows", rows_d);
         st = SX_ERR_NOMEM;

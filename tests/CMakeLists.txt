@@ -60,9 +60,8 @@ sx_add_test(test_linkage_scissor)
 target_link_libraries(test_linkage_scissor PRIVATE sx_linkage_ic)
 sx_add_test(test_linkage_from_case)
 sx_add_test(test_linkage_scissor_out)
-target_link_libraries(test_linkage_scissor_out PRIVATE sx_linkage_scissor_out)
 sx_add_test(test_linkage_case)
-target_link_libraries(test_linkage_case PRIVATE sx_linkage_scissor_out sx_linkage_ic)
+target_link_libraries(test_linkage_case PRIVATE sx_linkage_ic)
 # the published benchmark problems (benchmark/): builders, references, scoring
 foreach(name test_benchmark_problems test_benchmark_reference test_benchmark_score
              test_linkage_singular)

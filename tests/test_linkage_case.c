@@ -14,7 +14,6 @@
  * runs `scissor-xval linkage` on the tapered boom instead (the same path, one run). */
 #include "analytic.h"
 #include "linkage_scissor.h"
-#include "linkage_scissor_out.h"
 #include "linkage_solver.h"
 #include "mechanism.h"
 #include "sx_test.h"

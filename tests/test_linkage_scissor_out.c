@@ -1,4 +1,4 @@
-/* test_linkage_scissor_out.c -- linkage/scissor_output.c: a linkage result of a scissor
+/* test_linkage_scissor_out.c -- mechanism/linkage_scissor_result.c: a linkage result of a scissor
  * case mapped onto the scissor result format. The linkage result is synthesised here
  * from the closed-form configurations (sx_scissor_configuration) at a few theta_1, with
  * every reaction a number that encodes its joint, so that a point, a joint or a sign
@@ -7,7 +7,7 @@
  * (sx_result_read) with theta_2..theta_N, omega_2..omega_N when the units differ and the
  * five columns of analytic/ when they do not. */
 #include "linkage_scissor.h"
-#include "linkage_scissor_out.h"
+#include "linkage_result.h"
 #include "mechanism.h"
 #include "sx_test.h"
 #include "sx_test_case.h"

@@ -1,6 +1,6 @@
-/* scissor_output.c -- a linkage run of a scissor case in the scissor result format
- * (linkage_scissor_out.h). */
-#include "linkage_scissor_out.h"
+/* linkage_scissor_result.c -- a linkage run of a scissor case in the scissor result format
+ * (linkage_result.h). */
+#include "linkage_result.h"
 
 #include "linkage_scissor.h"
 
