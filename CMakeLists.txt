@@ -38,7 +38,9 @@ target_compile_definitions(sx_flags INTERFACE _POSIX_C_SOURCE=200809L _XOPEN_SOU
 
 # Sanitizers and fuzzing instrument everything that is linked together, so they stay global.
 if(SX_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # -O1 after the build type's flags (a Debug build's -O0): ASan's recommended level, the
+  # sanitized test suite ~20 % faster, and GCC's format-truncation analysis sees more
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SX_FUZZ)

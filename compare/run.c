@@ -377,9 +377,7 @@ static sx_status audit_step(const sx_case *c, const sx_compare_study *s,
     }
     sx_status st = run_audit(c, s, opt, finding, len, err, errlen);
     if (st == SX_OK) {
-        char text[1024];
-        snprintf(text, sizeof text, "%s", finding);
-        sx_compare_findings_add(findings, "Paper audit", text);
+        sx_compare_findings_add(findings, "Paper audit", finding);
     }
     return st;
 }
@@ -404,9 +402,7 @@ static sx_status probe_step(const sx_case *c, const sx_compare_study *s,
     }
     sx_status st = run_probe(c, s, opt, finding, len, err, errlen);
     if (st == SX_OK) {
-        char text[1024];
-        snprintf(text, sizeof text, "%s", finding);
-        sx_compare_findings_add(findings, "Force probe", text);
+        sx_compare_findings_add(findings, "Force probe", finding);
     }
     return st;
 }
