@@ -66,6 +66,28 @@ extern const double sx_andrews_y0[SX_ANDREWS_COMPONENTS];
 extern const double sx_andrews_reference[SX_ANDREWS_COMPONENTS];
 #define SX_ANDREWS_T_END 0.03
 
+/* An independent reference for Andrews (andrews_ode.c; docs/benchmarks-problems.md): the
+ * test set's own equations (Ex_andrews.f andfunc: M(q) q'' = f - G^T lambda, g(q) = 0, in
+ * its relative angles, its parameters transcribed separately from the builder's),
+ * differentiated twice into [M G^T; G 0] [q''; lambda] = [f; -(d^2 g)(q', q')] and
+ * integrated from the test set's y0 by GSL rk8pd at rtol = atol = tolerance. y gets the
+ * 27 quantities at t_end (accelerations and multipliers from the same solve), *steps
+ * (may be NULL) the steps taken. SX_ERR_INPUT for a tolerance outside [1e-15, 1e-3] or
+ * t_end outside [0, 1] s, SX_ERR_NUMERIC when rk8pd or the linear solve fails. */
+#define SX_ANDREWS_ODE_TOLERANCE 1e-14 /* the reference's tolerance (docs: its digits) */
+sx_status sx_andrews_integrate(double tolerance, double t_end, double y[SX_ANDREWS_COMPONENTS],
+                               long *steps);
+/* The accelerations q'' and multipliers lambda of that solve at a state (q, q') (14). */
+sx_status sx_andrews_accelerations(const double qv[14], double acc[7], double lambda[6]);
+/* How well a 27-component state satisfies the test set's equations: position the largest
+ * |g_i| (m); velocity, acceleration and dynamics the largest residual of G q' = 0,
+ * G q'' + (d^2 g)(q', q') = 0 and M q'' + G^T lambda - f = 0, each row divided by the sum
+ * of its terms' magnitudes. */
+typedef struct sx_andrews_residual {
+    double position, velocity, acceleration, dynamics;
+} sx_andrews_residual;
+void sx_andrews_residuals(const double y[SX_ANDREWS_COMPONENTS], sx_andrews_residual *out);
+
 /* A01: body "pendulum" (1 kg at its tip, inertia 0) pinned at O = (0, 0); its frame's
  * x axis points from O to P1; input: joint O's angle, 0 at t = 0 (horizontal), at rest. */
 sx_status sx_benchmark_pendulum(sx_linkage **out);

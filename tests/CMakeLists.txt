@@ -65,11 +65,12 @@ sx_add_test(test_linkage_case)
 target_link_libraries(test_linkage_case PRIVATE sx_linkage_scissor_out sx_linkage_ic)
 # the published benchmark problems (benchmark/): builders, references, scoring
 foreach(name test_benchmark_problems test_benchmark_reference test_benchmark_score
-             test_linkage_singular)
+             test_benchmark_andrews test_linkage_singular)
   sx_add_test(${name})
   target_link_libraries(${name} PRIVATE sx_benchmark)
 endforeach()
 target_link_libraries(test_linkage_singular PRIVATE sx_linkage_ic)
+target_link_libraries(test_benchmark_andrews PRIVATE sx_linkage_ic) # the solver vs the independent reference
 sx_add_test(test_ic)
 sx_add_test(test_eom)
 sx_add_test(test_forces newton_euler.c)
