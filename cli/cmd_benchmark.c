@@ -6,7 +6,11 @@
  * The verdict (exit 1 when it fails): at the tightest rung of the ladder, for the models
  * that ran,
  * - andrews: >= 10 significant correct digits (the test set's scd) in each of the seven
- *   angles, seven rates and six multipliers at t = 0.03;
+ *   angles, seven rates and six multipliers at t = 0.03, against the test set's published
+ *   reference (the issue's target) and against the independent reference
+ *   (sx_andrews_integrate: the test set's own equations by rk8pd at 1e-14), both reported
+ *   (docs/benchmarks-problems.md, "Where the digits go": the published reference itself
+ *   carries ~5.9 digits in the multipliers);
  * - A01, A02, double_four_bar: the A Coruna error within the high-precision acceptance
  *   (1e-3);
  * - double_four_bar also: the energy residual (linkage's, max |E - E0| / the energy scale)
@@ -45,14 +49,18 @@ static void benchmark_usage(FILE *out)
           "  -q, --quiet           no summary on stdout, no progress lines on stderr\n"
           "  -h, --help            this help\n\n"
           "Writes DIR/benchmark.csv (benchmark,model,setting,quantity,t,value,reference,\n"
-          "abs_err,rel_err,digits,cpu_s: andrews' 27 quantities at t = 0.03 and its scd,\n"
-          "mescd; for A01, A02, double_four_bar the reference variables at the last output\n"
-          "step, the A Coruna error, the energy residual), DIR/results/NAME_MODEL_TOL.txt\n"
+          "abs_err,rel_err,digits,cpu_s,reference_source: andrews' 27 quantities at\n"
+          "t = 0.03 and its scd, mescd, once against the test set's published reference\n"
+          "(reference_source published) and once against an independent one (independent:\n"
+          "the test set's own equations, rk8pd at 1e-14); for A01, A02, double_four_bar the\n"
+          "reference variables at the last output step (closed_form, quadrature), the\n"
+          "A Coruna error, the energy residual), DIR/results/NAME_MODEL_TOL.txt\n"
           "(each run in the library's results-file layout: t then the reference variables),\n"
           "DIR/benchmark.md (accuracy by each problem's definition, CPU time, acceptance,\n"
           "beside the published figures) and DIR/plots/NAME.png (work-precision, gnuplot).\n\n"
           "Verdict, at the tightest rung: andrews >= 10 digits in the angles, rates and\n"
-          "multipliers; A01, A02, double_four_bar within the high-precision acceptance\n"
+          "multipliers against both references; A01, A02, double_four_bar within the "
+          "high-precision acceptance\n"
           "(1e-3); double_four_bar's energy residual < 1e-10 and B0(10 s) within 5e-9 m of\n"
           "the reference; and every run completed.\n\n"
           "Exit status: 0 every run done and the verdict holds, 1 a run failed or the verdict\n"
@@ -89,15 +97,27 @@ typedef struct run {
     double energy_residual;
     /* andrews */
     double y[SX_ANDREWS_COMPONENTS];
-    double scd_target, scd_all, mescd;
+    double scd_target, scd_all, mescd;             /* against the published reference */
+    double ind_scd_target, ind_scd_all, ind_mescd; /* against the independent one */
     /* A Coruna problems */
     sx_bench_error err;
     sx_bench_acceptance accept;
     double b0_end[4]; /* the reference variables at the last output step */
 } run;
 
+/* Andrews' independent reference (sx_andrews_integrate), computed once per command: at
+ * SX_ANDREWS_ODE_TOLERANCE and, for its own error, at ten times that. */
+typedef struct independent_ref {
+    int done;
+    char error[SX_ERRLEN];
+    double y[SX_ANDREWS_COMPONENTS], loose[SX_ANDREWS_COMPONENTS];
+    long steps;
+    double cpu_s;
+} independent_ref;
+
 typedef struct problem_runs {
     sx_bench_problem p;
+    independent_ref ind; /* andrews */
     int runs;
     run r[LADDER_MAX];
     sx_bench_history ref; /* A Coruna problems */
@@ -134,9 +154,43 @@ static int reported_point(const sx_linkage *L, sx_bench_problem p)
     return sx_linkage_find_point(L, sx_linkage_find_body(L, "crank0"), "B");
 }
 
+/* The test set's scores of y against ref: scd over the 20 targeted components, scd over
+ * all 27, mescd (atol = rtol = tol). */
+static void andrews_scores(const double *y, const double *ref, double tol, double *target,
+                           double *all, double *mescd)
+{
+    double ty[20], tref[20];
+    int n = 0;
+    for (int i = 0; i < SX_ANDREWS_COMPONENTS; i++)
+        if (andrews_targeted(i)) {
+            ty[n] = y[i];
+            tref[n++] = ref[i];
+        }
+    *target = sx_bench_scd(ty, tref, (size_t)n);
+    *all = sx_bench_scd(y, ref, SX_ANDREWS_COMPONENTS);
+    *mescd = sx_bench_mescd(y, ref, SX_ANDREWS_COMPONENTS, tol, tol);
+}
+
+/* The independent reference, once (its failure is reported and fails the verdict). */
+static void independent_compute(independent_ref *ind)
+{
+    const double c0 = cpu_seconds();
+    sx_status st =
+        sx_andrews_integrate(SX_ANDREWS_ODE_TOLERANCE, SX_ANDREWS_T_END, ind->y, &ind->steps);
+    ind->cpu_s = cpu_seconds() - c0;
+    if (st == SX_OK)
+        st =
+            sx_andrews_integrate(10 * SX_ANDREWS_ODE_TOLERANCE, SX_ANDREWS_T_END, ind->loose, NULL);
+    ind->done = st == SX_OK;
+    if (!ind->done)
+        snprintf(ind->error, sizeof ind->error,
+                 "the independent reference (rk8pd of the test set's equations) failed: %s",
+                 sx_status_message(st));
+}
+
 /* Andrews: the 27 quantities at the last row (t = 0.03) and the scores. */
-static sx_status score_andrews(const sx_linkage *L, const sx_linkage_result *res, run *r, char *err,
-                               size_t errlen)
+static sx_status score_andrews(const sx_linkage *L, const sx_linkage_result *res,
+                               const independent_ref *ind, run *r, char *err, size_t errlen)
 {
     const size_t last = res->rows - 1;
     if (fabs(res->t[last] - SX_ANDREWS_T_END) > 1e-12) {
@@ -162,17 +216,12 @@ static sx_status score_andrews(const sx_linkage *L, const sx_linkage_result *res
         reaction[k][1] = f[SX_LJ_FY];
     }
     sx_benchmark_andrews_quantities(phi, omega, alpha, (const double(*)[2])reaction, r->y);
-    double ty[20], tref[20];
-    int n = 0;
-    for (int i = 0; i < SX_ANDREWS_COMPONENTS; i++)
-        if (andrews_targeted(i)) {
-            ty[n] = r->y[i];
-            tref[n++] = sx_andrews_reference[i];
-        }
-    r->scd_target = sx_bench_scd(ty, tref, (size_t)n);
-    r->scd_all = sx_bench_scd(r->y, sx_andrews_reference, SX_ANDREWS_COMPONENTS);
-    r->mescd = sx_bench_mescd(r->y, sx_andrews_reference, SX_ANDREWS_COMPONENTS, r->tolerance,
-                              r->tolerance);
+    andrews_scores(r->y, sx_andrews_reference, r->tolerance, &r->scd_target, &r->scd_all,
+                   &r->mescd);
+    r->ind_scd_target = r->ind_scd_all = r->ind_mescd = NAN;
+    if (ind->done)
+        andrews_scores(r->y, ind->y, r->tolerance, &r->ind_scd_target, &r->ind_scd_all,
+                       &r->ind_mescd);
     return SX_OK;
 }
 
@@ -246,7 +295,7 @@ static sx_status run_one(problem_runs *pr, run *r, const char *dir, char *err, s
     char name[128];
     snprintf(name, sizeof name, "%s_linkage_%.0e.txt", sx_bench_problem_name(pr->p), r->tolerance);
     if (pr->p == SX_BENCH_ANDREWS) {
-        st = score_andrews(L, res, r, r->error, sizeof r->error);
+        st = score_andrews(L, res, &pr->ind, r, r->error, sizeof r->error);
         if (st == SX_OK) {
             /* no results-file layout in the test set: one line, t then its 27 components */
             double row[1 + SX_ANDREWS_COMPONENTS];
@@ -287,6 +336,68 @@ static sx_status run_one(problem_runs *pr, run *r, const char *dir, char *err, s
     return SX_OK;
 }
 
+static int is_angle(int i)
+{
+    return i < 7;
+}
+static int is_rate(int i)
+{
+    return i >= 7 && i < 14;
+}
+static int is_acceleration(int i)
+{
+    return i >= 14 && i < 21;
+}
+static int is_multiplier(int i)
+{
+    return i >= 21;
+}
+
+/* The published reference's digits against the independent one, the smallest over the
+ * components that sel picks; *worst its index. */
+static double published_digits(const independent_ref *ind, int (*sel)(int), int *worst)
+{
+    double digits = INFINITY;
+    *worst = 0;
+    for (int i = 0; i < SX_ANDREWS_COMPONENTS; i++) {
+        const double d = sx_bench_scd_component(sx_andrews_reference[i], ind->y[i]);
+        if (sel(i) && !(d >= digits)) {
+            digits = d;
+            *worst = i;
+        }
+    }
+    return digits;
+}
+
+/* Andrews' verdict: >= 10 digits against both references; why says against which not. */
+static int andrews_holds(const problem_runs *pr, const run *r, char *why, size_t len)
+{
+    if (!pr->ind.done) {
+        snprintf(why, len, "%s", pr->ind.error);
+        return 0;
+    }
+    const int pub_ok = r->scd_target >= ANDREWS_DIGITS,
+              ind_ok = r->ind_scd_target >= ANDREWS_DIGITS;
+    if (pub_ok && ind_ok)
+        return 1;
+    int worst;
+    const double carried = published_digits(&pr->ind, andrews_targeted, &worst);
+    if (!pub_ok)
+        snprintf(why, len,
+                 "%.2f significant digits in the angles, rates and multipliers against the "
+                 "published reference (target >= 10), which itself carries only %.2f digits "
+                 "there (against the independent reference; worst %s); against the "
+                 "independent reference %.2f digits (%s)",
+                 r->scd_target, carried, sx_andrews_component_names[worst], r->ind_scd_target,
+                 ind_ok ? "target >= 10 holds" : "target >= 10 FAILS");
+    else
+        snprintf(why, len,
+                 "%.2f significant digits against the published reference (>= 10), but only "
+                 "%.2f against the independent reference (target >= 10)",
+                 r->scd_target, r->ind_scd_target);
+    return 0;
+}
+
 /* The claims of the verdict for one run (the tightest rung); a reason into why when not. */
 static int run_holds(const problem_runs *pr, const run *r, char *why, size_t len)
 {
@@ -295,16 +406,8 @@ static int run_holds(const problem_runs *pr, const run *r, char *why, size_t len
         snprintf(why, len, "run not done: %s", r->error);
         return 0;
     }
-    if (pr->p == SX_BENCH_ANDREWS) {
-        if (!(r->scd_target >= ANDREWS_DIGITS)) {
-            snprintf(why, len,
-                     "%.2f significant digits in the angles, rates and multipliers "
-                     "(target >= 10)",
-                     r->scd_target);
-            return 0;
-        }
-        return 1;
-    }
+    if (pr->p == SX_BENCH_ANDREWS)
+        return andrews_holds(pr, r, why, len);
     if (r->accept != SX_BENCH_HIGH) {
         snprintf(why, len, "A Coruna error %.3g above the high-precision acceptance 1e-3",
                  r->err.error);
@@ -327,22 +430,42 @@ static int run_holds(const problem_runs *pr, const run *r, char *why, size_t len
     return 1;
 }
 
+/* source: the reference_source column (published, independent, closed_form, quadrature) */
 static void csv_row(sx_text *t, const char *bench, const char *model, double tol,
-                    const char *quantity, double time, double value, double reference, double cpu)
+                    const char *quantity, double time, double value, double reference, double cpu,
+                    const char *source)
 {
     const double abs_err = fabs(value - reference);
     const double rel_err = reference != 0.0 ? abs_err / fabs(reference) : NAN;
     const double digits = sx_bench_scd_component(value, reference);
-    sx_text_printf(t, "%s,%s,tolerance=%.0e,%s,%.17g,%.17g,%.17g,%.6e,%.6e,%.4f,%.6f\n", bench,
-                   model, tol, quantity, time, value, reference, abs_err, rel_err, digits, cpu);
+    sx_text_printf(t, "%s,%s,tolerance=%.0e,%s,%.17g,%.17g,%.17g,%.6e,%.6e,%.4f,%.6f,%s\n", bench,
+                   model, tol, quantity, time, value, reference, abs_err, rel_err, digits, cpu,
+                   source);
 }
 
-/* A score row: no reference, its value the score itself. */
+/* A score row: no reference value, its value the score itself (source: against which
+ * reference it was scored; empty for the energy residual and the steps). */
 static void csv_score(sx_text *t, const char *bench, const char *model, double tol,
-                      const char *quantity, double time, double value, double cpu)
+                      const char *quantity, double time, double value, double cpu,
+                      const char *source)
 {
-    sx_text_printf(t, "%s,%s,tolerance=%.0e,%s,%.17g,%.17g,,,,,%.6f\n", bench, model, tol, quantity,
-                   time, value, cpu);
+    sx_text_printf(t, "%s,%s,tolerance=%.0e,%s,%.17g,%.17g,,,,,%.6f,%s\n", bench, model, tol,
+                   quantity, time, value, cpu, source);
+}
+
+/* Andrews' 27 quantities and scores of one run against one reference. */
+static void csv_andrews(sx_text *t, const run *r, const double *ref, double target, double all,
+                        double mescd, const char *source)
+{
+    for (int i = 0; i < SX_ANDREWS_COMPONENTS; i++)
+        csv_row(t, "andrews", "linkage", r->tolerance, sx_andrews_component_names[i],
+                SX_ANDREWS_T_END, r->y[i], ref[i], r->cpu_s, source);
+    csv_score(t, "andrews", "linkage", r->tolerance, "scd_target", SX_ANDREWS_T_END, target,
+              r->cpu_s, source);
+    csv_score(t, "andrews", "linkage", r->tolerance, "scd", SX_ANDREWS_T_END, all, r->cpu_s,
+              source);
+    csv_score(t, "andrews", "linkage", r->tolerance, "mescd", SX_ANDREWS_T_END, mescd, r->cpu_s,
+              source);
 }
 
 static void write_csv_rows(sx_text *t, const problem_runs *pr)
@@ -353,25 +476,24 @@ static void write_csv_rows(sx_text *t, const problem_runs *pr)
         if (!r->done)
             continue;
         if (pr->p == SX_BENCH_ANDREWS) {
-            for (int i = 0; i < SX_ANDREWS_COMPONENTS; i++)
-                csv_row(t, b, "linkage", r->tolerance, sx_andrews_component_names[i],
-                        SX_ANDREWS_T_END, r->y[i], sx_andrews_reference[i], r->cpu_s);
-            csv_score(t, b, "linkage", r->tolerance, "scd_target", SX_ANDREWS_T_END, r->scd_target,
-                      r->cpu_s);
-            csv_score(t, b, "linkage", r->tolerance, "scd", SX_ANDREWS_T_END, r->scd_all, r->cpu_s);
-            csv_score(t, b, "linkage", r->tolerance, "mescd", SX_ANDREWS_T_END, r->mescd, r->cpu_s);
+            csv_andrews(t, r, sx_andrews_reference, r->scd_target, r->scd_all, r->mescd,
+                        "published");
+            if (pr->ind.done)
+                csv_andrews(t, r, pr->ind.y, r->ind_scd_target, r->ind_scd_all, r->ind_mescd,
+                            "independent");
         } else {
             const size_t last = pr->ref.rows - 1;
             const double *ref = pr->ref.values + last * pr->ref.columns;
+            const char *source = pr->p == SX_BENCH_A01 ? "closed_form" : "quadrature";
             for (size_t c = 1; c < pr->ref.columns; c++)
                 csv_row(t, b, "linkage", r->tolerance, pr->ref.names[c], ref[0], r->b0_end[c - 1],
-                        ref[c], r->cpu_s);
+                        ref[c], r->cpu_s, source);
             csv_score(t, b, "linkage", r->tolerance, "acoruna_error",
-                      pr->ref.values[r->err.row * pr->ref.columns], r->err.error, r->cpu_s);
+                      pr->ref.values[r->err.row * pr->ref.columns], r->err.error, r->cpu_s, source);
         }
         csv_score(t, b, "linkage", r->tolerance, "energy_residual", NAN, r->energy_residual,
-                  r->cpu_s);
-        csv_score(t, b, "linkage", r->tolerance, "steps", NAN, (double)r->steps, r->cpu_s);
+                  r->cpu_s, "");
+        csv_score(t, b, "linkage", r->tolerance, "steps", NAN, (double)r->steps, r->cpu_s, "");
     }
 }
 
@@ -387,7 +509,9 @@ static sx_status write_plot(problem_runs *pr, const char *dir, char *err, size_t
     const int andrews = pr->p == SX_BENCH_ANDREWS;
     sx_text dat = {0}, gp = {0};
     sx_text_printf(&dat, "# %s, model linkage: tolerance cpu_s %s\n", b,
-                   andrews ? "scd_target scd mescd" : "acoruna_error");
+                   andrews ? "scd_target scd mescd (published reference) scd_target "
+                             "(independent reference)"
+                           : "acoruna_error");
     int points = 0;
     for (int k = 0; k < pr->runs; k++) {
         const run *r = &pr->r[k];
@@ -395,8 +519,8 @@ static sx_status write_plot(problem_runs *pr, const char *dir, char *err, size_t
             continue;
         points++;
         if (andrews)
-            sx_text_printf(&dat, "%.0e %.6e %.4f %.4f %.4f\n", r->tolerance, r->cpu_s,
-                           r->scd_target, r->scd_all, r->mescd);
+            sx_text_printf(&dat, "%.0e %.6e %.4f %.4f %.4f %.4f\n", r->tolerance, r->cpu_s,
+                           r->scd_target, r->scd_all, r->mescd, r->ind_scd_target);
         else
             sx_text_printf(&dat, "%.0e %.6e %.6e\n", r->tolerance, r->cpu_s, r->err.error);
     }
@@ -413,16 +537,20 @@ static sx_status write_plot(problem_runs *pr, const char *dir, char *err, size_t
         "set output '%s.png'\n"
         "set title '%s: work-precision, general IC solver (linkage), rk8pd tolerance "
         "ladder' noenhanced\n"
-        "set xlabel 'CPU time (s)'\nset logscale x\nset grid\nset key bottom right\n"
+        "set xlabel 'CPU time (s)'\nset logscale x\nset grid\nset key %s\n"
         "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n",
-        b, b, b, b);
+        b, b, b, b, andrews ? "top left" : "bottom right");
     if (andrews)
         sx_text_printf(&gp,
                        "set ylabel 'significant correct digits at t = 0.03'\n"
-                       "plot '%s.dat' u 2:3 w lp pt 7 t 'scd, angles/rates/multipliers', "
+                       "plot '%s.dat' u 2:3 w lp pt 7 t 'scd, angles/rates/multipliers (published "
+                       "reference)', "
                        "'' u 2:4 w lp pt 5 t 'scd, all 27', '' u 2:5 w lp pt 9 t 'mescd', "
+                       "'' u 2:6 w lp pt 11 t 'scd, angles/rates/multipliers, independent "
+                       "reference', "
                        "10 w l dt 2 lc rgb 'black' t 'target 10 digits', "
-                       "'' u 2:3:1 w labels offset 0,1 notitle\n",
+                       "'' u 2:3:1 w labels offset 0,-1 notitle, "
+                       "'' u 2:6:1 w labels offset 0,1 notitle\n",
                        b);
     else
         sx_text_printf(&gp,
@@ -476,17 +604,74 @@ static void md_published(sx_text *m, sx_bench_problem p)
     }
 }
 
+/* n empty table cells and the end of the row */
+static void md_empty_cells(sx_text *m, int n)
+{
+    for (int k = 0; k < n; k++)
+        sx_text_printf(m, " |");
+    sx_text_printf(m, "\n");
+}
+
+/* Andrews' two references, what each carries and how well each satisfies the test set's
+ * equations (docs/benchmarks-problems.md, "Where the digits go"). */
+static void md_andrews_references(sx_text *m, const independent_ref *ind)
+{
+    sx_text_printf(m,
+                   "Accuracy: the test set's significant correct digits at t = 0.03: scd over "
+                   "the 20 targeted components (7 angles, 7 rates, 6 multipliers), scd over "
+                   "all 27 (accelerations included), mescd (atol = rtol = the tolerance), "
+                   "against two references. *Published*: the test set's PSIDE run (rtol = "
+                   "atol = 1e-14, Cray C90), the issue's reference. *Independent*: the test "
+                   "set's own equations (Ex_andrews.f andfunc) differentiated to index 1 and "
+                   "integrated from its y0 by GSL rk8pd at rtol = atol = %.0e "
+                   "(sx_andrews_integrate; no code shared with the solver)",
+                   SX_ANDREWS_ODE_TOLERANCE);
+    if (!ind->done) {
+        sx_text_printf(m, ": not computed (%s).\n", ind->error);
+        return;
+    }
+    double self = INFINITY;
+    for (int i = 0; i < SX_ANDREWS_COMPONENTS; i++) {
+        const double d = sx_bench_scd_component(ind->loose[i], ind->y[i]);
+        self = d < self ? d : self;
+    }
+    sx_text_printf(m,
+                   ", %ld steps, %.4f s CPU; it agrees with its own run at %.0e to %.2f "
+                   "digits in all 27 components.\n\n",
+                   ind->steps, ind->cpu_s, 10 * SX_ANDREWS_ODE_TOLERANCE, self);
+    static const char *const kinds[4] = {"angles", "rates", "accelerations", "multipliers"};
+    int (*const sel[4])(int) = {is_angle, is_rate, is_acceleration, is_multiplier};
+    sx_text_printf(m, "The published reference against the independent one (digits, the "
+                      "smallest of each kind):");
+    for (int k = 0; k < 4; k++) {
+        int worst;
+        const double d = published_digits(ind, sel[k], &worst);
+        sx_text_printf(m, "%s %s %.2f (%s)", k ? "," : "", kinds[k], d,
+                       sx_andrews_component_names[worst]);
+    }
+    sx_andrews_residual pub, own;
+    sx_andrews_residuals(sx_andrews_reference, &pub);
+    sx_andrews_residuals(ind->y, &own);
+    sx_text_printf(m,
+                   ". Residuals in the test set's equations (position |g| in m; velocity "
+                   "G q', acceleration G q'' + g''(q', q'), dynamics M q'' + G^T lambda - f, "
+                   "each row over the sum of its terms' magnitudes): published %.1e m, %.1e, "
+                   "%.1e, %.1e; independent %.1e m, %.1e, %.1e, %.1e.\n",
+                   pub.position, pub.velocity, pub.acceleration, pub.dynamics, own.position,
+                   own.velocity, own.acceleration, own.dynamics);
+}
+
 static void write_md_problem(sx_text *m, const problem_runs *pr, const int *models, int *verdict_ok)
 {
     const char *b = sx_bench_problem_name(pr->p);
+    const int columns = pr->p == SX_BENCH_ANDREWS ? 11 : 9;
     sx_text_printf(m, "\n## %s\n\n", b);
     if (pr->p == SX_BENCH_ANDREWS) {
-        sx_text_printf(m, "Accuracy: the test set's significant correct digits at t = 0.03 against "
-                          "its PSIDE reference (rtol = atol = 1e-14): scd over the 20 targeted "
-                          "components (7 angles, 7 rates, 6 multipliers), scd over all 27 "
-                          "(accelerations included), mescd (atol = rtol = the tolerance).\n\n"
-                          "| model | setting | scd (target 20) | scd (27) | mescd | CPU s | steps "
-                          "(rejected) | >= 10 digits |\n|---|---|---|---|---|---|---|---|\n");
+        md_andrews_references(m, &pr->ind);
+        sx_text_printf(m, "\n| model | setting | scd (target 20) | scd (27) | mescd | scd (target "
+                          "20), independent | scd (27), independent | CPU s | steps "
+                          "(rejected) | >= 10 digits, published | >= 10 digits, independent "
+                          "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     } else {
         sx_text_printf(m,
                        "Accuracy: the A Coruna error (max over the output grid and the "
@@ -502,16 +687,19 @@ static void write_md_problem(sx_text *m, const problem_runs *pr, const int *mode
     for (int k = 0; k < pr->runs; k++) {
         const run *r = &pr->r[k];
         if (!r->done) {
-            sx_text_printf(m, "| linkage | tolerance=%.0e | not done: %s | | | %.3f | | | |\n",
-                           r->tolerance, r->error, r->cpu_s);
+            sx_text_printf(m, "| linkage | tolerance=%.0e | not done: %s |", r->tolerance,
+                           r->error);
+            md_empty_cells(m, columns - 3);
             continue;
         }
         if (pr->p == SX_BENCH_ANDREWS)
             sx_text_printf(m,
-                           "| linkage | tolerance=%.0e | %.2f | %.2f | %.2f | %.4f | %ld (%ld) "
-                           "| %s |\n",
-                           r->tolerance, r->scd_target, r->scd_all, r->mescd, r->cpu_s, r->steps,
-                           r->rejected, r->scd_target >= ANDREWS_DIGITS ? "pass" : "fail");
+                           "| linkage | tolerance=%.0e | %.2f | %.2f | %.2f | %.2f | %.2f | %.4f "
+                           "| %ld (%ld) | %s | %s |\n",
+                           r->tolerance, r->scd_target, r->scd_all, r->mescd, r->ind_scd_target,
+                           r->ind_scd_all, r->cpu_s, r->steps, r->rejected,
+                           r->scd_target >= ANDREWS_DIGITS ? "pass" : "fail",
+                           r->ind_scd_target >= ANDREWS_DIGITS ? "pass" : "fail");
         else
             sx_text_printf(m,
                            "| linkage | tolerance=%.0e | %.3e | %.4g | %.2e | %.4f | %ld (%ld) "
@@ -522,9 +710,10 @@ static void write_md_problem(sx_text *m, const problem_runs *pr, const int *mode
                            acceptance_mark(r->accept, SX_BENCH_HIGH));
     }
     for (int mo = MODEL_ODE; mo < MODEL_COUNT; mo++)
-        if (models[mo])
-            sx_text_printf(m, "| %s | | not yet built from linkages | | | | | |%s\n",
-                           model_names[mo], pr->p == SX_BENCH_ANDREWS ? "" : " |");
+        if (models[mo]) {
+            sx_text_printf(m, "| %s | | not yet built from linkages |", model_names[mo]);
+            md_empty_cells(m, columns - 3);
+        }
     if (pr->p == SX_BENCH_DOUBLE_FOUR_BAR && pr->runs > 0 && pr->r[pr->runs - 1].done) {
         const run *r = &pr->r[pr->runs - 1];
         const double *ref = pr->ref.values + (pr->ref.rows - 1) * pr->ref.columns;
@@ -670,8 +859,10 @@ static void print_rung(const problem_runs *pr, const run *r)
         fprintf(stderr, "benchmark: %s linkage tolerance=%.0e: not done: %s\n", name, r->tolerance,
                 r->error);
     else if (pr->p == SX_BENCH_ANDREWS)
-        fprintf(stderr, "benchmark: %s linkage tolerance=%.0e: scd %.2f, %.3f s\n", name,
-                r->tolerance, r->scd_target, r->cpu_s);
+        fprintf(stderr,
+                "benchmark: %s linkage tolerance=%.0e: scd %.2f (independent reference "
+                "%.2f), %.3f s\n",
+                name, r->tolerance, r->scd_target, r->ind_scd_target, r->cpu_s);
     else
         fprintf(stderr, "benchmark: %s linkage tolerance=%.0e: error %.3g, %.3f s\n", name,
                 r->tolerance, r->err.error, r->cpu_s);
@@ -687,7 +878,9 @@ static sx_status run_problems(const benchmark_args *a, problem_runs *prs, int *n
             continue;
         problem_runs *pr = &prs[(*nprs)++];
         pr->p = (sx_bench_problem)p;
-        if (pr->p != SX_BENCH_ANDREWS) {
+        if (pr->p == SX_BENCH_ANDREWS) {
+            independent_compute(&pr->ind);
+        } else {
             st = sx_bench_reference_history(pr->p, &pr->ref);
             if (st != SX_OK) {
                 snprintf(err, errlen, "%s: the reference history could not be computed",
@@ -723,7 +916,7 @@ static sx_status write_outputs(const benchmark_args *a, int argc, char **argv,
 {
     sx_text csv = {0}, md = {0};
     sx_text_printf(&csv, "benchmark,model,setting,quantity,t,value,reference,abs_err,rel_err,"
-                         "digits,cpu_s\n");
+                         "digits,cpu_s,reference_source\n");
     sx_text_printf(&md, "# scissor-xval benchmark\n\nGenerated by `scissor-xval benchmark");
     for (int k = a->first_problem; k < argc; k++)
         sx_text_printf(&md, " %s", argv[k]);
@@ -798,8 +991,10 @@ int sx_cmd_benchmark(int argc, char **argv)
         sx_bench_history_free(&prs[k].ref);
     if (st != SX_OK) {
         if (st == SX_ERR_INTERRUPTED && (err[0] == '\0' || !strstr(err, "signal")))
-            snprintf(err, sizeof err, "interrupted by signal %d: benchmark.csv and "
-                     "benchmark.md not written", sx_interrupted());
+            snprintf(err, sizeof err,
+                     "interrupted by signal %d: benchmark.csv and "
+                     "benchmark.md not written",
+                     sx_interrupted());
         sx_cli_error("benchmark: %s", err);
         if (st == SX_ERR_INTERRUPTED)
             sx_interrupt_reraise(); /* dies of the signal, as every command */

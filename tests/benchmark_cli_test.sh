@@ -41,10 +41,13 @@ def check(name, ok):
     if not ok:
         fails.append(name)
 rows = list(csv.DictReader(open(d + "/benchmark.csv")))
-check("header", list(rows[0].keys()) == "benchmark,model,setting,quantity,t,value,reference,abs_err,rel_err,digits,cpu_s".split(","))
-runs = {}
+check("header", list(rows[0].keys()) == "benchmark,model,setting,quantity,t,value,reference,abs_err,rel_err,digits,cpu_s,reference_source".split(","))
+runs, independent = {}, {}
 for r in rows:
-    runs.setdefault((r["benchmark"], r["setting"]), {})[r["quantity"]] = r
+    if r["reference_source"] == "independent":  # andrews' second reference
+        independent.setdefault((r["benchmark"], r["setting"]), {})[r["quantity"]] = r
+    else:
+        runs.setdefault((r["benchmark"], r["setting"]), {})[r["quantity"]] = r
     if r["reference"] != "":  # the command's own columns, recomputed
         v, ref = float(r["value"]), float(r["reference"])
         a = abs(v - ref)
@@ -61,8 +64,22 @@ for q, v in published.items():
     check("andrews reference " + q, q in a and math.isclose(float(a[q]["reference"]), v, rel_tol=1e-14))
 targeted = ["beta", "Theta", "gamma", "Phi", "delta", "Omega", "epsilon"]
 targeted += [q + "_rate" for q in targeted] + ["lambda%d" % k for k in range(1, 7)]
-andrews_ok = len(a) > 0 and min(float(a[q]["digits"]) for q in targeted) >= 10
+# the independent reference (the test set's equations by rk8pd): the same values at every
+# rung, and within what the published reference carries of it (docs: angles 9.6 digits,
+# rates 7.3, accelerations and multipliers 5.9)
+ai = independent.get(("andrews", tight), {})
+check("andrews independent rows", len(ai) == 30 and all(r["reference_source"] == "published" for r in a.values() if r["reference"] != ""))
+names = targeted[:14] + ["%s_acc" % q for q in targeted[:7]] + targeted[14:]
+for i, q in enumerate(names):
+    if q in ai:
+        ref, pub = float(ai[q]["reference"]), float(a[q]["reference"])
+        tol = 5e-10 if i < 7 else 1e-7 if i < 14 else 2e-6
+        check("andrews independent %s within %g of the published" % (q, tol), abs(ref - pub) <= tol * abs(ref))
+        check("andrews independent %s the same at 1e-8" % q, ai[q]["reference"] == independent.get(("andrews", "tolerance=1e-08"), {}).get(q, {}).get("reference"))
+andrews_ok = len(a) > 0 and len(ai) > 0 and min(float(a[q]["digits"]) for q in targeted) >= 10 and \
+    min(float(ai[q]["digits"]) for q in targeted) >= 10
 check("andrews scd_target = min digits", len(a) == 0 or abs(float(a["scd_target"]["value"]) - min(float(a[q]["digits"]) for q in targeted)) < 1e-3)
+check("andrews scd_target (independent) = min digits", len(ai) == 0 or abs(float(ai["scd_target"]["value"]) - min(float(ai[q]["digits"]) for q in targeted)) < 1e-3)
 # A01: the reference at t = 2000 s from the closed form, independently (mpmath, 30 digits)
 mpmath.mp.dps = 30
 g, L = mpmath.mpf("9.81"), 1
