@@ -59,10 +59,9 @@ static void benchmark_usage(FILE *out)
           "DIR/benchmark.md (accuracy by each problem's definition, CPU time, acceptance,\n"
           "beside the published figures) and DIR/plots/NAME.png (work-precision, gnuplot).\n\n"
           "Verdict, at the tightest rung: andrews >= 10 digits in the angles, rates and\n"
-          "multipliers against both references; A01, A02, double_four_bar within the "
-          "high-precision acceptance\n"
-          "(1e-3); double_four_bar's energy residual < 1e-10 and B0(10 s) within 5e-9 m of\n"
-          "the reference; and every run completed.\n\n"
+          "multipliers against both references; A01, A02, double_four_bar within the\n"
+          "high-precision acceptance (1e-3); double_four_bar's energy residual < 1e-10 and\n"
+          "B0(10 s) within 5e-9 m of the reference; and every run completed.\n\n"
           "Exit status: 0 every run done and the verdict holds, 1 a run failed or the verdict\n"
           "does not hold (benchmark.md says which), 2 bad input, 130 interrupted\n"
           "(SIGINT/SIGTERM; no file is left half-written, benchmark.csv and .md not written).\n",
@@ -791,7 +790,8 @@ typedef struct benchmark_args {
     int first_problem; /* argv index of the first problem name */
 } benchmark_args;
 
-/* Parse the options and problem names into a; 0 on success, else the exit code. */
+/* Parse the options and problem names into a; 0 on success, else the exit code (-1 for
+ * --help: printed, exit 0 without a run). */
 static int parse_args(int argc, char **argv, benchmark_args *a)
 {
     enum { OPT_MODELS = SX_CLI_OPT_OWN, OPT_LADDER };
@@ -825,8 +825,10 @@ static int parse_args(int argc, char **argv, benchmark_args *a)
             }
             a->ladder_name = optarg;
             break;
-        default:
-            return sx_cli_usage_exit(ch, benchmark_usage);
+        default: {
+            const int code = sx_cli_usage_exit(ch, benchmark_usage);
+            return code == 0 ? -1 : code;
+        }
         }
     }
     a->first_problem = optind;
@@ -967,6 +969,8 @@ int sx_cmd_benchmark(int argc, char **argv)
 {
     benchmark_args a;
     int code = parse_args(argc, argv, &a);
+    if (code == -1) /* --help */
+        return 0;
     if (code == 0)
         code = sx_cli_output_check(&a.co, a.co.output);
     if (code != 0)

@@ -125,6 +125,13 @@ expect_error "unknown problem" "unknown problem 'A03'" andrews A03
 expect_error "bad ladder" "--ladder: expected quick or full, got 'medium'" --ladder medium
 expect_error "bad model" "--models: unknown model 'opensim'" --models linkage,opensim
 check "bad input: nothing written" test ! -e "$tmp/bad/benchmark.csv"
+# --help prints the usage and runs nothing (it ran the whole benchmark before)
+mkdir -p "$tmp/help"
+out=$(cd "$tmp/help" && "$sx" benchmark A01 --help 2>&1)
+rc=$?
+check "--help: exit 0 (got $rc)" test $rc -eq 0
+check "--help: the usage" grep -q "^usage: scissor-xval benchmark" <<<"$out"
+check "--help: no run (got: $(tail -1 <<<"$out"))" test -z "$(ls -A "$tmp/help")"
 
 # Ctrl-C: interrupted during the full ladder, exit 130, no file half-written, no report
 "$sx" benchmark A02 A01 -o "$tmp/int" -q &
