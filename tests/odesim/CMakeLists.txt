@@ -7,6 +7,13 @@ foreach(name test_odesim test_odesim_runs test_odesim_drive)
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
 
+# Any linkage in ODE against the general IC solver (the test may link both; the engine never).
+add_executable(test_ode_linkage test_ode_linkage.c)
+target_link_libraries(test_ode_linkage PRIVATE sx_odesim sx_linkage_ic sx_mechanism)
+target_include_directories(test_ode_linkage PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(test_ode_linkage PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_test(NAME test_ode_linkage COMMAND test_ode_linkage)
+
 # The command line: exit statuses and outputs of scissor-xval ode.
 add_test(NAME cli_ode COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)

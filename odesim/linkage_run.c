@@ -1,0 +1,591 @@
+/* linkage_run.c -- a whole ODE run of a linkage (odesim_linkage.h): the step rows at
+ * their own instants (run.c's reading of the leapfrog: positions x_n, velocities the mean
+ * of those before and after step n, accelerations their difference / dt, reactions step
+ * n's feedback), the warm-up rows extrapolated, the sample rows and the stop row
+ * interpolated linearly between two steps. */
+#include "linkage_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define WARMUP 3 /* steps whose accelerations and forces are extrapolated (run.c) */
+#define RING (WARMUP + 2)
+
+/* A step row: these, then bodies [body_count][SX_LB_FIELDS], points
+ * [point_count][SX_HINGE_FIELDS], reactions [joint_count][SX_LJ_FIELDS]. */
+enum { ROW_T, ROW_S, ROW_RATE, ROW_ACC, ROW_DRIVE, ROW_ENERGY, ROW_FIXED };
+
+typedef struct lrun {
+    const sx_linkage *L;
+    lo_world *w;
+    double dt;
+    size_t row_len, body_off, point_off, reaction_off;
+    double *rows[RING];
+    long computed;
+    sx_odesim_body_state *before, *after; /* [body_count] */
+    lo_kin *kin;                          /* [body_count] at the row being filled */
+    double *phi_prev;                     /* [body_count] unwrapped angles of the last row */
+    double *angle_ref;                    /* [joint_count] joints' angles of the last row */
+    /* the energy balance */
+    double energy0, loss, work, prev_loss_rate, prev_power, max_kin, max_work;
+    sx_linkage_result *out;
+    long next_sample;
+    sx_odesim_linkage_stats *stats;
+    sx_run_poll poll;
+} lrun;
+
+static double cross2(const double a[2], const double b[2])
+{
+    return a[0] * b[1] - a[1] * b[0];
+}
+
+void lo_point_kin(const sx_linkage *L, const lo_kin *k, int b, const double l[2], double out[6])
+{
+    const double *com = L->bodies[b].com;
+    const double u[2] = {l[0] - com[0], l[1] - com[1]};
+    const double rho[2] = {k->R[0] * u[0] + k->R[1] * u[1], k->R[2] * u[0] + k->R[3] * u[1]};
+    const double w2 = k->omega * k->omega;
+    out[SX_HX] = k->c[0] + rho[0];
+    out[SX_HY] = k->c[1] + rho[1];
+    out[SX_HVX] = k->v[0] - k->omega * rho[1];
+    out[SX_HVY] = k->v[1] + k->omega * rho[0];
+    out[SX_HAX] = k->a[0] - k->alpha * rho[1] - w2 * rho[0];
+    out[SX_HAY] = k->a[1] + k->alpha * rho[0] - w2 * rho[1];
+}
+
+static void set_rotation(lo_kin *k)
+{
+    const double c = cos(k->phi), s = sin(k->phi);
+    k->R[0] = c, k->R[1] = -s, k->R[2] = s, k->R[3] = c;
+}
+
+/* The moving bodies' kinematics at t_n from the snapshots around step n. */
+static void ode_body_kin(lrun *rs, int b)
+{
+    const sx_odesim_body_state *s0 = &rs->before[b], *s1 = &rs->after[b];
+    lo_kin *k = &rs->kin[b];
+    const double raw = atan2(s0->axis[1], s0->axis[0]);
+    k->phi = raw + 2.0 * M_PI * nearbyint((rs->phi_prev[b] - raw) / (2.0 * M_PI));
+    set_rotation(k);
+    for (int i = 0; i < 2; i++) {
+        k->c[i] = s0->pos[i];
+        k->v[i] = 0.5 * (s0->lvel[i] + s1->lvel[i]);
+        k->a[i] = (s1->lvel[i] - s0->lvel[i]) / rs->dt;
+    }
+    k->omega = 0.5 * (s0->avel[2] + s1->avel[2]);
+    k->alpha = (s1->avel[2] - s0->avel[2]) / rs->dt;
+}
+
+/* A massless block's kinematics: its pin point on its partner, its angle its guide's. */
+static void block_kin(lrun *rs, int b)
+{
+    const sx_linkage *L = rs->L;
+    const lo_world *w = rs->w;
+    const sx_link_joint *jp = &L->joints[w->pin_of[b]], *jg = &L->joints[w->guide_of[b]];
+    const int mine = jp->body[0] == b ? jp->point[0] : jp->point[1];
+    const int theirs = jp->body[0] == b ? jp->point[1] : jp->point[0];
+    double pin[6];
+    lo_point_kin(L, &rs->kin[w->partner_of[b]], w->partner_of[b], L->points[theirs].local, pin);
+    const lo_kin *y = &rs->kin[jg->body[1]];
+    lo_kin *k = &rs->kin[b];
+    k->phi = y->phi + w->angle0[w->guide_of[b]];
+    k->omega = y->omega;
+    k->alpha = y->alpha;
+    set_rotation(k);
+    const double *l = L->points[mine].local, *com = L->bodies[b].com;
+    const double u[2] = {com[0] - l[0], com[1] - l[1]};
+    const double rho[2] = {k->R[0] * u[0] + k->R[1] * u[1], k->R[2] * u[0] + k->R[3] * u[1]};
+    const double w2 = k->omega * k->omega;
+    k->c[0] = pin[SX_HX] + rho[0];
+    k->c[1] = pin[SX_HY] + rho[1];
+    k->v[0] = pin[SX_HVX] - k->omega * rho[1];
+    k->v[1] = pin[SX_HVY] + k->omega * rho[0];
+    k->a[0] = pin[SX_HAX] - k->alpha * rho[1] - w2 * rho[0];
+    k->a[1] = pin[SX_HAY] + k->alpha * rho[0] - w2 * rho[1];
+}
+
+/* The slide of prismatic joint j (s, s', s'') from its points' kinematics. */
+static void slide_of(const lrun *rs, const sx_link_joint *j, double out[3])
+{
+    double p0[6], p1[6];
+    lo_point_kin(rs->L, &rs->kin[j->body[0]], j->body[0], rs->L->points[j->point[0]].local, p0);
+    lo_point_kin(rs->L, &rs->kin[j->body[1]], j->body[1], rs->L->points[j->point[1]].local, p1);
+    const lo_kin *k1 = &rs->kin[j->body[1]];
+    const double e[2] = {k1->R[0] * j->axis[0] + k1->R[1] * j->axis[1],
+                         k1->R[2] * j->axis[0] + k1->R[3] * j->axis[1]};
+    const double ke[2] = {-e[1], e[0]};
+    const double d[2] = {p0[SX_HX] - p1[SX_HX], p0[SX_HY] - p1[SX_HY]};
+    const double v[2] = {p0[SX_HVX] - p1[SX_HVX], p0[SX_HVY] - p1[SX_HVY]};
+    const double a[2] = {p0[SX_HAX] - p1[SX_HAX], p0[SX_HAY] - p1[SX_HAY]};
+    const double w = k1->omega;
+    out[0] = e[0] * d[0] + e[1] * d[1];
+    out[1] = e[0] * v[0] + e[1] * v[1] + w * (ke[0] * d[0] + ke[1] * d[1]);
+    out[2] = e[0] * a[0] + e[1] * a[1] + 2.0 * w * (ke[0] * v[0] + ke[1] * v[1]) +
+             k1->alpha * (ke[0] * d[0] + ke[1] * d[1]) - w * w * out[0];
+}
+
+/* The input s, s', s'' of the row. */
+static void input_of(const lrun *rs, double out[3])
+{
+    const sx_link_input *in = &rs->L->input;
+    if (in->kind == SX_INPUT_BODY_ANGLE) {
+        const lo_kin *k = &rs->kin[in->index];
+        out[0] = k->phi, out[1] = k->omega, out[2] = k->alpha;
+        return;
+    }
+    const sx_link_joint *j = &rs->L->joints[in->index];
+    if (in->kind == SX_INPUT_JOINT_SLIDE) {
+        slide_of(rs, j, out);
+        return;
+    }
+    const lo_kin *k0 = &rs->kin[j->body[0]], *k1 = &rs->kin[j->body[1]];
+    out[0] = k0->phi - k1->phi;
+    out[1] = k0->omega - k1->omega;
+    out[2] = k0->alpha - k1->alpha;
+}
+
+/* Reaction of joint k on body[0] by body[1] at point[0] (fixed frame) from step n's
+ * feedback; *motor gets a motor's torque (motion mode) taken out of mz. */
+static void reaction_of(const lrun *rs, int k, const double *points, double out[3], double *motor)
+{
+    const sx_linkage *L = rs->L;
+    const lo_world *w = rs->w;
+    const sx_link_joint *j = &L->joints[k];
+    const dJointFeedback *fb = &w->fb[k];
+    const double *p0 = points + (size_t)j->point[0] * SX_HINGE_FIELDS;
+    if (w->kind[k] == LO_MERGED_PIN || w->kind[k] == LO_MERGED_GUIDE) {
+        const int b = w->kind[k] == LO_MERGED_GUIDE ||
+                              (j->body[0] != SX_LINK_GROUND && w->pin_of[j->body[0]] == k)
+                          ? j->body[0] : j->body[1];
+        const dJointFeedback *g = &w->fb[w->guide_of[b]];
+        const double *lf = w->block_force + 2 * b;
+        double f[2] = {g->f1[0], g->f1[1]}; /* on the block by its guide */
+        if (w->kind[k] == LO_MERGED_PIN) {  /* on the partner by the block */
+            f[0] += lf[0], f[1] += lf[1];
+            if (j->body[0] == b)
+                f[0] = -f[0], f[1] = -f[1];
+        }
+        out[0] = f[0], out[1] = f[1], out[2] = 0.0;
+        return;
+    }
+    const int att = w->swapped[k] ? j->body[1] : j->body[0];
+    const double f[2] = {fb->f1[0], fb->f1[1]};
+    const double arm[2] = {rs->kin[att].c[0] - p0[SX_HX], rs->kin[att].c[1] - p0[SX_HY]};
+    const double m = fb->t1[2] + cross2(arm, f), sign = w->swapped[k] ? -1.0 : 1.0;
+    out[0] = sign * f[0], out[1] = sign * f[1], out[2] = sign * m;
+    if (L->drive.mode == SX_DRIVE_MOTION && L->drive.site == SX_DRIVE_SITE_JOINT &&
+        L->drive.joint == k) {
+        *motor = out[2]; /* a hinge carries no moment about its axis but the motor's */
+        out[2] -= *motor;
+    }
+}
+
+/* The drive's power at the row: magnitude times the rate of its site's coordinate. */
+static double drive_power(const lrun *rs, const double *row)
+{
+    const sx_linkage *L = rs->L;
+    const sx_link_drive *d = &L->drive;
+    const double f = row[ROW_DRIVE];
+    if (d->site == SX_DRIVE_SITE_POINT) {
+        const double *p = row + rs->point_off + (size_t)d->point * SX_HINGE_FIELDS;
+        return f * (d->direction[0] * p[SX_HVX] + d->direction[1] * p[SX_HVY]);
+    }
+    if (d->site == SX_DRIVE_SITE_BODY)
+        return f * rs->kin[d->body].omega;
+    if (d->site == SX_DRIVE_SITE_JOINT) {
+        const sx_link_joint *j = &L->joints[d->joint];
+        if (j->type == SX_LINK_REVOLUTE)
+            return f * (rs->kin[j->body[0]].omega - rs->kin[j->body[1]].omega);
+        double sl[3];
+        slide_of(rs, j, sl);
+        return f * sl[1];
+    }
+    return 0.0;
+}
+
+/* T + V + the constant loads' potential at the row; *loss_rate the dampers' power. */
+static double mechanical_energy(lrun *rs, const double *row, double *loss_rate)
+{
+    const sx_linkage *L = rs->L;
+    double T = 0.0, V = 0.0;
+    *loss_rate = 0.0;
+    for (int b = 1; b < L->body_count; b++) {
+        const sx_link_body *B = &L->bodies[b];
+        const lo_kin *k = &rs->kin[b];
+        T += 0.5 * B->mass * (k->v[0] * k->v[0] + k->v[1] * k->v[1]) +
+             0.5 * B->inertia * k->omega * k->omega;
+        V -= B->mass * (L->gravity[0] * k->c[0] + L->gravity[1] * k->c[1]);
+    }
+    rs->max_kin = fmax(rs->max_kin, T);
+    for (int i = 0; i < L->load_count; i++) {
+        const sx_link_load *ld = &L->loads[i];
+        const double *p0 = row + rs->point_off + (size_t)ld->point[0] * SX_HINGE_FIELDS;
+        const double *p1 = row + rs->point_off + (size_t)ld->point[1] * SX_HINGE_FIELDS;
+        if (ld->type == SX_LOAD_POINT_FORCE) {
+            V -= ld->value[0] * p0[SX_HX] + ld->value[1] * p0[SX_HY];
+        } else if (ld->type == SX_LOAD_BODY_TORQUE) {
+            V -= ld->value[0] * (ld->body == SX_LINK_GROUND ? 0.0 : rs->kin[ld->body].phi);
+        } else if (ld->type == SX_LOAD_TORSION) {
+            const sx_link_joint *j = &L->joints[ld->joint];
+            const double e = rs->kin[j->body[0]].phi - rs->kin[j->body[1]].phi - ld->free_value;
+            const double r = rs->kin[j->body[0]].omega - rs->kin[j->body[1]].omega;
+            V += 0.5 * ld->stiffness * e * e;
+            *loss_rate += ld->damping * r * r;
+        } else {
+            const double d[2] = {p0[SX_HX] - p1[SX_HX], p0[SX_HY] - p1[SX_HY]};
+            const double len = hypot(d[0], d[1]), e = len - ld->free_value;
+            const double r = len > 0.0 ? (d[0] * (p0[SX_HVX] - p1[SX_HVX]) +
+                                          d[1] * (p0[SX_HVY] - p1[SX_HVY])) / len : 0.0;
+            V += 0.5 * ld->stiffness * e * e;
+            *loss_rate += ld->damping * r * r;
+        }
+    }
+    return T + V;
+}
+
+/* Row n's energy: the drive's work and the dampers' loss by the trapezoid rule. */
+static void account_energy(lrun *rs, long n, double *row)
+{
+    double loss_rate;
+    const double E = mechanical_energy(rs, row, &loss_rate);
+    const double power = drive_power(rs, row);
+    if (n > 0) {
+        rs->loss += 0.5 * rs->dt * (loss_rate + rs->prev_loss_rate);
+        rs->work += 0.5 * rs->dt * (power + rs->prev_power);
+    }
+    rs->prev_loss_rate = loss_rate;
+    rs->prev_power = power;
+    rs->max_work = fmax(rs->max_work, fabs(rs->work));
+    const double total = E + rs->loss - rs->work;
+    if (n == 0)
+        rs->energy0 = total;
+    row[ROW_ENERGY] = total - rs->energy0;
+}
+
+/* Row n at t_n from the snapshots before and after step n and step n's feedback. */
+static void fill_row(lrun *rs, long n, double *row)
+{
+    const sx_linkage *L = rs->L;
+    const lo_world *w = rs->w;
+    memset(row, 0, rs->row_len * sizeof *row);
+    memset(&rs->kin[0], 0, sizeof rs->kin[0]);
+    set_rotation(&rs->kin[0]);
+    for (int b = 1; b < L->body_count; b++)
+        if (w->body[b] != NULL)
+            ode_body_kin(rs, b);
+    for (int b = 1; b < L->body_count; b++)
+        if (w->pin_of[b] >= 0)
+            block_kin(rs, b);
+    row[ROW_T] = (double)n * rs->dt;
+    for (int b = 1; b < L->body_count; b++) {
+        const lo_kin *k = &rs->kin[b];
+        double *o = row + rs->body_off + (size_t)b * SX_LB_FIELDS;
+        o[SX_LB_X] = k->c[0], o[SX_LB_Y] = k->c[1], o[SX_LB_PHI] = k->phi;
+        o[SX_LB_VX] = k->v[0], o[SX_LB_VY] = k->v[1], o[SX_LB_OMEGA] = k->omega;
+        o[SX_LB_AX] = k->a[0], o[SX_LB_AY] = k->a[1], o[SX_LB_ALPHA] = k->alpha;
+        rs->phi_prev[b] = k->phi;
+    }
+    double *points = row + rs->point_off;
+    for (int p = 0; p < L->point_count; p++)
+        lo_point_kin(L, &rs->kin[L->points[p].body], L->points[p].body, L->points[p].local,
+                     points + (size_t)p * SX_HINGE_FIELDS);
+    input_of(rs, row + ROW_S);
+    double motor = 0.0;
+    for (int k = 0; k < L->joint_count; k++) {
+        reaction_of(rs, k, points, row + rs->reaction_off + (size_t)k * SX_LJ_FIELDS, &motor);
+        const sx_link_joint *j = &L->joints[k];
+        rs->angle_ref[k] = rs->kin[j->body[0]].phi - rs->kin[j->body[1]].phi;
+    }
+    row[ROW_DRIVE] = L->drive.mode == SX_DRIVE_MOTION ? motor : w->drive_applied;
+    account_energy(rs, n, row);
+}
+
+static void capture(const lo_world *w, sx_odesim_body_state *s)
+{
+    for (int b = 1; b < w->L->body_count; b++) {
+        if (w->body[b] == NULL)
+            continue;
+        const dReal *p = dBodyGetPosition(w->body[b]), *R = dBodyGetRotation(w->body[b]);
+        const dReal *v = dBodyGetLinearVel(w->body[b]), *a = dBodyGetAngularVel(w->body[b]);
+        for (int i = 0; i < 3; i++) {
+            s[b].pos[i] = p[i];
+            s[b].lvel[i] = v[i];
+            s[b].avel[i] = a[i];
+            s[b].axis[i] = R[4 * i];
+            s[b].zaxis[i] = R[4 * i + 2];
+        }
+    }
+}
+
+static void health_update(lrun *rs, double t)
+{
+    sx_odesim_linkage_stats *st = rs->stats;
+    for (int b = 1; b < rs->L->body_count; b++) {
+        if (rs->w->body[b] == NULL)
+            continue;
+        const sx_odesim_body_state *s = &rs->after[b];
+        st->max_z = fmax(st->max_z, fabs(s->pos[2]));
+        st->max_tilt = fmax(st->max_tilt, atan2(hypot(s->zaxis[0], s->zaxis[1]), s->zaxis[2]));
+    }
+    int joint = -1;
+    const double sep = lo_separation(rs->w, &joint);
+    if (sep > st->run.max_separation) {
+        st->run.max_separation = sep;
+        st->run.max_separation_joint = joint;
+        st->run.max_separation_t = t;
+    }
+}
+
+/* Take step n and compute its row into the ring. */
+static sx_status advance(lrun *rs, char *err, size_t errlen)
+{
+    const long n = rs->computed;
+    sx_status st = sx_run_poll_step(&rs->poll, (double)n * rs->dt, n, err, errlen);
+    if (st == SX_OK)
+        st = lo_world_step_ref(rs->w, rs->dt, rs->angle_ref, err, errlen);
+    if (st != SX_OK)
+        return st;
+    capture(rs->w, rs->after);
+    fill_row(rs, n, rs->rows[n % RING]);
+    health_update(rs, (double)(n + 1) * rs->dt);
+    sx_odesim_body_state *tmp = rs->before;
+    rs->before = rs->after;
+    rs->after = tmp;
+    rs->computed++;
+    return SX_OK;
+}
+
+/* Steps 0..WARMUP-1's accelerations, reactions (and a motor's torque) extrapolated
+ * linearly from steps WARMUP and WARMUP + 1 (run.c's warm-up, O(dt^2)); the energy is
+ * re-accounted from the rows' velocities, which are kept. */
+static void warmup_extrapolate(lrun *rs)
+{
+    const sx_linkage *L = rs->L;
+    const double *ra = rs->rows[WARMUP], *rb = rs->rows[WARMUP + 1];
+    for (long n = 0; n < WARMUP; n++) {
+        double *r = rs->rows[n];
+        const double f = (double)(n - WARMUP);
+#define EXTRAP(i) (r[i] = ra[i] + f * (rb[i] - ra[i]))
+        EXTRAP(ROW_ACC);
+        if (L->drive.mode == SX_DRIVE_MOTION)
+            EXTRAP(ROW_DRIVE);
+        for (int b = 1; b < L->body_count; b++) {
+            const size_t o = rs->body_off + (size_t)b * SX_LB_FIELDS;
+            EXTRAP(o + SX_LB_AX), EXTRAP(o + SX_LB_AY), EXTRAP(o + SX_LB_ALPHA);
+        }
+        for (int p = 0; p < L->point_count; p++) {
+            const size_t o = rs->point_off + (size_t)p * SX_HINGE_FIELDS;
+            EXTRAP(o + SX_HAX), EXTRAP(o + SX_HAY);
+        }
+        for (size_t i = rs->reaction_off; i < rs->row_len; i++)
+            EXTRAP(i);
+#undef EXTRAP
+    }
+}
+
+/* Append the row a + f (b - a) at time t to the result. */
+static void emit(lrun *rs, const double *a, const double *b, double f, double t)
+{
+    sx_linkage_result *o = rs->out;
+    const size_t k = o->rows++;
+    const sx_linkage *L = rs->L;
+    double v[3];
+#define AT(i) (a[i] + f * (b[i] - a[i]))
+    o->t[k] = t;
+    for (int i = 0; i < 3; i++)
+        v[i] = AT(ROW_S + i);
+    memcpy(o->input + 3 * k, v, sizeof v);
+    o->drive[k] = AT(ROW_DRIVE);
+    o->input_force[k] = NAN;
+    o->energy[k] = AT(ROW_ENERGY);
+    for (int q = 0; q < L->body_count; q++)
+        for (int i = 0; i < SX_LB_FIELDS; i++)
+            sx_linkage_result_body(o, k, q)[i] = AT(rs->body_off + (size_t)q * SX_LB_FIELDS + i);
+    for (int p = 0; p < L->point_count; p++)
+        for (int i = 0; i < SX_HINGE_FIELDS; i++)
+            sx_linkage_result_point(o, k, p)[i] = AT(rs->point_off + (size_t)p * SX_HINGE_FIELDS + i);
+    for (int j = 0; j < L->joint_count; j++)
+        for (int i = 0; i < SX_LJ_FIELDS; i++)
+            sx_linkage_result_reaction(o, k, j)[i] =
+                AT(rs->reaction_off + (size_t)j * SX_LJ_FIELDS + i);
+#undef AT
+}
+
+/* The sample rows t_k < t_stop and the stop row: the input's crossing of its stop between
+ * two steps (linear interpolation), t_end, or the profile's end in motion mode. */
+static sx_status sample_run(lrun *rs, char *err, size_t errlen)
+{
+    const sx_case *law = rs->w->law;
+    const double t_end = sx_run_end_time(law);
+    const long max_steps = sx_run_max_steps(t_end, rs->dt);
+    for (long n = 0;; n++) {
+        const double *a = rs->rows[n % RING], *b = rs->rows[(n + 1) % RING];
+        double t_stop = INFINITY;
+        int by_input = 0;
+        if (sx_run_crossed(law, b[ROW_S])) {
+            const double da = a[ROW_S] - law->theta_stop, db = b[ROW_S] - law->theta_stop;
+            t_stop = a[ROW_T] + (b[ROW_T] - a[ROW_T]) * (da / (da - db));
+            by_input = 1;
+        }
+        if (b[ROW_T] >= t_end && t_end < t_stop) {
+            t_stop = t_end;
+            by_input = 0;
+        }
+        const double limit = isfinite(t_stop) ? t_stop : b[ROW_T];
+        for (double tk; (tk = sx_sample_time(law, rs->next_sample)) <= limit; rs->next_sample++) {
+            if (tk >= t_stop || rs->out->rows + 1 >= rs->out->capacity)
+                break;
+            emit(rs, a, b, (tk - a[ROW_T]) / (b[ROW_T] - a[ROW_T]), tk);
+        }
+        if (isfinite(t_stop)) {
+            emit(rs, a, b, (t_stop - a[ROW_T]) / (b[ROW_T] - a[ROW_T]), t_stop);
+            if (by_input)
+                rs->out->input[3 * (rs->out->rows - 1)] = law->theta_stop;
+            sx_run_stats *s = &rs->stats->run;
+            s->stop_reason = sx_stop_reason_of(law, by_input, t_stop);
+            return SX_OK;
+        }
+        if (rs->computed > max_steps)
+            return sx_run_no_stop("ode", rs->computed, err, errlen);
+        if (rs->computed < n + 3) {
+            sx_status st = advance(rs, err, errlen);
+            if (st != SX_OK)
+                return st;
+        }
+    }
+}
+
+/* The stop row's figures and the peak force into the stats. */
+static void finish_stats(lrun *rs)
+{
+    const sx_linkage_result *o = rs->out;
+    sx_odesim_linkage_stats *s = rs->stats;
+    const size_t last = o->rows - 1;
+    s->run.t_stop = o->t[last];
+    s->run.theta_stop = o->input[3 * last];
+    s->run.omega_stop = o->input[3 * last + 1];
+    s->run.delta_stop = o->input[3 * last + 2];
+    double drift = 0.0;
+    for (size_t k = 0; k < o->rows; k++) {
+        drift = fmax(drift, fabs(o->energy[k]));
+        for (int j = 0; j < o->joint_count; j++) {
+            const double *f = sx_linkage_result_reaction(o, k, j);
+            const double mag = hypot(f[SX_LJ_FX], f[SX_LJ_FY]);
+            if (mag > s->run.peak_force) {
+                s->run.peak_force = mag;
+                s->run.peak_force_joint = j;
+                s->run.peak_force_t = o->t[k];
+            }
+        }
+    }
+    s->energy_scale = fmax(rs->max_kin, rs->max_work);
+    s->run.energy_residual = s->energy_scale > 0.0 ? drift / s->energy_scale : drift;
+    s->run.max_kinetic = rs->max_kin;
+}
+
+static sx_status run_alloc(lrun *rs, char *err, size_t errlen)
+{
+    const sx_linkage *L = rs->L;
+    const size_t nb = (size_t)L->body_count, nj = (size_t)L->joint_count;
+    rs->body_off = ROW_FIXED;
+    rs->point_off = rs->body_off + nb * SX_LB_FIELDS;
+    rs->reaction_off = rs->point_off + (size_t)L->point_count * SX_HINGE_FIELDS;
+    rs->row_len = rs->reaction_off + nj * SX_LJ_FIELDS;
+    int ok = 1;
+    for (int i = 0; i < RING; i++)
+        ok = ok && (rs->rows[i] = calloc(rs->row_len, sizeof(double))) != NULL;
+    rs->before = calloc(nb, sizeof *rs->before);
+    rs->after = calloc(nb, sizeof *rs->after);
+    rs->kin = calloc(nb, sizeof *rs->kin);
+    rs->phi_prev = calloc(nb, sizeof *rs->phi_prev);
+    rs->angle_ref = calloc(nj + 1, sizeof *rs->angle_ref);
+    const double t_end = sx_run_end_time(rs->w->law);
+    const size_t rows = (size_t)(t_end / L->sample_interval) + 4;
+    rs->out = sx_linkage_result_create(L, rows);
+    if (!ok || !rs->before || !rs->after || !rs->kin || !rs->phi_prev || !rs->angle_ref ||
+        !rs->out) {
+        snprintf(err, errlen, "ode: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    for (int b = 1; b < L->body_count; b++)
+        rs->phi_prev[b] = rs->w->q[3 * (b - 1) + 2];
+    for (int k = 0; k < L->joint_count; k++) {
+        const sx_link_joint *j = &L->joints[k];
+        rs->angle_ref[k] = rs->phi_prev[j->body[0]] - rs->phi_prev[j->body[1]];
+    }
+    return SX_OK;
+}
+
+static void run_free(lrun *rs)
+{
+    for (int i = 0; i < RING; i++)
+        free(rs->rows[i]);
+    free(rs->before);
+    free(rs->after);
+    free(rs->kin);
+    free(rs->phi_prev);
+    free(rs->angle_ref);
+    sx_linkage_result_destroy(rs->out);
+}
+
+sx_status sx_odesim_linkage_dt_check(const sx_linkage *L, double dt, char *err, size_t errlen)
+{
+    sx_case *c = calloc(1, sizeof *c);
+    if (c == NULL) {
+        snprintf(err, errlen, "ode: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    sx_case_default(c);
+    c->t_end = L->t_end;
+    c->sample_interval = L->sample_interval;
+    c->drive_mode = L->drive.mode;
+    c->motion_time = L->drive.motion_time;
+    const sx_status st = sx_odesim_dt_check(c, dt, err, errlen);
+    free(c);
+    return st;
+}
+
+sx_status sx_odesim_linkage_run(const sx_linkage *L, const sx_odesim_options *opt,
+                                sx_linkage_result **out, sx_odesim_linkage_stats *stats,
+                                char *err, size_t errlen)
+{
+    *out = NULL;
+    memset(stats, 0, sizeof *stats);
+    stats->run.max_separation_joint = -1;
+    sx_run_clock clock;
+    sx_run_clock_start(&clock);
+    lrun rs = {.L = L, .dt = opt->dt, .stats = stats,
+               .poll = {.progress = opt->progress, .progress_ctx = opt->progress_ctx}};
+    sx_status st = sx_odesim_linkage_dt_check(L, opt->dt, err, errlen);
+    if (st == SX_OK)
+        st = lo_world_create(L, opt, &rs.w, stats, err, errlen);
+    if (st != SX_OK)
+        return st;
+    st = run_alloc(&rs, err, errlen);
+    if (st == SX_OK)
+        st = lo_world_stagger(rs.w, opt->dt, rs.angle_ref, err, errlen);
+    if (st == SX_OK)
+        capture(rs.w, rs.before);
+    for (int i = 0; st == SX_OK && i < RING; i++)
+        st = advance(&rs, err, errlen);
+    if (st == SX_OK) {
+        warmup_extrapolate(&rs);
+        st = sample_run(&rs, err, errlen);
+    }
+    if (st == SX_OK)
+        finish_stats(&rs);
+    stats->run.steps = rs.w->steps;
+    stats->messages = sx_odesim_message_count() - rs.w->messages_at_create;
+    snprintf(stats->last_message, sizeof stats->last_message, "%s",
+             stats->messages > 0 ? sx_odesim_last_message() : "");
+    sx_run_clock_stop(&clock, &stats->run);
+    if (st == SX_OK) {
+        *out = rs.out;
+        rs.out = NULL;
+    }
+    run_free(&rs);
+    lo_world_destroy(rs.w);
+    return st;
+}
