@@ -24,11 +24,65 @@ typedef struct errors {
     double reaction; /* max over joints and rows of |F - F_ref| / peak |F_ref| (fx, fy; mz
                         over the peak times the length scale) */
     double *joint;   /* per joint, the same */
+    double drive;    /* max |drive - drive_ref| / peak |drive_ref| (0 without a drive) */
     double cpu;      /* s */
+    double energy;   /* the run's energy residual (of its energy scale) */
+    double t_stop;   /* |t_stop - t_stop_ref|, s */
 } errors;
+
+/* Linkages that exercise what the shipped ones do not: a table drive, a torsion
+ * spring-damper, a point force and a body torque (loaded-pendulum); a pin in a slot and a
+ * point-to-point spring-damper (a Scotch yoke); a motion drive (servo-pendulum). */
+static const char loaded_pendulum[] =
+    "[linkage]\nname = loaded-pendulum\ngravity_y = -9.81\n[ground]\npoint.O = 0 0\n"
+    "[body rod]\nmass = 2\ninertia = 0.16666666666666666\ncom = 0.5 0\npose = 0 0 -0.5\n"
+    "point.O = 0 0\npoint.tip = 1 0\n"
+    "[joint pin]\ntype = revolute\nfirst = rod.O\nsecond = ground.O\n"
+    "[input]\njoint = pin\nvalue = -0.5\nrate = 1\n"
+    "[drive]\nmode = table\njoint = pin\ntable = force-table.csv\n"
+    "[load spring]\ntype = torsion\njoint = pin\nstiffness = 30\nfree_angle = 0.2\ndamping = 0.4\n"
+    "[load push]\ntype = force\nat = rod.tip\nforce = 3 -1\n"
+    "[load twist]\ntype = torque\nbody = rod\ntorque = 2\n"
+    "[run]\nt_end = 1\n";
+static const char scotch_yoke[] =
+    "[linkage]\nname = scotch-yoke\ngravity_y = -9.81\n[ground]\npoint.O = 0 0\npoint.anchor = -0.5 0\n"
+    "[body crank]\nmass = 0.5\ninertia = 0.002\ncom = 0.05 0\npose = 0 0 0.3\npoint.O = 0 0\npoint.A = 0.1 0\n"
+    "[body yoke]\nmass = 1\ninertia = 0.01\ncom = 0.02 0.01\npose = 0.09 0 0\npoint.S = 0 0\n"
+    "[joint O]\ntype = revolute\nfirst = crank.O\nsecond = ground.O\n"
+    "[joint guide]\ntype = prismatic\nfirst = yoke.S\nsecond = ground.O\naxis = 1 0\n"
+    "[joint slot]\ntype = prismatic\nfirst = crank.A\nsecond = yoke.S\naxis = 0 1\nkeep_angle = no\n"
+    "[load spring]\ntype = spring\nfirst = yoke.S\nsecond = ground.anchor\nstiffness = 200\n"
+    "rest_length = 0.5\ndamping = 2\n"
+    "[input]\njoint = O\nvalue = 0.3\nrate = 5\n"
+    "[drive]\njoint = O\nmagnitude = 0.2\n"
+    "[run]\nt_end = 1\n";
+static const char servo_pendulum[] =
+    "[linkage]\nname = servo-pendulum\ngravity_y = -9.81\n[ground]\npoint.O = 0 0\n"
+    "[body rod]\nmass = 2\ninertia = 0.16666666666666666\ncom = 0.5 0\npose = 0 0 -0.5\n"
+    "point.O = 0 0\n"
+    "[joint pin]\ntype = revolute\nfirst = rod.O\nsecond = ground.O\n"
+    "[input]\njoint = pin\nvalue = -0.5\nstop = 1\n"
+    "[drive]\nmode = motion\njoint = pin\nmotion_time = 0.8\n"
+    "[run]\nt_end = 1\n";
+
+static sx_linkage *parse(const char *name, const char *text)
+{
+    char path[512], err[SX_ERRLEN];
+    snprintf(path, sizeof path, "%s/cases/%s.ini", SX_DATA_DIR, name); /* the table's folder */
+    sx_linkage *L = NULL;
+    const sx_status st = sx_linkage_parse_text(path, text, strlen(text), &L, err, sizeof err);
+    sx_test_true(st == SX_OK, "%s parses: %s", name, st == SX_OK ? "" : err);
+    return L;
+}
 
 static sx_linkage *load(const char *name, sx_case *c)
 {
+    if (strcmp(name, "loaded-pendulum") == 0)
+        return parse(name, loaded_pendulum);
+    if (strcmp(name, "scotch-yoke") == 0)
+        return parse(name, scotch_yoke);
+    if (strcmp(name, "servo-pendulum") == 0)
+        return parse(name, servo_pendulum);
     char path[512], err[SX_ERRLEN];
     snprintf(path, sizeof path, "%s/%s", SX_DATA_DIR, name);
     sx_linkage *L = NULL;
@@ -62,7 +116,11 @@ static void compare(const sx_linkage *L, const sx_linkage_result *ref, const sx_
             const double *f = sx_linkage_result_reaction(ref, k, j);
             peak = fmax(peak, hypot(f[SX_LJ_FX], f[SX_LJ_FY]));
         }
+    double drive_peak = 0.0;
+    for (size_t k = 0; k < ref->rows; k++)
+        drive_peak = fmax(drive_peak, fabs(ref->drive[k]));
     const double scale = length_scale(L);
+    e->drive = 0.0;
     const size_t rows = (ref->rows < r->rows ? ref->rows : r->rows) - 1;
     e->input = e->reaction = 0.0;
     for (int j = 0; j < L->joint_count; j++)
@@ -71,6 +129,8 @@ static void compare(const sx_linkage *L, const sx_linkage_result *ref, const sx_
         if (ref->t[k] != r->t[k])
             break;
         e->input = fmax(e->input, fabs(r->input[3 * k] - ref->input[3 * k]));
+        if (drive_peak > 0.0)
+            e->drive = fmax(e->drive, fabs(r->drive[k] - ref->drive[k]) / drive_peak);
         for (int j = 0; j < L->joint_count; j++) {
             const double *a = sx_linkage_result_reaction(r, k, j);
             const double *b = sx_linkage_result_reaction(ref, k, j);
@@ -97,14 +157,19 @@ static int ladder_errors(const sx_linkage *L, const sx_linkage_result *ref, erro
             return 0;
         compare(L, ref, r, &e[i]);
         e[i].cpu = st.run.us_per_step * 1e-6 * (double)st.run.steps;
+        e[i].energy = st.run.energy_residual;
+        e[i].t_stop = fabs(r->t[r->rows - 1] - ref->t[ref->rows - 1]);
         sx_linkage_result_destroy(r);
     }
     return 1;
 }
 
+/* An error at rounding (below ROUNDING: the deadbeat servo's s, a table's drive) has no
+ * order to observe: it counts as converged. */
+#define ROUNDING 1e-10
 static double order(double coarse, double fine, double ratio)
 {
-    return log(coarse / fine) / log(ratio);
+    return fine < ROUNDING ? INFINITY : log(coarse / fine) / log(ratio);
 }
 
 /* The observed orders of s and of every joint over the ladder: their smallest. */
@@ -115,6 +180,9 @@ static double min_order(const sx_linkage *L, const errors *e, int *worst_joint)
     for (int i = 0; i + 1 < RUNGS; i++) {
         const double r = ladder[i] / ladder[i + 1];
         worst = fmin(worst, order(e[i].input, e[i + 1].input, r));
+        worst = fmin(worst, order(e[i].drive, e[i + 1].drive, r));
+        worst = fmin(worst, order(e[i].energy, e[i + 1].energy, r)); /* the balance, too */
+        worst = fmin(worst, order(e[i].t_stop, e[i + 1].t_stop, r));
         for (int j = 0; j < L->joint_count; j++) {
             const double o = order(e[i].joint[j], e[i + 1].joint[j], r);
             if (o < worst) {
@@ -149,10 +217,10 @@ static void one_mechanism(const char *name, int table)
         sx_test_true(o >= 1.8, "%s: observed order %.3g >= 1.8 (worst: %s)", name, o,
                      wj < 0 ? "the input" : L->joints[wj].name);
         for (int i = 0; table && i < RUNGS; i++)
-            printf("| %s | dt %g | %.2e | %.2e | %.3f |%s\n", name, ladder[i], e[i].input,
-                   e[i].reaction, e[i].cpu, i == RUNGS - 1 ? "" : "");
+            printf("| %s | dt %g | %.2e | %.2e | %.2e | %.2e | %.2e | %.3f |\n", name, ladder[i],
+                   e[i].input, e[i].reaction, e[i].drive, e[i].energy, e[i].t_stop, e[i].cpu);
         if (table)
-            printf("|   | observed order (smallest of s and every joint) | %.2f | | |\n", o);
+            printf("|   | observed order (smallest of s, drive, energy, t_stop and every joint) | %.2f | | | | | |\n", o);
         /* an inertia off by 1e-3 in the model: the errors stop falling */
         if (strstr(name, "four-bar") != NULL) {
             L->bodies[2].inertia *= 1.001;
@@ -170,12 +238,41 @@ static void one_mechanism(const char *name, int table)
     free(c);
 }
 
+/* What ODE cannot represent is refused in one line naming it (SX_ERR_INPUT). */
+static void refused(const char *what, const char *from, const char *to, const char *expect)
+{
+    char text[sizeof servo_pendulum + 256];
+    const char *at = strstr(servo_pendulum, from);
+    snprintf(text, sizeof text, "%.*s%s%s", (int)(at - servo_pendulum), servo_pendulum, to,
+             at + strlen(from));
+    sx_linkage *L = parse(what, text);
+    if (L == NULL)
+        return;
+    sx_odesim_options opt = sx_odesim_default_options();
+    sx_linkage_result *r = NULL;
+    sx_odesim_linkage_stats st;
+    char err[SX_ERRLEN] = "";
+    const sx_status s = sx_odesim_linkage_run(L, &opt, &r, &st, err, sizeof err);
+    sx_test_true(s == SX_ERR_INPUT && r == NULL, "%s: refused (status %d)", what, (int)s);
+    sx_test_true(strstr(err, expect) != NULL && strchr(err, '\n') == NULL,
+                 "%s: one line naming '%s': %s", what, expect, err);
+    sx_linkage_destroy(L);
+}
+
 int main(int argc, char **argv)
 {
+    refused("massless rod", "mass = 2\ninertia = 0.16666666666666666", "mass = 0\ninertia = 0",
+            "body 'rod': mass and inertia 0: ODE needs a positive mass; a massless body is taken "
+            "only as a slide block");
+    refused("rod without inertia", "inertia = 0.16666666666666666", "inertia = 0",
+            "body 'rod': inertia 0: ODE needs a positive inertia for a body that turns");
+    refused("motion on a body", "joint = pin\nmotion_time", "body = rod\nmotion_time",
+            "drive: motion mode is built only on the input's own revolute joint");
     const int table = argc > 1 && strcmp(argv[1], "table") == 0;
     const char *names[] = {"linkages/pendulum.ini", "linkages/four-bar.ini",
                            "linkages/slider-crank.ini", "cases/tapered-boom.ini",
-                           "cases/scissor-arch.ini"};
+                           "cases/scissor-arch.ini", "loaded-pendulum", "scotch-yoke",
+                           "servo-pendulum"};
     for (size_t i = 0; i < sizeof names / sizeof *names; i++)
         one_mechanism(names[i], table);
     return sx_test_summary("test_ode_linkage");
