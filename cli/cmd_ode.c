@@ -1,5 +1,6 @@
 /* cmd_ode.c -- scissor-xval ode: solve a case with the ODE multibody model. */
 #include "commands.h"
+#include "linkage_scissor.h"
 #include "mechanism.h"
 #include "odesim.h"
 
@@ -28,14 +29,21 @@ static void show_progress(void *ctx, double t, long steps)
 
 static void ode_usage(FILE *out)
 {
-    fputs("usage: scissor-xval ode CASE [-o DIR] [--dt DT] [--stepper world|quick]\n"
+    fputs("usage: scissor-xval ode FILE [-o DIR] [--dt DT] [--stepper world|quick]\n"
           "                         [--erp E] [--cfm C] [--allow-coarse] [--no-estimate]\n"
           "                         [--no-write] [--no-clearance] [-q]\n\n"
           "Simulate the case with the Open Dynamics Engine multibody model (every pole a\n"
           "rigid body, every hinge an ODE joint) and write trajectory.csv, hinges.csv,\n"
           "forces.csv and summary.json into DIR (default out/ode).\n"
-          "Units of their own ([unit.T] values that differ) are refused (exit 2) until the\n"
-          "engines are built from linkages: `scissor-xval linkage CASE` runs them.\n\n"
+          "FILE may also be a linkage file (docs/linkage.md; a file without [mechanism]):\n"
+          "every body an ODE body, every joint an ODE joint (odesim/README.md, \"Any\n"
+          "linkage\"), written as bodies.csv, points.csv, reactions.csv (on each joint's\n"
+          "first member by its second, at its first point), input.csv (input_force is NaN:\n"
+          "ODE gives no generalized force) and summary.json. A scissor case whose units\n"
+          "differ ([unit.T]) runs the same way as its linkage and writes both sets of files\n"
+          "(trajectory.csv with theta_2..theta_N; no clearance block, no peak-force\n"
+          "estimate). What ODE cannot represent (a massless body other than a slide block,\n"
+          "a motion drive off the input's revolute joint, ...) is refused in one line, exit 2.\n\n"
           "options:\n"
           "  -o, --output DIR   output directory (default out/ode)\n"
           "                     (without -o: refused when it holds an earlier run)\n"
@@ -68,6 +76,170 @@ static void ode_usage(FILE *out)
           "exit status: 0 ok, 1 solver or output failure or a run past the health limits,\n"
           "2 bad input or usage, 130 interrupted (SIGINT/SIGTERM; nothing half-written).\n",
           out);
+}
+
+/* A progress line for a linkage run (ctx: the linkage). */
+static void show_linkage_progress(void *ctx, double t, long steps)
+{
+    const sx_linkage *L = ctx;
+    fprintf(stderr, "\rode: t = %.3f s of at most %g s, %ld steps", t,
+            L->drive.mode == SX_DRIVE_MOTION ? fmin(L->t_end, L->drive.motion_time) : L->t_end,
+            steps);
+    fflush(stderr);
+}
+
+/* 1 if the file has a [mechanism] section: a scissor case file (cmd_linkage.c's rule). */
+static int is_case_file(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return 0;
+    char line[512];
+    int found = 0;
+    while (!found && fgets(line, sizeof line, f) != NULL) {
+        const char *p = line + strspn(line, " \t");
+        found = strncmp(p, "[mechanism]", 11) == 0;
+    }
+    fclose(f);
+    return found;
+}
+
+/* A linkage run's files into dir: for a scissor case c (NULL: none) analytic's
+ * trajectory.csv, hinges.csv, forces.csv first, then bodies.csv, points.csv,
+ * reactions.csv, input.csv, and summary.json last (not after a signal). */
+static sx_status write_linkage_run(const char *dir, const sx_linkage *L, const sx_case *c,
+                                   const sx_linkage_result *r, cJSON *summary, char *err,
+                                   size_t errlen)
+{
+    sx_status st = summary != NULL ? sx_mkdir_p(dir, err, errlen) : SX_ERR_NOMEM;
+    if (summary == NULL)
+        snprintf(err, errlen, "summary.json: out of memory");
+    if (st == SX_OK && c != NULL) {
+        sx_topology *topo = sx_topology_create(c->units);
+        sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
+        st = res != NULL ? SX_OK : SX_ERR_NOMEM;
+        if (st != SX_OK)
+            snprintf(err, errlen, "%s: out of memory", dir);
+        if (st == SX_OK)
+            st = sx_linkage_scissor_result(c, topo, L, r, res, err, errlen);
+        if (st == SX_OK)
+            st = sx_result_write(res, topo, dir, err, errlen);
+        sx_result_destroy(res);
+        sx_topology_destroy(topo);
+        sx_summary_case(summary, c);
+    }
+    if (st == SX_OK)
+        st = sx_linkage_result_write_csv(L, r, dir, err, errlen);
+    if (st == SX_OK)
+        st = sx_cli_write_summary(summary, dir, err, errlen);
+    cJSON_Delete(summary);
+    return st;
+}
+
+/* The linkage run in lines on stdout (without -q). */
+static void linkage_print(const char *path, const sx_linkage *L, const sx_odesim_options *opt,
+                          const sx_odesim_linkage_stats *s, int no_write, const char *dir)
+{
+    printf("ode %s (%s: %d moving bod%s, %d joint%s): %s dt %g erp %g cfm %g\n", path,
+           L->name[0] ? L->name : "linkage", L->body_count - 1, L->body_count == 2 ? "y" : "ies",
+           L->joint_count, L->joint_count == 1 ? "" : "s", sx_odesim_stepper_name(opt->stepper),
+           opt->dt, opt->erp, sx_odesim_effective_cfm(opt, opt->dt));
+    printf("  stop: %s at t = %.9g s, input = %.9g, rate = %.9g\n",
+           sx_stop_reason_name(s->run.stop_reason), s->run.t_stop, s->run.theta_stop,
+           s->run.omega_stop);
+    if (L->joint_count > 0)
+        printf("  largest joint force: %.6g N at %s, t = %.6g s\n", s->run.peak_force,
+               L->joints[s->run.peak_force_joint].name, s->run.peak_force_t);
+    printf("  health: separation %.3g m (%s), z %.3g m, tilt %.3g rad, energy residual %.3g, "
+           "ODE messages %ld\n",
+           s->run.max_separation,
+           s->run.max_separation_joint >= 0 ? L->joints[s->run.max_separation_joint].name : "-",
+           s->max_z, s->max_tilt, s->run.energy_residual, s->messages);
+    printf("  %ld steps, %.3g us/step%s%s\n", s->run.steps, s->run.us_per_step,
+           no_write ? "" : "; wrote ", no_write ? "" : dir);
+}
+
+/* `ode` on a linkage L read from path, or built from the scissor case c (NULL: none). */
+static int ode_linkage(const sx_cli_common *co, sx_odesim_options *opt, int allow_coarse,
+                       const char *path, sx_linkage *L, const sx_case *c)
+{
+    char err[SX_ERRLEN];
+    sx_status st = sx_odesim_linkage_dt_check(L, opt->dt, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("ode %s: %s", path, err);
+        return 2;
+    }
+    int rc = co->no_write ? 0 : sx_cli_output_check(co, co->output);
+    if (rc != 0)
+        return rc;
+    const int tty = isatty(STDERR_FILENO);
+    if (tty) {
+        opt->progress = show_linkage_progress;
+        opt->progress_ctx = L;
+    }
+    sx_linkage_result *r = NULL;
+    sx_odesim_linkage_stats stats;
+    sx_interrupt_install();
+    st = sx_odesim_linkage_run(L, opt, &r, &stats, err, sizeof err);
+    if (tty && stats.run.steps >= 1024)
+        fputs("\r\033[K", stderr);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s: %s\n", path, err);
+        return sx_status_exit_code(st);
+    }
+    char health[900];
+    const sx_odesim_health verdict = sx_odesim_linkage_health(L, opt, &stats, health, sizeof health);
+    if (verdict == SX_ODESIM_HEALTH_HOPELESS && !allow_coarse) {
+        sx_cli_error("ode %s: %s; nothing written (--allow-coarse writes it anyway)", path, health);
+        sx_linkage_result_destroy(r);
+        return 1;
+    }
+    if (!co->no_write) {
+        cJSON *summary = sx_odesim_linkage_summary_json("scissor-xval " SX_VERSION, L, opt, &stats,
+                                                        r, health);
+        st = write_linkage_run(co->output, L, c, r, summary, err, sizeof err);
+        if (st != SX_OK) {
+            sx_cli_error("%s", err);
+            rc = sx_status_exit_code(st);
+        }
+    }
+    if (rc == 0 && !co->quiet)
+        linkage_print(path, L, opt, &stats, co->no_write, co->output);
+    if (rc == 0 && verdict != SX_ODESIM_HEALTH_OK)
+        sx_cli_error("warning: ode %s: %s", path, health);
+    sx_linkage_result_destroy(r);
+    return rc;
+}
+
+/* `ode` on a linkage file: 0 or the exit code. */
+static int ode_linkage_file(const sx_cli_common *co, sx_odesim_options *opt, int allow_coarse,
+                            const char *path)
+{
+    char err[SX_ERRLEN];
+    sx_linkage *L = NULL;
+    if (sx_linkage_read(path, &L, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2; /* a file that cannot be read is bad input too */
+    }
+    const int rc = ode_linkage(co, opt, allow_coarse, path, L, NULL);
+    sx_linkage_destroy(L);
+    return rc;
+}
+
+/* `ode` on a scissor case whose units differ: as its linkage (sx_linkage_from_case). */
+static int ode_case_linkage(const sx_cli_common *co, sx_odesim_options *opt, int allow_coarse,
+                            const sx_case *c)
+{
+    char err[SX_ERRLEN];
+    sx_linkage *L = NULL;
+    sx_status st = sx_linkage_from_case(c, &L, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return sx_status_exit_code(st);
+    }
+    const int rc = ode_linkage(co, opt, allow_coarse, c->path, L, c);
+    sx_linkage_destroy(L);
+    return rc;
 }
 
 static int parse_nonnegative(const char *option, const char *text, double *out)
@@ -249,13 +421,16 @@ int sx_cmd_ode(int argc, char **argv)
         sx_cli_error("%s", err);
         return 2;
     }
+    if (!is_case_file(case_path)) {
+        return ode_linkage_file(&co, &opt, allow_coarse, case_path);
+    }
     sx_case c;
     int rc = sx_cli_read_case(case_path, &c);
-    if (rc == 0) {
-        rc = sx_cli_require_equal_units(&c, "ode");
-    }
     if (rc != 0) {
         return rc;
+    }
+    if (!sx_case_units_equal(&c, NULL, NULL)) { /* units of their own: as its linkage */
+        return ode_case_linkage(&co, &opt, allow_coarse, &c);
     }
     st = sx_odesim_dt_check(&c, opt.dt, err, sizeof err);
     if (st != SX_OK) {

@@ -35,6 +35,7 @@
 
 #include "linkage.h"
 #include "linkage_result.h"
+#include "odesim.h"
 
 /* Figures of a linkage run (summary.json, tests). */
 typedef struct sx_odesim_linkage_stats {
@@ -69,5 +70,24 @@ sx_status sx_odesim_linkage_run(const sx_linkage *L, const sx_odesim_options *op
 
 /* The step rule of sx_odesim_dt_check for a linkage's sample interval and t_end. */
 sx_status sx_odesim_linkage_dt_check(const sx_linkage *L, double dt, char *err, size_t errlen);
+
+/* The linkage's length scale: the largest |point| in its body frame or |pose| (m). */
+double sx_odesim_linkage_length_scale(const sx_linkage *L);
+
+/* Judge a finished linkage run as sx_odesim_health_check does a case's, the separation
+ * relative to the length scale; msg: the figures against their levels ("" when OK). */
+sx_odesim_health sx_odesim_linkage_health(const sx_linkage *L, const sx_odesim_options *opt,
+                                          const sx_odesim_linkage_stats *s, char *msg,
+                                          size_t msglen);
+
+/* summary.json of a linkage run: tool, model "ode", the linkage's part
+ * (sx_linkage_summary_add_result: linkage, joints' peaks, peak_force, drive), settings,
+ * stop (with s, s_rate, s_accel), steps, checks, wall_time_s, warnings (warning, if any).
+ * NULL on allocation failure. */
+struct cJSON;
+struct cJSON *sx_odesim_linkage_summary_json(const char *tool, const sx_linkage *L,
+                                             const sx_odesim_options *opt,
+                                             const sx_odesim_linkage_stats *s,
+                                             const sx_linkage_result *r, const char *warning);
 
 #endif /* SX_ODESIM_LINKAGE_H */

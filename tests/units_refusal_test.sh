@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # units_refusal_test.sh BIN DATA_DIR WITH_ODE WITH_SIMBODY WITH_MUJOCO -- a case whose units
 # differ ([unit.T]) is refused by every command that builds only equal
-# units: exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and pointing
+# units (ODE builds it as its linkage and runs it): exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and pointing
 # to `scissor-xval linkage` (clearance: saying it places equal units only), and no output
 # directory left behind. A case that restates the defaults in [unit.T] runs as before.
 set -u
@@ -28,7 +28,6 @@ equal_msg() { # MODEL FILE LINE UNIT KEY
     echo "$2:$3: [unit.$4] $5: $1 models equal units (identical poles pivoted at their middles) and this unit differs; run this case with \`scissor-xval linkage $2\`"
 }
 models="analytic"
-[ "$3" = ON ] && models="$models ode"
 [ "$4" = ON ] && models="$models simbody"
 [ "$5" = ON ] && models="$models mujoco"
 for m in $models; do
@@ -59,4 +58,17 @@ sed -e '/^\[load\]/i [unit.2]\na_left = 0.25\nb_mass = 1.0\n' "$data/cases/paper
 for f in trajectory.csv hinges.csv forces.csv; do
     cmp -s "$tmp/plain/$f" "$tmp/restated/$f" || { echo "FAIL restated defaults: $f differs"; fail=1; }
 done
+# ODE builds a case with units of their own as its linkage (odesim/README.md): it runs,
+# with the units' own angles in trajectory.csv and the linkage's files beside analytic's
+if [ "$3" = ON ]; then
+    for c in "$boom" "$arch"; do
+        rm -rf "$tmp/o"
+        if ! "$bin" ode "$c" -q -o "$tmp/o" 2>"$tmp/err" ||
+            ! head -1 "$tmp/o/trajectory.csv" | grep -q ',theta_2,' ||
+            [ ! -s "$tmp/o/reactions.csv" ] || [ ! -s "$tmp/o/summary.json" ]; then
+            echo "FAIL ode $c: did not run as its linkage:"; cat "$tmp/err"; fail=1
+        fi
+    done
+    rm -rf "$tmp/o"
+fi
 exit $fail
