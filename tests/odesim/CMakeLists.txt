@@ -18,6 +18,10 @@ add_test(NAME test_ode_linkage COMMAND test_ode_linkage)
 add_test(NAME cli_ode COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
 
+# scissor-xval ode on a linkage file: outputs, refusals, bad input, Ctrl-C.
+add_test(NAME cli_ode_linkage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_linkage_test.sh
+         $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
+
 # Issue 10's drives against the analytic model: the ODE servo's inverse dynamics, a table.
 add_test(NAME drive_vs_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drive_vs_analytic_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
