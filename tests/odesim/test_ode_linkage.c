@@ -65,6 +65,15 @@ static const char servo_pendulum[] =
     "[drive]\nmode = motion\njoint = pin\nmotion_time = 0.8\n"
     "[run]\nt_end = 1\n";
 
+/* text with from replaced by to (in a static buffer), for the variants below. */
+static const char *edited(const char *text, const char *from, const char *to)
+{
+    static char out[4096];
+    const char *at = strstr(text, from);
+    snprintf(out, sizeof out, "%.*s%s%s", (int)(at - text), text, to, at + strlen(from));
+    return out;
+}
+
 static sx_linkage *parse(const char *name, const char *text)
 {
     char path[512], err[SX_ERRLEN];
@@ -83,6 +92,13 @@ static sx_linkage *load(const char *name, sx_case *c)
         return parse(name, scotch_yoke);
     if (strcmp(name, "servo-pendulum") == 0)
         return parse(name, servo_pendulum);
+    if (strcmp(name, "reversed-pendulum") == 0) { /* the ground the pin's first member */
+        char text[4096];
+        snprintf(text, sizeof text, "%s", edited(loaded_pendulum, "first = rod.O\nsecond = ground.O",
+                                                 "first = ground.O\nsecond = rod.O"));
+        snprintf(text, sizeof text, "%s", edited(text, "value = -0.5\nrate = 1", "value = 0.5\nrate = -1"));
+        return parse(name, edited(text, "free_angle = 0.2", "free_angle = -0.2"));
+    }
     char path[512], err[SX_ERRLEN];
     snprintf(path, sizeof path, "%s/%s", SX_DATA_DIR, name);
     sx_linkage *L = NULL;
@@ -272,7 +288,7 @@ int main(int argc, char **argv)
     const char *names[] = {"linkages/pendulum.ini", "linkages/four-bar.ini",
                            "linkages/slider-crank.ini", "cases/tapered-boom.ini",
                            "cases/scissor-arch.ini", "loaded-pendulum", "scotch-yoke",
-                           "servo-pendulum"};
+                           "servo-pendulum", "reversed-pendulum"};
     for (size_t i = 0; i < sizeof names / sizeof *names; i++)
         one_mechanism(names[i], table);
     return sx_test_summary("test_ode_linkage");
