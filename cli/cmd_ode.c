@@ -169,6 +169,10 @@ static int ode_linkage(const sx_cli_common *co, sx_odesim_options *opt, int allo
         sx_cli_error("ode %s: %s", path, err);
         return 2;
     }
+    if ((st = sx_odesim_linkage_check(L, opt, err, sizeof err)) != SX_OK) {
+        fprintf(stderr, "%s: %s\n", path, err); /* refused before any output exists */
+        return sx_status_exit_code(st);
+    }
     int rc = co->no_write ? 0 : sx_cli_output_check(co, co->output);
     if (rc != 0)
         return rc;

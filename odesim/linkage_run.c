@@ -547,6 +547,19 @@ sx_status sx_odesim_linkage_dt_check(const sx_linkage *L, double dt, char *err, 
     return st;
 }
 
+sx_status sx_odesim_linkage_check(const sx_linkage *L, const sx_odesim_options *opt, char *err,
+                                  size_t errlen)
+{
+    sx_odesim_linkage_stats stats;
+    memset(&stats, 0, sizeof stats);
+    lo_world *w = NULL;
+    sx_status st = sx_odesim_linkage_dt_check(L, opt->dt, err, errlen);
+    if (st == SX_OK)
+        st = lo_world_create(L, opt, &w, &stats, err, errlen);
+    lo_world_destroy(w);
+    return st;
+}
+
 sx_status sx_odesim_linkage_run(const sx_linkage *L, const sx_odesim_options *opt,
                                 sx_linkage_result **out, sx_odesim_linkage_stats *stats,
                                 char *err, size_t errlen)

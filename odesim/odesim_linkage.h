@@ -68,6 +68,13 @@ sx_status sx_odesim_linkage_run(const sx_linkage *L, const sx_odesim_options *op
                                 sx_linkage_result **out, sx_odesim_linkage_stats *stats,
                                 char *err, size_t errlen);
 
+/* What sx_odesim_linkage_run checks before it steps: the step rule, what ODE can
+ * represent, the assembly at t = 0 (its world built and destroyed). SX_OK, or the run's
+ * refusal (SX_ERR_INPUT) with its one line in err: a command checks it before it creates
+ * its output directory. */
+sx_status sx_odesim_linkage_check(const sx_linkage *L, const sx_odesim_options *opt, char *err,
+                                  size_t errlen);
+
 /* The step rule of sx_odesim_dt_check for a linkage's sample interval and t_end. */
 sx_status sx_odesim_linkage_dt_check(const sx_linkage *L, double dt, char *err, size_t errlen);
 

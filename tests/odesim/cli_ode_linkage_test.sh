@@ -25,14 +25,21 @@ check no-write 0 "$exe" ode "$data/linkages/slider-crank.ini" -o "$tmp/n" --no-w
 sed -e 's/^mass = 2$/mass = 0/' -e 's/^inertia = .*/inertia = 0/' "$data/linkages/pendulum.ini" >"$tmp/massless.ini"
 check massless 2 "$exe" ode "$tmp/massless.ini" -o "$tmp/m"
 [ "$(wc -l <"$tmp/err")" = 1 ] && grep -q "body 'rod': mass and inertia 0: ODE needs a positive mass" "$tmp/err" &&
-    [ ! -e "$tmp/m/summary.json" ] || { echo "FAIL massless: message or output"; cat "$tmp/err"; fail=1; }
+    [ ! -e "$tmp/m" ] || { echo "FAIL massless: message or output"; cat "$tmp/err"; fail=1; }
 # bad input: a misspelled key (the reader's message), a file that is not there, --dt off the grid
 sed -e 's/^inertia = /inertai = /' "$data/linkages/pendulum.ini" >"$tmp/typo.ini"
 check typo 2 "$exe" ode "$tmp/typo.ini" -o "$tmp/t"
 grep -q "inertai: unknown key in \[body rod\]; did you mean inertia" "$tmp/err" || { echo "FAIL typo: message"; cat "$tmp/err"; fail=1; }
 check missing 2 "$exe" ode "$tmp/nothing.ini" -o "$tmp/t"
 check off-grid 2 "$exe" ode "$data/linkages/pendulum.ini" -o "$tmp/t" --dt 3e-4
-grep -q -- "--dt" "$tmp/err" && [ ! -e "$tmp/t/summary.json" ] || { echo "FAIL off-grid: message"; cat "$tmp/err"; fail=1; }
+grep -q -- "--dt" "$tmp/err" && [ ! -e "$tmp/t" ] || { echo "FAIL off-grid: message"; cat "$tmp/err"; fail=1; }
+# a case with units of their own and a motion drive (K0's servo is not built from a
+# linkage): refused in one line before any output
+sed -e 's/^\[initial\]$/[drive]\nmode = motion\nmotion_time = 0.3\n[initial]/' -e 's/^slider_force = -40.0$//' \
+    "$data/cases/tapered-boom.ini" >"$tmp/boom-motion.ini"
+check boom-motion 2 "$exe" ode "$tmp/boom-motion.ini" -o "$tmp/bm"
+[ "$(wc -l <"$tmp/err")" = 1 ] && grep -q "drive: motion mode is built only on the input's own revolute joint" "$tmp/err" &&
+    [ ! -e "$tmp/bm" ] || { echo "FAIL boom-motion: message or output"; cat "$tmp/err"; fail=1; }
 # Ctrl-C: a long run interrupted, exit 130, nothing written
 sed -e 's/^t_end = 2/t_end = 400/' "$data/linkages/four-bar.ini" >"$tmp/long.ini"
 "$exe" ode "$tmp/long.ini" -o "$tmp/long" -q 2>"$tmp/err" &
