@@ -3,6 +3,7 @@
 #include "linkage_scissor.h"
 #include "mechanism.h"
 #include "odesim.h"
+#include "odesim_linkage.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -430,11 +431,8 @@ int sx_cmd_ode(int argc, char **argv)
     }
     sx_case c;
     int rc = sx_cli_read_case(case_path, &c);
-    if (rc != 0) {
-        return rc;
-    }
-    if (!sx_case_units_equal(&c, NULL, NULL)) { /* units of their own: as its linkage */
-        return ode_case_linkage(&co, &opt, allow_coarse, &c);
+    if (rc != 0 || !sx_case_units_equal(&c, NULL, NULL)) { /* units of their own: a linkage */
+        return rc != 0 ? rc : ode_case_linkage(&co, &opt, allow_coarse, &c);
     }
     st = sx_odesim_dt_check(&c, opt.dt, err, sizeof err);
     if (st != SX_OK) {

@@ -9,6 +9,7 @@
 #include "linkage_scissor.h"
 #include "linkage_solver.h"
 #include "odesim.h"
+#include "odesim_linkage.h"
 #include "sx_test.h"
 
 #include <math.h>
