@@ -8,11 +8,15 @@ foreach(name test_odesim test_odesim_runs test_odesim_drive)
 endforeach()
 
 # Any linkage in ODE against the general IC solver (the test may link both; the engine never).
-add_executable(test_ode_linkage test_ode_linkage.c)
-target_link_libraries(test_ode_linkage PRIVATE sx_odesim sx_linkage_ic sx_mechanism)
-target_include_directories(test_ode_linkage PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(test_ode_linkage PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-add_test(NAME test_ode_linkage COMMAND test_ode_linkage)
+# test_ode_linkage_short: the same source on 0.1 s at one step (the one memcheck runs).
+foreach(name test_ode_linkage test_ode_linkage_short)
+  add_executable(${name} test_ode_linkage.c)
+  target_link_libraries(${name} PRIVATE sx_odesim sx_linkage_ic sx_mechanism)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+target_compile_definitions(test_ode_linkage_short PRIVATE SX_ODE_LINKAGE_SHORT)
 
 # The command line: exit statuses and outputs of scissor-xval ode.
 add_test(NAME cli_ode COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_test.sh

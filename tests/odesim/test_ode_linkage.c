@@ -5,7 +5,10 @@
  * of the input s and of every joint's reaction (relative to the reference's peak |F|) fall
  * with an observed order >= 1.8 (issue 20's target for ODE); a body's inertia off by 1e-3
  * in the engine's model breaks it (the errors stop falling). Also: the refusals of what
- * ODE cannot represent, one line each. `test_ode_linkage table` prints the README's table. */
+ * ODE cannot represent, one line each. `test_ode_linkage table` prints the README's table.
+ * SX_VALGRIND_SKIP: ~2e5 steps; test_ode_linkage_short (this file with SX_ODE_LINKAGE_SHORT:
+ * every mechanism for 0.1 s at dt 1e-3 against loose bounds, and the refusals) is the one
+ * memcheck runs. */
 #include "linkage_scissor.h"
 #include "linkage_solver.h"
 #include "odesim.h"
@@ -17,8 +20,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef SX_ODE_LINKAGE_SHORT
+#define RUNGS 1
+static const double ladder[RUNGS] = {1e-3};
+#else
 #define RUNGS 3
 static const double ladder[RUNGS] = {1e-3, 5e-4, 2.5e-4};
+#endif
 
 typedef struct errors {
     double input;    /* max |s - s_ref| over the common sample rows */
@@ -191,6 +199,8 @@ static double order(double coarse, double fine, double ratio)
 
 /* The observed orders of s and of every joint over the ladder: their smallest. */
 static double min_order(const sx_linkage *L, const errors *e, int *worst_joint)
+    __attribute__((unused)); /* not in the short variant */
+static double min_order(const sx_linkage *L, const errors *e, int *worst_joint)
 {
     double worst = INFINITY;
     *worst_joint = -1;
@@ -219,6 +229,9 @@ static void one_mechanism(const char *name, int table)
         free(c);
         return;
     }
+#ifdef SX_ODE_LINKAGE_SHORT
+    L->t_end = fmin(L->t_end, 0.1);
+#endif
     sx_linkage_options lo = sx_linkage_options_default();
     sx_linkage_result *ref = NULL;
     sx_linkage_stats ls;
@@ -228,6 +241,13 @@ static void one_mechanism(const char *name, int table)
     errors e[RUNGS];
     for (int i = 0; i < RUNGS; i++)
         e[i].joint = calloc((size_t)L->joint_count, sizeof(double));
+#ifdef SX_ODE_LINKAGE_SHORT
+    if (st == SX_OK && ladder_errors(L, ref, e))
+        sx_test_true(e[0].input < 1e-2 && e[0].reaction < 5e-2,
+                     "%s: 0.1 s at dt 1e-3: input error %.3g < 1e-2, reaction error %.3g < 5e-2",
+                     name, e[0].input, e[0].reaction);
+    (void)table;
+#else
     if (st == SX_OK && ladder_errors(L, ref, e)) {
         int wj;
         const double o = min_order(L, e, &wj);
@@ -248,6 +268,7 @@ static void one_mechanism(const char *name, int table)
             }
         }
     }
+#endif
     for (int i = 0; i < RUNGS; i++)
         free(e[i].joint);
     sx_linkage_result_destroy(ref);
