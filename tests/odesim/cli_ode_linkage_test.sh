@@ -21,6 +21,13 @@ grep -q '"model":[[:space:]]*"ode"' "$tmp/p/summary.json" &&
 grep -q "stop: t_end at t = 3 s" "$tmp/out" || { echo "FAIL pendulum: stdout"; cat "$tmp/out"; fail=1; }
 check no-write 0 "$exe" ode "$data/linkages/slider-crank.ini" -o "$tmp/n" --no-write -q
 [ ! -e "$tmp/n" ] || { echo "FAIL no-write: $tmp/n created"; fail=1; }
+# past the health limits: no result (exit 1, nothing written) unless --allow-coarse (warned)
+check coarse 1 "$exe" ode "$data/linkages/slider-crank.ini" -o "$tmp/c" --dt 5e-3
+grep -q "too coarse for this linkage.*nothing written" "$tmp/err" && [ ! -e "$tmp/c/summary.json" ] ||
+    { echo "FAIL coarse: message or output"; cat "$tmp/err"; fail=1; }
+check allow-coarse 0 "$exe" ode "$data/linkages/slider-crank.ini" -o "$tmp/c" --dt 5e-3 --allow-coarse -q
+grep -q "warning: .*too coarse for this linkage" "$tmp/err" && grep -q "too coarse" "$tmp/c/summary.json" ||
+    { echo "FAIL allow-coarse: warning"; cat "$tmp/err"; fail=1; }
 # what ODE cannot represent: one line naming it, exit 2, nothing written
 sed -e 's/^mass = 2$/mass = 0/' -e 's/^inertia = .*/inertia = 0/' "$data/linkages/pendulum.ini" >"$tmp/massless.ini"
 check massless 2 "$exe" ode "$tmp/massless.ini" -o "$tmp/m"
