@@ -109,11 +109,21 @@ static sx_linkage *load(const char *name, sx_case *c)
         return parse(name, edited(text, "free_angle = 0.2", "free_angle = -0.2"));
     }
     char path[512], err[SX_ERRLEN];
-    snprintf(path, sizeof path, "%s/%s", SX_DATA_DIR, name);
+    /* "+massive": a massive K0 (no inertia: its angle held by the guide), gravity and
+     * pivot springs-dampers */
+    const char *plus = strchr(name, '+');
+    snprintf(path, sizeof path, "%s/%.*s", SX_DATA_DIR, plus ? (int)(plus - name) : (int)strlen(name),
+             name);
     sx_linkage *L = NULL;
     sx_status st;
     if (strstr(name, "cases/") != NULL) {
         st = sx_case_read(path, c, err, sizeof err);
+        if (plus != NULL) {
+            c->slider_mass = 0.5;
+            c->gravity[1] = -9.81;
+            c->pivot_stiffness = 2.0;
+            c->pivot_damping = 0.05;
+        }
         if (st == SX_OK)
             st = sx_linkage_from_case(c, &L, err, sizeof err);
     } else {
@@ -257,7 +267,8 @@ static void one_mechanism(const char *name, int table)
             printf("| %s | dt %g | %.2e | %.2e | %.2e | %.2e | %.2e | %.3f |\n", name, ladder[i],
                    e[i].input, e[i].reaction, e[i].drive, e[i].energy, e[i].t_stop, e[i].cpu);
         if (table)
-            printf("|   | observed order (smallest of s, drive, energy, t_stop and every joint) | %.2f | | | | | |\n", o);
+            printf("|   | observed order (smallest of s, drive, energy, t_stop and every joint: %s) | %.2f | | | | | |\n",
+                   wj < 0 ? "s, drive, energy or t_stop" : L->joints[wj].name, o);
         /* an inertia off by 1e-3 in the model: the errors stop falling */
         if (strstr(name, "four-bar") != NULL) {
             L->bodies[2].inertia *= 1.001;
@@ -309,7 +320,7 @@ int main(int argc, char **argv)
     const int table = argc > 1 && strcmp(argv[1], "table") == 0;
     const char *names[] = {"linkages/pendulum.ini", "linkages/four-bar.ini",
                            "linkages/slider-crank.ini", "cases/tapered-boom.ini",
-                           "cases/scissor-arch.ini", "loaded-pendulum", "scotch-yoke",
+                           "cases/scissor-arch.ini", "cases/tapered-boom.ini+massive", "loaded-pendulum", "scotch-yoke",
                            "servo-pendulum", "reversed-pendulum"};
     for (size_t i = 0; i < sizeof names / sizeof *names; i++)
         one_mechanism(names[i], table);
