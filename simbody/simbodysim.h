@@ -38,6 +38,8 @@
 extern "C" {
 #endif
 
+#include "linkage.h"
+#include "linkage_result.h"
 #include "mechanism.h"
 
 typedef enum sx_simbody_integrator {
@@ -98,7 +100,63 @@ sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
                          const sx_simbody_options *opt, sx_result *out, sx_simbody_stats *stats,
                          char *err, size_t errlen);
 
+/* ---------------------------------------------------------------- any linkage
+ * (linkage_run.cc, README "Any linkage"): the model built from the linkage's description:
+ * - a spanning tree of mobilizers chosen from the joint graph, breadth first from the
+ *   ground in joint order, a massless body's neighbours first (it needs a massive body
+ *   outboard); a tree joint is a MobilizedBody::Pin (revolute), Slider (prismatic with
+ *   keep_angle), Planar + Constraint::PointInPlane (a pin in a slot), Weld (fixed);
+ * - every other joint a loop closure: revolute Constraint::PointOnLine along Z (the two
+ *   in-plane equations), prismatic PointInPlane (+ ConstantAngle with keep_angle), fixed
+ *   PointOnLine + ConstantAngle;
+ * - bodies with the linkage's mass, centre of mass and inertia; gravity by
+ *   Force::UniformGravity; point forces, body torques, torsion and point-to-point
+ *   springs-dampers and the drive (force, table) by one Force::Custom, which also
+ *   integrates the power of the non-potential loads for the energy balance;
+ * - the input equation as a Constraint::Custom: enabled with the input locked at its value
+ *   and rate for the assembly (Simbody's Assembler from the pose guesses) and the initial
+ *   speeds, disabled for the run; in motion mode it prescribes the input's profile with its
+ *   force at the drive's site, so its multiplier is the drive's magnitude (inverse dynamics).
+ * A linkage it cannot build is refused with one line (SX_ERR_INPUT): a body not joined to
+ * the ground, a massless body without a massive one outboard in the tree, mobilities minus
+ * closure equations other than 1, a motion drive without a site, an initial configuration
+ * that cannot be assembled or where the input does not determine the speeds. */
+typedef struct sx_simbody_linkage_stats {
+    sx_run_stats run;        /* the shared figures: theta_stop, omega_stop, delta_stop are the
+                                input's s, s', s'' at the stop; max_separation the largest
+                                position constraint error (m, or rad) over the steps;
+                                energy_residual max |E - E0| / max(max T, max |V - V0|,
+                                max |W|), NaN in motion mode; peak_force over the joints'
+                                |(fx, fy)| (peak_force_joint a linkage joint index) */
+    long refine_iterations;  /* re-integrations that located the input's stop */
+    int mobilities;          /* of the tree */
+    int constraint_equations; /* of the loop closures (mobilities - this = 1) */
+    int tree_joints;         /* joints that are mobilizers (the others: constraints) */
+    char tree[1024];         /* "BODY on PARENT: Pin(JOINT); ..." (truncated) */
+    char version[32];        /* "Simbody 3.7.0" */
+} sx_simbody_linkage_stats;
+
+/* Run linkage L (sx_linkage_check'ed here) from t = 0 to its stop (the input crossing
+ * [input] stop, located to SX_SIMBODY_STOP_TOLERANCE s; t_end; motion mode the profile's end)
+ * on its sample grid plus the exact stop row: *out (sx_linkage_result_destroy it; NULL on
+ * failure) has every body's centre-of-mass pose, velocity and acceleration, every point,
+ * every joint's reaction (on body[0] by body[1] at point[0], fixed frame), the input s, s',
+ * s'', the drive's magnitude (motion mode: the inverse dynamics'), input_force NaN (not
+ * computed by this engine) and the energy balance E - E0 (NaN in motion mode, where the
+ * drive's work is a constraint's). Errors as sx_simbody_run's. */
+sx_status sx_simbody_linkage_run(const sx_linkage *L, const sx_simbody_options *opt,
+                                 sx_linkage_result **out, sx_simbody_linkage_stats *stats,
+                                 char *err, size_t errlen);
+
 struct cJSON;
+/* summary.json of a linkage run: tool, model ("simbody"), the linkage and its peaks
+ * (sx_linkage_summary_add_result), settings (engine, integrator, accuracy, the tree),
+ * stop, steps, checks. NULL on allocation failure. */
+struct cJSON *sx_simbody_linkage_summary_json(const char *tool, const sx_linkage *L,
+                                              const sx_simbody_options *opt,
+                                              const sx_simbody_linkage_stats *s,
+                                              const sx_linkage_result *r);
+
 /* summary.json of a run, shaped like sx_odesim_summary_json: tool, model ("simbody"), case
  * (without the analytic solver's integrator settings), settings, stop, steps, checks,
  * peak_force, joints, drive_force/base peaks, wall_time_s, warnings (empty). NULL on

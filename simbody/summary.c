@@ -55,3 +55,59 @@ cJSON *sx_simbody_summary_json(const char *tool, const sx_case *c, const sx_topo
     sx_summary_warnings(o, c);
     return o;
 }
+
+cJSON *sx_simbody_linkage_summary_json(const char *tool, const sx_linkage *L,
+                                       const sx_simbody_options *opt,
+                                       const sx_simbody_linkage_stats *s,
+                                       const sx_linkage_result *r)
+{
+    cJSON *o = sx_summary_create(tool, "simbody");
+    if (o == NULL) {
+        return NULL;
+    }
+    sx_linkage_summary_add_result(o, L, r);
+    cJSON *set = cJSON_AddObjectToObject(o, "settings");
+    cJSON_AddStringToObject(set, "engine", s->version);
+    cJSON_AddStringToObject(set, "integrator",
+                            opt->integrator == SX_SIMBODY_CPODES
+                                ? "CPodesIntegrator (BDF, Newton)"
+                                : "RungeKuttaMersonIntegrator");
+    cJSON_AddNumberToObject(set, "accuracy", opt->accuracy);
+    cJSON_AddNumberToObject(set, "constraint_tolerance", opt->accuracy);
+    cJSON_AddNumberToObject(set, "stop_tolerance_s", SX_SIMBODY_STOP_TOLERANCE);
+    cJSON_AddNumberToObject(set, "sample_interval", L->sample_interval);
+    cJSON_AddNumberToObject(set, "t_end", L->t_end);
+    cJSON_AddStringToObject(set, "tree", s->tree);
+    cJSON_AddNumberToObject(set, "mobilities", s->mobilities);
+    cJSON_AddNumberToObject(set, "closure_equations", s->constraint_equations);
+    cJSON_AddNumberToObject(set, "tree_joints", s->tree_joints);
+    cJSON_AddStringToObject(set, "drive",
+                            L->drive.mode == SX_DRIVE_MOTION
+                                ? "the input's profile prescribed (Constraint::Custom, its "
+                                  "force at the drive's site); the drive = its multiplier"
+                                : "applied at the state's time (Force::Custom)");
+    cJSON_AddStringToObject(set, "sampling",
+                            "no interpolation: every row a state stepped to; the stop by "
+                            "Newton re-integrations from the last sample row");
+    const size_t last = r->rows - 1;
+    cJSON *stop = sx_summary_stop(o, s->run.stop_reason, s->run.t_stop, r->input[3 * last],
+                                  r->input[3 * last + 1], r->input[3 * last + 2], r->rows);
+    cJSON_AddNumberToObject(stop, "s", r->input[3 * last]);
+    cJSON_AddNumberToObject(stop, "s_rate", r->input[3 * last + 1]);
+    cJSON_AddNumberToObject(stop, "s_accel", r->input[3 * last + 2]);
+    cJSON *steps = cJSON_AddObjectToObject(o, "steps");
+    cJSON_AddNumberToObject(steps, "taken", (double)s->run.steps);
+    cJSON_AddNumberToObject(steps, "rows", (double)r->rows);
+    cJSON_AddNumberToObject(steps, "stop_refinements", (double)s->refine_iterations);
+    cJSON_AddNumberToObject(steps, "us_per_step", s->run.us_per_step);
+    cJSON *h = cJSON_AddObjectToObject(o, "checks");
+    /* cJSON writes NaN as null: "not computed" */
+    cJSON_AddNumberToObject(h, "energy_residual", s->run.energy_residual);
+    cJSON_AddNumberToObject(h, "max_constraint_violation", s->run.max_separation);
+    cJSON_AddNumberToObject(h, "max_kinetic_energy", s->run.max_kinetic);
+    cJSON_AddStringToObject(h, "input_force", "not computed by this engine (NaN in input.csv)");
+    cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
+    cJSON_AddNumberToObject(timing, "solve", s->run.wall_seconds);
+    cJSON_AddArrayToObject(o, "warnings");
+    return o;
+}

@@ -6,7 +6,10 @@ set_target_properties(test_simbody PROPERTIES SX_ALL_ENGINES ON) # compare's reg
 target_include_directories(test_simbody PRIVATE ${PROJECT_SOURCE_DIR}/compare) # models.h
 add_executable(test_simbody_runs test_simbody_runs.c)
 target_link_libraries(test_simbody_runs PRIVATE sx_simbody sx_analytic sx_mechanism)
-foreach(name test_simbody test_simbody_runs)
+# Simbody from any linkage against the general IC solver (linked in the test only)
+add_executable(test_simbody_linkage test_simbody_linkage.c)
+target_link_libraries(test_simbody_linkage PRIVATE sx_simbody sx_linkage_ic sx_mechanism)
+foreach(name test_simbody test_simbody_runs test_simbody_linkage)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_test(NAME ${name} COMMAND ${name})
