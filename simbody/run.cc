@@ -5,6 +5,9 @@
 #include <cstdio>
 
 #include "simbodysim.h"
+extern "C" {
+#include "linkage_scissor.h" // sx_linkage_from_case (units of their own)
+}
 
 #include <Simbody.h>
 
@@ -584,9 +587,44 @@ sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, 
 
 sx_status sx_simbody_check_case(const sx_case *c, char *err, size_t errlen)
 {
-    /* every key of the case format is modelled but [unit.T]: the bodies are built for
-     * equal units (a later issue builds them from linkages) */
-    return sx_case_require_equal_units(c, "simbody", err, errlen);
+    /* every key of the case format is modelled; units of their own through the case's
+     * linkage (sx_simbody_run) */
+    (void)c;
+    (void)err;
+    (void)errlen;
+    return SX_OK;
+}
+
+// A case with units of their own: its linkage (sx_linkage_from_case) built and run by
+// sx_simbody_linkage_run, its samples mapped onto the scissor result
+// (sx_linkage_scissor_result: theta_2..theta_N included).
+static sx_status run_case_linkage(const sx_case *c, const sx_topology *topo,
+                                  const sx_simbody_options *opt, sx_result *out,
+                                  sx_simbody_stats *stats, char *err, size_t errlen)
+{
+    sx_linkage *L = nullptr;
+    sx_status st = sx_linkage_from_case(c, &L, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_linkage_result *lr = nullptr;
+    sx_simbody_linkage_stats *ls = new sx_simbody_linkage_stats;
+    st = sx_simbody_linkage_run(L, opt, &lr, ls, err, errlen);
+    if (st == SX_OK) {
+        st = sx_linkage_scissor_result(c, topo, L, lr, out, err, errlen);
+    }
+    stats->run = ls->run;
+    stats->refine_iterations = ls->refine_iterations;
+    stats->linkage_model = 1;
+    std::snprintf(stats->tree, sizeof stats->tree, "%s", ls->tree);
+    if (st == SX_OK) {
+        sx_run_stats_finish(&stats->run, out, topo); // the stop row and peaks in forces.csv's joints
+        stats->run.max_separation_joint = -1;
+    }
+    delete ls;
+    sx_linkage_result_destroy(lr);
+    sx_linkage_destroy(L);
+    return st;
 }
 
 sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
@@ -609,6 +647,14 @@ sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
     }
     if (st != SX_OK) {
         return st;
+    }
+    if (!sx_case_units_equal(c, nullptr, nullptr)) { // units of their own: the linkage's model
+        try {
+            return run_case_linkage(c, topo, opt, out, stats, err, errlen);
+        } catch (const std::bad_alloc &) {
+            snprintf(err, errlen, "simbody: out of memory");
+            return SX_ERR_NOMEM;
+        }
     }
     sx_run_clock_start(&clock);
     try {

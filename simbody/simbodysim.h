@@ -58,6 +58,11 @@ typedef struct sx_simbody_options {
 } sx_simbody_options;
 
 #define SX_SIMBODY_DEFAULT_ACCURACY 1e-10
+/* The default of a linkage run (scissor-xval simbody LINKAGE, and a case with units of
+ * their own): at 1e-10 RK-Merson's global error on the slider-crank's input is 4e-9 rad
+ * and the tapered boom's reactions 2.1e-8 of the peak, beyond the targets (1e-9, 1e-8);
+ * at 1e-11: 4.2e-10 and 3.7e-9 (README, "Any linkage"). */
+#define SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY 1e-11
 /* Below this the error control asks for less than the states' round-off and the steps
  * shrink without end (1e-300 crawled at t = 1.4e-6 s after a minute; 1e-14 runs: paper
  * case 7477 steps). */
@@ -71,8 +76,9 @@ sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, 
 
 /* SX_OK, or SX_ERR_INPUT with one line naming a key this engine does not support ("simbody:
  * [section] key = value is not supported by this engine"). Every key of the current case
- * format is supported (motion mode included), so today it always returns SX_OK; the run
- * calls it, so that a key added to the format is refused here rather than ignored. */
+ * format is supported (motion mode and units of their own included), so today it always
+ * returns SX_OK; the run calls it, so that a key added to the format is refused here
+ * rather than ignored. */
 sx_status sx_simbody_check_case(const sx_case *c, char *err, size_t errlen);
 
 typedef struct sx_simbody_stats {
@@ -88,9 +94,16 @@ typedef struct sx_simbody_stats {
                                 constraint's); k0_residual_max not computed (0) */
     long refine_iterations;  /* re-integrations that located the stop */
     char version[32];        /* "Simbody 3.7.0" */
+    int linkage_model;       /* 1: built from the case's linkage (units of their own:
+                                sx_linkage_from_case, sx_simbody_linkage_run) */
+    char tree[1024];         /* then its spanning tree (sx_simbody_linkage_stats.tree) */
 } sx_simbody_stats;
 
-/* Simulate case c from t = 0 to the first crossing of theta_stop (either direction) or
+/* Equal units: the chain's own builder (above). Units of their own ([unit.T] values that
+ * differ): the case's linkage (sx_linkage_from_case) through sx_simbody_linkage_run, mapped
+ * by sx_linkage_scissor_result (trajectory.csv gains theta_2..theta_N); stats->linkage_model
+ * says which.
+ * Simulate case c from t = 0 to the first crossing of theta_stop (either direction) or
  * t_end (motion mode: to the profile's end T, no crossing), and fill `out` (empty) with one
  * row per sample time t_k = sx_sample_time(c, k) < t_stop plus one at t_stop. Polls
  * sx_interrupted() every integrator step: SX_ERR_INTERRUPTED, "interrupted by signal N at

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # units_refusal_test.sh BIN DATA_DIR WITH_ODE WITH_SIMBODY WITH_MUJOCO -- a case whose units
 # differ ([unit.T]) is refused by every command that builds only equal
-# units: exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and pointing
+# units (not simbody, which builds them from the case's linkage and runs them): exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and pointing
 # to `scissor-xval linkage` (clearance: saying it places equal units only), and no output
 # directory left behind. A case that restates the defaults in [unit.T] runs as before.
 set -u
@@ -29,8 +29,21 @@ equal_msg() { # MODEL FILE LINE UNIT KEY
 }
 models="analytic"
 [ "$3" = ON ] && models="$models ode"
-[ "$4" = ON ] && models="$models simbody"
 [ "$5" = ON ] && models="$models mujoco"
+# simbody builds units of their own from the case's linkage: both run, with the units'
+# own angles in trajectory.csv (their figures: tests/simbody/test_simbody_linkage.c)
+if [ "$4" = ON ]; then
+    for f in "$boom" "$arch"; do
+        "$bin" simbody "$f" -q -o "$tmp/s" >"$tmp/out" 2>"$tmp/err"
+        got=$?
+        if [ "$got" != 0 ] || [ -s "$tmp/err" ] || ! head -1 "$tmp/s/trajectory.csv" | grep -q ',theta_2,' ||
+            [ ! -s "$tmp/s/summary.json" ]; then
+            echo "FAIL simbody $f: exit $got (expected 0, no stderr, theta_2 in trajectory.csv), stderr:"
+            cat "$tmp/err"; fail=1
+        fi
+        rm -rf "$tmp/s"
+    done
+fi
 for m in $models; do
     name=$m
     [ "$m" = analytic ] && name="analytic (the closed form)"

@@ -197,8 +197,8 @@ static void table(int n_acc, const double *acc)
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "--table") == 0) {
-        double acc[16] = {SX_SIMBODY_DEFAULT_ACCURACY, 1e-12};
-        int n = 2;
+        double acc[16] = {1e-10, SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY, 1e-12};
+        int n = 3;
         if (argc > 2)
             for (n = 0; n < 16 && n + 2 < argc; n++)
                 acc[n] = strtod(argv[n + 2], NULL);
@@ -212,8 +212,14 @@ int main(int argc, char **argv)
     for (int i = 0; i < 5; i++) {
         const char *name = i < 3 ? files[i] : cases[i - 3];
         sx_linkage *L = i < 3 ? read_linkage(files[i]) : case_linkage(cases[i - 3], &c);
+        /* the four-bar's and the slider-crank's first second and 0.4 s (their full runs,
+         * 2 s and 1 s, in --table): the test's time; the crank turns 1.2 and 1.6 times */
+        if (i == 1)
+            L->t_end = 1.0;
+        if (i == 2)
+            L->t_end = 0.4;
         sx_linkage_result *ref = solve_ref(L);
-        const errors e = compare(L, ref, SX_SIMBODY_DEFAULT_ACCURACY);
+        const errors e = compare(L, ref, SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY);
         sx_test_true(e.rows == e.rows_ref, "%s: rows %zu vs the solver's %zu", name, e.rows,
                      e.rows_ref);
         sx_test_abs(e.input, 0.0, 1e-9, "%s: max input error", name);
@@ -223,11 +229,13 @@ int main(int argc, char **argv)
             /* the coupler's inertia off by 1e-3 in the engine's model: the reactions leave
              * the bound (so the bound checks the mass properties) */
             const int b = sx_linkage_find_body(L, "coupler");
+            L->t_end = 0.3;
+            sx_linkage_result *ref_short = solve_ref(L);
             L->bodies[b].inertia *= 1.001;
-            const errors bad = compare(L, ref, SX_SIMBODY_DEFAULT_ACCURACY);
+            const errors bad = compare(L, ref_short, SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY);
             sx_test_true(bad.reaction > 1e-6, "four-bar, coupler inertia +1e-3: reaction error "
                          "%.3g should exceed the bound", bad.reaction);
-            L->bodies[b].inertia /= 1.001;
+            sx_linkage_result_destroy(ref_short);
         }
         sx_linkage_result_destroy(ref);
         sx_linkage_destroy(L);
@@ -236,7 +244,7 @@ int main(int argc, char **argv)
     {
         sx_linkage *L = parse(slider_crank_motion);
         sx_linkage_result *ref = solve_ref(L);
-        const errors e = compare(L, ref, SX_SIMBODY_DEFAULT_ACCURACY);
+        const errors e = compare(L, ref, SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY);
         sx_test_true(e.rows == e.rows_ref, "motion: rows %zu vs %zu", e.rows, e.rows_ref);
         sx_test_abs(e.input, 0.0, 1e-9, "motion: max input error");
         sx_test_abs(e.reaction, 0.0, 1e-8, "motion: max reaction error / peak force");
