@@ -1057,6 +1057,7 @@ sx_status append_row(Run &R, const State &s, double t, char *err, size_t errlen)
 
 double input_value(const Model &m, const State &s)
 {
+    m.system.realize(s, Stage::Position); // a kept copy (the last sample's) may be stale
     double v[3];
     input_of(m, s, 0, v);
     return v[0];

@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 typedef struct errors {
     double input;    /* max |ds| over the rows, rad or m */
@@ -134,6 +135,17 @@ static sx_linkage *case_linkage(const char *name, sx_case *c)
     return L;
 }
 
+static sx_linkage *parse_named(const char *name, const char *text)
+{
+    sx_linkage *L = NULL;
+    char err[SX_ERRLEN];
+    if (sx_linkage_parse_text(name, text, strlen(text), &L, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        exit(1);
+    }
+    return L;
+}
+
 static sx_linkage *parse(const char *text)
 {
     sx_linkage *L = NULL;
@@ -165,6 +177,54 @@ static const char *slider_crank_motion =
     "[drive]\njoint = O\nmode = motion\nprofile = cycloidal\nmotion_time = 0.5\n"
     "[run]\nt_end = 1\n";
 
+/* A Scotch yoke: the crank's pin A in the yoke's vertical slot (a pin in a slot, closed by
+ * a PointInPlane), the yoke on a ground guide (a Slider), a weight welded to it at an angle
+ * of 0.3 (a Weld); the input the guide's slide, the drive a force along the guide; a torsion
+ * spring-damper at O, a point-to-point spring-damper from the weight to the ground, a body
+ * torque and a point force, gravity. */
+static const char *scotch_yoke =
+    "[linkage]\nname = scotch-yoke\ngravity_y = -9.81\n"
+    "[ground]\npoint.O = 0 0\npoint.R = 0.5 0.2\n"
+    "[body crank]\nmass = 0.5\ninertia = 0.002\ncom = 0.05 0\npose = 0 0 0.4\n"
+    "point.O = 0 0\npoint.A = 0.1 0\n"
+    "[body yoke]\nmass = 1\ninertia = 0.02\ncom = 0 0.01\npose = 0.0921060994 0 0\n"
+    "point.S = 0 0\npoint.W = 0.2 0\n"
+    "[body weight]\nmass = 0.8\ninertia = 0.001\ncom = 0.02 0\npose = 0.2921060994 0 0.3\n"
+    "point.W = 0 0\n"
+    "[joint O]\ntype = revolute\nfirst = crank.O\nsecond = ground.O\n"
+    "[joint guide]\ntype = prismatic\nfirst = yoke.S\nsecond = ground.O\naxis = 1 0\n"
+    "[joint slot]\ntype = prismatic\nfirst = crank.A\nsecond = yoke.S\naxis = 0 1\n"
+    "keep_angle = no\n"
+    "[joint weld]\ntype = fixed\nfirst = weight.W\nsecond = yoke.W\nangle = 0.3\n"
+    "[load tors]\ntype = torsion\njoint = O\nstiffness = 0.5\nfree_angle = 0.2\ndamping = 0.01\n"
+    "[load spring]\ntype = spring\nfirst = weight.W\nsecond = ground.R\nstiffness = 20\n"
+    "rest_length = 0.25\ndamping = 0.3\n"
+    "[load twist]\ntype = torque\nbody = crank\ntorque = 0.05\n"
+    "[load push]\ntype = force\nat = weight.W\nforce = 0 -2\n"
+    "[input]\njoint = guide\nvalue = 0.0921060994\nstop = 0.01\n"
+    "[drive]\njoint = guide\nmagnitude = -20\n"
+    "[run]\nt_end = 0.5\n";
+
+/* A falling ladder: the rod's foot A in a horizontal ground slot, a plate welded to its
+ * top with its point C in a vertical ground slot: both bodies on Planar mobilizers (their
+ * slots PointInPlanes), the weld a loop closure (PointOnLine + ConstantAngle); the input the
+ * rod's angle, the drive a force table at the rod's middle. */
+static const char *ladder =
+    "[linkage]\nname = ladder\ngravity_y = -9.81\n"
+    "[ground]\npoint.O = 0 0\n"
+    "[body rod]\nmass = 1\ninertia = 0.08333333333333333\ncom = 0.5 0\n"
+    "pose = 0.4161468365 0 2.0\npoint.A = 0 0\npoint.M = 0.5 0\npoint.W = 1 0\n"
+    "[body plate]\nmass = 0.5\ninertia = 0.01\ncom = 0.1 0.05\npose = 0 0.9092974268 2.5\n"
+    "point.W = 0 0\npoint.C = 0 0\n"
+    "[joint footA]\ntype = prismatic\nfirst = rod.A\nsecond = ground.O\naxis = 1 0\n"
+    "keep_angle = no\n"
+    "[joint slotC]\ntype = prismatic\nfirst = plate.C\nsecond = ground.O\naxis = 0 1\n"
+    "keep_angle = no\n"
+    "[joint weld]\ntype = fixed\nfirst = plate.W\nsecond = rod.W\nangle = 0.5\n"
+    "[input]\nbody = rod\nvalue = 2.0\nstop = 2.6\n"
+    "[drive]\nat = rod.M\ndirection = 1 0\nmode = table\ntable = ladder-push.csv\n"
+    "[run]\nt_end = 2\n";
+
 /* A massless block at the end of a pendulum: a leaf in any tree. */
 static const char *massless_leaf =
     "[ground]\npoint.O = 0 0\n"
@@ -174,24 +234,58 @@ static const char *massless_leaf =
     "[joint weld]\ntype = fixed\nfirst = block.P\nsecond = rod.tip\n"
     "[input]\njoint = pin\nvalue = 0.3\n[run]\nt_end = 0.1\n";
 
+/* The synthetic linkages (scotch yoke, ladder) read as files of a temporary directory that
+ * holds the ladder's force table; dir is filled, *name the linkage's path there. */
+static int synthetic_dir(char dir[32], char name[512])
+{
+    char table_path[512];
+    snprintf(dir, 32, "/tmp/sx-simbody-linkage-XXXXXX");
+    if (mkdtemp(dir) == NULL)
+        return 0;
+    snprintf(table_path, sizeof table_path, "%s/ladder-push.csv", dir);
+    FILE *f = fopen(table_path, "w");
+    if (f == NULL)
+        return 0;
+    fputs("t,F\n0,0\n0.1,3\n0.3,-1\n", f);
+    fclose(f);
+    snprintf(name, 512, "%s/ladder.ini", dir);
+    return 1;
+}
+
+static void synthetic_remove(const char *dir)
+{
+    char table_path[512];
+    snprintf(table_path, sizeof table_path, "%s/ladder-push.csv", dir);
+    remove(table_path);
+    rmdir(dir);
+}
+
 static void table(int n_acc, const double *acc)
 {
     static const char *files[] = {"pendulum.ini", "four-bar.ini", "slider-crank.ini"};
     static const char *cases[] = {"tapered-boom.ini", "scissor-arch.ini"};
     static sx_case c;
+    static const char *synthetic[] = {"scotch yoke (test)", "ladder (test)"};
+    char dir[32], name[512];
+    if (!synthetic_dir(dir, name))
+        return;
     printf("| mechanism | accuracy | steps | max input error | max reaction error / peak | "
            "stop time error (s) | CPU s |\n|---|---|---|---|---|---|---|\n");
-    for (int i = 0; i < 5; i++) {
-        sx_linkage *L = i < 3 ? read_linkage(files[i]) : case_linkage(cases[i - 3], &c);
+    for (int i = 0; i < 7; i++) {
+        sx_linkage *L = i < 3   ? read_linkage(files[i])
+                        : i < 5 ? case_linkage(cases[i - 3], &c)
+                                : parse_named(name, i == 5 ? scotch_yoke : ladder);
         sx_linkage_result *ref = solve_ref(L);
         for (int a = 0; a < n_acc; a++) {
             const errors e = compare(L, ref, acc[a]);
-            printf("| %s | %g | %ld | %.2g | %.2g | %.2g | %.3f |\n", i < 3 ? files[i] : cases[i - 3],
-                   acc[a], e.steps, e.input, e.reaction, e.t_stop, e.cpu);
+            printf("| %s | %g | %ld | %.2g | %.2g | %.2g | %.3f |\n",
+                   i < 3 ? files[i] : i < 5 ? cases[i - 3] : synthetic[i - 5], acc[a], e.steps,
+                   e.input, e.reaction, e.t_stop, e.cpu);
         }
         sx_linkage_result_destroy(ref);
         sx_linkage_destroy(L);
     }
+    synthetic_remove(dir);
 }
 
 int main(int argc, char **argv)
@@ -251,6 +345,27 @@ int main(int argc, char **argv)
         sx_test_abs(e.drive, 0.0, 1e-8, "motion: max drive error / peak drive");
         sx_linkage_result_destroy(ref);
         sx_linkage_destroy(L);
+    }
+    /* every joint kind, input kind, load and drive site: against the solver */
+    {
+        char dir[32], name[512];
+        sx_test_true(synthetic_dir(dir, name), "temporary directory with the force table");
+        const char *texts[] = {scotch_yoke, ladder};
+        const char *names[] = {"scotch-yoke", "ladder"};
+        for (int i = 0; i < 2; i++) {
+            sx_linkage *L = parse_named(name, texts[i]);
+            sx_linkage_result *ref = solve_ref(L);
+            const errors e = compare(L, ref, SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY);
+            sx_test_true(e.rows == e.rows_ref && e.rows > 10, "%s: rows %zu vs %zu", names[i],
+                         e.rows, e.rows_ref);
+            sx_test_abs(e.input, 0.0, 1e-9, "%s: max input error", names[i]);
+            sx_test_abs(e.reaction, 0.0, 1e-8, "%s: max reaction error / peak force", names[i]);
+            sx_test_abs(e.drive, 0.0, 1e-12, "%s: drive", names[i]);
+            sx_test_abs(e.t_stop, 0.0, 1e-9, "%s: stop time", names[i]);
+            sx_linkage_result_destroy(ref);
+            sx_linkage_destroy(L);
+        }
+        synthetic_remove(dir);
     }
     /* refusals: one line naming what and why */
     {
