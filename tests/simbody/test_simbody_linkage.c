@@ -33,6 +33,7 @@ typedef struct errors {
     double drive;    /* max |d drive| / peak |drive| */
     size_t rows, rows_ref;
     double cpu;      /* Simbody's run, CPU s */
+    int worst_joint; /* of the reaction error */
     long steps;
 } errors;
 
@@ -99,8 +100,12 @@ static errors compare(const sx_linkage *E, const sx_linkage_result *ref, double 
         for (int j = 0; j < ref->joint_count; j++) {
             const double *a = sx_linkage_result_reaction(r, k, j);
             const double *b = sx_linkage_result_reaction(ref, k, j);
-            e.reaction = fmax(e.reaction, fmax(fabs(a[0] - b[0]), fabs(a[1] - b[1])) / peak);
-            e.reaction = fmax(e.reaction, fabs(a[2] - b[2]) / (peak * len));
+            const double d = fmax(fmax(fabs(a[0] - b[0]), fabs(a[1] - b[1])) / peak,
+                                  fabs(a[2] - b[2]) / (peak * len));
+            if (d > e.reaction) {
+                e.reaction = d;
+                e.worst_joint = j;
+            }
         }
         if (peak_drive > 0.0)
             e.drive = fmax(e.drive, fabs(r->drive[k] - ref->drive[k]) / peak_drive);
@@ -263,24 +268,24 @@ static void synthetic_remove(const char *dir)
 static void table(int n_acc, const double *acc)
 {
     static const char *files[] = {"pendulum.ini", "four-bar.ini", "slider-crank.ini"};
-    static const char *cases[] = {"tapered-boom.ini", "scissor-arch.ini"};
+    static const char *cases[] = {"tapered-boom.ini", "scissor-arch.ini", "paper.ini"};
     static sx_case c;
     static const char *synthetic[] = {"scotch yoke (test)", "ladder (test)"};
     char dir[32], name[512];
     if (!synthetic_dir(dir, name))
         return;
-    printf("| mechanism | accuracy | steps | max input error | max reaction error / peak | "
+    printf("| mechanism | accuracy | steps | max input error | max reaction error / peak (joint) | "
            "stop time error (s) | CPU s |\n|---|---|---|---|---|---|---|\n");
-    for (int i = 0; i < 7; i++) {
+    for (int i = 0; i < 8; i++) {
         sx_linkage *L = i < 3   ? read_linkage(files[i])
-                        : i < 5 ? case_linkage(cases[i - 3], &c)
-                                : parse_named(name, i == 5 ? scotch_yoke : ladder);
+                        : i < 6 ? case_linkage(cases[i - 3], &c)
+                                : parse_named(name, i == 6 ? scotch_yoke : ladder);
         sx_linkage_result *ref = solve_ref(L);
         for (int a = 0; a < n_acc; a++) {
             const errors e = compare(L, ref, acc[a]);
-            printf("| %s | %g | %ld | %.2g | %.2g | %.2g | %.3f |\n",
-                   i < 3 ? files[i] : i < 5 ? cases[i - 3] : synthetic[i - 5], acc[a], e.steps,
-                   e.input, e.reaction, e.t_stop, e.cpu);
+            printf("| %s | %g | %ld | %.2g | %.2g (%s) | %.2g | %.3f |\n",
+                   i < 3 ? files[i] : i < 6 ? cases[i - 3] : synthetic[i - 6], acc[a], e.steps,
+                   e.input, e.reaction, L->joints[e.worst_joint].name, e.t_stop, e.cpu);
         }
         sx_linkage_result_destroy(ref);
         sx_linkage_destroy(L);
