@@ -27,9 +27,9 @@ static void simbody_usage(FILE *out)
           "  -o, --output DIR     output directory (default out/simbody)\n"
           "                       (without -o: refused when it holds an earlier run)\n"
           "  --accuracy A         relative accuracy of the integrator and the constraint\n"
-          "                       tolerance, in [1e-14, 1) (default 1e-10 for a case of\n"
-          "                       equal units, 1e-11 for a linkage file or units of their\n"
-          "                       own: simbody/README.md, \"Any linkage\")\n"
+          "                       tolerance, in [1e-14, 1) (default 1e-10 for a case file,\n"
+          "                       1e-11 for a linkage file: simbody/README.md, \"Any\n"
+          "                       linkage\")\n"
           "  --integrator I       rkm (Runge-Kutta-Merson, default) or cpodes (BDF)\n"
           "  --no-write           solve but write nothing\n"
           "  --no-clearance       no clearance block in summary.json (usable theta range,\n"
@@ -198,9 +198,6 @@ int sx_cmd_simbody(int argc, char **argv)
     int rc = sx_cli_read_case(case_path, &c);
     if (rc != 0) {
         return rc;
-    }
-    if (!accuracy_given && !sx_case_units_equal(&c, NULL, NULL)) {
-        opt.accuracy = SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY; /* the case's linkage */
     }
     if (!sx_case_units_equal(&c, NULL, NULL)) {
         co.no_clearance = 1; /* clearance places the solids of equal units only */

@@ -55,6 +55,22 @@ Vec3 local3(const double p[2])
     return Vec3(p[0], p[1], 0);
 }
 
+// A massless, inertia-less body M between a revolute joint R (to body X) and a prismatic
+// joint with keep_angle G (to body Y), with no load of its own but the drive at R's point:
+// the scissor chain's slide block K0. It carries no Simbody body (a massless body in the
+// tree's interior costs accuracy: the paper chain's forces 7.5e-8 of peak at 1e-10, 5e-10
+// with K0 of 0.1 kg or removed): X's point of R is held on G's line, carried into Y's frame
+// (one PointInPlane), and M's pose, R's and G's reactions follow from M's balance (no mass:
+// the forces on it sum to zero, and G takes the moment).
+struct PassThrough {
+    int body = -1, joint_r = -1, joint_g = -1;
+    int x = -1, x_point = -1;      // R's other member and its point
+    int m_point_r = -1;            // M's point of R
+    int y = -1;                    // G's other member
+    double sign = 1.0, held = 0.0; // phi(M) = phi(Y) + sign * held
+    Constraint line;               // X's point on the line (in Y's frame)
+};
+
 struct Model;
 
 // The continuous angle of body b (the tree's q's summed: no wrap at +-pi).
@@ -129,6 +145,8 @@ struct Model {
     std::vector<TreeBody> tree;
     std::vector<int> order;          // bodies in tree order (parents first), ground excluded
     std::vector<JointMap> joint;
+    std::vector<int> pass;             // per body: its PassThrough index, -1 for a body
+    std::vector<PassThrough> passes;
     Constraint::Custom input; // the lock or the motion
     const InputEquation *input_eq = nullptr;
     const LinkLoads *loads = nullptr;
@@ -168,6 +186,21 @@ double body_omega(const Model &m, const State &s, int b)
     return b == 0 ? 0.0 : m.mb(b).getBodyAngularVelocity(s)[2];
 }
 
+// Where a point force at point p acts on the model: p's body and local position, or for a
+// pass-through body M (p is at R's point, checked) X's point of R.
+void force_site(const Model &m, int p, int *body, Vec3 *local)
+{
+    const int b = m.point(p).body;
+    const int k = m.pass.empty() ? -1 : m.pass[static_cast<size_t>(b)];
+    if (k < 0) {
+        *body = b;
+        *local = local3(m.point(p).local);
+    } else {
+        *body = m.passes[static_cast<size_t>(k)].x;
+        *local = local3(m.point(m.passes[static_cast<size_t>(k)].x_point).local);
+    }
+}
+
 // The drive's wrench at magnitude f into body forces (a load's or, motion mode, the
 // constraint's), through the bodies' apply functions or a custom constraint's.
 template <class ApplyForce, class ApplyTorque>
@@ -176,10 +209,13 @@ void drive_wrench(const Model &m, const State &s, double f, ApplyForce force, Ap
     const sx_link_drive &d = m.L->drive;
     switch (d.site) {
     case SX_DRIVE_SITE_NONE: break;
-    case SX_DRIVE_SITE_POINT:
-        force(m.point(d.point).body, local3(m.point(d.point).local),
-              Vec3(f * d.direction[0], f * d.direction[1], 0));
+    case SX_DRIVE_SITE_POINT: {
+        int b;
+        Vec3 local;
+        force_site(m, d.point, &b, &local);
+        force(b, local, Vec3(f * d.direction[0], f * d.direction[1], 0));
         break;
+    }
     case SX_DRIVE_SITE_JOINT: {
         const sx_link_joint &j = m.L->joints[d.joint];
         if (j.type == SX_LINK_REVOLUTE) {
@@ -341,7 +377,10 @@ InputEquation::InputEquation(SimbodyMatterSubsystem &matter, const Model &m, boo
     if (motion) {
         const sx_link_drive &d = m.L->drive;
         if (d.site == SX_DRIVE_SITE_POINT) {
-            add(m.point(d.point).body);
+            int b;
+            Vec3 local;
+            force_site(m, d.point, &b, &local);
+            add(b);
         } else if (d.site == SX_DRIVE_SITE_JOINT) {
             add(m.L->joints[d.joint].body[0]);
             add(m.L->joints[d.joint].body[1]);
@@ -458,10 +497,13 @@ void InputEquation::addInPositionConstraintForces(
         const sx_link_drive &d = m_.L->drive;
         switch (d.site) {
         case SX_DRIVE_SITE_NONE: break;
-        case SX_DRIVE_SITE_POINT:
-            force(m_.point(d.point).body, local3(m_.point(d.point).local),
-                  Vec3(f * d.direction[0], f * d.direction[1], 0));
+        case SX_DRIVE_SITE_POINT: {
+            int b;
+            Vec3 local;
+            force_site(m_, d.point, &b, &local);
+            force(b, local, Vec3(f * d.direction[0], f * d.direction[1], 0));
             break;
+        }
         case SX_DRIVE_SITE_JOINT: {
             const sx_link_joint &j = m_.L->joints[d.joint];
             if (j.type == SX_LINK_REVOLUTE) {
@@ -538,11 +580,15 @@ double held_angle(const sx_linkage *L, const sx_link_joint &j)
 // The spanning tree: breadth first from the ground over the joints in file order, a
 // massless body's neighbours taken before the queue's others (so that it has a massive body
 // outboard: Simbody's articulated inertias would be singular at a massless leaf).
-sx_status choose_tree(const sx_linkage *L, std::vector<TreeBody> &tree, std::vector<int> &order,
-                      char *err, size_t errlen)
+sx_status choose_tree(const sx_linkage *L, const std::vector<int> &pass,
+                      std::vector<TreeBody> &tree, std::vector<int> &order, char *err,
+                      size_t errlen)
 {
     tree.assign(static_cast<size_t>(L->body_count), TreeBody());
+    order.clear();
     std::vector<char> seen(static_cast<size_t>(L->body_count), 0);
+    for (int b = 1; b < L->body_count; b++)
+        seen[static_cast<size_t>(b)] = pass[static_cast<size_t>(b)] >= 0; // not a body here
     std::deque<int> queue{0};
     seen[0] = 1;
     while (!queue.empty()) {
@@ -552,6 +598,8 @@ sx_status choose_tree(const sx_linkage *L, std::vector<TreeBody> &tree, std::vec
             const sx_link_joint &j = L->joints[k];
             if (j.body[0] != b && j.body[1] != b)
                 continue;
+            if (pass[static_cast<size_t>(j.body[0])] >= 0 || pass[static_cast<size_t>(j.body[1])] >= 0)
+                continue; // a pass-through body's joints
             const int o = j.body[0] == b ? j.body[1] : j.body[0];
             if (seen[static_cast<size_t>(o)])
                 continue;
@@ -574,7 +622,7 @@ sx_status choose_tree(const sx_linkage *L, std::vector<TreeBody> &tree, std::vec
         }
     }
     for (int b = 1; b < L->body_count; b++) { // a massless body needs a massive one outboard
-        if (!massless(L->bodies[b]))
+        if (!massless(L->bodies[b]) || pass[static_cast<size_t>(b)] >= 0)
             continue;
         bool carried = false;
         for (int o = 1; o < L->body_count && !carried; o++) {
@@ -593,6 +641,101 @@ sx_status choose_tree(const sx_linkage *L, std::vector<TreeBody> &tree, std::vec
         }
     }
     return SX_OK;
+}
+
+// The pass-through bodies (PassThrough above) of L into m->passes and m->pass.
+void find_pass_through(Model &m)
+{
+    const sx_linkage *L = m.L;
+    m.pass.assign(static_cast<size_t>(L->body_count), -1);
+    for (int b = 1; b < L->body_count; b++) {
+        const sx_link_body &body = L->bodies[b];
+        if (body.mass != 0.0 || body.inertia != 0.0)
+            continue;
+        PassThrough pt;
+        pt.body = b;
+        int count = 0;
+        bool ok = true;
+        for (int k = 0; k < L->joint_count; k++) {
+            const sx_link_joint &j = L->joints[k];
+            if (j.body[0] != b && j.body[1] != b)
+                continue;
+            count++;
+            const int me = j.body[0] == b ? 0 : 1;
+            if (j.type == SX_LINK_REVOLUTE && pt.joint_r < 0) {
+                pt.joint_r = k;
+                pt.x = j.body[1 - me];
+                pt.x_point = j.point[1 - me];
+                pt.m_point_r = j.point[me];
+            } else if (j.type == SX_LINK_PRISMATIC && j.keep_angle && pt.joint_g < 0) {
+                pt.joint_g = k;
+                pt.y = j.body[1 - me];
+                pt.sign = me == 0 ? 1.0 : -1.0;
+                pt.held = held_angle(L, j);
+            } else {
+                ok = false;
+            }
+        }
+        ok = ok && count == 2 && pt.joint_r >= 0 && pt.joint_g >= 0 && pt.x != b && pt.y != b &&
+             pt.x != 0 && m.pass[static_cast<size_t>(pt.x)] < 0 && m.pass[static_cast<size_t>(pt.y)] < 0;
+        for (int k = 0; ok && k < L->load_count; k++) { // no load of its own
+            const sx_link_load &ld = L->loads[k];
+            ok = !(ld.type == SX_LOAD_BODY_TORQUE && ld.body == b) &&
+                 !(ld.type == SX_LOAD_TORSION && (ld.joint == pt.joint_r || ld.joint == pt.joint_g)) &&
+                 !((ld.type == SX_LOAD_POINT_FORCE || ld.type == SX_LOAD_SPRING) &&
+                   (L->points[ld.point[0]].body == b ||
+                    (ld.type == SX_LOAD_SPRING && L->points[ld.point[1]].body == b)));
+        }
+        const sx_link_input &in = L->input;
+        ok = ok && !(in.kind == SX_INPUT_BODY_ANGLE && in.index == b) &&
+             !(in.kind != SX_INPUT_BODY_ANGLE && (in.index == pt.joint_r || in.index == pt.joint_g));
+        const sx_link_drive &d = L->drive;
+        if (ok && d.site == SX_DRIVE_SITE_POINT && L->points[d.point].body == b) {
+            const double *a = L->points[d.point].local, *r = L->points[pt.m_point_r].local;
+            ok = a[0] == r[0] && a[1] == r[1]; // the drive at R's point: passed to X there
+        }
+        ok = ok && !(d.site == SX_DRIVE_SITE_BODY && d.body == b) &&
+             !(d.site == SX_DRIVE_SITE_JOINT && (d.joint == pt.joint_r || d.joint == pt.joint_g));
+        if (ok) {
+            m.pass[static_cast<size_t>(b)] = static_cast<int>(m.passes.size());
+            m.passes.push_back(pt);
+        }
+    }
+}
+
+// The line of a pass-through body's X point in Y's frame: a point and the direction.
+void pass_line(const Model &m, const PassThrough &pt, Vec3 *base, Vec3 *dir)
+{
+    const sx_link_joint &g = m.L->joints[pt.joint_g];
+    const Vec3 pr = local3(m.point(pt.m_point_r).local);
+    const Rotation r_a(pt.held, ZAxis);
+    if (pt.sign > 0) { // M is G's first member: its point on Y's line, M turned by +held
+        const Vec3 pg = local3(m.point(g.point[0]).local);
+        *base = local3(m.point(g.point[1]).local) + r_a * (pr - pg);
+        *dir = Vec3(g.axis[0], g.axis[1], 0);
+    } else { // the line is M's, Y's point on it, M turned by -held from Y
+        const Vec3 p1 = local3(m.point(g.point[1]).local);
+        const Rotation r_m(-pt.held, ZAxis);
+        *base = local3(m.point(g.point[0]).local) + r_m * (pr - p1);
+        *dir = r_m * Vec3(g.axis[0], g.axis[1], 0);
+    }
+}
+
+// A pass-through body's point p (local on M) in the ground: location, velocity, acceleration.
+void pass_point(const Model &m, const State &s, const PassThrough &pt, const Vec3 &p,
+                Vec3 *x, Vec3 *v, Vec3 *a, double phi_y_plus)
+{
+    const MobilizedBody &bx = m.mb(pt.x), &by = m.mb(pt.y);
+    const Vec3 xq = local3(m.point(pt.x_point).local);
+    const Vec3 d = Rotation(phi_y_plus, ZAxis) * (p - local3(m.point(pt.m_point_r).local));
+    const Vec3 w = pt.y == 0 ? Vec3(0) : by.getBodyAngularVelocity(s);
+    *x = bx.findStationLocationInGround(s, xq) + d;
+    if (v != nullptr)
+        *v = bx.findStationVelocityInGround(s, xq) + w % d;
+    if (a != nullptr) {
+        const Vec3 al = pt.y == 0 ? Vec3(0) : by.getBodyAngularAcceleration(s);
+        *a = bx.findStationAccelerationInGround(s, xq) + al % d + w % (w % d);
+    }
 }
 
 Body::Rigid rigid_body(const sx_link_body &b)
@@ -675,8 +818,9 @@ void add_closure(Model &m, int k)
         m.equations += 1;
         return;
     }
-    if (jm.tree != TreeKind::None)
-        return;
+    if (jm.tree != TreeKind::None || m.pass[static_cast<size_t>(j.body[0])] >= 0 ||
+        m.pass[static_cast<size_t>(j.body[1])] >= 0)
+        return; // a tree joint, or a pass-through body's (its line below)
     // the constant relative angle phi(b0) - phi(b1) = a: body[0]'s X perpendicular to the
     // body[1] vector at angle a - pi/2 (ConstantAngle's default right angle, well
     // conditioned)
@@ -730,7 +874,13 @@ sx_status build(const sx_linkage *L, std::unique_ptr<Model> *out, char *err, siz
                               "body) for the inverse dynamics' force");
         return SX_ERR_INPUT;
     }
-    sx_status st = choose_tree(L, m->tree, m->order, err, errlen);
+    find_pass_through(*m);
+    sx_status st = choose_tree(L, m->pass, m->tree, m->order, err, errlen);
+    if (st != SX_OK && !m->passes.empty()) { // X reached only through M: keep M a body
+        m->passes.clear();
+        m->pass.assign(static_cast<size_t>(L->body_count), -1);
+        st = choose_tree(L, m->pass, m->tree, m->order, err, errlen);
+    }
     if (st != SX_OK)
         return st;
     m->body.resize(static_cast<size_t>(L->body_count));
@@ -740,6 +890,15 @@ sx_status build(const sx_linkage *L, std::unique_ptr<Model> *out, char *err, siz
         add_mobilizer(*m, c);
     for (int k = 0; k < L->joint_count; k++)
         add_closure(*m, k);
+    for (PassThrough &pt : m->passes) { // X's point on the line carried into Y's frame
+        Vec3 base, dir;
+        pass_line(*m, pt, &base, &dir);
+        const UnitVec3 n(Vec3(-dir[1], dir[0], 0));
+        pt.line = Constraint::PointInPlane(m->body[static_cast<size_t>(pt.y)], n, ~n * base,
+                                           m->body[static_cast<size_t>(pt.x)],
+                                           local3(L->points[pt.x_point].local));
+        m->equations += 1;
+    }
     if (m->mobilities - m->equations != 1) {
         snprintf(err, errlen,
                  "simbody: not one degree of freedom: the spanning tree has %d mobilities and "
@@ -762,6 +921,13 @@ sx_status build(const sx_linkage *L, std::unique_ptr<Model> *out, char *err, siz
                  L->bodies[c].name, L->bodies[tb.parent].name,
                  tree_kind_name(m->joint[static_cast<size_t>(tb.joint)].tree),
                  L->joints[tb.joint].name);
+        m->tree_text += part;
+    }
+    for (const PassThrough &pt : m->passes) {
+        char part[192];
+        snprintf(part, sizeof part, "; %s not a body: %s's %s on %s's line (PointInPlane)",
+                 L->bodies[pt.body].name, L->bodies[pt.x].name, L->points[pt.x_point].name,
+                 L->bodies[pt.y].name);
         m->tree_text += part;
     }
     m->system.realizeTopology();
@@ -955,9 +1121,24 @@ void fill_row(const Model &m, const State &s, double t, const Vector_<SpatialVec
     const sx_linkage *L = m.L;
     r->t[k] = t;
     input_of(m, s, 2, r->input + 3 * k);
+    auto pass_of = [&](int b) -> const PassThrough * {
+        const int i = m.pass[static_cast<size_t>(b)];
+        return i < 0 ? nullptr : &m.passes[static_cast<size_t>(i)];
+    };
     for (int b = 1; b < L->body_count; b++) {
-        const MobilizedBody &mb = m.mb(b);
         const Vec3 com(L->bodies[b].com[0], L->bodies[b].com[1], 0);
+        if (const PassThrough *pt = pass_of(b)) { // turned with Y, carried by X's point
+            const double phi = body_phi(m, s, pt->y) + pt->sign * pt->held;
+            Vec3 x, v, a;
+            pass_point(m, s, *pt, com, &x, &v, &a, phi);
+            double *o = sx_linkage_result_body(r, k, b);
+            o[SX_LB_X] = x[0], o[SX_LB_Y] = x[1], o[SX_LB_PHI] = phi;
+            o[SX_LB_VX] = v[0], o[SX_LB_VY] = v[1], o[SX_LB_OMEGA] = body_omega(m, s, pt->y);
+            o[SX_LB_AX] = a[0], o[SX_LB_AY] = a[1];
+            o[SX_LB_ALPHA] = pt->y == 0 ? 0.0 : m.mb(pt->y).getBodyAngularAcceleration(s)[2];
+            continue;
+        }
+        const MobilizedBody &mb = m.mb(b);
         const Vec3 x = mb.findStationLocationInGround(s, com);
         const Vec3 v = mb.findStationVelocityInGround(s, com);
         const Vec3 a = mb.findStationAccelerationInGround(s, com);
@@ -969,18 +1150,51 @@ void fill_row(const Model &m, const State &s, double t, const Vector_<SpatialVec
     }
     for (int p = 0; p < L->point_count; p++) {
         const sx_link_point &pt = L->points[p];
-        const MobilizedBody &mb = m.mb(pt.body);
         const Vec3 lp = local3(pt.local);
-        const Vec3 x = mb.findStationLocationInGround(s, lp);
-        const Vec3 v = mb.findStationVelocityInGround(s, lp);
-        const Vec3 a = mb.findStationAccelerationInGround(s, lp);
+        Vec3 x, v, a;
+        if (const PassThrough *ps = pass_of(pt.body)) {
+            pass_point(m, s, *ps, lp, &x, &v, &a, body_phi(m, s, ps->y) + ps->sign * ps->held);
+        } else {
+            const MobilizedBody &mb = m.mb(pt.body);
+            x = mb.findStationLocationInGround(s, lp);
+            v = mb.findStationVelocityInGround(s, lp);
+            a = mb.findStationAccelerationInGround(s, lp);
+        }
         double *o = sx_linkage_result_point(r, k, p);
         o[SX_HX] = x[0], o[SX_HY] = x[1], o[SX_HVX] = v[0], o[SX_HVY] = v[1];
         o[SX_HAX] = a[0], o[SX_HAY] = a[1];
     }
+    double drive = 0.0;
+    if (L->drive.site != SX_DRIVE_SITE_NONE) {
+        drive = m.motion ? -m.input.getMultipliersAsVector(s)[0] : m.loads->applied_drive(t);
+    }
     for (int jk = 0; jk < L->joint_count; jk++) {
         const sx_link_joint &j = L->joints[jk];
         const JointMap &jm = m.joint[static_cast<size_t>(jk)];
+        const PassThrough *ps = pass_of(j.body[0]) ? pass_of(j.body[0]) : pass_of(j.body[1]);
+        if (ps != nullptr) { // M's balance: the line's force f_c on X, the drive D at X's point
+            const Vec3 fc = constraint_on(ps->line, s, m.mb(ps->x))[1];
+            const sx_link_drive &d = L->drive;
+            const Vec3 dv = d.site == SX_DRIVE_SITE_POINT && L->points[d.point].body == ps->body
+                                ? Vec3(drive * d.direction[0], drive * d.direction[1], 0)
+                                : Vec3(0);
+            double *o = sx_linkage_result_reaction(r, k, jk);
+            if (jk == ps->joint_r) { // on X by M: f_c + D; on M by X: minus it
+                const Vec3 f = (j.body[0] == ps->x ? 1.0 : -1.0) * (fc + dv);
+                o[SX_LJ_FX] = f[0], o[SX_LJ_FY] = f[1], o[SX_LJ_MZ] = 0.0;
+            } else { // on M by Y: f_c, about X's point no moment; on Y by M: minus it
+                const Vec3 f = (j.body[0] == ps->body ? 1.0 : -1.0) * fc;
+                const Vec3 xq = m.point_at(s, ps->x_point);
+                Vec3 p0;
+                if (j.body[0] == ps->body)
+                    pass_point(m, s, *ps, local3(m.point(j.point[0]).local), &p0, nullptr, nullptr,
+                               body_phi(m, s, ps->y) + ps->sign * ps->held);
+                else
+                    p0 = m.point_at(s, j.point[0]);
+                o[SX_LJ_FX] = f[0], o[SX_LJ_FY] = f[1], o[SX_LJ_MZ] = ((xq - p0) % f)[2];
+            }
+            continue;
+        }
         const MobilizedBody &b0 = m.mb(j.body[0]);
         const Vec3 p0 = m.point_at(s, j.point[0]);
         Vec3 f(0), mz(0);
@@ -1001,10 +1215,6 @@ void fill_row(const Model &m, const State &s, double t, const Vector_<SpatialVec
         }
         double *o = sx_linkage_result_reaction(r, k, jk);
         o[SX_LJ_FX] = f[0], o[SX_LJ_FY] = f[1], o[SX_LJ_MZ] = mz[2];
-    }
-    double drive = 0.0;
-    if (L->drive.site != SX_DRIVE_SITE_NONE) {
-        drive = m.motion ? -m.input.getMultipliersAsVector(s)[0] : m.loads->applied_drive(t);
     }
     r->drive[k] = drive;
     r->input_force[k] = NAN; // not computed by this engine (the generalized force on s)

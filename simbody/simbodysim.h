@@ -58,10 +58,10 @@ typedef struct sx_simbody_options {
 } sx_simbody_options;
 
 #define SX_SIMBODY_DEFAULT_ACCURACY 1e-10
-/* The default of a linkage run (scissor-xval simbody LINKAGE, and a case with units of
- * their own): at 1e-10 RK-Merson's global error on the slider-crank's input is 4e-9 rad
- * and the tapered boom's reactions 2.1e-8 of the peak, beyond the targets (1e-9, 1e-8);
- * at 1e-11: 4.2e-10 and 3.7e-9 (README, "Any linkage"). */
+/* The default of a linkage file's run (scissor-xval simbody LINKAGE): at 1e-10
+ * RK-Merson's global error on the slider-crank's input is 4e-9 rad, beyond the 1e-9
+ * target; at 1e-11 4.2e-10 (README, "Any linkage"). Cases, units of their own included,
+ * keep SX_SIMBODY_DEFAULT_ACCURACY (their targets hold there). */
 #define SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY 1e-11
 /* Below this the error control asks for less than the states' round-off and the steps
  * shrink without end (1e-300 crawled at t = 1.4e-6 s after a minute; 1e-14 runs: paper
@@ -130,6 +130,10 @@ sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
  *   and rate for the assembly (Simbody's Assembler from the pose guesses) and the initial
  *   speeds, disabled for the run; in motion mode it prescribes the input's profile with its
  *   force at the drive's site, so its multiplier is the drive's magnitude (inverse dynamics).
+ * - a pass-through body (massless and inertia-less, between a revolute joint R to X and a
+ *   prismatic joint with keep_angle G to Y, with no load but the drive at R's point: the
+ *   scissor chain's K0) is no Simbody body: X's point is held on G's line carried into Y's
+ *   frame (one PointInPlane), M's pose and R's and G's reactions follow from its balance.
  * A linkage it cannot build is refused with one line (SX_ERR_INPUT): a body not joined to
  * the ground, a massless body without a massive one outboard in the tree, mobilities minus
  * closure equations other than 1, a motion drive without a site, an initial configuration
