@@ -3,15 +3,19 @@
  * the shipped pendulum, four-bar and slider-crank and on the tapered boom and the scissor
  * arch (units of their own, through sx_linkage_from_case): the input within 1e-9 (rad or m)
  * and every reaction (fx, fy; mz over the peak force times the linkage's length) within
- * 1e-8 of the peak force at Simbody's default accuracy, row by row on the same grid, the
+ * 1e-8 of the peak force at the command's defaults (1e-11 for a linkage file, 1e-10 for a
+ * case), row by row on the same grid, the
  * stop time within 1e-9 s. A body's inertia off by 1e-3 in the engine's model breaks the
  * reaction bound (the test can fail); a prescribed motion's drive and reactions; the
  * refusals (one line each).
+ * SX_VALGRIND_SKIP: whole runs, about 3e4 Simbody steps (checked clean under ASan + UBSan).
  *
  *   test_simbody_linkage            the checks (a few seconds)
  *   test_simbody_linkage --table [A...]  the measured table of simbody/README.md (no
  *                                   checks): every mechanism at each accuracy A (default:
- *                                   the default and 1e-12), CPU s */
+ *                                   1e-10, the linkage default 1e-11 and 1e-12), CPU s;
+ *                                   also the paper case's linkage and the two synthetic
+ *                                   linkages */
 #include "linkage.h"
 #include "linkage_result.h"
 #include "linkage_scissor.h"
@@ -318,7 +322,9 @@ int main(int argc, char **argv)
         if (i == 2)
             L->t_end = 0.4;
         sx_linkage_result *ref = solve_ref(L);
-        const errors e = compare(L, ref, SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY);
+        /* the defaults the command uses: a linkage file's, a case's */
+        const errors e = compare(L, ref, i < 3 ? SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY
+                                               : SX_SIMBODY_DEFAULT_ACCURACY);
         sx_test_true(e.rows == e.rows_ref, "%s: rows %zu vs the solver's %zu", name, e.rows,
                      e.rows_ref);
         sx_test_abs(e.input, 0.0, 1e-9, "%s: max input error", name);
