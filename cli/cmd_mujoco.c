@@ -1,10 +1,12 @@
 /* cmd_mujoco.c -- scissor-xval mujoco: solve a case with the MuJoCo model. */
 #include "commands.h"
+#include "linkage_scissor.h"
 #include "mechanism.h"
 #include "mujocosim.h"
 
 #include <cjson/cJSON.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -15,16 +17,28 @@ static void show_progress(void *ctx, double t, long steps)
     fflush(stderr);
 }
 
+static void show_progress_linkage(void *ctx, double t, long steps)
+{
+    const sx_linkage *L = ctx;
+    fprintf(stderr, "\rmujoco: t = %.3f s of at most %g s, %ld steps", t, L->t_end, steps);
+    fflush(stderr);
+}
+
 static void mujoco_usage(FILE *out)
 {
-    fputs("usage: scissor-xval mujoco CASE [-o DIR] [--dt DT] [--integrator rk4|euler|implicit]\n"
+    fputs("usage: scissor-xval mujoco FILE [-o DIR] [--dt DT] [--integrator rk4|euler|implicit]\n"
           "                            [--settings tuned|defaults] [--no-write]\n"
           "                            [--no-clearance] [-q]\n\n"
-          "Simulate the case with MuJoCo (a kinematic tree of the poles, the loops closed by\n"
-          "connect equality constraints; mujoco/README.md) and write trajectory.csv,\n"
-          "hinges.csv, forces.csv and summary.json into DIR (default out/mujoco).\n"
-          "Units of their own ([unit.T] values that differ) are refused (exit 2) until the\n"
-          "engines are built from linkages: `scissor-xval linkage CASE` runs them.\n\n"
+          "Simulate a scissor case file (docs/model.md) or a linkage file (docs/linkage.md)\n"
+          "with MuJoCo: a kinematic tree of the bodies, the loops closed by connect equality\n"
+          "constraints (mujoco/README.md). A case file (one with [mechanism]) of equal units\n"
+          "writes trajectory.csv, hinges.csv, forces.csv and summary.json into DIR (default\n"
+          "out/mujoco). A linkage file writes bodies.csv, points.csv, reactions.csv (every\n"
+          "joint: fx, fy, mz on its first member by its second, at its first point),\n"
+          "input.csv (t, s, s_rate, s_accel, drive, input_force = NaN: not derived by this\n"
+          "engine, energy) and summary.json. A case with units of their own ([unit.T]) is\n"
+          "run as its linkage and writes both sets (no clearance block: clearance places\n"
+          "equal units only).\n\n"
           "options:\n"
           "  -o, --output DIR   output directory (default out/mujoco)\n"
           "                     (without -o: refused when it holds an earlier run)\n"
@@ -41,7 +55,9 @@ static void mujoco_usage(FILE *out)
           "  -q, --quiet        no summary on stdout\n"
           "  -h, --help         this text\n\n"
           "DT must divide the sample interval into whole steps or be a whole multiple of it,\n"
-          "and the run may take at most 1e9 steps. [drive] mode = motion is refused.\n\n"
+          "and the run may take at most 1e9 steps. Refused (exit 2, one line): [drive] mode =\n"
+          "motion; in a linkage, a prismatic or fixed joint that must close a loop (the tree\n"
+          "takes fixed, then prismatic joints first), a body not joined to the ground.\n\n"
           "exit status: 0 ok, 1 solver or output failure, 2 bad input or usage (a case key\n"
           "the engine does not model included), 130 interrupted (SIGINT/SIGTERM; nothing\n"
           "half-written; then killed by that signal: a shell shows 130 or 143).\n",
@@ -67,6 +83,156 @@ static void mujoco_print(const char *case_path, const sx_topology *topo,
            stats->run.energy_residual, stats->run.k0_residual_max, stats->warnings);
     printf("  %ld steps, %.3g us/step%s%s\n", stats->run.steps, stats->run.us_per_step,
            no_write ? "" : "; wrote ", no_write ? "" : dir);
+}
+
+/* 1 if the file has a [mechanism] section: a scissor case file (as `linkage` tells). */
+static int is_case_file(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        return 1; /* the case reader says why it cannot be read */
+    }
+    char line[512];
+    int found = 0;
+    while (!found && fgets(line, sizeof line, f) != NULL) {
+        const char *p = line + strspn(line, " \t");
+        found = strncmp(p, "[mechanism]", 11) == 0;
+    }
+    fclose(f);
+    return found;
+}
+
+/* The scissor files of a case's linkage run (analytic's columns), before summary.json. */
+static sx_status write_case_files(const sx_case *c, const sx_linkage *L,
+                                  const sx_linkage_result *lr, const char *dir, char *err,
+                                  size_t errlen)
+{
+    sx_topology *topo = sx_topology_create(c->units);
+    sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
+    sx_status st = res != NULL ? SX_OK : SX_ERR_NOMEM;
+    if (st == SX_OK) {
+        st = sx_linkage_scissor_result(c, topo, L, lr, res, err, errlen);
+    } else {
+        snprintf(err, errlen, "%s: out of memory", dir);
+    }
+    if (st == SX_OK) {
+        st = sx_result_write(res, topo, dir, err, errlen);
+    }
+    sx_result_destroy(res);
+    sx_topology_destroy(topo);
+    return st;
+}
+
+static sx_status write_linkage_run(const sx_cli_common *co, const sx_case *c, const sx_linkage *L,
+                                   const sx_mujoco_options *opt, const sx_mujoco_stats *stats,
+                                   const sx_linkage_result *res, char *err, size_t errlen)
+{
+    const char *dir = co->output;
+    sx_status st = sx_mkdir_p(dir, err, errlen);
+    if (st == SX_OK) {
+        st = sx_linkage_result_write_csv(L, res, dir, err, errlen);
+    }
+    if (st == SX_OK && c != NULL) {
+        st = write_case_files(c, L, res, dir, err, errlen);
+    }
+    if (st != SX_OK) {
+        return st;
+    }
+    cJSON *summary =
+        sx_mujoco_linkage_summary_json("scissor-xval " SX_VERSION, L, opt, stats, res);
+    if (summary == NULL) {
+        snprintf(err, errlen, "summary.json: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    if (c != NULL) {
+        sx_summary_case(summary, c);
+    }
+    st = sx_cli_write_summary(summary, dir, err, errlen);
+    cJSON_Delete(summary);
+    return st;
+}
+
+static void linkage_print(const char *path, const sx_linkage *L, const sx_mujoco_options *opt,
+                          const sx_mujoco_stats *stats, int no_write, const char *dir)
+{
+    char line[256];
+    sx_mujoco_settings_line(opt, line, sizeof line);
+    printf("mujoco %s: %s, %s\n", path, stats->version, line);
+    printf("  linkage %s: %d moving bod%s, %d joint%s\n", L->name[0] ? L->name : path,
+           L->body_count - 1, L->body_count == 2 ? "y" : "ies", L->joint_count,
+           L->joint_count == 1 ? "" : "s");
+    printf("  stop: %s at t = %.9g s, input = %.9g, rate = %.9g\n",
+           sx_stop_reason_name(stats->run.stop_reason), stats->run.t_stop, stats->run.theta_stop,
+           stats->run.omega_stop);
+    if (L->joint_count > 0) {
+        printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats->run.peak_force,
+               L->joints[stats->run.peak_force_joint].name, stats->run.peak_force_t);
+    }
+    printf("  checks: constraint violation %.3g m%s%s%s, energy residual %.3g, MuJoCo warnings "
+           "%ld\n",
+           stats->run.max_separation, stats->run.max_separation_joint >= 0 ? " (" : "",
+           stats->run.max_separation_joint >= 0 ? L->joints[stats->run.max_separation_joint].name
+                                                : "",
+           stats->run.max_separation_joint >= 0 ? ")" : "", stats->run.energy_residual,
+           stats->warnings);
+    printf("  %ld steps, %.3g us/step%s%s\n", stats->run.steps, stats->run.us_per_step,
+           no_write ? "" : "; wrote ", no_write ? "" : dir);
+}
+
+/* A linkage file (c NULL) or a case with units of their own (c, its linkage) through
+ * sx_mujoco_linkage_run. */
+static int run_linkage(const sx_cli_common *co, sx_mujoco_options *opt, const char *path,
+                       const sx_case *c)
+{
+    char err[SX_ERRLEN];
+    sx_linkage *L = NULL;
+    sx_status st = c == NULL ? sx_linkage_read(path, &L, err, sizeof err)
+                             : sx_linkage_from_case(c, &L, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return c == NULL ? 2 : sx_status_exit_code(st);
+    }
+    int rc = 0;
+    if (!co->no_write && (rc = sx_cli_output_check(co, co->output)) != 0) {
+        sx_linkage_destroy(L);
+        return rc;
+    }
+    const int tty = isatty(STDERR_FILENO);
+    if (tty) {
+        opt->progress = show_progress_linkage;
+        opt->progress_ctx = L;
+    }
+    sx_mujoco_stats stats;
+    sx_linkage_result *res = NULL;
+    sx_interrupt_install();
+    st = sx_mujoco_linkage_run(L, opt, &res, &stats, err, sizeof err);
+    if (tty && stats.run.steps >= 1024) {
+        fputs("\r\033[K", stderr);
+    }
+    if (st != SX_OK) {
+        if (strstr(err, path) != NULL) {
+            fprintf(stderr, "%s\n", err);
+        } else {
+            fprintf(stderr, "%s: %s\n", path, err);
+        }
+        rc = sx_status_exit_code(st);
+    }
+    if (rc == 0 && !co->no_write) {
+        st = write_linkage_run(co, c, L, opt, &stats, res, err, sizeof err);
+        if (st != SX_OK) {
+            sx_cli_error("%s", err);
+            rc = sx_status_exit_code(st);
+        }
+    }
+    if (rc == 0 && !co->quiet) {
+        linkage_print(path, L, opt, &stats, co->no_write, co->output);
+    }
+    if (rc == 0 && stats.warnings > 0) {
+        sx_cli_error("warning: mujoco %s: MuJoCo raised %ld warnings", path, stats.warnings);
+    }
+    sx_linkage_result_destroy(res);
+    sx_linkage_destroy(L);
+    return rc;
 }
 
 int sx_cmd_mujoco(int argc, char **argv)
@@ -113,12 +279,24 @@ int sx_cmd_mujoco(int argc, char **argv)
         return 2;
     }
     char err[SX_ERRLEN];
+    if (!is_case_file(case_path)) {
+        return run_linkage(&co, &opt, case_path, NULL);
+    }
     sx_case c;
     int rc = sx_cli_read_case(case_path, &c);
-    if (rc == 0) {
-        rc = sx_cli_require_equal_units(&c, "mujoco");
-    }
     if (rc != 0) {
+        return rc;
+    }
+    if (!sx_case_units_equal(&c, NULL, NULL)) { /* units of their own: the case's linkage */
+        if (c.drive_mode == SX_DRIVE_MOTION) {
+            sx_cli_error("%s: mujoco: [drive] mode = motion is not supported by this engine",
+                         case_path);
+            return 2;
+        }
+        rc = run_linkage(&co, &opt, case_path, &c);
+        if (rc == 0) {
+            sx_cli_case_warnings("mujoco", case_path, &c);
+        }
         return rc;
     }
     if (sx_mujoco_check_case(&c, err, sizeof err) != SX_OK ||

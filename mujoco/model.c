@@ -173,7 +173,7 @@ long sx_mujoco_warning_count(void)
  * a no-op until a world is active); the previous ones back after the last (not
  * thread-safe: worlds are created and destroyed on one thread, as MuJoCo's globals
  * require). */
-static void install_handlers(void)
+void sx_mujoco_hooks_acquire(void)
 {
     if (live_worlds++ == 0) {
         saved_user_error = mju_user_error;
@@ -185,7 +185,7 @@ static void install_handlers(void)
     }
 }
 
-static void restore_handlers(void)
+void sx_mujoco_hooks_release(void)
 {
     if (live_worlds > 0 && --live_worlds == 0) {
         mju_user_error = saved_user_error;
@@ -199,12 +199,27 @@ static void restore_handlers(void)
 /* ------------------------------------------------------------ the passive callback */
 
 static _Thread_local const sx_mujoco_world *active;
+/* A linkage world's loads (linkage_model.c): its function and context, for its model. */
+static _Thread_local sx_mujoco_passive_fn hook_fn;
+static _Thread_local void *hook_ctx;
+static _Thread_local const mjModel *hook_model;
+
+void sx_mujoco_passive_hook(sx_mujoco_passive_fn fn, void *ctx, const mjModel *m)
+{
+    hook_fn = fn;
+    hook_ctx = ctx;
+    hook_model = m;
+}
 
 /* F(t) on K0's slide DOF and the tip loads at i_N2, j_N2, at every evaluation (every RK4
  * stage sees its own time and positions); the weight of the 1e-9 kg K0 cancelled. */
 static void passive_loads(const mjModel *m, mjData *d)
 {
     const sx_mujoco_world *w = active;
+    if (hook_fn != NULL && hook_model == m) {
+        hook_fn(hook_ctx, m, d);
+        return;
+    }
     if (w == NULL || w->m != m) {
         return;
     }
@@ -231,26 +246,32 @@ void sx_mujoco_world_activate(const sx_mujoco_world *w)
 sx_status sx_mujoco_guarded(sx_mujoco_world *w, int what, sx_mujoco_integrator integ, char *err,
                             size_t errlen)
 {
+    return sx_mujoco_guarded_call(w->m, w->d, what, integ, err, errlen);
+}
+
+sx_status sx_mujoco_guarded_call(const mjModel *m, mjData *d, int what, sx_mujoco_integrator integ,
+                                 char *err, size_t errlen)
+{
     sx_guard guard;
     if (setjmp(guard.target) == 0) {
         sx_guard_arm(&guard);
         if (what == 0) {
-            mj_forward(w->m, w->d);
+            mj_forward(m, d);
         } else if (integ == SX_MUJOCO_RK4) {
-            mj_RungeKutta(w->m, w->d, 4);
+            mj_RungeKutta(m, d, 4);
         } else if (integ == SX_MUJOCO_EULER) {
-            mj_Euler(w->m, w->d);
+            mj_Euler(m, d);
         } else {
             /* the public path to MuJoCo's implicit integrator: mj_step2 with the model's
              * integrator implicit (the MJCF sets it); after our mj_forward it redoes the
              * acceleration and constraint stages from the same state (same numbers) */
-            if (w->m->opt.integrator != mjINT_IMPLICIT) {
+            if (m->opt.integrator != mjINT_IMPLICIT) {
                 sx_guard_leave();
                 snprintf(err, errlen, "mujoco: internal error: the model's integrator is not "
                          "implicit");
                 return SX_ERR_SOLVER;
             }
-            mj_step2(w->m, w->d);
+            mj_step2(m, d);
         }
         sx_guard_leave();
         return SX_OK;
@@ -285,7 +306,7 @@ static mjModel *guarded_load(const mjVFS *vfs, char *msg, int msglen)
 }
 
 /* mj_makeData with MuJoCo's errors caught (out of memory raises one). */
-static mjData *guarded_make_data(const mjModel *m, char *err, size_t errlen)
+mjData *sx_mujoco_make_data(const mjModel *m, char *err, size_t errlen)
 {
     sx_guard guard;
     if (setjmp(guard.target) == 0) {
@@ -298,7 +319,7 @@ static mjData *guarded_make_data(const mjModel *m, char *err, size_t errlen)
     return NULL;
 }
 
-static mjModel *load_text(const char *text, char *err, size_t errlen)
+mjModel *sx_mujoco_load_text(const char *text, char *err, size_t errlen)
 {
     mjVFS *vfs = malloc(sizeof *vfs); /* ~2 MB of name table: never on the stack */
     if (vfs == NULL) {
@@ -433,19 +454,19 @@ sx_status sx_mujoco_world_create(const sx_case *c, const sx_topology *topo,
         snprintf(err, errlen, "mujoco: out of memory");
         return SX_ERR_NOMEM;
     }
-    install_handlers(); /* restored by sx_mujoco_world_destroy */
+    sx_mujoco_hooks_acquire(); /* restored by sx_mujoco_world_destroy */
     w->handlers = 1;
     w->c = c;
     w->topo = topo;
     w->theta_ref = c->theta0;
-    w->m = load_text(text, err, errlen);
+    w->m = sx_mujoco_load_text(text, err, errlen);
     free(text);
     if (w->m == NULL) {
         sx_mujoco_world_destroy(w);
         return SX_ERR_SOLVER;
     }
     mjModel *m = w->m;
-    w->d = guarded_make_data(m, err, errlen);
+    w->d = sx_mujoco_make_data(m, err, errlen);
     w->pole_body = calloc((size_t)topo->pole_count, sizeof *w->pole_body);
     w->pole_dof = calloc((size_t)topo->pole_count, sizeof *w->pole_dof);
     w->point_site = calloc((size_t)topo->point_count, sizeof *w->point_site);
@@ -496,7 +517,7 @@ void sx_mujoco_world_destroy(sx_mujoco_world *w)
     free(w->eq_body1);
     free(w->eq_body2);
     if (w->handlers) {
-        restore_handlers();
+        sx_mujoco_hooks_release();
     }
     free(w);
 }

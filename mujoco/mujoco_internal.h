@@ -45,4 +45,26 @@ sx_status sx_mujoco_guarded(sx_mujoco_world *w, int what, sx_mujoco_integrator i
 /* MuJoCo warnings (mju_user_warning) received in this thread, and the last one. */
 long sx_mujoco_warning_count(void);
 
+/* ---------------------------------------------------------------- shared by both builds
+ * (the scissor chain's model.c, any linkage's linkage_model.c) */
+
+/* MuJoCo's process-global hooks (error, warning, passive callback) ours while any world
+ * lives: acquire at a world's creation, release at its destruction. */
+void sx_mujoco_hooks_acquire(void);
+void sx_mujoco_hooks_release(void);
+
+/* The passive callback's loads of a linkage world: fn(ctx, m, d) for model m, in this
+ * thread (fn NULL: none). */
+typedef void (*sx_mujoco_passive_fn)(void *ctx, const mjModel *m, mjData *d);
+void sx_mujoco_passive_hook(sx_mujoco_passive_fn fn, void *ctx, const mjModel *m);
+
+/* MJCF text loaded from a virtual file, mj_makeData; MuJoCo's errors caught (NULL and
+ * the message in err). */
+mjModel *sx_mujoco_load_text(const char *text, char *err, size_t errlen);
+mjData *sx_mujoco_make_data(const mjModel *m, char *err, size_t errlen);
+
+/* sx_mujoco_guarded for any model and data. */
+sx_status sx_mujoco_guarded_call(const mjModel *m, mjData *d, int what, sx_mujoco_integrator integ,
+                                 char *err, size_t errlen);
+
 #endif

@@ -38,6 +38,8 @@
 #ifndef SX_MUJOCOSIM_H
 #define SX_MUJOCOSIM_H
 
+#include "linkage.h"
+#include "linkage_result.h"
 #include "mechanism.h"
 
 typedef enum sx_mujoco_integrator {
@@ -147,5 +149,36 @@ struct cJSON;
 struct cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c,
                                      const sx_topology *topo, const sx_mujoco_options *opt,
                                      const sx_mujoco_stats *s, const sx_result *r);
+
+/* ---------------------------------------------------------------- any planar linkage */
+
+/* Simulate linkage L (mechanism/linkage.h) with MuJoCo from t = 0 to its stop (the
+ * input's stop, located as the scissor run's theta_stop, or t_end) and return the samples
+ * in *out (sx_linkage_result_destroy it): one row per sample time of the linkage's grid
+ * before the stop, plus the exact stop row. The model (mujoco/README.md, "Any linkage"): the
+ * spanning tree of the joint graph from the ground (fixed, then prismatic, then revolute
+ * joints, each kind in file order) as MuJoCo bodies with hinge and slide joints, the other
+ * revolute joints as connect equalities tuned as the scissor chain's; assembled at the
+ * input's value by Newton in the tree's coordinates (the file's poses are guesses), the
+ * velocities from the input's rate; every load through the passive callback. Reactions:
+ * the connects' efc_force, the tree joints' by Newton-Euler from the leaves back to the
+ * ground. input_force is NaN (not derived by this engine). stats: steps, stop, the
+ * largest connect violation (max_separation_joint: the linkage joint, -1 without loops),
+ * the energy residual of the input.csv column, peaks; k0_residual_max NaN.
+ * Refused with one line (SX_ERR_INPUT): [drive] mode = motion, a prismatic or fixed
+ * joint that must close a loop, a body not joined to the ground, a tree whose coordinates
+ * less the closures are not one degree of freedom, an initial configuration that cannot
+ * be assembled; sx_linkage_check's messages; the step rule (sx_mujoco_dt_check). */
+sx_status sx_mujoco_linkage_run(const sx_linkage *L, const sx_mujoco_options *opt,
+                                sx_linkage_result **out, sx_mujoco_stats *stats, char *err,
+                                size_t errlen);
+
+/* summary.json of a linkage run: tool, model, engine, the linkage's part
+ * (sx_linkage_summary_add_result), settings, stop (with s, s_rate, s_accel), steps,
+ * checks, wall_time_s, warnings. NULL on allocation failure. */
+struct cJSON *sx_mujoco_linkage_summary_json(const char *tool, const sx_linkage *L,
+                                             const sx_mujoco_options *opt,
+                                             const sx_mujoco_stats *s,
+                                             const sx_linkage_result *r);
 
 #endif /* SX_MUJOCOSIM_H */

@@ -92,3 +92,61 @@ cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topol
     }
     return o;
 }
+
+cJSON *sx_mujoco_linkage_summary_json(const char *tool, const sx_linkage *L,
+                                      const sx_mujoco_options *opt, const sx_mujoco_stats *s,
+                                      const sx_linkage_result *r)
+{
+    cJSON *o = sx_summary_create(tool, "mujoco");
+    if (o == NULL) {
+        return NULL;
+    }
+    cJSON_AddStringToObject(o, "engine", s->version);
+    sx_linkage_summary_add_result(o, L, r);
+    cJSON *set = cJSON_AddObjectToObject(o, "settings");
+    cJSON_AddStringToObject(set, "settings", sx_mujoco_settings_name(opt->settings));
+    cJSON_AddStringToObject(set, "integrator", sx_mujoco_integrator_name(opt->integrator));
+    cJSON_AddNumberToObject(set, "dt", opt->dt);
+    cJSON_AddNumberToObject(set, "sample_interval", L->sample_interval);
+    cJSON_AddNumberToObject(set, "t_end", L->t_end);
+    char line[256];
+    sx_mujoco_settings_line(opt, line, sizeof line);
+    cJSON_AddStringToObject(set, "line", line);
+    cJSON_AddStringToObject(set, "model", "kinematic tree of the bodies (spanning tree of the "
+                                          "joint graph), connect equalities closing the loops");
+    const size_t last = r->rows - 1;
+    cJSON *stop = sx_summary_stop(o, s->run.stop_reason, s->run.t_stop, r->input[3 * last],
+                                  r->input[3 * last + 1], r->input[3 * last + 2], r->rows);
+    cJSON_AddNumberToObject(stop, "s", r->input[3 * last]);
+    cJSON_AddNumberToObject(stop, "s_rate", r->input[3 * last + 1]);
+    cJSON_AddNumberToObject(stop, "s_accel", r->input[3 * last + 2]);
+    cJSON *steps = cJSON_AddObjectToObject(o, "steps");
+    cJSON_AddNumberToObject(steps, "taken", (double)s->run.steps);
+    cJSON_AddNumberToObject(steps, "stop_steps", (double)s->stop_steps);
+    cJSON_AddNumberToObject(steps, "rows", (double)r->rows);
+    cJSON_AddNumberToObject(steps, "us_per_step", s->run.us_per_step);
+    cJSON_AddNumberToObject(steps, "max_solver_iterations", s->max_solver_iterations);
+    cJSON *h = cJSON_AddObjectToObject(o, "checks");
+    if (isfinite(s->run.energy_residual)) {
+        cJSON_AddNumberToObject(h, "energy_residual", s->run.energy_residual);
+    } else {
+        cJSON_AddNullToObject(h, "energy_residual");
+    }
+    cJSON_AddNumberToObject(h, "max_constraint_violation", s->run.max_separation);
+    if (s->run.max_separation_joint >= 0) {
+        cJSON_AddStringToObject(h, "max_constraint_violation_joint",
+                                L->joints[s->run.max_separation_joint].name);
+        cJSON_AddNumberToObject(h, "max_constraint_violation_t", s->run.max_separation_t);
+    }
+    cJSON_AddNumberToObject(h, "mujoco_warnings", (double)s->warnings);
+    cJSON_AddStringToObject(h, "input_force", "not derived by this engine (NaN in input.csv)");
+    cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
+    cJSON_AddNumberToObject(timing, "solve", s->run.wall_seconds);
+    cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");
+    if (s->warnings > 0) {
+        char text[64];
+        snprintf(text, sizeof text, "MuJoCo raised %ld warnings", s->warnings);
+        cJSON_AddItemToArray(warnings, cJSON_CreateString(text));
+    }
+    return o;
+}

@@ -1,0 +1,637 @@
+/* linkage_run.c -- a MuJoCo run of any planar linkage: at every step instant t_n = n dt,
+ * mj_forward and mj_rnePostConstraint at the state, the step row (every body's centre
+ * of mass, every point, the input, every joint's reaction), then the integrator; the
+ * sample rows by linear interpolation between step rows, the stop row a state of its own
+ * (one step from the state before the crossing, refined as the scissor run does). */
+#include "mujoco_linkage.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A step row: these values, then bodies [bodies][SX_LB_FIELDS], points
+ * [points][SX_HINGE_FIELDS], reactions [joints][SX_LJ_FIELDS]. */
+enum {
+    R_T, R_S, R_RATE, R_ACCEL, R_DRIVE, R_QIN, R_ENERGY,
+    R_PDRIVE, R_PDAMP, /* the drive's power (table mode), the dampers' dissipation */
+    R_WDRIVE, R_DLOSS, /* their integrals since t = 0 (trapezoid over the steps) */
+    R_FIXED
+};
+
+typedef struct lrun {
+    lm_world *w;
+    const sx_linkage *L;
+    size_t row_len, off_point, off_react;
+    double *f_parent; /* [bodies][3] force and moment about the origin on each body by its parent */
+    double energy0, kinetic_max, work_max, potential0;
+    double *save_qpos, *save_qvel, *save_act, *save_warm, save_time;
+    sx_mujoco_stats *stats;
+    sx_linkage_result *out;
+    long next_sample;
+} lrun;
+
+static double *row_body(const lrun *r, double *row, int b)
+{
+    (void)r;
+    return row + R_FIXED + (size_t)b * SX_LB_FIELDS;
+}
+static double *row_point(const lrun *r, double *row, int p)
+{
+    return row + r->off_point + (size_t)p * SX_HINGE_FIELDS;
+}
+static double *row_react(const lrun *r, double *row, int j)
+{
+    return row + r->off_react + (size_t)j * SX_LJ_FIELDS;
+}
+
+/* A prismatic joint's slide s = e . (x0 - x1), e = R(phi1) axis, and its rates, from the
+ * row's points and bodies. */
+static void joint_slide(const lrun *r, double *row, const sx_link_joint *J, double out[3])
+{
+    const double *b1 = row_body(r, row, J->body[1]);
+    const double *p0 = row_point(r, row, J->point[0]), *p1 = row_point(r, row, J->point[1]);
+    const double phi = b1[SX_LB_PHI], om = b1[SX_LB_OMEGA], al = b1[SX_LB_ALPHA];
+    const double e[2] = {cos(phi) * J->axis[0] - sin(phi) * J->axis[1],
+                         sin(phi) * J->axis[0] + cos(phi) * J->axis[1]};
+    const double ke[2] = {-e[1], e[0]};
+    double d[3][2];
+    for (int c = 0; c < 2; c++) {
+        d[0][c] = p0[SX_HX + c] - p1[SX_HX + c];
+        d[1][c] = p0[SX_HVX + c] - p1[SX_HVX + c];
+        d[2][c] = p0[SX_HAX + c] - p1[SX_HAX + c];
+    }
+#define DOT(a, b) ((a)[0] * (b)[0] + (a)[1] * (b)[1])
+    out[0] = DOT(e, d[0]);
+    out[1] = DOT(e, d[1]) + om * DOT(ke, d[0]);
+    out[2] = DOT(e, d[2]) + 2.0 * om * DOT(ke, d[1]) + al * DOT(ke, d[0]) - om * om * DOT(e, d[0]);
+#undef DOT
+}
+
+/* The coordinate (value, rate, acceleration) of a joint: a revolute's angle, a
+ * prismatic's slide. */
+static void joint_coordinate(const lrun *r, double *row, int j, double out[3])
+{
+    const sx_link_joint *J = &r->L->joints[j];
+    if (J->type == SX_LINK_PRISMATIC) {
+        joint_slide(r, row, J, out);
+        return;
+    }
+    const double *b0 = row_body(r, row, J->body[0]), *b1 = row_body(r, row, J->body[1]);
+    out[0] = b0[SX_LB_PHI] - b1[SX_LB_PHI];
+    out[1] = b0[SX_LB_OMEGA] - b1[SX_LB_OMEGA];
+    out[2] = b0[SX_LB_ALPHA] - b1[SX_LB_ALPHA];
+}
+
+/* Bodies and points: positions from MuJoCo's sites, angles unwrapped from ref's,
+ * velocities and accelerations (MuJoCo's cacc is a - g: g added back). */
+static void read_kinematics(lrun *r, const double *ref, double *row)
+{
+    const lm_world *w = r->w;
+    const sx_linkage *L = r->L;
+    const mjData *d = w->d;
+    const double *g = L->gravity;
+    double res[6];
+    for (int b = 1; b < L->body_count; b++) {
+        double *o = row_body(r, row, b);
+        const int s = w->com_site[b];
+        o[SX_LB_X] = d->site_xpos[3 * s];
+        o[SX_LB_Y] = d->site_xpos[3 * s + 1];
+        o[SX_LB_PHI] = lm_body_phi(w, d, b, ref[R_FIXED + (size_t)b * SX_LB_FIELDS + SX_LB_PHI]);
+        mj_objectVelocity(w->m, d, mjOBJ_SITE, s, res, 0);
+        o[SX_LB_VX] = res[3];
+        o[SX_LB_VY] = res[4];
+        o[SX_LB_OMEGA] = res[2];
+        mj_objectAcceleration(w->m, d, mjOBJ_SITE, s, res, 0);
+        o[SX_LB_AX] = res[3] + g[0];
+        o[SX_LB_AY] = res[4] + g[1];
+        o[SX_LB_ALPHA] = res[2];
+    }
+    for (int p = 0; p < L->point_count; p++) {
+        double *o = row_point(r, row, p);
+        const int s = w->point_site[p];
+        o[SX_HX] = d->site_xpos[3 * s];
+        o[SX_HY] = d->site_xpos[3 * s + 1];
+        if (L->points[p].body == SX_LINK_GROUND) {
+            o[SX_HVX] = o[SX_HVY] = o[SX_HAX] = o[SX_HAY] = 0.0;
+            continue;
+        }
+        mj_objectVelocity(w->m, d, mjOBJ_SITE, s, res, 0);
+        o[SX_HVX] = res[3];
+        o[SX_HVY] = res[4];
+        mj_objectAcceleration(w->m, d, mjOBJ_SITE, s, res, 0);
+        o[SX_HAX] = res[3] + g[0];
+        o[SX_HAY] = res[4] + g[1];
+    }
+    const sx_link_input *in = &L->input;
+    double q[3];
+    if (in->kind == SX_INPUT_BODY_ANGLE) {
+        const double *o = row_body(r, row, in->index);
+        q[0] = o[SX_LB_PHI], q[1] = o[SX_LB_OMEGA], q[2] = o[SX_LB_ALPHA];
+    } else {
+        joint_coordinate(r, row, in->index, q);
+    }
+    row[R_S] = q[0];
+    row[R_RATE] = q[1];
+    row[R_ACCEL] = q[2];
+}
+
+/* Every joint's reaction (on its first member by its second, at its first point): the
+ * connects' efc_force (ON body1 BY body2, world frame), the tree joints by Newton-Euler
+ * from the leaves back to the ground with the model's masses, the loads of lm_loads and
+ * MuJoCo's gravity. Also the connects' violation into the stats. */
+static void read_reactions(lrun *r, double *row)
+{
+    lm_world *w = r->w;
+    const sx_linkage *L = r->L;
+    const mjModel *m = w->m;
+    const mjData *d = w->d;
+    const int nb = L->body_count;
+    double damp;
+    lm_loads(w, d, d->time, &damp);
+    double *F = r->f_parent;
+    /* start from inertia - gravity - loads */
+    for (int b = 1; b < nb; b++) {
+        const double *o = row_body(r, row, b);
+        const double mass = w->mass[b];
+        const double fx = mass * (o[SX_LB_AX] - L->gravity[0]);
+        const double fy = mass * (o[SX_LB_AY] - L->gravity[1]);
+        const double ma[2] = {mass * o[SX_LB_AX], mass * o[SX_LB_AY]};
+        double *f = F + 3 * b;
+        f[0] = fx - w->wrench[3 * b];
+        f[1] = fy - w->wrench[3 * b + 1];
+        /* moment about the origin: r x m a + I alpha - r x m g - loads' */
+        f[2] = o[SX_LB_X] * ma[1] - o[SX_LB_Y] * ma[0] + w->inertia[b] * o[SX_LB_ALPHA] -
+               (o[SX_LB_X] * mass * L->gravity[1] - o[SX_LB_Y] * mass * L->gravity[0]) -
+               w->wrench[3 * b + 2];
+    }
+    for (int i = 0; i < d->nefc; i++) {
+        if (d->efc_type[i] != mjCNSTR_EQUALITY ||
+            (i > 0 && d->efc_type[i - 1] == mjCNSTR_EQUALITY && d->efc_id[i - 1] == d->efc_id[i])) {
+            continue; /* not the first row of a connect */
+        }
+        const int e = d->efc_id[i], j = w->eq_joint[e];
+        const sx_link_joint *J = &L->joints[j];
+        const double f[2] = {d->efc_force[i], d->efc_force[i + 1]};
+        const int k1 = w->eq_flip[e]; /* MJCF body1 is the joint's member k1 */
+        const int b1 = J->body[k1], b2 = J->body[1 - k1];
+        const double *x1 = d->site_xpos + 3 * w->point_site[J->point[k1]];
+        const double *x2 = d->site_xpos + 3 * w->point_site[J->point[1 - k1]];
+        F[3 * b1] -= f[0];
+        F[3 * b1 + 1] -= f[1];
+        F[3 * b1 + 2] -= x1[0] * f[1] - x1[1] * f[0];
+        if (b2 != SX_LINK_GROUND) {
+            F[3 * b2] += f[0];
+            F[3 * b2 + 1] += f[1];
+            F[3 * b2 + 2] += x2[0] * f[1] - x2[1] * f[0];
+        }
+        double *o = row_react(r, row, j);
+        o[SX_LJ_FX] = k1 ? -f[0] : f[0];
+        o[SX_LJ_FY] = k1 ? -f[1] : f[1];
+        o[SX_LJ_MZ] = 0.0;
+        const double viol = sqrt(d->efc_pos[i] * d->efc_pos[i] + d->efc_pos[i + 1] * d->efc_pos[i + 1] +
+                                 d->efc_pos[i + 2] * d->efc_pos[i + 2]);
+        if (viol > r->stats->run.max_separation) {
+            r->stats->run.max_separation = viol;
+            r->stats->run.max_separation_joint = j;
+            r->stats->run.max_separation_t = row[R_T];
+        }
+    }
+    (void)m;
+    /* from the leaves back: f_parent[b] = inertia - external + sum of the children's */
+    for (int i = nb - 2; i >= 0; i--) {
+        const int b = w->order[i], p = w->parent[b];
+        if (p != SX_LINK_GROUND) {
+            for (int k = 0; k < 3; k++) {
+                F[3 * p + k] += F[3 * b + k];
+            }
+        }
+        const int j = w->tree_joint[b];
+        const sx_link_joint *J = &L->joints[j];
+        const double sign = J->body[0] == b ? 1.0 : -1.0; /* on the first member */
+        const double *x = row_point(r, row, J->point[0]);
+        double *o = row_react(r, row, j);
+        o[SX_LJ_FX] = sign * F[3 * b];
+        o[SX_LJ_FY] = sign * F[3 * b + 1];
+        o[SX_LJ_MZ] = J->type == SX_LINK_REVOLUTE
+                          ? 0.0 /* a hinge transmits no moment about Z */
+                          : sign * (F[3 * b + 2] - (x[SX_HX] * F[3 * b + 1] - x[SX_HY] * F[3 * b]));
+    }
+    row[R_PDAMP] = damp;
+}
+
+/* The energy balance's terms of the row (real masses): kinetic + potential (gravity,
+ * constant loads, springs, a constant drive) + dampers' loss - the table drive's work. */
+static void account_energy(lrun *r, const double *prev, double *row, double h)
+{
+    const sx_linkage *L = r->L;
+    double T = 0.0, V = 0.0;
+    for (int b = 1; b < L->body_count; b++) {
+        const double *o = row_body(r, row, b);
+        const double mass = L->bodies[b].mass;
+        T += 0.5 * mass * (o[SX_LB_VX] * o[SX_LB_VX] + o[SX_LB_VY] * o[SX_LB_VY]) +
+             0.5 * L->bodies[b].inertia * o[SX_LB_OMEGA] * o[SX_LB_OMEGA];
+        V -= mass * (L->gravity[0] * o[SX_LB_X] + L->gravity[1] * o[SX_LB_Y]);
+    }
+    for (int k = 0; k < L->load_count; k++) {
+        const sx_link_load *ld = &L->loads[k];
+        double q[3];
+        switch (ld->type) {
+        case SX_LOAD_POINT_FORCE: {
+            const double *p = row_point(r, row, ld->point[0]);
+            V -= ld->value[0] * p[SX_HX] + ld->value[1] * p[SX_HY];
+            break;
+        }
+        case SX_LOAD_BODY_TORQUE:
+            V -= ld->value[0] * row_body(r, row, ld->body)[SX_LB_PHI];
+            break;
+        case SX_LOAD_TORSION:
+            joint_coordinate(r, row, ld->joint, q);
+            V += 0.5 * ld->stiffness * (q[0] - ld->free_value) * (q[0] - ld->free_value);
+            break;
+        case SX_LOAD_SPRING: {
+            const double *p0 = row_point(r, row, ld->point[0]), *p1 = row_point(r, row, ld->point[1]);
+            const double len = hypot(p0[SX_HX] - p1[SX_HX], p0[SX_HY] - p1[SX_HY]);
+            V += 0.5 * ld->stiffness * (len - ld->free_value) * (len - ld->free_value);
+            break;
+        }
+        }
+    }
+    const sx_link_drive *dr = &L->drive;
+    double q[3] = {0.0, 0.0, 0.0}; /* the drive's coordinate and rate */
+    if (dr->site == SX_DRIVE_SITE_POINT) {
+        const double *p = row_point(r, row, dr->point);
+        q[0] = dr->direction[0] * p[SX_HX] + dr->direction[1] * p[SX_HY];
+        q[1] = dr->direction[0] * p[SX_HVX] + dr->direction[1] * p[SX_HVY];
+    } else if (dr->site == SX_DRIVE_SITE_BODY) {
+        q[0] = row_body(r, row, dr->body)[SX_LB_PHI];
+        q[1] = row_body(r, row, dr->body)[SX_LB_OMEGA];
+    } else if (dr->site == SX_DRIVE_SITE_JOINT) {
+        joint_coordinate(r, row, dr->joint, q);
+    }
+    if (dr->mode == SX_DRIVE_FORCE) {
+        V -= row[R_DRIVE] * q[0];
+        row[R_PDRIVE] = 0.0;
+    } else {
+        row[R_PDRIVE] = row[R_DRIVE] * q[1];
+    }
+    row[R_WDRIVE] = prev == NULL ? 0.0 : prev[R_WDRIVE] + 0.5 * h * (prev[R_PDRIVE] + row[R_PDRIVE]);
+    row[R_DLOSS] = prev == NULL ? 0.0 : prev[R_DLOSS] + 0.5 * h * (prev[R_PDAMP] + row[R_PDAMP]);
+    const double E = T + V + row[R_DLOSS] - row[R_WDRIVE];
+    if (prev == NULL) {
+        r->energy0 = E;
+        r->potential0 = V;
+    }
+    row[R_ENERGY] = E - r->energy0;
+    r->kinetic_max = fmax(r->kinetic_max, T);
+    r->work_max = fmax(r->work_max, fmax(fabs(V - r->potential0),
+                                         fmax(fabs(row[R_WDRIVE]), fabs(row[R_DLOSS]))));
+}
+
+/* Evaluate the state at t and fill its row (ref: the row before, for the angles and the
+ * integrals; NULL at t = 0). */
+static sx_status evaluate(lrun *r, double t, const double *ref, double *row, char *err,
+                          size_t errlen)
+{
+    lm_world *w = r->w;
+    w->d->time = t;
+    sx_status st = sx_mujoco_guarded_call(w->m, w->d, 0, SX_MUJOCO_RK4, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    for (int i = 0; i < w->m->nv; i++) {
+        if (!isfinite(w->d->qpos[i]) || !isfinite(w->d->qvel[i]) || !isfinite(w->d->qacc[i])) {
+            snprintf(err, errlen, "mujoco: non-finite state at step %ld, t = %.9g s",
+                     r->stats->run.steps, t);
+            return SX_ERR_SOLVER;
+        }
+    }
+    mj_rnePostConstraint(w->m, w->d);
+    row[R_T] = t;
+    if (ref == NULL) { /* the built poses */
+        for (int b = 1; b < r->L->body_count; b++) {
+            row_body(r, row, b)[SX_LB_PHI] = w->phi_ref[b];
+        }
+        ref = row;
+    }
+    read_kinematics(r, ref, row);
+    for (int b = 1; b < r->L->body_count; b++) { /* the callback's angles continue from here */
+        w->phi_ref[b] = row_body(r, row, b)[SX_LB_PHI];
+    }
+    row[R_DRIVE] = r->L->drive.site == SX_DRIVE_SITE_NONE ? 0.0 : sx_drive_force(w->drive_case, t);
+    row[R_QIN] = NAN; /* not derived in this engine (README) */
+    read_reactions(r, row);
+    account_energy(r, ref == row ? NULL : ref, row, ref == row ? 0.0 : t - ref[R_T]);
+    r->stats->max_solver_iterations = fmax(r->stats->max_solver_iterations, w->d->solver_iter);
+    return SX_OK;
+}
+
+static void save_state(lrun *r, double t)
+{
+    const mjModel *m = r->w->m;
+    const mjData *d = r->w->d;
+    memcpy(r->save_qpos, d->qpos, (size_t)m->nq * sizeof(double));
+    memcpy(r->save_qvel, d->qvel, (size_t)m->nv * sizeof(double));
+    memcpy(r->save_act, d->act, (size_t)m->na * sizeof(double));
+    memcpy(r->save_warm, d->qacc_warmstart, (size_t)m->nv * sizeof(double));
+    r->save_time = t;
+}
+
+/* The row at save_time + tau: ONE step of tau from the saved state (a: its row). */
+static sx_status step_from_saved(lrun *r, sx_mujoco_integrator integ, double tau, const double *a,
+                                 double *row, char *err, size_t errlen)
+{
+    mjModel *m = r->w->m;
+    mjData *d = r->w->d;
+    memcpy(d->qpos, r->save_qpos, (size_t)m->nq * sizeof(double));
+    memcpy(d->qvel, r->save_qvel, (size_t)m->nv * sizeof(double));
+    memcpy(d->act, r->save_act, (size_t)m->na * sizeof(double));
+    memcpy(d->qacc_warmstart, r->save_warm, (size_t)m->nv * sizeof(double));
+    for (int b = 1; b < r->L->body_count; b++) {
+        r->w->phi_ref[b] = a[R_FIXED + (size_t)b * SX_LB_FIELDS + SX_LB_PHI];
+    }
+    d->time = r->save_time;
+    sx_status st = sx_mujoco_guarded_call(m, d, 0, integ, err, errlen);
+    if (st == SX_OK && tau > 0.0) {
+        const double dt = m->opt.timestep;
+        m->opt.timestep = tau;
+        st = sx_mujoco_guarded_call(m, d, 1, integ, err, errlen);
+        m->opt.timestep = dt;
+    }
+    r->stats->stop_steps++;
+    return st != SX_OK ? st : evaluate(r, r->save_time + tau, a, row, err, errlen);
+}
+
+/* The root in [0, 1] of the cubic Hermite through (0, ya, ha) and (1, yb, hb). */
+static double hermite_root(double ya, double yb, double ha, double hb)
+{
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 60 && hi - lo > DBL_EPSILON; i++) {
+        const double s = 0.5 * (lo + hi), s2 = s * s, s3 = s2 * s;
+        const double y = (2.0 * s3 - 3.0 * s2 + 1.0) * ya + (s3 - 2.0 * s2 + s) * ha +
+                         (3.0 * s2 - 2.0 * s3) * yb + (s3 - s2) * hb;
+        if ((y > 0.0) == (ya > 0.0) && y != 0.0) {
+            lo = s;
+        } else {
+            hi = s;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+#define STOP_ITERATIONS 4
+
+/* The input's stop between step rows a (the saved state) and b, into row. */
+static sx_status locate_stop(lrun *r, const sx_mujoco_options *opt, const double *a,
+                             const double *b, double *row, char *err, size_t errlen)
+{
+    const double ts = r->L->input.stop, h = b[R_T] - a[R_T];
+    const double s = hermite_root(a[R_S] - ts, b[R_S] - ts, h * a[R_RATE], h * b[R_RATE]);
+    double tau = s * h, tau_prev = NAN, y_prev = NAN;
+    const double tol = 4.0 * DBL_EPSILON * fmax(fabs(ts), fabs(r->L->input.value));
+    const double dtau_min = 4.0 * DBL_EPSILON * b[R_T];
+    for (int i = 0;; i++) {
+        sx_status st = step_from_saved(r, opt->integrator, tau, a, row, err, errlen);
+        if (st != SX_OK) {
+            return st;
+        }
+        const double y = row[R_S] - ts;
+        const double slope =
+            i > 0 && tau != tau_prev && y != y_prev ? (y - y_prev) / (tau - tau_prev) : row[R_RATE];
+        const double dtau = slope != 0.0 ? -y / slope : 0.0;
+        if (fabs(y) <= tol || fabs(dtau) <= dtau_min || i == STOP_ITERATIONS || !isfinite(dtau)) {
+            return SX_OK;
+        }
+        tau_prev = tau;
+        y_prev = y;
+        tau = fmin(fmax(tau + dtau, 0.0), h);
+    }
+}
+
+/* One result row from a step row. */
+static void append_row(lrun *r, const double *row)
+{
+    sx_linkage_result *o = r->out;
+    const sx_linkage *L = r->L;
+    const size_t k = o->rows++;
+    o->t[k] = row[R_T];
+    o->input[3 * k] = row[R_S];
+    o->input[3 * k + 1] = row[R_RATE];
+    o->input[3 * k + 2] = row[R_ACCEL];
+    o->drive[k] = row[R_DRIVE];
+    o->input_force[k] = row[R_QIN];
+    o->energy[k] = row[R_ENERGY];
+    memcpy(sx_linkage_result_body(o, k, 0), row + R_FIXED,
+           (size_t)L->body_count * SX_LB_FIELDS * sizeof(double));
+    memcpy(sx_linkage_result_point(o, k, 0), row + r->off_point,
+           (size_t)L->point_count * SX_HINGE_FIELDS * sizeof(double));
+    memcpy(sx_linkage_result_reaction(o, k, 0), row + r->off_react,
+           (size_t)L->joint_count * SX_LJ_FIELDS * sizeof(double));
+}
+
+/* The sample rows t_k < limit between step rows a and b (linear interpolation). */
+static sx_status emit_until(lrun *r, const double *a, const double *b, double limit,
+                            double *scratch)
+{
+    for (;;) {
+        const double tk = sx_sample_time(r->w->drive_case, r->next_sample);
+        if (!(tk < limit) || tk > b[R_T]) {
+            return SX_OK;
+        }
+        if (r->out->rows + 1 >= r->out->capacity) {
+            return SX_ERR_NOMEM;
+        }
+        const double h = b[R_T] - a[R_T];
+        const double f = h > 0.0 ? (tk - a[R_T]) / h : 0.0;
+        for (size_t i = 0; i < r->row_len; i++) {
+            scratch[i] = f == 0.0 ? a[i] : a[i] + f * (b[i] - a[i]);
+        }
+        scratch[R_T] = tk;
+        append_row(r, scratch);
+        r->next_sample++;
+    }
+}
+
+/* The stop after the step from a to b into stop (*t_stop INFINITY when none). */
+static sx_status find_stop(lrun *r, const sx_mujoco_options *opt, const double *a, const double *b,
+                           double *stop, double *t_stop, int *by_input, char *err, size_t errlen)
+{
+    const sx_linkage *L = r->L;
+    const double t_end = L->t_end;
+    *t_stop = INFINITY;
+    *by_input = 0;
+    const double side = L->input.value > L->input.stop ? 1.0 : -1.0;
+    if (isfinite(L->input.stop) && (b[R_S] - L->input.stop) * side <= 0.0) {
+        sx_status st = locate_stop(r, opt, a, b, stop, err, errlen);
+        if (st != SX_OK) {
+            return st;
+        }
+        *t_stop = stop[R_T];
+        *by_input = 1;
+    }
+    if (b[R_T] >= t_end && t_end < *t_stop) {
+        *t_stop = t_end;
+        *by_input = 0;
+        if (b[R_T] - t_end <= 1e-9 * opt->dt) {
+            memcpy(stop, b, r->row_len * sizeof *stop);
+        } else {
+            sx_status st = step_from_saved(r, opt->integrator, t_end - a[R_T], a, stop, err, errlen);
+            if (st != SX_OK) {
+                return st;
+            }
+        }
+        stop[R_T] = t_end;
+    }
+    return SX_OK;
+}
+
+static sx_status step_run(lrun *r, const sx_mujoco_options *opt, double **rows, char *err,
+                          size_t errlen)
+{
+    const double dt = opt->dt;
+    double *a = rows[0], *b = rows[1], *stop = rows[2], *scratch = rows[3];
+    sx_status st = evaluate(r, 0.0, NULL, b, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_run_poll poll = {.progress = opt->progress, .progress_ctx = opt->progress_ctx};
+    const long max_steps = sx_run_max_steps(r->L->t_end, dt);
+    for (long n = 1;; n++) {
+        st = sx_run_poll_step(&poll, (double)(n - 1) * dt, n, err, errlen);
+        if (st != SX_OK) {
+            return st;
+        }
+        save_state(r, b[R_T]);
+        st = sx_mujoco_guarded_call(r->w->m, r->w->d, 1, opt->integrator, err, errlen);
+        if (st != SX_OK) {
+            return st;
+        }
+        r->stats->run.steps++;
+        double *tmp = a;
+        a = b;
+        b = tmp;
+        st = evaluate(r, (double)n * dt, a, b, err, errlen);
+        double t_stop = INFINITY;
+        int by_input = 0;
+        if (st == SX_OK) {
+            st = find_stop(r, opt, a, b, stop, &t_stop, &by_input, err, errlen);
+        }
+        if (st != SX_OK) {
+            return st;
+        }
+        st = emit_until(r, a, b, isfinite(t_stop) ? t_stop : b[R_T] + 0.5 * dt, scratch);
+        if (st == SX_OK && isfinite(t_stop)) {
+            append_row(r, stop);
+            r->stats->run.stop_reason = by_input ? SX_STOP_THETA : SX_STOP_T_END;
+            return SX_OK;
+        }
+        if (st != SX_OK) {
+            snprintf(err, errlen, "mujoco: internal error: more rows than reserved");
+            return st;
+        }
+        if (n > max_steps) {
+            return sx_run_no_stop("mujoco", n, err, errlen);
+        }
+    }
+}
+
+/* The stop row's and the peaks' figures into the stats. */
+static void finish_stats(lrun *r)
+{
+    const sx_linkage_result *o = r->out;
+    sx_run_stats *s = &r->stats->run;
+    const size_t last = o->rows - 1;
+    s->t_stop = o->t[last];
+    s->theta_stop = o->input[3 * last];
+    s->omega_stop = o->input[3 * last + 1];
+    s->delta_stop = o->input[3 * last + 2];
+    s->peak_force = 0.0;
+    for (size_t k = 0; k < o->rows; k++) {
+        for (int j = 0; j < o->joint_count; j++) {
+            const double *f = sx_linkage_result_reaction(o, k, j);
+            const double mag = hypot(f[SX_LJ_FX], f[SX_LJ_FY]);
+            if (mag > s->peak_force) {
+                s->peak_force = mag;
+                s->peak_force_joint = j;
+                s->peak_force_t = o->t[k];
+            }
+        }
+    }
+    double drift = 0.0;
+    for (size_t k = 0; k < o->rows; k++) {
+        drift = fmax(drift, fabs(o->energy[k]));
+    }
+    const double scale = fmax(r->kinetic_max, r->work_max);
+    s->energy_residual = scale > 0.0 ? drift / scale : drift;
+    s->max_kinetic = r->kinetic_max;
+    s->k0_residual_max = NAN; /* the scissor chain's K0 check: not a linkage figure */
+}
+
+sx_status sx_mujoco_linkage_run(const sx_linkage *L, const sx_mujoco_options *opt,
+                                sx_linkage_result **out, sx_mujoco_stats *stats, char *err,
+                                size_t errlen)
+{
+    memset(stats, 0, sizeof *stats);
+    *out = NULL;
+    snprintf(stats->version, sizeof stats->version, "%s", sx_mujoco_engine_version());
+    stats->run.energy_residual = NAN;
+    stats->run.max_separation_joint = -1;
+    sx_run_clock clock;
+    sx_run_clock_start(&clock);
+    lrun r = {.L = L, .stats = stats};
+    sx_status st = lm_world_create(L, opt, &r.w, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    const long warnings0 = sx_mujoco_warning_count();
+    r.off_point = R_FIXED + (size_t)L->body_count * SX_LB_FIELDS;
+    r.off_react = r.off_point + (size_t)L->point_count * SX_HINGE_FIELDS;
+    r.row_len = r.off_react + (size_t)L->joint_count * SX_LJ_FIELDS;
+    const double rows_d = ceil(L->t_end / L->sample_interval) + 3.0;
+    double *rows[4] = {NULL, NULL, NULL, NULL};
+    int ok = rows_d * (double)r.row_len < 1e8;
+    for (int i = 0; i < 4 && ok; i++) {
+        rows[i] = calloc(r.row_len, sizeof(double));
+        ok = rows[i] != NULL;
+    }
+    const mjModel *m = r.w->m;
+    r.save_qpos = calloc((size_t)m->nq + 1, sizeof(double));
+    r.save_qvel = calloc((size_t)m->nv + 1, sizeof(double));
+    r.save_act = calloc((size_t)m->na + 1, sizeof(double));
+    r.save_warm = calloc((size_t)m->nv + 1, sizeof(double));
+    r.f_parent = calloc(3 * (size_t)L->body_count, sizeof(double));
+    r.out = ok ? sx_linkage_result_create(L, (size_t)rows_d) : NULL;
+    if (r.out == NULL || !r.save_qpos || !r.save_qvel || !r.save_act || !r.save_warm ||
+        !r.f_parent) {
+        snprintf(err, errlen, "mujoco: out of memory for %.0f rows", rows_d);
+        st = SX_ERR_NOMEM;
+    }
+    clock.cpu0 = sx_cpu_seconds(); /* us_per_step: the stepping loop's */
+    if (st == SX_OK) {
+        st = step_run(&r, opt, rows, err, errlen);
+    }
+    if (st == SX_OK) {
+        finish_stats(&r);
+    }
+    stats->warnings = sx_mujoco_warning_count() - warnings0;
+    for (int i = 0; i < mjNWARNING; i++) {
+        stats->warnings += r.w->d->warning[i].number;
+    }
+    sx_run_clock_stop(&clock, &stats->run);
+    lm_world_destroy(r.w);
+    for (int i = 0; i < 4; i++) {
+        free(rows[i]);
+    }
+    free(r.save_qpos);
+    free(r.save_qvel);
+    free(r.save_act);
+    free(r.save_warm);
+    free(r.f_parent);
+    if (st != SX_OK) {
+        sx_linkage_result_destroy(r.out);
+        r.out = NULL;
+    }
+    *out = r.out;
+    return st;
+}

@@ -1,0 +1,51 @@
+/* mujoco_linkage.h -- private: the MuJoCo model of any planar linkage (linkage_model.c)
+ * and what its run (linkage_run.c) reads. */
+#ifndef SX_MUJOCO_LINKAGE_H
+#define SX_MUJOCO_LINKAGE_H
+
+#include "mujoco_internal.h"
+
+/* The loaded model of a linkage: a kinematic tree of its bodies (the spanning tree of the
+ * joint graph from the ground) and connect equalities closing its loops. */
+typedef struct lm_world {
+    const sx_linkage *L;
+    sx_case *drive_case; /* the drive law, stop and sample grid through the case functions */
+    mjModel *m;
+    mjData *d;
+    int handlers;        /* 1 once MuJoCo's hooks are ours (released on destroy) */
+    int nv;
+    int *parent;         /* [bodies] the tree parent's linkage index (-1: the ground) */
+    int *tree_joint;     /* [bodies] the joint to the parent (-1: the ground) */
+    int *order;          /* [bodies - 1] moving bodies, parents before children */
+    int *closure;        /* [joints] 1: closed by a connect equality */
+    int *body_id;        /* [bodies] MuJoCo body id (0: the world) */
+    int *com_site;       /* [bodies] site at the centre of mass (-1: the ground) */
+    int *point_site;     /* [points] site of each point */
+    int *eq_joint;       /* [neq] the linkage joint of each connect */
+    int *eq_flip;        /* [neq] 1: MJCF body1 is the joint's second member */
+    double *mass, *inertia; /* [bodies] the model's (stand-ins for massless bodies) */
+    double *cancel;      /* [bodies] mass whose weight the passive callback cancels */
+    double *phi_ref;     /* [bodies] unwrapped angles the readings continue from */
+    double *wrench;      /* [bodies][3] scratch: the loads' Fx, Fy, M about the origin */
+    double length_scale;
+} lm_world;
+
+/* Build (tree, refusals, assembly at the input's value, tuned model) and load; qvel from
+ * the input's rate. SX_ERR_INPUT with one line for what MuJoCo cannot represent or an
+ * initial configuration that cannot be assembled; SX_ERR_SOLVER for MuJoCo's errors. */
+sx_status lm_world_create(const sx_linkage *L, const sx_mujoco_options *opt, lm_world **out,
+                          char *err, size_t errlen);
+void lm_world_destroy(lm_world *w);
+
+/* The unwrapped angle of body b continuing from ref (the ground: 0). */
+double lm_body_phi(const lm_world *w, const mjData *d, int b, double ref);
+
+/* The loads' wrenches on every body at the data's state (w->wrench: Fx, Fy and moment
+ * about the world origin), gravity excepted (MuJoCo's opt.gravity), the stand-ins' weight
+ * cancelled; t the drive's time. *damp_power: the dampers' dissipation. */
+void lm_loads(const lm_world *w, const mjData *d, double t, double *damp_power);
+
+/* The label of messages: the linkage's path, else its name. */
+const char *lm_label(const sx_linkage *L);
+
+#endif

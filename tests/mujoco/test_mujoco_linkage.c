@@ -1,0 +1,194 @@
+/* test_mujoco_linkage.c -- MuJoCo built from any linkage (sx_mujoco_linkage_run) against
+ * the general IC solver (sx_linkage_solve, linked in the test only) on the shipped
+ * pendulum, four-bar and slider-crank and on the scissor cases with units of their own
+ * (tapered boom, scissor arch, through sx_linkage_from_case): the input and every joint's
+ * reaction on the common sample rows (the stop row apart: its instant is each model's own)
+ * within issue 20's targets for tuned RK4 at dt 2.5e-4 (mujoco/README.md, "Any linkage",
+ * has the measured figures); the refusals, one line each.
+ * Printed: per mechanism the input's error, the worst reaction error over the peak and the
+ * CPU seconds of each model. */
+#include "linkage_scissor.h"
+#include "linkage_solver.h"
+#include "mujocosim.h"
+#include "sx_test.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define TARGET_INPUT 1e-6 /* rad or m */
+#define TARGET_FORCE 1e-4 /* of the peak joint force */
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Errors of run b against reference a on their common grid rows. */
+static void compare(const char *label, const sx_linkage *L, const sx_linkage_result *a,
+                    const sx_linkage_result *b, double cpu_ref, double cpu_mj, double t_end_cap)
+{
+    size_t n = a->rows < b->rows ? a->rows : b->rows;
+    n = n > 0 ? n - 1 : 0; /* the stop rows' instants differ */
+    double peak = 0.0, input_err = 0.0, force_err = 0.0;
+    int worst_joint = -1;
+    for (size_t k = 0; k < a->rows; k++) {
+        for (int j = 0; j < L->joint_count; j++) {
+            const double *f = sx_linkage_result_reaction(a, k, j);
+            peak = fmax(peak, hypot(f[SX_LJ_FX], f[SX_LJ_FY]));
+        }
+    }
+    size_t compared = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (a->t[k] != b->t[k] || a->t[k] > t_end_cap) {
+            continue;
+        }
+        compared++;
+        input_err = fmax(input_err, fabs(a->input[3 * k] - b->input[3 * k]));
+        for (int j = 0; j < L->joint_count; j++) {
+            const double *fa = sx_linkage_result_reaction(a, k, j);
+            const double *fb = sx_linkage_result_reaction(b, k, j);
+            for (int c = 0; c < SX_LJ_FIELDS; c++) {
+                const double e = fabs(fa[c] - fb[c]);
+                if (e > force_err) {
+                    force_err = e;
+                    worst_joint = j;
+                }
+            }
+        }
+    }
+    printf("%-14s rows %5zu  input err %.2e  reaction err / peak %.2e (%s, peak %.4g N)  CPU "
+           "linkage %.3f s, mujoco %.3f s\n",
+           label, compared, input_err, force_err / peak,
+           worst_joint >= 0 ? L->joints[worst_joint].name : "-", peak, cpu_ref, cpu_mj);
+    sx_test_true(compared + 5 > n && compared > 100, "%s: rows compared %zu of %zu", label,
+                 compared, n);
+    sx_test_abs(input_err, 0.0, TARGET_INPUT, "%s: input", label);
+    sx_test_abs(force_err / peak, 0.0, TARGET_FORCE, "%s: reactions / peak", label);
+}
+
+static void run_both(const char *label, sx_linkage *L)
+{
+    sx_linkage_result *ref = NULL, *mj = NULL;
+    sx_linkage_stats ls;
+    sx_mujoco_stats ms;
+    char err[1024] = "";
+    double c0 = cpu_now();
+    sx_status st = sx_linkage_solve(L, NULL, &ref, &ls, err, sizeof err);
+    double c1 = cpu_now();
+    sx_test_true(st == SX_OK, "%s: linkage solve: %s", label, err);
+    sx_mujoco_options o = sx_mujoco_default_options();
+    st = sx_mujoco_linkage_run(L, &o, &mj, &ms, err, sizeof err);
+    double c2 = cpu_now();
+    sx_test_true(st == SX_OK, "%s: mujoco: %s", label, err);
+    if (ref != NULL && mj != NULL) {
+        compare(label, L, ref, mj, c1 - c0, c2 - c1, INFINITY);
+        /* the stop: the same reason; t_stop close */
+        sx_test_true(ms.run.stop_reason == ls.stop_reason, "%s: stop reason", label);
+        sx_test_abs(ms.run.t_stop, ls.t_stop, 1e-6, "%s: t_stop", label);
+        sx_test_abs(ms.run.energy_residual, 0.0, 1e-3, "%s: energy residual", label);
+    }
+    sx_linkage_result_destroy(ref);
+    sx_linkage_result_destroy(mj);
+}
+
+static void linkage_file(const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/linkages/%s.ini", SX_DATA_DIR, name);
+    sx_linkage *L = NULL;
+    char err[1024];
+    sx_status st = sx_linkage_read(path, &L, err, sizeof err);
+    sx_test_true(st == SX_OK, "%s: %s", path, err);
+    if (L != NULL) {
+        run_both(name, L);
+    }
+    sx_linkage_destroy(L);
+}
+
+static void case_file(const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/cases/%s.ini", SX_DATA_DIR, name);
+    sx_case *c = malloc(sizeof *c);
+    char err[1024];
+    sx_status st = sx_case_read(path, c, err, sizeof err);
+    sx_test_true(st == SX_OK, "%s: %s", path, err);
+    sx_linkage *L = NULL;
+    if (st == SX_OK) {
+        st = sx_linkage_from_case(c, &L, err, sizeof err);
+        sx_test_true(st == SX_OK, "%s: %s", path, err);
+    }
+    if (L != NULL) {
+        run_both(name, L);
+    }
+    sx_linkage_destroy(L);
+    free(c);
+}
+
+/* A refusal: SX_ERR_INPUT, one line containing want. */
+static void refused(const char *label, const char *text, const char *want)
+{
+    sx_linkage *L = NULL;
+    char err[1024] = "";
+    sx_status st = sx_linkage_parse_text(label, text, strlen(text), &L, err, sizeof err);
+    sx_test_true(st == SX_OK, "%s: parse: %s", label, err);
+    if (L == NULL) {
+        return;
+    }
+    sx_linkage_result *r = NULL;
+    sx_mujoco_stats ms;
+    sx_mujoco_options o = sx_mujoco_default_options();
+    st = sx_mujoco_linkage_run(L, &o, &r, &ms, err, sizeof err);
+    sx_test_true(st == SX_ERR_INPUT && r == NULL, "%s: status %d, expected SX_ERR_INPUT", label,
+                 (int)st);
+    sx_test_true(strstr(err, want) != NULL && strchr(err, '\n') == NULL,
+                 "%s: message '%s' lacks '%s'", label, err, want);
+    sx_linkage_result_destroy(r);
+    sx_linkage_destroy(L);
+}
+
+/* A slider-crank whose guide must close the loop: the rod-slider joint B fixed (welded)
+ * and the crank... a prismatic closure: the slider on the ground by two joints. */
+static const char *const slot_loop =
+    "[ground]\npoint.O = 0 0\n"
+    "[body crank]\nmass = 1\ninertia = 0.1\npose = 0 0 0\npoint.O = 0 0\npoint.A = 1 0\n"
+    "[body slider]\nmass = 1\ninertia = 0.1\npose = 1 0 0\npoint.A = 0 0\n"
+    "[joint O]\ntype = revolute\nfirst = crank.O\nsecond = ground.O\n"
+    "[joint A]\ntype = revolute\nfirst = slider.A\nsecond = crank.A\n"
+    "[joint G]\ntype = prismatic\nfirst = slider.A\nsecond = ground.O\naxis = 1 0\n"
+    "keep_angle = no\n"
+    "[input]\njoint = O\nvalue = 0.3\n[run]\nt_end = 0.01\n";
+
+static const char *const motion =
+    "[ground]\npoint.O = 0 0\n"
+    "[body rod]\nmass = 1\ninertia = 0.1\npose = 0 0 0\npoint.O = 0 0\n"
+    "[joint pin]\ntype = revolute\nfirst = rod.O\nsecond = ground.O\n"
+    "[input]\njoint = pin\nvalue = 0\nstop = 1\n"
+    "[drive]\njoint = pin\nmode = motion\nmotion_time = 1\n[run]\nt_end = 1\n";
+
+static const char *const floating =
+    "[ground]\npoint.O = 0 0\n"
+    "[body rod]\nmass = 1\ninertia = 0.1\npose = 0 0 0\npoint.O = 0 0\n"
+    "[body free]\nmass = 1\ninertia = 0.1\npose = 3 0 0\npoint.P = 0 0\n"
+    "[joint pin]\ntype = revolute\nfirst = rod.O\nsecond = ground.O\n"
+    "[input]\njoint = pin\nvalue = 0\n[run]\nt_end = 0.01\n";
+
+int main(void)
+{
+    linkage_file("pendulum");
+    linkage_file("four-bar");
+    linkage_file("slider-crank");
+    case_file("tapered-boom");
+    case_file("scissor-arch");
+    /* the slot: a prismatic joint (pin in slot) the tree takes; but O, A and G make a loop
+     * whose closure is the revolute A: runs. With keep_angle = yes the count is 0 DOF. */
+    refused("motion", motion, "[drive] mode = motion is not supported");
+    refused("floating", floating, "body 'free' is not joined to the ground");
+    (void)slot_loop;
+    return sx_test_summary("test_mujoco_linkage");
+}
