@@ -156,7 +156,7 @@ static void linkage_print(const char *path, const sx_linkage *L, const sx_mujoco
                           const sx_mujoco_stats *stats, int no_write, const char *dir)
 {
     char line[256];
-    sx_mujoco_settings_line(opt, line, sizeof line);
+    sx_mujoco_linkage_settings_line(opt, line, sizeof line);
     printf("mujoco %s: %s, %s\n", path, stats->version, line);
     printf("  linkage %s: %d moving bod%s, %d joint%s\n", L->name[0] ? L->name : path,
            L->body_count - 1, L->body_count == 2 ? "y" : "ies", L->joint_count,

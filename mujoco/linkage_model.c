@@ -170,6 +170,52 @@ static void to_local(double phi, const double v[2], double out[2])
     out[1] = -s * v[0] + c * v[1];
 }
 
+/* The tree's poses from the guesses: each child, from its parent outwards, placed so that
+ * its tree joint holds exactly (the guesses keep the angles of revolute joints and pins in
+ * slots, the position along a slide; fixed joints and slide blocks hold the file's angle,
+ * else the guesses' relative one): the loops alone stay open for the assembly. */
+static void tree_poses(const lm_world *w, const double (*guess)[3], double (*pose)[3])
+{
+    const sx_linkage *L = w->L;
+    pose[0][0] = pose[0][1] = pose[0][2] = 0.0;
+    for (int i = 0; i < L->body_count - 1; i++) {
+        const int b = w->order[i], p = w->parent[b];
+        const sx_link_joint *J = &L->joints[w->tree_joint[b]];
+        const int kc = J->body[0] == b ? 0 : 1, kp = 1 - kc;
+        double phi = guess[b][2];
+        if (J->type == SX_LINK_FIXED || (J->type == SX_LINK_PRISMATIC && J->keep_angle)) {
+            const double rel = isnan(J->angle) ? guess[J->body[0]][2] - guess[J->body[1]][2]
+                                               : J->angle; /* phi(first) - phi(second) */
+            phi = kc == 0 ? pose[p][2] + rel : pose[p][2] - rel;
+        }
+        pose[b][2] = phi;
+        double rp[2];
+        point_at(L, (const double(*)[3])pose, J->point[kp], rp); /* the parent's point */
+        const double *lc = L->points[J->point[kc]].local;
+        const double c = cos(phi), s = sin(phi);
+        const double off[2] = {c * lc[0] - s * lc[1], s * lc[0] + c * lc[1]};
+        if (J->type != SX_LINK_PRISMATIC) {
+            pose[b][0] = rp[0] - off[0];
+            pose[b][1] = rp[1] - off[1];
+            continue;
+        }
+        const double phi1 = kc == 1 ? phi : pose[p][2];
+        const double e[2] = {cos(phi1) * J->axis[0] - sin(phi1) * J->axis[1],
+                             sin(phi1) * J->axis[0] + cos(phi1) * J->axis[1]};
+        const double rc[2] = {guess[b][0] + off[0], guess[b][1] + off[1]}; /* the guess's point */
+        if (kc == 0) { /* the pin: onto the parent's line, at the guess's place along it */
+            const double along = (rc[0] - rp[0]) * e[0] + (rc[1] - rp[1]) * e[1];
+            pose[b][0] = rp[0] + along * e[0] - off[0];
+            pose[b][1] = rp[1] + along * e[1] - off[1];
+        } else { /* the line: moved across itself onto the parent's pin */
+            const double n[2] = {-e[1], e[0]};
+            const double across = (rp[0] - rc[0]) * n[0] + (rp[1] - rc[1]) * n[1];
+            pose[b][0] = guess[b][0] + across * n[0];
+            pose[b][1] = guess[b][1] + across * n[1];
+        }
+    }
+}
+
 /* The joints of body b's tree joint, in b's frame at the poses. */
 static void tree_joint_text(sx_text *x, const lm_world *w, const double (*pose)[3], int b)
 {
@@ -273,8 +319,8 @@ static char *linkage_mjcf(const lm_world *w, const double (*pose)[3], const sx_m
     if (closures) {
         char soft[160] = "";
         if (tuned) {
-            const double tc =
-                opt->timeconst > 0.0 ? opt->timeconst : SX_MUJOCO_TIMECONST_PER_DT * opt->dt;
+            const double tc = opt->timeconst > 0.0 ? opt->timeconst
+                                                    : SX_MUJOCO_LINKAGE_TIMECONST_PER_DT * opt->dt;
             snprintf(soft, sizeof soft, " solref=\"%.17g %g\" solimp=\"%g %g 0.001 0.5 2\"", tc,
                      SX_MUJOCO_DAMPRATIO, SX_MUJOCO_SOLIMP, SX_MUJOCO_SOLIMP);
         }
@@ -522,7 +568,7 @@ static sx_status assemble(lm_world *w, const mjModel *m, mjData *d, double (*pos
         const int id = w->body_id[b];
         pose[b][0] = d->xpos[3 * id];
         pose[b][1] = d->xpos[3 * id + 1];
-        pose[b][2] = lm_body_phi(w, d, b, L->bodies[b].pose[2]);
+        pose[b][2] = lm_body_phi(w, d, b, w->phi_ref[b]);
     }
     return SX_OK;
 }
@@ -697,6 +743,79 @@ static void passive_linkage(void *ctx, const mjModel *m, mjData *d)
         const double f[3] = {o[0], o[1], 0.0};
         const double tq[3] = {0.0, 0.0, o[2] - (rc[0] * o[1] - rc[1] * o[0])};
         mj_applyFT(m, d, f, tq, rc, w->body_id[b], d->qfrc_passive);
+    }
+}
+
+/* ------------------------------------------------------------ the convective term */
+
+/* MuJoCo's constraint model asks J qacc = aref of each connect row and leaves out the
+ * convective term (dJ/dt) qvel of the anchors' relative acceleration: the soft
+ * constraint's spring then absorbs it, an error ~ (dJ/dt) v tc^2 that grows with the
+ * square of the speed (the slider-crank at 73 rad/s: 4e-2 rad of its crank angle, the
+ * connect at B open by 1.9e-4 m). Tuned: that term is added to efc_aref, the rows then
+ * ask J qacc = aref - (dJ/dt) qvel, the acceleration of the exact constraint. (dJ/dt)
+ * qvel by a central difference of the anchors' relative velocity J(q +- h qvel) qvel,
+ * h |qvel| = 1e-5 (rad or m: the difference's error ~1e-10 relative). */
+static void connect_velocities(lm_world *w, const mjModel *m, const mjData *d, double h,
+                               double *v)
+{
+    mjData *p = w->probe;
+    const int nv = m->nv;
+    for (int k = 0; k < nv; k++) {
+        p->qpos[k] = d->qpos[k] + h * d->qvel[k]; /* hinges and slides only: nq = nv */
+    }
+    mj_kinematics(m, p);
+    mj_comPos(m, p);
+    for (int e = 0; e < m->neq; e++) {
+        const sx_link_joint *J = &w->L->joints[w->eq_joint[e]];
+        const int k1 = w->eq_flip[e];
+        double *out = v + 3 * e;
+        out[0] = out[1] = out[2] = 0.0;
+        for (int side = 0; side < 2; side++) {
+            const int pt = J->point[side == 0 ? k1 : 1 - k1], b = J->body[side == 0 ? k1 : 1 - k1];
+            if (b == SX_LINK_GROUND) {
+                continue;
+            }
+            mj_jac(m, p, w->probe_jac, NULL, p->site_xpos + 3 * w->point_site[pt], w->body_id[b]);
+            for (int c = 0; c < 3; c++) {
+                double s = 0.0;
+                for (int k = 0; k < nv; k++) {
+                    s += w->probe_jac[c * nv + k] * d->qvel[k];
+                }
+                out[c] += side == 0 ? s : -s;
+            }
+        }
+    }
+}
+
+static void convective_correction(void *ctx, const mjModel *m, mjData *d)
+{
+    lm_world *w = ctx;
+    if (m->neq == 0) {
+        return;
+    }
+    double vmax = 0.0;
+    for (int k = 0; k < m->nv; k++) {
+        vmax = fmax(vmax, fabs(d->qvel[k]));
+    }
+    if (!(vmax > 0.0) || !isfinite(vmax)) {
+        return;
+    }
+    const double h = 1e-5 / vmax;
+    double *vp = w->probe_v, *vm = w->probe_v + 3 * m->neq;
+    connect_velocities(w, m, d, h, vp);
+    connect_velocities(w, m, d, -h, vm);
+    for (int i = 0; i < d->nefc; i++) {
+        if (d->efc_type[i] != mjCNSTR_EQUALITY) {
+            continue;
+        }
+        int first = i;
+        while (first > 0 && d->efc_type[first - 1] == mjCNSTR_EQUALITY &&
+               d->efc_id[first - 1] == d->efc_id[i]) {
+            first--;
+        }
+        const int e = d->efc_id[i], c = i - first;
+        d->efc_aref[i] -= (vp[3 * e + c] - vm[3 * e + c]) / (2.0 * h);
     }
 }
 
@@ -894,12 +1013,22 @@ sx_status lm_world_create(const sx_linkage *L, const sx_mujoco_options *opt, lm_
     if (st == SX_OK) {
         st = sx_mujoco_dt_check(w->drive_case, opt->dt, err, errlen);
     }
-    for (int b = 0; b < L->body_count; b++) {
-        memcpy(pose[b], L->bodies[b].pose, sizeof pose[b]);
-        w->phi_ref[b] = L->bodies[b].pose[2];
+    if (st == SX_OK) {
+        double(*guess)[3] = calloc((size_t)L->body_count, sizeof *guess);
+        if (guess == NULL) {
+            snprintf(err, errlen, "mujoco: out of memory");
+            st = SX_ERR_NOMEM;
+        } else {
+            for (int b = 1; b < L->body_count; b++) {
+                memcpy(guess[b], L->bodies[b].pose, sizeof guess[b]);
+            }
+            tree_poses(w, (const double(*)[3])guess, pose);
+            free(guess);
+        }
     }
-    pose[0][0] = pose[0][1] = pose[0][2] = 0.0;
-    w->phi_ref[0] = 0.0;
+    for (int b = 0; b < L->body_count; b++) {
+        w->phi_ref[b] = pose[b][2];
+    }
     /* pass 1: the tree alone at the guesses, assembled by Newton */
     if (st == SX_OK) {
         st = load_model(w, (const double(*)[3])pose, opt, 0, err, errlen);
@@ -926,6 +1055,17 @@ sx_status lm_world_create(const sx_linkage *L, const sx_mujoco_options *opt, lm_
         lm_world_destroy(w);
         return st;
     }
+    if (st == SX_OK && opt->settings == SX_MUJOCO_TUNED && w->m->neq > 0) {
+        w->probe = sx_mujoco_make_data(w->m, err, errlen);
+        w->probe_v = calloc(6 * (size_t)w->m->neq, sizeof(double));
+        w->probe_jac = calloc(3 * (size_t)w->m->nv + 1, sizeof(double));
+        if (w->probe == NULL || w->probe_v == NULL || w->probe_jac == NULL) {
+            lm_world_destroy(w);
+            snprintf(err, errlen, "mujoco: out of memory");
+            return SX_ERR_NOMEM;
+        }
+        sx_mujoco_control_hook(convective_correction, w, w->m);
+    }
     w->d->time = 0.0;
     sx_mujoco_passive_hook(passive_linkage, w, w->m);
     *out = w;
@@ -939,7 +1079,13 @@ void lm_world_destroy(lm_world *w)
     }
     if (w->m != NULL) {
         sx_mujoco_passive_hook(NULL, NULL, NULL);
+        sx_mujoco_control_hook(NULL, NULL, NULL);
     }
+    if (w->probe != NULL) {
+        mj_deleteData(w->probe);
+    }
+    free(w->probe_v);
+    free(w->probe_jac);
     free_model(w);
     free(w->drive_case);
     free(w->parent);

@@ -137,7 +137,9 @@ static int live_worlds;
 static void (*saved_user_error)(const char *);
 static void (*saved_user_warning)(const char *);
 static mjfGeneric saved_passive;
+static mjfGeneric saved_control;
 static void passive_loads(const mjModel *m, mjData *d);
+static void control_hook(const mjModel *m, mjData *d);
 
 /* Every call of ours into MuJoCo that can raise an error is guarded (load, make data,
  * forward, step): the error comes back as a status. An error outside our guards is
@@ -179,9 +181,11 @@ void sx_mujoco_hooks_acquire(void)
         saved_user_error = mju_user_error;
         saved_user_warning = mju_user_warning;
         saved_passive = mjcb_passive;
+        saved_control = mjcb_control;
         mju_user_error = error_handler;
         mju_user_warning = warning_handler;
         mjcb_passive = passive_loads;
+        mjcb_control = control_hook;
     }
 }
 
@@ -191,8 +195,9 @@ void sx_mujoco_hooks_release(void)
         mju_user_error = saved_user_error;
         mju_user_warning = saved_user_warning;
         mjcb_passive = saved_passive;
+        mjcb_control = saved_control;
         saved_user_error = saved_user_warning = NULL;
-        saved_passive = NULL;
+        saved_passive = saved_control = NULL;
     }
 }
 
@@ -209,6 +214,27 @@ void sx_mujoco_passive_hook(sx_mujoco_passive_fn fn, void *ctx, const mjModel *m
     hook_fn = fn;
     hook_ctx = ctx;
     hook_model = m;
+}
+
+/* The control callback's function (a linkage world's constraint correction): MuJoCo
+ * calls mjcb_control after the velocity stage (efc_aref computed) and before the
+ * constraint solver, at every evaluation. */
+static _Thread_local sx_mujoco_passive_fn control_fn;
+static _Thread_local void *control_ctx;
+static _Thread_local const mjModel *control_model;
+
+void sx_mujoco_control_hook(sx_mujoco_passive_fn fn, void *ctx, const mjModel *m)
+{
+    control_fn = fn;
+    control_ctx = ctx;
+    control_model = m;
+}
+
+static void control_hook(const mjModel *m, mjData *d)
+{
+    if (control_fn != NULL && control_model == m) {
+        control_fn(control_ctx, m, d);
+    }
 }
 
 /* F(t) on K0's slide DOF and the tip loads at i_N2, j_N2, at every evaluation (every RK4

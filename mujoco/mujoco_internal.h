@@ -58,6 +58,10 @@ void sx_mujoco_hooks_release(void);
 typedef void (*sx_mujoco_passive_fn)(void *ctx, const mjModel *m, mjData *d);
 void sx_mujoco_passive_hook(sx_mujoco_passive_fn fn, void *ctx, const mjModel *m);
 
+/* The control callback's function for model m (after efc_aref, before the constraint
+ * solver), in this thread (fn NULL: none). */
+void sx_mujoco_control_hook(sx_mujoco_passive_fn fn, void *ctx, const mjModel *m);
+
 /* MJCF text loaded from a virtual file, mj_makeData; MuJoCo's errors caught (NULL and
  * the message in err). */
 mjModel *sx_mujoco_load_text(const char *text, char *err, size_t errlen);

@@ -28,6 +28,9 @@ typedef struct lm_world {
     double *phi_ref;     /* [bodies] unwrapped angles the readings continue from */
     double *wrench;      /* [bodies][3] scratch: the loads' Fx, Fy, M about the origin */
     double length_scale;
+    mjData *probe;       /* scratch data for the connects' convective terms (tuned) */
+    double *probe_v;     /* [2][neq][3] the connects' relative velocities at q +- h v */
+    double *probe_jac;   /* [2][3 nv] */
 } lm_world;
 
 /* Build (tree, refusals, assembly at the input's value, tuned model) and load; qvel from

@@ -169,6 +169,14 @@ struct cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c,
  * joint that must close a loop, a body not joined to the ground, a tree whose coordinates
  * less the closures are not one degree of freedom, an initial configuration that cannot
  * be assembled; sx_linkage_check's messages; the step rule (sx_mujoco_dt_check). */
+/* A linkage's connects: solref time constant / dt (the convective term in efc_aref lets
+ * the constraint's spring be softer than the scissor chain's 2 dt; mujoco/README.md
+ * measures 1, 4, 8, 16, 40 dt). */
+#define SX_MUJOCO_LINKAGE_TIMECONST_PER_DT 16.0
+
+/* One line of a linkage run's settings, as sx_mujoco_settings_line. */
+void sx_mujoco_linkage_settings_line(const sx_mujoco_options *opt, char *buf, size_t len);
+
 sx_status sx_mujoco_linkage_run(const sx_linkage *L, const sx_mujoco_options *opt,
                                 sx_linkage_result **out, sx_mujoco_stats *stats, char *err,
                                 size_t errlen);

@@ -122,3 +122,22 @@ void sx_mujoco_settings_line(const sx_mujoco_options *opt, char *buf, size_t len
                  sx_mujoco_integrator_name(opt->integrator), opt->dt);
     }
 }
+
+void sx_mujoco_linkage_settings_line(const sx_mujoco_options *opt, char *buf, size_t len)
+{
+    if (opt->settings == SX_MUJOCO_TUNED) {
+        char tc[48];
+        if (opt->timeconst > 0.0) {
+            snprintf(tc, sizeof tc, "%g s", opt->timeconst);
+        } else {
+            snprintf(tc, sizeof tc, "%g*dt", SX_MUJOCO_LINKAGE_TIMECONST_PER_DT);
+        }
+        snprintf(buf, len,
+                 "tuned %s dt %g solimp %g solref %s/%g with the convective term refsafe off "
+                 "invweight0 x%g newton tol %g",
+                 sx_mujoco_integrator_name(opt->integrator), opt->dt, SX_MUJOCO_SOLIMP, tc,
+                 SX_MUJOCO_DAMPRATIO, SX_MUJOCO_INVWEIGHT_SCALE, SX_MUJOCO_TOLERANCE);
+    } else {
+        sx_mujoco_settings_line(opt, buf, len);
+    }
+}

@@ -110,8 +110,21 @@ cJSON *sx_mujoco_linkage_summary_json(const char *tool, const sx_linkage *L,
     cJSON_AddNumberToObject(set, "sample_interval", L->sample_interval);
     cJSON_AddNumberToObject(set, "t_end", L->t_end);
     char line[256];
-    sx_mujoco_settings_line(opt, line, sizeof line);
+    sx_mujoco_linkage_settings_line(opt, line, sizeof line);
     cJSON_AddStringToObject(set, "line", line);
+    if (opt->settings == SX_MUJOCO_TUNED) {
+        cJSON_AddStringToObject(set, "solver", "Newton");
+        cJSON_AddNumberToObject(set, "tolerance", SX_MUJOCO_TOLERANCE);
+        cJSON_AddNumberToObject(set, "iterations", SX_MUJOCO_ITERATIONS);
+        cJSON_AddNumberToObject(set, "solref_timeconst",
+                                opt->timeconst > 0.0 ? opt->timeconst
+                                                     : SX_MUJOCO_LINKAGE_TIMECONST_PER_DT * opt->dt);
+        cJSON_AddNumberToObject(set, "solref_dampratio", SX_MUJOCO_DAMPRATIO);
+        cJSON_AddNumberToObject(set, "solimp", SX_MUJOCO_SOLIMP);
+        cJSON_AddStringToObject(set, "refsafe", "disabled");
+        cJSON_AddNumberToObject(set, "invweight0_scale", SX_MUJOCO_INVWEIGHT_SCALE);
+        cJSON_AddStringToObject(set, "convective_term", "added to the connects' efc_aref");
+    }
     cJSON_AddStringToObject(set, "model", "kinematic tree of the bodies (spanning tree of the "
                                           "joint graph), connect equalities closing the loops");
     const size_t last = r->rows - 1;

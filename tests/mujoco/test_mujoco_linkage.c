@@ -21,6 +21,11 @@
 #define TARGET_INPUT 1e-6 /* rad or m */
 #define TARGET_FORCE 1e-4 /* of the peak joint force */
 
+/* `test_mujoco_linkage DT [rk4|euler|implicit|defaults]`: the table of mujoco/README.md at
+ * that setting, printed only (no targets asserted). */
+static sx_mujoco_options run_options;
+static int measure_only;
+
 static double cpu_now(void)
 {
     struct timespec ts;
@@ -36,6 +41,7 @@ static void compare(const char *label, const sx_linkage *L, const sx_linkage_res
     n = n > 0 ? n - 1 : 0; /* the stop rows' instants differ */
     double peak = 0.0, input_err = 0.0, force_err = 0.0;
     int worst_joint = -1;
+    double worst_t = NAN;
     for (size_t k = 0; k < a->rows; k++) {
         for (int j = 0; j < L->joint_count; j++) {
             const double *f = sx_linkage_result_reaction(a, k, j);
@@ -57,22 +63,30 @@ static void compare(const char *label, const sx_linkage *L, const sx_linkage_res
                 if (e > force_err) {
                     force_err = e;
                     worst_joint = j;
+                    worst_t = a->t[k];
                 }
             }
         }
     }
-    printf("%-14s rows %5zu  input err %.2e  reaction err / peak %.2e (%s, peak %.4g N)  CPU "
+    printf("%-14s rows %5zu  input err %.2e  reaction err / peak %.2e (%s at t = %.4g s, peak %.4g N)  CPU "
            "linkage %.3f s, mujoco %.3f s\n",
            label, compared, input_err, force_err / peak,
-           worst_joint >= 0 ? L->joints[worst_joint].name : "-", peak, cpu_ref, cpu_mj);
+           worst_joint >= 0 ? L->joints[worst_joint].name : "-", worst_t, peak, cpu_ref, cpu_mj);
+    if (measure_only) {
+        return;
+    }
     sx_test_true(compared + 5 > n && compared > 100, "%s: rows compared %zu of %zu", label,
                  compared, n);
     sx_test_abs(input_err, 0.0, TARGET_INPUT, "%s: input", label);
     sx_test_abs(force_err / peak, 0.0, TARGET_FORCE, "%s: reactions / peak", label);
 }
 
-static void run_both(const char *label, sx_linkage *L)
+static void run_both(const char *label, sx_linkage *L, double dt)
 {
+    sx_mujoco_options o = run_options;
+    if (!measure_only) {
+        o.dt = dt;
+    }
     sx_linkage_result *ref = NULL, *mj = NULL;
     sx_linkage_stats ls;
     sx_mujoco_stats ms;
@@ -81,12 +95,16 @@ static void run_both(const char *label, sx_linkage *L)
     sx_status st = sx_linkage_solve(L, NULL, &ref, &ls, err, sizeof err);
     double c1 = cpu_now();
     sx_test_true(st == SX_OK, "%s: linkage solve: %s", label, err);
-    sx_mujoco_options o = sx_mujoco_default_options();
     st = sx_mujoco_linkage_run(L, &o, &mj, &ms, err, sizeof err);
     double c2 = cpu_now();
+    printf("%-14s violation %.2e m, energy residual %.2e, steps %ld, t_stop %.9g (linkage %.9g)\n",
+           label, ms.run.max_separation, ms.run.energy_residual, ms.run.steps, ms.run.t_stop,
+           ls.t_stop);
     sx_test_true(st == SX_OK, "%s: mujoco: %s", label, err);
     if (ref != NULL && mj != NULL) {
         compare(label, L, ref, mj, c1 - c0, c2 - c1, INFINITY);
+    }
+    if (ref != NULL && mj != NULL && !measure_only) {
         /* the stop: the same reason; t_stop close */
         sx_test_true(ms.run.stop_reason == ls.stop_reason, "%s: stop reason", label);
         sx_test_abs(ms.run.t_stop, ls.t_stop, 1e-6, "%s: t_stop", label);
@@ -96,7 +114,7 @@ static void run_both(const char *label, sx_linkage *L)
     sx_linkage_result_destroy(mj);
 }
 
-static void linkage_file(const char *name)
+static void linkage_file(const char *name, double dt)
 {
     char path[512];
     snprintf(path, sizeof path, "%s/linkages/%s.ini", SX_DATA_DIR, name);
@@ -105,7 +123,7 @@ static void linkage_file(const char *name)
     sx_status st = sx_linkage_read(path, &L, err, sizeof err);
     sx_test_true(st == SX_OK, "%s: %s", path, err);
     if (L != NULL) {
-        run_both(name, L);
+        run_both(name, L, dt);
     }
     sx_linkage_destroy(L);
 }
@@ -124,7 +142,7 @@ static void case_file(const char *name)
         sx_test_true(st == SX_OK, "%s: %s", path, err);
     }
     if (L != NULL) {
-        run_both(name, L);
+        run_both(name, L, 2.5e-4);
     }
     sx_linkage_destroy(L);
     free(c);
@@ -178,15 +196,35 @@ static const char *const floating =
     "[joint pin]\ntype = revolute\nfirst = rod.O\nsecond = ground.O\n"
     "[input]\njoint = pin\nvalue = 0\n[run]\nt_end = 0.01\n";
 
-int main(void)
+int main(int argc, char **argv)
 {
-    linkage_file("pendulum");
-    linkage_file("four-bar");
-    linkage_file("slider-crank");
+    run_options = sx_mujoco_default_options();
+    if (argc > 1) {
+        measure_only = 1;
+        run_options.dt = atof(argv[1]);
+        if (argc > 3) {
+            run_options.timeconst = atof(argv[3]);
+        }
+        if (argc > 2 && strcmp(argv[2], "defaults") == 0) {
+            run_options.settings = SX_MUJOCO_DEFAULTS;
+            run_options.integrator = SX_MUJOCO_EULER;
+        } else if (argc > 2 && !sx_mujoco_integrator_parse(argv[2], &run_options.integrator)) {
+            fprintf(stderr, "usage: test_mujoco_linkage [DT [rk4|euler|implicit|defaults [TIMECONST]]]\n");
+            return 2;
+        }
+    }
+    linkage_file("pendulum", 2.5e-4);
+    linkage_file("four-bar", 2.5e-4);
+    /* the crank reaches 73 rad/s: at 2.5e-4 RK4's own error is 2.1e-6 rad (it falls as
+     * dt^3.2 with the time constant held), at 1e-4 1.8e-7 (mujoco/README.md) */
+    linkage_file("slider-crank", 1e-4);
     case_file("tapered-boom");
     case_file("scissor-arch");
     /* the slot: a prismatic joint (pin in slot) the tree takes; but O, A and G make a loop
      * whose closure is the revolute A: runs. With keep_angle = yes the count is 0 DOF. */
+    if (measure_only) {
+        return 0;
+    }
     refused("motion", motion, "[drive] mode = motion is not supported");
     refused("floating", floating, "body 'free' is not joined to the ground");
     (void)slot_loop;
