@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #define TARGET_INPUT 1e-6 /* rad or m */
 #define TARGET_FORCE 1e-4 /* of the peak joint force */
@@ -170,17 +171,78 @@ static void refused(const char *label, const char *text, const char *want)
     sx_linkage_destroy(L);
 }
 
-/* A slider-crank whose guide must close the loop: the rod-slider joint B fixed (welded)
- * and the crank... a prismatic closure: the slider on the ground by two joints. */
-static const char *const slot_loop =
-    "[ground]\npoint.O = 0 0\n"
-    "[body crank]\nmass = 1\ninertia = 0.1\npose = 0 0 0\npoint.O = 0 0\npoint.A = 1 0\n"
-    "[body slider]\nmass = 1\ninertia = 0.1\npose = 1 0 0\npoint.A = 0 0\n"
-    "[joint O]\ntype = revolute\nfirst = crank.O\nsecond = ground.O\n"
-    "[joint A]\ntype = revolute\nfirst = slider.A\nsecond = crank.A\n"
-    "[joint G]\ntype = prismatic\nfirst = slider.A\nsecond = ground.O\naxis = 1 0\n"
+/* Linkages written here for what the shipped ones lack. A crank's pin A in the slot of a
+ * rocker pivoted at C (a prismatic joint without keep_angle): with O before C the tree is
+ * ground-crank-rocker (the rocker, which carries the slot, turns about the pin and slides),
+ * with C first ground-rocker-crank (the crank slides along the slot and turns). */
+#define SLOT_BODIES                                                                        \
+    "[linkage]\nname = slotted\ngravity_y = -9.81\n"                                       \
+    "[ground]\npoint.O = 0 0\npoint.C = 0 -1.5\n"                                           \
+    "[body crank]\nmass = 1\ninertia = 0.02\ncom = 0.25 0\npose = 0 0 0.3\n"               \
+    "point.O = 0 0\npoint.A = 0.5 0\n"                                                     \
+    "[body rocker]\nmass = 2\ninertia = 0.6\ncom = 1 0\npose = 0 -1.5 1.3\npoint.C = 0 0\n" \
+    "[joint slot]\ntype = prismatic\nfirst = crank.A\nsecond = rocker.C\naxis = 1 0\n"     \
     "keep_angle = no\n"
-    "[input]\njoint = O\nvalue = 0.3\n[run]\nt_end = 0.01\n";
+#define SLOT_O "[joint O]\ntype = revolute\nfirst = crank.O\nsecond = ground.O\n"
+#define SLOT_C "[joint C]\ntype = revolute\nfirst = rocker.C\nsecond = ground.C\n"
+#define SLOT_RUN                                                                           \
+    "[input]\njoint = O\nvalue = 0.3\nrate = 3\n[drive]\njoint = O\nmagnitude = 5\n"       \
+    "[run]\nt_end = 1\n"
+static const char *const slot_crank_first = SLOT_BODIES SLOT_O SLOT_C SLOT_RUN;
+static const char *const slot_rocker_first = SLOT_BODIES SLOT_C SLOT_O SLOT_RUN;
+
+/* A pendulum of two halves welded (a fixed joint in the tree). */
+static const char *const welded =
+    "[linkage]\nname = welded\ngravity_y = -9.81\n[ground]\npoint.O = 0 0\n"
+    "[body upper]\nmass = 1\ninertia = 0.020833333333333332\ncom = 0.25 0\n"
+    "pose = 0 0 -0.5235987755982988\npoint.O = 0 0\npoint.M = 0.5 0\n"
+    "[body lower]\nmass = 1.5\ninertia = 0.03125\ncom = 0.25 0.05\npose = 0.4 -0.2 -0.5\n"
+    "point.M = 0 0\n"
+    "[joint pin]\ntype = revolute\nfirst = upper.O\nsecond = ground.O\n"
+    "[joint weld]\ntype = fixed\nfirst = lower.M\nsecond = upper.M\n"
+    "[input]\njoint = pin\nvalue = -0.5235987755982988\n[run]\nt_end = 1\n";
+
+/* The four-bar with every kind of load: a spring-damper, a torsion spring-damper, a point
+ * force, a body torque, and a force table on the crank (TABLE: the file's folder). */
+static const char *const loaded_four_bar =
+    "[linkage]\nname = loaded\ngravity_y = -9.81\n[ground]\npoint.O = 0 0\npoint.D = 2 0\n"
+    "[body crank]\nmass = 1\ninertia = 0.08333333333333333\ncom = 0.5 0\npose = 0 0 1.0\n"
+    "point.O = 0 0\npoint.A = 1 0\n"
+    "[body coupler]\nmass = 2.5\ninertia = 1.3020833333333333\ncom = 1.25 0\n"
+    "pose = 0.54 0.84 0.4\npoint.A = 0 0\npoint.B = 2.5 0\npoint.P = 1.25 0.3\n"
+    "[body rocker]\nmass = 2\ninertia = 0.6666666666666666\ncom = 1 0\npose = 2 0 1.1\n"
+    "point.D = 0 0\npoint.B = 2 0\n"
+    "[joint O]\ntype = revolute\nfirst = crank.O\nsecond = ground.O\n"
+    "[joint A]\ntype = revolute\nfirst = coupler.A\nsecond = crank.A\n"
+    "[joint B]\ntype = revolute\nfirst = rocker.B\nsecond = coupler.B\n"
+    "[joint D]\ntype = revolute\nfirst = rocker.D\nsecond = ground.D\n"
+    "[load spring]\ntype = spring\nfirst = coupler.P\nsecond = ground.D\nstiffness = 40\n"
+    "rest_length = 1\ndamping = 0.5\n"
+    "[load tors]\ntype = torsion\njoint = B\nstiffness = 3\nfree_angle = 0.5\ndamping = 0.2\n"
+    "[load push]\ntype = force\nat = coupler.P\nforce = 2 -3\n"
+    "[load twist]\ntype = torque\nbody = rocker\ntorque = 1.5\n"
+    "[input]\njoint = O\nvalue = 1.0\nrate = 2.0\n"
+    "[drive]\nmode = table\njoint = O\ntable = table.csv\n[run]\nt_end = 1\n";
+
+/* Refused: a loop of prismatic joints only (the third must close it), two degrees of
+ * freedom, a prescribed motion, a body not joined to the ground. */
+static const char *const prismatic_loop =
+    "[ground]\npoint.O = 0 0\n"
+    "[body s1]\nmass = 1\ninertia = 0.1\npose = 0 0 0\npoint.P = 0 0\n"
+    "[body s2]\nmass = 1\ninertia = 0.1\npose = 0 0 0\npoint.Q = 0 0\n"
+    "[joint g1]\ntype = prismatic\nfirst = s1.P\nsecond = ground.O\naxis = 1 0\n"
+    "[joint g2]\ntype = prismatic\nfirst = s2.Q\nsecond = s1.P\naxis = 0 1\n"
+    "[joint g3]\ntype = prismatic\nfirst = s2.Q\nsecond = ground.O\naxis = 1 1\n"
+    "keep_angle = no\n"
+    "[input]\njoint = g1\nvalue = 0\n[run]\nt_end = 0.01\n";
+
+static const char *const double_pendulum =
+    "[ground]\npoint.O = 0 0\n"
+    "[body a]\nmass = 1\ninertia = 0.1\npose = 0 0 0\npoint.O = 0 0\npoint.E = 1 0\n"
+    "[body b]\nmass = 1\ninertia = 0.1\npose = 1 0 0\npoint.E = 0 0\n"
+    "[joint pin]\ntype = revolute\nfirst = a.O\nsecond = ground.O\n"
+    "[joint elbow]\ntype = revolute\nfirst = b.E\nsecond = a.E\n"
+    "[input]\njoint = pin\nvalue = 0\n[run]\nt_end = 0.01\n";
 
 static const char *const motion =
     "[ground]\npoint.O = 0 0\n"
@@ -195,6 +257,18 @@ static const char *const floating =
     "[body free]\nmass = 1\ninertia = 0.1\npose = 3 0 0\npoint.P = 0 0\n"
     "[joint pin]\ntype = revolute\nfirst = rod.O\nsecond = ground.O\n"
     "[input]\njoint = pin\nvalue = 0\n[run]\nt_end = 0.01\n";
+
+static void text_linkage(const char *label, const char *name, const char *text)
+{
+    sx_linkage *L = NULL;
+    char err[1024] = "";
+    sx_status st = sx_linkage_parse_text(name, text, strlen(text), &L, err, sizeof err);
+    sx_test_true(st == SX_OK, "%s: parse: %s", label, err);
+    if (L != NULL) {
+        run_both(label, L, 2.5e-4);
+    }
+    sx_linkage_destroy(L);
+}
 
 int main(int argc, char **argv)
 {
@@ -220,13 +294,29 @@ int main(int argc, char **argv)
     linkage_file("slider-crank", 1e-4);
     case_file("tapered-boom");
     case_file("scissor-arch");
-    /* the slot: a prismatic joint (pin in slot) the tree takes; but O, A and G make a loop
-     * whose closure is the revolute A: runs. With keep_angle = yes the count is 0 DOF. */
+    text_linkage("slot, crank", "slot-crank-first", slot_crank_first);
+    text_linkage("slot, rocker", "slot-rocker-first", slot_rocker_first);
+    text_linkage("welded", "welded", welded);
+    char dir[] = "/tmp/sx-mujoco-linkage-XXXXXX";
+    if (mkdtemp(dir) != NULL) {
+        char table[sizeof dir + 16], name[sizeof dir + 16];
+        snprintf(table, sizeof table, "%s/table.csv", dir);
+        snprintf(name, sizeof name, "%s/loaded.ini", dir);
+        FILE *f = fopen(table, "w");
+        if (f != NULL) {
+            fputs("t,F\n0,20\n0.4,35\n1,10\n", f);
+            fclose(f);
+            text_linkage("loaded four-bar", name, loaded_four_bar);
+        }
+        remove(table);
+        rmdir(dir);
+    }
     if (measure_only) {
         return 0;
     }
     refused("motion", motion, "[drive] mode = motion is not supported");
     refused("floating", floating, "body 'free' is not joined to the ground");
-    (void)slot_loop;
+    refused("prismatic loop", prismatic_loop, "joint 'g3' (prismatic) closes a loop");
+    refused("double pendulum", double_pendulum, "2 degrees of freedom; expected 1");
     return sx_test_summary("test_mujoco_linkage");
 }
