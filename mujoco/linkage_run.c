@@ -381,6 +381,7 @@ static double hermite_root(double ya, double yb, double ha, double hb)
 }
 
 #define STOP_ITERATIONS 4
+#define ROW_VALUES_MAX 1e8 /* doubles kept in memory, as the case files' limit */
 
 /* The input's stop between step rows a (the saved state) and b, into row. */
 static sx_status locate_stop(lrun *r, const sx_mujoco_options *opt, const double *a,
@@ -590,7 +591,15 @@ sx_status sx_mujoco_linkage_run(const sx_linkage *L, const sx_mujoco_options *op
     r.row_len = r.off_react + (size_t)L->joint_count * SX_LJ_FIELDS;
     const double rows_d = ceil(L->t_end / L->sample_interval) + 3.0;
     double *rows[4] = {NULL, NULL, NULL, NULL};
-    int ok = rows_d * (double)r.row_len < 1e8;
+    if (rows_d * (double)r.row_len > ROW_VALUES_MAX) {
+        snprintf(err, errlen,
+                 "mujoco: %s: run: sample_interval: %.3g samples up to t_end of %zu values each "
+                 "exceed the %.0f values kept in memory; raise sample_interval or lower t_end",
+                 lm_label(L), rows_d, r.row_len, ROW_VALUES_MAX);
+        lm_world_destroy(r.w);
+        return SX_ERR_INPUT;
+    }
+    int ok = 1;
     for (int i = 0; i < 4 && ok; i++) {
         rows[i] = calloc(r.row_len, sizeof(double));
         ok = rows[i] != NULL;

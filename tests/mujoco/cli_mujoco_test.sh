@@ -68,4 +68,45 @@ sed -e 's/^t_end = 0.05$/t_end = 1000/' -e 's/^theta_stop = 0.1$/theta_stop = 3.
 interrupted interrupt INT 1 "$exe" mujoco "$tmp/long.ini" -o "$tmp/i"
 grep -q "interrupted by signal 2 at t = " "$tmp/err" || { echo "FAIL interrupt message"; cat "$tmp/err"; fail=1; }
 [ ! -e "$tmp/i/summary.json" ] || { echo "FAIL interrupt: summary.json written"; fail=1; }
+# a linkage file (no [mechanism]): the general files, summary.json with the linkage
+check linkage 0 "$exe" mujoco "$data/linkages/four-bar.ini" -o "$tmp/l"
+for f in bodies.csv points.csv reactions.csv input.csv summary.json; do
+    [ -s "$tmp/l/$f" ] || { echo "FAIL linkage: $f missing"; fail=1; }
+done
+[ ! -e "$tmp/l/trajectory.csv" ] || { echo "FAIL linkage: trajectory.csv written"; fail=1; }
+[ "$(wc -l <"$tmp/l/input.csv")" = 2002 ] || { echo "FAIL linkage: input.csv rows"; fail=1; }
+head -1 "$tmp/l/reactions.csv" | grep -qx 't,O_fx,O_fy,O_mz,A_fx,A_fy,A_mz,B_fx,B_fy,B_mz,D_fx,D_fy,D_mz' ||
+    { echo "FAIL linkage: reactions.csv header"; fail=1; }
+awk -F, 'NR == 2 { exit !($6 == "nan") }' "$tmp/l/input.csv" || { echo "FAIL linkage: input_force not NaN"; fail=1; }
+grep -q '"model":[[:space:]]*"mujoco"' "$tmp/l/summary.json" &&
+    grep -q '"linkage":' "$tmp/l/summary.json" &&
+    grep -q '"reason":[[:space:]]*"t_end"' "$tmp/l/summary.json" &&
+    grep -q '"max_constraint_violation_joint":[[:space:]]*"D"' "$tmp/l/summary.json" ||
+    { echo "FAIL linkage: summary.json"; cat "$tmp/l/summary.json"; fail=1; }
+grep -q "linkage four-bar: 3 moving bodies, 4 joints" "$tmp/out" || { echo "FAIL linkage stdout"; cat "$tmp/out"; fail=1; }
+# a linkage the engine cannot represent: exit 2, one line naming it, nothing written
+sed -e '/^magnitude = /d' -e 's/^mode = force$/mode = motion\nmotion_time = 1/' -e 's/^rate = 2.0$/rate = 0\nstop = 3/' \
+    "$data/linkages/four-bar.ini" > "$tmp/motion-link.ini"
+check linkage-motion 2 "$exe" mujoco "$tmp/motion-link.ini" -o "$tmp/lm"
+grep -qx "mujoco: $tmp/motion-link.ini: \[drive\] mode = motion is not supported by this engine" "$tmp/err" ||
+    { echo "FAIL linkage-motion message"; cat "$tmp/err"; fail=1; }
+[ "$(wc -l <"$tmp/err")" = 1 ] && [ ! -e "$tmp/lm" ] || { echo "FAIL linkage-motion: lines or output"; fail=1; }
+# bad linkage content: the reader's line, exit 2
+sed -e 's/^mass = 2.5$/mass = heavy/' "$data/linkages/four-bar.ini" > "$tmp/bad-link.ini"
+check linkage-bad 2 "$exe" mujoco "$tmp/bad-link.ini" -o "$tmp/lb"
+grep -q "bad-link.ini:[0-9]*: mass: " "$tmp/err" && [ ! -e "$tmp/lb" ] ||
+    { echo "FAIL linkage-bad message"; cat "$tmp/err"; fail=1; }
+# units of their own: the case's linkage, both sets of files, theta_2 in trajectory.csv
+check units 0 "$exe" mujoco "$data/cases/tapered-boom.ini" -o "$tmp/u" -q
+for f in trajectory.csv hinges.csv forces.csv bodies.csv reactions.csv input.csv summary.json; do
+    [ -s "$tmp/u/$f" ] || { echo "FAIL units: $f missing"; fail=1; }
+done
+head -1 "$tmp/u/trajectory.csv" | grep -q ',theta_2,' || { echo "FAIL units: no theta_2"; fail=1; }
+grep -q '"case":' "$tmp/u/summary.json" && grep -q '"reason":[[:space:]]*"theta_stop"' "$tmp/u/summary.json" ||
+    { echo "FAIL units: summary.json"; fail=1; }
+# Ctrl-C in a linkage run: the message, no summary.json, death by SIGINT
+sed -e 's/^t_end = 2$/t_end = 100/' "$data/linkages/four-bar.ini" > "$tmp/long-link.ini"
+interrupted linkage-interrupt INT 1 "$exe" mujoco "$tmp/long-link.ini" -o "$tmp/li"
+grep -q "interrupted by signal 2 at t = " "$tmp/err" || { echo "FAIL linkage interrupt message"; cat "$tmp/err"; fail=1; }
+[ ! -e "$tmp/li/summary.json" ] || { echo "FAIL linkage interrupt: summary.json written"; fail=1; }
 finish cli_mujoco
