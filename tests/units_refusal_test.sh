@@ -3,7 +3,9 @@
 # differ ([unit.T]) is refused by every command that builds only equal
 # units: exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and pointing
 # to `scissor-xval linkage` (clearance: saying it places equal units only), and no output
-# directory left behind. A case that restates the defaults in [unit.T] runs as before.
+# directory left behind. MuJoCo builds them from the case's linkage: it runs them (exit 0,
+# trajectory.csv with the units' own angles). A case that restates the defaults in
+# [unit.T] runs as before.
 set -u
 bin=$1
 data=$2
@@ -30,13 +32,23 @@ equal_msg() { # MODEL FILE LINE UNIT KEY
 models="analytic"
 [ "$3" = ON ] && models="$models ode"
 [ "$4" = ON ] && models="$models simbody"
-[ "$5" = ON ] && models="$models mujoco"
 for m in $models; do
     name=$m
     [ "$m" = analytic ] && name="analytic (the closed form)"
     refused "$m tapered boom" "$(equal_msg "$name" "$boom" 18 2 a_left)" "$bin" "$m" "$boom" -o "$tmp/o"
     refused "$m arch" "$(equal_msg "$name" "$arch" 18 1 a_left)" "$bin" "$m" "$arch" -o "$tmp/o"
 done
+if [ "$5" = ON ]; then # built from the case's linkage
+    for c in "$boom" "$arch"; do
+        "$bin" mujoco "$c" -q -o "$tmp/o" >"$tmp/out" 2>"$tmp/err"
+        got=$?
+        if [ "$got" != 0 ] || ! head -1 "$tmp/o/trajectory.csv" | grep -q ',theta_2,'; then
+            echo "FAIL mujoco $c: exit $got (expected 0 and theta_2 in trajectory.csv), stderr:"
+            cat "$tmp/err"; fail=1
+        fi
+        rm -rf "$tmp/o"
+    done
+fi
 refused "clearance arch" \
     "$arch:18: [unit.1] a_left: clearance places the solids of equal units only (identical poles pivoted at their middles); units of their own are not checked for clearance yet" \
     "$bin" clearance "$arch" -o "$tmp/o"
