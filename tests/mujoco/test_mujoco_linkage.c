@@ -6,7 +6,8 @@
  * within issue 20's targets for tuned RK4 at dt 2.5e-4 (mujoco/README.md, "Any linkage",
  * has the measured figures); the refusals, one line each.
  * Printed: per mechanism the input's error, the worst reaction error over the peak and the
- * CPU seconds of each model. */
+ * CPU seconds of each model.
+ * SX_VALGRIND_SKIP: about 2e5 MuJoCo steps, too slow for memcheck. */
 #include "linkage_scissor.h"
 #include "linkage_solver.h"
 #include "mujocosim.h"
