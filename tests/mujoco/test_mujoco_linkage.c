@@ -13,6 +13,8 @@
 #include "mujocosim.h"
 #include "sx_test.h"
 
+#include <mujoco/mujoco.h> /* the process-global hooks, to check they are restored */
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -259,6 +261,37 @@ static const char *const floating =
     "[joint pin]\ntype = revolute\nfirst = rod.O\nsecond = ground.O\n"
     "[input]\njoint = pin\nvalue = 0\n[run]\nt_end = 0.01\n";
 
+/* MuJoCo's global callbacks are the caller's again after a linkage run and a refusal. */
+static void caller_callback(const mjModel *m, mjData *d)
+{
+    (void)m;
+    (void)d;
+}
+
+static void test_hooks_restored(void)
+{
+    mjcb_passive = caller_callback;
+    mjcb_control = caller_callback;
+    const char *texts[2] = {welded, prismatic_loop};
+    for (int i = 0; i < 2; i++) {
+        sx_linkage *L = NULL;
+        char err[1024] = "";
+        sx_linkage_parse_text("hooks", texts[i], strlen(texts[i]), &L, err, sizeof err);
+        sx_linkage_result *r = NULL;
+        sx_mujoco_stats ms;
+        sx_mujoco_options o = sx_mujoco_default_options();
+        const sx_status st = L != NULL ? sx_mujoco_linkage_run(L, &o, &r, &ms, err, sizeof err)
+                                       : SX_ERR_INPUT;
+        sx_test_true(st == (i == 0 ? SX_OK : SX_ERR_INPUT), "hooks run %d: %s", i, err);
+        sx_test_true(mjcb_passive == caller_callback && mjcb_control == caller_callback,
+                     "after linkage run %d the callbacks are the caller's", i);
+        sx_linkage_result_destroy(r);
+        sx_linkage_destroy(L);
+    }
+    mjcb_passive = NULL;
+    mjcb_control = NULL;
+}
+
 static void text_linkage(const char *label, const char *name, const char *text)
 {
     sx_linkage *L = NULL;
@@ -319,5 +352,6 @@ int main(int argc, char **argv)
     refused("floating", floating, "body 'free' is not joined to the ground");
     refused("prismatic loop", prismatic_loop, "joint 'g3' (prismatic) closes a loop");
     refused("double pendulum", double_pendulum, "2 degrees of freedom; expected 1");
+    test_hooks_restored();
     return sx_test_summary("test_mujoco_linkage");
 }
