@@ -601,6 +601,38 @@ static sx_status initial_velocities(lm_world *w, char *err, size_t errlen)
     return ok ? SX_OK : SX_ERR_INPUT;
 }
 
+double lm_input_force(lm_world *w)
+{
+    const mjModel *m = w->m;
+    const mjData *d0 = w->d;
+    mjData *d = w->d;
+    const int nv = m->nv;
+    double *A = w->q_rows, *u = A + nv * nv, *scratch = u + nv;
+    constraint_rows(w, m, d, A, u, scratch);
+    memset(u, 0, (size_t)nv * sizeof *u);
+    u[nv - 1] = 1.0; /* dq/ds: [closures; input] u = [0; 1] */
+    if (!dense_solve(A, u, nv)) {
+        return NAN;
+    }
+    const sx_linkage *L = w->L;
+    double Q = 0.0;
+    for (int b = 1; b < L->body_count; b++) {
+        const double *rc = d0->site_xpos + 3 * w->com_site[b];
+        mj_jac(m, d, scratch, scratch + 3 * nv, rc, w->body_id[b]);
+        double v[2] = {0.0, 0.0}, om = 0.0;
+        for (int k = 0; k < nv; k++) {
+            v[0] += scratch[k] * u[k];
+            v[1] += scratch[nv + k] * u[k];
+            om += scratch[3 * nv + 2 * nv + k] * u[k];
+        }
+        const double *o = w->wrench + 3 * b; /* the loads, about the origin */
+        const double F[2] = {o[0] + w->mass[b] * L->gravity[0], o[1] + w->mass[b] * L->gravity[1]};
+        const double Mc = o[2] - (rc[0] * o[1] - rc[1] * o[0]);
+        Q += F[0] * v[0] + F[1] * v[1] + Mc * om;
+    }
+    return Q;
+}
+
 /* ------------------------------------------------------------ the loads */
 
 static void add_force(const lm_world *w, int b, const double r[2], const double f[2])
@@ -1051,6 +1083,14 @@ sx_status lm_world_create(const sx_linkage *L, const sx_mujoco_options *opt, lm_
     if (st == SX_OK) {
         st = initial_velocities(w, err, errlen);
     }
+    if (st == SX_OK) {
+        const size_t nv = (size_t)w->m->nv;
+        w->q_rows = calloc(nv * nv + 14 * nv + 1, sizeof(double));
+        if (w->q_rows == NULL) {
+            snprintf(err, errlen, "mujoco: out of memory");
+            st = SX_ERR_NOMEM;
+        }
+    }
     if (st != SX_OK) {
         lm_world_destroy(w);
         return st;
@@ -1086,6 +1126,7 @@ void lm_world_destroy(lm_world *w)
     }
     free(w->probe_v);
     free(w->probe_jac);
+    free(w->q_rows);
     free_model(w);
     free(w->drive_case);
     free(w->parent);

@@ -320,8 +320,8 @@ static sx_status evaluate(lrun *r, double t, const double *ref, double *row, cha
         w->phi_ref[b] = row_body(r, row, b)[SX_LB_PHI];
     }
     row[R_DRIVE] = r->L->drive.site == SX_DRIVE_SITE_NONE ? 0.0 : sx_drive_force(w->drive_case, t);
-    row[R_QIN] = NAN; /* not derived in this engine (README) */
     read_reactions(r, row);
+    row[R_QIN] = lm_input_force(w); /* after read_reactions: its loads */
     account_energy(r, ref == row ? NULL : ref, row, ref == row ? 0.0 : t - ref[R_T]);
     r->stats->max_solver_iterations = fmax(r->stats->max_solver_iterations, w->d->solver_iter);
     return SX_OK;

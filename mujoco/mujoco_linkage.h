@@ -31,6 +31,7 @@ typedef struct lm_world {
     mjData *probe;       /* scratch data for the connects' convective terms (tuned) */
     double *probe_v;     /* [2][neq][3] the connects' relative velocities at q +- h v */
     double *probe_jac;   /* [2][3 nv] */
+    double *q_rows;      /* [nv nv + 14 nv] scratch of lm_input_force */
 } lm_world;
 
 /* Build (tree, refusals, assembly at the input's value, tuned model) and load; qvel from
@@ -47,6 +48,12 @@ double lm_body_phi(const lm_world *w, const mjData *d, int b, double ref);
  * about the world origin), gravity excepted (MuJoCo's opt.gravity), the stand-ins' weight
  * cancelled; t the drive's time. *damp_power: the dampers' dissipation. */
 void lm_loads(const lm_world *w, const mjData *d, double t, double *damp_power);
+
+/* Q, the generalized force of every load (gravity, the loads, the drive) on the input at
+ * the data's state (mj_forward done, w->wrench from lm_loads): sum over the bodies of the
+ * loads' force . v_c + moment . omega for the motion dq/ds = u, [closures; input] u =
+ * [0; 1]. NaN where that system is singular. */
+double lm_input_force(lm_world *w);
 
 /* The label of messages: the linkage's path, else its name. */
 const char *lm_label(const sx_linkage *L);

@@ -162,7 +162,7 @@ struct cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c,
  * input's value by Newton in the tree's coordinates (the file's poses are guesses), the
  * velocities from the input's rate; every load through the passive callback. Reactions:
  * the connects' efc_force, the tree joints' by Newton-Euler from the leaves back to the
- * ground. input_force is NaN (not derived by this engine). stats: steps, stop, the
+ * ground. input_force: Q for the motion dq/ds ([closures; input] u = [0; 1]). stats: steps, stop, the
  * largest connect violation (max_separation_joint: the linkage joint, -1 without loops),
  * the energy residual of the input.csv column, peaks; k0_residual_max NaN.
  * Refused with one line (SX_ERR_INPUT): [drive] mode = motion, a prismatic or fixed

@@ -152,7 +152,6 @@ cJSON *sx_mujoco_linkage_summary_json(const char *tool, const sx_linkage *L,
         cJSON_AddNumberToObject(h, "max_constraint_violation_t", s->run.max_separation_t);
     }
     cJSON_AddNumberToObject(h, "mujoco_warnings", (double)s->warnings);
-    cJSON_AddStringToObject(h, "input_force", "not derived by this engine (NaN in input.csv)");
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->run.wall_seconds);
     cJSON *warnings = cJSON_AddArrayToObject(o, "warnings");

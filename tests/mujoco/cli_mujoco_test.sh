@@ -77,7 +77,7 @@ done
 [ "$(wc -l <"$tmp/l/input.csv")" = 2002 ] || { echo "FAIL linkage: input.csv rows"; fail=1; }
 head -1 "$tmp/l/reactions.csv" | grep -qx 't,O_fx,O_fy,O_mz,A_fx,A_fy,A_mz,B_fx,B_fy,B_mz,D_fx,D_fy,D_mz' ||
     { echo "FAIL linkage: reactions.csv header"; fail=1; }
-awk -F, 'NR == 2 { exit !($6 == "nan") }' "$tmp/l/input.csv" || { echo "FAIL linkage: input_force not NaN"; fail=1; }
+awk -F, 'NR == 2 { exit !($6 != "nan" && $6 + 0 != 0) }' "$tmp/l/input.csv" || { echo "FAIL linkage: input_force"; fail=1; }
 grep -q '"model":[[:space:]]*"mujoco"' "$tmp/l/summary.json" &&
     grep -q '"linkage":' "$tmp/l/summary.json" &&
     grep -q '"reason":[[:space:]]*"t_end"' "$tmp/l/summary.json" &&

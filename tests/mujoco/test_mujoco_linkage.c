@@ -3,7 +3,7 @@
  * pendulum, four-bar and slider-crank and on the scissor cases with units of their own
  * (tapered boom, scissor arch, through sx_linkage_from_case): the input and every joint's
  * reaction on the common sample rows (the stop row apart: its instant is each model's own)
- * within issue 20's targets for tuned RK4 at dt 2.5e-4 (mujoco/README.md, "Any linkage",
+ * and the input force Q within issue 20's targets for tuned RK4 at dt 2.5e-4 (mujoco/README.md, "Any linkage",
  * has the measured figures); the refusals, one line each.
  * Printed: per mechanism the input's error, the worst reaction error over the peak and the
  * CPU seconds of each model.
@@ -53,12 +53,20 @@ static void compare(const char *label, const sx_linkage *L, const sx_linkage_res
         }
     }
     size_t compared = 0;
+    double q_peak = 0.0, q_err = 0.0;
+    for (size_t k = 0; k < a->rows; k++) {
+        q_peak = fmax(q_peak, fabs(a->input_force[k]));
+    }
     for (size_t k = 0; k < n; k++) {
         if (a->t[k] != b->t[k] || a->t[k] > t_end_cap) {
             continue;
         }
         compared++;
         input_err = fmax(input_err, fabs(a->input[3 * k] - b->input[3 * k]));
+        q_err = fmax(q_err, fabs(a->input_force[k] - b->input_force[k]));
+        if (isnan(b->input_force[k])) {
+            q_err = INFINITY;
+        }
         for (int j = 0; j < L->joint_count; j++) {
             const double *fa = sx_linkage_result_reaction(a, k, j);
             const double *fb = sx_linkage_result_reaction(b, k, j);
@@ -76,9 +84,11 @@ static void compare(const char *label, const sx_linkage *L, const sx_linkage_res
            "linkage %.3f s, mujoco %.3f s\n",
            label, compared, input_err, force_err / peak,
            worst_joint >= 0 ? L->joints[worst_joint].name : "-", worst_t, peak, cpu_ref, cpu_mj);
+    printf("%-14s input_force err / peak %.2e (peak %.4g)\n", label, q_err / q_peak, q_peak);
     if (measure_only) {
         return;
     }
+    sx_test_abs(q_err / q_peak, 0.0, TARGET_FORCE, "%s: input_force / peak", label);
     sx_test_true(compared + 5 > n && compared > 100, "%s: rows compared %zu of %zu", label,
                  compared, n);
     sx_test_abs(input_err, 0.0, TARGET_INPUT, "%s: input", label);
