@@ -234,7 +234,8 @@ static int run_linkage(const sx_cli_common *co, sx_mujoco_options *opt, const ch
     return rc;
 }
 
-int sx_cmd_mujoco(int argc, char **argv)
+/* The options into co and opt: 0, or the exit status (usage, a bad value). -1: go on. */
+static int parse_args(int argc, char **argv, sx_cli_common *co, sx_mujoco_options *opt)
 {
     enum { OPT_DT = SX_CLI_OPT_OWN, OPT_INTEGRATOR, OPT_SETTINGS };
     static const struct option longopts[] = {
@@ -245,25 +246,23 @@ int sx_cmd_mujoco(int argc, char **argv)
         {"integrator", required_argument, NULL, OPT_INTEGRATOR},
         {"settings", required_argument, NULL, OPT_SETTINGS},
         {NULL, 0, NULL, 0}};
-    sx_cli_common co = {.output = "out/mujoco"};
-    sx_mujoco_options opt = sx_mujoco_default_options();
     int ch;
     optind = 1;
-    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, co)) != -1) {
         switch (ch) {
         case OPT_DT:
-            if (!sx_cli_parse_positive("--dt", optarg, &opt.dt)) {
+            if (!sx_cli_parse_positive("--dt", optarg, &opt->dt)) {
                 return 2;
             }
             break;
         case OPT_INTEGRATOR:
-            if (!sx_mujoco_integrator_parse(optarg, &opt.integrator)) {
+            if (!sx_mujoco_integrator_parse(optarg, &opt->integrator)) {
                 sx_cli_error("--integrator: expected rk4, euler or implicit, got '%s'", optarg);
                 return 2;
             }
             break;
         case OPT_SETTINGS:
-            if (!sx_mujoco_settings_parse(optarg, &opt.settings)) {
+            if (!sx_mujoco_settings_parse(optarg, &opt->settings)) {
                 sx_cli_error("--settings: expected tuned or defaults, got '%s'", optarg);
                 return 2;
             }
@@ -271,6 +270,17 @@ int sx_cmd_mujoco(int argc, char **argv)
         default:
             return sx_cli_usage_exit(ch, mujoco_usage);
         }
+    }
+    return -1;
+}
+
+int sx_cmd_mujoco(int argc, char **argv)
+{
+    sx_cli_common co = {.output = "out/mujoco"};
+    sx_mujoco_options opt = sx_mujoco_default_options();
+    const int parsed = parse_args(argc, argv, &co, &opt);
+    if (parsed >= 0) {
+        return parsed;
     }
     const char *dir = co.output;
     const char *case_path = sx_cli_case_operand(argc, argv, "mujoco", mujoco_usage);
