@@ -293,6 +293,50 @@ static void test_mjcf(void)
                  sx_mujoco_engine_version());
 }
 
+/* A short linkage run (the four-bar, 0.05 s; test_mujoco_linkage, too slow for memcheck,
+ * compares whole runs with the IC solver): the grid and the stop row, finite reactions,
+ * the energy balance, bit-for-bit repeatable. */
+static void test_linkage_short(void)
+{
+    sx_linkage *L = NULL;
+    char err[1024] = "";
+    sx_status st = sx_linkage_read(SX_DATA_DIR "/linkages/four-bar.ini", &L, err, sizeof err);
+    sx_test_true(st == SX_OK, "four-bar: %s", err);
+    if (L == NULL) {
+        return;
+    }
+    L->t_end = 0.05;
+    sx_linkage_result *r[2] = {NULL, NULL};
+    sx_mujoco_stats ms;
+    for (int i = 0; i < 2; i++) {
+        sx_mujoco_options o = sx_mujoco_default_options();
+        st = sx_mujoco_linkage_run(L, &o, &r[i], &ms, err, sizeof err);
+        sx_test_true(st == SX_OK, "four-bar run: %s", err);
+    }
+    if (r[0] != NULL && r[1] != NULL) {
+        sx_test_true(r[0]->rows == 51 && ms.run.stop_reason == SX_STOP_T_END, "rows %zu",
+                     r[0]->rows);
+        sx_test_abs(r[0]->t[r[0]->rows - 1], 0.05, 0.0, "stop row at t_end");
+        sx_test_abs(ms.run.energy_residual, 0.0, 1e-5, "energy residual");
+        int same = 1, finite = 1;
+        for (size_t k = 0; k < r[0]->rows; k++) {
+            for (int j = 0; j < L->joint_count; j++) {
+                const double *a = sx_linkage_result_reaction(r[0], k, j);
+                const double *b = sx_linkage_result_reaction(r[1], k, j);
+                for (int c = 0; c < SX_LJ_FIELDS; c++) {
+                    finite = finite && isfinite(a[c]);
+                    same = same && a[c] == b[c];
+                }
+            }
+            same = same && r[0]->input[3 * k] == r[1]->input[3 * k];
+        }
+        sx_test_true(finite && same, "linkage rows finite (%d) and repeatable (%d)", finite, same);
+    }
+    sx_linkage_result_destroy(r[0]);
+    sx_linkage_result_destroy(r[1]);
+    sx_linkage_destroy(L);
+}
+
 int main(void)
 {
     test_static_by_hand();
@@ -301,6 +345,7 @@ int main(void)
     test_refusals();
     test_mjcf();
     test_hooks_restored();
+    test_linkage_short();
     test_interrupt(); /* last: the flag stays set */
     return sx_test_summary("test_mujoco");
 }
