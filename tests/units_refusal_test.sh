@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # units_refusal_test.sh BIN DATA_DIR WITH_ODE WITH_SIMBODY WITH_MUJOCO -- a case whose units
 # differ ([unit.T]) is refused by every command that builds only equal
-# units (not ODE, which builds it as its linkage and runs it, nor simbody, which builds them from the case's linkage and runs them): exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and pointing
+# units (not ODE, which builds it as its linkage and runs it, nor simbody nor MuJoCo, which build them from the case's linkage and run them): exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and pointing
 # to `scissor-xval linkage` (clearance: saying it places equal units only), and no output
-# directory left behind. A case that restates the defaults in [unit.T] runs as before.
+# directory left behind. MuJoCo builds them from the case's linkage: it runs them (exit 0,
+# trajectory.csv with the units' own angles). A case that restates the defaults in
+# [unit.T] runs as before.
 set -u
 bin=$1
 data=$2
@@ -28,7 +30,6 @@ equal_msg() { # MODEL FILE LINE UNIT KEY
     echo "$2:$3: [unit.$4] $5: $1 models equal units (identical poles pivoted at their middles) and this unit differs; run this case with \`scissor-xval linkage $2\`"
 }
 models="analytic"
-[ "$5" = ON ] && models="$models mujoco"
 # simbody builds units of their own from the case's linkage: both run, with the units'
 # own angles in trajectory.csv (their figures: tests/simbody/test_simbody_linkage.c)
 if [ "$4" = ON ]; then
@@ -49,6 +50,17 @@ for m in $models; do
     refused "$m tapered boom" "$(equal_msg "$name" "$boom" 18 2 a_left)" "$bin" "$m" "$boom" -o "$tmp/o"
     refused "$m arch" "$(equal_msg "$name" "$arch" 18 1 a_left)" "$bin" "$m" "$arch" -o "$tmp/o"
 done
+if [ "$5" = ON ]; then # built from the case's linkage
+    for c in "$boom" "$arch"; do
+        "$bin" mujoco "$c" -q -o "$tmp/o" >"$tmp/out" 2>"$tmp/err"
+        got=$?
+        if [ "$got" != 0 ] || ! head -1 "$tmp/o/trajectory.csv" | grep -q ',theta_2,'; then
+            echo "FAIL mujoco $c: exit $got (expected 0 and theta_2 in trajectory.csv), stderr:"
+            cat "$tmp/err"; fail=1
+        fi
+        rm -rf "$tmp/o"
+    done
+fi
 refused "clearance arch" \
     "$arch:18: [unit.1] a_left: clearance places the solids of equal units only (identical poles pivoted at their middles); units of their own are not checked for clearance yet" \
     "$bin" clearance "$arch" -o "$tmp/o"
