@@ -4,6 +4,7 @@
 # analytic, ode, diff, ... start without loading those. An engine configured off
 # (SX_WITH_*) leaves its command saying so (exit 2).
 set(sx_cli_sources main.c options.c run_output.c cmd_analytic.c cmd_linkage.c cmd_benchmark.c
+                   benchmark_models.c
                    cmd_clearance.c
                    cmd_diff.c cmd_compare.c cmd_sweep.c cmd_drives.c)
 set(sx_cli_libraries sx_mechanism sx_analytic sx_linkage_ic sx_benchmark

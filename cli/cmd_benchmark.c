@@ -1,10 +1,11 @@
 /* cmd_benchmark.c -- `scissor-xval benchmark`: the published benchmark problems
- * (benchmark/, docs/benchmarks-problems.md) run in every model that can represent them
- * (today the general IC solver, `linkage`), at a small work-precision ladder of the
- * solver's tolerance, scored as their authors score them.
+ * (benchmark/, docs/benchmarks-problems.md) run in every model that can represent them:
+ * the general IC solver (`linkage`) and the engines ODE, Simbody and MuJoCo through their
+ * linkage runs (cli/benchmark_models.c), each at a small work-precision ladder of its own
+ * setting, scored as the problems' authors score them.
  *
- * The verdict (exit 1 when it fails): at the tightest rung of the ladder, for the models
- * that ran,
+ * The verdict (exit 1 when it fails): at the tightest rung of the general IC solver's
+ * ladder,
  * - andrews: >= 10 significant correct digits (the test set's scd) in each of the seven
  *   angles, seven rates and six multipliers at t = 0.03, against the test set's published
  *   reference (the issue's target) and against the independent reference
@@ -16,13 +17,17 @@
  * - double_four_bar also: the energy residual (linkage's, max |E - E0| / the energy scale)
  *   below 1e-10 and B0 at t = 10 s within 5e-9 m of the reference in x and y (its eight
  *   printed decimals);
- * and every run of the ladder completed (a run the solver refuses is not done). The looser
- * rungs are reported, not claimed. Models not built from linkages yet are listed as such
- * (not run, not failed). */
+ * and every run of its ladder completed (a run the solver refuses is not done). The looser
+ * rungs are reported, not claimed. The engines' targets (Simbody >= 8 digits at its
+ * tightest accuracy, MuJoCo tuned >= 5 at its finest step, ODE's observed order >= 1.8)
+ * are findings: reported with pass/fail in benchmark.md and the summary, not in the exit
+ * status (an engine that cannot reach a problem's acceptance, or refuses the problem, is a
+ * finding about the engine, not a failure of the harness); every engine rung asked for
+ * has its row (done, refused or not done, with the engine's line). */
 #include "benchmark.h"
+#include "benchmark_models.h"
 #include "commands.h"
 #include "compare.h"
-#include "linkage_solver.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -35,16 +40,21 @@ static void benchmark_usage(FILE *out)
     fputs("usage: scissor-xval benchmark [NAME ...] [--models LIST] [--ladder quick|full]\n"
           "                              [-o DIR] [-q]\n\n"
           "Run the published benchmark problems (docs/benchmarks-problems.md) in every model\n"
-          "that can represent them, at a work-precision ladder of the solver's tolerance,\n"
-          "and score them as their authors do. NAME: andrews (Andrews' squeezing mechanism,\n"
+          "that can represent them, each at a work-precision ladder of its own setting, and\n"
+          "score them as their authors do. NAME: andrews (Andrews' squeezing mechanism,\n"
           "Bari test set), A01 (simple pendulum), A02 (N four-bar chain, N = 40),\n"
           "double_four_bar (the IFToMM double four-bar); default all four.\n\n"
-          "  --models LIST         comma-separated, from linkage, ode, simbody, mujoco\n"
-          "                        (default all; today only linkage, the general IC solver,\n"
-          "                        is built from a linkage: the others are listed in the\n"
-          "                        report as not yet built)\n"
-          "  --ladder quick|full   the solver tolerances: quick 1e-8, 1e-12; full (default)\n"
-          "                        1e-6, 1e-8, 1e-10, 1e-12\n"
+          "  --models LIST         comma-separated, from linkage (the general IC solver),\n"
+          "                        ode, simbody, mujoco (the engines, built from the same\n"
+          "                        linkage); default all; --engines LIST is the same\n"
+          "  --ladder quick|full   the settings (full, the default / quick):\n"
+          "                          linkage  rk8pd tolerance 1e-6 1e-8 1e-10 1e-12 / 1e-8 1e-12\n"
+          "                          ode      dt 1e-3 5e-4 2.5e-4 s / 1e-3 5e-4\n"
+          "                          simbody  accuracy 1e-6 1e-8 1e-10 1e-14 (its tightest)\n"
+          "                                   / 1e-6 1e-10\n"
+          "                          mujoco   tuned rk4 dt 1e-3 5e-4 2.5e-4 s / 1e-3 5e-4, and\n"
+          "                                   MuJoCo's defaults (Euler) at the finest dt\n"
+          "                        (andrews, 0.03 s long: the steps 100 times smaller)\n"
           "  -o, --output DIR      output directory (default out/benchmark)\n"
           "  -q, --quiet           no summary on stdout, no progress lines on stderr\n"
           "  -h, --help            this help\n\n"
@@ -54,26 +64,37 @@ static void benchmark_usage(FILE *out)
           "(reference_source published) and once against an independent one (independent:\n"
           "the test set's own equations, rk8pd at 1e-14); for A01, A02, double_four_bar the\n"
           "reference variables at the last output step (closed_form, quadrature), the\n"
-          "A Coruna error, the energy residual), DIR/results/NAME_MODEL_TOL.txt\n"
-          "(each run in the library's results-file layout: t then the reference variables),\n"
-          "DIR/benchmark.md (accuracy by each problem's definition, CPU time, acceptance,\n"
-          "beside the published figures) and DIR/plots/NAME.png (work-precision, gnuplot).\n\n"
-          "Verdict, at the tightest rung: andrews >= 10 digits in the angles, rates and\n"
-          "multipliers against both references; A01, A02, double_four_bar within the\n"
-          "high-precision acceptance (1e-3); double_four_bar's energy residual < 1e-10 and\n"
-          "B0(10 s) within 5e-9 m of the reference; and every run completed.\n\n"
+          "A Coruna error, the energy residual; an engine's rung not done: one row, quantity\n"
+          "refused or failed, the engine's line in reference_source),\n"
+          "DIR/results/NAME_MODEL_SETTING.txt (each run in the library's results-file\n"
+          "layout: t then the reference variables), DIR/benchmark.md (accuracy by each\n"
+          "problem's definition, CPU time, CPU time per digit, acceptance, ODE's observed\n"
+          "order, the engines' targets, beside the published figures) and\n"
+          "DIR/plots/NAME.png (work-precision, a line per model, gnuplot).\n\n"
+          "Verdict (the exit status), the general IC solver at its tightest rung: andrews\n"
+          ">= 10 digits in the angles, rates and multipliers against both references; A01,\n"
+          "A02, double_four_bar within the high-precision acceptance (1e-3);\n"
+          "double_four_bar's energy residual < 1e-10 and B0(10 s) within 5e-9 m of the\n"
+          "reference; and every rung of its ladder completed. The engines' targets\n"
+          "(simbody >= 8 digits at its tightest accuracy, mujoco tuned >= 5 at its finest\n"
+          "dt, ode observed order >= 1.8 over its finest pair; digits: andrews' seven\n"
+          "angles against the independent reference, the others -log10 of the A Coruna\n"
+          "error) are findings: pass/fail in benchmark.md and the summary, not in the exit\n"
+          "status; so is an engine refusing a problem or not finishing a rung.\n\n"
           "Exit status: 0 every run done and the verdict holds, 1 a run failed or the verdict\n"
           "does not hold (benchmark.md says which), 2 bad input, 130 interrupted\n"
           "(SIGINT/SIGTERM; no file is left half-written, benchmark.csv and .md not written).\n",
           out);
 }
 
-enum { MODEL_LINKAGE, MODEL_ODE, MODEL_SIMBODY, MODEL_MUJOCO, MODEL_COUNT };
-static const char *const model_names[MODEL_COUNT] = {"linkage", "ode", "simbody", "mujoco"};
+#define MODEL_LINKAGE SX_BM_LINKAGE
+#define MODEL_ODE SX_BM_ODE
+#define MODEL_SIMBODY SX_BM_SIMBODY
+#define MODEL_MUJOCO SX_BM_MUJOCO
+#define MODEL_COUNT SX_BM_COUNT
+#define model_names sx_bm_model_names
 #define PROBLEM_COUNT 4
-#define LADDER_MAX 4
-static const double ladder_full[] = {1e-6, 1e-8, 1e-10, 1e-12};
-static const double ladder_quick[] = {1e-8, 1e-12};
+#define RUNS_MAX 20 /* every model's ladder together */
 
 /* The verdict's limits (the header comment). */
 #define ANDREWS_DIGITS 10.0
@@ -88,9 +109,13 @@ static int andrews_targeted(int i)
 }
 
 typedef struct run {
-    double tolerance;
-    int done;              /* the solver finished */
+    sx_bm_setting s;       /* the model and its setting */
+    double tolerance;      /* s.value (mescd's atol = rtol: only their ratio, 1, counts) */
+    int done;              /* the model finished */
+    int refused;           /* the model refused the problem (SX_ERR_INPUT): its line in error */
     char error[SX_ERRLEN]; /* its message otherwise */
+    double digits;         /* andrews: scd of the seven angles against the independent
+                              reference; the others: -log10 of the A Coruna error */
     double cpu_s;
     long steps, rejected;
     double energy_residual;
@@ -118,7 +143,7 @@ typedef struct problem_runs {
     sx_bench_problem p;
     independent_ref ind; /* andrews */
     int runs;
-    run r[LADDER_MAX];
+    run r[RUNS_MAX]; /* the models' ladders one after another, loosest first */
     sx_bench_history ref; /* A Coruna problems */
     int plot_made;
 } problem_runs;
@@ -261,22 +286,90 @@ static sx_status run_history(const sx_linkage *L, sx_bench_problem p, const sx_l
     return SX_OK;
 }
 
-/* One run of problem p at tolerance tol; SX_OK also when the solver refused (r->done = 0);
- * SX_ERR_INTERRUPTED or a failure of ours (writing) otherwise. */
+/* A run's figure for the engines' targets and the work-precision plot (run.digits). */
+static double run_digits(const problem_runs *pr, const run *r)
+{
+    if (pr->p != SX_BENCH_ANDREWS)
+        return -log10(r->err.error);
+    const double *ref = pr->ind.done ? pr->ind.y : sx_andrews_reference;
+    return sx_bench_scd(r->y, ref, 7); /* beta .. epsilon */
+}
+
+/* Score a finished run and write its results file (dir/name); SX_OK also when the scoring
+ * finds the run unusable (r->done stays 0, r->error says why). */
+static sx_status score_run(problem_runs *pr, run *r, const sx_linkage *L,
+                           const sx_linkage_result *res, const char *dir, const char *name,
+                           char *err, size_t errlen)
+{
+    sx_status st;
+    if (pr->p == SX_BENCH_ANDREWS) {
+        if (score_andrews(L, res, &pr->ind, r, r->error, sizeof r->error) != SX_OK)
+            return SX_OK;
+        /* no results-file layout in the test set: one line, t then its 27 components */
+        double row[1 + SX_ANDREWS_COMPONENTS];
+        row[0] = SX_ANDREWS_T_END;
+        memcpy(row + 1, r->y, sizeof r->y);
+        sx_bench_history h = {.rows = 1, .columns = 1 + SX_ANDREWS_COMPONENTS, .values = row};
+        st = sx_bench_results_write(&h, dir, name, err, errlen);
+    } else {
+        sx_bench_history h = {0};
+        if (run_history(L, pr->p, res, &pr->ref, &h, r->error, sizeof r->error) != SX_OK ||
+            sx_bench_acoruna_error(&h, &pr->ref, SX_BENCH_ACORUNA_THRESHOLD, &r->err, r->error,
+                                   sizeof r->error) != SX_OK) {
+            sx_bench_history_free(&h);
+            return SX_OK;
+        }
+        r->accept = sx_bench_acoruna_accept(r->err.error);
+        memcpy(r->b0_end, h.values + (h.rows - 1) * h.columns + 1,
+               (h.columns - 1) * sizeof *r->b0_end);
+        st = sx_bench_results_write(&h, dir, name, err, errlen);
+        sx_bench_history_free(&h);
+    }
+    if (st == SX_OK) {
+        r->done = 1;
+        r->digits = run_digits(pr, r);
+    }
+    return st;
+}
+
+/* One run of problem p in r->s's model at its setting; SX_OK also when the model refused
+ * (r->refused) or failed (r->done = 0, r->error); SX_ERR_INTERRUPTED or a failure of ours
+ * (writing) otherwise. */
+/* An engine's message on one line: every run of white space (Simbody's exceptions span
+ * lines) one space, none at the ends. */
+static void one_line(char *text)
+{
+    char *w = text;
+    for (const char *c = text; *c; c++) {
+        const int space = *c == ' ' || *c == '\t' || *c == '\n' || *c == '\r';
+        if (!space)
+            *w++ = *c;
+        else if (w > text && w[-1] != ' ')
+            *w++ = ' ';
+    }
+    while (w > text && w[-1] == ' ')
+        w--;
+    *w = '\0';
+}
+
 static sx_status run_one(problem_runs *pr, run *r, const char *dir, char *err, size_t errlen)
 {
+    if (r->s.skipped[0]) { /* listed, not run: the reason is its row */
+        _Static_assert(sizeof r->s.skipped <= sizeof r->error, "a skip reason fits");
+        memcpy(r->error, r->s.skipped, sizeof r->s.skipped);
+        return SX_OK;
+    }
     sx_linkage *L = NULL;
     sx_status st = build_problem(pr->p, &L);
     if (st != SX_OK) {
         snprintf(err, errlen, "%s: the problem could not be built", sx_bench_problem_name(pr->p));
         return st;
     }
-    sx_linkage_options opt = sx_linkage_options_default();
-    opt.tolerance = r->tolerance;
+    r->tolerance = r->s.value;
     sx_linkage_result *res = NULL;
-    sx_linkage_stats stats;
+    sx_bm_figures fig;
     const double c0 = cpu_seconds();
-    st = sx_linkage_solve(L, &opt, &res, &stats, r->error, sizeof r->error);
+    st = sx_bm_run(&r->s, L, &res, &fig, r->error, sizeof r->error);
     r->cpu_s = cpu_seconds() - c0;
     if (st == SX_ERR_INTERRUPTED || sx_interrupted()) {
         sx_linkage_result_destroy(res);
@@ -285,54 +378,33 @@ static sx_status run_one(problem_runs *pr, run *r, const char *dir, char *err, s
         return SX_ERR_INTERRUPTED;
     }
     if (st != SX_OK) {
+        r->refused = st == SX_ERR_INPUT;
+        one_line(r->error);
+        sx_linkage_result_destroy(res);
         sx_linkage_destroy(L);
-        return SX_OK; /* a run not done: reported, fails the verdict */
+        return SX_OK; /* a run not done: reported (the linkage's fails the verdict) */
     }
-    r->steps = stats.steps;
-    r->rejected = stats.rejected;
-    r->energy_residual = stats.energy_residual;
-    char name[128];
-    snprintf(name, sizeof name, "%s_linkage_%.0e.txt", sx_bench_problem_name(pr->p), r->tolerance);
-    if (pr->p == SX_BENCH_ANDREWS) {
-        st = score_andrews(L, res, &pr->ind, r, r->error, sizeof r->error);
-        if (st == SX_OK) {
-            /* no results-file layout in the test set: one line, t then its 27 components */
-            double row[1 + SX_ANDREWS_COMPONENTS];
-            row[0] = SX_ANDREWS_T_END;
-            memcpy(row + 1, r->y, sizeof r->y);
-            sx_bench_history h = {.rows = 1, .columns = 1 + SX_ANDREWS_COMPONENTS, .values = row};
-            st = sx_bench_results_write(&h, dir, name, err, errlen);
-            if (st != SX_OK) {
-                sx_linkage_result_destroy(res);
-                sx_linkage_destroy(L);
-                return st;
-            }
-            r->done = 1;
-        }
-    } else {
-        sx_bench_history h = {0};
-        st = run_history(L, pr->p, res, &pr->ref, &h, r->error, sizeof r->error);
-        if (st == SX_OK)
-            st = sx_bench_acoruna_error(&h, &pr->ref, SX_BENCH_ACORUNA_THRESHOLD, &r->err, r->error,
-                                        sizeof r->error);
-        if (st == SX_OK) {
-            r->accept = sx_bench_acoruna_accept(r->err.error);
-            memcpy(r->b0_end, h.values + (h.rows - 1) * h.columns + 1,
-                   (h.columns - 1) * sizeof *r->b0_end);
-            st = sx_bench_results_write(&h, dir, name, err, errlen);
-            sx_bench_history_free(&h);
-            if (st != SX_OK) {
-                sx_linkage_result_destroy(res);
-                sx_linkage_destroy(L);
-                return st;
-            }
-            r->done = 1;
-        }
-        sx_bench_history_free(&h);
-    }
+    r->steps = fig.steps;
+    r->rejected = fig.rejected;
+    r->energy_residual = fig.energy_residual;
+    char name[160];
+    snprintf(name, sizeof name, "%s_%s_%s.txt", sx_bench_problem_name(pr->p),
+             model_names[r->s.model], r->s.tag);
+    st = score_run(pr, r, L, res, dir, name, err, errlen);
     sx_linkage_result_destroy(res);
     sx_linkage_destroy(L);
-    return SX_OK;
+    return st;
+}
+
+/* The last run of model in pr (its tightest rung; mujoco: its finest tuned one; not a
+ * skipped one), NULL if none. */
+static const run *tightest(const problem_runs *pr, int model)
+{
+    const run *last = NULL;
+    for (int k = 0; k < pr->runs; k++)
+        if (pr->r[k].s.model == model && !pr->r[k].s.defaults && !pr->r[k].s.skipped[0])
+            last = &pr->r[k];
+    return last;
 }
 
 static int is_angle(int i)
@@ -430,41 +502,54 @@ static int run_holds(const problem_runs *pr, const run *r, char *why, size_t len
 }
 
 /* source: the reference_source column (published, independent, closed_form, quadrature) */
-static void csv_row(sx_text *t, const char *bench, const char *model, double tol,
+static void csv_row(sx_text *t, const char *bench, const char *model, const char *setting,
                     const char *quantity, double time, double value, double reference, double cpu,
                     const char *source)
 {
     const double abs_err = fabs(value - reference);
     const double rel_err = reference != 0.0 ? abs_err / fabs(reference) : NAN;
     const double digits = sx_bench_scd_component(value, reference);
-    sx_text_printf(t, "%s,%s,tolerance=%.0e,%s,%.17g,%.17g,%.17g,%.6e,%.6e,%.4f,%.6f,%s\n", bench,
-                   model, tol, quantity, time, value, reference, abs_err, rel_err, digits, cpu,
+    sx_text_printf(t, "%s,%s,%s,%s,%.17g,%.17g,%.17g,%.6e,%.6e,%.4f,%.6f,%s\n", bench, model,
+                   setting, quantity, time, value, reference, abs_err, rel_err, digits, cpu,
                    source);
 }
 
 /* A score row: no reference value, its value the score itself (source: against which
  * reference it was scored; empty for the energy residual and the steps). */
-static void csv_score(sx_text *t, const char *bench, const char *model, double tol,
+static void csv_score(sx_text *t, const char *bench, const char *model, const char *setting,
                       const char *quantity, double time, double value, double cpu,
                       const char *source)
 {
-    sx_text_printf(t, "%s,%s,tolerance=%.0e,%s,%.17g,%.17g,,,,,%.6f,%s\n", bench, model, tol,
-                   quantity, time, value, cpu, source);
+    sx_text_printf(t, "%s,%s,%s,%s,%.17g,%.17g,,,,,%.6f,%s\n", bench, model, setting, quantity,
+                   time, value, cpu, source);
 }
 
 /* Andrews' 27 quantities and scores of one run against one reference. */
 static void csv_andrews(sx_text *t, const run *r, const double *ref, double target, double all,
                         double mescd, const char *source)
 {
+    const char *m = model_names[r->s.model], *set = r->s.label;
     for (int i = 0; i < SX_ANDREWS_COMPONENTS; i++)
-        csv_row(t, "andrews", "linkage", r->tolerance, sx_andrews_component_names[i],
-                SX_ANDREWS_T_END, r->y[i], ref[i], r->cpu_s, source);
-    csv_score(t, "andrews", "linkage", r->tolerance, "scd_target", SX_ANDREWS_T_END, target,
-              r->cpu_s, source);
-    csv_score(t, "andrews", "linkage", r->tolerance, "scd", SX_ANDREWS_T_END, all, r->cpu_s,
-              source);
-    csv_score(t, "andrews", "linkage", r->tolerance, "mescd", SX_ANDREWS_T_END, mescd, r->cpu_s,
-              source);
+        csv_row(t, "andrews", m, set, sx_andrews_component_names[i], SX_ANDREWS_T_END, r->y[i],
+                ref[i], r->cpu_s, source);
+    csv_score(t, "andrews", m, set, "scd_target", SX_ANDREWS_T_END, target, r->cpu_s, source);
+    csv_score(t, "andrews", m, set, "scd", SX_ANDREWS_T_END, all, r->cpu_s, source);
+    csv_score(t, "andrews", m, set, "mescd", SX_ANDREWS_T_END, mescd, r->cpu_s, source);
+}
+
+/* A run not done: one row, quantity "refused", "failed" or "skipped", the model's line in
+ * reference_source (quoted, its quotes doubled: a csv field). */
+static void csv_not_done(sx_text *t, const char *b, const run *r)
+{
+    sx_text_printf(t, "%s,%s,%s,%s,,,,,,,%.6f,\"", b, model_names[r->s.model], r->s.label,
+                   r->s.skipped[0] ? "skipped" : r->refused ? "refused" : "failed", r->cpu_s);
+    for (const char *c = r->error; *c; c++) {
+        if (*c == '"')
+            sx_text_printf(t, "\"\"");
+        else
+            sx_text_printf(t, "%c", *c);
+    }
+    sx_text_printf(t, "\"\n");
 }
 
 static void write_csv_rows(sx_text *t, const problem_runs *pr)
@@ -472,8 +557,12 @@ static void write_csv_rows(sx_text *t, const problem_runs *pr)
     const char *b = sx_bench_problem_name(pr->p);
     for (int k = 0; k < pr->runs; k++) {
         const run *r = &pr->r[k];
-        if (!r->done)
+        const char *m = model_names[r->s.model], *set = r->s.label;
+        if (!r->done) {
+            if (r->s.model != MODEL_LINKAGE) /* the linkage's: the verdict says why */
+                csv_not_done(t, b, r);
             continue;
+        }
         if (pr->p == SX_BENCH_ANDREWS) {
             csv_andrews(t, r, sx_andrews_reference, r->scd_target, r->scd_all, r->mescd,
                         "published");
@@ -485,15 +574,98 @@ static void write_csv_rows(sx_text *t, const problem_runs *pr)
             const double *ref = pr->ref.values + last * pr->ref.columns;
             const char *source = pr->p == SX_BENCH_A01 ? "closed_form" : "quadrature";
             for (size_t c = 1; c < pr->ref.columns; c++)
-                csv_row(t, b, "linkage", r->tolerance, pr->ref.names[c], ref[0], r->b0_end[c - 1],
-                        ref[c], r->cpu_s, source);
-            csv_score(t, b, "linkage", r->tolerance, "acoruna_error",
-                      pr->ref.values[r->err.row * pr->ref.columns], r->err.error, r->cpu_s, source);
+                csv_row(t, b, m, set, pr->ref.names[c], ref[0], r->b0_end[c - 1], ref[c],
+                        r->cpu_s, source);
+            csv_score(t, b, m, set, "acoruna_error", pr->ref.values[r->err.row * pr->ref.columns],
+                      r->err.error, r->cpu_s, source);
         }
-        csv_score(t, b, "linkage", r->tolerance, "energy_residual", NAN, r->energy_residual,
-                  r->cpu_s, "");
-        csv_score(t, b, "linkage", r->tolerance, "steps", NAN, (double)r->steps, r->cpu_s, "");
+        csv_score(t, b, m, set, "energy_residual", NAN, r->energy_residual, r->cpu_s, "");
+        csv_score(t, b, m, set, "steps", NAN, (double)r->steps, r->cpu_s, "");
     }
+}
+
+/* The plot's data blocks (gnuplot's index): one per model that finished a run, MuJoCo's
+ * defaults row a block of its own. */
+#define PLOT_BLOCKS (MODEL_COUNT + 1)
+static int plot_block_of(const run *r)
+{
+    return r->s.defaults ? MODEL_COUNT : r->s.model;
+}
+static const char *plot_block_title(int block)
+{
+    static const char *const titles[PLOT_BLOCKS] = {
+        "linkage (general IC, rk8pd tolerance)", "ode (dt)", "simbody (accuracy)",
+        "mujoco tuned rk4 (dt)", "mujoco defaults, euler (dt)"};
+    return titles[block];
+}
+
+/* DIR/plots/NAME.dat: per block a comment line and its rows (setting cpu_s then the
+ * scores), blocks two blank lines apart; into index[] each block's gnuplot index (-1:
+ * none); the number of blocks. */
+static int plot_data(const problem_runs *pr, sx_text *dat, int index[PLOT_BLOCKS])
+{
+    const int andrews = pr->p == SX_BENCH_ANDREWS;
+    int blocks = 0;
+    for (int blk = 0; blk < PLOT_BLOCKS; blk++) {
+        index[blk] = -1;
+        for (int k = 0; k < pr->runs; k++) {
+            const run *r = &pr->r[k];
+            if (!r->done || plot_block_of(r) != blk)
+                continue;
+            if (index[blk] < 0) {
+                sx_text_printf(dat, "%s# %s, model %s: setting cpu_s %s\n", blocks ? "\n\n" : "",
+                               sx_bench_problem_name(pr->p), plot_block_title(blk),
+                               andrews ? "scd_target scd mescd (published reference) scd_target "
+                                         "(independent reference) scd_angles (independent)"
+                                       : "acoruna_error");
+                index[blk] = blocks++;
+            }
+            if (andrews)
+                sx_text_printf(dat, "%.2g %.6e %.4f %.4f %.4f %.4f %.4f\n", r->s.value, r->cpu_s,
+                               r->scd_target, r->scd_all, r->mescd, r->ind_scd_target, r->digits);
+            else
+                sx_text_printf(dat, "%.2g %.6e %.6e\n", r->s.value, r->cpu_s, r->err.error);
+        }
+    }
+    return blocks;
+}
+
+/* The plot commands: the linkage's lines as before, a line per engine block. */
+static void plot_lines(const problem_runs *pr, sx_text *gp, const int index[PLOT_BLOCKS])
+{
+    const char *b = sx_bench_problem_name(pr->p);
+    static const int point_type[PLOT_BLOCKS] = {7, 13, 15, 5, 3};
+    sx_text_printf(gp, "plot ");
+    if (pr->p == SX_BENCH_ANDREWS) {
+        if (index[0] >= 0)
+            sx_text_printf(gp,
+                           "'%s.dat' i %d u 2:3 w lp pt 7 t 'linkage: scd, angles/rates/"
+                           "multipliers (published reference)', "
+                           "'' i %d u 2:4 w lp pt 5 t 'linkage: scd, all 27', '' i %d u 2:5 w lp "
+                           "pt 9 t 'linkage: mescd', '' i %d u 2:6 w lp pt 11 t 'linkage: scd, "
+                           "angles/rates/multipliers, independent reference', "
+                           "'' i %d u 2:3:1 w labels offset 0,-1 notitle, '' i %d u 2:6:1 w labels "
+                           "offset 0,1 notitle, ",
+                           b, index[0], index[0], index[0], index[0], index[0], index[0]);
+        for (int blk = 1; blk < PLOT_BLOCKS; blk++)
+            if (index[blk] >= 0)
+                sx_text_printf(gp,
+                               "'%s.dat' i %d u 2:7 w lp pt %d t '%s: scd, the 7 angles "
+                               "(independent)', '' i %d u 2:7:1 w labels offset 0,1 notitle, ",
+                               b, index[blk], point_type[blk], plot_block_title(blk), index[blk]);
+        sx_text_printf(gp, "10 w l dt 2 lc rgb 'black' t 'target 10 digits (linkage)', "
+                           "8 w l dt 3 lc rgb 'gray30' t 'simbody 8', 5 w l dt 4 lc rgb "
+                           "'gray50' t 'mujoco 5'\n");
+        return;
+    }
+    for (int blk = 0; blk < PLOT_BLOCKS; blk++)
+        if (index[blk] >= 0)
+            sx_text_printf(gp,
+                           "'%s.dat' i %d u 2:3 w lp pt %d t '%s', '' i %d u 2:3:1 w labels "
+                           "offset 0,1 notitle, ",
+                           b, index[blk], point_type[blk], plot_block_title(blk), index[blk]);
+    sx_text_printf(gp, "1e-3 w l dt 2 lc rgb 'black' t 'high precision 1e-3', "
+                       "1e-1 w l dt 3 lc rgb 'gray40' t 'low precision 1e-1'\n");
 }
 
 /* The work-precision plot of one problem: DIR/plots/NAME.dat, .gp, .png. */
@@ -507,58 +679,27 @@ static sx_status write_plot(problem_runs *pr, const char *dir, char *err, size_t
     const char *b = sx_bench_problem_name(pr->p);
     const int andrews = pr->p == SX_BENCH_ANDREWS;
     sx_text dat = {0}, gp = {0};
-    sx_text_printf(&dat, "# %s, model linkage: tolerance cpu_s %s\n", b,
-                   andrews ? "scd_target scd mescd (published reference) scd_target "
-                             "(independent reference)"
-                           : "acoruna_error");
-    int points = 0;
-    for (int k = 0; k < pr->runs; k++) {
-        const run *r = &pr->r[k];
-        if (!r->done)
-            continue;
-        points++;
-        if (andrews)
-            sx_text_printf(&dat, "%.0e %.6e %.4f %.4f %.4f %.4f\n", r->tolerance, r->cpu_s,
-                           r->scd_target, r->scd_all, r->mescd, r->ind_scd_target);
-        else
-            sx_text_printf(&dat, "%.0e %.6e %.6e\n", r->tolerance, r->cpu_s, r->err.error);
-    }
+    int index[PLOT_BLOCKS];
+    const int blocks = plot_data(pr, &dat, index);
     char dname[160];
     snprintf(dname, sizeof dname, "%s.dat", b);
     st = sx_text_write(&dat, plots, dname, err, errlen);
-    if (st != SX_OK || points == 0)
+    if (st != SX_OK || blocks == 0)
         return st;
-    sx_text_printf(
-        &gp,
-        "# work-precision of %s (scissor-xval benchmark): gnuplot -e \"fmt='png'\" %s.gp\n"
-        "if (!exists('fmt')) fmt = 'png'\n"
-        "set terminal pngcairo size 800,560 font ',11'\n"
-        "set output '%s.png'\n"
-        "set title '%s: work-precision, general IC solver (linkage), rk8pd tolerance "
-        "ladder' noenhanced\n"
-        "set xlabel 'CPU time (s)'\nset logscale x\nset grid\nset key %s\n"
-        "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n",
-        b, b, b, b, andrews ? "top left" : "bottom right");
+    sx_text_printf(&gp,
+                   "# work-precision of %s (scissor-xval benchmark): gnuplot -e \"fmt='png'\" "
+                   "%s.gp\nif (!exists('fmt')) fmt = 'png'\n"
+                   "set terminal pngcairo size 960,640 font ',11'\nset output '%s.png'\n"
+                   "set title '%s: work-precision, every model at its ladder (labels: the "
+                   "setting)' noenhanced\n"
+                   "set xlabel 'CPU time (s)'\nset logscale x\nset grid\nset key %s font ',9' "
+                   "noenhanced\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n",
+                   b, b, b, b, andrews ? "outside bottom center vertical maxrows 5" : "outside bottom center vertical maxrows 4");
     if (andrews)
-        sx_text_printf(&gp,
-                       "set ylabel 'significant correct digits at t = 0.03'\n"
-                       "plot '%s.dat' u 2:3 w lp pt 7 t 'scd, angles/rates/multipliers (published "
-                       "reference)', "
-                       "'' u 2:4 w lp pt 5 t 'scd, all 27', '' u 2:5 w lp pt 9 t 'mescd', "
-                       "'' u 2:6 w lp pt 11 t 'scd, angles/rates/multipliers, independent "
-                       "reference', "
-                       "10 w l dt 2 lc rgb 'black' t 'target 10 digits', "
-                       "'' u 2:3:1 w labels offset 0,-1 notitle, "
-                       "'' u 2:6:1 w labels offset 0,1 notitle\n",
-                       b);
+        sx_text_printf(&gp, "set ylabel 'significant correct digits at t = 0.03'\n");
     else
-        sx_text_printf(&gp,
-                       "set ylabel 'A Coruna error'\nset logscale y\nset format y '%%.0e'\n"
-                       "plot '%s.dat' u 2:3 w lp pt 7 t 'linkage', "
-                       "1e-3 w l dt 2 lc rgb 'black' t 'high precision 1e-3', "
-                       "1e-1 w l dt 3 lc rgb 'gray40' t 'low precision 1e-1', "
-                       "'' u 2:3:1 w labels offset 0,1 notitle\n",
-                       b);
+        sx_text_printf(&gp, "set ylabel 'A Coruna error'\nset logscale y\nset format y '%%.0e'\n");
+    plot_lines(pr, &gp, index);
     char gname[160];
     snprintf(gname, sizeof gname, "%s.gp", b);
     st = sx_text_write(&gp, plots, gname, err, errlen);
@@ -660,85 +801,195 @@ static void md_andrews_references(sx_text *m, const independent_ref *ind)
                    own.velocity, own.acceleration, own.dynamics);
 }
 
-static void write_md_problem(sx_text *m, const problem_runs *pr, const int *models, int *verdict_ok)
+/* CPU seconds per significant digit (the engines' figure of cost), NaN for <= 0 digits. */
+static double cpu_per_digit(const run *r)
 {
-    const char *b = sx_bench_problem_name(pr->p);
-    const int columns = pr->p == SX_BENCH_ANDREWS ? 11 : 9;
-    sx_text_printf(m, "\n## %s\n\n", b);
+    return r->digits > 0 ? r->cpu_s / r->digits : NAN;
+}
+
+/* The engines' targets (the issue's; findings, not in the exit status): simbody >= 8
+ * digits (run.digits) at its tightest accuracy, mujoco tuned >= 5 at its finest step, ode
+ * its observed order over the finest pair of its ladder >= 1.8. 1 pass, 0 fail, -1 nothing
+ * to judge (every rung refused or failed); why gets the figures. */
+#define SIMBODY_DIGITS 8.0
+#define MUJOCO_DIGITS 5.0
+#define ODE_ORDER 1.8
+static int engine_target(const problem_runs *pr, int model, char *why, size_t len)
+{
+    const run *done[RUNS_MAX];
+    int n = 0;
+    for (int k = 0; k < pr->runs; k++)
+        if (pr->r[k].s.model == model && !pr->r[k].s.defaults && pr->r[k].done)
+            done[n++] = &pr->r[k];
+    const run *t = tightest(pr, model);
+    if (!t) { /* every rung skipped: the reason */
+        for (int k = 0; k < pr->runs; k++)
+            if (pr->r[k].s.model == model)
+                t = &pr->r[k];
+        snprintf(why, len, "%s", t ? t->error : "no run");
+        return -1;
+    }
+    if (!t->done) {
+        snprintf(why, len, "%s at %s: %s", t->refused ? "refused" : "not done", t->s.label,
+                 t->error);
+        return -1;
+    }
+    if (model == MODEL_ODE) {
+        if (n < 2) {
+            snprintf(why, len, "one rung done only: no observed order (%.2f digits at %s)",
+                     t->digits, t->s.label);
+            return -1;
+        }
+        const run *c = done[n - 2], *f = done[n - 1];
+        const double order = (f->digits - c->digits) / log10(c->s.value / f->s.value);
+        snprintf(why, len,
+                 "observed order %.2f over %s -> %s (target >= %.1f), %.2f digits at %s, "
+                 "%.3g s CPU / digit",
+                 order, c->s.label, f->s.label, ODE_ORDER, f->digits, f->s.label,
+                 cpu_per_digit(f));
+        return order >= ODE_ORDER;
+    }
+    const double target = model == MODEL_SIMBODY ? SIMBODY_DIGITS : MUJOCO_DIGITS;
+    snprintf(why, len, "%.2f digits at %s (target >= %.0f), %.3g s CPU / digit", t->digits,
+             t->s.label, target, cpu_per_digit(t));
+    return t->digits >= target;
+}
+
+/* Per engine asked for: its target and, for the A Coruna problems, whether any rung
+ * reaches the high-precision acceptance (a finding where none does). */
+static void md_engine_findings(sx_text *m, const problem_runs *pr, const int *models)
+{
+    int any = 0;
+    for (int mo = MODEL_ODE; mo < MODEL_COUNT; mo++)
+        any |= models[mo];
+    if (!any)
+        return;
+    sx_text_printf(m, "\nThe engines' targets (findings, not in the exit status; digits: %s):\n\n",
+                   pr->p == SX_BENCH_ANDREWS ? "the seven angles against the independent reference"
+                                             : "-log10 of the A Coruna error");
+    for (int mo = MODEL_ODE; mo < MODEL_COUNT; mo++) {
+        if (!models[mo])
+            continue;
+        char why[2 * SX_ERRLEN];
+        const int ok = engine_target(pr, mo, why, sizeof why);
+        sx_text_printf(m, "- %s: %s: %s", model_names[mo], ok > 0 ? "pass" : ok == 0 ? "FAIL" : "no figure", why);
+        if (pr->p != SX_BENCH_ANDREWS) {
+            const run *best = NULL;
+            for (int k = 0; k < pr->runs; k++) {
+                const run *r = &pr->r[k];
+                if (r->s.model == mo && r->done && (!best || r->err.error < best->err.error))
+                    best = r;
+            }
+            if (best && best->accept == SX_BENCH_HIGH)
+                sx_text_printf(m, "; reaches the high-precision acceptance 1e-3 (best %.2e at %s)",
+                               best->err.error, best->s.label);
+            else if (best)
+                sx_text_printf(m, "; does not reach the high-precision acceptance 1e-3 at any "
+                                  "rung (best %.2e at %s)", best->err.error, best->s.label);
+        }
+        sx_text_printf(m, ".\n");
+    }
+}
+
+/* One row of the problem's table. */
+static void md_run_row(sx_text *m, const problem_runs *pr, const run *r, int columns)
+{
+    const char *mo = model_names[r->s.model];
+    if (!r->done) {
+        sx_text_printf(m, "| %s | %s | %s%s |", mo, r->s.label,
+                       r->s.skipped[0] ? "" : r->refused ? "refused: " : "not done: ", r->error);
+        md_empty_cells(m, columns - 3);
+        return;
+    }
+    char steps[64];
+    if (r->s.model == MODEL_LINKAGE)
+        snprintf(steps, sizeof steps, "%ld (%ld)", r->steps, r->rejected);
+    else
+        snprintf(steps, sizeof steps, "%ld", r->steps);
+    if (pr->p == SX_BENCH_ANDREWS)
+        sx_text_printf(m,
+                       "| %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.4f | %.3g | %s | "
+                       "%s | %s |\n",
+                       mo, r->s.label, r->scd_target, r->scd_all, r->mescd, r->ind_scd_target,
+                       r->ind_scd_all, r->digits, r->cpu_s, cpu_per_digit(r), steps,
+                       r->scd_target >= ANDREWS_DIGITS ? "pass" : "fail",
+                       r->ind_scd_target >= ANDREWS_DIGITS ? "pass" : "fail");
+    else
+        sx_text_printf(m,
+                       "| %s | %s | %.3e | %.4g | %.2f | %.2e | %.4f | %.3g | %s | %s | %s |\n", mo,
+                       r->s.label, r->err.error, pr->ref.values[r->err.row * pr->ref.columns],
+                       r->digits, r->energy_residual, r->cpu_s, cpu_per_digit(r), steps,
+                       acceptance_mark(r->accept, SX_BENCH_LOW),
+                       acceptance_mark(r->accept, SX_BENCH_HIGH));
+}
+
+/* The problem's table head. */
+static void md_table_head(sx_text *m, const problem_runs *pr)
+{
     if (pr->p == SX_BENCH_ANDREWS) {
         md_andrews_references(m, &pr->ind);
         sx_text_printf(m, "\n| model | setting | scd (target 20) | scd (27) | mescd | scd (target "
-                          "20), independent | scd (27), independent | CPU s | steps "
-                          "(rejected) | >= 10 digits, published | >= 10 digits, independent "
-                          "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
-    } else {
-        sx_text_printf(m,
-                       "Accuracy: the A Coruna error (max over the output grid and the "
-                       "variables x, y%s of |x - x_ref| / max(|x_ref|, 1e-3)) against the "
-                       "reference history (%s).\n\n"
-                       "| model | setting | error | at t (s) | energy residual | CPU s | steps "
-                       "(rejected) | low 1e-1 | high 1e-3 |\n|---|---|---|---|---|---|---|---|"
-                       "---|\n",
-                       pr->p == SX_BENCH_A01 ? "" : ", vx, vy",
-                       pr->p == SX_BENCH_A01 ? "closed form, Jacobi elliptic functions"
-                                             : "the parallelogram's energy integral, quadrature");
+                          "20), independent | scd (27), independent | scd (7 angles), "
+                          "independent | CPU s | CPU s / digit | steps (rejected) | >= 10 "
+                          "digits, published | >= 10 digits, independent "
+                          "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        return;
     }
-    for (int k = 0; k < pr->runs; k++) {
-        const run *r = &pr->r[k];
-        if (!r->done) {
-            sx_text_printf(m, "| linkage | tolerance=%.0e | not done: %s |", r->tolerance,
-                           r->error);
-            md_empty_cells(m, columns - 3);
-            continue;
-        }
-        if (pr->p == SX_BENCH_ANDREWS)
-            sx_text_printf(m,
-                           "| linkage | tolerance=%.0e | %.2f | %.2f | %.2f | %.2f | %.2f | %.4f "
-                           "| %ld (%ld) | %s | %s |\n",
-                           r->tolerance, r->scd_target, r->scd_all, r->mescd, r->ind_scd_target,
-                           r->ind_scd_all, r->cpu_s, r->steps, r->rejected,
-                           r->scd_target >= ANDREWS_DIGITS ? "pass" : "fail",
-                           r->ind_scd_target >= ANDREWS_DIGITS ? "pass" : "fail");
-        else
-            sx_text_printf(m,
-                           "| linkage | tolerance=%.0e | %.3e | %.4g | %.2e | %.4f | %ld (%ld) "
-                           "| %s | %s |\n",
-                           r->tolerance, r->err.error, pr->ref.values[r->err.row * pr->ref.columns],
-                           r->energy_residual, r->cpu_s, r->steps, r->rejected,
-                           acceptance_mark(r->accept, SX_BENCH_LOW),
-                           acceptance_mark(r->accept, SX_BENCH_HIGH));
-    }
-    for (int mo = MODEL_ODE; mo < MODEL_COUNT; mo++)
-        if (models[mo]) {
-            sx_text_printf(m, "| %s | | not yet built from linkages |", model_names[mo]);
-            md_empty_cells(m, columns - 3);
-        }
-    if (pr->p == SX_BENCH_DOUBLE_FOUR_BAR && pr->runs > 0 && pr->r[pr->runs - 1].done) {
-        const run *r = &pr->r[pr->runs - 1];
-        const double *ref = pr->ref.values + (pr->ref.rows - 1) * pr->ref.columns;
-        sx_text_printf(m,
-                       "\nB0 at t = %.4g s, tightest rung: (%.10f, %.10f); reference (%.10f, "
-                       "%.10f), difference (%.2e, %.2e). Exudyn's printed "
-                       "(0.32845738, 0.94451879) is its generalized-alpha result at h = "
-                       "1.25e-4, %.2e from the reference in x (its step-size error; "
-                       "docs/benchmarks-problems.md).\n",
-                       ref[0], r->b0_end[0], r->b0_end[1], ref[1], ref[2], r->b0_end[0] - ref[1],
-                       r->b0_end[1] - ref[2], 0.32845738 - ref[1]);
-    }
+    sx_text_printf(m,
+                   "Accuracy: the A Coruna error (max over the output grid and the "
+                   "variables x, y%s of |x - x_ref| / max(|x_ref|, 1e-3)) against the "
+                   "reference history (%s); digits = -log10 of it.\n\n"
+                   "| model | setting | error | at t (s) | digits | energy residual | CPU s | "
+                   "CPU s / digit | steps (rejected) | low 1e-1 | high 1e-3 |\n|---|---|---|---|"
+                   "---|---|---|---|---|---|---|\n",
+                   pr->p == SX_BENCH_A01 ? "" : ", vx, vy",
+                   pr->p == SX_BENCH_A01 ? "closed form, Jacobi elliptic functions"
+                                         : "the parallelogram's energy integral, quadrature");
+}
+
+/* The double four-bar's B0 at 10 s beside Exudyn's printed position. */
+static void md_dfb_position(sx_text *m, const problem_runs *pr)
+{
+    const run *r = tightest(pr, MODEL_LINKAGE);
+    if (pr->p != SX_BENCH_DOUBLE_FOUR_BAR || !r || !r->done)
+        return;
+    const double *ref = pr->ref.values + (pr->ref.rows - 1) * pr->ref.columns;
+    sx_text_printf(m,
+                   "\nB0 at t = %.4g s, tightest rung: (%.10f, %.10f); reference (%.10f, "
+                   "%.10f), difference (%.2e, %.2e). Exudyn's printed "
+                   "(0.32845738, 0.94451879) is its generalized-alpha result at h = "
+                   "1.25e-4, %.2e from the reference in x (its step-size error; "
+                   "docs/benchmarks-problems.md).\n",
+                   ref[0], r->b0_end[0], r->b0_end[1], ref[1], ref[2], r->b0_end[0] - ref[1],
+                   r->b0_end[1] - ref[2], 0.32845738 - ref[1]);
+}
+
+static void write_md_problem(sx_text *m, const problem_runs *pr, const int *models,
+                             int *verdict_ok)
+{
+    const char *b = sx_bench_problem_name(pr->p);
+    const int columns = pr->p == SX_BENCH_ANDREWS ? 13 : 11;
+    sx_text_printf(m, "\n## %s\n\n", b);
+    md_table_head(m, pr);
+    for (int k = 0; k < pr->runs; k++)
+        md_run_row(m, pr, &pr->r[k], columns);
+    md_dfb_position(m, pr);
+    md_engine_findings(m, pr, models);
     md_published(m, pr->p);
     if (pr->plot_made)
         sx_text_printf(m, "\n![work-precision %s](plots/%s.png)\n", b, b);
     else
         sx_text_printf(m, "\nNo plot (gnuplot missing or failed; the data: plots/%s.dat).\n", b);
     char why[2 * SX_ERRLEN];
-    if (pr->runs > 0) {
-        const int ok = run_holds(pr, &pr->r[pr->runs - 1], why, sizeof why);
-        sx_text_printf(m, "\nVerdict (tightest rung, tolerance=%.0e): %s%s%s\n",
-                       pr->r[pr->runs - 1].tolerance, ok ? "holds" : "FAILS", ok ? "" : ": ", why);
+    const run *t = tightest(pr, MODEL_LINKAGE);
+    if (t) {
+        const int ok = run_holds(pr, t, why, sizeof why);
+        sx_text_printf(m, "\nVerdict (the general IC solver, tightest rung, %s): %s%s%s\n",
+                       t->s.label, ok ? "holds" : "FAILS", ok ? "" : ": ", why);
         *verdict_ok &= ok;
-        for (int k = 0; k < pr->runs - 1; k++)
-            if (!pr->r[k].done) {
-                sx_text_printf(m, "Rung tolerance=%.0e not done: FAILS (%s)\n", pr->r[k].tolerance,
+        for (int k = 0; k < pr->runs; k++)
+            if (pr->r[k].s.model == MODEL_LINKAGE && &pr->r[k] != t && !pr->r[k].done) {
+                sx_text_printf(m, "Rung %s not done: FAILS (%s)\n", pr->r[k].s.label,
                                pr->r[k].error);
                 *verdict_ok = 0;
             }
@@ -784,8 +1035,7 @@ typedef struct benchmark_args {
     sx_cli_common co;
     int models[MODEL_COUNT];
     int wanted[PROBLEM_COUNT];
-    const double *ladder;
-    int rungs;
+    int quick; /* --ladder quick */
     const char *ladder_name;
     int first_problem; /* argv index of the first problem name */
 } benchmark_args;
@@ -797,12 +1047,11 @@ static int parse_args(int argc, char **argv, benchmark_args *a)
     enum { OPT_MODELS = SX_CLI_OPT_OWN, OPT_LADDER };
     static const struct option longopts[] = {SX_CLI_COMMON_LONGOPTS,
                                              {"models", required_argument, NULL, OPT_MODELS},
+                                             {"engines", required_argument, NULL, OPT_MODELS},
                                              {"ladder", required_argument, NULL, OPT_LADDER},
                                              {NULL, 0, NULL, 0}};
     *a = (benchmark_args){.co = {.output = "out/benchmark"},
                           .models = {1, 1, 1, 1},
-                          .ladder = ladder_full,
-                          .rungs = 4,
                           .ladder_name = "full"};
     int ch;
     optind = 1;
@@ -813,12 +1062,8 @@ static int parse_args(int argc, char **argv, benchmark_args *a)
                 return 2;
             break;
         case OPT_LADDER:
-            if (strcmp(optarg, "quick") == 0) {
-                a->ladder = ladder_quick;
-                a->rungs = 2;
-            } else if (strcmp(optarg, "full") == 0) {
-                a->ladder = ladder_full;
-                a->rungs = 4;
+            if (strcmp(optarg, "quick") == 0 || strcmp(optarg, "full") == 0) {
+                a->quick = strcmp(optarg, "quick") == 0;
             } else {
                 sx_cli_error("--ladder: expected quick or full, got '%s'", optarg);
                 return 2;
@@ -856,18 +1101,42 @@ static int parse_args(int argc, char **argv, benchmark_args *a)
 /* One progress line after a rung. */
 static void print_rung(const problem_runs *pr, const run *r)
 {
-    const char *name = sx_bench_problem_name(pr->p);
+    const char *name = sx_bench_problem_name(pr->p), *mo = model_names[r->s.model];
     if (!r->done)
-        fprintf(stderr, "benchmark: %s linkage tolerance=%.0e: not done: %s\n", name, r->tolerance,
-                r->error);
+        fprintf(stderr, "benchmark: %s %s %s: %s%s\n", name, mo, r->s.label,
+                r->s.skipped[0] ? "" : r->refused ? "refused: " : "not done: ", r->error);
     else if (pr->p == SX_BENCH_ANDREWS)
         fprintf(stderr,
-                "benchmark: %s linkage tolerance=%.0e: scd %.2f (independent reference "
-                "%.2f), %.3f s\n",
-                name, r->tolerance, r->scd_target, r->ind_scd_target, r->cpu_s);
+                "benchmark: %s %s %s: scd %.2f (independent reference %.2f; angles %.2f), "
+                "%.3f s\n",
+                name, mo, r->s.label, r->scd_target, r->ind_scd_target, r->digits, r->cpu_s);
     else
-        fprintf(stderr, "benchmark: %s linkage tolerance=%.0e: error %.3g, %.3f s\n", name,
-                r->tolerance, r->err.error, r->cpu_s);
+        fprintf(stderr, "benchmark: %s %s %s: error %.3g, %.3f s\n", name, mo, r->s.label,
+                r->err.error, r->cpu_s);
+}
+
+/* Every rung of every model asked for, of one problem, into pr. */
+static sx_status run_ladders(const benchmark_args *a, problem_runs *pr, const char *results_dir,
+                             char *err, size_t errlen)
+{
+    sx_status st = SX_OK;
+    for (int mo = 0; mo < MODEL_COUNT && st == SX_OK; mo++) {
+        if (!a->models[mo])
+            continue;
+        sx_bm_setting set[RUNS_MAX];
+        const int n = sx_bm_ladder(mo, pr->p, a->quick, set, RUNS_MAX - pr->runs);
+        for (int k = 0; k < n && st == SX_OK; k++) {
+            run *r = &pr->r[pr->runs++];
+            r->s = set[k];
+            if (!a->co.quiet)
+                fprintf(stderr, "benchmark: %s %s %s ...\n", sx_bench_problem_name(pr->p),
+                        model_names[mo], r->s.label);
+            st = run_one(pr, r, results_dir, err, errlen);
+            if (st == SX_OK && !a->co.quiet)
+                print_rung(pr, r);
+        }
+    }
+    return st;
 }
 
 /* Run every wanted problem at every rung into prs (*nprs of them). */
@@ -890,18 +1159,7 @@ static sx_status run_problems(const benchmark_args *a, problem_runs *prs, int *n
                 break;
             }
         }
-        if (!a->models[MODEL_LINKAGE])
-            continue;
-        for (int k = 0; k < a->rungs && st == SX_OK; k++) {
-            run *r = &pr->r[pr->runs++];
-            r->tolerance = a->ladder[k];
-            if (!a->co.quiet)
-                fprintf(stderr, "benchmark: %s linkage tolerance=%.0e ...\n",
-                        sx_bench_problem_name(pr->p), r->tolerance);
-            st = run_one(pr, r, results_dir, err, errlen);
-            if (st == SX_OK && !a->co.quiet)
-                print_rung(pr, r);
-        }
+        st = run_ladders(a, pr, results_dir, err, errlen);
         if (st == SX_OK && pr->runs > 0)
             st = write_plot(pr, a->co.output, err, errlen);
     }
@@ -947,20 +1205,30 @@ static sx_status write_outputs(const benchmark_args *a, int argc, char **argv,
     return st;
 }
 
-/* The verdict of each problem's tightest rung on stdout. */
-static void print_summary(const problem_runs *prs, int nprs, const char *output)
+/* The verdict of each problem's tightest rung on stdout, and the engines' findings. */
+static void print_summary(const problem_runs *prs, int nprs, const int *models,
+                          const char *output)
 {
     for (int k = 0; k < nprs; k++) {
         const problem_runs *pr = &prs[k];
+        const char *name = sx_bench_problem_name(pr->p);
         char why[2 * SX_ERRLEN];
         if (pr->runs == 0) {
-            printf("%s: no model run\n", sx_bench_problem_name(pr->p));
+            printf("%s: no model run\n", name);
             continue;
         }
-        const run *r = &pr->r[pr->runs - 1];
-        const int ok = run_holds(pr, r, why, sizeof why);
-        printf("%s: linkage at tolerance=%.0e: %s%s%s\n", sx_bench_problem_name(pr->p),
-               r->tolerance, ok ? "holds" : "FAILS", ok ? "" : ": ", why);
+        const run *r = tightest(pr, MODEL_LINKAGE);
+        if (r) {
+            const int ok = run_holds(pr, r, why, sizeof why);
+            printf("%s: linkage at %s: %s%s%s\n", name, r->s.label, ok ? "holds" : "FAILS",
+                   ok ? "" : ": ", why);
+        }
+        for (int mo = MODEL_ODE; mo < MODEL_COUNT; mo++)
+            if (models[mo]) {
+                const int ok = engine_target(pr, mo, why, sizeof why);
+                printf("%s: %s (finding): %s: %s\n", name, model_names[mo],
+                       ok > 0 ? "pass" : ok == 0 ? "FAIL" : "no figure", why);
+            }
     }
     printf("written to %s (benchmark.csv, benchmark.md, results/, plots/)\n", output);
 }
@@ -990,7 +1258,7 @@ int sx_cmd_benchmark(int argc, char **argv)
     if (st == SX_OK)
         st = write_outputs(&a, argc, argv, prs, nprs, &verdict_ok, err, sizeof err);
     if (st == SX_OK && !a.co.quiet)
-        print_summary(prs, nprs, a.co.output);
+        print_summary(prs, nprs, a.models, a.co.output);
     for (int k = 0; k < nprs; k++) /* after the summary, which reads them */
         sx_bench_history_free(&prs[k].ref);
     if (st != SX_OK) {

@@ -2,7 +2,8 @@
  *
  * Two programs from these sources: scissor-xval-engines (SX_ENGINES_BUILT 1) runs every
  * command; scissor-xval (0), the one users call, is the same without Simbody and MuJoCo
- * and hands `simbody`, `mujoco` and `compare` (which runs every engine) to the engine
+ * and hands `simbody`, `mujoco`, `compare` (which runs every engine) and `benchmark` (when
+ * it runs Simbody or MuJoCo) to the engine
  * build next to it (installed: in libexec/scissor-xval/) by exec (same process, same
  * signals, same exit status). The front end so starts without mapping and relocating
  * Simbody's and MuJoCo's libraries (~11M cycles of the dynamic loader's,
@@ -67,7 +68,30 @@ static int drives_entry(int argc, char **argv)
     return sx_cmd_drives(argc, argv);
 }
 #define SX_CMD_DRIVES drives_entry
+
+/* benchmark: in the engine build unless --models/--engines names neither Simbody nor
+ * MuJoCo (its default, every model, runs them). */
+static int benchmark_entry(int argc, char **argv)
+{
+    int engines = 1;
+    for (int i = 1; i < argc; i++) {
+        const char *list = NULL;
+        if ((strcmp(argv[i], "--models") == 0 || strcmp(argv[i], "--engines") == 0) &&
+            i + 1 < argc) {
+            list = argv[i + 1];
+        } else if (strncmp(argv[i], "--models=", 9) == 0) {
+            list = argv[i] + 9;
+        } else if (strncmp(argv[i], "--engines=", 10) == 0) {
+            list = argv[i] + 10;
+        }
+        if (list != NULL)
+            engines = strstr(list, "simbody") != NULL || strstr(list, "mujoco") != NULL;
+    }
+    return engines ? exec_engine_build(argv - 1) : sx_cmd_benchmark(argc, argv);
+}
+#define SX_CMD_BENCHMARK benchmark_entry
 #else
+#define SX_CMD_BENCHMARK sx_cmd_benchmark
 #define SX_ENGINE_CMD(cmd) cmd
 #define SX_CMD_DRIVES sx_cmd_drives
 #endif
@@ -125,7 +149,7 @@ typedef struct command {
 static const command commands[] = {
     {"analytic", sx_cmd_analytic, "solve a case with the influence-coefficient method"},
     {"linkage", sx_cmd_linkage, "solve any planar 1-DOF linkage (general IC method)"},
-    {"benchmark", sx_cmd_benchmark, "published benchmark problems (Andrews, A01, A02, double four-bar), scored"},
+    {"benchmark", SX_CMD_BENCHMARK, "published benchmark problems (Andrews, A01, A02, double four-bar), scored"},
     {"ode", SX_CMD_ODE, "solve a case with the ODE multibody model"},
     {"simbody", SX_CMD_SIMBODY, "solve a case with the Simbody multibody model"},
     {"mujoco", SX_CMD_MUJOCO, "solve a case with the MuJoCo model"},

@@ -99,7 +99,8 @@ add_test(NAME cli_default_output COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/defaul
 add_test(NAME cli_linkage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/linkage_cli_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 add_test(NAME cli_benchmark COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_cli_test.sh
-         $<TARGET_FILE:scissor-xval>)
+         $<TARGET_FILE:scissor-xval> ${SX_WITH_ODE} ${SX_WITH_SIMBODY} ${SX_WITH_MUJOCO})
+set_tests_properties(cli_benchmark PROPERTIES TIMEOUT 600) # every model's quick ladder
 add_test(NAME stop_reason COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stop_reason_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 # a case with units of their own refused by every model of equal units

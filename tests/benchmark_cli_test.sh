@@ -1,12 +1,16 @@
 #!/bin/bash
-# scissor-xval benchmark as a user runs it (quick ladder, all four problems): benchmark.csv
-# checked against independent sources (the test set's published Andrews values, A01's
-# closed form by mpmath at 30 digits, Exudyn's extrapolated double four-bar position), its
-# own columns recomputed, the verdict recomputed from the csv and compared with the exit
-# status and benchmark.md; bad input (exit 2, one line); Ctrl-C (130, nothing
-# half-written).
+# scissor-xval benchmark as a user runs it (quick ladder, all four problems, every model):
+# benchmark.csv checked against independent sources (the test set's published Andrews
+# values, A01's closed form by mpmath at 30 digits, Exudyn's extrapolated double four-bar
+# position), its own columns recomputed, the verdict recomputed from the csv and compared
+# with the exit status and benchmark.md; every engine's rung of the quick ladder (listed
+# here, not read from the command) present, done or refused/failed/skipped with its line,
+# and the engines' findings (ODE's observed order, Simbody's and MuJoCo's digits)
+# recomputed from the csv against benchmark.md; bad input (exit 2, one line); Ctrl-C (130,
+# nothing half-written). ARGS: BIN WITH_ODE WITH_SIMBODY WITH_MUJOCO.
 set -u
 sx=$1
+with_engine="${2:-ON} ${3:-ON} ${4:-ON}"
 source "$(dirname "$0")/compare/check_lib.sh" # tmp, pass/fail, check
 expect_error() { # expect_error NAME PATTERN ARGS...
     local name=$1 pattern=$2 out rc
@@ -18,8 +22,10 @@ expect_error() { # expect_error NAME PATTERN ARGS...
     check "$name: one line (got: $out)" test "$(wc -l <<<"$out")" -eq 1
 }
 
+start=$(date +%s.%N)
 "$sx" benchmark --ladder quick -o "$tmp/b" >"$tmp/summary.txt" 2>"$tmp/progress.txt"
 rc=$?
+echo "benchmark --ladder quick, every model: $(echo "$(date +%s.%N) - $start" | bc) s wall"
 check "run: exit 0 or 1 (got $rc)" test $rc -le 1
 for name in andrews A01 A02 double_four_bar; do
     check "run: $name's summary line" grep -q "^$name: linkage at tolerance=1e-12: " "$tmp/summary.txt"
@@ -32,22 +38,31 @@ done
 check "run: no temporary file left" test -z "$(find "$tmp/b" -name '*.tmp*')"
 check "run: results file layout (t x y, 4001 rows)" \
     test "$(awk 'NF != 3 {bad = 1} END {print NR, bad + 0}' "$tmp/b/results/A01_linkage_1e-12.txt")" = "4001 0"
-python3 - "$tmp/b" "$rc" <<'PY'
-import csv, math, sys
+python3 - "$tmp/b" "$rc" $with_engine <<'PY'
+import csv, math, re, sys
 import mpmath
 d, rc = sys.argv[1], int(sys.argv[2])
+built = dict(zip(("ode", "simbody", "mujoco"), (v == "ON" for v in sys.argv[3:6])))
 fails = []
 def check(name, ok):
     if not ok:
         fails.append(name)
 rows = list(csv.DictReader(open(d + "/benchmark.csv")))
 check("header", list(rows[0].keys()) == "benchmark,model,setting,quantity,t,value,reference,abs_err,rel_err,digits,cpu_s,reference_source".split(","))
-runs, independent = {}, {}
+runs, independent, engine, not_done = {}, {}, {}, {}
 for r in rows:
-    if r["reference_source"] == "independent":  # andrews' second reference
-        independent.setdefault((r["benchmark"], r["setting"]), {})[r["quantity"]] = r
+    key = (r["benchmark"], r["setting"])
+    if r["model"] != "linkage":
+        key = (r["benchmark"], r["model"], r["setting"])
+        if r["quantity"] in ("refused", "failed", "skipped"):
+            not_done[key] = r
+            continue
+        part = "independent" if r["reference_source"] == "independent" else "published"
+        engine.setdefault(key, {}).setdefault(part, {})[r["quantity"]] = r
+    elif r["reference_source"] == "independent":  # andrews' second reference
+        independent.setdefault(key, {})[r["quantity"]] = r
     else:
-        runs.setdefault((r["benchmark"], r["setting"]), {})[r["quantity"]] = r
+        runs.setdefault(key, {})[r["quantity"]] = r
     if r["reference"] != "":  # the command's own columns, recomputed
         v, ref = float(r["value"]), float(r["reference"])
         a = abs(v - ref)
@@ -114,7 +129,83 @@ verdict = andrews_ok and acoruna_ok("A01") and acoruna_ok("A02") and fb_ok and e
 check("exit %d = the verdict recomputed from the csv (%s)" % (rc, verdict), rc == (0 if verdict else 1))
 md = open(d + "/benchmark.md").read()
 check("benchmark.md's overall verdict", ("Overall verdict: holds" in md) == verdict)
-check("benchmark.md lists the engines not built", md.count("not yet built from linkages") == 12)
+# the engines: every rung of the quick ladder (typed here from --help) has its rows
+andrews_steps = ["1e-05", "5e-06"]
+steps = ["0.001", "0.0005"]
+def ladder(name, model):
+    st = andrews_steps if name == "andrews" else steps
+    if model == "ode":
+        return ["dt=" + s for s in st]
+    if model == "simbody":
+        return ["accuracy=1e-06", "accuracy=1e-08" if name == "A01" else "accuracy=1e-10"]
+    finest = st[0] if name == "A01" else st[1]  # A01's 5e-4 skipped
+    return ["rk4_dt=" + s for s in st] + ["defaults_euler_dt=" + finest]
+cols = {"andrews": None, "A01": ["x", "y"], "A02": ["x", "y", "vx", "vy"], "double_four_bar": ["x", "y", "vx", "vy"]}
+names27 = names[:14] + names[14:]
+def digits_of(name, q):  # the engines' digits, recomputed from the csv
+    if name == "andrews":
+        return min(float(q["independent"][n]["digits"]) for n in targeted[:7])
+    return -math.log10(float(q["published"]["acoruna_error"]["value"]))
+for name in cols:
+    for model in ("ode", "simbody", "mujoco"):
+        figures = []
+        for setting in ladder(name, model):
+            key = (name, model, setting)
+            q = engine.get(key)
+            if key in not_done:
+                nd = not_done[key]
+                check("%s: one row, done or not (%s)" % (key, nd["quantity"]), q is None)
+                check("%s: %s with the engine's line" % (key, nd["quantity"]), len(nd["reference_source"]) > 10)
+                check("%s: skipped only where the quick ladder says" % (key,),
+                      nd["quantity"] != "skipped" or (model, name) in (("ode", "A02"), ("mujoco", "A01"), ("simbody", "A02")))
+                if not built[model]:
+                    check("%s: not built says so" % (key,), "this build has no" in nd["reference_source"])
+                continue
+            check("%s: rows present (done, refused, failed or skipped)" % (key,), q is not None)
+            if q is None:
+                continue
+            pub = q.get("published", {})
+            if name == "andrews":
+                check("%s: 27 + 3 published, 27 + 3 independent" % (key,),
+                      len(pub) == 32 and len(q.get("independent", {})) == 30)
+                check("%s: scd_target = min digits" % (key,),
+                      abs(float(pub["scd_target"]["value"]) - min(float(pub[n]["digits"]) for n in targeted)) < 1e-3)
+            else:
+                want = set(cols[name] + ["acoruna_error", "energy_residual", "steps"])
+                check("%s: quantities %s" % (key, sorted(pub)), set(pub) == want)
+                for c in cols[name]:
+                    e = abs(float(pub[c]["value"]) - float(pub[c]["reference"])) / max(abs(float(pub[c]["reference"])), 1e-3)
+                    check("%s: error covers the last step %s" % (key, c), e <= float(pub["acoruna_error"]["value"]) * (1 + 1e-9))
+            if not setting.startswith("defaults"):
+                figures.append((setting, digits_of(name, q)))
+        # the finding in benchmark.md, recomputed
+        sec = md.split("\n## " + name + "\n", 1)[1].split("\n## ", 1)[0]
+        line = [l for l in sec.splitlines() if l.startswith("- %s: " % model)]
+        check("%s %s: one finding line" % (name, model), len(line) == 1)
+        if len(line) != 1:
+            continue
+        done = [f for f in figures]
+        if model == "ode":
+            if len(done) < 2 or done[-1][0] != ladder(name, model)[-1]:
+                check("%s ode: no figure without two rungs (%s)" % (name, line[0]), "no figure" in line[0])
+                continue
+            (s1, d1), (s2, d2) = done[-2], done[-1]
+            order = (d2 - d1) / math.log10(float(s1[3:]) / float(s2[3:]))
+            m = re.search(r"observed order (-?[0-9.]+|nan|inf)", line[0])
+            check("%s ode: order %.2f = benchmark.md's (%s)" % (name, order, line[0]), m is not None and abs(float(m.group(1)) - order) < 0.01)
+            check("%s ode: pass iff order >= 1.8" % name, ("pass" in line[0].split(":")[1]) == (order >= 1.8))
+        else:
+            target = 8 if model == "simbody" else 5
+            last = ladder(name, model)[-2 if model == "mujoco" else -1]
+            if model == "mujoco" and name == "A01":
+                last = ladder(name, model)[0]
+            fig = [dd for s_, dd in done if s_ == last]
+            if not fig:
+                check("%s %s: no figure when the tightest is not done (%s)" % (name, model, line[0]), "no figure" in line[0])
+                continue
+            m = re.search(r"(-?[0-9.]+|nan|inf) digits at " + re.escape(last), line[0])
+            check("%s %s: digits %.2f = benchmark.md's (%s)" % (name, model, fig[0], line[0]), m is not None and abs(float(m.group(1)) - fig[0]) < 0.01)
+            check("%s %s: pass iff >= %d digits" % (name, model, target), line[0].startswith("- %s: pass" % model) == (fig[0] >= target))
 for n in fails:
     print("FAIL:", n, file=sys.stderr)
 sys.exit(1 if fails else 0)
