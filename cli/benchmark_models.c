@@ -79,10 +79,14 @@ static void quick_skips(int model, sx_bench_problem p, sx_bm_setting *out, int n
                      "skipped in the quick ladder: Simbody spends 42 s CPU on A02 at "
                      "accuracy=1e-10 before its integrator fails at t = 1.24 s (measured); "
                      "--ladder full runs it");
-        else if (model == SX_BM_MUJOCO && p == SX_BENCH_A01 && !s->defaults && k == 1)
+        else if (model == SX_BM_MUJOCO && p == SX_BENCH_A01 && k == 1)
             snprintf(s->skipped, sizeof s->skipped,
                      "skipped in the quick ladder: 11 s CPU on A01 (2000 s, measured); "
                      "--ladder full runs it");
+        else if (model == SX_BM_MUJOCO && p == SX_BENCH_A02 && k == 1)
+            snprintf(s->skipped, sizeof s->skipped,
+                     "skipped in the quick ladder: 11 s CPU on A02 at dt=0.001 (measured), "
+                     "twice that at 5e-4; --ladder full runs it");
     }
 }
 

@@ -32,7 +32,7 @@ typedef struct sx_bm_setting {
  * mujoco also its defaults row at the finest step. Quick skips (s.skipped) the rungs that
  * cost more than ~10 s CPU (measured, docs/benchmarks-problems.md): A02 in ODE (198 s at
  * dt 1e-3), A02's Simbody 1e-10 (42 s, then fails), A01's Simbody 1e-10 (27 s: 1e-8 instead) and
- * MuJoCo 5e-4 (11 s). */
+ * MuJoCo 5e-4 on A01 (11 s) and on A02 (11 s at 1e-3, twice that at 5e-4). */
 int sx_bm_ladder(int model, sx_bench_problem p, int quick, sx_bm_setting *out, int max);
 
 /* Whether this build has model (1), else 0 and why ("this build has no Simbody engine

@@ -138,7 +138,7 @@ def ladder(name, model):
         return ["dt=" + s for s in st]
     if model == "simbody":
         return ["accuracy=1e-06", "accuracy=1e-08" if name == "A01" else "accuracy=1e-10"]
-    finest = st[0] if name == "A01" else st[1]  # A01's 5e-4 skipped
+    finest = st[0] if name in ("A01", "A02") else st[1]  # their 5e-4 skipped
     return ["rk4_dt=" + s for s in st] + ["defaults_euler_dt=" + finest]
 cols = {"andrews": None, "A01": ["x", "y"], "A02": ["x", "y", "vx", "vy"], "double_four_bar": ["x", "y", "vx", "vy"]}
 names27 = names[:14] + names[14:]
@@ -157,7 +157,7 @@ for name in cols:
                 check("%s: one row, done or not (%s)" % (key, nd["quantity"]), q is None)
                 check("%s: %s with the engine's line" % (key, nd["quantity"]), len(nd["reference_source"]) > 10)
                 check("%s: skipped only where the quick ladder says" % (key,),
-                      nd["quantity"] != "skipped" or (model, name) in (("ode", "A02"), ("mujoco", "A01"), ("simbody", "A02")))
+                      nd["quantity"] != "skipped" or (model, name) in (("ode", "A02"), ("mujoco", "A01"), ("mujoco", "A02"), ("simbody", "A02")))
                 if not built[model]:
                     check("%s: not built says so" % (key,), "this build has no" in nd["reference_source"])
                 continue
@@ -197,7 +197,7 @@ for name in cols:
         else:
             target = 8 if model == "simbody" else 5
             last = ladder(name, model)[-2 if model == "mujoco" else -1]
-            if model == "mujoco" and name == "A01":
+            if model == "mujoco" and name in ("A01", "A02"):
                 last = ladder(name, model)[0]
             fig = [dd for s_, dd in done if s_ == last]
             if not fig:
