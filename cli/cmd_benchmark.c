@@ -598,6 +598,13 @@ static const char *plot_block_title(int block)
         "mujoco tuned rk4 (dt)", "mujoco defaults, euler (dt)"};
     return titles[block];
 }
+/* Each block's colour (the linkage's lines shades of blue). */
+static const char *plot_block_colour(int block)
+{
+    static const char *const colours[PLOT_BLOCKS] = {"#1f4e9c", "#d62728", "#9467bd", "#2ca02c",
+                                                     "#ff7f0e"};
+    return colours[block];
+}
 
 /* DIR/plots/NAME.dat: per block a comment line and its rows (setting cpu_s then the
  * scores), blocks two blank lines apart; into index[] each block's gnuplot index (-1:
@@ -639,20 +646,23 @@ static void plot_lines(const problem_runs *pr, sx_text *gp, const int index[PLOT
     if (pr->p == SX_BENCH_ANDREWS) {
         if (index[0] >= 0)
             sx_text_printf(gp,
-                           "'%s.dat' i %d u 2:3 w lp pt 7 t 'linkage: scd, angles/rates/"
-                           "multipliers (published reference)', "
-                           "'' i %d u 2:4 w lp pt 5 t 'linkage: scd, all 27', '' i %d u 2:5 w lp "
-                           "pt 9 t 'linkage: mescd', '' i %d u 2:6 w lp pt 11 t 'linkage: scd, "
-                           "angles/rates/multipliers, independent reference', "
+                           "'%s.dat' i %d u 2:3 w lp pt 7 lc rgb '#1f4e9c' t 'linkage: scd 20 "
+                           "(published ref.)', "
+                           "'' i %d u 2:4 w lp pt 5 lc rgb '#6baed6' t 'linkage: scd, all 27', "
+                           "'' i %d u 2:5 w lp pt 9 lc rgb '#17becf' t 'linkage: mescd', "
+                           "'' i %d u 2:6 w lp pt 11 lc rgb '#08306b' t 'linkage: scd 20 "
+                           "(independent ref.)', "
                            "'' i %d u 2:3:1 w labels offset 0,-1 notitle, '' i %d u 2:6:1 w labels "
                            "offset 0,1 notitle, ",
                            b, index[0], index[0], index[0], index[0], index[0], index[0]);
         for (int blk = 1; blk < PLOT_BLOCKS; blk++)
             if (index[blk] >= 0)
                 sx_text_printf(gp,
-                               "'%s.dat' i %d u 2:7 w lp pt %d t '%s: scd, the 7 angles "
-                               "(independent)', '' i %d u 2:7:1 w labels offset 0,1 notitle, ",
-                               b, index[blk], point_type[blk], plot_block_title(blk), index[blk]);
+                               "'%s.dat' i %d u 2:7 w lp pt %d lc rgb '%s' t '%s: 7 angles "
+                               "(independent ref.)', '' i %d u 2:7:1 w labels offset 0,1 "
+                               "notitle, ",
+                               b, index[blk], point_type[blk], plot_block_colour(blk),
+                               plot_block_title(blk), index[blk]);
         sx_text_printf(gp, "10 w l dt 2 lc rgb 'black' t 'target 10 digits (linkage)', "
                            "8 w l dt 3 lc rgb 'gray30' t 'simbody 8', 5 w l dt 4 lc rgb "
                            "'gray50' t 'mujoco 5'\n");
@@ -661,9 +671,10 @@ static void plot_lines(const problem_runs *pr, sx_text *gp, const int index[PLOT
     for (int blk = 0; blk < PLOT_BLOCKS; blk++)
         if (index[blk] >= 0)
             sx_text_printf(gp,
-                           "'%s.dat' i %d u 2:3 w lp pt %d t '%s', '' i %d u 2:3:1 w labels "
-                           "offset 0,1 notitle, ",
-                           b, index[blk], point_type[blk], plot_block_title(blk), index[blk]);
+                           "'%s.dat' i %d u 2:3 w lp pt %d lc rgb '%s' t '%s', '' i %d u 2:3:1 "
+                           "w labels offset 0,1 notitle, ",
+                           b, index[blk], point_type[blk], plot_block_colour(blk),
+                           plot_block_title(blk), index[blk]);
     sx_text_printf(gp, "1e-3 w l dt 2 lc rgb 'black' t 'high precision 1e-3', "
                        "1e-1 w l dt 3 lc rgb 'gray40' t 'low precision 1e-1'\n");
 }
@@ -689,12 +700,12 @@ static sx_status write_plot(problem_runs *pr, const char *dir, char *err, size_t
     sx_text_printf(&gp,
                    "# work-precision of %s (scissor-xval benchmark): gnuplot -e \"fmt='png'\" "
                    "%s.gp\nif (!exists('fmt')) fmt = 'png'\n"
-                   "set terminal pngcairo size 960,640 font ',11'\nset output '%s.png'\n"
+                   "set terminal pngcairo size 1000,700 font ',11'\nset output '%s.png'\n"
                    "set title '%s: work-precision, every model at its ladder (labels: the "
                    "setting)' noenhanced\n"
                    "set xlabel 'CPU time (s)'\nset logscale x\nset grid\nset key %s font ',9' "
                    "noenhanced\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n",
-                   b, b, b, b, andrews ? "outside bottom center vertical maxrows 5" : "outside bottom center vertical maxrows 4");
+                   b, b, b, b, "outside bottom center vertical maxcols 2");
     if (andrews)
         sx_text_printf(&gp, "set ylabel 'significant correct digits at t = 0.03'\n");
     else
@@ -801,10 +812,20 @@ static void md_andrews_references(sx_text *m, const independent_ref *ind)
                    own.velocity, own.acceleration, own.dynamics);
 }
 
-/* CPU seconds per significant digit (the engines' figure of cost), NaN for <= 0 digits. */
+/* CPU seconds per significant digit (the engines' figure of cost), NaN for <= 0 digits
+ * (printed "-"). */
 static double cpu_per_digit(const run *r)
 {
     return r->digits > 0 ? r->cpu_s / r->digits : NAN;
+}
+static const char *per_digit_text(const run *r, char buf[32])
+{
+    const double v = cpu_per_digit(r);
+    if (isfinite(v))
+        snprintf(buf, 32, "%.3g", v);
+    else
+        snprintf(buf, 32, "-");
+    return buf;
 }
 
 /* The engines' targets (the issue's; findings, not in the exit status): simbody >= 8
@@ -816,6 +837,7 @@ static double cpu_per_digit(const run *r)
 #define ODE_ORDER 1.8
 static int engine_target(const problem_runs *pr, int model, char *why, size_t len)
 {
+    char buf[32];
     const run *done[RUNS_MAX];
     int n = 0;
     for (int k = 0; k < pr->runs; k++)
@@ -844,14 +866,14 @@ static int engine_target(const problem_runs *pr, int model, char *why, size_t le
         const double order = (f->digits - c->digits) / log10(c->s.value / f->s.value);
         snprintf(why, len,
                  "observed order %.2f over %s -> %s (target >= %.1f), %.2f digits at %s, "
-                 "%.3g s CPU / digit",
+                 "%s s CPU / digit",
                  order, c->s.label, f->s.label, ODE_ORDER, f->digits, f->s.label,
-                 cpu_per_digit(f));
+                 per_digit_text(f, buf));
         return order >= ODE_ORDER;
     }
     const double target = model == MODEL_SIMBODY ? SIMBODY_DIGITS : MUJOCO_DIGITS;
-    snprintf(why, len, "%.2f digits at %s (target >= %.0f), %.3g s CPU / digit", t->digits,
-             t->s.label, target, cpu_per_digit(t));
+    snprintf(why, len, "%.2f digits at %s (target >= %.0f), %s s CPU / digit", t->digits,
+             t->s.label, target, per_digit_text(t, buf));
     return t->digits >= target;
 }
 
@@ -901,24 +923,24 @@ static void md_run_row(sx_text *m, const problem_runs *pr, const run *r, int col
         md_empty_cells(m, columns - 3);
         return;
     }
-    char steps[64];
+    char steps[64], buf[32];
     if (r->s.model == MODEL_LINKAGE)
         snprintf(steps, sizeof steps, "%ld (%ld)", r->steps, r->rejected);
     else
         snprintf(steps, sizeof steps, "%ld", r->steps);
     if (pr->p == SX_BENCH_ANDREWS)
         sx_text_printf(m,
-                       "| %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.4f | %.3g | %s | "
+                       "| %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.4f | %s | %s | "
                        "%s | %s |\n",
                        mo, r->s.label, r->scd_target, r->scd_all, r->mescd, r->ind_scd_target,
-                       r->ind_scd_all, r->digits, r->cpu_s, cpu_per_digit(r), steps,
+                       r->ind_scd_all, r->digits, r->cpu_s, per_digit_text(r, buf), steps,
                        r->scd_target >= ANDREWS_DIGITS ? "pass" : "fail",
                        r->ind_scd_target >= ANDREWS_DIGITS ? "pass" : "fail");
     else
         sx_text_printf(m,
-                       "| %s | %s | %.3e | %.4g | %.2f | %.2e | %.4f | %.3g | %s | %s | %s |\n", mo,
+                       "| %s | %s | %.3e | %.4g | %.2f | %.2e | %.4f | %s | %s | %s | %s |\n", mo,
                        r->s.label, r->err.error, pr->ref.values[r->err.row * pr->ref.columns],
-                       r->digits, r->energy_residual, r->cpu_s, cpu_per_digit(r), steps,
+                       r->digits, r->energy_residual, r->cpu_s, per_digit_text(r, buf), steps,
                        acceptance_mark(r->accept, SX_BENCH_LOW),
                        acceptance_mark(r->accept, SX_BENCH_HIGH));
 }
