@@ -83,6 +83,17 @@ static const char *edited(const char *text, const char *from, const char *to)
     return out;
 }
 
+/* A fixed joint: a bar welded across the pendulum's tip at 0.7 rad. */
+static const char welded_pendulum[] =
+    "[linkage]\nname = welded-pendulum\ngravity_y = -9.81\n[ground]\npoint.O = 0 0\n"
+    "[body rod]\nmass = 2\ninertia = 0.16666666666666666\ncom = 0.5 0\npose = 0 0 -0.5\n"
+    "point.O = 0 0\npoint.tip = 1 0\n"
+    "[body bar]\nmass = 0.7\ninertia = 0.02\ncom = 0.1 0.05\npose = 0.8 -0.5 0.2\npoint.W = 0 0\n"
+    "[joint pin]\ntype = revolute\nfirst = rod.O\nsecond = ground.O\n"
+    "[joint weld]\ntype = fixed\nfirst = bar.W\nsecond = rod.tip\nangle = 0.7\n"
+    "[input]\njoint = pin\nvalue = -0.5\nrate = 1\n"
+    "[run]\nt_end = 1\n";
+
 static sx_linkage *parse(const char *name, const char *text)
 {
     char path[512], err[SX_ERRLEN];
@@ -101,6 +112,8 @@ static sx_linkage *load(const char *name, sx_case *c)
         return parse(name, scotch_yoke);
     if (strcmp(name, "servo-pendulum") == 0)
         return parse(name, servo_pendulum);
+    if (strcmp(name, "welded-pendulum") == 0)
+        return parse(name, welded_pendulum);
     if (strcmp(name, "reversed-pendulum") == 0) { /* the ground the pin's first member */
         char text[4096];
         snprintf(text, sizeof text, "%s", edited(loaded_pendulum, "first = rod.O\nsecond = ground.O",
@@ -321,7 +334,7 @@ int main(int argc, char **argv)
     const char *names[] = {"linkages/pendulum.ini", "linkages/four-bar.ini",
                            "linkages/slider-crank.ini", "cases/tapered-boom.ini",
                            "cases/scissor-arch.ini", "cases/tapered-boom.ini+massive", "loaded-pendulum", "scotch-yoke",
-                           "servo-pendulum", "reversed-pendulum"};
+                           "servo-pendulum", "reversed-pendulum", "welded-pendulum"};
     for (size_t i = 0; i < sizeof names / sizeof *names; i++)
         one_mechanism(names[i], table);
     return sx_test_summary("test_ode_linkage");
