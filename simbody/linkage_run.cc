@@ -1020,7 +1020,12 @@ sx_status initial_state(Model &m, State *out, char *err, size_t errlen)
     assembler.setErrorTolerance(1e-13);
     assembler.setAccuracy(1e-14);
     assembler.initialize(s);
-    const Real assembly_error = assembler.assemble();
+    bool converged = true;
+    try {
+        assembler.assemble();
+    } catch (const std::exception &) { // its best attempt is kept: the joint left open below
+        converged = false;
+    }
     { // the q's back through the mobilizers (not updateFromInternalState: see set_speeds)
         const Vector &q = assembler.getInternalState().getQ();
         for (int c : m.order) {
@@ -1031,16 +1036,44 @@ sx_status initial_state(Model &m, State *out, char *err, size_t errlen)
         }
     }
     m.system.realize(s, Stage::Position);
-    m.system.projectQ(s, 1e-15);
-    m.system.realize(s, Stage::Position);
+    if (converged) {
+        try {
+            m.system.projectQ(s, 1e-15);
+        } catch (const std::exception &) {
+            converged = false;
+        }
+        m.system.realize(s, Stage::Position);
+    }
     double qerr = 0;
     for (int i = 0; i < s.getQErr().size(); i++)
         qerr = std::max(qerr, std::fabs(s.getQErr()[i]));
-    if (!(qerr <= 1e-9)) {
+    if (!converged || !(qerr <= 1e-9)) { // name the joint that stays open the most
+        int worst = -1;
+        double open = 0.0;
+        for (int k = 0; k < L->joint_count; k++) {
+            for (const Constraint &con : m.joint[static_cast<size_t>(k)].closure) {
+                const Vector e = con.getPositionErrorsAsVector(s);
+                for (int i = 0; i < e.size(); i++) {
+                    if (std::fabs(e[i]) > open) {
+                        open = std::fabs(e[i]);
+                        worst = k;
+                    }
+                }
+            }
+        }
+        for (const PassThrough &pt : m.passes) {
+            const Vector e = pt.line.getPositionErrorsAsVector(s);
+            if (e.size() > 0 && std::fabs(e[0]) > open) {
+                open = std::fabs(e[0]);
+                worst = pt.joint_g;
+            }
+        }
         snprintf(err, errlen,
-                 "simbody: cannot assemble the initial configuration at input = %.17g: a "
-                 "constraint stays open by %.3g (assembler error %.3g)",
-                 L->input.value, qerr, static_cast<double>(assembly_error));
+                 "simbody: cannot assemble the initial configuration at input = %.17g: joint "
+                 "'%s' stays open by %.3g after Simbody's Assembler from the given poses; "
+                 "check the joints' points and the pose guesses",
+                 L->input.value, worst >= 0 ? L->joints[worst].name : "(the input)",
+                 worst >= 0 ? open : qerr);
         return SX_ERR_INPUT;
     }
     // the speeds: G u = -(the velocity errors at u = 0), the lock's row included
