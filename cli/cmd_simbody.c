@@ -22,7 +22,7 @@ static void simbody_usage(FILE *out)
           "Pin, Slider, Planar, Weld mobilizers chosen from the joint graph, the other joints\n"
           "closed by constraints) and writes bodies.csv, points.csv, reactions.csv (fx, fy,\n"
           "mz on each joint's first member by its second, at its first point), input.csv\n"
-          "(input_force: NaN, not computed by this engine) and summary.json.\n\n"
+          "(t, s, s_rate, s_accel, drive, input_force, energy) and summary.json.\n\n"
           "options:\n"
           "  -o, --output DIR     output directory (default out/simbody)\n"
           "                       (without -o: refused when it holds an earlier run)\n"

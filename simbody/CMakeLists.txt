@@ -1,6 +1,6 @@
 # The Simbody model of the chain (simbodysim.h). Never links analytic/ or odesim/.
 find_package(Simbody CONFIG REQUIRED)
-add_library(sx_simbody STATIC run.cc linkage_run.cc summary.c)
+add_library(sx_simbody STATIC options.c run.cc linkage_run.cc summary.c)
 sx_library_headers(sx_simbody simbodysim.h)
 # Simbody's headers are not ours: included as system headers (no -Werror on them)
 target_include_directories(sx_simbody SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})

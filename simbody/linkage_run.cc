@@ -976,13 +976,10 @@ void input_of(const Model &m, const State &s, int level, double out[3])
     out[2] = ~da * e + 2.0 * (~dv * (w1 % e)) + ~d * (al1 % e + w1 % (w1 % e));
 }
 
-// The initial state: the tree's q's from the pose guesses, assembled with the input locked
-// at its value (Simbody's Assembler, then projected to 1e-14), the speeds from the input's
-// rate (the velocity constraints and the lock: a square linear system, solved exactly).
-sx_status initial_state(Model &m, State *out, char *err, size_t errlen)
+// The tree's q's from the pose guesses (the loops still open).
+void tree_q_from_poses(const Model &m, State &s)
 {
     const sx_linkage *L = m.L;
-    State s = m.system.getDefaultState();
     for (int c : m.order) {
         const TreeBody &tb = m.tree[static_cast<size_t>(c)];
         const sx_link_joint &j = L->joints[tb.joint];
@@ -1012,6 +1009,13 @@ sx_status initial_state(Model &m, State *out, char *err, size_t errlen)
             m.mb(c).setOneQ(s, 0, std::cos(ang) * gap[0] + std::sin(ang) * gap[1]);
         }
     }
+}
+
+// The loops closed by Simbody's Assembler from the tree's q's with the input locked (then
+// projected to 1e-15); an open joint is one line naming it.
+sx_status assemble(Model &m, State &s, char *err, size_t errlen)
+{
+    const sx_linkage *L = m.L;
     m.lock_value = L->input.value;
     m.lock_rate = L->input.rate;
     // the equation enabled (the lock, or the motion at t = 0) for the assembly
@@ -1076,6 +1080,20 @@ sx_status initial_state(Model &m, State *out, char *err, size_t errlen)
                  worst >= 0 ? open : qerr);
         return SX_ERR_INPUT;
     }
+    return SX_OK;
+}
+
+// The initial state: the tree's q's from the pose guesses, assembled with the input locked
+// at its value, the speeds from the input's rate (the velocity constraints and the lock: a
+// square linear system, solved exactly).
+sx_status initial_state(Model &m, State *out, char *err, size_t errlen)
+{
+    const sx_linkage *L = m.L;
+    State s = m.system.getDefaultState();
+    tree_q_from_poses(m, s);
+    sx_status st = assemble(m, s, err, errlen);
+    if (st != SX_OK)
+        return st;
     // the speeds: G u = -(the velocity errors at u = 0), the lock's row included
     // (the speeds through the mobilizers: State's own inline setters instantiate Simbody
     // header code that differs from the installed library's and crashes it)
@@ -1142,65 +1160,138 @@ SpatialVec constraint_on(const Constraint &con, const State &s, const MobilizedB
     return SpatialVec(Vec3(0), Vec3(0));
 }
 
+// A vector spanning the null space of the m x n matrix a of rank n - 1 (Gaussian
+// elimination with complete pivoting, the free column set to 1); false for another rank.
+bool null_vector(Matrix a, Vector *x)
+{
+    const int rows = a.nrow(), n = a.ncol();
+    std::vector<int> col(static_cast<size_t>(n));
+    for (int j = 0; j < n; j++)
+        col[static_cast<size_t>(j)] = j;
+    double scale = 0.0;
+    for (int i = 0; i < rows; i++)
+        for (int j = 0; j < n; j++)
+            scale = std::max(scale, std::fabs(a(i, j)));
+    int rank = 0;
+    for (int k = 0; k < std::min(rows, n); k++, rank++) {
+        int pi = k, pj = k;
+        double big = 0.0;
+        for (int i = k; i < rows; i++)
+            for (int j = k; j < n; j++)
+                if (std::fabs(a(i, j)) > big) {
+                    big = std::fabs(a(i, j));
+                    pi = i;
+                    pj = j;
+                }
+        if (!(big > 1e-11 * scale))
+            break;
+        for (int j = 0; j < n; j++)
+            std::swap(a(k, j), a(pi, j));
+        for (int i = 0; i < rows; i++)
+            std::swap(a(i, k), a(i, pj));
+        std::swap(col[static_cast<size_t>(k)], col[static_cast<size_t>(pj)]);
+        for (int i = k + 1; i < rows; i++) {
+            const double f = a(i, k) / a(k, k);
+            for (int j = k; j < n; j++)
+                a(i, j) -= f * a(k, j);
+        }
+    }
+    if (rank != n - 1)
+        return false;
+    Vector y(n, 0.0);
+    y[n - 1] = 1.0; // the free column (the last after pivoting)
+    for (int k = n - 2; k >= 0; k--) {
+        double sum = a(k, n - 1);
+        for (int j = k + 1; j < n - 1; j++)
+            sum += a(k, j) * y[j];
+        y[k] = -sum / a(k, k);
+    }
+    x->resize(n);
+    for (int j = 0; j < n; j++)
+        (*x)[col[static_cast<size_t>(j)]] = y[j];
+    return true;
+}
+
+// The input's rate at the bodies' spatial velocities v (multiplyBySystemJacobian's).
+double input_rate_at(const Model &m, const State &s, const Vector_<SpatialVec> &v)
+{
+    const sx_link_input &in = m.L->input;
+    auto omega = [&](int b) { return v[m.mb(b).getMobilizedBodyIndex()][0][2]; };
+    if (in.kind == SX_INPUT_BODY_ANGLE)
+        return omega(in.index);
+    const sx_link_joint &j = m.L->joints[in.index];
+    if (in.kind == SX_INPUT_JOINT_ANGLE)
+        return omega(j.body[0]) - omega(j.body[1]);
+    auto station_velocity = [&](int b, int p) {
+        const SpatialVec &vb = v[m.mb(b).getMobilizedBodyIndex()];
+        return vb[1] + vb[0] % (m.mb(b).getBodyRotation(s) * local3(m.point(p).local));
+    };
+    const Vec3 d = m.point_at(s, j.point[0]) - m.point_at(s, j.point[1]);
+    const Vec3 e = m.axis_of(s, j);
+    const Vec3 dv = station_velocity(j.body[0], j.point[0]) - station_velocity(j.body[1], j.point[1]);
+    const Vec3 w1 = v[m.mb(j.body[1]).getMobilizedBodyIndex()][0];
+    return ~dv * e + ~d * (w1 % e);
+}
+
+// Q, the generalized force of every load on the input (the drive's too): the power of the
+// applied body forces (gravity and the loads) and, in motion mode, of the drive's constraint
+// force, at the speeds u_J of a unit input rate (the null vector of the closures' G scaled
+// by the input's rate). NaN where the closures' Jacobian has not rank n - 1.
+double input_force(const Model &m, const State &s)
+{
+    Matrix g;
+    m.matter.calcG(s, g);
+    if (m.motion) { // the input constraint, created last, is G's last row: drop it
+        Matrix closures(g.nrow() - 1, g.ncol());
+        for (int i = 0; i + 1 < g.nrow(); i++)
+            for (int j = 0; j < g.ncol(); j++)
+                closures(i, j) = g(i, j);
+        g = closures;
+    }
+    Vector u;
+    if (!null_vector(g, &u))
+        return NAN;
+    Vector_<SpatialVec> v;
+    m.matter.multiplyBySystemJacobian(s, u, v);
+    const double rate = input_rate_at(m, s, v);
+    if (!(std::fabs(rate) > 0.0))
+        return NAN;
+    const Vector_<SpatialVec> &f = m.system.getRigidBodyForces(s, Stage::Dynamics);
+    double p = 0.0;
+    for (int b = 0; b < f.size(); b++)
+        p += ~f[b][0] * v[b][0] + ~f[b][1] * v[b][1];
+    if (m.motion) {
+        Vector_<SpatialVec> bf;
+        Vector mf;
+        m.input.getConstraintForcesAsVectors(s, bf, mf);
+        for (int i = 0; i < m.input.getNumConstrainedBodies(); i++) {
+            const MobilizedBodyIndex b =
+                m.input.getMobilizedBodyFromConstrainedBody(ConstrainedBodyIndex(i)).getMobilizedBodyIndex();
+            p -= ~bf[i][0] * v[b][0] + ~bf[i][1] * v[b][1];
+        }
+    }
+    return p / rate;
+}
+
 struct Ledger {
     double e0 = 0, v0 = 0, max_res = 0, max_kin = 0, max_work = 0;
     bool started = false;
 };
 
-// One row of a state realized to Acceleration into r (row k).
-void fill_row(const Model &m, const State &s, double t, const Vector_<SpatialVec> &rf,
-              sx_linkage_result *r, size_t k, Ledger *led)
+// The pass-through body b is, or nullptr.
+const PassThrough *pass_at(const Model &m, int b)
+{
+    const int i = m.pass[static_cast<size_t>(b)];
+    return i < 0 ? nullptr : &m.passes[static_cast<size_t>(i)];
+}
+
+// Every joint's reaction (on body[0] by body[1] at point[0]) of row k; rf the mobilizers'
+// reactions, drive the drive's magnitude.
+void fill_reactions(const Model &m, const State &s, const Vector_<SpatialVec> &rf, double drive,
+                    sx_linkage_result *r, size_t k)
 {
     const sx_linkage *L = m.L;
-    r->t[k] = t;
-    input_of(m, s, 2, r->input + 3 * k);
-    auto pass_of = [&](int b) -> const PassThrough * {
-        const int i = m.pass[static_cast<size_t>(b)];
-        return i < 0 ? nullptr : &m.passes[static_cast<size_t>(i)];
-    };
-    for (int b = 1; b < L->body_count; b++) {
-        const Vec3 com(L->bodies[b].com[0], L->bodies[b].com[1], 0);
-        if (const PassThrough *pt = pass_of(b)) { // turned with Y, carried by X's point
-            const double phi = body_phi(m, s, pt->y) + pt->sign * pt->held;
-            Vec3 x, v, a;
-            pass_point(m, s, *pt, com, &x, &v, &a, phi);
-            double *o = sx_linkage_result_body(r, k, b);
-            o[SX_LB_X] = x[0], o[SX_LB_Y] = x[1], o[SX_LB_PHI] = phi;
-            o[SX_LB_VX] = v[0], o[SX_LB_VY] = v[1], o[SX_LB_OMEGA] = body_omega(m, s, pt->y);
-            o[SX_LB_AX] = a[0], o[SX_LB_AY] = a[1];
-            o[SX_LB_ALPHA] = pt->y == 0 ? 0.0 : m.mb(pt->y).getBodyAngularAcceleration(s)[2];
-            continue;
-        }
-        const MobilizedBody &mb = m.mb(b);
-        const Vec3 x = mb.findStationLocationInGround(s, com);
-        const Vec3 v = mb.findStationVelocityInGround(s, com);
-        const Vec3 a = mb.findStationAccelerationInGround(s, com);
-        double *o = sx_linkage_result_body(r, k, b);
-        o[SX_LB_X] = x[0], o[SX_LB_Y] = x[1], o[SX_LB_PHI] = body_phi(m, s, b);
-        o[SX_LB_VX] = v[0], o[SX_LB_VY] = v[1], o[SX_LB_OMEGA] = body_omega(m, s, b);
-        o[SX_LB_AX] = a[0], o[SX_LB_AY] = a[1];
-        o[SX_LB_ALPHA] = mb.getBodyAngularAcceleration(s)[2];
-    }
-    for (int p = 0; p < L->point_count; p++) {
-        const sx_link_point &pt = L->points[p];
-        const Vec3 lp = local3(pt.local);
-        Vec3 x, v, a;
-        if (const PassThrough *ps = pass_of(pt.body)) {
-            pass_point(m, s, *ps, lp, &x, &v, &a, body_phi(m, s, ps->y) + ps->sign * ps->held);
-        } else {
-            const MobilizedBody &mb = m.mb(pt.body);
-            x = mb.findStationLocationInGround(s, lp);
-            v = mb.findStationVelocityInGround(s, lp);
-            a = mb.findStationAccelerationInGround(s, lp);
-        }
-        double *o = sx_linkage_result_point(r, k, p);
-        o[SX_HX] = x[0], o[SX_HY] = x[1], o[SX_HVX] = v[0], o[SX_HVY] = v[1];
-        o[SX_HAX] = a[0], o[SX_HAY] = a[1];
-    }
-    double drive = 0.0;
-    if (L->drive.site != SX_DRIVE_SITE_NONE) {
-        drive = m.motion ? -m.input.getMultipliersAsVector(s)[0] : m.loads->applied_drive(t);
-    }
+    auto pass_of = [&](int b) { return pass_at(m, b); };
     for (int jk = 0; jk < L->joint_count; jk++) {
         const sx_link_joint &j = L->joints[jk];
         const JointMap &jm = m.joint[static_cast<size_t>(jk)];
@@ -1249,8 +1340,62 @@ void fill_row(const Model &m, const State &s, double t, const Vector_<SpatialVec
         double *o = sx_linkage_result_reaction(r, k, jk);
         o[SX_LJ_FX] = f[0], o[SX_LJ_FY] = f[1], o[SX_LJ_MZ] = mz[2];
     }
+}
+
+// One row of a state realized to Acceleration into r (row k).
+void fill_row(const Model &m, const State &s, double t, const Vector_<SpatialVec> &rf,
+              sx_linkage_result *r, size_t k, Ledger *led)
+{
+    const sx_linkage *L = m.L;
+    r->t[k] = t;
+    input_of(m, s, 2, r->input + 3 * k);
+    auto pass_of = [&](int b) { return pass_at(m, b); };
+    for (int b = 1; b < L->body_count; b++) {
+        const Vec3 com(L->bodies[b].com[0], L->bodies[b].com[1], 0);
+        if (const PassThrough *pt = pass_of(b)) { // turned with Y, carried by X's point
+            const double phi = body_phi(m, s, pt->y) + pt->sign * pt->held;
+            Vec3 x, v, a;
+            pass_point(m, s, *pt, com, &x, &v, &a, phi);
+            double *o = sx_linkage_result_body(r, k, b);
+            o[SX_LB_X] = x[0], o[SX_LB_Y] = x[1], o[SX_LB_PHI] = phi;
+            o[SX_LB_VX] = v[0], o[SX_LB_VY] = v[1], o[SX_LB_OMEGA] = body_omega(m, s, pt->y);
+            o[SX_LB_AX] = a[0], o[SX_LB_AY] = a[1];
+            o[SX_LB_ALPHA] = pt->y == 0 ? 0.0 : m.mb(pt->y).getBodyAngularAcceleration(s)[2];
+            continue;
+        }
+        const MobilizedBody &mb = m.mb(b);
+        const Vec3 x = mb.findStationLocationInGround(s, com);
+        const Vec3 v = mb.findStationVelocityInGround(s, com);
+        const Vec3 a = mb.findStationAccelerationInGround(s, com);
+        double *o = sx_linkage_result_body(r, k, b);
+        o[SX_LB_X] = x[0], o[SX_LB_Y] = x[1], o[SX_LB_PHI] = body_phi(m, s, b);
+        o[SX_LB_VX] = v[0], o[SX_LB_VY] = v[1], o[SX_LB_OMEGA] = body_omega(m, s, b);
+        o[SX_LB_AX] = a[0], o[SX_LB_AY] = a[1];
+        o[SX_LB_ALPHA] = mb.getBodyAngularAcceleration(s)[2];
+    }
+    for (int p = 0; p < L->point_count; p++) {
+        const sx_link_point &pt = L->points[p];
+        const Vec3 lp = local3(pt.local);
+        Vec3 x, v, a;
+        if (const PassThrough *ps = pass_of(pt.body)) {
+            pass_point(m, s, *ps, lp, &x, &v, &a, body_phi(m, s, ps->y) + ps->sign * ps->held);
+        } else {
+            const MobilizedBody &mb = m.mb(pt.body);
+            x = mb.findStationLocationInGround(s, lp);
+            v = mb.findStationVelocityInGround(s, lp);
+            a = mb.findStationAccelerationInGround(s, lp);
+        }
+        double *o = sx_linkage_result_point(r, k, p);
+        o[SX_HX] = x[0], o[SX_HY] = x[1], o[SX_HVX] = v[0], o[SX_HVY] = v[1];
+        o[SX_HAX] = a[0], o[SX_HAY] = a[1];
+    }
+    double drive = 0.0;
+    if (L->drive.site != SX_DRIVE_SITE_NONE) {
+        drive = m.motion ? -m.input.getMultipliersAsVector(s)[0] : m.loads->applied_drive(t);
+    }
+    fill_reactions(m, s, rf, drive, r, k);
     r->drive[k] = drive;
-    r->input_force[k] = NAN; // not computed by this engine (the generalized force on s)
+    r->input_force[k] = input_force(m, s);
     // E = T + V - W (V: gravity and springs; W: the other loads' work, a state variable)
     const double kin = m.system.calcKineticEnergy(s), pot = m.system.calcPotentialEnergy(s);
     const double work = m.loads->work(s);

@@ -545,46 +545,6 @@ sx_status run(const sx_case *c, const sx_topology *topo, const sx_simbody_option
 
 extern "C" {
 
-const char *sx_simbody_integrator_name(sx_simbody_integrator i)
-{
-    return i == SX_SIMBODY_CPODES ? "cpodes" : "rkm";
-}
-
-int sx_simbody_integrator_parse(const char *text, sx_simbody_integrator *out)
-{
-    if (std::strcmp(text, "rkm") == 0) {
-        *out = SX_SIMBODY_RKM;
-    } else if (std::strcmp(text, "cpodes") == 0) {
-        *out = SX_SIMBODY_CPODES;
-    } else {
-        return 0;
-    }
-    return 1;
-}
-
-sx_simbody_options sx_simbody_default_options(void)
-{
-    sx_simbody_options o;
-    o.accuracy = SX_SIMBODY_DEFAULT_ACCURACY;
-    o.integrator = SX_SIMBODY_RKM;
-    return o;
-}
-
-sx_status sx_simbody_options_validate(const sx_simbody_options *opt, char *err, size_t errlen)
-{
-    if (!std::isfinite(opt->accuracy) || !(opt->accuracy >= SX_SIMBODY_MIN_ACCURACY) ||
-        !(opt->accuracy < 1.0)) {
-        snprintf(err, errlen, "simbody: accuracy: expected a number in [%g, 1), got %g",
-                 SX_SIMBODY_MIN_ACCURACY, opt->accuracy);
-        return SX_ERR_INPUT;
-    }
-    if (opt->integrator != SX_SIMBODY_RKM && opt->integrator != SX_SIMBODY_CPODES) {
-        snprintf(err, errlen, "simbody: integrator: expected rkm or cpodes");
-        return SX_ERR_INPUT;
-    }
-    return SX_OK;
-}
-
 sx_status sx_simbody_check_case(const sx_case *c, char *err, size_t errlen)
 {
     /* every key of the case format is modelled; units of their own through the case's

@@ -158,8 +158,9 @@ typedef struct sx_simbody_linkage_stats {
  * on its sample grid plus the exact stop row: *out (sx_linkage_result_destroy it; NULL on
  * failure) has every body's centre-of-mass pose, velocity and acceleration, every point,
  * every joint's reaction (on body[0] by body[1] at point[0], fixed frame), the input s, s',
- * s'', the drive's magnitude (motion mode: the inverse dynamics'), input_force NaN (not
- * computed by this engine) and the energy balance E - E0 (NaN in motion mode, where the
+ * s'', the drive's magnitude (motion mode: the inverse dynamics'), input_force Q (the power
+ * of every load, the drive's included, at the speeds of a unit input rate: the null vector
+ * of the closures' G; NaN where that Jacobian loses rank) and the energy balance E - E0 (NaN in motion mode, where the
  * drive's work is a constraint's). Errors as sx_simbody_run's. */
 sx_status sx_simbody_linkage_run(const sx_linkage *L, const sx_simbody_options *opt,
                                  sx_linkage_result **out, sx_simbody_linkage_stats *stats,

@@ -115,7 +115,6 @@ cJSON *sx_simbody_linkage_summary_json(const char *tool, const sx_linkage *L,
     cJSON_AddNumberToObject(h, "energy_residual", s->run.energy_residual);
     cJSON_AddNumberToObject(h, "max_constraint_violation", s->run.max_separation);
     cJSON_AddNumberToObject(h, "max_kinetic_energy", s->run.max_kinetic);
-    cJSON_AddStringToObject(h, "input_force", "not computed by this engine (NaN in input.csv)");
     cJSON *timing = cJSON_AddObjectToObject(o, "wall_time_s");
     cJSON_AddNumberToObject(timing, "solve", s->run.wall_seconds);
     cJSON_AddArrayToObject(o, "warnings");

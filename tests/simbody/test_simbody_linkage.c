@@ -6,7 +6,8 @@
  * 1e-8 of the peak force at the command's defaults (1e-11 for a linkage file, 1e-10 for a
  * case), row by row on the same grid, the
  * stop time within 1e-9 s. A body's inertia off by 1e-3 in the engine's model breaks the
- * reaction bound (the test can fail); a prescribed motion's drive and reactions; the
+ * reaction bound (the test can fail); input_force (Q) within 1e-8 of its peak; a
+ * prescribed motion's drive and reactions; the
  * refusals (one line each).
  * SX_VALGRIND_SKIP: whole runs, about 3e4 Simbody steps (checked clean under ASan + UBSan).
  *
@@ -35,6 +36,7 @@ typedef struct errors {
     double reaction; /* max |dfx|, |dfy|, |dmz| / L over the rows and joints / peak |F| */
     double t_stop;   /* |dt| of the last rows */
     double drive;    /* max |d drive| / peak |drive| */
+    double input_force; /* max |dQ| / peak |Q| */
     size_t rows, rows_ref;
     double cpu;      /* Simbody's run, CPU s */
     int worst_joint; /* of the reaction error */
@@ -90,13 +92,14 @@ static errors compare(const sx_linkage *E, const sx_linkage_result *ref, double 
     e.rows = r->rows;
     e.rows_ref = ref->rows;
     const size_t n = r->rows < ref->rows ? r->rows : ref->rows;
-    double peak = 0.0, peak_drive = 0.0;
+    double peak = 0.0, peak_drive = 0.0, peak_q = 0.0;
     for (size_t k = 0; k < ref->rows; k++) {
         for (int j = 0; j < ref->joint_count; j++) {
             const double *f = sx_linkage_result_reaction(ref, k, j);
             peak = fmax(peak, hypot(f[SX_LJ_FX], f[SX_LJ_FY]));
         }
         peak_drive = fmax(peak_drive, fabs(ref->drive[k]));
+        peak_q = fmax(peak_q, fabs(ref->input_force[k]));
     }
     const double len = length_scale(E);
     for (size_t k = 0; k < n; k++) {
@@ -113,6 +116,8 @@ static errors compare(const sx_linkage *E, const sx_linkage_result *ref, double 
         }
         if (peak_drive > 0.0)
             e.drive = fmax(e.drive, fabs(r->drive[k] - ref->drive[k]) / peak_drive);
+        const double dq = fabs(r->input_force[k] - ref->input_force[k]) / (peak_q > 0.0 ? peak_q : 1.0);
+        e.input_force = isnan(dq) || isnan(e.input_force) ? NAN : fmax(e.input_force, dq);
     }
     e.t_stop = fabs(r->t[r->rows - 1] - ref->t[ref->rows - 1]);
     sx_linkage_result_destroy(r);
@@ -329,6 +334,7 @@ int main(int argc, char **argv)
                      e.rows_ref);
         sx_test_abs(e.input, 0.0, 1e-9, "%s: max input error", name);
         sx_test_abs(e.reaction, 0.0, 1e-8, "%s: max reaction error / peak force", name);
+        sx_test_abs(e.input_force, 0.0, 1e-8, "%s: max input_force error / its peak", name);
         sx_test_abs(e.t_stop, 0.0, 1e-9, "%s: stop time", name);
         if (i == 1) {
             /* the coupler's inertia off by 1e-3 in the engine's model: the reactions leave
@@ -353,6 +359,7 @@ int main(int argc, char **argv)
         sx_test_true(e.rows == e.rows_ref, "motion: rows %zu vs %zu", e.rows, e.rows_ref);
         sx_test_abs(e.input, 0.0, 1e-9, "motion: max input error");
         sx_test_abs(e.reaction, 0.0, 1e-8, "motion: max reaction error / peak force");
+        sx_test_abs(e.input_force, 0.0, 1e-8, "motion: max input_force error / its peak");
         sx_test_abs(e.drive, 0.0, 1e-8, "motion: max drive error / peak drive");
         sx_linkage_result_destroy(ref);
         sx_linkage_destroy(L);
@@ -371,6 +378,7 @@ int main(int argc, char **argv)
                          e.rows, e.rows_ref);
             sx_test_abs(e.input, 0.0, 1e-9, "%s: max input error", names[i]);
             sx_test_abs(e.reaction, 0.0, 1e-8, "%s: max reaction error / peak force", names[i]);
+            sx_test_abs(e.input_force, 0.0, 1e-8, "%s: max input_force error / its peak", names[i]);
             sx_test_abs(e.drive, 0.0, 1e-12, "%s: drive", names[i]);
             sx_test_abs(e.t_stop, 0.0, 1e-9, "%s: stop time", names[i]);
             sx_linkage_result_destroy(ref);
