@@ -127,7 +127,7 @@ static const command commands[] = {
     {"linkage", sx_cmd_linkage, "solve any planar 1-DOF linkage (general IC method)"},
     {"benchmark", sx_cmd_benchmark, "published benchmark problems (Andrews, A01, A02, double four-bar), scored"},
     {"ode", SX_CMD_ODE, "solve a case with the ODE multibody model"},
-    {"simbody", SX_CMD_SIMBODY, "solve a case with the Simbody multibody model"},
+    {"simbody", SX_CMD_SIMBODY, "solve a case or a linkage with the Simbody multibody model"},
     {"mujoco", SX_CMD_MUJOCO, "solve a case with the MuJoCo model"},
     {"clearance", sx_cmd_clearance, "pole interference and hinge clearance (libccd)"},
     {"sweep", sx_cmd_sweep, "run a parameter sweep (jobs, shards, resumable)"},
