@@ -145,7 +145,6 @@ static void read_reactions(lrun *r, double *row)
 {
     lm_world *w = r->w;
     const sx_linkage *L = r->L;
-    const mjModel *m = w->m;
     const mjData *d = w->d;
     const int nb = L->body_count;
     double damp;
@@ -198,7 +197,6 @@ static void read_reactions(lrun *r, double *row)
             r->stats->run.max_separation_t = row[R_T];
         }
     }
-    (void)m;
     /* from the leaves back: f_parent[b] = inertia - external + sum of the children's */
     for (int i = nb - 2; i >= 0; i--) {
         const int b = w->order[i], p = w->parent[b];

@@ -55,6 +55,20 @@ void lm_loads(const lm_world *w, const mjData *d, double t, double *damp_power);
  * [0; 1]. NaN where that system is singular. */
 double lm_input_force(lm_world *w);
 
+/* linkage_assembly.c: Newton on [closures; input - value] = 0 in the tree's coordinates of
+ * m (built at the tree's poses, without the equalities), the assembled poses into pose
+ * (SX_ERR_INPUT when the loops do not close or the Jacobian is singular); qvel of w's
+ * model at qpos = 0 from the input's rate. */
+sx_status lm_assemble(lm_world *w, const mjModel *m, mjData *d, double (*pose)[3], char *err,
+                      size_t errlen);
+sx_status lm_initial_velocities(lm_world *w, char *err, size_t errlen);
+
+/* linkage_loads.c: the passive callback (lm_loads as a force and torque at each body's
+ * centre of mass, mj_applyFT) and the control callback (the connects' convective term
+ * (dJ/dt) qvel subtracted from efc_aref); ctx the world. */
+void lm_passive(void *ctx, const mjModel *m, mjData *d);
+void lm_convective_correction(void *ctx, const mjModel *m, mjData *d);
+
 /* The label of messages: the linkage's path, else its name. */
 const char *lm_label(const sx_linkage *L);
 
