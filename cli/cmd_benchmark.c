@@ -357,6 +357,10 @@ static void one_line(char *text)
 
 static sx_status run_one(problem_runs *pr, run *r, const char *dir, char *err, size_t errlen)
 {
+    if (!sx_bm_available(r->s.model, r->error, sizeof r->error)) {
+        r->refused = 1; /* not in this build: says so, at every rung */
+        return SX_OK;
+    }
     if (r->s.skipped[0]) { /* listed, not run: the reason is its row */
         _Static_assert(sizeof r->s.skipped <= sizeof r->error, "a skip reason fits");
         memcpy(r->error, r->s.skipped, sizeof r->s.skipped);
