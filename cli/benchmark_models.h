@@ -20,7 +20,8 @@ typedef struct sx_bm_setting {
                        they give; not on the ladder) */
     char label[48]; /* benchmark.csv's setting: tolerance=1e-08, dt=5e-04, accuracy=1e-10,
                        rk4_dt=5e-04, defaults_euler_dt=2.5e-04 */
-    char tag[48];   /* the results file's: 1e-08, dt5e-04, acc1e-10, rk4-dt5e-04, defaults-dt2.5e-04 */
+    char
+        tag[48]; /* the results file's: 1e-08, dt5e-04, acc1e-10, rk4-dt5e-04, defaults-dt2.5e-04 */
     char skipped[192]; /* non-empty: the rung is listed, not run, and this says why (its
                           measured cost beyond the quick ladder's budget) */
 } sx_bm_setting;

@@ -146,7 +146,7 @@ typedef struct problem_runs {
     sx_bench_problem p;
     independent_ref ind; /* andrews */
     int runs;
-    run r[RUNS_MAX]; /* the models' ladders one after another, loosest first */
+    run r[RUNS_MAX];      /* the models' ladders one after another, loosest first */
     sx_bench_history ref; /* A Coruna problems */
     int plot_made;
 } problem_runs;
@@ -549,7 +549,10 @@ static void csv_andrews(sx_text *t, const run *r, const double *ref, double targ
 static void csv_not_done(sx_text *t, const char *b, const run *r)
 {
     sx_text_printf(t, "%s,%s,%s,%s,,,,,,,%.6f,\"", b, model_names[r->s.model], r->s.label,
-                   r->s.skipped[0] ? "skipped" : r->refused ? "refused" : "failed", r->cpu_s);
+                   r->s.skipped[0] ? "skipped"
+                   : r->refused    ? "refused"
+                                   : "failed",
+                   r->cpu_s);
     for (const char *c = r->error; *c; c++) {
         if (*c == '"')
             sx_text_printf(t, "\"\"");
@@ -581,8 +584,8 @@ static void write_csv_rows(sx_text *t, const problem_runs *pr)
             const double *ref = pr->ref.values + last * pr->ref.columns;
             const char *source = pr->p == SX_BENCH_A01 ? "closed_form" : "quadrature";
             for (size_t c = 1; c < pr->ref.columns; c++)
-                csv_row(t, b, m, set, pr->ref.names[c], ref[0], r->b0_end[c - 1], ref[c],
-                        r->cpu_s, source);
+                csv_row(t, b, m, set, pr->ref.names[c], ref[0], r->b0_end[c - 1], ref[c], r->cpu_s,
+                        source);
             csv_score(t, b, m, set, "acoruna_error", pr->ref.values[r->err.row * pr->ref.columns],
                       r->err.error, r->cpu_s, source);
         }
@@ -901,7 +904,11 @@ static void md_engine_findings(sx_text *m, const problem_runs *pr, const int *mo
             continue;
         char why[2 * SX_ERRLEN];
         const int ok = engine_target(pr, mo, why, sizeof why);
-        sx_text_printf(m, "- %s: %s: %s", model_names[mo], ok > 0 ? "pass" : ok == 0 ? "FAIL" : "no figure", why);
+        sx_text_printf(m, "- %s: %s: %s", model_names[mo],
+                       ok > 0    ? "pass"
+                       : ok == 0 ? "FAIL"
+                                 : "no figure",
+                       why);
         if (pr->p != SX_BENCH_ANDREWS) {
             const run *best = NULL;
             for (int k = 0; k < pr->runs; k++) {
@@ -913,8 +920,10 @@ static void md_engine_findings(sx_text *m, const problem_runs *pr, const int *mo
                 sx_text_printf(m, "; reaches the high-precision acceptance 1e-3 (best %.2e at %s)",
                                best->err.error, best->s.label);
             else if (best)
-                sx_text_printf(m, "; does not reach the high-precision acceptance 1e-3 at any "
-                                  "rung (best %.2e at %s)", best->err.error, best->s.label);
+                sx_text_printf(m,
+                               "; does not reach the high-precision acceptance 1e-3 at any "
+                               "rung (best %.2e at %s)",
+                               best->err.error, best->s.label);
         }
         sx_text_printf(m, ".\n");
     }
@@ -926,7 +935,10 @@ static void md_run_row(sx_text *m, const problem_runs *pr, const run *r, int col
     const char *mo = model_names[r->s.model];
     if (!r->done) {
         sx_text_printf(m, "| %s | %s | %s%s |", mo, r->s.label,
-                       r->s.skipped[0] ? "" : r->refused ? "refused: " : "not done: ", r->error);
+                       r->s.skipped[0] ? ""
+                       : r->refused    ? "refused: "
+                                       : "not done: ",
+                       r->error);
         md_empty_cells(m, columns - 3);
         return;
     }
@@ -944,9 +956,8 @@ static void md_run_row(sx_text *m, const problem_runs *pr, const run *r, int col
                        r->scd_target >= ANDREWS_DIGITS ? "pass" : "fail",
                        r->ind_scd_target >= ANDREWS_DIGITS ? "pass" : "fail");
     else
-        sx_text_printf(m,
-                       "| %s | %s | %.3e | %.4g | %.2f | %.2e | %.4f | %s | %s | %s | %s |\n", mo,
-                       r->s.label, r->err.error, pr->ref.values[r->err.row * pr->ref.columns],
+        sx_text_printf(m, "| %s | %s | %.3e | %.4g | %.2f | %.2e | %.4f | %s | %s | %s | %s |\n",
+                       mo, r->s.label, r->err.error, pr->ref.values[r->err.row * pr->ref.columns],
                        r->digits, r->energy_residual, r->cpu_s, per_digit_text(r, buf), steps,
                        acceptance_mark(r->accept, SX_BENCH_LOW),
                        acceptance_mark(r->accept, SX_BENCH_HIGH));
@@ -993,8 +1004,7 @@ static void md_dfb_position(sx_text *m, const problem_runs *pr)
                    r->b0_end[1] - ref[2], 0.32845738 - ref[1]);
 }
 
-static void write_md_problem(sx_text *m, const problem_runs *pr, const int *models,
-                             int *verdict_ok)
+static void write_md_problem(sx_text *m, const problem_runs *pr, const int *models, int *verdict_ok)
 {
     const char *b = sx_bench_problem_name(pr->p);
     const int columns = pr->p == SX_BENCH_ANDREWS ? 13 : 11;
@@ -1079,9 +1089,8 @@ static int parse_args(int argc, char **argv, benchmark_args *a)
                                              {"engines", required_argument, NULL, OPT_MODELS},
                                              {"ladder", required_argument, NULL, OPT_LADDER},
                                              {NULL, 0, NULL, 0}};
-    *a = (benchmark_args){.co = {.output = "out/benchmark"},
-                          .models = {1, 1, 1, 1},
-                          .ladder_name = "full"};
+    *a = (benchmark_args){
+        .co = {.output = "out/benchmark"}, .models = {1, 1, 1, 1}, .ladder_name = "full"};
     int ch;
     optind = 1;
     while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &a->co)) != -1) {
@@ -1133,7 +1142,10 @@ static void print_rung(const problem_runs *pr, const run *r)
     const char *name = sx_bench_problem_name(pr->p), *mo = model_names[r->s.model];
     if (!r->done)
         fprintf(stderr, "benchmark: %s %s %s: %s%s\n", name, mo, r->s.label,
-                r->s.skipped[0] ? "" : r->refused ? "refused: " : "not done: ", r->error);
+                r->s.skipped[0] ? ""
+                : r->refused    ? "refused: "
+                                : "not done: ",
+                r->error);
     else if (pr->p == SX_BENCH_ANDREWS)
         fprintf(stderr,
                 "benchmark: %s %s %s: scd %.2f (independent reference %.2f; angles %.2f), "
@@ -1235,8 +1247,7 @@ static sx_status write_outputs(const benchmark_args *a, int argc, char **argv,
 }
 
 /* The verdict of each problem's tightest rung on stdout, and the engines' findings. */
-static void print_summary(const problem_runs *prs, int nprs, const int *models,
-                          const char *output)
+static void print_summary(const problem_runs *prs, int nprs, const int *models, const char *output)
 {
     for (int k = 0; k < nprs; k++) {
         const problem_runs *pr = &prs[k];
@@ -1256,7 +1267,10 @@ static void print_summary(const problem_runs *prs, int nprs, const int *models,
             if (models[mo]) {
                 const int ok = engine_target(pr, mo, why, sizeof why);
                 printf("%s: %s (finding): %s: %s\n", name, model_names[mo],
-                       ok > 0 ? "pass" : ok == 0 ? "FAIL" : "no figure", why);
+                       ok > 0    ? "pass"
+                       : ok == 0 ? "FAIL"
+                                 : "no figure",
+                       why);
             }
     }
     printf("written to %s (benchmark.csv, benchmark.md, results/, plots/)\n", output);

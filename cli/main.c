@@ -3,9 +3,8 @@
  * Two programs from these sources: scissor-xval-engines (SX_ENGINES_BUILT 1) runs every
  * command; scissor-xval (0), the one users call, is the same without Simbody and MuJoCo
  * and hands `simbody`, `mujoco`, `compare` (which runs every engine) and `benchmark` (when
- * it runs Simbody or MuJoCo) to the engine
- * build next to it (installed: in libexec/scissor-xval/) by exec (same process, same
- * signals, same exit status). The front end so starts without mapping and relocating
+ * it runs Simbody or MuJoCo) to the engine build next to it (installed: in
+ * libexec/scissor-xval/) by exec (same process, same signals, same exit status). The front end so starts without mapping and relocating
  * Simbody's and MuJoCo's libraries (~11M cycles of the dynamic loader's,
  * LD_DEBUG=statistics) for the commands that never use them. An engine configured off
  * (SX_WITH_*) leaves its command saying so, exit 2. */
