@@ -281,6 +281,7 @@ void lk_model_free(lk_model *M)
 {
     lk_solver *s = &M->solver;
     free(s->order);
+    free(s->body_pos);
     free(s->lu);
     free(s->ipiv);
     free(s->row_end);

@@ -34,6 +34,8 @@ typedef struct lk_solver {
     int banded;         /* 1: square, banded LU */
     int lb, ub;         /* band widths in the row order */
     int *order;         /* banded: row position k holds constraint row order[k] */
+    int *body_pos;      /* banded: [body_count]: body b's columns are 3 body_pos[b] .. + 2
+                         * in the band (reverse Cuthill-McKee, position.c); the ground -1 */
     int width;          /* 2 lb + ub + 1: a row's stored columns i - lb .. i + lb + ub */
     double *lu;         /* n x width, row-wise band storage of the LU (band_lu in position.c) */
     int *ipiv;          /* [n]: the row swapped with row j at step j */

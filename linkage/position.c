@@ -28,15 +28,16 @@
 /* Rank decisions of the dense checks: singular values below this fraction of the largest. */
 #define RANK_REL_TOL 1e-10
 
-/* First and last column touched by a row (-1, -1: the ground only). */
-static void row_span(const lk_row *r, int *lo, int *hi)
+/* First and last column touched by a row in the solver's column order (body_pos; -1,
+ * -1: the ground only). */
+static void row_span(const lk_solver *s, const lk_row *r, int *lo, int *hi)
 {
     *lo = -1;
     *hi = -1;
     for (int k = 0; k < 2; k++) {
         if (r->body[k] == SX_LINK_GROUND)
             continue;
-        const int c0 = 3 * (r->body[k] - 1);
+        const int c0 = 3 * s->body_pos[r->body[k]];
         if (*lo < 0 || c0 < *lo)
             *lo = c0;
         if (c0 + 2 > *hi)
@@ -44,17 +45,118 @@ static void row_span(const lk_row *r, int *lo, int *hi)
     }
 }
 
-static const lk_row *sort_rows; /* qsort's context (one solver set up at a time) */
+static const lk_solver *sort_solver; /* qsort's context (one solver set up at a time) */
+static const lk_row *sort_rows;
 static int row_compare(const void *a, const void *b)
 {
     int ia = *(const int *)a, ib = *(const int *)b, alo, ahi, blo, bhi;
-    row_span(&sort_rows[ia], &alo, &ahi);
-    row_span(&sort_rows[ib], &blo, &bhi);
+    row_span(sort_solver, &sort_rows[ia], &alo, &ahi);
+    row_span(sort_solver, &sort_rows[ib], &blo, &bhi);
     if (ahi != bhi)
         return ahi < bhi ? -1 : 1;
     if (alo != blo)
         return alo < blo ? -1 : 1;
     return ia < ib ? -1 : (ia > ib);
+}
+
+/* The bodies' order for the band (reverse Cuthill-McKee on the graph of the bodies that a
+ * row couples, computed once from the structure): body_pos[b] = b's position 0 .. nb - 1
+ * (the ground -1). The numbering of a linkage file or of sx_linkage_from_case may put a
+ * body coupled to the chain's start last (the scissor chain's slide block K0: a band of
+ * the whole chain); this order gives the band of a few bodies whatever the numbering, so
+ * that per state the cost is linear in the bodies. Each component from a
+ * pseudo-peripheral body (the farthest of a breadth-first search from a body of least
+ * degree), neighbours by increasing degree; ties by body index. */
+static sx_status body_order(lk_model *M)
+{
+    lk_solver *s = &M->solver;
+    const int nb = M->nb, nodes = nb + 1;
+    int *deg = calloc((size_t)nodes + 1, sizeof *deg);
+    int *start = calloc((size_t)nodes + 2, sizeof *start);
+    int *adj = malloc((size_t)(2 * (M->m + 1) + 1) * sizeof *adj);
+    int *level = malloc((size_t)nodes * sizeof *level);
+    int *queue = malloc((size_t)nodes * sizeof *queue);
+    int *seq = malloc((size_t)nodes * sizeof *seq);
+    s->body_pos = malloc((size_t)nodes * sizeof *s->body_pos);
+    sx_status st = SX_ERR_NOMEM;
+    if (!deg || !start || !adj || !level || !queue || !seq || !s->body_pos)
+        goto done;
+    /* adjacency (compressed rows; duplicate edges kept: they only repeat a visit) */
+    for (int k = 0; k <= M->m; k++) {
+        const int b0 = M->rows[k].body[0], b1 = M->rows[k].body[1];
+        if (b0 != SX_LINK_GROUND && b1 != SX_LINK_GROUND && b0 != b1)
+            deg[b0]++, deg[b1]++;
+    }
+    for (int b = 0; b < nodes; b++)
+        start[b + 1] = start[b] + deg[b];
+    for (int b = 0; b < nodes; b++)
+        level[b] = start[b]; /* fill cursor */
+    for (int k = 0; k <= M->m; k++) {
+        const int b0 = M->rows[k].body[0], b1 = M->rows[k].body[1];
+        if (b0 != SX_LINK_GROUND && b1 != SX_LINK_GROUND && b0 != b1)
+            adj[level[b0]++] = b1, adj[level[b1]++] = b0;
+    }
+    for (int b = 0; b < nodes; b++)
+        s->body_pos[b] = -1;
+    int placed = 0;
+    while (placed < nb) {
+        /* an unplaced body of least degree, then the farthest from it (twice) */
+        int root = -1;
+        for (int b = 1; b < nodes; b++)
+            if (s->body_pos[b] < 0 && (root < 0 || deg[b] < deg[root]))
+                root = b;
+        for (int pass = 0; pass < 2; pass++) {
+            for (int b = 0; b < nodes; b++)
+                level[b] = -1;
+            int head = 0, tail = 0, far = root;
+            queue[tail++] = root;
+            level[root] = 0;
+            while (head < tail) {
+                const int u = queue[head++];
+                if (level[u] > level[far] || (level[u] == level[far] && deg[u] < deg[far]))
+                    far = u;
+                for (int e = start[u]; e < start[u + 1]; e++)
+                    if (level[adj[e]] < 0 && s->body_pos[adj[e]] < 0)
+                        level[adj[e]] = level[u] + 1, queue[tail++] = adj[e];
+            }
+            root = far;
+        }
+        /* Cuthill-McKee from root: neighbours by increasing degree */
+        int head = placed, tail = placed;
+        seq[tail++] = root;
+        s->body_pos[root] = nb; /* visited mark (final positions below) */
+        while (head < tail) {
+            const int u = seq[head++];
+            const int first = tail;
+            for (int e = start[u]; e < start[u + 1]; e++) {
+                const int v = adj[e];
+                if (s->body_pos[v] < 0) {
+                    s->body_pos[v] = nb;
+                    seq[tail++] = v;
+                }
+            }
+            for (int i = first + 1; i < tail; i++) { /* insertion sort by degree, index */
+                const int v = seq[i];
+                int j = i - 1;
+                while (j >= first && (deg[seq[j]] > deg[v] || (deg[seq[j]] == deg[v] && seq[j] > v)))
+                    seq[j + 1] = seq[j], j--;
+                seq[j + 1] = v;
+            }
+        }
+        placed = tail;
+    }
+    for (int k = 0; k < nb; k++) /* reversed */
+        s->body_pos[seq[k]] = nb - 1 - k;
+    s->body_pos[SX_LINK_GROUND] = -1;
+    st = SX_OK;
+done:
+    free(deg);
+    free(start);
+    free(adj);
+    free(level);
+    free(queue);
+    free(seq);
+    return st;
 }
 
 /* Allocate the solver for the structure of the current rows (once). */
@@ -80,12 +182,16 @@ static sx_status solver_setup(lk_model *M)
             return SX_ERR_NOMEM;
         for (int k = 0; k < s->rows; k++)
             s->order[k] = k;
+        sx_status st = body_order(M);
+        if (st != SX_OK)
+            return st;
+        sort_solver = s;
         sort_rows = M->rows;
         qsort(s->order, (size_t)s->rows, sizeof *s->order, row_compare);
         s->lb = s->ub = 0;
         for (int k = 0; k < s->rows; k++) {
             int lo, hi;
-            row_span(&M->rows[s->order[k]], &lo, &hi);
+            row_span(s, &M->rows[s->order[k]], &lo, &hi);
             if (lo >= 0 && k - lo > s->lb)
                 s->lb = k - lo;
             if (hi >= 0 && hi - k > s->ub)
@@ -152,7 +258,7 @@ static void fill_band(lk_model *M)
         for (int b = 0; b < 2; b++) {
             if (r->body[b] == SX_LINK_GROUND)
                 continue;
-            const int c0 = 3 * (r->body[b] - 1);
+            const int c0 = 3 * s->body_pos[r->body[b]];
             for (int e = 0; e < 3; e++)
                 *band_at(s, k, c0 + e) += r->c[b][e];
             if (c0 + 2 > s->row_end[k])
@@ -291,8 +397,11 @@ void lk_solve(lk_model *M, const double *b, double *x)
     lk_solver *s = &M->solver;
     if (s->banded) {
         for (int k = 0; k < s->rows; k++)
-            x[k] = b[s->order[k]];
-        band_solve(s, x);
+            s->bx[k] = b[s->order[k]];
+        band_solve(s, s->bx);
+        for (int body = 1; body <= M->nb; body++) /* the solver's column order to q's */
+            for (int e = 0; e < 3; e++)
+                x[3 * (body - 1) + e] = s->bx[3 * s->body_pos[body] + e];
         return;
     } else {
         for (int k = 0; k < s->rows; k++)
@@ -317,8 +426,9 @@ sx_status lk_solve_transposed(lk_model *M, const double *b, double *y)
         fill_band(M);
         if (!band_lu(s) || !(s->pivot_ratio > SINGULAR_PIVOT_RATIO))
             return SX_ERR_SINGULAR;
-        for (int k = 0; k < s->n; k++)
-            s->bx[k] = b[k];
+        for (int body = 1; body <= M->nb; body++) /* q's order to the solver's columns */
+            for (int e = 0; e < 3; e++)
+                s->bx[3 * s->body_pos[body] + e] = b[3 * (body - 1) + e];
         band_solve_transposed(s, s->bx);
         for (int k = 0; k < s->rows; k++)
             y[s->order[k]] = s->bx[k];

@@ -6,12 +6,14 @@
  * solves A x = b and A^T y = c against the products with the constraint rows. The measured
  * errors are printed (one line each) for the record. */
 #include "linkage_chain.h"
+#include "linkage_scissor.h"
 #include "linkage_internal.h"
 #include "sx_test.h"
 
 #include <gsl/gsl_sf_ellint.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const double pi = 3.14159265358979323846;
@@ -331,8 +333,9 @@ static void test_redundant(void)
 }
 
 /* The hand-written banded LU (position.c): x = A^-1 b and y = A^-T c for a 16-unit
- * scissor chain (99 columns, row interchanges), checked by multiplying back with the
- * constraint rows' coefficients (independent of the factors). */
+ * scissor chain (99 columns, row interchanges, the bodies reordered for the band),
+ * checked by multiplying back with the constraint rows' coefficients (independent of the
+ * factors); the band's width independent of the chain's length. */
 static void test_band_solves(void)
 {
     chain_spec c;
@@ -381,13 +384,50 @@ static void test_band_solves(void)
     sx_test_abs(ry / (1.0 + ymax), 0.0, 1e-14, "chain: A^T y = b residual");
     printf("band LU: n = %d, lb %d ub %d: |A x - b| %.3g, |A^T y - b| %.3g (|x| %.3g, |y| %.3g)\n",
            n, M.solver.lb, M.solver.ub, rx, ry, xmax, ymax);
+    sx_test_true(M.solver.lb + M.solver.ub <= 12, "chain: band of at most 4 bodies (lb + ub <= 12)");
     lk_model_free(&M);
     sx_linkage_destroy(L);
+}
+
+/* The band of the scissor chain as sx_linkage_from_case numbers it (K0 last, coupled to
+ * b_1 at i_11): the same few bodies wide for 4, 16 and 64 units (the body order of
+ * position.c; in the given numbering lb was n - 6: 21, 93, 381), so that a state costs a
+ * time linear in the bodies. */
+static void test_case_band(void)
+{
+    sx_case *c = malloc(sizeof *c);
+    char err[SX_ERRLEN];
+    sx_test_true(c != NULL && sx_case_read(SX_DATA_DIR "/cases/paper.ini", c, err, sizeof err) ==
+                                  SX_OK,
+                 "paper.ini read");
+    static const int units[] = {4, 16, 64};
+    for (size_t k = 0; k < sizeof units / sizeof units[0]; k++) {
+        c->units = units[k];
+        sx_linkage *L = NULL;
+        lk_model M;
+        sx_test_true(sx_linkage_from_case(c, &L, err, sizeof err) == SX_OK &&
+                         lk_model_init(&M, L, err, sizeof err) == SX_OK,
+                     "case chain built");
+        double *q = calloc((size_t)M.n, sizeof *q);
+        for (int b = 1; b < L->body_count; b++)
+            memcpy(q + 3 * (b - 1), L->bodies[b].pose, sizeof L->bodies[b].pose);
+        lk_rows_eval(&M, q, NULL, c->theta0);
+        sx_test_true(lk_factor(&M) == SX_OK, "case chain factored");
+        printf("case chain, %d units: n = %d, lb %d ub %d\n", units[k], M.n, M.solver.lb,
+               M.solver.ub);
+        sx_test_true(M.solver.lb + M.solver.ub <= 12,
+                     "case chain: band of at most 4 bodies (lb + ub <= 12) at any length");
+        free(q);
+        lk_model_free(&M);
+        sx_linkage_destroy(L);
+    }
+    free(c);
 }
 
 int main(void)
 {
     test_band_solves();
+    test_case_band();
     test_redundant();
     test_loads_and_inputs();
     test_pendulum();
