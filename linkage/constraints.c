@@ -156,6 +156,7 @@ static void angle_row(const double *q, int b0, int b1, double held, lk_row *row)
 void lk_rows_eval(lk_model *M, const double *q, const double *qdot, double s)
 {
     const sx_linkage *L = M->L;
+    M->solver.factored = 0; /* new coefficients: the factorization no longer is A's */
     for (int k = 0; k < L->joint_count; k++) {
         const sx_link_joint *j = &L->joints[k];
         lk_row *row = &M->rows[M->joint_row[k]];
@@ -186,6 +187,68 @@ void lk_rows_eval(lk_model *M, const double *q, const double *qdot, double s)
             angle_row(q, j->body[0], j->body[1], s, in);
         else
             projection_row(M, q, qdot, j->point[0], j->point[1], j->axis, s, in);
+    }
+}
+
+/* gamma of r_p0 - r_p1 (x, y): coincidence_rows' terms alone. */
+static void coincidence_gamma(const lk_model *M, const double *q, const double *qd, int p0,
+                              int p1, lk_row *rx, lk_row *ry)
+{
+    const int b0 = M->L->points[p0].body, b1 = M->L->points[p1].body;
+    double r0[2], v0[2], r1[2], v1[2], w0[3], w1[3];
+    lk_point_world(M, q, p0, r0, v0);
+    lk_point_world(M, q, p1, r1, v1);
+    body_rate(qd, b0, w0);
+    body_rate(qd, b1, w1);
+    rx->gamma = -v0[0] * w0[2] * w0[2] + v1[0] * w1[2] * w1[2];
+    ry->gamma = -v0[1] * w0[2] * w0[2] + v1[1] * w1[2] * w1[2];
+}
+
+/* gamma of projection_row alone (the same expressions: the same bits). */
+static void projection_gamma(const lk_model *M, const double *q, const double *qd, int p0,
+                             int p1, const double c_local[2], lk_row *row)
+{
+    const int b0 = M->L->points[p0].body, b1 = M->L->points[p1].body;
+    double r0[2], v0[2], r1[2], v1[2], w0[3], w1[3];
+    lk_point_world(M, q, p0, r0, v0);
+    lk_point_world(M, q, p1, r1, v1);
+    body_rate(qd, b0, w0);
+    body_rate(qd, b1, w1);
+    double cs, sn;
+    lk_rotation(M, q, b1, &cs, &sn);
+    const double c[2] = {cs * c_local[0] - sn * c_local[1], sn * c_local[0] + cs * c_local[1]};
+    const double kc[2] = {-c[1], c[0]};
+    const double d[2] = {r0[0] - r1[0], r0[1] - r1[1]};
+    const double dd[2] = {(w0[0] - v0[1] * w0[2]) - (w1[0] - v1[1] * w1[2]),
+                          (w0[1] + v0[0] * w0[2]) - (w1[1] + v1[0] * w1[2])};
+    const double wa = w0[2] * w0[2], wb = w1[2] * w1[2];
+    row->gamma = -(c[0] * d[0] + c[1] * d[1]) * wb +
+                 2.0 * w1[2] * (kc[0] * dd[0] + kc[1] * dd[1]) +
+                 c[0] * (-v0[0] * wa + v1[0] * wb) + c[1] * (-v0[1] * wa + v1[1] * wb);
+}
+
+void lk_rows_gamma(lk_model *M, const double *q, const double *qdot)
+{
+    const sx_linkage *L = M->L;
+    for (int k = 0; k < L->joint_count; k++) {
+        const sx_link_joint *j = &L->joints[k];
+        lk_row *row = &M->rows[M->joint_row[k]];
+        switch (j->type) {
+        case SX_LINK_REVOLUTE:
+        case SX_LINK_FIXED: /* the angle row's gamma stays 0 */
+            coincidence_gamma(M, q, qdot, j->point[0], j->point[1], &row[0], &row[1]);
+            break;
+        case SX_LINK_PRISMATIC: {
+            const double normal[2] = {-j->axis[1], j->axis[0]};
+            projection_gamma(M, q, qdot, j->point[0], j->point[1], normal, &row[0]);
+            break;
+        }
+        }
+    }
+    const sx_link_input *input = &L->input;
+    if (input->kind != SX_INPUT_BODY_ANGLE && input->kind != SX_INPUT_JOINT_ANGLE) {
+        const sx_link_joint *j = &L->joints[input->index];
+        projection_gamma(M, q, qdot, j->point[0], j->point[1], j->axis, &M->rows[M->m]);
     }
 }
 
@@ -225,8 +288,9 @@ sx_status lk_model_init(lk_model *M, const sx_linkage *L, char *err, size_t errl
     M->cos_phi = malloc((size_t)L->body_count * sizeof *M->cos_phi);
     M->sin_phi = malloc((size_t)L->body_count * sizeof *M->sin_phi);
     M->scratch = calloc((size_t)M->n + 1, sizeof *M->scratch);
+    M->work = calloc(3 * (size_t)M->n + 2 * ((size_t)M->m + 1), sizeof *M->work);
     if (!M->row_joint || !M->row_part || !M->joint_row || !M->angle0 || !M->rows ||
-        !M->drive_case || !M->phi_seen || !M->cos_phi || !M->sin_phi || !M->scratch) {
+        !M->drive_case || !M->phi_seen || !M->cos_phi || !M->sin_phi || !M->scratch || !M->work) {
         lk_model_free(M);
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
@@ -313,5 +377,6 @@ void lk_model_free(lk_model *M)
     free(M->cos_phi);
     free(M->sin_phi);
     free(M->scratch);
+    free(M->work);
     memset(M, 0, sizeof *M);
 }

@@ -49,6 +49,8 @@ typedef struct lk_solver {
     size_t rank, rank_t;
     gsl_vector *rhs, *x, *res, *rhs_t, *x_t, *res_t;
     double pivot_ratio; /* banded: min |U_ii| / max |U_ii| of the last factorization */
+    int factored;       /* 1: lu is the factorization of the current rows (lk_factor; any
+                         * lk_rows_eval clears it): A^T solves reuse it */
 } lk_solver;
 
 typedef struct lk_model {
@@ -67,6 +69,8 @@ typedef struct lk_model {
                                 * rotation was computed for (lk_rotation: one sincos per body
                                 * and configuration, not one per point and use) */
     double *scratch;  /* [n + 1]: the wrenches of lk_eom_eval */
+    double *work;     /* [3 n + 2 (m + 1)]: right-hand sides of lk_position, lk_state_eval and
+                       * lk_reactions (no allocation per state) */
     double condition; /* sigma_min / sigma_max of A at the last lk_ranks */
     /* the drive law's shim: the case reader's table and profile functions (drive.c) */
     sx_case *drive_case;
@@ -91,6 +95,10 @@ void lk_point_world(const lk_model *M, const double *q, int p, double r[2], doub
 /* Every row at q for input value s: values and coefficients, and gamma when qdot is
  * given (NULL: gamma = 0). */
 void lk_rows_eval(lk_model *M, const double *q, const double *qdot, double s);
+/* Only the rows' gamma for qdot at q, after lk_rows_eval at the same q (values and
+ * coefficients, and so the factorization of A, stay): the same bits as lk_rows_eval with
+ * qdot. */
+void lk_rows_gamma(lk_model *M, const double *q, const double *qdot);
 /* The input coordinate q_in(q) (joint angle, slide or body angle). */
 double lk_input_value(const lk_model *M, const double *q);
 /* The world velocity (and, with qdd, the acceleration) of a point for q', q''. */

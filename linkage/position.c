@@ -379,7 +379,8 @@ sx_status lk_factor(lk_model *M)
     lk_solver *s = &M->solver;
     if (s->banded) {
         fill_band(M);
-        if (!band_lu(s))
+        s->factored = band_lu(s);
+        if (!s->factored)
             return SX_ERR_SINGULAR;
         s->rank = (size_t)s->n; /* not known without a dense decomposition */
         return s->pivot_ratio > SINGULAR_PIVOT_RATIO ? SX_OK : SX_ERR_SINGULAR;
@@ -419,12 +420,14 @@ sx_status lk_solve_transposed(lk_model *M, const double *b, double *y)
     if (st != SX_OK)
         return st;
     lk_solver *s = &M->solver;
-    for (int k = 0; k < s->n; k++)
-        gsl_vector_set(s->rhs_t, (size_t)k, b[k]);
     if (s->banded) {
-        /* A^T y = b by the LU of A at the current rows */
-        fill_band(M);
-        if (!band_lu(s) || !(s->pivot_ratio > SINGULAR_PIVOT_RATIO))
+        /* A^T y = b by the LU of A at the current rows: lk_state_eval's own when the rows
+         * are still those it factored (one factorization per state), else a new one */
+        if (!s->factored) {
+            fill_band(M);
+            s->factored = band_lu(s);
+        }
+        if (!s->factored || !(s->pivot_ratio > SINGULAR_PIVOT_RATIO))
             return SX_ERR_SINGULAR;
         for (int body = 1; body <= M->nb; body++) /* q's order to the solver's columns */
             for (int e = 0; e < 3; e++)
@@ -436,6 +439,8 @@ sx_status lk_solve_transposed(lk_model *M, const double *b, double *y)
         return SX_OK;
     }
     /* redundant joints: Phi_q^T mu = b, minimum norm */
+    for (int k = 0; k < s->n; k++)
+        gsl_vector_set(s->rhs_t, (size_t)k, b[k]);
     double *row = malloc((size_t)s->n * sizeof *row);
     if (row == NULL)
         return SX_ERR_NOMEM;
@@ -517,9 +522,7 @@ static double row_residual(const lk_model *M, int r)
 sx_status lk_position(lk_model *M, double *q, double s, int *iterations, int *worst_row)
 {
     const int n = M->n;
-    double *b = malloc(((size_t)M->m + 1 + (size_t)n) * sizeof *b);
-    if (b == NULL)
-        return SX_ERR_NOMEM;
+    double *b = M->work; /* [m + 1] and dq [n] */
     double *dq = b + M->m + 1;
     sx_status st = SX_ERR_NUMERIC;
     double previous = INFINITY;
@@ -558,6 +561,5 @@ sx_status lk_position(lk_model *M, double *q, double s, int *iterations, int *wo
             q[k] += dq[k];
     }
     *iterations = it;
-    free(b);
     return st;
 }

@@ -18,9 +18,7 @@ sx_status lk_reactions(lk_model *M, const lk_state *st, double rate, double acce
 {
     const sx_linkage *L = M->L;
     const int n = M->n;
-    double *w = malloc(((size_t)2 * (size_t)n + (size_t)M->m + 1) * sizeof *w);
-    if (w == NULL)
-        return SX_ERR_NOMEM;
+    double *w = M->work; /* [n], b [n], mu [m + 1]: lk_state_eval's are done with */
     double *b = w + n, *mu = b + n;
     lk_wrenches(M, st, rate, t, drive, w);
     for (int body = 1; body < L->body_count; body++) {
@@ -64,6 +62,5 @@ sx_status lk_reactions(lk_model *M, const lk_state *st, double rate, double acce
         }
         *residual = mu[M->m];
     }
-    free(w);
     return status;
 }
