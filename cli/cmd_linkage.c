@@ -5,6 +5,7 @@
 #include "linkage_solver.h"
 
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +13,7 @@
 static void linkage_usage(FILE *out)
 {
     fputs("usage: scissor-xval linkage FILE [-o DIR] [--tolerance TOL] [--progress]\n"
-          "                            [--no-write] [-q]\n\n"
+          "                            [--general-files] [--no-write] [-q]\n\n"
           "Solve a planar linkage of one degree of freedom (a linkage file, docs/linkage.md,\n"
           "or a scissor case file, docs/model.md)\n"
           "with the general influence-coefficient method: position analysis by Newton on the\n"
@@ -27,6 +28,8 @@ static void linkage_usage(FILE *out)
           "  --tolerance TOL       rk8pd absolute and relative tolerance (file: [run]\n"
           "                        tolerance, default 1e-12; the range [1e-15, 1e-3])\n"
           "  --progress            a progress line on stderr at every tenth of the run\n"
+          "  --general-files       a scissor case file: also write bodies.csv, points.csv,\n"
+          "                        reactions.csv and input.csv (a linkage file always does)\n"
           "  --no-write            solve but write nothing\n"
           "  -q, --quiet           no summary on stdout\n"
           "  -h, --help            this help\n\n"
@@ -34,9 +37,12 @@ static void linkage_usage(FILE *out)
           "Jacobian rank, an initial configuration that cannot be assembled with the joint\n"
           "left open; a singular configuration during the run stops it (t, input, rank).\n"
           "A scissor case file (one with [mechanism]) is built as its linkage (poles a_t,\n"
-          "b_t, slide block K0; units of their own from [unit.T] sections) and also writes\n"
+          "b_t, slide block K0; units of their own from [unit.T] sections) and writes\n"
           "analytic's trajectory.csv, hinges.csv and forces.csv (the same columns;\n"
-          "trajectory.csv with theta_2..theta_N, omega_2..omega_N when the units differ).\n\n"
+          "trajectory.csv with theta_2..theta_N, omega_2..omega_N when the units differ) and\n"
+          "summary.json; the general files only with --general-files (they hold the same\n"
+          "motion and forces by body and joint, twice the bytes; without the option\n"
+          "those of an earlier run in DIR are removed, so that DIR holds one run).\n\n"
           "Exit status: 0 success, 1 numerical or output failure (a singular configuration\n"
           "included), 2 bad input, 130 interrupted (SIGINT/SIGTERM; no output file is left\n"
           "half-written).\n",
@@ -122,6 +128,24 @@ static sx_status add_case_to_summary(const sx_case *c, const char *dir, char *er
     return st;
 }
 
+/* A scissor case's run without --general-files: the general CSVs of an earlier run in
+ * dir go (they would not be this run's). */
+static sx_status remove_general_files(const char *dir, char *err, size_t errlen)
+{
+    static const char *const names[] = {"bodies.csv", "points.csv", "reactions.csv",
+                                        "input.csv"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+        if (remove(path) != 0 && errno != ENOENT) {
+            snprintf(err, errlen, "%.900s: cannot remove an earlier run's file: %s", path,
+                     strerror(errno));
+            return SX_ERR_IO;
+        }
+    }
+    return SX_OK;
+}
+
 /* 1 if the file has a [mechanism] section: a scissor case file. */
 static int is_case_file(const char *path)
 {
@@ -185,15 +209,17 @@ static void linkage_print(const sx_linkage *L, const char *path, const sx_linkag
 
 int sx_cmd_linkage(int argc, char **argv)
 {
-    enum { OPT_TOLERANCE = SX_CLI_OPT_OWN, OPT_PROGRESS };
+    enum { OPT_TOLERANCE = SX_CLI_OPT_OWN, OPT_PROGRESS, OPT_GENERAL_FILES };
     static const struct option longopts[] = {SX_CLI_COMMON_LONGOPTS,
                                              SX_CLI_NO_WRITE_LONGOPT,
                                              {"tolerance", required_argument, NULL, OPT_TOLERANCE},
                                              {"progress", no_argument, NULL, OPT_PROGRESS},
+                                             {"general-files", no_argument, NULL,
+                                              OPT_GENERAL_FILES},
                                              {NULL, 0, NULL, 0}};
     sx_cli_common co = {.output = "out/linkage"};
     double tolerance = NAN;
-    int progress = 0, ch;
+    int progress = 0, general_files = 0, ch;
     optind = 1;
     while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
         switch (ch) {
@@ -207,6 +233,7 @@ int sx_cmd_linkage(int argc, char **argv)
             }
             break;
         case OPT_PROGRESS: progress = 1; break;
+        case OPT_GENERAL_FILES: general_files = 1; break;
         default: return sx_cli_usage_exit(ch, linkage_usage);
         }
     }
@@ -251,8 +278,13 @@ int sx_cmd_linkage(int argc, char **argv)
     }
     if (code == 0 && !co.no_write) {
         st = c != NULL ? write_case_files(c, L, res, co.output, err, sizeof err) : SX_OK;
+        if (st == SX_OK && c != NULL && !general_files) {
+            st = remove_general_files(co.output, err, sizeof err);
+        }
         if (st == SX_OK) { /* summary.json last (not written after a signal) */
-            st = sx_linkage_result_write(L, res, &stats, co.output, err, sizeof err);
+            st = c == NULL || general_files
+                     ? sx_linkage_result_write(L, res, &stats, co.output, err, sizeof err)
+                     : sx_linkage_summary_write(L, res, &stats, co.output, err, sizeof err);
         }
         if (st == SX_OK && c != NULL) {
             st = add_case_to_summary(c, co.output, err, sizeof err);

@@ -65,4 +65,10 @@ sx_status sx_linkage_result_write(const sx_linkage *L, const sx_linkage_result *
                                   const sx_linkage_stats *stats, const char *dir, char *err,
                                   size_t errlen);
 
+/* summary.json alone (the run's files written before it: a scissor case's run without
+ * the general CSVs). */
+sx_status sx_linkage_summary_write(const sx_linkage *L, const sx_linkage_result *r,
+                                   const sx_linkage_stats *stats, const char *dir, char *err,
+                                   size_t errlen);
+
 #endif /* SX_LINKAGE_SOLVER_H */

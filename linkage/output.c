@@ -68,6 +68,20 @@ sx_status sx_linkage_result_write(const sx_linkage *L, const sx_linkage_result *
         st = sx_linkage_result_write_csv(L, r, dir, err, errlen);
     if (st != SX_OK)
         return st;
+    return sx_linkage_summary_write(L, r, stats, dir, err, errlen);
+}
+
+sx_status sx_linkage_summary_write(const sx_linkage *L, const sx_linkage_result *r,
+                                   const sx_linkage_stats *stats, const char *dir, char *err,
+                                   size_t errlen)
+{
+    if (r == NULL || r->rows == 0) {
+        snprintf(err, errlen, "no rows to write");
+        return SX_ERR_NUMERIC;
+    }
+    sx_status st = sx_mkdir_p(dir, err, errlen);
+    if (st != SX_OK)
+        return st;
     if (sx_interrupted()) { /* a signal during the CSVs: no summary.json says "complete" */
         snprintf(err, errlen, "interrupted by signal %d while writing %s; summary.json not "
                  "written", sx_interrupted(), dir);

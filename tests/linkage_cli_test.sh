@@ -39,7 +39,22 @@ for file in trajectory.csv hinges.csv forces.csv; do
     check "paper case: $file has analytic's header" \
         test "$(head -1 "$tmp/paper/$file")" = "$(head -1 "$tmp/paper-analytic/$file")"
 done
-check "paper case: summary.json and the linkage files" test -s "$tmp/paper/summary.json" -a -s "$tmp/paper/bodies.csv"
+check "paper case: summary.json" test -s "$tmp/paper/summary.json"
+check "paper case: no general files by default" \
+    test ! -e "$tmp/paper/bodies.csv" -a ! -e "$tmp/paper/points.csv" -a ! -e "$tmp/paper/reactions.csv" -a ! -e "$tmp/paper/input.csv"
+"$sx" linkage "$data/cases/paper.ini" -o "$tmp/paper-general" -q --general-files
+check "paper case, --general-files: exit 0" test $? -eq 0
+for file in bodies.csv points.csv reactions.csv input.csv summary.json trajectory.csv hinges.csv forces.csv; do
+    check "paper case, --general-files: $file written" test -s "$tmp/paper-general/$file"
+done
+for file in trajectory.csv hinges.csv forces.csv; do
+    check "paper case: $file the same with --general-files" cmp -s "$tmp/paper/$file" "$tmp/paper-general/$file"
+done
+"$sx" linkage "$data/cases/paper.ini" -o "$tmp/paper-general" -q
+check "paper case: an earlier run's general files removed without --general-files" \
+    test ! -e "$tmp/paper-general/bodies.csv" -a ! -e "$tmp/paper-general/input.csv" -a -s "$tmp/paper-general/hinges.csv"
+"$sx" linkage --help | grep -q -- "--general-files"
+check "--help names --general-files" test "${PIPESTATUS[0]}" -eq 0
 "$sx" linkage "$data/cases/tapered-boom.ini" -o "$tmp/boom" -q
 check "tapered boom: exit 0" test $? -eq 0
 check "tapered boom: trajectory.csv with the units' angles" \
