@@ -72,6 +72,9 @@ typedef struct lk_model {
     double *work;     /* [3 n + 2 (m + 1)]: right-hand sides of lk_position, lk_state_eval and
                        * lk_reactions (no allocation per state) */
     double condition; /* sigma_min / sigma_max of A at the last lk_ranks */
+    int newton_polish; /* 1: lk_position takes at least one Newton step from a guess that
+                        * is not exact (the rows written: closed to rounding, not only to
+                        * the tolerance that the right-hand side's states need) */
     /* the drive law's shim: the case reader's table and profile functions (drive.c) */
     sx_case *drive_case;
 } lk_model;

@@ -538,7 +538,8 @@ sx_status lk_position(lk_model *M, double *q, double s, int *iterations, int *wo
                 *worst_row = k;
             }
         }
-        if (worst <= NEWTON_TOL) { /* closed to 1e-14 of the scale */
+        if (worst <= NEWTON_TOL && (it > 0 || !M->newton_polish || worst == 0.0)) {
+            /* closed to 1e-14 of the scale (polish: after a step at least) */
             st = SX_OK;
             break;
         }

@@ -43,6 +43,9 @@ typedef struct run {
     lk_model model;
     const sx_linkage *L;
     lk_state anchor;   /* the last converged state: the Newton guess (Taylor from it) */
+    double *H_prev;    /* [n]: H of the state before the anchor, at s_prev (have_prev) */
+    double s_prev;
+    int have_prev, anchored; /* H_prev is set; the anchor is a solved state */
     lk_state work;
     lk_state node[6];  /* a bridged state's nodes (state_bridged) */
     int bridged;       /* 1: work was interpolated across a singular configuration */
@@ -85,6 +88,13 @@ static void state_copy(lk_state *dst, const lk_state *src, int n)
  * reference. The joint reactions of such a state (not unique at the singular instant) are
  * the same interpolation of the nodes' reactions: the branch's continuous limit. A true
  * dead point (no configuration beyond it) fails at a node and stays an error. */
+/* Newton's guess at s: the anchor's Taylor series to the third order, the third
+ * derivative from the H of the anchor and of the state before it, (H_a - H_prev) /
+ * (s_a - s_prev), used where the two lie at least PREDICT_SPAN_MIN |s - s_a| apart
+ * (closer, the difference's rounding would be amplified into the guess). Paper case:
+ * Newton iterations 11041 -> 1208 of 34906 evaluations (0.25: 2471; 0.5: 5219; the
+ * second order alone: 11041). */
+#define PREDICT_SPAN_MIN 0.1
 #define BRIDGE_RATIO 1e-2
 #define BRIDGE_STEP 3e-2 /* rad or m of the input */
 #define BRIDGE_NODES 6
@@ -127,14 +137,23 @@ static sx_status state_bridged(run *R, double s, int *worst_row)
     return SX_OK;
 }
 
-/* The state at s into R->work: Newton from the anchor's second-order Taylor guess; near a
+/* The state at s into R->work: Newton from the anchor's third-order Taylor guess; near a
  * singular configuration, interpolated along the branch (state_bridged). */
 static sx_status state_at(run *R, double s, int *worst_row)
 {
     const int n = R->model.n;
-    const double ds = s - R->anchor.s;
-    for (int k = 0; k < n; k++)
-        R->work.q[k] = R->anchor.q[k] + ds * (R->anchor.J[k] + 0.5 * ds * R->anchor.H[k]);
+    const double ds = s - R->anchor.s, span = R->anchor.s - R->s_prev;
+    if (R->have_prev && fabs(span) >= PREDICT_SPAN_MIN * fabs(ds) && span != 0.0) {
+        const double c3 = ds / (6.0 * span);
+        for (int k = 0; k < n; k++)
+            R->work.q[k] =
+                R->anchor.q[k] +
+                ds * (R->anchor.J[k] +
+                      ds * (0.5 * R->anchor.H[k] + c3 * (R->anchor.H[k] - R->H_prev[k])));
+    } else {
+        for (int k = 0; k < n; k++)
+            R->work.q[k] = R->anchor.q[k] + ds * (R->anchor.J[k] + 0.5 * ds * R->anchor.H[k]);
+    }
     sx_status st = lk_state_eval(&R->model, &R->work, s, worst_row);
     R->newton_iterations += R->work.newton_iterations;
     R->bridged = 0;
@@ -154,8 +173,15 @@ static sx_status state_at(run *R, double s, int *worst_row)
             st = lk_state_eval(&R->model, &R->work, s, worst_row);
         }
     }
-    if (st == SX_OK)
+    if (st == SX_OK) {
+        if (R->anchored) {
+            memcpy(R->H_prev, R->anchor.H, (size_t)n * sizeof(double));
+            R->s_prev = R->anchor.s;
+            R->have_prev = 1;
+        }
         state_copy(&R->anchor, &R->work, n);
+        R->anchored = 1;
+    }
     return st;
 }
 
@@ -371,7 +397,9 @@ static sx_status record_row(recorder *rec, double t, const double y[Y_DIM], doub
         return SX_ERR_NUMERIC;
     }
     int worst = 0;
+    M->newton_polish = 1; /* a written row: its loops closed to rounding (lk_position) */
     sx_status st = state_at(R, y[Y_S], &worst);
+    M->newton_polish = 0;
     if (st != SX_OK) {
         R->failed = st;
         R->failed_row = worst;
@@ -660,7 +688,7 @@ static sx_status run_setup(run *R, double **buf, double **nodes, char *err, size
 {
     const sx_linkage *L = R->L;
     const int n = R->model.n;
-    *buf = calloc((size_t)(6 * n + 3 * n + 1), sizeof **buf);
+    *buf = calloc((size_t)(6 * n + 3 * n + 1 + n), sizeof **buf);
     *nodes = *buf ? calloc((size_t)(3 * BRIDGE_NODES * n + 1), sizeof **nodes) : NULL;
     if (*nodes == NULL) {
         free(*buf);
@@ -672,6 +700,7 @@ static sx_status run_setup(run *R, double **buf, double **nodes, char *err, size
     R->anchor.q = b, R->anchor.J = b + n, R->anchor.H = b + 2 * n;
     R->work.q = b + 3 * n, R->work.J = b + 4 * n, R->work.H = b + 5 * n;
     R->wrench = b + 6 * n;
+    R->H_prev = b + 9 * n + 1;
     for (int i = 0; i < BRIDGE_NODES; i++) {
         R->node[i].q = *nodes + (size_t)(3 * i) * (size_t)n;
         R->node[i].J = R->node[i].q + n;

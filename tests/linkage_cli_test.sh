@@ -98,8 +98,9 @@ expect_error "missing file" 2 "cannot open linkage file" "$tmp/none.ini"
 check "nothing written on bad input" test ! -e "$tmp/bad/summary.json"
 
 # the rocker as the input: the four-bar reaches its dead point (coupler and crank in line)
-# where the input's generalized mass grows without bound: exit 1, the event said, nothing
-# written
+# where the input's generalized mass grows without bound: exit 1, the event said (the
+# singular configuration where a written row's Newton step meets it, or the energy balance
+# broken past it), nothing written
 python3 - "$data/linkages/four-bar.ini" "$tmp/rocker.ini" <<'PY'
 import sys
 t = open(sys.argv[1]).read()
@@ -109,7 +110,12 @@ t = t.replace("gravity_y = -9.81", "gravity_y = 0")
 t = t[:t.index("[drive]")] + t[t.index("[run]"):]
 open(sys.argv[2], "w").write(t)
 PY
-expect_error "dead point" 1 "the energy balance broke" "$tmp/rocker.ini"
+out=$("$sx" linkage "$tmp/rocker.ini" -o "$tmp/bad" -q 2>&1)
+rc=$?
+check "dead point: exit 1 (got $rc: $out)" test "$rc" -eq 1
+check "dead point: a singular configuration or a broken energy balance (got: $out)" \
+    grep -qE "^[^ ]*rocker.ini: the energy balance broke|^singular configuration at t = .*rank 8 of 9" <<<"$out"
+check "dead point: one line (got: $out)" test "$(wc -l <<<"$out")" -eq 1
 check "dead point: the input value named" grep -qF "input = 2.37" <<<"$("$sx" linkage "$tmp/rocker.ini" -o "$tmp/bad" -q 2>&1)"
 check "dead point: nothing written" test ! -e "$tmp/bad/summary.json"
 
