@@ -93,7 +93,8 @@ void lk_wrenches(const lk_model *M, const lk_state *st, double rate, double t, d
     const sx_linkage *L = M->L;
     const double *q = st->q;
     memset(w, 0, (size_t)M->n * sizeof *w);
-    for (int b = 1; b < L->body_count; b++) {
+    const int gravity = L->gravity[0] != 0.0 || L->gravity[1] != 0.0; /* else it adds zeros */
+    for (int b = 1; gravity && b < L->body_count; b++) {
         double rc[2];
         lk_com_position(M, q, b, rc);
         const double f[2] = {L->bodies[b].mass * L->gravity[0], L->bodies[b].mass * L->gravity[1]};
