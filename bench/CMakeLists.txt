@@ -1,7 +1,7 @@
 # Benchmarks: not part of the tests. Run with scripts/bench.
 add_executable(sx-bench bench.c)
 target_link_libraries(sx-bench PRIVATE sx_analytic sx_odesim sx_simbody sx_mujoco sx_sweep sx_clearance
-                                       sx_mechanism)
+                                       sx_linkage_ic sx_mechanism)
 add_dependencies(sx-bench scissor-xval sx_build_info)
 target_include_directories(sx-bench PRIVATE ${PROJECT_BINARY_DIR}/sweep) # sx_build_info.h
 target_compile_definitions(sx-bench PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

@@ -5,7 +5,8 @@
  *
  *   sx-bench [-o DIR] [-r REPETITIONS] [--data DATA_DIR] [--only LIST]
  *
- * Sections (--only): analytic, scaling, ode, engines, commands, compare, clearance, sweep.
+ * Sections (--only): analytic, scaling, ode, engines, commands, compare, clearance, sweep,
+ * linkage (the general IC solver beside the closed form).
  * Writes bench.csv (one row per benchmark), scaling.csv (cost per sample against N per
  * model), machine.csv (commit, date, cores, CPU, kernel, compiler, repetitions,
  * sections), bench.md (the table, the machine, the fitted exponents) and scaling.png /
@@ -14,6 +15,8 @@
  */
 #define _DEFAULT_SOURCE /* wait4 */
 #include "analytic.h"
+#include "linkage_scissor.h"
+#include "linkage_solver.h"
 #include "mujocosim.h"
 #include "odesim.h"
 #include "simbodysim.h"
@@ -457,7 +460,8 @@ typedef struct bench_ctx {
 } bench_ctx;
 
 static const char *const bench_sections[] = {"analytic", "commands", "scaling", "compare",
-                                             "ode",      "clearance", "engines", "sweep"};
+                                             "ode",      "clearance", "engines", "sweep",
+                                             "linkage"};
 
 static void bench_usage(void)
 {
@@ -469,8 +473,8 @@ static void bench_usage(void)
          "\n"
          "  -r, --repetitions R  repetitions of the short benchmarks (default 21)\n"
          "  --only LIST          comma-separated sections: analytic, scaling, ode,\n"
-         "                       engines, commands, compare, clearance, sweep (default\n"
-         "                       all)\n"
+         "                       engines, commands, compare, clearance, sweep, linkage\n"
+         "                       (default all)\n"
          "  --data DIR           the data folder (default the source tree's)");
 }
 
@@ -485,7 +489,7 @@ static int sections_known(const char *only)
         }
         if (!known) {
             fprintf(stderr, "sx-bench: --only: unknown section '%.*s' (expected analytic, "
-                            "scaling, ode, engines, commands, compare, clearance or sweep)\n",
+                            "scaling, ode, engines, commands, compare, clearance, sweep or linkage)\n",
                     (int)len, p);
             return 0;
         }
@@ -937,6 +941,122 @@ static int bench_sweep(bench_ctx *b)
     return 0;
 }
 
+/* 5. the general IC solver (linkage/) beside the closed form on the same chains: the
+ * library solve (every sample's kinematics and reactions, no output) of the paper case
+ * and of 16 and 64 units (t_end 2 s, as the scaling section), and the whole commands on
+ * the paper case (a process each, round robin): `linkage CASE` against `analytic CASE`
+ * (the default, clearance included) and `analytic CASE --no-clearance`. The target: the
+ * linkage command at most 3x the analytic command. */
+static double linkage_once(const sx_linkage *L, long *samples, long *evaluations)
+{
+    char err[SX_ERRLEN];
+    sx_linkage_result *r = NULL;
+    sx_linkage_stats stats;
+    const double t0 = sx_wall_seconds();
+    const sx_status st = sx_linkage_solve(L, NULL, &r, &stats, err, sizeof err);
+    const double dt = sx_wall_seconds() - t0;
+    if (st != SX_OK) {
+        fprintf(stderr, "bench: linkage: %s\n", err);
+        exit(1);
+    }
+    *samples = (long)r->rows;
+    *evaluations = stats.evaluations;
+    sx_linkage_result_destroy(r);
+    return dt;
+}
+
+static int bench_linkage(bench_ctx *b)
+{
+    static const int ns[] = {4, 16, 64};
+    char err[SX_ERRLEN];
+    for (size_t k = 0; k < sizeof ns / sizeof ns[0]; k++) {
+        static sx_case cn; /* static: a case holds its force table */
+        cn = b->c;
+        cn.units = ns[k];
+        if (ns[k] != b->c.units) {
+            cn.t_end = 2.0;
+        }
+        sx_linkage *L = NULL;
+        if (sx_linkage_from_case(&cn, &L, err, sizeof err) != SX_OK) {
+            fprintf(stderr, "bench: linkage: %s\n", err);
+            return 1;
+        }
+        sx_topology *topo = sx_topology_create(cn.units);
+        const int r = ns[k] >= 64 ? 1 : ns[k] >= 16 ? (b->reps < 3 ? b->reps : 3)
+                                                     : (b->reps < 7 ? b->reps : 7);
+        double lt[8], at[8];
+        long samples = 0, asamples = 0, evaluations = 0;
+        analytic_once(&cn, topo, NULL, &asamples); /* warm-up */
+        for (int i = 0; i < r; i++) { /* alternating, so that the load weighs on both */
+            lt[i] = linkage_once(L, &samples, &evaluations);
+            at[i] = analytic_once(&cn, topo, NULL, &asamples);
+        }
+        sx_linkage_destroy(L);
+        sx_topology_destroy(topo);
+        double ls[8], as[8];
+        memcpy(ls, lt, sizeof ls);
+        memcpy(as, at, sizeof as);
+        const double ratio = median(ls, r) / median(as, r);
+        char name[96], note[160];
+        snprintf(name, sizeof name, "linkage: solve, %s", ns[k] == b->c.units ? "paper case"
+                                                                              : "t_end 2 s");
+        snprintf(note, sizeof note, "general IC solver, no output: %ld evaluations, %.3g us "
+                 "each; %.1fx the closed form's solve", evaluations,
+                 1e6 * median(ls, r) / (double)evaluations, ratio);
+        add_row(name, cn.units, lt, r, samples, note);
+        snprintf(name, sizeof name, "linkage: analytic solve, %s",
+                 ns[k] == b->c.units ? "paper case" : "t_end 2 s");
+        add_row(name, cn.units, at, r, asamples, "the closed form on the same chain, no output");
+    }
+#ifdef SX_CLI_PATH
+    enum { CMDS = 3, MAX_REPS = 7 };
+    char out_l[700], out_a[700], out_n[700];
+    snprintf(out_l, sizeof out_l, "%s/linkage", b->tmpdir);
+    snprintf(out_a, sizeof out_a, "%s/linkage-analytic", b->tmpdir);
+    snprintf(out_n, sizeof out_n, "%s/linkage-analytic-nc", b->tmpdir);
+    char *argv_l[] = {SX_CLI_PATH, "linkage", b->path, "-o", out_l, "-q", NULL};
+    char *argv_a[] = {SX_CLI_PATH, "analytic", b->path, "-o", out_a, "-q", NULL};
+    char *argv_n[] = {SX_CLI_PATH, "analytic", b->path, "-o", out_n, "-q", "--no-clearance", NULL};
+    char *const *cmds[CMDS] = {argv_l, argv_a, argv_n};
+    static const char *const names[CMDS] = {"linkage: linkage command, paper case",
+                                            "linkage: analytic command, paper case",
+                                            "linkage: analytic command, --no-clearance"};
+    const int r = b->reps < MAX_REPS ? b->reps : MAX_REPS;
+    double ctimes[CMDS][MAX_REPS], med[CMDS];
+    for (int k = 0; k < CMDS; k++) {
+        run_command(cmds[k]); /* warm-up */
+    }
+    for (int i = 0; i < r; i++) {
+        for (int k = 0; k < CMDS; k++) {
+            ctimes[k][i] = run_command(cmds[k]);
+            if (ctimes[k][i] < 0.0) {
+                fprintf(stderr, "bench: '%s %s %s' failed\n", SX_CLI_PATH, cmds[k][1], b->path);
+                return 1;
+            }
+        }
+    }
+    for (int k = 0; k < CMDS; k++) {
+        double sorted[MAX_REPS];
+        memcpy(sorted, ctimes[k], (size_t)r * sizeof *sorted);
+        med[k] = median(sorted, r);
+    }
+    for (int k = 0; k < CMDS; k++) {
+        char note[160];
+        if (k == 0) {
+            snprintf(note, sizeof note,
+                     "analytic's three files and summary.json; %.2fx the analytic command, "
+                     "%.2fx with --no-clearance (target <= 3x: %s)",
+                     med[0] / med[1], med[0] / med[2], med[0] <= 3.0 * med[1] ? "met" : "NOT met");
+        } else {
+            snprintf(note, sizeof note, "the closed form, the same files%s",
+                     k == 1 ? " and the clearance block" : "");
+        }
+        add_row(names[k], b->c.units, ctimes[k], r, 0, note);
+    }
+#endif
+    return 0;
+}
+
 /* bench.md's lines under the table: the fitted exponents, the command targets, the
  * sweep's speed-up (each where its section ran) */
 static void summary_lines(FILE *fm, const bench_ctx *b)
@@ -1063,6 +1183,7 @@ int main(int argc, char **argv)
         {"commands", bench_commands},   {"compare", bench_compare},
 #endif
         {"clearance", bench_clearance}, {"sweep", bench_sweep},
+        {"linkage", bench_linkage},
     };
     for (size_t k = 0; rc <= 0 && k < sizeof order / sizeof order[0]; k++) {
         if (!selected(b.only, order[k].name)) {
