@@ -15,13 +15,13 @@
  */
 #define _DEFAULT_SOURCE /* wait4 */
 #include "analytic.h"
+#include "clearance.h"
 #include "linkage_scissor.h"
 #include "linkage_solver.h"
 #include "mujocosim.h"
 #include "odesim.h"
 #include "simbodysim.h"
 #include "sweep.h"
-#include "clearance.h"
 #include "sx_build_info.h" /* SX_GIT_DESCRIBE */
 
 #include <cjson/cJSON.h>
@@ -459,9 +459,8 @@ typedef struct bench_ctx {
     double command_ms[4]; /* analytic, analytic new dir, --no-write, ode --dt 1e-4 */
 } bench_ctx;
 
-static const char *const bench_sections[] = {"analytic", "commands", "scaling", "compare",
-                                             "ode",      "clearance", "engines", "sweep",
-                                             "linkage"};
+static const char *const bench_sections[] = {"analytic",  "commands", "scaling", "compare", "ode",
+                                             "clearance", "engines",  "sweep",   "linkage"};
 
 static void bench_usage(void)
 {
@@ -488,8 +487,9 @@ static int sections_known(const char *only)
             known |= strlen(bench_sections[k]) == len && strncmp(p, bench_sections[k], len) == 0;
         }
         if (!known) {
-            fprintf(stderr, "sx-bench: --only: unknown section '%.*s' (expected analytic, "
-                            "scaling, ode, engines, commands, compare, clearance, sweep or linkage)\n",
+            fprintf(stderr,
+                    "sx-bench: --only: unknown section '%.*s' (expected analytic, "
+                    "scaling, ode, engines, commands, compare, clearance, sweep or linkage)\n",
                     (int)len, p);
             return 0;
         }
@@ -982,8 +982,9 @@ static int bench_linkage(bench_ctx *b)
             return 1;
         }
         sx_topology *topo = sx_topology_create(cn.units);
-        const int r = ns[k] >= 64 ? 1 : ns[k] >= 16 ? (b->reps < 3 ? b->reps : 3)
-                                                     : (b->reps < 7 ? b->reps : 7);
+        const int r = ns[k] >= 64   ? 1
+                      : ns[k] >= 16 ? (b->reps < 3 ? b->reps : 3)
+                                    : (b->reps < 7 ? b->reps : 7);
         double lt[8], at[8];
         long samples = 0, asamples = 0, evaluations = 0;
         analytic_once(&cn, topo, NULL, &asamples); /* warm-up */
@@ -998,11 +999,12 @@ static int bench_linkage(bench_ctx *b)
         memcpy(as, at, sizeof as);
         const double ratio = median(ls, r) / median(as, r);
         char name[96], note[160];
-        snprintf(name, sizeof name, "linkage: solve, %s", ns[k] == b->c.units ? "paper case"
-                                                                              : "t_end 2 s");
-        snprintf(note, sizeof note, "general IC solver, no output: %ld evaluations, %.3g us "
-                 "each; %.1fx the closed form's solve", evaluations,
-                 1e6 * median(ls, r) / (double)evaluations, ratio);
+        snprintf(name, sizeof name, "linkage: solve, %s",
+                 ns[k] == b->c.units ? "paper case" : "t_end 2 s");
+        snprintf(note, sizeof note,
+                 "general IC solver, no output: %ld evaluations, %.3g us "
+                 "each; %.1fx the closed form's solve",
+                 evaluations, 1e6 * median(ls, r) / (double)evaluations, ratio);
         add_row(name, cn.units, lt, r, samples, note);
         snprintf(name, sizeof name, "linkage: analytic solve, %s",
                  ns[k] == b->c.units ? "paper case" : "t_end 2 s");
@@ -1182,8 +1184,7 @@ int main(int argc, char **argv)
 #ifdef SX_CLI_PATH
         {"commands", bench_commands},   {"compare", bench_compare},
 #endif
-        {"clearance", bench_clearance}, {"sweep", bench_sweep},
-        {"linkage", bench_linkage},
+        {"clearance", bench_clearance}, {"sweep", bench_sweep},     {"linkage", bench_linkage},
     };
     for (size_t k = 0; rc <= 0 && k < sizeof order / sizeof order[0]; k++) {
         if (!selected(b.only, order[k].name)) {

@@ -132,8 +132,7 @@ static sx_status add_case_to_summary(const sx_case *c, const char *dir, char *er
  * dir go (they would not be this run's). */
 static sx_status remove_general_files(const char *dir, char *err, size_t errlen)
 {
-    static const char *const names[] = {"bodies.csv", "points.csv", "reactions.csv",
-                                        "input.csv"};
+    static const char *const names[] = {"bodies.csv", "points.csv", "reactions.csv", "input.csv"};
     for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
         char path[4096];
         snprintf(path, sizeof path, "%s/%s", dir, names[k]);
@@ -210,13 +209,13 @@ static void linkage_print(const sx_linkage *L, const char *path, const sx_linkag
 int sx_cmd_linkage(int argc, char **argv)
 {
     enum { OPT_TOLERANCE = SX_CLI_OPT_OWN, OPT_PROGRESS, OPT_GENERAL_FILES };
-    static const struct option longopts[] = {SX_CLI_COMMON_LONGOPTS,
-                                             SX_CLI_NO_WRITE_LONGOPT,
-                                             {"tolerance", required_argument, NULL, OPT_TOLERANCE},
-                                             {"progress", no_argument, NULL, OPT_PROGRESS},
-                                             {"general-files", no_argument, NULL,
-                                              OPT_GENERAL_FILES},
-                                             {NULL, 0, NULL, 0}};
+    static const struct option longopts[] = {
+        SX_CLI_COMMON_LONGOPTS,
+        SX_CLI_NO_WRITE_LONGOPT,
+        {"tolerance", required_argument, NULL, OPT_TOLERANCE},
+        {"progress", no_argument, NULL, OPT_PROGRESS},
+        {"general-files", no_argument, NULL, OPT_GENERAL_FILES},
+        {NULL, 0, NULL, 0}};
     sx_cli_common co = {.output = "out/linkage"};
     double tolerance = NAN;
     int progress = 0, general_files = 0, ch;
@@ -233,7 +232,9 @@ int sx_cmd_linkage(int argc, char **argv)
             }
             break;
         case OPT_PROGRESS: progress = 1; break;
-        case OPT_GENERAL_FILES: general_files = 1; break;
+        case OPT_GENERAL_FILES:
+            general_files = 1;
+            break;
         default: return sx_cli_usage_exit(ch, linkage_usage);
         }
     }

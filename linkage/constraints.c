@@ -191,8 +191,8 @@ void lk_rows_eval(lk_model *M, const double *q, const double *qdot, double s)
 }
 
 /* gamma of r_p0 - r_p1 (x, y): coincidence_rows' terms alone. */
-static void coincidence_gamma(const lk_model *M, const double *q, const double *qd, int p0,
-                              int p1, lk_row *rx, lk_row *ry)
+static void coincidence_gamma(const lk_model *M, const double *q, const double *qd, int p0, int p1,
+                              lk_row *rx, lk_row *ry)
 {
     const int b0 = M->L->points[p0].body, b1 = M->L->points[p1].body;
     double r0[2], v0[2], r1[2], v1[2], w0[3], w1[3];
@@ -205,8 +205,8 @@ static void coincidence_gamma(const lk_model *M, const double *q, const double *
 }
 
 /* gamma of projection_row alone (the same expressions: the same bits). */
-static void projection_gamma(const lk_model *M, const double *q, const double *qd, int p0,
-                             int p1, const double c_local[2], lk_row *row)
+static void projection_gamma(const lk_model *M, const double *q, const double *qd, int p0, int p1,
+                             const double c_local[2], lk_row *row)
 {
     const int b0 = M->L->points[p0].body, b1 = M->L->points[p1].body;
     double r0[2], v0[2], r1[2], v1[2], w0[3], w1[3];
@@ -222,8 +222,7 @@ static void projection_gamma(const lk_model *M, const double *q, const double *q
     const double dd[2] = {(w0[0] - v0[1] * w0[2]) - (w1[0] - v1[1] * w1[2]),
                           (w0[1] + v0[0] * w0[2]) - (w1[1] + v1[0] * w1[2])};
     const double wa = w0[2] * w0[2], wb = w1[2] * w1[2];
-    row->gamma = -(c[0] * d[0] + c[1] * d[1]) * wb +
-                 2.0 * w1[2] * (kc[0] * dd[0] + kc[1] * dd[1]) +
+    row->gamma = -(c[0] * d[0] + c[1] * d[1]) * wb + 2.0 * w1[2] * (kc[0] * dd[0] + kc[1] * dd[1]) +
                  c[0] * (-v0[0] * wa + v1[0] * wb) + c[1] * (-v0[1] * wa + v1[1] * wb);
 }
 

@@ -138,7 +138,8 @@ static sx_status body_order(lk_model *M)
             for (int i = first + 1; i < tail; i++) { /* insertion sort by degree, index */
                 const int v = seq[i];
                 int j = i - 1;
-                while (j >= first && (deg[seq[j]] > deg[v] || (deg[seq[j]] == deg[v] && seq[j] > v)))
+                while (j >= first &&
+                       (deg[seq[j]] > deg[v] || (deg[seq[j]] == deg[v] && seq[j] > v)))
                     seq[j + 1] = seq[j], j--;
                 seq[j + 1] = v;
             }

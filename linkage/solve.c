@@ -146,10 +146,9 @@ static sx_status state_at(run *R, double s, int *worst_row)
     if (R->have_prev && fabs(span) >= PREDICT_SPAN_MIN * fabs(ds) && span != 0.0) {
         const double c3 = ds / (6.0 * span);
         for (int k = 0; k < n; k++)
-            R->work.q[k] =
-                R->anchor.q[k] +
-                ds * (R->anchor.J[k] +
-                      ds * (0.5 * R->anchor.H[k] + c3 * (R->anchor.H[k] - R->H_prev[k])));
+            R->work.q[k] = R->anchor.q[k] +
+                           ds * (R->anchor.J[k] + ds * (0.5 * R->anchor.H[k] +
+                                                        c3 * (R->anchor.H[k] - R->H_prev[k])));
     } else {
         for (int k = 0; k < n; k++)
             R->work.q[k] = R->anchor.q[k] + ds * (R->anchor.J[k] + 0.5 * ds * R->anchor.H[k]);

@@ -6,8 +6,8 @@
  * solves A x = b and A^T y = c against the products with the constraint rows. The measured
  * errors are printed (one line each) for the record. */
 #include "linkage_chain.h"
-#include "linkage_scissor.h"
 #include "linkage_internal.h"
+#include "linkage_scissor.h"
 #include "sx_test.h"
 
 #include <gsl/gsl_sf_ellint.h>
@@ -384,7 +384,8 @@ static void test_band_solves(void)
     sx_test_abs(ry / (1.0 + ymax), 0.0, 1e-14, "chain: A^T y = b residual");
     printf("band LU: n = %d, lb %d ub %d: |A x - b| %.3g, |A^T y - b| %.3g (|x| %.3g, |y| %.3g)\n",
            n, M.solver.lb, M.solver.ub, rx, ry, xmax, ymax);
-    sx_test_true(M.solver.lb + M.solver.ub <= 12, "chain: band of at most 4 bodies (lb + ub <= 12)");
+    sx_test_true(M.solver.lb + M.solver.ub <= 12,
+                 "chain: band of at most 4 bodies (lb + ub <= 12)");
     lk_model_free(&M);
     sx_linkage_destroy(L);
 }
@@ -397,8 +398,8 @@ static void test_case_band(void)
 {
     sx_case *c = malloc(sizeof *c);
     char err[SX_ERRLEN];
-    sx_test_true(c != NULL && sx_case_read(SX_DATA_DIR "/cases/paper.ini", c, err, sizeof err) ==
-                                  SX_OK,
+    sx_test_true(c != NULL &&
+                     sx_case_read(SX_DATA_DIR "/cases/paper.ini", c, err, sizeof err) == SX_OK,
                  "paper.ini read");
     static const int units[] = {4, 16, 64};
     for (size_t k = 0; k < sizeof units / sizeof units[0]; k++) {
