@@ -798,10 +798,8 @@ int sx_cmd_benchmark(int argc, char **argv)
         sx_bench_history_free(&prs[k].ref);
     if (st != SX_OK) {
         if (st == SX_ERR_INTERRUPTED && (err[0] == '\0' || !strstr(err, "signal")))
-            snprintf(err, sizeof err,
-                     "interrupted by signal %d: benchmark.csv and "
-                     "benchmark.md not written",
-                     sx_interrupted());
+            snprintf(err, sizeof err, "interrupted by signal %d: benchmark.csv and "
+                     "benchmark.md not written", sx_interrupted());
         sx_cli_error("benchmark: %s", err);
         if (st == SX_ERR_INTERRUPTED)
             sx_interrupt_reraise(); /* dies of the signal, as every command */
