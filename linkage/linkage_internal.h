@@ -49,6 +49,7 @@ typedef struct lk_solver {
     size_t rank, rank_t;
     gsl_vector *rhs, *x, *res, *rhs_t, *x_t, *res_t;
     double pivot_ratio; /* banded: min |U_ii| / max |U_ii| of the last factorization */
+    long factorizations; /* banded LUs so far (the cost's count: one per state) */
     int factored;       /* 1: lu is the factorization of the current rows (lk_factor; any
                          * lk_rows_eval clears it): A^T solves reuse it */
 } lk_solver;

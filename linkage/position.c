@@ -276,6 +276,7 @@ static int band_lu(lk_solver *s)
 {
     const int n = s->n, lb = s->lb;
     double lo = INFINITY, hi = 0.0;
+    s->factorizations++;
     for (int j = 0; j < n; j++) {
         const int last_row = j + lb < n - 1 ? j + lb : n - 1;
         int p = j;

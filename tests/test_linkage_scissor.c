@@ -22,6 +22,8 @@
 #define FORCE_TOL 1e-10
 #define STOP_TIME_TOL 1e-12 /* s */
 #define SAMPLE_INTERVAL 0.005 /* s */
+#define NEWTON_PER_EVALUATION_MAX 0.25
+#define CONSTRAINT_RESIDUAL_MAX 1.5e-15 /* m: the paper chain's lengths ~1 m */
 
 static void compare_case(const char *file)
 {
@@ -74,6 +76,23 @@ static void compare_case(const char *file)
         printf("%s: theta error %.3g rad, hinge force error %.3g of the peak %.6g N, stop time "
                "error %.3g s, %zu rows\n", file, theta_err, force_err / peak, peak,
                fabs(stats.t_stop - astats.run.t_stop), rows);
+        /* the cost's structure (linkage/solve.c): Newton's third-order guess closes the
+         * loops at most evaluations (here 0.18 iterations per evaluation besides the
+         * written rows' step; the second order: 0.32), and a written row takes a Newton
+         * step, its loops closed to rounding (before: up to 1e-14 of the length scale) */
+        const double per_evaluation = /* less the written rows' step each */
+            (double)(stats.newton_iterations - (long)r->rows) /
+            (double)(stats.evaluations > 0 ? stats.evaluations : 1);
+        printf("%s: %.3f Newton iterations per evaluation (%ld, %zu rows, %ld evaluations), "
+               "constraint residual %.3g m\n", file, per_evaluation, stats.newton_iterations,
+               r->rows, stats.evaluations, stats.max_constraint_residual);
+        if (strcmp(file, "paper.ini") == 0) {
+            sx_test_true(per_evaluation < NEWTON_PER_EVALUATION_MAX,
+                         "%s: %.3f Newton iterations per evaluation, expected < %g", file,
+                         per_evaluation, NEWTON_PER_EVALUATION_MAX);
+            sx_test_abs(stats.max_constraint_residual, 0.0, CONSTRAINT_RESIDUAL_MAX,
+                        "%s: the written rows' constraint residual (m)", file);
+        }
     }
     sx_linkage_result_destroy(r);
     sx_linkage_destroy(L);

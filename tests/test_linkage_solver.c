@@ -409,11 +409,26 @@ static void test_case_band(void)
         sx_test_true(sx_linkage_from_case(c, &L, err, sizeof err) == SX_OK &&
                          lk_model_init(&M, L, err, sizeof err) == SX_OK,
                      "case chain built");
-        double *q = calloc((size_t)M.n, sizeof *q);
+        double *q = calloc(3 * (size_t)M.n, sizeof *q);
         for (int b = 1; b < L->body_count; b++)
             memcpy(q + 3 * (b - 1), L->bodies[b].pose, sizeof L->bodies[b].pose);
         lk_rows_eval(&M, q, NULL, c->theta0);
         sx_test_true(lk_factor(&M) == SX_OK, "case chain factored");
+        /* one factorization per state: lk_state_eval's (the assembled poses close the
+         * loops: no Newton step), which the reactions' A^T solve reuses */
+        lk_state st = {0.0, q, q + M.n, q + 2 * M.n, 0};
+        double *reaction = calloc(3 * (size_t)L->joint_count, sizeof *reaction);
+        int row = 0;
+        double residual = 0.0;
+        const long f0 = M.solver.factorizations;
+        sx_test_true(lk_state_eval(&M, &st, c->theta0, &row) == SX_OK &&
+                         lk_reactions(&M, &st, -1.0, 2.0, 0.0, c->slider_force, reaction,
+                                      &residual) == SX_OK,
+                     "case chain: state and reactions");
+        sx_test_true(st.newton_iterations == 0 && M.solver.factorizations - f0 == 1,
+                     "case chain: one factorization for J, H and the reactions (%ld, %d Newton "
+                     "iterations)", M.solver.factorizations - f0, st.newton_iterations);
+        free(reaction);
         printf("case chain, %d units: n = %d, lb %d ub %d\n", units[k], M.n, M.solver.lb,
                M.solver.ub);
         sx_test_true(M.solver.lb + M.solver.ub <= 12,
