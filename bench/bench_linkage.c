@@ -158,7 +158,8 @@ int main(int argc, char **argv)
     char dir[] = "/tmp/sx-bench-linkage-XXXXXX";
     if (mkdtemp(dir) == NULL)
         return 1;
-    printf("\n# whole command (writes every file; analytic: --no-clearance), best of %d\n",
+    printf("\n# whole command (analytic's three files and summary.json; analytic: "
+           "--no-clearance), best of %d\n",
            repeats);
     printf("%-28s %8s %12s %12s %8s\n", "what", "units", "linkage_s", "analytic_s", "ratio");
     static const int command_sizes[] = {4, 16};
