@@ -39,7 +39,22 @@ for file in trajectory.csv hinges.csv forces.csv; do
     check "paper case: $file has analytic's header" \
         test "$(head -1 "$tmp/paper/$file")" = "$(head -1 "$tmp/paper-analytic/$file")"
 done
-check "paper case: summary.json and the linkage files" test -s "$tmp/paper/summary.json" -a -s "$tmp/paper/bodies.csv"
+check "paper case: summary.json" test -s "$tmp/paper/summary.json"
+check "paper case: no general files by default" \
+    test ! -e "$tmp/paper/bodies.csv" -a ! -e "$tmp/paper/points.csv" -a ! -e "$tmp/paper/reactions.csv" -a ! -e "$tmp/paper/input.csv"
+"$sx" linkage "$data/cases/paper.ini" -o "$tmp/paper-general" -q --general-files
+check "paper case, --general-files: exit 0" test $? -eq 0
+for file in bodies.csv points.csv reactions.csv input.csv summary.json trajectory.csv hinges.csv forces.csv; do
+    check "paper case, --general-files: $file written" test -s "$tmp/paper-general/$file"
+done
+for file in trajectory.csv hinges.csv forces.csv; do
+    check "paper case: $file the same with --general-files" cmp -s "$tmp/paper/$file" "$tmp/paper-general/$file"
+done
+"$sx" linkage "$data/cases/paper.ini" -o "$tmp/paper-general" -q
+check "paper case: an earlier run's general files removed without --general-files" \
+    test ! -e "$tmp/paper-general/bodies.csv" -a ! -e "$tmp/paper-general/input.csv" -a -s "$tmp/paper-general/hinges.csv"
+"$sx" linkage --help | grep -q -- "--general-files"
+check "--help names --general-files" test "${PIPESTATUS[0]}" -eq 0
 "$sx" linkage "$data/cases/tapered-boom.ini" -o "$tmp/boom" -q
 check "tapered boom: exit 0" test $? -eq 0
 check "tapered boom: trajectory.csv with the units' angles" \
@@ -83,8 +98,9 @@ expect_error "missing file" 2 "cannot open linkage file" "$tmp/none.ini"
 check "nothing written on bad input" test ! -e "$tmp/bad/summary.json"
 
 # the rocker as the input: the four-bar reaches its dead point (coupler and crank in line)
-# where the input's generalized mass grows without bound: exit 1, the event said, nothing
-# written
+# where the input's generalized mass grows without bound: exit 1, the event said (the
+# singular configuration where a written row's Newton step meets it, or the energy balance
+# broken past it), nothing written
 python3 - "$data/linkages/four-bar.ini" "$tmp/rocker.ini" <<'PY'
 import sys
 t = open(sys.argv[1]).read()
@@ -94,7 +110,12 @@ t = t.replace("gravity_y = -9.81", "gravity_y = 0")
 t = t[:t.index("[drive]")] + t[t.index("[run]"):]
 open(sys.argv[2], "w").write(t)
 PY
-expect_error "dead point" 1 "the energy balance broke" "$tmp/rocker.ini"
+out=$("$sx" linkage "$tmp/rocker.ini" -o "$tmp/bad" -q 2>&1)
+rc=$?
+check "dead point: exit 1 (got $rc: $out)" test "$rc" -eq 1
+check "dead point: a singular configuration or a broken energy balance (got: $out)" \
+    grep -qE "^[^ ]*rocker.ini: the energy balance broke|^singular configuration at t = .*rank 8 of 9" <<<"$out"
+check "dead point: one line (got: $out)" test "$(wc -l <<<"$out")" -eq 1
 check "dead point: the input value named" grep -qF "input = 2.37" <<<"$("$sx" linkage "$tmp/rocker.ini" -o "$tmp/bad" -q 2>&1)"
 check "dead point: nothing written" test ! -e "$tmp/bad/summary.json"
 
