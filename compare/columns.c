@@ -43,6 +43,8 @@ static sx_compare_group column_group(sx_compare_kind kind, int field)
         return SX_COMPARE_GROUP_DRIVE;
     case SX_COMPARE_KIND_BASE:
         return field == SX_BASE_MZ ? SX_COMPARE_GROUP_BASE_MOMENT : SX_COMPARE_GROUP_BASE_FORCE;
+    case SX_COMPARE_KIND_UNIT_ANGLE:
+        return field == 0 ? SX_COMPARE_GROUP_THETA : SX_COMPARE_GROUP_OMEGA;
     case SX_COMPARE_KIND_FORCE:
     case SX_COMPARE_KIND_PRISM:
         break;
@@ -133,16 +135,20 @@ double *sx_compare_slot(sx_result *r, const sx_compare_column *col, size_t row)
         return &r->drive_force[row];
     case SX_COMPARE_KIND_BASE:
         return &sx_result_base(r, row)[col->field];
+    case SX_COMPARE_KIND_UNIT_ANGLE:
+        return r->unit_angles ? &sx_result_unit_angle(r, row, col->index)[col->field] : NULL;
     case SX_COMPARE_KIND_STOP_TIME:
         break;
     }
     return NULL;
 }
 
-sx_result *sx_compare_nan_result(const sx_topology *topo, const double *t, size_t rows)
+sx_result *sx_compare_nan_result(const sx_topology *topo, const double *t, size_t rows,
+                                 int unit_angles)
 {
     sx_result *r = sx_result_create(topo);
-    if (r == NULL || sx_result_reserve(r, rows) != SX_OK) {
+    if (r == NULL || (unit_angles && sx_result_unit_angles_enable(r) != SX_OK) ||
+        sx_result_reserve(r, rows) != SX_OK) {
         sx_result_destroy(r);
         return NULL;
     }
@@ -164,6 +170,9 @@ sx_result *sx_compare_nan_result(const sx_topology *topo, const double *t, size_
         }
         for (int i = 0; i < SX_BASE_FIELDS; i++) {
             sx_result_base(r, row)[i] = NAN;
+        }
+        for (int u = 2; r->unit_angles && u <= r->units; u++) {
+            sx_result_unit_angle(r, row, u)[0] = sx_result_unit_angle(r, row, u)[1] = NAN;
         }
     }
     return r;
@@ -201,6 +210,8 @@ double sx_compare_value(const sx_result *r, const sx_compare_column *col, size_t
         return r->drive_force[row];
     case SX_COMPARE_KIND_BASE:
         return sx_result_base(r, row)[col->field];
+    case SX_COMPARE_KIND_UNIT_ANGLE:
+        return r->unit_angles ? sx_result_unit_angle(r, row, col->index)[col->field] : NAN;
     }
     return NAN;
 }
@@ -226,6 +237,12 @@ size_t sx_compare_columns(const sx_topology *topo, sx_compare_column *cols)
     ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_DELTA, 0, 0, sx_trajectory_column_names[3]);
     ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_DRIVE, 0, 0, sx_trajectory_column_names[4]);
     ADD("%s", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_STOP_TIME, 0, 0, "t_stop");
+    for (int q = 0; q < 2; q++) { /* trajectory.csv's order: theta_2..theta_N, omega_2.. */
+        for (int u = 2; u <= topo->units; u++) {
+            ADD("%s_%d", SX_COMPARE_TRAJECTORY, SX_COMPARE_KIND_UNIT_ANGLE, u, q,
+                sx_trajectory_column_names[1 + q], u);
+        }
+    }
     for (int p = 0; p < topo->point_count; p++) {
         for (int q = 0; q < SX_HINGE_FIELDS; q++) {
             ADD("%s_%s", SX_COMPARE_HINGES, SX_COMPARE_KIND_HINGE, p, q, topo->points[p].name,
@@ -276,6 +293,13 @@ size_t sx_compare_missing_in_file(sx_text *t, const unsigned char *present,
         }
     }
     return lack;
+}
+
+int sx_compare_has_column(const sx_result *r, const unsigned char *present,
+                          const sx_compare_column *col, size_t c)
+{
+    return (present == NULL || present[c]) &&
+           (col->kind != SX_COMPARE_KIND_UNIT_ANGLE || r->unit_angles);
 }
 
 sx_status sx_compare_row_append(sx_result *o, const sx_result *r, size_t j,

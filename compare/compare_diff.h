@@ -6,8 +6,8 @@
  * What it computes. Two result directories of the common format (mechanism.h:
  * trajectory.csv, hinges.csv, forces.csv) -- analytic vs ODE, a fresh run vs golden
  * data, or results from another tool -- are compared column by column. For every
- * column c of the three files (theta, omega, delta, drive_force; x, y, vx, vy, ax, ay
- * of every hinge point; fx, fy, mag of every joint, prism_x and the base wrench base_fx,
+ * column c of the three files (theta, omega, delta, drive_force, and with units of their
+ * own theta_2..theta_N, omega_2..omega_N; x, y, vx, vy, ax, ay of every hinge point; fx, fy, mag of every joint, prism_x and the base wrench base_fx,
  * base_fy, base_mz) with values a_k (run A) and
  * b_k (run B) on the matched rows k:
  *   max_abs      = max_k |b_k - a_k|, and where it occurs (A's t and theta);
@@ -86,7 +86,9 @@ typedef enum sx_compare_kind {
     SX_COMPARE_KIND_PRISM,    /* prism_x */
     SX_COMPARE_KIND_STOP_TIME,/* t of the last row (pseudo-column "t_stop") */
     SX_COMPARE_KIND_DRIVE,    /* drive_force (trajectory.csv) */
-    SX_COMPARE_KIND_BASE      /* field = SX_BASE_FX, SX_BASE_FY, SX_BASE_MZ (forces.csv) */
+    SX_COMPARE_KIND_BASE,     /* field = SX_BASE_FX, SX_BASE_FY, SX_BASE_MZ (forces.csv) */
+    SX_COMPARE_KIND_UNIT_ANGLE /* units of their own: index = unit t (2..N), field 0 theta_t
+                                * (group theta), 1 omega_t (omega) (trajectory.csv) */
 } sx_compare_kind;
 
 /* Quantity group of a column (one unit each): the scale of the magnitude floor and of
@@ -216,7 +218,13 @@ typedef struct sx_compare_diff {
 } sx_compare_diff;
 
 /* Every column of the three files for a topology, in file order, t_stop after
- * drive_force (cols NULL: the count alone). present[] masks follow this order. */
+ * drive_force, then (N >= 2) the units' own angles theta_2..theta_N, omega_2..omega_N
+ * (cols NULL: the count alone). present[] masks follow this order. The units' own angles
+ * are columns of a run whose result keeps them (sx_result.unit_angles: units of their
+ * own) and of no other: a diff compares them when a run has them (tolerances as theta's
+ * and omega's, their groups), counts them missing when only one run has them, and leaves
+ * them out, silently, when neither has them (runs of equal units, where every unit's angle
+ * is theta). */
 size_t sx_compare_columns(const sx_topology *topo, sx_compare_column *cols);
 
 /* One run of a diff and what it holds. */

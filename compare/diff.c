@@ -319,7 +319,8 @@ static sx_status resample_finer(const sx_compare_input *in[2], const sx_topology
     }
     if (st == SX_OK) {
         o = sx_result_create(topo);
-        st = o != NULL ? sx_result_reserve(o, f->rows + m) : SX_ERR_NOMEM;
+        st = o == NULL ? SX_ERR_NOMEM : f->unit_angles ? sx_result_unit_angles_enable(o) : SX_OK;
+        st = st == SX_OK ? sx_result_reserve(o, f->rows + m) : st;
         for (size_t k = 0; st == SX_OK && k < reg[fi] && f->t[k] < cspan[0] - tol; k++) {
             st = sx_compare_in_window(opt, f->t[k]) ? sx_compare_row_append(o, f, k, all, n) : SX_OK;
         }
@@ -488,40 +489,37 @@ static void judge_columns(sx_compare_diff *d, const sx_result *a, const sx_resul
     }
 }
 
-/* Units of their own (docs/model.md): trajectory.csv's theta_2..theta_N, omega_2..omega_N,
- * which the column model does not hold yet. Selected ones of a run that has them count as
- * columns not compared (the diff fails without --allow-missing), named in the notes. */
-static void unit_angle_columns(sx_compare_diff *d, const sx_result *a, const sx_result *b,
-                               const sx_compare_diff_options *opt, sx_text *notes)
+/* The columns of this diff: every column of the topology but the units' own angles that
+ * neither run has (runs of equal units); *pres ([2][full]) each run's mask of the kept
+ * columns (a unit angle only where the result keeps them), *map their indices in the full
+ * list (resample.c's estimates). Compacts all in place; returns the count. */
+static size_t diff_column_set(const sx_compare_input *const in[2], sx_compare_column *all,
+                              size_t full, unsigned char *pres, size_t *map)
 {
-    if (!(a->unit_angles || b->unit_angles) || a->units < 2) {
-        return;
-    }
-    size_t selected = 0;
-    char name[32];
-    for (int t = 2; t <= a->units; t++) {
-        for (int q = 0; q < 2; q++) {
-            snprintf(name, sizeof name, "%s_%d", q == 0 ? "theta" : "omega", t);
-            selected += sx_compare_glob_match(opt->columns, name);
+    for (int r = 0; r < 2; r++) {
+        for (size_t c = 0; c < full; c++) {
+            pres[(size_t)r * full + c] = (unsigned char)sx_compare_has_column(
+                in[r]->result, in[r]->present, &all[c], c);
         }
     }
-    if (selected == 0) {
-        return;
+    size_t n = 0;
+    for (size_t c = 0; c < full; c++) {
+        if (all[c].kind == SX_COMPARE_KIND_UNIT_ANGLE && !pres[c] && !pres[full + c]) {
+            continue;
+        }
+        all[n] = all[c];
+        pres[n] = pres[c];
+        pres[full + n] = pres[full + c];
+        map[n++] = c;
     }
-    d->missing_columns += selected;
-    sx_text_printf(notes, "trajectory.csv: %zu columns of the units' own angles (theta_2 .. "
-                   "theta_%d, omega_2 .. omega_%d; %s) are not compared: diff compares unit 1's "
-                   "theta and omega and every hinge and force\n",
-                   selected, a->units, a->units,
-                   a->unit_angles && b->unit_angles ? "both runs"
-                                                     : (a->unit_angles ? "run A" : "run B"));
+    return n;
 }
 
-sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_input *inb,
-                                 const sx_topology *topo, const sx_compare_diff_options *opt,
-                                 sx_compare_diff **out, char *err, size_t errlen)
+/* The two runs of one mechanism, with rows, and the options' numbers. */
+static sx_status check_pair(const sx_compare_input *ina, const sx_compare_input *inb,
+                            const sx_topology *topo, const sx_compare_diff_options *opt,
+                            char *err, size_t errlen)
 {
-    *out = NULL;
     const sx_result *a = ina->result, *b = inb->result;
     if (a->units != b->units || a->units != topo->units) {
         snprintf(err, errlen, "%s has %d units, %s has %d; expected the same mechanism",
@@ -532,38 +530,73 @@ sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_i
         snprintf(err, errlen, "%s has no rows", a->rows < 1 ? ina->label : inb->label);
         return SX_ERR_INPUT;
     }
-    sx_status opt_st = check_options(opt, err, errlen);
+    return check_options(opt, err, errlen);
+}
+
+/* The groups' peaks, absolute floors and kinematic scales, and the notes. */
+static void diff_floors(sx_compare_diff *d, const sx_compare_input *const in[2],
+                        const sx_compare_column *all, size_t total,
+                        const sx_compare_diff_options *opt, sx_text *notes)
+{
+    d->floor_frac = opt->floor_frac;
+    d->rel_tol = opt->rel_tol;
+    int compared[SX_COMPARE_GROUP_COUNT] = {0};
+    group_peaks(d, in, all, total, opt, compared);
+    for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
+        d->group_abs[g] = isnan(opt->group_abs[g]) ? opt->abs_tol : opt->group_abs[g];
+    }
+    group_scales(d);
+    diff_notes(notes, d, in, all, total, opt, compared);
+}
+
+sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_input *inb,
+                                 const sx_topology *topo, const sx_compare_diff_options *opt,
+                                 sx_compare_diff **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    const sx_result *a = ina->result, *b = inb->result;
+    sx_status opt_st = check_pair(ina, inb, topo, opt, err, errlen);
     if (opt_st != SX_OK) {
         return opt_st;
     }
-    size_t total = sx_compare_columns(topo, NULL);
-    sx_compare_column *all = calloc(total, sizeof *all);
-    double *est = calloc(total, sizeof *est);
+    const size_t full = sx_compare_columns(topo, NULL);
+    sx_compare_column *all = calloc(full, sizeof *all);
+    double *est = calloc(2 * full, sizeof *est); /* [full]: resample.c's, then the kept */
+    unsigned char *pres = malloc(2 * full);
+    size_t *map = malloc(full * sizeof *map);
     sx_compare_diff *d = calloc(1, sizeof *d);
-    if (all == NULL || d == NULL || est == NULL) {
+    if (all == NULL || d == NULL || est == NULL || pres == NULL || map == NULL) {
         free(all);
         free(est);
+        free(pres);
+        free(map);
         free(d);
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }
     sx_compare_columns(topo, all);
-    const sx_compare_input *in[2] = {ina, inb};
+    const sx_compare_input *orig[2] = {ina, inb};
+    const size_t total = diff_column_set(orig, all, full, pres, map);
+    sx_compare_input local[2] = {*ina, *inb};
+    local[0].present = pres;
+    local[1].present = pres + full;
+    const sx_compare_input *in[2] = {&local[0], &local[1]};
     sx_compare_input fine;
     sx_result *made = NULL;
     sx_text notes = {0};
-    sx_status st = check_run(ina, all, total, err, errlen);
-    st = st == SX_OK ? check_run(inb, all, total, err, errlen) : st;
+    sx_status st = check_run(in[0], all, total, err, errlen);
+    st = st == SX_OK ? check_run(in[1], all, total, err, errlen) : st;
     st = st == SX_OK ? check_globs("--columns", opt->columns, all, total, err, errlen) : st;
     st = st == SX_OK ? check_required(in, all, total, opt->require, err, errlen) : st;
     st = st == SX_OK ? check_tolerances(opt, all, total, err, errlen) : st;
     diff_runs(d, in, opt, topo->units);
-    for (size_t c = 0; c < total; c++) {
+    for (size_t c = 0; c < 2 * full; c++) {
         est[c] = NAN;
     }
     if (st == SX_OK && opt->interpolate) {
-        st = resample_finer(in, topo, opt, &fine, &made, est, d, err, errlen);
+        st = resample_finer(orig, topo, opt, &fine, &made, est, d, err, errlen);
         if (st == SX_OK) {
+            fine.present = local[d->resampled - 1].present;
             in[d->resampled - 1] = &fine;
             sx_text_printf(&notes, "%s resampled (GSL cspline) onto %zu times of %s\n",
                            in[d->resampled - 1]->label, d->resampled_rows,
@@ -576,17 +609,11 @@ sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_i
         st = sx_compare_match_rows(in[0], in[1], opt, d, err, errlen);
     }
     if (st == SX_OK) {
-        d->floor_frac = opt->floor_frac;
-        d->rel_tol = opt->rel_tol;
-        int compared[SX_COMPARE_GROUP_COUNT] = {0};
-        group_peaks(d, in, all, total, opt, compared);
-        for (int g = 0; g < SX_COMPARE_GROUP_COUNT; g++) {
-            d->group_abs[g] = isnan(opt->group_abs[g]) ? opt->abs_tol : opt->group_abs[g];
+        diff_floors(d, in, all, total, opt, &notes);
+        for (size_t c = 0; c < total; c++) {
+            est[full + c] = est[map[c]];
         }
-        group_scales(d);
-        diff_notes(&notes, d, in, all, total, opt, compared);
-        unit_angle_columns(d, ina->result, inb->result, opt, &notes);
-        size_t n = select_columns(d, in, all, total, est, opt);
+        size_t n = select_columns(d, in, all, total, est + full, opt);
         d->columns = all;
         d->column_count = n;
         all = NULL;
@@ -598,6 +625,8 @@ sx_status sx_compare_diff_inputs(const sx_compare_input *ina, const sx_compare_i
     }
     free(all);
     free(est);
+    free(pres);
+    free(map);
     d->notes = notes.s;
     if (notes.failed && st == SX_OK) {
         snprintf(err, errlen, "out of memory");

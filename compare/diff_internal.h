@@ -14,8 +14,15 @@ double *sx_compare_slot(sx_result *r, const sx_compare_column *col, size_t row);
 sx_status sx_compare_row_append(sx_result *o, const sx_result *r, size_t j,
                                 const sx_compare_column *all, size_t n);
 
-/* A result with every stored value NaN and `rows` rows at the times t. */
-sx_result *sx_compare_nan_result(const sx_topology *topo, const double *t, size_t rows);
+/* A result with every stored value NaN and `rows` rows at the times t; unit_angles 1: it
+ * keeps the units' own angles (sx_result_unit_angles_enable). */
+sx_result *sx_compare_nan_result(const sx_topology *topo, const double *t, size_t rows,
+                                 int unit_angles);
+
+/* 1 when result r (present[c] its mask, NULL: every column) has column col (= all[c]): a
+ * unit angle only when r keeps the units' own angles. */
+int sx_compare_has_column(const sx_result *r, const unsigned char *present,
+                          const sx_compare_column *col, size_t c);
 
 /* present[] completed: a magnitude is present when its fx and fy are. */
 void sx_compare_present_derived(const sx_compare_column *all, size_t n, unsigned char *present);

@@ -143,7 +143,7 @@ static sx_result *pick_rows(const sx_result *r, const size_t *idx, size_t m,
     for (size_t k = 0; t != NULL && k < m; k++) {
         t[k] = r->t[idx[k]];
     }
-    sx_result *o = t != NULL ? sx_compare_nan_result(topo, t, m) : NULL;
+    sx_result *o = t != NULL ? sx_compare_nan_result(topo, t, m, r->unit_angles) : NULL;
     free(t);
     for (size_t k = 0; o != NULL && k < m; k++) {
         for (size_t c = 0; c < n; c++) {

@@ -242,7 +242,9 @@ int sx_compare_run_units(const char *dir, int *own, char *file, size_t filelen)
             }
             for (size_t k = 0; k < n && same; k++) {
                 const int f = (int)all[k].file;
-                if (all[k].kind != SX_COMPARE_KIND_STOP_TIME) {
+                if (all[k].kind == SX_COMPARE_KIND_UNIT_ANGLE) { /* there when units differ */
+                    col[f] += col[f] < t[f].cols && strcmp(t[f].names[col[f]], all[k].name) == 0;
+                } else if (all[k].kind != SX_COMPARE_KIND_STOP_TIME) {
                     same = col[f] < t[f].cols && strcmp(t[f].names[col[f]], all[k].name) == 0;
                     col[f]++;
                 }
@@ -483,7 +485,9 @@ sx_status sx_compare_foreign_read(const char *dir, const sx_topology *topo, sx_r
     if (sx_result_read(dir, &own, &own_topo, own_err, sizeof own_err) == SX_OK &&
         own_topo->units == topo->units) {
         sx_topology_destroy(own_topo);
-        memset(present, 1, n);
+        for (size_t k = 0; k < n; k++) { /* the units' own angles when it keeps them */
+            present[k] = (unsigned char)sx_compare_has_column(own, NULL, &all[k], k);
+        }
         *has_stop_row = 1;
         *out = own;
         free(all);
@@ -513,7 +517,11 @@ sx_status sx_compare_foreign_read(const char *dir, const sx_topology *topo, sx_r
     double *times = NULL;
     st = read_times(tab, &times, err, errlen);
     if (st == SX_OK) {
-        r = sx_compare_nan_result(topo, times, tr->rows);
+        int unit_angles = 0; /* a foreign run with some of the units' own angles */
+        for (size_t k = 0; k < n; k++) {
+            unit_angles |= present[k] && all[k].kind == SX_COMPARE_KIND_UNIT_ANGLE;
+        }
+        r = sx_compare_nan_result(topo, times, tr->rows, unit_angles);
         if (r == NULL) {
             snprintf(err, errlen, "out of memory");
             st = SX_ERR_NOMEM;

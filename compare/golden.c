@@ -19,6 +19,10 @@ static void copy_row(const sx_result *in, size_t k, sx_result *out, size_t row,
     out->prism_x[row] = in->prism_x[k];
     out->drive_force[row] = in->drive_force[k];
     memcpy(sx_result_base(out, row), sx_result_base(in, k), SX_BASE_FIELDS * sizeof(double));
+    if (in->unit_angles) { /* theta_2..theta_N, omega_2..omega_N */
+        memcpy(sx_result_unit_angle(out, row, 2), sx_result_unit_angle(in, k, 2),
+               2 * (size_t)(in->units - 1) * sizeof(double));
+    }
 }
 
 sx_status sx_compare_decimate(const sx_result *in, const sx_topology *topo, size_t every,
@@ -30,7 +34,8 @@ sx_status sx_compare_decimate(const sx_result *in, const sx_topology *topo, size
         return SX_ERR_INPUT;
     }
     sx_result *r = sx_result_create(topo);
-    if (r == NULL) {
+    if (r == NULL || (in->unit_angles && sx_result_unit_angles_enable(r) != SX_OK)) {
+        sx_result_destroy(r);
         snprintf(err, errlen, "out of memory");
         return SX_ERR_NOMEM;
     }

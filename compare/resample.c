@@ -79,7 +79,7 @@ sx_status sx_compare_resample(const sx_result *in, const sx_topology *topo,
     double *y = malloc((n + nh + m + m) * sizeof *y);
     double *xh = malloc(nh * sizeof *xh);
     double *xs = malloc(2 * (n + 2 * GHOSTS) * sizeof *xs);
-    sx_result *r = sx_compare_nan_result(topo, t, m);
+    sx_result *r = sx_compare_nan_result(topo, t, m, in->unit_angles);
     gsl_error_handler_t *old = gsl_set_error_handler_off();
     sx_status st = all && y && xh && xs && r ? SX_OK : SX_ERR_NOMEM;
     /* pointers into the blocks only once they exist (no arithmetic on NULL) */

@@ -64,17 +64,14 @@ PY
 expect_error "2-DOF linkage" 2 "not one degree of freedom: 3 moving bodies have 9 coordinates and the joints give 7 equations (Jacobian rank 7 at the initial poses): 2 degrees of freedom; expected 1" "$tmp/dof.ini"
 sed 's/^point.D = 2 0$/point.D = 9 0/' "$data/linkages/four-bar.ini" >"$tmp/open.ini"
 expect_error "unassemblable" 2 "cannot assemble the initial configuration at input = 1: joint '" "$tmp/open.ini"
-# a scissor case folded past where its chain closes (the tapered boom's unit 4)
-# diff does not compare the units' own angles yet: it says so and fails (a pass would claim them)
-"$sx" diff "$tmp/boom" "$tmp/boom" >"$tmp/boom-diff.txt" 2>&1
+# diff compares the units' own angles (tests/compare/diff_unit_angles.sh: a change in one fails)
+"$sx" diff "$tmp/boom" "$tmp/boom" --top 200 >"$tmp/boom-diff.txt" 2>&1
 rc=$?
-check "diff of units of their own: exit 1 (got $rc)" test $rc -eq 1
-check "diff of units of their own: names the angles not compared" \
-    grep -q "units' own angles (theta_2 .. theta_4, omega_2 .. omega_4; both runs) are not compared" "$tmp/boom-diff.txt"
-"$sx" diff "$tmp/boom" "$tmp/boom" --allow-missing >/dev/null 2>&1
-check "diff of units of their own, --allow-missing: exit 0" test $? -eq 0
+check "diff of units of their own: exit 0 (got $rc)" test $rc -eq 0
+check "diff of units of their own: compares theta_4" grep -q "^theta_4 " "$tmp/boom-diff.txt"
 "$sx" diff "$tmp/boom" "$tmp/boom" --columns 'theta,*_fx' >/dev/null 2>&1
 check "diff of units of their own, angles not selected: exit 0" test $? -eq 0
+# a scissor case folded past where its chain closes (the tapered boom's unit 4)
 sed 's/^theta = 1.2$/theta = 1.7/' "$data/cases/tapered-boom.ini" >"$tmp/boom-folded.ini"
 expect_error "scissor chain that cannot close" 2 "boom-folded.ini: [unit.4]: the chain cannot close at theta_1 = 1.7 rad" "$tmp/boom-folded.ini"
 sed 's/^a_left = 0.225$/a_lfet = 0.225/' "$data/cases/tapered-boom.ini" >"$tmp/boom-typo.ini"

@@ -170,3 +170,8 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 sx_test_properties()
+# diff compares the units' own angles (theta_2..theta_N, omega_2..omega_N) of a case with
+# units of their own as columns of their own
+add_test(NAME compare.diff.unit-angles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diff_unit_angles.sh $<TARGET_FILE:scissor-xval>
+                 ${PROJECT_SOURCE_DIR}/data/cases)

@@ -13,15 +13,7 @@ execute_process(COMMAND ${SX} ${run_args} RESULT_VARIABLE rc OUTPUT_VARIABLE out
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "${SX} ${run_args}: exit ${rc}\n${out}${errout}")
 endif()
-# The golden data of a linkage run of units of their own has no theta_2..omega_N (the column
-# model holds unit 1's angle only; every unit's hinges, which fix the angles, are compared):
-# diff counts those as not compared; --allow-missing leaves them out (the output lists them).
-set(diff_args)
-if(MODEL STREQUAL "linkage")
-  list(APPEND diff_args --allow-missing)
-endif()
 execute_process(COMMAND ${SX} diff ${OUT} ${GOLDEN} --subset --tolerances ${GOLDEN}/tolerances.csv --top 8
-                        ${diff_args}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE errout)
 message("${out}${errout}")
 if(NOT rc EQUAL 0)

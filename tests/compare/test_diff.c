@@ -486,10 +486,11 @@ static void test_missing_columns(const sx_topology *topo)
     sx_compare_column *all = calloc(n, sizeof *all);
     unsigned char *present = malloc(n);
     sx_compare_columns(topo, all);
-    size_t lack = 0;
+    size_t lack = 0, unit_angles = 0; /* the units' own angles: columns of neither run */
     for (size_t c = 0; c < n; c++) { /* point 1's six hinge fields missing */
         present[c] = !(all[c].kind == SX_COMPARE_KIND_HINGE && all[c].index == 1);
         lack += !present[c];
+        unit_angles += all[c].kind == SX_COMPARE_KIND_UNIT_ANGLE;
     }
     sx_compare_input ia = {a, NULL, 1, "A", NULL}, ib = {b, present, 1, "B", NULL};
     sx_compare_diff_options opt;
@@ -497,7 +498,7 @@ static void test_missing_columns(const sx_topology *topo)
     char err[SX_ERRLEN];
     sx_compare_diff *d = run_inputs(&ia, &ib, topo, &opt, SX_OK, err);
     sx_test_true(lack == 6 && d != NULL && !d->pass && d->missing_columns == 6 &&
-                     d->failed_columns == 0 && d->column_count == n - 6,
+                     d->failed_columns == 0 && d->column_count == n - 6 - unit_angles,
                  "six columns missing: fails (%zu)", d ? d->missing_columns : 0);
     sx_compare_diff_destroy(d);
     opt.allow_missing = 1;
