@@ -343,6 +343,13 @@ int sx_cmd_compare(int argc, char **argv)
         return rc;
     }
     opt.decorate_summary = co.no_clearance ? NULL : sx_cli_clearance_block;
+    if (opt.decorate_summary != NULL && !sx_case_units_equal(&c, NULL, NULL)) {
+        /* clearance places the solids of equal units only: said once, not a failure */
+        fprintf(stderr, "scissor-xval: note: no clearance block in the runs' summary.json: "
+                        "clearance places the solids of equal units only, this case has units "
+                        "of their own ([unit.T])\n");
+        opt.decorate_summary = NULL;
+    }
     run.study = opt;
     run.out = quiet ? NULL : stdout;
     run.findings = stdout; /* the findings, also with -q */

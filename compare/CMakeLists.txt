@@ -43,7 +43,7 @@ endif()
 # sx_compare links the flavour its program asks for (the program is the head target of
 # $<TARGET_PROPERTY:...> in a link interface), so no program has both.
 function(sx_compare_registry target simbody mujoco)
-  set(sources models.c clock.c)
+  set(sources models.c clock.c model_linkage.c)
   if(simbody)
     list(APPEND sources model_simbody.c)
   endif()
@@ -52,8 +52,8 @@ function(sx_compare_registry target simbody mujoco)
   endif()
   add_library(${target} STATIC ${sources})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${target} PUBLIC sx_compare_diff sx_mechanism sx_analytic PkgConfig::CJSON
-                        ${MATH_LIBRARY})
+  target_link_libraries(${target} PUBLIC sx_compare_diff sx_mechanism sx_analytic sx_linkage_ic
+                        PkgConfig::CJSON ${MATH_LIBRARY})
   target_compile_definitions(${target} PRIVATE SX_HAVE_ODE=$<BOOL:${SX_WITH_ODE}>
                              SX_HAVE_SIMBODY=$<BOOL:${simbody}> SX_HAVE_MUJOCO=$<BOOL:${mujoco}>)
   if(SX_WITH_ODE)

@@ -39,10 +39,21 @@ static sx_status run_analytic(const sx_case *c, const sx_topology *topo,
     return SX_OK;
 }
 
+const char *sx_compare_reference_name(const sx_case *c)
+{
+    return sx_case_units_equal(c, NULL, NULL) ? "analytic" : "linkage";
+}
+
 sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, sx_result *out,
                                      sx_compare_run_info *info, cJSON **summary, char *err,
                                      size_t errlen)
 {
+    if (strcmp(sx_compare_reference_name(c), "linkage") == 0) { /* units of their own */
+        sx_status st = sx_compare_engine_linkage(c, topo, c->tolerance, "rk8pd", out, info,
+                                                 summary, err, errlen);
+        snprintf(info->label, sizeof info->label, "linkage");
+        return st;
+    }
     memset(info, 0, sizeof *info);
     snprintf(info->label, sizeof info->label, "analytic");
     sx_analytic_options opt = sx_analytic_default_options(c);
@@ -145,6 +156,11 @@ const sx_compare_engine sx_compare_engines[] = {
       {"rkm", 1e-11}, {"rkm", 1e-12}}},
     {"mujoco", "MuJoCo", MUJOCO_RUN, 1, 1, "rk4", 5,
      {{"rk4", 1e-3}, {"rk4", 5e-4}, {"rk4", 2.5e-4}, {"rk4", 1.25e-4}, {"defaults", 2e-3}}},
+    /* the general IC solver (linkage/): an accuracy ladder of rk8pd tolerances down to
+     * analytic's default, 1e-12 (its steps are bounded by the sample interval: on the
+     * shipped cases its results do not change from 1e-6 to 1e-12, measured) */
+    {"linkage", "Linkage (general IC)", sx_compare_engine_linkage, 1, 0, "rk8pd", 3,
+     {{"rk8pd", 1e-8}, {"rk8pd", 1e-10}, {"rk8pd", 1e-12}}},
     /* the analytic EOM by RK4: the machinery's self-check, only when named */
     {"rk4", "RK4 (analytic EOM)", sx_compare_engine_rk4, 0, 1, "rk4", 6,
      {{"rk4", 1e-3}, {"rk4", 5e-4}, {"rk4", 2.5e-4}, {"rk4", 1.25e-4}, {"rk4", 6.25e-5},

@@ -9,8 +9,15 @@
 
 struct cJSON;
 
-/* The analytic IC solution with the case's integrator settings: the reference.
- * *summary (may be NULL) gets the run's summary.json from the model's own builder. */
+/* The reference of a study of case c: "analytic" (the closed-form IC solution,
+ * analytic/) when its method represents the case (equal units), else "linkage" (the
+ * general IC solver, linkage/: units of their own, which the closed form refuses). Its
+ * run directory is DIR/<name>. */
+const char *sx_compare_reference_name(const sx_case *c);
+
+/* The reference run (sx_compare_reference_name) with the case's integrator settings
+ * (the general solver: rk8pd at the case's [run] tolerance). *summary (may be NULL) gets
+ * the run's summary.json from the model's own builder. */
 sx_status sx_compare_model_reference(const sx_case *c, const sx_topology *topo, sx_result *out,
                                      sx_compare_run_info *info, struct cJSON **summary,
                                      char *err, size_t errlen);
@@ -45,6 +52,14 @@ sx_status sx_compare_engine_ode(const sx_case *c, const sx_topology *topo, doubl
 sx_status sx_compare_engine_rk4(const sx_case *c, const sx_topology *topo, double setting,
                                 const char *variant, sx_result *out, sx_compare_run_info *info,
                                 struct cJSON **summary, char *err, size_t errlen);
+
+/* The general influence-coefficient solver (linkage_solver.h) on the case's linkage
+ * (sx_linkage_from_case) with rk8pd at tolerance `setting` (variant "rk8pd"); any case,
+ * units of their own included (trajectory.csv then with the units' own angles). */
+sx_status sx_compare_engine_linkage(const sx_case *c, const sx_topology *topo, double setting,
+                                    const char *variant, sx_result *out,
+                                    sx_compare_run_info *info, struct cJSON **summary,
+                                    char *err, size_t errlen);
 
 /* One row of the registry: an engine and its default ladder (rungs in the order they
  * are reported: the main variant from coarse to fine first, then any extra runs). */

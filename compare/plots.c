@@ -513,6 +513,7 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
     sx_text d = {0};
     char titles[SX_COMPARE_MAX_ENGINES * SX_COMPARE_MAX_LEVELS + 1][64];
     size_t blocks = 0;
+    int positive[2] = {0, 0}; /* a panel with an error above 0 (else no log axis for it) */
     sx_text_printf(&d, "# wall_s theta_err force_rel_err (one block per engine and variant)\n");
     for (size_t e = 0; e < s->engine_count; e++) {
         const sx_compare_engine_runs *er = &s->engines[e];
@@ -537,6 +538,8 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
             sx_text_printf(&d, "%s# %s %s\n", blocks ? "\n\n" : "", er->name, er->rungs[k].variant);
             for (size_t i = 0; i < n; i++) {
                 const sx_compare_level *lv = &er->levels[idx[i]];
+                positive[0] |= lv->err[SX_COMPARE_Q_FORCE].rel > 0.0;
+                positive[1] |= lv->err[SX_COMPARE_Q_THETA].max_abs > 0.0;
                 sx_text_printf(&d, "%.17g %.17g %.17g\n", lv->run.wall_time_s,
                                lv->err[SX_COMPARE_Q_THETA].max_abs,
                                lv->err[SX_COMPARE_Q_FORCE].rel);
@@ -571,6 +574,9 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
                          "WP = 'plots/work-precision.dat'\nset datafile separator whitespace\n",
                    s->mech.path);
     for (int panel = 0; panel < 2; panel++) {
+        if (!positive[panel]) { /* every run the reference's own method: errors 0 */
+            sx_text_printf(body, "unset logscale y\nset format y '%%g'\nset yrange [-1:1]\n");
+        }
         sx_text_printf(body, "set ylabel '%s'\nplot ",
                        panel == 0 ? "worst hinge-force error / its peak"
                                   : "max theta error (rad)");
@@ -588,7 +594,8 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
         sx_text_printf(body, "\n");
     }
     sx_text_printf(body, "unset multiplot\nset datafile separator comma\nunset logscale\n"
-                         "set format x '%%g'\nset format y '%%g'\nset key default\nset bmargin");
+                         "set format x '%%g'\nset format y '%%g'\nset key default\nset bmargin%s",
+                   positive[0] && positive[1] ? "" : "\nset autoscale y");
     return blocks;
 }
 
@@ -764,6 +771,12 @@ static void figure_convergence(sx_text *g, const sx_compare_study *s)
 {
     const sx_compare_level *c0 = &s->levels[0];
     double dt0 = c0->run.dt;
+    if (!(dt0 > 0.0)) { /* an accuracy ladder (Simbody, the general IC solver): no dt axis */
+        sx_text_printf(g, "# convergence.png: not drawn: the primary's ladder (%s) is of "
+                          "accuracy settings, not time steps (errors.csv has its errors)\n",
+                       s->primary_title);
+        return;
+    }
     double e_theta = c0->err_grid[SX_COMPARE_Q_THETA].max_abs;
     double e_force = c0->err_grid[SX_COMPARE_Q_FORCE].max_abs;
     static const char *const cols[][2] = {
@@ -842,15 +855,27 @@ static void figure_force_error(sx_text *g, const sx_compare_study *s)
         snprintf(note, sizeof note, "; the %zu of %zu joints with the largest error", shown,
                  nj);
     }
+    double worst = 0.0; /* no error at all (the reference's own method): a linear axis */
+    for (size_t j = 0; j < nj; j++) {
+        worst = fmax(worst, s->joints[j].max_abs);
+    }
+    const sx_compare_level *fin = &s->levels[s->level_count - 1];
+    char at[64];
+    if (fin->run.dt > 0.0) {
+        snprintf(at, sizeof at, "dt = %g s", fin->run.dt);
+    } else {
+        snprintf(at, sizeof at, "%s", fin->run.label);
+    }
     sx_text body = {0};
     sx_text_printf(&body,
-               "set logscale y\nset format y '%%.0e'\nset xrange [THETA_FROM:THETA_TO]\n"
+               "%s\nset xrange [THETA_FROM:THETA_TO]\n"
                "set xlabel 'theta (rad), the chain deploying left to right'\n"
                "set ylabel '|F_model - F_ref| (N)'\nset key outside right\n"
-               "set title 'Joint force error vs theta at dt = %g s (max of each of %d "
+               "set title 'Joint force error vs theta at %s (max of each of %d "
                "windows%s)'\nplot FE using 'theta':'max_err' with lines lw 2.5 "
                "lc rgb 'black' dt 1 title 'worst joint'",
-               s->levels[s->level_count - 1].run.dt, PLOT_POINTS, note);
+               worst > 0.0 ? "set logscale y\nset format y '%.0e'" : "set yrange [-1:1]", at,
+               PLOT_POINTS, note);
     for (size_t k = 0; k < shown; k++) {
         const char *jn = s->topo->joints[order[k]].name;
         sx_text_printf(&body, ", FE using 'theta':'%s_err' with lines lw 1 ", jn);
@@ -858,7 +883,8 @@ static void figure_force_error(sx_text *g, const sx_compare_study *s)
         sx_text_printf(&body, " title '%s'", jn);
     }
     free(order);
-    sx_text_printf(&body, "\nunset logscale\nset autoscale x\nset format y '%%g'\nunset title");
+    sx_text_printf(&body, "\nunset logscale\nset autoscale %s\nset format y '%%g'\nunset title",
+                   worst > 0.0 ? "x" : "xy");
     if (body.s != NULL && !body.failed) {
         figure(g, "force-error-theta", "1100,650", body.s);
     } else {

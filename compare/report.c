@@ -824,13 +824,17 @@ static void md_head(const sx_compare_study *s, sx_text *b, const sx_compare_find
     }
     sx_text_printf(b, "\n");
     sx_text_printf(b,
-              "Reference: the analytic influence-coefficient solution (%s, tolerance %g), "
+              "Reference: %s (%s, tolerance %g), "
               "t_stop = %.10g s, energy residual %.3g.\n"
               "Ladder model: **%s** at fixed step dt, %zu time steps from %g s to %g s.\n"
               "N = %d units, l = %g m, m = %g kg, %s, theta0 = %.10g rad, "
               "theta_stop = %g rad.\n\n",
-              sx_integrator_name(c->integrator), c->tolerance,
-              s->reference.t_stop, s->reference.energy_residual,
+              strcmp(s->reference.label, "linkage") == 0
+                  ? "the general influence-coefficient solver (linkage/; the closed form does "
+                    "not model units of their own)"
+                  : "the analytic influence-coefficient solution",
+              strcmp(s->reference.label, "linkage") == 0 ? "rk8pd" : sx_integrator_name(c->integrator),
+              c->tolerance, s->reference.t_stop, s->reference.energy_residual,
               strcmp(s->primary, "ode") == 0   ? "ODE multibody model"
               : strcmp(s->primary, "rk4") == 0 ? "analytic EOM with RK4 (self-check)"
                                                : s->primary_title,

@@ -183,7 +183,7 @@ static int study_entry(const char *dir, const char *name, int *kind)
     if (access(summary, F_OK) == 0) {
         return 0;
     }
-    if (strcmp(name, "analytic") == 0) {
+    if (strcmp(name, "analytic") == 0 || strcmp(name, "linkage") == 0) { /* a reference */
         return 1;
     }
     for (size_t k = 0; k < sx_compare_engine_count; k++) {
@@ -368,10 +368,15 @@ static sx_status audit_step(const sx_case *c, const sx_compare_study *s,
                             sx_compare_findings *findings, char *err, size_t errlen)
 {
     const char *dir = opt->study.output_dir;
-    if (c->drive_mode != SX_DRIVE_FORCE) {
-        snprintf(finding, len,
-                 "not run: the paper's printed eq. 35 has a constant slider force, this case "
-                 "has [drive] mode = %s.", sx_drive_mode_name(c->drive_mode));
+    if (c->drive_mode != SX_DRIVE_FORCE || !sx_case_units_equal(c, NULL, NULL)) {
+        if (c->drive_mode != SX_DRIVE_FORCE) {
+            snprintf(finding, len,
+                     "not run: the paper's printed eq. 35 has a constant slider force, this case "
+                     "has [drive] mode = %s.", sx_drive_mode_name(c->drive_mode));
+        } else {
+            snprintf(finding, len, "not run: the paper's printed eq. 35 is of equal units, this "
+                     "case has units of their own ([unit.T]).");
+        }
         sx_status st = remove_in(dir, "audit.md", err, errlen); /* none of an earlier study */
         return st == SX_OK ? remove_in(dir, "audit.json", err, errlen) : st;
     }

@@ -541,6 +541,25 @@ static sx_status plan_ladder(const sx_case *c, const sx_compare_study_options *o
     return SX_OK;
 }
 
+/* The default list's primary: its first engine, but on a case with units of their own
+ * (the reference is the general IC solver, sx_compare_reference_name) the general solver
+ * itself, the one model of the registry known to build them: moved to the front, so that
+ * the engines that refuse the case are skipped (listed) instead of failing the study. */
+static void default_primary(const sx_case *c, engine_plan *plan, size_t count)
+{
+    if (strcmp(sx_compare_reference_name(c), "linkage") != 0) {
+        return;
+    }
+    for (size_t k = 1; k < count; k++) {
+        if (strcmp(plan[k].engine->name, "linkage") == 0) {
+            const engine_plan p = plan[k];
+            memmove(&plan[1], &plan[0], k * sizeof plan[0]);
+            plan[0] = p;
+            return;
+        }
+    }
+}
+
 static sx_status plan_engines(const sx_case *c, const sx_compare_study_options *opt,
                               engine_plan *plan, size_t *count, char *err, size_t errlen)
 {
@@ -560,6 +579,7 @@ static sx_status plan_engines(const sx_case *c, const sx_compare_study_options *
                 plan[(*count)++] = (engine_plan){.engine = e, .explicit_ = 0};
             }
         }
+        default_primary(c, plan, *count);
     }
     for (size_t k = 0; k < opt->engine_count; k++) {
         char known[256];
@@ -945,8 +965,8 @@ int sx_compare_study_reusable(const sx_case *c, const sx_compare_study_options *
         return 0;
     }
     char fp[24], err[SX_ERRLEN];
-    if (strcmp(name, "analytic") == 0) {
-        run_fingerprint(c, opt, 1, h, "analytic", "", 0.0, fp, sizeof fp);
+    if (strcmp(name, sx_compare_reference_name(c)) == 0) {
+        run_fingerprint(c, opt, 1, h, name, "", 0.0, fp, sizeof fp);
         return dir_reusable(opt, name, fp, NULL);
     }
     engine_plan plan[SX_COMPARE_MAX_ENGINES];
@@ -1034,16 +1054,17 @@ static sx_status read_external(const sx_compare_study_options *opt, const sx_top
                        : st;
 }
 
-/* The reference: read back from DIR/analytic when resumable (a complete run of the same
+/* The reference: read back from DIR/<reference name> when resumable (a complete run of the same
  * fingerprint ref_fp), else run and written (sx_compare_run_write). */
 static sx_status run_reference(sx_compare_study *s, const sx_case *c,
                                const sx_compare_study_options *opt, const char *ref_fp,
                                char *err, size_t errlen)
 {
     sx_result *reused = NULL;
-    if (opt->resume && ref_fp[0] != '\0' && dir_reusable(opt, "analytic", ref_fp, &s->reference)) {
+    const char *name = sx_compare_reference_name(c);
+    if (opt->resume && ref_fp[0] != '\0' && dir_reusable(opt, name, ref_fp, &s->reference)) {
         char dir[4096], msg[SX_ERRLEN];
-        snprintf(dir, sizeof dir, "%s/analytic", opt->output_dir);
+        snprintf(dir, sizeof dir, "%s/%s", opt->output_dir, name);
         sx_topology *t = NULL;
         if (sx_result_read(dir, &reused, &t, msg, sizeof msg) != SX_OK ||
             t->joint_count != s->topo->joint_count) { /* then it is run again */
@@ -1268,7 +1289,8 @@ sx_status sx_compare_study_run(const sx_case *c, const sx_compare_study_options 
     uint64_t case_hash = 0;
     const int have_hash = opt->output_dir != NULL && sx_compare_case_hash(c, &case_hash);
     char ref_fp[24];
-    run_fingerprint(c, opt, have_hash, case_hash, "analytic", "", 0.0, ref_fp, sizeof ref_fp);
+    run_fingerprint(c, opt, have_hash, case_hash, sx_compare_reference_name(c), "", 0.0, ref_fp,
+                    sizeof ref_fp);
     st = run_reference(s, c, opt, ref_fp, err, errlen);
     if (st != SX_OK) {
         goto fail;

@@ -175,3 +175,11 @@ sx_test_properties()
 add_test(NAME compare.diff.unit-angles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diff_unit_angles.sh $<TARGET_FILE:scissor-xval>
                  ${PROJECT_SOURCE_DIR}/data/cases)
+# the general IC solver as one more model of compare: side by side on equal units, the
+# reference on units of their own (the engines that refuse such a case skipped, listed)
+add_test(NAME compare.linkage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_linkage_test.sh $<TARGET_FILE:scissor-xval>
+                 ${PROJECT_SOURCE_DIR}/data/cases)
+if(NOT SX_WITH_ODE)
+  set_tests_properties(compare.linkage PROPERTIES DISABLED TRUE) # --engines ode,linkage
+endif()
