@@ -45,11 +45,15 @@ sed -e '/^\[load\]/i [unit.3]\nb_mass = 1.5\n' "$data/cases/paper.ini" >"$tmp/he
 line=$(grep -n '^b_mass' "$tmp/heavy.ini" | cut -d: -f1)
 refused "analytic heavy pole" "$(equal_msg "analytic (the closed form)" "$tmp/heavy.ini" "$line" 3 b_mass)" \
     "$bin" analytic "$tmp/heavy.ini" -o "$tmp/o"
-# compare refuses through the closed form, with its own prefix, on one line
-"$bin" compare "$arch" -q -o "$tmp/o" >"$tmp/out" 2>"$tmp/err"
-got=$?
-if [ "$got" != 2 ] || [ "$(wc -l <"$tmp/err")" != 1 ] || ! grep -q '\[unit.1\] a_left: .*scissor-xval linkage' "$tmp/err"; then
-    echo "FAIL compare arch: exit $got, stderr:"; cat "$tmp/err"; fail=1
+# compare takes the general IC solver as its reference on such a case (compare.linkage);
+# an engine named with --engines that refuses it is bad input, on one line
+if [ "$3" = ON ]; then
+    "$bin" compare "$arch" -q -o "$tmp/o" --engines ode --no-plots >"$tmp/out" 2>"$tmp/err"
+    got=$?
+    if [ "$got" != 2 ] || [ "$(grep -vc '^scissor-xval: note: no clearance block' "$tmp/err")" != 1 ] ||
+        ! grep -q '\[unit.1\] a_left: .*scissor-xval linkage' "$tmp/err"; then
+        echo "FAIL compare arch: exit $got, stderr:"; cat "$tmp/err"; fail=1
+    fi
 fi
 # restated defaults: the same run, byte for byte, as the case without the section
 sed -e '/^\[load\]/i [unit.2]\na_left = 0.25\nb_mass = 1.0\n' "$data/cases/paper.ini" >"$tmp/restated.ini"

@@ -221,8 +221,8 @@ static void check_refusal(const sx_case *c, const char *dir)
     sx_test_true(st == SX_OK, "default list with a refusing engine: runs (%s)", err);
     if (st == SX_OK) {
         /* this program has the registry without Simbody and MuJoCo (sx_compare_registry): the
-         * default list is ODE alone here, beside the refuser */
-        sx_test_true(s->engine_count == 1 && s->skipped_count == 1 &&
+         * default list is ODE and the general IC solver here, beside the refuser */
+        sx_test_true(s->engine_count == 2 && s->skipped_count == 1 &&
                          strcmp(s->skipped[0], "refuser: " REFUSAL) == 0,
                      "the refusing engine skipped, with why");
         char path[4096];
