@@ -276,6 +276,12 @@ static int failed_line(const cJSON *line, long index, char *buf, size_t len)
                  cJSON_IsString(error) ? error->valuestring : "status not ok");
         return 1;
     }
+    const cJSON *lk = cJSON_GetObjectItem(line, "linkage");
+    const cJSON *lk_error = lk != NULL ? cJSON_GetObjectItem(lk, "error") : NULL;
+    if (cJSON_IsString(lk_error)) {
+        snprintf(buf, len, "case %ld: linkage: %s", index, lk_error->valuestring);
+        return 1;
+    }
     if (cJSON_IsString(verdict) && strcmp(verdict->valuestring, "pass") != 0) {
         if (cJSON_IsString(ode_error)) {
             snprintf(buf, len, "case %ld: ode: %s", index, ode_error->valuestring);
@@ -351,6 +357,7 @@ typedef struct merge_ctx {
     unsigned char *group_of; /* [total]: the case's provenance group */
     prov_group *groups;      /* [MERGE_MAX_GROUPS] */
     int group_count;
+    int has_linkage;         /* a line has the general IC solver's figures (models = linkage) */
 } merge_ctx;
 
 /* The group of a record's provenance (taken out of the line); the last group takes in
@@ -453,6 +460,7 @@ static sx_status merge_cb(void *user, cJSON *line, long index, int lineno, char 
     /* the fields that may differ between runs of a case: the wall time, and the build
      * and machine (grouped, for sweep.md's header and provenance.csv) */
     cJSON_DeleteItemFromObject(line, "wall_time_s");
+    m->has_linkage |= cJSON_GetObjectItem(line, "linkage") != NULL;
     int group = m->lines[index] == NULL ? provenance_group(m, line) : -1;
     cJSON_DeleteItemFromObject(line, "provenance");
     char *text = cJSON_PrintUnformatted(line);
@@ -490,6 +498,19 @@ static const char *const result_columns[][2] = {
     {"ode", "base_force_rel"},       {"ode", "base_moment_rel"},
 };
 #define RESULT_COLUMNS (sizeof result_columns / sizeof result_columns[0])
+/* The general IC solver's (models = linkage), after them when a line has them. */
+static const char *const linkage_columns[][2] = {
+    {"linkage", "t_stop"},   {"linkage", "stop_time_err"}, {"linkage", "theta_err"},
+    {"linkage", "omega_rel"}, {"linkage", "force_rel"},    {"linkage", "force_where"},
+    {"linkage", "energy_residual"},
+};
+#define LINKAGE_COLUMNS (sizeof linkage_columns / sizeof linkage_columns[0])
+
+/* Result column c of the table (the linkage ones after RESULT_COLUMNS). */
+static const char *const *table_column(size_t c)
+{
+    return c < RESULT_COLUMNS ? result_columns[c] : linkage_columns[c - RESULT_COLUMNS];
+}
 
 static void put_value(FILE *f, const cJSON *v, int markdown)
 {
@@ -687,14 +708,18 @@ static void table_header(const merge_ctx *m, FILE *fc, FILE *fm)
     }
     fputs(",status", fc);
     fputs(" | status", fm);
-    for (size_t c = 0; c < RESULT_COLUMNS; c++) {
-        const char *prefix = strcmp(result_columns[c][0], "analytic") == 0 ? "" : "ode_";
-        fprintf(fc, ",%s%s", prefix, result_columns[c][1]);
-        fprintf(fm, " | %s%s", prefix, result_columns[c][1]);
+    const size_t ncol = RESULT_COLUMNS + (m->has_linkage ? LINKAGE_COLUMNS : 0);
+    for (size_t c = 0; c < ncol; c++) {
+        const char *const *col = table_column(c);
+        const char *prefix = strcmp(col[0], "analytic") == 0 ? ""
+                             : strcmp(col[0], "ode") == 0    ? "ode_"
+                                                             : "linkage_";
+        fprintf(fc, ",%s%s", prefix, col[1]);
+        fprintf(fm, " | %s%s", prefix, col[1]);
     }
     fputs(",verdict,error\n", fc);
     fputs(" | verdict | error |\n|---", fm);
-    for (size_t c = 0; c < (size_t)m->param_count + RESULT_COLUMNS + 3; c++) {
+    for (size_t c = 0; c < (size_t)m->param_count + ncol + 3; c++) {
         fputs("|---", fm);
     }
     fputs("|\n", fm);
@@ -711,9 +736,10 @@ static void table_row(const merge_ctx *m, long i, FILE *fc, FILE *fm)
         put_both(fc, fm, cJSON_GetObjectItem(params, m->param_names[p]));
     }
     put_both(fc, fm, cJSON_GetObjectItem(line, "status"));
-    for (size_t c = 0; c < RESULT_COLUMNS; c++) {
-        const cJSON *obj = cJSON_GetObjectItem(line, result_columns[c][0]);
-        put_both(fc, fm, obj ? cJSON_GetObjectItem(obj, result_columns[c][1]) : NULL);
+    for (size_t c = 0; c < RESULT_COLUMNS + (m->has_linkage ? LINKAGE_COLUMNS : 0); c++) {
+        const char *const *col = table_column(c);
+        const cJSON *obj = cJSON_GetObjectItem(line, col[0]);
+        put_both(fc, fm, obj ? cJSON_GetObjectItem(obj, col[1]) : NULL);
     }
     put_both(fc, fm, cJSON_GetObjectItem(line, "verdict"));
     put_both(fc, fm, cJSON_GetObjectItem(line, "error"));

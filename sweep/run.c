@@ -163,6 +163,45 @@ static void ode_figures(const sx_sweep *s, const sx_case *c, cJSON *line, char *
     sx_compare_study_destroy(study);
 }
 
+/* The general IC solver (compare's `linkage` model) at the case's tolerance against the
+ * analytic reference: its errors relative to peak, stop-time error, energy residual
+ * ("linkage" object; its "error" on a failure, which fails the case; no wall time: a
+ * record is the same whoever runs it). */
+static void linkage_figures(const sx_case *c, cJSON *line, char *err, size_t errlen)
+{
+    sx_compare_study_options opt;
+    sx_compare_study_default_options(&opt);
+    opt.output_dir = NULL;
+    opt.jobs = 1;
+    opt.engine_count = 1;
+    snprintf(opt.engines[0], sizeof opt.engines[0], "linkage");
+    opt.engines_explicit = 1;
+    opt.ladder_count = 1; /* one rung: rk8pd at the case's tolerance, as the reference */
+    snprintf(opt.ladders[0].engine, sizeof opt.ladders[0].engine, "linkage");
+    opt.ladders[0].count = 1;
+    snprintf(opt.ladders[0].rungs[0].variant, sizeof opt.ladders[0].rungs[0].variant, "rk8pd");
+    opt.ladders[0].rungs[0].setting = c->tolerance;
+    sx_compare_study *study = NULL;
+    sx_status st = sx_compare_study_run(c, &opt, &study, err, errlen);
+    cJSON *o = cJSON_AddObjectToObject(line, "linkage");
+    if (st == SX_ERR_INTERRUPTED) {
+        cJSON_ReplaceItemInObject(line, "status", cJSON_CreateString("interrupted"));
+    } else if (st != SX_OK) {
+        cJSON_AddStringToObject(o, "error", err);
+    } else {
+        const sx_compare_level *lv = sx_compare_study_level(study, 0);
+        cJSON_AddNumberToObject(o, "tolerance", c->tolerance);
+        cJSON_AddNumberToObject(o, "t_stop", lv->run.t_stop);
+        cJSON_AddNumberToObject(o, "stop_time_err", lv->stop_time_err);
+        cJSON_AddNumberToObject(o, "theta_err", lv->err[SX_COMPARE_Q_THETA].max_abs);
+        cJSON_AddNumberToObject(o, "omega_rel", lv->err[SX_COMPARE_Q_OMEGA].rel);
+        cJSON_AddNumberToObject(o, "force_rel", lv->err[SX_COMPARE_Q_FORCE].rel);
+        cJSON_AddStringToObject(o, "force_where", lv->err[SX_COMPARE_Q_FORCE].where);
+        cJSON_AddNumberToObject(o, "energy_residual", lv->run.energy_residual);
+    }
+    sx_compare_study_destroy(study);
+}
+
 /* Evaluate case `index` into one JSON line (newline-terminated, malloc'd). NULL when
  * a SIGINT/SIGTERM came before the line was complete: a case whose run may have been
  * cut short (an analytic or ODE run, the comparison) is not a result, and the resume
@@ -214,6 +253,10 @@ static char *case_line(const sx_sweep *s, long index)
         const cJSON *ok = cJSON_GetObjectItem(line, "status");
         if (s->run_ode && cJSON_IsString(ok) && strcmp(ok->valuestring, "ok") == 0) {
             ode_figures(s, &c, line, err, sizeof err);
+        }
+        ok = cJSON_GetObjectItem(line, "status");
+        if (s->run_linkage && cJSON_IsString(ok) && strcmp(ok->valuestring, "ok") == 0) {
+            linkage_figures(&c, line, err, sizeof err);
         }
     }
     cJSON_AddNumberToObject(line, "wall_time_s", sx_wall_seconds() - t0);

@@ -13,7 +13,7 @@
 typedef struct read_state {
     sx_sweep *s;
     const char *path;
-    int seen_base, seen_mode, seen_samples, seen_seed;
+    int seen_base, seen_mode, seen_samples, seen_seed, seen_models;
     char *err;
     size_t errlen;
 } read_state;
@@ -270,6 +270,30 @@ static int on_sweep_setting(read_state *r, const char *name, const char *value, 
         }
         return 0;
     }
+    if (strcmp(name, "models") == 0) { /* beside the analytic reference, always run */
+        if (r->seen_models++) {
+            return fail(r, line, "models: duplicated key");
+        }
+        char list[256];
+        snprintf(list, sizeof list, "%s", value);
+        int n = 0;
+        for (char *save = NULL, *w = strtok_r(list, ", \t", &save); w != NULL;
+             w = strtok_r(NULL, ", \t", &save), n++) {
+            if (strcmp(w, "ode") == 0) {
+                s->run_ode = 1;
+            } else if (strcmp(w, "linkage") == 0) {
+                s->run_linkage = 1;
+            } else if (strcmp(w, "analytic") != 0) {
+                return fail(r, line, "models: expected a list of analytic, ode, linkage, got '%s'",
+                            w);
+            }
+        }
+        if (n == 0) {
+            return fail(r, line, "models: expected a list of analytic, ode, linkage, got '%s'",
+                        value);
+        }
+        return 0;
+    }
     if (strcmp(name, "dt") == 0) {
         if (!parse_number(value, &v) || !(v > 0.0) || v > 0.1) {
             return fail(r, line, "dt: expected a step in (0, 0.1] s, got '%s'", value);
@@ -385,7 +409,7 @@ sx_status sx_sweep_read(const char *path, sx_sweep **out, char *err, size_t errl
         free(s);
         return SX_ERR_IO;
     }
-    read_state r = {s, path, 0, 0, 0, 0, err, errlen};
+    read_state r = {s, path, 0, 0, 0, 0, 0, err, errlen};
     sx_status st = sx_ini_parse(f, path, on_sweep_key, NULL, &r, err, errlen);
     fclose(f);
     if (st == SX_OK && !r.seen_base) {

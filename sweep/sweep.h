@@ -11,6 +11,9 @@
  *   samples = 50                  ; random mode: number of cases
  *   seed = 1                      ; random mode: GSL mt19937 seed
  *   ode = false                   ; also run the ODE model at 2 dt and dt and compare
+ *   models = ode, linkage         ; the models beside the analytic reference (ode: as
+ *                                 ; ode = true; linkage: the general IC solver at the
+ *                                 ; case's tolerance, compared with the closed form)
  *   dt = 2.5e-4                   ; the finer ODE step (errors are reported at dt)
  *   [vary]
  *   mechanism.units = 2, 4, 8     ; a list
@@ -75,6 +78,7 @@ typedef struct sx_sweep {
     long samples;         /* random mode */
     unsigned long seed;
     int run_ode;
+    int run_linkage;      /* models = ..., linkage: the general IC solver against analytic */
     double dt;
     int key_count;
     sx_sweep_key keys[SX_SWEEP_MAX_KEYS];

@@ -138,6 +138,9 @@ add_test(NAME cli_sweep_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep
 # each case's case file (always) and result directory (--keep-runs) kept
 add_test(NAME cli_sweep_keep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_keep_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
+# models = linkage: the general IC solver in every case, against the closed form
+add_test(NAME cli_sweep_linkage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_linkage_test.sh
+         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 
 # Without ODE the CLI scripts that also run `ode` or `compare` over it are reported as
 # "Disabled"; cli_no_engine checks what such a build says instead.

@@ -4,7 +4,8 @@
 # Regenerates the golden regression data ON PURPOSE: for every case in
 # data/cases/*.ini (or the named ones) runs the models and writes
 # data/golden/<case>/analytic/ (and data/golden/<case>/ode/ at the dt in
-# data/golden/ode-dt.txt when the ODE model is built): every 20th sample plus the
+# data/golden/ode-dt.txt when the ODE model is built), data/golden/<case>/linkage/ (the
+# general IC solver, alone on units of their own): every 20th sample plus the
 # stop row, tolerances.csv (per column) and summary.json of the run. Review the
 # change (git diff --stat data/golden) and commit it with the reason.
 # Equivalent: cmake --build BUILD_DIR --target regen-golden
@@ -28,7 +29,7 @@ failed=0
 for c in $cases; do
   # units of their own ([unit.T]): the closed form and the engines refuse them; the
   # general IC solver (`scissor-xval linkage`) runs them
-  case_models=$models
+  case_models="$models linkage" # the general IC solver on every case
   if grep -q '^\[unit\.' "data/cases/$c.ini"; then case_models=linkage; fi
   for m in $case_models; do
     out=$tmp/$c/$m

@@ -15,7 +15,8 @@ foreach(case_file ${SX_GOLDEN_CASES})
   get_filename_component(case ${case_file} NAME_WE)
   # units of their own ([unit.T]): only the general IC solver models them
   file(STRINGS ${case_file} unit_sections REGEX "^\\[unit\\.")
-  set(models ${SX_GOLDEN_MODELS})
+  # every case also by the general IC solver (linkage/): units of their own by it alone
+  set(models ${SX_GOLDEN_MODELS} linkage)
   if(unit_sections)
     set(models linkage)
   endif()
