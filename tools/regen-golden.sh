@@ -29,15 +29,20 @@ failed=0
 for c in $cases; do
   # units of their own ([unit.T]): the closed form and the engines refuse them; the
   # general IC solver (`scissor-xval linkage`) runs them
-  case_models="$models linkage" # the general IC solver on every case
-  if grep -q '^\[unit\.' "data/cases/$c.ini"; then case_models=linkage; fi
+  # the general IC solver on every case, compact (every 100th sample) beside the closed
+  # form's golden data; alone, every 20th, on units of their own
+  case_models="$models linkage"
+  linkage_every=100
+  if grep -q '^\[unit\.' "data/cases/$c.ini"; then case_models=linkage; linkage_every=20; fi
   for m in $case_models; do
     out=$tmp/$c/$m
     dest=$root/data/golden/$c/$m
     if [ "$m" = ode ]; then set -- --dt "$ode_dt"; else set -- -q; fi
     if "$sx" "$m" "data/cases/$c.ini" -o "$out" "$@" >"$tmp/out" 2>"$tmp/err"; then
       rm -rf "$dest"
-      "$golden_tool" "$out" "$dest" --every 20 \
+      every=20
+      if [ "$m" = linkage ]; then every=$linkage_every; fi
+      "$golden_tool" "$out" "$dest" --every "$every" \
         --note "Golden $m data for data/cases/$c.ini, written by tools/regen-golden.sh."
       if [ "$m" = ode ]; then echo "$ode_dt" >"$dest/dt.txt"; fi
       echo "regen-golden: $c/$m: $(wc -l <"$dest/trajectory.csv") rows"
