@@ -1,4 +1,5 @@
-/* cmd_compare.c -- scissor-xval compare CASE: the analytic-vs-ODE dt-ladder study. */
+/* cmd_compare.c -- scissor-xval compare CASE: the analytic reference against every engine's
+ * ladder (ODE, Simbody, MuJoCo, the general IC solver). */
 #include "commands.h"
 #include "compare_run.h"
 
@@ -26,11 +27,20 @@ static void compare_usage(FILE *out)
           "convergence.csv (observed order between successive dt), joints.csv (per-joint\n"
           "force errors at the finest dt), theta-bins.csv (errors by theta), errors.json\n"
           "(all tables, Richardson estimate, verdict), report.md and plots/ (gnuplot PNG +\n"
-          "SVG, plots/work-precision.png among them; a missing gnuplot is a warning).\n\n"
+          "SVG, plots/work-precision.png among them; a missing gnuplot is a warning).\n"
+          "The reference is the analytic solver (the closed form) when its method represents\n"
+          "the case (equal units), else, on a case with units of their own ([unit.T]), the\n"
+          "general IC solver (linkage/, rk8pd at the case's tolerance) in DIR/linkage/, and\n"
+          "the default list's primary is the general solver's ladder (the engines that\n"
+          "refuse such a case are skipped and listed; no paper audit, no clearance block).\n\n",
+          out);
+    fputs(
           "  -o, --output DIR   output directory (default out/compare/<case name>)\n"
           "                     (without -o: refused when it holds an earlier run)\n"
-          "  --engines LIST     comma-separated engines (ode, simbody, mujoco as built; rk4:\n"
-          "                     the analytic equation by fixed-step RK4, the self-check);\n"
+          "  --engines LIST     comma-separated engines (ode, simbody, mujoco as built;\n"
+          "                     linkage: the general IC solver, rk8pd tolerances 1e-8,\n"
+          "                     1e-10, 1e-12; rk4: the analytic equation by fixed-step RK4,\n"
+          "                     the self-check);\n"
           "                     default: every built engine of the default list. The first\n"
           "                     is the primary: its ladder gives the convergence study and\n"
           "                     the verdict (its main variant alone: MuJoCo's run at its\n"
@@ -41,7 +51,8 @@ static void compare_usage(FILE *out)
           "                     s, each dividing the sample interval (default\n"
           "                     1e-3,5e-4,...,3.125e-5)\n"
           "  --ladder ENGINE=LIST  an engine's ladder: comma-separated [VARIANT:]SETTING\n"
-          "                     (dt in s, or Simbody's accuracy), e.g. mujoco=rk4:1e-3,\n"
+          "                     (dt in s, Simbody's accuracy, the general solver's rk8pd\n"
+          "                     tolerance), e.g. mujoco=rk4:1e-3,\n"
           "                     defaults:2e-3; repeatable. --ladder ode|rk4 (no '='): the\n"
           "                     old form, the primary engine alone\n"
           "  --external DIR     another tool's results (read as diff reads them: columns by\n"
