@@ -45,6 +45,20 @@ static cJSON *linkage_summary(const sx_case *c, const sx_linkage *L, const sx_li
     return o;
 }
 
+sx_status sx_compare_linkage_rung_check(const char *variant, double setting, char *err,
+                                        size_t errlen)
+{
+    if (strcmp(variant, "rk8pd") != 0) {
+        snprintf(err, errlen, "linkage: variant: expected rk8pd, got '%s'", variant);
+        return SX_ERR_INPUT;
+    }
+    if (!(setting >= 1e-15 && setting <= 1e-3)) { /* as `linkage --tolerance` */
+        snprintf(err, errlen, "linkage: tolerance %g: expected one in [1e-15, 1e-3]", setting);
+        return SX_ERR_INPUT;
+    }
+    return SX_OK;
+}
+
 sx_status sx_compare_engine_linkage(const sx_case *c, const sx_topology *topo, double setting,
                                     const char *variant, sx_result *out,
                                     sx_compare_run_info *info, cJSON **summary, char *err,
@@ -54,16 +68,12 @@ sx_status sx_compare_engine_linkage(const sx_case *c, const sx_topology *topo, d
     if (summary != NULL) {
         *summary = NULL;
     }
-    if (strcmp(variant, "rk8pd") != 0) {
-        snprintf(err, errlen, "linkage: variant: expected rk8pd, got '%s'", variant);
-        return SX_ERR_INPUT;
-    }
-    if (!(setting >= 1e-15 && setting <= 1e-3)) { /* as `linkage --tolerance` */
-        snprintf(err, errlen, "linkage: tolerance %g: expected one in [1e-15, 1e-3]", setting);
-        return SX_ERR_INPUT;
+    sx_status st = sx_compare_linkage_rung_check(variant, setting, err, errlen);
+    if (st != SX_OK) {
+        return st;
     }
     sx_linkage *L = NULL;
-    sx_status st = sx_linkage_from_case(c, &L, err, errlen);
+    st = sx_linkage_from_case(c, &L, err, errlen);
     if (st != SX_OK) {
         return st;
     }

@@ -61,6 +61,12 @@ sx_status sx_compare_engine_linkage(const sx_case *c, const sx_topology *topo, d
                                     sx_compare_run_info *info, struct cJSON **summary,
                                     char *err, size_t errlen);
 
+/* A rung of the general solver's ladder: variant rk8pd, a tolerance in [1e-15, 1e-3]
+ * (as `linkage --tolerance`); SX_ERR_INPUT with the message otherwise (the study checks
+ * it before anything runs). */
+sx_status sx_compare_linkage_rung_check(const char *variant, double setting, char *err,
+                                        size_t errlen);
+
 /* One row of the registry: an engine and its default ladder (rungs in the order they
  * are reported: the main variant from coarse to fine first, then any extra runs). */
 typedef struct sx_compare_engine {

@@ -523,6 +523,12 @@ static sx_status plan_ladder(const sx_case *c, const sx_compare_study_options *o
             }
         }
 #endif
+        if (e->run == sx_compare_engine_linkage) { /* bad input before anything runs */
+            sx_status st = sx_compare_linkage_rung_check(r->variant, r->setting, err, errlen);
+            if (st != SX_OK) {
+                return st;
+            }
+        }
         for (size_t i = 0; i < k; i++) {
             if (p->rungs[i].setting == r->setting && strcmp(p->rungs[i].variant, r->variant) == 0) {
                 snprintf(err, errlen, "%s: %s: %s %g twice", what, e->name, r->variant,

@@ -10,7 +10,8 @@
 #   general solver (DIR/linkage, no DIR/analytic; report.md says so), the engines that
 #   refuse the case are listed as skipped (stderr, errors.json), the paper audit is not
 #   run, exit 0; a second run reuses the reference; --engines ode (named) is bad input
-#   (exit 2) naming [unit.2].
+#   (exit 2) naming [unit.2];
+# - a tolerance outside [1e-15, 1e-3] in --ladder linkage=...: exit 2, nothing written.
 set -u
 bin=$1
 cases=$2
@@ -64,6 +65,13 @@ check "tapered-boom again: the reference reused" grep -q "compare: linkage .*ref
 rc=$?
 check "tapered-boom --engines ode: exit 2 (got $rc)" test $rc -eq 2
 check "tapered-boom --engines ode: names [unit.2]" grep -q "\[unit.2\] a_left: ode models equal units" "$tmp/err"
+
+# a bad tolerance of its ladder: bad input before anything runs, nothing written
+"$bin" compare "$cases/units-1.ini" -o "$tmp/bad" --ladder linkage=1e-20 -q >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "--ladder linkage=1e-20: exit 2 (got $rc)" test $rc -eq 2
+check "--ladder linkage=1e-20: the message" grep -q "linkage: tolerance 1e-20: expected one in \[1e-15, 1e-3\]" "$tmp/err"
+check "--ladder linkage=1e-20: nothing written" test ! -e "$tmp/bad"
 
 echo "compare_linkage: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
