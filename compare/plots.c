@@ -23,6 +23,11 @@
 
 /* The paper's Figs. 5-8 name i11, i12 (= i21), i22, j32 (j21) and j22; in our names
  * i_11, i_12, i_22, j_12 (= the paper's j21), j_32 and j_22 (docs/model.md numbering). */
+/* The reference in the figures' keys and titles: the closed form's "analytic", or the
+ * general IC solver's on units of their own (sx_compare_reference_name); set by
+ * sx_compare_plots_make. */
+static const char *ref_word = "analytic", *ref_long = "analytic (IC)";
+
 static const char *const paper_hinges[] = {"i_11", "i_12", "i_22", "j_12", "j_22", "j_32"};
 #define PAPER_HINGE_COUNT (sizeof paper_hinges / sizeof paper_hinges[0])
 /* Fig. 8 covers every joint group: beside the paper's hinges (the top i_t2, the bottom
@@ -345,7 +350,7 @@ typedef struct fig_model {
  * marker (NaN: drawn in the key only). */
 static void style_key(sx_text *b, const fig_model *models, size_t count)
 {
-    sx_text_printf(b, ", NaN with lines lw 1.5 lc rgb 'black' dt 1 title 'analytic (IC): lines'");
+    sx_text_printf(b, ", NaN with lines lw 1.5 lc rgb 'black' dt 1 title '%s: lines'", ref_long);
     for (size_t m = 0; m < count; m++) {
         sx_text_printf(b, ", NaN with points pt %d ps 0.7 lc rgb 'black' title '%s: %s'",
                        model_points[m % MODEL_POINT_COUNT], models[m].title,
@@ -438,9 +443,9 @@ static void paper_figure(sx_text *g, const sx_compare_study *s, const char *name
     sx_text body = {0};
     /* the title's second, empty line leaves room for the keys above the top row */
     sx_text_printf(&body, "set multiplot layout 3,2 title \"%s; colours: %s; bottom row: "
-                          "%s - analytic\\nanalytic (lines), ", title,
+                          "%s - %s\\n%s (lines), ", title,
                    force ? "joints (top, bottom hinges, ends i_11 j_11, pivots)" : "hinges",
-                   models[0].label);
+                   models[0].label, ref_word, ref_word);
     for (size_t m = 0; m < nmodels; m++) {
         sx_text_printf(&body, "%s%s (%s)", m == 0 ? "" : ", ", models[m].label,
                        model_point_names[m % MODEL_POINT_COUNT]);
@@ -461,8 +466,8 @@ static void paper_figure(sx_text *g, const sx_compare_study *s, const char *name
                 sx_text_printf(&body, "set ylabel '%s (%s)'\n", field, unit);
                 value_range(&body, s, point, joint, fx_index + panel);
             } else {
-                sx_text_printf(&body, "set ylabel '%s: %s - analytic (%s)'\nset autoscale y\n",
-                               field, models[0].label, unit);
+                sx_text_printf(&body, "set ylabel '%s: %s - %s (%s)'\nset autoscale y\n",
+                               field, models[0].label, ref_word, unit);
             }
             sx_text_printf(&body, row == 0 ? "set key outside top center horizontal font ',9'\n"
                                            : "unset key\n");
@@ -567,12 +572,12 @@ static size_t work_precision(const sx_compare_study *s, const char *plots, sx_te
     static const int markers[] = {7, 5, 9, 11, 13, 6, 4, 8, 10, 12};
     const size_t nm = sizeof markers / sizeof markers[0];
     sx_text_printf(body, "set multiplot layout 1,2 title 'Work-precision: error against the "
-                         "analytic reference vs wall time (%s)'\n"
+                         "%s reference vs wall time (%s)'\n"
                          "set logscale xy\nset format x '%%.0e'\nset format y '%%.0e'\n"
                          "set xlabel 'wall time of the run (s)'\nset key below maxrows 3\n"
                          "set bmargin 9\n"
                          "WP = 'plots/work-precision.dat'\nset datafile separator whitespace\n",
-                   s->mech.path);
+                   ref_word, s->mech.path);
     for (int panel = 0; panel < 2; panel++) {
         if (!positive[panel]) { /* every run the reference's own method: errors 0 */
             sx_text_printf(body, "unset logscale y\nset format y '%%g'\nset yrange [-1:1]\n");
@@ -692,7 +697,10 @@ static size_t figure_models(const sx_compare_study *s, fig_model *models)
                  strcmp(er->name, "rk4") == 0 ? "RK4" : er->title);
         snprintf(fm->var, sizeof fm->var, nmodels == 0 ? "M" : "M%zu", nmodels);
         snprintf(fm->file, sizeof fm->file, "figs-%s-marks.csv", er->name);
-        if (e == 0) {
+        if (e == 0 && !er->fixed_step) { /* an accuracy ladder: its finest setting */
+            snprintf(fm->label, sizeof fm->label, "%s acc %g", s->primary_title,
+                     er->rungs[er->finest].setting);
+        } else if (e == 0) {
             snprintf(fm->label, sizeof fm->label, "%s dt = %g s",
                      strcmp(s->primary, "rk4") == 0 ? "RK4" : s->primary_title,
                      s->levels[s->level_count - 1].run.dt);
@@ -728,9 +736,10 @@ static void figure_trajectory(sx_text *g, const fig_model *models, size_t nmodel
                               const char *model_label)
 {
     sx_text body = {0};
-    sx_text_printf(&body, "set multiplot layout 2,3 title 'theta, omega, delta: analytic "
-                          "(line) and every engine (markers); bottom row: %s - analytic'\n"
-                          "set xlabel 't (s)'\nset xrange [0:T_STOP]\n", model_label);
+    sx_text_printf(&body, "set multiplot layout 2,3 title 'theta, omega, delta: %s "
+                          "(line) and every engine (markers); bottom row: %s - %s'\n"
+                          "set xlabel 't (s)'\nset xrange [0:T_STOP]\n", ref_word, model_label,
+                   ref_word);
     static const char *const q[3][2] = {
         {"theta", "rad"}, {"omega", "rad/s"}, {"delta", "rad/s^2"}};
     for (int i = 0; i < 3; i++) {
@@ -738,7 +747,7 @@ static void figure_trajectory(sx_text *g, const fig_model *models, size_t nmodel
                               "plot A using 't':'%s' with lines lw 1.5 ",
                        q[i][0], q[i][1], q[i][0]);
         line_style(&body, 0);
-        sx_text_printf(&body, " title 'analytic (IC): line'");
+        sx_text_printf(&body, " title '%s: line'", ref_long);
         for (size_t m = 0; m < nmodels; m++) {
             sx_text_printf(&body, ", %s using 't':'%s' with points pt %d ps 0.7 lc rgb '%s' "
                                   "title '%s: %s'", models[m].var, q[i][0],
@@ -750,11 +759,11 @@ static void figure_trajectory(sx_text *g, const fig_model *models, size_t nmodel
     sx_text_printf(&body, "set xrange [THETA_FROM:THETA_TO]\nset xlabel 'theta (rad), the "
                           "chain deploying left to right'\n");
     for (int i = 0; i < 3; i++) {
-        sx_text_printf(&body, "set ylabel '%s: %s - analytic (%s)'\nunset key\n"
+        sx_text_printf(&body, "set ylabel '%s: %s - %s (%s)'\nunset key\n"
                               "plot D using 'theta':'d_%s' with lines lw 1.2 ",
-                       q[i][0], model_label, q[i][1], q[i][0]);
+                       q[i][0], model_label, ref_word, q[i][1], q[i][0]);
         line_style(&body, 1);
-        sx_text_printf(&body, " title '%s - analytic'\n", model_label);
+        sx_text_printf(&body, " title '%s - %s'\n", model_label, ref_word);
     }
     sx_text_printf(&body, "unset multiplot\nset autoscale x\nset key default");
     if (body.s != NULL && !body.failed) {
@@ -916,6 +925,9 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
                                 char *warning, size_t warnlen)
 {
     *made = 0;
+    const int general = strcmp(s->reference.label, "linkage") == 0;
+    ref_word = general ? "general IC" : "analytic";
+    ref_long = general ? "general IC (linkage)" : "analytic (IC)";
     char plots[4096];
     snprintf(plots, sizeof plots, "%s/plots", dir);
     char err[SX_ERRLEN];
