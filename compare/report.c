@@ -773,10 +773,12 @@ static void md_engines_pairs(const sx_compare_study *s, sx_text *b)
 
 static void md_engines(const sx_compare_study *s, sx_text *b, int plots)
 {
-    sx_text_printf(b, "## Engines\n\nEvery engine's ladder against the analytic reference "
+    sx_text_printf(b, "## Engines\n\nEvery engine's ladder against the %s reference "
                       "(work-precision.csv: one row per run; errors.csv: %s's ladder, "
                       "errors-<engine>.csv: the others', the same columns; engines.csv: engine "
-                      "against engine).\n\n", s->primary_title);
+                      "against engine).\n\n",
+                   strcmp(s->reference.label, "linkage") == 0 ? "general IC (linkage)" : "analytic",
+                   s->primary_title);
     for (size_t k = 0; k < s->skipped_count; k++) {
         sx_text_printf(b, "- skipped (cannot model this case): %s\n", s->skipped[k]);
     }
@@ -823,23 +825,30 @@ static void md_head(const sx_compare_study *s, sx_text *b, const sx_compare_find
         }
     }
     sx_text_printf(b, "\n");
+    const int general = strcmp(s->reference.label, "linkage") == 0; /* units of their own */
+    char ladder[256];
+    if (fin->run.dt > 0.0) {
+        snprintf(ladder, sizeof ladder, "at fixed step dt, %zu time steps from %g s to %g s",
+                 s->level_count, s->levels[0].run.dt, fin->run.dt);
+    } else { /* an accuracy ladder (Simbody, the general IC solver) */
+        snprintf(ladder, sizeof ladder, "over %zu accuracy settings, %s to %s", s->level_count,
+                 s->levels[0].run.label, fin->run.label);
+    }
     sx_text_printf(b,
-              "Reference: %s (%s, tolerance %g), "
+              "Reference: %s (%s, tolerance %g%s), "
               "t_stop = %.10g s, energy residual %.3g.\n"
-              "Ladder model: **%s** at fixed step dt, %zu time steps from %g s to %g s.\n"
+              "Ladder model: **%s** %s.\n"
               "N = %d units, l = %g m, m = %g kg, %s, theta0 = %.10g rad, "
               "theta_stop = %g rad.\n\n",
-              strcmp(s->reference.label, "linkage") == 0
-                  ? "the general influence-coefficient solver (linkage/; the closed form does "
-                    "not model units of their own)"
-                  : "the analytic influence-coefficient solution",
-              strcmp(s->reference.label, "linkage") == 0 ? "rk8pd" : sx_integrator_name(c->integrator),
-              c->tolerance, s->reference.t_stop, s->reference.energy_residual,
+              general ? "the general influence-coefficient solver of linkage/"
+                      : "the analytic influence-coefficient solution",
+              general ? "rk8pd" : sx_integrator_name(c->integrator), c->tolerance,
+              general ? "; the closed form does not model units of their own" : "",
+              s->reference.t_stop, s->reference.energy_residual,
               strcmp(s->primary, "ode") == 0   ? "ODE multibody model"
               : strcmp(s->primary, "rk4") == 0 ? "analytic EOM with RK4 (self-check)"
                                                : s->primary_title,
-              s->level_count, s->levels[0].run.dt, fin->run.dt, c->units, c->pole_length,
-              c->pole_mass, drive, c->theta0, c->theta_stop);
+              ladder, c->units, c->pole_length, c->pole_mass, drive, c->theta0, c->theta_stop);
     sx_text_printf(b, "Ladder model settings at the finest dt: %s.\n\n", fin->run.settings);
     char stop[2048];
     if (*sx_compare_stop_headline(s, stop, sizeof stop)) {

@@ -50,7 +50,7 @@ check "tapered-boom: the reference keeps the units' own angles" \
     grep -q '^t,theta,omega,delta,drive_force,theta_2,' "$b/linkage/trajectory.csv"
 check "tapered-boom: no analytic/ directory" test ! -e "$b/analytic"
 check "tapered-boom: report.md names the general solver as the reference" \
-    grep -q "^Reference: the general influence-coefficient solver" "$b/report.md"
+    grep -q "^Reference: the general influence-coefficient solver of linkage/" "$b/report.md"
 check "tapered-boom: ode listed as skipped on stderr" \
     grep -q "engine skipped (cannot model this case): ode: .*\[unit.2\] a_left" "$tmp/err"
 check "tapered-boom: ode in errors.json's engines_skipped" \
