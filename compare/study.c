@@ -646,7 +646,7 @@ static sx_status level_errors(sx_compare_study *s, const sx_result *run, sx_comp
     char msg[SX_ERRLEN];
     sx_status st = match(s->reference_result, run, s->topo, &d, msg, sizeof msg);
     if (st != SX_OK) {
-        snprintf(err, errlen, "%s vs analytic: %s", lv->run.label, msg);
+        snprintf(err, errlen, "%s vs %s: %s", lv->run.label, s->reference.label, msg);
         return st;
     }
     errors_over_run(s->reference_result, run, s->topo, d, d->matched, lv->err,
