@@ -170,3 +170,16 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 sx_test_properties()
+# diff compares the units' own angles (theta_2..theta_N, omega_2..omega_N) of a case with
+# units of their own as columns of their own
+add_test(NAME compare.diff.unit-angles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diff_unit_angles.sh $<TARGET_FILE:scissor-xval>
+                 ${PROJECT_SOURCE_DIR}/data/cases)
+# the general IC solver as one more model of compare: side by side on equal units, the
+# reference on units of their own (the engines that refuse such a case skipped, listed)
+add_test(NAME compare.linkage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_linkage_test.sh $<TARGET_FILE:scissor-xval>
+                 ${PROJECT_SOURCE_DIR}/data/cases)
+if(NOT SX_WITH_ODE)
+  set_tests_properties(compare.linkage PROPERTIES DISABLED TRUE) # --engines ode,linkage
+endif()
