@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # units_refusal_test.sh BIN DATA_DIR WITH_ODE WITH_SIMBODY WITH_MUJOCO -- a case whose units
-# differ ([unit.T]) is refused by every command that builds only equal
-# units (ODE builds it as its linkage and runs it): exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and pointing
-# to `scissor-xval linkage` (clearance: saying it places equal units only), and no output
-# directory left behind. MuJoCo builds them from the case's linkage: it runs them (exit 0,
-# trajectory.csv with the units' own angles). A case that restates the defaults in
-# [unit.T] runs as before.
+# differ ([unit.T]) is refused by every command that builds only equal units (analytic,
+# clearance): exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and
+# pointing to `scissor-xval linkage` (clearance: saying it places equal units only), and no
+# output directory left behind. ODE, Simbody and MuJoCo build such a case from its linkage
+# and run it (exit 0, trajectory.csv with the units' own angles). A case that restates the
+# defaults in [unit.T] runs as before.
 set -u
 bin=$1
 data=$2
@@ -30,7 +30,20 @@ equal_msg() { # MODEL FILE LINE UNIT KEY
     echo "$2:$3: [unit.$4] $5: $1 models equal units (identical poles pivoted at their middles) and this unit differs; run this case with \`scissor-xval linkage $2\`"
 }
 models="analytic"
-[ "$4" = ON ] && models="$models simbody"
+# simbody builds units of their own from the case's linkage: both run, with the units'
+# own angles in trajectory.csv (their figures: tests/simbody/test_simbody_linkage.c)
+if [ "$4" = ON ]; then
+    for f in "$boom" "$arch"; do
+        "$bin" simbody "$f" -q -o "$tmp/s" >"$tmp/out" 2>"$tmp/err"
+        got=$?
+        if [ "$got" != 0 ] || [ -s "$tmp/err" ] || ! head -1 "$tmp/s/trajectory.csv" | grep -q ',theta_2,' ||
+            [ ! -s "$tmp/s/summary.json" ]; then
+            echo "FAIL simbody $f: exit $got (expected 0, no stderr, theta_2 in trajectory.csv), stderr:"
+            cat "$tmp/err"; fail=1
+        fi
+        rm -rf "$tmp/s"
+    done
+fi
 for m in $models; do
     name=$m
     [ "$m" = analytic ] && name="analytic (the closed form)"
