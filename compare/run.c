@@ -405,6 +405,13 @@ static sx_status probe_step(const sx_case *c, const sx_compare_study *s,
     if (strcmp(s->primary, "ode") != 0) {
         return SX_OK;
     }
+    if (!sx_case_units_equal(c, NULL, NULL)) {
+        snprintf(finding, len,
+                 "not run: the probe's one-step ODE world is the scissor builder's, of equal "
+                 "units; this case has units of their own ([unit.T]).");
+        sx_status st = remove_in(dir, "probe.md", err, errlen);
+        return st == SX_OK ? remove_in(dir, "probe.csv", err, errlen) : st;
+    }
     sx_status st = run_probe(c, s, opt, finding, len, err, errlen);
     if (st == SX_OK) {
         sx_compare_findings_add(findings, "Force probe", finding);

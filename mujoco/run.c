@@ -5,6 +5,7 @@
  * crossing (tau from a cubic Hermite on theta and omega, refined by Newton), or of
  * t_end - t_n when t_end falls between steps. */
 #include "mujoco_internal.h"
+#include "linkage_scissor.h" /* sx_linkage_from_case (units of their own) */
 
 #include <float.h>
 #include <math.h>
@@ -438,9 +439,38 @@ static sx_status step_run(run_state *rs, const sx_mujoco_options *opt, double **
     }
 }
 
+/* A case with units of their own: its linkage (sx_linkage_from_case) built and run by
+ * sx_mujoco_linkage_run, its samples mapped onto the scissor result
+ * (sx_linkage_scissor_result: theta_2..theta_N included). */
+static sx_status run_case_linkage(const sx_case *c, const sx_topology *topo,
+                                  const sx_mujoco_options *opt, sx_result *out,
+                                  sx_mujoco_stats *stats, char *err, size_t errlen)
+{
+    sx_linkage *L = NULL;
+    sx_status st = sx_linkage_from_case(c, &L, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_linkage_result *lr = NULL;
+    st = sx_mujoco_linkage_run(L, opt, &lr, stats, err, errlen);
+    if (st == SX_OK) {
+        st = sx_linkage_scissor_result(c, topo, L, lr, out, err, errlen);
+    }
+    if (st == SX_OK) {
+        sx_run_stats_finish(&stats->run, out, topo); /* the stop row, forces.csv's peaks */
+        stats->run.max_separation_joint = -1;
+    }
+    sx_linkage_result_destroy(lr);
+    sx_linkage_destroy(L);
+    return st;
+}
+
 sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujoco_options *opt,
                         sx_result *out, sx_mujoco_stats *stats, char *err, size_t errlen)
 {
+    if (!sx_case_units_equal(c, NULL, NULL)) { /* units of their own: the linkage's model */
+        return run_case_linkage(c, topo, opt, out, stats, err, errlen);
+    }
     memset(stats, 0, sizeof *stats);
     snprintf(stats->version, sizeof stats->version, "%s", sx_mujoco_engine_version());
     stats->run.energy_residual = NAN;

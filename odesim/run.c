@@ -12,6 +12,8 @@
  * and each grid row is the linear interpolation of two neighbouring step rows.
  */
 #include "odesim_internal.h"
+#include "odesim_linkage.h"
+#include "linkage_scissor.h" /* sx_linkage_from_case (units of their own) */
 
 #include <math.h>
 #include <stdio.h>
@@ -451,10 +453,42 @@ static void run_free(run_state *rs)
     }
 }
 
+/* A case with units of their own: its linkage (sx_linkage_from_case) built and run by
+ * sx_odesim_linkage_run, its samples mapped onto the scissor result
+ * (sx_linkage_scissor_result: theta_2..theta_N included), the shared figures copied. */
+static sx_status run_case_linkage(const sx_case *c, const sx_topology *topo,
+                                  const sx_odesim_options *opt, sx_result *out,
+                                  sx_odesim_stats *stats, char *err, size_t errlen)
+{
+    sx_linkage *L = NULL;
+    sx_status st = sx_linkage_from_case(c, &L, err, errlen);
+    if (st != SX_OK) {
+        return st;
+    }
+    sx_linkage_result *lr = NULL;
+    sx_odesim_linkage_stats ls;
+    st = sx_odesim_linkage_run(L, opt, &lr, &ls, err, errlen);
+    if (st == SX_OK) {
+        st = sx_linkage_scissor_result(c, topo, L, lr, out, err, errlen);
+    }
+    stats->run = ls.run;
+    stats->messages = ls.messages;
+    if (st == SX_OK) {
+        sx_run_stats_finish(&stats->run, out, topo); /* the stop row, forces.csv's peaks */
+        stats->run.max_separation_joint = -1;
+    }
+    sx_linkage_result_destroy(lr);
+    sx_linkage_destroy(L);
+    return st;
+}
+
 sx_status sx_odesim_run(const sx_case *c, const sx_topology *topo, const sx_odesim_options *opt,
                         sx_result *out, sx_odesim_stats *stats, char *err, size_t errlen)
 {
     memset(stats, 0, sizeof *stats);
+    if (!sx_case_units_equal(c, NULL, NULL)) { /* units of their own: the linkage's model */
+        return run_case_linkage(c, topo, opt, out, stats, err, errlen);
+    }
     sx_run_clock clock;
     sx_status st = sx_run_begin("ode", out, &clock, err, errlen);
     if (st != SX_OK) {

@@ -69,15 +69,16 @@ sed -e '/^\[load\]/i [unit.3]\nb_mass = 1.5\n' "$data/cases/paper.ini" >"$tmp/he
 line=$(grep -n '^b_mass' "$tmp/heavy.ini" | cut -d: -f1)
 refused "analytic heavy pole" "$(equal_msg "analytic (the closed form)" "$tmp/heavy.ini" "$line" 3 b_mass)" \
     "$bin" analytic "$tmp/heavy.ini" -o "$tmp/o"
-# compare takes the general IC solver as its reference on such a case (compare.linkage);
-# an engine named with --engines that refuses it is bad input, on one line
+# compare takes the general IC solver as its reference on such a case (compare.linkage)
+# and ODE named with --engines runs it from its linkage (the force probe not run)
 if [ "$3" = ON ]; then
     "$bin" compare "$arch" -q -o "$tmp/o" --engines ode --no-plots >"$tmp/out" 2>"$tmp/err"
     got=$?
-    if [ "$got" != 2 ] || [ "$(grep -vc '^scissor-xval: note: no clearance block' "$tmp/err")" != 1 ] ||
-        ! grep -q '\[unit.1\] a_left: .*scissor-xval linkage' "$tmp/err"; then
-        echo "FAIL compare arch: exit $got, stderr:"; cat "$tmp/err"; fail=1
+    if [ "$got" != 0 ] || ! grep -q ',ode-dt0.001,' "$tmp/o/errors.csv" ||
+        ! grep -q 'Force probe: not run: .*units of their own' "$tmp/out"; then
+        echo "FAIL compare arch --engines ode: exit $got, stderr:"; cat "$tmp/err"; fail=1
     fi
+    rm -rf "$tmp/o"
 fi
 # restated defaults: the same run, byte for byte, as the case without the section
 sed -e '/^\[load\]/i [unit.2]\na_left = 0.25\nb_mass = 1.0\n' "$data/cases/paper.ini" >"$tmp/restated.ini"

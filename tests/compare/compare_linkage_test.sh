@@ -7,10 +7,12 @@
 #   derivation) to 1e-13 rad in theta and 1e-10 of the peak joint force; its run
 #   directory's summary.json is the linkage model's;
 # - a case with units of their own (tapered-boom), the default list: the reference is the
-#   general solver (DIR/linkage, no DIR/analytic; report.md says so), the engines that
-#   refuse the case are listed as skipped (stderr, errors.json), the paper audit is not
-#   run, exit 0; a second run reuses the reference; --engines ode (named) is bad input
-#   (exit 2) naming [unit.2];
+#   general solver (DIR/linkage, no DIR/analytic; report.md says so), every engine builds
+#   it from its linkage and runs (engines.csv pairs each with the reference), the paper
+#   audit and the force probe are not run, exit 0; a second run reuses the reference;
+#   the boom in motion mode: the engines that refuse it (ODE: a servo on K0's line, MuJoCo:
+#   no motion mode) are listed as skipped (stderr, errors.json, report.md); --engines ode
+#   (named) on it is bad input (exit 2) naming the drive;
 # - a tolerance outside [1e-15, 1e-3] in --ladder linkage=...: exit 2, nothing written.
 set -u
 bin=$1
@@ -51,20 +53,33 @@ check "tapered-boom: the reference keeps the units' own angles" \
 check "tapered-boom: no analytic/ directory" test ! -e "$b/analytic"
 check "tapered-boom: report.md names the general solver as the reference" \
     grep -q "^Reference: the general influence-coefficient solver of linkage/" "$b/report.md"
-check "tapered-boom: ode listed as skipped on stderr" \
-    grep -q "engine skipped (cannot model this case): ode: .*\[unit.2\] a_left" "$tmp/err"
-check "tapered-boom: ode in errors.json's engines_skipped" \
-    python3 -c "import json,sys; d=json.load(open('$b/errors.json')); sys.exit(not any(s.startswith('ode:') for s in d['engines_skipped']))"
-check "tapered-boom: report.md lists the skipped engines" grep -q "skipped (cannot model this case): ode" "$b/report.md"
+for e in ode simbody mujoco; do
+    check "tapered-boom: $e ran beside the reference (engines.csv)" grep -q "^linkage,$e," "$b/engines.csv"
+done
+check "tapered-boom: nothing skipped" python3 -c "import json,sys; d=json.load(open('$b/errors.json')); sys.exit(len(d.get('engines_skipped', [])) != 0)"
 check "tapered-boom: the audit is not run" grep -q "Paper audit: not run: .*units of their own" "$tmp/out"
 check "tapered-boom: the linkage ladder ran" test -s "$b/linkage-acc1e-12/trajectory.csv"
 "$bin" compare "$cases/tapered-boom.ini" -o "$b" --no-plots >"$tmp/out2" 2>"$tmp/err2"
 check "tapered-boom again: exit 0" test $? -eq 0
 check "tapered-boom again: the reference reused" grep -q "compare: linkage .*reference.*reused" "$tmp/err2"
-"$bin" compare "$cases/tapered-boom.ini" -o "$tmp/boom-ode" --engines ode >"$tmp/out" 2>"$tmp/err"
+# the boom in motion mode: ODE and MuJoCo refuse it, listed as skipped
+sed -e '/^slider_force/d' -e '/^\[initial\]/i [drive]\nmode = motion\nmotion_profile = cycloidal\nmotion_time = 0.5\n' \
+    "$cases/tapered-boom.ini" >"$tmp/boom-motion.ini"
+"$bin" compare "$tmp/boom-motion.ini" -o "$tmp/bm" --no-plots >"$tmp/out" 2>"$tmp/err"
 rc=$?
-check "tapered-boom --engines ode: exit 2 (got $rc)" test $rc -eq 2
-check "tapered-boom --engines ode: names [unit.2]" grep -q "\[unit.2\] a_left: ode models equal units" "$tmp/err"
+check "boom in motion mode: exit 0 (got $rc)" test $rc -eq 0
+check "boom in motion mode: ode listed as skipped on stderr" \
+    grep -q "engine skipped (cannot model this case): ode: .*motion mode" "$tmp/err"
+check "boom in motion mode: mujoco listed as skipped on stderr" \
+    grep -q "engine skipped (cannot model this case): mujoco: .*mode = motion" "$tmp/err"
+check "boom in motion mode: ode in errors.json's engines_skipped" \
+    python3 -c "import json,sys; d=json.load(open('$tmp/bm/errors.json')); sys.exit(not any(s.startswith('ode:') for s in d['engines_skipped']))"
+check "boom in motion mode: report.md lists the skipped engines" grep -q "skipped (cannot model this case): ode" "$tmp/bm/report.md"
+check "boom in motion mode: simbody ran" grep -q "^linkage,simbody," "$tmp/bm/engines.csv"
+"$bin" compare "$tmp/boom-motion.ini" -o "$tmp/boom-ode" --engines ode >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "boom in motion mode --engines ode: exit 2 (got $rc)" test $rc -eq 2
+check "boom in motion mode --engines ode: names the drive" grep -q "ode: .*motion mode" "$tmp/err"
 
 # a bad tolerance of its ladder: bad input before anything runs, nothing written
 "$bin" compare "$cases/units-1.ini" -o "$tmp/bad" --ladder linkage=1e-20 -q >"$tmp/out" 2>"$tmp/err"
