@@ -7,11 +7,6 @@
 #include <stdio.h>
 #include <string.h>
 
-sx_status sx_odesim_dt_check(const sx_case *c, double dt, char *err, size_t errlen)
-{
-    return sx_fixed_step_check(c, dt, SX_ODESIM_MAX_STEPS, err, errlen);
-}
-
 sx_odesim_health sx_odesim_health_check(const sx_case *c, const sx_odesim_options *opt,
                                         const sx_odesim_stats *s, char *msg, size_t msglen)
 {

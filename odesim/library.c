@@ -179,3 +179,9 @@ sx_status sx_odesim_options_validate(const sx_odesim_options *opt, char *err, si
     }
     return SX_OK;
 }
+
+/* The fixed-step rule (odesim.h), here with the options: the linkage run checks it too. */
+sx_status sx_odesim_dt_check(const sx_case *c, double dt, char *err, size_t errlen)
+{
+    return sx_fixed_step_check(c, dt, SX_ODESIM_MAX_STEPS, err, errlen);
+}
