@@ -39,7 +39,22 @@ for file in trajectory.csv hinges.csv forces.csv; do
     check "paper case: $file has analytic's header" \
         test "$(head -1 "$tmp/paper/$file")" = "$(head -1 "$tmp/paper-analytic/$file")"
 done
-check "paper case: summary.json and the linkage files" test -s "$tmp/paper/summary.json" -a -s "$tmp/paper/bodies.csv"
+check "paper case: summary.json" test -s "$tmp/paper/summary.json"
+check "paper case: no general files by default" \
+    test ! -e "$tmp/paper/bodies.csv" -a ! -e "$tmp/paper/points.csv" -a ! -e "$tmp/paper/reactions.csv" -a ! -e "$tmp/paper/input.csv"
+"$sx" linkage "$data/cases/paper.ini" -o "$tmp/paper-general" -q --general-files
+check "paper case, --general-files: exit 0" test $? -eq 0
+for file in bodies.csv points.csv reactions.csv input.csv summary.json trajectory.csv hinges.csv forces.csv; do
+    check "paper case, --general-files: $file written" test -s "$tmp/paper-general/$file"
+done
+for file in trajectory.csv hinges.csv forces.csv; do
+    check "paper case: $file the same with --general-files" cmp -s "$tmp/paper/$file" "$tmp/paper-general/$file"
+done
+"$sx" linkage "$data/cases/paper.ini" -o "$tmp/paper-general" -q
+check "paper case: an earlier run's general files removed without --general-files" \
+    test ! -e "$tmp/paper-general/bodies.csv" -a ! -e "$tmp/paper-general/input.csv" -a -s "$tmp/paper-general/hinges.csv"
+"$sx" linkage --help | grep -q -- "--general-files"
+check "--help names --general-files" test "${PIPESTATUS[0]}" -eq 0
 "$sx" linkage "$data/cases/tapered-boom.ini" -o "$tmp/boom" -q
 check "tapered boom: exit 0" test $? -eq 0
 check "tapered boom: trajectory.csv with the units' angles" \
@@ -64,17 +79,14 @@ PY
 expect_error "2-DOF linkage" 2 "not one degree of freedom: 3 moving bodies have 9 coordinates and the joints give 7 equations (Jacobian rank 7 at the initial poses): 2 degrees of freedom; expected 1" "$tmp/dof.ini"
 sed 's/^point.D = 2 0$/point.D = 9 0/' "$data/linkages/four-bar.ini" >"$tmp/open.ini"
 expect_error "unassemblable" 2 "cannot assemble the initial configuration at input = 1: joint '" "$tmp/open.ini"
-# a scissor case folded past where its chain closes (the tapered boom's unit 4)
-# diff does not compare the units' own angles yet: it says so and fails (a pass would claim them)
-"$sx" diff "$tmp/boom" "$tmp/boom" >"$tmp/boom-diff.txt" 2>&1
+# diff compares the units' own angles (tests/compare/diff_unit_angles.sh: a change in one fails)
+"$sx" diff "$tmp/boom" "$tmp/boom" --top 200 >"$tmp/boom-diff.txt" 2>&1
 rc=$?
-check "diff of units of their own: exit 1 (got $rc)" test $rc -eq 1
-check "diff of units of their own: names the angles not compared" \
-    grep -q "units' own angles (theta_2 .. theta_4, omega_2 .. omega_4; both runs) are not compared" "$tmp/boom-diff.txt"
-"$sx" diff "$tmp/boom" "$tmp/boom" --allow-missing >/dev/null 2>&1
-check "diff of units of their own, --allow-missing: exit 0" test $? -eq 0
+check "diff of units of their own: exit 0 (got $rc)" test $rc -eq 0
+check "diff of units of their own: compares theta_4" grep -q "^theta_4 " "$tmp/boom-diff.txt"
 "$sx" diff "$tmp/boom" "$tmp/boom" --columns 'theta,*_fx' >/dev/null 2>&1
 check "diff of units of their own, angles not selected: exit 0" test $? -eq 0
+# a scissor case folded past where its chain closes (the tapered boom's unit 4)
 sed 's/^theta = 1.2$/theta = 1.7/' "$data/cases/tapered-boom.ini" >"$tmp/boom-folded.ini"
 expect_error "scissor chain that cannot close" 2 "boom-folded.ini: [unit.4]: the chain cannot close at theta_1 = 1.7 rad" "$tmp/boom-folded.ini"
 sed 's/^a_left = 0.225$/a_lfet = 0.225/' "$data/cases/tapered-boom.ini" >"$tmp/boom-typo.ini"
@@ -83,8 +95,9 @@ expect_error "missing file" 2 "cannot open linkage file" "$tmp/none.ini"
 check "nothing written on bad input" test ! -e "$tmp/bad/summary.json"
 
 # the rocker as the input: the four-bar reaches its dead point (coupler and crank in line)
-# where the input's generalized mass grows without bound: exit 1, the event said, nothing
-# written
+# where the input's generalized mass grows without bound: exit 1, the event said (the
+# singular configuration where a written row's Newton step meets it, or the energy balance
+# broken past it), nothing written
 python3 - "$data/linkages/four-bar.ini" "$tmp/rocker.ini" <<'PY'
 import sys
 t = open(sys.argv[1]).read()
@@ -94,7 +107,12 @@ t = t.replace("gravity_y = -9.81", "gravity_y = 0")
 t = t[:t.index("[drive]")] + t[t.index("[run]"):]
 open(sys.argv[2], "w").write(t)
 PY
-expect_error "dead point" 1 "the energy balance broke" "$tmp/rocker.ini"
+out=$("$sx" linkage "$tmp/rocker.ini" -o "$tmp/bad" -q 2>&1)
+rc=$?
+check "dead point: exit 1 (got $rc: $out)" test "$rc" -eq 1
+check "dead point: a singular configuration or a broken energy balance (got: $out)" \
+    grep -qE "^[^ ]*rocker.ini: the energy balance broke|^singular configuration at t = .*rank 8 of 9" <<<"$out"
+check "dead point: one line (got: $out)" test "$(wc -l <<<"$out")" -eq 1
 check "dead point: the input value named" grep -qF "input = 2.37" <<<"$("$sx" linkage "$tmp/rocker.ini" -o "$tmp/bad" -q 2>&1)"
 check "dead point: nothing written" test ! -e "$tmp/bad/summary.json"
 

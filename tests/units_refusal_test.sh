@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # units_refusal_test.sh BIN DATA_DIR WITH_ODE WITH_SIMBODY WITH_MUJOCO -- a case whose units
-# differ ([unit.T]) is refused by every command that builds only equal
-# units (not ODE, which builds it as its linkage and runs it, nor simbody nor MuJoCo, which build them from the case's linkage and run them): exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and pointing
-# to `scissor-xval linkage` (clearance: saying it places equal units only), and no output
-# directory left behind. MuJoCo builds them from the case's linkage: it runs them (exit 0,
-# trajectory.csv with the units' own angles). A case that restates the defaults in
-# [unit.T] runs as before.
+# differ ([unit.T]) is refused by every command that builds only equal units (analytic,
+# clearance): exit 2, one line "FILE:LINE: [unit.T] KEY: ..." naming the key's line and
+# pointing to `scissor-xval linkage` (clearance: saying it places equal units only), and no
+# output directory left behind. ODE, Simbody and MuJoCo build such a case from its linkage
+# and run it (exit 0, trajectory.csv with the units' own angles). A case that restates the
+# defaults in [unit.T] runs as before.
 set -u
 bin=$1
 data=$2
@@ -69,11 +69,16 @@ sed -e '/^\[load\]/i [unit.3]\nb_mass = 1.5\n' "$data/cases/paper.ini" >"$tmp/he
 line=$(grep -n '^b_mass' "$tmp/heavy.ini" | cut -d: -f1)
 refused "analytic heavy pole" "$(equal_msg "analytic (the closed form)" "$tmp/heavy.ini" "$line" 3 b_mass)" \
     "$bin" analytic "$tmp/heavy.ini" -o "$tmp/o"
-# compare refuses through the closed form, with its own prefix, on one line
-"$bin" compare "$arch" -q -o "$tmp/o" >"$tmp/out" 2>"$tmp/err"
-got=$?
-if [ "$got" != 2 ] || [ "$(wc -l <"$tmp/err")" != 1 ] || ! grep -q '\[unit.1\] a_left: .*scissor-xval linkage' "$tmp/err"; then
-    echo "FAIL compare arch: exit $got, stderr:"; cat "$tmp/err"; fail=1
+# compare takes the general IC solver as its reference on such a case (compare.linkage)
+# and ODE named with --engines runs it from its linkage (the force probe not run)
+if [ "$3" = ON ]; then
+    "$bin" compare "$arch" -q -o "$tmp/o" --engines ode --no-plots >"$tmp/out" 2>"$tmp/err"
+    got=$?
+    if [ "$got" != 0 ] || ! grep -q ',ode-dt0.001,' "$tmp/o/errors.csv" ||
+        ! grep -q 'Force probe: not run: .*units of their own' "$tmp/out"; then
+        echo "FAIL compare arch --engines ode: exit $got, stderr:"; cat "$tmp/err"; fail=1
+    fi
+    rm -rf "$tmp/o"
 fi
 # restated defaults: the same run, byte for byte, as the case without the section
 sed -e '/^\[load\]/i [unit.2]\na_left = 0.25\nb_mass = 1.0\n' "$data/cases/paper.ini" >"$tmp/restated.ini"
