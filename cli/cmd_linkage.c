@@ -145,22 +145,6 @@ static sx_status remove_general_files(const char *dir, char *err, size_t errlen)
     return SX_OK;
 }
 
-/* 1 if the file has a [mechanism] section: a scissor case file. */
-static int is_case_file(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (f == NULL)
-        return 0;
-    char line[512];
-    int found = 0;
-    while (!found && fgets(line, sizeof line, f) != NULL) {
-        const char *p = line + strspn(line, " \t");
-        found = strncmp(p, "[mechanism]", 11) == 0;
-    }
-    fclose(f);
-    return found;
-}
-
 /* A singular solve of a scissor case with units of their own: err (its "input = "
  * theta_1) gets the unit whose triangle closes flat there. */
 static void flat_unit_hint(const sx_case *c, char *err, size_t errlen)
@@ -248,7 +232,7 @@ int sx_cmd_linkage(int argc, char **argv)
     sx_linkage *L = NULL;
     sx_case *c = NULL; /* a scissor case file's case */
     sx_status st = SX_OK;
-    if (is_case_file(path)) {
+    if (sx_cli_is_case_file(path)) {
         const int rc = read_case_linkage(path, &c, &L);
         if (rc != 0) {
             return rc;

@@ -84,23 +84,6 @@ static void mujoco_print(const char *case_path, const sx_topology *topo,
            no_write ? "" : "; wrote ", no_write ? "" : dir);
 }
 
-/* 1 if the file has a [mechanism] section: a scissor case file (as `linkage` tells). */
-static int is_case_file(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        return 1; /* the case reader says why it cannot be read */
-    }
-    char line[512];
-    int found = 0;
-    while (!found && fgets(line, sizeof line, f) != NULL) {
-        const char *p = line + strspn(line, " \t");
-        found = strncmp(p, "[mechanism]", 11) == 0;
-    }
-    fclose(f);
-    return found;
-}
-
 /* The scissor files of a case's linkage run (analytic's columns), before summary.json. */
 static sx_status write_case_files(const sx_case *c, const sx_linkage *L,
                                   const sx_linkage_result *lr, const char *dir, char *err,
@@ -288,7 +271,7 @@ int sx_cmd_mujoco(int argc, char **argv)
         return 2;
     }
     char err[SX_ERRLEN];
-    if (!is_case_file(case_path)) {
+    if (!sx_cli_is_case_file(case_path)) {
         return run_linkage(&co, &opt, case_path, NULL);
     }
     sx_case c;

@@ -90,22 +90,6 @@ static void show_linkage_progress(void *ctx, double t, long steps)
     fflush(stderr);
 }
 
-/* 1 if the file has a [mechanism] section: a scissor case file (cmd_linkage.c's rule). */
-static int is_case_file(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (f == NULL)
-        return 0;
-    char line[512];
-    int found = 0;
-    while (!found && fgets(line, sizeof line, f) != NULL) {
-        const char *p = line + strspn(line, " \t");
-        found = strncmp(p, "[mechanism]", 11) == 0;
-    }
-    fclose(f);
-    return found;
-}
-
 /* A linkage run's files into dir: for a scissor case c (NULL: none) analytic's
  * trajectory.csv, hinges.csv, forces.csv first, then bodies.csv, points.csv,
  * reactions.csv, input.csv, and summary.json last (not after a signal). */
@@ -427,7 +411,7 @@ int sx_cmd_ode(int argc, char **argv)
         sx_cli_error("%s", err);
         return 2;
     }
-    if (!is_case_file(case_path)) {
+    if (!sx_cli_is_case_file(case_path)) {
         return ode_linkage_file(&co, &opt, allow_coarse, case_path);
     }
     sx_case c;

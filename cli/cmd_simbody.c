@@ -52,22 +52,6 @@ static void simbody_usage(FILE *out)
 
 /* 1 if the file has a [mechanism] section: a scissor case file (as cmd_linkage.c tells
  * them apart); else a linkage file. */
-static int is_case_file(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        return 1; /* the case reader says why it cannot be read */
-    }
-    char line[512];
-    int found = 0;
-    while (!found && fgets(line, sizeof line, f) != NULL) {
-        const char *p = line + strspn(line, " \t");
-        found = strncmp(p, "[mechanism]", 11) == 0;
-    }
-    fclose(f);
-    return found;
-}
-
 /* A linkage file: sx_simbody_linkage_run, the general files, summary.json last. */
 static int simbody_linkage(const char *path, const sx_cli_common *co,
                            const sx_simbody_options *opt)
@@ -187,7 +171,7 @@ int sx_cmd_simbody(int argc, char **argv)
     if (case_path == NULL) {
         return 2;
     }
-    if (!is_case_file(case_path)) {
+    if (!sx_cli_is_case_file(case_path)) {
         if (!accuracy_given) {
             opt.accuracy = SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY;
         }

@@ -71,6 +71,10 @@ int sx_cli_next_option(int argc, char **argv, const char *shortopts,
  * missing file, a directory, a bad key. */
 int sx_cli_read_case(const char *path, sx_case *c);
 
+/* 1 if the file has a [mechanism] section (a scissor case file), 0 otherwise: a linkage
+ * file (docs/linkage.md), or a file that cannot be read (its reader then says why). */
+int sx_cli_is_case_file(const char *path);
+
 /* A model that builds only equal units (analytic's closed form, the engines until they
  * build from linkages): 0, or 2 with "FILE:LINE: [unit.T] KEY: MODEL models equal units
  * ...; run this case with `scissor-xval linkage FILE`" printed. */

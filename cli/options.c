@@ -122,6 +122,21 @@ const char *sx_cli_case_operand(int argc, char **argv, const char *command,
     return argv[optind];
 }
 
+int sx_cli_is_case_file(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return 0;
+    char line[512];
+    int found = 0;
+    while (!found && fgets(line, sizeof line, f) != NULL) {
+        const char *p = line + strspn(line, " \t");
+        found = strncmp(p, "[mechanism]", 11) == 0;
+    }
+    fclose(f);
+    return found;
+}
+
 int sx_cli_read_case(const char *path, sx_case *c)
 {
     char err[SX_ERRLEN];
