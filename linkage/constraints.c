@@ -317,25 +317,10 @@ sx_status lk_model_init(lk_model *M, const sx_linkage *L, char *err, size_t errl
         scale = fmax(scale, hypot(L->bodies[b].pose[0], L->bodies[b].pose[1]));
     M->length_scale = scale > 0.0 ? scale : 1.0;
     /* the drive law through the case reader's functions (drive.c) */
-    sx_case *c = M->drive_case;
-    sx_case_default(c);
-    c->drive_mode = L->drive.mode;
-    c->slider_force = L->drive.magnitude;
-    c->motion_profile = L->drive.profile;
-    c->motion_time = L->drive.motion_time;
-    c->theta0 = L->input.value;
-    c->theta_stop = L->input.stop;
-    c->t_end = L->t_end;
-    c->sample_interval = L->sample_interval;
-    if (L->drive.mode == SX_DRIVE_TABLE) {
-        if (L->drive.table_rows > SX_FORCE_TABLE_MAX) {
-            lk_model_free(M);
-            snprintf(err, errlen, "drive: table: more than %d rows", SX_FORCE_TABLE_MAX);
-            return SX_ERR_INPUT;
-        }
-        c->force_table_rows = L->drive.table_rows;
-        memcpy(c->force_table_t, L->drive.table_t, (size_t)L->drive.table_rows * sizeof(double));
-        memcpy(c->force_table_f, L->drive.table_f, (size_t)L->drive.table_rows * sizeof(double));
+    sx_status st = sx_linkage_drive_case(L, M->drive_case, err, errlen);
+    if (st != SX_OK) {
+        lk_model_free(M);
+        return st;
     }
     return SX_OK;
 }

@@ -360,3 +360,27 @@ sx_status sx_linkage_check(const sx_linkage *L, char *err, size_t errlen)
         s = check_loads(L, err, errlen);
     return s;
 }
+
+sx_status sx_linkage_drive_case(const sx_linkage *L, sx_case *c, char *err, size_t errlen)
+{
+    sx_case_default(c);
+    c->drive_mode = L->drive.mode;
+    c->slider_force = L->drive.magnitude;
+    c->motion_profile = L->drive.profile;
+    c->motion_time = L->drive.motion_time;
+    c->theta0 = L->input.value;
+    c->omega0 = L->input.rate;
+    c->theta_stop = L->input.stop;
+    c->t_end = L->t_end;
+    c->sample_interval = L->sample_interval;
+    if (L->drive.mode == SX_DRIVE_TABLE) {
+        if (L->drive.table_rows > SX_FORCE_TABLE_MAX) {
+            snprintf(err, errlen, "drive: table: more than %d rows", SX_FORCE_TABLE_MAX);
+            return SX_ERR_INPUT;
+        }
+        c->force_table_rows = L->drive.table_rows;
+        memcpy(c->force_table_t, L->drive.table_t, (size_t)L->drive.table_rows * sizeof(double));
+        memcpy(c->force_table_f, L->drive.table_f, (size_t)L->drive.table_rows * sizeof(double));
+    }
+    return SX_OK;
+}

@@ -172,6 +172,13 @@ int sx_linkage_find_joint(const sx_linkage *L, const char *name);
  * count and the assembly are the solver's (they need the constraint Jacobian). */
 sx_status sx_linkage_check(const sx_linkage *L, char *err, size_t errlen);
 
+/* The drive law, the input's start, rate and stop, and the run control of L as a case (c
+ * overwritten from sx_case_default), so that every model reads a linkage's drive and grid
+ * through the case's functions (sx_drive_force, sx_motion_eval, sx_sample_time,
+ * sx_run_crossed, sx_fixed_step_check). SX_ERR_INPUT when the force table has more rows
+ * than a case holds (SX_FORCE_TABLE_MAX), in err. */
+sx_status sx_linkage_drive_case(const sx_linkage *L, sx_case *c, char *err, size_t errlen);
+
 /* Equations a joint contributes: revolute 2, prismatic 1 (2 with keep_angle), fixed 3. */
 int sx_link_joint_equations(const sx_link_joint *j);
 

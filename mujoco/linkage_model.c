@@ -370,25 +370,6 @@ static int map_ids(lm_world *w, const mjModel *m, char *err, size_t errlen)
 
 /* ------------------------------------------------------------ building */
 
-/* The drive law, stop and sample grid as a case (the case functions read them). */
-static void fill_drive_case(const sx_linkage *L, sx_case *c)
-{
-    sx_case_default(c);
-    c->drive_mode = L->drive.mode;
-    c->slider_force = L->drive.magnitude;
-    c->motion_profile = L->drive.profile;
-    c->motion_time = L->drive.motion_time;
-    c->theta0 = L->input.value;
-    c->theta_stop = L->input.stop;
-    c->t_end = L->t_end;
-    c->sample_interval = L->sample_interval;
-    if (L->drive.mode == SX_DRIVE_TABLE) {
-        c->force_table_rows = L->drive.table_rows;
-        memcpy(c->force_table_t, L->drive.table_t, (size_t)L->drive.table_rows * sizeof(double));
-        memcpy(c->force_table_f, L->drive.table_f, (size_t)L->drive.table_rows * sizeof(double));
-    }
-}
-
 /* The stand-ins of massless bodies (MuJoCo 2.2.2 refuses a moving body without mass or
  * inertia): SX_MUJOCO_K0_MASS kg, its weight cancelled; an inertia of 0 becomes
  * SX_MUJOCO_K0_MASS kg m^2. */
@@ -556,9 +537,11 @@ sx_status lm_world_create(const sx_linkage *L, const sx_mujoco_options *opt, lm_
     }
     sx_mujoco_hooks_acquire();
     w->handlers = 1;
-    fill_drive_case(L, w->drive_case);
+    st = sx_linkage_drive_case(L, w->drive_case, err, errlen); /* the law as a case */
     mass_properties(w);
-    st = choose_tree(w, err, errlen);
+    if (st == SX_OK) {
+        st = choose_tree(w, err, errlen);
+    }
     if (st == SX_OK) {
         st = sx_mujoco_dt_check(w->drive_case, opt->dt, err, errlen);
     }

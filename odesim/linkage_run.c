@@ -537,12 +537,9 @@ sx_status sx_odesim_linkage_dt_check(const sx_linkage *L, double dt, char *err, 
         snprintf(err, errlen, "ode: out of memory");
         return SX_ERR_NOMEM;
     }
-    sx_case_default(c);
-    c->t_end = L->t_end;
-    c->sample_interval = L->sample_interval;
-    c->drive_mode = L->drive.mode;
-    c->motion_time = L->drive.motion_time;
-    const sx_status st = sx_odesim_dt_check(c, dt, err, errlen);
+    sx_status st = sx_linkage_drive_case(L, c, err, errlen);
+    if (st == SX_OK)
+        st = sx_odesim_dt_check(c, dt, err, errlen);
     free(c);
     return st;
 }

@@ -151,32 +151,12 @@ static sx_status classify(lo_world *w, char *err, size_t errlen)
 /* The drive law, stop and sample grid as a case, for drive.c's functions. */
 static sx_status make_law(lo_world *w, char *err, size_t errlen)
 {
-    const sx_linkage *L = w->L;
     sx_case *c = w->law = calloc(1, sizeof *w->law);
     if (c == NULL) {
         snprintf(err, errlen, "ode: out of memory");
         return SX_ERR_NOMEM;
     }
-    sx_case_default(c);
-    c->drive_mode = L->drive.mode;
-    c->slider_force = L->drive.magnitude;
-    c->motion_profile = L->drive.profile;
-    c->motion_time = L->drive.motion_time;
-    c->theta0 = L->input.value;
-    c->omega0 = L->input.rate;
-    c->theta_stop = L->input.stop;
-    c->t_end = L->t_end;
-    c->sample_interval = L->sample_interval;
-    if (L->drive.mode == SX_DRIVE_TABLE) {
-        if (L->drive.table_rows > SX_FORCE_TABLE_MAX) {
-            snprintf(err, errlen, "ode: drive: table: more than %d rows", SX_FORCE_TABLE_MAX);
-            return SX_ERR_INPUT;
-        }
-        c->force_table_rows = L->drive.table_rows;
-        memcpy(c->force_table_t, L->drive.table_t, (size_t)L->drive.table_rows * sizeof(double));
-        memcpy(c->force_table_f, L->drive.table_f, (size_t)L->drive.table_rows * sizeof(double));
-    }
-    return SX_OK;
+    return sx_linkage_drive_case(w->L, c, err, errlen);
 }
 
 /* Body b's centre of mass offset R com at angle phi. */

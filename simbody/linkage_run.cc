@@ -542,29 +542,6 @@ void InputEquation::addInPositionConstraintForces(
 
 // ---------------------------------------------------------------- building the model
 
-// The drive law and the run control as a case, for drive.c's functions (sx_drive_force,
-// sx_motion_eval, sx_sample_time, sx_run_crossed), as the linkage solver does.
-std::unique_ptr<sx_case> drive_case(const sx_linkage *L)
-{
-    auto c = std::make_unique<sx_case>();
-    sx_case_default(c.get());
-    c->drive_mode = L->drive.mode;
-    c->slider_force = L->drive.magnitude;
-    c->motion_profile = L->drive.profile;
-    c->motion_time = L->drive.motion_time;
-    c->theta0 = L->input.value;
-    c->theta_stop = L->input.stop;
-    c->t_end = L->t_end;
-    c->sample_interval = L->sample_interval;
-    if (L->drive.mode == SX_DRIVE_TABLE) {
-        const int n = std::min(L->drive.table_rows, SX_FORCE_TABLE_MAX);
-        c->force_table_rows = n;
-        std::memcpy(c->force_table_t, L->drive.table_t, static_cast<size_t>(n) * sizeof(double));
-        std::memcpy(c->force_table_f, L->drive.table_f, static_cast<size_t>(n) * sizeof(double));
-    }
-    return c;
-}
-
 bool massless(const sx_link_body &b)
 {
     return !(b.mass > 0.0);
@@ -867,7 +844,11 @@ sx_status build(const sx_linkage *L, std::unique_ptr<Model> *out, char *err, siz
 {
     auto m = std::make_unique<Model>();
     m->L = L;
-    m->dc = drive_case(L);
+    m->dc = std::make_unique<sx_case>(); // the drive law and run control as a case
+    sx_status dst = sx_linkage_drive_case(L, m->dc.get(), err, errlen);
+    if (dst != SX_OK) {
+        return dst;
+    }
     m->motion = L->drive.mode == SX_DRIVE_MOTION;
     if (m->motion && L->drive.site == SX_DRIVE_SITE_NONE) {
         snprintf(err, errlen, "simbody: drive: mode = motion needs a drive site (at, joint or "
