@@ -74,27 +74,6 @@ static int read_case_linkage(const char *path, sx_case **c, sx_linkage **L)
     return code;
 }
 
-/* The scissor files of a case run (analytic's columns), before summary.json. */
-static sx_status write_case_files(const sx_case *c, const sx_linkage *L,
-                                  const sx_linkage_result *lr, const char *dir, char *err,
-                                  size_t errlen)
-{
-    sx_topology *topo = sx_topology_create(c->units);
-    sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
-    sx_status st = res != NULL ? SX_OK : SX_ERR_NOMEM;
-    if (st == SX_OK) {
-        st = sx_linkage_scissor_result(c, topo, L, lr, res, err, errlen);
-    } else {
-        snprintf(err, errlen, "%s: out of memory", dir);
-    }
-    if (st == SX_OK) {
-        st = sx_result_write(res, topo, dir, err, errlen);
-    }
-    sx_result_destroy(res);
-    sx_topology_destroy(topo);
-    return st;
-}
-
 /* summary.json of a case run: the linkage's (sx_linkage_result_write) with the case's
  * echo ("case", as analytic's and the engines' summaries have it) added, rewritten in
  * place (a temporary file renamed). */
@@ -262,7 +241,7 @@ int sx_cmd_linkage(int argc, char **argv)
         code = sx_status_exit_code(st);
     }
     if (code == 0 && !co.no_write) {
-        st = c != NULL ? write_case_files(c, L, res, co.output, err, sizeof err) : SX_OK;
+        st = c != NULL ? sx_linkage_scissor_write(c, L, res, co.output, err, sizeof err) : SX_OK;
         if (st == SX_OK && c != NULL && !general_files) {
             st = remove_general_files(co.output, err, sizeof err);
         }

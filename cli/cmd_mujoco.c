@@ -84,27 +84,6 @@ static void mujoco_print(const char *case_path, const sx_topology *topo,
            no_write ? "" : "; wrote ", no_write ? "" : dir);
 }
 
-/* The scissor files of a case's linkage run (analytic's columns), before summary.json. */
-static sx_status write_case_files(const sx_case *c, const sx_linkage *L,
-                                  const sx_linkage_result *lr, const char *dir, char *err,
-                                  size_t errlen)
-{
-    sx_topology *topo = sx_topology_create(c->units);
-    sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
-    sx_status st = res != NULL ? SX_OK : SX_ERR_NOMEM;
-    if (st == SX_OK) {
-        st = sx_linkage_scissor_result(c, topo, L, lr, res, err, errlen);
-    } else {
-        snprintf(err, errlen, "%s: out of memory", dir);
-    }
-    if (st == SX_OK) {
-        st = sx_result_write(res, topo, dir, err, errlen);
-    }
-    sx_result_destroy(res);
-    sx_topology_destroy(topo);
-    return st;
-}
-
 static sx_status write_linkage_run(const sx_cli_common *co, const sx_case *c, const sx_linkage *L,
                                    const sx_mujoco_options *opt, const sx_mujoco_stats *stats,
                                    const sx_linkage_result *res, char *err, size_t errlen)
@@ -115,7 +94,7 @@ static sx_status write_linkage_run(const sx_cli_common *co, const sx_case *c, co
         st = sx_linkage_result_write_csv(L, res, dir, err, errlen);
     }
     if (st == SX_OK && c != NULL) {
-        st = write_case_files(c, L, res, dir, err, errlen);
+        st = sx_linkage_scissor_write(c, L, res, dir, err, errlen);
     }
     if (st != SX_OK) {
         return st;

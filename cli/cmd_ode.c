@@ -101,17 +101,7 @@ static sx_status write_linkage_run(const char *dir, const sx_linkage *L, const s
     if (summary == NULL)
         snprintf(err, errlen, "summary.json: out of memory");
     if (st == SX_OK && c != NULL) {
-        sx_topology *topo = sx_topology_create(c->units);
-        sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
-        st = res != NULL ? SX_OK : SX_ERR_NOMEM;
-        if (st != SX_OK)
-            snprintf(err, errlen, "%s: out of memory", dir);
-        if (st == SX_OK)
-            st = sx_linkage_scissor_result(c, topo, L, r, res, err, errlen);
-        if (st == SX_OK)
-            st = sx_result_write(res, topo, dir, err, errlen);
-        sx_result_destroy(res);
-        sx_topology_destroy(topo);
+        st = sx_linkage_scissor_write(c, L, r, dir, err, errlen);
         sx_summary_case(summary, c);
     }
     if (st == SX_OK)

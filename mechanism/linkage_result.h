@@ -84,4 +84,10 @@ sx_status sx_linkage_scissor_result(const sx_case *c, const sx_topology *topo,
                                     const sx_linkage *L, const sx_linkage_result *lr,
                                     sx_result *out, char *err, size_t errlen);
 
+/* The same mapped result written into dir (which must exist) as analytic's
+ * trajectory.csv, hinges.csv, forces.csv (sx_result_write), for c's topology. */
+sx_status sx_linkage_scissor_write(const sx_case *c, const sx_linkage *L,
+                                   const sx_linkage_result *lr, const char *dir, char *err,
+                                   size_t errlen);
+
 #endif /* SX_LINKAGE_RESULT_H */

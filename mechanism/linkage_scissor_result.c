@@ -103,3 +103,23 @@ sx_status sx_linkage_scissor_result(const sx_case *c, const sx_topology *topo,
     free(forces);
     return st;
 }
+
+sx_status sx_linkage_scissor_write(const sx_case *c, const sx_linkage *L,
+                                   const sx_linkage_result *lr, const char *dir, char *err,
+                                   size_t errlen)
+{
+    sx_topology *topo = sx_topology_create(c->units);
+    sx_result *res = topo != NULL ? sx_result_create(topo) : NULL;
+    sx_status st = res != NULL ? SX_OK : SX_ERR_NOMEM;
+    if (st == SX_OK) {
+        st = sx_linkage_scissor_result(c, topo, L, lr, res, err, errlen);
+    } else {
+        snprintf(err, errlen, "%s: out of memory", dir);
+    }
+    if (st == SX_OK) {
+        st = sx_result_write(res, topo, dir, err, errlen);
+    }
+    sx_result_destroy(res);
+    sx_topology_destroy(topo);
+    return st;
+}
