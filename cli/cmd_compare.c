@@ -1,6 +1,7 @@
 /* cmd_compare.c -- scissor-xval compare CASE: the analytic reference against every engine's
  * ladder (ODE, Simbody, MuJoCo, the general IC solver). */
 #include "commands.h"
+#include "compare_linkage.h"
 #include "compare_run.h"
 
 #include <errno.h>
@@ -78,6 +79,23 @@ static void compare_usage(FILE *out)
           "  -q, --quiet        no tables or progress (the findings and the verdict line,\n"
           "                     PASS or FAIL with the failing checks, are still printed)\n"
           "  -h, --help         this help\n\n",
+          out);
+    fputs("CASE may be a linkage file (docs/linkage.md; a file without [mechanism]): the\n"
+          "reference is then the general IC solver at the linkage's tolerance (DIR/linkage/:\n"
+          "bodies.csv, points.csv, reactions.csv, input.csv, summary.json), and every built\n"
+          "engine runs the linkage over a small ladder (ode: dt 1e-3,5e-4,2.5e-4; simbody:\n"
+          "accuracy 1e-8,1e-10,1e-12; mujoco: tuned rk4 dt 1e-3,5e-4,2.5e-4; --engines and\n"
+          "--ladder ENGINE=LIST as above), each into DIR/<run>/ with the same files. DIR gets\n"
+          "errors.csv (one row per run: rows compared, max abs error of s and s_rate, the\n"
+          "worst point position error (m), the worst joint reaction error over the peak\n"
+          "reaction and its joint, t_stop difference, energy residual, wall and CPU s; a\n"
+          "skipped or failed run with its one line), convergence.csv (observed order\n"
+          "between successive rungs) and report.md. Rows are matched by time on the sample\n"
+          "grid; the verdict passes when every run asked for completed and matched every\n"
+          "reference row (a run with fewer rows fails it); engine accuracy is reported, not\n"
+          "judged. --dt, --ladder ode|rk4, --external, --label and --jobs N (N != 2) are\n"
+          "refused for a linkage file (it runs in this process); the plots, audit, probe\n"
+          "and clearance options have nothing to skip there.\n\n",
           out);
     fputs("The verdict checks the [tolerances] section of the case file at the primary\n"
           "engine's finest rung: theta_rel, omega_rel, delta_rel, position_rel,\n"
@@ -309,6 +327,78 @@ static int compare_options(int argc, char **argv, sx_cli_common *co, sx_compare_
     return -1;
 }
 
+/* 1 if the file has a [mechanism] section: a scissor case file (cmd_linkage.c's rule). */
+static int is_case_file(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return 1; /* the case reader says why it cannot be opened */
+    char line[512];
+    int found = 0;
+    while (!found && fgets(line, sizeof line, f) != NULL) {
+        const char *p = line + strspn(line, " \t");
+        found = strncmp(p, "[mechanism]", 11) == 0;
+    }
+    fclose(f);
+    return found;
+}
+
+/* compare LINKAGE_FILE (compare_linkage.h): the options a linkage file's compare has no
+ * use for refused (given: differ from the defaults in def). */
+static int compare_linkage_file(const char *path, const sx_cli_common *co,
+                                const sx_compare_study_options *opt,
+                                const sx_compare_study_options *def)
+{
+    const char *refused = NULL;
+    if (opt->dt_count != def->dt_count ||
+        memcmp(opt->dt, def->dt, sizeof opt->dt[0] * opt->dt_count) != 0) {
+        refused = "--dt (give --ladder ode=LIST)";
+    } else if (opt->ladder != def->ladder) {
+        refused = "--ladder ode|rk4 (give --ladder ENGINE=LIST)";
+    } else if (opt->external_dir != NULL || opt->external_label != NULL) {
+        refused = "--external and --label";
+    } else if (opt->jobs != def->jobs) {
+        refused = "--jobs (its runs are made in this process)";
+    }
+    if (refused != NULL) {
+        sx_cli_error("compare %s: a linkage file's compare does not take %s", path, refused);
+        return 2;
+    }
+    char err[SX_ERRLEN];
+    sx_linkage *L = NULL;
+    if (sx_linkage_read(path, &L, err, sizeof err) != SX_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    char defdir[4096];
+    const char *outdir = co->output;
+    if (outdir == NULL) {
+        const char *base = strrchr(path, '/');
+        base = base ? base + 1 : path;
+        snprintf(defdir, sizeof defdir, "out/compare/%.*s", (int)strcspn(base, "."), base);
+        outdir = defdir;
+    }
+    int rc = sx_cli_output_check(co, outdir);
+    if (rc == 0) {
+        sx_compare_study_options o = *opt;
+        o.output_dir = outdir;
+        o.progress = co->quiet ? NULL : stderr;
+        sx_interrupt_install();
+        int pass = 0;
+        const sx_status st = sx_compare_linkage_run(path, L, &o, co->quiet ? NULL : stdout,
+                                                    &pass, err, sizeof err);
+        if (st != SX_OK) {
+            sx_cli_error("compare %s: %s", path, err);
+        }
+        rc = st != SX_OK ? sx_status_exit_code(st) : pass ? 0 : 1;
+        if (st == SX_OK && co->quiet) { /* the verdict, also with -q */
+            printf("Verdict: %s (%s/report.md)\n", pass ? "PASS" : "FAIL", outdir);
+        }
+    }
+    sx_linkage_destroy(L);
+    return rc;
+}
+
 int sx_cmd_compare(int argc, char **argv)
 {
     sx_compare_run_options run;
@@ -330,6 +420,9 @@ int sx_cmd_compare(int argc, char **argv)
         return 2;
     }
     const char *case_path = argv[optind], *outdir = co.output;
+    if (!is_case_file(case_path)) {
+        return compare_linkage_file(case_path, &co, &opt, &run.study);
+    }
     const int quiet = co.quiet;
     char err[SX_ERRLEN];
     sx_case c;

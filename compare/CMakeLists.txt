@@ -17,7 +17,7 @@ target_link_libraries(sx_compare_diff PUBLIC sx_mechanism PkgConfig::GSL PkgConf
 add_library(sx_compare STATIC study.c quantity.c worker.c run.c resume.c report.c plots.c
             external.c audit.c probe.c)
 sx_library_headers(sx_compare compare.h compare_study.h compare_audit.h compare_probe.h
-                   compare_report.h compare_run.h)
+                   compare_report.h compare_run.h compare_linkage.h)
 target_link_libraries(sx_compare PUBLIC sx_compare_diff sx_mechanism sx_analytic
                       PkgConfig::GSL PkgConfig::CJSON ${MATH_LIBRARY})
 # SX_HAVE_ODE: the ODE rule of fixed steps (study.c) and the force probe (probe.c).
@@ -43,7 +43,7 @@ endif()
 # sx_compare links the flavour its program asks for (the program is the head target of
 # $<TARGET_PROPERTY:...> in a link interface), so no program has both.
 function(sx_compare_registry target simbody mujoco)
-  set(sources models.c clock.c model_linkage.c)
+  set(sources models.c clock.c model_linkage.c linkage_compare.c)
   if(simbody)
     list(APPEND sources model_simbody.c)
   endif()
