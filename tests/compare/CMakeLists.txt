@@ -183,3 +183,18 @@ add_test(NAME compare.linkage
 if(NOT SX_WITH_ODE)
   set_tests_properties(compare.linkage PROPERTIES DISABLED TRUE) # --engines ode,linkage
 endif()
+# compare LINKAGE_FILE: the general IC solver the reference, every engine's ladder from the
+# linkage, errors.csv recomputed from the runs' CSVs, bad input, SIGINT
+add_test(NAME compare.linkage-file
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_linkage_file_test.sh
+                 $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data/linkages)
+# the row matching of a linkage compare: a run with fewer rows fails, one row after an
+# engine's earlier input stop does not, errors of a known perturbation
+add_executable(test_linkage_compare test_linkage_compare.c)
+target_link_libraries(test_linkage_compare PRIVATE sx_compare)
+target_include_directories(test_linkage_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+add_test(NAME compare.linkage-file.diff COMMAND test_linkage_compare
+         ${PROJECT_SOURCE_DIR}/data/linkages/four-bar.ini)
+# (registered after sx_test_properties above: labelled here as it would label them)
+set_tests_properties(compare.linkage-file PROPERTIES LABELS cli TIMEOUT 300)
+set_tests_properties(compare.linkage-file.diff PROPERTIES LABELS unit TIMEOUT 300)
