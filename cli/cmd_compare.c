@@ -11,6 +11,28 @@
 #include <string.h>
 #include <unistd.h>
 
+/* compare LINKAGE_FILE in --help. */
+static void compare_usage_linkage(FILE *out)
+{
+    fputs("CASE may be a linkage file (docs/linkage.md; a file without [mechanism]): the\n"
+          "reference is then the general IC solver at the linkage's tolerance (DIR/linkage/:\n"
+          "bodies.csv, points.csv, reactions.csv, input.csv, summary.json), and every built\n"
+          "engine runs the linkage over a small ladder (ode: dt 1e-3,5e-4,2.5e-4; simbody:\n"
+          "accuracy 1e-8,1e-10,1e-12; mujoco: tuned rk4 dt 1e-3,5e-4,2.5e-4; --engines and\n"
+          "--ladder ENGINE=LIST as above), each into DIR/<run>/ with the same files. DIR gets\n"
+          "errors.csv (one row per run: rows compared, max abs error of s and s_rate, the\n"
+          "worst point position error (m), the worst joint reaction error over the peak\n"
+          "reaction and its joint, t_stop difference, energy residual, wall and CPU s; a\n"
+          "skipped or failed run with its one line), convergence.csv (observed order\n"
+          "between successive rungs) and report.md. Rows are matched by time on the sample\n"
+          "grid; the verdict passes when every run asked for completed and matched every\n"
+          "reference row (a run with fewer rows fails it); engine accuracy is reported, not\n"
+          "judged. --dt, --ladder ode|rk4, --external, --label and --jobs N (N != 2) are\n"
+          "refused for a linkage file (it runs in this process); the plots, audit, probe\n"
+          "and clearance options have nothing to skip there.\n\n",
+          out);
+}
+
 static void compare_usage(FILE *out)
 {
     fputs("usage: scissor-xval compare CASE [-o DIR] [--engines LIST] [--dt LIST]\n"
@@ -80,23 +102,7 @@ static void compare_usage(FILE *out)
           "                     PASS or FAIL with the failing checks, are still printed)\n"
           "  -h, --help         this help\n\n",
           out);
-    fputs("CASE may be a linkage file (docs/linkage.md; a file without [mechanism]): the\n"
-          "reference is then the general IC solver at the linkage's tolerance (DIR/linkage/:\n"
-          "bodies.csv, points.csv, reactions.csv, input.csv, summary.json), and every built\n"
-          "engine runs the linkage over a small ladder (ode: dt 1e-3,5e-4,2.5e-4; simbody:\n"
-          "accuracy 1e-8,1e-10,1e-12; mujoco: tuned rk4 dt 1e-3,5e-4,2.5e-4; --engines and\n"
-          "--ladder ENGINE=LIST as above), each into DIR/<run>/ with the same files. DIR gets\n"
-          "errors.csv (one row per run: rows compared, max abs error of s and s_rate, the\n"
-          "worst point position error (m), the worst joint reaction error over the peak\n"
-          "reaction and its joint, t_stop difference, energy residual, wall and CPU s; a\n"
-          "skipped or failed run with its one line), convergence.csv (observed order\n"
-          "between successive rungs) and report.md. Rows are matched by time on the sample\n"
-          "grid; the verdict passes when every run asked for completed and matched every\n"
-          "reference row (a run with fewer rows fails it); engine accuracy is reported, not\n"
-          "judged. --dt, --ladder ode|rk4, --external, --label and --jobs N (N != 2) are\n"
-          "refused for a linkage file (it runs in this process); the plots, audit, probe\n"
-          "and clearance options have nothing to skip there.\n\n",
-          out);
+    compare_usage_linkage(out);
     fputs("The verdict checks the [tolerances] section of the case file at the primary\n"
           "engine's finest rung: theta_rel, omega_rel, delta_rel, position_rel,\n"
           "velocity_rel, acceleration_rel, force_rel, drive_rel, base_force_rel,\n"

@@ -739,16 +739,16 @@ sx_status sx_compare_linkage_run(const char *path, const sx_linkage *L,
     if (st == SX_OK) {
         st = write_tables(path, L, ref, &rs, ref_wall, runs, count, opt, out, pass, err, errlen);
     }
+    if (st == SX_OK) { /* everything written */
+        char marker[4096];
+        snprintf(marker, sizeof marker, "%.3000s/%s", opt->output_dir, MARKER);
+        remove(marker);
+    }
     for (size_t k = 0; st == SX_OK && k < count; k++) {
         if (runs[k].skipped && runs[k].engine->run != NULL && opt->engines_explicit) {
             snprintf(err, errlen, "%s refuses this linkage: %s", runs[k].engine->name, runs[k].msg);
             st = SX_ERR_INPUT; /* named by the user: bad input, after the report says so */
         }
-    }
-    if (st == SX_OK) {
-        char marker[4096];
-        snprintf(marker, sizeof marker, "%.3000s/%s", opt->output_dir, MARKER);
-        remove(marker);
     }
     for (size_t k = 0; k < count; k++) {
         sx_linkage_result_destroy(runs[k].r);

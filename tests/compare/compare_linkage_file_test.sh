@@ -8,6 +8,8 @@
 # - every number of errors.csv recomputed by python from the runs' CSVs (rows matched by
 #   time; an independent reading of the files), the observed orders of convergence.csv
 #   from errors.csv; ODE's observed order in s >= 1.8; Simbody's finest s error <= 1e-9;
+# - the four-bar in motion mode (MuJoCo has none): from the default list MuJoCo's rungs are
+#   skipped with its line (exit 0); named (--engines ode,mujoco) exit 2, report.md says it;
 # - bad input (a missing file, a bad key, --dt, --engines linkage, a step that does not
 #   divide the sample interval, a DIR holding a foreign file): exit 2, nothing written;
 # - SIGINT during the runs: exit 130, .incomplete stays, no errors.csv or report.md.
@@ -133,6 +135,25 @@ PY
 rc=$?
 check "four-bar: errors.csv recomputed from the runs' CSVs" test $rc -eq 0
 [ $rc -eq 0 ] || cat "$tmp/py" >&2
+
+# --- an engine that refuses the linkage (MuJoCo: no motion mode): skipped with its line
+sed -e 's/^mode = force$/mode = motion\nmotion_time = 1/' -e 's/^magnitude = 20$//' \
+    -e 's/^rate = 2.0$/rate = 0\nstop = 3.0/' "$linkages/four-bar.ini" >"$tmp/motion.ini"
+"$bin" compare "$tmp/motion.ini" -o "$tmp/motion" --engines ode,mujoco -q >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "motion, mujoco named: exit 2 (got $rc)" test $rc -eq 2
+check "motion, mujoco named: the refusal on stderr" grep -q "mujoco refuses this linkage: .*motion" "$tmp/err"
+check "motion, mujoco named: report.md says it" grep -q "^- mujoco-dt0.001: skipped: .*motion" "$tmp/motion/report.md"
+check "motion, mujoco named: verdict FAIL" grep -q "^Verdict: FAIL" "$tmp/motion/report.md"
+rm -rf "$tmp/motion"
+"$bin" compare "$tmp/motion.ini" -o "$tmp/motion" --ladder ode=1e-3 --ladder simbody=1e-8 -q \
+    >"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "motion, default list: exit 0 (got $rc)" test $rc -eq 0
+check "motion, default list: mujoco skipped with its line in errors.csv" \
+    grep -q '^mujoco,rk4,0.001,mujoco-dt0.001,skipped,.*motion' "$tmp/motion/errors.csv"
+check "motion, default list: ode and simbody ok" \
+    test "$(grep -c '^ode,.*,ok,\|^simbody,.*,ok,' "$tmp/motion/errors.csv")" -eq 2
 
 # --- bad input: exit 2, nothing written
 badinput() {
