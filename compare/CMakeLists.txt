@@ -28,7 +28,8 @@ if(SX_WITH_ODE)
   target_link_libraries(sx_compare PUBLIC sx_odesim)
 endif()
 
-# The engine registry (models.c: the adapters and their ladders), built from what is
+# The engine registry (models.c: the adapters and their ladders; linkage_compare.c: compare
+# LINKAGE_FILE, which runs the engines' linkage runs), built from what is
 # compiled in (SX_HAVE_ODE, SX_HAVE_SIMBODY, SX_HAVE_MUJOCO), in two flavours:
 #   sx_compare_registry          ODE (SX_WITH_ODE) and rk4; Simbody and MuJoCo are rows
 #                                "not built into this binary": a program with it neither
