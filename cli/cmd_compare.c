@@ -333,22 +333,6 @@ static int compare_options(int argc, char **argv, sx_cli_common *co, sx_compare_
     return -1;
 }
 
-/* 1 if the file has a [mechanism] section: a scissor case file (cmd_linkage.c's rule). */
-static int is_case_file(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (f == NULL)
-        return 1; /* the case reader says why it cannot be opened */
-    char line[512];
-    int found = 0;
-    while (!found && fgets(line, sizeof line, f) != NULL) {
-        const char *p = line + strspn(line, " \t");
-        found = strncmp(p, "[mechanism]", 11) == 0;
-    }
-    fclose(f);
-    return found;
-}
-
 /* compare LINKAGE_FILE (compare_linkage.h): the options a linkage file's compare has no
  * use for refused (given: differ from the defaults in def). */
 static int compare_linkage_file(const char *path, const sx_cli_common *co,
@@ -426,7 +410,7 @@ int sx_cmd_compare(int argc, char **argv)
         return 2;
     }
     const char *case_path = argv[optind], *outdir = co.output;
-    if (!is_case_file(case_path)) {
+    if (!sx_cli_is_case_file(case_path)) {
         return compare_linkage_file(case_path, &co, &opt, &run.study);
     }
     const int quiet = co.quiet;
