@@ -169,7 +169,6 @@ if(Python3_Interpreter_FOUND)
                    --module clearance --max-header-lines 300 --max-function-lines 100)
 endif()
 
-sx_test_properties()
 # diff compares the units' own angles (theta_2..theta_N, omega_2..omega_N) of a case with
 # units of their own as columns of their own
 add_test(NAME compare.diff.unit-angles
@@ -195,6 +194,8 @@ target_link_libraries(test_linkage_compare PRIVATE sx_compare)
 target_include_directories(test_linkage_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 add_test(NAME compare.linkage-file.diff COMMAND test_linkage_compare
          ${PROJECT_SOURCE_DIR}/data/linkages/four-bar.ini)
-# (registered after sx_test_properties above: labelled here as it would label them)
-set_tests_properties(compare.linkage-file PROPERTIES LABELS cli TIMEOUT 300)
-set_tests_properties(compare.linkage-file.diff PROPERTIES LABELS unit TIMEOUT 300)
+if(NOT (SX_WITH_ODE AND SX_WITH_SIMBODY AND SX_WITH_MUJOCO))
+  set_tests_properties(compare.linkage-file PROPERTIES DISABLED TRUE) # every engine's rows
+endif()
+list(APPEND SX_UNIT_TESTS compare.linkage-file.diff)
+sx_test_properties() # labels and timeouts of every test of this directory (tests/CMakeLists.txt)
