@@ -5,9 +5,12 @@ set(SX_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
 # calls it last; README "Tests and CI" lists the labels): `unit` a C test program linked with
 # the libraries, `cli` a script running the scissor-xval program, `golden` the golden
 # regression entries (also `cli`), `fuzz` the corpus replays (also `unit`), `slow` over
-# ~15 s on the 2-core CI machine (measured; `ctest -LE slow` skips them). TIMEOUT: 900 s
-# for `slow`, 300 s otherwise (~10x the slowest measured under load, ASan builds ~3x).
-set(SX_SLOW_TESTS compare.paper cli_sweep cli_analytic compare.findings test_simbody_runs
+# ~15 s on the 2-core CI machine (measured; `ctest -LE slow` skips them), `heavy` (also
+# `slow`) the end-to-end runs that the sanitized CI pass leaves out (each over 50 s under
+# ASan; their code is the unit tests' and the other cli tests', which it runs). TIMEOUT:
+# 900 s for `slow`, 300 s otherwise (~10x the slowest measured under load, ASan ~3x).
+set(SX_HEAVY_TESTS compare.paper cli_sweep cli_benchmark)
+set(SX_SLOW_TESTS ${SX_HEAVY_TESTS} cli_analytic compare.findings test_simbody_runs
     cli_sweep_interrupt test_mujoco_runs stop_reason compare.figures cli_sweep_keep)
 set(SX_UNIT_TESTS bench.report compare.diff.library compare.diff.foreign compare.study.rk4 compare.probe
     compare.engines)
@@ -27,6 +30,9 @@ function(sx_test_properties)
     if(t IN_LIST SX_SLOW_TESTS)
       list(APPEND labels slow)
       set(timeout 900)
+    endif()
+    if(t IN_LIST SX_HEAVY_TESTS)
+      list(APPEND labels heavy)
     endif()
     get_test_property(${t} LABELS own) # a label set at registration (install) is kept
     if(own)
