@@ -3,7 +3,7 @@
  * pendulum, four-bar and slider-crank and on the scissor cases with units of their own
  * (tapered boom, scissor arch, through sx_linkage_from_case): the input and every joint's
  * reaction on the common sample rows (the stop row apart: its instant is each model's own)
- * and the input force Q within issue 20's targets for tuned RK4 at dt 2.5e-4 (mujoco/README.md, "Any linkage",
+ * and the input force Q within the targets for tuned RK4 at dt 2.5e-4 (mujoco/README.md, "Any linkage",
  * has the measured figures); the refusals, one line each.
  * Printed: per mechanism the input's error, the worst reaction error over the peak and the
  * CPU seconds of each model.

@@ -3,7 +3,7 @@
  * slider-crank, the tapered boom and the scissor arch (scissor chains with units of their
  * own, sx_linkage_from_case). Over compare's ODE ladder (dt 1e-3, 5e-4, 2.5e-4) the errors
  * of the input s and of every joint's reaction (relative to the reference's peak |F|) fall
- * with an observed order >= 1.8 (issue 20's target for ODE); a body's inertia off by 1e-3
+ * with an observed order >= 1.8 (the target for ODE); a body's inertia off by 1e-3
  * in the engine's model breaks it (the errors stop falling). Also: the refusals of what
  * ODE cannot represent, one line each. `test_ode_linkage table` prints the README's table.
  * SX_VALGRIND_SKIP: ~2e5 steps; test_ode_linkage_short (this file with SX_ODE_LINKAGE_SHORT:
