@@ -84,6 +84,10 @@ sx_status sx_linkage_scissor_result(const sx_case *c, const sx_topology *topo,
                                     const sx_linkage *L, const sx_linkage_result *lr,
                                     sx_result *out, char *err, size_t errlen);
 
+/* The topology joint (index into topo->joints) of joint lj of a case's linkage, by name;
+ * K0's guide, which holds i_11 on K0's line, is i_11's; 0 when there is none (lj < 0). */
+int sx_linkage_scissor_joint(const sx_topology *topo, const sx_linkage *L, int lj);
+
 /* The same mapped result written into dir (which must exist) as analytic's
  * trajectory.csv, hinges.csv, forces.csv (sx_result_write), for c's topology. */
 sx_status sx_linkage_scissor_write(const sx_case *c, const sx_linkage *L,

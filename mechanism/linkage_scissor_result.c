@@ -123,3 +123,14 @@ sx_status sx_linkage_scissor_write(const sx_case *c, const sx_linkage *L,
     sx_topology_destroy(topo);
     return st;
 }
+
+int sx_linkage_scissor_joint(const sx_topology *topo, const sx_linkage *L, int lj)
+{
+    const char *name = lj >= 0 && lj < L->joint_count ? L->joints[lj].name : "";
+    if (strcmp(name, SX_SCISSOR_GUIDE_JOINT) == 0)
+        name = "i_11";
+    for (int j = 0; j < topo->joint_count; j++)
+        if (strcmp(topo->joints[j].name, name) == 0)
+            return j;
+    return 0;
+}

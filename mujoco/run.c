@@ -439,19 +439,6 @@ static sx_status step_run(run_state *rs, const sx_mujoco_options *opt, double **
     }
 }
 
-/* The topology joint of linkage joint lj of a case's linkage (by name; K0's guide, which
- * holds i_11 on K0's line, is i_11's), for the case's summary; 0 if none. */
-static int topology_joint(const sx_topology *topo, const sx_linkage *L, int lj)
-{
-    const char *name = lj >= 0 && lj < L->joint_count ? L->joints[lj].name : "";
-    if (strcmp(name, SX_SCISSOR_GUIDE_JOINT) == 0)
-        name = "i_11";
-    for (int j = 0; j < topo->joint_count; j++)
-        if (strcmp(topo->joints[j].name, name) == 0)
-            return j;
-    return 0;
-}
-
 /* A case with units of their own: its linkage (sx_linkage_from_case) built and run by
  * sx_mujoco_linkage_run, its samples mapped onto the scissor result
  * (sx_linkage_scissor_result: theta_2..theta_N included). */
@@ -470,7 +457,7 @@ static sx_status run_case_linkage(const sx_case *c, const sx_topology *topo,
         st = sx_linkage_scissor_result(c, topo, L, lr, out, err, errlen);
     }
     if (st == SX_OK) {
-        const int worst = topology_joint(topo, L, stats->run.max_separation_joint);
+        const int worst = sx_linkage_scissor_joint(topo, L, stats->run.max_separation_joint);
         sx_run_stats_finish(&stats->run, out, topo); /* the stop row, forces.csv's peaks */
         stats->run.max_separation_joint = worst;
     }

@@ -453,19 +453,6 @@ static void run_free(run_state *rs)
     }
 }
 
-/* The topology joint of linkage joint lj of a case's linkage (by name; K0's guide, which
- * holds i_11 on K0's line, is i_11's), for the case's summary; 0 if none. */
-static int topology_joint(const sx_topology *topo, const sx_linkage *L, int lj)
-{
-    const char *name = lj >= 0 && lj < L->joint_count ? L->joints[lj].name : "";
-    if (strcmp(name, SX_SCISSOR_GUIDE_JOINT) == 0)
-        name = "i_11";
-    for (int j = 0; j < topo->joint_count; j++)
-        if (strcmp(topo->joints[j].name, name) == 0)
-            return j;
-    return 0;
-}
-
 /* A case with units of their own: its linkage (sx_linkage_from_case) built and run by
  * sx_odesim_linkage_run, its samples mapped onto the scissor result
  * (sx_linkage_scissor_result: theta_2..theta_N included), the shared figures copied. */
@@ -487,7 +474,7 @@ static sx_status run_case_linkage(const sx_case *c, const sx_topology *topo,
     stats->run = ls.run;
     stats->messages = ls.messages;
     if (st == SX_OK) {
-        const int worst = topology_joint(topo, L, stats->run.max_separation_joint);
+        const int worst = sx_linkage_scissor_joint(topo, L, stats->run.max_separation_joint);
         sx_run_stats_finish(&stats->run, out, topo); /* the stop row, forces.csv's peaks */
         stats->run.max_separation_joint = worst;
     }

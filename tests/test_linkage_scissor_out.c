@@ -193,6 +193,17 @@ static void check_case(const char *file)
     sx_topology_destroy(topo_back);
     sx_result_destroy(res);
     sx_linkage_result_destroy(lr);
+    /* a linkage joint's topology joint: each named joint its own, K0's guide i_11's */
+    int mapped = 1;
+    for (int j = 0; j < topo->joint_count; j++) {
+        const int lj = sx_linkage_find_joint(L, topo->joints[j].name);
+        mapped &= sx_linkage_scissor_joint(topo, L, lj) == j;
+    }
+    const int guide = sx_linkage_scissor_joint(topo, L, sx_linkage_find_joint(L, "K0_guide"));
+    sx_test_true(mapped && strcmp(topo->joints[guide].name, "i_11") == 0 &&
+                     sx_linkage_scissor_joint(topo, L, -1) == 0,
+                 "%s: linkage joints map onto the topology's by name (K0_guide -> %s)", file,
+                 topo->joints[guide].name);
     /* not a scissor linkage: refused by name */
     sx_result *res2 = sx_result_create(topo);
     snprintf(L->joints[0].name, sizeof L->joints[0].name, "renamed");
