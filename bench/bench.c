@@ -16,7 +16,7 @@
 #define _DEFAULT_SOURCE /* wait4 */
 #include "analytic.h"
 #include "clearance.h"
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "linkage_solver.h"
 #include "mujocosim.h"
 #include "odesim.h"

@@ -1,4 +1,5 @@
-/* benchmark.h -- published multibody benchmark problems as linkages (mechanism/linkage.h),
+/* benchmark.h -- published multibody benchmark problems as linkages
+ * (mechanism/mechanism_linkage.h),
  * their reference solutions from independent sources, and their authors' scoring
  * (docs/benchmarks-problems.md: every number below, with its source).
  *
@@ -17,7 +18,7 @@
  * - The double four-bar of the IFToMM library (Exudyn's TestModels/fourBarMechanismIftomm.py):
  *   the N = 2 chain, 10 s. Same reference.
  *
- * Frames and units as linkage.h (SI, XOY, angles counter-clockwise). Each builder returns a
+ * Frames and units as mechanism_linkage.h (SI, XOY, angles counter-clockwise). Each builder returns a
  * linkage that passes sx_linkage_check, with every body's pose at t = 0 given
  * (pose_given = 1) from the published initial values, the run's t_end and its output
  * interval (sample_interval) the problem's own. */
@@ -26,7 +27,7 @@
 
 #include <stddef.h>
 
-#include "linkage.h"
+#include "mechanism_linkage.h"
 #include "mechanism.h"
 
 /* ------------------------------------------------------------------ problems */
@@ -36,7 +37,7 @@
  * (Phi + delta, G to E), 5 triangle (delta, about A), 6 rod (Omega + epsilon, H to E),
  * 7 triangle (epsilon, about A). Joints: O, F, B, A5, A7, G, H and the three at E:
  * E3 (first member body 3), E4 (body 4), E6 (body 6), each with body 2 second, so that
- * their reactions (force on the first member by body 2, linkage.h) are the test set's
+ * their reactions (force on the first member by body 2, mechanism_linkage.h) are the test set's
  * multipliers (lambda1, lambda2), (lambda3, lambda4), (lambda5, lambda6), in N.
  * Spring "spring" D (body 3) - C (ground), c0 = 4530 N/m, l0 = 0.07785 m; drive: the
  * torque mom = 0.033 N m on the crank at joint O. Input: joint O's angle (beta). */

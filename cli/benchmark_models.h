@@ -5,8 +5,8 @@
 #define SX_CLI_BENCHMARK_MODELS_H
 
 #include "benchmark.h"
-#include "linkage.h"
-#include "linkage_result.h"
+#include "mechanism_linkage.h"
+#include "mechanism_linkage_result.h"
 
 enum { SX_BM_LINKAGE, SX_BM_ODE, SX_BM_SIMBODY, SX_BM_MUJOCO, SX_BM_COUNT };
 extern const char *const sx_bm_model_names[SX_BM_COUNT]; /* linkage, ode, simbody, mujoco */

@@ -1,7 +1,7 @@
 /* cmd_linkage.c -- `scissor-xval linkage`: the general influence-coefficient solver for
  * any planar one-degree-of-freedom linkage (linkage/, docs/linkage.md). */
 #include "commands.h"
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "linkage_solver.h"
 
 #include <cjson/cJSON.h>

@@ -1,6 +1,6 @@
 /* cmd_mujoco.c -- scissor-xval mujoco: solve a case with the MuJoCo model. */
 #include "commands.h"
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "mechanism.h"
 #include "mujocosim.h"
 

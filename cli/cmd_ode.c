@@ -1,6 +1,6 @@
 /* cmd_ode.c -- scissor-xval ode: solve a case with the ODE multibody model. */
 #include "commands.h"
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "mechanism.h"
 #include "odesim.h"
 #include "odesim_linkage.h"

@@ -9,8 +9,8 @@
 #define SX_COMPARE_LINKAGE_H
 
 #include "compare_study.h"
-#include "linkage.h"
-#include "linkage_result.h"
+#include "mechanism_linkage.h"
+#include "mechanism_linkage_result.h"
 
 #include <stdio.h>
 

@@ -6,7 +6,7 @@
  * mechanism/'s linkage headers only. */
 #include "models.h"
 
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "linkage_solver.h"
 
 #include <cjson/cJSON.h>

@@ -1,5 +1,5 @@
 /* linkage_solver.h -- the influence-coefficient (IC) method for any planar linkage of
- * one degree of freedom (mechanism/linkage.h): the general solver beside analytic/,
+ * one degree of freedom (mechanism/mechanism_linkage.h): the general solver beside analytic/,
  * which stays the paper's closed form for the scissor chain.
  *
  * Coordinates: the absolute pose q_b = (x_b, y_b, phi_b) of every moving body b, the
@@ -22,8 +22,8 @@
 #ifndef SX_LINKAGE_SOLVER_H
 #define SX_LINKAGE_SOLVER_H
 
-#include "linkage.h"
-#include "linkage_result.h"
+#include "mechanism_linkage.h"
+#include "mechanism_linkage_result.h"
 #include "mechanism.h"
 
 typedef struct sx_linkage_options {

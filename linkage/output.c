@@ -1,4 +1,5 @@
-/* output.c -- a general linkage run's files: the general CSVs of mechanism/linkage_result.h,
+/* output.c -- a general linkage run's files: the general CSVs of
+ * mechanism/mechanism_linkage_result.h,
  * then summary.json last (written to a temporary file and renamed into place). */
 #include "linkage_solver.h"
 

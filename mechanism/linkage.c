@@ -1,5 +1,5 @@
-/* linkage.c -- building and checking a planar linkage description (linkage.h). */
-#include "linkage.h"
+/* linkage.c -- building and checking a planar linkage description (mechanism_linkage.h). */
+#include "mechanism_linkage.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -5,7 +5,7 @@
  * with "did you mean"); then the sections are built in the order ground and bodies,
  * joints, input, drive, loads, so that a joint may name a body defined after it. Every
  * message is one line "FILE:LINE: key: what was expected", the value echoed as typed. */
-#include "linkage.h"
+#include "mechanism_linkage.h"
 #include "mechanism_internal.h"
 
 #include <errno.h>

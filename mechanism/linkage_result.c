@@ -1,8 +1,8 @@
-/* linkage_result.c -- the samples of a linkage run (linkage_result.h): allocation, the
+/* linkage_result.c -- the samples of a linkage run (mechanism_linkage_result.h): allocation, the
  * general output files (one header line, every number the shortest text that reads back
  * exactly, each file written to a temporary file and renamed) and the summary's
  * model-independent part. */
-#include "linkage_result.h"
+#include "mechanism_linkage_result.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>

@@ -1,5 +1,5 @@
-/* linkage_scissor.c -- a scissor case as a planar linkage (linkage_scissor.h). */
-#include "linkage_scissor.h"
+/* linkage_scissor.c -- a scissor case as a planar linkage (mechanism_linkage_scissor.h). */
+#include "mechanism_linkage_scissor.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -1,8 +1,8 @@
 /* linkage_scissor_result.c -- a linkage run of a scissor case in the scissor result format
- * (linkage_result.h). */
-#include "linkage_result.h"
+ * (mechanism_linkage_result.h). */
+#include "mechanism_linkage_result.h"
 
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 
 #include <stdio.h>
 #include <stdlib.h>

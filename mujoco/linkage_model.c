@@ -1,4 +1,4 @@
-/* linkage_model.c -- any planar linkage (mechanism/linkage.h) as a MuJoCo model: the
+/* linkage_model.c -- any planar linkage (mechanism/mechanism_linkage.h) as a MuJoCo model: the
  * spanning tree of its joint graph (fixed and prismatic joints first, then revolute ones)
  * as nested bodies with hinge and slide joints about Z / in the plane, the other revolute
  * joints as connect equalities (tuned as the scissor chain's, mujoco/README.md), built in

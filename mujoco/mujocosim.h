@@ -38,8 +38,8 @@
 #ifndef SX_MUJOCOSIM_H
 #define SX_MUJOCOSIM_H
 
-#include "linkage.h"
-#include "linkage_result.h"
+#include "mechanism_linkage.h"
+#include "mechanism_linkage_result.h"
 #include "mechanism.h"
 
 typedef enum sx_mujoco_integrator {
@@ -152,7 +152,7 @@ struct cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c,
 
 /* ---------------------------------------------------------------- any planar linkage */
 
-/* Simulate linkage L (mechanism/linkage.h) with MuJoCo from t = 0 to its stop (the
+/* Simulate linkage L (mechanism/mechanism_linkage.h) with MuJoCo from t = 0 to its stop (the
  * input's stop, located as the scissor run's theta_stop, or t_end) and return the samples
  * in *out (sx_linkage_result_destroy it): one row per sample time of the linkage's grid
  * before the stop, plus the exact stop row. The model (mujoco/README.md, "Any linkage"): the

@@ -5,7 +5,7 @@
  * crossing (tau from a cubic Hermite on theta and omega, refined by Newton), or of
  * t_end - t_n when t_end falls between steps. */
 #include "mujoco_internal.h"
-#include "linkage_scissor.h" /* sx_linkage_from_case (units of their own) */
+#include "mechanism_linkage_scissor.h" /* sx_linkage_from_case (units of their own) */
 
 #include <float.h>
 #include <math.h>

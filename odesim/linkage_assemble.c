@@ -5,7 +5,7 @@
  * line's normal, and phi0 - phi1 = angle with keep_angle; fixed both); the Jacobian is
  * analytic. Least squares by GSL's complete orthogonal decomposition, so that redundant
  * joints (rank below the equations) still assemble. */
-#include "linkage_internal.h"
+#include "odesim_linkage_internal.h"
 
 #include <gsl/gsl_linalg.h>
 #include <math.h>

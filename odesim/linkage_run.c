@@ -3,7 +3,7 @@
  * of those before and after step n, accelerations their difference / dt, reactions step
  * n's feedback), the warm-up rows extrapolated, the sample rows and the stop row
  * interpolated linearly between two steps. */
-#include "linkage_internal.h"
+#include "odesim_linkage_internal.h"
 
 #include <math.h>
 #include <stdio.h>

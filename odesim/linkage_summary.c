@@ -1,7 +1,7 @@
 /* linkage_summary.c -- summary.json of an ODE run of a linkage (odesim_linkage.h): the
  * model-independent part (sx_linkage_summary_add_result) and ODE's own settings, stop,
  * steps and checks. */
-#include "linkage_internal.h"
+#include "odesim_linkage_internal.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>

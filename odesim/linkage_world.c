@@ -1,7 +1,7 @@
 /* linkage_world.c -- a linkage's ODE world (odesim_linkage.h): what ODE can represent,
  * the bodies and joints at the assembled configuration, the loads and the per-step rows
  * applied every step, the leapfrog start. */
-#include "linkage_internal.h"
+#include "odesim_linkage_internal.h"
 
 #include <math.h>
 #include <stdio.h>

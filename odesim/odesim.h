@@ -246,6 +246,6 @@ struct cJSON *sx_odesim_summary_json(const char *tool, const sx_case *c,
 void sx_odesim_summary_force_error(struct cJSON *summary, const sx_odesim_force_error *fe,
                                    double dt_ok, const sx_odesim_force_error *at_ok);
 
-/* Any linkage (mechanism/linkage.h) in ODE: odesim_linkage.h, sx_odesim_linkage_run. */
+/* Any linkage (mechanism/mechanism_linkage.h) in ODE: odesim_linkage.h, sx_odesim_linkage_run. */
 
 #endif /* SX_ODESIM_H */

@@ -1,4 +1,4 @@
-/* odesim_linkage.h -- any planar linkage (mechanism/linkage.h) as an ODE world: every
+/* odesim_linkage.h -- any planar linkage (mechanism/mechanism_linkage.h) as an ODE world: every
  * moving body an ODE body, every joint an ODE joint (no spanning tree: ODE takes the
  * joint graph as it is, closed loops included), the loads applied every step, the drive
  * as a force or, in motion mode, a hinge motor. Part of odesim.h (odesim/README.md,
@@ -33,8 +33,8 @@
 #ifndef SX_ODESIM_LINKAGE_H
 #define SX_ODESIM_LINKAGE_H
 
-#include "linkage.h"
-#include "linkage_result.h"
+#include "mechanism_linkage.h"
+#include "mechanism_linkage_result.h"
 #include "odesim.h"
 
 /* Figures of a linkage run (summary.json, tests). */

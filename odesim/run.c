@@ -13,7 +13,7 @@
  */
 #include "odesim_internal.h"
 #include "odesim_linkage.h"
-#include "linkage_scissor.h" /* sx_linkage_from_case (units of their own) */
+#include "mechanism_linkage_scissor.h" /* sx_linkage_from_case (units of their own) */
 
 #include <math.h>
 #include <stdio.h>

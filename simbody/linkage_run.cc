@@ -1,4 +1,4 @@
-// linkage_run.cc -- any planar linkage (mechanism/linkage.h) in Simbody (simbodysim.h,
+// linkage_run.cc -- any planar linkage (mechanism/mechanism_linkage.h) in Simbody (simbodysim.h,
 // sx_simbody_linkage_run): a spanning tree of mobilizers chosen from the joint graph, the
 // other joints closed by constraints, the loads in one Force::Custom, the input's stop and
 // the prescribed motion as the chain's run does (run.cc), every joint's reaction in the

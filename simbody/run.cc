@@ -6,7 +6,7 @@
 
 #include "simbodysim.h"
 extern "C" {
-#include "linkage_scissor.h" // sx_linkage_from_case (units of their own)
+#include "mechanism_linkage_scissor.h" // sx_linkage_from_case (units of their own)
 }
 
 #include <Simbody.h>

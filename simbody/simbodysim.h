@@ -38,8 +38,8 @@
 extern "C" {
 #endif
 
-#include "linkage.h"
-#include "linkage_result.h"
+#include "mechanism_linkage.h"
+#include "mechanism_linkage_result.h"
 #include "mechanism.h"
 
 typedef enum sx_simbody_integrator {

@@ -1,5 +1,5 @@
 /* linkage_chain.h -- the paper's scissor chain (docs/model.md) built through the linkage
- * builder (mechanism/linkage.h), for the tests and the benchmark of the general solver:
+ * builder (mechanism/mechanism_linkage.h), for the tests and the benchmark of the general solver:
  * N units of two poles a_t, b_t (uniform rods of length l pivoted at their middles k_t),
  * neighbouring units sharing their end hinges, j_11 pinned at O, i_11 on the slide block
  * K0 that moves along Y, the drive force F on K0 along +Y; the input is theta, the angle
@@ -9,7 +9,7 @@
 #ifndef SX_TEST_LINKAGE_CHAIN_H
 #define SX_TEST_LINKAGE_CHAIN_H
 
-#include "linkage.h"
+#include "mechanism_linkage.h"
 
 #include <math.h>
 #include <stdio.h>

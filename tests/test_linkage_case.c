@@ -13,7 +13,7 @@
  * SX_VALGRIND_SKIP: thirteen full runs of both solvers (~2 s natively); scripts/valgrind
  * runs `scissor-xval linkage` on the tapered boom instead (the same path, one run). */
 #include "analytic.h"
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "linkage_solver.h"
 #include "mechanism.h"
 #include "sx_test.h"

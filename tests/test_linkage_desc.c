@@ -1,7 +1,7 @@
-/* test_linkage_desc.c -- the linkage description (mechanism/linkage.h): a four-bar built
+/* test_linkage_desc.c -- the linkage description (mechanism/mechanism_linkage.h): a four-bar built
  * through the API passes the checks with the counts and indices it was built with, and
  * each kind of structural mistake is refused with a message naming the item. */
-#include "linkage.h"
+#include "mechanism_linkage.h"
 #include "sx_test.h"
 
 #include <math.h>

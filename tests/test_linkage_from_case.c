@@ -9,7 +9,7 @@
  * - one degree of freedom: Gruebler's count and the rank of the constraint Jacobian (by
  *   central differences, GSL's SVD);
  * - the joints' names, order and members are forces.csv's. */
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "mechanism.h"
 #include "sx_test.h"
 #include "sx_test_case.h"
@@ -29,7 +29,7 @@ static void world(const sx_linkage *L, const double *q, int p, double xy[2])
     xy[1] = pose[1] + s * pt->local[0] + c * pt->local[1];
 }
 
-/* Every joint's constraint equations at q (linkage.h's definitions, written out here):
+/* Every joint's constraint equations at q (mechanism_linkage.h's definitions, written out here):
  * revolute: p0 - p1; prismatic: the normal offset of p0 from body[1]'s line, and with
  * keep_angle phi0 - phi1 - angle. Returns the number of equations. */
 static int constraints(const sx_linkage *L, const double *q, double *phi)

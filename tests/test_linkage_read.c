@@ -1,7 +1,7 @@
 /* test_linkage_read.c -- the linkage file reader (mechanism/linkage_read.c): a four-bar
  * read back with its counts, names and values; each kind of mistake refused with one
  * line "NAME:LINE: key: ..." that echoes the value and suggests the name meant. */
-#include "linkage.h"
+#include "mechanism_linkage.h"
 #include "sx_test.h"
 
 #include <math.h>

@@ -6,8 +6,8 @@
  * by name, prism_x is the guide's, the base wrench follows, and the files read back
  * (sx_result_read) with theta_2..theta_N, omega_2..omega_N when the units differ and the
  * five columns of analytic/ when they do not. */
-#include "linkage_scissor.h"
-#include "linkage_result.h"
+#include "mechanism_linkage_scissor.h"
+#include "mechanism_linkage_result.h"
 #include "mechanism.h"
 #include "sx_test.h"
 #include "sx_test_case.h"

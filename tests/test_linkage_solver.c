@@ -7,7 +7,7 @@
  * errors are printed (one line each) for the record. */
 #include "linkage_chain.h"
 #include "linkage_internal.h"
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "sx_test.h"
 
 #include <gsl/gsl_sf_ellint.h>

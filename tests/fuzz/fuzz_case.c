@@ -2,7 +2,7 @@
  * SX_OK with a case that validates, or in a one-line "NAME:LINE: ..." error; a case
  * read must build as a linkage (sx_linkage_from_case) or be refused in one line naming
  * the file (a chain that cannot close at theta0). */
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "mechanism.h"
 
 #include <stdint.h>

@@ -1,7 +1,7 @@
 /* fuzz_linkage.c -- libFuzzer harness for the linkage-file reader. Any input must end in
  * SX_OK with a linkage that passes its structural checks, or in a one-line "NAME:..."
  * error with no linkage. */
-#include "linkage.h"
+#include "mechanism_linkage.h"
 
 #include <stdint.h>
 #include <stdlib.h>

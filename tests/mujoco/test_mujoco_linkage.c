@@ -8,7 +8,7 @@
  * Printed: per mechanism the input's error, the worst reaction error over the peak and the
  * CPU seconds of each model.
  * SX_VALGRIND_SKIP: about 2e5 MuJoCo steps, too slow for memcheck. */
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "linkage_solver.h"
 #include "mujocosim.h"
 #include "sx_test.h"

@@ -26,7 +26,7 @@ add_test(NAME cli_ode COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_test.sh
 add_test(NAME cli_ode_linkage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_linkage_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
 
-# Issue 10's drives against the analytic model: the ODE servo's inverse dynamics, a table.
+# The drive laws against the analytic model: the ODE servo's inverse dynamics, a table.
 add_test(NAME drive_vs_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/drive_vs_analytic_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
 

@@ -9,7 +9,7 @@
  * SX_VALGRIND_SKIP: ~2e5 steps; test_ode_linkage_short (this file with SX_ODE_LINKAGE_SHORT:
  * every mechanism for 0.1 s at dt 1e-3 against loose bounds, and the refusals) is the one
  * memcheck runs. */
-#include "linkage_scissor.h"
+#include "mechanism_linkage_scissor.h"
 #include "linkage_solver.h"
 #include "odesim.h"
 #include "odesim_linkage.h"

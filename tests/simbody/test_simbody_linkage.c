@@ -17,9 +17,9 @@
  *                                   1e-10, the linkage default 1e-11 and 1e-12), CPU s;
  *                                   also the paper case's linkage and the two synthetic
  *                                   linkages */
-#include "linkage.h"
-#include "linkage_result.h"
-#include "linkage_scissor.h"
+#include "mechanism_linkage.h"
+#include "mechanism_linkage_result.h"
+#include "mechanism_linkage_scissor.h"
 #include "linkage_solver.h"
 #include "simbodysim.h"
 #include "sx_test.h"

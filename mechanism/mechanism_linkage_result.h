@@ -1,4 +1,5 @@
-/* linkage_result.h -- the samples of a run of any planar linkage (mechanism/linkage.h),
+/* mechanism_linkage_result.h -- the samples of a run of any planar linkage
+ * (mechanism/mechanism_linkage.h),
  * whichever model produced them (the general IC solver, an engine): every body's pose,
  * velocity and acceleration, every named point, every joint's reaction, the input and
  * the drive; the general output files; and the scissor-format result (sx_result) of a
@@ -9,7 +10,7 @@
 
 #include <stddef.h>
 
-#include "linkage.h"
+#include "mechanism_linkage.h"
 #include "mechanism.h"
 
 typedef struct cJSON cJSON;

@@ -1,4 +1,4 @@
-/* linkage.h -- the shared description of any planar linkage of rigid bodies with one
+/* mechanism_linkage.h -- the shared description of any planar linkage of rigid bodies with one
  * degree of freedom: bodies (mass properties, named points), joints (revolute,
  * prismatic, fixed), one input coordinate, loads and a drive (docs/linkage.md).
  *

@@ -1,5 +1,5 @@
-/* linkage_scissor.h -- the scissor chain of a case file as a planar linkage
- * (linkage.h), with units of their own ([unit.T], docs/model.md "Units of their own").
+/* mechanism_linkage_scissor.h -- the scissor chain of a case file as a planar linkage
+ * (mechanism_linkage.h), with units of their own ([unit.T], docs/model.md "Units of their own").
  *
  * Bodies: the ground (0), a_1, b_1, a_2, b_2, ..., a_N, b_N (sx_topology's pole order,
  * body = pole index + 1), then the slide block K0. A pole's frame has its origin at the
@@ -18,7 +18,7 @@
 
 #include <stddef.h>
 
-#include "linkage.h"
+#include "mechanism_linkage.h"
 #include "mechanism.h"
 
 /* Name of the K0 guide joint (the last joint). */

@@ -1,4 +1,4 @@
-/* linkage_internal.h -- private to odesim/: the ODE world of a general linkage
+/* odesim_linkage_internal.h -- private to odesim/: the ODE world of a general linkage
  * (odesim_linkage.h) shared by linkage_world.c (assembly, build, step) and linkage_run.c
  * (rows, sampling). */
 #ifndef SX_ODESIM_LINKAGE_INTERNAL_H
