@@ -170,6 +170,16 @@ static int point_of(const sx_linkage *L, int body, const sx_topology *topo, int 
     return sx_linkage_find_point(L, body, topo->points[point].name);
 }
 
+/* K0's frame pose: at i_11 = b_1's start (pose_b1: b_1's pivot and angle), angle 0. */
+static void k0_pose(const sx_case *c, const double pose_b1[3], double out[3])
+{
+    sx_unit_geometry g;
+    sx_case_unit(c, 1, &g);
+    out[0] = pose_b1[0] - g.b_left * cos(pose_b1[2]);
+    out[1] = pose_b1[1] - g.b_left * sin(pose_b1[2]);
+    out[2] = 0.0;
+}
+
 /* The bodies a_1, b_1, ..., a_N, b_N at their poses, their points, and K0 at i_11 with
  * the ground's points j_11 and O (*k0_out, *k0_i11_out, *ground_o_out). */
 static sx_status build_bodies(const sx_case *c, const sx_topology *topo, sx_linkage *L,
@@ -205,16 +215,8 @@ static sx_status build_bodies(const sx_case *c, const sx_topology *topo, sx_link
     if (k0 != sx_scissor_body_slider(N) || k0_i11 < 0 || ground_j11 < 0 || ground_o < 0) {
         return SX_ERR_NOMEM;
     }
-    /* K0 at i_11 = b_1's start */
-    {
-        sx_unit_geometry g;
-        sx_case_unit(c, 1, &g);
-        const double *pb = pose_b[0];
-        L->bodies[k0].pose[0] = pb[0] - g.b_left * cos(pb[2]);
-        L->bodies[k0].pose[1] = pb[1] - g.b_left * sin(pb[2]);
-        L->bodies[k0].pose[2] = 0.0;
-        L->bodies[k0].pose_given = 1;
-    }
+    k0_pose(c, pose_b[0], L->bodies[k0].pose);
+    L->bodies[k0].pose_given = 1;
     return SX_OK;
 }
 
@@ -376,4 +378,28 @@ sx_status sx_linkage_from_case(const sx_case *c, sx_linkage **out, char *err, si
     }
     *out = L;
     return SX_OK;
+}
+
+sx_status sx_scissor_linkage_poses(const sx_case *c, double theta, double *q, char *err,
+                                   size_t errlen)
+{
+    const int N = c->units;
+    double(*pose_a)[3] = malloc((size_t)N * sizeof *pose_a);
+    double(*pose_b)[3] = malloc((size_t)N * sizeof *pose_b);
+    sx_status st = pose_a && pose_b ? SX_OK : SX_ERR_NOMEM;
+    if (st == SX_OK) {
+        st = sx_scissor_configuration(c, theta, pose_a, pose_b, NULL, NULL, err, errlen);
+    } else {
+        snprintf(err, errlen, "%s: out of memory", c->path);
+    }
+    for (int t = 1; st == SX_OK && t <= N; t++) {
+        memcpy(q + 3 * (sx_scissor_body_pole(t, SX_POLE_A) - 1), pose_a[t - 1], sizeof pose_a[0]);
+        memcpy(q + 3 * (sx_scissor_body_pole(t, SX_POLE_B) - 1), pose_b[t - 1], sizeof pose_b[0]);
+    }
+    if (st == SX_OK) {
+        k0_pose(c, pose_b[0], q + 3 * (sx_scissor_body_slider(N) - 1));
+    }
+    free(pose_a);
+    free(pose_b);
+    return st;
 }

@@ -51,6 +51,13 @@ sx_status sx_scissor_configuration(const sx_case *c, double theta, double (*pose
  * of the chain's run is about (docs/model.md, "A chain that cannot close"). */
 int sx_scissor_flattest_unit(const sx_case *c, double theta, double *angle);
 
+/* Every body's frame pose of the case's linkage (the layout above: a_1, b_1, ..., a_N, b_N,
+ * K0) at theta_1 = theta: q[3 (b - 1) + k] = x, y, angle of body b (K0 at i_11, angle 0),
+ * from sx_scissor_configuration (its SX_ERR_SINGULAR and message when the chain cannot
+ * close). The position analysis of a run that prescribes theta_1 (ODE's K0 servo). */
+sx_status sx_scissor_linkage_poses(const sx_case *c, double theta, double *q, char *err,
+                                   size_t errlen);
+
 /* The linkage of a scissor case (layout above): bodies with the units' masses and
  * inertias, the initial poses assembled at [initial] theta (sx_scissor_configuration),
  * the drive as a point force on K0 at i_11 along +Y (force, table or motion as the case

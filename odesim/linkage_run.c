@@ -347,7 +347,9 @@ static void fill_row_at(lrun *rs, long n, double t, double *row)
         const sx_link_joint *j = &L->joints[rs->angle_joints[i]];
         rs->angle_ref[rs->angle_joints[i]] = rs->kin[j->body[0]].phi - rs->kin[j->body[1]].phi;
     }
-    row[ROW_DRIVE] = L->drive.mode == SX_DRIVE_MOTION ? motor : w->drive_applied;
+    row[ROW_DRIVE] = L->drive.mode != SX_DRIVE_MOTION ? w->drive_applied
+                     : w->servo_joint >= 0            ? lo_servo_force(w)
+                                                      : motor;
     if (n >= 0)
         account_energy(rs, n, row);
 }
@@ -909,7 +911,7 @@ sx_status sx_odesim_linkage_check(const sx_linkage *L, const sx_odesim_options *
     lo_world *w = NULL;
     sx_status st = sx_odesim_linkage_dt_check(L, opt->dt, err, errlen);
     if (st == SX_OK)
-        st = lo_world_create(L, opt, &w, &stats, err, errlen);
+        st = lo_world_create(L, opt, NULL, &w, &stats, err, errlen);
     lo_world_destroy(w);
     return st;
 }
@@ -934,18 +936,24 @@ sx_status lo_linkage_run(const sx_linkage *L, const sx_odesim_options *opt,
                .poll = {.progress = opt->progress, .progress_ctx = opt->progress_ctx}};
     sx_status st = sx_odesim_linkage_dt_check(L, opt->dt, err, errlen);
     if (st == SX_OK)
-        st = lo_world_create(L, opt, &rs.w, stats, err, errlen);
+        st = lo_world_create(L, opt, outs != NULL ? outs->servo : NULL, &rs.w, stats, err,
+                             errlen);
     if (st != SX_OK)
         return st;
     st = run_alloc(&rs, outs, err, errlen);
+    /* the servo starts on the profile before t = 0 and every step is read as it is (run.c's
+     * motion start); else the leapfrog's half step and the warm-up rows extrapolated */
+    const int servo_start = rs.w->servo_joint >= 0 && L->drive.mode == SX_DRIVE_MOTION;
     if (st == SX_OK)
-        st = lo_world_stagger(rs.w, opt->dt, rs.angle_ref, err, errlen);
+        st = servo_start ? lo_world_motion_start(rs.w, opt->dt, rs.angle_ref, err, errlen)
+                         : lo_world_stagger(rs.w, opt->dt, rs.angle_ref, err, errlen);
     if (st == SX_OK)
         capture(rs.w, rs.snaps[0]);
     for (int i = 0; st == SX_OK && i < RING; i++)
         st = advance(&rs, err, errlen);
     if (st == SX_OK) {
-        warmup_extrapolate(&rs);
+        if (!servo_start)
+            warmup_extrapolate(&rs);
         st = sample_run(&rs, err, errlen);
     }
     if (st == SX_OK)

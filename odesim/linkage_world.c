@@ -99,6 +99,32 @@ static int angle_held_by_ground(const sx_linkage *L, int b)
     return 0;
 }
 
+/* Motion mode at a point drive with a servo (w->servo): the drive's body held to the ground
+ * by a keep_angle prismatic joint along the drive's direction (its first member the body: a
+ * slider, or a massless block's guide row), which carries the servo. 1 and w->servo_joint,
+ * w->servo_sign set, or 0. */
+static int servo_site(lo_world *w)
+{
+    const sx_linkage *L = w->L;
+    const sx_link_drive *d = &L->drive;
+    if (w->servo == NULL || d->site != SX_DRIVE_SITE_POINT)
+        return 0;
+    const int b = L->points[d->point].body;
+    for (int k = 0; b != SX_LINK_GROUND && k < L->joint_count; k++) {
+        const sx_link_joint *j = &L->joints[k];
+        const int carrier = w->kind[k] == LO_SLIDER || w->kind[k] == LO_MERGED_GUIDE;
+        const double along = j->axis[0] * d->direction[0] + j->axis[1] * d->direction[1];
+        const double across = j->axis[0] * d->direction[1] - j->axis[1] * d->direction[0];
+        if (carrier && j->body[0] == b && j->body[1] == SX_LINK_GROUND &&
+            fabs(across) <= 1e-12 * fabs(along) && along != 0.0) {
+            w->servo_joint = k;
+            w->servo_sign = along > 0.0 ? 1.0 : -1.0;
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* What ODE can represent: the joints' kinds, the massless blocks, the drive. */
 static sx_status classify(lo_world *w, char *err, size_t errlen)
 {
@@ -136,12 +162,14 @@ static sx_status classify(lo_world *w, char *err, size_t errlen)
     }
     const sx_link_drive *d = &L->drive;
     if (d->mode == SX_DRIVE_MOTION && d->site != SX_DRIVE_SITE_NONE) {
-        const int ok = d->site == SX_DRIVE_SITE_JOINT && L->input.kind == SX_INPUT_JOINT_ANGLE &&
-                       d->joint == L->input.index && w->kind[d->joint] == LO_HINGE;
+        const int ok = (d->site == SX_DRIVE_SITE_JOINT && L->input.kind == SX_INPUT_JOINT_ANGLE &&
+                        d->joint == L->input.index && w->kind[d->joint] == LO_HINGE) ||
+                       servo_site(w);
         if (!ok) {
             snprintf(err, errlen, "ode: %s: drive: motion mode is built only on the input's own "
-                     "revolute joint (a hinge motor); this drive acts elsewhere (use force or "
-                     "table mode, or `scissor-xval linkage`)", label(L));
+                     "revolute joint (a hinge motor) or a scissor case's K0 (its servo); this "
+                     "drive acts elsewhere (use force or table mode, or `scissor-xval linkage`)",
+                     label(L));
             return SX_ERR_INPUT;
         }
     }
@@ -234,6 +262,8 @@ static void create_joints(lo_world *w)
             dJointAttach(id, b1, b2);
             dJointSetSliderAxis(id, c * j->axis[0] - s * j->axis[1], s * j->axis[0] + c * j->axis[1],
                                 0.0);
+            if (w->servo != NULL && L->drive.mode == SX_DRIVE_MOTION && w->servo_joint == k)
+                dJointSetSliderParam(id, dParamFMax, dInfinity); /* the servo's motor */
         } else if (w->kind[k] == LO_FIXED) {
             id = dJointCreateFixed(w->world, 0);
             dJointAttach(id, b1, b2);
@@ -271,6 +301,7 @@ void lo_world_destroy(lo_world *w)
     free(w->rate_prev);
     free(w->q);
     free(w->qdot);
+    free(w->servo_q);
     free(w);
 }
 
@@ -292,8 +323,11 @@ static int alloc_tables(lo_world *w)
     w->rate_prev = calloc((size_t)(L->load_count ? L->load_count : 1), sizeof *w->rate_prev);
     w->q = calloc((size_t)w->n + 1, sizeof *w->q);
     w->qdot = calloc((size_t)w->n + 1, sizeof *w->qdot);
+    w->servo_q = calloc(3 * (size_t)w->n + 1, sizeof *w->servo_q); /* the start's three */
+    w->servo_joint = -1;
     if (!w->body || !w->kind || !w->joint || !w->fb || !w->swapped || !w->angle0 || !w->pin_of ||
-        !w->guide_of || !w->partner_of || !w->block_force || !w->rate_prev || !w->q || !w->qdot)
+        !w->guide_of || !w->partner_of || !w->block_force || !w->rate_prev || !w->q || !w->qdot ||
+        !w->servo_q)
         return 0;
     for (size_t b = 0; b < nb; b++)
         w->pin_of[b] = w->guide_of[b] = w->partner_of[b] = -1;
@@ -306,7 +340,8 @@ static int alloc_tables(lo_world *w)
     return 1;
 }
 
-sx_status lo_world_create(const sx_linkage *L, const sx_odesim_options *opt, lo_world **out,
+sx_status lo_world_create(const sx_linkage *L, const sx_odesim_options *opt,
+                          const lo_point_servo *servo, lo_world **out,
                           sx_odesim_linkage_stats *stats, char *err, size_t errlen)
 {
     *out = NULL;
@@ -316,7 +351,7 @@ sx_status lo_world_create(const sx_linkage *L, const sx_odesim_options *opt, lo_
     if (st != SX_OK)
         return st;
     lo_world *w = calloc(1, sizeof *w);
-    if (w == NULL || (w->L = L, w->opt = *opt, !alloc_tables(w))) {
+    if (w == NULL || (w->L = L, w->opt = *opt, w->servo = servo, !alloc_tables(w))) {
         lo_world_destroy(w);
         snprintf(err, errlen, "ode: out of memory");
         return SX_ERR_NOMEM;
@@ -344,6 +379,24 @@ sx_status lo_world_create(const sx_linkage *L, const sx_odesim_options *opt, lo_
     create_joints(w);
     *out = w;
     return SX_OK;
+}
+
+double sx_odesim_motion_input(const sx_case *law, double t)
+{
+    double s, rate, acc;
+    if (t < 0.0) {
+        const double u = t / law->motion_time;
+        const double p = law->motion_profile == SX_MOTION_QUINTIC
+                             ? u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+                             : u - sin(2.0 * M_PI * u) / (2.0 * M_PI);
+        return law->theta0 + (law->theta_stop - law->theta0) * p;
+    }
+    if (t > law->motion_time) {
+        sx_motion_eval(law, 2.0 * law->motion_time - t, &s, &rate, &acc);
+        return 2.0 * law->theta_stop - s;
+    }
+    sx_motion_eval(law, t, &s, &rate, &acc);
+    return s;
 }
 
 /* ------------------------------------------------------------------ every step */
@@ -553,6 +606,15 @@ static void line_row(lo_world *w, int k, int pin, int line_pt, const double axis
         sign = -1.0;
     }
     ct.surface.motion1 = -sign * w->opt.erp * offset / dt;
+    if (k == w->servo_joint && w->L->drive.mode == SX_DRIVE_MOTION) {
+        /* the servo: the second friction direction Z x fdir1 (along the line), unbounded,
+         * at the target rate (world.c's i_11 row likewise) */
+        const double f2[2] = {-n[1], n[0]}, along =
+            f2[0] * w->L->drive.direction[0] + f2[1] * w->L->drive.direction[1];
+        ct.surface.mode |= dContactMotion2;
+        ct.surface.mu2 = dInfinity;
+        ct.surface.motion2 = sign * along * w->servo_rate;
+    }
     dJointID id = dJointCreateContact(w->world, w->rows, &ct);
     dJointAttach(id, b1, b2);
     memset(&w->fb[k], 0, sizeof w->fb[k]);
@@ -594,7 +656,11 @@ static void apply_loads(lo_world *w, double dt, const double *angle_ref)
     w->drive_applied = 0.0;
     if (L->drive.site != SX_DRIVE_SITE_NONE) {
         if (L->drive.mode == SX_DRIVE_MOTION) {
-            drive_motor(w, dt, angle_ref);
+            if (w->servo_joint >= 0 && w->kind[w->servo_joint] == LO_SLIDER)
+                dJointSetSliderParam(w->joint[w->servo_joint], dParamVel,
+                                     w->servo_sign * w->servo_rate);
+            else if (w->servo_joint < 0)
+                drive_motor(w, dt, angle_ref);
         } else {
             w->drive_applied = sx_drive_force(w->law, w->t);
             drive_load(w, w->drive_applied);
@@ -602,9 +668,47 @@ static void apply_loads(lo_world *w, double dt, const double *angle_ref)
     }
 }
 
+/* The drive point's coordinate along the drive's direction in the poses q. */
+static double servo_coordinate(const lo_world *w, const double *q)
+{
+    const sx_link_drive *d = &w->L->drive;
+    const sx_link_point *P = &w->L->points[d->point];
+    const double *p = q + 3 * (P->body - 1), c = cos(p[2]), s = sin(p[2]);
+    const double r[2] = {p[0] + c * P->local[0] - s * P->local[1],
+                         p[1] + s * P->local[0] + c * P->local[1]};
+    return d->direction[0] * r[0] + d->direction[1] * r[1];
+}
+
+/* The servo's target rate of the step (w->servo_rate): deadbeat onto the profile, (y(s(t +
+ * dt)) - y_now) / dt with y the drive point's coordinate along the drive, so that every step
+ * lands on the profile and the servo's reaction is the inverse dynamics at t_n, O(dt^2). */
+static sx_status servo_target(lo_world *w, double dt, char *err, size_t errlen)
+{
+    const double s1 = sx_odesim_motion_input(w->law, w->t + dt);
+    sx_status st = w->servo->poses(w->servo->ctx, s1, w->servo_q, err, errlen);
+    if (st != SX_OK)
+        return st;
+    double r[3], v[3];
+    point_now(w, w->L->drive.point, r, v);
+    const double *e = w->L->drive.direction;
+    w->servo_rate = (servo_coordinate(w, w->servo_q) - (e[0] * r[0] + e[1] * r[1])) / dt;
+    return SX_OK;
+}
+
+double lo_servo_force(const lo_world *w)
+{
+    const double *f = w->fb[w->servo_joint].f1, *e = w->L->drive.direction;
+    return e[0] * f[0] + e[1] * f[1];
+}
+
 sx_status lo_world_step_ref(lo_world *w, double dt, const double *angle_ref, char *err,
                             size_t errlen)
 {
+    if (w->servo_joint >= 0 && w->L->drive.mode == SX_DRIVE_MOTION) {
+        sx_status st = servo_target(w, dt, err, errlen);
+        if (st != SX_OK)
+            return st;
+    }
     build_rows(w, dt);
     apply_loads(w, dt, angle_ref);
     dWorldSetCFM(w->world, sx_odesim_effective_cfm(&w->opt, dt));
@@ -707,6 +811,51 @@ sx_status lo_world_stagger(lo_world *w, double dt, const double *angle_ref, char
     }
     w->rate_history = 1;
     free(saved);
+    return st;
+}
+
+/* Every ODE body at the poses qa with the secants (qa - qb) / dt as velocities. */
+static void set_secant(lo_world *w, const double *qa, const double *qb, double dt)
+{
+    for (int b = 1; b < w->L->body_count; b++) {
+        if (w->body[b] == NULL)
+            continue;
+        const sx_link_body *B = &w->L->bodies[b];
+        const double *pa = qa + 3 * (b - 1), *pb = qb + 3 * (b - 1);
+        double ra[2], rb[2];
+        com_offset(B, pa[2], ra);
+        com_offset(B, pb[2], rb);
+        dMatrix3 R;
+        dRFromAxisAndAngle(R, 0.0, 0.0, 1.0, pa[2]);
+        dBodySetPosition(w->body[b], pa[0] + ra[0], pa[1] + ra[1], 0.0);
+        dBodySetRotation(w->body[b], R);
+        dBodySetLinearVel(w->body[b], (pa[0] + ra[0] - pb[0] - rb[0]) / dt,
+                          (pa[1] + ra[1] - pb[1] - rb[1]) / dt, 0.0);
+        dBodySetAngularVel(w->body[b], 0.0, 0.0, (pa[2] - pb[2]) / dt);
+    }
+}
+
+sx_status lo_world_motion_start(lo_world *w, double dt, const double *angle_ref, char *err,
+                                size_t errlen)
+{
+    const double t0 = w->t, ts = t0 - LO_MOTION_WARMUP * dt;
+    double *q[3] = {w->servo_q, w->servo_q + w->n, w->servo_q + 2 * w->n};
+    sx_status st = SX_OK;
+    for (int i = 0; i < 3 && st == SX_OK; i++)
+        st = w->servo->poses(w->servo->ctx, sx_odesim_motion_input(w->law, ts - i * dt), q[i],
+                             err, errlen);
+    if (st != SX_OK)
+        return st;
+    set_secant(w, q[1], q[2], dt); /* the dampers' rates the step before */
+    for (int k = 0; k < w->L->load_count; k++)
+        w->rate_prev[k] = lo_damper_rate(w, k);
+    set_secant(w, q[0], q[1], dt);
+    w->rate_history = 1;
+    w->t = ts;
+    for (int k = 0; k < LO_MOTION_WARMUP && st == SX_OK; k++)
+        st = lo_world_step_ref(w, dt, angle_ref, err, errlen);
+    w->t = t0;
+    w->steps = 0;
     return st;
 }
 

@@ -100,6 +100,12 @@ typedef sx_status (*sx_odesim_stop_trial)(void *ctx, double h, double *value, ch
 sx_status sx_odesim_stop_secant(const sx_odesim_stop_search *q, sx_odesim_stop_trial trial,
                                 void *ctx, double *h, int *trials, char *err, size_t errlen);
 
+/* Motion mode: the profile's input at t (sx_motion_eval of the law), continued before t = 0
+ * by the same s(u) (the servo's start) and past its end T by the point reflection
+ * s(T + u) = 2 stop - s(T - u), C^3 at T where holding the end has a jerk jump
+ * (odesim/README.md "the servo"). */
+double sx_odesim_motion_input(const sx_case *law, double t);
+
 /* Library start-up (refcounted dInitODE2 + handlers + precision check). */
 sx_status sx_odesim_library_open(char *err, size_t errlen);
 void sx_odesim_library_close(void);

@@ -17,6 +17,16 @@ typedef enum lo_joint_kind {
     LO_MERGED_GUIDE  /* its prismatic guide: the per-step row of the pin on the guide's line */
 } lo_joint_kind;
 
+/* Motion mode at a point drive (the scissor case's K0, run.c): the bodies' frame poses
+ * q[3 (b - 1) + k] at input s, the position analysis the world itself lacks. The servo
+ * takes the drive point's coordinate along the drive at s(t + dt) as its target (deadbeat,
+ * as the hinge motor), and the run starts exactly on the profile before t = 0
+ * (lo_world_motion_start). */
+typedef struct lo_point_servo {
+    sx_status (*poses)(const void *ctx, double s, double *q, char *err, size_t errlen);
+    const void *ctx;
+} lo_point_servo;
+
 typedef struct lo_world {
     const sx_linkage *L;
     sx_odesim_options opt;
@@ -40,14 +50,34 @@ typedef struct lo_world {
     double drive_applied;     /* the drive's magnitude of the last step (force, table) */
     long messages_at_create;
     int library_open, broken;
+    /* motion mode at a point: the servo (NULL: none), the joint that carries it (the drive
+     * body's slider to the ground, or a massless block's guide row), the sign of the drive's
+     * direction along that joint's coordinate, the poses at the target */
+    const lo_point_servo *servo;
+    int servo_joint;
+    double servo_sign;
+    double servo_rate;        /* the step's target rate of the drive point along the drive */
+    double *servo_q;          /* [3 n] */
     /* the state at t = 0: frame poses and rates, q[3 (b - 1) + k] */
     double *q, *qdot;
     int n;                    /* 3 (body_count - 1) */
 } lo_world;
 
-/* Build the world (assembled at t = 0) or refuse it; *out NULL on failure. */
-sx_status lo_world_create(const sx_linkage *L, const sx_odesim_options *opt, lo_world **out,
+/* Build the world (assembled at t = 0) or refuse it; *out NULL on failure. servo: a point
+ * drive's servo in motion mode (NULL: motion mode only by a hinge motor). */
+sx_status lo_world_create(const sx_linkage *L, const sx_odesim_options *opt,
+                          const lo_point_servo *servo, lo_world **out,
                           sx_odesim_linkage_stats *stats, char *err, size_t errlen);
+/* The servo's start (run.c's motion start for the scissor builder, odesim/README.md): the
+ * bodies at the profile's input s(-MOTION_WARMUP dt) continued before t = 0, the staggered
+ * velocities the poses' secants over the step before (the dampers' history the secant
+ * before that), MOTION_WARMUP servo steps to t = 0, the step count back to 0. */
+#define LO_MOTION_WARMUP 3
+sx_status lo_world_motion_start(lo_world *w, double dt, const double *angle_ref, char *err,
+                                size_t errlen);
+/* The servo's force along the drive's direction of the last step (on the drive's body by
+ * the guide's motor, or on the block's partner by the block's servo row), N. */
+double lo_servo_force(const lo_world *w);
 void lo_world_destroy(lo_world *w);
 /* One step of dt: the rows, the loads, the ODE step; angle_ref[joint] the joints'
  * unwrapped angles at the last row (torsion springs, the motor unwrap near them). */
@@ -95,6 +125,7 @@ typedef struct lo_outputs {
     const sx_topology *topo;
     const int *point_of, *joint_of;
     int guide;
+    const lo_point_servo *servo; /* motion mode at a point drive (NULL: none) */
 } lo_outputs;
 /* sx_odesim_linkage_run writing only what outs names (NULL: everything). */
 sx_status lo_linkage_run(const sx_linkage *L, const sx_odesim_options *opt,

@@ -618,6 +618,13 @@ static void run_free(run_state *rs)
     }
 }
 
+/* The scissor case's position analysis for K0's servo (lo_point_servo): every body's pose
+ * at theta_1 = theta in closed form (sx_scissor_linkage_poses). */
+static sx_status scissor_poses(const void *ctx, double theta, double *q, char *err, size_t errlen)
+{
+    return sx_scissor_linkage_poses(ctx, theta, q, err, errlen);
+}
+
 /* A case with units of their own: its linkage (sx_linkage_from_case) built and run by
  * sx_odesim_linkage_run, its samples mapped onto the scissor result
  * (sx_linkage_scissor_result: theta_2..theta_N included), the shared figures copied. */
@@ -635,7 +642,9 @@ static sx_status run_case_linkage(const sx_case *c, const sx_topology *topo,
     int *point_of = calloc((size_t)topo->point_count + 1, sizeof *point_of);
     int *joint_of = calloc((size_t)topo->joint_count + 1, sizeof *joint_of);
     unsigned char *used = calloc((size_t)L->point_count + 1, 1);
+    const lo_point_servo servo = {.poses = scissor_poses, .ctx = c};
     lo_outputs outs = {.bodies = !sx_case_units_equal(c, NULL, NULL),
+                       .servo = c->drive_mode == SX_DRIVE_MOTION ? &servo : NULL,
                        .scissor = out,
                        .topo = topo,
                        .point_of = point_of,
@@ -670,6 +679,12 @@ static sx_status run_case_linkage(const sx_case *c, const sx_topology *topo,
     stats->stop_trials = ls.stop_trials;
     stats->stop_theta_residual = ls.stop_input_residual;
     if (st == SX_OK) {
+        /* the residual over the scissor ledger's scale (sx_energy_ledger_residual): the
+         * loads' scale too, so that a chain at rest (no kinetic energy, no work) is judged
+         * against the work its loads would do, not against zero */
+        const double drift = ls.run.energy_residual * (ls.energy_scale > 0.0 ? ls.energy_scale : 1.0);
+        stats->run.energy_residual =
+            drift / fmax(fmax(ls.energy_scale, sx_case_load_scale(c)), 1e-300);
         const int worst = sx_linkage_scissor_joint(topo, L, stats->run.max_separation_joint);
         sx_run_stats_finish(&stats->run, out, topo); /* the stop row, forces.csv's peaks */
         stats->run.max_separation_joint = worst;

@@ -306,37 +306,13 @@ static void pivot_torques(sx_odesim_world *w)
     w->pivot_history = 1;
 }
 
-/* Motion mode: the profile's theta(t) (sx_motion_eval). Before the start (the warm-up
- * steps of motion_stagger) the same s(u) continued to u < 0, smooth through t = 0. Past T
- * the point reflection theta(T + u) = 2 theta_stop - theta(T - u), not the held end: both
- * profiles end with s' = s'' = 0, so the reflection keeps theta C^3 at T (held, the jerk
- * jumps there and the steps straddling T, which the rows just before T and the stop row
- * interpolate, are first order: measured, odesim/README.md). */
-static double motion_theta(const sx_case *c, double t)
-{
-    double theta, omega, delta;
-    if (t < 0.0) {
-        const double u = t / c->motion_time;
-        const double s = c->motion_profile == SX_MOTION_QUINTIC
-                             ? u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
-                             : u - sin(2.0 * M_PI * u) / (2.0 * M_PI);
-        return c->theta0 + (c->theta_stop - c->theta0) * s;
-    }
-    if (t > c->motion_time) {
-        sx_motion_eval(c, 2.0 * c->motion_time - t, &theta, &omega, &delta);
-        return 2.0 * c->theta_stop - theta;
-    }
-    sx_motion_eval(c, t, &theta, &omega, &delta);
-    return theta;
-}
-
 /* Motion mode: the servo's target velocity of K0 along Y for a step of dt from the
  * current height y_now (the profile's y = l sin(theta/2)): deadbeat, (y(t + dt) - y_now) / dt, so the next positions are on
  * the profile (its feedback is then the central second difference of the motion, the
  * inverse dynamics at t_n, O(dt^2); step 0 too, from motion_stagger's start). */
 static double servo_velocity(const sx_odesim_world *w, double dt, double y_now)
 {
-    const double y1 = w->c->pole_length * sin(0.5 * motion_theta(w->c, w->t + dt));
+    const double y1 = w->c->pole_length * sin(0.5 * sx_odesim_motion_input(w->c, w->t + dt));
     return (y1 - y_now) / dt;
 }
 
@@ -604,8 +580,8 @@ static sx_status motion_stagger(sx_odesim_world *w, double dt, char *err, size_t
     const sx_case *c = w->c;
     const sx_topology *topo = w->topo;
     const double t0 = w->t, ts = t0 - MOTION_WARMUP * dt;
-    const double th0 = motion_theta(c, ts), th1 = motion_theta(c, ts - dt);
-    const double th2 = motion_theta(c, ts - 2.0 * dt);
+    const double th0 = sx_odesim_motion_input(c, ts), th1 = sx_odesim_motion_input(c, ts - dt);
+    const double th2 = sx_odesim_motion_input(c, ts - 2.0 * dt);
     for (int p = 0; p < topo->pole_count; p++) {
         const sx_pole *pole = &topo->poles[p];
         double x0[2], x1[2];

@@ -10,9 +10,9 @@
 #   general solver (DIR/linkage, no DIR/analytic; report.md says so), every engine builds
 #   it from its linkage and runs (engines.csv pairs each with the reference), the paper
 #   audit and the force probe are not run, exit 0; a second run reuses the reference;
-#   the boom in motion mode: the engines that refuse it (ODE: a servo on K0's line, MuJoCo:
-#   no motion mode) are listed as skipped (stderr, errors.json, report.md); --engines ode
-#   (named) on it is bad input (exit 2) naming the drive;
+#   the boom in motion mode: the engine that refuses it (MuJoCo: no motion mode) is listed
+#   as skipped (stderr, errors.json, report.md), ODE runs it (K0's servo), also named alone
+#   (--engines ode, exit 0);
 # - a tolerance outside [1e-15, 1e-3] in --ladder linkage=...: exit 2, nothing written.
 set -u
 bin=$1
@@ -62,24 +62,22 @@ check "tapered-boom: the linkage ladder ran" test -s "$b/linkage-acc1e-12/trajec
 "$bin" compare "$cases/tapered-boom.ini" -o "$b" --no-plots >"$tmp/out2" 2>"$tmp/err2"
 check "tapered-boom again: exit 0" test $? -eq 0
 check "tapered-boom again: the reference reused" grep -q "compare: linkage .*reference.*reused" "$tmp/err2"
-# the boom in motion mode: ODE and MuJoCo refuse it, listed as skipped
+# the boom in motion mode: MuJoCo refuses it, listed as skipped; ODE runs it (K0's servo)
 sed -e '/^slider_force/d' -e '/^\[initial\]/i [drive]\nmode = motion\nmotion_profile = cycloidal\nmotion_time = 0.5\n' \
     "$cases/tapered-boom.ini" >"$tmp/boom-motion.ini"
 "$bin" compare "$tmp/boom-motion.ini" -o "$tmp/bm" --no-plots >"$tmp/out" 2>"$tmp/err"
 rc=$?
 check "boom in motion mode: exit 0 (got $rc)" test $rc -eq 0
-check "boom in motion mode: ode listed as skipped on stderr" \
-    grep -q "engine skipped (cannot model this case): ode: .*motion mode" "$tmp/err"
 check "boom in motion mode: mujoco listed as skipped on stderr" \
     grep -q "engine skipped (cannot model this case): mujoco: .*mode = motion" "$tmp/err"
-check "boom in motion mode: ode in errors.json's engines_skipped" \
-    python3 -c "import json,sys; d=json.load(open('$tmp/bm/errors.json')); sys.exit(not any(s.startswith('ode:') for s in d['engines_skipped']))"
-check "boom in motion mode: report.md lists the skipped engines" grep -q "skipped (cannot model this case): ode" "$tmp/bm/report.md"
+check "boom in motion mode: mujoco in errors.json's engines_skipped, ode not" \
+    python3 -c "import json,sys; d=json.load(open('$tmp/bm/errors.json')); s=d['engines_skipped']; sys.exit(not (any(x.startswith('mujoco:') for x in s) and not any(x.startswith('ode:') for x in s)))"
+check "boom in motion mode: report.md lists the skipped engine" grep -q "skipped (cannot model this case): mujoco" "$tmp/bm/report.md"
 check "boom in motion mode: simbody ran" grep -q "^linkage,simbody," "$tmp/bm/engines.csv"
+check "boom in motion mode: ode ran (K0's servo)" grep -q "^linkage,ode," "$tmp/bm/engines.csv"
 "$bin" compare "$tmp/boom-motion.ini" -o "$tmp/boom-ode" --engines ode >"$tmp/out" 2>"$tmp/err"
 rc=$?
-check "boom in motion mode --engines ode: exit 2 (got $rc)" test $rc -eq 2
-check "boom in motion mode --engines ode: names the drive" grep -q "ode: .*motion mode" "$tmp/err"
+check "boom in motion mode --engines ode: exit 0 (got $rc)" test $rc -eq 0
 
 # a bad tolerance of its ladder: bad input before anything runs, nothing written
 "$bin" compare "$cases/units-1.ini" -o "$tmp/bad" --ladder linkage=1e-20 -q >"$tmp/out" 2>"$tmp/err"

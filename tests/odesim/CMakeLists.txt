@@ -18,6 +18,13 @@ foreach(name test_ode_linkage test_ode_linkage_short)
 endforeach()
 target_compile_definitions(test_ode_linkage_short PRIVATE SX_ODE_LINKAGE_SHORT)
 
+# Motion mode of a scissor case on the linkage's world (K0's servo) against the IC solver.
+add_executable(test_ode_servo test_ode_servo.c)
+target_link_libraries(test_ode_servo PRIVATE sx_odesim sx_linkage_ic sx_mechanism)
+target_include_directories(test_ode_servo PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(test_ode_servo PRIVATE SX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_test(NAME test_ode_servo COMMAND test_ode_servo)
+
 # The command line: exit statuses and outputs of scissor-xval ode.
 add_test(NAME cli_ode COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ode_test.sh
          $<TARGET_FILE:scissor-xval> ${PROJECT_SOURCE_DIR}/data)
