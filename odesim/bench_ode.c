@@ -1,8 +1,8 @@
 /* bench_ode.c -- cost of the harness on the same case, dt and number of steps:
  *   bare:   dWorldStep(world, dt) alone in a loop on the built world with the same
- *           constraint rows (the massless K0's i_11 axis row built once by a first
+ *           constraint rows (the massless K0's guide row built once by a first
  *           model step and then kept; no loads): ODE's own cost for this mechanism;
- *   model:  sx_odesim_world_step (loads, the i_11 axis row, the finite-state check);
+ *   model:  sx_odesim_world_step (loads, the guide row, the finite-state check);
  *   run:    sx_odesim_run (all of the above plus the per-step rows, health figures and
  *           the resampling onto the grid).
  * Best of REPEAT runs each.
@@ -75,10 +75,10 @@ int main(int argc, char **argv)
             fprintf(stderr, "%s\n", err);
             return 1;
         }
-        dWorldSetCFM(w->world, sx_odesim_effective_cfm(&opt, opt.dt));
+        dWorldSetCFM(sx_odesim_world_ode(w), sx_odesim_effective_cfm(&opt, opt.dt));
         t0 = sx_cpu_seconds();
         for (long n = 0; n < steps; n++) {
-            dWorldStep(w->world, opt.dt);
+            dWorldStep(sx_odesim_world_ode(w), opt.dt);
         }
         us = 1e6 * (sx_cpu_seconds() - t0) / (double)steps;
         if (us < best_bare) {

@@ -4,16 +4,19 @@
  * influence-coefficient derivation: every pole is a free rigid body and every pair is an
  * ODE joint, and ODE's constraint solver finds the motion and the joint forces.
  *
- * Bodies (SI units, fixed frame XOY with Z out of the plane): 2N poles, mass m, centre
- * of mass at the midpoint k_t, body X axis along the pole (a_t from j_t1 to i_t2 at
- * +theta/2, b_t from i_t1 to j_t2 at -theta/2), principal inertias m r^2/2 (axial) and
- * m (l^2/12 + r^2/4) (transverse, docs/model.md). With slider_mass > 0 a K0 body as well.
+ * The world is the case's linkage (sx_linkage_from_case) on the linkage's world
+ * (odesim_linkage.h, odesim/README.md "The world"), the same for equal units and units of
+ * their own. Bodies (SI units, fixed frame XOY with Z out of the plane): 2N poles, mass m,
+ * centre of mass at the rod's middle (k_t for equal halves), body X axis along the pole
+ * (a_t from j_t1 to i_t2 at +theta/2, b_t from i_t1 to j_t2 at -theta/2), inertia
+ * m (l^2/12 + r^2/4) about Z (docs/model.md). With slider_mass > 0 a K0 body as well.
  * Joints (axis Z): hinges at the N pivots k_t (a_t, b_t), the 2(N-1) shared end hinges
  * (i_t2: a_t, b_(t+1); j_t2: b_t, a_(t+1)), j_11 (a_1 to the ground) and i_11 (b_1 to K0).
  * K0: slider_mass > 0 -> a slider joint K0-ground along Y; slider_mass = 0 -> no K0
- * body: one bilateral constraint row holds b_1's point i_11 on the line x = 0 (see
- * odesim/README.md: a contact joint's first friction direction, fixed to world X with
- * infinite friction, its normal row disabled), and F acts on b_1 at i_11.
+ * body (a slide block merged into b_1): one bilateral constraint row holds b_1's point
+ * i_11 on the line x = 0 (see odesim/README.md: a contact joint's first friction
+ * direction, the guide's normal with infinite friction, its normal row disabled), and F
+ * acts on b_1 at i_11.
  * Loads every step: F along +Y on K0 (or on b_1 at i_11), P_i at i_N2 on a_N, P_j at
  * j_N2 on b_N; gravity by the world; the pivot springs and dampers by hinge torques on
  * k_t; in motion mode a servo on K0's height instead of F (odesim/README.md).

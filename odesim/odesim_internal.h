@@ -1,5 +1,6 @@
-/* odesim_internal.h -- private to odesim/: the world's layout and the per-step
- * snapshots the run resamples from. Not installed, not for other modules. */
+/* odesim_internal.h -- private to odesim/: the per-step body snapshots, the ODE library's
+ * set-up and guards, the stop step's search, the motion profile. Not installed, not for
+ * other modules. */
 #ifndef SX_ODESIM_INTERNAL_H
 #define SX_ODESIM_INTERNAL_H
 
@@ -17,63 +18,11 @@ typedef struct sx_odesim_body_state {
     double quat[4]; /* orientation (to restore a state exactly) */
 } sx_odesim_body_state;
 
-struct sx_odesim_world {
-    const sx_case *c;
-    const sx_topology *topo;
-    sx_odesim_options opt;
-    dWorldID world;
-    dJointGroupID axis_group; /* holds the per-step i_11 axis constraint (massless K0) */
-    dBodyID *pole;            /* [pole_count] */
-    dBodyID slider;           /* K0, NULL when slider_mass == 0 */
-    dJointID *joint;          /* [joint_count] hinges; NULL at i_11 when massless */
-    dJointFeedback *feedback; /* [joint_count] */
-    dJointID slider_joint;    /* K0 - ground, NULL when massless */
-    dJointFeedback slider_feedback;
-    dJointID axis_joint;      /* massless: the i_11 axis row of the last step */
-    dJointFeedback axis_feedback;
-    long steps;
-    double t;                 /* time of the bodies' current positions, s */
-    /* pivot dampers: each pivot's relative spin before the previous step (omega_(n-3/2)),
-     * for the extrapolation to t_n (world.c, pivot_torques); pivot_history 0: none yet */
-    double *pivot_omega_prev; /* [units] */
-    int pivot_history;
-    double drive_applied;     /* force or table mode: F of the last step, N */
-    long messages_at_create;
-    int ode_initialised;
-    int broken; /* an ODE error escaped a step: ODE's state is unusable, leak it */
-};
+/* The world's ODE world (the benchmark's bare loop, bench_ode.c). */
+dWorldID sx_odesim_world_ode(const sx_odesim_world *w);
 
 /* Index of joint i_11 in the topology (forces.csv order). */
 static inline int sx_odesim_joint_i11(const sx_topology *topo) { return topo->joint_count - 2; }
-
-/* Body-frame X coordinate of a point of `pole`: -l/2 at its start, +l/2 at its end,
- * 0 at the pivot (its centre). */
-double sx_odesim_pole_local_x(const sx_case *c, const sx_pole *pole, int point);
-
-/* Body-frame X coordinate of a point on its pole: -l/2 at the start, 0 at the pivot,
- * +l/2 at the end. *pole gets the pole that carries the point in the output. */
-void sx_odesim_point_owner(const sx_case *c, const sx_topology *topo, int point, int *pole,
-                           double *local_x);
-
-/* Snapshot of every body (poles, then K0 when present) into states[]. */
-void sx_odesim_world_capture(const sx_odesim_world *w, sx_odesim_body_state *states);
-int sx_odesim_world_body_count(const sx_odesim_world *w);
-
-/* Put the world in a state: every body's position, orientation (its quaternion) and
- * velocities from states[] (snapshot order), the pivot dampers' history pivot_prev[units]
- * (each pivot's spin "before the previous step", world.c's pivot_torques) and the time t of
- * the positions. The step count is kept. For the stop step (run.c). */
-void sx_odesim_world_restore(sx_odesim_world *w, const sx_odesim_body_state *states,
-                             const double *pivot_prev, double t);
-
-/* One step of dt (sx_odesim_world_step) with the joints' error reduction erp instead of
- * the options' (the stop step's, run.c). */
-sx_status sx_odesim_world_step_erp(sx_odesim_world *w, double dt, double erp, char *err,
-                                   size_t errlen);
-
-/* Replace every body's velocities by 2 v - v_half, where v_half is the state after a
- * half step dt/2, and restore the positions: the leapfrog start v(-dt/2). */
-sx_status sx_odesim_world_stagger(sx_odesim_world *w, double dt, char *err, size_t errlen);
 
 /* Global ODE message counter (all worlds of this thread) and last message. */
 long sx_odesim_message_count(void);

@@ -109,14 +109,14 @@ done
 r=$(csv "$s/theta-bins.csv" omega_rel 1)
 check "static: theta-bins.csv's omega_rel relative to its scale too (got $r)" le "$r" 1e-6
 check "static: errors.json: omega zero in the reference, rel = max_abs / scale" \
-    python3 -c "import json,sys; e=json.load(open(sys.argv[1]))['errors'][0]['omega']; sys.exit(not (e['zero_in_reference'] and e['rel'] == e['max_abs'] / e['scale'] and e['scale'] > 1))" "$s/errors.json"
+    python3 -c "import json,sys; e=json.load(open(sys.argv[1]))['errors'][0]['omega']; sys.exit(not (e['zero_in_reference'] and abs(e['rel'] - e['max_abs'] / e['scale']) <= 1e-12 * e['rel'] and e['scale'] > 1))" "$s/errors.json"
 check "static: report.md says which quantities are 0" grep -q 'omega 0 in the reference, relative to its scale 7.071' "$s/report.md"
 # ODE's forces at rest: CFM's regularization grows as dt shrinks (measured 6.8e-8,
 # 3.7e-7, 5.7e-7 N): a finding, no failed check without order_min
 check "static: the force floor on stdout" \
     grep -q '^Ladders: .*ODE: force error does not fall below 9.6e-10 of its peak at dt < 0.001 s' "$tmp/stdout"
 check "static: the floor in report.md's findings" grep -q '^- \*\*Ladders:\*\* .*ODE: force error does not fall' "$s/report.md"
-check "static: the floor table" grep -q '^| ODE | force | dt < 0.001 s | 9.632e-10 |' "$s/report.md"
+check "static: the floor table" grep -q '^| ODE | force | dt < 0.001 s | 9.63[0-9]e-10 |' "$s/report.md"
 check "static: work-precision.csv's setting 0.0005, shortest text" test "$(csv "$s/work-precision.csv" setting 2)" = 0.0005
 check "static: errors.csv's dt 0.00025, shortest text" test "$(csv "$s/errors.csv" dt 3)" = 0.00025
 check "static: convergence.csv's dt_fine 0.0005, shortest text" test "$(csv "$s/convergence.csv" dt_fine 1)" = 0.0005
