@@ -1,9 +1,10 @@
-# The command-line programs. Each subcommand lives in its own file. scissor-xval (the
+# The command-line programs. Each subcommand lives in its own file; ode, simbody and
+# mujoco fill engine_command.c's skeleton with their own parts. scissor-xval (the
 # front end users call) has every command but hands simbody, mujoco and compare to
 # scissor-xval-engines, the same program with Simbody and MuJoCo linked (cli/main.c):
 # analytic, ode, diff, ... start without loading those. An engine configured off
 # (SX_WITH_*) leaves its command saying so (exit 2).
-set(sx_cli_sources main.c options.c run_output.c cmd_analytic.c cmd_linkage.c cmd_benchmark.c
+set(sx_cli_sources main.c options.c run_output.c engine_command.c cmd_analytic.c cmd_linkage.c cmd_benchmark.c
                    benchmark_models.c
                    cmd_clearance.c
                    cmd_diff.c cmd_compare.c cmd_sweep.c cmd_drives.c)

@@ -1,6 +1,6 @@
-/* cmd_mujoco.c -- scissor-xval mujoco: solve a case with the MuJoCo model. */
-#include "commands.h"
-#include "mechanism_linkage_scissor.h"
+/* cmd_mujoco.c -- scissor-xval mujoco: solve a case or a linkage with the MuJoCo model;
+ * the command's steps are engine_command.c's, the parts below are MuJoCo's own. */
+#include "engine_command.h"
 #include "mechanism.h"
 #include "mujocosim.h"
 
@@ -8,21 +8,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
-static void show_progress(void *ctx, double t, long steps)
-{
-    const sx_case *c = ctx;
-    fprintf(stderr, "\rmujoco: t = %.3f s of at most %g s, %ld steps", t, c->t_end, steps);
-    fflush(stderr);
-}
-
-static void show_progress_linkage(void *ctx, double t, long steps)
-{
-    const sx_linkage *L = ctx;
-    fprintf(stderr, "\rmujoco: t = %.3f s of at most %g s, %ld steps", t, L->t_end, steps);
-    fflush(stderr);
-}
+/* The command's state: its options and the run's stats. */
+typedef struct mujoco_command {
+    sx_mujoco_options opt;
+    sx_mujoco_stats stats;
+} mujoco_command;
 
 static void mujoco_usage(FILE *out)
 {
@@ -64,71 +55,162 @@ static void mujoco_usage(FILE *out)
           out);
 }
 
-/* The run in lines on stdout (without -q). */
-static void mujoco_print(const char *case_path, const sx_topology *topo,
-                         const sx_mujoco_options *opt, const sx_mujoco_stats *stats,
-                         int no_write, const char *dir)
+/* ---------------------------------------------------------------- options */
+
+enum { OPT_DT = SX_CLI_OPT_OWN, OPT_INTEGRATOR, OPT_SETTINGS };
+static const struct option mujoco_longopts[] = {
+    SX_CLI_COMMON_LONGOPTS,
+    SX_CLI_NO_WRITE_LONGOPT,
+    SX_CLI_NO_CLEARANCE_LONGOPT,
+    {"dt", required_argument, NULL, OPT_DT},
+    {"integrator", required_argument, NULL, OPT_INTEGRATOR},
+    {"settings", required_argument, NULL, OPT_SETTINGS},
+    {NULL, 0, NULL, 0}};
+
+static const char *integrator_name(int k)
 {
+    return sx_mujoco_integrator_name((sx_mujoco_integrator)k);
+}
+
+static const char *settings_name(int k)
+{
+    return sx_mujoco_settings_name((sx_mujoco_settings)k);
+}
+
+static int mujoco_option(void *self, int ch, const char *arg)
+{
+    mujoco_command *m = self;
+    int k;
+    switch (ch) {
+    case OPT_DT:
+        return sx_cli_parse_positive("--dt", arg, &m->opt.dt) ? 0 : 2;
+    case OPT_INTEGRATOR:
+        if ((k = sx_cli_parse_choice("--integrator", arg, integrator_name, 3)) < 0) {
+            return 2;
+        }
+        m->opt.integrator = (sx_mujoco_integrator)k;
+        return 0;
+    case OPT_SETTINGS:
+        if ((k = sx_cli_parse_choice("--settings", arg, settings_name, 2)) < 0) {
+            return 2;
+        }
+        m->opt.settings = (sx_mujoco_settings)k;
+        return 0;
+    default:
+        return -1;
+    }
+}
+
+static void mujoco_set_progress(void *self, sx_cli_progress_fn fn, void *ctx)
+{
+    mujoco_command *m = self;
+    m->opt.progress = fn;
+    m->opt.progress_ctx = ctx;
+}
+
+/* A case with units of their own runs as its linkage, which takes no motion drive. */
+static int mujoco_check_own_units(void *self, const char *path, const sx_case *c)
+{
+    (void)self;
+    if (c->drive_mode == SX_DRIVE_MOTION) {
+        sx_cli_error("%s: mujoco: [drive] mode = motion is not supported by this engine", path);
+        return 2;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- a case */
+
+static int mujoco_check_case(void *self, const char *path, const sx_case *c)
+{
+    mujoco_command *m = self;
+    char err[SX_ERRLEN];
+    if (sx_mujoco_check_case(c, err, sizeof err) != SX_OK ||
+        sx_mujoco_dt_check(c, m->opt.dt, err, sizeof err) != SX_OK) {
+        sx_cli_error("%s: %s", path, err);
+        return 2;
+    }
+    return 0;
+}
+
+static sx_status mujoco_run_case(void *self, const sx_case *c, const sx_topology *topo,
+                                 sx_result *res, long *steps, char *err, size_t errlen)
+{
+    mujoco_command *m = self;
+    const sx_status st = sx_mujoco_run(c, topo, &m->opt, res, &m->stats, err, errlen);
+    *steps = m->stats.run.steps;
+    return st;
+}
+
+static cJSON *mujoco_case_summary(void *self, const sx_case *c, const sx_topology *topo,
+                                  const sx_result *res)
+{
+    mujoco_command *m = self;
+    return sx_mujoco_summary_json("scissor-xval " SX_VERSION, c, topo, &m->opt, &m->stats, res);
+}
+
+/* The run in lines on stdout (without -q). */
+static void mujoco_case_print(void *self, const char *path, const sx_topology *topo,
+                              const sx_result *res, const sx_cli_common *co)
+{
+    (void)res;
+    const mujoco_command *m = self;
+    const sx_mujoco_stats *stats = &m->stats;
     char line[256];
-    sx_mujoco_settings_line(opt, line, sizeof line);
-    printf("mujoco %s: %s, %s\n", case_path, stats->version, line);
-    printf("  stop: %s at t = %.9g s, theta = %.9g rad, omega = %.9g rad/s\n",
-           sx_stop_reason_name(stats->run.stop_reason), stats->run.t_stop, stats->run.theta_stop,
-           stats->run.omega_stop);
-    printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats->run.peak_force,
-           topo->joints[stats->run.peak_force_joint].name, stats->run.peak_force_t);
+    sx_mujoco_settings_line(&m->opt, line, sizeof line);
+    printf("mujoco %s: %s, %s\n", path, stats->version, line);
+    sx_cli_print_case_stop(&stats->run, 9);
+    sx_cli_print_peak_force(&stats->run, topo->joints[stats->run.peak_force_joint].name);
     printf("  checks: constraint violation %.3g m (%s), energy residual %.3g, K0 residual "
            "%.3g N, MuJoCo warnings %ld\n",
            stats->run.max_separation, topo->joints[stats->run.max_separation_joint].name,
            stats->run.energy_residual, stats->run.k0_residual_max, stats->warnings);
-    printf("  %ld steps, %.3g us/step%s%s\n", stats->run.steps, stats->run.us_per_step,
-           no_write ? "" : "; wrote ", no_write ? "" : dir);
+    sx_cli_print_steps(&stats->run, 0, co);
 }
 
-static sx_status write_linkage_run(const sx_cli_common *co, const sx_case *c, const sx_linkage *L,
-                                   const sx_mujoco_options *opt, const sx_mujoco_stats *stats,
-                                   const sx_linkage_result *res, char *err, size_t errlen)
+static void mujoco_case_warnings(void *self, const char *path, const sx_case *c,
+                                 const sx_topology *topo)
 {
-    const char *dir = co->output;
-    sx_status st = sx_mkdir_p(dir, err, errlen);
-    if (st == SX_OK) {
-        st = sx_linkage_result_write_csv(L, res, dir, err, errlen);
+    const mujoco_command *m = self;
+    char warning[256];
+    sx_mujoco_run_warning(c, topo, &m->stats, warning, sizeof warning);
+    if (warning[0] != '\0') {
+        sx_cli_error("warning: mujoco %s: %s", path, warning);
     }
-    if (st == SX_OK && c != NULL) {
-        st = sx_linkage_scissor_write(c, L, res, dir, err, errlen);
-    }
-    if (st != SX_OK) {
-        return st;
-    }
-    cJSON *summary =
-        sx_mujoco_linkage_summary_json("scissor-xval " SX_VERSION, L, opt, stats, res);
-    if (summary == NULL) {
-        snprintf(err, errlen, "summary.json: out of memory");
-        return SX_ERR_NOMEM;
-    }
-    if (c != NULL) {
-        sx_summary_case(summary, c);
-    }
-    st = sx_cli_write_summary(summary, dir, err, errlen);
-    cJSON_Delete(summary);
+}
+
+/* ---------------------------------------------------------------- a linkage */
+
+static sx_status mujoco_run_linkage(void *self, const sx_linkage *L, sx_linkage_result **res,
+                                    long *steps, char *err, size_t errlen)
+{
+    mujoco_command *m = self;
+    const sx_status st = sx_mujoco_linkage_run(L, &m->opt, res, &m->stats, err, errlen);
+    *steps = m->stats.run.steps;
     return st;
 }
 
-static void linkage_print(const char *path, const sx_linkage *L, const sx_mujoco_options *opt,
-                          const sx_mujoco_stats *stats, int no_write, const char *dir)
+static cJSON *mujoco_linkage_summary(void *self, const sx_linkage *L, const sx_linkage_result *res)
 {
-    char line[256];
-    sx_mujoco_linkage_settings_line(opt, line, sizeof line);
+    mujoco_command *m = self;
+    return sx_mujoco_linkage_summary_json("scissor-xval " SX_VERSION, L, &m->opt, &m->stats, res);
+}
+
+static void mujoco_linkage_print(void *self, const char *path, const sx_linkage *L,
+                                 const sx_linkage_result *res, const sx_cli_common *co)
+{
+    (void)res;
+    const mujoco_command *m = self;
+    const sx_mujoco_stats *stats = &m->stats;
+    char line[256], counts[96];
+    sx_mujoco_linkage_settings_line(&m->opt, line, sizeof line);
     printf("mujoco %s: %s, %s\n", path, stats->version, line);
-    printf("  linkage %s: %d moving bod%s, %d joint%s\n", L->name[0] ? L->name : path,
-           L->body_count - 1, L->body_count == 2 ? "y" : "ies", L->joint_count,
-           L->joint_count == 1 ? "" : "s");
-    printf("  stop: %s at t = %.9g s, input = %.9g, rate = %.9g\n",
-           sx_stop_reason_name(stats->run.stop_reason), stats->run.t_stop, stats->run.theta_stop,
-           stats->run.omega_stop);
+    printf("  linkage %s: %s\n", L->name[0] ? L->name : path,
+           sx_cli_linkage_counts(L, counts, sizeof counts));
+    sx_cli_print_input_stop(stats->run.stop_reason, stats->run.t_stop, stats->run.theta_stop,
+                            stats->run.omega_stop, 9);
     if (L->joint_count > 0) {
-        printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats->run.peak_force,
-               L->joints[stats->run.peak_force_joint].name, stats->run.peak_force_t);
+        sx_cli_print_peak_force(&stats->run, L->joints[stats->run.peak_force_joint].name);
     }
     printf("  checks: constraint violation %.3g m%s%s%s, energy residual %.3g, MuJoCo warnings "
            "%ld\n",
@@ -137,184 +219,40 @@ static void linkage_print(const char *path, const sx_linkage *L, const sx_mujoco
                                                 : "",
            stats->run.max_separation_joint >= 0 ? ")" : "", stats->run.energy_residual,
            stats->warnings);
-    printf("  %ld steps, %.3g us/step%s%s\n", stats->run.steps, stats->run.us_per_step,
-           no_write ? "" : "; wrote ", no_write ? "" : dir);
+    sx_cli_print_steps(&stats->run, 0, co);
 }
 
-/* A linkage file (c NULL) or a case with units of their own (c, its linkage) through
- * sx_mujoco_linkage_run. */
-static int run_linkage(const sx_cli_common *co, sx_mujoco_options *opt, const char *path,
-                       const sx_case *c)
+static void mujoco_linkage_warnings(void *self, const char *path, const sx_linkage *L)
 {
-    char err[SX_ERRLEN];
-    sx_linkage *L = NULL;
-    sx_status st = c == NULL ? sx_linkage_read(path, &L, err, sizeof err)
-                             : sx_linkage_from_case(c, &L, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return c == NULL ? 2 : sx_status_exit_code(st);
+    (void)L;
+    const mujoco_command *m = self;
+    if (m->stats.warnings > 0) {
+        sx_cli_error("warning: mujoco %s: MuJoCo raised %ld warnings", path, m->stats.warnings);
     }
-    int rc = 0;
-    if (!co->no_write && (rc = sx_cli_output_check(co, co->output)) != 0) {
-        sx_linkage_destroy(L);
-        return rc;
-    }
-    const int tty = isatty(STDERR_FILENO);
-    if (tty) {
-        opt->progress = show_progress_linkage;
-        opt->progress_ctx = L;
-    }
-    sx_mujoco_stats stats;
-    sx_linkage_result *res = NULL;
-    sx_interrupt_install();
-    st = sx_mujoco_linkage_run(L, opt, &res, &stats, err, sizeof err);
-    if (tty && stats.run.steps >= 1024) {
-        fputs("\r\033[K", stderr);
-    }
-    if (st != SX_OK) {
-        if (strstr(err, path) != NULL) {
-            fprintf(stderr, "%s\n", err);
-        } else {
-            fprintf(stderr, "%s: %s\n", path, err);
-        }
-        rc = sx_status_exit_code(st);
-    }
-    if (rc == 0 && !co->no_write) {
-        st = write_linkage_run(co, c, L, opt, &stats, res, err, sizeof err);
-        if (st != SX_OK) {
-            sx_cli_error("%s", err);
-            rc = sx_status_exit_code(st);
-        }
-    }
-    if (rc == 0 && !co->quiet) {
-        linkage_print(path, L, opt, &stats, co->no_write, co->output);
-    }
-    if (rc == 0 && stats.warnings > 0) {
-        sx_cli_error("warning: mujoco %s: MuJoCo raised %ld warnings", path, stats.warnings);
-    }
-    sx_linkage_result_destroy(res);
-    sx_linkage_destroy(L);
-    return rc;
 }
 
-/* The options into co and opt: 0, or the exit status (usage, a bad value). -1: go on. */
-static int parse_args(int argc, char **argv, sx_cli_common *co, sx_mujoco_options *opt)
-{
-    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_INTEGRATOR, OPT_SETTINGS };
-    static const struct option longopts[] = {
-        SX_CLI_COMMON_LONGOPTS,
-        SX_CLI_NO_WRITE_LONGOPT,
-        SX_CLI_NO_CLEARANCE_LONGOPT,
-        {"dt", required_argument, NULL, OPT_DT},
-        {"integrator", required_argument, NULL, OPT_INTEGRATOR},
-        {"settings", required_argument, NULL, OPT_SETTINGS},
-        {NULL, 0, NULL, 0}};
-    int ch;
-    optind = 1;
-    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, co)) != -1) {
-        switch (ch) {
-        case OPT_DT:
-            if (!sx_cli_parse_positive("--dt", optarg, &opt->dt)) {
-                return 2;
-            }
-            break;
-        case OPT_INTEGRATOR:
-            if (!sx_mujoco_integrator_parse(optarg, &opt->integrator)) {
-                sx_cli_error("--integrator: expected rk4, euler or implicit, got '%s'", optarg);
-                return 2;
-            }
-            break;
-        case OPT_SETTINGS:
-            if (!sx_mujoco_settings_parse(optarg, &opt->settings)) {
-                sx_cli_error("--settings: expected tuned or defaults, got '%s'", optarg);
-                return 2;
-            }
-            break;
-        default:
-            return sx_cli_usage_exit(ch, mujoco_usage);
-        }
-    }
-    return -1;
-}
+static const sx_cli_engine mujoco_engine = {
+    .name = "mujoco",
+    .default_output = "out/mujoco",
+    .usage = mujoco_usage,
+    .longopts = mujoco_longopts,
+    .option = mujoco_option,
+    .own_units_as_linkage = 1,
+    .check_own_units = mujoco_check_own_units,
+    .set_progress = mujoco_set_progress,
+    .check_case = mujoco_check_case,
+    .run_case = mujoco_run_case,
+    .case_summary = mujoco_case_summary,
+    .case_print = mujoco_case_print,
+    .case_warnings = mujoco_case_warnings,
+    .run_linkage = mujoco_run_linkage,
+    .linkage_summary = mujoco_linkage_summary,
+    .linkage_print = mujoco_linkage_print,
+    .linkage_warnings = mujoco_linkage_warnings,
+};
 
 int sx_cmd_mujoco(int argc, char **argv)
 {
-    sx_cli_common co = {.output = "out/mujoco"};
-    sx_mujoco_options opt = sx_mujoco_default_options();
-    const int parsed = parse_args(argc, argv, &co, &opt);
-    if (parsed >= 0) {
-        return parsed;
-    }
-    const char *dir = co.output;
-    const char *case_path = sx_cli_case_operand(argc, argv, "mujoco", mujoco_usage);
-    if (case_path == NULL) {
-        return 2;
-    }
-    char err[SX_ERRLEN];
-    if (!sx_cli_is_case_file(case_path)) {
-        return run_linkage(&co, &opt, case_path, NULL);
-    }
-    sx_case c;
-    int rc = sx_cli_read_case(case_path, &c);
-    if (rc != 0) {
-        return rc;
-    }
-    if (!sx_case_units_equal(&c, NULL, NULL)) { /* units of their own: the case's linkage */
-        if (c.drive_mode == SX_DRIVE_MOTION) {
-            sx_cli_error("%s: mujoco: [drive] mode = motion is not supported by this engine",
-                         case_path);
-            return 2;
-        }
-        rc = run_linkage(&co, &opt, case_path, &c);
-        if (rc == 0) {
-            sx_cli_case_warnings("mujoco", case_path, &c);
-        }
-        return rc;
-    }
-    if (sx_mujoco_check_case(&c, err, sizeof err) != SX_OK ||
-        sx_mujoco_dt_check(&c, opt.dt, err, sizeof err) != SX_OK) {
-        sx_cli_error("%s: %s", case_path, err);
-        return 2;
-    }
-    sx_topology *topo;
-    sx_result *res;
-    if ((rc = sx_cli_run_buffers(&co, &c, &topo, &res)) != 0) {
-        return rc;
-    }
-    sx_mujoco_stats stats;
-    const int tty = isatty(STDERR_FILENO);
-    if (tty) {
-        opt.progress = show_progress;
-        opt.progress_ctx = &c;
-    }
-    sx_interrupt_install();
-    sx_status st = sx_mujoco_run(&c, topo, &opt, res, &stats, err, sizeof err);
-    if (tty && stats.run.steps >= 1024) {
-        fputs("\r\033[K", stderr);
-    }
-    if (st != SX_OK) {
-        fprintf(stderr, "%s: %s\n", c.path, err);
-        rc = sx_status_exit_code(st);
-        goto done;
-    }
-    if (!co.no_write) {
-        cJSON *summary =
-            sx_mujoco_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt, &stats, res);
-        if ((rc = sx_cli_write_run(&co, &c, topo, res, summary)) != 0) {
-            goto done;
-        }
-    }
-    if (!co.quiet) {
-        mujoco_print(case_path, topo, &opt, &stats, co.no_write, dir);
-    }
-    sx_cli_case_warnings("mujoco", case_path, &c);
-    char warning[256];
-    sx_mujoco_run_warning(&c, topo, &stats, warning, sizeof warning);
-    if (warning[0] != '\0') {
-        sx_cli_error("warning: mujoco %s: %s", case_path, warning);
-    }
-done:
-    sx_result_destroy(res);
-    sx_topology_destroy(topo);
-    return rc;
+    mujoco_command m = {.opt = sx_mujoco_default_options()};
+    return sx_cli_engine_command(&mujoco_engine, &m, argc, argv);
 }

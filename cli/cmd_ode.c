@@ -1,6 +1,6 @@
-/* cmd_ode.c -- scissor-xval ode: solve a case with the ODE multibody model. */
-#include "commands.h"
-#include "mechanism_linkage_scissor.h"
+/* cmd_ode.c -- scissor-xval ode: solve a case or a linkage with the ODE multibody model;
+ * the command's steps are engine_command.c's, the parts below are ODE's own. */
+#include "engine_command.h"
 #include "mechanism.h"
 #include "odesim.h"
 #include "odesim_linkage.h"
@@ -10,23 +10,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
-/* A progress line on a terminal's stderr, rewritten in place. */
-static void show_progress(void *ctx, double t, long steps)
-{
-    const sx_case *c = ctx;
-    /* motion mode ends at the profile's end T (or t_end, if earlier); otherwise at
-     * theta_stop, at the latest t_end */
-    if (c->drive_mode == SX_DRIVE_MOTION && c->motion_time <= c->t_end) {
-        fprintf(stderr, "\rode: t = %.3f s of %g s (motion_time), %ld steps", t, c->motion_time,
-                steps);
-    } else {
-        fprintf(stderr, "\rode: t = %.3f s of at most %g s, %ld steps", t, c->t_end, steps);
-    }
-    fflush(stderr);
-}
-
+/* The command's state: its options, the run's stats and the verdict on them. */
+typedef struct ode_command {
+    sx_odesim_options opt;
+    int allow_coarse, estimate;
+    sx_odesim_stats stats;          /* a case's run */
+    sx_odesim_linkage_stats lstats; /* a linkage's run */
+    sx_odesim_health verdict;
+    sx_odesim_force_error fe, at_ok; /* the peak-force error and that of the advised dt */
+    double dt_ok;                    /* the advised dt (NaN: none) */
+    char health_line[900], force_line[900]; /* the warnings ("": none) */
+} ode_command;
 
 static void ode_usage(FILE *out)
 {
@@ -81,146 +76,26 @@ static void ode_usage(FILE *out)
           out);
 }
 
-/* A progress line for a linkage run (ctx: the linkage). */
-static void show_linkage_progress(void *ctx, double t, long steps)
-{
-    const sx_linkage *L = ctx;
-    fprintf(stderr, "\rode: t = %.3f s of at most %g s, %ld steps", t,
-            L->drive.mode == SX_DRIVE_MOTION ? fmin(L->t_end, L->drive.motion_time) : L->t_end,
-            steps);
-    fflush(stderr);
-}
 
-/* A linkage run's files into dir: for a scissor case c (NULL: none) analytic's
- * trajectory.csv, hinges.csv, forces.csv first, then bodies.csv, points.csv,
- * reactions.csv, input.csv, and summary.json last (not after a signal). */
-static sx_status write_linkage_run(const char *dir, const sx_linkage *L, const sx_case *c,
-                                   const sx_linkage_result *r, cJSON *summary, char *err,
-                                   size_t errlen)
-{
-    sx_status st = summary != NULL ? sx_mkdir_p(dir, err, errlen) : SX_ERR_NOMEM;
-    if (summary == NULL)
-        snprintf(err, errlen, "summary.json: out of memory");
-    if (st == SX_OK && c != NULL) {
-        st = sx_linkage_scissor_write(c, L, r, dir, err, errlen);
-        sx_summary_case(summary, c);
-    }
-    if (st == SX_OK)
-        st = sx_linkage_result_write_csv(L, r, dir, err, errlen);
-    if (st == SX_OK)
-        st = sx_cli_write_summary(summary, dir, err, errlen);
-    cJSON_Delete(summary);
-    return st;
-}
+/* ---------------------------------------------------------------- options */
 
-/* The linkage run in lines on stdout (without -q). */
-static void linkage_print(const char *path, const sx_linkage *L, const sx_odesim_options *opt,
-                          const sx_odesim_linkage_stats *s, int no_write, const char *dir)
-{
-    printf("ode %s (%s: %d moving bod%s, %d joint%s): %s dt %g erp %g cfm %g\n", path,
-           L->name[0] ? L->name : "linkage", L->body_count - 1, L->body_count == 2 ? "y" : "ies",
-           L->joint_count, L->joint_count == 1 ? "" : "s", sx_odesim_stepper_name(opt->stepper),
-           opt->dt, opt->erp, sx_odesim_effective_cfm(opt, opt->dt));
-    printf("  stop: %s at t = %.9g s, input = %.9g, rate = %.9g\n",
-           sx_stop_reason_name(s->run.stop_reason), s->run.t_stop, s->run.theta_stop,
-           s->run.omega_stop);
-    if (L->joint_count > 0)
-        printf("  largest joint force: %.6g N at %s, t = %.6g s\n", s->run.peak_force,
-               L->joints[s->run.peak_force_joint].name, s->run.peak_force_t);
-    printf("  health: separation %.3g m (%s), z %.3g m, tilt %.3g rad, energy residual %.3g, "
-           "ODE messages %ld\n",
-           s->run.max_separation,
-           s->run.max_separation_joint >= 0 ? L->joints[s->run.max_separation_joint].name : "-",
-           s->max_z, s->max_tilt, s->run.energy_residual, s->messages);
-    printf("  %ld steps, %.3g us/step%s%s\n", s->run.steps, s->run.us_per_step,
-           no_write ? "" : "; wrote ", no_write ? "" : dir);
-}
+enum { OPT_DT = SX_CLI_OPT_OWN, OPT_STEPPER, OPT_ERP, OPT_CFM, OPT_ALLOW_COARSE,
+       OPT_NO_ESTIMATE };
+static const struct option ode_longopts[] = {
+    SX_CLI_COMMON_LONGOPTS,
+    SX_CLI_NO_WRITE_LONGOPT,
+    SX_CLI_NO_CLEARANCE_LONGOPT,
+    {"dt", required_argument, NULL, OPT_DT},
+    {"stepper", required_argument, NULL, OPT_STEPPER},
+    {"erp", required_argument, NULL, OPT_ERP},
+    {"cfm", required_argument, NULL, OPT_CFM},
+    {"allow-coarse", no_argument, NULL, OPT_ALLOW_COARSE},
+    {"no-estimate", no_argument, NULL, OPT_NO_ESTIMATE},
+    {NULL, 0, NULL, 0}};
 
-/* `ode` on a linkage L read from path, or built from the scissor case c (NULL: none). */
-static int ode_linkage(const sx_cli_common *co, sx_odesim_options *opt, int allow_coarse,
-                       const char *path, sx_linkage *L, const sx_case *c)
+static const char *stepper_name(int k)
 {
-    char err[SX_ERRLEN];
-    sx_status st = sx_odesim_linkage_dt_check(L, opt->dt, err, sizeof err);
-    if (st != SX_OK) {
-        sx_cli_error("ode %s: %s", path, err);
-        return 2;
-    }
-    if ((st = sx_odesim_linkage_check(L, opt, err, sizeof err)) != SX_OK) {
-        fprintf(stderr, "%s: %s\n", path, err); /* refused before any output exists */
-        return sx_status_exit_code(st);
-    }
-    int rc = co->no_write ? 0 : sx_cli_output_check(co, co->output);
-    if (rc != 0)
-        return rc;
-    const int tty = isatty(STDERR_FILENO);
-    if (tty) {
-        opt->progress = show_linkage_progress;
-        opt->progress_ctx = L;
-    }
-    sx_linkage_result *r = NULL;
-    sx_odesim_linkage_stats stats;
-    sx_interrupt_install();
-    st = sx_odesim_linkage_run(L, opt, &r, &stats, err, sizeof err);
-    if (tty && stats.run.steps >= 1024)
-        fputs("\r\033[K", stderr);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s: %s\n", path, err);
-        return sx_status_exit_code(st);
-    }
-    char health[900];
-    const sx_odesim_health verdict = sx_odesim_linkage_health(L, opt, &stats, health, sizeof health);
-    if (verdict == SX_ODESIM_HEALTH_HOPELESS && !allow_coarse) {
-        sx_cli_error("ode %s: %s; nothing written (--allow-coarse writes it anyway)", path, health);
-        sx_linkage_result_destroy(r);
-        return 1;
-    }
-    if (!co->no_write) {
-        cJSON *summary = sx_odesim_linkage_summary_json("scissor-xval " SX_VERSION, L, opt, &stats,
-                                                        r, health);
-        st = write_linkage_run(co->output, L, c, r, summary, err, sizeof err);
-        if (st != SX_OK) {
-            sx_cli_error("%s", err);
-            rc = sx_status_exit_code(st);
-        }
-    }
-    if (rc == 0 && !co->quiet)
-        linkage_print(path, L, opt, &stats, co->no_write, co->output);
-    if (rc == 0 && verdict != SX_ODESIM_HEALTH_OK)
-        sx_cli_error("warning: ode %s: %s", path, health);
-    sx_linkage_result_destroy(r);
-    return rc;
-}
-
-/* `ode` on a linkage file: 0 or the exit code. */
-static int ode_linkage_file(const sx_cli_common *co, sx_odesim_options *opt, int allow_coarse,
-                            const char *path)
-{
-    char err[SX_ERRLEN];
-    sx_linkage *L = NULL;
-    if (sx_linkage_read(path, &L, err, sizeof err) != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 2; /* a file that cannot be read is bad input too */
-    }
-    const int rc = ode_linkage(co, opt, allow_coarse, path, L, NULL);
-    sx_linkage_destroy(L);
-    return rc;
-}
-
-/* `ode` on a scissor case whose units differ: as its linkage (sx_linkage_from_case). */
-static int ode_case_linkage(const sx_cli_common *co, sx_odesim_options *opt, int allow_coarse,
-                            const sx_case *c)
-{
-    char err[SX_ERRLEN];
-    sx_linkage *L = NULL;
-    sx_status st = sx_linkage_from_case(c, &L, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return sx_status_exit_code(st);
-    }
-    const int rc = ode_linkage(co, opt, allow_coarse, c->path, L, c);
-    sx_linkage_destroy(L);
-    return rc;
+    return sx_odesim_stepper_name((sx_odesim_stepper)k);
 }
 
 static int parse_nonnegative(const char *option, const char *text, double *out)
@@ -235,60 +110,95 @@ static int parse_nonnegative(const char *option, const char *text, double *out)
     return 1;
 }
 
-/* The options of ode into co, opt, *allow_coarse, *estimate: -1, or the exit code (a bad
- * option, --help). */
-static int ode_options(int argc, char **argv, sx_cli_common *co, sx_odesim_options *opt,
-                       int *allow_coarse, int *estimate)
+static int ode_option(void *self, int ch, const char *arg)
 {
-    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_STEPPER, OPT_ERP, OPT_CFM, OPT_ALLOW_COARSE };
-    enum { OPT_NO_ESTIMATE = OPT_ALLOW_COARSE + 1 };
-    static const struct option longopts[] = {
-        SX_CLI_COMMON_LONGOPTS,
-        SX_CLI_NO_WRITE_LONGOPT,
-        SX_CLI_NO_CLEARANCE_LONGOPT,
-        {"dt", required_argument, NULL, OPT_DT},
-        {"stepper", required_argument, NULL, OPT_STEPPER},
-        {"erp", required_argument, NULL, OPT_ERP},
-        {"cfm", required_argument, NULL, OPT_CFM},
-        {"allow-coarse", no_argument, NULL, OPT_ALLOW_COARSE},
-        {"no-estimate", no_argument, NULL, OPT_NO_ESTIMATE},
-        {NULL, 0, NULL, 0}};
-    int ch;
-    optind = 1;
-    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, co)) != -1) {
-        switch (ch) {
-        case OPT_DT:
-            if (!sx_cli_parse_positive("--dt", optarg, &opt->dt)) {
-                return 2;
-            }
-            break;
-        case OPT_STEPPER:
-            if (!sx_odesim_stepper_parse(optarg, &opt->stepper)) {
-                sx_cli_error("--stepper: expected world or quick, got '%s'", optarg);
-                return 2;
-            }
-            break;
-        case OPT_ERP:
-            if (!parse_nonnegative("--erp", optarg, &opt->erp)) {
-                return 2;
-            }
-            break;
-        case OPT_CFM:
-            if (!parse_nonnegative("--cfm", optarg, &opt->cfm)) {
-                return 2;
-            }
-            break;
-        case OPT_ALLOW_COARSE:
-            *allow_coarse = 1;
-            break;
-        case OPT_NO_ESTIMATE:
-            *estimate = 0;
-            break;
-        default:
-            return sx_cli_usage_exit(ch, ode_usage);
+    ode_command *o = self;
+    int k;
+    switch (ch) {
+    case OPT_DT:
+        return sx_cli_parse_positive("--dt", arg, &o->opt.dt) ? 0 : 2;
+    case OPT_STEPPER:
+        if ((k = sx_cli_parse_choice("--stepper", arg, stepper_name, 2)) < 0) {
+            return 2;
         }
+        o->opt.stepper = (sx_odesim_stepper)k;
+        return 0;
+    case OPT_ERP:
+        return parse_nonnegative("--erp", arg, &o->opt.erp) ? 0 : 2;
+    case OPT_CFM:
+        return parse_nonnegative("--cfm", arg, &o->opt.cfm) ? 0 : 2;
+    case OPT_ALLOW_COARSE:
+        o->allow_coarse = 1;
+        return 0;
+    case OPT_NO_ESTIMATE:
+        o->estimate = 0;
+        return 0;
+    default:
+        return -1;
     }
-    return -1;
+}
+
+static int ode_ready(void *self, int linkage_file)
+{
+    (void)linkage_file;
+    ode_command *o = self;
+    char err[SX_ERRLEN];
+    if (sx_odesim_options_validate(&o->opt, err, sizeof err) != SX_OK) {
+        sx_cli_error("%s", err);
+        return 2;
+    }
+    return 0;
+}
+
+static void ode_set_progress(void *self, sx_cli_progress_fn fn, void *ctx)
+{
+    ode_command *o = self;
+    o->opt.progress = fn;
+    o->opt.progress_ctx = ctx;
+}
+
+/* A run past the health limits is no result: refused unless --allow-coarse. */
+static int ode_refuse_hopeless(const ode_command *o, const char *path)
+{
+    if (o->verdict == SX_ODESIM_HEALTH_HOPELESS && !o->allow_coarse) {
+        sx_cli_error("ode %s: %s; nothing written (--allow-coarse writes it anyway)", path,
+                     o->health_line);
+        return 1;
+    }
+    return 0;
+}
+
+/* The health and peak-force warnings of a finished run on stderr. */
+static void ode_warnings(const ode_command *o, const char *path)
+{
+    if (o->verdict != SX_ODESIM_HEALTH_OK) {
+        sx_cli_error("warning: ode %s: %s", path, o->health_line);
+    }
+    if (o->force_line[0] != '\0') {
+        sx_cli_error("warning: ode %s: %s", path, o->force_line);
+    }
+}
+
+/* ---------------------------------------------------------------- a case */
+
+static int ode_check_case(void *self, const char *path, const sx_case *c)
+{
+    ode_command *o = self;
+    char err[SX_ERRLEN];
+    if (sx_odesim_dt_check(c, o->opt.dt, err, sizeof err) != SX_OK) {
+        sx_cli_error("ode %s: %s", path, err);
+        return 2;
+    }
+    return 0;
+}
+
+static sx_status ode_run_case(void *self, const sx_case *c, const sx_topology *topo,
+                              sx_result *res, long *steps, char *err, size_t errlen)
+{
+    ode_command *o = self;
+    const sx_status st = sx_odesim_run(c, topo, &o->opt, res, &o->stats, err, errlen);
+    *steps = o->stats.run.steps;
+    return st;
 }
 
 /* The run's health (sx_odesim_health_check) and its peak-force error (one more run at
@@ -353,18 +263,49 @@ static sx_status ode_judge(const sx_case *c, const sx_topology *topo, const sx_o
     return SX_OK;
 }
 
-/* The run in lines on stdout (without -q). */
-static void ode_print(const char *case_path, const sx_topology *topo, const sx_odesim_options *opt,
-                      const sx_odesim_stats *stats, const sx_odesim_force_error *fe, int no_write,
-                      const char *dir)
+static int ode_judge_case(void *self, const char *path, const sx_case *c,
+                          const sx_topology *topo)
 {
-    printf("ode %s: %s dt %g erp %g cfm %g\n", case_path, sx_odesim_stepper_name(opt->stepper),
-           opt->dt, opt->erp, sx_odesim_effective_cfm(opt, opt->dt));
-    printf("  stop: %s at t = %.9g s, theta = %.9g rad, omega = %.9g rad/s\n",
-           sx_stop_reason_name(stats->run.stop_reason), stats->run.t_stop, stats->run.theta_stop,
-           stats->run.omega_stop);
-    printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats->run.peak_force,
-           topo->joints[stats->run.peak_force_joint].name, stats->run.peak_force_t);
+    ode_command *o = self;
+    char err[SX_ERRLEN];
+    const sx_status st = ode_judge(c, topo, &o->opt, &o->stats, o->estimate, &o->verdict, &o->fe,
+                                   &o->dt_ok, &o->at_ok, o->health_line, o->force_line,
+                                   sizeof o->health_line, err, sizeof err);
+    if (st != SX_OK) {
+        fprintf(stderr, "%s: %s\n", c->path, err);
+        return sx_status_exit_code(st);
+    }
+    return ode_refuse_hopeless(o, path);
+}
+
+static cJSON *ode_case_summary(void *self, const sx_case *c, const sx_topology *topo,
+                               const sx_result *res)
+{
+    ode_command *o = self;
+    cJSON *summary = sx_odesim_summary_json("scissor-xval " SX_VERSION, c, topo, &o->opt,
+                                            &o->stats, res, o->health_line);
+    if (summary != NULL) {
+        sx_odesim_summary_force_error(summary, &o->fe, o->dt_ok, &o->at_ok);
+        if (o->force_line[0] != '\0') {
+            cJSON_AddItemToArray(cJSON_GetObjectItem(summary, "warnings"),
+                                 cJSON_CreateString(o->force_line));
+        }
+    }
+    return summary;
+}
+
+/* The run in lines on stdout (without -q). */
+static void ode_case_print(void *self, const char *path, const sx_topology *topo,
+                           const sx_result *res, const sx_cli_common *co)
+{
+    (void)res;
+    const ode_command *o = self;
+    const sx_odesim_stats *stats = &o->stats;
+    const sx_odesim_force_error *fe = &o->fe;
+    printf("ode %s: %s dt %g erp %g cfm %g\n", path, sx_odesim_stepper_name(o->opt.stepper),
+           o->opt.dt, o->opt.erp, sx_odesim_effective_cfm(&o->opt, o->opt.dt));
+    sx_cli_print_case_stop(&stats->run, 9);
+    sx_cli_print_peak_force(&stats->run, topo->joints[stats->run.peak_force_joint].name);
     if (fe->estimated) {
         printf("  peak-force error: estimated %.2g %% (%.6g N extrapolated from this run and "
                "one at dt %g s)%s\n",
@@ -378,108 +319,113 @@ static void ode_print(const char *case_path, const sx_topology *topo, const sx_o
            stats->run.max_separation, topo->joints[stats->run.max_separation_joint].name,
            stats->max_axis_offset, stats->max_z, stats->max_tilt, stats->run.energy_residual,
            stats->messages);
-    printf("  %ld steps, %.3g us/step%s%s\n", stats->run.steps, stats->run.us_per_step,
-           no_write ? "" : "; wrote ", no_write ? "" : dir);
+    sx_cli_print_steps(&stats->run, 0, co);
 }
+
+static void ode_case_warnings(void *self, const char *path, const sx_case *c,
+                              const sx_topology *topo)
+{
+    (void)c;
+    (void)topo;
+    ode_warnings(self, path);
+}
+
+/* ---------------------------------------------------------------- a linkage */
+
+static int ode_check_linkage(void *self, const char *path, const sx_linkage *L)
+{
+    ode_command *o = self;
+    char err[SX_ERRLEN];
+    sx_status st = sx_odesim_linkage_dt_check(L, o->opt.dt, err, sizeof err);
+    if (st != SX_OK) {
+        sx_cli_error("ode %s: %s", path, err);
+        return 2;
+    }
+    if ((st = sx_odesim_linkage_check(L, &o->opt, err, sizeof err)) != SX_OK) {
+        fprintf(stderr, "%s: %s\n", path, err); /* refused before any output exists */
+        return sx_status_exit_code(st);
+    }
+    return 0;
+}
+
+static sx_status ode_run_linkage(void *self, const sx_linkage *L, sx_linkage_result **res,
+                                 long *steps, char *err, size_t errlen)
+{
+    ode_command *o = self;
+    const sx_status st = sx_odesim_linkage_run(L, &o->opt, res, &o->lstats, err, errlen);
+    *steps = o->lstats.run.steps;
+    return st;
+}
+
+static int ode_judge_linkage(void *self, const char *path, const sx_linkage *L)
+{
+    ode_command *o = self;
+    o->verdict = sx_odesim_linkage_health(L, &o->opt, &o->lstats, o->health_line,
+                                          sizeof o->health_line);
+    return ode_refuse_hopeless(o, path);
+}
+
+static cJSON *ode_linkage_summary(void *self, const sx_linkage *L, const sx_linkage_result *res)
+{
+    ode_command *o = self;
+    return sx_odesim_linkage_summary_json("scissor-xval " SX_VERSION, L, &o->opt, &o->lstats, res,
+                                          o->health_line);
+}
+
+/* The linkage run in lines on stdout (without -q). */
+static void ode_linkage_print(void *self, const char *path, const sx_linkage *L,
+                              const sx_linkage_result *res, const sx_cli_common *co)
+{
+    (void)res;
+    const ode_command *o = self;
+    const sx_odesim_linkage_stats *s = &o->lstats;
+    char counts[96];
+    printf("ode %s (%s: %s): %s dt %g erp %g cfm %g\n", path, L->name[0] ? L->name : "linkage",
+           sx_cli_linkage_counts(L, counts, sizeof counts), sx_odesim_stepper_name(o->opt.stepper),
+           o->opt.dt, o->opt.erp, sx_odesim_effective_cfm(&o->opt, o->opt.dt));
+    sx_cli_print_input_stop(s->run.stop_reason, s->run.t_stop, s->run.theta_stop,
+                            s->run.omega_stop, 9);
+    if (L->joint_count > 0)
+        sx_cli_print_peak_force(&s->run, L->joints[s->run.peak_force_joint].name);
+    printf("  health: separation %.3g m (%s), z %.3g m, tilt %.3g rad, energy residual %.3g, "
+           "ODE messages %ld\n",
+           s->run.max_separation,
+           s->run.max_separation_joint >= 0 ? L->joints[s->run.max_separation_joint].name : "-",
+           s->max_z, s->max_tilt, s->run.energy_residual, s->messages);
+    sx_cli_print_steps(&s->run, 0, co);
+}
+
+static void ode_linkage_warnings(void *self, const char *path, const sx_linkage *L)
+{
+    (void)L;
+    ode_warnings(self, path);
+}
+
+static const sx_cli_engine ode_engine = {
+    .name = "ode",
+    .default_output = "out/ode",
+    .usage = ode_usage,
+    .longopts = ode_longopts,
+    .option = ode_option,
+    .ready = ode_ready,
+    .own_units_as_linkage = 1,
+    .set_progress = ode_set_progress,
+    .check_case = ode_check_case,
+    .run_case = ode_run_case,
+    .judge_case = ode_judge_case,
+    .case_summary = ode_case_summary,
+    .case_print = ode_case_print,
+    .case_warnings = ode_case_warnings,
+    .check_linkage = ode_check_linkage,
+    .run_linkage = ode_run_linkage,
+    .judge_linkage = ode_judge_linkage,
+    .linkage_summary = ode_linkage_summary,
+    .linkage_print = ode_linkage_print,
+    .linkage_warnings = ode_linkage_warnings,
+};
 
 int sx_cmd_ode(int argc, char **argv)
 {
-    sx_cli_common co = {.output = "out/ode"};
-    sx_odesim_options opt = sx_odesim_default_options();
-    int allow_coarse = 0, estimate = 1;
-    int code = ode_options(argc, argv, &co, &opt, &allow_coarse, &estimate);
-    if (code >= 0) {
-        return code;
-    }
-    const char *dir = co.output;
-    const char *case_path = sx_cli_case_operand(argc, argv, "ode", ode_usage);
-    if (case_path == NULL) {
-        return 2;
-    }
-    char err[SX_ERRLEN];
-    sx_status st = sx_odesim_options_validate(&opt, err, sizeof err);
-    if (st != SX_OK) {
-        sx_cli_error("%s", err);
-        return 2;
-    }
-    if (!sx_cli_is_case_file(case_path)) {
-        return ode_linkage_file(&co, &opt, allow_coarse, case_path);
-    }
-    sx_case c;
-    int rc = sx_cli_read_case(case_path, &c);
-    if (rc != 0 || !sx_case_units_equal(&c, NULL, NULL)) { /* units of their own: a linkage */
-        return rc != 0 ? rc : ode_case_linkage(&co, &opt, allow_coarse, &c);
-    }
-    st = sx_odesim_dt_check(&c, opt.dt, err, sizeof err);
-    if (st != SX_OK) {
-        sx_cli_error("ode %s: %s", case_path, err);
-        return 2;
-    }
-    sx_topology *topo;
-    sx_result *res;
-    if ((rc = sx_cli_run_buffers(&co, &c, &topo, &res)) != 0) {
-        return rc;
-    }
-    sx_odesim_stats stats;
-    const int tty = isatty(STDERR_FILENO);
-    if (tty) {
-        opt.progress = show_progress;
-        opt.progress_ctx = &c;
-    }
-    sx_interrupt_install();
-    st = sx_odesim_run(&c, topo, &opt, res, &stats, err, sizeof err);
-    if (tty && stats.run.steps >= 1024) {
-        fputs("\r\033[K", stderr); /* clear the progress line */
-    }
-    if (st != SX_OK) {
-        fprintf(stderr, "%s: %s\n", c.path, err);
-        rc = sx_status_exit_code(st);
-        goto done;
-    }
-    /* a run that holds its joints this badly is no result: refused, or flagged */
-    sx_odesim_health verdict;
-    sx_odesim_force_error fe, at_ok;
-    double dt_ok;
-    char health_line[900] = "", force_line[900] = "";
-    st = ode_judge(&c, topo, &opt, &stats, estimate, &verdict, &fe, &dt_ok, &at_ok, health_line,
-                   force_line, sizeof health_line, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s: %s\n", c.path, err);
-        rc = sx_status_exit_code(st);
-        goto done;
-    }
-    if (verdict == SX_ODESIM_HEALTH_HOPELESS && !allow_coarse) {
-        sx_cli_error("ode %s: %s; nothing written (--allow-coarse writes it anyway)", case_path,
-                     health_line);
-        rc = 1;
-        goto done;
-    }
-    if (!co.no_write) {
-        cJSON *summary = sx_odesim_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt,
-                                                &stats, res, health_line);
-        if (summary != NULL) {
-            sx_odesim_summary_force_error(summary, &fe, dt_ok, &at_ok);
-            if (force_line[0] != '\0') {
-                cJSON_AddItemToArray(cJSON_GetObjectItem(summary, "warnings"),
-                                     cJSON_CreateString(force_line));
-            }
-        }
-        if ((rc = sx_cli_write_run(&co, &c, topo, res, summary)) != 0) {
-            goto done;
-        }
-    }
-    if (!co.quiet) {
-        ode_print(case_path, topo, &opt, &stats, &fe, co.no_write, dir);
-    }
-    sx_cli_case_warnings("ode", case_path, &c);
-    if (verdict != SX_ODESIM_HEALTH_OK) {
-        sx_cli_error("warning: ode %s: %s", case_path, health_line);
-    }
-    if (force_line[0] != '\0') {
-        sx_cli_error("warning: ode %s: %s", case_path, force_line);
-    }
-done:
-    sx_result_destroy(res);
-    sx_topology_destroy(topo);
-    return rc;
+    ode_command o = {.opt = sx_odesim_default_options(), .estimate = 1};
+    return sx_cli_engine_command(&ode_engine, &o, argc, argv);
 }

@@ -1,5 +1,6 @@
-/* cmd_simbody.c -- scissor-xval simbody: solve a case with the Simbody multibody model. */
-#include "commands.h"
+/* cmd_simbody.c -- scissor-xval simbody: solve a case or a linkage with the Simbody model;
+ * the command's steps are engine_command.c's, the parts below are Simbody's own. */
+#include "engine_command.h"
 #include "mechanism.h"
 #include "simbodysim.h"
 
@@ -7,6 +8,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* The command's state: its options and the run's stats. */
+typedef struct simbody_command {
+    sx_simbody_options opt;
+    int accuracy_given;
+    sx_simbody_stats stats;          /* a case's run */
+    sx_simbody_linkage_stats lstats; /* a linkage's run */
+} simbody_command;
 
 static void simbody_usage(FILE *out)
 {
@@ -52,182 +61,168 @@ static void simbody_usage(FILE *out)
           out);
 }
 
-/* 1 if the file has a [mechanism] section: a scissor case file (as cmd_linkage.c tells
- * them apart); else a linkage file. */
-/* A linkage file: sx_simbody_linkage_run, the general files, summary.json last. */
-static int simbody_linkage(const char *path, const sx_cli_common *co,
-                           const sx_simbody_options *opt)
+/* ---------------------------------------------------------------- options */
+
+enum { OPT_ACCURACY = SX_CLI_OPT_OWN, OPT_INTEGRATOR };
+static const struct option simbody_longopts[] = {
+    SX_CLI_COMMON_LONGOPTS,
+    SX_CLI_NO_WRITE_LONGOPT,
+    SX_CLI_NO_CLEARANCE_LONGOPT,
+    {"accuracy", required_argument, NULL, OPT_ACCURACY},
+    {"integrator", required_argument, NULL, OPT_INTEGRATOR},
+    {NULL, 0, NULL, 0}};
+
+static const char *integrator_name(int k)
 {
-    char err[SX_ERRLEN];
-    sx_linkage *L = NULL;
-    if (sx_linkage_read(path, &L, err, sizeof err) != SX_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 2; /* a file that cannot be read is bad input too */
-    }
-    int code = 0;
-    if (!co->no_write && (code = sx_cli_output_check(co, co->output)) != 0) {
-        sx_linkage_destroy(L);
-        return code;
-    }
-    sx_linkage_result *res = NULL;
-    sx_simbody_linkage_stats *stats = malloc(sizeof *stats);
-    if (stats == NULL) {
-        sx_linkage_destroy(L);
-        sx_cli_error("simbody: out of memory");
-        return 1;
-    }
-    sx_interrupt_install();
-    sx_status st = sx_simbody_linkage_run(L, opt, &res, stats, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s: %s\n", path, err);
-        code = sx_status_exit_code(st);
-    }
-    if (code == 0 && !co->no_write) {
-        st = sx_mkdir_p(co->output, err, sizeof err);
-        if (st == SX_OK) {
-            st = sx_linkage_result_write_csv(L, res, co->output, err, sizeof err);
-        }
-        if (st == SX_OK) { /* summary.json last (not written after a signal) */
-            cJSON *summary = sx_simbody_linkage_summary_json("scissor-xval " SX_VERSION, L, opt,
-                                                             stats, res);
-            if (summary == NULL) {
-                snprintf(err, sizeof err, "summary.json: out of memory");
-                st = SX_ERR_NOMEM;
-            } else {
-                st = sx_cli_write_summary(summary, co->output, err, sizeof err);
-                cJSON_Delete(summary);
-            }
-        }
-        if (st != SX_OK) {
-            sx_cli_error("%s", err);
-            code = sx_status_exit_code(st);
-        }
-    }
-    if (code == 0 && !co->quiet) {
-        const size_t last = res->rows - 1;
-        printf("simbody %s: %s, %s accuracy %g\n", path, stats->version,
-               opt->integrator == SX_SIMBODY_CPODES ? "CPodes" : "RK-Merson", opt->accuracy);
-        printf("  linkage %s (%d moving bod%s, %d joint%s): %d mobilities, %d closure "
-               "equations\n  tree: %s\n",
-               L->name[0] ? L->name : path, L->body_count - 1, L->body_count == 2 ? "y" : "ies",
-               L->joint_count, L->joint_count == 1 ? "" : "s", stats->mobilities,
-               stats->constraint_equations, stats->tree);
-        printf("  stop: %s at t = %.12g s, input = %.12g, rate = %.9g\n",
-               sx_stop_reason_name(stats->run.stop_reason), stats->run.t_stop,
-               res->input[3 * last], res->input[3 * last + 1] + 0.0);
-        if (stats->run.peak_force_joint >= 0) {
-            printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats->run.peak_force,
-                   L->joints[stats->run.peak_force_joint].name, stats->run.peak_force_t);
-        }
-        printf("  checks: constraint violation %.3g, energy residual %.3g\n",
-               stats->run.max_separation, stats->run.energy_residual);
-        printf("  %ld steps, %.3g us/step, %.3g s%s%s\n", stats->run.steps,
-               stats->run.us_per_step, stats->run.wall_seconds, co->no_write ? "" : "; wrote ",
-               co->no_write ? "" : co->output);
-    }
-    sx_linkage_result_destroy(res);
-    sx_linkage_destroy(L);
-    free(stats);
-    return code;
+    return sx_simbody_integrator_name((sx_simbody_integrator)k);
 }
+
+static int simbody_option(void *self, int ch, const char *arg)
+{
+    simbody_command *b = self;
+    int k;
+    switch (ch) {
+    case OPT_ACCURACY:
+        if (!sx_cli_parse_positive("--accuracy", arg, &b->opt.accuracy)) {
+            return 2;
+        }
+        if (!(b->opt.accuracy >= SX_SIMBODY_MIN_ACCURACY && b->opt.accuracy < 1.0)) {
+            sx_cli_error("--accuracy: expected a number in [%g, 1), got '%s'",
+                         SX_SIMBODY_MIN_ACCURACY, arg);
+            return 2;
+        }
+        b->accuracy_given = 1;
+        return 0;
+    case OPT_INTEGRATOR:
+        if ((k = sx_cli_parse_choice("--integrator", arg, integrator_name, 2)) < 0) {
+            return 2;
+        }
+        b->opt.integrator = (sx_simbody_integrator)k;
+        return 0;
+    default:
+        return -1;
+    }
+}
+
+/* A linkage file's default accuracy is its own (SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY). */
+static int simbody_ready(void *self, int linkage_file)
+{
+    simbody_command *b = self;
+    if (linkage_file && !b->accuracy_given) {
+        b->opt.accuracy = SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY;
+    }
+    return 0;
+}
+
+/* "simbody PATH: Simbody 3.7.0, RK-Merson accuracy 1e-10" */
+static void simbody_settings(const simbody_command *b, const char *path, const char *version)
+{
+    printf("simbody %s: %s, %s accuracy %g\n", path, version,
+           b->opt.integrator == SX_SIMBODY_CPODES ? "CPodes" : "RK-Merson", b->opt.accuracy);
+}
+
+/* ---------------------------------------------------------------- a case */
+
+static int simbody_check_case(void *self, const char *path, const sx_case *c)
+{
+    (void)self;
+    char err[SX_ERRLEN];
+    if (sx_simbody_check_case(c, err, sizeof err) != SX_OK) {
+        sx_cli_error("%s: %s", path, err);
+        return 2;
+    }
+    return 0;
+}
+
+static sx_status simbody_run_case(void *self, const sx_case *c, const sx_topology *topo,
+                                  sx_result *res, long *steps, char *err, size_t errlen)
+{
+    simbody_command *b = self;
+    const sx_status st = sx_simbody_run(c, topo, &b->opt, res, &b->stats, err, errlen);
+    *steps = b->stats.run.steps;
+    return st;
+}
+
+static cJSON *simbody_case_summary(void *self, const sx_case *c, const sx_topology *topo,
+                                   const sx_result *res)
+{
+    simbody_command *b = self;
+    return sx_simbody_summary_json("scissor-xval " SX_VERSION, c, topo, &b->opt, &b->stats, res);
+}
+
+static void simbody_case_print(void *self, const char *path, const sx_topology *topo,
+                               const sx_result *res, const sx_cli_common *co)
+{
+    (void)res;
+    const simbody_command *b = self;
+    const sx_run_stats *run = &b->stats.run;
+    simbody_settings(b, path, b->stats.version);
+    sx_cli_print_case_stop(run, 12);
+    sx_cli_print_peak_force(run, topo->joints[run->peak_force_joint].name);
+    printf("  checks: constraint violation %.3g m, energy residual %.3g\n", run->max_separation,
+           run->energy_residual);
+    sx_cli_print_steps(run, 1, co);
+}
+
+/* ---------------------------------------------------------------- a linkage */
+
+static sx_status simbody_run_linkage(void *self, const sx_linkage *L, sx_linkage_result **res,
+                                     long *steps, char *err, size_t errlen)
+{
+    simbody_command *b = self;
+    const sx_status st = sx_simbody_linkage_run(L, &b->opt, res, &b->lstats, err, errlen);
+    *steps = b->lstats.run.steps;
+    return st;
+}
+
+static cJSON *simbody_linkage_summary(void *self, const sx_linkage *L,
+                                      const sx_linkage_result *res)
+{
+    simbody_command *b = self;
+    return sx_simbody_linkage_summary_json("scissor-xval " SX_VERSION, L, &b->opt, &b->lstats,
+                                           res);
+}
+
+static void simbody_linkage_print(void *self, const char *path, const sx_linkage *L,
+                                  const sx_linkage_result *res, const sx_cli_common *co)
+{
+    const simbody_command *b = self;
+    const sx_simbody_linkage_stats *stats = &b->lstats;
+    const size_t last = res->rows - 1;
+    char counts[96];
+    simbody_settings(b, path, stats->version);
+    printf("  linkage %s (%s): %d mobilities, %d closure equations\n  tree: %s\n",
+           L->name[0] ? L->name : path, sx_cli_linkage_counts(L, counts, sizeof counts),
+           stats->mobilities, stats->constraint_equations, stats->tree);
+    sx_cli_print_input_stop(stats->run.stop_reason, stats->run.t_stop, res->input[3 * last],
+                            res->input[3 * last + 1] + 0.0, 12);
+    if (stats->run.peak_force_joint >= 0) {
+        sx_cli_print_peak_force(&stats->run, L->joints[stats->run.peak_force_joint].name);
+    }
+    printf("  checks: constraint violation %.3g, energy residual %.3g\n",
+           stats->run.max_separation, stats->run.energy_residual);
+    sx_cli_print_steps(&stats->run, 1, co);
+}
+
+static const sx_cli_engine simbody_engine = {
+    .name = "simbody",
+    .default_output = "out/simbody",
+    .usage = simbody_usage,
+    .longopts = simbody_longopts,
+    .option = simbody_option,
+    .ready = simbody_ready,
+    .own_units_as_linkage = 0,
+    .check_case = simbody_check_case,
+    .run_case = simbody_run_case,
+    .case_summary = simbody_case_summary,
+    .case_print = simbody_case_print,
+    .run_linkage = simbody_run_linkage,
+    .linkage_summary = simbody_linkage_summary,
+    .linkage_print = simbody_linkage_print,
+};
 
 int sx_cmd_simbody(int argc, char **argv)
 {
-    enum { OPT_ACCURACY = SX_CLI_OPT_OWN, OPT_INTEGRATOR };
-    static const struct option longopts[] = {
-        SX_CLI_COMMON_LONGOPTS,
-        SX_CLI_NO_WRITE_LONGOPT,
-        SX_CLI_NO_CLEARANCE_LONGOPT,
-        {"accuracy", required_argument, NULL, OPT_ACCURACY},
-        {"integrator", required_argument, NULL, OPT_INTEGRATOR},
-        {NULL, 0, NULL, 0}};
-    sx_cli_common co = {.output = "out/simbody"};
-    sx_simbody_options opt = sx_simbody_default_options();
-    int ch, accuracy_given = 0;
-    optind = 1;
-    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, &co)) != -1) {
-        switch (ch) {
-        case OPT_ACCURACY:
-            if (!sx_cli_parse_positive("--accuracy", optarg, &opt.accuracy)) {
-                return 2;
-            }
-            if (!(opt.accuracy >= SX_SIMBODY_MIN_ACCURACY && opt.accuracy < 1.0)) {
-                sx_cli_error("--accuracy: expected a number in [%g, 1), got '%s'",
-                             SX_SIMBODY_MIN_ACCURACY, optarg);
-                return 2;
-            }
-            accuracy_given = 1;
-            break;
-        case OPT_INTEGRATOR:
-            if (!sx_simbody_integrator_parse(optarg, &opt.integrator)) {
-                sx_cli_error("--integrator: expected rkm or cpodes, got '%s'", optarg);
-                return 2;
-            }
-            break;
-        default:
-            return sx_cli_usage_exit(ch, simbody_usage);
-        }
-    }
-    const char *dir = co.output;
-    const char *case_path = sx_cli_case_operand(argc, argv, "simbody", simbody_usage);
-    if (case_path == NULL) {
-        return 2;
-    }
-    if (!sx_cli_is_case_file(case_path)) {
-        if (!accuracy_given) {
-            opt.accuracy = SX_SIMBODY_LINKAGE_DEFAULT_ACCURACY;
-        }
-        return simbody_linkage(case_path, &co, &opt);
-    }
-    char err[SX_ERRLEN];
-    sx_case c;
-    int rc = sx_cli_read_case(case_path, &c);
-    if (rc != 0) {
-        return rc;
-    }
-    if (!sx_case_units_equal(&c, NULL, NULL)) {
-        co.no_clearance = 1; /* clearance places the solids of equal units only */
-    }
-    if (sx_simbody_check_case(&c, err, sizeof err) != SX_OK) {
-        sx_cli_error("%s: %s", case_path, err);
-        return 2;
-    }
-    sx_topology *topo;
-    sx_result *res;
-    if ((rc = sx_cli_run_buffers(&co, &c, &topo, &res)) != 0) {
-        return rc;
-    }
-    sx_simbody_stats stats;
-    sx_interrupt_install();
-    sx_status st = sx_simbody_run(&c, topo, &opt, res, &stats, err, sizeof err);
-    if (st != SX_OK) {
-        fprintf(stderr, "%s: %s\n", c.path, err);
-        rc = sx_status_exit_code(st);
-        goto done;
-    }
-    if (!co.no_write) {
-        cJSON *summary =
-            sx_simbody_summary_json("scissor-xval " SX_VERSION, &c, topo, &opt, &stats, res);
-        if ((rc = sx_cli_write_run(&co, &c, topo, res, summary)) != 0) {
-            goto done;
-        }
-    }
-    if (!co.quiet) {
-        printf("simbody %s: %s, %s accuracy %g\n", case_path, stats.version,
-               opt.integrator == SX_SIMBODY_CPODES ? "CPodes" : "RK-Merson", opt.accuracy);
-        printf("  stop: %s at t = %.12g s, theta = %.12g rad, omega = %.9g rad/s\n",
-               sx_stop_reason_name(stats.run.stop_reason), stats.run.t_stop, stats.run.theta_stop,
-               stats.run.omega_stop);
-        printf("  largest joint force: %.6g N at %s, t = %.6g s\n", stats.run.peak_force,
-               topo->joints[stats.run.peak_force_joint].name, stats.run.peak_force_t);
-        printf("  checks: constraint violation %.3g m, energy residual %.3g\n",
-               stats.run.max_separation, stats.run.energy_residual);
-        printf("  %ld steps, %.3g us/step, %.3g s%s%s\n", stats.run.steps, stats.run.us_per_step,
-               stats.run.wall_seconds, co.no_write ? "" : "; wrote ", co.no_write ? "" : dir);
-    }
-    sx_cli_case_warnings("simbody", case_path, &c);
-done:
-    sx_result_destroy(res);
-    sx_topology_destroy(topo);
-    return rc;
+    simbody_command b = {.opt = sx_simbody_default_options()};
+    return sx_cli_engine_command(&simbody_engine, &b, argc, argv);
 }

@@ -30,6 +30,14 @@ void sx_cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* Parse a positive finite number from an option argument; 0 on failure (message
  * printed naming the option). */
 int sx_cli_parse_positive(const char *option, const char *text, double *out);
+/* A positive finite number at the start of text, ended by ',' or the string's end: the
+ * number (*end at what ended it), or NaN (nothing printed); the items of a LIST. */
+double sx_cli_positive_item(const char *text, const char **end);
+/* An option's value that names one of count choices, name(0) .. name(count - 1) (the
+ * engine's own names): its index, or -1 with "OPTION: expected A, B or C, got 'TEXT'"
+ * printed. */
+int sx_cli_parse_choice(const char *option, const char *text, const char *(*name)(int),
+                        int count);
 
 /* Parse --jobs (compare, sweep): a whole number of worker processes from 1 to
  * SX_CLI_MAX_JOBS; 0 on failure (one message printed). */
@@ -66,6 +74,14 @@ int sx_cli_common_option(int ch, const char *arg, sx_cli_common *co);
  * the command's name), not the whole help. */
 int sx_cli_next_option(int argc, char **argv, const char *shortopts,
                        const struct option *longopts, sx_cli_common *co);
+
+/* A command's options (optind reset): the common ones into co, -h/--help and a refused
+ * option by sx_cli_usage_exit, every other by own(self, ch, optarg): 0 taken, > 0 the exit
+ * code (its message printed), < 0 not an option of the command. -1 when all are read,
+ * else the exit code. */
+int sx_cli_options(int argc, char **argv, const struct option *longopts, sx_cli_common *co,
+                   int (*own)(void *self, int ch, const char *arg), void *self,
+                   void (*usage)(FILE *out));
 
 /* Read a case file; 0, or 2 (message printed) for any case that cannot be used: a
  * missing file, a directory, a bad key. */

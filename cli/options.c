@@ -20,17 +20,65 @@ void sx_cli_error(const char *fmt, ...)
     va_end(ap);
 }
 
+double sx_cli_positive_item(const char *text, const char **end)
+{
+    char *stop = NULL;
+    errno = 0;
+    const double v = strtod(text, &stop);
+    *end = stop;
+    if (stop == text || (*stop != ',' && *stop != '\0') || errno == ERANGE || !isfinite(v) ||
+        !(v > 0.0)) {
+        return NAN;
+    }
+    return v;
+}
+
 int sx_cli_parse_positive(const char *option, const char *text, double *out)
 {
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v) || !(v > 0.0)) {
+    const char *end = NULL;
+    const double v = sx_cli_positive_item(text, &end);
+    if (isnan(v) || *end != '\0') {
         sx_cli_error("%s: expected a positive number, got '%s'", option, text);
         return 0;
     }
     *out = v;
     return 1;
+}
+
+int sx_cli_parse_choice(const char *option, const char *text, const char *(*name)(int),
+                        int count)
+{
+    for (int k = 0; k < count; k++) {
+        if (strcmp(text, name(k)) == 0) {
+            return k;
+        }
+    }
+    char list[256] = "";
+    size_t n = 0;
+    for (int k = 0; k < count && n < sizeof list; k++) {
+        n += (size_t)snprintf(list + n, sizeof list - n, "%s%s",
+                              k == 0 ? "" : k == count - 1 ? " or " : ", ", name(k));
+    }
+    sx_cli_error("%s: expected %s, got '%s'", option, list, text);
+    return -1;
+}
+
+int sx_cli_options(int argc, char **argv, const struct option *longopts, sx_cli_common *co,
+                   int (*own)(void *self, int ch, const char *arg), void *self,
+                   void (*usage)(FILE *out))
+{
+    int ch;
+    optind = 1;
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, co)) != -1) {
+        const int rc = ch == 'h' ? -1 : own(self, ch, optarg);
+        if (rc < 0) {
+            return sx_cli_usage_exit(ch, usage);
+        }
+        if (rc > 0) {
+            return rc;
+        }
+    }
+    return -1;
 }
 
 int sx_cli_parse_jobs(const char *text, int *jobs)
