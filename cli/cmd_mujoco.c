@@ -59,9 +59,7 @@ static void mujoco_usage(FILE *out)
 
 enum { OPT_DT = SX_CLI_OPT_OWN, OPT_INTEGRATOR, OPT_SETTINGS };
 static const struct option mujoco_longopts[] = {
-    SX_CLI_COMMON_LONGOPTS,
-    SX_CLI_NO_WRITE_LONGOPT,
-    SX_CLI_NO_CLEARANCE_LONGOPT,
+    SX_CLI_ENGINE_LONGOPTS,
     {"dt", required_argument, NULL, OPT_DT},
     {"integrator", required_argument, NULL, OPT_INTEGRATOR},
     {"settings", required_argument, NULL, OPT_SETTINGS},
@@ -134,12 +132,10 @@ static int mujoco_check_case(void *self, const char *path, const sx_case *c)
 }
 
 static sx_status mujoco_run_case(void *self, const sx_case *c, const sx_topology *topo,
-                                 sx_result *res, long *steps, char *err, size_t errlen)
+                                 sx_result *res, char *err, size_t errlen)
 {
     mujoco_command *m = self;
-    const sx_status st = sx_mujoco_run(c, topo, &m->opt, res, &m->stats, err, errlen);
-    *steps = m->stats.run.steps;
-    return st;
+    return sx_mujoco_run(c, topo, &m->opt, res, &m->stats, err, errlen);
 }
 
 static cJSON *mujoco_case_summary(void *self, const sx_case *c, const sx_topology *topo,
@@ -182,12 +178,10 @@ static void mujoco_case_warnings(void *self, const char *path, const sx_case *c,
 /* ---------------------------------------------------------------- a linkage */
 
 static sx_status mujoco_run_linkage(void *self, const sx_linkage *L, sx_linkage_result **res,
-                                    long *steps, char *err, size_t errlen)
+                                    char *err, size_t errlen)
 {
     mujoco_command *m = self;
-    const sx_status st = sx_mujoco_linkage_run(L, &m->opt, res, &m->stats, err, errlen);
-    *steps = m->stats.run.steps;
-    return st;
+    return sx_mujoco_linkage_run(L, &m->opt, res, &m->stats, err, errlen);
 }
 
 static cJSON *mujoco_linkage_summary(void *self, const sx_linkage *L, const sx_linkage_result *res)

@@ -82,9 +82,7 @@ static void ode_usage(FILE *out)
 enum { OPT_DT = SX_CLI_OPT_OWN, OPT_STEPPER, OPT_ERP, OPT_CFM, OPT_ALLOW_COARSE,
        OPT_NO_ESTIMATE };
 static const struct option ode_longopts[] = {
-    SX_CLI_COMMON_LONGOPTS,
-    SX_CLI_NO_WRITE_LONGOPT,
-    SX_CLI_NO_CLEARANCE_LONGOPT,
+    SX_CLI_ENGINE_LONGOPTS,
     {"dt", required_argument, NULL, OPT_DT},
     {"stepper", required_argument, NULL, OPT_STEPPER},
     {"erp", required_argument, NULL, OPT_ERP},
@@ -193,12 +191,10 @@ static int ode_check_case(void *self, const char *path, const sx_case *c)
 }
 
 static sx_status ode_run_case(void *self, const sx_case *c, const sx_topology *topo,
-                              sx_result *res, long *steps, char *err, size_t errlen)
+                              sx_result *res, char *err, size_t errlen)
 {
     ode_command *o = self;
-    const sx_status st = sx_odesim_run(c, topo, &o->opt, res, &o->stats, err, errlen);
-    *steps = o->stats.run.steps;
-    return st;
+    return sx_odesim_run(c, topo, &o->opt, res, &o->stats, err, errlen);
 }
 
 /* The run's health (sx_odesim_health_check) and its peak-force error (one more run at
@@ -349,12 +345,10 @@ static int ode_check_linkage(void *self, const char *path, const sx_linkage *L)
 }
 
 static sx_status ode_run_linkage(void *self, const sx_linkage *L, sx_linkage_result **res,
-                                 long *steps, char *err, size_t errlen)
+                                 char *err, size_t errlen)
 {
     ode_command *o = self;
-    const sx_status st = sx_odesim_linkage_run(L, &o->opt, res, &o->lstats, err, errlen);
-    *steps = o->lstats.run.steps;
-    return st;
+    return sx_odesim_linkage_run(L, &o->opt, res, &o->lstats, err, errlen);
 }
 
 static int ode_judge_linkage(void *self, const char *path, const sx_linkage *L)

@@ -65,9 +65,7 @@ static void simbody_usage(FILE *out)
 
 enum { OPT_ACCURACY = SX_CLI_OPT_OWN, OPT_INTEGRATOR };
 static const struct option simbody_longopts[] = {
-    SX_CLI_COMMON_LONGOPTS,
-    SX_CLI_NO_WRITE_LONGOPT,
-    SX_CLI_NO_CLEARANCE_LONGOPT,
+    SX_CLI_ENGINE_LONGOPTS,
     {"accuracy", required_argument, NULL, OPT_ACCURACY},
     {"integrator", required_argument, NULL, OPT_INTEGRATOR},
     {NULL, 0, NULL, 0}};
@@ -135,12 +133,10 @@ static int simbody_check_case(void *self, const char *path, const sx_case *c)
 }
 
 static sx_status simbody_run_case(void *self, const sx_case *c, const sx_topology *topo,
-                                  sx_result *res, long *steps, char *err, size_t errlen)
+                                  sx_result *res, char *err, size_t errlen)
 {
     simbody_command *b = self;
-    const sx_status st = sx_simbody_run(c, topo, &b->opt, res, &b->stats, err, errlen);
-    *steps = b->stats.run.steps;
-    return st;
+    return sx_simbody_run(c, topo, &b->opt, res, &b->stats, err, errlen);
 }
 
 static cJSON *simbody_case_summary(void *self, const sx_case *c, const sx_topology *topo,
@@ -167,12 +163,10 @@ static void simbody_case_print(void *self, const char *path, const sx_topology *
 /* ---------------------------------------------------------------- a linkage */
 
 static sx_status simbody_run_linkage(void *self, const sx_linkage *L, sx_linkage_result **res,
-                                     long *steps, char *err, size_t errlen)
+                                     char *err, size_t errlen)
 {
     simbody_command *b = self;
-    const sx_status st = sx_simbody_linkage_run(L, &b->opt, res, &b->lstats, err, errlen);
-    *steps = b->lstats.run.steps;
-    return st;
+    return sx_simbody_linkage_run(L, &b->opt, res, &b->lstats, err, errlen);
 }
 
 static cJSON *simbody_linkage_summary(void *self, const sx_linkage *L,

@@ -11,11 +11,13 @@
 #include <string.h>
 #include <unistd.h>
 
-/* What the progress line shows: the engine and the case (NULL) or the linkage run. */
+/* What the progress line shows: the engine and the case (NULL) or the linkage run; shown:
+ * 1 once a line is on the terminal. */
 typedef struct progress_line {
     const char *engine;
     const sx_case *c;
     const sx_linkage *L;
+    int shown;
 } progress_line;
 
 /* A progress line on a terminal's stderr, rewritten in place: a case in motion mode ends
@@ -23,8 +25,9 @@ typedef struct progress_line {
  * t_end; a linkage at its [input] stop, at the latest t_end (motion mode: T). */
 static void show_progress(void *ctx, double t, long steps)
 {
-    const progress_line *p = ctx;
+    progress_line *p = ctx;
     const sx_case *c = p->c;
+    p->shown = 1;
     if (c != NULL && c->drive_mode == SX_DRIVE_MOTION && c->motion_time <= c->t_end) {
         fprintf(stderr, "\r%s: t = %.3f s of %g s (motion_time), %ld steps", p->engine, t,
                 c->motion_time, steps);
@@ -38,20 +41,18 @@ static void show_progress(void *ctx, double t, long steps)
     fflush(stderr);
 }
 
-/* The progress display on when stderr is a terminal and the engine shows one: 1 if on. */
-static int progress_on(const sx_cli_engine *e, void *self, progress_line *p)
+/* The progress display on when stderr is a terminal and the engine shows one. */
+static void progress_on(const sx_cli_engine *e, void *self, progress_line *p)
 {
-    const int tty = e->set_progress != NULL && isatty(STDERR_FILENO);
-    if (tty) {
+    if (e->set_progress != NULL && isatty(STDERR_FILENO)) {
         e->set_progress(self, show_progress, p);
     }
-    return tty;
 }
 
-/* The progress line cleared after a run that showed one (it shows from 1024 steps). */
-static void progress_off(int tty, long steps)
+/* The progress line cleared after a run that showed one. */
+static void progress_off(const progress_line *p)
 {
-    if (tty && steps >= 1024) {
+    if (p->shown) {
         fputs("\r\033[K", stderr);
     }
 }
@@ -66,39 +67,33 @@ static void run_error(const char *path, const char *err)
     }
 }
 
-/* A linkage run's files into co->output: bodies.csv, points.csv, reactions.csv,
- * input.csv, for a case c (NULL: none) analytic's trajectory.csv, hinges.csv,
- * forces.csv, and summary.json last (not after a signal). 0 or the exit code. */
-static int write_linkage(const sx_cli_engine *e, void *self, const sx_cli_common *co,
-                         const sx_linkage *L, const sx_case *c, const sx_linkage_result *r)
+/* A linkage run's files into dir: bodies.csv, points.csv, reactions.csv, input.csv, for
+ * a case c (NULL: none) analytic's trajectory.csv, hinges.csv, forces.csv, and
+ * summary.json last (not after a signal). */
+static sx_status write_linkage(const sx_cli_engine *e, void *self, const char *dir,
+                               const sx_linkage *L, const sx_case *c, const sx_linkage_result *r,
+                               char *err, size_t errlen)
 {
-    char err[SX_ERRLEN];
-    const char *dir = co->output;
-    sx_status st = sx_mkdir_p(dir, err, sizeof err);
+    sx_status st = sx_mkdir_p(dir, err, errlen);
     if (st == SX_OK) {
-        st = sx_linkage_result_write_csv(L, r, dir, err, sizeof err);
+        st = sx_linkage_result_write_csv(L, r, dir, err, errlen);
     }
     if (st == SX_OK && c != NULL) {
-        st = sx_linkage_scissor_write(c, L, r, dir, err, sizeof err);
+        st = sx_linkage_scissor_write(c, L, r, dir, err, errlen);
     }
-    if (st == SX_OK) {
-        cJSON *summary = e->linkage_summary(self, L, r);
-        if (summary == NULL) {
-            snprintf(err, sizeof err, "summary.json: out of memory");
-            st = SX_ERR_NOMEM;
-        } else {
-            if (c != NULL) {
-                sx_summary_case(summary, c);
-            }
-            st = sx_cli_write_summary(summary, dir, err, sizeof err);
-            cJSON_Delete(summary);
-        }
+    cJSON *summary = st == SX_OK ? e->linkage_summary(self, L, r) : NULL;
+    if (st == SX_OK && summary == NULL) {
+        snprintf(err, errlen, "summary.json: out of memory");
+        st = SX_ERR_NOMEM;
     }
-    if (st != SX_OK) {
-        sx_cli_error("%s", err);
-        return sx_status_exit_code(st);
+    if (summary != NULL && c != NULL) {
+        sx_summary_case(summary, c);
     }
-    return 0;
+    if (summary != NULL) {
+        st = sx_cli_write_summary(summary, dir, err, errlen);
+    }
+    cJSON_Delete(summary);
+    return st;
 }
 
 /* The run of a linkage L read from path, or built from the case c (NULL: none). */
@@ -113,13 +108,12 @@ static int linkage_run(const sx_cli_engine *e, void *self, const sx_cli_common *
         return rc;
     }
     progress_line p = {.engine = e->name, .L = L};
-    const int tty = progress_on(e, self, &p);
+    progress_on(e, self, &p);
     char err[SX_ERRLEN];
     sx_linkage_result *r = NULL;
-    long steps = 0;
     sx_interrupt_install();
-    const sx_status st = e->run_linkage(self, L, &r, &steps, err, sizeof err);
-    progress_off(tty, steps);
+    sx_status st = e->run_linkage(self, L, &r, err, sizeof err);
+    progress_off(&p);
     if (st != SX_OK) {
         run_error(path, err);
         rc = sx_status_exit_code(st);
@@ -127,8 +121,10 @@ static int linkage_run(const sx_cli_engine *e, void *self, const sx_cli_common *
     if (rc == 0 && e->judge_linkage != NULL) {
         rc = e->judge_linkage(self, path, L);
     }
-    if (rc == 0 && !co->no_write) {
-        rc = write_linkage(e, self, co, L, c, r);
+    if (rc == 0 && !co->no_write &&
+        (st = write_linkage(e, self, co->output, L, c, r, err, sizeof err)) != SX_OK) {
+        sx_cli_error("%s", err);
+        rc = sx_status_exit_code(st);
     }
     if (rc == 0 && !co->quiet) {
         e->linkage_print(self, path, L, r, co);
@@ -172,12 +168,11 @@ static int case_run(const sx_cli_engine *e, void *self, const sx_cli_common *co,
         return rc;
     }
     progress_line p = {.engine = e->name, .c = c};
-    const int tty = progress_on(e, self, &p);
+    progress_on(e, self, &p);
     char err[SX_ERRLEN];
-    long steps = 0;
     sx_interrupt_install();
-    const sx_status st = e->run_case(self, c, topo, res, &steps, err, sizeof err);
-    progress_off(tty, steps);
+    const sx_status st = e->run_case(self, c, topo, res, err, sizeof err);
+    progress_off(&p);
     if (st != SX_OK) {
         run_error(c->path, err);
         rc = sx_status_exit_code(st);

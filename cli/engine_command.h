@@ -13,6 +13,10 @@
 
 struct cJSON;
 
+/* The options every engine command takes (its getopt_long table starts with them). */
+#define SX_CLI_ENGINE_LONGOPTS                                                        \
+    SX_CLI_COMMON_LONGOPTS, SX_CLI_NO_WRITE_LONGOPT, SX_CLI_NO_CLEARANCE_LONGOPT
+
 /* The progress display an engine's options take (called from its stepping loop). */
 typedef void (*sx_cli_progress_fn)(void *ctx, double t, long steps);
 
@@ -23,7 +27,7 @@ typedef struct sx_cli_engine {
     const char *name;              /* "ode": the command, its messages, its progress line */
     const char *default_output;    /* "out/ode" */
     void (*usage)(FILE *out);      /* --help */
-    const struct option *longopts; /* getopt_long's table, SX_CLI_COMMON_LONGOPTS first */
+    const struct option *longopts; /* getopt_long's table, SX_CLI_ENGINE_LONGOPTS first */
     /* one of its own options (sx_cli_options' own) */
     int (*option)(void *self, int ch, const char *arg);
     /* the options are read and the operand is a linkage file or not (optional) */
@@ -36,13 +40,12 @@ typedef struct sx_cli_engine {
     /* the progress display into the engine's options (optional: none shown) */
     void (*set_progress)(void *self, sx_cli_progress_fn fn, void *ctx);
 
-    /* a case: checked before any output exists, run into res (*steps: the steps taken,
-     * also after a failure), judged (optional: a run that is no result, refused), its
+    /* a case: checked before any output exists, run into res, judged (optional: a run that is no result, refused), its
      * summary.json (NULL: out of memory), its lines on stdout, its own warnings after the
      * case's (optional) */
     int (*check_case)(void *self, const char *path, const sx_case *c);
     sx_status (*run_case)(void *self, const sx_case *c, const sx_topology *topo, sx_result *res,
-                          long *steps, char *err, size_t errlen);
+                          char *err, size_t errlen);
     int (*judge_case)(void *self, const char *path, const sx_case *c, const sx_topology *topo);
     struct cJSON *(*case_summary)(void *self, const sx_case *c, const sx_topology *topo,
                                   const sx_result *res);
@@ -55,7 +58,7 @@ typedef struct sx_cli_engine {
      * same parts */
     int (*check_linkage)(void *self, const char *path, const sx_linkage *L);
     sx_status (*run_linkage)(void *self, const sx_linkage *L, sx_linkage_result **res,
-                             long *steps, char *err, size_t errlen);
+                             char *err, size_t errlen);
     int (*judge_linkage)(void *self, const char *path, const sx_linkage *L);
     struct cJSON *(*linkage_summary)(void *self, const sx_linkage *L,
                                      const sx_linkage_result *res);

@@ -96,9 +96,6 @@ add_test(NAME cli_analytic COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 add_test(NAME cli_messages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_messages_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
-# ode, simbody, mujoco: a bad value, no operand, a missing file, one line each (exit 2)
-add_test(NAME cli_engine_messages COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine_messages_test.sh
-         $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
 # every command's --help against what it takes: LINKAGE_FILE named = a linkage file runs
 add_test(NAME cli_help_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_files_test.sh
          $<TARGET_FILE:scissor-xval> ${SX_DATA_DIR})
@@ -184,8 +181,8 @@ set_tests_properties(sweep_slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIM
 # ODE check of a sweep: "Disabled" in a build with one of them off.
 if(NOT SX_WITH_ODE OR NOT SX_WITH_SIMBODY OR NOT SX_WITH_MUJOCO)
   # cli_default_output and cli_units_refused run ode, simbody, mujoco and compare too
-  set_tests_properties(cli_messages cli_engine_messages stop_reason cli_default_output
-                       cli_units_refused cli_help_files PROPERTIES DISABLED TRUE)
+  set_tests_properties(cli_messages stop_reason cli_default_output cli_units_refused
+                       cli_help_files PROPERTIES DISABLED TRUE)
 endif()
 if(NOT SX_WITH_ODE)
   set_tests_properties(cli_sweep_slurm_scripts cli_sweep_parallel sweep_slurm

@@ -2,7 +2,10 @@
 # cli_messages_test.sh BIN DATA_DIR -- the one-line messages of every command: an unknown
 # option or a missing value is one line naming the command and pointing to its --help
 # (exit 2, not the whole help), an engine's refusal is prefixed by its name once, and
-# ode's peak-force warning and --dt advice.
+# ode's peak-force warning and --dt advice; what ode, simbody and mujoco say to a bad step
+# or accuracy value, a bad choice (--stepper, --integrator, --settings), an ODE --erp out
+# of range, a file that does not exist (its reader's line), no operand (the line, then the
+# usage), and mujoco's line for a linkage driven in motion mode, which it refuses.
 set -u
 bin=$1
 data=$2
@@ -60,5 +63,56 @@ grep -q '"rel_error":[[:space:]]*0.04[34]' "$tmp/o5/summary.json" &&
 "$bin" ode "$data/cases/paper.ini" --no-write --dt 0.001 >"$tmp/out" 2>"$tmp/err"
 [ ! -s "$tmp/err" ] && grep -q "peak-force error: estimated 0.0016 %" "$tmp/out" ||
     { echo "FAIL ode --dt 0.001: expected no warning and the estimate on stdout"; fail=1; }
+
+# the engine commands (engine_command.c): one line on stderr, nothing on stdout, exit 2
+paper=$data/cases/paper.ini
+for cmd in ode mujoco; do
+    for dt in -1 0 abc 1e999 nan; do
+        expect "$cmd --dt $dt" 2 "scissor-xval: --dt: expected a positive number, got '$dt'" \
+            "$bin" $cmd "$paper" --dt "$dt" --no-write
+    done
+done
+for a in -1 0 abc; do
+    expect "simbody --accuracy $a" 2 "scissor-xval: --accuracy: expected a positive number, got '$a'" \
+        "$bin" simbody "$paper" --accuracy "$a" --no-write
+done
+for a in 2 1 1e-15; do
+    expect "simbody --accuracy $a" 2 "scissor-xval: --accuracy: expected a number in [1e-14, 1), got '$a'" \
+        "$bin" simbody "$paper" --accuracy "$a" --no-write
+done
+expect "ode --stepper" 2 "scissor-xval: --stepper: expected world or quick, got 'fast'" \
+    "$bin" ode "$paper" --stepper fast --no-write
+expect "ode --erp" 2 "scissor-xval: --erp: expected a number >= 0, got '-0.5'" \
+    "$bin" ode "$paper" --erp -0.5 --no-write
+expect "ode --erp 2" 2 "scissor-xval: ode: erp: expected a number in [0, 1], got 2" \
+    "$bin" ode "$paper" --erp 2 --no-write
+expect "mujoco --integrator" 2 "scissor-xval: --integrator: expected rk4, euler or implicit, got 'rk45'" \
+    "$bin" mujoco "$paper" --integrator rk45 --no-write
+expect "mujoco --settings" 2 "scissor-xval: --settings: expected tuned or defaults, got 'fast'" \
+    "$bin" mujoco "$paper" --settings fast --no-write
+expect "simbody --integrator" 2 "scissor-xval: --integrator: expected rkm or cpodes, got 'rk4'" \
+    "$bin" simbody "$paper" --integrator rk4 --no-write
+for cmd in ode simbody mujoco; do
+    expect "$cmd missing file" 2 "$tmp/none.ini: cannot open linkage file: No such file or directory" \
+        "$bin" $cmd "$tmp/none.ini" --no-write
+    # no operand, two operands: the line, then the whole usage on stderr
+    for args in "" "$paper $paper"; do
+        # shellcheck disable=SC2086
+        "$bin" $cmd $args >"$tmp/out" 2>"$tmp/err"
+        got=$?
+        if [ $got != 2 ] || [ -s "$tmp/out" ] ||
+            [ "$(head -1 "$tmp/err")" != "scissor-xval: $cmd: expected exactly one CASE file" ] ||
+            ! sed -n 2p "$tmp/err" | grep -q "^usage: scissor-xval $cmd CASE|LINKAGE_FILE"; then
+            echo "FAIL $cmd '$args': exit $got, stderr:"; head -3 "$tmp/err"; fail=1
+        fi
+    done
+done
+# the pendulum driven by its pin in motion mode
+sed -e 's/^\[run\]/[drive]\njoint = pin\nmode = motion\nmotion_time = 0.2\n\n[run]/' \
+    -e 's/^rate = 0$/rate = 0\nstop = 0/' -e 's/^t_end = 3$/t_end = 0.3/' \
+    "$data/linkages/pendulum.ini" >"$tmp/driven.ini"
+expect "mujoco motion-driven linkage" 2 \
+    "mujoco: $tmp/driven.ini: [drive] mode = motion is not supported by this engine" \
+    "$bin" mujoco "$tmp/driven.ini" --no-write
 [ $fail = 0 ] && echo "cli_messages: all passed"
 exit $fail
