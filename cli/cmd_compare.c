@@ -243,79 +243,92 @@ static int parse_dt_list(const char *text, sx_compare_study_options *opt)
     return 1;
 }
 
-/* What compare's options set besides the common ones. */
-typedef struct compare_choices {
-    sx_compare_study_options *opt;
-    int no_plots, no_audit, no_probe;
-} compare_choices;
-
-enum { OPT_DT = SX_CLI_OPT_OWN, OPT_LADDER, OPT_NO_PLOTS, OPT_NO_AUDIT, OPT_JOBS, OPT_NO_PROBE,
-       OPT_ENGINES, OPT_EXTERNAL, OPT_LABEL, OPT_FRESH };
-static const struct option compare_longopts[] = {
-    SX_CLI_COMMON_LONGOPTS,
-    SX_CLI_NO_CLEARANCE_LONGOPT,
-    {"dt", required_argument, NULL, OPT_DT},
-    {"ladder", required_argument, NULL, OPT_LADDER},
-    {"no-plots", no_argument, NULL, OPT_NO_PLOTS},
-    {"no-audit", no_argument, NULL, OPT_NO_AUDIT},
-    {"jobs", required_argument, NULL, OPT_JOBS},
-    {"no-probe", no_argument, NULL, OPT_NO_PROBE},
-    {"engines", required_argument, NULL, OPT_ENGINES},
-    {"external", required_argument, NULL, OPT_EXTERNAL},
-    {"label", required_argument, NULL, OPT_LABEL},
-    {"fresh", no_argument, NULL, OPT_FRESH},
-    {NULL, 0, NULL, 0}};
-
-/* One of compare's own options (sx_cli_options' own). */
-static int compare_option(void *self, int ch, const char *arg)
+/* The options of compare into co, opt and the --no-plots, --no-audit, --no-probe flags:
+ * -1, or the exit code (a bad option, --help). */
+static int compare_options(int argc, char **argv, sx_cli_common *co, sx_compare_study_options *opt,
+                           int *no_plots, int *no_audit, int *no_probe)
 {
-    compare_choices *k = self;
-    sx_compare_study_options *opt = k->opt;
-    switch (ch) {
-    case OPT_DT:
-        return parse_dt_list(arg, opt) ? 0 : 2;
-    case OPT_LADDER:
-        if (strchr(arg, '=') != NULL) {
-            return parse_ladder(arg, opt) ? 0 : 2;
-        } else if (strcmp(arg, "ode") == 0) {
-            opt->ladder = SX_COMPARE_LADDER_ODE;
-        } else if (strcmp(arg, "rk4") == 0) {
-            opt->ladder = SX_COMPARE_LADDER_RK4;
-        } else {
-            sx_cli_error("--ladder: expected ENGINE=LIST, ode or rk4, got '%s'", arg);
+    enum { OPT_DT = SX_CLI_OPT_OWN, OPT_LADDER, OPT_NO_PLOTS, OPT_NO_AUDIT, OPT_JOBS,
+           OPT_NO_PROBE, OPT_ENGINES, OPT_EXTERNAL, OPT_LABEL, OPT_FRESH };
+    static const struct option longopts[] = {
+        SX_CLI_COMMON_LONGOPTS,
+        SX_CLI_NO_CLEARANCE_LONGOPT,
+        {"dt", required_argument, NULL, OPT_DT},
+        {"ladder", required_argument, NULL, OPT_LADDER},
+        {"no-plots", no_argument, NULL, OPT_NO_PLOTS},
+        {"no-audit", no_argument, NULL, OPT_NO_AUDIT},
+        {"jobs", required_argument, NULL, OPT_JOBS},
+        {"no-probe", no_argument, NULL, OPT_NO_PROBE},
+        {"engines", required_argument, NULL, OPT_ENGINES},
+        {"external", required_argument, NULL, OPT_EXTERNAL},
+        {"label", required_argument, NULL, OPT_LABEL},
+        {"fresh", no_argument, NULL, OPT_FRESH},
+        {NULL, 0, NULL, 0}};
+    int ch;
+    optind = 1;
+    while ((ch = sx_cli_next_option(argc, argv, SX_CLI_COMMON_SHORTOPTS, longopts, co)) != -1) {
+        switch (ch) {
+        case OPT_DT:
+            if (!parse_dt_list(optarg, opt)) {
+                return 2;
+            }
+            break;
+        case OPT_LADDER:
+            if (strchr(optarg, '=') != NULL) {
+                if (!parse_ladder(optarg, opt)) {
+                    return 2;
+                }
+            } else if (strcmp(optarg, "ode") == 0) {
+                opt->ladder = SX_COMPARE_LADDER_ODE;
+            } else if (strcmp(optarg, "rk4") == 0) {
+                opt->ladder = SX_COMPARE_LADDER_RK4;
+            } else {
+                sx_cli_error("--ladder: expected ENGINE=LIST, ode or rk4, got '%s'", optarg);
+                return 2;
+            }
+            break;
+        case OPT_ENGINES:
+            if (!parse_engines(optarg, opt)) {
+                return 2;
+            }
+            break;
+        case OPT_EXTERNAL:
+            opt->external_dir = optarg;
+            break;
+        case OPT_LABEL:
+            if (optarg[0] == '\0' || strlen(optarg) >= 32 || strpbrk(optarg, "/,\n") != NULL) {
+                sx_cli_error("--label: expected a name of 1 to 31 characters without '/' or "
+                             "',', got '%s'", optarg);
+                return 2;
+            }
+            opt->external_label = optarg;
+            break;
+        case OPT_NO_PLOTS:
+            *no_plots = 1;
+            break;
+        case OPT_NO_AUDIT:
+            *no_audit = 1;
+            break;
+        case OPT_NO_PROBE:
+            *no_probe = 1;
+            break;
+        case OPT_FRESH:
+            opt->resume = 0;
+            break;
+        case OPT_JOBS:
+            if (!sx_cli_parse_jobs(optarg, &opt->jobs)) {
+                return 2;
+            }
+            break;
+        case 'h':
+            compare_usage(stdout);
+            return 0;
+        default:
+            compare_usage(stderr);
             return 2;
         }
-        return 0;
-    case OPT_ENGINES:
-        return parse_engines(arg, opt) ? 0 : 2;
-    case OPT_EXTERNAL:
-        opt->external_dir = arg;
-        return 0;
-    case OPT_LABEL:
-        if (arg[0] == '\0' || strlen(arg) >= 32 || strpbrk(arg, "/,\n") != NULL) {
-            sx_cli_error("--label: expected a name of 1 to 31 characters without '/' or "
-                         "',', got '%s'", arg);
-            return 2;
-        }
-        opt->external_label = arg;
-        return 0;
-    case OPT_NO_PLOTS:
-        k->no_plots = 1;
-        return 0;
-    case OPT_NO_AUDIT:
-        k->no_audit = 1;
-        return 0;
-    case OPT_NO_PROBE:
-        k->no_probe = 1;
-        return 0;
-    case OPT_FRESH:
-        opt->resume = 0;
-        return 0;
-    case OPT_JOBS:
-        return sx_cli_parse_jobs(arg, &opt->jobs) ? 0 : 2;
-    default:
-        return -1;
     }
+    return -1;
 }
 
 /* compare LINKAGE_FILE (compare_linkage.h): the options a linkage file's compare has no
@@ -381,13 +394,11 @@ int sx_cmd_compare(int argc, char **argv)
     sx_compare_run_default_options(&run);
     sx_compare_study_options opt = run.study;
     sx_cli_common co = {.output = NULL};
-    compare_choices k = {.opt = &opt};
-    const int code = sx_cli_options(argc, argv, compare_longopts, &co, compare_option, &k,
-                                    compare_usage);
+    int no_plots = 0, no_audit = 0, no_probe = 0;
+    int code = compare_options(argc, argv, &co, &opt, &no_plots, &no_audit, &no_probe);
     if (code >= 0) {
         return code;
     }
-    const int no_plots = k.no_plots, no_audit = k.no_audit, no_probe = k.no_probe;
     if (opt.external_label != NULL && opt.external_dir == NULL) {
         sx_cli_error("--label: needs --external DIR");
         return 2;
