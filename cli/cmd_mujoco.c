@@ -6,8 +6,6 @@
 
 #include <cjson/cJSON.h>
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
 /* The command's state: its options and the run's stats. */
 typedef struct mujoco_command {

@@ -9,7 +9,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 /* The command's state: its options, the run's stats and the verdict on them. */
 typedef struct ode_command {

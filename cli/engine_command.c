@@ -81,17 +81,18 @@ static sx_status write_linkage(const sx_cli_engine *e, void *self, const char *d
     if (st == SX_OK && c != NULL) {
         st = sx_linkage_scissor_write(c, L, r, dir, err, errlen);
     }
-    cJSON *summary = st == SX_OK ? e->linkage_summary(self, L, r) : NULL;
-    if (st == SX_OK && summary == NULL) {
+    if (st != SX_OK) {
+        return st;
+    }
+    cJSON *summary = e->linkage_summary(self, L, r);
+    if (summary == NULL) {
         snprintf(err, errlen, "summary.json: out of memory");
-        st = SX_ERR_NOMEM;
+        return SX_ERR_NOMEM;
     }
-    if (summary != NULL && c != NULL) {
-        sx_summary_case(summary, c);
+    if (c != NULL) {
+        sx_summary_case(summary, c); /* the case it was built from */
     }
-    if (summary != NULL) {
-        st = sx_cli_write_summary(summary, dir, err, errlen);
-    }
+    st = sx_cli_write_summary(summary, dir, err, errlen);
     cJSON_Delete(summary);
     return st;
 }
