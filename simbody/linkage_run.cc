@@ -1490,12 +1490,9 @@ void keep(const Model &m, const State &s, Kept *k)
     k->work = m.loads->work(s);
 }
 
-// The kept state: a copy of `like` (a state of the same model and run: the same enabled
-// constraints) at the kept time and variables.
-State restore(const Model &m, const State &like, const Kept &k)
+// The kept variables (q, u, the work variable) into s (time unchanged).
+void put_kept(const Model &m, State &s, const Kept &k)
 {
-    State s = like;
-    s.setTime(k.t);
     size_t iq = 0, iu = 0;
     for (int c : m.order) {
         const MobilizedBody &b = m.mb(c);
@@ -1505,7 +1502,34 @@ State restore(const Model &m, const State &like, const Kept &k)
             b.setOneU(s, MobilizerUIndex(i), k.u[iu++]);
     }
     m.loads->set_work(s, k.work);
+}
+
+// The kept state: a copy of `like` (a state of the same model and run: the same enabled
+// constraints) at the kept time and variables.
+State restore(const Model &m, const State &like, const Kept &k)
+{
+    State s = like;
+    s.setTime(k.t);
+    put_kept(m, s, k);
     return s;
+}
+
+// The integrator started at s itself. Integrator::initialize projects the state it is
+// given, forced and by full Newton (Simbody's IntegratorRep::initialize), even one that is
+// on the constraint manifold to rounding: on the paper chain it moved the assembled theta0
+// by 40 ulps (1.8e-14 rad: a 3e-16 m closure residual through the closures' Jacobian near
+// the folded start), and theta's sensitivity to theta0 grows to 108 by the stop (1.9e-12
+// rad of the 3.7e-12 at accuracy 1e-12). s, the assembled start, is on the manifold to
+// rounding (3e-16 m), so its variables are put back into the integrator's state before the
+// first step (which saves that state as its restart point).
+void initialize_at(const Model &m, Integrator &in, const State &s)
+{
+    in.initialize(s);
+    Kept k;
+    keep(m, s, &k);
+    State &a = in.updAdvancedState();
+    put_kept(m, a, k);
+    m.system.realize(a, Stage::Acceleration);
 }
 
 double input_value(const Model &m, const State &s)
@@ -1525,7 +1549,7 @@ sx_status refine_stop(Run &R, const State &from, double ta, double ga, double tb
     double t = ta + (tb - ta) * (ga / (ga - gb));
     const double stop_value = R.m->L->input.stop;
     for (int it = 0; it < 100; it++) {
-        in->initialize(from);
+        in->initialize(from); // projected (see initialize_at): kept, it made the stop rows better
         for (int calls = 0; in->getTime() < t; calls++) {
             if (calls > 2 || in->stepTo(t) == Integrator::EndOfSimulation) {
                 snprintf(err, errlen, "simbody: no step to t = %.17g s", t);
@@ -1617,7 +1641,7 @@ sx_status run(const sx_linkage *L, const sx_simbody_options *opt, const sx_simbo
     auto in = make_integrator(*m, opt);
     in->setReturnEveryInternalStep(true); // the interrupt and the stop, every step
     m->drive_at_site = !m->motion;        // integrated along the gradient (Model)
-    in->initialize(s0);
+    initialize_at(*m, *in, s0);
     Kept sample; // the last sample row's state
     keep(*m, in->getState(), &sample);
     double t_sample = 0.0;

@@ -183,6 +183,11 @@ static void test_chain_tree(void)
                         "a_4 on b_3: Pin(j_32); b_4 on a_4: Pin(k_4); K0 not a body: b_1's "
                         "i_11 on ground's line (PointInPlane)";
     sx_test_true(strcmp(s.tree, chain) == 0, "paper case tree: '%s'", s.tree);
+    /* the first row is the assembled start, theta0 to the ulp: Integrator::initialize's
+     * forced projection had moved it by 40 ulps (1.8e-14 rad), which grew to 1.9e-12 rad by
+     * the stop at accuracy 1e-12 */
+    sx_test_true(fabs(r->theta[0] - c.theta0) <= nextafter(c.theta0, 4.0) - c.theta0,
+                 "paper case: theta(0) = theta0 to 1 ulp (off by %.3g rad)", r->theta[0] - c.theta0);
     sx_result_destroy(r);
     sx_topology_destroy(topo);
 }
