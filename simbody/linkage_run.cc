@@ -1438,7 +1438,7 @@ struct Run {
     Ledger led;
 };
 
-sx_status append_row(Run &R, const State &s, double t, char *err, size_t errlen)
+sx_status append_row(Run &R, State &s, double t, char *err, size_t errlen)
 {
     if (R.r->rows >= R.r->capacity) {
         snprintf(err, errlen, "simbody: internal: more rows than reserved (%zu)", R.r->capacity);
@@ -1446,15 +1446,20 @@ sx_status append_row(Run &R, const State &s, double t, char *err, size_t errlen)
     }
     const Model &m = *R.m;
     Vector_<SpatialVec> rf;
-    if (m.motion) { // the row with the drive at its site: a copy, its velocities touched so
-                    // that it is realized again from the velocity stage
-        State at_site = s;
+    if (m.motion) {
+        // the row realized again with the drive at its site, in place (a State copy and
+        // its cache cost a motion run 20 %): a u set to itself invalidates the velocity
+        // stage. The integrator's state stays realized so: its next step starts from these
+        // accelerations (the same motion: equal to the gradient's to rounding). Realizing
+        // it back along the gradient kept the rows bit-identical but cost one more
+        // realization a row (paper-smooth.ini: 12.1G instructions, the builder 11.8G, this
+        // 10.4G; simbody/README.md).
         const MobilizedBody &b = m.mb(m.order.front());
-        b.setOneU(at_site, MobilizerUIndex(0), b.getOneU(at_site, MobilizerUIndex(0)));
+        b.setOneU(s, MobilizerUIndex(0), b.getOneU(s, MobilizerUIndex(0)));
         m.drive_at_site = true;
-        m.system.realize(at_site, Stage::Acceleration);
-        m.matter.calcMobilizerReactionForces(at_site, rf);
-        fill_row(m, at_site, t, rf, R.r, R.r->rows, &R.led);
+        m.system.realize(s, Stage::Acceleration);
+        m.matter.calcMobilizerReactionForces(s, rf);
+        fill_row(m, s, t, rf, R.r, R.r->rows, &R.led);
         m.drive_at_site = false;
     } else {
         m.system.realize(s, Stage::Acceleration);
@@ -1645,7 +1650,7 @@ sx_status run(const sx_linkage *L, const sx_simbody_options *opt, const sx_simbo
     Kept sample; // the last sample row's state
     keep(*m, in->getState(), &sample);
     double t_sample = 0.0;
-    if ((st = append_row(R, in->getState(), 0.0, err, errlen)) != SX_OK)
+    if ((st = append_row(R, in->updAdvancedState(), 0.0, err, errlen)) != SX_OK)
         return st;
     stats->run.max_separation = violation(*m, in->getState());
     double t_prev = 0.0;
@@ -1684,7 +1689,7 @@ sx_status run(const sx_linkage *L, const sx_simbody_options *opt, const sx_simbo
         t_prev = t;
         if (status != Integrator::ReachedReportTime)
             continue;
-        if ((st = append_row(R, s, target, err, errlen)) != SX_OK)
+        if ((st = append_row(R, in->updAdvancedState(), target, err, errlen)) != SX_OK)
             return st;
         if (target >= t_end) {
             stats->run.stop_reason = sx_stop_reason_of(dc, 0, t_end);
