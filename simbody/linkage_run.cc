@@ -130,6 +130,9 @@ private:
     ConstrainedBodyIndex cb(int body) const { return index_[static_cast<size_t>(body)]; }
     void target(double t, double out[3]) const;
     void slide_parts(const State &s, Vec3 *d, Vec3 *e) const;
+    // An angle input's rate (x: the constrained bodies' spatial velocities) or acceleration
+    // (x: their accelerations): the body's, or body[0]'s minus body[1]'s, about Z.
+    double angle_about_z(const Array_<SpatialVec, ConstrainedBodyIndex> &x) const;
     const Model &m_;
     bool motion_;
     std::vector<ConstrainedBodyIndex> index_; // linkage body -> constrained body
@@ -209,10 +212,22 @@ void force_site(const Model &m, int p, int *body, Vec3 *local)
     }
 }
 
+// An axial force pair f along a prismatic joint's axis e (in the ground): on body[0] at its
+// point (p0 in the ground), the reaction on body[1] at the same place (x1: body[1]'s frame).
+template <class ApplyForce>
+void axial_pair(const Model &m, const sx_link_joint &j, double f, const Vec3 &e, const Vec3 &p0,
+                const Transform &x1, ApplyForce force)
+{
+    force(j.body[0], local3(m.point(j.point[0]).local), f * e);
+    force(j.body[1], ~x1 * p0, -f * e);
+}
+
 // The drive's wrench at magnitude f into body forces (a load's or, motion mode, the
-// constraint's), through the bodies' apply functions or a custom constraint's.
-template <class ApplyForce, class ApplyTorque>
-void drive_wrench(const Model &m, const State &s, double f, ApplyForce force, ApplyTorque torque)
+// constraint's), through the bodies' apply functions or a custom constraint's; frames(j, &e,
+// &p0, &x1) gives a prismatic joint's axis, first point and second member's frame (from the
+// mobilized bodies, or a constraint's own view of them).
+template <class ApplyForce, class ApplyTorque, class Frames>
+void drive_wrench(const Model &m, double f, ApplyForce force, ApplyTorque torque, Frames frames)
 {
     const sx_link_drive &d = m.L->drive;
     switch (d.site) {
@@ -230,14 +245,25 @@ void drive_wrench(const Model &m, const State &s, double f, ApplyForce force, Ap
             torque(j.body[0], f);
             torque(j.body[1], -f);
         } else { // along the axis on body[0] at its point, the reaction on body[1] there
-            const Vec3 e = m.axis_of(s, j), p0 = m.point_at(s, j.point[0]);
-            force(j.body[0], local3(m.point(j.point[0]).local), f * e);
-            force(j.body[1], ~m.mb(j.body[1]).getBodyTransform(s) * p0, -f * e);
+            Vec3 e, p0;
+            Transform x1;
+            frames(j, &e, &p0, &x1);
+            axial_pair(m, j, f, e, p0, x1, force);
         }
         break;
     }
     case SX_DRIVE_SITE_BODY: torque(d.body, f); break;
     }
+}
+
+// A prismatic joint's frames from the mobilized bodies of a realized state (drive_wrench).
+auto body_frames(const Model &m, const State &s)
+{
+    return [&m, &s](const sx_link_joint &j, Vec3 *e, Vec3 *p0, Transform *x1) {
+        *e = m.axis_of(s, j);
+        *p0 = m.point_at(s, j.point[0]);
+        *x1 = m.mb(j.body[1]).getBodyTransform(s);
+    };
 }
 
 Real LinkLoads::applied_drive(Real t) const
@@ -295,7 +321,7 @@ void LinkLoads::calcForce(const State &s, Vector_<SpatialVec> &bf, Vector_<Vec3>
     }
     const double f = applied_drive(s.getTime());
     if (f != 0.0)
-        drive_wrench(m_, s, f, force, torque);
+        drive_wrench(m_, f, force, torque, body_frames(m_, s));
 }
 
 Real LinkLoads::calcPotentialEnergy(const State &s) const
@@ -361,7 +387,7 @@ Real LinkLoads::power(const State &s) const
     }
     const double f = applied_drive(s.getTime());
     if (f != 0.0)
-        drive_wrench(m_, s, f, force, torque);
+        drive_wrench(m_, f, force, torque, body_frames(m_, s));
     return p;
 }
 
@@ -409,6 +435,15 @@ void InputEquation::target(double t, double out[3]) const
     }
 }
 
+double InputEquation::angle_about_z(const Array_<SpatialVec, ConstrainedBodyIndex> &x) const
+{
+    const sx_link_input &in = m_.L->input;
+    if (in.kind == SX_INPUT_BODY_ANGLE)
+        return x[cb(in.index)][0][2];
+    const sx_link_joint &j = m_.L->joints[in.index];
+    return x[cb(j.body[0])][0][2] - x[cb(j.body[1])][0][2];
+}
+
 // A slide input: d = p0 - p1 and the line's direction e, both in the ground.
 void InputEquation::slide_parts(const State &s, Vec3 *d, Vec3 *e) const
 {
@@ -450,11 +485,8 @@ void InputEquation::calcPositionDotErrors(const State &s,
     const sx_link_input &in = m_.L->input;
     double tg[3];
     target(s.getTime(), tg);
-    if (in.kind == SX_INPUT_BODY_ANGLE) {
-        pverr[0] = v[cb(in.index)][0][2] - tg[1];
-    } else if (in.kind == SX_INPUT_JOINT_ANGLE) {
-        const sx_link_joint &j = m_.L->joints[in.index];
-        pverr[0] = v[cb(j.body[0])][0][2] - v[cb(j.body[1])][0][2] - tg[1];
+    if (in.kind != SX_INPUT_JOINT_SLIDE) {
+        pverr[0] = angle_about_z(v) - tg[1];
     } else {
         const sx_link_joint &j = m_.L->joints[in.index];
         Vec3 d, e;
@@ -474,11 +506,8 @@ void InputEquation::calcPositionDotDotErrors(const State &s,
     const sx_link_input &in = m_.L->input;
     double tg[3];
     target(s.getTime(), tg);
-    if (in.kind == SX_INPUT_BODY_ANGLE) {
-        paerr[0] = a[cb(in.index)][0][2] - tg[2];
-    } else if (in.kind == SX_INPUT_JOINT_ANGLE) {
-        const sx_link_joint &j = m_.L->joints[in.index];
-        paerr[0] = a[cb(j.body[0])][0][2] - a[cb(j.body[1])][0][2] - tg[2];
+    if (in.kind != SX_INPUT_JOINT_SLIDE) {
+        paerr[0] = angle_about_z(a) - tg[2];
     } else {
         const sx_link_joint &j = m_.L->joints[in.index];
         const ConstrainedBodyIndex b0 = cb(j.body[0]), b1 = cb(j.body[1]);
@@ -501,33 +530,14 @@ void InputEquation::addInPositionConstraintForces(
         addInStationForce(s, cb(b), station, fv, body_forces);
     };
     auto torque = [&](int b, double tau) { addInBodyTorque(s, cb(b), Vec3(0, 0, tau), body_forces); };
+    // a prismatic joint's frames as the constraint sees its bodies
+    auto frames = [&](const sx_link_joint &j, Vec3 *e, Vec3 *p0, Transform *x1) {
+        *e = getBodyRotationFromState(s, cb(j.body[1])) * Vec3(j.axis[0], j.axis[1], 0);
+        *p0 = findStationLocationFromState(s, cb(j.body[0]), local3(m_.point(j.point[0]).local));
+        *x1 = getBodyTransformFromState(s, cb(j.body[1]));
+    };
     if (motion_ && m_.drive_at_site) { // the multiplier is (minus) the drive's magnitude
-        const sx_link_drive &d = m_.L->drive;
-        switch (d.site) {
-        case SX_DRIVE_SITE_NONE: break;
-        case SX_DRIVE_SITE_POINT: {
-            int b;
-            Vec3 local;
-            force_site(m_, d.point, &b, &local);
-            force(b, local, Vec3(f * d.direction[0], f * d.direction[1], 0));
-            break;
-        }
-        case SX_DRIVE_SITE_JOINT: {
-            const sx_link_joint &j = m_.L->joints[d.joint];
-            if (j.type == SX_LINK_REVOLUTE) {
-                torque(j.body[0], f);
-                torque(j.body[1], -f);
-            } else {
-                const Vec3 e = getBodyRotationFromState(s, cb(j.body[1])) * Vec3(j.axis[0], j.axis[1], 0);
-                const Vec3 l0 = local3(m_.point(j.point[0]).local);
-                const Vec3 p0 = findStationLocationFromState(s, cb(j.body[0]), l0);
-                force(j.body[0], l0, f * e);
-                force(j.body[1], ~getBodyTransformFromState(s, cb(j.body[1])) * p0, -f * e);
-            }
-            break;
-        }
-        case SX_DRIVE_SITE_BODY: torque(d.body, f); break;
-        }
+        drive_wrench(m_, f, force, torque, frames);
         return;
     }
     const sx_link_input &in = m_.L->input; // the lock: the equation's gradient
@@ -537,14 +547,12 @@ void InputEquation::addInPositionConstraintForces(
         const sx_link_joint &j = m_.L->joints[in.index];
         torque(j.body[0], f);
         torque(j.body[1], -f);
-    } else {
+    } else { // the slide: along the axis on body[0] at its point, the reaction on body[1] there
         const sx_link_joint &j = m_.L->joints[in.index];
-        Vec3 d, e;
-        slide_parts(s, &d, &e);
-        const Vec3 l0 = local3(m_.point(j.point[0]).local);
-        const Vec3 p0 = findStationLocationFromState(s, cb(j.body[0]), l0);
-        force(j.body[0], l0, f * e);
-        force(j.body[1], ~getBodyTransformFromState(s, cb(j.body[1])) * p0, -f * e);
+        Vec3 e, p0;
+        Transform x1;
+        frames(j, &e, &p0, &x1);
+        axial_pair(m_, j, f, e, p0, x1, force);
     }
 }
 
@@ -1708,6 +1716,13 @@ sx_status run(const sx_linkage *L, const sx_simbody_options *opt, const sx_simbo
 
 extern "C" {
 
+void sx_simbody_version(char *buf, size_t n)
+{
+    int major = 0, minor = 0, build_no = 0;
+    SimTK_version_simbody(&major, &minor, &build_no);
+    snprintf(buf, n, "Simbody %d.%d.%d", major, minor, build_no);
+}
+
 sx_status sx_simbody_linkage_run(const sx_linkage *L, const sx_simbody_options *opt,
                                  sx_linkage_result **out, sx_simbody_linkage_stats *stats,
                                  char *err, size_t errlen)
@@ -1724,9 +1739,7 @@ sx_status sx_simbody_linkage_run_case(const sx_linkage *L, const sx_simbody_opti
     stats->run.energy_residual = NAN;
     stats->run.max_separation_joint = -1;
     stats->run.peak_force_joint = -1;
-    int major = 0, minor = 0, build_no = 0;
-    SimTK_version_simbody(&major, &minor, &build_no);
-    snprintf(stats->version, sizeof stats->version, "Simbody %d.%d.%d", major, minor, build_no);
+    sx_simbody_version(stats->version, sizeof stats->version);
     sx_status st = sx_simbody_options_validate(opt, err, errlen);
     if (st == SX_OK)
         st = sx_linkage_check(L, err, errlen);
@@ -1734,15 +1747,7 @@ sx_status sx_simbody_linkage_run_case(const sx_linkage *L, const sx_simbody_opti
         return st;
     sx_run_clock clock;
     sx_run_clock_start(&clock);
-    try {
-        st = run(L, opt, cr, out, stats, err, errlen);
-    } catch (const std::bad_alloc &) {
-        snprintf(err, errlen, "simbody: out of memory");
-        st = SX_ERR_NOMEM;
-    } catch (const std::exception &e) {
-        snprintf(err, errlen, "simbody: %s", e.what());
-        st = SX_ERR_SOLVER;
-    }
+    st = sx_simbody_guarded([&] { return run(L, opt, cr, out, stats, err, errlen); }, err, errlen);
     sx_run_clock_stop(&clock, &stats->run);
     if (st != SX_OK) {
         sx_linkage_result_destroy(*out);

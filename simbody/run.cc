@@ -79,9 +79,7 @@ sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
     std::memset(stats, 0, sizeof *stats);
     stats->run.energy_residual = NaN;
     stats->run.max_separation_joint = -1;
-    int major = 0, minor = 0, build_no = 0;
-    SimTK_version_simbody(&major, &minor, &build_no);
-    snprintf(stats->version, sizeof stats->version, "Simbody %d.%d.%d", major, minor, build_no);
+    sx_simbody_version(stats->version, sizeof stats->version);
     sx_run_clock clock;
     sx_status st = sx_run_begin("simbody", out, &clock, err, errlen);
     if (st == SX_OK) {
@@ -94,15 +92,8 @@ sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
         return st;
     }
     sx_run_clock_start(&clock); // the whole run: the linkage, its model, the mapping
-    try {
-        st = run_case_linkage(c, topo, opt, out, stats, err, errlen);
-    } catch (const std::bad_alloc &) {
-        snprintf(err, errlen, "simbody: out of memory");
-        st = SX_ERR_NOMEM;
-    } catch (const std::exception &e) {
-        snprintf(err, errlen, "simbody: %s", e.what());
-        st = SX_ERR_SOLVER;
-    }
+    st = sx_simbody_guarded(
+        [&] { return run_case_linkage(c, topo, opt, out, stats, err, errlen); }, err, errlen);
     sx_run_clock_stop(&clock, &stats->run);
     return st;
 }

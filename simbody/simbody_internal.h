@@ -24,7 +24,29 @@ sx_status sx_simbody_linkage_run_case(const sx_linkage *L, const sx_simbody_opti
                                       const sx_simbody_case_run *cr, sx_linkage_result **out,
                                       sx_simbody_linkage_stats *stats, char *err, size_t errlen);
 
+/* "Simbody MAJOR.MINOR.BUILD" of the library linked, into a stats struct's version. */
+void sx_simbody_version(char *buf, size_t n);
+
 #ifdef __cplusplus
+}
+
+#include <cstdio>
+#include <exception>
+#include <new>
+
+/* An entry point's Simbody calls, run(), inside one guard: every exception is one line in
+ * err, out of memory SX_ERR_NOMEM, any other SX_ERR_SOLVER with its text. */
+template <class Run> sx_status sx_simbody_guarded(Run run, char *err, size_t errlen)
+{
+    try {
+        return run();
+    } catch (const std::bad_alloc &) {
+        std::snprintf(err, errlen, "simbody: out of memory");
+        return SX_ERR_NOMEM;
+    } catch (const std::exception &e) {
+        std::snprintf(err, errlen, "simbody: %s", e.what());
+        return SX_ERR_SOLVER;
+    }
 }
 #endif
 
