@@ -1,7 +1,7 @@
 /* test_simbody.c -- the Simbody model on short runs: the sign convention of every joint
  * force against a static case derived by hand, K0's equation, the paper chain's spanning tree
- * and a fast prescribed motion (Y momentum balance), the options, compare's
- * adapter (both integrators) and summary.json. */
+ * and its start at theta0 to the ulp, a fast prescribed motion (Y momentum balance), the
+ * options, compare's adapter (both integrators) and summary.json. */
 #include "models.h"
 #include "simbody_test_util.h"
 
