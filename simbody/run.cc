@@ -92,8 +92,8 @@ sx_status sx_simbody_run(const sx_case *c, const sx_topology *topo,
         return st;
     }
     sx_run_clock_start(&clock); // the whole run: the linkage, its model, the mapping
-    st = sx_simbody_guarded(
-        [&] { return run_case_linkage(c, topo, opt, out, stats, err, errlen); }, err, errlen);
+    st = sx_simbody_guarded([&] { return run_case_linkage(c, topo, opt, out, stats, err, errlen); },
+                            err, errlen);
     sx_run_clock_stop(&clock, &stats->run);
     return st;
 }

@@ -187,7 +187,8 @@ static void test_chain_tree(void)
      * forced projection had moved it by 40 ulps (1.8e-14 rad), which grew to 1.9e-12 rad by
      * the stop at accuracy 1e-12 */
     sx_test_true(fabs(r->theta[0] - c.theta0) <= nextafter(c.theta0, 4.0) - c.theta0,
-                 "paper case: theta(0) = theta0 to 1 ulp (off by %.3g rad)", r->theta[0] - c.theta0);
+                 "paper case: theta(0) = theta0 to 1 ulp (off by %.3g rad)",
+                 r->theta[0] - c.theta0);
     sx_result_destroy(r);
     sx_topology_destroy(topo);
 }
