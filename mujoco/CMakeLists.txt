@@ -13,7 +13,7 @@ foreach(dir IN LISTS sx_mujoco_includes)
 endforeach()
 set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${sx_mujoco_existing}")
 
-add_library(sx_mujoco STATIC options.c model.c run.c summary.c linkage_model.c linkage_assembly.c linkage_loads.c linkage_frame.c
+add_library(sx_mujoco STATIC options.c library.c run.c summary.c linkage_model.c linkage_assembly.c linkage_loads.c linkage_frame.c
             linkage_run.c)
 sx_library_headers(sx_mujoco mujocosim.h)
 target_link_libraries(sx_mujoco PUBLIC sx_mechanism PRIVATE mujoco::mujoco PkgConfig::CJSON

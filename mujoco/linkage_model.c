@@ -475,7 +475,11 @@ static sx_status load_model(lm_world *w, const double (*pose)[3], const sx_mujoc
         return SX_ERR_NOMEM;
     }
     w->m = sx_mujoco_load_text(text, err, errlen);
-    free(text);
+    if (closures) {
+        w->mjcf = text; /* the model that runs (sx_mujoco_mjcf) */
+    } else {
+        free(text);
+    }
     if (w->m == NULL) {
         return SX_ERR_SOLVER;
     }
@@ -635,6 +639,7 @@ void lm_world_destroy(lm_world *w)
         sx_mujoco_passive_hook(NULL, NULL, NULL);
         sx_mujoco_control_hook(NULL, NULL, NULL);
     }
+    free(w->mjcf);
     free(w->conv_acc);
     free(w->conv_rel);
     free(w->q_rows);

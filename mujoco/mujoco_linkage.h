@@ -12,6 +12,7 @@ typedef struct lm_world {
     sx_case *drive_case; /* the drive law, stop and sample grid through the case functions */
     mjModel *m;
     mjData *d;
+    char *mjcf;          /* the MJCF text of m (before the tuning through the API) */
     int handlers;        /* 1 once MuJoCo's hooks are ours (released on destroy) */
     int nv;
     int *parent;         /* [bodies] the tree parent's linkage index (-1: the ground) */

@@ -1,39 +1,46 @@
-/* mujocosim.h -- the scissor chain through MuJoCo's C API (libmujoco 2.2.2).
+/* mujocosim.h -- scissor chains and any planar linkage through MuJoCo's C API (libmujoco
+ * 2.2.2).
  *
- * Problem: the 1-DOF planar chain of docs/model.md as a MuJoCo model, a kinematic tree
- * closed by soft equality constraints, with none of the influence-coefficient
- * derivation; the engine's constraint solver finds the motion and the forces.
+ * Problem: the 1-DOF planar mechanism as a MuJoCo model, a kinematic tree closed by soft
+ * equality constraints, with none of the influence-coefficient derivation; the engine's
+ * constraint solver finds the motion and the forces.
  *
- * Model (generated MJCF, loaded from a virtual file; mujoco/README.md):
- *   tree  world -hinge j_11- a_1 -hinge k_1- b_1 -hinge j_12- a_2 -hinge k_2- b_2 ... b_N,
- *         world -slide (Y)- K0 (slider_mass; 1e-9 kg when massless: 2.2.2 refuses a
- *         massless moving body, and its weight is cancelled);
- *   loops `connect` equalities at i_t2 (a_t, b_(t+1)), t < N, and i_11 (b_1, K0):
- *         2N + 1 tree DOFs, 2N planar closure rows, 1 DOF.
- * Each pole: mass m at its midpoint k_t, inertias m r^2/2 (axial) and m (l^2/12 + r^2/4).
- * Loads: F(t) on K0's slide DOF, P_i at i_N2 and P_j at j_N2 (both through the passive
- * callback, at every evaluation, so RK4's stages see them), gravity (opt.gravity), the
- * pivot springs and dampers as stiffness/damping of the k_t hinges.
+ * Model (generated MJCF, loaded from a virtual file; mujoco/README.md): a scissor case is
+ * its linkage (sx_linkage_from_case: poles a_t, b_t and the slider block K0 as bodies,
+ * the hinges and K0's guide as joints), built as any linkage is (sx_mujoco_linkage_run
+ * below): the spanning tree of the joint graph as nested bodies with hinge and slide
+ * joints, the other revolute joints as `connect` equalities. For the chain:
+ *   tree  world -hinge j_11- a_1 -hinge k_1- b_1, a_t -hinge i_t2- b_(t+1) -hinge k_(t+1)-
+ *         a_(t+1), world -slide (Y)- K0 -hinge i_11 is a closure- (K0 a 1e-9 kg stand-in
+ *         when slider_mass = 0: 2.2.2 refuses a massless moving body; its weight
+ *         cancelled);
+ *   loops `connect` equalities at j_t2 (t < N) and i_11: 2N + 1 tree DOFs, 2N planar
+ *         closure rows, 1 DOF.
+ * Each pole: its mass at its centre of mass, its inertia about Z (the out-of-plane
+ * values only keep MuJoCo's checks). Loads: the drive, the tip loads, the pivot springs
+ * and dampers, all through the passive callback at every evaluation (RK4's stages see
+ * them); gravity (opt.gravity).
  *
- * Settings: `tuned` (default): the constraints made nearly hard (solimp 0.9999, solref
- * time constant 2 dt with damping ratio 0.7 and refsafe off, body_invweight0 x 1e-4 after
- * loading and K0's no larger than b_1's), Newton at tolerance 1e-14; `defaults`: MuJoCo's own solref/solimp/solver
- * settings, only the timestep and integrator set. Measured effect of each: README.
+ * Settings: `tuned` (default): the connects made nearly hard (solimp 0.9999, solref time
+ * constant 16 dt with damping ratio 0.7 and refsafe off, body_invweight0 x 1e-7 after
+ * loading, the connects' convective term added to efc_aref), Newton at tolerance 1e-14;
+ * `defaults`: MuJoCo's own solref/solimp/solver settings, only the timestep and
+ * integrator set. Measured effect of each: README.
  *
- * Reading a step: mj_forward at the state of t_n (positions, velocities, qacc and the
- * constraint forces of that state), then the integrator (mj_Euler, mj_RungeKutta(4),
- * or mj_step2 with the model's integrator implicit) advances it. Rows on the sample grid are linear interpolations between
- * step instants. The stop row is a state of its own: one step of size tau from the
- * state before the crossing, tau by a cubic Hermite on theta and omega and refined by
- * Newton until theta = theta_stop to rounding (a step of t_end - t_n likewise).
- * Forces: each connect's efc_force (3 rows, world frame, ON body1 BY body2); the tree
- * hinges by Newton's second law from the free end b_N back to the ground.
+ * Reading a step: mj_forward at the state of t_n, then the integrator (mj_Euler,
+ * mj_RungeKutta(4), or mj_step2 with the model's integrator implicit) advances it. Rows
+ * on the sample grid are linear interpolations between step instants. The stop row is a
+ * state of its own: one step from the state before the crossing, its size by a cubic
+ * Hermite and refined until the input is at its stop to rounding (a step of t_end - t_n
+ * likewise). Forces: each connect's efc_force; the tree joints by Newton-Euler from the
+ * leaves back to the ground.
  *
  * Sign convention (docs/model.md): the force ON the first member named in the joint BY
  * the second; prism_x the ground's X reaction on K0.
  *
- * Checked against (tests/mujoco): the analytic IC solution (in the tests only; this
- * module never includes or links analytic/ or odesim/), a hand-computed static case.
+ * Checked against (tests/mujoco): the analytic IC solution and the general IC solver (in
+ * the tests only; this module never includes or links analytic/, linkage/ or odesim/), a
+ * hand-computed static case.
  */
 #ifndef SX_MUJOCOSIM_H
 #define SX_MUJOCOSIM_H
@@ -64,23 +71,23 @@ typedef struct sx_mujoco_options {
     double dt;                       /* fixed step, s (default 2.5e-4) */
     sx_mujoco_integrator integrator; /* default rk4 */
     sx_mujoco_settings settings;     /* default tuned */
-    double timeconst; /* tuned solref time constant, s; 0 (default): TIMECONST_PER_DT * dt.
-                         Held fixed over a ladder, it shows what limits RK4 (the
-                         compliance, not the integrator; mujoco/README.md) */
+    double timeconst; /* tuned solref time constant, s; 0 (default):
+                         SX_MUJOCO_LINKAGE_TIMECONST_PER_DT * dt. Held fixed over a ladder,
+                         it shows what limits RK4 (mujoco/README.md) */
     /* Called about every 0.25 s of wall time with the time reached and the steps taken;
      * NULL (default): none. */
     void (*progress)(void *ctx, double t, long steps);
     void *progress_ctx;
 } sx_mujoco_options;
 
-/* The tuned settings (mujoco/README.md says why each). */
+/* The tuned settings (mujoco/README.md says why each; the time constant and the
+ * invweight0 factor: SX_MUJOCO_LINKAGE_* below). */
 #define SX_MUJOCO_SOLIMP 0.9999         /* dmin = dmax: MuJoCo's ceiling (mjMAXIMP) */
-#define SX_MUJOCO_TIMECONST_PER_DT 2.0  /* solref time constant / dt */
 #define SX_MUJOCO_DAMPRATIO 0.7         /* solref damping ratio */
-#define SX_MUJOCO_INVWEIGHT_SCALE 1e-4  /* body_invweight0 factor after loading */
 #define SX_MUJOCO_TOLERANCE 1e-14       /* Newton solver tolerance */
 #define SX_MUJOCO_ITERATIONS 100        /* Newton iterations at most */
-#define SX_MUJOCO_K0_MASS 1e-9          /* kg, K0's body when slider_mass = 0 */
+#define SX_MUJOCO_K0_MASS 1e-9          /* kg (and kg m^2): a massless body's stand-in (K0's
+                                           when slider_mass = 0), its weight cancelled */
 
 sx_mujoco_options sx_mujoco_default_options(void);
 
@@ -88,7 +95,8 @@ sx_mujoco_options sx_mujoco_default_options(void);
 sx_status sx_mujoco_options_validate(const sx_mujoco_options *opt, char *err, size_t errlen);
 
 /* The case keys this engine cannot model: SX_ERR_INPUT and one line naming the key and
- * the engine ("mujoco: [drive] mode = motion is not supported by this engine"). */
+ * the engine ("mujoco: [drive] mode = motion is not supported by this engine"). Units of
+ * their own are modelled (the case's linkage). */
 sx_status sx_mujoco_check_case(const sx_case *c, char *err, size_t errlen);
 
 /* The step rule of every fixed-step run on the sample grid (the rule of odesim.h's
@@ -113,7 +121,7 @@ typedef struct sx_mujoco_stats {
     char version[32];          /* engine version, "MuJoCo 2.2.2" */
 } sx_mujoco_stats;
 
-/* Simulate case c from t = 0 to the first crossing of theta_stop (located by a step
+/* Simulate case c (as its linkage, sx_mujoco_linkage_run's model) from t = 0 to the first crossing of theta_stop (located by a step
  * from the state before it, refined to rounding) or t_end, and fill `out` (empty) with one row per sample time
  * t_k = sx_sample_time(c, k) < t_stop plus one at t_stop. Polls sx_interrupted() every
  * step: SX_ERR_INTERRUPTED, "interrupted by signal N at t = T s". A case key the engine
@@ -123,8 +131,10 @@ typedef struct sx_mujoco_stats {
 sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujoco_options *opt,
                         sx_result *out, sx_mujoco_stats *stats, char *err, size_t errlen);
 
-/* The MJCF text of the model of case c (what the run loads, before the tuning through
- * the API); malloc'ed, NULL on allocation failure. For the README and debugging. */
+/* The MJCF text of the model sx_mujoco_run loads for case c: its linkage's
+ * (sx_linkage_from_case), assembled at theta0 (qpos = 0 there), before the tuning through
+ * the API (body_invweight0, the convective term); malloc'ed. NULL on allocation failure
+ * or when the run would refuse the case or the options (its message is the run's). */
 char *sx_mujoco_mjcf(const sx_case *c, const sx_mujoco_options *opt);
 
 /* One line of the settings as a user would quote them ("tuned rk4 dt 0.00025 ..."). */
@@ -172,11 +182,11 @@ struct cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c,
  * joint that must close a loop, a body not joined to the ground, a tree whose coordinates
  * less the closures are not one degree of freedom, an initial configuration that cannot
  * be assembled; sx_linkage_check's messages; the step rule (sx_mujoco_dt_check). */
-/* A linkage's connects: solref time constant / dt (the convective term in efc_aref lets
- * the constraint's spring be softer than the scissor chain's 2 dt; mujoco/README.md
- * measures 1, 4, 8, 16, 40 dt). */
+/* The connects' solref time constant / dt (the convective term in efc_aref lets the
+ * constraint's spring be softer than the former chain builder's 2 dt; mujoco/README.md
+ * measures 2, 4, 8, 16, 40, 120 dt). */
 #define SX_MUJOCO_LINKAGE_TIMECONST_PER_DT 16.0
-/* A linkage's body_invweight0 factor after loading (the chain's builder: 1e-4): the
+/* The body_invweight0 factor after loading (the former chain builder: 1e-4): the
  * connects' regulariser R and with it the compliance error R tc^2 that the longer time
  * constant would let grow (mujoco/README.md: the paper case through its linkage, forces
  * 1.1e-5 of the peak at 1e-4, 1.2e-8 at 1e-7; every linkage of the table as good or

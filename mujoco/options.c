@@ -70,8 +70,8 @@ sx_status sx_mujoco_options_validate(const sx_mujoco_options *opt, char *err, si
         return SX_ERR_INPUT;
     }
     if (!(opt->timeconst >= 0.0) || !isfinite(opt->timeconst)) {
-        snprintf(err, errlen, "mujoco: timeconst: expected 0 (2 dt) or a time > 0 s, got %g",
-                 opt->timeconst);
+        snprintf(err, errlen, "mujoco: timeconst: expected 0 (%g dt) or a time > 0 s, got %g",
+                 SX_MUJOCO_LINKAGE_TIMECONST_PER_DT, opt->timeconst);
         return SX_ERR_INPUT;
     }
     if ((unsigned)opt->settings > SX_MUJOCO_DEFAULTS) {
@@ -89,8 +89,7 @@ sx_status sx_mujoco_check_case(const sx_case *c, char *err, size_t errlen)
         snprintf(err, errlen, "mujoco: [drive] mode = motion is not supported by this engine");
         return SX_ERR_INPUT;
     }
-    /* the MJCF is written for equal units (a later issue builds it from linkages) */
-    return sx_case_require_equal_units(c, "mujoco", err, errlen);
+    return SX_OK; /* units of their own too: every case runs as its linkage */
 }
 
 

@@ -1,12 +1,12 @@
 /* run.c -- a whole MuJoCo run of a scissor case: the case's linkage
- * (sx_linkage_from_case) through the linkage model (linkage_run.c), its rows mapped onto
- * the scissor result. Equal units or units of their own alike: the former equal-units
- * builder's run is measured against it in mujoco/README.md ("Equal units through the
- * linkage"). */
+ * (sx_linkage_from_case) through the linkage model (linkage_model.c, linkage_run.c), its
+ * rows mapped onto the scissor result, equal units or units of their own alike; and the
+ * MJCF of that model. */
 #include "mujoco_internal.h"
 #include "mujoco_linkage.h"            /* lm_run */
 #include "mechanism_linkage_scissor.h" /* sx_linkage_from_case */
 
+#include <stdlib.h>
 #include <string.h>
 
 /* A case: its linkage (sx_linkage_from_case) built and run by the linkage model (lm_run),
@@ -41,8 +41,28 @@ sx_status sx_mujoco_run(const sx_case *c, const sx_topology *topo, const sx_mujo
 {
     memset(stats, 0, sizeof *stats);
     sx_status st = sx_mujoco_options_validate(opt, err, errlen);
-    if (st == SX_OK && sx_case_units_equal(c, NULL, NULL)) {
+    if (st == SX_OK) {
         st = sx_mujoco_check_case(c, err, errlen); /* [drive] mode = motion */
     }
     return st != SX_OK ? st : run_case_linkage(c, topo, opt, out, stats, err, errlen);
+}
+
+char *sx_mujoco_mjcf(const sx_case *c, const sx_mujoco_options *opt)
+{
+    char err[SX_ERRLEN];
+    sx_linkage *L = NULL;
+    if (sx_mujoco_options_validate(opt, err, sizeof err) != SX_OK ||
+        sx_mujoco_check_case(c, err, sizeof err) != SX_OK ||
+        sx_linkage_from_case(c, &L, err, sizeof err) != SX_OK) {
+        return NULL;
+    }
+    lm_world *w = NULL;
+    char *text = NULL;
+    if (lm_world_create(L, opt, &w, err, sizeof err) == SX_OK) {
+        text = w->mjcf; /* the model the run loads, built and assembled as lm_run does */
+        w->mjcf = NULL;
+    }
+    lm_world_destroy(w);
+    sx_linkage_destroy(L);
+    return text;
 }

@@ -6,6 +6,12 @@
 #include <math.h>
 #include <stdio.h>
 
+/* The connects' solref time constant, s (linkage_model.c). */
+static double linkage_timeconst(const sx_mujoco_options *opt)
+{
+    return opt->timeconst > 0.0 ? opt->timeconst : SX_MUJOCO_LINKAGE_TIMECONST_PER_DT * opt->dt;
+}
+
 void sx_mujoco_run_warning(const sx_case *c, const sx_topology *topo, const sx_mujoco_stats *s,
                            char *buf, size_t len)
 {
@@ -45,11 +51,13 @@ cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topol
         cJSON_AddStringToObject(set, "solver", "Newton");
         cJSON_AddNumberToObject(set, "tolerance", SX_MUJOCO_TOLERANCE);
         cJSON_AddNumberToObject(set, "iterations", SX_MUJOCO_ITERATIONS);
-        cJSON_AddNumberToObject(set, "solref_timeconst", SX_MUJOCO_TIMECONST_PER_DT * opt->dt);
+        /* the settings of the model that runs: the case's linkage (linkage_model.c) */
+        cJSON_AddNumberToObject(set, "solref_timeconst", linkage_timeconst(opt));
         cJSON_AddNumberToObject(set, "solref_dampratio", SX_MUJOCO_DAMPRATIO);
         cJSON_AddNumberToObject(set, "solimp", SX_MUJOCO_SOLIMP);
         cJSON_AddStringToObject(set, "refsafe", "disabled");
-        cJSON_AddNumberToObject(set, "invweight0_scale", SX_MUJOCO_INVWEIGHT_SCALE);
+        cJSON_AddNumberToObject(set, "invweight0_scale", SX_MUJOCO_LINKAGE_INVWEIGHT_SCALE);
+        cJSON_AddStringToObject(set, "convective_term", "added to the connects' efc_aref");
     } else {
         cJSON_AddStringToObject(set, "solver", "MuJoCo's defaults (solref 0.02 1, solimp 0.9 "
                                                "0.95 0.001, Newton tol 1e-8, refsafe on)");
@@ -116,9 +124,7 @@ cJSON *sx_mujoco_linkage_summary_json(const char *tool, const sx_linkage *L,
         cJSON_AddStringToObject(set, "solver", "Newton");
         cJSON_AddNumberToObject(set, "tolerance", SX_MUJOCO_TOLERANCE);
         cJSON_AddNumberToObject(set, "iterations", SX_MUJOCO_ITERATIONS);
-        cJSON_AddNumberToObject(set, "solref_timeconst",
-                                opt->timeconst > 0.0 ? opt->timeconst
-                                                     : SX_MUJOCO_LINKAGE_TIMECONST_PER_DT * opt->dt);
+        cJSON_AddNumberToObject(set, "solref_timeconst", linkage_timeconst(opt));
         cJSON_AddNumberToObject(set, "solref_dampratio", SX_MUJOCO_DAMPRATIO);
         cJSON_AddNumberToObject(set, "solimp", SX_MUJOCO_SOLIMP);
         cJSON_AddStringToObject(set, "refsafe", "disabled");

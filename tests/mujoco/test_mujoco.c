@@ -3,7 +3,9 @@
  * refusals (case keys, options, the step rule), each integrator, determinism, the
  * interrupt. */
 #include "mujoco_test_util.h"
+#include "mechanism_linkage_scissor.h" /* the bodies of a case's linkage */
 
+#include <cjson/cJSON.h>
 #include <mujoco/mujoco.h> /* the process-global hooks, to check they are restored */
 #include <signal.h>
 
@@ -162,6 +164,10 @@ static void test_refusals(void)
     sx_test_true(sx_mujoco_run(&m, topo, &o, r, &s, err, sizeof err) == SX_ERR_INPUT && r->rows == 0,
                  "the run refuses motion mode too: %s", err);
     sx_test_true(sx_mujoco_check_case(&c, err, sizeof err) == SX_OK, "force mode accepted");
+    sx_case boom;
+    sx_test_load_case("tapered-boom.ini", &boom);
+    sx_test_true(sx_mujoco_check_case(&boom, err, sizeof err) == SX_OK,
+                 "units of their own accepted (the run models them): %s", err);
     o.dt = -1.0;
     sx_test_true(sx_mujoco_run(&c, topo, &o, r, &s, err, sizeof err) == SX_ERR_INPUT &&
                      strstr(err, "mujoco: dt") != NULL,
@@ -270,27 +276,181 @@ static void test_interrupt(void)
     sx_topology_destroy(topo);
 }
 
-/* The MJCF names the version's settings: tuned ones only in tuned mode. */
-static void test_mjcf(void)
+/* MJCF text loaded as a caller would load it (MuJoCo's own loader, a virtual file). */
+static mjModel *load_mjcf(const char *text)
+{
+    mjVFS *vfs = malloc(sizeof *vfs);
+    mjModel *m = NULL;
+    if (vfs == NULL) {
+        return NULL;
+    }
+    mj_defaultVFS(vfs);
+    const int len = (int)strlen(text);
+    if (mj_makeEmptyFileVFS(vfs, "model.xml", len) == 0) {
+        memcpy(vfs->filedata[mj_findFileVFS(vfs, "model.xml")], text, (size_t)len);
+        char msg[1000] = "";
+        m = mj_loadXML("model.xml", vfs, msg, (int)sizeof msg);
+        sx_test_true(m != NULL, "the MJCF loads: %s", msg);
+    }
+    mj_deleteVFS(vfs);
+    free(vfs);
+    return m;
+}
+
+/* sx_mujoco_mjcf is the model that runs, the case's linkage (tree and loop closures),
+ * checked against facts of the case and the options: every pole's mass and inertia about
+ * Z from the case's units (sx_case_unit), K0's mass (or its 1e-9 kg stand-in), the tree of 2N hinges and
+ * K0's slide (2N + 1 DOFs), N connects closing the loops (2N rows: 1 DOF), the closures
+ * holding at qpos = 0 with the poles at theta0, the integrator, timestep and gravity of
+ * the options and case, the connects' tuned solref (16 dt) and solimp, none of those with
+ * MuJoCo's defaults. */
+static void check_mjcf(const char *file, sx_mujoco_integrator integ, int integ_mj)
 {
     sx_case c;
-    sx_test_load_case("springs-gravity.ini", &c);
+    sx_test_load_case(file, &c);
     sx_mujoco_options o = sx_mujoco_default_options();
+    o.integrator = integ;
     char *x = sx_mujoco_mjcf(&c, &o);
-    sx_test_true(x != NULL && strstr(x, "refsafe=\"disable\"") != NULL &&
-                     strstr(x, "solimp=\"0.9999 0.9999") != NULL &&
-                     strstr(x, "stiffness=\"0.80000000000000004\"") != NULL &&
-                     strstr(x, "gravity=\"0 -9.8100000000000005 0\"") != NULL,
-                 "tuned MJCF: refsafe, solimp, springs, gravity");
+    sx_test_true(x != NULL, "%s: the MJCF", file);
+    mjModel *m = x != NULL ? load_mjcf(x) : NULL;
     free(x);
+    if (m == NULL) {
+        return;
+    }
+    const int N = c.units;
+    sx_test_true(m->nbody == 2 * N + 2 && m->njnt == 2 * N + 1 && m->nv == 2 * N + 1,
+                 "%s: world, 2N poles and K0 (%d bodies), 2N + 1 tree joints (%d, %d dofs)",
+                 file, m->nbody, m->njnt, m->nv);
+    int hinges = 0, slides = 0;
+    for (int j = 0; j < m->njnt; j++) {
+        hinges += m->jnt_type[j] == mjJNT_HINGE;
+        slides += m->jnt_type[j] == mjJNT_SLIDE;
+    }
+    sx_test_true(hinges == 2 * N && slides == 1, "%s: %d hinges, %d slide", file, hinges, slides);
+    int connects = 0;
+    for (int e = 0; e < m->neq; e++) {
+        connects += m->eq_type[e] == mjEQ_CONNECT;
+        sx_test_rel(m->eq_solref[mjNREF * e], 16.0 * o.dt, 1e-15, "%s: connect %d: solref", file,
+                    e);
+        sx_test_abs(m->eq_solimp[mjNIMP * e], 0.9999, 0.0, "%s: connect %d: solimp", file, e);
+    }
+    sx_test_true(m->neq == N && connects == N, "%s: %d connects (N = %d)", file, connects, N);
+    sx_test_abs(m->opt.timestep, o.dt, 0.0, "%s: timestep", file);
+    sx_test_true(m->opt.integrator == integ_mj, "%s: integrator %d", file, m->opt.integrator);
+    sx_test_abs(m->opt.gravity[1], c.gravity[1], 0.0, "%s: gravity", file);
+    sx_test_true((m->opt.disableflags & mjDSBL_REFSAFE) != 0, "%s: refsafe off", file);
+    char name[16];
+    for (int t = 1; t <= N; t++) {
+        sx_unit_geometry g;
+        sx_case_unit(&c, t, &g);
+        for (int f = 0; f < 2; f++) {
+            const int lb = sx_scissor_body_pole(t, f == 0 ? SX_POLE_A : SX_POLE_B);
+            snprintf(name, sizeof name, "b%d", lb);
+            const int b = mj_name2id(m, mjOBJ_BODY, name);
+            sx_test_true(b > 0, "%s: pole %d of unit %d in the model", file, f, t);
+            if (b > 0) {
+                sx_test_abs(m->body_mass[b], f == 0 ? g.a_mass : g.b_mass, 0.0,
+                            "%s: unit %d pole %d mass", file, t, f);
+                sx_test_abs(m->body_inertia[3 * b + 2], f == 0 ? g.a_inertia : g.b_inertia, 0.0,
+                            "%s: unit %d pole %d inertia about Z", file, t, f);
+            }
+        }
+    }
+    snprintf(name, sizeof name, "b%d", sx_scissor_body_slider(N));
+    const int k0 = mj_name2id(m, mjOBJ_BODY, name);
+    sx_test_true(k0 > 0 && m->body_mass[k0] == (c.slider_mass > 0.0 ? c.slider_mass
+                                                                   : SX_MUJOCO_K0_MASS),
+                 "%s: K0 the slider mass or its 1e-9 kg stand-in", file);
+    /* built assembled: the closures hold at qpos = 0, a_1 and b_1 at theta0 */
+    mjData *d = mj_makeData(m);
+    mj_forward(m, d);
+    double open = 0.0;
+    for (int i = 0; i < d->nefc; i++) {
+        open = fmax(open, fabs(d->efc_pos[i]));
+    }
+    sx_test_true(d->nefc == 3 * N && open < 1e-12, "%s: %d closure rows open by %g m", file,
+                 d->nefc, open);
+    snprintf(name, sizeof name, "b%d", sx_scissor_body_pole(1, SX_POLE_A));
+    const double *xa = d->xmat + 9 * mj_name2id(m, mjOBJ_BODY, name);
+    snprintf(name, sizeof name, "b%d", sx_scissor_body_pole(1, SX_POLE_B));
+    const double *xb = d->xmat + 9 * mj_name2id(m, mjOBJ_BODY, name);
+    sx_test_abs(atan2(xa[3], xa[0]) - atan2(xb[3], xb[0]), c.theta0, 1e-12,
+                "%s: theta between a_1 and b_1", file);
+    mj_deleteData(d);
+    mj_deleteModel(m);
+}
+
+static void test_mjcf(void)
+{
+    check_mjcf("paper.ini", SX_MUJOCO_RK4, mjINT_RK4);
+    check_mjcf("tapered-boom.ini", SX_MUJOCO_EULER, mjINT_EULER); /* units of their own */
+    check_mjcf("springs-gravity.ini", SX_MUJOCO_IMPLICIT, mjINT_IMPLICIT);
+    sx_case c;
+    sx_test_load_case("paper.ini", &c);
+    sx_mujoco_options o = sx_mujoco_default_options();
     o.settings = SX_MUJOCO_DEFAULTS;
-    x = sx_mujoco_mjcf(&c, &o);
-    sx_test_true(x != NULL && strstr(x, "solimp") == NULL && strstr(x, "refsafe") == NULL &&
-                     strstr(x, "solver") == NULL,
-                 "defaults MJCF: none of the tuned settings");
+    char *x = sx_mujoco_mjcf(&c, &o);
+    mjModel *m = x != NULL ? load_mjcf(x) : NULL;
+    sx_test_true(m != NULL && m->neq == c.units && m->eq_solref[0] == 0.02 &&
+                     m->eq_solimp[0] == 0.9 && (m->opt.disableflags & mjDSBL_REFSAFE) == 0,
+                 "defaults: MuJoCo's solref, solimp and refsafe");
+    mj_deleteModel(m);
     free(x);
+    c.drive_mode = SX_DRIVE_MOTION;
+    c.motion_time = 1.0;
+    sx_test_true(sx_mujoco_mjcf(&c, &o) == NULL, "no MJCF for a case the run refuses");
     sx_test_true(strncmp(sx_mujoco_engine_version(), "MuJoCo 2.", 9) == 0, "version %s",
                  sx_mujoco_engine_version());
+}
+
+/* summary.json's settings are those of the model that runs: a case's solref time
+ * constant that of its MJCF's connects (16 dt, not the former builder's 2 dt), its
+ * invweight0 factor and convective term those its linkage's summary gives. */
+static void test_summary_settings(void)
+{
+    sx_case c;
+    sx_topology *topo;
+    sx_result *ref = short_paper(&c, 0.01, &topo);
+    sx_mujoco_options o = sx_mujoco_default_options();
+    sx_mujoco_stats s;
+    sx_result *r = run_mujoco(&c, topo, &o, &s);
+    cJSON *j = sx_mujoco_summary_json("test", &c, topo, &o, &s, r);
+    char *x = sx_mujoco_mjcf(&c, &o);
+    mjModel *m = x != NULL ? load_mjcf(x) : NULL;
+    sx_linkage *L = NULL;
+    char err[SX_ERRLEN] = "";
+    sx_test_true(sx_linkage_from_case(&c, &L, err, sizeof err) == SX_OK, "linkage: %s", err);
+    sx_linkage_result *lr = NULL;
+    sx_mujoco_stats ls;
+    sx_test_true(sx_mujoco_linkage_run(L, &o, &lr, &ls, err, sizeof err) == SX_OK, "run: %s", err);
+    cJSON *lj = sx_mujoco_linkage_summary_json("test", L, &o, &ls, lr);
+    const cJSON *set = cJSON_GetObjectItem(j, "settings");
+    const cJSON *lset = cJSON_GetObjectItem(lj, "settings");
+    sx_test_true(set != NULL && lset != NULL && m != NULL, "summaries and model");
+    if (set != NULL && lset != NULL && m != NULL) {
+        sx_test_abs(cJSON_GetObjectItem(set, "solref_timeconst")->valuedouble, m->eq_solref[0],
+                    0.0, "summary.json solref_timeconst: the connects' solref");
+        static const char *const same[] = {"solref_timeconst", "invweight0_scale", "solimp",
+                                           "solref_dampratio", "tolerance", "convective_term",
+                                           "line"};
+        for (size_t k = 0; k < sizeof same / sizeof same[0]; k++) {
+            const cJSON *a = cJSON_GetObjectItem(set, same[k]);
+            const cJSON *b = cJSON_GetObjectItem(lset, same[k]);
+            sx_test_true(a != NULL && b != NULL &&
+                             (cJSON_IsString(a) ? strcmp(a->valuestring, b->valuestring) == 0
+                                                : a->valuedouble == b->valuedouble),
+                         "summary.json settings.%s: the case's as its linkage's", same[k]);
+        }
+    }
+    cJSON_Delete(j);
+    cJSON_Delete(lj);
+    mj_deleteModel(m);
+    free(x);
+    sx_linkage_result_destroy(lr);
+    sx_linkage_destroy(L);
+    sx_result_destroy(r);
+    sx_result_destroy(ref);
+    sx_topology_destroy(topo);
 }
 
 /* A short linkage run (the four-bar, 0.05 s; test_mujoco_linkage, too slow for memcheck,
@@ -344,6 +504,7 @@ int main(void)
     test_stop_between_steps();
     test_refusals();
     test_mjcf();
+    test_summary_settings();
     test_hooks_restored();
     test_linkage_short();
     test_interrupt(); /* last: the flag stays set */
