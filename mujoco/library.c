@@ -16,6 +16,10 @@
 
 static _Thread_local long warning_count;
 
+/* Inside one of our guarded calls in this thread: the model MuJoCo evaluates is ours
+ * (one being compiled, or a world's). Outside them a callback is someone else's call. */
+static _Thread_local int in_our_call;
+
 /* MuJoCo's process-global hooks as they were before the first live world: restored when
  * the last one is destroyed. */
 static int live_worlds;
@@ -41,9 +45,13 @@ static void error_handler(const char *msg)
     exit(EXIT_FAILURE); /* what mju_error does without a user handler */
 }
 
+/* Counted when raised by our calls (a run's warnings), passed on to the caller's
+ * handler either way. */
 static void warning_handler(const char *msg)
 {
-    warning_count++;
+    if (in_our_call) {
+        warning_count++;
+    }
     if (saved_user_warning != NULL) {
         saved_user_warning(msg);
     }
@@ -78,20 +86,29 @@ void sx_mujoco_control_hook(sx_mujoco_passive_fn fn, void *ctx, const mjModel *m
 }
 
 /* mjcb_passive, at every evaluation (every RK4 stage sees its own time and positions):
- * the world's loads for its model (a no-op for a model being compiled). */
+ * the world's loads for its model; nothing for a model of ours being compiled; the
+ * caller's callback for a model that is not ours. */
 static void passive_hook(const mjModel *m, mjData *d)
 {
-    if (passive_fn != NULL && passive_model == m) {
-        passive_fn(passive_ctx, m, d);
+    if (in_our_call) {
+        if (passive_fn != NULL && passive_model == m) {
+            passive_fn(passive_ctx, m, d);
+        }
+    } else if (saved_passive != NULL) {
+        saved_passive(m, d);
     }
 }
 
 /* mjcb_control, after the velocity stage (efc_aref computed) and before the constraint
- * solver, at every evaluation. */
+ * solver, at every evaluation; as the passive hook otherwise. */
 static void control_hook(const mjModel *m, mjData *d)
 {
-    if (control_fn != NULL && control_model == m) {
-        control_fn(control_ctx, m, d);
+    if (in_our_call) {
+        if (control_fn != NULL && control_model == m) {
+            control_fn(control_ctx, m, d);
+        }
+    } else if (saved_control != NULL) {
+        saved_control(m, d);
     }
 }
 
@@ -131,6 +148,7 @@ sx_status sx_mujoco_guarded_call(const mjModel *m, mjData *d, int what, sx_mujoc
     sx_guard guard;
     if (setjmp(guard.target) == 0) {
         sx_guard_arm(&guard);
+        in_our_call++;
         if (what == 0) {
             mj_forward(m, d);
         } else if (integ == SX_MUJOCO_RK4) {
@@ -142,6 +160,7 @@ sx_status sx_mujoco_guarded_call(const mjModel *m, mjData *d, int what, sx_mujoc
              * integrator implicit (the MJCF sets it); after our mj_forward it redoes the
              * acceleration and constraint stages from the same state (same numbers) */
             if (m->opt.integrator != mjINT_IMPLICIT) {
+                in_our_call--;
                 sx_guard_leave();
                 snprintf(err, errlen, "mujoco: internal error: the model's integrator is not "
                          "implicit");
@@ -149,9 +168,11 @@ sx_status sx_mujoco_guarded_call(const mjModel *m, mjData *d, int what, sx_mujoc
             }
             mj_step2(m, d);
         }
+        in_our_call--;
         sx_guard_leave();
         return SX_OK;
     }
+    in_our_call = 0; /* the longjmp left the call */
     snprintf(err, errlen, "%s", sx_guard_message());
     return SX_ERR_SOLVER;
 }
@@ -162,10 +183,13 @@ static mjModel *guarded_load(const mjVFS *vfs, char *msg, int msglen)
     sx_guard guard;
     if (setjmp(guard.target) == 0) {
         sx_guard_arm(&guard);
+        in_our_call++;
         mjModel *m = mj_loadXML(MJCF_NAME, vfs, msg, msglen);
+        in_our_call--;
         sx_guard_leave();
         return m;
     }
+    in_our_call = 0;
     snprintf(msg, (size_t)msglen, "%s", sx_guard_message());
     return NULL;
 }
@@ -176,10 +200,13 @@ mjData *sx_mujoco_make_data(const mjModel *m, char *err, size_t errlen)
     sx_guard guard;
     if (setjmp(guard.target) == 0) {
         sx_guard_arm(&guard);
+        in_our_call++;
         mjData *d = mj_makeData(m);
+        in_our_call--;
         sx_guard_leave();
         return d;
     }
+    in_our_call = 0;
     snprintf(err, errlen, "mujoco: %s", sx_guard_message());
     return NULL;
 }

@@ -7,12 +7,13 @@
 
 #include <mujoco/mujoco.h>
 
-/* MuJoCo warnings (mju_user_warning) received in this thread. */
+/* MuJoCo warnings (mju_user_warning) raised by our guarded calls in this thread. */
 long sx_mujoco_warning_count(void);
 
 /* MuJoCo's process-global hooks (error, warning, passive and control callbacks) ours
  * while any world lives: acquire at a world's creation, release at its destruction.
- * While they are ours, an error outside our guards goes to the caller's handler. */
+ * While they are ours, a callback for a model that is not ours (outside our guarded
+ * calls) goes to the caller's, and an error outside our guards to the caller's handler. */
 void sx_mujoco_hooks_acquire(void);
 void sx_mujoco_hooks_release(void);
 

@@ -193,10 +193,34 @@ static void test_refusals(void)
     sx_topology_destroy(topo);
 }
 
+/* MJCF text loaded as a caller would load it (MuJoCo's own loader, a virtual file). */
+static mjModel *load_mjcf(const char *text)
+{
+    mjVFS *vfs = malloc(sizeof *vfs);
+    mjModel *m = NULL;
+    if (vfs == NULL) {
+        return NULL;
+    }
+    mj_defaultVFS(vfs);
+    const int len = (int)strlen(text);
+    if (mj_makeEmptyFileVFS(vfs, "model.xml", len) == 0) {
+        memcpy(vfs->filedata[mj_findFileVFS(vfs, "model.xml")], text, (size_t)len);
+        char msg[1000] = "";
+        m = mj_loadXML("model.xml", vfs, msg, (int)sizeof msg);
+        sx_test_true(m != NULL, "the MJCF loads: %s", msg);
+    }
+    mj_deleteVFS(vfs);
+    free(vfs);
+    return m;
+}
+
 /* MuJoCo's process-global hooks are the caller's again after a run (ours only while a
- * world lives): a program embedding the adapter keeps its own error handler and passive
- * callback. And a run's MuJoCo error reaches ours, not the caller's, during the run. */
-static int caller_errors, caller_passive_calls;
+ * world lives): a program embedding the adapter keeps its own error handler and callbacks.
+ * While a run of ours is in progress, our model's evaluations reach none of the caller's
+ * hooks, and the caller's own MuJoCo calls (here from the progress callback: two steps of
+ * its own model, an error and a warning of its own) reach every one of them, not the
+ * run's figures. */
+static int caller_errors, caller_warnings, caller_passive_calls, caller_control_calls;
 static void caller_error(const char *msg)
 {
     (void)msg;
@@ -205,12 +229,37 @@ static void caller_error(const char *msg)
 static void caller_warning(const char *msg)
 {
     (void)msg;
+    caller_warnings++;
 }
 static void caller_passive(const mjModel *m, mjData *d)
 {
     (void)m;
     (void)d;
     caller_passive_calls++;
+}
+static void caller_control(const mjModel *m, mjData *d)
+{
+    (void)m;
+    (void)d;
+    caller_control_calls++;
+}
+
+typedef struct caller_model {
+    mjModel *m;
+    mjData *d;
+    int progress_calls;
+} caller_model;
+
+static void caller_steps(void *ctx, double t, long steps)
+{
+    (void)t;
+    (void)steps;
+    caller_model *cm = ctx;
+    cm->progress_calls++;
+    mj_step(cm->m, cm->d);
+    mj_step(cm->m, cm->d);
+    mju_error("the caller's own error"); /* outside our guards: the caller's handler */
+    mju_warning("the caller's own warning"); /* the caller's, not one of the run's */
 }
 
 static void test_hooks_restored(void)
@@ -221,20 +270,48 @@ static void test_hooks_restored(void)
     mju_user_error = caller_error;
     mju_user_warning = caller_warning;
     mjcb_passive = caller_passive;
-    for (int i = 0; i < 3; i++) {
+    mjcb_control = caller_control;
+    caller_model cm = {0};
+    cm.m = load_mjcf("<mujoco><worldbody><body><joint type=\"hinge\" axis=\"0 1 0\"/>"
+                     "<inertial pos=\"0 0 -1\" mass=\"1\" diaginertia=\"1 1 1\"/></body>"
+                     "</worldbody></mujoco>");
+    cm.d = cm.m != NULL ? mj_makeData(cm.m) : NULL;
+    if (cm.d == NULL) {
+        return;
+    }
+    caller_errors = caller_warnings = caller_passive_calls = caller_control_calls = 0;
+    for (int i = 0; i < 4; i++) {
         sx_mujoco_options o = sx_mujoco_default_options();
-        o.integrator = (sx_mujoco_integrator)i;
+        o.integrator = (sx_mujoco_integrator)(i % 3);
+        sx_case run = c;
+        if (i == 3) { /* the first progress call comes at step 1024 */
+            run.t_end = 0.26;
+            o.progress = caller_steps;
+            o.progress_ctx = &cm;
+        }
         sx_mujoco_stats s;
-        sx_result *r = run_mujoco(&c, topo, &o, &s);
-        sx_test_true(r != NULL, "%s run with the caller's hooks set",
-                     sx_mujoco_integrator_name(o.integrator));
+        sx_result *r = run_mujoco(&run, topo, &o, &s);
+        sx_test_true(r != NULL && s.warnings == 0, "%s run with the caller's hooks set: "
+                     "%ld MuJoCo warnings of its own", sx_mujoco_integrator_name(o.integrator),
+                     s.warnings);
         sx_result_destroy(r);
         sx_test_true(mju_user_error == caller_error && mju_user_warning == caller_warning,
                      "after a %s run: mju_user_error and mju_user_warning are the caller's",
                      sx_mujoco_integrator_name(o.integrator));
-        sx_test_true(mjcb_passive == caller_passive, "after a %s run: mjcb_passive is the caller's",
+        sx_test_true(mjcb_passive == caller_passive && mjcb_control == caller_control,
+                     "after a %s run: mjcb_passive and mjcb_control are the caller's",
                      sx_mujoco_integrator_name(o.integrator));
     }
+    sx_test_true(cm.progress_calls == 1, "the progress callback ran once (%d)",
+                 cm.progress_calls);
+    sx_test_true(caller_passive_calls == 2 * cm.progress_calls &&
+                     caller_control_calls == 2 * cm.progress_calls,
+                 "during our runs the caller's %d steps of its own model reached its passive "
+                 "and control callbacks: %d, %d calls (and none of our model's)",
+                 2 * cm.progress_calls, caller_passive_calls, caller_control_calls);
+    sx_test_true(caller_errors == cm.progress_calls && caller_warnings == cm.progress_calls,
+                 "the caller's own errors and warnings reached its handlers: %d, %d of %d",
+                 caller_errors, caller_warnings, cm.progress_calls);
     /* a refused case (no world built) leaves them too */
     sx_case bad = c;
     bad.drive_mode = SX_DRIVE_MOTION;
@@ -244,15 +321,16 @@ static void test_hooks_restored(void)
     char err[SX_ERRLEN] = "";
     sx_result *r = sx_result_create(topo);
     sx_test_true(sx_mujoco_run(&bad, topo, &o, r, &s, err, sizeof err) != SX_OK &&
-                     mju_user_error == caller_error && mjcb_passive == caller_passive,
+                     mju_user_error == caller_error && mjcb_passive == caller_passive &&
+                     mjcb_control == caller_control,
                  "after a refused run the hooks are the caller's (%s)", err);
-    sx_test_true(caller_errors == 0 && caller_passive_calls == 0,
-                 "the caller's handler and callback were not called by our runs (%d, %d)",
-                 caller_errors, caller_passive_calls);
     sx_result_destroy(r);
+    mj_deleteData(cm.d);
+    mj_deleteModel(cm.m);
     mju_user_error = NULL;
     mju_user_warning = NULL;
     mjcb_passive = NULL;
+    mjcb_control = NULL;
     sx_result_destroy(ref);
     sx_topology_destroy(topo);
 }
@@ -274,27 +352,6 @@ static void test_interrupt(void)
                  "interrupted: %d %s", (int)st, err);
     sx_result_destroy(r);
     sx_topology_destroy(topo);
-}
-
-/* MJCF text loaded as a caller would load it (MuJoCo's own loader, a virtual file). */
-static mjModel *load_mjcf(const char *text)
-{
-    mjVFS *vfs = malloc(sizeof *vfs);
-    mjModel *m = NULL;
-    if (vfs == NULL) {
-        return NULL;
-    }
-    mj_defaultVFS(vfs);
-    const int len = (int)strlen(text);
-    if (mj_makeEmptyFileVFS(vfs, "model.xml", len) == 0) {
-        memcpy(vfs->filedata[mj_findFileVFS(vfs, "model.xml")], text, (size_t)len);
-        char msg[1000] = "";
-        m = mj_loadXML("model.xml", vfs, msg, (int)sizeof msg);
-        sx_test_true(m != NULL, "the MJCF loads: %s", msg);
-    }
-    mj_deleteVFS(vfs);
-    free(vfs);
-    return m;
 }
 
 /* sx_mujoco_mjcf is the model that runs, the case's linkage (tree and loop closures),
