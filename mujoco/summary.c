@@ -6,10 +6,31 @@
 #include <math.h>
 #include <stdio.h>
 
-/* The connects' solref time constant, s (linkage_model.c). */
-static double linkage_timeconst(const sx_mujoco_options *opt)
+/* summary.json's settings object, its first keys (both summaries). */
+static cJSON *add_settings(cJSON *o, const sx_mujoco_options *opt, double sample_interval)
 {
-    return opt->timeconst > 0.0 ? opt->timeconst : SX_MUJOCO_LINKAGE_TIMECONST_PER_DT * opt->dt;
+    cJSON *set = cJSON_AddObjectToObject(o, "settings");
+    cJSON_AddStringToObject(set, "settings", sx_mujoco_settings_name(opt->settings));
+    cJSON_AddStringToObject(set, "integrator", sx_mujoco_integrator_name(opt->integrator));
+    cJSON_AddNumberToObject(set, "dt", opt->dt);
+    cJSON_AddNumberToObject(set, "sample_interval", sample_interval);
+    return set;
+}
+
+/* The tuned settings of the linkage model (linkage_model.c), the one every run builds. */
+static void add_tuned_settings(cJSON *set, const sx_mujoco_options *opt)
+{
+    cJSON_AddStringToObject(set, "solver", "Newton");
+    cJSON_AddNumberToObject(set, "tolerance", SX_MUJOCO_TOLERANCE);
+    cJSON_AddNumberToObject(set, "iterations", SX_MUJOCO_ITERATIONS);
+    cJSON_AddNumberToObject(set, "solref_timeconst",
+                            opt->timeconst > 0.0 ? opt->timeconst
+                                                 : SX_MUJOCO_LINKAGE_TIMECONST_PER_DT * opt->dt);
+    cJSON_AddNumberToObject(set, "solref_dampratio", SX_MUJOCO_DAMPRATIO);
+    cJSON_AddNumberToObject(set, "solimp", SX_MUJOCO_SOLIMP);
+    cJSON_AddStringToObject(set, "refsafe", "disabled");
+    cJSON_AddNumberToObject(set, "invweight0_scale", SX_MUJOCO_LINKAGE_INVWEIGHT_SCALE);
+    cJSON_AddStringToObject(set, "convective_term", "added to the connects' efc_aref");
 }
 
 void sx_mujoco_run_warning(const sx_case *c, const sx_topology *topo, const sx_mujoco_stats *s,
@@ -38,26 +59,13 @@ cJSON *sx_mujoco_summary_json(const char *tool, const sx_case *c, const sx_topol
     }
     cJSON_AddStringToObject(o, "engine", s->version);
     sx_summary_case(o, c);
-    cJSON *set = cJSON_AddObjectToObject(o, "settings");
+    cJSON *set = add_settings(o, opt, c->sample_interval);
     const int tuned = opt->settings == SX_MUJOCO_TUNED;
-    cJSON_AddStringToObject(set, "settings", sx_mujoco_settings_name(opt->settings));
-    cJSON_AddStringToObject(set, "integrator", sx_mujoco_integrator_name(opt->integrator));
-    cJSON_AddNumberToObject(set, "dt", opt->dt);
-    cJSON_AddNumberToObject(set, "sample_interval", c->sample_interval);
     char line[256];
     sx_mujoco_settings_line(opt, line, sizeof line);
     cJSON_AddStringToObject(set, "line", line);
     if (tuned) {
-        cJSON_AddStringToObject(set, "solver", "Newton");
-        cJSON_AddNumberToObject(set, "tolerance", SX_MUJOCO_TOLERANCE);
-        cJSON_AddNumberToObject(set, "iterations", SX_MUJOCO_ITERATIONS);
-        /* the settings of the model that runs: the case's linkage (linkage_model.c) */
-        cJSON_AddNumberToObject(set, "solref_timeconst", linkage_timeconst(opt));
-        cJSON_AddNumberToObject(set, "solref_dampratio", SX_MUJOCO_DAMPRATIO);
-        cJSON_AddNumberToObject(set, "solimp", SX_MUJOCO_SOLIMP);
-        cJSON_AddStringToObject(set, "refsafe", "disabled");
-        cJSON_AddNumberToObject(set, "invweight0_scale", SX_MUJOCO_LINKAGE_INVWEIGHT_SCALE);
-        cJSON_AddStringToObject(set, "convective_term", "added to the connects' efc_aref");
+        add_tuned_settings(set, opt); /* a case's model is its linkage's */
     } else {
         cJSON_AddStringToObject(set, "solver", "MuJoCo's defaults (solref 0.02 1, solimp 0.9 "
                                                "0.95 0.001, Newton tol 1e-8, refsafe on)");
@@ -111,25 +119,13 @@ cJSON *sx_mujoco_linkage_summary_json(const char *tool, const sx_linkage *L,
     }
     cJSON_AddStringToObject(o, "engine", s->version);
     sx_linkage_summary_add_result(o, L, r);
-    cJSON *set = cJSON_AddObjectToObject(o, "settings");
-    cJSON_AddStringToObject(set, "settings", sx_mujoco_settings_name(opt->settings));
-    cJSON_AddStringToObject(set, "integrator", sx_mujoco_integrator_name(opt->integrator));
-    cJSON_AddNumberToObject(set, "dt", opt->dt);
-    cJSON_AddNumberToObject(set, "sample_interval", L->sample_interval);
+    cJSON *set = add_settings(o, opt, L->sample_interval);
     cJSON_AddNumberToObject(set, "t_end", L->t_end);
     char line[256];
     sx_mujoco_linkage_settings_line(opt, line, sizeof line);
     cJSON_AddStringToObject(set, "line", line);
     if (opt->settings == SX_MUJOCO_TUNED) {
-        cJSON_AddStringToObject(set, "solver", "Newton");
-        cJSON_AddNumberToObject(set, "tolerance", SX_MUJOCO_TOLERANCE);
-        cJSON_AddNumberToObject(set, "iterations", SX_MUJOCO_ITERATIONS);
-        cJSON_AddNumberToObject(set, "solref_timeconst", linkage_timeconst(opt));
-        cJSON_AddNumberToObject(set, "solref_dampratio", SX_MUJOCO_DAMPRATIO);
-        cJSON_AddNumberToObject(set, "solimp", SX_MUJOCO_SOLIMP);
-        cJSON_AddStringToObject(set, "refsafe", "disabled");
-        cJSON_AddNumberToObject(set, "invweight0_scale", SX_MUJOCO_LINKAGE_INVWEIGHT_SCALE);
-        cJSON_AddStringToObject(set, "convective_term", "added to the connects' efc_aref");
+        add_tuned_settings(set, opt);
     }
     cJSON_AddStringToObject(set, "model", "kinematic tree of the bodies (spanning tree of the "
                                           "joint graph), connect equalities closing the loops");
