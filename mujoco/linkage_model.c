@@ -1,7 +1,7 @@
 /* linkage_model.c -- any planar linkage (mechanism/mechanism_linkage.h) as a MuJoCo model: the
  * spanning tree of its joint graph (fixed and prismatic joints first, then revolute ones)
  * as nested bodies with hinge and slide joints about Z / in the plane, the other revolute
- * joints as connect equalities (tuned as the scissor chain's, mujoco/README.md), built in
+ * joints as connect equalities (tuned, mujoco/README.md), built in
  * two passes: the tree alone at the guesses, assembled (linkage_assembly.c), then the
  * whole model at the assembled poses. What MuJoCo cannot hold is refused with one line.
  * The loads and the convective term: linkage_loads.c. */
@@ -404,8 +404,8 @@ static void mass_properties(lm_world *w)
     w->length_scale = scale > 0.0 ? scale : 1.0;
 }
 
-/* The tuned constraint weights (mujoco/README.md): invweight0 x 1e-7 (the chain's builder
- * 1e-4: with the convective term and tc = 16 dt the compliance R tc^2 is what is left,
+/* The tuned constraint weights (mujoco/README.md): invweight0 x 1e-7 (the former chain
+ * builder's 1e-4: with the convective term and tc = 16 dt the compliance R tc^2 is what is left,
  * and R scales with it); a stand-in in a
  * connect no softer than its partner (the largest real body's with the ground). */
 static void tune_invweights(lm_world *w)

@@ -395,7 +395,7 @@ static sx_status evaluate(lrun *r, double t, const double *ref, double *row, cha
  * one (mj_step2) solves the constraints again, without the warm start: warm-started,
  * its Newton solve accepted a stale start at one step of the paper case (t = 1.87025 s)
  * and left i_11 0.145 m open there and an energy residual of 0.30 (without: 1.3e-4 m,
- * 1.1e-3, the scissor builder's 2.2e-5 m, 1.1e-3). */
+ * 1.1e-3, the former chain builder's 2.2e-5 m, 1.1e-3). */
 static sx_status integrator_step(lm_world *w, sx_mujoco_integrator integ, char *err,
                                  size_t errlen)
 {

@@ -1,7 +1,8 @@
 /* test_mujoco.c -- the MuJoCo model on short runs: the sign convention against a static
  * case solved by hand, the rows of a run (grid, stop row, a t_end between steps), the
- * refusals (case keys, options, the step rule), each integrator, determinism, the
- * interrupt. */
+ * refusals (case keys, options, the step rule), each integrator, determinism, the MJCF
+ * of the model that runs and summary.json's settings, MuJoCo's process-global hooks,
+ * the interrupt. */
 #include "mujoco_test_util.h"
 #include "mechanism_linkage_scissor.h" /* the bodies of a case's linkage */
 
