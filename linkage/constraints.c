@@ -344,6 +344,9 @@ void lk_model_free(lk_model *M)
     free(s->u_off);
     free(s->urow_start);
     free(s->urow_k);
+    free(s->piv_start);
+    free(s->piv_row);
+    free(s->zero_off);
     free(s->fill_end);
     free(s->inv_pivot);
     free(s->col_map);

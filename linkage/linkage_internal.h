@@ -56,6 +56,11 @@ typedef struct lk_solver {
     int *l_start, *l_row, *l_off;    /* L's columns: rows and band indices */
     int *u_start, *u_row, *u_off;    /* U's columns above the diagonal */
     int *urow_start, *urow_k;        /* U's rows right of the diagonal: offsets */
+    int *piv_start, *piv_row;        /* column j's rows below the diagonal before step j's
+                                      * interchange: band_lu's pivot candidates */
+    int *zero_off, zero_count;       /* the pattern's entries (band indices): fill_band's */
+    int lu_in_pattern;  /* 1: the last band_lu kept the pattern's interchanges, so every
+                         * entry of lu outside the pattern is zero */
     double *inv_pivot;  /* [n]: 1 / U_jj */
     int *col_map;       /* [n]: q's coordinate k is the solver's column col_map[k] */
     gsl_matrix *dense;  /* redundant: (m + 1) x n for J, H; n x m (A^T without e_in) */

@@ -276,6 +276,11 @@ static sx_status fill_setup(lk_model *M)
     s->u_row = malloc(n * w * sizeof *s->u_row);
     s->u_off = malloc(n * w * sizeof *s->u_off);
     s->urow_k = malloc(n * w * sizeof *s->urow_k);
+    s->piv_start = malloc((n + 1) * sizeof *s->piv_start);
+    s->piv_row = malloc(n * w * sizeof *s->piv_row);
+    s->zero_off = malloc(n * w * sizeof *s->zero_off);
+    if (!s->piv_start || !s->piv_row || !s->zero_off)
+        return SX_ERR_NOMEM;
     if (!s->fill_src || !s->fill_dst || !s->fill_count || !s->fill_end || !s->inv_pivot ||
         !s->col_map || !s->pattern || !s->pattern_ipiv || !s->l_start || !s->u_start ||
         !s->urow_start || !s->l_row || !s->l_off || !s->u_row || !s->u_off || !s->urow_k)
@@ -310,11 +315,18 @@ static sx_status fill_setup(lk_model *M)
 }
 
 /* A's rows (in row order) into the band storage: its structurally nonzero entries only
- * (every other entry of the band zero). */
+ * (every other entry of the band zero: after a factorization that kept the pattern's
+ * interchanges only the pattern's entries are set back to zero, the rest are zeros
+ * already). */
 static void fill_band(lk_model *M)
 {
     lk_solver *s = &M->solver;
-    memset(s->lu, 0, (size_t)s->n * (size_t)s->width * sizeof *s->lu);
+    if (s->pattern_valid && s->lu_in_pattern) { /* only the pattern's entries can be nonzero */
+        for (int e = 0; e < s->zero_count; e++)
+            s->lu[s->zero_off[e]] = 0.0;
+    } else {
+        memset(s->lu, 0, (size_t)s->n * (size_t)s->width * sizeof *s->lu);
+    }
     memcpy(s->row_end, s->fill_end, (size_t)s->rows * sizeof *s->row_end);
     for (int k = 0; k < s->rows; k++) {
         const double *c = &M->rows[s->order[k]].c[0][0];
@@ -330,7 +342,9 @@ static void fill_band(lk_model *M)
  * it the index lists of the solves and of band_lu's updates: L's column j (rows l_row,
  * band indices l_off from l_start[j]), U's column j above the diagonal (u_row, u_off from
  * u_start[j]) and U's row j right of it (offsets urow_k from the diagonal, from
- * urow_start[j]). Entries outside the pattern are zeros: skipping them changes no bit. */
+ * urow_start[j]); column j's rows below the diagonal before step j's interchange (the
+ * pivot candidates: piv_row from piv_start[j]) and every entry of the pattern (zero_off).
+ * Entries outside the pattern are zeros: skipping them changes no bit. */
 static void band_pattern(lk_solver *s)
 {
     const int n = s->n, lb = s->lb, width = s->width, up = width - 1 - lb;
@@ -339,10 +353,14 @@ static void band_pattern(lk_solver *s)
     for (int k = 0; k < n; k++)
         for (int e = 0; e < s->fill_count[k]; e++)
             pat[s->fill_dst[6 * k + e]] = 1;
-    int nl = 0, nr = 0;
+    int nl = 0, nr = 0, np = 0;
     for (int j = 0; j < n; j++) {
         const int p = s->ipiv[j], last_row = j + lb < n - 1 ? j + lb : n - 1;
         unsigned char *pj = pat + (size_t)j * (size_t)width + lb; /* column j of row j */
+        s->piv_start[j] = np;
+        for (int i = j + 1; i <= last_row; i++) /* column j below the diagonal, before the swap */
+            if (pat[(size_t)i * (size_t)width + (size_t)(lb - (i - j))])
+                s->piv_row[np++] = i;
         if (p != j) {
             unsigned char *pp = pat + (size_t)p * (size_t)width + lb - (p - j);
             for (int k = 0; k <= up; k++) {
@@ -368,6 +386,11 @@ static void band_pattern(lk_solver *s)
     }
     s->l_start[n] = nl;
     s->urow_start[n] = nr;
+    s->piv_start[n] = np;
+    s->zero_count = 0;
+    for (size_t k = 0; k < (size_t)n * (size_t)width; k++)
+        if (pat[k])
+            s->zero_off[s->zero_count++] = (int)k;
     int nu = 0;
     for (int j = 0; j < n; j++) { /* U's columns from its rows' patterns */
         s->u_start[j] = nu;
@@ -388,24 +411,37 @@ static void band_pattern(lk_solver *s)
 /* Factor in place: L's multipliers below the diagonal, U on and above it, the reciprocals
  * of U's diagonal in inv_pivot (the solves multiply: no division on their critical path);
  * 0 on an exactly zero pivot. The pivot ratio min |U_jj| / max |U_jj| into s->pivot_ratio.
- * While the interchanges are those of the pattern (band_pattern), a row's update runs over
- * the pivot row's pattern; from the first other interchange on, over its extent (row_end,
- * with the fill-in), and the pattern is made anew for these interchanges at the end. */
+ * While the interchanges are those of the pattern (band_pattern), the pivot search runs
+ * over column j's structurally nonzero entries (piv_row), the eliminations over L's
+ * column j (l_row) and a row's update over the pivot row's pattern: every entry skipped
+ * is an exact zero, so the bits are those of the full band loops. From the first other
+ * interchange on, the band loops over the rows' extents (row_end, with the fill-in), and
+ * the pattern is made anew for these interchanges at the end. */
 static int band_lu(lk_solver *s)
 {
     const int n = s->n, lb = s->lb, width = s->width;
     double lo = INFINITY, hi = 0.0;
     int same = s->pattern_valid; /* the interchanges so far are the pattern's */
     s->factorizations++;
+    s->lu_in_pattern = 0;
     for (int j = 0; j < n; j++) {
         const int last_row = j + lb < n - 1 ? j + lb : n - 1;
         double *rj = band_at(s, j, j);
         int p = j;
         double big = fabs(rj[0]);
-        for (int i = j + 1; i <= last_row; i++) {
-            const double a = fabs(rj[(size_t)(i - j) * (size_t)(width - 1)]);
-            if (a > big)
-                big = a, p = i;
+        if (same) {
+            for (int e = s->piv_start[j]; e < s->piv_start[j + 1]; e++) {
+                const int i = s->piv_row[e];
+                const double a = fabs(rj[(size_t)(i - j) * (size_t)(width - 1)]);
+                if (a > big)
+                    big = a, p = i;
+            }
+        } else {
+            for (int i = j + 1; i <= last_row; i++) {
+                const double a = fabs(rj[(size_t)(i - j) * (size_t)(width - 1)]);
+                if (a > big)
+                    big = a, p = i;
+            }
         }
         s->ipiv[j] = p;
         if (!(big > 0.0)) {
@@ -429,29 +465,43 @@ static int band_lu(lk_solver *s)
         const int end = s->row_end[j];
         const double inv = 1.0 / rj[0];
         s->inv_pivot[j] = inv;
-        lo = fmin(lo, big);
-        hi = fmax(hi, big);
-        const int *uk = s->urow_k + s->urow_start[j];
-        const int nk = same ? s->urow_start[j + 1] - s->urow_start[j] : 0;
+        if (big < lo) /* fmin, fmax: big is positive, not a NaN */
+            lo = big;
+        if (big > hi)
+            hi = big;
+        if (same) {
+            const int *uk = s->urow_k + s->urow_start[j];
+            const int nk = s->urow_start[j + 1] - s->urow_start[j];
+            for (int e = s->l_start[j]; e < s->l_start[j + 1]; e++) {
+                double *ri = s->lu + s->l_off[e]; /* band_at(s, l_row[e], j) */
+                if (ri[0] == 0.0)
+                    continue;
+                const double l = ri[0] * inv;
+                ri[0] = l;
+                for (int k = 0; k < nk; k++)
+                    ri[uk[k]] -= l * rj[uk[k]];
+                const int i = s->l_row[e];
+                if (end > s->row_end[i])
+                    s->row_end[i] = end;
+            }
+            continue;
+        }
         for (int i = j + 1; i <= last_row; i++) {
             double *ri = rj + (size_t)(i - j) * (size_t)(width - 1); /* band_at(s, i, j) */
             if (ri[0] == 0.0)
                 continue;
             const double l = ri[0] * inv;
             ri[0] = l;
-            if (same) {
-                for (int e = 0; e < nk; e++)
-                    ri[uk[e]] -= l * rj[uk[e]];
-            } else {
-                for (int k = 1; k <= end - j; k++)
-                    ri[k] -= l * rj[k];
-            }
+            for (int k = 1; k <= end - j; k++)
+                ri[k] -= l * rj[k];
             if (end > s->row_end[i])
                 s->row_end[i] = end;
         }
     }
     if (!same)
         band_pattern(s);
+    else
+        s->lu_in_pattern = 1; /* every nonzero within the pattern: fill_band's zeroing */
     s->pivot_ratio = hi > 0.0 ? lo / hi : 0.0;
     return 1;
 }

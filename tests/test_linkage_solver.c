@@ -492,10 +492,10 @@ static void test_band_pattern(void)
         /* a fresh model at the same rows: the band loops and a pattern of its own */
         if (lk_model_init(&F, L, err, sizeof err) == SX_OK) {
             lk_rows_eval(&F, q, NULL, theta);
-            same_bits = same_bits && lk_factor(&F) == SX_OK &&
-                        lk_solve_transposed(&F, b, yf) == SX_OK;
-            lk_solve(&F, b, xf);
-            same_bits = same_bits && memcmp(x, xf, (size_t)n * sizeof *x) == 0 &&
+            const int fresh = lk_factor(&F) == SX_OK && lk_solve_transposed(&F, b, yf) == SX_OK;
+            if (fresh) /* (a solve needs the factorization's setup) */
+                lk_solve(&F, b, xf);
+            same_bits = same_bits && fresh && memcmp(x, xf, (size_t)n * sizeof *x) == 0 &&
                         memcmp(y, yf, (size_t)n * sizeof *y) == 0;
             lk_model_free(&F);
         }
