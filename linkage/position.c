@@ -689,9 +689,17 @@ void lk_ranks(lk_model *M, int *rank_phi, int *rank_a)
         return;
     for (int k = 0; k <= M->m; k++)
         dense_row(&M->rows[k], a + (size_t)k * (size_t)M->n, M->n);
-    double unused;
-    *rank_phi = matrix_rank(a, M->m, M->n, &unused);
     *rank_a = matrix_rank(a, M->m + 1, M->n, &M->condition);
+    if (M->m + 1 == M->n && *rank_a == M->n) {
+        /* A square and of full rank: Phi_q (A without its last row) has full row rank m by
+         * the same test, no second decomposition: the singular values interlace,
+         * sigma_m(Phi_q) >= sigma_n(A) > RANK_REL_TOL sigma_1(A) >= RANK_REL_TOL
+         * sigma_1(Phi_q) */
+        *rank_phi = M->m;
+    } else {
+        double unused;
+        *rank_phi = matrix_rank(a, M->m, M->n, &unused);
+    }
     free(a);
 }
 

@@ -591,8 +591,8 @@ static sx_status assemble(run *R, sx_linkage_stats *stats, char *err, size_t err
     const double s0 = L->input.value;
     int rank_phi = -1, rank_a = -1;
     lk_rows_eval(M, q, NULL, s0);
-    lk_ranks(M, &rank_phi, &rank_a);
     if (M->n - M->m > 1) { /* Gruebler: fewer equations than a 1-DOF mechanism needs */
+        lk_ranks(M, &rank_phi, &rank_a);
         snprintf(err, errlen,
                  "%s: not one degree of freedom: %d moving bodies have %d coordinates and the "
                  "joints give %d equations (Jacobian rank %d at the initial poses): %d degrees "
@@ -607,6 +607,11 @@ static sx_status assemble(run *R, sx_linkage_stats *stats, char *err, size_t err
     sx_status st = lk_position(M, R->work.q, s0, &iterations, &worst);
     R->newton_iterations += iterations;
     if (st != SX_OK) {
+        /* the ranks at the initial poses only for the message (a dense decomposition: cubic
+         * in the bodies, so not for a start that assembles) */
+        const double open = fabs(M->rows[worst].value);
+        lk_rows_eval(M, q, NULL, s0);
+        lk_ranks(M, &rank_phi, &rank_a);
         if (M->n - rank_phi != 1 && rank_phi >= 0) {
             snprintf(err, errlen,
                      "%s: not one degree of freedom: %d coordinates, %d joint equations, "
@@ -616,13 +621,12 @@ static sx_status assemble(run *R, sx_linkage_stats *stats, char *err, size_t err
             stats->constraint_rank = rank_phi;
             return SX_ERR_INPUT;
         }
-        const lk_row *row = &M->rows[worst];
         snprintf(err, errlen,
                  "%s: cannot assemble the initial configuration at input = %.17g: joint '%s' "
                  "stays open by %.3g after %d Newton iterations from the given poses (the loop "
                  "through it does not close: check the lengths, the input's value and the "
                  "bodies' pose guesses)",
-                 label, s0, row_joint_name(M, worst), fabs(row->value), iterations);
+                 label, s0, row_joint_name(M, worst), open, iterations);
         return SX_ERR_INPUT;
     }
     lk_rows_eval(M, R->work.q, NULL, s0);
