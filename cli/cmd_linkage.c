@@ -148,6 +148,63 @@ static void flat_unit_hint(const sx_case *c, char *err, size_t errlen)
     }
 }
 
+/* A scissor case's files only (no --general-files): each row mapped onto the scissor
+ * result as the run records it (sx_linkage_scissor_sink_row), the run keeping no bodies and
+ * points beyond the row's own: the memory of one result, not of two. */
+typedef struct scissor_stream {
+    sx_topology *topo;
+    sx_result *out;
+    sx_linkage_scissor_sink sink;
+} scissor_stream;
+
+static void stream_free(scissor_stream *s)
+{
+    sx_linkage_scissor_sink_free(&s->sink);
+    sx_result_destroy(s->out);
+    sx_topology_destroy(s->topo);
+}
+
+static sx_status stream_setup(scissor_stream *s, const sx_case *c, const sx_linkage *L,
+                              sx_linkage_options *opt, char *err, size_t errlen)
+{
+    s->topo = sx_topology_create(c->units);
+    s->out = s->topo != NULL ? sx_result_create(s->topo) : NULL;
+    if (s->out == NULL) {
+        snprintf(err, errlen, "linkage: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    opt->row_sink = sx_linkage_scissor_sink_row;
+    opt->sink_ctx = &s->sink;
+    opt->last_kinematics = 1;
+    return sx_linkage_scissor_sink_init(&s->sink, c, s->topo, L, s->out, err, errlen);
+}
+
+/* The files of a run into dir: a scissor case's three files (the streamed rows', or
+ * mapped from res), the general CSVs (a linkage file, or --general-files), summary.json
+ * last (not written after a signal) with a case's echo. */
+static sx_status write_outputs(const sx_case *c, const sx_linkage *L, const sx_linkage_result *res,
+                               const sx_linkage_stats *stats, const scissor_stream *stream,
+                               int general_files, const char *dir, char *err, size_t errlen)
+{
+    sx_status st = SX_OK;
+    if (stream->out != NULL) { /* the rows mapped as they came */
+        st = sx_result_write(stream->out, stream->topo, dir, err, errlen);
+    } else if (c != NULL) {
+        st = sx_linkage_scissor_write(c, L, res, dir, err, errlen);
+    }
+    if (st == SX_OK && c != NULL && !general_files) {
+        st = remove_general_files(dir, err, errlen);
+    }
+    if (st == SX_OK) {
+        st = c == NULL || general_files ? sx_linkage_result_write(L, res, stats, dir, err, errlen)
+                                        : sx_linkage_summary_write(L, res, stats, dir, err, errlen);
+    }
+    if (st == SX_OK && c != NULL) {
+        st = add_case_to_summary(c, dir, err, errlen);
+    }
+    return st;
+}
+
 /* The solve in lines on stdout (without -q). */
 static void linkage_print(const sx_linkage *L, const char *path, const sx_linkage_result *res,
                           const sx_linkage_stats *stats, int no_write, const char *dir)
@@ -229,10 +286,17 @@ int sx_cmd_linkage(int argc, char **argv)
     sx_linkage_options opt = sx_linkage_options_default();
     opt.tolerance = tolerance;
     opt.progress = progress;
+    scissor_stream stream = {0};
+    if (c != NULL && !general_files && !co.no_write) {
+        st = stream_setup(&stream, c, L, &opt, err, sizeof err);
+    }
     sx_linkage_result *res = NULL;
     sx_linkage_stats stats;
+    memset(&stats, 0, sizeof stats);
     sx_interrupt_install();
-    st = sx_linkage_solve(L, &opt, &res, &stats, err, sizeof err);
+    if (st == SX_OK) {
+        st = sx_linkage_solve(L, &opt, &res, &stats, err, sizeof err);
+    }
     if (st == SX_ERR_SINGULAR && c != NULL) {
         flat_unit_hint(c, err, sizeof err);
     }
@@ -241,18 +305,7 @@ int sx_cmd_linkage(int argc, char **argv)
         code = sx_status_exit_code(st);
     }
     if (code == 0 && !co.no_write) {
-        st = c != NULL ? sx_linkage_scissor_write(c, L, res, co.output, err, sizeof err) : SX_OK;
-        if (st == SX_OK && c != NULL && !general_files) {
-            st = remove_general_files(co.output, err, sizeof err);
-        }
-        if (st == SX_OK) { /* summary.json last (not written after a signal) */
-            st = c == NULL || general_files
-                     ? sx_linkage_result_write(L, res, &stats, co.output, err, sizeof err)
-                     : sx_linkage_summary_write(L, res, &stats, co.output, err, sizeof err);
-        }
-        if (st == SX_OK && c != NULL) {
-            st = add_case_to_summary(c, co.output, err, sizeof err);
-        }
+        st = write_outputs(c, L, res, &stats, &stream, general_files, co.output, err, sizeof err);
         if (st != SX_OK) {
             sx_cli_error("%s", err);
             code = sx_status_exit_code(st);
@@ -262,6 +315,7 @@ int sx_cmd_linkage(int argc, char **argv)
         linkage_print(L, path, res, &stats, co.no_write, co.output);
     }
     sx_linkage_result_destroy(res);
+    stream_free(&stream);
     sx_linkage_destroy(L);
     free(c);
     return code;

@@ -29,6 +29,15 @@
 typedef struct sx_linkage_options {
     double tolerance;   /* NaN: the linkage's */
     int progress;       /* 1: progress lines on stderr for long runs */
+    /* A consumer of every row as it is recorded (NULL: none), e.g.
+     * sx_linkage_scissor_sink_row; an error from it ends the run with it. With
+     * last_kinematics the result keeps the last row's bodies and points only
+     * (sx_linkage_result_create_last: the run's memory without them, ~2/3 of it on the
+     * paper case), the sink having taken each row's. */
+    sx_status (*row_sink)(void *ctx, const sx_linkage_result *r, size_t row, char *err,
+                          size_t errlen);
+    void *sink_ctx;
+    int last_kinematics;
 } sx_linkage_options;
 
 /* NaN tolerance, no progress. */

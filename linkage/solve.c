@@ -32,7 +32,7 @@ enum { Y_S, Y_RATE, Y_DRIVE_WORK, Y_DAMPER_LOSS, Y_DIM };
 
 sx_linkage_options sx_linkage_options_default(void)
 {
-    sx_linkage_options o = {NAN, 0};
+    sx_linkage_options o = {NAN, 0, NULL, NULL, 0};
     return o;
 }
 
@@ -312,6 +312,7 @@ static sx_status singular_event(run *R, double t, double s, char *err, size_t er
 typedef struct recorder {
     run *R;
     sx_linkage_result *out;
+    const sx_linkage_options *opt; /* its row_sink takes every row recorded */
     sx_linkage_stats *stats;
     double energy0, potential0, kinetic_max, work_max;
     double drive_const;
@@ -324,6 +325,7 @@ static void record_kinematics(run *R, const lk_state *S, sx_linkage_result *r, s
 {
     lk_model *M = &R->model;
     const sx_linkage *L = R->L;
+    row = sx_linkage_result_kinematics_row(r, row);
     /* bodies: centre of mass, angle, their rates and accelerations */
     for (int b = 1; b < L->body_count; b++) {
         double Jc[3], Hc[3], rc[2];
@@ -449,7 +451,8 @@ static sx_status record_row(recorder *rec, double t, const double y[Y_DIM], doub
     rec->kinetic_max = fmax(rec->kinetic_max, T);
     rec->work_max = fmax(rec->work_max, fabs(V + P - rec->potential0));
     rec->work_max = fmax(rec->work_max, fmax(fabs(y[Y_DRIVE_WORK]), fabs(y[Y_DAMPER_LOSS])));
-    return SX_OK;
+    return rec->opt->row_sink != NULL ? rec->opt->row_sink(rec->opt->sink_ctx, r, row, err, errlen)
+                                      : SX_OK;
 }
 
 /* ---------------------------------------------------------------- stepping */
@@ -901,7 +904,8 @@ sx_status sx_linkage_solve(const sx_linkage *L, const sx_linkage_options *opt,
         st = check_start(&R, &rows_d, err, errlen);
     if (st != SX_OK)
         goto done;
-    res = sx_linkage_result_create(L, (size_t)rows_d);
+    res = o.last_kinematics ? sx_linkage_result_create_last(L, (size_t)rows_d)
+                            : sx_linkage_result_create(L, (size_t)rows_d);
     if (res == NULL) {
         snprintf(err, errlen, "out of memory for %.0f rows", rows_d);
         st = SX_ERR_NOMEM;
@@ -911,8 +915,9 @@ sx_status sx_linkage_solve(const sx_linkage *L, const sx_linkage_options *opt,
     if (st != SX_OK)
         goto done;
     recorder rec = {
-        &R,  res, stats, 0.0,
-        0.0, 0.0, 0.0,   L->drive.mode == SX_DRIVE_FORCE ? lk_drive_magnitude(&R.model, 0.0) : 0.0};
+        &R,    res, &o,
+        stats, 0.0, 0.0,
+        0.0,   0.0, L->drive.mode == SX_DRIVE_FORCE ? lk_drive_magnitude(&R.model, 0.0) : 0.0};
     st = sample_run(&R, &s, &rec, o.progress, stats, err, errlen);
     if (st == SX_OK)
         st = energy_verdict(&R, &s, &rec, tolerance, stats, err, errlen);

@@ -74,20 +74,22 @@ void sx_linkage_result_destroy(sx_linkage_result *r)
     free(r);
 }
 
-sx_linkage_result *sx_linkage_result_create(const sx_linkage *L, size_t rows)
+static sx_linkage_result *result_create(const sx_linkage *L, size_t rows, size_t kinematics)
 {
     sx_linkage_result *r = calloc(1, sizeof *r);
     if (r == NULL)
         return NULL;
+    r->last_kinematics = kinematics < rows;
     r->body_count = L->body_count;
     r->point_count = L->point_count;
     r->joint_count = L->joint_count;
     r->capacity = rows;
     r->t = malloc(rows * sizeof *r->t);
     r->input = malloc(rows * 3 * sizeof *r->input);
-    r->body = block_zeroed(rows * (size_t)L->body_count * SX_LB_FIELDS, &r->mapped[0]);
-    r->point = block_zeroed(rows * (size_t)(L->point_count ? L->point_count : 1) * SX_HINGE_FIELDS,
-                            &r->mapped[1]);
+    r->body = block_zeroed(kinematics * (size_t)L->body_count * SX_LB_FIELDS, &r->mapped[0]);
+    r->point =
+        block_zeroed(kinematics * (size_t)(L->point_count ? L->point_count : 1) * SX_HINGE_FIELDS,
+                     &r->mapped[1]);
     r->reaction = block_zeroed(rows * (size_t)(L->joint_count ? L->joint_count : 1) * SX_LJ_FIELDS,
                                &r->mapped[2]);
     r->drive = malloc(rows * sizeof *r->drive);
@@ -99,6 +101,16 @@ sx_linkage_result *sx_linkage_result_create(const sx_linkage *L, size_t rows)
         return NULL;
     }
     return r;
+}
+
+sx_linkage_result *sx_linkage_result_create(const sx_linkage *L, size_t rows)
+{
+    return result_create(L, rows, rows);
+}
+
+sx_linkage_result *sx_linkage_result_create_last(const sx_linkage *L, size_t rows)
+{
+    return result_create(L, rows, 1);
 }
 
 static const char *const body_fields[SX_LB_FIELDS] = {"x",  "y",  "phi", "vx",   "vy",

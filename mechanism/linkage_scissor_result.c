@@ -50,67 +50,115 @@ sx_status sx_linkage_scissor_map(const sx_topology *topo, const sx_linkage *L, i
     return SX_OK;
 }
 
-sx_status sx_linkage_scissor_result(const sx_case *c, const sx_topology *topo,
-                                    const sx_linkage *L, const sx_linkage_result *lr,
-                                    sx_result *out, char *err, size_t errlen)
+void sx_linkage_scissor_sink_free(sx_linkage_scissor_sink *s)
 {
+    free(s->point_of);
+    free(s->joint_of);
+    free(s->hinges);
+    free(s->forces);
+    memset(s, 0, sizeof *s);
+}
+
+sx_status sx_linkage_scissor_sink_init(sx_linkage_scissor_sink *s, const sx_case *c,
+                                       const sx_topology *topo, const sx_linkage *L, sx_result *out,
+                                       char *err, size_t errlen)
+{
+    memset(s, 0, sizeof *s);
     const int N = c->units;
-    if (topo->units != N || out->units != N || out->rows != 0 ||
-        lr->body_count != L->body_count || lr->point_count != L->point_count ||
-        lr->joint_count != L->joint_count || L->body_count != 2 * N + 2) {
+    if (topo->units != N || out->units != N || out->rows != 0 || L->body_count != 2 * N + 2) {
         snprintf(err, errlen, "linkage '%s': not the linkage of this %d-unit case (%d bodies)",
                  L->name, N, L->body_count);
         return SX_ERR_INPUT;
     }
-    int *point_of = malloc((size_t)topo->point_count * sizeof *point_of);
-    int *joint_of = malloc((size_t)topo->joint_count * sizeof *joint_of);
-    double *hinges = malloc((size_t)topo->point_count * SX_HINGE_FIELDS * sizeof *hinges);
-    double *forces = malloc((size_t)topo->joint_count * 2 * sizeof *forces);
-    sx_status st = point_of && joint_of && hinges && forces ? SX_OK : SX_ERR_NOMEM;
-    int guide = -1;
+    s->c = c, s->topo = topo, s->L = L, s->out = out, s->guide = -1;
+    s->point_of = malloc((size_t)topo->point_count * sizeof *s->point_of);
+    s->joint_of = malloc((size_t)topo->joint_count * sizeof *s->joint_of);
+    s->hinges = malloc((size_t)topo->point_count * SX_HINGE_FIELDS * sizeof *s->hinges);
+    s->forces = malloc((size_t)topo->joint_count * 2 * sizeof *s->forces);
+    sx_status st = s->point_of && s->joint_of && s->hinges && s->forces ? SX_OK : SX_ERR_NOMEM;
     if (st == SX_OK) {
-        st = sx_linkage_scissor_map(topo, L, point_of, joint_of, &guide, err, errlen);
+        st = sx_linkage_scissor_map(topo, L, s->point_of, s->joint_of, &s->guide, err, errlen);
     }
     if (st == SX_OK && !sx_case_units_equal(c, NULL, NULL)) {
         st = sx_result_unit_angles_enable(out);
     }
-    if (st == SX_OK) {
-        st = sx_result_reserve(out, lr->rows);
+    if (st == SX_ERR_NOMEM) {
+        snprintf(err, errlen, "linkage '%s': out of memory", L->name);
     }
-    for (size_t k = 0; k < lr->rows && st == SX_OK; k++) {
-        for (int p = 0; p < topo->point_count; p++) {
-            memcpy(hinges + (size_t)p * SX_HINGE_FIELDS, sx_linkage_result_point(lr, k, point_of[p]),
-                   SX_HINGE_FIELDS * sizeof *hinges);
-        }
-        for (int j = 0; j < topo->joint_count; j++) {
-            const double *f = sx_linkage_result_reaction(lr, k, joint_of[j]);
-            forces[2 * j] = f[SX_LJ_FX];
-            forces[2 * j + 1] = f[SX_LJ_FY];
-        }
+    if (st != SX_OK) {
+        sx_linkage_scissor_sink_free(s);
+    }
+    return st;
+}
+
+sx_status sx_linkage_scissor_sink_row(void *sink, const sx_linkage_result *lr, size_t k, char *err,
+                                      size_t errlen)
+{
+    sx_linkage_scissor_sink *s = sink;
+    const sx_topology *topo = s->topo;
+    sx_result *out = s->out;
+    const size_t kin = sx_linkage_result_kinematics_row(lr, k);
+    /* a first row: room for every row the run can have (untouched pages cost nothing) */
+    sx_status st =
+        out->rows < out->capacity
+            ? SX_OK
+            : sx_result_reserve(out, lr->capacity > out->rows ? lr->capacity : out->rows + 1);
+    for (int p = 0; p < topo->point_count && st == SX_OK; p++) {
+        memcpy(s->hinges + (size_t)p * SX_HINGE_FIELDS,
+               sx_linkage_result_point(lr, kin, s->point_of[p]),
+               SX_HINGE_FIELDS * sizeof *s->hinges);
+    }
+    for (int j = 0; j < topo->joint_count && st == SX_OK; j++) {
+        const double *f = sx_linkage_result_reaction(lr, k, s->joint_of[j]);
+        s->forces[2 * j] = f[SX_LJ_FX];
+        s->forces[2 * j + 1] = f[SX_LJ_FY];
+    }
+    if (st == SX_OK) {
         const sx_row_values v = {.t = lr->t[k],
                                  .theta = lr->input[3 * k],
                                  .omega = lr->input[3 * k + 1],
                                  .delta = lr->input[3 * k + 2],
-                                 .prism_x = sx_linkage_result_reaction(lr, k, guide)[SX_LJ_FX],
+                                 .prism_x = sx_linkage_result_reaction(lr, k, s->guide)[SX_LJ_FX],
                                  .drive_force = lr->drive != NULL ? lr->drive[k] : 0.0,
-                                 .hinges = hinges,
-                                 .forces = forces};
+                                 .hinges = s->hinges,
+                                 .forces = s->forces};
         st = sx_result_append_values(out, topo, &v);
-        for (int t = 2; st == SX_OK && out->unit_angles && t <= N; t++) {
-            const double *a = sx_linkage_result_body(lr, k, sx_scissor_body_pole(t, SX_POLE_A));
-            const double *b = sx_linkage_result_body(lr, k, sx_scissor_body_pole(t, SX_POLE_B));
-            double *u = sx_result_unit_angle(out, k, t);
-            u[0] = a[SX_LB_PHI] - b[SX_LB_PHI];
-            u[1] = a[SX_LB_OMEGA] - b[SX_LB_OMEGA];
-        }
+    }
+    for (int t = 2; st == SX_OK && out->unit_angles && t <= s->c->units; t++) {
+        const double *a = sx_linkage_result_body(lr, kin, sx_scissor_body_pole(t, SX_POLE_A));
+        const double *b = sx_linkage_result_body(lr, kin, sx_scissor_body_pole(t, SX_POLE_B));
+        double *u = sx_result_unit_angle(out, out->rows - 1, t);
+        u[0] = a[SX_LB_PHI] - b[SX_LB_PHI];
+        u[1] = a[SX_LB_OMEGA] - b[SX_LB_OMEGA];
     }
     if (st == SX_ERR_NOMEM) {
-        snprintf(err, errlen, "linkage '%s': out of memory (%zu rows)", L->name, lr->rows);
+        snprintf(err, errlen, "linkage '%s': out of memory (%zu rows)", s->L->name, k + 1);
     }
-    free(point_of);
-    free(joint_of);
-    free(hinges);
-    free(forces);
+    return st;
+}
+
+sx_status sx_linkage_scissor_result(const sx_case *c, const sx_topology *topo, const sx_linkage *L,
+                                    const sx_linkage_result *lr, sx_result *out, char *err,
+                                    size_t errlen)
+{
+    if (lr->body_count != L->body_count || lr->point_count != L->point_count ||
+        lr->joint_count != L->joint_count || lr->last_kinematics) {
+        snprintf(err, errlen, "linkage '%s': not the linkage of this %d-unit case (%d bodies)",
+                 L->name, c->units, L->body_count);
+        return SX_ERR_INPUT;
+    }
+    sx_linkage_scissor_sink s;
+    sx_status st = sx_linkage_scissor_sink_init(&s, c, topo, L, out, err, errlen);
+    if (st == SX_OK) {
+        st = sx_result_reserve(out, lr->rows);
+        if (st == SX_ERR_NOMEM) {
+            snprintf(err, errlen, "linkage '%s': out of memory (%zu rows)", L->name, lr->rows);
+        }
+    }
+    for (size_t k = 0; k < lr->rows && st == SX_OK; k++) {
+        st = sx_linkage_scissor_sink_row(&s, lr, k, err, errlen);
+    }
+    sx_linkage_scissor_sink_free(&s); /* (init leaves nothing to free when it fails) */
     return st;
 }
 

@@ -40,12 +40,23 @@ typedef struct sx_linkage_result {
                            t = 0, J (constant for an exact solution) */
     size_t mapped[3];   /* body, point, reaction: the length of their anonymous mapping
                            (sx_linkage_result_create, huge pages); 0: malloc'd */
+    int last_kinematics; /* 1: body and point hold the last recorded row's only, at row 0
+                            (sx_linkage_result_create_last: a consumer took every row as it
+                            came); 0: every row's */
 } sx_linkage_result;
 
 /* An empty result shaped for L with room for rows samples (zeroed bodies, points and
  * reactions); NULL when out of memory. */
 sx_linkage_result *sx_linkage_result_create(const sx_linkage *L, size_t rows);
 void sx_linkage_result_destroy(sx_linkage_result *r); /* NULL is a no-op */
+/* The same with room for one row of bodies and points (last_kinematics): the other
+ * arrays, the reactions included, for rows samples. */
+sx_linkage_result *sx_linkage_result_create_last(const sx_linkage *L, size_t rows);
+/* The row of body and point that holds sample row's (row, or 0 with last_kinematics). */
+static inline size_t sx_linkage_result_kinematics_row(const sx_linkage_result *r, size_t row)
+{
+    return r->last_kinematics ? 0 : row;
+}
 
 static inline double *sx_linkage_result_body(const sx_linkage_result *r, size_t row, int b)
 {
@@ -77,6 +88,28 @@ void sx_linkage_summary_add_result(cJSON *o, const sx_linkage *L, const sx_linka
  * the object, for the caller's further keys. */
 cJSON *sx_linkage_summary_stop(cJSON *o, sx_stop_reason reason, double t_stop,
                                const sx_linkage_result *r);
+
+/* A consumer of a run's rows as they come (sx_linkage_options' row_sink): each appended to
+ * out as sx_linkage_scissor_result appends it, so that the run needs no bodies and points
+ * beyond the row's own (sx_linkage_result_create_last). */
+typedef struct sx_linkage_scissor_sink {
+    const sx_case *c;
+    const sx_topology *topo;
+    const sx_linkage *L;
+    sx_result *out;
+    int *point_of, *joint_of, guide;
+    double *hinges, *forces; /* one row's, in the topology's order */
+} sx_linkage_scissor_sink;
+/* The mapping for out (an empty result of topo, topo of c's units): SX_ERR_INPUT (named in
+ * err) when L is not c's linkage, SX_ERR_NOMEM. */
+sx_status sx_linkage_scissor_sink_init(sx_linkage_scissor_sink *s, const sx_case *c,
+                                       const sx_topology *topo, const sx_linkage *L, sx_result *out,
+                                       char *err, size_t errlen);
+/* Append lr's row `row` (its bodies and points at sx_linkage_result_kinematics_row) to
+ * s->out; the shape of sx_linkage_options' row_sink. */
+sx_status sx_linkage_scissor_sink_row(void *s, const sx_linkage_result *lr, size_t row, char *err,
+                                      size_t errlen);
+void sx_linkage_scissor_sink_free(sx_linkage_scissor_sink *s);
 
 /* Append every row of lr to out (an empty result of topo, topo of c's units):
  * - theta, omega, delta: the input theta_1 and its rates (lr->input);

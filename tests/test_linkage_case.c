@@ -256,8 +256,71 @@ static void units_of_their_own(const char *file, const char *text, int equal_ang
     free(c);
 }
 
+/* The rows mapped as they come (the command's path without --general-files: the row sink,
+ * the run keeping the last row's bodies and points only) against the whole result mapped
+ * after the run: the same bits in every array of the scissor result. */
+static void streamed_rows(const char *file)
+{
+    sx_case *c = malloc(sizeof *c);
+    load_coarse(file, c);
+    sx_topology *topo = sx_topology_create(c->units);
+    sx_linkage_stats stats;
+    sx_result *whole = run_linkage(c, topo, &stats, file);
+    char err[SX_ERRLEN] = "";
+    sx_linkage *L = NULL;
+    sx_result *streamed = sx_result_create(topo);
+    sx_linkage_scissor_sink sink = {0};
+    sx_status st = sx_linkage_from_case(c, &L, err, sizeof err);
+    if (st == SX_OK)
+        st = sx_linkage_scissor_sink_init(&sink, c, topo, L, streamed, err, sizeof err);
+    sx_linkage_options opt = sx_linkage_options_default();
+    opt.row_sink = sx_linkage_scissor_sink_row;
+    opt.sink_ctx = &sink;
+    opt.last_kinematics = 1;
+    sx_linkage_result *lr = NULL;
+    if (st == SX_OK)
+        st = sx_linkage_solve(L, &opt, &lr, &stats, err, sizeof err);
+    sx_test_true(st == SX_OK && lr->last_kinematics, "%s streamed: %s", file, err);
+    if (st == SX_OK && whole != NULL) {
+        const size_t n = whole->rows, hp = (size_t)topo->point_count * SX_HINGE_FIELDS;
+        const size_t fj = (size_t)topo->joint_count * 2;
+        int same = streamed->rows == n && streamed->unit_angles == whole->unit_angles;
+        same = same && memcmp(streamed->t, whole->t, n * sizeof(double)) == 0 &&
+               memcmp(streamed->theta, whole->theta, n * sizeof(double)) == 0 &&
+               memcmp(streamed->omega, whole->omega, n * sizeof(double)) == 0 &&
+               memcmp(streamed->delta, whole->delta, n * sizeof(double)) == 0 &&
+               memcmp(streamed->prism_x, whole->prism_x, n * sizeof(double)) == 0 &&
+               memcmp(streamed->drive_force, whole->drive_force, n * sizeof(double)) == 0 &&
+               memcmp(streamed->hinge, whole->hinge, n * hp * sizeof(double)) == 0 &&
+               memcmp(streamed->force, whole->force, n * fj * sizeof(double)) == 0 &&
+               memcmp(streamed->base, whole->base, n * SX_BASE_FIELDS * sizeof(double)) == 0;
+        for (size_t k = 0; same && whole->unit_angles && k < n; k++)
+            same = memcmp(sx_result_unit_angle(streamed, k, 2), sx_result_unit_angle(whole, k, 2),
+                          2 * (size_t)(c->units - 1) * sizeof(double)) == 0;
+        sx_test_true(same,
+                     "%s: the rows mapped as they come are the whole run's mapped (%zu "
+                     "and %zu rows)",
+                     file, streamed->rows, n);
+        /* a result without every row's bodies and points cannot be mapped afterwards */
+        sx_result *again = sx_result_create(topo);
+        sx_test_true(sx_linkage_scissor_result(c, topo, L, lr, again, err, sizeof err) ==
+                         SX_ERR_INPUT,
+                     "%s: the last row's kinematics only: refused by the whole mapping", file);
+        sx_result_destroy(again);
+    }
+    sx_linkage_scissor_sink_free(&sink);
+    sx_linkage_result_destroy(lr);
+    sx_linkage_destroy(L);
+    sx_result_destroy(streamed);
+    sx_result_destroy(whole);
+    sx_topology_destroy(topo);
+    free(c);
+}
+
 int main(void)
 {
+    streamed_rows("paper.ini");
+    streamed_rows("tapered-boom.ini");
     static const char *const equal[] = {"paper.ini", "paper-omega0.ini", "folding.ini",
                                         "slider-mass.ini", "units-1.ini", "units-8.ini",
                                         "tip-load.ini", "springs-gravity.ini",
