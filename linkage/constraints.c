@@ -246,6 +246,13 @@ void lk_row_structure(const lk_model *M, int r, int nz[2][3])
         nz[b][0] = kind == X_ROW || kind == FULL_ROW;
         nz[b][1] = kind == Y_ROW || kind == FULL_ROW;
         nz[b][2] = 1;
+        if ((kind == X_ROW || kind == Y_ROW) && r < M->m) {
+            /* a coincidence row's angle coefficient is -v_y or v_x, v = R(phi) u: zero at
+             * every configuration for a point at its body's frame origin (a scissor pole's
+             * pivot k_t) */
+            const sx_link_point *pt = &M->L->points[M->L->joints[M->row_joint[r]].point[b]];
+            nz[b][2] = !(pt->local[0] == 0.0 && pt->local[1] == 0.0);
+        }
     }
 }
 

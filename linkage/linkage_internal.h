@@ -152,7 +152,8 @@ void lk_rows_eval(lk_model *M, const double *q, const double *qdot, double s);
  * qdot. */
 void lk_rows_gamma(lk_model *M, const double *q, const double *qdot);
 /* Which of row r's six coefficients can be nonzero (by the row's kind: a coincidence
- * row's x row has no y coefficients, an angle row only the angles'): nz[body][x, y, phi]. */
+ * row's x row has no y coefficients, an angle row only the angles', a coincidence row
+ * no angle coefficient for a point at its body's frame origin): nz[body][x, y, phi]. */
 void lk_row_structure(const lk_model *M, int r, int nz[2][3]);
 /* The input coordinate q_in(q) (joint angle, slide or body angle). */
 double lk_input_value(const lk_model *M, const double *q);

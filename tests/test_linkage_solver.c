@@ -466,6 +466,8 @@ static void test_band_pattern(void)
     for (int k = 0; k < n; k++)
         b[k] = sin(1.0 + 0.7 * k) + (k % 5 == 0 ? 3.0 : 0.0);
     int states = 0, same_bits = 1, iterations = 0, worst = 0;
+    int coefficients_zero = 1;
+    long structural_zeros = 0;
     double worst_residual = 0.0;
     for (double theta = c->theta0; theta > c->theta_stop; theta -= 0.01, states++) {
         if (lk_position(&M, q, theta, &iterations, &worst) != SX_OK || lk_factor(&M) != SX_OK ||
@@ -474,6 +476,19 @@ static void test_band_pattern(void)
             break;
         }
         lk_solve(&M, b, x);
+        /* the rows' structure (lk_row_structure): every coefficient it calls zero is zero
+         * here; the pivots' points at their poles' frame origins make angle coefficients
+         * of the coincidence rows structural zeros */
+        for (int r = 0; r <= M.m; r++) {
+            int nz[2][3];
+            lk_row_structure(&M, r, nz);
+            for (int e = 0; e < 2; e++)
+                for (int d = 0; d < 3; d++)
+                    if (!nz[e][d] && M.rows[r].body[e] != SX_LINK_GROUND) {
+                        structural_zeros += d == 2;
+                        coefficients_zero = coefficients_zero && M.rows[r].c[e][d] == 0.0;
+                    }
+        }
         /* the residuals, from the rows themselves */
         double ax[3 * 64] = {0}, aty[3 * 64] = {0}, scale = 1.0;
         for (int r = 0; r <= M.m; r++)
@@ -502,6 +517,10 @@ static void test_band_pattern(void)
     }
     sx_test_abs(worst_residual, 0.0, 1e-14, "pattern: A x = b and A^T y = b residuals");
     sx_test_true(same_bits, "pattern: the same bits as a fresh factorization at every state");
+    sx_test_true(coefficients_zero && structural_zeros >= 4L * c->units * states,
+                 "pattern: the structurally zero coefficients are zero (%ld angle coefficients "
+                 "over %d states, expected 4 per unit at least: the pivots)",
+                 structural_zeros, states);
     sx_test_true(M.solver.patterns >= 2 && M.solver.patterns <= states / 4,
                  "pattern: made again when the interchanges change (%ld patterns, %ld "
                  "factorizations, %d states)",
