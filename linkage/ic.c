@@ -20,9 +20,7 @@ sx_status lk_state_eval(lk_model *M, lk_state *st, double s, int *worst_row)
         return status;
     const int rows = M->m + 1;
     double *b = M->work;
-    for (int k = 0; k < rows; k++)
-        b[k] = k == M->m ? 1.0 : 0.0;
-    lk_solve(M, b, st->J);
+    lk_solve_input(M, st->J);
     lk_rows_gamma(M, st->q, st->J); /* gamma with q' = J (s' = 1); A and its LU stay */
     for (int k = 0; k < rows; k++)
         b[k] = -M->rows[k].gamma;

@@ -39,6 +39,7 @@ typedef struct lk_solver {
     int banded;         /* 1: square, banded LU */
     int lb, ub;         /* band widths in the row order */
     int *order;         /* banded: row position k holds constraint row order[k] */
+    int input_pos;      /* banded: the input row's position (order[input_pos] = m) */
     int *body_pos;      /* banded: [body_count]: body b's columns are 3 body_pos[b] .. + 2
                          * in the band (reverse Cuthill-McKee, position.c); the ground -1 */
     int width;          /* 2 lb + ub + 1: a row's stored columns i - lb .. i + lb + ub */
@@ -167,6 +168,8 @@ void lk_point_motion(const lk_model *M, const double *q, const double *qd, const
 sx_status lk_factor(lk_model *M);
 /* Solve A x = b (b: m + 1 values in row order, x: n values). */
 void lk_solve(lk_model *M, const double *b, double *x);
+/* J's system: A x = e_in, the input row's unit vector (the forward pass from its row). */
+void lk_solve_input(lk_model *M, double *x);
 /* Factor A^T and solve A^T y = b (b: n, y: m + 1); redundant: the minimum-norm
  * solution of Phi_q^T y = b (y's last value 0) with its rank in M->solver.rank_t. */
 sx_status lk_solve_transposed(lk_model *M, const double *b, double *y);

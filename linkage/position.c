@@ -201,6 +201,9 @@ static sx_status solver_setup(lk_model *M)
                 s->ub = hi - k;
         }
         s->width = 2 * s->lb + s->ub + 1;
+        for (int k = 0; k < s->rows; k++)
+            if (s->order[k] == M->m)
+                s->input_pos = k;
         s->lu = malloc((size_t)s->n * (size_t)s->width * sizeof *s->lu);
         s->ipiv = malloc((size_t)s->n * sizeof *s->ipiv);
         s->bx = malloc((size_t)s->n * sizeof *s->bx);
@@ -506,15 +509,18 @@ static int band_lu(lk_solver *s)
     return 1;
 }
 
-/* x = A^-1 x (row order in, column order out), over the pattern's entries. U column by
+/* x = A^-1 x (row order in, column order out), over the pattern's entries; x's entries
+ * before row `first` zero and first <= the first nonzero's row - lb: L's columns before
+ * it are skipped (their interchanges and updates only move and subtract zeros: the same
+ * bits). U column by
  * column (x_j, then its column's updates of the rows above, which are independent of
  * each other): a dependency chain of one multiply and one update per row, not a row's
  * whole dot product. */
-static void band_solve(const lk_solver *s, double *x)
+static void band_solve(const lk_solver *s, double *x, int first)
 {
     const int n = s->n;
     const double *lu = s->lu;
-    for (int j = 0; j < n; j++) { /* L, the interchanges in their order */
+    for (int j = first; j < n; j++) { /* L, the interchanges in their order */
         const int p = s->ipiv[j];
         if (p != j) {
             const double t = x[j];
@@ -587,7 +593,7 @@ void lk_solve(lk_model *M, const double *b, double *x)
     if (s->banded) {
         for (int k = 0; k < s->rows; k++)
             s->bx[k] = b[s->order[k]];
-        band_solve(s, s->bx);
+        band_solve(s, s->bx, 0);
         for (int k = 0; k < s->n; k++) /* the solver's column order to q's */
             x[k] = s->bx[s->col_map[k]];
         return;
@@ -599,6 +605,23 @@ void lk_solve(lk_model *M, const double *b, double *x)
     }
     for (int k = 0; k < s->n; k++)
         x[k] = gsl_vector_get(s->x, (size_t)k);
+}
+
+void lk_solve_input(lk_model *M, double *x)
+{
+    lk_solver *s = &M->solver;
+    if (!s->banded) {
+        double *b = M->work;
+        for (int k = 0; k <= M->m; k++)
+            b[k] = k == M->m ? 1.0 : 0.0;
+        lk_solve(M, b, x);
+        return;
+    }
+    memset(s->bx, 0, (size_t)s->n * sizeof *s->bx);
+    s->bx[s->input_pos] = 1.0;
+    band_solve(s, s->bx, s->input_pos > s->lb ? s->input_pos - s->lb : 0);
+    for (int k = 0; k < s->n; k++)
+        x[k] = s->bx[s->col_map[k]];
 }
 
 sx_status lk_solve_transposed(lk_model *M, const double *b, double *y)

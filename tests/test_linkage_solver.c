@@ -466,7 +466,7 @@ static void test_band_pattern(void)
     for (int k = 0; k < n; k++)
         b[k] = sin(1.0 + 0.7 * k) + (k % 5 == 0 ? 3.0 : 0.0);
     int states = 0, same_bits = 1, iterations = 0, worst = 0;
-    int coefficients_zero = 1;
+    int coefficients_zero = 1, input_bits = 1;
     long structural_zeros = 0;
     double worst_residual = 0.0;
     for (double theta = c->theta0; theta > c->theta_stop; theta -= 0.01, states++) {
@@ -476,6 +476,14 @@ static void test_band_pattern(void)
             break;
         }
         lk_solve(&M, b, x);
+        /* J's system from the input row on: the bits of the whole solve with e_in */
+        {
+            double e_in[3 * 64] = {0}, j_whole[3 * 64], j_input[3 * 64];
+            e_in[M.m] = 1.0;
+            lk_solve(&M, e_in, j_whole);
+            lk_solve_input(&M, j_input);
+            input_bits = input_bits && memcmp(j_whole, j_input, (size_t)n * sizeof(double)) == 0;
+        }
         /* the rows' structure (lk_row_structure): every coefficient it calls zero is zero
          * here; the pivots' points at their poles' frame origins make angle coefficients
          * of the coincidence rows structural zeros */
@@ -517,6 +525,8 @@ static void test_band_pattern(void)
     }
     sx_test_abs(worst_residual, 0.0, 1e-14, "pattern: A x = b and A^T y = b residuals");
     sx_test_true(same_bits, "pattern: the same bits as a fresh factorization at every state");
+    sx_test_true(input_bits, "pattern: A x = e_in from the input row's position (%d of %d) "
+                 "has the bits of the whole solve", M.solver.input_pos, n);
     sx_test_true(coefficients_zero && structural_zeros >= 4L * c->units * states,
                  "pattern: the structurally zero coefficients are zero (%ld angle coefficients "
                  "over %d states, expected 4 per unit at least: the pivots)",
