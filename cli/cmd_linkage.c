@@ -290,6 +290,7 @@ int sx_cmd_linkage(int argc, char **argv)
     if (c != NULL && !general_files && !co.no_write) {
         st = stream_setup(&stream, c, L, &opt, err, sizeof err);
     }
+    opt.last_kinematics |= co.no_write; /* no file wants every row's bodies and points */
     sx_linkage_result *res = NULL;
     sx_linkage_stats stats;
     memset(&stats, 0, sizeof stats);
