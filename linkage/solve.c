@@ -32,7 +32,7 @@ enum { Y_S, Y_RATE, Y_DRIVE_WORK, Y_DAMPER_LOSS, Y_DIM };
 
 sx_linkage_options sx_linkage_options_default(void)
 {
-    sx_linkage_options o = {NAN, 0};
+    sx_linkage_options o = {NAN, 0, NULL, NULL, 0};
     return o;
 }
 
@@ -312,6 +312,7 @@ static sx_status singular_event(run *R, double t, double s, char *err, size_t er
 typedef struct recorder {
     run *R;
     sx_linkage_result *out;
+    const sx_linkage_options *opt; /* its row_sink takes every row recorded */
     sx_linkage_stats *stats;
     double energy0, potential0, kinetic_max, work_max;
     double drive_const;
@@ -324,6 +325,7 @@ static void record_kinematics(run *R, const lk_state *S, sx_linkage_result *r, s
 {
     lk_model *M = &R->model;
     const sx_linkage *L = R->L;
+    row = sx_linkage_result_kinematics_row(r, row);
     /* bodies: centre of mass, angle, their rates and accelerations */
     for (int b = 1; b < L->body_count; b++) {
         double Jc[3], Hc[3], rc[2];
@@ -449,7 +451,8 @@ static sx_status record_row(recorder *rec, double t, const double y[Y_DIM], doub
     rec->kinetic_max = fmax(rec->kinetic_max, T);
     rec->work_max = fmax(rec->work_max, fabs(V + P - rec->potential0));
     rec->work_max = fmax(rec->work_max, fmax(fabs(y[Y_DRIVE_WORK]), fabs(y[Y_DAMPER_LOSS])));
-    return SX_OK;
+    return rec->opt->row_sink != NULL ? rec->opt->row_sink(rec->opt->sink_ctx, r, row, err, errlen)
+                                      : SX_OK;
 }
 
 /* ---------------------------------------------------------------- stepping */
@@ -591,8 +594,8 @@ static sx_status assemble(run *R, sx_linkage_stats *stats, char *err, size_t err
     const double s0 = L->input.value;
     int rank_phi = -1, rank_a = -1;
     lk_rows_eval(M, q, NULL, s0);
-    lk_ranks(M, &rank_phi, &rank_a);
     if (M->n - M->m > 1) { /* Gruebler: fewer equations than a 1-DOF mechanism needs */
+        lk_ranks(M, &rank_phi, &rank_a);
         snprintf(err, errlen,
                  "%s: not one degree of freedom: %d moving bodies have %d coordinates and the "
                  "joints give %d equations (Jacobian rank %d at the initial poses): %d degrees "
@@ -607,6 +610,11 @@ static sx_status assemble(run *R, sx_linkage_stats *stats, char *err, size_t err
     sx_status st = lk_position(M, R->work.q, s0, &iterations, &worst);
     R->newton_iterations += iterations;
     if (st != SX_OK) {
+        /* the ranks at the initial poses only for the message (a dense decomposition: cubic
+         * in the bodies, so not for a start that assembles) */
+        const double open = fabs(M->rows[worst].value);
+        lk_rows_eval(M, q, NULL, s0);
+        lk_ranks(M, &rank_phi, &rank_a);
         if (M->n - rank_phi != 1 && rank_phi >= 0) {
             snprintf(err, errlen,
                      "%s: not one degree of freedom: %d coordinates, %d joint equations, "
@@ -616,13 +624,12 @@ static sx_status assemble(run *R, sx_linkage_stats *stats, char *err, size_t err
             stats->constraint_rank = rank_phi;
             return SX_ERR_INPUT;
         }
-        const lk_row *row = &M->rows[worst];
         snprintf(err, errlen,
                  "%s: cannot assemble the initial configuration at input = %.17g: joint '%s' "
                  "stays open by %.3g after %d Newton iterations from the given poses (the loop "
                  "through it does not close: check the lengths, the input's value and the "
                  "bodies' pose guesses)",
-                 label, s0, row_joint_name(M, worst), fabs(row->value), iterations);
+                 label, s0, row_joint_name(M, worst), open, iterations);
         return SX_ERR_INPUT;
     }
     lk_rows_eval(M, R->work.q, NULL, s0);
@@ -897,7 +904,8 @@ sx_status sx_linkage_solve(const sx_linkage *L, const sx_linkage_options *opt,
         st = check_start(&R, &rows_d, err, errlen);
     if (st != SX_OK)
         goto done;
-    res = sx_linkage_result_create(L, (size_t)rows_d);
+    res = o.last_kinematics ? sx_linkage_result_create_last(L, (size_t)rows_d)
+                            : sx_linkage_result_create(L, (size_t)rows_d);
     if (res == NULL) {
         snprintf(err, errlen, "out of memory for %.0f rows", rows_d);
         st = SX_ERR_NOMEM;
@@ -907,8 +915,9 @@ sx_status sx_linkage_solve(const sx_linkage *L, const sx_linkage_options *opt,
     if (st != SX_OK)
         goto done;
     recorder rec = {
-        &R,  res, stats, 0.0,
-        0.0, 0.0, 0.0,   L->drive.mode == SX_DRIVE_FORCE ? lk_drive_magnitude(&R.model, 0.0) : 0.0};
+        &R,    res, &o,
+        stats, 0.0, 0.0,
+        0.0,   0.0, L->drive.mode == SX_DRIVE_FORCE ? lk_drive_magnitude(&R.model, 0.0) : 0.0};
     st = sample_run(&R, &s, &rec, o.progress, stats, err, errlen);
     if (st == SX_OK)
         st = energy_verdict(&R, &s, &rec, tolerance, stats, err, errlen);
