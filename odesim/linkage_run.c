@@ -47,6 +47,9 @@ typedef struct lrun {
     lo_sep_pair *sep;                     /* [joint_count]: health_update's pairs */
     int sep_count;
     const lo_outputs *sink;               /* a scissor result's mapping, or NULL */
+    int axis_pair;                        /* sep[] index of the sink's guide, -1 */
+    const double *prev;                   /* the step row before the sampled a (NULL: none) */
+    double peak_seen;                     /* the largest scissor joint force emitted, N */
     double *sink_hinges, *sink_forces;    /* a scissor row being appended */
     sx_status sink_status;
     unsigned char *phi_used;              /* [body_count]: the angles a row needs (the
@@ -189,18 +192,8 @@ static void reaction_of(const lrun *rs, int k, const double *points, double out[
     const dJointFeedback *fb = &w->fb[k];
     const double *p0 = points + (size_t)j->point[0] * SX_HINGE_FIELDS;
     if (w->kind[k] == LO_MERGED_PIN || w->kind[k] == LO_MERGED_GUIDE) {
-        const int b = w->kind[k] == LO_MERGED_GUIDE ||
-                              (j->body[0] != SX_LINK_GROUND && w->pin_of[j->body[0]] == k)
-                          ? j->body[0] : j->body[1];
-        const dJointFeedback *g = &w->fb[w->guide_of[b]];
-        const double *lf = w->block_force + 2 * b;
-        double f[2] = {g->f1[0], g->f1[1]}; /* on the block by its guide */
-        if (w->kind[k] == LO_MERGED_PIN) {  /* on the partner by the block */
-            f[0] += lf[0], f[1] += lf[1];
-            if (j->body[0] == b)
-                f[0] = -f[0], f[1] = -f[1];
-        }
-        out[0] = f[0], out[1] = f[1], out[2] = 0.0;
+        lo_joint_force(w, k, out); /* through the block: no moment */
+        out[2] = 0.0;
         return;
     }
     const int att = w->swapped[k] ? j->body[1] : j->body[0];
@@ -350,6 +343,16 @@ static void fill_row_at(lrun *rs, long n, double t, double *row)
     row[ROW_DRIVE] = L->drive.mode != SX_DRIVE_MOTION ? w->drive_applied
                      : w->servo_joint >= 0            ? lo_servo_force(w)
                                                       : motor;
+    const lo_outputs *sk = rs->sink;
+    if (n >= 0 && sk != NULL && sk->k0_residual != NULL && sk->k0_body >= 0 &&
+        w->body[sk->k0_body] != NULL) { /* K0's equation along Y (the scissor run's check) */
+        const double m = L->bodies[sk->k0_body].mass;
+        const int i11 = sk->joint_of[sx_odesim_joint_i11(sk->topo)];
+        const double fy_on_b1 = row[rs->reaction_off + (size_t)i11 * SX_LJ_FIELDS + SX_LJ_FY];
+        const double res = row[ROW_DRIVE] + m * L->gravity[1] - fy_on_b1 -
+                           m * rs->kin[sk->k0_body].a[1];
+        *sk->k0_residual = fmax(*sk->k0_residual, fabs(res));
+    }
     if (n >= 0)
         account_energy(rs, n, row);
 }
@@ -383,6 +386,9 @@ static void health_update(lrun *rs, double t)
         st->max_tilt = fmax(st->max_tilt, atan2(hypot(s->zaxis[0], s->zaxis[1]), s->zaxis[2]));
     }
     int joint = -1;
+    if (rs->axis_pair >= 0) /* i_11's distance from its axis (the scissor summary's) */
+        *rs->sink->axis_offset = fmax(*rs->sink->axis_offset,
+                                      lo_separation(rs->sep + rs->axis_pair, 1, rs->after, &joint));
     const double sep = lo_separation(rs->sep, rs->sep_count, rs->after, &joint);
     if (sep > st->run.max_separation) {
         st->run.max_separation = sep;
@@ -452,8 +458,24 @@ static void emit_scissor(lrun *rs, const double *a, const double *b, double f, d
                 AT(rs->point_off + (size_t)s->point_of[p] * SX_HINGE_FIELDS + i);
     for (int j = 0; j < topo->joint_count; j++) {
         const size_t o = rs->reaction_off + (size_t)s->joint_of[j] * SX_LJ_FIELDS;
-        rs->sink_forces[2 * j] = AT(o + SX_LJ_FX);
-        rs->sink_forces[2 * j + 1] = AT(o + SX_LJ_FY);
+        const double fx = rs->sink_forces[2 * j] = AT(o + SX_LJ_FX);
+        const double fy = rs->sink_forces[2 * j + 1] = AT(o + SX_LJ_FY);
+        /* the largest |force| so far and the error of reading it by linear interpolation,
+         * f (1 - f)/2 times the second difference of the steps prev, a, b (run stats'
+         * peak_force_interp, odesim/README.md "Peak-force error") */
+        const double mag = hypot(fx, fy);
+        if (!(mag > rs->peak_seen))
+            continue;
+        rs->peak_seen = mag;
+        double interp = 0.0;
+        const double *p = rs->prev;
+        if (p != NULL && f > 0.0 && f < 1.0) {
+            const double w = 0.5 * f * (1.0 - f);
+            const size_t x = o + SX_LJ_FX, y = o + SX_LJ_FY;
+            interp = mag - hypot(fx - w * (b[x] - 2.0 * a[x] + p[x]), fy - w * (b[y] - 2.0 * a[y] + p[y]));
+        }
+        if (s->peak_interp != NULL)
+            *s->peak_interp = interp;
     }
     const sx_row_values v = {.t = t,
                              .theta = AT(ROW_S),
@@ -633,6 +655,7 @@ static sx_status sample_run(lrun *rs, char *err, size_t errlen)
     const long max_steps = sx_run_max_steps(t_end, rs->dt);
     for (long n = 0;; n++) {
         const double *a = rs->rows[n % RING], *b = rs->rows[(n + 1) % RING];
+        rs->prev = n >= 1 ? rs->rows[(n - 1) % RING] : NULL;
         double t_stop = INFINITY;
         int by_input = 0;
         if (sx_run_crossed(law, b[ROW_S])) {
@@ -847,6 +870,10 @@ static sx_status run_alloc(lrun *rs, const lo_outputs *outs, char *err, size_t e
         return SX_ERR_NOMEM;
     }
     rs->sep_count = lo_separation_pairs(rs->w, rs->sep);
+    rs->axis_pair = -1;
+    for (int i = 0; rs->sink != NULL && rs->sink->axis_offset != NULL && i < rs->sep_count; i++)
+        if (rs->sep[i].joint == rs->sink->guide)
+            rs->axis_pair = i;
     for (int b = 1; b < L->body_count; b++) {
         if (rs->w->pin_of[b] >= 0) {
             const double a0 = rs->w->angle0[rs->w->guide_of[b]];

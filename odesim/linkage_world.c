@@ -695,6 +695,29 @@ static sx_status servo_target(lo_world *w, double dt, char *err, size_t errlen)
     return SX_OK;
 }
 
+void lo_joint_force(const lo_world *w, int k, double out[2])
+{
+    const sx_link_joint *j = &w->L->joints[k];
+    if (w->kind[k] == LO_MERGED_PIN || w->kind[k] == LO_MERGED_GUIDE) {
+        const int b = w->kind[k] == LO_MERGED_GUIDE ||
+                              (j->body[0] != SX_LINK_GROUND && w->pin_of[j->body[0]] == k)
+                          ? j->body[0] : j->body[1];
+        const dJointFeedback *g = &w->fb[w->guide_of[b]];
+        const double *lf = w->block_force + 2 * b;
+        double f[2] = {g->f1[0], g->f1[1]}; /* on the block by its guide */
+        if (w->kind[k] == LO_MERGED_PIN) {  /* on the partner by the block */
+            f[0] += lf[0], f[1] += lf[1];
+            if (j->body[0] == b)
+                f[0] = -f[0], f[1] = -f[1];
+        }
+        out[0] = f[0], out[1] = f[1];
+        return;
+    }
+    const double sign = w->swapped[k] ? -1.0 : 1.0;
+    out[0] = sign * w->fb[k].f1[0];
+    out[1] = sign * w->fb[k].f1[1];
+}
+
 double lo_servo_force(const lo_world *w)
 {
     const double *f = w->fb[w->servo_joint].f1, *e = w->L->drive.direction;

@@ -75,6 +75,9 @@ sx_status lo_world_create(const sx_linkage *L, const sx_odesim_options *opt,
 #define LO_MOTION_WARMUP 3
 sx_status lo_world_motion_start(lo_world *w, double dt, const double *angle_ref, char *err,
                                 size_t errlen);
+/* Joint k's force on its first member by its second from the last step's feedback (a
+ * massless block's pin and guide: through the block), fixed frame, N. */
+void lo_joint_force(const lo_world *w, int k, double out[2]);
 /* The servo's force along the drive's direction of the last step (on the drive's body by
  * the guide's motor, or on the block's partner by the block's servo row), N. */
 double lo_servo_force(const lo_world *w);
@@ -126,6 +129,14 @@ typedef struct lo_outputs {
     const int *point_of, *joint_of;
     int guide;
     const lo_point_servo *servo; /* motion mode at a point drive (NULL: none) */
+    /* a scissor case's run, out: the largest distance of K0's guide point from its line (i_11
+     * from the Y axis), m; the error of reading the peak joint force by linear interpolation
+     * between two steps (sx_odesim_stats.peak_force_interp), N */
+    double *axis_offset, *peak_interp;
+    /* a massive K0 (a body of its own, linkage body k0_body, else -1): the largest residual
+     * of its equation along the drive, F + m g_y - f_y(on b_1 by K0) - m a_y, per step, N */
+    int k0_body;
+    double *k0_residual;
 } lo_outputs;
 /* sx_odesim_linkage_run writing only what outs names (NULL: everything). */
 sx_status lo_linkage_run(const sx_linkage *L, const sx_odesim_options *opt,

@@ -643,7 +643,12 @@ static sx_status run_case_linkage(const sx_case *c, const sx_topology *topo,
     int *joint_of = calloc((size_t)topo->joint_count + 1, sizeof *joint_of);
     unsigned char *used = calloc((size_t)L->point_count + 1, 1);
     const lo_point_servo servo = {.poses = scissor_poses, .ctx = c};
+    double axis_offset = 0.0, peak_interp = 0.0, k0_residual = 0.0;
     lo_outputs outs = {.bodies = !sx_case_units_equal(c, NULL, NULL),
+                       .axis_offset = &axis_offset,
+                       .peak_interp = &peak_interp,
+                       .k0_body = c->slider_mass > 0.0 ? sx_scissor_body_slider(c->units) : -1,
+                       .k0_residual = &k0_residual,
                        .servo = c->drive_mode == SX_DRIVE_MOTION ? &servo : NULL,
                        .scissor = out,
                        .topo = topo,
@@ -673,7 +678,13 @@ static sx_status run_case_linkage(const sx_case *c, const sx_topology *topo,
     free(point_of);
     free(joint_of);
     stats->run = ls.run;
+    stats->run.k0_residual_max = k0_residual;
+    stats->max_axis_offset = axis_offset;
+    stats->max_z = ls.max_z;
+    stats->max_tilt = ls.max_tilt;
+    stats->peak_force_interp = peak_interp;
     stats->messages = ls.messages;
+    snprintf(stats->last_message, sizeof stats->last_message, "%s", ls.last_message);
     stats->stop_exact = ls.stop_exact;
     stats->stop_step = ls.stop_step;
     stats->stop_trials = ls.stop_trials;

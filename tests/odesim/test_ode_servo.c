@@ -97,9 +97,21 @@ static void one_case(const char *name, const char *file, sx_motion_profile profi
         sx_test_true(os.run.stop_reason == SX_STOP_MOTION_TIME && fabs(os.run.t_stop - T) < 1e-12,
                      "%s: the run ends with the profile at T = %g s (t_stop %.12g)", name, T,
                      os.run.t_stop);
+        /* the scissor run's health figures from the linkage's world: i_11's distance from
+         * the Y axis (the guide's separation; 0 before they were read), K0's equation */
+        sx_test_true(os.max_axis_offset > 0.0 && os.max_axis_offset <= 1e-6,
+                     "%s: i_11 within %.3g m of the Y axis (> 0: measured)", name,
+                     os.max_axis_offset);
+        sx_test_true(!massive || os.run.k0_residual_max <= 1e-6,
+                     "%s: K0's equation residual %.3g <= 1e-6 N", name, os.run.k0_residual_max);
+        sx_test_true(fabs(os.peak_force_interp) <= 1e-3 * os.run.peak_force,
+                     "%s: the peak's interpolation error %.3g within 1e-3 of the peak", name,
+                     os.peak_force_interp);
         if (getenv("SX_TEST_VERBOSE") != NULL)
-            printf("%s: theta %.2e rad, drive %.2e of %.6g N, forces %.2e of %.6g N\n", name,
-                   theta, drive / drive_peak, drive_peak, force / force_peak, force_peak);
+            printf("%s: theta %.2e rad, drive %.2e of %.6g N, forces %.2e of %.6g N, axis offset "
+                   "%.2e m, K0 residual %.2e N, peak interp %.2e N\n", name, theta,
+                   drive / drive_peak, drive_peak, force / force_peak, force_peak,
+                   os.max_axis_offset, os.run.k0_residual_max, os.peak_force_interp);
     }
     sx_result_destroy(ref);
     sx_result_destroy(ode);
