@@ -167,9 +167,9 @@ static sx_status classify(lo_world *w, char *err, size_t errlen)
                        servo_site(w);
         if (!ok) {
             snprintf(err, errlen, "ode: %s: drive: motion mode is built only on the input's own "
-                     "revolute joint (a hinge motor) or a scissor case's K0 (its servo); this "
-                     "drive acts elsewhere (use force or table mode, or `scissor-xval linkage`)",
-                     label(L));
+                     "revolute joint (a hinge motor) or, for a scissor case run as a case "
+                     "(sx_odesim_run: compare, sweep), on K0 (its servo); this drive acts "
+                     "elsewhere (use force or table mode, or `scissor-xval linkage`)", label(L));
             return SX_ERR_INPUT;
         }
     }
