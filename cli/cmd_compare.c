@@ -4,7 +4,6 @@
 #include "compare_linkage.h"
 #include "compare_run.h"
 
-#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
@@ -191,16 +190,13 @@ static int parse_ladder(const char *text, sx_compare_study_options *opt)
             snprintf(r->variant, sizeof r->variant, "%.*s", (int)vn, p);
             p = colon + 1;
         }
-        char *end = NULL;
-        errno = 0;
-        double v = strtod(p, &end);
-        if (end == p || (*end != ',' && *end != '\0') || errno == ERANGE || !isfinite(v) ||
-            !(v > 0.0)) {
+        const char *end = NULL;
+        r->setting = sx_cli_positive_item(p, &end);
+        if (isnan(r->setting)) {
             sx_cli_error("--ladder: expected comma-separated [VARIANT:]SETTING with positive "
                          "settings, got '%s'", text);
             return 0;
         }
-        r->setting = v;
         spec.count++;
         p = end + (*end == ',');
     }
@@ -227,11 +223,9 @@ static int parse_dt_list(const char *text, sx_compare_study_options *opt)
     opt->dt_count = 0;
     const char *p = text;
     while (*p) {
-        char *end = NULL;
-        errno = 0;
-        double v = strtod(p, &end);
-        if (end == p || (*end != ',' && *end != '\0') || errno == ERANGE || !isfinite(v) ||
-            !(v > 0.0)) {
+        const char *end = NULL;
+        const double v = sx_cli_positive_item(p, &end);
+        if (isnan(v)) {
             sx_cli_error("--dt: expected comma-separated positive numbers, got '%s'", text);
             return 0;
         }

@@ -39,6 +39,7 @@ typedef struct lk_solver {
     int banded;         /* 1: square, banded LU */
     int lb, ub;         /* band widths in the row order */
     int *order;         /* banded: row position k holds constraint row order[k] */
+    int input_pos;      /* banded: the input row's position (order[input_pos] = m) */
     int *body_pos;      /* banded: [body_count]: body b's columns are 3 body_pos[b] .. + 2
                          * in the band (reverse Cuthill-McKee, position.c); the ground -1 */
     int width;          /* 2 lb + ub + 1: a row's stored columns i - lb .. i + lb + ub */
@@ -56,6 +57,11 @@ typedef struct lk_solver {
     int *l_start, *l_row, *l_off;    /* L's columns: rows and band indices */
     int *u_start, *u_row, *u_off;    /* U's columns above the diagonal */
     int *urow_start, *urow_k;        /* U's rows right of the diagonal: offsets */
+    int *piv_start, *piv_row;        /* column j's rows below the diagonal before step j's
+                                      * interchange: band_lu's pivot candidates */
+    int *zero_off, zero_count;       /* the pattern's entries (band indices): fill_band's */
+    int lu_in_pattern;  /* 1: the last band_lu kept the pattern's interchanges, so every
+                         * entry of lu outside the pattern is zero */
     double *inv_pivot;  /* [n]: 1 / U_jj */
     int *col_map;       /* [n]: q's coordinate k is the solver's column col_map[k] */
     gsl_matrix *dense;  /* redundant: (m + 1) x n for J, H; n x m (A^T without e_in) */
@@ -147,7 +153,8 @@ void lk_rows_eval(lk_model *M, const double *q, const double *qdot, double s);
  * qdot. */
 void lk_rows_gamma(lk_model *M, const double *q, const double *qdot);
 /* Which of row r's six coefficients can be nonzero (by the row's kind: a coincidence
- * row's x row has no y coefficients, an angle row only the angles'): nz[body][x, y, phi]. */
+ * row's x row has no y coefficients, an angle row only the angles', a coincidence row
+ * no angle coefficient for a point at its body's frame origin): nz[body][x, y, phi]. */
 void lk_row_structure(const lk_model *M, int r, int nz[2][3]);
 /* The input coordinate q_in(q) (joint angle, slide or body angle). */
 double lk_input_value(const lk_model *M, const double *q);
@@ -161,6 +168,8 @@ void lk_point_motion(const lk_model *M, const double *q, const double *qd, const
 sx_status lk_factor(lk_model *M);
 /* Solve A x = b (b: m + 1 values in row order, x: n values). */
 void lk_solve(lk_model *M, const double *b, double *x);
+/* J's system: A x = e_in, the input row's unit vector (the forward pass from its row). */
+void lk_solve_input(lk_model *M, double *x);
 /* Factor A^T and solve A^T y = b (b: n, y: m + 1); redundant: the minimum-norm
  * solution of Phi_q^T y = b (y's last value 0) with its rank in M->solver.rank_t. */
 sx_status lk_solve_transposed(lk_model *M, const double *b, double *y);
