@@ -39,8 +39,9 @@ static void ode_usage(FILE *out)
           "ODE gives no generalized force) and summary.json. A scissor case whose units\n"
           "differ ([unit.T]) runs the same way as its linkage and writes both sets of files\n"
           "(trajectory.csv with theta_2..theta_N; no clearance block, no peak-force\n"
-          "estimate). What ODE cannot represent (a massless body other than a slide block,\n"
-          "a motion drive off the input's revolute joint, ...) is refused in one line, exit 2.\n\n"
+          "estimate; in motion mode the scissor files only, K0 driven by its servo). What\n"
+          "ODE cannot represent (a massless body other than a slide block, a motion drive\n"
+          "off the input's revolute joint, ...) is refused in one line, exit 2.\n\n"
           "options:\n"
           "  -o, --output DIR   output directory (default out/ode)\n"
           "                     (without -o: refused when it holds an earlier run)\n"
@@ -402,6 +403,7 @@ static const sx_cli_engine ode_engine = {
     .option = ode_option,
     .ready = ode_ready,
     .own_units_as_linkage = 1,
+    .own_units_motion_as_case = 1, /* K0's servo: sx_odesim_run */
     .set_progress = ode_set_progress,
     .check_case = ode_check_case,
     .run_case = ode_run_case,

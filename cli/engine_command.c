@@ -221,7 +221,8 @@ int sx_cli_engine_command(const sx_cli_engine *e, void *self, int argc, char **a
         return rc;
     }
     if (!sx_case_units_equal(&c, NULL, NULL)) {
-        if (e->own_units_as_linkage) {
+        if (e->own_units_as_linkage &&
+            !(e->own_units_motion_as_case && c.drive_mode == SX_DRIVE_MOTION)) {
             if (e->check_own_units != NULL && (rc = e->check_own_units(self, path, &c)) != 0) {
                 return rc;
             }

@@ -35,6 +35,9 @@ typedef struct sx_cli_engine {
     /* 1: a case with units of their own runs as its linkage (sx_linkage_from_case) and
      * writes both sets of files; 0: it runs as a case, without the clearance block */
     int own_units_as_linkage;
+    /* with own_units_as_linkage, 1: such a case in motion mode runs as a case all the same
+     * (the engine's case run has the drive's servo, its linkage run has not) */
+    int own_units_motion_as_case;
     /* such a case, refused before its linkage is built (optional) */
     int (*check_own_units)(void *self, const char *path, const sx_case *c);
     /* the progress display into the engine's options (optional: none shown) */

@@ -40,13 +40,15 @@ grep -q "inertai: unknown key in \[body rod\]; did you mean inertia" "$tmp/err" 
 check missing 2 "$exe" ode "$tmp/nothing.ini" -o "$tmp/t"
 check off-grid 2 "$exe" ode "$data/linkages/pendulum.ini" -o "$tmp/t" --dt 3e-4
 grep -q -- "--dt" "$tmp/err" && [ ! -e "$tmp/t" ] || { echo "FAIL off-grid: message"; cat "$tmp/err"; fail=1; }
-# a case with units of their own and a motion drive (K0's servo is not built from a
-# linkage): refused in one line before any output
+# a case with units of their own and a motion drive: the case's run (K0's servo, which the
+# linkage run lacks), the scissor files only, theta_2.. and the drive force among them
 sed -e 's/^\[initial\]$/[drive]\nmode = motion\nmotion_time = 0.3\n[initial]/' -e 's/^slider_force = -40.0$//' \
     "$data/cases/tapered-boom.ini" >"$tmp/boom-motion.ini"
-check boom-motion 2 "$exe" ode "$tmp/boom-motion.ini" -o "$tmp/bm"
-[ "$(wc -l <"$tmp/err")" = 1 ] && grep -q "drive: motion mode is built only on the input's own revolute joint" "$tmp/err" &&
-    [ ! -e "$tmp/bm" ] || { echo "FAIL boom-motion: message or output"; cat "$tmp/err"; fail=1; }
+check boom-motion 0 "$exe" ode "$tmp/boom-motion.ini" -o "$tmp/bm" -q
+head -1 "$tmp/bm/trajectory.csv" | grep -q "theta_2" && [ -s "$tmp/bm/forces.csv" ] &&
+    [ ! -e "$tmp/bm/bodies.csv" ] && grep -q '"reason":[[:space:]]*"motion_time"' "$tmp/bm/summary.json" &&
+    python3 -c "import csv,sys; r=list(csv.DictReader(open(sys.argv[1]))); sys.exit(not (abs(float(r[-1]['t'])-0.3)<1e-12 and max(abs(float(x['drive_force'])) for x in r)>0))" "$tmp/bm/trajectory.csv" ||
+    { echo "FAIL boom-motion: files, stop or drive force"; cat "$tmp/err"; ls "$tmp/bm"; fail=1; }
 # Ctrl-C: a long run interrupted, exit 130, nothing written
 sed -e 's/^t_end = 2/t_end = 400/' "$data/linkages/four-bar.ini" >"$tmp/long.ini"
 "$exe" ode "$tmp/long.ini" -o "$tmp/long" -q 2>"$tmp/err" &
