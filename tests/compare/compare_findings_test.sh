@@ -164,7 +164,7 @@ sed -e 's/^t_end = .*/t_end = 0.2/' "$cases/paper.ini" >"$tmp/short.ini"
 rc=$?
 check "all checks at rounding: exit 0 (got $rc)" test $rc = 0
 check "all checks at rounding: verdict PASS" grep -q '^verdict: PASS (against \[tolerances\]' "$tmp/short.out"
-check "all checks at rounding: order_min passes" grep -q '^| order_min | n/a | 1.9 | theta, forces at rounding | pass |' "$tmp/short/report.md"
+check "all checks at rounding: order_min passes" grep -q '^| order_min | n/a | 1.85 | theta, forces at rounding | pass |' "$tmp/short/report.md"
 
 echo "compare_findings: $pass passed, $fail failed"
 test $fail = 0
