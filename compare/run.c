@@ -407,8 +407,8 @@ static sx_status probe_step(const sx_case *c, const sx_compare_study *s,
     }
     if (!sx_case_units_equal(c, NULL, NULL)) {
         snprintf(finding, len,
-                 "not run: the probe's one-step ODE world is the scissor builder's, of equal "
-                 "units; this case has units of their own ([unit.T]).");
+                 "not run: the probe's reference, the closed form's forces at each probed "
+                 "state, is of equal units; this case has units of their own ([unit.T]).");
         sx_status st = remove_in(dir, "probe.md", err, errlen);
         return st == SX_OK ? remove_in(dir, "probe.csv", err, errlen) : st;
     }

@@ -68,7 +68,7 @@ typedef struct lo_world {
 sx_status lo_world_create(const sx_linkage *L, const sx_odesim_options *opt,
                           const lo_point_servo *servo, lo_world **out,
                           sx_odesim_linkage_stats *stats, char *err, size_t errlen);
-/* The servo's start (run.c's motion start for the scissor builder, odesim/README.md): the
+/* The servo's start (odesim/README.md, "the servo"): the
  * bodies at the profile's input s(-MOTION_WARMUP dt) continued before t = 0, the staggered
  * velocities the poses' secants over the step before (the dampers' history the secant
  * before that), MOTION_WARMUP servo steps to t = 0, the step count back to 0. */
