@@ -961,7 +961,11 @@ sx_status lo_linkage_run(const sx_linkage *L, const sx_odesim_options *opt,
     sx_run_clock_start(&clock);
     lrun rs = {.L = L, .dt = opt->dt, .stats = stats,
                .poll = {.progress = opt->progress, .progress_ctx = opt->progress_ctx}};
-    sx_status st = sx_odesim_linkage_dt_check(L, opt->dt, err, errlen);
+    /* a scissor case's run takes any step, as sx_odesim_run always did (the rows are
+     * interpolated wherever they fall; the command checks the rule, sx_odesim_dt_check) */
+    sx_status st = outs != NULL && outs->scissor != NULL
+                       ? sx_odesim_options_validate(opt, err, errlen)
+                       : sx_odesim_linkage_dt_check(L, opt->dt, err, errlen);
     if (st == SX_OK)
         st = lo_world_create(L, opt, outs != NULL ? outs->servo : NULL, &rs.w, stats, err,
                              errlen);

@@ -68,13 +68,15 @@ typedef struct lo_world {
 sx_status lo_world_create(const sx_linkage *L, const sx_odesim_options *opt,
                           const lo_point_servo *servo, lo_world **out,
                           sx_odesim_linkage_stats *stats, char *err, size_t errlen);
-/* The servo's start (run.c's motion start for the scissor builder, odesim/README.md): the
+/* The servo's start (odesim/README.md, "the servo"): the
  * bodies at the profile's input s(-MOTION_WARMUP dt) continued before t = 0, the staggered
  * velocities the poses' secants over the step before (the dampers' history the secant
  * before that), MOTION_WARMUP servo steps to t = 0, the step count back to 0. */
 #define LO_MOTION_WARMUP 3
 sx_status lo_world_motion_start(lo_world *w, double dt, const double *angle_ref, char *err,
                                 size_t errlen);
+/* The closed-form position analysis of scissor case c as K0's servo (world.c). */
+lo_point_servo sx_odesim_scissor_servo(const sx_case *c);
 /* Joint k's force on its first member by its second from the last step's feedback (a
  * massless block's pin and guide: through the block), fixed frame, N. */
 void lo_joint_force(const lo_world *w, int k, double out[2]);
