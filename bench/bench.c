@@ -1043,12 +1043,16 @@ static int bench_linkage(bench_ctx *b)
         med[k] = median(sorted, r);
     }
     for (int k = 0; k < CMDS; k++) {
-        char note[160];
+        char note[224];
         if (k == 0) {
+            /* the load with the verdict: a ratio of wall times moves with it */
+            char load[64];
+            load_read(load, sizeof load);
             snprintf(note, sizeof note,
                      "analytic's three files and summary.json; %.2fx the analytic command, "
-                     "%.2fx with --no-clearance (target <= 3x: %s)",
-                     med[0] / med[1], med[0] / med[2], med[0] <= 3.0 * med[1] ? "met" : "NOT met");
+                     "%.2fx with --no-clearance (target <= 3x: %s at load %s)",
+                     med[0] / med[1], med[0] / med[2], med[0] <= 3.0 * med[1] ? "met" : "NOT met",
+                     load);
         } else {
             snprintf(note, sizeof note, "the closed form, the same files%s",
                      k == 1 ? " and the clearance block" : "");
