@@ -1,5 +1,6 @@
-/* linkage_frame.c -- what every part of a linkage model reads: the label of its messages
- * and a body's unwrapped angle from MuJoCo's frames. */
+/* linkage_frame.c -- what every part of a linkage model reads: the label of its messages,
+ * a body's unwrapped angle from MuJoCo's frames and a body point's velocity and
+ * acceleration. */
 #include "mujoco_linkage.h"
 
 #include <math.h>
@@ -21,4 +22,19 @@ double lm_body_phi(const lm_world *w, const mjData *d, int b, double ref)
     }
     const double *x = d->xmat + 9 * w->body_id[b];
     return ref + wrap_angle(atan2(x[3], x[0]) - ref);
+}
+
+void lm_point_motion(const mjModel *m, const mjData *d, const double *acc, int mb,
+                     const double *r, double v[3], double a[3])
+{
+    const double *o = d->subtree_com + 3 * m->body_rootid[mb];
+    const double *cv = d->cvel + 6 * mb;
+    double p[3], t[3];
+    mju_sub3(p, r, o);
+    mju_cross(t, cv, p);
+    mju_add3(v, cv + 3, t);
+    mju_cross(t, acc, p);
+    mju_add3(a, acc + 3, t);
+    mju_cross(t, cv, v);
+    mju_addTo3(a, t);
 }

@@ -160,25 +160,6 @@ void lm_passive(void *ctx, const mjModel *m, mjData *d)
  * connect at B open by 1.9e-4 m). Tuned: that term is subtracted from efc_aref, the rows
  * then ask J qacc = aref - (dJ/dt) qvel, the acceleration of the exact constraint. */
 
-/* The classical acceleration at point r of body b from the spatial acceleration acc
- * (MuJoCo's com-based layout [angular; linear], origin at the subtree centre of b's root)
- * and the body's velocity cvel: a = a_lin + a_ang x p + omega x (v_lin + omega x p),
- * p = r - origin (mj_objectAcceleration's transport). */
-static void point_accel(const mjModel *m, const mjData *d, const double *acc, int b,
-                        const double *r, double out[3])
-{
-    const double *o = d->subtree_com + 3 * m->body_rootid[b];
-    const double *cv = d->cvel + 6 * b;
-    double p[3], v[3], t[3];
-    mju_sub3(p, r, o);
-    mju_cross(t, cv, p);
-    mju_add3(v, cv + 3, t);
-    mju_cross(t, acc, p);
-    mju_add3(out, acc + 3, t);
-    mju_cross(t, cv, v);
-    mju_addTo3(out, t);
-}
-
 /* (dJ/dt) qvel of each connect row from the velocity stage's cdof_dot (d/dt of the
  * dofs' motion axes, valid in the control callback): every body's spatial acceleration
  * at qacc = 0, sum of cdof_dot qvel from the root out, then the anchors' classical
@@ -207,8 +188,8 @@ static void convective_exact(lm_world *w, const mjModel *m, mjData *d)
                 continue;
             }
             const int mb = w->body_id[b];
-            double a[3];
-            point_accel(m, d, acc + 6 * mb, mb, d->site_xpos + 3 * w->point_site[pt], a);
+            double v[3], a[3];
+            lm_point_motion(m, d, acc + 6 * mb, mb, d->site_xpos + 3 * w->point_site[pt], v, a);
             mju_addToScl3(out, a, side == 0 ? 1.0 : -1.0);
         }
     }

@@ -107,25 +107,6 @@ static void body_accelerations(const mjModel *m, const mjData *d, double *acc)
     }
 }
 
-/* Point r of MuJoCo body mb: velocity v and acceleration a (world frame) from cvel and
- * acc (mj_objectVelocity's and mj_objectAcceleration's transport from the subtree
- * centre o of the body's root: v = v_lin + omega x p, a = a_lin + alpha x p + omega x v,
- * p = r - o). */
-static void point_motion(const mjModel *m, const mjData *d, const double *acc, int mb,
-                         const double *r, double v[3], double a[3])
-{
-    const double *o = d->subtree_com + 3 * m->body_rootid[mb];
-    const double *cv = d->cvel + 6 * mb, *ca = acc + 6 * mb;
-    double p[3], t[3];
-    mju_sub3(p, r, o);
-    mju_cross(t, cv, p);
-    mju_add3(v, cv + 3, t);
-    mju_cross(t, ca, p);
-    mju_add3(a, ca + 3, t);
-    mju_cross(t, cv, v);
-    mju_addTo3(a, t);
-}
-
 /* Bodies and points: positions from MuJoCo's sites, angles unwrapped from ref's,
  * velocities and accelerations from the bodies' (body_accelerations). */
 static void read_kinematics(lrun *r, const double *ref, double *row)
@@ -142,7 +123,7 @@ static void read_kinematics(lrun *r, const double *ref, double *row)
         o[SX_LB_Y] = xc[1];
         o[SX_LB_PHI] = lm_body_phi(w, d, b, ref[R_FIXED + (size_t)b * SX_LB_FIELDS + SX_LB_PHI]);
         double v[3], a[3];
-        point_motion(w->m, d, r->acc, mb, xc, v, a);
+        lm_point_motion(w->m, d, r->acc + 6 * mb, mb, xc, v, a);
         o[SX_LB_VX] = v[0];
         o[SX_LB_VY] = v[1];
         o[SX_LB_OMEGA] = d->cvel[6 * mb + 2];

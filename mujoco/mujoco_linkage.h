@@ -42,6 +42,13 @@ void lm_world_destroy(lm_world *w);
 
 /* The unwrapped angle of body b continuing from ref (the ground: 0). */
 double lm_body_phi(const lm_world *w, const mjData *d, int b, double ref);
+/* Point r of MuJoCo body mb: velocity v and classical acceleration a (world frame) from
+ * the body's cvel and its spatial acceleration acc[6] (MuJoCo's com-based layout
+ * [angular; linear], origin o the subtree centre of mb's root): v = v_lin + omega x p,
+ * a = a_lin + alpha x p + omega x v, p = r - o (mj_objectVelocity's and
+ * mj_objectAcceleration's transport). */
+void lm_point_motion(const mjModel *m, const mjData *d, const double *acc, int mb,
+                     const double *r, double v[3], double a[3]);
 
 /* The loads' wrenches on every body at the data's state (w->wrench: Fx, Fy and moment
  * about the world origin), gravity excepted (MuJoCo's opt.gravity), the stand-ins' weight
