@@ -42,9 +42,6 @@ sx_status sx_compare_report_write(const sx_compare_study *s, const char *dir, in
                                   const char *plots_note, const sx_compare_findings *findings,
                                   char *err, size_t errlen);
 
-/* Make the plots (PNG + SVG) into dir/plots with gnuplot from the files the study
- * wrote. Returns SX_OK and sets *made = 1 on success; a missing or failing gnuplot
- * gives SX_OK, *made = 0 and a warning in `warning`. */
 /* gnuplot started in dir with `-e "VARIABLE='FORMAT'" SCRIPT` (SCRIPT relative to dir),
  * its output in LOG_DIR/gnuplot-FORMAT.log (relative to dir); the pid, -1 if fork fails. */
 pid_t sx_compare_gnuplot_start(const char *dir, const char *variable, const char *format,
@@ -52,6 +49,13 @@ pid_t sx_compare_gnuplot_start(const char *dir, const char *variable, const char
 /* Its exit status (127: gnuplot could not be started), waited for; a SIGINT/SIGTERM of
  * ours is passed on to it (SIGTERM) and it is still reaped: no gnuplot left running. */
 int sx_compare_gnuplot_wait(pid_t pid);
+/* One figure of a gnuplot script: body drawn into plots/NAME.png and plots/NAME.svg at
+ * size ("W,H"), each only when the script's variable FORMATS names its format. */
+void sx_compare_gnuplot_figure(sx_text *g, const char *name, const char *size, const char *body);
+
+/* Make the plots (PNG + SVG) into dir/plots with gnuplot from the files the study
+ * wrote. Returns SX_OK and sets *made = 1 on success; a missing or failing gnuplot
+ * gives SX_OK, *made = 0 and a warning in `warning`. */
 
 sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int *made,
                                 char *warning, size_t warnlen);

@@ -1,4 +1,5 @@
-/* gnuplot.c -- gnuplot started and waited for (compare_report.h): the bottom layer of
+/* gnuplot.c -- gnuplot started and waited for, and a figure's two formats in its script
+ * (compare_report.h): the bottom layer of
  * compare (sx_compare_diff), so that the study's plots (plots.c), a linkage file's compare
  * (linkage_compare.c), the benchmark and the drive comparison share one child handling. */
 #include "compare_report.h"
@@ -12,6 +13,17 @@
 #include <stdio.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+void sx_compare_gnuplot_figure(sx_text *g, const char *name, const char *size, const char *body)
+{
+    sx_text_printf(g, "if (strstrt(FORMATS, 'png') > 0) {\n"
+                      "set terminal pngcairo size %s noenhanced font ',10'\n"
+                      "set output 'plots/%s.png'\n%s\nset output\n}\n"
+                      "if (strstrt(FORMATS, 'svg') > 0) {\n"
+                      "set terminal svg size %s noenhanced dynamic\n"
+                      "set output 'plots/%s.svg'\n%s\nset output\n}\n\n",
+                   size, name, body, size, name, body);
+}
 
 /* Start gnuplot in dir on plots/plots.gp for one format; output to
  * plots/gnuplot-FORMAT.log. Returns the child's pid, or -1. */

@@ -742,18 +742,6 @@ static void input_error_data(const sx_linkage *L, const sx_linkage_result *ref, 
     }
 }
 
-/* One figure in PNG and SVG (each when FORMATS asks for it), as the case compare's. */
-static void plot_figure(sx_text *g, const char *name, const char *size, const char *body)
-{
-    sx_text_printf(g, "if (strstrt(FORMATS, 'png') > 0) {\n"
-                      "set terminal pngcairo size %s noenhanced font ',10'\n"
-                      "set output 'plots/%s.png'\n%s\nset output\n}\n"
-                      "if (strstrt(FORMATS, 'svg') > 0) {\n"
-                      "set terminal svg size %s noenhanced dynamic\n"
-                      "set output 'plots/%s.svg'\n%s\nset output\n}\n\n",
-                   size, name, body, size, name, body);
-}
-
 static const char *const plot_colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                            "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 #define PLOT_COLOURS (sizeof plot_colours / sizeof plot_colours[0])
@@ -792,7 +780,7 @@ static void plot_script(const char *path, const sx_linkage *L, const lrun *runs,
     }
     sx_text_printf(&b, "unset multiplot\nunset logscale\nset format x '%%g'\nset format y '%%g'\n"
                        "set key default\nset bmargin");
-    plot_figure(g, "work-precision", "1500,650", b.s != NULL ? b.s : "");
+    sx_compare_gnuplot_figure(g, "work-precision", "1500,650", b.s != NULL ? b.s : "");
     free(b.s);
     b = (sx_text){0};
     sx_text_printf(&b, "set title \"The input's error over time against the general IC "
@@ -820,7 +808,7 @@ static void plot_script(const char *path, const sx_linkage *L, const lrun *runs,
         block++;
     }
     sx_text_printf(&b, "\nunset logscale\nset format y '%%g'\nunset title\nset key default");
-    plot_figure(g, "input-error", "1100,650", b.s != NULL ? b.s : "");
+    sx_compare_gnuplot_figure(g, "input-error", "1100,650", b.s != NULL ? b.s : "");
     free(b.s);
 }
 

@@ -321,20 +321,10 @@ static sx_status write_force_error(const sx_compare_study *s, const char *dir,
     return st;
 }
 
-/* One figure in both formats (each if FORMATS asks for it). body uses the gnuplot
- * variables A (analytic data), M (model data), D (model minus analytic), E
+/* The figures' bodies (each drawn in both formats by sx_compare_gnuplot_figure) use the
+ * gnuplot variables A (analytic data), M (model data), D (model minus analytic), E
  * (errors.csv), FE (force error), T_STOP, THETA_FROM, THETA_TO (theta at the start and
  * the end of the run: the range of the data). */
-static void figure(sx_text *g, const char *name, const char *size, const char *body)
-{
-    sx_text_printf(g, "if (strstrt(FORMATS, 'png') > 0) {\n"
-                  "set terminal pngcairo size %s noenhanced font ',10'\n"
-                  "set output 'plots/%s.png'\n%s\nset output\n}\n"
-                  "if (strstrt(FORMATS, 'svg') > 0) {\n"
-                  "set terminal svg size %s noenhanced dynamic\n"
-                  "set output 'plots/%s.svg'\n%s\nset output\n}\n\n",
-               size, name, body, size, name, body);
-}
 
 /* A model drawn as markers in the figures: its gnuplot variable (its data file), its
  * label and its marker. */
@@ -501,7 +491,7 @@ static void paper_figure(sx_text *g, const sx_compare_study *s, const char *name
     }
     sx_text_printf(&body, "unset multiplot\nset autoscale xy\nset key default");
     if (!body.failed && body.s != NULL) {
-        figure(g, name, "1400,1250", body.s);
+        sx_compare_gnuplot_figure(g, name, "1400,1250", body.s);
     } else {
         g->failed = 1;
     }
@@ -710,7 +700,7 @@ static void figure_trajectory(sx_text *g, const fig_model *models, size_t nmodel
     }
     sx_text_printf(&body, "unset multiplot\nset autoscale x\nset key default");
     if (body.s != NULL && !body.failed) {
-        figure(g, "trajectory", "1500,800", body.s);
+        sx_compare_gnuplot_figure(g, "trajectory", "1500,800", body.s);
     } else {
         g->failed = 1;
     }
@@ -773,7 +763,7 @@ static void figure_convergence(sx_text *g, const sx_compare_study *s)
     sx_text_printf(&body, "\nunset logscale\nset autoscale x\nset format x '%%g'\n"
                       "set format y '%%g'\nunset title");
     if (body.s != NULL && !body.failed) {
-        figure(g, "convergence", "1100,650", body.s);
+        sx_compare_gnuplot_figure(g, "convergence", "1100,650", body.s);
     } else {
         g->failed = 1;
     }
@@ -838,7 +828,7 @@ static void figure_force_error(sx_text *g, const sx_compare_study *s)
     sx_text_printf(&body, "\nunset logscale\nset autoscale %s\nset format y '%%g'\nunset title",
                    worst > 0.0 ? "x" : "xy");
     if (body.s != NULL && !body.failed) {
-        figure(g, "force-error-theta", "1100,650", body.s);
+        sx_compare_gnuplot_figure(g, "force-error-theta", "1100,650", body.s);
     } else {
         g->failed = 1;
     }
@@ -921,7 +911,7 @@ sx_status sx_compare_plots_make(const sx_compare_study *s, const char *dir, int 
         sx_text body = {0};
         if (work_precision(s, plots, &body, err, sizeof err, &st) > 0 && body.s != NULL &&
             !body.failed) {
-            figure(&g, "work-precision", "1500,650", body.s);
+            sx_compare_gnuplot_figure(&g, "work-precision", "1500,650", body.s);
         } else if (st == SX_OK && body.failed) {
             g.failed = 1;
         }
