@@ -93,6 +93,30 @@ static void reference_object(cJSON *a, const sx_topology *topo, const sx_result 
     drive_and_base_figures(r, a);
 }
 
+/* A reference run's status into line ("interrupted", "error" with its message, "ok");
+ * 1 when it is ok. */
+static int run_status(cJSON *line, sx_status st, const char *err)
+{
+    if (st == SX_OK) {
+        cJSON_AddStringToObject(line, "status", "ok");
+        return 1;
+    }
+    if (st == SX_ERR_INTERRUPTED) {
+        cJSON_AddStringToObject(line, "status", "interrupted");
+    } else {
+        cJSON_AddStringToObject(line, "status", "error");
+        cJSON_AddStringToObject(line, "error", err);
+    }
+    return 0;
+}
+
+/* An ok line turned into an error one (its files could not be written). */
+static void status_error(cJSON *line, const char *err)
+{
+    cJSON_ReplaceItemInObject(line, "status", cJSON_CreateString("error"));
+    cJSON_AddStringToObject(line, "error", err);
+}
+
 /* The analytic figures of one case (run_dir: its result files there; NULL: none). */
 static void analytic_figures(const sx_case *c, const char *run_dir, cJSON *line, char *err,
                              size_t errlen)
@@ -108,19 +132,12 @@ static void analytic_figures(const sx_case *c, const char *run_dir, cJSON *line,
     sx_analytic_options opt = sx_analytic_default_options(c);
     sx_analytic_stats stats;
     sx_status st = sx_analytic_run(c, topo, &opt, r, &stats, err, errlen);
-    if (st == SX_ERR_INTERRUPTED) {
-        cJSON_AddStringToObject(line, "status", "interrupted");
-    } else if (st != SX_OK) {
-        cJSON_AddStringToObject(line, "status", "error");
-        cJSON_AddStringToObject(line, "error", err);
-    } else {
-        cJSON_AddStringToObject(line, "status", "ok");
+    if (run_status(line, st, err)) {
         cJSON *a = cJSON_AddObjectToObject(line, "analytic");
         reference_object(a, topo, r, stats.run.stop_reason, stats.run.t_stop,
                          stats.run.theta_stop, stats.run.omega_stop, stats.run.energy_residual);
         if (run_dir != NULL && sx_result_write(r, topo, run_dir, err, errlen) != SX_OK) {
-            cJSON_ReplaceItemInObject(line, "status", cJSON_CreateString("error"));
-            cJSON_AddStringToObject(line, "error", err);
+            status_error(line, err);
         }
     }
     sx_result_destroy(r);
@@ -165,14 +182,8 @@ static void linkage_reference_figures(const sx_case *c, const char *run_dir, cJS
     if (st == SX_OK) {
         st = sx_linkage_scissor_result(c, topo, L, lr, r, err, errlen);
     }
-    if (st == SX_ERR_INTERRUPTED) {
-        cJSON_AddStringToObject(line, "status", "interrupted");
-    } else if (st != SX_OK) {
-        cJSON_AddStringToObject(line, "status", "error");
-        cJSON_AddStringToObject(line, "error", err);
-    } else {
+    if (run_status(line, st, err)) {
         const size_t last = lr->rows - 1;
-        cJSON_AddStringToObject(line, "status", "ok");
         cJSON *a = cJSON_AddObjectToObject(line, "reference");
         cJSON_AddStringToObject(a, "model", "linkage");
         cJSON_AddNumberToObject(a, "tolerance", stats.tolerance);
@@ -180,8 +191,7 @@ static void linkage_reference_figures(const sx_case *c, const char *run_dir, cJS
                          lr->input[3 * last + 1], stats.energy_residual);
         if (run_dir != NULL &&
             sx_linkage_scissor_write(c, L, lr, run_dir, err, errlen) != SX_OK) {
-            cJSON_ReplaceItemInObject(line, "status", cJSON_CreateString("error"));
-            cJSON_AddStringToObject(line, "error", err);
+            status_error(line, err);
         }
     }
     sx_linkage_result_destroy(lr);
