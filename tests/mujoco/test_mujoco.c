@@ -3,6 +3,7 @@
  * refusals (case keys, options, the step rule), each integrator, determinism, the MJCF
  * of the model that runs and summary.json's settings, MuJoCo's process-global hooks,
  * the interrupt. */
+#include "mujoco_static_case.h"
 #include "mujoco_test_util.h"
 #include "mechanism_linkage_scissor.h" /* the bodies of a case's linkage */
 
@@ -22,10 +23,7 @@
  *  prism_x = f_i11_x = 40 N. */
 static void test_static_by_hand(void)
 {
-    static const char text[] = "[mechanism]\nunits = 1\npole_length = 0.5\npole_radius = 0.002\n"
-                               "pole_mass = 1.0\n[load]\nslider_force = -40\ntip_force_i_x = -40\n"
-                               "[initial]\ntheta = 1.5707963267948966\n[run]\ntheta_stop = 0.1\n"
-                               "t_end = 0.05\n";
+    static const char text[] = SX_MUJOCO_STATIC_CASE;
     sx_case c;
     char err[SX_ERRLEN];
     sx_test_true(sx_case_parse_text("static", text, sizeof text - 1, &c, err, sizeof err) == SX_OK,

@@ -10,6 +10,7 @@
  * Printed: per mechanism the input's error, the worst reaction error over the peak and the
  * CPU seconds of each model.
  * SX_VALGRIND_SKIP: about 2e5 MuJoCo steps, too slow for memcheck. */
+#include "mujoco_static_case.h"
 #include "benchmark.h"
 #include "mechanism_linkage_scissor.h"
 #include "linkage_solver.h"
@@ -405,10 +406,7 @@ static void case_far_t_end(void)
  * off (t = 0.048 s) before such a row was solved again. */
 static void static_case_linkage(void)
 {
-    static const char text[] = "[mechanism]\nunits = 1\npole_length = 0.5\npole_radius = 0.002\n"
-                               "pole_mass = 1.0\n[load]\nslider_force = -40\ntip_force_i_x = -40\n"
-                               "[initial]\ntheta = 1.5707963267948966\n[run]\ntheta_stop = 0.1\n"
-                               "t_end = 0.05\n";
+    static const char text[] = SX_MUJOCO_STATIC_CASE;
     sx_case c;
     char err[SX_ERRLEN];
     sx_test_true(sx_case_parse_text("static", text, sizeof text - 1, &c, err, sizeof err) == SX_OK,
