@@ -74,39 +74,6 @@ static int read_case_linkage(const char *path, sx_case **c, sx_linkage **L)
     return code;
 }
 
-/* summary.json of a case run: the linkage's (sx_linkage_result_write) with the case's
- * echo ("case", as analytic's and the engines' summaries have it) added, rewritten in
- * place (a temporary file renamed). */
-static sx_status add_case_to_summary(const sx_case *c, const char *dir, char *err, size_t errlen)
-{
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, SX_SUMMARY_FILE);
-    FILE *f = fopen(path, "r");
-    char *text = NULL;
-    size_t len = 0;
-    if (f != NULL) {
-        fseek(f, 0, SEEK_END);
-        const long n = ftell(f);
-        rewind(f);
-        text = n >= 0 ? malloc((size_t)n + 1) : NULL;
-        len = text != NULL ? fread(text, 1, (size_t)n, f) : 0;
-        fclose(f);
-    }
-    cJSON *summary = text != NULL ? cJSON_ParseWithLength(text, len) : NULL;
-    free(text);
-    if (summary == NULL) {
-        snprintf(err, errlen, "%.900s: cannot read it back to add the case", path);
-        return SX_ERR_IO;
-    }
-    sx_summary_case(summary, c);
-    const sx_status st = sx_cli_write_summary(summary, dir, err, errlen);
-    cJSON_Delete(summary);
-    if (st == SX_ERR_INTERRUPTED) {
-        remove(path); /* an interrupted run has no summary.json, as after the linkage's */
-    }
-    return st;
-}
-
 /* A scissor case's run without --general-files: the general CSVs of an earlier run in
  * dir go (they would not be this run's). */
 static sx_status remove_general_files(const char *dir, char *err, size_t errlen)
@@ -195,13 +162,22 @@ static sx_status write_outputs(const sx_case *c, const sx_linkage *L, const sx_l
     if (st == SX_OK && c != NULL && !general_files) {
         st = remove_general_files(dir, err, errlen);
     }
+    if (st != SX_OK || c == NULL) {
+        return st != SX_OK ? st : sx_linkage_result_write(L, res, stats, dir, err, errlen);
+    }
+    if (general_files) {
+        st = sx_linkage_result_write_csv(L, res, dir, err, errlen);
+    }
+    cJSON *summary = st == SX_OK ? sx_linkage_summary_json(L, res, stats) : NULL;
+    if (st == SX_OK && summary == NULL) {
+        snprintf(err, errlen, "summary.json: out of memory");
+        st = SX_ERR_NOMEM;
+    }
     if (st == SX_OK) {
-        st = c == NULL || general_files ? sx_linkage_result_write(L, res, stats, dir, err, errlen)
-                                        : sx_linkage_summary_write(L, res, stats, dir, err, errlen);
+        sx_summary_case(summary, c); /* the case's echo, as analytic's and the engines' */
+        st = sx_cli_write_summary(summary, dir, err, errlen);
     }
-    if (st == SX_OK && c != NULL) {
-        st = add_case_to_summary(c, dir, err, errlen);
-    }
+    cJSON_Delete(summary);
     return st;
 }
 

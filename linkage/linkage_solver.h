@@ -74,10 +74,9 @@ sx_status sx_linkage_result_write(const sx_linkage *L, const sx_linkage_result *
                                   const sx_linkage_stats *stats, const char *dir, char *err,
                                   size_t errlen);
 
-/* summary.json alone (the run's files written before it: a scissor case's run without
- * the general CSVs). */
-sx_status sx_linkage_summary_write(const sx_linkage *L, const sx_linkage_result *r,
-                                   const sx_linkage_stats *stats, const char *dir, char *err,
-                                   size_t errlen);
+/* The run's summary.json as sx_linkage_result_write writes it (NULL: out of memory), for
+ * a caller that adds to it (a scissor case's run: the case's echo). */
+cJSON *sx_linkage_summary_json(const sx_linkage *L, const sx_linkage_result *r,
+                               const sx_linkage_stats *stats);
 
 #endif /* SX_LINKAGE_SOLVER_H */

@@ -3,14 +3,16 @@
  * then summary.json last (written to a temporary file and renamed into place). */
 #include "linkage_solver.h"
 
+#include "json_write.h"
+
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
-static cJSON *summary_json(const sx_linkage *L, const sx_linkage_result *r,
-                           const sx_linkage_stats *s)
+cJSON *sx_linkage_summary_json(const sx_linkage *L, const sx_linkage_result *r,
+                               const sx_linkage_stats *s)
 {
     cJSON *o = sx_summary_create("scissor-xval " SX_LINKAGE_VERSION, "linkage");
     if (o == NULL)
@@ -49,6 +51,27 @@ static cJSON *summary_json(const sx_linkage *L, const sx_linkage_result *r,
     return o;
 }
 
+/* summary.json last: not after a signal during the CSVs (no summary.json says
+ * "complete"). */
+static sx_status summary_write(const sx_linkage *L, const sx_linkage_result *r,
+                               const sx_linkage_stats *stats, const char *dir, char *err,
+                               size_t errlen)
+{
+    if (sx_interrupted()) {
+        snprintf(err, errlen, "interrupted by signal %d while writing %s; summary.json not "
+                 "written", sx_interrupted(), dir);
+        return SX_ERR_INTERRUPTED;
+    }
+    cJSON *summary = sx_linkage_summary_json(L, r, stats);
+    if (summary == NULL) {
+        snprintf(err, errlen, "summary.json: out of memory");
+        return SX_ERR_NOMEM;
+    }
+    const sx_status st = sx_json_write(summary, dir, SX_SUMMARY_FILE, err, errlen);
+    cJSON_Delete(summary);
+    return st;
+}
+
 sx_status sx_linkage_result_write(const sx_linkage *L, const sx_linkage_result *r,
                                   const sx_linkage_stats *stats, const char *dir, char *err,
                                   size_t errlen)
@@ -62,34 +85,5 @@ sx_status sx_linkage_result_write(const sx_linkage *L, const sx_linkage_result *
         st = sx_linkage_result_write_csv(L, r, dir, err, errlen);
     if (st != SX_OK)
         return st;
-    return sx_linkage_summary_write(L, r, stats, dir, err, errlen);
-}
-
-sx_status sx_linkage_summary_write(const sx_linkage *L, const sx_linkage_result *r,
-                                   const sx_linkage_stats *stats, const char *dir, char *err,
-                                   size_t errlen)
-{
-    if (r == NULL || r->rows == 0) {
-        snprintf(err, errlen, "no rows to write");
-        return SX_ERR_NUMERIC;
-    }
-    sx_status st = sx_mkdir_p(dir, err, errlen);
-    if (st != SX_OK)
-        return st;
-    if (sx_interrupted()) { /* a signal during the CSVs: no summary.json says "complete" */
-        snprintf(err, errlen, "interrupted by signal %d while writing %s; summary.json not "
-                 "written", sx_interrupted(), dir);
-        return SX_ERR_INTERRUPTED;
-    }
-    cJSON *summary = summary_json(L, r, stats);
-    char *text = summary ? cJSON_Print(summary) : NULL;
-    cJSON_Delete(summary);
-    if (text == NULL) {
-        snprintf(err, errlen, "summary.json: out of memory");
-        return SX_ERR_NOMEM;
-    }
-    sx_text b = {0};
-    sx_text_printf(&b, "%s\n", text);
-    cJSON_free(text);
-    return sx_text_write(&b, dir, SX_SUMMARY_FILE, err, errlen);
+    return summary_write(L, r, stats, dir, err, errlen);
 }
